@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(nacelle VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(NACELLE_BUILD_TESTS "Build the unit, integration and ui tests" ON)
+option(NACELLE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(NACELLE_WERROR "Treat warnings in our code as errors" OFF)
+
+# Warnings apply to our targets only (not to imported headers, which come in as SYSTEM).
+add_library(nacelle_warnings INTERFACE)
+target_compile_options(nacelle_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                                  -Wno-sign-conversion -Wnon-virtual-dtor
+                                                  -Wold-style-cast -Woverloaded-virtual)
+if(NACELLE_WERROR)
+  target_compile_options(nacelle_warnings INTERFACE -Werror)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# Where the programs find robot configs when not installed: the source tree.
+set(NACELLE_RESOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/resources")
+
+add_subdirectory(core)
+add_subdirectory(rt)
+add_subdirectory(ui)
+add_subdirectory(app)
+
+if(NACELLE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,31 @@
+// nacelle-sim: Nacelle's core on virtual time, from the command line.
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "sim/archi_commands.hpp"
+#include "sim/number_list.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"nacelle-sim: headless experiments and scripting for Nacelle's robots"};
+  app.require_subcommand(1);
+  nacelle::sim::addArchiCommands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "nacelle-sim: %s\n", e.what());
+    return 2;
+  } catch (const nacelle::sim::UsageError& e) {
+    std::fprintf(stderr, "nacelle-sim: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "nacelle-sim: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

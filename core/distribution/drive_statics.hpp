@@ -1,0 +1,37 @@
+#pragma once
+// What a force-distribution strategy needs to know about the current pose of ARCHI.
+//
+// Statics: J_mᵀ F = W, F the drive forces (N, 4), W the nacelle wrench (N, N, N·m) at C. J_mᵀ
+// is 3×4, so its null space is one line: forces along it squeeze or stretch the nacelle and
+// move nothing.
+
+#include <Eigen/Core>
+
+#include "robots/archi/archi_kinematics.hpp"
+
+namespace nacelle::distribution {
+
+using archi::DriveJacobian;
+using archi::DriveVector;
+using archi::Wrench;
+
+/// Built once per pose and shared by every strategy, so the factorisations are paid once per
+/// control cycle and each strategy is a few matrix-vector products.
+struct DriveStatics {
+  DriveJacobian jm;        ///< q̇ = J_m ẋ
+  Eigen::Matrix4d jf;      ///< J_f (f1, f2) = (W, (f1 − f2)·u), paper eq. 9
+  Eigen::Matrix2d pair12;  ///< K_1
+  Eigen::Matrix2d pair34;  ///< K_2
+  /// J_m^{T+} = J_m (J_mᵀ J_m)⁻¹ (4×3): W ↦ the minimum Euclidean norm drive forces.
+  Eigen::Matrix<double, 4, 3> min_norm_map;
+  /// The paper's J_e = blockdiag(K_1⁻ᵀ, K_2⁻ᵀ) J_f⁻¹ (4×4): (W, c) ↦ two-arm drive forces.
+  Eigen::Matrix4d two_arm_map;
+  /// Unit vector spanning ker(J_mᵀ), oriented so that a positive coordinate along it
+  /// compresses the nacelle (pushes both joint points toward C).
+  DriveVector null_direction;
+};
+
+/// Statics at a reachable pose away from pair singularities (y_B ≠ 0).
+DriveStatics archiStatics(const archi::JacobianParts& parts);
+
+}  // namespace nacelle::distribution

@@ -1,0 +1,58 @@
+#pragma once
+// Forward kinematics of ARCHI from measured drive positions (paper section II.2.1).
+//
+// With four drives and three degrees of freedom the measurements over-determine the pose. On a
+// perfect robot any three drives give the same pose; on a real one (arm length errors, drive
+// offsets) they do not, so the estimate the controller uses is the least-squares pose over all
+// four, and its residual says how inconsistent the four measurements are.
+
+#include <array>
+#include <optional>
+
+#include "robots/archi/archi_kinematics.hpp"
+
+namespace nacelle::archi {
+
+enum class ForwardStatus {
+  kConverged,     ///< the pose explains the measurements (to the residual reported)
+  kNoSolution,    ///< no pose reaches these drive positions (a pair too far apart, ...)
+  kNotConverged,  ///< the iteration limit was hit; pose is the last iterate
+};
+
+struct ForwardSolution {
+  ForwardStatus status = ForwardStatus::kNoSolution;
+  Pose pose = Pose::Zero();
+  int iterations = 0;
+  /// ‖q_measured − IK(pose)‖ (m): zero for consistent measurements, grows with their
+  /// inconsistency. For a subset solution, over the three drives used.
+  double residual = 0.0;
+};
+
+struct ForwardOptions {
+  int max_iterations = 20;
+  double step_tolerance = 1e-13;  ///< stop when the Gauss–Newton step is below this (m, rad)
+};
+
+class ArchiForwardKinematics {
+ public:
+  explicit ArchiForwardKinematics(const ArchiModel& model, ForwardOptions options = {})
+      : kinematics_(model), options_(options) {}
+
+  /// Least squares over all four drives by Gauss–Newton, from `guess` (the previous estimate
+  /// in a control loop: converges in one or two steps). Without a guess it starts from the
+  /// three-drive solution that best predicts the fourth drive.
+  ForwardSolution leastSquares(const DriveVector& q, const std::optional<Pose>& guess) const;
+
+  /// The exact pose from three drives, leaving out drive `omitted` (0–3). Two poses may fit;
+  /// the one nearest `reference` is returned, θ unwrapped to within π of reference θ.
+  ForwardSolution subset(const DriveVector& q, int omitted, const Pose& reference) const;
+
+  /// Both poses (0, 1 or 2) that fit the three drives other than `omitted`, θ in (−π, π].
+  int subsetCandidates(const DriveVector& q, int omitted, std::array<Pose, 2>& poses) const;
+
+ private:
+  ArchiKinematics kinematics_;
+  ForwardOptions options_;
+};
+
+}  // namespace nacelle::archi

@@ -1,0 +1,88 @@
+#include "robots/archi/archi_kinematics.hpp"
+
+#include <cassert>
+#include <cmath>
+
+#include <Eigen/Cholesky>
+
+namespace nacelle::archi {
+
+JointPoints ArchiKinematics::jointPoints(const Pose& pose) const {
+  const Eigen::Vector2d c(pose.x(), pose.y());
+  const Eigen::Vector2d u(std::cos(pose.z()), std::sin(pose.z()));
+  const double d = model_.nacelle_half_width;
+  return {c - d * u, c + d * u};
+}
+
+bool ArchiKinematics::inverse(const Pose& pose, DriveVector& q) const {
+  const JointPoints b = jointPoints(pose);
+  const double l2 = model_.arm_length * model_.arm_length;
+  const double r1 = l2 - b.b12.y() * b.b12.y();
+  const double r2 = l2 - b.b34.y() * b.b34.y();
+  if (!(r1 > 0.0) || !(r2 > 0.0)) return false;  // also refuses NaN
+  const double s1 = std::sqrt(r1);
+  const double s2 = std::sqrt(r2);
+  q << b.b12.x() - s1, b.b12.x() + s1, b.b34.x() - s2, b.b34.x() + s2;
+  return true;
+}
+
+JacobianParts ArchiKinematics::jacobianParts(const Pose& pose) const {
+  const JointPoints b = jointPoints(pose);
+  const double l2 = model_.arm_length * model_.arm_length;
+  const double y12 = b.b12.y();
+  const double y34 = b.b34.y();
+  assert(l2 > y12 * y12 && l2 > y34 * y34 && "jacobian of an unreachable pose");
+  const double s1 = std::sqrt(l2 - y12 * y12);
+  const double s2 = std::sqrt(l2 - y34 * y34);
+  const double d = model_.nacelle_half_width;
+  const double c = std::cos(pose.z());
+  const double s = std::sin(pose.z());
+
+  JacobianParts p;
+  // Constraint of drive i: (x_B − q_i)² + y_B² = L², with x_B − q_i = ±s. Its time derivative
+  // (x_B − q_i) q̇_i = (x_B − q_i) ẋ_B + y_B ẏ_B gives J_q q̇ = J_v v.
+  p.jq.setZero();
+  p.jq.diagonal() << s1, -s1, s2, -s2;
+  p.jv << s1, y12, 0, 0,  //
+      -s1, y12, 0, 0,     //
+      0, 0, s2, y34,      //
+      0, 0, -s2, y34;
+  // B12 = C − d u, B34 = C + d u, u̇ = θ̇ (−sin θ, cos θ).
+  p.g << 1, 0, d * s,  //
+      0, 1, -d * c,    //
+      1, 0, -d * s,    //
+      0, 1, d * c;
+  p.pair12 << 1, y12 / s1, 1, -y12 / s1;
+  p.pair34 << 1, y34 / s2, 1, -y34 / s2;
+  // Rows 1–3: W = Gᵀ (f1, f2); row 4: the compression (f1 − f2)·u.
+  p.jf.topRows<3>() = p.g.transpose();
+  p.jf.row(3) << c, s, -c, -s;
+
+  p.jm.topRows<2>() = p.pair12 * p.g.topRows<2>();
+  p.jm.bottomRows<2>() = p.pair34 * p.g.bottomRows<2>();
+  return p;
+}
+
+DriveJacobian ArchiKinematics::jacobian(const Pose& pose) const {
+  const JointPoints b = jointPoints(pose);
+  const double l2 = model_.arm_length * model_.arm_length;
+  const double t1 = b.b12.y() / std::sqrt(l2 - b.b12.y() * b.b12.y());
+  const double t2 = b.b34.y() / std::sqrt(l2 - b.b34.y() * b.b34.y());
+  const double d = model_.nacelle_half_width;
+  const double c = std::cos(pose.z());
+  const double s = std::sin(pose.z());
+  DriveJacobian jm;
+  // The paper's J_m, eq. (1), written out.
+  jm << 1, t1, d * (s - t1 * c),  //
+      1, -t1, d * (s + t1 * c),   //
+      1, t2, d * (-s + t2 * c),   //
+      1, -t2, d * (-s - t2 * c);
+  return jm;
+}
+
+Pose ArchiKinematics::nacelleVelocity(const DriveJacobian& jm, const DriveVector& drive_velocity) {
+  const Eigen::Matrix3d normal = jm.transpose() * jm;
+  return normal.ldlt().solve(jm.transpose() * drive_velocity);
+}
+
+}  // namespace nacelle::archi

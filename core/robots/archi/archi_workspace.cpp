@@ -1,0 +1,79 @@
+#include "robots/archi/archi_workspace.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+namespace nacelle::archi {
+
+double ArchiWorkspace::armAngle(double joint_y, double arm_length) {
+  return std::asin(std::min(1.0, std::abs(joint_y) / arm_length));
+}
+
+PoseVerdict ArchiWorkspace::check(const Pose& pose) const {
+  const ArchiModel& m = kinematics_.model();
+  if (!pose.allFinite()) return {PoseFault::kNotFinite, -1, 0.0, 0.0};
+
+  const JointPoints b = kinematics_.jointPoints(pose);
+  const double joint_y[2] = {b.b12.y(), b.b34.y()};
+  for (int pair = 0; pair < 2; ++pair)
+    if (std::abs(joint_y[pair]) >= m.arm_length)
+      return {PoseFault::kUnreachable, pair, joint_y[pair], m.arm_length};
+  for (int pair = 0; pair < 2; ++pair)
+    if (joint_y[pair] * m.working_side <= 0.0)
+      return {PoseFault::kWrongSide, pair, joint_y[pair], 0.0};
+  for (int pair = 0; pair < 2; ++pair) {
+    const double angle = armAngle(joint_y[pair], m.arm_length);
+    if (angle < m.min_arm_angle) return {PoseFault::kNearFlatArm, pair, angle, m.min_arm_angle};
+    if (angle > m.max_arm_angle) return {PoseFault::kNearVerticalArm, pair, angle, m.max_arm_angle};
+  }
+  DriveVector q;
+  kinematics_.inverse(pose, q);
+  for (int i = 0; i < kDriveCount; ++i) {
+    const DriveLimits& drive = m.drives[static_cast<std::size_t>(i)];
+    if (q[i] < drive.stroke_min) return {PoseFault::kOutOfStroke, i, q[i], drive.stroke_min};
+    if (q[i] > drive.stroke_max) return {PoseFault::kOutOfStroke, i, q[i], drive.stroke_max};
+  }
+  return {};
+}
+
+std::string describe(const PoseVerdict& v) {
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  const char* pair = v.index == 0 ? "B12 (drives 1, 2)" : "B34 (drives 3, 4)";
+  char line[200];
+  switch (v.fault) {
+    case PoseFault::kNone:
+      return "pose is valid";
+    case PoseFault::kNotFinite:
+      return "pose has a NaN or infinite coordinate";
+    case PoseFault::kUnreachable:
+      std::snprintf(line, sizeof line,
+                    "unreachable: joint %s at y = %.4f m, arms reach |y| < %.4f m", pair, v.value,
+                    v.limit);
+      break;
+    case PoseFault::kWrongSide:
+      std::snprintf(line, sizeof line,
+                    "joint %s at y = %.4f m is on the wrong side of the rails (works at y %s 0)",
+                    pair, v.value, v.value > 0 ? "<" : ">");
+      break;
+    case PoseFault::kNearFlatArm:
+      std::snprintf(line, sizeof line,
+                    "too close to a pair singularity: arms of %s at %.2f deg from the rail, "
+                    "minimum %.2f deg",
+                    pair, v.value * kDeg, v.limit * kDeg);
+      break;
+    case PoseFault::kNearVerticalArm:
+      std::snprintf(line, sizeof line,
+                    "too close to a pair singularity: arms of %s at %.2f deg from the rail, "
+                    "maximum %.2f deg",
+                    pair, v.value * kDeg, v.limit * kDeg);
+      break;
+    case PoseFault::kOutOfStroke:
+      std::snprintf(line, sizeof line, "drive %d at %.4f m leaves its stroke (limit %.4f m)",
+                    v.index + 1, v.value, v.limit);
+      break;
+  }
+  return line;
+}
+
+}  // namespace nacelle::archi

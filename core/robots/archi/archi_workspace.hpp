@@ -1,0 +1,50 @@
+#pragma once
+// Which nacelle poses ARCHI may be sent to, and why a pose is refused.
+//
+// A verdict is a plain value (no strings) so the real-time supervisor can use it; describe()
+// turns it into words outside the RT path.
+
+#include <string>
+
+#include "robots/archi/archi_kinematics.hpp"
+
+namespace nacelle::archi {
+
+enum class PoseFault {
+  kNone,
+  kNotFinite,        ///< a coordinate is NaN or infinite
+  kUnreachable,      ///< an arm cannot reach its joint point: |y_B| ≥ L
+  kWrongSide,        ///< a joint point is on the other side of the rails than the working side
+  kNearFlatArm,      ///< an arm within the margin of lying on its rail (y_B → 0)
+  kNearVerticalArm,  ///< an arm within the margin of standing vertical (|y_B| → L)
+  kOutOfStroke,      ///< a carriage would leave its stroke
+};
+
+struct PoseVerdict {
+  PoseFault fault = PoseFault::kNone;
+  int index = -1;      ///< pair (0: B12, 1: B34) or drive (0–3) concerned, -1 if none
+  double value = 0.0;  ///< the offending quantity (m or rad, see describe())
+  double limit = 0.0;  ///< the limit it broke
+
+  bool ok() const { return fault == PoseFault::kNone; }
+};
+
+class ArchiWorkspace {
+ public:
+  explicit ArchiWorkspace(const ArchiModel& model) : kinematics_(model) {}
+
+  /// First reason this pose cannot be used, in the order the checks above list them.
+  PoseVerdict check(const Pose& pose) const;
+
+  /// Arm angle from its rail (rad) of each pair, as the singularity margins measure it.
+  static double armAngle(double joint_y, double arm_length);
+
+ private:
+  ArchiKinematics kinematics_;
+};
+
+/// One line saying what is wrong with the pose, e.g. "drive 3 at 0.95 m leaves its stroke
+/// [0.05, 0.90] m".
+std::string describe(const PoseVerdict& verdict);
+
+}  // namespace nacelle::archi

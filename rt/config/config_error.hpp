@@ -1,0 +1,13 @@
+#pragma once
+
+#include <stdexcept>
+
+namespace nacelle::config {
+
+/// A robot configuration that cannot be used; what() names the file, the key and the problem.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace nacelle::config

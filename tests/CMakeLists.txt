@@ -1,0 +1,43 @@
+find_package(GTest REQUIRED)
+find_package(PkgConfig REQUIRED)
+# GLPK is the exact LP the min-inf solver is checked and benchmarked against: tests only.
+find_path(GLPK_INCLUDE_DIR glpk.h REQUIRED)
+find_library(GLPK_LIBRARY glpk REQUIRED)
+
+include(GoogleTest)
+
+add_library(nacelle_test_support STATIC
+  support/test_robot.cpp
+  support/lp_min_infinity_norm.cpp
+)
+target_include_directories(nacelle_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+                                                       ${GLPK_INCLUDE_DIR})
+target_link_libraries(nacelle_test_support PUBLIC nacelle::core nacelle::config ${GLPK_LIBRARY}
+                                           PRIVATE nacelle_warnings)
+
+function(nacelle_unit_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE nacelle_test_support GTest::gtest_main nacelle_warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+nacelle_unit_test(archi_kinematics_test unit/archi_kinematics_test.cpp)
+nacelle_unit_test(archi_forward_kinematics_test unit/archi_forward_kinematics_test.cpp)
+nacelle_unit_test(archi_workspace_test unit/archi_workspace_test.cpp)
+nacelle_unit_test(two_arm_like_test unit/two_arm_like_test.cpp)
+nacelle_unit_test(min_euclidean_norm_test unit/min_euclidean_norm_test.cpp)
+nacelle_unit_test(min_infinity_norm_test unit/min_infinity_norm_test.cpp)
+nacelle_unit_test(no_allocation_test unit/no_allocation_test.cpp)
+nacelle_unit_test(archi_config_test unit/archi_config_test.cpp)
+
+# The command line, run as a user runs it.
+nacelle_unit_test(nacelle_sim_cli_test cli/nacelle_sim_cli_test.cpp)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(nacelle_sim_cli_test PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(nacelle_sim_cli_test PRIVATE
+  NACELLE_SIM_PATH="$<TARGET_FILE:nacelle-sim>")
+add_dependencies(nacelle_sim_cli_test nacelle-sim)
+
+if(NACELLE_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

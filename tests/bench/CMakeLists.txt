@@ -1,0 +1,8 @@
+find_package(benchmark REQUIRED)
+add_executable(nacelle_core_bench distribution_bench.cpp)
+target_link_libraries(nacelle_core_bench PRIVATE nacelle_test_support benchmark::benchmark
+                                                 nacelle_warnings)
+# Runs each benchmark briefly so a broken one fails CI; the figures themselves come from a
+# full run by hand (see the README), never from a timed assertion.
+add_test(NAME nacelle_core_bench_runs
+         COMMAND nacelle_core_bench --benchmark_min_time=0.01)

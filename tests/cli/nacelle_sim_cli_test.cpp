@@ -1,0 +1,117 @@
+// nacelle-sim run as a user runs it: JSON shapes, agreement with the library, bad input.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+struct SimRun {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+SimRun runSim(const std::string& args) {
+  const std::string err_file = ::testing::TempDir() + "nacelle-sim-stderr.txt";
+  const std::string command = std::string(NACELLE_SIM_PATH) + " " + args + " 2>" + err_file;
+  SimRun run;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  std::array<char, 4096> buffer;
+  std::size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    run.out.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (FILE* f = std::fopen(err_file.c_str(), "r")) {
+    while ((n = std::fread(buffer.data(), 1, buffer.size(), f)) > 0)
+      run.err.append(buffer.data(), n);
+    std::fclose(f);
+  }
+  return run;
+}
+
+TEST(NacelleSimCli, KinematicsJson) {
+  const SimRun r = runSim("kinematics --robot archi --pose 0.95,-0.5,1.5707963267948966 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["q"].size(), 4u);
+  ASSERT_EQ(j["jm"].size(), 4u);
+  ASSERT_EQ(j["jm"][0].size(), 3u);
+  const double s1 = std::sqrt(0.88 * 0.88 - 0.555 * 0.555);
+  EXPECT_NEAR(j["q"][0].get<double>(), 0.95 - s1, 1e-12);
+  EXPECT_NEAR(j["jm"][0][0].get<double>(), 1.0, 1e-15);
+}
+
+TEST(NacelleSimCli, DistributeJsonHasEveryStrategy) {
+  const SimRun r =
+      runSim("distribute --robot archi --pose 1.1,-0.6,0.3 --wrench 50,-120,5 --preload 20 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["null_space"].size(), 4u);
+  double min2 = 0, min_inf = 0;
+  for (const char* name : {"two-arm", "min-2", "min-inf"}) {
+    const auto& s = j["strategies"][name];
+    ASSERT_EQ(s["forces"].size(), 4u) << name;
+    for (const char* key : {"max_abs", "norm2", "lambda", "residual"})
+      EXPECT_TRUE(s[key].is_number()) << name << "." << key;
+    EXPECT_LT(s["residual"].get<double>(), 1e-9);
+  }
+  min2 = j["strategies"]["min-2"]["max_abs"].get<double>();
+  min_inf = j["strategies"]["min-inf"]["max_abs"].get<double>();
+  EXPECT_LE(min_inf, min2);
+  EXPECT_NEAR(j["strategies"]["min-2"]["lambda"].get<double>(), 0.0, 1e-9);
+}
+
+TEST(NacelleSimCli, ForwardJsonRoundTrip) {
+  const SimRun k = runSim("kinematics --pose 1.2,-0.6,0.4 --json");
+  ASSERT_EQ(k.exit_code, 0) << k.err;
+  const auto q = nlohmann::json::parse(k.out)["q"];
+  char args[256];
+  std::snprintf(args, sizeof args, "forward --q %.17g,%.17g,%.17g,%.17g --json", q[0].get<double>(),
+                q[1].get<double>(), q[2].get<double>(), q[3].get<double>());
+  const SimRun f = runSim(args);
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+  const auto j = nlohmann::json::parse(f.out);
+  EXPECT_EQ(j["status"], "converged");
+  EXPECT_NEAR(j["pose"][0].get<double>(), 1.2, 1e-9);
+  EXPECT_NEAR(j["pose"][2].get<double>(), 0.4, 1e-9);
+  EXPECT_EQ(j["subsets"].size(), 4u);
+  EXPECT_EQ(j["valid"], true);
+}
+
+TEST(NacelleSimCli, BadInputIsOneLineNonZero) {
+  struct Case {
+    std::string args, words;
+  };
+  const Case cases[] = {
+      {"kinematics --pose 1,abc,0", "'abc' is not a number"},
+      {"kinematics --pose 1,nan,0", "not a finite number"},
+      {"kinematics --pose 1,-0.5", "expected 3 comma-separated numbers"},
+      {"kinematics --pose 1.0,-0.95,0", "unreachable"},
+      {"kinematics --pose 0.3,-0.5,0", "stroke"},
+      {"kinematics --robot foo --pose 1,-0.5,0", "unknown robot 'foo'"},
+      {"kinematics --pose 1,-0.5,0 --config /nonexistent.yaml", "no such file"},
+      {"distribute --pose 1.1,-0.6,0.3 --wrench 1,2", "--wrench: expected 3"},
+      {"distribute --pose 1.1,-0.6,0.3 --wrench 1,2,3 --preload nan", "--preload"},
+      {"distribute --pose 1.1,-0.6,0.3 --wrench 1,2,inf", "not a finite number"},
+      {"forward --q 0.1,2.0,0.3,1.7", "no nacelle pose"},
+      {"kinematics", "--pose is required"},
+      {"frobnicate", ""},
+  };
+  for (const Case& c : cases) {
+    const SimRun r = runSim(c.args);
+    EXPECT_NE(r.exit_code, 0) << c.args;
+    EXPECT_TRUE(r.out.empty()) << c.args << ": stdout must stay clean, got " << r.out;
+    EXPECT_NE(r.err.find(c.words), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << ": " << r.err;
+  }
+}
+
+}  // namespace

@@ -1,0 +1,95 @@
+// Loading resources/robots/archi.yaml, and every way a config can be wrong.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "config/archi_config.hpp"
+#include "config/config_error.hpp"
+#include "config/resource_paths.hpp"
+
+namespace nacelle::config {
+namespace {
+
+std::string shippedText() {
+  std::ifstream in(defaultRobotConfig("archi"));
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// The shipped file with `from` replaced by `to` (which must occur), loaded; returns the error.
+std::string errorOf(const std::string& from, const std::string& to) {
+  std::string text = shippedText();
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("nacelle-config-test-" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(path) << text;
+  std::string message;
+  try {
+    loadArchiModel(path);
+  } catch (const ConfigError& e) {
+    message = e.what();
+  }
+  std::filesystem::remove(path);
+  return message;
+}
+
+TEST(ArchiConfig, ShippedFileHasThePaperValues) {
+  const archi::ArchiModel m = loadArchiModel(defaultRobotConfig("archi"));
+  EXPECT_DOUBLE_EQ(m.arm_length, 0.88);
+  EXPECT_DOUBLE_EQ(m.nacelle_half_width, 0.055);
+  EXPECT_DOUBLE_EQ(m.carriage_mass, 3.15);
+  for (const auto& d : m.drives) {
+    EXPECT_DOUBLE_EQ(d.stroke_max - d.stroke_min, 0.9);
+    EXPECT_DOUBLE_EQ(d.max_speed, 2.5);
+    EXPECT_DOUBLE_EQ(d.max_force, 750.0);
+  }
+  EXPECT_NEAR(m.min_arm_angle, 10.0 * std::numbers::pi / 180.0, 1e-15);
+  const double moving = 4 * m.carriage_mass + m.nacelle_mass + 4 * m.arm_mass;
+  EXPECT_NEAR(moving, 15.0, 1.0) << "the paper's moving mass is about 15 kg";
+}
+
+TEST(ArchiConfig, ErrorsNameTheKeyAndTheProblem) {
+  struct Case {
+    std::string from, to, expected;
+  };
+  const Case cases[] = {
+      {"arm_length:         {value: 0.88", "arm_length:         {value: abc",
+       "geometry.arm_length: expected a number, got 'abc'"},
+      {"arm_length:         {value: 0.88", "arm_length:         {value: .nan",
+       "geometry.arm_length: expected a finite number"},
+      {"arm_length:         {value: 0.88,  unit: m", "arm_length:         {value: 0.88,  unit: mm",
+       "geometry.arm_length: expected unit 'm', got 'mm'"},
+      {"  arm_length:", "  arm_lenght:", "geometry.arm_length: missing"},
+      {"max_force: {value: 750", "max_force: {value: -750", "drives.max_force: must be positive"},
+      {"version: 1", "version: 2", "version: this Nacelle reads version 1"},
+      {"robot: archi", "robot: dextar", "robot: expected 'archi', got 'dextar'"},
+      {"[0.05, 1.25, 0.05, 1.25]", "[0.05, 1.25, 0.05]", "drives.stroke_min: expected a list of 4"},
+      {"source: paper}", "source: guess}", "source must be 'paper' or 'assumed'"},
+      {"min_arm_angle: {value: 10", "min_arm_angle: {value: 85", "safety.min_arm_angle"},
+      {"working_side:       {value: -1", "working_side:       {value: 0", "working_side: must be"},
+      {"geometry:", "geometry: [", "not valid YAML"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = errorOf(c.from, c.to);
+    EXPECT_NE(message.find(c.expected), std::string::npos)
+        << "for '" << c.to << "' got: " << message;
+  }
+}
+
+TEST(ArchiConfig, MissingFileIsAClearError) {
+  try {
+    loadArchiModel("/nonexistent/archi.yaml");
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/archi.yaml: no such file"),
+              std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace nacelle::config

@@ -1,0 +1,127 @@
+// Forward kinematics of ARCHI: round trips, subset against least squares, and the residual as
+// a measure of inconsistent drive measurements.
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include <Eigen/LU>
+
+#include "robots/archi/archi_forward_kinematics.hpp"
+#include "support/test_robot.hpp"
+
+namespace nacelle::archi {
+namespace {
+
+using testing::archiModel;
+using testing::RandomArchiPoses;
+
+double angleDistance(double a, double b) {
+  return std::abs(std::remainder(a - b, 2.0 * std::numbers::pi));
+}
+
+TEST(ArchiForwardKinematics, LeastSquaresRoundTripWithoutGuess) {
+  const ArchiKinematics k(archiModel());
+  const ArchiForwardKinematics fk(archiModel());
+  RandomArchiPoses poses(10);
+  for (int n = 0; n < 3000; ++n) {
+    const Pose x = poses.next();
+    DriveVector q;
+    ASSERT_TRUE(k.inverse(x, q));
+    const ForwardSolution s = fk.leastSquares(q, std::nullopt);
+    ASSERT_EQ(s.status, ForwardStatus::kConverged) << x.transpose();
+    EXPECT_NEAR(s.pose.x(), x.x(), 1e-9);
+    EXPECT_NEAR(s.pose.y(), x.y(), 1e-9);
+    EXPECT_LT(angleDistance(s.pose.z(), x.z()), 1e-9);
+    EXPECT_LT(s.residual, 1e-12);
+  }
+}
+
+TEST(ArchiForwardKinematics, TrackingFromPreviousEstimateConvergesInFewSteps) {
+  const ArchiKinematics k(archiModel());
+  const ArchiForwardKinematics fk(archiModel());
+  // A 2 kHz control loop: the previous estimate is a few µm and mrad away.
+  RandomArchiPoses poses(11);
+  for (int n = 0; n < 1000; ++n) {
+    const Pose x = poses.next();
+    DriveVector q;
+    ASSERT_TRUE(k.inverse(x, q));
+    const ForwardSolution s = fk.leastSquares(q, Pose(x + Pose(1e-3, -1e-3, 2e-3)));
+    ASSERT_EQ(s.status, ForwardStatus::kConverged);
+    EXPECT_LE(s.iterations, 5);
+    EXPECT_LT((s.pose - x).norm(), 1e-9) << "θ must stay continuous with the guess";
+  }
+}
+
+TEST(ArchiForwardKinematics, EverySubsetAgreesWithLeastSquaresOnAPerfectRobot) {
+  const ArchiKinematics k(archiModel());
+  const ArchiForwardKinematics fk(archiModel());
+  RandomArchiPoses poses(12);
+  for (int n = 0; n < 2000; ++n) {
+    const Pose x = poses.next();
+    DriveVector q;
+    ASSERT_TRUE(k.inverse(x, q));
+    const ForwardSolution ls = fk.leastSquares(q, std::nullopt);
+    for (int omitted = 0; omitted < 4; ++omitted) {
+      const ForwardSolution s = fk.subset(q, omitted, ls.pose);
+      ASSERT_EQ(s.status, ForwardStatus::kConverged) << "omitted " << omitted;
+      EXPECT_LT((s.pose - ls.pose).norm(), 1e-8)
+          << "omitted " << omitted << " at " << x.transpose();
+      EXPECT_LT(s.residual, 1e-9);
+    }
+  }
+}
+
+TEST(ArchiForwardKinematics, SubsetUnwrapsThetaNearTheReference) {
+  const ArchiKinematics k(archiModel());
+  const ArchiForwardKinematics fk(archiModel());
+  const Pose x(1.2, -0.6, 0.3 + 4.0 * std::numbers::pi);  // two turns on
+  DriveVector q;
+  ASSERT_TRUE(k.inverse(x, q));
+  const ForwardSolution s = fk.subset(q, 1, x + Pose(0, 0, 0.1));
+  EXPECT_NEAR(s.pose.z(), x.z(), 1e-9);
+}
+
+TEST(ArchiForwardKinematics, ResidualGrowsWithDriveOffsetsAndSubsetsDisagree) {
+  const ArchiKinematics k(archiModel());
+  const ArchiForwardKinematics fk(archiModel());
+  RandomArchiPoses poses(13);
+  for (int n = 0; n < 200; ++n) {
+    const Pose x = poses.next();
+    DriveVector q;
+    ASSERT_TRUE(k.inverse(x, q));
+    double previous_residual = 0.0;
+    for (const double offset : {1e-5, 1e-4, 1e-3}) {
+      // An offset on one drive only: the four measurements no longer agree.
+      const DriveVector measured = q + DriveVector(0.0, 0.0, offset, 0.0);
+      const ForwardSolution ls = fk.leastSquares(measured, x);
+      ASSERT_EQ(ls.status, ForwardStatus::kConverged);
+      EXPECT_GT(ls.residual, previous_residual);
+      // Least squares absorbs the part of the offset a pose change explains (the range of
+      // J_m); what is left is its projection onto ker(J_mᵀ): offset·sqrt(P_33).
+      const DriveJacobian jm = k.jacobian(x);
+      const Eigen::Matrix4d projector =
+          Eigen::Matrix4d::Identity() - jm * (jm.transpose() * jm).inverse() * jm.transpose();
+      EXPECT_NEAR(ls.residual, offset * std::sqrt(projector(2, 2)),
+                  offset * (1e-3 + 50.0 * offset));  // first order in the offset
+      previous_residual = ls.residual;
+      // The subset without the faulty drive recovers the true pose; the others do not.
+      EXPECT_LT((fk.subset(measured, 2, x).pose - x).norm(), 1e-9);
+      EXPECT_GT((fk.subset(measured, 0, x).pose - x).norm(), 0.1 * offset);
+    }
+  }
+}
+
+TEST(ArchiForwardKinematics, RefusesImpossibleMeasurements) {
+  const ArchiForwardKinematics fk(archiModel());
+  // Pair 1 carriages further apart than two arm lengths.
+  const DriveVector q(0.1, 2.0, 0.3, 1.7);
+  EXPECT_EQ(fk.leastSquares(q, std::nullopt).status, ForwardStatus::kNoSolution);
+  EXPECT_EQ(fk.subset(q, 3, Pose::Zero()).status, ForwardStatus::kNoSolution);
+  EXPECT_EQ(fk.leastSquares(DriveVector(0.3, std::nan(""), 0.3, 1.7), std::nullopt).status,
+            ForwardStatus::kNoSolution);
+  EXPECT_EQ(fk.subset(DriveVector(0.3, 1.6, 0.3, 1.7), 4, Pose::Zero()).status,
+            ForwardStatus::kNoSolution);
+}
+
+}  // namespace
+}  // namespace nacelle::archi

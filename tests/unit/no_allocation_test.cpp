@@ -1,0 +1,132 @@
+// A control step's worth of core calls makes no heap allocation.
+//
+// Two guards: this executable interposes malloc and friends (glibc lets a program define them
+// and reach the real ones as __libc_*), so any heap allocation from any code in the guarded
+// region is counted, in every build type; and Eigen's own malloc guard is switched off around
+// the same region, which asserts in builds with assertions on.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <numbers>
+#include <vector>
+
+#include "distribution/min_euclidean_norm.hpp"
+#include "distribution/min_infinity_norm.hpp"
+#include "distribution/two_arm_like.hpp"
+#include "robots/archi/archi_forward_kinematics.hpp"
+#include "robots/archi/archi_workspace.hpp"
+#include "support/test_robot.hpp"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+
+void count() {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+}
+}  // namespace
+
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+
+void* malloc(std::size_t size) {
+  count();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  count();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) {
+  count();
+  return __libc_realloc(p, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  count();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** p, std::size_t alignment, std::size_t size) {
+  count();
+  *p = __libc_memalign(alignment, size);
+  return *p ? 0 : 12;
+}
+}
+
+namespace nacelle {
+namespace {
+
+class AllocationGuard {
+ public:
+  AllocationGuard() {
+    g_allocations = 0;
+    Eigen::internal::set_is_malloc_allowed(false);
+    g_counting = true;
+  }
+  ~AllocationGuard() {
+    g_counting = false;
+    Eigen::internal::set_is_malloc_allowed(true);
+  }
+  long allocations() const { return g_allocations.load(); }
+};
+
+TEST(NoAllocation, TheCounterSeesAnAllocation) {
+  // The guard must be able to fail.
+  long seen = 0;
+  {
+    AllocationGuard guard;
+    std::vector<int> escaped(16);
+    asm volatile("" : : "g"(escaped.data()) : "memory");  // keep the allocation
+    seen = guard.allocations();
+  }
+  EXPECT_GE(seen, 1);
+}
+
+TEST(NoAllocation, ArchiControlStepCoreCalls) {
+  const archi::ArchiModel& model = testing::archiModel();
+  const archi::ArchiKinematics kinematics(model);
+  const archi::ArchiForwardKinematics forward(model);
+  const archi::ArchiWorkspace workspace(model);
+  distribution::TwoArmLike two_arm(10.0);
+  const distribution::MinEuclideanNorm min2;
+  const distribution::MinInfinityNorm min_inf;
+  const distribution::ForceDistribution* strategies[] = {&two_arm, &min2, &min_inf};
+  distribution::DistributionResult results[3];
+
+  // The paper's move, sampled at 2 kHz: 800 cycles of estimate → statics → all strategies.
+  const archi::Pose start(0.95, -0.5, std::numbers::pi / 2), goal(1.35, -0.65, 0.0);
+  archi::DriveVector q, q_previous;
+  ASSERT_TRUE(kinematics.inverse(start, q_previous));
+  archi::Pose estimate = start;
+  double checksum = 0.0;
+  long allocations = 0;
+  {
+    AllocationGuard guard;
+    for (int cycle = 0; cycle < 800; ++cycle) {
+      const double s = cycle / 799.0;
+      const archi::Pose target = start + s * (goal - start);
+      if (!workspace.check(target).ok()) break;
+      kinematics.inverse(target, q);
+      const archi::ForwardSolution fk = forward.leastSquares(q, estimate);
+      estimate = fk.pose;
+      const archi::DriveJacobian jm = kinematics.jacobian(estimate);
+      const archi::Pose velocity =
+          archi::ArchiKinematics::nacelleVelocity(jm, (q - q_previous) * 2000.0);
+      q_previous = q;
+      const distribution::DriveStatics statics =
+          distribution::archiStatics(kinematics.jacobianParts(estimate));
+      const archi::Wrench wrench = 15.0 * velocity;
+      for (int k = 0; k < 3; ++k) strategies[k]->distribute(statics, wrench, results[k]);
+      checksum += results[2].max_abs;
+    }
+    allocations = guard.allocations();
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(checksum, 0.0);  // the loop did real work
+}
+
+}  // namespace
+}  // namespace nacelle
