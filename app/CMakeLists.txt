@@ -7,6 +7,9 @@ add_executable(nacelle-sim
   sim/main.cpp
   sim/number_list.cpp
   sim/archi_commands.cpp
+  sim/robot_options.cpp
+  sim/run_commands.cpp
+  sim/move_csv.cpp
 )
 target_include_directories(nacelle-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle-sim PRIVATE nacelle::core nacelle::config CLI11::CLI11

@@ -3,6 +3,13 @@ add_library(nacelle_core
   robots/archi/archi_kinematics.cpp
   robots/archi/archi_forward_kinematics.cpp
   robots/archi/archi_workspace.cpp
+  robots/archi/archi_dynamics.cpp
+  plant/archi_plant.cpp
+  control/archi_controller.cpp
+  trajectory/motion_profile.cpp
+  trajectory/cartesian_move.cpp
+  trajectory/move_check.cpp
+  experiment/archi_move_experiment.cpp
   distribution/drive_statics.cpp
   distribution/strategy.cpp
   distribution/two_arm_like.cpp
@@ -12,6 +19,9 @@ add_library(nacelle_core
 add_library(nacelle::core ALIAS nacelle_core)
 target_include_directories(nacelle_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle_core PUBLIC Eigen3::Eigen PRIVATE nacelle_warnings)
+# The plant and controller run thousands of times per simulated second; -O3 and no errno from
+# sqrt (its argument is checked first everywhere) are measurably faster there.
+target_compile_options(nacelle_core PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3 -fno-math-errno>)
 # Lets a test switch Eigen's allocation guard on around a control step; costs one branch per
 # Eigen heap allocation, and a control step makes none.
 target_compile_definitions(nacelle_core PUBLIC EIGEN_RUNTIME_NO_MALLOC)

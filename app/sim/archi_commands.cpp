@@ -9,43 +9,23 @@
 
 #include <nlohmann/json.hpp>
 
-#include "config/archi_config.hpp"
-#include "config/config_error.hpp"
-#include "config/resource_paths.hpp"
 #include "distribution/force_distribution.hpp"
 #include "distribution/min_euclidean_norm.hpp"
 #include "distribution/min_infinity_norm.hpp"
 #include "distribution/two_arm_like.hpp"
 #include "robots/archi/archi_forward_kinematics.hpp"
 #include "robots/archi/archi_workspace.hpp"
+#include "sim/json_output.hpp"
 #include "sim/number_list.hpp"
+#include "sim/robot_options.hpp"
 
 namespace nacelle::sim {
 namespace {
 
 using nlohmann::json;
 
-struct RobotOptions {
-  std::string robot = "archi";
-  std::string config;  // empty: the shipped resources/robots/<robot>.yaml
-};
-
-void addRobotOptions(CLI::App& command, RobotOptions& options) {
-  command.add_option("--robot", options.robot, "Robot to model (archi)")->default_val("archi");
-  command.add_option("--config", options.config,
-                     "Robot configuration file (default: resources/robots/<robot>.yaml)");
-}
-
-archi::ArchiModel loadArchi(const RobotOptions& options) {
-  if (options.robot != "archi")
-    throw UsageError("--robot: unknown robot '" + options.robot + "' (this command knows: archi)");
-  const auto file = options.config.empty() ? config::defaultRobotConfig(options.robot)
-                                           : std::filesystem::path(options.config);
-  try {
-    return config::loadArchiModel(file);
-  } catch (const config::ConfigError& e) {
-    throw UsageError(std::string("robot configuration: ") + e.what());
-  }
+archi::ArchiModel loadArchiModel(const RobotOptions& options) {
+  return loadArchi(options).model;
 }
 
 archi::Pose parsePose(const std::string& text, const std::string& what) {
@@ -57,18 +37,6 @@ archi::Pose parsePose(const std::string& text, const std::string& what) {
 void requireValidPose(const archi::ArchiModel& model, const archi::Pose& pose) {
   const archi::PoseVerdict verdict = archi::ArchiWorkspace(model).check(pose);
   if (!verdict.ok()) throw UsageError("--pose: " + archi::describe(verdict));
-}
-
-/// A JSON array of the coefficients of an Eigen vector (or the rows of a matrix, as arrays).
-template <class Derived>
-json toJson(const Eigen::MatrixBase<Derived>& m) {
-  json a = json::array();
-  if constexpr (Derived::ColsAtCompileTime == 1) {
-    for (Eigen::Index i = 0; i < m.rows(); ++i) a.push_back(m(i, 0));
-  } else {
-    for (Eigen::Index r = 0; r < m.rows(); ++r) a.push_back(toJson(m.row(r).transpose()));
-  }
-  return a;
 }
 
 void printVector(const char* label, const Eigen::Ref<const Eigen::VectorXd>& v, const char* unit) {
@@ -86,7 +54,7 @@ struct KinematicsOptions {
 };
 
 void runKinematics(const KinematicsOptions& o) {
-  const archi::ArchiModel model = loadArchi(o.robot);
+  const archi::ArchiModel model = loadArchiModel(o.robot);
   const archi::Pose pose = parsePose(o.pose, "--pose");
   requireValidPose(model, pose);
   const archi::ArchiKinematics kinematics(model);
@@ -124,7 +92,7 @@ const char* statusName(archi::ForwardStatus s) {
 }
 
 void runForward(const ForwardOptions& o) {
-  const archi::ArchiModel model = loadArchi(o.robot);
+  const archi::ArchiModel model = loadArchiModel(o.robot);
   const auto values = parseNumberList(o.q, 4, "--q");
   const archi::DriveVector q(values[0], values[1], values[2], values[3]);
   std::optional<archi::Pose> guess;
@@ -144,12 +112,9 @@ void runForward(const ForwardOptions& o) {
     subsets.push_back(entry);
   }
   if (o.json) {
-    std::cout << json{{"pose", toJson(ls.pose)},
-                      {"status", statusName(ls.status)},
-                      {"iterations", ls.iterations},
-                      {"residual", ls.residual},
-                      {"valid", verdict.ok()},
-                      {"verdict", archi::describe(verdict)},
+    std::cout << json{{"pose", toJson(ls.pose)},     {"status", statusName(ls.status)},
+                      {"iterations", ls.iterations}, {"residual", ls.residual},
+                      {"valid", verdict.ok()},       {"verdict", archi::describe(verdict)},
                       {"subsets", subsets}}
                      .dump()
               << '\n';
@@ -180,7 +145,7 @@ struct DistributeOptions {
 };
 
 void runDistribute(const DistributeOptions& o) {
-  const archi::ArchiModel model = loadArchi(o.robot);
+  const archi::ArchiModel model = loadArchiModel(o.robot);
   const archi::Pose pose = parsePose(o.pose, "--pose");
   requireValidPose(model, pose);
   const auto w = parseNumberList(o.wrench, 3, "--wrench");

@@ -6,11 +6,13 @@
 
 #include "sim/archi_commands.hpp"
 #include "sim/number_list.hpp"
+#include "sim/run_commands.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"nacelle-sim: headless experiments and scripting for Nacelle's robots"};
   app.require_subcommand(1);
   nacelle::sim::addArchiCommands(app);
+  nacelle::sim::addRunCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -34,3 +34,31 @@ safety:
   # carriages of its pair.
   min_arm_angle: {value: 10, unit: deg, source: assumed}
   max_arm_angle: {value: 80, unit: deg, source: assumed}
+
+friction:
+  # Linear direct drives on recirculating-ball guides: small, and identified by the controller
+  # up to the mismatch below.
+  viscous: {value: 8.0, unit: N*s/m, source: assumed}
+  coulomb: {value: 6.0, unit: N,     source: assumed}
+
+control:
+  # Cartesian PD with computed-torque feed-forward: error dynamics ë + 2ζω ė + ω² e = 0.
+  natural_frequency: {value: 25.0, unit: Hz, source: assumed}
+  damping_ratio:     {value: 1.0,  unit: "1", source: assumed}
+  rate:              {value: 2000, unit: Hz, source: paper}
+  # Switching strategy while moving blends the drive forces over this time.
+  strategy_blend:    {value: 0.05, unit: s,  source: assumed}
+
+simulation:
+  # The plant the controller drives; the controller never reads these.
+  substeps:            {value: 2,      unit: "1", source: assumed}   # RK4 at 4 kHz
+  force_bandwidth:     {value: 800,    unit: Hz,  source: assumed}   # amplifier force loop
+  position_resolution: {value: 1.0e-6, unit: m,   source: assumed}   # encoder count
+  position_noise:      {value: 0.0,    unit: m,   source: assumed}   # rms, off by default
+  # The true plant differs from the controller's model by this fraction (masses and inertia
+  # heavier, friction higher) ...
+  mismatch:            {value: 0.03,   unit: "1", source: assumed}
+  # ... and its position sensors read with these offsets.
+  drive_offsets:       {value: [20.0e-6, -10.0e-6, 15.0e-6, -5.0e-6], unit: m, source: assumed}
+  end_stop_stiffness:  {value: 1.0e6,  unit: N/m, source: assumed}
+  end_stop_damping:    {value: 2.0e3,  unit: N*s/m, source: assumed}

@@ -17,11 +17,24 @@ void requirePositive(const ConfigDocument& doc, const std::string& key, double v
   }
 }
 
+void requireAtLeast(const ConfigDocument& doc, const std::string& key, double value, double low) {
+  if (!(value >= low)) {
+    std::ostringstream problem;
+    problem << "must be at least " << low << ", got " << value;
+    doc.fail(key, problem.str());
+  }
+}
+
 }  // namespace
 
 archi::ArchiModel loadArchiModel(const std::filesystem::path& file) {
+  return loadArchiConfig(file).model;
+}
+
+ArchiConfig loadArchiConfig(const std::filesystem::path& file) {
   const ConfigDocument doc(file, "archi");
-  archi::ArchiModel m;
+  ArchiConfig config;
+  archi::ArchiModel& m = config.model;
 
   m.arm_length = doc.number("geometry.arm_length", "m");
   requirePositive(doc, "geometry.arm_length", m.arm_length);
@@ -58,7 +71,45 @@ archi::ArchiModel loadArchiModel(const std::filesystem::path& file) {
         m.max_arm_angle < std::numbers::pi / 2))
     doc.fail("safety.min_arm_angle",
              "need 0 < min_arm_angle < max_arm_angle < 90 deg (safety.max_arm_angle)");
-  return m;
+
+  m.viscous_friction = doc.number("friction.viscous", "N*s/m");
+  m.coulomb_friction = doc.number("friction.coulomb", "N");
+  requireAtLeast(doc, "friction.viscous", m.viscous_friction, 0.0);
+  requireAtLeast(doc, "friction.coulomb", m.coulomb_friction, 0.0);
+
+  control::ArchiControlSettings& c = config.control;
+  c.natural_frequency = doc.number("control.natural_frequency", "Hz");
+  requirePositive(doc, "control.natural_frequency", c.natural_frequency);
+  c.damping_ratio = doc.number("control.damping_ratio", "1");
+  requirePositive(doc, "control.damping_ratio", c.damping_ratio);
+  c.rate = doc.number("control.rate", "Hz");
+  requirePositive(doc, "control.rate", c.rate);
+  if (c.natural_frequency * 10.0 > c.rate)
+    doc.fail("control.natural_frequency", "must be below a tenth of control.rate");
+  c.strategy_blend = doc.number("control.strategy_blend", "s");
+  requireAtLeast(doc, "control.strategy_blend", c.strategy_blend, 0.0);
+
+  plant::ArchiPlantSettings& p = config.plant;
+  const double substeps = doc.number("simulation.substeps", "1");
+  if (substeps < 1 || substeps > 100 || substeps != std::floor(substeps))
+    doc.fail("simulation.substeps", "must be a whole number from 1 to 100");
+  p.substeps = static_cast<int>(substeps);
+  p.force_bandwidth = doc.number("simulation.force_bandwidth", "Hz");
+  requirePositive(doc, "simulation.force_bandwidth", p.force_bandwidth);
+  p.position_resolution = doc.number("simulation.position_resolution", "m");
+  requireAtLeast(doc, "simulation.position_resolution", p.position_resolution, 0.0);
+  p.position_noise = doc.number("simulation.position_noise", "m");
+  requireAtLeast(doc, "simulation.position_noise", p.position_noise, 0.0);
+  p.mismatch = doc.number("simulation.mismatch", "1");
+  if (!(p.mismatch > -0.5 && p.mismatch < 0.5))
+    doc.fail("simulation.mismatch", "must be a fraction between -0.5 and 0.5");
+  const std::vector<double> offsets = doc.numbers("simulation.drive_offsets", "m", 4);
+  for (int i = 0; i < 4; ++i) p.drive_offsets[i] = offsets[static_cast<std::size_t>(i)];
+  p.end_stop_stiffness = doc.number("simulation.end_stop_stiffness", "N/m");
+  requirePositive(doc, "simulation.end_stop_stiffness", p.end_stop_stiffness);
+  p.end_stop_damping = doc.number("simulation.end_stop_damping", "N*s/m");
+  requireAtLeast(doc, "simulation.end_stop_damping", p.end_stop_damping, 0.0);
+  return config;
 }
 
 }  // namespace nacelle::config

@@ -2,11 +2,23 @@
 
 #include <filesystem>
 
+#include "control/archi_controller.hpp"
+#include "plant/archi_plant.hpp"
 #include "robots/archi/archi_model.hpp"
 
 namespace nacelle::config {
 
-/// The ARCHI model of a configuration file; throws ConfigError naming the key at fault.
+/// Everything resources/robots/archi.yaml describes.
+struct ArchiConfig {
+  archi::ArchiModel model;  ///< the controller's (nominal) model
+  control::ArchiControlSettings control;
+  plant::ArchiPlantSettings plant;  ///< how the simulated robot differs from the model
+};
+
+/// Throws ConfigError naming the key at fault.
+ArchiConfig loadArchiConfig(const std::filesystem::path& file);
+
+/// The model part of loadArchiConfig().
 archi::ArchiModel loadArchiModel(const std::filesystem::path& file);
 
 }  // namespace nacelle::config

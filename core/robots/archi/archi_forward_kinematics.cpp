@@ -114,21 +114,22 @@ ForwardSolution ArchiForwardKinematics::leastSquares(const DriveVector& q,
   }
 
   DriveVector predicted;
-  if (!kinematics_.inverse(x, predicted)) return out;
+  DriveJacobian jm;
+  if (!kinematics_.inverse(x, predicted, jm)) return out;
   double residual = (q - predicted).norm();
   out.status = ForwardStatus::kNotConverged;
   for (int it = 1; it <= options_.max_iterations; ++it) {
     out.iterations = it;
-    const DriveJacobian jm = kinematics_.jacobian(x);
     const Eigen::Matrix3d normal = jm.transpose() * jm;
     Pose step = normal.ldlt().solve(jm.transpose() * (q - predicted));
     // Halve a step that leaves the reachable set or does not reduce the residual.
     Pose next;
     DriveVector next_predicted;
+    DriveJacobian next_jm;
     double next_residual = std::numeric_limits<double>::infinity();
     for (int halving = 0; halving < 30; ++halving) {
       next = x + step;
-      if (kinematics_.inverse(next, next_predicted)) {
+      if (kinematics_.inverse(next, next_predicted, next_jm)) {
         next_residual = (q - next_predicted).norm();
         if (next_residual <= residual * (1.0 + 1e-12) + 1e-15) break;
       }
@@ -137,6 +138,7 @@ ForwardSolution ArchiForwardKinematics::leastSquares(const DriveVector& q,
     if (!std::isfinite(next_residual)) break;
     x = next;
     predicted = next_predicted;
+    jm = next_jm;
     residual = next_residual;
     if (step.norm() < options_.step_tolerance) {
       out.status = ForwardStatus::kConverged;

@@ -30,7 +30,8 @@ struct ForwardSolution {
 
 struct ForwardOptions {
   int max_iterations = 20;
-  double step_tolerance = 1e-13;  ///< stop when the Gauss–Newton step is below this (m, rad)
+  /// Stop when the Gauss–Newton step is below this (m, rad): 10 pm, far below any sensor.
+  double step_tolerance = 1e-11;
 };
 
 class ArchiForwardKinematics {

@@ -26,6 +26,25 @@ bool ArchiKinematics::inverse(const Pose& pose, DriveVector& q) const {
   return true;
 }
 
+bool ArchiKinematics::inverse(const Pose& pose, DriveVector& q, DriveJacobian& jm) const {
+  const double l2 = model_.arm_length * model_.arm_length;
+  const double d = model_.nacelle_half_width;
+  const double c = std::cos(pose.z());
+  const double s = std::sin(pose.z());
+  const double y12 = pose.y() - d * s, y34 = pose.y() + d * s;
+  const double r1 = l2 - y12 * y12, r2 = l2 - y34 * y34;
+  if (!(r1 > 0.0) || !(r2 > 0.0)) return false;
+  const double s1 = std::sqrt(r1), s2 = std::sqrt(r2);
+  const double x12 = pose.x() - d * c, x34 = pose.x() + d * c;
+  q << x12 - s1, x12 + s1, x34 - s2, x34 + s2;
+  const double t1 = y12 / s1, t2 = y34 / s2;
+  jm << 1, t1, d * (s - t1 * c),  //
+      1, -t1, d * (s + t1 * c),   //
+      1, t2, d * (-s + t2 * c),   //
+      1, -t2, d * (-s - t2 * c);
+  return true;
+}
+
 JacobianParts ArchiKinematics::jacobianParts(const Pose& pose) const {
   const JointPoints b = jointPoints(pose);
   const double l2 = model_.arm_length * model_.arm_length;

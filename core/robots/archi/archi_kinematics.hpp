@@ -42,6 +42,10 @@ class ArchiKinematics {
   /// reach (|y_B| ≥ L).
   bool inverse(const Pose& pose, DriveVector& q) const;
 
+  /// Drive positions and J_m together, sharing the trigonometry (the forward kinematics needs
+  /// both at every iterate). Same contract as inverse().
+  bool inverse(const Pose& pose, DriveVector& q, DriveJacobian& jm) const;
+
   /// J_m at a reachable pose (4×3: m/m, m/m, m/rad).
   DriveJacobian jacobian(const Pose& pose) const;
 

@@ -23,10 +23,12 @@ struct ArchiModel {
   double nacelle_half_width = 0.0;  ///< d: distance from C to each joint point B12, B34 (m)
   std::array<DriveLimits, kDriveCount> drives{};
 
-  double carriage_mass = 0.0;    ///< kg, each drive's moving part
-  double nacelle_mass = 0.0;     ///< kg
-  double nacelle_inertia = 0.0;  ///< kg·m² about C
-  double arm_mass = 0.0;         ///< kg, each arm
+  double carriage_mass = 0.0;     ///< kg, each drive's moving part
+  double viscous_friction = 0.0;  ///< N·s/m, each drive
+  double coulomb_friction = 0.0;  ///< N, each drive
+  double nacelle_mass = 0.0;      ///< kg
+  double nacelle_inertia = 0.0;   ///< kg·m² about C
+  double arm_mass = 0.0;          ///< kg, each arm
 
   /// Pair singularity margins, as the angle of an arm from its rail (rad). An arm flat on the
   /// rail (|y| → 0) loses control of y; an arm standing vertical (|y| → L) brings the pair's

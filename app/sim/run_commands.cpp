@@ -1,0 +1,257 @@
+#include "sim/run_commands.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "distribution/min_infinity_norm.hpp"
+#include "experiment/archi_move_experiment.hpp"
+#include "sim/json_output.hpp"
+#include "sim/move_csv.hpp"
+#include "sim/number_list.hpp"
+#include "sim/robot_options.hpp"
+#include "trajectory/move_check.hpp"
+
+namespace nacelle::sim {
+namespace {
+
+using archi::Pose;
+using distribution::Strategy;
+using nlohmann::json;
+
+struct OutputOptions {
+  bool json = false;
+  std::string csv_dir;
+  std::string plots_dir;
+};
+
+void addOutputOptions(CLI::App& command, OutputOptions& o) {
+  command.add_flag("--json", o.json, "Print one JSON object");
+  command.add_option("--csv", o.csv_dir, "Write one CSV time series per strategy into DIR");
+}
+
+std::filesystem::path prepareDir(const std::string& dir, const char* option) {
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error || !std::filesystem::is_directory(dir))
+    throw UsageError(std::string(option) + ": cannot create directory '" + dir + "'");
+  return dir;
+}
+
+json summaryJson(const experiment::MoveSummary& m) {
+  return {{"peak_force", m.peak_force},
+          {"peak_force_per_drive", toJson(m.peak_force_per_drive)},
+          {"rms_force", m.rms_force},
+          {"max_error_xy_mm", std::max(m.max_error_x_mm, m.max_error_y_mm)},
+          {"max_error_x_mm", m.max_error_x_mm},
+          {"max_error_y_mm", m.max_error_y_mm},
+          {"max_error_theta_deg", m.max_error_theta_deg},
+          {"max_true_error_xy_mm", m.max_true_error_xy_mm},
+          {"final_error_xy_mm", m.final_error_xy_mm},
+          {"peak_speed", m.peak_speed},
+          {"peak_rotation_speed", m.peak_rotation_speed},
+          {"peak_accel_g", m.peak_accel_g},
+          {"peak_drive_speed", m.peak_drive_speed},
+          {"peak_null_projection", m.peak_null_projection},
+          {"plant_healthy", m.plant_healthy}};
+}
+
+/// Refuses a move that breaks a limit anywhere along its path, with the reason.
+void requireFeasible(const config::ArchiConfig& config, const trajectory::CartesianMove& move,
+                     Strategy strategy) {
+  const archi::ArchiDynamics dynamics(config.model);
+  distribution::TwoArmLike two_arm(config.control.preload);
+  const distribution::MinEuclideanNorm min2;
+  const distribution::MinInfinityNorm min_inf;
+  const distribution::ForceDistribution* by_strategy[] = {&two_arm, &min2, &min_inf};
+  const trajectory::MoveVerdict verdict =
+      trajectory::checkMove(move, dynamics, *by_strategy[static_cast<int>(strategy)]);
+  if (!verdict.ok())
+    throw UsageError(std::string("move refused (") +
+                     std::string(distribution::strategyName(strategy)) +
+                     "): " + trajectory::describe(verdict));
+}
+
+struct RunResult {
+  Strategy strategy;
+  experiment::MoveSummary summary;
+};
+
+/// Runs `move` once per strategy, handing each finished run to the outputs before the next
+/// reuses its buffer; returns the summaries and the real-time factor of check + simulation.
+std::vector<RunResult> runStrategies(const config::ArchiConfig& config,
+                                     const trajectory::CartesianMove& move,
+                                     const std::vector<Strategy>& strategies,
+                                     const OutputOptions& output, double& realtime_factor) {
+  // Every move is checked before any runs, so a refusal leaves no partial output behind.
+  for (const Strategy s : strategies) requireFeasible(config, move, s);
+  const std::filesystem::path csv_dir =
+      output.csv_dir.empty() ? std::filesystem::path() : prepareDir(output.csv_dir, "--csv");
+
+  std::vector<RunResult> results;
+  experiment::MoveRun run;
+  double simulated = 0.0, wall = 0.0;
+  for (const Strategy s : strategies) {
+    const auto start = std::chrono::steady_clock::now();
+    requireFeasible(config, move, s);  // timed as part of the run, as nacelle-rt will do it
+    experiment::MoveExperimentSettings settings;
+    settings.strategy = s;
+    experiment::runArchiMove(config.model, config.control, config.plant, move, settings, run);
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    simulated += static_cast<double>(run.samples.size()) / config.control.rate;
+    results.push_back({s, run.summary});
+    if (!csv_dir.empty()) {
+      try {
+        writeMoveCsv(csv_dir / (std::string(distribution::strategyName(s)) + ".csv"), run);
+      } catch (const std::runtime_error& e) {
+        throw UsageError(std::string("--csv: ") + e.what());
+      }
+    }
+  }
+  realtime_factor = simulated / std::max(wall, 1e-9);
+  return results;
+}
+
+void printTable(const std::vector<RunResult>& results, double realtime_factor) {
+  const experiment::MoveSummary* reference = nullptr;
+  for (const RunResult& r : results)
+    if (r.strategy == Strategy::kMinEuclideanNorm) reference = &r.summary;
+  std::printf("%-9s %10s %8s %9s %9s %9s %9s %9s %9s\n", "strategy", "peak |F|", "vs min-2",
+              "rms F", "err xy", "err θ", "speed", "accel", "drive v");
+  std::printf("%-9s %10s %8s %9s %9s %9s %9s %9s %9s\n", "", "N", "%", "N", "mm", "deg", "m/s", "g",
+              "m/s");
+  for (const RunResult& r : results) {
+    const experiment::MoveSummary& m = r.summary;
+    char versus[16] = "ref";
+    if (reference && r.strategy != Strategy::kMinEuclideanNorm)
+      std::snprintf(versus, sizeof versus, "%+.1f",
+                    100.0 * (m.peak_force / reference->peak_force - 1.0));
+    std::printf("%-9s %10.1f %8s %9.1f %9.3f %9.3f %9.2f %9.2f %9.2f\n",
+                std::string(distribution::strategyName(r.strategy)).c_str(), m.peak_force, versus,
+                m.rms_force, std::max(m.max_error_x_mm, m.max_error_y_mm), m.max_error_theta_deg,
+                m.peak_speed, m.peak_accel_g, m.peak_drive_speed);
+  }
+  std::printf("paper:    two-arm 152 N (+8 %%), min-2 141 N (reference), min-inf 120 N (-15 %%)\n");
+  std::printf("simulated %.0fx faster than real time\n", realtime_factor);
+}
+
+void report(const OutputOptions& o, const std::vector<RunResult>& results, double realtime_factor,
+            const trajectory::CartesianMove& move) {
+  if (!o.json) {
+    printTable(results, realtime_factor);
+    return;
+  }
+  json strategies = json::object();
+  for (const RunResult& r : results)
+    strategies[std::string(distribution::strategyName(r.strategy))] = summaryJson(r.summary);
+  std::cout << json{{"strategies", strategies},
+                    {"realtime_factor", realtime_factor},
+                    {"move",
+                     {{"from", toJson(move.from())},
+                      {"to", toJson(move.to())},
+                      {"duration", move.duration()},
+                      {"profile", std::string(trajectory::profileName(move.profile().kind()))}}}}
+                   .dump()
+            << '\n';
+}
+
+// ---- run archi-paper ------------------------------------------------------------------------
+
+struct PaperOptions {
+  RobotOptions robot;
+  OutputOptions output;
+};
+
+/// The paper's experiment: 400 ms from (0.95, −0.5, π/2) to (1.35, −0.65, 0), sine/ramp.
+trajectory::CartesianMove paperMove() {
+  return {Pose(0.95, -0.5, std::numbers::pi / 2), Pose(1.35, -0.65, 0.0),
+          trajectory::MotionProfile(trajectory::ProfileKind::kSineRamp, 0.4)};
+}
+
+void runPaper(const PaperOptions& o) {
+  const config::ArchiConfig config = loadArchi(o.robot);
+  const trajectory::CartesianMove move = paperMove();
+  double rtf = 0.0;
+  const auto results = runStrategies(
+      config, move,
+      {Strategy::kTwoArmLike, Strategy::kMinEuclideanNorm, Strategy::kMinInfinityNorm}, o.output,
+      rtf);
+  report(o.output, results, rtf, move);
+}
+
+// ---- run move -------------------------------------------------------------------------------
+
+struct MoveOptions {
+  RobotOptions robot;
+  OutputOptions output;
+  std::string from, to;
+  double duration = 0.0;
+  std::string profile = "sine-ramp";
+  double acceleration_fraction = 1.0 / 3.0;
+  std::string strategy = "all";
+};
+
+void runMove(const MoveOptions& o) {
+  const config::ArchiConfig config = loadArchi(o.robot);
+  const auto from = parseNumberList(o.from, 3, "--from");
+  const auto to = parseNumberList(o.to, 3, "--to");
+  if (!(o.duration > 0.0) || !std::isfinite(o.duration) || o.duration > 600.0)
+    throw UsageError("--duration: must be a number of seconds in (0, 600]");
+  const auto profile = trajectory::parseProfile(o.profile);
+  if (!profile)
+    throw UsageError("--profile: unknown profile '" + o.profile +
+                     "' (sine-ramp, cycloidal, quintic)");
+  if (!(o.acceleration_fraction > 0.0 && o.acceleration_fraction <= 0.5))
+    throw UsageError("--accel-fraction: must be in (0, 0.5]");
+  std::vector<Strategy> strategies;
+  if (o.strategy == "all") {
+    strategies = {Strategy::kTwoArmLike, Strategy::kMinEuclideanNorm, Strategy::kMinInfinityNorm};
+  } else if (const auto s = distribution::parseStrategy(o.strategy)) {
+    strategies = {*s};
+  } else {
+    throw UsageError("--strategy: unknown strategy '" + o.strategy +
+                     "' (two-arm, min-2, min-inf, all)");
+  }
+  const trajectory::CartesianMove move(
+      Pose(from[0], from[1], from[2]), Pose(to[0], to[1], to[2]),
+      trajectory::MotionProfile(*profile, o.duration, o.acceleration_fraction));
+  double rtf = 0.0;
+  const auto results = runStrategies(config, move, strategies, o.output, rtf);
+  report(o.output, results, rtf, move);
+}
+
+}  // namespace
+
+void addRunCommands(CLI::App& app) {
+  CLI::App* run = app.add_subcommand("run", "Run an experiment on the simulated robot");
+  run->require_subcommand(1);
+
+  auto paper = std::make_shared<PaperOptions>();
+  CLI::App* p = run->add_subcommand(
+      "archi-paper", "The ARCHI paper's 400 ms move, once per force-distribution strategy");
+  addRobotOptions(*p, paper->robot);
+  addOutputOptions(*p, paper->output);
+  p->callback([paper] { runPaper(*paper); });
+
+  auto move = std::make_shared<MoveOptions>();
+  CLI::App* m = run->add_subcommand("move", "Any point-to-point move of the ARCHI nacelle");
+  addRobotOptions(*m, move->robot);
+  addOutputOptions(*m, move->output);
+  m->add_option("--from", move->from, "Start pose X,Y,THETA (m, m, rad)")->required();
+  m->add_option("--to", move->to, "Goal pose X,Y,THETA (m, m, rad)")->required();
+  m->add_option("--duration", move->duration, "Move time (s)")->required();
+  m->add_option("--profile", move->profile, "sine-ramp, cycloidal or quintic")
+      ->default_val("sine-ramp");
+  m->add_option("--accel-fraction", move->acceleration_fraction,
+                "sine-ramp: share of the time spent accelerating (and braking)")
+      ->default_val(1.0 / 3.0);
+  m->add_option("--strategy", move->strategy, "two-arm, min-2, min-inf or all")->default_val("all");
+  m->callback([move] { runMove(*move); });
+}
+
+}  // namespace nacelle::sim

@@ -1,0 +1,10 @@
+#pragma once
+// nacelle-sim run ...: experiments of the simulated robots on virtual time.
+
+#include <CLI/CLI.hpp>
+
+namespace nacelle::sim {
+
+void addRunCommands(CLI::App& app);
+
+}  // namespace nacelle::sim

@@ -1,0 +1,175 @@
+#include "plant/archi_plant.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "plant/friction.hpp"
+
+namespace nacelle::plant {
+namespace {
+
+/// Above its speed limit an amplifier fades the force that would speed the drive up further,
+/// to nothing 5 cm/s beyond it.
+constexpr double kSpeedLimiterBand = 0.05;
+
+}  // namespace
+
+archi::ArchiModel trueModel(const archi::ArchiModel& nominal, double mismatch) {
+  archi::ArchiModel m = nominal;
+  const double scale = 1.0 + mismatch;
+  m.carriage_mass *= scale;
+  m.nacelle_mass *= scale;
+  m.nacelle_inertia *= scale;
+  m.arm_mass *= scale;
+  m.viscous_friction *= scale;
+  m.coulomb_friction *= scale;
+  return m;
+}
+
+ArchiPlant::ArchiPlant(const archi::ArchiModel& nominal, const ArchiPlantSettings& settings,
+                       double period)
+    : model_(trueModel(nominal, settings.mismatch)),
+      dynamics_(model_),
+      settings_(settings),
+      period_(period),
+      force_time_constant_(1.0 / (2.0 * std::numbers::pi * settings.force_bandwidth)),
+      noise_rng_(settings.noise_seed) {
+  assert(settings.substeps >= 1 && 2 * settings.substeps < static_cast<int>(decay_.size()));
+  const double half_step = period / settings.substeps / 2.0;
+  for (std::size_t k = 0; k < decay_.size(); ++k)
+    decay_[k] = std::exp(-static_cast<double>(k) * half_step / force_time_constant_);
+}
+
+bool ArchiPlant::reset(const Pose& pose) {
+  pose_ = pose;
+  velocity_.setZero();
+  acceleration_.setZero();
+  force_.setZero();
+  amplifier_work_ = dissipated_ = time_ = 0.0;
+  healthy_ = pose.allFinite() && dynamics_.motionTerms(pose_, velocity_, terms_);
+  for (int i = 0; healthy_ && i < 4; ++i) {
+    const archi::DriveLimits& limits = model_.drives[static_cast<std::size_t>(i)];
+    healthy_ = terms_.q[i] >= limits.stroke_min && terms_.q[i] <= limits.stroke_max;
+  }
+  if (!healthy_) return false;
+  noise_rng_.seed(settings_.noise_seed);
+  measure();
+  previous_reading_ = feedback_.position;
+  feedback_.velocity.setZero();
+  return true;
+}
+
+ArchiPlant::State ArchiPlant::derivative(const State& s, const DriveVector& force,
+                                         Pose& acceleration, archi::MotionTerms& terms) const {
+  State ds{};
+  if (!dynamics_.motionTerms(s.pose, s.velocity, terms)) {
+    ds.pose.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return ds;
+  }
+  const DriveVector& q = terms.q;
+  const DriveVector& q_dot = terms.drive_velocity;
+
+  DriveVector applied, resisting;
+  for (int i = 0; i < 4; ++i) {
+    const archi::DriveLimits& limits = model_.drives[static_cast<std::size_t>(i)];
+    double f = force[i];
+    const double excess = std::abs(q_dot[i]) - limits.max_speed;
+    if (excess > 0.0 && f * q_dot[i] > 0.0)
+      f *= std::clamp(1.0 - excess / kSpeedLimiterBand, 0.0, 1.0);
+    applied[i] = f;
+    double r = model_.viscous_friction * q_dot[i] + model_.coulomb_friction * smoothSign(q_dot[i]);
+    // End stops: a stiff spring-damper, acting only while the carriage is past its stroke.
+    const double below = limits.stroke_min - q[i];
+    const double above = q[i] - limits.stroke_max;
+    if (below > 0.0)
+      r -= settings_.end_stop_stiffness * below +
+           settings_.end_stop_damping * std::max(0.0, -q_dot[i]);
+    if (above > 0.0)
+      r += settings_.end_stop_stiffness * above +
+           settings_.end_stop_damping * std::max(0.0, q_dot[i]);
+    resisting[i] = r;
+  }
+  acceleration = dynamics_.acceleration(terms, applied - resisting);
+  ds.pose = s.velocity;
+  ds.velocity = acceleration;
+  ds.amplifier_work = applied.dot(q_dot);
+  ds.dissipated = resisting.dot(q_dot);
+  return ds;
+}
+
+bool ArchiPlant::step(const DriveVector& force_command) {
+  if (!healthy_) return false;
+  // The amplifier's force loop tracks its saturated command with a first-order lag.
+  DriveVector target;
+  for (int i = 0; i < 4; ++i) {
+    const double max_force = model_.drives[static_cast<std::size_t>(i)].max_force;
+    target[i] = std::clamp(force_command[i], -max_force, max_force);
+  }
+  if (!target.allFinite()) target.setZero();  // an amplifier ignores a garbage command
+
+  const double h = period_ / settings_.substeps;
+  const auto add = [](const State& s, const State& d, double k) {
+    return State{s.pose + k * d.pose, s.velocity + k * d.velocity,
+                 s.amplifier_work + k * d.amplifier_work, s.dissipated + k * d.dissipated};
+  };
+  State s{pose_, velocity_, amplifier_work_, dissipated_};
+  Pose acceleration;
+  archi::MotionTerms terms;
+  for (int n = 0; n < settings_.substeps; ++n) {
+    const DriveVector f_start = forceAt(force_, target, 2 * n);
+    const DriveVector f_mid = forceAt(force_, target, 2 * n + 1);
+    const DriveVector f_end = forceAt(force_, target, 2 * n + 2);
+    const State k1 = derivative(s, f_start, acceleration, terms);
+    const State k2 = derivative(add(s, k1, h / 2), f_mid, acceleration, terms);
+    const State k3 = derivative(add(s, k2, h / 2), f_mid, acceleration, terms);
+    const State k4 = derivative(add(s, k3, h), f_end, acceleration, terms);
+    State next = s;
+    next.pose += h / 6 * (k1.pose + 2 * k2.pose + 2 * k3.pose + k4.pose);
+    next.velocity += h / 6 * (k1.velocity + 2 * k2.velocity + 2 * k3.velocity + k4.velocity);
+    next.amplifier_work +=
+        h / 6 *
+        (k1.amplifier_work + 2 * k2.amplifier_work + 2 * k3.amplifier_work + k4.amplifier_work);
+    next.dissipated +=
+        h / 6 * (k1.dissipated + 2 * k2.dissipated + 2 * k3.dissipated + k4.dissipated);
+    // An unreachable intermediate pose poisons the increments with NaN.
+    if (!next.pose.allFinite() || !next.velocity.allFinite()) {
+      healthy_ = false;
+      return false;
+    }
+    s = next;
+  }
+  force_ = forceAt(force_, target, 2 * settings_.substeps);
+  // The acceleration and drive motion at the new state, for the sensors and the record.
+  derivative(s, force_, acceleration, terms);
+  if (!acceleration.allFinite()) {
+    healthy_ = false;
+    return false;
+  }
+  pose_ = s.pose;
+  velocity_ = s.velocity;
+  amplifier_work_ = s.amplifier_work;
+  dissipated_ = s.dissipated;
+  acceleration_ = acceleration;
+  terms_ = terms;
+  time_ += period_;
+  measure();
+  return true;
+}
+
+void ArchiPlant::measure() {
+  DriveVector reading = trueDrivePositions() + settings_.drive_offsets;
+  for (int i = 0; i < 4; ++i) {
+    if (settings_.position_noise > 0.0) reading[i] += settings_.position_noise * noise_(noise_rng_);
+    if (settings_.position_resolution > 0.0)
+      reading[i] =
+          settings_.position_resolution * std::round(reading[i] / settings_.position_resolution);
+  }
+  feedback_.velocity = (reading - previous_reading_) / period_;
+  feedback_.position = reading;
+  previous_reading_ = reading;
+}
+
+}  // namespace nacelle::plant

@@ -1,0 +1,49 @@
+#pragma once
+// A point-to-point move of the nacelle in (x, y, θ): a straight line in pose space, timed by a
+// motion profile. θ moves by exactly to.θ − from.θ (no wrapping: ARCHI turns without limit).
+
+#include "trajectory/motion_profile.hpp"
+#include "trajectory/setpoint.hpp"
+
+namespace nacelle::trajectory {
+
+class CartesianMove {
+ public:
+  CartesianMove(const archi::Pose& from, const archi::Pose& to, const MotionProfile& profile)
+      : from_(from), to_(to), profile_(profile) {}
+
+  CartesianSetpoint at(double t) const;
+
+  const archi::Pose& from() const { return from_; }
+  const archi::Pose& to() const { return to_; }
+  double duration() const { return profile_.duration(); }
+  const MotionProfile& profile() const { return profile_; }
+
+ private:
+  archi::Pose from_, to_;
+  MotionProfile profile_;
+};
+
+/// Jog: the nacelle velocity follows a target velocity under an acceleration limit per axis;
+/// a zero target brings it to rest.
+class JogGenerator {
+ public:
+  /// `acceleration_limit` (m/s², m/s², rad/s²) per axis.
+  explicit JogGenerator(const archi::Pose& acceleration_limit) : limit_(acceleration_limit) {}
+
+  void start(const archi::Pose& pose) {
+    setpoint_ = CartesianSetpoint{pose, archi::Pose::Zero(), archi::Pose::Zero()};
+    target_.setZero();
+  }
+  void setTargetVelocity(const archi::Pose& velocity) { target_ = velocity; }
+  /// Advance by dt (s) and return the new setpoint.
+  const CartesianSetpoint& step(double dt);
+  bool atRest() const { return setpoint_.velocity.isZero(0.0) && target_.isZero(0.0); }
+
+ private:
+  archi::Pose limit_;
+  archi::Pose target_ = archi::Pose::Zero();
+  CartesianSetpoint setpoint_;
+};
+
+}  // namespace nacelle::trajectory

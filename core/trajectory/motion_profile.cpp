@@ -1,0 +1,70 @@
+#include "trajectory/motion_profile.hpp"
+
+#include <cassert>
+#include <cmath>
+#include <numbers>
+
+namespace nacelle::trajectory {
+
+std::string_view profileName(ProfileKind kind) {
+  switch (kind) {
+    case ProfileKind::kSineRamp:
+      return "sine-ramp";
+    case ProfileKind::kCycloidal:
+      return "cycloidal";
+    case ProfileKind::kQuintic:
+      return "quintic";
+  }
+  return "unknown";
+}
+
+std::optional<ProfileKind> parseProfile(std::string_view name) {
+  for (const ProfileKind k :
+       {ProfileKind::kSineRamp, ProfileKind::kCycloidal, ProfileKind::kQuintic})
+    if (profileName(k) == name) return k;
+  return std::nullopt;
+}
+
+MotionProfile::MotionProfile(ProfileKind kind, double duration, double acceleration_fraction)
+    : kind_(kind), duration_(duration), acceleration_fraction_(acceleration_fraction) {
+  assert(duration > 0.0 && acceleration_fraction > 0.0 && acceleration_fraction <= 0.5);
+  // Accelerating over t_a with a half sine averages half the cruise speed, so the distance is
+  // V (T − t_a) = 1.
+  cruise_speed_ = 1.0 / (duration_ * (1.0 - acceleration_fraction_));
+}
+
+ProfilePoint MotionProfile::at(double t) const {
+  constexpr double kPi = std::numbers::pi;
+  if (t <= 0.0) return {0.0, 0.0, 0.0};
+  if (t >= duration_) return {1.0, 0.0, 0.0};
+  const double tau = t / duration_;
+  switch (kind_) {
+    case ProfileKind::kCycloidal: {
+      const double a = 2.0 * kPi * tau;
+      return {tau - std::sin(a) / (2.0 * kPi), (1.0 - std::cos(a)) / duration_,
+              2.0 * kPi * std::sin(a) / (duration_ * duration_)};
+    }
+    case ProfileKind::kQuintic: {
+      const double t2 = tau * tau, t3 = t2 * tau;
+      return {t3 * (10.0 - 15.0 * tau + 6.0 * t2),
+              30.0 * t2 * (1.0 - tau) * (1.0 - tau) / duration_,
+              60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau) / (duration_ * duration_)};
+    }
+    case ProfileKind::kSineRamp:
+      break;
+  }
+  // Sine/ramp: ṡ rises as V(1 − cos(πt/t_a))/2, cruises at V, falls symmetrically.
+  const double v = cruise_speed_;
+  const double ta = acceleration_fraction_ * duration_;
+  const auto rising = [&](double u) {  // u in [0, t_a]
+    const double phase = kPi * u / ta;
+    return ProfilePoint{0.5 * v * (u - ta / kPi * std::sin(phase)),
+                        0.5 * v * (1.0 - std::cos(phase)), 0.5 * v * kPi / ta * std::sin(phase)};
+  };
+  if (t < ta) return rising(t);
+  if (t <= duration_ - ta) return {0.5 * v * ta + v * (t - ta), v, 0.0};
+  const ProfilePoint mirror = rising(duration_ - t);
+  return {1.0 - mirror.s, mirror.s_dot, -mirror.s_ddot};
+}
+
+}  // namespace nacelle::trajectory

@@ -1,0 +1,45 @@
+#pragma once
+// Rest-to-rest timing laws s(τ) from 0 to 1 over a duration T: position, speed and acceleration
+// of the path parameter, with s(0) = 0, s(T) = 1 and ṡ = 0 at both ends.
+
+#include <optional>
+#include <string_view>
+
+namespace nacelle::trajectory {
+
+enum class ProfileKind {
+  kSineRamp,   ///< the paper's "sine/ramp": half-sine acceleration, cruise, half-sine braking
+  kCycloidal,  ///< s = τ − sin(2πτ)/2π: zero acceleration at both ends
+  kQuintic,    ///< 10τ³ − 15τ⁴ + 6τ⁵: zero acceleration at both ends
+};
+
+std::string_view profileName(ProfileKind kind);  ///< "sine-ramp", "cycloidal", "quintic"
+std::optional<ProfileKind> parseProfile(std::string_view name);
+
+struct ProfilePoint {
+  double s = 0.0;       ///< path parameter, 0..1
+  double s_dot = 0.0;   ///< 1/s
+  double s_ddot = 0.0;  ///< 1/s²
+};
+
+class MotionProfile {
+ public:
+  /// `acceleration_fraction` (sine-ramp only): share of T spent accelerating, and again braking;
+  /// in (0, 0.5]. 1/3 gives the paper's thirds.
+  MotionProfile(ProfileKind kind, double duration, double acceleration_fraction = 1.0 / 3.0);
+
+  /// Clamped to the ends outside [0, T].
+  ProfilePoint at(double t) const;
+
+  ProfileKind kind() const { return kind_; }
+  double duration() const { return duration_; }
+  double accelerationFraction() const { return acceleration_fraction_; }
+
+ private:
+  ProfileKind kind_;
+  double duration_;
+  double acceleration_fraction_;
+  double cruise_speed_;  // sine-ramp: ṡ during the cruise (1/s)
+};
+
+}  // namespace nacelle::trajectory

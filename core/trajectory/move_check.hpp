@@ -1,0 +1,44 @@
+#pragma once
+// Checks a whole move before it starts: every sample of its path against reach, strokes, pair
+// singularity margins, drive speeds, and the drive forces the model predicts for it under the
+// strategy that will run it.
+
+#include <string>
+
+#include "distribution/force_distribution.hpp"
+#include "robots/archi/archi_dynamics.hpp"
+#include "robots/archi/archi_workspace.hpp"
+#include "trajectory/cartesian_move.hpp"
+
+namespace nacelle::trajectory {
+
+enum class MoveFault { kNone, kBadRequest, kPose, kDriveSpeed, kDriveForce };
+
+struct MoveVerdict {
+  MoveFault fault = MoveFault::kNone;
+  double time = 0.0;                 ///< s into the move of the first violation
+  archi::PoseVerdict pose_verdict;   ///< for kPose
+  int drive = -1;                    ///< for kDriveSpeed, kDriveForce (0–3)
+  double value = 0.0, limit = 0.0;   ///< m/s or N
+  const char* request_problem = "";  ///< for kBadRequest
+
+  bool ok() const { return fault == MoveFault::kNone; }
+};
+
+/// One line: "at t = 0.132 s drive 2 needs 812 N, limit 750 N".
+std::string describe(const MoveVerdict& verdict);
+
+struct MoveCheckOptions {
+  double sample_period = 5e-4;  ///< s between checked samples (a 2 kHz cycle)
+  /// Share of each drive's force and speed limit a planned move may use; the rest is left
+  /// to the feedback loop.
+  double force_margin = 0.9;
+  double speed_margin = 1.0;
+};
+
+/// The first violation along the move, or ok. `distribution` is the strategy that will run it.
+MoveVerdict checkMove(const CartesianMove& move, const archi::ArchiDynamics& dynamics,
+                      const distribution::ForceDistribution& distribution,
+                      const MoveCheckOptions& options = {});
+
+}  // namespace nacelle::trajectory

@@ -1,0 +1,87 @@
+// The simulated ARCHI's costs per control cycle: plant step, controller step, and the paper's
+// whole experiment per strategy (its real-time factor is 0.5 s of robot time over this).
+//
+//   build/default/tests/bench/nacelle_sim_bench
+#include <benchmark/benchmark.h>
+
+#include <numbers>
+
+#include "config/archi_config.hpp"
+#include "config/resource_paths.hpp"
+#include "experiment/archi_move_experiment.hpp"
+#include "trajectory/move_check.hpp"
+
+namespace nacelle {
+namespace {
+
+const config::ArchiConfig& archiConfig() {
+  static const config::ArchiConfig c = config::loadArchiConfig(config::defaultRobotConfig("archi"));
+  return c;
+}
+
+trajectory::CartesianMove paperMove() {
+  return {archi::Pose(0.95, -0.5, std::numbers::pi / 2), archi::Pose(1.35, -0.65, 0.0),
+          trajectory::MotionProfile(trajectory::ProfileKind::kSineRamp, 0.4)};
+}
+
+void BM_PlantStep(benchmark::State& state) {
+  const auto& c = archiConfig();
+  plant::ArchiPlant plant(c.model, c.plant, 1.0 / c.control.rate);
+  plant.reset(archi::Pose(1.1, -0.55, 0.5));
+  const archi::DriveVector force(20, -15, 10, -5);
+  for (auto _ : state) {
+    plant.step(force);
+    if (std::abs(plant.trueVelocity().x()) > 1.0) plant.reset(archi::Pose(1.1, -0.55, 0.5));
+  }
+}
+BENCHMARK(BM_PlantStep)->Name("plant/step");
+
+void BM_ControllerStep(benchmark::State& state) {
+  const auto& c = archiConfig();
+  control::ArchiController controller(c.model, c.control);
+  const archi::ArchiKinematics k(c.model);
+  const trajectory::CartesianMove move = paperMove();
+  std::vector<archi::DriveVector> qs;
+  for (int n = 0; n < 800; ++n) {
+    archi::DriveVector q;
+    k.inverse(move.at(n * 5e-4).pose, q);
+    qs.push_back(q);
+  }
+  controller.reset(qs[0]);
+  std::size_t n = 0;
+  for (auto _ : state) {
+    const std::size_t i = n++ % qs.size();
+    if (i == 0) controller.reset(qs[0]);
+    benchmark::DoNotOptimize(
+        controller.step(qs[i], archi::DriveVector::Zero(), move.at(static_cast<double>(i) * 5e-4)));
+  }
+}
+BENCHMARK(BM_ControllerStep)->Name("controller/step-all-strategies");
+
+void BM_MoveCheck(benchmark::State& state) {
+  const auto& c = archiConfig();
+  const archi::ArchiDynamics dynamics(c.model);
+  const distribution::MinInfinityNorm min_inf;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(trajectory::checkMove(paperMove(), dynamics, min_inf));
+}
+BENCHMARK(BM_MoveCheck)->Name("trajectory/check-paper-move")->Unit(benchmark::kMicrosecond);
+
+void BM_PaperExperiment(benchmark::State& state) {
+  const auto& c = archiConfig();
+  experiment::MoveExperimentSettings settings;
+  settings.strategy = distribution::Strategy::kMinInfinityNorm;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        experiment::runArchiMove(c.model, c.control, c.plant, paperMove(), settings));
+  state.counters["realtime_factor"] = benchmark::Counter(
+      0.5 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PaperExperiment)
+    ->Name("experiment/archi-paper-one-strategy")
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace nacelle
+
+BENCHMARK_MAIN();

@@ -1,0 +1,141 @@
+// The simulated ARCHI: energy bookkeeping, friction, amplifier lag and saturation, end stops,
+// sensors, determinism.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "config/archi_config.hpp"
+#include "config/resource_paths.hpp"
+#include "plant/archi_plant.hpp"
+
+namespace nacelle::plant {
+namespace {
+
+const config::ArchiConfig& shipped() {
+  static const config::ArchiConfig c = config::loadArchiConfig(config::defaultRobotConfig("archi"));
+  return c;
+}
+
+constexpr double kPeriod = 5e-4;
+const Pose kHome(1.1, -0.55, 0.4);
+
+TEST(ArchiPlant, WithoutForceFrictionBringsTheRobotToRest) {
+  ArchiPlant plant(shipped().model, shipped().plant, kPeriod);
+  plant.reset(kHome);
+  // Push for 50 ms, then let go.
+  for (int n = 0; n < 100; ++n) ASSERT_TRUE(plant.step(DriveVector(60, 60, 60, 60)));
+  const double moving = plant.kineticEnergy();
+  ASSERT_GT(moving, 0.05);
+  double previous = moving;
+  for (int n = 0; n < 4000; ++n) {
+    ASSERT_TRUE(plant.step(DriveVector::Zero()));
+    // The amplifiers' lag still pushes for a few cycles; after that energy only falls.
+    if (n > 10) {
+      EXPECT_LE(plant.kineticEnergy(), previous * (1.0 + 1e-9));
+    }
+    previous = plant.kineticEnergy();
+  }
+  EXPECT_LT(plant.kineticEnergy(), 1e-6 * moving);
+}
+
+TEST(ArchiPlant, WorkDoneEqualsKineticEnergyGained) {
+  // Energy balance: amplifier work − friction losses = ΔT, to integration error.
+  ArchiPlant plant(shipped().model, shipped().plant, kPeriod);
+  plant.reset(kHome);
+  for (int n = 0; n < 200; ++n) {
+    const double t = n * kPeriod;
+    ASSERT_TRUE(plant.step(DriveVector(80 * std::sin(20 * t), -50.0, 40 * std::cos(15 * t), 30.0)));
+  }
+  const double balance = plant.amplifierWork() - plant.dissipated();
+  ASSERT_GT(plant.kineticEnergy(), 0.1);
+  EXPECT_NEAR(balance, plant.kineticEnergy(), 1e-6 * plant.kineticEnergy());
+}
+
+TEST(ArchiPlant, AmplifierForceLagsAndSaturates) {
+  ArchiPlantSettings settings = shipped().plant;
+  ArchiPlant plant(shipped().model, settings, kPeriod);
+  plant.reset(kHome);
+  plant.step(DriveVector(5000, 0, 0, 0));  // far beyond 750 N
+  const double tau = 1.0 / (2.0 * std::numbers::pi * settings.force_bandwidth);
+  // First order: after one period the force is (1 − e^{−T/τ}) of the saturated command.
+  EXPECT_NEAR(plant.actualForce()[0], 750.0 * (1.0 - std::exp(-kPeriod / tau)), 1e-9);
+  for (int n = 0; n < 20; ++n) plant.step(DriveVector(5000, 0, 0, 0));
+  EXPECT_NEAR(plant.actualForce()[0], 750.0, 1e-6);
+  EXPECT_LE(plant.actualForce().cwiseAbs().maxCoeff(), 750.0 + 1e-9);
+}
+
+TEST(ArchiPlant, EndStopHoldsACarriageAtItsStroke) {
+  ArchiPlant plant(shipped().model, shipped().plant, kPeriod);
+  plant.reset(kHome);
+  // Drive everything to −x hard for a second: drive 1 or 3 meets its lower end stop.
+  for (int n = 0; n < 2000; ++n) ASSERT_TRUE(plant.step(DriveVector(-300, -300, -300, -300)));
+  const DriveVector q = plant.trueDrivePositions();
+  const double lowest = std::min(q[0] - shipped().model.drives[0].stroke_min,
+                                 q[2] - shipped().model.drives[2].stroke_min);
+  EXPECT_LT(lowest, 0.0);    // pressed into the stop
+  EXPECT_GT(lowest, -2e-3);  // by less than 2 mm: 1200 N against 1e6 N/m
+  EXPECT_LT(plant.trueVelocity().head<2>().norm(), 1e-3);
+}
+
+TEST(ArchiPlant, SpeedLimiterCapsDriveSpeed) {
+  ArchiPlant plant(shipped().model, shipped().plant, kPeriod);
+  ASSERT_TRUE(plant.reset(Pose(1.0, -0.4, 0.0)));
+  double fastest = 0.0;
+  // 0.26 m of run-up before drive 4's stroke ends: unlimited, 700 N would reach ~4.9 m/s.
+  for (int n = 0; n < 400 && plant.trueDrivePositions().maxCoeff() < 2.1; ++n) {
+    ASSERT_TRUE(plant.step(DriveVector(700, 700, 700, 700)));
+    fastest = std::max(fastest, plant.trueDriveVelocities().cwiseAbs().maxCoeff());
+  }
+  EXPECT_GT(fastest, 2.4);
+  EXPECT_LT(fastest, 2.5 + 0.06);
+}
+
+TEST(ArchiPlant, SensorsReadQuantisedWithOffsets) {
+  const ArchiPlantSettings& s = shipped().plant;
+  ArchiPlant plant(shipped().model, s, kPeriod);
+  plant.reset(kHome);
+  const DriveFeedback f = plant.feedback();
+  for (int i = 0; i < 4; ++i) {
+    const double counts = f.position[i] / s.position_resolution;
+    EXPECT_NEAR(counts, std::round(counts), 1e-6);
+    EXPECT_NEAR(f.position[i], plant.trueDrivePositions()[i] + s.drive_offsets[i],
+                0.5 * s.position_resolution + 1e-12);
+  }
+}
+
+TEST(ArchiPlant, IsBitForBitDeterministicWithNoise) {
+  ArchiPlantSettings s = shipped().plant;
+  s.position_noise = 2e-6;
+  const auto run = [&] {
+    ArchiPlant plant(shipped().model, s, kPeriod);
+    plant.reset(kHome);
+    std::vector<double> trace;
+    for (int n = 0; n < 300; ++n) {
+      plant.step(DriveVector(30, -20, 10, 5));
+      for (int i = 0; i < 4; ++i) trace.push_back(plant.feedback().position[i]);
+    }
+    return trace;
+  };
+  const auto a = run(), b = run();
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
+}
+
+TEST(ArchiPlant, RefusesToStartOutsideItsStrokesOrReach) {
+  ArchiPlant plant(shipped().model, shipped().plant, kPeriod);
+  EXPECT_FALSE(plant.reset(Pose(0.75, -0.4, 0.0)));  // drive 1 below its stroke
+  EXPECT_FALSE(plant.healthy());
+  EXPECT_FALSE(plant.step(DriveVector::Zero()));
+  EXPECT_FALSE(plant.reset(Pose(1.0, -0.95, 0.0)));
+  EXPECT_TRUE(plant.reset(kHome));
+}
+
+TEST(ArchiPlant, TrueModelIsHeavierByTheMismatch) {
+  const archi::ArchiModel m = trueModel(shipped().model, 0.05);
+  EXPECT_DOUBLE_EQ(m.carriage_mass, shipped().model.carriage_mass * 1.05);
+  EXPECT_DOUBLE_EQ(m.coulomb_friction, shipped().model.coulomb_friction * 1.05);
+  EXPECT_DOUBLE_EQ(m.arm_length, shipped().model.arm_length);
+}
+
+}  // namespace
+}  // namespace nacelle::plant

@@ -1,0 +1,77 @@
+// Timing laws: boundary values, derivatives consistent with each other, the sine/ramp's peaks.
+#include <gtest/gtest.h>
+
+#include "trajectory/cartesian_move.hpp"
+#include "trajectory/motion_profile.hpp"
+
+namespace nacelle::trajectory {
+namespace {
+
+TEST(MotionProfile, EveryKindIsRestToRestAndItsDerivativesAgree) {
+  for (const ProfileKind kind :
+       {ProfileKind::kSineRamp, ProfileKind::kCycloidal, ProfileKind::kQuintic}) {
+    const MotionProfile p(kind, 0.4, 0.25);
+    EXPECT_EQ(p.at(0.0).s, 0.0);
+    EXPECT_EQ(p.at(0.4).s, 1.0);
+    EXPECT_EQ(p.at(-1.0).s_dot, 0.0);
+    EXPECT_EQ(p.at(5.0).s, 1.0);
+    const double h = 1e-6;
+    double previous_s = 0.0;
+    for (double t = 0.001; t < 0.399; t += 0.0037) {
+      const ProfilePoint a = p.at(t - h), b = p.at(t), c = p.at(t + h);
+      EXPECT_NEAR((c.s - a.s) / (2 * h), b.s_dot, 1e-6) << profileName(kind) << " t=" << t;
+      EXPECT_NEAR((c.s_dot - a.s_dot) / (2 * h), b.s_ddot, 1e-3) << profileName(kind) << " t=" << t;
+      EXPECT_GE(b.s, previous_s);  // monotonic
+      previous_s = b.s;
+    }
+  }
+}
+
+TEST(MotionProfile, SineRampPeaksAsDerived) {
+  // Thirds: cruise speed 1.5/T, peak acceleration V·π/(2 t_a).
+  const double T = 0.4;
+  const MotionProfile p(ProfileKind::kSineRamp, T);
+  EXPECT_NEAR(p.at(T / 2).s_dot, 1.5 / T, 1e-12);
+  EXPECT_NEAR(p.at(T / 6).s_ddot, (1.5 / T) * std::numbers::pi / (2 * T / 3), 1e-9);
+  EXPECT_EQ(p.at(T / 2).s_ddot, 0.0);
+  EXPECT_NEAR(p.at(T / 2).s, 0.5, 1e-12);
+}
+
+TEST(MotionProfile, ParsesItsNames) {
+  EXPECT_EQ(parseProfile("sine-ramp"), ProfileKind::kSineRamp);
+  EXPECT_EQ(parseProfile("quintic"), ProfileKind::kQuintic);
+  EXPECT_FALSE(parseProfile("trapezoid").has_value());
+}
+
+TEST(CartesianMove, PaperMoveReachesTheReportedSpeedAndAcceleration) {
+  // DESIGN: the paper's move with thirds peaks near 1.6 m/s and 1.9 g.
+  const CartesianMove move(archi::Pose(0.95, -0.5, std::numbers::pi / 2),
+                           archi::Pose(1.35, -0.65, 0.0),
+                           MotionProfile(ProfileKind::kSineRamp, 0.4));
+  double speed = 0.0, accel = 0.0;
+  for (double t = 0.0; t <= 0.4; t += 1e-4) {
+    const CartesianSetpoint sp = move.at(t);
+    speed = std::max(speed, sp.velocity.head<2>().norm());
+    accel = std::max(accel, sp.acceleration.head<2>().norm());
+  }
+  EXPECT_NEAR(speed, 1.60, 0.01);
+  EXPECT_NEAR(accel / 9.80665, 1.92, 0.02);
+}
+
+TEST(JogGenerator, RampsToTheTargetAndBackToRest) {
+  JogGenerator jog(archi::Pose(2.0, 2.0, 10.0));
+  jog.start(archi::Pose(1.0, -0.5, 0.0));
+  jog.setTargetVelocity(archi::Pose(0.1, 0.0, 0.0));
+  CartesianSetpoint sp;
+  for (int n = 0; n < 200; ++n) sp = jog.step(5e-4);  // 0.1 s: ramped in 0.05 s
+  EXPECT_DOUBLE_EQ(sp.velocity.x(), 0.1);
+  EXPECT_GT(sp.pose.x(), 1.0);
+  jog.setTargetVelocity(archi::Pose::Zero());
+  for (int n = 0; n < 200; ++n) sp = jog.step(5e-4);
+  EXPECT_EQ(sp.velocity.x(), 0.0);
+  EXPECT_TRUE(jog.atRest());
+  EXPECT_LE(std::abs(sp.acceleration.x()), 2.0 + 1e-9);
+}
+
+}  // namespace
+}  // namespace nacelle::trajectory
