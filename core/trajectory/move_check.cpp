@@ -44,6 +44,16 @@ MoveVerdict checkMove(const CartesianMove& move, const archi::ArchiDynamics& dyn
   }
   const archi::ArchiModel& model = dynamics.kinematics().model();
   const archi::ArchiWorkspace workspace(model);
+  // The ends first: a bad goal is reported as such, not as whatever limit the path meets on
+  // its way there.
+  for (const double t : {0.0, move.duration()}) {
+    v.pose_verdict = workspace.check(move.at(t).pose);
+    if (!v.pose_verdict.ok()) {
+      v.fault = MoveFault::kPose;
+      v.time = t;
+      return v;
+    }
+  }
   const int samples = static_cast<int>(std::ceil(move.duration() / options.sample_period));
   distribution::DistributionResult forces;
   for (int n = 0; n <= samples; ++n) {

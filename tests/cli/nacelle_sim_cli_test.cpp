@@ -86,6 +86,57 @@ TEST(NacelleSimCli, ForwardJsonRoundTrip) {
   EXPECT_EQ(j["valid"], true);
 }
 
+TEST(NacelleSimCli, ArchiPaperJsonHasEveryStrategyAndTheGoals) {
+  const SimRun r = runSim("run archi-paper --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["realtime_factor"].get<double>(), 1.0);
+  for (const char* name : {"two-arm", "min-2", "min-inf"}) {
+    const auto& s = j["strategies"][name];
+    for (const char* key : {"peak_force", "rms_force", "max_error_xy_mm", "max_error_theta_deg",
+                            "peak_speed", "peak_accel_g", "peak_drive_speed",
+                            "peak_null_projection"})
+      EXPECT_TRUE(s[key].is_number()) << name << "." << key;
+    EXPECT_EQ(s["peak_force_per_drive"].size(), 4u);
+    EXPECT_LT(s["max_error_xy_mm"].get<double>(), 2.5);
+  }
+  EXPECT_LT(j["strategies"]["min-inf"]["peak_force"].get<double>(),
+            j["strategies"]["min-2"]["peak_force"].get<double>());
+  // min-2 applies no null-space force; the others do.
+  EXPECT_LT(j["strategies"]["min-2"]["peak_null_projection"].get<double>(), 1e-6);
+  EXPECT_GT(j["strategies"]["min-inf"]["peak_null_projection"].get<double>(), 1.0);
+}
+
+TEST(NacelleSimCli, CsvHasAHeaderAndEveryCycle) {
+  const std::string dir = ::testing::TempDir() + "nacelle-csv-test";
+  const SimRun r = runSim("run move --from 1.0,-0.5,0 --to 1.1,-0.55,0.5 --duration 0.5 "
+                          "--strategy min-inf --json --csv " + dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  FILE* f = std::fopen((dir + "/min-inf.csv").c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  int lines = 0;
+  char line[8192];
+  std::string header;
+  while (std::fgets(line, sizeof line, f)) {
+    if (lines == 0) header = line;
+    ++lines;
+  }
+  std::fclose(f);
+  EXPECT_EQ(header.rfind("time,x_d,y_d,theta_d,", 0), 0u) << header;
+  EXPECT_NE(header.find("F1_min-inf"), std::string::npos);
+  EXPECT_EQ(lines, 1 + 1200);  // (0.5 s move + 0.1 s settle) at 2 kHz
+  EXPECT_FALSE(std::fopen((dir + "/two-arm.csv").c_str(), "r")) << "only the strategy asked for";
+}
+
+TEST(NacelleSimCli, InfeasibleMoveRefusedWithTheLimitAndNoOutput) {
+  const std::string dir = ::testing::TempDir() + "nacelle-refused-test";
+  const SimRun r = runSim("run move --from 0.95,-0.5,1.5708 --to 1.35,-0.65,0 --duration 0.3 --csv " + dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("move refused"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("limit 2.500 m/s"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::fopen((dir + "/min-2.csv").c_str(), "r"));
+}
+
 TEST(NacelleSimCli, BadInputIsOneLineNonZero) {
   struct Case {
     std::string args, words;
@@ -104,6 +155,11 @@ TEST(NacelleSimCli, BadInputIsOneLineNonZero) {
       {"forward --q 0.1,2.0,0.3,1.7", "no nacelle pose"},
       {"kinematics", "--pose is required"},
       {"frobnicate", ""},
+      {"run move --from 1,-0.5,0 --to 1.1,-0.5,0 --duration 0", "--duration"},
+      {"run move --from 1,-0.5,0 --to 1.1,-0.5,0 --duration 1 --profile zigzag", "unknown profile"},
+      {"run move --from 1,-0.5,0 --to 1.1,-0.5,0 --duration 1 --strategy best", "unknown strategy"},
+      {"run move --from 1,-0.5,0 --to 1.1,-0.95,0 --duration 1", "unreachable"},
+      {"run move --from 1,-0.5,0 --to 1.1,-0.5,nan --duration 1", "not a finite number"},
   };
   for (const Case& c : cases) {
     const SimRun r = runSim(c.args);

@@ -40,15 +40,13 @@ TEST(MoveCheck, ShortHardMoveRefusedForDriveForce) {
   EXPECT_NE(describe(v).find("N, limit 675.0 N"), std::string::npos) << describe(v);
 }
 
-TEST(MoveCheck, PathThroughUnreachablePosesRefusedMidway) {
-  // The goal itself is too near the flat-arm singularity; the move is refused at the time it
-  // would cross the margin, not at its end.
+TEST(MoveCheck, BadGoalIsReportedAsTheGoal) {
+  // The path would meet other limits on its way; the refusal names the goal's own fault.
   const MoveVerdict v = check(Pose(1.1, -0.55, 0.0), Pose(1.1, -0.15, 0.0), 2.0);
   ASSERT_EQ(v.fault, MoveFault::kPose) << describe(v);
   EXPECT_EQ(v.pose_verdict.fault, archi::PoseFault::kNearFlatArm);
-  EXPECT_GT(v.time, 0.0);
-  EXPECT_LT(v.time, 2.0);
-  EXPECT_NE(describe(v).find("at t = "), std::string::npos);
+  EXPECT_EQ(v.time, 2.0);
+  EXPECT_NE(describe(v).find("at t = 2.0000 s"), std::string::npos) << describe(v);
 }
 
 TEST(MoveCheck, MarginCrossedOnlyMidwayIsRefused) {

@@ -11,7 +11,12 @@
 #include <numbers>
 #include <vector>
 
+#include "config/archi_config.hpp"
+#include "config/resource_paths.hpp"
+#include "control/archi_controller.hpp"
 #include "distribution/min_euclidean_norm.hpp"
+#include "plant/archi_plant.hpp"
+#include "trajectory/cartesian_move.hpp"
 #include "distribution/min_infinity_norm.hpp"
 #include "distribution/two_arm_like.hpp"
 #include "robots/archi/archi_forward_kinematics.hpp"
@@ -126,6 +131,38 @@ TEST(NoAllocation, ArchiControlStepCoreCalls) {
   }
   EXPECT_EQ(allocations, 0);
   EXPECT_GT(checksum, 0.0);  // the loop did real work
+}
+
+TEST(NoAllocation, ControllerAndPlantCycles) {
+  // A whole control cycle of the simulated robot: plant step, sensor read, controller step
+  // with every strategy, a strategy switch and its blend, gains and preload changes.
+  const config::ArchiConfig c = config::loadArchiConfig(config::defaultRobotConfig("archi"));
+  plant::ArchiPlant plant(c.model, c.plant, 1.0 / c.control.rate);
+  control::ArchiController controller(c.model, c.control);
+  const trajectory::CartesianMove move(archi::Pose(0.95, -0.5, std::numbers::pi / 2),
+                                       archi::Pose(1.35, -0.65, 0.0),
+                                       trajectory::MotionProfile(trajectory::ProfileKind::kSineRamp, 0.4));
+  ASSERT_TRUE(plant.reset(move.from()));
+  ASSERT_TRUE(controller.reset(plant.feedback().position));
+  long allocations = 0;
+  double checksum = 0.0;
+  {
+    AllocationGuard guard;
+    for (int n = 0; n < 900; ++n) {
+      if (n == 200) controller.selectStrategy(distribution::Strategy::kMinInfinityNorm, 0.05);
+      if (n == 400) controller.setPreload(20.0);
+      if (n == 500) controller.setGains(20.0, 0.9);
+      const plant::DriveFeedback feedback = plant.feedback();
+      const control::ControlOutput& out =
+          controller.step(feedback.position, feedback.velocity, move.at(n / c.control.rate));
+      plant.step(out.applied);
+      checksum += out.applied.norm();
+    }
+    allocations = guard.allocations();
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(checksum, 0.0);
+  EXPECT_TRUE(plant.healthy());
 }
 
 }  // namespace
