@@ -12,5 +12,5 @@ add_executable(nacelle-sim
   sim/move_csv.cpp
 )
 target_include_directories(nacelle-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(nacelle-sim PRIVATE nacelle::core nacelle::config CLI11::CLI11
+target_link_libraries(nacelle-sim PRIVATE nacelle::core nacelle::config nacelle::ui CLI11::CLI11
                                           nlohmann_json::nlohmann_json nacelle_warnings)

@@ -7,10 +7,15 @@
 #include <numbers>
 #include <string>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <QApplication>
 #include <nlohmann/json.hpp>
 
 #include "distribution/min_infinity_norm.hpp"
 #include "experiment/archi_move_experiment.hpp"
+#include "plots/move_figures.hpp"
 #include "sim/json_output.hpp"
 #include "sim/move_csv.hpp"
 #include "sim/number_list.hpp"
@@ -33,6 +38,8 @@ struct OutputOptions {
 void addOutputOptions(CLI::App& command, OutputOptions& o) {
   command.add_flag("--json", o.json, "Print one JSON object");
   command.add_option("--csv", o.csv_dir, "Write one CSV time series per strategy into DIR");
+  command.add_option("--plots", o.plots_dir,
+                     "Render PNG figures like the paper's Figs. 9-15 into DIR");
 }
 
 std::filesystem::path prepareDir(const std::string& dir, const char* option) {
@@ -77,6 +84,39 @@ void requireFeasible(const config::ArchiConfig& config, const trajectory::Cartes
                      "): " + trajectory::describe(verdict));
 }
 
+/// A QApplication on the offscreen platform, so figures render on a machine without a display.
+class OffscreenGui {
+ public:
+  OffscreenGui() {
+    qputenv("QT_QPA_PLATFORM", "offscreen");
+    // Qt wants a private runtime folder and warns on stderr when it has to pick one itself.
+    if (qEnvironmentVariableIsEmpty("XDG_RUNTIME_DIR")) {
+      const std::string dir = "/tmp/runtime-" + std::to_string(::getuid());
+      ::mkdir(dir.c_str(), 0700);
+      qputenv("XDG_RUNTIME_DIR", QByteArray::fromStdString(dir));
+    }
+    app_ = std::make_unique<QApplication>(argc_, argv_);
+  }
+
+ private:
+  int argc_ = 1;
+  char name_[12] = "nacelle-sim";
+  char* argv_[2] = {name_, nullptr};
+  std::unique_ptr<QApplication> app_;
+};
+
+std::string strategyTitle(Strategy s) {
+  switch (s) {
+    case Strategy::kTwoArmLike:
+      return "\"Two-arm like\" control";
+    case Strategy::kMinEuclideanNorm:
+      return "Minimum Euclidean norm";
+    case Strategy::kMinInfinityNorm:
+      return "Minimum infinity norm";
+  }
+  return "";
+}
+
 struct RunResult {
   Strategy strategy;
   experiment::MoveSummary summary;
@@ -92,6 +132,12 @@ std::vector<RunResult> runStrategies(const config::ArchiConfig& config,
   for (const Strategy s : strategies) requireFeasible(config, move, s);
   const std::filesystem::path csv_dir =
       output.csv_dir.empty() ? std::filesystem::path() : prepareDir(output.csv_dir, "--csv");
+  const std::filesystem::path plots_dir =
+      output.plots_dir.empty() ? std::filesystem::path() : prepareDir(output.plots_dir, "--plots");
+  // QCustomPlot draws with Qt widgets: an offscreen application, only when figures are asked.
+  std::unique_ptr<OffscreenGui> gui;
+  if (!plots_dir.empty()) gui = std::make_unique<OffscreenGui>();
+  bool motion_plotted = false;
 
   std::vector<RunResult> results;
   experiment::MoveRun run;
@@ -110,6 +156,18 @@ std::vector<RunResult> runStrategies(const config::ArchiConfig& config,
         writeMoveCsv(csv_dir / (std::string(distribution::strategyName(s)) + ".csv"), run);
       } catch (const std::runtime_error& e) {
         throw UsageError(std::string("--csv: ") + e.what());
+      }
+    }
+    if (!plots_dir.empty()) {
+      const std::string name(distribution::strategyName(s));
+      try {
+        // The motion is the same for every strategy (to the tracking error): plot it once.
+        const bool with_motion = !motion_plotted && (s == Strategy::kMinEuclideanNorm ||
+                                                     strategies.size() == 1 || s == strategies.back());
+        ui::writeMoveFigures(plots_dir, name, strategyTitle(s), run, with_motion);
+        motion_plotted = motion_plotted || with_motion;
+      } catch (const std::runtime_error& e) {
+        throw UsageError(std::string("--plots: ") + e.what());
       }
     }
   }

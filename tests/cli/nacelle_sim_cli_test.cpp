@@ -128,6 +128,27 @@ TEST(NacelleSimCli, CsvHasAHeaderAndEveryCycle) {
   EXPECT_FALSE(std::fopen((dir + "/two-arm.csv").c_str(), "r")) << "only the strategy asked for";
 }
 
+TEST(NacelleSimCli, PlotsAreWrittenAsPngOffscreen) {
+  const std::string dir = ::testing::TempDir() + "nacelle-plots-test";
+  const SimRun r = runSim("run archi-paper --plots " + dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  for (const char* name : {"two-arm-forces.png", "min-2-forces.png", "min-inf-forces.png",
+                           "min-inf-null-projection.png", "min-2-errors.png", "velocities.png",
+                           "accelerations.png"}) {
+    FILE* f = std::fopen((dir + "/" + name).c_str(), "rb");
+    ASSERT_NE(f, nullptr) << name;
+    unsigned char magic[8] = {};
+    EXPECT_EQ(std::fread(magic, 1, 8, f), 8u);
+    std::fseek(f, 0, SEEK_END);
+    EXPECT_GT(std::ftell(f), 10000) << name << " looks empty";
+    std::fclose(f);
+    EXPECT_EQ(magic[1], 'P');
+    EXPECT_EQ(magic[2], 'N');
+    EXPECT_EQ(magic[3], 'G');
+  }
+}
+
 TEST(NacelleSimCli, InfeasibleMoveRefusedWithTheLimitAndNoOutput) {
   const std::string dir = ::testing::TempDir() + "nacelle-refused-test";
   const SimRun r = runSim("run move --from 0.95,-0.5,1.5708 --to 1.35,-0.65,0 --duration 0.3 --csv " + dir);
