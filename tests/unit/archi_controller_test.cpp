@@ -123,6 +123,19 @@ TEST(ArchiController, StrategySwitchWhileMovingIsBlendedWithoutAStep) {
   EXPECT_LT(largest_step, 0.1 * largest_step_unblended);
 }
 
+TEST(ArchiController, DefaultSubstepsGiveTheConvergedResult) {
+  // The shipped RK4 rate is justified by this: eight times finer changes the paper's figures
+  // by well under a percent.
+  plant::ArchiPlantSettings fine = shipped().plant;
+  fine.substeps = 8 * shipped().plant.substeps;
+  for (const Strategy s : distribution::kAllStrategies) {
+    const MoveSummary coarse = run(s).summary, converged = run(s, fine).summary;
+    EXPECT_NEAR(coarse.peak_force, converged.peak_force, 0.01 * converged.peak_force);
+    EXPECT_NEAR(coarse.rms_force, converged.rms_force, 0.005 * converged.rms_force);
+    EXPECT_NEAR(coarse.max_true_error_xy_mm, converged.max_true_error_xy_mm, 0.005);
+  }
+}
+
 TEST(ArchiController, RunIsBitForBitDeterministic) {
   const MoveRun a = run(Strategy::kMinInfinityNorm), b = run(Strategy::kMinInfinityNorm);
   ASSERT_EQ(a.samples.size(), b.samples.size());
