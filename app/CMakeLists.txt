@@ -14,3 +14,16 @@ add_executable(nacelle-sim
 target_include_directories(nacelle-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle-sim PRIVATE nacelle::core nacelle::config nacelle::ui CLI11::CLI11
                                           nlohmann_json::nlohmann_json nacelle_warnings)
+
+find_package(spdlog REQUIRED)
+
+# nacelle-rt: the real-time control process.
+add_executable(nacelle-rt rt/main.cpp)
+target_link_libraries(nacelle-rt PRIVATE nacelle::rt spdlog::spdlog CLI11::CLI11
+                                         nlohmann_json::nlohmann_json nacelle_warnings)
+target_compile_definitions(nacelle-rt PRIVATE NACELLE_VERSION="${PROJECT_VERSION}")
+
+# nacelle-ctl: command-line client of a running nacelle-rt.
+add_executable(nacelle-ctl ctl/main.cpp)
+target_link_libraries(nacelle-ctl PRIVATE nacelle::link nacelle::core CLI11::CLI11
+                                          nlohmann_json::nlohmann_json nacelle_warnings)

@@ -9,6 +9,7 @@ add_library(nacelle_core
   trajectory/motion_profile.cpp
   trajectory/cartesian_move.cpp
   trajectory/move_check.cpp
+  trajectory/stop_generator.cpp
   experiment/archi_move_experiment.cpp
   distribution/drive_statics.cpp
   distribution/strategy.cpp

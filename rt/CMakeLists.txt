@@ -11,3 +11,23 @@ target_include_directories(nacelle_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle_config PUBLIC nacelle::core PRIVATE yaml-cpp nacelle_warnings)
 target_compile_definitions(nacelle_config PRIVATE
   NACELLE_RESOURCE_DIR="${NACELLE_RESOURCE_DIR}")
+
+# The shared-memory link: used by nacelle-rt, the GUI, nacelle-ctl and the tests.
+add_library(nacelle_link
+  link/segment.cpp
+  link/link_client.cpp
+  link/link_names.cpp
+)
+add_library(nacelle::link ALIAS nacelle_link)
+target_include_directories(nacelle_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nacelle_link PRIVATE nacelle_warnings)
+
+# The RT process's machine: state machine, supervisor, drives, the loop.
+add_library(nacelle_rt
+  machine/archi_machine.cpp
+  loop/rt_setup.cpp
+)
+add_library(nacelle::rt ALIAS nacelle_rt)
+target_include_directories(nacelle_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nacelle_rt PUBLIC nacelle::core nacelle::config nacelle::link
+                                 PRIVATE nacelle_warnings)

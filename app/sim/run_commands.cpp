@@ -162,8 +162,9 @@ std::vector<RunResult> runStrategies(const config::ArchiConfig& config,
       const std::string name(distribution::strategyName(s));
       try {
         // The motion is the same for every strategy (to the tracking error): plot it once.
-        const bool with_motion = !motion_plotted && (s == Strategy::kMinEuclideanNorm ||
-                                                     strategies.size() == 1 || s == strategies.back());
+        const bool with_motion =
+            !motion_plotted &&
+            (s == Strategy::kMinEuclideanNorm || strategies.size() == 1 || s == strategies.back());
         ui::writeMoveFigures(plots_dir, name, strategyTitle(s), run, with_motion);
         motion_plotted = motion_plotted || with_motion;
       } catch (const std::runtime_error& e) {

@@ -9,6 +9,10 @@ namespace nacelle::trajectory {
 
 class CartesianMove {
  public:
+  /// A move that stays at the origin: a placeholder to assign over.
+  CartesianMove()
+      : CartesianMove(archi::Pose::Zero(), archi::Pose::Zero(),
+                      MotionProfile(ProfileKind::kQuintic, 1.0)) {}
   CartesianMove(const archi::Pose& from, const archi::Pose& to, const MotionProfile& profile)
       : from_(from), to_(to), profile_(profile) {}
 

@@ -7,92 +7,132 @@ namespace nacelle::trajectory {
 
 std::string describe(const MoveVerdict& v) {
   char line[256];
+  describe(v, line, sizeof line);
+  return line;
+}
+
+void describe(const MoveVerdict& v, char* line, std::size_t size) {
   switch (v.fault) {
     case MoveFault::kNone:
-      return "move is within every limit";
-    case MoveFault::kBadRequest:
-      return std::string("bad move: ") + v.request_problem;
-    case MoveFault::kPose:
-      std::snprintf(line, sizeof line, "at t = %.4f s: %s", v.time,
-                    archi::describe(v.pose_verdict).c_str());
+      std::snprintf(line, size, "move is within every limit");
       break;
+    case MoveFault::kBadRequest:
+      std::snprintf(line, size, "bad move: %s", v.request_problem);
+      break;
+    case MoveFault::kPose: {
+      char pose[160];
+      archi::describe(v.pose_verdict, pose, sizeof pose);
+      std::snprintf(line, size, "at t = %.4f s: %s", v.time, pose);
+      break;
+    }
     case MoveFault::kDriveSpeed:
-      std::snprintf(line, sizeof line, "at t = %.4f s drive %d needs %.3f m/s, limit %.3f m/s",
-                    v.time, v.drive + 1, v.value, v.limit);
+      std::snprintf(line, size, "at t = %.4f s drive %d needs %.3f m/s, limit %.3f m/s", v.time,
+                    v.drive + 1, v.value, v.limit);
       break;
     case MoveFault::kDriveForce:
-      std::snprintf(line, sizeof line, "at t = %.4f s drive %d needs %.1f N, limit %.1f N", v.time,
+      std::snprintf(line, size, "at t = %.4f s drive %d needs %.1f N, limit %.1f N", v.time,
                     v.drive + 1, v.value, v.limit);
       break;
   }
-  return line;
+}
+
+void MoveChecker::start(const CartesianMove& move,
+                        const distribution::ForceDistribution& distribution) {
+  move_ = move;
+  distribution_ = &distribution;
+  verdict_ = MoveVerdict{};
+  done_ = false;
+  next_sample_ = 0;
+  if (!move.from().allFinite() || !move.to().allFinite()) {
+    verdict_.fault = MoveFault::kBadRequest;
+    verdict_.request_problem = "a pose has a NaN or infinite coordinate";
+    done_ = true;
+    return;
+  }
+  if (!(move.duration() > 0.0) || !std::isfinite(move.duration())) {
+    verdict_.fault = MoveFault::kBadRequest;
+    verdict_.request_problem = "duration must be a positive finite number of seconds";
+    done_ = true;
+    return;
+  }
+  samples_ = static_cast<int>(std::ceil(move.duration() / options_.sample_period));
+  // The ends first: a bad goal is reported as such, not as whatever limit the path meets on
+  // its way there.
+  const archi::ArchiWorkspace workspace(dynamics_->kinematics().model());
+  for (const double t : {0.0, move.duration()}) {
+    verdict_.pose_verdict = workspace.check(move.at(t).pose);
+    if (!verdict_.pose_verdict.ok()) {
+      verdict_.fault = MoveFault::kPose;
+      verdict_.time = t;
+      done_ = true;
+      return;
+    }
+  }
+}
+
+bool MoveChecker::advance(int samples) {
+  for (int n = 0; n < samples && !done_; ++n) {
+    if (next_sample_ > samples_) {
+      verdict_ = MoveVerdict{};
+      done_ = true;
+      break;
+    }
+    const double t = std::min(move_.duration(), next_sample_ * options_.sample_period);
+    ++next_sample_;
+    if (!checkSample(t)) done_ = true;
+  }
+  return done_;
+}
+
+bool MoveChecker::checkSample(double t) {
+  const archi::ArchiModel& model = dynamics_->kinematics().model();
+  const archi::ArchiWorkspace workspace(model);
+  MoveVerdict& v = verdict_;
+  const CartesianSetpoint sp = move_.at(t);
+  v.time = t;
+  v.pose_verdict = workspace.check(sp.pose);
+  if (!v.pose_verdict.ok()) {
+    v.fault = MoveFault::kPose;
+    return false;
+  }
+  const archi::DriveJacobian jm = dynamics_->kinematics().jacobian(sp.pose);
+  const archi::DriveVector speed = jm * sp.velocity;
+  const archi::Wrench wrench = dynamics_->inverseDynamics(sp.pose, sp.velocity, sp.acceleration);
+  const distribution::DriveStatics statics =
+      distribution::archiStatics(dynamics_->kinematics().jacobianParts(sp.pose));
+  distribution::DistributionResult forces;
+  distribution_->distribute(statics, wrench, forces);
+  for (int i = 0; i < 4; ++i) {
+    const archi::DriveLimits& limits = model.drives[static_cast<std::size_t>(i)];
+    // Friction comes on top of the inertial force, in the direction of motion.
+    const double need = std::abs(forces.forces[i]) + model.viscous_friction * std::abs(speed[i]) +
+                        model.coulomb_friction;
+    if (std::abs(speed[i]) > options_.speed_margin * limits.max_speed) {
+      v.fault = MoveFault::kDriveSpeed;
+      v.drive = i;
+      v.value = std::abs(speed[i]);
+      v.limit = options_.speed_margin * limits.max_speed;
+      return false;
+    }
+    if (need > options_.force_margin * limits.max_force) {
+      v.fault = MoveFault::kDriveForce;
+      v.drive = i;
+      v.value = need;
+      v.limit = options_.force_margin * limits.max_force;
+      return false;
+    }
+  }
+  return true;
 }
 
 MoveVerdict checkMove(const CartesianMove& move, const archi::ArchiDynamics& dynamics,
                       const distribution::ForceDistribution& distribution,
                       const MoveCheckOptions& options) {
-  MoveVerdict v;
-  if (!move.from().allFinite() || !move.to().allFinite()) {
-    v.fault = MoveFault::kBadRequest;
-    v.request_problem = "a pose has a NaN or infinite coordinate";
-    return v;
+  MoveChecker checker(dynamics, options);
+  checker.start(move, distribution);
+  while (!checker.advance(1 << 20)) {
   }
-  if (!(move.duration() > 0.0) || !std::isfinite(move.duration())) {
-    v.fault = MoveFault::kBadRequest;
-    v.request_problem = "duration must be a positive finite number of seconds";
-    return v;
-  }
-  const archi::ArchiModel& model = dynamics.kinematics().model();
-  const archi::ArchiWorkspace workspace(model);
-  // The ends first: a bad goal is reported as such, not as whatever limit the path meets on
-  // its way there.
-  for (const double t : {0.0, move.duration()}) {
-    v.pose_verdict = workspace.check(move.at(t).pose);
-    if (!v.pose_verdict.ok()) {
-      v.fault = MoveFault::kPose;
-      v.time = t;
-      return v;
-    }
-  }
-  const int samples = static_cast<int>(std::ceil(move.duration() / options.sample_period));
-  distribution::DistributionResult forces;
-  for (int n = 0; n <= samples; ++n) {
-    const double t = std::min(move.duration(), n * options.sample_period);
-    const CartesianSetpoint sp = move.at(t);
-    v.time = t;
-    v.pose_verdict = workspace.check(sp.pose);
-    if (!v.pose_verdict.ok()) {
-      v.fault = MoveFault::kPose;
-      return v;
-    }
-    const archi::DriveJacobian jm = dynamics.kinematics().jacobian(sp.pose);
-    const archi::DriveVector speed = jm * sp.velocity;
-    const archi::Wrench wrench = dynamics.inverseDynamics(sp.pose, sp.velocity, sp.acceleration);
-    const distribution::DriveStatics statics =
-        distribution::archiStatics(dynamics.kinematics().jacobianParts(sp.pose));
-    distribution.distribute(statics, wrench, forces);
-    for (int i = 0; i < 4; ++i) {
-      const archi::DriveLimits& limits = model.drives[static_cast<std::size_t>(i)];
-      // Friction comes on top of the inertial force, in the direction of motion.
-      const double need = std::abs(forces.forces[i]) + model.viscous_friction * std::abs(speed[i]) +
-                          model.coulomb_friction;
-      if (std::abs(speed[i]) > options.speed_margin * limits.max_speed) {
-        v.fault = MoveFault::kDriveSpeed;
-        v.drive = i;
-        v.value = std::abs(speed[i]);
-        v.limit = options.speed_margin * limits.max_speed;
-        return v;
-      }
-      if (need > options.force_margin * limits.max_force) {
-        v.fault = MoveFault::kDriveForce;
-        v.drive = i;
-        v.value = need;
-        v.limit = options.force_margin * limits.max_force;
-        return v;
-      }
-    }
-  }
-  return {};
+  return checker.verdict();
 }
 
 }  // namespace nacelle::trajectory

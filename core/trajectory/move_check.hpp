@@ -27,6 +27,8 @@ struct MoveVerdict {
 
 /// One line: "at t = 0.132 s drive 2 needs 812 N, limit 750 N".
 std::string describe(const MoveVerdict& verdict);
+/// The same into `text` (truncated to `size`), without allocating: for the RT thread.
+void describe(const MoveVerdict& verdict, char* text, std::size_t size);
 
 struct MoveCheckOptions {
   double sample_period = 5e-4;  ///< s between checked samples (a 2 kHz cycle)
@@ -34,6 +36,32 @@ struct MoveCheckOptions {
   /// to the feedback loop.
   double force_margin = 0.9;
   double speed_margin = 1.0;
+};
+
+/// Checks a move a slice at a time, so the RT thread can spread a long move's check over
+/// several cycles instead of overrunning one. RT-safe: no allocation.
+class MoveChecker {
+ public:
+  MoveChecker(const archi::ArchiDynamics& dynamics, MoveCheckOptions options = {})
+      : dynamics_(&dynamics), options_(options) {}
+
+  /// Forget any check in progress and start on `move`, to be run by `distribution`.
+  void start(const CartesianMove& move, const distribution::ForceDistribution& distribution);
+  /// Check up to `samples` more samples; true when the verdict is final.
+  bool advance(int samples);
+  bool done() const { return done_; }
+  const MoveVerdict& verdict() const { return verdict_; }
+
+ private:
+  bool checkSample(double t);
+
+  const archi::ArchiDynamics* dynamics_;
+  MoveCheckOptions options_;
+  CartesianMove move_;
+  const distribution::ForceDistribution* distribution_ = nullptr;
+  int next_sample_ = 0, samples_ = 0;
+  bool done_ = true;
+  MoveVerdict verdict_;
 };
 
 /// The first violation along the move, or ok. `distribution` is the strategy that will run it.

@@ -93,9 +93,9 @@ TEST(NacelleSimCli, ArchiPaperJsonHasEveryStrategyAndTheGoals) {
   EXPECT_GT(j["realtime_factor"].get<double>(), 1.0);
   for (const char* name : {"two-arm", "min-2", "min-inf"}) {
     const auto& s = j["strategies"][name];
-    for (const char* key : {"peak_force", "rms_force", "max_error_xy_mm", "max_error_theta_deg",
-                            "peak_speed", "peak_accel_g", "peak_drive_speed",
-                            "peak_null_projection"})
+    for (const char* key :
+         {"peak_force", "rms_force", "max_error_xy_mm", "max_error_theta_deg", "peak_speed",
+          "peak_accel_g", "peak_drive_speed", "peak_null_projection"})
       EXPECT_TRUE(s[key].is_number()) << name << "." << key;
     EXPECT_EQ(s["peak_force_per_drive"].size(), 4u);
     EXPECT_LT(s["max_error_xy_mm"].get<double>(), 2.5);
@@ -109,8 +109,10 @@ TEST(NacelleSimCli, ArchiPaperJsonHasEveryStrategyAndTheGoals) {
 
 TEST(NacelleSimCli, CsvHasAHeaderAndEveryCycle) {
   const std::string dir = ::testing::TempDir() + "nacelle-csv-test";
-  const SimRun r = runSim("run move --from 1.0,-0.5,0 --to 1.1,-0.55,0.5 --duration 0.5 "
-                          "--strategy min-inf --json --csv " + dir);
+  const SimRun r = runSim(
+      "run move --from 1.0,-0.5,0 --to 1.1,-0.55,0.5 --duration 0.5 "
+      "--strategy min-inf --json --csv " +
+      dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   FILE* f = std::fopen((dir + "/min-inf.csv").c_str(), "r");
   ASSERT_NE(f, nullptr);
@@ -133,9 +135,9 @@ TEST(NacelleSimCli, PlotsAreWrittenAsPngOffscreen) {
   const SimRun r = runSim("run archi-paper --plots " + dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(r.err.empty()) << r.err;
-  for (const char* name : {"two-arm-forces.png", "min-2-forces.png", "min-inf-forces.png",
-                           "min-inf-null-projection.png", "min-2-errors.png", "velocities.png",
-                           "accelerations.png"}) {
+  for (const char* name :
+       {"two-arm-forces.png", "min-2-forces.png", "min-inf-forces.png",
+        "min-inf-null-projection.png", "min-2-errors.png", "velocities.png", "accelerations.png"}) {
     FILE* f = std::fopen((dir + "/" + name).c_str(), "rb");
     ASSERT_NE(f, nullptr) << name;
     unsigned char magic[8] = {};
@@ -151,7 +153,8 @@ TEST(NacelleSimCli, PlotsAreWrittenAsPngOffscreen) {
 
 TEST(NacelleSimCli, InfeasibleMoveRefusedWithTheLimitAndNoOutput) {
   const std::string dir = ::testing::TempDir() + "nacelle-refused-test";
-  const SimRun r = runSim("run move --from 0.95,-0.5,1.5708 --to 1.35,-0.65,0 --duration 0.3 --csv " + dir);
+  const SimRun r =
+      runSim("run move --from 0.95,-0.5,1.5708 --to 1.35,-0.65,0 --duration 0.3 --csv " + dir);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("move refused"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("limit 2.500 m/s"), std::string::npos) << r.err;

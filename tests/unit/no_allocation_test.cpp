@@ -15,13 +15,13 @@
 #include "config/resource_paths.hpp"
 #include "control/archi_controller.hpp"
 #include "distribution/min_euclidean_norm.hpp"
-#include "plant/archi_plant.hpp"
-#include "trajectory/cartesian_move.hpp"
 #include "distribution/min_infinity_norm.hpp"
 #include "distribution/two_arm_like.hpp"
+#include "plant/archi_plant.hpp"
 #include "robots/archi/archi_forward_kinematics.hpp"
 #include "robots/archi/archi_workspace.hpp"
 #include "support/test_robot.hpp"
+#include "trajectory/cartesian_move.hpp"
 
 namespace {
 std::atomic<bool> g_counting{false};
@@ -139,9 +139,9 @@ TEST(NoAllocation, ControllerAndPlantCycles) {
   const config::ArchiConfig c = config::loadArchiConfig(config::defaultRobotConfig("archi"));
   plant::ArchiPlant plant(c.model, c.plant, 1.0 / c.control.rate);
   control::ArchiController controller(c.model, c.control);
-  const trajectory::CartesianMove move(archi::Pose(0.95, -0.5, std::numbers::pi / 2),
-                                       archi::Pose(1.35, -0.65, 0.0),
-                                       trajectory::MotionProfile(trajectory::ProfileKind::kSineRamp, 0.4));
+  const trajectory::CartesianMove move(
+      archi::Pose(0.95, -0.5, std::numbers::pi / 2), archi::Pose(1.35, -0.65, 0.0),
+      trajectory::MotionProfile(trajectory::ProfileKind::kSineRamp, 0.4));
   ASSERT_TRUE(plant.reset(move.from()));
   ASSERT_TRUE(controller.reset(plant.feedback().position));
   long allocations = 0;

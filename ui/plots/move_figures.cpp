@@ -108,10 +108,9 @@ std::vector<std::filesystem::path> writeMoveFigures(const std::filesystem::path&
                                {{"dx/dt (m/s)", velocity[0], kAxisColours[0]},
                                 {"dy/dt (m/s)", velocity[1], kAxisColours[1]},
                                 {"dθ/dt (rad/s)", velocity[2], kAxisColours[2]}}));
-    files.push_back(plotSeries(dir / "accelerations.png", "Accelerations on x and y",
-                               "acceleration (m/s²)", time,
-                               {{"x", acceleration[0], kAxisColours[0]},
-                                {"y", acceleration[1], kAxisColours[1]}}));
+    files.push_back(plotSeries(
+        dir / "accelerations.png", "Accelerations on x and y", "acceleration (m/s²)", time,
+        {{"x", acceleration[0], kAxisColours[0]}, {"y", acceleration[1], kAxisColours[1]}}));
   }
   return files;
 }

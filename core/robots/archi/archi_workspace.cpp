@@ -38,42 +38,47 @@ PoseVerdict ArchiWorkspace::check(const Pose& pose) const {
 }
 
 std::string describe(const PoseVerdict& v) {
+  char line[200];
+  describe(v, line, sizeof line);
+  return line;
+}
+
+void describe(const PoseVerdict& v, char* line, std::size_t size) {
   constexpr double kDeg = 180.0 / std::numbers::pi;
   const char* pair = v.index == 0 ? "B12 (drives 1, 2)" : "B34 (drives 3, 4)";
-  char line[200];
   switch (v.fault) {
     case PoseFault::kNone:
-      return "pose is valid";
+      std::snprintf(line, size, "pose is valid");
+      break;
     case PoseFault::kNotFinite:
-      return "pose has a NaN or infinite coordinate";
+      std::snprintf(line, size, "pose has a NaN or infinite coordinate");
+      break;
     case PoseFault::kUnreachable:
-      std::snprintf(line, sizeof line,
-                    "unreachable: joint %s at y = %.4f m, arms reach |y| < %.4f m", pair, v.value,
-                    v.limit);
+      std::snprintf(line, size, "unreachable: joint %s at y = %.4f m, arms reach |y| < %.4f m",
+                    pair, v.value, v.limit);
       break;
     case PoseFault::kWrongSide:
-      std::snprintf(line, sizeof line,
+      std::snprintf(line, size,
                     "joint %s at y = %.4f m is on the wrong side of the rails (works at y %s 0)",
                     pair, v.value, v.value > 0 ? "<" : ">");
       break;
     case PoseFault::kNearFlatArm:
-      std::snprintf(line, sizeof line,
+      std::snprintf(line, size,
                     "too close to a pair singularity: arms of %s at %.2f deg from the rail, "
                     "minimum %.2f deg",
                     pair, v.value * kDeg, v.limit * kDeg);
       break;
     case PoseFault::kNearVerticalArm:
-      std::snprintf(line, sizeof line,
+      std::snprintf(line, size,
                     "too close to a pair singularity: arms of %s at %.2f deg from the rail, "
                     "maximum %.2f deg",
                     pair, v.value * kDeg, v.limit * kDeg);
       break;
     case PoseFault::kOutOfStroke:
-      std::snprintf(line, sizeof line, "drive %d at %.4f m leaves its stroke (limit %.4f m)",
-                    v.index + 1, v.value, v.limit);
+      std::snprintf(line, size, "drive %d at %.4f m leaves its stroke (limit %.4f m)", v.index + 1,
+                    v.value, v.limit);
       break;
   }
-  return line;
 }
 
 }  // namespace nacelle::archi

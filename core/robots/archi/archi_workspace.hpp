@@ -43,8 +43,10 @@ class ArchiWorkspace {
   ArchiKinematics kinematics_;
 };
 
-/// One line saying what is wrong with the pose, e.g. "drive 3 at 0.95 m leaves its stroke
-/// [0.05, 0.90] m".
+/// One line saying what is wrong with the pose, e.g. "drive 3 at 0.9500 m leaves its stroke
+/// (limit 0.9500 m)".
 std::string describe(const PoseVerdict& verdict);
+/// The same into `text` (truncated to `size`), without allocating: for the RT thread.
+void describe(const PoseVerdict& verdict, char* text, std::size_t size);
 
 }  // namespace nacelle::archi

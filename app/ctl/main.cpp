@@ -1,0 +1,345 @@
+// nacelle-ctl: command-line client of a running nacelle-rt.
+//
+// Exit status: 0 done; 1 the command was rejected or the motion did not complete (stopped,
+// faulted, watchdog); 2 bad usage or no nacelle-rt to talk to.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "distribution/force_distribution.hpp"
+#include "link/link_client.hpp"
+#include "trajectory/motion_profile.hpp"
+
+namespace {
+
+using namespace nacelle;
+using nlohmann::json;
+
+struct Usage : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::vector<double> parseNumbers(const std::string& text, std::size_t count,
+                                 const std::string& what) {
+  std::vector<double> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item =
+        text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || end != item.c_str() + item.size())
+      throw Usage(what + ": '" + item + "' is not a number");
+    if (!std::isfinite(v)) throw Usage(what + ": '" + item + "' is not a finite number");
+    out.push_back(v);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (out.size() != count)
+    throw Usage(what + ": expected " + std::to_string(count) + " comma-separated numbers, got '" +
+                text + "'");
+  return out;
+}
+
+json statusJson(const link::Status& s) {
+  return {
+      {"state", link::stateName(s.state)},
+      {"motion", link::motionName(s.motion)},
+      {"strategy", distribution::strategyName(static_cast<distribution::Strategy>(s.strategy))},
+      {"fault", s.fault},
+      {"cycle", s.cycle},
+      {"time", s.time},
+      {"pose", {s.pose[0], s.pose[1], s.pose[2]}},
+      {"preload", s.preload},
+      {"gains", {{"natural_frequency", s.natural_frequency}, {"damping_ratio", s.damping_ratio}}},
+      {"wake_latency_us",
+       {{"p50", s.wake_latency.p50}, {"p99", s.wake_latency.p99}, {"max", s.wake_latency.max}}},
+      {"compute_us", {{"p50", s.compute.p50}, {"p99", s.compute.p99}, {"max", s.compute.max}}},
+      {"overruns", s.overruns},
+      {"motion_owner", s.motion_owner}};
+}
+
+json sampleJson(const link::TelemetrySample& s) {
+  const auto a3 = [](const double* v) { return json{v[0], v[1], v[2]}; };
+  const auto a4 = [](const double* v) { return json{v[0], v[1], v[2], v[3]}; };
+  json strategies = json::object();
+  for (int k = 0; k < 3; ++k)
+    strategies[std::string(distribution::strategyName(static_cast<distribution::Strategy>(k)))] = {
+        {"forces", a4(s.strategy_forces[k])},
+        {"null_projection", a4(s.strategy_null[k])},
+        {"max_abs", s.strategy_max_abs[k]},
+        {"norm2", s.strategy_norm2[k]},
+        {"lambda", s.strategy_lambda[k]}};
+  return {{"cycle", s.cycle},
+          {"time", s.time},
+          {"state", link::stateName(static_cast<link::MachineState>(s.state))},
+          {"motion", link::motionName(static_cast<link::MotionKind>(s.motion))},
+          {"strategy", distribution::strategyName(static_cast<distribution::Strategy>(s.strategy))},
+          {"q", a4(s.q)},
+          {"q_dot", a4(s.q_dot)},
+          {"x_desired", a3(s.x_desired)},
+          {"x", a3(s.x)},
+          {"error", a3(s.error)},
+          {"x_dot", a3(s.x_dot)},
+          {"x_ddot", a3(s.x_ddot)},
+          {"wrench", a3(s.wrench)},
+          {"applied", a4(s.applied)},
+          {"strategies", strategies},
+          {"fk_residual", s.fk_residual},
+          {"wake_latency_us", s.wake_latency_us},
+          {"compute_us", s.compute_us}};
+}
+
+/// Sends and reports a rejection; true if accepted.
+bool send(link::LinkClient& client, const link::Command& command, bool quiet = false) {
+  const link::Reply r = client.request(command, std::chrono::milliseconds(2000));
+  if (r.status == link::ReplyStatus::kAccepted) return true;
+  if (!quiet)
+    std::fprintf(stderr, "nacelle-ctl: rejected (%s): %s\n", link::reasonName(r.reason).data(),
+                 r.text);
+  return false;
+}
+
+/// Heartbeats until the motion `id` ends; returns the exit status.
+int waitMotion(link::LinkClient& client, std::uint64_t id, bool json_output) {
+  while (true) {
+    client.heartbeat();
+    if (!client.rtAlive()) {
+      std::fprintf(stderr, "nacelle-ctl: lost nacelle-rt during the motion\n");
+      return 1;
+    }
+    const link::Status s = client.status();
+    if (s.last_motion_id == id && s.last_motion_result != 0) {
+      static const char* kResult[] = {"running", "done", "stopped", "faulted"};
+      const char* result = kResult[std::min<std::uint32_t>(s.last_motion_result, 3)];
+      if (json_output)
+        std::cout << json{{"result", result}, {"status", statusJson(s)}}.dump() << '\n';
+      else
+        std::printf("motion %s at (%.4f, %.4f, %.4f)%s%s\n", result, s.pose[0], s.pose[1],
+                    s.pose[2], s.fault[0] ? ": " : "", s.fault);
+      return s.last_motion_result == 1 ? 0 : 1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+int axisIndex(const std::string& axis) {
+  if (axis == "x") return 0;
+  if (axis == "y") return 1;
+  if (axis == "theta") return 2;
+  if (axis.size() == 1 && axis[0] >= '1' && axis[0] <= '4') return 3 + (axis[0] - '1');
+  throw Usage("--axis: expected x, y, theta or a drive 1-4, got '" + axis + "'");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"nacelle-ctl: command-line client of a running nacelle-rt"};
+  app.require_subcommand(1);
+  std::string name = "nacelle";
+  bool json_output = false;
+  app.add_option("--name", name, "Instance name of nacelle-rt")->default_val("nacelle");
+  app.add_flag("--json", json_output, "Print one JSON object");
+
+  auto* status = app.add_subcommand("status", "State, fault, strategy and timing");
+  auto* enable = app.add_subcommand("enable", "Enable the drives and hold position");
+  auto* disable =
+      app.add_subcommand("disable", "Disable the drives (a controlled stop first if moving)");
+  auto* estop = app.add_subcommand(
+      "estop", "Emergency stop: controlled stop at maximum deceleration, then disable");
+  auto* reset = app.add_subcommand("reset", "Clear a latched fault");
+  auto* abort = app.add_subcommand("abort", "Stop the motion under way and hold");
+
+  std::string pose_text, profile = "sine-ramp";
+  double duration = 0.0;
+  auto* move = app.add_subcommand("move", "Move the nacelle to a pose; returns when the move ends");
+  move->add_option("--pose", pose_text, "Goal X,Y,THETA (m, m, rad)")->required();
+  move->add_option("--duration", duration, "Move time (s)")->required();
+  move->add_option("--profile", profile, "sine-ramp, cycloidal or quintic")
+      ->default_val("sine-ramp");
+
+  std::string preset_name;
+  auto* preset =
+      app.add_subcommand("preset", "Run a preset move: archi-paper or archi-paper-return");
+  preset->add_option("preset", preset_name, "Preset name")->required();
+
+  std::string axis = "x";
+  double velocity = 0.0, jog_time = 1.0;
+  auto* jog =
+      app.add_subcommand("jog", "Jog an axis at a velocity for a time, refreshing the dead-man");
+  jog->add_option("--axis", axis, "x, y, theta, or drive 1-4")->required();
+  jog->add_option("--velocity", velocity, "m/s or rad/s")->required();
+  jog->add_option("--time", jog_time, "Seconds to jog")->default_val(1.0);
+
+  std::string strategy_name;
+  double blend = 0.05;
+  auto* strategy = app.add_subcommand("strategy", "Select the force-distribution strategy");
+  strategy->add_option("strategy", strategy_name, "two-arm, min-2 or min-inf")->required();
+  strategy->add_option("--blend", blend, "Blend time (s)")->default_val(0.05);
+
+  double preload_value = 0.0;
+  auto* preload = app.add_subcommand("preload", "Set the two-arm compression preload (N)");
+  preload->add_option("newtons", preload_value, "Preload (N)")->required();
+
+  double watch_time = 1.0;
+  auto* watch = app.add_subcommand("watch", "Read telemetry for a while and report what came");
+  watch->add_option("--duration", watch_time, "Seconds to watch")->default_val(1.0);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "nacelle-ctl: %s\n", e.what());
+    return 2;
+  }
+
+  try {
+    link::LinkClient client(name);
+    link::Command c{};
+    if (status->parsed()) {
+      const link::Status s = client.status();
+      if (json_output) {
+        std::cout << statusJson(s).dump() << '\n';
+      } else {
+        std::printf(
+            "%s (%s), strategy %s, pose (%.4f, %.4f, %.4f)%s%s\n", link::stateName(s.state).data(),
+            link::motionName(s.motion).data(),
+            distribution::strategyName(static_cast<distribution::Strategy>(s.strategy)).data(),
+            s.pose[0], s.pose[1], s.pose[2], s.fault[0] ? "; fault: " : "", s.fault);
+        std::printf(
+            "wake-up latency p50 %.1f µs, p99 %.1f µs, max %.1f µs; compute p99 %.1f µs; %llu "
+            "overruns\n",
+            s.wake_latency.p50, s.wake_latency.p99, s.wake_latency.max, s.compute.p99,
+            static_cast<unsigned long long>(s.overruns));
+      }
+      return 0;
+    }
+    const auto simple = [&](link::CommandType type) {
+      c.type = type;
+      return send(client, c) ? 0 : 1;
+    };
+    if (enable->parsed()) return simple(link::CommandType::kEnable);
+    if (disable->parsed()) return simple(link::CommandType::kDisable);
+    if (estop->parsed()) return simple(link::CommandType::kEstop);
+    if (reset->parsed()) return simple(link::CommandType::kReset);
+    if (abort->parsed()) return simple(link::CommandType::kAbort);
+    if (move->parsed() || preset->parsed()) {
+      if (move->parsed()) {
+        const auto p = parseNumbers(pose_text, 3, "--pose");
+        const auto kind = trajectory::parseProfile(profile);
+        if (!kind)
+          throw Usage("--profile: expected sine-ramp, cycloidal or quintic, got '" + profile + "'");
+        if (!std::isfinite(duration)) throw Usage("--duration: not a finite number");
+        c.type = link::CommandType::kMoveTo;
+        for (int i = 0; i < 3; ++i) c.pose[i] = p[static_cast<std::size_t>(i)];
+        c.duration = duration;
+        c.profile = static_cast<std::int32_t>(*kind);
+      } else {
+        c.type = link::CommandType::kRunPreset;
+        if (preset_name == "archi-paper")
+          c.preset = 0;
+        else if (preset_name == "archi-paper-return")
+          c.preset = 1;
+        else
+          throw Usage("preset: expected archi-paper or archi-paper-return, got '" + preset_name +
+                      "'");
+      }
+      const std::uint64_t id = client.send(c);
+      const auto r = client.waitReply(id, std::chrono::milliseconds(5000));
+      if (!r) throw link::LinkError("no reply from nacelle-rt");
+      if (r->status != link::ReplyStatus::kAccepted) {
+        std::fprintf(stderr, "nacelle-ctl: rejected (%s): %s\n", link::reasonName(r->reason).data(),
+                     r->text);
+        return 1;
+      }
+      return waitMotion(client, id, json_output);
+    }
+    if (jog->parsed()) {
+      c.type = link::CommandType::kJog;
+      c.axis = axisIndex(axis);
+      c.velocity = velocity;
+      if (!std::isfinite(jog_time) || jog_time < 0 || jog_time > 600)
+        throw Usage("--time: expected 0 to 600 s");
+      if (!send(client, c)) return 1;
+      const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(jog_time);
+      while (std::chrono::steady_clock::now() < end) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        if (!send(client, c)) return 1;  // the refresh the dead-man waits for
+      }
+      c.velocity = 0.0;
+      send(client, c, true);
+      // Wait for the ramp down to end in hold.
+      for (int i = 0; i < 200 && client.status().state == link::MachineState::kMoving; ++i) {
+        client.heartbeat();
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+      const link::Status s = client.status();
+      std::printf("%s at (%.4f, %.4f, %.4f)\n", link::stateName(s.state).data(), s.pose[0],
+                  s.pose[1], s.pose[2]);
+      return s.state == link::MachineState::kEnabled ? 0 : 1;
+    }
+    if (strategy->parsed()) {
+      const auto s = distribution::parseStrategy(strategy_name);
+      if (!s)
+        throw Usage("strategy: expected two-arm, min-2 or min-inf, got '" + strategy_name + "'");
+      c.type = link::CommandType::kSetStrategy;
+      c.strategy = static_cast<std::int32_t>(*s);
+      c.blend_time = blend;
+      return send(client, c) ? 0 : 1;
+    }
+    if (preload->parsed()) {
+      c.type = link::CommandType::kSetPreload;
+      c.preload = preload_value;
+      return send(client, c) ? 0 : 1;
+    }
+    if (watch->parsed()) {
+      if (!std::isfinite(watch_time) || watch_time <= 0 || watch_time > 3600)
+        throw Usage("--duration: expected (0, 3600] s");
+      link::TelemetryReader reader = client.telemetry(true);
+      link::TelemetrySample sample{}, first{};
+      std::uint64_t count = 0, gaps = 0, previous = 0;
+      const auto start = std::chrono::steady_clock::now();
+      const auto end = start + std::chrono::duration<double>(watch_time);
+      while (std::chrono::steady_clock::now() < end) {
+        while (reader.next(sample)) {
+          if (count == 0)
+            first = sample;
+          else if (sample.cycle != previous + 1)
+            ++gaps;
+          previous = sample.cycle;
+          ++count;
+        }
+        client.heartbeat();
+        std::this_thread::sleep_for(std::chrono::milliseconds(16));  // a 60 Hz reader, like the GUI
+      }
+      const double span = count > 1 ? sample.time - first.time : 0.0;
+      const json out{{"samples", count},
+                     {"gaps", gaps},
+                     {"missed", reader.missed()},
+                     {"first_seq", first.cycle},
+                     {"last_seq", sample.cycle},
+                     {"rate_hz", span > 0 ? static_cast<double>(count - 1) / span : 0.0},
+                     {"last", count ? sampleJson(sample) : json()}};
+      if (json_output)
+        std::cout << out.dump() << '\n';
+      else
+        std::printf("%llu samples, %llu gaps, %.1f Hz\n", static_cast<unsigned long long>(count),
+                    static_cast<unsigned long long>(gaps), out["rate_hz"].get<double>());
+      return gaps == 0 && reader.missed() == 0 ? 0 : 1;
+    }
+  } catch (const Usage& e) {
+    std::fprintf(stderr, "nacelle-ctl: %s\n", e.what());
+    return 2;
+  } catch (const link::LinkError& e) {
+    std::fprintf(stderr, "nacelle-ctl: %s\n", e.what());
+    return 2;
+  }
+  return 2;
+}

@@ -1,0 +1,136 @@
+#pragma once
+// One writer, any number of readers, in shared memory. The writer never waits; each slot is a
+// seqlock, so a reader that falls behind sees exactly which records it lost. Used for the
+// telemetry (one sample per cycle) and the event log. SeqlockCell is the one-record version,
+// for the status block.
+
+#include <atomic>
+#include <cstdint>
+
+#include "link/word_copy.hpp"
+
+namespace nacelle::link {
+
+template <class T>
+class SeqlockCell {
+ public:
+  /// Writer only (RT thread).
+  void write(const T& value) {
+    const std::uint64_t s = sequence_.load(std::memory_order_relaxed);
+    sequence_.store(s + 1, std::memory_order_relaxed);
+    std::atomic_thread_fence(std::memory_order_release);
+    atomicStore(value_, value);
+    sequence_.store(s + 2, std::memory_order_release);
+  }
+
+  /// Any reader; retries a torn read. False only if the writer kept it busy for `attempts`.
+  bool read(T& value, int attempts = 1000) const {
+    for (int i = 0; i < attempts; ++i) {
+      const std::uint64_t before = sequence_.load(std::memory_order_acquire);
+      if (before & 1) continue;
+      atomicLoad(value, value_);
+      std::atomic_thread_fence(std::memory_order_acquire);
+      if (sequence_.load(std::memory_order_relaxed) == before) return true;
+    }
+    return false;
+  }
+
+ private:
+  std::atomic<std::uint64_t> sequence_{0};
+  T value_{};
+};
+
+template <class T, std::uint32_t N>
+class BroadcastRing {
+  static_assert((N & (N - 1)) == 0, "capacity must be a power of two");
+
+ public:
+  static constexpr std::uint32_t kCapacity = N;
+
+  /// Writer only: record number `published()` becomes `value`.
+  void publish(const T& value) {
+    const std::uint64_t index = count_.load(std::memory_order_relaxed);
+    Slot& slot = slots_[index % N];
+    slot.sequence.store(2 * index + 1, std::memory_order_relaxed);
+    std::atomic_thread_fence(std::memory_order_release);
+    atomicStore(slot.value, value);
+    slot.sequence.store(2 * index + 2, std::memory_order_release);
+    count_.store(index + 1, std::memory_order_release);
+  }
+
+  /// Records published so far; record k exists for k < published().
+  std::uint64_t published() const { return count_.load(std::memory_order_acquire); }
+
+  enum class ReadResult { kOk, kNotYet, kOverwritten };
+
+  /// Copies record `index` if it is still in the ring.
+  ReadResult read(std::uint64_t index, T& value) const {
+    const Slot& slot = slots_[index % N];
+    const std::uint64_t wanted = 2 * index + 2;
+    for (int attempt = 0; attempt < 8; ++attempt) {
+      const std::uint64_t before = slot.sequence.load(std::memory_order_acquire);
+      if (before < wanted - 1) return ReadResult::kNotYet;
+      if (before > wanted) return ReadResult::kOverwritten;
+      if (before == wanted - 1) continue;  // being written right now
+      atomicLoad(value, slot.value);
+      std::atomic_thread_fence(std::memory_order_acquire);
+      const std::uint64_t after = slot.sequence.load(std::memory_order_relaxed);
+      if (after == wanted) return ReadResult::kOk;
+      return ReadResult::kOverwritten;
+    }
+    return ReadResult::kNotYet;
+  }
+
+ private:
+  struct Slot {
+    std::atomic<std::uint64_t> sequence{0};
+    T value{};
+  };
+  alignas(64) std::atomic<std::uint64_t> count_{0};
+  Slot slots_[N];
+};
+
+/// A reader's cursor on a BroadcastRing: next record to read and how many it has lost.
+template <class Ring, class T>
+class RingReader {
+ public:
+  explicit RingReader(const Ring& ring, bool from_now = true)
+      : ring_(&ring), next_(from_now ? ring.published() : 0) {}
+
+  /// Next record, if any. Records overwritten before they were read are counted in missed()
+  /// and skipped: the reader resumes at the oldest record still in the ring.
+  bool next(T& value) {
+    while (true) {
+      const std::uint64_t published = ring_->published();
+      if (next_ >= published) return false;
+      // Leave a margin: the writer may be about to overwrite the oldest slots.
+      const std::uint64_t oldest =
+          published > Ring::kCapacity - 16 ? published - (Ring::kCapacity - 16) : 0;
+      if (next_ < oldest) {
+        missed_ += oldest - next_;
+        next_ = oldest;
+      }
+      switch (ring_->read(next_, value)) {
+        case Ring::ReadResult::kOk:
+          ++next_;
+          return true;
+        case Ring::ReadResult::kNotYet:
+          return false;
+        case Ring::ReadResult::kOverwritten:
+          ++missed_;
+          ++next_;
+          break;
+      }
+    }
+  }
+
+  std::uint64_t missed() const { return missed_; }
+  std::uint64_t position() const { return next_; }
+
+ private:
+  const Ring* ring_;
+  std::uint64_t next_;
+  std::uint64_t missed_ = 0;
+};
+
+}  // namespace nacelle::link

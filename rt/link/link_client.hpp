@@ -1,0 +1,67 @@
+#pragma once
+// What the GUI, nacelle-ctl and the tests use to talk to a running nacelle-rt: a claimed client
+// slot (own command and reply rings, own heartbeat), the status block, telemetry and events.
+// Not RT code; one LinkClient per thread.
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "link/link_names.hpp"
+#include "link/segment.hpp"
+
+namespace nacelle::link {
+
+using TelemetryReader =
+    RingReader<BroadcastRing<TelemetrySample, kTelemetrySlots>, TelemetrySample>;
+using EventReader = RingReader<BroadcastRing<Event, kEventSlots>, Event>;
+
+/// CLOCK_MONOTONIC in ns, the clock of every heartbeat in the segment.
+std::int64_t monotonicNs();
+
+class LinkClient {
+ public:
+  /// Attaches to /nacelle-NAME and claims a free client slot (or one whose process is gone).
+  explicit LinkClient(const std::string& name, std::uint32_t expected_abi = kAbiVersion);
+  ~LinkClient();
+  LinkClient(const LinkClient&) = delete;
+  LinkClient& operator=(const LinkClient&) = delete;
+
+  /// Sends a command (its id is filled in) and returns the id; throws LinkError if the ring
+  /// is full (nacelle-rt not draining it).
+  std::uint64_t send(Command command);
+
+  /// The reply to command `id`, waiting up to `timeout`; heartbeats while it waits.
+  std::optional<Reply> waitReply(std::uint64_t id, std::chrono::milliseconds timeout);
+
+  /// Sends and waits; throws LinkError if no reply comes in time.
+  Reply request(const Command& command,
+                std::chrono::milliseconds timeout = std::chrono::milliseconds(1000));
+
+  /// Tells nacelle-rt this client is alive; call at least every 50 ms while it owns a motion.
+  void heartbeat();
+
+  /// The status block; throws LinkError if it cannot be read consistently.
+  Status status() const;
+
+  /// nacelle-rt's process exists and its loop has run within `stale`.
+  bool rtAlive(std::chrono::milliseconds stale = std::chrono::milliseconds(200)) const;
+
+  TelemetryReader telemetry(bool from_now = true) const {
+    return TelemetryReader(client_.segment().telemetry, from_now);
+  }
+  EventReader events(bool from_now = true) const {
+    return EventReader(client_.segment().events, from_now);
+  }
+
+  int slot() const { return slot_; }
+  const SegmentHeader& header() const { return client_.segment().header; }
+
+ private:
+  SegmentClient client_;
+  int slot_ = -1;
+  std::uint64_t next_id_ = 1;
+};
+
+}  // namespace nacelle::link

@@ -1,0 +1,180 @@
+#pragma once
+// The shared-memory segment between nacelle-rt and its clients (GUI, nacelle-ctl, tests).
+//
+// Plain fixed-size records and lock-free atomics only, so the segment means the same thing in
+// every process that maps it. Any change to a record changes kAbiVersion; a client checks
+// magic, ABI version and layout size before it touches anything else.
+
+#include <atomic>
+#include <cstdint>
+
+#include "link/broadcast_ring.hpp"
+#include "link/spsc_ring.hpp"
+
+namespace nacelle::link {
+
+inline constexpr std::uint64_t kMagic = 0x314c4c4543414e;  // "NACELL1"
+inline constexpr std::uint32_t kAbiVersion = 1;
+
+inline constexpr std::uint32_t kClientSlots = 8;
+inline constexpr std::uint32_t kCommandSlots = 32;      ///< per client
+inline constexpr std::uint32_t kReplySlots = 32;        ///< per client
+inline constexpr std::uint32_t kTelemetrySlots = 8192;  ///< 4 s at 2 kHz
+inline constexpr std::uint32_t kEventSlots = 256;
+inline constexpr std::uint32_t kTextSize = 120;
+
+enum class RobotKind : std::uint32_t { kArchi = 1, kDextar = 2 };
+
+enum class MachineState : std::uint32_t {
+  kDisabled = 0,  ///< drives off
+  kEnabled = 1,   ///< holding position
+  kMoving = 2,    ///< jog or trajectory
+  kStopping = 3,  ///< controlled stop in progress (abort, watchdog, e-stop)
+  kFault = 4,     ///< drives off, latched until reset
+};
+
+enum class MotionKind : std::uint32_t { kNone = 0, kHold, kJog, kTrajectory, kStop };
+
+enum class CommandType : std::uint32_t {
+  kEnable = 1,
+  kDisable,
+  kEstop,
+  kReset,
+  kJog,                ///< continuous: axis, velocity; dead-man, refresh before jog_timeout
+  kJogStep,            ///< incremental: axis, step, velocity
+  kMoveTo,             ///< pose, duration, profile
+  kRunPreset,          ///< preset
+  kAbort,              ///< controlled stop, then hold
+  kSetStrategy,        ///< strategy, blend_time
+  kSetPreload,         ///< preload
+  kSetGains,           ///< gains = natural frequency (Hz), damping ratio
+  kSetOverconstraint,  ///< eta (DexTAR)
+};
+
+/// Jog axes: Cartesian x, y, θ, then drives 1–4 (ARCHI) or motors 1–2 (DexTAR).
+inline constexpr std::int32_t kJogAxisCount = 7;
+
+enum class Preset : std::int32_t { kArchiPaper = 0, kArchiPaperReturn = 1 };
+
+struct Command {
+  std::uint64_t id = 0;  ///< unique per client, echoed in the reply
+  CommandType type{};
+  std::int32_t axis = 0;
+  std::int32_t profile = 0;   ///< trajectory::ProfileKind
+  std::int32_t strategy = 0;  ///< distribution::Strategy
+  std::int32_t preset = 0;
+  std::int32_t reserved = 0;
+  double pose[3] = {};
+  double velocity = 0.0;  ///< jog: m/s or rad/s
+  double step = 0.0;      ///< jog step: m or rad
+  double duration = 0.0;  ///< s
+  double blend_time = 0.0;
+  double preload = 0.0;
+  double gains[2] = {};
+  double eta[2] = {};
+};
+
+enum class ReplyStatus : std::uint32_t { kAccepted = 1, kRejected = 2 };
+
+enum class RejectReason : std::uint32_t {
+  kNone = 0,
+  kUnknownCommand,
+  kNotFinite,    ///< a field is NaN or infinite
+  kOutOfRange,   ///< a field is outside what the command allows
+  kBadState,     ///< the command makes no sense in the current state
+  kUnreachable,  ///< target outside the workspace or too near a singularity
+  kLimit,        ///< the motion would exceed a drive speed or force limit
+  kNotOwner,     ///< another client owns the current motion
+  kUnsupported,  ///< not for this robot
+};
+
+struct Reply {
+  std::uint64_t command_id = 0;
+  ReplyStatus status{};
+  RejectReason reason{};
+  char text[kTextSize] = {};
+};
+
+/// One control cycle, published every cycle.
+struct TelemetrySample {
+  std::uint64_t cycle = 0;  ///< the RT loop's cycle count, = sequence number
+  double time = 0.0;        ///< s since nacelle-rt started
+  std::uint32_t state = 0, motion = 0, strategy = 0, previous_strategy = 0;
+  double blend = 1.0;
+  double q[4] = {}, q_dot[4] = {};  ///< measured drive positions (m) and velocities (m/s)
+  double x_desired[3] = {}, x[3] = {}, error[3] = {};
+  double x_dot_desired[3] = {}, x_dot[3] = {}, x_ddot[3] = {};
+  double wrench[3] = {};
+  double applied[4] = {};             ///< force commands sent (N)
+  double strategy_forces[3][4] = {};  ///< by Strategy
+  double strategy_null[3][4] = {};    ///< null-space projection of each
+  double strategy_max_abs[3] = {}, strategy_norm2[3] = {}, strategy_lambda[3] = {};
+  double fk_residual = 0.0;  ///< m
+  double wake_latency_us = 0.0, compute_us = 0.0;
+  // DexTAR (zero for ARCHI).
+  double delta = 0.0, sigma = 0.0, torque[2] = {}, eta[2] = {};
+  std::int32_t assembly_mode = 0, reserved = 0;
+};
+
+enum class EventLevel : std::uint32_t { kInfo = 0, kWarning = 1, kError = 2 };
+
+struct Event {
+  std::uint64_t cycle = 0;
+  double time = 0.0;
+  EventLevel level{};
+  std::uint32_t code = 0;  ///< RejectReason, or 0
+  char text[kTextSize] = {};
+};
+
+/// Percentiles of a timing histogram (µs).
+struct TimingFigures {
+  double p50 = 0.0, p99 = 0.0, max = 0.0;
+};
+
+struct Status {
+  std::uint64_t cycle = 0;
+  double time = 0.0;
+  std::int64_t rt_heartbeat_ns = 0;  ///< CLOCK_MONOTONIC of the last cycle
+  MachineState state = MachineState::kDisabled;
+  MotionKind motion = MotionKind::kNone;
+  std::uint32_t strategy = 0;
+  std::int32_t motion_owner = -1;  ///< client slot that owns the motion, -1 none
+  double pose[3] = {};             ///< estimate
+  double preload = 0.0, natural_frequency = 0.0, damping_ratio = 0.0;
+  TimingFigures wake_latency, compute;
+  std::uint64_t overruns = 0;
+  std::uint64_t motions_completed = 0;   ///< moves that reached their end
+  std::uint64_t last_motion_id = 0;      ///< command id of the latest accepted motion
+  std::uint32_t last_motion_result = 0;  ///< 0 running, 1 done, 2 stopped, 3 faulted
+  char fault[kTextSize] = {};
+};
+
+/// A client's place in the segment: its own command and reply rings and its heartbeat.
+struct ClientSlot {
+  std::atomic<std::int32_t> pid{0};           ///< 0: free
+  std::atomic<std::uint32_t> generation{0};   ///< bumped at every claim
+  std::atomic<std::int64_t> heartbeat_ns{0};  ///< CLOCK_MONOTONIC, written by the client
+  SpscRing<Command, kCommandSlots> commands;
+  SpscRing<Reply, kReplySlots> replies;
+};
+
+struct SegmentHeader {
+  std::atomic<std::uint64_t> magic{0};  ///< written last: a half-made segment has none
+  std::uint32_t abi_version = 0;
+  std::uint32_t layout_size = 0;
+  RobotKind robot{};
+  std::uint32_t reserved = 0;
+  std::int64_t period_ns = 0;
+  std::int32_t rt_pid = 0;
+  std::uint32_t telemetry_slots = 0;
+};
+
+struct Segment {
+  SegmentHeader header;
+  SeqlockCell<Status> status;
+  ClientSlot clients[kClientSlots];
+  BroadcastRing<TelemetrySample, kTelemetrySlots> telemetry;
+  BroadcastRing<Event, kEventSlots> events;
+};
+
+}  // namespace nacelle::link

@@ -1,0 +1,61 @@
+#include "link/link_names.hpp"
+
+namespace nacelle::link {
+
+std::string_view stateName(MachineState state) {
+  switch (state) {
+    case MachineState::kDisabled:
+      return "disabled";
+    case MachineState::kEnabled:
+      return "enabled";
+    case MachineState::kMoving:
+      return "moving";
+    case MachineState::kStopping:
+      return "stopping";
+    case MachineState::kFault:
+      return "fault";
+  }
+  return "unknown";
+}
+
+std::string_view motionName(MotionKind motion) {
+  switch (motion) {
+    case MotionKind::kNone:
+      return "none";
+    case MotionKind::kHold:
+      return "hold";
+    case MotionKind::kJog:
+      return "jog";
+    case MotionKind::kTrajectory:
+      return "trajectory";
+    case MotionKind::kStop:
+      return "stop";
+  }
+  return "unknown";
+}
+
+std::string_view reasonName(RejectReason reason) {
+  switch (reason) {
+    case RejectReason::kNone:
+      return "none";
+    case RejectReason::kUnknownCommand:
+      return "unknown-command";
+    case RejectReason::kNotFinite:
+      return "not-finite";
+    case RejectReason::kOutOfRange:
+      return "out-of-range";
+    case RejectReason::kBadState:
+      return "bad-state";
+    case RejectReason::kUnreachable:
+      return "unreachable";
+    case RejectReason::kLimit:
+      return "limit";
+    case RejectReason::kNotOwner:
+      return "not-owner";
+    case RejectReason::kUnsupported:
+      return "unsupported";
+  }
+  return "unknown";
+}
+
+}  // namespace nacelle::link

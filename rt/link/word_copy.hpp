@@ -1,0 +1,34 @@
+#pragma once
+// Copies a plain record word by word with relaxed atomic accesses. A seqlock reader may copy
+// while the writer changes the record; doing it through atomic_ref keeps that race defined
+// (and ThreadSanitizer-clean), and the sequence check discards a torn copy.
+
+#include <atomic>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+
+namespace nacelle::link {
+
+template <class T>
+concept WordCopyable = std::is_trivially_copyable_v<T> && sizeof(T) % 8 == 0 && alignof(T) >= 8;
+
+template <WordCopyable T>
+void atomicStore(T& destination, const T& source) {
+  std::uint64_t words[sizeof(T) / 8];
+  std::memcpy(words, &source, sizeof(T));
+  auto* out = reinterpret_cast<std::uint64_t*>(&destination);
+  for (std::size_t i = 0; i < sizeof(T) / 8; ++i)
+    std::atomic_ref<std::uint64_t>(out[i]).store(words[i], std::memory_order_relaxed);
+}
+
+template <WordCopyable T>
+void atomicLoad(T& destination, const T& source) {
+  std::uint64_t words[sizeof(T) / 8];
+  auto* in = reinterpret_cast<std::uint64_t*>(const_cast<T*>(&source));
+  for (std::size_t i = 0; i < sizeof(T) / 8; ++i)
+    words[i] = std::atomic_ref<std::uint64_t>(in[i]).load(std::memory_order_relaxed);
+  std::memcpy(&destination, words, sizeof(T));
+}
+
+}  // namespace nacelle::link

@@ -1,0 +1,663 @@
+#include "machine/archi_machine.hpp"
+
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <numbers>
+
+#include "link/link_names.hpp"
+
+namespace nacelle::machine {
+namespace {
+
+using link::Command;
+using link::CommandType;
+using link::RejectReason;
+using link::Reply;
+
+constexpr std::uint32_t kMotionRunning = 0, kMotionDone = 1, kMotionStopped = 2, kMotionFaulted = 3;
+constexpr int kCommandsPerClientPerCycle = 4;
+/// Move samples checked per cycle: ~6 µs, so a 400 ms move is checked in 25 ms without the
+/// cycle overrunning.
+constexpr int kCheckSamplesPerCycle = 16;
+
+bool finite(const double* values, int count) {
+  for (int i = 0; i < count; ++i)
+    if (!std::isfinite(values[i])) return false;
+  return true;
+}
+
+template <class V>
+void copy(const V& from, double* to, int count) {
+  for (int i = 0; i < count; ++i) to[i] = from[i];
+}
+
+void formatText(char (&text)[link::kTextSize], const char* format, va_list args) {
+  std::vsnprintf(text, sizeof text, format, args);
+}
+
+}  // namespace
+
+ArchiMachine::ArchiMachine(const config::ArchiConfig& config, const MachineSettings& settings,
+                           link::Segment& segment, drives::DriveInterface& drives)
+    : config_(config),
+      settings_(settings),
+      segment_(segment),
+      drives_(drives),
+      period_(1.0 / config.control.rate),
+      workspace_(config.model),
+      dynamics_(config.model),
+      controller_(config.model, config.control),
+      check_two_arm_(config.control.preload),
+      checker_(dynamics_),
+      jog_(settings.jog_acceleration),
+      stop_(settings.stop_deceleration) {}
+
+void ArchiMachine::requestShutdown() {
+  shutdown_ = true;
+}
+
+// ---- the cycle --------------------------------------------------------------------------
+
+void ArchiMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
+  const drives::DriveReadout readout = drives_.read();
+  if (!initialised_) {
+    initialised_ = controller_.reset(readout.position);
+    hold_pose_ = controller_.estimate();
+    setpoint_ = {hold_pose_, archi::Pose::Zero(), archi::Pose::Zero()};
+    if (!initialised_) fault("no nacelle pose explains the drive positions at start");
+  }
+  if (shutdown_) {
+    shutdown_ = false;
+    if (drives_enabled_) startStop(true, "shutting down");
+  }
+
+  drainCommands(now_ns);
+  advanceCheck();
+  if (state_ == MachineState::kMoving && !ownerAlive(now_ns)) {
+    event(link::EventLevel::kWarning, 0, "watchdog: client %d silent for over %.0f ms, stopping",
+          owner_, 1e3 * settings_.watchdog_timeout);
+    startStop(false, "watchdog");
+  }
+
+  setpoint_ = nextSetpoint(now_ns);
+  const control::ControlOutput& out =
+      controller_.step(readout.position, readout.velocity, setpoint_);
+  if (!readout.ok) fault("the drives report a fault");
+  if (drives_enabled_) supervise(readout, out);
+
+  drives_.write(out.applied, drives_enabled_ && out.valid);
+  publish(now_ns, timing, readout, out);
+  ++cycle_;
+}
+
+// ---- commands ---------------------------------------------------------------------------
+
+void ArchiMachine::drainCommands(std::int64_t now_ns) {
+  for (int client = 0; client < static_cast<int>(link::kClientSlots); ++client) {
+    link::ClientSlot& slot = segment_.clients[client];
+    const std::uint32_t generation = slot.generation.load(std::memory_order_acquire);
+    Command command;
+    for (int n = 0; n < kCommandsPerClientPerCycle && slot.commands.pop(command); ++n) {
+      // A command of a previous owner of this slot: that client is gone, drop it unanswered.
+      if ((command.id >> 32) != generation) continue;
+      reply_ = Reply{};
+      reply_.command_id = command.id;
+      reply_.status = link::ReplyStatus::kAccepted;
+      reply_deferred_ = false;
+      execute(client, command, now_ns, reply_);
+      if (reply_deferred_) continue;  // a move: answered when its check ends
+      if (reply_.status == link::ReplyStatus::kRejected)
+        event(link::EventLevel::kWarning, static_cast<std::uint32_t>(reply_.reason),
+              "client %d: command %u rejected: %s", client, static_cast<unsigned>(command.type),
+              reply_.text);
+      slot.replies.push(reply_);  // a client that does not read its replies loses them
+    }
+  }
+}
+
+void ArchiMachine::reject(Reply& reply, RejectReason reason, const char* format, ...) {
+  reply.status = link::ReplyStatus::kRejected;
+  reply.reason = reason;
+  va_list args;
+  va_start(args, format);
+  formatText(reply.text, format, args);
+  va_end(args);
+}
+
+void ArchiMachine::beginCheck(int client, std::uint64_t id,
+                              const std::array<trajectory::CartesianMove, 2>& plan, int count) {
+  pending_moves_ = plan;
+  pending_count_ = count;
+  pending_index_ = 0;
+  pending_client_ = client;
+  pending_generation_ = segment_.clients[client].generation.load(std::memory_order_acquire);
+  pending_id_ = id;
+  pending_from_ = hold_pose_;
+  const distribution::ForceDistribution* strategies[] = {&check_two_arm_, &check_min2_,
+                                                         &check_min_inf_};
+  checker_.start(pending_moves_[0], *strategies[static_cast<int>(controller_.selected())]);
+  reply_deferred_ = true;
+}
+
+void ArchiMachine::advanceCheck() {
+  if (pending_client_ < 0) return;
+  if (!checker_.advance(kCheckSamplesPerCycle)) return;
+  Reply reply{};
+  reply.command_id = pending_id_;
+  reply.status = link::ReplyStatus::kAccepted;
+  const trajectory::MoveVerdict& verdict = checker_.verdict();
+  if (!verdict.ok()) {
+    char text[link::kTextSize];
+    trajectory::describe(verdict, text, sizeof text);
+    reject(reply,
+           verdict.fault == trajectory::MoveFault::kPose         ? RejectReason::kUnreachable
+           : verdict.fault == trajectory::MoveFault::kBadRequest ? RejectReason::kOutOfRange
+                                                                 : RejectReason::kLimit,
+           "%s", text);
+  } else if (++pending_index_ < pending_count_) {
+    const distribution::ForceDistribution* strategies[] = {&check_two_arm_, &check_min2_,
+                                                           &check_min_inf_};
+    checker_.start(pending_moves_[static_cast<std::size_t>(pending_index_)],
+                   *strategies[static_cast<int>(controller_.selected())]);
+    return;
+  } else if (state_ != MachineState::kEnabled || hold_pose_ != pending_from_) {
+    reject(reply, RejectReason::kBadState, "the machine changed while the move was checked (%s)",
+           link::stateName(state_).data());
+  } else {
+    move_count_ = 0;
+    for (int i = 0; i < pending_count_; ++i)
+      acceptMove(pending_client_, pending_moves_[static_cast<std::size_t>(i)], pending_id_);
+  }
+  answerPending(reply);
+}
+
+void ArchiMachine::answerPending(Reply& reply) {
+  const int client = pending_client_;
+  pending_client_ = -1;
+  if (reply.status == link::ReplyStatus::kRejected)
+    event(link::EventLevel::kWarning, static_cast<std::uint32_t>(reply.reason),
+          "client %d: move rejected: %s", client, reply.text);
+  // The client may have gone while its move was checked; its successor must not get the reply.
+  if (segment_.clients[client].generation.load(std::memory_order_acquire) == pending_generation_)
+    segment_.clients[client].replies.push(reply);
+}
+
+void ArchiMachine::cancelPending(const char* why) {
+  if (pending_client_ < 0) return;
+  Reply reply{};
+  reply.command_id = pending_id_;
+  reject(reply, RejectReason::kBadState, "move cancelled before it started: %s", why);
+  answerPending(reply);
+}
+
+void ArchiMachine::acceptMove(int client, const trajectory::CartesianMove& move, std::uint64_t id) {
+  moves_[static_cast<std::size_t>(move_count_)] = move;
+  ++move_count_;
+  if (move_count_ == 1) {
+    move_index_ = 0;
+    move_time_ = 0.0;
+  }
+  owner_ = client;
+  owner_generation_ = segment_.clients[client].generation.load(std::memory_order_acquire);
+  motion_id_ = id;
+  motion_result_ = kMotionRunning;
+  motion_ = MotionKind::kTrajectory;
+  enterState(MachineState::kMoving);
+}
+
+void ArchiMachine::execute(int client, const Command& c, std::int64_t now_ns, Reply& reply) {
+  const bool moving = state_ == MachineState::kMoving || state_ == MachineState::kStopping;
+  switch (c.type) {
+    case CommandType::kEnable:
+      if (state_ == MachineState::kFault)
+        return reject(reply, RejectReason::kBadState, "in fault (%s): reset first", fault_text_);
+      if (state_ != MachineState::kDisabled) return;  // already enabled: nothing to do
+      {
+        const archi::PoseVerdict v = workspace_.check(controller_.estimate());
+        if (!v.ok())
+          return reject(reply, RejectReason::kUnreachable, "cannot enable here: %s",
+                        archi::describe(v).c_str());
+      }
+      hold(controller_.estimate());
+      drives_enabled_ = true;
+      enterState(MachineState::kEnabled);
+      return;
+
+    case CommandType::kDisable:
+      if (state_ == MachineState::kEnabled) {
+        drives_enabled_ = false;
+        motion_ = MotionKind::kNone;
+        enterState(MachineState::kDisabled);
+      } else if (moving) {
+        startStop(true, "disable requested while moving");
+      }
+      return;
+
+    case CommandType::kEstop:
+      event(link::EventLevel::kWarning, 0, "e-stop from client %d", client);
+      if (drives_enabled_) startStop(true, "e-stop");
+      return;
+
+    case CommandType::kReset:
+      if (state_ == MachineState::kFault) {
+        fault_text_[0] = '\0';
+        saturated_cycles_ = 0;
+        initialised_ = false;  // re-estimate from scratch
+        enterState(MachineState::kDisabled);
+      }
+      return;
+
+    case CommandType::kAbort:
+      if (state_ == MachineState::kMoving) startStop(false, "abort");
+      return;
+
+    case CommandType::kJog: {
+      if (c.axis < 0 || c.axis >= 3 + archi::kDriveCount)
+        return reject(reply, RejectReason::kOutOfRange,
+                      "jog axis %d: expected 0-2 (x, y, θ) or 3-6 (drives 1-4)", c.axis);
+      if (!std::isfinite(c.velocity))
+        return reject(reply, RejectReason::kNotFinite, "jog velocity is not finite");
+      const double limit =
+          c.axis < 3 ? settings_.jog_max_speed[c.axis] : settings_.drive_jog_max_speed;
+      if (std::abs(c.velocity) > limit)
+        return reject(reply, RejectReason::kOutOfRange,
+                      "jog velocity %.3f beyond the jog limit %.3f", c.velocity, limit);
+      const bool refresh = state_ == MachineState::kMoving && motion_ == MotionKind::kJog;
+      if (refresh && client != owner_)
+        return reject(reply, RejectReason::kNotOwner, "client %d is jogging", owner_);
+      if (!refresh && state_ != MachineState::kEnabled)
+        return reject(reply, RejectReason::kBadState, "cannot jog while %s",
+                      link::stateName(state_).data());
+      if (!refresh) {
+        jog_.start(hold_pose_);
+        owner_ = client;
+        owner_generation_ = segment_.clients[client].generation.load(std::memory_order_acquire);
+        motion_id_ = c.id;
+        motion_result_ = kMotionRunning;
+        motion_ = MotionKind::kJog;
+        enterState(MachineState::kMoving);
+      }
+      jog_axis_ = c.axis;
+      jog_velocity_ = c.velocity;
+      jog_deadline_ns_ = now_ns + static_cast<std::int64_t>(settings_.jog_timeout * 1e9);
+      return;
+    }
+
+    case CommandType::kJogStep:
+    case CommandType::kMoveTo:
+    case CommandType::kRunPreset: {
+      if (state_ != MachineState::kEnabled)
+        return reject(reply, RejectReason::kBadState, "cannot start a move while %s",
+                      link::stateName(state_).data());
+      if (pending_client_ >= 0)
+        return reject(reply, RejectReason::kBadState, "another move (client %d) is being checked",
+                      pending_client_);
+      const double turn = 2.0 * std::numbers::pi;
+      if (c.type == CommandType::kJogStep) {
+        if (c.axis < 0 || c.axis >= 3)
+          return reject(reply, RejectReason::kOutOfRange,
+                        "jog step axis %d: expected 0-2 (x, y, θ)", c.axis);
+        if (!std::isfinite(c.step) || !std::isfinite(c.velocity))
+          return reject(reply, RejectReason::kNotFinite, "jog step or velocity is not finite");
+        const double speed = std::abs(c.velocity);
+        if (!(speed > 0.0) || speed > settings_.jog_max_speed[c.axis] ||
+            std::abs(c.step) > 0.2 * turn)
+          return reject(reply, RejectReason::kOutOfRange,
+                        "jog step %.4f at %.3f: speed must be in (0, %.3f], step within 1.26",
+                        c.step, c.velocity, settings_.jog_max_speed[c.axis]);
+        archi::Pose goal = hold_pose_;
+        goal[c.axis] += c.step;
+        // A quintic peaks at 1.875 times its mean speed.
+        const double duration = std::max(0.05, 1.875 * std::abs(c.step) / speed);
+        return beginCheck(
+            client, c.id,
+            {trajectory::CartesianMove(
+                 hold_pose_, goal,
+                 trajectory::MotionProfile(trajectory::ProfileKind::kQuintic, duration)),
+             trajectory::CartesianMove()},
+            1);
+      }
+      if (c.type == CommandType::kMoveTo) {
+        if (!finite(c.pose, 3) || !std::isfinite(c.duration))
+          return reject(reply, RejectReason::kNotFinite, "move pose or duration is not finite");
+        if (!(c.duration > 0.0) || c.duration > settings_.max_move_duration)
+          return reject(reply, RejectReason::kOutOfRange,
+                        "move duration %.3f s: expected (0, %.0f]", c.duration,
+                        settings_.max_move_duration);
+        if (c.profile < 0 || c.profile > 2)
+          return reject(reply, RejectReason::kOutOfRange,
+                        "profile %d: expected 0 (sine-ramp), 1 (cycloidal), 2 (quintic)",
+                        c.profile);
+        return beginCheck(client, c.id,
+                          {trajectory::CartesianMove(
+                               hold_pose_, archi::Pose(c.pose[0], c.pose[1], c.pose[2]),
+                               trajectory::MotionProfile(
+                                   static_cast<trajectory::ProfileKind>(c.profile), c.duration)),
+                           trajectory::CartesianMove()},
+                          1);
+      }
+      // Presets: the paper's 400 ms move and its return, each after a slow approach to its
+      // start if the nacelle is not there already.
+      if (c.preset != static_cast<int>(link::Preset::kArchiPaper) &&
+          c.preset != static_cast<int>(link::Preset::kArchiPaperReturn))
+        return reject(reply, RejectReason::kOutOfRange,
+                      "preset %d: expected 0 (archi-paper) or 1 (archi-paper-return)", c.preset);
+      const archi::Pose paper_start(0.95, -0.5, std::numbers::pi / 2), paper_end(1.35, -0.65, 0.0);
+      const bool forward = c.preset == static_cast<int>(link::Preset::kArchiPaper);
+      const archi::Pose from = forward ? paper_start : paper_end,
+                        to = forward ? paper_end : paper_start;
+      const trajectory::CartesianMove main_move(
+          from, to, trajectory::MotionProfile(trajectory::ProfileKind::kSineRamp, 0.4));
+      const archi::Pose gap = from - hold_pose_;
+      std::array<trajectory::CartesianMove, 2> plan;
+      int count = 0;
+      if (gap.head<2>().norm() > 1e-4 || std::abs(gap.z()) > 1e-3) {
+        const double duration =
+            std::max({0.2, 1.875 * gap.head<2>().norm() / settings_.approach_speed,
+                      1.875 * std::abs(gap.z()) / settings_.approach_rotation_speed});
+        plan[static_cast<std::size_t>(count++)] = trajectory::CartesianMove(
+            hold_pose_, from,
+            trajectory::MotionProfile(trajectory::ProfileKind::kQuintic, duration));
+      }
+      plan[static_cast<std::size_t>(count++)] = main_move;
+      return beginCheck(client, c.id, plan, count);
+    }
+
+    case CommandType::kSetStrategy:
+      if (c.strategy < 0 || c.strategy >= distribution::kStrategyCount)
+        return reject(reply, RejectReason::kOutOfRange,
+                      "strategy %d: expected 0 (two-arm), 1 (min-2), 2 (min-inf)", c.strategy);
+      if (!std::isfinite(c.blend_time))
+        return reject(reply, RejectReason::kNotFinite, "blend time is not finite");
+      if (c.blend_time < 0.0 || c.blend_time > settings_.max_blend_time)
+        return reject(reply, RejectReason::kOutOfRange, "blend time %.3f s: expected [0, %.1f]",
+                      c.blend_time, settings_.max_blend_time);
+      controller_.selectStrategy(static_cast<distribution::Strategy>(c.strategy), c.blend_time);
+      event(link::EventLevel::kInfo, 0, "strategy %s (blend %.0f ms)",
+            distribution::strategyName(static_cast<distribution::Strategy>(c.strategy)).data(),
+            1e3 * c.blend_time);
+      return;
+
+    case CommandType::kSetPreload:
+      if (!std::isfinite(c.preload))
+        return reject(reply, RejectReason::kNotFinite, "preload is not finite");
+      if (std::abs(c.preload) > settings_.max_preload)
+        return reject(reply, RejectReason::kOutOfRange, "preload %.1f N beyond ±%.0f N", c.preload,
+                      settings_.max_preload);
+      controller_.setPreload(c.preload);
+      check_two_arm_.setPreload(c.preload);
+      config_.control.preload = c.preload;
+      return;
+
+    case CommandType::kSetGains:
+      if (!finite(c.gains, 2))
+        return reject(reply, RejectReason::kNotFinite, "gains are not finite");
+      if (!(c.gains[0] > 0.0) || c.gains[0] * 10.0 > config_.control.rate || !(c.gains[1] >= 0.1) ||
+          c.gains[1] > 5.0)
+        return reject(reply, RejectReason::kOutOfRange,
+                      "gains %.2f Hz, ζ %.2f: expected (0, %.0f] Hz and ζ in [0.1, 5]", c.gains[0],
+                      c.gains[1], config_.control.rate / 10.0);
+      controller_.setGains(c.gains[0], c.gains[1]);
+      config_.control.natural_frequency = c.gains[0];
+      config_.control.damping_ratio = c.gains[1];
+      return;
+
+    case CommandType::kSetOverconstraint:
+      return reject(reply, RejectReason::kUnsupported,
+                    "ARCHI has no overconstraint setting (DexTAR only)");
+  }
+  reject(reply, RejectReason::kUnknownCommand, "unknown command type %u",
+         static_cast<unsigned>(c.type));
+}
+
+// ---- motion -----------------------------------------------------------------------------
+
+bool ArchiMachine::ownerAlive(std::int64_t now_ns) const {
+  if (owner_ < 0) return true;
+  const link::ClientSlot& slot = segment_.clients[owner_];
+  if (slot.generation.load(std::memory_order_acquire) != owner_generation_) return false;
+  if (slot.pid.load(std::memory_order_acquire) == 0) return false;
+  return now_ns - slot.heartbeat_ns.load(std::memory_order_acquire) <
+         static_cast<std::int64_t>(settings_.watchdog_timeout * 1e9);
+}
+
+void ArchiMachine::hold(const archi::Pose& pose) {
+  hold_pose_ = pose;
+  setpoint_ = {pose, archi::Pose::Zero(), archi::Pose::Zero()};
+  motion_ = MotionKind::kHold;
+  move_count_ = 0;
+}
+
+void ArchiMachine::finishMotion(std::uint32_t result) {
+  if (motion_result_ == kMotionRunning) motion_result_ = result;
+  if (result == kMotionDone) ++motions_completed_;
+  owner_ = -1;
+}
+
+void ArchiMachine::startStop(bool disable_after, const char* why) {
+  if (state_ == MachineState::kStopping) {
+    disable_after_stop_ = disable_after_stop_ || disable_after;
+    return;
+  }
+  stop_.start(setpoint_);
+  disable_after_stop_ = disable_after;
+  motion_ = MotionKind::kStop;
+  if (motion_result_ == kMotionRunning && owner_ >= 0) finishMotion(kMotionStopped);
+  owner_ = -1;
+  event(link::EventLevel::kInfo, 0, "controlled stop (%s) over %.0f ms", why,
+        1e3 * stop_.duration());
+  enterState(MachineState::kStopping);
+}
+
+trajectory::CartesianSetpoint ArchiMachine::nextSetpoint(std::int64_t now_ns) {
+  switch (motion_) {
+    case MotionKind::kNone:
+      // Drives off: follow the robot so that enabling starts from where it is.
+      return {controller_.estimate(), archi::Pose::Zero(), archi::Pose::Zero()};
+    case MotionKind::kHold:
+      return {hold_pose_, archi::Pose::Zero(), archi::Pose::Zero()};
+    case MotionKind::kTrajectory: {
+      move_time_ += period_;
+      const trajectory::CartesianMove& move = moves_[static_cast<std::size_t>(move_index_)];
+      if (move_time_ < move.duration()) return move.at(move_time_);
+      if (move_index_ + 1 < move_count_) {
+        ++move_index_;
+        move_time_ = 0.0;
+        return moves_[static_cast<std::size_t>(move_index_)].at(0.0);
+      }
+      finishMotion(kMotionDone);
+      hold(move.to());
+      enterState(MachineState::kEnabled);
+      return setpoint_;
+    }
+    case MotionKind::kJog: {
+      if (now_ns > jog_deadline_ns_) jog_velocity_ = 0.0;  // dead-man: not refreshed
+      archi::Pose target = archi::Pose::Zero();
+      if (jog_axis_ < 3) {
+        target[jog_axis_] = jog_velocity_;
+      } else {
+        // One drive alone cannot move an over-actuated robot: move the nacelle the least
+        // that moves drive i at the asked speed; the others follow.
+        const archi::DriveJacobian jm = dynamics_.kinematics().jacobian(setpoint_.pose);
+        archi::DriveVector drive = archi::DriveVector::Zero();
+        drive[jog_axis_ - 3] = jog_velocity_;
+        target = archi::ArchiKinematics::nacelleVelocity(jm, drive);
+      }
+      jog_.setTargetVelocity(target);
+      const trajectory::CartesianSetpoint& next = jog_.step(period_);
+      // Refuse to go where the robot could not stop in time: look at the stopping point.
+      archi::Pose stopping = next.pose;
+      for (int axis = 0; axis < 3; ++axis)
+        stopping[axis] += next.velocity[axis] * std::abs(next.velocity[axis]) /
+                          (2.0 * settings_.jog_acceleration[axis]);
+      const archi::PoseVerdict v = workspace_.check(stopping);
+      if (!v.ok()) {
+        event(link::EventLevel::kWarning, static_cast<std::uint32_t>(RejectReason::kUnreachable),
+              "jog stopped at a limit: %s", archi::describe(v).c_str());
+        setpoint_ = next;
+        startStop(false, "jog limit");
+        return stop_.step(period_);
+      }
+      if (jog_velocity_ == 0.0 && jog_.atRest()) {
+        finishMotion(kMotionDone);
+        hold(next.pose);
+        enterState(MachineState::kEnabled);
+        return setpoint_;
+      }
+      return next;
+    }
+    case MotionKind::kStop: {
+      const trajectory::CartesianSetpoint& next = stop_.step(period_);
+      if (stop_.stopped()) {
+        hold(next.pose);
+        if (disable_after_stop_) {
+          drives_enabled_ = false;
+          motion_ = MotionKind::kNone;
+          enterState(MachineState::kDisabled);
+        } else {
+          enterState(MachineState::kEnabled);
+        }
+        return setpoint_;
+      }
+      return next;
+    }
+  }
+  return setpoint_;
+}
+
+void ArchiMachine::enterState(MachineState next) {
+  if (next == state_) return;
+  if (next != MachineState::kMoving) cancelPending(link::stateName(next).data());
+  event(link::EventLevel::kInfo, 0, "state %s -> %s", link::stateName(state_).data(),
+        link::stateName(next).data());
+  state_ = next;
+}
+
+void ArchiMachine::fault(const char* format, ...) {
+  if (state_ == MachineState::kFault) return;  // keep the first reason
+  va_list args;
+  va_start(args, format);
+  formatText(fault_text_, format, args);
+  va_end(args);
+  drives_enabled_ = false;
+  if (owner_ >= 0 || motion_result_ == kMotionRunning) finishMotion(kMotionFaulted);
+  motion_ = MotionKind::kNone;
+  move_count_ = 0;
+  event(link::EventLevel::kError, 0, "fault: %s", fault_text_);
+  enterState(MachineState::kFault);
+}
+
+// ---- safety -----------------------------------------------------------------------------
+
+void ArchiMachine::supervise(const drives::DriveReadout& readout,
+                             const control::ControlOutput& out) {
+  if (!readout.position.allFinite() || !readout.velocity.allFinite())
+    return fault("non-finite drive feedback");
+  if (!out.valid || !out.applied.allFinite() || !out.estimate.pose.allFinite())
+    return fault("controller output not finite (no pose explains the drive positions)");
+  const archi::ArchiModel& m = config_.model;
+  bool saturated = false;
+  for (int i = 0; i < archi::kDriveCount; ++i) {
+    const archi::DriveLimits& d = m.drives[static_cast<std::size_t>(i)];
+    if (readout.position[i] < d.stroke_min + settings_.stroke_margin ||
+        readout.position[i] > d.stroke_max - settings_.stroke_margin)
+      return fault("drive %d at %.4f m beyond its soft stroke [%.4f, %.4f] m", i + 1,
+                   readout.position[i], d.stroke_min + settings_.stroke_margin,
+                   d.stroke_max - settings_.stroke_margin);
+    if (std::abs(readout.velocity[i]) > settings_.speed_trip_factor * d.max_speed)
+      return fault("drive %d at %.3f m/s beyond its speed limit %.3f m/s", i + 1,
+                   readout.velocity[i], d.max_speed);
+    if (std::abs(out.applied[i]) > d.max_force) saturated = true;
+  }
+  saturated_cycles_ = saturated ? saturated_cycles_ + 1 : 0;
+  if (saturated_cycles_ * period_ > settings_.saturation_trip_time)
+    return fault("drive forces saturated for over %.0f ms", 1e3 * settings_.saturation_trip_time);
+  const archi::PoseVerdict v = workspace_.check(out.estimate.pose);
+  if (!v.ok()) return fault("nacelle left the workspace: %s", archi::describe(v).c_str());
+  const double xy_error = out.error.head<2>().norm();
+  if (xy_error > settings_.following_error_trip)
+    return fault("following error %.2f mm beyond %.2f mm", 1e3 * xy_error,
+                 1e3 * settings_.following_error_trip);
+  if (std::abs(out.error.z()) > settings_.following_error_trip_theta)
+    return fault("following error %.2f deg beyond %.2f deg",
+                 out.error.z() * 180.0 / std::numbers::pi,
+                 settings_.following_error_trip_theta * 180.0 / std::numbers::pi);
+}
+
+// ---- records ----------------------------------------------------------------------------
+
+void ArchiMachine::event(link::EventLevel level, std::uint32_t code, const char* format, ...) {
+  event_.cycle = cycle_;
+  event_.time = time();
+  event_.level = level;
+  event_.code = code;
+  va_list args;
+  va_start(args, format);
+  formatText(event_.text, format, args);
+  va_end(args);
+  segment_.events.publish(event_);
+}
+
+void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
+                           const drives::DriveReadout& readout, const control::ControlOutput& out) {
+  // ẍ from the estimated velocity, through a 100 Hz first-order filter (differentiating the
+  // quantised measurement raw would show mostly noise).
+  const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * 100.0 * period_);
+  acceleration_estimate_ +=
+      alpha * ((out.velocity - previous_velocity_) / period_ - acceleration_estimate_);
+  previous_velocity_ = out.velocity;
+
+  link::TelemetrySample& s = sample_;
+  s.cycle = cycle_;
+  s.time = time();
+  s.state = static_cast<std::uint32_t>(state_);
+  s.motion = static_cast<std::uint32_t>(motion_);
+  s.strategy = static_cast<std::uint32_t>(controller_.selected());
+  s.blend = out.blend;
+  copy(readout.position, s.q, 4);
+  copy(readout.velocity, s.q_dot, 4);
+  copy(setpoint_.pose, s.x_desired, 3);
+  copy(setpoint_.velocity, s.x_dot_desired, 3);
+  copy(out.estimate.pose, s.x, 3);
+  copy(out.error, s.error, 3);
+  copy(out.velocity, s.x_dot, 3);
+  copy(acceleration_estimate_, s.x_ddot, 3);
+  copy(out.wrench, s.wrench, 3);
+  copy(drives_enabled_ ? out.applied : archi::DriveVector::Zero(), s.applied, 4);
+  for (int k = 0; k < distribution::kStrategyCount; ++k) {
+    const distribution::DistributionResult& r = out.strategies[static_cast<std::size_t>(k)];
+    copy(r.forces, s.strategy_forces[k], 4);
+    copy(r.null_projection, s.strategy_null[k], 4);
+    s.strategy_max_abs[k] = r.max_abs;
+    s.strategy_norm2[k] = r.norm2;
+    s.strategy_lambda[k] = r.lambda;
+  }
+  s.fk_residual = out.estimate.residual;
+  s.wake_latency_us = timing.wake_latency_us;
+  s.compute_us = timing.compute_us;
+  segment_.telemetry.publish(s);
+
+  link::Status& st = status_;
+  st.cycle = cycle_;
+  st.time = time();
+  st.rt_heartbeat_ns = now_ns;
+  st.state = state_;
+  st.motion = motion_;
+  st.strategy = static_cast<std::uint32_t>(controller_.selected());
+  st.motion_owner = owner_;
+  copy(out.estimate.pose, st.pose, 3);
+  st.preload = config_.control.preload;
+  st.natural_frequency = config_.control.natural_frequency;
+  st.damping_ratio = config_.control.damping_ratio;
+  st.wake_latency = timing.wake_latency;
+  st.compute = timing.compute;
+  st.overruns = timing.overruns;
+  st.motions_completed = motions_completed_;
+  st.last_motion_id = motion_id_;
+  st.last_motion_result = motion_result_;
+  std::snprintf(st.fault, sizeof st.fault, "%s", fault_text_);
+  segment_.status.write(st);
+}
+
+}  // namespace nacelle::machine

@@ -1,0 +1,28 @@
+#pragma once
+// Limits and timeouts of nacelle-rt's state machine and safety supervisor.
+
+#include "robots/archi/archi_types.hpp"
+
+namespace nacelle::machine {
+
+struct MachineSettings {
+  double watchdog_timeout = 0.25;  ///< s of silence from the motion's owner before a stop
+  double jog_timeout = 0.2;        ///< s a jog command stays valid (dead-man)
+  archi::Pose jog_acceleration{2.0, 2.0, 10.0};  ///< m/s², m/s², rad/s²
+  archi::Pose jog_max_speed{0.5, 0.5, 3.0};      ///< m/s, m/s, rad/s
+  double drive_jog_max_speed = 0.5;              ///< m/s
+  /// Controlled stops (abort, watchdog, e-stop) decelerate at this, per axis.
+  archi::Pose stop_deceleration{20.0, 20.0, 80.0};
+  double following_error_trip = 5e-3;         ///< m
+  double following_error_trip_theta = 0.035;  ///< rad (2°)
+  double stroke_margin = 2e-3;                ///< m inside each stroke end
+  double speed_trip_factor = 1.05;            ///< × each drive's speed limit
+  double saturation_trip_time = 0.05;         ///< s at the force limit before a fault
+  double max_preload = 300.0;                 ///< N
+  double max_blend_time = 2.0;                ///< s
+  double max_move_duration = 600.0;           ///< s
+  double approach_speed = 0.2;                ///< m/s for the approach of a preset
+  double approach_rotation_speed = 1.0;       ///< rad/s
+};
+
+}  // namespace nacelle::machine
