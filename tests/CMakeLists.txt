@@ -28,12 +28,17 @@ nacelle_unit_test(two_arm_like_test unit/two_arm_like_test.cpp)
 nacelle_unit_test(min_euclidean_norm_test unit/min_euclidean_norm_test.cpp)
 nacelle_unit_test(min_infinity_norm_test unit/min_infinity_norm_test.cpp)
 nacelle_unit_test(no_allocation_test unit/no_allocation_test.cpp)
+target_link_libraries(no_allocation_test PRIVATE nacelle::rt)
 nacelle_unit_test(archi_config_test unit/archi_config_test.cpp)
 nacelle_unit_test(archi_dynamics_test unit/archi_dynamics_test.cpp)
 nacelle_unit_test(archi_plant_test unit/archi_plant_test.cpp)
 nacelle_unit_test(motion_profile_test unit/motion_profile_test.cpp)
 nacelle_unit_test(move_check_test unit/move_check_test.cpp)
 nacelle_unit_test(archi_controller_test unit/archi_controller_test.cpp)
+
+# nacelle-rt's machine on virtual time.
+nacelle_unit_test(archi_machine_test rt/archi_machine_test.cpp)
+target_link_libraries(archi_machine_test PRIVATE nacelle::rt)
 
 # The command line, run as a user runs it.
 nacelle_unit_test(nacelle_sim_cli_test cli/nacelle_sim_cli_test.cpp)

@@ -7,6 +7,12 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+
+#include <linux/seccomp.h>
+#include <sys/prctl.h>
+#include <sys/syscall.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <cstdlib>
 #include <numbers>
 #include <vector>
@@ -20,6 +26,7 @@
 #include "plant/archi_plant.hpp"
 #include "robots/archi/archi_forward_kinematics.hpp"
 #include "robots/archi/archi_workspace.hpp"
+#include "rt/machine_rig.hpp"
 #include "support/test_robot.hpp"
 #include "trajectory/cartesian_move.hpp"
 
@@ -163,6 +170,60 @@ TEST(NoAllocation, ControllerAndPlantCycles) {
   EXPECT_EQ(allocations, 0);
   EXPECT_GT(checksum, 0.0);
   EXPECT_TRUE(plant.healthy());
+}
+
+TEST(NoAllocation, RtMachineCyclesWithCommands) {
+  // nacelle-rt's cycle: commands of every kind (accepted, rejected, a move checked over many
+  // cycles, a jog, an e-stop), events and telemetry, the simulated drives.
+  testing::MachineRig rig;
+  rig.run(5);
+  long allocations = 0;
+  {
+    AllocationGuard guard;
+    rig.request(testing::command(link::CommandType::kEnable));
+    rig.request(testing::moveTo(1.1, -0.55, 1.0, 0.5));  // checked, accepted
+    rig.request(testing::moveTo(1.1, -0.95, 1.0, 0.5));  // rejected: busy
+    rig.run(1200);
+    rig.request(testing::moveTo(1.1, -0.95, 1.0, 0.5));  // rejected: unreachable
+    link::Command strategy = testing::command(link::CommandType::kSetStrategy);
+    strategy.strategy = 2;
+    rig.request(strategy);
+    link::Command jog = testing::command(link::CommandType::kJog);
+    jog.velocity = 0.1;
+    rig.request(jog);
+    rig.run(100);
+    rig.request(testing::command(link::CommandType::kEstop));
+    rig.run(400);
+    allocations = guard.allocations();
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_EQ(rig.machine_.state(), link::MachineState::kDisabled);
+  EXPECT_GT(rig.segment_->events.published(), 5u);
+}
+
+TEST(NoSystemCall, RtMachineCyclesUnderStrictSeccomp) {
+  // In a child process under seccomp strict mode any system call but read, write and exit
+  // kills the process: the cycles below must finish without one (allocations, locks that
+  // sleep, IO and clock reads that leave the vDSO would all be caught).
+  testing::MachineRig rig;
+  rig.run(5);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    if (::prctl(PR_SET_SECCOMP, SECCOMP_MODE_STRICT) != 0) ::syscall(SYS_exit, 3);
+    rig.request(testing::command(link::CommandType::kEnable));
+    rig.request(testing::moveTo(1.1, -0.55, 1.0, 0.5));
+    rig.run(1200);
+    rig.request(testing::moveTo(1.1, -0.95, 1.0, 0.5));
+    rig.request(testing::command(link::CommandType::kEstop));
+    rig.run(400);
+    ::syscall(SYS_exit, rig.machine_.state() == link::MachineState::kDisabled ? 0 : 4);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_FALSE(WIFSIGNALED(status))
+      << "killed by signal " << WTERMSIG(status) << ": the cycle made a forbidden system call";
+  EXPECT_EQ(WEXITSTATUS(status), 0);
 }
 
 }  // namespace

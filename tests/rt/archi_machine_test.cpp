@@ -1,0 +1,223 @@
+// nacelle-rt's state machine, commands, watchdog, dead-man and supervisor, on virtual time.
+#include <gtest/gtest.h>
+
+#include "link/link_names.hpp"
+#include "rt/machine_rig.hpp"
+
+namespace nacelle::machine {
+namespace {
+
+using link::CommandType;
+using link::MachineState;
+using link::RejectReason;
+using link::ReplyStatus;
+using testing::command;
+using testing::MachineRig;
+using testing::moveTo;
+
+TEST(ArchiMachine, StartsDisabledAndEnablesToHoldWhereItIs) {
+  MachineRig rig;
+  rig.run(10);
+  EXPECT_EQ(rig.machine_.state(), MachineState::kDisabled);
+  EXPECT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
+  rig.run(200);
+  EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled);
+  const link::Status s = rig.status();
+  EXPECT_NEAR(s.pose[0], 0.95, 1e-4);
+  EXPECT_NEAR(s.pose[2], std::numbers::pi / 2, 1e-3);
+}
+
+TEST(ArchiMachine, MoveIsCheckedThenRunsToItsGoal) {
+  MachineRig rig;
+  rig.request(command(CommandType::kEnable));
+  const std::uint64_t id = rig.send(moveTo(1.1, -0.55, 1.0, 0.5));
+  const auto r = rig.reply(id);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, ReplyStatus::kAccepted) << r->text;
+  EXPECT_EQ(rig.machine_.state(), MachineState::kMoving);
+  ASSERT_TRUE(rig.runUntil(MachineState::kEnabled, 2000));
+  const link::Status s = rig.status();
+  EXPECT_EQ(s.last_motion_id, id);
+  EXPECT_EQ(s.last_motion_result, 1u);  // done
+  EXPECT_NEAR(s.pose[0], 1.1, 1e-4);
+  EXPECT_NEAR(s.pose[1], -0.55, 1e-4);
+  EXPECT_NEAR(s.pose[2], 1.0, 1e-3);
+}
+
+TEST(ArchiMachine, BadCommandsAreRejectedWithTheRightReason) {
+  MachineRig rig;
+  // Before enabling: motion makes no sense.
+  EXPECT_EQ(rig.request(moveTo(1.1, -0.55, 1.0, 0.5)).reason, RejectReason::kBadState);
+  link::Command jog = command(CommandType::kJog);
+  jog.velocity = 0.1;
+  EXPECT_EQ(rig.request(jog).reason, RejectReason::kBadState);
+  rig.request(command(CommandType::kEnable));
+
+  struct Case {
+    link::Command c;
+    RejectReason reason;
+    const char* words;
+  };
+  link::Command nan_jog = command(CommandType::kJog);
+  nan_jog.velocity = std::nan("");
+  link::Command fast_jog = command(CommandType::kJog);
+  fast_jog.velocity = 5.0;
+  link::Command bad_axis = command(CommandType::kJog);
+  bad_axis.axis = 9;
+  link::Command bad_strategy = command(CommandType::kSetStrategy);
+  bad_strategy.strategy = 7;
+  link::Command nan_preload = command(CommandType::kSetPreload);
+  nan_preload.preload = std::numeric_limits<double>::infinity();
+  link::Command bad_gains = command(CommandType::kSetGains);
+  bad_gains.gains[0] = 900.0;
+  bad_gains.gains[1] = 1.0;
+  link::Command unknown{};
+  unknown.type = static_cast<CommandType>(99);
+  const Case cases[] = {
+      {moveTo(1.1, std::nan(""), 1.0, 0.5), RejectReason::kNotFinite, "not finite"},
+      {moveTo(1.1, -0.95, 1.0, 0.5), RejectReason::kUnreachable, "unreachable"},
+      {moveTo(1.35, -0.65, 0.0, 0.25), RejectReason::kLimit, "limit 2.500 m/s"},
+      {moveTo(1.1, -0.55, 1.0, -1.0), RejectReason::kOutOfRange, "duration"},
+      {moveTo(1.1, -0.55, 1.0, 0.5, 9), RejectReason::kOutOfRange, "profile"},
+      {nan_jog, RejectReason::kNotFinite, "not finite"},
+      {fast_jog, RejectReason::kOutOfRange, "jog limit"},
+      {bad_axis, RejectReason::kOutOfRange, "axis"},
+      {bad_strategy, RejectReason::kOutOfRange, "strategy"},
+      {nan_preload, RejectReason::kNotFinite, "preload"},
+      {bad_gains, RejectReason::kOutOfRange, "gains"},
+      {command(CommandType::kSetOverconstraint), RejectReason::kUnsupported, "DexTAR"},
+      {unknown, RejectReason::kUnknownCommand, "unknown"},
+  };
+  for (const Case& c : cases) {
+    const link::Reply r = rig.request(c.c);
+    EXPECT_EQ(r.status, ReplyStatus::kRejected) << c.words;
+    EXPECT_EQ(r.reason, c.reason) << r.text;
+    EXPECT_NE(std::string(r.text).find(c.words), std::string::npos) << r.text;
+  }
+  rig.run(100);
+  EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled) << "rejections change nothing";
+}
+
+TEST(ArchiMachine, CommandsOfAPreviousClientGenerationAreDropped) {
+  MachineRig rig;
+  rig.send(command(CommandType::kEnable), /*generation=*/0);
+  rig.run(10);
+  EXPECT_EQ(rig.machine_.state(), MachineState::kDisabled);
+  link::Reply r;
+  EXPECT_FALSE(rig.segment_->clients[MachineRig::kClient].replies.pop(r));
+}
+
+TEST(ArchiMachine, EstopStartsTheStopInTheCycleThatReadsIt) {
+  MachineRig rig;
+  rig.request(command(CommandType::kEnable));
+  ASSERT_EQ(rig.request(moveTo(1.35, -0.65, 0.0, 0.4)).status, ReplyStatus::kAccepted);
+  rig.run(300);  // mid-move, at speed
+  ASSERT_EQ(rig.machine_.state(), MachineState::kMoving);
+  rig.send(command(CommandType::kEstop));
+  rig.run(1);
+  EXPECT_EQ(rig.machine_.state(), MachineState::kStopping);
+  // At most 1.6 m/s / 20 m/s² = 80 ms to a stop, then the drives are off.
+  ASSERT_TRUE(rig.runUntil(MachineState::kDisabled, 200));
+  EXPECT_EQ(rig.status().last_motion_result, 2u);  // stopped
+}
+
+TEST(ArchiMachine, JogWithoutRefreshStopsByItself) {
+  MachineRig rig(archi::Pose(1.1, -0.55, 0.5));
+  rig.request(command(CommandType::kEnable));
+  link::Command jog = command(CommandType::kJog);
+  jog.axis = 0;
+  jog.velocity = 0.2;
+  ASSERT_EQ(rig.request(jog).status, ReplyStatus::kAccepted);
+  rig.run(100);
+  EXPECT_EQ(rig.machine_.state(), MachineState::kMoving);
+  const double x0 = rig.status().pose[0];
+  // No refresh: after the 0.2 s dead-man the jog ramps down and holds.
+  ASSERT_TRUE(rig.runUntil(MachineState::kEnabled, 1000));
+  const double x1 = rig.status().pose[0];
+  rig.run(400);
+  EXPECT_GT(x1, x0);
+  EXPECT_NEAR(rig.status().pose[0], x1, 2e-4) << "held, not creeping on";
+}
+
+TEST(ArchiMachine, DriveJogMovesTheNacelleSoThatDriveFollows) {
+  MachineRig rig(archi::Pose(1.1, -0.55, 0.5));
+  rig.request(command(CommandType::kEnable));
+  rig.run(100);
+  link::TelemetrySample before{}, after{};
+  rig.segment_->telemetry.read(rig.segment_->telemetry.published() - 1, before);
+  link::Command jog = command(CommandType::kJog);
+  jog.axis = 3 + 1;  // drive 2
+  jog.velocity = 0.1;
+  for (int i = 0; i < 8; ++i) {  // refreshed every 50 ms for 0.4 s
+    ASSERT_EQ(rig.request(jog).status, ReplyStatus::kAccepted);
+    rig.run(100);
+  }
+  rig.segment_->telemetry.read(rig.segment_->telemetry.published() - 1, after);
+  EXPECT_GT(after.q[1] - before.q[1], 0.02);  // drive 2 moved forward by about 0.1 m/s × 0.4 s
+}
+
+TEST(ArchiMachine, SilentOwnerTriggersTheWatchdogStop) {
+  MachineRig rig;
+  rig.request(command(CommandType::kEnable));
+  ASSERT_EQ(rig.request(moveTo(1.3, -0.6, 0.3, 3.0)).status, ReplyStatus::kAccepted);
+  rig.run(200);
+  rig.silent = true;  // the client process froze or died
+  // 0.25 s (500 cycles) of silence, then a controlled stop, then hold.
+  rig.run(600);
+  EXPECT_NE(rig.machine_.state(), MachineState::kMoving);
+  ASSERT_TRUE(rig.runUntil(MachineState::kEnabled, 1000));
+  EXPECT_EQ(rig.status().last_motion_result, 2u);
+  EXPECT_LT(rig.status().pose[0], 1.25) << "stopped well short of the goal";
+}
+
+TEST(ArchiMachine, SupervisorFaultsOnFollowingErrorAndResetRecovers) {
+  MachineRig rig;
+  rig.request(command(CommandType::kEnable));
+  // Gains so soft (0.5 Hz) that the 3 % model mismatch alone lets the paper's move lag by
+  // more than the 5 mm trip.
+  link::Command soft = command(CommandType::kSetGains);
+  soft.gains[0] = 0.5;
+  soft.gains[1] = 1.0;
+  ASSERT_EQ(rig.request(soft).status, ReplyStatus::kAccepted);
+  ASSERT_EQ(rig.request(moveTo(1.35, -0.65, 0.0, 0.4)).status, ReplyStatus::kAccepted);
+  ASSERT_TRUE(rig.runUntil(MachineState::kFault, 2000));
+  EXPECT_EQ(rig.status().last_motion_result, 3u);  // faulted
+  EXPECT_NE(std::string(rig.status().fault).find("following error"), std::string::npos);
+  EXPECT_EQ(rig.request(command(CommandType::kEnable)).reason, RejectReason::kBadState);
+  rig.request(command(CommandType::kReset));
+  rig.run(5);
+  EXPECT_EQ(rig.machine_.state(), MachineState::kDisabled);
+  EXPECT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
+}
+
+TEST(ArchiMachine, JogIntoALimitStopsBeforeIt) {
+  // Jog down towards the vertical-arm margin: the stopping point is checked ahead.
+  MachineRig rig(archi::Pose(1.1, -0.75, 0.0));
+  rig.request(command(CommandType::kEnable));
+  link::Command jog = command(CommandType::kJog);
+  jog.axis = 1;
+  jog.velocity = -0.2;
+  for (int i = 0; i < 40 && rig.machine_.state() != MachineState::kEnabled; ++i) {
+    rig.request(jog);
+    rig.run(50);
+  }
+  rig.run(400);
+  EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled);
+  const archi::PoseVerdict v =
+      archi::ArchiWorkspace(rig.config_.model)
+          .check(archi::Pose(rig.status().pose[0], rig.status().pose[1], rig.status().pose[2]));
+  EXPECT_TRUE(v.ok()) << archi::describe(v);
+}
+
+TEST(ArchiMachine, StrategySwitchReachesTheController) {
+  MachineRig rig;
+  link::Command s = command(CommandType::kSetStrategy);
+  s.strategy = 2;
+  s.blend_time = 0.05;
+  ASSERT_EQ(rig.request(s).status, ReplyStatus::kAccepted);
+  rig.run(2);
+  EXPECT_EQ(rig.status().strategy, 2u);
+}
+
+}  // namespace
+}  // namespace nacelle::machine
