@@ -48,6 +48,13 @@ target_compile_definitions(nacelle_sim_cli_test PRIVATE
   NACELLE_SIM_PATH="$<TARGET_FILE:nacelle-sim>")
 add_dependencies(nacelle_sim_cli_test nacelle-sim)
 
+# nacelle-rt as a process, with real clients.
+nacelle_unit_test(rt_process_test integration/rt_process_test.cpp)
+target_link_libraries(rt_process_test PRIVATE nacelle::link nlohmann_json::nlohmann_json)
+target_compile_definitions(rt_process_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
+                                                   NACELLE_CTL_PATH="$<TARGET_FILE:nacelle-ctl>")
+add_dependencies(rt_process_test nacelle-rt nacelle-ctl)
+
 if(NACELLE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -9,6 +9,7 @@
 #include <numbers>
 #include <thread>
 
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -92,6 +93,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "nacelle-rt: %s\n", e.what());
     return 2;
   }
+  // Logs go to stderr: stdout stays free for what a script might read.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("nacelle-rt"));
   const auto fail = [](const std::string& message) {
     std::fprintf(stderr, "nacelle-rt: %s\n", message.c_str());
     return 2;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -19,7 +20,9 @@ struct SimRun {
 };
 
 SimRun runSim(const std::string& args) {
-  const std::string err_file = ::testing::TempDir() + "nacelle-sim-stderr.txt";
+  // ctest runs the cases of this file in parallel processes: one stderr file each.
+  const std::string err_file =
+      ::testing::TempDir() + "nacelle-sim-stderr-" + std::to_string(::getpid()) + ".txt";
   const std::string command = std::string(NACELLE_SIM_PATH) + " " + args + " 2>" + err_file;
   SimRun run;
   FILE* pipe = ::popen(command.c_str(), "r");

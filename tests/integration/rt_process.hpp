@@ -1,0 +1,127 @@
+#pragma once
+// A real nacelle-rt started for a test, under a name of its own, stopped with SIGTERM.
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "link/link_client.hpp"
+
+extern char** environ;
+
+namespace nacelle::testing {
+
+inline std::string uniqueName(const std::string& what) {
+  static int counter = 0;
+  return "test-" + what + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+}
+
+/// Starts `program args...`, stderr to `log`; returns the pid.
+inline pid_t spawn(const std::string& program, const std::vector<std::string>& args,
+                   const std::string& log) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(program.c_str()));
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  return pid;
+}
+
+/// Exit status of `pid`, waiting up to `timeout`; -1 if it is still running, 128+n if killed.
+inline int waitExit(pid_t pid, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid)
+      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return -1;
+}
+
+inline std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+class RtProcess {
+ public:
+  explicit RtProcess(std::string name, std::vector<std::string> extra = {})
+      : name_(std::move(name)), log_(::testing::TempDir() + name_ + ".log") {
+    std::vector<std::string> args = {"--name", name_};
+    args.insert(args.end(), extra.begin(), extra.end());
+    pid_ = spawn(NACELLE_RT_PATH, args, log_);
+  }
+
+  /// Waits until a client can attach; false if the process died or took over 5 s.
+  bool ready() {
+    const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while (std::chrono::steady_clock::now() < end) {
+      try {
+        link::LinkClient probe(name_);
+        // Ours, not another process that holds the name.
+        if (probe.header().rt_pid == pid_ && probe.rtAlive()) return true;
+      } catch (const link::LinkError&) {
+      }
+      int status = 0;
+      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
+        exited_ = true;
+        exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        return false;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  }
+
+  /// SIGTERM and the exit status (-1: did not exit within 5 s).
+  int stop() {
+    if (exited_) return exit_code_;
+    ::kill(pid_, SIGTERM);
+    exit_code_ = waitExit(pid_, std::chrono::seconds(5));
+    if (exit_code_ < 0) {
+      ::kill(pid_, SIGKILL);
+      waitExit(pid_, std::chrono::seconds(5));
+    }
+    exited_ = true;
+    return exit_code_;
+  }
+
+  void kill9() {
+    ::kill(pid_, SIGKILL);
+    exit_code_ = waitExit(pid_, std::chrono::seconds(5));
+    exited_ = true;
+  }
+
+  ~RtProcess() {
+    if (!exited_) stop();
+  }
+
+  const std::string& name() const { return name_; }
+  std::string log() const { return readFile(log_); }
+  pid_t pid() const { return pid_; }
+  int exitCode() const { return exit_code_; }
+
+ private:
+  std::string name_, log_;
+  pid_t pid_ = -1;
+  bool exited_ = false;
+  int exit_code_ = -1;
+};
+
+}  // namespace nacelle::testing

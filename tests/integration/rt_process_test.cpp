@@ -1,0 +1,296 @@
+// nacelle-rt as a user runs it: a real process, real shared memory, real clients.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <sys/mman.h>
+
+#include <nlohmann/json.hpp>
+
+#include "integration/rt_process.hpp"
+
+namespace nacelle::testing {
+namespace {
+
+using link::CommandType;
+using link::MachineState;
+using namespace std::chrono_literals;
+
+link::Command command(CommandType type) {
+  link::Command c{};
+  c.type = type;
+  return c;
+}
+
+link::Command moveTo(double x, double y, double theta, double duration) {
+  link::Command c = command(CommandType::kMoveTo);
+  c.pose[0] = x;
+  c.pose[1] = y;
+  c.pose[2] = theta;
+  c.duration = duration;
+  return c;
+}
+
+/// Heartbeats and polls until the state is `state`; false after `timeout`.
+bool waitState(link::LinkClient& client, MachineState state, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    client.heartbeat();
+    if (client.status().state == state) return true;
+    std::this_thread::sleep_for(5ms);
+  }
+  return client.status().state == state;
+}
+
+/// Sleeps while heartbeating, as a client that owns a motion must.
+void sleepAlive(link::LinkClient& client, std::chrono::milliseconds time) {
+  const auto end = std::chrono::steady_clock::now() + time;
+  while (std::chrono::steady_clock::now() < end) {
+    client.heartbeat();
+    std::this_thread::sleep_for(10ms);
+  }
+}
+
+int runCtl(const std::vector<std::string>& args, std::string* err = nullptr) {
+  const std::string log =
+      ::testing::TempDir() + "nacelle-ctl-" + std::to_string(::getpid()) + ".log";
+  const pid_t pid = spawn(NACELLE_CTL_PATH, args, log);
+  const int code = waitExit(pid, 20s);
+  if (err) *err = readFile(log);
+  return code;
+}
+
+TEST(RtProcess, MoveShowsInTelemetryWithoutGaps) {
+  RtProcess rt(uniqueName("move"));
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  link::LinkClient client(rt.name());
+  ASSERT_EQ(client.request(command(CommandType::kEnable)).status, link::ReplyStatus::kAccepted);
+  link::TelemetryReader reader = client.telemetry(true);
+  link::Command preset = command(CommandType::kRunPreset);
+  preset.preset = static_cast<int>(link::Preset::kArchiPaperReturn);
+  const auto reply = client.request(preset, 2000ms);
+  ASSERT_EQ(reply.status, link::ReplyStatus::kAccepted) << reply.text;
+
+  // Read like the GUI does, at 60 Hz, for the whole preset (approach + 400 ms move).
+  std::uint64_t count = 0, gaps = 0, previous = 0;
+  double x_min = 1e9, x_max = -1e9;
+  bool saw_moving = false;
+  link::TelemetrySample s;
+  const auto end = std::chrono::steady_clock::now() + 6s;
+  while (std::chrono::steady_clock::now() < end) {
+    while (reader.next(s)) {
+      if (count > 0 && s.cycle != previous + 1) ++gaps;
+      previous = s.cycle;
+      ++count;
+      x_min = std::min(x_min, s.x[0]);
+      x_max = std::max(x_max, s.x[0]);
+      saw_moving = saw_moving || s.state == static_cast<std::uint32_t>(MachineState::kMoving);
+    }
+    client.heartbeat();
+    if (saw_moving && client.status().state == MachineState::kEnabled && count > 2000) break;
+    std::this_thread::sleep_for(16ms);
+  }
+  EXPECT_TRUE(saw_moving);
+  EXPECT_EQ(gaps, 0u);
+  EXPECT_EQ(reader.missed(), 0u);
+  EXPECT_GT(count, 4000u);
+  EXPECT_GT(x_max - x_min, 0.35) << "the nacelle went from x = 0.95 to 1.35 and back";
+  const link::Status st = client.status();
+  EXPECT_EQ(st.last_motion_result, 1u);
+  EXPECT_NEAR(st.pose[0], 0.95, 1e-3);
+  EXPECT_EQ(rt.stop(), 0) << rt.log();
+}
+
+TEST(RtProcess, EstopStopsWithinOneCycle) {
+  RtProcess rt(uniqueName("estop"));
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  link::LinkClient client(rt.name());
+  client.request(command(CommandType::kEnable));
+  ASSERT_EQ(client.request(moveTo(1.3, -0.6, 0.2, 2.0), 2000ms).status,
+            link::ReplyStatus::kAccepted);
+  sleepAlive(client, 300ms);
+  ASSERT_EQ(client.status().state, MachineState::kMoving);
+  link::TelemetryReader reader = client.telemetry(true);
+  const std::uint64_t before = client.status().cycle;
+  const link::Reply r = client.request(command(CommandType::kEstop));
+  ASSERT_EQ(r.status, link::ReplyStatus::kAccepted);
+  link::TelemetrySample s;
+  std::uint64_t first_stopping = 0;
+  const auto end = std::chrono::steady_clock::now() + 1s;
+  while (first_stopping == 0 && std::chrono::steady_clock::now() < end) {
+    while (reader.next(s))
+      if (first_stopping == 0 && s.state != static_cast<std::uint32_t>(MachineState::kMoving))
+        first_stopping = s.cycle;
+    std::this_thread::sleep_for(1ms);
+  }
+  ASSERT_GT(first_stopping, 0u) << "last state " << s.state << " motion " << s.motion
+                                << " at cycle " << s.cycle << " (estop sent at " << before << ")\n"
+                                << rt.log();
+  // The command lands between two cycles: the next cycle reads it and starts the stop.
+  EXPECT_LE(first_stopping, before + 2) << "stop began " << first_stopping - before << " cycles on";
+  EXPECT_EQ(s.state, static_cast<std::uint32_t>(MachineState::kStopping))
+      << "a stop from speed takes time";
+  EXPECT_TRUE(waitState(client, MachineState::kDisabled, 1000ms));
+}
+
+TEST(RtProcess, KilledClientMidMoveEndsInAControlledStop) {
+  RtProcess rt(uniqueName("kill"));
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  link::LinkClient observer(rt.name());
+  observer.request(command(CommandType::kEnable));
+  const std::string log = ::testing::TempDir() + rt.name() + "-ctl.log";
+  const pid_t ctl =
+      spawn(NACELLE_CTL_PATH,
+            {"--name", rt.name(), "move", "--pose", "1.3,-0.6,0.2", "--duration", "4"}, log);
+  ASSERT_TRUE(waitState(observer, MachineState::kMoving, 3000ms)) << readFile(log);
+  std::this_thread::sleep_for(300ms);
+  ::kill(ctl, SIGKILL);
+  waitExit(ctl, 2s);
+  const auto killed = std::chrono::steady_clock::now();
+  // Watchdog (0.25 s) plus a stop of a few tens of ms: holding well within a second.
+  ASSERT_TRUE(waitState(observer, MachineState::kEnabled, 1500ms));
+  EXPECT_LT(std::chrono::steady_clock::now() - killed, 1000ms);
+  const link::Status s = observer.status();
+  EXPECT_EQ(s.last_motion_result, 2u);  // stopped, not done
+  EXPECT_LT(s.pose[0], 1.25);
+  std::this_thread::sleep_for(100ms);  // the event log thread writes every 20 ms
+  EXPECT_NE(rt.log().find("watchdog"), std::string::npos) << rt.log();
+}
+
+TEST(RtProcess, JogThatIsNotRefreshedStops) {
+  RtProcess rt(uniqueName("jog"), {"--home", "1.1,-0.55,0.5"});
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  link::LinkClient client(rt.name());
+  client.request(command(CommandType::kEnable));
+  link::Command jog = command(CommandType::kJog);
+  jog.axis = 0;
+  jog.velocity = 0.1;
+  ASSERT_EQ(client.request(jog).status, link::ReplyStatus::kAccepted);
+  EXPECT_EQ(client.status().state, MachineState::kMoving);
+  // No refresh: the dead-man (0.2 s) brings it back to hold.
+  EXPECT_TRUE(waitState(client, MachineState::kEnabled, 1000ms));
+  const double x = client.status().pose[0];
+  std::this_thread::sleep_for(200ms);
+  EXPECT_NEAR(client.status().pose[0], x, 2e-4);
+}
+
+TEST(RtProcess, BadCommandsAreRejectedAndTheProcessStaysUp) {
+  RtProcess rt(uniqueName("bad"));
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  link::LinkClient client(rt.name());
+  client.request(command(CommandType::kEnable));
+  const link::Reply nan = client.request(moveTo(1.1, std::nan(""), 0.0, 1.0));
+  EXPECT_EQ(nan.reason, link::RejectReason::kNotFinite);
+  const link::Reply far = client.request(moveTo(1.1, -0.95, 0.0, 1.0), 2000ms);
+  EXPECT_EQ(far.reason, link::RejectReason::kUnreachable) << far.text;
+  const link::Reply fast = client.request(moveTo(1.35, -0.65, 0.0, 0.25), 2000ms);
+  EXPECT_EQ(fast.reason, link::RejectReason::kLimit) << fast.text;
+  EXPECT_NE(std::string(fast.text).find("m/s"), std::string::npos) << fast.text;
+  link::Command fast_jog = command(CommandType::kJog);
+  fast_jog.velocity = 50.0;
+  EXPECT_EQ(client.request(fast_jog).reason, link::RejectReason::kOutOfRange);
+  std::this_thread::sleep_for(100ms);
+  EXPECT_TRUE(client.rtAlive());
+  EXPECT_EQ(client.status().state, MachineState::kEnabled);
+  // nacelle-ctl prints the reason and exits 1.
+  std::string err;
+  EXPECT_EQ(runCtl({"--name", rt.name(), "move", "--pose", "1.1,-0.95,0", "--duration", "1"}, &err),
+            1);
+  EXPECT_NE(err.find("rejected (unreachable)"), std::string::npos) << err;
+}
+
+TEST(RtProcess, ClientOfAnotherAbiIsRefused) {
+  RtProcess rt(uniqueName("abi"));
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  try {
+    link::LinkClient client(rt.name(), link::kAbiVersion + 1);
+    FAIL() << "attached across ABIs";
+  } catch (const link::LinkError& e) {
+    EXPECT_NE(std::string(e.what()).find("speaks link ABI"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RtProcess, TwoInstancesCoexistAndANameIsNeverStolen) {
+  RtProcess a(uniqueName("a")), b(uniqueName("b"));
+  ASSERT_TRUE(a.ready()) << a.log();
+  ASSERT_TRUE(b.ready()) << b.log();
+  link::LinkClient ca(a.name()), cb(b.name());
+  ca.request(command(CommandType::kEnable));
+  EXPECT_EQ(ca.status().state, MachineState::kEnabled);
+  EXPECT_EQ(cb.status().state, MachineState::kDisabled) << "commands reach their own instance";
+  RtProcess thief(a.name());
+  EXPECT_FALSE(thief.ready());
+  EXPECT_EQ(thief.exitCode(), 2);
+  EXPECT_NE(thief.log().find("another nacelle-rt"), std::string::npos) << thief.log();
+  EXPECT_TRUE(ca.rtAlive());
+}
+
+TEST(RtProcess, StaleSegmentOfADeadProcessIsReplaced) {
+  const std::string name = uniqueName("stale");
+  {
+    RtProcess first(name);
+    ASSERT_TRUE(first.ready()) << first.log();
+    first.kill9();  // leaves /nacelle-NAME behind
+  }
+  EXPECT_THROW(link::LinkClient{name}, link::LinkError);
+  RtProcess second(name);
+  ASSERT_TRUE(second.ready()) << second.log();
+  EXPECT_NE(second.log().find("replaced a stale"), std::string::npos) << second.log();
+}
+
+TEST(RtProcess, SigtermStopsCleanlyRemovesTheSegmentAndWritesStatistics) {
+  const std::string stats = ::testing::TempDir() + uniqueName("stats") + ".json";
+  RtProcess rt(uniqueName("term"), {"--stats-json", stats});
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  {
+    link::LinkClient client(rt.name());
+    client.request(command(CommandType::kEnable));
+    std::this_thread::sleep_for(300ms);
+  }
+  EXPECT_EQ(rt.stop(), 0) << rt.log();
+  EXPECT_LT(::shm_open(("/nacelle-" + rt.name()).c_str(), O_RDONLY, 0), 0) << "segment removed";
+  const auto j = nlohmann::json::parse(readFile(stats));
+  EXPECT_GT(j["cycles"].get<double>(), 500);
+  EXPECT_TRUE(j["wake_latency_us"]["p99"].is_number());
+  EXPECT_NE(rt.log().find("state stopping -> disabled"), std::string::npos) << rt.log();
+}
+
+TEST(RtProcess, CtlWatchReportsGapFreeTelemetryAtTheLoopRate) {
+  RtProcess rt(uniqueName("watch"));
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  const std::string out = ::testing::TempDir() + rt.name() + "-watch.json";
+  const std::string command_line = std::string(NACELLE_CTL_PATH) + " --name " + rt.name() +
+                                   " --json watch --duration 1.5 > " + out;
+  ASSERT_EQ(std::system(command_line.c_str()), 0);
+  const auto j = nlohmann::json::parse(readFile(out));
+  EXPECT_EQ(j["gaps"], 0);
+  EXPECT_GT(j["samples"].get<int>(), 2500);
+  EXPECT_NEAR(j["rate_hz"].get<double>(), 2000.0, 20.0);
+  EXPECT_EQ(j["last"]["q"].size(), 4u);
+  EXPECT_EQ(j["last"]["strategies"]["min-inf"]["forces"].size(), 4u);
+}
+
+TEST(RtProcess, BadStartOptionsAreOneLineErrors) {
+  struct Case {
+    std::vector<std::string> args;
+    const char* words;
+  };
+  const Case cases[] = {
+      {{"--robot", "scara"}, "'scara' is not available"},
+      {{"--name", "bad/name"}, "instance name may hold"},
+      {{"--rate", "5"}, "--rate"},
+      {{"--home", "1.0,-0.95,0"}, "unreachable"},
+      {{"--config", "/nonexistent.yaml"}, "no such file"},
+      {{"--priority", "200"}, "--priority"},
+  };
+  for (const Case& c : cases) {
+    const std::string log = ::testing::TempDir() + "nacelle-rt-bad.log";
+    const pid_t pid = spawn(NACELLE_RT_PATH, c.args, log);
+    EXPECT_EQ(waitExit(pid, 5s), 2) << c.words;
+    const std::string err = readFile(log);
+    EXPECT_NE(err.find(c.words), std::string::npos) << err;
+    EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  }
+}
+
+}  // namespace
+}  // namespace nacelle::testing
