@@ -55,6 +55,8 @@ target_compile_definitions(rt_process_test PRIVATE NACELLE_RT_PATH="$<TARGET_FIL
                                                    NACELLE_CTL_PATH="$<TARGET_FILE:nacelle-ctl>")
 add_dependencies(rt_process_test nacelle-rt nacelle-ctl)
 
+add_subdirectory(tsan)
+
 if(NACELLE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

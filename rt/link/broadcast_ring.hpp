@@ -18,8 +18,7 @@ class SeqlockCell {
   void write(const T& value) {
     const std::uint64_t s = sequence_.load(std::memory_order_relaxed);
     sequence_.store(s + 1, std::memory_order_relaxed);
-    std::atomic_thread_fence(std::memory_order_release);
-    atomicStore(value_, value);
+    atomicStore(value_, value);  // release stores: ordered after the odd sequence
     sequence_.store(s + 2, std::memory_order_release);
   }
 
@@ -28,8 +27,7 @@ class SeqlockCell {
     for (int i = 0; i < attempts; ++i) {
       const std::uint64_t before = sequence_.load(std::memory_order_acquire);
       if (before & 1) continue;
-      atomicLoad(value, value_);
-      std::atomic_thread_fence(std::memory_order_acquire);
+      atomicLoad(value, value_);  // acquire loads: the re-read below sees any newer sequence
       if (sequence_.load(std::memory_order_relaxed) == before) return true;
     }
     return false;
@@ -52,7 +50,6 @@ class BroadcastRing {
     const std::uint64_t index = count_.load(std::memory_order_relaxed);
     Slot& slot = slots_[index % N];
     slot.sequence.store(2 * index + 1, std::memory_order_relaxed);
-    std::atomic_thread_fence(std::memory_order_release);
     atomicStore(slot.value, value);
     slot.sequence.store(2 * index + 2, std::memory_order_release);
     count_.store(index + 1, std::memory_order_release);
@@ -73,7 +70,6 @@ class BroadcastRing {
       if (before > wanted) return ReadResult::kOverwritten;
       if (before == wanted - 1) continue;  // being written right now
       atomicLoad(value, slot.value);
-      std::atomic_thread_fence(std::memory_order_acquire);
       const std::uint64_t after = slot.sequence.load(std::memory_order_relaxed);
       if (after == wanted) return ReadResult::kOk;
       return ReadResult::kOverwritten;

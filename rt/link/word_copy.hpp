@@ -1,7 +1,12 @@
 #pragma once
-// Copies a plain record word by word with relaxed atomic accesses. A seqlock reader may copy
-// while the writer changes the record; doing it through atomic_ref keeps that race defined
-// (and ThreadSanitizer-clean), and the sequence check discards a torn copy.
+// Copies a plain record word by word with atomic accesses. A seqlock reader may copy while the
+// writer changes the record; doing it through atomic_ref keeps that race defined, and the
+// sequence check discards a torn copy.
+//
+// The stores are release and the loads acquire, word by word, instead of relaxed accesses
+// between fences: a reader that sees any new word then also sees the writer's odd sequence
+// number, which is all the seqlock needs, and ThreadSanitizer (which cannot model fences) can
+// check it. On x86 both are plain moves.
 
 #include <atomic>
 #include <cstdint>
@@ -19,7 +24,7 @@ void atomicStore(T& destination, const T& source) {
   std::memcpy(words, &source, sizeof(T));
   auto* out = reinterpret_cast<std::uint64_t*>(&destination);
   for (std::size_t i = 0; i < sizeof(T) / 8; ++i)
-    std::atomic_ref<std::uint64_t>(out[i]).store(words[i], std::memory_order_relaxed);
+    std::atomic_ref<std::uint64_t>(out[i]).store(words[i], std::memory_order_release);
 }
 
 template <WordCopyable T>
@@ -27,7 +32,7 @@ void atomicLoad(T& destination, const T& source) {
   std::uint64_t words[sizeof(T) / 8];
   auto* in = reinterpret_cast<std::uint64_t*>(const_cast<T*>(&source));
   for (std::size_t i = 0; i < sizeof(T) / 8; ++i)
-    words[i] = std::atomic_ref<std::uint64_t>(in[i]).load(std::memory_order_relaxed);
+    words[i] = std::atomic_ref<std::uint64_t>(in[i]).load(std::memory_order_acquire);
   std::memcpy(&destination, words, sizeof(T));
 }
 
