@@ -12,7 +12,7 @@ add_executable(nacelle-sim
   sim/move_csv.cpp
 )
 target_include_directories(nacelle-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(nacelle-sim PRIVATE nacelle::core nacelle::config nacelle::ui CLI11::CLI11
+target_link_libraries(nacelle-sim PRIVATE nacelle::core nacelle::config nacelle::figures CLI11::CLI11
                                           nlohmann_json::nlohmann_json nacelle_warnings)
 
 find_package(spdlog REQUIRED)
@@ -27,3 +27,7 @@ target_compile_definitions(nacelle-rt PRIVATE NACELLE_VERSION="${PROJECT_VERSION
 add_executable(nacelle-ctl ctl/main.cpp)
 target_link_libraries(nacelle-ctl PRIVATE nacelle::link nacelle::core CLI11::CLI11
                                           nlohmann_json::nlohmann_json nacelle_warnings)
+
+# nacelle: the operator GUI.
+add_executable(nacelle gui/main.cpp)
+target_link_libraries(nacelle PRIVATE nacelle::ui nacelle::config nacelle_warnings)

@@ -55,6 +55,18 @@ target_compile_definitions(rt_process_test PRIVATE NACELLE_RT_PATH="$<TARGET_FIL
                                                    NACELLE_CTL_PATH="$<TARGET_FILE:nacelle-ctl>")
 add_dependencies(rt_process_test nacelle-rt nacelle-ctl)
 
+# The operator console, offscreen, against a real nacelle-rt.
+find_package(Qt6 REQUIRED COMPONENTS Test)
+add_executable(main_window_test ui/main_window_test.cpp)
+target_link_libraries(main_window_test PRIVATE nacelle::ui nacelle::config Qt6::Test GTest::gtest
+                                               nacelle_warnings)
+target_include_directories(main_window_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(main_window_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
+                                                    NACELLE_SCREENSHOT_DIR="${CMAKE_BINARY_DIR}")
+add_dependencies(main_window_test nacelle-rt)
+gtest_discover_tests(main_window_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+
 add_subdirectory(tsan)
 
 if(NACELLE_BUILD_BENCHMARKS)

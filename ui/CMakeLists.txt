@@ -2,10 +2,29 @@
 find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets PrintSupport)
 find_package(QCustomPlotQt6 REQUIRED)
 
-add_library(nacelle_ui STATIC
+# Figures of a simulated move, for nacelle-sim (no link to nacelle-rt needed).
+add_library(nacelle_figures STATIC
   plots/move_figures.cpp
 )
+add_library(nacelle::figures ALIAS nacelle_figures)
+target_include_directories(nacelle_figures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nacelle_figures PUBLIC nacelle::core Qt6::Widgets
+                                      PRIVATE QCustomPlotQt6::QCustomPlotQt6 nacelle_warnings)
+
+# The operator console's widgets.
+add_library(nacelle_ui STATIC
+  connection/rt_connection.cpp
+  plots/live_plot.cpp
+  view/mechanism_view.cpp
+  panels/machine_panel.cpp
+  panels/jog_panel.cpp
+  panels/trajectory_panel.cpp
+  panels/strategy_panel.cpp
+  window/main_window.cpp
+)
 add_library(nacelle::ui ALIAS nacelle_ui)
+set_target_properties(nacelle_ui PROPERTIES AUTOMOC ON)
 target_include_directories(nacelle_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(nacelle_ui PUBLIC nacelle::core Qt6::Widgets
-                                 PRIVATE QCustomPlotQt6::QCustomPlotQt6 nacelle_warnings)
+target_link_libraries(nacelle_ui PUBLIC nacelle::core nacelle::link Qt6::Widgets
+                                 QCustomPlotQt6::QCustomPlotQt6
+                                 PRIVATE nacelle_warnings)

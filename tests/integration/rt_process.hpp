@@ -1,6 +1,7 @@
 #pragma once
 // A real nacelle-rt started for a test, under a name of its own, stopped with SIGTERM.
 
+#include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <chrono>

@@ -1,0 +1,113 @@
+#include "connection/rt_connection.hpp"
+
+#include <QCoreApplication>
+#include <QDir>
+#include <QFileInfo>
+
+namespace nacelle::ui {
+
+RtConnection::RtConnection(Options options, QObject* parent)
+    : QObject(parent), options_(std::move(options)) {
+  // 50 Hz: heartbeats well inside the 250 ms watchdog, status fresh for the operator.
+  timer_.setInterval(20);
+  connect(&timer_, &QTimer::timeout, this, &RtConnection::tick);
+}
+
+RtConnection::~RtConnection() {
+  client_.reset();
+  if (process_ && process_->state() != QProcess::NotRunning) {
+    process_->terminate();  // SIGTERM: a controlled stop, then exit
+    process_->waitForFinished(3000);
+  }
+}
+
+qint64 RtConnection::rtPid() const {
+  return client_ ? client_->header().rt_pid : 0;
+}
+
+double RtConnection::rate() const {
+  return client_ && client_->header().period_ns > 0
+             ? 1e9 / static_cast<double>(client_->header().period_ns)
+             : 0.0;
+}
+
+void RtConnection::start() {
+  attach_attempts_ = 0;
+  if (!tryAttach() && !options_.attach_only) {
+    QString program = options_.rt_program;
+    if (program.isEmpty())
+      program = QDir(QCoreApplication::applicationDirPath()).filePath("nacelle-rt");
+    QStringList args = {"--robot", options_.robot, "--name", options_.name};
+    if (!options_.config.isEmpty()) args << "--config" << options_.config;
+    process_ = std::make_unique<QProcess>();
+    process_->setProcessChannelMode(QProcess::ForwardedErrorChannel);
+    process_->start(program, args);
+    emit message(QString("starting %1 %2").arg(program, args.join(' ')));
+  }
+  timer_.start();
+}
+
+void RtConnection::restart() {
+  client_.reset();
+  alive_ = false;
+  emit connectionChanged(false);
+  if (process_ && process_->state() != QProcess::NotRunning) {
+    process_->terminate();
+    process_->waitForFinished(3000);
+  }
+  process_.reset();
+  start();
+}
+
+bool RtConnection::tryAttach() {
+  try {
+    client_ = std::make_unique<link::LinkClient>(options_.name.toStdString());
+    emit message(QString("attached to nacelle-rt '%1' (pid %2)").arg(options_.name).arg(rtPid()));
+    return true;
+  } catch (const link::LinkError& e) {
+    if (attach_attempts_ == 0 || attach_attempts_ % 50 == 0)
+      emit message(QString::fromStdString(e.what()));
+    client_.reset();
+    return false;
+  }
+}
+
+void RtConnection::tick() {
+  if (!client_) {
+    ++attach_attempts_;
+    if (!tryAttach()) return;
+  }
+  client_->heartbeat();
+  const bool alive = client_->rtAlive();
+  if (alive) {
+    try {
+      status_ = client_->status();
+    } catch (const link::LinkError&) {
+    }
+  }
+  if (alive != alive_) {
+    alive_ = alive;
+    emit message(alive ? QString("nacelle-rt '%1' connected").arg(options_.name)
+                       : QString("nacelle-rt '%1' LOST").arg(options_.name));
+    emit connectionChanged(alive);
+    if (!alive) client_.reset();  // attach again when a nacelle-rt comes back
+  }
+  if (alive) emit statusUpdated();
+}
+
+link::Reply RtConnection::request(const link::Command& command, int timeout_ms) {
+  link::Reply reply{};
+  reply.status = link::ReplyStatus::kRejected;
+  if (!connected()) {
+    std::snprintf(reply.text, sizeof reply.text, "not connected to nacelle-rt");
+    return reply;
+  }
+  try {
+    return client_->request(command, std::chrono::milliseconds(timeout_ms));
+  } catch (const link::LinkError& e) {
+    std::snprintf(reply.text, sizeof reply.text, "%s", e.what());
+    return reply;
+  }
+}
+
+}  // namespace nacelle::ui

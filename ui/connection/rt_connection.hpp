@@ -1,0 +1,67 @@
+#pragma once
+// The GUI's link to nacelle-rt: attaches to (or starts) the RT process, heartbeats, reads the
+// status block and tells the widgets when the RT is lost or back. GUI thread only.
+
+#include <QObject>
+#include <QProcess>
+#include <QString>
+#include <QTimer>
+#include <memory>
+#include <optional>
+
+#include "link/link_client.hpp"
+
+namespace nacelle::ui {
+
+class RtConnection : public QObject {
+  Q_OBJECT
+
+ public:
+  struct Options {
+    QString name = "nacelle";
+    QString robot = "archi";
+    QString config;            ///< empty: nacelle-rt's default
+    bool attach_only = false;  ///< never start a nacelle-rt
+    QString rt_program;        ///< empty: nacelle-rt next to this program
+  };
+
+  explicit RtConnection(Options options, QObject* parent = nullptr);
+  ~RtConnection() override;
+
+  /// Attach, starting nacelle-rt first unless attach_only. Returns at once; connected() follows.
+  void start();
+  /// Stop the nacelle-rt this GUI started (if any) and start a new one.
+  void restart();
+
+  bool connected() const { return client_ != nullptr && alive_; }
+  const link::Status& status() const { return status_; }
+  link::LinkClient* client() { return client_.get(); }
+  const Options& options() const { return options_; }
+  /// pid of the nacelle-rt we talk to, 0 if none.
+  qint64 rtPid() const;
+  double rate() const;
+
+  /// Sends and waits for the reply (a cycle or two; a move's check up to ~100 ms).
+  link::Reply request(const link::Command& command, int timeout_ms = 1000);
+
+ signals:
+  void connectionChanged(bool connected);
+  void statusUpdated();
+  void message(const QString& text);  ///< for the GUI's own log
+
+ private slots:
+  void tick();
+
+ private:
+  bool tryAttach();
+
+  Options options_;
+  std::unique_ptr<link::LinkClient> client_;
+  std::unique_ptr<QProcess> process_;
+  QTimer timer_;
+  link::Status status_{};
+  bool alive_ = false;
+  int attach_attempts_ = 0;
+};
+
+}  // namespace nacelle::ui

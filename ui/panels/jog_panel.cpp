@@ -1,0 +1,129 @@
+#include "panels/jog_panel.hpp"
+
+#include <QApplication>
+#include <QDoubleSpinBox>
+#include <QGridLayout>
+#include <QLabel>
+#include <QPushButton>
+#include <QSlider>
+#include <QTimer>
+
+#include "connection/rt_connection.hpp"
+#include "link/link_names.hpp"
+
+namespace nacelle::ui {
+namespace {
+const char* kAxisNames[7] = {"x", "y", "θ", "drive 1", "drive 2", "drive 3", "drive 4"};
+// Full-slider speeds: m/s for x, y and drives, rad/s for θ (within nacelle-rt's jog limits).
+const double kMaxSpeed[7] = {0.2, 0.2, 1.0, 0.2, 0.2, 0.2, 0.2};
+}  // namespace
+
+JogPanel::JogPanel(RtConnection& rt, QWidget* parent) : QWidget(parent), rt_(rt) {
+  auto* layout = new QGridLayout(this);
+  speed_ = new QSlider(Qt::Horizontal, this);
+  speed_->setRange(1, 100);
+  speed_->setValue(25);
+  speed_->setToolTip("Jog speed, % of 0.2 m/s (x, y, drives) or 1 rad/s (θ)");
+  layout->addWidget(new QLabel("speed", this), 0, 0);
+  layout->addWidget(speed_, 0, 1, 1, 3);
+  for (int axis = 0; axis < 7; ++axis) {
+    layout->addWidget(new QLabel(kAxisNames[axis], this), axis + 1, 0);
+    for (int d = 0; d < 2; ++d) {
+      auto* b = new QPushButton(d == 0 ? "−" : "+", this);
+      b->setAutoRepeat(false);
+      b->setToolTip(QString("Hold to jog %1 %2; release to stop")
+                        .arg(kAxisNames[axis], d == 0 ? "down" : "up"));
+      const int direction = d == 0 ? -1 : 1;
+      connect(b, &QPushButton::pressed, this,
+              [this, axis, direction] { startJog(axis, direction); });
+      connect(b, &QPushButton::released, this, &JogPanel::stopJog);
+      layout->addWidget(b, axis + 1, 1 + d);
+      buttons_[axis][d] = b;
+    }
+    if (axis < 3) {
+      auto* s = new QPushButton("step +", this);
+      s->setToolTip(QString("Move %1 by the step size").arg(kAxisNames[axis]));
+      connect(s, &QPushButton::clicked, this, [this, axis] { step(axis, 1); });
+      layout->addWidget(s, axis + 1, 3);
+    }
+  }
+  step_size_ = new QDoubleSpinBox(this);
+  step_size_->setRange(0.0001, 0.1);
+  step_size_->setDecimals(4);
+  step_size_->setValue(0.005);
+  step_size_->setSuffix(" m / rad");
+  step_size_->setToolTip("Incremental step size");
+  layout->addWidget(new QLabel("step", this), 8, 0);
+  layout->addWidget(step_size_, 8, 1, 1, 3);
+  reason_ = new QLabel(this);
+  reason_->setWordWrap(true);
+  reason_->setStyleSheet("color: #ffa726;");
+  layout->addWidget(reason_, 9, 0, 1, 4);
+  layout->setRowStretch(10, 1);
+
+  refresh_ = new QTimer(this);
+  refresh_->setInterval(50);  // well inside nacelle-rt's 200 ms dead-man
+  connect(refresh_, &QTimer::timeout, this, &JogPanel::refresh);
+  // A jog never survives the window losing focus: a lost key release must not run the robot.
+  connect(qApp, &QApplication::focusChanged, this, [this](QWidget*, QWidget* now) {
+    if (now == nullptr) stopJog();
+  });
+  connect(qApp, &QApplication::applicationStateChanged, this, [this](Qt::ApplicationState state) {
+    if (state != Qt::ApplicationActive) stopJog();
+  });
+}
+
+QPushButton* JogPanel::button(int axis, int direction) const {
+  return buttons_[axis][direction > 0 ? 1 : 0];
+}
+
+double JogPanel::speed(int axis) const {
+  return kMaxSpeed[axis] * speed_->value() / 100.0;
+}
+
+void JogPanel::startJog(int axis, int direction) {
+  axis_ = axis;
+  direction_ = direction;
+  reason_->clear();
+  refresh();
+  if (axis_ >= 0) refresh_->start();
+}
+
+void JogPanel::refresh() {
+  if (axis_ < 0) return;
+  link::Command c{};
+  c.type = link::CommandType::kJog;
+  c.axis = axis_;
+  c.velocity = direction_ * speed(axis_);
+  const link::Reply r = rt_.request(c, 200);
+  if (r.status != link::ReplyStatus::kAccepted) {
+    reason_->setText(QString("jog refused: %1").arg(r.text));
+    refresh_->stop();
+    axis_ = -1;
+  }
+}
+
+void JogPanel::stopJog() {
+  if (axis_ < 0) return;
+  refresh_->stop();
+  link::Command c{};
+  c.type = link::CommandType::kJog;
+  c.axis = axis_;
+  c.velocity = 0.0;
+  axis_ = -1;
+  rt_.request(c, 200);  // ramps down; the dead-man would stop it anyway
+}
+
+void JogPanel::step(int axis, int direction) {
+  link::Command c{};
+  c.type = link::CommandType::kJogStep;
+  c.axis = axis;
+  c.step = direction * step_size_->value();
+  c.velocity = speed(axis);
+  const link::Reply r = rt_.request(c, 1000);
+  reason_->setText(r.status == link::ReplyStatus::kAccepted
+                       ? QString()
+                       : QString("step refused: %1").arg(r.text));
+}
+
+}  // namespace nacelle::ui

@@ -1,0 +1,46 @@
+#pragma once
+// Jog: press and hold a button (or an arrow key) to move an axis at the speed of the slider;
+// the jog is refreshed every 50 ms while held and stops on release, on focus loss, and, in
+// nacelle-rt, when the refreshes stop (dead-man). Incremental steps move by a fixed amount.
+// GUI thread.
+
+#include <QWidget>
+
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QPushButton;
+class QSlider;
+class QTimer;
+
+namespace nacelle::ui {
+
+class RtConnection;
+
+class JogPanel : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit JogPanel(RtConnection& rt, QWidget* parent = nullptr);
+
+  /// Start jogging `axis` (0 x, 1 y, 2 θ, 3–6 drives) in `direction` (±1); stop with stopJog().
+  void startJog(int axis, int direction);
+  void stopJog();
+  bool jogging() const { return axis_ >= 0; }
+  QPushButton* button(int axis, int direction) const;
+
+ private:
+  void refresh();
+  double speed(int axis) const;
+  void step(int axis, int direction);
+
+  RtConnection& rt_;
+  QSlider* speed_;
+  QDoubleSpinBox* step_size_;
+  QLabel* reason_;
+  QTimer* refresh_;
+  QPushButton* buttons_[7][2] = {};
+  int axis_ = -1, direction_ = 0;
+};
+
+}  // namespace nacelle::ui

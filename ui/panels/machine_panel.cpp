@@ -1,0 +1,95 @@
+#include "panels/machine_panel.hpp"
+
+#include <QGridLayout>
+#include <QLabel>
+#include <QPushButton>
+
+#include "connection/rt_connection.hpp"
+#include "link/link_names.hpp"
+
+namespace nacelle::ui {
+
+MachinePanel::MachinePanel(RtConnection& rt, QWidget* parent) : QWidget(parent), rt_(rt) {
+  state_ = new QLabel("no nacelle-rt", this);
+  state_->setObjectName("machineState");
+  QFont big = state_->font();
+  big.setPointSizeF(big.pointSizeF() * 1.6);
+  big.setBold(true);
+  state_->setFont(big);
+  fault_ = new QLabel(this);
+  fault_->setWordWrap(true);
+  fault_->setStyleSheet("color: #ff6b5e;");
+  enable_ = new QPushButton("Enable", this);
+  disable_ = new QPushButton("Disable", this);
+  reset_ = new QPushButton("Reset", this);
+  estop_ = new QPushButton("E-STOP", this);
+  estop_->setObjectName("estop");
+  estop_->setMinimumHeight(64);
+  estop_->setStyleSheet(
+      "QPushButton#estop { background: #c62828; color: white; font-size: 20px; font-weight: bold;"
+      " border: 3px solid #ffeb3b; border-radius: 6px; }"
+      "QPushButton#estop:pressed { background: #8e0000; }");
+  enable_->setToolTip("Switch the drives on and hold the current position");
+  disable_->setToolTip("Switch the drives off (a controlled stop first if moving)");
+  reset_->setToolTip("Clear a latched fault; the drives stay off");
+  estop_->setToolTip(
+      "Emergency stop (Esc): controlled stop at maximum deceleration, then drives off");
+  auto* layout = new QGridLayout(this);
+  layout->addWidget(state_, 0, 0, 1, 3);
+  layout->addWidget(fault_, 1, 0, 1, 3);
+  layout->addWidget(enable_, 2, 0);
+  layout->addWidget(disable_, 2, 1);
+  layout->addWidget(reset_, 2, 2);
+  layout->addWidget(estop_, 3, 0, 1, 3);
+  layout->setRowStretch(4, 1);
+  connect(enable_, &QPushButton::clicked, this,
+          [this] { send(static_cast<int>(link::CommandType::kEnable)); });
+  connect(disable_, &QPushButton::clicked, this,
+          [this] { send(static_cast<int>(link::CommandType::kDisable)); });
+  connect(reset_, &QPushButton::clicked, this,
+          [this] { send(static_cast<int>(link::CommandType::kReset)); });
+  connect(estop_, &QPushButton::clicked, this, &MachinePanel::estop);
+  connect(&rt_, &RtConnection::statusUpdated, this, &MachinePanel::refresh);
+  connect(&rt_, &RtConnection::connectionChanged, this, &MachinePanel::refresh);
+  refresh();
+}
+
+QString MachinePanel::stateText() const {
+  return state_->text();
+}
+
+void MachinePanel::estop() {
+  send(static_cast<int>(link::CommandType::kEstop));
+}
+
+void MachinePanel::send(int type) {
+  link::Command c{};
+  c.type = static_cast<link::CommandType>(type);
+  const link::Reply r = rt_.request(c);
+  if (r.status != link::ReplyStatus::kAccepted) fault_->setText(QString("refused: %1").arg(r.text));
+}
+
+void MachinePanel::refresh() {
+  const bool up = rt_.connected();
+  const link::Status& s = rt_.status();
+  const link::MachineState state = s.state;
+  static const char* kColours[] = {"#9e9e9e", "#66bb6a", "#42a5f5", "#ffa726", "#ef5350"};
+  if (!up) {
+    state_->setText("RT LOST");
+    state_->setStyleSheet("color: #ef5350;");
+  } else {
+    state_->setText(QString::fromLatin1(link::stateName(state).data()).toUpper());
+    state_->setStyleSheet(QString("color: %1;").arg(kColours[static_cast<int>(state)]));
+    if (s.fault[0])
+      fault_->setText(QString("fault: %1").arg(s.fault));
+    else if (fault_->text().startsWith("fault:"))
+      fault_->clear();
+  }
+  enable_->setEnabled(up && state == link::MachineState::kDisabled);
+  disable_->setEnabled(up && state != link::MachineState::kDisabled &&
+                       state != link::MachineState::kFault);
+  reset_->setEnabled(up && state == link::MachineState::kFault);
+  estop_->setEnabled(up);
+}
+
+}  // namespace nacelle::ui

@@ -1,0 +1,39 @@
+#pragma once
+// Machine control: Enable, Disable, Reset and a large E-stop; the state and any fault reason
+// always in view. GUI thread.
+
+#include <QWidget>
+
+class QLabel;
+class QPushButton;
+
+namespace nacelle::ui {
+
+class RtConnection;
+
+class MachinePanel : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit MachinePanel(RtConnection& rt, QWidget* parent = nullptr);
+
+  QPushButton* enableButton() const { return enable_; }
+  QPushButton* disableButton() const { return disable_; }
+  QPushButton* resetButton() const { return reset_; }
+  QPushButton* estopButton() const { return estop_; }
+  QString stateText() const;
+
+ public slots:
+  void estop();
+
+ private:
+  void refresh();
+  void send(int type);
+
+  RtConnection& rt_;
+  QLabel* state_;
+  QLabel* fault_;
+  QPushButton *enable_, *disable_, *reset_, *estop_;
+};
+
+}  // namespace nacelle::ui

@@ -1,0 +1,105 @@
+#include "panels/trajectory_panel.hpp"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QLabel>
+#include <QPushButton>
+#include <cmath>
+
+#include "connection/rt_connection.hpp"
+
+namespace nacelle::ui {
+
+TrajectoryPanel::TrajectoryPanel(RtConnection& rt, QWidget* parent) : QWidget(parent), rt_(rt) {
+  auto* form = new QFormLayout(this);
+  preset_ = new QComboBox(this);
+  preset_->addItem("archi-paper: (0.95, −0.5, 90°) → (1.35, −0.65, 0°) in 400 ms");
+  preset_->addItem("archi-paper-return: back in 400 ms");
+  preset_->setToolTip("The paper's experiment and its return; a slow approach first if needed");
+  run_preset_ = new QPushButton("Run preset", this);
+  loop_ = new QCheckBox("loop (there and back)", this);
+  form->addRow("preset", preset_);
+  form->addRow(run_preset_, loop_);
+  const char* names[3] = {"goal x (m)", "goal y (m)", "goal θ (rad)"};
+  const double defaults[3] = {1.2, -0.6, 0.5};
+  for (int i = 0; i < 3; ++i) {
+    goal_[i] = new QDoubleSpinBox(this);
+    goal_[i]->setDecimals(4);
+    goal_[i]->setRange(i == 2 ? -100.0 : -2.0, i == 2 ? 100.0 : 3.0);
+    goal_[i]->setSingleStep(0.01);
+    goal_[i]->setValue(defaults[i]);
+    form->addRow(names[i], goal_[i]);
+  }
+  duration_ = new QDoubleSpinBox(this);
+  duration_->setRange(0.05, 600.0);
+  duration_->setValue(1.0);
+  duration_->setSuffix(" s");
+  profile_ = new QComboBox(this);
+  profile_->addItems({"sine-ramp", "cycloidal", "quintic"});
+  form->addRow("duration", duration_);
+  form->addRow("profile", profile_);
+  run_move_ = new QPushButton("Move to goal", this);
+  abort_ = new QPushButton("Abort", this);
+  abort_->setToolTip("Controlled stop of the move under way, then hold");
+  form->addRow(run_move_, abort_);
+  message_ = new QLabel(this);
+  message_->setWordWrap(true);
+  form->addRow(message_);
+  connect(run_preset_, &QPushButton::clicked, this, [this] { runPreset(preset_->currentIndex()); });
+  connect(run_move_, &QPushButton::clicked, this, &TrajectoryPanel::runMove);
+  connect(abort_, &QPushButton::clicked, this, [this] {
+    link::Command c{};
+    c.type = link::CommandType::kAbort;
+    next_loop_preset_ = -1;
+    loop_->setChecked(false);
+    rt_.request(c);
+  });
+  connect(&rt_, &RtConnection::statusUpdated, this, &TrajectoryPanel::onStatus);
+}
+
+QString TrajectoryPanel::lastMessage() const {
+  return message_->text();
+}
+
+bool TrajectoryPanel::runPreset(int preset) {
+  link::Command c{};
+  c.type = link::CommandType::kRunPreset;
+  c.preset = preset;
+  const link::Reply r = rt_.request(c, 3000);
+  const bool ok = r.status == link::ReplyStatus::kAccepted;
+  message_->setStyleSheet(ok ? "" : "color: #ffa726;");
+  message_->setText(
+      ok ? QString("running %1").arg(preset == 0 ? "archi-paper" : "archi-paper-return")
+         : QString("refused: %1").arg(r.text));
+  next_loop_preset_ = ok && loop_->isChecked() ? 1 - preset : -1;
+  last_motions_ = rt_.status().motions_completed;
+  return ok;
+}
+
+bool TrajectoryPanel::runMove() {
+  link::Command c{};
+  c.type = link::CommandType::kMoveTo;
+  for (int i = 0; i < 3; ++i) c.pose[i] = goal_[i]->value();
+  c.duration = duration_->value();
+  c.profile = profile_->currentIndex();
+  const link::Reply r = rt_.request(c, 3000);
+  const bool ok = r.status == link::ReplyStatus::kAccepted;
+  message_->setStyleSheet(ok ? "" : "color: #ffa726;");
+  message_->setText(ok ? "moving" : QString("refused: %1").arg(r.text));
+  return ok;
+}
+
+void TrajectoryPanel::onStatus() {
+  const link::Status& s = rt_.status();
+  const bool idle = s.state == link::MachineState::kEnabled;
+  run_preset_->setEnabled(idle);
+  run_move_->setEnabled(idle);
+  abort_->setEnabled(s.state == link::MachineState::kMoving);
+  // Looping: when a preset finishes, start the other one.
+  if (next_loop_preset_ >= 0 && idle && s.motions_completed > last_motions_ && loop_->isChecked())
+    runPreset(next_loop_preset_);
+}
+
+}  // namespace nacelle::ui

@@ -1,0 +1,44 @@
+#pragma once
+// Trajectories: the paper's presets, or a goal pose with duration and profile; run, abort,
+// loop. nacelle-rt checks every move along its whole path and the reason of a refusal is shown.
+// GUI thread.
+
+#include <QWidget>
+
+class QCheckBox;
+class QComboBox;
+class QDoubleSpinBox;
+class QLabel;
+class QPushButton;
+
+namespace nacelle::ui {
+
+class RtConnection;
+
+class TrajectoryPanel : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit TrajectoryPanel(RtConnection& rt, QWidget* parent = nullptr);
+
+  /// Runs preset 0 (archi-paper) or 1 (archi-paper-return); false and the reason if refused.
+  bool runPreset(int preset);
+  bool runMove();
+  QString lastMessage() const;
+
+ private:
+  void onStatus();
+
+  RtConnection& rt_;
+  QComboBox* preset_;
+  QDoubleSpinBox* goal_[3];
+  QDoubleSpinBox* duration_;
+  QComboBox* profile_;
+  QCheckBox* loop_;
+  QLabel* message_;
+  QPushButton *run_preset_, *run_move_, *abort_;
+  std::uint64_t last_motions_ = 0;
+  int next_loop_preset_ = -1;
+};
+
+}  // namespace nacelle::ui
