@@ -21,6 +21,7 @@ add_library(nacelle_ui STATIC
   panels/trajectory_panel.cpp
   panels/strategy_panel.cpp
   window/main_window.cpp
+  model/telemetry_recorder.cpp
 )
 add_library(nacelle::ui ALIAS nacelle_ui)
 set_target_properties(nacelle_ui PROPERTIES AUTOMOC ON)

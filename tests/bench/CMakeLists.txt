@@ -11,3 +11,7 @@ add_executable(nacelle_sim_bench simulation_bench.cpp)
 target_link_libraries(nacelle_sim_bench PRIVATE nacelle_test_support benchmark::benchmark
                                                 nacelle_warnings)
 add_test(NAME nacelle_sim_bench_runs COMMAND nacelle_sim_bench --benchmark_min_time=0.01)
+
+add_executable(nacelle_plot_bench plot_bench.cpp)
+target_link_libraries(nacelle_plot_bench PRIVATE nacelle::ui benchmark::benchmark nacelle_warnings)
+add_test(NAME nacelle_plot_bench_runs COMMAND nacelle_plot_bench --benchmark_min_time=0.01)

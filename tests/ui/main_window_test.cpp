@@ -95,6 +95,19 @@ TEST_F(MainWindowTest, EnableJogHoldAndReleaseThenEstop) {
   EXPECT_TRUE(machine->enableButton()->isEnabled());
 }
 
+TEST_F(MainWindowTest, KeyboardJogRunsWhileTheKeyIsHeld) {
+  QTest::mouseClick(window_->machinePanel()->enableButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
+  QApplication::setActiveWindow(window_.get());
+  QTest::keyPress(window_.get(), Qt::Key_Up, Qt::ControlModifier);
+  ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kMoving; }, 1s));
+  waitFor([] { return false; }, 400ms);
+  EXPECT_EQ(state(), link::MachineState::kMoving);
+  QTest::keyRelease(window_.get(), Qt::Key_Up, Qt::ControlModifier);
+  EXPECT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 1s));
+  EXPECT_FALSE(window_->jogPanel()->jogging());
+}
+
 TEST_F(MainWindowTest, PresetRunsAndThePlotsFill) {
   QTest::mouseClick(window_->machinePanel()->enableButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
@@ -109,6 +122,47 @@ TEST_F(MainWindowTest, PresetRunsAndThePlotsFill) {
   EXPECT_GT(window_->forcePlot()->pointCount(0), 5000) << "several seconds at 2 kHz";
   EXPECT_EQ(window_->samplesMissed(), 0u);
   screenshot(*window_, "nacelle-preset");
+}
+
+TEST_F(MainWindowTest, RecordingWritesAGapFreeCsvWhilePlotsRun) {
+  const std::string file = ::testing::TempDir() + rt_->name() + "-recording.csv";
+  ASSERT_TRUE(window_->startRecording(QString::fromStdString(file)));
+  QTest::mouseClick(window_->machinePanel()->enableButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
+  ASSERT_TRUE(window_->trajectoryPanel()->runPreset(1));
+  ASSERT_TRUE(waitFor(
+      [&] {
+        return state() == link::MachineState::kEnabled && window_->recorder().samples() > 4000;
+      },
+      10s));
+  const RecordingSummary summary = window_->stopRecording();
+  EXPECT_EQ(summary.missed, 0u);
+  EXPECT_FALSE(summary.write_error);
+  EXPECT_EQ(summary.last_cycle - summary.first_cycle + 1, summary.samples);
+
+  std::FILE* in = std::fopen(file.c_str(), "r");
+  ASSERT_NE(in, nullptr);
+  std::vector<char> line(16384);
+  ASSERT_TRUE(std::fgets(line.data(), static_cast<int>(line.size()), in));
+  EXPECT_EQ(std::string(line.data()).rfind("cycle,time,state,", 0), 0u);
+  std::uint64_t rows = 0, previous = 0, gaps = 0;
+  bool moved = false;
+  while (std::fgets(line.data(), static_cast<int>(line.size()), in)) {
+    unsigned long long cycle = 0;
+    double time = 0.0;
+    unsigned machine_state = 0, motion = 0;
+    ASSERT_EQ(std::sscanf(line.data(), "%llu,%lf,%u,%u", &cycle, &time, &machine_state, &motion),
+              4);
+    if (rows > 0 && cycle != previous + 1) ++gaps;
+    previous = cycle;
+    moved = moved || (machine_state == static_cast<unsigned>(link::MachineState::kMoving) &&
+                      motion == static_cast<unsigned>(link::MotionKind::kTrajectory));
+    ++rows;
+  }
+  std::fclose(in);
+  EXPECT_EQ(rows, summary.samples);
+  EXPECT_EQ(gaps, 0u) << "the cycle numbers prove no sample was lost";
+  EXPECT_TRUE(moved);
 }
 
 TEST_F(MainWindowTest, KilledRtShowsLostAndDisablesTheControls) {

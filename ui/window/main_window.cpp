@@ -1,16 +1,22 @@
 #include "window/main_window.hpp"
 
+#include <QApplication>
 #include <QCloseEvent>
 #include <QDockWidget>
 #include <QFileDialog>
+#include <QHBoxLayout>
+#include <QKeyEvent>
 #include <QLabel>
+#include <QLineEdit>
 #include <QMenuBar>
 #include <QPlainTextEdit>
+#include <QPushButton>
 #include <QSettings>
 #include <QShortcut>
 #include <QSplitter>
 #include <QStatusBar>
 #include <QTimer>
+#include <QVBoxLayout>
 #include <cmath>
 
 #include "link/link_names.hpp"
@@ -74,7 +80,28 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
   events_ = new QPlainTextEdit(this);
   events_->setReadOnly(true);
   events_->setMaximumBlockCount(2000);
-  QDockWidget* events_dock = dock(this, "Events", events_, Qt::BottomDockWidgetArea);
+  event_filter_ = new QLineEdit(this);
+  event_filter_->setPlaceholderText("filter events (e.g. fault, rejected, gui)");
+  event_filter_->setToolTip("Show only the events that contain this text");
+  connect(event_filter_, &QLineEdit::textChanged, this, &MainWindow::refilterEvents);
+  auto* events_box = new QWidget(this);
+  auto* events_layout = new QVBoxLayout(events_box);
+  events_layout->setContentsMargins(2, 2, 2, 2);
+  events_layout->addWidget(event_filter_);
+  events_layout->addWidget(events_);
+  QDockWidget* events_dock = dock(this, "Events", events_box, Qt::BottomDockWidgetArea);
+
+  // Connection: which nacelle-rt, its pid and rate, and a restart.
+  auto* connection_box = new QWidget(this);
+  auto* connection_layout = new QHBoxLayout(connection_box);
+  connection_ = new QLabel(connection_box);
+  auto* restart = new QPushButton("Restart nacelle-rt", connection_box);
+  restart->setToolTip("Stop the nacelle-rt this console started and start a new one");
+  connect(restart, &QPushButton::clicked, this, [this] { rt_.restart(); });
+  connection_layout->addWidget(connection_, 1);
+  connection_layout->addWidget(restart);
+  QDockWidget* connection_dock = dock(this, "Connection", connection_box, Qt::LeftDockWidgetArea);
+  splitDockWidget(connection_dock, findChild<QDockWidget*>("Machine"), Qt::Vertical);
   // The plots get as much width as the mechanism; the log a few lines.
   resizeDocks({plots_dock}, {620}, Qt::Horizontal);
   resizeDocks({events_dock}, {130}, Qt::Vertical);
@@ -83,6 +110,8 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
   status_loop_ = new QLabel(this);
   status_samples_ = new QLabel(this);
   status_fps_ = new QLabel(this);
+  status_recording_ = new QLabel(this);
+  status_recording_->setStyleSheet("color: #ef5350; font-weight: bold;");
   status_loop_->setToolTip("nacelle-rt's loop: rate, wake-up latency p99, overruns");
   status_samples_->setToolTip("Telemetry samples shown and missed by this window");
   for (QLabel* l : {status_state_, status_loop_, status_samples_, status_fps_})
@@ -94,6 +123,17 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
         QFileDialog::getSaveFileName(this, "Export plot", "forces.png", "PNG (*.png);;PDF (*.pdf)");
     if (!name.isEmpty()) forces_->exportImage(name);
   });
+  record_action_ =
+      file->addAction("Start &recording…", QKeySequence(Qt::CTRL | Qt::Key_R), this, [this] {
+        if (recorder_.recording()) {
+          stopRecording();
+          return;
+        }
+        const QString name = QFileDialog::getSaveFileName(this, "Record telemetry",
+                                                          "nacelle-telemetry.csv", "CSV (*.csv)");
+        if (!name.isEmpty()) startRecording(name);
+      });
+  record_action_->setToolTip("Write every telemetry sample (2 kHz) to CSV; PlotJuggler opens it");
   file->addAction("&Quit", QKeySequence::Quit, this, &QWidget::close);
   auto* machine = menuBar()->addMenu("&Machine");
   machine->addAction("E-stop (Esc)", machine_, &MachinePanel::estop);  // Esc: the shortcut below
@@ -118,6 +158,7 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
   });
   frame_->start();
   fps_clock_.start();
+  qApp->installEventFilter(this);
 
   QSettings settings("Nacelle", "nacelle");
   restoreGeometry(settings.value("geometry").toByteArray());
@@ -125,14 +166,46 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
   onConnection(rt_.connected());
 }
 
-MainWindow::~MainWindow() = default;
+MainWindow::~MainWindow() {
+  qApp->removeEventFilter(this);
+}
 
 std::uint64_t MainWindow::samplesMissed() const {
   return missed_before_ + (telemetry_ ? telemetry_->missed() : 0);
 }
 
+bool MainWindow::startRecording(const QString& file) {
+  if (!rt_.client()) {
+    log("cannot record: not connected to nacelle-rt");
+    return false;
+  }
+  try {
+    recorder_.start(file.toStdString(), *rt_.client());
+  } catch (const std::runtime_error& e) {
+    log(QString("cannot record: %1").arg(e.what()));
+    return false;
+  }
+  record_action_->setText("Stop &recording");
+  log(QString("recording to %1").arg(file));
+  return true;
+}
+
+RecordingSummary MainWindow::stopRecording() {
+  const RecordingSummary s = recorder_.stop();
+  record_action_->setText("Start &recording…");
+  status_recording_->clear();
+  log(QString("recording stopped: %1 samples (cycles %2–%3), %4 missed%5")
+          .arg(s.samples)
+          .arg(s.first_cycle)
+          .arg(s.last_cycle)
+          .arg(s.missed)
+          .arg(s.write_error ? ", WRITE ERROR" : ""));
+  return s;
+}
+
 void MainWindow::closeEvent(QCloseEvent* event) {
   jog_->stopJog();
+  if (recorder_.recording()) stopRecording();
   QSettings settings("Nacelle", "nacelle");
   settings.setValue("geometry", saveGeometry());
   settings.setValue("layout", saveState());
@@ -140,7 +213,70 @@ void MainWindow::closeEvent(QCloseEvent* event) {
 }
 
 void MainWindow::log(const QString& text) {
-  events_->appendPlainText("[gui] " + text);
+  appendEvent("[gui] " + text);
+}
+
+void MainWindow::appendEvent(const QString& line) {
+  event_lines_.append(line);
+  if (event_lines_.size() > 5000) event_lines_.removeFirst();
+  if (event_filter_->text().isEmpty() || line.contains(event_filter_->text(), Qt::CaseInsensitive))
+    events_->appendPlainText(line);
+}
+
+void MainWindow::refilterEvents() {
+  events_->clear();
+  const QString f = event_filter_->text();
+  for (const QString& line : event_lines_)
+    if (f.isEmpty() || line.contains(f, Qt::CaseInsensitive)) events_->appendPlainText(line);
+}
+
+bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
+  if (event->type() != QEvent::KeyPress && event->type() != QEvent::KeyRelease)
+    return QMainWindow::eventFilter(watched, event);
+  auto* key = static_cast<QKeyEvent*>(event);
+  if (key->isAutoRepeat()) return key_jog_ != 0 && key->key() == key_jog_;
+  int axis = -1, direction = 0;
+  switch (key->key()) {
+    case Qt::Key_Left:
+      axis = 0;
+      direction = -1;
+      break;
+    case Qt::Key_Right:
+      axis = 0;
+      direction = 1;
+      break;
+    case Qt::Key_Down:
+      axis = 1;
+      direction = -1;
+      break;
+    case Qt::Key_Up:
+      axis = 1;
+      direction = 1;
+      break;
+    case Qt::Key_PageDown:
+      axis = 2;
+      direction = -1;
+      break;
+    case Qt::Key_PageUp:
+      axis = 2;
+      direction = 1;
+      break;
+    default:
+      break;
+  }
+  if (axis < 0) return QMainWindow::eventFilter(watched, event);
+  if (event->type() == QEvent::KeyPress && (key->modifiers() & Qt::ControlModifier) &&
+      key_jog_ == 0) {
+    key_jog_ = key->key();
+    jog_->startJog(axis, direction);
+    return true;
+  }
+  if (event->type() == QEvent::KeyRelease && key->key() == key_jog_) {
+    key_jog_ = 0;
+    jog_->stopJog();
+    return true;
+  }
+  return QMainWindow::eventFilter(watched, event);
 }
 
 void MainWindow::onConnection(bool connected) {
@@ -158,6 +294,7 @@ void MainWindow::onConnection(bool connected) {
     telemetry_.reset();
     event_reader_.reset();
     jog_->stopJog();
+    if (recorder_.recording()) stopRecording();  // the segment is going away: keep what we have
   }
 }
 
@@ -195,9 +332,9 @@ void MainWindow::drainEvents() {
   link::Event e;
   while (event_reader_->next(e)) {
     static const char* kLevel[] = {"info", "WARN", "ERROR"};
-    events_->appendPlainText(QString("[rt %1 s] %2: %3")
-                                 .arg(e.time, 0, 'f', 3)
-                                 .arg(kLevel[static_cast<int>(e.level)], e.text));
+    appendEvent(QString("[rt %1 s] %2: %3")
+                    .arg(e.time, 0, 'f', 3)
+                    .arg(kLevel[static_cast<int>(e.level)], e.text));
   }
 }
 
@@ -212,12 +349,22 @@ void MainWindow::updateStatusBar() {
           ? QString("RT %1 (pid %2)").arg(link::stateName(s.state).data()).arg(rt_.rtPid())
           : QString("RT LOST"));
   status_state_->setStyleSheet(rt_.connected() ? "" : "color: #ef5350; font-weight: bold;");
+  connection_->setText(
+      rt_.connected() ? QString("<b>%1</b>: nacelle-rt pid %2, %3 Hz, cycle %4")
+                            .arg(rt_.options().name)
+                            .arg(rt_.rtPid())
+                            .arg(rt_.rate(), 0, 'f', 0)
+                            .arg(s.cycle)
+                      : QString("<b>%1</b>: <span style='color:#ef5350'>nacelle-rt LOST</span>")
+                            .arg(rt_.options().name));
   status_loop_->setText(QString("%1 Hz, latency p99 %2 µs, %3 overruns")
                             .arg(rt_.rate(), 0, 'f', 0)
                             .arg(s.wake_latency.p99, 0, 'f', 1)
                             .arg(s.overruns));
   status_samples_->setText(QString("%1 samples, %2 missed").arg(samples_).arg(samplesMissed()));
   status_fps_->setText(QString("%1 fps").arg(fps_, 0, 'f', 0));
+  if (recorder_.recording())
+    status_recording_->setText(QString("● REC %1").arg(recorder_.samples()));
 }
 
 }  // namespace nacelle::ui

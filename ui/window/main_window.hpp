@@ -8,9 +8,11 @@
 #include <optional>
 
 #include "connection/rt_connection.hpp"
+#include "model/telemetry_recorder.hpp"
 #include "robots/archi/archi_model.hpp"
 
 class QLabel;
+class QLineEdit;
 class QPlainTextEdit;
 class QTimer;
 
@@ -40,8 +42,16 @@ class MainWindow : public QMainWindow {
   std::uint64_t samplesMissed() const;
   const link::TelemetrySample& lastSample() const { return last_; }
 
+  /// Starts recording the full-rate telemetry to `file`; false and a message if it cannot.
+  bool startRecording(const QString& file);
+  RecordingSummary stopRecording();
+  TelemetryRecorder& recorder() { return recorder_; }
+
  protected:
   void closeEvent(QCloseEvent* event) override;
+  /// Keyboard jog, application-wide: Ctrl+←/→ x, Ctrl+↑/↓ y, Ctrl+PgUp/PgDn θ; runs while the
+  /// key is held and stops on its release (and on focus loss, in the jog panel).
+  bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
   void drainTelemetry();
@@ -49,6 +59,8 @@ class MainWindow : public QMainWindow {
   void onConnection(bool connected);
   void log(const QString& text);
   void updateStatusBar();
+  void appendEvent(const QString& line);
+  void refilterEvents();
 
   RtConnection& rt_;
   MechanismView* view_;
@@ -58,7 +70,13 @@ class MainWindow : public QMainWindow {
   StrategyPanel* strategy_;
   LivePlot *forces_, *errors_, *null_, *velocities_;
   QPlainTextEdit* events_;
-  QLabel *status_state_, *status_loop_, *status_samples_, *status_fps_;
+  QLineEdit* event_filter_;
+  QStringList event_lines_;
+  QLabel* connection_;
+  int key_jog_ = 0;  // the key that runs the keyboard jog, 0 none
+  QLabel *status_state_, *status_loop_, *status_samples_, *status_fps_, *status_recording_;
+  TelemetryRecorder recorder_;
+  QAction* record_action_ = nullptr;
   QTimer* frame_;
   std::optional<link::TelemetryReader> telemetry_;
   std::optional<link::EventReader> event_reader_;
