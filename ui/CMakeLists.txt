@@ -1,5 +1,5 @@
 # The Qt 6 side of Nacelle: widgets and plots (QCustomPlot). Links the core, never the reverse.
-find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets PrintSupport)
+find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets PrintSupport Svg)
 find_package(QCustomPlotQt6 REQUIRED)
 
 # Figures of a simulated move, for nacelle-sim (no link to nacelle-rt needed).
@@ -26,6 +26,6 @@ add_library(nacelle_ui STATIC
 add_library(nacelle::ui ALIAS nacelle_ui)
 set_target_properties(nacelle_ui PROPERTIES AUTOMOC ON)
 target_include_directories(nacelle_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(nacelle_ui PUBLIC nacelle::core nacelle::link Qt6::Widgets
-                                 QCustomPlotQt6::QCustomPlotQt6
+target_link_libraries(nacelle_ui PUBLIC nacelle::core nacelle::config nacelle::link Qt6::Widgets
+                                 Qt6::Svg QCustomPlotQt6::QCustomPlotQt6
                                  PRIVATE nacelle_warnings)

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QDoubleSpinBox>
 #include <QPushButton>
 #include <QTest>
 #include <csignal>
@@ -122,6 +123,12 @@ TEST_F(MainWindowTest, PresetRunsAndThePlotsFill) {
   EXPECT_GT(window_->forcePlot()->pointCount(0), 5000) << "several seconds at 2 kHz";
   EXPECT_EQ(window_->samplesMissed(), 0u);
   screenshot(*window_, "nacelle-preset");
+  // Export as the operator would: PNG and SVG.
+  const std::string base = ::testing::TempDir() + rt_->name() + "-forces";
+  ASSERT_TRUE(window_->forcePlot()->exportImage(QString::fromStdString(base + ".png")));
+  ASSERT_TRUE(window_->forcePlot()->exportImage(QString::fromStdString(base + ".svg")));
+  EXPECT_NE(testing::readFile(base + ".svg").find("<svg"), std::string::npos);
+  EXPECT_GT(testing::readFile(base + ".png").size(), 5000u);
 }
 
 TEST_F(MainWindowTest, RecordingWritesAGapFreeCsvWhilePlotsRun) {
@@ -163,6 +170,24 @@ TEST_F(MainWindowTest, RecordingWritesAGapFreeCsvWhilePlotsRun) {
   EXPECT_EQ(rows, summary.samples);
   EXPECT_EQ(gaps, 0u) << "the cycle numbers prove no sample was lost";
   EXPECT_TRUE(moved);
+}
+
+TEST_F(MainWindowTest, ValidateShowsWhyAMoveWouldBeRefused) {
+  QTest::mouseClick(window_->machinePanel()->enableButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
+  // The default goal (1.2, -0.6, 0.5) in 1 s is fine; the same in 0.05 s is not.
+  EXPECT_TRUE(window_->trajectoryPanel()->validate())
+      << window_->trajectoryPanel()->lastMessage().toStdString();
+  auto* duration = window_->trajectoryPanel()->findChild<QDoubleSpinBox*>();
+  ASSERT_NE(duration, nullptr);
+  for (auto* box : window_->trajectoryPanel()->findChildren<QDoubleSpinBox*>())
+    if (box->suffix() == " s") box->setValue(0.05);
+  EXPECT_FALSE(window_->trajectoryPanel()->validate());
+  EXPECT_TRUE(window_->trajectoryPanel()->lastMessage().contains("limit"))
+      << window_->trajectoryPanel()->lastMessage().toStdString();
+  // nacelle-rt agrees: the move is refused for the same reason.
+  EXPECT_FALSE(window_->trajectoryPanel()->runMove());
+  EXPECT_TRUE(window_->trajectoryPanel()->lastMessage().contains("limit"));
 }
 
 TEST_F(MainWindowTest, KilledRtShowsLostAndDisablesTheControls) {

@@ -32,6 +32,8 @@ class RtConnection : public QObject {
   void start();
   /// Stop the nacelle-rt this GUI started (if any) and start a new one.
   void restart();
+  /// The configuration file a (re)started nacelle-rt is given.
+  void setConfig(const QString& file) { options_.config = file; }
 
   bool connected() const { return client_ != nullptr && alive_; }
   const link::Status& status() const { return status_; }

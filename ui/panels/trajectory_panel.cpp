@@ -9,10 +9,15 @@
 #include <cmath>
 
 #include "connection/rt_connection.hpp"
+#include "distribution/min_euclidean_norm.hpp"
+#include "distribution/min_infinity_norm.hpp"
+#include "distribution/two_arm_like.hpp"
+#include "trajectory/move_check.hpp"
 
 namespace nacelle::ui {
 
-TrajectoryPanel::TrajectoryPanel(RtConnection& rt, QWidget* parent) : QWidget(parent), rt_(rt) {
+TrajectoryPanel::TrajectoryPanel(RtConnection& rt, const archi::ArchiModel& model, QWidget* parent)
+    : QWidget(parent), rt_(rt), dynamics_(model) {
   auto* form = new QFormLayout(this);
   preset_ = new QComboBox(this);
   preset_->addItem("archi-paper: (0.95, −0.5, 90°) → (1.35, −0.65, 0°) in 400 ms");
@@ -41,14 +46,20 @@ TrajectoryPanel::TrajectoryPanel(RtConnection& rt, QWidget* parent) : QWidget(pa
   form->addRow("duration", duration_);
   form->addRow("profile", profile_);
   run_move_ = new QPushButton("Move to goal", this);
+  validate_ = new QPushButton("Validate", this);
+  validate_->setToolTip(
+      "Check the move along its whole path (reach, strokes, singularity margins, "
+      "drive speeds and forces) without running it");
   abort_ = new QPushButton("Abort", this);
   abort_->setToolTip("Controlled stop of the move under way, then hold");
-  form->addRow(run_move_, abort_);
+  form->addRow(run_move_, validate_);
+  form->addRow(abort_);
   message_ = new QLabel(this);
   message_->setWordWrap(true);
   form->addRow(message_);
   connect(run_preset_, &QPushButton::clicked, this, [this] { runPreset(preset_->currentIndex()); });
   connect(run_move_, &QPushButton::clicked, this, &TrajectoryPanel::runMove);
+  connect(validate_, &QPushButton::clicked, this, &TrajectoryPanel::validate);
   connect(abort_, &QPushButton::clicked, this, [this] {
     link::Command c{};
     c.type = link::CommandType::kAbort;
@@ -91,11 +102,32 @@ bool TrajectoryPanel::runMove() {
   return ok;
 }
 
+bool TrajectoryPanel::validate() {
+  const link::Status& s = rt_.status();
+  const trajectory::CartesianMove move(
+      archi::Pose(s.pose[0], s.pose[1], s.pose[2]),
+      archi::Pose(goal_[0]->value(), goal_[1]->value(), goal_[2]->value()),
+      trajectory::MotionProfile(static_cast<trajectory::ProfileKind>(profile_->currentIndex()),
+                                duration_->value()));
+  const distribution::TwoArmLike two_arm(s.preload);
+  const distribution::MinEuclideanNorm min2;
+  const distribution::MinInfinityNorm min_inf;
+  const distribution::ForceDistribution* strategies[] = {&two_arm, &min2, &min_inf};
+  const trajectory::MoveVerdict verdict =
+      trajectory::checkMove(move, dynamics_, *strategies[std::min<std::uint32_t>(s.strategy, 2)]);
+  message_->setStyleSheet(verdict.ok() ? "color: #66bb6a;" : "color: #ffa726;");
+  message_->setText(verdict.ok()
+                        ? "valid: within every limit"
+                        : QString::fromStdString("refused " + trajectory::describe(verdict)));
+  return verdict.ok();
+}
+
 void TrajectoryPanel::onStatus() {
   const link::Status& s = rt_.status();
   const bool idle = s.state == link::MachineState::kEnabled;
   run_preset_->setEnabled(idle);
   run_move_->setEnabled(idle);
+  validate_->setEnabled(idle);
   abort_->setEnabled(s.state == link::MachineState::kMoving);
   // Looping: when a preset finishes, start the other one.
   if (next_loop_preset_ >= 0 && idle && s.motions_completed > last_motions_ && loop_->isChecked())

@@ -5,6 +5,8 @@
 
 #include <QWidget>
 
+#include "robots/archi/archi_dynamics.hpp"
+
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
@@ -19,11 +21,14 @@ class TrajectoryPanel : public QWidget {
   Q_OBJECT
 
  public:
-  explicit TrajectoryPanel(RtConnection& rt, QWidget* parent = nullptr);
+  TrajectoryPanel(RtConnection& rt, const archi::ArchiModel& model, QWidget* parent = nullptr);
 
   /// Runs preset 0 (archi-paper) or 1 (archi-paper-return); false and the reason if refused.
   bool runPreset(int preset);
   bool runMove();
+  /// Checks the goal move from the current pose here, as nacelle-rt will before it runs it,
+  /// and shows the verdict; true if it is within every limit.
+  bool validate();
   QString lastMessage() const;
 
  private:
@@ -36,7 +41,8 @@ class TrajectoryPanel : public QWidget {
   QComboBox* profile_;
   QCheckBox* loop_;
   QLabel* message_;
-  QPushButton *run_preset_, *run_move_, *abort_;
+  QPushButton *run_preset_, *run_move_, *abort_, *validate_;
+  archi::ArchiDynamics dynamics_;
   std::uint64_t last_motions_ = 0;
   int next_loop_preset_ = -1;
 };

@@ -1,5 +1,6 @@
 #include "plots/live_plot.hpp"
 
+#include <QSvgGenerator>
 #include <QVBoxLayout>
 #include <limits>
 
@@ -37,6 +38,17 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const std::vector<
   plot_->axisRect()->setRangeDrag(Qt::Vertical);
   // Thousands of points a tick: no antialiasing, cosmetic pens.
   plot_->setNotAntialiasedElements(QCP::aeAll);
+  // Clicking a legend entry shows or hides its channel.
+  plot_->setInteractions(plot_->interactions() | QCP::iSelectLegend);
+  connect(plot_, &QCustomPlot::legendClick, this,
+          [this](QCPLegend*, QCPAbstractLegendItem* item, QMouseEvent*) {
+            auto* entry = qobject_cast<QCPPlottableLegendItem*>(item);
+            if (entry == nullptr) return;
+            QCPAbstractPlottable* graph = entry->plottable();
+            graph->setVisible(!graph->visible());
+            entry->setTextColor(graph->visible() ? QColor(200, 204, 210) : QColor(100, 104, 110));
+            plot_->replot(QCustomPlot::rpQueuedReplot);
+          });
   for (const Channel& c : channels) {
     QCPGraph* graph = plot_->addGraph();
     graph->setName(c.name);
@@ -96,7 +108,18 @@ void LivePlot::replotNow() {
 }
 
 bool LivePlot::exportImage(const QString& file) {
-  return file.endsWith(".svg", Qt::CaseInsensitive) ? plot_->savePdf(file) : plot_->savePng(file);
+  if (file.endsWith(".pdf", Qt::CaseInsensitive)) return plot_->savePdf(file);
+  if (!file.endsWith(".svg", Qt::CaseInsensitive)) return plot_->savePng(file);
+  // QCustomPlot has no SVG writer; it draws onto any painter, and QSvgGenerator is one.
+  QSvgGenerator svg;
+  svg.setFileName(file);
+  svg.setSize(plot_->size());
+  svg.setViewBox(QRect(QPoint(0, 0), plot_->size()));
+  svg.setTitle(plot_->yAxis->label());
+  QCPPainter painter;
+  if (!painter.begin(&svg)) return false;
+  plot_->toPainter(&painter, plot_->width(), plot_->height());
+  return painter.end();
 }
 
 }  // namespace nacelle::ui

@@ -2,8 +2,10 @@
 
 #include <QApplication>
 #include <QCloseEvent>
+#include <QDir>
 #include <QDockWidget>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QHBoxLayout>
 #include <QKeyEvent>
 #include <QLabel>
@@ -19,6 +21,7 @@
 #include <QVBoxLayout>
 #include <cmath>
 
+#include "config/archi_config.hpp"
 #include "link/link_names.hpp"
 #include "panels/jog_panel.hpp"
 #include "panels/machine_panel.hpp"
@@ -53,7 +56,7 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
 
   machine_ = new MachinePanel(rt_, this);
   jog_ = new JogPanel(rt_, this);
-  trajectory_ = new TrajectoryPanel(rt_, this);
+  trajectory_ = new TrajectoryPanel(rt_, model, this);
   strategy_ = new StrategyPanel(rt_, this);
   dock(this, "Machine", machine_, Qt::LeftDockWidgetArea);
   QDockWidget* trajectory_dock = dock(this, "Trajectory", trajectory_, Qt::LeftDockWidgetArea);
@@ -73,8 +76,11 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
                        this);
   velocities_ = new LivePlot("velocity", "m/s, m/s, rad/s",
                              {{"ẋ", kAxis[0]}, {"ẏ", kAxis[1]}, {"θ̇", kAxis[2]}}, this);
+  accelerations_ = new LivePlot("acceleration", "m/s², m/s², rad/s²",
+                                {{"ẍ", kAxis[0]}, {"ÿ", kAxis[1]}, {"θ̈", kAxis[2]}}, this);
+  plots_ = {forces_, errors_, null_, velocities_, accelerations_};
   auto* plots = new QSplitter(Qt::Vertical, this);
-  for (LivePlot* p : {forces_, errors_, null_, velocities_}) plots->addWidget(p);
+  for (LivePlot* p : plots_) plots->addWidget(p);
   QDockWidget* plots_dock = dock(this, "Plots", plots, Qt::RightDockWidgetArea);
 
   events_ = new QPlainTextEdit(this);
@@ -140,8 +146,14 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
   machine->addAction("Restart nacelle-rt", this, [this] { rt_.restart(); });
   auto* view = menuBar()->addMenu("&View");
   view->addAction("Pause plots", QKeySequence(Qt::Key_P), this, [this] {
-    for (LivePlot* p : {forces_, errors_, null_, velocities_}) p->setPaused(!p->paused());
+    for (LivePlot* p : plots_) p->setPaused(!p->paused());
   });
+  auto* window_menu = view->addMenu("Plot window");
+  for (const double seconds : {2.0, 5.0, 10.0, 30.0}) {
+    window_menu->addAction(QString("%1 s").arg(seconds), this, [this, seconds] {
+      for (LivePlot* p : plots_) p->setWindow(seconds);
+    });
+  }
   // E-stop on Esc from anywhere in the window, even while a spin box has the focus.
   auto* estop = new QShortcut(QKeySequence(Qt::Key_Escape), this);
   estop->setContext(Qt::ApplicationShortcut);
@@ -305,7 +317,7 @@ void MainWindow::drainTelemetry() {
   while (telemetry_->next(s)) {
     if (samples_ > 0 && previous_cycle_ != 0 && s.cycle != previous_cycle_ + 1) {
       // Missed samples: break every line instead of drawing across the hole.
-      for (LivePlot* p : {forces_, errors_, null_, velocities_}) p->appendGap(s.time);
+      for (LivePlot* p : plots_) p->appendGap(s.time);
     }
     previous_cycle_ = s.cycle;
     const double error[3] = {1e3 * s.error[0], 1e3 * s.error[1], s.error[2] * 180.0 / M_PI};
@@ -316,13 +328,14 @@ void MainWindow::drainTelemetry() {
     errors_->append(s.time, error);
     null_->append(s.time, null);
     velocities_->append(s.time, s.x_dot);
+    accelerations_->append(s.time, s.x_ddot);
     ++samples_;
     any = true;
   }
   if (any) {
     last_ = s;
     view_->show(s);
-    for (LivePlot* p : {forces_, errors_, null_, velocities_}) p->endBatch();
+    for (LivePlot* p : plots_) p->endBatch();
   }
   ++frames_;
 }

@@ -6,6 +6,7 @@
 #include <QElapsedTimer>
 #include <QMainWindow>
 #include <optional>
+#include <vector>
 
 #include "connection/rt_connection.hpp"
 #include "model/telemetry_recorder.hpp"
@@ -68,7 +69,8 @@ class MainWindow : public QMainWindow {
   JogPanel* jog_;
   TrajectoryPanel* trajectory_;
   StrategyPanel* strategy_;
-  LivePlot *forces_, *errors_, *null_, *velocities_;
+  LivePlot *forces_, *errors_, *null_, *velocities_, *accelerations_;
+  std::vector<LivePlot*> plots_;
   QPlainTextEdit* events_;
   QLineEdit* event_filter_;
   QStringList event_lines_;
