@@ -187,6 +187,16 @@ int main(int argc, char** argv) {
   auto* preload = app.add_subcommand("preload", "Set the two-arm compression preload (N)");
   preload->add_option("newtons", preload_value, "Preload (N)")->required();
 
+  std::string compare_preset;
+  auto* compare = app.add_subcommand(
+      "compare", "Run one move once per strategy, back to the start between runs; print the table");
+  compare->add_option("--preset", compare_preset, "archi-paper or archi-paper-return");
+  compare->add_option("--pose", pose_text,
+                      "Goal X,Y,THETA of the compared move (instead of a preset)");
+  compare->add_option("--duration", duration, "Move time (s) with --pose");
+  compare->add_option("--profile", profile, "sine-ramp, cycloidal or quintic")
+      ->default_val("sine-ramp");
+
   double watch_time = 1.0;
   auto* watch = app.add_subcommand("watch", "Read telemetry for a while and report what came");
   watch->add_option("--duration", watch_time, "Seconds to watch")->default_val(1.0);
@@ -298,6 +308,95 @@ int main(int argc, char** argv) {
       c.type = link::CommandType::kSetPreload;
       c.preload = preload_value;
       return send(client, c) ? 0 : 1;
+    }
+    if (compare->parsed()) {
+      c.type = link::CommandType::kCompare;
+      if (!compare_preset.empty()) {
+        if (compare_preset == "archi-paper")
+          c.preset = 0;
+        else if (compare_preset == "archi-paper-return")
+          c.preset = 1;
+        else
+          throw Usage("--preset: expected archi-paper or archi-paper-return, got '" +
+                      compare_preset + "'");
+      } else {
+        if (pose_text.empty()) throw Usage("compare: give --preset, or --pose and --duration");
+        const auto p = parseNumbers(pose_text, 3, "--pose");
+        const auto kind = trajectory::parseProfile(profile);
+        if (!kind)
+          throw Usage("--profile: expected sine-ramp, cycloidal or quintic, got '" + profile + "'");
+        c.preset = -1;
+        for (int i = 0; i < 3; ++i) c.pose[i] = p[static_cast<std::size_t>(i)];
+        c.duration = duration;
+        c.profile = static_cast<std::int32_t>(*kind);
+      }
+      const std::uint64_t id = client.send(c);
+      const auto r = client.waitReply(id, std::chrono::milliseconds(2000));
+      if (!r) throw link::LinkError("no reply from nacelle-rt");
+      if (r->status != link::ReplyStatus::kAccepted) {
+        std::fprintf(stderr, "nacelle-ctl: rejected (%s): %s\n", link::reasonName(r->reason).data(),
+                     r->text);
+        return 1;
+      }
+      link::Status s{};
+      std::uint32_t reported = 0;
+      while (true) {  // heartbeat: every move of the comparison is ours
+        client.heartbeat();
+        if (!client.rtAlive()) throw link::LinkError("lost nacelle-rt during the comparison");
+        s = client.status();
+        if (s.comparison_id == id && s.comparison_runs_done > reported && !json_output) {
+          reported = s.comparison_runs_done;
+          std::fprintf(stderr, "run %u of 3 done\n", reported);
+        }
+        if (s.comparison_id == id && (s.comparison_state == link::ComparisonState::kDone ||
+                                      s.comparison_state == link::ComparisonState::kFailed))
+          break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+      if (s.comparison_state == link::ComparisonState::kFailed) {
+        std::fprintf(stderr, "nacelle-ctl: comparison failed: %s\n", s.comparison_text);
+        return 1;
+      }
+      json strategies = json::object();
+      for (const link::ComparisonRun& run : s.comparison) {
+        strategies[std::string(distribution::strategyName(static_cast<distribution::Strategy>(
+            run.strategy)))] = {{"peak_force", run.peak_force},
+                                {"peak_force_per_drive",
+                                 {run.peak_force_per_drive[0], run.peak_force_per_drive[1],
+                                  run.peak_force_per_drive[2], run.peak_force_per_drive[3]}},
+                                {"rms_force", run.rms_force},
+                                {"max_error_xy_mm", run.max_error_xy_mm},
+                                {"max_error_theta_deg", run.max_error_theta_deg},
+                                {"peak_speed", run.peak_speed},
+                                {"peak_accel_g", run.peak_accel_g},
+                                {"peak_drive_speed", run.peak_drive_speed},
+                                {"peak_null_projection", run.peak_null_projection},
+                                {"samples", run.samples}};
+      }
+      const double back = std::hypot(s.comparison_end[0] - s.comparison_start[0],
+                                     s.comparison_end[1] - s.comparison_start[1]);
+      const json out{
+          {"strategies", strategies},
+          {"start", {s.comparison_start[0], s.comparison_start[1], s.comparison_start[2]}},
+          {"end", {s.comparison_end[0], s.comparison_end[1], s.comparison_end[2]}},
+          {"returned_to_start",
+           back < 1e-4 && std::abs(s.comparison_end[2] - s.comparison_start[2]) < 1e-3}};
+      if (json_output) {
+        std::cout << out.dump() << '\n';
+      } else {
+        const double reference = s.comparison[1].peak_force;
+        std::printf("%-9s %10s %8s %9s %9s %9s %11s\n", "strategy", "peak |F|", "vs min-2", "rms F",
+                    "err xy", "err θ", "margin 750");
+        for (const link::ComparisonRun& run : s.comparison)
+          std::printf(
+              "%-9s %8.1f N %+7.1f%% %7.1f N %6.3f mm %6.3f ° %9.1f N\n",
+              distribution::strategyName(static_cast<distribution::Strategy>(run.strategy)).data(),
+              run.peak_force, 100.0 * (run.peak_force / reference - 1.0), run.rms_force,
+              run.max_error_xy_mm, run.max_error_theta_deg, 750.0 - run.peak_force);
+        std::printf(
+            "paper:    two-arm 152 N (+8 %%), min-2 141 N (reference), min-inf 120 N (-15 %%)\n");
+      }
+      return 0;
     }
     if (watch->parsed()) {
       if (!std::isfinite(watch_time) || watch_time <= 0 || watch_time > 3600)

@@ -14,7 +14,7 @@
 namespace nacelle::link {
 
 inline constexpr std::uint64_t kMagic = 0x314c4c4543414e;  // "NACELL1"
-inline constexpr std::uint32_t kAbiVersion = 1;
+inline constexpr std::uint32_t kAbiVersion = 2;
 
 inline constexpr std::uint32_t kClientSlots = 8;
 inline constexpr std::uint32_t kCommandSlots = 32;      ///< per client
@@ -49,6 +49,9 @@ enum class CommandType : std::uint32_t {
   kSetPreload,         ///< preload
   kSetGains,           ///< gains = natural frequency (Hz), damping ratio
   kSetOverconstraint,  ///< eta (DexTAR)
+  /// Runs one move once per strategy, back to its start between runs: preset >= 0, or
+  /// preset < 0 and pose, duration, profile (from the pose held when the command arrives).
+  kCompare,
 };
 
 /// Jog axes: Cartesian x, y, θ, then drives 1–4 (ARCHI) or motors 1–2 (DexTAR).
@@ -113,8 +116,26 @@ struct TelemetrySample {
   double wake_latency_us = 0.0, compute_us = 0.0;
   // DexTAR (zero for ARCHI).
   double delta = 0.0, sigma = 0.0, torque[2] = {}, eta[2] = {};
-  std::int32_t assembly_mode = 0, reserved = 0;
+  std::int32_t assembly_mode = 0;
+  std::uint32_t comparison_run = 0;  ///< k + 1 while run k of a comparison is measured, else 0
 };
+
+/// What one strategy did on the measured move of a comparison run (the paper's table).
+struct ComparisonRun {
+  std::uint32_t strategy = 0;
+  std::uint32_t measured = 0;  ///< 1 once the run's move has ended
+  std::uint64_t samples = 0;
+  double peak_force = 0.0;              ///< max |F| over drives and the move (N)
+  double peak_force_per_drive[4] = {};  ///< N
+  double rms_force = 0.0;               ///< over drives and the move (N)
+  double max_error_xy_mm = 0.0, max_error_theta_deg = 0.0;
+  double peak_speed = 0.0;            ///< max ‖(ẋ, ẏ)‖ of the estimate (m/s)
+  double peak_accel_g = 0.0;          ///< max ‖(ẍ, ÿ)‖ of the filtered estimate / g
+  double peak_drive_speed = 0.0;      ///< max |q̇| measured (m/s)
+  double peak_null_projection = 0.0;  ///< max |λ| of the applied forces (N)
+};
+
+enum class ComparisonState : std::uint32_t { kNone = 0, kRunning, kDone, kFailed };
 
 enum class EventLevel : std::uint32_t { kInfo = 0, kWarning = 1, kError = 2 };
 
@@ -147,6 +168,13 @@ struct Status {
   std::uint64_t last_motion_id = 0;      ///< command id of the latest accepted motion
   std::uint32_t last_motion_result = 0;  ///< 0 running, 1 done, 2 stopped, 3 faulted
   char fault[kTextSize] = {};
+  // The latest comparison run (kCompare).
+  std::uint64_t comparison_id = 0;  ///< command id
+  ComparisonState comparison_state = ComparisonState::kNone;
+  std::uint32_t comparison_runs_done = 0;
+  double comparison_start[3] = {}, comparison_end[3] = {};  ///< poses before and after
+  ComparisonRun comparison[3];                              ///< by Strategy
+  char comparison_text[kTextSize] = {};                     ///< why it failed
 };
 
 /// A client's place in the segment: its own command and reply rings and its heartbeat.

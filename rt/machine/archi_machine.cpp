@@ -80,6 +80,7 @@ void ArchiMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
     startStop(false, "watchdog");
   }
 
+  advanceComparison(now_ns);
   setpoint_ = nextSetpoint(now_ns);
   const control::ControlOutput& out =
       controller_.step(readout.position, readout.velocity, setpoint_);
@@ -126,7 +127,9 @@ void ArchiMachine::reject(Reply& reply, RejectReason reason, const char* format,
 }
 
 void ArchiMachine::beginCheck(int client, std::uint64_t id,
-                              const std::array<trajectory::CartesianMove, 2>& plan, int count) {
+                              const std::array<trajectory::CartesianMove, 2>& plan, int count,
+                              bool reply) {
+  pending_reply_ = reply;
   pending_moves_ = plan;
   pending_count_ = count;
   pending_index_ = 0;
@@ -137,7 +140,25 @@ void ArchiMachine::beginCheck(int client, std::uint64_t id,
   const distribution::ForceDistribution* strategies[] = {&check_two_arm_, &check_min2_,
                                                          &check_min_inf_};
   checker_.start(pending_moves_[0], *strategies[static_cast<int>(controller_.selected())]);
-  reply_deferred_ = true;
+  reply_deferred_ = reply;
+}
+
+bool ArchiMachine::approach(const archi::Pose& target, trajectory::CartesianMove& move) const {
+  const archi::Pose gap = target - hold_pose_;
+  if (gap.head<2>().norm() <= 1e-4 && std::abs(gap.z()) <= 1e-3) return false;
+  // A slow quintic: it peaks at 1.875 times its mean speed.
+  const double duration = std::max({0.2, 1.875 * gap.head<2>().norm() / settings_.approach_speed,
+                                    1.875 * std::abs(gap.z()) / settings_.approach_rotation_speed});
+  move = trajectory::CartesianMove(
+      hold_pose_, target, trajectory::MotionProfile(trajectory::ProfileKind::kQuintic, duration));
+  return true;
+}
+
+int ArchiMachine::planTo(const trajectory::CartesianMove& main,
+                         std::array<trajectory::CartesianMove, 2>& plan) const {
+  int count = approach(main.from(), plan[0]) ? 1 : 0;
+  plan[static_cast<std::size_t>(count++)] = main;
+  return count;
 }
 
 void ArchiMachine::advanceCheck() {
@@ -175,6 +196,10 @@ void ArchiMachine::advanceCheck() {
 void ArchiMachine::answerPending(Reply& reply) {
   const int client = pending_client_;
   pending_client_ = -1;
+  if (!pending_reply_) {  // a comparison's own move: nobody waits for this reply
+    if (reply.status == link::ReplyStatus::kRejected) failComparison(reply.text);
+    return;
+  }
   if (reply.status == link::ReplyStatus::kRejected)
     event(link::EventLevel::kWarning, static_cast<std::uint32_t>(reply.reason),
           "client %d: move rejected: %s", client, reply.text);
@@ -349,19 +374,59 @@ void ArchiMachine::execute(int client, const Command& c, std::int64_t now_ns, Re
                         to = forward ? paper_end : paper_start;
       const trajectory::CartesianMove main_move(
           from, to, trajectory::MotionProfile(trajectory::ProfileKind::kSineRamp, 0.4));
-      const archi::Pose gap = from - hold_pose_;
       std::array<trajectory::CartesianMove, 2> plan;
-      int count = 0;
-      if (gap.head<2>().norm() > 1e-4 || std::abs(gap.z()) > 1e-3) {
-        const double duration =
-            std::max({0.2, 1.875 * gap.head<2>().norm() / settings_.approach_speed,
-                      1.875 * std::abs(gap.z()) / settings_.approach_rotation_speed});
-        plan[static_cast<std::size_t>(count++)] = trajectory::CartesianMove(
-            hold_pose_, from,
-            trajectory::MotionProfile(trajectory::ProfileKind::kQuintic, duration));
-      }
-      plan[static_cast<std::size_t>(count++)] = main_move;
+      const int count = planTo(main_move, plan);
       return beginCheck(client, c.id, plan, count);
+    }
+
+    case CommandType::kCompare: {
+      if (state_ != MachineState::kEnabled || pending_client_ >= 0 || comparison_.active)
+        return reject(reply, RejectReason::kBadState,
+                      "a comparison needs the machine enabled and idle (%s)",
+                      link::stateName(state_).data());
+      trajectory::CartesianMove move;
+      if (c.preset >= 0) {
+        const archi::Pose paper_start(0.95, -0.5, std::numbers::pi / 2),
+            paper_end(1.35, -0.65, 0.0);
+        if (c.preset == static_cast<int>(link::Preset::kArchiPaper))
+          move = trajectory::CartesianMove(
+              paper_start, paper_end,
+              trajectory::MotionProfile(trajectory::ProfileKind::kSineRamp, 0.4));
+        else if (c.preset == static_cast<int>(link::Preset::kArchiPaperReturn))
+          move = trajectory::CartesianMove(
+              paper_end, paper_start,
+              trajectory::MotionProfile(trajectory::ProfileKind::kSineRamp, 0.4));
+        else
+          return reject(reply, RejectReason::kOutOfRange,
+                        "preset %d: expected 0 (archi-paper) or 1 (archi-paper-return)", c.preset);
+      } else {
+        if (!finite(c.pose, 3) || !std::isfinite(c.duration))
+          return reject(reply, RejectReason::kNotFinite,
+                        "comparison pose or duration is not finite");
+        if (!(c.duration > 0.0) || c.duration > settings_.max_move_duration || c.profile < 0 ||
+            c.profile > 2)
+          return reject(reply, RejectReason::kOutOfRange,
+                        "comparison duration %.3f s or profile %d out of range", c.duration,
+                        c.profile);
+        move = trajectory::CartesianMove(
+            hold_pose_, archi::Pose(c.pose[0], c.pose[1], c.pose[2]),
+            trajectory::MotionProfile(static_cast<trajectory::ProfileKind>(c.profile), c.duration));
+      }
+      comparison_ = Comparison{};
+      comparison_.active = true;
+      comparison_.client = client;
+      comparison_.generation = segment_.clients[client].generation.load(std::memory_order_acquire);
+      comparison_.id = c.id;
+      comparison_.move = move;
+      comparison_.start = hold_pose_;
+      comparison_.original = controller_.selected();
+      comparison_state_ = link::ComparisonState::kRunning;
+      comparison_id_ = c.id;
+      comparison_results_ = {};
+      comparison_runs_done_ = 0;
+      comparison_text_[0] = '\0';
+      event(link::EventLevel::kInfo, 0, "comparison run: one move per strategy, client %d", client);
+      return;
     }
 
     case CommandType::kSetStrategy:
@@ -411,6 +476,93 @@ void ArchiMachine::execute(int client, const Command& c, std::int64_t now_ns, Re
          static_cast<unsigned>(c.type));
 }
 
+// ---- comparison runs --------------------------------------------------------------------
+
+void ArchiMachine::advanceComparison(std::int64_t now_ns) {
+  if (!comparison_.active || state_ != MachineState::kEnabled || pending_client_ >= 0) return;
+  Comparison& k = comparison_;
+  // Its client owns every move of the comparison; gone between two runs, it gets no more.
+  const link::ClientSlot& slot = segment_.clients[k.client];
+  if (slot.generation.load(std::memory_order_acquire) != k.generation ||
+      now_ns - slot.heartbeat_ns.load(std::memory_order_acquire) >
+          static_cast<std::int64_t>(settings_.watchdog_timeout * 1e9))
+    return failComparison("its client went silent");
+  std::array<trajectory::CartesianMove, 2> plan;
+  switch (k.phase) {
+    case 0: {  // start run k.run with its strategy
+      const auto strategy = static_cast<distribution::Strategy>(k.run);
+      controller_.selectStrategy(strategy, 0.0);  // at rest: no blend needed
+      link::ComparisonRun& r = comparison_results_[static_cast<std::size_t>(k.run)];
+      r = link::ComparisonRun{};
+      r.strategy = static_cast<std::uint32_t>(k.run);
+      k.sum_squares = 0.0;
+      const int count = planTo(k.move, plan);
+      k.measure_index = count - 1;
+      k.phase = 1;
+      event(link::EventLevel::kInfo, 0, "comparison: run %d of 3 (%s)", k.run + 1,
+            distribution::strategyName(strategy).data());
+      beginCheck(k.client, k.id, plan, count, false);
+      return;
+    }
+    case 1: {  // the measured move ended: keep its figures, go back to the start
+      link::ComparisonRun& r = comparison_results_[static_cast<std::size_t>(k.run)];
+      r.measured = 1;
+      if (r.samples > 0)
+        r.rms_force = std::sqrt(k.sum_squares / (4.0 * static_cast<double>(r.samples)));
+      comparison_runs_done_ = k.run + 1;
+      k.phase = 2;
+      if (approach(k.start, plan[0])) beginCheck(k.client, k.id, plan, 1, false);
+      return;
+    }
+    default:  // back at the start
+      if (++k.run < distribution::kStrategyCount) {
+        k.phase = 0;
+        return;
+      }
+      controller_.selectStrategy(k.original, 0.0);
+      comparison_end_ = hold_pose_;
+      comparison_state_ = link::ComparisonState::kDone;
+      k.active = false;
+      event(link::EventLevel::kInfo, 0,
+            "comparison done: peak |F| two-arm %.1f N, min-2 %.1f N, min-inf %.1f N",
+            comparison_results_[0].peak_force, comparison_results_[1].peak_force,
+            comparison_results_[2].peak_force);
+  }
+}
+
+void ArchiMachine::measureComparison(const drives::DriveReadout& readout,
+                                     const control::ControlOutput& out) {
+  comparison_.measuring = comparison_.active && comparison_.phase == 1 && pending_client_ < 0 &&
+                          motion_ == MotionKind::kTrajectory &&
+                          move_index_ == comparison_.measure_index;
+  if (!comparison_.measuring) return;
+  constexpr double kDeg = 180.0 / std::numbers::pi, kGravity = 9.80665;
+  link::ComparisonRun& r = comparison_results_[static_cast<std::size_t>(comparison_.run)];
+  ++r.samples;
+  for (int i = 0; i < 4; ++i) {
+    r.peak_force_per_drive[i] = std::max(r.peak_force_per_drive[i], std::abs(out.applied[i]));
+    r.peak_force = std::max(r.peak_force, r.peak_force_per_drive[i]);
+    r.peak_drive_speed = std::max(r.peak_drive_speed, std::abs(readout.velocity[i]));
+  }
+  comparison_.sum_squares += out.applied.squaredNorm();
+  r.max_error_xy_mm = std::max(r.max_error_xy_mm, 1e3 * out.error.head<2>().cwiseAbs().maxCoeff());
+  r.max_error_theta_deg = std::max(r.max_error_theta_deg, kDeg * std::abs(out.error.z()));
+  r.peak_speed = std::max(r.peak_speed, out.velocity.head<2>().norm());
+  r.peak_accel_g = std::max(r.peak_accel_g, acceleration_estimate_.head<2>().norm() / kGravity);
+  r.peak_null_projection = std::max(r.peak_null_projection, std::abs(out.applied_lambda));
+}
+
+void ArchiMachine::failComparison(const char* why) {
+  if (!comparison_.active) return;
+  comparison_.active = false;
+  comparison_.measuring = false;
+  comparison_state_ = link::ComparisonState::kFailed;
+  comparison_end_ = hold_pose_;
+  std::snprintf(comparison_text_, sizeof comparison_text_, "%s", why);
+  controller_.selectStrategy(comparison_.original, settings_.max_blend_time > 0.05 ? 0.05 : 0.0);
+  event(link::EventLevel::kWarning, 0, "comparison stopped: %s", why);
+}
+
 // ---- motion -----------------------------------------------------------------------------
 
 bool ArchiMachine::ownerAlive(std::int64_t now_ns) const {
@@ -440,6 +592,7 @@ void ArchiMachine::startStop(bool disable_after, const char* why) {
     disable_after_stop_ = disable_after_stop_ || disable_after;
     return;
   }
+  failComparison(why);
   stop_.start(setpoint_);
   disable_after_stop_ = disable_after;
   motion_ = MotionKind::kStop;
@@ -545,6 +698,7 @@ void ArchiMachine::fault(const char* format, ...) {
   motion_ = MotionKind::kNone;
   move_count_ = 0;
   event(link::EventLevel::kError, 0, "fault: %s", fault_text_);
+  failComparison(fault_text_);
   enterState(MachineState::kFault);
 }
 
@@ -607,6 +761,7 @@ void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   acceleration_estimate_ +=
       alpha * ((out.velocity - previous_velocity_) / period_ - acceleration_estimate_);
   previous_velocity_ = out.velocity;
+  measureComparison(readout, out);
 
   link::TelemetrySample& s = sample_;
   s.cycle = cycle_;
@@ -636,6 +791,7 @@ void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   s.fk_residual = out.estimate.residual;
   s.wake_latency_us = timing.wake_latency_us;
   s.compute_us = timing.compute_us;
+  s.comparison_run = comparison_.measuring ? static_cast<std::uint32_t>(comparison_.run + 1) : 0u;
   segment_.telemetry.publish(s);
 
   link::Status& st = status_;
@@ -657,6 +813,13 @@ void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   st.last_motion_id = motion_id_;
   st.last_motion_result = motion_result_;
   std::snprintf(st.fault, sizeof st.fault, "%s", fault_text_);
+  st.comparison_id = comparison_id_;
+  st.comparison_state = comparison_state_;
+  st.comparison_runs_done = static_cast<std::uint32_t>(comparison_runs_done_);
+  copy(comparison_.start, st.comparison_start, 3);
+  copy(comparison_end_, st.comparison_end, 3);
+  for (int k = 0; k < 3; ++k) st.comparison[k] = comparison_results_[static_cast<std::size_t>(k)];
+  std::snprintf(st.comparison_text, sizeof st.comparison_text, "%s", comparison_text_);
   segment_.status.write(st);
 }
 

@@ -53,7 +53,18 @@ class ArchiMachine {
       __attribute__((format(printf, 4, 5)));
   // Moves are checked a slice per cycle before they start; the reply waits for the verdict.
   void beginCheck(int client, std::uint64_t id,
-                  const std::array<trajectory::CartesianMove, 2>& plan, int count);
+                  const std::array<trajectory::CartesianMove, 2>& plan, int count,
+                  bool reply = true);
+  /// A slow move from the held pose to `target`; false if already there.
+  bool approach(const archi::Pose& target, trajectory::CartesianMove& move) const;
+  /// An approach from the held pose to `main`'s start if needed, then `main`; returns the count.
+  int planTo(const trajectory::CartesianMove& main,
+             std::array<trajectory::CartesianMove, 2>& plan) const;
+
+  // Comparison runs: one move once per strategy, back to the start between runs.
+  void advanceComparison(std::int64_t now_ns);
+  void measureComparison(const drives::DriveReadout& readout, const control::ControlOutput& out);
+  void failComparison(const char* why);
   void advanceCheck();
   void answerPending(link::Reply& reply);
   void cancelPending(const char* why);
@@ -122,6 +133,25 @@ class ArchiMachine {
   std::uint64_t pending_id_ = 0;
   archi::Pose pending_from_ = archi::Pose::Zero();
   bool reply_deferred_ = false;
+  bool pending_reply_ = true;
+
+  struct Comparison {
+    bool active = false;
+    int run = 0, phase = 0, measure_index = 0, client = -1;
+    std::uint32_t generation = 0;
+    std::uint64_t id = 0;
+    trajectory::CartesianMove move;
+    archi::Pose start = archi::Pose::Zero();
+    distribution::Strategy original = distribution::Strategy::kMinEuclideanNorm;
+    double sum_squares = 0.0;
+    bool measuring = false;
+  } comparison_;
+  link::ComparisonState comparison_state_ = link::ComparisonState::kNone;
+  std::uint64_t comparison_id_ = 0;
+  std::array<link::ComparisonRun, 3> comparison_results_{};
+  int comparison_runs_done_ = 0;
+  archi::Pose comparison_end_ = archi::Pose::Zero();
+  char comparison_text_[link::kTextSize] = {};
 
   // Supervisor state.
   int saturated_cycles_ = 0;

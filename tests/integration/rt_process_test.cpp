@@ -269,6 +269,61 @@ TEST(RtProcess, CtlWatchReportsGapFreeTelemetryAtTheLoopRate) {
   EXPECT_EQ(j["last"]["strategies"]["min-inf"]["forces"].size(), 4u);
 }
 
+TEST(RtProcess, CtlCompareTableMatchesTheTelemetryAndReturnsToTheStart) {
+  RtProcess rt(uniqueName("compare"));
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  link::LinkClient observer(rt.name());
+  observer.request(command(CommandType::kEnable));
+  link::TelemetryReader reader = observer.telemetry(true);
+  const std::string out = ::testing::TempDir() + rt.name() + "-compare.json";
+  const std::string log = ::testing::TempDir() + rt.name() + "-compare.log";
+  // nacelle-ctl's stdout goes to /dev/null from spawn(); use the shell to keep the JSON.
+  const std::string command_line = std::string(NACELLE_CTL_PATH) + " --name " + rt.name() +
+                                   " --json compare --pose 1.1,-0.55,1.2 --duration 0.4 > " + out +
+                                   " 2> " + log;
+  std::thread ctl([&] { EXPECT_EQ(std::system(command_line.c_str()), 0) << readFile(log); });
+  // Read every sample while the comparison runs, as a recorder would.
+  struct Figures {
+    double peak = 0.0, sum_squares = 0.0;
+    std::uint64_t samples = 0;
+  } figures[3];
+  link::TelemetrySample s;
+  const auto end = std::chrono::steady_clock::now() + 30s;
+  bool done = false;
+  while (!done && std::chrono::steady_clock::now() < end) {
+    while (reader.next(s)) {
+      if (s.comparison_run == 0) continue;
+      Figures& f = figures[s.comparison_run - 1];
+      for (const double force : s.applied) f.peak = std::max(f.peak, std::abs(force));
+      for (const double force : s.applied) f.sum_squares += force * force;
+      ++f.samples;
+    }
+    observer.heartbeat();
+    const link::Status st = observer.status();
+    done = st.comparison_state == link::ComparisonState::kDone ||
+           st.comparison_state == link::ComparisonState::kFailed;
+    std::this_thread::sleep_for(16ms);
+  }
+  ctl.join();
+  while (reader.next(s)) {
+  }
+  EXPECT_EQ(reader.missed(), 0u);
+  const auto j = nlohmann::json::parse(readFile(out));
+  EXPECT_EQ(j["returned_to_start"], true);
+  const char* names[3] = {"two-arm", "min-2", "min-inf"};
+  for (int k = 0; k < 3; ++k) {
+    const auto& row = j["strategies"][names[k]];
+    EXPECT_EQ(row["samples"].get<std::uint64_t>(), figures[k].samples) << names[k];
+    EXPECT_DOUBLE_EQ(row["peak_force"].get<double>(), figures[k].peak) << names[k];
+    EXPECT_NEAR(row["rms_force"].get<double>(),
+                std::sqrt(figures[k].sum_squares / (4.0 * static_cast<double>(figures[k].samples))),
+                1e-9 * row["rms_force"].get<double>())
+        << names[k];
+  }
+  EXPECT_LT(j["strategies"]["min-inf"]["peak_force"].get<double>(),
+            j["strategies"]["min-2"]["peak_force"].get<double>());
+}
+
 TEST(RtProcess, BadStartOptionsAreOneLineErrors) {
   struct Case {
     std::vector<std::string> args;

@@ -209,6 +209,55 @@ TEST(ArchiMachine, JogIntoALimitStopsBeforeIt) {
   EXPECT_TRUE(v.ok()) << archi::describe(v);
 }
 
+TEST(ArchiMachine, ComparisonRunsEachStrategyAndReturnsToTheStart) {
+  MachineRig rig;
+  rig.request(command(CommandType::kEnable));
+  link::Command strategy = command(CommandType::kSetStrategy);
+  strategy.strategy = 0;
+  rig.request(strategy);
+  link::Command compare = command(CommandType::kCompare);
+  compare.preset = 0;
+  const link::Reply r = rig.request(compare);
+  ASSERT_EQ(r.status, ReplyStatus::kAccepted) << r.text;
+  link::Status s;
+  for (int i = 0; i < 80000; ++i) {  // 40 s of robot time at most
+    rig.run();
+    s = rig.status();
+    if (s.comparison_state != link::ComparisonState::kRunning) break;
+  }
+  ASSERT_EQ(s.comparison_state, link::ComparisonState::kDone) << s.comparison_text;
+  EXPECT_EQ(s.comparison_runs_done, 3u);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(s.comparison[k].strategy, static_cast<std::uint32_t>(k));
+    EXPECT_EQ(s.comparison[k].measured, 1u);
+    EXPECT_EQ(s.comparison[k].samples, 799u) << "the cycles strictly inside the 400 ms move";
+    EXPECT_LT(s.comparison[k].max_error_xy_mm, 2.5);
+  }
+  EXPECT_LT(s.comparison[2].peak_force, s.comparison[1].peak_force);
+  EXPECT_LT(s.comparison[1].peak_force, s.comparison[0].peak_force);
+  EXPECT_LT(s.comparison[1].peak_null_projection, 1e-6) << "min-2 has no null-space component";
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(s.comparison_end[i], s.comparison_start[i], 1e-9);
+  EXPECT_NEAR(s.pose[0], s.comparison_start[0], 1e-4) << "the robot is back where it started";
+  EXPECT_EQ(s.strategy, 0u) << "the operator's strategy is restored";
+  EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled);
+}
+
+TEST(ArchiMachine, ComparisonStopsCleanlyOnAbort) {
+  MachineRig rig;
+  rig.request(command(CommandType::kEnable));
+  link::Command compare = command(CommandType::kCompare);
+  compare.preset = 0;
+  ASSERT_EQ(rig.request(compare).status, ReplyStatus::kAccepted);
+  rig.run(2000);  // into the first run's return
+  rig.request(command(CommandType::kAbort));
+  rig.run(400);
+  EXPECT_EQ(rig.status().comparison_state, link::ComparisonState::kFailed);
+  EXPECT_NE(std::string(rig.status().comparison_text).find("abort"), std::string::npos);
+  EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled);
+  rig.run(4000);
+  EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled) << "nothing more runs after the abort";
+}
+
 TEST(ArchiMachine, StrategySwitchReachesTheController) {
   MachineRig rig;
   link::Command s = command(CommandType::kSetStrategy);

@@ -192,12 +192,23 @@ TEST(NoAllocation, RtMachineCyclesWithCommands) {
     jog.velocity = 0.1;
     rig.request(jog);
     rig.run(100);
+    rig.run(600);  // the jog ramps down to hold
+    link::Command compare = testing::command(link::CommandType::kCompare);
+    compare.preset = -1;  // the current pose to a nearby one, once per strategy
+    compare.pose[0] = 1.15;
+    compare.pose[1] = -0.55;
+    compare.pose[2] = 1.2;
+    compare.duration = 0.4;
+    rig.request(compare);
+    rig.run(20000);
     rig.request(testing::command(link::CommandType::kEstop));
     rig.run(400);
     allocations = guard.allocations();
   }
   EXPECT_EQ(allocations, 0);
   EXPECT_EQ(rig.machine_.state(), link::MachineState::kDisabled);
+  EXPECT_EQ(rig.status().comparison_state, link::ComparisonState::kDone)
+      << rig.status().comparison_text;
   EXPECT_GT(rig.segment_->events.published(), 5u);
 }
 
