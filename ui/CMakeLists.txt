@@ -20,6 +20,7 @@ add_library(nacelle_ui STATIC
   panels/jog_panel.cpp
   panels/trajectory_panel.cpp
   panels/strategy_panel.cpp
+  panels/comparison_panel.cpp
   window/main_window.cpp
   model/telemetry_recorder.cpp
 )

@@ -7,6 +7,7 @@
 #include <QApplication>
 #include <QDoubleSpinBox>
 #include <QPushButton>
+#include <QTableWidget>
 #include <QTest>
 #include <csignal>
 
@@ -14,6 +15,7 @@
 #include "config/resource_paths.hpp"
 #include "connection/rt_connection.hpp"
 #include "integration/rt_process.hpp"
+#include "panels/comparison_panel.hpp"
 #include "panels/jog_panel.hpp"
 #include "panels/machine_panel.hpp"
 #include "panels/strategy_panel.hpp"
@@ -188,6 +190,27 @@ TEST_F(MainWindowTest, ValidateShowsWhyAMoveWouldBeRefused) {
   // nacelle-rt agrees: the move is refused for the same reason.
   EXPECT_FALSE(window_->trajectoryPanel()->runMove());
   EXPECT_TRUE(window_->trajectoryPanel()->lastMessage().contains("limit"));
+}
+
+TEST_F(MainWindowTest, CompareOnThisMoveFillsTheTableWithWhatTheRtMeasured) {
+  QTest::mouseClick(window_->machinePanel()->enableButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
+  ComparisonPanel* panel = window_->comparisonPanel();
+  ASSERT_TRUE(panel->compare(1));  // the paper's return move, once per strategy
+  ASSERT_TRUE(waitFor([&] { return !panel->comparing(); }, 60s));
+  const link::Status s = connection_->status();
+  ASSERT_EQ(s.comparison_state, link::ComparisonState::kDone) << s.comparison_text;
+  for (int k = 0; k < 3; ++k) {
+    const double shown = panel->measuredTable()->item(k, 1)->text().toDouble();
+    EXPECT_NEAR(shown, s.comparison[k].peak_force, 0.05) << "row " << k;
+  }
+  EXPECT_LT(s.comparison[2].peak_force, s.comparison[1].peak_force);
+  // The live table shows every strategy computed on the same state.
+  EXPECT_FALSE(panel->liveTable()->item(2, 1)->text().isEmpty());
+  const std::string csv = ::testing::TempDir() + rt_->name() + "-comparison.csv";
+  ASSERT_TRUE(panel->exportCsv(QString::fromStdString(csv)));
+  EXPECT_NE(testing::readFile(csv).find("min-inf,"), std::string::npos);
+  screenshot(*window_, "nacelle-comparison");
 }
 
 TEST_F(MainWindowTest, KilledRtShowsLostAndDisablesTheControls) {

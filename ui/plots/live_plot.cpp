@@ -94,6 +94,13 @@ void LivePlot::setChannelVisible(int channel, bool visible) {
   plot_->graph(channel)->setVisible(visible);
 }
 
+void LivePlot::setChannelWidth(int channel, double width) {
+  QPen pen = plot_->graph(channel)->pen();
+  if (pen.widthF() == width) return;
+  pen.setWidthF(width);
+  plot_->graph(channel)->setPen(pen);
+}
+
 void LivePlot::clear() {
   earliest_ = -1.0;
   for (int i = 0; i < plot_->graphCount(); ++i) plot_->graph(i)->data()->clear();

@@ -36,6 +36,8 @@ class LivePlot : public QWidget {
   void setPaused(bool paused) { paused_ = paused; }
   bool paused() const { return paused_; }
   void setChannelVisible(int channel, bool visible);
+  /// Pen width of a channel (px): the applied strategy drawn thicker than the shadows.
+  void setChannelWidth(int channel, double width);
   void clear();
 
   /// Points held in the channel's graph (for tests and the status of the plot).

@@ -23,6 +23,7 @@
 
 #include "config/archi_config.hpp"
 #include "link/link_names.hpp"
+#include "panels/comparison_panel.hpp"
 #include "panels/jog_panel.hpp"
 #include "panels/machine_panel.hpp"
 #include "panels/strategy_panel.hpp"
@@ -58,6 +59,9 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
   jog_ = new JogPanel(rt_, this);
   trajectory_ = new TrajectoryPanel(rt_, model, this);
   strategy_ = new StrategyPanel(rt_, this);
+  // Left column, top to bottom: which RT, the machine, then the motion panels as tabs.
+  connection_box_ = new QWidget(this);
+  dock(this, "Connection", connection_box_, Qt::LeftDockWidgetArea);
   dock(this, "Machine", machine_, Qt::LeftDockWidgetArea);
   QDockWidget* trajectory_dock = dock(this, "Trajectory", trajectory_, Qt::LeftDockWidgetArea);
   QDockWidget* jog_dock = dock(this, "Jog", jog_, Qt::LeftDockWidgetArea);
@@ -82,6 +86,10 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
   auto* plots = new QSplitter(Qt::Vertical, this);
   for (LivePlot* p : plots_) plots->addWidget(p);
   QDockWidget* plots_dock = dock(this, "Plots", plots, Qt::RightDockWidgetArea);
+  comparison_ = new ComparisonPanel(rt_, this);
+  QDockWidget* comparison_dock = dock(this, "Comparison", comparison_, Qt::RightDockWidgetArea);
+  tabifyDockWidget(plots_dock, comparison_dock);
+  plots_dock->raise();
 
   events_ = new QPlainTextEdit(this);
   events_->setReadOnly(true);
@@ -98,7 +106,7 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
   QDockWidget* events_dock = dock(this, "Events", events_box, Qt::BottomDockWidgetArea);
 
   // Connection: which nacelle-rt, its pid and rate, and a restart.
-  auto* connection_box = new QWidget(this);
+  QWidget* connection_box = connection_box_;
   auto* connection_layout = new QHBoxLayout(connection_box);
   connection_ = new QLabel(connection_box);
   auto* restart = new QPushButton("Restart nacelle-rt", connection_box);
@@ -106,8 +114,7 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
   connect(restart, &QPushButton::clicked, this, [this] { rt_.restart(); });
   connection_layout->addWidget(connection_, 1);
   connection_layout->addWidget(restart);
-  QDockWidget* connection_dock = dock(this, "Connection", connection_box, Qt::LeftDockWidgetArea);
-  splitDockWidget(connection_dock, findChild<QDockWidget*>("Machine"), Qt::Vertical);
+
   // The plots get as much width as the mechanism; the log a few lines.
   resizeDocks({plots_dock}, {620}, Qt::Horizontal);
   resizeDocks({events_dock}, {130}, Qt::Vertical);
@@ -294,7 +301,7 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
 void MainWindow::onConnection(bool connected) {
   view_->setConnected(connected);
   for (QWidget* w : {static_cast<QWidget*>(jog_), static_cast<QWidget*>(trajectory_),
-                     static_cast<QWidget*>(strategy_)})
+                     static_cast<QWidget*>(strategy_), static_cast<QWidget*>(comparison_)})
     w->setEnabled(connected);
   if (connected && rt_.client()) {
     if (telemetry_) missed_before_ += telemetry_->missed();
@@ -329,6 +336,7 @@ void MainWindow::drainTelemetry() {
     null_->append(s.time, null);
     velocities_->append(s.time, s.x_dot);
     accelerations_->append(s.time, s.x_ddot);
+    comparison_->addSample(s);
     ++samples_;
     any = true;
   }
@@ -336,6 +344,7 @@ void MainWindow::drainTelemetry() {
     last_ = s;
     view_->show(s);
     for (LivePlot* p : plots_) p->endBatch();
+    comparison_->endBatch();
   }
   ++frames_;
 }

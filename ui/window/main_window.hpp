@@ -19,6 +19,7 @@ class QTimer;
 
 namespace nacelle::ui {
 
+class ComparisonPanel;
 class JogPanel;
 class LivePlot;
 class MachinePanel;
@@ -37,6 +38,7 @@ class MainWindow : public QMainWindow {
   JogPanel* jogPanel() const { return jog_; }
   TrajectoryPanel* trajectoryPanel() const { return trajectory_; }
   StrategyPanel* strategyPanel() const { return strategy_; }
+  ComparisonPanel* comparisonPanel() const { return comparison_; }
   LivePlot* forcePlot() const { return forces_; }
   LivePlot* errorPlot() const { return errors_; }
   std::uint64_t samplesShown() const { return samples_; }
@@ -69,12 +71,14 @@ class MainWindow : public QMainWindow {
   JogPanel* jog_;
   TrajectoryPanel* trajectory_;
   StrategyPanel* strategy_;
+  ComparisonPanel* comparison_;
   LivePlot *forces_, *errors_, *null_, *velocities_, *accelerations_;
   std::vector<LivePlot*> plots_;
   QPlainTextEdit* events_;
   QLineEdit* event_filter_;
   QStringList event_lines_;
   QLabel* connection_;
+  QWidget* connection_box_;
   int key_jog_ = 0;  // the key that runs the keyboard jog, 0 none
   QLabel *status_state_, *status_loop_, *status_samples_, *status_fps_, *status_recording_;
   TelemetryRecorder recorder_;
