@@ -207,6 +207,9 @@ TEST_F(MainWindowTest, CompareOnThisMoveFillsTheTableWithWhatTheRtMeasured) {
   EXPECT_LT(s.comparison[2].peak_force, s.comparison[1].peak_force);
   // The live table shows every strategy computed on the same state.
   EXPECT_FALSE(panel->liveTable()->item(2, 1)->text().isEmpty());
+  // Switching from the panel reaches the RT, blended.
+  ASSERT_TRUE(panel->apply(0));
+  ASSERT_TRUE(waitFor([&] { return connection_->status().strategy == 0u; }, 1s));
   const std::string csv = ::testing::TempDir() + rt_->name() + "-comparison.csv";
   ASSERT_TRUE(panel->exportCsv(QString::fromStdString(csv)));
   EXPECT_NE(testing::readFile(csv).find("min-inf,"), std::string::npos);

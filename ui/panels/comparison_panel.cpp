@@ -2,6 +2,7 @@
 
 #include <QComboBox>
 #include <QFile>
+#include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
 #include <QProgressBar>
@@ -57,7 +58,22 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, QWidget* parent) : QWidget(pa
       "the applied strategy is drawn thicker");
   live_ =
       makeTable(this, {"strategy", "peak |F| (N)", "vs min-2", "RMS (N)", "margin to 750 N"}, 3);
-  live_->setToolTip("Over the plot window, from the telemetry: every strategy on the same wrench");
+  live_->setToolTip(
+      "From the telemetry: every strategy on the same wrench, over the plot window "
+      "or over the current move");
+  span_ = new QComboBox(this);
+  span_->addItems({"over the plot window", "over the current move"});
+  connect(span_, &QComboBox::currentIndexChanged, this,
+          [this](int i) { setOverCurrentMove(i == 1); });
+  auto* apply_row = new QHBoxLayout;
+  apply_row->addWidget(new QLabel("apply:", this));
+  for (int k = 0; k < 3; ++k) {
+    auto* b = new QPushButton(kNames[k], this);
+    b->setToolTip(
+        QString("Switch to %1 with a 50 ms blend; the overlay shows the switch").arg(kNames[k]));
+    connect(b, &QPushButton::clicked, this, [this, k] { apply(k); });
+    apply_row->addWidget(b);
+  }
   measured_ = makeTable(this,
                         {"strategy", "peak |F| (N)", "vs min-2", "paper (N)", "RMS (N)", "F1", "F2",
                          "F3", "F4", "err xy (mm)", "err θ (°)", "margin (N)"},
@@ -82,8 +98,13 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, QWidget* parent) : QWidget(pa
   controls->addWidget(export_);
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(overlay_, 3);
-  layout->addWidget(new QLabel("Live, over the plot window:", this));
+  auto* live_row = new QHBoxLayout;
+  live_row->addWidget(new QLabel("Live", this));
+  live_row->addWidget(span_);
+  live_row->addStretch(1);
+  layout->addLayout(live_row);
   layout->addWidget(live_);
+  layout->addLayout(apply_row);
   layout->addLayout(controls);
   layout->addWidget(new QLabel("Measured on nacelle-rt:", this));
   layout->addWidget(measured_);
@@ -105,6 +126,11 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, QWidget* parent) : QWidget(pa
 
 void ComparisonPanel::addSample(const link::TelemetrySample& s) {
   overlay_->append(s.time, &s.strategy_forces[0][0]);
+  // Over the current move: start afresh when a motion begins.
+  const auto moving = static_cast<std::uint32_t>(link::MachineState::kMoving);
+  if (over_move_ && s.state == moving && previous_state_ != moving) window_.clear();
+  previous_state_ = s.state;
+  if (over_move_ && s.state != moving && !window_.empty()) return;  // keep the last move's figures
   Peaks p{s.time, {}, {}};
   for (int k = 0; k < 3; ++k) {
     p.max_abs[k] = s.strategy_max_abs[k];
@@ -138,6 +164,23 @@ void ComparisonPanel::endBatch() {
     set(live_, k, 3, QString::number(rms[k], 'f', 1));
     set(live_, k, 4, QString::number(kForceLimit - peak[k], 'f', 1));
   }
+}
+
+bool ComparisonPanel::apply(int strategy) {
+  link::Command c{};
+  c.type = link::CommandType::kSetStrategy;
+  c.strategy = strategy;
+  c.blend_time = 0.05;
+  const link::Reply r = rt_.request(c);
+  message_->setText(r.status == link::ReplyStatus::kAccepted
+                        ? QString("applied %1 (50 ms blend)").arg(kNames[strategy])
+                        : QString("refused: %1").arg(r.text));
+  return r.status == link::ReplyStatus::kAccepted;
+}
+
+void ComparisonPanel::setOverCurrentMove(bool over_move) {
+  over_move_ = over_move;
+  window_.clear();
 }
 
 bool ComparisonPanel::compare(int preset) {

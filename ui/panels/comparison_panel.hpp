@@ -37,6 +37,10 @@ class ComparisonPanel : public QWidget {
   QTableWidget* liveTable() const { return live_; }
   QTableWidget* measuredTable() const { return measured_; }
   bool exportCsv(const QString& file) const;
+  /// Applies strategy k with the blend (the switch shows in the overlay).
+  bool apply(int strategy);
+  /// The live table over the current move (true) or over the plot window (false).
+  void setOverCurrentMove(bool over_move);
 
  private:
   void onStatus();
@@ -46,6 +50,7 @@ class ComparisonPanel : public QWidget {
   LivePlot* overlay_;
   QTableWidget *live_, *measured_;
   QComboBox* preset_;
+  QComboBox* span_;
   QPushButton *compare_, *export_;
   QProgressBar* progress_;
   QLabel* message_;
@@ -58,6 +63,8 @@ class ComparisonPanel : public QWidget {
   bool comparing_ = false;
   std::uint64_t comparison_id_ = 0;
   std::uint32_t applied_ = 1;
+  bool over_move_ = false;
+  std::uint32_t previous_state_ = 0;
 };
 
 }  // namespace nacelle::ui
