@@ -23,6 +23,7 @@
 #include "loop/periodic_loop.hpp"
 #include "loop/rt_setup.hpp"
 #include "machine/archi_machine.hpp"
+#include "trajectory/archi_paper_move.hpp"
 
 namespace {
 
@@ -121,7 +122,7 @@ int main(int argc, char** argv) {
       return fail("--rate: must be at least ten times the controller's natural frequency");
     config.control.rate = rate;
   }
-  nacelle::archi::Pose home(0.95, -0.5, std::numbers::pi / 2);
+  nacelle::archi::Pose home = nacelle::trajectory::kArchiPaperStart;
   if (!home_text.empty()) {
     double x = 0, y = 0, t = 0;
     char tail = 0;

@@ -20,6 +20,7 @@
 #include "sim/move_csv.hpp"
 #include "sim/number_list.hpp"
 #include "sim/robot_options.hpp"
+#include "trajectory/archi_paper_move.hpp"
 #include "trajectory/move_check.hpp"
 
 namespace nacelle::sim {
@@ -228,8 +229,7 @@ struct PaperOptions {
 
 /// The paper's experiment: 400 ms from (0.95, −0.5, π/2) to (1.35, −0.65, 0), sine/ramp.
 trajectory::CartesianMove paperMove() {
-  return {Pose(0.95, -0.5, std::numbers::pi / 2), Pose(1.35, -0.65, 0.0),
-          trajectory::MotionProfile(trajectory::ProfileKind::kSineRamp, 0.4)};
+  return trajectory::archiPaperMove();
 }
 
 void runPaper(const PaperOptions& o) {

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "link/link_names.hpp"
+#include "trajectory/archi_paper_move.hpp"
 
 namespace nacelle::machine {
 namespace {
@@ -368,12 +369,9 @@ void ArchiMachine::execute(int client, const Command& c, std::int64_t now_ns, Re
           c.preset != static_cast<int>(link::Preset::kArchiPaperReturn))
         return reject(reply, RejectReason::kOutOfRange,
                       "preset %d: expected 0 (archi-paper) or 1 (archi-paper-return)", c.preset);
-      const archi::Pose paper_start(0.95, -0.5, std::numbers::pi / 2), paper_end(1.35, -0.65, 0.0);
       const bool forward = c.preset == static_cast<int>(link::Preset::kArchiPaper);
-      const archi::Pose from = forward ? paper_start : paper_end,
-                        to = forward ? paper_end : paper_start;
-      const trajectory::CartesianMove main_move(
-          from, to, trajectory::MotionProfile(trajectory::ProfileKind::kSineRamp, 0.4));
+      const trajectory::CartesianMove main_move =
+          forward ? trajectory::archiPaperMove() : trajectory::archiPaperReturnMove();
       std::array<trajectory::CartesianMove, 2> plan;
       const int count = planTo(main_move, plan);
       return beginCheck(client, c.id, plan, count);
@@ -386,16 +384,10 @@ void ArchiMachine::execute(int client, const Command& c, std::int64_t now_ns, Re
                       link::stateName(state_).data());
       trajectory::CartesianMove move;
       if (c.preset >= 0) {
-        const archi::Pose paper_start(0.95, -0.5, std::numbers::pi / 2),
-            paper_end(1.35, -0.65, 0.0);
         if (c.preset == static_cast<int>(link::Preset::kArchiPaper))
-          move = trajectory::CartesianMove(
-              paper_start, paper_end,
-              trajectory::MotionProfile(trajectory::ProfileKind::kSineRamp, 0.4));
+          move = trajectory::archiPaperMove();
         else if (c.preset == static_cast<int>(link::Preset::kArchiPaperReturn))
-          move = trajectory::CartesianMove(
-              paper_end, paper_start,
-              trajectory::MotionProfile(trajectory::ProfileKind::kSineRamp, 0.4));
+          move = trajectory::archiPaperReturnMove();
         else
           return reject(reply, RejectReason::kOutOfRange,
                         "preset %d: expected 0 (archi-paper) or 1 (archi-paper-return)", c.preset);

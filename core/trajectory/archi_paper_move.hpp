@@ -1,0 +1,25 @@
+#pragma once
+// The ARCHI paper's experiment (section IV.3): a 400 ms sine/ramp move from
+// (0.95 m, −0.5 m, π/2) to (1.35 m, −0.65 m, 0), and the same move back.
+
+#include <numbers>
+
+#include "trajectory/cartesian_move.hpp"
+
+namespace nacelle::trajectory {
+
+inline const archi::Pose kArchiPaperStart(0.95, -0.5, std::numbers::pi / 2);
+inline const archi::Pose kArchiPaperEnd(1.35, -0.65, 0.0);
+inline constexpr double kArchiPaperDuration = 0.4;  ///< s
+
+inline CartesianMove archiPaperMove() {
+  return {kArchiPaperStart, kArchiPaperEnd,
+          MotionProfile(ProfileKind::kSineRamp, kArchiPaperDuration)};
+}
+
+inline CartesianMove archiPaperReturnMove() {
+  return {kArchiPaperEnd, kArchiPaperStart,
+          MotionProfile(ProfileKind::kSineRamp, kArchiPaperDuration)};
+}
+
+}  // namespace nacelle::trajectory
