@@ -11,10 +11,13 @@ RtConnection::RtConnection(Options options, QObject* parent)
   // 50 Hz: heartbeats well inside the 250 ms watchdog, status fresh for the operator.
   timer_.setInterval(20);
   connect(&timer_, &QTimer::timeout, this, &RtConnection::tick);
+  heartbeat_ = std::thread(&RtConnection::beat, this);
 }
 
 RtConnection::~RtConnection() {
-  client_.reset();
+  stop_beating_ = true;
+  heartbeat_.join();
+  resetClient();
   if (process_ && process_->state() != QProcess::NotRunning) {
     process_->terminate();  // SIGTERM: a controlled stop, then exit
     process_->waitForFinished(3000);
@@ -29,6 +32,21 @@ double RtConnection::rate() const {
   return client_ && client_->header().period_ns > 0
              ? 1e9 / static_cast<double>(client_->header().period_ns)
              : 0.0;
+}
+
+void RtConnection::beat() {
+  while (!stop_beating_.load()) {
+    {
+      std::lock_guard<std::mutex> lock(client_mutex_);
+      if (client_) client_->heartbeat();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+void RtConnection::resetClient() {
+  std::lock_guard<std::mutex> lock(client_mutex_);
+  client_.reset();
 }
 
 void RtConnection::start() {
@@ -48,7 +66,7 @@ void RtConnection::start() {
 }
 
 void RtConnection::restart() {
-  client_.reset();
+  resetClient();
   alive_ = false;
   emit connectionChanged(false);
   if (process_ && process_->state() != QProcess::NotRunning) {
@@ -61,13 +79,17 @@ void RtConnection::restart() {
 
 bool RtConnection::tryAttach() {
   try {
-    client_ = std::make_unique<link::LinkClient>(options_.name.toStdString());
+    auto client = std::make_unique<link::LinkClient>(options_.name.toStdString());
+    {
+      std::lock_guard<std::mutex> lock(client_mutex_);
+      client_ = std::move(client);
+    }
     emit message(QString("attached to nacelle-rt '%1' (pid %2)").arg(options_.name).arg(rtPid()));
     return true;
   } catch (const link::LinkError& e) {
     if (attach_attempts_ == 0 || attach_attempts_ % 50 == 0)
       emit message(QString::fromStdString(e.what()));
-    client_.reset();
+    resetClient();
     return false;
   }
 }
@@ -90,7 +112,7 @@ void RtConnection::tick() {
     emit message(alive ? QString("nacelle-rt '%1' connected").arg(options_.name)
                        : QString("nacelle-rt '%1' LOST").arg(options_.name));
     emit connectionChanged(alive);
-    if (!alive) client_.reset();  // attach again when a nacelle-rt comes back
+    if (!alive) resetClient();  // attach again when a nacelle-rt comes back
   }
   if (alive) emit statusUpdated();
 }

@@ -6,8 +6,11 @@
 #include <QProcess>
 #include <QString>
 #include <QTimer>
+#include <atomic>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <thread>
 
 #include "link/link_client.hpp"
 
@@ -56,6 +59,11 @@ class RtConnection : public QObject {
 
  private:
   bool tryAttach();
+  void resetClient();
+  /// Heartbeat thread: a GUI thread busy drawing must not look dead to the watchdog. A killed
+  /// GUI still stops the robot (the thread dies with it), and jogs stay dead-man from the GUI
+  /// thread itself.
+  void beat();
 
   Options options_;
   std::unique_ptr<link::LinkClient> client_;
@@ -64,6 +72,9 @@ class RtConnection : public QObject {
   link::Status status_{};
   bool alive_ = false;
   int attach_attempts_ = 0;
+  std::mutex client_mutex_;  // guards client_ between the GUI thread and the heartbeat thread
+  std::atomic<bool> stop_beating_{false};
+  std::thread heartbeat_;
 };
 
 }  // namespace nacelle::ui

@@ -53,6 +53,13 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, QWidget* parent) : QWidget(pa
       channels.push_back(
           {QString("%1 F%2").arg(kNames[k]).arg(i + 1), kStrategyColour[k].darker(100 + 25 * i)});
   overlay_ = new LivePlot("forces of every strategy", "N", channels, this);
+  std::vector<LivePlot::Channel> null_channels;
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i < 4; ++i)
+      null_channels.push_back(
+          {QString("%1 n%2").arg(kNames[k]).arg(i + 1), kStrategyColour[k].darker(100 + 25 * i)});
+  null_overlay_ = new LivePlot("null-space projection of every strategy", "N", null_channels, this);
+  null_overlay_->setToolTip("What each strategy's forces do that moves nothing (min-2 has none)");
   overlay_->setToolTip(
       "Drive forces of all three strategies computed on the same state every cycle; "
       "the applied strategy is drawn thicker");
@@ -98,6 +105,7 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, QWidget* parent) : QWidget(pa
   controls->addWidget(export_);
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(overlay_, 3);
+  layout->addWidget(null_overlay_, 2);
   auto* live_row = new QHBoxLayout;
   live_row->addWidget(new QLabel("Live", this));
   live_row->addWidget(span_);
@@ -111,6 +119,7 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, QWidget* parent) : QWidget(pa
   layout->addWidget(message_);
   for (int k = 0; k < 3; ++k) {
     set(live_, k, 0, kNames[k]);
+    set(live_, k, 3, QString::number(kPaperPeak[k], 'f', 0));
     set(measured_, k, 0, kNames[k]);
     set(measured_, k, 3, QString::number(kPaperPeak[k], 'f', 0));
   }
@@ -126,6 +135,7 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, QWidget* parent) : QWidget(pa
 
 void ComparisonPanel::addSample(const link::TelemetrySample& s) {
   overlay_->append(s.time, &s.strategy_forces[0][0]);
+  null_overlay_->append(s.time, &s.strategy_null[0][0]);
   // Over the current move: start afresh when a motion begins.
   const auto moving = static_cast<std::uint32_t>(link::MachineState::kMoving);
   if (over_move_ && s.state == moving && previous_state_ != moving) window_.clear();
@@ -133,7 +143,7 @@ void ComparisonPanel::addSample(const link::TelemetrySample& s) {
   if (over_move_ && s.state != moving && !window_.empty()) return;  // keep the last move's figures
   Peaks p{s.time, {}, {}};
   for (int k = 0; k < 3; ++k) {
-    p.max_abs[k] = s.strategy_max_abs[k];
+    for (int i = 0; i < 4; ++i) p.abs[k][i] = std::abs(s.strategy_forces[k][i]);
     p.sum_squares[k] = s.strategy_norm2[k] * s.strategy_norm2[k];
   }
   window_.push_back(p);
@@ -141,17 +151,25 @@ void ComparisonPanel::addSample(const link::TelemetrySample& s) {
 }
 
 void ComparisonPanel::endBatch() {
-  while (!window_.empty() && window_.front().time < window_.back().time - overlay_->window())
+  while (!over_move_ && !window_.empty() &&
+         window_.front().time < window_.back().time - overlay_->window())
     window_.pop_front();
   for (int k = 0; k < 3; ++k)
-    for (int i = 0; i < 4; ++i)
-      overlay_->setChannelWidth(4 * k + i, static_cast<int>(applied_) == k ? 2.5 : 1.0);
+    for (int i = 0; i < 4; ++i) {
+      const double width = static_cast<int>(applied_) == k ? 2.5 : 1.0;
+      overlay_->setChannelWidth(4 * k + i, width);
+      null_overlay_->setChannelWidth(4 * k + i, width);
+    }
   overlay_->endBatch();
+  null_overlay_->endBatch();
   if (window_.empty()) return;
-  double peak[3] = {}, rms[3] = {};
+  double peak[3] = {}, rms[3] = {}, per_drive[3][4] = {};
   for (const Peaks& p : window_)
     for (int k = 0; k < 3; ++k) {
-      peak[k] = std::max(peak[k], p.max_abs[k]);
+      for (int i = 0; i < 4; ++i) {
+        per_drive[k][i] = std::max(per_drive[k][i], p.abs[k][i]);
+        peak[k] = std::max(peak[k], p.abs[k][i]);
+      }
       rms[k] += p.sum_squares[k];
     }
   for (int k = 0; k < 3; ++k) {
@@ -161,8 +179,9 @@ void ComparisonPanel::endBatch() {
     set(live_, k, 2,
         k == 1 || peak[1] <= 0 ? QString("ref")
                                : QString("%1 %").arg(100.0 * (peak[k] / peak[1] - 1.0), 0, 'f', 1));
-    set(live_, k, 3, QString::number(rms[k], 'f', 1));
-    set(live_, k, 4, QString::number(kForceLimit - peak[k], 'f', 1));
+    set(live_, k, 4, QString::number(rms[k], 'f', 1));
+    for (int i = 0; i < 4; ++i) set(live_, k, 5 + i, QString::number(per_drive[k][i], 'f', 1));
+    set(live_, k, 9, QString::number(kForceLimit - peak[k], 'f', 1));
   }
 }
 

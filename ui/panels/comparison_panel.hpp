@@ -48,6 +48,7 @@ class ComparisonPanel : public QWidget {
 
   RtConnection& rt_;
   LivePlot* overlay_;
+  LivePlot* null_overlay_;
   QTableWidget *live_, *measured_;
   QComboBox* preset_;
   QComboBox* span_;
@@ -56,7 +57,7 @@ class ComparisonPanel : public QWidget {
   QLabel* message_;
   struct Peaks {
     double time;
-    double max_abs[3];
+    double abs[3][4];  // |F| per strategy and drive
     double sum_squares[3];
   };
   std::deque<Peaks> window_;  // per-sample figures of the last plot window
