@@ -4,6 +4,7 @@ add_library(nacelle_core
   robots/archi/archi_forward_kinematics.cpp
   robots/archi/archi_workspace.cpp
   robots/archi/archi_dynamics.cpp
+  robots/five_bar/five_bar_kinematics.cpp
   plant/archi_plant.cpp
   control/archi_controller.cpp
   trajectory/motion_profile.cpp

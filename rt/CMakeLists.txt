@@ -4,6 +4,7 @@ find_package(yaml-cpp REQUIRED)
 add_library(nacelle_config
   config/config_value.cpp
   config/archi_config.cpp
+  config/dextar_config.cpp
   config/resource_paths.cpp
 )
 add_library(nacelle::config ALIAS nacelle_config)

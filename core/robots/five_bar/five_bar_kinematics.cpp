@@ -1,0 +1,88 @@
+#include "robots/five_bar/five_bar_kinematics.hpp"
+
+#include <cmath>
+
+#include <Eigen/LU>
+
+namespace nacelle::five_bar {
+namespace {
+
+double cross(const Point& u, const Point& v) {
+  return u.x() * v.y() - u.y() * v.x();
+}
+
+}  // namespace
+
+Elbows FiveBarKinematics::elbows(const Joints& q) const {
+  const double l = model_.link_length;
+  return {motorA() + l * Point(std::cos(q[0]), std::sin(q[0])),
+          motorE() + l * Point(std::cos(q[1]), std::sin(q[1]))};
+}
+
+bool FiveBarKinematics::inverse(const Point& c, Joints& q) const {
+  const double l = model_.link_length;
+  const Point motors[2] = {motorA(), motorE()};
+  Joints out;
+  for (int leg = 0; leg < 2; ++leg) {
+    // The elbow is on the circles of radius l around the motor and around C.
+    const Point m = motors[leg];
+    const Point to_c = c - m;
+    const double dist = to_c.norm();
+    if (!(dist > 0.0) || dist > 2.0 * l || !c.allFinite()) return false;
+    const double h = std::sqrt(std::max(0.0, l * l - 0.25 * dist * dist));
+    const Point mid = m + 0.5 * to_c;
+    const Point perp(-to_c.y() / dist, to_c.x() / dist);
+    // Working mode: the elbow on the side of the line motor → C that the mode says.
+    const Point elbow = mid + model_.working_mode[leg] * h * perp;
+    out[leg] = std::atan2(elbow.y() - m.y(), elbow.x() - m.x());
+  }
+  q = out;
+  return true;
+}
+
+bool FiveBarKinematics::forward(const Joints& q, int mode, Point& c) const {
+  const double l = model_.link_length;
+  const Elbows e = elbows(q);
+  const Point bd = e.d - e.b;
+  const double dist = bd.norm();
+  if (!(dist > 0.0) || dist > 2.0 * l || !q.allFinite()) return false;
+  const double h = std::sqrt(std::max(0.0, l * l - 0.25 * dist * dist));
+  const Point mid = e.b + 0.5 * bd;
+  const Point perp(-bd.y() / dist, bd.x() / dist);
+  // δ = sin∠(CB, CD) = cross(B − C, D − C)/l²; with C = mid + s·h·perp it has the sign of s.
+  c = mid + (mode >= 0 ? 1.0 : -1.0) * h * perp;
+  return true;
+}
+
+Jacobians FiveBarKinematics::jacobians(const Point& c, const Joints& q) const {
+  const double l = model_.link_length;
+  const Elbows e = elbows(q);
+  Jacobians j;
+  j.a.row(0) = 2.0 * (c - e.b).transpose();
+  j.a.row(1) = 2.0 * (c - e.d).transpose();
+  const Point db1 = l * Point(-std::sin(q[0]), std::cos(q[0]));
+  const Point dd2 = l * Point(-std::sin(q[1]), std::cos(q[1]));
+  j.b.setZero();
+  j.b(0, 0) = -2.0 * (c - e.b).dot(db1);
+  j.b(1, 1) = -2.0 * (c - e.d).dot(dd2);
+  j.j_inv = -j.b.inverse() * j.a;
+  return j;
+}
+
+double FiveBarKinematics::delta(const Point& c, const Joints& q) const {
+  const Elbows e = elbows(q);
+  const Point cb = e.b - c, cd = e.d - c;
+  return cross(cb, cd) / (cb.norm() * cd.norm());
+}
+
+double FiveBarKinematics::type1Measure(const Point& c, const Joints& q) const {
+  const double l = model_.link_length;
+  const Elbows e = elbows(q);
+  const Point proximal[2] = {e.b - motorA(), e.d - motorE()};
+  const Point distal[2] = {c - e.b, c - e.d};
+  return std::min(std::abs(cross(proximal[0], distal[0])),
+                  std::abs(cross(proximal[1], distal[1]))) /
+         (l * l);
+}
+
+}  // namespace nacelle::five_bar

@@ -1,0 +1,59 @@
+#pragma once
+// Kinematics of the five-bar (DexTAR paper, section 2; shared/DESIGN.md).
+//
+// B = A + l (cos q1, sin q1), D = E + l (cos q2, sin q2), end effector C = (x, y) with
+// |C − B| = |C − D| = l. Loop closure h(x, q) = (|C − B|² − l², |C − D|² − l²) = 0, so
+// A ẋ + B q̇ = 0 with A = ∂h/∂x, B = ∂h/∂q, and q̇ = J_inv ẋ, J_inv = −B⁻¹ A.
+// Type 2 (parallel) singularity: det A = 0, CB and CD aligned; Type 1 (serial): det B = 0, a
+// leg stretched or folded. δ = sin∠(CB, CD) measures the distance to Type 2; its sign is the
+// assembly mode, which the robot changes by crossing a Type 2 singularity.
+
+#include <Eigen/Core>
+
+#include "robots/five_bar/five_bar_model.hpp"
+
+namespace nacelle::five_bar {
+
+using Point = Eigen::Vector2d;   ///< end effector (x, y) in m
+using Joints = Eigen::Vector2d;  ///< motor angles (q1, q2) in rad
+
+struct Elbows {
+  Point b, d;  ///< the elbows B and D (m)
+};
+
+struct Jacobians {
+  Eigen::Matrix2d a;      ///< ∂h/∂x (m)
+  Eigen::Matrix2d b;      ///< ∂h/∂q (m²/rad)
+  Eigen::Matrix2d j_inv;  ///< q̇ = J_inv ẋ (rad/m), valid away from Type 1
+};
+
+class FiveBarKinematics {
+ public:
+  explicit FiveBarKinematics(const FiveBarModel& model) : model_(model) {}
+
+  const FiveBarModel& model() const { return model_; }
+  Point motorA() const { return {-0.5 * model_.base, 0.0}; }
+  Point motorE() const { return {0.5 * model_.base, 0.0}; }
+
+  Elbows elbows(const Joints& q) const;
+
+  /// Motor angles reaching C in the model's working mode; false if C is out of reach.
+  bool inverse(const Point& c, Joints& q) const;
+
+  /// C for joint angles q in assembly mode `mode` (±1, the sign of δ); false if the distal
+  /// links cannot meet (|BD| > 2l).
+  bool forward(const Joints& q, int mode, Point& c) const;
+
+  Jacobians jacobians(const Point& c, const Joints& q) const;
+
+  /// sin of the angle from CB to CD: 0 on the Type 2 singularity, its sign the assembly mode.
+  double delta(const Point& c, const Joints& q) const;
+
+  /// |det B| normalised to 1 for perpendicular links: 0 on a Type 1 singularity.
+  double type1Measure(const Point& c, const Joints& q) const;
+
+ private:
+  FiveBarModel model_;
+};
+
+}  // namespace nacelle::five_bar

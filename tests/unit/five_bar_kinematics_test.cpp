@@ -1,0 +1,126 @@
+// DexTAR five-bar kinematics: round trips in both assembly modes, J_inv against finite
+// differences, the Type 2 singular point of the paper, and the assembly mode as the sign of δ.
+#include <gtest/gtest.h>
+
+#include <numbers>
+#include <random>
+
+#include <Eigen/LU>
+
+#include "config/config_error.hpp"
+#include "config/dextar_config.hpp"
+#include "config/resource_paths.hpp"
+#include "robots/five_bar/five_bar_kinematics.hpp"
+
+namespace nacelle::five_bar {
+namespace {
+
+const FiveBarModel& dextar() {
+  static const FiveBarModel m = config::loadFiveBarModel(config::defaultRobotConfig("dextar"));
+  return m;
+}
+
+/// Random end-effector points the legs reach, away from Type 1 and Type 2 singularities.
+std::vector<Point> workspacePoints(unsigned seed, int count) {
+  const FiveBarKinematics k(dextar());
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> x(-0.12, 0.12), y(-0.15, 0.17);
+  std::vector<Point> out;
+  while (static_cast<int>(out.size()) < count) {
+    const Point c(x(rng), y(rng));
+    Joints q;
+    if (!k.inverse(c, q)) continue;
+    if (std::abs(k.delta(c, q)) < 0.05 || k.type1Measure(c, q) < 0.05) continue;
+    out.push_back(c);
+  }
+  return out;
+}
+
+TEST(FiveBarKinematics, LoadsThePapersGeometry) {
+  EXPECT_DOUBLE_EQ(dextar().base, 0.118);
+  EXPECT_DOUBLE_EQ(dextar().link_length, 0.09);
+}
+
+TEST(FiveBarKinematics, InverseThenForwardInTheSameAssemblyModeRoundTrips) {
+  const FiveBarKinematics k(dextar());
+  for (const Point& c : workspacePoints(1, 2000)) {
+    Joints q;
+    ASSERT_TRUE(k.inverse(c, q));
+    const Elbows e = k.elbows(q);
+    EXPECT_NEAR((c - e.b).norm(), dextar().link_length, 1e-12);
+    EXPECT_NEAR((c - e.d).norm(), dextar().link_length, 1e-12);
+    const int mode = k.delta(c, q) > 0 ? 1 : -1;
+    Point back;
+    ASSERT_TRUE(k.forward(q, mode, back));
+    EXPECT_LT((back - c).norm(), 1e-12);
+    // The other assembly mode is another point for the same joints.
+    Point other;
+    ASSERT_TRUE(k.forward(q, -mode, other));
+    EXPECT_GT((other - c).norm(), 1e-4);
+    EXPECT_LT(k.delta(other, q) * mode, 0.0);
+  }
+}
+
+TEST(FiveBarKinematics, InverseJacobianMatchesFiniteDifferences) {
+  const FiveBarKinematics k(dextar());
+  const double h = 1e-7;
+  for (const Point& c : workspacePoints(2, 1000)) {
+    Joints q;
+    ASSERT_TRUE(k.inverse(c, q));
+    const Jacobians j = k.jacobians(c, q);
+    for (int axis = 0; axis < 2; ++axis) {
+      Joints plus, minus;
+      ASSERT_TRUE(k.inverse(c + h * Point::Unit(axis), plus));
+      ASSERT_TRUE(k.inverse(c - h * Point::Unit(axis), minus));
+      const Joints numeric = (plus - minus) / (2 * h);
+      EXPECT_LT((j.j_inv.col(axis) - numeric).norm(), 1e-5 * (1.0 + numeric.norm()))
+          << c.transpose();
+    }
+  }
+}
+
+TEST(FiveBarKinematics, Type2SingularityOnTheAxisIsThePapersPoint) {
+  // CB and CD aligned with C on x = 0: B, C, D on one horizontal line, |BC| = l, so
+  // y² = l² − (l − a/2)²: 0.08449 m, q1 = 110.15° (DESIGN.md; the paper's Ps = (0, 0.084)).
+  const FiveBarKinematics k(dextar());
+  const double l = dextar().link_length, a = dextar().base;
+  const double y_s = std::sqrt(l * l - (l - a / 2) * (l - a / 2));
+  EXPECT_NEAR(y_s, 0.08449, 1e-5);
+  const Point singular(0.0, y_s);
+  Joints q;
+  ASSERT_TRUE(k.inverse(singular, q));
+  EXPECT_NEAR(q[0] * 180.0 / std::numbers::pi, 110.15, 0.01);
+  EXPECT_NEAR(k.delta(singular, q), 0.0, 1e-9);
+  EXPECT_NEAR(k.jacobians(singular, q).a.determinant(), 0.0, 1e-12);
+  // δ changes sign along the paper's path through it: P0 = (0, 0.15) and Pf = (0, 0.02).
+  Joints q0, qf;
+  ASSERT_TRUE(k.inverse(Point(0.0, 0.15), q0));
+  ASSERT_TRUE(k.inverse(Point(0.0, 0.02), qf));
+  EXPECT_LT(k.delta(Point(0.0, 0.15), q0) * k.delta(Point(0.0, 0.02), qf), 0.0);
+  EXPECT_GT(k.type1Measure(Point(0.0, 0.15), q0), 0.1);
+  EXPECT_GT(k.type1Measure(Point(0.0, 0.02), qf), 0.1);
+}
+
+TEST(FiveBarKinematics, RefusesWhatTheLegsCannotReach) {
+  const FiveBarKinematics k(dextar());
+  Joints q = Joints::Constant(3.0);
+  EXPECT_FALSE(k.inverse(Point(0.0, 0.3), q));
+  EXPECT_FALSE(k.inverse(Point(std::nan(""), 0.1), q));
+  EXPECT_EQ(q, Joints::Constant(3.0));
+  Point c;
+  EXPECT_FALSE(k.forward(Joints(std::numbers::pi, 0.0), 1, c));  // elbows 0.298 m apart > 2l
+}
+
+TEST(FiveBarKinematics, ConfigErrorsNameTheKey) {
+  try {
+    config::loadFiveBarModel(config::defaultRobotConfig("archi"));
+    FAIL();
+  } catch (const config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("robot: expected 'dextar', got 'archi'"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace nacelle::five_bar
