@@ -6,6 +6,7 @@ add_library(nacelle_core
   robots/archi/archi_dynamics.cpp
   robots/five_bar/five_bar_kinematics.cpp
   plant/archi_plant.cpp
+  plant/five_bar_plant.cpp
   control/archi_controller.cpp
   trajectory/motion_profile.cpp
   trajectory/cartesian_move.cpp

@@ -1,0 +1,147 @@
+#include "plant/five_bar_plant.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/LU>
+
+namespace nacelle::plant {
+namespace {
+
+using five_bar::Joints;
+using five_bar::Point;
+
+double smoothSignOver(double v, double width) {
+  const double u = v / width;
+  if (u >= 1.0) return 1.0;
+  if (u <= -1.0) return -1.0;
+  return 0.5 * u * (3.0 - u * u);
+}
+
+}  // namespace
+
+FiveBarPlant::FiveBarPlant(const five_bar::FiveBarModel& model,
+                           const FiveBarPlantParameters& parameters, double period)
+    : kinematics_(model), parameters_(parameters), period_(period) {}
+
+bool FiveBarPlant::reset(const Point& c) {
+  Joints q;
+  if (!kinematics_.inverse(c, q)) return false;
+  state_ = FiveBarState{q, Joints::Zero(), c, Point::Zero()};
+  return true;
+}
+
+FiveBarPlant::Rates FiveBarPlant::accelerations(const FiveBarState& s, const Joints& torque) const {
+  const five_bar::Elbows e = kinematics_.elbows(s.q);
+  const five_bar::Jacobians j = kinematics_.jacobians(s.x, s.q);
+  // Elbow velocities, and the velocity-product part of the constraints' second derivative:
+  // ḧ_i = A_i ẍ + B_ii q̈_i + 2|Ċ − Ė_i|² + 2 (C − E_i)·(E_i − M_i) q̇_i² (E_i the elbow, M_i
+  // its motor), from Ë_i = ∂E_i/∂q_i q̈_i − (E_i − M_i) q̇_i².
+  const Point motors[2] = {kinematics_.motorA(), kinematics_.motorE()};
+  const Point elbow[2] = {e.b, e.d};
+  Eigen::Vector2d bias;
+  for (int i = 0; i < 2; ++i) {
+    const Point radial = elbow[i] - motors[i];
+    const Point elbow_velocity = s.q_dot[i] * Point(-radial.y(), radial.x());
+    const Point relative = s.x_dot - elbow_velocity;
+    bias[i] =
+        2.0 * relative.squaredNorm() + 2.0 * (s.x - elbow[i]).dot(radial) * s.q_dot[i] * s.q_dot[i];
+  }
+  Eigen::Matrix<double, 6, 6> kkt = Eigen::Matrix<double, 6, 6>::Zero();
+  kkt(0, 0) = parameters_.motor_inertia[0];
+  kkt(1, 1) = parameters_.motor_inertia[1];
+  kkt(2, 2) = kkt(3, 3) = parameters_.platform_mass;
+  kkt.block<2, 2>(0, 4) = -j.b.transpose();
+  kkt.block<2, 2>(2, 4) = -j.a.transpose();
+  kkt.block<2, 2>(4, 0) = j.b;
+  kkt.block<2, 2>(4, 2) = j.a;
+  Eigen::Matrix<double, 6, 1> rhs;
+  for (int i = 0; i < 2; ++i) {
+    const double limit = parameters_.torque_limit;
+    rhs[i] = std::clamp(torque[i], -limit, limit) -
+             parameters_.coulomb[i] * smoothSignOver(s.q_dot[i], parameters_.coulomb_smoothing);
+  }
+  rhs.segment<2>(2).setZero();
+  rhs.segment<2>(4) = -bias;
+  const Eigen::Matrix<double, 6, 1> solution = kkt.partialPivLu().solve(rhs);
+  return {solution.head<2>(), solution.segment<2>(2)};
+}
+
+bool FiveBarPlant::project(FiveBarState& s) const {
+  const double l = kinematics_.model().link_length;
+  // Positions: Newton steps on h(x, q) = 0 along the least-norm direction of [B A].
+  for (int iteration = 0; iteration < 5; ++iteration) {
+    const five_bar::Elbows e = kinematics_.elbows(s.q);
+    const Eigen::Vector2d h((s.x - e.b).squaredNorm() - l * l, (s.x - e.d).squaredNorm() - l * l);
+    if (h.cwiseAbs().maxCoeff() < 1e-14) break;
+    const five_bar::Jacobians j = kinematics_.jacobians(s.x, s.q);
+    Eigen::Matrix<double, 2, 4> g;
+    g << j.b, j.a;
+    const Eigen::Matrix<double, 4, 1> step = -g.transpose() * (g * g.transpose()).inverse() * h;
+    s.q += step.head<2>();
+    s.x += step.tail<2>();
+  }
+  // Velocities: remove the part that would open the loop.
+  const five_bar::Jacobians j = kinematics_.jacobians(s.x, s.q);
+  Eigen::Matrix<double, 2, 4> g;
+  g << j.b, j.a;
+  Eigen::Matrix<double, 4, 1> v;
+  v << s.q_dot, s.x_dot;
+  v -= g.transpose() * (g * g.transpose()).inverse() * (g * v);
+  s.q_dot = v.head<2>();
+  s.x_dot = v.tail<2>();
+  return s.q.allFinite() && s.x.allFinite() && v.allFinite();
+}
+
+bool FiveBarPlant::step(const Joints& torque) {
+  const double h = period_ / parameters_.substeps;
+  FiveBarState s = state_;
+  for (int n = 0; n < parameters_.substeps; ++n) {
+    const auto at = [&](const FiveBarState& base, const Rates& r, double dt,
+                        const FiveBarState& rate_of) {
+      FiveBarState next = base;
+      next.q += dt * rate_of.q_dot;
+      next.x += dt * rate_of.x_dot;
+      next.q_dot += dt * r.q_ddot;
+      next.x_dot += dt * r.x_ddot;
+      return next;
+    };
+    const Rates k1 = accelerations(s, torque);
+    const FiveBarState s2 = at(s, k1, h / 2, s);
+    const Rates k2 = accelerations(s2, torque);
+    const FiveBarState s3 = at(s, k2, h / 2, s2);
+    const Rates k3 = accelerations(s3, torque);
+    const FiveBarState s4 = at(s, k3, h, s3);
+    const Rates k4 = accelerations(s4, torque);
+    FiveBarState next = s;
+    next.q += h / 6 * (s.q_dot + 2 * s2.q_dot + 2 * s3.q_dot + s4.q_dot);
+    next.x += h / 6 * (s.x_dot + 2 * s2.x_dot + 2 * s3.x_dot + s4.x_dot);
+    next.q_dot += h / 6 * (k1.q_ddot + 2 * k2.q_ddot + 2 * k3.q_ddot + k4.q_ddot);
+    next.x_dot += h / 6 * (k1.x_ddot + 2 * k2.x_ddot + 2 * k3.x_ddot + k4.x_ddot);
+    if (!project(next)) return false;
+    s = next;
+  }
+  state_ = s;
+  return true;
+}
+
+five_bar::Joints FiveBarPlant::measuredAngles() const {
+  const double r = parameters_.encoder_resolution;
+  if (r <= 0.0) return state_.q;
+  return Joints(r * std::round(state_.q[0] / r), r * std::round(state_.q[1] / r));
+}
+
+double FiveBarPlant::kineticEnergy() const {
+  return 0.5 * (parameters_.motor_inertia[0] * state_.q_dot[0] * state_.q_dot[0] +
+                parameters_.motor_inertia[1] * state_.q_dot[1] * state_.q_dot[1] +
+                parameters_.platform_mass * state_.x_dot.squaredNorm());
+}
+
+double FiveBarPlant::constraintError() const {
+  const double l = kinematics_.model().link_length;
+  const five_bar::Elbows e = kinematics_.elbows(state_.q);
+  return std::max(std::abs((state_.x - e.b).squaredNorm() - l * l),
+                  std::abs((state_.x - e.d).squaredNorm() - l * l));
+}
+
+}  // namespace nacelle::plant
