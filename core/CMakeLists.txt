@@ -12,6 +12,7 @@ add_library(nacelle_core
   trajectory/cartesian_move.cpp
   trajectory/move_check.cpp
   trajectory/stop_generator.cpp
+  trajectory/crossing_trajectory.cpp
   experiment/archi_move_experiment.cpp
   distribution/drive_statics.cpp
   distribution/strategy.cpp

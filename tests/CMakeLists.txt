@@ -37,6 +37,7 @@ nacelle_unit_test(move_check_test unit/move_check_test.cpp)
 nacelle_unit_test(archi_controller_test unit/archi_controller_test.cpp)
 nacelle_unit_test(five_bar_kinematics_test unit/five_bar_kinematics_test.cpp)
 nacelle_unit_test(five_bar_plant_test unit/five_bar_plant_test.cpp)
+nacelle_unit_test(crossing_trajectory_test unit/crossing_trajectory_test.cpp)
 
 # nacelle-rt's machine on virtual time.
 nacelle_unit_test(archi_machine_test rt/archi_machine_test.cpp)

@@ -1,0 +1,114 @@
+#include "trajectory/crossing_trajectory.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/LU>
+
+namespace nacelle::trajectory {
+namespace {
+
+/// Row of the k-th derivative of [1, τ, …, τ⁶] at τ.
+Eigen::Matrix<double, 1, 7> derivativeRow(double tau, int order) {
+  Eigen::Matrix<double, 1, 7> row = Eigen::Matrix<double, 1, 7>::Zero();
+  for (int k = order; k < 7; ++k) {
+    double factor = 1.0;
+    for (int j = 0; j < order; ++j) factor *= static_cast<double>(k - j);
+    double power = 1.0;
+    for (int j = 0; j < k - order; ++j) power *= tau;
+    row[k] = factor * power;
+  }
+  return row;
+}
+
+/// The degree-6 piece in u = τ/length ∈ [0, 1] from (s0, v0, 0) to (s1, v1, 0), with zero
+/// jerk at the end (`crossing_at_end`) or at the start. Normalised time keeps the system well
+/// conditioned (τ⁶ would be 1e-6 for a 0.1 s piece).
+Eigen::Matrix<double, 7, 1> piece(double length, double s0, double v0, double s1, double v1,
+                                  bool crossing_at_end) {
+  Eigen::Matrix<double, 7, 7> m;
+  Eigen::Matrix<double, 7, 1> b;
+  m.row(0) = derivativeRow(0.0, 0);
+  b[0] = s0;
+  m.row(1) = derivativeRow(0.0, 1);
+  b[1] = v0 * length;  // ds/du = ds/dτ · length
+  m.row(2) = derivativeRow(0.0, 2);
+  b[2] = 0.0;
+  m.row(3) = derivativeRow(1.0, 0);
+  b[3] = s1;
+  m.row(4) = derivativeRow(1.0, 1);
+  b[4] = v1 * length;
+  m.row(5) = derivativeRow(1.0, 2);
+  b[5] = 0.0;
+  m.row(6) = derivativeRow(crossing_at_end ? 1.0 : 0.0, 3);
+  b[6] = 0.0;
+  return m.partialPivLu().solve(b);
+}
+
+/// d^order s/dτ^order of a normalised piece at τ.
+double evaluate(const Eigen::Matrix<double, 7, 1>& c, double length, double tau, int order) {
+  return derivativeRow(tau / length, order).dot(c) / std::pow(length, order);
+}
+
+}  // namespace
+
+CrossingTrajectory::CrossingTrajectory(const Eigen::Vector2d& p0, const Eigen::Vector2d& pf,
+                                       const Eigen::Vector2d& singular, double crossing_time,
+                                       double duration)
+    : p0_(p0), direction_(pf - p0), crossing_time_(crossing_time), duration_(duration) {
+  const double half = 0.5 * duration;
+  const double s_cross = (singular - p0).dot(direction_) / direction_.squaredNorm();
+  const double before = crossing_time, after = half - crossing_time;
+  // Try crossing speeds around the mean speeds of the two pieces; keep the monotonic profile
+  // with the least peak acceleration.
+  const double mean = 0.5 * (s_cross / before + (1.0 - s_cross) / after);
+  double best_peak = 0.0;
+  for (int n = 1; n <= 300; ++n) {
+    const double v = mean * 3.0 * n / 300.0;
+    const Eigen::Matrix<double, 7, 1> a = piece(before, 0.0, 0.0, s_cross, v, true);
+    const Eigen::Matrix<double, 7, 1> b = piece(after, s_cross, v, 1.0, 0.0, false);
+    bool monotonic = true;
+    double peak = 0.0;
+    for (int k = 0; k <= 200 && monotonic; ++k) {
+      const double ta = before * k / 200.0, tb = after * k / 200.0;
+      monotonic = evaluate(a, before, ta, 1) >= -1e-12 && evaluate(b, after, tb, 1) >= -1e-12;
+      peak = std::max(
+          {peak, std::abs(evaluate(a, before, ta, 2)), std::abs(evaluate(b, after, tb, 2))});
+    }
+    if (monotonic && (!monotonic_ || peak < best_peak)) {
+      monotonic_ = true;
+      best_peak = peak;
+      pieces_[0] = a;
+      pieces_[1] = b;
+    }
+  }
+}
+
+double CrossingTrajectory::sAt(double tau_down, int order) const {
+  if (tau_down <= crossing_time_) return evaluate(pieces_[0], crossing_time_, tau_down, order);
+  return evaluate(pieces_[1], 0.5 * duration_ - crossing_time_, tau_down - crossing_time_, order);
+}
+
+PathPoint CrossingTrajectory::at(double t) const {
+  const double half = 0.5 * duration_;
+  PathPoint p;
+  if (t <= 0.0 || t >= duration_) {
+    p.position = p0_;
+    return p;
+  }
+  // The way back is the way down backwards: s(t) = s_down(T − t), odd derivatives change sign.
+  const bool back = t > half;
+  const double tau = back ? duration_ - t : t;
+  const double sign = back ? -1.0 : 1.0;
+  p.position = p0_ + sAt(tau, 0) * direction_;
+  p.velocity = sign * sAt(tau, 1) * direction_;
+  p.acceleration = sAt(tau, 2) * direction_;
+  p.jerk = sign * sAt(tau, 3) * direction_;
+  return p;
+}
+
+CrossingTrajectory CrossingTrajectory::paper(const Eigen::Vector2d& singular) {
+  return {Eigen::Vector2d(0.0, 0.15), Eigen::Vector2d(0.0, 0.02), singular, 0.3, 0.8};
+}
+
+}  // namespace nacelle::trajectory
