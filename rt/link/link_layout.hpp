@@ -14,7 +14,7 @@
 namespace nacelle::link {
 
 inline constexpr std::uint64_t kMagic = 0x314c4c4543414e;  // "NACELL1"
-inline constexpr std::uint32_t kAbiVersion = 2;
+inline constexpr std::uint32_t kAbiVersion = 3;
 
 inline constexpr std::uint32_t kClientSlots = 8;
 inline constexpr std::uint32_t kCommandSlots = 32;      ///< per client
@@ -93,6 +93,7 @@ enum class RejectReason : std::uint32_t {
 
 struct Reply {
   std::uint64_t command_id = 0;
+  std::uint64_t cycle = 0;  ///< the RT cycle that acted on the command
   ReplyStatus status{};
   RejectReason reason{};
   char text[kTextSize] = {};

@@ -105,6 +105,7 @@ void ArchiMachine::drainCommands(std::int64_t now_ns) {
       if ((command.id >> 32) != generation) continue;
       reply_ = Reply{};
       reply_.command_id = command.id;
+      reply_.cycle = cycle_;
       reply_.status = link::ReplyStatus::kAccepted;
       reply_deferred_ = false;
       execute(client, command, now_ns, reply_);
@@ -167,6 +168,7 @@ void ArchiMachine::advanceCheck() {
   if (!checker_.advance(kCheckSamplesPerCycle)) return;
   Reply reply{};
   reply.command_id = pending_id_;
+  reply.cycle = cycle_;
   reply.status = link::ReplyStatus::kAccepted;
   const trajectory::MoveVerdict& verdict = checker_.verdict();
   if (!verdict.ok()) {

@@ -110,9 +110,9 @@ TEST(RtProcess, EstopStopsWithinOneCycle) {
   sleepAlive(client, 300ms);
   ASSERT_EQ(client.status().state, MachineState::kMoving);
   link::TelemetryReader reader = client.telemetry(true);
-  const std::uint64_t before = client.status().cycle;
   const link::Reply r = client.request(command(CommandType::kEstop));
   ASSERT_EQ(r.status, link::ReplyStatus::kAccepted);
+  const std::uint64_t acted = r.cycle;  // the cycle that read the e-stop
   link::TelemetrySample s;
   std::uint64_t first_stopping = 0;
   const auto end = std::chrono::steady_clock::now() + 1s;
@@ -123,10 +123,12 @@ TEST(RtProcess, EstopStopsWithinOneCycle) {
     std::this_thread::sleep_for(1ms);
   }
   ASSERT_GT(first_stopping, 0u) << "last state " << s.state << " motion " << s.motion
-                                << " at cycle " << s.cycle << " (estop sent at " << before << ")\n"
+                                << " at cycle " << s.cycle << " (e-stop read in cycle " << acted
+                                << ")\n"
                                 << rt.log();
-  // The command lands between two cycles: the next cycle reads it and starts the stop.
-  EXPECT_LE(first_stopping, before + 2) << "stop began " << first_stopping - before << " cycles on";
+  // The cycle that reads the e-stop already publishes the stop: within one cycle, whatever the
+  // load on this machine (cycles, not wall time, are counted).
+  EXPECT_EQ(first_stopping, acted) << "stop began " << first_stopping - acted << " cycles later";
   EXPECT_EQ(s.state, static_cast<std::uint32_t>(MachineState::kStopping))
       << "a stop from speed takes time";
   EXPECT_TRUE(waitState(client, MachineState::kDisabled, 1000ms));
