@@ -18,6 +18,13 @@ const five_bar::FiveBarModel& dextar() {
   return m;
 }
 
+/// The paper's parameters without friction, for energy bookkeeping.
+FiveBarPlantParameters frictionless() {
+  FiveBarPlantParameters p;
+  p.coulomb[0] = p.coulomb[1] = 0.0;
+  return p;
+}
+
 /// A consistent moving state at C with end-effector velocity v.
 FiveBarState moving(const FiveBarPlant& plant, const Point& c, const Point& v) {
   FiveBarState s;
@@ -29,8 +36,7 @@ FiveBarState moving(const FiveBarPlant& plant, const Point& c, const Point& v) {
 }
 
 TEST(FiveBarPlant, FrictionlessFreeMotionConservesEnergyAndKeepsTheLoopClosed) {
-  FiveBarPlantParameters p;
-  p.coulomb[0] = p.coulomb[1] = 0.0;
+  const FiveBarPlantParameters p = frictionless();
   FiveBarPlant plant(dextar(), p, 1e-3);
   plant.setState(moving(plant, Point(0.03, 0.13), Point(0.2, -0.1)));
   const double energy = plant.kineticEnergy();
@@ -50,8 +56,7 @@ TEST(FiveBarPlant, CoulombFrictionBringsItToRest) {
 }
 
 TEST(FiveBarPlant, TorqueSaturatesAtTheLimit) {
-  FiveBarPlantParameters p;
-  p.coulomb[0] = p.coulomb[1] = 0.0;
+  const FiveBarPlantParameters p = frictionless();
   FiveBarPlant limited(dextar(), p, 1e-3), at_limit(dextar(), p, 1e-3);
   ASSERT_TRUE(limited.reset(Point(0.0, 0.13)));
   ASSERT_TRUE(at_limit.reset(Point(0.0, 0.13)));
@@ -64,8 +69,7 @@ TEST(FiveBarPlant, PassesThroughTheType2SingularityWellPosed) {
   // From (0, 0.15) down the symmetry axis at 0.5 m/s, no torque, no friction: the reduced
   // model would divide by det A = 0 at y = 0.0845; the constrained one carries on, and the
   // robot comes out in the other assembly mode.
-  FiveBarPlantParameters p;
-  p.coulomb[0] = p.coulomb[1] = 0.0;
+  const FiveBarPlantParameters p = frictionless();
   FiveBarPlant plant(dextar(), p, 1e-3);
   plant.setState(moving(plant, Point(0.0, 0.15), Point(0.0, -0.5)));
   const double energy = plant.kineticEnergy();
