@@ -10,6 +10,8 @@ add_executable(nacelle-sim
   sim/robot_options.cpp
   sim/run_commands.cpp
   sim/move_csv.cpp
+  sim/output_options.cpp
+  sim/dextar_commands.cpp
 )
 target_include_directories(nacelle-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle-sim PRIVATE nacelle::core nacelle::config nacelle::figures CLI11::CLI11

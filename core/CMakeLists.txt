@@ -8,12 +8,14 @@ add_library(nacelle_core
   plant/archi_plant.cpp
   plant/five_bar_plant.cpp
   control/archi_controller.cpp
+  control/five_bar_controller.cpp
   trajectory/motion_profile.cpp
   trajectory/cartesian_move.cpp
   trajectory/move_check.cpp
   trajectory/stop_generator.cpp
   trajectory/crossing_trajectory.cpp
   experiment/archi_move_experiment.cpp
+  experiment/dextar_crossing_experiment.cpp
   distribution/drive_statics.cpp
   distribution/strategy.cpp
   distribution/two_arm_like.cpp

@@ -38,6 +38,8 @@ nacelle_unit_test(archi_controller_test unit/archi_controller_test.cpp)
 nacelle_unit_test(five_bar_kinematics_test unit/five_bar_kinematics_test.cpp)
 nacelle_unit_test(five_bar_plant_test unit/five_bar_plant_test.cpp)
 nacelle_unit_test(crossing_trajectory_test unit/crossing_trajectory_test.cpp)
+nacelle_unit_test(five_bar_controller_test unit/five_bar_controller_test.cpp)
+nacelle_unit_test(dextar_crossing_test unit/dextar_crossing_test.cpp)
 
 # nacelle-rt's machine on virtual time.
 nacelle_unit_test(archi_machine_test rt/archi_machine_test.cpp)

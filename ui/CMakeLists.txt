@@ -5,6 +5,7 @@ find_package(QCustomPlotQt6 REQUIRED)
 # Figures of a simulated move, for nacelle-sim (no link to nacelle-rt needed).
 add_library(nacelle_figures STATIC
   plots/move_figures.cpp
+  plots/crossing_figures.cpp
 )
 add_library(nacelle::figures ALIAS nacelle_figures)
 target_include_directories(nacelle_figures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -7,18 +7,16 @@
 #include <numbers>
 #include <string>
 
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <QApplication>
 #include <nlohmann/json.hpp>
 
 #include "distribution/min_infinity_norm.hpp"
 #include "experiment/archi_move_experiment.hpp"
 #include "plots/move_figures.hpp"
+#include "sim/dextar_commands.hpp"
 #include "sim/json_output.hpp"
 #include "sim/move_csv.hpp"
 #include "sim/number_list.hpp"
+#include "sim/output_options.hpp"
 #include "sim/robot_options.hpp"
 #include "trajectory/archi_paper_move.hpp"
 #include "trajectory/move_check.hpp"
@@ -29,27 +27,6 @@ namespace {
 using archi::Pose;
 using distribution::Strategy;
 using nlohmann::json;
-
-struct OutputOptions {
-  bool json = false;
-  std::string csv_dir;
-  std::string plots_dir;
-};
-
-void addOutputOptions(CLI::App& command, OutputOptions& o) {
-  command.add_flag("--json", o.json, "Print one JSON object");
-  command.add_option("--csv", o.csv_dir, "Write one CSV time series per strategy into DIR");
-  command.add_option("--plots", o.plots_dir,
-                     "Render PNG figures like the paper's Figs. 9-15 into DIR");
-}
-
-std::filesystem::path prepareDir(const std::string& dir, const char* option) {
-  std::error_code error;
-  std::filesystem::create_directories(dir, error);
-  if (error || !std::filesystem::is_directory(dir))
-    throw UsageError(std::string(option) + ": cannot create directory '" + dir + "'");
-  return dir;
-}
 
 json summaryJson(const experiment::MoveSummary& m) {
   return {{"peak_force", m.peak_force},
@@ -84,27 +61,6 @@ void requireFeasible(const config::ArchiConfig& config, const trajectory::Cartes
                      std::string(distribution::strategyName(strategy)) +
                      "): " + trajectory::describe(verdict));
 }
-
-/// A QApplication on the offscreen platform, so figures render on a machine without a display.
-class OffscreenGui {
- public:
-  OffscreenGui() {
-    qputenv("QT_QPA_PLATFORM", "offscreen");
-    // Qt wants a private runtime folder and warns on stderr when it has to pick one itself.
-    if (qEnvironmentVariableIsEmpty("XDG_RUNTIME_DIR")) {
-      const std::string dir = "/tmp/runtime-" + std::to_string(::getuid());
-      ::mkdir(dir.c_str(), 0700);
-      qputenv("XDG_RUNTIME_DIR", QByteArray::fromStdString(dir));
-    }
-    app_ = std::make_unique<QApplication>(argc_, argv_);
-  }
-
- private:
-  int argc_ = 1;
-  char name_[12] = "nacelle-sim";
-  char* argv_[2] = {name_, nullptr};
-  std::unique_ptr<QApplication> app_;
-};
 
 std::string strategyTitle(Strategy s) {
   switch (s) {
@@ -294,13 +250,13 @@ void addRunCommands(CLI::App& app) {
   CLI::App* p = run->add_subcommand(
       "archi-paper", "The ARCHI paper's 400 ms move, once per force-distribution strategy");
   addRobotOptions(*p, paper->robot);
-  addOutputOptions(*p, paper->output);
+  addOutputOptions(*p, paper->output, "Write one CSV time series per strategy into DIR");
   p->callback([paper] { runPaper(*paper); });
 
   auto move = std::make_shared<MoveOptions>();
   CLI::App* m = run->add_subcommand("move", "Any point-to-point move of the ARCHI nacelle");
   addRobotOptions(*m, move->robot);
-  addOutputOptions(*m, move->output);
+  addOutputOptions(*m, move->output, "Write one CSV time series per strategy into DIR");
   m->add_option("--from", move->from, "Start pose X,Y,THETA (m, m, rad)")->required();
   m->add_option("--to", move->to, "Goal pose X,Y,THETA (m, m, rad)")->required();
   m->add_option("--duration", move->duration, "Move time (s)")->required();
@@ -311,6 +267,8 @@ void addRunCommands(CLI::App& app) {
       ->default_val(1.0 / 3.0);
   m->add_option("--strategy", move->strategy, "two-arm, min-2, min-inf or all")->default_val("all");
   m->callback([move] { runMove(*move); });
+
+  addDextarRunCommands(*run);
 }
 
 }  // namespace nacelle::sim

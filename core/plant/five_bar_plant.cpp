@@ -32,21 +32,8 @@ bool FiveBarPlant::reset(const Point& c) {
 }
 
 FiveBarPlant::Rates FiveBarPlant::accelerations(const FiveBarState& s, const Joints& torque) const {
-  const five_bar::Elbows e = kinematics_.elbows(s.q);
   const five_bar::Jacobians j = kinematics_.jacobians(s.x, s.q);
-  // Elbow velocities, and the velocity-product part of the constraints' second derivative:
-  // ḧ_i = A_i ẍ + B_ii q̈_i + 2|Ċ − Ė_i|² + 2 (C − E_i)·(E_i − M_i) q̇_i² (E_i the elbow, M_i
-  // its motor), from Ë_i = ∂E_i/∂q_i q̈_i − (E_i − M_i) q̇_i².
-  const Point motors[2] = {kinematics_.motorA(), kinematics_.motorE()};
-  const Point elbow[2] = {e.b, e.d};
-  Eigen::Vector2d bias;
-  for (int i = 0; i < 2; ++i) {
-    const Point radial = elbow[i] - motors[i];
-    const Point elbow_velocity = s.q_dot[i] * Point(-radial.y(), radial.x());
-    const Point relative = s.x_dot - elbow_velocity;
-    bias[i] =
-        2.0 * relative.squaredNorm() + 2.0 * (s.x - elbow[i]).dot(radial) * s.q_dot[i] * s.q_dot[i];
-  }
+  const Eigen::Vector2d bias = kinematics_.velocityProduct(s.x, s.q, s.x_dot, s.q_dot);
   Eigen::Matrix<double, 6, 6> kkt = Eigen::Matrix<double, 6, 6>::Zero();
   kkt(0, 0) = parameters_.motor_inertia[0];
   kkt(1, 1) = parameters_.motor_inertia[1];

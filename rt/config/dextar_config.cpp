@@ -1,11 +1,13 @@
 #include "config/dextar_config.hpp"
 
+#include <cmath>
+
 #include "config/config_value.hpp"
 
 namespace nacelle::config {
+namespace {
 
-five_bar::FiveBarModel loadFiveBarModel(const std::filesystem::path& file) {
-  const ConfigDocument doc(file, "dextar");
+five_bar::FiveBarModel readModel(const ConfigDocument& doc) {
   five_bar::FiveBarModel m;
   m.base = doc.number("geometry.base", "m");
   m.link_length = doc.number("geometry.link_length", "m");
@@ -20,6 +22,77 @@ five_bar::FiveBarModel loadFiveBarModel(const std::filesystem::path& file) {
     m.working_mode[leg] = mode[static_cast<std::size_t>(leg)] > 0 ? 1 : -1;
   }
   return m;
+}
+
+void requirePositive(const ConfigDocument& doc, const char* key, double v) {
+  if (!(v > 0.0)) doc.fail(key, "must be positive");
+}
+
+void requireAtLeast(const ConfigDocument& doc, const char* key, double v, double low) {
+  if (!(v >= low)) doc.fail(key, "must not be negative");
+}
+
+}  // namespace
+
+five_bar::FiveBarModel loadFiveBarModel(const std::filesystem::path& file) {
+  return readModel(ConfigDocument(file, "dextar"));
+}
+
+DextarConfig loadDextarConfig(const std::filesystem::path& file) {
+  const ConfigDocument doc(file, "dextar");
+  DextarConfig config;
+  config.model = readModel(doc);
+
+  control::FiveBarControlSettings& c = config.control;
+  const std::vector<double> inertia = doc.numbers("model.motor_inertia", "kg*m^2", 2);
+  const std::vector<double> coulomb = doc.numbers("model.coulomb", "N*m", 2);
+  for (std::size_t i = 0; i < 2; ++i) {
+    if (!(inertia[i] > 0.0)) doc.fail("model.motor_inertia", "each inertia must be positive");
+    if (!(coulomb[i] >= 0.0)) doc.fail("model.coulomb", "friction must not be negative");
+    c.motor_inertia[i] = inertia[i];
+    c.coulomb[i] = coulomb[i];
+  }
+  c.platform_mass = doc.number("model.platform_mass", "kg");
+  requirePositive(doc, "model.platform_mass", c.platform_mass);
+  c.torque_limit = doc.number("model.torque_limit", "N*m");
+  requirePositive(doc, "model.torque_limit", c.torque_limit);
+
+  c.rate = doc.number("control.rate", "Hz");
+  requirePositive(doc, "control.rate", c.rate);
+  c.natural_frequency = doc.number("control.natural_frequency", "Hz");
+  requirePositive(doc, "control.natural_frequency", c.natural_frequency);
+  if (c.natural_frequency * 10.0 > c.rate)
+    doc.fail("control.natural_frequency", "must be below a tenth of control.rate");
+  c.damping_ratio = doc.number("control.damping_ratio", "1");
+  requirePositive(doc, "control.damping_ratio", c.damping_ratio);
+  c.epsilon = doc.number("control.epsilon", "1");
+  if (!(c.epsilon > 0.0 && c.epsilon < 1.0)) doc.fail("control.epsilon", "must be in (0, 1)");
+  c.alpha = doc.number("control.alpha", "1");
+  if (!(c.alpha > 1.0) || c.alpha * c.epsilon >= 1.0)
+    doc.fail("control.alpha", "must be above 1 with alpha * epsilon below 1");
+  c.friction_smoothing = doc.number("control.friction_smoothing", "rad/s");
+  requirePositive(doc, "control.friction_smoothing", c.friction_smoothing);
+
+  plant::FiveBarPlantParameters& p = config.plant;
+  const double substeps = doc.number("simulation.substeps", "1");
+  if (substeps < 1 || substeps > 100 || substeps != std::floor(substeps))
+    doc.fail("simulation.substeps", "must be a whole number from 1 to 100");
+  p.substeps = static_cast<int>(substeps);
+  p.encoder_resolution = doc.number("simulation.encoder_resolution", "rad");
+  requireAtLeast(doc, "simulation.encoder_resolution", p.encoder_resolution, 0.0);
+  config.mismatch = doc.number("simulation.mismatch", "1");
+  if (!(config.mismatch > -0.5 && config.mismatch < 0.5))
+    doc.fail("simulation.mismatch", "must be a fraction between -0.5 and 0.5");
+  p.coulomb_smoothing = doc.number("simulation.coulomb_smoothing", "rad/s");
+  requirePositive(doc, "simulation.coulomb_smoothing", p.coulomb_smoothing);
+  const double scale = 1.0 + config.mismatch;
+  for (int i = 0; i < 2; ++i) {
+    p.motor_inertia[i] = scale * c.motor_inertia[i];
+    p.coulomb[i] = scale * c.coulomb[i];
+  }
+  p.platform_mass = scale * c.platform_mass;
+  p.torque_limit = c.torque_limit;
+  return config;
 }
 
 }  // namespace nacelle::config

@@ -164,6 +164,66 @@ TEST(NacelleSimCli, InfeasibleMoveRefusedWithTheLimitAndNoOutput) {
   EXPECT_FALSE(std::fopen((dir + "/min-2.csv").c_str(), "r"));
 }
 
+TEST(NacelleSimCli, DextarCrossingJsonHasTheIssuesKeys) {
+  const SimRun r = runSim("run dextar-crossing --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key :
+       {"crossed", "assembly_mode_changes", "max_joint_error_deg", "final_joint_error_deg",
+        "saturated_ms", "max_abs_torque", "min_abs_delta"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_TRUE(j["crossed"].get<bool>());
+  EXPECT_EQ(j["assembly_mode_changes"].get<int>(), 2);
+  EXPECT_LT(j["max_joint_error_deg"].get<double>(), 2.0);
+  const SimRun with_eta = runSim("run dextar-crossing --eta -2,2 --json");
+  ASSERT_EQ(with_eta.exit_code, 0) << with_eta.err;
+  const auto k = nlohmann::json::parse(with_eta.out);
+  EXPECT_EQ(k["eta"][0].get<double>(), -2.0);
+  EXPECT_GT(k["max_abs_torque"].get<double>(), j["max_abs_torque"].get<double>());
+}
+
+TEST(NacelleSimCli, DextarCrossingWritesCsvAndFigures) {
+  const std::string dir = ::testing::TempDir() + "nacelle-dextar-test";
+  const SimRun r = runSim("run dextar-crossing --csv " + dir + " --plots " + dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  FILE* csv = std::fopen((dir + "/dextar-crossing.csv").c_str(), "r");
+  ASSERT_NE(csv, nullptr);
+  int lines = 0;
+  for (int ch = std::fgetc(csv); ch != EOF; ch = std::fgetc(csv)) lines += ch == '\n';
+  std::fclose(csv);
+  EXPECT_EQ(lines, 1 + 1000);  // header + 1 s at 1 kHz
+  for (const char* name : {"dextar-crossing-torques.png", "dextar-crossing-joint-errors.png",
+                           "dextar-crossing-delta-sigma.png", "dextar-crossing-path.png"}) {
+    FILE* f = std::fopen((dir + "/" + name).c_str(), "rb");
+    ASSERT_NE(f, nullptr) << name;
+    std::fseek(f, 0, SEEK_END);
+    EXPECT_GT(std::ftell(f), 10000) << name << " looks empty";
+    std::fclose(f);
+  }
+}
+
+TEST(NacelleSimCli, DextarCrossingMapGridAndPicture) {
+  const std::string dir = ::testing::TempDir() + "nacelle-map-test";
+  const SimRun r = runSim(
+      "run dextar-crossing-map --durations 0.8,3.2 --magnitudes 0,2 --json "
+      "--plots " +
+      dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["rows"].size(), 4u);  // 2 durations × 2 signs
+  int failed = 0;
+  for (const auto& row : j["rows"]) {
+    ASSERT_EQ(row["cells"].size(), 2u);
+    EXPECT_TRUE(row["cells"][0]["crossed"].get<bool>());  // η = 0 always crosses here
+    failed += row["cells"][1]["crossed"].get<bool>() ? 0 : 1;
+  }
+  EXPECT_EQ(failed, 1);  // only the slow crossing with the paper's (compressing) η
+  FILE* f = std::fopen((dir + "/dextar-crossing-map.png").c_str(), "rb");
+  ASSERT_NE(f, nullptr);
+  std::fclose(f);
+}
+
 TEST(NacelleSimCli, BadInputIsOneLineNonZero) {
   struct Case {
     std::string args, words;
@@ -187,6 +247,12 @@ TEST(NacelleSimCli, BadInputIsOneLineNonZero) {
       {"run move --from 1,-0.5,0 --to 1.1,-0.5,0 --duration 1 --strategy best", "unknown strategy"},
       {"run move --from 1,-0.5,0 --to 1.1,-0.95,0 --duration 1", "unreachable"},
       {"run move --from 1,-0.5,0 --to 1.1,-0.5,nan --duration 1", "not a finite number"},
+      {"run dextar-crossing --eta 1", "--eta: expected 2"},
+      {"run dextar-crossing --eta 1,nan", "not a finite number"},
+      {"run dextar-crossing --eta 9,0", "beyond the torque limit"},
+      {"run dextar-crossing --config /nonexistent.yaml", "no such file"},
+      {"run dextar-crossing-map --durations 0.1", "--durations"},
+      {"run dextar-crossing-map --magnitudes -1", "--magnitudes"},
   };
   for (const Case& c : cases) {
     const SimRun r = runSim(c.args);

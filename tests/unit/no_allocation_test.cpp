@@ -18,17 +18,21 @@
 #include <vector>
 
 #include "config/archi_config.hpp"
+#include "config/dextar_config.hpp"
 #include "config/resource_paths.hpp"
 #include "control/archi_controller.hpp"
+#include "control/five_bar_controller.hpp"
 #include "distribution/min_euclidean_norm.hpp"
 #include "distribution/min_infinity_norm.hpp"
 #include "distribution/two_arm_like.hpp"
 #include "plant/archi_plant.hpp"
+#include "plant/five_bar_plant.hpp"
 #include "robots/archi/archi_forward_kinematics.hpp"
 #include "robots/archi/archi_workspace.hpp"
 #include "rt/machine_rig.hpp"
 #include "support/test_robot.hpp"
 #include "trajectory/cartesian_move.hpp"
+#include "trajectory/crossing_trajectory.hpp"
 
 namespace {
 std::atomic<bool> g_counting{false};
@@ -170,6 +174,37 @@ TEST(NoAllocation, ControllerAndPlantCycles) {
   EXPECT_EQ(allocations, 0);
   EXPECT_GT(checksum, 0.0);
   EXPECT_TRUE(plant.healthy());
+}
+
+TEST(NoAllocation, FiveBarControllerAndPlantCyclesThroughTheSingularity) {
+  // The DexTAR cycle across both crossings: SVD, blend, general model, η, plant KKT solve.
+  const config::DextarConfig c = config::loadDextarConfig(config::defaultRobotConfig("dextar"));
+  plant::FiveBarPlant plant(c.model, c.plant, 1.0 / c.control.rate);
+  control::FiveBarController controller(c.model, c.control);
+  const trajectory::CrossingTrajectory path =
+      trajectory::CrossingTrajectory::paper(controller.kinematics().axisSingularPoint());
+  ASSERT_TRUE(plant.reset(path.at(0.0).position));
+  ASSERT_TRUE(controller.reset(plant.measuredAngles(), 1));
+  long allocations = 0;
+  double checksum = 0.0;
+  double min_delta = 1.0;
+  {
+    AllocationGuard guard;
+    for (int n = 0; n < 800; ++n) {
+      if (n == 250) controller.setOverconstraint(five_bar::Joints(-1.0, 1.0));
+      if (n == 450) controller.setGains(12.0, 0.9);
+      const trajectory::PathPoint p = path.at(n / c.control.rate);
+      const control::FiveBarControlOutput& out = controller.step(
+          plant.measuredAngles(), control::FiveBarDesired{p.position, p.velocity, p.acceleration});
+      plant.step(out.applied);
+      checksum += out.applied.norm();
+      min_delta = std::min(min_delta, std::abs(out.delta));
+    }
+    allocations = guard.allocations();
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_GT(checksum, 0.0);
+  EXPECT_LT(min_delta, 0.01);  // the guarded cycles did go through the singular zone
 }
 
 TEST(NoAllocation, RtMachineCyclesWithCommands) {

@@ -54,6 +54,34 @@ bool FiveBarKinematics::forward(const Joints& q, int mode, Point& c) const {
   return true;
 }
 
+bool FiveBarKinematics::forwardNearest(const Joints& q, const Point& reference, Point& c,
+                                       int& mode) const {
+  Point up, down;
+  if (!forward(q, 1, up) || !forward(q, -1, down)) return false;
+  const bool take_up = (up - reference).squaredNorm() <= (down - reference).squaredNorm();
+  c = take_up ? up : down;
+  mode = take_up ? 1 : -1;
+  return true;
+}
+
+Eigen::Vector2d FiveBarKinematics::velocityProduct(const Point& c, const Joints& q,
+                                                   const Point& c_dot, const Joints& q_dot) const {
+  // h_i = |C − E_i|² − l² with E_i the elbow of motor M_i, so ḧ_i = A_i ẍ + B_ii q̈_i
+  // + 2|Ċ − Ė_i|² + 2 (C − E_i)·(E_i − M_i) q̇_i², from Ë_i = ∂E_i/∂q_i q̈_i − (E_i − M_i) q̇_i².
+  const Elbows e = elbows(q);
+  const Point motors[2] = {motorA(), motorE()};
+  const Point elbow[2] = {e.b, e.d};
+  Eigen::Vector2d product;
+  for (int i = 0; i < 2; ++i) {
+    const Point radial = elbow[i] - motors[i];
+    const Point elbow_velocity = q_dot[i] * Point(-radial.y(), radial.x());
+    const Point relative = c_dot - elbow_velocity;
+    product[i] =
+        2.0 * relative.squaredNorm() + 2.0 * (c - elbow[i]).dot(radial) * q_dot[i] * q_dot[i];
+  }
+  return product;
+}
+
 Jacobians FiveBarKinematics::jacobians(const Point& c, const Joints& q) const {
   const double l = model_.link_length;
   const Elbows e = elbows(q);
@@ -73,6 +101,11 @@ double FiveBarKinematics::delta(const Point& c, const Joints& q) const {
   const Elbows e = elbows(q);
   const Point cb = e.b - c, cd = e.d - c;
   return cross(cb, cd) / (cb.norm() * cd.norm());
+}
+
+Point FiveBarKinematics::axisSingularPoint() const {
+  const double l = model_.link_length, half = 0.5 * model_.base;
+  return {0.0, std::sqrt(l * l - (l - half) * (l - half))};
 }
 
 double FiveBarKinematics::type1Measure(const Point& c, const Joints& q) const {

@@ -44,10 +44,24 @@ class FiveBarKinematics {
   /// links cannot meet (|BD| > 2l).
   bool forward(const Joints& q, int mode, Point& c) const;
 
+  /// Both assembly modes' C, the one nearest `reference` chosen: how a controller tracks the
+  /// assembly mode through a crossing (near the Type 2 singularity the two solutions merge, so
+  /// the reference must be a prediction, not just the last estimate). `mode` gets its sign.
+  bool forwardNearest(const Joints& q, const Point& reference, Point& c, int& mode) const;
+
   Jacobians jacobians(const Point& c, const Joints& q) const;
+
+  /// Ȧ ẋ + Ḃ q̇, the velocity-product part of ḧ: A ẍ + B q̈ + (Ȧ ẋ + Ḃ q̇) = 0.
+  Eigen::Vector2d velocityProduct(const Point& c, const Joints& q, const Point& c_dot,
+                                  const Joints& q_dot) const;
 
   /// sin of the angle from CB to CD: 0 on the Type 2 singularity, its sign the assembly mode.
   double delta(const Point& c, const Joints& q) const;
+
+  /// The Type 2 singular point on the symmetry axis x = 0 with the distal links horizontal
+  /// and the elbows outward: y = √(l² − (l − a/2)²) (0.08449 m for DexTAR; the paper rounds it
+  /// to 0.084).
+  Point axisSingularPoint() const;
 
   /// |det B| normalised to 1 for perpendicular links: 0 on a Type 1 singularity.
   double type1Measure(const Point& c, const Joints& q) const;

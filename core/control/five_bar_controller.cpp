@@ -1,0 +1,136 @@
+#include "control/five_bar_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/LU>
+#include <Eigen/SVD>
+
+namespace nacelle::control {
+namespace {
+
+double smoothSignOver(double v, double width) {
+  const double u = v / width;
+  if (u >= 1.0) return 1.0;
+  if (u <= -1.0) return -1.0;
+  return 0.5 * u * (3.0 - u * u);
+}
+
+}  // namespace
+
+FiveBarController::FiveBarController(const five_bar::FiveBarModel& model,
+                                     const FiveBarControlSettings& settings)
+    : kinematics_(model), settings_(settings), period_(1.0 / settings.rate) {
+  setGains(settings.natural_frequency, settings.damping_ratio);
+}
+
+void FiveBarController::setGains(double natural_frequency, double damping_ratio) {
+  const double omega = 2.0 * std::numbers::pi * natural_frequency;
+  kp_ = omega * omega;
+  kv_ = 2.0 * damping_ratio * omega;
+  settings_.natural_frequency = natural_frequency;
+  settings_.damping_ratio = damping_ratio;
+}
+
+bool FiveBarController::setBlend(double epsilon, double alpha) {
+  if (!(epsilon > 0.0 && epsilon < 1.0 && alpha > 1.0 && std::isfinite(alpha))) return false;
+  settings_.epsilon = epsilon;
+  settings_.alpha = alpha;
+  return true;
+}
+
+double FiveBarController::sigmaOf(double delta) const {
+  const double d = std::abs(delta);
+  const double low = settings_.epsilon, high = settings_.alpha * settings_.epsilon;
+  if (d < low) return 1.0;
+  if (d >= high) return 0.0;
+  const double r = (high - d) / (high - low);  // 0 at αε, 1 at ε
+  return r * r * r * (10.0 + r * (-15.0 + 6.0 * r));
+}
+
+bool FiveBarController::reset(const Joints& measured, int mode) {
+  Point c;
+  if (!kinematics_.forward(measured, mode, c)) return false;
+  out_ = FiveBarControlOutput{};
+  out_.estimate = c;
+  out_.assembly_mode = mode >= 0 ? 1 : -1;
+  last_measured_ = measured;
+  return true;
+}
+
+const FiveBarControlOutput& FiveBarController::step(const Joints& measured,
+                                                    const FiveBarDesired& desired) {
+  FiveBarControlOutput& o = out_;
+  o.velocity = (measured - last_measured_) / period_;
+  last_measured_ = measured;
+
+  // Platform estimate: the assembly mode whose C is nearest the prediction.
+  const Point predicted = o.estimate + o.estimate_velocity * period_;
+  Point c;
+  int mode = o.assembly_mode;
+  Joints q_d;
+  if (!measured.allFinite() || !desired.position.allFinite() || !desired.velocity.allFinite() ||
+      !desired.acceleration.allFinite() ||
+      !kinematics_.forwardNearest(measured, predicted, c, mode) ||
+      !kinematics_.inverse(desired.position, q_d)) {
+    o.valid = false;
+    o.applied.setZero();
+    o.torque.setZero();
+    o.saturated = false;
+    return o;
+  }
+  const double filter = period_ / (settings_.velocity_filter_time + period_);
+  o.estimate_velocity += filter * ((c - o.estimate) / period_ - o.estimate_velocity);
+  o.estimate = c;
+  o.assembly_mode = mode;
+  o.delta = kinematics_.delta(c, measured);
+  o.sigma = sigmaOf(o.delta);
+
+  // Desired joint motion: q̇_d = J_inv ẋ_d, q̈_d = −B⁻¹ (A ẍ_d + Ȧẋ_d + Ḃq̇_d).
+  const five_bar::Jacobians jd = kinematics_.jacobians(desired.position, q_d);
+  o.q_desired = q_d;
+  o.q_dot_desired = jd.j_inv * desired.velocity;
+  o.q_ddot_desired =
+      -jd.b.inverse() *
+      (jd.a * desired.acceleration +
+       kinematics_.velocityProduct(desired.position, q_d, desired.velocity, o.q_dot_desired));
+
+  o.error = measured - q_d;
+  const Joints velocity_error = o.velocity - o.q_dot_desired;
+  const Joints u = o.q_ddot_desired - kv_ * velocity_error - kp_ * o.error;
+  const Eigen::Vector2d m_q(settings_.motor_inertia[0], settings_.motor_inertia[1]);
+  Joints c_q;
+  for (int i = 0; i < 2; ++i)
+    c_q[i] = settings_.coulomb[i] * smoothSignOver(o.velocity[i], settings_.friction_smoothing);
+  o.tau_simplified = m_q.cwiseProduct(u) + c_q;
+
+  // G = Q diag(1, 1 − σ) Qᵀ from J_invᵀ = P Σ Qᵀ.
+  const five_bar::Jacobians j = kinematics_.jacobians(c, measured);
+  const Eigen::JacobiSVD<Eigen::Matrix2d> svd(j.j_inv.transpose(), Eigen::ComputeFullV);
+  o.smallest_singular_value = svd.singularValues()[1];
+  const Eigen::Vector2d weakest = svd.matrixV().col(1);
+  const Eigen::Matrix2d g = Eigen::Matrix2d::Identity() - o.sigma * weakest * weakest.transpose();
+  o.tau_cancelling = g * o.tau_simplified + (Eigen::Matrix2d::Identity() - g) * eta_;
+
+  if (o.sigma < 1.0) {
+    // ẋ consistent with q̇ (A is invertible here), then τ = M_q u + c_q − Bᵀ A⁻ᵀ M_x ẍ_u.
+    const Eigen::Matrix2d a_inv = j.a.inverse();
+    const Point x_dot = -a_inv * j.b * o.velocity;
+    const Point x_ddot_u =
+        -a_inv * (j.b * u + kinematics_.velocityProduct(c, measured, x_dot, o.velocity));
+    o.tau_general = o.tau_simplified -
+                    j.b.transpose() * a_inv.transpose() * (settings_.platform_mass * x_ddot_u);
+  } else {
+    o.tau_general.setZero();
+  }
+  o.torque = (1.0 - o.sigma) * o.tau_general + o.sigma * o.tau_cancelling;
+  const double limit = settings_.torque_limit;
+  o.applied = o.torque.cwiseMax(-limit).cwiseMin(limit);
+  o.saturated = o.torque.cwiseAbs().maxCoeff() > limit;
+  o.valid = o.applied.allFinite();
+  if (!o.valid) o.applied.setZero();
+  return o;
+}
+
+}  // namespace nacelle::control

@@ -1,0 +1,103 @@
+#include "experiment/dextar_crossing_experiment.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace nacelle::experiment {
+namespace {
+constexpr double kDegrees = 180.0 / std::numbers::pi;
+}
+
+CrossingRun runCrossing(const five_bar::FiveBarModel& model,
+                        const control::FiveBarControlSettings& control,
+                        const plant::FiveBarPlantParameters& plant_parameters,
+                        const CrossingSettings& settings) {
+  const double period = 1.0 / control.rate;
+  const five_bar::FiveBarKinematics kinematics(model);
+  const trajectory::CrossingTrajectory path(settings.start, settings.turn,
+                                            kinematics.axisSingularPoint(), settings.crossing_time,
+                                            settings.duration);
+  plant::FiveBarPlant plant(model, plant_parameters, period);
+  control::FiveBarController controller(model, control);
+  controller.setOverconstraint(settings.eta);
+  CrossingRun run;
+  run.planned_crossings = {settings.crossing_time, settings.duration - settings.crossing_time};
+  if (!path.monotonic() || !plant.reset(settings.start)) {
+    run.summary.plant_healthy = false;
+    return run;
+  }
+  const int start_mode = kinematics.delta(plant.state().x, plant.state().q) >= 0.0 ? 1 : -1;
+  if (!controller.reset(plant.measuredAngles(), start_mode)) {
+    run.summary.plant_healthy = false;
+    return run;
+  }
+
+  const int cycles = static_cast<int>(std::ceil((path.duration() + settings.settle_time) / period));
+  run.samples.reserve(static_cast<std::size_t>(cycles));
+  bool healthy = true;
+  for (int n = 0; n < cycles && healthy; ++n) {
+    // The cycle at t reads the encoders, computes and commands; the plant then moves one
+    // period under that command.
+    const double t = n * period;
+    const trajectory::PathPoint p = path.at(t);
+    const control::FiveBarDesired desired{p.position, p.velocity, p.acceleration};
+    const control::FiveBarControlOutput& out = controller.step(plant.measuredAngles(), desired);
+
+    CrossingSample s;
+    s.time = t;
+    s.desired = p.position;
+    s.actual = plant.state().x;
+    s.estimate = out.estimate;
+    s.q = plant.state().q;
+    s.q_desired = out.q_desired;
+    s.error = s.q - s.q_desired;
+    s.torque = out.torque;
+    s.applied = out.applied;
+    s.tau_general = out.tau_general;
+    s.tau_cancelling = out.tau_cancelling;
+    s.delta = kinematics.delta(s.actual, s.q);
+    s.delta_estimate = out.delta;
+    s.sigma = out.sigma;
+    s.assembly_mode = s.delta >= 0.0 ? 1 : -1;
+    s.assembly_mode_estimate = out.assembly_mode;
+    s.saturated = out.saturated;
+    run.samples.push_back(s);
+    healthy = out.valid && plant.step(out.applied);
+  }
+  run.summary = summarise(run.samples, period, settings.mode_hysteresis);
+  run.summary.plant_healthy = healthy;
+  // The trajectory's own speed at the first crossing.
+  run.summary.crossing_speed = path.at(settings.crossing_time).velocity.norm();
+  return run;
+}
+
+CrossingSummary summarise(const std::vector<CrossingSample>& samples, double period,
+                          double mode_hysteresis) {
+  CrossingSummary m;
+  if (samples.empty()) return m;
+  m.min_abs_delta = std::abs(samples.front().delta);
+  const int start_mode = samples.front().delta >= 0.0 ? 1 : -1;
+  int mode = start_mode;
+  for (const CrossingSample& s : samples) {
+    m.max_joint_error_deg =
+        std::max(m.max_joint_error_deg, kDegrees * s.error.cwiseAbs().maxCoeff());
+    m.max_position_error_mm =
+        std::max(m.max_position_error_mm, 1e3 * (s.actual - s.desired).norm());
+    m.max_abs_torque = std::max(m.max_abs_torque, s.torque.cwiseAbs().maxCoeff());
+    m.min_abs_delta = std::min(m.min_abs_delta, std::abs(s.delta));
+    if (s.saturated) m.saturated_ms += 1e3 * period;
+    // A change counts once δ is clearly on the other side.
+    if (mode * s.delta < -mode_hysteresis) {
+      mode = -mode;
+      ++m.assembly_mode_changes;
+    }
+    if (s.assembly_mode_estimate != s.assembly_mode && std::abs(s.delta) > mode_hysteresis)
+      ++m.mode_estimate_errors;
+  }
+  m.final_joint_error_deg = kDegrees * samples.back().error.cwiseAbs().maxCoeff();
+  m.crossed = m.assembly_mode_changes >= 2 && mode == start_mode;
+  return m;
+}
+
+}  // namespace nacelle::experiment
