@@ -59,6 +59,10 @@ target_link_libraries(rt_process_test PRIVATE nacelle::link nlohmann_json::nlohm
 target_compile_definitions(rt_process_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
                                                    NACELLE_CTL_PATH="$<TARGET_FILE:nacelle-ctl>")
 add_dependencies(rt_process_test nacelle-rt nacelle-ctl)
+nacelle_unit_test(dextar_rt_test integration/dextar_rt_test.cpp)
+target_link_libraries(dextar_rt_test PRIVATE nacelle::link)
+target_compile_definitions(dextar_rt_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>")
+add_dependencies(dextar_rt_test nacelle-rt)
 
 # The operator console, offscreen, against a real nacelle-rt.
 find_package(Qt6 REQUIRED COMPONENTS Test)

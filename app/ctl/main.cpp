@@ -2,6 +2,7 @@
 //
 // Exit status: 0 done; 1 the command was rejected or the motion did not complete (stopped,
 // faulted, watchdog); 2 bad usage or no nacelle-rt to talk to.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -62,7 +63,11 @@ json statusJson(const link::Status& s) {
        {{"p50", s.wake_latency.p50}, {"p99", s.wake_latency.p99}, {"max", s.wake_latency.max}}},
       {"compute_us", {{"p50", s.compute.p50}, {"p99", s.compute.p99}, {"max", s.compute.max}}},
       {"overruns", s.overruns},
-      {"motion_owner", s.motion_owner}};
+      {"motion_owner", s.motion_owner},
+      {"epsilon", s.epsilon},
+      {"alpha", s.alpha},
+      {"eta", {s.eta[0], s.eta[1]}},
+      {"assembly_mode", s.assembly_mode}};
 }
 
 json sampleJson(const link::TelemetrySample& s) {
@@ -93,7 +98,14 @@ json sampleJson(const link::TelemetrySample& s) {
           {"strategies", strategies},
           {"fk_residual", s.fk_residual},
           {"wake_latency_us", s.wake_latency_us},
-          {"compute_us", s.compute_us}};
+          {"compute_us", s.compute_us},
+          {"delta", s.delta},
+          {"sigma", s.sigma},
+          {"torque", {s.torque[0], s.torque[1]}},
+          {"eta", {s.eta[0], s.eta[1]}},
+          {"q_desired", {s.q_desired[0], s.q_desired[1]}},
+          {"joint_error", {s.joint_error[0], s.joint_error[1]}},
+          {"assembly_mode", s.assembly_mode}};
 }
 
 /// Sends and reports a rejection; true if accepted.
@@ -159,14 +171,14 @@ int main(int argc, char** argv) {
   std::string pose_text, profile = "sine-ramp";
   double duration = 0.0;
   auto* move = app.add_subcommand("move", "Move the nacelle to a pose; returns when the move ends");
-  move->add_option("--pose", pose_text, "Goal X,Y,THETA (m, m, rad)")->required();
+  move->add_option("--pose", pose_text, "Goal X,Y,THETA (m, m, rad); DexTAR: X,Y")->required();
   move->add_option("--duration", duration, "Move time (s)")->required();
   move->add_option("--profile", profile, "sine-ramp, cycloidal or quintic")
       ->default_val("sine-ramp");
 
   std::string preset_name;
-  auto* preset =
-      app.add_subcommand("preset", "Run a preset move: archi-paper or archi-paper-return");
+  auto* preset = app.add_subcommand(
+      "preset", "Run a preset move: archi-paper, archi-paper-return or dextar-crossing");
   preset->add_option("preset", preset_name, "Preset name")->required();
 
   std::string axis = "x";
@@ -196,6 +208,14 @@ int main(int argc, char** argv) {
   compare->add_option("--duration", duration, "Move time (s) with --pose");
   compare->add_option("--profile", profile, "sine-ramp, cycloidal or quintic")
       ->default_val("sine-ramp");
+
+  std::string eta_text;
+  auto* eta = app.add_subcommand("eta", "DexTAR: set the overconstraint eta of eq. 12 (N*m)");
+  eta->add_option("values", eta_text, "E1,E2 (0,0 cancels it)")->required();
+  std::string blend_text;
+  auto* model_blend =
+      app.add_subcommand("blend", "DexTAR: set the multi-model blend: epsilon,alpha");
+  model_blend->add_option("values", blend_text, "EPSILON,ALPHA")->required();
 
   double watch_time = 1.0;
   auto* watch = app.add_subcommand("watch", "Read telemetry for a while and report what came");
@@ -242,7 +262,9 @@ int main(int argc, char** argv) {
     if (abort->parsed()) return simple(link::CommandType::kAbort);
     if (move->parsed() || preset->parsed()) {
       if (move->parsed()) {
-        const auto p = parseNumbers(pose_text, 3, "--pose");
+        const bool planar = std::count(pose_text.begin(), pose_text.end(), ',') == 1;
+        auto p = parseNumbers(pose_text, planar ? 2 : 3, "--pose");
+        if (planar) p.push_back(0.0);
         const auto kind = trajectory::parseProfile(profile);
         if (!kind)
           throw Usage("--profile: expected sine-ramp, cycloidal or quintic, got '" + profile + "'");
@@ -257,9 +279,11 @@ int main(int argc, char** argv) {
           c.preset = 0;
         else if (preset_name == "archi-paper-return")
           c.preset = 1;
+        else if (preset_name == "dextar-crossing")
+          c.preset = 2;
         else
-          throw Usage("preset: expected archi-paper or archi-paper-return, got '" + preset_name +
-                      "'");
+          throw Usage("preset: expected archi-paper, archi-paper-return or dextar-crossing, got '" +
+                      preset_name + "'");
       }
       const std::uint64_t id = client.send(c);
       const auto r = client.waitReply(id, std::chrono::milliseconds(5000));
@@ -270,6 +294,20 @@ int main(int argc, char** argv) {
         return 1;
       }
       return waitMotion(client, id, json_output);
+    }
+    if (eta->parsed()) {
+      const auto v = parseNumbers(eta_text, 2, "eta");
+      c.type = link::CommandType::kSetOverconstraint;
+      c.eta[0] = v[0];
+      c.eta[1] = v[1];
+      return send(client, c) ? 0 : 1;
+    }
+    if (model_blend->parsed()) {
+      const auto v = parseNumbers(blend_text, 2, "blend");
+      c.type = link::CommandType::kSetBlend;
+      c.gains[0] = v[0];
+      c.gains[1] = v[1];
+      return send(client, c) ? 0 : 1;
     }
     if (jog->parsed()) {
       c.type = link::CommandType::kJog;
@@ -321,7 +359,9 @@ int main(int argc, char** argv) {
                       compare_preset + "'");
       } else {
         if (pose_text.empty()) throw Usage("compare: give --preset, or --pose and --duration");
-        const auto p = parseNumbers(pose_text, 3, "--pose");
+        const bool planar = std::count(pose_text.begin(), pose_text.end(), ',') == 1;
+        auto p = parseNumbers(pose_text, planar ? 2 : 3, "--pose");
+        if (planar) p.push_back(0.0);
         const auto kind = trajectory::parseProfile(profile);
         if (!kind)
           throw Usage("--profile: expected sine-ramp, cycloidal or quintic, got '" + profile + "'");

@@ -1,5 +1,5 @@
-// nacelle-rt: the real-time control process. Owns the drives (a simulated ARCHI), runs the
-// control loop on absolute deadlines, keeps the robot safe on its own, and talks to clients
+// nacelle-rt: the real-time control process. Owns the drives (a simulated ARCHI or DexTAR), runs
+// the control loop on absolute deadlines, keeps the robot safe on its own, and talks to clients
 // only through the shared-memory segment /nacelle-NAME.
 #include <atomic>
 #include <chrono>
@@ -16,13 +16,16 @@
 
 #include "config/archi_config.hpp"
 #include "config/config_error.hpp"
+#include "config/dextar_config.hpp"
 #include "config/resource_paths.hpp"
 #include "drives/simulated_archi_drives.hpp"
+#include "drives/simulated_dextar_motors.hpp"
 #include "link/link_client.hpp"
 #include "link/segment.hpp"
 #include "loop/periodic_loop.hpp"
 #include "loop/rt_setup.hpp"
 #include "machine/archi_machine.hpp"
+#include "machine/dextar_machine.hpp"
 #include "trajectory/archi_paper_move.hpp"
 
 namespace {
@@ -68,108 +71,15 @@ void logEvents(const nacelle::link::Segment& segment, const std::atomic<bool>& d
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{"nacelle-rt: Nacelle's real-time control process"};
-  std::string robot = "archi", config_file, name = "nacelle", stats_json, home_text;
-  double rate = 0.0;
-  int cpu = -1, priority = 0;
-  app.add_option("--robot", robot, "Robot: archi (dextar to come)")->default_val("archi");
-  app.add_option("--config", config_file,
-                 "Robot configuration (default resources/robots/<robot>.yaml)");
-  app.add_option("--name", name, "Instance name: the segment is /nacelle-NAME")
-      ->default_val("nacelle");
-  app.add_option("--rate", rate, "Control rate in Hz (default: the config's, 2000 for ARCHI)");
-  app.add_option("--cpu", cpu, "Pin the RT thread to this CPU");
-  app.add_option("--priority", priority, "SCHED_FIFO priority of the RT thread (1-99; 0: none)");
-  app.add_option("--stats-json", stats_json, "Write the timing statistics to FILE on exit");
-  app.add_option("--home", home_text,
-                 "Start pose of the simulated robot X,Y,THETA (default: the paper's start)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "nacelle-rt: %s\n", e.what());
-    return 2;
-  }
-  // Logs go to stderr: stdout stays free for what a script might read.
-  spdlog::set_default_logger(spdlog::stderr_color_mt("nacelle-rt"));
-  const auto fail = [](const std::string& message) {
-    std::fprintf(stderr, "nacelle-rt: %s\n", message.c_str());
-    return 2;
-  };
-  if (robot != "archi")
-    return fail("--robot: '" + robot + "' is not available in nacelle-rt (known: archi)");
-  if (priority < 0 || priority > 99)
-    return fail("--priority: expected 0-99, got " + std::to_string(priority));
-  if (cpu >= static_cast<int>(std::thread::hardware_concurrency()))
-    return fail("--cpu: this machine has CPUs 0-" +
-                std::to_string(std::thread::hardware_concurrency() - 1));
-
-  nacelle::config::ArchiConfig config;
-  try {
-    config = nacelle::config::loadArchiConfig(config_file.empty()
-                                                  ? nacelle::config::defaultRobotConfig(robot)
-                                                  : std::filesystem::path(config_file));
-  } catch (const nacelle::config::ConfigError& e) {
-    return fail(std::string("robot configuration: ") + e.what());
-  }
-  if (rate != 0.0) {
-    if (!(rate >= 100.0 && rate <= 10000.0)) return fail("--rate: expected 100 to 10000 Hz");
-    if (config.control.natural_frequency * 10.0 > rate)
-      return fail("--rate: must be at least ten times the controller's natural frequency");
-    config.control.rate = rate;
-  }
-  nacelle::archi::Pose home = nacelle::trajectory::kArchiPaperStart;
-  if (!home_text.empty()) {
-    double x = 0, y = 0, t = 0;
-    char tail = 0;
-    if (std::sscanf(home_text.c_str(), "%lf,%lf,%lf%c", &x, &y, &t, &tail) != 3 ||
-        !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(t))
-      return fail("--home: expected X,Y,THETA, got '" + home_text + "'");
-    home = nacelle::archi::Pose(x, y, t);
-    const nacelle::archi::PoseVerdict v = nacelle::archi::ArchiWorkspace(config.model).check(home);
-    if (!v.ok()) return fail("--home: " + nacelle::archi::describe(v));
-  }
-  const double period = 1.0 / config.control.rate;
-  const std::int64_t period_ns = static_cast<std::int64_t>(std::llround(period * 1e9));
-
-  std::unique_ptr<nacelle::link::SegmentOwner> owner;
-  try {
-    owner = std::make_unique<nacelle::link::SegmentOwner>(name, nacelle::link::RobotKind::kArchi,
-                                                          period_ns);
-  } catch (const nacelle::link::LinkError& e) {
-    return fail(e.what());
-  }
-  if (owner->replacedStale())
-    spdlog::warn("replaced a stale {} left by a dead nacelle-rt", owner->path());
-  nacelle::link::Segment& segment = owner->segment();
-
-  struct sigaction action {};
-  action.sa_handler = onSignal;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-
-  std::atomic<bool> logging_done{false};
-  std::thread logger(logEvents, std::cref(segment), std::cref(logging_done));
-
-  // Everything the loop needs is built here, before the RT setup locks it into memory.
-  nacelle::drives::SimulatedArchiDrives drives(config.model, config.plant, period, home);
-  nacelle::machine::ArchiMachine machine(config, nacelle::machine::MachineSettings{}, segment,
-                                         drives);
-  const nacelle::loop::RtSetupReport setup = nacelle::loop::setupRealtime(cpu, priority);
-  for (const auto& w : setup.warnings) spdlog::warn("{}", w);
-  for (const auto& n : setup.notes) spdlog::info("{}", n);
-  spdlog::info("nacelle-rt {} running ARCHI at {:.0f} Hz as {} (pid {})", NACELLE_VERSION,
-               config.control.rate, owner->path(), segment.header.rt_pid);
-
-  nacelle::loop::LoopStatistics stats;
+/// The RT loop around either robot's machine until a signal's controlled stop has ended.
+template <class Machine>
+void runLoop(Machine& machine, std::int64_t period_ns, double period,
+             nacelle::loop::LoopStatistics& stats) {
   nacelle::machine::CycleTiming timing;
   bool stopping = false;
   std::uint64_t stop_cycle = 0;
+  const std::uint64_t percentile_every =
+      static_cast<std::uint64_t>(std::max(1.0, 0.1 / period));  // 10 times a second
   nacelle::loop::runPeriodic(
       period_ns, stats,
       [&](std::int64_t now_ns, double latency_us, double compute_us,
@@ -177,7 +87,7 @@ int main(int argc, char** argv) {
         timing.wake_latency_us = latency_us;
         timing.compute_us = compute_us;
         timing.overruns = s.overruns;
-        if (s.cycles % 200 == 0) {  // percentiles 10 times a second
+        if (s.cycles % percentile_every == 0) {
           timing.wake_latency = s.wake_latency.figures();
           timing.compute = s.compute.figures();
         }
@@ -196,6 +106,159 @@ int main(int argc, char** argv) {
         return !(at_rest && s.cycles > stop_cycle + 2) &&
                s.cycles < stop_cycle + static_cast<std::uint64_t>(2.0 / period);
       });
+}
+
+/// X,Y[,THETA] numbers of --home.
+bool parseHome(const std::string& text, int count, double* out) {
+  char tail = 0;
+  const int n = count == 3
+                    ? std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &out[0], &out[1], &out[2], &tail)
+                    : std::sscanf(text.c_str(), "%lf,%lf%c", &out[0], &out[1], &tail);
+  if (n != count) return false;
+  for (int i = 0; i < count; ++i)
+    if (!std::isfinite(out[i])) return false;
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"nacelle-rt: Nacelle's real-time control process"};
+  std::string robot = "archi", config_file, name = "nacelle", stats_json, home_text;
+  double rate = 0.0;
+  int cpu = -1, priority = 0;
+  app.add_option("--robot", robot, "Robot: archi or dextar")->default_val("archi");
+  app.add_option("--config", config_file,
+                 "Robot configuration (default resources/robots/<robot>.yaml)");
+  app.add_option("--name", name, "Instance name: the segment is /nacelle-NAME")
+      ->default_val("nacelle");
+  app.add_option("--rate", rate,
+                 "Control rate in Hz (default: the config's, 2000 for ARCHI, 1000 for DexTAR)");
+  app.add_option("--cpu", cpu, "Pin the RT thread to this CPU");
+  app.add_option("--priority", priority, "SCHED_FIFO priority of the RT thread (1-99; 0: none)");
+  app.add_option("--stats-json", stats_json, "Write the timing statistics to FILE on exit");
+  app.add_option("--home", home_text,
+                 "Start of the simulated robot: ARCHI X,Y,THETA (default the paper's start), "
+                 "DexTAR X,Y (default the crossing's start 0,0.15)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "nacelle-rt: %s\n", e.what());
+    return 2;
+  }
+  // Logs go to stderr: stdout stays free for what a script might read.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("nacelle-rt"));
+  const auto fail = [](const std::string& message) {
+    std::fprintf(stderr, "nacelle-rt: %s\n", message.c_str());
+    return 2;
+  };
+  if (robot != "archi" && robot != "dextar")
+    return fail("--robot: unknown robot '" + robot + "' (known: archi, dextar)");
+  const bool dextar = robot == "dextar";
+  if (priority < 0 || priority > 99)
+    return fail("--priority: expected 0-99, got " + std::to_string(priority));
+  if (cpu >= static_cast<int>(std::thread::hardware_concurrency()))
+    return fail("--cpu: this machine has CPUs 0-" +
+                std::to_string(std::thread::hardware_concurrency() - 1));
+  const std::filesystem::path config_path = config_file.empty()
+                                                ? nacelle::config::defaultRobotConfig(robot)
+                                                : std::filesystem::path(config_file);
+
+  nacelle::config::ArchiConfig archi_config;
+  nacelle::config::DextarConfig dextar_config;
+  try {
+    if (dextar)
+      dextar_config = nacelle::config::loadDextarConfig(config_path);
+    else
+      archi_config = nacelle::config::loadArchiConfig(config_path);
+  } catch (const nacelle::config::ConfigError& e) {
+    return fail(std::string("robot configuration: ") + e.what());
+  }
+  double& control_rate = dextar ? dextar_config.control.rate : archi_config.control.rate;
+  const double natural_frequency =
+      dextar ? dextar_config.control.natural_frequency : archi_config.control.natural_frequency;
+  if (rate != 0.0) {
+    if (!(rate >= 100.0 && rate <= 10000.0)) return fail("--rate: expected 100 to 10000 Hz");
+    if (natural_frequency * 10.0 > rate)
+      return fail("--rate: must be at least ten times the controller's natural frequency");
+    control_rate = rate;
+  }
+  nacelle::archi::Pose archi_home = nacelle::trajectory::kArchiPaperStart;
+  nacelle::five_bar::Point dextar_home(0.0, 0.15);
+  if (!home_text.empty()) {
+    double v[3] = {};
+    if (!parseHome(home_text, dextar ? 2 : 3, v))
+      return fail(std::string("--home: expected ") + (dextar ? "X,Y" : "X,Y,THETA") + ", got '" +
+                  home_text + "'");
+    if (dextar) {
+      dextar_home = nacelle::five_bar::Point(v[0], v[1]);
+      nacelle::five_bar::Joints q;
+      const nacelle::five_bar::FiveBarKinematics k(dextar_config.model);
+      if (!k.inverse(dextar_home, q))
+        return fail("--home: (" + std::to_string(v[0]) + ", " + std::to_string(v[1]) +
+                    ") m is out of DexTAR's reach");
+      if (k.delta(dextar_home, q) <= 0.0)
+        return fail("--home: the robot starts in assembly mode +1, above the singular curve");
+    } else {
+      archi_home = nacelle::archi::Pose(v[0], v[1], v[2]);
+      const nacelle::archi::PoseVerdict verdict =
+          nacelle::archi::ArchiWorkspace(archi_config.model).check(archi_home);
+      if (!verdict.ok()) return fail("--home: " + nacelle::archi::describe(verdict));
+    }
+  }
+  const double period = 1.0 / control_rate;
+  const std::int64_t period_ns = static_cast<std::int64_t>(std::llround(period * 1e9));
+
+  std::unique_ptr<nacelle::link::SegmentOwner> owner;
+  try {
+    owner = std::make_unique<nacelle::link::SegmentOwner>(
+        name, dextar ? nacelle::link::RobotKind::kDextar : nacelle::link::RobotKind::kArchi,
+        period_ns);
+  } catch (const nacelle::link::LinkError& e) {
+    return fail(e.what());
+  }
+  if (owner->replacedStale())
+    spdlog::warn("replaced a stale {} left by a dead nacelle-rt", owner->path());
+  nacelle::link::Segment& segment = owner->segment();
+
+  struct sigaction action {};
+  action.sa_handler = onSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+
+  std::atomic<bool> logging_done{false};
+  std::thread logger(logEvents, std::cref(segment), std::cref(logging_done));
+
+  // Everything the loop needs is built here, before the RT setup locks it into memory.
+  std::unique_ptr<nacelle::drives::SimulatedArchiDrives> archi_drives;
+  std::unique_ptr<nacelle::machine::ArchiMachine> archi_machine;
+  std::unique_ptr<nacelle::drives::SimulatedDextarMotors> dextar_motors;
+  std::unique_ptr<nacelle::machine::DextarMachine> dextar_machine;
+  if (dextar) {
+    dextar_motors = std::make_unique<nacelle::drives::SimulatedDextarMotors>(
+        dextar_config.model, dextar_config.plant, period, dextar_home);
+    dextar_machine = std::make_unique<nacelle::machine::DextarMachine>(
+        dextar_config, nacelle::machine::DextarMachineSettings{}, segment, *dextar_motors);
+  } else {
+    archi_drives = std::make_unique<nacelle::drives::SimulatedArchiDrives>(
+        archi_config.model, archi_config.plant, period, archi_home);
+    archi_machine = std::make_unique<nacelle::machine::ArchiMachine>(
+        archi_config, nacelle::machine::MachineSettings{}, segment, *archi_drives);
+  }
+  const nacelle::loop::RtSetupReport setup = nacelle::loop::setupRealtime(cpu, priority);
+  for (const auto& w : setup.warnings) spdlog::warn("{}", w);
+  for (const auto& n : setup.notes) spdlog::info("{}", n);
+  spdlog::info("nacelle-rt {} running {} at {:.0f} Hz as {} (pid {})", NACELLE_VERSION,
+               dextar ? "DexTAR" : "ARCHI", control_rate, owner->path(), segment.header.rt_pid);
+
+  nacelle::loop::LoopStatistics stats;
+  if (dextar)
+    runLoop(*dextar_machine, period_ns, period, stats);
+  else
+    runLoop(*archi_machine, period_ns, period, stats);
 
   logging_done.store(true);
   logger.join();
@@ -208,7 +271,8 @@ int main(int argc, char** argv) {
   if (!stats_json.empty()) {
     const nlohmann::json j{{"cycles", stats.cycles},
                            {"overruns", stats.overruns},
-                           {"rate_hz", config.control.rate},
+                           {"robot", robot},
+                           {"rate_hz", control_rate},
                            {"wake_latency_us", figuresJson(wake)},
                            {"compute_us", figuresJson(compute)},
                            {"memory_locked", setup.memory_locked},

@@ -49,6 +49,24 @@ double FiveBarController::sigmaOf(double delta) const {
   return r * r * r * (10.0 + r * (-15.0 + 6.0 * r));
 }
 
+bool FiveBarController::inverseDynamics(const FiveBarDesired& d, Joints& torque) const {
+  Joints q;
+  if (!d.position.allFinite() || !kinematics_.inverse(d.position, q)) return false;
+  if (std::abs(kinematics_.delta(d.position, q)) < settings_.epsilon) return false;
+  const five_bar::Jacobians j = kinematics_.jacobians(d.position, q);
+  const Joints q_dot = j.j_inv * d.velocity;
+  const Joints q_ddot =
+      -j.b.inverse() *
+      (j.a * d.acceleration + kinematics_.velocityProduct(d.position, q, d.velocity, q_dot));
+  // τ = M_q q̈ + c_q + J_inv⁻ᵀ M_x ẍ, J_inv⁻ᵀ = −Bᵀ A⁻ᵀ.
+  const Eigen::Matrix2d a_inv = j.a.inverse();
+  for (int i = 0; i < 2; ++i)
+    torque[i] = settings_.motor_inertia[i] * q_ddot[i] +
+                settings_.coulomb[i] * smoothSignOver(q_dot[i], settings_.friction_smoothing);
+  torque -= j.b.transpose() * a_inv.transpose() * (settings_.platform_mass * d.acceleration);
+  return torque.allFinite();
+}
+
 bool FiveBarController::reset(const Joints& measured, int mode) {
   Point c;
   if (!kinematics_.forward(measured, mode, c)) return false;

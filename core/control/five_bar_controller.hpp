@@ -88,6 +88,11 @@ class FiveBarController {
   /// ε and α of the blend; false (and nothing changed) unless 0 < ε < 1 and α > 1.
   bool setBlend(double epsilon, double alpha);
 
+  /// The general model's torque for following `desired` exactly (no error, friction by the
+  /// desired velocity): what a planned motion will ask. False where it has no solution (out of
+  /// reach, or too near the Type 2 singularity for the general model: |δ| < ε).
+  bool inverseDynamics(const FiveBarDesired& desired, Joints& torque) const;
+
   /// σ(|δ|) for the current ε and α.
   double sigmaOf(double delta) const;
   const FiveBarControlSettings& settings() const { return settings_; }

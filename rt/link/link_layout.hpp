@@ -14,7 +14,7 @@
 namespace nacelle::link {
 
 inline constexpr std::uint64_t kMagic = 0x314c4c4543414e;  // "NACELL1"
-inline constexpr std::uint32_t kAbiVersion = 3;
+inline constexpr std::uint32_t kAbiVersion = 4;
 
 inline constexpr std::uint32_t kClientSlots = 8;
 inline constexpr std::uint32_t kCommandSlots = 32;      ///< per client
@@ -52,12 +52,13 @@ enum class CommandType : std::uint32_t {
   /// Runs one move once per strategy, back to its start between runs: preset >= 0, or
   /// preset < 0 and pose, duration, profile (from the pose held when the command arrives).
   kCompare,
+  kSetBlend,  ///< gains = ε, α of the DexTAR multi-model blend
 };
 
 /// Jog axes: Cartesian x, y, θ, then drives 1–4 (ARCHI) or motors 1–2 (DexTAR).
 inline constexpr std::int32_t kJogAxisCount = 7;
 
-enum class Preset : std::int32_t { kArchiPaper = 0, kArchiPaperReturn = 1 };
+enum class Preset : std::int32_t { kArchiPaper = 0, kArchiPaperReturn = 1, kDextarCrossing = 2 };
 
 struct Command {
   std::uint64_t id = 0;  ///< unique per client, echoed in the reply
@@ -115,8 +116,10 @@ struct TelemetrySample {
   double strategy_max_abs[3] = {}, strategy_norm2[3] = {}, strategy_lambda[3] = {};
   double fk_residual = 0.0;  ///< m
   double wake_latency_us = 0.0, compute_us = 0.0;
-  // DexTAR (zero for ARCHI).
+  // DexTAR (zero for ARCHI). q, q_dot, x…, applied hold its two motors and (x, y); applied is
+  // the torque sent (N·m), torque the multi-model law's request before the limit.
   double delta = 0.0, sigma = 0.0, torque[2] = {}, eta[2] = {};
+  double q_desired[2] = {}, joint_error[2] = {};  ///< rad, joint_error = q − q_d
   std::int32_t assembly_mode = 0;
   std::uint32_t comparison_run = 0;  ///< k + 1 while run k of a comparison is measured, else 0
 };
@@ -163,6 +166,8 @@ struct Status {
   std::int32_t motion_owner = -1;  ///< client slot that owns the motion, -1 none
   double pose[3] = {};             ///< estimate
   double preload = 0.0, natural_frequency = 0.0, damping_ratio = 0.0;
+  double epsilon = 0.0, alpha = 0.0, eta[2] = {};  ///< DexTAR blend and overconstraint
+  std::int32_t assembly_mode = 0;                  ///< DexTAR, tracked
   TimingFigures wake_latency, compute;
   std::uint64_t overruns = 0;
   std::uint64_t motions_completed = 0;   ///< moves that reached their end

@@ -463,8 +463,9 @@ void ArchiMachine::execute(int client, const Command& c, std::int64_t now_ns, Re
       return;
 
     case CommandType::kSetOverconstraint:
+    case CommandType::kSetBlend:
       return reject(reply, RejectReason::kUnsupported,
-                    "ARCHI has no overconstraint setting (DexTAR only)");
+                    "ARCHI has no overconstraint or model blend (DexTAR only)");
   }
   reject(reply, RejectReason::kUnknownCommand, "unknown command type %u",
          static_cast<unsigned>(c.type));

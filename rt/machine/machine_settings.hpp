@@ -26,3 +26,27 @@ struct MachineSettings {
 };
 
 }  // namespace nacelle::machine
+
+namespace nacelle::machine {
+
+/// DexTAR's limits: the same state machine, its own numbers.
+struct DextarMachineSettings {
+  double watchdog_timeout = 0.25;        ///< s
+  double jog_timeout = 0.2;              ///< s (dead-man)
+  double jog_acceleration = 1.0;         ///< m/s² of the end effector
+  double jog_max_speed = 0.2;            ///< m/s
+  double motor_jog_max_speed = 2.0;      ///< rad/s
+  double stop_deceleration = 10.0;       ///< m/s² for controlled stops
+  double following_error_trip = 0.0524;  ///< rad (3°) between q and q_d
+  double motor_speed_trip = 40.0;        ///< rad/s
+  double saturation_trip_time = 0.05;    ///< s at the torque limit before a fault
+  /// Type 1 margin: |det B| normalised (0 on a leg singularity) must stay above this.
+  double type1_margin = 0.1;
+  double max_move_duration = 600.0;  ///< s
+  double approach_speed = 0.1;       ///< m/s to the crossing's start
+  /// Moves and jogs keep |δ| at least this many times αε (the blend's outer edge) away.
+  double singular_zone_factor = 1.0;
+  double max_eta = 4.0;  ///< N·m per motor
+};
+
+}  // namespace nacelle::machine

@@ -332,7 +332,8 @@ TEST(RtProcess, BadStartOptionsAreOneLineErrors) {
     const char* words;
   };
   const Case cases[] = {
-      {{"--robot", "scara"}, "'scara' is not available"},
+      {{"--robot", "scara"}, "unknown robot 'scara'"},
+      {{"--robot", "dextar", "--home", "0,0.05"}, "assembly mode +1"},
       {{"--name", "bad/name"}, "instance name may hold"},
       {{"--rate", "5"}, "--rate"},
       {{"--home", "1.0,-0.95,0"}, "unreachable"},

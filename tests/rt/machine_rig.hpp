@@ -1,6 +1,7 @@
 #pragma once
-// An ArchiMachine on virtual time over a Segment in ordinary memory, with one client slot
-// claimed by the test: the state machine exercised cycle by cycle, deterministically.
+// nacelle-rt's machine (ARCHI's or DexTAR's) on virtual time over a Segment in ordinary
+// memory, with one client slot claimed by the test: the state machine exercised cycle by
+// cycle, deterministically.
 
 #include <memory>
 #include <optional>
@@ -8,21 +9,25 @@
 #include <unistd.h>
 
 #include "config/archi_config.hpp"
+#include "config/dextar_config.hpp"
 #include "config/resource_paths.hpp"
 #include "drives/simulated_archi_drives.hpp"
+#include "drives/simulated_dextar_motors.hpp"
 #include "machine/archi_machine.hpp"
+#include "machine/dextar_machine.hpp"
 
 namespace nacelle::testing {
 
-class MachineRig {
+template <class Config, class Drives, class Machine, class Settings, class Home>
+class BasicMachineRig {
  public:
   static constexpr int kClient = 0;
 
-  explicit MachineRig(const archi::Pose& home = archi::Pose(0.95, -0.5, std::numbers::pi / 2))
-      : config_(config::loadArchiConfig(config::defaultRobotConfig("archi"))),
+  BasicMachineRig(const Config& config, const Home& home)
+      : config_(config),
         segment_(std::make_unique<link::Segment>()),
         drives_(config_.model, config_.plant, 1.0 / config_.control.rate, home),
-        machine_(config_, machine::MachineSettings{}, *segment_, drives_) {
+        machine_(config_, Settings{}, *segment_, drives_) {
     link::ClientSlot& slot = segment_->clients[kClient];
     slot.pid = ::getpid();
     slot.generation = 1;
@@ -75,12 +80,28 @@ class MachineRig {
   std::int64_t period_ns() const { return static_cast<std::int64_t>(1e9 / config_.control.rate); }
 
   bool silent = false;
-  config::ArchiConfig config_;
+  Config config_;
   std::unique_ptr<link::Segment> segment_;
-  drives::SimulatedArchiDrives drives_;
-  machine::ArchiMachine machine_;
+  Drives drives_;
+  Machine machine_;
   std::int64_t now_ns_ = 1'000'000'000;
   std::uint64_t next_id_ = 1;
+};
+
+class MachineRig
+    : public BasicMachineRig<config::ArchiConfig, drives::SimulatedArchiDrives,
+                             machine::ArchiMachine, machine::MachineSettings, archi::Pose> {
+ public:
+  explicit MachineRig(const archi::Pose& home = archi::Pose(0.95, -0.5, std::numbers::pi / 2))
+      : BasicMachineRig(config::loadArchiConfig(config::defaultRobotConfig("archi")), home) {}
+};
+
+class DextarRig : public BasicMachineRig<config::DextarConfig, drives::SimulatedDextarMotors,
+                                         machine::DextarMachine, machine::DextarMachineSettings,
+                                         five_bar::Point> {
+ public:
+  explicit DextarRig(const five_bar::Point& home = five_bar::Point(0.0, 0.15))
+      : BasicMachineRig(config::loadDextarConfig(config::defaultRobotConfig("dextar")), home) {}
 };
 
 inline link::Command command(link::CommandType type) {

@@ -247,6 +247,46 @@ TEST(NoAllocation, RtMachineCyclesWithCommands) {
   EXPECT_GT(rig.segment_->events.published(), 5u);
 }
 
+TEST(NoAllocation, DextarMachineCyclesWithCommands) {
+  // DexTAR's cycle: enable, the crossing preset through the singularity, η and blend changes,
+  // a rejected move, a jog stopped at the singular zone, an e-stop.
+  testing::DextarRig rig;
+  rig.run(5);
+  long allocations = 0;
+  {
+    AllocationGuard guard;
+    rig.request(testing::command(link::CommandType::kEnable));
+    link::Command preset = testing::command(link::CommandType::kRunPreset);
+    preset.preset = static_cast<int>(link::Preset::kDextarCrossing);
+    rig.request(preset);
+    rig.run(900);
+    rig.request(testing::moveTo(0.0, 0.05, 0.0, 1.0));  // rejected: through the singularity
+    link::Command eta = testing::command(link::CommandType::kSetOverconstraint);
+    eta.eta[0] = -1.0;
+    eta.eta[1] = 1.0;
+    rig.request(eta);
+    link::Command blend = testing::command(link::CommandType::kSetBlend);
+    blend.gains[0] = 0.04;
+    blend.gains[1] = 4.0;
+    rig.request(blend);
+    link::Command jog = testing::command(link::CommandType::kJog);
+    jog.axis = 1;
+    jog.velocity = -0.1;
+    for (int i = 0; i < 40; ++i) {
+      rig.request(jog);
+      rig.run(20);
+    }
+    rig.request(testing::command(link::CommandType::kEstop));
+    rig.run(300);
+    allocations = guard.allocations();
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_EQ(rig.machine_.state(), link::MachineState::kDisabled);
+  // The crossing completed; the jog ended at the zone in a controlled stop.
+  EXPECT_EQ(rig.status().motions_completed, 1u);
+  EXPECT_GT(rig.segment_->events.published(), 5u);
+}
+
 TEST(NoSystemCall, RtMachineCyclesUnderStrictSeccomp) {
   // In a child process under seccomp strict mode any system call but read, write and exit
   // kills the process: the cycles below must finish without one (allocations, locks that

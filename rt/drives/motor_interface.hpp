@@ -1,0 +1,23 @@
+#pragma once
+// What nacelle-rt needs of DexTAR's two motors: read angles and speeds, write torque commands
+// or switch the amplifiers off. The simulated five-bar is one implementation. RT thread:
+// implementations must not allocate, lock or block.
+
+#include "robots/five_bar/five_bar_kinematics.hpp"
+
+namespace nacelle::drives {
+
+struct MotorReadout {
+  five_bar::Joints position = five_bar::Joints::Zero();  ///< rad, from the encoders
+  bool ok = true;                                        ///< false: the amplifiers report a fault
+};
+
+class MotorInterface {
+ public:
+  virtual ~MotorInterface() = default;
+  virtual MotorReadout read() = 0;
+  /// Torques (N·m) for this cycle; with `enabled` false the motors produce none.
+  virtual void write(const five_bar::Joints& torque, bool enabled) = 0;
+};
+
+}  // namespace nacelle::drives

@@ -1,0 +1,651 @@
+#include "machine/dextar_machine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <numbers>
+
+#include <Eigen/LU>
+
+#include "link/link_names.hpp"
+
+namespace nacelle::machine {
+namespace {
+
+using five_bar::Joints;
+using five_bar::Point;
+using link::Command;
+using link::CommandType;
+using link::RejectReason;
+using link::Reply;
+
+constexpr std::uint32_t kMotionRunning = 0, kMotionDone = 1, kMotionStopped = 2, kMotionFaulted = 3;
+constexpr int kCommandsPerClientPerCycle = 4;
+/// Samples of a move checked before it starts: ~0.4 µs each, inside one 1 ms cycle.
+constexpr int kCheckSamples = 200;
+constexpr double kDegrees = 180.0 / std::numbers::pi;
+
+void formatText(char (&text)[link::kTextSize], const char* format, va_list args) {
+  std::vsnprintf(text, sizeof text, format, args);
+}
+
+archi::Pose pose(const Point& c) {
+  return {c.x(), c.y(), 0.0};
+}
+
+Point point(const archi::Pose& p) {
+  return p.head<2>();
+}
+
+}  // namespace
+
+DextarMachine::DextarMachine(const config::DextarConfig& config,
+                             const DextarMachineSettings& settings, link::Segment& segment,
+                             drives::MotorInterface& motors)
+    : config_(config),
+      settings_(settings),
+      segment_(segment),
+      motors_(motors),
+      period_(1.0 / config.control.rate),
+      controller_(config.model, config.control),
+      crossing_(trajectory::CrossingTrajectory::paper(
+          five_bar::FiveBarKinematics(config.model).axisSingularPoint())),
+      jog_(archi::Pose(settings.jog_acceleration, settings.jog_acceleration, 1.0)),
+      stop_(archi::Pose(settings.stop_deceleration, settings.stop_deceleration, 1.0)) {
+  // The crossing is checked once here, outside the RT loop: reach and Type 1 everywhere, the
+  // torque the general model asks outside the singular zone.
+  crossing_ok_ = crossing_.monotonic();
+  if (!crossing_ok_) std::snprintf(crossing_problem_, sizeof crossing_problem_, "not monotonic");
+  const five_bar::FiveBarKinematics& k = controller_.kinematics();
+  for (int n = 0; n <= 800 && crossing_ok_; ++n) {
+    const trajectory::PathPoint p = crossing_.at(crossing_.duration() * n / 800.0);
+    Joints q;
+    if (!k.inverse(p.position, q) || k.type1Measure(p.position, q) < settings_.type1_margin) {
+      crossing_ok_ = false;
+      std::snprintf(crossing_problem_, sizeof crossing_problem_,
+                    "(%.3f, %.3f) m is out of reach or near a Type 1 singularity", p.position.x(),
+                    p.position.y());
+    }
+  }
+}
+
+// ---- the cycle --------------------------------------------------------------------------
+
+void DextarMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
+  const drives::MotorReadout readout = motors_.read();
+  if (!initialised_) {
+    // At start the platform is taken in the assembly mode of the crossing's start (δ > 0).
+    initialised_ = controller_.reset(readout.position, 1);
+    hold_point_ = controller_.output().estimate;
+    setpoint_ = {pose(hold_point_), archi::Pose::Zero(), archi::Pose::Zero()};
+    if (!initialised_) fault("the motor angles have no platform position (|BD| > 2l)");
+  }
+  if (shutdown_) {
+    shutdown_ = false;
+    if (drives_enabled_) startStop(true, "shutting down");
+  }
+  drainCommands(now_ns);
+  if (state_ == MachineState::kMoving && !ownerAlive(now_ns)) {
+    event(link::EventLevel::kWarning, 0, "watchdog: client %d silent for over %.0f ms, stopping",
+          owner_, 1e3 * settings_.watchdog_timeout);
+    startStop(false, "watchdog");
+  }
+  setpoint_ = nextSetpoint(now_ns);
+  const control::FiveBarControlOutput& out = controller_.step(
+      readout.position, control::FiveBarDesired{point(setpoint_.pose), point(setpoint_.velocity),
+                                                point(setpoint_.acceleration)});
+  if (!readout.ok) fault("the motors report a fault");
+  if (drives_enabled_) supervise(readout, out);
+  motors_.write(out.applied, drives_enabled_ && out.valid);
+  publish(now_ns, timing, readout, out);
+  ++cycle_;
+}
+
+// ---- commands ---------------------------------------------------------------------------
+
+void DextarMachine::drainCommands(std::int64_t now_ns) {
+  for (int client = 0; client < static_cast<int>(link::kClientSlots); ++client) {
+    link::ClientSlot& slot = segment_.clients[client];
+    const std::uint32_t generation = slot.generation.load(std::memory_order_acquire);
+    Command command;
+    for (int n = 0; n < kCommandsPerClientPerCycle && slot.commands.pop(command); ++n) {
+      if ((command.id >> 32) != generation) continue;  // from a client that is gone
+      reply_ = Reply{};
+      reply_.command_id = command.id;
+      reply_.cycle = cycle_;
+      reply_.status = link::ReplyStatus::kAccepted;
+      execute(client, command, now_ns, reply_);
+      if (reply_.status == link::ReplyStatus::kRejected)
+        event(link::EventLevel::kWarning, static_cast<std::uint32_t>(reply_.reason),
+              "client %d: command %u rejected: %s", client, static_cast<unsigned>(command.type),
+              reply_.text);
+      slot.replies.push(reply_);
+    }
+  }
+}
+
+void DextarMachine::reject(Reply& reply, RejectReason reason, const char* format, ...) {
+  reply.status = link::ReplyStatus::kRejected;
+  reply.reason = reason;
+  va_list args;
+  va_start(args, format);
+  formatText(reply.text, format, args);
+  va_end(args);
+}
+
+double DextarMachine::zone() const {
+  const control::FiveBarControlSettings& s = controller_.settings();
+  return settings_.singular_zone_factor * s.alpha * s.epsilon;
+}
+
+bool DextarMachine::poseAllowed(const Point& c, char* why, std::size_t size) const {
+  const five_bar::FiveBarKinematics& k = controller_.kinematics();
+  Joints q;
+  if (!c.allFinite() || !k.inverse(c, q)) {
+    std::snprintf(why, size, "(%.4f, %.4f) m is out of reach", c.x(), c.y());
+    return false;
+  }
+  if (k.type1Measure(c, q) < settings_.type1_margin) {
+    std::snprintf(why, size, "(%.4f, %.4f) m is near a Type 1 (leg) singularity", c.x(), c.y());
+    return false;
+  }
+  const double delta = k.delta(c, q);
+  if (std::abs(delta) < zone()) {
+    std::snprintf(why, size,
+                  "(%.4f, %.4f) m is in the singular zone (|delta| %.3f < %.3f): only the "
+                  "crossing preset goes there",
+                  c.x(), c.y(), std::abs(delta), zone());
+    return false;
+  }
+  if ((delta > 0 ? 1 : -1) != controller_.output().assembly_mode) {
+    std::snprintf(why, size,
+                  "(%.4f, %.4f) m is in the other assembly mode: only a crossing gets there", c.x(),
+                  c.y());
+    return false;
+  }
+  return true;
+}
+
+bool DextarMachine::checkMove(const trajectory::CartesianMove& move, Reply& reply) const {
+  char why[link::kTextSize];
+  const double limit = config_.control.torque_limit;
+  // Where it goes first, then what it asks of the motors: a target out of reach is reported as
+  // such, not as the torque of the stretched legs on the way there.
+  for (int n = 0; n <= kCheckSamples; ++n) {
+    const double t = move.duration() * n / kCheckSamples;
+    if (!poseAllowed(point(move.at(t).pose), why, sizeof why)) {
+      reject(reply, RejectReason::kUnreachable, "at t = %.3f s: %s", t, why);
+      return false;
+    }
+  }
+  for (int n = 0; n <= kCheckSamples; ++n) {
+    const double t = move.duration() * n / kCheckSamples;
+    const trajectory::CartesianSetpoint s = move.at(t);
+    Joints torque = Joints::Zero();
+    if (!controller_.inverseDynamics(
+            control::FiveBarDesired{point(s.pose), point(s.velocity), point(s.acceleration)},
+            torque) ||
+        torque.cwiseAbs().maxCoeff() > 0.9 * limit) {
+      reject(reply, RejectReason::kLimit,
+             "at t = %.3f s the move needs %.2f N*m, beyond 90 %% of the %.0f N*m limit", t,
+             torque.cwiseAbs().maxCoeff(), limit);
+      return false;
+    }
+  }
+  return true;
+}
+
+void DextarMachine::startMotion(int client, std::uint64_t id, MotionKind kind) {
+  owner_ = client;
+  owner_generation_ = segment_.clients[client].generation.load(std::memory_order_acquire);
+  motion_id_ = id;
+  motion_result_ = kMotionRunning;
+  motion_ = kind;
+  plan_index_ = 0;
+  plan_time_ = 0.0;
+  enterState(MachineState::kMoving);
+}
+
+void DextarMachine::execute(int client, const Command& c, std::int64_t now_ns, Reply& reply) {
+  const bool moving = state_ == MachineState::kMoving || state_ == MachineState::kStopping;
+  switch (c.type) {
+    case CommandType::kEnable:
+      if (state_ == MachineState::kFault)
+        return reject(reply, RejectReason::kBadState, "in fault (%s): reset first", fault_text_);
+      if (state_ != MachineState::kDisabled) return;
+      hold(controller_.output().estimate);
+      drives_enabled_ = true;
+      enterState(MachineState::kEnabled);
+      return;
+
+    case CommandType::kDisable:
+      if (state_ == MachineState::kEnabled) {
+        drives_enabled_ = false;
+        motion_ = MotionKind::kNone;
+        enterState(MachineState::kDisabled);
+      } else if (moving) {
+        startStop(true, "disable requested while moving");
+      }
+      return;
+
+    case CommandType::kEstop:
+      event(link::EventLevel::kWarning, 0, "e-stop from client %d", client);
+      if (drives_enabled_) startStop(true, "e-stop");
+      return;
+
+    case CommandType::kReset:
+      if (state_ == MachineState::kFault) {
+        fault_text_[0] = '\0';
+        saturated_cycles_ = 0;
+        initialised_ = false;
+        enterState(MachineState::kDisabled);
+      }
+      return;
+
+    case CommandType::kAbort:
+      if (state_ == MachineState::kMoving) startStop(false, "abort");
+      return;
+
+    case CommandType::kJog: {
+      if (c.axis != 0 && c.axis != 1 && c.axis != 3 && c.axis != 4)
+        return reject(reply, RejectReason::kOutOfRange,
+                      "jog axis %d: DexTAR jogs 0-1 (x, y) or 3-4 (motors 1-2)", c.axis);
+      if (!std::isfinite(c.velocity))
+        return reject(reply, RejectReason::kNotFinite, "jog velocity is not finite");
+      const double limit = c.axis < 3 ? settings_.jog_max_speed : settings_.motor_jog_max_speed;
+      if (std::abs(c.velocity) > limit)
+        return reject(reply, RejectReason::kOutOfRange,
+                      "jog velocity %.3f beyond the jog limit %.3f", c.velocity, limit);
+      const bool refresh = state_ == MachineState::kMoving && motion_ == MotionKind::kJog;
+      if (refresh && client != owner_)
+        return reject(reply, RejectReason::kNotOwner, "client %d is jogging", owner_);
+      if (!refresh && state_ != MachineState::kEnabled)
+        return reject(reply, RejectReason::kBadState, "cannot jog while %s",
+                      link::stateName(state_).data());
+      if (!refresh) {
+        // Refuse at once a jog that could not stop before leaving the allowed region.
+        const Point v = jogVelocity(c.axis, c.velocity, hold_point_);
+        if (v.norm() > 0.0) {
+          char why[link::kTextSize];
+          const Point reach =
+              v * (v.norm() / (2.0 * settings_.jog_acceleration)) + 1e-3 * v / v.norm();
+          if (!poseAllowed(hold_point_ + reach, why, sizeof why))
+            return reject(reply, RejectReason::kUnreachable, "jog refused: %s", why);
+        }
+        jog_.start(pose(hold_point_));
+        startMotion(client, c.id, MotionKind::kJog);
+      }
+      jog_axis_ = c.axis;
+      jog_velocity_ = c.velocity;
+      jog_deadline_ns_ = now_ns + static_cast<std::int64_t>(settings_.jog_timeout * 1e9);
+      return;
+    }
+
+    case CommandType::kJogStep:
+    case CommandType::kMoveTo:
+    case CommandType::kRunPreset: {
+      if (state_ != MachineState::kEnabled)
+        return reject(reply, RejectReason::kBadState, "cannot start a move while %s",
+                      link::stateName(state_).data());
+      Point goal = hold_point_;
+      double duration = 0.0;
+      trajectory::ProfileKind profile = trajectory::ProfileKind::kQuintic;
+      if (c.type == CommandType::kJogStep) {
+        if (c.axis != 0 && c.axis != 1)
+          return reject(reply, RejectReason::kOutOfRange,
+                        "jog step axis %d: DexTAR steps 0-1 (x, y)", c.axis);
+        if (!std::isfinite(c.step) || !std::isfinite(c.velocity))
+          return reject(reply, RejectReason::kNotFinite, "jog step or velocity is not finite");
+        const double speed = std::abs(c.velocity);
+        if (!(speed > 0.0) || speed > settings_.jog_max_speed || std::abs(c.step) > 0.1)
+          return reject(reply, RejectReason::kOutOfRange,
+                        "jog step %.4f m at %.3f m/s: speed in (0, %.2f], step within 0.1 m",
+                        c.step, c.velocity, settings_.jog_max_speed);
+        goal[c.axis] += c.step;
+        duration = std::max(0.05, 1.875 * std::abs(c.step) / speed);
+      } else if (c.type == CommandType::kMoveTo) {
+        if (!std::isfinite(c.pose[0]) || !std::isfinite(c.pose[1]) || !std::isfinite(c.pose[2]) ||
+            !std::isfinite(c.duration))
+          return reject(reply, RejectReason::kNotFinite, "move pose or duration is not finite");
+        if (c.pose[2] != 0.0)
+          return reject(reply, RejectReason::kOutOfRange,
+                        "DexTAR has no orientation: theta must be 0, got %.4f", c.pose[2]);
+        if (!(c.duration > 0.0) || c.duration > settings_.max_move_duration)
+          return reject(reply, RejectReason::kOutOfRange,
+                        "move duration %.3f s: expected (0, %.0f]", c.duration,
+                        settings_.max_move_duration);
+        if (c.profile < 0 || c.profile > 2)
+          return reject(reply, RejectReason::kOutOfRange,
+                        "profile %d: expected 0 (sine-ramp), 1 (cycloidal), 2 (quintic)",
+                        c.profile);
+        goal = Point(c.pose[0], c.pose[1]);
+        duration = c.duration;
+        profile = static_cast<trajectory::ProfileKind>(c.profile);
+      } else {
+        if (c.preset != static_cast<int>(link::Preset::kDextarCrossing))
+          return reject(reply, RejectReason::kOutOfRange,
+                        "preset %d: DexTAR has 2 (dextar-crossing)", c.preset);
+        if (!crossing_ok_)
+          return reject(reply, RejectReason::kUnreachable, "the crossing is not feasible: %s",
+                        crossing_problem_);
+        if (controller_.output().assembly_mode != 1)
+          return reject(reply, RejectReason::kBadState,
+                        "the crossing starts in assembly mode +1; the robot is in %d",
+                        controller_.output().assembly_mode);
+        plan_count_ = 0;
+        const Point start = crossing_.at(0.0).position;
+        if ((start - hold_point_).norm() > 1e-4) {
+          const double approach =
+              std::max(0.2, 1.875 * (start - hold_point_).norm() / settings_.approach_speed);
+          const trajectory::CartesianMove move(
+              pose(hold_point_), pose(start),
+              trajectory::MotionProfile(trajectory::ProfileKind::kQuintic, approach));
+          if (!checkMove(move, reply)) return;
+          plan_[plan_count_++] = Piece{false, move};
+        }
+        plan_[plan_count_++] = Piece{true, trajectory::CartesianMove()};
+        startMotion(client, c.id, MotionKind::kTrajectory);
+        return;
+      }
+      const trajectory::CartesianMove move(pose(hold_point_), pose(goal),
+                                           trajectory::MotionProfile(profile, duration));
+      if (!checkMove(move, reply)) return;
+      plan_[0] = Piece{false, move};
+      plan_count_ = 1;
+      startMotion(client, c.id, MotionKind::kTrajectory);
+      return;
+    }
+
+    case CommandType::kSetGains:
+      if (!std::isfinite(c.gains[0]) || !std::isfinite(c.gains[1]))
+        return reject(reply, RejectReason::kNotFinite, "gains are not finite");
+      if (!(c.gains[0] > 0.0) || c.gains[0] * 10.0 > config_.control.rate || !(c.gains[1] >= 0.1) ||
+          c.gains[1] > 5.0)
+        return reject(reply, RejectReason::kOutOfRange,
+                      "gains %.2f Hz, zeta %.2f: expected (0, %.0f] Hz and zeta in [0.1, 5]",
+                      c.gains[0], c.gains[1], config_.control.rate / 10.0);
+      controller_.setGains(c.gains[0], c.gains[1]);
+      return;
+
+    case CommandType::kSetOverconstraint:
+      if (!std::isfinite(c.eta[0]) || !std::isfinite(c.eta[1]))
+        return reject(reply, RejectReason::kNotFinite, "eta is not finite");
+      if (std::abs(c.eta[0]) > settings_.max_eta || std::abs(c.eta[1]) > settings_.max_eta)
+        return reject(reply, RejectReason::kOutOfRange, "eta (%.2f, %.2f) N*m beyond +-%.1f N*m",
+                      c.eta[0], c.eta[1], settings_.max_eta);
+      if (moving)
+        return reject(reply, RejectReason::kBadState, "eta changes only while not moving");
+      controller_.setOverconstraint(Joints(c.eta[0], c.eta[1]));
+      event(link::EventLevel::kInfo, 0, "overconstraint eta = (%.2f, %.2f) N*m", c.eta[0],
+            c.eta[1]);
+      return;
+
+    case CommandType::kSetBlend:
+      if (!std::isfinite(c.gains[0]) || !std::isfinite(c.gains[1]))
+        return reject(reply, RejectReason::kNotFinite, "epsilon or alpha is not finite");
+      if (moving)
+        return reject(reply, RejectReason::kBadState, "the blend changes only while not moving");
+      if (!(c.gains[0] * c.gains[1] < 1.0) || !controller_.setBlend(c.gains[0], c.gains[1]))
+        return reject(reply, RejectReason::kOutOfRange,
+                      "epsilon %.3f, alpha %.2f: expected 0 < epsilon < 1, alpha > 1, "
+                      "alpha * epsilon < 1",
+                      c.gains[0], c.gains[1]);
+      return;
+
+    case CommandType::kSetStrategy:
+    case CommandType::kSetPreload:
+    case CommandType::kCompare:
+      return reject(reply, RejectReason::kUnsupported,
+                    "DexTAR has no force distribution (ARCHI only)");
+  }
+  reject(reply, RejectReason::kUnknownCommand, "unknown command type %u",
+         static_cast<unsigned>(c.type));
+}
+
+// ---- motion -----------------------------------------------------------------------------
+
+Point DextarMachine::jogVelocity(int axis, double velocity, const Point& at) const {
+  if (axis < 2) return axis == 0 ? Point(velocity, 0.0) : Point(0.0, velocity);
+  // A motor alone: the end-effector velocity that turns motor i at the asked speed and holds
+  // the other, ẋ = J_inv⁻¹ q̇ (jogs stay out of the singular zone, where J_inv is invertible),
+  // capped at the Cartesian jog speed.
+  const five_bar::FiveBarKinematics& k = controller_.kinematics();
+  Joints q;
+  if (!k.inverse(at, q)) return Point::Zero();
+  Joints motor = Joints::Zero();
+  motor[axis - 3] = velocity;
+  const Point v = k.jacobians(at, q).j_inv.partialPivLu().solve(motor);
+  const double n = v.norm();
+  return n > settings_.jog_max_speed ? Point(v * (settings_.jog_max_speed / n)) : v;
+}
+
+bool DextarMachine::ownerAlive(std::int64_t now_ns) const {
+  if (owner_ < 0) return true;
+  const link::ClientSlot& slot = segment_.clients[owner_];
+  if (slot.generation.load(std::memory_order_acquire) != owner_generation_) return false;
+  if (slot.pid.load(std::memory_order_acquire) == 0) return false;
+  return now_ns - slot.heartbeat_ns.load(std::memory_order_acquire) <
+         static_cast<std::int64_t>(settings_.watchdog_timeout * 1e9);
+}
+
+void DextarMachine::hold(const Point& c) {
+  hold_point_ = c;
+  setpoint_ = {pose(c), archi::Pose::Zero(), archi::Pose::Zero()};
+  motion_ = MotionKind::kHold;
+  plan_count_ = 0;
+}
+
+void DextarMachine::finishMotion(std::uint32_t result) {
+  if (motion_result_ == kMotionRunning) motion_result_ = result;
+  if (result == kMotionDone) ++motions_completed_;
+  owner_ = -1;
+}
+
+void DextarMachine::startStop(bool disable_after, const char* why) {
+  if (state_ == MachineState::kStopping) {
+    disable_after_stop_ = disable_after_stop_ || disable_after;
+    return;
+  }
+  stop_.start(setpoint_);
+  disable_after_stop_ = disable_after;
+  motion_ = MotionKind::kStop;
+  if (motion_result_ == kMotionRunning && owner_ >= 0) finishMotion(kMotionStopped);
+  owner_ = -1;
+  event(link::EventLevel::kInfo, 0, "controlled stop (%s) over %.0f ms", why,
+        1e3 * stop_.duration());
+  enterState(MachineState::kStopping);
+}
+
+trajectory::CartesianSetpoint DextarMachine::nextSetpoint(std::int64_t now_ns) {
+  switch (motion_) {
+    case MotionKind::kNone:
+      return {pose(controller_.output().estimate), archi::Pose::Zero(), archi::Pose::Zero()};
+    case MotionKind::kHold:
+      return {pose(hold_point_), archi::Pose::Zero(), archi::Pose::Zero()};
+    case MotionKind::kTrajectory: {
+      plan_time_ += period_;
+      const Piece& piece = plan_[plan_index_];
+      const double duration = piece.crossing ? crossing_.duration() : piece.move.duration();
+      if (plan_time_ < duration) {
+        if (!piece.crossing) return piece.move.at(plan_time_);
+        const trajectory::PathPoint p = crossing_.at(plan_time_);
+        return {pose(p.position), pose(p.velocity), pose(p.acceleration)};
+      }
+      if (plan_index_ + 1 < plan_count_) {
+        ++plan_index_;
+        plan_time_ = 0.0;
+        return nextSetpoint(now_ns);
+      }
+      finishMotion(kMotionDone);
+      const Point end = piece.crossing ? crossing_.at(duration).position : point(piece.move.to());
+      hold(end);
+      enterState(MachineState::kEnabled);
+      return setpoint_;
+    }
+    case MotionKind::kJog: {
+      if (now_ns > jog_deadline_ns_) jog_velocity_ = 0.0;  // dead-man
+      archi::Pose target = archi::Pose::Zero();
+      target.head<2>() = jogVelocity(jog_axis_, jog_velocity_, point(setpoint_.pose));
+      jog_.setTargetVelocity(target);
+      const trajectory::CartesianSetpoint& next = jog_.step(period_);
+      // Refuse to go where the robot could not stop in time: check the stopping point.
+      Point stopping = point(next.pose);
+      const double speed = next.velocity.head<2>().norm();
+      stopping += next.velocity.head<2>() * speed / (2.0 * settings_.jog_acceleration);
+      char why[link::kTextSize];
+      if (!poseAllowed(stopping, why, sizeof why)) {
+        event(link::EventLevel::kWarning, static_cast<std::uint32_t>(RejectReason::kUnreachable),
+              "jog stopped: %s", why);
+        setpoint_ = next;
+        startStop(false, "jog limit");
+        return stop_.step(period_);
+      }
+      if (jog_velocity_ == 0.0 && jog_.atRest()) {
+        finishMotion(kMotionDone);
+        hold(point(next.pose));
+        enterState(MachineState::kEnabled);
+        return setpoint_;
+      }
+      return next;
+    }
+    case MotionKind::kStop: {
+      const trajectory::CartesianSetpoint& next = stop_.step(period_);
+      if (stop_.stopped()) {
+        hold(point(next.pose));
+        if (disable_after_stop_) {
+          drives_enabled_ = false;
+          motion_ = MotionKind::kNone;
+          enterState(MachineState::kDisabled);
+        } else {
+          enterState(MachineState::kEnabled);
+        }
+        return setpoint_;
+      }
+      return next;
+    }
+  }
+  return setpoint_;
+}
+
+void DextarMachine::enterState(MachineState next) {
+  if (next == state_) return;
+  event(link::EventLevel::kInfo, 0, "state %s -> %s", link::stateName(state_).data(),
+        link::stateName(next).data());
+  state_ = next;
+}
+
+void DextarMachine::fault(const char* format, ...) {
+  if (state_ == MachineState::kFault) return;
+  va_list args;
+  va_start(args, format);
+  formatText(fault_text_, format, args);
+  va_end(args);
+  drives_enabled_ = false;
+  if (owner_ >= 0 || motion_result_ == kMotionRunning) finishMotion(kMotionFaulted);
+  motion_ = MotionKind::kNone;
+  plan_count_ = 0;
+  event(link::EventLevel::kError, 0, "fault: %s", fault_text_);
+  enterState(MachineState::kFault);
+}
+
+// ---- safety -----------------------------------------------------------------------------
+
+void DextarMachine::supervise(const drives::MotorReadout& readout,
+                              const control::FiveBarControlOutput& out) {
+  if (!readout.position.allFinite()) return fault("non-finite motor angles");
+  if (!out.valid) return fault("controller output not finite (no platform position)");
+  const five_bar::FiveBarKinematics& k = controller_.kinematics();
+  if (k.type1Measure(out.estimate, readout.position) < 0.5 * settings_.type1_margin)
+    return fault("near a Type 1 (leg) singularity");
+  for (int i = 0; i < 2; ++i)
+    if (std::abs(out.velocity[i]) > settings_.motor_speed_trip)
+      return fault("motor %d at %.1f rad/s beyond %.0f rad/s", i + 1, out.velocity[i],
+                   settings_.motor_speed_trip);
+  saturated_cycles_ = out.saturated ? saturated_cycles_ + 1 : 0;
+  if (saturated_cycles_ * period_ > settings_.saturation_trip_time)
+    return fault("motor torques saturated for over %.0f ms", 1e3 * settings_.saturation_trip_time);
+  const double error = out.error.cwiseAbs().maxCoeff();
+  if (error > settings_.following_error_trip)
+    return fault("joint following error %.2f deg beyond %.2f deg", kDegrees * error,
+                 kDegrees * settings_.following_error_trip);
+}
+
+// ---- records ----------------------------------------------------------------------------
+
+void DextarMachine::event(link::EventLevel level, std::uint32_t code, const char* format, ...) {
+  event_.cycle = cycle_;
+  event_.time = time();
+  event_.level = level;
+  event_.code = code;
+  va_list args;
+  va_start(args, format);
+  formatText(event_.text, format, args);
+  va_end(args);
+  segment_.events.publish(event_);
+}
+
+void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
+                            const drives::MotorReadout& readout,
+                            const control::FiveBarControlOutput& out) {
+  const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * 100.0 * period_);
+  acceleration_estimate_ +=
+      alpha * ((out.estimate_velocity - previous_velocity_) / period_ - acceleration_estimate_);
+  previous_velocity_ = out.estimate_velocity;
+
+  link::TelemetrySample& s = sample_;
+  s = link::TelemetrySample{};
+  s.cycle = cycle_;
+  s.time = time();
+  s.state = static_cast<std::uint32_t>(state_);
+  s.motion = static_cast<std::uint32_t>(motion_);
+  for (int i = 0; i < 2; ++i) {
+    s.q[i] = readout.position[i];
+    s.q_dot[i] = out.velocity[i];
+    s.x_desired[i] = setpoint_.pose[i];
+    s.x_dot_desired[i] = setpoint_.velocity[i];
+    s.x[i] = out.estimate[i];
+    s.error[i] = setpoint_.pose[i] - out.estimate[i];
+    s.x_dot[i] = out.estimate_velocity[i];
+    s.x_ddot[i] = acceleration_estimate_[i];
+    s.applied[i] = drives_enabled_ ? out.applied[i] : 0.0;
+    s.torque[i] = out.torque[i];
+    s.eta[i] = controller_.overconstraint()[i];
+    s.q_desired[i] = out.q_desired[i];
+    s.joint_error[i] = out.error[i];
+  }
+  s.delta = out.delta;
+  s.sigma = out.sigma;
+  s.assembly_mode = out.assembly_mode;
+  s.wake_latency_us = timing.wake_latency_us;
+  s.compute_us = timing.compute_us;
+  segment_.telemetry.publish(s);
+
+  link::Status& st = status_;
+  st.cycle = cycle_;
+  st.time = time();
+  st.rt_heartbeat_ns = now_ns;
+  st.state = state_;
+  st.motion = motion_;
+  st.motion_owner = owner_;
+  st.pose[0] = out.estimate.x();
+  st.pose[1] = out.estimate.y();
+  st.pose[2] = 0.0;
+  st.natural_frequency = controller_.settings().natural_frequency;
+  st.damping_ratio = controller_.settings().damping_ratio;
+  st.epsilon = controller_.settings().epsilon;
+  st.alpha = controller_.settings().alpha;
+  st.eta[0] = controller_.overconstraint()[0];
+  st.eta[1] = controller_.overconstraint()[1];
+  st.assembly_mode = out.assembly_mode;
+  st.wake_latency = timing.wake_latency;
+  st.compute = timing.compute;
+  st.overruns = timing.overruns;
+  st.motions_completed = motions_completed_;
+  st.last_motion_id = motion_id_;
+  st.last_motion_result = motion_result_;
+  std::snprintf(st.fault, sizeof st.fault, "%s", fault_text_);
+  segment_.status.write(st);
+}
+
+}  // namespace nacelle::machine

@@ -1,0 +1,111 @@
+#pragma once
+// nacelle-rt's machine for DexTAR: the same state machine, commands and safety as ARCHI's, for
+// a five-bar with two motors that changes assembly mode by crossing its Type 2 singularity.
+// Ordinary moves and jogs stay out of the singular zone (|δ| ≥ αε); only the planned crossing
+// (preset dextar-crossing) goes through it.
+//
+// RT thread: cycle() allocates nothing, locks nothing and makes no system call. The crossing
+// trajectory is planned once, at construction.
+
+#include "config/dextar_config.hpp"
+#include "control/five_bar_controller.hpp"
+#include "drives/motor_interface.hpp"
+#include "link/link_layout.hpp"
+#include "machine/archi_machine.hpp"  // CycleTiming
+#include "machine/machine_settings.hpp"
+#include "trajectory/cartesian_move.hpp"
+#include "trajectory/crossing_trajectory.hpp"
+#include "trajectory/stop_generator.hpp"
+
+namespace nacelle::machine {
+
+class DextarMachine {
+ public:
+  DextarMachine(const config::DextarConfig& config, const DextarMachineSettings& settings,
+                link::Segment& segment, drives::MotorInterface& motors);
+
+  void cycle(std::int64_t now_ns, const CycleTiming& timing);
+  void requestShutdown() { shutdown_ = true; }
+  MachineState state() const { return state_; }
+  double time() const { return static_cast<double>(cycle_) * period_; }
+  const trajectory::CrossingTrajectory& crossing() const { return crossing_; }
+  const control::FiveBarController& controller() const { return controller_; }
+
+ private:
+  struct Piece {  // one piece of a planned motion
+    bool crossing = false;
+    trajectory::CartesianMove move;
+  };
+
+  void drainCommands(std::int64_t now_ns);
+  void execute(int client, const link::Command& command, std::int64_t now_ns, link::Reply& reply);
+  static void reject(link::Reply& reply, link::RejectReason reason, const char* format, ...)
+      __attribute__((format(printf, 3, 4)));
+  /// Checks a straight move against reach, the singular zone, Type 1 and the torque limit;
+  /// false with the reason in `reply`.
+  bool checkMove(const trajectory::CartesianMove& move, link::Reply& reply) const;
+  /// Checks the pose alone; empty string when fine.
+  bool poseAllowed(const five_bar::Point& c, char* why, std::size_t size) const;
+  /// End-effector jog velocity for a jog of `axis` (0-1 x, y; 3-4 motors) at `at`.
+  five_bar::Point jogVelocity(int axis, double velocity, const five_bar::Point& at) const;
+  void startMotion(int client, std::uint64_t id, MotionKind kind);
+  trajectory::CartesianSetpoint nextSetpoint(std::int64_t now_ns);
+  void startStop(bool disable_after, const char* why);
+  void hold(const five_bar::Point& c);
+  void fault(const char* format, ...) __attribute__((format(printf, 2, 3)));
+  void enterState(MachineState next);
+  bool ownerAlive(std::int64_t now_ns) const;
+  void finishMotion(std::uint32_t result);
+  void supervise(const drives::MotorReadout& readout, const control::FiveBarControlOutput& out);
+  void event(link::EventLevel level, std::uint32_t code, const char* format, ...)
+      __attribute__((format(printf, 4, 5)));
+  void publish(std::int64_t now_ns, const CycleTiming& timing, const drives::MotorReadout& readout,
+               const control::FiveBarControlOutput& out);
+  double zone() const;  ///< |δ| that moves and jogs must keep
+
+  config::DextarConfig config_;
+  DextarMachineSettings settings_;
+  link::Segment& segment_;
+  drives::MotorInterface& motors_;
+  double period_;
+  control::FiveBarController controller_;
+  trajectory::CrossingTrajectory crossing_;
+  bool crossing_ok_ = false;
+  char crossing_problem_[link::kTextSize] = {};
+
+  std::uint64_t cycle_ = 0;
+  MachineState state_ = MachineState::kDisabled;
+  MotionKind motion_ = MotionKind::kNone;
+  char fault_text_[link::kTextSize] = {};
+  bool drives_enabled_ = false;
+  bool shutdown_ = false;
+  bool initialised_ = false;
+
+  trajectory::CartesianSetpoint setpoint_;
+  five_bar::Point hold_point_ = five_bar::Point::Zero();
+  Piece plan_[2];
+  int plan_count_ = 0, plan_index_ = 0;
+  double plan_time_ = 0.0;
+  trajectory::JogGenerator jog_;
+  int jog_axis_ = 0;
+  double jog_velocity_ = 0.0;
+  std::int64_t jog_deadline_ns_ = 0;
+  trajectory::StopGenerator stop_;
+  bool disable_after_stop_ = false;
+  int owner_ = -1;
+  std::uint32_t owner_generation_ = 0;
+  std::uint64_t motion_id_ = 0;
+  std::uint32_t motion_result_ = 0;
+  std::uint64_t motions_completed_ = 0;
+  int saturated_cycles_ = 0;
+  int desired_mode_ = 1;  ///< the assembly mode the setpoint is in
+
+  five_bar::Point previous_velocity_ = five_bar::Point::Zero();
+  five_bar::Point acceleration_estimate_ = five_bar::Point::Zero();
+  link::TelemetrySample sample_{};
+  link::Status status_{};
+  link::Event event_{};
+  link::Reply reply_{};
+};
+
+}  // namespace nacelle::machine
