@@ -17,6 +17,8 @@ add_library(nacelle_ui STATIC
   connection/rt_connection.cpp
   plots/live_plot.cpp
   view/mechanism_view.cpp
+  view/five_bar_view.cpp
+  panels/dextar_panel.cpp
   panels/machine_panel.cpp
   panels/jog_panel.cpp
   panels/trajectory_panel.cpp

@@ -5,9 +5,11 @@
 #include <QPalette>
 #include <QStyleFactory>
 #include <cstdio>
+#include <memory>
 
 #include "config/archi_config.hpp"
 #include "config/config_error.hpp"
+#include "config/dextar_config.hpp"
 #include "config/resource_paths.hpp"
 #include "connection/rt_connection.hpp"
 #include "window/main_window.hpp"
@@ -46,22 +48,28 @@ int main(int argc, char** argv) {
   QCommandLineParser parser;
   parser.setApplicationDescription("Nacelle operator console");
   parser.addHelpOption();
-  const QCommandLineOption robot("robot", "Robot: archi.", "robot", "archi");
+  const QCommandLineOption robot("robot", "Robot: archi or dextar.", "robot", "archi");
   const QCommandLineOption name("name", "nacelle-rt instance name.", "name", "nacelle");
   const QCommandLineOption attach("attach", "Attach to a running nacelle-rt; never start one.");
   const QCommandLineOption config("config", "Robot configuration file.", "file");
   parser.addOptions({robot, name, attach, config});
   parser.process(arguments);
-  if (parser.value(robot) != "archi") {
-    std::fprintf(stderr, "nacelle: --robot: '%s' is not available in the GUI yet (known: archi)\n",
-                 qPrintable(parser.value(robot)));
+  const QString robot_name = parser.value(robot);
+  if (robot_name != "archi" && robot_name != "dextar") {
+    std::fprintf(stderr, "nacelle: --robot: unknown robot '%s' (known: archi, dextar)\n",
+                 qPrintable(robot_name));
     return 2;
   }
+  const std::filesystem::path config_path =
+      parser.isSet(config) ? std::filesystem::path(parser.value(config).toStdString())
+                           : nacelle::config::defaultRobotConfig(robot_name.toStdString());
   nacelle::archi::ArchiModel model;
+  nacelle::config::DextarConfig dextar;
   try {
-    model = nacelle::config::loadArchiModel(
-        parser.isSet(config) ? std::filesystem::path(parser.value(config).toStdString())
-                             : nacelle::config::defaultRobotConfig("archi"));
+    if (robot_name == "dextar")
+      dextar = nacelle::config::loadDextarConfig(config_path);
+    else
+      model = nacelle::config::loadArchiModel(config_path);
   } catch (const nacelle::config::ConfigError& e) {
     std::fprintf(stderr, "nacelle: robot configuration: %s\n", e.what());
     return 2;
@@ -73,9 +81,12 @@ int main(int argc, char** argv) {
   options.config = parser.value(config);
   options.attach_only = parser.isSet(attach);
   nacelle::ui::RtConnection rt(options);
-  nacelle::ui::MainWindow window(rt, model);
-  window.resize(1500, 900);
-  window.show();
+  std::unique_ptr<nacelle::ui::MainWindow> window =
+      robot_name == "dextar"
+          ? std::make_unique<nacelle::ui::MainWindow>(rt, dextar.model, dextar.control.torque_limit)
+          : std::make_unique<nacelle::ui::MainWindow>(rt, model);
+  window->resize(1500, 900);
+  window->show();
   rt.start();
   return app.exec();
 }

@@ -12,10 +12,12 @@
 #include <csignal>
 
 #include "config/archi_config.hpp"
+#include "config/dextar_config.hpp"
 #include "config/resource_paths.hpp"
 #include "connection/rt_connection.hpp"
 #include "integration/rt_process.hpp"
 #include "panels/comparison_panel.hpp"
+#include "panels/dextar_panel.hpp"
 #include "panels/jog_panel.hpp"
 #include "panels/machine_panel.hpp"
 #include "panels/strategy_panel.hpp"
@@ -227,6 +229,44 @@ TEST_F(MainWindowTest, KilledRtShowsLostAndDisablesTheControls) {
   EXPECT_FALSE(window_->jogPanel()->isEnabled());
   EXPECT_FALSE(window_->trajectoryPanel()->isEnabled());
   screenshot(*window_, "nacelle-lost");
+}
+
+TEST(DextarWindow, CrossingFromTheConsoleFillsTheDextarPlots) {
+  // The console against nacelle-rt --robot dextar: five-bar view, crossing panel, plots of
+  // torques, joint errors, δ and σ.
+  testing::RtProcess rt(testing::uniqueName("gui-dextar"), {"--robot", "dextar"});
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  RtConnection::Options options;
+  options.name = QString::fromStdString(rt.name());
+  options.robot = "dextar";
+  options.attach_only = true;
+  RtConnection connection(options);
+  const config::DextarConfig c = config::loadDextarConfig(config::defaultRobotConfig("dextar"));
+  MainWindow window(connection, c.model, c.control.torque_limit);
+  window.resize(1500, 900);
+  window.show();
+  connection.start();
+  ASSERT_TRUE(waitFor([&] { return connection.connected(); }, 3s));
+  ASSERT_NE(window.dextarPanel(), nullptr);
+  EXPECT_EQ(window.trajectoryPanel(), nullptr);
+  QTest::mouseClick(window.machinePanel()->enableButton(), Qt::LeftButton);
+  ASSERT_TRUE(
+      waitFor([&] { return connection.status().state == link::MachineState::kEnabled; }, 2s));
+  ASSERT_TRUE(window.dextarPanel()->runCrossing()) << window.dextarPanel()->message().toStdString();
+  ASSERT_TRUE(
+      waitFor([&] { return connection.status().state == link::MachineState::kMoving; }, 1s));
+  // The view is seen in the other assembly mode, between the two crossings.
+  EXPECT_TRUE(waitFor([&] { return window.lastSample().assembly_mode < 0; }, 3s));
+  ASSERT_TRUE(
+      waitFor([&] { return connection.status().state == link::MachineState::kEnabled; }, 5s));
+  waitFor([] { return false; }, 300ms);
+  screenshot(window, "nacelle-dextar");
+  EXPECT_EQ(connection.status().last_motion_result, 1u) << connection.status().fault;
+  EXPECT_GT(window.singularityPlot()->pointCount(1), 800) << "σ over the whole crossing";
+  EXPECT_GT(window.errorPlot()->pointCount(0), 800);
+  EXPECT_EQ(window.samplesMissed(), 0u);
+  EXPECT_TRUE(window.dextarPanel()->applyOverconstraint());  // η = 0 at rest: accepted
+  EXPECT_EQ(rt.stop(), 0) << rt.log();
 }
 
 }  // namespace

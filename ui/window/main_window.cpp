@@ -24,11 +24,13 @@
 #include "config/archi_config.hpp"
 #include "link/link_names.hpp"
 #include "panels/comparison_panel.hpp"
+#include "panels/dextar_panel.hpp"
 #include "panels/jog_panel.hpp"
 #include "panels/machine_panel.hpp"
 #include "panels/strategy_panel.hpp"
 #include "panels/trajectory_panel.hpp"
 #include "plots/live_plot.hpp"
+#include "view/five_bar_view.hpp"
 #include "view/mechanism_view.hpp"
 
 namespace nacelle::ui {
@@ -90,7 +92,47 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
   QDockWidget* comparison_dock = dock(this, "Comparison", comparison_, Qt::RightDockWidgetArea);
   tabifyDockWidget(plots_dock, comparison_dock);
   plots_dock->raise();
+  plots_dock_ = plots_dock;
+  buildShell();
+}
 
+MainWindow::MainWindow(RtConnection& rt, const five_bar::FiveBarModel& model, double torque_limit,
+                       QWidget* parent)
+    : QMainWindow(parent), rt_(rt), dextar_(true) {
+  setWindowTitle(QString("Nacelle — DexTAR (%1)").arg(rt.options().name));
+  five_bar_view_ = new FiveBarView(model, torque_limit, this);
+  setCentralWidget(five_bar_view_);
+  machine_ = new MachinePanel(rt_, this);
+  jog_ = new JogPanel(rt_, this);
+  dextar_panel_ = new DextarPanel(rt_, this);
+  connection_box_ = new QWidget(this);
+  dock(this, "Connection", connection_box_, Qt::LeftDockWidgetArea);
+  dock(this, "Machine", machine_, Qt::LeftDockWidgetArea);
+  QDockWidget* crossing_dock = dock(this, "Crossing", dextar_panel_, Qt::LeftDockWidgetArea);
+  QDockWidget* jog_dock = dock(this, "Jog", jog_, Qt::LeftDockWidgetArea);
+  tabifyDockWidget(crossing_dock, jog_dock);
+  crossing_dock->raise();
+
+  forces_ = new LivePlot("motor torque", "N·m",
+                         {{"τ1 applied", kDrive[0]},
+                          {"τ2 applied", kDrive[1]},
+                          {"τ1 asked", kDrive[0].darker(160)},
+                          {"τ2 asked", kDrive[1].darker(160)}},
+                         this);
+  errors_ =
+      new LivePlot("joint error q − q_d", "deg", {{"q1", kDrive[0]}, {"q2", kDrive[1]}}, this);
+  singularity_ = new LivePlot("distance to Type 2: δ, and blend σ", "1",
+                              {{"δ", kAxis[2]}, {"σ (τ* weight)", kDrive[2]}}, this);
+  velocities_ =
+      new LivePlot("end-effector velocity", "m/s", {{"ẋ", kAxis[0]}, {"ẏ", kAxis[1]}}, this);
+  plots_ = {forces_, errors_, singularity_, velocities_};
+  auto* plots = new QSplitter(Qt::Vertical, this);
+  for (LivePlot* p : plots_) plots->addWidget(p);
+  plots_dock_ = dock(this, "Plots", plots, Qt::RightDockWidgetArea);
+  buildShell();
+}
+
+void MainWindow::buildShell() {
   events_ = new QPlainTextEdit(this);
   events_->setReadOnly(true);
   events_->setMaximumBlockCount(2000);
@@ -116,7 +158,7 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
   connection_layout->addWidget(restart);
 
   // The plots get as much width as the mechanism; the log a few lines.
-  resizeDocks({plots_dock}, {620}, Qt::Horizontal);
+  resizeDocks({plots_dock_}, {620}, Qt::Horizontal);
   resizeDocks({events_dock}, {130}, Qt::Vertical);
 
   status_state_ = new QLabel(this);
@@ -181,7 +223,7 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
 
   QSettings settings("Nacelle", "nacelle");
   restoreGeometry(settings.value("geometry").toByteArray());
-  restoreState(settings.value("layout").toByteArray());
+  restoreState(settings.value(layoutKey()).toByteArray());
   onConnection(rt_.connected());
 }
 
@@ -227,7 +269,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
   if (recorder_.recording()) stopRecording();
   QSettings settings("Nacelle", "nacelle");
   settings.setValue("geometry", saveGeometry());
-  settings.setValue("layout", saveState());
+  settings.setValue(layoutKey(), saveState());
   event->accept();
 }
 
@@ -298,11 +340,17 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
   return QMainWindow::eventFilter(watched, event);
 }
 
+QString MainWindow::layoutKey() const {
+  return dextar_ ? "layout-dextar" : "layout";  // the two robots have different docks
+}
+
 void MainWindow::onConnection(bool connected) {
-  view_->setConnected(connected);
+  if (view_) view_->setConnected(connected);
+  if (five_bar_view_) five_bar_view_->setConnected(connected);
   for (QWidget* w : {static_cast<QWidget*>(jog_), static_cast<QWidget*>(trajectory_),
-                     static_cast<QWidget*>(strategy_), static_cast<QWidget*>(comparison_)})
-    w->setEnabled(connected);
+                     static_cast<QWidget*>(strategy_), static_cast<QWidget*>(comparison_),
+                     static_cast<QWidget*>(dextar_panel_)})
+    if (w) w->setEnabled(connected);
   if (connected && rt_.client()) {
     if (telemetry_) missed_before_ += telemetry_->missed();
     telemetry_.emplace(rt_.client()->telemetry(true));
@@ -327,6 +375,12 @@ void MainWindow::drainTelemetry() {
       for (LivePlot* p : plots_) p->appendGap(s.time);
     }
     previous_cycle_ = s.cycle;
+    ++samples_;
+    any = true;
+    if (dextar_) {
+      appendDextar(s);
+      continue;
+    }
     const double error[3] = {1e3 * s.error[0], 1e3 * s.error[1], s.error[2] * 180.0 / M_PI};
     double null[4];
     const int k = static_cast<int>(s.strategy);
@@ -337,16 +391,29 @@ void MainWindow::drainTelemetry() {
     velocities_->append(s.time, s.x_dot);
     accelerations_->append(s.time, s.x_ddot);
     comparison_->addSample(s);
-    ++samples_;
-    any = true;
   }
   if (any) {
     last_ = s;
-    view_->show(s);
+    if (view_) view_->show(s);
+    if (five_bar_view_) {
+      five_bar_view_->setZone(rt_.status().alpha * rt_.status().epsilon);
+      five_bar_view_->show(s);
+    }
     for (LivePlot* p : plots_) p->endBatch();
-    comparison_->endBatch();
+    if (comparison_) comparison_->endBatch();
   }
   ++frames_;
+}
+
+void MainWindow::appendDextar(const link::TelemetrySample& s) {
+  constexpr double kDeg = 180.0 / M_PI;
+  const double torque[4] = {s.applied[0], s.applied[1], s.torque[0], s.torque[1]};
+  const double error[2] = {kDeg * s.joint_error[0], kDeg * s.joint_error[1]};
+  const double singularity[2] = {s.delta, s.sigma};
+  forces_->append(s.time, torque);
+  errors_->append(s.time, error);
+  singularity_->append(s.time, singularity);
+  velocities_->append(s.time, s.x_dot);
 }
 
 void MainWindow::drainEvents() {

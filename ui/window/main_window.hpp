@@ -11,11 +11,14 @@
 #include "connection/rt_connection.hpp"
 #include "model/telemetry_recorder.hpp"
 #include "robots/archi/archi_model.hpp"
+#include "robots/five_bar/five_bar_model.hpp"
 
 class QLabel;
 class QLineEdit;
 class QPlainTextEdit;
 class QTimer;
+
+class QDockWidget;
 
 namespace nacelle::ui {
 
@@ -24,6 +27,8 @@ class JogPanel;
 class LivePlot;
 class MachinePanel;
 class MechanismView;
+class FiveBarView;
+class DextarPanel;
 class StrategyPanel;
 class TrajectoryPanel;
 
@@ -32,6 +37,9 @@ class MainWindow : public QMainWindow {
 
  public:
   MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget* parent = nullptr);
+  /// The DexTAR console: five-bar view, crossing panel, torque, joint-error and δ/σ plots.
+  MainWindow(RtConnection& rt, const five_bar::FiveBarModel& model, double torque_limit,
+             QWidget* parent = nullptr);
   ~MainWindow() override;
 
   MachinePanel* machinePanel() const { return machine_; }
@@ -41,6 +49,8 @@ class MainWindow : public QMainWindow {
   ComparisonPanel* comparisonPanel() const { return comparison_; }
   LivePlot* forcePlot() const { return forces_; }
   LivePlot* errorPlot() const { return errors_; }
+  LivePlot* singularityPlot() const { return singularity_; }
+  DextarPanel* dextarPanel() const { return dextar_panel_; }
   std::uint64_t samplesShown() const { return samples_; }
   std::uint64_t samplesMissed() const;
   const link::TelemetrySample& lastSample() const { return last_; }
@@ -57,6 +67,9 @@ class MainWindow : public QMainWindow {
   bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
+  void buildShell();  // what both robots' consoles share: events, status bar, menus, timer
+  QString layoutKey() const;
+  void appendDextar(const link::TelemetrySample& s);
   void drainTelemetry();
   void drainEvents();
   void onConnection(bool connected);
@@ -66,13 +79,19 @@ class MainWindow : public QMainWindow {
   void refilterEvents();
 
   RtConnection& rt_;
-  MechanismView* view_;
-  MachinePanel* machine_;
-  JogPanel* jog_;
-  TrajectoryPanel* trajectory_;
-  StrategyPanel* strategy_;
-  ComparisonPanel* comparison_;
-  LivePlot *forces_, *errors_, *null_, *velocities_, *accelerations_;
+  bool dextar_ = false;
+  MechanismView* view_ = nullptr;
+  FiveBarView* five_bar_view_ = nullptr;
+  MachinePanel* machine_ = nullptr;
+  JogPanel* jog_ = nullptr;
+  TrajectoryPanel* trajectory_ = nullptr;
+  StrategyPanel* strategy_ = nullptr;
+  ComparisonPanel* comparison_ = nullptr;
+  DextarPanel* dextar_panel_ = nullptr;
+  QDockWidget* plots_dock_ = nullptr;
+  // DexTAR: forces_ holds the torques, errors_ the joint errors.
+  LivePlot *forces_ = nullptr, *errors_ = nullptr, *null_ = nullptr, *velocities_ = nullptr,
+           *accelerations_ = nullptr, *singularity_ = nullptr;
   std::vector<LivePlot*> plots_;
   QPlainTextEdit* events_;
   QLineEdit* event_filter_;

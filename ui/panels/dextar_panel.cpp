@@ -1,0 +1,120 @@
+#include "panels/dextar_panel.hpp"
+
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QPushButton>
+
+#include "connection/rt_connection.hpp"
+
+namespace nacelle::ui {
+
+DextarPanel::DextarPanel(RtConnection& rt, QWidget* parent) : QWidget(parent), rt_(rt) {
+  auto* form = new QFormLayout(this);
+  crossing_ = new QPushButton("Run crossing (P0 → Pf → P0, 0.8 s)", this);
+  crossing_->setToolTip(
+      "The paper's scenario: from (0, 0.15) down through the Type 2 singularity at 0.3 s to "
+      "(0, 0.02) and back through it at 0.5 s; an approach to P0 first if needed");
+  auto* abort = new QPushButton("Abort", this);
+  abort->setToolTip("Controlled stop, then hold");
+  auto* buttons = new QHBoxLayout;
+  buttons->addWidget(crossing_, 1);
+  buttons->addWidget(abort);
+  form->addRow(buttons);
+  state_ = new QLabel(this);
+  state_->setToolTip("The RT's tracked assembly mode and current blend settings");
+  form->addRow(state_);
+
+  epsilon_ = new QDoubleSpinBox(this);
+  epsilon_->setRange(0.005, 0.5);
+  epsilon_->setDecimals(3);
+  epsilon_->setSingleStep(0.005);
+  epsilon_->setValue(0.05);
+  epsilon_->setToolTip("ε: below |δ| = ε the controller uses τ* = Gτ′ alone");
+  alpha_ = new QDoubleSpinBox(this);
+  alpha_->setRange(1.1, 20.0);
+  alpha_->setValue(4.0);
+  alpha_->setToolTip("α: from |δ| = αε on, the general computed-torque model alone");
+  auto* blend = new QPushButton("Apply blend", this);
+  blend->setToolTip("Send ε and α (refused while moving)");
+  form->addRow("ε", epsilon_);
+  form->addRow("α", alpha_);
+  form->addRow(blend);
+
+  auto* eta_row = new QHBoxLayout;
+  for (int i = 0; i < 2; ++i) {
+    eta_[i] = new QDoubleSpinBox(this);
+    eta_[i]->setRange(-4.0, 4.0);
+    eta_[i]->setSingleStep(0.5);
+    eta_[i]->setSuffix(" N·m");
+    eta_[i]->setToolTip(QString("η%1: overconstraint torque on motor %1 (eq. 12)").arg(i + 1));
+    eta_row->addWidget(eta_[i]);
+  }
+  auto* eta = new QPushButton("Apply η", this);
+  eta->setToolTip(
+      "0, 0 cancels the overconstraint (the paper's controller); the paper's "
+      "blocking experiment used (−2, 2)");
+  eta_row->addWidget(eta);
+  form->addRow("η", eta_row);
+  message_ = new QLabel(this);
+  message_->setWordWrap(true);
+  form->addRow(message_);
+
+  connect(crossing_, &QPushButton::clicked, this, [this] { runCrossing(); });
+  connect(abort, &QPushButton::clicked, this, [this] {
+    link::Command c{};
+    c.type = link::CommandType::kAbort;
+    rt_.request(c);
+  });
+  connect(blend, &QPushButton::clicked, this, [this] { applyBlend(); });
+  connect(eta, &QPushButton::clicked, this, [this] { applyOverconstraint(); });
+  connect(&rt_, &RtConnection::statusUpdated, this, [this] {
+    const link::Status& s = rt_.status();
+    state_->setText(QString("assembly mode %1   ε %2   α %3   η (%4, %5) N·m")
+                        .arg(s.assembly_mode >= 0 ? "+1" : "−1")
+                        .arg(s.epsilon, 0, 'f', 3)
+                        .arg(s.alpha, 0, 'f', 1)
+                        .arg(s.eta[0], 0, 'f', 1)
+                        .arg(s.eta[1], 0, 'f', 1));
+  });
+}
+
+bool DextarPanel::report(const char* what, bool accepted, const char* text) {
+  message_->setText(accepted ? QString("%1: accepted").arg(what)
+                             : QString("%1 refused: %2").arg(what, text));
+  message_->setStyleSheet(accepted ? "" : "color: #ef5350;");
+  return accepted;
+}
+
+bool DextarPanel::runCrossing() {
+  link::Command c{};
+  c.type = link::CommandType::kRunPreset;
+  c.preset = static_cast<int>(link::Preset::kDextarCrossing);
+  const link::Reply r = rt_.request(c, 2000);
+  return report("crossing", r.status == link::ReplyStatus::kAccepted, r.text);
+}
+
+bool DextarPanel::applyBlend() {
+  link::Command c{};
+  c.type = link::CommandType::kSetBlend;
+  c.gains[0] = epsilon_->value();
+  c.gains[1] = alpha_->value();
+  const link::Reply r = rt_.request(c);
+  return report("blend", r.status == link::ReplyStatus::kAccepted, r.text);
+}
+
+bool DextarPanel::applyOverconstraint() {
+  link::Command c{};
+  c.type = link::CommandType::kSetOverconstraint;
+  c.eta[0] = eta_[0]->value();
+  c.eta[1] = eta_[1]->value();
+  const link::Reply r = rt_.request(c);
+  return report("η", r.status == link::ReplyStatus::kAccepted, r.text);
+}
+
+QString DextarPanel::message() const {
+  return message_->text();
+}
+
+}  // namespace nacelle::ui
