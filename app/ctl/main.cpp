@@ -238,11 +238,19 @@ int main(int argc, char** argv) {
       if (json_output) {
         std::cout << statusJson(s).dump() << '\n';
       } else {
-        std::printf(
-            "%s (%s), strategy %s, pose (%.4f, %.4f, %.4f)%s%s\n", link::stateName(s.state).data(),
-            link::motionName(s.motion).data(),
-            distribution::strategyName(static_cast<distribution::Strategy>(s.strategy)).data(),
-            s.pose[0], s.pose[1], s.pose[2], s.fault[0] ? "; fault: " : "", s.fault);
+        if (client.header().robot == link::RobotKind::kDextar)
+          std::printf(
+              "%s (%s), DexTAR at (%.4f, %.4f), assembly mode %+d, eps %.3f, alpha %.1f, "
+              "eta (%.2f, %.2f)%s%s\n",
+              link::stateName(s.state).data(), link::motionName(s.motion).data(), s.pose[0],
+              s.pose[1], s.assembly_mode, s.epsilon, s.alpha, s.eta[0], s.eta[1],
+              s.fault[0] ? "; fault: " : "", s.fault);
+        else
+          std::printf(
+              "%s (%s), strategy %s, pose (%.4f, %.4f, %.4f)%s%s\n",
+              link::stateName(s.state).data(), link::motionName(s.motion).data(),
+              distribution::strategyName(static_cast<distribution::Strategy>(s.strategy)).data(),
+              s.pose[0], s.pose[1], s.pose[2], s.fault[0] ? "; fault: " : "", s.fault);
         std::printf(
             "wake-up latency p50 %.1f µs, p99 %.1f µs, max %.1f µs; compute p99 %.1f µs; %llu "
             "overruns\n",
