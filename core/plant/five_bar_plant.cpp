@@ -34,24 +34,25 @@ bool FiveBarPlant::reset(const Point& c) {
 FiveBarPlant::Rates FiveBarPlant::accelerations(const FiveBarState& s, const Joints& torque) const {
   const five_bar::Jacobians j = kinematics_.jacobians(s.x, s.q);
   const Eigen::Vector2d bias = kinematics_.velocityProduct(s.x, s.q, s.x_dot, s.q_dot);
-  Eigen::Matrix<double, 6, 6> kkt = Eigen::Matrix<double, 6, 6>::Zero();
-  kkt(0, 0) = parameters_.motor_inertia[0];
-  kkt(1, 1) = parameters_.motor_inertia[1];
-  kkt(2, 2) = kkt(3, 3) = parameters_.platform_mass;
-  kkt.block<2, 2>(0, 4) = -j.b.transpose();
-  kkt.block<2, 2>(2, 4) = -j.a.transpose();
-  kkt.block<2, 2>(4, 0) = j.b;
-  kkt.block<2, 2>(4, 2) = j.a;
-  Eigen::Matrix<double, 6, 1> rhs;
+  // The KKT system by its Schur complement: with M_q and M_x diagonal, q̈ = M_q⁻¹(f + Bᵀλ) and
+  // ẍ = M_x⁻¹Aᵀλ, and the constraint B q̈ + A ẍ = −bias leaves a 2×2 system for λ,
+  // S λ = −bias − B M_q⁻¹ f with S = B M_q⁻¹ Bᵀ + A M_x⁻¹ Aᵀ, positive definite whenever [B A]
+  // has full rank (away from Type 1, including at a Type 2 singularity). Same solution as
+  // the 6×6 LU, a fifth of the cost.
+  Eigen::Vector2d force;
   for (int i = 0; i < 2; ++i) {
     const double limit = parameters_.torque_limit;
-    rhs[i] = std::clamp(torque[i], -limit, limit) -
-             parameters_.coulomb[i] * smoothSignOver(s.q_dot[i], parameters_.coulomb_smoothing);
+    force[i] = std::clamp(torque[i], -limit, limit) -
+               parameters_.coulomb[i] * smoothSignOver(s.q_dot[i], parameters_.coulomb_smoothing);
   }
-  rhs.segment<2>(2).setZero();
-  rhs.segment<2>(4) = -bias;
-  const Eigen::Matrix<double, 6, 1> solution = kkt.partialPivLu().solve(rhs);
-  return {solution.head<2>(), solution.segment<2>(2)};
+  const Eigen::Vector2d inertia_inverse(1.0 / parameters_.motor_inertia[0],
+                                        1.0 / parameters_.motor_inertia[1]);
+  const double mass_inverse = 1.0 / parameters_.platform_mass;
+  const Eigen::Matrix2d b_scaled = j.b * inertia_inverse.asDiagonal();
+  const Eigen::Matrix2d schur = b_scaled * j.b.transpose() + mass_inverse * (j.a * j.a.transpose());
+  const Eigen::Vector2d lambda = schur.inverse() * (-bias - b_scaled * force);
+  return {inertia_inverse.cwiseProduct(force + j.b.transpose() * lambda),
+          mass_inverse * (j.a.transpose() * lambda)};
 }
 
 bool FiveBarPlant::project(FiveBarState& s) const {

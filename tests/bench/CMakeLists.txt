@@ -15,3 +15,8 @@ add_test(NAME nacelle_sim_bench_runs COMMAND nacelle_sim_bench --benchmark_min_t
 add_executable(nacelle_plot_bench plot_bench.cpp)
 target_link_libraries(nacelle_plot_bench PRIVATE nacelle::ui benchmark::benchmark nacelle_warnings)
 add_test(NAME nacelle_plot_bench_runs COMMAND nacelle_plot_bench --benchmark_min_time=0.01)
+
+add_executable(nacelle_dextar_bench dextar_bench.cpp)
+target_link_libraries(nacelle_dextar_bench PRIVATE nacelle_test_support nacelle::rt
+                                                   benchmark::benchmark nacelle_warnings)
+add_test(NAME nacelle_dextar_bench_runs COMMAND nacelle_dextar_bench --benchmark_min_time=0.01)

@@ -77,6 +77,14 @@ DextarPanel::DextarPanel(RtConnection& rt, QWidget* parent) : QWidget(parent), r
                         .arg(s.alpha, 0, 'f', 1)
                         .arg(s.eta[0], 0, 'f', 1)
                         .arg(s.eta[1], 0, 'f', 1));
+    // Follow what the RT runs (another client may have changed it) unless being edited.
+    const auto follow = [](QDoubleSpinBox* box, double value) {
+      if (!box->hasFocus() && value != 0.0 && box->value() != value) box->setValue(value);
+    };
+    follow(epsilon_, s.epsilon);
+    follow(alpha_, s.alpha);
+    for (int i = 0; i < 2; ++i)
+      if (!eta_[i]->hasFocus() && eta_[i]->value() != s.eta[i]) eta_[i]->setValue(s.eta[i]);
   });
 }
 

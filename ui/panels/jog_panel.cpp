@@ -13,26 +13,36 @@
 
 namespace nacelle::ui {
 namespace {
-const char* kAxisNames[7] = {"x", "y", "θ", "drive 1", "drive 2", "drive 3", "drive 4"};
-// Full-slider speeds: m/s for x, y and drives, rad/s for θ (within nacelle-rt's jog limits).
-const double kMaxSpeed[7] = {0.2, 0.2, 1.0, 0.2, 0.2, 0.2, 0.2};
+const char* kArchiAxisNames[7] = {"x", "y", "θ", "drive 1", "drive 2", "drive 3", "drive 4"};
+const char* kDextarAxisNames[7] = {"x", "y", "", "motor 1", "motor 2", "", ""};
+// Full-slider speeds (within nacelle-rt's jog limits): ARCHI m/s for x, y and drives, rad/s
+// for θ; DexTAR m/s for x, y, rad/s for the motors.
+const double kArchiMaxSpeed[7] = {0.2, 0.2, 1.0, 0.2, 0.2, 0.2, 0.2};
+const double kDextarMaxSpeed[7] = {0.2, 0.2, 0.0, 1.0, 1.0, 0.0, 0.0};
 }  // namespace
 
-JogPanel::JogPanel(RtConnection& rt, QWidget* parent) : QWidget(parent), rt_(rt) {
+JogPanel::JogPanel(RtConnection& rt, link::RobotKind robot, QWidget* parent)
+    : QWidget(parent),
+      rt_(rt),
+      max_speed_(robot == link::RobotKind::kDextar ? kDextarMaxSpeed : kArchiMaxSpeed) {
+  const bool dextar = robot == link::RobotKind::kDextar;
+  const char* const* names = dextar ? kDextarAxisNames : kArchiAxisNames;
   auto* layout = new QGridLayout(this);
   speed_ = new QSlider(Qt::Horizontal, this);
   speed_->setRange(1, 100);
   speed_->setValue(25);
-  speed_->setToolTip("Jog speed, % of 0.2 m/s (x, y, drives) or 1 rad/s (θ)");
+  speed_->setToolTip(dextar ? "Jog speed, % of 0.2 m/s (x, y) or 1 rad/s (motors)"
+                            : "Jog speed, % of 0.2 m/s (x, y, drives) or 1 rad/s (θ)");
   layout->addWidget(new QLabel("speed", this), 0, 0);
   layout->addWidget(speed_, 0, 1, 1, 3);
   for (int axis = 0; axis < 7; ++axis) {
-    layout->addWidget(new QLabel(kAxisNames[axis], this), axis + 1, 0);
+    if (names[axis][0] == '\0') continue;  // no such axis on this robot
+    layout->addWidget(new QLabel(names[axis], this), axis + 1, 0);
     for (int d = 0; d < 2; ++d) {
       auto* b = new QPushButton(d == 0 ? "−" : "+", this);
       b->setAutoRepeat(false);
-      b->setToolTip(QString("Hold to jog %1 %2; release to stop")
-                        .arg(kAxisNames[axis], d == 0 ? "down" : "up"));
+      b->setToolTip(
+          QString("Hold to jog %1 %2; release to stop").arg(names[axis], d == 0 ? "down" : "up"));
       const int direction = d == 0 ? -1 : 1;
       connect(b, &QPushButton::pressed, this,
               [this, axis, direction] { startJog(axis, direction); });
@@ -40,9 +50,9 @@ JogPanel::JogPanel(RtConnection& rt, QWidget* parent) : QWidget(parent), rt_(rt)
       layout->addWidget(b, axis + 1, 1 + d);
       buttons_[axis][d] = b;
     }
-    if (axis < 3) {
+    if (axis < (dextar ? 2 : 3)) {
       auto* s = new QPushButton("step +", this);
-      s->setToolTip(QString("Move %1 by the step size").arg(kAxisNames[axis]));
+      s->setToolTip(QString("Move %1 by the step size").arg(names[axis]));
       connect(s, &QPushButton::clicked, this, [this, axis] { step(axis, 1); });
       layout->addWidget(s, axis + 1, 3);
     }
@@ -78,7 +88,7 @@ QPushButton* JogPanel::button(int axis, int direction) const {
 }
 
 double JogPanel::speed(int axis) const {
-  return kMaxSpeed[axis] * speed_->value() / 100.0;
+  return max_speed_[axis] * speed_->value() / 100.0;
 }
 
 void JogPanel::startJog(int axis, int direction) {

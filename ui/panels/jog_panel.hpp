@@ -6,6 +6,8 @@
 
 #include <QWidget>
 
+#include "link/link_layout.hpp"
+
 class QComboBox;
 class QDoubleSpinBox;
 class QLabel;
@@ -21,7 +23,9 @@ class JogPanel : public QWidget {
   Q_OBJECT
 
  public:
-  explicit JogPanel(RtConnection& rt, QWidget* parent = nullptr);
+  /// The axes of `robot`: ARCHI x, y, θ and drives 1–4; DexTAR x, y and motors 1–2.
+  explicit JogPanel(RtConnection& rt, link::RobotKind robot = link::RobotKind::kArchi,
+                    QWidget* parent = nullptr);
 
   /// Start jogging `axis` (0 x, 1 y, 2 θ, 3–6 drives) in `direction` (±1); stop with stopJog().
   void startJog(int axis, int direction);
@@ -41,6 +45,7 @@ class JogPanel : public QWidget {
   QTimer* refresh_;
   QPushButton* buttons_[7][2] = {};
   int axis_ = -1, direction_ = 0;
+  const double* max_speed_;  // full-slider speed per axis
 };
 
 }  // namespace nacelle::ui

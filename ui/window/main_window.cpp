@@ -58,7 +58,7 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
   setCentralWidget(view_);
 
   machine_ = new MachinePanel(rt_, this);
-  jog_ = new JogPanel(rt_, this);
+  jog_ = new JogPanel(rt_, link::RobotKind::kArchi, this);
   trajectory_ = new TrajectoryPanel(rt_, model, this);
   strategy_ = new StrategyPanel(rt_, this);
   // Left column, top to bottom: which RT, the machine, then the motion panels as tabs.
@@ -103,7 +103,7 @@ MainWindow::MainWindow(RtConnection& rt, const five_bar::FiveBarModel& model, do
   five_bar_view_ = new FiveBarView(model, torque_limit, this);
   setCentralWidget(five_bar_view_);
   machine_ = new MachinePanel(rt_, this);
-  jog_ = new JogPanel(rt_, this);
+  jog_ = new JogPanel(rt_, link::RobotKind::kDextar, this);
   dextar_panel_ = new DextarPanel(rt_, this);
   connection_box_ = new QWidget(this);
   dock(this, "Connection", connection_box_, Qt::LeftDockWidgetArea);
@@ -121,7 +121,7 @@ MainWindow::MainWindow(RtConnection& rt, const five_bar::FiveBarModel& model, do
                          this);
   errors_ =
       new LivePlot("joint error q − q_d", "deg", {{"q1", kDrive[0]}, {"q2", kDrive[1]}}, this);
-  singularity_ = new LivePlot("distance to Type 2: δ, and blend σ", "1",
+  singularity_ = new LivePlot("δ (Type 2 distance) and σ", "1",
                               {{"δ", kAxis[2]}, {"σ (τ* weight)", kDrive[2]}}, this);
   velocities_ =
       new LivePlot("end-effector velocity", "m/s", {{"ẋ", kAxis[0]}, {"ẏ", kAxis[1]}}, this);
@@ -315,11 +315,11 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
       direction = 1;
       break;
     case Qt::Key_PageDown:
-      axis = 2;
+      axis = dextar_ ? -1 : 2;  // DexTAR has no θ
       direction = -1;
       break;
     case Qt::Key_PageUp:
-      axis = 2;
+      axis = dextar_ ? -1 : 2;
       direction = 1;
       break;
     default:

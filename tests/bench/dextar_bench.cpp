@@ -1,0 +1,101 @@
+// DexTAR's costs per 1 ms control cycle: the constrained plant step (10 RK4 sub-steps of the KKT
+// system), the multi-model controller step far from and inside the singular zone, a whole
+// nacelle-rt cycle during the crossing, and the cycle that checks a move command (the check
+// runs inside one cycle, so it must stay well under the period).
+//
+//   build/default/tests/bench/nacelle_dextar_bench
+#include <benchmark/benchmark.h>
+
+#include "config/dextar_config.hpp"
+#include "config/resource_paths.hpp"
+#include "control/five_bar_controller.hpp"
+#include "experiment/dextar_crossing_experiment.hpp"
+#include "plant/five_bar_plant.hpp"
+#include "rt/machine_rig.hpp"
+
+namespace nacelle {
+namespace {
+
+const config::DextarConfig& dextar() {
+  static const config::DextarConfig c =
+      config::loadDextarConfig(config::defaultRobotConfig("dextar"));
+  return c;
+}
+
+void BM_PlantStep(benchmark::State& state) {
+  plant::FiveBarPlant plant(dextar().model, dextar().plant, 1e-3);
+  const five_bar::Point start(0.0, 0.12);
+  plant.reset(start);
+  const five_bar::Joints torque(0.05, -0.05);
+  for (auto _ : state) {
+    if (!plant.step(torque) || plant.state().x.y() < 0.1) plant.reset(start);
+  }
+}
+BENCHMARK(BM_PlantStep)->Name("dextar/plant-step-1ms");
+
+void BM_ControllerStep(benchmark::State& state) {
+  // range(0): 0 far from the singularity (general model), 1 inside the zone (τ* only).
+  control::FiveBarController controller(dextar().model, dextar().control);
+  const five_bar::FiveBarKinematics& k = controller.kinematics();
+  const five_bar::Point c =
+      state.range(0) == 0 ? five_bar::Point(0.0, 0.13) : k.axisSingularPoint();
+  five_bar::Joints q;
+  k.inverse(c, q);
+  controller.reset(q, 1);
+  const control::FiveBarDesired desired{c, five_bar::Point(0.0, -0.3), five_bar::Point::Zero()};
+  for (auto _ : state) benchmark::DoNotOptimize(controller.step(q, desired).applied);
+}
+BENCHMARK(BM_ControllerStep)->Name("dextar/controller-step")->Arg(0)->Arg(1);
+
+void BM_CrossingExperiment(benchmark::State& state) {
+  for (auto _ : state) {
+    const experiment::CrossingRun run = experiment::runCrossing(
+        dextar().model, dextar().control, dextar().plant, experiment::CrossingSettings{});
+    benchmark::DoNotOptimize(run.summary.max_joint_error_deg);
+  }
+}
+BENCHMARK(BM_CrossingExperiment)
+    ->Name("dextar/crossing-experiment-1s")
+    ->Unit(benchmark::kMillisecond);
+
+void BM_RtCycleDuringCrossing(benchmark::State& state) {
+  testing::DextarRig rig;
+  rig.run(2);
+  rig.request(testing::command(link::CommandType::kEnable));
+  link::Command preset = testing::command(link::CommandType::kRunPreset);
+  preset.preset = static_cast<int>(link::Preset::kDextarCrossing);
+  for (auto _ : state) {
+    state.PauseTiming();
+    if (rig.machine_.state() != link::MachineState::kMoving) rig.request(preset);
+    state.ResumeTiming();
+    rig.run(1);
+  }
+}
+BENCHMARK(BM_RtCycleDuringCrossing)->Name("dextar/rt-cycle-during-crossing");
+
+void BM_RtCycleCheckingAMove(benchmark::State& state) {
+  // The cycle that receives a move command: its whole check (reach, zone, Type 1, torque at
+  // 201 samples) happens in it.
+  testing::DextarRig rig;
+  rig.run(2);
+  rig.request(testing::command(link::CommandType::kEnable));
+  const link::Command away = testing::moveTo(0.02, 0.13, 0.0, 0.5, 2);
+  const link::Command back = testing::moveTo(0.0, 0.15, 0.0, 0.5, 2);
+  bool out = true;
+  for (auto _ : state) {
+    state.PauseTiming();
+    rig.runUntil(link::MachineState::kEnabled, 2000);
+    rig.send(out ? away : back);
+    out = !out;
+    state.ResumeTiming();
+    rig.run(1);
+  }
+}
+BENCHMARK(BM_RtCycleCheckingAMove)
+    ->Name("dextar/rt-cycle-checking-a-move")
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace nacelle
+
+BENCHMARK_MAIN();
