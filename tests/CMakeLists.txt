@@ -44,6 +44,8 @@ nacelle_unit_test(dextar_crossing_test unit/dextar_crossing_test.cpp)
 # nacelle-rt's machine on virtual time.
 nacelle_unit_test(archi_machine_test rt/archi_machine_test.cpp)
 target_link_libraries(archi_machine_test PRIVATE nacelle::rt)
+nacelle_unit_test(dextar_machine_test rt/dextar_machine_test.cpp)
+target_link_libraries(dextar_machine_test PRIVATE nacelle::rt)
 
 # The command line, run as a user runs it.
 nacelle_unit_test(nacelle_sim_cli_test cli/nacelle_sim_cli_test.cpp)

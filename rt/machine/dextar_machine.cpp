@@ -139,7 +139,15 @@ double DextarMachine::zone() const {
   return settings_.singular_zone_factor * s.alpha * s.epsilon;
 }
 
-bool DextarMachine::poseAllowed(const Point& c, char* why, std::size_t size) const {
+double DextarMachine::minDeltaFrom(const Point& c) const {
+  const five_bar::FiveBarKinematics& k = controller_.kinematics();
+  Joints q;
+  if (!k.inverse(c, q)) return zone();
+  return std::min(zone(), std::abs(k.delta(c, q)) - 1e-9);
+}
+
+bool DextarMachine::poseAllowed(const Point& c, double min_delta, char* why,
+                                std::size_t size) const {
   const five_bar::FiveBarKinematics& k = controller_.kinematics();
   Joints q;
   if (!c.allFinite() || !k.inverse(c, q)) {
@@ -151,11 +159,11 @@ bool DextarMachine::poseAllowed(const Point& c, char* why, std::size_t size) con
     return false;
   }
   const double delta = k.delta(c, q);
-  if (std::abs(delta) < zone()) {
+  if (std::abs(delta) < min_delta) {
     std::snprintf(why, size,
                   "(%.4f, %.4f) m is in the singular zone (|delta| %.3f < %.3f): only the "
                   "crossing preset goes there",
-                  c.x(), c.y(), std::abs(delta), zone());
+                  c.x(), c.y(), std::abs(delta), min_delta);
     return false;
   }
   if ((delta > 0 ? 1 : -1) != controller_.output().assembly_mode) {
@@ -170,11 +178,12 @@ bool DextarMachine::poseAllowed(const Point& c, char* why, std::size_t size) con
 bool DextarMachine::checkMove(const trajectory::CartesianMove& move, Reply& reply) const {
   char why[link::kTextSize];
   const double limit = config_.control.torque_limit;
+  const double min_delta = minDeltaFrom(point(move.from()));
   // Where it goes first, then what it asks of the motors: a target out of reach is reported as
   // such, not as the torque of the stretched legs on the way there.
   for (int n = 0; n <= kCheckSamples; ++n) {
     const double t = move.duration() * n / kCheckSamples;
-    if (!poseAllowed(point(move.at(t).pose), why, sizeof why)) {
+    if (!poseAllowed(point(move.at(t).pose), min_delta, why, sizeof why)) {
       reject(reply, RejectReason::kUnreachable, "at t = %.3f s: %s", t, why);
       return false;
     }
@@ -270,9 +279,10 @@ void DextarMachine::execute(int client, const Command& c, std::int64_t now_ns, R
           char why[link::kTextSize];
           const Point reach =
               v * (v.norm() / (2.0 * settings_.jog_acceleration)) + 1e-3 * v / v.norm();
-          if (!poseAllowed(hold_point_ + reach, why, sizeof why))
+          if (!poseAllowed(hold_point_ + reach, minDeltaFrom(hold_point_), why, sizeof why))
             return reject(reply, RejectReason::kUnreachable, "jog refused: %s", why);
         }
+        jog_min_delta_ = minDeltaFrom(hold_point_);
         jog_.start(pose(hold_point_));
         startMotion(client, c.id, MotionKind::kJog);
       }
@@ -329,12 +339,12 @@ void DextarMachine::execute(int client, const Command& c, std::int64_t now_ns, R
         if (!crossing_ok_)
           return reject(reply, RejectReason::kUnreachable, "the crossing is not feasible: %s",
                         crossing_problem_);
-        if (controller_.output().assembly_mode != 1)
-          return reject(reply, RejectReason::kBadState,
-                        "the crossing starts in assembly mode +1; the robot is in %d",
-                        controller_.output().assembly_mode);
+        // From assembly mode +1 the paper's round trip P0 → Pf → P0 (two crossings); from −1
+        // (after a stop between them) its second half, Pf → P0 (one crossing back).
+        const bool round_trip = controller_.output().assembly_mode > 0;
+        const double from = round_trip ? 0.0 : 0.5 * crossing_.duration();
         plan_count_ = 0;
-        const Point start = crossing_.at(0.0).position;
+        const Point start = crossing_.at(from).position;
         if ((start - hold_point_).norm() > 1e-4) {
           const double approach =
               std::max(0.2, 1.875 * (start - hold_point_).norm() / settings_.approach_speed);
@@ -342,16 +352,16 @@ void DextarMachine::execute(int client, const Command& c, std::int64_t now_ns, R
               pose(hold_point_), pose(start),
               trajectory::MotionProfile(trajectory::ProfileKind::kQuintic, approach));
           if (!checkMove(move, reply)) return;
-          plan_[plan_count_++] = Piece{false, move};
+          plan_[plan_count_++] = Piece{false, 0.0, move};
         }
-        plan_[plan_count_++] = Piece{true, trajectory::CartesianMove()};
+        plan_[plan_count_++] = Piece{true, from, trajectory::CartesianMove()};
         startMotion(client, c.id, MotionKind::kTrajectory);
         return;
       }
       const trajectory::CartesianMove move(pose(hold_point_), pose(goal),
                                            trajectory::MotionProfile(profile, duration));
       if (!checkMove(move, reply)) return;
-      plan_[0] = Piece{false, move};
+      plan_[0] = Piece{false, 0.0, move};
       plan_count_ = 1;
       startMotion(client, c.id, MotionKind::kTrajectory);
       return;
@@ -466,10 +476,11 @@ trajectory::CartesianSetpoint DextarMachine::nextSetpoint(std::int64_t now_ns) {
     case MotionKind::kTrajectory: {
       plan_time_ += period_;
       const Piece& piece = plan_[plan_index_];
-      const double duration = piece.crossing ? crossing_.duration() : piece.move.duration();
+      const double duration =
+          piece.crossing ? crossing_.duration() - piece.crossing_from : piece.move.duration();
       if (plan_time_ < duration) {
         if (!piece.crossing) return piece.move.at(plan_time_);
-        const trajectory::PathPoint p = crossing_.at(plan_time_);
+        const trajectory::PathPoint p = crossing_.at(piece.crossing_from + plan_time_);
         return {pose(p.position), pose(p.velocity), pose(p.acceleration)};
       }
       if (plan_index_ + 1 < plan_count_) {
@@ -478,7 +489,8 @@ trajectory::CartesianSetpoint DextarMachine::nextSetpoint(std::int64_t now_ns) {
         return nextSetpoint(now_ns);
       }
       finishMotion(kMotionDone);
-      const Point end = piece.crossing ? crossing_.at(duration).position : point(piece.move.to());
+      const Point end =
+          piece.crossing ? crossing_.at(crossing_.duration()).position : point(piece.move.to());
       hold(end);
       enterState(MachineState::kEnabled);
       return setpoint_;
@@ -494,7 +506,7 @@ trajectory::CartesianSetpoint DextarMachine::nextSetpoint(std::int64_t now_ns) {
       const double speed = next.velocity.head<2>().norm();
       stopping += next.velocity.head<2>() * speed / (2.0 * settings_.jog_acceleration);
       char why[link::kTextSize];
-      if (!poseAllowed(stopping, why, sizeof why)) {
+      if (!poseAllowed(stopping, jog_min_delta_, why, sizeof why)) {
         event(link::EventLevel::kWarning, static_cast<std::uint32_t>(RejectReason::kUnreachable),
               "jog stopped: %s", why);
         setpoint_ = next;

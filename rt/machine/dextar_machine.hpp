@@ -34,6 +34,7 @@ class DextarMachine {
  private:
   struct Piece {  // one piece of a planned motion
     bool crossing = false;
+    double crossing_from = 0.0;  ///< s into the crossing trajectory where this piece starts
     trajectory::CartesianMove move;
   };
 
@@ -44,8 +45,13 @@ class DextarMachine {
   /// Checks a straight move against reach, the singular zone, Type 1 and the torque limit;
   /// false with the reason in `reply`.
   bool checkMove(const trajectory::CartesianMove& move, link::Reply& reply) const;
-  /// Checks the pose alone; empty string when fine.
-  bool poseAllowed(const five_bar::Point& c, char* why, std::size_t size) const;
+  /// Whether a motion may pass `c`: reachable, away from Type 1, in the current assembly mode,
+  /// and |δ| ≥ `min_delta` (the zone's edge, or less for a motion that starts inside the zone
+  /// and leaves it); the reason in `why` when not.
+  bool poseAllowed(const five_bar::Point& c, double min_delta, char* why, std::size_t size) const;
+  /// The |δ| a motion starting at `c` must keep: the zone's edge, or |δ(c)| when the robot is
+  /// already inside (a stop there, or the drives disabled there), so that it may only leave.
+  double minDeltaFrom(const five_bar::Point& c) const;
   /// End-effector jog velocity for a jog of `axis` (0-1 x, y; 3-4 motors) at `at`.
   five_bar::Point jogVelocity(int axis, double velocity, const five_bar::Point& at) const;
   void startMotion(int client, std::uint64_t id, MotionKind kind);
@@ -90,6 +96,7 @@ class DextarMachine {
   int jog_axis_ = 0;
   double jog_velocity_ = 0.0;
   std::int64_t jog_deadline_ns_ = 0;
+  double jog_min_delta_ = 0.0;
   trajectory::StopGenerator stop_;
   bool disable_after_stop_ = false;
   int owner_ = -1;

@@ -249,6 +249,10 @@ TEST(DextarWindow, CrossingFromTheConsoleFillsTheDextarPlots) {
   ASSERT_TRUE(waitFor([&] { return connection.connected(); }, 3s));
   ASSERT_NE(window.dextarPanel(), nullptr);
   EXPECT_EQ(window.trajectoryPanel(), nullptr);
+  // Jog: x, y and the two motors; no θ, no drives 3-4.
+  EXPECT_EQ(window.jogPanel()->button(2, 1), nullptr);
+  EXPECT_EQ(window.jogPanel()->button(5, 1), nullptr);
+  EXPECT_NE(window.jogPanel()->button(3, 1), nullptr);
   QTest::mouseClick(window.machinePanel()->enableButton(), Qt::LeftButton);
   ASSERT_TRUE(
       waitFor([&] { return connection.status().state == link::MachineState::kEnabled; }, 2s));

@@ -1,0 +1,126 @@
+// nacelle-rt's DexTAR machine on virtual time: the crossing preset from either assembly mode,
+// stops during a crossing, moves that start inside the singular zone, the watchdog, e-stop.
+#include <gtest/gtest.h>
+
+#include "rt/machine_rig.hpp"
+
+namespace nacelle::machine {
+namespace {
+
+using link::CommandType;
+using link::MachineState;
+using link::RejectReason;
+using link::ReplyStatus;
+using testing::command;
+using testing::DextarRig;
+using testing::moveTo;
+
+link::Command crossingPreset() {
+  link::Command c = command(CommandType::kRunPreset);
+  c.preset = static_cast<int>(link::Preset::kDextarCrossing);
+  return c;
+}
+
+/// True δ of the simulated robot (its sign the true assembly mode).
+double trueDelta(const DextarRig& rig) {
+  const plant::FiveBarPlant& p = rig.drives_.plant();
+  return p.kinematics().delta(p.state().x, p.state().q);
+}
+
+/// Enabled, then the crossing started and run for `cycles`.
+void startCrossing(DextarRig& rig, int cycles) {
+  rig.run(2);
+  ASSERT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
+  ASSERT_EQ(rig.request(crossingPreset()).status, ReplyStatus::kAccepted);
+  rig.run(cycles);
+}
+
+TEST(DextarMachine, CrossingReturnsToItsStartInTheStartingMode) {
+  DextarRig rig;
+  startCrossing(rig, 0);
+  ASSERT_TRUE(rig.runUntil(MachineState::kMoving, 5));
+  ASSERT_TRUE(rig.runUntil(MachineState::kEnabled, 1500));
+  const link::Status s = rig.status();
+  EXPECT_EQ(s.last_motion_result, 1u) << s.fault;
+  EXPECT_EQ(s.assembly_mode, 1);
+  EXPECT_GT(trueDelta(rig), 0.9);
+  EXPECT_NEAR(s.pose[1], 0.15, 1e-3);
+}
+
+TEST(DextarMachine, AfterAStopBetweenTheCrossingsThePresetCrossesBackOnce) {
+  DextarRig rig;
+  startCrossing(rig, 400);  // at Pf, in assembly mode −1
+  rig.request(command(CommandType::kAbort));
+  ASSERT_TRUE(rig.runUntil(MachineState::kEnabled, 500));
+  ASSERT_EQ(rig.status().assembly_mode, -1);
+  ASSERT_LT(trueDelta(rig), -0.5);
+  // Ordinary moves stay in this mode's region; the preset takes the robot back.
+  EXPECT_EQ(rig.request(moveTo(0.0, 0.14, 0.0, 1.0, 2)).reason, RejectReason::kUnreachable);
+  ASSERT_EQ(rig.request(crossingPreset()).status, ReplyStatus::kAccepted);
+  ASSERT_TRUE(rig.runUntil(MachineState::kMoving, 5));
+  ASSERT_TRUE(rig.runUntil(MachineState::kEnabled, 3000));
+  EXPECT_EQ(rig.status().last_motion_result, 1u) << rig.status().fault;
+  EXPECT_EQ(rig.status().assembly_mode, 1);
+  EXPECT_GT(trueDelta(rig), 0.9);
+  EXPECT_NEAR(rig.status().pose[1], 0.15, 1e-3);
+}
+
+TEST(DextarMachine, AfterAStopInsideTheZoneTheRobotMayOnlyLeaveIt) {
+  DextarRig rig;
+  startCrossing(rig, 480);  // the way back, just before the second crossing
+  rig.request(command(CommandType::kAbort));
+  ASSERT_TRUE(rig.runUntil(MachineState::kEnabled, 500));
+  rig.run(300);  // the robot settles on the stop's end, a millimetre or two behind it
+  const double held = rig.status().pose[1];
+  ASSERT_LT(std::abs(trueDelta(rig)), 0.2) << "the stop must end inside the zone for this test";
+  // Towards the singularity: refused. Away from it: allowed.
+  const link::Reply in = rig.request(moveTo(0.0, held - 0.003, 0.0, 0.5, 2));
+  EXPECT_EQ(in.reason, RejectReason::kUnreachable) << in.text;
+  const link::Reply out = rig.request(moveTo(0.0, held + 0.02, 0.0, 0.5, 2));
+  EXPECT_EQ(out.status, ReplyStatus::kAccepted) << out.text;
+  ASSERT_TRUE(rig.runUntil(MachineState::kEnabled, 1000));
+  EXPECT_NEAR(rig.status().pose[1], held + 0.02, 1e-3);
+}
+
+TEST(DextarMachine, SilentOwnerDuringTheCrossingEndsInAControlledStop) {
+  DextarRig rig;
+  startCrossing(rig, 100);
+  rig.silent = true;  // the client stops heartbeating: killed
+  ASSERT_TRUE(rig.runUntil(MachineState::kStopping, 400));
+  ASSERT_TRUE(rig.runUntil(MachineState::kEnabled, 500));
+  EXPECT_EQ(rig.status().last_motion_result, 2u);  // stopped, not faulted
+  EXPECT_STREQ(rig.status().fault, "");
+}
+
+TEST(DextarMachine, EstopInTheSingularZoneStopsAndDisables) {
+  DextarRig rig;
+  startCrossing(rig, 300);  // at the first crossing
+  const link::Reply r = rig.request(command(CommandType::kEstop));
+  EXPECT_EQ(r.status, ReplyStatus::kAccepted);
+  EXPECT_EQ(rig.machine_.state(), MachineState::kStopping);
+  ASSERT_TRUE(rig.runUntil(MachineState::kDisabled, 200));
+  EXPECT_STREQ(rig.status().fault, "");
+  // Disabled: the torques are zero.
+  link::TelemetrySample s;
+  link::RingReader<link::BroadcastRing<link::TelemetrySample, link::kTelemetrySlots>,
+                   link::TelemetrySample>
+      reader(rig.segment_->telemetry, false);
+  rig.run(3);
+  ASSERT_TRUE(reader.next(s));
+  EXPECT_EQ(s.applied[0], 0.0);
+  EXPECT_EQ(s.applied[1], 0.0);
+}
+
+TEST(DextarMachine, ArchiOnlyCommandsAreRefusedAsUnsupported) {
+  DextarRig rig;
+  rig.run(2);
+  EXPECT_EQ(rig.request(command(CommandType::kSetStrategy)).reason, RejectReason::kUnsupported);
+  EXPECT_EQ(rig.request(command(CommandType::kCompare)).reason, RejectReason::kUnsupported);
+  link::Command archi_preset = command(CommandType::kRunPreset);
+  archi_preset.preset = static_cast<int>(link::Preset::kArchiPaper);
+  rig.request(command(CommandType::kEnable));
+  EXPECT_EQ(rig.request(archi_preset).reason, RejectReason::kOutOfRange);
+}
+
+}  // namespace
+}  // namespace nacelle::machine
