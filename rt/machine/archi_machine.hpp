@@ -12,6 +12,7 @@
 #include "control/archi_controller.hpp"
 #include "drives/drive_interface.hpp"
 #include "link/link_layout.hpp"
+#include "machine/cycle_timing.hpp"
 #include "machine/machine_settings.hpp"
 #include "robots/archi/archi_workspace.hpp"
 #include "trajectory/cartesian_move.hpp"
@@ -22,14 +23,6 @@ namespace nacelle::machine {
 
 using link::MachineState;
 using link::MotionKind;
-
-/// The loop's timing, handed to the machine for telemetry and status.
-struct CycleTiming {
-  double wake_latency_us = 0.0;  ///< of this cycle
-  double compute_us = 0.0;       ///< of the previous cycle
-  link::TimingFigures wake_latency, compute;
-  std::uint64_t overruns = 0;
-};
 
 class ArchiMachine {
  public:

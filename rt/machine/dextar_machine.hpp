@@ -11,13 +11,16 @@
 #include "control/five_bar_controller.hpp"
 #include "drives/motor_interface.hpp"
 #include "link/link_layout.hpp"
-#include "machine/archi_machine.hpp"  // CycleTiming
+#include "machine/cycle_timing.hpp"
 #include "machine/machine_settings.hpp"
 #include "trajectory/cartesian_move.hpp"
 #include "trajectory/crossing_trajectory.hpp"
 #include "trajectory/stop_generator.hpp"
 
 namespace nacelle::machine {
+
+using link::MachineState;
+using link::MotionKind;
 
 class DextarMachine {
  public:
