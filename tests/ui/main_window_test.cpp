@@ -256,6 +256,8 @@ TEST(DextarWindow, CrossingFromTheConsoleFillsTheDextarPlots) {
   QTest::mouseClick(window.machinePanel()->enableButton(), Qt::LeftButton);
   ASSERT_TRUE(
       waitFor([&] { return connection.status().state == link::MachineState::kEnabled; }, 2s));
+  const std::string csv = ::testing::TempDir() + rt.name() + "-dextar.csv";
+  ASSERT_TRUE(window.startRecording(QString::fromStdString(csv)));
   ASSERT_TRUE(window.dextarPanel()->runCrossing()) << window.dextarPanel()->message().toStdString();
   ASSERT_TRUE(
       waitFor([&] { return connection.status().state == link::MachineState::kMoving; }, 1s));
@@ -265,6 +267,22 @@ TEST(DextarWindow, CrossingFromTheConsoleFillsTheDextarPlots) {
       waitFor([&] { return connection.status().state == link::MachineState::kEnabled; }, 5s));
   waitFor([] { return false; }, 300ms);
   screenshot(window, "nacelle-dextar");
+  const RecordingSummary recorded = window.stopRecording();
+  EXPECT_EQ(recorded.missed, 0u);
+  // The recording carries the DexTAR fields, σ = 1 in the singular zone included.
+  const std::string text = testing::readFile(csv);
+  EXPECT_NE(text.find(",delta,sigma,torque_asked1,"), std::string::npos);
+  std::size_t zone_rows = 0;
+  for (std::size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at + 1)) {
+    const std::size_t end = text.find('\n', at + 1);
+    if (end == std::string::npos) break;
+    const std::string row = text.substr(at + 1, end - at - 1);
+    // sigma is the 10th field from the end.
+    std::size_t field = row.size(), commas = 0;
+    while (field > 0 && commas < 10) commas += row[--field] == ',' ? 1 : 0;
+    if (row.compare(field + 1, 2, "1,") == 0) ++zone_rows;
+  }
+  EXPECT_GT(zone_rows, 10u);
   EXPECT_EQ(connection.status().last_motion_result, 1u) << connection.status().fault;
   EXPECT_GT(window.singularityPlot()->pointCount(1), 800) << "σ over the whole crossing";
   EXPECT_GT(window.errorPlot()->pointCount(0), 800);

@@ -42,6 +42,9 @@ std::string TelemetryRecorder::header() {
   for (const char* s : kStrategies) four(std::string("null_") + s + "_");
   for (const char* s : kStrategies) h += std::string(",lambda_") + s;
   h += ",fk_residual,wake_latency_us,compute_us";
+  // DexTAR (zero for ARCHI): q, F… above hold its two motors (rad, N·m).
+  h += ",delta,sigma,torque_asked1,torque_asked2,eta1,eta2,q_desired1,q_desired2,"
+       "joint_error1,joint_error2,assembly_mode";
   return h;
 }
 
@@ -70,6 +73,13 @@ std::string TelemetryRecorder::row(const link::TelemetrySample& s) {
   add(line, s.fk_residual);
   add(line, s.wake_latency_us);
   add(line, s.compute_us);
+  add(line, s.delta);
+  add(line, s.sigma);
+  put(s.torque, 2);
+  put(s.eta, 2);
+  put(s.q_desired, 2);
+  put(s.joint_error, 2);
+  line += "," + std::to_string(s.assembly_mode);
   return line;
 }
 
