@@ -61,6 +61,46 @@ TEST(FiveBarKinematics, InverseThenForwardInTheSameAssemblyModeRoundTrips) {
   }
 }
 
+TEST(FiveBarKinematics, RoundTripsInEveryWorkingAndAssemblyMode) {
+  // All four working modes (each elbow on either side), both assembly modes each.
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> x(-0.12, 0.12), y(-0.17, 0.17);
+  for (int m1 : {1, -1})
+    for (int m2 : {1, -1}) {
+      FiveBarModel model = dextar();
+      model.working_mode[0] = m1;
+      model.working_mode[1] = m2;
+      const FiveBarKinematics k(model);
+      int checked = 0, per_mode[2] = {0, 0};
+      while (checked < 500) {
+        const Point c(x(rng), y(rng));
+        Joints q;
+        if (!k.inverse(c, q)) continue;
+        if (std::abs(k.delta(c, q)) < 0.05 || k.type1Measure(c, q) < 0.05) continue;
+        ++checked;
+        // Each elbow on the side of motor → C its working mode names.
+        const Elbows e = k.elbows(q);
+        const auto side = [](const Point& m, const Point& to, const Point& elbow) {
+          const Point u = to - m, v = elbow - m;
+          return u.x() * v.y() - u.y() * v.x() > 0 ? 1 : -1;
+        };
+        EXPECT_EQ(side(k.motorA(), c, e.b), m1);
+        EXPECT_EQ(side(k.motorE(), c, e.d), m2);
+        const int mode = k.delta(c, q) > 0 ? 1 : -1;
+        ++per_mode[mode > 0 ? 0 : 1];
+        Point back, nearest;
+        int tracked = 0;
+        ASSERT_TRUE(k.forward(q, mode, back));
+        EXPECT_LT((back - c).norm(), 1e-12) << "modes " << m1 << m2;
+        ASSERT_TRUE(k.forwardNearest(q, c + Point(1e-4, -1e-4), nearest, tracked));
+        EXPECT_EQ(tracked, mode);
+        EXPECT_LT((nearest - c).norm(), 1e-12);
+      }
+      EXPECT_GT(per_mode[0], 20) << "modes " << m1 << m2 << ": assembly mode +1 sampled";
+      EXPECT_GT(per_mode[1], 20) << "modes " << m1 << m2 << ": assembly mode -1 sampled";
+    }
+}
+
 TEST(FiveBarKinematics, InverseJacobianMatchesFiniteDifferences) {
   const FiveBarKinematics k(dextar());
   const double h = 1e-7;
