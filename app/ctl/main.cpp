@@ -185,7 +185,8 @@ int main(int argc, char** argv) {
   double velocity = 0.0, jog_time = 1.0;
   auto* jog =
       app.add_subcommand("jog", "Jog an axis at a velocity for a time, refreshing the dead-man");
-  jog->add_option("--axis", axis, "x, y, theta, or drive 1-4")->required();
+  jog->add_option("--axis", axis, "x, y, theta, or drive 1-4 (DexTAR: x, y, motor 1-2)")
+      ->required();
   jog->add_option("--velocity", velocity, "m/s or rad/s")->required();
   jog->add_option("--time", jog_time, "Seconds to jog")->default_val(1.0);
 
@@ -236,7 +237,9 @@ int main(int argc, char** argv) {
     if (status->parsed()) {
       const link::Status s = client.status();
       if (json_output) {
-        std::cout << statusJson(s).dump() << '\n';
+        json j = statusJson(s);
+        j["robot"] = client.header().robot == link::RobotKind::kDextar ? "dextar" : "archi";
+        std::cout << j.dump() << '\n';
       } else {
         if (client.header().robot == link::RobotKind::kDextar)
           std::printf(

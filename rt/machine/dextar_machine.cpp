@@ -75,8 +75,11 @@ DextarMachine::DextarMachine(const config::DextarConfig& config,
 void DextarMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
   const drives::MotorReadout readout = motors_.read();
   if (!initialised_) {
-    // At start the platform is taken in the assembly mode of the crossing's start (δ > 0).
-    initialised_ = controller_.reset(readout.position, 1);
+    // The encoders cannot tell the assembly modes apart: at start the platform is taken in the
+    // crossing's start mode (+1, which --home enforces); after a reset, in the mode tracked
+    // until then, so that a fault between the two crossings does not flip the estimate to the
+    // mirror point of the same motor angles.
+    initialised_ = controller_.reset(readout.position, restart_mode_);
     hold_point_ = controller_.output().estimate;
     setpoint_ = {pose(hold_point_), archi::Pose::Zero(), archi::Pose::Zero()};
     if (!initialised_) fault("the motor angles have no platform position (|BD| > 2l)");
@@ -248,6 +251,7 @@ void DextarMachine::execute(int client, const Command& c, std::int64_t now_ns, R
         fault_text_[0] = '\0';
         saturated_cycles_ = 0;
         initialised_ = false;
+        restart_mode_ = controller_.output().assembly_mode;
         enterState(MachineState::kDisabled);
       }
       return;

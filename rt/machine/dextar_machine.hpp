@@ -89,6 +89,7 @@ class DextarMachine {
   bool drives_enabled_ = false;
   bool shutdown_ = false;
   bool initialised_ = false;
+  int restart_mode_ = 1;  ///< assembly mode the estimate starts from (see cycle())
 
   trajectory::CartesianSetpoint setpoint_;
   five_bar::Point hold_point_ = five_bar::Point::Zero();

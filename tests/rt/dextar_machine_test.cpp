@@ -111,6 +111,65 @@ TEST(DextarMachine, EstopInTheSingularZoneStopsAndDisables) {
   EXPECT_EQ(s.applied[1], 0.0);
 }
 
+/// The simulated motors with an amplifier fault the test can raise, as a bus would report it.
+class FaultInjectingMotors final : public drives::MotorInterface {
+ public:
+  FaultInjectingMotors(const five_bar::FiveBarModel& model,
+                       const plant::FiveBarPlantParameters& parameters, double period,
+                       const five_bar::Point& start)
+      : inner_(model, parameters, period, start) {}
+  drives::MotorReadout read() override {
+    drives::MotorReadout r = inner_.read();
+    r.ok = r.ok && !fault;
+    return r;
+  }
+  void write(const five_bar::Joints& torque, bool enabled) override {
+    inner_.write(torque, enabled);
+  }
+  const plant::FiveBarPlant& plant() const { return inner_.plant(); }
+  bool fault = false;
+
+ private:
+  drives::SimulatedDextarMotors inner_;
+};
+
+TEST(DextarMachine, AResetAfterAFaultKeepsTheTrackedAssemblyMode) {
+  // The encoders cannot tell the modes apart: after a fault in mode −1 the re-initialised
+  // estimate must stay in mode −1, not jump to the mirror point of the same motor angles.
+  testing::BasicMachineRig<config::DextarConfig, FaultInjectingMotors, DextarMachine,
+                           DextarMachineSettings, five_bar::Point>
+      rig(config::loadDextarConfig(config::defaultRobotConfig("dextar")),
+          five_bar::Point(0.0, 0.15));
+  rig.run(2);
+  rig.request(command(CommandType::kEnable));
+  rig.request(crossingPreset());
+  rig.run(400);  // at Pf, mode −1
+  rig.request(command(CommandType::kAbort));
+  ASSERT_TRUE(rig.runUntil(MachineState::kEnabled, 500));
+  ASSERT_EQ(rig.status().assembly_mode, -1);
+  rig.drives_.fault = true;
+  rig.run(2);
+  ASSERT_EQ(rig.machine_.state(), MachineState::kFault);
+  EXPECT_NE(std::string(rig.status().fault).find("motors report a fault"), std::string::npos)
+      << rig.status().fault;
+  rig.drives_.fault = false;
+  rig.run(200);
+  rig.request(command(CommandType::kReset));
+  rig.run(5);
+  EXPECT_EQ(rig.machine_.state(), MachineState::kDisabled);
+  EXPECT_EQ(rig.status().assembly_mode, -1);
+  const plant::FiveBarPlant& p = rig.drives_.plant();
+  EXPECT_LT(p.kinematics().delta(p.state().x, p.state().q), 0.0);
+  EXPECT_LT(std::abs(rig.status().pose[1] - p.state().x.y()), 1e-3);
+  // And the way back from there is the one-crossing preset.
+  rig.request(command(CommandType::kEnable));
+  ASSERT_EQ(rig.request(crossingPreset()).status, ReplyStatus::kAccepted);
+  ASSERT_TRUE(rig.runUntil(MachineState::kMoving, 5));
+  ASSERT_TRUE(rig.runUntil(MachineState::kEnabled, 3000));
+  EXPECT_EQ(rig.status().assembly_mode, 1);
+  EXPECT_GT(p.kinematics().delta(p.state().x, p.state().q), 0.9);
+}
+
 TEST(DextarMachine, ArchiOnlyCommandsAreRefusedAsUnsupported) {
   DextarRig rig;
   rig.run(2);
