@@ -291,6 +291,24 @@ TEST(DextarWindow, CrossingFromTheConsoleFillsTheDextarPlots) {
   EXPECT_EQ(rt.stop(), 0) << rt.log();
 }
 
+TEST(RtConnectionRobot, AConsoleForArchiRefusesADextarRt) {
+  testing::RtProcess rt(testing::uniqueName("gui-mismatch"), {"--robot", "dextar"});
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  RtConnection::Options options;
+  options.name = QString::fromStdString(rt.name());
+  options.robot = "archi";
+  options.attach_only = true;
+  RtConnection connection(options);
+  QStringList messages;
+  QObject::connect(&connection, &RtConnection::message,
+                   [&](const QString& text) { messages << text; });
+  connection.start();
+  waitFor([] { return false; }, 500ms);
+  EXPECT_FALSE(connection.connected());
+  EXPECT_TRUE(messages.join('\n').contains("runs DexTAR")) << messages.join('\n').toStdString();
+  EXPECT_EQ(rt.stop(), 0) << rt.log();
+}
+
 }  // namespace
 }  // namespace nacelle::ui
 

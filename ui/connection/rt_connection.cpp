@@ -80,6 +80,19 @@ void RtConnection::restart() {
 bool RtConnection::tryAttach() {
   try {
     auto client = std::make_unique<link::LinkClient>(options_.name.toStdString());
+    // A console for one robot cannot run the other: its drawing, plots and commands would all
+    // misread the telemetry.
+    const bool dextar = client->header().robot == link::RobotKind::kDextar;
+    if (dextar != (options_.robot == "dextar")) {
+      if (attach_attempts_ == 0 || attach_attempts_ % 50 == 0)
+        emit message(QString("nacelle-rt '%1' runs %2, this console is for %3: start it with "
+                             "--robot %4 (or use another --name)")
+                         .arg(options_.name, dextar ? "DexTAR" : "ARCHI",
+                              options_.robot == "dextar" ? "DexTAR" : "ARCHI",
+                              dextar ? "dextar" : "archi"));
+      resetClient();
+      return false;
+    }
     {
       std::lock_guard<std::mutex> lock(client_mutex_);
       client_ = std::move(client);
