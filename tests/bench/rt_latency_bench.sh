@@ -1,9 +1,10 @@
 #!/bin/sh
-# nacelle-rt's loop against cyclictest, side by side in one run: nacelle-rt at 2 kHz pinned to
-# one CPU, cyclictest at the same period and priority pinned to the other, and a telemetry
-# reader polling at 60 Hz (nacelle-ctl watch) counting gaps. Prints one JSON object.
+# nacelle-rt's loop against cyclictest, side by side in one run: nacelle-rt (ARCHI at 2 kHz, or
+# DexTAR at 1 kHz with ROBOT=dextar) pinned to one CPU, cyclictest at the same period and
+# priority pinned to the other, and a telemetry reader polling at 60 Hz (nacelle-ctl watch)
+# counting gaps. Prints one JSON object.
 #
-#   tests/bench/rt_latency_bench.sh [BUILD_DIR] [SECONDS] [PRIORITY]
+#   [ROBOT=archi|dextar] tests/bench/rt_latency_bench.sh [BUILD_DIR] [SECONDS] [PRIORITY]
 #
 # Run as root for SCHED_FIFO and mlockall; without, both run as normal threads (say so).
 set -eu
@@ -17,14 +18,20 @@ command -v cyclictest >/dev/null || { echo "rt_latency_bench: cyclictest missing
 cpus=$(nproc)
 rt_cpu=${RT_CPU:-0}
 cyclic_cpu=${CYCLIC_CPU:-$((cpus > 1 ? 1 : 0))}
+robot=${ROBOT:-archi}
+case "$robot" in
+  archi) rate=2000 ;;
+  dextar) rate=1000 ;;
+  *) echo "rt_latency_bench: ROBOT must be archi or dextar" >&2; exit 2 ;;
+esac
 
-"$build/app/nacelle-rt" --name "$name" --priority "$priority" --cpu "$rt_cpu" \
+"$build/app/nacelle-rt" --robot "$robot" --name "$name" --priority "$priority" --cpu "$rt_cpu" \
   --stats-json "$work/rt.json" 2>"$work/rt.log" &
 rt_pid=$!
 for _ in $(seq 100); do "$build/app/nacelle-ctl" --name "$name" status >/dev/null 2>&1 && break; sleep 0.05; done
 
-loops=$((seconds * 2000))
-cyclictest -q -i 500 -l "$loops" -p "$priority" -a "$cyclic_cpu" -m -h 2000 >"$work/cyclictest.txt" 2>&1 &
+loops=$((seconds * rate))
+cyclictest -q -i $((1000000 / rate)) -l "$loops" -p "$priority" -a "$cyclic_cpu" -m -h 2000 >"$work/cyclictest.txt" 2>&1 &
 cyclic_pid=$!
 "$build/app/nacelle-ctl" --name "$name" --json watch --duration "$((seconds - 2))" >"$work/watch.json" || true
 wait "$cyclic_pid"
@@ -46,6 +53,6 @@ percentiles=$(awk '
   }' "$work/cyclictest.txt")
 gaps=$(sed -n 's/.*"gaps":\([0-9]*\).*/\1/p' "$work/watch.json")
 samples=$(sed -n 's/.*"samples":\([0-9]*\).*/\1/p' "$work/watch.json")
-printf '{"seconds": %s, "priority": %s, "nacelle_rt": %s, "cyclictest_us": %s, "reader_60hz": {"samples": %s, "gaps": %s}}\n' \
-  "$seconds" "$priority" "$(tr -d '\n' <"$work/rt.json")" "$percentiles" "${samples:-0}" "${gaps:-null}"
+printf '{"robot": "%s", "seconds": %s, "priority": %s, "nacelle_rt": %s, "cyclictest_us": %s, "reader_60hz": {"samples": %s, "gaps": %s}}\n' \
+  "$robot" "$seconds" "$priority" "$(tr -d '\n' <"$work/rt.json")" "$percentiles" "${samples:-0}" "${gaps:-null}"
 grep -E "refused|warn" "$work/rt.log" >&2 || true
