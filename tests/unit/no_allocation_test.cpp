@@ -312,5 +312,32 @@ TEST(NoSystemCall, RtMachineCyclesUnderStrictSeccomp) {
   EXPECT_EQ(WEXITSTATUS(status), 0);
 }
 
+TEST(NoSystemCall, DextarMachineCyclesUnderStrictSeccomp) {
+  // DexTAR's cycles, the crossing through the singularity and an e-stop, under seccomp strict.
+  testing::DextarRig rig;
+  rig.run(5);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    if (::prctl(PR_SET_SECCOMP, SECCOMP_MODE_STRICT) != 0) ::syscall(SYS_exit, 3);
+    rig.request(testing::command(link::CommandType::kEnable));
+    link::Command preset = testing::command(link::CommandType::kRunPreset);
+    preset.preset = static_cast<int>(link::Preset::kDextarCrossing);
+    rig.request(preset);
+    rig.run(900);
+    rig.request(testing::moveTo(0.0, 0.05, 0.0, 1.0));  // refused: through the singularity
+    rig.request(testing::command(link::CommandType::kEstop));
+    rig.run(300);
+    const bool ok = rig.machine_.state() == link::MachineState::kDisabled &&
+                    rig.status().motions_completed == 1;
+    ::syscall(SYS_exit, ok ? 0 : 4);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_FALSE(WIFSIGNALED(status))
+      << "killed by signal " << WTERMSIG(status) << ": the cycle made a forbidden system call";
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+}
+
 }  // namespace
 }  // namespace nacelle
