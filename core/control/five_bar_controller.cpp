@@ -5,20 +5,11 @@
 #include <numbers>
 
 #include <Eigen/LU>
+
+#include "plant/friction.hpp"
 #include <Eigen/SVD>
 
 namespace nacelle::control {
-namespace {
-
-double smoothSignOver(double v, double width) {
-  const double u = v / width;
-  if (u >= 1.0) return 1.0;
-  if (u <= -1.0) return -1.0;
-  return 0.5 * u * (3.0 - u * u);
-}
-
-}  // namespace
-
 FiveBarController::FiveBarController(const five_bar::FiveBarModel& model,
                                      const FiveBarControlSettings& settings)
     : kinematics_(model), settings_(settings), period_(1.0 / settings.rate) {
@@ -62,7 +53,7 @@ bool FiveBarController::inverseDynamics(const FiveBarDesired& d, Joints& torque)
   const Eigen::Matrix2d a_inv = j.a.inverse();
   for (int i = 0; i < 2; ++i)
     torque[i] = settings_.motor_inertia[i] * q_ddot[i] +
-                settings_.coulomb[i] * smoothSignOver(q_dot[i], settings_.friction_smoothing);
+                settings_.coulomb[i] * plant::smoothSign(q_dot[i], settings_.friction_smoothing);
   torque -= j.b.transpose() * a_inv.transpose() * (settings_.platform_mass * d.acceleration);
   return torque.allFinite();
 }
@@ -120,7 +111,7 @@ const FiveBarControlOutput& FiveBarController::step(const Joints& measured,
   const Eigen::Vector2d m_q(settings_.motor_inertia[0], settings_.motor_inertia[1]);
   Joints c_q;
   for (int i = 0; i < 2; ++i)
-    c_q[i] = settings_.coulomb[i] * smoothSignOver(o.velocity[i], settings_.friction_smoothing);
+    c_q[i] = settings_.coulomb[i] * plant::smoothSign(o.velocity[i], settings_.friction_smoothing);
   o.tau_simplified = m_q.cwiseProduct(u) + c_q;
 
   // G = Q diag(1, 1 − σ) Qᵀ from J_invᵀ = P Σ Qᵀ.

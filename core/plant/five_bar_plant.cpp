@@ -5,18 +5,13 @@
 
 #include <Eigen/LU>
 
+#include "plant/friction.hpp"
+
 namespace nacelle::plant {
 namespace {
 
 using five_bar::Joints;
 using five_bar::Point;
-
-double smoothSignOver(double v, double width) {
-  const double u = v / width;
-  if (u >= 1.0) return 1.0;
-  if (u <= -1.0) return -1.0;
-  return 0.5 * u * (3.0 - u * u);
-}
 
 }  // namespace
 
@@ -43,7 +38,7 @@ FiveBarPlant::Rates FiveBarPlant::accelerations(const FiveBarState& s, const Joi
   for (int i = 0; i < 2; ++i) {
     const double limit = parameters_.torque_limit;
     force[i] = std::clamp(torque[i], -limit, limit) -
-               parameters_.coulomb[i] * smoothSignOver(s.q_dot[i], parameters_.coulomb_smoothing);
+               parameters_.coulomb[i] * plant::smoothSign(s.q_dot[i], parameters_.coulomb_smoothing);
   }
   const Eigen::Vector2d inertia_inverse(1.0 / parameters_.motor_inertia[0],
                                         1.0 / parameters_.motor_inertia[1]);

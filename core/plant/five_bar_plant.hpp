@@ -9,7 +9,7 @@
 //
 // which is invertible whenever [B A] has full rank, i.e. away from Type 1 singularities.
 // Masses from the paper's identified model (eq. 28): motor-side inertias, a point mass at C;
-// smoothed Coulomb friction; horizontal plane. RK4 sub-steps, then (q, x) and (q̇, ẋ) are
+// smoothed Coulomb friction (plant/friction.hpp); horizontal plane. RK4 sub-steps, then (q, x) and (q̇, ẋ) are
 // projected back onto the constraint along the least-norm direction of [B A].
 //
 // Nothing here knows about the controller, η or σ.

@@ -13,6 +13,14 @@ inline constexpr double kCoulombSmoothing = 1e-3;
 /// sign(v), smoothed over ±kCoulombSmoothing by the cubic u(3 − u²)/2, which meets ±1 with
 /// zero slope at |u| = 1 (C¹). A polynomial rather than tanh or u/√(1+u²) because the plant
 /// evaluates it 68 times a control cycle and a division or root costs more than the rest.
+/// The same over ±`width` (DexTAR's rad/s).
+inline double smoothSign(double velocity, double width) {
+  const double u = velocity / width;
+  if (u >= 1.0) return 1.0;
+  if (u <= -1.0) return -1.0;
+  return 0.5 * u * (3.0 - u * u);
+}
+
 inline double smoothSign(double velocity) {
   const double u = velocity * (1.0 / kCoulombSmoothing);
   if (u >= 1.0) return 1.0;
