@@ -25,6 +25,7 @@ target_link_libraries(nacelle_link PRIVATE nacelle_warnings)
 
 # The RT process's machine: state machine, supervisor, drives, the loop.
 add_library(nacelle_rt
+  machine/machine_base.cpp
   machine/archi_machine.cpp
   machine/dextar_machine.cpp
   loop/rt_setup.cpp

@@ -1,7 +1,6 @@
 #include "machine/archi_machine.hpp"
 
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <numbers>
 
@@ -16,8 +15,6 @@ using link::CommandType;
 using link::RejectReason;
 using link::Reply;
 
-constexpr std::uint32_t kMotionRunning = 0, kMotionDone = 1, kMotionStopped = 2, kMotionFaulted = 3;
-constexpr int kCommandsPerClientPerCycle = 4;
 /// Move samples checked per cycle: ~6 µs, so a 400 ms move is checked in 25 ms without the
 /// cycle overrunning.
 constexpr int kCheckSamplesPerCycle = 16;
@@ -33,30 +30,21 @@ void copy(const V& from, double* to, int count) {
   for (int i = 0; i < count; ++i) to[i] = from[i];
 }
 
-void formatText(char (&text)[link::kTextSize], const char* format, va_list args) {
-  std::vsnprintf(text, sizeof text, format, args);
-}
-
 }  // namespace
 
 ArchiMachine::ArchiMachine(const config::ArchiConfig& config, const MachineSettings& settings,
                            link::Segment& segment, drives::DriveInterface& drives)
-    : config_(config),
+    : MachineBase(segment, 1.0 / config.control.rate, settings.watchdog_timeout,
+                  settings.stop_deceleration),
+      config_(config),
       settings_(settings),
-      segment_(segment),
       drives_(drives),
-      period_(1.0 / config.control.rate),
       workspace_(config.model),
       dynamics_(config.model),
       controller_(config.model, config.control),
       check_two_arm_(config.control.preload),
       checker_(dynamics_),
-      jog_(settings.jog_acceleration),
-      stop_(settings.stop_deceleration) {}
-
-void ArchiMachine::requestShutdown() {
-  shutdown_ = true;
-}
+      jog_(settings.jog_acceleration) {}
 
 // ---- the cycle --------------------------------------------------------------------------
 
@@ -68,18 +56,8 @@ void ArchiMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
     setpoint_ = {hold_pose_, archi::Pose::Zero(), archi::Pose::Zero()};
     if (!initialised_) fault("no nacelle pose explains the drive positions at start");
   }
-  if (shutdown_) {
-    shutdown_ = false;
-    if (drives_enabled_) startStop(true, "shutting down");
-  }
-
-  drainCommands(now_ns);
+  beginCycle(now_ns);
   advanceCheck();
-  if (state_ == MachineState::kMoving && !ownerAlive(now_ns)) {
-    event(link::EventLevel::kWarning, 0, "watchdog: client %d silent for over %.0f ms, stopping",
-          owner_, 1e3 * settings_.watchdog_timeout);
-    startStop(false, "watchdog");
-  }
 
   advanceComparison(now_ns);
   setpoint_ = nextSetpoint(now_ns);
@@ -95,39 +73,6 @@ void ArchiMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
 
 // ---- commands ---------------------------------------------------------------------------
 
-void ArchiMachine::drainCommands(std::int64_t now_ns) {
-  for (int client = 0; client < static_cast<int>(link::kClientSlots); ++client) {
-    link::ClientSlot& slot = segment_.clients[client];
-    const std::uint32_t generation = slot.generation.load(std::memory_order_acquire);
-    Command command;
-    for (int n = 0; n < kCommandsPerClientPerCycle && slot.commands.pop(command); ++n) {
-      // A command of a previous owner of this slot: that client is gone, drop it unanswered.
-      if ((command.id >> 32) != generation) continue;
-      reply_ = Reply{};
-      reply_.command_id = command.id;
-      reply_.cycle = cycle_;
-      reply_.status = link::ReplyStatus::kAccepted;
-      reply_deferred_ = false;
-      execute(client, command, now_ns, reply_);
-      if (reply_deferred_) continue;  // a move: answered when its check ends
-      if (reply_.status == link::ReplyStatus::kRejected)
-        event(link::EventLevel::kWarning, static_cast<std::uint32_t>(reply_.reason),
-              "client %d: command %u rejected: %s", client, static_cast<unsigned>(command.type),
-              reply_.text);
-      slot.replies.push(reply_);  // a client that does not read its replies loses them
-    }
-  }
-}
-
-void ArchiMachine::reject(Reply& reply, RejectReason reason, const char* format, ...) {
-  reply.status = link::ReplyStatus::kRejected;
-  reply.reason = reason;
-  va_list args;
-  va_start(args, format);
-  formatText(reply.text, format, args);
-  va_end(args);
-}
-
 void ArchiMachine::beginCheck(int client, std::uint64_t id,
                               const std::array<trajectory::CartesianMove, 2>& plan, int count,
                               bool reply) {
@@ -136,13 +81,13 @@ void ArchiMachine::beginCheck(int client, std::uint64_t id,
   pending_count_ = count;
   pending_index_ = 0;
   pending_client_ = client;
-  pending_generation_ = segment_.clients[client].generation.load(std::memory_order_acquire);
+  pending_generation_ = generationOf(client);
   pending_id_ = id;
   pending_from_ = hold_pose_;
   const distribution::ForceDistribution* strategies[] = {&check_two_arm_, &check_min2_,
                                                          &check_min_inf_};
   checker_.start(pending_moves_[0], *strategies[static_cast<int>(controller_.selected())]);
-  reply_deferred_ = reply;
+  if (reply) deferReply();
 }
 
 bool ArchiMachine::approach(const archi::Pose& target, trajectory::CartesianMove& move) const {
@@ -207,8 +152,7 @@ void ArchiMachine::answerPending(Reply& reply) {
     event(link::EventLevel::kWarning, static_cast<std::uint32_t>(reply.reason),
           "client %d: move rejected: %s", client, reply.text);
   // The client may have gone while its move was checked; its successor must not get the reply.
-  if (segment_.clients[client].generation.load(std::memory_order_acquire) == pending_generation_)
-    segment_.clients[client].replies.push(reply);
+  if (generationOf(client) == pending_generation_) segment_.clients[client].replies.push(reply);
 }
 
 void ArchiMachine::cancelPending(const char* why) {
@@ -226,59 +170,17 @@ void ArchiMachine::acceptMove(int client, const trajectory::CartesianMove& move,
     move_index_ = 0;
     move_time_ = 0.0;
   }
-  owner_ = client;
-  owner_generation_ = segment_.clients[client].generation.load(std::memory_order_acquire);
-  motion_id_ = id;
-  motion_result_ = kMotionRunning;
-  motion_ = MotionKind::kTrajectory;
-  enterState(MachineState::kMoving);
+  claimMotion(client, id, MotionKind::kTrajectory);
 }
 
 void ArchiMachine::execute(int client, const Command& c, std::int64_t now_ns, Reply& reply) {
-  const bool moving = state_ == MachineState::kMoving || state_ == MachineState::kStopping;
   switch (c.type) {
     case CommandType::kEnable:
-      if (state_ == MachineState::kFault)
-        return reject(reply, RejectReason::kBadState, "in fault (%s): reset first", fault_text_);
-      if (state_ != MachineState::kDisabled) return;  // already enabled: nothing to do
-      {
-        const archi::PoseVerdict v = workspace_.check(controller_.estimate());
-        if (!v.ok())
-          return reject(reply, RejectReason::kUnreachable, "cannot enable here: %s",
-                        archi::describe(v).c_str());
-      }
-      hold(controller_.estimate());
-      drives_enabled_ = true;
-      enterState(MachineState::kEnabled);
-      return;
-
     case CommandType::kDisable:
-      if (state_ == MachineState::kEnabled) {
-        drives_enabled_ = false;
-        motion_ = MotionKind::kNone;
-        enterState(MachineState::kDisabled);
-      } else if (moving) {
-        startStop(true, "disable requested while moving");
-      }
-      return;
-
     case CommandType::kEstop:
-      event(link::EventLevel::kWarning, 0, "e-stop from client %d", client);
-      if (drives_enabled_) startStop(true, "e-stop");
-      return;
-
     case CommandType::kReset:
-      if (state_ == MachineState::kFault) {
-        fault_text_[0] = '\0';
-        saturated_cycles_ = 0;
-        initialised_ = false;  // re-estimate from scratch
-        enterState(MachineState::kDisabled);
-      }
-      return;
-
     case CommandType::kAbort:
-      if (state_ == MachineState::kMoving) startStop(false, "abort");
-      return;
+      return;  // MachineBase's
 
     case CommandType::kJog: {
       if (c.axis < 0 || c.axis >= 3 + archi::kDriveCount)
@@ -299,12 +201,7 @@ void ArchiMachine::execute(int client, const Command& c, std::int64_t now_ns, Re
                       link::stateName(state_).data());
       if (!refresh) {
         jog_.start(hold_pose_);
-        owner_ = client;
-        owner_generation_ = segment_.clients[client].generation.load(std::memory_order_acquire);
-        motion_id_ = c.id;
-        motion_result_ = kMotionRunning;
-        motion_ = MotionKind::kJog;
-        enterState(MachineState::kMoving);
+        claimMotion(client, c.id, MotionKind::kJog);
       }
       jog_axis_ = c.axis;
       jog_velocity_ = c.velocity;
@@ -409,7 +306,7 @@ void ArchiMachine::execute(int client, const Command& c, std::int64_t now_ns, Re
       comparison_ = Comparison{};
       comparison_.active = true;
       comparison_.client = client;
-      comparison_.generation = segment_.clients[client].generation.load(std::memory_order_acquire);
+      comparison_.generation = generationOf(client);
       comparison_.id = c.id;
       comparison_.move = move;
       comparison_.start = hold_pose_;
@@ -560,42 +457,11 @@ void ArchiMachine::failComparison(const char* why) {
 
 // ---- motion -----------------------------------------------------------------------------
 
-bool ArchiMachine::ownerAlive(std::int64_t now_ns) const {
-  if (owner_ < 0) return true;
-  const link::ClientSlot& slot = segment_.clients[owner_];
-  if (slot.generation.load(std::memory_order_acquire) != owner_generation_) return false;
-  if (slot.pid.load(std::memory_order_acquire) == 0) return false;
-  return now_ns - slot.heartbeat_ns.load(std::memory_order_acquire) <
-         static_cast<std::int64_t>(settings_.watchdog_timeout * 1e9);
-}
-
 void ArchiMachine::hold(const archi::Pose& pose) {
   hold_pose_ = pose;
   setpoint_ = {pose, archi::Pose::Zero(), archi::Pose::Zero()};
   motion_ = MotionKind::kHold;
   move_count_ = 0;
-}
-
-void ArchiMachine::finishMotion(std::uint32_t result) {
-  if (motion_result_ == kMotionRunning) motion_result_ = result;
-  if (result == kMotionDone) ++motions_completed_;
-  owner_ = -1;
-}
-
-void ArchiMachine::startStop(bool disable_after, const char* why) {
-  if (state_ == MachineState::kStopping) {
-    disable_after_stop_ = disable_after_stop_ || disable_after;
-    return;
-  }
-  failComparison(why);
-  stop_.start(setpoint_);
-  disable_after_stop_ = disable_after;
-  motion_ = MotionKind::kStop;
-  if (motion_result_ == kMotionRunning && owner_ >= 0) finishMotion(kMotionStopped);
-  owner_ = -1;
-  event(link::EventLevel::kInfo, 0, "controlled stop (%s) over %.0f ms", why,
-        1e3 * stop_.duration());
-  enterState(MachineState::kStopping);
 }
 
 trajectory::CartesianSetpoint ArchiMachine::nextSetpoint(std::int64_t now_ns) {
@@ -655,46 +521,30 @@ trajectory::CartesianSetpoint ArchiMachine::nextSetpoint(std::int64_t now_ns) {
       }
       return next;
     }
-    case MotionKind::kStop: {
-      const trajectory::CartesianSetpoint& next = stop_.step(period_);
-      if (stop_.stopped()) {
-        hold(next.pose);
-        if (disable_after_stop_) {
-          drives_enabled_ = false;
-          motion_ = MotionKind::kNone;
-          enterState(MachineState::kDisabled);
-        } else {
-          enterState(MachineState::kEnabled);
-        }
-        return setpoint_;
-      }
-      return next;
-    }
+    case MotionKind::kStop:
+      return stepStop();
   }
   return setpoint_;
 }
 
-void ArchiMachine::enterState(MachineState next) {
-  if (next == state_) return;
+void ArchiMachine::onStateChange(MachineState next) {
   if (next != MachineState::kMoving) cancelPending(link::stateName(next).data());
-  event(link::EventLevel::kInfo, 0, "state %s -> %s", link::stateName(state_).data(),
-        link::stateName(next).data());
-  state_ = next;
 }
 
-void ArchiMachine::fault(const char* format, ...) {
-  if (state_ == MachineState::kFault) return;  // keep the first reason
-  va_list args;
-  va_start(args, format);
-  formatText(fault_text_, format, args);
-  va_end(args);
-  drives_enabled_ = false;
-  if (owner_ >= 0 || motion_result_ == kMotionRunning) finishMotion(kMotionFaulted);
-  motion_ = MotionKind::kNone;
+void ArchiMachine::onAbandon(const char* why) {
   move_count_ = 0;
-  event(link::EventLevel::kError, 0, "fault: %s", fault_text_);
-  failComparison(fault_text_);
-  enterState(MachineState::kFault);
+  failComparison(why);
+}
+
+void ArchiMachine::onReset() {
+  saturated_cycles_ = 0;
+}
+
+bool ArchiMachine::canEnable(Reply& reply) {
+  const archi::PoseVerdict v = workspace_.check(controller_.estimate());
+  if (v.ok()) return true;
+  reject(reply, RejectReason::kUnreachable, "cannot enable here: %s", archi::describe(v).c_str());
+  return false;
 }
 
 // ---- safety -----------------------------------------------------------------------------
@@ -736,18 +586,6 @@ void ArchiMachine::supervise(const drives::DriveReadout& readout,
 
 // ---- records ----------------------------------------------------------------------------
 
-void ArchiMachine::event(link::EventLevel level, std::uint32_t code, const char* format, ...) {
-  event_.cycle = cycle_;
-  event_.time = time();
-  event_.level = level;
-  event_.code = code;
-  va_list args;
-  va_start(args, format);
-  formatText(event_.text, format, args);
-  va_end(args);
-  segment_.events.publish(event_);
-}
-
 void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
                            const drives::DriveReadout& readout, const control::ControlOutput& out) {
   // ẍ from the estimated velocity, through a 100 Hz first-order filter (differentiating the
@@ -759,10 +597,7 @@ void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   measureComparison(readout, out);
 
   link::TelemetrySample& s = sample_;
-  s.cycle = cycle_;
-  s.time = time();
-  s.state = static_cast<std::uint32_t>(state_);
-  s.motion = static_cast<std::uint32_t>(motion_);
+  fillTelemetry(s, timing);
   s.strategy = static_cast<std::uint32_t>(controller_.selected());
   s.blend = out.blend;
   copy(readout.position, s.q, 4);
@@ -784,30 +619,16 @@ void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
     s.strategy_lambda[k] = r.lambda;
   }
   s.fk_residual = out.estimate.residual;
-  s.wake_latency_us = timing.wake_latency_us;
-  s.compute_us = timing.compute_us;
   s.comparison_run = comparison_.measuring ? static_cast<std::uint32_t>(comparison_.run + 1) : 0u;
   segment_.telemetry.publish(s);
 
   link::Status& st = status_;
-  st.cycle = cycle_;
-  st.time = time();
-  st.rt_heartbeat_ns = now_ns;
-  st.state = state_;
-  st.motion = motion_;
+  fillStatus(st, now_ns, timing);
   st.strategy = static_cast<std::uint32_t>(controller_.selected());
-  st.motion_owner = owner_;
   copy(out.estimate.pose, st.pose, 3);
   st.preload = config_.control.preload;
   st.natural_frequency = config_.control.natural_frequency;
   st.damping_ratio = config_.control.damping_ratio;
-  st.wake_latency = timing.wake_latency;
-  st.compute = timing.compute;
-  st.overruns = timing.overruns;
-  st.motions_completed = motions_completed_;
-  st.last_motion_id = motion_id_;
-  st.last_motion_result = motion_result_;
-  std::snprintf(st.fault, sizeof st.fault, "%s", fault_text_);
   st.comparison_id = comparison_id_;
   st.comparison_state = comparison_state_;
   st.comparison_runs_done = static_cast<std::uint32_t>(comparison_runs_done_);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <numbers>
 
@@ -20,15 +19,9 @@ using link::CommandType;
 using link::RejectReason;
 using link::Reply;
 
-constexpr std::uint32_t kMotionRunning = 0, kMotionDone = 1, kMotionStopped = 2, kMotionFaulted = 3;
-constexpr int kCommandsPerClientPerCycle = 4;
 /// Samples of a move checked before it starts: ~0.4 µs each, inside one 1 ms cycle.
 constexpr int kCheckSamples = 200;
 constexpr double kDegrees = 180.0 / std::numbers::pi;
-
-void formatText(char (&text)[link::kTextSize], const char* format, va_list args) {
-  std::vsnprintf(text, sizeof text, format, args);
-}
 
 archi::Pose pose(const Point& c) {
   return {c.x(), c.y(), 0.0};
@@ -43,16 +36,15 @@ Point point(const archi::Pose& p) {
 DextarMachine::DextarMachine(const config::DextarConfig& config,
                              const DextarMachineSettings& settings, link::Segment& segment,
                              drives::MotorInterface& motors)
-    : config_(config),
+    : MachineBase(segment, 1.0 / config.control.rate, settings.watchdog_timeout,
+                  archi::Pose(settings.stop_deceleration, settings.stop_deceleration, 1.0)),
+      config_(config),
       settings_(settings),
-      segment_(segment),
       motors_(motors),
-      period_(1.0 / config.control.rate),
       controller_(config.model, config.control),
       crossing_(trajectory::CrossingTrajectory::paper(
           five_bar::FiveBarKinematics(config.model).axisSingularPoint())),
-      jog_(archi::Pose(settings.jog_acceleration, settings.jog_acceleration, 1.0)),
-      stop_(archi::Pose(settings.stop_deceleration, settings.stop_deceleration, 1.0)) {
+      jog_(archi::Pose(settings.jog_acceleration, settings.jog_acceleration, 1.0)) {
   // The crossing is checked once here, outside the RT loop: reach and Type 1 everywhere, the
   // torque the general model asks outside the singular zone.
   crossing_ok_ = crossing_.monotonic();
@@ -84,16 +76,7 @@ void DextarMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
     setpoint_ = {pose(hold_point_), archi::Pose::Zero(), archi::Pose::Zero()};
     if (!initialised_) fault("the motor angles have no platform position (|BD| > 2l)");
   }
-  if (shutdown_) {
-    shutdown_ = false;
-    if (drives_enabled_) startStop(true, "shutting down");
-  }
-  drainCommands(now_ns);
-  if (state_ == MachineState::kMoving && !ownerAlive(now_ns)) {
-    event(link::EventLevel::kWarning, 0, "watchdog: client %d silent for over %.0f ms, stopping",
-          owner_, 1e3 * settings_.watchdog_timeout);
-    startStop(false, "watchdog");
-  }
+  beginCycle(now_ns);
   setpoint_ = nextSetpoint(now_ns);
   const control::FiveBarControlOutput& out = controller_.step(
       readout.position, control::FiveBarDesired{point(setpoint_.pose), point(setpoint_.velocity),
@@ -106,36 +89,6 @@ void DextarMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
 }
 
 // ---- commands ---------------------------------------------------------------------------
-
-void DextarMachine::drainCommands(std::int64_t now_ns) {
-  for (int client = 0; client < static_cast<int>(link::kClientSlots); ++client) {
-    link::ClientSlot& slot = segment_.clients[client];
-    const std::uint32_t generation = slot.generation.load(std::memory_order_acquire);
-    Command command;
-    for (int n = 0; n < kCommandsPerClientPerCycle && slot.commands.pop(command); ++n) {
-      if ((command.id >> 32) != generation) continue;  // from a client that is gone
-      reply_ = Reply{};
-      reply_.command_id = command.id;
-      reply_.cycle = cycle_;
-      reply_.status = link::ReplyStatus::kAccepted;
-      execute(client, command, now_ns, reply_);
-      if (reply_.status == link::ReplyStatus::kRejected)
-        event(link::EventLevel::kWarning, static_cast<std::uint32_t>(reply_.reason),
-              "client %d: command %u rejected: %s", client, static_cast<unsigned>(command.type),
-              reply_.text);
-      slot.replies.push(reply_);
-    }
-  }
-}
-
-void DextarMachine::reject(Reply& reply, RejectReason reason, const char* format, ...) {
-  reply.status = link::ReplyStatus::kRejected;
-  reply.reason = reason;
-  va_list args;
-  va_start(args, format);
-  formatText(reply.text, format, args);
-  va_end(args);
-}
 
 double DextarMachine::zone() const {
   const control::FiveBarControlSettings& s = controller_.settings();
@@ -209,56 +162,20 @@ bool DextarMachine::checkMove(const trajectory::CartesianMove& move, Reply& repl
 }
 
 void DextarMachine::startMotion(int client, std::uint64_t id, MotionKind kind) {
-  owner_ = client;
-  owner_generation_ = segment_.clients[client].generation.load(std::memory_order_acquire);
-  motion_id_ = id;
-  motion_result_ = kMotionRunning;
-  motion_ = kind;
   plan_index_ = 0;
   plan_time_ = 0.0;
-  enterState(MachineState::kMoving);
+  claimMotion(client, id, kind);
 }
 
 void DextarMachine::execute(int client, const Command& c, std::int64_t now_ns, Reply& reply) {
   const bool moving = state_ == MachineState::kMoving || state_ == MachineState::kStopping;
   switch (c.type) {
     case CommandType::kEnable:
-      if (state_ == MachineState::kFault)
-        return reject(reply, RejectReason::kBadState, "in fault (%s): reset first", fault_text_);
-      if (state_ != MachineState::kDisabled) return;
-      hold(controller_.output().estimate);
-      drives_enabled_ = true;
-      enterState(MachineState::kEnabled);
-      return;
-
     case CommandType::kDisable:
-      if (state_ == MachineState::kEnabled) {
-        drives_enabled_ = false;
-        motion_ = MotionKind::kNone;
-        enterState(MachineState::kDisabled);
-      } else if (moving) {
-        startStop(true, "disable requested while moving");
-      }
-      return;
-
     case CommandType::kEstop:
-      event(link::EventLevel::kWarning, 0, "e-stop from client %d", client);
-      if (drives_enabled_) startStop(true, "e-stop");
-      return;
-
     case CommandType::kReset:
-      if (state_ == MachineState::kFault) {
-        fault_text_[0] = '\0';
-        saturated_cycles_ = 0;
-        initialised_ = false;
-        restart_mode_ = controller_.output().assembly_mode;
-        enterState(MachineState::kDisabled);
-      }
-      return;
-
     case CommandType::kAbort:
-      if (state_ == MachineState::kMoving) startStop(false, "abort");
-      return;
+      return;  // MachineBase's
 
     case CommandType::kJog: {
       if (c.axis != 0 && c.axis != 1 && c.axis != 3 && c.axis != 4)
@@ -434,41 +351,24 @@ Point DextarMachine::jogVelocity(int axis, double velocity, const Point& at) con
   return n > settings_.jog_max_speed ? Point(v * (settings_.jog_max_speed / n)) : v;
 }
 
-bool DextarMachine::ownerAlive(std::int64_t now_ns) const {
-  if (owner_ < 0) return true;
-  const link::ClientSlot& slot = segment_.clients[owner_];
-  if (slot.generation.load(std::memory_order_acquire) != owner_generation_) return false;
-  if (slot.pid.load(std::memory_order_acquire) == 0) return false;
-  return now_ns - slot.heartbeat_ns.load(std::memory_order_acquire) <
-         static_cast<std::int64_t>(settings_.watchdog_timeout * 1e9);
-}
-
-void DextarMachine::hold(const Point& c) {
-  hold_point_ = c;
-  setpoint_ = {pose(c), archi::Pose::Zero(), archi::Pose::Zero()};
+void DextarMachine::hold(const archi::Pose& at) {
+  hold_point_ = point(at);
+  setpoint_ = {pose(hold_point_), archi::Pose::Zero(), archi::Pose::Zero()};
   motion_ = MotionKind::kHold;
   plan_count_ = 0;
 }
 
-void DextarMachine::finishMotion(std::uint32_t result) {
-  if (motion_result_ == kMotionRunning) motion_result_ = result;
-  if (result == kMotionDone) ++motions_completed_;
-  owner_ = -1;
+archi::Pose DextarMachine::estimatePose() const {
+  return pose(controller_.output().estimate);
 }
 
-void DextarMachine::startStop(bool disable_after, const char* why) {
-  if (state_ == MachineState::kStopping) {
-    disable_after_stop_ = disable_after_stop_ || disable_after;
-    return;
-  }
-  stop_.start(setpoint_);
-  disable_after_stop_ = disable_after;
-  motion_ = MotionKind::kStop;
-  if (motion_result_ == kMotionRunning && owner_ >= 0) finishMotion(kMotionStopped);
-  owner_ = -1;
-  event(link::EventLevel::kInfo, 0, "controlled stop (%s) over %.0f ms", why,
-        1e3 * stop_.duration());
-  enterState(MachineState::kStopping);
+void DextarMachine::onReset() {
+  saturated_cycles_ = 0;
+  restart_mode_ = controller_.output().assembly_mode;
+}
+
+void DextarMachine::onAbandon(const char*) {
+  plan_count_ = 0;
 }
 
 trajectory::CartesianSetpoint DextarMachine::nextSetpoint(std::int64_t now_ns) {
@@ -495,7 +395,7 @@ trajectory::CartesianSetpoint DextarMachine::nextSetpoint(std::int64_t now_ns) {
       finishMotion(kMotionDone);
       const Point end =
           piece.crossing ? crossing_.at(crossing_.duration()).position : point(piece.move.to());
-      hold(end);
+      hold(pose(end));
       enterState(MachineState::kEnabled);
       return setpoint_;
     }
@@ -519,50 +419,16 @@ trajectory::CartesianSetpoint DextarMachine::nextSetpoint(std::int64_t now_ns) {
       }
       if (jog_velocity_ == 0.0 && jog_.atRest()) {
         finishMotion(kMotionDone);
-        hold(point(next.pose));
+        hold(next.pose);
         enterState(MachineState::kEnabled);
         return setpoint_;
       }
       return next;
     }
-    case MotionKind::kStop: {
-      const trajectory::CartesianSetpoint& next = stop_.step(period_);
-      if (stop_.stopped()) {
-        hold(point(next.pose));
-        if (disable_after_stop_) {
-          drives_enabled_ = false;
-          motion_ = MotionKind::kNone;
-          enterState(MachineState::kDisabled);
-        } else {
-          enterState(MachineState::kEnabled);
-        }
-        return setpoint_;
-      }
-      return next;
-    }
+    case MotionKind::kStop:
+      return stepStop();
   }
   return setpoint_;
-}
-
-void DextarMachine::enterState(MachineState next) {
-  if (next == state_) return;
-  event(link::EventLevel::kInfo, 0, "state %s -> %s", link::stateName(state_).data(),
-        link::stateName(next).data());
-  state_ = next;
-}
-
-void DextarMachine::fault(const char* format, ...) {
-  if (state_ == MachineState::kFault) return;
-  va_list args;
-  va_start(args, format);
-  formatText(fault_text_, format, args);
-  va_end(args);
-  drives_enabled_ = false;
-  if (owner_ >= 0 || motion_result_ == kMotionRunning) finishMotion(kMotionFaulted);
-  motion_ = MotionKind::kNone;
-  plan_count_ = 0;
-  event(link::EventLevel::kError, 0, "fault: %s", fault_text_);
-  enterState(MachineState::kFault);
 }
 
 // ---- safety -----------------------------------------------------------------------------
@@ -589,18 +455,6 @@ void DextarMachine::supervise(const drives::MotorReadout& readout,
 
 // ---- records ----------------------------------------------------------------------------
 
-void DextarMachine::event(link::EventLevel level, std::uint32_t code, const char* format, ...) {
-  event_.cycle = cycle_;
-  event_.time = time();
-  event_.level = level;
-  event_.code = code;
-  va_list args;
-  va_start(args, format);
-  formatText(event_.text, format, args);
-  va_end(args);
-  segment_.events.publish(event_);
-}
-
 void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
                             const drives::MotorReadout& readout,
                             const control::FiveBarControlOutput& out) {
@@ -611,10 +465,7 @@ void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
 
   link::TelemetrySample& s = sample_;
   s = link::TelemetrySample{};
-  s.cycle = cycle_;
-  s.time = time();
-  s.state = static_cast<std::uint32_t>(state_);
-  s.motion = static_cast<std::uint32_t>(motion_);
+  fillTelemetry(s, timing);
   for (int i = 0; i < 2; ++i) {
     s.q[i] = readout.position[i];
     s.q_dot[i] = out.velocity[i];
@@ -633,17 +484,10 @@ void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   s.delta = out.delta;
   s.sigma = out.sigma;
   s.assembly_mode = out.assembly_mode;
-  s.wake_latency_us = timing.wake_latency_us;
-  s.compute_us = timing.compute_us;
   segment_.telemetry.publish(s);
 
   link::Status& st = status_;
-  st.cycle = cycle_;
-  st.time = time();
-  st.rt_heartbeat_ns = now_ns;
-  st.state = state_;
-  st.motion = motion_;
-  st.motion_owner = owner_;
+  fillStatus(st, now_ns, timing);
   st.pose[0] = out.estimate.x();
   st.pose[1] = out.estimate.y();
   st.pose[2] = 0.0;
@@ -654,13 +498,6 @@ void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   st.eta[0] = controller_.overconstraint()[0];
   st.eta[1] = controller_.overconstraint()[1];
   st.assembly_mode = out.assembly_mode;
-  st.wake_latency = timing.wake_latency;
-  st.compute = timing.compute;
-  st.overruns = timing.overruns;
-  st.motions_completed = motions_completed_;
-  st.last_motion_id = motion_id_;
-  st.last_motion_result = motion_result_;
-  std::snprintf(st.fault, sizeof st.fault, "%s", fault_text_);
   segment_.status.write(st);
 }
 

@@ -11,7 +11,7 @@
 #include "control/five_bar_controller.hpp"
 #include "drives/motor_interface.hpp"
 #include "link/link_layout.hpp"
-#include "machine/cycle_timing.hpp"
+#include "machine/machine_base.hpp"
 #include "machine/machine_settings.hpp"
 #include "trajectory/cartesian_move.hpp"
 #include "trajectory/crossing_trajectory.hpp"
@@ -19,18 +19,12 @@
 
 namespace nacelle::machine {
 
-using link::MachineState;
-using link::MotionKind;
-
-class DextarMachine {
+class DextarMachine final : public MachineBase {
  public:
   DextarMachine(const config::DextarConfig& config, const DextarMachineSettings& settings,
                 link::Segment& segment, drives::MotorInterface& motors);
 
   void cycle(std::int64_t now_ns, const CycleTiming& timing);
-  void requestShutdown() { shutdown_ = true; }
-  MachineState state() const { return state_; }
-  double time() const { return static_cast<double>(cycle_) * period_; }
   const trajectory::CrossingTrajectory& crossing() const { return crossing_; }
   const control::FiveBarController& controller() const { return controller_; }
 
@@ -41,10 +35,14 @@ class DextarMachine {
     trajectory::CartesianMove move;
   };
 
-  void drainCommands(std::int64_t now_ns);
-  void execute(int client, const link::Command& command, std::int64_t now_ns, link::Reply& reply);
-  static void reject(link::Reply& reply, link::RejectReason reason, const char* format, ...)
-      __attribute__((format(printf, 3, 4)));
+  // MachineBase's hooks.
+  void execute(int client, const link::Command& command, std::int64_t now_ns,
+               link::Reply& reply) override;
+  void hold(const archi::Pose& at) override;
+  archi::Pose estimatePose() const override;
+  void onReset() override;
+  void onAbandon(const char* why) override;
+
   /// Checks a straight move against reach, the singular zone, Type 1 and the torque limit;
   /// false with the reason in `reply`.
   bool checkMove(const trajectory::CartesianMove& move, link::Reply& reply) const;
@@ -59,39 +57,21 @@ class DextarMachine {
   five_bar::Point jogVelocity(int axis, double velocity, const five_bar::Point& at) const;
   void startMotion(int client, std::uint64_t id, MotionKind kind);
   trajectory::CartesianSetpoint nextSetpoint(std::int64_t now_ns);
-  void startStop(bool disable_after, const char* why);
-  void hold(const five_bar::Point& c);
-  void fault(const char* format, ...) __attribute__((format(printf, 2, 3)));
-  void enterState(MachineState next);
-  bool ownerAlive(std::int64_t now_ns) const;
-  void finishMotion(std::uint32_t result);
   void supervise(const drives::MotorReadout& readout, const control::FiveBarControlOutput& out);
-  void event(link::EventLevel level, std::uint32_t code, const char* format, ...)
-      __attribute__((format(printf, 4, 5)));
   void publish(std::int64_t now_ns, const CycleTiming& timing, const drives::MotorReadout& readout,
                const control::FiveBarControlOutput& out);
   double zone() const;  ///< |δ| that moves and jogs must keep
 
   config::DextarConfig config_;
   DextarMachineSettings settings_;
-  link::Segment& segment_;
   drives::MotorInterface& motors_;
-  double period_;
   control::FiveBarController controller_;
   trajectory::CrossingTrajectory crossing_;
   bool crossing_ok_ = false;
   char crossing_problem_[link::kTextSize] = {};
 
-  std::uint64_t cycle_ = 0;
-  MachineState state_ = MachineState::kDisabled;
-  MotionKind motion_ = MotionKind::kNone;
-  char fault_text_[link::kTextSize] = {};
-  bool drives_enabled_ = false;
-  bool shutdown_ = false;
-  bool initialised_ = false;
   int restart_mode_ = 1;  ///< assembly mode the estimate starts from (see cycle())
 
-  trajectory::CartesianSetpoint setpoint_;
   five_bar::Point hold_point_ = five_bar::Point::Zero();
   Piece plan_[2];
   int plan_count_ = 0, plan_index_ = 0;
@@ -101,13 +81,6 @@ class DextarMachine {
   double jog_velocity_ = 0.0;
   std::int64_t jog_deadline_ns_ = 0;
   double jog_min_delta_ = 0.0;
-  trajectory::StopGenerator stop_;
-  bool disable_after_stop_ = false;
-  int owner_ = -1;
-  std::uint32_t owner_generation_ = 0;
-  std::uint64_t motion_id_ = 0;
-  std::uint32_t motion_result_ = 0;
-  std::uint64_t motions_completed_ = 0;
   int saturated_cycles_ = 0;
   int desired_mode_ = 1;  ///< the assembly mode the setpoint is in
 
@@ -115,8 +88,6 @@ class DextarMachine {
   five_bar::Point acceleration_estimate_ = five_bar::Point::Zero();
   link::TelemetrySample sample_{};
   link::Status status_{};
-  link::Event event_{};
-  link::Reply reply_{};
 };
 
 }  // namespace nacelle::machine

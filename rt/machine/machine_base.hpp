@@ -1,0 +1,115 @@
+#pragma once
+// What nacelle-rt's machines for ARCHI and DexTAR share: the state machine (Disabled, Enabled,
+// Moving, Stopping, Fault), the commands every robot answers alike (enable, disable, e-stop,
+// reset, abort), draining the clients' command rings, motion ownership and the watchdog,
+// controlled stops, latched faults, events, and the common telemetry and status fields. A
+// robot's machine adds its controller, motions, checks and supervisor through the hooks.
+//
+// RT thread: nothing here allocates, locks or makes a system call.
+
+#include <cstdint>
+
+#include "link/link_layout.hpp"
+#include "machine/cycle_timing.hpp"
+#include "trajectory/cartesian_move.hpp"
+#include "trajectory/stop_generator.hpp"
+
+namespace nacelle::machine {
+
+using link::MachineState;
+using link::MotionKind;
+
+class MachineBase {
+ public:
+  MachineState state() const { return state_; }
+  double time() const { return static_cast<double>(cycle_) * period_; }
+  /// Controlled stop and disable, as on SIGTERM; call cycle() until state() is Disabled.
+  void requestShutdown() { shutdown_ = true; }
+
+ protected:
+  static constexpr std::uint32_t kMotionRunning = 0, kMotionDone = 1, kMotionStopped = 2,
+                                 kMotionFaulted = 3;
+
+  MachineBase(link::Segment& segment, double period, double watchdog_timeout,
+              const archi::Pose& stop_deceleration);
+  virtual ~MachineBase() = default;
+  MachineBase(const MachineBase&) = delete;
+  MachineBase& operator=(const MachineBase&) = delete;
+
+  // ---- hooks of a robot's machine
+  /// A command for this robot (after the common ones). `reply` is accepted on entry.
+  virtual void execute(int client, const link::Command& command, std::int64_t now_ns,
+                       link::Reply& reply) = 0;
+  /// Hold at `pose` (θ unused on DexTAR): setpoint at rest there, motion Hold.
+  virtual void hold(const archi::Pose& pose) = 0;
+  /// The pose the robot is at now, by the controller's estimate.
+  virtual archi::Pose estimatePose() const = 0;
+  /// Whether the drives may be enabled here; false with the reason in `reply`.
+  virtual bool canEnable(link::Reply& reply) {
+    (void)reply;
+    return true;
+  }
+  /// After a reset from Fault: re-estimate from scratch on the next cycle.
+  virtual void onReset() {}
+  /// A motion is abandoned (stop or fault): cancel what depends on it.
+  virtual void onAbandon(const char* why) { (void)why; }
+  /// Entering `next` (ARCHI cancels a move still being checked).
+  virtual void onStateChange(MachineState next) { (void)next; }
+
+  // ---- the cycle's common steps
+  /// Shutdown request, commands, watchdog; call first in a cycle.
+  void beginCycle(std::int64_t now_ns);
+  /// The setpoint of a controlled stop; at its end, hold (and disable if asked).
+  trajectory::CartesianSetpoint stepStop();
+  /// Cycle, time, state, motion, timing into a telemetry sample.
+  void fillTelemetry(link::TelemetrySample& s, const CycleTiming& timing) const;
+  /// Everything but the robot's own fields into the status block.
+  void fillStatus(link::Status& s, std::int64_t now_ns, const CycleTiming& timing) const;
+
+  // ---- commands
+  static void reject(link::Reply& reply, link::RejectReason reason, const char* format, ...)
+      __attribute__((format(printf, 3, 4)));
+  /// The reply to the command being executed is sent later (a move being checked).
+  void deferReply() { reply_deferred_ = true; }
+
+  // ---- motion, stops, faults
+  void claimMotion(int client, std::uint64_t id, MotionKind kind);
+  bool ownerAlive(std::int64_t now_ns) const;
+  void finishMotion(std::uint32_t result);
+  void startStop(bool disable_after, const char* why);
+  void fault(const char* format, ...) __attribute__((format(printf, 2, 3)));
+  void enterState(MachineState next);
+  void event(link::EventLevel level, std::uint32_t code, const char* format, ...)
+      __attribute__((format(printf, 4, 5)));
+  std::uint32_t generationOf(int client) const;
+
+  link::Segment& segment_;
+  double period_;
+  double watchdog_timeout_;
+  std::uint64_t cycle_ = 0;
+  MachineState state_ = MachineState::kDisabled;
+  MotionKind motion_ = MotionKind::kNone;
+  char fault_text_[link::kTextSize] = {};
+  bool drives_enabled_ = false;
+  bool initialised_ = false;
+  trajectory::CartesianSetpoint setpoint_;
+  trajectory::StopGenerator stop_;
+  int owner_ = -1;
+  std::uint64_t motion_id_ = 0;
+  std::uint32_t motion_result_ = 0;
+  std::uint64_t motions_completed_ = 0;
+
+ private:
+  void drainCommands(std::int64_t now_ns);
+  /// Enable, disable, e-stop, reset, abort; false for any other command.
+  bool executeCommon(int client, const link::Command& c, link::Reply& reply);
+
+  bool shutdown_ = false;
+  bool disable_after_stop_ = false;
+  bool reply_deferred_ = false;
+  std::uint32_t owner_generation_ = 0;
+  link::Event event_{};
+  link::Reply reply_{};
+};
+
+}  // namespace nacelle::machine
