@@ -480,10 +480,7 @@ trajectory::CartesianSetpoint ArchiMachine::nextSetpoint(std::int64_t now_ns) {
         move_time_ = 0.0;
         return moves_[static_cast<std::size_t>(move_index_)].at(0.0);
       }
-      finishMotion(kMotionDone);
-      hold(move.to());
-      enterState(MachineState::kEnabled);
-      return setpoint_;
+      return completeMotion(move.to());
     }
     case MotionKind::kJog: {
       if (now_ns > jog_deadline_ns_) jog_velocity_ = 0.0;  // dead-man: not refreshed
@@ -506,19 +503,8 @@ trajectory::CartesianSetpoint ArchiMachine::nextSetpoint(std::int64_t now_ns) {
         stopping[axis] += next.velocity[axis] * std::abs(next.velocity[axis]) /
                           (2.0 * settings_.jog_acceleration[axis]);
       const archi::PoseVerdict v = workspace_.check(stopping);
-      if (!v.ok()) {
-        event(link::EventLevel::kWarning, static_cast<std::uint32_t>(RejectReason::kUnreachable),
-              "jog stopped at a limit: %s", archi::describe(v).c_str());
-        setpoint_ = next;
-        startStop(false, "jog limit");
-        return stop_.step(period_);
-      }
-      if (jog_velocity_ == 0.0 && jog_.atRest()) {
-        finishMotion(kMotionDone);
-        hold(next.pose);
-        enterState(MachineState::kEnabled);
-        return setpoint_;
-      }
+      if (!v.ok()) return stopJogAtLimit(next, archi::describe(v).c_str());
+      if (jog_velocity_ == 0.0 && jog_.atRest()) return completeMotion(next.pose);
       return next;
     }
     case MotionKind::kStop:

@@ -392,12 +392,8 @@ trajectory::CartesianSetpoint DextarMachine::nextSetpoint(std::int64_t now_ns) {
         plan_time_ = 0.0;
         return nextSetpoint(now_ns);
       }
-      finishMotion(kMotionDone);
-      const Point end =
-          piece.crossing ? crossing_.at(crossing_.duration()).position : point(piece.move.to());
-      hold(pose(end));
-      enterState(MachineState::kEnabled);
-      return setpoint_;
+      return completeMotion(piece.crossing ? pose(crossing_.at(crossing_.duration()).position)
+                                           : piece.move.to());
     }
     case MotionKind::kJog: {
       if (now_ns > jog_deadline_ns_) jog_velocity_ = 0.0;  // dead-man
@@ -410,19 +406,8 @@ trajectory::CartesianSetpoint DextarMachine::nextSetpoint(std::int64_t now_ns) {
       const double speed = next.velocity.head<2>().norm();
       stopping += next.velocity.head<2>() * speed / (2.0 * settings_.jog_acceleration);
       char why[link::kTextSize];
-      if (!poseAllowed(stopping, jog_min_delta_, why, sizeof why)) {
-        event(link::EventLevel::kWarning, static_cast<std::uint32_t>(RejectReason::kUnreachable),
-              "jog stopped: %s", why);
-        setpoint_ = next;
-        startStop(false, "jog limit");
-        return stop_.step(period_);
-      }
-      if (jog_velocity_ == 0.0 && jog_.atRest()) {
-        finishMotion(kMotionDone);
-        hold(next.pose);
-        enterState(MachineState::kEnabled);
-        return setpoint_;
-      }
+      if (!poseAllowed(stopping, jog_min_delta_, why, sizeof why)) return stopJogAtLimit(next, why);
+      if (jog_velocity_ == 0.0 && jog_.atRest()) return completeMotion(next.pose);
       return next;
     }
     case MotionKind::kStop:

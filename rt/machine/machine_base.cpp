@@ -166,6 +166,22 @@ trajectory::CartesianSetpoint MachineBase::stepStop() {
   return setpoint_;
 }
 
+trajectory::CartesianSetpoint MachineBase::stopJogAtLimit(const trajectory::CartesianSetpoint& next,
+                                                          const char* why) {
+  event(link::EventLevel::kWarning, static_cast<std::uint32_t>(link::RejectReason::kUnreachable),
+        "jog stopped: %s", why);
+  setpoint_ = next;
+  startStop(false, "jog limit");
+  return stop_.step(period_);
+}
+
+trajectory::CartesianSetpoint MachineBase::completeMotion(const archi::Pose& at) {
+  finishMotion(kMotionDone);
+  hold(at);
+  enterState(MachineState::kEnabled);
+  return setpoint_;
+}
+
 void MachineBase::enterState(MachineState next) {
   if (next == state_) return;
   onStateChange(next);

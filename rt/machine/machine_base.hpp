@@ -61,6 +61,11 @@ class MachineBase {
   void beginCycle(std::int64_t now_ns);
   /// The setpoint of a controlled stop; at its end, hold (and disable if asked).
   trajectory::CartesianSetpoint stepStop();
+  /// A jog whose stopping point broke a limit (`why`): a controlled stop from `next`.
+  trajectory::CartesianSetpoint stopJogAtLimit(const trajectory::CartesianSetpoint& next,
+                                               const char* why);
+  /// The motion reached its end at `at`: done, hold there, Enabled.
+  trajectory::CartesianSetpoint completeMotion(const archi::Pose& at);
   /// Cycle, time, state, motion, timing into a telemetry sample.
   void fillTelemetry(link::TelemetrySample& s, const CycleTiming& timing) const;
   /// Everything but the robot's own fields into the status block.
