@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "integration/rt_process.hpp"
+#include "support/commands.hpp"
 
 namespace nacelle::testing {
 namespace {
@@ -12,19 +13,8 @@ using link::CommandType;
 using link::MachineState;
 using namespace std::chrono_literals;
 
-link::Command command(CommandType type) {
-  link::Command c{};
-  c.type = type;
-  return c;
-}
-
 link::Command moveTo(double x, double y, double duration) {
-  link::Command c = command(CommandType::kMoveTo);
-  c.pose[0] = x;
-  c.pose[1] = y;
-  c.duration = duration;
-  c.profile = 2;
-  return c;
+  return testing::moveTo(x, y, 0.0, duration, 2);  // quintic
 }
 
 struct CrossingSeen {

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "integration/rt_process.hpp"
+#include "support/commands.hpp"
 
 namespace nacelle::testing {
 namespace {
@@ -14,21 +15,6 @@ namespace {
 using link::CommandType;
 using link::MachineState;
 using namespace std::chrono_literals;
-
-link::Command command(CommandType type) {
-  link::Command c{};
-  c.type = type;
-  return c;
-}
-
-link::Command moveTo(double x, double y, double theta, double duration) {
-  link::Command c = command(CommandType::kMoveTo);
-  c.pose[0] = x;
-  c.pose[1] = y;
-  c.pose[2] = theta;
-  c.duration = duration;
-  return c;
-}
 
 /// Heartbeats and polls until the state is `state`; false after `timeout`.
 bool waitState(link::LinkClient& client, MachineState state, std::chrono::milliseconds timeout) {

@@ -15,6 +15,7 @@
 #include "drives/simulated_dextar_motors.hpp"
 #include "machine/archi_machine.hpp"
 #include "machine/dextar_machine.hpp"
+#include "support/commands.hpp"
 
 namespace nacelle::testing {
 
@@ -103,21 +104,5 @@ class DextarRig : public BasicMachineRig<config::DextarConfig, drives::Simulated
   explicit DextarRig(const five_bar::Point& home = five_bar::Point(0.0, 0.15))
       : BasicMachineRig(config::loadDextarConfig(config::defaultRobotConfig("dextar")), home) {}
 };
-
-inline link::Command command(link::CommandType type) {
-  link::Command c{};
-  c.type = type;
-  return c;
-}
-
-inline link::Command moveTo(double x, double y, double theta, double duration, int profile = 0) {
-  link::Command c = command(link::CommandType::kMoveTo);
-  c.pose[0] = x;
-  c.pose[1] = y;
-  c.pose[2] = theta;
-  c.duration = duration;
-  c.profile = profile;
-  return c;
-}
 
 }  // namespace nacelle::testing
