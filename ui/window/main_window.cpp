@@ -126,6 +126,8 @@ MainWindow::MainWindow(RtConnection& rt, const five_bar::FiveBarModel& model, do
   velocities_ =
       new LivePlot("end-effector velocity", "m/s", {{"ẋ", kAxis[0]}, {"ẏ", kAxis[1]}}, this);
   plots_ = {forces_, errors_, singularity_, velocities_};
+  // A crossing lasts 0.8 s: a 2 s window shows it whole and readable (View menu changes it).
+  for (LivePlot* p : plots_) p->setWindow(2.0);
   auto* plots = new QSplitter(Qt::Vertical, this);
   for (LivePlot* p : plots_) plots->addWidget(p);
   plots_dock_ = dock(this, "Plots", plots, Qt::RightDockWidgetArea);
