@@ -306,20 +306,18 @@ int main(int argc, char** argv) {
       }
       return waitMotion(client, id, json_output);
     }
-    if (eta->parsed()) {
-      const auto v = parseNumbers(eta_text, 2, "eta");
-      c.type = link::CommandType::kSetOverconstraint;
-      c.eta[0] = v[0];
-      c.eta[1] = v[1];
+    // DexTAR's two-number settings: η into c.eta, (ε, α) into c.gains.
+    const auto pair = [&](link::CommandType type, const std::string& text, const char* what,
+                          double* field) {
+      const auto v = parseNumbers(text, 2, what);
+      c.type = type;
+      field[0] = v[0];
+      field[1] = v[1];
       return send(client, c) ? 0 : 1;
-    }
-    if (model_blend->parsed()) {
-      const auto v = parseNumbers(blend_text, 2, "blend");
-      c.type = link::CommandType::kSetBlend;
-      c.gains[0] = v[0];
-      c.gains[1] = v[1];
-      return send(client, c) ? 0 : 1;
-    }
+    };
+    if (eta->parsed()) return pair(link::CommandType::kSetOverconstraint, eta_text, "eta", c.eta);
+    if (model_blend->parsed())
+      return pair(link::CommandType::kSetBlend, blend_text, "blend", c.gains);
     if (jog->parsed()) {
       c.type = link::CommandType::kJog;
       c.axis = axisIndex(axis);

@@ -35,7 +35,7 @@ void copy(const V& from, double* to, int count) {
 ArchiMachine::ArchiMachine(const config::ArchiConfig& config, const MachineSettings& settings,
                            link::Segment& segment, drives::DriveInterface& drives)
     : MachineBase(segment, 1.0 / config.control.rate, settings.watchdog_timeout,
-                  settings.stop_deceleration),
+                  settings.jog_timeout, settings.stop_deceleration),
       config_(config),
       settings_(settings),
       drives_(drives),
@@ -186,26 +186,15 @@ void ArchiMachine::execute(int client, const Command& c, std::int64_t now_ns, Re
       if (c.axis < 0 || c.axis >= 3 + archi::kDriveCount)
         return reject(reply, RejectReason::kOutOfRange,
                       "jog axis %d: expected 0-2 (x, y, θ) or 3-6 (drives 1-4)", c.axis);
-      if (!std::isfinite(c.velocity))
-        return reject(reply, RejectReason::kNotFinite, "jog velocity is not finite");
       const double limit =
           c.axis < 3 ? settings_.jog_max_speed[c.axis] : settings_.drive_jog_max_speed;
-      if (std::abs(c.velocity) > limit)
-        return reject(reply, RejectReason::kOutOfRange,
-                      "jog velocity %.3f beyond the jog limit %.3f", c.velocity, limit);
-      const bool refresh = state_ == MachineState::kMoving && motion_ == MotionKind::kJog;
-      if (refresh && client != owner_)
-        return reject(reply, RejectReason::kNotOwner, "client %d is jogging", owner_);
-      if (!refresh && state_ != MachineState::kEnabled)
-        return reject(reply, RejectReason::kBadState, "cannot jog while %s",
-                      link::stateName(state_).data());
-      if (!refresh) {
+      bool starts = false;
+      if (!admitJog(client, c, limit, reply, starts)) return;
+      if (starts) {
         jog_.start(hold_pose_);
         claimMotion(client, c.id, MotionKind::kJog);
       }
-      jog_axis_ = c.axis;
-      jog_velocity_ = c.velocity;
-      jog_deadline_ns_ = now_ns + static_cast<std::int64_t>(settings_.jog_timeout * 1e9);
+      takeJog(c, now_ns);
       return;
     }
 
@@ -483,7 +472,7 @@ trajectory::CartesianSetpoint ArchiMachine::nextSetpoint(std::int64_t now_ns) {
       return completeMotion(move.to());
     }
     case MotionKind::kJog: {
-      if (now_ns > jog_deadline_ns_) jog_velocity_ = 0.0;  // dead-man: not refreshed
+      jogVelocityAt(now_ns);
       archi::Pose target = archi::Pose::Zero();
       if (jog_axis_ < 3) {
         target[jog_axis_] = jog_velocity_;

@@ -86,9 +86,6 @@ class ArchiMachine final : public MachineBase {
   int move_count_ = 0, move_index_ = 0;
   double move_time_ = 0.0;
   trajectory::JogGenerator jog_;
-  int jog_axis_ = 0;
-  double jog_velocity_ = 0.0;
-  std::int64_t jog_deadline_ns_ = 0;
 
   // The move being checked.
   std::array<trajectory::CartesianMove, 2> pending_moves_;

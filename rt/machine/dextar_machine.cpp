@@ -37,6 +37,7 @@ DextarMachine::DextarMachine(const config::DextarConfig& config,
                              const DextarMachineSettings& settings, link::Segment& segment,
                              drives::MotorInterface& motors)
     : MachineBase(segment, 1.0 / config.control.rate, settings.watchdog_timeout,
+                  settings.jog_timeout,
                   archi::Pose(settings.stop_deceleration, settings.stop_deceleration, 1.0)),
       config_(config),
       settings_(settings),
@@ -181,19 +182,10 @@ void DextarMachine::execute(int client, const Command& c, std::int64_t now_ns, R
       if (c.axis != 0 && c.axis != 1 && c.axis != 3 && c.axis != 4)
         return reject(reply, RejectReason::kOutOfRange,
                       "jog axis %d: DexTAR jogs 0-1 (x, y) or 3-4 (motors 1-2)", c.axis);
-      if (!std::isfinite(c.velocity))
-        return reject(reply, RejectReason::kNotFinite, "jog velocity is not finite");
       const double limit = c.axis < 3 ? settings_.jog_max_speed : settings_.motor_jog_max_speed;
-      if (std::abs(c.velocity) > limit)
-        return reject(reply, RejectReason::kOutOfRange,
-                      "jog velocity %.3f beyond the jog limit %.3f", c.velocity, limit);
-      const bool refresh = state_ == MachineState::kMoving && motion_ == MotionKind::kJog;
-      if (refresh && client != owner_)
-        return reject(reply, RejectReason::kNotOwner, "client %d is jogging", owner_);
-      if (!refresh && state_ != MachineState::kEnabled)
-        return reject(reply, RejectReason::kBadState, "cannot jog while %s",
-                      link::stateName(state_).data());
-      if (!refresh) {
+      bool starts = false;
+      if (!admitJog(client, c, limit, reply, starts)) return;
+      if (starts) {
         // Refuse at once a jog that could not stop before leaving the allowed region.
         const Point v = jogVelocity(c.axis, c.velocity, hold_point_);
         if (v.norm() > 0.0) {
@@ -207,9 +199,7 @@ void DextarMachine::execute(int client, const Command& c, std::int64_t now_ns, R
         jog_.start(pose(hold_point_));
         startMotion(client, c.id, MotionKind::kJog);
       }
-      jog_axis_ = c.axis;
-      jog_velocity_ = c.velocity;
-      jog_deadline_ns_ = now_ns + static_cast<std::int64_t>(settings_.jog_timeout * 1e9);
+      takeJog(c, now_ns);
       return;
     }
 
@@ -396,7 +386,7 @@ trajectory::CartesianSetpoint DextarMachine::nextSetpoint(std::int64_t now_ns) {
                                            : piece.move.to());
     }
     case MotionKind::kJog: {
-      if (now_ns > jog_deadline_ns_) jog_velocity_ = 0.0;  // dead-man
+      jogVelocityAt(now_ns);
       archi::Pose target = archi::Pose::Zero();
       target.head<2>() = jogVelocity(jog_axis_, jog_velocity_, point(setpoint_.pose));
       jog_.setTargetVelocity(target);

@@ -77,9 +77,6 @@ class DextarMachine final : public MachineBase {
   int plan_count_ = 0, plan_index_ = 0;
   double plan_time_ = 0.0;
   trajectory::JogGenerator jog_;
-  int jog_axis_ = 0;
-  double jog_velocity_ = 0.0;
-  std::int64_t jog_deadline_ns_ = 0;
   double jog_min_delta_ = 0.0;
   int saturated_cycles_ = 0;
   int desired_mode_ = 1;  ///< the assembly mode the setpoint is in

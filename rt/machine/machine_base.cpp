@@ -1,5 +1,6 @@
 #include "machine/machine_base.hpp"
 
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 
@@ -13,11 +14,12 @@ constexpr int kCommandsPerClientPerCycle = 4;
 }  // namespace
 
 MachineBase::MachineBase(link::Segment& segment, double period, double watchdog_timeout,
-                         const archi::Pose& stop_deceleration)
+                         double jog_timeout, const archi::Pose& stop_deceleration)
     : segment_(segment),
       period_(period),
       watchdog_timeout_(watchdog_timeout),
-      stop_(stop_deceleration) {}
+      stop_(stop_deceleration),
+      jog_timeout_(jog_timeout) {}
 
 void MachineBase::beginCycle(std::int64_t now_ns) {
   if (shutdown_) {
@@ -106,6 +108,42 @@ void MachineBase::reject(link::Reply& reply, link::RejectReason reason, const ch
   va_start(args, format);
   std::vsnprintf(reply.text, sizeof reply.text, format, args);
   va_end(args);
+}
+
+bool MachineBase::admitJog(int client, const link::Command& c, double limit, link::Reply& reply,
+                           bool& starts) const {
+  if (!std::isfinite(c.velocity)) {
+    reject(reply, link::RejectReason::kNotFinite, "jog velocity is not finite");
+    return false;
+  }
+  if (std::abs(c.velocity) > limit) {
+    reject(reply, link::RejectReason::kOutOfRange, "jog velocity %.3f beyond the jog limit %.3f",
+           c.velocity, limit);
+    return false;
+  }
+  const bool refresh = state_ == MachineState::kMoving && motion_ == MotionKind::kJog;
+  if (refresh && client != owner_) {
+    reject(reply, link::RejectReason::kNotOwner, "client %d is jogging", owner_);
+    return false;
+  }
+  if (!refresh && state_ != MachineState::kEnabled) {
+    reject(reply, link::RejectReason::kBadState, "cannot jog while %s",
+           link::stateName(state_).data());
+    return false;
+  }
+  starts = !refresh;
+  return true;
+}
+
+void MachineBase::takeJog(const link::Command& c, std::int64_t now_ns) {
+  jog_axis_ = c.axis;
+  jog_velocity_ = c.velocity;
+  jog_deadline_ns_ = now_ns + static_cast<std::int64_t>(jog_timeout_ * 1e9);
+}
+
+double MachineBase::jogVelocityAt(std::int64_t now_ns) {
+  if (now_ns > jog_deadline_ns_) jog_velocity_ = 0.0;  // dead-man: not refreshed
+  return jog_velocity_;
 }
 
 std::uint32_t MachineBase::generationOf(int client) const {

@@ -30,7 +30,7 @@ class MachineBase {
   static constexpr std::uint32_t kMotionRunning = 0, kMotionDone = 1, kMotionStopped = 2,
                                  kMotionFaulted = 3;
 
-  MachineBase(link::Segment& segment, double period, double watchdog_timeout,
+  MachineBase(link::Segment& segment, double period, double watchdog_timeout, double jog_timeout,
               const archi::Pose& stop_deceleration);
   virtual ~MachineBase() = default;
   MachineBase(const MachineBase&) = delete;
@@ -77,6 +77,17 @@ class MachineBase {
   /// The reply to the command being executed is sent later (a move being checked).
   void deferReply() { reply_deferred_ = true; }
 
+  // ---- the dead-man jog
+  /// A jog command's common rules: velocity finite and within `limit`, refreshed only by the
+  /// jog's owner, started only when Enabled. False with the reason in `reply`; `starts` says
+  /// whether it begins a new jog (the robot's machine then starts its generator and claims it).
+  bool admitJog(int client, const link::Command& c, double limit, link::Reply& reply,
+                bool& starts) const;
+  /// Takes the jog's axis and velocity, valid for the dead-man timeout from `now_ns`.
+  void takeJog(const link::Command& c, std::int64_t now_ns);
+  /// The jog velocity at `now_ns`: zero once the dead-man has expired.
+  double jogVelocityAt(std::int64_t now_ns);
+
   // ---- motion, stops, faults
   void claimMotion(int client, std::uint64_t id, MotionKind kind);
   bool ownerAlive(std::int64_t now_ns) const;
@@ -100,6 +111,8 @@ class MachineBase {
   trajectory::CartesianSetpoint setpoint_;
   trajectory::StopGenerator stop_;
   int owner_ = -1;
+  int jog_axis_ = 0;
+  double jog_velocity_ = 0.0;
   std::uint64_t motion_id_ = 0;
   std::uint32_t motion_result_ = 0;
   std::uint64_t motions_completed_ = 0;
@@ -109,6 +122,8 @@ class MachineBase {
   /// Enable, disable, e-stop, reset, abort; false for any other command.
   bool executeCommon(int client, const link::Command& c, link::Reply& reply);
 
+  double jog_timeout_;
+  std::int64_t jog_deadline_ns_ = 0;
   bool shutdown_ = false;
   bool disable_after_stop_ = false;
   bool reply_deferred_ = false;
