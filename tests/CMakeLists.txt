@@ -44,6 +44,8 @@ nacelle_unit_test(dextar_crossing_test unit/dextar_crossing_test.cpp)
 # nacelle-rt's machine on virtual time.
 nacelle_unit_test(archi_machine_test rt/archi_machine_test.cpp)
 target_link_libraries(archi_machine_test PRIVATE nacelle::rt)
+nacelle_unit_test(archi_safety_test rt/archi_safety_test.cpp)
+target_link_libraries(archi_safety_test PRIVATE nacelle::rt)
 nacelle_unit_test(dextar_machine_test rt/dextar_machine_test.cpp)
 target_link_libraries(dextar_machine_test PRIVATE nacelle::rt)
 
@@ -61,6 +63,11 @@ target_link_libraries(rt_process_test PRIVATE nacelle::link nlohmann_json::nlohm
 target_compile_definitions(rt_process_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
                                                    NACELLE_CTL_PATH="$<TARGET_FILE:nacelle-ctl>")
 add_dependencies(rt_process_test nacelle-rt nacelle-ctl)
+nacelle_unit_test(rt_safety_test integration/rt_safety_test.cpp)
+target_link_libraries(rt_safety_test PRIVATE nacelle::link)
+target_compile_definitions(rt_safety_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
+                                                  NACELLE_CTL_PATH="$<TARGET_FILE:nacelle-ctl>")
+add_dependencies(rt_safety_test nacelle-rt nacelle-ctl)
 nacelle_unit_test(dextar_rt_test integration/dextar_rt_test.cpp)
 target_link_libraries(dextar_rt_test PRIVATE nacelle::link)
 target_compile_definitions(dextar_rt_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>")

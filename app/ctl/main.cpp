@@ -9,6 +9,8 @@
 #include <iostream>
 #include <thread>
 
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -67,7 +69,9 @@ json statusJson(const link::Status& s) {
       {"epsilon", s.epsilon},
       {"alpha", s.alpha},
       {"eta", {s.eta[0], s.eta[1]}},
-      {"assembly_mode", s.assembly_mode}};
+      {"assembly_mode", s.assembly_mode},
+      {"estop_pid", s.estop_pid},
+      {"limit_recovery", s.recovery != 0}};
 }
 
 json sampleJson(const link::TelemetrySample& s) {
@@ -118,6 +122,30 @@ bool send(link::LinkClient& client, const link::Command& command, bool quiet = f
   return false;
 }
 
+/// Throws LinkError unless nacelle-rt's loop ran within the last second.
+void requireResponsive(const link::LinkMonitor& rt, const std::string& name) {
+  const link::RtLiveness l = rt.liveness(std::chrono::milliseconds(1000));
+  if (l.fresh) return;
+  char text[160];
+  if (l.last_cycle_ms < 0)
+    std::snprintf(text, sizeof text, "nacelle-rt '%s' is starting: no control cycle yet",
+                  name.c_str());
+  else
+    std::snprintf(text, sizeof text,
+                  "nacelle-rt '%s' (pid %d) is not responding (last cycle %.0f ms ago)",
+                  name.c_str(), rt.header().rt_pid, l.last_cycle_ms);
+  throw link::LinkError(text);
+}
+
+/// The state as an operator reads it: "e-stop (pressed by pid 12)", "enabled, limit recovery".
+std::string stateLine(const link::Status& s) {
+  std::string line(link::stateName(s.state));
+  if (s.state == link::MachineState::kEstop)
+    line += " (latched, pressed by pid " + std::to_string(s.estop_pid) + "; reset to leave it)";
+  if (s.recovery != 0) line += ", LIMIT RECOVERY: slow jogs back inside only";
+  return line;
+}
+
 /// Heartbeats until the motion `id` ends; returns the exit status.
 int waitMotion(link::LinkClient& client, std::uint64_t id, bool json_output) {
   while (true) {
@@ -141,6 +169,68 @@ int waitMotion(link::LinkClient& client, std::uint64_t id, bool json_output) {
   }
 }
 
+/// Reads telemetry like the GUI (60 Hz) for `seconds`; exit 0 only if every sample came and
+/// nacelle-rt kept running to the end.
+int watchTelemetry(const link::LinkMonitor& monitor, const std::string& name, double seconds,
+                   bool json_output) {
+  link::TelemetryReader reader = monitor.telemetry(true);
+  link::TelemetrySample sample{}, first{};
+  std::uint64_t count = 0, gaps = 0, previous = 0;
+  const auto start = std::chrono::steady_clock::now();
+  const auto end = start + std::chrono::duration<double>(seconds);
+  auto first_seen = start;
+  std::string lost;
+  while (std::chrono::steady_clock::now() < end) {
+    while (reader.next(sample)) {
+      if (count == 0) {
+        first = sample;
+        first_seen = std::chrono::steady_clock::now();
+      } else if (sample.cycle != previous + 1) {
+        ++gaps;
+      }
+      previous = sample.cycle;
+      ++count;
+    }
+    const link::RtLiveness l = monitor.liveness(std::chrono::milliseconds(1000));
+    if (!l.fresh) {
+      char text[160];
+      std::snprintf(text, sizeof text,
+                    l.process ? "nacelle-rt '%s' stopped responding during the watch (last cycle "
+                                "%.0f ms ago)"
+                              : "nacelle-rt '%s' died during the watch (last cycle %.0f ms ago)",
+                    name.c_str(), l.last_cycle_ms);
+      lost = text;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(16));  // a 60 Hz reader, like the GUI
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - first_seen).count();
+  // The RT's own clock counts periods; the wall clock shows whether it keeps up.
+  const double span = count > 1 ? sample.time - first.time : 0.0;
+  const json out{
+      {"samples", count},
+      {"gaps", gaps},
+      {"missed", reader.missed()},
+      {"first_seq", first.cycle},
+      {"last_seq", sample.cycle},
+      {"rate_hz", span > 0 ? static_cast<double>(count - 1) / span : 0.0},
+      {"wall_rate_hz", count > 1 && wall > 0 ? static_cast<double>(count - 1) / wall : 0.0},
+      {"rt_lost", lost},
+      {"last", count ? sampleJson(sample) : json()}};
+  if (json_output)
+    std::cout << out.dump() << '\n';
+  else
+    std::printf("%llu samples, %llu gaps, %.1f Hz (wall clock %.1f Hz)\n",
+                static_cast<unsigned long long>(count), static_cast<unsigned long long>(gaps),
+                out["rate_hz"].get<double>(), out["wall_rate_hz"].get<double>());
+  if (!lost.empty()) {
+    std::fprintf(stderr, "nacelle-ctl: %s\n", lost.c_str());
+    return 2;
+  }
+  return gaps == 0 && reader.missed() == 0 ? 0 : 1;
+}
+
 int axisIndex(const std::string& axis) {
   if (axis == "x") return 0;
   if (axis == "y") return 1;
@@ -160,12 +250,17 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json_output, "Print one JSON object");
 
   auto* status = app.add_subcommand("status", "State, fault, strategy and timing");
+  bool recovery = false;
   auto* enable = app.add_subcommand("enable", "Enable the drives and hold position");
+  enable->add_flag("--recovery", recovery,
+                   "Beyond a soft limit: enable for slow jogs back inside only (override limits)");
   auto* disable =
       app.add_subcommand("disable", "Disable the drives (a controlled stop first if moving)");
   auto* estop = app.add_subcommand(
-      "estop", "Emergency stop: controlled stop at maximum deceleration, then disable");
-  auto* reset = app.add_subcommand("reset", "Clear a latched fault");
+      "estop",
+      "Emergency stop: controlled stop at maximum deceleration, then drives off; latched until "
+      "reset. Needs no client slot.");
+  auto* reset = app.add_subcommand("reset", "Clear a latched fault or e-stop; the drives stay off");
   auto* abort = app.add_subcommand("abort", "Stop the motion under way and hold");
 
   std::string pose_text, profile = "sine-ramp";
@@ -196,9 +291,9 @@ int main(int argc, char** argv) {
   strategy->add_option("strategy", strategy_name, "two-arm, min-2 or min-inf")->required();
   strategy->add_option("--blend", blend, "Blend time (s)")->default_val(0.05);
 
-  double preload_value = 0.0;
+  std::string preload_text;
   auto* preload = app.add_subcommand("preload", "Set the two-arm compression preload (N)");
-  preload->add_option("newtons", preload_value, "Preload (N)")->required();
+  preload->add_option("newtons", preload_text, "Preload (N)")->required();
 
   std::string compare_preset;
   auto* compare = app.add_subcommand(
@@ -232,26 +327,27 @@ int main(int argc, char** argv) {
   }
 
   try {
-    link::LinkClient client(name);
-    link::Command c{};
+    // Readers and the e-stop take no client slot: they work with every slot taken.
     if (status->parsed()) {
-      const link::Status s = client.status();
+      const link::LinkMonitor monitor(name);
+      requireResponsive(monitor, name);
+      const link::Status s = monitor.status();
       if (json_output) {
         json j = statusJson(s);
-        j["robot"] = client.header().robot == link::RobotKind::kDextar ? "dextar" : "archi";
+        j["robot"] = monitor.header().robot == link::RobotKind::kDextar ? "dextar" : "archi";
         std::cout << j.dump() << '\n';
       } else {
-        if (client.header().robot == link::RobotKind::kDextar)
+        if (monitor.header().robot == link::RobotKind::kDextar)
           std::printf(
               "%s (%s), DexTAR at (%.4f, %.4f), assembly mode %+d, eps %.3f, alpha %.1f, "
               "eta (%.2f, %.2f)%s%s\n",
-              link::stateName(s.state).data(), link::motionName(s.motion).data(), s.pose[0],
-              s.pose[1], s.assembly_mode, s.epsilon, s.alpha, s.eta[0], s.eta[1],
+              stateLine(s).c_str(), link::motionName(s.motion).data(), s.pose[0], s.pose[1],
+              s.assembly_mode, s.epsilon, s.alpha, s.eta[0], s.eta[1],
               s.fault[0] ? "; fault: " : "", s.fault);
         else
           std::printf(
-              "%s (%s), strategy %s, pose (%.4f, %.4f, %.4f)%s%s\n",
-              link::stateName(s.state).data(), link::motionName(s.motion).data(),
+              "%s (%s), strategy %s, pose (%.4f, %.4f, %.4f)%s%s\n", stateLine(s).c_str(),
+              link::motionName(s.motion).data(),
               distribution::strategyName(static_cast<distribution::Strategy>(s.strategy)).data(),
               s.pose[0], s.pose[1], s.pose[2], s.fault[0] ? "; fault: " : "", s.fault);
         std::printf(
@@ -262,18 +358,62 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
+    if (estop->parsed()) {
+      link::LinkMonitor monitor(name, link::Access::kReadWrite);
+      monitor.requestEstop();
+      // Written: nacelle-rt acts on it in the next cycle it runs. Report what it did.
+      const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(1000);
+      while (std::chrono::steady_clock::now() < end) {
+        link::Status s{};
+        try {
+          s = monitor.status();
+        } catch (const link::LinkError&) {
+          continue;
+        }
+        if (s.state == link::MachineState::kEstop && s.estop_pid == ::getpid()) {
+          if (json_output)
+            std::cout << json{{"estop", true}, {"cycle", s.cycle}, {"status", statusJson(s)}}.dump()
+                      << '\n';
+          else
+            std::printf("E-STOP latched in cycle %llu (%s); reset to leave it\n",
+                        static_cast<unsigned long long>(s.cycle),
+                        s.motion == link::MotionKind::kStop ? "stopping" : "drives off");
+          return 0;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+      const link::RtLiveness l = monitor.liveness(std::chrono::milliseconds(1000));
+      std::fprintf(stderr,
+                   "nacelle-ctl: e-stop requested, but nacelle-rt did not confirm it within 1 s "
+                   "(last cycle %.0f ms ago): it acts on it in the first cycle it runs\n",
+                   l.last_cycle_ms);
+      return 1;
+    }
+    if (watch->parsed()) {
+      if (!std::isfinite(watch_time) || watch_time <= 0 || watch_time > 3600)
+        throw Usage("--duration: expected (0, 3600] s");
+      const link::LinkMonitor monitor(name);
+      requireResponsive(monitor, name);
+      return watchTelemetry(monitor, name, watch_time, json_output);
+    }
+
+    link::LinkClient client(name);
+    link::Command c{};
+    const bool archi = client.header().robot == link::RobotKind::kArchi;
     const auto simple = [&](link::CommandType type) {
       c.type = type;
       return send(client, c) ? 0 : 1;
     };
-    if (enable->parsed()) return simple(link::CommandType::kEnable);
+    if (enable->parsed())
+      return simple(recovery ? link::CommandType::kEnableRecovery : link::CommandType::kEnable);
     if (disable->parsed()) return simple(link::CommandType::kDisable);
-    if (estop->parsed()) return simple(link::CommandType::kEstop);
     if (reset->parsed()) return simple(link::CommandType::kReset);
     if (abort->parsed()) return simple(link::CommandType::kAbort);
     if (move->parsed() || preset->parsed()) {
       if (move->parsed()) {
         const bool planar = std::count(pose_text.begin(), pose_text.end(), ',') == 1;
+        if (planar && archi)
+          throw Usage("--pose: ARCHI needs X,Y,THETA (m, m, rad), got '" + pose_text + "'");
         auto p = parseNumbers(pose_text, planar ? 2 : 3, "--pose");
         if (planar) p.push_back(0.0);
         const auto kind = trajectory::parseProfile(profile);
@@ -297,8 +437,17 @@ int main(int argc, char** argv) {
                       preset_name + "'");
       }
       const std::uint64_t id = client.send(c);
-      const auto r = client.waitReply(id, std::chrono::milliseconds(5000));
-      if (!r) throw link::LinkError("no reply from nacelle-rt");
+      // nacelle-rt checks the whole path before it answers (at most about a second); a check
+      // whose client has gone is cancelled, so waiting here is what keeps the move ours.
+      auto r = client.waitReply(id, std::chrono::milliseconds(1000));
+      if (!r) {
+        if (!json_output) std::fprintf(stderr, "nacelle-ctl: nacelle-rt is checking the move...\n");
+        r = client.waitReply(id, std::chrono::milliseconds(9000));
+      }
+      if (!r) {
+        requireResponsive(client, name);
+        throw link::LinkError("no reply from nacelle-rt within 10 s");
+      }
       if (r->status != link::ReplyStatus::kAccepted) {
         std::fprintf(stderr, "nacelle-ctl: rejected (%s): %s\n", link::reasonName(r->reason).data(),
                      r->text);
@@ -325,10 +474,12 @@ int main(int argc, char** argv) {
       if (!std::isfinite(jog_time) || jog_time < 0 || jog_time > 600)
         throw Usage("--time: expected 0 to 600 s");
       if (!send(client, c)) return 1;
+      // Refreshes never start a jog: one that the dead-man stopped stays stopped.
+      c.flags = link::kJogContinue;
       const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(jog_time);
       while (std::chrono::steady_clock::now() < end) {
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
-        if (!send(client, c)) return 1;  // the refresh the dead-man waits for
+        if (!send(client, c)) return 1;  // the refresh the dead-man waits for; says why it ended
       }
       c.velocity = 0.0;
       send(client, c, true);
@@ -338,8 +489,8 @@ int main(int argc, char** argv) {
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
       }
       const link::Status s = client.status();
-      std::printf("%s at (%.4f, %.4f, %.4f)\n", link::stateName(s.state).data(), s.pose[0],
-                  s.pose[1], s.pose[2]);
+      std::printf("%s at (%.4f, %.4f, %.4f)\n", stateLine(s).c_str(), s.pose[0], s.pose[1],
+                  s.pose[2]);
       return s.state == link::MachineState::kEnabled ? 0 : 1;
     }
     if (strategy->parsed()) {
@@ -353,7 +504,7 @@ int main(int argc, char** argv) {
     }
     if (preload->parsed()) {
       c.type = link::CommandType::kSetPreload;
-      c.preload = preload_value;
+      c.preload = parseNumbers(preload_text, 1, "preload")[0];
       return send(client, c) ? 0 : 1;
     }
     if (compare->parsed()) {
@@ -446,41 +597,6 @@ int main(int argc, char** argv) {
             "paper:    two-arm 152 N (+8 %%), min-2 141 N (reference), min-inf 120 N (-15 %%)\n");
       }
       return 0;
-    }
-    if (watch->parsed()) {
-      if (!std::isfinite(watch_time) || watch_time <= 0 || watch_time > 3600)
-        throw Usage("--duration: expected (0, 3600] s");
-      link::TelemetryReader reader = client.telemetry(true);
-      link::TelemetrySample sample{}, first{};
-      std::uint64_t count = 0, gaps = 0, previous = 0;
-      const auto start = std::chrono::steady_clock::now();
-      const auto end = start + std::chrono::duration<double>(watch_time);
-      while (std::chrono::steady_clock::now() < end) {
-        while (reader.next(sample)) {
-          if (count == 0)
-            first = sample;
-          else if (sample.cycle != previous + 1)
-            ++gaps;
-          previous = sample.cycle;
-          ++count;
-        }
-        client.heartbeat();
-        std::this_thread::sleep_for(std::chrono::milliseconds(16));  // a 60 Hz reader, like the GUI
-      }
-      const double span = count > 1 ? sample.time - first.time : 0.0;
-      const json out{{"samples", count},
-                     {"gaps", gaps},
-                     {"missed", reader.missed()},
-                     {"first_seq", first.cycle},
-                     {"last_seq", sample.cycle},
-                     {"rate_hz", span > 0 ? static_cast<double>(count - 1) / span : 0.0},
-                     {"last", count ? sampleJson(sample) : json()}};
-      if (json_output)
-        std::cout << out.dump() << '\n';
-      else
-        std::printf("%llu samples, %llu gaps, %.1f Hz\n", static_cast<unsigned long long>(count),
-                    static_cast<unsigned long long>(gaps), out["rate_hz"].get<double>());
-      return gaps == 0 && reader.missed() == 0 ? 0 : 1;
     }
   } catch (const Usage& e) {
     std::fprintf(stderr, "nacelle-ctl: %s\n", e.what());

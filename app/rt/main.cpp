@@ -101,8 +101,7 @@ void runLoop(Machine& machine, std::int64_t period_ns, double period,
         }
         // After a signal: run until the controlled stop has disabled the drives (at most 2 s).
         if (!stopping) return true;
-        const bool at_rest = machine.state() == nacelle::link::MachineState::kDisabled ||
-                             machine.state() == nacelle::link::MachineState::kFault;
+        const bool at_rest = machine.drivesOff();
         return !(at_rest && s.cycles > stop_cycle + 2) &&
                s.cycles < stop_cycle + static_cast<std::uint64_t>(2.0 / period);
       });

@@ -1,5 +1,6 @@
 #include "trajectory/move_check.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -55,12 +56,15 @@ void MoveChecker::start(const CartesianMove& move,
     done_ = true;
     return;
   }
-  samples_ = static_cast<int>(std::ceil(move.duration() / options_.sample_period));
+  const double wanted = std::ceil(move.duration() / options_.sample_period);
+  samples_ = static_cast<int>(std::clamp(wanted, static_cast<double>(options_.min_samples),
+                                         static_cast<double>(options_.max_samples)));
+  sample_period_ = move.duration() / samples_;
   // The ends first: a bad goal is reported as such, not as whatever limit the path meets on
   // its way there.
   const archi::ArchiWorkspace workspace(dynamics_->kinematics().model());
   for (const double t : {0.0, move.duration()}) {
-    verdict_.pose_verdict = workspace.check(move.at(t).pose);
+    verdict_.pose_verdict = workspace.check(move.at(t).pose, options_.stroke_margin);
     if (!verdict_.pose_verdict.ok()) {
       verdict_.fault = MoveFault::kPose;
       verdict_.time = t;
@@ -77,7 +81,7 @@ bool MoveChecker::advance(int samples) {
       done_ = true;
       break;
     }
-    const double t = std::min(move_.duration(), next_sample_ * options_.sample_period);
+    const double t = std::min(move_.duration(), next_sample_ * sample_period_);
     ++next_sample_;
     if (!checkSample(t)) done_ = true;
   }
@@ -90,7 +94,7 @@ bool MoveChecker::checkSample(double t) {
   MoveVerdict& v = verdict_;
   const CartesianSetpoint sp = move_.at(t);
   v.time = t;
-  v.pose_verdict = workspace.check(sp.pose);
+  v.pose_verdict = workspace.check(sp.pose, options_.stroke_margin);
   if (!v.pose_verdict.ok()) {
     v.fault = MoveFault::kPose;
     return false;

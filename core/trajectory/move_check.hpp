@@ -36,6 +36,13 @@ struct MoveCheckOptions {
   /// to the feedback loop.
   double force_margin = 0.9;
   double speed_margin = 1.0;
+  /// m inside each stroke end: the soft limits nacelle-rt's jogs and supervisor use too.
+  double stroke_margin = 2e-3;
+  /// Every move is checked at no fewer samples than this, however short (a 0.1 ms move is
+  /// not two rests 54 mm apart), and no more, however long (a 600 s move is checked in a
+  /// fraction of a second; its profile is smooth on that scale).
+  int min_samples = 256;
+  int max_samples = 8192;
 };
 
 /// Checks a move a slice at a time, so the RT thread can spread a long move's check over
@@ -60,6 +67,7 @@ class MoveChecker {
   CartesianMove move_;
   const distribution::ForceDistribution* distribution_ = nullptr;
   int next_sample_ = 0, samples_ = 0;
+  double sample_period_ = 0.0;
   bool done_ = true;
   MoveVerdict verdict_;
 };

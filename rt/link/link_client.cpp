@@ -5,6 +5,22 @@
 #include <thread>
 
 namespace nacelle::link {
+namespace {
+
+/// A silent RT loop for this long is "not responding", not merely late.
+constexpr std::chrono::milliseconds kUnresponsive(1000);
+
+std::string notResponding(const std::string& name, std::int32_t pid, const RtLiveness& l) {
+  if (l.last_cycle_ms < 0)
+    return "nacelle-rt '" + name + "' (pid " + std::to_string(pid) +
+           ") is starting: no control cycle yet";
+  char ms[32];
+  std::snprintf(ms, sizeof ms, "%.0f", l.last_cycle_ms);
+  return "nacelle-rt '" + name + "' (pid " + std::to_string(pid) +
+         ") is not responding (last cycle " + ms + " ms ago)";
+}
+
+}  // namespace
 
 std::int64_t monotonicNs() {
   timespec now{};
@@ -12,10 +28,50 @@ std::int64_t monotonicNs() {
   return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
 }
 
-LinkClient::LinkClient(const std::string& name, std::uint32_t expected_abi)
-    : client_(name, expected_abi) {
+LinkMonitor::LinkMonitor(const std::string& name, Access access, std::uint32_t expected_abi)
+    : client_(name, expected_abi, access), name_(name) {
   if (!client_.rtAlive())
     throw LinkError("nacelle-rt '" + name + "' is not running (stale segment)");
+}
+
+Status LinkMonitor::status() const {
+  Status s;
+  if (!client_.segment().status.read(s)) throw LinkError("status block busy: cannot read it");
+  return s;
+}
+
+RtLiveness LinkMonitor::liveness(std::chrono::milliseconds stale) const {
+  RtLiveness l;
+  l.process = client_.rtAlive();
+  Status s;
+  if (!client_.segment().status.read(s)) return l;
+  if (s.rt_heartbeat_ns == 0) {
+    l.last_cycle_ms = -1.0;  // no cycle yet
+    return l;
+  }
+  l.last_cycle_ms = 1e-6 * static_cast<double>(monotonicNs() - s.rt_heartbeat_ns);
+  // A heartbeat from the future is not a sign of life: a scribbled word, not a clock.
+  l.fresh =
+      l.process && l.last_cycle_ms >= -1.0 && l.last_cycle_ms < static_cast<double>(stale.count());
+  return l;
+}
+
+bool LinkMonitor::rtAlive(std::chrono::milliseconds stale) const {
+  return liveness(stale).fresh;
+}
+
+std::uint64_t LinkMonitor::requestEstop() {
+  if (client_.access() != Access::kReadWrite)
+    throw LinkError("an e-stop needs the segment open for writing");
+  SegmentHeader& h = client_.segment().header;
+  h.estop_pid.store(::getpid(), std::memory_order_release);
+  return h.estop_requests.fetch_add(1, std::memory_order_acq_rel) + 1;
+}
+
+LinkClient::LinkClient(const std::string& name, std::uint32_t expected_abi)
+    : LinkMonitor(name, Access::kReadWrite, expected_abi) {
+  const RtLiveness alive = liveness(kUnresponsive);
+  if (!alive.fresh) throw LinkError(notResponding(name, header().rt_pid, alive));
   Segment& s = client_.segment();
   const std::int32_t me = ::getpid();
   for (std::uint32_t i = 0; i < kClientSlots && slot_ < 0; ++i) {
@@ -28,14 +84,15 @@ LinkClient::LinkClient(const std::string& name, std::uint32_t expected_abi)
       // A new generation: nacelle-rt drops commands a dead predecessor left in the ring.
       c.generation.fetch_add(1, std::memory_order_acq_rel);
       c.heartbeat_ns.store(monotonicNs(), std::memory_order_release);
+      // Bounded: the ring's indices are in shared memory, and garbage there must not hang us.
       Reply stale;
-      while (c.replies.pop(stale)) {
+      for (std::uint32_t n = 0; n < kReplySlots && c.replies.pop(stale); ++n) {
       }
     }
   }
   if (slot_ < 0)
-    throw LinkError("all " + std::to_string(kClientSlots) + " client slots of '" + name +
-                    "' are taken by live processes");
+    throw LinkError("all " + std::to_string(kClientSlots) + " command slots of '" + name +
+                    "' are taken by live processes (readers take none; the e-stop needs none)");
   // Ids carry the slot's generation so a reply to a previous owner is never taken for ours.
   next_id_ = (static_cast<std::uint64_t>(s.clients[slot_].generation.load()) << 32) | 1u;
 }
@@ -56,7 +113,8 @@ std::optional<Reply> LinkClient::waitReply(std::uint64_t id, std::chrono::millis
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   Reply reply;
   while (true) {
-    while (client_.segment().clients[slot_].replies.pop(reply))
+    for (std::uint32_t n = 0;
+         n < kReplySlots && client_.segment().clients[slot_].replies.pop(reply); ++n)
       if (reply.command_id == id) return reply;
     if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
     heartbeat();
@@ -67,26 +125,16 @@ std::optional<Reply> LinkClient::waitReply(std::uint64_t id, std::chrono::millis
 Reply LinkClient::request(const Command& command, std::chrono::milliseconds timeout) {
   const std::uint64_t id = send(command);
   const auto reply = waitReply(id, timeout);
-  if (!reply)
+  if (!reply) {
+    const RtLiveness alive = liveness(kUnresponsive);
+    if (!alive.fresh) throw LinkError(notResponding(name_, header().rt_pid, alive));
     throw LinkError("no reply from nacelle-rt within " + std::to_string(timeout.count()) + " ms");
+  }
   return *reply;
 }
 
 void LinkClient::heartbeat() {
   client_.segment().clients[slot_].heartbeat_ns.store(monotonicNs(), std::memory_order_release);
-}
-
-Status LinkClient::status() const {
-  Status s;
-  if (!client_.segment().status.read(s)) throw LinkError("status block busy: cannot read it");
-  return s;
-}
-
-bool LinkClient::rtAlive(std::chrono::milliseconds stale) const {
-  if (!client_.rtAlive()) return false;
-  Status s;
-  if (!client_.segment().status.read(s)) return false;
-  return monotonicNs() - s.rt_heartbeat_ns < static_cast<std::int64_t>(stale.count()) * 1'000'000;
 }
 
 }  // namespace nacelle::link

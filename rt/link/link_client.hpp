@@ -1,7 +1,11 @@
 #pragma once
-// What the GUI, nacelle-ctl and the tests use to talk to a running nacelle-rt: a claimed client
-// slot (own command and reply rings, own heartbeat), the status block, telemetry and events.
-// Not RT code; one LinkClient per thread.
+// What the GUI, nacelle-ctl and the tests use to talk to a running nacelle-rt.
+//
+// LinkMonitor attaches without a client slot: status, telemetry, events and the e-stop word.
+// Readers (plots, watch, status, recorders) use it read-only, so any number of them can run and
+// none can take a slot a commanding client needs, nor disturb nacelle-rt. LinkClient adds a
+// claimed slot (own command and reply rings, own heartbeat) for commands.
+// Not RT code; one object per thread.
 
 #include <chrono>
 #include <cstdint>
@@ -20,7 +24,44 @@ using EventReader = RingReader<BroadcastRing<Event, kEventSlots>, Event>;
 /// CLOCK_MONOTONIC in ns, the clock of every heartbeat in the segment.
 std::int64_t monotonicNs();
 
-class LinkClient {
+/// A running nacelle-rt, seen from outside: alive, and how long since its last cycle.
+struct RtLiveness {
+  bool process = false;      ///< its process exists (not a zombie)
+  bool fresh = false;        ///< its last cycle is within the staleness bound
+  double last_cycle_ms = 0;  ///< ms since its last cycle (CLOCK_MONOTONIC)
+};
+
+class LinkMonitor {
+ public:
+  /// Attaches to /nacelle-NAME without a slot. kReadWrite only to press the e-stop.
+  explicit LinkMonitor(const std::string& name, Access access = Access::kReadOnly,
+                       std::uint32_t expected_abi = kAbiVersion);
+
+  /// The status block; throws LinkError if it cannot be read consistently.
+  Status status() const;
+
+  /// nacelle-rt's process exists and its loop has run within `stale`.
+  bool rtAlive(std::chrono::milliseconds stale = std::chrono::milliseconds(200)) const;
+  RtLiveness liveness(std::chrono::milliseconds stale = std::chrono::milliseconds(200)) const;
+
+  /// The e-stop that needs no slot: nacelle-rt acts on it in the next cycle it runs. Returns
+  /// the request count written; throws LinkError on a read-only monitor.
+  std::uint64_t requestEstop();
+
+  TelemetryReader telemetry(bool from_now = true) const {
+    return TelemetryReader(client_.segment().telemetry, from_now);
+  }
+  EventReader events(bool from_now = true) const {
+    return EventReader(client_.segment().events, from_now);
+  }
+  const SegmentHeader& header() const { return client_.segment().header; }
+
+ protected:
+  SegmentClient client_;
+  std::string name_;
+};
+
+class LinkClient : public LinkMonitor {
  public:
   /// Attaches to /nacelle-NAME and claims a free client slot (or one whose process is gone).
   explicit LinkClient(const std::string& name, std::uint32_t expected_abi = kAbiVersion);
@@ -42,24 +83,9 @@ class LinkClient {
   /// Tells nacelle-rt this client is alive; call at least every 50 ms while it owns a motion.
   void heartbeat();
 
-  /// The status block; throws LinkError if it cannot be read consistently.
-  Status status() const;
-
-  /// nacelle-rt's process exists and its loop has run within `stale`.
-  bool rtAlive(std::chrono::milliseconds stale = std::chrono::milliseconds(200)) const;
-
-  TelemetryReader telemetry(bool from_now = true) const {
-    return TelemetryReader(client_.segment().telemetry, from_now);
-  }
-  EventReader events(bool from_now = true) const {
-    return EventReader(client_.segment().events, from_now);
-  }
-
   int slot() const { return slot_; }
-  const SegmentHeader& header() const { return client_.segment().header; }
 
  private:
-  SegmentClient client_;
   int slot_ = -1;
   std::uint64_t next_id_ = 1;
 };

@@ -14,7 +14,7 @@
 namespace nacelle::link {
 
 inline constexpr std::uint64_t kMagic = 0x314c4c4543414e;  // "NACELL1"
-inline constexpr std::uint32_t kAbiVersion = 4;
+inline constexpr std::uint32_t kAbiVersion = 5;
 
 inline constexpr std::uint32_t kClientSlots = 8;
 inline constexpr std::uint32_t kCommandSlots = 32;      ///< per client
@@ -31,6 +31,9 @@ enum class MachineState : std::uint32_t {
   kMoving = 2,    ///< jog or trajectory
   kStopping = 3,  ///< controlled stop in progress (abort, watchdog, e-stop)
   kFault = 4,     ///< drives off, latched until reset
+  /// Emergency stop: a controlled stop at the stop deceleration, then drives off; latched
+  /// until an explicit reset, whoever pressed it and whatever the state was.
+  kEstop = 5,
 };
 
 enum class MotionKind : std::uint32_t { kNone = 0, kHold, kJog, kTrajectory, kStop };
@@ -53,7 +56,13 @@ enum class CommandType : std::uint32_t {
   /// preset < 0 and pose, duration, profile (from the pose held when the command arrives).
   kCompare,
   kSetBlend,  ///< gains = ε, α of the DexTAR multi-model blend
+  /// Enable a robot that rests beyond a soft limit: only slow jogs that lead back inside are
+  /// allowed until it is inside again (LinuxCNC's "override limits").
+  kEnableRecovery,
 };
+
+/// Command::flags.
+inline constexpr std::int32_t kJogContinue = 1;  ///< a refresh of a running jog, never a start
 
 /// Jog axes: Cartesian x, y, θ, then drives 1–4 (ARCHI) or motors 1–2 (DexTAR).
 inline constexpr std::int32_t kJogAxisCount = 7;
@@ -67,7 +76,7 @@ struct Command {
   std::int32_t profile = 0;   ///< trajectory::ProfileKind
   std::int32_t strategy = 0;  ///< distribution::Strategy
   std::int32_t preset = 0;
-  std::int32_t reserved = 0;
+  std::int32_t flags = 0;  ///< kJogContinue
   double pose[3] = {};
   double velocity = 0.0;  ///< jog: m/s or rad/s
   double step = 0.0;      ///< jog step: m or rad
@@ -174,6 +183,10 @@ struct Status {
   std::uint64_t last_motion_id = 0;      ///< command id of the latest accepted motion
   std::uint32_t last_motion_result = 0;  ///< 0 running, 1 done, 2 stopped, 3 faulted
   char fault[kTextSize] = {};
+  std::int32_t estop_pid = 0;    ///< process that pressed the latched e-stop (0: none)
+  std::uint32_t estop_slot = 0;  ///< client slot + 1 it came through, 0 the header word
+  std::uint32_t recovery = 0;    ///< 1 while enabled beyond a soft limit (slow jogs back in)
+  std::uint32_t reserved = 0;
   // The latest comparison run (kCompare).
   std::uint64_t comparison_id = 0;  ///< command id
   ComparisonState comparison_state = ComparisonState::kNone;
@@ -201,6 +214,12 @@ struct SegmentHeader {
   std::int64_t period_ns = 0;
   std::int32_t rt_pid = 0;
   std::uint32_t telemetry_slots = 0;
+  /// The e-stop that needs no client slot: any process that can open the segment writes its
+  /// pid to estop_pid, then increments estop_requests; nacelle-rt reads the count every cycle
+  /// and any change is an e-stop (garbage included: in doubt, stop).
+  std::atomic<std::int32_t> estop_pid{0};
+  std::uint32_t reserved2 = 0;
+  std::atomic<std::uint64_t> estop_requests{0};
 };
 
 struct Segment {

@@ -14,6 +14,8 @@ std::string_view stateName(MachineState state) {
       return "stopping";
     case MachineState::kFault:
       return "fault";
+    case MachineState::kEstop:
+      return "e-stop";
   }
   return "unknown";
 }

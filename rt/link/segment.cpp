@@ -1,6 +1,7 @@
 #include "link/segment.hpp"
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <new>
 
@@ -17,8 +18,9 @@ std::string systemError(const std::string& what) {
   return what + ": " + std::strerror(errno);
 }
 
-Segment* mapSegment(int fd, const std::string& path) {
-  void* memory = ::mmap(nullptr, sizeof(Segment), PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
+Segment* mapSegment(int fd, const std::string& path, Access access = Access::kReadWrite) {
+  const int protection = access == Access::kReadOnly ? PROT_READ : PROT_READ | PROT_WRITE;
+  void* memory = ::mmap(nullptr, sizeof(Segment), protection, MAP_SHARED, fd, 0);
   if (memory == MAP_FAILED) throw LinkError(systemError("cannot map " + path));
   return static_cast<Segment*>(memory);
 }
@@ -35,31 +37,77 @@ std::string segmentPath(const std::string& name) {
   return "/nacelle-" + name;
 }
 
+namespace {
+
+/// The state letter of /proc/PID/stat ('R', 'S', 'T', 'Z', ...), 0 if unknown.
+char procState(std::int32_t pid) {
+  char path[64];
+  std::snprintf(path, sizeof path, "/proc/%d/stat", pid);
+  std::FILE* f = std::fopen(path, "r");
+  if (f == nullptr) return 0;
+  char line[512] = {};
+  const std::size_t n = std::fread(line, 1, sizeof line - 1, f);
+  std::fclose(f);
+  line[n] = '\0';
+  // "pid (comm) S ...": comm may hold spaces and parentheses; the state follows the last ')'.
+  const char* close = std::strrchr(line, ')');
+  return close != nullptr && close[1] == ' ' ? close[2] : 0;
+}
+
+}  // namespace
+
 bool processAlive(std::int32_t pid) {
   if (pid <= 0) return false;
-  return ::kill(pid, 0) == 0 || errno == EPERM;
+  if (!(::kill(pid, 0) == 0 || errno == EPERM)) return false;
+  return procState(pid) != 'Z';  // a zombie has died, only its parent has not reaped it
+}
+
+bool processStopped(std::int32_t pid) {
+  const char state = pid > 0 ? procState(pid) : 0;
+  return state == 'T' || state == 't';
 }
 
 SegmentOwner::SegmentOwner(const std::string& name, RobotKind robot, std::int64_t period_ns)
     : path_(segmentPath(name)) {
   int fd = ::shm_open(path_.c_str(), O_RDWR | O_CREAT | O_EXCL, 0600);
   if (fd < 0 && errno == EEXIST) {
-    // Someone's segment: ours to replace only if its nacelle-rt is gone.
+    // Something sits at our path. Ours to replace only if it is a Nacelle segment of our own
+    // user whose nacelle-rt is gone; anything else is left exactly as it is.
     const int existing = ::shm_open(path_.c_str(), O_RDONLY, 0);
-    std::int32_t owner_pid = 0;
+    if (existing < 0)
+      throw LinkError(systemError("/dev/shm" + path_ + " exists and cannot be inspected") +
+                      "; not touching it: choose another --name");
     struct stat info {};
-    if (existing >= 0 && ::fstat(existing, &info) == 0 &&
-        static_cast<std::size_t>(info.st_size) >= sizeof(SegmentHeader)) {
+    std::uint64_t magic = 0;
+    std::int32_t owner_pid = 0;
+    const bool stat_ok = ::fstat(existing, &info) == 0;
+    if (stat_ok && static_cast<std::size_t>(info.st_size) >= sizeof(SegmentHeader)) {
       void* memory = ::mmap(nullptr, sizeof(SegmentHeader), PROT_READ, MAP_SHARED, existing, 0);
       if (memory != MAP_FAILED) {
-        owner_pid = static_cast<const SegmentHeader*>(memory)->rt_pid;
+        const auto* h = static_cast<const SegmentHeader*>(memory);
+        magic = h->magic.load(std::memory_order_acquire);
+        owner_pid = h->rt_pid;
         ::munmap(memory, sizeof(SegmentHeader));
       }
     }
-    if (existing >= 0) ::close(existing);
-    if (processAlive(owner_pid))
+    ::close(existing);
+    if (!stat_ok) throw LinkError(systemError("cannot inspect /dev/shm" + path_));
+    if (info.st_uid != ::geteuid())
+      throw LinkError("/dev/shm" + path_ + " belongs to uid " + std::to_string(info.st_uid) +
+                      ", not to us (uid " + std::to_string(::geteuid()) +
+                      "): not touching it; choose another --name, or have its owner remove it");
+    if (magic != kMagic)
+      throw LinkError("/dev/shm" + path_ +
+                      " is not a Nacelle segment (no magic): not touching it; remove it by hand "
+                      "if it is yours, or choose another --name");
+    if (processAlive(owner_pid)) {
+      if (processStopped(owner_pid))
+        throw LinkError("nacelle-rt pid " + std::to_string(owner_pid) + " holds '" + name +
+                        "' but is stopped (SIGSTOP?) and may resume: end it (kill -CONT, then "
+                        "kill) or choose another --name");
       throw LinkError("another nacelle-rt (pid " + std::to_string(owner_pid) + ") runs as '" +
                       name + "'; choose another --name");
+    }
     ::shm_unlink(path_.c_str());
     replaced_stale_ = true;
     fd = ::shm_open(path_.c_str(), O_RDWR | O_CREAT | O_EXCL, 0600);
@@ -97,9 +145,9 @@ SegmentOwner::~SegmentOwner() {
   ::shm_unlink(path_.c_str());
 }
 
-SegmentClient::SegmentClient(const std::string& name, std::uint32_t expected_abi)
-    : path_(segmentPath(name)) {
-  const int fd = ::shm_open(path_.c_str(), O_RDWR, 0);
+SegmentClient::SegmentClient(const std::string& name, std::uint32_t expected_abi, Access access)
+    : path_(segmentPath(name)), access_(access) {
+  const int fd = ::shm_open(path_.c_str(), access == Access::kReadOnly ? O_RDONLY : O_RDWR, 0);
   if (fd < 0) {
     if (errno == ENOENT) throw LinkError("no nacelle-rt runs as '" + name + "' (no " + path_ + ")");
     throw LinkError(systemError("cannot open " + path_));
@@ -116,8 +164,10 @@ SegmentClient::SegmentClient(const std::string& name, std::uint32_t expected_abi
   }
   if ((info.st_mode & 077) != 0) {
     ::close(fd);
-    throw LinkError(path_ + " is readable or writable by others (mode " +
-                    std::to_string(info.st_mode & 0777) + "): refusing to attach");
+    char mode[8];
+    std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(info.st_mode & 07777));
+    throw LinkError(path_ + " is readable or writable by others (mode " + mode +
+                    "): refusing to attach");
   }
   if (static_cast<std::size_t>(info.st_size) < sizeof(SegmentHeader)) {
     ::close(fd);
@@ -147,7 +197,7 @@ SegmentClient::SegmentClient(const std::string& name, std::uint32_t expected_abi
     throw LinkError(problem);
   }
   try {
-    segment_ = mapSegment(fd, path_);
+    segment_ = mapSegment(fd, path_, access);
   } catch (...) {
     ::close(fd);
     throw;

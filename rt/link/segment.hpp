@@ -18,8 +18,10 @@ class LinkError : public std::runtime_error {
 /// "/nacelle-NAME"; throws LinkError unless NAME is 1–32 of [A-Za-z0-9_-].
 std::string segmentPath(const std::string& name);
 
-/// Whether a process with this pid exists (ours or another user's).
+/// Whether a process with this pid exists (ours or another user's) and is not a zombie.
 bool processAlive(std::int32_t pid);
+/// Whether it is stopped (SIGSTOP, a debugger): alive, but it runs no cycle until resumed.
+bool processStopped(std::int32_t pid);
 
 /// nacelle-rt's side: creates the segment, mode 0600. An existing segment whose nacelle-rt is
 /// gone is replaced; one whose nacelle-rt lives is never taken over.
@@ -41,22 +43,30 @@ class SegmentOwner {
   bool replaced_stale_ = false;
 };
 
+/// How a client maps the segment: readers (plots, watch, status, recorders) read only and can
+/// never disturb nacelle-rt; command clients and the e-stop word need to write.
+enum class Access { kReadOnly, kReadWrite };
+
 /// A client's side: maps the segment after checking owner, mode, magic, ABI and layout size.
 class SegmentClient {
  public:
-  explicit SegmentClient(const std::string& name, std::uint32_t expected_abi = kAbiVersion);
+  explicit SegmentClient(const std::string& name, std::uint32_t expected_abi = kAbiVersion,
+                         Access access = Access::kReadWrite);
   ~SegmentClient();
   SegmentClient(const SegmentClient&) = delete;
   SegmentClient& operator=(const SegmentClient&) = delete;
 
+  /// Writable only with Access::kReadWrite (a read-only mapping faults on a write).
   Segment& segment() { return *segment_; }
   const Segment& segment() const { return *segment_; }
+  Access access() const { return access_; }
   /// nacelle-rt's process still exists.
   bool rtAlive() const;
 
  private:
   std::string path_;
   Segment* segment_ = nullptr;
+  Access access_;
 };
 
 }  // namespace nacelle::link

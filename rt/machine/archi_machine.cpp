@@ -18,6 +18,8 @@ using link::Reply;
 /// Move samples checked per cycle: ~6 µs, so a 400 ms move is checked in 25 ms without the
 /// cycle overrunning.
 constexpr int kCheckSamplesPerCycle = 16;
+/// A heartbeat more than this ahead of our clock is garbage, not a sign of life.
+constexpr std::int64_t kFutureTolerance = 10'000'000;
 
 bool finite(const double* values, int count) {
   for (int i = 0; i < count; ++i)
@@ -43,7 +45,12 @@ ArchiMachine::ArchiMachine(const config::ArchiConfig& config, const MachineSetti
       dynamics_(config.model),
       controller_(config.model, config.control),
       check_two_arm_(config.control.preload),
-      checker_(dynamics_),
+      checker_(dynamics_,
+               [&] {
+                 trajectory::MoveCheckOptions options;
+                 options.stroke_margin = settings.stroke_margin;
+                 return options;
+               }()),
       jog_(settings.jog_acceleration) {}
 
 // ---- the cycle --------------------------------------------------------------------------
@@ -57,7 +64,12 @@ void ArchiMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
     if (!initialised_) fault("no nacelle pose explains the drive positions at start");
   }
   beginCycle(now_ns);
-  advanceCheck();
+  advanceCheck(now_ns);
+  if (recovery_ && state_ == MachineState::kEnabled &&
+      workspace_.softLimitExcess(controller_.estimate(), settings_.stroke_margin) == 0.0) {
+    recovery_ = false;
+    event(link::EventLevel::kInfo, 0, "back inside every soft limit: limit recovery ended");
+  }
 
   advanceComparison(now_ns);
   setpoint_ = nextSetpoint(now_ns);
@@ -108,8 +120,16 @@ int ArchiMachine::planTo(const trajectory::CartesianMove& main,
   return count;
 }
 
-void ArchiMachine::advanceCheck() {
+void ArchiMachine::advanceCheck(std::int64_t now_ns) {
   if (pending_client_ < 0) return;
+  // A check that outlives its client is cancelled: its motion must never start for nobody,
+  // nor for whoever claims the slot next.
+  const link::ClientSlot& slot = segment_.clients[pending_client_];
+  const std::int64_t silent = now_ns - slot.heartbeat_ns.load(std::memory_order_acquire);
+  if (slot.generation.load(std::memory_order_acquire) != pending_generation_ ||
+      slot.pid.load(std::memory_order_acquire) == 0 || silent < -kFutureTolerance ||
+      silent > static_cast<std::int64_t>(settings_.watchdog_timeout * 1e9))
+    return cancelPending("its client went away while it was checked");
   if (!checker_.advance(kCheckSamplesPerCycle)) return;
   Reply reply{};
   reply.command_id = pending_id_;
@@ -180,14 +200,17 @@ void ArchiMachine::execute(int client, const Command& c, std::int64_t now_ns, Re
     case CommandType::kEstop:
     case CommandType::kReset:
     case CommandType::kAbort:
+    case CommandType::kEnableRecovery:
       return;  // MachineBase's
 
     case CommandType::kJog: {
       if (c.axis < 0 || c.axis >= 3 + archi::kDriveCount)
         return reject(reply, RejectReason::kOutOfRange,
                       "jog axis %d: expected 0-2 (x, y, θ) or 3-6 (drives 1-4)", c.axis);
-      const double limit =
-          c.axis < 3 ? settings_.jog_max_speed[c.axis] : settings_.drive_jog_max_speed;
+      const double limit = recovery_ ? (c.axis < 3 ? settings_.recovery_jog_speed[c.axis]
+                                                   : settings_.recovery_drive_jog_speed)
+                                     : (c.axis < 3 ? settings_.jog_max_speed[c.axis]
+                                                   : settings_.drive_jog_max_speed);
       bool starts = false;
       if (!admitJog(client, c, limit, reply, starts)) return;
       if (starts) {
@@ -204,6 +227,10 @@ void ArchiMachine::execute(int client, const Command& c, std::int64_t now_ns, Re
       if (state_ != MachineState::kEnabled)
         return reject(reply, RejectReason::kBadState, "cannot start a move while %s",
                       link::stateName(state_).data());
+      if (recovery_)
+        return reject(reply, RejectReason::kBadState,
+                      "limit recovery: only slow jogs until the robot is back inside its soft "
+                      "limits");
       if (pending_client_ >= 0)
         return reject(reply, RejectReason::kBadState, "another move (client %d) is being checked",
                       pending_client_);
@@ -335,18 +362,27 @@ void ArchiMachine::execute(int client, const Command& c, std::int64_t now_ns, Re
       config_.control.preload = c.preload;
       return;
 
-    case CommandType::kSetGains:
+    case CommandType::kSetGains: {
       if (!finite(c.gains, 2))
         return reject(reply, RejectReason::kNotFinite, "gains are not finite");
-      if (!(c.gains[0] > 0.0) || c.gains[0] * 10.0 > config_.control.rate || !(c.gains[1] >= 0.1) ||
-          c.gains[1] > 5.0)
+      const double f_max = std::min(settings_.max_natural_frequency, config_.control.rate / 10.0);
+      if (!(c.gains[0] >= settings_.min_natural_frequency && c.gains[0] <= f_max &&
+            c.gains[1] >= settings_.min_damping_ratio && c.gains[1] <= settings_.max_damping_ratio))
         return reject(reply, RejectReason::kOutOfRange,
-                      "gains %.2f Hz, ζ %.2f: expected (0, %.0f] Hz and ζ in [0.1, 5]", c.gains[0],
-                      c.gains[1], config_.control.rate / 10.0);
+                      "gains %.2f Hz, zeta %.2f: expected %.0f to %.0f Hz and zeta %.1f to %.1f",
+                      c.gains[0], c.gains[1], settings_.min_natural_frequency, f_max,
+                      settings_.min_damping_ratio, settings_.max_damping_ratio);
+      if (state_ == MachineState::kMoving || state_ == MachineState::kStopping ||
+          pending_client_ >= 0 || comparison_.active)
+        return reject(reply, RejectReason::kBadState,
+                      "gains change only at rest (now %s): wait for the motion to end",
+                      link::stateName(state_).data());
       controller_.setGains(c.gains[0], c.gains[1]);
       config_.control.natural_frequency = c.gains[0];
       config_.control.damping_ratio = c.gains[1];
+      event(link::EventLevel::kInfo, 0, "gains %.1f Hz, zeta %.2f", c.gains[0], c.gains[1]);
       return;
+    }
 
     case CommandType::kSetOverconstraint:
     case CommandType::kSetBlend:
@@ -364,9 +400,10 @@ void ArchiMachine::advanceComparison(std::int64_t now_ns) {
   Comparison& k = comparison_;
   // Its client owns every move of the comparison; gone between two runs, it gets no more.
   const link::ClientSlot& slot = segment_.clients[k.client];
+  const std::int64_t silent = now_ns - slot.heartbeat_ns.load(std::memory_order_acquire);
   if (slot.generation.load(std::memory_order_acquire) != k.generation ||
-      now_ns - slot.heartbeat_ns.load(std::memory_order_acquire) >
-          static_cast<std::int64_t>(settings_.watchdog_timeout * 1e9))
+      silent < -kFutureTolerance ||
+      silent > static_cast<std::int64_t>(settings_.watchdog_timeout * 1e9))
     return failComparison("its client went silent");
   std::array<trajectory::CartesianMove, 2> plan;
   switch (k.phase) {
@@ -491,8 +528,20 @@ trajectory::CartesianSetpoint ArchiMachine::nextSetpoint(std::int64_t now_ns) {
       for (int axis = 0; axis < 3; ++axis)
         stopping[axis] += next.velocity[axis] * std::abs(next.velocity[axis]) /
                           (2.0 * settings_.jog_acceleration[axis]);
-      const archi::PoseVerdict v = workspace_.check(stopping);
-      if (!v.ok()) return stopJogAtLimit(next, archi::describe(v).c_str());
+      if (recovery_) {
+        // Back inside, or at least no further out than the setpoint already is.
+        const double limit = settings_.stroke_margin;
+        if (workspace_.softLimitExcess(stopping, limit) >
+            workspace_.softLimitExcess(setpoint_.pose, limit) + 1e-9)
+          return stopJogAtLimit(next, "limit recovery: only jogs back inside the soft limits");
+      } else {
+        const archi::PoseVerdict v = workspace_.check(stopping, settings_.stroke_margin);
+        if (!v.ok()) {
+          char why[160];
+          archi::describe(v, why, sizeof why);
+          return stopJogAtLimit(next, why);
+        }
+      }
       if (jog_velocity_ == 0.0 && jog_.atRest()) return completeMotion(next.pose);
       return next;
     }
@@ -504,6 +553,9 @@ trajectory::CartesianSetpoint ArchiMachine::nextSetpoint(std::int64_t now_ns) {
 
 void ArchiMachine::onStateChange(MachineState next) {
   if (next != MachineState::kMoving) cancelPending(link::stateName(next).data());
+  if (next == MachineState::kDisabled || next == MachineState::kFault ||
+      next == MachineState::kEstop)
+    recovery_ = false;
 }
 
 void ArchiMachine::onAbandon(const char* why) {
@@ -515,11 +567,26 @@ void ArchiMachine::onReset() {
   saturated_cycles_ = 0;
 }
 
-bool ArchiMachine::canEnable(Reply& reply) {
-  const archi::PoseVerdict v = workspace_.check(controller_.estimate());
+bool ArchiMachine::canEnable(bool recovery, Reply& reply) {
+  const archi::Pose here = controller_.estimate();
+  const archi::PoseVerdict v = workspace_.check(here, settings_.stroke_margin);
+  recovery_ = false;
   if (v.ok()) return true;
-  reject(reply, RejectReason::kUnreachable, "cannot enable here: %s", archi::describe(v).c_str());
-  return false;
+  char why[160];
+  archi::describe(v, why, sizeof why);
+  if (!std::isfinite(workspace_.softLimitExcess(here, settings_.stroke_margin))) {
+    reject(reply, RejectReason::kUnreachable, "cannot enable here: %s", why);
+    return false;
+  }
+  if (!recovery) {
+    reject(reply, RejectReason::kLimit,
+           "beyond a soft limit: %s; enable in limit recovery to jog back inside", why);
+    return false;
+  }
+  recovery_ = true;
+  event(link::EventLevel::kWarning, 0, "enabled in LIMIT RECOVERY (%s): slow jogs back inside only",
+        why);
+  return true;
 }
 
 // ---- safety -----------------------------------------------------------------------------
@@ -534,11 +601,13 @@ void ArchiMachine::supervise(const drives::DriveReadout& readout,
   bool saturated = false;
   for (int i = 0; i < archi::kDriveCount; ++i) {
     const archi::DriveLimits& d = m.drives[static_cast<std::size_t>(i)];
-    if (readout.position[i] < d.stroke_min + settings_.stroke_margin ||
-        readout.position[i] > d.stroke_max - settings_.stroke_margin)
+    // The commanded motion stops at the soft limit; the measured carriage may pass it by the
+    // following error only. In limit recovery the jog's own rule keeps it from going further.
+    const double low = d.stroke_min + settings_.stroke_margin - settings_.stroke_trip_tolerance,
+                 high = d.stroke_max - settings_.stroke_margin + settings_.stroke_trip_tolerance;
+    if (!recovery_ && (readout.position[i] < low || readout.position[i] > high))
       return fault("drive %d at %.4f m beyond its soft stroke [%.4f, %.4f] m", i + 1,
-                   readout.position[i], d.stroke_min + settings_.stroke_margin,
-                   d.stroke_max - settings_.stroke_margin);
+                   readout.position[i], low, high);
     if (std::abs(readout.velocity[i]) > settings_.speed_trip_factor * d.max_speed)
       return fault("drive %d at %.3f m/s beyond its speed limit %.3f m/s", i + 1,
                    readout.velocity[i], d.max_speed);
@@ -548,7 +617,14 @@ void ArchiMachine::supervise(const drives::DriveReadout& readout,
   if (saturated_cycles_ * period_ > settings_.saturation_trip_time)
     return fault("drive forces saturated for over %.0f ms", 1e3 * settings_.saturation_trip_time);
   const archi::PoseVerdict v = workspace_.check(out.estimate.pose);
-  if (!v.ok()) return fault("nacelle left the workspace: %s", archi::describe(v).c_str());
+  const bool recoverable = v.fault == archi::PoseFault::kOutOfStroke ||
+                           v.fault == archi::PoseFault::kNearFlatArm ||
+                           v.fault == archi::PoseFault::kNearVerticalArm;
+  if (!v.ok() && !(recovery_ && recoverable)) {
+    char why[160];
+    archi::describe(v, why, sizeof why);
+    return fault("nacelle left the workspace: %s", why);
+  }
   const double xy_error = out.error.head<2>().norm();
   if (xy_error > settings_.following_error_trip)
     return fault("following error %.2f mm beyond %.2f mm", 1e3 * xy_error,
@@ -604,6 +680,7 @@ void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   st.preload = config_.control.preload;
   st.natural_frequency = config_.control.natural_frequency;
   st.damping_ratio = config_.control.damping_ratio;
+  st.recovery = recovery_ ? 1u : 0u;
   st.comparison_id = comparison_id_;
   st.comparison_state = comparison_state_;
   st.comparison_runs_done = static_cast<std::uint32_t>(comparison_runs_done_);

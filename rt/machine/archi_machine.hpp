@@ -35,7 +35,7 @@ class ArchiMachine final : public MachineBase {
                link::Reply& reply) override;
   void hold(const archi::Pose& pose) override;
   archi::Pose estimatePose() const override { return controller_.estimate(); }
-  bool canEnable(link::Reply& reply) override;
+  bool canEnable(bool recovery, link::Reply& reply) override;
   void onReset() override;
   void onAbandon(const char* why) override;
   void onStateChange(MachineState next) override;
@@ -54,7 +54,7 @@ class ArchiMachine final : public MachineBase {
   void advanceComparison(std::int64_t now_ns);
   void measureComparison(const drives::DriveReadout& readout, const control::ControlOutput& out);
   void failComparison(const char* why);
-  void advanceCheck();
+  void advanceCheck(std::int64_t now_ns);
   void answerPending(link::Reply& reply);
   void cancelPending(const char* why);
   void acceptMove(int client, const trajectory::CartesianMove& move, std::uint64_t id);
@@ -115,6 +115,8 @@ class ArchiMachine final : public MachineBase {
 
   // Supervisor state.
   int saturated_cycles_ = 0;
+  /// Enabled beyond a soft limit: only slow jogs that do not go further out, until inside.
+  bool recovery_ = false;
 
   // Telemetry state.
   archi::Pose previous_velocity_ = archi::Pose::Zero();

@@ -176,6 +176,7 @@ void DextarMachine::execute(int client, const Command& c, std::int64_t now_ns, R
     case CommandType::kEstop:
     case CommandType::kReset:
     case CommandType::kAbort:
+    case CommandType::kEnableRecovery:
       return;  // MachineBase's
 
     case CommandType::kJog: {
@@ -281,13 +282,23 @@ void DextarMachine::execute(int client, const Command& c, std::int64_t now_ns, R
     case CommandType::kSetGains:
       if (!std::isfinite(c.gains[0]) || !std::isfinite(c.gains[1]))
         return reject(reply, RejectReason::kNotFinite, "gains are not finite");
-      if (!(c.gains[0] > 0.0) || c.gains[0] * 10.0 > config_.control.rate || !(c.gains[1] >= 0.1) ||
-          c.gains[1] > 5.0)
-        return reject(reply, RejectReason::kOutOfRange,
-                      "gains %.2f Hz, zeta %.2f: expected (0, %.0f] Hz and zeta in [0.1, 5]",
-                      c.gains[0], c.gains[1], config_.control.rate / 10.0);
-      controller_.setGains(c.gains[0], c.gains[1]);
-      return;
+      {
+        const double f_max = std::min(settings_.max_natural_frequency, config_.control.rate / 10.0);
+        if (!(c.gains[0] >= settings_.min_natural_frequency && c.gains[0] <= f_max &&
+              c.gains[1] >= settings_.min_damping_ratio &&
+              c.gains[1] <= settings_.max_damping_ratio))
+          return reject(reply, RejectReason::kOutOfRange,
+                        "gains %.2f Hz, zeta %.2f: expected %.0f to %.0f Hz and zeta %.1f to %.1f",
+                        c.gains[0], c.gains[1], settings_.min_natural_frequency, f_max,
+                        settings_.min_damping_ratio, settings_.max_damping_ratio);
+        if (moving)
+          return reject(reply, RejectReason::kBadState,
+                        "gains change only at rest (now %s): wait for the motion to end",
+                        link::stateName(state_).data());
+        controller_.setGains(c.gains[0], c.gains[1]);
+        event(link::EventLevel::kInfo, 0, "gains %.1f Hz, zeta %.2f", c.gains[0], c.gains[1]);
+        return;
+      }
 
     case CommandType::kSetOverconstraint:
       if (!std::isfinite(c.eta[0]) || !std::isfinite(c.eta[1]))

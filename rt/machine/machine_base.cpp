@@ -10,6 +10,8 @@ namespace nacelle::machine {
 namespace {
 
 constexpr int kCommandsPerClientPerCycle = 4;
+/// ns a client's heartbeat may lead our clock (clock reads on two CPUs) and still count.
+constexpr std::int64_t kFutureHeartbeat = 10'000'000;
 
 }  // namespace
 
@@ -19,9 +21,11 @@ MachineBase::MachineBase(link::Segment& segment, double period, double watchdog_
       period_(period),
       watchdog_timeout_(watchdog_timeout),
       stop_(stop_deceleration),
-      jog_timeout_(jog_timeout) {}
+      jog_timeout_(jog_timeout),
+      estop_requests_seen_(segment.header.estop_requests.load(std::memory_order_acquire)) {}
 
 void MachineBase::beginCycle(std::int64_t now_ns) {
+  readEstopWord();  // first: nothing a client queued can delay it
   if (shutdown_) {
     shutdown_ = false;
     if (drives_enabled_) startStop(true, "shutting down");
@@ -32,6 +36,27 @@ void MachineBase::beginCycle(std::int64_t now_ns) {
           owner_, 1e3 * watchdog_timeout_);
     startStop(false, "watchdog");
   }
+}
+
+void MachineBase::readEstopWord() {
+  const std::uint64_t requests = segment_.header.estop_requests.load(std::memory_order_acquire);
+  if (requests == estop_requests_seen_) return;
+  estop_requests_seen_ = requests;
+  engageEstop(segment_.header.estop_pid.load(std::memory_order_acquire), -1);
+}
+
+void MachineBase::engageEstop(std::int32_t pid, int slot) {
+  if (slot >= 0)
+    event(link::EventLevel::kWarning, 0, "E-STOP pressed by pid %d (client slot %d)", pid, slot);
+  else
+    event(link::EventLevel::kWarning, 0, "E-STOP pressed by pid %d (e-stop word)", pid);
+  estop_pid_ = pid;
+  estop_slot_ = slot;
+  if (drives_enabled_) {
+    if (state_ != MachineState::kStopping && state_ != MachineState::kEstop) beginStop("e-stop");
+    disable_after_stop_ = true;
+  }
+  enterState(MachineState::kEstop);
 }
 
 void MachineBase::drainCommands(std::int64_t now_ns) {
@@ -62,12 +87,18 @@ bool MachineBase::executeCommon(int client, const link::Command& c, link::Reply&
   const bool moving = state_ == MachineState::kMoving || state_ == MachineState::kStopping;
   switch (c.type) {
     case link::CommandType::kEnable:
+    case link::CommandType::kEnableRecovery:
+      if (state_ == MachineState::kEstop) {
+        reject(reply, link::RejectReason::kBadState,
+               "E-STOP latched (pressed by pid %d): reset first", estop_pid_);
+        return true;
+      }
       if (state_ == MachineState::kFault) {
         reject(reply, link::RejectReason::kBadState, "in fault (%s): reset first", fault_text_);
         return true;
       }
       if (state_ != MachineState::kDisabled) return true;  // already enabled: nothing to do
-      if (!canEnable(reply)) return true;
+      if (!canEnable(c.type == link::CommandType::kEnableRecovery, reply)) return true;
       hold(estimatePose());
       drives_enabled_ = true;
       enterState(MachineState::kEnabled);
@@ -82,12 +113,20 @@ bool MachineBase::executeCommon(int client, const link::Command& c, link::Reply&
       }
       return true;
     case link::CommandType::kEstop:
-      event(link::EventLevel::kWarning, 0, "e-stop from client %d", client);
-      if (drives_enabled_) startStop(true, "e-stop");
+      engageEstop(segment_.clients[client].pid.load(std::memory_order_acquire), client);
       return true;
     case link::CommandType::kReset:
-      if (state_ == MachineState::kFault) {
+      if (state_ == MachineState::kEstop && drives_enabled_) {
+        reject(reply, link::RejectReason::kBadState,
+               "the e-stop's controlled stop is still running: reset once the drives are off");
+        return true;
+      }
+      if (state_ == MachineState::kFault || state_ == MachineState::kEstop) {
+        if (state_ == MachineState::kEstop)
+          event(link::EventLevel::kInfo, 0, "e-stop reset by client %d", client);
         fault_text_[0] = '\0';
+        estop_pid_ = 0;
+        estop_slot_ = -1;
         initialised_ = false;  // re-estimate from scratch
         onReset();
         enterState(MachineState::kDisabled);
@@ -121,17 +160,36 @@ bool MachineBase::admitJog(int client, const link::Command& c, double limit, lin
            c.velocity, limit);
     return false;
   }
-  const bool refresh = state_ == MachineState::kMoving && motion_ == MotionKind::kJog;
-  if (refresh && client != owner_) {
+  const bool jogging = state_ == MachineState::kMoving && motion_ == MotionKind::kJog;
+  if (jogging && client != owner_) {
     reject(reply, link::RejectReason::kNotOwner, "client %d is jogging", owner_);
     return false;
   }
-  if (!refresh && state_ != MachineState::kEnabled) {
+  if ((c.flags & link::kJogContinue) != 0) {
+    if (!jogging || jog_expired_) {
+      reject(reply, link::RejectReason::kBadState,
+             "the jog has ended (%s): release and press again to start a new one",
+             jog_expired_ ? "its dead-man expired" : jog_end_);
+      return false;
+    }
+    starts = false;
+    return true;
+  }
+  if (jogging && !jog_expired_) {  // a new press while this client's jog runs: it continues
+    starts = false;
+    return true;
+  }
+  if (jogging) {
+    reject(reply, link::RejectReason::kBadState,
+           "the jog's dead-man expired and it is stopping: press again once it has stopped");
+    return false;
+  }
+  if (state_ != MachineState::kEnabled) {
     reject(reply, link::RejectReason::kBadState, "cannot jog while %s",
            link::stateName(state_).data());
     return false;
   }
-  starts = !refresh;
+  starts = true;
   return true;
 }
 
@@ -142,7 +200,15 @@ void MachineBase::takeJog(const link::Command& c, std::int64_t now_ns) {
 }
 
 double MachineBase::jogVelocityAt(std::int64_t now_ns) {
-  if (now_ns > jog_deadline_ns_) jog_velocity_ = 0.0;  // dead-man: not refreshed
+  if (now_ns > jog_deadline_ns_ && !jog_expired_) {  // dead-man: not refreshed
+    jog_expired_ = true;
+    jog_velocity_ = 0.0;
+    std::snprintf(jog_end_, sizeof jog_end_, "its dead-man expired");
+    event(link::EventLevel::kWarning, 0,
+          "dead-man: jog of client %d not refreshed within %.0f ms, stopping", owner_,
+          1e3 * jog_timeout_);
+  }
+  if (jog_expired_) jog_velocity_ = 0.0;
   return jog_velocity_;
 }
 
@@ -151,6 +217,7 @@ std::uint32_t MachineBase::generationOf(int client) const {
 }
 
 void MachineBase::claimMotion(int client, std::uint64_t id, MotionKind kind) {
+  if (kind == MotionKind::kJog) jog_expired_ = false;
   owner_ = client;
   owner_generation_ = generationOf(client);
   motion_id_ = id;
@@ -164,8 +231,9 @@ bool MachineBase::ownerAlive(std::int64_t now_ns) const {
   const link::ClientSlot& slot = segment_.clients[owner_];
   if (slot.generation.load(std::memory_order_acquire) != owner_generation_) return false;
   if (slot.pid.load(std::memory_order_acquire) == 0) return false;
-  return now_ns - slot.heartbeat_ns.load(std::memory_order_acquire) <
-         static_cast<std::int64_t>(watchdog_timeout_ * 1e9);
+  // A heartbeat from the future is a scribbled word, not a sign of life: silence.
+  const std::int64_t age = now_ns - slot.heartbeat_ns.load(std::memory_order_acquire);
+  return age > -kFutureHeartbeat && age < static_cast<std::int64_t>(watchdog_timeout_ * 1e9);
 }
 
 void MachineBase::finishMotion(std::uint32_t result) {
@@ -175,19 +243,25 @@ void MachineBase::finishMotion(std::uint32_t result) {
 }
 
 void MachineBase::startStop(bool disable_after, const char* why) {
-  if (state_ == MachineState::kStopping) {
+  if (state_ == MachineState::kStopping || state_ == MachineState::kEstop) {
     disable_after_stop_ = disable_after_stop_ || disable_after;
     return;
   }
+  beginStop(why);
+  disable_after_stop_ = disable_after;
+  enterState(MachineState::kStopping);
+}
+
+void MachineBase::beginStop(const char* why) {
+  if (motion_ == MotionKind::kJog && !jog_expired_)
+    std::snprintf(jog_end_, sizeof jog_end_, "stopped: %s", why);
   onAbandon(why);
   stop_.start(setpoint_);
-  disable_after_stop_ = disable_after;
   motion_ = MotionKind::kStop;
   if (motion_result_ == kMotionRunning && owner_ >= 0) finishMotion(kMotionStopped);
   owner_ = -1;
   event(link::EventLevel::kInfo, 0, "controlled stop (%s) over %.0f ms", why,
         1e3 * stop_.duration());
-  enterState(MachineState::kStopping);
 }
 
 trajectory::CartesianSetpoint MachineBase::stepStop() {
@@ -197,7 +271,10 @@ trajectory::CartesianSetpoint MachineBase::stepStop() {
   if (disable_after_stop_) {
     drives_enabled_ = false;
     motion_ = MotionKind::kNone;
-    enterState(MachineState::kDisabled);
+    if (state_ == MachineState::kEstop)
+      event(link::EventLevel::kWarning, 0, "E-STOP: stopped, drives off; reset to leave it");
+    else
+      enterState(MachineState::kDisabled);
   } else {
     enterState(MachineState::kEnabled);
   }
@@ -210,10 +287,13 @@ trajectory::CartesianSetpoint MachineBase::stopJogAtLimit(const trajectory::Cart
         "jog stopped: %s", why);
   setpoint_ = next;
   startStop(false, "jog limit");
+  std::snprintf(jog_end_, sizeof jog_end_, "stopped at a limit: %s", why);
   return stop_.step(period_);
 }
 
 trajectory::CartesianSetpoint MachineBase::completeMotion(const archi::Pose& at) {
+  if (motion_ == MotionKind::kJog && !jog_expired_)
+    std::snprintf(jog_end_, sizeof jog_end_, "released");
   finishMotion(kMotionDone);
   hold(at);
   enterState(MachineState::kEnabled);
@@ -229,7 +309,8 @@ void MachineBase::enterState(MachineState next) {
 }
 
 void MachineBase::fault(const char* format, ...) {
-  if (state_ == MachineState::kFault) return;  // keep the first reason
+  // Keep the first reason.
+  if (state_ == MachineState::kFault || (state_ == MachineState::kEstop && fault_text_[0])) return;
   va_list args;
   va_start(args, format);
   std::vsnprintf(fault_text_, sizeof fault_text_, format, args);
@@ -239,7 +320,8 @@ void MachineBase::fault(const char* format, ...) {
   motion_ = MotionKind::kNone;
   event(link::EventLevel::kError, 0, "fault: %s", fault_text_);
   onAbandon(fault_text_);
-  enterState(MachineState::kFault);
+  // A fault during an e-stop's stop keeps the e-stop latched: reset clears both.
+  if (state_ != MachineState::kEstop) enterState(MachineState::kFault);
 }
 
 void MachineBase::event(link::EventLevel level, std::uint32_t code, const char* format, ...) {
@@ -278,6 +360,8 @@ void MachineBase::fillStatus(link::Status& st, std::int64_t now_ns,
   st.last_motion_id = motion_id_;
   st.last_motion_result = motion_result_;
   std::snprintf(st.fault, sizeof st.fault, "%s", fault_text_);
+  st.estop_pid = state_ == MachineState::kEstop ? estop_pid_ : 0;
+  st.estop_slot = state_ == MachineState::kEstop ? static_cast<std::uint32_t>(estop_slot_ + 1) : 0;
 }
 
 }  // namespace nacelle::machine

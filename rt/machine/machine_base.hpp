@@ -23,8 +23,10 @@ class MachineBase {
  public:
   MachineState state() const { return state_; }
   double time() const { return static_cast<double>(cycle_) * period_; }
-  /// Controlled stop and disable, as on SIGTERM; call cycle() until state() is Disabled.
+  /// Controlled stop and disable, as on SIGTERM; call cycle() until drivesOff().
   void requestShutdown() { shutdown_ = true; }
+  /// The drives are switched off (Disabled, Fault, or an e-stop whose stop has ended).
+  bool drivesOff() const { return !drives_enabled_; }
 
  protected:
   static constexpr std::uint32_t kMotionRunning = 0, kMotionDone = 1, kMotionStopped = 2,
@@ -44,8 +46,10 @@ class MachineBase {
   virtual void hold(const archi::Pose& pose) = 0;
   /// The pose the robot is at now, by the controller's estimate.
   virtual archi::Pose estimatePose() const = 0;
-  /// Whether the drives may be enabled here; false with the reason in `reply`.
-  virtual bool canEnable(link::Reply& reply) {
+  /// Whether the drives may be enabled here (`recovery`: beyond a soft limit, for slow jogs
+  /// back inside); false with the reason in `reply`.
+  virtual bool canEnable(bool recovery, link::Reply& reply) {
+    (void)recovery;
     (void)reply;
     return true;
   }
@@ -79,7 +83,8 @@ class MachineBase {
 
   // ---- the dead-man jog
   /// A jog command's common rules: velocity finite and within `limit`, refreshed only by the
-  /// jog's owner, started only when Enabled. False with the reason in `reply`; `starts` says
+  /// jog's owner and only while its dead-man has not expired (a refresh, kJogContinue, never
+  /// starts a jog), started only when Enabled. False with the reason in `reply`; `starts` says
   /// whether it begins a new jog (the robot's machine then starts its generator and claims it).
   bool admitJog(int client, const link::Command& c, double limit, link::Reply& reply,
                 bool& starts) const;
@@ -93,6 +98,9 @@ class MachineBase {
   bool ownerAlive(std::int64_t now_ns) const;
   void finishMotion(std::uint32_t result);
   void startStop(bool disable_after, const char* why);
+  /// E-stop from process `pid` through client slot `slot` (-1: the header's e-stop word):
+  /// latched in E-STOP, a controlled stop if the drives are on, then drives off.
+  void engageEstop(std::int32_t pid, int slot);
   void fault(const char* format, ...) __attribute__((format(printf, 2, 3)));
   void enterState(MachineState next);
   void event(link::EventLevel level, std::uint32_t code, const char* format, ...)
@@ -119,15 +127,24 @@ class MachineBase {
 
  private:
   void drainCommands(std::int64_t now_ns);
+  /// The header's e-stop word: any change since the last cycle is an e-stop.
+  void readEstopWord();
+  /// The controlled stop itself (abandon the motion, ramp down from the setpoint).
+  void beginStop(const char* why);
   /// Enable, disable, e-stop, reset, abort; false for any other command.
   bool executeCommon(int client, const link::Command& c, link::Reply& reply);
 
   double jog_timeout_;
   std::int64_t jog_deadline_ns_ = 0;
   bool shutdown_ = false;
+  bool jog_expired_ = false;  ///< the dead-man stopped this jog: refreshes may not revive it
+  char jog_end_[link::kTextSize] = "released";  ///< why the last jog ended, for its refreshes
   bool disable_after_stop_ = false;
   bool reply_deferred_ = false;
   std::uint32_t owner_generation_ = 0;
+  std::uint64_t estop_requests_seen_ = 0;
+  std::int32_t estop_pid_ = 0;
+  int estop_slot_ = -1;
   link::Event event_{};
   link::Reply reply_{};
 };

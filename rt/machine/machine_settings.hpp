@@ -15,14 +15,26 @@ struct MachineSettings {
   archi::Pose stop_deceleration{20.0, 20.0, 80.0};
   double following_error_trip = 5e-3;         ///< m
   double following_error_trip_theta = 0.035;  ///< rad (2°)
-  double stroke_margin = 2e-3;                ///< m inside each stroke end
-  double speed_trip_factor = 1.05;            ///< × each drive's speed limit
-  double saturation_trip_time = 0.05;         ///< s at the force limit before a fault
-  double max_preload = 300.0;                 ///< N
-  double max_blend_time = 2.0;                ///< s
-  double max_move_duration = 600.0;           ///< s
-  double approach_speed = 0.2;                ///< m/s for the approach of a preset
-  double approach_rotation_speed = 1.0;       ///< rad/s
+  /// m inside each stroke end: the soft limits. Jogs stop softly at them, moves and enabling
+  /// are refused beyond them.
+  double stroke_margin = 2e-3;
+  /// m a measured carriage may pass its soft limit (following error) before the supervisor
+  /// faults: the commanded motion never goes beyond the soft limit itself.
+  double stroke_trip_tolerance = 1e-3;
+  /// Jog speed limits in limit recovery (enabled beyond a soft limit).
+  archi::Pose recovery_jog_speed{0.02, 0.02, 0.1};  ///< m/s, m/s, rad/s
+  double recovery_drive_jog_speed = 0.02;           ///< m/s
+  /// What SetGains accepts: a controller slower or less damped than this cannot hold the
+  /// robot on its moves (at 0.01 Hz or zeta 0.1 the drives fault at 1.6 m/s).
+  double min_natural_frequency = 5.0, max_natural_frequency = 60.0;  ///< Hz
+  double min_damping_ratio = 0.5, max_damping_ratio = 2.0;
+  double speed_trip_factor = 1.05;       ///< × each drive's speed limit
+  double saturation_trip_time = 0.05;    ///< s at the force limit before a fault
+  double max_preload = 300.0;            ///< N
+  double max_blend_time = 2.0;           ///< s
+  double max_move_duration = 600.0;      ///< s
+  double approach_speed = 0.2;           ///< m/s for the approach of a preset
+  double approach_rotation_speed = 1.0;  ///< rad/s
 };
 
 }  // namespace nacelle::machine
@@ -47,6 +59,9 @@ struct DextarMachineSettings {
   /// Moves and jogs keep |δ| at least this many times αε (the blend's outer edge) away.
   double singular_zone_factor = 1.0;
   double max_eta = 4.0;  ///< N·m per motor
+  /// What SetGains accepts (the joint error dynamics; the identified model runs at 10 Hz).
+  double min_natural_frequency = 2.0, max_natural_frequency = 30.0;  ///< Hz
+  double min_damping_ratio = 0.5, max_damping_ratio = 2.0;
 };
 
 }  // namespace nacelle::machine

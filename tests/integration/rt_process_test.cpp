@@ -115,9 +115,15 @@ TEST(RtProcess, EstopStopsWithinOneCycle) {
   // The cycle that reads the e-stop already publishes the stop: within one cycle, whatever the
   // load on this machine (cycles, not wall time, are counted).
   EXPECT_EQ(first_stopping, acted) << "stop began " << first_stopping - acted << " cycles later";
-  EXPECT_EQ(s.state, static_cast<std::uint32_t>(MachineState::kStopping))
+  EXPECT_EQ(s.state, static_cast<std::uint32_t>(MachineState::kEstop));
+  EXPECT_EQ(s.motion, static_cast<std::uint32_t>(link::MotionKind::kStop))
       << "a stop from speed takes time";
-  EXPECT_TRUE(waitState(client, MachineState::kDisabled, 1000ms));
+  const auto end_stop = std::chrono::steady_clock::now() + 1s;
+  while (client.status().motion != link::MotionKind::kNone &&
+         std::chrono::steady_clock::now() < end_stop)
+    std::this_thread::sleep_for(5ms);
+  EXPECT_EQ(client.status().motion, link::MotionKind::kNone) << "drives off";
+  EXPECT_EQ(client.status().state, MachineState::kEstop) << "latched";
 }
 
 TEST(RtProcess, KilledClientMidMoveEndsInAControlledStop) {

@@ -115,10 +115,79 @@ TEST(ArchiMachine, EstopStartsTheStopInTheCycleThatReadsIt) {
   ASSERT_EQ(rig.machine_.state(), MachineState::kMoving);
   rig.send(command(CommandType::kEstop));
   rig.run(1);
-  EXPECT_EQ(rig.machine_.state(), MachineState::kStopping);
-  // At most 1.6 m/s / 20 m/s² = 80 ms to a stop, then the drives are off.
-  ASSERT_TRUE(rig.runUntil(MachineState::kDisabled, 200));
+  EXPECT_EQ(rig.machine_.state(), MachineState::kEstop);
+  EXPECT_EQ(rig.status().motion, link::MotionKind::kStop) << "a controlled stop from speed";
+  EXPECT_FALSE(rig.machine_.drivesOff());
+  // At most 1.6 m/s / 20 m/s² = 80 ms to a stop, then the drives are off, still in E-STOP.
+  for (int i = 0; i < 200 && !rig.machine_.drivesOff(); ++i) rig.run();
+  EXPECT_TRUE(rig.machine_.drivesOff());
+  EXPECT_EQ(rig.machine_.state(), MachineState::kEstop);
   EXPECT_EQ(rig.status().last_motion_result, 2u);  // stopped
+  EXPECT_EQ(rig.status().estop_pid, ::getpid());
+  EXPECT_EQ(rig.status().estop_slot, 1u) << "slot 0, + 1";
+}
+
+TEST(ArchiMachine, EstopIsLatchedUntilAnExplicitReset) {
+  MachineRig rig;
+  rig.request(command(CommandType::kEnable));
+  rig.request(command(CommandType::kEstop));
+  rig.run(5);
+  ASSERT_EQ(rig.machine_.state(), MachineState::kEstop);
+  ASSERT_TRUE(rig.machine_.drivesOff());
+  const link::Reply enable = rig.request(command(CommandType::kEnable));
+  EXPECT_EQ(enable.status, ReplyStatus::kRejected);
+  EXPECT_EQ(enable.reason, RejectReason::kBadState);
+  EXPECT_NE(std::string(enable.text).find("E-STOP latched"), std::string::npos) << enable.text;
+  rig.request(command(CommandType::kDisable));  // not a way out either
+  rig.run(10);
+  EXPECT_EQ(rig.machine_.state(), MachineState::kEstop);
+  EXPECT_EQ(rig.request(command(CommandType::kReset)).status, ReplyStatus::kAccepted);
+  rig.run(2);
+  EXPECT_EQ(rig.machine_.state(), MachineState::kDisabled);
+  EXPECT_EQ(rig.status().estop_pid, 0);
+  EXPECT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
+  EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled);
+}
+
+TEST(ArchiMachine, EstopWhileDisabledIsLatchedToo) {
+  MachineRig rig;
+  rig.run(5);
+  rig.pressEstopWord(777);
+  rig.run(1);
+  EXPECT_EQ(rig.machine_.state(), MachineState::kEstop);
+  EXPECT_EQ(rig.status().estop_pid, 777);
+  EXPECT_EQ(rig.status().estop_slot, 0u) << "through the header word";
+  EXPECT_EQ(rig.request(command(CommandType::kEnable)).reason, RejectReason::kBadState);
+}
+
+TEST(ArchiMachine, EstopWordNeedsNoSlotAndBeatsAFullCommandRing) {
+  MachineRig rig;
+  rig.request(command(CommandType::kEnable));
+  ASSERT_EQ(rig.request(moveTo(1.3, -0.6, 0.3, 3.0)).status, ReplyStatus::kAccepted);
+  rig.run(1200);  // cruising
+  // Every slot's ring full of refused commands: the word is read before any of them.
+  for (int i = 0; i < static_cast<int>(link::kCommandSlots); ++i)
+    rig.send(moveTo(1.1, std::nan(""), 0.0, 1.0));
+  rig.pressEstopWord();
+  rig.run(1);
+  EXPECT_EQ(rig.machine_.state(), MachineState::kEstop);
+  const link::Status s = rig.status();
+  EXPECT_EQ(s.motion, link::MotionKind::kStop);
+}
+
+TEST(ArchiMachine, EstopDuringAStopOrAFaultStaysLatched) {
+  MachineRig rig;
+  rig.request(command(CommandType::kEnable));
+  ASSERT_EQ(rig.request(moveTo(1.3, -0.6, 0.3, 3.0)).status, ReplyStatus::kAccepted);
+  rig.run(400);
+  rig.request(command(CommandType::kAbort));
+  ASSERT_EQ(rig.machine_.state(), MachineState::kStopping);
+  rig.pressEstopWord();
+  rig.run(1);
+  EXPECT_EQ(rig.machine_.state(), MachineState::kEstop);
+  for (int i = 0; i < 400 && !rig.machine_.drivesOff(); ++i) rig.run();
+  EXPECT_TRUE(rig.machine_.drivesOff()) << "the abort's stop ends with the drives off";
+  EXPECT_EQ(rig.machine_.state(), MachineState::kEstop);
 }
 
 TEST(ArchiMachine, JogWithoutRefreshStopsByItself) {
@@ -171,7 +240,10 @@ TEST(ArchiMachine, SilentOwnerTriggersTheWatchdogStop) {
 }
 
 TEST(ArchiMachine, SupervisorFaultsOnFollowingErrorAndResetRecovers) {
-  MachineRig rig;
+  // Gains below what SetGains accepts, allowed here to make the supervisor trip.
+  machine::MachineSettings loose;
+  loose.min_natural_frequency = 0.1;
+  MachineRig rig(archi::Pose(0.95, -0.5, std::numbers::pi / 2), loose);
   rig.request(command(CommandType::kEnable));
   // Gains so soft (0.5 Hz) that the 3 % model mismatch alone lets the paper's move lag by
   // more than the 5 mm trip.

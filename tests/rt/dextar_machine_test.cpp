@@ -97,8 +97,10 @@ TEST(DextarMachine, EstopInTheSingularZoneStopsAndDisables) {
   startCrossing(rig, 300);  // at the first crossing
   const link::Reply r = rig.request(command(CommandType::kEstop));
   EXPECT_EQ(r.status, ReplyStatus::kAccepted);
-  EXPECT_EQ(rig.machine_.state(), MachineState::kStopping);
-  ASSERT_TRUE(rig.runUntil(MachineState::kDisabled, 200));
+  EXPECT_EQ(rig.machine_.state(), MachineState::kEstop);
+  for (int i = 0; i < 200 && !rig.machine_.drivesOff(); ++i) rig.run();
+  ASSERT_TRUE(rig.machine_.drivesOff());
+  EXPECT_EQ(rig.machine_.state(), MachineState::kEstop) << "latched";
   EXPECT_STREQ(rig.status().fault, "");
   // Disabled: the torques are zero.
   link::TelemetrySample s;

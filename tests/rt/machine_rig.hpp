@@ -24,11 +24,11 @@ class BasicMachineRig {
  public:
   static constexpr int kClient = 0;
 
-  BasicMachineRig(const Config& config, const Home& home)
+  BasicMachineRig(const Config& config, const Home& home, const Settings& settings = {})
       : config_(config),
         segment_(std::make_unique<link::Segment>()),
         drives_(config_.model, config_.plant, 1.0 / config_.control.rate, home),
-        machine_(config_, Settings{}, *segment_, drives_) {
+        machine_(config_, settings, *segment_, drives_) {
     link::ClientSlot& slot = segment_->clients[kClient];
     slot.pid = ::getpid();
     slot.generation = 1;
@@ -63,6 +63,12 @@ class BasicMachineRig {
 
   link::Reply request(const link::Command& c) { return *reply(send(c)); }
 
+  /// Presses the e-stop through the header word, as a process without a slot does.
+  void pressEstopWord(std::int32_t pid = 4242) {
+    segment_->header.estop_pid = pid;
+    segment_->header.estop_requests.fetch_add(1);
+  }
+
   link::Status status() const {
     link::Status s;
     segment_->status.read(s);
@@ -93,8 +99,10 @@ class MachineRig
     : public BasicMachineRig<config::ArchiConfig, drives::SimulatedArchiDrives,
                              machine::ArchiMachine, machine::MachineSettings, archi::Pose> {
  public:
-  explicit MachineRig(const archi::Pose& home = archi::Pose(0.95, -0.5, std::numbers::pi / 2))
-      : BasicMachineRig(config::loadArchiConfig(config::defaultRobotConfig("archi")), home) {}
+  explicit MachineRig(const archi::Pose& home = archi::Pose(0.95, -0.5, std::numbers::pi / 2),
+                      const machine::MachineSettings& settings = {})
+      : BasicMachineRig(config::loadArchiConfig(config::defaultRobotConfig("archi")), home,
+                        settings) {}
 };
 
 class DextarRig : public BasicMachineRig<config::DextarConfig, drives::SimulatedDextarMotors,

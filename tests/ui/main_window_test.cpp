@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QPushButton>
 #include <QTableWidget>
@@ -96,8 +97,13 @@ TEST_F(MainWindowTest, EnableJogHoldAndReleaseThenEstop) {
 
   QApplication::setActiveWindow(window_.get());
   QTest::keyClick(window_.get(), Qt::Key_Escape);  // e-stop on Esc
+  ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEstop; }, 1s));
+  ASSERT_TRUE(waitFor([&] { return machine->resetButton()->isEnabled(); }, 1s));
+  EXPECT_TRUE(machine->stateText().startsWith("E-STOP")) << machine->stateText().toStdString();
+  EXPECT_FALSE(machine->enableButton()->isEnabled()) << "latched: reset first";
+  QTest::mouseClick(machine->resetButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kDisabled; }, 1s));
-  EXPECT_TRUE(machine->enableButton()->isEnabled());
+  ASSERT_TRUE(waitFor([&] { return machine->enableButton()->isEnabled(); }, 1s));
 }
 
 TEST_F(MainWindowTest, KeyboardJogRunsWhileTheKeyIsHeld) {
@@ -218,6 +224,49 @@ TEST_F(MainWindowTest, CompareOnThisMoveFillsTheTableWithWhatTheRtMeasured) {
   screenshot(*window_, "nacelle-comparison");
 }
 
+TEST_F(MainWindowTest, EstopWorksWhileTheRecordDialogIsOpen) {
+  QTest::mouseClick(window_->machinePanel()->enableButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
+  QAction* record = nullptr;
+  for (QAction* a : window_->findChildren<QAction*>())
+    if (a->text().contains("recording")) record = a;
+  ASSERT_NE(record, nullptr);
+  record->trigger();
+  QWidget* dialog = nullptr;
+  ASSERT_TRUE(waitFor(
+      [&] {
+        dialog = window_->findChild<QWidget*>("saveFileDialog");
+        return dialog != nullptr && dialog->isVisible();
+      },
+      2s));
+  // The E-STOP button of the window behind the dialog.
+  QTest::mouseClick(window_->machinePanel()->estopButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEstop; }, 1s))
+      << "the dialog swallowed the click";
+  QTest::mouseClick(window_->machinePanel()->resetButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kDisabled; }, 1s));
+  QTest::mouseClick(window_->machinePanel()->enableButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
+  // Esc typed into the dialog itself.
+  ASSERT_TRUE(dialog->isVisible());
+  QApplication::setActiveWindow(dialog);
+  QTest::keyClick(dialog, Qt::Key_Escape);
+  EXPECT_TRUE(waitFor([&] { return state() == link::MachineState::kEstop; }, 1s))
+      << "Esc in the dialog did not e-stop";
+  dialog->close();
+}
+
+TEST_F(MainWindowTest, TheMachinePanelCannotBeClosedOrFloatedAway) {
+  QDockWidget* machine_dock = nullptr;
+  for (QDockWidget* d : window_->findChildren<QDockWidget*>())
+    if (d->widget() == window_->machinePanel()) machine_dock = d;
+  ASSERT_NE(machine_dock, nullptr);
+  EXPECT_FALSE(machine_dock->features() & QDockWidget::DockWidgetClosable);
+  EXPECT_FALSE(machine_dock->features() & QDockWidget::DockWidgetFloatable);
+  EXPECT_FALSE(machine_dock->toggleViewAction()->isEnabled());
+  EXPECT_TRUE(machine_dock->isVisible());
+}
+
 TEST_F(MainWindowTest, KilledRtShowsLostAndDisablesTheControls) {
   QTest::mouseClick(window_->machinePanel()->enableButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
@@ -225,7 +274,7 @@ TEST_F(MainWindowTest, KilledRtShowsLostAndDisablesTheControls) {
   ASSERT_TRUE(waitFor([&] { return !connection_->connected(); }, 2s));
   EXPECT_EQ(window_->machinePanel()->stateText(), "RT LOST");
   EXPECT_FALSE(window_->machinePanel()->disableButton()->isEnabled());
-  EXPECT_FALSE(window_->machinePanel()->estopButton()->isEnabled());
+  EXPECT_TRUE(window_->machinePanel()->estopButton()->isEnabled()) << "never greyed out";
   EXPECT_FALSE(window_->jogPanel()->isEnabled());
   EXPECT_FALSE(window_->trajectoryPanel()->isEnabled());
   screenshot(*window_, "nacelle-lost");

@@ -238,10 +238,15 @@ TEST(NoAllocation, RtMachineCyclesWithCommands) {
     rig.run(20000);
     rig.request(testing::command(link::CommandType::kEstop));
     rig.run(400);
+    rig.request(testing::command(link::CommandType::kReset));
+    rig.request(testing::command(link::CommandType::kEnable));
+    rig.pressEstopWord();  // the slot-free e-stop, read every cycle
+    rig.run(400);
     allocations = guard.allocations();
   }
   EXPECT_EQ(allocations, 0);
-  EXPECT_EQ(rig.machine_.state(), link::MachineState::kDisabled);
+  EXPECT_EQ(rig.machine_.state(), link::MachineState::kEstop);
+  EXPECT_TRUE(rig.machine_.drivesOff());
   EXPECT_EQ(rig.status().comparison_state, link::ComparisonState::kDone)
       << rig.status().comparison_text;
   EXPECT_GT(rig.segment_->events.published(), 5u);
@@ -281,7 +286,8 @@ TEST(NoAllocation, DextarMachineCyclesWithCommands) {
     allocations = guard.allocations();
   }
   EXPECT_EQ(allocations, 0);
-  EXPECT_EQ(rig.machine_.state(), link::MachineState::kDisabled);
+  EXPECT_EQ(rig.machine_.state(), link::MachineState::kEstop);
+  EXPECT_TRUE(rig.machine_.drivesOff());
   // The crossing completed; the jog ended at the zone in a controlled stop.
   EXPECT_EQ(rig.status().motions_completed, 1u);
   EXPECT_GT(rig.segment_->events.published(), 5u);
@@ -303,7 +309,13 @@ TEST(NoSystemCall, RtMachineCyclesUnderStrictSeccomp) {
     rig.request(testing::moveTo(1.1, -0.95, 1.0, 0.5));
     rig.request(testing::command(link::CommandType::kEstop));
     rig.run(400);
-    ::syscall(SYS_exit, rig.machine_.state() == link::MachineState::kDisabled ? 0 : 4);
+    rig.request(testing::command(link::CommandType::kReset));
+    rig.request(testing::command(link::CommandType::kEnable));
+    rig.pressEstopWord();
+    rig.run(400);
+    ::syscall(
+        SYS_exit,
+        rig.machine_.state() == link::MachineState::kEstop && rig.machine_.drivesOff() ? 0 : 4);
   }
   int status = 0;
   ASSERT_EQ(::waitpid(child, &status, 0), child);
@@ -328,8 +340,8 @@ TEST(NoSystemCall, DextarMachineCyclesUnderStrictSeccomp) {
     rig.request(testing::moveTo(0.0, 0.05, 0.0, 1.0));  // refused: through the singularity
     rig.request(testing::command(link::CommandType::kEstop));
     rig.run(300);
-    const bool ok = rig.machine_.state() == link::MachineState::kDisabled &&
-                    rig.status().motions_completed == 1;
+    const bool ok = rig.machine_.state() == link::MachineState::kEstop &&
+                    rig.machine_.drivesOff() && rig.status().motions_completed == 1;
     ::syscall(SYS_exit, ok ? 0 : 4);
   }
   int status = 0;

@@ -130,6 +130,20 @@ void RtConnection::tick() {
   if (alive) emit statusUpdated();
 }
 
+bool RtConnection::estop() {
+  if (client_) {
+    client_->requestEstop();
+    return true;
+  }
+  try {
+    link::LinkMonitor(options_.name.toStdString(), link::Access::kReadWrite).requestEstop();
+    return true;
+  } catch (const link::LinkError& e) {
+    emit message(QString("E-STOP could not reach nacelle-rt: %1").arg(e.what()));
+    return false;
+  }
+}
+
 link::Reply RtConnection::request(const link::Command& command, int timeout_ms) {
   link::Reply reply{};
   reply.status = link::ReplyStatus::kRejected;

@@ -46,6 +46,11 @@ class RtConnection : public QObject {
   qint64 rtPid() const;
   double rate() const;
 
+  /// E-stop through the segment's e-stop word: needs no slot, no reply, no wait, so it gets
+  /// through with the command ring full, every slot taken, or this console not attached.
+  /// False only when no nacelle-rt segment can be opened at all.
+  bool estop();
+
   /// Sends and waits for the reply (a cycle or two; a move's check up to ~100 ms).
   link::Reply request(const link::Command& command, int timeout_ms = 1000);
 

@@ -94,6 +94,7 @@ double JogPanel::speed(int axis) const {
 void JogPanel::startJog(int axis, int direction) {
   axis_ = axis;
   direction_ = direction;
+  jog_started_ = false;
   reason_->clear();
   refresh();
   if (axis_ >= 0) refresh_->start();
@@ -105,6 +106,9 @@ void JogPanel::refresh() {
   c.type = link::CommandType::kJog;
   c.axis = axis_;
   c.velocity = direction_ * speed(axis_);
+  // Only the press starts a jog; a refresh after a dead-man stop must not start it again.
+  c.flags = jog_started_ ? link::kJogContinue : 0;
+  jog_started_ = true;
   const link::Reply r = rt_.request(c, 200);
   if (r.status != link::ReplyStatus::kAccepted) {
     reason_->setText(QString("jog refused: %1").arg(r.text));
@@ -120,6 +124,7 @@ void JogPanel::stopJog() {
   c.type = link::CommandType::kJog;
   c.axis = axis_;
   c.velocity = 0.0;
+  c.flags = link::kJogContinue;
   axis_ = -1;
   rt_.request(c, 200);  // ramps down; the dead-man would stop it anyway
 }

@@ -45,7 +45,8 @@ class JogPanel : public QWidget {
   QTimer* refresh_;
   QPushButton* buttons_[7][2] = {};
   int axis_ = -1, direction_ = 0;
-  const double* max_speed_;  // full-slider speed per axis
+  bool jog_started_ = false;  // the press went out: what follows are refreshes
+  const double* max_speed_;   // full-slider speed per axis
 };
 
 }  // namespace nacelle::ui

@@ -1,5 +1,7 @@
 #include "panels/machine_panel.hpp"
 
+#include <algorithm>
+
 #include <QGridLayout>
 #include <QLabel>
 #include <QPushButton>
@@ -22,6 +24,12 @@ MachinePanel::MachinePanel(RtConnection& rt, QWidget* parent) : QWidget(parent),
   enable_ = new QPushButton("Enable", this);
   disable_ = new QPushButton("Disable", this);
   reset_ = new QPushButton("Reset", this);
+  recovery_ = new QPushButton("Enable in limit recovery (slow jogs back inside)", this);
+  recovery_->setObjectName("enableRecovery");
+  recovery_->setStyleSheet("color: #ffa726;");
+  recovery_->setToolTip(
+      "The robot rests beyond a soft limit: enable it for slow jogs back inside only");
+  recovery_->hide();
   estop_ = new QPushButton("E-STOP", this);
   estop_->setObjectName("estop");
   estop_->setMinimumHeight(64);
@@ -31,23 +39,29 @@ MachinePanel::MachinePanel(RtConnection& rt, QWidget* parent) : QWidget(parent),
       "QPushButton#estop:pressed { background: #8e0000; }");
   enable_->setToolTip("Switch the drives on and hold the current position");
   disable_->setToolTip("Switch the drives off (a controlled stop first if moving)");
-  reset_->setToolTip("Clear a latched fault; the drives stay off");
+  reset_->setToolTip("Clear a latched fault or e-stop; the drives stay off");
   estop_->setToolTip(
-      "Emergency stop (Esc): controlled stop at maximum deceleration, then drives off");
+      "Emergency stop (Esc): controlled stop at maximum deceleration, then drives off; latched "
+      "until Reset. Works from any dialog of this console.");
   auto* layout = new QGridLayout(this);
   layout->addWidget(state_, 0, 0, 1, 3);
   layout->addWidget(fault_, 1, 0, 1, 3);
   layout->addWidget(enable_, 2, 0);
   layout->addWidget(disable_, 2, 1);
   layout->addWidget(reset_, 2, 2);
-  layout->addWidget(estop_, 3, 0, 1, 3);
-  layout->setRowStretch(4, 1);
+  layout->addWidget(recovery_, 3, 0, 1, 3);
+  layout->addWidget(estop_, 4, 0, 1, 3);
+  layout->setRowStretch(5, 1);
   connect(enable_, &QPushButton::clicked, this,
           [this] { send(static_cast<int>(link::CommandType::kEnable)); });
   connect(disable_, &QPushButton::clicked, this,
           [this] { send(static_cast<int>(link::CommandType::kDisable)); });
   connect(reset_, &QPushButton::clicked, this,
           [this] { send(static_cast<int>(link::CommandType::kReset)); });
+  connect(recovery_, &QPushButton::clicked, this, [this] {
+    recovery_->hide();
+    send(static_cast<int>(link::CommandType::kEnableRecovery));
+  });
   connect(estop_, &QPushButton::clicked, this, &MachinePanel::estop);
   connect(&rt_, &RtConnection::statusUpdated, this, &MachinePanel::refresh);
   connect(&rt_, &RtConnection::connectionChanged, this, &MachinePanel::refresh);
@@ -59,7 +73,8 @@ QString MachinePanel::stateText() const {
 }
 
 void MachinePanel::estop() {
-  send(static_cast<int>(link::CommandType::kEstop));
+  // From the input event itself, through the word that needs no slot and no reply.
+  if (!rt_.estop()) fault_->setText("E-STOP: no nacelle-rt to reach");
 }
 
 void MachinePanel::send(int type) {
@@ -67,29 +82,48 @@ void MachinePanel::send(int type) {
   c.type = static_cast<link::CommandType>(type);
   const link::Reply r = rt_.request(c);
   if (r.status != link::ReplyStatus::kAccepted) fault_->setText(QString("refused: %1").arg(r.text));
+  if (c.type == link::CommandType::kEnable)
+    recovery_->setVisible(r.status == link::ReplyStatus::kRejected &&
+                          r.reason == link::RejectReason::kLimit);
 }
 
 void MachinePanel::refresh() {
   const bool up = rt_.connected();
   const link::Status& s = rt_.status();
   const link::MachineState state = s.state;
-  static const char* kColours[] = {"#9e9e9e", "#66bb6a", "#42a5f5", "#ffa726", "#ef5350"};
+  // By MachineState: disabled, enabled, moving, stopping, fault, e-stop.
+  static const char* kColours[] = {"#9e9e9e", "#66bb6a", "#42a5f5",
+                                   "#ffa726", "#ef5350", "#ff1744"};
   if (!up) {
     state_->setText("RT LOST");
     state_->setStyleSheet("color: #ef5350;");
   } else {
-    state_->setText(QString::fromLatin1(link::stateName(state).data()).toUpper());
-    state_->setStyleSheet(QString("color: %1;").arg(kColours[static_cast<int>(state)]));
+    const auto index = std::min<std::size_t>(static_cast<std::size_t>(state), 5);
+    QString text = QString::fromLatin1(link::stateName(state).data()).toUpper();
+    if (state == link::MachineState::kEstop)
+      text = s.motion == link::MotionKind::kStop ? "E-STOP (stopping)" : "E-STOP LATCHED";
+    else if (s.recovery != 0)
+      text += " · LIMIT RECOVERY";
+    state_->setText(text);
+    state_->setStyleSheet(QString("color: %1;").arg(kColours[index]));
+    state_->setToolTip(state == link::MachineState::kEstop
+                           ? QString("pressed by pid %1; Reset to leave it").arg(s.estop_pid)
+                       : s.recovery != 0
+                           ? QString("enabled beyond a soft limit: only slow jogs back inside")
+                           : QString());
     if (s.fault[0])
       fault_->setText(QString("fault: %1").arg(s.fault));
     else if (fault_->text().startsWith("fault:"))
       fault_->clear();
   }
   enable_->setEnabled(up && state == link::MachineState::kDisabled);
+  if (state != link::MachineState::kDisabled) recovery_->hide();
   disable_->setEnabled(up && state != link::MachineState::kDisabled &&
-                       state != link::MachineState::kFault);
-  reset_->setEnabled(up && state == link::MachineState::kFault);
-  estop_->setEnabled(up);
+                       state != link::MachineState::kFault && state != link::MachineState::kEstop);
+  reset_->setEnabled(
+      up && (state == link::MachineState::kFault ||
+             (state == link::MachineState::kEstop && s.motion != link::MotionKind::kStop)));
+  estop_->setEnabled(true);  // always: it reaches any nacelle-rt of this name, attached or not
 }
 
 }  // namespace nacelle::ui

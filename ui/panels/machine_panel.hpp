@@ -34,6 +34,7 @@ class MachinePanel : public QWidget {
   QLabel* state_;
   QLabel* fault_;
   QPushButton *enable_, *disable_, *reset_, *estop_;
+  QPushButton* recovery_;  ///< shown once an enable is refused beyond a soft limit
 };
 
 }  // namespace nacelle::ui

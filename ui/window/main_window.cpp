@@ -176,9 +176,8 @@ void MainWindow::buildShell() {
 
   auto* file = menuBar()->addMenu("&File");
   file->addAction("Export force plot…", this, [this] {
-    const QString name =
-        QFileDialog::getSaveFileName(this, "Export plot", "forces.png", "PNG (*.png);;PDF (*.pdf)");
-    if (!name.isEmpty()) forces_->exportImage(name);
+    askSaveFile("Export plot", "forces.png", "PNG (*.png);;PDF (*.pdf)",
+                [this](const QString& name) { forces_->exportImage(name); });
   });
   record_action_ =
       file->addAction("Start &recording…", QKeySequence(Qt::CTRL | Qt::Key_R), this, [this] {
@@ -186,9 +185,8 @@ void MainWindow::buildShell() {
           stopRecording();
           return;
         }
-        const QString name = QFileDialog::getSaveFileName(this, "Record telemetry",
-                                                          "nacelle-telemetry.csv", "CSV (*.csv)");
-        if (!name.isEmpty()) startRecording(name);
+        askSaveFile("Record telemetry", "nacelle-telemetry.csv", "CSV (*.csv)",
+                    [this](const QString& name) { startRecording(name); });
       });
   record_action_->setToolTip("Write every telemetry sample (2 kHz) to CSV; PlotJuggler opens it");
   file->addAction("&Quit", QKeySequence::Quit, this, &QWidget::close);
@@ -226,7 +224,37 @@ void MainWindow::buildShell() {
   QSettings settings("Nacelle", "nacelle");
   restoreGeometry(settings.value("geometry").toByteArray());
   restoreState(settings.value(layoutKey()).toByteArray());
+  keepMachinePanelInView();
   onConnection(rt_.connected());
+}
+
+void MainWindow::askSaveFile(const QString& title, const QString& file, const QString& filter,
+                             std::function<void(const QString&)> chosen) {
+  // Never modal: a modal dialog blocks the E-STOP button and the Esc shortcut of the window
+  // behind it. This one leaves both working while it is open.
+  auto* dialog = new QFileDialog(this, title, file, filter);
+  dialog->setObjectName("saveFileDialog");
+  dialog->setAcceptMode(QFileDialog::AcceptSave);
+  dialog->setOption(QFileDialog::DontUseNativeDialog);  // a native one may be modal anyway
+  dialog->setWindowModality(Qt::NonModal);
+  dialog->setAttribute(Qt::WA_DeleteOnClose);
+  connect(dialog, &QFileDialog::fileSelected, this,
+          [chosen = std::move(chosen)](const QString& name) {
+            if (!name.isEmpty()) chosen(name);
+          });
+  dialog->show();
+}
+
+void MainWindow::keepMachinePanelInView() {
+  // The E-STOP lives there: the panel can be neither closed nor floated away, and no saved
+  // layout hides it.
+  for (QDockWidget* d : findChildren<QDockWidget*>()) {
+    if (d->widget() != machine_) continue;
+    d->setFeatures(QDockWidget::NoDockWidgetFeatures);
+    d->toggleViewAction()->setEnabled(false);
+    if (d->isFloating()) d->setFloating(false);
+    d->show();
+  }
 }
 
 MainWindow::~MainWindow() {

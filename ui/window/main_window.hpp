@@ -5,6 +5,7 @@
 
 #include <QElapsedTimer>
 #include <QMainWindow>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -68,6 +69,10 @@ class MainWindow : public QMainWindow {
 
  private:
   void buildShell();  // what both robots' consoles share: events, status bar, menus, timer
+  /// A save dialog that blocks nothing (the E-STOP stays live); `chosen` gets the file.
+  void askSaveFile(const QString& title, const QString& file, const QString& filter,
+                   std::function<void(const QString&)> chosen);
+  void keepMachinePanelInView();
   QString layoutKey() const;
   void appendDextar(const link::TelemetrySample& s);
   void drainTelemetry();

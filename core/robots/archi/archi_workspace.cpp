@@ -1,7 +1,9 @@
 #include "robots/archi/archi_workspace.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 
 namespace nacelle::archi {
@@ -10,7 +12,7 @@ double ArchiWorkspace::armAngle(double joint_y, double arm_length) {
   return std::asin(std::min(1.0, std::abs(joint_y) / arm_length));
 }
 
-PoseVerdict ArchiWorkspace::check(const Pose& pose) const {
+PoseVerdict ArchiWorkspace::check(const Pose& pose, double stroke_margin) const {
   const ArchiModel& m = kinematics_.model();
   if (!pose.allFinite()) return {PoseFault::kNotFinite, -1, 0.0, 0.0};
 
@@ -31,10 +33,35 @@ PoseVerdict ArchiWorkspace::check(const Pose& pose) const {
   kinematics_.inverse(pose, q);
   for (int i = 0; i < kDriveCount; ++i) {
     const DriveLimits& drive = m.drives[static_cast<std::size_t>(i)];
-    if (q[i] < drive.stroke_min) return {PoseFault::kOutOfStroke, i, q[i], drive.stroke_min};
-    if (q[i] > drive.stroke_max) return {PoseFault::kOutOfStroke, i, q[i], drive.stroke_max};
+    const double low = drive.stroke_min + stroke_margin, high = drive.stroke_max - stroke_margin;
+    if (q[i] < low) return {PoseFault::kOutOfStroke, i, q[i], low};
+    if (q[i] > high) return {PoseFault::kOutOfStroke, i, q[i], high};
   }
   return {};
+}
+
+double ArchiWorkspace::softLimitExcess(const Pose& pose, double stroke_margin) const {
+  const ArchiModel& m = kinematics_.model();
+  const PoseVerdict v = check(pose, stroke_margin);
+  if (v.ok()) return 0.0;
+  if (v.fault == PoseFault::kNotFinite || v.fault == PoseFault::kUnreachable ||
+      v.fault == PoseFault::kWrongSide)
+    return std::numeric_limits<double>::infinity();
+  double excess = 0.0;
+  const JointPoints b = kinematics_.jointPoints(pose);
+  for (const double y : {b.b12.y(), b.b34.y()}) {
+    const double angle = armAngle(y, m.arm_length);
+    excess = std::max({excess, m.arm_length * (m.min_arm_angle - angle),
+                       m.arm_length * (angle - m.max_arm_angle)});
+  }
+  DriveVector q;
+  kinematics_.inverse(pose, q);
+  for (int i = 0; i < kDriveCount; ++i) {
+    const DriveLimits& drive = m.drives[static_cast<std::size_t>(i)];
+    excess = std::max({excess, drive.stroke_min + stroke_margin - q[i],
+                       q[i] - (drive.stroke_max - stroke_margin)});
+  }
+  return excess;
 }
 
 std::string describe(const PoseVerdict& v) {

@@ -33,8 +33,14 @@ class ArchiWorkspace {
  public:
   explicit ArchiWorkspace(const ArchiModel& model) : kinematics_(model) {}
 
-  /// First reason this pose cannot be used, in the order the checks above list them.
-  PoseVerdict check(const Pose& pose) const;
+  /// First reason this pose cannot be used, in the order the checks above list them. The
+  /// strokes are shrunk by `stroke_margin` (m) at each end: the soft limits.
+  PoseVerdict check(const Pose& pose, double stroke_margin = 0.0) const;
+
+  /// How far `pose` lies beyond the soft limits (m): the largest overshoot of a carriage past
+  /// its soft stroke, or of an arm past its angle margin (times the arm length); 0 inside,
+  /// +inf where no jog can lead back (unreachable, wrong side, not finite).
+  double softLimitExcess(const Pose& pose, double stroke_margin) const;
 
   /// Arm angle from its rail (rad) of each pair, as the singularity margins measure it.
   static double armAngle(double joint_y, double arm_length);

@@ -1,0 +1,238 @@
+// The safety chain against a real nacelle-rt, in the conditions it must survive: every client
+// slot taken and readers running, a frozen or dead-but-unreaped nacelle-rt, a squatted segment
+// path, a frozen jogging client, an RT that dies under a watch, bad requests from nacelle-ctl.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <memory>
+
+#include "integration/rt_process.hpp"
+#include "support/commands.hpp"
+
+namespace nacelle::testing {
+namespace {
+
+using link::CommandType;
+using link::MachineState;
+using namespace std::chrono_literals;
+
+/// nacelle-ctl with `args`; its exit code, stderr in `err` and stdout in `out`.
+int ctl(const std::vector<std::string>& args, std::string* err = nullptr,
+        std::string* out = nullptr) {
+  static int counter = 0;
+  const std::string base =
+      ::testing::TempDir() + "ctl-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  std::string line = NACELLE_CTL_PATH;
+  for (const auto& a : args) line += " '" + a + "'";
+  line += " > " + base + ".out 2> " + base + ".err";
+  const int status = std::system(line.c_str());
+  if (err) *err = readFile(base + ".err");
+  if (out) *out = readFile(base + ".out");
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+}
+
+bool waitState(const link::LinkMonitor& rt, MachineState state, std::chrono::milliseconds timeout,
+               link::LinkClient* beat = nullptr) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (beat) beat->heartbeat();
+    if (rt.status().state == state) return true;
+    std::this_thread::sleep_for(5ms);
+  }
+  return rt.status().state == state;
+}
+
+TEST(RtSafety, EstopGetsThroughWithEverySlotTakenAndReadersRunning) {
+  RtProcess rt(uniqueName("slots"));
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  // Eight readers take no slot.
+  std::vector<pid_t> watchers;
+  for (int i = 0; i < 8; ++i)
+    watchers.push_back(spawn(NACELLE_CTL_PATH, {"--name", rt.name(), "watch", "--duration", "6"},
+                             ::testing::TempDir() + rt.name() + "-watch.log"));
+  std::this_thread::sleep_for(300ms);
+  // Every command slot taken by live clients; the first one moves the robot.
+  std::vector<std::unique_ptr<link::LinkClient>> clients;
+  for (std::uint32_t i = 0; i < link::kClientSlots; ++i)
+    clients.push_back(std::make_unique<link::LinkClient>(rt.name()));
+  try {
+    link::LinkClient one_more(rt.name());
+    FAIL() << "a ninth command client got a slot";
+  } catch (const link::LinkError& e) {
+    EXPECT_NE(std::string(e.what()).find("command slots"), std::string::npos) << e.what();
+  }
+  link::LinkClient& mover = *clients[0];
+  mover.request(command(CommandType::kEnable));
+  ASSERT_EQ(mover.request(moveTo(1.3, -0.6, 0.2, 3.0), 2000ms).status,
+            link::ReplyStatus::kAccepted);
+  ASSERT_TRUE(waitState(mover, MachineState::kMoving, 1000ms, &mover));
+  // From a process that holds no slot.
+  std::thread keep_alive([&] {
+    for (int i = 0; i < 60; ++i) {
+      mover.heartbeat();
+      std::this_thread::sleep_for(10ms);
+    }
+  });
+  std::string err, out;
+  const int code = ctl({"--name", rt.name(), "estop"}, &err, &out);
+  keep_alive.join();
+  EXPECT_EQ(code, 0) << err;
+  EXPECT_NE(out.find("E-STOP latched"), std::string::npos) << out << err;
+  EXPECT_EQ(mover.status().state, MachineState::kEstop);
+  // Latched, and shown as such.
+  EXPECT_EQ(mover.request(command(CommandType::kEnable)).reason, link::RejectReason::kBadState);
+  EXPECT_EQ(ctl({"--name", rt.name(), "status"}, &err, &out), 0) << err;
+  EXPECT_NE(out.find("e-stop (latched, pressed by pid"), std::string::npos) << out;
+  std::this_thread::sleep_for(100ms);
+  EXPECT_NE(rt.log().find("E-STOP pressed by pid"), std::string::npos) << rt.log();
+  for (const pid_t w : watchers) EXPECT_EQ(waitExit(w, 10s), 0) << "watchers saw every sample";
+  // Reset leaves it; then Enable works.
+  EXPECT_EQ(mover.request(command(CommandType::kReset)).status, link::ReplyStatus::kAccepted);
+  EXPECT_TRUE(waitState(mover, MachineState::kDisabled, 500ms));
+  EXPECT_EQ(mover.request(command(CommandType::kEnable)).status, link::ReplyStatus::kAccepted);
+}
+
+TEST(RtSafety, AFrozenRtIsReportedAsNotRespondingAndIsNotReplaced) {
+  RtProcess rt(uniqueName("frozen"));
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  ::kill(rt.pid(), SIGSTOP);
+  std::this_thread::sleep_for(1200ms);
+  std::string err;
+  EXPECT_EQ(ctl({"--name", rt.name(), "status"}, &err), 2);
+  EXPECT_NE(err.find("not responding (last cycle"), std::string::npos) << err;
+  EXPECT_EQ(ctl({"--name", rt.name(), "enable"}, &err), 2);
+  EXPECT_NE(err.find("not responding"), std::string::npos) << err;
+  // A second nacelle-rt must not take over a robot whose RT may resume.
+  RtProcess second(rt.name());
+  EXPECT_FALSE(second.ready());
+  EXPECT_EQ(second.exitCode(), 2);
+  EXPECT_NE(second.log().find("is stopped"), std::string::npos) << second.log();
+  ::kill(rt.pid(), SIGCONT);
+  std::this_thread::sleep_for(200ms);
+  EXPECT_EQ(ctl({"--name", rt.name(), "status"}, &err), 0) << err;
+}
+
+TEST(RtSafety, ADeadButUnreapedRtIsGoneAndItsNameIsFree) {
+  const std::string name = uniqueName("zombie");
+  const pid_t zombie =
+      spawn(NACELLE_RT_PATH, {"--name", name}, ::testing::TempDir() + name + ".log");
+  {
+    const auto end = std::chrono::steady_clock::now() + 5s;
+    bool up = false;
+    while (!up && std::chrono::steady_clock::now() < end) {
+      try {
+        up = link::LinkMonitor(name).rtAlive(1000ms);
+      } catch (const link::LinkError&) {
+      }
+      std::this_thread::sleep_for(10ms);
+    }
+    ASSERT_TRUE(up);
+  }
+  ::kill(zombie, SIGKILL);  // not reaped yet: a zombie, and its segment stays
+  std::this_thread::sleep_for(200ms);
+  std::string err;
+  EXPECT_EQ(ctl({"--name", name, "status"}, &err), 2);
+  EXPECT_NE(err.find("not running"), std::string::npos) << err;
+  RtProcess second(name);
+  EXPECT_TRUE(second.ready()) << second.log();
+  waitExit(zombie, 1s);
+}
+
+TEST(RtSafety, ASquattedSegmentPathIsRefusedAndLeftAlone) {
+  const std::string name = uniqueName("squat");
+  const std::string path = "/nacelle-" + name;
+  // Not a Nacelle segment, of our own user.
+  int fd = ::shm_open(path.c_str(), O_RDWR | O_CREAT | O_EXCL, 0600);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::write(fd, "not a segment", 13), 13);
+  RtProcess rt(name);
+  EXPECT_FALSE(rt.ready());
+  EXPECT_EQ(rt.exitCode(), 2);
+  EXPECT_NE(rt.log().find("not a Nacelle segment"), std::string::npos) << rt.log();
+  EXPECT_GE(::shm_open(path.c_str(), O_RDONLY, 0), 0) << "never deleted";
+  // Another user's file: only root can make one here.
+  if (::geteuid() == 0) {
+    ASSERT_EQ(::fchown(fd, 65534, 65534), 0);
+    RtProcess rt2(name);
+    EXPECT_FALSE(rt2.ready());
+    EXPECT_NE(rt2.log().find("belongs to uid 65534"), std::string::npos) << rt2.log();
+    EXPECT_GE(::shm_open(path.c_str(), O_RDONLY, 0), 0) << "never deleted";
+  }
+  ::close(fd);
+  ::shm_unlink(path.c_str());
+}
+
+TEST(RtSafety, AJogStoppedByTheDeadManIsNotRestartedByAThawedClient) {
+  RtProcess rt(uniqueName("thaw"), {"--home", "1.1,-0.55,0.5"});
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  link::LinkMonitor monitor(rt.name());
+  std::string err;
+  ASSERT_EQ(ctl({"--name", rt.name(), "enable"}, &err), 0) << err;
+  const std::string log = ::testing::TempDir() + rt.name() + "-jog.log";
+  const pid_t jog =
+      spawn(NACELLE_CTL_PATH,
+            {"--name", rt.name(), "jog", "--axis", "x", "--velocity", "0.05", "--time", "3"}, log);
+  ASSERT_TRUE(waitState(monitor, MachineState::kMoving, 2000ms));
+  std::this_thread::sleep_for(300ms);
+  ::kill(jog, SIGSTOP);
+  ASSERT_TRUE(waitState(monitor, MachineState::kEnabled, 1000ms)) << "dead-man stop";
+  const double x = monitor.status().pose[0];
+  ::kill(jog, SIGCONT);
+  EXPECT_EQ(waitExit(jog, 5s), 1) << readFile(log);
+  EXPECT_NE(readFile(log).find("dead-man"), std::string::npos) << readFile(log);
+  EXPECT_NEAR(monitor.status().pose[0], x, 5e-4) << "it did not move again";
+}
+
+TEST(RtSafety, AJogToTheEndOfAStrokeStopsThereEnabled) {
+  // Drive 4 is 49 mm from its soft limit: the jog, run to the end.
+  RtProcess rt(uniqueName("stroke"), {"--home", "1.4,-0.6,0"});
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  std::string err, out;
+  ASSERT_EQ(ctl({"--name", rt.name(), "enable"}, &err), 0) << err;
+  EXPECT_EQ(ctl({"--name", rt.name(), "jog", "--axis", "x", "--velocity", "0.05", "--time", "2"},
+                &err, &out),
+            1)
+      << "it ended before its time: " << err << out;
+  EXPECT_NE(err.find("stopped at a limit: drive 4"), std::string::npos) << err;
+  EXPECT_EQ(ctl({"--name", rt.name(), "status"}, &err, &out), 0) << err;
+  EXPECT_EQ(out.rfind("enabled (hold)", 0), 0u) << "still enabled, holding: " << out;
+  EXPECT_EQ(ctl({"--name", rt.name(), "jog", "--axis", "x", "--velocity", "-0.05", "--time", "0.3"},
+                &err, &out),
+            0)
+      << "and it jogs back: " << err << out;
+}
+
+TEST(RtSafety, AWatchEndsNonZeroWhenTheRtDies) {
+  RtProcess rt(uniqueName("watchdie"));
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  const std::string log = ::testing::TempDir() + rt.name() + "-watch.log";
+  const pid_t watch =
+      spawn(NACELLE_CTL_PATH, {"--name", rt.name(), "watch", "--duration", "10"}, log);
+  std::this_thread::sleep_for(500ms);
+  rt.kill9();
+  EXPECT_EQ(waitExit(watch, 5s), 2) << readFile(log);
+  EXPECT_NE(readFile(log).find("died during the watch"), std::string::npos) << readFile(log);
+}
+
+TEST(RtSafety, CtlRefusesWhatWouldMoveTheRobotUnasked) {
+  RtProcess rt(uniqueName("ctlbad"));
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  std::string err;
+  ASSERT_EQ(ctl({"--name", rt.name(), "enable"}, &err), 0) << err;
+  EXPECT_EQ(ctl({"--name", rt.name(), "move", "--pose", "1.1,-0.55", "--duration", "1"}, &err), 2);
+  EXPECT_NE(err.find("ARCHI needs X,Y,THETA"), std::string::npos) << err;
+  for (const char* d : {"1e-9", "1e-4", "5e-4"}) {
+    EXPECT_EQ(ctl({"--name", rt.name(), "move", "--pose", "1.0,-0.52,1.4", "--duration", d}, &err),
+              1)
+        << d;
+    EXPECT_NE(err.find("rejected (limit)"), std::string::npos) << d << ": " << err;
+  }
+  EXPECT_EQ(ctl({"--name", rt.name(), "preload", ""}, &err), 2);
+  EXPECT_EQ(ctl({"--name", rt.name(), "--json", "status"}, &err), 0) << err;
+}
+
+}  // namespace
+}  // namespace nacelle::testing
