@@ -158,9 +158,15 @@ int main(int argc, char** argv) {
   const bool dextar = robot == "dextar";
   if (priority < 0 || priority > 99)
     return fail("--priority: expected 0-99, got " + std::to_string(priority));
-  if (cpu >= static_cast<int>(std::thread::hardware_concurrency()))
-    return fail("--cpu: this machine has CPUs 0-" +
-                std::to_string(std::thread::hardware_concurrency() - 1));
+  if (app.count("--cpu") > 0 &&
+      (cpu < 0 || cpu >= static_cast<int>(std::thread::hardware_concurrency())))
+    return fail("--cpu: expected a CPU of this machine, 0-" +
+                std::to_string(std::thread::hardware_concurrency() - 1) + ", got " +
+                std::to_string(cpu));
+  if (app.count("--home") > 0 && home_text.empty())
+    return fail(std::string("--home: expected ") + (dextar ? "X,Y" : "X,Y,THETA") + ", got ''");
+  if (app.count("--config") > 0 && config_file.empty())
+    return fail("--config: expected a file, got ''");
   const std::filesystem::path config_path = config_file.empty()
                                                 ? nacelle::config::defaultRobotConfig(robot)
                                                 : std::filesystem::path(config_file);

@@ -83,7 +83,9 @@ ArchiConfig loadArchiConfig(const std::filesystem::path& file) {
   c.damping_ratio = doc.number("control.damping_ratio", "1");
   requirePositive(doc, "control.damping_ratio", c.damping_ratio);
   c.rate = doc.number("control.rate", "Hz");
-  requirePositive(doc, "control.rate", c.rate);
+  // As nacelle-rt's --rate: a faster loop would only busy the CPU, a slower one not control.
+  if (!(c.rate >= 100.0 && c.rate <= 10000.0))
+    doc.fail("control.rate", "expected 100 to 10000 Hz, got " + std::to_string(c.rate));
   if (c.natural_frequency * 10.0 > c.rate)
     doc.fail("control.natural_frequency", "must be below a tenth of control.rate");
   c.strategy_blend = doc.number("control.strategy_blend", "s");

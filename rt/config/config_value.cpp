@@ -7,11 +7,17 @@ namespace nacelle::config {
 
 ConfigDocument::ConfigDocument(const std::filesystem::path& file, const std::string& robot)
     : file_(file.string()) {
-  if (!std::filesystem::exists(file)) throw ConfigError(file_ + ": no such file");
+  if (file_.empty()) throw ConfigError("no configuration file given (empty name)");
+  std::error_code error;
+  if (!std::filesystem::exists(file, error)) throw ConfigError(file_ + ": no such file");
+  if (!std::filesystem::is_regular_file(file, error))
+    throw ConfigError(file_ + ": not a regular file (a directory?)");
   try {
     root_ = YAML::LoadFile(file_);
   } catch (const YAML::Exception& e) {
     throw ConfigError(file_ + ": not valid YAML: " + e.what());
+  } catch (const std::exception& e) {  // unreadable: yaml-cpp lets the stream's error through
+    throw ConfigError(file_ + ": cannot read it: " + e.what());
   }
   if (!root_.IsMap()) throw ConfigError(file_ + ": expected a mapping at the top level");
   const auto text = [&](const char* key) {

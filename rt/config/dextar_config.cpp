@@ -58,7 +58,9 @@ DextarConfig loadDextarConfig(const std::filesystem::path& file) {
   requirePositive(doc, "model.torque_limit", c.torque_limit);
 
   c.rate = doc.number("control.rate", "Hz");
-  requirePositive(doc, "control.rate", c.rate);
+  // As nacelle-rt's --rate: a faster loop would only busy the CPU, a slower one not control.
+  if (!(c.rate >= 100.0 && c.rate <= 10000.0))
+    doc.fail("control.rate", "expected 100 to 10000 Hz, got " + std::to_string(c.rate));
   c.natural_frequency = doc.number("control.natural_frequency", "Hz");
   requirePositive(doc, "control.natural_frequency", c.natural_frequency);
   if (c.natural_frequency * 10.0 > c.rate)

@@ -14,12 +14,19 @@ namespace nacelle::link {
 template <class T>
 class SeqlockCell {
  public:
-  /// Writer only (RT thread).
-  void write(const T& value) {
-    const std::uint64_t s = sequence_.load(std::memory_order_relaxed);
-    sequence_.store(s + 1, std::memory_order_relaxed);
+  /// Writer only (RT thread). `sequence` is the writer's own count (even), kept in its own
+  /// memory: a client that scribbles the shared one can spoil at most one read, never make
+  /// the cell look busy for ever.
+  void write(const T& value, std::uint64_t& sequence) {
+    sequence_.store(sequence + 1, std::memory_order_relaxed);
     atomicStore(value_, value);  // release stores: ordered after the odd sequence
-    sequence_.store(s + 2, std::memory_order_release);
+    sequence += 2;
+    sequence_.store(sequence, std::memory_order_release);
+  }
+  /// The same with the sequence read back from the cell (tests, single-process writers).
+  void write(const T& value) {
+    std::uint64_t s = sequence_.load(std::memory_order_relaxed) & ~std::uint64_t{1};
+    write(value, s);
   }
 
   /// Any reader; retries a torn read. False only if the writer kept it busy for `attempts`.
@@ -46,8 +53,11 @@ class BroadcastRing {
   static constexpr std::uint32_t kCapacity = N;
 
   /// Writer only: record number `published()` becomes `value`.
-  void publish(const T& value) {
-    const std::uint64_t index = count_.load(std::memory_order_relaxed);
+  void publish(const T& value) { publishAt(count_.load(std::memory_order_relaxed), value); }
+
+  /// Writer only: record number `index` becomes `value`; the writer counts its records in its
+  /// own memory, so a count scribbled in the segment cannot steer where it writes.
+  void publishAt(std::uint64_t index, const T& value) {
     Slot& slot = slots_[index % N];
     slot.sequence.store(2 * index + 1, std::memory_order_relaxed);
     atomicStore(slot.value, value);

@@ -36,8 +36,13 @@ LinkMonitor::LinkMonitor(const std::string& name, Access access, std::uint32_t e
 
 Status LinkMonitor::status() const {
   Status s;
-  if (!client_.segment().status.read(s)) throw LinkError("status block busy: cannot read it");
-  return s;
+  // Busy for longer than a few cycles only if the sequence was scribbled; nacelle-rt writes
+  // its own sequence over it in its next cycle.
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    if (client_.segment().status.read(s)) return s;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  throw LinkError("status block busy for 20 ms: cannot read it");
 }
 
 RtLiveness LinkMonitor::liveness(std::chrono::milliseconds stale) const {

@@ -671,7 +671,7 @@ void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   }
   s.fk_residual = out.estimate.residual;
   s.comparison_run = comparison_.measuring ? static_cast<std::uint32_t>(comparison_.run + 1) : 0u;
-  segment_.telemetry.publish(s);
+  publishTelemetry(s);
 
   link::Status& st = status_;
   fillStatus(st, now_ns, timing);
@@ -688,7 +688,7 @@ void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   copy(comparison_end_, st.comparison_end, 3);
   for (int k = 0; k < 3; ++k) st.comparison[k] = comparison_results_[static_cast<std::size_t>(k)];
   std::snprintf(st.comparison_text, sizeof st.comparison_text, "%s", comparison_text_);
-  segment_.status.write(st);
+  writeStatus(st);
 }
 
 }  // namespace nacelle::machine

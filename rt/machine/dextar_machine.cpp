@@ -470,7 +470,7 @@ void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   s.delta = out.delta;
   s.sigma = out.sigma;
   s.assembly_mode = out.assembly_mode;
-  segment_.telemetry.publish(s);
+  publishTelemetry(s);
 
   link::Status& st = status_;
   fillStatus(st, now_ns, timing);
@@ -484,7 +484,7 @@ void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   st.eta[0] = controller_.overconstraint()[0];
   st.eta[1] = controller_.overconstraint()[1];
   st.assembly_mode = out.assembly_mode;
-  segment_.status.write(st);
+  writeStatus(st);
 }
 
 }  // namespace nacelle::machine

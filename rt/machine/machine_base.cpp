@@ -22,10 +22,37 @@ MachineBase::MachineBase(link::Segment& segment, double period, double watchdog_
       watchdog_timeout_(watchdog_timeout),
       stop_(stop_deceleration),
       jog_timeout_(jog_timeout),
-      estop_requests_seen_(segment.header.estop_requests.load(std::memory_order_acquire)) {}
+      estop_requests_seen_(segment.header.estop_requests.load(std::memory_order_acquire)),
+      header_{segment.header.magic.load(std::memory_order_acquire),
+              segment.header.abi_version,
+              segment.header.layout_size,
+              segment.header.robot,
+              segment.header.period_ns,
+              segment.header.rt_pid,
+              segment.header.telemetry_slots} {}
+
+void MachineBase::checkHeader() {
+  link::SegmentHeader& h = segment_.header;
+  if (h.magic.load(std::memory_order_acquire) == header_.magic &&
+      h.abi_version == header_.abi_version && h.layout_size == header_.layout_size &&
+      h.robot == header_.robot && h.period_ns == header_.period_ns &&
+      h.rt_pid == header_.rt_pid && h.telemetry_slots == header_.telemetry_slots)
+    return;
+  h.abi_version = header_.abi_version;
+  h.layout_size = header_.layout_size;
+  h.robot = header_.robot;
+  h.period_ns = header_.period_ns;
+  h.rt_pid = header_.rt_pid;
+  h.telemetry_slots = header_.telemetry_slots;
+  h.magic.store(header_.magic, std::memory_order_release);
+  event(link::EventLevel::kError, 0,
+        "segment header overwritten by another process: restored; robot stopped");
+  if (state_ == MachineState::kMoving) startStop(false, "segment header overwritten");
+}
 
 void MachineBase::beginCycle(std::int64_t now_ns) {
   readEstopWord();  // first: nothing a client queued can delay it
+  checkHeader();
   if (shutdown_) {
     shutdown_ = false;
     if (drives_enabled_) startStop(true, "shutting down");
@@ -333,7 +360,7 @@ void MachineBase::event(link::EventLevel level, std::uint32_t code, const char* 
   va_start(args, format);
   std::vsnprintf(event_.text, sizeof event_.text, format, args);
   va_end(args);
-  segment_.events.publish(event_);
+  segment_.events.publishAt(event_count_++, event_);
 }
 
 void MachineBase::fillTelemetry(link::TelemetrySample& s, const CycleTiming& timing) const {

@@ -74,6 +74,11 @@ class MachineBase {
   void fillTelemetry(link::TelemetrySample& s, const CycleTiming& timing) const;
   /// Everything but the robot's own fields into the status block.
   void fillStatus(link::Status& s, std::int64_t now_ns, const CycleTiming& timing) const;
+  /// Into the segment, with the sequence numbers kept here, out of clients' reach.
+  void publishTelemetry(const link::TelemetrySample& s) {
+    segment_.telemetry.publishAt(telemetry_count_++, s);
+  }
+  void writeStatus(const link::Status& s) { segment_.status.write(s, status_sequence_); }
 
   // ---- commands
   static void reject(link::Reply& reply, link::RejectReason reason, const char* format, ...)
@@ -129,6 +134,9 @@ class MachineBase {
   void drainCommands(std::int64_t now_ns);
   /// The header's e-stop word: any change since the last cycle is an e-stop.
   void readEstopWord();
+  /// The header as nacelle-rt wrote it; a scribbled one is restored and the robot stopped, so
+  /// that clients can attach again and nothing moves on a segment in doubt.
+  void checkHeader();
   /// The controlled stop itself (abandon the motion, ramp down from the setpoint).
   void beginStop(const char* why);
   /// Enable, disable, e-stop, reset, abort; false for any other command.
@@ -143,6 +151,15 @@ class MachineBase {
   bool reply_deferred_ = false;
   std::uint32_t owner_generation_ = 0;
   std::uint64_t estop_requests_seen_ = 0;
+  struct HeaderCopy {
+    std::uint64_t magic;
+    std::uint32_t abi_version, layout_size;
+    link::RobotKind robot;
+    std::int64_t period_ns;
+    std::int32_t rt_pid;
+    std::uint32_t telemetry_slots;
+  } header_;
+  std::uint64_t telemetry_count_ = 0, event_count_ = 0, status_sequence_ = 0;
   std::int32_t estop_pid_ = 0;
   int estop_slot_ = -1;
   link::Event event_{};

@@ -331,6 +331,10 @@ TEST(RtProcess, BadStartOptionsAreOneLineErrors) {
       {{"--home", "1.0,-0.95,0"}, "unreachable"},
       {{"--config", "/nonexistent.yaml"}, "no such file"},
       {{"--priority", "200"}, "--priority"},
+      {{"--config", "/tmp"}, "not a regular file"},
+      {{"--config", ""}, "--config: expected a file"},
+      {{"--home", ""}, "--home: expected X,Y,THETA"},
+      {{"--cpu", "-5"}, "--cpu: expected a CPU"},
   };
   for (const Case& c : cases) {
     const std::string log = ::testing::TempDir() + "nacelle-rt-bad.log";

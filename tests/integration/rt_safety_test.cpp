@@ -234,5 +234,39 @@ TEST(RtSafety, CtlRefusesWhatWouldMoveTheRobotUnasked) {
   EXPECT_EQ(ctl({"--name", rt.name(), "--json", "status"}, &err), 0) << err;
 }
 
+TEST(RtSafety, AClientScribblingTheSegmentCannotDisableTheSafety) {
+  RtProcess rt(uniqueName("scribble"));
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  link::SegmentClient raw(rt.name());  // what a same-user process can map and write
+  link::Segment& seg = raw.segment();
+
+  // An odd status sequence: busy for a cycle at most, never for ever.
+  reinterpret_cast<std::atomic<std::uint64_t>*>(&seg.status)->store(12345);
+  std::this_thread::sleep_for(20ms);
+  link::LinkMonitor monitor(rt.name());
+  EXPECT_NO_THROW(monitor.status());
+
+  // Garbage ring indices in a free slot: the next client to claim it does not hang.
+  for (link::ClientSlot& slot : seg.clients) {
+    static_assert(sizeof(std::atomic<std::uint64_t>) == 8);
+    auto* tail = reinterpret_cast<std::atomic<std::uint64_t>*>(
+        reinterpret_cast<char*>(&slot.replies) + 64);
+    tail->store(std::uint64_t{1} << 40);
+  }
+  const auto before = std::chrono::steady_clock::now();
+  {
+    link::LinkClient client(rt.name());
+    EXPECT_LT(std::chrono::steady_clock::now() - before, 500ms);
+  }
+
+  // A scribbled header: nacelle-rt restores it, so clients can attach, and says so.
+  seg.header.abi_version = 99;
+  seg.header.magic.store(0);
+  std::this_thread::sleep_for(50ms);
+  EXPECT_NO_THROW(link::LinkClient{rt.name()});
+  std::this_thread::sleep_for(100ms);
+  EXPECT_NE(rt.log().find("segment header overwritten"), std::string::npos) << rt.log();
+}
+
 }  // namespace
 }  // namespace nacelle::testing

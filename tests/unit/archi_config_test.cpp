@@ -30,7 +30,7 @@ std::string errorOf(const std::string& from, const std::string& to) {
   std::ofstream(path) << text;
   std::string message;
   try {
-    loadArchiModel(path);
+    loadArchiConfig(path);
   } catch (const ConfigError& e) {
     message = e.what();
   }
@@ -73,11 +73,25 @@ TEST(ArchiConfig, ErrorsNameTheKeyAndTheProblem) {
       {"min_arm_angle: {value: 10", "min_arm_angle: {value: 85", "safety.min_arm_angle"},
       {"working_side:       {value: -1", "working_side:       {value: 0", "working_side: must be"},
       {"geometry:", "geometry: [", "not valid YAML"},
+      {"rate:              {value: 2000", "rate:              {value: 1e9",
+       "control.rate: expected 100 to 10000 Hz"},
   };
   for (const Case& c : cases) {
     const std::string message = errorOf(c.from, c.to);
     EXPECT_NE(message.find(c.expected), std::string::npos)
         << "for '" << c.to << "' got: " << message;
+  }
+}
+
+TEST(ArchiConfig, ADirectoryOrAnEmptyNameIsAClearError) {
+  for (const auto& [path, words] :
+       {std::pair<std::string, std::string>{"/tmp", "not a regular file"}, {"", "empty name"}}) {
+    try {
+      loadArchiModel(path);
+      FAIL() << "expected ConfigError for '" << path << "'";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
   }
 }
 
