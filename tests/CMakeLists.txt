@@ -85,6 +85,13 @@ add_dependencies(main_window_test nacelle-rt)
 gtest_discover_tests(main_window_test DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 
+# The console as a user ends it: signals to the nacelle program, its nacelle-rt's life.
+nacelle_unit_test(console_life_test ui/console_life_test.cpp)
+target_link_libraries(console_life_test PRIVATE nacelle::link)
+target_compile_definitions(console_life_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
+                                                     NACELLE_GUI_PATH="$<TARGET_FILE:nacelle>")
+add_dependencies(console_life_test nacelle nacelle-rt)
+
 add_subdirectory(tsan)
 
 if(NACELLE_BUILD_BENCHMARKS)

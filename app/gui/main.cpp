@@ -4,6 +4,9 @@
 #include <QMessageBox>
 #include <QPalette>
 #include <QStyleFactory>
+#include <QTimer>
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <memory>
 
@@ -34,6 +37,12 @@ void darkTheme(QApplication& app) {
   p.setColor(QPalette::Disabled, QPalette::WindowText, QColor(110, 114, 120));
   p.setColor(QPalette::Disabled, QPalette::Text, QColor(110, 114, 120));
   app.setPalette(p);
+}
+
+std::atomic<bool> g_quit_requested{false};
+
+extern "C" void onQuitSignal(int) {
+  g_quit_requested.store(true);
 }
 
 }  // namespace
@@ -88,5 +97,20 @@ int main(int argc, char** argv) {
   window->resize(1500, 900);
   window->show();
   rt.start();
+  // SIGTERM (logout, kill), SIGHUP (its terminal closed) and SIGINT (Ctrl-C) do what Quit
+  // does: the window closes, and the nacelle-rt this console started makes a controlled stop
+  // and exits. The handler only sets a flag; the GUI thread acts on it.
+  struct sigaction action {};
+  action.sa_handler = onQuitSignal;
+  sigemptyset(&action.sa_mask);
+  for (const int signal : {SIGTERM, SIGHUP, SIGINT}) sigaction(signal, &action, nullptr);
+  QTimer quit_watch;
+  QObject::connect(&quit_watch, &QTimer::timeout, [&] {
+    if (!g_quit_requested.load()) return;
+    quit_watch.stop();
+    window->close();
+    QApplication::quit();
+  });
+  quit_watch.start(50);
   return app.exec();
 }

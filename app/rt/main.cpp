@@ -40,8 +40,11 @@ nlohmann::json figuresJson(const nacelle::link::TimingFigures& f) {
   return {{"p50", f.p50}, {"p99", f.p99}, {"max", f.max}};
 }
 
-/// Non-RT thread: writes the RT's events to the log as they come.
-void logEvents(const nacelle::link::Segment& segment, const std::atomic<bool>& done) {
+/// Non-RT thread: writes the RT's events to the log as they come, and watches the console
+/// that started this nacelle-rt (`parent_pid` > 0): once it is gone, however it ended, the
+/// robot makes a controlled stop and this process exits.
+void logEvents(const nacelle::link::Segment& segment, const std::atomic<bool>& done,
+               std::int32_t parent_pid) {
   using nacelle::link::Event;
   nacelle::link::RingReader<nacelle::link::BroadcastRing<Event, nacelle::link::kEventSlots>, Event>
       reader(segment.events, false);
@@ -67,6 +70,11 @@ void logEvents(const nacelle::link::Segment& segment, const std::atomic<bool>& d
       reported_missed = reader.missed();
     }
     if (finishing) return;
+    if (parent_pid > 0 && !g_stop_requested.load() && !nacelle::link::processAlive(parent_pid)) {
+      spdlog::warn("the console that started this nacelle-rt (pid {}) is gone: stopping",
+                   parent_pid);
+      g_stop_requested.store(true);
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 }
@@ -136,6 +144,9 @@ int main(int argc, char** argv) {
   app.add_option("--cpu", cpu, "Pin the RT thread to this CPU");
   app.add_option("--priority", priority, "SCHED_FIFO priority of the RT thread (1-99; 0: none)");
   app.add_option("--stats-json", stats_json, "Write the timing statistics to FILE on exit");
+  std::int32_t parent_pid = 0;
+  app.add_option("--parent-pid", parent_pid,
+                 "Stop and exit when process PID ends (the console that started this one)");
   app.add_option("--home", home_text,
                  "Start of the simulated robot: ARCHI X,Y,THETA (default the paper's start), "
                  "DexTAR X,Y (default the crossing's start 0,0.15)");
@@ -163,6 +174,8 @@ int main(int argc, char** argv) {
     return fail("--cpu: expected a CPU of this machine, 0-" +
                 std::to_string(std::thread::hardware_concurrency() - 1) + ", got " +
                 std::to_string(cpu));
+  if (app.count("--parent-pid") > 0 && !nacelle::link::processAlive(parent_pid))
+    return fail("--parent-pid: no process " + std::to_string(parent_pid));
   if (app.count("--home") > 0 && home_text.empty())
     return fail(std::string("--home: expected ") + (dextar ? "X,Y" : "X,Y,THETA") + ", got ''");
   if (app.count("--config") > 0 && config_file.empty())
@@ -233,9 +246,10 @@ int main(int argc, char** argv) {
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGHUP, &action, nullptr);  // its terminal closed: a controlled stop, not a crash
 
   std::atomic<bool> logging_done{false};
-  std::thread logger(logEvents, std::cref(segment), std::cref(logging_done));
+  std::thread logger(logEvents, std::cref(segment), std::cref(logging_done), parent_pid);
 
   // Everything the loop needs is built here, before the RT setup locks it into memory.
   std::unique_ptr<nacelle::drives::SimulatedArchiDrives> archi_drives;

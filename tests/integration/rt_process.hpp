@@ -3,6 +3,7 @@
 
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/mman.h>
 #include <sys/wait.h>
 #include <chrono>
 #include <csignal>
@@ -111,6 +112,26 @@ class RtProcess {
 
   ~RtProcess() {
     if (!exited_) stop();
+    // Nothing left behind, also after a kill -9 or a failed test: its own segment goes with it
+    // (not one of another process that holds the name).
+    if (!keep_segment_ && segmentPid() == pid_) ::shm_unlink(("/nacelle-" + name_).c_str());
+  }
+
+  /// Leave the segment behind (a test of stale segments).
+  void keepSegment() { keep_segment_ = true; }
+
+  /// rt_pid of the segment at our name, 0 if none.
+  std::int32_t segmentPid() const {
+    const int fd = ::shm_open(("/nacelle-" + name_).c_str(), O_RDONLY, 0);
+    if (fd < 0) return 0;
+    std::int32_t pid = 0;
+    void* memory = ::mmap(nullptr, sizeof(link::SegmentHeader), PROT_READ, MAP_SHARED, fd, 0);
+    if (memory != MAP_FAILED) {
+      pid = static_cast<const link::SegmentHeader*>(memory)->rt_pid;
+      ::munmap(memory, sizeof(link::SegmentHeader));
+    }
+    ::close(fd);
+    return pid;
   }
 
   const std::string& name() const { return name_; }
@@ -122,6 +143,7 @@ class RtProcess {
   std::string name_, log_;
   pid_t pid_ = -1;
   bool exited_ = false;
+  bool keep_segment_ = false;
   int exit_code_ = -1;
 };
 

@@ -224,6 +224,7 @@ TEST(RtProcess, StaleSegmentOfADeadProcessIsReplaced) {
     RtProcess first(name);
     ASSERT_TRUE(first.ready()) << first.log();
     first.kill9();  // leaves /nacelle-NAME behind
+    first.keepSegment();
   }
   EXPECT_THROW(link::LinkClient{name}, link::LinkError);
   RtProcess second(name);

@@ -249,8 +249,8 @@ TEST(RtSafety, AClientScribblingTheSegmentCannotDisableTheSafety) {
   // Garbage ring indices in a free slot: the next client to claim it does not hang.
   for (link::ClientSlot& slot : seg.clients) {
     static_assert(sizeof(std::atomic<std::uint64_t>) == 8);
-    auto* tail = reinterpret_cast<std::atomic<std::uint64_t>*>(
-        reinterpret_cast<char*>(&slot.replies) + 64);
+    auto* tail =
+        reinterpret_cast<std::atomic<std::uint64_t>*>(reinterpret_cast<char*>(&slot.replies) + 64);
     tail->store(std::uint64_t{1} << 40);
   }
   const auto before = std::chrono::steady_clock::now();

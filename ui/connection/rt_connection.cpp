@@ -55,7 +55,10 @@ void RtConnection::start() {
     QString program = options_.rt_program;
     if (program.isEmpty())
       program = QDir(QCoreApplication::applicationDirPath()).filePath("nacelle-rt");
-    QStringList args = {"--robot", options_.robot, "--name", options_.name};
+    // It follows this console's life: it stops and exits once we are gone, even by SIGKILL.
+    QStringList args = {"--robot",      options_.robot,
+                        "--name",       options_.name,
+                        "--parent-pid", QString::number(QCoreApplication::applicationPid())};
     if (!options_.config.isEmpty()) args << "--config" << options_.config;
     process_ = std::make_unique<QProcess>();
     process_->setProcessChannelMode(QProcess::ForwardedErrorChannel);

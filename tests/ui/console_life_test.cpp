@@ -1,0 +1,130 @@
+// A console-started nacelle-rt follows its console's life: the console ended by SIGTERM,
+// SIGHUP or SIGINT does what Quit does (the RT stops, disables, exits 0, its segment removed);
+// a console that dies without a word (SIGKILL) is noticed by its RT within 2 s. A console that
+// only attached never ends the RT. Real processes: the nacelle program offscreen, its nacelle-rt.
+#include <gtest/gtest.h>
+
+#include <csignal>
+
+#include "integration/rt_process.hpp"
+#include "support/commands.hpp"
+
+namespace nacelle::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+struct Console {
+  pid_t pid = -1;
+  std::string name, log;
+};
+
+/// Starts the console offscreen; waits until the nacelle-rt it started runs; enables it.
+Console startConsole(const std::string& what, std::vector<std::string> extra = {}) {
+  Console c;
+  c.name = uniqueName(what);
+  c.log = ::testing::TempDir() + c.name + "-console.log";
+  ::setenv("QT_QPA_PLATFORM", "offscreen", 1);
+  std::vector<std::string> args = {"--name", c.name};
+  args.insert(args.end(), extra.begin(), extra.end());
+  c.pid = spawn(NACELLE_GUI_PATH, args, c.log);
+  return c;
+}
+
+/// pid of the nacelle-rt at `name` once it runs and answers, else 0 after 10 s.
+std::int32_t waitRt(const std::string& name) {
+  const auto end = std::chrono::steady_clock::now() + 10s;
+  while (std::chrono::steady_clock::now() < end) {
+    try {
+      link::LinkMonitor m(name);
+      if (m.rtAlive(1000ms)) return m.header().rt_pid;
+    } catch (const link::LinkError&) {
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  return 0;
+}
+
+bool segmentExists(const std::string& name) {
+  const int fd = ::shm_open(("/nacelle-" + name).c_str(), O_RDONLY, 0);
+  if (fd >= 0) ::close(fd);
+  return fd >= 0;
+}
+
+/// Waits until the process is gone (a zombie counts as gone) and the segment removed.
+bool waitGone(std::int32_t rt_pid, const std::string& name, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (!link::processAlive(rt_pid) && !segmentExists(name)) return true;
+    std::this_thread::sleep_for(10ms);
+  }
+  return false;
+}
+
+void enable(const std::string& name) {
+  link::LinkClient client(name);
+  ASSERT_EQ(client.request(command(link::CommandType::kEnable)).status,
+            link::ReplyStatus::kAccepted);
+  ASSERT_EQ(client.status().state, link::MachineState::kEnabled);
+}
+
+class ConsoleSignal : public ::testing::TestWithParam<int> {};
+
+TEST_P(ConsoleSignal, EndsTheConsoleAndTheRtItStarted) {
+  const int signal = GetParam();
+  Console c = startConsole("life");
+  const std::int32_t rt = waitRt(c.name);
+  ASSERT_GT(rt, 0) << readFile(c.log);
+  enable(c.name);
+  ::kill(c.pid, signal);
+  const int code = waitExit(c.pid, 10s);
+  if (signal == SIGKILL) {
+    EXPECT_EQ(code, 128 + SIGKILL);
+  } else {
+    EXPECT_EQ(code, 0) << "as Quit does: " << readFile(c.log);
+  }
+  // SIGKILL: noticed within 2 s, then a controlled stop of a robot at rest.
+  EXPECT_TRUE(waitGone(rt, c.name, 3s)) << readFile(c.log);
+  if (signal == SIGKILL) {
+    EXPECT_NE(readFile(c.log).find("is gone: stopping"), std::string::npos) << readFile(c.log);
+  }
+  EXPECT_NE(readFile(c.log).find("state stopping -> disabled"), std::string::npos)
+      << "a controlled stop that disabled the drives: " << readFile(c.log);
+  if (link::processAlive(rt)) ::kill(rt, SIGKILL);
+  ::shm_unlink(("/nacelle-" + c.name).c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, ConsoleSignal,
+                         ::testing::Values(SIGTERM, SIGHUP, SIGINT, SIGKILL),
+                         [](const ::testing::TestParamInfo<int>& signal) {
+                           switch (signal.param) {
+                             case SIGTERM:
+                               return std::string("Sigterm");
+                             case SIGHUP:
+                               return std::string("Sighup");
+                             case SIGINT:
+                               return std::string("Sigint");
+                             default:
+                               return std::string("Sigkill");
+                           }
+                         });
+
+TEST(ConsoleLife, AnAttachedConsoleKilledLeavesItsRtRunningAndEnabled) {
+  RtProcess rt(uniqueName("attached"));
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  enable(rt.name());
+  ::setenv("QT_QPA_PLATFORM", "offscreen", 1);
+  const std::string log = ::testing::TempDir() + rt.name() + "-console.log";
+  const pid_t console = spawn(NACELLE_GUI_PATH, {"--name", rt.name(), "--attach"}, log);
+  std::this_thread::sleep_for(1500ms);
+  ::kill(console, SIGKILL);
+  waitExit(console, 5s);
+  std::this_thread::sleep_for(2500ms);
+  link::LinkMonitor m(rt.name());
+  EXPECT_TRUE(m.rtAlive(1000ms));
+  EXPECT_EQ(m.status().state, link::MachineState::kEnabled) << "holding, as before";
+  EXPECT_EQ(rt.stop(), 0) << rt.log();
+}
+
+}  // namespace
+}  // namespace nacelle::testing
