@@ -119,6 +119,15 @@ TEST(RtSafety, ADeadButUnreapedRtIsGoneAndItsNameIsFree) {
   const std::string name = uniqueName("zombie");
   const pid_t zombie =
       spawn(NACELLE_RT_PATH, {"--name", name}, ::testing::TempDir() + name + ".log");
+  struct Reap {  // whatever fails below, nothing stays behind
+    pid_t pid;
+    std::string path;
+    ~Reap() {
+      ::kill(pid, SIGKILL);
+      waitExit(pid, std::chrono::seconds(2));
+      ::shm_unlink(path.c_str());
+    }
+  } reap{zombie, "/nacelle-" + name};
   {
     const auto end = std::chrono::steady_clock::now() + 5s;
     bool up = false;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <utility>
 
 #include "integration/rt_process.hpp"
 #include "support/commands.hpp"
@@ -17,6 +18,18 @@ using namespace std::chrono_literals;
 struct Console {
   pid_t pid = -1;
   std::string name, log;
+  Console() = default;
+  Console(const Console&) = delete;
+  Console(Console&& other) noexcept
+      : pid(std::exchange(other.pid, -1)), name(std::move(other.name)), log(std::move(other.log)) {}
+  /// A test that fails half-way leaves nothing running: the console goes, its RT follows it.
+  ~Console() {
+    int status = 0;
+    if (pid > 0 && ::waitpid(pid, &status, WNOHANG) == 0) {
+      ::kill(pid, SIGKILL);
+      waitExit(pid, 5s);
+    }
+  }
 };
 
 /// Starts the console offscreen; waits until the nacelle-rt it started runs; enables it.
@@ -78,6 +91,7 @@ TEST_P(ConsoleSignal, EndsTheConsoleAndTheRtItStarted) {
   enable(c.name);
   ::kill(c.pid, signal);
   const int code = waitExit(c.pid, 10s);
+  if (code >= 0) c.pid = -1;  // reaped
   if (signal == SIGKILL) {
     EXPECT_EQ(code, 128 + SIGKILL);
   } else {
@@ -115,10 +129,11 @@ TEST(ConsoleLife, AnAttachedConsoleKilledLeavesItsRtRunningAndEnabled) {
   enable(rt.name());
   ::setenv("QT_QPA_PLATFORM", "offscreen", 1);
   const std::string log = ::testing::TempDir() + rt.name() + "-console.log";
-  const pid_t console = spawn(NACELLE_GUI_PATH, {"--name", rt.name(), "--attach"}, log);
+  Console console;
+  console.pid = spawn(NACELLE_GUI_PATH, {"--name", rt.name(), "--attach"}, log);
   std::this_thread::sleep_for(1500ms);
-  ::kill(console, SIGKILL);
-  waitExit(console, 5s);
+  ::kill(console.pid, SIGKILL);
+  if (waitExit(console.pid, 5s) >= 0) console.pid = -1;
   std::this_thread::sleep_for(2500ms);
   link::LinkMonitor m(rt.name());
   EXPECT_TRUE(m.rtAlive(1000ms));
