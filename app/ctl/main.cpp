@@ -71,7 +71,27 @@ json statusJson(const link::Status& s) {
       {"eta", {s.eta[0], s.eta[1]}},
       {"assembly_mode", s.assembly_mode},
       {"estop_pid", s.estop_pid},
-      {"limit_recovery", s.recovery != 0}};
+      {"limit_recovery", s.recovery != 0},
+      {"realtime",
+       {{"sched_fifo", (s.rt_flags & link::kRtFifo) != 0},
+        {"priority", s.rt_priority},
+        {"pinned", (s.rt_flags & link::kRtPinned) != 0},
+        {"cpu", s.rt_cpu},
+        {"memory_locked", (s.rt_flags & link::kRtMemoryLocked) != 0},
+        {"lag_ms", s.lag_ms}}}};
+}
+
+/// "real time: SCHED_FIFO 80, CPU 1, memory locked" or what is missing, loudly.
+std::string realtimeLine(const link::Status& s) {
+  if ((s.rt_flags & link::kRtAll) == link::kRtAll)
+    return "real time: SCHED_FIFO " + std::to_string(s.rt_priority) + ", CPU " +
+           std::to_string(s.rt_cpu) + ", memory locked";
+  std::string line = "NOT REAL TIME:";
+  if (!(s.rt_flags & link::kRtFifo)) line += " no SCHED_FIFO;";
+  if (!(s.rt_flags & link::kRtPinned)) line += " not pinned;";
+  if (!(s.rt_flags & link::kRtMemoryLocked)) line += " memory not locked;";
+  line.pop_back();
+  return line;
 }
 
 json sampleJson(const link::TelemetrySample& s) {
@@ -217,6 +237,7 @@ int watchTelemetry(const link::LinkMonitor& monitor, const std::string& name, do
       {"rate_hz", span > 0 ? static_cast<double>(count - 1) / span : 0.0},
       {"wall_rate_hz", count > 1 && wall > 0 ? static_cast<double>(count - 1) / wall : 0.0},
       {"rt_lost", lost},
+      {"rt_lag_ms", lost.empty() ? monitor.status().lag_ms : 0.0},
       {"last", count ? sampleJson(sample) : json()}};
   if (json_output)
     std::cout << out.dump() << '\n';
@@ -352,9 +373,10 @@ int main(int argc, char** argv) {
               s.pose[0], s.pose[1], s.pose[2], s.fault[0] ? "; fault: " : "", s.fault);
         std::printf(
             "wake-up latency p50 %.1f µs, p99 %.1f µs, max %.1f µs; compute p99 %.1f µs; %llu "
-            "overruns\n",
+            "overruns; lag behind wall clock %.1f ms\n",
             s.wake_latency.p50, s.wake_latency.p99, s.wake_latency.max, s.compute.p99,
-            static_cast<unsigned long long>(s.overruns));
+            static_cast<unsigned long long>(s.overruns), s.lag_ms);
+        std::printf("%s\n", realtimeLine(s).c_str());
       }
       return 0;
     }

@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
   CLI::App app{"nacelle-rt: Nacelle's real-time control process"};
   std::string robot = "archi", config_file, name = "nacelle", stats_json, home_text;
   double rate = 0.0;
-  int cpu = -1, priority = 0;
+  int cpu = nacelle::loop::defaultCpu(), priority = nacelle::loop::kDefaultPriority;
   app.add_option("--robot", robot, "Robot: archi or dextar")->default_val("archi");
   app.add_option("--config", config_file,
                  "Robot configuration (default resources/robots/<robot>.yaml)");
@@ -141,8 +141,9 @@ int main(int argc, char** argv) {
       ->default_val("nacelle");
   app.add_option("--rate", rate,
                  "Control rate in Hz (default: the config's, 2000 for ARCHI, 1000 for DexTAR)");
-  app.add_option("--cpu", cpu, "Pin the RT thread to this CPU");
-  app.add_option("--priority", priority, "SCHED_FIFO priority of the RT thread (1-99; 0: none)");
+  app.add_option("--cpu", cpu, "Pin the RT thread to this CPU (default the last one; -1: none)");
+  app.add_option("--priority", priority,
+                 "SCHED_FIFO priority of the RT thread (1-99, default 80; 0: none)");
   app.add_option("--stats-json", stats_json, "Write the timing statistics to FILE on exit");
   std::int32_t parent_pid = 0;
   app.add_option("--parent-pid", parent_pid,
@@ -169,10 +170,9 @@ int main(int argc, char** argv) {
   const bool dextar = robot == "dextar";
   if (priority < 0 || priority > 99)
     return fail("--priority: expected 0-99, got " + std::to_string(priority));
-  if (app.count("--cpu") > 0 &&
-      (cpu < 0 || cpu >= static_cast<int>(std::thread::hardware_concurrency())))
+  if (cpu < -1 || cpu > nacelle::loop::defaultCpu())
     return fail("--cpu: expected a CPU of this machine, 0-" +
-                std::to_string(std::thread::hardware_concurrency() - 1) + ", got " +
+                std::to_string(nacelle::loop::defaultCpu()) + " (or -1 for none), got " +
                 std::to_string(cpu));
   if (app.count("--parent-pid") > 0 && !nacelle::link::processAlive(parent_pid))
     return fail("--parent-pid: no process " + std::to_string(parent_pid));
@@ -269,6 +269,19 @@ int main(int argc, char** argv) {
   }
   const nacelle::loop::RtSetupReport setup = nacelle::loop::setupRealtime(cpu, priority);
   for (const auto& w : setup.warnings) spdlog::warn("{}", w);
+  const std::uint32_t rt_flags = (setup.fifo ? nacelle::link::kRtFifo : 0u) |
+                                 (setup.pinned ? nacelle::link::kRtPinned : 0u) |
+                                 (setup.memory_locked ? nacelle::link::kRtMemoryLocked : 0u);
+  if ((rt_flags & nacelle::link::kRtAll) != nacelle::link::kRtAll)
+    spdlog::warn(
+        "NOT REAL TIME: {}{}{}— expect late cycles under load (run as root, or with "
+        "CAP_SYS_NICE and CAP_IPC_LOCK)",
+        setup.fifo ? "" : "no SCHED_FIFO ", setup.pinned ? "" : "not pinned ",
+        setup.memory_locked ? "" : "memory not locked ");
+  if (dextar)
+    dextar_machine->setRealtime(rt_flags, setup.priority, setup.cpu);
+  else
+    archi_machine->setRealtime(rt_flags, setup.priority, setup.cpu);
   for (const auto& n : setup.notes) spdlog::info("{}", n);
   spdlog::info("nacelle-rt {} running {} at {:.0f} Hz as {} (pid {})", NACELLE_VERSION,
                dextar ? "DexTAR" : "ARCHI", control_rate, owner->path(), segment.header.rt_pid);

@@ -40,9 +40,10 @@ class LinkMonitor {
   /// The status block; throws LinkError if it cannot be read consistently.
   Status status() const;
 
-  /// nacelle-rt's process exists and its loop has run within `stale`.
-  bool rtAlive(std::chrono::milliseconds stale = std::chrono::milliseconds(200)) const;
-  RtLiveness liveness(std::chrono::milliseconds stale = std::chrono::milliseconds(200)) const;
+  /// nacelle-rt's process exists and its loop has run within `stale` (default 1 s: a late
+  /// cycle on a loaded machine is not a lost RT).
+  bool rtAlive(std::chrono::milliseconds stale = std::chrono::milliseconds(1000)) const;
+  RtLiveness liveness(std::chrono::milliseconds stale = std::chrono::milliseconds(1000)) const;
 
   /// The e-stop that needs no slot: nacelle-rt acts on it in the next cycle it runs. Returns
   /// the request count written; throws LinkError on a read-only monitor.

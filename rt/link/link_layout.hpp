@@ -14,7 +14,7 @@
 namespace nacelle::link {
 
 inline constexpr std::uint64_t kMagic = 0x314c4c4543414e;  // "NACELL1"
-inline constexpr std::uint32_t kAbiVersion = 5;
+inline constexpr std::uint32_t kAbiVersion = 6;
 
 inline constexpr std::uint32_t kClientSlots = 8;
 inline constexpr std::uint32_t kCommandSlots = 32;      ///< per client
@@ -131,6 +131,8 @@ struct TelemetrySample {
   double q_desired[2] = {}, joint_error[2] = {};  ///< rad, joint_error = q − q_d
   std::int32_t assembly_mode = 0;
   std::uint32_t comparison_run = 0;  ///< k + 1 while run k of a comparison is measured, else 0
+  std::uint32_t rt_flags = 0;        ///< kRtFifo | kRtPinned | kRtMemoryLocked
+  std::uint32_t reserved = 0;
 };
 
 /// What one strategy did on the measured move of a comparison run (the paper's table).
@@ -160,6 +162,12 @@ struct Event {
   char text[kTextSize] = {};
 };
 
+/// What nacelle-rt's real-time setup obtained (Status::rt_flags, TelemetrySample::rt_flags).
+inline constexpr std::uint32_t kRtFifo = 1;          ///< SCHED_FIFO
+inline constexpr std::uint32_t kRtPinned = 2;        ///< pinned to one CPU
+inline constexpr std::uint32_t kRtMemoryLocked = 4;  ///< mlockall
+inline constexpr std::uint32_t kRtAll = kRtFifo | kRtPinned | kRtMemoryLocked;
+
 /// Percentiles of a timing histogram (µs).
 struct TimingFigures {
   double p50 = 0.0, p99 = 0.0, max = 0.0;
@@ -186,7 +194,12 @@ struct Status {
   std::int32_t estop_pid = 0;    ///< process that pressed the latched e-stop (0: none)
   std::uint32_t estop_slot = 0;  ///< client slot + 1 it came through, 0 the header word
   std::uint32_t recovery = 0;    ///< 1 while enabled beyond a soft limit (slow jogs back in)
-  std::uint32_t reserved = 0;
+  std::uint32_t rt_flags = 0;    ///< kRtFifo | kRtPinned | kRtMemoryLocked: what the setup got
+  std::int32_t rt_priority = 0;  ///< SCHED_FIFO priority obtained, 0 none
+  std::int32_t rt_cpu = -1;      ///< CPU the RT thread is pinned to, -1 none
+  /// ms the RT's own clock (one period per cycle) lags the wall clock since its first cycle:
+  /// grows by a period per overrun (see the README's clock policy).
+  double lag_ms = 0.0;
   // The latest comparison run (kCompare).
   std::uint64_t comparison_id = 0;  ///< command id
   ComparisonState comparison_state = ComparisonState::kNone;

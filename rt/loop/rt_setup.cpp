@@ -7,8 +7,14 @@
 #include <sched.h>
 #include <sys/mman.h>
 #include <sys/prctl.h>
+#include <unistd.h>
 
 namespace nacelle::loop {
+
+int defaultCpu() {
+  const long cpus = ::sysconf(_SC_NPROCESSORS_ONLN);
+  return cpus > 0 ? static_cast<int>(cpus) - 1 : 0;
+}
 
 RtSetupReport setupRealtime(int cpu, int priority) {
   RtSetupReport r;
@@ -27,6 +33,7 @@ RtSetupReport setupRealtime(int cpu, int priority) {
     const int error = ::pthread_setaffinity_np(::pthread_self(), sizeof set, &set);
     if (error == 0) {
       r.pinned = true;
+      r.cpu = cpu;
       r.notes.push_back("pinned to CPU " + std::to_string(cpu));
     } else {
       r.warnings.push_back("CPU affinity " + std::to_string(cpu) + " refused (" +
@@ -45,6 +52,7 @@ RtSetupReport setupRealtime(int cpu, int priority) {
     const int error = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &param);
     if (error == 0) {
       r.fifo = true;
+      r.priority = priority;
       r.notes.push_back("SCHED_FIFO priority " + std::to_string(priority));
     } else {
       r.warnings.push_back("SCHED_FIFO priority " + std::to_string(priority) + " refused (" +

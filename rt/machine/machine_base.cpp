@@ -35,8 +35,8 @@ void MachineBase::checkHeader() {
   link::SegmentHeader& h = segment_.header;
   if (h.magic.load(std::memory_order_acquire) == header_.magic &&
       h.abi_version == header_.abi_version && h.layout_size == header_.layout_size &&
-      h.robot == header_.robot && h.period_ns == header_.period_ns &&
-      h.rt_pid == header_.rt_pid && h.telemetry_slots == header_.telemetry_slots)
+      h.robot == header_.robot && h.period_ns == header_.period_ns && h.rt_pid == header_.rt_pid &&
+      h.telemetry_slots == header_.telemetry_slots)
     return;
   h.abi_version = header_.abi_version;
   h.layout_size = header_.layout_size;
@@ -51,6 +51,7 @@ void MachineBase::checkHeader() {
 }
 
 void MachineBase::beginCycle(std::int64_t now_ns) {
+  if (first_cycle_ns_ < 0) first_cycle_ns_ = now_ns;
   readEstopWord();  // first: nothing a client queued can delay it
   checkHeader();
   if (shutdown_) {
@@ -370,6 +371,7 @@ void MachineBase::fillTelemetry(link::TelemetrySample& s, const CycleTiming& tim
   s.motion = static_cast<std::uint32_t>(motion_);
   s.wake_latency_us = timing.wake_latency_us;
   s.compute_us = timing.compute_us;
+  s.rt_flags = rt_flags_;
 }
 
 void MachineBase::fillStatus(link::Status& st, std::int64_t now_ns,
@@ -387,6 +389,12 @@ void MachineBase::fillStatus(link::Status& st, std::int64_t now_ns,
   st.last_motion_id = motion_id_;
   st.last_motion_result = motion_result_;
   std::snprintf(st.fault, sizeof st.fault, "%s", fault_text_);
+  st.rt_flags = rt_flags_;
+  st.rt_priority = rt_priority_;
+  st.rt_cpu = rt_cpu_;
+  st.lag_ms = first_cycle_ns_ < 0
+                  ? 0.0
+                  : 1e-6 * static_cast<double>(now_ns - first_cycle_ns_) - 1e3 * time();
   st.estop_pid = state_ == MachineState::kEstop ? estop_pid_ : 0;
   st.estop_slot = state_ == MachineState::kEstop ? static_cast<std::uint32_t>(estop_slot_ + 1) : 0;
 }

@@ -27,6 +27,12 @@ class MachineBase {
   void requestShutdown() { shutdown_ = true; }
   /// The drives are switched off (Disabled, Fault, or an e-stop whose stop has ended).
   bool drivesOff() const { return !drives_enabled_; }
+  /// What the real-time setup obtained, for the status block and telemetry (kRt* flags).
+  void setRealtime(std::uint32_t flags, int priority, int cpu) {
+    rt_flags_ = flags;
+    rt_priority_ = priority;
+    rt_cpu_ = cpu;
+  }
 
  protected:
   static constexpr std::uint32_t kMotionRunning = 0, kMotionDone = 1, kMotionStopped = 2,
@@ -151,6 +157,9 @@ class MachineBase {
   bool reply_deferred_ = false;
   std::uint32_t owner_generation_ = 0;
   std::uint64_t estop_requests_seen_ = 0;
+  std::uint32_t rt_flags_ = 0;
+  int rt_priority_ = 0, rt_cpu_ = -1;
+  std::int64_t first_cycle_ns_ = -1;
   struct HeaderCopy {
     std::uint64_t magic;
     std::uint32_t abi_version, layout_size;

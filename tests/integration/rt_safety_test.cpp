@@ -277,5 +277,39 @@ TEST(RtSafety, AClientScribblingTheSegmentCannotDisableTheSafety) {
   EXPECT_NE(rt.log().find("segment header overwritten"), std::string::npos) << rt.log();
 }
 
+TEST(RtRealtime, RealTimeByDefaultAndSaidEverywhere) {
+  RtProcess rt(uniqueName("rtdefault"));
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  std::string err, out;
+  ASSERT_EQ(ctl({"--name", rt.name(), "--json", "status"}, &err, &out), 0) << err;
+  const link::Status s = link::LinkMonitor(rt.name()).status();
+  link::TelemetrySample sample{};
+  {
+    link::LinkMonitor m(rt.name());
+    link::TelemetryReader reader = m.telemetry(true);
+    const auto end = std::chrono::steady_clock::now() + 1s;
+    while (!reader.next(sample) && std::chrono::steady_clock::now() < end)
+      std::this_thread::sleep_for(1ms);
+  }
+  if (::geteuid() == 0) {  // CI and the README's set-up run as root: everything is granted
+    EXPECT_EQ(s.rt_flags, link::kRtAll) << rt.log();
+    EXPECT_EQ(s.rt_priority, 80);
+    EXPECT_EQ(s.rt_cpu, static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN)) - 1) << "the last CPU";
+    EXPECT_EQ(sample.rt_flags, link::kRtAll) << "in the telemetry too";
+    EXPECT_NE(out.find("\"sched_fifo\":true"), std::string::npos) << out;
+    ASSERT_EQ(ctl({"--name", rt.name(), "status"}, &err, &out), 0) << err;
+    EXPECT_NE(out.find("real time: SCHED_FIFO 80, CPU"), std::string::npos) << out;
+  }
+  // Told not to: it runs, and says so loudly everywhere.
+  RtProcess plain(uniqueName("rtplain"), {"--priority", "0", "--cpu", "-1"});
+  ASSERT_TRUE(plain.ready()) << plain.log();
+  ASSERT_EQ(ctl({"--name", plain.name(), "status"}, &err, &out), 0) << err;
+  EXPECT_NE(out.find("NOT REAL TIME: no SCHED_FIFO; not pinned"), std::string::npos) << out;
+  const link::Status p = link::LinkMonitor(plain.name()).status();
+  EXPECT_EQ(p.rt_flags & (link::kRtFifo | link::kRtPinned), 0u);
+  EXPECT_EQ(p.rt_cpu, -1);
+  EXPECT_NE(plain.log().find("NOT REAL TIME"), std::string::npos) << plain.log();
+}
+
 }  // namespace
 }  // namespace nacelle::testing

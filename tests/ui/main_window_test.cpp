@@ -24,6 +24,10 @@
 #include "panels/strategy_panel.hpp"
 #include "panels/trajectory_panel.hpp"
 #include "plots/live_plot.hpp"
+#include "support/commands.hpp"
+
+#include <qcustomplot.h>
+#include <thread>
 #include "window/main_window.hpp"
 
 namespace nacelle::ui {
@@ -254,6 +258,39 @@ TEST_F(MainWindowTest, EstopWorksWhileTheRecordDialogIsOpen) {
   EXPECT_TRUE(waitFor([&] { return state() == link::MachineState::kEstop; }, 1s))
       << "Esc in the dialog did not e-stop";
   dialog->close();
+}
+
+TEST_F(MainWindowTest, AHungEventLoopStopsHeartbeatingAndTheWatchdogStopsTheMove) {
+  QTest::mouseClick(window_->machinePanel()->enableButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
+  link::Command move = testing::moveTo(1.3, -0.6, 0.2, 4.0);
+  const link::Reply r = connection_->request(move, 2000);
+  ASSERT_EQ(r.status, link::ReplyStatus::kAccepted) << r.text;
+  ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kMoving; }, 1s));
+  // The GUI thread hangs (a dialog's nested loop gone wrong, a slow export): no event for 0.8 s.
+  std::this_thread::sleep_for(800ms);
+  link::LinkMonitor monitor(rt_->name());
+  const link::Status s = monitor.status();
+  EXPECT_NE(s.state, link::MachineState::kMoving) << "the heartbeat thread kept the move alive";
+  EXPECT_EQ(s.last_motion_result, 2u) << "stopped by the watchdog";
+}
+
+TEST_F(MainWindowTest, AnEstopClickReachesTheRtWhileAReplotIsSlow) {
+  QTest::mouseClick(window_->machinePanel()->enableButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
+  // Every replot of the force plot now takes 300 ms.
+  QObject::connect(window_->forcePlot()->plot(), &QCustomPlot::beforeReplot,
+                   [] { std::this_thread::sleep_for(300ms); });
+  window_->forcePlot()->replotNow();
+  link::LinkMonitor monitor(rt_->name());
+  const auto clicked = std::chrono::steady_clock::now();
+  QTest::mouseClick(window_->machinePanel()->estopButton(), Qt::LeftButton);
+  while (monitor.status().state != link::MachineState::kEstop &&
+         std::chrono::steady_clock::now() - clicked < 1s)
+    std::this_thread::sleep_for(1ms);
+  const auto took = std::chrono::steady_clock::now() - clicked;
+  EXPECT_EQ(monitor.status().state, link::MachineState::kEstop);
+  EXPECT_LT(took, 100ms) << "the e-stop waited behind drawing";
 }
 
 TEST_F(MainWindowTest, TheMachinePanelCannotBeClosedOrFloatedAway) {

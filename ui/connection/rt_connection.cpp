@@ -36,7 +36,9 @@ double RtConnection::rate() const {
 
 void RtConnection::beat() {
   while (!stop_beating_.load()) {
-    {
+    const bool loop_alive =
+        link::monotonicNs() - last_tick_ns_.load(std::memory_order_acquire) < kEventLoopGraceNs;
+    if (loop_alive) {
       std::lock_guard<std::mutex> lock(client_mutex_);
       if (client_) client_->heartbeat();
     }
@@ -111,12 +113,13 @@ bool RtConnection::tryAttach() {
 }
 
 void RtConnection::tick() {
+  last_tick_ns_.store(link::monotonicNs(), std::memory_order_release);
   if (!client_) {
     ++attach_attempts_;
     if (!tryAttach()) return;
   }
   client_->heartbeat();
-  const bool alive = client_->rtAlive();
+  const bool alive = client_->rtAlive(std::chrono::milliseconds(kRtLostMs));
   if (alive) {
     try {
       status_ = client_->status();

@@ -38,6 +38,12 @@ class RtConnection : public QObject {
   /// The configuration file a (re)started nacelle-rt is given.
   void setConfig(const QString& file) { options_.config = file; }
 
+  /// How long the event loop may stall before the heartbeats stop (the RT's watchdog, 250 ms,
+  /// then stops a motion this console owns).
+  static constexpr std::int64_t kEventLoopGraceNs = 100'000'000;
+  /// How long the RT may be silent before it reads as lost: a late cycle is not a lost RT.
+  static constexpr int kRtLostMs = 1000;
+
   bool connected() const { return client_ != nullptr && alive_; }
   const link::Status& status() const { return status_; }
   link::LinkClient* client() { return client_.get(); }
@@ -67,7 +73,8 @@ class RtConnection : public QObject {
   void resetClient();
   /// Heartbeat thread: a GUI thread busy drawing must not look dead to the watchdog. A killed
   /// GUI still stops the robot (the thread dies with it), and jogs stay dead-man from the GUI
-  /// thread itself.
+  /// thread itself. It beats only while the GUI's event loop has ticked within
+  /// kEventLoopGrace: a hung console must not keep a motion alive.
   void beat();
 
   Options options_;
@@ -79,6 +86,7 @@ class RtConnection : public QObject {
   int attach_attempts_ = 0;
   std::mutex client_mutex_;  // guards client_ between the GUI thread and the heartbeat thread
   std::atomic<bool> stop_beating_{false};
+  std::atomic<std::int64_t> last_tick_ns_{0};  ///< CLOCK_MONOTONIC of the last tick()
   std::thread heartbeat_;
 };
 

@@ -1,5 +1,7 @@
 #include "window/main_window.hpp"
 
+#include <time.h>
+
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDir>
@@ -458,11 +460,22 @@ void MainWindow::drainEvents() {
 }
 
 void MainWindow::updateStatusBar() {
-  if (fps_clock_.elapsed() > 1000) {
-    fps_ = 1000.0 * frames_ / static_cast<double>(fps_clock_.restart());
-    frames_ = 0;
-  }
   const link::Status& s = rt_.status();
+  if (fps_clock_.elapsed() > 1000) {
+    const double wall_ms = static_cast<double>(fps_clock_.restart());
+    fps_ = 1000.0 * frames_ / wall_ms;
+    frames_ = 0;
+    // The GUI thread's own CPU time over the wall time: its busy fraction.
+    timespec cpu{};
+    ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu);
+    const double cpu_ms =
+        1e3 * static_cast<double>(cpu.tv_sec) + 1e-6 * static_cast<double>(cpu.tv_nsec);
+    if (gui_cpu_ms_ > 0.0) gui_busy_ = (cpu_ms - gui_cpu_ms_) / wall_ms;
+    gui_cpu_ms_ = cpu_ms;
+    // Overruns over the last 10 s, a second at a time.
+    overrun_history_[overrun_index_ % overrun_history_.size()] = s.overruns;
+    ++overrun_index_;
+  }
   status_state_->setText(
       rt_.connected()
           ? QString("RT %1 (pid %2)").arg(link::stateName(s.state).data()).arg(rt_.rtPid())
@@ -476,12 +489,33 @@ void MainWindow::updateStatusBar() {
                             .arg(s.cycle)
                       : QString("<b>%1</b>: <span style='color:#ef5350'>nacelle-rt LOST</span>")
                             .arg(rt_.options().name));
-  status_loop_->setText(QString("%1 Hz, latency p99 %2 µs, %3 overruns")
-                            .arg(rt_.rate(), 0, 'f', 0)
-                            .arg(s.wake_latency.p99, 0, 'f', 1)
-                            .arg(s.overruns));
+  const std::size_t n = overrun_history_.size();
+  const std::uint64_t recent =
+      overrun_index_ >= n ? s.overruns - overrun_history_[overrun_index_ % n] : s.overruns;
+  const bool realtime = (s.rt_flags & link::kRtAll) == link::kRtAll;
+  // Red past 0.5 % of the cycles of the last 10 s overrun; amber when not real time.
+  const bool overrunning = static_cast<double>(recent) > 0.005 * rt_.rate() * 10.0;
+  QString health = realtime ? QString("FIFO %1, CPU %2").arg(s.rt_priority).arg(s.rt_cpu)
+                            : QString("NOT REAL TIME");
+  status_loop_->setText(
+      QString("%1 Hz, latency p99 %2 µs, %3 overruns (%4 in 10 s), lag %5 ms · %6")
+          .arg(rt_.rate(), 0, 'f', 0)
+          .arg(s.wake_latency.p99, 0, 'f', 1)
+          .arg(s.overruns)
+          .arg(recent)
+          .arg(s.lag_ms, 0, 'f', 0)
+          .arg(health));
+  status_loop_->setStyleSheet(!rt_.connected() ? ""
+                              : overrunning    ? "color: #ef5350; font-weight: bold;"
+                              : !realtime      ? "color: #ffa726; font-weight: bold;"
+                                               : "");
+  status_loop_->setToolTip(
+      realtime ? "nacelle-rt's loop: rate, wake-up latency p99, overruns, lag behind wall clock"
+               : "nacelle-rt runs without SCHED_FIFO, CPU pinning or locked memory: expect late "
+                 "cycles under load (start it as root, or with CAP_SYS_NICE and CAP_IPC_LOCK)");
   status_samples_->setText(QString("%1 samples, %2 missed").arg(samples_).arg(samplesMissed()));
-  status_fps_->setText(QString("%1 fps").arg(fps_, 0, 'f', 0));
+  status_fps_->setText(
+      QString("%1 fps, GUI %2 % busy").arg(fps_, 0, 'f', 0).arg(100.0 * gui_busy_, 0, 'f', 0));
   if (recorder_.recording())
     status_recording_->setText(QString("● REC %1").arg(recorder_.samples()));
 }

@@ -5,6 +5,7 @@
 
 #include <QElapsedTimer>
 #include <QMainWindow>
+#include <array>
 #include <functional>
 #include <optional>
 #include <vector>
@@ -115,6 +116,9 @@ class MainWindow : public QMainWindow {
   QElapsedTimer fps_clock_;
   int frames_ = 0;
   double fps_ = 0.0;
+  double gui_cpu_ms_ = 0.0, gui_busy_ = 0.0;         // the GUI thread's CPU time, its busy fraction
+  std::array<std::uint64_t, 10> overrun_history_{};  // the RT's overrun count, once a second
+  std::size_t overrun_index_ = 0;
 };
 
 }  // namespace nacelle::ui
