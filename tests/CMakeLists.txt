@@ -87,6 +87,12 @@ add_dependencies(main_window_test nacelle-rt)
 gtest_discover_tests(main_window_test DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 
+# The live plots' data model and decimation, offscreen.
+add_executable(column_envelope_test ui/column_envelope_test.cpp)
+target_link_libraries(column_envelope_test PRIVATE nacelle::ui GTest::gtest nacelle_warnings)
+gtest_discover_tests(column_envelope_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+
 # The console as a user ends it: signals to the nacelle program, its nacelle-rt's life.
 nacelle_unit_test(console_life_test ui/console_life_test.cpp)
 target_link_libraries(console_life_test PRIVATE nacelle::link)

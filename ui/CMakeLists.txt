@@ -25,6 +25,7 @@ add_library(nacelle_ui STATIC
   panels/strategy_panel.cpp
   panels/comparison_panel.cpp
   window/main_window.cpp
+  model/column_envelope.cpp
   model/telemetry_recorder.cpp
 )
 add_library(nacelle::ui ALIAS nacelle_ui)

@@ -39,6 +39,7 @@ void BM_Replot(benchmark::State& state) {
   double t = 0.0;
   const auto plot = fullPlot(t);
   for (auto _ : state) plot->replotNow();
+  state.counters["samples"] = static_cast<double>(plot->sampleCount(0) * kChannels);
   state.counters["points"] = static_cast<double>(plot->pointCount(0) * kChannels);
 }
 BENCHMARK(BM_Replot)->Name("plot/replot-12ch-2kHz-10s")->Unit(benchmark::kMillisecond);

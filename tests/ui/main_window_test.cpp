@@ -134,7 +134,9 @@ TEST_F(MainWindowTest, PresetRunsAndThePlotsFill) {
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 10s));
   waitFor([] { return false; }, 200ms);
   EXPECT_NEAR(connection_->status().pose[0], 1.35, 1e-3);
-  EXPECT_GT(window_->forcePlot()->pointCount(0), 5000) << "several seconds at 2 kHz";
+  EXPECT_GT(window_->forcePlot()->sampleCount(0), 5000u) << "several seconds at 2 kHz";
+  EXPECT_LE(window_->forcePlot()->pointCount(0), 2 * LivePlot::kColumns + 100)
+      << "drawn decimated per column";
   EXPECT_EQ(window_->samplesMissed(), 0u);
   screenshot(*window_, "nacelle-preset");
   // Export as the operator would: PNG and SVG.
@@ -370,8 +372,8 @@ TEST(DextarWindow, CrossingFromTheConsoleFillsTheDextarPlots) {
   }
   EXPECT_GT(zone_rows, 10u);
   EXPECT_EQ(connection.status().last_motion_result, 1u) << connection.status().fault;
-  EXPECT_GT(window.singularityPlot()->pointCount(1), 800) << "σ over the whole crossing";
-  EXPECT_GT(window.errorPlot()->pointCount(0), 800);
+  EXPECT_GT(window.singularityPlot()->sampleCount(1), 800u) << "σ over the whole crossing";
+  EXPECT_GT(window.errorPlot()->sampleCount(0), 800u);
   EXPECT_EQ(window.samplesMissed(), 0u);
   EXPECT_TRUE(window.dextarPanel()->applyOverconstraint());  // η = 0 at rest: accepted
   EXPECT_EQ(rt.stop(), 0) << rt.log();

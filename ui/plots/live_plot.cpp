@@ -56,35 +56,69 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const std::vector<
     pen.setCosmetic(true);
     graph->setPen(pen);
     graph->setAdaptiveSampling(true);
+    envelopes_.emplace_back(window_ / kColumns);
   }
+}
+
+void LivePlot::setWindow(double seconds) {
+  window_ = seconds;
+  for (ColumnEnvelope& e : envelopes_) e.reset(window_ / kColumns);
+  for (int i = 0; i < plot_->graphCount(); ++i) plot_->graph(i)->data()->clear();
+  earliest_ = -1.0;
 }
 
 void LivePlot::append(double time, const double* values) {
   if (earliest_ < 0.0 || time < earliest_) earliest_ = time;
   latest_ = time;
-  for (int i = 0; i < plot_->graphCount(); ++i) plot_->graph(i)->addData(time, values[i]);
+  for (std::size_t i = 0; i < envelopes_.size(); ++i) envelopes_[i].append(time, values[i]);
 }
 
-void LivePlot::appendGap(double time) {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (int i = 0; i < plot_->graphCount(); ++i) plot_->graph(i)->addData(time, nan);
+void LivePlot::appendGap(double) {
+  for (ColumnEnvelope& e : envelopes_) e.appendGap();
 }
 
 void LivePlot::endBatch() {
   const double start = latest_ - window_;
-  for (int i = 0; i < plot_->graphCount(); ++i) plot_->graph(i)->data()->removeBefore(start);
-  if (paused_) return;
+  for (ColumnEnvelope& e : envelopes_) e.trimBefore(start);
+  // Nothing to draw for nobody: another tab, a collapsed dock, a paused plot.
+  if (paused_ || !isVisible()) return;
+  std::uint64_t revision = 0;
+  for (const ColumnEnvelope& e : envelopes_) revision += e.revision();
+  if (revision == drawn_revision_) return;
+  drawn_revision_ = revision;
+  redraw();
+}
+
+void LivePlot::redraw() {
+  ++redraws_;
+  const double start = latest_ - window_;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  QCPRange all;
+  bool found = false;
+  QVector<QCPGraphData> points;
+  for (int i = 0; i < plot_->graphCount(); ++i) {
+    const ColumnEnvelope& e = envelopes_[static_cast<std::size_t>(i)];
+    points.clear();
+    points.reserve(static_cast<int>(2 * e.columns().size() + 8));
+    for (const ColumnEnvelope::Column& c : e.columns()) {
+      if (c.gap_before) points.append(QCPGraphData(c.t_first, nan));
+      const double t = 0.5 * (c.t_first + c.t_last);
+      // Both extremes at the column's time, in the order the signal went: a rising column
+      // draws min then max, a falling one max then min.
+      const bool rising = c.first <= c.last;
+      points.append(QCPGraphData(c.samples == 1 ? c.t_first : t, rising ? c.min : c.max));
+      if (c.samples > 1) points.append(QCPGraphData(t, rising ? c.max : c.min));
+      if (plot_->graph(i)->visible()) {
+        if (!found) all = QCPRange(c.min, c.max);
+        all.expand(QCPRange(c.min, c.max));
+        found = true;
+      }
+    }
+    plot_->graph(i)->data()->set(points, true);
+  }
   // Until a whole window has come, show what there is rather than an empty past.
   plot_->xAxis->setRange(std::max(start, earliest_), std::max(latest_, earliest_ + 1e-3));
-  bool found = false;
-  const QCPRange y = plot_->graph(0)->data()->valueRange(found);
-  QCPRange all = found ? y : QCPRange(-1, 1);
-  for (int i = 1; i < plot_->graphCount(); ++i) {
-    if (!plot_->graph(i)->visible()) continue;
-    bool ok = false;
-    const QCPRange r = plot_->graph(i)->data()->valueRange(ok);
-    if (ok) all.expand(r);
-  }
+  if (!found) all = QCPRange(-1, 1);
   const double pad = std::max(1e-9, 0.08 * all.size());
   plot_->yAxis->setRange(all.lower - pad, all.upper + pad);
   plot_->replot(QCustomPlot::rpQueuedReplot);
@@ -103,6 +137,7 @@ void LivePlot::setChannelWidth(int channel, double width) {
 
 void LivePlot::clear() {
   earliest_ = -1.0;
+  for (ColumnEnvelope& e : envelopes_) e.clear();
   for (int i = 0; i < plot_->graphCount(); ++i) plot_->graph(i)->data()->clear();
 }
 
@@ -111,10 +146,12 @@ int LivePlot::pointCount(int channel) const {
 }
 
 void LivePlot::replotNow() {
+  redraw();
   plot_->replot(QCustomPlot::rpImmediateRefresh);
 }
 
 bool LivePlot::exportImage(const QString& file) {
+  redraw();  // also when hidden or paused: the file shows what the columns hold
   if (file.endsWith(".pdf", Qt::CaseInsensitive)) return plot_->savePdf(file);
   if (!file.endsWith(".svg", Qt::CaseInsensitive)) return plot_->savePng(file);
   // QCustomPlot has no SVG writer; it draws onto any painter, and QSvgGenerator is one.

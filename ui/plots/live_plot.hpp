@@ -1,12 +1,16 @@
 #pragma once
 // A rolling-window plot of telemetry channels (QCustomPlot). Samples arrive in batches, already
-// sorted by time; a gap in the sequence numbers becomes a NaN point so QCustomPlot breaks the
-// line instead of drawing across missed samples. GUI thread only.
+// sorted by time, into one ColumnEnvelope per channel (min/max per pixel column, kept as they
+// come); the plot draws the columns, so a replot costs O(width), not O(samples). A gap in the
+// sequence numbers breaks the line instead of drawing across missed samples. A hidden or paused
+// plot draws nothing; an unchanged one is not redrawn. GUI thread only.
 
 #include <QColor>
 #include <QString>
 #include <QWidget>
 #include <vector>
+
+#include "model/column_envelope.hpp"
 
 class QCustomPlot;
 
@@ -31,7 +35,11 @@ class LivePlot : public QWidget {
   /// Trims to the window and queues one replot. Call once per GUI tick.
   void endBatch();
 
-  void setWindow(double seconds) { window_ = seconds; }
+  /// Columns per window: more than any plot is wide in pixels.
+  static constexpr int kColumns = 2000;
+
+  /// The time span shown (s); the columns are cut anew, so what was shown is cleared.
+  void setWindow(double seconds);
   double window() const { return window_; }
   void setPaused(bool paused) { paused_ = paused; }
   bool paused() const { return paused_; }
@@ -40,15 +48,25 @@ class LivePlot : public QWidget {
   void setChannelWidth(int channel, double width);
   void clear();
 
-  /// Points held in the channel's graph (for tests and the status of the plot).
+  /// Points held in the channel's graph: what is drawn (at most 2 per column).
   int pointCount(int channel) const;
+  /// Samples the channel's columns hold over the window.
+  std::uint64_t sampleCount(int channel) const { return envelopes_[channel].samples(); }
+  const ColumnEnvelope& envelope(int channel) const { return envelopes_[channel]; }
+  /// Times the graphs were rebuilt from the columns (a hidden or unchanged plot is not).
+  std::uint64_t redraws() const { return redraws_; }
   QCustomPlot* plot() { return plot_; }
   /// Replots now, synchronously (benchmarks, exports).
   void replotNow();
   bool exportImage(const QString& file);
 
  private:
+  /// Graphs from the columns, and the axes to fit them.
+  void redraw();
+
   QCustomPlot* plot_;
+  std::vector<ColumnEnvelope> envelopes_;
+  std::uint64_t drawn_revision_ = ~std::uint64_t{0}, redraws_ = 0;
   double window_ = 10.0;
   double latest_ = 0.0;
   double earliest_ = -1.0;  // time of the first sample kept, -1 before any
