@@ -24,6 +24,7 @@ add_library(nacelle_ui STATIC
   panels/trajectory_panel.cpp
   panels/strategy_panel.cpp
   panels/comparison_panel.cpp
+  window/console_statistics.cpp
   window/main_window.cpp
   model/column_envelope.cpp
   model/telemetry_recorder.cpp

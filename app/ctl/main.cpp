@@ -71,6 +71,8 @@ json statusJson(const link::Status& s) {
       {"eta", {s.eta[0], s.eta[1]}},
       {"assembly_mode", s.assembly_mode},
       {"estop_pid", s.estop_pid},
+      {"estop_ns", s.estop_ns},
+      {"rt_heartbeat_ns", s.rt_heartbeat_ns},
       {"limit_recovery", s.recovery != 0},
       {"realtime",
        {{"sched_fifo", (s.rt_flags & link::kRtFifo) != 0},

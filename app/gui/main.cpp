@@ -1,8 +1,10 @@
 // nacelle: the operator GUI. Starts (or attaches to) a nacelle-rt and shows the machine.
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QFile>
 #include <QMessageBox>
 #include <QPalette>
+#include <QPushButton>
 #include <QStyleFactory>
 #include <QTimer>
 #include <atomic>
@@ -15,6 +17,8 @@
 #include "config/dextar_config.hpp"
 #include "config/resource_paths.hpp"
 #include "connection/rt_connection.hpp"
+#include "panels/machine_panel.hpp"
+#include "window/console_statistics.hpp"
 #include "window/main_window.hpp"
 
 namespace {
@@ -61,7 +65,12 @@ int main(int argc, char** argv) {
   const QCommandLineOption name("name", "nacelle-rt instance name.", "name", "nacelle");
   const QCommandLineOption attach("attach", "Attach to a running nacelle-rt; never start one.");
   const QCommandLineOption config("config", "Robot configuration file.", "file");
-  parser.addOptions({robot, name, attach, config});
+  const QCommandLineOption stats(
+      "stats-json",
+      "Benchmark mode: on exit write the session's frame rate, GUI thread load and event-loop "
+      "latency to FILE (and the E-STOP button's screen position to FILE.estop at start).",
+      "file");
+  parser.addOptions({robot, name, attach, config, stats});
   parser.process(arguments);
   const QString robot_name = parser.value(robot);
   if (robot_name != "archi" && robot_name != "dextar") {
@@ -112,5 +121,24 @@ int main(int argc, char** argv) {
     QApplication::quit();
   });
   quit_watch.start(50);
-  return app.exec();
+  std::unique_ptr<nacelle::ui::ConsoleStatistics> statistics;
+  if (parser.isSet(stats)) {
+    statistics = std::make_unique<nacelle::ui::ConsoleStatistics>();
+    QObject::connect(window.get(), &nacelle::ui::MainWindow::frameDrawn, statistics.get(),
+                     &nacelle::ui::ConsoleStatistics::frame);
+    const QString file = parser.value(stats);
+    QTimer::singleShot(1000, [&window, file] {
+      const QPushButton* estop = window->machinePanel()->estopButton();
+      const QPoint centre = estop->mapToGlobal(estop->rect().center());
+      QFile out(file + ".estop");
+      if (out.open(QIODevice::WriteOnly | QIODevice::Truncate))
+        out.write(QString("%1 %2\n").arg(centre.x()).arg(centre.y()).toUtf8());
+    });
+  }
+  const int code = app.exec();
+  if (statistics && !statistics->write(parser.value(stats))) {
+    std::fprintf(stderr, "nacelle: cannot write %s\n", qPrintable(parser.value(stats)));
+    return 1;
+  }
+  return code;
 }

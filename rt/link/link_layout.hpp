@@ -14,7 +14,7 @@
 namespace nacelle::link {
 
 inline constexpr std::uint64_t kMagic = 0x314c4c4543414e;  // "NACELL1"
-inline constexpr std::uint32_t kAbiVersion = 6;
+inline constexpr std::uint32_t kAbiVersion = 7;
 
 inline constexpr std::uint32_t kClientSlots = 8;
 inline constexpr std::uint32_t kCommandSlots = 32;      ///< per client
@@ -193,6 +193,7 @@ struct Status {
   char fault[kTextSize] = {};
   std::int32_t estop_pid = 0;    ///< process that pressed the latched e-stop (0: none)
   std::uint32_t estop_slot = 0;  ///< client slot + 1 it came through, 0 the header word
+  std::int64_t estop_ns = 0;     ///< CLOCK_MONOTONIC of the cycle that engaged it
   std::uint32_t recovery = 0;    ///< 1 while enabled beyond a soft limit (slow jogs back in)
   std::uint32_t rt_flags = 0;    ///< kRtFifo | kRtPinned | kRtMemoryLocked: what the setup got
   std::int32_t rt_priority = 0;  ///< SCHED_FIFO priority obtained, 0 none

@@ -52,6 +52,7 @@ void MachineBase::checkHeader() {
 
 void MachineBase::beginCycle(std::int64_t now_ns) {
   if (first_cycle_ns_ < 0) first_cycle_ns_ = now_ns;
+  now_ns_ = now_ns;
   readEstopWord();  // first: nothing a client queued can delay it
   checkHeader();
   if (shutdown_) {
@@ -78,6 +79,7 @@ void MachineBase::engageEstop(std::int32_t pid, int slot) {
     event(link::EventLevel::kWarning, 0, "E-STOP pressed by pid %d (client slot %d)", pid, slot);
   else
     event(link::EventLevel::kWarning, 0, "E-STOP pressed by pid %d (e-stop word)", pid);
+  if (state_ != MachineState::kEstop) estop_ns_ = now_ns_;
   estop_pid_ = pid;
   estop_slot_ = slot;
   if (drives_enabled_) {
@@ -397,6 +399,7 @@ void MachineBase::fillStatus(link::Status& st, std::int64_t now_ns,
                   : 1e-6 * static_cast<double>(now_ns - first_cycle_ns_) - 1e3 * time();
   st.estop_pid = state_ == MachineState::kEstop ? estop_pid_ : 0;
   st.estop_slot = state_ == MachineState::kEstop ? static_cast<std::uint32_t>(estop_slot_ + 1) : 0;
+  st.estop_ns = state_ == MachineState::kEstop ? estop_ns_ : 0;
 }
 
 }  // namespace nacelle::machine

@@ -170,6 +170,8 @@ class MachineBase {
   } header_;
   std::uint64_t telemetry_count_ = 0, event_count_ = 0, status_sequence_ = 0;
   std::int32_t estop_pid_ = 0;
+  std::int64_t estop_ns_ = 0;
+  std::int64_t now_ns_ = 0;  ///< CLOCK_MONOTONIC of this cycle
   int estop_slot_ = -1;
   link::Event event_{};
   link::Reply reply_{};

@@ -1,5 +1,6 @@
-// The console's live plot at full load: 12 channels × 2 kHz × 10 s (240 000 points) in one
-// plot, replotted; and one GUI tick (33 ms of samples appended, trimmed, replotted). Offscreen.
+// The console's live plot at full load: 12 channels × 2 kHz × 10 s (240 000 samples) in one
+// plot, replotted whole (axes, legend, graphs); and one GUI tick as the console runs it (33 ms
+// of samples appended, the columns trimmed, the graph layer repainted). Offscreen.
 // Goal: a replot under 8 ms.
 //
 //   QT_QPA_PLATFORM=offscreen build/default/tests/bench/nacelle_plot_bench
@@ -53,8 +54,8 @@ void BM_GuiTick(benchmark::State& state) {
       for (int c = 0; c < kChannels; ++c) values[c] = std::sin(2 * M_PI * (0.5 + 0.1 * c) * t);
       plot->append(t, values);
     }
-    plot->endBatch();
-    plot->replotNow();
+    plot->endBatch();  // what the console's tick does: repaint the graph layer, or queue all
+    QApplication::processEvents();
   }
 }
 BENCHMARK(BM_GuiTick)->Name("plot/tick-append-trim-replot")->Unit(benchmark::kMillisecond);

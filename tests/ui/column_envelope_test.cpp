@@ -103,8 +103,9 @@ TEST(LivePlotDecimation, AFullWindowDrawsAtMostTwoPointsPerColumnAndNothingWhenH
   }
   plot.endBatch();
   EXPECT_EQ(plot.sampleCount(0), 20000u);
-  EXPECT_LE(plot.pointCount(0), 2 * LivePlot::kColumns + 2);
-  EXPECT_GT(plot.pointCount(0), LivePlot::kColumns);
+  const int pixels = plot.plot()->axisRect()->width();
+  EXPECT_LE(plot.pointCount(0), 2 * pixels + 2) << "two points per pixel column";
+  EXPECT_GT(plot.pointCount(0), pixels) << "and no fewer";
   EXPECT_EQ(plot.plot()->yAxis->range().upper > 99.0, true) << "the spike is drawn";
   const std::uint64_t redraws = plot.redraws();
   plot.endBatch();

@@ -26,13 +26,15 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const std::vector<
     axis->setLabelColor(foreground);
     axis->grid()->setPen(QPen(grid, 1, Qt::DotLine));
   }
-  plot_->xAxis->setLabel("time (s)");
+  plot_->xAxis->setLabel("time (s, 0 = now)");
   plot_->yAxis->setLabel(title + " (" + unit + ")");
   plot_->legend->setVisible(true);
   plot_->legend->setBrush(QColor(30, 32, 36, 200));
   plot_->legend->setTextColor(foreground);
   plot_->legend->setBorderPen(QPen(grid));
   plot_->legend->setFont(QFont(font().family(), 8));
+  // Top left, over the oldest samples: the newest, at the right, stay in view.
+  plot_->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignLeft | Qt::AlignTop);
   plot_->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
   plot_->axisRect()->setRangeZoom(Qt::Vertical);
   plot_->axisRect()->setRangeDrag(Qt::Vertical);
@@ -49,8 +51,16 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const std::vector<
             entry->setTextColor(graph->visible() ? QColor(200, 204, 210) : QColor(100, 104, 110));
             plot_->replot(QCustomPlot::rpQueuedReplot);
           });
+  // The graphs on a buffered layer of their own: with the x axis fixed at "seconds ago" and the
+  // y range changed only when the data leave it, most frames repaint that layer alone, not the
+  // axes, ticks, labels and legend.
+  plot_->addLayer("graphs", plot_->layer("main"), QCustomPlot::limAbove);
+  graph_layer_ = plot_->layer("graphs");
+  graph_layer_->setMode(QCPLayer::lmBuffered);
+  plot_->xAxis->setRange(-window_, 0.0);
   for (const Channel& c : channels) {
     QCPGraph* graph = plot_->addGraph();
+    graph->setLayer(graph_layer_);
     graph->setName(c.name);
     QPen pen(c.colour);
     pen.setCosmetic(true);
@@ -62,6 +72,7 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const std::vector<
 
 void LivePlot::setWindow(double seconds) {
   window_ = seconds;
+  plot_->xAxis->setRange(-window_, 0.0);
   for (ColumnEnvelope& e : envelopes_) e.reset(window_ / kColumns);
   for (int i = 0; i < plot_->graphCount(); ++i) plot_->graph(i)->data()->clear();
   earliest_ = -1.0;
@@ -96,17 +107,38 @@ void LivePlot::redraw() {
   QCPRange all;
   bool found = false;
   QVector<QCPGraphData> points;
+  // The model keeps kColumns per window; the plot draws one group of them per pixel column.
+  const int pixels = std::max(50, plot_->axisRect()->width());
+  const double span = std::min(window_, std::max(latest_ - std::max(start, earliest_), 1e-3));
+  const int columns_shown = static_cast<int>(std::ceil(span / (window_ / kColumns)));
+  const int group = std::max(1, (columns_shown + pixels - 1) / pixels);
   for (int i = 0; i < plot_->graphCount(); ++i) {
     const ColumnEnvelope& e = envelopes_[static_cast<std::size_t>(i)];
     points.clear();
-    points.reserve(static_cast<int>(2 * e.columns().size() + 8));
-    for (const ColumnEnvelope::Column& c : e.columns()) {
-      if (c.gap_before) points.append(QCPGraphData(c.t_first, nan));
-      const double t = 0.5 * (c.t_first + c.t_last);
+    points.reserve(static_cast<int>(2 * e.columns().size() / group + 16));
+    const auto& columns = e.columns();
+    for (std::size_t k = 0; k < columns.size();) {
+      // Merge up to `group` columns of one pixel, never across a gap.
+      ColumnEnvelope::Column c = columns[k];
+      const std::int64_t pixel = c.index / group;
+      std::size_t next = k + 1;
+      for (; next < columns.size() && columns[next].index / group == pixel &&
+             !columns[next].gap_before;
+           ++next) {
+        const ColumnEnvelope::Column& m = columns[next];
+        c.min = std::min(c.min, m.min);
+        c.max = std::max(c.max, m.max);
+        c.last = m.last;
+        c.t_last = m.t_last;
+        c.samples += m.samples;
+      }
+      k = next;
+      if (c.gap_before) points.append(QCPGraphData(c.t_first - latest_, nan));
+      const double t = 0.5 * (c.t_first + c.t_last) - latest_;
       // Both extremes at the column's time, in the order the signal went: a rising column
       // draws min then max, a falling one max then min.
       const bool rising = c.first <= c.last;
-      points.append(QCPGraphData(c.samples == 1 ? c.t_first : t, rising ? c.min : c.max));
+      points.append(QCPGraphData(c.samples == 1 ? c.t_first - latest_ : t, rising ? c.min : c.max));
       if (c.samples > 1) points.append(QCPGraphData(t, rising ? c.max : c.min));
       if (plot_->graph(i)->visible()) {
         if (!found) all = QCPRange(c.min, c.max);
@@ -117,15 +149,29 @@ void LivePlot::redraw() {
     plot_->graph(i)->data()->set(points, true);
   }
   // Until a whole window has come, show what there is rather than an empty past.
-  plot_->xAxis->setRange(std::max(start, earliest_), std::max(latest_, earliest_ + 1e-3));
+  if (plot_->xAxis->range().lower != -span) {
+    plot_->xAxis->setRange(-span, 0.0);
+    full_replot_ = true;
+  }
   if (!found) all = QCPRange(-1, 1);
+  // The y range follows the data at once when they leave it, and shrinks only when they use
+  // less than half of it: a steady range lets a frame repaint the graphs alone.
+  const QCPRange shown = plot_->yAxis->range();
   const double pad = std::max(1e-9, 0.08 * all.size());
-  plot_->yAxis->setRange(all.lower - pad, all.upper + pad);
-  plot_->replot(QCustomPlot::rpQueuedReplot);
+  const bool outside = all.lower < shown.lower || all.upper > shown.upper;
+  const bool loose = all.size() + 2 * pad < 0.5 * shown.size();
+  if (outside || loose || full_replot_) {
+    plot_->yAxis->setRange(all.lower - pad, all.upper + pad);
+    full_replot_ = false;
+    plot_->replot(QCustomPlot::rpQueuedReplot);
+  } else {
+    graph_layer_->replot();
+  }
 }
 
 void LivePlot::setChannelVisible(int channel, bool visible) {
   plot_->graph(channel)->setVisible(visible);
+  full_replot_ = true;
 }
 
 void LivePlot::setChannelWidth(int channel, double width) {
@@ -133,6 +179,7 @@ void LivePlot::setChannelWidth(int channel, double width) {
   if (pen.widthF() == width) return;
   pen.setWidthF(width);
   plot_->graph(channel)->setPen(pen);
+  full_replot_ = true;  // the legend shows the pen
 }
 
 void LivePlot::clear() {

@@ -13,6 +13,7 @@
 #include "model/column_envelope.hpp"
 
 class QCustomPlot;
+class QCPLayer;
 
 namespace nacelle::ui {
 
@@ -48,7 +49,7 @@ class LivePlot : public QWidget {
   void setChannelWidth(int channel, double width);
   void clear();
 
-  /// Points held in the channel's graph: what is drawn (at most 2 per column).
+  /// Points held in the channel's graph: what is drawn (at most 2 per pixel column).
   int pointCount(int channel) const;
   /// Samples the channel's columns hold over the window.
   std::uint64_t sampleCount(int channel) const { return envelopes_[channel].samples(); }
@@ -65,6 +66,8 @@ class LivePlot : public QWidget {
   void redraw();
 
   QCustomPlot* plot_;
+  QCPLayer* graph_layer_ = nullptr;
+  bool full_replot_ = true;  ///< axes, legend or pens changed: not the graph layer alone
   std::vector<ColumnEnvelope> envelopes_;
   std::uint64_t drawn_revision_ = ~std::uint64_t{0}, redraws_ = 0;
   double window_ = 10.0;

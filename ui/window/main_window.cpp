@@ -218,6 +218,7 @@ void MainWindow::buildShell() {
     drainTelemetry();
     drainEvents();
     updateStatusBar();
+    emit frameDrawn();
   });
   frame_->start();
   fps_clock_.start();

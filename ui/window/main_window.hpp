@@ -62,6 +62,10 @@ class MainWindow : public QMainWindow {
   RecordingSummary stopRecording();
   TelemetryRecorder& recorder() { return recorder_; }
 
+ signals:
+  /// A frame of plots and view was drawn (the 30 Hz tick).
+  void frameDrawn();
+
  protected:
   void closeEvent(QCloseEvent* event) override;
   /// Keyboard jog, application-wide: Ctrl+←/→ x, Ctrl+↑/↓ y, Ctrl+PgUp/PgDn θ; runs while the

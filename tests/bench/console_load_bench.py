@@ -1,0 +1,215 @@
+#!/usr/bin/env python3
+"""The operator's real configuration under load, measured from outside the programs.
+
+Phase 1, the RT alone: nacelle-rt (its defaults: SCHED_FIFO 80 on the last CPU) loops the
+paper's move, cyclictest on the same period beside it. Phase 2, the console as a user starts
+it (under Xvfb, it starts its own nacelle-rt) with every plot live, the same move looped, and
+E-STOP clicked with xdotool during moves. Prints one JSON object: console CPU, fps, GUI
+event-loop latency, click-to-e-stop latency (from just before the click to the RT cycle that
+engaged it, CLOCK_MONOTONIC on both sides; includes starting xdotool, so it is an upper bound),
+and the RT's overruns and wake-up p99 in both phases, with cyclictest's p99 in each.
+
+  sudo tests/bench/console_load_bench.sh build/default 30
+"""
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+BUILD = sys.argv[1] if len(sys.argv) > 1 else "build/default"
+SECONDS = float(sys.argv[2]) if len(sys.argv) > 2 else 30.0
+CLICKS = 8
+APP = os.path.join(BUILD, "app")
+CTL = os.path.join(APP, "nacelle-ctl")
+TICK = os.sysconf("SC_CLK_TCK")
+LAST_CPU = os.cpu_count() - 1
+
+
+def ctl(name, *args, json_out=False):
+    cmd = [CTL, "--name", name] + (["--json"] if json_out else []) + list(args)
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if json_out:
+        return json.loads(r.stdout) if r.returncode == 0 and r.stdout.strip() else None
+    return r.returncode
+
+
+def cpu_seconds(pid):
+    with open(f"/proc/{pid}/stat") as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / TICK  # utime + stime
+
+
+def wait_rt(name, timeout=10.0):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        s = ctl(name, "status", json_out=True)
+        if s is not None:
+            return s
+        time.sleep(0.05)
+    raise SystemExit(f"console_load_bench: nacelle-rt '{name}' did not come up")
+
+
+def cyclictest(seconds, workdir, tag):
+    """cyclictest on the CPU nacelle-rt uses, at its period, beside it: the machine's own floor."""
+    if shutil.which("cyclictest") is None:
+        return None
+    out = os.path.join(workdir, f"cyclictest-{tag}.txt")
+    loops = int(seconds * 2000)
+    p = subprocess.Popen(["cyclictest", "-q", "-i", "500", "-l", str(loops), "-p", "79", "-a",
+                          str(LAST_CPU), "-m", "-h", "20000"], stdout=open(out, "w"),
+                         stderr=subprocess.STDOUT)
+    return p, out
+
+
+def cyclictest_p99(out):
+    counts = []
+    for line in open(out):
+        m = re.match(r"^(\d+)\s+(\d+)", line)
+        if m:
+            counts.append((int(m.group(1)), int(m.group(2))))
+    total = sum(c for _, c in counts)
+    seen = 0
+    for us, c in counts:
+        seen += c
+        if total and seen >= 0.99 * total:
+            return us
+    return None
+
+
+def loop_moves(name, stop, on_move=None):
+    """Runs the paper's move there and back until `stop` is set; `on_move(name)` mid-move."""
+    ctl(name, "enable")
+    forward = True
+    while not stop.is_set():
+        preset = "archi-paper" if forward else "archi-paper-return"
+        p = subprocess.Popen([CTL, "--name", name, "preset", preset], stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL)
+        if on_move is not None:
+            on_move(name)
+        p.wait()
+        forward = not forward
+
+
+def rt_figures(status, before):
+    return {
+        "cycles": status["cycle"] - before["cycle"],
+        "overruns": status["overruns"] - before["overruns"],
+        "wake_latency_us_p99": status["wake_latency_us"]["p99"],
+        "lag_ms": status["realtime"]["lag_ms"],
+        "realtime": status["realtime"],
+    }
+
+
+def phase_rt_alone(workdir):
+    name = "bench-alone"
+    rt = subprocess.Popen([os.path.join(APP, "nacelle-rt"), "--name", name],
+                          stderr=open(os.path.join(workdir, "rt-alone.log"), "w"))
+    before = wait_rt(name)
+    cyc = cyclictest(SECONDS, workdir, "alone")
+    stop = threading.Event()
+    mover = threading.Thread(target=loop_moves, args=(name, stop))
+    mover.start()
+    time.sleep(SECONDS)
+    stop.set()
+    mover.join()
+    after = ctl(name, "status", json_out=True)
+    rt.terminate()
+    rt.wait()
+    figures = rt_figures(after, before)
+    if cyc:
+        cyc[0].wait()
+        figures["cyclictest_us_p99"] = cyclictest_p99(cyc[1])
+    return figures
+
+
+def phase_console(workdir, display):
+    name = "bench-console"
+    env = dict(os.environ, DISPLAY=display, XDG_CONFIG_HOME=os.path.join(workdir, "config"))
+    stats = os.path.join(workdir, "console.json")
+    console = subprocess.Popen([os.path.join(APP, "nacelle"), "--name", name, "--stats-json",
+                                stats], env=env,
+                               stderr=open(os.path.join(workdir, "console.log"), "w"))
+    before = wait_rt(name)
+    time.sleep(2.0)  # the window up, the E-STOP's position written
+    x, y = open(stats + ".estop").read().split()
+    cpu0, wall0 = cpu_seconds(console.pid), time.monotonic()
+    cyc = cyclictest(SECONDS, workdir, "console")
+    latencies = []
+    clicks_left = [CLICKS]
+    start = time.monotonic()
+
+    def click_mid_move(n):
+        # One click on the E-STOP every few moves, spread over the run, 0.2 s into the move.
+        if clicks_left[0] == 0 or time.monotonic() - start < (CLICKS - clicks_left[0]) * SECONDS / (CLICKS + 1):
+            return
+        time.sleep(0.2)
+        t0 = time.monotonic_ns()
+        subprocess.run(["xdotool", "mousemove", x, y, "click", "1"], env=env)
+        for _ in range(200):
+            s = ctl(n, "status", json_out=True)
+            if s and s["state"] == "e-stop" and s["estop_ns"] > 0:
+                latencies.append((s["estop_ns"] - t0) / 1e6)
+                break
+            time.sleep(0.005)
+        clicks_left[0] -= 1
+        ctl(n, "reset")
+        ctl(n, "enable")
+
+    stop = threading.Event()
+    mover = threading.Thread(target=loop_moves, args=(name, stop, click_mid_move))
+    mover.start()
+    time.sleep(SECONDS)
+    stop.set()
+    mover.join()
+    cpu = (cpu_seconds(console.pid) - cpu0) / (time.monotonic() - wall0)
+    after = ctl(name, "status", json_out=True)
+    console.terminate()  # as Quit: its nacelle-rt stops and exits too
+    console.wait()
+    gui = json.load(open(stats))
+    figures = {
+        "console_cpu_of_a_core": round(cpu, 3),
+        "fps": round(gui["fps"], 1),
+        "gui_thread_busy": round(gui["gui_thread_busy"], 3),
+        "event_loop_latency_ms_p99": round(gui["event_loop_latency_ms_p99"], 2),
+        "click_to_estop_ms": sorted(round(v, 2) for v in latencies),
+        "rt": rt_figures(after, before),
+    }
+    if latencies:
+        ordered = sorted(latencies)
+        figures["click_to_estop_ms_p50"] = round(ordered[len(ordered) // 2], 2)
+        figures["click_to_estop_ms_max"] = round(ordered[-1], 2)
+    if cyc:
+        cyc[0].wait()
+        figures["rt"]["cyclictest_us_p99"] = cyclictest_p99(cyc[1])
+    return figures
+
+
+def main():
+    for tool in ("xdotool", "Xvfb"):
+        if shutil.which(tool) is None:
+            raise SystemExit(f"console_load_bench: {tool} missing (run .ci/install-deps)")
+    workdir = tempfile.mkdtemp(prefix="nacelle-bench-")
+    display = ":87"
+    xvfb = subprocess.Popen(["Xvfb", display, "-screen", "0", "1920x1080x24"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    time.sleep(1.0)
+    try:
+        alone = phase_rt_alone(workdir)
+        console = phase_console(workdir, display)
+    finally:
+        xvfb.terminate()
+    result = {"seconds": SECONDS, "cpus": os.cpu_count(), "rt_alone": alone, "console": console}
+    if alone["overruns"] is not None and alone["cycles"]:
+        result["overrun_ratio_console_vs_alone"] = (
+            (console["rt"]["overruns"] / max(1, console["rt"]["cycles"])) /
+            max(1e-9, alone["overruns"] / alone["cycles"]) if alone["overruns"] else None)
+    print(json.dumps(result))
+
+
+if __name__ == "__main__":
+    main()
