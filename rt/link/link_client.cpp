@@ -47,9 +47,17 @@ Status LinkMonitor::status() const {
 
 RtLiveness LinkMonitor::liveness(std::chrono::milliseconds stale) const {
   RtLiveness l;
-  l.process = client_.rtAlive();
+  const SegmentHeader& h = client_.segment().header;
+  const std::int32_t pid = h.rt_pid;
+  // The cheap test first (polled at 50 Hz by the console); /proc only when the loop is silent,
+  // which is when a zombie would show.
+  l.process = h.magic.load(std::memory_order_acquire) == kMagic && processExists(pid);
   Status s;
-  if (!client_.segment().status.read(s)) return l;
+  try {
+    s = status();  // retried: a read torn by a preempted writer is not a dead RT
+  } catch (const LinkError&) {
+    return l;
+  }
   if (s.rt_heartbeat_ns == 0) {
     l.last_cycle_ms = -1.0;  // no cycle yet
     return l;
@@ -58,6 +66,7 @@ RtLiveness LinkMonitor::liveness(std::chrono::milliseconds stale) const {
   // A heartbeat from the future is not a sign of life: a scribbled word, not a clock.
   l.fresh =
       l.process && l.last_cycle_ms >= -1.0 && l.last_cycle_ms < static_cast<double>(stale.count());
+  if (!l.fresh && l.process) l.process = processAlive(pid);
   return l;
 }
 

@@ -56,9 +56,12 @@ char procState(std::int32_t pid) {
 
 }  // namespace
 
+bool processExists(std::int32_t pid) {
+  return pid > 0 && (::kill(pid, 0) == 0 || errno == EPERM);
+}
+
 bool processAlive(std::int32_t pid) {
-  if (pid <= 0) return false;
-  if (!(::kill(pid, 0) == 0 || errno == EPERM)) return false;
+  if (!processExists(pid)) return false;
   return procState(pid) != 'Z';  // a zombie has died, only its parent has not reaped it
 }
 

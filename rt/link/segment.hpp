@@ -20,6 +20,8 @@ std::string segmentPath(const std::string& name);
 
 /// Whether a process with this pid exists (ours or another user's) and is not a zombie.
 bool processAlive(std::int32_t pid);
+/// Whether a process with this pid exists, zombies included: one cheap system call.
+bool processExists(std::int32_t pid);
 /// Whether it is stopped (SIGSTOP, a debugger): alive, but it runs no cycle until resumed.
 bool processStopped(std::int32_t pid);
 

@@ -133,7 +133,7 @@ TEST_F(MainWindowTest, PresetRunsAndThePlotsFill) {
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kMoving; }, 1s));
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 10s));
   waitFor([] { return false; }, 200ms);
-  EXPECT_NEAR(connection_->status().pose[0], 1.35, 1e-3);
+  EXPECT_NEAR(connection_->status().pose[0], 1.35, 1e-3) << rt_->log();
   EXPECT_GT(window_->forcePlot()->sampleCount(0), 5000u) << "several seconds at 2 kHz";
   EXPECT_LE(window_->forcePlot()->pointCount(0), 2 * LivePlot::kColumns + 100)
       << "drawn decimated per column";
@@ -219,8 +219,16 @@ TEST_F(MainWindowTest, CompareOnThisMoveFillsTheTableWithWhatTheRtMeasured) {
     EXPECT_NEAR(shown, s.comparison[k].peak_force, 0.05) << "row " << k;
   }
   EXPECT_LT(s.comparison[2].peak_force, s.comparison[1].peak_force);
-  // The live table shows every strategy computed on the same state.
-  EXPECT_FALSE(panel->liveTable()->item(2, 1)->text().isEmpty());
+  // The live table shows every strategy computed on the same state, once its tab is shown
+  // (hidden, it is not computed).
+  for (QDockWidget* d : window_->findChildren<QDockWidget*>())
+    if (d->widget() == panel) d->raise();
+  EXPECT_TRUE(waitFor(
+      [&] {
+        const QTableWidgetItem* item = panel->liveTable()->item(2, 1);
+        return item != nullptr && !item->text().isEmpty();
+      },
+      2s));
   // Switching from the panel reaches the RT, blended.
   ASSERT_TRUE(panel->apply(0));
   ASSERT_TRUE(waitFor([&] { return connection_->status().strategy == 0u; }, 1s));

@@ -40,7 +40,7 @@ class RtConnection : public QObject {
 
   /// How long the event loop may stall before the heartbeats stop (the RT's watchdog, 250 ms,
   /// then stops a motion this console owns).
-  static constexpr std::int64_t kEventLoopGraceNs = 100'000'000;
+  static constexpr std::int64_t kEventLoopGraceNs = 200'000'000;
   /// How long the RT may be silent before it reads as lost: a late cycle is not a lost RT.
   static constexpr int kRtLostMs = 1000;
 

@@ -163,7 +163,7 @@ void ComparisonPanel::endBatch() {
   overlay_->endBatch();
   null_overlay_->endBatch();
   // The table is for eyes: none while its tab is hidden (the samples are kept for it).
-  if (window_.empty() || !isVisible()) return;
+  if (window_.empty() || !isVisible() || live_->viewport()->visibleRegion().isEmpty()) return;
   double peak[3] = {}, rms[3] = {}, per_drive[3][4] = {};
   for (const Peaks& p : window_)
     for (int k = 0; k < 3; ++k) {

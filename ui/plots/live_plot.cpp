@@ -92,7 +92,8 @@ void LivePlot::endBatch() {
   const double start = latest_ - window_;
   for (ColumnEnvelope& e : envelopes_) e.trimBefore(start);
   // Nothing to draw for nobody: another tab, a collapsed dock, a paused plot.
-  if (paused_ || !isVisible()) return;
+  // (The plot, not this wrapper: a child that covers its parent leaves the parent no region.)
+  if (paused_ || !isVisible() || plot_->visibleRegion().isEmpty()) return;
   std::uint64_t revision = 0;
   for (const ColumnEnvelope& e : envelopes_) revision += e.revision();
   if (revision == drawn_revision_) return;
