@@ -179,6 +179,13 @@ def phase_console(workdir, display):
         "click_to_estop_ms": sorted(round(v, 2) for v in latencies),
         "rt": rt_figures(after, before),
     }
+    # What starting xdotool itself costs, inside every click figure above.
+    starts = []
+    for _ in range(5):
+        t = time.monotonic_ns()
+        subprocess.run(["xdotool", "getmouselocation"], env=env, capture_output=True)
+        starts.append((time.monotonic_ns() - t) / 1e6)
+    figures["xdotool_start_ms_median"] = round(sorted(starts)[2], 2)
     if latencies:
         ordered = sorted(latencies)
         figures["click_to_estop_ms_p50"] = round(ordered[len(ordered) // 2], 2)
