@@ -11,6 +11,7 @@
 #include <csignal>
 #include <cstdio>
 #include <memory>
+#include <tuple>
 
 #include "config/archi_config.hpp"
 #include "config/config_error.hpp"
@@ -70,7 +71,14 @@ int main(int argc, char** argv) {
       "Benchmark mode: on exit write the session's frame rate, GUI thread load and event-loop "
       "latency to FILE (and the E-STOP button's screen position to FILE.estop at start).",
       "file");
-  parser.addOptions({robot, name, attach, config, stats});
+  const QCommandLineOption rt_cpu(
+      "rt-cpu", "CPU of the nacelle-rt this console starts (default its own: the last; -1 none).",
+      "cpu");
+  const QCommandLineOption rt_priority(
+      "rt-priority",
+      "SCHED_FIFO priority of the nacelle-rt this console starts (default 80; 0 none).",
+      "priority");
+  parser.addOptions({robot, name, attach, config, stats, rt_cpu, rt_priority});
   parser.process(arguments);
   const QString robot_name = parser.value(robot);
   if (robot_name != "archi" && robot_name != "dextar") {
@@ -98,6 +106,21 @@ int main(int argc, char** argv) {
   options.robot = parser.value(robot);
   options.config = parser.value(config);
   options.attach_only = parser.isSet(attach);
+  // Checked here, so that a typo is an error at once, not a nacelle-rt that never comes.
+  for (const auto& [option, low, high] :
+       {std::tuple{&rt_cpu, -1, 1023}, std::tuple{&rt_priority, 0, 99}}) {
+    if (!parser.isSet(*option)) continue;
+    bool ok = false;
+    const int value = parser.value(*option).toInt(&ok);
+    if (!ok || value < low || value > high) {
+      std::fprintf(stderr, "nacelle: --%s: expected %d to %d, got '%s'\n",
+                   qPrintable(option->names().first()), low, high,
+                   qPrintable(parser.value(*option)));
+      return 2;
+    }
+  }
+  options.rt_cpu = parser.value(rt_cpu);
+  options.rt_priority = parser.value(rt_priority);
   nacelle::ui::RtConnection rt(options);
   std::unique_ptr<nacelle::ui::MainWindow> window =
       robot_name == "dextar"

@@ -65,7 +65,8 @@ class RtProcess {
  public:
   explicit RtProcess(std::string name, std::vector<std::string> extra = {})
       : name_(std::move(name)), log_(::testing::TempDir() + name_ + ".log") {
-    std::vector<std::string> args = {"--name", name_};
+    // It follows the test's life: a test process that crashes leaves no nacelle-rt behind.
+    std::vector<std::string> args = {"--name", name_, "--parent-pid", std::to_string(::getpid())};
     args.insert(args.end(), extra.begin(), extra.end());
     pid_ = spawn(NACELLE_RT_PATH, args, log_);
   }

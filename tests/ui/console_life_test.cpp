@@ -123,6 +123,20 @@ INSTANTIATE_TEST_SUITE_P(Signals, ConsoleSignal,
                            }
                          });
 
+TEST(ConsoleLife, TheConsoleStartsItsRtAsToldAndRealTimeByDefault) {
+  Console told = startConsole("told", {"--rt-priority", "0", "--rt-cpu", "-1"});
+  ASSERT_GT(waitRt(told.name), 0) << readFile(told.log);
+  const link::Status plain = link::LinkMonitor(told.name).status();
+  EXPECT_EQ(plain.rt_flags & (link::kRtFifo | link::kRtPinned), 0u);
+  if (::geteuid() == 0) {  // only root gets SCHED_FIFO here
+    Console standard = startConsole("default");
+    ASSERT_GT(waitRt(standard.name), 0) << readFile(standard.log);
+    const link::Status s = link::LinkMonitor(standard.name).status();
+    EXPECT_EQ(s.rt_flags, link::kRtAll);
+    EXPECT_EQ(s.rt_priority, 80);
+  }
+}
+
 TEST(ConsoleLife, AnAttachedConsoleKilledLeavesItsRtRunningAndEnabled) {
   RtProcess rt(uniqueName("attached"));
   ASSERT_TRUE(rt.ready()) << rt.log();

@@ -62,6 +62,8 @@ void RtConnection::start() {
                         "--name",       options_.name,
                         "--parent-pid", QString::number(QCoreApplication::applicationPid())};
     if (!options_.config.isEmpty()) args << "--config" << options_.config;
+    if (!options_.rt_cpu.isEmpty()) args << "--cpu" << options_.rt_cpu;
+    if (!options_.rt_priority.isEmpty()) args << "--priority" << options_.rt_priority;
     process_ = std::make_unique<QProcess>();
     process_->setProcessChannelMode(QProcess::ForwardedErrorChannel);
     process_->start(program, args);

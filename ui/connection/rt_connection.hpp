@@ -26,6 +26,8 @@ class RtConnection : public QObject {
     QString config;            ///< empty: nacelle-rt's default
     bool attach_only = false;  ///< never start a nacelle-rt
     QString rt_program;        ///< empty: nacelle-rt next to this program
+    QString rt_cpu;            ///< --cpu of the started nacelle-rt; empty: its default
+    QString rt_priority;       ///< --priority of the started nacelle-rt; empty: its default
   };
 
   explicit RtConnection(Options options, QObject* parent = nullptr);
