@@ -225,10 +225,27 @@ TEST_F(MainWindowTest, CompareOnThisMoveFillsTheTableWithWhatTheRtMeasured) {
     if (d->widget() == panel) d->raise();
   EXPECT_TRUE(waitFor(
       [&] {
-        const QTableWidgetItem* item = panel->liveTable()->item(2, 1);
+        const QTableWidgetItem* item = panel->liveTable()->item(2, 9);
         return item != nullptr && !item->text().isEmpty();
       },
       2s));
+  // Every cell holds what its header says.
+  QTableWidget* live = panel->liveTable();
+  const auto header = [&](int c) { return live->horizontalHeaderItem(c)->text().toStdString(); };
+  const auto cell = [&](int r, int c) { return live->item(r, c)->text().toDouble(); };
+  ASSERT_EQ(live->columnCount(), 10);
+  EXPECT_EQ(header(3), "paper (N)");
+  EXPECT_EQ(header(4), "RMS (N)");
+  EXPECT_EQ(header(9), "margin to 750 N");
+  const double paper[3] = {152, 141, 120};
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(cell(k, 3), paper[k]) << "row " << k;
+    EXPECT_LE(cell(k, 4), cell(k, 1)) << "RMS at most the peak, row " << k;
+    double per_drive = 0.0;
+    for (int i = 0; i < 4; ++i) per_drive = std::max(per_drive, cell(k, 5 + i));
+    EXPECT_NEAR(per_drive, cell(k, 1), 0.051) << "the peak is one drive's, row " << k;
+    EXPECT_NEAR(cell(k, 9), 750.0 - cell(k, 1), 0.11) << "margin, row " << k;
+  }
   // Switching from the panel reaches the RT, blended.
   ASSERT_TRUE(panel->apply(0));
   ASSERT_TRUE(waitFor([&] { return connection_->status().strategy == 0u; }, 1s));
@@ -325,6 +342,39 @@ TEST_F(MainWindowTest, KilledRtShowsLostAndDisablesTheControls) {
   EXPECT_FALSE(window_->jogPanel()->isEnabled());
   EXPECT_FALSE(window_->trajectoryPanel()->isEnabled());
   screenshot(*window_, "nacelle-lost");
+}
+
+TEST(DextarWindow, EditedFieldsAreNotOverwrittenUntilApplied) {
+  testing::RtProcess rt(testing::uniqueName("gui-dextar-edit"), {"--robot", "dextar"});
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  RtConnection::Options options;
+  options.name = QString::fromStdString(rt.name());
+  options.robot = "dextar";
+  options.attach_only = true;
+  RtConnection connection(options);
+  const config::DextarConfig c = config::loadDextarConfig(config::defaultRobotConfig("dextar"));
+  MainWindow window(connection, c.model, c.control.torque_limit);
+  window.show();
+  connection.start();
+  ASSERT_TRUE(waitFor([&] { return connection.connected(); }, 3s));
+  DextarPanel* panel = window.dextarPanel();
+  // The operator types η1 = −2, moves on (the field loses focus), types η2 = 2: the 50 Hz
+  // status, still (0, 0), must not undo the first while the second is typed.
+  panel->etaBox(0)->setValue(-2.0);
+  waitFor([] { return false; }, 200ms);
+  EXPECT_EQ(panel->etaBox(0)->value(), -2.0) << "reverted by the status update";
+  EXPECT_TRUE(panel->edited(panel->etaBox(0)));
+  panel->etaBox(1)->setValue(2.0);
+  waitFor([] { return false; }, 200ms);
+  ASSERT_TRUE(panel->applyOverconstraint()) << panel->message().toStdString();
+  ASSERT_TRUE(waitFor([&] { return connection.status().eta[0] == -2.0; }, 1s));
+  EXPECT_EQ(connection.status().eta[1], 2.0);
+  EXPECT_FALSE(panel->edited(panel->etaBox(0))) << "applied: it follows the RT again";
+  // An edit of ε stays until applied too, and the RT's value stays visible beside it.
+  panel->epsilonBox()->setValue(0.08);
+  waitFor([] { return false; }, 200ms);
+  EXPECT_EQ(panel->epsilonBox()->value(), 0.08);
+  EXPECT_EQ(connection.status().epsilon, 0.05) << "not sent until applied";
 }
 
 TEST(DextarWindow, CrossingFromTheConsoleFillsTheDextarPlots) {

@@ -63,8 +63,11 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, QWidget* parent) : QWidget(pa
   overlay_->setToolTip(
       "Drive forces of all three strategies computed on the same state every cycle; "
       "the applied strategy is drawn thicker");
-  live_ =
-      makeTable(this, {"strategy", "peak |F| (N)", "vs min-2", "RMS (N)", "margin to 750 N"}, 3);
+  // The columns endBatch() fills, in its order (the measured table's, less the errors).
+  live_ = makeTable(this,
+                    {"strategy", "peak |F| (N)", "vs min-2", "paper (N)", "RMS (N)", "F1", "F2",
+                     "F3", "F4", "margin to 750 N"},
+                    3);
   live_->setToolTip(
       "From the telemetry: every strategy on the same wrench, over the plot window "
       "or over the current move");

@@ -5,6 +5,7 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QPushButton>
+#include <QVariant>
 
 #include "connection/rt_connection.hpp"
 
@@ -51,12 +52,23 @@ DextarPanel::DextarPanel(RtConnection& rt, QWidget* parent) : QWidget(parent), r
     eta_[i]->setToolTip(QString("η%1: overconstraint torque on motor %1 (eq. 12)").arg(i + 1));
     eta_row->addWidget(eta_[i]);
   }
+  auto* revert = new QPushButton("Revert", this);
+  revert->setToolTip("Forget the edits not applied: show what nacelle-rt runs");
   auto* eta = new QPushButton("Apply η", this);
   eta->setToolTip(
       "0, 0 cancels the overconstraint (the paper's controller); the paper's "
       "blocking experiment used (−2, 2)");
   eta_row->addWidget(eta);
   form->addRow("η", eta_row);
+  form->addRow(revert);
+  connect(revert, &QPushButton::clicked, this, [this] {
+    for (QDoubleSpinBox* box : {epsilon_, alpha_, eta_[0], eta_[1]}) markEdited(box, false);
+  });
+  // An edit is the operator's until applied or reverted: the 50 Hz status must not undo it.
+  for (QDoubleSpinBox* box : {epsilon_, alpha_, eta_[0], eta_[1]})
+    connect(box, &QDoubleSpinBox::valueChanged, this, [this, box] {
+      if (!following_) markEdited(box, true);
+    });
   message_ = new QLabel(this);
   message_->setWordWrap(true);
   form->addRow(message_);
@@ -77,15 +89,29 @@ DextarPanel::DextarPanel(RtConnection& rt, QWidget* parent) : QWidget(parent), r
                         .arg(s.alpha, 0, 'f', 1)
                         .arg(s.eta[0], 0, 'f', 1)
                         .arg(s.eta[1], 0, 'f', 1));
-    // Follow what the RT runs (another client may have changed it) unless being edited.
-    const auto follow = [](QDoubleSpinBox* box, double value) {
-      if (!box->hasFocus() && value != 0.0 && box->value() != value) box->setValue(value);
-    };
-    follow(epsilon_, s.epsilon);
-    follow(alpha_, s.alpha);
-    for (int i = 0; i < 2; ++i)
-      if (!eta_[i]->hasFocus() && eta_[i]->value() != s.eta[i]) eta_[i]->setValue(s.eta[i]);
+    // Follow what the RT runs (another client may have changed it) unless edited here.
+    if (s.epsilon != 0.0) follow(epsilon_, s.epsilon);
+    if (s.alpha != 0.0) follow(alpha_, s.alpha);
+    for (int i = 0; i < 2; ++i) follow(eta_[i], s.eta[i]);
   });
+}
+
+bool DextarPanel::edited(const QDoubleSpinBox* box) const {
+  return box->property("edited").toBool();
+}
+
+void DextarPanel::markEdited(QDoubleSpinBox* box, bool edited) {
+  if (this->edited(box) == edited) return;
+  box->setProperty("edited", edited);
+  // Amber while it holds a value nacelle-rt does not run yet.
+  box->setStyleSheet(edited ? "QDoubleSpinBox { color: #ffa726; }" : "");
+}
+
+void DextarPanel::follow(QDoubleSpinBox* box, double value) {
+  if (edited(box) || box->hasFocus() || box->value() == value) return;
+  following_ = true;
+  box->setValue(value);
+  following_ = false;
 }
 
 bool DextarPanel::report(const char* what, bool accepted, const char* text) {
@@ -109,6 +135,8 @@ bool DextarPanel::applyBlend() {
   c.gains[0] = epsilon_->value();
   c.gains[1] = alpha_->value();
   const link::Reply r = rt_.request(c);
+  if (r.status == link::ReplyStatus::kAccepted)
+    for (QDoubleSpinBox* box : {epsilon_, alpha_}) markEdited(box, false);
   return report("blend", r.status == link::ReplyStatus::kAccepted, r.text);
 }
 
@@ -118,6 +146,8 @@ bool DextarPanel::applyOverconstraint() {
   c.eta[0] = eta_[0]->value();
   c.eta[1] = eta_[1]->value();
   const link::Reply r = rt_.request(c);
+  if (r.status == link::ReplyStatus::kAccepted)
+    for (QDoubleSpinBox* box : eta_) markEdited(box, false);
   return report("η", r.status == link::ReplyStatus::kAccepted, r.text);
 }
 

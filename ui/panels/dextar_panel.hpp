@@ -23,14 +23,23 @@ class DextarPanel : public QWidget {
   bool applyBlend();
   bool applyOverconstraint();
   QString message() const;
+  QDoubleSpinBox* epsilonBox() const { return epsilon_; }
+  QDoubleSpinBox* alphaBox() const { return alpha_; }
+  QDoubleSpinBox* etaBox(int i) const { return eta_[i]; }
+  /// Edited by the operator and not applied yet: not overwritten by the RT's value.
+  bool edited(const QDoubleSpinBox* box) const;
 
  private:
   bool report(const char* what, bool accepted, const char* text);
+  /// Shows the RT's value in `box` unless the operator has edited it.
+  void follow(QDoubleSpinBox* box, double value);
+  void markEdited(QDoubleSpinBox* box, bool edited);
 
   RtConnection& rt_;
   QDoubleSpinBox *epsilon_, *alpha_, *eta_[2];
   QPushButton* crossing_;
   QLabel *state_, *message_;
+  bool following_ = false;  ///< the panel itself is setting a value, not the operator
 };
 
 }  // namespace nacelle::ui
