@@ -126,7 +126,6 @@ int main(int argc, char** argv) {
       robot_name == "dextar"
           ? std::make_unique<nacelle::ui::MainWindow>(rt, dextar.model, dextar.control.torque_limit)
           : std::make_unique<nacelle::ui::MainWindow>(rt, model);
-  window->resize(1500, 900);
   window->show();
   rt.start();
   // SIGTERM (logout, kill), SIGHUP (its terminal closed) and SIGINT (Ctrl-C) do what Quit

@@ -222,7 +222,7 @@ TEST_F(MainWindowTest, CompareOnThisMoveFillsTheTableWithWhatTheRtMeasured) {
   // The live table shows every strategy computed on the same state, once its tab is shown
   // (hidden, it is not computed).
   for (QDockWidget* d : window_->findChildren<QDockWidget*>())
-    if (d->widget() == panel) d->raise();
+    if (d->isAncestorOf(panel)) d->raise();
   EXPECT_TRUE(waitFor(
       [&] {
         const QTableWidgetItem* item = panel->liveTable()->item(2, 9);

@@ -14,7 +14,7 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const std::vector<
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->addWidget(plot_);
-  setMinimumHeight(140);
+  setMinimumHeight(100);  // five of them fit a 768-pixel screen
 
   const QColor background(30, 32, 36), foreground(200, 204, 210), grid(60, 64, 70);
   plot_->setBackground(background);
@@ -33,8 +33,13 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const std::vector<
   plot_->legend->setTextColor(foreground);
   plot_->legend->setBorderPen(QPen(grid));
   plot_->legend->setFont(QFont(font().family(), 8));
-  // Top left, over the oldest samples: the newest, at the right, stay in view.
+  // One row at the top left, over the oldest samples: the newest, at the right, stay in view,
+  // and a plot 100 px high keeps room for its curves.
   plot_->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignLeft | Qt::AlignTop);
+  plot_->legend->setFillOrder(QCPLayoutGrid::foColumnsFirst);
+  plot_->legend->setWrap(0);
+  plot_->legend->setRowSpacing(0);
+  plot_->legend->setColumnSpacing(4);
   plot_->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
   plot_->axisRect()->setRangeZoom(Qt::Vertical);
   plot_->axisRect()->setRangeDrag(Qt::Vertical);

@@ -8,6 +8,7 @@
 #include <QDockWidget>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QGuiApplication>
 #include <QHBoxLayout>
 #include <QKeyEvent>
 #include <QLabel>
@@ -15,6 +16,8 @@
 #include <QMenuBar>
 #include <QPlainTextEdit>
 #include <QPushButton>
+#include <QScreen>
+#include <QScrollArea>
 #include <QSettings>
 #include <QShortcut>
 #include <QSplitter>
@@ -46,9 +49,26 @@ QDockWidget* dock(QMainWindow* window, const QString& title, QWidget* content,
                   Qt::DockWidgetArea area) {
   auto* d = new QDockWidget(title, window);
   d->setObjectName(title);
-  d->setWidget(content);
+  if (title == "Machine") {
+    d->setWidget(content);  // the E-STOP is never scrolled out of view
+  } else {
+    // On a small screen a dock scrolls rather than forcing the window past the screen.
+    auto* scroll = new QScrollArea(d);
+    scroll->setWidgetResizable(true);
+    scroll->setFrameShape(QFrame::NoFrame);
+    scroll->setWidget(content);
+    d->setWidget(scroll);
+  }
   window->addDockWidget(area, d);
   return d;
+}
+
+/// The first size of the window: what fits the screen, up to 1500 × 900.
+QSize fittedSize(const QWidget* w) {
+  const QScreen* screen = w->screen() != nullptr ? w->screen() : QGuiApplication::primaryScreen();
+  if (screen == nullptr) return {1500, 900};
+  const QRect free = screen->availableGeometry();
+  return {std::min(1500, free.width() * 97 / 100), std::min(900, free.height() * 94 / 100)};
 }
 
 }  // namespace
@@ -225,7 +245,7 @@ void MainWindow::buildShell() {
   qApp->installEventFilter(this);
 
   QSettings settings("Nacelle", "nacelle");
-  restoreGeometry(settings.value("geometry").toByteArray());
+  if (!restoreGeometry(settings.value("geometry").toByteArray())) resize(fittedSize(this));
   restoreState(settings.value(layoutKey()).toByteArray());
   keepMachinePanelInView();
   onConnection(rt_.connected());
