@@ -172,7 +172,7 @@ void ArchiMachine::answerPending(Reply& reply) {
     event(link::EventLevel::kWarning, static_cast<std::uint32_t>(reply.reason),
           "client %d: move rejected: %s", client, reply.text);
   // The client may have gone while its move was checked; its successor must not get the reply.
-  if (generationOf(client) == pending_generation_) segment_.clients[client].replies.push(reply);
+  if (generationOf(client) == pending_generation_) queueReply(client, reply);
 }
 
 void ArchiMachine::cancelPending(const char* why) {

@@ -67,6 +67,17 @@ void MachineBase::beginCycle(std::int64_t now_ns) {
   }
 }
 
+void MachineBase::queueReply(int client, const link::Reply& reply) {
+  if (queued_count_ == kMaxQueuedReplies) flushReplies();  // never lost, at worst early
+  queued_[queued_count_++] = QueuedReply{client, reply};
+}
+
+void MachineBase::flushReplies() {
+  for (int i = 0; i < queued_count_; ++i)  // a client that does not read its replies loses them
+    segment_.clients[queued_[i].client].replies.push(queued_[i].reply);
+  queued_count_ = 0;
+}
+
 void MachineBase::readEstopWord() {
   const std::uint64_t requests = segment_.header.estop_requests.load(std::memory_order_acquire);
   if (requests == estop_requests_seen_) return;
@@ -108,7 +119,7 @@ void MachineBase::drainCommands(std::int64_t now_ns) {
         event(link::EventLevel::kWarning, static_cast<std::uint32_t>(reply_.reason),
               "client %d: command %u rejected: %s", client, static_cast<unsigned>(command.type),
               reply_.text);
-      slot.replies.push(reply_);  // a client that does not read its replies loses them
+      queueReply(client, reply_);
     }
   }
 }

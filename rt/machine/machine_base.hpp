@@ -84,7 +84,14 @@ class MachineBase {
   void publishTelemetry(const link::TelemetrySample& s) {
     segment_.telemetry.publishAt(telemetry_count_++, s);
   }
-  void writeStatus(const link::Status& s) { segment_.status.write(s, status_sequence_); }
+  /// The status block, then the replies of this cycle: a client that has its reply finds the
+  /// status already showing what the command did.
+  void writeStatus(const link::Status& s) {
+    segment_.status.write(s, status_sequence_);
+    flushReplies();
+  }
+  /// A reply to client `client`, sent once this cycle's status is written.
+  void queueReply(int client, const link::Reply& reply);
 
   // ---- commands
   static void reject(link::Reply& reply, link::RejectReason reason, const char* format, ...)
@@ -138,6 +145,7 @@ class MachineBase {
 
  private:
   void drainCommands(std::int64_t now_ns);
+  void flushReplies();
   /// The header's e-stop word: any change since the last cycle is an e-stop.
   void readEstopWord();
   /// The header as nacelle-rt wrote it; a scribbled one is restored and the robot stopped, so
@@ -157,6 +165,14 @@ class MachineBase {
   bool reply_deferred_ = false;
   std::uint32_t owner_generation_ = 0;
   std::uint64_t estop_requests_seen_ = 0;
+  struct QueuedReply {
+    int client;
+    link::Reply reply;
+  };
+  /// At most every client's commands of one cycle, and a move check's verdict.
+  static constexpr int kMaxQueuedReplies = 4 * link::kClientSlots + 4;
+  QueuedReply queued_[kMaxQueuedReplies]{};
+  int queued_count_ = 0;
   std::uint32_t rt_flags_ = 0;
   int rt_priority_ = 0, rt_cpu_ = -1;
   std::int64_t first_cycle_ns_ = -1;

@@ -277,6 +277,22 @@ TEST(RtSafety, AClientScribblingTheSegmentCannotDisableTheSafety) {
   EXPECT_NE(rt.log().find("segment header overwritten"), std::string::npos) << rt.log();
 }
 
+TEST(RtSafety, AReplyComesOnlyOnceTheStatusShowsWhatTheCommandDid) {
+  // A client that acts on a reply (nacelle-ctl, a test, the console) must never read a status
+  // from before its command.
+  RtProcess rt(uniqueName("order"));
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  link::LinkClient client(rt.name());
+  link::Command preload = command(CommandType::kSetPreload);
+  int stale = 0;
+  for (int i = 1; i <= 300; ++i) {
+    preload.preload = i;
+    ASSERT_EQ(client.request(preload).status, link::ReplyStatus::kAccepted);
+    if (client.status().preload != i) ++stale;
+  }
+  EXPECT_EQ(stale, 0) << "of 300 replies";
+}
+
 TEST(RtRealtime, RealTimeByDefaultAndSaidEverywhere) {
   RtProcess rt(uniqueName("rtdefault"));
   ASSERT_TRUE(rt.ready()) << rt.log();
