@@ -120,6 +120,39 @@ TEST(LivePlotDecimation, AFullWindowDrawsAtMostTwoPointsPerColumnAndNothingWhenH
   EXPECT_EQ(plot.redraws(), redraws + 1) << "shown again: drawn";
 }
 
+TEST(LivePlotPause, APausedPlotKeepsItsDataAndZoomsIntoThem) {
+  LivePlot plot("load", "-", {{"a", Qt::red}});
+  plot.resize(800, 300);
+  plot.show();
+  double v = 0.0;
+  int n = 0;
+  const auto feed = [&](double seconds) {
+    for (const int end = n + static_cast<int>(seconds * 2000); n < end; ++n) {
+      const double t = n / 2000.0;
+      v = n == 18000 ? 42.0 : std::sin(t);  // a spike at t = 9 s
+      plot.append(t, &v);
+    }
+    plot.endBatch();
+  };
+  feed(10.0);
+  plot.setPaused(true);
+  feed(15.0);  // more than a window of new samples while paused
+  EXPECT_GE(plot.sampleCount(0), 20000u) << "the paused window's samples are all kept";
+  // Zoom into [-1.5, -0.5] s before the pause: the spike at -1 s is there, finely drawn.
+  plot.plot()->xAxis->setRange(-1.5, -0.5);
+  const int points = plot.pointCount(0);
+  EXPECT_GT(points, 400) << "drawn at the zoom's resolution, not the whole window's";
+  double peak = 0.0;
+  for (auto it = plot.plot()->graph(0)->data()->constBegin();
+       it != plot.plot()->graph(0)->data()->constEnd(); ++it)
+    peak = std::max(peak, it->value);
+  EXPECT_EQ(peak, 42.0);
+  plot.setPaused(false);
+  feed(0.1);
+  EXPECT_LE(plot.sampleCount(0), 20000u + 20u) << "live again: one window (and a column)";
+  EXPECT_NEAR(plot.plot()->xAxis->range().lower, -10.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace nacelle::ui
 

@@ -1,5 +1,6 @@
 #include "plots/live_plot.hpp"
 
+#include <QLabel>
 #include <QSvgGenerator>
 #include <QVBoxLayout>
 #include <limits>
@@ -63,6 +64,22 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const std::vector<
   graph_layer_ = plot_->layer("graphs");
   graph_layer_->setMode(QCPLayer::lmBuffered);
   plot_->xAxis->setRange(-window_, 0.0);
+  // Paused, every zoom or pan in time redraws the columns it shows, at its own resolution.
+  connect(plot_->xAxis, qOverload<const QCPRange&>(&QCPAxis::rangeChanged), this,
+          [this](const QCPRange&) {
+            if (paused_ && !drawing_paused_) {
+              drawing_paused_ = true;
+              drawPaused();
+              drawing_paused_ = false;
+            }
+          });
+  badge_ = new QLabel("PAUSED · wheel and drag to zoom and pan · P resumes", plot_);
+  badge_->setStyleSheet(
+      "QLabel { background: rgba(255, 167, 38, 200); color: black; font-weight: bold;"
+      " padding: 2px 6px; border-radius: 3px; }");
+  badge_->move(60, 4);
+  badge_->adjustSize();
+  badge_->hide();
   for (const Channel& c : channels) {
     QCPGraph* graph = plot_->addGraph();
     graph->setLayer(graph_layer_);
@@ -94,7 +111,11 @@ void LivePlot::appendGap(double) {
 }
 
 void LivePlot::endBatch() {
-  const double start = latest_ - window_;
+  // Paused, the data stay for analysis: what was shown at the pause, while the live edge is
+  // less than kPausedWindows windows ahead of it.
+  const double start = paused_
+                           ? std::min(paused_latest_ - window_, latest_ - kPausedWindows * window_)
+                           : latest_ - window_;
   for (ColumnEnvelope& e : envelopes_) e.trimBefore(start);
   // Nothing to draw for nobody: another tab, a collapsed dock, a paused plot.
   // (The plot, not this wrapper: a child that covers its parent leaves the parent no region.)
@@ -106,24 +127,24 @@ void LivePlot::endBatch() {
   redraw();
 }
 
-void LivePlot::redraw() {
-  ++redraws_;
-  const double start = latest_ - window_;
+QCPRange LivePlot::buildGraphs(double origin, double from, double to, bool& found) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   QCPRange all;
-  bool found = false;
+  found = false;
   QVector<QCPGraphData> points;
   // The model keeps kColumns per window; the plot draws one group of them per pixel column.
   const int pixels = std::max(50, plot_->axisRect()->width());
-  const double span = std::min(window_, std::max(latest_ - std::max(start, earliest_), 1e-3));
+  const double span = std::max(to - from, 1e-6);
   const int columns_shown = static_cast<int>(std::ceil(span / (window_ / kColumns)));
   const int group = std::max(1, (columns_shown + pixels - 1) / pixels);
   for (int i = 0; i < plot_->graphCount(); ++i) {
     const ColumnEnvelope& e = envelopes_[static_cast<std::size_t>(i)];
     points.clear();
-    points.reserve(static_cast<int>(2 * e.columns().size() / group + 16));
     const auto& columns = e.columns();
-    for (std::size_t k = 0; k < columns.size();) {
+    // The columns of [from, to] only (all of them when live), one pixel's margin each side.
+    std::size_t k = 0;
+    while (k < columns.size() && columns[k].t_last < from - span / pixels) ++k;
+    for (; k < columns.size() && columns[k].t_first <= to + span / pixels;) {
       // Merge up to `group` columns of one pixel, never across a gap.
       ColumnEnvelope::Column c = columns[k];
       const std::int64_t pixel = c.index / group;
@@ -139,12 +160,12 @@ void LivePlot::redraw() {
         c.samples += m.samples;
       }
       k = next;
-      if (c.gap_before) points.append(QCPGraphData(c.t_first - latest_, nan));
-      const double t = 0.5 * (c.t_first + c.t_last) - latest_;
+      if (c.gap_before) points.append(QCPGraphData(c.t_first - origin, nan));
+      const double t = 0.5 * (c.t_first + c.t_last) - origin;
       // Both extremes at the column's time, in the order the signal went: a rising column
       // draws min then max, a falling one max then min.
       const bool rising = c.first <= c.last;
-      points.append(QCPGraphData(c.samples == 1 ? c.t_first - latest_ : t, rising ? c.min : c.max));
+      points.append(QCPGraphData(c.samples == 1 ? c.t_first - origin : t, rising ? c.min : c.max));
       if (c.samples > 1) points.append(QCPGraphData(t, rising ? c.max : c.min));
       if (plot_->graph(i)->visible()) {
         if (!found) all = QCPRange(c.min, c.max);
@@ -154,6 +175,16 @@ void LivePlot::redraw() {
     }
     plot_->graph(i)->data()->set(points, true);
   }
+  return all;
+}
+
+void LivePlot::redraw() {
+  ++redraws_;
+  if (paused_) return drawPaused();
+  const double start = latest_ - window_;
+  const double span = std::min(window_, std::max(latest_ - std::max(start, earliest_), 1e-3));
+  bool found = false;
+  QCPRange all = buildGraphs(latest_, latest_ - span, latest_, found);
   // Until a whole window has come, show what there is rather than an empty past.
   if (plot_->xAxis->range().lower != -span) {
     plot_->xAxis->setRange(-span, 0.0);
@@ -173,6 +204,35 @@ void LivePlot::redraw() {
   } else {
     graph_layer_->replot();
   }
+}
+
+void LivePlot::setPaused(bool paused) {
+  if (paused == paused_) return;
+  paused_ = paused;
+  if (paused) {
+    paused_latest_ = latest_;
+    // Zoom and pan in time as well as in value; the view is redrawn from the columns.
+    plot_->axisRect()->setRangeZoom(Qt::Horizontal | Qt::Vertical);
+    plot_->axisRect()->setRangeDrag(Qt::Horizontal | Qt::Vertical);
+    badge_->show();
+    badge_->raise();
+    drawPaused();
+  } else {
+    plot_->axisRect()->setRangeZoom(Qt::Vertical);
+    plot_->axisRect()->setRangeDrag(Qt::Vertical);
+    badge_->hide();
+    full_replot_ = true;
+    drawn_revision_ = ~std::uint64_t{0};
+    redraw();
+  }
+}
+
+void LivePlot::drawPaused() {
+  // Times relative to the pause; the x range is the operator's.
+  const QCPRange x = plot_->xAxis->range();
+  bool found = false;
+  buildGraphs(paused_latest_, paused_latest_ + x.lower, paused_latest_ + x.upper, found);
+  plot_->replot(QCustomPlot::rpQueuedReplot);
 }
 
 void LivePlot::setChannelVisible(int channel, bool visible) {

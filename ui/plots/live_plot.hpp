@@ -14,6 +14,8 @@
 
 class QCustomPlot;
 class QCPLayer;
+class QCPRange;
+class QLabel;
 
 namespace nacelle::ui {
 
@@ -42,7 +44,11 @@ class LivePlot : public QWidget {
   /// The time span shown (s); the columns are cut anew, so what was shown is cleared.
   void setWindow(double seconds);
   double window() const { return window_; }
-  void setPaused(bool paused) { paused_ = paused; }
+  /// Paused: the picture stops, the data stay (zoom and pan in time and value, drawn from the
+  /// columns at the zoom's own resolution); resumed: back to live.
+  void setPaused(bool paused);
+  /// Windows of data kept beyond the paused view while paused.
+  static constexpr double kPausedWindows = 6.0;
   bool paused() const { return paused_; }
   void setChannelVisible(int channel, bool visible);
   /// Pen width of a channel (px): the applied strategy drawn thicker than the shadows.
@@ -64,6 +70,9 @@ class LivePlot : public QWidget {
  private:
   /// Graphs from the columns, and the axes to fit them.
   void redraw();
+  /// The graphs from the columns of [from, to] (s), keys relative to `origin`; their range.
+  QCPRange buildGraphs(double origin, double from, double to, bool& found);
+  void drawPaused();
 
   QCustomPlot* plot_;
   QCPLayer* graph_layer_ = nullptr;
@@ -74,6 +83,9 @@ class LivePlot : public QWidget {
   double latest_ = 0.0;
   double earliest_ = -1.0;  // time of the first sample kept, -1 before any
   bool paused_ = false;
+  bool drawing_paused_ = false;
+  double paused_latest_ = 0.0;  ///< the newest sample's time at the pause
+  QLabel* badge_ = nullptr;
 };
 
 }  // namespace nacelle::ui
