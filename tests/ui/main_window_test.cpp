@@ -7,7 +7,9 @@
 #include <QApplication>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
+#include <QLabel>
 #include <QPushButton>
+#include <QStatusBar>
 #include <QTableWidget>
 #include <QTest>
 #include <csignal>
@@ -158,7 +160,15 @@ TEST_F(MainWindowTest, RecordingWritesAGapFreeCsvWhilePlotsRun) {
         return state() == link::MachineState::kEnabled && window_->recorder().samples() > 4000;
       },
       10s));
+  // The badge is in the status bar, where the operator looks, with the time and the count.
+  EXPECT_TRUE(window_->recordingText().startsWith("● REC 00:0"))
+      << window_->recordingText().toStdString();
+  QLabel* badge = nullptr;
+  for (QLabel* l : window_->statusBar()->findChildren<QLabel*>())
+    if (l->text() == window_->recordingText()) badge = l;
+  EXPECT_NE(badge, nullptr) << "not in the status bar";
   const RecordingSummary summary = window_->stopRecording();
+  EXPECT_TRUE(window_->recordingText().isEmpty());
   EXPECT_EQ(summary.missed, 0u);
   EXPECT_FALSE(summary.write_error);
   EXPECT_EQ(summary.last_cycle - summary.first_cycle + 1, summary.samples);

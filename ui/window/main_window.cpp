@@ -193,6 +193,9 @@ void MainWindow::buildShell() {
   status_recording_->setStyleSheet("color: #ef5350; font-weight: bold;");
   status_loop_->setToolTip("nacelle-rt's loop: rate, wake-up latency p99, overruns");
   status_samples_->setToolTip("Telemetry samples shown and missed by this window");
+  // Recording first, where the eye lands: it was a child of the window, a few pixels at its
+  // top left, never in the status bar.
+  statusBar()->addPermanentWidget(status_recording_);
   for (QLabel* l : {status_state_, status_loop_, status_samples_, status_fps_})
     statusBar()->addPermanentWidget(l);
 
@@ -284,6 +287,10 @@ MainWindow::~MainWindow() {
   qApp->removeEventFilter(this);
 }
 
+QString MainWindow::recordingText() const {
+  return status_recording_->text();
+}
+
 std::uint64_t MainWindow::samplesMissed() const {
   return missed_before_ + (telemetry_ ? telemetry_->missed() : 0);
 }
@@ -300,6 +307,8 @@ bool MainWindow::startRecording(const QString& file) {
     return false;
   }
   record_action_->setText("Stop &recording");
+  recording_clock_.start();
+  status_recording_->setToolTip(QString("recording every sample to %1").arg(file));
   log(QString("recording to %1").arg(file));
   return true;
 }
@@ -537,8 +546,13 @@ void MainWindow::updateStatusBar() {
   status_samples_->setText(QString("%1 samples, %2 missed").arg(samples_).arg(samplesMissed()));
   status_fps_->setText(
       QString("%1 fps, GUI %2 % busy").arg(fps_, 0, 'f', 0).arg(100.0 * gui_busy_, 0, 'f', 0));
-  if (recorder_.recording())
-    status_recording_->setText(QString("● REC %1").arg(recorder_.samples()));
+  if (recorder_.recording()) {
+    const qint64 seconds = recording_clock_.elapsed() / 1000;
+    status_recording_->setText(QString("● REC %1:%2  %3 samples")
+                                   .arg(seconds / 60, 2, 10, QChar('0'))
+                                   .arg(seconds % 60, 2, 10, QChar('0'))
+                                   .arg(recorder_.samples()));
+  }
 }
 
 }  // namespace nacelle::ui

@@ -56,6 +56,8 @@ class MainWindow : public QMainWindow {
   std::uint64_t samplesShown() const { return samples_; }
   std::uint64_t samplesMissed() const;
   const link::TelemetrySample& lastSample() const { return last_; }
+  /// The status bar's recording badge ("● REC 00:12  24000 samples"), empty when not recording.
+  QString recordingText() const;
 
   /// Starts recording the full-rate telemetry to `file`; false and a message if it cannot.
   bool startRecording(const QString& file);
@@ -117,7 +119,7 @@ class MainWindow : public QMainWindow {
   std::optional<link::EventReader> event_reader_;
   link::TelemetrySample last_{};
   std::uint64_t samples_ = 0, previous_cycle_ = 0, missed_before_ = 0;
-  QElapsedTimer fps_clock_;
+  QElapsedTimer fps_clock_, recording_clock_;
   int frames_ = 0;
   double fps_ = 0.0;
   double gui_cpu_ms_ = 0.0, gui_busy_ = 0.0;         // the GUI thread's CPU time, its busy fraction
