@@ -354,19 +354,34 @@ TEST_F(MainWindowTest, KilledRtShowsLostAndDisablesTheControls) {
   screenshot(*window_, "nacelle-lost");
 }
 
-TEST(DextarWindow, EditedFieldsAreNotOverwrittenUntilApplied) {
-  testing::RtProcess rt(testing::uniqueName("gui-dextar-edit"), {"--robot", "dextar"});
-  ASSERT_TRUE(rt.ready()) << rt.log();
-  RtConnection::Options options;
-  options.name = QString::fromStdString(rt.name());
-  options.robot = "dextar";
-  options.attach_only = true;
-  RtConnection connection(options);
-  const config::DextarConfig c = config::loadDextarConfig(config::defaultRobotConfig("dextar"));
-  MainWindow window(connection, c.model, c.control.torque_limit);
-  window.show();
-  connection.start();
-  ASSERT_TRUE(waitFor([&] { return connection.connected(); }, 3s));
+/// The DexTAR console against its own nacelle-rt --robot dextar, connected.
+class DextarWindow : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    rt_ = std::make_unique<testing::RtProcess>(testing::uniqueName("gui-dextar"),
+                                               std::vector<std::string>{"--robot", "dextar"});
+    ASSERT_TRUE(rt_->ready()) << rt_->log();
+    RtConnection::Options options;
+    options.name = QString::fromStdString(rt_->name());
+    options.robot = "dextar";
+    options.attach_only = true;
+    connection_ = std::make_unique<RtConnection>(options);
+    const config::DextarConfig c = config::loadDextarConfig(config::defaultRobotConfig("dextar"));
+    window_ = std::make_unique<MainWindow>(*connection_, c.model, c.control.torque_limit);
+    window_->resize(1500, 900);
+    window_->show();
+    connection_->start();
+    ASSERT_TRUE(waitFor([&] { return connection_->connected(); }, 3s));
+  }
+
+  std::unique_ptr<testing::RtProcess> rt_;
+  std::unique_ptr<RtConnection> connection_;
+  std::unique_ptr<MainWindow> window_;
+};
+
+TEST_F(DextarWindow, EditedFieldsAreNotOverwrittenUntilApplied) {
+  MainWindow& window = *window_;
+  RtConnection& connection = *connection_;
   DextarPanel* panel = window.dextarPanel();
   // The operator types η1 = −2, moves on (the field loses focus), types η2 = 2: the 50 Hz
   // status, still (0, 0), must not undo the first while the second is typed.
@@ -387,22 +402,12 @@ TEST(DextarWindow, EditedFieldsAreNotOverwrittenUntilApplied) {
   EXPECT_EQ(connection.status().epsilon, 0.05) << "not sent until applied";
 }
 
-TEST(DextarWindow, CrossingFromTheConsoleFillsTheDextarPlots) {
+TEST_F(DextarWindow, CrossingFromTheConsoleFillsTheDextarPlots) {
   // The console against nacelle-rt --robot dextar: five-bar view, crossing panel, plots of
   // torques, joint errors, δ and σ.
-  testing::RtProcess rt(testing::uniqueName("gui-dextar"), {"--robot", "dextar"});
-  ASSERT_TRUE(rt.ready()) << rt.log();
-  RtConnection::Options options;
-  options.name = QString::fromStdString(rt.name());
-  options.robot = "dextar";
-  options.attach_only = true;
-  RtConnection connection(options);
-  const config::DextarConfig c = config::loadDextarConfig(config::defaultRobotConfig("dextar"));
-  MainWindow window(connection, c.model, c.control.torque_limit);
-  window.resize(1500, 900);
-  window.show();
-  connection.start();
-  ASSERT_TRUE(waitFor([&] { return connection.connected(); }, 3s));
+  MainWindow& window = *window_;
+  RtConnection& connection = *connection_;
+  testing::RtProcess& rt = *rt_;
   ASSERT_NE(window.dextarPanel(), nullptr);
   EXPECT_EQ(window.trajectoryPanel(), nullptr);
   // Jog: x, y and the two motors; no θ, no drives 3-4.
