@@ -18,8 +18,6 @@ using link::Reply;
 /// Move samples checked per cycle: ~6 µs, so a 400 ms move is checked in 25 ms without the
 /// cycle overrunning.
 constexpr int kCheckSamplesPerCycle = 16;
-/// A heartbeat more than this ahead of our clock is garbage, not a sign of life.
-constexpr std::int64_t kFutureTolerance = 10'000'000;
 
 bool finite(const double* values, int count) {
   for (int i = 0; i < count; ++i)
@@ -124,11 +122,7 @@ void ArchiMachine::advanceCheck(std::int64_t now_ns) {
   if (pending_client_ < 0) return;
   // A check that outlives its client is cancelled: its motion must never start for nobody,
   // nor for whoever claims the slot next.
-  const link::ClientSlot& slot = segment_.clients[pending_client_];
-  const std::int64_t silent = now_ns - slot.heartbeat_ns.load(std::memory_order_acquire);
-  if (slot.generation.load(std::memory_order_acquire) != pending_generation_ ||
-      slot.pid.load(std::memory_order_acquire) == 0 || silent < -kFutureTolerance ||
-      silent > static_cast<std::int64_t>(settings_.watchdog_timeout * 1e9))
+  if (!clientAlive(pending_client_, pending_generation_, now_ns))
     return cancelPending("its client went away while it was checked");
   if (!checker_.advance(kCheckSamplesPerCycle)) return;
   Reply reply{};
@@ -399,12 +393,7 @@ void ArchiMachine::advanceComparison(std::int64_t now_ns) {
   if (!comparison_.active || state_ != MachineState::kEnabled || pending_client_ >= 0) return;
   Comparison& k = comparison_;
   // Its client owns every move of the comparison; gone between two runs, it gets no more.
-  const link::ClientSlot& slot = segment_.clients[k.client];
-  const std::int64_t silent = now_ns - slot.heartbeat_ns.load(std::memory_order_acquire);
-  if (slot.generation.load(std::memory_order_acquire) != k.generation ||
-      silent < -kFutureTolerance ||
-      silent > static_cast<std::int64_t>(settings_.watchdog_timeout * 1e9))
-    return failComparison("its client went silent");
+  if (!clientAlive(k.client, k.generation, now_ns)) return failComparison("its client went silent");
   std::array<trajectory::CartesianMove, 2> plan;
   switch (k.phase) {
     case 0: {  // start run k.run with its strategy

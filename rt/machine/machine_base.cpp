@@ -249,7 +249,6 @@ double MachineBase::jogVelocityAt(std::int64_t now_ns) {
           "dead-man: jog of client %d not refreshed within %.0f ms, stopping", owner_,
           1e3 * jog_timeout_);
   }
-  if (jog_expired_) jog_velocity_ = 0.0;
   return jog_velocity_;
 }
 
@@ -268,9 +267,12 @@ void MachineBase::claimMotion(int client, std::uint64_t id, MotionKind kind) {
 }
 
 bool MachineBase::ownerAlive(std::int64_t now_ns) const {
-  if (owner_ < 0) return true;
-  const link::ClientSlot& slot = segment_.clients[owner_];
-  if (slot.generation.load(std::memory_order_acquire) != owner_generation_) return false;
+  return owner_ < 0 || clientAlive(owner_, owner_generation_, now_ns);
+}
+
+bool MachineBase::clientAlive(int client, std::uint32_t generation, std::int64_t now_ns) const {
+  const link::ClientSlot& slot = segment_.clients[client];
+  if (slot.generation.load(std::memory_order_acquire) != generation) return false;
   if (slot.pid.load(std::memory_order_acquire) == 0) return false;
   // A heartbeat from the future is a scribbled word, not a sign of life: silence.
   const std::int64_t age = now_ns - slot.heartbeat_ns.load(std::memory_order_acquire);

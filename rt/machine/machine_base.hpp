@@ -114,6 +114,9 @@ class MachineBase {
   // ---- motion, stops, faults
   void claimMotion(int client, std::uint64_t id, MotionKind kind);
   bool ownerAlive(std::int64_t now_ns) const;
+  /// Client `client` of `generation` is still there and heartbeating: same generation, a
+  /// process in the slot, a heartbeat within the watchdog timeout and not from the future.
+  bool clientAlive(int client, std::uint32_t generation, std::int64_t now_ns) const;
   void finishMotion(std::uint32_t result);
   void startStop(bool disable_after, const char* why);
   /// E-stop from process `pid` through client slot `slot` (-1: the header's e-stop word):

@@ -8,6 +8,7 @@
 
 #include "connection/rt_connection.hpp"
 #include "link/link_names.hpp"
+#include "window/restyle.hpp"
 
 namespace nacelle::ui {
 
@@ -96,7 +97,7 @@ void MachinePanel::refresh() {
                                    "#ffa726", "#ef5350", "#ff1744"};
   if (!up) {
     state_->setText("RT LOST");
-    state_->setStyleSheet("color: #ef5350;");
+    restyle(state_, "color: #ef5350;");
   } else {
     const auto index = std::min<std::size_t>(static_cast<std::size_t>(state), 5);
     QString text = QString::fromLatin1(link::stateName(state).data()).toUpper();
@@ -105,7 +106,7 @@ void MachinePanel::refresh() {
     else if (s.recovery != 0)
       text += " · LIMIT RECOVERY";
     state_->setText(text);
-    state_->setStyleSheet(QString("color: %1;").arg(kColours[index]));
+    restyle(state_, QString("color: %1;").arg(kColours[index]));
     state_->setToolTip(state == link::MachineState::kEstop
                            ? QString("pressed by pid %1; Reset to leave it").arg(s.estop_pid)
                        : s.recovery != 0

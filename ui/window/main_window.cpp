@@ -1,4 +1,5 @@
 #include "window/main_window.hpp"
+#include "window/restyle.hpp"
 
 #include <time.h>
 
@@ -510,7 +511,7 @@ void MainWindow::updateStatusBar() {
       rt_.connected()
           ? QString("RT %1 (pid %2)").arg(link::stateName(s.state).data()).arg(rt_.rtPid())
           : QString("RT LOST"));
-  status_state_->setStyleSheet(rt_.connected() ? "" : "color: #ef5350; font-weight: bold;");
+  restyle(status_state_, rt_.connected() ? "" : "color: #ef5350; font-weight: bold;");
   connection_->setText(
       rt_.connected() ? QString("<b>%1</b>: nacelle-rt pid %2, %3 Hz, cycle %4")
                             .arg(rt_.options().name)
@@ -535,10 +536,10 @@ void MainWindow::updateStatusBar() {
           .arg(recent)
           .arg(s.lag_ms, 0, 'f', 0)
           .arg(health));
-  status_loop_->setStyleSheet(!rt_.connected() ? ""
-                              : overrunning    ? "color: #ef5350; font-weight: bold;"
-                              : !realtime      ? "color: #ffa726; font-weight: bold;"
-                                               : "");
+  restyle(status_loop_, !rt_.connected() ? ""
+                        : overrunning    ? "color: #ef5350; font-weight: bold;"
+                        : !realtime      ? "color: #ffa726; font-weight: bold;"
+                                         : "");
   status_loop_->setToolTip(
       realtime ? "nacelle-rt's loop: rate, wake-up latency p99, overruns, lag behind wall clock"
                : "nacelle-rt runs without SCHED_FIFO, CPU pinning or locked memory: expect late "
