@@ -14,7 +14,7 @@
 namespace nacelle::link {
 
 inline constexpr std::uint64_t kMagic = 0x314c4c4543414e;  // "NACELL1"
-inline constexpr std::uint32_t kAbiVersion = 7;
+inline constexpr std::uint32_t kAbiVersion = 8;
 
 inline constexpr std::uint32_t kClientSlots = 8;
 inline constexpr std::uint32_t kCommandSlots = 32;      ///< per client
@@ -191,6 +191,7 @@ struct Status {
   std::uint64_t last_motion_id = 0;      ///< command id of the latest accepted motion
   std::uint32_t last_motion_result = 0;  ///< 0 running, 1 done, 2 stopped, 3 faulted
   char fault[kTextSize] = {};
+  std::uint32_t fault_drives = 0;  ///< bit i: the latched fault concerns drive (motor) i + 1
   std::int32_t estop_pid = 0;    ///< process that pressed the latched e-stop (0: none)
   std::uint32_t estop_slot = 0;  ///< client slot + 1 it came through, 0 the header word
   std::int64_t estop_ns = 0;     ///< CLOCK_MONOTONIC of the cycle that engaged it

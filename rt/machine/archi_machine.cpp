@@ -588,23 +588,34 @@ void ArchiMachine::supervise(const drives::DriveReadout& readout,
     return fault("controller output not finite (no pose explains the drive positions)");
   const archi::ArchiModel& m = config_.model;
   bool saturated = false;
+  std::uint32_t at_limit = 0;  // drives past their force limit this cycle
   for (int i = 0; i < archi::kDriveCount; ++i) {
     const archi::DriveLimits& d = m.drives[static_cast<std::size_t>(i)];
     // The commanded motion stops at the soft limit; the measured carriage may pass it by the
     // following error only. In limit recovery the jog's own rule keeps it from going further.
     const double low = d.stroke_min + settings_.stroke_margin - settings_.stroke_trip_tolerance,
                  high = d.stroke_max - settings_.stroke_margin + settings_.stroke_trip_tolerance;
-    if (!recovery_ && (readout.position[i] < low || readout.position[i] > high))
+    const bool first = state_ != MachineState::kFault;  // the first reason names its drive
+    if (!recovery_ && (readout.position[i] < low || readout.position[i] > high)) {
+      if (first) fault_drives_ = 1u << i;
       return fault("drive %d at %.4f m beyond its soft stroke [%.4f, %.4f] m", i + 1,
                    readout.position[i], low, high);
-    if (std::abs(readout.velocity[i]) > settings_.speed_trip_factor * d.max_speed)
+    }
+    if (std::abs(readout.velocity[i]) > settings_.speed_trip_factor * d.max_speed) {
+      if (first) fault_drives_ = 1u << i;
       return fault("drive %d at %.3f m/s beyond its speed limit %.3f m/s", i + 1,
                    readout.velocity[i], d.max_speed);
-    if (std::abs(out.applied[i]) > d.max_force) saturated = true;
+    }
+    if (std::abs(out.applied[i]) > d.max_force) {
+      saturated = true;
+      at_limit |= 1u << i;
+    }
   }
   saturated_cycles_ = saturated ? saturated_cycles_ + 1 : 0;
-  if (saturated_cycles_ * period_ > settings_.saturation_trip_time)
+  if (saturated_cycles_ * period_ > settings_.saturation_trip_time) {
+    if (state_ != MachineState::kFault) fault_drives_ = at_limit;
     return fault("drive forces saturated for over %.0f ms", 1e3 * settings_.saturation_trip_time);
+  }
   const archi::PoseVerdict v = workspace_.check(out.estimate.pose);
   const bool recoverable = v.fault == archi::PoseFault::kOutOfStroke ||
                            v.fault == archi::PoseFault::kNearFlatArm ||

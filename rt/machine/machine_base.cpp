@@ -166,6 +166,7 @@ bool MachineBase::executeCommon(int client, const link::Command& c, link::Reply&
         if (state_ == MachineState::kEstop)
           event(link::EventLevel::kInfo, 0, "e-stop reset by client %d", client);
         fault_text_[0] = '\0';
+        fault_drives_ = 0;
         estop_pid_ = 0;
         estop_slot_ = -1;
         initialised_ = false;  // re-estimate from scratch
@@ -223,6 +224,12 @@ bool MachineBase::admitJog(int client, const link::Command& c, double limit, lin
   if (jogging) {
     reject(reply, link::RejectReason::kBadState,
            "the jog's dead-man expired and it is stopping: press again once it has stopped");
+    return false;
+  }
+  if (state_ == MachineState::kStopping && jog_limit_stop_) {
+    // Say what is true: the stop under way is the last jog's, ended at a limit; the limit is
+    // why, not the stopping.
+    reject(reply, link::RejectReason::kUnreachable, "the last jog %s; still stopping", jog_end_);
     return false;
   }
   if (state_ != MachineState::kEnabled) {
@@ -296,6 +303,7 @@ void MachineBase::startStop(bool disable_after, const char* why) {
 }
 
 void MachineBase::beginStop(const char* why) {
+  jog_limit_stop_ = false;
   if (motion_ == MotionKind::kJog && !jog_expired_)
     std::snprintf(jog_end_, sizeof jog_end_, "stopped: %s", why);
   onAbandon(why);
@@ -331,6 +339,7 @@ trajectory::CartesianSetpoint MachineBase::stopJogAtLimit(const trajectory::Cart
   setpoint_ = next;
   startStop(false, "jog limit");
   std::snprintf(jog_end_, sizeof jog_end_, "stopped at a limit: %s", why);
+  jog_limit_stop_ = state_ == MachineState::kStopping;
   return stop_.step(period_);
 }
 
@@ -404,6 +413,7 @@ void MachineBase::fillStatus(link::Status& st, std::int64_t now_ns,
   st.last_motion_id = motion_id_;
   st.last_motion_result = motion_result_;
   std::snprintf(st.fault, sizeof st.fault, "%s", fault_text_);
+  st.fault_drives = fault_drives_;
   st.rt_flags = rt_flags_;
   st.rt_priority = rt_priority_;
   st.rt_cpu = rt_cpu_;

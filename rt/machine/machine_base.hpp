@@ -135,6 +135,7 @@ class MachineBase {
   MachineState state_ = MachineState::kDisabled;
   MotionKind motion_ = MotionKind::kNone;
   char fault_text_[link::kTextSize] = {};
+  std::uint32_t fault_drives_ = 0;  ///< bit i: the fault concerns drive i (set before fault())
   bool drives_enabled_ = false;
   bool initialised_ = false;
   trajectory::CartesianSetpoint setpoint_;
@@ -164,6 +165,7 @@ class MachineBase {
   bool shutdown_ = false;
   bool jog_expired_ = false;  ///< the dead-man stopped this jog: refreshes may not revive it
   char jog_end_[link::kTextSize] = "released";  ///< why the last jog ended, for its refreshes
+  bool jog_limit_stop_ = false;  ///< the stop under way is a jog's, ended at a limit
   bool disable_after_stop_ = false;
   bool reply_deferred_ = false;
   std::uint32_t owner_generation_ = 0;

@@ -82,6 +82,36 @@ TEST(DextarMachine, AfterAStopInsideTheZoneTheRobotMayOnlyLeaveIt) {
   EXPECT_NEAR(rig.status().pose[1], held + 0.02, 1e-3);
 }
 
+TEST(DextarMachine, APressWhileAJogStopsAtTheZoneSaysTheZoneNotTheStopping) {
+  // The operator holds "y −" into the singular zone: the jog stops by itself before it. A
+  // press while that stop still runs used to be refused "cannot jog while stopping"; the true
+  // reason is the zone.
+  DextarRig rig;
+  rig.run(2);
+  ASSERT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
+  link::Command jog = command(CommandType::kJog);
+  jog.axis = 1;
+  jog.velocity = -0.1;
+  ASSERT_EQ(rig.request(jog).status, ReplyStatus::kAccepted);
+  link::Command refresh = jog;
+  refresh.flags = link::kJogContinue;
+  bool stopping = false;
+  for (int i = 0; i < 3000 && !stopping; ++i) {
+    if (i % 50 == 0) rig.send(refresh);  // the dead-man refresh of a held button
+    rig.run();
+    stopping = rig.status().state == MachineState::kStopping;
+  }
+  ASSERT_TRUE(stopping) << "the jog must stop by itself before the zone";
+  const link::Reply press = rig.request(jog);
+  EXPECT_EQ(press.reason, RejectReason::kUnreachable) << press.text;
+  EXPECT_NE(std::string(press.text).find("singular zone"), std::string::npos) << press.text;
+  EXPECT_EQ(std::string(press.text).find("cannot jog while"), std::string::npos) << press.text;
+  // Once stopped, a press further down is refused up front for the zone too.
+  ASSERT_TRUE(rig.runUntil(MachineState::kEnabled, 2000));
+  const link::Reply again = rig.request(jog);
+  EXPECT_EQ(again.reason, RejectReason::kUnreachable) << again.text;
+}
+
 TEST(DextarMachine, SilentOwnerDuringTheCrossingEndsInAControlledStop) {
   DextarRig rig;
   startCrossing(rig, 100);
