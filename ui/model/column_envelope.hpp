@@ -35,6 +35,8 @@ class ColumnEnvelope {
   void clear();
 
   const std::deque<Column>& columns() const { return columns_; }
+  /// The column nearest to time `t` (s), within `tolerance` s of its samples; null if none.
+  const Column* nearest(double t, double tolerance) const;
   /// Samples held in the columns.
   std::uint64_t samples() const { return samples_; }
   /// Bumped by every change: a plot redraws only when it moved.

@@ -1,8 +1,10 @@
 #include "plots/live_plot.hpp"
 
 #include <QLabel>
+#include <QMouseEvent>
 #include <QSvgGenerator>
 #include <QVBoxLayout>
+#include <cmath>
 #include <limits>
 
 #include <qcustomplot.h>
@@ -11,15 +13,22 @@ namespace nacelle::ui {
 
 LivePlot::LivePlot(const QString& title, const QString& unit, const std::vector<Channel>& channels,
                    QWidget* parent)
+    : LivePlot(title, unit, QString(), channels, parent) {}
+
+LivePlot::LivePlot(const QString& title, const QString& unit, const QString& right_unit,
+                   const std::vector<Channel>& channels, QWidget* parent)
     : QWidget(parent), plot_(new QCustomPlot(this)) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->addWidget(plot_);
-  setMinimumHeight(100);  // five of them fit a 768-pixel screen
+  setMinimumHeight(90);  // five of them fit a 768-pixel screen
+  two_axes_ = !right_unit.isEmpty();
+  units_[0] = unit;
+  units_[1] = right_unit;
 
   const QColor background(30, 32, 36), foreground(200, 204, 210), grid(60, 64, 70);
   plot_->setBackground(background);
-  for (QCPAxis* axis : {plot_->xAxis, plot_->yAxis}) {
+  for (QCPAxis* axis : {plot_->xAxis, plot_->yAxis, plot_->yAxis2}) {
     axis->setBasePen(QPen(foreground));
     axis->setTickPen(QPen(foreground));
     axis->setSubTickPen(QPen(foreground));
@@ -27,8 +36,18 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const std::vector<
     axis->setLabelColor(foreground);
     axis->grid()->setPen(QPen(grid, 1, Qt::DotLine));
   }
-  plot_->xAxis->setLabel("time (s, 0 = now)");
-  plot_->yAxis->setLabel(title + " (" + unit + ")");
+  plot_->yAxis2->grid()->setVisible(false);  // one grid: the left axis's
+  // A plot may be 90 px high: three or four value ticks, not a column of overlapping ones.
+  plot_->yAxis->ticker()->setTickCount(4);
+  plot_->yAxis2->ticker()->setTickCount(4);
+  plot_->xAxis->setLabel("seconds before now");
+  // The axes carry the unit alone: a title beside it did not fit a 100-pixel plot
+  // ("acking error (mm, mm,"). The title leads the legend row instead.
+  plot_->yAxis->setLabel(unit);
+  if (two_axes_) {
+    plot_->yAxis2->setVisible(true);
+    plot_->yAxis2->setLabel(right_unit);
+  }
   plot_->legend->setVisible(true);
   plot_->legend->setBrush(QColor(30, 32, 36, 200));
   plot_->legend->setTextColor(foreground);
@@ -41,9 +60,16 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const std::vector<
   plot_->legend->setWrap(0);
   plot_->legend->setRowSpacing(0);
   plot_->legend->setColumnSpacing(4);
+  auto* heading = new QCPTextElement(plot_, title, QFont(font().family(), 8, QFont::Bold));
+  heading->setTextColor(foreground);
+  heading->setMargins(QMargins(4, 0, 6, 0));
+  plot_->legend->addElement(heading);
+  heading->setLayer(plot_->legend->layer());  // over the legend's brush, not under it
   plot_->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
   plot_->axisRect()->setRangeZoom(Qt::Vertical);
   plot_->axisRect()->setRangeDrag(Qt::Vertical);
+  plot_->axisRect()->setRangeZoomAxes({plot_->xAxis}, {plot_->yAxis, plot_->yAxis2});
+  plot_->axisRect()->setRangeDragAxes({plot_->xAxis}, {plot_->yAxis, plot_->yAxis2});
   // Thousands of points a tick: no antialiasing, cosmetic pens.
   plot_->setNotAntialiasedElements(QCP::aeAll);
   // Clicking a legend entry shows or hides its channel.
@@ -64,32 +90,119 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const std::vector<
   graph_layer_ = plot_->layer("graphs");
   graph_layer_->setMode(QCPLayer::lmBuffered);
   plot_->xAxis->setRange(-window_, 0.0);
-  // Paused, every zoom or pan in time redraws the columns it shows, at its own resolution.
+  // Paused, every zoom or pan in time redraws the columns it shows, at its own resolution,
+  // and the other plots follow (one time axis for all).
   connect(plot_->xAxis, qOverload<const QCPRange&>(&QCPAxis::rangeChanged), this,
-          [this](const QCPRange&) {
+          [this](const QCPRange& range) {
             if (paused_ && !drawing_paused_) {
               drawing_paused_ = true;
               drawPaused();
               drawing_paused_ = false;
+              emit timeRangeChanged(range.lower, range.upper);
             }
           });
-  badge_ = new QLabel("PAUSED · wheel and drag to zoom and pan · P resumes", plot_);
+  // Paused: Shift+drag draws a box to zoom into; a plain drag pans.
+  plot_->setSelectionRectMode(QCP::srmNone);
+  connect(plot_, &QCustomPlot::mousePress, this, [this](QMouseEvent* event) {
+    plot_->setSelectionRectMode(paused_ && (event->modifiers() & Qt::ShiftModifier) ? QCP::srmZoom
+                                                                                    : QCP::srmNone);
+  });
+  // Paused: a double click shows the window at the pause again.
+  connect(plot_, &QCustomPlot::mouseDoubleClick, this, [this](QMouseEvent*) {
+    if (!paused_) return;
+    setTimeRange(-window_, 0.0);
+    plot_->yAxis->rescale();
+    fitValueAxis(0, plot_->yAxis->range(), false, true);
+  });
+  connect(plot_, &QCustomPlot::mouseMove, this, [this](QMouseEvent* event) {
+    if (!paused_) return;
+    const double t = plot_->axisRect()->rect().contains(event->pos())
+                         ? plot_->xAxis->pixelToCoord(event->pos().x())
+                         : std::numeric_limits<double>::quiet_NaN();
+    setCursorTime(t);
+    emit cursorMoved(t);
+  });
+  plot_->setMouseTracking(true);  // the cursor follows a pointer with no button held
+  cursor_line_ = new QCPItemStraightLine(plot_);
+  cursor_line_->setPen(QPen(QColor(255, 235, 59, 200), 1, Qt::DashLine));
+  cursor_line_->setVisible(false);
+  cursor_label_ = new QLabel(plot_);
+  cursor_label_->setObjectName("plotCursor");
+  cursor_label_->setStyleSheet(
+      "QLabel { background: rgba(20, 22, 26, 230); color: #e0e0e0; border: 1px solid #fdd835;"
+      " padding: 2px 4px; font-size: 8pt; }");
+  cursor_label_->setAttribute(Qt::WA_TransparentForMouseEvents);
+  cursor_label_->hide();
+  badge_ = new QLabel(
+      "PAUSED · wheel, drag: zoom, pan · Shift+drag: box · double-click: whole · P: live", plot_);
+  badge_->setObjectName("pausedBadge");
   badge_->setStyleSheet(
-      "QLabel { background: rgba(255, 167, 38, 200); color: black; font-weight: bold;"
-      " padding: 2px 6px; border-radius: 3px; }");
-  badge_->move(60, 4);
+      "QLabel { background: rgba(255, 167, 38, 220); color: black; font-weight: bold;"
+      " font-size: 8pt; padding: 1px 6px; border-radius: 3px; }");
+  badge_->setAttribute(Qt::WA_TransparentForMouseEvents);
   badge_->adjustSize();
   badge_->hide();
+  note_ = new QLabel(plot_);
+  note_->setObjectName("plotNote");
+  note_->setStyleSheet(
+      "QLabel { background: rgba(30, 32, 36, 210); color: #b0bec5; font-size: 8pt;"
+      " padding: 1px 4px; }");
+  note_->setAttribute(Qt::WA_TransparentForMouseEvents);
+  note_->hide();
   for (const Channel& c : channels) {
-    QCPGraph* graph = plot_->addGraph();
+    QCPGraph* graph =
+        plot_->addGraph(plot_->xAxis, c.right && two_axes_ ? plot_->yAxis2 : plot_->yAxis);
     graph->setLayer(graph_layer_);
-    graph->setName(c.name);
+    graph->setName(two_axes_ ? QString("%1 (%2)").arg(c.name, c.right ? right_unit : unit)
+                             : c.name);
     QPen pen(c.colour);
     pen.setCosmetic(true);
     graph->setPen(pen);
     graph->setAdaptiveSampling(true);
     envelopes_.emplace_back(window_ / kColumns);
   }
+  // The badge and note keep their corners when the plot is resized.
+  plot_->installEventFilter(this);
+}
+
+bool LivePlot::eventFilter(QObject* watched, QEvent* event) {
+  if (watched == plot_ && event->type() == QEvent::Resize) placeOverlays();
+  if (watched == plot_ && event->type() == QEvent::Leave && paused_) {
+    setCursorTime(std::numeric_limits<double>::quiet_NaN());
+    emit cursorMoved(std::numeric_limits<double>::quiet_NaN());
+  }
+  return QWidget::eventFilter(watched, event);
+}
+
+void LivePlot::placeOverlays() {
+  const QRect r = plot_->axisRect()->rect();
+  badge_->move(std::max(r.left(), r.right() - badge_->width() - 2), r.top() + 18);
+  // The note at the top right: the legend holds the top left, and a plot 100 px high has
+  // no room for a second row.
+  note_->adjustSize();
+  note_->move(std::max(r.left(), r.right() - note_->width() - 4), r.top() + 2);
+}
+
+void LivePlot::setTimeAxisTitleVisible(bool visible) {
+  plot_->xAxis->setLabel(visible ? "seconds before now" : QString());
+  full_replot_ = true;
+}
+
+void LivePlot::setMinimumSpan(double left, double right) {
+  minimum_span_[0] = left;
+  minimum_span_[1] = right;
+  full_replot_ = true;
+}
+
+void LivePlot::setNote(const QString& note) {
+  if (note_->text() == note) return;
+  note_->setText(note);
+  note_->setVisible(!note.isEmpty());
+  placeOverlays();
+}
+
+QString LivePlot::note() const {
+  return note_->text();
 }
 
 void LivePlot::setWindow(double seconds) {
@@ -127,10 +240,10 @@ void LivePlot::endBatch() {
   redraw();
 }
 
-QCPRange LivePlot::buildGraphs(double origin, double from, double to, bool& found) {
+void LivePlot::buildGraphs(double origin, double from, double to, QCPRange range[2],
+                           bool found[2]) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  QCPRange all;
-  found = false;
+  found[0] = found[1] = false;
   QVector<QCPGraphData> points;
   // The model keeps kColumns per window; the plot draws one group of them per pixel column.
   const int pixels = std::max(50, plot_->axisRect()->width());
@@ -139,6 +252,7 @@ QCPRange LivePlot::buildGraphs(double origin, double from, double to, bool& foun
   const int group = std::max(1, (columns_shown + pixels - 1) / pixels);
   for (int i = 0; i < plot_->graphCount(); ++i) {
     const ColumnEnvelope& e = envelopes_[static_cast<std::size_t>(i)];
+    const int axis = plot_->graph(i)->valueAxis() == plot_->yAxis2 ? 1 : 0;
     points.clear();
     const auto& columns = e.columns();
     // The columns of [from, to] only (all of them when live), one pixel's margin each side.
@@ -168,14 +282,34 @@ QCPRange LivePlot::buildGraphs(double origin, double from, double to, bool& foun
       points.append(QCPGraphData(c.samples == 1 ? c.t_first - origin : t, rising ? c.min : c.max));
       if (c.samples > 1) points.append(QCPGraphData(t, rising ? c.max : c.min));
       if (plot_->graph(i)->visible()) {
-        if (!found) all = QCPRange(c.min, c.max);
-        all.expand(QCPRange(c.min, c.max));
-        found = true;
+        if (!found[axis]) range[axis] = QCPRange(c.min, c.max);
+        range[axis].expand(QCPRange(c.min, c.max));
+        found[axis] = true;
       }
     }
     plot_->graph(i)->data()->set(points, true);
   }
-  return all;
+}
+
+void LivePlot::fitValueAxis(int axis, QCPRange values, bool found, bool force) {
+  QCPAxis* value_axis = axis == 0 ? plot_->yAxis : plot_->yAxis2;
+  if (!found) values = QCPRange(-0.5 * minimum_span_[axis], 0.5 * minimum_span_[axis]);
+  // A signal at rest is drawn flat within the minimum span, not magnified to its noise.
+  if (values.size() < minimum_span_[axis]) {
+    const double centre = values.center(), half = 0.5 * minimum_span_[axis];
+    values = QCPRange(centre - half, centre + half);
+  }
+  if (values.size() <= 0.0) values = QCPRange(values.lower - 1.0, values.upper + 1.0);
+  // The y range follows the values at once when they leave it, and shrinks only when they use
+  // less than half of it: a steady range lets a frame repaint the graphs alone.
+  const QCPRange shown = value_axis->range();
+  const double pad = std::max(1e-12, 0.08 * values.size());
+  const bool outside = values.lower < shown.lower || values.upper > shown.upper;
+  const bool loose = values.size() + 2 * pad < 0.5 * shown.size();
+  if (outside || loose || force) {
+    value_axis->setRange(values.lower - pad, values.upper + pad);
+    full_replot_ = true;
+  }
 }
 
 void LivePlot::redraw() {
@@ -183,22 +317,18 @@ void LivePlot::redraw() {
   if (paused_) return drawPaused();
   const double start = latest_ - window_;
   const double span = std::min(window_, std::max(latest_ - std::max(start, earliest_), 1e-3));
-  bool found = false;
-  QCPRange all = buildGraphs(latest_, latest_ - span, latest_, found);
+  QCPRange range[2];
+  bool found[2];
+  buildGraphs(latest_, latest_ - span, latest_, range, found);
   // Until a whole window has come, show what there is rather than an empty past.
   if (plot_->xAxis->range().lower != -span) {
     plot_->xAxis->setRange(-span, 0.0);
     full_replot_ = true;
   }
-  if (!found) all = QCPRange(-1, 1);
-  // The y range follows the data at once when they leave it, and shrinks only when they use
-  // less than half of it: a steady range lets a frame repaint the graphs alone.
-  const QCPRange shown = plot_->yAxis->range();
-  const double pad = std::max(1e-9, 0.08 * all.size());
-  const bool outside = all.lower < shown.lower || all.upper > shown.upper;
-  const bool loose = all.size() + 2 * pad < 0.5 * shown.size();
-  if (outside || loose || full_replot_) {
-    plot_->yAxis->setRange(all.lower - pad, all.upper + pad);
+  const bool force = full_replot_;
+  fitValueAxis(0, range[0], found[0], force);
+  if (two_axes_) fitValueAxis(1, range[1], found[1], force);
+  if (full_replot_) {
     full_replot_ = false;
     plot_->replot(QCustomPlot::rpQueuedReplot);
   } else {
@@ -214,13 +344,16 @@ void LivePlot::setPaused(bool paused) {
     // Zoom and pan in time as well as in value; the view is redrawn from the columns.
     plot_->axisRect()->setRangeZoom(Qt::Horizontal | Qt::Vertical);
     plot_->axisRect()->setRangeDrag(Qt::Horizontal | Qt::Vertical);
+    placeOverlays();
     badge_->show();
     badge_->raise();
     drawPaused();
   } else {
     plot_->axisRect()->setRangeZoom(Qt::Vertical);
     plot_->axisRect()->setRangeDrag(Qt::Vertical);
+    plot_->setSelectionRectMode(QCP::srmNone);
     badge_->hide();
+    setCursorTime(std::numeric_limits<double>::quiet_NaN());
     full_replot_ = true;
     drawn_revision_ = ~std::uint64_t{0};
     redraw();
@@ -230,9 +363,64 @@ void LivePlot::setPaused(bool paused) {
 void LivePlot::drawPaused() {
   // Times relative to the pause; the x range is the operator's.
   const QCPRange x = plot_->xAxis->range();
-  bool found = false;
-  buildGraphs(paused_latest_, paused_latest_ + x.lower, paused_latest_ + x.upper, found);
+  QCPRange range[2];
+  bool found[2];
+  buildGraphs(paused_latest_, paused_latest_ + x.lower, paused_latest_ + x.upper, range, found);
   plot_->replot(QCustomPlot::rpQueuedReplot);
+}
+
+void LivePlot::setTimeRange(double from, double to) {
+  if (!paused_ || !(to > from)) return;
+  const QCPRange now = plot_->xAxis->range();
+  if (now.lower == from && now.upper == to) return;
+  plot_->xAxis->setRange(from, to);  // redraws through rangeChanged
+}
+
+void LivePlot::setCursorTime(double t) {
+  if (!paused_ || !std::isfinite(t)) {
+    if (cursor_label_->isHidden() && !cursor_line_->visible()) return;
+    cursor_label_->hide();
+    cursor_label_->clear();
+    cursor_line_->setVisible(false);
+    plot_->replot(QCustomPlot::rpQueuedReplot);
+    return;
+  }
+  cursor_t_ = t;
+  cursor_line_->point1->setCoords(t, 0.0);
+  cursor_line_->point2->setCoords(t, 1.0);
+  cursor_line_->setVisible(true);
+  // Each channel's value in the column under the cursor (its last sample there); a column
+  // whose samples spread shows their span.
+  const double tolerance = 2.0 * window_ / kColumns +
+                           plot_->xAxis->range().size() / std::max(50, plot_->axisRect()->width());
+  QStringList lines{QString("t %1 s").arg(t, 0, 'f', 3)};
+  for (int i = 0; i < plot_->graphCount(); ++i) {
+    if (!plot_->graph(i)->visible()) continue;
+    const ColumnEnvelope::Column* c =
+        envelopes_[static_cast<std::size_t>(i)].nearest(paused_latest_ + t, tolerance);
+    const QString unit = units_[plot_->graph(i)->valueAxis() == plot_->yAxis2 ? 1 : 0];
+    const QString name = plot_->graph(i)->name().section(" (", 0, 0);
+    if (c == nullptr) {
+      lines << QString("%1 —").arg(name);
+      continue;
+    }
+    lines << QString("%1 %2 %3").arg(name).arg(c->last, 0, 'g', 4).arg(unit);
+  }
+  cursor_label_->setText(lines.join("\n"));
+  cursor_label_->adjustSize();
+  // Beside the line, on the side with room.
+  const int x = static_cast<int>(plot_->xAxis->coordToPixel(t));
+  const QRect r = plot_->axisRect()->rect();
+  const int left =
+      x + 8 + cursor_label_->width() < r.right() ? x + 8 : x - 8 - cursor_label_->width();
+  cursor_label_->move(std::max(r.left(), left), r.top() + 2);
+  cursor_label_->show();
+  cursor_label_->raise();
+  plot_->replot(QCustomPlot::rpQueuedReplot);
+}
+
+QString LivePlot::cursorText() const {
+  return cursor_label_->isHidden() ? QString() : cursor_label_->text();
 }
 
 void LivePlot::setChannelVisible(int channel, bool visible) {

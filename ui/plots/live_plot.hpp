@@ -3,7 +3,9 @@
 // sorted by time, into one ColumnEnvelope per channel (min/max per pixel column, kept as they
 // come); the plot draws the columns, so a replot costs O(width), not O(samples). A gap in the
 // sequence numbers breaks the line instead of drawing across missed samples. A hidden or paused
-// plot draws nothing; an unchanged one is not redrawn. GUI thread only.
+// plot draws nothing; an unchanged one is not redrawn. One unit per axis: channels of a second
+// unit go on the right axis. Paused, the plot is for analysis: zoom and pan in time and value,
+// a box zoom, and a cursor with every channel's value at its time. GUI thread only.
 
 #include <QColor>
 #include <QString>
@@ -15,6 +17,7 @@
 class QCustomPlot;
 class QCPLayer;
 class QCPRange;
+class QCPItemStraightLine;
 class QLabel;
 
 namespace nacelle::ui {
@@ -26,10 +29,23 @@ class LivePlot : public QWidget {
   struct Channel {
     QString name;
     QColor colour;
+    bool right = false;  ///< on the right axis, in the plot's second unit
   };
 
   LivePlot(const QString& title, const QString& unit, const std::vector<Channel>& channels,
            QWidget* parent = nullptr);
+  /// Two units: the channels marked `right` are drawn against a right axis in `right_unit`.
+  LivePlot(const QString& title, const QString& unit, const QString& right_unit,
+           const std::vector<Channel>& channels, QWidget* parent = nullptr);
+
+  /// The smallest value span an axis shows (its unit): a signal at rest is drawn flat, not
+  /// magnified to its rounding noise.
+  void setMinimumSpan(double left, double right = 0.0);
+  /// The time axis's title; a stack of plots shows it under the last one only.
+  void setTimeAxisTitleVisible(bool visible);
+  /// A line of text over the plot's top right (empty: none), e.g. why a curve is zero.
+  void setNote(const QString& note);
+  QString note() const;
 
   /// One sample: time (s) and one value per channel.
   void append(double time, const double* values);
@@ -50,9 +66,17 @@ class LivePlot : public QWidget {
   /// Windows of data kept beyond the paused view while paused.
   static constexpr double kPausedWindows = 6.0;
   bool paused() const { return paused_; }
+  /// Paused: the time span shown, relative to the pause (s; 0 = the newest sample then).
+  void setTimeRange(double from, double to);
+  /// Paused: a cursor at `t` (relative to the pause) with every channel's value there; NaN
+  /// hides it.
+  void setCursorTime(double t);
+  /// The cursor's text ("t −1.250 s · F1 12.3 N · …"), empty when hidden.
+  QString cursorText() const;
   void setChannelVisible(int channel, bool visible);
   /// Pen width of a channel (px): the applied strategy drawn thicker than the shadows.
   void setChannelWidth(int channel, double width);
+  /// Forgets every sample (a new nacelle-rt: its clock starts again at 0).
   void clear();
 
   /// Points held in the channel's graph: what is drawn (at most 2 per pixel column).
@@ -67,11 +91,23 @@ class LivePlot : public QWidget {
   void replotNow();
   bool exportImage(const QString& file);
 
+ signals:
+  /// The operator zoomed or panned the paused plot in time (relative to the pause).
+  void timeRangeChanged(double from, double to);
+  /// The operator moved the paused plot's cursor (NaN: left the plot).
+  void cursorMoved(double t);
+
+ protected:
+  bool eventFilter(QObject* watched, QEvent* event) override;
+
  private:
+  void placeOverlays();
   /// Graphs from the columns, and the axes to fit them.
   void redraw();
-  /// The graphs from the columns of [from, to] (s), keys relative to `origin`; their range.
-  QCPRange buildGraphs(double origin, double from, double to, bool& found);
+  /// The graphs from the columns of [from, to] (s), keys relative to `origin`; the value
+  /// range of the visible channels on each axis (0 left, 1 right), `found` if any.
+  void buildGraphs(double origin, double from, double to, QCPRange range[2], bool found[2]);
+  void fitValueAxis(int axis, QCPRange values, bool found, bool force);
   void drawPaused();
 
   QCustomPlot* plot_;
@@ -86,6 +122,13 @@ class LivePlot : public QWidget {
   bool drawing_paused_ = false;
   double paused_latest_ = 0.0;  ///< the newest sample's time at the pause
   QLabel* badge_ = nullptr;
+  QLabel* note_ = nullptr;
+  QLabel* cursor_label_ = nullptr;
+  QCPItemStraightLine* cursor_line_ = nullptr;
+  double minimum_span_[2] = {0.0, 0.0};
+  bool two_axes_ = false;
+  QString units_[2];
+  double cursor_t_ = 0.0;
 };
 
 }  // namespace nacelle::ui
