@@ -100,6 +100,16 @@ target_compile_definitions(console_life_test PRIVATE NACELLE_RT_PATH="$<TARGET_F
                                                      NACELLE_GUI_PATH="$<TARGET_FILE:nacelle>")
 add_dependencies(console_life_test nacelle nacelle-rt)
 
+# The mechanism view's drawing and the comparison export, offscreen, against a real nacelle-rt.
+add_executable(console_views_test ui/console_views_test.cpp)
+target_link_libraries(console_views_test PRIVATE nacelle::ui nacelle::config Qt6::Test GTest::gtest
+                                                 nacelle_warnings)
+target_include_directories(console_views_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(console_views_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>")
+add_dependencies(console_views_test nacelle-rt)
+gtest_discover_tests(console_views_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+
 add_subdirectory(tsan)
 
 if(NACELLE_BUILD_BENCHMARKS)

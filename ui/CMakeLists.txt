@@ -20,17 +20,20 @@ add_library(nacelle_ui STATIC
   view/five_bar_view.cpp
   panels/dextar_panel.cpp
   panels/machine_panel.cpp
+  panels/value_field.cpp
   panels/jog_panel.cpp
   panels/trajectory_panel.cpp
   panels/strategy_panel.cpp
   panels/comparison_panel.cpp
   window/console_statistics.cpp
   window/main_window.cpp
+  window/save_dialog.cpp
   model/column_envelope.cpp
   model/telemetry_recorder.cpp
 )
 add_library(nacelle::ui ALIAS nacelle_ui)
 set_target_properties(nacelle_ui PROPERTIES AUTOMOC ON)
+target_compile_definitions(nacelle_ui PRIVATE NACELLE_VERSION="${PROJECT_VERSION}")
 target_include_directories(nacelle_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle_ui PUBLIC nacelle::core nacelle::config nacelle::link Qt6::Widgets
                                  Qt6::Svg QCustomPlotQt6::QCustomPlotQt6

@@ -8,6 +8,9 @@
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QLabel>
+#include <QMenu>
+#include <QMenuBar>
+#include <QMessageBox>
 #include <QPushButton>
 #include <QStatusBar>
 #include <QTableWidget>
@@ -354,6 +357,261 @@ TEST_F(MainWindowTest, KilledRtShowsLostAndDisablesTheControls) {
   screenshot(*window_, "nacelle-lost");
 }
 
+/// The View menu's action named `text` (the & of its mnemonic dropped), null if none.
+QAction* viewAction(MainWindow& window, const QString& text) {
+  for (QAction* menu : window.menuBar()->actions()) {
+    if (menu->text().remove('&') != "View") continue;
+    for (QAction* a : menu->menu()->actions()) {
+      if (a->text().remove('&') == text) return a;
+      if (a->menu() != nullptr)
+        for (QAction* sub : a->menu()->actions())
+          if (sub->text().remove('&') == text) return sub;
+    }
+  }
+  return nullptr;
+}
+
+TEST_F(MainWindowTest, TheViewMenuShowsAndHidesEveryPanelAndResetsTheLayout) {
+  MainWindow& window = *window_;
+  for (QDockWidget* d : window.findChildren<QDockWidget*>()) {
+    QAction* toggle = viewAction(window, d->windowTitle());
+    ASSERT_NE(toggle, nullptr) << "no View entry for " << d->windowTitle().toStdString();
+    EXPECT_TRUE(toggle->isCheckable());
+    EXPECT_EQ(toggle->isChecked(), !d->isHidden()) << d->windowTitle().toStdString();
+    EXPECT_EQ(toggle->isEnabled(), d->windowTitle() != "Machine")
+        << "only the E-STOP's panel cannot be hidden";
+  }
+  QDockWidget* events = window.findChild<QDockWidget*>("Events");
+  ASSERT_NE(events, nullptr);
+  viewAction(window, "Events")->trigger();
+  EXPECT_TRUE(events->isHidden());
+  EXPECT_FALSE(viewAction(window, "Events")->isChecked());
+  events->setFloating(true);
+  viewAction(window, "Reset layout")->trigger();
+  EXPECT_FALSE(events->isHidden());
+  EXPECT_FALSE(events->isFloating()) << "back in its place";
+  // The plot window: one checked, the one in use.
+  EXPECT_TRUE(viewAction(window, "10 s")->isChecked());
+  EXPECT_FALSE(viewAction(window, "2 s")->isChecked());
+  viewAction(window, "2 s")->trigger();
+  EXPECT_TRUE(viewAction(window, "2 s")->isChecked());
+  EXPECT_FALSE(viewAction(window, "10 s")->isChecked());
+  EXPECT_EQ(window.forcePlot()->window(), 2.0);
+  QAction* pause = viewAction(window, "Pause plots");
+  ASSERT_NE(pause, nullptr);
+  pause->trigger();
+  EXPECT_TRUE(pause->isChecked());
+  EXPECT_TRUE(window.errorPlot()->paused());
+  pause->trigger();
+  EXPECT_FALSE(window.errorPlot()->paused());
+}
+
+TEST_F(MainWindowTest, HelpNamesTheVersionsAndTheShortcutsWithoutBlockingTheEstop) {
+  MainWindow& window = *window_;
+  const QString about = window.aboutText();
+  EXPECT_TRUE(about.contains("Nacelle 0.")) << about.toStdString();
+  EXPECT_TRUE(about.contains(QString("Qt %1").arg(qVersion()))) << about.toStdString();
+  EXPECT_TRUE(about.contains(QString("ABI %1").arg(link::kAbiVersion))) << about.toStdString();
+  EXPECT_TRUE(about.contains(QString("pid %1").arg(connection_->rtPid()))) << about.toStdString();
+  QAction* shortcuts = nullptr;
+  for (QAction* menu : window.menuBar()->actions())
+    if (menu->text().remove('&') == "Help")
+      for (QAction* a : menu->menu()->actions())
+        if (a->text().remove('&') == "Keyboard shortcuts") shortcuts = a;
+  ASSERT_NE(shortcuts, nullptr);
+  shortcuts->trigger();
+  auto* note = window.findChild<QMessageBox*>("helpNote");
+  ASSERT_NE(note, nullptr);
+  EXPECT_FALSE(note->isModal()) << "a modal note would block the E-STOP";
+  EXPECT_TRUE(note->text().contains("E-STOP"));
+  EXPECT_TRUE(note->text().contains("Ctrl + ← / →"));
+  QTest::mouseClick(window.machinePanel()->enableButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
+  QTest::mouseClick(window.machinePanel()->estopButton(), Qt::LeftButton);
+  EXPECT_TRUE(waitFor([&] { return state() == link::MachineState::kEstop; }, 1s))
+      << "the E-STOP works with the note open";
+}
+
+TEST_F(MainWindowTest, PausedPlotsShareOneTimeAxisAndOneCursorWithEveryValue) {
+  MainWindow& window = *window_;
+  QTest::mouseClick(window.machinePanel()->enableButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
+  ASSERT_TRUE(window.trajectoryPanel()->runPreset(0));
+  EXPECT_EQ(window.trajectoryPanel()->lastMessage(), "running archi-paper");
+  ASSERT_TRUE(waitFor([&] { return window.samplesShown() > 3000; }, 5s));
+  // Once it has ended, the panel says so instead of "running".
+  EXPECT_TRUE(waitFor(
+      [&] { return window.trajectoryPanel()->lastMessage() == "archi-paper: done"; }, 5s))
+      << window.trajectoryPanel()->lastMessage().toStdString();
+  waitFor([] { return false; }, 300ms);
+  window.setPlotsPaused(true);
+  LivePlot* forces = window.forcePlot();
+  LivePlot* errors = window.errorPlot();
+  // Zoomed in one plot (as the wheel or a box does), all follow.
+  forces->plot()->xAxis->setRange(-1.5, -0.5);
+  for (LivePlot* p : window.plots()) {
+    EXPECT_DOUBLE_EQ(p->plot()->xAxis->range().lower, -1.5);
+    EXPECT_DOUBLE_EQ(p->plot()->xAxis->range().upper, -0.5);
+    EXPECT_GT(p->pointCount(0), 10) << "the zoomed span is drawn from the kept columns";
+  }
+  // A cursor at one time shows there every channel's value, in every plot.
+  QMouseEvent move(
+      QEvent::MouseMove,
+      QPointF(forces->plot()->xAxis->coordToPixel(-1.0), forces->plot()->axisRect()->center().y()),
+      QPointF(), Qt::NoButton, Qt::NoButton, Qt::NoModifier);
+  QApplication::sendEvent(forces->plot(), &move);
+  const QString force_text = forces->cursorText(), error_text = errors->cursorText();
+  EXPECT_TRUE(force_text.contains("F1 ") && force_text.contains("F4 ")) << force_text.toStdString();
+  EXPECT_TRUE(force_text.contains(" N")) << force_text.toStdString();
+  EXPECT_TRUE(error_text.contains("θ ") && error_text.contains("deg")) << error_text.toStdString();
+  EXPECT_TRUE(error_text.contains("x ") && error_text.contains("mm")) << error_text.toStdString();
+  // The same time in both: the plots share the cursor, to the pixel.
+  const double t = error_text.section('\n', 0, 0).section(' ', 1, 1).toDouble();
+  EXPECT_NEAR(t, -1.0, 0.01) << error_text.toStdString();
+  EXPECT_EQ(force_text.section('\n', 0, 0), error_text.section('\n', 0, 0));
+  window.setPlotsPaused(false);
+  EXPECT_TRUE(errors->cursorText().isEmpty()) << "live again: no cursor";
+  EXPECT_DOUBLE_EQ(forces->plot()->xAxis->range().upper, 0.0);
+}
+
+TEST_F(MainWindowTest, OneUnitPerAxisAndARestingSignalIsNotMagnified) {
+  MainWindow& window = *window_;
+  QCustomPlot* errors = window.errorPlot()->plot();
+  EXPECT_EQ(errors->yAxis->label(), "mm");
+  EXPECT_EQ(errors->yAxis2->label(), "deg");
+  EXPECT_TRUE(errors->yAxis2->visible());
+  EXPECT_EQ(errors->graph(2)->valueAxis(), errors->yAxis2) << "θ on its own axis";
+  EXPECT_EQ(errors->graph(0)->valueAxis(), errors->yAxis);
+  // Every axis title fits a 90-pixel plot: the unit alone, the title leads the legend.
+  for (LivePlot* p : window.plots())
+    EXPECT_LE(p->plot()->yAxis->label().size(), 5) << p->plot()->yAxis->label().toStdString();
+  // At rest under min-2 the null-space projection is ~1e-9 N: drawn flat, with a note.
+  ASSERT_EQ(connection_->status().strategy, 1u);
+  QTest::mouseClick(window.machinePanel()->enableButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
+  ASSERT_TRUE(waitFor([&] { return window.samplesShown() > 2000; }, 5s));
+  window.nullPlot()->replotNow();
+  EXPECT_GE(window.nullPlot()->plot()->yAxis->range().size(), 20.0);
+  EXPECT_TRUE(window.nullPlot()->note().contains("min-2"))
+      << window.nullPlot()->note().toStdString();
+  ASSERT_TRUE(window.strategyPanel()->select(2));
+  ASSERT_TRUE(waitFor([&] { return window.nullPlot()->note().isEmpty(); }, 2s))
+      << "min-inf has a null-space part: no note";
+}
+
+TEST_F(MainWindowTest, AnOutOfRangeEntryIsRefusedWithItsRangeNeverClamped) {
+  MainWindow& window = *window_;
+  QDoubleSpinBox* preload = window.strategyPanel()->preloadBox();
+  preload->setValue(400.0);
+  EXPECT_EQ(preload->value(), 400.0) << "kept as typed";
+  emit preload->editingFinished();
+  EXPECT_TRUE(window.strategyPanel()->message().contains("outside"))
+      << window.strategyPanel()->message().toStdString();
+  EXPECT_TRUE(window.strategyPanel()->message().contains("300"));
+  waitFor([] { return false; }, 100ms);
+  EXPECT_EQ(connection_->status().preload, 0.0) << "nothing sent";
+  preload->setValue(120.0);
+  emit preload->editingFinished();
+  EXPECT_TRUE(waitFor([&] { return connection_->status().preload == 120.0; }, 1s));
+  EXPECT_TRUE(window.strategyPanel()->inUse().contains("120.0 N"))
+      << window.strategyPanel()->inUse().toStdString();
+}
+
+TEST_F(MainWindowTest, JogPanelStepsBothWaysAndClearsARefusalOnceItIsNoLongerTrue) {
+  MainWindow& window = *window_;
+  JogPanel* jog = window.jogPanel();
+  // Disabled: a press is refused for the state.
+  jog->startJog(0, 1);
+  EXPECT_TRUE(jog->reason().contains("cannot jog while disabled")) << jog->reason().toStdString();
+  QTest::mouseClick(window.machinePanel()->enableButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
+  EXPECT_TRUE(waitFor([&] { return jog->reason().isEmpty(); }, 1s))
+      << "stale: " << jog->reason().toStdString();
+  auto* minus = jog->findChild<QPushButton*>("stepMinus0");
+  ASSERT_NE(minus, nullptr) << "a step − beside the step +";
+  ASSERT_NE(jog->findChild<QPushButton*>("stepPlus0"), nullptr);
+  const double x = connection_->status().pose[0];
+  QTest::mouseClick(minus, Qt::LeftButton);
+  ASSERT_TRUE(waitFor(
+      [&] {
+        return state() == link::MachineState::kEnabled && connection_->status().pose[0] < x - 0.004;
+      },
+      3s))
+      << jog->reason().toStdString();
+  // A drive jog says that it moves the nacelle.
+  bool says = false;
+  for (QLabel* l : jog->findChildren<QLabel*>())
+    says = says || (l->text().startsWith("drive 1") && l->text().contains("nacelle"));
+  EXPECT_TRUE(says);
+}
+
+TEST(MachinePanelLayout, NothingTheOperatorClicksMovesWhenARefusalAppears) {
+  // Drive 4 rests 1 mm beyond its soft limit: Enable is refused, its reason and the
+  // recovery button appear — under the E-STOP, not above the buttons.
+  testing::RtProcess rt(testing::uniqueName("gui-layout"), {"--home", "1.4503,-0.6,0"});
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  RtConnection::Options options;
+  options.name = QString::fromStdString(rt.name());
+  options.attach_only = true;
+  RtConnection connection(options);
+  MainWindow window(connection, config::loadArchiModel(config::defaultRobotConfig("archi")));
+  window.resize(1366, 768);
+  window.show();
+  connection.start();
+  ASSERT_TRUE(waitFor([&] { return connection.connected(); }, 3s));
+  waitFor([] { return false; }, 100ms);
+  MachinePanel* panel = window.machinePanel();
+  const auto where = [&] {
+    std::vector<QRect> r;
+    for (QWidget* w :
+         {static_cast<QWidget*>(panel->enableButton()),
+          static_cast<QWidget*>(panel->disableButton()),
+          static_cast<QWidget*>(panel->resetButton()), static_cast<QWidget*>(panel->estopButton())})
+      r.push_back(QRect(w->mapTo(&window, QPoint(0, 0)), w->size()));
+    return r;
+  };
+  const std::vector<QRect> before = where();
+  QTest::mouseClick(panel->enableButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return panel->messageText().startsWith("refused"); }, 2s));
+  auto* recovery = panel->findChild<QPushButton*>("enableRecovery");
+  ASSERT_NE(recovery, nullptr);
+  EXPECT_TRUE(recovery->isVisible());
+  waitFor([] { return false; }, 100ms);
+  EXPECT_EQ(where(), before) << "a button moved under the operator's pointer";
+  // The refusal goes once no longer true: enabled in recovery.
+  QTest::mouseClick(recovery, Qt::LeftButton);
+  EXPECT_TRUE(waitFor([&] { return panel->messageText().isEmpty(); }, 2s))
+      << panel->messageText().toStdString();
+}
+
+TEST(RtRestart, ANewRtClearsThePlotsItsClockStartsAgain) {
+  const std::string name = testing::uniqueName("gui-restart");
+  auto rt = std::make_unique<testing::RtProcess>(name);
+  ASSERT_TRUE(rt->ready()) << rt->log();
+  RtConnection::Options options;
+  options.name = QString::fromStdString(name);
+  options.attach_only = true;
+  RtConnection connection(options);
+  MainWindow window(connection, config::loadArchiModel(config::defaultRobotConfig("archi")));
+  window.show();
+  connection.start();
+  ASSERT_TRUE(waitFor([&] { return connection.connected(); }, 3s));
+  ASSERT_TRUE(waitFor([&] { return window.forcePlot()->sampleCount(0) > 4000; }, 5s));
+  const qint64 first_pid = connection.rtPid();
+  ASSERT_EQ(rt->stop(), 0);
+  rt.reset();
+  ASSERT_TRUE(waitFor([&] { return !connection.connected(); }, 3s));
+  rt = std::make_unique<testing::RtProcess>(name);
+  ASSERT_TRUE(rt->ready()) << rt->log();
+  ASSERT_TRUE(
+      waitFor([&] { return connection.connected() && connection.rtPid() != first_pid; }, 5s));
+  ASSERT_TRUE(waitFor([&] { return window.forcePlot()->sampleCount(0) > 100; }, 3s));
+  // What the plot holds is the new RT's only: no more than it has run.
+  EXPECT_LE(static_cast<double>(window.forcePlot()->sampleCount(0)),
+            2000.0 * window.lastSample().time + 200.0);
+  EXPECT_LT(window.lastSample().time, 3.0);
+}
+
 /// The DexTAR console against its own nacelle-rt --robot dextar, connected.
 class DextarWindow : public ::testing::Test {
  protected:
@@ -400,6 +658,19 @@ TEST_F(DextarWindow, EditedFieldsAreNotOverwrittenUntilApplied) {
   waitFor([] { return false; }, 200ms);
   EXPECT_EQ(panel->epsilonBox()->value(), 0.08);
   EXPECT_EQ(connection.status().epsilon, 0.05) << "not sent until applied";
+}
+
+TEST_F(DextarWindow, AnOutOfRangeEtaIsRefusedAndKeptAsTyped) {
+  DextarPanel* panel = window_->dextarPanel();
+  panel->etaBox(0)->setValue(5.0);
+  EXPECT_EQ(panel->etaBox(0)->value(), 5.0) << "not clamped to 4";
+  EXPECT_FALSE(panel->applyOverconstraint());
+  EXPECT_TRUE(panel->message().contains("η1 5 N·m is outside -4 … 4 N·m") ||
+              panel->message().contains("outside"))
+      << panel->message().toStdString();
+  waitFor([] { return false; }, 100ms);
+  EXPECT_EQ(connection_->status().eta[0], 0.0) << "nothing sent";
+  EXPECT_EQ(panel->etaBox(0)->value(), 5.0) << "still the operator's to fix";
 }
 
 TEST_F(DextarWindow, CrossingFromTheConsoleFillsTheDextarPlots) {

@@ -1,19 +1,27 @@
 #include "panels/comparison_panel.hpp"
 
 #include <QComboBox>
+#include <QDir>
 #include <QFile>
+#include <QFileInfo>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QImageWriter>
 #include <QLabel>
+#include <QMessageBox>
+#include <QPainter>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QTableWidget>
 #include <QTextStream>
 #include <QVBoxLayout>
 #include <cmath>
+#include <vector>
 
+#include <qcustomplot.h>
 #include "connection/rt_connection.hpp"
 #include "plots/live_plot.hpp"
+#include "window/save_dialog.hpp"
 
 namespace nacelle::ui {
 namespace {
@@ -23,6 +31,20 @@ const double kPaperPeak[3] = {152.0, 141.0, 120.0};
 const QColor kStrategyColour[3] = {QColor(255, 167, 38), QColor(79, 195, 247),
                                    QColor(102, 187, 106)};
 constexpr double kForceLimit = 750.0;
+const char* kPresetNames[2] = {"the paper's 400 ms move", "its return"};
+const char* kPresetFiles[2] = {"archi-paper", "archi-paper-return"};
+const QString kNothingCompared = QStringLiteral("nothing compared yet: run Compare first");
+// The exported figure: the same size whatever the panel's, so two exports compare.
+constexpr int kFigureWidth = 1500, kFigureHeight = 800, kCaptionHeight = 34;
+// Each run is drawn from a little before its measured move to a little after.
+constexpr double kLeadIn = 0.2, kTrail = 0.3;  // s
+// A run longer than this (a long custom move) is cut: ~4 MB, 10 s at 2 kHz.
+constexpr std::size_t kMaxRunSamples = 20000;
+
+/// The figure's file beside the table's: the same name, .png for .csv.
+QString figureFile(const QString& csv_file) {
+  return (csv_file.endsWith(".csv", Qt::CaseInsensitive) ? csv_file.chopped(4) : csv_file) + ".png";
+}
 
 QTableWidget* makeTable(QWidget* parent, const QStringList& columns, int rows) {
   auto* t = new QTableWidget(rows, static_cast<int>(columns.size()), parent);
@@ -90,12 +112,14 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, QWidget* parent) : QWidget(pa
                         3);
   measured_->setToolTip("Measured on nacelle-rt, each strategy driving the move in turn");
   preset_ = new QComboBox(this);
-  preset_->addItems({"the paper's 400 ms move", "its return"});
+  preset_->addItems({kPresetNames[0], kPresetNames[1]});
   compare_ = new QPushButton("Compare on this move", this);
   compare_->setToolTip(
       "nacelle-rt runs the move once per strategy, back to the start between runs");
   export_ = new QPushButton("Export…", this);
-  export_->setToolTip("The measured table as CSV, and the panel as PNG next to it");
+  // Nothing to export until a comparison has measured something (the tooltip says so).
+  export_->setEnabled(false);
+  export_->setToolTip(kNothingCompared);
   progress_ = new QProgressBar(this);
   progress_->setRange(0, 3);
   progress_->setFormat("run %v of 3");
@@ -128,17 +152,28 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, QWidget* parent) : QWidget(pa
   }
   connect(compare_, &QPushButton::clicked, this, [this] { compare(preset_->currentIndex()); });
   connect(export_, &QPushButton::clicked, this, [this] {
-    const QString base = QString("nacelle-comparison");
-    const bool ok = exportCsv(base + ".csv") && grab().save(base + ".png");
-    message_->setText(ok ? "exported nacelle-comparison.csv and .png in the working folder"
-                         : "export failed");
+    if (figure_.isNull()) {
+      message_->setText(kNothingCompared);
+      return;
+    }
+    const QString folder = export_folder_.isEmpty() ? QDir::currentPath() : export_folder_;
+    const QString suggested = QDir(folder).filePath(
+        QString("nacelle-comparison-%1.csv").arg(kPresetFiles[compared_preset_]));
+    askSaveFile(this, "Export the comparison (table as CSV, figure as PNG beside it)", suggested,
+                "CSV table (*.csv)", [this](const QString& file) { exportChosen(file); });
   });
   connect(&rt_, &RtConnection::statusUpdated, this, &ComparisonPanel::onStatus);
+  connect(&rt_, &RtConnection::connectionChanged, this, [this](bool connected) {
+    if (!connected) abandonComparison("comparison lost: nacelle-rt went away");
+  });
+  overlay_->setMinimumSpan(20.0);
+  null_overlay_->setMinimumSpan(20.0);
 }
 
 void ComparisonPanel::addSample(const link::TelemetrySample& s) {
   overlay_->append(s.time, &s.strategy_forces[0][0]);
   null_overlay_->append(s.time, &s.strategy_null[0][0]);
+  if (comparing_) record(s);
   // Over the current move: start afresh when a motion begins.
   const auto moving = static_cast<std::uint32_t>(link::MachineState::kMoving);
   if (over_move_ && s.state == moving && previous_state_ != moving) window_.clear();
@@ -206,6 +241,19 @@ void ComparisonPanel::setOverCurrentMove(bool over_move) {
   window_.clear();
 }
 
+void ComparisonPanel::clearLive() {
+  overlay_->clear();
+  null_overlay_->clear();
+  window_.clear();
+  abandonComparison("comparison lost: nacelle-rt restarted");
+}
+
+void ComparisonPanel::abandonComparison(const QString& why) {
+  if (!comparing_) return;
+  comparing_ = false;
+  message_->setText(why);
+}
+
 bool ComparisonPanel::compare(int preset) {
   link::Command c{};
   c.type = link::CommandType::kCompare;
@@ -217,6 +265,10 @@ bool ComparisonPanel::compare(int preset) {
   }
   comparing_ = true;
   comparison_id_ = r.command_id;
+  compared_preset_ = std::clamp(preset, 0, 1);
+  for (RunRecord& run : runs_) run = RunRecord{};
+  lead_in_.clear();
+  trailing_run_ = -1;
   progress_->setValue(0);
   message_->setText("comparing: each strategy drives the move in turn");
   return true;
@@ -230,7 +282,10 @@ void ComparisonPanel::onStatus() {
   if (s.comparison_state == link::ComparisonState::kDone) {
     comparing_ = false;
     fillMeasured(s);
-    message_->setText("done: measured on nacelle-rt; the robot is back at its start");
+    takeFigure(s);
+    message_->setText(
+        "done: measured on nacelle-rt; the robot is back at its start. Export saves the table "
+        "and the figure of the three runs");
   } else if (s.comparison_state == link::ComparisonState::kFailed) {
     comparing_ = false;
     message_->setText(QString("comparison stopped: %1").arg(s.comparison_text));
@@ -254,9 +309,199 @@ void ComparisonPanel::fillMeasured(const link::Status& s) {
   }
 }
 
+void ComparisonPanel::record(const link::TelemetrySample& s) {
+  FigureSample f{};
+  f.time = s.time;
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i < 4; ++i) {
+      f.force[k][i] = s.strategy_forces[k][i];
+      f.null[k][i] = s.strategy_null[k][i];
+    }
+  const int run =
+      s.comparison_run >= 1 && s.comparison_run <= 3 ? static_cast<int>(s.comparison_run) - 1 : -1;
+  if (run >= 0) {
+    RunRecord& r = runs_[run];
+    if (r.begin < 0.0) {
+      r.begin = s.time;
+      r.samples.assign(lead_in_.begin(), lead_in_.end());
+    }
+    r.end = s.time;
+    trailing_run_ = run;
+  }
+  if (trailing_run_ >= 0 && s.time > runs_[trailing_run_].end + kTrail) trailing_run_ = -1;
+  if (trailing_run_ >= 0) {
+    RunRecord& r = runs_[trailing_run_];
+    if (r.samples.size() < kMaxRunSamples)
+      r.samples.push_back(f);
+    else
+      r.truncated = true;
+  }
+  lead_in_.push_back(f);
+  while (lead_in_.front().time < s.time - kLeadIn) lead_in_.pop_front();
+}
+
+void ComparisonPanel::takeFigure(const link::Status& s) {
+  // One column per run (its strategy applied, drawn thicker), forces above, null-space
+  // projections below, every column on the same scales so the runs compare at a glance.
+  const QColor background(30, 32, 36), foreground(200, 204, 210), grid(60, 64, 70);
+  double duration = 0.0;
+  QCPRange range[2] = {QCPRange(-1.0, 1.0), QCPRange(-1.0, 1.0)};
+  for (const RunRecord& r : runs_) {
+    if (r.begin >= 0.0) duration = std::max(duration, r.end - r.begin);
+    for (const FigureSample& f : r.samples)
+      for (int k = 0; k < 3; ++k)
+        for (int i = 0; i < 4; ++i) {
+          range[0].expand(f.force[k][i]);
+          range[1].expand(f.null[k][i]);
+        }
+  }
+  QCustomPlot plot;  // offscreen, once per comparison
+  plot.setBackground(background);
+  plot.plotLayout()->clear();
+  for (int k = 0; k < 3; ++k) {
+    const RunRecord& r = runs_[k];
+    const QString detail =
+        r.samples.empty() ? QString("no telemetry of this run")
+                          : QString("peak |F| %1 N (paper %2 N)%3")
+                                .arg(s.comparison[k].peak_force, 0, 'f', 1)
+                                .arg(kPaperPeak[k], 0, 'f', 0)
+                                .arg(r.truncated ? QString(", cut: too long to keep") : QString());
+    auto* title = new QCPTextElement(
+        &plot, QString("run %1: %2 applied · %3").arg(k + 1).arg(kNames[k], detail),
+        QFont(font().family(), 10, QFont::Bold));
+    title->setTextColor(kStrategyColour[k]);
+    plot.plotLayout()->addElement(0, k, title);
+    for (int row = 0; row < 2; ++row) {
+      auto* rect = new QCPAxisRect(&plot);
+      plot.plotLayout()->addElement(1 + row, k, rect);
+      QCPAxis* x = rect->axis(QCPAxis::atBottom);
+      QCPAxis* y = rect->axis(QCPAxis::atLeft);
+      for (QCPAxis* axis : {x, y}) {
+        axis->setBasePen(QPen(foreground));
+        axis->setTickPen(QPen(foreground));
+        axis->setSubTickPen(QPen(foreground));
+        axis->setTickLabelColor(foreground);
+        axis->setLabelColor(foreground);
+        axis->grid()->setPen(QPen(grid, 1, Qt::DotLine));
+      }
+      x->setRange(-kLeadIn, duration + kTrail);
+      const double pad = 0.06 * range[row].size();
+      y->setRange(range[row].lower - pad, range[row].upper + pad);
+      if (k == 0) y->setLabel(row == 0 ? "drive forces (N)" : "null-space projection (N)");
+      if (row == 1) x->setLabel("s from the start of the measured move");
+      for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 4; ++i) {
+          QCPGraph* graph = plot.addGraph(x, y);
+          QPen pen(kStrategyColour[j].darker(100 + 25 * i));
+          pen.setWidthF(j == k ? 2.5 : 1.0);
+          graph->setPen(pen);
+          QVector<double> keys, values;
+          keys.reserve(static_cast<qsizetype>(r.samples.size()));
+          values.reserve(static_cast<qsizetype>(r.samples.size()));
+          for (const FigureSample& f : r.samples) {
+            keys.append(f.time - r.begin);
+            values.append(row == 0 ? f.force[j][i] : f.null[j][i]);
+          }
+          graph->setData(keys, values, true);
+        }
+    }
+  }
+  plot.plotLayout()->setRowStretchFactors({0.01, 3.0, 2.0});
+  const QPixmap picture = plot.toPixmap(kFigureWidth, kFigureHeight - kCaptionHeight);
+
+  QImage figure(kFigureWidth, kFigureHeight, QImage::Format_RGB32);
+  figure.fill(background);
+  QPainter painter(&figure);
+  painter.setPen(foreground);
+  painter.setFont(QFont(font().family(), 10));
+  const QString caption =
+      QString(
+          "Compared on nacelle-rt, %1: all three strategies computed on the same state "
+          "every cycle, the applied one thick; F1 to F4 from light to dark. Measured "
+          "peaks: two-arm %2 N, min-2 %3 N, min-inf %4 N.")
+          .arg(kPresetNames[compared_preset_])
+          .arg(s.comparison[0].peak_force, 0, 'f', 1)
+          .arg(s.comparison[1].peak_force, 0, 'f', 1)
+          .arg(s.comparison[2].peak_force, 0, 'f', 1);
+  painter.drawText(QRect(10, 0, kFigureWidth - 20, kCaptionHeight),
+                   Qt::AlignLeft | Qt::AlignVCenter, caption);
+  painter.drawPixmap(0, kCaptionHeight, picture);
+  painter.end();
+  figure_ = figure;
+  export_->setEnabled(true);
+  export_->setToolTip(
+      "Save the measured table as CSV and the figure of the three runs as PNG beside it (same "
+      "name); an existing file is replaced only if you agree");
+}
+
+std::size_t ComparisonPanel::recordedSamples(int run) const {
+  return runs_[run].samples.size();
+}
+
+QString ComparisonPanel::lastMessage() const {
+  return message_->text();
+}
+
+void ComparisonPanel::exportChosen(const QString& csv_file) {
+  const QString png = figureFile(csv_file);
+  // The dialog asked about the table's file. The figure's is asked about here, unless the
+  // table's existed: then the operator has just agreed to replace an earlier export's pair.
+  if (!QFileInfo::exists(png) || QFileInfo::exists(csv_file)) {
+    exportTo(csv_file);
+    return;
+  }
+  // Modeless, as the dialog's own question: a modal box would block the E-STOP.
+  auto* question = new QMessageBox(QMessageBox::Warning, "Replace file?",
+                                   QString("%1 already exists. Replace it?").arg(png),
+                                   QMessageBox::Yes | QMessageBox::No, this);
+  question->setObjectName("replaceFileQuestion");
+  question->setDefaultButton(QMessageBox::No);
+  question->setWindowModality(Qt::NonModal);
+  question->setAttribute(Qt::WA_DeleteOnClose);
+  connect(question, &QMessageBox::finished, this, [this, question, csv_file, png](int) {
+    if (question->clickedButton() == question->button(QMessageBox::Yes))
+      exportTo(csv_file);
+    else
+      message_->setText(QString("export cancelled: %1 kept").arg(QFileInfo(png).fileName()));
+  });
+  question->show();
+}
+
+bool ComparisonPanel::exportTo(const QString& csv_file) {
+  if (figure_.isNull()) {
+    message_->setText(kNothingCompared);
+    return false;
+  }
+  const QString png = figureFile(csv_file);
+  QString why;
+  if (!writeCsv(csv_file, why)) {
+    message_->setText("export failed: " + why);
+    return false;
+  }
+  QImageWriter writer(png, "png");
+  if (!writer.write(figure_)) {
+    message_->setText(QString("export failed: %1: %2").arg(png, writer.errorString()));
+    return false;
+  }
+  const QFileInfo csv(csv_file);
+  export_folder_ = csv.absolutePath();
+  message_->setText(QString("exported %1 and %2 in %3")
+                        .arg(csv.fileName(), QFileInfo(png).fileName(),
+                             QDir::toNativeSeparators(csv.absolutePath())));
+  return true;
+}
+
 bool ComparisonPanel::exportCsv(const QString& file) const {
+  QString why;
+  return writeCsv(file, why);
+}
+
+bool ComparisonPanel::writeCsv(const QString& file, QString& why) const {
   QFile out(file);
-  if (!out.open(QIODevice::WriteOnly | QIODevice::Text)) return false;
+  if (!out.open(QIODevice::WriteOnly | QIODevice::Text)) {
+    why = QString("%1: %2").arg(file, out.errorString());
+    return false;
+  }
   QTextStream text(&out);
   for (int c = 0; c < measured_->columnCount(); ++c)
     text << (c ? "," : "") << measured_->horizontalHeaderItem(c)->text();
@@ -266,7 +511,12 @@ bool ComparisonPanel::exportCsv(const QString& file) const {
       text << (c ? "," : "") << (measured_->item(r, c) ? measured_->item(r, c)->text() : QString());
     text << "\n";
   }
-  return text.status() == QTextStream::Ok;
+  text.flush();
+  if (text.status() != QTextStream::Ok || out.error() != QFileDevice::NoError) {
+    why = QString("%1: %2").arg(file, out.errorString());
+    return false;
+  }
+  return true;
 }
 
 }  // namespace nacelle::ui

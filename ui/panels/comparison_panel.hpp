@@ -2,10 +2,15 @@
 // Live strategy comparison: every strategy's drive forces overlaid (the applied one drawn
 // thicker), a live table of peak and RMS force per strategy over the plot window against min-2
 // and the 750 N limit, beside the paper's row; and "Compare on this move", which has nacelle-rt
-// run the move once per strategy and fills the table with what it measured. GUI thread.
+// run the move once per strategy, fills the table with what it measured and keeps a figure of
+// the three measured moves (the overlays' channels, one column per run, on common scales).
+// Export saves that table and that figure, where the operator says. GUI thread.
 
+#include <QImage>
+#include <QString>
 #include <QWidget>
 #include <deque>
+#include <vector>
 
 #include "link/link_layout.hpp"
 
@@ -31,12 +36,24 @@ class ComparisonPanel : public QWidget {
   /// Ends a batch of samples: trims, refreshes the plot and the live table.
   void endBatch();
 
+  /// Forgets the live samples (a new nacelle-rt); a comparison under way is lost with its RT.
+  void clearLive();
   /// Starts a comparison on nacelle-rt: preset 0 (archi-paper) or 1 (its return).
   bool compare(int preset);
   bool comparing() const { return comparing_; }
   QTableWidget* liveTable() const { return live_; }
   QTableWidget* measuredTable() const { return measured_; }
   bool exportCsv(const QString& file) const;
+  /// Writes the measured table to `csv_file` and the figure of the compared move beside it
+  /// (same name, .png); replaces files without asking (the Export button's dialog asks).
+  /// Refused before a comparison has completed. Every outcome is shown in the panel.
+  bool exportTo(const QString& csv_file);
+  /// The three measured moves of the last completed comparison; null before one.
+  const QImage& comparedFigure() const { return figure_; }
+  QPushButton* exportButton() const { return export_; }
+  /// Samples the figure holds of run k (0 two-arm, 1 min-2, 2 min-inf).
+  std::size_t recordedSamples(int run) const;
+  QString lastMessage() const;
   /// Applies strategy k with the blend (the switch shows in the overlay).
   bool apply(int strategy);
   /// The live table over the current move (true) or over the plot window (false).
@@ -44,7 +61,15 @@ class ComparisonPanel : public QWidget {
 
  private:
   void onStatus();
+  /// A comparison under way that cannot end (its nacelle-rt is gone): Compare is free again.
+  void abandonComparison(const QString& why);
   void fillMeasured(const link::Status& status);
+  /// figure_ from the runs recorded.
+  void takeFigure(const link::Status& status);
+  /// The operator chose `csv_file` in the dialog: export, once the figure's file may be
+  /// replaced too.
+  void exportChosen(const QString& csv_file);
+  bool writeCsv(const QString& file, QString& why) const;
 
   RtConnection& rt_;
   LivePlot* overlay_;
@@ -66,6 +91,24 @@ class ComparisonPanel : public QWidget {
   std::uint32_t applied_ = 1;
   bool over_move_ = false;
   std::uint32_t previous_state_ = 0;
+  // The figure's data, kept as the samples come: a comparison lasts longer than the overlays'
+  // window, so by its end they no longer hold the first run.
+  struct FigureSample {
+    double time;
+    double force[3][4], null[3][4];  // by strategy and drive
+  };
+  struct RunRecord {
+    double begin = -1.0, end = -1.0;    ///< telemetry time of the measured move; < 0 unseen
+    std::vector<FigureSample> samples;  ///< the move, a little before and after
+    bool truncated = false;
+  };
+  void record(const link::TelemetrySample& s);
+  RunRecord runs_[3];
+  std::deque<FigureSample> lead_in_;  // the last moments, for the start of the next run
+  int trailing_run_ = -1;             // the run whose end is still being recorded
+  int compared_preset_ = 0;
+  QImage figure_;
+  QString export_folder_;  ///< where the last export went: the next one is offered there
 };
 
 }  // namespace nacelle::ui

@@ -8,6 +8,7 @@
 #include <QVariant>
 
 #include "connection/rt_connection.hpp"
+#include "panels/value_field.hpp"
 
 namespace nacelle::ui {
 
@@ -27,14 +28,11 @@ DextarPanel::DextarPanel(RtConnection& rt, QWidget* parent) : QWidget(parent), r
   state_->setToolTip("The RT's tracked assembly mode and current blend settings");
   form->addRow(state_);
 
-  epsilon_ = new QDoubleSpinBox(this);
-  epsilon_->setRange(0.005, 0.5);
-  epsilon_->setDecimals(3);
+  epsilon_ = new ValueField("ε", "", 0.005, 0.5, 3, this);
   epsilon_->setSingleStep(0.005);
   epsilon_->setValue(0.05);
   epsilon_->setToolTip("ε: below |δ| = ε the controller uses τ* = Gτ′ alone");
-  alpha_ = new QDoubleSpinBox(this);
-  alpha_->setRange(1.1, 20.0);
+  alpha_ = new ValueField("α", "", 1.1, 20.0, 2, this);
   alpha_->setValue(4.0);
   alpha_->setToolTip("α: from |δ| = αε on, the general computed-torque model alone");
   auto* blend = new QPushButton("Apply blend", this);
@@ -45,10 +43,8 @@ DextarPanel::DextarPanel(RtConnection& rt, QWidget* parent) : QWidget(parent), r
 
   auto* eta_row = new QHBoxLayout;
   for (int i = 0; i < 2; ++i) {
-    eta_[i] = new QDoubleSpinBox(this);
-    eta_[i]->setRange(-4.0, 4.0);
+    eta_[i] = new ValueField(QString("η%1").arg(i + 1), "N·m", -4.0, 4.0, 2, this);
     eta_[i]->setSingleStep(0.5);
-    eta_[i]->setSuffix(" N·m");
     eta_[i]->setToolTip(QString("η%1: overconstraint torque on motor %1 (eq. 12)").arg(i + 1));
     eta_row->addWidget(eta_[i]);
   }
@@ -102,9 +98,8 @@ bool DextarPanel::edited(const QDoubleSpinBox* box) const {
 
 void DextarPanel::markEdited(QDoubleSpinBox* box, bool edited) {
   if (this->edited(box) == edited) return;
-  box->setProperty("edited", edited);
   // Amber while it holds a value nacelle-rt does not run yet.
-  box->setStyleSheet(edited ? "QDoubleSpinBox { color: #ffa726; }" : "");
+  static_cast<ValueField*>(box)->setEdited(edited);
 }
 
 void DextarPanel::follow(QDoubleSpinBox* box, double value) {
@@ -129,7 +124,18 @@ bool DextarPanel::runCrossing() {
   return report("crossing", r.status == link::ReplyStatus::kAccepted, r.text);
 }
 
+bool DextarPanel::refuseOutOfRange(const char* what, std::initializer_list<ValueField*> fields) {
+  for (ValueField* f : fields) {
+    if (f->acceptable()) continue;
+    message_->setText(QString("%1 refused: %2").arg(what, f->problem()));
+    message_->setStyleSheet("color: #ef5350;");
+    return true;
+  }
+  return false;
+}
+
 bool DextarPanel::applyBlend() {
+  if (refuseOutOfRange("blend", {epsilon_, alpha_})) return false;
   link::Command c{};
   c.type = link::CommandType::kSetBlend;
   c.gains[0] = epsilon_->value();
@@ -141,6 +147,7 @@ bool DextarPanel::applyBlend() {
 }
 
 bool DextarPanel::applyOverconstraint() {
+  if (refuseOutOfRange("η", {eta_[0], eta_[1]})) return false;
   link::Command c{};
   c.type = link::CommandType::kSetOverconstraint;
   c.eta[0] = eta_[0]->value();

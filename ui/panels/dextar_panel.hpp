@@ -3,6 +3,9 @@
 // overconstraint η of eq. 12 (0 in use; non-zero for experiments), with the RT's answers.
 
 #include <QWidget>
+#include <initializer_list>
+
+#include "panels/value_field.hpp"
 
 class QDoubleSpinBox;
 class QLabel;
@@ -11,6 +14,7 @@ class QPushButton;
 namespace nacelle::ui {
 
 class RtConnection;
+class ValueField;
 
 class DextarPanel : public QWidget {
   Q_OBJECT
@@ -35,8 +39,11 @@ class DextarPanel : public QWidget {
   void follow(QDoubleSpinBox* box, double value);
   void markEdited(QDoubleSpinBox* box, bool edited);
 
+  /// True (and the reason shown) if a field holds a value outside its range: nothing is sent.
+  bool refuseOutOfRange(const char* what, std::initializer_list<ValueField*> fields);
+
   RtConnection& rt_;
-  QDoubleSpinBox *epsilon_, *alpha_, *eta_[2];
+  ValueField *epsilon_, *alpha_, *eta_[2];
   QPushButton* crossing_;
   QLabel *state_, *message_;
   bool following_ = false;  ///< the panel itself is setting a value, not the operator

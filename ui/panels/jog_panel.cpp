@@ -10,10 +10,21 @@
 
 #include "connection/rt_connection.hpp"
 #include "link/link_names.hpp"
+#include "panels/value_field.hpp"
 
 namespace nacelle::ui {
 namespace {
 const char* kArchiAxisNames[7] = {"x", "y", "θ", "drive 1", "drive 2", "drive 3", "drive 4"};
+// An over-actuated robot cannot move one drive alone: a drive jog moves the nacelle the least
+// that moves that drive, and the other drives follow. The panel says so.
+const char* kArchiAxisTips[7] = {
+    "",
+    "",
+    "",
+    "moves the nacelle so that drive %1 runs at the jog speed; the other drives follow",
+    "moves the nacelle so that drive %1 runs at the jog speed; the other drives follow",
+    "moves the nacelle so that drive %1 runs at the jog speed; the other drives follow",
+    "moves the nacelle so that drive %1 runs at the jog speed; the other drives follow"};
 const char* kDextarAxisNames[7] = {"x", "y", "", "motor 1", "motor 2", "", ""};
 // Full-slider speeds (within nacelle-rt's jog limits): ARCHI m/s for x, y and drives, rad/s
 // for θ; DexTAR m/s for x, y, rad/s for the motors.
@@ -34,15 +45,20 @@ JogPanel::JogPanel(RtConnection& rt, link::RobotKind robot, QWidget* parent)
   speed_->setToolTip(dextar ? "Jog speed, % of 0.2 m/s (x, y) or 1 rad/s (motors)"
                             : "Jog speed, % of 0.2 m/s (x, y, drives) or 1 rad/s (θ)");
   layout->addWidget(new QLabel("speed", this), 0, 0);
-  layout->addWidget(speed_, 0, 1, 1, 3);
+  layout->addWidget(speed_, 0, 1, 1, 4);
   for (int axis = 0; axis < 7; ++axis) {
     if (names[axis][0] == '\0') continue;  // no such axis on this robot
-    layout->addWidget(new QLabel(names[axis], this), axis + 1, 0);
+    const bool drive = !dextar && axis >= 3;
+    auto* label = new QLabel(drive ? QString("%1 ⇒ nacelle").arg(names[axis]) : names[axis], this);
+    if (drive) label->setToolTip(QString(kArchiAxisTips[axis]).arg(axis - 2));
+    layout->addWidget(label, axis + 1, 0);
     for (int d = 0; d < 2; ++d) {
       auto* b = new QPushButton(d == 0 ? "−" : "+", this);
       b->setAutoRepeat(false);
-      b->setToolTip(
-          QString("Hold to jog %1 %2; release to stop").arg(names[axis], d == 0 ? "down" : "up"));
+      b->setToolTip(drive ? QString("Hold to jog: %1; release to stop")
+                                .arg(QString(kArchiAxisTips[axis]).arg(axis - 2))
+                          : QString("Hold to jog %1 %2; release to stop")
+                                .arg(names[axis], d == 0 ? "down" : "up"));
       const int direction = d == 0 ? -1 : 1;
       connect(b, &QPushButton::pressed, this,
               [this, axis, direction] { startJog(axis, direction); });
@@ -51,26 +67,30 @@ JogPanel::JogPanel(RtConnection& rt, link::RobotKind robot, QWidget* parent)
       buttons_[axis][d] = b;
     }
     if (axis < (dextar ? 2 : 3)) {
-      auto* s = new QPushButton("step +", this);
-      s->setToolTip(QString("Move %1 by the step size").arg(names[axis]));
-      connect(s, &QPushButton::clicked, this, [this, axis] { step(axis, 1); });
-      layout->addWidget(s, axis + 1, 3);
+      for (int d = 0; d < 2; ++d) {
+        const int direction = d == 0 ? -1 : 1;
+        auto* s = new QPushButton(d == 0 ? "step −" : "step +", this);
+        s->setObjectName(QString("step%1%2").arg(d == 0 ? "Minus" : "Plus").arg(axis));
+        s->setToolTip(
+            QString("Move %1 by the step size, %2").arg(names[axis], d == 0 ? "down" : "up"));
+        connect(s, &QPushButton::clicked, this, [this, axis, direction] { step(axis, direction); });
+        layout->addWidget(s, axis + 1, 3 + d);
+      }
     }
   }
-  step_size_ = new QDoubleSpinBox(this);
-  step_size_->setRange(0.0001, 0.1);
-  step_size_->setDecimals(4);
+  step_size_ = new ValueField("step", dextar ? "m" : "m / rad", 0.0001, 0.1, 4, this);
+  step_size_->setSingleStep(0.001);
   step_size_->setValue(0.005);
-  step_size_->setSuffix(" m / rad");
   step_size_->setToolTip("Incremental step size");
   layout->addWidget(new QLabel("step", this), 8, 0);
-  layout->addWidget(step_size_, 8, 1, 1, 3);
+  layout->addWidget(step_size_, 8, 1, 1, 4);
   reason_ = new QLabel(this);
   reason_->setWordWrap(true);
   reason_->setStyleSheet("color: #ffa726;");
-  layout->addWidget(reason_, 9, 0, 1, 4);
+  layout->addWidget(reason_, 9, 0, 1, 5);
   layout->setRowStretch(10, 1);
 
+  connect(&rt_, &RtConnection::statusUpdated, this, &JogPanel::onStatus);
   refresh_ = new QTimer(this);
   refresh_->setInterval(50);  // well inside nacelle-rt's 200 ms dead-man
   connect(refresh_, &QTimer::timeout, this, &JogPanel::refresh);
@@ -96,6 +116,7 @@ void JogPanel::startJog(int axis, int direction) {
   direction_ = direction;
   jog_started_ = false;
   reason_->clear();
+  reason_state_ = -1;
   refresh();
   if (axis_ >= 0) refresh_->start();
 }
@@ -109,12 +130,39 @@ void JogPanel::refresh() {
   // Only the press starts a jog; a refresh after a dead-man stop must not start it again.
   c.flags = jog_started_ ? link::kJogContinue : 0;
   jog_started_ = true;
+  const bool press = (c.flags & link::kJogContinue) == 0;
   const link::Reply r = rt_.request(c, 200);
   if (r.status != link::ReplyStatus::kAccepted) {
-    reason_->setText(QString("jog refused: %1").arg(r.text));
+    // A refresh refused: the RT ended the jog, and its reply says why in brackets.
+    QString text = QString::fromUtf8(r.text);
+    if (!press && text.startsWith("the jog has ended (")) {
+      text = text.mid(19).section("): release", 0, 0);
+      showReason(QString("jog ended: %1").arg(text), r.reason);
+    } else {
+      showReason(QString("jog refused: %1").arg(text), r.reason);
+    }
     refresh_->stop();
     axis_ = -1;
   }
+}
+
+void JogPanel::showReason(const QString& text, link::RejectReason reason) {
+  reason_->setText(text);
+  // Refused for the state the machine was in: true only while it stays in it. Limits and
+  // bad values stay until the next press.
+  reason_state_ =
+      reason == link::RejectReason::kBadState ? static_cast<int>(rt_.status().state) : -1;
+}
+
+void JogPanel::onStatus() {
+  if (reason_state_ >= 0 && static_cast<int>(rt_.status().state) != reason_state_) {
+    reason_->clear();
+    reason_state_ = -1;
+  }
+}
+
+QString JogPanel::reason() const {
+  return reason_->text();
 }
 
 void JogPanel::stopJog() {
@@ -130,15 +178,20 @@ void JogPanel::stopJog() {
 }
 
 void JogPanel::step(int axis, int direction) {
+  if (!step_size_->acceptable()) {
+    reason_->setText(QString("step refused: %1").arg(step_size_->problem()));
+    return;
+  }
   link::Command c{};
   c.type = link::CommandType::kJogStep;
   c.axis = axis;
   c.step = direction * step_size_->value();
   c.velocity = speed(axis);
   const link::Reply r = rt_.request(c, 1000);
-  reason_->setText(r.status == link::ReplyStatus::kAccepted
-                       ? QString()
-                       : QString("step refused: %1").arg(r.text));
+  if (r.status == link::ReplyStatus::kAccepted)
+    reason_->clear();
+  else
+    showReason(QString("step refused: %1").arg(r.text), r.reason);
 }
 
 }  // namespace nacelle::ui

@@ -32,19 +32,24 @@ class JogPanel : public QWidget {
   void stopJog();
   bool jogging() const { return axis_ >= 0; }
   QPushButton* button(int axis, int direction) const;
+  /// Why the last jog or step was refused or ended, empty when nothing to say.
+  QString reason() const;
 
  private:
   void refresh();
+  void showReason(const QString& text, link::RejectReason reason);
+  void onStatus();
   double speed(int axis) const;
   void step(int axis, int direction);
 
   RtConnection& rt_;
   QSlider* speed_;
-  QDoubleSpinBox* step_size_;
+  class ValueField* step_size_;
   QLabel* reason_;
   QTimer* refresh_;
   QPushButton* buttons_[7][2] = {};
   int axis_ = -1, direction_ = 0;
+  int reason_state_ = -1;     ///< the state a shown refusal was for (cleared on leaving it), -1
   bool jog_started_ = false;  // the press went out: what follows are refreshes
   const double* max_speed_;   // full-slider speed per axis
 };

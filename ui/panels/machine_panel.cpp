@@ -44,14 +44,19 @@ MachinePanel::MachinePanel(RtConnection& rt, QWidget* parent) : QWidget(parent),
   estop_->setToolTip(
       "Emergency stop (Esc): controlled stop at maximum deceleration, then drives off; latched "
       "until Reset. Works from any dialog of this console.");
+  // Nothing the operator clicks moves: what comes and goes (the recovery button, a fault's
+  // text) sits under the E-STOP, and the text has its two lines reserved.
   auto* layout = new QGridLayout(this);
   layout->addWidget(state_, 0, 0, 1, 3);
-  layout->addWidget(fault_, 1, 0, 1, 3);
-  layout->addWidget(enable_, 2, 0);
-  layout->addWidget(disable_, 2, 1);
-  layout->addWidget(reset_, 2, 2);
+  layout->addWidget(enable_, 1, 0);
+  layout->addWidget(disable_, 1, 1);
+  layout->addWidget(reset_, 1, 2);
+  layout->addWidget(estop_, 2, 0, 1, 3);
   layout->addWidget(recovery_, 3, 0, 1, 3);
-  layout->addWidget(estop_, 4, 0, 1, 3);
+  layout->addWidget(fault_, 4, 0, 1, 3);
+  fault_->setMinimumHeight(2 * fault_->fontMetrics().lineSpacing());
+  fault_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
+  fault_->setObjectName("machineMessage");
   layout->setRowStretch(5, 1);
   connect(enable_, &QPushButton::clicked, this,
           [this] { send(static_cast<int>(link::CommandType::kEnable)); });
@@ -73,6 +78,10 @@ QString MachinePanel::stateText() const {
   return state_->text();
 }
 
+QString MachinePanel::messageText() const {
+  return fault_->text();
+}
+
 void MachinePanel::estop() {
   // From the input event itself, through the word that needs no slot and no reply.
   if (!rt_.estop()) fault_->setText("E-STOP: no nacelle-rt to reach");
@@ -82,7 +91,12 @@ void MachinePanel::send(int type) {
   link::Command c{};
   c.type = static_cast<link::CommandType>(type);
   const link::Reply r = rt_.request(c);
-  if (r.status != link::ReplyStatus::kAccepted) fault_->setText(QString("refused: %1").arg(r.text));
+  if (r.status != link::ReplyStatus::kAccepted) {
+    fault_->setText(QString("refused: %1").arg(r.text));
+    refused_in_ = rt_.status().state;
+  } else if (fault_->text().startsWith("refused:")) {
+    fault_->clear();
+  }
   if (c.type == link::CommandType::kEnable)
     recovery_->setVisible(r.status == link::ReplyStatus::kRejected &&
                           r.reason == link::RejectReason::kLimit);
@@ -116,6 +130,9 @@ void MachinePanel::refresh() {
       fault_->setText(QString("fault: %1").arg(s.fault));
     else if (fault_->text().startsWith("fault:"))
       fault_->clear();
+    // A refusal says why the machine could not do something in the state it was in: once
+    // the state has changed it is no longer true.
+    if (fault_->text().startsWith("refused:") && state != refused_in_) fault_->clear();
   }
   enable_->setEnabled(up && state == link::MachineState::kDisabled);
   if (state != link::MachineState::kDisabled) recovery_->hide();

@@ -4,6 +4,8 @@
 
 #include <QWidget>
 
+#include "link/link_layout.hpp"
+
 class QLabel;
 class QPushButton;
 
@@ -22,6 +24,8 @@ class MachinePanel : public QWidget {
   QPushButton* resetButton() const { return reset_; }
   QPushButton* estopButton() const { return estop_; }
   QString stateText() const;
+  /// The fault or refusal shown under the E-STOP, empty when none.
+  QString messageText() const;
 
  public slots:
   void estop();
@@ -33,6 +37,7 @@ class MachinePanel : public QWidget {
   RtConnection& rt_;
   QLabel* state_;
   QLabel* fault_;
+  link::MachineState refused_in_ = link::MachineState::kDisabled;  ///< state of the last refusal
   QPushButton *enable_, *disable_, *reset_, *estop_;
   QPushButton* recovery_;  ///< shown once an enable is refused beyond a soft limit
 };

@@ -7,6 +7,7 @@
 #include <QRadioButton>
 
 #include "connection/rt_connection.hpp"
+#include "panels/value_field.hpp"
 
 namespace nacelle::ui {
 
@@ -24,22 +25,28 @@ StrategyPanel::StrategyPanel(RtConnection& rt, QWidget* parent) : QWidget(parent
     form->addRow(b);
   }
   group_->button(1)->setChecked(true);
-  blend_ = new QDoubleSpinBox(this);
-  blend_->setRange(0.0, 2.0);
+  blend_ = new ValueField("blend", "s", 0.0, 2.0, 3, this);
   blend_->setValue(0.05);
-  blend_->setSuffix(" s");
   blend_->setToolTip("A switch while moving blends the forces over this time");
-  preload_ = new QDoubleSpinBox(this);
-  preload_->setRange(-300.0, 300.0);
-  preload_->setSuffix(" N");
-  preload_->setToolTip("Two-arm compression preload c: (f1 − f2)·u = c");
+  // ±300 N: nacelle-rt's default limit (max_preload); a smaller configured one refuses too.
+  preload_ = new ValueField("preload", "N", -300.0, 300.0, 1, this);
+  preload_->setToolTip("Two-arm compression preload c: (f1 − f2)·u = c; sent on Enter");
   form->addRow("blend", blend_);
   form->addRow("preload", preload_);
+  in_use_ = new QLabel(this);
+  in_use_->setObjectName("strategyInUse");
+  in_use_->setToolTip("What nacelle-rt runs now");
+  form->addRow("in use", in_use_);
   message_ = new QLabel(this);
   message_->setWordWrap(true);
   form->addRow(message_);
   connect(group_, &QButtonGroup::idClicked, this, [this](int id) { select(id); });
   connect(preload_, &QDoubleSpinBox::editingFinished, this, [this] {
+    if (!preload_->acceptable()) {
+      message_->setText(QString("refused: %1").arg(preload_->problem()));
+      return;
+    }
+    if (preload_->value() == rt_.status().preload) return;  // nothing new to send
     link::Command c{};
     c.type = link::CommandType::kSetPreload;
     c.preload = preload_->value();
@@ -48,13 +55,35 @@ StrategyPanel::StrategyPanel(RtConnection& rt, QWidget* parent) : QWidget(parent
         r.status == link::ReplyStatus::kAccepted ? QString() : QString("refused: %1").arg(r.text));
   });
   connect(&rt_, &RtConnection::statusUpdated, this, [this] {
+    static const char* kNames[3] = {"two-arm like", "minimum 2-norm", "minimum ∞-norm"};
+    const link::Status& s = rt_.status();
+    const QString in_use = QString("%1, preload %2 N")
+                               .arg(s.strategy < 3 ? kNames[s.strategy] : "?")
+                               .arg(s.preload, 0, 'f', 1);
+    if (in_use_->text() != in_use) in_use_->setText(in_use);
     const int current = static_cast<int>(rt_.status().strategy);
     if (group_->checkedId() != current && current >= 0 && current < 3)
       group_->button(current)->setChecked(true);
   });
 }
 
+QDoubleSpinBox* StrategyPanel::preloadBox() const {
+  return preload_;
+}
+
+QString StrategyPanel::message() const {
+  return message_->text();
+}
+
+QString StrategyPanel::inUse() const {
+  return in_use_->text();
+}
+
 bool StrategyPanel::select(int strategy) {
+  if (!blend_->acceptable()) {
+    message_->setText(QString("refused: %1").arg(blend_->problem()));
+    return false;
+  }
   link::Command c{};
   c.type = link::CommandType::kSetStrategy;
   c.strategy = strategy;

@@ -11,6 +11,7 @@ class QLabel;
 namespace nacelle::ui {
 
 class RtConnection;
+class ValueField;
 
 class StrategyPanel : public QWidget {
   Q_OBJECT
@@ -19,12 +20,16 @@ class StrategyPanel : public QWidget {
   explicit StrategyPanel(RtConnection& rt, QWidget* parent = nullptr);
   /// Selects strategy 0 two-arm, 1 min-2, 2 min-inf; false and the reason if refused.
   bool select(int strategy);
+  QDoubleSpinBox* preloadBox() const;
+  QString message() const;
+  /// "minimum 2-norm, preload 0.0 N": what nacelle-rt runs.
+  QString inUse() const;
 
  private:
   RtConnection& rt_;
   QButtonGroup* group_;
-  QDoubleSpinBox *blend_, *preload_;
-  QLabel* message_;
+  ValueField *blend_, *preload_;
+  QLabel *message_, *in_use_;
 };
 
 }  // namespace nacelle::ui

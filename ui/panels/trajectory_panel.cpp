@@ -12,6 +12,7 @@
 #include "distribution/min_euclidean_norm.hpp"
 #include "distribution/min_infinity_norm.hpp"
 #include "distribution/two_arm_like.hpp"
+#include "panels/value_field.hpp"
 #include "trajectory/move_check.hpp"
 
 namespace nacelle::ui {
@@ -23,6 +24,9 @@ TrajectoryPanel::TrajectoryPanel(RtConnection& rt, const archi::ArchiModel& mode
   preset_->addItem("archi-paper: (0.95, −0.5, 90°) → (1.35, −0.65, 0°) in 400 ms");
   preset_->addItem("archi-paper-return: back in 400 ms");
   preset_->setToolTip("The paper's experiment and its return; a slow approach first if needed");
+  // The left column is 270 px on a 1366-pixel screen: the list opens wide, the box does not.
+  preset_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  preset_->setMinimumContentsLength(12);
   run_preset_ = new QPushButton("Run preset", this);
   loop_ = new QCheckBox("loop (there and back)", this);
   form->addRow("preset", preset_);
@@ -37,10 +41,8 @@ TrajectoryPanel::TrajectoryPanel(RtConnection& rt, const archi::ArchiModel& mode
     goal_[i]->setValue(defaults[i]);
     form->addRow(names[i], goal_[i]);
   }
-  duration_ = new QDoubleSpinBox(this);
-  duration_->setRange(0.05, 600.0);
+  duration_ = new ValueField("duration", "s", 0.05, 600.0, 2, this);
   duration_->setValue(1.0);
-  duration_->setSuffix(" s");
   profile_ = new QComboBox(this);
   profile_->addItems({"sine-ramp", "cycloidal", "quintic"});
   form->addRow("duration", duration_);
@@ -68,10 +70,24 @@ TrajectoryPanel::TrajectoryPanel(RtConnection& rt, const archi::ArchiModel& mode
     rt_.request(c);
   });
   connect(&rt_, &RtConnection::statusUpdated, this, &TrajectoryPanel::onStatus);
+  for (QDoubleSpinBox* box : goal_)
+    connect(box, &QDoubleSpinBox::valueChanged, this, [this] {
+      const archi::Pose g = goal();
+      emit goalChanged(g.x(), g.y(), g.z());
+    });
+}
+
+void TrajectoryPanel::showMessage(const QString& text, const QString& style) {
+  message_->setStyleSheet(style);
+  message_->setText(text);
 }
 
 QString TrajectoryPanel::lastMessage() const {
   return message_->text();
+}
+
+archi::Pose TrajectoryPanel::goal() const {
+  return {goal_[0]->value(), goal_[1]->value(), goal_[2]->value()};
 }
 
 bool TrajectoryPanel::runPreset(int preset) {
@@ -84,12 +100,17 @@ bool TrajectoryPanel::runPreset(int preset) {
   message_->setText(
       ok ? QString("running %1").arg(preset == 0 ? "archi-paper" : "archi-paper-return")
          : QString("refused: %1").arg(r.text));
+  if (ok) running_id_ = r.command_id;
   next_loop_preset_ = ok && loop_->isChecked() ? 1 - preset : -1;
   last_motions_ = rt_.status().motions_completed;
   return ok;
 }
 
 bool TrajectoryPanel::runMove() {
+  if (!duration_->acceptable()) {
+    showMessage(QString("refused: %1").arg(duration_->problem()), "color: #ffa726;");
+    return false;
+  }
   link::Command c{};
   c.type = link::CommandType::kMoveTo;
   for (int i = 0; i < 3; ++i) c.pose[i] = goal_[i]->value();
@@ -99,10 +120,15 @@ bool TrajectoryPanel::runMove() {
   const bool ok = r.status == link::ReplyStatus::kAccepted;
   message_->setStyleSheet(ok ? "" : "color: #ffa726;");
   message_->setText(ok ? "moving" : QString("refused: %1").arg(r.text));
+  if (ok) running_id_ = r.command_id;
   return ok;
 }
 
 bool TrajectoryPanel::validate() {
+  if (!duration_->acceptable()) {
+    showMessage(QString("refused: %1").arg(duration_->problem()), "color: #ffa726;");
+    return false;
+  }
   const link::Status& s = rt_.status();
   const trajectory::CartesianMove move(
       archi::Pose(s.pose[0], s.pose[1], s.pose[2]),
@@ -129,6 +155,16 @@ void TrajectoryPanel::onStatus() {
   run_move_->setEnabled(idle);
   validate_->setEnabled(idle);
   abort_->setEnabled(s.state == link::MachineState::kMoving);
+  // "running archi-paper" is true only while it runs: then say how it ended.
+  if (running_id_ != 0 && s.last_motion_id == running_id_ && s.last_motion_result != 0) {
+    static const char* kEnded[] = {"", "done", "stopped", "ended by a fault"};
+    const QString what = message_->text().section("running ", 1);
+    message_->setStyleSheet(s.last_motion_result == 1 ? "" : "color: #ffa726;");
+    message_->setText(
+        QString("%1: %2").arg(what.isEmpty() ? QString("move") : what,
+                              kEnded[std::min<std::uint32_t>(s.last_motion_result, 3)]));
+    running_id_ = 0;
+  }
   // Looping: when a preset finishes, start the other one.
   if (next_loop_preset_ >= 0 && idle && s.motions_completed > last_motions_ && loop_->isChecked())
     runPreset(next_loop_preset_);

@@ -30,17 +30,25 @@ class TrajectoryPanel : public QWidget {
   /// and shows the verdict; true if it is within every limit.
   bool validate();
   QString lastMessage() const;
+  /// The goal pose in the spin boxes (x m, y m, θ rad), as goalChanged() last gave it.
+  archi::Pose goal() const;
+
+ signals:
+  /// Any goal spin box changed: the mechanism view previews where the move would end.
+  void goalChanged(double x, double y, double theta);
 
  private:
+  void showMessage(const QString& text, const QString& style);
   void onStatus();
 
   RtConnection& rt_;
   QComboBox* preset_;
   QDoubleSpinBox* goal_[3];
-  QDoubleSpinBox* duration_;
+  class ValueField* duration_;
   QComboBox* profile_;
   QCheckBox* loop_;
   QLabel* message_;
+  std::uint64_t running_id_ = 0;  ///< the motion "running …" speaks of, 0 none
   QPushButton *run_preset_, *run_move_, *abort_, *validate_;
   archi::ArchiDynamics dynamics_;
   std::uint64_t last_motions_ = 0;

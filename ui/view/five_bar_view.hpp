@@ -22,6 +22,11 @@ class FiveBarView : public QWidget {
 
   void show(const link::TelemetrySample& sample);
   void setConnected(bool connected);
+  /// Forgets the path (a new nacelle-rt: its clock starts again at 0).
+  void clearTrace() {
+    trace_.clear();
+    update();
+  }
   /// The zone drawn around the singular locus: |δ| below this (αε of the RT's blend).
   void setZone(double delta);
 

@@ -1,16 +1,27 @@
 #include "view/mechanism_view.hpp"
 
+#include <QFontMetricsF>
 #include <QPainter>
-#include <QPainterPath>
+#include <algorithm>
 #include <cmath>
 
 namespace nacelle::ui {
 namespace {
 
-constexpr int kTraceLength = 600;  // samples kept for the path (~10 s at the 60 Hz view rate)
-// Drives 1, 2 ride one rail, 3, 4 another just above it (the planar model puts them on one
-// line; drawn apart so both pairs stay readable).
-constexpr double kRailOffset[4] = {0.0, 0.0, 0.035, 0.035};
+constexpr std::size_t kTraceLength = 600;  // samples kept (~10 s at the 60 Hz view rate)
+// Drives 1, 2 ride one rail, 3, 4 another above it (the planar model puts them on one line;
+// drawn apart, by a line of text and more, so each drive's number sits under its own carriage).
+constexpr bool kUpperRail[4] = {false, false, true, true};
+// Half a force gauge (px) stands for the drive's whole force limit: 120 N of 750 N is then
+// 13 px, enough to see and to compare with its neighbours.
+constexpr double kHalfTrack = 80.0;
+// Rows of gauges kept free above the rails: the two drives of a side always share columns,
+// and in a narrow view all four may.
+constexpr int kGaugeRows = 4;
+// The ring around a faulted carriage (px); the gauges start above it.
+constexpr double kRingRadius = 13.0;
+// A goal this close to the target is where the robot already goes: no preview.
+constexpr double kGoalSameXy = 5e-4, kGoalSameTheta = 5e-4;
 
 /// Green at rest, yellow at half the force limit, red at the limit.
 QColor forceColour(double share) {
@@ -19,17 +30,32 @@ QColor forceColour(double share) {
                  : QColor(230, 200 - (s - 128) * 160 / 127, 60);
 }
 
+/// "F2 −300 N": a true minus sign, and whole newtons (the gauge shows the fraction).
+QString forceText(int drive, double force) {
+  const long newtons = std::lround(force);
+  return QString("F%1 %2%3 N")
+      .arg(drive + 1)
+      .arg(newtons < 0 ? QStringLiteral("\u2212") : QString())
+      .arg(std::abs(newtons));
+}
+
 }  // namespace
 
 MechanismView::MechanismView(const archi::ArchiModel& model, QWidget* parent)
     : QWidget(parent), model_(model) {
   setAutoFillBackground(false);
+  trace_screen_.reserve(static_cast<qsizetype>(kTraceLength));
   setToolTip(
-      "ARCHI seen from above: rails and strokes, carriages, arms and nacelle (solid), "
-      "target pose (dashed), recent path, and drive forces against the 750 N limit");
+      "ARCHI seen from above: rails and strokes, carriages, arms and nacelle (solid), target "
+      "pose (yellow dashes), goal of the next move (violet dots), recent path.\n"
+      "Force gauges above the rails: the centre tick is 0 N, the ends ± the drive's limit; a "
+      "bar to the right pushes its carriage towards +x. Green, yellow, red by share of the "
+      "limit.\nA drive in red is the one the latched fault concerns.");
 }
 
 void MechanismView::show(const link::TelemetrySample& sample) {
+  // A clock that went back is a new nacelle-rt: the old path is not this one's.
+  if (have_sample_ && sample.time < sample_.time) trace_.clear();
   sample_ = sample;
   have_sample_ = true;
   trace_.emplace_back(sample.x[0], sample.x[1]);
@@ -42,16 +68,69 @@ void MechanismView::setConnected(bool connected) {
   update();
 }
 
+void MechanismView::setFault(std::uint32_t fault_drives, const QString& text) {
+  if (fault_drives == fault_drives_ && text == fault_text_) return;
+  fault_drives_ = fault_drives;
+  fault_text_ = text;
+  update();
+}
+
+void MechanismView::setGoalPreview(double x, double y, double theta) {
+  has_goal_ = true;
+  goal_[0] = x;
+  goal_[1] = y;
+  goal_[2] = theta;
+  update();
+}
+
+void MechanismView::clearGoalPreview() {
+  has_goal_ = false;
+  update();
+}
+
+void MechanismView::clearTrace() {
+  trace_.clear();
+  update();
+}
+
+std::vector<QRectF> MechanismView::labelRects() const {
+  return {labels_.begin(), labels_.begin() + static_cast<std::ptrdiff_t>(label_count_)};
+}
+
 QPointF MechanismView::toScreen(double x, double y) const {
   return {origin_.x() + scale_ * x, origin_.y() - scale_ * y};
+}
+
+QRectF MechanismView::place(QRectF r, double step) {
+  // A handful of tries is enough for four drives; past them, overlap beats an endless loop.
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    const auto taken = [&](const QRectF& other) { return other.intersects(r); };
+    if (std::none_of(labels_.begin(), labels_.begin() + static_cast<std::ptrdiff_t>(label_count_),
+                     taken))
+      break;
+    r.translate(0.0, step);
+  }
+  if (label_count_ < kMaxLabels) labels_[label_count_++] = r;
+  return r;
 }
 
 void MechanismView::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.setRenderHint(QPainter::Antialiasing);
   p.fillRect(rect(), QColor(24, 26, 30));
+  label_count_ = 0;
+  goal_shown_ = false;
+  const QFontMetricsF metrics(font());
+  const double line = metrics.height();
+  const double row = line + 3;
+  const QColor text_colour(200, 204, 210), fault_colour = faultColour();
+  const auto faulted = [&](int i) { return (fault_drives_ >> i) & 1u; };
+  const double rail_gap = std::max(28.0, line + 14);
+  // Screen height of drive i's rail (once origin_ is set below).
+  const auto rail = [&](int i) { return origin_.y() - (kUpperRail[i] ? rail_gap : 0.0); };
 
-  // World window: the strokes in x, from above the rails to the arms' reach in y.
+  // World window: the strokes in x, from just above the rails to the arms' reach in y, below
+  // the upper rail and the rows of force gauges, above two lines of text.
   double x_min = 1e9, x_max = -1e9;
   for (const auto& d : model_.drives) {
     x_min = std::min(x_min, d.stroke_min);
@@ -59,23 +138,52 @@ void MechanismView::paintEvent(QPaintEvent*) {
   }
   x_min -= 0.1;
   x_max += 0.1;
-  const double y_top = 0.15, y_bottom = -model_.arm_length - 0.05;
-  scale_ = std::min(width() / (x_max - x_min), height() / (y_top - y_bottom));
+  const double y_top = 0.02, y_bottom = -model_.arm_length - 0.05;
+  const double band = kGaugeRows * row + kRingRadius + 6 + rail_gap, below = 2 * line + 10;
+  const double usable = std::max(50.0, height() - band - below);
+  scale_ = std::min(width() / (x_max - x_min), usable / (y_top - y_bottom));
   origin_ = QPointF((width() - scale_ * (x_max - x_min)) / 2 - scale_ * x_min,
-                    (height() - scale_ * (y_top - y_bottom)) / 2 + scale_ * y_top);
+                    band + (usable - scale_ * (y_top - y_bottom)) / 2 + scale_ * y_top);
 
   // Reachable band: between the singularity margins of the arms.
   const double y_flat = -model_.arm_length * std::sin(model_.min_arm_angle);
   const double y_vertical = -model_.arm_length * std::sin(model_.max_arm_angle);
   p.fillRect(QRectF(toScreen(x_min, y_flat), toScreen(x_max, y_vertical)), QColor(40, 48, 58));
   p.setPen(QColor(120, 130, 140));
-  p.drawText(toScreen(x_min + 0.02, y_vertical) + QPointF(4, 14), "arm margins: workspace band");
+  const QString band_text = QStringLiteral("arm margins: workspace band");
+  const QRectF band_label = place(QRectF(toScreen(x_min + 0.02, y_vertical) + QPointF(4, 2),
+                                         QSizeF(metrics.horizontalAdvance(band_text) + 2, line)),
+                                  line);
+  p.drawText(band_label, Qt::AlignLeft | Qt::AlignVCenter, band_text);
 
-  // Rails and strokes.
+  // Rails and strokes; a faulted drive's in red.
   for (int i = 0; i < 4; ++i) {
     const auto& d = model_.drives[static_cast<std::size_t>(i)];
-    p.setPen(QPen(QColor(90, 96, 104), 5, Qt::SolidLine, Qt::FlatCap));
-    p.drawLine(toScreen(d.stroke_min, kRailOffset[i]), toScreen(d.stroke_max, kRailOffset[i]));
+    p.setPen(QPen(faulted(i) ? fault_colour : QColor(90, 96, 104), 5, Qt::SolidLine, Qt::FlatCap));
+    p.drawLine(QPointF(toScreen(d.stroke_min, 0.0).x(), rail(i)),
+               QPointF(toScreen(d.stroke_max, 0.0).x(), rail(i)));
+  }
+
+  // Bottom lines: what is wrong (above), the pose (below).
+  QString status;
+  if (!connected_ && have_sample_) status = QStringLiteral("nacelle-rt LOST: last known pose");
+  if (fault_drives_ != 0 || !fault_text_.isEmpty()) {
+    QString drives;
+    for (int i = 0; i < 4; ++i)
+      if (faulted(i)) drives += (drives.isEmpty() ? " drive " : ", ") + QString::number(i + 1);
+    if (!status.isEmpty()) status += QStringLiteral("  ·  ");
+    status += "FAULT" + drives + (fault_text_.isEmpty() ? QString() : ": " + fault_text_);
+  }
+  if (!status.isEmpty()) {
+    QFont bold = font();
+    bold.setBold(true);
+    p.setFont(bold);
+    p.setPen(fault_colour);
+    // Cut at the right edge with an ellipsis: the fault's text is in the machine panel too.
+    p.drawText(QRectF(10, height() - 2 * line - 8, width() - 20, line),
+               Qt::AlignLeft | Qt::AlignVCenter,
+               QFontMetricsF(bold).elidedText(status, Qt::ElideRight, width() - 20));
+    p.setFont(font());
   }
 
   if (!have_sample_) {
@@ -93,10 +201,10 @@ void MechanismView::paintEvent(QPaintEvent*) {
 
   // Path of C.
   if (trace_.size() > 1) {
-    QPainterPath path(toScreen(trace_.front().x(), trace_.front().y()));
-    for (const QPointF& c : trace_) path.lineTo(toScreen(c.x(), c.y()));
+    trace_screen_.clear();  // keeps its capacity
+    for (const QPointF& c : trace_) trace_screen_.append(toScreen(c.x(), c.y()));
     p.setPen(QPen(QColor(90, 160, 220, 160), 1.5));
-    p.drawPath(path);
+    p.drawPolyline(trace_screen_);
   }
 
   // Target (ghost).
@@ -104,25 +212,49 @@ void MechanismView::paintEvent(QPaintEvent*) {
   p.setPen(QPen(QColor(220, 220, 120), 2, Qt::DashLine));
   p.drawLine(toScreen(g12.x(), g12.y()), toScreen(g34.x(), g34.y()));
 
-  // Arms, carriages, force bars.
+  // Goal of the next move: a dotted outline of the nacelle where it would end, unless the
+  // target is there already (the move ran, or nothing was changed).
+  QPointF goal_centre;
+  goal_shown_ = has_goal_ &&
+                (std::hypot(goal_[0] - s.x_desired[0], goal_[1] - s.x_desired[1]) > kGoalSameXy ||
+                 std::abs(goal_[2] - s.x_desired[2]) > kGoalSameTheta);
+  if (goal_shown_) {
+    const auto [j12, j34] = joints(goal_);
+    const QPointF a = toScreen(j12.x(), j12.y()), b = toScreen(j34.x(), j34.y());
+    const QPointF along = b - a;
+    const double length = std::max(1.0, std::hypot(along.x(), along.y()));
+    const QPointF u = along / length, n(-u.y(), u.x());
+    constexpr double kHalfThick = 7.0, kOverhang = 5.0;
+    const QPointF outline[5] = {
+        a - kOverhang * u + kHalfThick * n, b + kOverhang * u + kHalfThick * n,
+        b + kOverhang * u - kHalfThick * n, a - kOverhang * u - kHalfThick * n,
+        a - kOverhang * u + kHalfThick * n};
+    p.setPen(QPen(goalColour(), 2, Qt::DotLine));
+    p.setBrush(Qt::NoBrush);
+    p.drawPolyline(outline, 5);
+    goal_centre = toScreen(goal_[0], goal_[1]);
+    p.setPen(QPen(goalColour(), 1.5));
+    p.drawLine(goal_centre - QPointF(5, 5), goal_centre + QPointF(5, 5));
+    p.drawLine(goal_centre - QPointF(5, -5), goal_centre + QPointF(5, -5));
+  }
+
+  // Arms and carriages; the faulted drive's in red, ringed.
   const auto [b12, b34] = joints(s.x);
   const QPointF joint[4] = {b12, b12, b34, b34};
   for (int i = 0; i < 4; ++i) {
-    const QPointF carriage = toScreen(s.q[i], kRailOffset[i]);
-    p.setPen(QPen(QColor(170, 176, 186), 2));
+    const QPointF carriage(toScreen(s.q[i], 0.0).x(), rail(i));
+    carriages_[static_cast<std::size_t>(i)] = carriage;
+    const bool bad = faulted(i);
+    p.setPen(QPen(bad ? fault_colour : QColor(170, 176, 186), bad ? 3 : 2));
     p.drawLine(carriage, toScreen(joint[i].x(), joint[i].y()));
-    const double share =
-        std::abs(s.applied[i]) / model_.drives[static_cast<std::size_t>(i)].max_force;
     p.setPen(Qt::NoPen);
-    p.setBrush(QColor(200, 206, 214));
-    p.drawRect(QRectF(carriage - QPointF(10, 6), QSizeF(20, 12)));
-    // Force bar above the carriage: length and colour by the share of the limit, signed.
-    const double length = std::clamp(share, 0.0, 1.0) * 60.0 * (s.applied[i] >= 0 ? 1 : -1);
-    p.setBrush(forceColour(share));
-    p.drawRect(QRectF(carriage + QPointF(std::min(0.0, length), -16 - 8 * (i % 2)),
-                      QSizeF(std::abs(length), 5)));
-    p.setPen(QColor(200, 204, 210));
-    p.drawText(carriage + QPointF(-8, 24 + 12 * (i % 2)), QString::number(i + 1));
+    p.setBrush(bad ? fault_colour : QColor(200, 206, 214));
+    p.drawRect(QRectF(carriage - QPointF(10, 4), QSizeF(20, 8)));
+    if (bad) {
+      p.setBrush(Qt::NoBrush);
+      p.setPen(QPen(fault_colour, 2.5));
+      p.drawEllipse(carriage, kRingRadius, kRingRadius);
+    }
   }
 
   // Nacelle.
@@ -132,16 +264,73 @@ void MechanismView::paintEvent(QPaintEvent*) {
   p.setPen(Qt::NoPen);
   p.drawEllipse(toScreen(s.x[0], s.x[1]), 3.5, 3.5);
 
-  p.setPen(QColor(200, 204, 210));
-  p.drawText(QPointF(10, height() - 10), QString("x %1 m   y %2 m   θ %3°")
-                                             .arg(s.x[0], 0, 'f', 4)
-                                             .arg(s.x[1], 0, 'f', 4)
-                                             .arg(s.x[2] * 180.0 / M_PI, 0, 'f', 2));
-  if (!connected_) {
-    p.setPen(QColor(255, 90, 80));
-    p.drawText(rect().adjusted(0, 10, 0, 0), Qt::AlignHCenter | Qt::AlignTop,
-               "nacelle-rt LOST: last known pose");
+  // Force gauges above the rails: the track's centre, above the carriage, is 0 N; its ends
+  // are ± the drive's limit; the figure stands left of it. Each takes the first free row.
+  const double figure_width = metrics.horizontalAdvance(QStringLiteral("F4 \u2212750 N")) + 6;
+  const double gauge_width = figure_width + 2 * kHalfTrack;
+  const double upper_rail = rail(2);
+  for (int i = 0; i < 4; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const double limit = model_.drives[k].max_force;
+    const double share = limit > 0.0 ? std::abs(s.applied[i]) / limit : 0.0;
+    const double left = std::clamp(carriages_[k].x() - kHalfTrack - figure_width, 2.0,
+                                   std::max(2.0, width() - 2.0 - gauge_width));
+    const QRectF box =
+        place(QRectF(left, upper_rail - kRingRadius - 3 - row, gauge_width, row), -row);
+    const QRectF track(box.left() + figure_width, box.center().y() - 4, 2 * kHalfTrack, 8);
+    const double length = std::min(share, 1.0) * kHalfTrack;
+    const double zero = track.center().x();
+    const QRectF bar = s.applied[i] >= 0
+                           ? QRectF(zero, track.top(), length, track.height())
+                           : QRectF(zero - length, track.top(), length, track.height());
+    gauges_[k] = {track, bar};
+    p.setPen(QPen(QColor(96, 102, 112), 1));
+    p.setBrush(QColor(44, 48, 54));
+    p.drawRect(track);
+    p.setPen(Qt::NoPen);
+    p.setBrush(forceColour(share));
+    p.drawRect(bar);
+    p.setPen(QPen(QColor(150, 156, 166), 1));
+    p.drawLine(QPointF(zero, track.top() - 3), QPointF(zero, track.bottom() + 3));
+    p.setPen(faulted(i) ? fault_colour : text_colour);
+    p.drawText(QRectF(box.left(), box.top(), figure_width - 4, box.height()),
+               Qt::AlignRight | Qt::AlignVCenter, forceText(i, s.applied[i]));
   }
+
+  // Drive numbers under their own rail, on the side of the carriage away from its arm; the
+  // next line down if another is there.
+  QFont bold = font();
+  bold.setBold(true);
+  const QFontMetricsF bold_metrics(bold);
+  for (int i = 0; i < 4; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const bool bad = faulted(i);
+    const QString text = bad ? QString("%1 FAULT").arg(i + 1) : QString::number(i + 1);
+    const double w = (bad ? bold_metrics : metrics).horizontalAdvance(text) + 4;
+    const bool arm_to_right = joint[i].x() >= s.q[i];
+    const double x = arm_to_right ? carriages_[k].x() - 4 - w : carriages_[k].x() + 4;
+    const QRectF r = place(QRectF(x, rail(i) + 5, w, line), line);
+    p.setFont(bad ? bold : font());
+    p.setPen(bad ? fault_colour : text_colour);
+    p.drawText(r, Qt::AlignCenter, text);
+  }
+  p.setFont(font());
+
+  if (goal_shown_) {
+    const QString text = QStringLiteral("goal");
+    const QRectF r = place(
+        QRectF(goal_centre + QPointF(10, 4), QSizeF(metrics.horizontalAdvance(text) + 4, line)),
+        line);
+    p.setPen(goalColour());
+    p.drawText(r, Qt::AlignCenter, text);
+  }
+
+  p.setPen(text_colour);
+  p.drawText(QRectF(10, height() - line - 6, width() - 20, line), Qt::AlignLeft | Qt::AlignVCenter,
+             QString("x %1 m   y %2 m   θ %3°")
+                 .arg(s.x[0], 0, 'f', 4)
+                 .arg(s.x[1], 0, 'f', 4)
+                 .arg(s.x[2] * 180.0 / M_PI, 0, 'f', 2));
 }
 
 }  // namespace nacelle::ui

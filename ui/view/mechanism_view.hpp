@@ -1,11 +1,19 @@
 #pragma once
 // ARCHI drawn from the telemetry: rails with each drive's stroke, carriages, arms, the nacelle,
-// the target pose as a ghost, the recent path of C, the reachable band of the workspace, and a
-// force bar per drive coloured by its share of the force limit. GUI thread only.
+// the target pose as a ghost, the goal of the next move as a dotted preview, the recent path of
+// C, the reachable band of the workspace, a force gauge per drive (its force against the
+// drive's limit, signed, with the figure), and the drive a latched fault concerns in red.
+// GUI thread only.
 
 #include <QPointF>
+#include <QPolygonF>
+#include <QRectF>
+#include <QString>
 #include <QWidget>
+#include <array>
+#include <cstdint>
 #include <deque>
+#include <vector>
 
 #include "link/link_layout.hpp"
 #include "robots/archi/archi_model.hpp"
@@ -21,21 +29,63 @@ class MechanismView : public QWidget {
   /// The latest sample; the view repaints on the next frame.
   void show(const link::TelemetrySample& sample);
   void setConnected(bool connected);
+  /// The latched fault (Status::fault_drives, Status::fault): bit i marks drive i + 1 in red.
+  /// 0 and an empty text: no fault. Cheap to call every frame with the same values.
+  void setFault(std::uint32_t fault_drives, const QString& text);
+  /// The goal the trajectory panel would move to, drawn dotted until the target reaches it.
+  void setGoalPreview(double x, double y, double theta);
+  void clearGoalPreview();
+  /// Forgets the path of C: a restarted nacelle-rt starts its clock and its pose afresh.
+  void clearTrace();
 
   QSize minimumSizeHint() const override { return {480, 300}; }
+
+  // What the last paint drew, for tests (widget pixels).
+  /// Every text placed by the last paint (force gauges, drive labels, goal): none overlaps.
+  std::vector<QRectF> labelRects() const;
+  /// Drive i's full-scale track (−limit at the left, 0 at the centre, +limit at the right).
+  QRectF forceTrack(int drive) const { return gauges_[static_cast<std::size_t>(drive)].track; }
+  /// Drive i's bar inside its track.
+  QRectF forceBar(int drive) const { return gauges_[static_cast<std::size_t>(drive)].bar; }
+  QPointF carriageAt(int drive) const { return carriages_[static_cast<std::size_t>(drive)]; }
+  /// World (m) to widget pixels, as of the last paint.
+  QPointF screenPoint(double x, double y) const { return toScreen(x, y); }
+  bool goalPreviewShown() const { return goal_shown_; }
+  std::size_t traceLength() const { return trace_.size(); }
+
+  static QColor goalColour() { return {224, 96, 255}; }
+  static QColor faultColour() { return {255, 64, 48}; }
 
  protected:
   void paintEvent(QPaintEvent* event) override;
 
  private:
   QPointF toScreen(double x, double y) const;
+  /// `r` moved by `step` until it overlaps no text placed yet this frame; the result is
+  /// recorded as placed.
+  QRectF place(QRectF r, double step);
 
   archi::ArchiModel model_;
   link::TelemetrySample sample_{};
   bool have_sample_ = false, connected_ = false;
   std::deque<QPointF> trace_;  // recent C positions (m)
+  QPolygonF trace_screen_;     // reused every frame: no allocation once it has grown
   double scale_ = 1.0;
   QPointF origin_;
+
+  std::uint32_t fault_drives_ = 0;
+  QString fault_text_;
+  bool has_goal_ = false, goal_shown_ = false;
+  double goal_[3] = {};
+
+  struct Gauge {
+    QRectF track, bar;
+  };
+  std::array<Gauge, 4> gauges_{};
+  std::array<QPointF, 4> carriages_{};
+  static constexpr std::size_t kMaxLabels = 16;
+  std::array<QRectF, kMaxLabels> labels_{};
+  std::size_t label_count_ = 0;
 };
 
 }  // namespace nacelle::ui

@@ -1,8 +1,10 @@
 #include "window/main_window.hpp"
 #include "window/restyle.hpp"
+#include "window/save_dialog.hpp"
 
 #include <time.h>
 
+#include <QActionGroup>
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDir>
@@ -15,6 +17,7 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QMenuBar>
+#include <QMessageBox>
 #include <QPlainTextEdit>
 #include <QPushButton>
 #include <QScreen>
@@ -25,6 +28,7 @@
 #include <QStatusBar>
 #include <QTimer>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 
 #include "config/archi_config.hpp"
@@ -84,6 +88,10 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
   jog_ = new JogPanel(rt_, link::RobotKind::kArchi, this);
   trajectory_ = new TrajectoryPanel(rt_, model, this);
   strategy_ = new StrategyPanel(rt_, this);
+  // Where the goal typed in the trajectory panel would put the nacelle, before Run.
+  connect(trajectory_, &TrajectoryPanel::goalChanged, view_, &MechanismView::setGoalPreview);
+  const archi::Pose goal = trajectory_->goal();
+  view_->setGoalPreview(goal.x(), goal.y(), goal.z());
   // Left column, top to bottom: which RT, the machine, then the motion panels as tabs.
   connection_box_ = new QWidget(this);
   dock(this, "Connection", connection_box_, Qt::LeftDockWidgetArea);
@@ -98,18 +106,30 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
   forces_ = new LivePlot(
       "drive force", "N",
       {{"F1", kDrive[0]}, {"F2", kDrive[1]}, {"F3", kDrive[2]}, {"F4", kDrive[3]}}, this);
-  errors_ = new LivePlot("tracking error", "mm, mm, deg",
-                         {{"x", kAxis[0]}, {"y", kAxis[1]}, {"θ", kAxis[2]}}, this);
+  // One unit per axis: θ on its own, right-hand axis.
+  errors_ = new LivePlot("tracking error", "mm", "deg",
+                         {{"x", kAxis[0]}, {"y", kAxis[1]}, {"θ", kAxis[2], true}}, this);
   null_ = new LivePlot("null-space projection", "N",
                        {{"n1", kDrive[0]}, {"n2", kDrive[1]}, {"n3", kDrive[2]}, {"n4", kDrive[3]}},
                        this);
-  velocities_ = new LivePlot("velocity", "m/s, m/s, rad/s",
-                             {{"ẋ", kAxis[0]}, {"ẏ", kAxis[1]}, {"θ̇", kAxis[2]}}, this);
-  accelerations_ = new LivePlot("acceleration", "m/s², m/s², rad/s²",
-                                {{"ẍ", kAxis[0]}, {"ÿ", kAxis[1]}, {"θ̈", kAxis[2]}}, this);
+  velocities_ = new LivePlot("velocity", "m/s", "rad/s",
+                             {{"ẋ", kAxis[0]}, {"ẏ", kAxis[1]}, {"θ̇", kAxis[2], true}}, this);
+  accelerations_ = new LivePlot("acceleration", "m/s²", "rad/s²",
+                                {{"ẍ", kAxis[0]}, {"ÿ", kAxis[1]}, {"θ̈", kAxis[2], true}}, this);
+  // At rest a signal is drawn flat within these spans, not magnified to its rounding noise
+  // (the null-space projection of min-2 is ±1e-9 N).
+  forces_->setMinimumSpan(20.0);
+  errors_->setMinimumSpan(0.05, 0.05);
+  null_->setMinimumSpan(20.0);
+  velocities_->setMinimumSpan(0.01, 0.05);
+  accelerations_->setMinimumSpan(0.1, 0.5);
   plots_ = {forces_, errors_, null_, velocities_, accelerations_};
   auto* plots = new QSplitter(Qt::Vertical, this);
-  for (LivePlot* p : plots_) plots->addWidget(p);
+  for (LivePlot* p : plots_) {
+    plots->addWidget(p);
+    // One time title, under the stack: on a 768-pixel screen every line counts.
+    p->setTimeAxisTitleVisible(p == plots_.back());
+  }
   QDockWidget* plots_dock = dock(this, "Plots", plots, Qt::RightDockWidgetArea);
   comparison_ = new ComparisonPanel(rt_, this);
   QDockWidget* comparison_dock = dock(this, "Comparison", comparison_, Qt::RightDockWidgetArea);
@@ -148,11 +168,19 @@ MainWindow::MainWindow(RtConnection& rt, const five_bar::FiveBarModel& model, do
                               {{"δ", kAxis[2]}, {"σ (τ* weight)", kDrive[2]}}, this);
   velocities_ =
       new LivePlot("end-effector velocity", "m/s", {{"ẋ", kAxis[0]}, {"ẏ", kAxis[1]}}, this);
+  forces_->setMinimumSpan(0.2);
+  errors_->setMinimumSpan(0.05);
+  singularity_->setMinimumSpan(0.2);
+  velocities_->setMinimumSpan(0.01);
   plots_ = {forces_, errors_, singularity_, velocities_};
   // A crossing lasts 0.8 s: a 2 s window shows it whole and readable (View menu changes it).
   for (LivePlot* p : plots_) p->setWindow(2.0);
   auto* plots = new QSplitter(Qt::Vertical, this);
-  for (LivePlot* p : plots_) plots->addWidget(p);
+  for (LivePlot* p : plots_) {
+    plots->addWidget(p);
+    // One time title, under the stack: on a 768-pixel screen every line counts.
+    p->setTimeAxisTitleVisible(p == plots_.back());
+  }
   plots_dock_ = dock(this, "Plots", plots, Qt::RightDockWidgetArea);
   buildShell();
 }
@@ -174,13 +202,16 @@ void MainWindow::buildShell() {
 
   // Connection: which nacelle-rt, its pid and rate, and a restart.
   QWidget* connection_box = connection_box_;
-  auto* connection_layout = new QHBoxLayout(connection_box);
+  // The text wraps and the button sits under it: the left column is 270 px on a small screen.
+  auto* connection_layout = new QVBoxLayout(connection_box);
+  connection_layout->setContentsMargins(6, 2, 6, 2);
   connection_ = new QLabel(connection_box);
+  connection_->setWordWrap(true);
   auto* restart = new QPushButton("Restart nacelle-rt", connection_box);
   restart->setToolTip("Stop the nacelle-rt this console started and start a new one");
   connect(restart, &QPushButton::clicked, this, [this] { rt_.restart(); });
-  connection_layout->addWidget(connection_, 1);
-  connection_layout->addWidget(restart);
+  connection_layout->addWidget(connection_);
+  connection_layout->addWidget(restart, 0, Qt::AlignLeft);
 
   // The plots get as much width as the mechanism; the log a few lines.
   resizeDocks({plots_dock_}, {620}, Qt::Horizontal);
@@ -202,7 +233,7 @@ void MainWindow::buildShell() {
 
   auto* file = menuBar()->addMenu("&File");
   file->addAction("Export force plot…", this, [this] {
-    askSaveFile("Export plot", "forces.png", "PNG (*.png);;PDF (*.pdf)",
+    askSaveFile(this, "Export plot", "forces.png", "PNG (*.png);;PDF (*.pdf)",
                 [this](const QString& name) { forces_->exportImage(name); });
   });
   record_action_ =
@@ -211,7 +242,7 @@ void MainWindow::buildShell() {
           stopRecording();
           return;
         }
-        askSaveFile("Record telemetry", "nacelle-telemetry.csv", "CSV (*.csv)",
+        askSaveFile(this, "Record telemetry", "nacelle-telemetry.csv", "CSV (*.csv)",
                     [this](const QString& name) { startRecording(name); });
       });
   record_action_->setToolTip("Write every telemetry sample (2 kHz) to CSV; PlotJuggler opens it");
@@ -219,14 +250,17 @@ void MainWindow::buildShell() {
   auto* machine = menuBar()->addMenu("&Machine");
   machine->addAction("E-stop (Esc)", machine_, &MachinePanel::estop);  // Esc: the shortcut below
   machine->addAction("Restart nacelle-rt", this, [this] { rt_.restart(); });
-  auto* view = menuBar()->addMenu("&View");
-  view->addAction("Pause plots", QKeySequence(Qt::Key_P), this, [this] {
-    for (LivePlot* p : plots_) p->setPaused(!p->paused());
-  });
-  auto* window_menu = view->addMenu("Plot window");
-  for (const double seconds : {2.0, 5.0, 10.0, 30.0}) {
-    window_menu->addAction(QString("%1 s").arg(seconds), this, [this, seconds] {
-      for (LivePlot* p : plots_) p->setWindow(seconds);
+  buildViewMenu();
+  buildHelpMenu();
+  // Paused plots share one time axis and one cursor: what one shows, all show.
+  for (LivePlot* p : plots_) {
+    connect(p, &LivePlot::timeRangeChanged, this, [this, p](double from, double to) {
+      for (LivePlot* other : plots_)
+        if (other != p) other->setTimeRange(from, to);
+    });
+    connect(p, &LivePlot::cursorMoved, this, [this, p](double t) {
+      for (LivePlot* other : plots_)
+        if (other != p) other->setCursorTime(t);
     });
   }
   // E-stop on Esc from anywhere in the window, even while a spin box has the focus.
@@ -248,6 +282,7 @@ void MainWindow::buildShell() {
   fps_clock_.start();
   qApp->installEventFilter(this);
 
+  default_layout_ = saveState();  // what View → Reset layout returns to
   QSettings settings("Nacelle", "nacelle");
   if (!restoreGeometry(settings.value("geometry").toByteArray())) resize(fittedSize(this));
   restoreState(settings.value(layoutKey()).toByteArray());
@@ -255,21 +290,97 @@ void MainWindow::buildShell() {
   onConnection(rt_.connected());
 }
 
-void MainWindow::askSaveFile(const QString& title, const QString& file, const QString& filter,
-                             std::function<void(const QString&)> chosen) {
-  // Never modal: a modal dialog blocks the E-STOP button and the Esc shortcut of the window
-  // behind it. This one leaves both working while it is open.
-  auto* dialog = new QFileDialog(this, title, file, filter);
-  dialog->setObjectName("saveFileDialog");
-  dialog->setAcceptMode(QFileDialog::AcceptSave);
-  dialog->setOption(QFileDialog::DontUseNativeDialog);  // a native one may be modal anyway
-  dialog->setWindowModality(Qt::NonModal);
-  dialog->setAttribute(Qt::WA_DeleteOnClose);
-  connect(dialog, &QFileDialog::fileSelected, this,
-          [chosen = std::move(chosen)](const QString& name) {
-            if (!name.isEmpty()) chosen(name);
-          });
-  dialog->show();
+void MainWindow::buildViewMenu() {
+  auto* view = menuBar()->addMenu("&View");
+  pause_action_ = view->addAction("&Pause plots", QKeySequence(Qt::Key_P), this,
+                                  [this](bool paused) { setPlotsPaused(paused); });
+  pause_action_->setCheckable(true);
+  pause_action_->setToolTip("Freeze the plots to analyse them; the samples keep coming in");
+  auto* window_menu = view->addMenu("Plot &window");
+  auto* windows = new QActionGroup(this);
+  for (const double seconds : {2.0, 5.0, 10.0, 30.0}) {
+    QAction* a = window_menu->addAction(QString("%1 s").arg(seconds), this, [this, seconds] {
+      for (LivePlot* p : plots_) p->setWindow(seconds);
+    });
+    a->setCheckable(true);
+    a->setChecked(plots_.front()->window() == seconds);
+    a->setData(seconds);
+    windows->addAction(a);
+  }
+  view->addSeparator();
+  // Every panel, checked while shown; the Machine panel (the E-STOP) cannot be hidden.
+  QList<QDockWidget*> docks = findChildren<QDockWidget*>();
+  std::sort(docks.begin(), docks.end(),
+            [](QDockWidget* a, QDockWidget* b) { return a->windowTitle() < b->windowTitle(); });
+  for (QDockWidget* d : docks) view->addAction(d->toggleViewAction());
+  view->addSeparator();
+  view->addAction("&Reset layout", this, &MainWindow::resetLayout)
+      ->setToolTip("Every panel back where it was at the first start");
+}
+
+void MainWindow::buildHelpMenu() {
+  auto* help = menuBar()->addMenu("&Help");
+  help->addAction("&Keyboard shortcuts", QKeySequence::HelpContents, this, [this] {
+    showNote("Keyboard shortcuts",
+             "<table cellspacing=4>"
+             "<tr><td><b>Esc</b></td><td>E-STOP, from anywhere in the console</td></tr>"
+             "<tr><td><b>Ctrl + ← / →</b></td><td>jog x while held</td></tr>"
+             "<tr><td><b>Ctrl + ↑ / ↓</b></td><td>jog y while held</td></tr>" +
+                 QString(dextar_ ? ""
+                                 : "<tr><td><b>Ctrl + PgUp / PgDn</b></td><td>jog θ while "
+                                   "held</td></tr>") +
+                 "<tr><td><b>P</b></td><td>pause / resume the plots</td></tr>"
+                 "<tr><td colspan=2>paused: wheel zooms, drag pans, Shift + drag zooms to a "
+                 "box, double-click shows the whole window, the cursor shows every "
+                 "value</td></tr>"
+                 "<tr><td><b>Ctrl + R</b></td><td>start / stop recording</td></tr>"
+                 "<tr><td><b>Ctrl + Q</b></td><td>quit (a console-started nacelle-rt "
+                 "stops the robot first)</td></tr>"
+                 "</table>");
+  });
+  help->addAction("&About Nacelle", this, [this] { showNote("About Nacelle", aboutText()); });
+}
+
+QString MainWindow::aboutText() const {
+  return QString(
+             "<b>Nacelle %1</b> — operator console for %2<br>"
+             "Qt %3 (built with %4)<br>"
+             "shared-memory link ABI %5; nacelle-rt: %6")
+      .arg(NACELLE_VERSION, dextar_ ? "DexTAR" : "ARCHI", qVersion(), QT_VERSION_STR)
+      .arg(link::kAbiVersion)
+      .arg(rt_.connected() ? QString("pid %1, %2 Hz, same ABI").arg(rt_.rtPid()).arg(rt_.rate())
+                           : QString("not connected"));
+}
+
+void MainWindow::showNote(const QString& title, const QString& html) {
+  // Modeless, like every dialog of the console: the E-STOP stays in reach.
+  auto* box = new QMessageBox(QMessageBox::Information, title, html, QMessageBox::Close, this);
+  box->setObjectName("helpNote");
+  box->setTextFormat(Qt::RichText);
+  box->setWindowModality(Qt::NonModal);
+  box->setAttribute(Qt::WA_DeleteOnClose);
+  box->show();
+}
+
+void MainWindow::setPlotsPaused(bool paused) {
+  for (LivePlot* p : plots_) p->setPaused(paused);
+  if (pause_action_->isChecked() != paused) pause_action_->setChecked(paused);
+}
+
+void MainWindow::resetLayout() {
+  restoreState(default_layout_);
+  for (QDockWidget* d : findChildren<QDockWidget*>()) d->show();
+  keepMachinePanelInView();
+  log("layout reset");
+}
+
+void MainWindow::clearPlots() {
+  for (LivePlot* p : plots_) p->clear();
+  if (view_) view_->clearTrace();
+  if (five_bar_view_) five_bar_view_->clearTrace();
+  if (comparison_) comparison_->clearLive();
+  previous_cycle_ = 0;
+  last_time_ = -1.0;
 }
 
 void MainWindow::keepMachinePanelInView() {
@@ -415,6 +526,12 @@ void MainWindow::onConnection(bool connected) {
                      static_cast<QWidget*>(dextar_panel_)})
     if (w) w->setEnabled(connected);
   if (connected && rt_.client()) {
+    // Another nacelle-rt (a restart): its clock starts at 0, old samples mean nothing.
+    if (rt_.rtPid() != shown_rt_pid_ && shown_rt_pid_ != 0) {
+      clearPlots();
+      log(QString("new nacelle-rt (pid %1): plots and path cleared").arg(rt_.rtPid()));
+    }
+    shown_rt_pid_ = rt_.rtPid();
     if (telemetry_) missed_before_ += telemetry_->missed();
     telemetry_.emplace(rt_.client()->telemetry(true));
     event_reader_.emplace(rt_.client()->events(true));
@@ -431,8 +548,10 @@ void MainWindow::onConnection(bool connected) {
 void MainWindow::drainTelemetry() {
   if (!telemetry_) return;
   link::TelemetrySample s;
-  bool any = false;
+  bool any = false, null_note = false;
   while (telemetry_->next(s)) {
+    if (last_time_ >= 0.0 && s.time < last_time_) clearPlots();  // a clock that went back
+    last_time_ = s.time;
     if (samples_ > 0 && previous_cycle_ != 0 && s.cycle != previous_cycle_ + 1) {
       // Missed samples: break every line instead of drawing across the hole.
       for (LivePlot* p : plots_) p->appendGap(s.time);
@@ -451,17 +570,25 @@ void MainWindow::drainTelemetry() {
     forces_->append(s.time, s.applied);
     errors_->append(s.time, error);
     null_->append(s.time, null);
+    null_note = k == 1;
     velocities_->append(s.time, s.x_dot);
     accelerations_->append(s.time, s.x_ddot);
     comparison_->addSample(s);
   }
   if (any) {
     last_ = s;
-    if (view_) view_->show(s);
+    if (view_) {
+      view_->setFault(rt_.status().fault_drives, QString::fromUtf8(rt_.status().fault));
+      view_->show(s);
+    }
     if (five_bar_view_) {
       five_bar_view_->setZone(rt_.status().alpha * rt_.status().epsilon);
       five_bar_view_->show(s);
     }
+    if (null_)
+      null_->setNote(null_note ? "min-2 applied: its forces have no null-space part, so this "
+                                 "curve is 0 by definition"
+                               : QString());
     for (LivePlot* p : plots_) p->endBatch();
     if (comparison_) comparison_->endBatch();
   }
@@ -513,7 +640,7 @@ void MainWindow::updateStatusBar() {
           : QString("RT LOST"));
   restyle(status_state_, rt_.connected() ? "" : "color: #ef5350; font-weight: bold;");
   connection_->setText(
-      rt_.connected() ? QString("<b>%1</b>: nacelle-rt pid %2, %3 Hz, cycle %4")
+      rt_.connected() ? QString("<b>%1</b> · nacelle-rt pid %2 · %3 Hz · cycle %4")
                             .arg(rt_.options().name)
                             .arg(rt_.rtPid())
                             .arg(rt_.rate(), 0, 'f', 0)

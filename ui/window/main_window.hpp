@@ -58,6 +58,11 @@ class MainWindow : public QMainWindow {
   const link::TelemetrySample& lastSample() const { return last_; }
   /// The status bar's recording badge ("● REC 00:12  24000 samples"), empty when not recording.
   QString recordingText() const;
+  /// Help → About: versions of Nacelle and Qt, the link ABI, the RT attached.
+  QString aboutText() const;
+  void setPlotsPaused(bool paused);
+  LivePlot* nullPlot() const { return null_; }
+  const std::vector<LivePlot*>& plots() const { return plots_; }
 
   /// Starts recording the full-rate telemetry to `file`; false and a message if it cannot.
   bool startRecording(const QString& file);
@@ -76,10 +81,14 @@ class MainWindow : public QMainWindow {
 
  private:
   void buildShell();  // what both robots' consoles share: events, status bar, menus, timer
-  /// A save dialog that blocks nothing (the E-STOP stays live); `chosen` gets the file.
-  void askSaveFile(const QString& title, const QString& file, const QString& filter,
-                   std::function<void(const QString&)> chosen);
+  void buildViewMenu();
+  void buildHelpMenu();
+  /// A modeless note (help, about): the E-STOP stays in reach.
+  void showNote(const QString& title, const QString& html);
   void keepMachinePanelInView();
+  void resetLayout();
+  /// Forgets every plotted sample (a new nacelle-rt, a clock that went back).
+  void clearPlots();
   QString layoutKey() const;
   void appendDextar(const link::TelemetrySample& s);
   void drainTelemetry();
@@ -114,6 +123,10 @@ class MainWindow : public QMainWindow {
   QLabel *status_state_, *status_loop_, *status_samples_, *status_fps_, *status_recording_;
   TelemetryRecorder recorder_;
   QAction* record_action_ = nullptr;
+  QAction* pause_action_ = nullptr;
+  QByteArray default_layout_;
+  qint64 shown_rt_pid_ = 0;  ///< the nacelle-rt whose samples the plots hold
+  double last_time_ = -1.0;  ///< RT time of the newest sample plotted
   QTimer* frame_;
   std::optional<link::TelemetryReader> telemetry_;
   std::optional<link::EventReader> event_reader_;

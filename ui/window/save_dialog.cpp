@@ -1,0 +1,50 @@
+#include "window/save_dialog.hpp"
+
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QMessageBox>
+
+namespace nacelle::ui {
+namespace {
+
+void confirmReplace(QWidget* parent, const QString& name,
+                    const std::function<void(const QString&)>& chosen) {
+  // QFileDialog's own overwrite question is an application-modal message box: it would
+  // block the E-STOP. This one is modeless.
+  auto* question = new QMessageBox(QMessageBox::Warning, "Replace file?",
+                                   QString("%1 already exists. Replace it?").arg(name),
+                                   QMessageBox::Yes | QMessageBox::No, parent);
+  question->setObjectName("replaceFileQuestion");
+  question->setDefaultButton(QMessageBox::No);
+  question->setWindowModality(Qt::NonModal);
+  question->setAttribute(Qt::WA_DeleteOnClose);
+  QObject::connect(question, &QMessageBox::finished, parent, [question, name, chosen](int) {
+    if (question->clickedButton() == question->button(QMessageBox::Yes)) chosen(name);
+  });
+  question->show();
+}
+
+}  // namespace
+
+void askSaveFile(QWidget* parent, const QString& title, const QString& file,
+                 const QString& filter, std::function<void(const QString&)> chosen) {
+  auto* dialog = new QFileDialog(parent, title, file, filter);
+  dialog->setObjectName("saveFileDialog");
+  dialog->setAcceptMode(QFileDialog::AcceptSave);
+  // A native dialog may be modal anyway; the built-in overwrite question is.
+  dialog->setOption(QFileDialog::DontUseNativeDialog);
+  dialog->setOption(QFileDialog::DontConfirmOverwrite);
+  dialog->setWindowModality(Qt::NonModal);
+  dialog->setAttribute(Qt::WA_DeleteOnClose);
+  QObject::connect(dialog, &QFileDialog::fileSelected, parent,
+                   [parent, chosen = std::move(chosen)](const QString& name) {
+                     if (name.isEmpty()) return;
+                     if (QFileInfo::exists(name))
+                       confirmReplace(parent, name, chosen);
+                     else
+                       chosen(name);
+                   });
+  dialog->show();
+}
+
+}  // namespace nacelle::ui
