@@ -4,6 +4,7 @@
 #include <QMouseEvent>
 #include <QSvgGenerator>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -133,13 +134,15 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const QString& rig
       " padding: 2px 4px; font-size: 8pt; }");
   cursor_label_->setAttribute(Qt::WA_TransparentForMouseEvents);
   cursor_label_->hide();
-  badge_ = new QLabel(
-      "PAUSED · wheel, drag: zoom, pan · Shift+drag: box · double-click: whole · P: live", plot_);
+  // Short enough for the narrowest plot; the gestures are in the plot's tooltip.
+  badge_ = new QLabel("PAUSED · P: live", plot_);
   badge_->setObjectName("pausedBadge");
   badge_->setStyleSheet(
       "QLabel { background: rgba(255, 167, 38, 220); color: black; font-weight: bold;"
       " font-size: 8pt; padding: 1px 6px; border-radius: 3px; }");
-  badge_->setAttribute(Qt::WA_TransparentForMouseEvents);
+  badge_->setToolTip(
+      "Paused: wheel zooms, drag pans, Shift+drag zooms to a box, double-click shows the whole "
+      "window; the cursor shows every value. P returns to live.");
   badge_->adjustSize();
   badge_->hide();
   note_ = new QLabel(plot_);
@@ -153,8 +156,9 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const QString& rig
     QCPGraph* graph =
         plot_->addGraph(plot_->xAxis, c.right && two_axes_ ? plot_->yAxis2 : plot_->yAxis);
     graph->setLayer(graph_layer_);
-    graph->setName(two_axes_ ? QString("%1 (%2)").arg(c.name, c.right ? right_unit : unit)
-                             : c.name);
+    // The right axis's channels say so; the rest are on the left, in its unit.
+    graph->setName(two_axes_ && c.right ? QString("%1 (%2, right)").arg(c.name, right_unit)
+                                        : c.name);
     QPen pen(c.colour);
     pen.setCosmetic(true);
     graph->setPen(pen);
@@ -177,10 +181,9 @@ bool LivePlot::eventFilter(QObject* watched, QEvent* event) {
 void LivePlot::placeOverlays() {
   const QRect r = plot_->axisRect()->rect();
   badge_->move(std::max(r.left(), r.right() - badge_->width() - 2), r.top() + 18);
-  // The note at the top right: the legend holds the top left, and a plot 100 px high has
-  // no room for a second row.
+  // The note at the bottom right: the legend holds the top row.
   note_->adjustSize();
-  note_->move(std::max(r.left(), r.right() - note_->width() - 4), r.top() + 2);
+  note_->move(std::max(r.left(), r.right() - note_->width() - 4), r.bottom() - note_->height() - 2);
 }
 
 void LivePlot::setTimeAxisTitleVisible(bool visible) {
@@ -347,6 +350,7 @@ void LivePlot::setPaused(bool paused) {
     placeOverlays();
     badge_->show();
     badge_->raise();
+
     drawPaused();
   } else {
     plot_->axisRect()->setRangeZoom(Qt::Vertical);
@@ -404,7 +408,12 @@ void LivePlot::setCursorTime(double t) {
       lines << QString("%1 —").arg(name);
       continue;
     }
-    lines << QString("%1 %2 %3").arg(name).arg(c->last, 0, 'g', 4).arg(unit);
+    // Three digits at the scale of the axis: 0.012 mm, 143 N; not 1e-14 of rounding noise.
+    const double span = plot_->graph(i)->valueAxis()->range().size();
+    const int decimals =
+        std::clamp(2 - static_cast<int>(std::floor(std::log10(std::max(span, 1e-12)))), 0, 6);
+    const double shown = std::abs(c->last) < 0.5 * std::pow(10.0, -decimals) ? 0.0 : c->last;
+    lines << QString("%1 %2 %3").arg(name).arg(shown, 0, 'f', decimals).arg(unit);
   }
   cursor_label_->setText(lines.join("\n"));
   cursor_label_->adjustSize();

@@ -586,9 +586,7 @@ void MainWindow::drainTelemetry() {
       five_bar_view_->show(s);
     }
     if (null_)
-      null_->setNote(null_note ? "min-2 applied: its forces have no null-space part, so this "
-                                 "curve is 0 by definition"
-                               : QString());
+      null_->setNote(null_note ? "min-2 applied: 0 by definition (no null-space part)" : QString());
     for (LivePlot* p : plots_) p->endBatch();
     if (comparison_) comparison_->endBatch();
   }
