@@ -28,6 +28,7 @@ add_subdirectory(core)
 add_subdirectory(rt)
 add_subdirectory(ui)
 add_subdirectory(app)
+include(cmake/Install.cmake)
 
 if(NACELLE_BUILD_TESTS)
   enable_testing()

@@ -23,13 +23,17 @@ find_package(spdlog REQUIRED)
 add_executable(nacelle-rt rt/main.cpp)
 target_link_libraries(nacelle-rt PRIVATE nacelle::rt spdlog::spdlog CLI11::CLI11
                                          nlohmann_json::nlohmann_json nacelle_warnings)
-target_compile_definitions(nacelle-rt PRIVATE NACELLE_VERSION="${PROJECT_VERSION}")
+foreach(program nacelle-sim nacelle-rt)
+  target_compile_definitions(${program} PRIVATE NACELLE_VERSION="${PROJECT_VERSION}")
+endforeach()
 
 # nacelle-ctl: command-line client of a running nacelle-rt.
 add_executable(nacelle-ctl ctl/main.cpp)
 target_link_libraries(nacelle-ctl PRIVATE nacelle::link nacelle::core CLI11::CLI11
                                           nlohmann_json::nlohmann_json nacelle_warnings)
+target_compile_definitions(nacelle-ctl PRIVATE NACELLE_VERSION="${PROJECT_VERSION}")
 
 # nacelle: the operator GUI.
 add_executable(nacelle gui/main.cpp)
 target_link_libraries(nacelle PRIVATE nacelle::ui nacelle::config nacelle_warnings)
+target_compile_definitions(nacelle PRIVATE NACELLE_VERSION="${PROJECT_VERSION}")

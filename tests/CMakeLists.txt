@@ -110,6 +110,15 @@ add_dependencies(console_views_test nacelle-rt)
 gtest_discover_tests(console_views_test DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 
+# The install and the Debian package, as an operator gets them (cmake --install, cpack).
+add_test(NAME Install.AStagedInstallFindsItsConfigsAndRuns
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR})
+add_test(NAME Install.TheDebianPackageHoldsProgramsConfigsEntryAndManPages
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/package_test.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(Install.AStagedInstallFindsItsConfigsAndRuns
+                     Install.TheDebianPackageHoldsProgramsConfigsEntryAndManPages
+                     PROPERTIES TIMEOUT 600)
+
 add_subdirectory(tsan)
 
 if(NACELLE_BUILD_BENCHMARKS)

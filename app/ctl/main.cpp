@@ -266,6 +266,7 @@ int axisIndex(const std::string& axis) {
 
 int main(int argc, char** argv) {
   CLI::App app{"nacelle-ctl: command-line client of a running nacelle-rt"};
+  app.set_version_flag("--version", "nacelle-ctl " NACELLE_VERSION);
   app.require_subcommand(1);
   std::string name = "nacelle";
   bool json_output = false;
@@ -344,6 +345,8 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);  // the version on stdout, exit 0
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "nacelle-ctl: %s\n", e.what());
     return 2;

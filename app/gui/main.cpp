@@ -59,9 +59,11 @@ int main(int argc, char** argv) {
   for (int i = 0; i < argc; ++i) arguments << QString::fromLocal8Bit(argv[i]);
   QApplication app(argc, argv);
   QApplication::setApplicationName("nacelle");
+  QApplication::setApplicationVersion(NACELLE_VERSION);
   QCommandLineParser parser;
   parser.setApplicationDescription("Nacelle operator console");
   parser.addHelpOption();
+  parser.addVersionOption();
   const QCommandLineOption robot("robot", "Robot: archi or dextar.", "robot", "archi");
   const QCommandLineOption name("name", "nacelle-rt instance name.", "name", "nacelle");
   const QCommandLineOption attach("attach", "Attach to a running nacelle-rt; never start one.");

@@ -131,6 +131,7 @@ bool parseHome(const std::string& text, int count, double* out) {
 
 int main(int argc, char** argv) {
   CLI::App app{"nacelle-rt: Nacelle's real-time control process"};
+  app.set_version_flag("--version", "nacelle-rt " NACELLE_VERSION);
   std::string robot = "archi", config_file, name = "nacelle", stats_json, home_text;
   double rate = 0.0;
   int cpu = nacelle::loop::defaultCpu(), priority = nacelle::loop::kDefaultPriority;
@@ -155,6 +156,8 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);  // the version on stdout, exit 0
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "nacelle-rt: %s\n", e.what());
     return 2;

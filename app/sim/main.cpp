@@ -10,6 +10,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"nacelle-sim: headless experiments and scripting for Nacelle's robots"};
+  app.set_version_flag("--version", "nacelle-sim " NACELLE_VERSION);
   app.require_subcommand(1);
   nacelle::sim::addArchiCommands(app);
   nacelle::sim::addRunCommands(app);
@@ -17,6 +18,8 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);  // the version on stdout, exit 0
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {

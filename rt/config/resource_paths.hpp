@@ -5,7 +5,9 @@
 
 namespace nacelle::config {
 
-/// The folder of Nacelle's resources: $NACELLE_RESOURCE_DIR if set, else the source tree's.
+/// The folder of Nacelle's resources: $NACELLE_RESOURCE_DIR if set; else, installed,
+/// <prefix>/share/nacelle beside the program's <prefix>/bin; else (a build tree) the source
+/// tree's resources.
 std::filesystem::path resourceDir();
 
 /// The shipped configuration of a robot ("archi" → resources/robots/archi.yaml).
