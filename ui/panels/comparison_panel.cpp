@@ -81,10 +81,18 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, QWidget* parent) : QWidget(pa
       null_channels.push_back(
           {QString("%1 n%2").arg(kNames[k]).arg(i + 1), kStrategyColour[k].darker(100 + 25 * i)});
   null_overlay_ = new LivePlot("null-space projection of every strategy", "N", null_channels, this);
-  null_overlay_->setToolTip("What each strategy's forces do that moves nothing (min-2 has none)");
+  null_overlay_->setToolTip(
+      "What each strategy's forces do that moves nothing (min-2 has none); one colour per "
+      "strategy, drives 1 to 4 from light to dark");
   overlay_->setToolTip(
       "Drive forces of all three strategies computed on the same state every cycle; "
-      "the applied strategy is drawn thicker");
+      "the applied strategy is drawn thicker; drives 1 to 4 from light to dark");
+  // Twelve legend entries did not fit the plot's width: one per strategy, its colour.
+  for (LivePlot* plot : {overlay_, null_overlay_})
+    for (int k = 0; k < 3; ++k) {
+      for (int i = 1; i < 4; ++i) plot->plot()->graph(4 * k + i)->removeFromLegend();
+      plot->plot()->graph(4 * k)->setName(QString("%1 (4 drives)").arg(kNames[k]));
+    }
   // The columns endBatch() fills, in its order (the measured table's, less the errors).
   live_ = makeTable(this,
                     {"strategy", "peak |F| (N)", "vs min-2", "paper (N)", "RMS (N)", "F1", "F2",
