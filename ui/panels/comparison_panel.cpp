@@ -91,8 +91,9 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, QWidget* parent) : QWidget(pa
   for (LivePlot* plot : {overlay_, null_overlay_})
     for (int k = 0; k < 3; ++k) {
       for (int i = 1; i < 4; ++i) plot->plot()->graph(4 * k + i)->removeFromLegend();
-      plot->plot()->graph(4 * k)->setName(QString("%1 (4 drives)").arg(kNames[k]));
+      plot->plot()->graph(4 * k)->setName(kNames[k]);
     }
+  overlay_->setTimeAxisTitleVisible(false);  // the null-space plot under it carries it
   // The columns endBatch() fills, in its order (the measured table's, less the errors).
   live_ = makeTable(this,
                     {"strategy", "peak |F| (N)", "vs min-2", "paper (N)", "RMS (N)", "F1", "F2",
