@@ -12,6 +12,7 @@ add_executable(nacelle-sim
   sim/move_csv.cpp
   sim/output_options.cpp
   sim/dextar_commands.cpp
+  sim/program_commands.cpp
 )
 target_include_directories(nacelle-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle-sim PRIVATE nacelle::core nacelle::config nacelle::figures CLI11::CLI11

@@ -4,7 +4,8 @@
 include(GNUInstallDirs)
 
 install(TARGETS nacelle nacelle-rt nacelle-ctl nacelle-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/robots DESTINATION ${CMAKE_INSTALL_DATADIR}/nacelle)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/robots ${PROJECT_SOURCE_DIR}/resources/programs
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/nacelle)
 install(FILES ${PROJECT_SOURCE_DIR}/resources/desktop/nacelle.desktop
         DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
 install(FILES ${PROJECT_SOURCE_DIR}/resources/icons/nacelle.svg

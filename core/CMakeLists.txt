@@ -12,6 +12,8 @@ add_library(nacelle_core
   trajectory/motion_profile.cpp
   trajectory/cartesian_move.cpp
   trajectory/move_check.cpp
+  program/program.cpp
+  program/program_preview.cpp
   trajectory/stop_generator.cpp
   trajectory/crossing_trajectory.cpp
   experiment/archi_move_experiment.cpp

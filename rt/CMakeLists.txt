@@ -6,6 +6,7 @@ add_library(nacelle_config
   config/archi_config.cpp
   config/dextar_config.cpp
   config/resource_paths.cpp
+  config/program_file.cpp
 )
 add_library(nacelle::config ALIAS nacelle_config)
 target_include_directories(nacelle_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

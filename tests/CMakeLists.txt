@@ -36,6 +36,8 @@ nacelle_unit_test(archi_dynamics_test unit/archi_dynamics_test.cpp)
 nacelle_unit_test(archi_plant_test unit/archi_plant_test.cpp)
 nacelle_unit_test(motion_profile_test unit/motion_profile_test.cpp)
 nacelle_unit_test(move_check_test unit/move_check_test.cpp)
+nacelle_unit_test(program_file_test unit/program_file_test.cpp)
+nacelle_unit_test(program_preview_test unit/program_preview_test.cpp)
 nacelle_unit_test(archi_controller_test unit/archi_controller_test.cpp)
 nacelle_unit_test(five_bar_kinematics_test unit/five_bar_kinematics_test.cpp)
 nacelle_unit_test(five_bar_plant_test unit/five_bar_plant_test.cpp)
@@ -56,7 +58,7 @@ nacelle_unit_test(nacelle_sim_cli_test cli/nacelle_sim_cli_test.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(nacelle_sim_cli_test PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(nacelle_sim_cli_test PRIVATE
-  NACELLE_SIM_PATH="$<TARGET_FILE:nacelle-sim>")
+  NACELLE_SIM_PATH="$<TARGET_FILE:nacelle-sim>" NACELLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(nacelle_sim_cli_test nacelle-sim)
 
 # nacelle-rt as a process, with real clients.

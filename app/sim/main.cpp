@@ -6,6 +6,7 @@
 
 #include "sim/archi_commands.hpp"
 #include "sim/number_list.hpp"
+#include "sim/program_commands.hpp"
 #include "sim/run_commands.hpp"
 
 int main(int argc, char** argv) {
@@ -14,6 +15,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   nacelle::sim::addArchiCommands(app);
   nacelle::sim::addRunCommands(app);
+  nacelle::sim::addProgramCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -25,6 +27,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "nacelle-sim: %s\n", e.what());
     return 2;
+  } catch (const nacelle::sim::ExitCode& e) {
+    return e.code;
   } catch (const nacelle::sim::UsageError& e) {
     std::fprintf(stderr, "nacelle-sim: %s\n", e.what());
     return 2;

@@ -13,6 +13,11 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A command that ran and has an answer other than success to give (a refused program: 3).
+struct ExitCode {
+  int code;
+};
+
 /// Exactly `count` finite numbers separated by commas, or a UsageError that names `what`
 /// ("--pose") and says what was wrong.
 std::vector<double> parseNumberList(const std::string& text, std::size_t count,

@@ -7,8 +7,11 @@
 #include <numbers>
 
 #include "config/archi_config.hpp"
+#include "config/program_file.hpp"
 #include "config/resource_paths.hpp"
 #include "experiment/archi_move_experiment.hpp"
+#include "program/program_preview.hpp"
+#include "trajectory/archi_paper_move.hpp"
 #include "trajectory/move_check.hpp"
 
 namespace nacelle {
@@ -66,6 +69,31 @@ void BM_MoveCheck(benchmark::State& state) {
     benchmark::DoNotOptimize(trajectory::checkMove(paperMove(), dynamics, min_inf));
 }
 BENCHMARK(BM_MoveCheck)->Name("trajectory/check-paper-move")->Unit(benchmark::kMicrosecond);
+
+/// A 20-step program: the paper's move and its return, with dwells and strategy changes,
+/// checked and previewed for every strategy (the budget: 50 ms).
+void BM_ProgramPreview(benchmark::State& state) {
+  const auto& c = archiConfig();
+  const archi::ArchiDynamics dynamics(c.model);
+  std::string steps;
+  const char* strategies[] = {"two-arm", "min-2", "min-inf"};
+  for (int i = 0; i < 5; ++i)
+    steps +=
+        "  - move: {pose: [1.35, -0.65, 0.0], duration: 0.4}\n  - dwell: 0.2\n"
+        "  - move: {pose: [0.95, -0.5, 1.5707963267948966], duration: 0.6}\n"
+        "  - strategy: {name: " +
+        std::string(strategies[i % 3]) + "}\n";
+  const program::Program p = config::parseProgram(
+      "format: nacelle-program\nversion: 1\nrobot: archi\nsteps:\n" + steps, "bench");
+  const archi::Pose start = trajectory::archiPaperMove().from();
+  for (auto _ : state) {
+    const program::ProgramPreview v = program::previewArchiProgram(p, dynamics, start);
+    if (!v.ok) state.SkipWithError(v.problem.c_str());
+    benchmark::DoNotOptimize(v.total[0].peak_force);
+  }
+  state.counters["steps"] = static_cast<double>(p.steps.size());
+}
+BENCHMARK(BM_ProgramPreview)->Name("program/preview-20-steps")->Unit(benchmark::kMillisecond);
 
 void BM_PaperExperiment(benchmark::State& state) {
   const auto& c = archiConfig();

@@ -263,4 +263,72 @@ TEST(NacelleSimCli, BadInputIsOneLineNonZero) {
   }
 }
 
+std::string writeTemp(const std::string& name, const std::string& text) {
+  const std::string file = ::testing::TempDir() + name + "-" + std::to_string(::getpid()) + ".yaml";
+  FILE* f = std::fopen(file.c_str(), "w");
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+  return file;
+}
+
+TEST(NacelleSimCli, CheckProgramPreviewsEveryStrategyPerStep) {
+  const SimRun r = runSim(std::string("check program ") + NACELLE_SOURCE_DIR +
+                          "/resources/programs/archi-pick-and-back.yaml --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["ok"].get<bool>());
+  EXPECT_EQ(j["force_limit"].get<double>(), 750.0);
+  ASSERT_GE(j["steps"].size(), 6u);
+  for (const auto& step : j["steps"])
+    for (const char* name : {"two-arm", "min-2", "min-inf"})
+      for (const char* key : {"peak_force", "rms_force", "peak_time", "peak_drive", "margin"})
+        EXPECT_TRUE(step["predicted"][name][key].is_number()) << step["step"] << name << key;
+  EXPECT_EQ(j["within_limit"].size(), 3u);
+  EXPECT_GT(j["duration"].get<double>(), 5.0) << "two passes";
+}
+
+TEST(NacelleSimCli, CheckProgramRefusesTheStepThatLeavesTheWorkspace) {
+  const std::string file = writeTemp("leaves",
+                                     "format: nacelle-program\nversion: 1\nrobot: archi\nsteps:\n"
+                                     "  - move: {pose: [1.2, -0.6, 0.3], duration: 0.8}\n"
+                                     "  - dwell: 0.2\n"
+                                     "  - move: {pose: [2.5, -0.6, 0.0], duration: 0.8}\n");
+  const SimRun r = runSim("check program " + file);
+  EXPECT_EQ(r.exit_code, 3) << r.out << r.err;
+  EXPECT_NE(r.err.find("program refused: step 3 (move) at t = 1.800 s"), std::string::npos)
+      << r.err;
+  const SimRun bad = runSim("check program " + writeTemp("bad", "format: nacelle-program\n"));
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("version: missing"), std::string::npos) << bad.err;
+}
+
+TEST(NacelleSimCli, RunProgramMeasuresEveryMoveBesideItsPrediction) {
+  const SimRun r = runSim(std::string("run program ") + NACELLE_SOURCE_DIR +
+                          "/resources/programs/archi-pick-and-back.yaml --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  int moves = 0;
+  for (const auto& step : j["steps"]) {
+    if (step["kind"] != "move") {
+      EXPECT_TRUE(step["measured"].empty());
+      continue;
+    }
+    ++moves;
+    for (const char* name : {"two-arm", "min-2", "min-inf"}) {
+      const double measured = step["measured"][name]["peak_force"].get<double>();
+      const double predicted = step["predicted"][name]["peak_force"].get<double>();
+      EXPECT_NEAR(measured, predicted, 0.1 * predicted + 5.0) << step["step"] << " " << name;
+      EXPECT_LT(step["measured"][name]["max_error_xy_mm"].get<double>(), 1.0);
+    }
+  }
+  EXPECT_EQ(moves, 8) << "4 moves, 2 passes";
+  const SimRun one =
+      runSim(std::string("run program ") + NACELLE_SOURCE_DIR +
+             "/resources/programs/archi-pick-and-back.yaml --json --strategy min-inf");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const auto k = nlohmann::json::parse(one.out);
+  EXPECT_TRUE(k["steps"][0]["measured"].contains("min-inf"));
+  EXPECT_FALSE(k["steps"][0]["measured"].contains("min-2"));
+}
+
 }  // namespace

@@ -56,6 +56,8 @@ cp "$work/archi.yaml.good" "$share/nacelle/robots/archi.yaml"
 "$bin/nacelle-sim" run archi-paper --json >"$work/sim.json" 2>"$work/sim.err" ||
   { cat "$work/sim.err"; fail "nacelle-sim run archi-paper failed"; }
 grep -q '"min-inf"' "$work/sim.json" || fail "nacelle-sim printed no min-inf result"
+"$bin/nacelle-sim" check program "$share/nacelle/programs/archi-pick-and-back.yaml" >/dev/null ||
+  fail "the installed example program does not check"
 
 name="install-test-$$"
 "$bin/nacelle-rt" --name "$name" --priority 0 --cpu -1 >"$work/rt.log" 2>&1 &

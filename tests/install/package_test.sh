@@ -16,6 +16,7 @@ deb=$(ls "$work"/nacelle_*.deb 2>/dev/null | head -n 1)
 dpkg-deb --contents "$deb" >"$work/contents"
 for f in ./usr/bin/nacelle ./usr/bin/nacelle-rt ./usr/bin/nacelle-ctl ./usr/bin/nacelle-sim \
          ./usr/share/nacelle/robots/archi.yaml ./usr/share/nacelle/robots/dextar.yaml \
+         ./usr/share/nacelle/programs/archi-pick-and-back.yaml \
          ./usr/share/applications/nacelle.desktop \
          ./usr/share/icons/hicolor/scalable/apps/nacelle.svg \
          ./usr/share/man/man1/nacelle.1 ./usr/share/man/man1/nacelle-rt.1 \

@@ -1,0 +1,283 @@
+#include "sim/program_commands.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "config/program_file.hpp"
+#include "experiment/archi_move_experiment.hpp"
+#include "program/program_preview.hpp"
+#include "sim/json_output.hpp"
+#include "sim/number_list.hpp"
+#include "sim/robot_options.hpp"
+#include "trajectory/archi_paper_move.hpp"
+
+namespace nacelle::sim {
+namespace {
+
+using distribution::Strategy;
+using nlohmann::json;
+using program::StepKind;
+
+struct ProgramOptions {
+  RobotOptions robot;
+  std::string file;
+  std::string from;               // empty: the paper's start pose
+  std::string strategy = "all";   // run: who drives; check: who starts
+  double preload = std::nan("");  // NaN: the config's
+  double limit = 0.0;             // 0: the drives' limit
+  bool json = false;
+};
+
+struct Loaded {
+  config::ArchiConfig config;
+  program::Program program;
+  archi::Pose start;
+  program::PreviewOptions options;
+};
+
+Loaded load(const ProgramOptions& o) {
+  Loaded l{loadArchi(o.robot), {}, trajectory::archiPaperMove().from(), {}};
+  try {
+    l.program = config::loadProgram(o.file, o.robot.robot);
+  } catch (const config::ConfigError& e) {
+    throw UsageError(std::string("program: ") + e.what());
+  }
+  if (!o.from.empty()) {
+    const auto from = parseNumberList(o.from, 3, "--from");
+    l.start = archi::Pose(from[0], from[1], from[2]);
+  }
+  l.options.preload = std::isnan(o.preload) ? l.config.control.preload : o.preload;
+  if (!std::isfinite(l.options.preload) || std::abs(l.options.preload) > 300.0)
+    throw UsageError("--preload: must be in [-300, 300] N");
+  if (!(o.limit >= 0.0) || !std::isfinite(o.limit))
+    throw UsageError("--limit: must be a force in N (0: the drives' limit)");
+  l.options.force_limit = o.limit;
+  return l;
+}
+
+json loadJson(const program::StrategyLoad& l) {
+  return {{"peak_force", l.peak_force},     {"rms_force", l.rms_force}, {"peak_time", l.peak_time},
+          {"peak_drive", l.peak_drive + 1}, {"margin", l.margin},       {"within_limit", l.within}};
+}
+
+json byStrategy(const std::array<program::StrategyLoad, 3>& loads) {
+  json j = json::object();
+  for (const Strategy s : distribution::kAllStrategies)
+    j[std::string(distribution::strategyName(s))] = loadJson(loads[static_cast<std::size_t>(s)]);
+  return j;
+}
+
+/// What the simulated robot did over one step, per strategy that ran it.
+struct Measured {
+  double peak_force = 0.0, rms_force = 0.0, max_error_xy_mm = 0.0;
+  bool ran = false;
+};
+
+json previewJson(const Loaded& l, const program::ProgramPreview& p,
+                 const std::vector<std::array<std::optional<Measured>, 3>>* measured) {
+  json steps = json::array();
+  for (std::size_t k = 0; k < p.steps.size(); ++k) {
+    const program::StepPreview& s = p.steps[k];
+    json step = {{"step", s.step},
+                 {"pass", s.pass},
+                 {"kind", program::stepName(s.kind)},
+                 {"start", s.start},
+                 {"duration", s.duration},
+                 {"runs_with", std::string(distribution::strategyName(s.runs_with))}};
+    if (s.kind == StepKind::kMove) {
+      step["from"] = toJson(s.from);
+      step["to"] = toJson(l.program.steps[static_cast<std::size_t>(s.step - 1)].pose);
+    }
+    step["predicted"] = byStrategy(s.load);
+    if (measured != nullptr) {
+      json m = json::object();
+      for (const Strategy st : distribution::kAllStrategies) {
+        const auto& r = (*measured)[k][static_cast<std::size_t>(st)];
+        if (r && r->ran)
+          m[std::string(distribution::strategyName(st))] = {
+              {"peak_force", r->peak_force},
+              {"rms_force", r->rms_force},
+              {"max_error_xy_mm", r->max_error_xy_mm}};
+      }
+      step["measured"] = m;
+    }
+    steps.push_back(step);
+  }
+  json within = json::array();
+  for (const Strategy s : p.within_limit)
+    within.push_back(std::string(distribution::strategyName(s)));
+  return {{"program", l.program.robot},
+          {"ok", p.ok},
+          {"problem", p.problem},
+          {"failed_step", p.failed_step},
+          {"failed_time", p.failed_time},
+          {"duration", p.duration},
+          {"repeat", l.program.repeat},
+          {"force_limit", p.force_limit},
+          {"steps", steps},
+          {"total", {{"predicted", byStrategy(p.total)}}},
+          {"within_limit", within}};
+}
+
+void printPreview(const program::ProgramPreview& p) {
+  std::printf("%-5s %-9s %8s %8s   %-26s %-26s %-26s\n", "step", "kind", "start", "time",
+              "two-arm peak/rms (N)", "min-2 peak/rms (N)", "min-inf peak/rms (N)");
+  for (const program::StepPreview& s : p.steps) {
+    std::printf("%-5d %-9s %8.3f %8.3f", s.step, program::stepName(s.kind), s.start, s.duration);
+    for (const Strategy st : distribution::kAllStrategies) {
+      const program::StrategyLoad& load = s.load[static_cast<std::size_t>(st)];
+      char cell[40];
+      std::snprintf(cell, sizeof cell, "%.1f / %.1f", load.peak_force, load.rms_force);
+      std::printf("   %-26s", s.kind == StepKind::kMove ? cell : "-");
+    }
+    std::printf("\n");
+  }
+  std::printf("total %-9s %8s %8.3f", "", "", p.duration);
+  for (const Strategy st : distribution::kAllStrategies) {
+    const program::StrategyLoad& load = p.total[static_cast<std::size_t>(st)];
+    char cell[48];
+    std::snprintf(cell, sizeof cell, "%.1f / %.1f (drive %d)", load.peak_force, load.rms_force,
+                  load.peak_drive + 1);
+    std::printf("   %-26s", cell);
+  }
+  std::printf("\n");
+  std::string within;
+  for (const Strategy s : p.within_limit)
+    within += (within.empty() ? "" : ", ") + std::string(distribution::strategyName(s));
+  std::printf("under %.0f N throughout: %s\n", p.force_limit,
+              within.empty() ? "none" : within.c_str());
+}
+
+program::ProgramPreview preview(const Loaded& l, Strategy initial) {
+  program::PreviewOptions options = l.options;
+  options.initial_strategy = initial;
+  const archi::ArchiDynamics dynamics(l.config.model);
+  return program::previewArchiProgram(l.program, dynamics, l.start, options);
+}
+
+std::optional<Strategy> parseStrategyOption(const std::string& name, bool all_allowed) {
+  if (all_allowed && (name == "all" || name == "program")) return std::nullopt;
+  const auto s = distribution::parseStrategy(name);
+  if (!s)
+    throw UsageError("--strategy: unknown strategy '" + name + "' (two-arm, min-2, min-inf" +
+                     (all_allowed ? ", program, all)" : ")"));
+  return s;
+}
+
+void checkProgram(const ProgramOptions& o) {
+  const Loaded l = load(o);
+  const auto initial = parseStrategyOption(o.strategy, false);
+  const program::ProgramPreview p = preview(l, *initial);
+  if (o.json)
+    std::cout << previewJson(l, p, nullptr).dump() << '\n';
+  else
+    printPreview(p);
+  if (!p.ok) {
+    if (!o.json) std::fprintf(stderr, "nacelle-sim: program refused: %s\n", p.problem.c_str());
+    throw ExitCode(3);
+  }
+}
+
+void runProgram(const ProgramOptions& o) {
+  const Loaded l = load(o);
+  // "all": each strategy drives the whole program (its strategy steps ignored); "program":
+  // the program's own strategy steps, from min-2; a name: that strategy throughout.
+  const std::optional<Strategy> only = parseStrategyOption(o.strategy, true);
+  const bool follow = o.strategy == "program";
+  const program::ProgramPreview p = preview(l, only.value_or(Strategy::kMinEuclideanNorm));
+  if (!p.ok) {
+    if (o.json) std::cout << previewJson(l, p, nullptr).dump() << '\n';
+    std::fprintf(stderr, "nacelle-sim: program refused: %s\n", p.problem.c_str());
+    throw ExitCode(3);
+  }
+  std::vector<Strategy> drivers;
+  if (follow || only)
+    drivers = {only.value_or(Strategy::kMinEuclideanNorm)};
+  else
+    drivers.assign(std::begin(distribution::kAllStrategies),
+                   std::end(distribution::kAllStrategies));
+  std::vector<std::array<std::optional<Measured>, 3>> measured(p.steps.size());
+  experiment::MoveRun run;
+  for (const Strategy driver : drivers) {
+    for (std::size_t k = 0; k < p.steps.size(); ++k) {
+      const program::StepPreview& s = p.steps[k];
+      if (s.kind != StepKind::kMove) continue;
+      const program::Step& step = l.program.steps[static_cast<std::size_t>(s.step - 1)];
+      experiment::MoveExperimentSettings settings;
+      settings.strategy = follow ? s.runs_with : driver;
+      settings.settle_time = 0.0;  // the next step starts where this one ends
+      const trajectory::CartesianMove move(s.from, step.pose,
+                                           trajectory::MotionProfile(step.profile, step.duration));
+      experiment::runArchiMove(l.config.model, l.config.control, l.config.plant, move, settings,
+                               run);
+      Measured m;
+      m.ran = true;
+      m.peak_force = run.summary.peak_force;
+      m.rms_force = run.summary.rms_force;
+      for (const experiment::MoveSample& sample : run.samples)
+        m.max_error_xy_mm = std::max(m.max_error_xy_mm, 1e3 * sample.error.head<2>().norm());
+      measured[k][static_cast<std::size_t>(settings.strategy)] = m;
+    }
+  }
+  if (o.json) {
+    std::cout << previewJson(l, p, &measured).dump() << '\n';
+    return;
+  }
+  printPreview(p);
+  std::printf("\nmeasured on the simulated robot, peak / rms (N), max xy error (mm):\n");
+  for (std::size_t k = 0; k < p.steps.size(); ++k) {
+    if (p.steps[k].kind != StepKind::kMove) continue;
+    std::printf("step %-3d", p.steps[k].step);
+    for (const Strategy st : distribution::kAllStrategies) {
+      const auto& m = measured[k][static_cast<std::size_t>(st)];
+      char cell[48] = "-";
+      if (m)
+        std::snprintf(cell, sizeof cell, "%.1f / %.1f, %.3f", m->peak_force, m->rms_force,
+                      m->max_error_xy_mm);
+      std::printf("   %-8s %-24s", std::string(distribution::strategyName(st)).c_str(), cell);
+    }
+    std::printf("\n");
+  }
+}
+
+void addOptions(CLI::App& c, ProgramOptions& o, const char* strategy_help,
+                const char* strategy_default) {
+  addRobotOptions(c, o.robot);
+  c.add_option("file", o.file, "The program (YAML, format: nacelle-program)")->required();
+  c.add_option("--from", o.from, "Start pose X,Y,THETA (default the paper's start)");
+  c.add_option("--strategy", o.strategy, strategy_help)->default_val(strategy_default);
+  c.add_option("--preload", o.preload, "Two-arm preload (N; default the config's)");
+  c.add_option("--limit", o.limit, "The force limit to report against (N; default the drives')");
+  c.add_flag("--json", o.json, "Print one JSON object");
+}
+
+}  // namespace
+
+void addProgramCommands(CLI::App& app) {
+  CLI::App& check = *app.add_subcommand("check", "Check without running anything");
+  check.require_subcommand(1);
+  CLI::App& run = *app.get_subcommand("run");
+  auto checked = std::make_shared<ProgramOptions>();
+  CLI::App* c = check.add_subcommand(
+      "program",
+      "Check a trajectory program along its whole path and preview every strategy's "
+      "drive forces (nothing moves); exit 3 when refused");
+  addOptions(*c, *checked, "The strategy in use at the start: two-arm, min-2, min-inf", "min-2");
+  c->callback([checked] { checkProgram(*checked); });
+
+  auto ran = std::make_shared<ProgramOptions>();
+  CLI::App* r = run.add_subcommand(
+      "program", "Run a trajectory program on the simulated robot: measured beside predicted");
+  addOptions(*r, *ran,
+             "Who drives: all (each strategy the whole program), program (its own strategy "
+             "steps), or one strategy",
+             "all");
+  r->callback([ran] { runProgram(*ran); });
+}
+
+}  // namespace nacelle::sim

@@ -1,0 +1,250 @@
+#include "program/program_preview.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "distribution/min_euclidean_norm.hpp"
+#include "distribution/min_infinity_norm.hpp"
+#include "distribution/two_arm_like.hpp"
+#include "plant/friction.hpp"
+#include "robots/archi/archi_workspace.hpp"
+
+namespace nacelle::program {
+namespace {
+
+using distribution::Strategy;
+
+int index(Strategy s) {
+  return static_cast<int>(s);
+}
+
+void add(StrategyLoad& load, double time, const archi::DriveVector& forces) {
+  for (int i = 0; i < 4; ++i) {
+    const double f = std::abs(forces[i]);
+    if (f > load.peak_force || load.peak_drive < 0) {
+      load.peak_force = f;
+      load.peak_time = time;
+      load.peak_drive = i;
+    }
+    load.sum_squares += f * f;
+  }
+  load.values += 4;
+}
+
+void finish(StrategyLoad& load, double limit) {
+  load.rms_force = load.values > 0 ? std::sqrt(load.sum_squares / static_cast<double>(load.values)) : 0.0;
+  load.margin = limit - load.peak_force;
+  load.within = load.peak_force <= limit;
+}
+
+void merge(StrategyLoad& into, const StrategyLoad& step) {
+  if (step.peak_drive >= 0 && (into.peak_drive < 0 || step.peak_force > into.peak_force)) {
+    into.peak_force = step.peak_force;
+    into.peak_time = step.peak_time;
+    into.peak_drive = step.peak_drive;
+  }
+  into.sum_squares += step.sum_squares;
+  into.values += step.values;
+}
+
+class Previewer {
+ public:
+  Previewer(const archi::ArchiDynamics& dynamics, const PreviewOptions& options)
+      : dynamics_(dynamics),
+        options_(options),
+        two_arm_(options.preload),
+        strategies_{&two_arm_, &min2_, &min_inf_},
+        workspace_(dynamics.kinematics().model()) {}
+
+  /// The predicted forces of every strategy at one planned sample; false and `problem` set if
+  /// the sample breaks a limit for the strategy that runs it.
+  bool sample(const trajectory::CartesianSetpoint& sp, Strategy runs_with,
+              std::array<archi::DriveVector, 3>& forces, std::string& problem) const {
+    const archi::ArchiModel& model = dynamics_.kinematics().model();
+    const archi::PoseVerdict verdict = workspace_.check(sp.pose, options_.check.stroke_margin);
+    if (!verdict.ok()) {
+      char why[160];
+      archi::describe(verdict, why, sizeof why);
+      problem = why;
+      return false;
+    }
+    const archi::JacobianParts parts = dynamics_.kinematics().jacobianParts(sp.pose);
+    const archi::DriveVector speed = parts.jm * sp.velocity;
+    archi::DriveVector friction;
+    for (int i = 0; i < 4; ++i)
+      friction[i] =
+          model.viscous_friction * speed[i] + model.coulomb_friction * plant::smoothSign(speed[i]);
+    const archi::Wrench wrench = dynamics_.inverseDynamics(sp.pose, sp.velocity, sp.acceleration) +
+                                 parts.jm.transpose() * friction;
+    const distribution::DriveStatics statics = distribution::archiStatics(parts);
+    distribution::DistributionResult result;
+    for (int k = 0; k < 3; ++k) {
+      strategies_[static_cast<std::size_t>(k)]->distribute(statics, wrench, result);
+      forces[static_cast<std::size_t>(k)] = result.forces;
+    }
+    char line[160];
+    for (int i = 0; i < 4; ++i) {
+      const archi::DriveLimits& limits = model.drives[static_cast<std::size_t>(i)];
+      const double speed_limit = options_.check.speed_margin * limits.max_speed;
+      if (std::abs(speed[i]) > speed_limit) {
+        std::snprintf(line, sizeof line, "drive %d needs %.3f m/s, limit %.3f m/s", i + 1,
+                      std::abs(speed[i]), speed_limit);
+        problem = line;
+        return false;
+      }
+      const double need = std::abs(forces[static_cast<std::size_t>(index(runs_with))][i]);
+      const double force_limit = options_.check.force_margin * limits.max_force;
+      if (need > force_limit) {
+        std::snprintf(line, sizeof line, "drive %d needs %.1f N under %s, limit %.1f N", i + 1,
+                      need, std::string(distribution::strategyName(runs_with)).c_str(),
+                      force_limit);
+        problem = line;
+        return false;
+      }
+    }
+    return true;
+  }
+
+ private:
+  const archi::ArchiDynamics& dynamics_;
+  const PreviewOptions& options_;
+  distribution::TwoArmLike two_arm_;
+  distribution::MinEuclideanNorm min2_;
+  distribution::MinInfinityNorm min_inf_;
+  std::array<const distribution::ForceDistribution*, 3> strategies_;
+  archi::ArchiWorkspace workspace_;
+};
+
+}  // namespace
+
+ProgramPreview previewArchiProgram(const Program& program, const archi::ArchiDynamics& dynamics,
+                                   const archi::Pose& start, const PreviewOptions& options) {
+  ProgramPreview preview;
+  const archi::ArchiModel& model = dynamics.kinematics().model();
+  double max_force = 0.0;
+  for (const archi::DriveLimits& d : model.drives) max_force = std::max(max_force, d.max_force);
+  preview.force_limit = options.force_limit > 0.0 ? options.force_limit : max_force;
+  const Previewer previewer(dynamics, options);
+
+  archi::Pose at = start;
+  Strategy strategy = options.initial_strategy;
+  double time = 0.0;
+  const auto refuse = [&](int step, int pass, double t, const std::string& what) {
+    preview.ok = false;
+    preview.failed_step = step;
+    preview.failed_pass = pass;
+    preview.failed_time = t;
+    char head[96];
+    std::snprintf(head, sizeof head, "step %d (%s)%s at t = %.3f s: ", step,
+                  stepName(program.steps[static_cast<std::size_t>(step - 1)].kind),
+                  pass > 1 ? (" of pass " + std::to_string(pass)).c_str() : "", t);
+    preview.problem = head + what;
+  };
+  {
+    std::string problem;
+    const archi::PoseVerdict v =
+        archi::ArchiWorkspace(model).check(start, options.check.stroke_margin);
+    if (!v.ok()) {
+      char why[160];
+      archi::describe(v, why, sizeof why);
+      preview.ok = false;
+      preview.problem = std::string("the start pose: ") + why;
+      return preview;
+    }
+  }
+  std::array<archi::DriveVector, 3> forces;
+  const archi::Pose first_start = start;
+  const Strategy first_strategy = strategy;
+  bool listing = true;  // a pass that repeats the first is not listed again
+  double first_pass_time = 0.0;
+  for (int pass = 1; pass <= program.repeat && preview.ok; ++pass) {
+    if (pass > 1 && (at - first_start).norm() < 1e-12 && strategy == first_strategy) {
+      // The same pass again, from the same pose with the same strategy: same loads and the
+      // same verdict. Count its time and stop.
+      time += first_pass_time * (program.repeat - pass + 1);
+      listing = false;
+      break;
+    }
+    for (std::size_t k = 0; k < program.steps.size() && preview.ok; ++k) {
+      const Step& step = program.steps[k];
+      StepPreview sp;
+      sp.step = static_cast<int>(k) + 1;
+      sp.pass = pass;
+      sp.kind = step.kind;
+      sp.start = time;
+      sp.from = at;
+      sp.runs_with = strategy;
+      switch (step.kind) {
+        case StepKind::kStrategy:
+          strategy = step.strategy;
+          sp.runs_with = strategy;
+          break;
+        case StepKind::kCrossing:
+          refuse(sp.step, pass, time, "a DexTAR step in an ARCHI program");
+          break;
+        case StepKind::kDwell:
+          sp.duration = step.duration;
+          // At rest: what holding the pose needs (nothing but the preload's share).
+          {
+            trajectory::CartesianSetpoint rest;
+            rest.pose = at;
+            std::string problem;
+            if (!previewer.sample(rest, strategy, forces, problem)) {
+              refuse(sp.step, pass, time, problem);
+              break;
+            }
+            for (int s = 0; s < 3; ++s)
+              add(sp.load[static_cast<std::size_t>(s)], time, forces[static_cast<std::size_t>(s)]);
+          }
+          break;
+        case StepKind::kMove: {
+          const trajectory::CartesianMove move(
+              at, step.pose, trajectory::MotionProfile(step.profile, step.duration));
+          sp.duration = step.duration;
+          const double wanted = std::ceil(step.duration / options.check.sample_period);
+          const int samples =
+              static_cast<int>(std::clamp(wanted, static_cast<double>(options.check.min_samples),
+                                          static_cast<double>(options.check.max_samples)));
+          // The goal first: a bad goal is reported as such, not as what the path meets on its
+          // way there.
+          std::string problem;
+          if (!previewer.sample(move.at(step.duration), strategy, forces, problem)) {
+            refuse(sp.step, pass, time + step.duration, "the goal: " + problem);
+            break;
+          }
+          for (int n = 0; n <= samples; ++n) {
+            const double t = step.duration * n / samples;
+            if (!previewer.sample(move.at(t), strategy, forces, problem)) {
+              refuse(sp.step, pass, time + t, problem);
+              break;
+            }
+            for (int s = 0; s < 3; ++s)
+              add(sp.load[static_cast<std::size_t>(s)], time + t,
+                  forces[static_cast<std::size_t>(s)]);
+            if (options.keep_samples) preview.samples.push_back({time + t, forces});
+          }
+          at = step.pose;
+          break;
+        }
+      }
+      if (!preview.ok) break;
+      time += sp.duration;
+      for (int s = 0; s < 3; ++s) {
+        finish(sp.load[static_cast<std::size_t>(s)], preview.force_limit);
+        merge(preview.total[static_cast<std::size_t>(s)], sp.load[static_cast<std::size_t>(s)]);
+      }
+      if (listing) preview.steps.push_back(sp);
+    }
+    if (pass == 1) first_pass_time = time;
+  }
+  preview.duration = time;
+  for (int s = 0; s < 3; ++s) {
+    StrategyLoad& total = preview.total[static_cast<std::size_t>(s)];
+    finish(total, preview.force_limit);
+    if (total.within) preview.within_limit.push_back(static_cast<Strategy>(s));
+  }
+  return preview;
+}
+
+}  // namespace nacelle::program
