@@ -1,6 +1,12 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+# How the command-line tools print a program's preview (nacelle-sim, nacelle-ctl).
+add_library(nacelle_program_report STATIC common/program_report.cpp)
+target_include_directories(nacelle_program_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nacelle_program_report PUBLIC nacelle::core nlohmann_json::nlohmann_json
+                                             PRIVATE nacelle_warnings)
+
 # nacelle-sim: the headless command line. Its commands live beside its main; the math they
 # print comes from nacelle::core.
 add_executable(nacelle-sim
@@ -16,6 +22,7 @@ add_executable(nacelle-sim
 )
 target_include_directories(nacelle-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle-sim PRIVATE nacelle::core nacelle::config nacelle::figures CLI11::CLI11
+                                          nacelle_program_report
                                           nlohmann_json::nlohmann_json nacelle_warnings)
 
 find_package(spdlog REQUIRED)
@@ -29,8 +36,10 @@ foreach(program nacelle-sim nacelle-rt)
 endforeach()
 
 # nacelle-ctl: command-line client of a running nacelle-rt.
-add_executable(nacelle-ctl ctl/main.cpp)
-target_link_libraries(nacelle-ctl PRIVATE nacelle::link nacelle::core CLI11::CLI11
+add_executable(nacelle-ctl ctl/main.cpp ctl/program_command.cpp)
+target_include_directories(nacelle-ctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nacelle-ctl PRIVATE nacelle::link nacelle::core nacelle::config
+                                          nacelle_program_report CLI11::CLI11
                                           nlohmann_json::nlohmann_json nacelle_warnings)
 target_compile_definitions(nacelle-ctl PRIVATE NACELLE_VERSION="${PROJECT_VERSION}")
 

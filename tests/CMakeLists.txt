@@ -72,6 +72,12 @@ target_link_libraries(rt_safety_test PRIVATE nacelle::link)
 target_compile_definitions(rt_safety_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
                                                   NACELLE_CTL_PATH="$<TARGET_FILE:nacelle-ctl>")
 add_dependencies(rt_safety_test nacelle-rt nacelle-ctl)
+nacelle_unit_test(program_ctl_test integration/program_ctl_test.cpp)
+target_link_libraries(program_ctl_test PRIVATE nacelle::link nlohmann_json::nlohmann_json)
+target_compile_definitions(program_ctl_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
+                                                    NACELLE_CTL_PATH="$<TARGET_FILE:nacelle-ctl>"
+                                                    NACELLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(program_ctl_test nacelle-rt nacelle-ctl)
 nacelle_unit_test(dextar_rt_test integration/dextar_rt_test.cpp)
 target_link_libraries(dextar_rt_test PRIVATE nacelle::link)
 target_compile_definitions(dextar_rt_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>")

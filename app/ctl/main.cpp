@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "ctl/program_command.hpp"
 #include "distribution/force_distribution.hpp"
 #include "link/link_client.hpp"
 #include "trajectory/motion_profile.hpp"
@@ -337,6 +338,10 @@ int main(int argc, char** argv) {
       app.add_subcommand("blend", "DexTAR: set the multi-model blend: epsilon,alpha");
   model_blend->add_option("values", blend_text, "EPSILON,ALPHA")->required();
 
+  nacelle::ctl::ProgramOptions program_options;
+  CLI::App *program_check = nullptr, *program_run = nullptr;
+  nacelle::ctl::addProgramCommand(app, program_options, program_check, program_run);
+
   double watch_time = 1.0;
   auto* watch = app.add_subcommand("watch", "Read telemetry for a while and report what came");
   watch->add_option("--duration", watch_time, "Seconds to watch")->default_val(1.0);
@@ -416,6 +421,9 @@ int main(int argc, char** argv) {
                    l.last_cycle_ms);
       return 1;
     }
+    if (program_check->parsed())
+      return nacelle::ctl::checkProgram(name, program_options, json_output);
+    if (program_run->parsed()) return nacelle::ctl::runProgram(name, program_options, json_output);
     if (watch->parsed()) {
       if (!std::isfinite(watch_time) || watch_time <= 0 || watch_time > 3600)
         throw Usage("--duration: expected (0, 3600] s");

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/program_report.hpp"
 #include "config/program_file.hpp"
 #include "experiment/archi_move_experiment.hpp"
 #include "program/program_preview.hpp"
@@ -60,18 +61,6 @@ Loaded load(const ProgramOptions& o) {
   return l;
 }
 
-json loadJson(const program::StrategyLoad& l) {
-  return {{"peak_force", l.peak_force},     {"rms_force", l.rms_force}, {"peak_time", l.peak_time},
-          {"peak_drive", l.peak_drive + 1}, {"margin", l.margin},       {"within_limit", l.within}};
-}
-
-json byStrategy(const std::array<program::StrategyLoad, 3>& loads) {
-  json j = json::object();
-  for (const Strategy s : distribution::kAllStrategies)
-    j[std::string(distribution::strategyName(s))] = loadJson(loads[static_cast<std::size_t>(s)]);
-  return j;
-}
-
 /// What the simulated robot did over one step, per strategy that ran it.
 struct Measured {
   double peak_force = 0.0, rms_force = 0.0, max_error_xy_mm = 0.0;
@@ -80,77 +69,20 @@ struct Measured {
 
 json previewJson(const Loaded& l, const program::ProgramPreview& p,
                  const std::vector<std::array<std::optional<Measured>, 3>>* measured) {
-  json steps = json::array();
+  json j = report::previewJson(l.program, p);
+  if (measured == nullptr) return j;
   for (std::size_t k = 0; k < p.steps.size(); ++k) {
-    const program::StepPreview& s = p.steps[k];
-    json step = {{"step", s.step},
-                 {"pass", s.pass},
-                 {"kind", program::stepName(s.kind)},
-                 {"start", s.start},
-                 {"duration", s.duration},
-                 {"runs_with", std::string(distribution::strategyName(s.runs_with))}};
-    if (s.kind == StepKind::kMove) {
-      step["from"] = toJson(s.from);
-      step["to"] = toJson(l.program.steps[static_cast<std::size_t>(s.step - 1)].pose);
-    }
-    step["predicted"] = byStrategy(s.load);
-    if (measured != nullptr) {
-      json m = json::object();
-      for (const Strategy st : distribution::kAllStrategies) {
-        const auto& r = (*measured)[k][static_cast<std::size_t>(st)];
-        if (r && r->ran)
-          m[std::string(distribution::strategyName(st))] = {
-              {"peak_force", r->peak_force},
-              {"rms_force", r->rms_force},
-              {"max_error_xy_mm", r->max_error_xy_mm}};
-      }
-      step["measured"] = m;
-    }
-    steps.push_back(step);
-  }
-  json within = json::array();
-  for (const Strategy s : p.within_limit)
-    within.push_back(std::string(distribution::strategyName(s)));
-  return {{"program", l.program.robot},
-          {"ok", p.ok},
-          {"problem", p.problem},
-          {"failed_step", p.failed_step},
-          {"failed_time", p.failed_time},
-          {"duration", p.duration},
-          {"repeat", l.program.repeat},
-          {"force_limit", p.force_limit},
-          {"steps", steps},
-          {"total", {{"predicted", byStrategy(p.total)}}},
-          {"within_limit", within}};
-}
-
-void printPreview(const program::ProgramPreview& p) {
-  std::printf("%-5s %-9s %8s %8s   %-26s %-26s %-26s\n", "step", "kind", "start", "time",
-              "two-arm peak/rms (N)", "min-2 peak/rms (N)", "min-inf peak/rms (N)");
-  for (const program::StepPreview& s : p.steps) {
-    std::printf("%-5d %-9s %8.3f %8.3f", s.step, program::stepName(s.kind), s.start, s.duration);
+    json m = json::object();
     for (const Strategy st : distribution::kAllStrategies) {
-      const program::StrategyLoad& load = s.load[static_cast<std::size_t>(st)];
-      char cell[40];
-      std::snprintf(cell, sizeof cell, "%.1f / %.1f", load.peak_force, load.rms_force);
-      std::printf("   %-26s", s.kind == StepKind::kMove ? cell : "-");
+      const auto& r = (*measured)[k][static_cast<std::size_t>(st)];
+      if (r && r->ran)
+        m[std::string(distribution::strategyName(st))] = {{"peak_force", r->peak_force},
+                                                          {"rms_force", r->rms_force},
+                                                          {"max_error_xy_mm", r->max_error_xy_mm}};
     }
-    std::printf("\n");
+    j["steps"][k]["measured"] = m;
   }
-  std::printf("total %-9s %8s %8.3f", "", "", p.duration);
-  for (const Strategy st : distribution::kAllStrategies) {
-    const program::StrategyLoad& load = p.total[static_cast<std::size_t>(st)];
-    char cell[48];
-    std::snprintf(cell, sizeof cell, "%.1f / %.1f (drive %d)", load.peak_force, load.rms_force,
-                  load.peak_drive + 1);
-    std::printf("   %-26s", cell);
-  }
-  std::printf("\n");
-  std::string within;
-  for (const Strategy s : p.within_limit)
-    within += (within.empty() ? "" : ", ") + std::string(distribution::strategyName(s));
-  std::printf("under %.0f N throughout: %s\n", p.force_limit,
-              within.empty() ? "none" : within.c_str());
+  return j;
 }
 
 program::ProgramPreview preview(const Loaded& l, Strategy initial) {
@@ -176,7 +108,7 @@ void checkProgram(const ProgramOptions& o) {
   if (o.json)
     std::cout << previewJson(l, p, nullptr).dump() << '\n';
   else
-    printPreview(p);
+    report::printPreview(p);
   if (!p.ok) {
     if (!o.json) std::fprintf(stderr, "nacelle-sim: program refused: %s\n", p.problem.c_str());
     throw ExitCode(3);
@@ -228,7 +160,7 @@ void runProgram(const ProgramOptions& o) {
     std::cout << previewJson(l, p, &measured).dump() << '\n';
     return;
   }
-  printPreview(p);
+  report::printPreview(p);
   std::printf("\nmeasured on the simulated robot, peak / rms (N), max xy error (mm):\n");
   for (std::size_t k = 0; k < p.steps.size(); ++k) {
     if (p.steps[k].kind != StepKind::kMove) continue;

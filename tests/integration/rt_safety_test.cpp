@@ -9,6 +9,7 @@
 
 #include <memory>
 
+#include "integration/ctl_run.hpp"
 #include "integration/rt_process.hpp"
 #include "support/commands.hpp"
 
@@ -18,21 +19,6 @@ namespace {
 using link::CommandType;
 using link::MachineState;
 using namespace std::chrono_literals;
-
-/// nacelle-ctl with `args`; its exit code, stderr in `err` and stdout in `out`.
-int ctl(const std::vector<std::string>& args, std::string* err = nullptr,
-        std::string* out = nullptr) {
-  static int counter = 0;
-  const std::string base =
-      ::testing::TempDir() + "ctl-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-  std::string line = NACELLE_CTL_PATH;
-  for (const auto& a : args) line += " '" + a + "'";
-  line += " > " + base + ".out 2> " + base + ".err";
-  const int status = std::system(line.c_str());
-  if (err) *err = readFile(base + ".err");
-  if (out) *out = readFile(base + ".out");
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-}
 
 bool waitState(const link::LinkMonitor& rt, MachineState state, std::chrono::milliseconds timeout,
                link::LinkClient* beat = nullptr) {

@@ -1,0 +1,89 @@
+#include "common/program_report.hpp"
+
+#include <cstdio>
+#include <string>
+
+namespace nacelle::report {
+namespace {
+
+using distribution::Strategy;
+using nlohmann::json;
+using program::StepKind;
+
+json loadJson(const program::StrategyLoad& l) {
+  return {{"peak_force", l.peak_force},     {"rms_force", l.rms_force}, {"peak_time", l.peak_time},
+          {"peak_drive", l.peak_drive + 1}, {"margin", l.margin},       {"within_limit", l.within}};
+}
+
+json byStrategy(const std::array<program::StrategyLoad, 3>& loads) {
+  json j = json::object();
+  for (const Strategy s : distribution::kAllStrategies)
+    j[std::string(distribution::strategyName(s))] = loadJson(loads[static_cast<std::size_t>(s)]);
+  return j;
+}
+
+}  // namespace
+
+json previewJson(const program::Program& program, const program::ProgramPreview& p) {
+  json steps = json::array();
+  for (const program::StepPreview& s : p.steps) {
+    json step = {{"step", s.step},
+                 {"pass", s.pass},
+                 {"kind", program::stepName(s.kind)},
+                 {"start", s.start},
+                 {"duration", s.duration},
+                 {"runs_with", std::string(distribution::strategyName(s.runs_with))}};
+    if (s.kind == StepKind::kMove) {
+      const archi::Pose& to = program.steps[static_cast<std::size_t>(s.step - 1)].pose;
+      step["from"] = {s.from.x(), s.from.y(), s.from.z()};
+      step["to"] = {to.x(), to.y(), to.z()};
+    }
+    step["predicted"] = byStrategy(s.load);
+    steps.push_back(step);
+  }
+  json within = json::array();
+  for (const Strategy s : p.within_limit)
+    within.push_back(std::string(distribution::strategyName(s)));
+  return {{"robot", program.robot},
+          {"ok", p.ok},
+          {"problem", p.problem},
+          {"failed_step", p.failed_step},
+          {"failed_time", p.failed_time},
+          {"duration", p.duration},
+          {"repeat", program.repeat},
+          {"force_limit", p.force_limit},
+          {"steps", steps},
+          {"total", {{"predicted", byStrategy(p.total)}}},
+          {"within_limit", within}};
+}
+
+void printPreview(const program::ProgramPreview& p) {
+  std::printf("%-5s %-9s %8s %8s   %-26s %-26s %-26s\n", "step", "kind", "start", "time",
+              "two-arm peak/rms (N)", "min-2 peak/rms (N)", "min-inf peak/rms (N)");
+  for (const program::StepPreview& s : p.steps) {
+    std::printf("%-5d %-9s %8.3f %8.3f", s.step, program::stepName(s.kind), s.start, s.duration);
+    for (const Strategy st : distribution::kAllStrategies) {
+      const program::StrategyLoad& load = s.load[static_cast<std::size_t>(st)];
+      char cell[40];
+      std::snprintf(cell, sizeof cell, "%.1f / %.1f", load.peak_force, load.rms_force);
+      std::printf("   %-26s", s.kind == StepKind::kMove ? cell : "-");
+    }
+    std::printf("\n");
+  }
+  std::printf("total %-9s %8s %8.3f", "", "", p.duration);
+  for (const Strategy st : distribution::kAllStrategies) {
+    const program::StrategyLoad& load = p.total[static_cast<std::size_t>(st)];
+    char cell[48];
+    std::snprintf(cell, sizeof cell, "%.1f / %.1f (drive %d)", load.peak_force, load.rms_force,
+                  load.peak_drive + 1);
+    std::printf("   %-26s", cell);
+  }
+  std::printf("\n");
+  std::string within;
+  for (const Strategy s : p.within_limit)
+    within += (within.empty() ? "" : ", ") + std::string(distribution::strategyName(s));
+  std::printf("under %.0f N throughout: %s\n", p.force_limit,
+              within.empty() ? "none" : within.c_str());
+}
+
+}  // namespace nacelle::report

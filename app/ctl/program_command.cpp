@@ -1,0 +1,230 @@
+#include "ctl/program_command.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "common/program_report.hpp"
+#include "config/archi_config.hpp"
+#include "config/program_file.hpp"
+#include "config/resource_paths.hpp"
+#include "link/link_client.hpp"
+#include "link/link_names.hpp"
+
+namespace nacelle::ctl {
+namespace {
+
+using nlohmann::json;
+using program::StepKind;
+
+struct BadProgram : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::string robotOf(const link::LinkMonitor& rt) {
+  return rt.header().robot == link::RobotKind::kDextar ? "dextar" : "archi";
+}
+
+program::Program load(const ProgramOptions& o, const std::string& robot) {
+  try {
+    return config::loadProgram(o.file, robot);
+  } catch (const config::ConfigError& e) {
+    throw BadProgram(std::string("program: ") + e.what());
+  }
+}
+
+/// The preview from where the robot is now, with what it runs now.
+program::ProgramPreview preview(const program::Program& p, const link::Status& s,
+                                const ProgramOptions& o) {
+  config::ArchiConfig config;
+  const std::filesystem::path file =
+      o.config.empty() ? config::defaultRobotConfig("archi") : std::filesystem::path(o.config);
+  try {
+    config = config::loadArchiConfig(file);
+  } catch (const config::ConfigError& e) {
+    throw BadProgram(std::string("robot configuration: ") + e.what());
+  }
+  program::PreviewOptions options;
+  options.preload = s.preload;
+  options.initial_strategy =
+      static_cast<distribution::Strategy>(std::min<std::uint32_t>(s.strategy, 2));
+  options.force_limit = o.limit;
+  const archi::ArchiDynamics dynamics(config.model);
+  return program::previewArchiProgram(p, dynamics, archi::Pose(s.pose[0], s.pose[1], s.pose[2]),
+                                      options);
+}
+
+/// Sends `c` and waits for its reply, nacelle-rt's check of a move included (up to 10 s).
+link::Reply sendAndWait(link::LinkClient& client, const link::Command& c) {
+  const std::uint64_t id = client.send(c);
+  for (int i = 0; i < 10; ++i) {
+    client.heartbeat();
+    if (const auto r = client.waitReply(id, std::chrono::milliseconds(1000))) return *r;
+  }
+  throw link::LinkError("no reply from nacelle-rt within 10 s");
+}
+
+/// Heartbeats until motion `id` ends; its result (1 done, 2 stopped, 3 faulted), 0 if the RT
+/// was lost.
+std::uint32_t waitMotion(link::LinkClient& client, std::uint64_t id) {
+  while (true) {
+    client.heartbeat();
+    if (!client.rtAlive()) return 0;
+    const link::Status s = client.status();
+    if (s.last_motion_id == id && s.last_motion_result != 0) return s.last_motion_result;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+}  // namespace
+
+CLI::App* addProgramCommand(CLI::App& app, ProgramOptions& o, CLI::App*& check, CLI::App*& run) {
+  CLI::App* program = app.add_subcommand("program", "Trajectory programs (YAML): check or run");
+  program->require_subcommand(1);
+  check = program->add_subcommand(
+      "check", "Check and preview a program from the robot's pose (no slot, nothing moves)");
+  run = program->add_subcommand("run", "Check a program, then run its steps; returns when it ends");
+  for (CLI::App* c : {check, run}) {
+    c->add_option("file", o.file, "The program (YAML, format: nacelle-program)")->required();
+    c->add_option("--config", o.config,
+                  "Robot model for the preview (default the shipped one; nacelle-rt checks each "
+                  "move with its own)");
+  }
+  check->add_option("--limit", o.limit, "Force limit to report against (N; default the drives')");
+  return program;
+}
+
+int checkProgram(const std::string& name, const ProgramOptions& o, bool json_output) {
+  const link::LinkMonitor monitor(name);
+  const std::string robot = robotOf(monitor);
+  try {
+    const program::Program p = load(o, robot);
+    if (robot != "archi") {
+      std::fprintf(stderr,
+                   "nacelle-ctl: %zu steps loaded; no preview of DexTAR programs yet: nacelle-rt "
+                   "checks each move before it runs\n",
+                   p.steps.size());
+      return 0;
+    }
+    const program::ProgramPreview v = preview(p, monitor.status(), o);
+    if (json_output)
+      std::cout << report::previewJson(p, v).dump() << '\n';
+    else
+      report::printPreview(v);
+    if (!v.ok) std::fprintf(stderr, "nacelle-ctl: program refused: %s\n", v.problem.c_str());
+    return v.ok ? 0 : 1;
+  } catch (const BadProgram& e) {
+    std::fprintf(stderr, "nacelle-ctl: %s\n", e.what());
+    return 2;
+  }
+}
+
+int runProgram(const std::string& name, const ProgramOptions& o, bool json_output) {
+  link::LinkClient client(name);
+  const std::string robot = robotOf(client);
+  program::Program p;
+  try {
+    p = load(o, robot);
+    if (robot == "archi") {
+      const program::ProgramPreview v = preview(p, client.status(), o);
+      if (!v.ok) {
+        std::fprintf(stderr, "nacelle-ctl: program refused before it ran: %s\n", v.problem.c_str());
+        return 1;
+      }
+    }
+  } catch (const BadProgram& e) {
+    std::fprintf(stderr, "nacelle-ctl: %s\n", e.what());
+    return 2;
+  }
+  const auto started = std::chrono::steady_clock::now();
+  int done = 0;
+  const int total = static_cast<int>(p.steps.size()) * p.repeat;
+  const auto finish = [&](const char* result, const std::string& why) {
+    const link::Status s = client.status();
+    if (json_output)
+      std::cout << json{{"result", result},
+                        {"steps_done", done},
+                        {"steps", total},
+                        {"why", why},
+                        {"seconds",
+                         std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
+                             .count()},
+                        {"pose", {s.pose[0], s.pose[1], s.pose[2]}}}
+                       .dump()
+                << '\n';
+    else if (why.empty())
+      std::printf("program %s: %d of %d steps, at (%.4f, %.4f, %.4f)\n", result, done, total,
+                  s.pose[0], s.pose[1], s.pose[2]);
+    else
+      std::fprintf(stderr, "nacelle-ctl: program %s after %d of %d steps: %s\n", result, done,
+                   total, why.c_str());
+    return why.empty() ? 0 : 1;
+  };
+  for (int pass = 1; pass <= p.repeat; ++pass) {
+    for (std::size_t k = 0; k < p.steps.size(); ++k) {
+      const program::Step& step = p.steps[k];
+      const std::string where = "step " + std::to_string(k + 1) + " (" +
+                                program::stepName(step.kind) + ")" +
+                                (p.repeat > 1 ? " of pass " + std::to_string(pass) : "");
+      link::Command c{};
+      switch (step.kind) {
+        case StepKind::kMove:
+        case StepKind::kCrossing: {
+          if (step.kind == StepKind::kMove) {
+            c.type = link::CommandType::kMoveTo;
+            for (int i = 0; i < 3; ++i) c.pose[i] = step.pose[i];
+            c.duration = step.duration;
+            c.profile = static_cast<std::int32_t>(step.profile);
+          } else {
+            c.type = link::CommandType::kRunPreset;
+            c.preset = static_cast<int>(link::Preset::kDextarCrossing);
+          }
+          const link::Reply r = sendAndWait(client, c);
+          if (r.status != link::ReplyStatus::kAccepted)
+            return finish("refused", where + ": " + r.text);
+          const std::uint32_t result = waitMotion(client, r.command_id);
+          if (result != 1) {
+            const link::Status s = client.status();
+            return finish(result == 0 ? "lost" : "stopped",
+                          where + (result == 0   ? ": lost nacelle-rt"
+                                   : result == 2 ? ": the motion was stopped"
+                                                 : std::string(": fault: ") + s.fault));
+          }
+          break;
+        }
+        case StepKind::kDwell: {
+          // Holding: the program goes on only while the robot holds, enabled.
+          const auto end =
+              std::chrono::steady_clock::now() + std::chrono::duration<double>(step.duration);
+          while (std::chrono::steady_clock::now() < end) {
+            client.heartbeat();
+            const link::Status s = client.status();
+            if (s.state != link::MachineState::kEnabled)
+              return finish("stopped", where + ": the robot left hold (" +
+                                           std::string(link::stateName(s.state)) + ")");
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+          }
+          break;
+        }
+        case StepKind::kStrategy: {
+          c.type = link::CommandType::kSetStrategy;
+          c.strategy = static_cast<std::int32_t>(step.strategy);
+          c.blend_time = step.blend;
+          const link::Reply r = sendAndWait(client, c);
+          if (r.status != link::ReplyStatus::kAccepted)
+            return finish("refused", where + ": " + r.text);
+          break;
+        }
+      }
+      ++done;
+      if (!json_output)
+        std::fprintf(stderr, "nacelle-ctl: %s done (%d of %d)\n", where.c_str(), done, total);
+    }
+  }
+  return finish("done", "");
+}
+
+}  // namespace nacelle::ctl
