@@ -95,6 +95,16 @@ add_dependencies(main_window_test nacelle-rt)
 gtest_discover_tests(main_window_test DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 
+# Trajectory programs in the console, offscreen, against a real nacelle-rt.
+add_executable(program_panel_test ui/program_panel_test.cpp)
+target_link_libraries(program_panel_test PRIVATE nacelle::ui nacelle::config Qt6::Test GTest::gtest
+                                                 nacelle_warnings)
+target_include_directories(program_panel_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(program_panel_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>")
+add_dependencies(program_panel_test nacelle-rt)
+gtest_discover_tests(program_panel_test DISCOVERY_TIMEOUT 60
+                     PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+
 # The live plots' data model and decimation, offscreen.
 add_executable(column_envelope_test ui/column_envelope_test.cpp)
 target_link_libraries(column_envelope_test PRIVATE nacelle::ui GTest::gtest nacelle_warnings)

@@ -30,6 +30,8 @@ add_library(nacelle_ui STATIC
   window/save_dialog.cpp
   model/column_envelope.cpp
   model/telemetry_recorder.cpp
+  model/program_runner.cpp
+  panels/program_panel.cpp
 )
 add_library(nacelle::ui ALIAS nacelle_ui)
 set_target_properties(nacelle_ui PROPERTIES AUTOMOC ON)

@@ -16,9 +16,11 @@
 #include "config/archi_config.hpp"
 #include "config/config_error.hpp"
 #include "config/dextar_config.hpp"
+#include "config/program_file.hpp"
 #include "config/resource_paths.hpp"
 #include "connection/rt_connection.hpp"
 #include "panels/machine_panel.hpp"
+#include "panels/program_panel.hpp"
 #include "window/console_statistics.hpp"
 #include "window/main_window.hpp"
 
@@ -80,7 +82,9 @@ int main(int argc, char** argv) {
       "rt-priority",
       "SCHED_FIFO priority of the nacelle-rt this console starts (default 80; 0 none).",
       "priority");
-  parser.addOptions({robot, name, attach, config, stats, rt_cpu, rt_priority});
+  const QCommandLineOption program_file(
+      "program", "ARCHI: open this trajectory program (YAML) in the Program panel.", "file");
+  parser.addOptions({robot, name, attach, config, stats, rt_cpu, rt_priority, program_file});
   parser.process(arguments);
   const QString robot_name = parser.value(robot);
   if (robot_name != "archi" && robot_name != "dextar") {
@@ -91,6 +95,20 @@ int main(int argc, char** argv) {
   const std::filesystem::path config_path =
       parser.isSet(config) ? std::filesystem::path(parser.value(config).toStdString())
                            : nacelle::config::defaultRobotConfig(robot_name.toStdString());
+  if (parser.isSet(program_file)) {
+    // Checked before any window or nacelle-rt: a bad file is an error at once.
+    try {
+      nacelle::config::loadProgram(parser.value(program_file).toStdString(),
+                                   robot_name.toStdString());
+    } catch (const nacelle::config::ConfigError& e) {
+      std::fprintf(stderr, "nacelle: --program: %s\n", e.what());
+      return 2;
+    }
+    if (robot_name != "archi") {
+      std::fprintf(stderr, "nacelle: --program: the Program panel is ARCHI's for now\n");
+      return 2;
+    }
+  }
   nacelle::archi::ArchiModel model;
   nacelle::config::DextarConfig dextar;
   try {
@@ -128,6 +146,7 @@ int main(int argc, char** argv) {
       robot_name == "dextar"
           ? std::make_unique<nacelle::ui::MainWindow>(rt, dextar.model, dextar.control.torque_limit)
           : std::make_unique<nacelle::ui::MainWindow>(rt, model);
+  if (parser.isSet(program_file)) window->programPanel()->open(parser.value(program_file));
   window->show();
   rt.start();
   // SIGTERM (logout, kill), SIGHUP (its terminal closed) and SIGINT (Ctrl-C) do what Quit

@@ -88,6 +88,12 @@ void MechanismView::clearGoalPreview() {
   update();
 }
 
+void MechanismView::setProgramPath(const std::vector<QPointF>& points, int current) {
+  program_path_ = points;
+  program_current_ = current;
+  update();
+}
+
 void MechanismView::clearTrace() {
   trace_.clear();
   update();
@@ -205,6 +211,21 @@ void MechanismView::paintEvent(QPaintEvent*) {
     for (const QPointF& c : trace_) trace_screen_.append(toScreen(c.x(), c.y()));
     p.setPen(QPen(QColor(90, 160, 220, 160), 1.5));
     p.drawPolyline(trace_screen_);
+  }
+
+  // A program's path: dashed from goal to goal, numbered, the goal under way brighter.
+  if (program_path_.size() > 1) {
+    p.setPen(QPen(QColor(255, 213, 79, 170), 1.5, Qt::DashLine));
+    for (std::size_t k = 1; k < program_path_.size(); ++k)
+      p.drawLine(toScreen(program_path_[k - 1].x(), program_path_[k - 1].y()),
+                 toScreen(program_path_[k].x(), program_path_[k].y()));
+    for (std::size_t k = 1; k < program_path_.size(); ++k) {
+      const QPointF at = toScreen(program_path_[k].x(), program_path_[k].y());
+      const bool current = static_cast<int>(k) == program_current_;
+      p.setPen(Qt::NoPen);
+      p.setBrush(current ? QColor(255, 213, 79) : QColor(255, 213, 79, 120));
+      p.drawEllipse(at, current ? 4.5 : 3.0, current ? 4.5 : 3.0);
+    }
   }
 
   // Target (ghost).

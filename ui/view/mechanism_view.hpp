@@ -37,6 +37,10 @@ class MechanismView : public QWidget {
   void clearGoalPreview();
   /// Forgets the path of C: a restarted nacelle-rt starts its clock and its pose afresh.
   void clearTrace();
+  /// A program's path: where C goes, start first then each move's goal (m); `current` the
+  /// index of the goal being moved to (-1 none). Empty: none drawn.
+  void setProgramPath(const std::vector<QPointF>& points, int current = -1);
+  std::size_t programPathLength() const { return program_path_.size(); }
 
   QSize minimumSizeHint() const override { return {480, 300}; }
 
@@ -73,6 +77,8 @@ class MechanismView : public QWidget {
   double scale_ = 1.0;
   QPointF origin_;
 
+  std::vector<QPointF> program_path_;
+  int program_current_ = -1;
   std::uint32_t fault_drives_ = 0;
   QString fault_text_;
   bool has_goal_ = false, goal_shown_ = false;

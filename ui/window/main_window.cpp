@@ -37,6 +37,7 @@
 #include "panels/dextar_panel.hpp"
 #include "panels/jog_panel.hpp"
 #include "panels/machine_panel.hpp"
+#include "panels/program_panel.hpp"
 #include "panels/strategy_panel.hpp"
 #include "panels/trajectory_panel.hpp"
 #include "plots/live_plot.hpp"
@@ -134,6 +135,10 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
   comparison_ = new ComparisonPanel(rt_, this);
   QDockWidget* comparison_dock = dock(this, "Comparison", comparison_, Qt::RightDockWidgetArea);
   tabifyDockWidget(plots_dock, comparison_dock);
+  program_ = new ProgramPanel(rt_, model, this);
+  QDockWidget* program_dock = dock(this, "Program", program_, Qt::RightDockWidgetArea);
+  tabifyDockWidget(comparison_dock, program_dock);
+  connect(program_, &ProgramPanel::pathChanged, view_, &MechanismView::setProgramPath);
   plots_dock->raise();
   plots_dock_ = plots_dock;
   buildShell();
@@ -523,7 +528,7 @@ void MainWindow::onConnection(bool connected) {
   if (five_bar_view_) five_bar_view_->setConnected(connected);
   for (QWidget* w : {static_cast<QWidget*>(jog_), static_cast<QWidget*>(trajectory_),
                      static_cast<QWidget*>(strategy_), static_cast<QWidget*>(comparison_),
-                     static_cast<QWidget*>(dextar_panel_)})
+                     static_cast<QWidget*>(dextar_panel_), static_cast<QWidget*>(program_)})
     if (w) w->setEnabled(connected);
   if (connected && rt_.client()) {
     // Another nacelle-rt (a restart): its clock starts at 0, old samples mean nothing.

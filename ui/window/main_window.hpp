@@ -28,6 +28,7 @@ class ComparisonPanel;
 class JogPanel;
 class LivePlot;
 class MachinePanel;
+class ProgramPanel;
 class MechanismView;
 class FiveBarView;
 class DextarPanel;
@@ -53,6 +54,7 @@ class MainWindow : public QMainWindow {
   LivePlot* errorPlot() const { return errors_; }
   LivePlot* singularityPlot() const { return singularity_; }
   DextarPanel* dextarPanel() const { return dextar_panel_; }
+  ProgramPanel* programPanel() const { return program_; }
   std::uint64_t samplesShown() const { return samples_; }
   std::uint64_t samplesMissed() const;
   const link::TelemetrySample& lastSample() const { return last_; }
@@ -109,6 +111,7 @@ class MainWindow : public QMainWindow {
   StrategyPanel* strategy_ = nullptr;
   ComparisonPanel* comparison_ = nullptr;
   DextarPanel* dextar_panel_ = nullptr;
+  ProgramPanel* program_ = nullptr;
   QDockWidget* plots_dock_ = nullptr;
   // DexTAR: forces_ holds the torques, errors_ the joint errors.
   LivePlot *forces_ = nullptr, *errors_ = nullptr, *null_ = nullptr, *velocities_ = nullptr,

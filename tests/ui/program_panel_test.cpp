@@ -1,0 +1,210 @@
+// The console's trajectory programs, offscreen against a real nacelle-rt: open the example and
+// see every strategy's predicted forces, refuse a bad edit and a program that leaves the
+// workspace, run one to its end, pause mid-step (a stop on the path) and resume to the same
+// goal, save and open again.
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QTableWidget>
+#include <QTest>
+
+#include <qcustomplot.h>
+
+#include "config/archi_config.hpp"
+#include "config/program_file.hpp"
+#include "config/resource_paths.hpp"
+#include "connection/rt_connection.hpp"
+#include "integration/rt_process.hpp"
+#include "model/program_runner.hpp"
+#include "panels/machine_panel.hpp"
+#include "panels/program_panel.hpp"
+#include "window/main_window.hpp"
+
+namespace nacelle::ui {
+namespace {
+
+using namespace std::chrono_literals;
+
+template <class Done>
+bool waitFor(Done done, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    QApplication::processEvents(QEventLoop::AllEvents, 10);
+    if (done()) return true;
+    QTest::qWait(5);
+  }
+  return done();
+}
+
+program::Program parse(const std::string& steps) {
+  return config::parseProgram("format: nacelle-program\nversion: 1\nrobot: archi\nsteps:\n" + steps,
+                              "test.yaml");
+}
+
+class ProgramPanelTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    rt_ = std::make_unique<testing::RtProcess>(testing::uniqueName("gui-program"));
+    ASSERT_TRUE(rt_->ready()) << rt_->log();
+    RtConnection::Options options;
+    options.name = QString::fromStdString(rt_->name());
+    options.attach_only = true;
+    connection_ = std::make_unique<RtConnection>(options);
+    window_ = std::make_unique<MainWindow>(
+        *connection_, config::loadArchiModel(config::defaultRobotConfig("archi")));
+    window_->resize(1500, 900);
+    window_->show();
+    connection_->start();
+    ASSERT_TRUE(waitFor([&] { return connection_->connected(); }, 3s));
+    panel_ = window_->programPanel();
+    ASSERT_NE(panel_, nullptr);
+  }
+
+  void enable() {
+    QTest::mouseClick(window_->machinePanel()->enableButton(), Qt::LeftButton);
+    ASSERT_TRUE(
+        waitFor([&] { return connection_->status().state == link::MachineState::kEnabled; }, 2s));
+  }
+
+  bool runnerIs(ProgramRunner::State state) { return panel_->runner().state() == state; }
+
+  std::unique_ptr<testing::RtProcess> rt_;
+  std::unique_ptr<RtConnection> connection_;
+  std::unique_ptr<MainWindow> window_;
+  ProgramPanel* panel_ = nullptr;
+};
+
+TEST_F(ProgramPanelTest, TheExampleOpensWithEveryStrategysPredictedForces) {
+  ASSERT_TRUE(panel_->open(QString::fromStdString(
+      (config::resourceDir() / "programs" / "archi-pick-and-back.yaml").string())))
+      << panel_->message().toStdString();
+  EXPECT_EQ(panel_->table()->rowCount(), 6);
+  EXPECT_TRUE(panel_->preview().ok) << panel_->preview().problem;
+  EXPECT_TRUE(panel_->verdict().contains("under 750 N throughout: two-arm, min-2, min-inf"))
+      << panel_->verdict().toStdString();
+  // The predicted peaks beside each move, "two-arm / min-2 / min-inf".
+  const QString peaks = panel_->table()->item(0, 6)->text();
+  EXPECT_EQ(peaks.count('/'), 2) << peaks.toStdString();
+  EXPECT_TRUE(panel_->table()->item(1, 6)->text().isEmpty()) << "a dwell has no peak";
+  auto* plot = panel_->findChild<QCustomPlot*>();
+  ASSERT_NE(plot, nullptr);
+  EXPECT_GT(plot->graph(2)->dataCount(), 1000) << "min-inf's predicted force over time";
+  EXPECT_EQ(plot->graph(3)->data()->at(0)->value, 750.0) << "the limit drawn";
+}
+
+TEST_F(ProgramPanelTest, ABadEditIsRefusedAndTheStepKeepsItsValue) {
+  panel_->setProgram(parse("  - move: {pose: [1.2, -0.6, 0.3], duration: 0.8}\n"));
+  panel_->table()->item(0, 4)->setText("-1");
+  EXPECT_TRUE(panel_->message().contains("not changed")) << panel_->message().toStdString();
+  EXPECT_EQ(panel_->program().steps[0].duration, 0.8);
+  EXPECT_EQ(panel_->table()->item(0, 4)->text(), "0.800") << "the table shows what is kept";
+  panel_->table()->item(0, 5)->setText("quintic");
+  EXPECT_EQ(panel_->program().steps[0].profile, trajectory::ProfileKind::kQuintic);
+  panel_->table()->item(0, 1)->setText("1.25");
+  EXPECT_EQ(panel_->program().steps[0].pose.x(), 1.25);
+}
+
+TEST_F(ProgramPanelTest, AProgramThatLeavesTheWorkspaceCannotRun) {
+  enable();
+  panel_->setProgram(
+      parse("  - move: {pose: [1.2, -0.6, 0.3], duration: 0.8}\n"
+            "  - dwell: 0.2\n"
+            "  - move: {pose: [2.5, -0.6, 0.0], duration: 0.8}\n"));
+  EXPECT_FALSE(panel_->preview().ok);
+  EXPECT_TRUE(panel_->verdict().startsWith("refused: step 3 (move)"))
+      << panel_->verdict().toStdString();
+  EXPECT_FALSE(panel_->run());
+  EXPECT_TRUE(panel_->message().contains("refused before it ran: step 3"));
+  waitFor([] { return false; }, 200ms);
+  EXPECT_EQ(connection_->status().state, link::MachineState::kEnabled) << "nothing moved";
+  EXPECT_EQ(connection_->status().motions_completed, 0u);
+}
+
+TEST_F(ProgramPanelTest, ARunGoesToTheEndWithTheStepHighlighted) {
+  enable();
+  panel_->setProgram(
+      parse("  - move: {pose: [1.2, -0.6, 0.3], duration: 0.5}\n"
+            "  - dwell: 0.3\n"
+            "  - strategy: {name: min-inf}\n"
+            "  - move: {pose: [1.1, -0.55, 0.5], duration: 0.4}\n"));
+  ASSERT_TRUE(panel_->run()) << panel_->message().toStdString();
+  EXPECT_TRUE(waitFor([&] { return panel_->runner().currentStep() == 1; }, 2s))
+      << "the dwell comes after the first move";
+  EXPECT_TRUE(panel_->table()->item(1, 0)->text().startsWith("▶")) << "the step under way";
+  ASSERT_TRUE(waitFor([&] { return runnerIs(ProgramRunner::State::kDone); }, 5s))
+      << panel_->runner().message().toStdString();
+  const link::Status& s = connection_->status();
+  EXPECT_NEAR(s.pose[0], 1.1, 1e-3);
+  EXPECT_NEAR(s.pose[2], 0.5, 1e-3);
+  EXPECT_EQ(s.strategy, 2u);
+  EXPECT_TRUE(panel_->runner().message().startsWith("done: 4 steps"));
+}
+
+TEST_F(ProgramPanelTest, PauseStopsOnThePathAndResumeFinishesAtTheSameGoal) {
+  enable();
+  panel_->setProgram(
+      parse("  - move: {pose: [1.3, -0.62, 0.1], duration: 2.0}\n"
+            "  - dwell: 0.1\n"));
+  const double x0 = connection_->status().pose[0];
+  ASSERT_TRUE(panel_->run()) << panel_->message().toStdString();
+  waitFor([] { return false; }, 700ms);
+  panel_->pause();
+  ASSERT_TRUE(waitFor([&] { return runnerIs(ProgramRunner::State::kPaused); }, 2s))
+      << panel_->runner().message().toStdString();
+  const link::Status paused = connection_->status();
+  EXPECT_EQ(paused.state, link::MachineState::kEnabled) << "held where it stopped";
+  EXPECT_GT(paused.pose[0], x0 + 0.01) << "it had moved";
+  EXPECT_LT(paused.pose[0], 1.3 - 0.01) << "and stopped short of the goal";
+  waitFor([] { return false; }, 200ms);
+  EXPECT_NEAR(connection_->status().pose[0], paused.pose[0], 1e-4) << "paused: no motion";
+  ASSERT_TRUE(panel_->resume());
+  ASSERT_TRUE(waitFor([&] { return runnerIs(ProgramRunner::State::kDone); }, 5s))
+      << panel_->runner().message().toStdString();
+  EXPECT_NEAR(connection_->status().pose[0], 1.3, 1e-3);
+  EXPECT_NEAR(connection_->status().pose[2], 0.1, 1e-3);
+}
+
+TEST_F(ProgramPanelTest, AnEstopDuringAProgramEndsItAndSaysWhere) {
+  enable();
+  panel_->setProgram(
+      parse("  - move: {pose: [1.3, -0.62, 0.1], duration: 2.0}\n"
+            "  - move: {pose: [1.1, -0.55, 0.5], duration: 1.0}\n"));
+  ASSERT_TRUE(panel_->run());
+  waitFor([] { return false; }, 500ms);
+  QTest::mouseClick(window_->machinePanel()->estopButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return runnerIs(ProgramRunner::State::kFailed); }, 2s));
+  EXPECT_TRUE(panel_->runner().message().startsWith("stopped at step 1 of 2"))
+      << panel_->runner().message().toStdString();
+  waitFor([] { return false; }, 300ms);
+  EXPECT_EQ(connection_->status().state, link::MachineState::kEstop);
+}
+
+TEST_F(ProgramPanelTest, SavedItOpensTheSameAndAFailedSaveSaysWhy) {
+  const program::Program p = parse(
+      "  - move: {pose: [1.2, -0.6, 0.3], duration: 0.8, profile: quintic}\n"
+      "  - dwell: 0.25\n"
+      "  - strategy: {name: two-arm, blend: 0.1}\n");
+  panel_->setProgram(p);
+  const QString file = QString::fromStdString(::testing::TempDir() + rt_->name() + "-saved.yaml");
+  ASSERT_TRUE(panel_->save(file)) << panel_->message().toStdString();
+  panel_->setProgram(parse("  - dwell: 1\n"));
+  ASSERT_TRUE(panel_->open(file)) << panel_->message().toStdString();
+  ASSERT_EQ(panel_->program().steps.size(), 3u);
+  EXPECT_EQ(panel_->program().steps[0].profile, trajectory::ProfileKind::kQuintic);
+  EXPECT_EQ(panel_->program().steps[1].duration, 0.25);
+  EXPECT_EQ(panel_->program().steps[2].blend, 0.1);
+  EXPECT_FALSE(panel_->save("/nonexistent-folder/p.yaml"));
+  EXPECT_TRUE(panel_->message().startsWith("cannot save")) << panel_->message().toStdString();
+  EXPECT_FALSE(panel_->open("/nonexistent-folder/p.yaml"));
+  EXPECT_TRUE(panel_->message().contains("cannot be read")) << panel_->message().toStdString();
+}
+
+}  // namespace
+}  // namespace nacelle::ui
+
+int main(int argc, char** argv) {
+  qputenv("QT_QPA_PLATFORM", "offscreen");  // test discovery runs it without the environment
+  QApplication app(argc, argv);
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

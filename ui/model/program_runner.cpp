@@ -1,0 +1,204 @@
+#include "model/program_runner.hpp"
+
+#include "connection/rt_connection.hpp"
+#include "link/link_names.hpp"
+
+namespace nacelle::ui {
+
+using program::StepKind;
+
+ProgramRunner::ProgramRunner(RtConnection& rt, QObject* parent) : QObject(parent), rt_(rt) {
+  connect(&rt_, &RtConnection::statusUpdated, this, &ProgramRunner::onStatus);
+  connect(&rt_, &RtConnection::connectionChanged, this, [this](bool connected) {
+    if (!connected && running_) fail("nacelle-rt lost");
+  });
+}
+
+QString ProgramRunner::where() const {
+  const int total = static_cast<int>(program_.steps.size());
+  QString text = QString("step %1 of %2").arg(index_ + 1).arg(total);
+  if (program_.repeat > 1) text += QString(", pass %1 of %2").arg(pass_).arg(program_.repeat);
+  return text;
+}
+
+void ProgramRunner::setState(State state) {
+  if (state_ == state) return;
+  state_ = state;
+  emit stateChanged();
+}
+
+bool ProgramRunner::start(const program::Program& program) {
+  if (running_ && state_ != State::kDone && state_ != State::kFailed) return false;
+  program_ = program;
+  if (program_.steps.empty()) {
+    message_ = "nothing to run: the program has no steps";
+    return false;
+  }
+  index_ = 0;
+  pass_ = 1;
+  running_ = true;
+  step_once_ = false;
+  program_clock_.start();
+  setState(State::kRunning);
+  emit stepChanged(index_);
+  return sendStep();
+}
+
+bool ProgramRunner::sendStep() {
+  const program::Step& s = program_.steps[static_cast<std::size_t>(index_)];
+  motion_id_ = 0;
+  message_ = QString("%1 (%2)").arg(where(), program::stepName(s.kind));
+  link::Command c{};
+  switch (s.kind) {
+    case StepKind::kMove:
+      c.type = link::CommandType::kMoveTo;
+      for (int i = 0; i < 3; ++i) c.pose[i] = s.pose[i];
+      c.duration = s.duration;
+      c.profile = static_cast<std::int32_t>(s.profile);
+      break;
+    case StepKind::kCrossing:
+      c.type = link::CommandType::kRunPreset;
+      c.preset = static_cast<int>(link::Preset::kDextarCrossing);
+      break;
+    case StepKind::kStrategy:
+      c.type = link::CommandType::kSetStrategy;
+      c.strategy = static_cast<std::int32_t>(s.strategy);
+      c.blend_time = s.blend;
+      break;
+    case StepKind::kDwell:
+      dwell_.start();
+      emit stateChanged();
+      return true;
+  }
+  const link::Reply r = rt_.request(c, 3000);
+  if (r.status != link::ReplyStatus::kAccepted) {
+    fail(QString("refused: %1").arg(r.text));
+    return false;
+  }
+  if (s.kind == StepKind::kStrategy) {
+    next();  // accepted is done
+    return true;
+  }
+  motion_id_ = r.command_id;
+  emit stateChanged();
+  return true;
+}
+
+void ProgramRunner::next() {
+  motion_id_ = 0;
+  dwell_done_ms_ = 0;
+  ++index_;
+  if (index_ >= static_cast<int>(program_.steps.size())) {
+    index_ = 0;
+    ++pass_;
+    if (pass_ > program_.repeat) {
+      running_ = false;
+      message_ = QString("done: %1 steps in %2 s")
+                     .arg(program_.steps.size() * static_cast<std::size_t>(program_.repeat))
+                     .arg(static_cast<double>(program_clock_.elapsed()) / 1000.0, 0, 'f', 1);
+      setState(State::kDone);
+      emit stepChanged(-1);
+      return;
+    }
+  }
+  emit stepChanged(index_);
+  if (step_once_) {
+    step_once_ = false;
+    message_ = QString("paused before %1").arg(where());
+    setState(State::kPaused);
+    return;
+  }
+  sendStep();
+}
+
+void ProgramRunner::fail(const QString& why) {
+  running_ = false;
+  motion_id_ = 0;
+  message_ = QString("stopped at %1: %2").arg(where(), why);
+  setState(State::kFailed);
+  emit stepChanged(-1);
+}
+
+void ProgramRunner::onStatus() {
+  if (!running_) return;
+  const link::Status& s = rt_.status();
+  const program::Step& step = program_.steps[static_cast<std::size_t>(index_)];
+  if (state_ == State::kPausing) {
+    // The stop on the path ends in hold: paused at this step.
+    if (s.state == link::MachineState::kEnabled) {
+      message_ = QString("paused at %1").arg(where());
+      setState(State::kPaused);
+    } else if (s.state != link::MachineState::kMoving && s.state != link::MachineState::kStopping) {
+      fail(QString("the robot is %1").arg(link::stateName(s.state).data()));
+    }
+    return;
+  }
+  if (state_ != State::kRunning) return;
+  if (step.kind == StepKind::kDwell) {
+    if (s.state != link::MachineState::kEnabled) {
+      fail(QString("the robot left hold during the dwell (%1)")
+               .arg(link::stateName(s.state).data()));
+      return;
+    }
+    if (dwell_done_ms_ + dwell_.elapsed() >= static_cast<qint64>(1000.0 * step.duration)) next();
+    return;
+  }
+  if (motion_id_ == 0 || s.last_motion_id != motion_id_ || s.last_motion_result == 0) return;
+  if (s.last_motion_result == 1) {
+    next();
+  } else {
+    fail(s.last_motion_result == 3
+             ? QString("fault: %1").arg(s.fault)
+             : QString("the motion was stopped (%1)").arg(link::stateName(s.state).data()));
+  }
+}
+
+void ProgramRunner::pause() {
+  if (state_ != State::kRunning) return;
+  const program::Step& step = program_.steps[static_cast<std::size_t>(index_)];
+  if (step.kind == StepKind::kDwell) {
+    dwell_done_ms_ += dwell_.elapsed();
+    message_ = QString("paused at %1").arg(where());
+    setState(State::kPaused);
+    return;
+  }
+  // Our own stop: the motion's "stopped" result is expected, not a failure.
+  motion_id_ = 0;
+  setState(State::kPausing);
+  link::Command c{};
+  c.type = link::CommandType::kAbort;
+  rt_.request(c);
+  message_ = QString("pausing at %1: stopping on the path").arg(where());
+  emit stateChanged();
+}
+
+bool ProgramRunner::resume() {
+  if (state_ != State::kPaused) return false;
+  setState(State::kRunning);
+  const program::Step& step = program_.steps[static_cast<std::size_t>(index_)];
+  if (step.kind == StepKind::kDwell) {
+    dwell_.start();
+    return true;
+  }
+  return sendStep();  // a move goes from where the robot stopped to the same goal
+}
+
+bool ProgramRunner::step() {
+  if (state_ != State::kPaused) return false;
+  step_once_ = true;
+  return resume();
+}
+
+void ProgramRunner::abort() {
+  if (!running_) return;
+  link::Command c{};
+  c.type = link::CommandType::kAbort;
+  rt_.request(c);
+  running_ = false;
+  motion_id_ = 0;
+  message_ = QString("aborted at %1").arg(where());
+  setState(State::kIdle);
+  emit stepChanged(-1);
+}
+
+}  // namespace nacelle::ui

@@ -1,0 +1,85 @@
+#pragma once
+// ARCHI trajectory programs in the console: a table of steps (open and save YAML, teach the
+// current pose as a move, add a dwell or a strategy change, edit, remove, reorder), the
+// preview of every strategy's predicted drive forces along it with the limit drawn and the
+// answer to "which strategy keeps every step under it", and Run / Pause / Resume / Step /
+// Abort with the step under way highlighted. The preview is recomputed on every edit (a
+// 20-step program takes a few ms); Run refuses a program the preview refuses. GUI thread.
+
+#include <QPointF>
+#include <QWidget>
+#include <vector>
+
+#include "program/program.hpp"
+#include "program/program_preview.hpp"
+#include "robots/archi/archi_dynamics.hpp"
+
+class QCustomPlot;
+class QLabel;
+class QPushButton;
+class QSpinBox;
+class QTableWidget;
+
+namespace nacelle::ui {
+
+class ProgramRunner;
+class RtConnection;
+
+class ProgramPanel : public QWidget {
+  Q_OBJECT
+
+ public:
+  ProgramPanel(RtConnection& rt, const archi::ArchiModel& model, QWidget* parent = nullptr);
+
+  /// Loads a program file; false and the reason shown if it cannot be used.
+  bool open(const QString& file);
+  /// Writes the program; false and the reason shown if it cannot.
+  bool save(const QString& file);
+  void setProgram(const program::Program& program);
+  const program::Program& program() const { return program_; }
+
+  /// Appends a move to the robot's current pose (1 s, sine-ramp).
+  void teach();
+  bool run();
+  void pause();
+  bool resume();
+  bool step();
+  void abort();
+
+  const program::ProgramPreview& preview() const { return preview_; }
+  QTableWidget* table() const { return table_; }
+  ProgramRunner& runner() { return *runner_; }
+  QString message() const;
+  /// "under 750 N throughout: min-2, min-inf"
+  QString verdict() const;
+
+ signals:
+  /// Where C goes: start, then each move's goal (m); the goal being moved to, -1 none.
+  void pathChanged(const std::vector<QPointF>& points, int current);
+
+ private:
+  void askOpen();
+  void refill();
+  void recheck();
+  void onCellChanged(int row, int column);
+  void updateButtons();
+  void highlight(int step);
+  void showMessage(const QString& text, bool problem);
+  archi::Pose startPose() const;
+
+  RtConnection& rt_;
+  archi::ArchiDynamics dynamics_;
+  program::Program program_;
+  program::ProgramPreview preview_;
+  ProgramRunner* runner_;
+  QTableWidget* table_;
+  QSpinBox* repeat_;
+  QCustomPlot* plot_;
+  QLabel *verdict_, *message_, *progress_;
+  QPushButton *open_, *save_, *teach_, *dwell_, *strategy_, *remove_, *up_, *down_;
+  QPushButton *run_, *pause_, *resume_, *step_, *abort_;
+  bool filling_ = false;
+  archi::Pose previewed_from_ = archi::Pose::Zero();
+};
+
+}  // namespace nacelle::ui
