@@ -23,24 +23,13 @@
 #include "panels/comparison_panel.hpp"
 #include "robots/archi/archi_kinematics.hpp"
 #include "support/commands.hpp"
+#include "support/qt_wait.hpp"
 #include "view/mechanism_view.hpp"
 
 namespace nacelle::ui {
 namespace {
 
 using namespace std::chrono_literals;
-
-/// Processes events until `done()` or `timeout`.
-template <class Done>
-bool waitFor(Done done, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    QApplication::processEvents(QEventLoop::AllEvents, 10);
-    if (done()) return true;
-    QTest::qWait(5);
-  }
-  return done();
-}
 
 archi::ArchiModel archiModel() {
   return config::loadArchiModel(config::defaultRobotConfig("archi"));

@@ -30,6 +30,7 @@
 #include "panels/trajectory_panel.hpp"
 #include "plots/live_plot.hpp"
 #include "support/commands.hpp"
+#include "support/qt_wait.hpp"
 
 #include <qcustomplot.h>
 #include <thread>
@@ -39,18 +40,6 @@ namespace nacelle::ui {
 namespace {
 
 using namespace std::chrono_literals;
-
-/// Processes events until `done()` or `timeout`.
-template <class Done>
-bool waitFor(Done done, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    QApplication::processEvents(QEventLoop::AllEvents, 10);
-    if (done()) return true;
-    QTest::qWait(5);
-  }
-  return done();
-}
 
 void screenshot(QWidget& window, const char* name) {
   window.grab().save(QString(NACELLE_SCREENSHOT_DIR) + "/" + name + ".png");
@@ -440,8 +429,8 @@ TEST_F(MainWindowTest, PausedPlotsShareOneTimeAxisAndOneCursorWithEveryValue) {
   EXPECT_EQ(window.trajectoryPanel()->lastMessage(), "running archi-paper");
   ASSERT_TRUE(waitFor([&] { return window.samplesShown() > 3000; }, 5s));
   // Once it has ended, the panel says so instead of "running".
-  EXPECT_TRUE(waitFor(
-      [&] { return window.trajectoryPanel()->lastMessage() == "archi-paper: done"; }, 5s))
+  EXPECT_TRUE(
+      waitFor([&] { return window.trajectoryPanel()->lastMessage() == "archi-paper: done"; }, 5s))
       << window.trajectoryPanel()->lastMessage().toStdString();
   waitFor([] { return false; }, 300ms);
   window.setPlotsPaused(true);

@@ -18,23 +18,13 @@
 #include "model/program_runner.hpp"
 #include "panels/machine_panel.hpp"
 #include "panels/program_panel.hpp"
+#include "support/qt_wait.hpp"
 #include "window/main_window.hpp"
 
 namespace nacelle::ui {
 namespace {
 
 using namespace std::chrono_literals;
-
-template <class Done>
-bool waitFor(Done done, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    QApplication::processEvents(QEventLoop::AllEvents, 10);
-    if (done()) return true;
-    QTest::qWait(5);
-  }
-  return done();
-}
 
 program::Program parse(const std::string& steps) {
   return config::parseProgram("format: nacelle-program\nversion: 1\nrobot: archi\nsteps:\n" + steps,

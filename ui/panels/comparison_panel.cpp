@@ -21,6 +21,7 @@
 #include <qcustomplot.h>
 #include "connection/rt_connection.hpp"
 #include "plots/live_plot.hpp"
+#include "plots/plot_style.hpp"
 #include "window/save_dialog.hpp"
 
 namespace nacelle::ui {
@@ -352,7 +353,7 @@ void ComparisonPanel::record(const link::TelemetrySample& s) {
 void ComparisonPanel::takeFigure(const link::Status& s) {
   // One column per run (its strategy applied, drawn thicker), forces above, null-space
   // projections below, every column on the same scales so the runs compare at a glance.
-  const QColor background(30, 32, 36), foreground(200, 204, 210), grid(60, 64, 70);
+  const QColor background = kPlotBackground, foreground = kPlotForeground;
   double duration = 0.0;
   QCPRange range[2] = {QCPRange(-1.0, 1.0), QCPRange(-1.0, 1.0)};
   for (const RunRecord& r : runs_) {
@@ -385,14 +386,7 @@ void ComparisonPanel::takeFigure(const link::Status& s) {
       plot.plotLayout()->addElement(1 + row, k, rect);
       QCPAxis* x = rect->axis(QCPAxis::atBottom);
       QCPAxis* y = rect->axis(QCPAxis::atLeft);
-      for (QCPAxis* axis : {x, y}) {
-        axis->setBasePen(QPen(foreground));
-        axis->setTickPen(QPen(foreground));
-        axis->setSubTickPen(QPen(foreground));
-        axis->setTickLabelColor(foreground);
-        axis->setLabelColor(foreground);
-        axis->grid()->setPen(QPen(grid, 1, Qt::DotLine));
-      }
+      for (QCPAxis* axis : {x, y}) styleAxis(axis);
       x->setRange(-kLeadIn, duration + kTrail);
       const double pad = 0.06 * range[row].size();
       y->setRange(range[row].lower - pad, range[row].upper + pad);
@@ -459,21 +453,12 @@ void ComparisonPanel::exportChosen(const QString& csv_file) {
     exportTo(csv_file);
     return;
   }
-  // Modeless, as the dialog's own question: a modal box would block the E-STOP.
-  auto* question = new QMessageBox(QMessageBox::Warning, "Replace file?",
-                                   QString("%1 already exists. Replace it?").arg(png),
-                                   QMessageBox::Yes | QMessageBox::No, this);
-  question->setObjectName("replaceFileQuestion");
-  question->setDefaultButton(QMessageBox::No);
-  question->setWindowModality(Qt::NonModal);
-  question->setAttribute(Qt::WA_DeleteOnClose);
-  connect(question, &QMessageBox::finished, this, [this, question, csv_file, png](int) {
-    if (question->clickedButton() == question->button(QMessageBox::Yes))
+  askReplace(this, png, [this, csv_file, png](bool yes) {
+    if (yes)
       exportTo(csv_file);
     else
       message_->setText(QString("export cancelled: %1 kept").arg(QFileInfo(png).fileName()));
   });
-  question->show();
 }
 
 bool ComparisonPanel::exportTo(const QString& csv_file) {

@@ -18,6 +18,7 @@
 #include "config/program_file.hpp"
 #include "connection/rt_connection.hpp"
 #include "model/program_runner.hpp"
+#include "plots/plot_style.hpp"
 #include "window/save_dialog.hpp"
 
 namespace nacelle::ui {
@@ -87,16 +88,9 @@ ProgramPanel::ProgramPanel(RtConnection& rt, const archi::ArchiModel& model, QWi
 
   plot_ = new QCustomPlot(this);
   plot_->setMinimumHeight(130);
-  plot_->setBackground(QColor(30, 32, 36));
-  const QColor foreground(200, 204, 210);
-  for (QCPAxis* axis : {plot_->xAxis, plot_->yAxis}) {
-    axis->setBasePen(QPen(foreground));
-    axis->setTickPen(QPen(foreground));
-    axis->setSubTickPen(QPen(foreground));
-    axis->setTickLabelColor(foreground);
-    axis->setLabelColor(foreground);
-    axis->grid()->setPen(QPen(QColor(60, 64, 70), 1, Qt::DotLine));
-  }
+  plot_->setBackground(kPlotBackground);
+  const QColor foreground = kPlotForeground;
+  for (QCPAxis* axis : {plot_->xAxis, plot_->yAxis}) styleAxis(axis);
   plot_->xAxis->setLabel("program time (s)");
   plot_->yAxis->setLabel("N");
   plot_->legend->setVisible(true);

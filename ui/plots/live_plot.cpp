@@ -10,6 +10,8 @@
 
 #include <qcustomplot.h>
 
+#include "plots/plot_style.hpp"
+
 namespace nacelle::ui {
 
 LivePlot::LivePlot(const QString& title, const QString& unit, const std::vector<Channel>& channels,
@@ -27,16 +29,9 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const QString& rig
   units_[0] = unit;
   units_[1] = right_unit;
 
-  const QColor background(30, 32, 36), foreground(200, 204, 210), grid(60, 64, 70);
-  plot_->setBackground(background);
-  for (QCPAxis* axis : {plot_->xAxis, plot_->yAxis, plot_->yAxis2}) {
-    axis->setBasePen(QPen(foreground));
-    axis->setTickPen(QPen(foreground));
-    axis->setSubTickPen(QPen(foreground));
-    axis->setTickLabelColor(foreground);
-    axis->setLabelColor(foreground);
-    axis->grid()->setPen(QPen(grid, 1, Qt::DotLine));
-  }
+  const QColor foreground = kPlotForeground, grid = kPlotGrid;
+  plot_->setBackground(kPlotBackground);
+  for (QCPAxis* axis : {plot_->xAxis, plot_->yAxis, plot_->yAxis2}) styleAxis(axis);
   plot_->yAxis2->grid()->setVisible(false);  // one grid: the left axis's
   // A plot may be 90 px high: three or four value ticks, not a column of overlapping ones.
   plot_->yAxis->ticker()->setTickCount(4);

@@ -5,29 +5,26 @@
 #include <QMessageBox>
 
 namespace nacelle::ui {
-namespace {
 
-void confirmReplace(QWidget* parent, const QString& name,
-                    const std::function<void(const QString&)>& chosen) {
+void askReplace(QWidget* parent, const QString& file, std::function<void(bool)> answered) {
   // QFileDialog's own overwrite question is an application-modal message box: it would
   // block the E-STOP. This one is modeless.
   auto* question = new QMessageBox(QMessageBox::Warning, "Replace file?",
-                                   QString("%1 already exists. Replace it?").arg(name),
+                                   QString("%1 already exists. Replace it?").arg(file),
                                    QMessageBox::Yes | QMessageBox::No, parent);
   question->setObjectName("replaceFileQuestion");
   question->setDefaultButton(QMessageBox::No);
   question->setWindowModality(Qt::NonModal);
   question->setAttribute(Qt::WA_DeleteOnClose);
-  QObject::connect(question, &QMessageBox::finished, parent, [question, name, chosen](int) {
-    if (question->clickedButton() == question->button(QMessageBox::Yes)) chosen(name);
-  });
+  QObject::connect(question, &QMessageBox::finished, parent,
+                   [question, answered = std::move(answered)](int) {
+                     answered(question->clickedButton() == question->button(QMessageBox::Yes));
+                   });
   question->show();
 }
 
-}  // namespace
-
-void askSaveFile(QWidget* parent, const QString& title, const QString& file,
-                 const QString& filter, std::function<void(const QString&)> chosen) {
+void askSaveFile(QWidget* parent, const QString& title, const QString& file, const QString& filter,
+                 std::function<void(const QString&)> chosen) {
   auto* dialog = new QFileDialog(parent, title, file, filter);
   dialog->setObjectName("saveFileDialog");
   dialog->setAcceptMode(QFileDialog::AcceptSave);
@@ -40,7 +37,9 @@ void askSaveFile(QWidget* parent, const QString& title, const QString& file,
                    [parent, chosen = std::move(chosen)](const QString& name) {
                      if (name.isEmpty()) return;
                      if (QFileInfo::exists(name))
-                       confirmReplace(parent, name, chosen);
+                       askReplace(parent, name, [name, chosen](bool yes) {
+                         if (yes) chosen(name);
+                       });
                      else
                        chosen(name);
                    });

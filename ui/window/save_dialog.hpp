@@ -13,7 +13,10 @@ namespace nacelle::ui {
 
 /// Shows the dialog and returns at once; `chosen` gets the file once the operator has picked
 /// it (and agreed to replace it if it exists). Nothing happens if the dialog is cancelled.
-void askSaveFile(QWidget* parent, const QString& title, const QString& file,
-                 const QString& filter, std::function<void(const QString&)> chosen);
+void askSaveFile(QWidget* parent, const QString& title, const QString& file, const QString& filter,
+                 std::function<void(const QString&)> chosen);
+
+/// "`file` already exists. Replace it?", modeless; `answered(true)` on Yes, (false) on No.
+void askReplace(QWidget* parent, const QString& file, std::function<void(bool)> answered);
 
 }  // namespace nacelle::ui
