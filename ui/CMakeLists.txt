@@ -6,6 +6,7 @@ find_package(QCustomPlotQt6 REQUIRED)
 add_library(nacelle_figures STATIC
   plots/move_figures.cpp
   plots/crossing_figures.cpp
+  plots/program_figures.cpp
 )
 add_library(nacelle::figures ALIAS nacelle_figures)
 target_include_directories(nacelle_figures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

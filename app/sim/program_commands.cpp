@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -11,9 +12,12 @@
 #include "common/program_report.hpp"
 #include "config/program_file.hpp"
 #include "experiment/archi_move_experiment.hpp"
+#include "plots/program_figures.hpp"
 #include "program/program_preview.hpp"
 #include "sim/json_output.hpp"
+#include "sim/move_csv.hpp"
 #include "sim/number_list.hpp"
+#include "sim/output_options.hpp"
 #include "sim/robot_options.hpp"
 #include "trajectory/archi_paper_move.hpp"
 
@@ -32,6 +36,7 @@ struct ProgramOptions {
   double preload = std::nan("");  // NaN: the config's
   double limit = 0.0;             // 0: the drives' limit
   bool json = false;
+  std::string csv_dir, plots_dir;
 };
 
 struct Loaded {
@@ -85,9 +90,43 @@ json previewJson(const Loaded& l, const program::ProgramPreview& p,
   return j;
 }
 
-program::ProgramPreview preview(const Loaded& l, Strategy initial) {
+/// The figures and tables the options ask for, written before anything is printed, so a
+/// folder that cannot be written is an error with nothing half done.
+void writePreviewFiles(const ProgramOptions& o, const program::ProgramPreview& p,
+                       const std::filesystem::path& csv_dir,
+                       const std::filesystem::path& plots_dir) {
+  if (!csv_dir.empty()) {
+    const std::filesystem::path file = csv_dir / "preview.csv";
+    std::ofstream out(file);
+    out << "time";
+    for (const Strategy s : distribution::kAllStrategies)
+      for (int i = 1; i <= 4; ++i) out << ',' << distribution::strategyName(s) << "_F" << i;
+    out << '\n';
+    out.precision(9);
+    for (const program::PreviewSample& sample : p.samples) {
+      out << sample.time;
+      for (const auto& forces : sample.forces)
+        for (int i = 0; i < 4; ++i) out << ',' << forces[i];
+      out << '\n';
+    }
+    if (!out.flush()) throw UsageError("--csv: cannot write " + file.string());
+  }
+  if (!plots_dir.empty()) {
+    const OffscreenGui gui;
+    try {
+      ui::writeProgramPreviewFigure(
+          plots_dir / "program-preview.png",
+          "Predicted drive forces: " + std::filesystem::path(o.file).filename().string(), p);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(std::string("--plots: ") + e.what());
+    }
+  }
+}
+
+program::ProgramPreview preview(const Loaded& l, Strategy initial, bool keep_samples = false) {
   program::PreviewOptions options = l.options;
   options.initial_strategy = initial;
+  options.keep_samples = keep_samples;
   const archi::ArchiDynamics dynamics(l.config.model);
   return program::previewArchiProgram(l.program, dynamics, l.start, options);
 }
@@ -104,7 +143,11 @@ std::optional<Strategy> parseStrategyOption(const std::string& name, bool all_al
 void checkProgram(const ProgramOptions& o) {
   const Loaded l = load(o);
   const auto initial = parseStrategyOption(o.strategy, false);
-  const program::ProgramPreview p = preview(l, *initial);
+  const auto csv_dir = o.csv_dir.empty() ? std::filesystem::path() : prepareDir(o.csv_dir, "--csv");
+  const auto plots_dir =
+      o.plots_dir.empty() ? std::filesystem::path() : prepareDir(o.plots_dir, "--plots");
+  const program::ProgramPreview p = preview(l, *initial, !csv_dir.empty() || !plots_dir.empty());
+  if (p.ok) writePreviewFiles(o, p, csv_dir, plots_dir);
   if (o.json)
     std::cout << previewJson(l, p, nullptr).dump() << '\n';
   else
@@ -121,12 +164,17 @@ void runProgram(const ProgramOptions& o) {
   // the program's own strategy steps, from min-2; a name: that strategy throughout.
   const std::optional<Strategy> only = parseStrategyOption(o.strategy, true);
   const bool follow = o.strategy == "program";
-  const program::ProgramPreview p = preview(l, only.value_or(Strategy::kMinEuclideanNorm));
+  const auto csv_dir = o.csv_dir.empty() ? std::filesystem::path() : prepareDir(o.csv_dir, "--csv");
+  const auto plots_dir =
+      o.plots_dir.empty() ? std::filesystem::path() : prepareDir(o.plots_dir, "--plots");
+  const program::ProgramPreview p = preview(l, only.value_or(Strategy::kMinEuclideanNorm),
+                                            !csv_dir.empty() || !plots_dir.empty());
   if (!p.ok) {
     if (o.json) std::cout << previewJson(l, p, nullptr).dump() << '\n';
     std::fprintf(stderr, "nacelle-sim: program refused: %s\n", p.problem.c_str());
     throw ExitCode(3);
   }
+  writePreviewFiles(o, p, csv_dir, plots_dir);
   std::vector<Strategy> drivers;
   if (follow || only)
     drivers = {only.value_or(Strategy::kMinEuclideanNorm)};
@@ -154,6 +202,17 @@ void runProgram(const ProgramOptions& o) {
       for (const experiment::MoveSample& sample : run.samples)
         m.max_error_xy_mm = std::max(m.max_error_xy_mm, 1e3 * sample.error.head<2>().norm());
       measured[k][static_cast<std::size_t>(settings.strategy)] = m;
+      if (!csv_dir.empty()) {
+        const std::string name =
+            "measured-" + std::string(distribution::strategyName(settings.strategy)) + "-step" +
+            std::to_string(s.step) +
+            (l.program.repeat > 1 ? "-pass" + std::to_string(s.pass) : "") + ".csv";
+        try {
+          writeMoveCsv(csv_dir / name, run);
+        } catch (const std::runtime_error& e) {
+          throw UsageError(std::string("--csv: ") + e.what());
+        }
+      }
     }
   }
   if (o.json) {
@@ -186,6 +245,10 @@ void addOptions(CLI::App& c, ProgramOptions& o, const char* strategy_help,
   c.add_option("--preload", o.preload, "Two-arm preload (N; default the config's)");
   c.add_option("--limit", o.limit, "The force limit to report against (N; default the drives')");
   c.add_flag("--json", o.json, "Print one JSON object");
+  c.add_option("--csv", o.csv_dir,
+               "Write preview.csv (every strategy's predicted forces) and, when run, one CSV per "
+               "measured move into DIR");
+  c.add_option("--plots", o.plots_dir, "Render program-preview.png into DIR");
 }
 
 }  // namespace

@@ -331,4 +331,28 @@ TEST(NacelleSimCli, RunProgramMeasuresEveryMoveBesideItsPrediction) {
   EXPECT_FALSE(k["steps"][0]["measured"].contains("min-2"));
 }
 
+TEST(NacelleSimCli, ProgramPreviewFigureAndCsvAreWritten) {
+  const std::string dir = ::testing::TempDir() + "program-out-" + std::to_string(::getpid());
+  const SimRun r = runSim(std::string("run program ") + NACELLE_SOURCE_DIR +
+                          "/resources/programs/archi-pick-and-back.yaml --strategy min-2 --csv " +
+                          dir + " --plots " + dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  FILE* png = std::fopen((dir + "/program-preview.png").c_str(), "rb");
+  ASSERT_NE(png, nullptr);
+  std::fseek(png, 0, SEEK_END);
+  EXPECT_GT(std::ftell(png), 10000) << "a figure, not an empty file";
+  std::fclose(png);
+  FILE* csv = std::fopen((dir + "/preview.csv").c_str(), "r");
+  ASSERT_NE(csv, nullptr);
+  char header[256] = {};
+  ASSERT_NE(std::fgets(header, sizeof header, csv), nullptr);
+  std::fclose(csv);
+  EXPECT_EQ(std::string(header).rfind("time,two-arm_F1,", 0), 0u) << header;
+  EXPECT_NE(std::fopen((dir + "/measured-min-2-step1-pass1.csv").c_str(), "r"), nullptr);
+  const SimRun bad = runSim(std::string("check program ") + NACELLE_SOURCE_DIR +
+                            "/resources/programs/archi-pick-and-back.yaml --plots /proc/nope");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--plots"), std::string::npos) << bad.err;
+}
+
 }  // namespace

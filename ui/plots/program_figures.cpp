@@ -1,0 +1,89 @@
+#include "plots/program_figures.hpp"
+
+#include <algorithm>
+#include <array>
+#include <stdexcept>
+
+#include <qcustomplot.h>
+
+namespace nacelle::ui {
+
+void writeProgramPreviewFigure(const std::filesystem::path& file, const std::string& title,
+                               const program::ProgramPreview& preview) {
+  constexpr int kWidth = 1000, kHeight = 440;
+  const std::array<QColor, 3> colours = {QColor(230, 120, 20), QColor(31, 119, 180),
+                                         QColor(44, 160, 44)};
+  const char* names[3] = {"two-arm", "min-2", "min-inf"};
+  QCustomPlot plot;
+  plot.resize(kWidth, kHeight);
+  plot.plotLayout()->insertRow(0);
+  plot.plotLayout()->addElement(
+      0, 0,
+      new QCPTextElement(&plot, QString::fromStdString(title), QFont("sans", 11, QFont::Bold)));
+  QVector<double> time;
+  std::array<QVector<double>, 3> peak;
+  for (const program::PreviewSample& s : preview.samples) {
+    time.push_back(s.time);
+    for (std::size_t k = 0; k < 3; ++k) peak[k].push_back(s.forces[k].cwiseAbs().maxCoeff());
+  }
+  for (std::size_t k = 0; k < 3; ++k) {
+    QCPGraph* g = plot.addGraph();
+    const program::StrategyLoad& total = preview.total[k];
+    g->setName(QString("%1: peak %2 N (drive %3), RMS %4 N")
+                   .arg(names[k])
+                   .arg(total.peak_force, 0, 'f', 1)
+                   .arg(total.peak_drive + 1)
+                   .arg(total.rms_force, 0, 'f', 1));
+    QPen pen(colours[k]);
+    pen.setWidthF(1.6);
+    g->setPen(pen);
+    g->setData(time, peak[k], true);
+  }
+  const double end = std::max(preview.duration, 0.1);
+  QCPGraph* limit = plot.addGraph();
+  limit->setName(QString("limit %1 N").arg(preview.force_limit, 0, 'f', 0));
+  limit->setPen(QPen(QColor(214, 39, 40), 1.5, Qt::DashLine));
+  limit->setData({0.0, end}, {preview.force_limit, preview.force_limit});
+  // The steps: a dotted line at each move's start, its number above.
+  double top = 0.0;
+  for (const auto& series : peak)
+    for (const double v : series) top = std::max(top, v);
+  // To scale with the limit when the program comes near it; otherwise zoomed on the forces
+  // (the legend still names the limit and the margin is in the JSON).
+  const bool near_limit = top > 0.5 * preview.force_limit;
+  const double y_top = 1.12 * (near_limit ? std::max(top, preview.force_limit) : top);
+  if (!near_limit) {
+    limit->setVisible(false);
+    limit->removeFromLegend();
+  }
+  for (const program::StepPreview& s : preview.steps) {
+    if (s.kind != program::StepKind::kMove) continue;
+    auto* line = new QCPItemStraightLine(&plot);
+    line->point1->setCoords(s.start, 0.0);
+    line->point2->setCoords(s.start, 1.0);
+    line->setPen(QPen(QColor(150, 150, 150), 1, Qt::DotLine));
+    auto* label = new QCPItemText(&plot);
+    label->position->setCoords(s.start + 0.5 * s.duration, 0.97 * y_top);
+    label->setText(QString("%1").arg(s.step));
+    label->setFont(QFont("sans", 8));
+    label->setColor(QColor(90, 90, 90));
+  }
+  plot.xAxis->setLabel("program time (s)");
+  plot.yAxis->setLabel(near_limit ? "largest drive force (N)"
+                                  : QString("largest drive force (N; the %1 N limit is off scale)")
+                                        .arg(preview.force_limit, 0, 'f', 0));
+  plot.xAxis->setRange(0.0, end);
+  plot.yAxis->setRange(0.0, std::max(y_top, 1.0));
+  // The legend in a row of its own under the plot: inside, it hid the first step's curves.
+  plot.legend->setVisible(true);
+  plot.legend->setFont(QFont("sans", 9));
+  plot.axisRect()->insetLayout()->take(plot.legend);
+  plot.plotLayout()->addElement(2, 0, plot.legend);
+  plot.legend->setFillOrder(QCPLayoutGrid::foColumnsFirst);
+  plot.legend->setBorderPen(Qt::NoPen);
+  plot.plotLayout()->setRowStretchFactor(2, 0.001);
+  if (!plot.savePng(QString::fromStdString(file.string()), kWidth, kHeight))
+    throw std::runtime_error(file.string() + ": cannot write the PNG");
+}
+
+}  // namespace nacelle::ui

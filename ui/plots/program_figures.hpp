@@ -1,0 +1,17 @@
+#pragma once
+// The preview of an ARCHI program as a figure: each strategy's largest predicted drive force
+// over program time, the force limit, and the steps marked. GUI thread (QCustomPlot); needs a
+// QApplication, offscreen is fine.
+
+#include <filesystem>
+#include <string>
+
+#include "program/program_preview.hpp"
+
+namespace nacelle::ui {
+
+/// Writes the figure to `file` (PNG); throws std::runtime_error naming it if it cannot.
+void writeProgramPreviewFigure(const std::filesystem::path& file, const std::string& title,
+                               const program::ProgramPreview& preview);
+
+}  // namespace nacelle::ui
