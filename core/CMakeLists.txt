@@ -12,8 +12,10 @@ add_library(nacelle_core
   trajectory/motion_profile.cpp
   trajectory/cartesian_move.cpp
   trajectory/move_check.cpp
+  trajectory/five_bar_move_check.cpp
   program/program.cpp
   program/program_preview.cpp
+  program/dextar_program_preview.cpp
   trajectory/stop_generator.cpp
   trajectory/crossing_trajectory.cpp
   experiment/archi_move_experiment.cpp

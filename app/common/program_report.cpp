@@ -86,4 +86,49 @@ void printPreview(const program::ProgramPreview& p) {
               within.empty() ? "none" : within.c_str());
 }
 
+json previewJson(const program::Program& program, const program::DextarProgramPreview& p) {
+  json steps = json::array();
+  for (const program::DextarStepPreview& s : p.steps) {
+    json step = {{"step", s.step},
+                 {"pass", s.pass},
+                 {"kind", program::stepName(s.kind)},
+                 {"start", s.start},
+                 {"duration", s.duration},
+                 {"from", {s.from.x(), s.from.y()}},
+                 {"to", {s.to.x(), s.to.y()}}};
+    if (s.kind == StepKind::kMove)
+      step["predicted"] = {{"peak_torque", s.peak_torque}, {"peak_motor", s.peak_motor + 1}};
+    steps.push_back(step);
+  }
+  return {{"robot", program.robot},
+          {"ok", p.ok},
+          {"problem", p.problem},
+          {"failed_step", p.failed_step},
+          {"failed_time", p.failed_time},
+          {"duration", p.duration},
+          {"repeat", program.repeat},
+          {"torque_limit", p.torque_limit},
+          {"steps", steps},
+          {"total",
+           {{"predicted",
+             {{"peak_torque", p.peak_torque},
+              {"peak_motor", p.peak_motor + 1},
+              {"margin", p.margin}}}}}};
+}
+
+void printPreview(const program::DextarProgramPreview& p) {
+  std::printf("%-5s %-9s %8s %8s   %s\n", "step", "kind", "start", "time", "peak torque (N*m)");
+  for (const program::DextarStepPreview& s : p.steps) {
+    std::printf("%-5d %-9s %8.3f %8.3f   ", s.step, program::stepName(s.kind), s.start, s.duration);
+    if (s.kind == StepKind::kMove)
+      std::printf("%.3f (motor %d)\n", s.peak_torque, s.peak_motor + 1);
+    else if (s.kind == StepKind::kCrossing)
+      std::printf("the crossing preset: tau* in the zone, not predicted\n");
+    else
+      std::printf("-\n");
+  }
+  std::printf("total %-9s %8s %8.3f   %.3f of %.1f N*m (margin %.2f)\n", "", "", p.duration,
+              p.peak_torque, p.torque_limit, p.margin);
+}
+
 }  // namespace nacelle::report

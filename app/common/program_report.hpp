@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "program/dextar_program_preview.hpp"
 #include "program/program.hpp"
 #include "program/program_preview.hpp"
 
@@ -17,5 +18,13 @@ nlohmann::json previewJson(const program::Program& program, const program::Progr
 
 /// The same as a table on stdout.
 void printPreview(const program::ProgramPreview& preview);
+
+/// A DexTAR program's preview: {"robot", "ok", "problem", "failed_step", "failed_time",
+/// "duration", "repeat", "torque_limit", "steps": [{"step", "pass", "kind", "start",
+/// "duration", "from", "to", "predicted": {"peak_torque", "peak_motor"}}],
+/// "total": {"predicted": {"peak_torque", "peak_motor", "margin"}}}
+nlohmann::json previewJson(const program::Program& program,
+                           const program::DextarProgramPreview& preview);
+void printPreview(const program::DextarProgramPreview& preview);
 
 }  // namespace nacelle::report

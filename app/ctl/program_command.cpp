@@ -9,6 +9,7 @@
 
 #include "common/program_report.hpp"
 #include "config/archi_config.hpp"
+#include "config/dextar_config.hpp"
 #include "config/program_file.hpp"
 #include "config/resource_paths.hpp"
 #include "link/link_client.hpp"
@@ -57,6 +58,25 @@ program::ProgramPreview preview(const program::Program& p, const link::Status& s
                                       options);
 }
 
+/// DexTAR: the preview from the robot's point and tracked assembly mode, with its blend's zone.
+program::DextarProgramPreview dextarPreview(const program::Program& p, const link::Status& s,
+                                            const ProgramOptions& o) {
+  config::DextarConfig config;
+  const std::filesystem::path file =
+      o.config.empty() ? config::defaultRobotConfig("dextar") : std::filesystem::path(o.config);
+  try {
+    config = config::loadDextarConfig(file);
+  } catch (const config::ConfigError& e) {
+    throw BadProgram(std::string("robot configuration: ") + e.what());
+  }
+  const control::FiveBarController controller(config.model, config.control);
+  trajectory::FiveBarCheckLimits limits;
+  limits.zone = s.alpha * s.epsilon > 0.0 ? s.alpha * s.epsilon
+                                          : config.control.alpha * config.control.epsilon;
+  return program::previewDextarProgram(p, controller, five_bar::Point(s.pose[0], s.pose[1]),
+                                       s.assembly_mode >= 0 ? 1 : -1, limits);
+}
+
 /// Sends `c` and waits for its reply, nacelle-rt's check of a move included (up to 10 s).
 link::Reply sendAndWait(link::LinkClient& client, const link::Command& c) {
   const std::uint64_t id = client.send(c);
@@ -103,11 +123,13 @@ int checkProgram(const std::string& name, const ProgramOptions& o, bool json_out
   try {
     const program::Program p = load(o, robot);
     if (robot != "archi") {
-      std::fprintf(stderr,
-                   "nacelle-ctl: %zu steps loaded; no preview of DexTAR programs yet: nacelle-rt "
-                   "checks each move before it runs\n",
-                   p.steps.size());
-      return 0;
+      const program::DextarProgramPreview v = dextarPreview(p, monitor.status(), o);
+      if (json_output)
+        std::cout << report::previewJson(p, v).dump() << '\n';
+      else
+        report::printPreview(v);
+      if (!v.ok) std::fprintf(stderr, "nacelle-ctl: program refused: %s\n", v.problem.c_str());
+      return v.ok ? 0 : 1;
     }
     const program::ProgramPreview v = preview(p, monitor.status(), o);
     if (json_output)
@@ -128,12 +150,11 @@ int runProgram(const std::string& name, const ProgramOptions& o, bool json_outpu
   program::Program p;
   try {
     p = load(o, robot);
-    if (robot == "archi") {
-      const program::ProgramPreview v = preview(p, client.status(), o);
-      if (!v.ok) {
-        std::fprintf(stderr, "nacelle-ctl: program refused before it ran: %s\n", v.problem.c_str());
-        return 1;
-      }
+    const std::string problem = robot == "archi" ? preview(p, client.status(), o).problem
+                                                 : dextarPreview(p, client.status(), o).problem;
+    if (!problem.empty()) {
+      std::fprintf(stderr, "nacelle-ctl: program refused before it ran: %s\n", problem.c_str());
+      return 1;
     }
   } catch (const BadProgram& e) {
     std::fprintf(stderr, "nacelle-ctl: %s\n", e.what());

@@ -13,6 +13,7 @@
 #include "config/program_file.hpp"
 #include "experiment/archi_move_experiment.hpp"
 #include "plots/program_figures.hpp"
+#include "program/dextar_program_preview.hpp"
 #include "program/program_preview.hpp"
 #include "sim/json_output.hpp"
 #include "sim/move_csv.hpp"
@@ -140,7 +141,37 @@ std::optional<Strategy> parseStrategyOption(const std::string& name, bool all_al
   return s;
 }
 
+/// DexTAR: from --from X,Y (default P0) in assembly mode +1, with nacelle-rt's limits.
+void checkDextarProgram(const ProgramOptions& o) {
+  const config::DextarConfig config = loadDextarRobot(o.robot);
+  program::Program p;
+  try {
+    p = config::loadProgram(o.file, "dextar");
+  } catch (const config::ConfigError& e) {
+    throw UsageError(std::string("program: ") + e.what());
+  }
+  five_bar::Point start = program::kCrossingStart;
+  if (!o.from.empty()) {
+    const auto from = parseNumberList(o.from, 2, "--from");
+    start = five_bar::Point(from[0], from[1]);
+  }
+  const control::FiveBarController controller(config.model, config.control);
+  trajectory::FiveBarCheckLimits limits;
+  limits.zone = config.control.alpha * config.control.epsilon;
+  const program::DextarProgramPreview v =
+      program::previewDextarProgram(p, controller, start, 1, limits);
+  if (o.json)
+    std::cout << report::previewJson(p, v).dump() << '\n';
+  else
+    report::printPreview(v);
+  if (!v.ok) {
+    if (!o.json) std::fprintf(stderr, "nacelle-sim: program refused: %s\n", v.problem.c_str());
+    throw ExitCode(3);
+  }
+}
+
 void checkProgram(const ProgramOptions& o) {
+  if (o.robot.robot == "dextar") return checkDextarProgram(o);
   const Loaded l = load(o);
   const auto initial = parseStrategyOption(o.strategy, false);
   const auto csv_dir = o.csv_dir.empty() ? std::filesystem::path() : prepareDir(o.csv_dir, "--csv");
@@ -159,6 +190,10 @@ void checkProgram(const ProgramOptions& o) {
 }
 
 void runProgram(const ProgramOptions& o) {
+  if (o.robot.robot == "dextar")
+    throw UsageError(
+        "--robot dextar: run program simulates ARCHI programs for now; check program previews "
+        "DexTAR ones, and nacelle-ctl program run runs them on nacelle-rt");
   const Loaded l = load(o);
   // "all": each strategy drives the whole program (its strategy steps ignored); "program":
   // the program's own strategy steps, from min-2; a name: that strategy throughout.
@@ -240,7 +275,8 @@ void addOptions(CLI::App& c, ProgramOptions& o, const char* strategy_help,
                 const char* strategy_default) {
   addRobotOptions(c, o.robot);
   c.add_option("file", o.file, "The program (YAML, format: nacelle-program)")->required();
-  c.add_option("--from", o.from, "Start pose X,Y,THETA (default the paper's start)");
+  c.add_option("--from", o.from,
+               "Start pose X,Y,THETA (default the paper's start); DexTAR X,Y (default P0)");
   c.add_option("--strategy", o.strategy, strategy_help)->default_val(strategy_default);
   c.add_option("--preload", o.preload, "Two-arm preload (N; default the config's)");
   c.add_option("--limit", o.limit, "The force limit to report against (N; default the drives')");

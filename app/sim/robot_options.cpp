@@ -7,7 +7,8 @@
 namespace nacelle::sim {
 
 void addRobotOptions(CLI::App& command, RobotOptions& options) {
-  command.add_option("--robot", options.robot, "Robot to model (archi)")->default_val("archi");
+  command.add_option("--robot", options.robot, "Robot to model (archi; some commands dextar)")
+      ->default_val("archi");
   command.add_option("--config", options.config,
                      "Robot configuration file (default: resources/robots/<robot>.yaml)");
 }
@@ -19,6 +20,16 @@ config::ArchiConfig loadArchi(const RobotOptions& options) {
                                            : std::filesystem::path(options.config);
   try {
     return config::loadArchiConfig(file);
+  } catch (const config::ConfigError& e) {
+    throw UsageError(std::string("robot configuration: ") + e.what());
+  }
+}
+
+config::DextarConfig loadDextarRobot(const RobotOptions& options) {
+  const auto file = options.config.empty() ? config::defaultRobotConfig("dextar")
+                                           : std::filesystem::path(options.config);
+  try {
+    return config::loadDextarConfig(file);
   } catch (const config::ConfigError& e) {
     throw UsageError(std::string("robot configuration: ") + e.what());
   }

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "config/archi_config.hpp"
+#include "config/dextar_config.hpp"
 
 namespace nacelle::sim {
 
@@ -18,5 +19,7 @@ void addRobotOptions(CLI::App& command, RobotOptions& options);
 
 /// The ARCHI configuration the options name, or a UsageError saying what is wrong with it.
 config::ArchiConfig loadArchi(const RobotOptions& options);
+/// The DexTAR configuration the options name (--robot dextar).
+config::DextarConfig loadDextarRobot(const RobotOptions& options);
 
 }  // namespace nacelle::sim

@@ -1,4 +1,5 @@
 #include "machine/dextar_machine.hpp"
+#include "trajectory/five_bar_move_check.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -97,69 +98,35 @@ double DextarMachine::zone() const {
 }
 
 double DextarMachine::minDeltaFrom(const Point& c) const {
-  const five_bar::FiveBarKinematics& k = controller_.kinematics();
-  Joints q;
-  if (!k.inverse(c, q)) return zone();
-  return std::min(zone(), std::abs(k.delta(c, q)) - 1e-9);
+  return trajectory::fiveBarMinDelta(controller_.kinematics(), c, zone());
 }
 
 bool DextarMachine::poseAllowed(const Point& c, double min_delta, char* why,
                                 std::size_t size) const {
-  const five_bar::FiveBarKinematics& k = controller_.kinematics();
-  Joints q;
-  if (!c.allFinite() || !k.inverse(c, q)) {
-    std::snprintf(why, size, "(%.4f, %.4f) m is out of reach", c.x(), c.y());
-    return false;
-  }
-  if (k.type1Measure(c, q) < settings_.type1_margin) {
-    std::snprintf(why, size, "(%.4f, %.4f) m is near a Type 1 (leg) singularity", c.x(), c.y());
-    return false;
-  }
-  const double delta = k.delta(c, q);
-  if (std::abs(delta) < min_delta) {
-    std::snprintf(why, size,
-                  "(%.4f, %.4f) m is in the singular zone (|delta| %.3f < %.3f): only the "
-                  "crossing preset goes there",
-                  c.x(), c.y(), std::abs(delta), min_delta);
-    return false;
-  }
-  if ((delta > 0 ? 1 : -1) != controller_.output().assembly_mode) {
-    std::snprintf(why, size,
-                  "(%.4f, %.4f) m is in the other assembly mode: only a crossing gets there", c.x(),
-                  c.y());
-    return false;
-  }
-  return true;
+  return trajectory::fiveBarPoseAllowed(controller_.kinematics(), c, min_delta,
+                                        controller_.output().assembly_mode, settings_.type1_margin,
+                                        why, size);
+}
+
+trajectory::FiveBarCheckLimits DextarMachine::checkLimits() const {
+  trajectory::FiveBarCheckLimits limits;
+  limits.type1_margin = settings_.type1_margin;
+  limits.zone = zone();
+  limits.samples = kCheckSamples;
+  return limits;
 }
 
 bool DextarMachine::checkMove(const trajectory::CartesianMove& move, Reply& reply) const {
   char why[link::kTextSize];
-  const double limit = config_.control.torque_limit;
-  const double min_delta = minDeltaFrom(point(move.from()));
-  // Where it goes first, then what it asks of the motors: a target out of reach is reported as
-  // such, not as the torque of the stretched legs on the way there.
-  for (int n = 0; n <= kCheckSamples; ++n) {
-    const double t = move.duration() * n / kCheckSamples;
-    if (!poseAllowed(point(move.at(t).pose), min_delta, why, sizeof why)) {
-      reject(reply, RejectReason::kUnreachable, "at t = %.3f s: %s", t, why);
-      return false;
-    }
-  }
-  for (int n = 0; n <= kCheckSamples; ++n) {
-    const double t = move.duration() * n / kCheckSamples;
-    const trajectory::CartesianSetpoint s = move.at(t);
-    Joints torque = Joints::Zero();
-    if (!controller_.inverseDynamics(
-            control::FiveBarDesired{point(s.pose), point(s.velocity), point(s.acceleration)},
-            torque) ||
-        torque.cwiseAbs().maxCoeff() > 0.9 * limit) {
-      reject(reply, RejectReason::kLimit,
-             "at t = %.3f s the move needs %.2f N*m, beyond 90 %% of the %.0f N*m limit", t,
-             torque.cwiseAbs().maxCoeff(), limit);
-      return false;
-    }
-  }
-  return true;
+  double t = 0.0;
+  const trajectory::FiveBarMoveFault fault = trajectory::checkFiveBarMove(
+      controller_, move, controller_.output().assembly_mode, checkLimits(), why, sizeof why, &t);
+  if (fault == trajectory::FiveBarMoveFault::kNone) return true;
+  reject(reply,
+         fault == trajectory::FiveBarMoveFault::kTorque ? RejectReason::kLimit
+                                                        : RejectReason::kUnreachable,
+         "at t = %.3f s: %s", t, why);
+  return false;
 }
 
 void DextarMachine::startMotion(int client, std::uint64_t id, MotionKind kind) {

@@ -15,6 +15,7 @@
 #include "machine/machine_settings.hpp"
 #include "trajectory/cartesian_move.hpp"
 #include "trajectory/crossing_trajectory.hpp"
+#include "trajectory/five_bar_move_check.hpp"
 #include "trajectory/stop_generator.hpp"
 
 namespace nacelle::machine {
@@ -61,6 +62,8 @@ class DextarMachine final : public MachineBase {
   void publish(std::int64_t now_ns, const CycleTiming& timing, const drives::MotorReadout& readout,
                const control::FiveBarControlOutput& out);
   double zone() const;  ///< |δ| that moves and jogs must keep
+  /// The move check's limits from the settings and the current blend.
+  trajectory::FiveBarCheckLimits checkLimits() const;
 
   config::DextarConfig config_;
   DextarMachineSettings settings_;

@@ -355,4 +355,20 @@ TEST(NacelleSimCli, ProgramPreviewFigureAndCsvAreWritten) {
   EXPECT_NE(bad.err.find("--plots"), std::string::npos) << bad.err;
 }
 
+TEST(NacelleSimCli, CheckProgramPreviewsADextarProgram) {
+  const SimRun r = runSim(std::string("check program --robot dextar ") + NACELLE_SOURCE_DIR +
+                          "/resources/programs/dextar-cross-and-back.yaml --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["robot"], "dextar");
+  EXPECT_TRUE(j["ok"].get<bool>());
+  EXPECT_EQ(j["steps"][1]["kind"], "crossing");
+  EXPECT_GT(j["total"]["predicted"]["peak_torque"].get<double>(), 0.1);
+  EXPECT_EQ(j["torque_limit"].get<double>(), 8.0);
+  const SimRun run = runSim(std::string("run program --robot dextar ") + NACELLE_SOURCE_DIR +
+                            "/resources/programs/dextar-cross-and-back.yaml");
+  EXPECT_EQ(run.exit_code, 2) << "not simulated yet, and says so";
+  EXPECT_NE(run.err.find("nacelle-ctl program run"), std::string::npos) << run.err;
+}
+
 }  // namespace

@@ -109,5 +109,23 @@ TEST(ProgramCtl, AnEstopEndsTheProgramAndNoLaterStepRuns) {
   EXPECT_NEAR(s.pose[0], 1.2, 2e-3) << "the third step never ran";
 }
 
+TEST(ProgramCtl, ADextarProgramCrossesTheSingularityAndComesBack) {
+  RtProcess rt(uniqueName("prog-dextar"), {"--robot", "dextar"});
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  std::string err, out;
+  const std::string example =
+      std::string(NACELLE_SOURCE_DIR) + "/resources/programs/dextar-cross-and-back.yaml";
+  ASSERT_EQ(ctl({"--name", rt.name(), "--json", "program", "check", example}, &err, &out), 0)
+      << err;
+  EXPECT_TRUE(nlohmann::json::parse(out)["ok"].get<bool>());
+  ASSERT_EQ(ctl({"--name", rt.name(), "enable"}, &err), 0) << err;
+  ASSERT_EQ(ctl({"--name", rt.name(), "--json", "program", "run", example}, &err, &out), 0) << err;
+  EXPECT_EQ(nlohmann::json::parse(out)["steps_done"].get<int>(), 5);
+  const link::Status s = link::LinkMonitor(rt.name()).status();
+  EXPECT_EQ(s.assembly_mode, 1) << "crossed twice: back in mode +1";
+  EXPECT_NEAR(s.pose[1], 0.15, 1e-3);
+  EXPECT_EQ(s.last_motion_result, 1u) << s.fault;
+}
+
 }  // namespace
 }  // namespace nacelle::testing

@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include "config/archi_config.hpp"
+#include "config/dextar_config.hpp"
 #include "config/program_file.hpp"
 #include "config/resource_paths.hpp"
 #include "experiment/archi_move_experiment.hpp"
+#include "program/dextar_program_preview.hpp"
 #include "program/program_preview.hpp"
 #include "trajectory/archi_paper_move.hpp"
 
@@ -150,6 +152,64 @@ TEST(ProgramPreview, ADextarStepOrABadStartIsRefused) {
       previewArchiProgram(parse("  - dwell: 0.1\n"), dynamics, archi::Pose(5.0, 0.0, 0.0));
   EXPECT_FALSE(away.ok);
   EXPECT_EQ(away.problem.rfind("the start pose: ", 0), 0u) << away.problem;
+}
+
+struct Dextar {
+  config::DextarConfig config = config::loadDextarConfig(config::defaultRobotConfig("dextar"));
+  control::FiveBarController controller{config.model, config.control};
+  trajectory::FiveBarCheckLimits limits() const {
+    trajectory::FiveBarCheckLimits l;
+    l.zone = config.control.alpha * config.control.epsilon;
+    return l;
+  }
+  DextarProgramPreview preview(const std::string& steps, five_bar::Point start = kCrossingStart,
+                               int mode = 1) const {
+    const Program p = config::parseProgram(
+        "format: nacelle-program\nversion: 1\nrobot: dextar\nsteps:\n" + steps, "d.yaml", "dextar");
+    return previewDextarProgram(p, controller, start, mode, limits());
+  }
+};
+
+TEST(DextarProgramPreview, TheExampleCrossesAndEveryMoveHasItsTorque) {
+  const Dextar d;
+  const Program p =
+      config::loadProgram(config::resourceDir() / "programs" / "dextar-cross-and-back.yaml");
+  const DextarProgramPreview v =
+      previewDextarProgram(p, d.controller, kCrossingStart, 1, d.limits());
+  ASSERT_TRUE(v.ok) << v.problem;
+  ASSERT_EQ(v.steps.size(), 5u);
+  EXPECT_EQ(v.steps[1].kind, StepKind::kCrossing);
+  EXPECT_DOUBLE_EQ(v.steps[1].duration, kCrossingDuration);
+  EXPECT_GT(v.steps[3].peak_torque, 0.1) << "a 2.2 cm move in 0.4 s asks for torque";
+  EXPECT_LT(v.peak_torque, 0.9 * v.torque_limit);
+  EXPECT_NEAR(v.duration, 0.5 + 0.8 + 0.3 + 0.4 + 0.4, 1e-9);
+}
+
+TEST(DextarProgramPreview, AMoveIntoTheSingularZoneIsNamedWithItsProgramTime) {
+  const Dextar d;
+  const DextarProgramPreview v = d.preview(
+      "  - dwell: 0.5\n"
+      "  - move: {pose: [0.0, 0.05], duration: 0.4}\n");
+  EXPECT_FALSE(v.ok);
+  EXPECT_EQ(v.failed_step, 2);
+  EXPECT_GT(v.failed_time, 0.5) << "program time: after the dwell";
+  EXPECT_LT(v.failed_time, 0.9);
+  EXPECT_NE(v.problem.find("singular zone"), std::string::npos) << v.problem;
+}
+
+TEST(DextarProgramPreview, TheCrossingStartsAtP0AndTheOtherModeIsRefused) {
+  const Dextar d;
+  const DextarProgramPreview away = d.preview(
+      "  - move: {pose: [0.02, 0.14], duration: 0.4}\n"
+      "  - crossing: {}\n");
+  EXPECT_FALSE(away.ok);
+  EXPECT_EQ(away.failed_step, 2);
+  EXPECT_NE(away.problem.find("move there first"), std::string::npos) << away.problem;
+  // A robot tracked in mode −1 may not be sent to a point of mode +1 by a move.
+  const DextarProgramPreview other =
+      d.preview("  - move: {pose: [0.0, 0.15], duration: 0.4}\n", kCrossingStart, -1);
+  EXPECT_FALSE(other.ok);
+  EXPECT_NE(other.problem.find("other assembly mode"), std::string::npos) << other.problem;
 }
 
 }  // namespace

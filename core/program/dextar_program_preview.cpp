@@ -1,0 +1,101 @@
+#include "program/dextar_program_preview.hpp"
+
+#include <cstdio>
+
+namespace nacelle::program {
+
+DextarProgramPreview previewDextarProgram(const Program& program,
+                                          const control::FiveBarController& controller,
+                                          const five_bar::Point& start, int mode,
+                                          const trajectory::FiveBarCheckLimits& limits) {
+  DextarProgramPreview preview;
+  preview.torque_limit = controller.settings().torque_limit;
+  five_bar::Point at = start;
+  double time = 0.0;
+  char why[192];
+  const auto refuse = [&](int step, int pass, double t, const std::string& what) {
+    preview.ok = false;
+    preview.failed_step = step;
+    preview.failed_pass = pass;
+    preview.failed_time = t;
+    char head[96];
+    std::snprintf(head, sizeof head, "step %d (%s)%s at t = %.3f s: ", step,
+                  stepName(program.steps[static_cast<std::size_t>(step - 1)].kind),
+                  pass > 1 ? (" of pass " + std::to_string(pass)).c_str() : "", t);
+    preview.problem = head + what;
+  };
+  if (!trajectory::fiveBarPoseAllowed(
+          controller.kinematics(), start,
+          trajectory::fiveBarMinDelta(controller.kinematics(), start, limits.zone), mode,
+          limits.type1_margin, why, sizeof why)) {
+    preview.ok = false;
+    preview.problem = std::string("the start pose: ") + why;
+    return preview;
+  }
+  for (int pass = 1; pass <= program.repeat && preview.ok; ++pass) {
+    // A pass that starts where the first did repeats it: counted, not checked again.
+    if (pass == 2 && (at - start).norm() < 1e-12) {
+      time *= program.repeat;
+      break;
+    }
+    for (std::size_t k = 0; k < program.steps.size() && preview.ok; ++k) {
+      const Step& step = program.steps[k];
+      DextarStepPreview sp;
+      sp.step = static_cast<int>(k) + 1;
+      sp.pass = pass;
+      sp.kind = step.kind;
+      sp.start = time;
+      sp.from = at;
+      sp.to = at;
+      switch (step.kind) {
+        case StepKind::kStrategy:
+          refuse(sp.step, pass, time, "an ARCHI step in a DexTAR program");
+          break;
+        case StepKind::kDwell:
+          sp.duration = step.duration;
+          break;
+        case StepKind::kCrossing:
+          // nacelle-rt would approach P0 by itself; the preview does not guess that path.
+          if ((at - kCrossingStart).norm() > 2e-3) {
+            std::snprintf(why, sizeof why,
+                          "the crossing starts at P0 (%.2f, %.2f) m and the robot is at "
+                          "(%.4f, %.4f) m: move there first",
+                          kCrossingStart.x(), kCrossingStart.y(), at.x(), at.y());
+            refuse(sp.step, pass, time, why);
+            break;
+          }
+          sp.duration = kCrossingDuration;  // there and back: the same mode at P0
+          at = kCrossingStart;
+          break;
+        case StepKind::kMove: {
+          sp.to = five_bar::Point(step.pose.x(), step.pose.y());
+          sp.duration = step.duration;
+          const trajectory::CartesianMove move(
+              archi::Pose(at.x(), at.y(), 0.0), archi::Pose(sp.to.x(), sp.to.y(), 0.0),
+              trajectory::MotionProfile(step.profile, step.duration));
+          double t = 0.0;
+          if (trajectory::checkFiveBarMove(controller, move, mode, limits, why, sizeof why, &t,
+                                           &sp.peak_torque,
+                                           &sp.peak_motor) != trajectory::FiveBarMoveFault::kNone) {
+            refuse(sp.step, pass, time + t, why);
+            break;
+          }
+          if (sp.peak_torque > preview.peak_torque) {
+            preview.peak_torque = sp.peak_torque;
+            preview.peak_motor = sp.peak_motor;
+          }
+          at = sp.to;
+          break;
+        }
+      }
+      if (!preview.ok) break;
+      time += sp.duration;
+      preview.steps.push_back(sp);
+    }
+  }
+  preview.duration = time;
+  preview.margin = preview.torque_limit - preview.peak_torque;
+  return preview;
+}
+
+}  // namespace nacelle::program

@@ -1,0 +1,89 @@
+#include "trajectory/five_bar_move_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace nacelle::trajectory {
+
+using five_bar::Joints;
+using five_bar::Point;
+
+double fiveBarMinDelta(const five_bar::FiveBarKinematics& k, const Point& c, double zone) {
+  Joints q;
+  if (!k.inverse(c, q)) return zone;
+  return std::min(zone, std::abs(k.delta(c, q)) - 1e-9);
+}
+
+bool fiveBarPoseAllowed(const five_bar::FiveBarKinematics& k, const Point& c, double min_delta,
+                        int mode, double type1_margin, char* why, std::size_t size) {
+  Joints q;
+  if (!c.allFinite() || !k.inverse(c, q)) {
+    std::snprintf(why, size, "(%.4f, %.4f) m is out of reach", c.x(), c.y());
+    return false;
+  }
+  if (k.type1Measure(c, q) < type1_margin) {
+    std::snprintf(why, size, "(%.4f, %.4f) m is near a Type 1 (leg) singularity", c.x(), c.y());
+    return false;
+  }
+  const double delta = k.delta(c, q);
+  if (std::abs(delta) < min_delta) {
+    std::snprintf(why, size,
+                  "(%.4f, %.4f) m is in the singular zone (|delta| %.3f < %.3f): only the "
+                  "crossing preset goes there",
+                  c.x(), c.y(), std::abs(delta), min_delta);
+    return false;
+  }
+  if ((delta > 0 ? 1 : -1) != mode) {
+    std::snprintf(why, size,
+                  "(%.4f, %.4f) m is in the other assembly mode: only a crossing gets there", c.x(),
+                  c.y());
+    return false;
+  }
+  return true;
+}
+
+FiveBarMoveFault checkFiveBarMove(const control::FiveBarController& controller,
+                                  const CartesianMove& move, int mode,
+                                  const FiveBarCheckLimits& limits, char* why, std::size_t size,
+                                  double* fail_time, double* peak_torque, int* peak_motor) {
+  const five_bar::FiveBarKinematics& k = controller.kinematics();
+  const auto point = [](const archi::Pose& p) { return Point(p.x(), p.y()); };
+  const double min_delta = fiveBarMinDelta(k, point(move.from()), limits.zone);
+  const double limit = controller.settings().torque_limit;
+  // Where it goes first, then what it asks of the motors: a target out of reach is reported as
+  // such, not as the torque of the stretched legs on the way there.
+  for (int n = 0; n <= limits.samples; ++n) {
+    const double t = move.duration() * n / limits.samples;
+    if (!fiveBarPoseAllowed(k, point(move.at(t).pose), min_delta, mode, limits.type1_margin, why,
+                            size)) {
+      *fail_time = t;
+      return FiveBarMoveFault::kPose;
+    }
+  }
+  double peak = 0.0;
+  int motor = 0;
+  for (int n = 0; n <= limits.samples; ++n) {
+    const double t = move.duration() * n / limits.samples;
+    const CartesianSetpoint s = move.at(t);
+    Joints torque = Joints::Zero();
+    const bool solved = controller.inverseDynamics(
+        control::FiveBarDesired{point(s.pose), point(s.velocity), point(s.acceleration)}, torque);
+    const double need = torque.cwiseAbs().maxCoeff();
+    if (!solved || need > limits.torque_share * limit) {
+      std::snprintf(why, size, "the move needs %.2f N*m, beyond %.0f %% of the %.0f N*m limit",
+                    need, 100.0 * limits.torque_share, limit);
+      *fail_time = t;
+      return FiveBarMoveFault::kTorque;
+    }
+    if (need > peak) {
+      peak = need;
+      motor = std::abs(torque[0]) >= std::abs(torque[1]) ? 0 : 1;
+    }
+  }
+  if (peak_torque) *peak_torque = peak;
+  if (peak_motor) *peak_motor = motor;
+  return FiveBarMoveFault::kNone;
+}
+
+}  // namespace nacelle::trajectory

@@ -1,0 +1,44 @@
+#pragma once
+// Where a DexTAR move may go and what it may ask of the motors: reach, a margin from the
+// Type 1 (leg) singularities, the singular zone |δ| < αε around the Type 2 one (only the
+// crossing enters it), the assembly mode the robot is in, and 90 % of the torque limit along
+// the path by the general model's inverse dynamics. nacelle-rt checks every move with it;
+// the program preview checks programs with it. RT-safe: no allocation.
+
+#include <cstddef>
+
+#include "control/five_bar_controller.hpp"
+#include "trajectory/cartesian_move.hpp"
+
+namespace nacelle::trajectory {
+
+struct FiveBarCheckLimits {
+  double type1_margin = 0.1;  ///< of FiveBarKinematics::type1Measure
+  double zone = 0.2;          ///< |δ| the path must keep (αε)
+  double torque_share = 0.9;  ///< of the torque limit a planned move may use
+  int samples = 200;          ///< checked along each move
+};
+
+/// The |δ| a move from `c` must keep: the zone, or less if `c` itself is already inside it
+/// (a robot stopped in the zone may leave it, never go deeper).
+double fiveBarMinDelta(const five_bar::FiveBarKinematics& kinematics, const five_bar::Point& c,
+                       double zone);
+
+/// True if `c` is allowed in assembly mode `mode` keeping |δ| ≥ `min_delta`; else false and
+/// why in `why`.
+bool fiveBarPoseAllowed(const five_bar::FiveBarKinematics& kinematics, const five_bar::Point& c,
+                        double min_delta, int mode, double type1_margin, char* why,
+                        std::size_t size);
+
+enum class FiveBarMoveFault { kNone, kPose, kTorque };
+
+/// The first violation of `move` for a robot in `mode` (kPose: where it goes; kTorque: what it
+/// asks): what in `why`, when (s into the move) in `fail_time`; kNone when allowed.
+/// `peak_torque` (N·m) and `peak_motor` (0, 1) get the largest torque the path asks.
+FiveBarMoveFault checkFiveBarMove(const control::FiveBarController& controller,
+                                  const CartesianMove& move, int mode,
+                                  const FiveBarCheckLimits& limits, char* why, std::size_t size,
+                                  double* fail_time, double* peak_torque = nullptr,
+                                  int* peak_motor = nullptr);
+
+}  // namespace nacelle::trajectory
