@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
       "SCHED_FIFO priority of the nacelle-rt this console starts (default 80; 0 none).",
       "priority");
   const QCommandLineOption program_file(
-      "program", "ARCHI: open this trajectory program (YAML) in the Program panel.", "file");
+      "program", "Open this trajectory program (YAML) in the Program panel.", "file");
   parser.addOptions({robot, name, attach, config, stats, rt_cpu, rt_priority, program_file});
   parser.process(arguments);
   const QString robot_name = parser.value(robot);
@@ -102,10 +102,6 @@ int main(int argc, char** argv) {
                                    robot_name.toStdString());
     } catch (const nacelle::config::ConfigError& e) {
       std::fprintf(stderr, "nacelle: --program: %s\n", e.what());
-      return 2;
-    }
-    if (robot_name != "archi") {
-      std::fprintf(stderr, "nacelle: --program: the Program panel is ARCHI's for now\n");
       return 2;
     }
   }
@@ -144,7 +140,8 @@ int main(int argc, char** argv) {
   nacelle::ui::RtConnection rt(options);
   std::unique_ptr<nacelle::ui::MainWindow> window =
       robot_name == "dextar"
-          ? std::make_unique<nacelle::ui::MainWindow>(rt, dextar.model, dextar.control.torque_limit)
+          ? std::make_unique<nacelle::ui::MainWindow>(rt, dextar.model, dextar.control.torque_limit,
+                                                      nullptr, &dextar.control)
           : std::make_unique<nacelle::ui::MainWindow>(rt, model);
   if (parser.isSet(program_file)) window->programPanel()->open(parser.value(program_file));
   window->show();

@@ -11,6 +11,7 @@
 #include <qcustomplot.h>
 
 #include "config/archi_config.hpp"
+#include "config/dextar_config.hpp"
 #include "config/program_file.hpp"
 #include "config/resource_paths.hpp"
 #include "connection/rt_connection.hpp"
@@ -187,6 +188,46 @@ TEST_F(ProgramPanelTest, SavedItOpensTheSameAndAFailedSaveSaysWhy) {
   EXPECT_TRUE(panel_->message().startsWith("cannot save")) << panel_->message().toStdString();
   EXPECT_FALSE(panel_->open("/nonexistent-folder/p.yaml"));
   EXPECT_TRUE(panel_->message().contains("cannot be read")) << panel_->message().toStdString();
+}
+
+TEST(DextarProgramPanel, TheExampleIsPreviewedAndRunsThroughTheCrossing) {
+  testing::RtProcess rt(testing::uniqueName("gui-dextar-program"), {"--robot", "dextar"});
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  RtConnection::Options options;
+  options.name = QString::fromStdString(rt.name());
+  options.robot = "dextar";
+  options.attach_only = true;
+  RtConnection connection(options);
+  const config::DextarConfig c = config::loadDextarConfig(config::defaultRobotConfig("dextar"));
+  MainWindow window(connection, c.model, c.control.torque_limit, nullptr, &c.control);
+  window.show();
+  connection.start();
+  ASSERT_TRUE(waitFor([&] { return connection.connected(); }, 3s));
+  waitFor([] { return false; }, 100ms);
+  ProgramPanel* panel = window.programPanel();
+  ASSERT_NE(panel, nullptr);
+  ASSERT_TRUE(panel->open(QString::fromStdString(
+      (config::resourceDir() / "programs" / "dextar-cross-and-back.yaml").string())))
+      << panel->message().toStdString();
+  EXPECT_TRUE(panel->preview().ok) << panel->preview().problem;
+  EXPECT_TRUE(panel->verdict().contains("of 8.0 N·m")) << panel->verdict().toStdString();
+  EXPECT_TRUE(panel->table()->item(3, 6)->text().contains("motor"));
+  EXPECT_TRUE(panel->table()->item(1, 6)->text().contains("not predicted")) << "the crossing";
+  // An ARCHI program is refused, saying why.
+  EXPECT_FALSE(panel->open(QString::fromStdString(
+      (config::resourceDir() / "programs" / "archi-pick-and-back.yaml").string())));
+  EXPECT_TRUE(panel->message().contains("a program for archi, not for dextar"))
+      << panel->message().toStdString();
+  ASSERT_TRUE(panel->open(QString::fromStdString(
+      (config::resourceDir() / "programs" / "dextar-cross-and-back.yaml").string())));
+  QTest::mouseClick(window.machinePanel()->enableButton(), Qt::LeftButton);
+  ASSERT_TRUE(
+      waitFor([&] { return connection.status().state == link::MachineState::kEnabled; }, 2s));
+  ASSERT_TRUE(panel->run()) << panel->message().toStdString();
+  ASSERT_TRUE(waitFor([&] { return panel->runner().state() == ProgramRunner::State::kDone; }, 8s))
+      << panel->runner().message().toStdString();
+  EXPECT_EQ(connection.status().assembly_mode, 1) << "crossed twice, back in mode +1";
+  EXPECT_NEAR(connection.status().pose[1], 0.15, 1e-3);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include "connection/rt_connection.hpp"
 #include "model/program_runner.hpp"
 #include "plots/plot_style.hpp"
+#include "program/dextar_program_preview.hpp"
 #include "window/save_dialog.hpp"
 
 namespace nacelle::ui {
@@ -38,8 +39,26 @@ QString number(double v, int decimals) {
 }  // namespace
 
 ProgramPanel::ProgramPanel(RtConnection& rt, const archi::ArchiModel& model, QWidget* parent)
-    : QWidget(parent), rt_(rt), dynamics_(model), runner_(new ProgramRunner(rt, this)) {
+    : QWidget(parent),
+      rt_(rt),
+      dynamics_(std::in_place, model),
+      runner_(new ProgramRunner(rt, this)) {
   program_.robot = "archi";
+  build();
+}
+
+ProgramPanel::ProgramPanel(RtConnection& rt, const five_bar::FiveBarModel& model,
+                           const control::FiveBarControlSettings& control, QWidget* parent)
+    : QWidget(parent),
+      rt_(rt),
+      five_bar_(std::in_place, model, control),
+      dextar_(true),
+      runner_(new ProgramRunner(rt, this)) {
+  program_.robot = "dextar";
+  build();
+}
+
+void ProgramPanel::build() {
   auto* layout = new QVBoxLayout(this);
   auto* file_row = new QHBoxLayout;
   open_ = new QPushButton("Open…", this);
@@ -48,13 +67,17 @@ ProgramPanel::ProgramPanel(RtConnection& rt, const archi::ArchiModel& model, QWi
   teach_->setToolTip("Add a move to where the robot is now (1 s, sine-ramp); edit it in the table");
   dwell_ = new QPushButton("+ dwell", this);
   strategy_ = new QPushButton("+ strategy", this);
+  crossing_ = new QPushButton("+ crossing", this);
+  crossing_->setToolTip("Add the singularity crossing (from P0 and back, 0.8 s)");
   remove_ = new QPushButton("Remove", this);
   up_ = new QPushButton("↑", this);
   down_ = new QPushButton("↓", this);
   up_->setToolTip("Move the selected step up");
   down_->setToolTip("Move the selected step down");
   // Two short rows: the panel shares a 560-pixel column on a 1366-pixel screen.
-  for (QPushButton* b : {open_, save_, teach_, dwell_, strategy_}) file_row->addWidget(b);
+  for (QPushButton* b : {open_, save_, teach_, dwell_, dextar_ ? crossing_ : strategy_})
+    file_row->addWidget(b);
+  (dextar_ ? strategy_ : crossing_)->hide();
   file_row->addStretch(1);
   layout->addLayout(file_row);
 
@@ -111,6 +134,13 @@ ProgramPanel::ProgramPanel(RtConnection& rt, const archi::ArchiModel& model, QWi
   limit->setPen(QPen(QColor(239, 83, 80), 1.5, Qt::DashLine));
   plot_->setToolTip("Predicted largest drive force of each strategy along the program");
   layout->addWidget(plot_, 2);
+  if (dextar_) {
+    // No force distribution to compare: each move's predicted torque is in the table.
+    plot_->hide();
+    table_->setColumnHidden(kTheta, true);
+    table_->setHorizontalHeaderItem(kPeaks, new QTableWidgetItem("predicted peak torque (N·m)"));
+    table_->setHorizontalHeaderItem(kDetail, new QTableWidgetItem("profile"));
+  }
 
   auto* run_row = new QHBoxLayout;
   run_ = new QPushButton("Run", this);
@@ -147,6 +177,12 @@ ProgramPanel::ProgramPanel(RtConnection& rt, const archi::ArchiModel& model, QWi
     Step s;
     s.kind = StepKind::kStrategy;
     s.strategy = distribution::Strategy::kMinInfinityNorm;
+    program_.steps.push_back(s);
+    refill();
+  });
+  connect(crossing_, &QPushButton::clicked, this, [this] {
+    Step s;
+    s.kind = StepKind::kCrossing;
     program_.steps.push_back(s);
     refill();
   });
@@ -227,7 +263,7 @@ void ProgramPanel::showMessage(const QString& text, bool problem) {
 
 bool ProgramPanel::open(const QString& file) {
   try {
-    setProgram(config::loadProgram(file.toStdString(), "archi"));
+    setProgram(config::loadProgram(file.toStdString(), program_.robot));
   } catch (const config::ConfigError& e) {
     showMessage(QString("cannot open: %1").arg(e.what()), true);
     return false;
@@ -263,7 +299,7 @@ void ProgramPanel::teach() {
   const link::Status& s = rt_.status();
   Step step;
   step.kind = StepKind::kMove;
-  step.pose = archi::Pose(s.pose[0], s.pose[1], s.pose[2]);
+  step.pose = archi::Pose(s.pose[0], s.pose[1], dextar_ ? 0.0 : s.pose[2]);
   step.duration = 1.0;
   program_.steps.push_back(step);
   refill();
@@ -311,7 +347,59 @@ archi::Pose ProgramPanel::startPose() const {
   return archi::Pose(s.pose[0], s.pose[1], s.pose[2]);
 }
 
+void ProgramPanel::recheckDextar() {
+  const link::Status& s = rt_.status();
+  const five_bar::Point start(s.pose[0], s.pose[1]);
+  previewed_from_ = archi::Pose(s.pose[0], s.pose[1], 0.0);
+  trajectory::FiveBarCheckLimits limits;
+  limits.zone = s.alpha * s.epsilon > 0.0
+                    ? s.alpha * s.epsilon
+                    : five_bar_->settings().alpha * five_bar_->settings().epsilon;
+  const program::DextarProgramPreview v =
+      program_.steps.empty() ? program::DextarProgramPreview{}
+                             : program::previewDextarProgram(program_, *five_bar_, start,
+                                                             s.assembly_mode >= 0 ? 1 : -1, limits);
+  // What Run and the highlight need, in the ARCHI preview's terms.
+  preview_ = program::ProgramPreview{};
+  preview_.ok = v.ok;
+  preview_.problem = v.problem;
+  preview_.failed_step = v.failed_step;
+  preview_.duration = v.duration;
+  filling_ = true;
+  for (const program::DextarStepPreview& sp : v.steps) {
+    if (sp.pass != 1) continue;
+    if (QTableWidgetItem* item = table_->item(sp.step - 1, kPeaks))
+      item->setText(
+          sp.kind == StepKind::kMove
+              ? QString("%1 (motor %2)").arg(sp.peak_torque, 0, 'f', 2).arg(sp.peak_motor + 1)
+          : sp.kind == StepKind::kCrossing ? QString("τ* in the zone: not predicted")
+                                           : QString());
+  }
+  for (int row = 0; row < table_->rowCount(); ++row)
+    for (int column = 0; column < kColumns; ++column)
+      if (QTableWidgetItem* item = table_->item(row, column))
+        item->setBackground(!v.ok && row == v.failed_step - 1 ? QBrush(QColor(120, 40, 36))
+                                                              : QBrush());
+  filling_ = false;
+  if (program_.steps.empty()) {
+    verdict_->setText("no steps: teach a move, or open a program");
+    verdict_->setStyleSheet("");
+  } else if (!v.ok) {
+    verdict_->setText(QString("refused: %1").arg(QString::fromStdString(v.problem)));
+    verdict_->setStyleSheet("color: #ffa726;");
+  } else {
+    verdict_->setText(QString("%1 s · peak %2 of %3 N·m (margin %4)")
+                          .arg(v.duration, 0, 'f', 1)
+                          .arg(v.peak_torque, 0, 'f', 2)
+                          .arg(v.torque_limit, 0, 'f', 1)
+                          .arg(v.margin, 0, 'f', 2));
+    verdict_->setStyleSheet("");
+  }
+  updateButtons();
+}
+
 void ProgramPanel::recheck() {
+  if (dextar_) return recheckDextar();
   const link::Status& s = rt_.status();
   program::PreviewOptions options;
   options.keep_samples = true;
@@ -322,7 +410,7 @@ void ProgramPanel::recheck() {
   previewed_from_ = start;
   preview_ = program_.steps.empty()
                  ? program::ProgramPreview{}
-                 : program::previewArchiProgram(program_, dynamics_, start, options);
+                 : program::previewArchiProgram(program_, *dynamics_, start, options);
   // Predicted peaks beside each step of the first pass.
   filling_ = true;
   for (const program::StepPreview& sp : preview_.steps) {
@@ -439,7 +527,7 @@ void ProgramPanel::updateButtons() {
   const bool active = st == ProgramRunner::State::kRunning ||
                       st == ProgramRunner::State::kPausing || st == ProgramRunner::State::kPaused;
   const bool editable = !active;
-  for (QPushButton* b : {open_, teach_, dwell_, strategy_, remove_, up_, down_})
+  for (QPushButton* b : {open_, teach_, dwell_, strategy_, crossing_, remove_, up_, down_})
     b->setEnabled(editable);
   table_->setEditTriggers(editable
                               ? QAbstractItemView::DoubleClicked | QAbstractItemView::EditKeyPressed

@@ -8,7 +8,10 @@
 
 #include <QPointF>
 #include <QWidget>
+#include <optional>
 #include <vector>
+
+#include "control/five_bar_controller.hpp"
 
 #include "program/program.hpp"
 #include "program/program_preview.hpp"
@@ -30,6 +33,10 @@ class ProgramPanel : public QWidget {
 
  public:
   ProgramPanel(RtConnection& rt, const archi::ArchiModel& model, QWidget* parent = nullptr);
+  /// DexTAR's: poses [x, y], crossing steps, each move's predicted motor torque (no force
+  /// distribution, no plot).
+  ProgramPanel(RtConnection& rt, const five_bar::FiveBarModel& model,
+               const control::FiveBarControlSettings& control, QWidget* parent = nullptr);
 
   /// Loads a program file; false and the reason shown if it cannot be used.
   bool open(const QString& file);
@@ -58,6 +65,8 @@ class ProgramPanel : public QWidget {
   void pathChanged(const std::vector<QPointF>& points, int current);
 
  private:
+  void build();
+  void recheckDextar();
   void askOpen();
   void refill();
   void recheck();
@@ -68,7 +77,9 @@ class ProgramPanel : public QWidget {
   archi::Pose startPose() const;
 
   RtConnection& rt_;
-  archi::ArchiDynamics dynamics_;
+  std::optional<archi::ArchiDynamics> dynamics_;        // ARCHI
+  std::optional<control::FiveBarController> five_bar_;  // DexTAR
+  bool dextar_ = false;
   program::Program program_;
   program::ProgramPreview preview_;
   ProgramRunner* runner_;
@@ -76,7 +87,7 @@ class ProgramPanel : public QWidget {
   QSpinBox* repeat_;
   QCustomPlot* plot_;
   QLabel *verdict_, *message_, *progress_;
-  QPushButton *open_, *save_, *teach_, *dwell_, *strategy_, *remove_, *up_, *down_;
+  QPushButton *open_, *save_, *teach_, *dwell_, *strategy_, *crossing_, *remove_, *up_, *down_;
   QPushButton *run_, *pause_, *resume_, *step_, *abort_;
   bool filling_ = false;
   archi::Pose previewed_from_ = archi::Pose::Zero();

@@ -145,7 +145,7 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
 }
 
 MainWindow::MainWindow(RtConnection& rt, const five_bar::FiveBarModel& model, double torque_limit,
-                       QWidget* parent)
+                       QWidget* parent, const control::FiveBarControlSettings* control)
     : QMainWindow(parent), rt_(rt), dextar_(true) {
   setWindowTitle(QString("Nacelle — DexTAR (%1)").arg(rt.options().name));
   five_bar_view_ = new FiveBarView(model, torque_limit, this);
@@ -187,6 +187,11 @@ MainWindow::MainWindow(RtConnection& rt, const five_bar::FiveBarModel& model, do
     p->setTimeAxisTitleVisible(p == plots_.back());
   }
   plots_dock_ = dock(this, "Plots", plots, Qt::RightDockWidgetArea);
+  if (control != nullptr) {
+    program_ = new ProgramPanel(rt_, model, *control, this);
+    tabifyDockWidget(plots_dock_, dock(this, "Program", program_, Qt::RightDockWidgetArea));
+    plots_dock_->raise();
+  }
   buildShell();
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "connection/rt_connection.hpp"
+#include "control/five_bar_controller.hpp"
 #include "model/telemetry_recorder.hpp"
 #include "robots/archi/archi_model.hpp"
 #include "robots/five_bar/five_bar_model.hpp"
@@ -41,8 +42,9 @@ class MainWindow : public QMainWindow {
  public:
   MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget* parent = nullptr);
   /// The DexTAR console: five-bar view, crossing panel, torque, joint-error and δ/σ plots.
+  /// With `control` (the identified model), a Program tab that previews DexTAR programs.
   MainWindow(RtConnection& rt, const five_bar::FiveBarModel& model, double torque_limit,
-             QWidget* parent = nullptr);
+             QWidget* parent = nullptr, const control::FiveBarControlSettings* control = nullptr);
   ~MainWindow() override;
 
   MachinePanel* machinePanel() const { return machine_; }
