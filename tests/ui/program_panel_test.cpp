@@ -129,6 +129,16 @@ TEST_F(ProgramPanelTest, ARunGoesToTheEndWithTheStepHighlighted) {
   EXPECT_NEAR(s.pose[2], 0.5, 1e-3);
   EXPECT_EQ(s.strategy, 2u);
   EXPECT_TRUE(panel_->runner().message().startsWith("done: 4 steps"));
+  // Measured beside predicted: the first move's peak drive force, from the telemetry.
+  waitFor([] { return false; }, 100ms);
+  const double measured = panel_->measuredPeak(0);
+  ASSERT_FALSE(panel_->preview().steps.empty());
+  // The run's own preview stays beside it (from where the run started), min-2 in use.
+  const double predicted = panel_->preview().steps[0].load[1].peak_force;
+  EXPECT_NEAR(measured, predicted, 0.1 * predicted + 5.0);
+  EXPECT_TRUE(panel_->table()->item(0, 6)->text().contains("measured"))
+      << panel_->table()->item(0, 6)->text().toStdString();
+  EXPECT_EQ(panel_->measuredPeak(1), 0.0) << "a dwell measures nothing";
 }
 
 TEST_F(ProgramPanelTest, PauseStopsOnThePathAndResumeFinishesAtTheSameGoal) {

@@ -225,8 +225,8 @@ void ProgramPanel::build() {
     const archi::Pose at(s.pose[0], s.pose[1], s.pose[2]);
     const bool active = runner_->state() == ProgramRunner::State::kRunning ||
                         runner_->state() == ProgramRunner::State::kPausing;
-    if (!active && s.state != link::MachineState::kMoving && !program_.steps.empty() &&
-        (at - previewed_from_).norm() > 1e-3)
+    if (!active && !showing_run_ && s.state != link::MachineState::kMoving &&
+        !program_.steps.empty() && (at - previewed_from_).norm() > 1e-3)
       recheck();
     updateButtons();
   });
@@ -312,6 +312,9 @@ void ProgramPanel::teach() {
 }
 
 void ProgramPanel::refill() {
+  // An edited program is another program: the last run's figures no longer apply.
+  showing_run_ = false;
+  measured_peak_.assign(program_.steps.size(), 0.0);
   filling_ = true;
   table_->setRowCount(static_cast<int>(program_.steps.size()));
   for (int row = 0; row < table_->rowCount(); ++row) {
@@ -347,6 +350,42 @@ archi::Pose ProgramPanel::startPose() const {
   return archi::Pose(s.pose[0], s.pose[1], s.pose[2]);
 }
 
+void ProgramPanel::showPeaks(int row) {
+  QTableWidgetItem* item = table_->item(row, kPeaks);
+  if (item == nullptr) return;
+  const auto k = static_cast<std::size_t>(row);
+  QString text = k < predicted_text_.size() ? predicted_text_[k] : QString();
+  if (k < measured_peak_.size() && measured_peak_[k] > 0.0)
+    text += QString("%1measured %2")
+                .arg(text.isEmpty() ? "" : " · ")
+                .arg(measured_peak_[k], 0, 'f', dextar_ ? 2 : 0);
+  const bool was = filling_;
+  filling_ = true;
+  if (item->text() != text) item->setText(text);
+  filling_ = was;
+}
+
+double ProgramPanel::measuredPeak(int row) const {
+  const auto k = static_cast<std::size_t>(row);
+  return k < measured_peak_.size() ? measured_peak_[k] : 0.0;
+}
+
+void ProgramPanel::addSample(const link::TelemetrySample& s) {
+  const ProgramRunner::State st = runner_->state();
+  if (st != ProgramRunner::State::kRunning && st != ProgramRunner::State::kPausing) return;
+  const int row = runner_->currentStep();
+  if (row < 0 || row >= static_cast<int>(measured_peak_.size())) return;
+  const StepKind kind = program_.steps[static_cast<std::size_t>(row)].kind;
+  if (kind != StepKind::kMove && kind != StepKind::kCrossing) return;
+  // The applied commands: ARCHI's four drive forces, DexTAR's two motor torques.
+  double peak = 0.0;
+  for (int i = 0; i < (dextar_ ? 2 : 4); ++i) peak = std::max(peak, std::abs(s.applied[i]));
+  double& kept = measured_peak_[static_cast<std::size_t>(row)];
+  if (peak <= kept) return;
+  kept = peak;
+  showPeaks(row);
+}
+
 void ProgramPanel::recheckDextar() {
   const link::Status& s = rt_.status();
   const five_bar::Point start(s.pose[0], s.pose[1]);
@@ -366,15 +405,16 @@ void ProgramPanel::recheckDextar() {
   preview_.failed_step = v.failed_step;
   preview_.duration = v.duration;
   filling_ = true;
+  predicted_text_.assign(program_.steps.size(), QString());
   for (const program::DextarStepPreview& sp : v.steps) {
     if (sp.pass != 1) continue;
-    if (QTableWidgetItem* item = table_->item(sp.step - 1, kPeaks))
-      item->setText(
-          sp.kind == StepKind::kMove
-              ? QString("%1 (motor %2)").arg(sp.peak_torque, 0, 'f', 2).arg(sp.peak_motor + 1)
-          : sp.kind == StepKind::kCrossing ? QString("τ* in the zone: not predicted")
-                                           : QString());
+    predicted_text_[static_cast<std::size_t>(sp.step - 1)] =
+        sp.kind == StepKind::kMove
+            ? QString("%1 (motor %2)").arg(sp.peak_torque, 0, 'f', 2).arg(sp.peak_motor + 1)
+        : sp.kind == StepKind::kCrossing ? QString("τ* in the zone: not predicted")
+                                         : QString();
   }
+  for (int row = 0; row < table_->rowCount(); ++row) showPeaks(row);
   for (int row = 0; row < table_->rowCount(); ++row)
     for (int column = 0; column < kColumns; ++column)
       if (QTableWidgetItem* item = table_->item(row, column))
@@ -413,14 +453,16 @@ void ProgramPanel::recheck() {
                  : program::previewArchiProgram(program_, *dynamics_, start, options);
   // Predicted peaks beside each step of the first pass.
   filling_ = true;
+  predicted_text_.assign(program_.steps.size(), QString());
   for (const program::StepPreview& sp : preview_.steps) {
     if (sp.pass != 1 || sp.kind != StepKind::kMove) continue;
-    if (QTableWidgetItem* item = table_->item(sp.step - 1, kPeaks))
-      item->setText(QString("%1 / %2 / %3")
-                        .arg(sp.load[0].peak_force, 0, 'f', 0)
-                        .arg(sp.load[1].peak_force, 0, 'f', 0)
-                        .arg(sp.load[2].peak_force, 0, 'f', 0));
+    predicted_text_[static_cast<std::size_t>(sp.step - 1)] =
+        QString("%1 / %2 / %3")
+            .arg(sp.load[0].peak_force, 0, 'f', 0)
+            .arg(sp.load[1].peak_force, 0, 'f', 0)
+            .arg(sp.load[2].peak_force, 0, 'f', 0);
   }
+  for (int row = 0; row < table_->rowCount(); ++row) showPeaks(row);
   for (int row = 0; row < table_->rowCount(); ++row)
     for (int column = 0; column < kColumns; ++column)
       if (QTableWidgetItem* item = table_->item(row, column))
@@ -581,7 +623,10 @@ bool ProgramPanel::run() {
                 true);
     return false;
   }
+  measured_peak_.assign(program_.steps.size(), 0.0);  // this run's, step by step
+  for (int row = 0; row < table_->rowCount(); ++row) showPeaks(row);
   const bool ok = runner_->start(program_);
+  showing_run_ = ok;
   showMessage(ok ? QString() : runner_->message(), !ok);
   updateButtons();
   return ok;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "control/five_bar_controller.hpp"
+#include "link/link_layout.hpp"
 
 #include "program/program.hpp"
 #include "program/program_preview.hpp"
@@ -53,6 +54,11 @@ class ProgramPanel : public QWidget {
   bool step();
   void abort();
 
+  /// Every telemetry sample, in order: while a program runs, each step's measured peak drive
+  /// force (DexTAR: motor torque) is kept and shown beside its prediction.
+  void addSample(const link::TelemetrySample& sample);
+  /// The measured peak of step `row` (0-based) in the last run, 0 before any.
+  double measuredPeak(int row) const;
   const program::ProgramPreview& preview() const { return preview_; }
   QTableWidget* table() const { return table_; }
   ProgramRunner& runner() { return *runner_; }
@@ -73,6 +79,8 @@ class ProgramPanel : public QWidget {
   void onCellChanged(int row, int column);
   void updateButtons();
   void highlight(int step);
+  /// The peaks cell of `row`: the prediction, and what was measured when a run has been.
+  void showPeaks(int row);
   void showMessage(const QString& text, bool problem);
   archi::Pose startPose() const;
 
@@ -90,6 +98,11 @@ class ProgramPanel : public QWidget {
   QPushButton *open_, *save_, *teach_, *dwell_, *strategy_, *crossing_, *remove_, *up_, *down_;
   QPushButton *run_, *pause_, *resume_, *step_, *abort_;
   bool filling_ = false;
+  std::vector<QString> predicted_text_;  ///< by row: the prediction's text
+  std::vector<double> measured_peak_;    ///< by row: of the last run (N or N·m), 0 none
+  /// A run's measurements are shown beside the preview it ran with: not re-previewed from
+  /// wherever the robot rests afterwards, until the program is edited or run again.
+  bool showing_run_ = false;
   archi::Pose previewed_from_ = archi::Pose::Zero();
 };
 

@@ -584,6 +584,7 @@ void MainWindow::drainTelemetry() {
     velocities_->append(s.time, s.x_dot);
     accelerations_->append(s.time, s.x_ddot);
     comparison_->addSample(s);
+    if (program_) program_->addSample(s);
   }
   if (any) {
     last_ = s;
@@ -612,6 +613,7 @@ void MainWindow::appendDextar(const link::TelemetrySample& s) {
   errors_->append(s.time, error);
   singularity_->append(s.time, singularity);
   velocities_->append(s.time, s.x_dot);
+  if (program_) program_->addSample(s);
 }
 
 void MainWindow::drainEvents() {
