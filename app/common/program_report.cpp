@@ -22,6 +22,14 @@ json byStrategy(const std::array<program::StrategyLoad, 3>& loads) {
   return j;
 }
 
+/// What both robots' previews say of the whole program.
+json verdictJson(const program::Program& program, const program::ProgramVerdict& v) {
+  return {{"robot", program.robot},       {"ok", v.ok},
+          {"problem", v.problem},         {"failed_step", v.failed_step},
+          {"failed_time", v.failed_time}, {"duration", v.duration},
+          {"repeat", program.repeat}};
+}
+
 }  // namespace
 
 json previewJson(const program::Program& program, const program::ProgramPreview& p) {
@@ -44,17 +52,12 @@ json previewJson(const program::Program& program, const program::ProgramPreview&
   json within = json::array();
   for (const Strategy s : p.within_limit)
     within.push_back(std::string(distribution::strategyName(s)));
-  return {{"robot", program.robot},
-          {"ok", p.ok},
-          {"problem", p.problem},
-          {"failed_step", p.failed_step},
-          {"failed_time", p.failed_time},
-          {"duration", p.duration},
-          {"repeat", program.repeat},
-          {"force_limit", p.force_limit},
-          {"steps", steps},
-          {"total", {{"predicted", byStrategy(p.total)}}},
-          {"within_limit", within}};
+  json j = verdictJson(program, p);
+  j["force_limit"] = p.force_limit;
+  j["steps"] = steps;
+  j["total"] = {{"predicted", byStrategy(p.total)}};
+  j["within_limit"] = within;
+  return j;
 }
 
 void printPreview(const program::ProgramPreview& p) {
@@ -100,20 +103,13 @@ json previewJson(const program::Program& program, const program::DextarProgramPr
       step["predicted"] = {{"peak_torque", s.peak_torque}, {"peak_motor", s.peak_motor + 1}};
     steps.push_back(step);
   }
-  return {{"robot", program.robot},
-          {"ok", p.ok},
-          {"problem", p.problem},
-          {"failed_step", p.failed_step},
-          {"failed_time", p.failed_time},
-          {"duration", p.duration},
-          {"repeat", program.repeat},
-          {"torque_limit", p.torque_limit},
-          {"steps", steps},
-          {"total",
-           {{"predicted",
-             {{"peak_torque", p.peak_torque},
-              {"peak_motor", p.peak_motor + 1},
-              {"margin", p.margin}}}}}};
+  json j = verdictJson(program, p);
+  j["torque_limit"] = p.torque_limit;
+  j["steps"] = steps;
+  j["total"] = {
+      {"predicted",
+       {{"peak_torque", p.peak_torque}, {"peak_motor", p.peak_motor + 1}, {"margin", p.margin}}}};
+  return j;
 }
 
 void printPreview(const program::DextarProgramPreview& p) {

@@ -37,17 +37,23 @@ program::Program load(const ProgramOptions& o, const std::string& robot) {
   }
 }
 
-/// The preview from where the robot is now, with what it runs now.
-program::ProgramPreview preview(const program::Program& p, const link::Status& s,
-                                const ProgramOptions& o) {
-  config::ArchiConfig config;
+/// The robot's configuration for the preview: --config, or the shipped one.
+template <class Load>
+auto loadRobot(const ProgramOptions& o, const char* robot, Load load) {
   const std::filesystem::path file =
-      o.config.empty() ? config::defaultRobotConfig("archi") : std::filesystem::path(o.config);
+      o.config.empty() ? config::defaultRobotConfig(robot) : std::filesystem::path(o.config);
   try {
-    config = config::loadArchiConfig(file);
+    return load(file);
   } catch (const config::ConfigError& e) {
     throw BadProgram(std::string("robot configuration: ") + e.what());
   }
+}
+
+/// The preview from where the robot is now, with what it runs now.
+program::ProgramPreview preview(const program::Program& p, const link::Status& s,
+                                const ProgramOptions& o) {
+  const config::ArchiConfig config = loadRobot(
+      o, "archi", [](const std::filesystem::path& f) { return config::loadArchiConfig(f); });
   program::PreviewOptions options;
   options.preload = s.preload;
   options.initial_strategy =
@@ -61,14 +67,8 @@ program::ProgramPreview preview(const program::Program& p, const link::Status& s
 /// DexTAR: the preview from the robot's point and tracked assembly mode, with its blend's zone.
 program::DextarProgramPreview dextarPreview(const program::Program& p, const link::Status& s,
                                             const ProgramOptions& o) {
-  config::DextarConfig config;
-  const std::filesystem::path file =
-      o.config.empty() ? config::defaultRobotConfig("dextar") : std::filesystem::path(o.config);
-  try {
-    config = config::loadDextarConfig(file);
-  } catch (const config::ConfigError& e) {
-    throw BadProgram(std::string("robot configuration: ") + e.what());
-  }
+  const config::DextarConfig config = loadRobot(
+      o, "dextar", [](const std::filesystem::path& f) { return config::loadDextarConfig(f); });
   const control::FiveBarController controller(config.model, config.control);
   trajectory::FiveBarCheckLimits limits;
   limits.zone = s.alpha * s.epsilon > 0.0 ? s.alpha * s.epsilon
@@ -122,22 +122,17 @@ int checkProgram(const std::string& name, const ProgramOptions& o, bool json_out
   const std::string robot = robotOf(monitor);
   try {
     const program::Program p = load(o, robot);
-    if (robot != "archi") {
-      const program::DextarProgramPreview v = dextarPreview(p, monitor.status(), o);
+    // Either robot's preview, printed the same way.
+    const auto show = [&](const auto& v) {
       if (json_output)
         std::cout << report::previewJson(p, v).dump() << '\n';
       else
         report::printPreview(v);
       if (!v.ok) std::fprintf(stderr, "nacelle-ctl: program refused: %s\n", v.problem.c_str());
       return v.ok ? 0 : 1;
-    }
-    const program::ProgramPreview v = preview(p, monitor.status(), o);
-    if (json_output)
-      std::cout << report::previewJson(p, v).dump() << '\n';
-    else
-      report::printPreview(v);
-    if (!v.ok) std::fprintf(stderr, "nacelle-ctl: program refused: %s\n", v.problem.c_str());
-    return v.ok ? 0 : 1;
+    };
+    return robot == "archi" ? show(preview(p, monitor.status(), o))
+                            : show(dextarPreview(p, monitor.status(), o));
   } catch (const BadProgram& e) {
     std::fprintf(stderr, "nacelle-ctl: %s\n", e.what());
     return 2;

@@ -14,15 +14,7 @@ DextarProgramPreview previewDextarProgram(const Program& program,
   double time = 0.0;
   char why[192];
   const auto refuse = [&](int step, int pass, double t, const std::string& what) {
-    preview.ok = false;
-    preview.failed_step = step;
-    preview.failed_pass = pass;
-    preview.failed_time = t;
-    char head[96];
-    std::snprintf(head, sizeof head, "step %d (%s)%s at t = %.3f s: ", step,
-                  stepName(program.steps[static_cast<std::size_t>(step - 1)].kind),
-                  pass > 1 ? (" of pass " + std::to_string(pass)).c_str() : "", t);
-    preview.problem = head + what;
+    preview.refuse(program, step, pass, t, what);
   };
   if (!trajectory::fiveBarPoseAllowed(
           controller.kinematics(), start,

@@ -22,12 +22,7 @@ struct DextarStepPreview {
   int peak_motor = -1;       ///< 0, 1; -1 none
 };
 
-struct DextarProgramPreview {
-  bool ok = true;
-  int failed_step = 0, failed_pass = 0;
-  double failed_time = 0.0;
-  std::string problem;
-  double duration = 0.0;
+struct DextarProgramPreview : ProgramVerdict {
   double torque_limit = 0.0;  ///< N·m
   std::vector<DextarStepPreview> steps;
   double peak_torque = 0.0;  ///< over every move (N·m)

@@ -1,5 +1,7 @@
 #include "program/program.hpp"
 
+#include <cstdio>
+
 namespace nacelle::program {
 
 const char* stepName(StepKind kind) {
@@ -14,6 +16,19 @@ const char* stepName(StepKind kind) {
       return "crossing";
   }
   return "?";
+}
+
+void ProgramVerdict::refuse(const Program& program, int step, int pass, double t,
+                            const std::string& what) {
+  ok = false;
+  failed_step = step;
+  failed_pass = pass;
+  failed_time = t;
+  char head[96];
+  std::snprintf(head, sizeof head, "step %d (%s)%s at t = %.3f s: ", step,
+                stepName(program.steps[static_cast<std::size_t>(step - 1)].kind),
+                pass > 1 ? (" of pass " + std::to_string(pass)).c_str() : "", t);
+  problem = head + what;
 }
 
 }  // namespace nacelle::program

@@ -33,4 +33,16 @@ struct Program {
   int repeat = 1;  ///< passes over the steps
 };
 
+/// A preview's verdict on a whole program, either robot's.
+struct ProgramVerdict {
+  bool ok = true;
+  int failed_step = 0, failed_pass = 0;  ///< 1-based, 0 when ok
+  double failed_time = 0.0;              ///< program time of the first violation (s)
+  std::string problem;                   ///< "step 3 (move) at t = 1.204 s: …"
+  double duration = 0.0;                 ///< of every pass together (s)
+
+  /// Refused at `step` (1-based) of `pass`, program time `t`, for `what`.
+  void refuse(const Program& program, int step, int pass, double t, const std::string& what);
+};
+
 }  // namespace nacelle::program

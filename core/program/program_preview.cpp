@@ -33,7 +33,8 @@ void add(StrategyLoad& load, double time, const archi::DriveVector& forces) {
 }
 
 void finish(StrategyLoad& load, double limit) {
-  load.rms_force = load.values > 0 ? std::sqrt(load.sum_squares / static_cast<double>(load.values)) : 0.0;
+  load.rms_force =
+      load.values > 0 ? std::sqrt(load.sum_squares / static_cast<double>(load.values)) : 0.0;
   load.margin = limit - load.peak_force;
   load.within = load.peak_force <= limit;
 }
@@ -131,15 +132,7 @@ ProgramPreview previewArchiProgram(const Program& program, const archi::ArchiDyn
   Strategy strategy = options.initial_strategy;
   double time = 0.0;
   const auto refuse = [&](int step, int pass, double t, const std::string& what) {
-    preview.ok = false;
-    preview.failed_step = step;
-    preview.failed_pass = pass;
-    preview.failed_time = t;
-    char head[96];
-    std::snprintf(head, sizeof head, "step %d (%s)%s at t = %.3f s: ", step,
-                  stepName(program.steps[static_cast<std::size_t>(step - 1)].kind),
-                  pass > 1 ? (" of pass " + std::to_string(pass)).c_str() : "", t);
-    preview.problem = head + what;
+    preview.refuse(program, step, pass, t, what);
   };
   {
     std::string problem;

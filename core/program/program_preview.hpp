@@ -59,13 +59,8 @@ struct PreviewSample {
   std::array<archi::DriveVector, distribution::kStrategyCount> forces;  ///< by Strategy (N)
 };
 
-struct ProgramPreview {
-  bool ok = true;
-  int failed_step = 0, failed_pass = 0;  ///< 1-based, 0 when ok
-  double failed_time = 0.0;              ///< program time of the first violation (s)
-  std::string problem;                   ///< "step 3 (move) at t = 1.204 s: …"
-  double duration = 0.0;                 ///< of every pass together (s)
-  double force_limit = 0.0;              ///< the limit `within` and `margin` use (N)
+struct ProgramPreview : ProgramVerdict {
+  double force_limit = 0.0;  ///< the limit `within` and `margin` use (N)
   /// The passes that differ: a pass that starts where the first did is not listed again (it
   /// is the same), and `duration` still counts every pass.
   std::vector<StepPreview> steps;

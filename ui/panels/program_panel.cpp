@@ -400,10 +400,7 @@ void ProgramPanel::recheckDextar() {
                                                              s.assembly_mode >= 0 ? 1 : -1, limits);
   // What Run and the highlight need, in the ARCHI preview's terms.
   preview_ = program::ProgramPreview{};
-  preview_.ok = v.ok;
-  preview_.problem = v.problem;
-  preview_.failed_step = v.failed_step;
-  preview_.duration = v.duration;
+  static_cast<program::ProgramVerdict&>(preview_) = v;
   filling_ = true;
   predicted_text_.assign(program_.steps.size(), QString());
   for (const program::DextarStepPreview& sp : v.steps) {
