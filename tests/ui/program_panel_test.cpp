@@ -136,8 +136,8 @@ TEST_F(ProgramPanelTest, ARunGoesToTheEndWithTheStepHighlighted) {
   // The run's own preview stays beside it (from where the run started), min-2 in use.
   const double predicted = panel_->preview().steps[0].load[1].peak_force;
   EXPECT_NEAR(measured, predicted, 0.1 * predicted + 5.0);
-  EXPECT_TRUE(panel_->table()->item(0, 6)->text().contains("measured"))
-      << panel_->table()->item(0, 6)->text().toStdString();
+  EXPECT_EQ(panel_->table()->item(0, 7)->text(), QString::number(measured, 'f', 0))
+      << "the measured column";
   EXPECT_EQ(panel_->measuredPeak(1), 0.0) << "a dwell measures nothing";
 }
 

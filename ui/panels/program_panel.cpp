@@ -30,7 +30,7 @@ using program::StepKind;
 
 const QColor kStrategyColour[3] = {QColor(255, 167, 38), QColor(79, 195, 247),
                                    QColor(102, 187, 106)};
-enum Column { kKind, kX, kY, kTheta, kTime, kDetail, kPeaks, kColumns };
+enum Column { kKind, kX, kY, kTheta, kTime, kDetail, kPeaks, kMeasured, kColumns };
 
 QString number(double v, int decimals) {
   return QString::number(v, 'f', decimals);
@@ -84,7 +84,13 @@ void ProgramPanel::build() {
   table_ = new QTableWidget(0, kColumns, this);
   table_->setObjectName("programTable");
   table_->setHorizontalHeaderLabels({"step", "x (m)", "y (m)", "θ (rad)", "time (s)",
-                                     "profile / strategy", "peak N: two-arm / min-2 / min-inf"});
+                                     "profile / strategy", "predicted peak (N)", "measured"});
+  // The measured peak in a column of its own: appended to the prediction it fell off a
+  // 1366-pixel screen.
+  table_->horizontalHeaderItem(kPeaks)->setToolTip(
+      "Predicted peak drive force of two-arm / min-2 / min-inf along the move");
+  table_->horizontalHeaderItem(kMeasured)->setToolTip(
+      "Peak drive force measured in the last run, with the strategy that ran it");
   table_->verticalHeader()->setVisible(false);  // the step column numbers them
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   table_->horizontalHeader()->setStretchLastSection(true);
@@ -139,6 +145,8 @@ void ProgramPanel::build() {
     plot_->hide();
     table_->setColumnHidden(kTheta, true);
     table_->setHorizontalHeaderItem(kPeaks, new QTableWidgetItem("predicted peak torque (N·m)"));
+    table_->horizontalHeaderItem(kMeasured)->setToolTip(
+        "Peak motor torque measured in the last run");
     table_->setHorizontalHeaderItem(kDetail, new QTableWidgetItem("profile"));
   }
 
@@ -340,6 +348,7 @@ void ProgramPanel::refill() {
              : QString(),
          move || s.kind == StepKind::kStrategy);
     cell(kPeaks, QString(), false);
+    cell(kMeasured, QString(), false);
   }
   filling_ = false;
   recheck();
@@ -351,17 +360,18 @@ archi::Pose ProgramPanel::startPose() const {
 }
 
 void ProgramPanel::showPeaks(int row) {
-  QTableWidgetItem* item = table_->item(row, kPeaks);
-  if (item == nullptr) return;
+  QTableWidgetItem* predicted = table_->item(row, kPeaks);
+  QTableWidgetItem* measured = table_->item(row, kMeasured);
+  if (predicted == nullptr || measured == nullptr) return;
   const auto k = static_cast<std::size_t>(row);
-  QString text = k < predicted_text_.size() ? predicted_text_[k] : QString();
-  if (k < measured_peak_.size() && measured_peak_[k] > 0.0)
-    text += QString("%1measured %2")
-                .arg(text.isEmpty() ? "" : " · ")
-                .arg(measured_peak_[k], 0, 'f', dextar_ ? 2 : 0);
+  const QString p = k < predicted_text_.size() ? predicted_text_[k] : QString();
+  const QString m = k < measured_peak_.size() && measured_peak_[k] > 0.0
+                        ? QString::number(measured_peak_[k], 'f', dextar_ ? 2 : 0)
+                        : QString();
   const bool was = filling_;
   filling_ = true;
-  if (item->text() != text) item->setText(text);
+  if (predicted->text() != p) predicted->setText(p);
+  if (measured->text() != m) measured->setText(m);
   filling_ = was;
 }
 
@@ -493,7 +503,8 @@ void ProgramPanel::recheck() {
     QStringList within;
     for (const distribution::Strategy st : preview_.within_limit)
       within << QString::fromLatin1(distribution::strategyName(st).data());
-    verdict_->setText(QString("%1 s · under %2 N throughout: %3 · peaks %4 / %5 / %6 N")
+    verdict_->setText(QString("%1 s · under %2 N throughout: %3 · peaks two-arm %4, min-2 %5, "
+                              "min-inf %6 N")
                           .arg(preview_.duration, 0, 'f', 1)
                           .arg(preview_.force_limit, 0, 'f', 0)
                           .arg(within.isEmpty() ? QString("none") : within.join(", "))
