@@ -25,12 +25,29 @@ using nlohmann::json;
 
 struct DextarOptions {
   std::string config;
+  std::string loop;  ///< "", "rigid" or "compliant"
+  double stiffness_scale = 1.0;
+  std::string tracker = "coasting";
   OutputOptions output;
 };
 
 void addDextarOptions(CLI::App& command, DextarOptions& o, const std::string& csv_help) {
   command.add_option("--config", o.config,
                      "Robot configuration file (default: resources/robots/dextar.yaml)");
+  command.add_option("--loop", o.loop,
+                     "rigid: rigid links; compliant: each distal chain a spring of the "
+                     "configuration's stiffness budget (default: the file's "
+                     "simulation.compliant_loop)");
+  command
+      .add_option("--stiffness-scale", o.stiffness_scale,
+                  "Multiply the budget's chain stiffness k_eff by this (0.01 to 100)")
+      ->default_val(1.0);
+  command
+      .add_option("--tracker", o.tracker,
+                  "Assembly-mode tracking across the singular line: coasting (nacelle-rt's: "
+                  "momentum while the forward kinematics is ambiguous) or velocity (the "
+                  "nearest branch to a velocity prediction only, for comparison)")
+      ->default_val("coasting");
   addOutputOptions(command, o.output, csv_help);
 }
 
@@ -41,6 +58,31 @@ config::DextarConfig loadDextar(const std::string& file) {
   } catch (const config::ConfigError& e) {
     throw UsageError(std::string("robot configuration: ") + e.what());
   }
+}
+
+/// The configuration with --loop and --stiffness-scale applied to its plant.
+config::DextarConfig loadDextar(const DextarOptions& o) {
+  config::DextarConfig config = loadDextar(o.config);
+  if (!o.loop.empty() && o.loop != "rigid" && o.loop != "compliant")
+    throw UsageError("--loop: expected rigid or compliant, got '" + o.loop + "'");
+  if (!(o.stiffness_scale >= 0.01 && o.stiffness_scale <= 100.0))
+    throw UsageError("--stiffness-scale: expected 0.01 to 100, got " +
+                     std::to_string(o.stiffness_scale));
+  if (!o.loop.empty()) config.compliant_loop = o.loop == "compliant";
+  if (o.tracker != "coasting" && o.tracker != "velocity")
+    throw UsageError("--tracker: expected coasting or velocity, got '" + o.tracker + "'");
+  if (o.tracker == "velocity") config.control.mode_zone_half_width = 0.0;
+  if (o.stiffness_scale != 1.0 && !config.compliant_loop)
+    throw UsageError("--stiffness-scale: the loop is rigid (add --loop compliant)");
+  config.loop_stiffness *= o.stiffness_scale;
+  config.plant.loop_stiffness = config.compliant_loop ? config.loop_stiffness : 0.0;
+  return config;
+}
+
+json loopJson(const config::DextarConfig& config) {
+  return {{"compliant", config.compliant_loop},
+          {"tracker", config.control.mode_zone_half_width > 0.0 ? "coasting" : "velocity"},
+          {"stiffness", config.compliant_loop ? json(config.loop_stiffness) : json(nullptr)}};
 }
 
 json summaryJson(const experiment::CrossingSummary& m) {
@@ -54,6 +96,12 @@ json summaryJson(const experiment::CrossingSummary& m) {
           {"min_abs_delta", m.min_abs_delta},
           {"crossing_speed", m.crossing_speed},
           {"mode_estimate_errors", m.mode_estimate_errors},
+          {"mode_tracking_matched", m.mode_tracking_matched},
+          {"longest_mode_mismatch_ms", m.longest_mode_mismatch_ms},
+          {"min_line_distance_mm", m.min_line_distance_mm},
+          {"min_line_distance_estimate_mm", m.min_line_distance_estimate_mm},
+          {"max_estimate_error_mm", m.max_estimate_error_mm},
+          {"max_chain_compression", m.max_chain_compression},
           {"plant_healthy", m.plant_healthy}};
 }
 
@@ -62,18 +110,20 @@ void writeCrossingCsv(const std::filesystem::path& file, const experiment::Cross
   if (!out) throw UsageError("--csv: cannot write '" + file.string() + "'");
   out << "time,x_desired,y_desired,x,y,x_estimate,y_estimate,q1_desired,q2_desired,q1,q2,"
          "error_q1_deg,error_q2_deg,torque1,torque2,applied1,applied2,delta,delta_estimate,"
-         "sigma,assembly_mode,assembly_mode_estimate,saturated\n";
+         "sigma,assembly_mode,assembly_mode_estimate,saturated,line_distance_mm,"
+         "line_distance_estimate_mm,tension1,tension2,coasting\n";
   char line[512];
   constexpr double kDeg = 180.0 / 3.14159265358979323846;
   for (const experiment::CrossingSample& s : run.samples) {
     std::snprintf(line, sizeof line,
                   "%.4f,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.5g,%.5g,%.5g,%.5g,"
-                  "%.5g,%.5g,%.6g,%.6g,%.5g,%d,%d,%d\n",
+                  "%.5g,%.5g,%.6g,%.6g,%.5g,%d,%d,%d,%.5g,%.5g,%.5g,%.5g,%d\n",
                   s.time, s.desired.x(), s.desired.y(), s.actual.x(), s.actual.y(), s.estimate.x(),
                   s.estimate.y(), s.q_desired[0], s.q_desired[1], s.q[0], s.q[1], kDeg * s.error[0],
                   kDeg * s.error[1], s.torque[0], s.torque[1], s.applied[0], s.applied[1], s.delta,
                   s.delta_estimate, s.sigma, s.assembly_mode, s.assembly_mode_estimate,
-                  s.saturated ? 1 : 0);
+                  s.saturated ? 1 : 0, 1e3 * s.line_distance, 1e3 * s.line_distance_estimate,
+                  s.chain_tension[0], s.chain_tension[1], s.coasting ? 1 : 0);
     out << line;
   }
   if (!out.flush()) throw UsageError("--csv: cannot write '" + file.string() + "'");
@@ -87,7 +137,7 @@ struct CrossingOptions {
 };
 
 void runCrossingCommand(const CrossingOptions& o) {
-  const config::DextarConfig config = loadDextar(o.dextar.config);
+  const config::DextarConfig config = loadDextar(o.dextar);
   const std::vector<double> eta = parseNumberList(o.eta, 2, "--eta");
   for (double e : eta)
     if (std::abs(e) > config.control.torque_limit)
@@ -121,12 +171,18 @@ void runCrossingCommand(const CrossingOptions& o) {
     json j = summaryJson(m);
     j["eta"] = toJson(settings.eta);
     j["mismatch"] = config.mismatch;
+    j["loop"] = loopJson(config);
     j["realtime_factor"] = simulated / std::max(wall, 1e-9);
     std::cout << j.dump() << '\n';
     return;
   }
-  std::printf("DexTAR crossing, eta = [%g, %g] N*m, plant mismatch %+.0f %%\n", eta[0], eta[1],
-              100.0 * config.mismatch);
+  std::printf("DexTAR crossing, eta = [%g, %g] N*m, plant mismatch %+.0f %%, %s\n", eta[0], eta[1],
+              100.0 * config.mismatch,
+              config.compliant_loop
+                  ? ("compliant loop, k_eff " +
+                     std::to_string(config.loop_stiffness / 1e6).substr(0, 4) + " N/um")
+                        .c_str()
+                  : "rigid links");
   std::printf("  crossed:                %s (%d assembly-mode changes)\n", m.crossed ? "yes" : "NO",
               m.assembly_mode_changes);
   std::printf("  max joint error:        %.3f deg (final %.3f deg)\n", m.max_joint_error_deg,
@@ -136,6 +192,15 @@ void runCrossingCommand(const CrossingOptions& o) {
               m.saturated_ms, m.max_abs_torque, config.control.torque_limit);
   std::printf("  min |delta|:            %.4f, crossing speed %.3f m/s\n", m.min_abs_delta,
               m.crossing_speed);
+  std::printf(
+      "  from the singular line: true %.3f mm, estimated %.3f mm (estimate off by up to "
+      "%.3f mm)\n",
+      m.min_line_distance_mm, m.min_line_distance_estimate_mm, m.max_estimate_error_mm);
+  std::printf(
+      "  assembly mode tracked:  %s (%d cycles wrong, at most %.0f ms in a row), max "
+      "chain compression %.1f N\n",
+      m.mode_tracking_matched ? "right throughout" : "WRONG", m.mode_estimate_errors,
+      m.longest_mode_mismatch_ms, m.max_chain_compression);
   std::printf("  plant:                  %s\n", m.plant_healthy ? "healthy" : "FAILED");
   std::printf(
       "  paper: eta = 0 crosses and returns; eta = [-2, 2] saturates near t = 0.3 s, "
@@ -149,7 +214,17 @@ struct MapOptions {
   DextarOptions dextar;
   std::string durations = "0.6,0.7,0.8,1.0,1.2,1.6,2.4,3.2";
   std::string magnitudes = "0,0.5,1,1.5,2,2.5,3,4";
+  std::string scales;  ///< the stiffness map: k_eff scales, one row each, at one duration
+  double duration = 0.8;
 };
+
+std::string plantDescription(const config::DextarConfig& config) {
+  if (!config.compliant_loop) return "rigid links";
+  char text[160];
+  std::snprintf(text, sizeof text, "compliant loop, k_eff %.3g N/m (the budget's x %.2g)",
+                config.loop_stiffness, config.loop_stiffness / config.budget_loop_stiffness);
+  return text;
+}
 
 std::vector<double> parseAnyList(const std::string& text, const char* what) {
   std::size_t count = 1;
@@ -158,8 +233,18 @@ std::vector<double> parseAnyList(const std::string& text, const char* what) {
 }
 
 void runMapCommand(const MapOptions& o) {
-  const config::DextarConfig config = loadDextar(o.dextar.config);
-  const std::vector<double> durations = parseAnyList(o.durations, "--durations");
+  const config::DextarConfig config = loadDextar(o.dextar);
+  const bool by_stiffness = !o.scales.empty();
+  const std::vector<double> scales =
+      by_stiffness ? parseAnyList(o.scales, "--scales") : std::vector<double>{1.0};
+  for (double s : scales)
+    if (!(s >= 0.01 && s <= 100.0)) throw UsageError("--scales: each must be between 0.01 and 100");
+  if (by_stiffness && !config.compliant_loop)
+    throw UsageError("--scales: the loop is rigid (the stiffness map needs --loop compliant)");
+  if (by_stiffness && !(o.duration >= 0.4 && o.duration <= 20.0))
+    throw UsageError("--duration: must be between 0.4 and 20 s");
+  const std::vector<double> durations =
+      by_stiffness ? std::vector<double>{o.duration} : parseAnyList(o.durations, "--durations");
   const std::vector<double> magnitudes = parseAnyList(o.magnitudes, "--magnitudes");
   for (double d : durations)
     if (!(d >= 0.4 && d <= 20.0))
@@ -175,29 +260,41 @@ void runMapCommand(const MapOptions& o) {
 
   ui::CrossingMap map;
   map.magnitudes = magnitudes;
+  map.rows_by_stiffness = by_stiffness;
+  map.subtitle = by_stiffness
+                     ? "the paper's crossing (" + std::to_string(o.duration).substr(0, 4) +
+                           " s), compliant loop, k_eff scaled from the budget's " +
+                           std::to_string(config.loop_stiffness / 1e6).substr(0, 4) + " N/µm"
+                     : plantDescription(config);
   for (int sign : {1, -1}) {
-    for (double duration : durations) {
-      ui::CrossingMapRow row;
-      row.sign = sign;
-      row.duration = duration;
-      for (double magnitude : magnitudes) {
-        experiment::CrossingSettings settings;
-        settings.duration = duration;
-        settings.crossing_time = 0.375 * duration;  // the paper's 0.3 s of 0.8 s
-        // The paper's η = [−2, 2] is sign +1 at magnitude 2.
-        settings.eta = sign * magnitude * five_bar::Joints(-1.0, 1.0);
-        const experiment::CrossingRun run =
-            experiment::runCrossing(config.model, config.control, config.plant, settings);
-        row.crossing_speed = run.summary.crossing_speed;
-        row.cells.push_back(run.summary);
+    for (double scale : scales) {
+      plant::FiveBarPlantParameters plant = config.plant;
+      plant.loop_stiffness *= scale;
+      for (double duration : durations) {
+        ui::CrossingMapRow row;
+        row.sign = sign;
+        row.duration = duration;
+        row.stiffness_scale = scale;
+        for (double magnitude : magnitudes) {
+          experiment::CrossingSettings settings;
+          settings.duration = duration;
+          settings.crossing_time = 0.375 * duration;  // the paper's 0.3 s of 0.8 s
+          // The paper's η = [−2, 2] is sign +1 at magnitude 2.
+          settings.eta = sign * magnitude * five_bar::Joints(-1.0, 1.0);
+          const experiment::CrossingRun run =
+              experiment::runCrossing(config.model, config.control, plant, settings);
+          row.crossing_speed = run.summary.crossing_speed;
+          row.cells.push_back(run.summary);
+        }
+        map.rows.push_back(row);
       }
-      map.rows.push_back(row);
     }
   }
+  const std::string name = by_stiffness ? "dextar-stiffness-map" : "dextar-crossing-map";
   if (!plots_dir.empty()) {
     OffscreenGui gui;
     try {
-      ui::writeCrossingMap(plots_dir / "dextar-crossing-map.png", map);
+      ui::writeCrossingMap(plots_dir / (name + ".png"), map);
     } catch (const std::runtime_error& e) {
       throw UsageError(std::string("--plots: ") + e.what());
     }
@@ -213,32 +310,42 @@ void runMapCommand(const MapOptions& o) {
     }
     rows.push_back({{"duration", row.duration},
                     {"crossing_speed", row.crossing_speed},
+                    {"stiffness_scale", row.stiffness_scale},
+                    {"loop_stiffness", config.compliant_loop
+                                           ? json(row.stiffness_scale * config.loop_stiffness)
+                                           : json(nullptr)},
                     {"sign", row.sign},
                     {"cells", cells}});
   }
-  const json result{{"rows", rows}, {"eta_direction", {-1.0, 1.0}}, {"mismatch", config.mismatch}};
+  const json result{{"rows", rows},
+                    {"eta_direction", {-1.0, 1.0}},
+                    {"mismatch", config.mismatch},
+                    {"loop", loopJson(config)}};
   if (!csv_dir.empty()) {
-    std::ofstream file(csv_dir / "dextar-crossing-map.csv");
-    file << "sign,duration,crossing_speed,magnitude,crossed,max_joint_error_deg,saturated_ms\n";
+    std::ofstream file(csv_dir / (name + ".csv"));
+    file << "sign,duration,crossing_speed,stiffness_scale,magnitude,crossed,max_joint_error_deg,"
+            "saturated_ms\n";
     for (const ui::CrossingMapRow& row : map.rows)
       for (std::size_t k = 0; k < row.cells.size(); ++k)
-        file << row.sign << ',' << row.duration << ',' << row.crossing_speed << ',' << magnitudes[k]
-             << ',' << (row.cells[k].crossed ? 1 : 0) << ',' << row.cells[k].max_joint_error_deg
-             << ',' << row.cells[k].saturated_ms << '\n';
+        file << row.sign << ',' << row.duration << ',' << row.crossing_speed << ','
+             << row.stiffness_scale << ',' << magnitudes[k] << ',' << (row.cells[k].crossed ? 1 : 0)
+             << ',' << row.cells[k].max_joint_error_deg << ',' << row.cells[k].saturated_ms << '\n';
     if (!file.flush()) throw UsageError("--csv: cannot write the map CSV");
   }
   if (out.json) {
     std::cout << result.dump() << '\n';
     return;
   }
+  std::printf("%s\n", map.subtitle.c_str());
   for (int sign : {1, -1}) {
     std::printf("eta = %s m * [-1, 1] N*m: crossed (max joint error, deg)\n", sign > 0 ? "+" : "-");
-    std::printf("%8s %8s |", "T (s)", "v (m/s)");
+    std::printf("%8s %8s |", by_stiffness ? "k x" : "T (s)", "v (m/s)");
     for (double m : magnitudes) std::printf(" %7.2g", m);
     std::printf("\n");
     for (const ui::CrossingMapRow& row : map.rows) {
       if (row.sign != sign) continue;
-      std::printf("%8.2f %8.3f |", row.duration, row.crossing_speed);
+      std::printf("%8.2f %8.3f |", by_stiffness ? row.stiffness_scale : row.duration,
+                  row.crossing_speed);
       for (const experiment::CrossingSummary& c : row.cells)
         std::printf(" %c%6.1f", c.crossed ? ' ' : 'x', c.max_joint_error_deg);
       std::printf("\n");
@@ -272,6 +379,21 @@ void addDextarRunCommands(CLI::App& run) {
                 "Overconstraint magnitudes m (N*m), eta = +-m * [-1, 1]")
       ->default_val(map->magnitudes);
   m->callback([map] { runMapCommand(*map); });
+
+  auto stiffness = std::make_shared<MapOptions>();
+  stiffness->scales = "0.1,0.3,0.5,1,2,3,10";
+  CLI::App* k = run.add_subcommand(
+      "dextar-stiffness-map",
+      "How much the crossing rides on the loop's one assumed number: k_eff scaled from the "
+      "stiffness budget x overconstraint magnitude and sign, at one trajectory duration");
+  addDextarOptions(*k, stiffness->dextar, "Write the grid to DIR/dextar-stiffness-map.csv");
+  k->add_option("--scales", stiffness->scales, "k_eff scales (0.01 to 100), comma-separated")
+      ->default_val(stiffness->scales);
+  k->add_option("--duration", stiffness->duration, "Trajectory duration (s)")->default_val(0.8);
+  k->add_option("--magnitudes", stiffness->magnitudes,
+                "Overconstraint magnitudes m (N*m), eta = +-m * [-1, 1]")
+      ->default_val(stiffness->magnitudes);
+  k->callback([stiffness] { runMapCommand(*stiffness); });
 }
 
 }  // namespace nacelle::sim

@@ -6,8 +6,8 @@
 
 #include <Eigen/LU>
 
-#include "plant/friction.hpp"
 #include <Eigen/SVD>
+#include "plant/friction.hpp"
 
 namespace nacelle::control {
 FiveBarController::FiveBarController(const five_bar::FiveBarModel& model,
@@ -63,6 +63,8 @@ bool FiveBarController::reset(const Joints& measured, int mode) {
   if (!kinematics_.forward(measured, mode, c)) return false;
   out_ = FiveBarControlOutput{};
   out_.estimate = c;
+  coast_cycles_ = 0;
+  coast_spent_ = false;
   out_.assembly_mode = mode >= 0 ? 1 : -1;
   last_measured_ = measured;
   return true;
@@ -74,14 +76,51 @@ const FiveBarControlOutput& FiveBarController::step(const Joints& measured,
   o.velocity = (measured - last_measured_) / period_;
   last_measured_ = measured;
 
-  // Platform estimate: the assembly mode whose C is nearest the prediction.
-  const Point predicted = o.estimate + o.estimate_velocity * period_;
+  // Platform estimate: the assembly mode whose C is nearest the prediction. Near the Type 2
+  // singularity the forward kinematics with nominal lengths amplifies a length error Δ into a
+  // gap: a chain compressed by Δ = 2 µm leaves no solution within √(2lΔ) ≈ 0.6 mm of the line;
+  // both branches stop short of it, slow down and turn back whether the platform went through
+  // or bounced back — the encoders cannot tell the two apart there. So while the branches are
+  // closer than the zone, the tracker trusts the platform's momentum: it coasts with the
+  // planned velocity (the setpoint's, which the platform follows to a millimetre; the measured
+  // branch's own velocity is what the gap distorts, and a decelerating platform would be
+  // overtaken by its entry velocity), and the other branch becomes the nearest
+  // once the coasting point has passed the line. A platform that really bounced back inside
+  // the zone is then taken as crossed: the encoders cannot say.
+  const five_bar::Elbows elbows = kinematics_.elbows(measured);
+  const double half_span = 0.5 * (elbows.d - elbows.b).norm();
+  const double l = kinematics_.model().link_length;
+  const double branch_half_gap = std::sqrt(std::max(0.0, l * l - half_span * half_span));
+  const bool in_zone = branch_half_gap < settings_.mode_zone_half_width;
+  if (!in_zone) coast_spent_ = false;
+  const bool coasting = in_zone && !coast_spent_;
+  if (coasting && !o.coasting) {
+    coast_point_ = o.estimate;
+    coast_entry_velocity_ = o.estimate_velocity;
+    coast_cycles_ = 0;
+  }
+  const Point followed = o.estimate + o.estimate_velocity * period_;
+  // A setpoint at rest (holding, or the drives off) says nothing of where the platform goes:
+  // then the velocity it entered the zone with.
+  const bool planned = desired.velocity.allFinite() && desired.velocity.norm() > 1e-3;
+  const Point coast_velocity = planned ? Point(desired.velocity) : coast_entry_velocity_;
+  if (coasting) {
+    coast_point_ += coast_velocity * period_;
+    // Never behind the measured branch's own prediction: where the branch goes on (a rigid
+    // loop, exact kinematics) the tracker follows it as outside the zone; it coasts only where
+    // the branch stalls.
+    if ((followed - coast_point_).dot(coast_velocity) > 0.0) coast_point_ = followed;
+    if (++coast_cycles_ >= static_cast<int>(settings_.mode_coast_time / period_))
+      coast_spent_ = true;
+  }
+  o.coasting = coasting;
+  const Point predicted = coasting ? coast_point_ : followed;
   Point c;
   int mode = o.assembly_mode;
   Joints q_d;
   if (!measured.allFinite() || !desired.position.allFinite() || !desired.velocity.allFinite() ||
       !desired.acceleration.allFinite() ||
-      !kinematics_.forwardNearest(measured, predicted, c, mode) ||
+      !kinematics_.forwardNearest(measured, predicted, c, mode, settings_.stretch_tolerance) ||
       !kinematics_.inverse(desired.position, q_d)) {
     o.valid = false;
     o.applied.setZero();

@@ -45,6 +45,16 @@ struct FiveBarControlSettings {
   double alpha = 4.0;                   ///< τ alone from |δ| ≥ αε
   double torque_limit = 8.0;            ///< N·m, commands are clamped to it
   double velocity_filter_time = 0.005;  ///< s, low-pass of the platform velocity estimate
+  /// Elbows read up to this fraction beyond two links apart (a loop stretched under tension)
+  /// give the singular point rather than no estimate: 1 % of 2l, ten times the stretch of the
+  /// stiffness budget's chains under the largest tension the motors can make.
+  double stretch_tolerance = 0.01;
+  /// Assembly-mode tracking across the singular line: while the two forward-kinematics
+  /// branches are less than twice this apart (m) the tracker coasts with the planned velocity,
+  /// for at most mode_coast_time (s); 0: never (the nearest branch to a velocity prediction
+  /// only). See FiveBarController::step.
+  double mode_zone_half_width = 0.01;
+  double mode_coast_time = 0.1;
 };
 
 struct FiveBarDesired {
@@ -68,7 +78,8 @@ struct FiveBarControlOutput {
   Joints torque = Joints::Zero();          ///< τ_f, eq. 27, before the limit
   Joints applied = Joints::Zero();         ///< τ_f clamped to ±limit: what is sent (N·m)
   bool saturated = false;                  ///< some |τ_f| exceeded the limit
-  bool valid = false;  ///< false: q or the setpoint has no kinematic solution; applied is zero
+  bool coasting = false;  ///< the mode tracker is coasting across the singularity's gap
+  bool valid = false;     ///< false: q or the setpoint has no kinematic solution; applied is zero
 };
 
 class FiveBarController {
@@ -106,6 +117,9 @@ class FiveBarController {
   double kp_ = 0.0, kv_ = 0.0;
   Joints eta_ = Joints::Zero();
   Joints last_measured_ = Joints::Zero();
+  Point coast_point_ = Point::Zero(), coast_entry_velocity_ = Point::Zero();  ///< m, m/s
+  int coast_cycles_ = 0;
+  bool coast_spent_ = false;  ///< coasted for mode_coast_time without leaving the zone
   FiveBarControlOutput out_;
 };
 

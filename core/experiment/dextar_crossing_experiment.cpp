@@ -7,7 +7,15 @@
 namespace nacelle::experiment {
 namespace {
 constexpr double kDegrees = 180.0 / std::numbers::pi;
+
+/// Signed distance of C from the line B→D (m), positive on its left.
+double lineDistance(const five_bar::FiveBarKinematics& k, const five_bar::Joints& q,
+                    const five_bar::Point& c) {
+  const five_bar::Elbows e = k.elbows(q);
+  const five_bar::Point bd = e.d - e.b, bc = c - e.b;
+  return (bd.x() * bc.y() - bd.y() * bc.x()) / bd.norm();
 }
+}  // namespace
 
 CrossingRun runCrossing(const five_bar::FiveBarModel& model,
                         const control::FiveBarControlSettings& control,
@@ -59,9 +67,13 @@ CrossingRun runCrossing(const five_bar::FiveBarModel& model,
     s.delta = kinematics.delta(s.actual, s.q);
     s.delta_estimate = out.delta;
     s.sigma = out.sigma;
+    s.line_distance = lineDistance(kinematics, s.q, s.actual);
+    s.line_distance_estimate = lineDistance(kinematics, plant.measuredAngles(), s.estimate);
+    s.chain_tension = plant.chainTensions();
     s.assembly_mode = s.delta >= 0.0 ? 1 : -1;
     s.assembly_mode_estimate = out.assembly_mode;
     s.saturated = out.saturated;
+    s.coasting = out.coasting;
     run.samples.push_back(s);
     healthy = out.valid && plant.step(out.applied);
   }
@@ -77,8 +89,11 @@ CrossingSummary summarise(const std::vector<CrossingSample>& samples, double per
   CrossingSummary m;
   if (samples.empty()) return m;
   m.min_abs_delta = std::abs(samples.front().delta);
+  m.min_line_distance_mm = 1e3 * std::abs(samples.front().line_distance);
+  m.min_line_distance_estimate_mm = 1e3 * std::abs(samples.front().line_distance_estimate);
   const int start_mode = samples.front().delta >= 0.0 ? 1 : -1;
   int mode = start_mode;
+  double mismatch_ms = 0.0;
   for (const CrossingSample& s : samples) {
     m.max_joint_error_deg =
         std::max(m.max_joint_error_deg, kDegrees * s.error.cwiseAbs().maxCoeff());
@@ -86,17 +101,29 @@ CrossingSummary summarise(const std::vector<CrossingSample>& samples, double per
         std::max(m.max_position_error_mm, 1e3 * (s.actual - s.desired).norm());
     m.max_abs_torque = std::max(m.max_abs_torque, s.torque.cwiseAbs().maxCoeff());
     m.min_abs_delta = std::min(m.min_abs_delta, std::abs(s.delta));
+    m.min_line_distance_mm = std::min(m.min_line_distance_mm, 1e3 * std::abs(s.line_distance));
+    m.min_line_distance_estimate_mm =
+        std::min(m.min_line_distance_estimate_mm, 1e3 * std::abs(s.line_distance_estimate));
+    m.max_estimate_error_mm =
+        std::max(m.max_estimate_error_mm, 1e3 * (s.estimate - s.actual).norm());
+    m.max_chain_compression = std::max(m.max_chain_compression, -s.chain_tension.minCoeff());
     if (s.saturated) m.saturated_ms += 1e3 * period;
     // A change counts once δ is clearly on the other side.
     if (mode * s.delta < -mode_hysteresis) {
       mode = -mode;
       ++m.assembly_mode_changes;
     }
-    if (s.assembly_mode_estimate != s.assembly_mode && std::abs(s.delta) > mode_hysteresis)
+    if (s.assembly_mode_estimate != s.assembly_mode && std::abs(s.delta) > mode_hysteresis) {
       ++m.mode_estimate_errors;
+      mismatch_ms += 1e3 * period;
+      m.longest_mode_mismatch_ms = std::max(m.longest_mode_mismatch_ms, mismatch_ms);
+    } else if (s.assembly_mode_estimate == s.assembly_mode) {
+      mismatch_ms = 0.0;
+    }
   }
   m.final_joint_error_deg = kDegrees * samples.back().error.cwiseAbs().maxCoeff();
   m.crossed = m.assembly_mode_changes >= 2 && mode == start_mode;
+  m.mode_tracking_matched = m.mode_estimate_errors == 0;
   return m;
 }
 

@@ -24,8 +24,13 @@ struct CrossingSample {
   double delta = 0.0;           ///< true δ (its sign the true assembly mode)
   double delta_estimate = 0.0;  ///< the controller's
   double sigma = 0.0;
+  /// Signed distance of C from the line through the elbows (m): the true platform's, and the
+  /// estimate's (from the measured angles). With a compliant loop they differ.
+  double line_distance = 0.0, line_distance_estimate = 0.0;
+  five_bar::Joints chain_tension = five_bar::Joints::Zero();  ///< N, negative: compression
   int assembly_mode = 1, assembly_mode_estimate = 1;
   bool saturated = false;
+  bool coasting = false;  ///< the controller's mode tracker coasting across the line
 };
 
 struct CrossingSummary {
@@ -39,7 +44,15 @@ struct CrossingSummary {
   double min_abs_delta = 0.0;          ///< of the true δ
   double crossing_speed = 0.0;         ///< of the trajectory at the first crossing (m/s)
   int mode_estimate_errors = 0;        ///< cycles where the tracked mode was not the true one
-  bool plant_healthy = true;           ///< false: the plant met a Type 1 singularity or NaN
+  /// The controller's tracked assembly mode was the true one throughout (on every cycle with
+  /// the true |δ| beyond the hysteresis, where a mode is defined).
+  bool mode_tracking_matched = true;
+  double longest_mode_mismatch_ms = 0.0;       ///< the longest run of those cycles
+  double min_line_distance_mm = 0.0;           ///< of the true platform from the singular line
+  double min_line_distance_estimate_mm = 0.0;  ///< of the estimate
+  double max_estimate_error_mm = 0.0;          ///< |x̂ − x|
+  double max_chain_compression = 0.0;          ///< N, 0 for rigid links
+  bool plant_healthy = true;                   ///< false: the plant met a Type 1 singularity or NaN
 };
 
 struct CrossingRun {

@@ -17,7 +17,17 @@ using five_bar::Point;
 
 FiveBarPlant::FiveBarPlant(const five_bar::FiveBarModel& model,
                            const FiveBarPlantParameters& parameters, double period)
-    : kinematics_(model), parameters_(parameters), period_(period) {}
+    : kinematics_(model), parameters_(parameters), period_(period), substeps_(parameters.substeps) {
+  const double k = parameters_.loop_stiffness;
+  if (k > 0.0) {
+    const double l = model.link_length, m = parameters_.platform_mass;
+    const double inertia = std::min(parameters_.motor_inertia[0], parameters_.motor_inertia[1]);
+    const double omega = std::sqrt(k * (2.0 / m + l * l / inertia));
+    substeps_ = std::max(substeps_, static_cast<int>(std::ceil(period * omega / 0.3)));
+    // ζ of the platform between its two chains: c = 2ζ√(k m / 2) per chain (two in parallel).
+    loop_damping_ = 2.0 * parameters_.loop_damping_ratio * std::sqrt(0.5 * k * m);
+  }
+}
 
 bool FiveBarPlant::reset(const Point& c) {
   Joints q;
@@ -37,8 +47,9 @@ FiveBarPlant::Rates FiveBarPlant::accelerations(const FiveBarState& s, const Joi
   Eigen::Vector2d force;
   for (int i = 0; i < 2; ++i) {
     const double limit = parameters_.torque_limit;
-    force[i] = std::clamp(torque[i], -limit, limit) -
-               parameters_.coulomb[i] * plant::smoothSign(s.q_dot[i], parameters_.coulomb_smoothing);
+    force[i] =
+        std::clamp(torque[i], -limit, limit) -
+        parameters_.coulomb[i] * plant::smoothSign(s.q_dot[i], parameters_.coulomb_smoothing);
   }
   const Eigen::Vector2d inertia_inverse(1.0 / parameters_.motor_inertia[0],
                                         1.0 / parameters_.motor_inertia[1]);
@@ -48,6 +59,47 @@ FiveBarPlant::Rates FiveBarPlant::accelerations(const FiveBarState& s, const Joi
   const Eigen::Vector2d lambda = schur.inverse() * (-bias - b_scaled * force);
   return {inertia_inverse.cwiseProduct(force + j.b.transpose() * lambda),
           mass_inverse * (j.a.transpose() * lambda)};
+}
+
+Eigen::Vector2d FiveBarPlant::tensions(const FiveBarState& s) const {
+  const double l = kinematics_.model().link_length, k = parameters_.loop_stiffness;
+  if (!(k > 0.0)) return Eigen::Vector2d::Zero();
+  const five_bar::Elbows e = kinematics_.elbows(s.q);
+  const Point elbow[2] = {e.b, e.d};
+  const Point motor[2] = {kinematics_.motorA(), kinematics_.motorE()};
+  Eigen::Vector2d t;
+  for (int i = 0; i < 2; ++i) {
+    const Point r = s.x - elbow[i];
+    const double length = r.norm();
+    const Point radial = elbow[i] - motor[i];
+    const Point elbow_velocity = s.q_dot[i] * Point(-radial.y(), radial.x());
+    const double stretch_rate = r.dot(s.x_dot - elbow_velocity) / length;
+    t[i] = k * (length - l) + loop_damping_ * stretch_rate;
+  }
+  return t;
+}
+
+FiveBarPlant::Rates FiveBarPlant::compliantAccelerations(const FiveBarState& s,
+                                                         const Joints& torque) const {
+  const five_bar::Elbows e = kinematics_.elbows(s.q);
+  const Point elbow[2] = {e.b, e.d};
+  const Point motor[2] = {kinematics_.motorA(), kinematics_.motorE()};
+  const Eigen::Vector2d t = tensions(s);
+  Rates r;
+  Point platform_force = Point::Zero();
+  for (int i = 0; i < 2; ++i) {
+    const Point u = (s.x - elbow[i]).normalized();
+    const Point radial = elbow[i] - motor[i];
+    const Point d_elbow(-radial.y(), radial.x());  // ∂B_i/∂q_i
+    const double limit = parameters_.torque_limit;
+    const double drive =
+        std::clamp(torque[i], -limit, limit) -
+        parameters_.coulomb[i] * plant::smoothSign(s.q_dot[i], parameters_.coulomb_smoothing);
+    r.q_ddot[i] = (drive + t[i] * u.dot(d_elbow)) / parameters_.motor_inertia[i];
+    platform_force -= t[i] * u;
+  }
+  r.x_ddot = platform_force / parameters_.platform_mass;
+  return r;
 }
 
 bool FiveBarPlant::project(FiveBarState& s) const {
@@ -77,9 +129,13 @@ bool FiveBarPlant::project(FiveBarState& s) const {
 }
 
 bool FiveBarPlant::step(const Joints& torque) {
-  const double h = period_ / parameters_.substeps;
+  const double h = period_ / substeps_;
+  const bool springs = compliant();
+  const auto accelerations = [&](const FiveBarState& at, const Joints& tau) {
+    return springs ? compliantAccelerations(at, tau) : this->accelerations(at, tau);
+  };
   FiveBarState s = state_;
-  for (int n = 0; n < parameters_.substeps; ++n) {
+  for (int n = 0; n < substeps_; ++n) {
     const auto at = [&](const FiveBarState& base, const Rates& r, double dt,
                         const FiveBarState& rate_of) {
       FiveBarState next = base;
@@ -101,7 +157,10 @@ bool FiveBarPlant::step(const Joints& torque) {
     next.x += h / 6 * (s.x_dot + 2 * s2.x_dot + 2 * s3.x_dot + s4.x_dot);
     next.q_dot += h / 6 * (k1.q_ddot + 2 * k2.q_ddot + 2 * k3.q_ddot + k4.q_ddot);
     next.x_dot += h / 6 * (k1.x_ddot + 2 * k2.x_ddot + 2 * k3.x_ddot + k4.x_ddot);
-    if (!project(next)) return false;
+    if (springs ? !(next.q.allFinite() && next.x.allFinite() && next.q_dot.allFinite() &&
+                    next.x_dot.allFinite())
+                : !project(next))
+      return false;
     s = next;
   }
   state_ = s;
@@ -118,6 +177,22 @@ double FiveBarPlant::kineticEnergy() const {
   return 0.5 * (parameters_.motor_inertia[0] * state_.q_dot[0] * state_.q_dot[0] +
                 parameters_.motor_inertia[1] * state_.q_dot[1] * state_.q_dot[1] +
                 parameters_.platform_mass * state_.x_dot.squaredNorm());
+}
+
+double FiveBarPlant::elasticEnergy() const {
+  const double k = parameters_.loop_stiffness, l = kinematics_.model().link_length;
+  if (!(k > 0.0)) return 0.0;
+  const Eigen::Vector2d stretch = chainLengths() - Eigen::Vector2d::Constant(l);
+  return 0.5 * k * stretch.squaredNorm();
+}
+
+Eigen::Vector2d FiveBarPlant::chainLengths() const {
+  const five_bar::Elbows e = kinematics_.elbows(state_.q);
+  return {(state_.x - e.b).norm(), (state_.x - e.d).norm()};
+}
+
+Eigen::Vector2d FiveBarPlant::chainTensions() const {
+  return tensions(state_);
 }
 
 double FiveBarPlant::constraintError() const {

@@ -9,8 +9,23 @@
 //
 // which is invertible whenever [B A] has full rank, i.e. away from Type 1 singularities.
 // Masses from the paper's identified model (eq. 28): motor-side inertias, a point mass at C;
-// smoothed Coulomb friction (plant/friction.hpp); horizontal plane. RK4 sub-steps, then (q, x) and (q̇, ẋ) are
-// projected back onto the constraint along the least-norm direction of [B A].
+// smoothed Coulomb friction (plant/friction.hpp); horizontal plane. RK4 sub-steps, then (q, x) and
+// (q̇, ẋ) are projected back onto the constraint along the least-norm direction of [B A].
+//
+// Loop compliance (loop_stiffness > 0): each distal chain — link, the two passive joints, the
+// proximal link's bending and the motor's shaft, lumped in series (resources/robots/dextar.yaml)
+// — is instead a spring of rest length l and stiffness k along B→C (D→C), with a little
+// structural damping. The loop is then not a constraint but four free coordinates (q, x):
+//
+//   M_x ẍ = −Σ T_i u_i,   I_i q̈_i = τ_i − f_i + T_i u_i · ∂B_i/∂q_i,
+//   T_i = k (|C − B_i| − l) + c d|C − B_i|/dt   (tension positive, u_i the unit vector B_i→C),
+//
+// which stays well posed everywhere. A compressed chain is shorter than l, so the platform's
+// true place differs from the forward kinematics of the encoders with nominal lengths, and at
+// the Type 2 singularity a compression makes the platform unstable across the links (negative
+// geometric stiffness −ΣN_i/l): the physics the paper's blocked crossing asks for. The fastest
+// mode (√(k(2/m + l²/I)), ≈ 2 kHz rad/s at the budget's k) sets the sub-steps: at least enough
+// for h·ω ≤ 0.3, raised from `substeps` automatically.
 //
 // Nothing here knows about the controller, η or σ.
 
@@ -26,6 +41,11 @@ struct FiveBarPlantParameters {
   double coulomb_smoothing = 0.01;             ///< rad/s over which friction changes sign
   int substeps = 10;
   double encoder_resolution = 0.0;  ///< rad per count (0: exact)
+  /// Series stiffness of each distal chain along its axis (N/m); 0: rigid links, the
+  /// constrained dynamics above.
+  double loop_stiffness = 0.0;
+  /// Damping ratio of the platform's axial mode on those springs (with loop_stiffness).
+  double loop_damping_ratio = 0.0;
 };
 
 struct FiveBarState {
@@ -52,8 +72,18 @@ class FiveBarPlant {
   /// Measured motor angles (encoder quantisation applied).
   five_bar::Joints measuredAngles() const;
   double kineticEnergy() const;
-  /// |h(x, q)| (m²): how well the loop closes.
+  /// Elastic energy in the compliant chains (J); 0 for rigid links.
+  double elasticEnergy() const;
+  /// |h(x, q)| (m²): how well the loop closes with nominal lengths (with compliance, how far
+  /// the chains are compressed or stretched).
   double constraintError() const;
+  /// |C − B| and |C − D| (m): l, or l − N/k under a compression N with compliance.
+  Eigen::Vector2d chainLengths() const;
+  /// Tension along each chain (N, negative: compression); 0 for rigid links.
+  Eigen::Vector2d chainTensions() const;
+  bool compliant() const { return parameters_.loop_stiffness > 0.0; }
+  /// RK4 sub-steps per period actually used.
+  int substeps() const { return substeps_; }
   const five_bar::FiveBarKinematics& kinematics() const { return kinematics_; }
   const FiveBarPlantParameters& parameters() const { return parameters_; }
 
@@ -63,11 +93,15 @@ class FiveBarPlant {
     five_bar::Point x_ddot;
   };
   Rates accelerations(const FiveBarState& s, const five_bar::Joints& torque) const;
+  Rates compliantAccelerations(const FiveBarState& s, const five_bar::Joints& torque) const;
+  Eigen::Vector2d tensions(const FiveBarState& s) const;
   bool project(FiveBarState& s) const;
 
   five_bar::FiveBarKinematics kinematics_;
   FiveBarPlantParameters parameters_;
   double period_;
+  int substeps_;
+  double loop_damping_ = 0.0;  ///< N·s/m
   FiveBarState state_;
 };
 

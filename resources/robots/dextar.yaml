@@ -36,3 +36,31 @@ simulation:
   # paper's model predicts torques within 10 %).
   mismatch:           {value: 0.05, unit: "1", source: assumed}
   coulomb_smoothing:  {value: 0.01, unit: rad/s, source: assumed}
+  # 1: each distal chain is a spring of the stiffness below (the loop is compliant, the
+  # controller keeps the nominal lengths); 0: rigid links, the constrained dynamics.
+  compliant_loop:     {value: 1, unit: "1", source: assumed}
+  # Of the platform's axial mode on the chains: bolted aluminium structures are 1-5 %.
+  loop_damping_ratio: {value: 0.02, unit: "1", source: assumed}
+
+# The stiffness budget of one distal chain, along its axis, fixed from the parts before the
+# crossing experiment was run with it (issue 14) and kept since. The paper gives no part data,
+# so every term is assumed; the reasoning is beside it. At the singular pose the distal link
+# makes 70 deg with the proximal one, so a load N along the chain bends the proximal link and
+# twists the motor shaft with N sin 70 at B; their compliance along the chain is sin^2(70)/k.
+# The series sum, k_eff = 1 / sum(1/k_i), is 9.3e5 N/m: a 24 N preload (eta = 2 N*m) shortens a
+# chain by 26 um. nacelle-sim's --stiffness-scale multiplies k_eff to show how much rides on it.
+loop_stiffness:
+  # EA/L: aluminium 6061 (E = 69 GPa), a 15 x 5 mm bar, L = 90 mm.
+  distal_link_axial:     {value: 5.75e7, unit: N/m, source: assumed}
+  # Elbow joint B: a pair of small preloaded ball bearings (catalogue radial stiffness about
+  # 15 N/um each) on their pin, less for the pin's bending.
+  elbow_joint:           {value: 2.0e7,  unit: N/m, source: assumed}
+  # Platform joint C: the same pair.
+  platform_joint:        {value: 2.0e7,  unit: N/m, source: assumed}
+  # Proximal link in-plane bending, a 90 mm cantilever 20 mm wide and 8 mm thick:
+  # 3EI/L^3 = 1.51e6 N/m at B, / sin^2(70) along the chain.
+  proximal_link_bending: {value: 1.71e6, unit: N/m, source: assumed}
+  # Motor shaft and hub between encoder and link: 2e4 N*m/rad, / (l sin 70)^2 along the chain.
+  motor_shaft_torsion:   {value: 2.8e6,  unit: N/m, source: assumed}
+  # Motor bearings and the frame that holds the motor.
+  motor_support:         {value: 5.0e7,  unit: N/m, source: assumed}

@@ -94,6 +94,25 @@ DextarConfig loadDextarConfig(const std::filesystem::path& file) {
   }
   p.platform_mass = scale * c.platform_mass;
   p.torque_limit = c.torque_limit;
+
+  double compliance = 0.0;
+  for (const char* term : kLoopStiffnessTerms) {
+    const std::string key = std::string("loop_stiffness.") + term;
+    const double k = doc.number(key, "N/m");
+    // Below 1e4 N/m a 24 N preload would bend a chain by millimetres: not a robot's part.
+    if (!(k >= 1e4 && k <= 1e12)) doc.fail(key, "expected 1e4 to 1e12 N/m");
+    compliance += 1.0 / k;
+  }
+  config.loop_stiffness = 1.0 / compliance;
+  config.budget_loop_stiffness = config.loop_stiffness;
+  const double compliant = doc.number("simulation.compliant_loop", "1");
+  if (compliant != 0.0 && compliant != 1.0)
+    doc.fail("simulation.compliant_loop", "must be 0 (rigid links) or 1 (compliant chains)");
+  config.compliant_loop = compliant == 1.0;
+  p.loop_damping_ratio = doc.number("simulation.loop_damping_ratio", "1");
+  if (!(p.loop_damping_ratio >= 0.0 && p.loop_damping_ratio <= 1.0))
+    doc.fail("simulation.loop_damping_ratio", "must be between 0 and 1");
+  p.loop_stiffness = config.compliant_loop ? config.loop_stiffness : 0.0;
   return config;
 }
 

@@ -14,7 +14,16 @@ struct DextarConfig {
   control::FiveBarControlSettings control;  ///< carries the identified model
   plant::FiveBarPlantParameters plant;      ///< the identified model with the mismatch applied
   double mismatch = 0.0;
+  /// k_eff of the stiffness budget (loop_stiffness.*), N/m; the plant's when compliant_loop.
+  double loop_stiffness = 0.0;
+  double budget_loop_stiffness = 0.0;  ///< as the file has it, before any scaling
+  bool compliant_loop = false;
 };
+
+/// The series terms of the stiffness budget, in the file's order.
+inline constexpr const char* kLoopStiffnessTerms[] = {
+    "distal_link_axial",     "elbow_joint",         "platform_joint",
+    "proximal_link_bending", "motor_shaft_torsion", "motor_support"};
 
 /// Throws ConfigError naming the key at fault.
 DextarConfig loadDextarConfig(const std::filesystem::path& file);

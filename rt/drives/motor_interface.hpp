@@ -18,6 +18,9 @@ class MotorInterface {
   virtual MotorReadout read() = 0;
   /// Torques (N·m) for this cycle; with `enabled` false the motors produce none.
   virtual void write(const five_bar::Joints& torque, bool enabled) = 0;
+  /// Where the platform really is, if the implementation knows (a simulation does, a robot
+  /// does not): for drawing beside the estimate, never for control.
+  virtual bool truePlatform(five_bar::Point& /*platform*/) const { return false; }
 };
 
 }  // namespace nacelle::drives

@@ -1,6 +1,7 @@
 #pragma once
-// DexTAR's motors as a physical simulation: the constrained five-bar of core/plant advances one
-// period at every write, so the RT loop's clock is the robot's clock.
+// DexTAR's motors as a physical simulation: the five-bar of core/plant (rigid or with the
+// configuration's compliant loop) advances one period at every write, so the RT loop's clock
+// is the robot's clock.
 
 #include "drives/motor_interface.hpp"
 #include "plant/five_bar_plant.hpp"
@@ -20,6 +21,11 @@ class SimulatedDextarMotors final : public MotorInterface {
 
   void write(const five_bar::Joints& torque, bool enabled) override {
     if (healthy_) healthy_ = plant_.step(enabled ? torque : five_bar::Joints::Zero());
+  }
+
+  bool truePlatform(five_bar::Point& platform) const override {
+    platform = plant_.state().x;
+    return healthy_;
   }
 
   const plant::FiveBarPlant& plant() const { return plant_; }

@@ -14,7 +14,7 @@
 namespace nacelle::link {
 
 inline constexpr std::uint64_t kMagic = 0x314c4c4543414e;  // "NACELL1"
-inline constexpr std::uint32_t kAbiVersion = 8;
+inline constexpr std::uint32_t kAbiVersion = 9;
 
 inline constexpr std::uint32_t kClientSlots = 8;
 inline constexpr std::uint32_t kCommandSlots = 32;      ///< per client
@@ -129,10 +129,13 @@ struct TelemetrySample {
   // the torque sent (N·m), torque the multi-model law's request before the limit.
   double delta = 0.0, sigma = 0.0, torque[2] = {}, eta[2] = {};
   double q_desired[2] = {}, joint_error[2] = {};  ///< rad, joint_error = q − q_d
+  /// Where the simulated plant has the platform (m), beside the controller's estimate x: with a
+  /// compliant loop they differ. Only when x_true_known (a simulated robot).
+  double x_true[2] = {};
   std::int32_t assembly_mode = 0;
   std::uint32_t comparison_run = 0;  ///< k + 1 while run k of a comparison is measured, else 0
   std::uint32_t rt_flags = 0;        ///< kRtFifo | kRtPinned | kRtMemoryLocked
-  std::uint32_t reserved = 0;
+  std::uint32_t x_true_known = 0;    ///< 1: x_true holds the simulation's truth
 };
 
 /// What one strategy did on the measured move of a comparison run (the paper's table).
@@ -192,13 +195,13 @@ struct Status {
   std::uint32_t last_motion_result = 0;  ///< 0 running, 1 done, 2 stopped, 3 faulted
   char fault[kTextSize] = {};
   std::uint32_t fault_drives = 0;  ///< bit i: the latched fault concerns drive (motor) i + 1
-  std::int32_t estop_pid = 0;    ///< process that pressed the latched e-stop (0: none)
-  std::uint32_t estop_slot = 0;  ///< client slot + 1 it came through, 0 the header word
-  std::int64_t estop_ns = 0;     ///< CLOCK_MONOTONIC of the cycle that engaged it
-  std::uint32_t recovery = 0;    ///< 1 while enabled beyond a soft limit (slow jogs back in)
-  std::uint32_t rt_flags = 0;    ///< kRtFifo | kRtPinned | kRtMemoryLocked: what the setup got
-  std::int32_t rt_priority = 0;  ///< SCHED_FIFO priority obtained, 0 none
-  std::int32_t rt_cpu = -1;      ///< CPU the RT thread is pinned to, -1 none
+  std::int32_t estop_pid = 0;      ///< process that pressed the latched e-stop (0: none)
+  std::uint32_t estop_slot = 0;    ///< client slot + 1 it came through, 0 the header word
+  std::int64_t estop_ns = 0;       ///< CLOCK_MONOTONIC of the cycle that engaged it
+  std::uint32_t recovery = 0;      ///< 1 while enabled beyond a soft limit (slow jogs back in)
+  std::uint32_t rt_flags = 0;      ///< kRtFifo | kRtPinned | kRtMemoryLocked: what the setup got
+  std::int32_t rt_priority = 0;    ///< SCHED_FIFO priority obtained, 0 none
+  std::int32_t rt_cpu = -1;        ///< CPU the RT thread is pinned to, -1 none
   /// ms the RT's own clock (one period per cycle) lags the wall clock since its first cycle:
   /// grows by a period per overrun (see the README's clock policy).
   double lag_ms = 0.0;

@@ -437,6 +437,10 @@ void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   s.delta = out.delta;
   s.sigma = out.sigma;
   s.assembly_mode = out.assembly_mode;
+  five_bar::Point truth;
+  s.x_true_known = motors_.truePlatform(truth) ? 1U : 0U;
+  s.x_true[0] = s.x_true_known ? truth.x() : 0.0;
+  s.x_true[1] = s.x_true_known ? truth.y() : 0.0;
   publishTelemetry(s);
 
   link::Status& st = status_;

@@ -1,7 +1,8 @@
-// DexTAR's costs per 1 ms control cycle: the constrained plant step (10 RK4 sub-steps of the KKT
-// system), the multi-model controller step far from and inside the singular zone, a whole
-// nacelle-rt cycle during the crossing, and the cycle that checks a move command (the check
-// runs inside one cycle, so it must stay well under the period).
+// DexTAR's costs per 1 ms control cycle: the plant step (rigid: 10 RK4 sub-steps of the KKT
+// system; compliant, the shipped configuration: the chain springs, at k_eff × 1 and × 10, whose
+// sub-steps follow the stiffness), the multi-model controller step far from and inside the singular
+// zone, a whole nacelle-rt cycle during the crossing, and the cycle that checks a move command (the
+// check runs inside one cycle, so it must stay well under the period).
 //
 //   build/default/tests/bench/nacelle_dextar_bench
 #include <benchmark/benchmark.h>
@@ -23,7 +24,10 @@ const config::DextarConfig& dextar() {
 }
 
 void BM_PlantStep(benchmark::State& state) {
-  plant::FiveBarPlant plant(dextar().model, dextar().plant, 1e-3);
+  plant::FiveBarPlantParameters p = dextar().plant;
+  p.loop_stiffness = 0.1 * static_cast<double>(state.range(0)) * dextar().loop_stiffness;
+  plant::FiveBarPlant plant(dextar().model, p, 1e-3);
+  state.counters["substeps"] = plant.substeps();
   const five_bar::Point start(0.0, 0.12);
   plant.reset(start);
   const five_bar::Joints torque(0.05, -0.05);
@@ -31,7 +35,8 @@ void BM_PlantStep(benchmark::State& state) {
     if (!plant.step(torque) || plant.state().x.y() < 0.1) plant.reset(start);
   }
 }
-BENCHMARK(BM_PlantStep)->Name("dextar/plant-step-1ms");
+// Arg: k_eff in tenths of the budget's (0: rigid links).
+BENCHMARK(BM_PlantStep)->Name("dextar/plant-step-1ms")->Arg(0)->Arg(10)->Arg(100);
 
 void BM_ControllerStep(benchmark::State& state) {
   // range(0): 0 far from the singularity (general model), 1 inside the zone (τ* only).

@@ -170,16 +170,51 @@ TEST(NacelleSimCli, DextarCrossingJsonHasTheIssuesKeys) {
   const auto j = nlohmann::json::parse(r.out);
   for (const char* key :
        {"crossed", "assembly_mode_changes", "max_joint_error_deg", "final_joint_error_deg",
-        "saturated_ms", "max_abs_torque", "min_abs_delta"})
+        "saturated_ms", "max_abs_torque", "min_abs_delta", "min_line_distance_mm",
+        "min_line_distance_estimate_mm", "mode_tracking_matched", "longest_mode_mismatch_ms",
+        "max_chain_compression", "max_estimate_error_mm"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_TRUE(j["crossed"].get<bool>());
   EXPECT_EQ(j["assembly_mode_changes"].get<int>(), 2);
   EXPECT_LT(j["max_joint_error_deg"].get<double>(), 2.0);
-  const SimRun with_eta = runSim("run dextar-crossing --eta -2,2 --json");
+  // The shipped configuration runs the compliant loop; the JSON says which and how stiff.
+  EXPECT_TRUE(j["loop"]["compliant"].get<bool>());
+  EXPECT_NEAR(j["loop"]["stiffness"].get<double>(), 9.27e5, 0.01e5);
+  EXPECT_EQ(j["loop"]["tracker"], "coasting");
+  const SimRun rigid = runSim("run dextar-crossing --loop rigid --json");
+  const SimRun with_eta = runSim("run dextar-crossing --loop rigid --eta -2,2 --json");
+  ASSERT_EQ(rigid.exit_code, 0) << rigid.err;
   ASSERT_EQ(with_eta.exit_code, 0) << with_eta.err;
+  const auto rj = nlohmann::json::parse(rigid.out);
   const auto k = nlohmann::json::parse(with_eta.out);
+  EXPECT_FALSE(rj["loop"]["compliant"].get<bool>());
+  EXPECT_TRUE(rj["loop"]["stiffness"].is_null());
   EXPECT_EQ(k["eta"][0].get<double>(), -2.0);
-  EXPECT_GT(k["max_abs_torque"].get<double>(), j["max_abs_torque"].get<double>());
+  EXPECT_GT(k["max_abs_torque"].get<double>(), rj["max_abs_torque"].get<double>());
+  EXPECT_EQ(rj["max_chain_compression"].get<double>(), 0.0);
+}
+
+TEST(NacelleSimCli, DextarStiffnessMapRowsAreTheScales) {
+  const std::string dir = ::testing::TempDir() + "nacelle-stiffness-map-test";
+  const SimRun r = runSim(
+      "run dextar-stiffness-map --scales 0.3,3 --magnitudes 0,2 --json "
+      "--csv " +
+      dir + " --plots " + dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["rows"].size(), 4u);  // 2 scales × 2 signs
+  for (const auto& row : j["rows"]) {
+    const double scale = row["stiffness_scale"].get<double>();
+    EXPECT_TRUE(scale == 0.3 || scale == 3.0) << scale;
+    EXPECT_NEAR(row["loop_stiffness"].get<double>(), scale * 9.27e5, scale * 0.01e5);
+    EXPECT_DOUBLE_EQ(row["duration"].get<double>(), 0.8);
+    for (const auto& cell : row["cells"]) EXPECT_TRUE(cell["crossed"].get<bool>());
+  }
+  for (const char* file : {"/dextar-stiffness-map.png", "/dextar-stiffness-map.csv"}) {
+    FILE* f = std::fopen((dir + file).c_str(), "rb");
+    EXPECT_NE(f, nullptr) << file;
+    if (f) std::fclose(f);
+  }
 }
 
 TEST(NacelleSimCli, DextarCrossingWritesCsvAndFigures) {
@@ -253,6 +288,14 @@ TEST(NacelleSimCli, BadInputIsOneLineNonZero) {
       {"run dextar-crossing --config /nonexistent.yaml", "no such file"},
       {"run dextar-crossing-map --durations 0.1", "--durations"},
       {"run dextar-crossing-map --magnitudes -1", "--magnitudes"},
+      {"run dextar-crossing --loop springy", "--loop: expected rigid or compliant"},
+      {"run dextar-crossing --stiffness-scale 0", "--stiffness-scale: expected 0.01 to 100"},
+      {"run dextar-crossing --stiffness-scale nan", "--stiffness-scale"},
+      {"run dextar-crossing --loop rigid --stiffness-scale 2", "the loop is rigid"},
+      {"run dextar-crossing --tracker psychic", "--tracker: expected coasting or velocity"},
+      {"run dextar-stiffness-map --loop rigid", "needs --loop compliant"},
+      {"run dextar-stiffness-map --scales 0.3,200", "--scales"},
+      {"run dextar-stiffness-map --duration 0.1", "--duration"},
   };
   for (const Case& c : cases) {
     const SimRun r = runSim(c.args);

@@ -1,5 +1,8 @@
 // nacelle-rt's DexTAR machine on virtual time: the crossing preset from either assembly mode,
 // stops during a crossing, moves that start inside the singular zone, the watchdog, e-stop.
+#include <algorithm>
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "rt/machine_rig.hpp"
@@ -141,6 +144,36 @@ TEST(DextarMachine, EstopInTheSingularZoneStopsAndDisables) {
   ASSERT_TRUE(reader.next(s));
   EXPECT_EQ(s.applied[0], 0.0);
   EXPECT_EQ(s.applied[1], 0.0);
+}
+
+TEST(DextarMachine, TheTelemetryCarriesTheSimulatedPlatformBesideTheEstimate) {
+  // nacelle-rt runs the configuration's compliant loop; the estimate (nominal forward
+  // kinematics) and the plant's platform part near the singular line, and the telemetry says
+  // both so the console can draw them.
+  DextarRig rig;
+  ASSERT_TRUE(rig.drives_.plant().compliant());
+  link::RingReader<link::BroadcastRing<link::TelemetrySample, link::kTelemetrySlots>,
+                   link::TelemetrySample>
+      reader(rig.segment_->telemetry, false);
+  startCrossing(rig, 0);
+  double widest_mm = 0.0;
+  int samples = 0;
+  link::TelemetrySample s;
+  for (int n = 0; n < 1200; ++n) {
+    rig.run();
+    while (reader.next(s)) {
+      ASSERT_EQ(s.x_true_known, 1u);
+      widest_mm = std::max(widest_mm, 1e3 * std::hypot(s.x_true[0] - s.x[0], s.x_true[1] - s.x[1]));
+      ++samples;
+    }
+  }
+  ASSERT_GT(samples, 1000);
+  EXPECT_GT(widest_mm, 1.0);   // millimetres apart near the line
+  EXPECT_LT(widest_mm, 20.0);  // never the mirror mode
+  // Back at rest they agree again to the chains' deflection.
+  EXPECT_LT(1e3 * std::hypot(s.x_true[0] - s.x[0], s.x_true[1] - s.x[1]), 0.1);
+  const five_bar::Point truth = rig.drives_.plant().state().x;
+  EXPECT_LT((truth - five_bar::Point(s.x_true[0], s.x_true[1])).norm(), 0.01);
 }
 
 /// The simulated motors with an amplifier fault the test can raise, as a bus would report it.

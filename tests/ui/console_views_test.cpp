@@ -17,6 +17,7 @@
 #include <optional>
 
 #include "config/archi_config.hpp"
+#include "config/dextar_config.hpp"
 #include "config/resource_paths.hpp"
 #include "connection/rt_connection.hpp"
 #include "integration/rt_process.hpp"
@@ -24,6 +25,7 @@
 #include "robots/archi/archi_kinematics.hpp"
 #include "support/commands.hpp"
 #include "support/qt_wait.hpp"
+#include "view/five_bar_view.hpp"
 #include "view/mechanism_view.hpp"
 
 namespace nacelle::ui {
@@ -122,6 +124,39 @@ TEST(MechanismView, ForceBarsAreReadableAtAHundredNewtonsAndProportional) {
   EXPECT_NEAR(static_cast<double>(f3_right) / f1_right, 5.0, 0.6) << "600 N is 5 × 120 N";
   EXPECT_NEAR(static_cast<double>(f2_left) / f1_right, 2.5, 0.4) << "300 N is 2.5 × 120 N";
   EXPECT_NEAR(view.forceBar(0).width(), 120.0 / 750.0 * view.forceTrack(0).width() / 2, 0.5);
+}
+
+TEST(FiveBarView, TheSimulatedPlatformIsDrawnWhenItIsNotWhereTheEstimateIs) {
+  // A compliant loop parts the controller's estimate (nominal forward kinematics) from the
+  // simulation's platform: the view rings the true one, and only when they differ.
+  const config::DextarConfig dextar =
+      config::loadDextarConfig(config::defaultRobotConfig("dextar"));
+  FiveBarView view(dextar.model, dextar.control.torque_limit);
+  view.setConnected(true);
+  const five_bar::Point c(0.0, 0.12);
+  five_bar::Joints q;
+  ASSERT_TRUE(five_bar::FiveBarKinematics(dextar.model).inverse(c, q));
+  link::TelemetrySample s{};
+  s.time = 1.0;
+  s.q[0] = q[0];
+  s.q[1] = q[1];
+  s.x[0] = s.x_desired[0] = c.x();
+  s.x[1] = s.x_desired[1] = c.y();
+  s.assembly_mode = 1;
+  const auto ringPixels = [&](const five_bar::Point& truth, bool known) {
+    s.x_true[0] = truth.x();
+    s.x_true[1] = truth.y();
+    s.x_true_known = known ? 1U : 0U;
+    view.show(s);
+    view.resize(700, 500);
+    QImage image(view.size(), QImage::Format_RGB32);
+    view.render(&image);
+    return countNear(image, view.pointOnScreen(truth), 9, FiveBarView::truthColour(), 40);
+  };
+  const five_bar::Point apart = c + five_bar::Point(0.0, -0.02);
+  EXPECT_GT(ringPixels(apart, true), 10);
+  EXPECT_EQ(ringPixels(apart, false), 0) << "a robot that does not know draws nothing";
+  EXPECT_EQ(ringPixels(c + five_bar::Point(0.0, -1e-4), true), 0) << "0.1 mm: the same place";
 }
 
 TEST(MechanismView, TheFaultedDriveIsRedAndMarked) {

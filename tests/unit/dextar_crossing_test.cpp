@@ -1,11 +1,16 @@
 // The DexTAR paper's crossing on the simulated robot, and what the overconstraint does to it.
 //
-// Measured (nacelle-sim run dextar-crossing [--eta -2,2], shipped dextar.yaml, plant +5 %):
+// Rigid links (nacelle-sim run dextar-crossing --loop rigid [--eta -2,2], plant +5 %):
 //   η = 0:        crosses twice and returns, max joint error 0.16°, saturated 6 ms.
 //   η = [−2, 2]:  crosses too (0.16°), but lags more after the crossing and saturates 10 ms,
 //                 asking up to 11.7 N·m. The paper's robot blocked; this rigid model needs a
 //                 slower crossing for η to block it: at 0.11 m/s, η = [−2, 2] fails while η = 0
 //                 and η = [2, −2] cross. See the crossing map.
+// Compliant loop (the shipped dextar.yaml, k_eff 0.93 N/µm from its stiffness budget):
+//   both η cross at the paper's speed, over k_eff × 0.1 to × 10, with nacelle-rt's coasting
+//   mode tracker; the estimate parts from the truth by up to 5 mm near the line. With a
+//   velocity-only tracker the compressed loop's forward-kinematics gap loses the assembly mode:
+//   at k_eff × 3, η = [−2, 2] fails while η = 0 and η = [2, −2] cross — the paper's pattern.
 #include <gtest/gtest.h>
 
 #include "config/dextar_config.hpp"
@@ -21,13 +26,24 @@ const config::DextarConfig& dextar() {
   return c;
 }
 
-CrossingRun run(const five_bar::Joints& eta, double duration = 0.8) {
+struct Loop {
+  double stiffness_scale = 0.0;  ///< of the budget's k_eff; 0: rigid links
+  bool velocity_tracker = false;
+};
+
+CrossingRun run(const five_bar::Joints& eta, double duration = 0.8, Loop loop = {}) {
   CrossingSettings s;
   s.eta = eta;
   s.duration = duration;
   s.crossing_time = 0.375 * duration;
-  return runCrossing(dextar().model, dextar().control, dextar().plant, s);
+  plant::FiveBarPlantParameters plant = dextar().plant;
+  plant.loop_stiffness = loop.stiffness_scale * dextar().loop_stiffness;
+  control::FiveBarControlSettings control = dextar().control;
+  if (loop.velocity_tracker) control.mode_zone_half_width = 0.0;
+  return runCrossing(dextar().model, control, plant, s);
 }
+
+const five_bar::Joints kPaperEta(-2.0, 2.0);
 
 TEST(DextarCrossing, CancelledOverconstraintCrossesTwiceAndReturnsUnderTheDefaultMismatch) {
   ASSERT_GT(dextar().mismatch, 0.0);  // the plant is not the controller's model
@@ -76,6 +92,72 @@ TEST(DextarCrossing, CompressingOverconstraintBlocksASlowCrossingAndTensionDoesN
   EXPECT_FALSE(slow_paper.summary.crossed);
   // Failing to cross leaves the platform in the other assembly mode, far from the path.
   EXPECT_GT(slow_paper.summary.max_position_error_mm, 20.0);
+}
+
+TEST(DextarCrossing, TheRigidResultsAreTheOnesRecordedBeforeTheLoopBecameCompliant) {
+  // nacelle-sim run dextar-crossing --json on the rigid plant before issue 14 (commit b3fe75f).
+  const CrossingSummary zero = run(five_bar::Joints::Zero()).summary;
+  const CrossingSummary paper = run(kPaperEta).summary;
+  EXPECT_EQ(zero.assembly_mode_changes, 2);
+  EXPECT_NEAR(zero.max_joint_error_deg, 0.163341, 1e-5);
+  EXPECT_NEAR(zero.max_abs_torque, 9.064480, 1e-5);
+  EXPECT_EQ(zero.saturated_ms, 6.0);
+  EXPECT_EQ(zero.mode_estimate_errors, 0);
+  EXPECT_NEAR(paper.max_joint_error_deg, 0.158477, 1e-5);
+  EXPECT_NEAR(paper.max_abs_torque, 11.650871, 1e-5);
+  EXPECT_EQ(paper.saturated_ms, 10.0);
+  EXPECT_EQ(paper.max_chain_compression, 0.0);
+}
+
+TEST(DextarCrossing, ACompliantLoopCrossesWithBothEtasOverTheStiffnessRange) {
+  // The shipped configuration is the compliant one.
+  ASSERT_TRUE(dextar().compliant_loop);
+  for (double scale : {0.3, 1.0, 3.0})
+    for (const five_bar::Joints& eta : {five_bar::Joints(0.0, 0.0), kPaperEta}) {
+      const CrossingSummary m = run(eta, 0.8, {scale, false}).summary;
+      SCOPED_TRACE(testing::Message() << "k x " << scale << ", eta " << eta.transpose());
+      EXPECT_TRUE(m.plant_healthy);
+      EXPECT_TRUE(m.crossed);
+      EXPECT_EQ(m.assembly_mode_changes, 2);
+      EXPECT_LT(m.max_joint_error_deg, 2.0);
+      // The tracked mode flips a few ms after the true one at each crossing, never more.
+      EXPECT_LE(m.longest_mode_mismatch_ms, 10.0);
+      EXPECT_GT(m.max_chain_compression, 10.0);  // the loop really is loaded
+    }
+}
+
+TEST(DextarCrossing, WithACompliantLoopTheEstimateIsNotTheTruthNearTheLine) {
+  const CrossingRun compliant = run(kPaperEta, 0.8, {1.0, false});
+  const CrossingRun rigid = run(kPaperEta);
+  // Nominal forward kinematics of a compressed loop: millimetres off near the singular line.
+  EXPECT_GT(compliant.summary.max_estimate_error_mm, 2.0);
+  EXPECT_LT(rigid.summary.max_estimate_error_mm, 0.5);
+  // Far from the line they agree to the chains' deflection, tens of µm.
+  for (const CrossingSample& s : compliant.samples)
+    if (std::abs(s.line_distance) > 0.04) {
+      ASSERT_LT((s.estimate - s.actual).norm(), 1e-4) << "t = " << s.time;
+    }
+}
+
+TEST(DextarCrossing, AVelocityOnlyTrackerLosesTheModeUnderTheCompressingEta) {
+  // k_eff × 3: the paper's pattern — η = 0 and the tension sign cross, η = [−2, 2] does not.
+  const CrossingRun paper = run(kPaperEta, 0.8, {3.0, true});
+  EXPECT_TRUE(run(five_bar::Joints::Zero(), 0.8, {3.0, true}).summary.crossed);
+  EXPECT_TRUE(run(-kPaperEta, 0.8, {3.0, true}).summary.crossed);
+  const CrossingSummary& m = paper.summary;
+  EXPECT_FALSE(m.crossed);
+  // Where it starts: the true platform goes through the line at the first crossing ...
+  EXPECT_EQ(m.assembly_mode_changes, 1);
+  EXPECT_LT(m.min_line_distance_mm, 0.5);
+  // ... while the estimate never reaches it (the compressed loop's gap) and keeps the old mode,
+  EXPECT_GT(m.min_line_distance_estimate_mm, 0.5);
+  EXPECT_FALSE(m.mode_tracking_matched);
+  EXPECT_GT(m.longest_mode_mismatch_ms, 300.0);
+  // ... so the joints track their setpoints (small error) with the platform in the mirror mode.
+  EXPECT_LT(m.max_joint_error_deg, 2.0);
+  EXPECT_GT(m.max_position_error_mm, 100.0);
+  // And with the coasting tracker the same robot crosses.
+  EXPECT_TRUE(run(kPaperEta, 0.8, {3.0, false}).summary.crossed);
 }
 
 }  // namespace

@@ -151,6 +151,30 @@ TEST(FiveBarKinematics, RefusesWhatTheLegsCannotReach) {
   EXPECT_FALSE(k.forward(Joints(std::numbers::pi, 0.0), 1, c));  // elbows 0.298 m apart > 2l
 }
 
+TEST(FiveBarKinematics, ElbowsAStretchedLoopApartGiveTheSingularPointWithinTheTolerance) {
+  // A loop stretched under tension reads elbows a little more than 2l apart: the estimate is
+  // then the singular point between them, on the reference's side; far beyond, no estimate.
+  const FiveBarKinematics k(dextar());
+  const Point singular = k.axisSingularPoint();
+  Joints q;
+  ASSERT_TRUE(k.inverse(singular, q));
+  const double spread = 2e-4;  // rad: the elbows ~17 µm further apart each
+  const Joints stretched(q[0] + spread, q[1] - spread);
+  const Elbows e = k.elbows(stretched);
+  const double beyond = (e.d - e.b).norm() / (2.0 * dextar().link_length) - 1.0;
+  ASSERT_GT(beyond, 0.0);
+  ASSERT_LT(beyond, 0.01);
+  Point c;
+  int mode = 0;
+  EXPECT_FALSE(k.forwardNearest(stretched, singular, c, mode));  // no tolerance: no solution
+  ASSERT_TRUE(k.forwardNearest(stretched, singular + Point(0.0, -1e-3), c, mode, 0.01));
+  EXPECT_LT((c - 0.5 * (e.b + e.d)).norm(), 1e-12);
+  EXPECT_EQ(mode, -1);
+  ASSERT_TRUE(k.forwardNearest(stretched, singular + Point(0.0, 1e-3), c, mode, 0.01));
+  EXPECT_EQ(mode, 1);
+  EXPECT_FALSE(k.forwardNearest(stretched, singular, c, mode, beyond / 2.0));
+}
+
 TEST(FiveBarKinematics, ConfigErrorsNameTheKey) {
   try {
     config::loadFiveBarModel(config::defaultRobotConfig("archi"));

@@ -77,7 +77,7 @@ std::vector<std::filesystem::path> writeCrossingFigures(const std::filesystem::p
                                                         double torque_limit) {
   constexpr double kDeg = 180.0 / std::numbers::pi;
   QVector<double> time, limit_high, limit_low, delta, sigma, y_desired, y_actual;
-  QVector<double> torque[2], error[2];
+  QVector<double> torque[2], error[2], tension[2], line_true, line_estimate;
   for (const experiment::CrossingSample& s : run.samples) {
     time.push_back(s.time);
     for (int i = 0; i < 2; ++i) {
@@ -90,6 +90,9 @@ std::vector<std::filesystem::path> writeCrossingFigures(const std::filesystem::p
     sigma.push_back(s.sigma);
     y_desired.push_back(1e3 * s.desired.y());
     y_actual.push_back(1e3 * s.actual.y());
+    line_true.push_back(1e3 * s.line_distance);
+    line_estimate.push_back(1e3 * s.line_distance_estimate);
+    for (int i = 0; i < 2; ++i) tension[i].push_back(-s.chain_tension[i]);
   }
   const std::vector<double> crossings(run.planned_crossings.begin(), run.planned_crossings.end());
   const std::string p = prefix.empty() ? "" : prefix + "-";
@@ -113,6 +116,21 @@ std::vector<std::filesystem::path> writeCrossingFigures(const std::filesystem::p
                              {{"desired", y_desired, QColor(120, 120, 120), Qt::DashLine},
                               {"actual", y_actual, kMotorColours[0]}},
                              crossings));
+  // Where a compliant loop parts the estimate from the truth: the signed distance of C from
+  // the line through the elbows (its sign the assembly mode), as the plant has it and as the
+  // controller's forward kinematics with nominal lengths reads it.
+  files.push_back(
+      plotSeries(dir / (p + "estimate.png"),
+                 "Platform from the singular line: true and estimated (nominal forward kinematics)",
+                 "distance (mm)", time,
+                 {{"true", line_true, QColor(40, 40, 40)},
+                  {"estimated", line_estimate, kMotorColours[0], Qt::DashLine}},
+                 crossings));
+  files.push_back(plotSeries(
+      dir / (p + "chain-loads.png"), "Distal chain compression (0 with rigid links)",
+      "compression (N)", time,
+      {{"chain B→C", tension[0], kMotorColours[0]}, {"chain D→C", tension[1], kMotorColours[1]}},
+      crossings));
   return files;
 }
 
@@ -127,8 +145,14 @@ void writeCrossingMap(const std::filesystem::path& file, const CrossingMap& map)
       "did not cross and come back",
       QFont("sans", 11, QFont::Bold));
   plot.plotLayout()->addElement(0, 0, heading);
+  auto* subtitle =
+      new QCPTextElement(&plot, QString::fromStdString(map.subtitle), QFont("sans", 9));
+  plot.plotLayout()->addElement(1, 0, subtitle);
   auto* panels = new QCPLayoutGrid;
-  plot.plotLayout()->addElement(1, 0, panels);
+  plot.plotLayout()->addElement(2, 0, panels);
+  const auto key = [&map](const CrossingMapRow* r) {
+    return map.rows_by_stiffness ? r->stiffness_scale : r->crossing_speed;
+  };
   auto* scale = new QCPColorScale(&plot);
   // Green to yellow for 0–10 mm of platform error, red for a failed crossing.
   constexpr double kErrorRange = 10.0, kFailed = 12.5;
@@ -144,16 +168,17 @@ void writeCrossingMap(const std::filesystem::path& file, const CrossingMap& map)
     std::vector<const CrossingMapRow*> rows;
     for (const CrossingMapRow& r : map.rows)
       if (r.sign == sign) rows.push_back(&r);
-    std::sort(rows.begin(), rows.end(), [](const CrossingMapRow* a, const CrossingMapRow* b) {
-      return a->crossing_speed < b->crossing_speed;
-    });
+    std::sort(rows.begin(), rows.end(),
+              [&key](const CrossingMapRow* a, const CrossingMapRow* b) { return key(a) < key(b); });
     if (rows.empty() || columns == 0) continue;
     auto* rect = new QCPAxisRect(&plot);
     panels->addElement(0, column++, rect);
     rect->axis(QCPAxis::atBottom)
         ->setLabel(sign > 0 ? "|η| (N·m), η ∥ [−1, 1] (the paper's sign)"
                             : "|η| (N·m), η ∥ [1, −1]");
-    rect->axis(QCPAxis::atLeft)->setLabel("row: crossing speed (m/s)");
+    rect->axis(QCPAxis::atLeft)
+        ->setLabel(map.rows_by_stiffness ? "row: loop stiffness k_eff × the budget's"
+                                         : "row: crossing speed (m/s)");
     auto* colour_map = new QCPColorMap(rect->axis(QCPAxis::atBottom), rect->axis(QCPAxis::atLeft));
     const int n_rows = static_cast<int>(rows.size());
     colour_map->data()->setSize(columns, n_rows);
@@ -179,8 +204,10 @@ void writeCrossingMap(const std::filesystem::path& file, const CrossingMap& map)
     rect->axis(QCPAxis::atBottom)->setTicker(x_ticks);
     QSharedPointer<QCPAxisTickerText> y_ticks(new QCPAxisTickerText);
     for (int r = 0; r < n_rows; ++r)
-      y_ticks->addTick(r,
-                       QString::number(rows[static_cast<std::size_t>(r)]->crossing_speed, 'f', 2));
+      y_ticks->addTick(
+          r, map.rows_by_stiffness
+                 ? QString("×%1").arg(rows[static_cast<std::size_t>(r)]->stiffness_scale)
+                 : QString::number(rows[static_cast<std::size_t>(r)]->crossing_speed, 'f', 2));
     rect->axis(QCPAxis::atLeft)->setTicker(y_ticks);
     rect->axis(QCPAxis::atBottom)->setRange(-0.5, columns - 0.5);
     rect->axis(QCPAxis::atLeft)->setRange(-0.5, n_rows - 0.5);

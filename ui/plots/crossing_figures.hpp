@@ -22,12 +22,16 @@ std::vector<std::filesystem::path> writeCrossingFigures(const std::filesystem::p
 struct CrossingMapRow {
   int sign = 1;  ///< η = sign · magnitude · [−1, 1]
   double duration = 0.0, crossing_speed = 0.0;
+  double stiffness_scale = 1.0;  ///< of the loop's k_eff (the stiffness map's rows)
   std::vector<experiment::CrossingSummary> cells;  ///< one per magnitude
 };
 
 struct CrossingMap {
   std::vector<double> magnitudes;  ///< N·m
   std::vector<CrossingMapRow> rows;
+  /// Rows by crossing speed, or (stiffness map) by k_eff scale at one speed.
+  bool rows_by_stiffness = false;
+  std::string subtitle;  ///< under the heading: the plant the map was made with
 };
 
 /// Two heat maps side by side (η along [−1, 1] and along [1, −1]): crossing speed against

@@ -139,6 +139,20 @@ void FiveBarView::paintEvent(QPaintEvent*) {
   p.setBrush(QColor(255, 255, 255));
   p.drawEllipse(toScreen(c), 4, 4);
 
+  // The simulation's true platform when it is not where the controller estimates it (a
+  // compliant loop, or the wrong assembly mode): its distal links dashed, a red ring at C.
+  const five_bar::Point truth(s.x_true[0], s.x_true[1]);
+  const double apart_mm = 1e3 * (truth - c).norm();
+  const bool show_truth = s.x_true_known != 0 && apart_mm > kTruthShownFromMm;
+  if (show_truth) {
+    p.setPen(QPen(truthColour(), 1.5, Qt::DashLine));
+    p.setBrush(Qt::NoBrush);
+    p.drawLine(toScreen(e.b), toScreen(truth));
+    p.drawLine(toScreen(e.d), toScreen(truth));
+    p.setPen(QPen(truthColour(), 2));
+    p.drawEllipse(toScreen(truth), 7, 7);
+  }
+
   // Torque bars under the motors.
   for (int i = 0; i < 2; ++i) {
     const double share = std::abs(s.applied[i]) / torque_limit_;
@@ -163,6 +177,12 @@ void FiveBarView::paintEvent(QPaintEvent*) {
                  .arg(s.assembly_mode >= 0 ? "+1 (blue)" : "−1 (orange)")
                  .arg(s.eta[0], 0, 'f', 1)
                  .arg(s.eta[1], 0, 'f', 1));
+  if (show_truth) {
+    p.setPen(QColor(255, 120, 110));
+    p.drawText(QPointF(10, height() - 42),
+               QString("red ring: the simulated platform, %1 mm from the estimate")
+                   .arg(apart_mm, 0, 'f', apart_mm < 10.0 ? 2 : 0));
+  }
   if (!connected_) {
     p.setPen(QColor(255, 90, 80));
     p.drawText(rect().adjusted(0, 30, 0, 0), Qt::AlignHCenter | Qt::AlignTop,

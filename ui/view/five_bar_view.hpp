@@ -18,6 +18,10 @@ class FiveBarView : public QWidget {
   Q_OBJECT
 
  public:
+  /// The true platform is drawn once it is this far from the estimate (mm).
+  static constexpr double kTruthShownFromMm = 0.2;
+  static QColor truthColour() { return {255, 90, 80}; }
+
   FiveBarView(const five_bar::FiveBarModel& model, double torque_limit, QWidget* parent = nullptr);
 
   void show(const link::TelemetrySample& sample);
@@ -31,6 +35,8 @@ class FiveBarView : public QWidget {
   void setZone(double delta);
 
   QSize minimumSizeHint() const override { return {420, 300}; }
+  /// Where a point of the plane is drawn (after the last paint).
+  QPointF pointOnScreen(const five_bar::Point& p) const { return toScreen(p); }
 
  protected:
   void paintEvent(QPaintEvent* event) override;

@@ -54,8 +54,16 @@ bool FiveBarKinematics::forward(const Joints& q, int mode, Point& c) const {
   return true;
 }
 
-bool FiveBarKinematics::forwardNearest(const Joints& q, const Point& reference, Point& c,
-                                       int& mode) const {
+bool FiveBarKinematics::forwardNearest(const Joints& q, const Point& reference, Point& c, int& mode,
+                                       double stretch_tolerance) const {
+  const Elbows e = elbows(q);
+  const double dist = (e.d - e.b).norm(), l = model_.link_length;
+  if (q.allFinite() && dist > 2.0 * l && dist <= 2.0 * l * (1.0 + stretch_tolerance)) {
+    c = 0.5 * (e.b + e.d);
+    const Point bd = e.d - e.b;
+    mode = cross(bd, reference - e.b) >= 0.0 ? 1 : -1;
+    return true;
+  }
   Point up, down;
   if (!forward(q, 1, up) || !forward(q, -1, down)) return false;
   const bool take_up = (up - reference).squaredNorm() <= (down - reference).squaredNorm();

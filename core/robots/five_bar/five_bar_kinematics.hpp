@@ -47,7 +47,11 @@ class FiveBarKinematics {
   /// Both assembly modes' C, the one nearest `reference` chosen: how a controller tracks the
   /// assembly mode through a crossing (near the Type 2 singularity the two solutions merge, so
   /// the reference must be a prediction, not just the last estimate). `mode` gets its sign.
-  bool forwardNearest(const Joints& q, const Point& reference, Point& c, int& mode) const;
+  /// A real loop stretches under tension, so its encoders can read elbows slightly more than
+  /// two nominal links apart: up to `stretch_tolerance` (a fraction of 2l) C is then the
+  /// singular point between them, the nearest pose the nominal model has.
+  bool forwardNearest(const Joints& q, const Point& reference, Point& c, int& mode,
+                      double stretch_tolerance = 0.0) const;
 
   Jacobians jacobians(const Point& c, const Joints& q) const;
 
