@@ -29,6 +29,7 @@ const config::DextarConfig& dextar() {
 struct Loop {
   double stiffness_scale = 0.0;  ///< of the budget's k_eff; 0: rigid links
   bool velocity_tracker = false;
+  int substeps = 0;  ///< 0: the configuration's
 };
 
 CrossingRun run(const five_bar::Joints& eta, double duration = 0.8, Loop loop = {}) {
@@ -38,6 +39,7 @@ CrossingRun run(const five_bar::Joints& eta, double duration = 0.8, Loop loop = 
   s.crossing_time = 0.375 * duration;
   plant::FiveBarPlantParameters plant = dextar().plant;
   plant.loop_stiffness = loop.stiffness_scale * dextar().loop_stiffness;
+  if (loop.substeps > 0) plant.substeps = loop.substeps;
   control::FiveBarControlSettings control = dextar().control;
   if (loop.velocity_tracker) control.mode_zone_half_width = 0.0;
   return runCrossing(dextar().model, control, plant, s);
@@ -124,6 +126,22 @@ TEST(DextarCrossing, ACompliantLoopCrossesWithBothEtasOverTheStiffnessRange) {
       EXPECT_LE(m.longest_mode_mismatch_ms, 10.0);
       EXPECT_GT(m.max_chain_compression, 10.0);  // the loop really is loaded
     }
+}
+
+TEST(DextarCrossing, TheCompliantResultHoldsWithFourTimesTheSubSteps) {
+  // The springs' step: h·ω ≤ 0.3 (10 sub-steps per 1 ms at the budget's k_eff). Four times
+  // finer gives the same crossing, the same joint error and chain load to a few per cent.
+  for (const five_bar::Joints& eta : {five_bar::Joints(0.0, 0.0), kPaperEta}) {
+    const CrossingSummary base = run(eta, 0.8, {1.0, false, 0}).summary;
+    const CrossingSummary fine = run(eta, 0.8, {1.0, false, 40}).summary;
+    SCOPED_TRACE(testing::Message() << "eta " << eta.transpose());
+    EXPECT_EQ(fine.crossed, base.crossed);
+    EXPECT_EQ(fine.assembly_mode_changes, base.assembly_mode_changes);
+    EXPECT_NEAR(fine.max_joint_error_deg, base.max_joint_error_deg,
+                0.05 * base.max_joint_error_deg);
+    EXPECT_NEAR(fine.max_chain_compression, base.max_chain_compression,
+                0.1 * base.max_chain_compression);
+  }
 }
 
 TEST(DextarCrossing, WithACompliantLoopTheEstimateIsNotTheTruthNearTheLine) {
