@@ -20,6 +20,7 @@ add_library(nacelle_core
   trajectory/crossing_trajectory.cpp
   experiment/archi_move_experiment.cpp
   experiment/dextar_crossing_experiment.cpp
+  experiment/dextar_program_experiment.cpp
   distribution/drive_statics.cpp
   distribution/strategy.cpp
   distribution/two_arm_like.cpp

@@ -12,6 +12,7 @@
 #include "common/program_report.hpp"
 #include "config/program_file.hpp"
 #include "experiment/archi_move_experiment.hpp"
+#include "experiment/dextar_program_experiment.hpp"
 #include "plots/program_figures.hpp"
 #include "program/dextar_program_preview.hpp"
 #include "program/program_preview.hpp"
@@ -88,6 +89,29 @@ json previewJson(const Loaded& l, const program::ProgramPreview& p,
     }
     j["steps"][k]["measured"] = m;
   }
+  // The whole program per strategy: the largest step peak, the RMS over the moves' time
+  // (dwells and strategy changes hold still, so they add no force to speak of), the largest
+  // error.
+  json total = json::object();
+  for (const Strategy st : distribution::kAllStrategies) {
+    Measured t;
+    double square_time = 0.0, time = 0.0;
+    for (std::size_t k = 0; k < p.steps.size(); ++k) {
+      const auto& r = (*measured)[k][static_cast<std::size_t>(st)];
+      if (!r || !r->ran) continue;
+      t.ran = true;
+      t.peak_force = std::max(t.peak_force, r->peak_force);
+      t.max_error_xy_mm = std::max(t.max_error_xy_mm, r->max_error_xy_mm);
+      square_time += r->rms_force * r->rms_force * p.steps[k].duration;
+      time += p.steps[k].duration;
+    }
+    if (!t.ran) continue;
+    t.rms_force = time > 0.0 ? std::sqrt(square_time / time) : 0.0;
+    total[std::string(distribution::strategyName(st))] = {{"peak_force", t.peak_force},
+                                                          {"rms_force", t.rms_force},
+                                                          {"max_error_xy_mm", t.max_error_xy_mm}};
+  }
+  j["total"]["measured"] = total;
   return j;
 }
 
@@ -141,12 +165,17 @@ std::optional<Strategy> parseStrategyOption(const std::string& name, bool all_al
   return s;
 }
 
+struct DextarLoaded {
+  config::DextarConfig config;
+  program::Program program;
+  program::DextarProgramPreview preview;
+};
+
 /// DexTAR: from --from X,Y (default P0) in assembly mode +1, with nacelle-rt's limits.
-void checkDextarProgram(const ProgramOptions& o) {
-  const config::DextarConfig config = loadDextarRobot(o.robot);
-  program::Program p;
+DextarLoaded previewDextar(const ProgramOptions& o) {
+  DextarLoaded l{loadDextarRobot(o.robot), {}, {}};
   try {
-    p = config::loadProgram(o.file, "dextar");
+    l.program = config::loadProgram(o.file, "dextar");
   } catch (const config::ConfigError& e) {
     throw UsageError(std::string("program: ") + e.what());
   }
@@ -155,18 +184,87 @@ void checkDextarProgram(const ProgramOptions& o) {
     const auto from = parseNumberList(o.from, 2, "--from");
     start = five_bar::Point(from[0], from[1]);
   }
-  const control::FiveBarController controller(config.model, config.control);
+  const control::FiveBarController controller(l.config.model, l.config.control);
   trajectory::FiveBarCheckLimits limits;
-  limits.zone = config.control.alpha * config.control.epsilon;
-  const program::DextarProgramPreview v =
-      program::previewDextarProgram(p, controller, start, 1, limits);
+  limits.zone = l.config.control.alpha * l.config.control.epsilon;
+  l.preview = program::previewDextarProgram(l.program, controller, start, 1, limits);
+  return l;
+}
+
+void printDextarPreview(const ProgramOptions& o, const DextarLoaded& l) {
   if (o.json)
-    std::cout << report::previewJson(p, v).dump() << '\n';
+    std::cout << report::previewJson(l.program, l.preview).dump() << '\n';
   else
-    report::printPreview(v);
-  if (!v.ok) {
-    if (!o.json) std::fprintf(stderr, "nacelle-sim: program refused: %s\n", v.problem.c_str());
-    throw ExitCode(3);
+    report::printPreview(l.preview);
+}
+
+[[noreturn]] void refuseDextar(const ProgramOptions& o, const DextarLoaded& l) {
+  printDextarPreview(o, l);
+  if (!o.json)
+    std::fprintf(stderr, "nacelle-sim: program refused: %s\n", l.preview.problem.c_str());
+  throw ExitCode(3);
+}
+
+void checkDextarProgram(const ProgramOptions& o) {
+  const DextarLoaded l = previewDextar(o);
+  if (!l.preview.ok) refuseDextar(o, l);
+  printDextarPreview(o, l);
+}
+
+json dextarMeasuredJson(const experiment::DextarStepMeasured& m) {
+  return {{"peak_torque", m.peak_torque},
+          {"peak_motor", m.peak_motor + 1},
+          {"max_joint_error_deg", m.max_joint_error_deg},
+          {"max_position_error_mm", m.max_position_error_mm},
+          {"saturated_ms", m.saturated_ms},
+          {"assembly_mode_changes", m.assembly_mode_changes}};
+}
+
+/// The DexTAR program on the simulated five-bar (the configuration's loop), measured beside
+/// the preview's prediction; exit 1, with what was measured, if it did not complete.
+void runDextarProgram(const ProgramOptions& o) {
+  if (!o.csv_dir.empty() || !o.plots_dir.empty())
+    throw UsageError("--csv/--plots: not written for DexTAR programs yet (use --json)");
+  if (o.strategy != "all")
+    throw UsageError("--strategy: DexTAR has no force distribution strategies");
+  const DextarLoaded l = previewDextar(o);
+  if (!l.preview.ok) refuseDextar(o, l);
+  const experiment::DextarProgramRun run = experiment::runDextarProgram(
+      l.config.model, l.config.control, l.config.plant, l.program, l.preview);
+  json j = report::previewJson(l.program, l.preview);
+  for (std::size_t k = 0; k < run.steps.size() && k < j["steps"].size(); ++k)
+    if (run.steps[k].ran) j["steps"][k]["measured"] = dextarMeasuredJson(run.steps[k]);
+  j["total"]["measured"] = dextarMeasuredJson(run.total);
+  j["completed"] = run.completed;
+  if (!run.completed) j["problem"] = run.problem;
+  j["loop"] = {{"compliant", l.config.compliant_loop},
+               {"stiffness", l.config.compliant_loop ? json(l.config.loop_stiffness) : json()}};
+  if (o.json) {
+    std::cout << j.dump() << '\n';
+  } else {
+    report::printPreview(l.preview);
+    std::printf(
+        "\nmeasured on the simulated robot (%s): peak torque asked (N*m), max joint error (deg), "
+        "max platform error (mm), saturated (ms)\n",
+        l.config.compliant_loop ? "compliant loop" : "rigid links");
+    const auto line = [](const char* label, const experiment::DextarStepMeasured& m,
+                         bool crossing) {
+      std::printf("%-8s %7.3f (motor %d) %8.3f %9.3f %6.0f%s\n", label, m.peak_torque,
+                  m.peak_motor + 1, m.max_joint_error_deg, m.max_position_error_mm, m.saturated_ms,
+                  crossing
+                      ? (m.assembly_mode_changes == 2 ? "  crossed and back" : "  DID NOT CROSS")
+                      : "");
+    };
+    for (const experiment::DextarStepMeasured& m : run.steps) {
+      char label[24];
+      std::snprintf(label, sizeof label, "step %d", m.step);
+      line(label, m, m.kind == StepKind::kCrossing);
+    }
+    line("total", run.total, false);
+  }
+  if (!run.completed) {
+    std::fprintf(stderr, "nacelle-sim: the program did not complete: %s\n", run.problem.c_str());
+    throw ExitCode(1);
   }
 }
 
@@ -190,10 +288,7 @@ void checkProgram(const ProgramOptions& o) {
 }
 
 void runProgram(const ProgramOptions& o) {
-  if (o.robot.robot == "dextar")
-    throw UsageError(
-        "--robot dextar: run program simulates ARCHI programs for now; check program previews "
-        "DexTAR ones, and nacelle-ctl program run runs them on nacelle-rt");
+  if (o.robot.robot == "dextar") return runDextarProgram(o);
   const Loaded l = load(o);
   // "all": each strategy drives the whole program (its strategy steps ignored); "program":
   // the program's own strategy steps, from min-2; a name: that strategy throughout.

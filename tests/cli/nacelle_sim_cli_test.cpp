@@ -365,6 +365,18 @@ TEST(NacelleSimCli, RunProgramMeasuresEveryMoveBesideItsPrediction) {
     }
   }
   EXPECT_EQ(moves, 8) << "4 moves, 2 passes";
+  // The whole program: the largest step peak, per strategy.
+  for (const char* name : {"two-arm", "min-2", "min-inf"}) {
+    double largest = 0.0;
+    for (const auto& step : j["steps"])
+      if (step["kind"] == "move")
+        largest = std::max(largest, step["measured"][name]["peak_force"].get<double>());
+    EXPECT_DOUBLE_EQ(j["total"]["measured"][name]["peak_force"].get<double>(), largest) << name;
+    EXPECT_NEAR(j["total"]["measured"][name]["rms_force"].get<double>(),
+                j["total"]["predicted"][name]["rms_force"].get<double>(),
+                0.1 * j["total"]["predicted"][name]["rms_force"].get<double>() + 2.0)
+        << name;
+  }
   const SimRun one =
       runSim(std::string("run program ") + NACELLE_SOURCE_DIR +
              "/resources/programs/archi-pick-and-back.yaml --json --strategy min-inf");
@@ -408,10 +420,46 @@ TEST(NacelleSimCli, CheckProgramPreviewsADextarProgram) {
   EXPECT_EQ(j["steps"][1]["kind"], "crossing");
   EXPECT_GT(j["total"]["predicted"]["peak_torque"].get<double>(), 0.1);
   EXPECT_EQ(j["torque_limit"].get<double>(), 8.0);
+}
+
+TEST(NacelleSimCli, RunProgramSimulatesADextarProgramThroughItsCrossing) {
+  // One plant and one controller for the whole program (the shipped compliant loop): each
+  // step starts where the last one ended, the crossing goes there and back, and each move's
+  // measured torque is set beside its prediction.
   const SimRun run = runSim(std::string("run program --robot dextar ") + NACELLE_SOURCE_DIR +
-                            "/resources/programs/dextar-cross-and-back.yaml");
-  EXPECT_EQ(run.exit_code, 2) << "not simulated yet, and says so";
-  EXPECT_NE(run.err.find("nacelle-ctl program run"), std::string::npos) << run.err;
+                            "/resources/programs/dextar-cross-and-back.yaml --json");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const auto j = nlohmann::json::parse(run.out);
+  EXPECT_TRUE(j["completed"].get<bool>());
+  EXPECT_TRUE(j["loop"]["compliant"].get<bool>());
+  ASSERT_EQ(j["steps"].size(), 5u);
+  for (const auto& step : j["steps"]) {
+    ASSERT_TRUE(step.contains("measured")) << step["step"];
+    if (step["kind"] == "crossing") {
+      EXPECT_EQ(step["measured"]["assembly_mode_changes"].get<int>(), 2);
+      EXPECT_LT(step["measured"]["max_joint_error_deg"].get<double>(), 2.0);
+    } else {
+      EXPECT_EQ(step["measured"]["assembly_mode_changes"].get<int>(), 0) << step["step"];
+      EXPECT_EQ(step["measured"]["saturated_ms"].get<double>(), 0.0) << step["step"];
+    }
+    if (step["kind"] == "move" && step["predicted"]["peak_torque"].get<double>() > 0.1) {
+      // The model predicts the general model's torque; the controller adds its feedback and
+      // the plant is 5 % heavier: within 50 % + 0.1 N*m on these small moves.
+      const double predicted = step["predicted"]["peak_torque"].get<double>();
+      EXPECT_NEAR(step["measured"]["peak_torque"].get<double>(), predicted, 0.5 * predicted + 0.1)
+          << step["step"];
+      EXPECT_LT(step["measured"]["max_position_error_mm"].get<double>(), 1.0);
+    }
+  }
+  EXPECT_GT(j["total"]["measured"]["peak_torque"].get<double>(), 8.0) << "the crossing's";
+  const SimRun text = runSim(std::string("run program --robot dextar ") + NACELLE_SOURCE_DIR +
+                             "/resources/programs/dextar-cross-and-back.yaml");
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("crossed and back"), std::string::npos) << text.out;
+  const SimRun strategy = runSim(std::string("run program --robot dextar ") + NACELLE_SOURCE_DIR +
+                                 "/resources/programs/dextar-cross-and-back.yaml --strategy min-2");
+  EXPECT_EQ(strategy.exit_code, 2);
+  EXPECT_NE(strategy.err.find("no force distribution"), std::string::npos) << strategy.err;
 }
 
 }  // namespace

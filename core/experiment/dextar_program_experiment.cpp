@@ -1,0 +1,111 @@
+#include "experiment/dextar_program_experiment.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "trajectory/cartesian_move.hpp"
+#include "trajectory/crossing_trajectory.hpp"
+
+namespace nacelle::experiment {
+namespace {
+
+constexpr double kDegrees = 180.0 / std::numbers::pi;
+constexpr double kModeHysteresis = 0.01;  // as the crossing experiment's
+
+void accumulate(DextarStepMeasured& into, const DextarStepMeasured& step) {
+  if (step.peak_torque > into.peak_torque) {
+    into.peak_torque = step.peak_torque;
+    into.peak_motor = step.peak_motor;
+  }
+  into.max_joint_error_deg = std::max(into.max_joint_error_deg, step.max_joint_error_deg);
+  into.max_position_error_mm = std::max(into.max_position_error_mm, step.max_position_error_mm);
+  into.saturated_ms += step.saturated_ms;
+  into.assembly_mode_changes += step.assembly_mode_changes;
+}
+
+}  // namespace
+
+DextarProgramRun runDextarProgram(const five_bar::FiveBarModel& model,
+                                  const control::FiveBarControlSettings& control_settings,
+                                  const plant::FiveBarPlantParameters& plant_parameters,
+                                  const program::Program& program,
+                                  const program::DextarProgramPreview& preview) {
+  DextarProgramRun run;
+  run.total.ran = true;
+  if (!preview.ok || preview.steps.empty()) {
+    run.problem = preview.ok ? "the program has no steps" : "the program was refused";
+    return run;
+  }
+  const double period = 1.0 / control_settings.rate;
+  const five_bar::FiveBarKinematics kinematics(model);
+  plant::FiveBarPlant plant(model, plant_parameters, period);
+  control::FiveBarController controller(model, control_settings);
+  if (!plant.reset(preview.steps.front().from) || !controller.reset(plant.measuredAngles(), 1)) {
+    run.problem = "the start is out of reach";
+    return run;
+  }
+  const trajectory::CrossingTrajectory crossing(program::kCrossingStart, five_bar::Point(0.0, 0.02),
+                                                kinematics.axisSingularPoint(), 0.3,
+                                                program::kCrossingDuration);
+  int mode = kinematics.delta(plant.state().x, plant.state().q) >= 0.0 ? 1 : -1;
+  for (const program::DextarStepPreview& sp : preview.steps) {
+    DextarStepMeasured m;
+    m.step = sp.step;
+    m.pass = sp.pass;
+    m.kind = sp.kind;
+    const program::Step& step = program.steps.at(static_cast<std::size_t>(sp.step - 1));
+    const trajectory::CartesianMove move(
+        archi::Pose(sp.from.x(), sp.from.y(), 0.0), archi::Pose(sp.to.x(), sp.to.y(), 0.0),
+        trajectory::MotionProfile(step.profile, std::max(sp.duration, 1e-3)));
+    const int cycles = static_cast<int>(std::lround(sp.duration / period));
+    for (int n = 0; n < cycles; ++n) {
+      const double t = n * period;
+      control::FiveBarDesired desired;
+      switch (sp.kind) {
+        case program::StepKind::kCrossing: {
+          const trajectory::PathPoint p = crossing.at(t);
+          desired = {p.position, p.velocity, p.acceleration};
+          break;
+        }
+        case program::StepKind::kMove: {
+          const trajectory::CartesianSetpoint s = move.at(t);
+          desired = {s.pose.head<2>(), s.velocity.head<2>(), s.acceleration.head<2>()};
+          break;
+        }
+        default:
+          desired.position = sp.from;
+          break;
+      }
+      const control::FiveBarControlOutput& out = controller.step(plant.measuredAngles(), desired);
+      if (!out.valid || !plant.step(out.applied)) {
+        run.problem = "step " + std::to_string(sp.step) + ": the controller or the plant failed";
+        run.steps.push_back(m);
+        accumulate(run.total, m);
+        return run;
+      }
+      for (int i = 0; i < 2; ++i)
+        if (std::abs(out.torque[i]) > m.peak_torque) {
+          m.peak_torque = std::abs(out.torque[i]);
+          m.peak_motor = i;
+        }
+      m.max_joint_error_deg =
+          std::max(m.max_joint_error_deg, kDegrees * out.error.cwiseAbs().maxCoeff());
+      m.max_position_error_mm =
+          std::max(m.max_position_error_mm, 1e3 * (plant.state().x - desired.position).norm());
+      if (out.saturated) m.saturated_ms += 1e3 * period;
+      const double delta = kinematics.delta(plant.state().x, plant.state().q);
+      if (mode * delta < -kModeHysteresis) {
+        mode = -mode;
+        ++m.assembly_mode_changes;
+      }
+    }
+    m.ran = true;
+    run.steps.push_back(m);
+    accumulate(run.total, m);
+  }
+  run.completed = true;
+  return run;
+}
+
+}  // namespace nacelle::experiment
