@@ -99,7 +99,7 @@ json previewJson(const program::Program& program, const program::DextarProgramPr
                  {"duration", s.duration},
                  {"from", {s.from.x(), s.from.y()}},
                  {"to", {s.to.x(), s.to.y()}}};
-    if (s.kind == StepKind::kMove)
+    if (s.kind == StepKind::kMove || s.kind == StepKind::kCrossing)
       step["predicted"] = {{"peak_torque", s.peak_torque}, {"peak_motor", s.peak_motor + 1}};
     steps.push_back(step);
   }
@@ -119,7 +119,8 @@ void printPreview(const program::DextarProgramPreview& p) {
     if (s.kind == StepKind::kMove)
       std::printf("%.3f (motor %d)\n", s.peak_torque, s.peak_motor + 1);
     else if (s.kind == StepKind::kCrossing)
-      std::printf("the crossing preset: tau* in the zone, not predicted\n");
+      std::printf("%.3f (motor %d), the multi-model law followed exactly\n", s.peak_torque,
+                  s.peak_motor + 1);
     else
       std::printf("-\n");
   }

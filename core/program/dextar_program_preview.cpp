@@ -1,8 +1,45 @@
 #include "program/dextar_program_preview.hpp"
 
+#include <cmath>
 #include <cstdio>
 
+#include "trajectory/crossing_trajectory.hpp"
+
 namespace nacelle::program {
+namespace {
+
+/// The crossing's torque by nacelle-rt's own multi-model law (τ*, blended with the general
+/// model by σ) along the paper's crossing followed exactly: a copy of the controller fed the
+/// setpoint's own joint angles every cycle. What a perfect tracking would ask; the real one
+/// adds its feedback (and on a compliant loop, a good deal more where σ fades out).
+double predictCrossingTorque(const control::FiveBarController& controller, int mode,
+                             int& peak_motor) {
+  control::FiveBarController ideal(controller.kinematics().model(), controller.settings());
+  ideal.setOverconstraint(controller.overconstraint());
+  const trajectory::CrossingTrajectory path =
+      trajectory::CrossingTrajectory::paper(controller.kinematics().axisSingularPoint());
+  five_bar::Joints q;
+  if (!controller.kinematics().inverse(path.at(0.0).position, q) || !ideal.reset(q, mode))
+    return std::nan("");
+  const double period = 1.0 / controller.settings().rate;
+  const int cycles = static_cast<int>(std::lround(path.duration() / period));
+  double peak = 0.0;
+  for (int n = 0; n <= cycles; ++n) {
+    const trajectory::PathPoint p = path.at(n * period);
+    if (!controller.kinematics().inverse(p.position, q)) return std::nan("");
+    const control::FiveBarControlOutput& out =
+        ideal.step(q, control::FiveBarDesired{p.position, p.velocity, p.acceleration});
+    if (!out.valid) return std::nan("");
+    for (int i = 0; i < 2; ++i)
+      if (std::abs(out.torque[i]) > peak) {
+        peak = std::abs(out.torque[i]);
+        peak_motor = i;
+      }
+  }
+  return peak;
+}
+
+}  // namespace
 
 DextarProgramPreview previewDextarProgram(const Program& program,
                                           const control::FiveBarController& controller,
@@ -57,6 +94,15 @@ DextarProgramPreview previewDextarProgram(const Program& program,
             break;
           }
           sp.duration = kCrossingDuration;  // there and back: the same mode at P0
+          sp.peak_torque = predictCrossingTorque(controller, mode, sp.peak_motor);
+          if (!std::isfinite(sp.peak_torque)) {
+            refuse(sp.step, pass, time, "the crossing has no kinematic solution from here");
+            break;
+          }
+          if (sp.peak_torque > preview.peak_torque) {
+            preview.peak_torque = sp.peak_torque;
+            preview.peak_motor = sp.peak_motor;
+          }
           at = kCrossingStart;
           break;
         case StepKind::kMove: {

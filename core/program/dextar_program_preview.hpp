@@ -2,7 +2,8 @@
 // Before a DexTAR program moves anything: every move checked as nacelle-rt checks it (reach,
 // Type 1 margin, the singular zone, the assembly mode, 90 % of the torque limit by the general
 // model's inverse dynamics), the crossing steps placed (they start at P0 and return there in
-// the same mode), and the largest motor torque each move asks, predicted from that model.
+// the same mode), and the largest motor torque each step asks, predicted from that model (the
+// crossing: from the controller's multi-model law along it).
 
 #include <string>
 #include <vector>
@@ -18,8 +19,10 @@ struct DextarStepPreview {
   StepKind kind = StepKind::kDwell;
   double start = 0.0, duration = 0.0;  ///< program time (s)
   five_bar::Point from = five_bar::Point::Zero(), to = five_bar::Point::Zero();
-  double peak_torque = 0.0;  ///< N·m, moves only (the crossing's τ* is not predicted)
-  int peak_motor = -1;       ///< 0, 1; -1 none
+  /// N·m: a move's by the general model's inverse dynamics; the crossing's by the controller's
+  /// multi-model law (τ* in the zone) along the crossing followed exactly.
+  double peak_torque = 0.0;
+  int peak_motor = -1;  ///< 0, 1; -1 none
 };
 
 struct DextarProgramPreview : ProgramVerdict {

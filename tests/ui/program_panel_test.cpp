@@ -222,7 +222,11 @@ TEST(DextarProgramPanel, TheExampleIsPreviewedAndRunsThroughTheCrossing) {
   EXPECT_TRUE(panel->preview().ok) << panel->preview().problem;
   EXPECT_TRUE(panel->verdict().contains("of 8.0 N·m")) << panel->verdict().toStdString();
   EXPECT_TRUE(panel->table()->item(3, 6)->text().contains("motor"));
-  EXPECT_TRUE(panel->table()->item(1, 6)->text().contains("not predicted")) << "the crossing";
+  // The crossing too: the multi-model law's torque along it, near the limit.
+  const QString crossing = panel->table()->item(1, 6)->text();
+  EXPECT_TRUE(crossing.contains("motor")) << crossing.toStdString();
+  EXPECT_GT(crossing.section(' ', 0, 0).toDouble(), 5.0) << crossing.toStdString();
+  EXPECT_LT(crossing.section(' ', 0, 0).toDouble(), 8.0) << crossing.toStdString();
   // An ARCHI program is refused, saying why.
   EXPECT_FALSE(panel->open(QString::fromStdString(
       (config::resourceDir() / "programs" / "archi-pick-and-back.yaml").string())));

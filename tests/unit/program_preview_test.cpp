@@ -181,7 +181,12 @@ TEST(DextarProgramPreview, TheExampleCrossesAndEveryMoveHasItsTorque) {
   EXPECT_EQ(v.steps[1].kind, StepKind::kCrossing);
   EXPECT_DOUBLE_EQ(v.steps[1].duration, kCrossingDuration);
   EXPECT_GT(v.steps[3].peak_torque, 0.1) << "a 2.2 cm move in 0.4 s asks for torque";
-  EXPECT_LT(v.peak_torque, 0.9 * v.torque_limit);
+  // The moves within nacelle-rt's 90 % check; the program's peak is the crossing's.
+  for (const DextarStepPreview& s : v.steps)
+    if (s.kind == StepKind::kMove) {
+      EXPECT_LT(s.peak_torque, 0.9 * v.torque_limit) << s.step;
+    }
+  EXPECT_DOUBLE_EQ(v.peak_torque, v.steps[1].peak_torque);
   EXPECT_NEAR(v.duration, 0.5 + 0.8 + 0.3 + 0.4 + 0.4, 1e-9);
 }
 
@@ -195,6 +200,19 @@ TEST(DextarProgramPreview, AMoveIntoTheSingularZoneIsNamedWithItsProgramTime) {
   EXPECT_GT(v.failed_time, 0.5) << "program time: after the dwell";
   EXPECT_LT(v.failed_time, 0.9);
   EXPECT_NE(v.problem.find("singular zone"), std::string::npos) << v.problem;
+}
+
+TEST(DextarProgramPreview, TheCrossingsTorqueIsTheControllersLawAlongIt) {
+  // Predicted by the multi-model law followed exactly; the rigid simulated robot, 5 % heavier
+  // and with its feedback, asks 9.1 N*m (nacelle-sim run dextar-crossing --loop rigid).
+  const Dextar d;
+  const DextarProgramPreview v = d.preview("  - crossing: {}\n");
+  ASSERT_TRUE(v.ok) << v.problem;
+  ASSERT_EQ(v.steps.size(), 1u);
+  EXPECT_GT(v.steps[0].peak_torque, 6.0);
+  EXPECT_LT(v.steps[0].peak_torque, 9.1);
+  EXPECT_GE(v.steps[0].peak_motor, 0);
+  EXPECT_DOUBLE_EQ(v.peak_torque, v.steps[0].peak_torque);
 }
 
 TEST(DextarProgramPreview, TheCrossingStartsAtP0AndTheOtherModeIsRefused) {

@@ -416,10 +416,9 @@ void ProgramPanel::recheckDextar() {
   for (const program::DextarStepPreview& sp : v.steps) {
     if (sp.pass != 1) continue;
     predicted_text_[static_cast<std::size_t>(sp.step - 1)] =
-        sp.kind == StepKind::kMove
+        sp.kind == StepKind::kMove || sp.kind == StepKind::kCrossing
             ? QString("%1 (motor %2)").arg(sp.peak_torque, 0, 'f', 2).arg(sp.peak_motor + 1)
-        : sp.kind == StepKind::kCrossing ? QString("τ* in the zone: not predicted")
-                                         : QString();
+            : QString();
   }
   for (int row = 0; row < table_->rowCount(); ++row) showPeaks(row);
   for (int row = 0; row < table_->rowCount(); ++row)
