@@ -1,8 +1,11 @@
 #include "ctl/program_command.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -87,14 +90,33 @@ link::Reply sendAndWait(link::LinkClient& client, const link::Command& c) {
   throw link::LinkError("no reply from nacelle-rt within 10 s");
 }
 
+/// The largest |command| a step sent the drives (N; DexTAR N·m), from the telemetry of every
+/// cycle while it ran: the measured peak set beside the preview's.
+struct StepPeak {
+  double peak = 0.0;
+  bool complete = true;  ///< false: the telemetry ring overran (a sample was missed)
+
+  void drain(link::TelemetryReader& reader, int drives) {
+    link::TelemetrySample s;
+    while (reader.next(s))
+      for (int i = 0; i < drives; ++i) peak = std::max(peak, std::abs(s.applied[i]));
+    if (reader.missed() > 0) complete = false;
+  }
+};
+
 /// Heartbeats until motion `id` ends; its result (1 done, 2 stopped, 3 faulted), 0 if the RT
-/// was lost.
-std::uint32_t waitMotion(link::LinkClient& client, std::uint64_t id) {
+/// was lost. Drains `reader` into `peak` meanwhile.
+std::uint32_t waitMotion(link::LinkClient& client, std::uint64_t id, link::TelemetryReader& reader,
+                         int drives, StepPeak& peak) {
   while (true) {
     client.heartbeat();
+    peak.drain(reader, drives);
     if (!client.rtAlive()) return 0;
     const link::Status s = client.status();
-    if (s.last_motion_id == id && s.last_motion_result != 0) return s.last_motion_result;
+    if (s.last_motion_id == id && s.last_motion_result != 0) {
+      peak.drain(reader, drives);
+      return s.last_motion_result;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 }
@@ -143,10 +165,23 @@ int runProgram(const std::string& name, const ProgramOptions& o, bool json_outpu
   link::LinkClient client(name);
   const std::string robot = robotOf(client);
   program::Program p;
+  // Each move's predicted peak for the strategy it runs with (DexTAR: its torque), by step and
+  // pass, for the measured one beside it.
+  std::map<std::pair<int, int>, double> predicted;
   try {
     p = load(o, robot);
-    const std::string problem = robot == "archi" ? preview(p, client.status(), o).problem
-                                                 : dextarPreview(p, client.status(), o).problem;
+    std::string problem;
+    if (robot == "archi") {
+      const program::ProgramPreview v = preview(p, client.status(), o);
+      problem = v.problem;
+      for (const program::StepPreview& s : v.steps)
+        predicted[{s.step, s.pass}] = s.load[static_cast<std::size_t>(s.runs_with)].peak_force;
+    } else {
+      const program::DextarProgramPreview v = dextarPreview(p, client.status(), o);
+      problem = v.problem;
+      for (const program::DextarStepPreview& s : v.steps)
+        predicted[{s.step, s.pass}] = s.peak_torque;
+    }
     if (!problem.empty()) {
       std::fprintf(stderr, "nacelle-ctl: program refused before it ran: %s\n", problem.c_str());
       return 1;
@@ -158,12 +193,16 @@ int runProgram(const std::string& name, const ProgramOptions& o, bool json_outpu
   const auto started = std::chrono::steady_clock::now();
   int done = 0;
   const int total = static_cast<int>(p.steps.size()) * p.repeat;
+  const int drives = robot == "archi" ? 4 : 2;
+  const char* unit = robot == "archi" ? "N" : "N*m";
+  json measured_steps = json::array();
   const auto finish = [&](const char* result, const std::string& why) {
     const link::Status s = client.status();
     if (json_output)
       std::cout << json{{"result", result},
                         {"steps_done", done},
                         {"steps", total},
+                        {"measured", measured_steps},
                         {"why", why},
                         {"seconds",
                          std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
@@ -198,10 +237,26 @@ int runProgram(const std::string& name, const ProgramOptions& o, bool json_outpu
             c.type = link::CommandType::kRunPreset;
             c.preset = static_cast<int>(link::Preset::kDextarCrossing);
           }
+          link::TelemetryReader reader = client.telemetry(true);
           const link::Reply r = sendAndWait(client, c);
           if (r.status != link::ReplyStatus::kAccepted)
             return finish("refused", where + ": " + r.text);
-          const std::uint32_t result = waitMotion(client, r.command_id);
+          StepPeak peak;
+          const std::uint32_t result = waitMotion(client, r.command_id, reader, drives, peak);
+          // The preview lists a repeated pass once when it is the same as the first.
+          auto it = predicted.find({static_cast<int>(k) + 1, pass});
+          if (it == predicted.end()) it = predicted.find({static_cast<int>(k) + 1, 1});
+          json m = {{"step", k + 1},     {"pass", pass}, {"kind", program::stepName(step.kind)},
+                    {"peak", peak.peak}, {"unit", unit}, {"complete", peak.complete}};
+          if (it != predicted.end()) m["predicted_peak"] = it->second;
+          measured_steps.push_back(m);
+          if (!json_output)
+            std::fprintf(stderr, "nacelle-ctl: %s: peak %.2f %s%s%s\n", where.c_str(), peak.peak,
+                         unit,
+                         it != predicted.end()
+                             ? (", predicted " + std::to_string(it->second).substr(0, 6)).c_str()
+                             : "",
+                         peak.complete ? "" : " (telemetry overran: a lower bound)");
           if (result != 1) {
             const link::Status s = client.status();
             return finish(result == 0 ? "lost" : "stopped",

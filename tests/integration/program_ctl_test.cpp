@@ -57,6 +57,16 @@ TEST(ProgramCtl, RunGoesToTheEndAndLeavesTheRobotAtTheLastGoal) {
   EXPECT_EQ(j["result"], "done");
   EXPECT_EQ(j["steps_done"].get<int>(), 4);
   EXPECT_GT(j["seconds"].get<double>(), 1.1) << "0.5 + 0.2 + 0.4 s of steps";
+  // Each move's measured peak, from the telemetry, beside the preview's for its strategy.
+  ASSERT_EQ(j["measured"].size(), 2u) << "the two moves";
+  for (const auto& m : j["measured"]) {
+    EXPECT_EQ(m["kind"], "move");
+    EXPECT_EQ(m["unit"], "N");
+    EXPECT_TRUE(m["complete"].get<bool>());
+    const double predicted = m["predicted_peak"].get<double>();
+    EXPECT_GT(predicted, 5.0);
+    EXPECT_NEAR(m["peak"].get<double>(), predicted, 0.15 * predicted + 5.0) << m.dump();
+  }
   const link::Status s = link::LinkMonitor(rt.name()).status();
   EXPECT_NEAR(s.pose[0], 1.1, 1e-3);
   EXPECT_NEAR(s.pose[2], 0.5, 1e-3);
@@ -120,7 +130,14 @@ TEST(ProgramCtl, ADextarProgramCrossesTheSingularityAndComesBack) {
   EXPECT_TRUE(nlohmann::json::parse(out)["ok"].get<bool>());
   ASSERT_EQ(ctl({"--name", rt.name(), "enable"}, &err), 0) << err;
   ASSERT_EQ(ctl({"--name", rt.name(), "--json", "program", "run", example}, &err, &out), 0) << err;
-  EXPECT_EQ(nlohmann::json::parse(out)["steps_done"].get<int>(), 5);
+  const auto j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["steps_done"].get<int>(), 5);
+  // Moves and the crossing measured in N*m; the crossing's peak is the largest.
+  ASSERT_EQ(j["measured"].size(), 4u) << "3 moves and the crossing";
+  EXPECT_EQ(j["measured"][1]["kind"], "crossing");
+  EXPECT_EQ(j["measured"][1]["unit"], "N*m");
+  EXPECT_GT(j["measured"][1]["peak"].get<double>(), 5.0);
+  EXPECT_GT(j["measured"][1]["predicted_peak"].get<double>(), 5.0);
   const link::Status s = link::LinkMonitor(rt.name()).status();
   EXPECT_EQ(s.assembly_mode, 1) << "crossed twice: back in mode +1";
   EXPECT_NEAR(s.pose[1], 0.15, 1e-3);
