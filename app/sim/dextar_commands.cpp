@@ -354,6 +354,13 @@ void runMapCommand(const MapOptions& o) {
   std::printf("x: did not cross and come back\n");
 }
 
+void addMagnitudesOption(CLI::App& command, MapOptions& o) {
+  command
+      .add_option("--magnitudes", o.magnitudes,
+                  "Overconstraint magnitudes m (N*m), eta = +-m * [-1, 1]")
+      ->default_val(o.magnitudes);
+}
+
 }  // namespace
 
 void addDextarRunCommands(CLI::App& run) {
@@ -375,9 +382,7 @@ void addDextarRunCommands(CLI::App& run) {
   addDextarOptions(*m, map->dextar, "Write the grid to DIR/dextar-crossing-map.csv");
   m->add_option("--durations", map->durations, "Trajectory durations (s), comma-separated")
       ->default_val(map->durations);
-  m->add_option("--magnitudes", map->magnitudes,
-                "Overconstraint magnitudes m (N*m), eta = +-m * [-1, 1]")
-      ->default_val(map->magnitudes);
+  addMagnitudesOption(*m, *map);
   m->callback([map] { runMapCommand(*map); });
 
   auto stiffness = std::make_shared<MapOptions>();
@@ -390,9 +395,7 @@ void addDextarRunCommands(CLI::App& run) {
   k->add_option("--scales", stiffness->scales, "k_eff scales (0.01 to 100), comma-separated")
       ->default_val(stiffness->scales);
   k->add_option("--duration", stiffness->duration, "Trajectory duration (s)")->default_val(0.8);
-  k->add_option("--magnitudes", stiffness->magnitudes,
-                "Overconstraint magnitudes m (N*m), eta = +-m * [-1, 1]")
-      ->default_val(stiffness->magnitudes);
+  addMagnitudesOption(*k, *stiffness);
   k->callback([stiffness] { runMapCommand(*stiffness); });
 }
 
