@@ -114,7 +114,7 @@ TEST(DextarCrossing, TheRigidResultsAreTheOnesRecordedBeforeTheLoopBecameComplia
 TEST(DextarCrossing, ACompliantLoopCrossesWithBothEtasOverTheStiffnessRange) {
   // The shipped configuration is the compliant one.
   ASSERT_TRUE(dextar().compliant_loop);
-  for (double scale : {0.3, 1.0, 3.0})
+  for (double scale : {0.1, 0.3, 1.0, 3.0, 10.0})
     for (const five_bar::Joints& eta : {five_bar::Joints(0.0, 0.0), kPaperEta}) {
       const CrossingSummary m = run(eta, 0.8, {scale, false}).summary;
       SCOPED_TRACE(testing::Message() << "k x " << scale << ", eta " << eta.transpose());
