@@ -90,16 +90,20 @@ link::Reply sendAndWait(link::LinkClient& client, const link::Command& c) {
   throw link::LinkError("no reply from nacelle-rt within 10 s");
 }
 
-/// The largest |command| a step sent the drives (N; DexTAR N·m), from the telemetry of every
-/// cycle while it ran: the measured peak set beside the preview's.
+/// The largest |command| a step asked of the drives while its trajectory ran, from the
+/// telemetry of every cycle: ARCHI the forces sent (N), DexTAR the torque the controller asked
+/// before the ±limit (N·m), as the previews predict them.
 struct StepPeak {
   double peak = 0.0;
   bool complete = true;  ///< false: the telemetry ring overran (a sample was missed)
 
-  void drain(link::TelemetryReader& reader, int drives) {
+  void drain(link::TelemetryReader& reader, bool dextar) {
     link::TelemetrySample s;
-    while (reader.next(s))
-      for (int i = 0; i < drives; ++i) peak = std::max(peak, std::abs(s.applied[i]));
+    while (reader.next(s)) {
+      if (s.motion != static_cast<std::uint32_t>(link::MotionKind::kTrajectory)) continue;
+      for (int i = 0; i < (dextar ? 2 : 4); ++i)
+        peak = std::max(peak, std::abs(dextar ? s.torque[i] : s.applied[i]));
+    }
     if (reader.missed() > 0) complete = false;
   }
 };
@@ -107,14 +111,14 @@ struct StepPeak {
 /// Heartbeats until motion `id` ends; its result (1 done, 2 stopped, 3 faulted), 0 if the RT
 /// was lost. Drains `reader` into `peak` meanwhile.
 std::uint32_t waitMotion(link::LinkClient& client, std::uint64_t id, link::TelemetryReader& reader,
-                         int drives, StepPeak& peak) {
+                         bool dextar, StepPeak& peak) {
   while (true) {
     client.heartbeat();
-    peak.drain(reader, drives);
+    peak.drain(reader, dextar);
     if (!client.rtAlive()) return 0;
     const link::Status s = client.status();
     if (s.last_motion_id == id && s.last_motion_result != 0) {
-      peak.drain(reader, drives);
+      peak.drain(reader, dextar);
       return s.last_motion_result;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -193,7 +197,7 @@ int runProgram(const std::string& name, const ProgramOptions& o, bool json_outpu
   const auto started = std::chrono::steady_clock::now();
   int done = 0;
   const int total = static_cast<int>(p.steps.size()) * p.repeat;
-  const int drives = robot == "archi" ? 4 : 2;
+  const bool dextar = robot == "dextar";
   const char* unit = robot == "archi" ? "N" : "N*m";
   json measured_steps = json::array();
   const auto finish = [&](const char* result, const std::string& why) {
@@ -242,7 +246,7 @@ int runProgram(const std::string& name, const ProgramOptions& o, bool json_outpu
           if (r.status != link::ReplyStatus::kAccepted)
             return finish("refused", where + ": " + r.text);
           StepPeak peak;
-          const std::uint32_t result = waitMotion(client, r.command_id, reader, drives, peak);
+          const std::uint32_t result = waitMotion(client, r.command_id, reader, dextar, peak);
           // The preview lists a repeated pass once when it is the same as the first.
           auto it = predicted.find({static_cast<int>(k) + 1, pass});
           if (it == predicted.end()) it = predicted.find({static_cast<int>(k) + 1, 1});

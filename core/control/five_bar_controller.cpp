@@ -93,23 +93,23 @@ const FiveBarControlOutput& FiveBarController::step(const Joints& measured,
   const double branch_half_gap = std::sqrt(std::max(0.0, l * l - half_span * half_span));
   const bool in_zone = branch_half_gap < settings_.mode_zone_half_width;
   if (!in_zone) coast_spent_ = false;
-  const bool coasting = in_zone && !coast_spent_;
+  // Only along a moving setpoint: one at rest (holding, a stop that ended inside the zone, the
+  // drives off) says nothing of where the platform goes, and coasting on a remembered velocity
+  // would carry the estimate across the line while the robot stands still — so there the
+  // tracker is the plain nearest-branch one.
+  const bool planned = desired.velocity.allFinite() && desired.velocity.norm() > 1e-3;
+  const bool coasting = in_zone && planned && !coast_spent_;
   if (coasting && !o.coasting) {
     coast_point_ = o.estimate;
-    coast_entry_velocity_ = o.estimate_velocity;
     coast_cycles_ = 0;
   }
   const Point followed = o.estimate + o.estimate_velocity * period_;
-  // A setpoint at rest (holding, or the drives off) says nothing of where the platform goes:
-  // then the velocity it entered the zone with.
-  const bool planned = desired.velocity.allFinite() && desired.velocity.norm() > 1e-3;
-  const Point coast_velocity = planned ? Point(desired.velocity) : coast_entry_velocity_;
   if (coasting) {
-    coast_point_ += coast_velocity * period_;
+    coast_point_ += desired.velocity * period_;
     // Never behind the measured branch's own prediction: where the branch goes on (a rigid
     // loop, exact kinematics) the tracker follows it as outside the zone; it coasts only where
     // the branch stalls.
-    if ((followed - coast_point_).dot(coast_velocity) > 0.0) coast_point_ = followed;
+    if ((followed - coast_point_).dot(desired.velocity) > 0.0) coast_point_ = followed;
     if (++coast_cycles_ >= static_cast<int>(settings_.mode_coast_time / period_))
       coast_spent_ = true;
   }

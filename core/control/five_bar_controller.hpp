@@ -50,9 +50,9 @@ struct FiveBarControlSettings {
   /// stiffness budget's chains under the largest tension the motors can make.
   double stretch_tolerance = 0.01;
   /// Assembly-mode tracking across the singular line: while the two forward-kinematics
-  /// branches are less than twice this apart (m) the tracker coasts with the planned velocity,
-  /// for at most mode_coast_time (s); 0: never (the nearest branch to a velocity prediction
-  /// only). See FiveBarController::step.
+  /// branches are less than twice this apart (m) and the setpoint moves, the tracker coasts
+  /// with the setpoint's velocity, for at most mode_coast_time (s); 0: never (the nearest
+  /// branch to a velocity prediction only). See FiveBarController::step.
   double mode_zone_half_width = 0.01;
   double mode_coast_time = 0.1;
 };
@@ -117,7 +117,7 @@ class FiveBarController {
   double kp_ = 0.0, kv_ = 0.0;
   Joints eta_ = Joints::Zero();
   Joints last_measured_ = Joints::Zero();
-  Point coast_point_ = Point::Zero(), coast_entry_velocity_ = Point::Zero();  ///< m, m/s
+  Point coast_point_ = Point::Zero();  ///< m
   int coast_cycles_ = 0;
   bool coast_spent_ = false;  ///< coasted for mode_coast_time without leaving the zone
   FiveBarControlOutput out_;

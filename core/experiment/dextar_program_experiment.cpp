@@ -49,61 +49,74 @@ DextarProgramRun runDextarProgram(const five_bar::FiveBarModel& model,
                                                 kinematics.axisSingularPoint(), 0.3,
                                                 program::kCrossingDuration);
   int mode = kinematics.delta(plant.state().x, plant.state().q) >= 0.0 ? 1 : -1;
-  for (const program::DextarStepPreview& sp : preview.steps) {
-    DextarStepMeasured m;
-    m.step = sp.step;
-    m.pass = sp.pass;
-    m.kind = sp.kind;
-    const program::Step& step = program.steps.at(static_cast<std::size_t>(sp.step - 1));
-    const trajectory::CartesianMove move(
-        archi::Pose(sp.from.x(), sp.from.y(), 0.0), archi::Pose(sp.to.x(), sp.to.y(), 0.0),
-        trajectory::MotionProfile(step.profile, std::max(sp.duration, 1e-3)));
-    const int cycles = static_cast<int>(std::lround(sp.duration / period));
-    for (int n = 0; n < cycles; ++n) {
-      const double t = n * period;
-      control::FiveBarDesired desired;
-      switch (sp.kind) {
-        case program::StepKind::kCrossing: {
-          const trajectory::PathPoint p = crossing.at(t);
-          desired = {p.position, p.velocity, p.acceleration};
-          break;
+  // The preview lists a pass that starts where the first did only once (it is the same path):
+  // the robot still runs it `repeat` times, and each step's figures cover every pass.
+  bool collapsed = program.repeat > 1;
+  for (const program::DextarStepPreview& sp : preview.steps) collapsed = collapsed && sp.pass == 1;
+  const int passes = collapsed ? program.repeat : 1;
+  run.steps.resize(preview.steps.size());
+  for (int pass = 1; pass <= passes; ++pass)
+    for (std::size_t k = 0; k < preview.steps.size(); ++k) {
+      const program::DextarStepPreview& sp = preview.steps[k];
+      DextarStepMeasured m;
+      m.step = sp.step;
+      m.pass = sp.pass;
+      m.kind = sp.kind;
+      const program::Step& step = program.steps.at(static_cast<std::size_t>(sp.step - 1));
+      const trajectory::CartesianMove move(
+          archi::Pose(sp.from.x(), sp.from.y(), 0.0), archi::Pose(sp.to.x(), sp.to.y(), 0.0),
+          trajectory::MotionProfile(step.profile, std::max(sp.duration, 1e-3)));
+      const int cycles = static_cast<int>(std::lround(sp.duration / period));
+      for (int n = 0; n < cycles; ++n) {
+        const double t = n * period;
+        control::FiveBarDesired desired;
+        switch (sp.kind) {
+          case program::StepKind::kCrossing: {
+            const trajectory::PathPoint p = crossing.at(t);
+            desired = {p.position, p.velocity, p.acceleration};
+            break;
+          }
+          case program::StepKind::kMove: {
+            const trajectory::CartesianSetpoint s = move.at(t);
+            desired = {s.pose.head<2>(), s.velocity.head<2>(), s.acceleration.head<2>()};
+            break;
+          }
+          default:
+            desired.position = sp.from;
+            break;
         }
-        case program::StepKind::kMove: {
-          const trajectory::CartesianSetpoint s = move.at(t);
-          desired = {s.pose.head<2>(), s.velocity.head<2>(), s.acceleration.head<2>()};
-          break;
+        const control::FiveBarControlOutput& out = controller.step(plant.measuredAngles(), desired);
+        if (!out.valid || !plant.step(out.applied)) {
+          run.problem = "step " + std::to_string(sp.step) + " of pass " + std::to_string(pass) +
+                        ": the controller or the plant failed";
+          accumulate(run.steps[k], m);
+          accumulate(run.total, m);
+          return run;
         }
-        default:
-          desired.position = sp.from;
-          break;
-      }
-      const control::FiveBarControlOutput& out = controller.step(plant.measuredAngles(), desired);
-      if (!out.valid || !plant.step(out.applied)) {
-        run.problem = "step " + std::to_string(sp.step) + ": the controller or the plant failed";
-        run.steps.push_back(m);
-        accumulate(run.total, m);
-        return run;
-      }
-      for (int i = 0; i < 2; ++i)
-        if (std::abs(out.torque[i]) > m.peak_torque) {
-          m.peak_torque = std::abs(out.torque[i]);
-          m.peak_motor = i;
+        for (int i = 0; i < 2; ++i)
+          if (std::abs(out.torque[i]) > m.peak_torque) {
+            m.peak_torque = std::abs(out.torque[i]);
+            m.peak_motor = i;
+          }
+        m.max_joint_error_deg =
+            std::max(m.max_joint_error_deg, kDegrees * out.error.cwiseAbs().maxCoeff());
+        m.max_position_error_mm =
+            std::max(m.max_position_error_mm, 1e3 * (plant.state().x - desired.position).norm());
+        if (out.saturated) m.saturated_ms += 1e3 * period;
+        const double delta = kinematics.delta(plant.state().x, plant.state().q);
+        if (mode * delta < -kModeHysteresis) {
+          mode = -mode;
+          ++m.assembly_mode_changes;
         }
-      m.max_joint_error_deg =
-          std::max(m.max_joint_error_deg, kDegrees * out.error.cwiseAbs().maxCoeff());
-      m.max_position_error_mm =
-          std::max(m.max_position_error_mm, 1e3 * (plant.state().x - desired.position).norm());
-      if (out.saturated) m.saturated_ms += 1e3 * period;
-      const double delta = kinematics.delta(plant.state().x, plant.state().q);
-      if (mode * delta < -kModeHysteresis) {
-        mode = -mode;
-        ++m.assembly_mode_changes;
       }
+      DextarStepMeasured& into = run.steps[k];
+      into.step = m.step;
+      into.pass = m.pass;
+      into.kind = m.kind;
+      into.ran = true;
+      accumulate(into, m);
+      accumulate(run.total, m);
     }
-    m.ran = true;
-    run.steps.push_back(m);
-    accumulate(run.total, m);
-  }
   run.completed = true;
   return run;
 }

@@ -28,7 +28,9 @@ struct DextarStepMeasured {
 };
 
 struct DextarProgramRun {
-  std::vector<DextarStepMeasured> steps;  ///< as the preview's steps
+  /// As the preview's steps; a step the preview lists once for several identical passes
+  /// covers all of them (largest peaks and errors, summed saturation and mode changes).
+  std::vector<DextarStepMeasured> steps;
   DextarStepMeasured total;               ///< over the whole program (step 0)
   bool completed = false;                 ///< every step ran and the plant stayed healthy
   std::string problem;                    ///< why not

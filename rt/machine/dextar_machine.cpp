@@ -68,6 +68,8 @@ DextarMachine::DextarMachine(const config::DextarConfig& config,
 
 void DextarMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
   const drives::MotorReadout readout = motors_.read();
+  // The simulation's platform at the same instant as the encoders (write() steps the plant).
+  truth_known_ = motors_.truePlatform(truth_);
   if (!initialised_) {
     // The encoders cannot tell the assembly modes apart: at start the platform is taken in the
     // crossing's start mode (+1, which --home enforces); after a reset, in the mode tracked
@@ -437,10 +439,9 @@ void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   s.delta = out.delta;
   s.sigma = out.sigma;
   s.assembly_mode = out.assembly_mode;
-  five_bar::Point truth;
-  s.x_true_known = motors_.truePlatform(truth) ? 1U : 0U;
-  s.x_true[0] = s.x_true_known ? truth.x() : 0.0;
-  s.x_true[1] = s.x_true_known ? truth.y() : 0.0;
+  s.x_true_known = truth_known_ ? 1U : 0U;
+  s.x_true[0] = truth_known_ ? truth_.x() : 0.0;
+  s.x_true[1] = truth_known_ ? truth_.y() : 0.0;
   publishTelemetry(s);
 
   link::Status& st = status_;

@@ -68,6 +68,8 @@ class DextarMachine final : public MachineBase {
   config::DextarConfig config_;
   DextarMachineSettings settings_;
   drives::MotorInterface& motors_;
+  five_bar::Point truth_ = five_bar::Point::Zero();  ///< the simulation's platform, if known
+  bool truth_known_ = false;
   control::FiveBarController controller_;
   trajectory::CrossingTrajectory crossing_;
   bool crossing_ok_ = false;

@@ -7,6 +7,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -452,6 +454,24 @@ TEST(NacelleSimCli, RunProgramSimulatesADextarProgramThroughItsCrossing) {
     }
   }
   EXPECT_GT(j["total"]["measured"]["peak_torque"].get<double>(), 8.0) << "the crossing's";
+  // repeat: 2 — the preview lists the identical second pass once; the robot runs it twice.
+  const std::string twice = ::testing::TempDir() + "dextar-twice.yaml";
+  {
+    std::ifstream in(std::string(NACELLE_SOURCE_DIR) +
+                     "/resources/programs/dextar-cross-and-back.yaml");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::size_t at = text.find("repeat: 1");
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, 9, "repeat: 2");
+    std::ofstream(twice) << text;
+  }
+  const SimRun two = runSim("run program --robot dextar " + twice + " --json");
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  const auto k = nlohmann::json::parse(two.out);
+  EXPECT_EQ(k["steps"][1]["measured"]["assembly_mode_changes"].get<int>(), 4) << "two crossings";
+  EXPECT_EQ(k["total"]["measured"]["assembly_mode_changes"].get<int>(), 4);
+  EXPECT_GT(k["total"]["measured"]["saturated_ms"].get<double>(),
+            1.5 * j["total"]["measured"]["saturated_ms"].get<double>());
   const SimRun text = runSim(std::string("run program --robot dextar ") + NACELLE_SOURCE_DIR +
                              "/resources/programs/dextar-cross-and-back.yaml");
   ASSERT_EQ(text.exit_code, 0) << text.err;

@@ -175,6 +175,39 @@ TEST(FiveBarController, TracksTheAssemblyModeThroughACrossingFromMeasuredAnglesO
   EXPECT_EQ(disagreements, 0);
 }
 
+TEST(FiveBarController, AMoveThatEndsInsideTheCoastingZoneKeepsItsAssemblyMode) {
+  // A rest-to-rest move ending 5 mm above the singular line (inside the tracker's ±10 mm zone),
+  // then held: the tracker coasts only along a moving setpoint, so the estimate must not be
+  // carried across the line while the robot stands still.
+  FiveBarController c(dextar().model, dextar().control);
+  const five_bar::FiveBarKinematics& k = c.kinematics();
+  const double line = k.axisSingularPoint().y();
+  const Point from(0.0, 0.11), to(0.0, line + 0.005);
+  Joints q;
+  ASSERT_TRUE(k.inverse(from, q));
+  ASSERT_TRUE(c.reset(q, 1));
+  const double duration = 0.2, period = 1e-3;
+  bool coasted = false;
+  for (int n = 0; n < 600; ++n) {
+    const double t = std::min(n * period, duration) / duration;
+    const double s = t * t * t * (10.0 + t * (-15.0 + 6.0 * t));  // quintic rest to rest
+    const double s_dot =
+        n * period < duration ? 30.0 * t * t * (1.0 - t) * (1.0 - t) / duration : 0.0;
+    const Point p = from + s * (to - from);
+    const Point v = s_dot * (to - from);
+    ASSERT_TRUE(k.inverse(p, q));
+    const FiveBarControlOutput& out = c.step(q, FiveBarDesired{p, v, Point::Zero()});
+    ASSERT_TRUE(out.valid);
+    coasted = coasted || out.coasting;
+    ASSERT_EQ(out.assembly_mode, 1) << "t = " << n * period;
+    if (n * period > duration + 0.01) {
+      ASSERT_FALSE(out.coasting) << "at rest: no coasting";
+    }
+  }
+  EXPECT_TRUE(coasted) << "it did enter the zone moving";
+  EXPECT_NEAR(c.output().estimate.y(), to.y(), 1e-5);
+}
+
 TEST(FiveBarController, RejectsBadInputWithoutTorque) {
   FiveBarController c(dextar().model, dextar().control);
   Joints q;
