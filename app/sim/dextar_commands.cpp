@@ -46,7 +46,8 @@ void addDextarOptions(CLI::App& command, DextarOptions& o, const std::string& cs
       .add_option("--tracker", o.tracker,
                   "Assembly-mode tracking across the singular line: coasting (nacelle-rt's: "
                   "momentum while the forward kinematics is ambiguous) or velocity (the "
-                  "nearest branch to a velocity prediction only, for comparison)")
+                  "nearest branch to a velocity prediction only, nacelle-rt's before coasting; the "
+                  "stretched-loop reading kept, for comparison)")
       ->default_val("coasting");
   addOutputOptions(command, o.output, csv_help);
 }
