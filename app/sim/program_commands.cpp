@@ -206,6 +206,9 @@ void printDextarPreview(const ProgramOptions& o, const DextarLoaded& l) {
 }
 
 void checkDextarProgram(const ProgramOptions& o) {
+  if (!o.csv_dir.empty() || !o.plots_dir.empty())
+    throw UsageError(
+        "--csv/--plots: a DexTAR preview has no time series (run program writes them)");
   const DextarLoaded l = previewDextar(o);
   if (!l.preview.ok) refuseDextar(o, l);
   printDextarPreview(o, l);
@@ -220,17 +223,47 @@ json dextarMeasuredJson(const experiment::DextarStepMeasured& m) {
           {"assembly_mode_changes", m.assembly_mode_changes}};
 }
 
+/// Every cycle of a DexTAR program run: what the controller asked and where the platform was.
+void writeDextarRunCsv(const std::filesystem::path& file, const experiment::DextarProgramRun& run) {
+  std::ofstream out(file);
+  out << "time,step,pass,x_desired,y_desired,x,y,x_estimate,y_estimate,torque1,torque2,applied1,"
+         "applied2,error_q1_deg,error_q2_deg,delta\n";
+  out.precision(9);
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  for (const experiment::DextarProgramSample& s : run.samples)
+    out << s.time << ',' << s.step << ',' << s.pass << ',' << s.desired.x() << ',' << s.desired.y()
+        << ',' << s.actual.x() << ',' << s.actual.y() << ',' << s.estimate.x() << ','
+        << s.estimate.y() << ',' << s.torque[0] << ',' << s.torque[1] << ',' << s.applied[0] << ','
+        << s.applied[1] << ',' << kDeg * s.error[0] << ',' << kDeg * s.error[1] << ',' << s.delta
+        << '\n';
+  if (!out.flush()) throw UsageError("--csv: cannot write " + file.string());
+}
+
 /// The DexTAR program on the simulated five-bar (the configuration's loop), measured beside
 /// the preview's prediction; exit 1, with what was measured, if it did not complete.
 void runDextarProgram(const ProgramOptions& o) {
-  if (!o.csv_dir.empty() || !o.plots_dir.empty())
-    throw UsageError("--csv/--plots: not written for DexTAR programs yet (use --json)");
   if (o.strategy != "all")
     throw UsageError("--strategy: DexTAR has no force distribution strategies");
+  const auto csv_dir = o.csv_dir.empty() ? std::filesystem::path() : prepareDir(o.csv_dir, "--csv");
+  const auto plots_dir =
+      o.plots_dir.empty() ? std::filesystem::path() : prepareDir(o.plots_dir, "--plots");
   const DextarLoaded l = previewDextar(o);
   if (!l.preview.ok) refuseDextar(o, l);
-  const experiment::DextarProgramRun run = experiment::runDextarProgram(
-      l.config.model, l.config.control, l.config.plant, l.program, l.preview);
+  const experiment::DextarProgramRun run =
+      experiment::runDextarProgram(l.config.model, l.config.control, l.config.plant, l.program,
+                                   l.preview, !csv_dir.empty() || !plots_dir.empty());
+  if (!csv_dir.empty()) writeDextarRunCsv(csv_dir / "dextar-program.csv", run);
+  if (!plots_dir.empty()) {
+    const OffscreenGui gui;
+    try {
+      ui::writeDextarProgramFigure(plots_dir / "dextar-program-torques.png",
+                                   "DexTAR program on the simulated robot: " +
+                                       std::filesystem::path(o.file).filename().string(),
+                                   run, l.preview);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(std::string("--plots: ") + e.what());
+    }
+  }
   json j = report::previewJson(l.program, l.preview);
   for (std::size_t k = 0; k < run.steps.size() && k < j["steps"].size(); ++k)
     if (run.steps[k].ran) j["steps"][k]["measured"] = dextarMeasuredJson(run.steps[k]);

@@ -30,7 +30,7 @@ DextarProgramRun runDextarProgram(const five_bar::FiveBarModel& model,
                                   const control::FiveBarControlSettings& control_settings,
                                   const plant::FiveBarPlantParameters& plant_parameters,
                                   const program::Program& program,
-                                  const program::DextarProgramPreview& preview) {
+                                  const program::DextarProgramPreview& preview, bool keep_samples) {
   DextarProgramRun run;
   run.total.ran = true;
   if (!preview.ok || preview.steps.empty()) {
@@ -55,6 +55,7 @@ DextarProgramRun runDextarProgram(const five_bar::FiveBarModel& model,
   for (const program::DextarStepPreview& sp : preview.steps) collapsed = collapsed && sp.pass == 1;
   const int passes = collapsed ? program.repeat : 1;
   run.steps.resize(preview.steps.size());
+  double program_time = 0.0;
   for (int pass = 1; pass <= passes; ++pass)
     for (std::size_t k = 0; k < preview.steps.size(); ++k) {
       const program::DextarStepPreview& sp = preview.steps[k];
@@ -103,12 +104,30 @@ DextarProgramRun runDextarProgram(const five_bar::FiveBarModel& model,
         m.max_position_error_mm =
             std::max(m.max_position_error_mm, 1e3 * (plant.state().x - desired.position).norm());
         if (out.saturated) m.saturated_ms += 1e3 * period;
+        if (keep_samples) {
+          DextarProgramSample sample;
+          sample.time = program_time + t;
+          sample.step = sp.step;
+          sample.pass = collapsed ? pass : sp.pass;
+          sample.desired = desired.position;
+          sample.estimate = out.estimate;
+          sample.torque = out.torque;
+          sample.applied = out.applied;
+          sample.error = out.error;
+          run.samples.push_back(sample);
+        }
         const double delta = kinematics.delta(plant.state().x, plant.state().q);
+        if (keep_samples) {
+          // After the plant's step: where this cycle's command took the platform.
+          run.samples.back().actual = plant.state().x;
+          run.samples.back().delta = delta;
+        }
         if (mode * delta < -kModeHysteresis) {
           mode = -mode;
           ++m.assembly_mode_changes;
         }
       }
+      program_time += cycles * period;
       DextarStepMeasured& into = run.steps[k];
       into.step = m.step;
       into.pass = m.pass;

@@ -27,13 +27,26 @@ struct DextarStepMeasured {
   bool ran = false;
 };
 
+/// One control cycle of a program run (when asked to keep them).
+struct DextarProgramSample {
+  double time = 0.0;  ///< program time (s)
+  int step = 0, pass = 1;
+  five_bar::Point desired = five_bar::Point::Zero(), actual = five_bar::Point::Zero(),
+                  estimate = five_bar::Point::Zero();  ///< m
+  five_bar::Joints torque = five_bar::Joints::Zero(),
+                   applied = five_bar::Joints::Zero();  ///< N·m, asked and sent
+  five_bar::Joints error = five_bar::Joints::Zero();    ///< q − q_d (rad)
+  double delta = 0.0;                                   ///< true δ
+};
+
 struct DextarProgramRun {
+  std::vector<DextarProgramSample> samples;  ///< every cycle, when keep_samples
   /// As the preview's steps; a step the preview lists once for several identical passes
   /// covers all of them (largest peaks and errors, summed saturation and mode changes).
   std::vector<DextarStepMeasured> steps;
-  DextarStepMeasured total;               ///< over the whole program (step 0)
-  bool completed = false;                 ///< every step ran and the plant stayed healthy
-  std::string problem;                    ///< why not
+  DextarStepMeasured total;  ///< over the whole program (step 0)
+  bool completed = false;    ///< every step ran and the plant stayed healthy
+  std::string problem;       ///< why not
 };
 
 /// Runs the steps of `preview` (of `program`, which it must have passed) from rest at its first
@@ -44,6 +57,7 @@ DextarProgramRun runDextarProgram(const five_bar::FiveBarModel& model,
                                   const control::FiveBarControlSettings& control,
                                   const plant::FiveBarPlantParameters& plant,
                                   const program::Program& program,
-                                  const program::DextarProgramPreview& preview);
+                                  const program::DextarProgramPreview& preview,
+                                  bool keep_samples = false);
 
 }  // namespace nacelle::experiment

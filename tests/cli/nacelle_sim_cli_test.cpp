@@ -422,6 +422,10 @@ TEST(NacelleSimCli, CheckProgramPreviewsADextarProgram) {
   EXPECT_EQ(j["steps"][1]["kind"], "crossing");
   EXPECT_GT(j["total"]["predicted"]["peak_torque"].get<double>(), 0.1);
   EXPECT_EQ(j["torque_limit"].get<double>(), 8.0);
+  const SimRun plots = runSim(std::string("check program --robot dextar ") + NACELLE_SOURCE_DIR +
+                              "/resources/programs/dextar-cross-and-back.yaml --plots /tmp");
+  EXPECT_EQ(plots.exit_code, 2) << "not silently ignored";
+  EXPECT_NE(plots.err.find("run program writes them"), std::string::npos) << plots.err;
 }
 
 TEST(NacelleSimCli, RunProgramSimulatesADextarProgramThroughItsCrossing) {
@@ -476,6 +480,23 @@ TEST(NacelleSimCli, RunProgramSimulatesADextarProgramThroughItsCrossing) {
                              "/resources/programs/dextar-cross-and-back.yaml");
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_NE(text.out.find("crossed and back"), std::string::npos) << text.out;
+  // Every cycle to CSV (2.4 s at 1 kHz) and the torque figure.
+  const std::string dir = ::testing::TempDir() + "dextar-program-out-" + std::to_string(::getpid());
+  const SimRun files =
+      runSim(std::string("run program --robot dextar ") + NACELLE_SOURCE_DIR +
+             "/resources/programs/dextar-cross-and-back.yaml --csv " + dir + " --plots " + dir);
+  ASSERT_EQ(files.exit_code, 0) << files.err;
+  std::ifstream csv(dir + "/dextar-program.csv");
+  std::string header;
+  ASSERT_TRUE(std::getline(csv, header));
+  EXPECT_EQ(header.rfind("time,step,pass,x_desired,y_desired,x,y,x_estimate,y_estimate,", 0), 0u)
+      << header;
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 2400);
+  std::ifstream png(dir + "/dextar-program-torques.png", std::ios::binary | std::ios::ate);
+  ASSERT_TRUE(png.good());
+  EXPECT_GT(static_cast<long>(png.tellg()), 10000) << "a figure, not an empty file";
   const SimRun strategy = runSim(std::string("run program --robot dextar ") + NACELLE_SOURCE_DIR +
                                  "/resources/programs/dextar-cross-and-back.yaml --strategy min-2");
   EXPECT_EQ(strategy.exit_code, 2);

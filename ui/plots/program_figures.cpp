@@ -86,4 +86,78 @@ void writeProgramPreviewFigure(const std::filesystem::path& file, const std::str
     throw std::runtime_error(file.string() + ": cannot write the PNG");
 }
 
+void writeDextarProgramFigure(const std::filesystem::path& file, const std::string& title,
+                              const experiment::DextarProgramRun& run,
+                              const program::DextarProgramPreview& preview) {
+  constexpr int kWidth = 1000, kHeight = 440;
+  const std::array<QColor, 2> colours = {QColor(31, 119, 180), QColor(214, 39, 40)};
+  QCustomPlot plot;
+  plot.resize(kWidth, kHeight);
+  plot.plotLayout()->insertRow(0);
+  plot.plotLayout()->addElement(
+      0, 0,
+      new QCPTextElement(&plot, QString::fromStdString(title), QFont("sans", 11, QFont::Bold)));
+  QVector<double> time;
+  std::array<QVector<double>, 2> torque;
+  for (const experiment::DextarProgramSample& s : run.samples) {
+    time.push_back(s.time);
+    for (std::size_t i = 0; i < 2; ++i) torque[i].push_back(s.torque[static_cast<int>(i)]);
+  }
+  for (std::size_t i = 0; i < 2; ++i) {
+    QCPGraph* g = plot.addGraph();
+    g->setName(QString("motor %1: torque asked").arg(i + 1));
+    QPen pen(colours[i]);
+    pen.setWidthF(1.4);
+    g->setPen(pen);
+    g->setData(time, torque[i], true);
+  }
+  const double end = time.isEmpty() ? 0.1 : std::max(time.back(), 0.1);
+  const double limit = preview.torque_limit;
+  for (const double sign : {1.0, -1.0}) {
+    QCPGraph* g = plot.addGraph();
+    g->setName(QString("limit ±%1 N·m (applied torque is clamped there)").arg(limit, 0, 'f', 0));
+    g->setPen(QPen(QColor(120, 120, 120), 1.2, Qt::DashLine));
+    g->setData({0.0, end}, {sign * limit, sign * limit});
+    if (sign < 0) g->removeFromLegend();
+  }
+  double top = limit;
+  for (const auto& series : torque)
+    for (const double v : series) top = std::max(top, std::abs(v));
+  const double y_top = 1.15 * top;
+  // The steps as they ran: the program time each step's first cycle had.
+  int last_step = 0, last_pass = 0;
+  for (const experiment::DextarProgramSample& s : run.samples) {
+    if (s.step == last_step && s.pass == last_pass) continue;
+    last_step = s.step;
+    last_pass = s.pass;
+    auto* line = new QCPItemStraightLine(&plot);
+    line->point1->setCoords(s.time, 0.0);
+    line->point2->setCoords(s.time, 1.0);
+    line->setPen(QPen(QColor(150, 150, 150), 1, Qt::DotLine));
+    QString text = QString::number(s.step);
+    for (const program::DextarStepPreview& sp : preview.steps)
+      if (sp.step == s.step && sp.kind != program::StepKind::kDwell)
+        text += QString(" (%1 predicted)").arg(sp.peak_torque, 0, 'f', 1);
+    auto* label = new QCPItemText(&plot);
+    label->setPositionAlignment(Qt::AlignLeft | Qt::AlignTop);
+    label->position->setCoords(s.time + 0.01, 0.97 * y_top);
+    label->setText(text);
+    label->setFont(QFont("sans", 8));
+    label->setColor(QColor(90, 90, 90));
+  }
+  plot.xAxis->setLabel("program time (s)");
+  plot.yAxis->setLabel("motor torque (N·m)");
+  plot.xAxis->setRange(0.0, end);
+  plot.yAxis->setRange(-y_top, y_top);
+  plot.legend->setVisible(true);
+  plot.legend->setFont(QFont("sans", 9));
+  plot.axisRect()->insetLayout()->take(plot.legend);
+  plot.plotLayout()->addElement(2, 0, plot.legend);
+  plot.legend->setFillOrder(QCPLayoutGrid::foColumnsFirst);
+  plot.legend->setBorderPen(Qt::NoPen);
+  plot.plotLayout()->setRowStretchFactor(2, 0.001);
+  if (!plot.savePng(QString::fromStdString(file.string()), kWidth, kHeight))
+    throw std::runtime_error(file.string() + ": cannot write the PNG");
+}
+
 }  // namespace nacelle::ui
