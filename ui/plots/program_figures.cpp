@@ -7,6 +7,32 @@
 #include <qcustomplot.h>
 
 namespace nacelle::ui {
+namespace {
+
+void addTitle(QCustomPlot& plot, const std::string& title, int width, int height) {
+  plot.resize(width, height);
+  plot.plotLayout()->insertRow(0);
+  plot.plotLayout()->addElement(
+      0, 0,
+      new QCPTextElement(&plot, QString::fromStdString(title), QFont("sans", 11, QFont::Bold)));
+}
+
+/// The legend in a row of its own under the plot (inside, it hid the first step's curves),
+/// then the PNG.
+void legendBelowAndSave(QCustomPlot& plot, const std::filesystem::path& file, int width,
+                        int height) {
+  plot.legend->setVisible(true);
+  plot.legend->setFont(QFont("sans", 9));
+  plot.axisRect()->insetLayout()->take(plot.legend);
+  plot.plotLayout()->addElement(2, 0, plot.legend);
+  plot.legend->setFillOrder(QCPLayoutGrid::foColumnsFirst);
+  plot.legend->setBorderPen(Qt::NoPen);
+  plot.plotLayout()->setRowStretchFactor(2, 0.001);
+  if (!plot.savePng(QString::fromStdString(file.string()), width, height))
+    throw std::runtime_error(file.string() + ": cannot write the PNG");
+}
+
+}  // namespace
 
 void writeProgramPreviewFigure(const std::filesystem::path& file, const std::string& title,
                                const program::ProgramPreview& preview) {
@@ -15,11 +41,7 @@ void writeProgramPreviewFigure(const std::filesystem::path& file, const std::str
                                          QColor(44, 160, 44)};
   const char* names[3] = {"two-arm", "min-2", "min-inf"};
   QCustomPlot plot;
-  plot.resize(kWidth, kHeight);
-  plot.plotLayout()->insertRow(0);
-  plot.plotLayout()->addElement(
-      0, 0,
-      new QCPTextElement(&plot, QString::fromStdString(title), QFont("sans", 11, QFont::Bold)));
+  addTitle(plot, title, kWidth, kHeight);
   QVector<double> time;
   std::array<QVector<double>, 3> peak;
   for (const program::PreviewSample& s : preview.samples) {
@@ -74,16 +96,7 @@ void writeProgramPreviewFigure(const std::filesystem::path& file, const std::str
                                         .arg(preview.force_limit, 0, 'f', 0));
   plot.xAxis->setRange(0.0, end);
   plot.yAxis->setRange(0.0, std::max(y_top, 1.0));
-  // The legend in a row of its own under the plot: inside, it hid the first step's curves.
-  plot.legend->setVisible(true);
-  plot.legend->setFont(QFont("sans", 9));
-  plot.axisRect()->insetLayout()->take(plot.legend);
-  plot.plotLayout()->addElement(2, 0, plot.legend);
-  plot.legend->setFillOrder(QCPLayoutGrid::foColumnsFirst);
-  plot.legend->setBorderPen(Qt::NoPen);
-  plot.plotLayout()->setRowStretchFactor(2, 0.001);
-  if (!plot.savePng(QString::fromStdString(file.string()), kWidth, kHeight))
-    throw std::runtime_error(file.string() + ": cannot write the PNG");
+  legendBelowAndSave(plot, file, kWidth, kHeight);
 }
 
 void writeDextarProgramFigure(const std::filesystem::path& file, const std::string& title,
@@ -92,11 +105,7 @@ void writeDextarProgramFigure(const std::filesystem::path& file, const std::stri
   constexpr int kWidth = 1000, kHeight = 440;
   const std::array<QColor, 2> colours = {QColor(31, 119, 180), QColor(214, 39, 40)};
   QCustomPlot plot;
-  plot.resize(kWidth, kHeight);
-  plot.plotLayout()->insertRow(0);
-  plot.plotLayout()->addElement(
-      0, 0,
-      new QCPTextElement(&plot, QString::fromStdString(title), QFont("sans", 11, QFont::Bold)));
+  addTitle(plot, title, kWidth, kHeight);
   QVector<double> time;
   std::array<QVector<double>, 2> torque;
   for (const experiment::DextarProgramSample& s : run.samples) {
@@ -149,15 +158,7 @@ void writeDextarProgramFigure(const std::filesystem::path& file, const std::stri
   plot.yAxis->setLabel("motor torque (N·m)");
   plot.xAxis->setRange(0.0, end);
   plot.yAxis->setRange(-y_top, y_top);
-  plot.legend->setVisible(true);
-  plot.legend->setFont(QFont("sans", 9));
-  plot.axisRect()->insetLayout()->take(plot.legend);
-  plot.plotLayout()->addElement(2, 0, plot.legend);
-  plot.legend->setFillOrder(QCPLayoutGrid::foColumnsFirst);
-  plot.legend->setBorderPen(Qt::NoPen);
-  plot.plotLayout()->setRowStretchFactor(2, 0.001);
-  if (!plot.savePng(QString::fromStdString(file.string()), kWidth, kHeight))
-    throw std::runtime_error(file.string() + ": cannot write the PNG");
+  legendBelowAndSave(plot, file, kWidth, kHeight);
 }
 
 }  // namespace nacelle::ui
