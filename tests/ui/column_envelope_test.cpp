@@ -155,10 +155,3 @@ TEST(LivePlotPause, APausedPlotKeepsItsDataAndZoomsIntoThem) {
 
 }  // namespace
 }  // namespace nacelle::ui
-
-int main(int argc, char** argv) {
-  qputenv("QT_QPA_PLATFORM", "offscreen");
-  QApplication app(argc, argv);
-  ::testing::InitGoogleTest(&argc, argv);
-  return RUN_ALL_TESTS();
-}

@@ -246,10 +246,3 @@ TEST(DextarProgramPanel, TheExampleIsPreviewedAndRunsThroughTheCrossing) {
 
 }  // namespace
 }  // namespace nacelle::ui
-
-int main(int argc, char** argv) {
-  qputenv("QT_QPA_PLATFORM", "offscreen");  // test discovery runs it without the environment
-  QApplication app(argc, argv);
-  ::testing::InitGoogleTest(&argc, argv);
-  return RUN_ALL_TESTS();
-}
