@@ -18,7 +18,10 @@ target_link_libraries(nacelle_test_support PUBLIC nacelle::core nacelle::config 
 function(nacelle_unit_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE nacelle_test_support GTest::gtest_main nacelle_warnings)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # No test writes the operator's home (the console started by console_life_test saves its
+  # layout there): a home in the build folder.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT
+                       "HOME=${CMAKE_BINARY_DIR}/test-home;XDG_CONFIG_HOME=${CMAKE_BINARY_DIR}/test-home/.config")
 endfunction()
 
 nacelle_unit_test(archi_kinematics_test unit/archi_kinematics_test.cpp)
@@ -84,33 +87,33 @@ target_link_libraries(dextar_rt_test PRIVATE nacelle::link)
 target_compile_definitions(dextar_rt_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>")
 add_dependencies(dextar_rt_test nacelle-rt)
 
-# The operator console, offscreen, against a real nacelle-rt.
-find_package(Qt6 REQUIRED COMPONENTS Test)
-add_executable(main_window_test ui/main_window_test.cpp)
-target_link_libraries(main_window_test PRIVATE nacelle::ui nacelle::config Qt6::Test GTest::gtest
-                                               nacelle_warnings)
-target_include_directories(main_window_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(main_window_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
-                                                    NACELLE_SCREENSHOT_DIR="${CMAKE_BINARY_DIR}")
-add_dependencies(main_window_test nacelle-rt)
-gtest_discover_tests(main_window_test DISCOVERY_TIMEOUT 60
-                     PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+# The operator console, offscreen, against a real nacelle-rt: one main() for all of them
+# (offscreen, a home of its own per process).
+find_package(Qt6 REQUIRED COMPONENTS Widgets Test)
+add_library(nacelle_offscreen_main STATIC support/offscreen_main.cpp)
+target_link_libraries(nacelle_offscreen_main PUBLIC Qt6::Widgets GTest::gtest PRIVATE nacelle_warnings)
 
-# Trajectory programs in the console, offscreen, against a real nacelle-rt.
-add_executable(program_panel_test ui/program_panel_test.cpp)
-target_link_libraries(program_panel_test PRIVATE nacelle::ui nacelle::config Qt6::Test GTest::gtest
-                                                 nacelle_warnings)
-target_include_directories(program_panel_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(program_panel_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>")
-add_dependencies(program_panel_test nacelle-rt)
-gtest_discover_tests(program_panel_test DISCOVERY_TIMEOUT 60
-                     PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+function(nacelle_console_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE nacelle::ui nacelle::config Qt6::Test GTest::gtest
+                                        nacelle_offscreen_main nacelle_warnings)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
+                                             NACELLE_SCREENSHOT_DIR="${CMAKE_BINARY_DIR}")
+  add_dependencies(${name} nacelle-rt)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+endfunction()
 
-# The live plots' data model and decimation, offscreen.
-add_executable(column_envelope_test ui/column_envelope_test.cpp)
-target_link_libraries(column_envelope_test PRIVATE nacelle::ui GTest::gtest nacelle_warnings)
-gtest_discover_tests(column_envelope_test DISCOVERY_TIMEOUT 60
-                     PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+nacelle_console_test(main_window_test ui/main_window_test.cpp)
+# Trajectory programs in the console.
+nacelle_console_test(program_panel_test ui/program_panel_test.cpp)
+# The live plots' data model and decimation.
+nacelle_console_test(column_envelope_test ui/column_envelope_test.cpp)
+# Jog release and E-STOP through menus and pop-ups, at 1366 × 768.
+nacelle_console_test(console_safety_test ui/console_safety_test.cpp)
+# Every button keeps its place across every panel's state changes.
+nacelle_console_test(console_layout_test ui/console_layout_test.cpp)
 
 # The console as a user ends it: signals to the nacelle program, its nacelle-rt's life.
 nacelle_unit_test(console_life_test ui/console_life_test.cpp)
@@ -119,15 +122,8 @@ target_compile_definitions(console_life_test PRIVATE NACELLE_RT_PATH="$<TARGET_F
                                                      NACELLE_GUI_PATH="$<TARGET_FILE:nacelle>")
 add_dependencies(console_life_test nacelle nacelle-rt)
 
-# The mechanism view's drawing and the comparison export, offscreen, against a real nacelle-rt.
-add_executable(console_views_test ui/console_views_test.cpp)
-target_link_libraries(console_views_test PRIVATE nacelle::ui nacelle::config Qt6::Test GTest::gtest
-                                                 nacelle_warnings)
-target_include_directories(console_views_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(console_views_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>")
-add_dependencies(console_views_test nacelle-rt)
-gtest_discover_tests(console_views_test DISCOVERY_TIMEOUT 60
-                     PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+# The mechanism view's drawing and the comparison export.
+nacelle_console_test(console_views_test ui/console_views_test.cpp)
 
 # The install and the Debian package, as an operator gets them (cmake --install, cpack).
 add_test(NAME Install.AStagedInstallFindsItsConfigsAndRuns

@@ -27,8 +27,11 @@ add_library(nacelle_ui STATIC
   panels/strategy_panel.cpp
   panels/comparison_panel.cpp
   window/console_statistics.cpp
+  window/estop_guard.cpp
   window/main_window.cpp
+  window/question.cpp
   window/save_dialog.cpp
+  widgets/message_line.cpp
   model/column_envelope.cpp
   model/telemetry_recorder.cpp
   model/program_runner.cpp

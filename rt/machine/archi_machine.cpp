@@ -205,13 +205,22 @@ void ArchiMachine::execute(int client, const Command& c, std::int64_t now_ns, Re
                                                    : settings_.recovery_drive_jog_speed)
                                      : (c.axis < 3 ? settings_.jog_max_speed[c.axis]
                                                    : settings_.drive_jog_max_speed);
+      // In limit recovery a faster jog is clamped to the recovery speed, and the reply says
+      // so: a refusal for the console's default speed would leave the operator stuck.
+      link::Command jog = c;
+      const bool clamped =
+          recovery_ && std::isfinite(jog.velocity) && std::abs(jog.velocity) > limit;
+      if (clamped) jog.velocity = std::copysign(limit, jog.velocity);
       bool starts = false;
-      if (!admitJog(client, c, limit, reply, starts)) return;
+      if (!admitJog(client, jog, limit, reply, starts)) return;
       if (starts) {
         jog_.start(hold_pose_);
         claimMotion(client, c.id, MotionKind::kJog);
       }
-      takeJog(c, now_ns);
+      takeJog(jog, now_ns);
+      if (clamped)
+        std::snprintf(reply.text, sizeof reply.text, "limit recovery: jog speed clamped to %.3f %s",
+                      limit, c.axis == 2 ? "rad/s" : "m/s");
       return;
     }
 

@@ -96,10 +96,15 @@ TEST(ArchiSafety, BeyondASoftLimitEnablesOnlyInRecoveryWithSlowJogsBackInside) {
   EXPECT_EQ(rig.status().recovery, 1u);
   EXPECT_EQ(rig.request(moveTo(1.3, -0.6, 0.0, 2.0)).reason, RejectReason::kBadState)
       << "no moves in recovery";
-  EXPECT_EQ(rig.request(jog(0, -0.1, false)).reason, RejectReason::kOutOfRange) << "only slow jogs";
-
   // Outwards: stopped at once, no further out, no fault.
   const double q4 = lastSample(rig).q[3];
+  // Only slow jogs: a faster one (the console's default speed) is clamped, and says so.
+  const link::Reply fast = rig.request(jog(0, 0.1, false));
+  EXPECT_EQ(fast.status, ReplyStatus::kAccepted) << fast.text;
+  EXPECT_NE(std::string(fast.text).find("clamped to 0.020 m/s"), std::string::npos) << fast.text;
+  rig.request(jog(0, 0.0, true));
+  rig.run(400);
+  EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled) << rig.status().fault;
   holdJog(rig, 0, 0.02, 0.5);
   EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled) << rig.status().fault;
   EXPECT_LT(lastSample(rig).q[3], q4 + 2e-4);

@@ -11,6 +11,7 @@
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QPointer>
 #include <QPushButton>
 #include <QStatusBar>
 #include <QTableWidget>
@@ -282,11 +283,12 @@ TEST_F(MainWindowTest, EstopWorksWhileTheRecordDialogIsOpen) {
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
   // Esc typed into the dialog itself.
   ASSERT_TRUE(dialog->isVisible());
+  QPointer<QWidget> dialog_alive(dialog);
   QApplication::setActiveWindow(dialog);
   QTest::keyClick(dialog, Qt::Key_Escape);
   EXPECT_TRUE(waitFor([&] { return state() == link::MachineState::kEstop; }, 1s))
       << "Esc in the dialog did not e-stop";
-  dialog->close();
+  if (dialog_alive) dialog->close();  // Esc cancels the dialog too, as it would anyway
 }
 
 TEST_F(MainWindowTest, AHungEventLoopStopsHeartbeatingAndTheWatchdogStopsTheMove) {
@@ -732,10 +734,3 @@ TEST(RtConnectionRobot, AConsoleForArchiRefusesADextarRt) {
 
 }  // namespace
 }  // namespace nacelle::ui
-
-int main(int argc, char** argv) {
-  qputenv("QT_QPA_PLATFORM", "offscreen");
-  QApplication app(argc, argv);
-  ::testing::InitGoogleTest(&argc, argv);
-  return RUN_ALL_TESTS();
-}

@@ -22,6 +22,7 @@
 #include "connection/rt_connection.hpp"
 #include "plots/live_plot.hpp"
 #include "plots/plot_style.hpp"
+#include "widgets/message_line.hpp"
 #include "window/save_dialog.hpp"
 
 namespace nacelle::ui {
@@ -133,8 +134,7 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, QWidget* parent) : QWidget(pa
   progress_ = new QProgressBar(this);
   progress_->setRange(0, 3);
   progress_->setFormat("run %v of 3");
-  message_ = new QLabel(this);
-  message_->setWordWrap(true);
+  message_ = new MessageLine(2, this);
   auto* controls = new QHBoxLayout;
   controls->addWidget(preset_);
   controls->addWidget(compare_);

@@ -79,7 +79,7 @@ class ComparisonPanel : public QWidget {
   QComboBox* span_;
   QPushButton *compare_, *export_;
   QProgressBar* progress_;
-  QLabel* message_;
+  class MessageLine* message_;
   struct Peaks {
     double time;
     double abs[3][4];  // |F| per strategy and drive

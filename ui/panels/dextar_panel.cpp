@@ -9,6 +9,7 @@
 
 #include "connection/rt_connection.hpp"
 #include "panels/value_field.hpp"
+#include "widgets/message_line.hpp"
 
 namespace nacelle::ui {
 
@@ -65,8 +66,7 @@ DextarPanel::DextarPanel(RtConnection& rt, QWidget* parent) : QWidget(parent), r
     connect(box, &QDoubleSpinBox::valueChanged, this, [this, box] {
       if (!following_) markEdited(box, true);
     });
-  message_ = new QLabel(this);
-  message_->setWordWrap(true);
+  message_ = new MessageLine(2, this);
   form->addRow(message_);
 
   connect(crossing_, &QPushButton::clicked, this, [this] { runCrossing(); });
@@ -112,7 +112,7 @@ void DextarPanel::follow(QDoubleSpinBox* box, double value) {
 bool DextarPanel::report(const char* what, bool accepted, const char* text) {
   message_->setText(accepted ? QString("%1: accepted").arg(what)
                              : QString("%1 refused: %2").arg(what, text));
-  message_->setStyleSheet(accepted ? "" : "color: #ef5350;");
+  message_->setTone(accepted ? MessageLine::Tone::kPlain : MessageLine::Tone::kError);
   return accepted;
 }
 
@@ -128,7 +128,7 @@ bool DextarPanel::refuseOutOfRange(const char* what, std::initializer_list<Value
   for (ValueField* f : fields) {
     if (f->acceptable()) continue;
     message_->setText(QString("%1 refused: %2").arg(what, f->problem()));
-    message_->setStyleSheet("color: #ef5350;");
+    message_->setTone(MessageLine::Tone::kError);
     return true;
   }
   return false;

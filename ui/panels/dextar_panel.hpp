@@ -45,7 +45,8 @@ class DextarPanel : public QWidget {
   RtConnection& rt_;
   ValueField *epsilon_, *alpha_, *eta_[2];
   QPushButton* crossing_;
-  QLabel *state_, *message_;
+  QLabel* state_;
+  class MessageLine* message_;
   bool following_ = false;  ///< the panel itself is setting a value, not the operator
 };
 

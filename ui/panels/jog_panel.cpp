@@ -3,6 +3,7 @@
 #include <QApplication>
 #include <QDoubleSpinBox>
 #include <QGridLayout>
+#include <QKeyEvent>
 #include <QLabel>
 #include <QPushButton>
 #include <QSlider>
@@ -11,6 +12,7 @@
 #include "connection/rt_connection.hpp"
 #include "link/link_names.hpp"
 #include "panels/value_field.hpp"
+#include "widgets/message_line.hpp"
 
 namespace nacelle::ui {
 namespace {
@@ -44,8 +46,15 @@ JogPanel::JogPanel(RtConnection& rt, link::RobotKind robot, QWidget* parent)
   speed_->setValue(25);
   speed_->setToolTip(dextar ? "Jog speed, % of 0.2 m/s (x, y) or 1 rad/s (motors)"
                             : "Jog speed, % of 0.2 m/s (x, y, drives) or 1 rad/s (θ)");
+  speed_value_ = new QLabel(this);
+  speed_value_->setObjectName("jogSpeedValue");
+  speed_value_->setMinimumWidth(speed_value_->fontMetrics().horizontalAdvance("100 %") + 4);
+  const auto show_speed = [this] { speed_value_->setText(QString("%1 %").arg(speed_->value())); };
+  connect(speed_, &QSlider::valueChanged, this, show_speed);
+  show_speed();
   layout->addWidget(new QLabel("speed", this), 0, 0);
-  layout->addWidget(speed_, 0, 1, 1, 4);
+  layout->addWidget(speed_, 0, 1, 1, 3);
+  layout->addWidget(speed_value_, 0, 4);
   for (int axis = 0; axis < 7; ++axis) {
     if (names[axis][0] == '\0') continue;  // no such axis on this robot
     const bool drive = !dextar && axis >= 3;
@@ -61,7 +70,7 @@ JogPanel::JogPanel(RtConnection& rt, link::RobotKind robot, QWidget* parent)
                                 .arg(names[axis], d == 0 ? "down" : "up"));
       const int direction = d == 0 ? -1 : 1;
       connect(b, &QPushButton::pressed, this,
-              [this, axis, direction] { startJog(axis, direction); });
+              [this, axis, direction] { startJog(axis, direction, Hold::kMouse); });
       connect(b, &QPushButton::released, this, &JogPanel::stopJog);
       layout->addWidget(b, axis + 1, 1 + d);
       buttons_[axis][d] = b;
@@ -84,9 +93,11 @@ JogPanel::JogPanel(RtConnection& rt, link::RobotKind robot, QWidget* parent)
   step_size_->setToolTip("Incremental step size");
   layout->addWidget(new QLabel("step", this), 8, 0);
   layout->addWidget(step_size_, 8, 1, 1, 4);
-  reason_ = new QLabel(this);
-  reason_->setWordWrap(true);
-  reason_->setStyleSheet("color: #ffa726;");
+  // The reason sits under the steps, in two lines reserved for it: the buttons above never
+  // move when it comes or goes (a scrolled panel's rows shifted under a held press once).
+  reason_ = new MessageLine(2, this);
+  reason_->setObjectName("jogReason");
+  reason_->setColour(QColor("#ffa726"));
   layout->addWidget(reason_, 9, 0, 1, 5);
   layout->setRowStretch(10, 1);
 
@@ -111,18 +122,60 @@ double JogPanel::speed(int axis) const {
   return max_speed_[axis] * speed_->value() / 100.0;
 }
 
-void JogPanel::startJog(int axis, int direction) {
+void JogPanel::startJog(int axis, int direction, Hold hold) {
+  if (axis_ >= 0) stopJog();  // one jog at a time: a second press ends the first
   axis_ = axis;
   direction_ = direction;
+  hold_ = hold;
   jog_started_ = false;
   reason_->clear();
   reason_state_ = -1;
+  // Every release in the application is seen, wherever the pointer went (a panel that
+  // reflowed under a held button took its release elsewhere once, and the jog ran on).
+  qApp->installEventFilter(this);
   refresh();
   if (axis_ >= 0) refresh_->start();
 }
 
+bool JogPanel::stillHeld() const {
+  // The window system's word, not ours: the left button is down and it is still pressing
+  // the button that started the jog.
+  if (hold_ != Hold::kMouse) return true;  // the key jog ends on the key's release
+  const QPushButton* b = buttons_[axis_][direction_ > 0 ? 1 : 0];
+  return (QGuiApplication::mouseButtons() & Qt::LeftButton) && b != nullptr && b->isDown();
+}
+
+bool JogPanel::eventFilter(QObject* watched, QEvent* event) {
+  if (axis_ >= 0) {
+    switch (event->type()) {
+      case QEvent::MouseButtonRelease:
+        // Any release ends the jog: its own button's (which the button may not report if it
+        // moved away from the pointer), or any other, which means the press is over.
+        stopJog();
+        break;
+      case QEvent::KeyRelease:
+        // The key jog's own key ends it in the window; its auto-repeat continues it. Any
+        // other key's release ends a jog: a jog runs only while nothing else happens.
+        if (!static_cast<QKeyEvent*>(event)->isAutoRepeat() && hold_ == Hold::kMouse) stopJog();
+        break;
+      default:
+        break;
+    }
+  }
+  return QWidget::eventFilter(watched, event);
+}
+
+void JogPanel::hideEvent(QHideEvent* event) {
+  stopJog();  // a panel out of sight (another tab, closed) runs nothing
+  QWidget::hideEvent(event);
+}
+
 void JogPanel::refresh() {
   if (axis_ < 0) return;
+  if (jog_started_ && !stillHeld()) {
+    stopJog();
+    return;
+  }
   link::Command c{};
   c.type = link::CommandType::kJog;
   c.axis = axis_;
@@ -143,6 +196,9 @@ void JogPanel::refresh() {
     }
     refresh_->stop();
     axis_ = -1;
+    qApp->removeEventFilter(this);
+  } else if (press && r.text[0] != '\0') {
+    showReason(QString::fromUtf8(r.text), link::RejectReason::kNone);  // e.g. speed clamped
   }
 }
 
@@ -167,6 +223,7 @@ QString JogPanel::reason() const {
 
 void JogPanel::stopJog() {
   if (axis_ < 0) return;
+  qApp->removeEventFilter(this);
   refresh_->stop();
   link::Command c{};
   c.type = link::CommandType::kJog;

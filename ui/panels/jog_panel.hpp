@@ -1,8 +1,10 @@
 #pragma once
 // Jog: press and hold a button (or an arrow key) to move an axis at the speed of the slider;
-// the jog is refreshed every 50 ms while held and stops on release, on focus loss, and, in
-// nacelle-rt, when the refreshes stop (dead-man). Incremental steps move by a fixed amount.
-// GUI thread.
+// the jog is refreshed every 50 ms while the press that started it is still held — the mouse
+// button as the window system reports it, not a flag of ours — and stops on that button's
+// release wherever the pointer is, on any other mouse release or key release, on focus loss,
+// when the panel is hidden, and, in nacelle-rt, when the refreshes stop (dead-man).
+// Incremental steps move by a fixed amount. GUI thread.
 
 #include <QWidget>
 
@@ -27,15 +29,27 @@ class JogPanel : public QWidget {
   explicit JogPanel(RtConnection& rt, link::RobotKind robot = link::RobotKind::kArchi,
                     QWidget* parent = nullptr);
 
-  /// Start jogging `axis` (0 x, 1 y, 2 θ, 3–6 drives) in `direction` (±1); stop with stopJog().
-  void startJog(int axis, int direction);
+  /// What holds a jog: the left mouse button on a jog button, or a key (the key jog of the
+  /// window, which stops it on the key's release).
+  enum class Hold { kMouse, kKey };
+  /// Start jogging `axis` (0 x, 1 y, 2 θ, 3–6 drives) in `direction` (±1), held by `hold`;
+  /// stop with stopJog().
+  void startJog(int axis, int direction, Hold hold = Hold::kKey);
   void stopJog();
   bool jogging() const { return axis_ >= 0; }
   QPushButton* button(int axis, int direction) const;
+  /// The jog speed slider, 1–100 % of the axis' full jog speed.
+  QSlider* speedSlider() const { return speed_; }
   /// Why the last jog or step was refused or ended, empty when nothing to say.
   QString reason() const;
 
+ protected:
+  void hideEvent(QHideEvent* event) override;
+  /// While a jog runs: any mouse release, any key release but the held key's auto-repeat.
+  bool eventFilter(QObject* watched, QEvent* event) override;
+
  private:
+  bool stillHeld() const;
   void refresh();
   void showReason(const QString& text, link::RejectReason reason);
   void onStatus();
@@ -45,10 +59,12 @@ class JogPanel : public QWidget {
   RtConnection& rt_;
   QSlider* speed_;
   class ValueField* step_size_;
-  QLabel* reason_;
+  class MessageLine* reason_;
+  QLabel* speed_value_;
   QTimer* refresh_;
   QPushButton* buttons_[7][2] = {};
   int axis_ = -1, direction_ = 0;
+  Hold hold_ = Hold::kKey;
   int reason_state_ = -1;     ///< the state a shown refusal was for (cleared on leaving it), -1
   bool jog_started_ = false;  // the press went out: what follows are refreshes
   const double* max_speed_;   // full-slider speed per axis

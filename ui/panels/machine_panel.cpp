@@ -8,6 +8,7 @@
 
 #include "connection/rt_connection.hpp"
 #include "link/link_names.hpp"
+#include "widgets/message_line.hpp"
 #include "window/restyle.hpp"
 
 namespace nacelle::ui {
@@ -19,17 +20,24 @@ MachinePanel::MachinePanel(RtConnection& rt, QWidget* parent) : QWidget(parent),
   big.setPointSizeF(big.pointSizeF() * 1.6);
   big.setBold(true);
   state_->setFont(big);
-  fault_ = new QLabel(this);
-  fault_->setWordWrap(true);
-  fault_->setStyleSheet("color: #ff6b5e;");
+  state_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);  // never widens the column
+  // Three lines reserved under the buttons, whatever the message: a refusal once widened the
+  // dock and moved every button of this panel.
+  fault_ = new MessageLine(3, this);
+  fault_->setColour(QColor("#ff6b5e"));
   enable_ = new QPushButton("Enable", this);
   disable_ = new QPushButton("Disable", this);
   reset_ = new QPushButton("Reset", this);
-  recovery_ = new QPushButton("Enable in limit recovery (slow jogs back inside)", this);
+  recovery_ = new QPushButton("Enable in limit recovery", this);
   recovery_->setObjectName("enableRecovery");
   recovery_->setStyleSheet("color: #ffa726;");
   recovery_->setToolTip(
       "The robot rests beyond a soft limit: enable it for slow jogs back inside only");
+  // Its place is kept while it is hidden, and its text never widens the column.
+  QSizePolicy keep = recovery_->sizePolicy();
+  keep.setRetainSizeWhenHidden(true);
+  keep.setHorizontalPolicy(QSizePolicy::Ignored);
+  recovery_->setSizePolicy(keep);
   recovery_->hide();
   estop_ = new QPushButton("E-STOP", this);
   estop_->setObjectName("estop");
@@ -54,8 +62,6 @@ MachinePanel::MachinePanel(RtConnection& rt, QWidget* parent) : QWidget(parent),
   layout->addWidget(estop_, 2, 0, 1, 3);
   layout->addWidget(recovery_, 3, 0, 1, 3);
   layout->addWidget(fault_, 4, 0, 1, 3);
-  fault_->setMinimumHeight(2 * fault_->fontMetrics().lineSpacing());
-  fault_->setAlignment(Qt::AlignLeft | Qt::AlignTop);
   fault_->setObjectName("machineMessage");
   layout->setRowStretch(5, 1);
   connect(enable_, &QPushButton::clicked, this,

@@ -36,7 +36,7 @@ class MachinePanel : public QWidget {
 
   RtConnection& rt_;
   QLabel* state_;
-  QLabel* fault_;
+  class MessageLine* fault_;
   link::MachineState refused_in_ = link::MachineState::kDisabled;  ///< state of the last refusal
   QPushButton *enable_, *disable_, *reset_, *estop_;
   QPushButton* recovery_;  ///< shown once an enable is refused beyond a soft limit

@@ -20,6 +20,7 @@
 #include "model/program_runner.hpp"
 #include "plots/plot_style.hpp"
 #include "program/dextar_program_preview.hpp"
+#include "widgets/message_line.hpp"
 #include "window/save_dialog.hpp"
 
 namespace nacelle::ui {
@@ -110,9 +111,8 @@ void ProgramPanel::build() {
   repeat_row->addWidget(repeat_);
   repeat_row->addStretch(1);
   layout->addLayout(repeat_row);
-  verdict_ = new QLabel(this);
+  verdict_ = new MessageLine(2, this);
   verdict_->setObjectName("programVerdict");
-  verdict_->setWordWrap(true);
   layout->addWidget(verdict_);
 
   plot_ = new QCustomPlot(this);
@@ -159,13 +159,12 @@ void ProgramPanel::build() {
   step_->setToolTip("Run the next step alone, then pause");
   abort_ = new QPushButton("Abort", this);
   for (QPushButton* b : {run_, pause_, resume_, step_, abort_}) run_row->addWidget(b);
-  progress_ = new QLabel(this);
+  progress_ = new MessageLine(1, this, false);
   progress_->setObjectName("programProgress");
   run_row->addWidget(progress_, 1);
   layout->addLayout(run_row);
-  message_ = new QLabel(this);
+  message_ = new MessageLine(2, this);
   message_->setObjectName("programMessage");
-  message_->setWordWrap(true);
   layout->addWidget(message_);
 
   connect(open_, &QPushButton::clicked, this, [this] { askOpen(); });
@@ -266,7 +265,7 @@ QString ProgramPanel::verdict() const {
 
 void ProgramPanel::showMessage(const QString& text, bool problem) {
   message_->setText(text);
-  message_->setStyleSheet(problem ? "color: #ffa726;" : "");
+  message_->setTone(problem ? MessageLine::Tone::kWarning : MessageLine::Tone::kPlain);
 }
 
 bool ProgramPanel::open(const QString& file) {
@@ -429,17 +428,17 @@ void ProgramPanel::recheckDextar() {
   filling_ = false;
   if (program_.steps.empty()) {
     verdict_->setText("no steps: teach a move, or open a program");
-    verdict_->setStyleSheet("");
+    verdict_->setTone(MessageLine::Tone::kPlain);
   } else if (!v.ok) {
     verdict_->setText(QString("refused: %1").arg(QString::fromStdString(v.problem)));
-    verdict_->setStyleSheet("color: #ffa726;");
+    verdict_->setTone(MessageLine::Tone::kWarning);
   } else {
     verdict_->setText(QString("%1 s · peak %2 of %3 N·m (margin %4)")
                           .arg(v.duration, 0, 'f', 1)
                           .arg(v.peak_torque, 0, 'f', 2)
                           .arg(v.torque_limit, 0, 'f', 1)
                           .arg(v.margin, 0, 'f', 2));
-    verdict_->setStyleSheet("");
+    verdict_->setTone(MessageLine::Tone::kPlain);
   }
   updateButtons();
 }
@@ -497,7 +496,7 @@ void ProgramPanel::recheck() {
     verdict_->setText("no steps: teach a move, or open a program");
   } else if (!preview_.ok) {
     verdict_->setText(QString("refused: %1").arg(QString::fromStdString(preview_.problem)));
-    verdict_->setStyleSheet("color: #ffa726;");
+    verdict_->setTone(MessageLine::Tone::kWarning);
   } else {
     QStringList within;
     for (const distribution::Strategy st : preview_.within_limit)
@@ -510,7 +509,7 @@ void ProgramPanel::recheck() {
                           .arg(preview_.total[0].peak_force, 0, 'f', 0)
                           .arg(preview_.total[1].peak_force, 0, 'f', 0)
                           .arg(preview_.total[2].peak_force, 0, 'f', 0));
-    verdict_->setStyleSheet("");
+    verdict_->setTone(MessageLine::Tone::kPlain);
   }
   // The path for the mechanism view: start, then every move's goal.
   std::vector<QPointF> path{QPointF(start.x(), start.y())};

@@ -94,7 +94,7 @@ class ProgramPanel : public QWidget {
   QTableWidget* table_;
   QSpinBox* repeat_;
   QCustomPlot* plot_;
-  QLabel *verdict_, *message_, *progress_;
+  class MessageLine *verdict_, *message_, *progress_;
   QPushButton *open_, *save_, *teach_, *dwell_, *strategy_, *crossing_, *remove_, *up_, *down_;
   QPushButton *run_, *pause_, *resume_, *step_, *abort_;
   bool filling_ = false;

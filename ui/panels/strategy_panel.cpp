@@ -8,6 +8,7 @@
 
 #include "connection/rt_connection.hpp"
 #include "panels/value_field.hpp"
+#include "widgets/message_line.hpp"
 
 namespace nacelle::ui {
 
@@ -37,8 +38,7 @@ StrategyPanel::StrategyPanel(RtConnection& rt, QWidget* parent) : QWidget(parent
   in_use_->setObjectName("strategyInUse");
   in_use_->setToolTip("What nacelle-rt runs now");
   form->addRow("in use", in_use_);
-  message_ = new QLabel(this);
-  message_->setWordWrap(true);
+  message_ = new MessageLine(2, this);
   form->addRow(message_);
   connect(group_, &QButtonGroup::idClicked, this, [this](int id) { select(id); });
   connect(preload_, &QDoubleSpinBox::editingFinished, this, [this] {

@@ -29,7 +29,8 @@ class StrategyPanel : public QWidget {
   RtConnection& rt_;
   QButtonGroup* group_;
   ValueField *blend_, *preload_;
-  QLabel *message_, *in_use_;
+  class MessageLine* message_;
+  QLabel* in_use_;
 };
 
 }  // namespace nacelle::ui

@@ -14,6 +14,7 @@
 #include "distribution/two_arm_like.hpp"
 #include "panels/value_field.hpp"
 #include "trajectory/move_check.hpp"
+#include "widgets/message_line.hpp"
 
 namespace nacelle::ui {
 
@@ -56,8 +57,7 @@ TrajectoryPanel::TrajectoryPanel(RtConnection& rt, const archi::ArchiModel& mode
   abort_->setToolTip("Controlled stop of the move under way, then hold");
   form->addRow(run_move_, validate_);
   form->addRow(abort_);
-  message_ = new QLabel(this);
-  message_->setWordWrap(true);
+  message_ = new MessageLine(2, this);
   form->addRow(message_);
   connect(run_preset_, &QPushButton::clicked, this, [this] { runPreset(preset_->currentIndex()); });
   connect(run_move_, &QPushButton::clicked, this, &TrajectoryPanel::runMove);
@@ -77,8 +77,8 @@ TrajectoryPanel::TrajectoryPanel(RtConnection& rt, const archi::ArchiModel& mode
     });
 }
 
-void TrajectoryPanel::showMessage(const QString& text, const QString& style) {
-  message_->setStyleSheet(style);
+void TrajectoryPanel::showMessage(const QString& text) {
+  message_->setTone(MessageLine::Tone::kWarning);
   message_->setText(text);
 }
 
@@ -96,7 +96,7 @@ bool TrajectoryPanel::runPreset(int preset) {
   c.preset = preset;
   const link::Reply r = rt_.request(c, 3000);
   const bool ok = r.status == link::ReplyStatus::kAccepted;
-  message_->setStyleSheet(ok ? "" : "color: #ffa726;");
+  message_->setTone(ok ? MessageLine::Tone::kPlain : MessageLine::Tone::kWarning);
   message_->setText(
       ok ? QString("running %1").arg(preset == 0 ? "archi-paper" : "archi-paper-return")
          : QString("refused: %1").arg(r.text));
@@ -108,7 +108,7 @@ bool TrajectoryPanel::runPreset(int preset) {
 
 bool TrajectoryPanel::runMove() {
   if (!duration_->acceptable()) {
-    showMessage(QString("refused: %1").arg(duration_->problem()), "color: #ffa726;");
+    showMessage(QString("refused: %1").arg(duration_->problem()));
     return false;
   }
   link::Command c{};
@@ -118,7 +118,7 @@ bool TrajectoryPanel::runMove() {
   c.profile = profile_->currentIndex();
   const link::Reply r = rt_.request(c, 3000);
   const bool ok = r.status == link::ReplyStatus::kAccepted;
-  message_->setStyleSheet(ok ? "" : "color: #ffa726;");
+  message_->setTone(ok ? MessageLine::Tone::kPlain : MessageLine::Tone::kWarning);
   message_->setText(ok ? "moving" : QString("refused: %1").arg(r.text));
   if (ok) running_id_ = r.command_id;
   return ok;
@@ -126,7 +126,7 @@ bool TrajectoryPanel::runMove() {
 
 bool TrajectoryPanel::validate() {
   if (!duration_->acceptable()) {
-    showMessage(QString("refused: %1").arg(duration_->problem()), "color: #ffa726;");
+    showMessage(QString("refused: %1").arg(duration_->problem()));
     return false;
   }
   const link::Status& s = rt_.status();
@@ -141,7 +141,7 @@ bool TrajectoryPanel::validate() {
   const distribution::ForceDistribution* strategies[] = {&two_arm, &min2, &min_inf};
   const trajectory::MoveVerdict verdict =
       trajectory::checkMove(move, dynamics_, *strategies[std::min<std::uint32_t>(s.strategy, 2)]);
-  message_->setStyleSheet(verdict.ok() ? "color: #66bb6a;" : "color: #ffa726;");
+  message_->setTone(verdict.ok() ? MessageLine::Tone::kGood : MessageLine::Tone::kWarning);
   message_->setText(verdict.ok()
                         ? "valid: within every limit"
                         : QString::fromStdString("refused " + trajectory::describe(verdict)));
@@ -159,7 +159,8 @@ void TrajectoryPanel::onStatus() {
   if (running_id_ != 0 && s.last_motion_id == running_id_ && s.last_motion_result != 0) {
     static const char* kEnded[] = {"", "done", "stopped", "ended by a fault"};
     const QString what = message_->text().section("running ", 1);
-    message_->setStyleSheet(s.last_motion_result == 1 ? "" : "color: #ffa726;");
+    message_->setTone(s.last_motion_result == 1 ? MessageLine::Tone::kPlain
+                                                : MessageLine::Tone::kWarning);
     message_->setText(
         QString("%1: %2").arg(what.isEmpty() ? QString("move") : what,
                               kEnded[std::min<std::uint32_t>(s.last_motion_result, 3)]));

@@ -38,7 +38,7 @@ class TrajectoryPanel : public QWidget {
   void goalChanged(double x, double y, double theta);
 
  private:
-  void showMessage(const QString& text, const QString& style);
+  void showMessage(const QString& text);  ///< a warning
   void onStatus();
 
   RtConnection& rt_;
@@ -47,7 +47,7 @@ class TrajectoryPanel : public QWidget {
   class ValueField* duration_;
   QComboBox* profile_;
   QCheckBox* loop_;
-  QLabel* message_;
+  class MessageLine* message_;
   std::uint64_t running_id_ = 0;  ///< the motion "running …" speaks of, 0 none
   QPushButton *run_preset_, *run_move_, *abort_, *validate_;
   archi::ArchiDynamics dynamics_;

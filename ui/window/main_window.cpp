@@ -23,7 +23,6 @@
 #include <QScreen>
 #include <QScrollArea>
 #include <QSettings>
-#include <QShortcut>
 #include <QSplitter>
 #include <QStatusBar>
 #include <QTimer>
@@ -43,6 +42,9 @@
 #include "plots/live_plot.hpp"
 #include "view/five_bar_view.hpp"
 #include "view/mechanism_view.hpp"
+#include "widgets/message_line.hpp"
+#include "window/estop_guard.hpp"
+#include "window/question.hpp"
 
 namespace nacelle::ui {
 namespace {
@@ -67,6 +69,13 @@ QDockWidget* dock(QMainWindow* window, const QString& title, QWidget* content,
   }
   window->addDockWidget(area, d);
   return d;
+}
+
+/// The title of the dock that holds `w` ("Jog", "Machine"), or its object name.
+QString panelTitle(const QWidget* w) {
+  for (const QWidget* p = w; p != nullptr; p = p->parentWidget())
+    if (const auto* d = qobject_cast<const QDockWidget*>(p)) return d->windowTitle();
+  return w->objectName();
 }
 
 /// The first size of the window: what fits the screen, up to 1500 × 900.
@@ -101,6 +110,7 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
   QDockWidget* jog_dock = dock(this, "Jog", jog_, Qt::LeftDockWidgetArea);
   QDockWidget* strategy_dock = dock(this, "Strategy", strategy_, Qt::LeftDockWidgetArea);
   tabifyDockWidget(trajectory_dock, jog_dock);
+  stopJogWhenHidden(jog_dock);
   tabifyDockWidget(jog_dock, strategy_dock);
   trajectory_dock->raise();
 
@@ -159,6 +169,7 @@ MainWindow::MainWindow(RtConnection& rt, const five_bar::FiveBarModel& model, do
   QDockWidget* crossing_dock = dock(this, "Crossing", dextar_panel_, Qt::LeftDockWidgetArea);
   QDockWidget* jog_dock = dock(this, "Jog", jog_, Qt::LeftDockWidgetArea);
   tabifyDockWidget(crossing_dock, jog_dock);
+  stopJogWhenHidden(jog_dock);
   crossing_dock->raise();
 
   forces_ = new LivePlot("motor torque", "N·m",
@@ -195,6 +206,31 @@ MainWindow::MainWindow(RtConnection& rt, const five_bar::FiveBarModel& model, do
   buildShell();
 }
 
+void MainWindow::askRestart() {
+  const link::MachineState state = rt_.status().state;
+  if (!rt_.connected() || state == link::MachineState::kDisabled ||
+      state == link::MachineState::kFault || state == link::MachineState::kEstop) {
+    rt_.restart();
+    return;
+  }
+  // The drives are on (perhaps moving): a restart drops them. Not without a word.
+  askQuestion(this, "restartQuestion", "Restart nacelle-rt?",
+              QString("The robot is %1. Restarting nacelle-rt stops it and switches the drives "
+                      "off. Restart?")
+                  .arg(link::stateName(state).data()),
+              [this](bool yes) {
+                if (yes) rt_.restart();
+              });
+}
+
+void MainWindow::stopJogWhenHidden(QDockWidget* jog_dock) {
+  // A tab over the Jog panel leaves it "visible" to Qt: the dock says when it goes out of
+  // sight, and a jog never runs from a panel the operator cannot see.
+  connect(jog_dock, &QDockWidget::visibilityChanged, jog_, [this](bool visible) {
+    if (!visible) jog_->stopJog();
+  });
+}
+
 void MainWindow::buildShell() {
   events_ = new QPlainTextEdit(this);
   events_->setReadOnly(true);
@@ -219,7 +255,7 @@ void MainWindow::buildShell() {
   connection_->setWordWrap(true);
   auto* restart = new QPushButton("Restart nacelle-rt", connection_box);
   restart->setToolTip("Stop the nacelle-rt this console started and start a new one");
-  connect(restart, &QPushButton::clicked, this, [this] { rt_.restart(); });
+  connect(restart, &QPushButton::clicked, this, &MainWindow::askRestart);
   connection_layout->addWidget(connection_);
   connection_layout->addWidget(restart, 0, Qt::AlignLeft);
 
@@ -259,7 +295,7 @@ void MainWindow::buildShell() {
   file->addAction("&Quit", QKeySequence::Quit, this, &QWidget::close);
   auto* machine = menuBar()->addMenu("&Machine");
   machine->addAction("E-stop (Esc)", machine_, &MachinePanel::estop);  // Esc: the shortcut below
-  machine->addAction("Restart nacelle-rt", this, [this] { rt_.restart(); });
+  machine->addAction("Restart nacelle-rt", this, &MainWindow::askRestart);
   buildViewMenu();
   buildHelpMenu();
   // Paused plots share one time axis and one cursor: what one shows, all show.
@@ -273,10 +309,18 @@ void MainWindow::buildShell() {
         if (other != p) other->setCursorTime(t);
     });
   }
-  // E-stop on Esc from anywhere in the window, even while a spin box has the focus.
-  auto* estop = new QShortcut(QKeySequence(Qt::Key_Escape), this);
-  estop->setContext(Qt::ApplicationShortcut);
-  connect(estop, &QShortcut::activated, machine_, &MachinePanel::estop);
+  // E-stop on a press on its button's area and on Esc, whatever menu, pop-up or dialog is
+  // open and whatever has the keyboard.
+  estop_guard_ = new EstopGuard(
+      machine_->estopButton(), [this] { machine_->estop(); }, this);
+  // Every panel's message, whole, in the event log: a panel shows what fits its space.
+  for (MessageLine* m : findChildren<MessageLine*>()) {
+    if (!m->logged()) continue;
+    connect(m, &MessageLine::said, this, [this, m](const QString& text) {
+      QWidget* panel = m->parentWidget();
+      log(QString("%1: %2").arg(panel != nullptr ? panelTitle(panel) : QString("console"), text));
+    });
+  }
 
   connect(&rt_, &RtConnection::connectionChanged, this, &MainWindow::onConnection);
   connect(&rt_, &RtConnection::message, this, &MainWindow::log);
@@ -511,9 +555,9 @@ bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
   }
   if (axis < 0) return QMainWindow::eventFilter(watched, event);
   if (event->type() == QEvent::KeyPress && (key->modifiers() & Qt::ControlModifier) &&
-      key_jog_ == 0) {
+      !jog_->jogging()) {
     key_jog_ = key->key();
-    jog_->startJog(axis, direction);
+    jog_->startJog(axis, direction, JogPanel::Hold::kKey);
     return true;
   }
   if (event->type() == QEvent::KeyRelease && key->key() == key_jog_) {
@@ -539,6 +583,9 @@ void MainWindow::onConnection(bool connected) {
     // Another nacelle-rt (a restart): its clock starts at 0, old samples mean nothing.
     if (rt_.rtPid() != shown_rt_pid_ && shown_rt_pid_ != 0) {
       clearPlots();
+      // Its counters start at 0: rates over the old one's would be differences of strangers.
+      overrun_history_.fill(0);
+      overrun_index_ = 0;
       log(QString("new nacelle-rt (pid %1): plots and path cleared").arg(rt_.rtPid()));
     }
     shown_rt_pid_ = rt_.rtPid();
@@ -658,8 +705,10 @@ void MainWindow::updateStatusBar() {
                       : QString("<b>%1</b>: <span style='color:#ef5350'>nacelle-rt LOST</span>")
                             .arg(rt_.options().name));
   const std::size_t n = overrun_history_.size();
-  const std::uint64_t recent =
-      overrun_index_ >= n ? s.overruns - overrun_history_[overrun_index_ % n] : s.overruns;
+  // A count that went back belongs to another nacelle-rt (or a scribbled segment): the
+  // recent count is then what this one has, never an unsigned difference across them.
+  const std::uint64_t then = overrun_index_ >= n ? overrun_history_[overrun_index_ % n] : 0;
+  const std::uint64_t recent = s.overruns >= then ? s.overruns - then : s.overruns;
   const bool realtime = (s.rt_flags & link::kRtAll) == link::kRtAll;
   // Red past 0.5 % of the cycles of the last 10 s overrun; amber when not real time.
   const bool overrunning = static_cast<double>(recent) > 0.005 * rt_.rate() * 10.0;

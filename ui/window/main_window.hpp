@@ -26,6 +26,7 @@ class QDockWidget;
 namespace nacelle::ui {
 
 class ComparisonPanel;
+class EstopGuard;
 class JogPanel;
 class LivePlot;
 class MachinePanel;
@@ -90,6 +91,9 @@ class MainWindow : public QMainWindow {
   /// A modeless note (help, about): the E-STOP stays in reach.
   void showNote(const QString& title, const QString& html);
   void keepMachinePanelInView();
+  void stopJogWhenHidden(QDockWidget* jog_dock);
+  /// Restarts the console's nacelle-rt, asking first if its drives are on.
+  void askRestart();
   void resetLayout();
   /// Forgets every plotted sample (a new nacelle-rt, a clock that went back).
   void clearPlots();
@@ -125,6 +129,7 @@ class MainWindow : public QMainWindow {
   QLabel* connection_;
   QWidget* connection_box_;
   int key_jog_ = 0;  // the key that runs the keyboard jog, 0 none
+  EstopGuard* estop_guard_ = nullptr;
   QLabel *status_state_, *status_loop_, *status_samples_, *status_fps_, *status_recording_;
   TelemetryRecorder recorder_;
   QAction* record_action_ = nullptr;

@@ -1,4 +1,5 @@
 #include "window/save_dialog.hpp"
+#include "window/question.hpp"
 
 #include <QFileDialog>
 #include <QFileInfo>
@@ -9,18 +10,8 @@ namespace nacelle::ui {
 void askReplace(QWidget* parent, const QString& file, std::function<void(bool)> answered) {
   // QFileDialog's own overwrite question is an application-modal message box: it would
   // block the E-STOP. This one is modeless.
-  auto* question = new QMessageBox(QMessageBox::Warning, "Replace file?",
-                                   QString("%1 already exists. Replace it?").arg(file),
-                                   QMessageBox::Yes | QMessageBox::No, parent);
-  question->setObjectName("replaceFileQuestion");
-  question->setDefaultButton(QMessageBox::No);
-  question->setWindowModality(Qt::NonModal);
-  question->setAttribute(Qt::WA_DeleteOnClose);
-  QObject::connect(question, &QMessageBox::finished, parent,
-                   [question, answered = std::move(answered)](int) {
-                     answered(question->clickedButton() == question->button(QMessageBox::Yes));
-                   });
-  question->show();
+  askQuestion(parent, "replaceFileQuestion", "Replace file?",
+              QString("%1 already exists. Replace it?").arg(file), std::move(answered));
 }
 
 void askSaveFile(QWidget* parent, const QString& title, const QString& file, const QString& filter,

@@ -1,0 +1,122 @@
+// Nothing the operator clicks moves when a message appears or a state changes: every visible
+// button of a panel keeps its place in the window across the panel's state changes, at
+// 1366 × 768, offscreen against a real nacelle-rt.
+#include <gtest/gtest.h>
+
+#include <QAbstractButton>
+#include <QDockWidget>
+#include <QPushButton>
+#include <QTabBar>
+#include <map>
+
+#include "config/program_file.hpp"
+#include "model/program_runner.hpp"
+#include "panels/comparison_panel.hpp"
+#include "panels/jog_panel.hpp"
+#include "panels/program_panel.hpp"
+#include "panels/trajectory_panel.hpp"
+#include "support/console_fixture.hpp"
+
+namespace nacelle::ui {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::ConsoleFixture;
+
+/// Every visible button of `panel`, by its text at the time, where it is in the window.
+std::map<const QAbstractButton*, QRect> places(const QWidget* window, const QWidget* panel) {
+  std::map<const QAbstractButton*, QRect> r;
+  for (const QAbstractButton* b : panel->findChildren<QAbstractButton*>())
+    if (b->isVisible()) r[b] = QRect(b->mapTo(window, QPoint(0, 0)), b->size());
+  return r;
+}
+
+/// What moved between `before` and `now`, as "text: from → to" lines; empty when nothing.
+std::string moved(const std::map<const QAbstractButton*, QRect>& before,
+                  const std::map<const QAbstractButton*, QRect>& now) {
+  std::string out;
+  for (const auto& [b, rect] : before) {
+    const auto it = now.find(b);
+    if (it == now.end()) continue;  // hidden now: it cannot be clicked by mistake
+    if (it->second != rect)
+      out += b->text().toStdString() + ": y " + std::to_string(rect.y()) + " → " +
+             std::to_string(it->second.y()) + ", x " + std::to_string(rect.x()) + " → " +
+             std::to_string(it->second.x()) + "; ";
+  }
+  return out;
+}
+
+void showTab(MainWindow& window, const QString& title) {
+  for (QTabBar* bar : window.findChildren<QTabBar*>())
+    for (int i = 0; i < bar->count(); ++i)
+      if (bar->tabText(i) == title) bar->setCurrentIndex(i);
+  waitFor([] { return false; }, 100ms);
+}
+
+class ConsoleLayout : public ConsoleFixture {
+ protected:
+  void SetUp() override {
+    startConsole({"--home", "1.1,-0.55,0.5"});
+    if (HasFatalFailure()) return;
+    enable();
+  }
+};
+
+TEST_F(ConsoleLayout, ProgramRunAndPauseKeepTheirPlacesWhenItRuns) {
+  showTab(*window_, "Program");
+  ProgramPanel* panel = window_->programPanel();
+  panel->setProgram(
+      config::parseProgram("format: nacelle-program\nversion: 1\nrobot: archi\nsteps:\n"
+                           "  - move: {pose: [1.2, -0.6, 0.3], duration: 1.5}\n"
+                           "  - move: {pose: [1.1, -0.55, 0.5], duration: 1.5}\n",
+                           "test.yaml"));
+  waitFor([] { return false; }, 200ms);
+  const auto before = places(window_.get(), panel);
+  ASSERT_TRUE(panel->run()) << panel->message().toStdString();
+  ASSERT_TRUE(
+      waitFor([&] { return panel->runner().state() == ProgramRunner::State::kRunning; }, 1s));
+  waitFor([] { return false; }, 300ms);
+  EXPECT_EQ(moved(before, places(window_.get(), panel)), "") << "running";
+  panel->pause();
+  ASSERT_TRUE(
+      waitFor([&] { return panel->runner().state() == ProgramRunner::State::kPaused; }, 3s));
+  EXPECT_EQ(moved(before, places(window_.get(), panel)), "") << "paused";
+  panel->abort();
+  waitFor([] { return false; }, 300ms);
+  EXPECT_EQ(moved(before, places(window_.get(), panel)), "") << "aborted";
+}
+
+TEST_F(ConsoleLayout, TheComparisonsButtonsKeepTheirPlacesWhenCompareStarts) {
+  showTab(*window_, "Comparison");
+  ComparisonPanel* panel = window_->comparisonPanel();
+  waitFor([] { return false; }, 300ms);
+  const auto before = places(window_.get(), panel);
+  ASSERT_TRUE(panel->compare(1));
+  ASSERT_TRUE(waitFor([&] { return panel->comparing(); }, 1s));
+  waitFor([] { return false; }, 500ms);
+  EXPECT_EQ(moved(before, places(window_.get(), panel)), "") << "comparing";
+}
+
+TEST_F(ConsoleLayout, TheJogAndTrajectoryButtonsKeepTheirPlacesWhenARefusalAppears) {
+  showTab(*window_, "Trajectory");
+  TrajectoryPanel* trajectory = window_->trajectoryPanel();
+  const auto before = places(window_.get(), trajectory);
+  // A refusal with a long reason, then one cleared by a good move.
+  EXPECT_FALSE(trajectory->runPreset(7)) << "no such preset";
+  waitFor([] { return false; }, 200ms);
+  EXPECT_EQ(moved(before, places(window_.get(), trajectory)), "") << "refused";
+  showTab(*window_, "Jog");
+  JogPanel* jog = window_->jogPanel();
+  const auto jog_before = places(window_.get(), jog);
+  // A jog step with a step size beyond the stroke: refused, with its reason.
+  QPushButton* step = jog->findChild<QPushButton*>("stepPlus0");
+  ASSERT_NE(step, nullptr);
+  for (int i = 0; i < 3; ++i) {
+    QTest::mouseClick(step, Qt::LeftButton);
+    waitFor([] { return false; }, 150ms);
+  }
+  EXPECT_EQ(moved(jog_before, places(window_.get(), jog)), "") << jog->reason().toStdString();
+}
+
+}  // namespace
+}  // namespace nacelle::ui

@@ -1,0 +1,230 @@
+// The console's safety functions as an operator meets them, offscreen against a real
+// nacelle-rt at 1366 × 768: a jog ends on its release wherever the panel has moved, and on
+// everything that means the press is over; the E-STOP engages through an open menu, a combo
+// box's pop-up and a context menu, and Esc on its first press.
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QLayout>
+#include <QMenu>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QPlainTextEdit>
+#include <QPushButton>
+#include <QTabBar>
+#include <QTest>
+
+#include "panels/jog_panel.hpp"
+#include "panels/trajectory_panel.hpp"
+#include "support/console_fixture.hpp"
+
+namespace nacelle::ui {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::ConsoleFixture;
+
+QDockWidget* dockOf(MainWindow& window, const QString& title) {
+  for (QDockWidget* d : window.findChildren<QDockWidget*>())
+    if (d->windowTitle() == title) return d;
+  return nullptr;
+}
+
+class ConsoleSafety : public ConsoleFixture {
+ protected:
+  void SetUp() override {
+    startConsole({"--home", "1.1,-0.55,0.5"});
+    if (HasFatalFailure()) return;
+    enable();
+    if (HasFatalFailure()) return;
+    QDockWidget* jog = dockOf(*window_, "Jog");
+    ASSERT_NE(jog, nullptr);
+    jog->raise();
+    ASSERT_TRUE(waitFor([&] { return window_->jogPanel()->isVisible(); }, 1s));
+  }
+
+  /// Holds x+ down with a press the window system delivers; the robot jogs.
+  QPoint holdJog() {
+    QPushButton* plus_x = window_->jogPanel()->button(0, +1);
+    const QPoint at = inWindow(plus_x);
+    pressAt(at);
+    EXPECT_TRUE(plus_x->isDown());
+    EXPECT_TRUE(waitFor([&] { return state() == link::MachineState::kMoving; }, 1s));
+    waitFor([] { return false; }, 300ms);
+    EXPECT_EQ(state(), link::MachineState::kMoving) << "held: the panel refreshes the dead-man";
+    return at;
+  }
+
+  /// The jog is over in the console at once, and in nacelle-rt the robot comes to rest.
+  void expectJogEnds(const char* why) {
+    EXPECT_FALSE(window_->jogPanel()->jogging()) << why;
+    EXPECT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 1s)) << why;
+  }
+};
+
+TEST_F(ConsoleSafety, AJogEndsOnItsReleaseAfterThePanelReflowedUnderThePointer) {
+  const QPoint at = holdJog();
+  // The panel's rows move down under the held press: the release lands beside the button.
+  JogPanel* jog = window_->jogPanel();
+  QMargins m = jog->layout()->contentsMargins();
+  m.setTop(m.top() + 60);
+  jog->layout()->setContentsMargins(m);
+  ASSERT_TRUE(waitFor([&] { return inWindow(jog->button(0, +1)) != at; }, 1s));
+  waitFor([] { return false; }, 100ms);
+  releaseAt(at);
+  expectJogEnds("released beside its button");
+  waitFor([] { return false; }, 300ms);
+  EXPECT_EQ(state(), link::MachineState::kEnabled) << "nothing refreshed it since";
+}
+
+TEST_F(ConsoleSafety, AJogWhoseButtonIsNoLongerDownStopsAtTheNextRefresh) {
+  holdJog();
+  // What Qt does with a release that lands off the button: it is no longer down, and no
+  // released() comes. The refresh asks the button, not a flag, and stops.
+  window_->jogPanel()->button(0, +1)->setDown(false);
+  EXPECT_TRUE(waitFor([&] { return !window_->jogPanel()->jogging(); }, 200ms));
+  expectJogEnds("its button is up");
+  QTest::mouseRelease(windowHandle(), Qt::LeftButton);  // the mouse's own state, for the next
+}
+
+TEST_F(ConsoleSafety, AJogEndsWhenItsPanelIsHiddenOrAnotherKeyIsReleased) {
+  const QPoint at = holdJog();
+  // The operator picks another tab of the left column: the Jog panel goes out of sight.
+  bool picked = false;
+  for (QTabBar* bar : window_->findChildren<QTabBar*>())
+    for (int i = 0; i < bar->count(); ++i)
+      if (bar->tabText(i) == "Trajectory") {
+        bar->setCurrentIndex(i);
+        picked = true;
+      }
+  ASSERT_TRUE(picked);
+  expectJogEnds("its panel went out of sight");
+  releaseAt(at);
+  dockOf(*window_, "Jog")->raise();
+  ASSERT_TRUE(waitFor([&] { return window_->jogPanel()->isVisible(); }, 1s));
+  holdJog();
+  QTest::keyRelease(windowHandle(), Qt::Key_A);
+  expectJogEnds("a key was released");
+  releaseAt(inWindow(window_->jogPanel()->button(0, +1)));
+}
+
+class ConsoleEstop : public ConsoleFixture {
+ protected:
+  void SetUp() override {
+    startConsole({"--home", "1.1,-0.55,0.5"});
+    if (HasFatalFailure()) return;
+    enable();
+    if (HasFatalFailure()) return;
+    // The robot moving: the paper's move from its start (a move to it first).
+    ASSERT_TRUE(window_->trajectoryPanel()->runPreset(0))
+        << window_->trajectoryPanel()->lastMessage().toStdString();
+    ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kMoving; }, 2s));
+  }
+
+  QPoint estopCentre() const { return inWindow(window_->machinePanel()->estopButton()); }
+
+  void expectEstop(const char* how) {
+    EXPECT_TRUE(waitFor(
+        [&] {
+          return state() == link::MachineState::kEstop ||
+                 connection_->status().estop_pid == ::getpid();
+        },
+        1s))
+        << how;
+    EXPECT_TRUE(waitFor([&] { return state() == link::MachineState::kEstop; }, 1s)) << how;
+  }
+};
+
+TEST_F(ConsoleEstop, APressOnTheEstopWhileTheViewMenuIsOpenEngagesIt) {
+  QMenu* view = nullptr;
+  for (QAction* a : window_->menuBar()->actions())
+    if (a->text() == "&View") view = a->menu();
+  ASSERT_NE(view, nullptr);
+  view->popup(window_->mapToGlobal(QPoint(80, 30)));
+  ASSERT_TRUE(waitFor([&] { return QApplication::activePopupWidget() == view; }, 1s));
+  ASSERT_EQ(state(), link::MachineState::kMoving);
+  // The part of the E-STOP that the menu leaves in view.
+  QPushButton* estop = window_->machinePanel()->estopButton();
+  const QPoint visible = estop->mapTo(window_.get(), QPoint(8, estop->height() / 2));
+  ASSERT_FALSE(view->geometry().contains(window_->mapToGlobal(visible)));
+  pressAt(visible);
+  releaseAt(visible);
+  expectEstop("the open menu swallowed the press");
+  EXPECT_TRUE(waitFor([&] { return QApplication::activePopupWidget() == nullptr; }, 1s))
+      << "the menu closes as well";
+}
+
+TEST_F(ConsoleEstop, APressOnTheEstopWhileAComboBoxPopUpIsOpenEngagesIt) {
+  QComboBox* combo = nullptr;
+  for (QComboBox* c : window_->findChildren<QComboBox*>())
+    if (c->isVisibleTo(window_.get())) combo = c;
+  ASSERT_NE(combo, nullptr);
+  combo->window()->activateWindow();
+  combo->showPopup();
+  ASSERT_TRUE(waitFor([&] { return QApplication::activePopupWidget() != nullptr; }, 1s));
+  pressAt(estopCentre());
+  releaseAt(estopCentre());
+  expectEstop("the combo box's pop-up swallowed the press");
+}
+
+TEST_F(ConsoleEstop, APressOnTheEstopWhileAContextMenuIsOpenEngagesIt) {
+  auto* events = window_->findChild<QPlainTextEdit*>();
+  ASSERT_NE(events, nullptr);
+  QMenu* menu = events->createStandardContextMenu();
+  menu->popup(events->mapToGlobal(QPoint(10, 10)));
+  ASSERT_TRUE(waitFor([&] { return QApplication::activePopupWidget() == menu; }, 1s));
+  pressAt(estopCentre());
+  releaseAt(estopCentre());
+  expectEstop("the context menu swallowed the press");
+  delete menu;
+}
+
+TEST_F(ConsoleEstop, EscEngagesItOnTheFirstPressWithAMenuOpen) {
+  QMenu* file = window_->menuBar()->actions().front()->menu();
+  ASSERT_NE(file, nullptr);
+  file->popup(window_->mapToGlobal(QPoint(10, 30)));
+  ASSERT_TRUE(waitFor([&] { return QApplication::activePopupWidget() == file; }, 1s));
+  QTest::keyClick(file, Qt::Key_Escape);
+  expectEstop("Esc only closed the menu");
+}
+
+TEST_F(ConsoleEstop, APressOnAMenuThatCoversTheEstopIsTheMenusOwn) {
+  // A window really over the E-STOP keeps its press: the operator clicked what is on top.
+  QMenu menu;
+  menu.addAction("nothing");
+  menu.setMinimumSize(400, 300);
+  menu.popup(window_->mapToGlobal(estopCentre() - QPoint(200, 150)));
+  ASSERT_TRUE(waitFor([&] { return QApplication::activePopupWidget() == &menu; }, 1s));
+  ASSERT_TRUE(menu.geometry().contains(window_->mapToGlobal(estopCentre())));
+  pressAt(estopCentre());
+  waitFor([] { return false; }, 200ms);
+  EXPECT_NE(state(), link::MachineState::kEstop);
+  menu.close();
+}
+
+TEST_F(ConsoleSafety, RestartingAnEnabledRobotsRtAsksFirstAndNoKeepsIt) {
+  const qint64 pid = connection_->rtPid();
+  QAction* restart = nullptr;
+  for (QAction* a : window_->findChildren<QAction*>())
+    if (a->text() == "Restart nacelle-rt") restart = a;
+  ASSERT_NE(restart, nullptr);
+  restart->trigger();
+  QMessageBox* question = nullptr;
+  ASSERT_TRUE(waitFor(
+      [&] {
+        question = window_->findChild<QMessageBox*>("restartQuestion");
+        return question != nullptr && question->isVisible();
+      },
+      1s))
+      << "restarted an enabled robot without a word";
+  EXPECT_TRUE(question->text().contains("enabled")) << question->text().toStdString();
+  QTest::mouseClick(question->button(QMessageBox::No), Qt::LeftButton);
+  waitFor([] { return false; }, 300ms);
+  EXPECT_EQ(connection_->rtPid(), pid);
+  EXPECT_EQ(state(), link::MachineState::kEnabled);
+}
+
+}  // namespace
+}  // namespace nacelle::ui

@@ -1,0 +1,55 @@
+#include "window/estop_guard.hpp"
+
+#include <QApplication>
+#include <QKeyEvent>
+#include <QMouseEvent>
+#include <QWidget>
+#include <utility>
+
+namespace nacelle::ui {
+
+EstopGuard::EstopGuard(QWidget* button, std::function<void()> engage, QObject* parent)
+    : QObject(parent), button_(button), engage_(std::move(engage)) {
+  qApp->installEventFilter(this);
+}
+
+EstopGuard::~EstopGuard() {
+  qApp->removeEventFilter(this);
+}
+
+bool EstopGuard::overButton(QObject* watched, const QPointF& global) const {
+  if (!button_ || !button_->isVisible()) return false;
+  const QPoint at = global.toPoint();
+  if (!button_->rect().contains(button_->mapFromGlobal(at))) return false;
+  // A press given to another window (a pop-up, a dialog) is ours only where that window does
+  // not cover the E-STOP: a click outside an open menu is a click on what the operator sees.
+  auto* receiver = qobject_cast<QWidget*>(watched);
+  if (receiver == nullptr) return false;  // the QWindow copy of a press the widget gets too
+  QWidget* top = receiver->window();
+  return top == button_->window() || !top->frameGeometry().contains(at);
+}
+
+bool EstopGuard::eventFilter(QObject* watched, QEvent* event) {
+  switch (event->type()) {
+    case QEvent::MouseButtonPress:
+    case QEvent::MouseButtonDblClick: {
+      auto* mouse = static_cast<QMouseEvent*>(event);
+      if (overButton(watched, mouse->globalPosition())) engage_();
+      break;
+    }
+    case QEvent::ShortcutOverride:
+    case QEvent::KeyPress: {
+      // ShortcutOverride comes first and reaches the focus object even where a menu would
+      // eat the key press itself.
+      auto* key = static_cast<QKeyEvent*>(event);
+      if (key->key() == Qt::Key_Escape && !key->isAutoRepeat() && watched->isWidgetType())
+        engage_();
+      break;
+    }
+    default:
+      break;
+  }
+  return false;  // the pop-up still closes, the button still shows its press
+}
+
+}  // namespace nacelle::ui
