@@ -63,7 +63,6 @@ MachinePanel::MachinePanel(RtConnection& rt, QWidget* parent) : QWidget(parent),
   layout->addWidget(recovery_, 3, 0, 1, 3);
   layout->addWidget(fault_, 4, 0, 1, 3);
   fault_->setObjectName("machineMessage");
-  layout->setRowStretch(5, 1);
   connect(enable_, &QPushButton::clicked, this,
           [this] { send(static_cast<int>(link::CommandType::kEnable)); });
   connect(disable_, &QPushButton::clicked, this,

@@ -259,6 +259,16 @@ void MainWindow::buildShell() {
   connection_layout->addWidget(connection_);
   connection_layout->addWidget(restart, 0, Qt::AlignLeft);
 
+  // The left column runs down to the status bar: the event log sits under the mechanism and
+  // the plots, and the motion panels keep its height on a 768-pixel screen.
+  setCorner(Qt::BottomLeftCorner, Qt::LeftDockWidgetArea);
+  // The connection and the machine take the height they need and no more: their docks are
+  // capped, so the spare height goes to the motion panels under them.
+  for (QWidget* fixed : {connection_box_, static_cast<QWidget*>(machine_)})
+    for (QDockWidget* d : findChildren<QDockWidget*>())
+      if (d->widget() == fixed || d->isAncestorOf(fixed))
+        d->setMaximumHeight(fixed->sizeHint().height() +
+                            2 * connection_->fontMetrics().lineSpacing() + 8);
   // The plots get as much width as the mechanism; the log a few lines.
   resizeDocks({plots_dock_}, {620}, Qt::Horizontal);
   resizeDocks({events_dock}, {130}, Qt::Vertical);
