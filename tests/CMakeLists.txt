@@ -54,6 +54,8 @@ nacelle_unit_test(archi_machine_test rt/archi_machine_test.cpp)
 target_link_libraries(archi_machine_test PRIVATE nacelle::rt)
 nacelle_unit_test(archi_safety_test rt/archi_safety_test.cpp)
 target_link_libraries(archi_safety_test PRIVATE nacelle::rt)
+nacelle_unit_test(amplifier_handshake_test rt/amplifier_handshake_test.cpp)
+target_link_libraries(amplifier_handshake_test PRIVATE nacelle::rt)
 nacelle_unit_test(dextar_machine_test rt/dextar_machine_test.cpp)
 target_link_libraries(dextar_machine_test PRIVATE nacelle::rt)
 

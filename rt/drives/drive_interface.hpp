@@ -1,16 +1,27 @@
 #pragma once
-// What nacelle-rt needs of ARCHI's drives: read positions and velocities, write force commands
-// or switch the amplifiers off. The simulated plant is one implementation; a fieldbus would be
-// another. RT thread: implementations must not allocate, lock or block.
+// What nacelle-rt needs of ARCHI's drives: read positions and velocities and each amplifier's
+// ready and fault signals, write force commands and the amplifiers' enables. The simulated plant
+// is one implementation, HAL pins (a board's driver on the other side) another. RT thread:
+// implementations must not allocate, lock or block.
+
+#include <cstdint>
 
 #include "robots/archi/archi_types.hpp"
 
 namespace nacelle::drives {
 
+/// Bit i of a drive mask is drive i + 1.
+inline constexpr std::uint32_t kAllDrives = 0xFu;
+static_assert(archi::DriveVector::RowsAtCompileTime == 4);
+
 struct DriveReadout {
   archi::DriveVector position = archi::DriveVector::Zero();  ///< m
   archi::DriveVector velocity = archi::DriveVector::Zero();  ///< m/s
-  bool ok = true;  ///< false: the drives report a fault (a bus error, an amplifier trip)
+  bool ok = true;  ///< false: the drives as a whole report a fault (a simulation gone wrong)
+  /// Amplifiers that report ready (enabled and following commands). A backend without the
+  /// signal reports all.
+  std::uint32_t ready = kAllDrives;
+  std::uint32_t faulted = 0;  ///< amplifiers that report a fault
 };
 
 class DriveInterface {
@@ -18,7 +29,8 @@ class DriveInterface {
   virtual ~DriveInterface() = default;
   /// Feedback for this cycle.
   virtual DriveReadout read() = 0;
-  /// Force commands (N) for this cycle; with `enabled` false the amplifiers produce no force.
+  /// Force commands (N) for this cycle and the amplifiers' enable; with `enabled` false the
+  /// amplifiers produce no force.
   virtual void write(const archi::DriveVector& force, bool enabled) = 0;
 };
 

@@ -3,13 +3,21 @@
 // or switch the amplifiers off. The simulated five-bar is one implementation. RT thread:
 // implementations must not allocate, lock or block.
 
+#include <cstdint>
+
 #include "robots/five_bar/five_bar_kinematics.hpp"
 
 namespace nacelle::drives {
 
+/// Bit i of a motor mask is motor i + 1.
+inline constexpr std::uint32_t kAllMotors = 3u;
+
 struct MotorReadout {
   five_bar::Joints position = five_bar::Joints::Zero();  ///< rad, from the encoders
-  bool ok = true;                                        ///< false: the amplifiers report a fault
+  bool ok = true;  ///< false: the motors as a whole report a fault (a simulation gone wrong)
+  /// Amplifiers that report ready; a backend without the signal reports both.
+  std::uint32_t ready = kAllMotors;
+  std::uint32_t faulted = 0;  ///< amplifiers that report a fault
 };
 
 class MotorInterface {

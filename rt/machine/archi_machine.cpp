@@ -49,13 +49,20 @@ ArchiMachine::ArchiMachine(const config::ArchiConfig& config, const MachineSetti
                  options.stroke_margin = settings.stroke_margin;
                  return options;
                }()),
-      jog_(settings.jog_acceleration) {}
+      jog_(settings.jog_acceleration) {
+  setAmplifiers(drives::kAllDrives, "drive", settings.amplifier_ready_timeout);
+}
 
 // ---- the cycle --------------------------------------------------------------------------
 
 void ArchiMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
-  const drives::DriveReadout readout = drives_.read();
-  if (!initialised_) {
+  drives::DriveReadout readout = drives_.read();
+  // Feedback that is not a number faults the machine naming the drive, and the controller
+  // runs on the last good values while the drives go off.
+  const bool finite = keepFinite(readout.position.data(), last_position_.data(), 4, "position") &
+                      keepFinite(readout.velocity.data(), last_velocity_.data(), 4, "velocity");
+  superviseAmplifiers(readout.ready, readout.faulted, now_ns);
+  if (!initialised_ && finite) {
     initialised_ = controller_.reset(readout.position);
     hold_pose_ = controller_.estimate();
     setpoint_ = {hold_pose_, archi::Pose::Zero(), archi::Pose::Zero()};

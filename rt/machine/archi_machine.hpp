@@ -118,6 +118,10 @@ class ArchiMachine final : public MachineBase {
   /// Enabled beyond a soft limit: only slow jogs that do not go further out, until inside.
   bool recovery_ = false;
 
+  // The last finite feedback, for a cycle whose feedback is not.
+  archi::DriveVector last_position_ = archi::DriveVector::Zero();
+  archi::DriveVector last_velocity_ = archi::DriveVector::Zero();
+
   // Telemetry state.
   archi::Pose previous_velocity_ = archi::Pose::Zero();
   archi::Pose acceleration_estimate_ = archi::Pose::Zero();

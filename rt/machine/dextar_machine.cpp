@@ -47,6 +47,7 @@ DextarMachine::DextarMachine(const config::DextarConfig& config,
       crossing_(trajectory::CrossingTrajectory::paper(
           five_bar::FiveBarKinematics(config.model).axisSingularPoint())),
       jog_(archi::Pose(settings.jog_acceleration, settings.jog_acceleration, 1.0)) {
+  setAmplifiers(drives::kAllMotors, "motor", settings.amplifier_ready_timeout);
   // The crossing is checked once here, outside the RT loop: reach and Type 1 everywhere, the
   // torque the general model asks outside the singular zone.
   crossing_ok_ = crossing_.monotonic();
@@ -67,10 +68,12 @@ DextarMachine::DextarMachine(const config::DextarConfig& config,
 // ---- the cycle --------------------------------------------------------------------------
 
 void DextarMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
-  const drives::MotorReadout readout = motors_.read();
+  drives::MotorReadout readout = motors_.read();
+  const bool finite = keepFinite(readout.position.data(), last_position_.data(), 2, "angle");
+  superviseAmplifiers(readout.ready, readout.faulted, now_ns);
   // The simulation's platform at the same instant as the encoders (write() steps the plant).
   truth_known_ = motors_.truePlatform(truth_);
-  if (!initialised_) {
+  if (!initialised_ && finite) {
     // The encoders cannot tell the assembly modes apart: at start the platform is taken in the
     // crossing's start mode (+1, which --home enforces); after a reset, in the mode tracked
     // until then, so that a fault between the two crossings does not flip the estimate to the

@@ -13,6 +13,13 @@ constexpr int kCommandsPerClientPerCycle = 4;
 /// ns a client's heartbeat may lead our clock (clock reads on two CPUs) and still count.
 constexpr std::int64_t kFutureHeartbeat = 10'000'000;
 
+/// The drive number (from 1) of the lowest bit of `mask`.
+int firstOf(std::uint32_t mask) {
+  for (int i = 0; i < 32; ++i)
+    if ((mask & (1u << i)) != 0) return i + 1;
+  return 0;
+}
+
 }  // namespace
 
 MachineBase::MachineBase(link::Segment& segment, double period, double watchdog_timeout,
@@ -78,6 +85,61 @@ void MachineBase::flushReplies() {
   queued_count_ = 0;
 }
 
+void MachineBase::setEstopChain(bool closed) {
+  if (!closed && !estop_chain_open_) {
+    event(link::EventLevel::kWarning, 0, "E-STOP: the e-stop chain opened (estop-ok FALSE)");
+    engageEstop(0, kEstopChain);
+    std::snprintf(fault_text_, sizeof fault_text_, "e-stop chain opened (estop-ok FALSE)");
+  } else if (closed && estop_chain_open_) {
+    event(link::EventLevel::kInfo, 0, "the e-stop chain is closed again: reset to leave E-STOP");
+  }
+  estop_chain_open_ = !closed;
+}
+
+void MachineBase::superviseAmplifiers(std::uint32_t ready, std::uint32_t faulted,
+                                      std::int64_t now_ns) {
+  amplifiers_ready_ = ready & all_amplifiers_;
+  const std::uint32_t newly_faulted = faulted & all_amplifiers_ & ~amplifiers_faulted_;
+  amplifiers_faulted_ = faulted & all_amplifiers_;
+  if (drives_enabled_ && newly_faulted != 0) {
+    fault_drives_ = newly_faulted;
+    fault("%s %d: amplifier fault", amplifier_noun_, firstOf(newly_faulted));
+    return;
+  }
+  const std::uint32_t missing = all_amplifiers_ & ~amplifiers_ready_;
+  if (enabling_) {
+    if (missing == 0) {
+      enabling_ = false;
+      enterState(MachineState::kEnabled);
+    } else if (now_ns > enable_deadline_ns_) {
+      fault_drives_ = missing;
+      fault("%s %d did not become ready within %.0f ms", amplifier_noun_, firstOf(missing),
+            1e-6 * static_cast<double>(ready_timeout_ns_));
+    }
+  } else if (drives_enabled_ && missing != 0) {
+    fault_drives_ = missing;
+    fault("%s %d: its amplifier is no longer ready", amplifier_noun_, firstOf(missing));
+  }
+}
+
+bool MachineBase::keepFinite(double* values, double* last_good, int count, const char* what) {
+  std::uint32_t bad = 0;
+  for (int i = 0; i < count; ++i) {
+    if (std::isfinite(values[i])) {
+      last_good[i] = values[i];
+    } else {
+      bad |= 1u << i;
+      values[i] = last_good[i];
+    }
+  }
+  if (bad == 0) return true;
+  if (state_ != MachineState::kFault) {
+    fault_drives_ = bad;
+    fault("%s %d: its %s feedback is not finite", amplifier_noun_, firstOf(bad), what);
+  }
+  return false;
+}
+
 void MachineBase::readEstopWord() {
   const std::uint64_t requests = segment_.header.estop_requests.load(std::memory_order_acquire);
   if (requests == estop_requests_seen_) return;
@@ -88,11 +150,15 @@ void MachineBase::readEstopWord() {
 void MachineBase::engageEstop(std::int32_t pid, int slot) {
   if (slot >= 0)
     event(link::EventLevel::kWarning, 0, "E-STOP pressed by pid %d (client slot %d)", pid, slot);
-  else
+  else if (slot == -1)
     event(link::EventLevel::kWarning, 0, "E-STOP pressed by pid %d (e-stop word)", pid);
   if (state_ != MachineState::kEstop) estop_ns_ = now_ns_;
   estop_pid_ = pid;
-  estop_slot_ = slot;
+  estop_slot_ = slot < 0 ? -1 : slot;
+  if (enabling_) {  // nothing moved yet: the enables simply drop
+    enabling_ = false;
+    drives_enabled_ = false;
+  }
   if (drives_enabled_) {
     if (state_ != MachineState::kStopping && state_ != MachineState::kEstop) beginStop("e-stop");
     disable_after_stop_ = true;
@@ -140,12 +206,29 @@ bool MachineBase::executeCommon(int client, const link::Command& c, link::Reply&
       }
       if (state_ != MachineState::kDisabled) return true;  // already enabled: nothing to do
       if (!canEnable(c.type == link::CommandType::kEnableRecovery, reply)) return true;
+      if (enabling_) return true;  // already waiting for the amplifiers
+      if ((amplifiers_faulted_ & all_amplifiers_) != 0) {
+        reject(reply, link::RejectReason::kBadState,
+               "%s %d reports an amplifier fault: clear it at the amplifier first", amplifier_noun_,
+               firstOf(amplifiers_faulted_ & all_amplifiers_));
+        return true;
+      }
+      if (!canEnable(c.type == link::CommandType::kEnableRecovery, reply)) return true;
       hold(estimatePose());
-      drives_enabled_ = true;
-      enterState(MachineState::kEnabled);
+      drives_enabled_ = true;  // the amplifiers' enables go out in this cycle's write
+      if ((amplifiers_ready_ & all_amplifiers_) == all_amplifiers_) {
+        enterState(MachineState::kEnabled);
+      } else {
+        enabling_ = true;
+        enable_deadline_ns_ = now_ns_ + ready_timeout_ns_;
+        event(link::EventLevel::kInfo, 0, "enabling: waiting for the amplifiers to be ready");
+      }
       return true;
     case link::CommandType::kDisable:
-      if (state_ == MachineState::kEnabled) {
+      if (enabling_) {
+        enabling_ = false;
+        drives_enabled_ = false;
+      } else if (state_ == MachineState::kEnabled) {
         drives_enabled_ = false;
         motion_ = MotionKind::kNone;
         enterState(MachineState::kDisabled);
@@ -160,6 +243,18 @@ bool MachineBase::executeCommon(int client, const link::Command& c, link::Reply&
       if (state_ == MachineState::kEstop && drives_enabled_) {
         reject(reply, link::RejectReason::kBadState,
                "the e-stop's controlled stop is still running: reset once the drives are off");
+        return true;
+      }
+      if (estop_chain_open_) {
+        reject(reply, link::RejectReason::kBadState,
+               "the e-stop chain is open (estop-ok FALSE): close it first");
+        return true;
+      }
+      if ((state_ == MachineState::kFault || state_ == MachineState::kEstop) &&
+          (amplifiers_faulted_ & all_amplifiers_) != 0) {
+        reject(reply, link::RejectReason::kBadState,
+               "%s %d still reports an amplifier fault: clear it at the amplifier first",
+               amplifier_noun_, firstOf(amplifiers_faulted_ & all_amplifiers_));
         return true;
       }
       if (state_ == MachineState::kFault || state_ == MachineState::kEstop) {
@@ -368,6 +463,7 @@ void MachineBase::fault(const char* format, ...) {
   std::vsnprintf(fault_text_, sizeof fault_text_, format, args);
   va_end(args);
   drives_enabled_ = false;
+  enabling_ = false;
   if (owner_ >= 0 || motion_result_ == kMotionRunning) finishMotion(kMotionFaulted);
   motion_ = MotionKind::kNone;
   event(link::EventLevel::kError, 0, "fault: %s", fault_text_);

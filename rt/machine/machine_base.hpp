@@ -27,6 +27,10 @@ class MachineBase {
   void requestShutdown() { shutdown_ = true; }
   /// The drives are switched off (Disabled, Fault, or an e-stop whose stop has ended).
   bool drivesOff() const { return !drives_enabled_; }
+  /// The hardware e-stop chain (HAL's estop-ok pin), before each cycle(): its opening latches
+  /// the e-stop in that cycle, and Reset is refused while it stays open. Fail-safe: a broken
+  /// chain reads open.
+  void setEstopChain(bool closed);
   /// What the real-time setup obtained, for the status block and telemetry (kRt* flags).
   void setRealtime(std::uint32_t flags, int priority, int cpu) {
     rt_flags_ = flags;
@@ -65,6 +69,22 @@ class MachineBase {
   virtual void onAbandon(const char* why) { (void)why; }
   /// Entering `next` (ARCHI cancels a move still being checked).
   virtual void onStateChange(MachineState next) { (void)next; }
+
+  // ---- the amplifiers
+  /// Drives (motors) numbered from 1 in what the operator reads: "drive 3", "motor 2".
+  void setAmplifiers(std::uint32_t all, const char* noun, double ready_timeout) {
+    all_amplifiers_ = all;
+    amplifier_noun_ = noun;
+    ready_timeout_ns_ = static_cast<std::int64_t>(ready_timeout * 1e9);
+  }
+  /// The amplifiers' signals read this cycle (bit i: drive i + 1). An enable completes once all
+  /// report ready, or faults naming the first that did not within the timeout; a fault or a
+  /// lost ready while on faults the machine naming the drive. Call after reading the drives.
+  void superviseAmplifiers(std::uint32_t ready, std::uint32_t faulted, std::int64_t now_ns);
+  /// Non-finite values of `count` drives (`what`: "position", ...) fault the machine naming the
+  /// drive, and are replaced by `last_good`; the finite ones become `last_good`. False if any
+  /// was not finite.
+  bool keepFinite(double* values, double* last_good, int count, const char* what);
 
   // ---- the cycle's common steps
   /// Shutdown request, commands, watchdog; call first in a cycle.
@@ -119,7 +139,9 @@ class MachineBase {
   bool clientAlive(int client, std::uint32_t generation, std::int64_t now_ns) const;
   void finishMotion(std::uint32_t result);
   void startStop(bool disable_after, const char* why);
-  /// E-stop from process `pid` through client slot `slot` (-1: the header's e-stop word):
+  static constexpr int kEstopChain = -2;  ///< engageEstop's slot for the hardware chain
+  /// E-stop from process `pid` through client slot `slot` (-1: the header's e-stop word,
+  /// kEstopChain: the hardware chain):
   /// latched in E-STOP, a controlled stop if the drives are on, then drives off.
   void engageEstop(std::int32_t pid, int slot);
   void fault(const char* format, ...) __attribute__((format(printf, 2, 3)));
@@ -165,7 +187,7 @@ class MachineBase {
   bool shutdown_ = false;
   bool jog_expired_ = false;  ///< the dead-man stopped this jog: refreshes may not revive it
   char jog_end_[link::kTextSize] = "released";  ///< why the last jog ended, for its refreshes
-  bool jog_limit_stop_ = false;  ///< the stop under way is a jog's, ended at a limit
+  bool jog_limit_stop_ = false;                 ///< the stop under way is a jog's, ended at a limit
   bool disable_after_stop_ = false;
   bool reply_deferred_ = false;
   std::uint32_t owner_generation_ = 0;
@@ -193,6 +215,14 @@ class MachineBase {
   std::int32_t estop_pid_ = 0;
   std::int64_t estop_ns_ = 0;
   std::int64_t now_ns_ = 0;  ///< CLOCK_MONOTONIC of this cycle
+  // The amplifiers' handshake.
+  std::uint32_t all_amplifiers_ = 0xFu;
+  const char* amplifier_noun_ = "drive";
+  std::int64_t ready_timeout_ns_ = 200'000'000;
+  std::uint32_t amplifiers_ready_ = 0xFu, amplifiers_faulted_ = 0;
+  bool enabling_ = false;  ///< amplifier enables out, waiting for every ready
+  std::int64_t enable_deadline_ns_ = 0;
+  bool estop_chain_open_ = false;
   int estop_slot_ = -1;
   link::Event event_{};
   link::Reply reply_{};

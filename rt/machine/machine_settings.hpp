@@ -6,8 +6,9 @@
 namespace nacelle::machine {
 
 struct MachineSettings {
-  double watchdog_timeout = 0.25;  ///< s of silence from the motion's owner before a stop
-  double jog_timeout = 0.2;        ///< s a jog command stays valid (dead-man)
+  double watchdog_timeout = 0.25;        ///< s of silence from the motion's owner before a stop
+  double amplifier_ready_timeout = 0.2;  ///< s from the enables out to every amplifier ready
+  double jog_timeout = 0.2;              ///< s a jog command stays valid (dead-man)
   archi::Pose jog_acceleration{2.0, 2.0, 10.0};  ///< m/s², m/s², rad/s²
   archi::Pose jog_max_speed{0.5, 0.5, 3.0};      ///< m/s, m/s, rad/s
   double drive_jog_max_speed = 0.5;              ///< m/s
@@ -44,6 +45,7 @@ namespace nacelle::machine {
 /// DexTAR's limits: the same state machine, its own numbers.
 struct DextarMachineSettings {
   double watchdog_timeout = 0.25;        ///< s
+  double amplifier_ready_timeout = 0.2;  ///< s from the enables out to both amplifiers ready
   double jog_timeout = 0.2;              ///< s (dead-man)
   double jog_acceleration = 1.0;         ///< m/s² of the end effector
   double jog_max_speed = 0.2;            ///< m/s
