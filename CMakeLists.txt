@@ -5,6 +5,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The libraries also go into LinuxCNC HAL components, which are shared objects.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(NACELLE_BUILD_TESTS "Build the unit, integration and ui tests" ON)
 option(NACELLE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)

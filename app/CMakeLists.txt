@@ -47,3 +47,6 @@ target_compile_definitions(nacelle-ctl PRIVATE NACELLE_VERSION="${PROJECT_VERSIO
 add_executable(nacelle gui/main.cpp)
 target_link_libraries(nacelle PRIVATE nacelle::ui nacelle::config nacelle_warnings)
 target_compile_definitions(nacelle PRIVATE NACELLE_VERSION="${PROJECT_VERSION}")
+
+# LinuxCNC HAL: the nacelle and nacelle_sim_robot components, and nacelle-hal.
+add_subdirectory(hal)

@@ -56,6 +56,8 @@ nacelle_unit_test(archi_safety_test rt/archi_safety_test.cpp)
 target_link_libraries(archi_safety_test PRIVATE nacelle::rt)
 nacelle_unit_test(amplifier_handshake_test rt/amplifier_handshake_test.cpp)
 target_link_libraries(amplifier_handshake_test PRIVATE nacelle::rt)
+nacelle_unit_test(pin_drives_test rt/pin_drives_test.cpp)
+target_link_libraries(pin_drives_test PRIVATE nacelle::rt)
 nacelle_unit_test(dextar_machine_test rt/dextar_machine_test.cpp)
 target_link_libraries(dextar_machine_test PRIVATE nacelle::rt)
 
@@ -88,6 +90,20 @@ nacelle_unit_test(dextar_rt_test integration/dextar_rt_test.cpp)
 target_link_libraries(dextar_rt_test PRIVATE nacelle::link)
 target_compile_definitions(dextar_rt_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>")
 add_dependencies(dextar_rt_test nacelle-rt)
+
+# Nacelle's machine in LinuxCNC's HAL with a real rtapi_app (one HAL per machine: one at a
+# time), when the HAL components are built.
+if(TARGET nacelle-hal)
+  add_executable(hal_machine_test hal/hal_machine_test.cpp)
+  target_link_libraries(hal_machine_test PRIVATE nacelle_test_support nacelle::link
+                                                 GTest::gtest_main nacelle_warnings)
+  target_compile_definitions(hal_machine_test PRIVATE
+    NACELLE_HAL_PATH="$<TARGET_FILE:nacelle-hal>" NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
+    NACELLE_CTL_PATH="$<TARGET_FILE:nacelle-ctl>" NACELLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(hal_machine_test nacelle-hal nacelle-rt nacelle-ctl)
+  gtest_discover_tests(hal_machine_test DISCOVERY_TIMEOUT 60
+                       PROPERTIES RESOURCE_LOCK linuxcnc-hal TIMEOUT 120)
+endif()
 
 # The operator console, offscreen, against a real nacelle-rt: one main() for all of them
 # (offscreen, a home of its own per process).

@@ -1,0 +1,366 @@
+// The `nacelle` LinuxCNC HAL realtime component: Nacelle's machine (state machine, controller,
+// supervisor, every safety function) in a HAL thread, its drives on HAL pins, its clients on the
+// same shared-memory segment /nacelle-NAME as nacelle-rt's.
+//
+//   loadrt nacelle robot=archi|dextar [name=NAME] [config=FILE] [owner=UID]
+//   addf nacelle.update servo-thread
+//
+// Pins (drives numbered as everywhere in Nacelle): ARCHI nacelle.drive.N.{force-cmd,
+// position-fb, velocity-fb, amp-enable, amp-ready, amp-fault}, N = 1..4; DexTAR
+// nacelle.motor.N.{torque-cmd, angle-fb, velocity-fb, amp-enable, amp-ready, amp-fault},
+// N = 1..2; the machine's nacelle.{estop-ok (in: FALSE latches the e-stop), enabled, fault,
+// watchdog (toggles every cycle), state, overruns}.
+//
+// rtapi_app_main (not real time) loads the configuration, creates the segment and the machine
+// and exports the pins; any failure unloads with the reason in HAL's log and leaves nothing.
+// update() is the RT path: noexcept, no allocation, no lock, no system call but the clock's.
+#include <hal.h>
+#include <rtapi.h>
+#include <rtapi_app.h>
+
+#include <sched.h>
+#include <sys/fsuid.h>
+#include <sys/mman.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "config/archi_config.hpp"
+#include "config/config_error.hpp"
+#include "config/dextar_config.hpp"
+#include "config/resource_paths.hpp"
+#include "drives/hal_drives.hpp"
+#include "link/segment.hpp"
+#include "loop/periodic_loop.hpp"
+#include "machine/archi_machine.hpp"
+#include "machine/dextar_machine.hpp"
+
+// Module parameters: set by rtapi_app after dlopen(), before rtapi_app_main().
+extern "C" {
+char* robot = nullptr;
+RTAPI_MP_STRING(robot, "robot: archi or dextar")
+char* name = nullptr;
+RTAPI_MP_STRING(name, "instance name: clients attach to /nacelle-NAME (default nacelle)")
+char* config = nullptr;
+RTAPI_MP_STRING(config, "robot configuration file (default: Nacelle's for the robot)")
+int owner = -1;
+RTAPI_MP_INT(owner, "uid the segment is given to (default: the user rtapi_app runs as)")
+char* velocity = nullptr;
+RTAPI_MP_STRING(velocity,
+                "velocity source: position (differentiated, the default) or feedback "
+                "(the velocity-fb pins)")
+MODULE_LICENSE("GPL");
+MODULE_AUTHOR("Nacelle");
+MODULE_DESCRIPTION("Nacelle's machine for ARCHI or DexTAR on HAL pins");
+}
+
+namespace {
+
+using namespace nacelle;
+
+constexpr const char* kComponent = "nacelle";  // halcmd finds a module by its component's name
+
+struct AmplifierHalPins {
+  hal_float_t* command;
+  hal_float_t* position;
+  hal_float_t* velocity;
+  hal_bit_t* enable;
+  hal_bit_t* ready;
+  hal_bit_t* fault;
+};
+
+struct MachineHalPins {
+  hal_bit_t* estop_ok;
+  hal_bit_t* enabled;
+  hal_bit_t* fault;
+  hal_bit_t* watchdog;
+  hal_s32_t* state;
+  hal_u32_t* overruns;
+  AmplifierHalPins amplifiers[4];
+};
+
+/// Everything one loaded `nacelle` owns. Built in rtapi_app_main, used by the HAL thread.
+struct Instance {
+  std::unique_ptr<link::SegmentOwner> segment;
+  config::ArchiConfig archi_config;
+  config::DextarConfig dextar_config;
+  std::unique_ptr<drives::PinArchiDrives> archi_drives;
+  std::unique_ptr<machine::ArchiMachine> archi;
+  std::unique_ptr<drives::PinDextarMotors> dextar_motors;
+  std::unique_ptr<machine::DextarMachine> dextar;
+  MachineHalPins* pins = nullptr;
+  std::int64_t period_ns = 0;
+  std::int64_t previous_ns = -1;
+  double previous_compute_us = 0.0;
+  bool first_cycle = true;
+  bool memory_locked = false;
+  loop::LoopStatistics statistics;
+  machine::CycleTiming timing;
+  std::string segment_path;
+};
+
+int g_component = -1;
+Instance* g_instance = nullptr;
+
+/// rtapi_app runs setuid root with its file-system uid set to the fallback user: a segment it
+/// creates would belong to that user, whom its clients (the operator) refuse, and in /dev/shm
+/// (sticky) only a file's owner may remove it. With owner= the segment is made and removed as
+/// that user. Not RT code.
+class AsOwner {
+ public:
+  AsOwner() : previous_(owner >= 0 ? setfsuid(static_cast<uid_t>(owner)) : -1) {}
+  ~AsOwner() {
+    if (previous_ >= 0) setfsuid(static_cast<uid_t>(previous_));
+  }
+  AsOwner(const AsOwner&) = delete;
+  AsOwner& operator=(const AsOwner&) = delete;
+
+ private:
+  int previous_;
+};
+
+/// `rtapi_app exit` (halrun -U) ends the process without rtapi_app_exit(): the segment must
+/// not outlive it. Only unlinked here; the HAL thread may still be using the mapping.
+struct SegmentUnlinker {
+  ~SegmentUnlinker() {
+    if (g_instance == nullptr || g_instance->segment_path.empty()) return;
+    AsOwner as_owner;
+    shm_unlink(g_instance->segment_path.c_str());
+  }
+} g_unlinker;
+
+std::int64_t monotonicNs() noexcept {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return loop::toNs(t);
+}
+
+int fail(const std::string& format, const std::string& what) {
+  rtapi_print_msg(RTAPI_MSG_ERR, "%s: %s\n", kComponent, (format + what).c_str());
+  return -EINVAL;
+}
+
+int newAmplifierPins(AmplifierHalPins& p, const char* kind, int n, const char* command,
+                     const char* position) {
+  int r = 0;
+  r = r ? r
+        : hal_pin_float_newf(HAL_OUT, &p.command, g_component, "%s.%s.%d.%s", kComponent, kind, n,
+                             command);
+  r = r ? r
+        : hal_pin_float_newf(HAL_IN, &p.position, g_component, "%s.%s.%d.%s", kComponent, kind, n,
+                             position);
+  r = r ? r
+        : hal_pin_float_newf(HAL_IN, &p.velocity, g_component, "%s.%s.%d.velocity-fb", kComponent,
+                             kind, n);
+  r = r ? r
+        : hal_pin_bit_newf(HAL_OUT, &p.enable, g_component, "%s.%s.%d.amp-enable", kComponent, kind,
+                           n);
+  r = r ? r
+        : hal_pin_bit_newf(HAL_IN, &p.ready, g_component, "%s.%s.%d.amp-ready", kComponent, kind,
+                           n);
+  r = r ? r
+        : hal_pin_bit_newf(HAL_IN, &p.fault, g_component, "%s.%s.%d.amp-fault", kComponent, kind,
+                           n);
+  return r;
+}
+
+template <std::size_t N>
+std::array<drives::AmplifierPins, N> amplifierPins(MachineHalPins& pins, bool velocity_pin) {
+  std::array<drives::AmplifierPins, N> out{};
+  for (std::size_t i = 0; i < N; ++i) {
+    AmplifierHalPins& h = pins.amplifiers[i];
+    out[i] = {&h.command, &h.position, velocity_pin ? &h.velocity : nullptr,
+              &h.enable,  &h.ready,    &h.fault};
+  }
+  return out;
+}
+
+/// The HAL thread's function: one machine cycle. RT path.
+void update(void* arg, long period) noexcept {
+  auto& in = *static_cast<Instance*>(arg);
+  MachineHalPins& pins = *in.pins;
+  const std::int64_t now = monotonicNs();
+  if (in.first_cycle) {
+    // What the thread obtained, asked once of the kernel (rtapi_is_realtime() says what was
+    // asked for, not what came): the status bar and nacelle-hal report it.
+    in.first_cycle = false;
+    sched_param param{};
+    const bool fifo = sched_getscheduler(0) == SCHED_FIFO && sched_getparam(0, &param) == 0;
+    cpu_set_t cpus;
+    CPU_ZERO(&cpus);
+    const bool pinned = sched_getaffinity(0, sizeof cpus, &cpus) == 0 && CPU_COUNT(&cpus) == 1;
+    const std::uint32_t flags = (fifo ? link::kRtFifo : 0u) | (pinned ? link::kRtPinned : 0u) |
+                                (in.memory_locked ? link::kRtMemoryLocked : 0u);
+    const int cpu = pinned ? sched_getcpu() : -1;
+    if (in.archi) in.archi->setRealtime(flags, fifo ? param.sched_priority : 0, cpu);
+    if (in.dextar) in.dextar->setRealtime(flags, fifo ? param.sched_priority : 0, cpu);
+    in.period_ns = period;
+  }
+  // HAL runs a late cycle's successors back to back: the gap since the last call tells how
+  // late this one is, and how many periods a stall swallowed.
+  double latency_us = 0.0;
+  if (in.previous_ns >= 0) {
+    const std::int64_t gap = now - in.previous_ns;
+    latency_us = gap > in.period_ns ? 1e-3 * static_cast<double>(gap - in.period_ns) : 0.0;
+    if (gap >= 2 * in.period_ns)
+      in.statistics.overruns += static_cast<std::uint64_t>(gap / in.period_ns - 1);
+  }
+  in.previous_ns = now;
+  in.statistics.wake_latency.record(latency_us);
+  in.timing.wake_latency_us = latency_us;
+  in.timing.compute_us = in.previous_compute_us;
+  in.timing.overruns = in.statistics.overruns;
+  const std::uint64_t every = static_cast<std::uint64_t>(100'000'000 / in.period_ns) + 1;
+  if (in.statistics.cycles % every == 0) {
+    in.timing.wake_latency = in.statistics.wake_latency.figures();
+    in.timing.compute = in.statistics.compute.figures();
+  }
+
+  const bool estop_ok = *pins.estop_ok;
+  link::MachineState state;
+  bool drives_off;
+  if (in.archi) {
+    in.archi->setEstopChain(estop_ok);
+    in.archi->cycle(now, in.timing);
+    state = in.archi->state();
+    drives_off = in.archi->drivesOff();
+  } else {
+    in.dextar->setEstopChain(estop_ok);
+    in.dextar->cycle(now, in.timing);
+    state = in.dextar->state();
+    drives_off = in.dextar->drivesOff();
+  }
+  *pins.enabled = !drives_off;
+  *pins.fault = state == link::MachineState::kFault;
+  *pins.state = static_cast<rtapi_s32>(state);
+  *pins.watchdog = !*pins.watchdog;
+  *pins.overruns = static_cast<rtapi_u32>(in.statistics.overruns);
+  ++in.statistics.cycles;
+  in.previous_compute_us = 1e-3 * static_cast<double>(monotonicNs() - now);
+  in.statistics.compute.record(in.previous_compute_us);
+}
+
+bool memoryLocked() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmLck:", 0) == 0) return std::strtol(line.c_str() + 6, nullptr, 10) > 0;
+  return false;
+}
+
+int build() {
+  const std::string robot_name = robot != nullptr ? robot : "";
+  if (robot_name != "archi" && robot_name != "dextar")
+    return fail("robot=", "'" + robot_name + "' is not a robot of Nacelle's (archi or dextar)");
+  const bool dextar = robot_name == "dextar";
+  const std::string instance = name != nullptr && *name != '\0' ? name : "nacelle";
+  const std::string velocity_source =
+      velocity != nullptr && *velocity != '\0' ? velocity : "position";
+  if (velocity_source != "position" && velocity_source != "feedback")
+    return fail("velocity=", "'" + velocity_source + "': expected position or feedback");
+  const bool velocity_pins = velocity_source == "feedback";
+  const std::filesystem::path config_path = ::config != nullptr && *::config != '\0'
+                                                ? std::filesystem::path(::config)
+                                                : config::defaultRobotConfig(robot_name);
+  auto in = std::make_unique<Instance>();
+  double rate = 0.0;
+  try {
+    if (dextar) {
+      in->dextar_config = config::loadDextarConfig(config_path);
+      rate = in->dextar_config.control.rate;
+    } else {
+      in->archi_config = config::loadArchiConfig(config_path);
+      rate = in->archi_config.control.rate;
+    }
+  } catch (const std::exception& e) {
+    return fail("robot configuration: ", e.what());
+  }
+  in->period_ns = static_cast<std::int64_t>(1e9 / rate);
+  try {
+    AsOwner as_owner;
+    in->segment = std::make_unique<link::SegmentOwner>(
+        instance, dextar ? link::RobotKind::kDextar : link::RobotKind::kArchi, in->period_ns);
+  } catch (const std::exception& e) {
+    return fail("name=" + instance + ": ", e.what());
+  }
+  in->segment_path = in->segment->path();
+
+  g_component = hal_init(kComponent);
+  if (g_component < 0) return fail("", "hal_init failed (a second nacelle in this HAL?)");
+  in->pins = static_cast<MachineHalPins*>(hal_malloc(sizeof(MachineHalPins)));
+  if (in->pins == nullptr) return fail("", "hal_malloc failed");
+  MachineHalPins& p = *in->pins;
+  int r = 0;
+  r = r ? r : hal_pin_bit_newf(HAL_IN, &p.estop_ok, g_component, "%s.estop-ok", kComponent);
+  r = r ? r : hal_pin_bit_newf(HAL_OUT, &p.enabled, g_component, "%s.enabled", kComponent);
+  r = r ? r : hal_pin_bit_newf(HAL_OUT, &p.fault, g_component, "%s.fault", kComponent);
+  r = r ? r : hal_pin_bit_newf(HAL_OUT, &p.watchdog, g_component, "%s.watchdog", kComponent);
+  r = r ? r : hal_pin_s32_newf(HAL_OUT, &p.state, g_component, "%s.state", kComponent);
+  r = r ? r : hal_pin_u32_newf(HAL_OUT, &p.overruns, g_component, "%s.overruns", kComponent);
+  const int count = dextar ? 2 : 4;
+  for (int i = 0; i < count && r == 0; ++i)
+    r = dextar ? newAmplifierPins(p.amplifiers[i], "motor", i + 1, "torque-cmd", "angle-fb")
+               : newAmplifierPins(p.amplifiers[i], "drive", i + 1, "force-cmd", "position-fb");
+  if (r != 0) return fail("", "cannot create its pins (" + std::to_string(r) + ")");
+  *p.estop_ok = false;  // fail-safe: an unconnected chain is an open one
+  const double period = 1.0 / rate;
+  if (dextar) {
+    std::array<drives::AmplifierCalibration, 2> calibration{};
+    for (auto& c : calibration) c.velocity_filter = velocity_pins ? 0.0 : 2.0 * period;
+    in->dextar_motors = std::make_unique<drives::PinDextarMotors>(
+        amplifierPins<2>(p, velocity_pins), calibration, period);
+    in->dextar = std::make_unique<machine::DextarMachine>(
+        in->dextar_config, machine::DextarMachineSettings{}, in->segment->segment(),
+        *in->dextar_motors);
+  } else {
+    std::array<drives::AmplifierCalibration, 4> calibration{};
+    for (auto& c : calibration) c.velocity_filter = velocity_pins ? 0.0 : 2.0 * period;
+    in->archi_drives = std::make_unique<drives::PinArchiDrives>(amplifierPins<4>(p, velocity_pins),
+                                                                calibration, period);
+    in->archi = std::make_unique<machine::ArchiMachine>(
+        in->archi_config, machine::MachineSettings{}, in->segment->segment(), *in->archi_drives);
+  }
+  in->memory_locked = memoryLocked();
+  r = hal_export_funct("nacelle.update", update, in.get(), 1, 0, g_component);
+  if (r != 0) return fail("", "cannot export nacelle.update (" + std::to_string(r) + ")");
+  g_instance = in.release();
+  rtapi_print_msg(RTAPI_MSG_INFO,
+                  "%s: %s at %.0f Hz on /dev/shm%s; addf %s.update to a thread of that period\n",
+                  kComponent, dextar ? "DexTAR" : "ARCHI", rate, g_instance->segment_path.c_str(),
+                  kComponent);
+  hal_ready(g_component);
+  return 0;
+}
+
+}  // namespace
+
+extern "C" int rtapi_app_main(void) {
+  int result = -EINVAL;
+  try {
+    AsOwner as_owner;  // a failed load removes the segment it made
+    result = build();
+  } catch (const std::exception& e) {
+    result = fail("", e.what());
+  } catch (...) {
+    result = fail("", "unexpected failure while loading");
+  }
+  if (result != 0 && g_component >= 0) {
+    hal_exit(g_component);  // nothing left: no pins, no function
+    g_component = -1;
+  }
+  return result;
+}
+
+extern "C" void rtapi_app_exit(void) {
+  if (g_component >= 0) hal_exit(g_component);  // the thread no longer calls update()
+  g_component = -1;
+  AsOwner as_owner;
+  delete g_instance;  // the machine, then the segment (unlinked)
+  g_instance = nullptr;
+}

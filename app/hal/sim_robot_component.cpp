@@ -1,0 +1,249 @@
+// The `nacelle_sim_robot` LinuxCNC HAL realtime component: Nacelle's simulated robot (the
+// plants of core/plant) on the other side of the pins, wired to `nacelle` exactly as a board's
+// driver would be. Each amplifier follows its enable after `ready-delay` cycles and has an
+// `inject-fault` and an `inject-not-ready` input for tests (`halcmd setp`).
+//
+//   loadrt nacelle_sim_robot robot=archi|dextar [config=FILE] [home=X,Y[,THETA]]
+//   addf nacelle_sim_robot.update servo-thread     (before nacelle.update: it is the read)
+//
+// Pins: ARCHI nacelle_sim_robot.drive.N.{force-cmd in, position out, velocity out},
+// DexTAR nacelle_sim_robot.motor.N.{torque-cmd in, angle out, velocity out}; both
+// ....N.{amp-enable in, amp-ready out, amp-fault out, inject-fault in, inject-not-ready in},
+// nacelle_sim_robot.ready-delay (s32 in, cycles).
+#include <hal.h>
+#include <rtapi.h>
+#include <rtapi_app.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numbers>
+#include <string>
+
+#include "config/archi_config.hpp"
+#include "config/dextar_config.hpp"
+#include "config/resource_paths.hpp"
+#include "plant/archi_plant.hpp"
+#include "plant/five_bar_plant.hpp"
+#include "trajectory/archi_paper_move.hpp"
+
+extern "C" {
+char* robot = nullptr;
+RTAPI_MP_STRING(robot, "robot: archi or dextar")
+char* config = nullptr;
+RTAPI_MP_STRING(config, "robot configuration file (default: Nacelle's for the robot)")
+char* home = nullptr;
+RTAPI_MP_STRING(home, "start: ARCHI X,Y,THETA (default the paper's start), DexTAR X,Y (0,0.15)")
+MODULE_LICENSE("GPL");
+MODULE_AUTHOR("Nacelle");
+MODULE_DESCRIPTION("Nacelle's simulated ARCHI or DexTAR behind HAL pins");
+}
+
+namespace {
+
+using namespace nacelle;
+
+constexpr const char* kComponent = "nacelle_sim_robot";
+
+struct AmplifierHalPins {
+  hal_float_t* command;         // in
+  hal_float_t* position;        // out
+  hal_float_t* velocity;        // out
+  hal_bit_t* enable;            // in
+  hal_bit_t* ready;             // out
+  hal_bit_t* fault;             // out
+  hal_bit_t* inject_fault;      // in
+  hal_bit_t* inject_not_ready;  // in
+};
+
+struct RobotHalPins {
+  hal_s32_t* ready_delay;
+  AmplifierHalPins amplifiers[4];
+};
+
+struct Robot {
+  std::unique_ptr<plant::ArchiPlant> archi;
+  std::unique_ptr<plant::FiveBarPlant> five_bar;
+  RobotHalPins* pins = nullptr;
+  int count = 0;
+  int enabled_cycles[4] = {};
+  bool healthy = true;
+  five_bar::Joints previous_angles = five_bar::Joints::Zero();
+  double period = 0.0;
+};
+
+int g_component = -1;
+Robot* g_robot = nullptr;
+
+int fail(const std::string& what) {
+  rtapi_print_msg(RTAPI_MSG_ERR, "%s: %s\n", kComponent, what.c_str());
+  return -EINVAL;
+}
+
+/// The amplifiers: ready `ready-delay` cycles after the enable, unless faulted or held off;
+/// they pass the command only when ready. Returns the force (torque) each one produces.
+void amplifiers(Robot& r, double* produced) noexcept {
+  const int delay = *r.pins->ready_delay;
+  for (int i = 0; i < r.count; ++i) {
+    AmplifierHalPins& p = r.pins->amplifiers[i];
+    const bool fault = *p.inject_fault;
+    r.enabled_cycles[i] = *p.enable && !fault ? r.enabled_cycles[i] + 1 : 0;
+    const bool ready = r.enabled_cycles[i] > delay && !*p.inject_not_ready && !fault;
+    *p.ready = ready;
+    *p.fault = fault;
+    const double command = *p.command;
+    produced[i] = ready && std::isfinite(command) ? command : 0.0;
+  }
+}
+
+/// One period of the robot: the commands of the last cycle in, the encoders out. RT path.
+void update(void* arg, long) noexcept {
+  Robot& r = *static_cast<Robot*>(arg);
+  double produced[4] = {};
+  amplifiers(r, produced);
+  if (r.archi) {
+    if (r.healthy) r.healthy = r.archi->step(archi::DriveVector(produced));
+    const plant::DriveFeedback f = r.archi->feedback();
+    for (int i = 0; i < 4; ++i) {
+      *r.pins->amplifiers[i].position = f.position[i];
+      *r.pins->amplifiers[i].velocity = f.velocity[i];
+    }
+  } else {
+    if (r.healthy) r.healthy = r.five_bar->step(five_bar::Joints(produced[0], produced[1]));
+    const five_bar::Joints q = r.five_bar->measuredAngles();
+    for (int i = 0; i < 2; ++i) {
+      *r.pins->amplifiers[i].position = q[i];
+      *r.pins->amplifiers[i].velocity = (q[i] - r.previous_angles[i]) / r.period;
+    }
+    r.previous_angles = q;
+  }
+  // A simulation that went wrong is an amplifier fault the machine sees, never silence.
+  if (!r.healthy)
+    for (int i = 0; i < r.count; ++i) *r.pins->amplifiers[i].fault = true;
+}
+
+bool parseHome(const char* text, int count, double* out) {
+  char tail = 0;
+  const int n = count == 3 ? std::sscanf(text, "%lf,%lf,%lf%c", &out[0], &out[1], &out[2], &tail)
+                           : std::sscanf(text, "%lf,%lf%c", &out[0], &out[1], &tail);
+  if (n != count) return false;
+  for (int i = 0; i < count; ++i)
+    if (!std::isfinite(out[i])) return false;
+  return true;
+}
+
+int newPins(AmplifierHalPins& p, const char* kind, int n, const char* command,
+            const char* position) {
+  int r = 0;
+  r = r ? r
+        : hal_pin_float_newf(HAL_IN, &p.command, g_component, "%s.%s.%d.%s", kComponent, kind, n,
+                             command);
+  r = r ? r
+        : hal_pin_float_newf(HAL_OUT, &p.position, g_component, "%s.%s.%d.%s", kComponent, kind, n,
+                             position);
+  r = r ? r
+        : hal_pin_float_newf(HAL_OUT, &p.velocity, g_component, "%s.%s.%d.velocity", kComponent,
+                             kind, n);
+  r = r ? r
+        : hal_pin_bit_newf(HAL_IN, &p.enable, g_component, "%s.%s.%d.amp-enable", kComponent, kind,
+                           n);
+  r = r ? r
+        : hal_pin_bit_newf(HAL_OUT, &p.ready, g_component, "%s.%s.%d.amp-ready", kComponent, kind,
+                           n);
+  r = r ? r
+        : hal_pin_bit_newf(HAL_OUT, &p.fault, g_component, "%s.%s.%d.amp-fault", kComponent, kind,
+                           n);
+  r = r ? r
+        : hal_pin_bit_newf(HAL_IN, &p.inject_fault, g_component, "%s.%s.%d.inject-fault",
+                           kComponent, kind, n);
+  r = r ? r
+        : hal_pin_bit_newf(HAL_IN, &p.inject_not_ready, g_component, "%s.%s.%d.inject-not-ready",
+                           kComponent, kind, n);
+  return r;
+}
+
+int build() {
+  const std::string robot_name = robot != nullptr ? robot : "";
+  if (robot_name != "archi" && robot_name != "dextar")
+    return fail("robot='" + robot_name + "' is not a robot of Nacelle's (archi or dextar)");
+  const bool dextar = robot_name == "dextar";
+  const std::filesystem::path config_path = ::config != nullptr && *::config != '\0'
+                                                ? std::filesystem::path(::config)
+                                                : config::defaultRobotConfig(robot_name);
+  auto r = std::make_unique<Robot>();
+  r->count = dextar ? 2 : 4;
+  double v[3] = {};
+  const bool home_given = home != nullptr && *home != '\0';
+  if (home_given && !parseHome(home, dextar ? 2 : 3, v))
+    return fail(std::string("home='") + home + "': expected " + (dextar ? "X,Y" : "X,Y,THETA"));
+  try {
+    if (dextar) {
+      const config::DextarConfig c = config::loadDextarConfig(config_path);
+      r->period = 1.0 / c.control.rate;
+      r->five_bar = std::make_unique<plant::FiveBarPlant>(c.model, c.plant, r->period);
+      const five_bar::Point start =
+          home_given ? five_bar::Point(v[0], v[1]) : five_bar::Point(0.0, 0.15);
+      if (!r->five_bar->reset(start))
+        return fail("home: the five-bar cannot start at (" + std::to_string(start.x()) + ", " +
+                    std::to_string(start.y()) + ") m");
+      r->previous_angles = r->five_bar->measuredAngles();
+    } else {
+      const config::ArchiConfig c = config::loadArchiConfig(config_path);
+      r->period = 1.0 / c.control.rate;
+      r->archi = std::make_unique<plant::ArchiPlant>(c.model, c.plant, r->period);
+      const archi::Pose start =
+          home_given ? archi::Pose(v[0], v[1], v[2]) : trajectory::kArchiPaperStart;
+      if (!r->archi->reset(start)) return fail("home: ARCHI cannot start at that pose");
+    }
+  } catch (const std::exception& e) {
+    return fail(std::string("robot configuration: ") + e.what());
+  }
+  g_component = hal_init(kComponent);
+  if (g_component < 0) return fail("hal_init failed");
+  r->pins = static_cast<RobotHalPins*>(hal_malloc(sizeof(RobotHalPins)));
+  if (r->pins == nullptr) return fail("hal_malloc failed");
+  int e =
+      hal_pin_s32_newf(HAL_IN, &r->pins->ready_delay, g_component, "%s.ready-delay", kComponent);
+  for (int i = 0; i < r->count && e == 0; ++i)
+    e = dextar ? newPins(r->pins->amplifiers[i], "motor", i + 1, "torque-cmd", "angle")
+               : newPins(r->pins->amplifiers[i], "drive", i + 1, "force-cmd", "position");
+  if (e != 0) return fail("cannot create its pins (" + std::to_string(e) + ")");
+  *r->pins->ready_delay = 2;
+  // The encoders read right from the start, before the first cycle.
+  if (r->archi) {
+    const plant::DriveFeedback f = r->archi->feedback();
+    for (int i = 0; i < 4; ++i) *r->pins->amplifiers[i].position = f.position[i];
+  } else {
+    for (int i = 0; i < 2; ++i) *r->pins->amplifiers[i].position = r->previous_angles[i];
+  }
+  e = hal_export_funct("nacelle_sim_robot.update", update, r.get(), 1, 0, g_component);
+  if (e != 0) return fail("cannot export its function (" + std::to_string(e) + ")");
+  g_robot = r.release();
+  hal_ready(g_component);
+  return 0;
+}
+
+}  // namespace
+
+extern "C" int rtapi_app_main(void) {
+  int result = -EINVAL;
+  try {
+    result = build();
+  } catch (const std::exception& e) {
+    result = fail(e.what());
+  } catch (...) {
+    result = fail("unexpected failure while loading");
+  }
+  if (result != 0 && g_component >= 0) {
+    hal_exit(g_component);
+    g_component = -1;
+  }
+  return result;
+}
+
+extern "C" void rtapi_app_exit(void) {
+  if (g_component >= 0) hal_exit(g_component);
+  g_component = -1;
+  delete g_robot;
+  g_robot = nullptr;
+}

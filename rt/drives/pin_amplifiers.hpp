@@ -1,0 +1,93 @@
+#pragma once
+// N amplifiers seen through pins: a command out, position (and optionally velocity) feedback
+// in, an enable out, ready and fault in, each pin a `volatile` word that another component (a
+// board's driver, a simulated robot) reads or writes between our cycles — LinuxCNC HAL's pins,
+// whose types (hal_float_t*, hal_bit_t*) are exactly these. Calibration turns the board's units
+// into Nacelle's. RT thread: nothing here allocates, locks or makes a system call.
+
+#include <array>
+#include <cstdint>
+
+namespace nacelle::drives {
+
+/// Where a pin's value is: HAL moves a pin onto its signal's storage when `net` links it (in
+/// another process, at any time), so a component keeps the address of the pin's pointer and
+/// follows it every cycle, never a copy of it.
+template <class T>
+using Pin = T* const volatile*;
+
+/// One amplifier's pins; `velocity` may be null (then velocity comes from the position).
+struct AmplifierPins {
+  Pin<volatile double> command = nullptr;   ///< out: force (N) or torque (N·m) in board units
+  Pin<volatile double> position = nullptr;  ///< in: board units
+  Pin<volatile double> velocity = nullptr;  ///< in: board units per s
+  Pin<volatile bool> enable = nullptr;      ///< out
+  Pin<volatile bool> ready = nullptr;       ///< in
+  Pin<volatile bool> fault = nullptr;       ///< in
+};
+
+/// How a board's units meet Nacelle's, per drive.
+struct AmplifierCalibration {
+  double position_scale = 1.0;   ///< Nacelle unit (m, rad) per board unit, its sign the direction
+  double position_offset = 0.0;  ///< Nacelle unit at board 0 (absolute encoders' stored offset)
+  double command_scale = 1.0;    ///< board unit (V, A, ...) per N or N·m, its sign the direction
+  /// 0: velocity from the velocity pin; > 0: the position differentiated, filtered with this
+  /// time constant (s).
+  double velocity_filter = 0.0;
+};
+
+template <int N>
+class PinAmplifiers {
+ public:
+  PinAmplifiers(const std::array<AmplifierPins, N>& pins,
+                const std::array<AmplifierCalibration, N>& calibration, double period)
+      : pins_(pins), calibration_(calibration), period_(period) {}
+
+  /// Feedback in Nacelle's units; bit i of `ready` / `faulted`: amplifier i + 1.
+  void read(double* position, double* velocity, std::uint32_t& ready,
+            std::uint32_t& faulted) noexcept {
+    ready = 0;
+    faulted = 0;
+    for (int i = 0; i < N; ++i) {
+      const AmplifierPins& p = pins_[static_cast<std::size_t>(i)];
+      const AmplifierCalibration& c = calibration_[static_cast<std::size_t>(i)];
+      const double raw = **p.position;  // volatile: read once
+      position[i] = c.position_scale * raw + c.position_offset;
+      if (c.velocity_filter > 0.0 || p.velocity == nullptr) {
+        double& v = filtered_[static_cast<std::size_t>(i)];
+        if (started_) {
+          const double derivative =
+              (position[i] - previous_[static_cast<std::size_t>(i)]) / period_;
+          const double a = period_ / (period_ + c.velocity_filter);
+          v += a * (derivative - v);
+        }
+        velocity[i] = v;
+      } else {
+        velocity[i] = c.position_scale * **p.velocity;
+      }
+      previous_[static_cast<std::size_t>(i)] = position[i];
+      if (**p.ready) ready |= 1u << i;
+      if (**p.fault) faulted |= 1u << i;
+    }
+    started_ = true;
+  }
+
+  /// Commands in N (N·m) and the enables; with `enabled` false the commands are 0.
+  void write(const double* command, bool enabled) noexcept {
+    for (int i = 0; i < N; ++i) {
+      const AmplifierPins& p = pins_[static_cast<std::size_t>(i)];
+      **p.command =
+          enabled ? calibration_[static_cast<std::size_t>(i)].command_scale * command[i] : 0.0;
+      **p.enable = enabled;
+    }
+  }
+
+ private:
+  std::array<AmplifierPins, N> pins_;
+  std::array<AmplifierCalibration, N> calibration_;
+  double period_;
+  std::array<double, N> previous_{}, filtered_{};
+  bool started_ = false;
+};
+
+}  // namespace nacelle::drives

@@ -1,0 +1,273 @@
+// Nacelle's machine in LinuxCNC's HAL, as a lab runs it: nacelle-hal with the shipped
+// archi-sim.hal / dextar-sim.hal and a real rtapi_app, nacelle-ctl and halcmd from outside.
+// The paper's move gives the same peaks as nacelle-rt standalone; the e-stop chain, an
+// amplifier fault, an amplifier that never gets ready and a stopped HAL thread are seen as an
+// operator would see them; unloading leaves nothing. HAL is one per machine: these tests hold
+// the ctest resource lock `linuxcnc-hal`.
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <thread>
+
+#include "integration/ctl_run.hpp"
+#include "link/link_client.hpp"
+
+namespace nacelle {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::ctl;
+
+/// The environment halcmd needs to reach the HAL that nacelle-hal started as `name`.
+std::string halEnvironment(const std::string& name) {
+  std::string env = "RTAPI_FIFO_PATH=/tmp/nacelle-hal-" + name + ".rtapi_fifo";
+  if (::geteuid() == 0) env += " RTAPI_UID=" + std::to_string(65534);
+  return env;
+}
+
+class HalMachine {
+ public:
+  HalMachine(const std::string& hal_file, const std::string& name)
+      : name_(name), log_(::testing::TempDir() + name + "-hal.log") {
+    pid_ = testing::spawn(NACELLE_HAL_PATH,
+                          {"--name", name, std::string(NACELLE_SOURCE_DIR) + "/resources/hal/" +
+                                               hal_file},
+                          log_);
+  }
+  ~HalMachine() { stop(); }
+
+  /// Until the machine cycles and nacelle-hal has said what it got (false after 20 s).
+  bool ready() {
+    const auto end = std::chrono::steady_clock::now() + 20s;
+    while (std::chrono::steady_clock::now() < end) {
+      if (log().find("halcmd from another shell") != std::string::npos) return true;
+      if (testing::waitExit(pid_, 10ms) >= 0) {
+        exited_ = true;
+        return false;
+      }
+    }
+    return false;
+  }
+
+  /// SIGTERM, and nacelle-hal's exit status.
+  int stop() {
+    if (exited_) return exit_;
+    ::kill(pid_, SIGTERM);
+    exit_ = testing::waitExit(pid_, 20s);
+    exited_ = true;
+    return exit_;
+  }
+
+  /// halcmd `args` against this HAL; its exit status.
+  int halcmd(const std::string& args) const {
+    const std::string line = halEnvironment(name_) + " halcmd " + args + " >> " + log_ + " 2>&1";
+    const int status = std::system(line.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+  }
+  std::string getp(const std::string& pin) const {
+    const std::string out = ::testing::TempDir() + name_ + "-getp.txt";
+    std::system((halEnvironment(name_) + " halcmd getp " + pin + " > " + out + " 2>/dev/null")
+                    .c_str());
+    std::string v = testing::readFile(out);
+    while (!v.empty() && (v.back() == '\n' || v.back() == ' ')) v.pop_back();
+    return v;
+  }
+
+  link::Status status() const { return link::LinkMonitor(name_).status(); }
+  bool waitState(link::MachineState state, std::chrono::milliseconds timeout) const {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+      if (status().state == state) return true;
+      std::this_thread::sleep_for(2ms);
+    }
+    return status().state == state;
+  }
+
+  std::string log() const { return testing::readFile(log_); }
+  const std::string& name() const { return name_; }
+
+ private:
+  std::string name_, log_;
+  pid_t pid_ = -1;
+  bool exited_ = false;
+  int exit_ = -1;
+};
+
+bool halUsable(std::string& why) {
+  if (::access("/usr/bin/rtapi_app", X_OK) != 0) {
+    why = "LinuxCNC's rtapi_app is not installed (linuxcnc-uspace)";
+    return false;
+  }
+  if (::geteuid() != 0 && ::access("/usr/lib/linuxcnc/modules/nacelle.so", R_OK) != 0) {
+    why = "the nacelle component is not in LinuxCNC's module folder and linking it needs root";
+    return false;
+  }
+  return true;
+}
+
+#define REQUIRE_HAL()                   \
+  do {                                  \
+    std::string why;                    \
+    if (!halUsable(why)) GTEST_SKIP() << why; \
+  } while (false)
+
+std::string uniqueName(const char* what) {
+  return std::string("hal-") + what + "-" + std::to_string(::getpid());
+}
+
+double peak(const std::string& table, const std::string& strategy) {
+  const std::size_t at = table.find("\n" + strategy);
+  if (at == std::string::npos) return -1.0;
+  return std::strtod(table.c_str() + at + 1 + strategy.size(), nullptr);
+}
+
+TEST(HalMachine, ThePapersMoveGivesTheSamePeaksAsNacelleRtStandalone) {
+  REQUIRE_HAL();
+  std::string standalone;
+  {
+    testing::RtProcess rt(testing::uniqueName("hal-reference"));
+    ASSERT_TRUE(rt.ready()) << rt.log();
+    ASSERT_EQ(ctl({"--name", rt.name(), "enable"}), 0);
+    ASSERT_EQ(ctl({"--name", rt.name(), "compare", "--preset", "archi-paper"}, nullptr,
+                  &standalone),
+              0);
+  }
+  HalMachine hal("archi-sim.hal", uniqueName("paper"));
+  ASSERT_TRUE(hal.ready()) << hal.log();
+  std::string err;
+  ASSERT_EQ(ctl({"--name", hal.name(), "enable"}, &err), 0) << err;
+  std::string through_hal;
+  ASSERT_EQ(ctl({"--name", hal.name(), "compare", "--preset", "archi-paper"}, &err, &through_hal),
+            0)
+      << err;
+  for (const char* strategy : {"two-arm", "min-2", "min-inf"}) {
+    const double reference = peak(standalone, strategy), measured = peak(through_hal, strategy);
+    ASSERT_GT(reference, 50.0) << standalone;
+    EXPECT_NEAR(measured, reference, 0.02 * reference) << strategy << "\n" << through_hal;
+  }
+  EXPECT_EQ(hal.stop(), 0) << hal.log();
+}
+
+TEST(HalMachine, OpeningTheEstopChainDuringAMoveLatchesTheEstopAndDropsEveryEnable) {
+  REQUIRE_HAL();
+  HalMachine hal("archi-sim.hal", uniqueName("estop"));
+  ASSERT_TRUE(hal.ready()) << hal.log();
+  ASSERT_EQ(ctl({"--name", hal.name(), "enable"}), 0);
+  ASSERT_EQ(hal.getp("nacelle.drive.1.amp-enable"), "TRUE");
+  std::thread mover([&] {
+    ctl({"--name", hal.name(), "move", "--pose", "1.3,-0.6,0", "--duration", "3"});
+  });
+  const bool moving = hal.waitState(link::MachineState::kMoving, 2s);
+  if (!moving) mover.join();
+  ASSERT_TRUE(moving);
+  ASSERT_EQ(hal.halcmd("sets estop-ok FALSE"), 0);
+  EXPECT_TRUE(hal.waitState(link::MachineState::kEstop, 100ms)) << "latched at once";
+  mover.join();  // its move ended, stopped
+  std::this_thread::sleep_for(500ms);  // the e-stop's controlled stop, then drives off
+  for (int n = 1; n <= 4; ++n)
+    EXPECT_EQ(hal.getp("nacelle.drive." + std::to_string(n) + ".amp-enable"), "FALSE") << n;
+  std::string out;
+  ctl({"--name", hal.name(), "status"}, nullptr, &out);
+  EXPECT_NE(out.find("e-stop"), std::string::npos) << out;
+  EXPECT_NE(out.find("estop-ok"), std::string::npos) << out;
+  std::string err;
+  EXPECT_NE(ctl({"--name", hal.name(), "reset"}, &err), 0) << "the chain is still open";
+  EXPECT_NE(err.find("e-stop chain is open"), std::string::npos) << err;
+  ASSERT_EQ(hal.halcmd("sets estop-ok TRUE"), 0);
+  std::this_thread::sleep_for(50ms);
+  EXPECT_EQ(ctl({"--name", hal.name(), "reset"}, &err), 0) << err;
+  EXPECT_TRUE(hal.waitState(link::MachineState::kDisabled, 1s));
+}
+
+TEST(HalMachine, AnInjectedAmplifierFaultOnDrive2FaultsTheMachineNamingIt) {
+  REQUIRE_HAL();
+  HalMachine hal("archi-sim.hal", uniqueName("fault"));
+  ASSERT_TRUE(hal.ready()) << hal.log();
+  ASSERT_EQ(ctl({"--name", hal.name(), "enable"}), 0);
+  ASSERT_EQ(hal.halcmd("setp nacelle_sim_robot.drive.2.inject-fault TRUE"), 0);
+  ASSERT_TRUE(hal.waitState(link::MachineState::kFault, 200ms));
+  const link::Status s = hal.status();
+  EXPECT_EQ(std::string(s.fault), "drive 2: amplifier fault");
+  EXPECT_EQ(s.fault_drives, 1u << 1);
+  EXPECT_EQ(hal.getp("nacelle.fault"), "TRUE");
+  EXPECT_EQ(hal.getp("nacelle.drive.3.amp-enable"), "FALSE") << "every enable dropped";
+}
+
+TEST(HalMachine, AnAmplifierThatNeverGetsReadyFailsTheEnableNamingIt) {
+  REQUIRE_HAL();
+  HalMachine hal("archi-sim.hal", uniqueName("ready"));
+  ASSERT_TRUE(hal.ready()) << hal.log();
+  ASSERT_EQ(hal.halcmd("setp nacelle_sim_robot.drive.3.inject-not-ready TRUE"), 0);
+  ctl({"--name", hal.name(), "enable"});
+  ASSERT_TRUE(hal.waitState(link::MachineState::kFault, 1s));
+  EXPECT_EQ(std::string(hal.status().fault), "drive 3 did not become ready within 200 ms");
+}
+
+TEST(HalMachine, AStoppedHalThreadIsReportedAsAnRtThatDoesNotRespond) {
+  REQUIRE_HAL();
+  HalMachine hal("archi-sim.hal", uniqueName("stopped"));
+  ASSERT_TRUE(hal.ready()) << hal.log();
+  const std::string w0 = hal.getp("nacelle.watchdog");
+  ASSERT_EQ(hal.halcmd("stop"), 0);
+  const auto stopped = std::chrono::steady_clock::now();
+  std::string err;
+  while (ctl({"--name", hal.name(), "status"}, &err) == 0 &&
+         std::chrono::steady_clock::now() - stopped < 3s)
+    std::this_thread::sleep_for(50ms);
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - stopped).count();
+  EXPECT_NE(err.find("not responding"), std::string::npos) << err;
+  EXPECT_LT(took, 1.5) << "within about a second";
+  const std::string w1 = hal.getp("nacelle.watchdog");
+  std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(hal.getp("nacelle.watchdog"), w1) << "the watchdog pin stops toggling";
+  ASSERT_EQ(hal.halcmd("start"), 0);
+  std::this_thread::sleep_for(200ms);
+  EXPECT_EQ(ctl({"--name", hal.name(), "status"}, &err), 0) << err;
+}
+
+TEST(HalMachine, DextarCrossesTheSingularityThroughHal) {
+  REQUIRE_HAL();
+  HalMachine hal("dextar-sim.hal", uniqueName("dextar"));
+  ASSERT_TRUE(hal.ready()) << hal.log();
+  std::string err, out;
+  ASSERT_EQ(ctl({"--name", hal.name(), "enable"}, &err), 0) << err;
+  ASSERT_EQ(ctl({"--name", hal.name(), "preset", "dextar-crossing"}, &err, &out), 0)
+      << err << out;
+  const link::Status s = hal.status();
+  EXPECT_EQ(s.last_motion_result, 1u) << "done: " << out << err;
+  EXPECT_NEAR(s.pose[1], 0.15, 2e-3) << "back at P0 after crossing twice";
+}
+
+TEST(HalMachine, BadLoadsFailWithTheirReasonAndLeaveNothing) {
+  REQUIRE_HAL();
+  const std::string name = uniqueName("bad");
+  const std::string dir = ::testing::TempDir() + name;
+  std::filesystem::create_directories(dir);
+  const auto write = [&](const std::string& file, const std::string& text) {
+    std::FILE* f = std::fopen((dir + "/" + file).c_str(), "w");
+    std::fputs(text.c_str(), f);
+    std::fclose(f);
+    return dir + "/" + file;
+  };
+  const std::string unknown = write("unknown.hal", "loadrt nacelle robot=scara name=$(NACELLE_NAME)\n");
+  const std::string missing =
+      write("missing.hal", "loadrt nacelle robot=archi name=$(NACELLE_NAME) config=/no/such.yaml\n");
+  for (const auto& [file, reason] :
+       {std::pair{unknown, std::string("'scara' is not a robot of Nacelle's")},
+        std::pair{missing, std::string("/no/such.yaml")}}) {
+    const std::string log = ::testing::TempDir() + name + ".log";
+    const pid_t pid = testing::spawn(NACELLE_HAL_PATH, {"--name", name, file}, log);
+    EXPECT_EQ(testing::waitExit(pid, 20s), 2) << testing::readFile(log);
+    EXPECT_NE(testing::readFile(log).find(reason), std::string::npos) << testing::readFile(log);
+    EXPECT_FALSE(std::filesystem::exists("/dev/shm/nacelle-" + name)) << "no segment left";
+  }
+}
+
+}  // namespace
+}  // namespace nacelle
