@@ -35,10 +35,9 @@ class HalMachine {
  public:
   HalMachine(const std::string& hal_file, const std::string& name)
       : name_(name), log_(::testing::TempDir() + name + "-hal.log") {
-    pid_ = testing::spawn(NACELLE_HAL_PATH,
-                          {"--name", name, std::string(NACELLE_SOURCE_DIR) + "/resources/hal/" +
-                                               hal_file},
-                          log_);
+    pid_ = testing::spawn(
+        NACELLE_HAL_PATH,
+        {"--name", name, std::string(NACELLE_SOURCE_DIR) + "/resources/hal/" + hal_file}, log_);
   }
   ~HalMachine() { stop(); }
 
@@ -72,8 +71,8 @@ class HalMachine {
   }
   std::string getp(const std::string& pin) const {
     const std::string out = ::testing::TempDir() + name_ + "-getp.txt";
-    std::system((halEnvironment(name_) + " halcmd getp " + pin + " > " + out + " 2>/dev/null")
-                    .c_str());
+    std::system(
+        (halEnvironment(name_) + " halcmd getp " + pin + " > " + out + " 2>/dev/null").c_str());
     std::string v = testing::readFile(out);
     while (!v.empty() && (v.back() == '\n' || v.back() == ' ')) v.pop_back();
     return v;
@@ -111,9 +110,9 @@ bool halUsable(std::string& why) {
   return true;
 }
 
-#define REQUIRE_HAL()                   \
-  do {                                  \
-    std::string why;                    \
+#define REQUIRE_HAL()                         \
+  do {                                        \
+    std::string why;                          \
     if (!halUsable(why)) GTEST_SKIP() << why; \
   } while (false)
 
@@ -134,9 +133,8 @@ TEST(HalMachine, ThePapersMoveGivesTheSamePeaksAsNacelleRtStandalone) {
     testing::RtProcess rt(testing::uniqueName("hal-reference"));
     ASSERT_TRUE(rt.ready()) << rt.log();
     ASSERT_EQ(ctl({"--name", rt.name(), "enable"}), 0);
-    ASSERT_EQ(ctl({"--name", rt.name(), "compare", "--preset", "archi-paper"}, nullptr,
-                  &standalone),
-              0);
+    ASSERT_EQ(
+        ctl({"--name", rt.name(), "compare", "--preset", "archi-paper"}, nullptr, &standalone), 0);
   }
   HalMachine hal("archi-sim.hal", uniqueName("paper"));
   ASSERT_TRUE(hal.ready()) << hal.log();
@@ -168,7 +166,7 @@ TEST(HalMachine, OpeningTheEstopChainDuringAMoveLatchesTheEstopAndDropsEveryEnab
   ASSERT_TRUE(moving);
   ASSERT_EQ(hal.halcmd("sets estop-ok FALSE"), 0);
   EXPECT_TRUE(hal.waitState(link::MachineState::kEstop, 100ms)) << "latched at once";
-  mover.join();  // its move ended, stopped
+  mover.join();                        // its move ended, stopped
   std::this_thread::sleep_for(500ms);  // the e-stop's controlled stop, then drives off
   for (int n = 1; n <= 4; ++n)
     EXPECT_EQ(hal.getp("nacelle.drive." + std::to_string(n) + ".amp-enable"), "FALSE") << n;
@@ -220,7 +218,8 @@ TEST(HalMachine, AStoppedHalThreadIsReportedAsAnRtThatDoesNotRespond) {
   while (ctl({"--name", hal.name(), "status"}, &err) == 0 &&
          std::chrono::steady_clock::now() - stopped < 3s)
     std::this_thread::sleep_for(50ms);
-  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - stopped).count();
+  const double took =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - stopped).count();
   EXPECT_NE(err.find("not responding"), std::string::npos) << err;
   EXPECT_LT(took, 1.5) << "within about a second";
   const std::string w1 = hal.getp("nacelle.watchdog");
@@ -237,8 +236,7 @@ TEST(HalMachine, DextarCrossesTheSingularityThroughHal) {
   ASSERT_TRUE(hal.ready()) << hal.log();
   std::string err, out;
   ASSERT_EQ(ctl({"--name", hal.name(), "enable"}, &err), 0) << err;
-  ASSERT_EQ(ctl({"--name", hal.name(), "preset", "dextar-crossing"}, &err, &out), 0)
-      << err << out;
+  ASSERT_EQ(ctl({"--name", hal.name(), "preset", "dextar-crossing"}, &err, &out), 0) << err << out;
   const link::Status s = hal.status();
   EXPECT_EQ(s.last_motion_result, 1u) << "done: " << out << err;
   EXPECT_NEAR(s.pose[1], 0.15, 2e-3) << "back at P0 after crossing twice";
@@ -255,9 +253,10 @@ TEST(HalMachine, BadLoadsFailWithTheirReasonAndLeaveNothing) {
     std::fclose(f);
     return dir + "/" + file;
   };
-  const std::string unknown = write("unknown.hal", "loadrt nacelle robot=scara name=$(NACELLE_NAME)\n");
-  const std::string missing =
-      write("missing.hal", "loadrt nacelle robot=archi name=$(NACELLE_NAME) config=/no/such.yaml\n");
+  const std::string unknown =
+      write("unknown.hal", "loadrt nacelle robot=scara name=$(NACELLE_NAME)\n");
+  const std::string missing = write(
+      "missing.hal", "loadrt nacelle robot=archi name=$(NACELLE_NAME) config=/no/such.yaml\n");
   for (const auto& [file, reason] :
        {std::pair{unknown, std::string("'scara' is not a robot of Nacelle's")},
         std::pair{missing, std::string("/no/such.yaml")}}) {
