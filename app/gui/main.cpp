@@ -163,7 +163,7 @@ int main(int argc, char** argv) {
   quit_watch.start(50);
   std::unique_ptr<nacelle::ui::ConsoleStatistics> statistics;
   if (parser.isSet(stats)) {
-    statistics = std::make_unique<nacelle::ui::ConsoleStatistics>();
+    statistics = std::make_unique<nacelle::ui::ConsoleStatistics>(parser.value(stats));
     QObject::connect(window.get(), &nacelle::ui::MainWindow::frameDrawn, statistics.get(),
                      &nacelle::ui::ConsoleStatistics::frame);
     const QString file = parser.value(stats);
