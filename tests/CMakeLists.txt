@@ -110,6 +110,8 @@ nacelle_console_test(main_window_test ui/main_window_test.cpp)
 nacelle_console_test(program_panel_test ui/program_panel_test.cpp)
 # The live plots' data model and decimation.
 nacelle_console_test(column_envelope_test ui/column_envelope_test.cpp)
+# The live plots' layout, gestures and cost (no nacelle-rt).
+nacelle_console_test(live_plot_test ui/live_plot_test.cpp)
 # Jog release and E-STOP through menus and pop-ups, at 1366 × 768.
 nacelle_console_test(console_safety_test ui/console_safety_test.cpp)
 # Every button keeps its place across every panel's state changes.

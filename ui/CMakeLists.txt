@@ -17,6 +17,7 @@ target_link_libraries(nacelle_figures PUBLIC nacelle::core Qt6::Widgets
 add_library(nacelle_ui STATIC
   connection/rt_connection.cpp
   plots/live_plot.cpp
+  plots/plot_keys.cpp
   view/mechanism_view.cpp
   view/five_bar_view.cpp
   panels/dextar_panel.cpp

@@ -8,6 +8,7 @@
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QLabel>
+#include <QLineEdit>
 #include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -465,6 +466,67 @@ TEST_F(MainWindowTest, PausedPlotsShareOneTimeAxisAndOneCursorWithEveryValue) {
   EXPECT_DOUBLE_EQ(forces->plot()->xAxis->range().upper, 0.0);
 }
 
+TEST_F(MainWindowTest, PPausesThePlotsWhileATextFieldHasTheKeyboard) {
+  MainWindow& window = *window_;
+  QLineEdit* filter = nullptr;
+  for (QLineEdit* e : window.findChildren<QLineEdit*>())
+    if (e->placeholderText().startsWith("filter events")) filter = e;
+  ASSERT_NE(filter, nullptr);
+  QApplication::setActiveWindow(&window);
+  filter->setFocus();
+  QTest::keyClicks(filter, "ga");
+  // A click on a plot takes the keyboard: P then pauses, and types nothing.
+  QCustomPlot* forces = window.forcePlot()->plot();
+  QTest::mouseClick(forces, Qt::LeftButton, Qt::NoModifier, forces->axisRect()->rect().center());
+  EXPECT_FALSE(filter->hasFocus());
+  QTest::keyClick(QApplication::focusWidget(), Qt::Key_P);
+  EXPECT_TRUE(window.forcePlot()->paused());
+  EXPECT_EQ(filter->text(), "ga");
+  QTest::keyClick(QApplication::focusWidget(), Qt::Key_P);
+  EXPECT_FALSE(window.forcePlot()->paused());
+  // With the pointer over the plots, P is theirs even while the field keeps the keyboard.
+  filter->setFocus();
+  QCursor::setPos(forces->mapToGlobal(forces->axisRect()->rect().center()));
+  QTest::keyClick(filter, Qt::Key_P);
+  EXPECT_TRUE(window.forcePlot()->paused());
+  EXPECT_EQ(filter->text(), "ga");
+  // Elsewhere, the field types it.
+  QCursor::setPos(filter->mapToGlobal(filter->rect().center()));
+  QTest::keyClick(filter, Qt::Key_P);
+  EXPECT_EQ(filter->text(), "gap");
+  EXPECT_TRUE(window.forcePlot()->paused());
+  window.setPlotsPaused(false);
+}
+
+TEST_F(MainWindowTest, AnIdleConsoleDoesNotReplotItsPlotsEveryFrame) {
+  MainWindow& window = *window_;
+  // Disabled, then enabled and holding: a robot at rest, every plot live.
+  ASSERT_TRUE(waitFor([&] { return window.samplesShown() > 4000; }, 5s));
+  const auto replots = [&] {
+    std::uint64_t n = 0;
+    for (LivePlot* p : window.plots()) n += p->replots();
+    return n;
+  };
+  int frames = 0;
+  QObject::connect(&window, &MainWindow::frameDrawn, [&] { ++frames; });
+  const std::uint64_t before = replots();
+  waitFor([&] { return frames >= 60; }, 4s);
+  const auto plots = static_cast<std::uint64_t>(window.plots().size());
+  // At most the rest rate (a frame in kRestFrames), not one replot per plot per frame.
+  EXPECT_LE(replots() - before,
+            plots * (static_cast<std::uint64_t>(frames) / LivePlot::kRestFrames + 1))
+      << frames << " frames";
+  QTest::mouseClick(window.machinePanel()->enableButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
+  waitFor([] { return false; }, 1500ms);
+  frames = 0;
+  const std::uint64_t enabled = replots();
+  waitFor([&] { return frames >= 60; }, 4s);
+  EXPECT_LE(replots() - enabled,
+            plots * (static_cast<std::uint64_t>(frames) / LivePlot::kRestFrames + 1))
+      << frames << " frames, enabled at rest";
+}
+
 TEST_F(MainWindowTest, OneUnitPerAxisAndARestingSignalIsNotMagnified) {
   MainWindow& window = *window_;
   QCustomPlot* errors = window.errorPlot()->plot();
@@ -662,6 +724,12 @@ TEST_F(DextarWindow, AnOutOfRangeEtaIsRefusedAndKeptAsTyped) {
   waitFor([] { return false; }, 100ms);
   EXPECT_EQ(connection_->status().eta[0], 0.0) << "nothing sent";
   EXPECT_EQ(panel->etaBox(0)->value(), 5.0) << "still the operator's to fix";
+}
+
+TEST_F(DextarWindow, PlotsShowTenSecondsAndDeltaReadsAsAUnitlessLabel) {
+  MainWindow& window = *window_;
+  for (LivePlot* p : window.plots()) EXPECT_EQ(p->window(), 10.0);
+  EXPECT_EQ(window.singularityPlot()->plot()->yAxis->label(), "δ, σ");
 }
 
 TEST_F(DextarWindow, CrossingFromTheConsoleFillsTheDextarPlots) {

@@ -13,6 +13,29 @@
 #include "plots/plot_style.hpp"
 
 namespace nacelle::ui {
+namespace {
+
+/// Value ticks a label and a half apart at least, whatever the plot's height: the step is the
+/// smallest of 1, 2, 2.5 and 5 × 10ⁿ that leaves `fraction` of the axis between two ticks.
+class SpacedTicker : public QCPAxisTicker {
+ public:
+  double fraction() const { return fraction_; }
+  void setFraction(double fraction) { fraction_ = fraction; }
+
+ protected:
+  double getTickStep(const QCPRange& range) override {
+    const double least = std::max(range.size() * fraction_, 1e-300);
+    const double decade = std::pow(10.0, std::floor(std::log10(least)));
+    for (const double mantissa : {1.0, 2.0, 2.5, 5.0})
+      if (mantissa * decade >= least * (1.0 - 1e-9)) return mantissa * decade;
+    return 10.0 * decade;
+  }
+
+ private:
+  double fraction_ = 0.3;
+};
+
+}  // namespace
 
 LivePlot::LivePlot(const QString& title, const QString& unit, const std::vector<Channel>& channels,
                    QWidget* parent)
@@ -29,13 +52,14 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const QString& rig
   units_[0] = unit;
   units_[1] = right_unit;
 
-  const QColor foreground = kPlotForeground, grid = kPlotGrid;
+  const QColor foreground = kPlotForeground;
   plot_->setBackground(kPlotBackground);
   for (QCPAxis* axis : {plot_->xAxis, plot_->yAxis, plot_->yAxis2}) styleAxis(axis);
   plot_->yAxis2->grid()->setVisible(false);  // one grid: the left axis's
-  // A plot may be 90 px high: three or four value ticks, not a column of overlapping ones.
-  plot_->yAxis->ticker()->setTickCount(4);
-  plot_->yAxis2->ticker()->setTickCount(4);
+  // A plot may be 90 px high: as many value ticks as its height has room for (fitTicks), not a
+  // column of overlapping labels.
+  for (QCPAxis* axis : {plot_->yAxis, plot_->yAxis2})
+    axis->setTicker(QSharedPointer<QCPAxisTicker>(new SpacedTicker));
   plot_->xAxis->setLabel("seconds before now");
   // The axes carry the unit alone: a title beside it did not fit a 100-pixel plot
   // ("acking error (mm, mm,"). The title leads the legend row instead.
@@ -44,14 +68,24 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const QString& rig
     plot_->yAxis2->setVisible(true);
     plot_->yAxis2->setLabel(right_unit);
   }
+  // The legend in a row of its own above the data, the title first: it covers neither the
+  // curves nor the right axis. The rest of the row holds the note and the PAUSED badge.
   plot_->legend->setVisible(true);
-  plot_->legend->setBrush(QColor(30, 32, 36, 200));
+  plot_->axisRect()->insetLayout()->take(plot_->legend);
+  title_row_ = new QCPLayoutGrid;
+  plot_->plotLayout()->insertRow(0);
+  plot_->plotLayout()->addElement(0, 0, title_row_);
+  plot_->plotLayout()->setRowStretchFactor(0, 0.001);
+  plot_->plotLayout()->setRowSpacing(0);
+  title_row_->setMargins(QMargins(0, 0, 0, 0));
+  title_row_->addElement(0, 0, plot_->legend);
+  title_row_->addElement(0, 1, new QCPLayoutElement(plot_));  // the room right of the legend
+  title_row_->setColumnStretchFactors({0.001, 1.0});
+  plot_->legend->setBrush(Qt::NoBrush);
+  plot_->legend->setBorderPen(Qt::NoPen);
   plot_->legend->setTextColor(foreground);
-  plot_->legend->setBorderPen(QPen(grid));
   plot_->legend->setFont(QFont(font().family(), 8));
-  // One row at the top left, over the oldest samples: the newest, at the right, stay in view,
-  // and a plot 100 px high keeps room for its curves.
-  plot_->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignLeft | Qt::AlignTop);
+  plot_->legend->setMargins(QMargins(2, 1, 2, 0));
   plot_->legend->setFillOrder(QCPLayoutGrid::foColumnsFirst);
   plot_->legend->setWrap(0);
   plot_->legend->setRowSpacing(0);
@@ -60,7 +94,7 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const QString& rig
   heading->setTextColor(foreground);
   heading->setMargins(QMargins(4, 0, 6, 0));
   plot_->legend->addElement(heading);
-  heading->setLayer(plot_->legend->layer());  // over the legend's brush, not under it
+  heading->setLayer(plot_->legend->layer());
   plot_->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
   plot_->axisRect()->setRangeZoom(Qt::Vertical);
   plot_->axisRect()->setRangeDrag(Qt::Vertical);
@@ -68,17 +102,20 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const QString& rig
   plot_->axisRect()->setRangeDragAxes({plot_->xAxis}, {plot_->yAxis, plot_->yAxis2});
   // Thousands of points a tick: no antialiasing, cosmetic pens.
   plot_->setNotAntialiasedElements(QCP::aeAll);
-  // Clicking a legend entry shows or hides its channel.
-  plot_->setInteractions(plot_->interactions() | QCP::iSelectLegend);
+  // Clicking a legend entry hides its channel, and the entry reads as off (struck through,
+  // dimmed); a second click shows it again. No selection box: legend items are not selectable.
   connect(plot_, &QCustomPlot::legendClick, this,
           [this](QCPLegend*, QCPAbstractLegendItem* item, QMouseEvent*) {
             auto* entry = qobject_cast<QCPPlottableLegendItem*>(item);
             if (entry == nullptr) return;
-            QCPAbstractPlottable* graph = entry->plottable();
-            graph->setVisible(!graph->visible());
-            entry->setTextColor(graph->visible() ? QColor(200, 204, 210) : QColor(100, 104, 110));
-            plot_->replot(QCustomPlot::rpQueuedReplot);
+            for (int i = 0; i < plot_->graphCount(); ++i)
+              if (plot_->graph(i) == entry->plottable()) setChannelVisible(i, !channelVisible(i));
           });
+  // A click on the plot takes the keyboard from a text field: P then pauses, not types.
+  plot_->setFocusPolicy(Qt::ClickFocus);
+  // After each layout: the overlays in the title row, the ticks to the height, the margins
+  // shared with the other plots of the stack.
+  connect(plot_, &QCustomPlot::afterLayout, this, &LivePlot::afterLayout);
   // The graphs on a buffered layer of their own: with the x axis fixed at "seconds ago" and the
   // y range changed only when the data leave it, most frames repaint that layer alone, not the
   // axes, ticks, labels and legend.
@@ -107,8 +144,10 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const QString& rig
   connect(plot_, &QCustomPlot::mouseDoubleClick, this, [this](QMouseEvent*) {
     if (!paused_) return;
     setTimeRange(-window_, 0.0);
-    plot_->yAxis->rescale();
-    fitValueAxis(0, plot_->yAxis->range(), false, true);
+    // The value axes fit the data shown, as live: not the minimum span around nothing.
+    for (int axis = 0; axis < (two_axes_ ? 2 : 1); ++axis)
+      fitValueAxis(axis, QCPRange(shown_low_[axis], shown_high_[axis]), shown_found_[axis], true);
+    plot_->replot(QCustomPlot::rpQueuedReplot);
   });
   connect(plot_, &QCustomPlot::mouseMove, this, [this](QMouseEvent* event) {
     if (!paused_) return;
@@ -145,7 +184,6 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const QString& rig
   note_->setStyleSheet(
       "QLabel { background: rgba(30, 32, 36, 210); color: #b0bec5; font-size: 8pt;"
       " padding: 1px 4px; }");
-  note_->setAttribute(Qt::WA_TransparentForMouseEvents);
   note_->hide();
   for (const Channel& c : channels) {
     QCPGraph* graph =
@@ -160,12 +198,10 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const QString& rig
     graph->setAdaptiveSampling(true);
     envelopes_.emplace_back(window_ / kColumns);
   }
-  // The badge and note keep their corners when the plot is resized.
-  plot_->installEventFilter(this);
+  plot_->installEventFilter(this);  // the pointer leaving hides the cursor
 }
 
 bool LivePlot::eventFilter(QObject* watched, QEvent* event) {
-  if (watched == plot_ && event->type() == QEvent::Resize) placeOverlays();
   if (watched == plot_ && event->type() == QEvent::Leave && paused_) {
     setCursorTime(std::numeric_limits<double>::quiet_NaN());
     emit cursorMoved(std::numeric_limits<double>::quiet_NaN());
@@ -173,16 +209,68 @@ bool LivePlot::eventFilter(QObject* watched, QEvent* event) {
   return QWidget::eventFilter(watched, event);
 }
 
+void LivePlot::afterLayout() {
+  placeOverlays();
+  // Value ticks a label and a half apart at least: at 1366 × 768 and at 150 % a plot's axis
+  // rect is 50-120 px high.
+  const double line = QFontMetrics(plot_->yAxis->tickLabelFont()).height();
+  const double fraction = std::min(0.5, 1.5 * line / std::max(1, plot_->axisRect()->height()));
+  auto* ticker = static_cast<SpacedTicker*>(plot_->yAxis->ticker().data());
+  if (std::abs(ticker->fraction() - fraction) > 0.02 * fraction) {
+    for (QCPAxis* axis : {plot_->yAxis, plot_->yAxis2})
+      static_cast<SpacedTicker*>(axis->ticker().data())->setFraction(fraction);
+    full_replot_ = true;
+    plot_->replot(QCustomPlot::rpQueuedReplot);
+  }
+  const QMargins margins = plot_->axisRect()->margins();
+  if (margins != laid_out_margins_) {
+    laid_out_margins_ = margins;
+    emit marginsChanged();
+  }
+}
+
 void LivePlot::placeOverlays() {
+  const QRect row = title_row_->outerRect();
   const QRect r = plot_->axisRect()->rect();
-  badge_->move(std::max(r.left(), r.right() - badge_->width() - 2), r.top() + 18);
-  // The note at the bottom right: the legend holds the top row.
+  // The title row, right-aligned to the data's right edge: the badge last, the note before it.
+  int right = r.right();
+  if (!badge_->isHidden()) {
+    badge_->move(right - badge_->width() + 1, row.top() + (row.height() - badge_->height()) / 2);
+    right -= badge_->width() + 6;
+  }
+  if (note_text_.isEmpty()) return;
+  const int room = std::max(0, right - plot_->legend->outerRect().right() - 6);
+  const QString shown =
+      note_->fontMetrics().elidedText(note_text_, Qt::ElideRight, std::max(0, room - 10));
+  if (note_->text() != shown) note_->setText(shown);
   note_->adjustSize();
-  note_->move(std::max(r.left(), r.right() - note_->width() - 4), r.bottom() - note_->height() - 2);
+  note_->move(std::max(0, right - note_->width() + 1),
+              row.top() + (row.height() - note_->height()) / 2);
+}
+
+void LivePlot::alignTimeAxes(const std::vector<LivePlot*>& plots) {
+  if (plots.empty()) return;
+  auto* group = new QCPMarginGroup(plots.front()->plot_);
+  for (LivePlot* p : plots) {
+    p->plot_->axisRect()->setMarginGroup(QCP::msLeft | QCP::msRight, group);
+    // One plot's wider labels widen every plot's margin: the others lay out again.
+    for (LivePlot* other : plots)
+      if (other != p)
+        connect(p, &LivePlot::marginsChanged, other, [other] {
+          other->full_replot_ = true;
+          other->plot_->replot(QCustomPlot::rpQueuedReplot);
+        });
+  }
 }
 
 void LivePlot::setTimeAxisTitleVisible(bool visible) {
   plot_->xAxis->setLabel(visible ? "seconds before now" : QString());
+  full_replot_ = true;
+}
+
+void LivePlot::setValueAxisTitle(const QString& title) {
+  units_[0].clear();
+  plot_->yAxis->setLabel(title);
   full_replot_ = true;
 }
 
@@ -193,14 +281,16 @@ void LivePlot::setMinimumSpan(double left, double right) {
 }
 
 void LivePlot::setNote(const QString& note) {
-  if (note_->text() == note) return;
+  if (note_text_ == note) return;
+  note_text_ = note;
+  note_->setToolTip(note);
   note_->setText(note);
   note_->setVisible(!note.isEmpty());
   placeOverlays();
 }
 
 QString LivePlot::note() const {
-  return note_->text();
+  return note_text_;
 }
 
 void LivePlot::setWindow(double seconds) {
@@ -234,8 +324,59 @@ void LivePlot::endBatch() {
   std::uint64_t revision = 0;
   for (const ColumnEnvelope& e : envelopes_) revision += e.revision();
   if (revision == drawn_revision_) return;
+  // At rest, a frame in kRestFrames: what scrolls by is flat or noise.
+  if (resting_ && !full_replot_ && ++rest_frame_ % kRestFrames != 0) return;
   drawn_revision_ = revision;
   redraw();
+}
+
+void LivePlot::setResting(bool resting) {
+  resting_ = resting;
+}
+
+std::vector<std::int32_t> LivePlot::pictureSignature() const {
+  // Per pixel column of the data, the rows each visible channel's line covers there: two
+  // frames with equal signatures paint the same pixels. The two leftmost columns are left out:
+  // where the oldest sample falls moves by a pixel as the window scrolls, even on a flat line.
+  const QRect r = plot_->axisRect()->rect();
+  const int first = r.left() + 2;
+  const int columns = std::max(0, r.right() - first + 1);
+  std::vector<std::int32_t> signature{r.left(), r.top(), r.width(), r.height()};
+  std::vector<std::int32_t> low, high;
+  for (int i = 0; i < plot_->graphCount(); ++i) {
+    const QCPGraph* graph = plot_->graph(i);
+    if (!graph->visible()) {
+      signature.push_back(-1);
+      continue;
+    }
+    low.assign(static_cast<std::size_t>(columns), std::numeric_limits<std::int32_t>::max());
+    high.assign(static_cast<std::size_t>(columns), std::numeric_limits<std::int32_t>::min());
+    const QCPAxis* values = graph->valueAxis();
+    bool joined = false;  // a line from the previous point (none after a gap)
+    double x0 = 0.0, y0 = 0.0;
+    for (const QCPGraphData& d : *graph->data()) {
+      if (!std::isfinite(d.value)) {
+        joined = false;
+        continue;
+      }
+      const double x = plot_->xAxis->coordToPixel(d.key), y = values->coordToPixel(d.value);
+      const double from_x = joined ? x0 : x, from_y = joined ? y0 : y;
+      const auto c0 = std::lround(std::min(from_x, x)) - first;
+      const auto c1 = std::lround(std::max(from_x, x)) - first;
+      const auto top = static_cast<std::int32_t>(std::lround(std::min(from_y, y)));
+      const auto bottom = static_cast<std::int32_t>(std::lround(std::max(from_y, y)));
+      for (auto c = std::max(0L, c0); c <= std::min<long>(c1, columns - 1); ++c) {
+        low[static_cast<std::size_t>(c)] = std::min(low[static_cast<std::size_t>(c)], top);
+        high[static_cast<std::size_t>(c)] = std::max(high[static_cast<std::size_t>(c)], bottom);
+      }
+      x0 = x;
+      y0 = y;
+      joined = true;
+    }
+    signature.insert(signature.end(), low.begin(), low.end());
+    signature.insert(signature.end(), high.begin(), high.end());
+  }
+  return signature;
 }
 
 void LivePlot::buildGraphs(double origin, double from, double to, QCPRange range[2],
@@ -287,6 +428,11 @@ void LivePlot::buildGraphs(double origin, double from, double to, QCPRange range
     }
     plot_->graph(i)->data()->set(points, true);
   }
+  for (int axis = 0; axis < 2; ++axis) {
+    shown_low_[axis] = range[axis].lower;
+    shown_high_[axis] = range[axis].upper;
+    shown_found_[axis] = found[axis];
+  }
 }
 
 void LivePlot::fitValueAxis(int axis, QCPRange values, bool found, bool force) {
@@ -326,6 +472,12 @@ void LivePlot::redraw() {
   const bool force = full_replot_;
   fitValueAxis(0, range[0], found[0], force);
   if (two_axes_) fitValueAxis(1, range[1], found[1], force);
+  // A frame that would paint the pixels already shown costs no replot: a flat line
+  // scrolling, a disabled robot's zeros.
+  std::vector<std::int32_t> signature = pictureSignature();
+  if (!full_replot_ && signature == drawn_signature_) return;
+  drawn_signature_ = std::move(signature);
+  ++replots_;
   if (full_replot_) {
     full_replot_ = false;
     plot_->replot(QCustomPlot::rpQueuedReplot);
@@ -342,9 +494,9 @@ void LivePlot::setPaused(bool paused) {
     // Zoom and pan in time as well as in value; the view is redrawn from the columns.
     plot_->axisRect()->setRangeZoom(Qt::Horizontal | Qt::Vertical);
     plot_->axisRect()->setRangeDrag(Qt::Horizontal | Qt::Vertical);
-    placeOverlays();
     badge_->show();
     badge_->raise();
+    placeOverlays();
 
     drawPaused();
   } else {
@@ -352,6 +504,7 @@ void LivePlot::setPaused(bool paused) {
     plot_->axisRect()->setRangeDrag(Qt::Vertical);
     plot_->setSelectionRectMode(QCP::srmNone);
     badge_->hide();
+    placeOverlays();
     setCursorTime(std::numeric_limits<double>::quiet_NaN());
     full_replot_ = true;
     drawn_revision_ = ~std::uint64_t{0};
@@ -360,6 +513,7 @@ void LivePlot::setPaused(bool paused) {
 }
 
 void LivePlot::drawPaused() {
+  drawn_signature_.clear();  // live again, the first frame repaints
   // Times relative to the pause; the x range is the operator's.
   const QCPRange x = plot_->xAxis->range();
   QCPRange range[2];
@@ -408,7 +562,7 @@ void LivePlot::setCursorTime(double t) {
     const int decimals =
         std::clamp(2 - static_cast<int>(std::floor(std::log10(std::max(span, 1e-12)))), 0, 6);
     const double shown = std::abs(c->last) < 0.5 * std::pow(10.0, -decimals) ? 0.0 : c->last;
-    lines << QString("%1 %2 %3").arg(name).arg(shown, 0, 'f', decimals).arg(unit);
+    lines << QString("%1 %2 %3").arg(name).arg(shown, 0, 'f', decimals).arg(unit).trimmed();
   }
   cursor_label_->setText(lines.join("\n"));
   cursor_label_->adjustSize();
@@ -428,8 +582,24 @@ QString LivePlot::cursorText() const {
 }
 
 void LivePlot::setChannelVisible(int channel, bool visible) {
-  plot_->graph(channel)->setVisible(visible);
+  QCPGraph* graph = plot_->graph(channel);
+  graph->setVisible(visible);
+  // A hidden channel's entry stays, struck through and dimmed: the operator sees it is off
+  // and where to click to have it back.
+  if (QCPPlottableLegendItem* entry = plot_->legend->itemWithPlottable(graph)) {
+    QFont f = entry->font();
+    f.setStrikeOut(!visible);
+    entry->setFont(f);
+    entry->setTextColor(visible ? kPlotForeground : kPlotForeground.darker(220));
+  }
   full_replot_ = true;
+  drawn_revision_ = ~std::uint64_t{0};
+  if (!paused_) return endBatch();
+  drawPaused();
+}
+
+bool LivePlot::channelVisible(int channel) const {
+  return plot_->graph(channel)->visible();
 }
 
 void LivePlot::setChannelWidth(int channel, double width) {

@@ -8,14 +8,17 @@
 // a box zoom, and a cursor with every channel's value at its time. GUI thread only.
 
 #include <QColor>
+#include <QMargins>
 #include <QString>
 #include <QWidget>
+#include <cstdint>
 #include <vector>
 
 #include "model/column_envelope.hpp"
 
 class QCustomPlot;
 class QCPLayer;
+class QCPLayoutGrid;
 class QCPRange;
 class QCPItemStraightLine;
 class QLabel;
@@ -51,8 +54,14 @@ class LivePlot : public QWidget {
   void append(double time, const double* values);
   /// Marks a break (missed samples) before the next sample.
   void appendGap(double time);
-  /// Trims to the window and queues one replot. Call once per GUI tick.
+  /// Trims to the window and queues one replot, if the picture changed. Call once per GUI
+  /// tick.
   void endBatch();
+  /// Nothing moves: the plot is redrawn once in kRestFrames ticks (and not at all while what
+  /// it would draw is what it shows): encoder noise scrolling by is not worth 30 Hz.
+  void setResting(bool resting);
+  bool resting() const { return resting_; }
+  static constexpr int kRestFrames = 8;
 
   /// Columns per window: more than any plot is wide in pixels.
   static constexpr int kColumns = 2000;
@@ -73,7 +82,10 @@ class LivePlot : public QWidget {
   void setCursorTime(double t);
   /// The cursor's text ("t −1.250 s · F1 12.3 N · …"), empty when hidden.
   QString cursorText() const;
+  /// Shows or hides a channel (also a click on its legend entry); a hidden channel's entry
+  /// stays, struck through and dimmed.
   void setChannelVisible(int channel, bool visible);
+  bool channelVisible(int channel) const;
   /// Pen width of a channel (px): the applied strategy drawn thicker than the shadows.
   void setChannelWidth(int channel, double width);
   /// Forgets every sample (a new nacelle-rt: its clock starts again at 0).
@@ -86,12 +98,22 @@ class LivePlot : public QWidget {
   const ColumnEnvelope& envelope(int channel) const { return envelopes_[channel]; }
   /// Times the graphs were rebuilt from the columns (a hidden or unchanged plot is not).
   std::uint64_t redraws() const { return redraws_; }
+  /// Times the live plot was painted again (a frame whose pixels did not change is not).
+  std::uint64_t replots() const { return replots_; }
+  /// One left and right margin for every plot of a stack: their time axes line up, and a
+  /// paused cursor at one time stands at one x in all of them.
+  static void alignTimeAxes(const std::vector<LivePlot*>& plots);
+  /// The value axis's title when it is not a unit (a unit-less quantity: "δ, σ"); the cursor
+  /// then shows numbers alone.
+  void setValueAxisTitle(const QString& title);
   QCustomPlot* plot() { return plot_; }
   /// Replots now, synchronously (benchmarks, exports).
   void replotNow();
   bool exportImage(const QString& file);
 
  signals:
+  /// The axis rect's margins changed at a layout (wider tick labels).
+  void marginsChanged();
   /// The operator zoomed or panned the paused plot in time (relative to the pause).
   void timeRangeChanged(double from, double to);
   /// The operator moved the paused plot's cursor (NaN: left the plot).
@@ -101,7 +123,9 @@ class LivePlot : public QWidget {
   bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
+  void afterLayout();
   void placeOverlays();
+  std::vector<std::int32_t> pictureSignature() const;
   /// Graphs from the columns, and the axes to fit them.
   void redraw();
   /// The graphs from the columns of [from, to] (s), keys relative to `origin`; the value
@@ -112,6 +136,15 @@ class LivePlot : public QWidget {
 
   QCustomPlot* plot_;
   QCPLayer* graph_layer_ = nullptr;
+  QCPLayoutGrid* title_row_ = nullptr;
+  QMargins laid_out_margins_;
+  std::vector<std::int32_t> drawn_signature_;
+  bool resting_ = false;
+  int rest_frame_ = 0;
+  std::uint64_t replots_ = 0;
+  double shown_low_[2] = {0.0, 0.0}, shown_high_[2] = {0.0, 0.0};  ///< of the channels drawn
+  bool shown_found_[2] = {false, false};
+  QString note_text_;
   bool full_replot_ = true;  ///< axes, legend or pens changed: not the graph layer alone
   std::vector<ColumnEnvelope> envelopes_;
   std::uint64_t drawn_revision_ = ~std::uint64_t{0}, redraws_ = 0;

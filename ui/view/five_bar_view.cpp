@@ -21,6 +21,7 @@ QColor torqueColour(double share) {
 
 FiveBarView::FiveBarView(const five_bar::FiveBarModel& model, double torque_limit, QWidget* parent)
     : QWidget(parent), kinematics_(model), torque_limit_(torque_limit) {
+  setFocusPolicy(Qt::ClickFocus);  // a click here takes the keyboard from a text field
   setToolTip(
       "DexTAR seen from above: motors A and E, links and end effector C (solid), target "
       "(dashed), recent path, the Type 2 singularity (red) with the singular zone around it, "

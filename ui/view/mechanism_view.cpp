@@ -44,6 +44,8 @@ QString forceText(int drive, double force) {
 MechanismView::MechanismView(const archi::ArchiModel& model, QWidget* parent)
     : QWidget(parent), model_(model) {
   setAutoFillBackground(false);
+  // A click on the view takes the keyboard from a text field: the console's keys work again.
+  setFocusPolicy(Qt::ClickFocus);
   trace_screen_.reserve(static_cast<qsizetype>(kTraceLength));
   setToolTip(
       "ARCHI seen from above: rails and strokes, carriages, arms and nacelle (solid), target "
@@ -53,11 +55,35 @@ MechanismView::MechanismView(const archi::ArchiModel& model, QWidget* parent)
       "limit.\nA drive in red is the one the latched fault concerns.");
 }
 
+std::array<long, 16> MechanismView::drawnFigures(const link::TelemetrySample& s) {
+  // At the resolution of the pose line under the view (0.1 mm, 0.01°) and the gauges' whole
+  // newtons: finer than a pixel of any window, coarser than the encoders' noise at rest.
+  std::array<long, 16> f{};
+  std::size_t k = 0;
+  for (int i = 0; i < 2; ++i) {
+    f[k++] = std::lround(1e4 * s.x[i]);
+    f[k++] = std::lround(1e4 * s.x_desired[i]);
+  }
+  f[k++] = std::lround(1e2 * s.x[2] * 180.0 / M_PI);
+  f[k++] = std::lround(1e2 * s.x_desired[2] * 180.0 / M_PI);
+  for (int i = 0; i < 4; ++i) {
+    f[k++] = std::lround(1e4 * s.q[i]);
+    f[k++] = std::lround(s.applied[i]);
+  }
+  return f;
+}
+
 void MechanismView::show(const link::TelemetrySample& sample) {
   // A clock that went back is a new nacelle-rt: the old path is not this one's.
-  if (have_sample_ && sample.time < sample_.time) trace_.clear();
+  const bool new_rt = have_sample_ && sample.time < sample_.time;
+  if (new_rt) trace_.clear();
+  const std::array<long, 16> figures = drawnFigures(sample);
   sample_ = sample;
+  // A robot at rest draws the same picture frame after frame: no repaint, and no point added
+  // to the path where the last one is.
+  if (have_sample_ && !new_rt && figures == drawn_figures_) return;
   have_sample_ = true;
+  drawn_figures_ = figures;
   trace_.emplace_back(sample.x[0], sample.x[1]);
   while (trace_.size() > kTraceLength) trace_.pop_front();
   update();

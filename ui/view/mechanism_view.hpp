@@ -26,7 +26,7 @@ class MechanismView : public QWidget {
  public:
   explicit MechanismView(const archi::ArchiModel& model, QWidget* parent = nullptr);
 
-  /// The latest sample; the view repaints on the next frame.
+  /// The latest sample; the view repaints on the next frame if what it draws changed.
   void show(const link::TelemetrySample& sample);
   void setConnected(bool connected);
   /// The latched fault (Status::fault_drives, Status::fault): bit i marks drive i + 1 in red.
@@ -65,6 +65,8 @@ class MechanismView : public QWidget {
 
  private:
   QPointF toScreen(double x, double y) const;
+  /// What a paint shows of a sample, rounded as drawn: equal figures paint the same picture.
+  static std::array<long, 16> drawnFigures(const link::TelemetrySample& s);
   /// `r` moved by `step` until it overlaps no text placed yet this frame; the result is
   /// recorded as placed.
   QRectF place(QRectF r, double step);
@@ -72,6 +74,7 @@ class MechanismView : public QWidget {
   archi::ArchiModel model_;
   link::TelemetrySample sample_{};
   bool have_sample_ = false, connected_ = false;
+  std::array<long, 16> drawn_figures_{};
   std::deque<QPointF> trace_;  // recent C positions (m)
   QPolygonF trace_screen_;     // reused every frame: no allocation once it has grown
   double scale_ = 1.0;

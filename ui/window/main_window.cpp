@@ -40,6 +40,7 @@
 #include "panels/strategy_panel.hpp"
 #include "panels/trajectory_panel.hpp"
 #include "plots/live_plot.hpp"
+#include "plots/plot_keys.hpp"
 #include "view/five_bar_view.hpp"
 #include "view/mechanism_view.hpp"
 #include "widgets/message_line.hpp"
@@ -180,8 +181,9 @@ MainWindow::MainWindow(RtConnection& rt, const five_bar::FiveBarModel& model, do
                          this);
   errors_ =
       new LivePlot("joint error q − q_d", "deg", {{"q1", kDrive[0]}, {"q2", kDrive[1]}}, this);
-  singularity_ = new LivePlot("δ (Type 2 distance) and σ", "1",
+  singularity_ = new LivePlot("δ (Type 2 distance) and σ", "",
                               {{"δ", kAxis[2]}, {"σ (τ* weight)", kDrive[2]}}, this);
+  singularity_->setValueAxisTitle("δ, σ");  // both without a unit
   velocities_ =
       new LivePlot("end-effector velocity", "m/s", {{"ẋ", kAxis[0]}, {"ẏ", kAxis[1]}}, this);
   forces_->setMinimumSpan(0.2);
@@ -189,8 +191,6 @@ MainWindow::MainWindow(RtConnection& rt, const five_bar::FiveBarModel& model, do
   singularity_->setMinimumSpan(0.2);
   velocities_->setMinimumSpan(0.01);
   plots_ = {forces_, errors_, singularity_, velocities_};
-  // A crossing lasts 0.8 s: a 2 s window shows it whole and readable (View menu changes it).
-  for (LivePlot* p : plots_) p->setWindow(2.0);
   auto* plots = new QSplitter(Qt::Vertical, this);
   for (LivePlot* p : plots_) {
     plots->addWidget(p);
@@ -308,6 +308,9 @@ void MainWindow::buildShell() {
   machine->addAction("Restart nacelle-rt", this, &MainWindow::askRestart);
   buildViewMenu();
   buildHelpMenu();
+  // One time axis down the stack: the same margins in every plot.
+  LivePlot::alignTimeAxes(plots_);
+  new PlotKeys(pause_action_, plots_, this);
   // Paused plots share one time axis and one cursor: what one shows, all show.
   for (LivePlot* p : plots_) {
     connect(p, &LivePlot::timeRangeChanged, this, [this, p](double from, double to) {
@@ -393,10 +396,14 @@ void MainWindow::buildHelpMenu() {
                  QString(dextar_ ? ""
                                  : "<tr><td><b>Ctrl + PgUp / PgDn</b></td><td>jog θ while "
                                    "held</td></tr>") +
-                 "<tr><td><b>P</b></td><td>pause / resume the plots</td></tr>"
+                 "<tr><td><b>P</b></td><td>pause / resume the plots (with the pointer over "
+                 "the plots, even while typing in a field; a click on a plot takes the "
+                 "keyboard)</td></tr>"
+                 "<tr><td><b>click a legend entry</b></td><td>hide / show that channel "
+                 "(struck through while hidden)</td></tr>"
                  "<tr><td colspan=2>paused: wheel zooms, drag pans, Shift + drag zooms to a "
-                 "box, double-click shows the whole window, the cursor shows every "
-                 "value</td></tr>"
+                 "box, double-click shows the whole window fitted to its data, the cursor "
+                 "shows every value</td></tr>"
                  "<tr><td><b>Ctrl + R</b></td><td>start / stop recording</td></tr>"
                  "<tr><td><b>Ctrl + Q</b></td><td>quit (a console-started nacelle-rt "
                  "stops the robot first)</td></tr>"
@@ -445,6 +452,7 @@ void MainWindow::clearPlots() {
   if (comparison_) comparison_->clearLive();
   previous_cycle_ = 0;
   last_time_ = -1.0;
+  last_motion_time_ = 0.0;
 }
 
 void MainWindow::keepMachinePanelInView() {
@@ -626,6 +634,9 @@ void MainWindow::drainTelemetry() {
     previous_cycle_ = s.cycle;
     ++samples_;
     any = true;
+    if (s.state == static_cast<std::uint32_t>(link::MachineState::kMoving) ||
+        s.state == static_cast<std::uint32_t>(link::MachineState::kStopping))
+      last_motion_time_ = s.time;
     if (dextar_) {
       appendDextar(s);
       continue;
@@ -655,7 +666,12 @@ void MainWindow::drainTelemetry() {
     }
     if (null_)
       null_->setNote(null_note ? "min-2 applied: 0 by definition (no null-space part)" : QString());
-    for (LivePlot* p : plots_) p->endBatch();
+    // A second after the last motion the plots go to their rest rate.
+    const bool resting = s.time - last_motion_time_ > 1.0;
+    for (LivePlot* p : plots_) {
+      p->setResting(resting);
+      p->endBatch();
+    }
     if (comparison_) comparison_->endBatch();
   }
   ++frames_;
@@ -701,6 +717,14 @@ void MainWindow::updateStatusBar() {
     overrun_history_[overrun_index_ % overrun_history_.size()] = s.overruns;
     ++overrun_index_;
   }
+  // The texts four times a second: figures that change every frame, relaid out and repainted
+  // 30 times a second, cost the GUI thread more than the plots at rest, and nobody reads them
+  // that fast.
+  if (rt_.connected() == status_connected_ && status_clock_.isValid() &&
+      status_clock_.elapsed() < 250)
+    return;
+  status_connected_ = rt_.connected();
+  status_clock_.start();
   status_state_->setText(
       rt_.connected()
           ? QString("RT %1 (pid %2)").arg(link::stateName(s.state).data()).arg(rt_.rtPid())

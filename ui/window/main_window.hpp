@@ -135,14 +135,16 @@ class MainWindow : public QMainWindow {
   QAction* record_action_ = nullptr;
   QAction* pause_action_ = nullptr;
   QByteArray default_layout_;
-  qint64 shown_rt_pid_ = 0;  ///< the nacelle-rt whose samples the plots hold
-  double last_time_ = -1.0;  ///< RT time of the newest sample plotted
+  qint64 shown_rt_pid_ = 0;        ///< the nacelle-rt whose samples the plots hold
+  double last_time_ = -1.0;        ///< RT time of the newest sample plotted
+  double last_motion_time_ = 0.0;  ///< RT time of the newest sample moving or stopping
   QTimer* frame_;
   std::optional<link::TelemetryReader> telemetry_;
   std::optional<link::EventReader> event_reader_;
   link::TelemetrySample last_{};
   std::uint64_t samples_ = 0, previous_cycle_ = 0, missed_before_ = 0;
-  QElapsedTimer fps_clock_, recording_clock_;
+  QElapsedTimer fps_clock_, recording_clock_, status_clock_;
+  bool status_connected_ = false;  ///< as the status texts last said
   int frames_ = 0;
   double fps_ = 0.0;
   double gui_cpu_ms_ = 0.0, gui_busy_ = 0.0;         // the GUI thread's CPU time, its busy fraction
