@@ -450,7 +450,15 @@ void LivePlot::fitValueAxis(int axis, QCPRange values, bool found, bool force) {
   const double pad = std::max(1e-12, 0.08 * values.size());
   const bool outside = values.lower < shown.lower || values.upper > shown.upper;
   const bool loose = values.size() + 2 * pad < 0.5 * shown.size();
-  if (outside || loose || force) {
+  if (outside && !force) {
+    // Growing, with a quarter of headroom on the side that grew: a signal that rises through a
+    // move re-lays out the axes (ticks, labels, margins: a full replot) a few times, not at
+    // every frame.
+    const double headroom = 0.25 * std::max(values.size(), shown.size());
+    value_axis->setRange(values.lower < shown.lower ? values.lower - headroom : shown.lower,
+                         values.upper > shown.upper ? values.upper + headroom : shown.upper);
+    full_replot_ = true;
+  } else if (loose || force) {
     value_axis->setRange(values.lower - pad, values.upper + pad);
     full_replot_ = true;
   }

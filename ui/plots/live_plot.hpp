@@ -61,7 +61,7 @@ class LivePlot : public QWidget {
   /// it would draw is what it shows): encoder noise scrolling by is not worth 30 Hz.
   void setResting(bool resting);
   bool resting() const { return resting_; }
-  static constexpr int kRestFrames = 8;
+  static constexpr int kRestFrames = 10;
 
   /// Columns per window: more than any plot is wide in pixels.
   static constexpr int kColumns = 2000;

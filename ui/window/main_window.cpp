@@ -717,11 +717,11 @@ void MainWindow::updateStatusBar() {
     overrun_history_[overrun_index_ % overrun_history_.size()] = s.overruns;
     ++overrun_index_;
   }
-  // The texts four times a second: figures that change every frame, relaid out and repainted
-  // 30 times a second, cost the GUI thread more than the plots at rest, and nobody reads them
-  // that fast.
+  // The texts once a second (and at once when the RT comes or goes): figures that change every
+  // frame, laid out and repainted 30 times a second, cost the GUI thread more than the plots
+  // at rest, and nobody reads them that fast.
   if (rt_.connected() == status_connected_ && status_clock_.isValid() &&
-      status_clock_.elapsed() < 250)
+      status_clock_.elapsed() < 1000)
     return;
   status_connected_ = rt_.connected();
   status_clock_.start();
