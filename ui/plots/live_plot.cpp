@@ -15,8 +15,8 @@
 namespace nacelle::ui {
 namespace {
 
-/// Value ticks a label and a half apart at least, whatever the plot's height: the step is the
-/// smallest of 1, 2, 2.5 and 5 × 10ⁿ that leaves `fraction` of the axis between two ticks.
+/// Value ticks a label apart at least, whatever the plot's height: the step is the smallest of
+/// 1, 2, 2.5 and 5 × 10ⁿ that leaves `fraction` of the axis between two ticks.
 class SpacedTicker : public QCPAxisTicker {
  public:
   double fraction() const { return fraction_; }
@@ -56,10 +56,12 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const QString& rig
   plot_->setBackground(kPlotBackground);
   for (QCPAxis* axis : {plot_->xAxis, plot_->yAxis, plot_->yAxis2}) styleAxis(axis);
   plot_->yAxis2->grid()->setVisible(false);  // one grid: the left axis's
-  // A plot may be 90 px high: as many value ticks as its height has room for (fitTicks), not a
+  // A plot may be 90 px high: as many value ticks as its height has room for (afterLayout), not a
   // column of overlapping labels.
-  for (QCPAxis* axis : {plot_->yAxis, plot_->yAxis2})
+  for (QCPAxis* axis : {plot_->yAxis, plot_->yAxis2}) {
     axis->setTicker(QSharedPointer<QCPAxisTicker>(new SpacedTicker));
+    axis->setTickLabelFont(QFont(font().family(), 8));  // the legend's size: more ticks fit
+  }
   plot_->xAxis->setLabel("seconds before now");
   // The axes carry the unit alone: a title beside it did not fit a 100-pixel plot
   // ("acking error (mm, mm,"). The title leads the legend row instead.
@@ -211,10 +213,10 @@ bool LivePlot::eventFilter(QObject* watched, QEvent* event) {
 
 void LivePlot::afterLayout() {
   placeOverlays();
-  // Value ticks a label and a half apart at least: at 1366 × 768 and at 150 % a plot's axis
-  // rect is 50-120 px high.
+  // Value ticks a label apart (with a little air), never overlapping: at 1366 × 768 and at
+  // 150 % a plot's axis rect is 45-120 px high, and the smallest keep one or two ticks.
   const double line = QFontMetrics(plot_->yAxis->tickLabelFont()).height();
-  const double fraction = std::min(0.5, 1.5 * line / std::max(1, plot_->axisRect()->height()));
+  const double fraction = std::min(0.5, 1.05 * line / std::max(1, plot_->axisRect()->height()));
   auto* ticker = static_cast<SpacedTicker*>(plot_->yAxis->ticker().data());
   if (std::abs(ticker->fraction() - fraction) > 0.02 * fraction) {
     for (QCPAxis* axis : {plot_->yAxis, plot_->yAxis2})
