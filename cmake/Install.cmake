@@ -26,7 +26,12 @@ if(HELP2MAN)
   set(summary_nacelle-rt "real-time control process of Nacelle: drives, safety, shared-memory link")
   set(summary_nacelle-ctl "command-line client of a running nacelle-rt")
   set(summary_nacelle-sim "headless experiments and scripting on Nacelle's simulated robots")
-  foreach(program nacelle nacelle-rt nacelle-ctl nacelle-sim)
+  set(summary_nacelle-hal "runs Nacelle's machine in LinuxCNC's HAL, its drives on HAL pins")
+  set(man_programs nacelle nacelle-rt nacelle-ctl nacelle-sim)
+  if(TARGET nacelle-hal)
+    list(APPEND man_programs nacelle-hal)
+  endif()
+  foreach(program ${man_programs})
     set(page ${CMAKE_CURRENT_BINARY_DIR}/man/${program}.1)
     add_custom_command(
       OUTPUT ${page}
@@ -56,7 +61,8 @@ set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
 set(CPACK_PACKAGE_DESCRIPTION
     "Nacelle drives the ARCHI (4 drives, 3 dof) and DexTAR (five-bar) robots: nacelle, the Qt "
     "operator console; nacelle-rt, the real-time control process; nacelle-ctl, its command-line "
-    "client; nacelle-sim, headless experiments.")
+    "client; nacelle-sim, headless experiments; nacelle-hal and the nacelle HAL component, the "
+    "machine in LinuxCNC's HAL with its drives on HAL pins.")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
@@ -65,6 +71,8 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_STRIP_FILES ON)  # the build keeps -g; the package need not carry 170 MB of it
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "qt6-qpa-plugins")
+# The HAL components and nacelle-hal need LinuxCNC's rtapi_app; the rest does not.
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "linuxcnc-uspace")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${PROJECT_SOURCE_DIR}/resources/system/postinst)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
 include(CPack)

@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "ctl/json_text.hpp"
 #include "ctl/program_command.hpp"
 #include "distribution/force_distribution.hpp"
 #include "link/link_client.hpp"
@@ -182,7 +183,8 @@ int waitMotion(link::LinkClient& client, std::uint64_t id, bool json_output) {
       static const char* kResult[] = {"running", "done", "stopped", "faulted"};
       const char* result = kResult[std::min<std::uint32_t>(s.last_motion_result, 3)];
       if (json_output)
-        std::cout << json{{"result", result}, {"status", statusJson(s)}}.dump() << '\n';
+        std::cout << nacelle::ctl::jsonText(json{{"result", result}, {"status", statusJson(s)}})
+                  << '\n';
       else
         std::printf("motion %s at (%.4f, %.4f, %.4f)%s%s\n", result, s.pose[0], s.pose[1],
                     s.pose[2], s.fault[0] ? ": " : "", s.fault);
@@ -243,7 +245,7 @@ int watchTelemetry(const link::LinkMonitor& monitor, const std::string& name, do
       {"rt_lag_ms", lost.empty() ? monitor.status().lag_ms : 0.0},
       {"last", count ? sampleJson(sample) : json()}};
   if (json_output)
-    std::cout << out.dump() << '\n';
+    std::cout << nacelle::ctl::jsonText(out) << '\n';
   else
     std::printf("%llu samples, %llu gaps, %.1f Hz (wall clock %.1f Hz)\n",
                 static_cast<unsigned long long>(count), static_cast<unsigned long long>(gaps),
@@ -366,7 +368,7 @@ int main(int argc, char** argv) {
       if (json_output) {
         json j = statusJson(s);
         j["robot"] = monitor.header().robot == link::RobotKind::kDextar ? "dextar" : "archi";
-        std::cout << j.dump() << '\n';
+        std::cout << nacelle::ctl::jsonText(j) << '\n';
       } else {
         if (monitor.header().robot == link::RobotKind::kDextar)
           std::printf(
@@ -404,7 +406,8 @@ int main(int argc, char** argv) {
         }
         if (s.state == link::MachineState::kEstop && s.estop_pid == ::getpid()) {
           if (json_output)
-            std::cout << json{{"estop", true}, {"cycle", s.cycle}, {"status", statusJson(s)}}.dump()
+            std::cout << nacelle::ctl::jsonText(
+                             json{{"estop", true}, {"cycle", s.cycle}, {"status", statusJson(s)}})
                       << '\n';
           else
             std::printf("E-STOP latched in cycle %llu (%s); reset to leave it\n",
@@ -617,7 +620,7 @@ int main(int argc, char** argv) {
           {"returned_to_start",
            back < 1e-4 && std::abs(s.comparison_end[2] - s.comparison_start[2]) < 1e-3}};
       if (json_output) {
-        std::cout << out.dump() << '\n';
+        std::cout << nacelle::ctl::jsonText(out) << '\n';
       } else {
         const double reference = s.comparison[1].peak_force;
         std::printf("%-9s %10s %8s %9s %9s %9s %11s\n", "strategy", "peak |F|", "vs min-2", "rms F",

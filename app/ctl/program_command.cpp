@@ -1,4 +1,5 @@
 #include "ctl/program_command.hpp"
+#include "ctl/json_text.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -151,7 +152,7 @@ int checkProgram(const std::string& name, const ProgramOptions& o, bool json_out
     // Either robot's preview, printed the same way.
     const auto show = [&](const auto& v) {
       if (json_output)
-        std::cout << report::previewJson(p, v).dump() << '\n';
+        std::cout << nacelle::ctl::jsonText(report::previewJson(p, v)) << '\n';
       else
         report::printPreview(v);
       if (!v.ok) std::fprintf(stderr, "nacelle-ctl: program refused: %s\n", v.problem.c_str());
@@ -203,16 +204,16 @@ int runProgram(const std::string& name, const ProgramOptions& o, bool json_outpu
   const auto finish = [&](const char* result, const std::string& why) {
     const link::Status s = client.status();
     if (json_output)
-      std::cout << json{{"result", result},
-                        {"steps_done", done},
-                        {"steps", total},
-                        {"measured", measured_steps},
-                        {"why", why},
-                        {"seconds",
-                         std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
-                             .count()},
-                        {"pose", {s.pose[0], s.pose[1], s.pose[2]}}}
-                       .dump()
+      std::cout << nacelle::ctl::jsonText(json{
+                       {"result", result},
+                       {"steps_done", done},
+                       {"steps", total},
+                       {"measured", measured_steps},
+                       {"why", why},
+                       {"seconds",
+                        std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
+                            .count()},
+                       {"pose", {s.pose[0], s.pose[1], s.pose[2]}}})
                 << '\n';
     else if (why.empty())
       std::printf("program %s: %d of %d steps, at (%.4f, %.4f, %.4f)\n", result, done, total,

@@ -59,6 +59,11 @@ int main(int argc, char** argv) {
   // from the command line as given.
   QStringList arguments;
   for (int i = 0; i < argc; ++i) arguments << QString::fromLocal8Bit(argv[i]);
+  // --help and --version answer anywhere, like every other program's: without a display the
+  // window system would abort before the parser could print them.
+  for (const QString& a : arguments)
+    if (a == "--help" || a == "-h" || a == "--help-all" || a == "--version" || a == "-v")
+      qputenv("QT_QPA_PLATFORM", "offscreen");
   QApplication app(argc, argv);
   QApplication::setApplicationName("nacelle");
   QApplication::setApplicationVersion(NACELLE_VERSION);

@@ -9,6 +9,7 @@ if(NOT LINUXCNC_HAL_INCLUDE_DIR)
   return()
 endif()
 set(NACELLE_HAL_MODULE_DIR /usr/lib/linuxcnc/modules CACHE PATH "LinuxCNC's module folder")
+include(GNUInstallDirs)
 
 function(nacelle_hal_component target module source)
   add_library(${target} MODULE ${source})
@@ -34,3 +35,10 @@ target_compile_definitions(nacelle-hal PRIVATE NACELLE_VERSION="${PROJECT_VERSIO
                            NACELLE_HAL_MODULE_DIR="${NACELLE_HAL_MODULE_DIR}"
                            NACELLE_HAL_BUILD_DIR="$<TARGET_FILE_DIR:nacelle_hal_component>")
 add_dependencies(nacelle-hal nacelle_hal_component nacelle_hal_sim_robot)
+
+# Installed: the components where rtapi_app looks (whatever the prefix), the .hal files beside
+# the robot configs.
+install(TARGETS nacelle_hal_component nacelle_hal_sim_robot
+        LIBRARY DESTINATION ${NACELLE_HAL_MODULE_DIR})
+install(TARGETS nacelle-hal RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/hal DESTINATION ${CMAKE_INSTALL_DATADIR}/nacelle)

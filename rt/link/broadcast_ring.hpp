@@ -11,6 +11,11 @@
 
 namespace nacelle::link {
 
+/// What a reader does to a record it copied out (link_layout.hpp's overloads end its texts
+/// within their arrays); nothing for other records.
+template <class T>
+inline void sanitize(T&) {}
+
 template <class T>
 class SeqlockCell {
  public:
@@ -119,6 +124,7 @@ class RingReader {
       switch (ring_->read(next_, value)) {
         case Ring::ReadResult::kOk:
           ++next_;
+          sanitize(value);  // a copy: its texts end within their arrays
           return true;
         case Ring::ReadResult::kNotYet:
           return false;

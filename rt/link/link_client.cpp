@@ -39,7 +39,10 @@ Status LinkMonitor::status() const {
   // Busy for longer than a few cycles only if the sequence was scribbled; nacelle-rt writes
   // its own sequence over it in its next cycle.
   for (int attempt = 0; attempt < 100; ++attempt) {
-    if (client_.segment().status.read(s)) return s;
+    if (client_.segment().status.read(s)) {
+      sanitize(s);
+      return s;
+    }
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   throw LinkError("status block busy for 20 ms: cannot read it");
@@ -129,7 +132,10 @@ std::optional<Reply> LinkClient::waitReply(std::uint64_t id, std::chrono::millis
   while (true) {
     for (std::uint32_t n = 0;
          n < kReplySlots && client_.segment().clients[slot_].replies.pop(reply); ++n)
-      if (reply.command_id == id) return reply;
+      if (reply.command_id == id) {
+        sanitize(reply);
+        return reply;
+      }
     if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
     heartbeat();
     std::this_thread::sleep_for(std::chrono::microseconds(200));

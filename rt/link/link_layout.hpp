@@ -240,6 +240,25 @@ struct SegmentHeader {
   std::atomic<std::uint64_t> estop_requests{0};
 };
 
+/// A fixed-size text read from the segment ends within its array, whatever a writer (a
+/// scribbling client included) left there: every reader applies these to what it copied out
+/// before any text in it is used.
+template <std::size_t N>
+inline void terminateText(char (&text)[N]) {
+  text[N - 1] = '\0';
+}
+inline void sanitize(Event& e) {
+  terminateText(e.text);
+}
+inline void sanitize(Reply& r) {
+  terminateText(r.text);
+}
+inline void sanitize(Status& s) {
+  terminateText(s.fault);
+  terminateText(s.comparison_text);
+}
+inline void sanitize(TelemetrySample&) {}
+
 struct Segment {
   SegmentHeader header;
   SeqlockCell<Status> status;

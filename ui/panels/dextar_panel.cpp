@@ -1,5 +1,7 @@
 #include "panels/dextar_panel.hpp"
 
+#include <algorithm>
+
 #include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QHBoxLayout>
@@ -89,6 +91,16 @@ DextarPanel::DextarPanel(RtConnection& rt, QWidget* parent) : QWidget(parent), r
     if (s.epsilon != 0.0) follow(epsilon_, s.epsilon);
     if (s.alpha != 0.0) follow(alpha_, s.alpha);
     for (int i = 0; i < 2; ++i) follow(eta_[i], s.eta[i]);
+    // "crossing: accepted" is true only while it runs: then say how it ended.
+    if (crossing_id_ != 0 && s.last_motion_id == crossing_id_ && s.last_motion_result != 0) {
+      static const char* kEnded[] = {"", "done: crossed and back at P0", "stopped",
+                                     "ended by a fault"};
+      message_->setText(
+          QString("crossing %1").arg(kEnded[std::min<std::uint32_t>(s.last_motion_result, 3)]));
+      message_->setTone(s.last_motion_result == 1 ? MessageLine::Tone::kGood
+                                                  : MessageLine::Tone::kError);
+      crossing_id_ = 0;
+    }
   });
 }
 
@@ -121,6 +133,7 @@ bool DextarPanel::runCrossing() {
   c.type = link::CommandType::kRunPreset;
   c.preset = static_cast<int>(link::Preset::kDextarCrossing);
   const link::Reply r = rt_.request(c, 2000);
+  crossing_id_ = r.status == link::ReplyStatus::kAccepted ? r.command_id : 0;
   return report("crossing", r.status == link::ReplyStatus::kAccepted, r.text);
 }
 

@@ -3,6 +3,7 @@
 // overconstraint η of eq. 12 (0 in use; non-zero for experiments), with the RT's answers.
 
 #include <QWidget>
+#include <cstdint>
 #include <initializer_list>
 
 #include "panels/value_field.hpp"
@@ -47,7 +48,8 @@ class DextarPanel : public QWidget {
   QPushButton* crossing_;
   QLabel* state_;
   class MessageLine* message_;
-  bool following_ = false;  ///< the panel itself is setting a value, not the operator
+  bool following_ = false;         ///< the panel itself is setting a value, not the operator
+  std::uint64_t crossing_id_ = 0;  ///< the crossing under way, 0 none
 };
 
 }  // namespace nacelle::ui

@@ -13,6 +13,7 @@
 #include "distribution/min_infinity_norm.hpp"
 #include "distribution/two_arm_like.hpp"
 #include "panels/value_field.hpp"
+#include "trajectory/archi_paper_move.hpp"
 #include "trajectory/move_check.hpp"
 #include "widgets/message_line.hpp"
 
@@ -74,7 +75,16 @@ TrajectoryPanel::TrajectoryPanel(RtConnection& rt, const archi::ArchiModel& mode
     connect(box, &QDoubleSpinBox::valueChanged, this, [this] {
       const archi::Pose g = goal();
       emit goalChanged(g.x(), g.y(), g.z());
+      if (message_->text().startsWith("refused")) message_->clear();  // the value was changed
     });
+  // A preset picked is where the robot would go: its goal is the one drawn.
+  const auto show_preset = [this](int preset) {
+    const archi::Pose& g = preset == 1 ? trajectory::kArchiPaperStart : trajectory::kArchiPaperEnd;
+    emit goalChanged(g.x(), g.y(), g.z());
+  };
+  connect(preset_, &QComboBox::activated, this, show_preset);
+  connect(run_preset_, &QPushButton::clicked, this,
+          [this, show_preset] { show_preset(preset_->currentIndex()); });
 }
 
 void TrajectoryPanel::showMessage(const QString& text) {
@@ -151,6 +161,11 @@ bool TrajectoryPanel::validate() {
 void TrajectoryPanel::onStatus() {
   const link::Status& s = rt_.status();
   const bool idle = s.state == link::MachineState::kEnabled;
+  // A refusal says why the machine could not do something in the state it was in: once that
+  // state has changed it is no longer true (a move refused while another was being checked).
+  if (message_->text().startsWith("refused") && static_cast<int>(s.state) != refused_in_)
+    message_->clear();
+  if (!message_->text().startsWith("refused")) refused_in_ = static_cast<int>(s.state);
   run_preset_->setEnabled(idle);
   run_move_->setEnabled(idle);
   validate_->setEnabled(idle);

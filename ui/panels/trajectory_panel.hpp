@@ -48,6 +48,7 @@ class TrajectoryPanel : public QWidget {
   QComboBox* profile_;
   QCheckBox* loop_;
   class MessageLine* message_;
+  int refused_in_ = -1;           ///< the machine state in which the message's refusal was true
   std::uint64_t running_id_ = 0;  ///< the motion "running …" speaks of, 0 none
   QPushButton *run_preset_, *run_move_, *abort_, *validate_;
   archi::ArchiDynamics dynamics_;

@@ -233,6 +233,9 @@ void MainWindow::stopJogWhenHidden(QDockWidget* jog_dock) {
 
 void MainWindow::buildShell() {
   events_ = new QPlainTextEdit(this);
+  // Long lines (paths, refusals) wrap, anywhere if they must: none is cut at the right edge.
+  events_->setLineWrapMode(QPlainTextEdit::WidgetWidth);
+  events_->setWordWrapMode(QTextOption::WrapAtWordBoundaryOrAnywhere);
   events_->setReadOnly(true);
   events_->setMaximumBlockCount(2000);
   event_filter_ = new QLineEdit(this);
@@ -351,8 +354,17 @@ void MainWindow::buildShell() {
 
   default_layout_ = saveState();  // what View → Reset layout returns to
   QSettings settings("Nacelle", "nacelle");
-  if (!restoreGeometry(settings.value("geometry").toByteArray())) resize(fittedSize(this));
-  restoreState(settings.value(layoutKey()).toByteArray());
+  // A layout saved on a larger screen is not forced onto a smaller one (it squeezed the plots
+  // to 120 px at 1366 × 768): it is restored only if the screen is at least as large.
+  const QScreen* screen =
+      this->screen() != nullptr ? this->screen() : QGuiApplication::primaryScreen();
+  const QSize available = screen != nullptr ? screen->availableGeometry().size() : QSize();
+  const QSize saved_on = settings.value("screen").toSize();
+  const bool fits = saved_on.isValid() && available.isValid() &&
+                    saved_on.width() <= available.width() &&
+                    saved_on.height() <= available.height();
+  if (!fits || !restoreGeometry(settings.value("geometry").toByteArray())) resize(fittedSize(this));
+  if (fits) restoreState(settings.value(layoutKey()).toByteArray());
   keepMachinePanelInView();
   onConnection(rt_.connected());
 }
@@ -516,6 +528,8 @@ void MainWindow::closeEvent(QCloseEvent* event) {
   QSettings settings("Nacelle", "nacelle");
   settings.setValue("geometry", saveGeometry());
   settings.setValue(layoutKey(), saveState());
+  if (const QScreen* screen = this->screen(); screen != nullptr)
+    settings.setValue("screen", screen->availableGeometry().size());
   event->accept();
 }
 
