@@ -97,6 +97,7 @@ struct Instance {
   MachineHalPins* pins = nullptr;
   std::int64_t period_ns = 0;
   std::int64_t previous_ns = -1;
+  std::int64_t schedule_origin_ns = 0;  ///< the thread's first deadline, as its calls show it
   double previous_compute_us = 0.0;
   bool first_cycle = true;
   bool memory_locked = false;
@@ -202,12 +203,16 @@ void update(void* arg, long period) noexcept {
     if (in.dextar) in.dextar->setRealtime(flags, fifo ? param.sched_priority : 0, cpu);
     in.period_ns = period;
   }
-  // HAL runs a late cycle's successors back to back: the gap since the last call tells how
-  // late this one is, and how many periods a stall swallowed.
-  double latency_us = 0.0;
+  // HAL's thread sleeps to absolute deadlines, one period apart, and runs the calls a stall
+  // swallowed back to back: the wake-up latency is this call's lateness against that schedule
+  // (its earliest call sets the schedule's origin), as nacelle-rt measures its own; a gap of
+  // two periods or more is a stall, counted in the periods it swallowed.
+  const std::int64_t offset =
+      now - static_cast<std::int64_t>(in.statistics.cycles) * in.period_ns;
+  if (in.previous_ns < 0 || offset < in.schedule_origin_ns) in.schedule_origin_ns = offset;
+  const double latency_us = 1e-3 * static_cast<double>(offset - in.schedule_origin_ns);
   if (in.previous_ns >= 0) {
     const std::int64_t gap = now - in.previous_ns;
-    latency_us = gap > in.period_ns ? 1e-3 * static_cast<double>(gap - in.period_ns) : 0.0;
     if (gap >= 2 * in.period_ns)
       in.statistics.overruns += static_cast<std::uint64_t>(gap / in.period_ns - 1);
   }
