@@ -11,6 +11,11 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 option(NACELLE_BUILD_TESTS "Build the unit, integration and ui tests" ON)
 option(NACELLE_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(NACELLE_WERROR "Treat warnings in our code as errors" OFF)
+# The libraries' and programs' many files compiled in batches: each batch parses Eigen, Qt and
+# QCustomPlot, CLI11 and nlohmann-json once instead of once a file (most of a build's time).
+option(NACELLE_UNITY_BUILD "Compile multi-file targets in batches (faster full builds)" ON)
+set(CMAKE_UNITY_BUILD ${NACELLE_UNITY_BUILD})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
 
 # Warnings apply to our targets only (not to imported headers, which come in as SYSTEM).
 add_library(nacelle_warnings INTERFACE)

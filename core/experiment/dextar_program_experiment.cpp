@@ -6,11 +6,11 @@
 
 #include "trajectory/cartesian_move.hpp"
 #include "trajectory/crossing_trajectory.hpp"
+#include "units/angles.hpp"
 
 namespace nacelle::experiment {
 namespace {
 
-constexpr double kDegrees = 180.0 / std::numbers::pi;
 constexpr double kModeHysteresis = 0.01;  // as the crossing experiment's
 
 void accumulate(DextarStepMeasured& into, const DextarStepMeasured& step) {
@@ -99,8 +99,8 @@ DextarProgramRun runDextarProgram(const five_bar::FiveBarModel& model,
             m.peak_torque = std::abs(out.torque[i]);
             m.peak_motor = i;
           }
-        m.max_joint_error_deg =
-            std::max(m.max_joint_error_deg, kDegrees * out.error.cwiseAbs().maxCoeff());
+        m.max_joint_error_deg = std::max(
+            m.max_joint_error_deg, units::kDegreesPerRadian * out.error.cwiseAbs().maxCoeff());
         m.max_position_error_mm =
             std::max(m.max_position_error_mm, 1e3 * (plant.state().x - desired.position).norm());
         if (out.saturated) m.saturated_ms += 1e3 * period;

@@ -8,7 +8,7 @@
 namespace nacelle::ui {
 namespace {
 
-constexpr int kTraceLength = 600;
+constexpr int kPathSamples = 600;
 constexpr double kXMin = -0.16, kXMax = 0.16, kYMin = -0.04, kYMax = 0.19;
 
 QColor torqueColour(double share) {
@@ -70,7 +70,7 @@ void FiveBarView::show(const link::TelemetrySample& sample) {
   sample_ = sample;
   have_sample_ = true;
   trace_.emplace_back(sample.x[0], sample.x[1]);
-  while (trace_.size() > kTraceLength) trace_.pop_front();
+  while (trace_.size() > kPathSamples) trace_.pop_front();
   update();
 }
 

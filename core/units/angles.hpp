@@ -1,0 +1,19 @@
+#pragma once
+// Degrees for people, radians for the math: the one conversion everything uses.
+
+#include <numbers>
+
+namespace nacelle::units {
+
+inline constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
+
+/// Degrees of an angle in radians.
+constexpr double degrees(double radians) {
+  return radians * kDegreesPerRadian;
+}
+/// Radians of an angle in degrees.
+constexpr double radians(double degrees) {
+  return degrees / kDegreesPerRadian;
+}
+
+}  // namespace nacelle::units
