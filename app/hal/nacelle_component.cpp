@@ -3,6 +3,7 @@
 // same shared-memory segment /nacelle-NAME as nacelle-rt's.
 //
 //   loadrt nacelle robot=archi|dextar [name=NAME] [config=FILE] [owner=UID]
+//                  [timebase=wall|cycles] [velocity=position|feedback]
 //   addf nacelle.update servo-thread
 //
 // Pins (drives numbered as everywhere in Nacelle): ARCHI nacelle.drive.N.{force-cmd,
@@ -51,6 +52,10 @@ char* config = nullptr;
 RTAPI_MP_STRING(config, "robot configuration file (default: Nacelle's for the robot)")
 int owner = -1;
 RTAPI_MP_INT(owner, "uid the segment is given to (default: the user rtapi_app runs as)")
+char* timebase = nullptr;
+RTAPI_MP_STRING(timebase,
+                "how motions advance: wall (the wall clock, a real robot; the default) "
+                "or cycles (one period a call, a robot simulated on the same thread)")
 char* velocity = nullptr;
 RTAPI_MP_STRING(velocity,
                 "velocity source: position (differentiated, the default) or feedback "
@@ -207,8 +212,7 @@ void update(void* arg, long period) noexcept {
   // swallowed back to back: the wake-up latency is this call's lateness against that schedule
   // (its earliest call sets the schedule's origin), as nacelle-rt measures its own; a gap of
   // two periods or more is a stall, counted in the periods it swallowed.
-  const std::int64_t offset =
-      now - static_cast<std::int64_t>(in.statistics.cycles) * in.period_ns;
+  const std::int64_t offset = now - static_cast<std::int64_t>(in.statistics.cycles) * in.period_ns;
   if (in.previous_ns < 0 || offset < in.schedule_origin_ns) in.schedule_origin_ns = offset;
   const double latency_us = 1e-3 * static_cast<double>(offset - in.schedule_origin_ns);
   if (in.previous_ns >= 0) {
@@ -270,6 +274,12 @@ int build() {
   if (velocity_source != "position" && velocity_source != "feedback")
     return fail("velocity=", "'" + velocity_source + "': expected position or feedback");
   const bool velocity_pins = velocity_source == "feedback";
+  const std::string clock_name = timebase != nullptr && *timebase != '\0' ? timebase : "wall";
+  if (clock_name != "wall" && clock_name != "cycles")
+    return fail("timebase=", "'" + clock_name + "': expected wall or cycles");
+  const machine::MachineBase::Clock machine_clock = clock_name == "wall"
+                                                        ? machine::MachineBase::Clock::kWallClock
+                                                        : machine::MachineBase::Clock::kCycles;
   const std::filesystem::path config_path = ::config != nullptr && *::config != '\0'
                                                 ? std::filesystem::path(::config)
                                                 : config::defaultRobotConfig(robot_name);
@@ -323,6 +333,7 @@ int build() {
     in->dextar = std::make_unique<machine::DextarMachine>(
         in->dextar_config, machine::DextarMachineSettings{}, in->segment->segment(),
         *in->dextar_motors);
+    in->dextar->setClock(machine_clock);
   } else {
     std::array<drives::AmplifierCalibration, 4> calibration{};
     for (auto& c : calibration) c.velocity_filter = velocity_pins ? 0.0 : 2.0 * period;
@@ -330,6 +341,7 @@ int build() {
                                                                 calibration, period);
     in->archi = std::make_unique<machine::ArchiMachine>(
         in->archi_config, machine::MachineSettings{}, in->segment->segment(), *in->archi_drives);
+    in->archi->setClock(machine_clock);
   }
   in->memory_locked = memoryLocked();
   r = hal_export_funct("nacelle.update", update, in.get(), 1, 0, g_component);

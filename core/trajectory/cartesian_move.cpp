@@ -11,6 +11,7 @@ CartesianSetpoint CartesianMove::at(double t) const {
 }
 
 const CartesianSetpoint& JogGenerator::step(double dt) {
+  if (!(dt > 0.0)) return setpoint_;  // no time passed (a cycle HAL runs to catch up)
   for (int axis = 0; axis < 3; ++axis) {
     const double v = setpoint_.velocity[axis];
     const double dv = std::clamp(target_[axis] - v, -limit_[axis] * dt, limit_[axis] * dt);

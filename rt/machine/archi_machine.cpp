@@ -503,7 +503,7 @@ trajectory::CartesianSetpoint ArchiMachine::nextSetpoint(std::int64_t now_ns) {
     case MotionKind::kHold:
       return {hold_pose_, archi::Pose::Zero(), archi::Pose::Zero()};
     case MotionKind::kTrajectory: {
-      move_time_ += period_;
+      move_time_ += advance_;
       const trajectory::CartesianMove& move = moves_[static_cast<std::size_t>(move_index_)];
       if (move_time_ < move.duration()) return move.at(move_time_);
       if (move_index_ + 1 < move_count_) {
@@ -527,7 +527,7 @@ trajectory::CartesianSetpoint ArchiMachine::nextSetpoint(std::int64_t now_ns) {
         target = archi::ArchiKinematics::nacelleVelocity(jm, drive);
       }
       jog_.setTargetVelocity(target);
-      const trajectory::CartesianSetpoint& next = jog_.step(period_);
+      const trajectory::CartesianSetpoint& next = jog_.step(advance_);
       // Refuse to go where the robot could not stop in time: look at the stopping point.
       archi::Pose stopping = next.pose;
       for (int axis = 0; axis < 3; ++axis)

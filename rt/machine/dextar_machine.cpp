@@ -351,7 +351,7 @@ trajectory::CartesianSetpoint DextarMachine::nextSetpoint(std::int64_t now_ns) {
     case MotionKind::kHold:
       return {pose(hold_point_), archi::Pose::Zero(), archi::Pose::Zero()};
     case MotionKind::kTrajectory: {
-      plan_time_ += period_;
+      plan_time_ += advance_;
       const Piece& piece = plan_[plan_index_];
       const double duration =
           piece.crossing ? crossing_.duration() - piece.crossing_from : piece.move.duration();
@@ -373,7 +373,7 @@ trajectory::CartesianSetpoint DextarMachine::nextSetpoint(std::int64_t now_ns) {
       archi::Pose target = archi::Pose::Zero();
       target.head<2>() = jogVelocity(jog_axis_, jog_velocity_, point(setpoint_.pose));
       jog_.setTargetVelocity(target);
-      const trajectory::CartesianSetpoint& next = jog_.step(period_);
+      const trajectory::CartesianSetpoint& next = jog_.step(advance_);
       // Refuse to go where the robot could not stop in time: check the stopping point.
       Point stopping = point(next.pose);
       const double speed = next.velocity.head<2>().norm();

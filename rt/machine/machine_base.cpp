@@ -1,5 +1,6 @@
 #include "machine/machine_base.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -60,6 +61,11 @@ void MachineBase::checkHeader() {
 void MachineBase::beginCycle(std::int64_t now_ns) {
   if (first_cycle_ns_ < 0) first_cycle_ns_ = now_ns;
   now_ns_ = now_ns;
+  advance_ =
+      clock_ == Clock::kWallClock && previous_now_ns_ >= 0
+          ? std::clamp(1e-9 * static_cast<double>(now_ns - previous_now_ns_), 0.0, kMaxAdvance)
+          : period_;
+  previous_now_ns_ = now_ns;
   readEstopWord();  // first: nothing a client queued can delay it
   checkHeader();
   if (shutdown_) {
@@ -411,7 +417,7 @@ void MachineBase::beginStop(const char* why) {
 }
 
 trajectory::CartesianSetpoint MachineBase::stepStop() {
-  const trajectory::CartesianSetpoint& next = stop_.step(period_);
+  const trajectory::CartesianSetpoint& next = stop_.step(advance_);
   if (!stop_.stopped()) return next;
   hold(next.pose);
   if (disable_after_stop_) {
@@ -435,7 +441,7 @@ trajectory::CartesianSetpoint MachineBase::stopJogAtLimit(const trajectory::Cart
   startStop(false, "jog limit");
   std::snprintf(jog_end_, sizeof jog_end_, "stopped at a limit: %s", why);
   jog_limit_stop_ = state_ == MachineState::kStopping;
-  return stop_.step(period_);
+  return stop_.step(advance_);
 }
 
 trajectory::CartesianSetpoint MachineBase::completeMotion(const archi::Pose& at) {

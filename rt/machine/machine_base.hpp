@@ -22,7 +22,19 @@ using link::MotionKind;
 class MachineBase {
  public:
   MachineState state() const { return state_; }
-  double time() const { return static_cast<double>(cycle_) * period_; }
+  /// s since the first cycle: cycles × period on the cycles' clock, else the wall clock's.
+  double time() const {
+    return clock_ == Clock::kWallClock && first_cycle_ns_ >= 0
+               ? 1e-9 * static_cast<double>(now_ns_ - first_cycle_ns_)
+               : static_cast<double>(cycle_) * period_;
+  }
+  /// How the robot's motions advance. kCycles: one period a cycle, whenever it runs (a
+  /// simulated robot lives on the loop's cycles, so a late cycle delays the simulated world
+  /// too). kWallClock: by the time since the last cycle (a real robot does not wait: a late
+  /// cycle is late for it too, and HAL's catch-up calls advance by what little time passed).
+  /// The safety timers run on CLOCK_MONOTONIC either way.
+  enum class Clock { kCycles, kWallClock };
+  void setClock(Clock clock) { clock_ = clock; }
   /// Controlled stop and disable, as on SIGTERM; call cycle() until drivesOff().
   void requestShutdown() { shutdown_ = true; }
   /// The drives are switched off (Disabled, Fault, or an e-stop whose stop has ended).
@@ -152,6 +164,10 @@ class MachineBase {
 
   link::Segment& segment_;
   double period_;
+  /// s the motions advance in this cycle: the period, or the wall-clock time since the last
+  /// cycle (at most kMaxAdvance: beyond, the watchdog and the following error have a say).
+  double advance_ = 0.0;
+  static constexpr double kMaxAdvance = 0.1;
   double watchdog_timeout_;
   std::uint64_t cycle_ = 0;
   MachineState state_ = MachineState::kDisabled;
@@ -215,6 +231,8 @@ class MachineBase {
   std::int32_t estop_pid_ = 0;
   std::int64_t estop_ns_ = 0;
   std::int64_t now_ns_ = 0;  ///< CLOCK_MONOTONIC of this cycle
+  Clock clock_ = Clock::kCycles;
+  std::int64_t previous_now_ns_ = -1;
   // The amplifiers' handshake.
   std::uint32_t all_amplifiers_ = 0xFu;
   const char* amplifier_noun_ = "drive";
