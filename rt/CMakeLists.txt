@@ -1,4 +1,5 @@
-# IO around the core: robot configuration files (and, later, the RT loop and its link).
+# IO around the core: robot configuration files and programs, each read through one checked
+# reader (config/text_file).
 find_package(yaml-cpp REQUIRED)
 
 add_library(nacelle_config
@@ -7,6 +8,7 @@ add_library(nacelle_config
   config/dextar_config.cpp
   config/resource_paths.cpp
   config/program_file.cpp
+  config/text_file.cpp
 )
 add_library(nacelle::config ALIAS nacelle_config)
 target_include_directories(nacelle_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

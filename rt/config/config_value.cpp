@@ -3,38 +3,45 @@
 #include <cmath>
 #include <numbers>
 
+#include "config/text_file.hpp"
+
 namespace nacelle::config {
 
 ConfigDocument::ConfigDocument(const std::filesystem::path& file, const std::string& robot)
     : file_(file.string()) {
-  if (file_.empty()) throw ConfigError("no configuration file given (empty name)");
-  std::error_code error;
-  if (!std::filesystem::exists(file, error)) throw ConfigError(file_ + ": no such file");
-  if (!std::filesystem::is_regular_file(file, error))
-    throw ConfigError(file_ + ": not a regular file (a directory?)");
+  const std::string text = readTextFile(file, "robot configuration");
   try {
-    root_ = YAML::LoadFile(file_);
+    root_ = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(file_ + ": not valid YAML: " + e.what());
-  } catch (const std::exception& e) {  // unreadable: yaml-cpp lets the stream's error through
-    throw ConfigError(file_ + ": cannot read it: " + e.what());
   }
   if (!root_.IsMap()) throw ConfigError(file_ + ": expected a mapping at the top level");
-  const auto text = [&](const char* key) {
+  const auto header = [&](const char* key) {
     const YAML::Node node = root_[key];
-    if (!node || !node.IsScalar()) fail(key, "missing");
-    return node.as<std::string>();
+    if (!node) fail(key, "missing");
+    return textOf(node, key);
   };
-  if (text("format") != "nacelle-robot")
-    fail("format", "expected 'nacelle-robot', got '" + text("format") + "'");
-  if (text("version") != "1")
-    fail("version", "this Nacelle reads version 1, the file is version " + text("version"));
-  if (text("robot") != robot)
-    fail("robot", "expected '" + robot + "', got '" + text("robot") + "'");
+  if (header("format") != "nacelle-robot")
+    fail("format", "expected 'nacelle-robot', got '" + header("format") + "'");
+  if (header("version") != "1")
+    fail("version", "this Nacelle reads version 1, the file is version " + header("version"));
+  if (header("robot") != robot)
+    fail("robot", "expected '" + robot + "', got '" + header("robot") + "'");
 }
 
 void ConfigDocument::fail(const std::string& key, const std::string& problem) const {
   throw ConfigError(file_ + ": " + key + ": " + problem);
+}
+
+std::string ConfigDocument::textOf(const YAML::Node& node, const std::string& key) const {
+  // A map or a list where a text belongs: named with its line, never yaml-cpp's "bad
+  // conversion" escaping to main.
+  if (!node.IsScalar())
+    fail(key, "expected a text at line " + std::to_string(node.Mark().line + 1) + ", got a " +
+                  (node.IsMap()        ? "mapping"
+                   : node.IsSequence() ? "list"
+                                       : "null"));
+  return node.Scalar();
 }
 
 YAML::Node ConfigDocument::entry(const std::string& key, const std::string& unit,
@@ -46,22 +53,23 @@ YAML::Node ConfigDocument::entry(const std::string& key, const std::string& unit
   if (!node) fail(key, "missing");
   if (!node.IsMap() || !node["value"])
     fail(key, "expected {value: ..., unit: " + unit + ", source: paper|assumed}");
-  const std::string given_unit = node["unit"] ? node["unit"].as<std::string>() : "";
+  const std::string given_unit = node["unit"] ? textOf(node["unit"], key + ".unit") : "";
   scale = 1.0;
   if (given_unit == "deg" && unit == "rad") {
     scale = std::numbers::pi / 180.0;
   } else if (given_unit != unit) {
     fail(key, "expected unit '" + unit + "', got '" + given_unit + "'");
   }
-  const std::string source = node["source"] ? node["source"].as<std::string>() : "";
+  const std::string source = node["source"] ? textOf(node["source"], key + ".source") : "";
   if (source != "paper" && source != "assumed")
     fail(key, "source must be 'paper' or 'assumed', got '" + source + "'");
   return node["value"];
 }
 
 double ConfigDocument::scalar(const YAML::Node& node, const std::string& key, double scale) const {
-  if (!node.IsScalar()) fail(key, "expected a number");
-  const std::string text = node.as<std::string>();
+  if (!node.IsScalar())
+    fail(key, "expected a number at line " + std::to_string(node.Mark().line + 1));
+  const std::string text = node.Scalar();
   // YAML spells non-finite numbers .nan, .inf, -.inf: name them as such, not as non-numbers.
   if (text.find("nan") != std::string::npos || text.find("inf") != std::string::npos ||
       text.find("NaN") != std::string::npos || text.find("Inf") != std::string::npos)

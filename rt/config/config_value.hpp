@@ -24,6 +24,8 @@ class ConfigDocument {
                               std::size_t count) const;
 
   [[noreturn]] void fail(const std::string& key, const std::string& problem) const;
+  /// The text at `node`; fails naming `key` and the line if it is not a scalar.
+  std::string textOf(const YAML::Node& node, const std::string& key) const;
 
  private:
   YAML::Node entry(const std::string& key, const std::string& unit, double& scale) const;

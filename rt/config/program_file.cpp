@@ -1,4 +1,5 @@
 #include "config/program_file.hpp"
+#include "config/text_file.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -14,7 +15,8 @@ using program::Program;
 using program::Step;
 using program::StepKind;
 
-constexpr double kMaxSeconds = 600.0;  // nacelle-rt's longest move
+constexpr double kMaxSeconds = 600.0;      // nacelle-rt's longest move
+constexpr double kMinMoveSeconds = 0.001;  // nacelle-rt's shortest: two control periods
 
 class Reader {
  public:
@@ -39,10 +41,10 @@ class Reader {
 
   double seconds(const YAML::Node& node, const std::string& where, bool zero_allowed) const {
     const double s = number(node, where);
-    if (s > kMaxSeconds || (zero_allowed ? s < 0.0 : !(s > 0.0))) {
+    if (s > kMaxSeconds || (zero_allowed ? s < 0.0 : !(s >= kMinMoveSeconds))) {
       std::ostringstream problem;
-      problem << "must be in " << (zero_allowed ? "[0" : "(0") << ", " << kMaxSeconds << "] s, got "
-              << s;
+      problem << "must be in [" << (zero_allowed ? 0.0 : kMinMoveSeconds) << ", " << kMaxSeconds
+              << "] s, got " << s;
       fail(where, problem.str());
     }
     return s;
@@ -186,14 +188,7 @@ program::Program parseProgram(const std::string& text, const std::string& name,
 }
 
 program::Program loadProgram(const std::filesystem::path& file, const std::string& robot) {
-  std::error_code error;
-  if (std::filesystem::is_directory(file, error))
-    throw ConfigError(file.string() + ": is a folder, not a program file");
-  std::ifstream in(file);
-  if (!in) throw ConfigError(file.string() + ": cannot be read");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parseProgram(text.str(), file.string(), robot);
+  return parseProgram(readTextFile(file, "program file"), file.string(), robot);
 }
 
 std::string programYaml(const program::Program& program) {

@@ -272,10 +272,11 @@ void ArchiMachine::execute(int client, const Command& c, std::int64_t now_ns, Re
       if (c.type == CommandType::kMoveTo) {
         if (!finite(c.pose, 3) || !std::isfinite(c.duration))
           return reject(reply, RejectReason::kNotFinite, "move pose or duration is not finite");
-        if (!(c.duration > 0.0) || c.duration > settings_.max_move_duration)
+        if (!(c.duration >= settings_.min_move_duration) ||
+            c.duration > settings_.max_move_duration)
           return reject(reply, RejectReason::kOutOfRange,
-                        "move duration %.3f s: expected (0, %.0f]", c.duration,
-                        settings_.max_move_duration);
+                        "move duration %.3g s: expected %.3f to %.0f s", c.duration,
+                        settings_.min_move_duration, settings_.max_move_duration);
         if (c.profile < 0 || c.profile > 2)
           return reject(reply, RejectReason::kOutOfRange,
                         "profile %d: expected 0 (sine-ramp), 1 (cycloidal), 2 (quintic)",
@@ -320,8 +321,8 @@ void ArchiMachine::execute(int client, const Command& c, std::int64_t now_ns, Re
         if (!finite(c.pose, 3) || !std::isfinite(c.duration))
           return reject(reply, RejectReason::kNotFinite,
                         "comparison pose or duration is not finite");
-        if (!(c.duration > 0.0) || c.duration > settings_.max_move_duration || c.profile < 0 ||
-            c.profile > 2)
+        if (!(c.duration >= settings_.min_move_duration) ||
+            c.duration > settings_.max_move_duration || c.profile < 0 || c.profile > 2)
           return reject(reply, RejectReason::kOutOfRange,
                         "comparison duration %.3f s or profile %d out of range", c.duration,
                         c.profile);

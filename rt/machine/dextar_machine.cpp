@@ -205,10 +205,11 @@ void DextarMachine::execute(int client, const Command& c, std::int64_t now_ns, R
         if (c.pose[2] != 0.0)
           return reject(reply, RejectReason::kOutOfRange,
                         "DexTAR has no orientation: theta must be 0, got %.4f", c.pose[2]);
-        if (!(c.duration > 0.0) || c.duration > settings_.max_move_duration)
+        if (!(c.duration >= settings_.min_move_duration) ||
+            c.duration > settings_.max_move_duration)
           return reject(reply, RejectReason::kOutOfRange,
-                        "move duration %.3f s: expected (0, %.0f]", c.duration,
-                        settings_.max_move_duration);
+                        "move duration %.3g s: expected %.3f to %.0f s", c.duration,
+                        settings_.min_move_duration, settings_.max_move_duration);
         if (c.profile < 0 || c.profile > 2)
           return reject(reply, RejectReason::kOutOfRange,
                         "profile %d: expected 0 (sine-ramp), 1 (cycloidal), 2 (quintic)",

@@ -29,11 +29,14 @@ struct MachineSettings {
   /// robot on its moves (at 0.01 Hz or zeta 0.1 the drives fault at 1.6 m/s).
   double min_natural_frequency = 5.0, max_natural_frequency = 60.0;  ///< Hz
   double min_damping_ratio = 0.5, max_damping_ratio = 2.0;
-  double speed_trip_factor = 1.05;       ///< × each drive's speed limit
-  double saturation_trip_time = 0.05;    ///< s at the force limit before a fault
-  double max_preload = 300.0;            ///< N
-  double max_blend_time = 2.0;           ///< s
-  double max_move_duration = 600.0;      ///< s
+  double speed_trip_factor = 1.05;     ///< × each drive's speed limit
+  double saturation_trip_time = 0.05;  ///< s at the force limit before a fault
+  double max_preload = 300.0;          ///< N
+  double max_blend_time = 2.0;         ///< s
+  double max_move_duration = 600.0;    ///< s
+  /// s: a move must last two control periods at least; shorter (a denormal 5e-324 s) it is a
+  /// jump, not a move, whatever its speeds compute to.
+  double min_move_duration = 0.001;
   double approach_speed = 0.2;           ///< m/s for the approach of a preset
   double approach_rotation_speed = 1.0;  ///< rad/s
 };
@@ -57,6 +60,7 @@ struct DextarMachineSettings {
   /// Type 1 margin: |det B| normalised (0 on a leg singularity) must stay above this.
   double type1_margin = 0.1;
   double max_move_duration = 600.0;  ///< s
+  double min_move_duration = 0.001;  ///< s: two control periods at least
   double approach_speed = 0.1;       ///< m/s to the crossing's start
   /// Moves and jogs keep |δ| at least this many times αε (the blend's outer edge) away.
   double singular_zone_factor = 1.0;

@@ -219,12 +219,17 @@ TEST(RtSafety, CtlRefusesWhatWouldMoveTheRobotUnasked) {
   ASSERT_EQ(ctl({"--name", rt.name(), "enable"}, &err), 0) << err;
   EXPECT_EQ(ctl({"--name", rt.name(), "move", "--pose", "1.1,-0.55", "--duration", "1"}, &err), 2);
   EXPECT_NE(err.find("ARCHI needs X,Y,THETA"), std::string::npos) << err;
-  for (const char* d : {"1e-9", "1e-4", "5e-4"}) {
+  for (const char* d : {"5e-324", "1e-9", "1e-4", "5e-4"}) {
     EXPECT_EQ(ctl({"--name", rt.name(), "move", "--pose", "1.0,-0.52,1.4", "--duration", d}, &err),
               1)
         << d;
-    EXPECT_NE(err.find("rejected (limit)"), std::string::npos) << d << ": " << err;
+    EXPECT_NE(err.find("rejected (out-of-range): move duration"), std::string::npos)
+        << d << ": " << err;
   }
+  EXPECT_EQ(ctl({"--name", rt.name(), "move", "--pose", "1.0,-0.52,1.4", "--duration", "0.002"},
+                &err),
+            1);
+  EXPECT_NE(err.find("rejected (limit)"), std::string::npos) << err;
   EXPECT_EQ(ctl({"--name", rt.name(), "preload", ""}, &err), 2);
   EXPECT_EQ(ctl({"--name", rt.name(), "--json", "status"}, &err), 0) << err;
 }

@@ -145,11 +145,17 @@ TEST(ArchiSafety, ARefreshAfterTheDeadManExpiredDoesNotRestartTheJog) {
 TEST(ArchiSafety, ShortMovesAreRefusedWithTheLimitTheyBreak) {
   MachineRig rig;
   rig.request(command(CommandType::kEnable));
-  for (const double duration : {1e-9, 1e-4, 5e-4, 0.01}) {
+  // Shorter than two control periods (a denormal included) it is a jump, not a move: out of
+  // range. Longer, it is refused for the drive speed it would need.
+  for (const double duration : {5e-324, 1e-9, 1e-4, 5e-4, 0.002, 0.01}) {
     const link::Reply r = rig.request(moveTo(1.0, -0.52, 1.4, duration));
     EXPECT_EQ(r.status, ReplyStatus::kRejected) << duration << " s";
-    EXPECT_EQ(r.reason, RejectReason::kLimit) << duration << " s: " << r.text;
-    EXPECT_NE(std::string(r.text).find("limit"), std::string::npos) << r.text;
+    const bool jump = duration < 0.001;
+    EXPECT_EQ(r.reason, jump ? RejectReason::kOutOfRange : RejectReason::kLimit)
+        << duration << " s: " << r.text;
+    EXPECT_NE(std::string(r.text).find(jump ? "expected 0.001 to 600 s" : "limit"),
+              std::string::npos)
+        << r.text;
     rig.run(5);
     EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled) << "nothing moved";
   }

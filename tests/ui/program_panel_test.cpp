@@ -197,7 +197,7 @@ TEST_F(ProgramPanelTest, SavedItOpensTheSameAndAFailedSaveSaysWhy) {
   EXPECT_FALSE(panel_->save("/nonexistent-folder/p.yaml"));
   EXPECT_TRUE(panel_->message().startsWith("cannot save")) << panel_->message().toStdString();
   EXPECT_FALSE(panel_->open("/nonexistent-folder/p.yaml"));
-  EXPECT_TRUE(panel_->message().contains("cannot be read")) << panel_->message().toStdString();
+  EXPECT_TRUE(panel_->message().contains("no such file")) << panel_->message().toStdString();
 }
 
 TEST(DextarProgramPanel, TheExampleIsPreviewedAndRunsThroughTheCrossing) {

@@ -60,7 +60,7 @@ TEST(ProgramFile, EveryBadFieldIsRefusedWithItsPlace) {
       {archiProgram(move + "  - move: {pose: [1.2, -0.6], duration: 0.8}\n"),
        "p.yaml: step 2 (move): pose: must be [x, y, theta]"},
       {archiProgram(move + move + "  - move: {pose: [1.2, -0.6, 0.3], duration: -1}\n"),
-       "step 3 (move): duration: must be in (0, 600] s, got -1"},
+       "step 3 (move): duration: must be in [0.001, 600] s, got -1"},
       {archiProgram("  - move: {pose: [1.2, abc, 0.3], duration: 0.8}\n"),
        "step 1 (move): pose[1]: 'abc' is not a number"},
       {archiProgram("  - move: {pose: [1.2, .nan, 0.3], duration: 0.8}\n"),
@@ -109,7 +109,7 @@ TEST(ProgramFile, AFolderOrAMissingFileIsNamed) {
     loadProgram("/nonexistent/prog.yaml");
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/prog.yaml: cannot be read"),
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/prog.yaml: no such file"),
               std::string::npos);
   }
 }
