@@ -731,13 +731,15 @@ void MainWindow::updateStatusBar() {
     overrun_history_[overrun_index_ % overrun_history_.size()] = s.overruns;
     ++overrun_index_;
   }
-  // The texts once a second (and at once when the RT comes or goes): figures that change every
-  // frame, laid out and repainted 30 times a second, cost the GUI thread more than the plots
-  // at rest, and nobody reads them that fast.
-  if (rt_.connected() == status_connected_ && status_clock_.isValid() &&
-      status_clock_.elapsed() < 1000)
+  // The texts once a second (and at once when the RT comes or goes, or the machine's state
+  // changes: the bar never contradicts the Machine panel): figures that change every frame,
+  // laid out and repainted 30 times a second, cost the GUI thread more than the plots at rest,
+  // and nobody reads them that fast.
+  if (rt_.connected() == status_connected_ && s.state == status_state_shown_ &&
+      status_clock_.isValid() && status_clock_.elapsed() < 1000)
     return;
   status_connected_ = rt_.connected();
+  status_state_shown_ = s.state;
   status_clock_.start();
   status_state_->setText(
       rt_.connected()

@@ -145,6 +145,7 @@ class MainWindow : public QMainWindow {
   std::uint64_t samples_ = 0, previous_cycle_ = 0, missed_before_ = 0;
   QElapsedTimer fps_clock_, recording_clock_, status_clock_;
   bool status_connected_ = false;  ///< as the status texts last said
+  link::MachineState status_state_shown_ = link::MachineState::kDisabled;
   int frames_ = 0;
   double fps_ = 0.0;
   double gui_cpu_ms_ = 0.0, gui_busy_ = 0.0;         // the GUI thread's CPU time, its busy fraction
