@@ -2,6 +2,8 @@
 // faulted drive, goal preview and labels, drawn into an image and checked pixel by pixel; and
 // the comparison export against a real nacelle-rt: refused before a comparison, then the
 // measured table and the figure of the three runs, never replacing a file unasked.
+// Its QFileDialogs write nothing of the operator's: main() (tests/support/offscreen_main.cpp)
+// gives the process a HOME and XDG_CONFIG_HOME of its own.
 #include <gtest/gtest.h>
 
 #include <QApplication>
