@@ -20,6 +20,7 @@ function(nacelle_hal_component target module source)
   target_compile_options(${target} PRIVATE -fno-fast-math -mieee-fp
                                            -fno-unsafe-math-optimizations)
   target_include_directories(${target} SYSTEM PRIVATE ${LINUXCNC_HAL_INCLUDE_DIR})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/app)
   target_link_options(${target} PRIVATE -Wl,-Bsymbolic
                       -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/component.ver)
   target_link_libraries(${target} PRIVATE nacelle::rt nacelle_warnings)

@@ -37,6 +37,7 @@
 #include "config/dextar_config.hpp"
 #include "config/resource_paths.hpp"
 #include "drives/hal_drives.hpp"
+#include "hal/hal_pins.hpp"
 #include "link/segment.hpp"
 #include "loop/periodic_loop.hpp"
 #include "machine/archi_machine.hpp"
@@ -148,32 +149,19 @@ std::int64_t monotonicNs() noexcept {
 }
 
 int fail(const std::string& format, const std::string& what) {
-  rtapi_print_msg(RTAPI_MSG_ERR, "%s: %s\n", kComponent, (format + what).c_str());
-  return -EINVAL;
+  return hal::loadFailure(kComponent, format + what);
 }
 
 int newAmplifierPins(AmplifierHalPins& p, const char* kind, int n, const char* command,
                      const char* position) {
-  int r = 0;
-  r = r ? r
-        : hal_pin_float_newf(HAL_OUT, &p.command, g_component, "%s.%s.%d.%s", kComponent, kind, n,
-                             command);
-  r = r ? r
-        : hal_pin_float_newf(HAL_IN, &p.position, g_component, "%s.%s.%d.%s", kComponent, kind, n,
-                             position);
-  r = r ? r
-        : hal_pin_float_newf(HAL_IN, &p.velocity, g_component, "%s.%s.%d.velocity-fb", kComponent,
-                             kind, n);
-  r = r ? r
-        : hal_pin_bit_newf(HAL_OUT, &p.enable, g_component, "%s.%s.%d.amp-enable", kComponent, kind,
-                           n);
-  r = r ? r
-        : hal_pin_bit_newf(HAL_IN, &p.ready, g_component, "%s.%s.%d.amp-ready", kComponent, kind,
-                           n);
-  r = r ? r
-        : hal_pin_bit_newf(HAL_IN, &p.fault, g_component, "%s.%s.%d.amp-fault", kComponent, kind,
-                           n);
-  return r;
+  hal::DrivePins pins(g_component, kComponent, kind, n);
+  pins.add(HAL_OUT, &p.command, command);
+  pins.add(HAL_IN, &p.position, position);
+  pins.add(HAL_IN, &p.velocity, "velocity-fb");
+  pins.add(HAL_OUT, &p.enable, "amp-enable");
+  pins.add(HAL_IN, &p.ready, "amp-ready");
+  pins.add(HAL_IN, &p.fault, "amp-fault");
+  return pins.error();
 }
 
 template <std::size_t N>
@@ -358,20 +346,8 @@ int build() {
 }  // namespace
 
 extern "C" int rtapi_app_main(void) {
-  int result = -EINVAL;
-  try {
-    AsOwner as_owner;  // a failed load removes the segment it made
-    result = build();
-  } catch (const std::exception& e) {
-    result = fail("", e.what());
-  } catch (...) {
-    result = fail("", "unexpected failure while loading");
-  }
-  if (result != 0 && g_component >= 0) {
-    hal_exit(g_component);  // nothing left: no pins, no function
-    g_component = -1;
-  }
-  return result;
+  AsOwner as_owner;  // a failed load removes the segment it made
+  return hal::loadComponent(kComponent, g_component, build);
 }
 
 extern "C" void rtapi_app_exit(void) {

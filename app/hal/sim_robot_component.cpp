@@ -23,6 +23,7 @@
 #include "config/archi_config.hpp"
 #include "config/dextar_config.hpp"
 #include "config/resource_paths.hpp"
+#include "hal/hal_pins.hpp"
 #include "plant/archi_plant.hpp"
 #include "plant/five_bar_plant.hpp"
 #include "trajectory/archi_paper_move.hpp"
@@ -76,8 +77,7 @@ int g_component = -1;
 Robot* g_robot = nullptr;
 
 int fail(const std::string& what) {
-  rtapi_print_msg(RTAPI_MSG_ERR, "%s: %s\n", kComponent, what.c_str());
-  return -EINVAL;
+  return hal::loadFailure(kComponent, what);
 }
 
 /// The amplifiers: ready `ready-delay` cycles after the enable, unless faulted or held off;
@@ -134,32 +134,16 @@ bool parseHome(const char* text, int count, double* out) {
 
 int newPins(AmplifierHalPins& p, const char* kind, int n, const char* command,
             const char* position) {
-  int r = 0;
-  r = r ? r
-        : hal_pin_float_newf(HAL_IN, &p.command, g_component, "%s.%s.%d.%s", kComponent, kind, n,
-                             command);
-  r = r ? r
-        : hal_pin_float_newf(HAL_OUT, &p.position, g_component, "%s.%s.%d.%s", kComponent, kind, n,
-                             position);
-  r = r ? r
-        : hal_pin_float_newf(HAL_OUT, &p.velocity, g_component, "%s.%s.%d.velocity", kComponent,
-                             kind, n);
-  r = r ? r
-        : hal_pin_bit_newf(HAL_IN, &p.enable, g_component, "%s.%s.%d.amp-enable", kComponent, kind,
-                           n);
-  r = r ? r
-        : hal_pin_bit_newf(HAL_OUT, &p.ready, g_component, "%s.%s.%d.amp-ready", kComponent, kind,
-                           n);
-  r = r ? r
-        : hal_pin_bit_newf(HAL_OUT, &p.fault, g_component, "%s.%s.%d.amp-fault", kComponent, kind,
-                           n);
-  r = r ? r
-        : hal_pin_bit_newf(HAL_IN, &p.inject_fault, g_component, "%s.%s.%d.inject-fault",
-                           kComponent, kind, n);
-  r = r ? r
-        : hal_pin_bit_newf(HAL_IN, &p.inject_not_ready, g_component, "%s.%s.%d.inject-not-ready",
-                           kComponent, kind, n);
-  return r;
+  hal::DrivePins pins(g_component, kComponent, kind, n);
+  pins.add(HAL_IN, &p.command, command);
+  pins.add(HAL_OUT, &p.position, position);
+  pins.add(HAL_OUT, &p.velocity, "velocity");
+  pins.add(HAL_IN, &p.enable, "amp-enable");
+  pins.add(HAL_OUT, &p.ready, "amp-ready");
+  pins.add(HAL_OUT, &p.fault, "amp-fault");
+  pins.add(HAL_IN, &p.inject_fault, "inject-fault");
+  pins.add(HAL_IN, &p.inject_not_ready, "inject-not-ready");
+  return pins.error();
 }
 
 int build() {
@@ -226,19 +210,7 @@ int build() {
 }  // namespace
 
 extern "C" int rtapi_app_main(void) {
-  int result = -EINVAL;
-  try {
-    result = build();
-  } catch (const std::exception& e) {
-    result = fail(e.what());
-  } catch (...) {
-    result = fail("unexpected failure while loading");
-  }
-  if (result != 0 && g_component >= 0) {
-    hal_exit(g_component);
-    g_component = -1;
-  }
-  return result;
+  return hal::loadComponent(kComponent, g_component, build);
 }
 
 extern "C" void rtapi_app_exit(void) {
