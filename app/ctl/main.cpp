@@ -172,23 +172,43 @@ std::string stateLine(const link::Status& s) {
 
 /// Heartbeats until the motion `id` ends; returns the exit status.
 int waitMotion(link::LinkClient& client, std::uint64_t id, bool json_output) {
+  // Our slot's own record of the motion: another client's motion cannot overwrite it. Absent
+  // for long only if nacelle-rt was restarted under us; then say so rather than wait.
+  auto absent_since = std::chrono::steady_clock::now();
   while (true) {
-    client.heartbeat();
+    if (!client.heartbeat()) {
+      std::fprintf(stderr,
+                   "nacelle-ctl: this client's slot was given to another client while it was "
+                   "stopped: the motion was stopped by the watchdog\n");
+      return 1;
+    }
     if (!client.rtAlive()) {
       std::fprintf(stderr, "nacelle-ctl: lost nacelle-rt during the motion\n");
       return 1;
     }
     const link::Status s = client.status();
-    if (s.last_motion_id == id && s.last_motion_result != 0) {
+    const std::optional<std::uint32_t> ended = client.motionResult(s, id);
+    if (!ended) {
+      if (std::chrono::steady_clock::now() - absent_since > std::chrono::seconds(2)) {
+        std::fprintf(stderr,
+                     "nacelle-ctl: nacelle-rt shows no motion %llu for this client for 2 s "
+                     "(restarted under it?): it stopped waiting\n",
+                     static_cast<unsigned long long>(id));
+        return 1;
+      }
+    } else {
+      absent_since = std::chrono::steady_clock::now();
+    }
+    if (ended && *ended != 0) {
       static const char* kResult[] = {"running", "done", "stopped", "faulted"};
-      const char* result = kResult[std::min<std::uint32_t>(s.last_motion_result, 3)];
+      const char* result = kResult[std::min<std::uint32_t>(*ended, 3)];
       if (json_output)
         std::cout << nacelle::ctl::jsonText(json{{"result", result}, {"status", statusJson(s)}})
                   << '\n';
       else
         std::printf("motion %s at (%.4f, %.4f, %.4f)%s%s\n", result, s.pose[0], s.pose[1],
                     s.pose[2], s.fault[0] ? ": " : "", s.fault);
-      return s.last_motion_result == 1 ? 0 : 1;
+      return *ended == 1 ? 0 : 1;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
@@ -237,6 +257,7 @@ int watchTelemetry(const link::LinkMonitor& monitor, const std::string& name, do
       {"samples", count},
       {"gaps", gaps},
       {"missed", reader.missed()},
+      {"corruptions", reader.corruptions()},
       {"first_seq", first.cycle},
       {"last_seq", sample.cycle},
       {"rate_hz", span > 0 ? static_cast<double>(count - 1) / span : 0.0},
@@ -250,11 +271,16 @@ int watchTelemetry(const link::LinkMonitor& monitor, const std::string& name, do
     std::printf("%llu samples, %llu gaps, %.1f Hz (wall clock %.1f Hz)\n",
                 static_cast<unsigned long long>(count), static_cast<unsigned long long>(gaps),
                 out["rate_hz"].get<double>(), out["wall_rate_hz"].get<double>());
+  if (reader.corruptions() > 0)
+    std::fprintf(stderr,
+                 "nacelle-ctl: the telemetry ring held values nacelle-rt cannot have written (%llu "
+                 "times): another process is writing into the segment\n",
+                 static_cast<unsigned long long>(reader.corruptions()));
   if (!lost.empty()) {
     std::fprintf(stderr, "nacelle-ctl: %s\n", lost.c_str());
     return 2;
   }
-  return gaps == 0 && reader.missed() == 0 ? 0 : 1;
+  return gaps == 0 && reader.missed() == 0 && reader.corruptions() == 0 ? 0 : 1;
 }
 
 int axisIndex(const std::string& axis) {
@@ -424,6 +450,35 @@ int main(int argc, char** argv) {
                    l.last_cycle_ms);
       return 1;
     }
+    if (disable->parsed()) {
+      // Like the e-stop, through the header's word: no slot needed, so it works when every
+      // slot is held (by frozen processes, say). Then it waits for the drives to be off.
+      link::LinkMonitor monitor(name, link::Access::kReadWrite);
+      requireResponsive(monitor, name);
+      monitor.requestDisable();
+      const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(3000);
+      link::Status s{};
+      while (std::chrono::steady_clock::now() < end) {
+        s = monitor.status();
+        const bool on = s.state == link::MachineState::kEnabled ||
+                        s.state == link::MachineState::kMoving ||
+                        s.state == link::MachineState::kStopping;
+        if (!on && (s.state != link::MachineState::kEstop || s.motion != link::MotionKind::kStop)) {
+          if (json_output)
+            std::cout << nacelle::ctl::jsonText(json{{"disabled", true}, {"status", statusJson(s)}})
+                      << '\n';
+          else
+            std::printf("drives off: %s\n", stateLine(s).c_str());
+          return 0;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      }
+      std::fprintf(stderr,
+                   "nacelle-ctl: disable requested, but the drives were still on after 3 s "
+                   "(%s)\n",
+                   stateLine(s).c_str());
+      return 1;
+    }
     if (program_check->parsed())
       return nacelle::ctl::checkProgram(name, program_options, json_output);
     if (program_run->parsed()) return nacelle::ctl::runProgram(name, program_options, json_output);
@@ -444,7 +499,6 @@ int main(int argc, char** argv) {
     };
     if (enable->parsed())
       return simple(recovery ? link::CommandType::kEnableRecovery : link::CommandType::kEnable);
-    if (disable->parsed()) return simple(link::CommandType::kDisable);
     if (reset->parsed()) return simple(link::CommandType::kReset);
     if (abort->parsed()) return simple(link::CommandType::kAbort);
     if (move->parsed() || preset->parsed()) {

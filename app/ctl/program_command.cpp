@@ -113,14 +113,21 @@ struct StepPeak {
 /// was lost. Drains `reader` into `peak` meanwhile.
 std::uint32_t waitMotion(link::LinkClient& client, std::uint64_t id, link::TelemetryReader& reader,
                          bool dextar, StepPeak& peak) {
+  // Our slot's own record of the motion, which another client's motion cannot overwrite;
+  // absent for 2 s only if nacelle-rt was restarted under us.
+  auto absent_since = std::chrono::steady_clock::now();
   while (true) {
-    client.heartbeat();
+    if (!client.heartbeat()) return 0;  // our slot was given away: the watchdog stopped it
     peak.drain(reader, dextar);
     if (!client.rtAlive()) return 0;
     const link::Status s = client.status();
-    if (s.last_motion_id == id && s.last_motion_result != 0) {
+    const std::optional<std::uint32_t> ended = client.motionResult(s, id);
+    if (!ended && std::chrono::steady_clock::now() - absent_since > std::chrono::seconds(2))
+      return 0;
+    if (ended) absent_since = std::chrono::steady_clock::now();
+    if (ended && *ended != 0) {
       peak.drain(reader, dextar);
-      return s.last_motion_result;
+      return *ended;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
@@ -265,7 +272,8 @@ int runProgram(const std::string& name, const ProgramOptions& o, bool json_outpu
           if (result != 1) {
             const link::Status s = client.status();
             return finish(result == 0 ? "lost" : "stopped",
-                          where + (result == 0   ? ": lost nacelle-rt"
+                          where + (result == 0   ? ": lost nacelle-rt, its record of the "
+                                                   "motion or this client's slot"
                                    : result == 2 ? ": the motion was stopped"
                                                  : std::string(": fault: ") + s.fault));
           }

@@ -49,7 +49,8 @@ void logEvents(const nacelle::link::Segment& segment, const std::atomic<bool>& d
   nacelle::link::RingReader<nacelle::link::BroadcastRing<Event, nacelle::link::kEventSlots>, Event>
       reader(segment.events, false);
   Event e;
-  std::uint64_t reported_missed = 0;
+  std::uint64_t reported_missed = 0, reported_corruptions = 0;
+  auto next_corruption_report = std::chrono::steady_clock::now();
   while (true) {
     const bool finishing = done.load();
     while (reader.next(e)) {
@@ -68,6 +69,16 @@ void logEvents(const nacelle::link::Segment& segment, const std::atomic<bool>& d
     if (reader.missed() != reported_missed) {
       spdlog::warn("event log fell behind: {} events lost", reader.missed() - reported_missed);
       reported_missed = reader.missed();
+    }
+    // A scribbler can do this every few µs: said when first seen, then at most every 10 s.
+    if (reader.corruptions() != reported_corruptions &&
+        std::chrono::steady_clock::now() >= next_corruption_report) {
+      spdlog::error(
+          "the event ring held values nacelle-rt did not write ({} times so far): another "
+          "process is writing into the segment",
+          reader.corruptions());
+      reported_corruptions = reader.corruptions();
+      next_corruption_report = std::chrono::steady_clock::now() + std::chrono::seconds(10);
     }
     if (finishing) return;
     if (parent_pid > 0 && !g_stop_requested.load() && !nacelle::link::processAlive(parent_pid)) {

@@ -70,8 +70,35 @@ class BroadcastRing {
     count_.store(index + 1, std::memory_order_release);
   }
 
-  /// Records published so far; record k exists for k < published().
+  /// Records published so far; record k exists for k < published(). A hint only: the count
+  /// lives in shared memory and any client can scribble it, so readers check it against the
+  /// slots (plausibleCount) before they act on it.
   std::uint64_t published() const { return count_.load(std::memory_order_acquire); }
+
+  /// `count` agrees with the slots: record count − 1 is being written or has just been. A
+  /// scribbled count does so only by a one-in-2^64 chance.
+  bool plausibleCount(std::uint64_t count) const {
+    if (count == 0) return true;
+    const std::uint64_t s = slots_[(count - 1) % N].sequence.load(std::memory_order_acquire);
+    return s == 2 * count - 1 || s == 2 * count;
+  }
+
+  /// The newest record the slots show, found without the count (a reader that starts while
+  /// the count is scribbled): one pass over the sequences, slots a scribbler left inconsistent
+  /// ignored.
+  std::uint64_t newestBySlots() const {
+    std::uint64_t newest = 0;
+    bool any = false;
+    for (std::uint32_t i = 0; i < N; ++i) {
+      const std::uint64_t s = slots_[i].sequence.load(std::memory_order_acquire);
+      if (s < 2 || (s & 1) != 0) continue;
+      const std::uint64_t index = s / 2 - 1;
+      if (index % N != i) continue;
+      if (!any || index > newest) newest = index;
+      any = true;
+    }
+    return any ? newest + 1 : 0;
+  }
 
   enum class ReadResult { kOk, kNotYet, kOverwritten };
 
@@ -102,47 +129,96 @@ class BroadcastRing {
 };
 
 /// A reader's cursor on a BroadcastRing: next record to read and how many it has lost.
+///
+/// It steers by each slot's own sequence and takes the shared count only as a hint it checks:
+/// a scribbled count or slot sequence spoils one read at most, never blinds the reader for
+/// good, and never shows up as an absurd number of lost records. What could not be true is
+/// counted in corruptions() instead.
 template <class Ring, class T>
 class RingReader {
  public:
-  explicit RingReader(const Ring& ring, bool from_now = true)
-      : ring_(&ring), next_(from_now ? ring.published() : 0) {}
+  explicit RingReader(const Ring& ring, bool from_now = true) : ring_(&ring), next_(0) {
+    if (!from_now) return;
+    const std::uint64_t count = ring.published();
+    if (ring.plausibleCount(count)) {
+      next_ = count;
+    } else {
+      ++corruptions_;
+      next_ = ring.newestBySlots();
+    }
+  }
 
   /// Next record, if any. Records overwritten before they were read are counted in missed()
   /// and skipped: the reader resumes at the oldest record still in the ring.
   bool next(T& value) {
-    while (true) {
-      const std::uint64_t published = ring_->published();
-      if (next_ >= published) return false;
-      // Leave a margin: the writer may be about to overwrite the oldest slots.
-      const std::uint64_t oldest =
-          published > Ring::kCapacity - 16 ? published - (Ring::kCapacity - 16) : 0;
-      if (next_ < oldest) {
-        missed_ += oldest - next_;
-        next_ = oldest;
-      }
+    for (std::uint32_t step = 0; step < Ring::kCapacity; ++step) {
       switch (ring_->read(next_, value)) {
         case Ring::ReadResult::kOk:
           ++next_;
           sanitize(value);  // a copy: its texts end within their arrays
           return true;
-        case Ring::ReadResult::kNotYet:
-          return false;
-        case Ring::ReadResult::kOverwritten:
+        case Ring::ReadResult::kNotYet: {
+          // Not written yet, unless its sequence was scribbled: then the writer is already
+          // past it (by a count that agrees with the slots) and the record is lost.
+          const std::uint64_t count = ring_->published();
+          if (count <= next_ + 1 || !ring_->plausibleCount(count)) return false;
+          // Or the writer wrote it (and more) since we looked: look once more.
+          if (ring_->read(next_, value) == Ring::ReadResult::kOk) {
+            ++next_;
+            sanitize(value);
+            return true;
+          }
+          ++corruptions_;
           ++missed_;
           ++next_;
           break;
+        }
+        case Ring::ReadResult::kOverwritten:
+          if (!skipOverwritten()) return false;
+          break;
       }
     }
+    return false;
   }
 
   std::uint64_t missed() const { return missed_; }
   std::uint64_t position() const { return next_; }
+  /// Times the ring's count or a slot's sequence held what the writer cannot have written.
+  std::uint64_t corruptions() const { return corruptions_; }
 
  private:
+  /// The reader fell behind, or the slot was scribbled. Resume at the oldest record still
+  /// in the ring when a count that agrees with the slots shows one, keeping a margin for the
+  /// writer about to overwrite the oldest slots; else lose this one record.
+  /// False: the slot is scribbled ahead of the writer, whose write of it will repair it.
+  bool skipOverwritten() {
+    constexpr std::uint64_t kKept = Ring::kCapacity - 16;
+    const std::uint64_t count = ring_->published();
+    if (!ring_->plausibleCount(count)) {
+      ++corruptions_;
+      ++missed_;
+      ++next_;
+      return true;
+    }
+    if (count <= next_) {
+      ++corruptions_;
+      return false;
+    }
+    const std::uint64_t oldest = count > kKept ? count - kKept : 0;
+    if (oldest > next_ + 1) {
+      missed_ += oldest - next_;
+      next_ = oldest;
+    } else {
+      ++missed_;
+      ++next_;
+    }
+    return true;
+  }
+
   const Ring* ring_;
   std::uint64_t next_;
   std::uint64_t missed_ = 0;
+  std::uint64_t corruptions_ = 0;
 };
 
 }  // namespace nacelle::link

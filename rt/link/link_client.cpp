@@ -1,5 +1,7 @@
 #include "link/link_client.hpp"
 
+#include "link/status_check.hpp"
+
 #include <time.h>
 #include <unistd.h>
 #include <thread>
@@ -9,6 +11,12 @@ namespace {
 
 /// A silent RT loop for this long is "not responding", not merely late.
 constexpr std::chrono::milliseconds kUnresponsive(1000);
+
+/// A slot whose live owner has not heartbeaten for this long, and owns no motion, may be taken
+/// by a new client: a stopped (SIGSTOP) or hung process must not lock every operator out. Far
+/// above any pause of a live client (the console heartbeats from its own thread every 20 ms,
+/// nacelle-ctl while it waits).
+constexpr std::int64_t kReclaimAfterNs = 5'000'000'000;
 
 std::string notResponding(const std::string& name, std::int32_t pid, const RtLiveness& l) {
   if (l.last_cycle_ms < 0)
@@ -36,15 +44,21 @@ LinkMonitor::LinkMonitor(const std::string& name, Access access, std::uint32_t e
 
 Status LinkMonitor::status() const {
   Status s;
-  // Busy for longer than a few cycles only if the sequence was scribbled; nacelle-rt writes
-  // its own sequence over it in its next cycle.
+  // Busy, or holding what nacelle-rt cannot have written, for longer than a few cycles only if
+  // the block is being scribbled: nacelle-rt writes it whole again in its next cycle.
+  const char* implausible = nullptr;
   for (int attempt = 0; attempt < 100; ++attempt) {
     if (client_.segment().status.read(s)) {
       sanitize(s);
-      return s;
+      implausible = statusImplausibility(s);
+      if (implausible == nullptr) return s;
+      ++corruptions_;
     }
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
+  if (implausible != nullptr)
+    throw LinkError(std::string("the status block holds what nacelle-rt cannot have written (") +
+                    implausible + ") for 20 ms: another process is writing into the segment");
   throw LinkError("status block busy for 20 ms: cannot read it");
 }
 
@@ -77,6 +91,14 @@ bool LinkMonitor::rtAlive(std::chrono::milliseconds stale) const {
   return liveness(stale).fresh;
 }
 
+std::uint64_t LinkMonitor::requestDisable() {
+  if (client_.access() != Access::kReadWrite)
+    throw LinkError("a disable needs the segment open for writing");
+  SegmentHeader& h = client_.segment().header;
+  h.disable_pid.store(::getpid(), std::memory_order_release);
+  return h.disable_requests.fetch_add(1, std::memory_order_acq_rel) + 1;
+}
+
 std::uint64_t LinkMonitor::requestEstop() {
   if (client_.access() != Access::kReadWrite)
     throw LinkError("an e-stop needs the segment open for writing");
@@ -91,34 +113,68 @@ LinkClient::LinkClient(const std::string& name, std::uint32_t expected_abi)
   if (!alive.fresh) throw LinkError(notResponding(name, header().rt_pid, alive));
   Segment& s = client_.segment();
   const std::int32_t me = ::getpid();
-  for (std::uint32_t i = 0; i < kClientSlots && slot_ < 0; ++i) {
-    std::int32_t owner = s.clients[i].pid.load(std::memory_order_acquire);
-    // Free, or left behind by a process that died without releasing it.
-    if (owner != 0 && processAlive(owner)) continue;
-    if (s.clients[i].pid.compare_exchange_strong(owner, me, std::memory_order_acq_rel)) {
-      slot_ = static_cast<int>(i);
-      ClientSlot& c = s.clients[i];
-      // A new generation: nacelle-rt drops commands a dead predecessor left in the ring.
-      c.generation.fetch_add(1, std::memory_order_acq_rel);
-      c.heartbeat_ns.store(monotonicNs(), std::memory_order_release);
-      // Bounded: the ring's indices are in shared memory, and garbage there must not hang us.
-      Reply stale;
-      for (std::uint32_t n = 0; n < kReplySlots && c.replies.pop(stale); ++n) {
+  // Two passes: a free slot (or one left behind by a process that died without releasing it)
+  // first; only if there is none, one whose owner lives but has long been silent.
+  for (int pass = 0; pass < 2 && slot_ < 0; ++pass)
+    for (std::uint32_t i = 0; i < kClientSlots && slot_ < 0; ++i) {
+      std::int32_t owner = s.clients[i].pid.load(std::memory_order_acquire);
+      if (owner != 0 && processAlive(owner)) {
+        if (pass == 0) continue;
+        const std::int64_t silent =
+            monotonicNs() - s.clients[i].heartbeat_ns.load(std::memory_order_acquire);
+        if (silent < kReclaimAfterNs) continue;
+        if (status().motion_owner == static_cast<std::int32_t>(i)) continue;  // its watchdog rules
+        reclaimed_from_ = owner;
+      }
+      if (s.clients[i].pid.compare_exchange_strong(owner, me, std::memory_order_acq_rel)) {
+        slot_ = static_cast<int>(i);
+        ClientSlot& c = s.clients[i];
+        // A new generation: nacelle-rt drops commands a dead predecessor left in the ring.
+        c.generation.fetch_add(1, std::memory_order_acq_rel);
+        c.heartbeat_ns.store(monotonicNs(), std::memory_order_release);
+        // Bounded: the ring's indices are in shared memory, and garbage there must not hang us.
+        Reply stale;
+        for (std::uint32_t n = 0; n < kReplySlots && c.replies.pop(stale); ++n) {
+        }
       }
     }
-  }
   if (slot_ < 0)
     throw LinkError("all " + std::to_string(kClientSlots) + " command slots of '" + name +
                     "' are taken by live processes (readers take none; the e-stop needs none)");
   // Ids carry the slot's generation so a reply to a previous owner is never taken for ours.
-  next_id_ = (static_cast<std::uint64_t>(s.clients[slot_].generation.load()) << 32) | 1u;
+  generation_ = s.clients[slot_].generation.load();
+  next_id_ = (static_cast<std::uint64_t>(generation_) << 32) | 1u;
 }
 
 LinkClient::~LinkClient() {
-  if (slot_ >= 0) client_.segment().clients[slot_].pid.store(0, std::memory_order_release);
+  // Only if still ours: a slot taken over while we were stopped belongs to its new owner.
+  std::int32_t me = ::getpid();
+  if (slot_ >= 0 && ownsSlot())
+    client_.segment().clients[slot_].pid.compare_exchange_strong(me, 0, std::memory_order_acq_rel);
+}
+
+bool LinkClient::ownsSlot() const {
+  const ClientSlot& c = client_.segment().clients[slot_];
+  return c.pid.load(std::memory_order_acquire) == ::getpid() &&
+         c.generation.load(std::memory_order_acquire) == generation_;
+}
+
+void LinkClient::requireSlot() const {
+  if (!ownsSlot())
+    throw LinkError("this client's command slot " + std::to_string(slot_) +
+                    " was given to another client: this process was silent for over " +
+                    std::to_string(kReclaimAfterNs / 1'000'000'000) +
+                    " s (stopped or hung) while it held no motion");
+}
+
+std::optional<std::uint32_t> LinkClient::motionResult(const Status& s, std::uint64_t id) const {
+  const SlotMotion& m = s.slot_motions[slot_];
+  if (m.id != id) return std::nullopt;
+  return m.result;
 }
 
 std::uint64_t LinkClient::send(Command command) {
+  requireSlot();
   command.id = next_id_++;
   heartbeat();
   if (!client_.segment().clients[slot_].commands.push(command))
@@ -137,6 +193,7 @@ std::optional<Reply> LinkClient::waitReply(std::uint64_t id, std::chrono::millis
         return reply;
       }
     if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
+    requireSlot();
     heartbeat();
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
@@ -153,8 +210,10 @@ Reply LinkClient::request(const Command& command, std::chrono::milliseconds time
   return *reply;
 }
 
-void LinkClient::heartbeat() {
+bool LinkClient::heartbeat() {
+  if (!ownsSlot()) return false;  // never beat for the slot's new owner
   client_.segment().clients[slot_].heartbeat_ns.store(monotonicNs(), std::memory_order_release);
+  return true;
 }
 
 }  // namespace nacelle::link

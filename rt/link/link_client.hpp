@@ -48,6 +48,9 @@ class LinkMonitor {
   /// The e-stop that needs no slot: nacelle-rt acts on it in the next cycle it runs. Returns
   /// the request count written; throws LinkError on a read-only monitor.
   std::uint64_t requestEstop();
+  /// Disable without a slot (the header's disable word): drives off, after a controlled stop
+  /// if moving. Returns the request count written; throws LinkError on a read-only monitor.
+  std::uint64_t requestDisable();
 
   TelemetryReader telemetry(bool from_now = true) const {
     return TelemetryReader(client_.segment().telemetry, from_now);
@@ -57,14 +60,19 @@ class LinkMonitor {
   }
   const SegmentHeader& header() const { return client_.segment().header; }
 
+  /// Status reads that held what nacelle-rt cannot have written (and were read again).
+  std::uint64_t statusCorruptions() const { return corruptions_; }
+
  protected:
   SegmentClient client_;
   std::string name_;
+  mutable std::uint64_t corruptions_ = 0;
 };
 
 class LinkClient : public LinkMonitor {
  public:
-  /// Attaches to /nacelle-NAME and claims a free client slot (or one whose process is gone).
+  /// Attaches to /nacelle-NAME and claims a free client slot (or one whose process is gone, or
+  /// failing those one whose process has been silent for 5 s and owns no motion).
   explicit LinkClient(const std::string& name, std::uint32_t expected_abi = kAbiVersion);
   ~LinkClient();
   LinkClient(const LinkClient&) = delete;
@@ -82,12 +90,28 @@ class LinkClient : public LinkMonitor {
                 std::chrono::milliseconds timeout = std::chrono::milliseconds(1000));
 
   /// Tells nacelle-rt this client is alive; call at least every 50 ms while it owns a motion.
-  void heartbeat();
+  /// False (and nothing written) once the slot is no longer ours.
+  bool heartbeat();
+
+  /// The slot is still ours: another client takes it only after this process was silent for
+  /// seconds while it held no motion (a stopped or hung process). send() and waitReply()
+  /// throw LinkError once it is not.
+  bool ownsSlot() const;
+
+  /// This client's motion `id` as `s` shows it: its result (0 running, 1 done, 2 stopped,
+  /// 3 faulted), or nullopt if our slot's latest motion is another one.
+  std::optional<std::uint32_t> motionResult(const Status& s, std::uint64_t id) const;
 
   int slot() const { return slot_; }
+  /// pid of the silent process whose slot this client took, 0 if the slot was free.
+  std::int32_t reclaimedFrom() const { return reclaimed_from_; }
 
  private:
+  void requireSlot() const;
+
   int slot_ = -1;
+  std::uint32_t generation_ = 0;
+  std::int32_t reclaimed_from_ = 0;
   std::uint64_t next_id_ = 1;
 };
 

@@ -14,7 +14,7 @@
 namespace nacelle::link {
 
 inline constexpr std::uint64_t kMagic = 0x314c4c4543414e;  // "NACELL1"
-inline constexpr std::uint32_t kAbiVersion = 9;
+inline constexpr std::uint32_t kAbiVersion = 10;
 
 inline constexpr std::uint32_t kClientSlots = 8;
 inline constexpr std::uint32_t kCommandSlots = 32;      ///< per client
@@ -176,6 +176,15 @@ struct TimingFigures {
   double p50 = 0.0, p99 = 0.0, max = 0.0;
 };
 
+/// One client's latest motion: a client waits for its own motion here, where no other
+/// client's motion can overwrite it (Status::last_motion_id is the machine's latest, whoever
+/// started it).
+struct SlotMotion {
+  std::uint64_t id = 0;      ///< command id of the latest motion this slot started
+  std::uint32_t result = 0;  ///< 0 running, 1 done, 2 stopped, 3 faulted
+  std::uint32_t reserved = 0;
+};
+
 struct Status {
   std::uint64_t cycle = 0;
   double time = 0.0;
@@ -212,6 +221,7 @@ struct Status {
   double comparison_start[3] = {}, comparison_end[3] = {};  ///< poses before and after
   ComparisonRun comparison[3];                              ///< by Strategy
   char comparison_text[kTextSize] = {};                     ///< why it failed
+  SlotMotion slot_motions[kClientSlots];                    ///< by client slot
 };
 
 /// A client's place in the segment: its own command and reply rings and its heartbeat.
@@ -238,6 +248,11 @@ struct SegmentHeader {
   std::atomic<std::int32_t> estop_pid{0};
   std::uint32_t reserved2 = 0;
   std::atomic<std::uint64_t> estop_requests{0};
+  /// Disable without a slot, the same way: a client locked out of every slot (eight frozen
+  /// processes holding them) can still turn the drives off, after a controlled stop if moving.
+  std::atomic<std::int32_t> disable_pid{0};
+  std::uint32_t reserved3 = 0;
+  std::atomic<std::uint64_t> disable_requests{0};
 };
 
 /// A fixed-size text read from the segment ends within its array, whatever a writer (a

@@ -76,7 +76,8 @@ SegmentOwner::SegmentOwner(const std::string& name, RobotKind robot, std::int64_
   if (fd < 0 && errno == EEXIST) {
     // Something sits at our path. Ours to replace only if it is a Nacelle segment of our own
     // user whose nacelle-rt is gone; anything else is left exactly as it is.
-    const int existing = ::shm_open(path_.c_str(), O_RDONLY, 0);
+    // Non-blocking: a FIFO someone put at our path must not hang us in open().
+    const int existing = ::shm_open(path_.c_str(), O_RDONLY | O_NONBLOCK, 0);
     if (existing < 0)
       throw LinkError(systemError("/dev/shm" + path_ + " exists and cannot be inspected") +
                       "; not touching it: choose another --name");
@@ -95,6 +96,10 @@ SegmentOwner::SegmentOwner(const std::string& name, RobotKind robot, std::int64_
     }
     ::close(existing);
     if (!stat_ok) throw LinkError(systemError("cannot inspect /dev/shm" + path_));
+    if (!S_ISREG(info.st_mode))
+      throw LinkError("/dev/shm" + path_ +
+                      " is not a shared-memory segment (not a regular file): not touching it; "
+                      "remove it by hand if it is yours, or choose another --name");
     if (info.st_uid != ::geteuid())
       throw LinkError("/dev/shm" + path_ + " belongs to uid " + std::to_string(info.st_uid) +
                       ", not to us (uid " + std::to_string(::geteuid()) +
@@ -150,7 +155,9 @@ SegmentOwner::~SegmentOwner() {
 
 SegmentClient::SegmentClient(const std::string& name, std::uint32_t expected_abi, Access access)
     : path_(segmentPath(name)), access_(access) {
-  const int fd = ::shm_open(path_.c_str(), access == Access::kReadOnly ? O_RDONLY : O_RDWR, 0);
+  // Non-blocking: a FIFO at the path must not hang a client in open().
+  const int fd =
+      ::shm_open(path_.c_str(), (access == Access::kReadOnly ? O_RDONLY : O_RDWR) | O_NONBLOCK, 0);
   if (fd < 0) {
     if (errno == ENOENT) throw LinkError("no nacelle-rt runs as '" + name + "' (no " + path_ + ")");
     throw LinkError(systemError("cannot open " + path_));
@@ -159,6 +166,12 @@ SegmentClient::SegmentClient(const std::string& name, std::uint32_t expected_abi
   if (::fstat(fd, &info) != 0) {
     ::close(fd);
     throw LinkError(systemError("cannot inspect " + path_));
+  }
+  if (!S_ISREG(info.st_mode)) {
+    ::close(fd);
+    throw LinkError(path_ +
+                    " is not a shared-memory segment (not a regular file): refusing to "
+                    "attach");
   }
   if (info.st_uid != ::geteuid()) {
     ::close(fd);

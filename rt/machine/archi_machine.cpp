@@ -261,6 +261,11 @@ void ArchiMachine::execute(int client, const Command& c, std::int64_t now_ns, Re
         goal[c.axis] += c.step;
         // A quintic peaks at 1.875 times its mean speed.
         const double duration = std::max(0.05, 1.875 * std::abs(c.step) / speed);
+        // A step at a vanishing speed would take longer than any move may (1e-300 m/s: 1e298 s).
+        if (!(duration <= settings_.max_move_duration))
+          return reject(reply, RejectReason::kOutOfRange,
+                        "jog step %.4f at %.3g: it would take %.3g s, more than %.0f s", c.step,
+                        c.velocity, duration, settings_.max_move_duration);
         return beginCheck(
             client, c.id,
             {trajectory::CartesianMove(
@@ -634,9 +639,9 @@ void ArchiMachine::supervise(const drives::DriveReadout& readout,
     return fault("drive forces saturated for over %.0f ms", 1e3 * settings_.saturation_trip_time);
   }
   const archi::PoseVerdict v = workspace_.check(out.estimate.pose);
-  const bool recoverable = v.fault == archi::PoseFault::kOutOfStroke ||
-                           v.fault == archi::PoseFault::kNearFlatArm ||
-                           v.fault == archi::PoseFault::kNearVerticalArm;
+  const bool recoverable =
+      v.fault == archi::PoseFault::kOutOfStroke || v.fault == archi::PoseFault::kThetaRange ||
+      v.fault == archi::PoseFault::kNearFlatArm || v.fault == archi::PoseFault::kNearVerticalArm;
   if (!v.ok() && !(recovery_ && recoverable)) {
     char why[160];
     archi::describe(v, why, sizeof why);

@@ -198,6 +198,10 @@ void DextarMachine::execute(int client, const Command& c, std::int64_t now_ns, R
                         c.step, c.velocity, settings_.jog_max_speed);
         goal[c.axis] += c.step;
         duration = std::max(0.05, 1.875 * std::abs(c.step) / speed);
+        if (!(duration <= settings_.max_move_duration))
+          return reject(reply, RejectReason::kOutOfRange,
+                        "jog step %.4f m at %.3g m/s: it would take %.3g s, more than %.0f s",
+                        c.step, c.velocity, duration, settings_.max_move_duration);
       } else if (c.type == CommandType::kMoveTo) {
         if (!std::isfinite(c.pose[0]) || !std::isfinite(c.pose[1]) || !std::isfinite(c.pose[2]) ||
             !std::isfinite(c.duration))

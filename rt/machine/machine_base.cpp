@@ -66,7 +66,9 @@ void MachineBase::beginCycle(std::int64_t now_ns) {
           ? std::clamp(1e-9 * static_cast<double>(now_ns - previous_now_ns_), 0.0, kMaxAdvance)
           : period_;
   previous_now_ns_ = now_ns;
+  if (time() >= event_window_end_) rollEventWindow();
   readEstopWord();  // first: nothing a client queued can delay it
+  readDisableWord();
   checkHeader();
   if (shutdown_) {
     shutdown_ = false;
@@ -93,7 +95,7 @@ void MachineBase::flushReplies() {
 
 void MachineBase::setEstopChain(bool closed) {
   if (!closed && !estop_chain_open_) {
-    event(link::EventLevel::kWarning, 0, "E-STOP: the e-stop chain opened (estop-ok FALSE)");
+    safetyEvent(link::EventLevel::kWarning, "E-STOP: the e-stop chain opened (estop-ok FALSE)");
     engageEstop(0, kEstopChain);
     std::snprintf(fault_text_, sizeof fault_text_, "e-stop chain opened (estop-ok FALSE)");
   } else if (closed && estop_chain_open_) {
@@ -153,11 +155,39 @@ void MachineBase::readEstopWord() {
   engageEstop(segment_.header.estop_pid.load(std::memory_order_acquire), -1);
 }
 
+void MachineBase::readDisableWord() {
+  const std::uint64_t requests = segment_.header.disable_requests.load(std::memory_order_acquire);
+  if (requests == disable_requests_seen_) return;
+  disable_requests_seen_ = requests;
+  const std::int32_t pid = segment_.header.disable_pid.load(std::memory_order_acquire);
+  if (!drives_enabled_ && !enabling_) return;
+  event(link::EventLevel::kWarning, 0, "disable requested by pid %d (disable word)", pid);
+  if (enabling_) {
+    enabling_ = false;
+    drives_enabled_ = false;
+    enterState(MachineState::kDisabled);
+  } else if (state_ == MachineState::kEnabled) {
+    drives_enabled_ = false;
+    motion_ = MotionKind::kNone;
+    enterState(MachineState::kDisabled);
+  } else if (state_ == MachineState::kMoving || state_ == MachineState::kStopping) {
+    startStop(true, "disable requested");
+  }
+}
+
 void MachineBase::engageEstop(std::int32_t pid, int slot) {
-  if (slot >= 0)
-    event(link::EventLevel::kWarning, 0, "E-STOP pressed by pid %d (client slot %d)", pid, slot);
+  // The press that latches it is never limited; presses while latched are (a flood of them
+  // must not push the first out of the log).
+  const bool latching = state_ != MachineState::kEstop;
+  if (slot >= 0 && latching)
+    safetyEvent(link::EventLevel::kWarning, "E-STOP pressed by pid %d (client slot %d)", pid, slot);
+  else if (slot >= 0)
+    event(link::EventLevel::kWarning, 0, "E-STOP pressed again by pid %d (client slot %d)", pid,
+          slot);
+  else if (slot == -1 && latching)
+    safetyEvent(link::EventLevel::kWarning, "E-STOP pressed by pid %d (e-stop word)", pid);
   else if (slot == -1)
-    event(link::EventLevel::kWarning, 0, "E-STOP pressed by pid %d (e-stop word)", pid);
+    event(link::EventLevel::kWarning, 0, "E-STOP pressed again by pid %d (e-stop word)", pid);
   if (state_ != MachineState::kEstop) estop_ns_ = now_ns_;
   estop_pid_ = pid;
   estop_slot_ = slot < 0 ? -1 : slot;
@@ -366,10 +396,15 @@ std::uint32_t MachineBase::generationOf(int client) const {
 
 void MachineBase::claimMotion(int client, std::uint64_t id, MotionKind kind) {
   if (kind == MotionKind::kJog) jog_expired_ = false;
+  // A motion that takes the place of one still running stopped it, for whoever waits on it.
+  if (motion_result_ == kMotionRunning && motion_slot_ >= 0)
+    slot_motions_[motion_slot_].result = kMotionStopped;
   owner_ = client;
   owner_generation_ = generationOf(client);
   motion_id_ = id;
   motion_result_ = kMotionRunning;
+  motion_slot_ = client;
+  slot_motions_[client] = link::SlotMotion{id, kMotionRunning, 0};
   motion_ = kind;
   enterState(MachineState::kMoving);
 }
@@ -388,7 +423,11 @@ bool MachineBase::clientAlive(int client, std::uint32_t generation, std::int64_t
 }
 
 void MachineBase::finishMotion(std::uint32_t result) {
-  if (motion_result_ == kMotionRunning) motion_result_ = result;
+  if (motion_result_ == kMotionRunning) {
+    motion_result_ = result;
+    if (motion_slot_ >= 0) slot_motions_[motion_slot_].result = result;
+    motion_end_cycle_ = cycle_;
+  }
   if (result == kMotionDone) ++motions_completed_;
   owner_ = -1;
 }
@@ -424,7 +463,7 @@ trajectory::CartesianSetpoint MachineBase::stepStop() {
     drives_enabled_ = false;
     motion_ = MotionKind::kNone;
     if (state_ == MachineState::kEstop)
-      event(link::EventLevel::kWarning, 0, "E-STOP: stopped, drives off; reset to leave it");
+      safetyEvent(link::EventLevel::kWarning, "E-STOP: stopped, drives off; reset to leave it");
     else
       enterState(MachineState::kDisabled);
   } else {
@@ -471,6 +510,13 @@ void MachineBase::fault(const char* format, ...) {
   drives_enabled_ = false;
   enabling_ = false;
   if (owner_ >= 0 || motion_result_ == kMotionRunning) finishMotion(kMotionFaulted);
+  // A motion that reached its end in this very cycle did not end well: the supervisor faulted
+  // on what it did (a setpoint that jumped, say). Its waiter must hear "faulted", not "done".
+  if (motion_result_ == kMotionDone && motion_end_cycle_ == cycle_) {
+    motion_result_ = kMotionFaulted;
+    if (motion_slot_ >= 0) slot_motions_[motion_slot_].result = kMotionFaulted;
+    if (motions_completed_ > 0) --motions_completed_;
+  }
   motion_ = MotionKind::kNone;
   event(link::EventLevel::kError, 0, "fault: %s", fault_text_);
   onAbandon(fault_text_);
@@ -479,15 +525,68 @@ void MachineBase::fault(const char* format, ...) {
 }
 
 void MachineBase::event(link::EventLevel level, std::uint32_t code, const char* format, ...) {
+  va_list args;
+  va_start(args, format);
+  if (level == link::EventLevel::kError) {
+    publishEvent(level, code, format, args);
+    va_end(args);
+    return;
+  }
+  EventKind* kind = nullptr;
+  for (EventKind& k : event_kinds_) {
+    if (k.format == format || k.format == nullptr) {
+      kind = &k;
+      break;
+    }
+  }
+  if (kind == nullptr) {  // more kinds in one second than the table holds: never silent
+    publishEvent(level, code, format, args);
+  } else {
+    kind->format = format;
+    if (kind->published < kEventsPerKind) {
+      ++kind->published;
+      publishEvent(level, code, format, args);
+    } else {
+      ++kind->suppressed;
+      kind->last.cycle = cycle_;
+      kind->last.time = time();
+      kind->last.level = level;
+      kind->last.code = code;
+      std::vsnprintf(kind->last.text, sizeof kind->last.text, format, args);
+    }
+  }
+  va_end(args);
+}
+
+void MachineBase::safetyEvent(link::EventLevel level, const char* format, ...) {
+  va_list args;
+  va_start(args, format);
+  publishEvent(level, 0, format, args);
+  va_end(args);
+}
+
+void MachineBase::publishEvent(link::EventLevel level, std::uint32_t code, const char* format,
+                               va_list args) {
   event_.cycle = cycle_;
   event_.time = time();
   event_.level = level;
   event_.code = code;
-  va_list args;
-  va_start(args, format);
   std::vsnprintf(event_.text, sizeof event_.text, format, args);
-  va_end(args);
   segment_.events.publishAt(event_count_++, event_);
+}
+
+void MachineBase::rollEventWindow() {
+  for (EventKind& k : event_kinds_) {
+    if (k.format == nullptr) break;
+    if (k.suppressed > 0) {
+      event_ = k.last;
+      std::snprintf(event_.text, sizeof event_.text, "%d more like it in the last second: %s",
+                    k.suppressed, k.last.text);
+      segment_.events.publishAt(event_count_++, event_);
+    }
+    k = EventKind{};
+  }
+  event_window_end_ = time() + 1.0;
 }
 
 void MachineBase::fillTelemetry(link::TelemetrySample& s, const CycleTiming& timing) const {
@@ -514,6 +613,7 @@ void MachineBase::fillStatus(link::Status& st, std::int64_t now_ns,
   st.motions_completed = motions_completed_;
   st.last_motion_id = motion_id_;
   st.last_motion_result = motion_result_;
+  for (std::uint32_t i = 0; i < link::kClientSlots; ++i) st.slot_motions[i] = slot_motions_[i];
   std::snprintf(st.fault, sizeof st.fault, "%s", fault_text_);
   st.fault_drives = fault_drives_;
   st.rt_flags = rt_flags_;

@@ -7,6 +7,7 @@
 //
 // RT thread: nothing here allocates, locks or makes a system call.
 
+#include <cstdarg>
 #include <cstdint>
 
 #include "link/link_layout.hpp"
@@ -158,8 +159,15 @@ class MachineBase {
   void engageEstop(std::int32_t pid, int slot);
   void fault(const char* format, ...) __attribute__((format(printf, 2, 3)));
   void enterState(MachineState next);
+  /// An event for the log and the clients. Rate-limited per kind (its format): at most
+  /// kEventsPerKind a second, the rest summed up once a second ("N more like it"), so that a
+  /// flood (a client sending garbage) can neither fill the disk nor push older events out of
+  /// the ring. Errors are never limited.
   void event(link::EventLevel level, std::uint32_t code, const char* format, ...)
       __attribute__((format(printf, 4, 5)));
+  /// An event never limited: the e-stop and what it does.
+  void safetyEvent(link::EventLevel level, const char* format, ...)
+      __attribute__((format(printf, 3, 4)));
   std::uint32_t generationOf(int client) const;
 
   link::Segment& segment_;
@@ -190,6 +198,8 @@ class MachineBase {
   void flushReplies();
   /// The header's e-stop word: any change since the last cycle is an e-stop.
   void readEstopWord();
+  /// The header's disable word: any change since the last cycle is a disable request.
+  void readDisableWord();
   /// The header as nacelle-rt wrote it; a scribbled one is restored and the robot stopped, so
   /// that clients can attach again and nothing moves on a segment in doubt.
   void checkHeader();
@@ -207,7 +217,25 @@ class MachineBase {
   bool disable_after_stop_ = false;
   bool reply_deferred_ = false;
   std::uint32_t owner_generation_ = 0;
-  std::uint64_t estop_requests_seen_ = 0;
+  void publishEvent(link::EventLevel level, std::uint32_t code, const char* format, va_list args)
+      __attribute__((format(printf, 4, 0)));
+  /// Publishes the "N more like it" summaries of the window that ended, starts the next.
+  void rollEventWindow();
+  static constexpr int kEventsPerKind = 10;
+  static constexpr int kEventKinds = 24;
+  struct EventKind {
+    const char* format = nullptr;
+    int published = 0;  ///< in this window
+    int suppressed = 0;
+    link::Event last{};  ///< the last one suppressed
+  };
+  EventKind event_kinds_[kEventKinds]{};
+  double event_window_end_ = 1.0;
+  std::uint64_t estop_requests_seen_ = 0, disable_requests_seen_ = 0;
+  /// The slot that started the latest motion, and each slot's latest motion and result.
+  int motion_slot_ = -1;
+  std::uint64_t motion_end_cycle_ = ~std::uint64_t{0};  ///< the cycle the latest motion ended
+  link::SlotMotion slot_motions_[link::kClientSlots]{};
   struct QueuedReply {
     int client;
     link::Reply reply;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "link/link_names.hpp"
@@ -140,6 +141,38 @@ TEST(ArchiSafety, ARefreshAfterTheDeadManExpiredDoesNotRestartTheJog) {
   // A fresh press starts a new jog.
   EXPECT_EQ(rig.request(jog(0, 0.1, false)).status, ReplyStatus::kAccepted);
   EXPECT_EQ(rig.machine_.state(), MachineState::kMoving);
+}
+
+// The kinematics repeat every turn: without a range, a θ jog wound the nacelle 11.8 turns and a
+// move to θ = 90 (degrees typed as radians) was accepted.
+TEST(ArchiSafety, ThetaHasARangeThatJogsMovesAndEnablingKeep) {
+  MachineRig rig(archi::Pose(1.1, -0.55, 0.5));
+  ASSERT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
+  const link::Reply far = rig.request(moveTo(1.0, -0.5, 90.0, 60.0));
+  EXPECT_EQ(far.status, ReplyStatus::kRejected);
+  EXPECT_NE(std::string(far.text).find("theta"), std::string::npos) << far.text;
+  holdJog(rig, 2, 3.0, 25.0);
+  EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled) << rig.status().fault;
+  const double theta = rig.status().pose[2];
+  EXPECT_LE(theta, std::numbers::pi) << "stopped inside its range";
+  // The look-ahead stops it where the jog's deceleration would end at the soft limit; the
+  // controlled stop brakes harder, so it rests a little short of it.
+  EXPECT_GT(theta, std::numbers::pi - 0.5) << "and near its end: it jogged all the way";
+  holdJog(rig, 2, -3.0, 25.0);
+  EXPECT_GE(rig.status().pose[2], -std::numbers::pi);
+  EXPECT_LT(rig.status().pose[2], -std::numbers::pi + 0.5);
+}
+
+TEST(ArchiSafety, AJogStepThatWouldTakeLongerThanAnyMoveIsRefused) {
+  MachineRig rig;
+  rig.request(command(CommandType::kEnable));
+  link::Command step = command(CommandType::kJogStep);
+  step.axis = 0;
+  step.step = 0.01;
+  step.velocity = 1e-300;
+  const link::Reply r = rig.request(step);
+  EXPECT_EQ(r.status, ReplyStatus::kRejected);
+  EXPECT_NE(std::string(r.text).find("would take"), std::string::npos) << r.text;
 }
 
 TEST(ArchiSafety, ShortMovesAreRefusedWithTheLimitTheyBreak) {

@@ -50,9 +50,9 @@ TEST(MoveCheck, BadGoalIsReportedAsTheGoal) {
 }
 
 TEST(MoveCheck, MarginCrossedOnlyMidwayIsRefused) {
-  // Half a turn with flattish arms: both ends are valid, but at θ = π/2 the joint B34 rises
+  // Nearly half a turn with flattish arms: both ends are valid, but at θ = π/2 the joint B34 rises
   // d = 55 mm and its arms fall under the 10° margin.
-  const Pose from(1.0, -0.2, 0.0), to(1.0, -0.2, std::numbers::pi);
+  const Pose from(1.0, -0.2, 0.0), to(1.0, -0.2, 3.0);  // inside θ's range (±π)
   const archi::ArchiWorkspace workspace(testing::archiModel());
   ASSERT_TRUE(workspace.check(from).ok());
   ASSERT_TRUE(workspace.check(to).ok());

@@ -120,12 +120,26 @@ void RtConnection::tick() {
     ++attach_attempts_;
     if (!tryAttach()) return;
   }
-  client_->heartbeat();
+  if (!client_->heartbeat()) {
+    // This process was stopped (or hung) for seconds and another client took its slot.
+    emit message(
+        "this console's command slot was given to another client while the console "
+        "was not running: attaching again");
+    resetClient();
+    return;
+  }
   const bool alive = client_->rtAlive(std::chrono::milliseconds(kRtLostMs));
   if (alive) {
     try {
       status_ = client_->status();
-    } catch (const link::LinkError&) {
+    } catch (const link::LinkError& e) {
+      // The last good status stays; the reason (a scribbled segment) is said, at most every
+      // 10 s: a scribbler can make every read fail.
+      const std::int64_t now = link::monotonicNs();
+      if (now - status_error_reported_ns_ > 10'000'000'000) {
+        status_error_reported_ns_ = now;
+        emit message(QString::fromStdString(e.what()));
+      }
     }
   }
   if (alive != alive_) {

@@ -48,6 +48,12 @@ class RtConnection : public QObject {
 
   bool connected() const { return client_ != nullptr && alive_; }
   const link::Status& status() const { return status_; }
+  /// How this console's motion `id` ended, from its own slot's record (which another client's
+  /// motion cannot overwrite): 0 while it runs or if unknown, 1 done, 2 stopped, 3 faulted.
+  std::uint32_t motionEnded(std::uint64_t id) const {
+    if (!client_ || id == 0) return 0;
+    return client_->motionResult(status_, id).value_or(0);
+  }
   link::LinkClient* client() { return client_.get(); }
   const Options& options() const { return options_; }
   /// pid of the nacelle-rt we talk to, 0 if none.
@@ -86,6 +92,7 @@ class RtConnection : public QObject {
   link::Status status_{};
   bool alive_ = false;
   int attach_attempts_ = 0;
+  std::int64_t status_error_reported_ns_ = 0;  ///< when a failed status read was last said
   std::mutex client_mutex_;  // guards client_ between the GUI thread and the heartbeat thread
   std::atomic<bool> stop_beating_{false};
   std::atomic<std::int64_t> last_tick_ns_{0};  ///< CLOCK_MONOTONIC of the last tick()

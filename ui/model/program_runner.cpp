@@ -143,13 +143,13 @@ void ProgramRunner::onStatus() {
     if (dwell_done_ms_ + dwell_.elapsed() >= static_cast<qint64>(1000.0 * step.duration)) next();
     return;
   }
-  if (motion_id_ == 0 || s.last_motion_id != motion_id_ || s.last_motion_result == 0) return;
-  if (s.last_motion_result == 1) {
+  const std::uint32_t ended = rt_.motionEnded(motion_id_);
+  if (ended == 0) return;
+  if (ended == 1) {
     next();
   } else {
-    fail(s.last_motion_result == 3
-             ? QString("fault: %1").arg(s.fault)
-             : QString("the motion was stopped (%1)").arg(link::stateName(s.state).data()));
+    fail(ended == 3 ? QString("fault: %1").arg(s.fault)
+                    : QString("the motion was stopped (%1)").arg(link::stateName(s.state).data()));
   }
 }
 

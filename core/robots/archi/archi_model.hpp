@@ -4,6 +4,7 @@
 // an algorithm.
 
 #include <array>
+#include <numbers>
 
 namespace nacelle::archi {
 
@@ -35,6 +36,11 @@ struct ArchiModel {
   /// carriages together and the Jacobian blows up.
   double min_arm_angle = 0.0;
   double max_arm_angle = 0.0;
+  /// Range of the nacelle's orientation θ (rad). The kinematics repeat every turn, so without
+  /// it a jog could wind the nacelle through turns (and cables with it) and 90 typed for
+  /// degrees would be a reachable 90 rad.
+  double min_theta = -std::numbers::pi;
+  double max_theta = std::numbers::pi;
   /// Side of the rails the nacelle works on: -1 below (y < 0, as in the paper), +1 above.
   int working_side = -1;
 };

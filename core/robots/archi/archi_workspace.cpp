@@ -15,6 +15,12 @@ double ArchiWorkspace::armAngle(double joint_y, double arm_length) {
 PoseVerdict ArchiWorkspace::check(const Pose& pose, double stroke_margin) const {
   const ArchiModel& m = kinematics_.model();
   if (!pose.allFinite()) return {PoseFault::kNotFinite, -1, 0.0, 0.0};
+  // The soft limits of θ lie as far inside its range as the joint points' arc of the strokes'
+  // margin: the supervisor (no margin) trips only past the range itself.
+  const double theta_margin = m.nacelle_half_width > 0 ? stroke_margin / m.nacelle_half_width : 0;
+  const double theta_low = m.min_theta + theta_margin, theta_high = m.max_theta - theta_margin;
+  if (pose[2] < theta_low) return {PoseFault::kThetaRange, -1, pose[2], theta_low};
+  if (pose[2] > theta_high) return {PoseFault::kThetaRange, -1, pose[2], theta_high};
 
   const JointPoints b = kinematics_.jointPoints(pose);
   const double joint_y[2] = {b.b12.y(), b.b34.y()};
@@ -47,7 +53,9 @@ double ArchiWorkspace::softLimitExcess(const Pose& pose, double stroke_margin) c
   if (v.fault == PoseFault::kNotFinite || v.fault == PoseFault::kUnreachable ||
       v.fault == PoseFault::kWrongSide)
     return std::numeric_limits<double>::infinity();
-  double excess = 0.0;
+  // θ beyond its range counts as the arc the joint points travel past it (m).
+  double excess = std::max({0.0, m.nacelle_half_width * (m.min_theta - pose[2]) + stroke_margin,
+                            m.nacelle_half_width * (pose[2] - m.max_theta) + stroke_margin});
   const JointPoints b = kinematics_.jointPoints(pose);
   for (const double y : {b.b12.y(), b.b34.y()}) {
     const double angle = armAngle(y, m.arm_length);
@@ -79,6 +87,10 @@ void describe(const PoseVerdict& v, char* line, std::size_t size) {
       break;
     case PoseFault::kNotFinite:
       std::snprintf(line, size, "pose has a NaN or infinite coordinate");
+      break;
+    case PoseFault::kThetaRange:
+      std::snprintf(line, size, "theta %.4f rad (%.1f deg) is outside its range (limit %.4f rad)",
+                    v.value, v.value * kDeg, v.limit);
       break;
     case PoseFault::kUnreachable:
       std::snprintf(line, size, "unreachable: joint %s at y = %.4f m, arms reach |y| < %.4f m",

@@ -13,6 +13,7 @@ namespace nacelle::archi {
 enum class PoseFault {
   kNone,
   kNotFinite,        ///< a coordinate is NaN or infinite
+  kThetaRange,       ///< θ outside its configured range
   kUnreachable,      ///< an arm cannot reach its joint point: |y_B| ≥ L
   kWrongSide,        ///< a joint point is on the other side of the rails than the working side
   kNearFlatArm,      ///< an arm within the margin of lying on its rail (y_B → 0)
