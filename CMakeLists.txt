@@ -17,6 +17,15 @@ option(NACELLE_UNITY_BUILD "Compile multi-file targets in batches (faster full b
 set(CMAKE_UNITY_BUILD ${NACELLE_UNITY_BUILD})
 set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
 
+# AddressSanitizer + UndefinedBehaviorSanitizer for every target (the "asan" preset): memory
+# errors and undefined behaviour stop the test that meets them.
+option(NACELLE_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(NACELLE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Warnings apply to our targets only (not to imported headers, which come in as SYSTEM).
 add_library(nacelle_warnings INTERFACE)
 target_compile_options(nacelle_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion

@@ -92,6 +92,11 @@ target_link_libraries(rt_clients_test PRIVATE nacelle::link)
 target_compile_definitions(rt_clients_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
                                                    NACELLE_CTL_PATH="$<TARGET_FILE:nacelle-ctl>")
 add_dependencies(rt_clients_test nacelle-rt nacelle-ctl)
+nacelle_unit_test(rt_hostile_test integration/rt_hostile_test.cpp)
+target_link_libraries(rt_hostile_test PRIVATE nacelle::link)
+target_compile_definitions(rt_hostile_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
+                                                   NACELLE_CTL_PATH="$<TARGET_FILE:nacelle-ctl>")
+add_dependencies(rt_hostile_test nacelle-rt nacelle-ctl)
 nacelle_unit_test(program_ctl_test integration/program_ctl_test.cpp)
 target_link_libraries(program_ctl_test PRIVATE nacelle::link nlohmann_json::nlohmann_json)
 target_compile_definitions(program_ctl_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
@@ -166,7 +171,11 @@ set_tests_properties(Install.AStagedInstallFindsItsConfigsAndRuns
                      Install.TheDebianPackageHoldsProgramsConfigsEntryAndManPages
                      PROPERTIES TIMEOUT 600)
 
-add_subdirectory(tsan)
+# Not in the asan preset: it instruments everything already (and TSan cannot join ASan).
+if(NOT NACELLE_SANITIZE)
+  add_subdirectory(tsan)
+  add_subdirectory(asan)
+endif()
 
 if(NACELLE_BUILD_BENCHMARKS)
   add_subdirectory(bench)

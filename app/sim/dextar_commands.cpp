@@ -17,6 +17,7 @@
 #include "sim/json_output.hpp"
 #include "sim/number_list.hpp"
 #include "sim/output_options.hpp"
+#include "sim/progress.hpp"
 
 namespace nacelle::sim {
 namespace {
@@ -267,6 +268,8 @@ void runMapCommand(const MapOptions& o) {
                            " s), compliant loop, k_eff scaled from the budget's " +
                            std::to_string(config.loop_stiffness / 1e6).substr(0, 4) + " N/µm"
                      : plantDescription(config);
+  const std::string what = by_stiffness ? "dextar-stiffness-map" : "dextar-crossing-map";
+  Progress progress(what, 2 * scales.size() * durations.size() * magnitudes.size());
   for (int sign : {1, -1}) {
     for (double scale : scales) {
       plant::FiveBarPlantParameters plant = config.plant;
@@ -286,12 +289,13 @@ void runMapCommand(const MapOptions& o) {
               experiment::runCrossing(config.model, config.control, plant, settings);
           row.crossing_speed = run.summary.crossing_speed;
           row.cells.push_back(run.summary);
+          progress.step();
         }
         map.rows.push_back(row);
       }
     }
   }
-  const std::string name = by_stiffness ? "dextar-stiffness-map" : "dextar-crossing-map";
+  const std::string& name = what;
   if (!plots_dir.empty()) {
     OffscreenGui gui;
     try {

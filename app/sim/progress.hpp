@@ -1,0 +1,51 @@
+#pragma once
+// A long command's sign of life on stderr: cells done, rate and time left. On a terminal one
+// line rewritten at most 5 times a second; otherwise (a log, CI) one line per 10 %.
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+namespace nacelle::sim {
+
+class Progress {
+ public:
+  Progress(std::string what, std::size_t total)
+      : what_(std::move(what)),
+        total_(total),
+        terminal_(::isatty(STDERR_FILENO) == 1),
+        start_(std::chrono::steady_clock::now()),
+        shown_(start_) {}
+
+  /// One more cell done.
+  void step() {
+    ++done_;
+    const auto now = std::chrono::steady_clock::now();
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const std::size_t tenth = total_ == 0 ? 10 : 10 * done_ / total_;
+    if (terminal_) {
+      if (done_ < total_ && now - shown_ < std::chrono::milliseconds(200)) return;
+    } else if (tenth == last_tenth_) {
+      return;
+    }
+    shown_ = now;
+    last_tenth_ = tenth;
+    const double rate = elapsed > 0 ? static_cast<double>(done_) / elapsed : 0.0;
+    const double left = rate > 0 ? static_cast<double>(total_ - done_) / rate : 0.0;
+    std::fprintf(stderr, "%s%s: %zu/%zu cells (%.0f %%), %.1f cells/s, %.0f s left%s",
+                 terminal_ ? "\r" : "", what_.c_str(), done_, total_,
+                 total_ ? 100.0 * static_cast<double>(done_) / static_cast<double>(total_) : 100.0,
+                 rate, left, terminal_ ? (done_ == total_ ? "\n" : "   ") : "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  std::string what_;
+  std::size_t total_, done_ = 0, last_tenth_ = 0;
+  bool terminal_;
+  std::chrono::steady_clock::time_point start_, shown_;
+};
+
+}  // namespace nacelle::sim
