@@ -9,6 +9,7 @@ add_library(nacelle_config
   config/resource_paths.cpp
   config/program_file.cpp
   config/text_file.cpp
+  config/yaml_reader.cpp
 )
 add_library(nacelle::config ALIAS nacelle_config)
 target_include_directories(nacelle_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

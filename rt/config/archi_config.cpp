@@ -2,115 +2,90 @@
 
 #include <cmath>
 #include <numbers>
-#include <sstream>
 
 #include "config/config_value.hpp"
 
 namespace nacelle::config {
-namespace {
-
-void requirePositive(const ConfigDocument& doc, const std::string& key, double value) {
-  if (!(value > 0.0)) {
-    std::ostringstream problem;
-    problem << "must be positive, got " << value;
-    doc.fail(key, problem.str());
-  }
-}
-
-void requireAtLeast(const ConfigDocument& doc, const std::string& key, double value, double low) {
-  if (!(value >= low)) {
-    std::ostringstream problem;
-    problem << "must be at least " << low << ", got " << value;
-    doc.fail(key, problem.str());
-  }
-}
-
-}  // namespace
 
 archi::ArchiModel loadArchiModel(const std::filesystem::path& file) {
   return loadArchiConfig(file).model;
 }
 
+// Every value has a physical range (issue 24): generous for any ARCHI-like lab robot, but no
+// 9.2e18 m stroke, 7.5e11 N force limit or 1e-9 damping ratio, which start a machine that no
+// command can bring back (a fault that reset never clears) or that has no limit at all.
 ArchiConfig loadArchiConfig(const std::filesystem::path& file) {
   const ConfigDocument doc(file, "archi");
   ArchiConfig config;
   archi::ArchiModel& m = config.model;
 
-  m.arm_length = doc.number("geometry.arm_length", "m");
-  requirePositive(doc, "geometry.arm_length", m.arm_length);
-  m.nacelle_half_width = doc.number("geometry.nacelle_half_width", "m");
-  requirePositive(doc, "geometry.nacelle_half_width", m.nacelle_half_width);
+  m.arm_length = doc.number("geometry.arm_length", "m", 0.05, 5.0);
+  m.nacelle_half_width = doc.number("geometry.nacelle_half_width", "m", 0.005, 1.0);
   if (m.nacelle_half_width >= m.arm_length)
     doc.fail("geometry.nacelle_half_width", "must be shorter than geometry.arm_length");
-  const double side = doc.number("geometry.working_side", "1");
-  if (side != 1.0 && side != -1.0) doc.fail("geometry.working_side", "must be -1 or 1");
-  m.working_side = side > 0 ? 1 : -1;
+  m.working_side = doc.signs("geometry.working_side", 1)[0];
 
-  const double stroke = doc.number("drives.stroke", "m");
-  requirePositive(doc, "drives.stroke", stroke);
-  const std::vector<double> stroke_min = doc.numbers("drives.stroke_min", "m", archi::kDriveCount);
-  const double max_speed = doc.number("drives.max_speed", "m/s");
-  requirePositive(doc, "drives.max_speed", max_speed);
-  const double max_force = doc.number("drives.max_force", "N");
-  requirePositive(doc, "drives.max_force", max_force);
+  const double stroke = doc.number("drives.stroke", "m", 0.01, 10.0);
+  const std::vector<double> stroke_min =
+      doc.numbers("drives.stroke_min", "m", archi::kDriveCount, -10.0, 10.0);
+  const double max_speed = doc.number("drives.max_speed", "m/s", 0.01, 20.0);
+  const double max_force = doc.number("drives.max_force", "N", 1.0, 5e4);
   for (std::size_t i = 0; i < m.drives.size(); ++i)
     m.drives[i] = {stroke_min[i], stroke_min[i] + stroke, max_speed, max_force};
 
-  m.carriage_mass = doc.number("masses.carriage_mass", "kg");
-  requirePositive(doc, "masses.carriage_mass", m.carriage_mass);
-  m.nacelle_mass = doc.number("masses.nacelle_mass", "kg");
-  requirePositive(doc, "masses.nacelle_mass", m.nacelle_mass);
-  m.arm_mass = doc.number("masses.arm_mass", "kg");
-  if (m.arm_mass < 0.0) doc.fail("masses.arm_mass", "must not be negative");
-  m.nacelle_inertia = doc.number("masses.nacelle_inertia", "kg*m^2");
-  requirePositive(doc, "masses.nacelle_inertia", m.nacelle_inertia);
+  m.carriage_mass = doc.number("masses.carriage_mass", "kg", 0.01, 500.0);
+  m.nacelle_mass = doc.number("masses.nacelle_mass", "kg", 0.01, 500.0);
+  m.arm_mass = doc.number("masses.arm_mass", "kg", 0.0, 500.0);
+  m.nacelle_inertia = doc.number("masses.nacelle_inertia", "kg*m^2", 1e-6, 100.0);
 
-  m.min_arm_angle = doc.number("safety.min_arm_angle", "rad");
-  m.max_arm_angle = doc.number("safety.max_arm_angle", "rad");
-  if (!(m.min_arm_angle > 0.0 && m.min_arm_angle < m.max_arm_angle &&
-        m.max_arm_angle < std::numbers::pi / 2))
-    doc.fail("safety.min_arm_angle",
-             "need 0 < min_arm_angle < max_arm_angle < 90 deg (safety.max_arm_angle)");
+  // Pair singularity margins: an arm flat on its rail (0) or vertical (90 deg) is singular.
+  constexpr double deg = std::numbers::pi / 180.0;
+  m.min_arm_angle = doc.number("safety.min_arm_angle", "rad", 1.0 * deg, 89.0 * deg);
+  m.max_arm_angle = doc.number("safety.max_arm_angle", "rad", 1.0 * deg, 89.0 * deg);
+  if (!(m.min_arm_angle < m.max_arm_angle))
+    doc.fail("safety.min_arm_angle", "must be below safety.max_arm_angle");
 
-  m.viscous_friction = doc.number("friction.viscous", "N*s/m");
-  m.coulomb_friction = doc.number("friction.coulomb", "N");
-  requireAtLeast(doc, "friction.viscous", m.viscous_friction, 0.0);
-  requireAtLeast(doc, "friction.coulomb", m.coulomb_friction, 0.0);
+  m.viscous_friction = doc.number("friction.viscous", "N*s/m", 0.0, 1e4);
+  m.coulomb_friction = doc.number("friction.coulomb", "N", 0.0, 1e3);
+  // A drive that cannot overcome its own friction can never be moved out of where it is.
+  if (m.coulomb_friction >= 0.5 * max_force)
+    doc.fail("friction.coulomb", "must be below half of drives.max_force");
 
   control::ArchiControlSettings& c = config.control;
-  c.natural_frequency = doc.number("control.natural_frequency", "Hz");
-  requirePositive(doc, "control.natural_frequency", c.natural_frequency);
-  c.damping_ratio = doc.number("control.damping_ratio", "1");
-  requirePositive(doc, "control.damping_ratio", c.damping_ratio);
-  c.rate = doc.number("control.rate", "Hz");
   // As nacelle-rt's --rate: a faster loop would only busy the CPU, a slower one not control.
-  if (!(c.rate >= 100.0 && c.rate <= 10000.0))
-    doc.fail("control.rate", "expected 100 to 10000 Hz, got " + std::to_string(c.rate));
+  c.rate = doc.number("control.rate", "Hz", 100.0, 10000.0);
+  // As the gain commands accept (rt/machine/machine_settings.hpp, ARCHI): the machine starts
+  // with gains an operator can also set, and a slower or less damped controller cannot hold
+  // the robot on its moves.
+  c.natural_frequency = doc.number("control.natural_frequency", "Hz", 5.0, 60.0);
   if (c.natural_frequency * 10.0 > c.rate)
     doc.fail("control.natural_frequency", "must be below a tenth of control.rate");
-  c.strategy_blend = doc.number("control.strategy_blend", "s");
-  requireAtLeast(doc, "control.strategy_blend", c.strategy_blend, 0.0);
+  c.damping_ratio = doc.number("control.damping_ratio", "1", 0.5, 2.0);
+  // As a program's strategy step accepts.
+  c.strategy_blend = doc.number("control.strategy_blend", "s", 0.0, 2.0);
 
   plant::ArchiPlantSettings& p = config.plant;
-  const double substeps = doc.number("simulation.substeps", "1");
-  if (substeps < 1 || substeps > 100 || substeps != std::floor(substeps))
-    doc.fail("simulation.substeps", "must be a whole number from 1 to 100");
-  p.substeps = static_cast<int>(substeps);
-  p.force_bandwidth = doc.number("simulation.force_bandwidth", "Hz");
-  requirePositive(doc, "simulation.force_bandwidth", p.force_bandwidth);
-  p.position_resolution = doc.number("simulation.position_resolution", "m");
-  requireAtLeast(doc, "simulation.position_resolution", p.position_resolution, 0.0);
-  p.position_noise = doc.number("simulation.position_noise", "m");
-  requireAtLeast(doc, "simulation.position_noise", p.position_noise, 0.0);
-  p.mismatch = doc.number("simulation.mismatch", "1");
-  if (!(p.mismatch > -0.5 && p.mismatch < 0.5))
-    doc.fail("simulation.mismatch", "must be a fraction between -0.5 and 0.5");
-  const std::vector<double> offsets = doc.numbers("simulation.drive_offsets", "m", 4);
+  p.substeps = doc.whole("simulation.substeps", 1, 100);
+  p.force_bandwidth = doc.number("simulation.force_bandwidth", "Hz", 1.0, 1e5);
+  p.position_resolution = doc.number("simulation.position_resolution", "m", 0.0, 1e-3);
+  p.position_noise = doc.number("simulation.position_noise", "m", 0.0, 1e-3);
+  p.mismatch = doc.number("simulation.mismatch", "1", -0.49, 0.49);
+  // Sensor offsets of a few millimetres at most: the supervisor's stroke margin is 2 mm, and a
+  // larger offset reads a carriage beyond its stroke end from the first cycle.
+  const std::vector<double> offsets = doc.numbers("simulation.drive_offsets", "m", 4, -5e-3, 5e-3);
   for (int i = 0; i < 4; ++i) p.drive_offsets[i] = offsets[static_cast<std::size_t>(i)];
-  p.end_stop_stiffness = doc.number("simulation.end_stop_stiffness", "N/m");
-  requirePositive(doc, "simulation.end_stop_stiffness", p.end_stop_stiffness);
-  p.end_stop_damping = doc.number("simulation.end_stop_damping", "N*s/m");
-  requireAtLeast(doc, "simulation.end_stop_damping", p.end_stop_damping, 0.0);
+  p.end_stop_stiffness = doc.number("simulation.end_stop_stiffness", "N/m", 1e3, 1e8);
+  p.end_stop_damping = doc.number("simulation.end_stop_damping", "N*s/m", 0.0, 1e6);
+  // The end stop on the lightest carriage must be resolved by the simulation's step (RK4 is
+  // stable to omega * dt = 2.8; 1 keeps it accurate), or a carriage that touches it flies off.
+  const double dt = 1.0 / (c.rate * p.substeps);
+  if (std::sqrt(p.end_stop_stiffness / m.carriage_mass) * dt > 1.0)
+    doc.fail("simulation.end_stop_stiffness",
+             "too stiff for the simulation step: raise simulation.substeps or lower it");
+  if ((p.end_stop_damping + m.viscous_friction) / m.carriage_mass * dt > 1.0)
+    doc.fail("simulation.end_stop_damping",
+             "too strong for the simulation step (with friction.viscous): raise "
+             "simulation.substeps or lower it");
   return config;
 }
 

@@ -8,99 +8,105 @@
 namespace nacelle::config {
 
 ConfigDocument::ConfigDocument(const std::filesystem::path& file, const std::string& robot)
-    : file_(file.string()) {
-  const std::string text = readTextFile(file, "robot configuration");
-  try {
-    root_ = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(file_ + ": not valid YAML: " + e.what());
-  }
-  if (!root_.IsMap()) throw ConfigError(file_ + ": expected a mapping at the top level");
-  const auto header = [&](const char* key) {
-    const YAML::Node node = root_[key];
-    if (!node) fail(key, "missing");
-    return textOf(node, key);
-  };
-  if (header("format") != "nacelle-robot")
-    fail("format", "expected 'nacelle-robot', got '" + header("format") + "'");
-  if (header("version") != "1")
-    fail("version", "this Nacelle reads version 1, the file is version " + header("version"));
-  if (header("robot") != robot)
-    fail("robot", "expected '" + robot + "', got '" + header("robot") + "'");
+    : file_(file.string(), readTextFile(file, "robot configuration")) {
+  const YamlField root = file_.root();
+  if (!root.isMap()) root.fail("expected a mapping at the top level (format: nacelle-robot, ...)");
+  const std::string format = root.at("format").text();
+  if (format != "nacelle-robot")
+    root.at("format").fail("expected 'nacelle-robot', got " + inQuotes(format));
+  const std::string version = root.at("version").text();
+  if (version != "1")
+    root.at("version").fail("this Nacelle reads version 1, the file is version " +
+                            inQuotes(version));
+  const std::string given_robot = root.at("robot").text();
+  if (given_robot != robot)
+    root.at("robot").fail("expected '" + robot + "', got " + inQuotes(given_robot));
+}
+
+YamlField ConfigDocument::field(const std::string& key) const {
+  const std::size_t dot = key.find('.');
+  const YamlField section = file_.root().at(key.substr(0, dot));
+  if (!section.present()) section.fail("missing (needed for " + key + ")");
+  if (!section.isMap()) section.fail("expected a mapping of values, got " + section.shape());
+  return section.at(key.substr(dot + 1));
 }
 
 void ConfigDocument::fail(const std::string& key, const std::string& problem) const {
-  throw ConfigError(file_ + ": " + key + ": " + problem);
+  field(key).fail(problem);
 }
 
-std::string ConfigDocument::textOf(const YAML::Node& node, const std::string& key) const {
-  // A map or a list where a text belongs: named with its line, never yaml-cpp's "bad
-  // conversion" escaping to main.
-  if (!node.IsScalar())
-    fail(key, "expected a text at line " + std::to_string(node.Mark().line + 1) + ", got a " +
-                  (node.IsMap()        ? "mapping"
-                   : node.IsSequence() ? "list"
-                                       : "null"));
-  return node.Scalar();
-}
-
-YAML::Node ConfigDocument::entry(const std::string& key, const std::string& unit,
-                                 double& scale) const {
-  const std::size_t dot = key.find('.');
-  const YAML::Node section = root_[key.substr(0, dot)];
-  if (!section || !section.IsMap()) fail(key, "missing (no section '" + key.substr(0, dot) + "')");
-  const YAML::Node node = section[key.substr(dot + 1)];
-  if (!node) fail(key, "missing");
-  if (!node.IsMap() || !node["value"])
-    fail(key, "expected {value: ..., unit: " + unit + ", source: paper|assumed}");
-  const std::string given_unit = node["unit"] ? textOf(node["unit"], key + ".unit") : "";
+YamlField ConfigDocument::entry(const std::string& key, const std::string& unit,
+                                double& scale) const {
+  const YamlField node = field(key);
+  if (!node.present()) node.fail("missing");
+  if (!node.isMap() || !node.at("value").present())
+    node.fail("expected {value: ..., unit: " + unit + ", source: paper|assumed}, got " +
+              node.shape());
+  node.onlyKeys({"value", "unit", "source"});
+  const YamlField unit_field = node.at("unit");
+  const std::string given_unit = unit_field.present() ? unit_field.text() : "";
   scale = 1.0;
   if (given_unit == "deg" && unit == "rad") {
     scale = std::numbers::pi / 180.0;
   } else if (given_unit != unit) {
-    fail(key, "expected unit '" + unit + "', got '" + given_unit + "'");
+    (unit_field.present() ? unit_field : node)
+        .fail("expected unit '" + unit + "', got " + inQuotes(given_unit));
   }
-  const std::string source = node["source"] ? textOf(node["source"], key + ".source") : "";
+  const YamlField source_field = node.at("source");
+  const std::string source = source_field.present() ? source_field.text() : "";
   if (source != "paper" && source != "assumed")
-    fail(key, "source must be 'paper' or 'assumed', got '" + source + "'");
-  return node["value"];
+    (source_field.present() ? source_field : node)
+        .fail("source must be 'paper' or 'assumed', got " + inQuotes(source));
+  // Messages name the entry ("geometry.arm_length"), not its "value" member.
+  return node.at("value").named(key);
 }
 
-double ConfigDocument::scalar(const YAML::Node& node, const std::string& key, double scale) const {
-  if (!node.IsScalar())
-    fail(key, "expected a number at line " + std::to_string(node.Mark().line + 1));
-  const std::string text = node.Scalar();
-  // YAML spells non-finite numbers .nan, .inf, -.inf: name them as such, not as non-numbers.
-  if (text.find("nan") != std::string::npos || text.find("inf") != std::string::npos ||
-      text.find("NaN") != std::string::npos || text.find("Inf") != std::string::npos)
-    fail(key, "expected a finite number, got '" + text + "'");
-  double value = 0.0;
-  try {
-    std::size_t used = 0;
-    value = std::stod(text, &used);
-    if (used != text.size()) throw std::invalid_argument(text);
-  } catch (const std::exception&) {
-    fail(key, "expected a number, got '" + text + "'");
-  }
-  if (!std::isfinite(value)) fail(key, "expected a finite number, got '" + text + "'");
-  return value * scale;
-}
-
-double ConfigDocument::number(const std::string& key, const std::string& unit) const {
+double ConfigDocument::number(const std::string& key, const std::string& unit, double low,
+                              double high) const {
   double scale = 1.0;
-  const YAML::Node value = entry(key, unit, scale);
-  return scalar(value, key, scale);
+  const YamlField value = entry(key, unit, scale);
+  // The range in the file's unit, so that "85 deg" is compared with "1 to 89 deg".
+  return value.number(low / scale, high / scale, scale == 1.0 ? unit : "deg") * scale;
 }
 
 std::vector<double> ConfigDocument::numbers(const std::string& key, const std::string& unit,
-                                            std::size_t count) const {
+                                            std::size_t count, double low, double high) const {
   double scale = 1.0;
-  const YAML::Node value = entry(key, unit, scale);
-  if (!value.IsSequence() || value.size() != count)
-    fail(key, "expected a list of " + std::to_string(count) + " numbers");
+  const YamlField value = entry(key, unit, scale);
+  if (!value.isList() || value.size() != count)
+    value.fail("expected a list of " + std::to_string(count) + " numbers, got " +
+               (value.isList() ? std::to_string(value.size()) : value.shape()));
   std::vector<double> out;
   for (std::size_t i = 0; i < count; ++i)
-    out.push_back(scalar(value[i], key + "[" + std::to_string(i) + "]", scale));
+    out.push_back(value.at(i).number(low / scale, high / scale, scale == 1.0 ? unit : "deg") *
+                  scale);
+  return out;
+}
+
+int ConfigDocument::whole(const std::string& key, int low, int high) const {
+  double scale = 1.0;
+  const YamlField value = entry(key, "1", scale);
+  const double v = value.number(low, high, "");
+  if (v != std::floor(v)) value.fail("expected a whole number, got " + std::to_string(v));
+  return static_cast<int>(v);
+}
+
+std::vector<int> ConfigDocument::signs(const std::string& key, std::size_t count) const {
+  double scale = 1.0;
+  const YamlField value = entry(key, "1", scale);
+  std::vector<int> out;
+  const auto sign = [&](const YamlField& f) {
+    const double v = f.number();
+    if (v != 1.0 && v != -1.0) f.fail("must be -1 or 1, got " + shortened(f.text()));
+    out.push_back(v > 0 ? 1 : -1);
+  };
+  if (count == 1) {
+    sign(value);
+  } else {
+    if (!value.isList() || value.size() != count)
+      value.fail("expected a list of " + std::to_string(count) + " signs (-1 or 1)");
+    for (std::size_t i = 0; i < count; ++i) sign(value.at(i));
+  }
   return out;
 }
 

@@ -1,14 +1,14 @@
 #pragma once
 // Reads the {value, unit, source} entries of a robot configuration file and checks each one,
-// so every bad or missing value is reported with its file and key.
+// shape and physical range, so every bad or missing value is reported with its file, line and
+// key (through the one checked access, config/yaml_reader).
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include <yaml-cpp/yaml.h>
-
 #include "config/config_error.hpp"
+#include "config/yaml_reader.hpp"
 
 namespace nacelle::config {
 
@@ -18,21 +18,24 @@ class ConfigDocument {
   ConfigDocument(const std::filesystem::path& file, const std::string& robot);
 
   /// The value at `key` ("section.name"), which must carry unit `unit` (or "deg" where `unit`
-  /// is "rad", converted) and a source of "paper" or "assumed".
-  double number(const std::string& key, const std::string& unit) const;
-  std::vector<double> numbers(const std::string& key, const std::string& unit,
-                              std::size_t count) const;
+  /// is "rad", converted) and a source of "paper" or "assumed", and lie from `low` to `high`
+  /// (in `unit`).
+  double number(const std::string& key, const std::string& unit, double low, double high) const;
+  std::vector<double> numbers(const std::string& key, const std::string& unit, std::size_t count,
+                              double low, double high) const;
+  /// A whole number from `low` to `high` (a count, a mode).
+  int whole(const std::string& key, int low, int high) const;
+  /// -1 or 1 (a side, an assembly mode), each of `count` numbers.
+  std::vector<int> signs(const std::string& key, std::size_t count) const;
 
+  /// Fails naming `key` and its line.
   [[noreturn]] void fail(const std::string& key, const std::string& problem) const;
-  /// The text at `node`; fails naming `key` and the line if it is not a scalar.
-  std::string textOf(const YAML::Node& node, const std::string& key) const;
 
  private:
-  YAML::Node entry(const std::string& key, const std::string& unit, double& scale) const;
-  double scalar(const YAML::Node& node, const std::string& key, double scale) const;
+  YamlField entry(const std::string& key, const std::string& unit, double& scale) const;
+  YamlField field(const std::string& key) const;
 
-  std::string file_;
-  YAML::Node root_;
+  YamlFile file_;
 };
 
 }  // namespace nacelle::config

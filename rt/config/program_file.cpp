@@ -1,10 +1,8 @@
 #include "config/program_file.hpp"
 #include "config/text_file.hpp"
+#include "config/yaml_reader.hpp"
 
 #include <cmath>
-#include <fstream>
-#include <set>
-#include <sstream>
 
 #include <yaml-cpp/yaml.h>
 
@@ -18,79 +16,31 @@ using program::StepKind;
 constexpr double kMaxSeconds = 600.0;      // nacelle-rt's longest move
 constexpr double kMinMoveSeconds = 0.001;  // nacelle-rt's shortest: two control periods
 
-class Reader {
- public:
-  explicit Reader(std::string name) : name_(std::move(name)) {}
+double seconds(const YamlField& field, bool zero_allowed) {
+  return field.number(zero_allowed ? 0.0 : kMinMoveSeconds, kMaxSeconds, "s");
+}
 
-  [[noreturn]] void fail(const std::string& where, const std::string& problem) const {
-    throw ConfigError(name_ + ": " + (where.empty() ? "" : where + ": ") + problem);
-  }
-
-  double number(const YAML::Node& node, const std::string& where) const {
-    if (!node.IsDefined() || node.IsNull()) fail(where, "missing");
-    if (!node.IsScalar()) fail(where, "must be a number");
-    double value = 0.0;
-    try {
-      value = node.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(where, "'" + node.Scalar() + "' is not a number");
-    }
-    if (!std::isfinite(value)) fail(where, "must be finite, got " + node.Scalar());
-    return value;
-  }
-
-  double seconds(const YAML::Node& node, const std::string& where, bool zero_allowed) const {
-    const double s = number(node, where);
-    if (s > kMaxSeconds || (zero_allowed ? s < 0.0 : !(s >= kMinMoveSeconds))) {
-      std::ostringstream problem;
-      problem << "must be in [" << (zero_allowed ? 0.0 : kMinMoveSeconds) << ", " << kMaxSeconds
-              << "] s, got " << s;
-      fail(where, problem.str());
-    }
-    return s;
-  }
-
-  std::string text(const YAML::Node& node, const std::string& where) const {
-    if (!node.IsDefined() || node.IsNull()) fail(where, "missing");
-    if (!node.IsScalar()) fail(where, "must be a word");
-    return node.Scalar();
-  }
-
-  void onlyKeys(const YAML::Node& map, const std::string& where,
-                const std::set<std::string>& allowed) const {
-    for (const auto& entry : map) {
-      const std::string key = entry.first.Scalar();
-      if (allowed.count(key) == 0) {
-        std::string list;
-        for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(where, "unknown key '" + key + "' (expected " + list + ")");
-      }
-    }
-  }
-
- private:
-  std::string name_;
-};
-
-Step readMove(const Reader& r, const YAML::Node& node, const std::string& where, bool dextar) {
-  if (!node.IsMap()) r.fail(where, "must be a map {pose: [...], duration: s, profile: name}");
-  r.onlyKeys(node, where, {"pose", "duration", "profile"});
+Step readMove(const YamlField& node, bool dextar) {
+  if (!node.isMap()) node.fail("must be a map {pose: [...], duration: s, profile: name}");
+  node.onlyKeys({"pose", "duration", "profile"});
   Step step;
   step.kind = StepKind::kMove;
-  const YAML::Node pose = node["pose"];
+  const YamlField pose = node.at("pose");
   const std::size_t count = dextar ? 2 : 3;
-  if (!pose.IsDefined()) r.fail(where + ": pose", "missing");
-  if (!pose.IsSequence() || pose.size() != count)
-    r.fail(where + ": pose", dextar ? "must be [x, y] (m)" : "must be [x, y, theta] (m, m, rad)");
+  if (!pose.present()) pose.fail("missing");
+  if (!pose.isList() || pose.size() != count)
+    pose.fail(dextar ? "must be [x, y] (m)" : "must be [x, y, theta] (m, m, rad)");
+  // Far beyond either robot's reach (ARCHI's rails are under 3 m, DexTAR's links 0.09 m): a
+  // program is refused there, not by the move check with an unreadable number.
   for (std::size_t i = 0; i < count; ++i)
-    step.pose[static_cast<Eigen::Index>(i)] =
-        r.number(pose[i], where + ": pose[" + std::to_string(i) + "]");
-  step.duration = r.seconds(node["duration"], where + ": duration", false);
-  if (node["profile"].IsDefined()) {
-    const std::string name = r.text(node["profile"], where + ": profile");
+    step.pose[static_cast<Eigen::Index>(i)] = pose.at(i).number(-100.0, 100.0, "");
+  step.duration = seconds(node.at("duration"), false);
+  const YamlField profile_field = node.at("profile");
+  if (profile_field.present()) {
+    const std::string name = profile_field.text();
     const auto profile = trajectory::parseProfile(name);
     if (!profile)
-      r.fail(where + ": profile", "unknown profile '" + name + "' (sine-ramp, cycloidal, quintic)");
+      profile_field.fail("unknown profile " + inQuotes(name) + " (sine-ramp, cycloidal, quintic)");
     step.profile = *profile;
   }
   return step;
@@ -100,88 +50,78 @@ Step readMove(const Reader& r, const YAML::Node& node, const std::string& where,
 
 program::Program parseProgram(const std::string& text, const std::string& name,
                               const std::string& robot) {
-  const Reader r(name);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    r.fail("", std::string("not valid YAML: ") + e.what());
-  }
-  if (!root.IsMap()) r.fail("", "not a nacelle-program (expected a YAML map)");
-  r.onlyKeys(root, "", {"format", "version", "robot", "steps", "repeat"});
-  if (!root["format"].IsDefined() || r.text(root["format"], "format") != "nacelle-program")
-    r.fail("format", "must be nacelle-program (is this a program file?)");
-  const double version = r.number(root["version"], "version");
-  if (version != kProgramVersion) {
-    std::ostringstream problem;
-    problem << "version " << version << " is not supported (this Nacelle reads " << kProgramVersion
-            << ")";
-    r.fail("version", problem.str());
-  }
+  // Steps are named "step 3 (move): duration", as a user counts them.
+  const YamlFile file(name, text, ": ");
+  const YamlField root = file.root();
+  if (!root.isMap()) root.fail("not a nacelle-program (expected a YAML map)");
+  root.onlyKeys({"format", "version", "robot", "steps", "repeat"});
+  const YamlField format = root.at("format");
+  if (!format.present() || format.text() != "nacelle-program")
+    format.fail("must be nacelle-program (is this a program file?)");
+  const YamlField version = root.at("version");
+  if (version.number() != kProgramVersion)
+    version.fail("version " + shortened(version.text()) + " is not supported (this Nacelle reads " +
+                 std::to_string(kProgramVersion) + ")");
   Program program;
-  program.robot = r.text(root["robot"], "robot");
+  const YamlField robot_field = root.at("robot");
+  program.robot = robot_field.text();
   if (program.robot != "archi" && program.robot != "dextar")
-    r.fail("robot", "unknown robot '" + program.robot + "' (archi, dextar)");
+    robot_field.fail("unknown robot " + inQuotes(program.robot) + " (archi, dextar)");
   if (!robot.empty() && program.robot != robot)
-    r.fail("robot", "a program for " + program.robot + ", not for " + robot);
+    robot_field.fail("a program for " + program.robot + ", not for " + robot);
   const bool dextar = program.robot == "dextar";
-  if (root["repeat"].IsDefined()) {
-    const double repeat = r.number(root["repeat"], "repeat");
+  const YamlField repeat_field = root.at("repeat");
+  if (repeat_field.present()) {
+    const double repeat = repeat_field.number();
     if (repeat != std::floor(repeat) || repeat < 1 || repeat > kMaxProgramRepeat)
-      r.fail("repeat", "must be a whole number in [1, " + std::to_string(kMaxProgramRepeat) +
-                           "], got " + root["repeat"].Scalar());
+      repeat_field.fail("must be a whole number in [1, " + std::to_string(kMaxProgramRepeat) +
+                        "], got " + shortened(repeat_field.text()));
     program.repeat = static_cast<int>(repeat);
   }
-  const YAML::Node steps = root["steps"];
-  if (!steps.IsDefined() || steps.IsNull()) r.fail("steps", "missing");
-  if (!steps.IsSequence() || steps.size() == 0) r.fail("steps", "must be a non-empty list");
+  const YamlField steps = root.at("steps");
+  if (!steps.present()) steps.fail("missing");
+  if (!steps.isList() || steps.size() == 0) steps.fail("must be a non-empty list");
   if (steps.size() > static_cast<std::size_t>(kMaxProgramSteps))
-    r.fail("steps", "more than " + std::to_string(kMaxProgramSteps) + " steps");
+    steps.fail("more than " + std::to_string(kMaxProgramSteps) + " steps");
   for (std::size_t i = 0; i < steps.size(); ++i) {
-    const YAML::Node s = steps[i];
-    std::string where = "step " + std::to_string(i + 1);
-    if (!s.IsMap() || s.size() != 1)
-      r.fail(where, "must be one of {move: …}, {dwell: s}, {strategy: …}, {crossing: {}}");
-    const std::string kind = s.begin()->first.Scalar();
-    const YAML::Node body = s.begin()->second;
-    where += " (" + kind + ")";
+    const std::string where = "step " + std::to_string(i + 1);
+    const YamlField s = steps.at(i).named(where);
+    if (!s.isMap() || s.size() != 1)
+      s.fail("must be one of {move: …}, {dwell: s}, {strategy: …}, {crossing: {}}");
+    const auto [kind, entry] = s.entries().front();
+    const YamlField body = entry.named(where + " (" + shortened(kind) + ")");
     if (kind == "move") {
-      program.steps.push_back(readMove(r, body, where, dextar));
+      program.steps.push_back(readMove(body, dextar));
     } else if (kind == "dwell") {
       Step step;
       step.kind = StepKind::kDwell;
-      step.duration = r.seconds(body, where, true);
+      step.duration = seconds(body, true);
       program.steps.push_back(step);
     } else if (kind == "strategy") {
-      if (dextar) r.fail(where, "DexTAR has no force distribution: ARCHI programs only");
-      if (!body.IsMap()) r.fail(where, "must be a map {name: two-arm|min-2|min-inf, blend: s}");
-      r.onlyKeys(body, where, {"name", "blend"});
+      if (dextar) body.fail("DexTAR has no force distribution: ARCHI programs only");
+      if (!body.isMap()) body.fail("must be a map {name: two-arm|min-2|min-inf, blend: s}");
+      body.onlyKeys({"name", "blend"});
       Step step;
       step.kind = StepKind::kStrategy;
-      const std::string strategy = r.text(body["name"], where + ": name");
+      const YamlField name_field = body.at("name");
+      const std::string strategy = name_field.text();
       const auto parsed = distribution::parseStrategy(strategy);
       if (!parsed)
-        r.fail(where + ": name", "unknown strategy '" + strategy + "' (two-arm, min-2, min-inf)");
+        name_field.fail("unknown strategy " + inQuotes(strategy) + " (two-arm, min-2, min-inf)");
       step.strategy = *parsed;
-      if (body["blend"].IsDefined()) {
-        step.blend = r.number(body["blend"], where + ": blend");
-        if (step.blend < 0.0 || step.blend > 2.0) {
-          std::ostringstream problem;
-          problem << "must be in [0, 2] s, got " << step.blend;
-          r.fail(where + ": blend", problem.str());
-        }
-      }
+      const YamlField blend = body.at("blend");
+      if (blend.present()) step.blend = blend.number(0.0, 2.0, "s");
       program.steps.push_back(step);
     } else if (kind == "crossing") {
-      if (!dextar) r.fail(where, "the singularity crossing is DexTAR's: DexTAR programs only");
-      if (!(body.IsNull() || (body.IsMap() && body.size() == 0)))
-        r.fail(where, "takes no settings: write {crossing: {}}");
+      if (!dextar) body.fail("the singularity crossing is DexTAR's: DexTAR programs only");
+      if (body.present() && !(body.isMap() && body.size() == 0))
+        body.fail("takes no settings: write {crossing: {}}");
       Step step;
       step.kind = StepKind::kCrossing;
       program.steps.push_back(step);
     } else {
-      r.fail("step " + std::to_string(i + 1), "unknown step '" + kind + "' (move, dwell, " +
-                                                  (dextar ? "crossing" : "strategy") + ")");
+      s.fail("unknown step " + inQuotes(kind) + " (move, dwell, " +
+             (dextar ? "crossing" : "strategy") + ")");
     }
   }
   return program;

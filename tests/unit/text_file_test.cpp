@@ -58,7 +58,9 @@ TEST(TextFile, AMapWhereATextBelongsIsNamedWithItsKeyAndLine) {
     FAIL() << "accepted a mapping as a source";
   } catch (const ConfigError& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("nacelle_mass.source: expected a text at line"), std::string::npos) << what;
+    EXPECT_NE(what.find(":28: masses.nacelle_mass.source: expected a text, got a mapping"),
+              std::string::npos)
+        << what;
     EXPECT_EQ(what.find("bad conversion"), std::string::npos) << what;
   }
 }
@@ -71,7 +73,9 @@ TEST(TextFile, AProgramMoveOfADenormalDurationIsRefused) {
         "denormal.yaml");
     FAIL() << "accepted a 5e-324 s move";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("must be in [0.001, 600] s"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find(
+                  "denormal.yaml:5: step 1 (move): duration: expected 0.001 to 600 s, got 5e-324"),
+              std::string::npos)
         << e.what();
   }
 }
