@@ -36,6 +36,9 @@ nacelle_unit_test(no_allocation_test unit/no_allocation_test.cpp)
 target_link_libraries(no_allocation_test PRIVATE nacelle::rt)
 nacelle_unit_test(archi_config_test unit/archi_config_test.cpp)
 nacelle_unit_test(text_file_test unit/text_file_test.cpp)
+# Seeded mutation corpora of the robot configs and programs against the loaders (issue 24).
+nacelle_unit_test(config_fuzz_test unit/config_fuzz_test.cpp)
+nacelle_unit_test(config_ranges_test unit/config_ranges_test.cpp)
 nacelle_unit_test(segment_text_test unit/segment_text_test.cpp)
 target_link_libraries(segment_text_test PRIVATE nacelle::link)
 nacelle_unit_test(archi_dynamics_test unit/archi_dynamics_test.cpp)
@@ -73,6 +76,13 @@ target_link_libraries(nacelle_sim_cli_test PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(nacelle_sim_cli_test PRIVATE
   NACELLE_SIM_PATH="$<TARGET_FILE:nacelle-sim>" NACELLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(nacelle_sim_cli_test nacelle-sim)
+
+# Mutated configs, programs and random command lines through the real programs (issue 24).
+nacelle_unit_test(cli_fuzz_test cli/cli_fuzz_test.cpp)
+target_compile_definitions(cli_fuzz_test PRIVATE NACELLE_SIM_PATH="$<TARGET_FILE:nacelle-sim>"
+                                                 NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
+                                                 NACELLE_CTL_PATH="$<TARGET_FILE:nacelle-ctl>")
+add_dependencies(cli_fuzz_test nacelle-sim nacelle-rt nacelle-ctl)
 
 # nacelle-rt as a process, with real clients.
 nacelle_unit_test(rt_process_test integration/rt_process_test.cpp)
