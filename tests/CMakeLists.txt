@@ -66,6 +66,9 @@ nacelle_unit_test(machine_clock_test rt/machine_clock_test.cpp)
 target_link_libraries(machine_clock_test PRIVATE nacelle::rt)
 nacelle_unit_test(pin_drives_test rt/pin_drives_test.cpp)
 target_link_libraries(pin_drives_test PRIVATE nacelle::rt)
+# Every config value at its range ends starts a machine that commands can leave (issue 24).
+nacelle_unit_test(config_extremes_test rt/config_extremes_test.cpp)
+target_link_libraries(config_extremes_test PRIVATE nacelle::rt)
 nacelle_unit_test(dextar_machine_test rt/dextar_machine_test.cpp)
 target_link_libraries(dextar_machine_test PRIVATE nacelle::rt)
 

@@ -213,21 +213,27 @@ int main(int argc, char** argv) {
     if (!parseHome(home_text, dextar ? 2 : 3, v))
       return fail(std::string("--home: expected ") + (dextar ? "X,Y" : "X,Y,THETA") + ", got '" +
                   home_text + "'");
-    if (dextar) {
+    if (dextar)
       dextar_home = nacelle::five_bar::Point(v[0], v[1]);
-      nacelle::five_bar::Joints q;
-      const nacelle::five_bar::FiveBarKinematics k(dextar_config.model);
-      if (!k.inverse(dextar_home, q))
-        return fail("--home: (" + std::to_string(v[0]) + ", " + std::to_string(v[1]) +
-                    ") m is out of DexTAR's reach");
-      if (k.delta(dextar_home, q) <= 0.0)
-        return fail("--home: the robot starts in assembly mode +1, above the singular curve");
-    } else {
+    else
       archi_home = nacelle::archi::Pose(v[0], v[1], v[2]);
-      const nacelle::archi::PoseVerdict verdict =
-          nacelle::archi::ArchiWorkspace(archi_config.model).check(archi_home);
-      if (!verdict.ok()) return fail("--home: " + nacelle::archi::describe(verdict));
-    }
+  }
+  // The default start too: with another geometry in --config the simulated robot would start
+  // where no pose explains its drives, a fault that neither reset nor enable ever clears.
+  const std::string home_is =
+      home_text.empty() ? "the simulated robot's start (the default; give --home): " : "--home: ";
+  if (dextar) {
+    nacelle::five_bar::Joints q;
+    const nacelle::five_bar::FiveBarKinematics k(dextar_config.model);
+    if (!k.inverse(dextar_home, q))
+      return fail(home_is + "(" + std::to_string(dextar_home.x()) + ", " +
+                  std::to_string(dextar_home.y()) + ") m is out of DexTAR's reach");
+    if (k.delta(dextar_home, q) <= 0.0)
+      return fail(home_is + "the robot starts in assembly mode +1, above the singular curve");
+  } else {
+    const nacelle::archi::PoseVerdict verdict =
+        nacelle::archi::ArchiWorkspace(archi_config.model).check(archi_home);
+    if (!verdict.ok()) return fail(home_is + nacelle::archi::describe(verdict));
   }
   const double period = 1.0 / control_rate;
   const std::int64_t period_ns = static_cast<std::int64_t>(std::llround(period * 1e9));

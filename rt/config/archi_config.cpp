@@ -67,8 +67,15 @@ ArchiConfig loadArchiConfig(const std::filesystem::path& file) {
   plant::ArchiPlantSettings& p = config.plant;
   p.substeps = doc.whole("simulation.substeps", 1, 100);
   p.force_bandwidth = doc.number("simulation.force_bandwidth", "Hz", 1.0, 1e5);
-  p.position_resolution = doc.number("simulation.position_resolution", "m", 0.0, 1e-3);
-  p.position_noise = doc.number("simulation.position_noise", "m", 0.0, 1e-3);
+  p.position_resolution = doc.number("simulation.position_resolution", "m", 0.0, 1e-4);
+  p.position_noise = doc.number("simulation.position_noise", "m", 0.0, 1e-4);
+  // The supervisor reads speeds from these positions: one count, or the noise's peaks (6
+  // sigma, of a difference), in one period must read well below the drives' speed limit, or
+  // the machine trips at every enable (1 mm of noise read 2.8 m/s at rest).
+  if ((p.position_resolution + 6.0 * std::sqrt(2.0) * p.position_noise) * c.rate > 0.5 * max_speed)
+    doc.fail(
+        p.position_noise > 0.0 ? "simulation.position_noise" : "simulation.position_resolution",
+        "the speed it reads in one control period is above half of drives.max_speed");
   p.mismatch = doc.number("simulation.mismatch", "1", -0.49, 0.49);
   // Sensor offsets of a few millimetres at most: the supervisor's stroke margin is 2 mm, and a
   // larger offset reads a carriage beyond its stroke end from the first cycle.

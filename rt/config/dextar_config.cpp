@@ -62,6 +62,12 @@ DextarConfig loadDextarConfig(const std::filesystem::path& file) {
   plant::FiveBarPlantParameters& p = config.plant;
   p.substeps = doc.whole("simulation.substeps", 1, 100);
   p.encoder_resolution = doc.number("simulation.encoder_resolution", "rad", 0.0, 0.01);
+  // One count in one period must read well below the supervisor's motor speed trip (40 rad/s,
+  // rt/machine/machine_settings.hpp), or a moving motor trips it.
+  if (p.encoder_resolution * c.rate > 10.0)
+    doc.fail("simulation.encoder_resolution",
+             "one count per control period reads above 10 rad/s: a finer encoder, or a slower "
+             "control.rate");
   config.mismatch = doc.number("simulation.mismatch", "1", -0.49, 0.49);
   p.coulomb_smoothing = doc.number("simulation.coulomb_smoothing", "rad/s", 1e-4, 10.0);
   const double scale = 1.0 + config.mismatch;

@@ -262,6 +262,38 @@ TEST(CliFuzz, MutatedProgramsAreCheckedAndRunOrRefused) {
               skipped);
 }
 
+TEST(CliFuzz, AStartThatTheConfigsGeometryExcludesIsRefused) {
+  // Found by putting each value at its range ends: with another geometry the simulated robot
+  // started where no pose explained its drives, a fault that neither reset nor enable cleared.
+  struct Case {
+    std::string robot, from, to, expected;
+  };
+  const Case cases[] = {
+      {"archi", "arm_length:         {value: 0.88", "arm_length:         {value: 0.5",
+       "the simulated robot's start (the default; give --home): "},
+      {"archi", "stroke:    {value: 0.9", "stroke:    {value: 0.01", "give --home"},
+      {"dextar", "link_length: {value: 0.09", "link_length: {value: 0.06",
+       "m is out of DexTAR's reach"}};
+  int index = 100;
+  for (const Case& c : cases) {
+    std::string text = readWholeFile(defaultRobotConfig(c.robot).string());
+    ASSERT_NE(text.find(c.from), std::string::npos) << c.from;
+    text.replace(text.find(c.from), c.from.size(), c.to);
+    const std::string file = scratch(c.robot + "-geometry.yaml");
+    std::filesystem::remove(file);
+    std::ofstream(file) << text;
+    const std::string name =
+        "cli-fuzz-" + std::to_string(::getpid()) + "-" + std::to_string(index++);
+    const Outcome o = run(
+        NACELLE_RT_PATH,
+        {"--robot", c.robot, "--config", file, "--name", name, "--priority", "0", "--cpu", "-1"},
+        std::chrono::seconds(3));
+    ::shm_unlink(("/nacelle-" + name).c_str());
+    EXPECT_EQ(o.code, 2) << c.to << ": " << o.err;
+    EXPECT_NE(o.err.find(c.expected), std::string::npos) << o.err;
+  }
+}
+
 /// Random command lines from each program's own words and hostile values.
 std::vector<std::string> randomArgs(FuzzRng& rng,
                                     const std::vector<std::vector<std::string>>& verbs,

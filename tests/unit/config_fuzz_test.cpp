@@ -129,6 +129,8 @@ TEST(ConfigFuzz, MutatedArchiConfigsLoadInRangeOrAreRefusedByKeyAndLine) {
         EXPECT_IN(c.control.rate, 100.0, 10000.0);
         for (const double offset : c.plant.drive_offsets) EXPECT_IN(offset, -5e-3, 5e-3);
         EXPECT_IN(c.plant.end_stop_stiffness, 1e3, 1e8);
+        EXPECT_IN(c.plant.position_noise, 0.0, 1e-4);
+        EXPECT_IN(c.plant.position_resolution * c.control.rate, 0.0, 0.5 * m.drives[0].max_speed);
       });
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
@@ -154,6 +156,7 @@ TEST(ConfigFuzz, MutatedDextarConfigsLoadInRangeOrAreRefusedByKeyAndLine) {
         EXPECT_IN(c.plant.platform_mass, 0.0005, 150.0);
         EXPECT_IN(c.loop_stiffness, 1e4 / 6.0, 1e12);
         EXPECT_IN(c.plant.substeps, 1, 100);
+        EXPECT_IN(c.plant.encoder_resolution * c.control.rate, 0.0, 10.0);
       });
   EXPECT_GT(loaded, kMutantsPerSeed / 20) << "of " << kMutantsPerSeed;
   std::printf("%zu of %zu DexTAR mutants loaded\n", loaded, kMutantsPerSeed);
