@@ -228,6 +228,18 @@ TEST(CliFuzz, MutatedProgramsAreCheckedAndRunOrRefused) {
          (robot == "archi" ? "archi-pick-and-back.yaml" : "dextar-cross-and-back.yaml"))
             .string();
     const std::string file = scratch(robot + "-program.yaml");
+    // nacelle-ctl's program check previews from a running machine: one for the sample.
+    const std::string name = "cli-fuzz-" + std::to_string(::getpid()) + "-" + robot + "-ctl";
+    const std::string rt_err = scratch(robot + "-ctl-rt.txt");
+    const pid_t rt = start(NACELLE_RT_PATH,
+                           {"--robot", robot, "--name", name, "--parent-pid",
+                            std::to_string(::getpid()), "--priority", "0", "--cpu", "-1"},
+                           rt_err);
+    ASSERT_GT(rt, 0);
+    bool up = false;
+    for (int i = 0; i < 100 && !up; ++i)
+      up = run(NACELLE_CTL_PATH, {"--name", name, "status"}).code == 0;
+    ASSERT_TRUE(up) << readWholeFile(rt_err);
     for (const Mutant& m : mutants(readWholeFile(seed), 0x960 + robot.size(), kProgramsPerSeed)) {
       {
         std::filesystem::remove(file);  // not truncated: see config_fuzz_test
@@ -253,8 +265,19 @@ TEST(CliFuzz, MutatedProgramsAreCheckedAndRunOrRefused) {
         expectSane(o, "nacelle-sim" + describe(args), m.how);
         expectRefusedAsTheLoaderSays(o, refusal, "nacelle-sim" + describe(args), m.how);
       }
-      if (HasFailure()) return;
+      const std::vector<std::string> ctl = {"--name", name, "program", "check", file};
+      const Outcome o = run(NACELLE_CTL_PATH, ctl);
+      expectSane(o, "nacelle-ctl" + describe(ctl), m.how);
+      expectRefusedAsTheLoaderSays(o, refusal, "nacelle-ctl" + describe(ctl), m.how);
+      if (HasFailure()) break;
     }
+    ::kill(rt, SIGTERM);
+    Outcome stopped;
+    await(rt, std::chrono::seconds(3), stopped);
+    if (stopped.code < 0) kill9(rt);
+    ::shm_unlink(("/nacelle-" + name).c_str());
+    EXPECT_EQ(stopped.code, 0) << "nacelle-rt on SIGTERM: " << readWholeFile(rt_err);
+    if (HasFailure()) return;
   }
   EXPECT_GT(loaded, 1);
   EXPECT_GT(refused, 1);
