@@ -34,6 +34,10 @@ safety:
   # carriages of its pair.
   min_arm_angle: {value: 10, unit: deg, source: assumed}
   max_arm_angle: {value: 80, unit: deg, source: assumed}
+  # The nacelle's orientation: jogs stop softly inside it, moves and enabling beyond it are
+  # refused (half a turn each way; the kinematics alone would allow any number of turns).
+  min_theta: {value: -180, unit: deg, source: assumed}
+  max_theta: {value: 180, unit: deg, source: assumed}
 
 friction:
   # Linear direct drives on recirculating-ball guides: small, and identified by the controller

@@ -44,6 +44,11 @@ ArchiConfig loadArchiConfig(const std::filesystem::path& file) {
   m.max_arm_angle = doc.number("safety.max_arm_angle", "rad", 1.0 * deg, 89.0 * deg);
   if (!(m.min_arm_angle < m.max_arm_angle))
     doc.fail("safety.min_arm_angle", "must be below safety.max_arm_angle");
+  // θ's range: the kinematics repeat every turn, the nacelle's cables and tools do not.
+  m.min_theta = doc.number("safety.min_theta", "rad", -360.0 * deg, 0.0);
+  m.max_theta = doc.number("safety.max_theta", "rad", 0.0, 360.0 * deg);
+  if (!(m.max_theta - m.min_theta >= 10.0 * deg))
+    doc.fail("safety.min_theta", "the range of theta must span at least 10 deg");
 
   m.viscous_friction = doc.number("friction.viscous", "N*s/m", 0.0, 1e4);
   m.coulomb_friction = doc.number("friction.coulomb", "N", 0.0, 1e3);

@@ -201,8 +201,15 @@ YamlField YamlFile::root() const {
 }
 
 void YamlFile::fail(int line, const std::string& path, const std::string& problem) const {
+  // A key path of a deeply nested file can be thousands of characters: its start and its end
+  // say where it is.
+  constexpr std::size_t kPathShown = 160;
+  const std::string shown =
+      path.size() <= kPathShown
+          ? path
+          : path.substr(0, kPathShown / 2) + "…" + path.substr(path.size() - kPathShown / 2);
   throw ConfigError(printable(name_ + (line > 0 ? ":" + std::to_string(line) : "") + ": " +
-                              (path.empty() ? "" : path + ": ") + problem));
+                              (shown.empty() ? "" : shown + ": ") + problem));
 }
 
 YamlField::YamlField(const YamlFile& file, YAML::Node node, std::string path, int line)

@@ -186,8 +186,9 @@ std::optional<Reply> LinkClient::waitReply(std::uint64_t id, std::chrono::millis
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   Reply reply;
   while (true) {
+    bool scribbled = false;  // a scribbled ring is emptied: the reply, if lost, times out
     for (std::uint32_t n = 0;
-         n < kReplySlots && client_.segment().clients[slot_].replies.pop(reply); ++n)
+         n < kReplySlots && client_.segment().clients[slot_].replies.pop(reply, scribbled); ++n)
       if (reply.command_id == id) {
         sanitize(reply);
         return reply;

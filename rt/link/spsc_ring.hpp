@@ -26,8 +26,22 @@ class SpscRing {
 
   /// Consumer. False when empty.
   bool pop(T& value) {
+    bool scribbled = false;
+    return pop(value, scribbled);
+  }
+
+  /// Consumer. False when empty, or when the indices hold what no producer writes (more than N
+  /// records between them: a scribbled segment): then the ring is emptied, `scribbled` set, so
+  /// garbage is dropped once instead of read as records for ever.
+  bool pop(T& value, bool& scribbled) {
     const std::uint64_t head = head_.load(std::memory_order_relaxed);
-    if (head == tail_.load(std::memory_order_acquire)) return false;
+    const std::uint64_t tail = tail_.load(std::memory_order_acquire);
+    if (head == tail) return false;
+    if (tail - head > N) {
+      head_.store(tail, std::memory_order_release);
+      scribbled = true;
+      return false;
+    }
     atomicLoad(value, slots_[head % N]);
     head_.store(head + 1, std::memory_order_release);
     return true;

@@ -206,8 +206,12 @@ void MachineBase::drainCommands(std::int64_t now_ns) {
   for (int client = 0; client < static_cast<int>(link::kClientSlots); ++client) {
     link::ClientSlot& slot = segment_.clients[client];
     const std::uint32_t generation = slot.generation.load(std::memory_order_acquire);
+    // A slot no client has claimed (generation 0) or holds (pid 0) has no commands: whatever
+    // its ring holds was written by something else.
+    if (generation == 0 || slot.pid.load(std::memory_order_acquire) == 0) continue;
     link::Command command;
-    for (int n = 0; n < kCommandsPerClientPerCycle && slot.commands.pop(command); ++n) {
+    bool scribbled = false;
+    for (int n = 0; n < kCommandsPerClientPerCycle && slot.commands.pop(command, scribbled); ++n) {
       // A command of a previous owner of this slot: that client is gone, drop it unanswered.
       if ((command.id >> 32) != generation) continue;
       reply_ = link::Reply{};
@@ -223,6 +227,10 @@ void MachineBase::drainCommands(std::int64_t now_ns) {
               reply_.text);
       queueReply(client, reply_);
     }
+    if (scribbled)
+      event(link::EventLevel::kWarning, 0,
+            "client %d: its command ring's indices were overwritten by another process: emptied",
+            client);
   }
 }
 

@@ -40,9 +40,15 @@ struct RandomClient {
     link::Command c{};
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     switch (random() % 10) {
-      case 0: c.type = CommandType::kEnable; break;
-      case 1: c.type = random() % 4 == 0 ? CommandType::kDisable : CommandType::kReset; break;
-      case 2: c.type = CommandType::kAbort; break;
+      case 0:
+        c.type = CommandType::kEnable;
+        break;
+      case 1:
+        c.type = random() % 4 == 0 ? CommandType::kDisable : CommandType::kReset;
+        break;
+      case 2:
+        c.type = CommandType::kAbort;
+        break;
       case 3:
         c.type = CommandType::kSetStrategy;
         c.strategy = static_cast<std::int32_t>(random() % 3);
@@ -166,9 +172,8 @@ TEST(RtHostile, ScribblingEveryRegionLeavesTheRtSafeAndTheClientsUncrashed) {
   Scribbler scribbler(rt.name());
   ASSERT_TRUE(scribbler.ok());
   const std::string watch_log = ::testing::TempDir() + rt.name() + "-watch.log";
-  const pid_t watcher =
-      spawn(NACELLE_CTL_PATH, {"--name", rt.name(), "--json", "watch", "--duration", "5"},
-            watch_log);
+  const pid_t watcher = spawn(
+      NACELLE_CTL_PATH, {"--name", rt.name(), "--json", "watch", "--duration", "5"}, watch_log);
   const link::LinkMonitor monitor(rt.name());
   link::TelemetryReader telemetry = monitor.telemetry(true);
   using link::Segment;
@@ -212,7 +217,11 @@ TEST(RtHostile, ScribblingEveryRegionLeavesTheRtSafeAndTheClientsUncrashed) {
   std::string err, out;
   int rt_status = 0;
   ASSERT_EQ(::waitpid(rt.pid(), &rt_status, WNOHANG), 0) << "nacelle-rt ended:\n" << rt.log();
-  EXPECT_EQ(ctl({"--name", rt.name(), "estop"}, &err, &out), 0) << err;
+  std::string status_err, status_out;
+  EXPECT_EQ(ctl({"--name", rt.name(), "estop"}, &err, &out), 0)
+      << err << (ctl({"--name", rt.name(), "--json", "status"}, &status_err, &status_out), "")
+      << status_out << status_err
+      << rt.log().substr(rt.log().size() > 3000 ? rt.log().size() - 3000 : 0);
   EXPECT_EQ(ctl({"--name", rt.name(), "status"}, &err, &out), 0) << err;
   EXPECT_NE(out.find("e-stop"), std::string::npos) << out;
   const int watched = waitExit(watcher, 10s);

@@ -32,7 +32,8 @@ link::Command jog(int axis, double velocity, bool refresh) {
 
 /// Holds a jog like an operator: a press, then a refresh every 50 ms, until the machine stops
 /// moving by itself or `seconds` pass. Returns the last refresh's reply.
-link::Reply holdJog(MachineRig& rig, int axis, double velocity, double seconds) {
+template <class Rig>
+link::Reply holdJog(Rig& rig, int axis, double velocity, double seconds) {
   link::Reply r = rig.request(jog(axis, velocity, false));
   if (r.status != ReplyStatus::kAccepted) return r;
   const int refreshes = static_cast<int>(seconds / 0.05);
@@ -161,6 +162,26 @@ TEST(ArchiSafety, ThetaHasARangeThatJogsMovesAndEnablingKeep) {
   holdJog(rig, 2, -3.0, 25.0);
   EXPECT_GE(rig.status().pose[2], -std::numbers::pi);
   EXPECT_LT(rig.status().pose[2], -std::numbers::pi + 0.5);
+}
+
+TEST(ArchiSafety, BeyondTheThetaRangeOnlyRecoveryEnablesAndItJogsBack) {
+  config::ArchiConfig config = config::loadArchiConfig(config::defaultRobotConfig("archi"));
+  config.model.max_theta = 1.0;  // the robot rests at 1.2 rad
+  testing::BasicMachineRig<config::ArchiConfig, drives::SimulatedArchiDrives, ArchiMachine,
+                           MachineSettings, archi::Pose>
+      rig(config, archi::Pose(1.1, -0.55, 1.2));
+  const link::Reply r = rig.request(command(CommandType::kEnable));
+  EXPECT_EQ(r.status, ReplyStatus::kRejected);
+  EXPECT_EQ(r.reason, RejectReason::kLimit) << r.text;
+  EXPECT_NE(std::string(r.text).find("theta"), std::string::npos) << r.text;
+  ASSERT_EQ(rig.request(command(CommandType::kEnableRecovery)).status, ReplyStatus::kAccepted);
+  holdJog(rig, 2, 0.1, 1.0);  // further out: refused by the recovery rule, nothing moves
+  EXPECT_NEAR(rig.status().pose[2], 1.2, 1e-3);
+  holdJog(rig, 2, -0.1, 3.5);
+  EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled) << rig.status().fault;
+  EXPECT_LT(rig.status().pose[2], 1.0);
+  rig.run(2);  // the next cycle sees it at rest inside
+  EXPECT_EQ(rig.status().recovery, 0u) << "back inside: recovery ended";
 }
 
 TEST(ArchiSafety, AJogStepThatWouldTakeLongerThanAnyMoveIsRefused) {

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "link/broadcast_ring.hpp"
+#include "link/spsc_ring.hpp"
 
 namespace nacelle::link {
 namespace {
@@ -154,6 +155,28 @@ TEST(RingScribble, UnderRandomScribblingEveryRecordIsReadOrCountedAndNothingIsAb
   EXPECT_EQ(last.back(), index - 1);
   EXPECT_LE(reader.missed(), index);  // never an absurd loss
   EXPECT_GT(reader.corruptions(), 0u);
+}
+
+// A command ring whose indices were scribbled far apart was read as 2^60 records of garbage, four
+// a cycle, for ever: nacelle-rt kept acting on "commands" long after the scribbler stopped.
+TEST(RingScribble, AScribbledCommandRingIsEmptiedOnceNotReadForEver) {
+  using Commands = SpscRing<Record, 32>;
+  auto ring = std::make_unique<Commands>();
+  ASSERT_TRUE(ring->push(record(1)));
+  // The tail, 64 bytes after the head (each index on its own cache line).
+  const std::uint64_t huge = 1ull << 60;
+  std::memcpy(reinterpret_cast<unsigned char*>(ring.get()) + 64, &huge, sizeof huge);
+  Record r;
+  bool scribbled = false;
+  EXPECT_FALSE(ring->pop(r, scribbled));
+  EXPECT_TRUE(scribbled);
+  scribbled = false;
+  EXPECT_FALSE(ring->pop(r, scribbled)) << "emptied: nothing more to read";
+  EXPECT_FALSE(scribbled);
+  // And it works again for its producer.
+  ASSERT_TRUE(ring->push(record(7)));
+  ASSERT_TRUE(ring->pop(r, scribbled));
+  EXPECT_EQ(r.value, 7u);
 }
 
 }  // namespace
