@@ -215,8 +215,8 @@ void runMove(const MoveOptions& o) {
   const config::ArchiConfig config = loadArchi(o.robot);
   const auto from = parseNumberList(o.from, 3, "--from");
   const auto to = parseNumberList(o.to, 3, "--to");
-  if (!(o.duration > 0.0) || !std::isfinite(o.duration) || o.duration > 600.0)
-    throw UsageError("--duration: must be a number of seconds in (0, 600]");
+  if (!(o.duration >= 0.001) || !std::isfinite(o.duration) || o.duration > 600.0)
+    throw UsageError("--duration: expected 0.001 to 600 s");
   const auto profile = trajectory::parseProfile(o.profile);
   if (!profile)
     throw UsageError("--profile: unknown profile '" + o.profile +

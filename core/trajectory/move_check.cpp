@@ -50,9 +50,11 @@ void MoveChecker::start(const CartesianMove& move,
     done_ = true;
     return;
   }
-  if (!(move.duration() > 0.0) || !std::isfinite(move.duration())) {
+  // Below a millisecond (two control periods at 2 kHz) a move is a jump: its speeds and
+  // forces overflow to infinities that no limit comparison catches (5e-324 s passed).
+  if (!(move.duration() >= 1e-3) || !std::isfinite(move.duration())) {
     verdict_.fault = MoveFault::kBadRequest;
-    verdict_.request_problem = "duration must be a positive finite number of seconds";
+    verdict_.request_problem = "duration must be a finite number of seconds, at least 0.001 s";
     done_ = true;
     return;
   }
