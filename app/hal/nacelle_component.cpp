@@ -79,6 +79,10 @@ struct AmplifierHalPins {
   hal_bit_t* enable;
   hal_bit_t* ready;
   hal_bit_t* fault;
+  // Parameters (setp): the board's units against Nacelle's, applied while the drives are off.
+  hal_float_t position_scale;   ///< m (rad) per board unit of position-fb, its sign the direction
+  hal_float_t position_offset;  ///< m (rad) at a position-fb of 0
+  hal_float_t command_scale;    ///< board unit of the command per N (N·m)
 };
 
 struct MachineHalPins {
@@ -161,7 +165,30 @@ int newAmplifierPins(AmplifierHalPins& p, const char* kind, int n, const char* c
   pins.add(HAL_OUT, &p.enable, "amp-enable");
   pins.add(HAL_IN, &p.ready, "amp-ready");
   pins.add(HAL_IN, &p.fault, "amp-fault");
-  return pins.error();
+  if (pins.error() != 0) return pins.error();
+  int r = 0;
+  r = r ? r
+        : hal_param_float_newf(HAL_RW, &p.position_scale, g_component, "%s.%s.%d.position-scale",
+                               kComponent, kind, n);
+  r = r ? r
+        : hal_param_float_newf(HAL_RW, &p.position_offset, g_component, "%s.%s.%d.position-offset",
+                               kComponent, kind, n);
+  r = r ? r
+        : hal_param_float_newf(HAL_RW, &p.command_scale, g_component, "%s.%s.%d.command-scale",
+                               kComponent, kind, n);
+  p.position_scale = 1.0;
+  p.position_offset = 0.0;
+  p.command_scale = 1.0;
+  return r;
+}
+
+/// The calibration parameters as a lab set them, to the amplifiers (used once the drives are off).
+template <int N>
+void requestCalibration(drives::PinAmplifiers<N>& amplifiers, MachineHalPins& pins) noexcept {
+  for (int i = 0; i < N; ++i) {
+    const AmplifierHalPins& p = pins.amplifiers[i];
+    amplifiers.requestCalibration(i, p.position_scale, p.position_offset, p.command_scale);
+  }
 }
 
 template <std::size_t N>
@@ -219,6 +246,8 @@ void update(void* arg, long period) noexcept {
     in.timing.compute = in.statistics.compute.figures();
   }
 
+  if (in.archi_drives) requestCalibration<4>(in.archi_drives->amplifiers(), pins);
+  if (in.dextar_motors) requestCalibration<2>(in.dextar_motors->amplifiers(), pins);
   const bool estop_ok = *pins.estop_ok;
   link::MachineState state;
   bool drives_off;

@@ -23,6 +23,7 @@ class PinArchiDrives final : public DriveInterface {
   void write(const archi::DriveVector& force, bool enabled) override {
     amplifiers_.write(force.data(), enabled);
   }
+  PinAmplifiers<4>& amplifiers() { return amplifiers_; }
 
  private:
   PinAmplifiers<4> amplifiers_;
@@ -43,6 +44,7 @@ class PinDextarMotors final : public MotorInterface {
   void write(const five_bar::Joints& torque, bool enabled) override {
     amplifiers_.write(torque.data(), enabled);
   }
+  PinAmplifiers<2>& amplifiers() { return amplifiers_; }
 
  private:
   PinAmplifiers<2> amplifiers_;

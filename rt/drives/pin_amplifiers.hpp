@@ -6,6 +6,7 @@
 // into Nacelle's. RT thread: nothing here allocates, locks or makes a system call.
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 namespace nacelle::drives {
@@ -41,11 +42,31 @@ class PinAmplifiers {
  public:
   PinAmplifiers(const std::array<AmplifierPins, N>& pins,
                 const std::array<AmplifierCalibration, N>& calibration, double period)
-      : pins_(pins), calibration_(calibration), period_(period) {}
+      : pins_(pins), calibration_(calibration), requested_(calibration), period_(period) {}
+
+  /// A new calibration for amplifier `i` (HAL parameters a lab sets with setp). It takes
+  /// effect only while the drives are off, so no position or force jumps under a moving robot;
+  /// one that is not finite, or scales by 0, is ignored (the previous one stays).
+  void requestCalibration(int i, double position_scale, double position_offset,
+                          double command_scale) noexcept {
+    if (!std::isfinite(position_scale) || position_scale == 0.0 ||
+        !std::isfinite(position_offset) || !std::isfinite(command_scale))
+      return;
+    AmplifierCalibration& r = requested_[static_cast<std::size_t>(i)];
+    r.position_scale = position_scale;
+    r.position_offset = position_offset;
+    r.command_scale = command_scale;
+  }
+
+  /// The calibration in use for amplifier `i`.
+  const AmplifierCalibration& calibration(int i) const {
+    return calibration_[static_cast<std::size_t>(i)];
+  }
 
   /// Feedback in Nacelle's units; bit i of `ready` / `faulted`: amplifier i + 1.
   void read(double* position, double* velocity, std::uint32_t& ready,
             std::uint32_t& faulted) noexcept {
+    if (!enabled_) applyRequestedCalibration();
     ready = 0;
     faulted = 0;
     for (int i = 0; i < N; ++i) {
@@ -74,6 +95,7 @@ class PinAmplifiers {
 
   /// Commands in N (N·m) and the enables; with `enabled` false the commands are 0.
   void write(const double* command, bool enabled) noexcept {
+    enabled_ = enabled;
     for (int i = 0; i < N; ++i) {
       const AmplifierPins& p = pins_[static_cast<std::size_t>(i)];
       **p.command =
@@ -84,7 +106,24 @@ class PinAmplifiers {
 
  private:
   std::array<AmplifierPins, N> pins_;
-  std::array<AmplifierCalibration, N> calibration_;
+  void applyRequestedCalibration() noexcept {
+    bool changed = false;
+    for (std::size_t i = 0; i < N; ++i) {
+      AmplifierCalibration& c = calibration_[i];
+      const AmplifierCalibration& r = requested_[i];
+      if (c.position_scale == r.position_scale && c.position_offset == r.position_offset &&
+          c.command_scale == r.command_scale)
+        continue;
+      c.position_scale = r.position_scale;
+      c.position_offset = r.position_offset;
+      c.command_scale = r.command_scale;
+      changed = true;
+    }
+    if (changed) started_ = false;  // the velocity filter starts again in the new units
+  }
+
+  std::array<AmplifierCalibration, N> calibration_, requested_;
+  bool enabled_ = false;
   double period_;
   std::array<double, N> previous_{}, filtered_{};
   bool started_ = false;

@@ -197,6 +197,31 @@ TEST(HalMachine, AnInjectedAmplifierFaultOnDrive2FaultsTheMachineNamingIt) {
   EXPECT_EQ(hal.getp("nacelle.drive.3.amp-enable"), "FALSE") << "every enable dropped";
 }
 
+// A lab calibrates its board with setp (the parameters of each drive); a calibration set while
+// the drives are on waits for them to be off, so nothing jumps under a moving robot.
+TEST(HalMachine, CalibrationParametersTakeEffectOnlyWithTheDrivesOff) {
+  REQUIRE_HAL();
+  HalMachine hal("archi-sim.hal", uniqueName("calibration"));
+  ASSERT_TRUE(hal.ready()) << hal.log();
+  EXPECT_EQ(hal.getp("nacelle.drive.1.position-scale"), "1");
+  EXPECT_EQ(hal.getp("nacelle.drive.1.command-scale"), "1");
+  ASSERT_EQ(ctl({"--name", hal.name(), "enable"}), 0);
+  ASSERT_TRUE(hal.waitState(link::MachineState::kEnabled, 500ms));
+  const double x0 = hal.status().pose[0];
+  ASSERT_EQ(hal.halcmd("setp nacelle.drive.1.position-offset 0.002"), 0);
+  ASSERT_EQ(hal.halcmd("setp nacelle.drive.2.position-offset 0.002"), 0);
+  ASSERT_EQ(hal.halcmd("setp nacelle.drive.3.position-offset 0.002"), 0);
+  ASSERT_EQ(hal.halcmd("setp nacelle.drive.4.position-offset 0.002"), 0);
+  std::this_thread::sleep_for(200ms);
+  EXPECT_EQ(hal.status().state, link::MachineState::kEnabled) << hal.status().fault;
+  EXPECT_NEAR(hal.status().pose[0], x0, 2e-4) << "not while enabled";
+  ASSERT_EQ(ctl({"--name", hal.name(), "disable"}), 0);
+  std::this_thread::sleep_for(200ms);
+  // Every carriage 2 mm further: the nacelle estimate moves 2 mm in x.
+  EXPECT_NEAR(hal.status().pose[0], x0 + 0.002, 3e-4);
+  EXPECT_NE(hal.status().state, link::MachineState::kFault) << hal.status().fault;
+}
+
 TEST(HalMachine, AnAmplifierThatNeverGetsReadyFailsTheEnableNamingIt) {
   REQUIRE_HAL();
   HalMachine hal("archi-sim.hal", uniqueName("ready"));

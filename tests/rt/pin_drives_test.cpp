@@ -55,6 +55,28 @@ TEST(PinDrives, CalibrationTurnsBoardUnitsIntoNacellesAndBack) {
   EXPECT_FALSE(board.enable[1]);
 }
 
+// The HAL parameters (setp nacelle.drive.N.position-scale …) reach the drives, but only while
+// the drives are off: a scale changed under a moving robot would make its position jump.
+TEST(PinDrives, ACalibrationSetWhileEnabledWaitsForTheDrivesToBeOff) {
+  Board board;
+  drives::PinArchiDrives drives(board.pins(), {}, 0.0005);
+  board.position[0] = 1000.0;
+  drives.write(archi::DriveVector::Zero(), true);
+  drives.amplifiers().requestCalibration(0, 0.001, 0.5, 2.0);
+  EXPECT_DOUBLE_EQ(drives.read().position[0], 1000.0) << "not while enabled";
+  drives.write(archi::DriveVector(3.0, 0, 0, 0), true);
+  EXPECT_DOUBLE_EQ(board.command[0], 3.0);
+  drives.write(archi::DriveVector::Zero(), false);
+  EXPECT_DOUBLE_EQ(drives.read().position[0], 1.5) << "mm from 0.5 m, once off";
+  drives.write(archi::DriveVector(3.0, 0, 0, 0), true);
+  EXPECT_DOUBLE_EQ(board.command[0], 6.0);
+  // Nonsense is ignored: the last good calibration stays.
+  drives.write(archi::DriveVector::Zero(), false);
+  drives.amplifiers().requestCalibration(0, 0.0, 0.0, 1.0);
+  drives.amplifiers().requestCalibration(0, std::nan(""), 0.0, 1.0);
+  EXPECT_DOUBLE_EQ(drives.read().position[0], 1.5);
+}
+
 TEST(PinDrives, APinMovedOntoASignalIsFollowed) {
   // HAL's `net` moves a pin onto its signal's storage after the component was built.
   Board board;
