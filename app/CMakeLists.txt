@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # Install rules and the Debian package: `cmake --install build/default [--prefix P]` and
 # `cpack -G DEB` from the build folder. The programs find share/nacelle beside their bin/
 # (config/resource_paths), so a staged or relocated install works as well as /usr.
@@ -10,7 +11,8 @@ install(FILES ${PROJECT_SOURCE_DIR}/resources/desktop/nacelle.desktop
         DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
 install(FILES ${PROJECT_SOURCE_DIR}/resources/icons/nacelle.svg
         DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
-install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/LICENSE
+              ${PROJECT_SOURCE_DIR}/resources/system/copyright DESTINATION ${CMAKE_INSTALL_DOCDIR})
 # Real time without root, and nacelle-rt as a service: system paths whatever the prefix (a
 # DESTDIR install puts them under DESTDIR).
 install(FILES ${PROJECT_SOURCE_DIR}/resources/system/99-nacelle-realtime.conf
@@ -55,6 +57,7 @@ endif()
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME nacelle)
 set(CPACK_PACKAGE_VENDOR "Nacelle")
+set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
 set(CPACK_PACKAGE_CONTACT "Nacelle developers <nacelle@example.org>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
     "operator console and real-time controller for over-actuated parallel robots")

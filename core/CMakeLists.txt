@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The math and models of Nacelle. Links Eigen only: no Qt, no IO, no logging.
 add_library(nacelle_core
   robots/archi/archi_kinematics.cpp

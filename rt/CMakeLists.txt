@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # IO around the core: robot configuration files and programs, each read through one checked
 # reader (config/text_file).
 find_package(yaml-cpp REQUIRED)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 find_package(GTest REQUIRED)
 find_package(PkgConfig REQUIRED)
 # GLPK is the exact LP the min-inf solver is checked and benchmarked against: tests only.
@@ -193,3 +194,6 @@ endif()
 if(NACELLE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+add_test(NAME Licence.StatedInEverySourceFileAndEveryProgram
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/licence_check.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})

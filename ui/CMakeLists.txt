@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The Qt 6 side of Nacelle: widgets and plots (QCustomPlot). Links the core, never the reverse.
 find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets PrintSupport Svg)
 find_package(QCustomPlotQt6 REQUIRED)

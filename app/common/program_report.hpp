@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A program's preview as the command-line tools print it: one JSON object, or a table per
 // step and strategy. Shared by nacelle-sim (check/run program) and nacelle-ctl (program).

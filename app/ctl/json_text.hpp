@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // nacelle-ctl's JSON as text: one line, and never an abort on a text that is not UTF-8 (a
 // scribbling client can leave any bytes in the segment's texts): such bytes are replaced.

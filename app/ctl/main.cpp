@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // nacelle-ctl: command-line client of a running nacelle-rt.
 //
 // Exit status: 0 done; 1 the command was rejected or the motion did not complete (stopped,
@@ -17,6 +18,7 @@
 #include "ctl/json_text.hpp"
 #include "ctl/program_command.hpp"
 #include "distribution/force_distribution.hpp"
+#include "licence.hpp"
 #include "link/link_client.hpp"
 #include "trajectory/motion_profile.hpp"
 
@@ -295,7 +297,7 @@ int axisIndex(const std::string& axis) {
 
 int main(int argc, char** argv) {
   CLI::App app{"nacelle-ctl: command-line client of a running nacelle-rt"};
-  app.set_version_flag("--version", "nacelle-ctl " NACELLE_VERSION);
+  app.set_version_flag("--version", "nacelle-ctl " NACELLE_VERSION "\n" NACELLE_LICENCE_NOTICE);
   app.require_subcommand(1);
   std::string name = "nacelle";
   bool json_output = false;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "ctl/program_command.hpp"
 #include "ctl/json_text.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // nacelle-ctl program check FILE / program run FILE: a trajectory program against a running
 // nacelle-rt. `check` previews it from the robot's current pose, strategy and preload (no

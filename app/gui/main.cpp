@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // nacelle: the operator GUI. Starts (or attaches to) a nacelle-rt and shows the machine.
 #include <QApplication>
 #include <QCommandLineParser>
@@ -19,6 +20,7 @@
 #include "config/program_file.hpp"
 #include "config/resource_paths.hpp"
 #include "connection/rt_connection.hpp"
+#include "licence.hpp"
 #include "panels/machine_panel.hpp"
 #include "panels/program_panel.hpp"
 #include "window/console_statistics.hpp"
@@ -66,7 +68,8 @@ int main(int argc, char** argv) {
       qputenv("QT_QPA_PLATFORM", "offscreen");
   QApplication app(argc, argv);
   QApplication::setApplicationName("nacelle");
-  QApplication::setApplicationVersion(NACELLE_VERSION);
+  // --version prints "nacelle <version>": the notice goes on the lines after it.
+  QApplication::setApplicationVersion(NACELLE_VERSION "\n" NACELLE_LICENCE_NOTICE);
   QCommandLineParser parser;
   parser.setApplicationDescription("Nacelle operator console");
   parser.addHelpOption();

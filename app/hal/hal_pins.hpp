@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // What Nacelle's two HAL components share: one pin named "<component>.<kind>.<n>.<suffix>"
 // at a time, keeping the first error, and rtapi_app_main's frame (no exception leaves a

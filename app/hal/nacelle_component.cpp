@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The `nacelle` LinuxCNC HAL realtime component: Nacelle's machine (state machine, controller,
 // supervisor, every safety function) in a HAL thread, its drives on HAL pins, its clients on the
 // same shared-memory segment /nacelle-NAME as nacelle-rt's.

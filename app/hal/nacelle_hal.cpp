@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // nacelle-hal: runs a .hal file in LinuxCNC's HAL with Nacelle's components (`nacelle`, and
 // `nacelle_sim_robot` for a simulated robot), and keeps HAL up until SIGINT or SIGTERM. It does
 // what rtapi_app needs (the components in LinuxCNC's module folder, a fallback uid as root, the
@@ -24,6 +25,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "licence.hpp"
 #include "link/link_client.hpp"
 #include "link/link_names.hpp"
 #include "link/segment.hpp"
@@ -133,7 +135,7 @@ int main(int argc, char** argv) {
   CLI::App app{
       "nacelle-hal: runs a .hal file in LinuxCNC's HAL with Nacelle's components until SIGINT "
       "or SIGTERM"};
-  app.set_version_flag("--version", "nacelle-hal " NACELLE_VERSION);
+  app.set_version_flag("--version", "nacelle-hal " NACELLE_VERSION "\n" NACELLE_LICENCE_NOTICE);
   std::string name = "nacelle", config_file, hal_file;
   double timeout = 10.0;
   app.add_option("--name", name, "Instance name: clients attach to /nacelle-NAME ($(NACELLE_NAME))")

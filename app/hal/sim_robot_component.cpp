@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The `nacelle_sim_robot` LinuxCNC HAL realtime component: Nacelle's simulated robot (the
 // plants of core/plant) on the other side of the pins, wired to `nacelle` exactly as a board's
 // driver would be. Each amplifier follows its enable after `ready-delay` cycles and has an

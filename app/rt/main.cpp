@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // nacelle-rt: the real-time control process. Owns the drives (a simulated ARCHI or DexTAR), runs
 // the control loop on absolute deadlines, keeps the robot safe on its own, and talks to clients
 // only through the shared-memory segment /nacelle-NAME.
@@ -20,6 +21,7 @@
 #include "config/resource_paths.hpp"
 #include "drives/simulated_archi_drives.hpp"
 #include "drives/simulated_dextar_motors.hpp"
+#include "licence.hpp"
 #include "link/link_client.hpp"
 #include "link/segment.hpp"
 #include "loop/periodic_loop.hpp"
@@ -142,7 +144,7 @@ bool parseHome(const std::string& text, int count, double* out) {
 
 int main(int argc, char** argv) {
   CLI::App app{"nacelle-rt: Nacelle's real-time control process"};
-  app.set_version_flag("--version", "nacelle-rt " NACELLE_VERSION);
+  app.set_version_flag("--version", "nacelle-rt " NACELLE_VERSION "\n" NACELLE_LICENCE_NOTICE);
   std::string robot = "archi", config_file, name = "nacelle", stats_json, home_text;
   double rate = 0.0;
   int cpu = nacelle::loop::defaultCpu(), priority = nacelle::loop::kDefaultPriority;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The ARCHI commands of nacelle-sim: kinematics, forward, distribute.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // nacelle-sim's DexTAR experiments: `run dextar-crossing` and `run dextar-crossing-map`.
 

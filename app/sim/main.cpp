@@ -1,9 +1,11 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // nacelle-sim: Nacelle's core on virtual time, from the command line.
 #include <cstdio>
 #include <exception>
 
 #include <CLI/CLI.hpp>
 
+#include "licence.hpp"
 #include "sim/archi_commands.hpp"
 #include "sim/number_list.hpp"
 #include "sim/program_commands.hpp"
@@ -11,7 +13,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"nacelle-sim: headless experiments and scripting for Nacelle's robots"};
-  app.set_version_flag("--version", "nacelle-sim " NACELLE_VERSION);
+  app.set_version_flag("--version", "nacelle-sim " NACELLE_VERSION "\n" NACELLE_LICENCE_NOTICE);
   app.require_subcommand(1);
   nacelle::sim::addArchiCommands(app);
   nacelle::sim::addRunCommands(app);

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Time series of a simulated move as CSV: a header row, one row per control cycle, SI units;
 // PlotJuggler and spreadsheets open it as is.

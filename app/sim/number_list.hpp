@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Strict parsing of comma-separated numbers from the command line ("0.95,-0.5,1.5708").
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The output options of nacelle-sim's experiments (--json, --csv DIR, --plots DIR) and what
 // they need: folders created up front, and an offscreen Qt application to draw figures.

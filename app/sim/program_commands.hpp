@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // nacelle-sim's trajectory programs: `check program FILE` (the preview: the whole path checked
 // and every strategy's predicted drive forces, nothing simulated) and `run program FILE` (the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A long command's sign of life on stderr: cells done, rate and time left. On a terminal one
 // line rewritten at most 5 times a second; otherwise (a log, CI) one line per 10 %.

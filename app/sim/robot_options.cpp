@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "sim/robot_options.hpp"
 
 #include "config/config_error.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // nacelle-sim run ...: experiments of the simulated robots on virtual time.
 

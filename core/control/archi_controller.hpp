@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The ARCHI controller, one step per control cycle (2 kHz): estimate the nacelle state from the
 // drive measurements, Cartesian PD with computed-torque feed-forward → nacelle wrench W, then

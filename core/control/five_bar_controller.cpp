@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "control/five_bar_controller.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The DexTAR controller (paper seeds/002, section 3), one step per control cycle (1 kHz):
 // the multi-model computed torque law that crosses a Type 2 singularity with the overconstraint

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // What a force-distribution strategy needs to know about the current pose of ARCHI.
 //

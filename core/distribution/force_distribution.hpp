@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // One interface for the ways of choosing ARCHI's four drive forces for a nacelle wrench.
 // Every solve is exact and allocation-free (fixed-size Eigen only): it runs in the RT cycle.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Minimum Euclidean norm distribution (paper eq. 10): F = J_m^{T+} W, the solution with no
 // component along the null space.

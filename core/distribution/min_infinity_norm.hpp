@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Minimum infinity norm distribution (paper section III.3, Fig. 6): the drive forces whose
 // largest magnitude is smallest, so the drives reach their 750 N limit last.

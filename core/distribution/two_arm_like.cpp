@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "distribution/two_arm_like.hpp"
 
 namespace nacelle::distribution {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // "Two-arm like" distribution (paper section III.1, eqs. 8–9): the nacelle is held like an
 // object by two arms, forces f1 at B12 and f2 at B34, with the squeeze between them set by

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "experiment/archi_move_experiment.hpp"
 
 #include <cmath>

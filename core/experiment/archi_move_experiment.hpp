@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // One move of the simulated ARCHI on virtual time: the controller of nacelle-rt driving the
 // plant through a checked trajectory, every cycle recorded. nacelle-sim's experiments and the

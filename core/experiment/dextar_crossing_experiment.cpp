@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "experiment/dextar_crossing_experiment.hpp"
 #include "units/angles.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // DexTAR's singularity crossing on virtual time (paper seeds/002, section 4): the controller of
 // nacelle-rt at 1 kHz driving the constrained five-bar plant along the crossing trajectory,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A DexTAR trajectory program on virtual time: nacelle-rt's controller at its rate driving the
 // simulated five-bar (rigid or compliant, as configured) through the steps the preview placed,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The simulated ARCHI the controller drives: rigid-body dynamics of the true robot, the drives'
 // amplifiers (force loop of finite bandwidth, saturation, speed limiter), friction, end stops

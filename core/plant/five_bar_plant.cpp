@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "plant/five_bar_plant.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The simulated DexTAR: the full constrained dynamics of the five-bar in (q, x) with Lagrange
 // multipliers, so that it stays well posed through a Type 2 singularity (where the reduced

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The drive friction model shared by the plant (the truth) and the controller (its identified
 // copy): viscous plus Coulomb, the Coulomb sign smoothed so an integrator sees a continuous

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "program/dextar_program_preview.hpp"
 
 #include <cmath>

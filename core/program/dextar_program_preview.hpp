@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Before a DexTAR program moves anything: every move checked as nacelle-rt checks it (reach,
 // Type 1 margin, the singular zone, the assembly mode, 90 % of the torque limit by the general

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A trajectory program: a sequence of steps (moves, dwells, strategy changes, the DexTAR
 // crossing) run one after the other, `repeat` times. Plain data: loaded from YAML

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Before an ARCHI program moves anything: its whole path checked (reach, strokes, arm
 // margins, drive speeds, and the forces of the strategy that will run each step), and the

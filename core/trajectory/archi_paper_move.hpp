@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The ARCHI paper's experiment (section IV.3): a 400 ms sine/ramp move from
 // (0.95 m, −0.5 m, π/2) to (1.35 m, −0.65 m, 0), and the same move back.

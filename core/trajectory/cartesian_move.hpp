@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A point-to-point move of the nacelle in (x, y, θ): a straight line in pose space, timed by a
 // motion profile. θ moves by exactly to.θ − from.θ (no wrapping: ARCHI turns without limit).

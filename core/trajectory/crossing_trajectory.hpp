@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // DexTAR's crossing trajectory (paper section 4; shared/DESIGN.md): rest to rest from P0 down a
 // straight line to Pf and back, through the Type 2 singular point Ps at t_cross on the way down

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Where a DexTAR move may go and what it may ask of the motors: reach, a margin from the
 // Type 1 (leg) singularities, the singular zone |δ| < αε around the Type 2 one (only the

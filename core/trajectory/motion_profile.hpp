@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Rest-to-rest timing laws s(τ) from 0 to 1 over a duration T: position, speed and acceleration
 // of the path parameter, with s(0) = 0, s(T) = 1 and ṡ = 0 at both ends.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Checks a whole move before it starts: every sample of its path against reach, strokes, pair
 // singularity margins, drive speeds, and the drive forces the model predicts for it under the

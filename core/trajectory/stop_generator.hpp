@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A controlled stop: from the current setpoint's velocity to rest along a straight line in
 // pose space, every axis reaching zero at the same time, the most loaded axis at its

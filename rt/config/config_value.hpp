@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Reads the {value, unit, source} entries of a robot configuration file and checks each one,
 // shape and physical range, so every bad or missing value is reported with its file, line and

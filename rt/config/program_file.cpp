@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "config/program_file.hpp"
 #include "config/text_file.hpp"
 #include "config/yaml_reader.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Trajectory programs on disk: YAML, `format: nacelle-program`, `version: 1`, `robot:`, a list
 // of `steps:` and an optional `repeat:`. Every value is checked on load; a bad one is reported

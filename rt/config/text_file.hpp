@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Every file Nacelle reads (robot configs, programs) is read here: only a regular file, only
 // up to a sane size, opened without blocking, so that /dev/zero, a FIFO or a huge file is

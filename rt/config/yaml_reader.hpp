@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The one checked access to the YAML files Nacelle reads (robot configurations, programs).
 // yaml-cpp throws its own exceptions for a value of the wrong shape ("bad conversion", a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // What nacelle-rt needs of ARCHI's drives: read positions and velocities and each amplifier's
 // ready and fault signals, write force commands and the amplifiers' enables. The simulated plant

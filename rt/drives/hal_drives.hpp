@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // ARCHI's four drives and DexTAR's two motors on pins (LinuxCNC HAL's, in the nacelle
 // component): whatever board the lab has, its driver's pins are wired to these in a .hal

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // What nacelle-rt needs of DexTAR's two motors: read angles and speeds, write torque commands
 // or switch the amplifiers off. The simulated five-bar is one implementation. RT thread:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // N amplifiers seen through pins: a command out, position (and optionally velocity) feedback
 // in, an enable out, ready and fault in, each pin a `volatile` word that another component (a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The drives as a physical simulation: the plant of core/plant advances one period at every
 // write, so the RT loop's clock is the robot's clock.

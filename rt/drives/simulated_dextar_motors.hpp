@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // DexTAR's motors as a physical simulation: the five-bar of core/plant (rigid or with the
 // configuration's compliant loop) advances one period at every write, so the RT loop's clock

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // One writer, any number of readers, in shared memory. The writer never waits; each slot is a
 // seqlock, so a reader that falls behind sees exactly which records it lost. Used for the

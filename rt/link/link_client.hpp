@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // What the GUI, nacelle-ctl and the tests use to talk to a running nacelle-rt.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The shared-memory segment between nacelle-rt and its clients (GUI, nacelle-ctl, tests).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "link/link_names.hpp"
 
 namespace nacelle::link {

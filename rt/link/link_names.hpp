@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Names of the link's enumerations, for logs, JSON and messages. Literals: usable anywhere,
 // the RT thread included (each is a null-terminated string).

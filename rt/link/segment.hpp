@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Creating (nacelle-rt) and attaching to (clients) the segment /nacelle-NAME. Not RT code:
 // everything here runs before or after the loop and reports problems as LinkError.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Single-producer single-consumer ring in shared memory: wait-free on both sides. Used for a
 // client's commands (client → RT) and replies (RT → client), so a client that dies can only

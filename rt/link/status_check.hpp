@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // What the status block can hold when nacelle-rt wrote it. The block is rewritten every cycle,
 // so a value outside this is a scribble of the segment by another process (lasting until the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Copies a plain record word by word with atomic accesses. A seqlock reader may copy while the
 // writer changes the record; doing it through atomic_ref keeps that race defined, and the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The RT loop: sleep to the next absolute deadline, run one cycle, count what was late.
 // read → update → write happens inside the cycle function; this file owns the clock.

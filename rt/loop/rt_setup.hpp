@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Real-time setup of the calling process and thread, in order: lock memory, pin to a CPU,
 // no timer slack, SCHED_FIFO. Each refused step is reported, never fatal: the loop still runs, just

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Wake-up latency and compute time of the RT loop as fixed histograms: recording is O(1) and
 // allocation-free, percentiles are read off the bins. Fine bins to 1 ms (0.25 µs), then bins

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // nacelle-rt's machine for ARCHI: the state machine, the commands of every client, the
 // setpoint (hold, jog, trajectory, stop), the controller, the safety supervisor, the drives,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The loop's timing, handed to either robot's machine every cycle for telemetry and status.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "machine/dextar_machine.hpp"
 #include "trajectory/five_bar_move_check.hpp"
 

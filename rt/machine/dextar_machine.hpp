@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // nacelle-rt's machine for DexTAR: the same state machine, commands and safety as ARCHI's, for
 // a five-bar with two motors that changes assembly mode by crossing its Type 2 singularity.

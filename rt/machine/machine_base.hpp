@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // What nacelle-rt's machines for ARCHI and DexTAR share: the state machine (Disabled, Enabled,
 // Moving, Stopping, Fault), the commands every robot answers alike (enable, disable, e-stop,

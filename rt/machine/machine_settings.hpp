@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Limits and timeouts of nacelle-rt's state machine and safety supervisor.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The shared-memory link and what reads it (rings, status, texts), under AddressSanitizer and
 # UndefinedBehaviorSanitizer in every build: the code a scribbling client reaches first, where
 # the memory-safety bugs were found. Compiled here from source with the sanitizers, so nothing

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 find_package(benchmark REQUIRED)
 add_executable(nacelle_core_bench distribution_bench.cpp)
 target_link_libraries(nacelle_core_bench PRIVATE nacelle_test_support benchmark::benchmark

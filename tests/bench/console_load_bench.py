@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: GPL-3.0-or-later
 """The operator's real configuration under load, measured from outside the programs.
 
 Phase 1, the RT alone: nacelle-rt (its defaults: SCHED_FIFO 80 on the last CPU) loops the

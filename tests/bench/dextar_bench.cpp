@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // DexTAR's costs per 1 ms control cycle: the plant step (rigid: 10 RK4 sub-steps of the KKT
 // system; compliant, the shipped configuration: the chain springs, at k_eff × 1 and × 10, whose
 // sub-steps follow the stiffness), the multi-model controller step far from and inside the singular

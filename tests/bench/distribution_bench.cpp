@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // ns per solve of each distribution strategy, of kinematics + J_m, and of the closed-form
 // min-inf solver against the GLPK LP on the same problems.
 //

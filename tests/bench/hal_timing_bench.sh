@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The machine's timing in its two hosts, in the same minute: nacelle-rt's own loop and the
 # nacelle component in a HAL thread (nacelle-hal with archi-sim.hal, LINUXCNC_FORCE_REALTIME=1),
 # both running ARCHI at 2 kHz, holding, enabled, twice each, alternating. Per run: what

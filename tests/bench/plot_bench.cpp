@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The console's live plot at full load: 12 channels × 2 kHz × 10 s (240 000 samples) in one
 // plot, replotted whole (axes, legend, graphs); and one GUI tick as the console runs it (33 ms
 // of samples appended, the columns trimmed, the graph layer repainted). Offscreen.

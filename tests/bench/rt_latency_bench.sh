@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
 # nacelle-rt's loop against cyclictest, side by side in one run: nacelle-rt (ARCHI at 2 kHz, or
 # DexTAR at 1 kHz with ROBOT=dextar) pinned to one CPU, cyclictest at the same period and
 # priority pinned to the other, and a telemetry reader polling at 60 Hz (nacelle-ctl watch)

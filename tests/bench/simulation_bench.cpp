@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The simulated ARCHI's costs per control cycle: plant step, controller step, and the paper's
 // whole experiment per strategy (its real-time factor is 0.5 s of robot time over this).
 //

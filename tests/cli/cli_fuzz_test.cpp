@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Issue 24, "keep it found", the process part: a small seeded sample of mutated robot configs
 // and programs, and random command lines, run through the real nacelle-sim, nacelle-rt and
 // nacelle-ctl. None may die of a signal, hang (killed after a few seconds: a failure) or exit

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // nacelle-sim run as a user runs it: JSON shapes, agreement with the library, bad input.
 #include <gtest/gtest.h>
 

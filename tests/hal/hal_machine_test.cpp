@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Nacelle's machine in LinuxCNC's HAL, as a lab runs it: nacelle-hal with the shipped
 // archi-sim.hal / dextar-sim.hal and a real rtapi_app, nacelle-ctl and halcmd from outside.
 // The paper's move gives the same peaks as nacelle-rt standalone; the e-stop chain, an

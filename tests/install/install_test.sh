@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
 # An install as an operator gets it: staged into DESTDIR with prefix /usr, run from another
 # folder with no help from the build or source tree's paths. It must find its configs in
 # share/nacelle (shown by a broken staged config that breaks it), answer --version, run the
@@ -23,6 +24,7 @@ for f in "$bin/nacelle" "$bin/nacelle-rt" "$bin/nacelle-ctl" "$bin/nacelle-sim" 
          "$share/applications/nacelle.desktop" "$share/icons/hicolor/scalable/apps/nacelle.svg" \
          "$share/man/man1/nacelle.1" "$share/man/man1/nacelle-rt.1" \
          "$share/man/man1/nacelle-ctl.1" "$share/man/man1/nacelle-sim.1" \
+         "$share/doc/nacelle/LICENSE" "$share/doc/nacelle/copyright" \
          "$stage/etc/security/limits.d/99-nacelle-realtime.conf" \
          "$stage/lib/systemd/system/nacelle-rt@.service"; do
   [ -e "$f" ] || fail "not installed: ${f#"$stage"}"

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The Debian package: built by CPack from the build folder, it holds the programs, the
 # configs, the desktop entry, the man pages and the real-time limits, and declares the
 # runtime libraries it needs.
@@ -21,6 +22,7 @@ for f in ./usr/bin/nacelle ./usr/bin/nacelle-rt ./usr/bin/nacelle-ctl ./usr/bin/
          ./usr/share/icons/hicolor/scalable/apps/nacelle.svg \
          ./usr/share/man/man1/nacelle.1 ./usr/share/man/man1/nacelle-rt.1 \
          ./usr/share/man/man1/nacelle-ctl.1 ./usr/share/man/man1/nacelle-sim.1 \
+         ./usr/share/doc/nacelle/copyright ./usr/share/doc/nacelle/LICENSE \
          ./etc/security/limits.d/99-nacelle-realtime.conf \
          ./lib/systemd/system/nacelle-rt@.service; do
   grep -q " $f\$" "$work/contents" || { cat "$work/contents"; fail "the package lacks $f"; }

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // nacelle-ctl run as a user runs it from a shell, for the integration tests.
 

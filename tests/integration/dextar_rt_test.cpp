@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // nacelle-rt --robot dextar as a user runs it: a real process at 1 kHz, real clients.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Trajectory programs through nacelle-ctl against a real nacelle-rt: the preview from the
 // robot's own pose, a program run to its end, one refused before anything moves, and one
 // cut short by an e-stop that runs none of its remaining steps.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Clients against a real nacelle-rt: every call returns, whatever other clients do; frozen
 // processes cannot lock operators out; a flood of bad commands neither fills the log nor
 // pushes an e-stop out of it.

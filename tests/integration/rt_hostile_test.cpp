@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // A real nacelle-rt under clients that behave badly: two random clients racing each other over
 // thousands of commands (every call must return), and a process scribbling every region of the
 // segment (nacelle-rt must stay up and safe, nacelle-ctl must never crash and must say what it

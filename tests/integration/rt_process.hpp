@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A real nacelle-rt started for a test, under a name of its own, stopped with SIGTERM.
 

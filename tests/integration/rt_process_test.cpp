@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // nacelle-rt as a user runs it: a real process, real shared memory, real clients.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The safety chain against a real nacelle-rt, in the conditions it must survive: every client
 // slot taken and readers running, a frozen or dead-but-unreaped nacelle-rt, a squatted segment
 // path, a frozen jogging client, an RT that dies under a watch, bad requests from nacelle-ctl.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The drives' lifecycle in nacelle-rt's machine, on virtual time: an enable waits for every
 // amplifier's ready and names the one that never comes, an amplifier fault or a lost ready
 // faults the machine naming the drive, Reset waits for the amplifier, feedback that is not a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // nacelle-rt's state machine, commands, watchdog, dead-man and supervisor, on virtual time.
 #include <gtest/gtest.h>
 

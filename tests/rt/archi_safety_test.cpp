@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The safety chain of nacelle-rt's ARCHI machine on virtual time: limits that stop a jog
 // softly and never trap the robot, limit recovery, the dead-man that needs a fresh press, moves
 // that are checked densely and start only for the client that still waits, gains that stay in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Issue 24, item 9: "no configuration may start a machine that no command can leave". Every
 // config value at each end of its range, one at a time: the loader refuses it, or nacelle-rt
 // refuses the start it gives the simulated robot (as app/rt/main.cpp checks it), or the

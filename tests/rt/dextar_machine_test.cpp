@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // nacelle-rt's DexTAR machine on virtual time: the crossing preset from either assembly mode,
 // stops during a crossing, moves that start inside the singular zone, the watchdog, e-stop.
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // How the machine's motions advance: one period a cycle on the cycles' clock (a simulated
 // robot), by the wall-clock time since the last cycle on the wall clock (a real robot, in HAL):
 // a loop that runs late finishes a move on time by the wall clock, and HAL's catch-up calls,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // nacelle-rt's machine (ARCHI's or DexTAR's) on virtual time over a Segment in ordinary
 // memory, with one client slot claimed by the test: the state machine exercised cycle by

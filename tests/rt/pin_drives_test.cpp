@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The drives on pins (HAL's, in the nacelle component) in nacelle-rt's machine, on virtual time
 // over plain memory: calibration turns board units into Nacelle's, commands and enables go out,
 // and the machine runs on them as on the simulation.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The ARCHI console offscreen against its own real nacelle-rt, at the size of a small screen
 // unless told otherwise; what the console tests share. GUI thread.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Deterministic mutation corpora of the files Nacelle reads (issue 24, "keep it found"): the
 // same seed gives the same mutants on every machine (own generator and arithmetic, no

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "support/lp_min_infinity_norm.hpp"
 
 #include <glpk.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The minimum infinity norm drive forces as a linear programme solved by GLPK: the reference
 // the closed-form solver is tested and benchmarked against.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // main() of every console test: offscreen Qt (test discovery runs it without the test
 // environment), and a home of its own in a fresh temporary folder, so that a test's saved
 // layout or file-dialog history never reaches the operator's ~/.config, nor the next test.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Waiting in the console's tests: the event loop runs while the condition is awaited, as it
 // does for a user.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The shipped ARCHI model and random poses and wrenches inside its working space, for tests.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
 # The rings of rt/link under ThreadSanitizer. Header-only code, compiled here with TSan so
 # nothing uninstrumented sits between the threads.
 add_executable(rings_tsan_test rings_tsan_test.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The link's rings under concurrent load, built with ThreadSanitizer: one writer and several
 // readers hammer each ring; every record read must be whole and in order, every loss counted,
 // and TSan must report nothing (it exits non-zero on a report).

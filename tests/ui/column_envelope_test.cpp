@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The live plots' data model: per pixel column the same min and max as the raw samples, kept
 // incrementally, trimmed to the window; and a plot that draws O(columns) points, nothing while
 // hidden, and nothing again when nothing changed.

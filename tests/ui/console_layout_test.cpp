@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Nothing the operator clicks moves when a message appears or a state changes: every visible
 // button of a panel keeps its place in the window across the panel's state changes, at
 // 1366 × 768, offscreen against a real nacelle-rt.

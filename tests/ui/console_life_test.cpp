@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // A console-started nacelle-rt follows its console's life: the console ended by SIGTERM,
 // SIGHUP or SIGINT does what Quit does (the RT stops, disables, exits 0, its segment removed);
 // a console that dies without a word (SIGKILL) is noticed by its RT within 2 s. A console that

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The console's safety functions as an operator meets them, offscreen against a real
 // nacelle-rt at 1366 × 768: a jog ends on its release wherever the panel has moved, and on
 // everything that means the press is over; the E-STOP engages through an open menu, a combo

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // What the operator reads off the console, offscreen: the mechanism view's force gauges,
 // faulted drive, goal preview and labels, drawn into an image and checked pixel by pixel; and
 // the comparison export against a real nacelle-rt: refused before a comparison, then the

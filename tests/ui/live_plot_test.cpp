@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The live plots as an operator reads them: one time axis down a stack, the legend above the
 // data (never over it) and a hidden channel that reads as off, a double-click that fits the
 // data shown, value ticks that fit a small plot, and a picture that costs nothing while it

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The operator console offscreen against a real nacelle-rt: connect, enable, a held jog
 // button moves the robot and its release stops it, e-stop, a preset fills the plots, a
 // strategy change reaches the RT, a killed RT shows as lost and disables the controls.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The console's trajectory programs, offscreen against a real nacelle-rt: open the example and
 // see every strategy's predicted forces, refuse a bad edit and a program that leaves the
 // workspace, run one to its end, pause mid-step (a stop on the path) and resume to the same

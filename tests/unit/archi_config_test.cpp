@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Loading resources/robots/archi.yaml, and every way a config can be wrong.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The ARCHI controller on the simulated robot: the paper's move within its goals, the shadow
 // strategies, strategy blending, and determinism.
 #include <gtest/gtest.h>

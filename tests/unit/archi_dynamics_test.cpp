@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // ARCHI rigid-body dynamics: the velocity-product term against finite differences, forward and
 // inverse dynamics against each other, and the kinetic energy against its parts.
 #include <gtest/gtest.h>

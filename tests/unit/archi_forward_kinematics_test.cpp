@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Forward kinematics of ARCHI: round trips, subset against least squares, and the residual as
 // a measure of inconsistent drive measurements.
 #include <gtest/gtest.h>

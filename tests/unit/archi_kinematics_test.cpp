@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Inverse kinematics and J_m of ARCHI: J_m against finite differences, its factors against
 // each other, and the least-squares velocity estimate.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The simulated ARCHI: energy bookkeeping, friction, amplifier lag and saturation, end stops,
 // sensors, determinism.
 #include <gtest/gtest.h>

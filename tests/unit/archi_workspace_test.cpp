@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Validity of ARCHI poses: every refusal has its reason.
 #include <gtest/gtest.h>
 

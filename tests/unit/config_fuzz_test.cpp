@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Issue 24, "keep it found": seeded mutation corpora of both robot configurations and of the
 // shipped programs, run against the loaders. Each mutant loads, with every value in its
 // physical range, or is refused with a ConfigError that names the file, the line and a key (or

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Issue 24, items 1 and 9: every config value has a physical range checked on load, with its
 // key and line named; what yaml-cpp would let through silently (a key given twice, an alias, a
 // second document) or throw unnamed (a map where a text belongs, nesting beyond its depth

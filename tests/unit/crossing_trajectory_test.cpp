@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // DexTAR's crossing trajectory: rest to rest, through the singular point at 0.3 s and 0.5 s
 // with zero acceleration and jerk and a non-zero speed, monotonic, clear of Type 1.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The DexTAR paper's crossing on the simulated robot, and what the overconstraint does to it.
 //
 // Rigid links (nacelle-sim run dextar-crossing --loop rigid [--eta -2,2], plant +5 %):

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // DexTAR's loop compliance (issue 14): each distal chain a spring of the stiffness budget's
 // k_eff. Off, the plant is the rigid one exactly; on, a static load N shortens a chain by N/k,
 // energy (kinetic + elastic) is conserved without friction, damping and control, and the

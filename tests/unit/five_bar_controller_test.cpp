@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The DexTAR controller: the blend weight σ(δ), G (identity far away, a projector inside,
 // continuous), the general model against the plant's own dynamics, the assembly-mode tracking,
 // and η acting only along the overconstraint direction.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // DexTAR five-bar kinematics: round trips in both assembly modes, J_inv against finite
 // differences, the Type 2 singular point of the paper, and the assembly mode as the sign of δ.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The simulated DexTAR: energy conserved without friction, the loop kept closed, friction
 // bringing it to rest, torque saturation, and a free pass through the Type 2 singularity.
 #include <gtest/gtest.h>

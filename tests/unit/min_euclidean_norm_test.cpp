@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Minimum Euclidean norm distribution, and the null direction it is built around.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Minimum infinity norm distribution against an exact LP (GLPK), on random, degenerate and
 // near-singular problems.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Timing laws: boundary values, derivatives consistent with each other, the sine/ramp's peaks.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Moves are checked along their whole path, and a refusal says when and which limit.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // A control step's worth of core calls makes no heap allocation.
 //
 // Two guards: this executable interposes malloc and friends (glibc lets a program define them

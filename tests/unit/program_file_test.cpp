@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Trajectory programs on disk: the shipped examples load; every bad field is refused with the
 // file, the step and the key; a program for the other robot is refused; what is written back
 // reads back the same.

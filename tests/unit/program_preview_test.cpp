@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The preview of an ARCHI program: a step that leaves the workspace is named with its time;
 // every strategy's predicted forces come out of the model and agree with what the simulated
 // robot then measures; strategy steps change who runs the next moves; the limit question.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // A client of the same user can write anything into the segment's rings. A scribbled count or
 // slot sequence must spoil one read at most: the reader neither goes blind for good (it did:
 // one 8-byte write to the event ring's count stopped nacelle-rt's log for the life of the

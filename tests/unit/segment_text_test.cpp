@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // A text read from the segment ends within its array, whatever a writer left there: a
 // scribbling client could make nacelle-rt's event-log thread and nacelle-ctl read past a
 // fixed-size text (AddressSanitizer found both). Every read path copies, then terminates.

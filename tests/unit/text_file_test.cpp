@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // Every file Nacelle reads goes through one checked reader: /dev/zero, a FIFO, a folder or a
 // file over 1 MiB is refused with a message naming it, never read forever or into memory; a
 // value of the wrong shape in a robot config is named with its key and line, not yaml-cpp's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // The RT loop's timing histogram: percentiles read off the bins over the whole range, so a loop
 // that is often more than 1 ms late shows its real p99, not its maximum.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // "Two-arm like" distribution: statics exact, and the nacelle squeeze equal to the preload.
 #include <gtest/gtest.h>
 

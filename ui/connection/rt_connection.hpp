@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The GUI's link to nacelle-rt: attaches to (or starts) the RT process, heartbeats, reads the
 // status block and tells the widgets when the RT is lost or back. GUI thread only.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // One telemetry channel reduced to what a plot's pixel columns can show. Time is cut into
 // columns of a fixed width, aligned to multiples of it; each keeps the minimum, maximum, first

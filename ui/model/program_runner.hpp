@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Runs a trajectory program on nacelle-rt from the console, one step at a time, driven by the
 // status updates (never a blocking wait): a move is sent and the next step starts when

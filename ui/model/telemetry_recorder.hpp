@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Records the full-rate telemetry to CSV while the plots run: a thread of its own with its own
 // ring reader, so a busy GUI cannot make it lose samples (the ring holds 4 s). The cycle

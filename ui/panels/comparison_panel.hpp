@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Live strategy comparison: every strategy's drive forces overlaid (the applied one drawn
 // thicker), a live table of peak and RMS force per strategy over the plot window against min-2

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // DexTAR's own controls: the singularity crossing preset, the multi-model blend (ε, α) and the
 // overconstraint η of eq. 12 (0 in use; non-zero for experiments), with the RT's answers.

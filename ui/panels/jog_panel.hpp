@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Jog: press and hold a button (or an arrow key) to move an axis at the speed of the slider;
 // the jog is refreshed every 50 ms while the press that started it is still held — the mouse

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Machine control: Enable, Disable, Reset and a large E-stop; the state and any fault reason
 // always in view. GUI thread.

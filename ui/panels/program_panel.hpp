@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // ARCHI trajectory programs in the console: a table of steps (open and save YAML, teach the
 // current pose as a move, add a dwell or a strategy change, edit, remove, reorder), the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Force distribution applied live: two-arm like, min-2 or min-inf, the blend time of a switch,
 // and the two-arm compression preload. GUI thread.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Trajectories: the paper's presets, or a goal pose with duration and profile; run, abort,
 // loop. nacelle-rt checks every move along its whole path and the reason of a refusal is shown.

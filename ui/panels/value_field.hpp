@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A number the operator types. A spin box clamps an out-of-range entry to its limit behind the
 // operator's back (type 400 N, get 300 N); this one keeps what was typed, shows it in red with

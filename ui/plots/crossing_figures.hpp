@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // PNG figures of DexTAR crossings, after the paper's Figs. 6 and 7 (torques, joint errors),
 // with δ and σ beside them, and the heat map of crossing margin. GUI thread; needs a

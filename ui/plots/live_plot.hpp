@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A rolling-window plot of telemetry channels (QCustomPlot). Samples arrive in batches, already
 // sorted by time, into one ColumnEnvelope per channel (min/max per pixel column, kept as they

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // PNG figures of a simulated move, after the ARCHI paper's Figs. 9–15: Cartesian errors,
 // velocities, accelerations, the drive forces of a strategy, and their null-space projection.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The plots' keys whenever the pointer is over a plot: P pauses and resumes them even while a
 // text field has the keyboard (it would otherwise type "p" there, or filter the event log on

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The console's plots share one dark look: the axes, ticks, labels and dotted grid in the
 // colours of the dark theme. GUI thread.

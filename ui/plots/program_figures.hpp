@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The preview of an ARCHI program as a figure: each strategy's largest predicted drive force
 // over program time, the force limit, and the steps marked. GUI thread (QCustomPlot); needs a

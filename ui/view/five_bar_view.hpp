@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // DexTAR drawn from the telemetry: the motors and the four links in their current assembly
 // mode, the target as a ghost, the recent path, the Type 2 singularity locus with the singular

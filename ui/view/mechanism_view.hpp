@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // ARCHI drawn from the telemetry: rails with each drive's stroke, carriages, arms, the nacelle,
 // the target pose as a ghost, the goal of the next move as a dotted preview, the recent path of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A panel's message (a refusal, a fault, a status) in space reserved for it: always `lines`
 // lines high whether it is empty or long, and never wider than its column, so that no button

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The console's benchmark mode (nacelle --stats-json FILE): what the operator's session cost
 // the GUI thread, measured from inside: frames drawn, the thread's CPU time, and the event

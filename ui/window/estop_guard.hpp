@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The E-STOP that nothing in the console can swallow. An application-wide event filter sees
 // every press before a menu, a combo box's pop-up, a context menu or a dialog does: a press on

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "window/main_window.hpp"
 #include "window/restyle.hpp"
 #include "window/save_dialog.hpp"
@@ -31,6 +32,7 @@
 #include <cmath>
 
 #include "config/archi_config.hpp"
+#include "licence.hpp"
 #include "link/link_names.hpp"
 #include "panels/comparison_panel.hpp"
 #include "panels/dextar_panel.hpp"
@@ -428,7 +430,10 @@ QString MainWindow::aboutText() const {
   return QString(
              "<b>Nacelle %1</b> — operator console for %2<br>"
              "Qt %3 (built with %4)<br>"
-             "shared-memory link ABI %5; nacelle-rt: %6")
+             "shared-memory link ABI %5; nacelle-rt: %6<br><br>" NACELLE_COPYRIGHT
+             "<br>Licence GPL-3.0-or-later: you may change and "
+             "redistribute it under its terms (see LICENSE). There is NO WARRANTY, to the "
+             "extent permitted by law. Plots: QCustomPlot (GPL-3.0-or-later).")
       .arg(NACELLE_VERSION, dextar_ ? "DexTAR" : "ARCHI", qVersion(), QT_VERSION_STR)
       .arg(link::kAbiVersion)
       .arg(rt_.connected() ? QString("pid %1, %2 Hz, same ABI").arg(rt_.rtPid()).arg(rt_.rate())

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The operator's console: the mechanism in the middle, panels and live plots in docks, the
 // machine's state and the loop's health in the status bar. Telemetry is pulled on a 30 Hz

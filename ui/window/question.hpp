@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // A yes/no question that blocks nothing: the E-STOP and Esc keep working while it is open.
 // GUI thread.

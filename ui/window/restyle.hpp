@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // QWidget::setStyleSheet re-polishes the widget on every call, even with the same sheet: at
 // 30-50 Hz that is a measurable share of the GUI thread. Labels that change colour with the

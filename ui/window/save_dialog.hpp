@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // "Save as…" for the console: a file dialog that blocks nothing, so the E-STOP button and the
 // Esc shortcut of the window behind it keep working while it is open. An existing file is

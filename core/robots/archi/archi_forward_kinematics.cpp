@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "robots/archi/archi_forward_kinematics.hpp"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Forward kinematics of ARCHI from measured drive positions (paper section II.2.1).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Inverse kinematics and the velocity Jacobians of ARCHI (paper section II.2).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The constant description of one ARCHI parallel sub-mechanism: geometry, drive limits, masses.
 // Filled by the config loader (rt/config) from resources/robots/archi.yaml; never changed by

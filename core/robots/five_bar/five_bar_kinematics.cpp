@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #include "robots/five_bar/five_bar_kinematics.hpp"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Kinematics of the five-bar (DexTAR paper, section 2; shared/DESIGN.md).
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The constant description of a symmetric five-bar (DexTAR): two motors on the base at
 // A = (−a/2, 0) and E = (a/2, 0), proximal links A–B and E–D, distal links B–C and D–C, all of
