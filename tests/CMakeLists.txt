@@ -21,7 +21,10 @@ function(nacelle_unit_test name)
   target_link_libraries(${name} PRIVATE nacelle_test_support GTest::gtest_main nacelle_warnings)
   # No test writes the operator's home (the console started by console_life_test saves its
   # layout there): a home in the build folder.
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT
+  # Labelled by its folder (unit, rt, integration, cli): `ctest -L unit`, or the fast preset.
+  list(GET ARGN 0 first_source)
+  get_filename_component(folder ${first_source} DIRECTORY)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${folder} ENVIRONMENT
                        "HOME=${CMAKE_BINARY_DIR}/test-home;XDG_CONFIG_HOME=${CMAKE_BINARY_DIR}/test-home/.config")
 endfunction()
 
@@ -133,7 +136,7 @@ if(TARGET nacelle-hal)
     NACELLE_CTL_PATH="$<TARGET_FILE:nacelle-ctl>" NACELLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(hal_machine_test nacelle-hal nacelle-rt nacelle-ctl)
   gtest_discover_tests(hal_machine_test DISCOVERY_TIMEOUT 60
-                       PROPERTIES RESOURCE_LOCK linuxcnc-hal TIMEOUT 120)
+                       PROPERTIES RESOURCE_LOCK linuxcnc-hal TIMEOUT 120 LABELS hal)
 endif()
 
 # The operator console, offscreen, against a real nacelle-rt: one main() for all of them
@@ -151,7 +154,7 @@ function(nacelle_console_test name)
                                              NACELLE_SCREENSHOT_DIR="${CMAKE_BINARY_DIR}")
   add_dependencies(${name} nacelle-rt)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+                       PROPERTIES LABELS ui ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endfunction()
 
 nacelle_console_test(main_window_test ui/main_window_test.cpp)
@@ -183,7 +186,7 @@ add_test(NAME Install.TheDebianPackageHoldsProgramsConfigsEntryAndManPages
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/package_test.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(Install.AStagedInstallFindsItsConfigsAndRuns
                      Install.TheDebianPackageHoldsProgramsConfigsEntryAndManPages
-                     PROPERTIES TIMEOUT 600)
+                     PROPERTIES TIMEOUT 600 LABELS install)
 
 # Not in the asan preset: it instruments everything already (and TSan cannot join ASan).
 if(NOT NACELLE_SANITIZE)
@@ -197,3 +200,4 @@ endif()
 
 add_test(NAME Licence.StatedInEverySourceFileAndEveryProgram
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/licence_check.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(Licence.StatedInEverySourceFileAndEveryProgram PROPERTIES LABELS unit)

@@ -17,5 +17,5 @@ target_compile_options(link_asan_test PRIVATE -fsanitize=address,undefined
                        -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 -g)
 target_link_options(link_asan_test PRIVATE -fsanitize=address,undefined)
 target_link_libraries(link_asan_test PRIVATE GTest::gtest_main nacelle_warnings)
-gtest_discover_tests(link_asan_test TEST_PREFIX "asan." DISCOVERY_TIMEOUT 60 PROPERTIES
+gtest_discover_tests(link_asan_test TEST_PREFIX "asan." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sanitizer
                      ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:exitcode=66;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")

@@ -21,3 +21,6 @@ add_executable(nacelle_dextar_bench dextar_bench.cpp)
 target_link_libraries(nacelle_dextar_bench PRIVATE nacelle_test_support nacelle::rt
                                                    benchmark::benchmark nacelle_warnings)
 add_test(NAME nacelle_dextar_bench_runs COMMAND nacelle_dextar_bench --benchmark_min_time=0.01)
+
+set_tests_properties(nacelle_core_bench_runs nacelle_sim_bench_runs nacelle_plot_bench_runs
+                     nacelle_dextar_bench_runs PROPERTIES LABELS bench)

@@ -8,4 +8,4 @@ target_link_options(rings_tsan_test PRIVATE -fsanitize=thread)
 target_link_libraries(rings_tsan_test PRIVATE nacelle_warnings)
 add_test(NAME rings_tsan_test COMMAND rings_tsan_test)
 set_tests_properties(rings_tsan_test PROPERTIES
-  ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1 exitcode=66 second_deadlock_stack=1")
+  ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1 exitcode=66 second_deadlock_stack=1" LABELS sanitizer)
