@@ -80,6 +80,7 @@ struct AmplifierHalPins {
   hal_bit_t* enable;
   hal_bit_t* ready;
   hal_bit_t* fault;
+  hal_bit_t* fault_reset;
   // Parameters (setp): the board's units against Nacelle's, applied while the drives are off.
   hal_float_t position_scale;   ///< m (rad) per board unit of position-fb, its sign the direction
   hal_float_t position_offset;  ///< m (rad) at a position-fb of 0
@@ -166,6 +167,7 @@ int newAmplifierPins(AmplifierHalPins& p, const char* kind, int n, const char* c
   pins.add(HAL_OUT, &p.enable, "amp-enable");
   pins.add(HAL_IN, &p.ready, "amp-ready");
   pins.add(HAL_IN, &p.fault, "amp-fault");
+  pins.add(HAL_OUT, &p.fault_reset, "amp-fault-reset");
   if (pins.error() != 0) return pins.error();
   int r = 0;
   r = r ? r
@@ -197,8 +199,8 @@ std::array<drives::AmplifierPins, N> amplifierPins(MachineHalPins& pins, bool ve
   std::array<drives::AmplifierPins, N> out{};
   for (std::size_t i = 0; i < N; ++i) {
     AmplifierHalPins& h = pins.amplifiers[i];
-    out[i] = {&h.command, &h.position, velocity_pin ? &h.velocity : nullptr,
-              &h.enable,  &h.ready,    &h.fault};
+    out[i] = {&h.command, &h.position,   velocity_pin ? &h.velocity : nullptr, &h.enable, &h.ready,
+              &h.fault,   &h.fault_reset};
   }
   return out;
 }

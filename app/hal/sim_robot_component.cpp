@@ -56,6 +56,7 @@ struct AmplifierHalPins {
   hal_bit_t* fault;             // out
   hal_bit_t* inject_fault;      // in
   hal_bit_t* inject_not_ready;  // in
+  hal_bit_t* fault_reset;       // in: a rising edge clears a latched fault whose cause is gone
 };
 
 struct RobotHalPins {
@@ -69,6 +70,7 @@ struct Robot {
   RobotHalPins* pins = nullptr;
   int count = 0;
   int enabled_cycles[4] = {};
+  bool fault_latched[4] = {}, reset_seen[4] = {};
   bool healthy = true;
   five_bar::Joints previous_angles = five_bar::Joints::Zero();
   double period = 0.0;
@@ -87,7 +89,14 @@ void amplifiers(Robot& r, double* produced) noexcept {
   const int delay = *r.pins->ready_delay;
   for (int i = 0; i < r.count; ++i) {
     AmplifierHalPins& p = r.pins->amplifiers[i];
-    const bool fault = *p.inject_fault;
+    // Like a real amplifier, a fault latches until a reset pulse comes after its cause went.
+    const bool reset = *p.fault_reset;
+    if (*p.inject_fault)
+      r.fault_latched[i] = true;
+    else if (reset && !r.reset_seen[i])
+      r.fault_latched[i] = false;
+    r.reset_seen[i] = reset;
+    const bool fault = r.fault_latched[i];
     r.enabled_cycles[i] = *p.enable && !fault ? r.enabled_cycles[i] + 1 : 0;
     const bool ready = r.enabled_cycles[i] > delay && !*p.inject_not_ready && !fault;
     *p.ready = ready;
@@ -144,6 +153,7 @@ int newPins(AmplifierHalPins& p, const char* kind, int n, const char* command,
   pins.add(HAL_OUT, &p.fault, "amp-fault");
   pins.add(HAL_IN, &p.inject_fault, "inject-fault");
   pins.add(HAL_IN, &p.inject_not_ready, "inject-not-ready");
+  pins.add(HAL_IN, &p.fault_reset, "amp-fault-reset");
   return pins.error();
 }
 

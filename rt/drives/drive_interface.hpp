@@ -33,6 +33,9 @@ class DriveInterface {
   /// Force commands (N) for this cycle and the amplifiers' enable; with `enabled` false the
   /// amplifiers produce no force.
   virtual void write(const archi::DriveVector& force, bool enabled) = 0;
+  /// Starts a pulse on the amplifiers' fault-reset outputs (over the next writes); false if
+  /// these drives have none, so that a fault clears at the amplifier itself or not at all.
+  virtual bool pulseFaultReset() noexcept { return false; }
 };
 
 }  // namespace nacelle::drives

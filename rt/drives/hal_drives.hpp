@@ -24,6 +24,7 @@ class PinArchiDrives final : public DriveInterface {
   void write(const archi::DriveVector& force, bool enabled) override {
     amplifiers_.write(force.data(), enabled);
   }
+  bool pulseFaultReset() noexcept override { return amplifiers_.pulseFaultReset(); }
   PinAmplifiers<4>& amplifiers() { return amplifiers_; }
 
  private:
@@ -45,6 +46,7 @@ class PinDextarMotors final : public MotorInterface {
   void write(const five_bar::Joints& torque, bool enabled) override {
     amplifiers_.write(torque.data(), enabled);
   }
+  bool pulseFaultReset() noexcept override { return amplifiers_.pulseFaultReset(); }
   PinAmplifiers<2>& amplifiers() { return amplifiers_; }
 
  private:

@@ -27,6 +27,8 @@ class MotorInterface {
   virtual MotorReadout read() = 0;
   /// Torques (N·m) for this cycle; with `enabled` false the motors produce none.
   virtual void write(const five_bar::Joints& torque, bool enabled) = 0;
+  /// As DriveInterface::pulseFaultReset.
+  virtual bool pulseFaultReset() noexcept { return false; }
   /// Where the platform really is, if the implementation knows (a simulation does, a robot
   /// does not): for drawing beside the estimate, never for control.
   virtual bool truePlatform(five_bar::Point& /*platform*/) const { return false; }

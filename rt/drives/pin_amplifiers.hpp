@@ -20,12 +20,13 @@ using Pin = T* const volatile*;
 
 /// One amplifier's pins; `velocity` may be null (then velocity comes from the position).
 struct AmplifierPins {
-  Pin<volatile double> command = nullptr;   ///< out: force (N) or torque (N·m) in board units
-  Pin<volatile double> position = nullptr;  ///< in: board units
-  Pin<volatile double> velocity = nullptr;  ///< in: board units per s
-  Pin<volatile bool> enable = nullptr;      ///< out
-  Pin<volatile bool> ready = nullptr;       ///< in
-  Pin<volatile bool> fault = nullptr;       ///< in
+  Pin<volatile double> command = nullptr;    ///< out: force (N) or torque (N·m) in board units
+  Pin<volatile double> position = nullptr;   ///< in: board units
+  Pin<volatile double> velocity = nullptr;   ///< in: board units per s
+  Pin<volatile bool> enable = nullptr;       ///< out
+  Pin<volatile bool> ready = nullptr;        ///< in
+  Pin<volatile bool> fault = nullptr;        ///< in
+  Pin<volatile bool> fault_reset = nullptr;  ///< out, optional: pulsed by a Reset
 };
 
 /// How a board's units meet Nacelle's, per drive.
@@ -94,11 +95,24 @@ class PinAmplifiers {
     started_ = true;
   }
 
+  /// A pulse of kFaultResetSeconds on every fault-reset output, over the next writes; false if
+  /// the pins have none.
+  bool pulseFaultReset() noexcept {
+    for (const AmplifierPins& p : pins_)
+      if (p.fault_reset == nullptr) return false;
+    reset_writes_left_ = static_cast<int>(std::ceil(kFaultResetSeconds / period_));
+    return true;
+  }
+  static constexpr double kFaultResetSeconds = 0.02;
+
   /// Commands in N (N·m) and the enables; with `enabled` false the commands are 0.
   void write(const double* command, bool enabled) noexcept {
     enabled_ = enabled;
+    const bool resetting = reset_writes_left_ > 0;
+    if (resetting) --reset_writes_left_;
     for (int i = 0; i < N; ++i) {
       const AmplifierPins& p = pins_[static_cast<std::size_t>(i)];
+      if (p.fault_reset != nullptr) **p.fault_reset = resetting;
       **p.command =
           enabled ? calibration_[static_cast<std::size_t>(i)].command_scale * command[i] : 0.0;
       **p.enable = enabled;
@@ -125,6 +139,7 @@ class PinAmplifiers {
 
   std::array<AmplifierCalibration, N> calibration_, requested_;
   bool enabled_ = false;
+  int reset_writes_left_ = 0;
   double period_;
   std::array<double, N> previous_{}, filtered_{};
   bool started_ = false;

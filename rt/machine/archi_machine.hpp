@@ -73,6 +73,7 @@ class ArchiMachine final : public MachineBase {
   config::ArchiConfig config_;
   MachineSettings settings_;
   drives::DriveInterface& drives_;
+  bool pulseAmplifierReset() override { return drives_.pulseFaultReset(); }
   archi::ArchiWorkspace workspace_;
   archi::ArchiDynamics dynamics_;
   control::ArchiController controller_;

@@ -69,6 +69,7 @@ class DextarMachine final : public MachineBase {
   config::DextarConfig config_;
   DextarMachineSettings settings_;
   drives::MotorInterface& motors_;
+  bool pulseAmplifierReset() override { return motors_.pulseFaultReset(); }
   five_bar::Point truth_ = five_bar::Point::Zero();  ///< the simulation's platform, if known
   five_bar::Joints last_position_ = five_bar::Joints::Zero();  ///< the last finite angles
   bool truth_known_ = false;

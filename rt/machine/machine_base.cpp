@@ -76,6 +76,7 @@ void MachineBase::beginCycle(std::int64_t now_ns) {
     if (drives_enabled_) startStop(true, "shutting down");
   }
   drainCommands(now_ns);
+  if (amplifier_reset_pending_) advanceAmplifierReset();
   if (state_ == MachineState::kMoving && !ownerAlive(now_ns)) {
     event(link::EventLevel::kWarning, 0, "watchdog: client %d silent for over %.0f ms, stopping",
           owner_, 1e3 * watchdog_timeout_);
@@ -297,22 +298,29 @@ bool MachineBase::executeCommon(int client, const link::Command& c, link::Reply&
       }
       if ((state_ == MachineState::kFault || state_ == MachineState::kEstop) &&
           (amplifiers_faulted_ & all_amplifiers_) != 0) {
+        if (amplifier_reset_pending_) {
+          reject(reply, link::RejectReason::kBadState,
+                 "the amplifiers' fault reset is under way (client %d)", amplifier_reset_client_);
+          return true;
+        }
+        // Amplifiers latch their faults: a reset pulse clears them if their cause is gone;
+        // the reply waits for them (deferred), at most kAmplifierResetWaitNs.
+        if (pulseAmplifierReset()) {
+          amplifier_reset_pending_ = true;
+          amplifier_reset_client_ = client;
+          amplifier_reset_generation_ = generationOf(client);
+          amplifier_reset_deadline_ns_ = now_ns_ + kAmplifierResetWaitNs;
+          amplifier_reset_reply_ = reply;
+          reply_deferred_ = true;
+          event(link::EventLevel::kInfo, 0, "reset: pulsing the amplifiers' fault reset");
+          return true;
+        }
         reject(reply, link::RejectReason::kBadState,
                "%s %d still reports an amplifier fault: clear it at the amplifier first",
                amplifier_noun_, firstOf(amplifiers_faulted_ & all_amplifiers_));
         return true;
       }
-      if (state_ == MachineState::kFault || state_ == MachineState::kEstop) {
-        if (state_ == MachineState::kEstop)
-          event(link::EventLevel::kInfo, 0, "e-stop reset by client %d", client);
-        fault_text_[0] = '\0';
-        fault_drives_ = 0;
-        estop_pid_ = 0;
-        estop_slot_ = -1;
-        initialised_ = false;  // re-estimate from scratch
-        onReset();
-        enterState(MachineState::kDisabled);
-      }
+      completeReset(client);
       return true;
     case link::CommandType::kAbort:
       if (state_ == MachineState::kMoving) startStop(false, "abort");
@@ -320,6 +328,45 @@ bool MachineBase::executeCommon(int client, const link::Command& c, link::Reply&
     default:
       return false;
   }
+}
+
+void MachineBase::completeReset(int client) {
+  if (state_ != MachineState::kFault && state_ != MachineState::kEstop) return;
+  if (state_ == MachineState::kEstop)
+    event(link::EventLevel::kInfo, 0, "e-stop reset by client %d", client);
+  fault_text_[0] = '\0';
+  fault_drives_ = 0;
+  estop_pid_ = 0;
+  estop_slot_ = -1;
+  initialised_ = false;  // re-estimate from scratch
+  onReset();
+  enterState(MachineState::kDisabled);
+}
+
+void MachineBase::advanceAmplifierReset() {
+  const std::uint32_t still = amplifiers_faulted_ & all_amplifiers_;
+  const bool client_here = generationOf(amplifier_reset_client_) == amplifier_reset_generation_;
+  link::Reply& reply = amplifier_reset_reply_;
+  reply.cycle = cycle_;
+  if (still == 0) {
+    amplifier_reset_pending_ = false;
+    if (estop_chain_open_) {  // opened while we waited
+      reject(reply, link::RejectReason::kBadState,
+             "the e-stop chain is open (estop-ok FALSE): close it first");
+    } else {
+      completeReset(amplifier_reset_client_);
+      std::snprintf(reply.text, sizeof reply.text, "the amplifiers' faults cleared");
+    }
+  } else if (now_ns_ > amplifier_reset_deadline_ns_) {
+    amplifier_reset_pending_ = false;
+    reject(reply, link::RejectReason::kBadState,
+           "%s %d still reports an amplifier fault %.0f ms after its reset pulse: clear its "
+           "cause at the amplifier",
+           amplifier_noun_, firstOf(still), 1e-6 * static_cast<double>(kAmplifierResetWaitNs));
+  } else {
+    return;
+  }
+  if (client_here) queueReply(amplifier_reset_client_, reply);
 }
 
 void MachineBase::reject(link::Reply& reply, link::RejectReason reason, const char* format, ...) {

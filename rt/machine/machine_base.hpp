@@ -79,6 +79,8 @@ class MachineBase {
   }
   /// After a reset from Fault: re-estimate from scratch on the next cycle.
   virtual void onReset() {}
+  /// Pulses the drives' fault-reset outputs; false if they have none.
+  virtual bool pulseAmplifierReset() { return false; }
   /// A motion is abandoned (stop or fault): cancel what depends on it.
   virtual void onAbandon(const char* why) { (void)why; }
   /// Entering `next` (ARCHI cancels a move still being checked).
@@ -201,6 +203,17 @@ class MachineBase {
   void readEstopWord();
   /// The header's disable word: any change since the last cycle is a disable request.
   void readDisableWord();
+  /// Leaves fault or e-stop for disabled (Reset's work once nothing stands in its way).
+  void completeReset(int client);
+  /// A Reset waiting on the amplifiers after their reset pulse: its reply once their faults
+  /// clear, or a refusal naming the drive after kAmplifierResetWait.
+  void advanceAmplifierReset();
+  static constexpr std::int64_t kAmplifierResetWaitNs = 500'000'000;
+  bool amplifier_reset_pending_ = false;
+  int amplifier_reset_client_ = -1;
+  std::uint32_t amplifier_reset_generation_ = 0;
+  std::int64_t amplifier_reset_deadline_ns_ = 0;
+  link::Reply amplifier_reset_reply_{};
   /// The header as nacelle-rt wrote it; a scribbled one is restored and the robot stopped, so
   /// that clients can attach again and nothing moves on a segment in doubt.
   void checkHeader();

@@ -223,6 +223,34 @@ TEST(HalMachine, CalibrationParametersTakeEffectOnlyWithTheDrivesOff) {
   EXPECT_NE(hal.status().state, link::MachineState::kFault) << hal.status().fault;
 }
 
+// Amplifiers latch their faults. Reset pulses their fault-reset inputs and waits for the
+// faults to clear; while the cause remains it is refused after 500 ms, naming the drive.
+TEST(HalMachine, ResetPulsesTheAmplifiersFaultResetAndWaitsForTheFaultToClear) {
+  REQUIRE_HAL();
+  HalMachine hal("archi-sim.hal", uniqueName("ampreset"));
+  ASSERT_TRUE(hal.ready()) << hal.log();
+  ASSERT_EQ(ctl({"--name", hal.name(), "enable"}), 0);
+  ASSERT_EQ(hal.halcmd("setp nacelle_sim_robot.drive.2.inject-fault TRUE"), 0);
+  ASSERT_TRUE(hal.waitState(link::MachineState::kFault, 200ms));
+  std::string err, out;
+  // The cause is still there: refused after the pulse and the wait.
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(ctl({"--name", hal.name(), "reset"}, &err, &out), 1);
+  EXPECT_GE(std::chrono::steady_clock::now() - start, 450ms);
+  EXPECT_NE((out + err).find("drive 2 still reports an amplifier fault"), std::string::npos)
+      << out << err;
+  EXPECT_EQ(hal.status().state, link::MachineState::kFault);
+  // The cause gone, the fault stays latched at the amplifier until the pulse clears it.
+  ASSERT_EQ(hal.halcmd("setp nacelle_sim_robot.drive.2.inject-fault FALSE"), 0);
+  std::this_thread::sleep_for(50ms);
+  EXPECT_EQ(hal.getp("nacelle.drive.2.amp-fault"), "TRUE") << "latched";
+  EXPECT_EQ(ctl({"--name", hal.name(), "reset"}, &err, &out), 0) << out << err;
+  EXPECT_EQ(hal.status().state, link::MachineState::kDisabled);
+  EXPECT_EQ(hal.getp("nacelle.drive.2.amp-fault"), "FALSE");
+  EXPECT_EQ(hal.getp("nacelle.drive.2.amp-fault-reset"), "FALSE") << "a pulse, not a level";
+  EXPECT_EQ(ctl({"--name", hal.name(), "enable"}), 0);
+}
+
 TEST(HalMachine, AnAmplifierThatNeverGetsReadyFailsTheEnableNamingIt) {
   REQUIRE_HAL();
   HalMachine hal("archi-sim.hal", uniqueName("ready"));

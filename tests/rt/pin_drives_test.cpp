@@ -78,6 +78,28 @@ TEST(PinDrives, ACalibrationSetWhileEnabledWaitsForTheDrivesToBeOff) {
   EXPECT_DOUBLE_EQ(drives.read().position[0], 1.5);
 }
 
+TEST(PinDrives, AFaultResetIsAPulseOfTwentyMillisecondsAndNeedsItsPins) {
+  Board board;
+  drives::PinArchiDrives without(board.pins(), {}, 0.0005);
+  EXPECT_FALSE(without.pulseFaultReset()) << "no fault-reset pins: nothing to pulse";
+  volatile bool reset[4] = {};
+  volatile bool* reset_pin[4];
+  std::array<drives::AmplifierPins, 4> pins = board.pins();
+  for (int i = 0; i < 4; ++i) {
+    reset_pin[i] = &reset[i];
+    pins[static_cast<std::size_t>(i)].fault_reset = &reset_pin[i];
+  }
+  drives::PinArchiDrives drives(pins, {}, 0.0005);
+  ASSERT_TRUE(drives.pulseFaultReset());
+  int high = 0;
+  for (int cycle = 0; cycle < 100; ++cycle) {
+    drives.write(archi::DriveVector::Zero(), false);
+    high += reset[3] ? 1 : 0;
+  }
+  EXPECT_EQ(high, 40) << "20 ms at 2 kHz";
+  EXPECT_FALSE(reset[0]);
+}
+
 TEST(PinDrives, APinMovedOntoASignalIsFollowed) {
   // HAL's `net` moves a pin onto its signal's storage after the component was built.
   Board board;
