@@ -56,8 +56,17 @@ const QColor kDrive[4] = {QColor(79, 195, 247), QColor(239, 83, 80), QColor(102,
                           QColor(206, 147, 216)};
 const QColor kAxis[3] = {QColor(79, 195, 247), QColor(239, 83, 80), QColor(230, 230, 230)};
 
+/// How a dock's panel scrolls when the dock is smaller than the panel.
+enum class Scroll {
+  kBoth,
+  /// Vertically only: for a panel laid out to fit the column, whose last line holds its
+  /// messages; a horizontal bar would sit over them ("archi-paper: done" was hidden under one
+  /// at 1366 × 768, brought by the vertical bar's 12 px).
+  kVertical,
+};
+
 QDockWidget* dock(QMainWindow* window, const QString& title, QWidget* content,
-                  Qt::DockWidgetArea area) {
+                  Qt::DockWidgetArea area, Scroll scrolling = Scroll::kBoth) {
   auto* d = new QDockWidget(title, window);
   d->setObjectName(title);
   if (title == "Machine") {
@@ -67,6 +76,8 @@ QDockWidget* dock(QMainWindow* window, const QString& title, QWidget* content,
     auto* scroll = new QScrollArea(d);
     scroll->setWidgetResizable(true);
     scroll->setFrameShape(QFrame::NoFrame);
+    if (scrolling == Scroll::kVertical)
+      scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
     scroll->setWidget(content);
     d->setWidget(scroll);
   }
@@ -109,7 +120,8 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
   connection_box_ = new QWidget(this);
   dock(this, "Connection", connection_box_, Qt::LeftDockWidgetArea);
   dock(this, "Machine", machine_, Qt::LeftDockWidgetArea);
-  QDockWidget* trajectory_dock = dock(this, "Trajectory", trajectory_, Qt::LeftDockWidgetArea);
+  QDockWidget* trajectory_dock =
+      dock(this, "Trajectory", trajectory_, Qt::LeftDockWidgetArea, Scroll::kVertical);
   QDockWidget* jog_dock = dock(this, "Jog", jog_, Qt::LeftDockWidgetArea);
   QDockWidget* strategy_dock = dock(this, "Strategy", strategy_, Qt::LeftDockWidgetArea);
   tabifyDockWidget(trajectory_dock, jog_dock);
