@@ -19,6 +19,9 @@ add_executable(nacelle-sim
   sim/output_options.cpp
   sim/dextar_commands.cpp
   sim/program_commands.cpp
+  sim/study_file.cpp
+  sim/study_engine.cpp
+  sim/study_commands.cpp
 )
 target_include_directories(nacelle-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle-sim PRIVATE nacelle::core nacelle::config nacelle::figures CLI11::CLI11

@@ -8,6 +8,7 @@
 #include "sim/number_list.hpp"
 #include "sim/program_commands.hpp"
 #include "sim/run_commands.hpp"
+#include "sim/study_commands.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"nacelle-sim: headless experiments and scripting for Nacelle's robots"};
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
   nacelle::sim::addArchiCommands(app);
   nacelle::sim::addRunCommands(app);
   nacelle::sim::addProgramCommands(app);
+  nacelle::sim::addStudyCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

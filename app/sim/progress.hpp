@@ -1,6 +1,7 @@
 #pragma once
 // A long command's sign of life on stderr: cells done, rate and time left. On a terminal one
-// line rewritten at most 5 times a second; otherwise (a log, CI) one line per 10 %.
+// line rewritten at most 5 times a second; otherwise (a log, CI, or asked to be quiet) one
+// line per 10 %.
 
 #include <unistd.h>
 
@@ -12,16 +13,20 @@ namespace nacelle::sim {
 
 class Progress {
  public:
-  Progress(std::string what, std::size_t total)
+  /// `already`: cells done before this run (a resumed study), left out of the rate.
+  Progress(std::string what, std::size_t total, std::size_t already = 0, bool quiet = false)
       : what_(std::move(what)),
         total_(total),
-        terminal_(::isatty(STDERR_FILENO) == 1),
+        done_(already),
+        already_(already),
+        last_tenth_(total == 0 ? 10 : 10 * already / total),
+        terminal_(!quiet && ::isatty(STDERR_FILENO) == 1),
         start_(std::chrono::steady_clock::now()),
         shown_(start_) {}
 
-  /// One more cell done.
-  void step() {
-    ++done_;
+  /// `cells` more cells done.
+  void step(std::size_t cells = 1) {
+    done_ += cells;
     const auto now = std::chrono::steady_clock::now();
     const double elapsed = std::chrono::duration<double>(now - start_).count();
     const std::size_t tenth = total_ == 0 ? 10 : 10 * done_ / total_;
@@ -32,7 +37,7 @@ class Progress {
     }
     shown_ = now;
     last_tenth_ = tenth;
-    const double rate = elapsed > 0 ? static_cast<double>(done_) / elapsed : 0.0;
+    const double rate = elapsed > 0 ? static_cast<double>(done_ - already_) / elapsed : 0.0;
     const double left = rate > 0 ? static_cast<double>(total_ - done_) / rate : 0.0;
     std::fprintf(stderr, "%s%s: %zu/%zu cells (%.0f %%), %.1f cells/s, %.0f s left%s",
                  terminal_ ? "\r" : "", what_.c_str(), done_, total_,
@@ -43,7 +48,7 @@ class Progress {
 
  private:
   std::string what_;
-  std::size_t total_, done_ = 0, last_tenth_ = 0;
+  std::size_t total_, done_, already_, last_tenth_;
   bool terminal_;
   std::chrono::steady_clock::time_point start_, shown_;
 };

@@ -29,9 +29,21 @@ archi::ArchiModel trueModel(const archi::ArchiModel& nominal, double mismatch) {
   return m;
 }
 
+namespace {
+archi::ArchiModel scaledModel(archi::ArchiModel m, const ArchiPlantSettings& settings) {
+  m.carriage_mass *= settings.mass_scale;
+  m.nacelle_mass *= settings.mass_scale;
+  m.nacelle_inertia *= settings.mass_scale;
+  m.arm_mass *= settings.mass_scale;
+  m.viscous_friction *= settings.friction_scale;
+  m.coulomb_friction *= settings.friction_scale;
+  return m;
+}
+}  // namespace
+
 ArchiPlant::ArchiPlant(const archi::ArchiModel& nominal, const ArchiPlantSettings& settings,
                        double period)
-    : model_(trueModel(nominal, settings.mismatch)),
+    : model_(scaledModel(trueModel(nominal, settings.mismatch), settings)),
       dynamics_(model_),
       settings_(settings),
       period_(period),

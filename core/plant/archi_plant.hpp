@@ -22,6 +22,10 @@ struct ArchiPlantSettings {
   double position_resolution = 1e-6;  ///< m per encoder count (0: none)
   double position_noise = 0.0;        ///< m rms, added before quantisation
   double mismatch = 0.03;  ///< fraction by which the true masses and friction exceed the model's
+  /// Further factors on the true masses and inertias, and on the friction, beyond the
+  /// mismatch: a study's model uncertainty draws them per cell, apart from each other.
+  double mass_scale = 1.0;
+  double friction_scale = 1.0;
   DriveVector drive_offsets = DriveVector::Zero();  ///< m, added to each sensor reading
   double end_stop_stiffness = 1e6;                  ///< N/m
   double end_stop_damping = 2e3;                    ///< N·s/m

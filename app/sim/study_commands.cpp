@@ -1,0 +1,320 @@
+#include "sim/study_commands.hpp"
+
+#include <csignal>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "config/config_error.hpp"
+#include "config/resource_paths.hpp"
+#include "config/text_file.hpp"
+#include "sim/number_list.hpp"
+#include "sim/progress.hpp"
+#include "sim/robot_options.hpp"
+#include "sim/study_engine.hpp"
+
+namespace nacelle::sim {
+// Named, so that the unity build's batches do not mix these helpers with other files'.
+namespace study_commands {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// Set by SIGINT: workers take no new group, the ones in flight finish and are written.
+volatile std::sig_atomic_t g_interrupted = 0;
+extern "C" void onInterrupt(int) {
+  g_interrupted = 1;
+}
+
+struct StudyOptions {
+  RobotOptions robot;
+  std::string file, out, shard = "0/1";
+  int jobs = 0;
+  bool quiet = false;
+};
+
+struct MergeOptions {
+  std::string out;
+  std::vector<std::string> dirs;
+};
+
+/// Writes `text` to `file` through a temporary and a rename: a kill leaves the old or the new.
+void writeAtomically(const fs::path& file, const std::string& text) {
+  const fs::path temporary = file.string() + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) throw UsageError(temporary.string() + ": cannot write");
+  }
+  std::error_code error;
+  fs::rename(temporary, file, error);
+  if (error) throw UsageError(file.string() + ": cannot write (" + error.message() + ")");
+}
+
+std::string sortedCsv(const std::map<std::size_t, std::string>& rows) {
+  std::string text = StudyEngine::header();
+  for (const auto& [index, row] : rows) text += row;
+  return text;
+}
+
+/// "I/N" with 0 ≤ I < N.
+void parseShard(const std::string& text, std::size_t& index, std::size_t& count) {
+  const std::size_t slash = text.find('/');
+  long i = -1, n = 0;
+  char* end = nullptr;
+  if (slash != std::string::npos) {
+    i = std::strtol(text.c_str(), &end, 10);
+    if (end != text.c_str() + slash) i = -1;
+    n = std::strtol(text.c_str() + slash + 1, &end, 10);
+    if (*end != '\0' || slash + 1 == text.size()) n = 0;
+  }
+  if (i < 0 || n < 1 || i >= n || n > 100000)
+    throw UsageError("--shard: expected I/N with 0 <= I < N, got '" + text + "'");
+  index = static_cast<std::size_t>(i);
+  count = static_cast<std::size_t>(n);
+}
+
+json readIdentity(const fs::path& dir) {
+  const fs::path file = dir / "study.json";
+  std::ifstream in(file);
+  if (!in) throw UsageError(dir.string() + ": not a study result (no study.json)");
+  try {
+    json j = json::parse(in);
+    if (!j.is_object() || !j.contains("study_hash") || !j["study_hash"].is_string() ||
+        !j.contains("cells") || !j["cells"].is_number_unsigned())
+      throw UsageError(file.string() + ": not a study identity");
+    return j;
+  } catch (const json::exception&) {
+    throw UsageError(file.string() + ": not valid JSON");
+  }
+}
+
+void runStudy(const StudyOptions& o) {
+  if (o.file.empty()) throw UsageError("study: FILE is required (or: study merge OUT DIR...)");
+  if (o.out.empty()) throw UsageError("study: --out DIR is required");
+  std::size_t shard = 0, shards = 1;
+  parseShard(o.shard, shard, shards);
+  const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
+  if (o.jobs < 0 || o.jobs > 1024) throw UsageError("--jobs: expected 1 to 1024 (0: every core)");
+  const unsigned jobs = o.jobs == 0 ? hardware : static_cast<unsigned>(o.jobs);
+
+  std::string study_text, config_text;
+  StudySpec spec;
+  const fs::path config_file =
+      o.robot.config.empty() ? config::defaultRobotConfig("archi") : fs::path(o.robot.config);
+  try {
+    study_text = config::readTextFile(o.file, "study file");
+    spec = parseStudy(study_text, o.file);
+    config_text = config::readTextFile(config_file, "robot configuration");
+  } catch (const config::ConfigError& e) {
+    throw UsageError(e.what());
+  }
+  const config::ArchiConfig robot = loadArchi(o.robot);
+  const StudyEngine engine(spec, robot);
+  const std::string hash = studyHash(study_text, config_text);
+
+  const fs::path dir = o.out;
+  std::error_code error;
+  fs::create_directories(dir, error);
+  if (error || !fs::is_directory(dir))
+    throw UsageError("--out: cannot create directory '" + o.out + "'");
+  const fs::path identity_file = dir / "study.json";
+  if (fs::exists(identity_file)) {
+    const json identity = readIdentity(dir);
+    if (identity["study_hash"].get<std::string>() != hash)
+      throw UsageError("--out: " + o.out + " holds the results of another study (hash " +
+                       identity["study_hash"].get<std::string>() + ", this one " + hash +
+                       "): give another folder");
+  } else {
+    // The study and robot file beside the results: what they are results of.
+    writeAtomically(dir / "study.yaml", study_text);
+    writeAtomically(identity_file, json{{"format", "nacelle-study-result"},
+                                        {"study_hash", hash},
+                                        {"study", fs::absolute(o.file).string()},
+                                        {"robot_config", fs::absolute(config_file).string()},
+                                        {"cells", engine.cells()},
+                                        {"groups", engine.groups()},
+                                        {"cells_per_group", engine.cellsPerGroup()}}
+                                           .dump(2) +
+                                       "\n");
+  }
+
+  // Resume: the complete groups already in cells.csv stay, anything else is run (again). The
+  // file is rewritten first, so a half-written row or group from a kill is gone before new
+  // rows follow it.
+  const fs::path csv = dir / "cells.csv";
+  std::map<std::size_t, std::string> rows;
+  if (fs::exists(csv)) rows = readCellRows(csv.string(), engine.cells());
+  const std::size_t per_group = engine.cellsPerGroup();
+  std::vector<std::size_t> todo;
+  std::size_t expected = 0, done = 0;
+  for (std::size_t g = 0; g < engine.groups(); ++g) {
+    if (g % shards != shard) continue;
+    expected += per_group;
+    bool complete = true;
+    for (std::size_t k = 0; k < per_group; ++k)
+      complete = complete && rows.count(g * per_group + k) > 0;
+    if (complete) {
+      done += per_group;
+    } else {
+      for (std::size_t k = 0; k < per_group; ++k) rows.erase(g * per_group + k);
+      todo.push_back(g);
+    }
+  }
+  // Rows of other shards' groups run into the same folder are kept: they are this study's.
+  writeAtomically(csv, sortedCsv(rows));
+
+  std::FILE* sink = std::fopen(csv.string().c_str(), "ab");
+  if (!sink) throw UsageError(csv.string() + ": cannot append");
+  if (!o.quiet && done > 0)
+    std::fprintf(stderr, "study: resuming, %zu of %zu cells already in %s\n", done, expected,
+                 csv.string().c_str());
+
+  g_interrupted = 0;
+  struct sigaction action {
+  }, previous{};
+  action.sa_handler = onInterrupt;
+  sigemptyset(&action.sa_mask);
+  ::sigaction(SIGINT, &action, &previous);
+
+  Progress progress("study", expected, done, o.quiet);
+  std::mutex lock;  // the sink, the progress and the first failure
+  std::exception_ptr failure;
+  std::atomic<std::size_t> next{0};
+  std::size_t ran = 0;
+  const auto start = std::chrono::steady_clock::now();
+  const auto worker = [&] {
+    experiment::MoveRun buffer;
+    for (;;) {
+      if (g_interrupted) return;
+      const std::size_t i = next.fetch_add(1);
+      if (i >= todo.size()) return;
+      try {
+        const std::string group_rows = engine.runGroup(todo[i], buffer);
+        const std::lock_guard<std::mutex> guard(lock);
+        // One write and a flush per group: a kill loses the groups in flight, no more.
+        if (std::fwrite(group_rows.data(), 1, group_rows.size(), sink) != group_rows.size() ||
+            std::fflush(sink) != 0)
+          throw UsageError(csv.string() + ": cannot write");
+        ran += per_group;
+        progress.step(per_group);
+      } catch (...) {
+        const std::lock_guard<std::mutex> guard(lock);
+        if (!failure) failure = std::current_exception();
+        g_interrupted = 1;
+        return;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  const unsigned threads =
+      std::max(1u, std::min<unsigned>(jobs, static_cast<unsigned>(todo.size())));
+  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::fclose(sink);
+  ::sigaction(SIGINT, &previous, nullptr);
+  if (failure) std::rethrow_exception(failure);
+
+  // Rows were appended as groups finished; in index order the file is the same whatever the
+  // threads did.
+  rows = readCellRows(csv.string(), engine.cells());
+  writeAtomically(csv, sortedCsv(rows));
+  std::map<std::size_t, std::string> mine;
+  for (const auto& [index, row] : rows)
+    if ((index / per_group) % shards == shard) mine.emplace(index, row);
+  writeAtomically(dir / "summary.json", studySummary(mine, hash, expected));
+  if (!o.quiet || g_interrupted)
+    std::fprintf(stderr,
+                 "study: %zu cells run in %.2f s (%.1f cells/s, %u jobs); %zu of %zu in %s\n", ran,
+                 wall, wall > 0 ? static_cast<double>(ran) / wall : 0.0, threads, mine.size(),
+                 expected, dir.string().c_str());
+  if (g_interrupted) {
+    std::fprintf(stderr, "study: interrupted; run the same command again to resume\n");
+    throw ExitCode{130};
+  }
+}
+
+void runMerge(const MergeOptions& o) {
+  if (o.dirs.empty()) throw UsageError("study merge: give OUT and at least one DIR");
+  json first;
+  std::map<std::size_t, std::string> rows;
+  for (const std::string& dir : o.dirs) {
+    const json identity = readIdentity(dir);
+    if (first.is_null()) {
+      first = identity;
+    } else if (identity["study_hash"] != first["study_hash"] ||
+               identity["cells"] != first["cells"]) {
+      throw UsageError("study merge: " + dir + " holds another study (hash " +
+                       identity["study_hash"].get<std::string>() + ") than " + o.dirs.front() +
+                       " (hash " + first["study_hash"].get<std::string>() + ")");
+    }
+    const fs::path csv = fs::path(dir) / "cells.csv";
+    if (!fs::exists(csv)) throw UsageError("study merge: " + dir + ": no cells.csv");
+    for (auto& [index, row] : readCellRows(csv.string(), first["cells"].get<std::size_t>())) {
+      const auto [at, fresh] = rows.emplace(index, row);
+      if (!fresh && at->second != row)
+        throw UsageError("study merge: cell " + std::to_string(index) + " differs between " +
+                         "shards (" + dir + ")");
+    }
+  }
+  const std::size_t cells = first["cells"].get<std::size_t>();
+  std::vector<std::size_t> missing;
+  for (std::size_t i = 0; i < cells; ++i)
+    if (!rows.count(i)) missing.push_back(i);
+  if (!missing.empty()) {
+    std::string list;
+    for (std::size_t k = 0; k < missing.size() && k < 20; ++k)
+      list += (k ? ", " : "") + std::to_string(missing[k]);
+    if (missing.size() > 20) list += ", ...";
+    throw UsageError("study merge: " + std::to_string(missing.size()) + " of " +
+                     std::to_string(cells) + " cells missing: " + list +
+                     " (run their shards, or resume them, first)");
+  }
+  const fs::path out = o.out;
+  std::error_code error;
+  fs::create_directories(out, error);
+  if (error || !fs::is_directory(out))
+    throw UsageError("study merge: cannot create directory '" + o.out + "'");
+  const std::string hash = first["study_hash"].get<std::string>();
+  writeAtomically(out / "study.json", first.dump(2) + "\n");
+  writeAtomically(out / "cells.csv", sortedCsv(rows));
+  writeAtomically(out / "summary.json", studySummary(rows, hash, cells));
+  std::fprintf(stderr, "study merge: %zu cells from %zu folders into %s\n", cells, o.dirs.size(),
+               o.out.c_str());
+}
+
+}  // namespace
+}  // namespace study_commands
+
+void addStudyCommands(CLI::App& app) {
+  using namespace study_commands;
+  auto study = std::make_shared<StudyOptions>();
+  auto merge = std::make_shared<MergeOptions>();
+  CLI::App* s = app.add_subcommand(
+      "study", "Run a study file's cells (moves × durations × profiles × strategies) into --out");
+  s->add_option("FILE", study->file, "Study file (YAML, format: nacelle-study)");
+  s->add_option("--out", study->out, "Result folder: cells.csv, summary.json (resumed if there)");
+  s->add_option("--jobs", study->jobs, "Threads (0, the default: every core)")->default_val(0);
+  s->add_option("--shard", study->shard, "Run only groups with index % N == I")->default_val("0/1");
+  s->add_flag("--quiet", study->quiet, "Progress as one line per 10 %");
+  s->add_option("--config", study->robot.config,
+                "Robot configuration file (default: resources/robots/archi.yaml)");
+  CLI::App* m = s->add_subcommand("merge", "Join shards' result folders into OUT, checked");
+  m->add_option("OUT", merge->out, "Merged result folder")->required();
+  m->add_option("DIR", merge->dirs, "Shard result folders")->required();
+  m->callback([merge] { runMerge(*merge); });
+  s->callback([study, m] {
+    if (!m->parsed()) runStudy(*study);
+  });
+}
+
+}  // namespace nacelle::sim

@@ -1,0 +1,456 @@
+#include "sim/study_engine.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "distribution/min_euclidean_norm.hpp"
+#include "distribution/min_infinity_norm.hpp"
+#include "distribution/two_arm_like.hpp"
+#include "robots/archi/archi_workspace.hpp"
+#include "sim/number_list.hpp"
+#include "trajectory/move_check.hpp"
+
+namespace nacelle::sim {
+// Named, so that the unity build's batches do not mix these helpers with other files'.
+namespace study_engine {
+namespace {
+
+using distribution::Strategy;
+
+/// SplitMix64: a seed per group from the study seed and the group's index, so a group's draws
+/// never depend on which groups ran before it, on which thread or shard.
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+/// A small generator with its own uniform and normal draws: std's distributions are
+/// implementation-defined, and shards may run on machines with another standard library.
+class Draw {
+ public:
+  explicit Draw(std::uint64_t seed) : state_(seed) {}
+  double uniform() {  // [0, 1)
+    state_ = mix(state_);
+    return static_cast<double>(state_ >> 11) * 0x1.0p-53;
+  }
+  double uniform(double low, double high) { return low + (high - low) * uniform(); }
+  double normal() {  // Box–Muller, one of the pair
+    const double u = 1.0 - uniform();
+    const double v = uniform();
+    return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * 3.14159265358979323846 * v);
+  }
+
+ private:
+  std::uint64_t state_;
+};
+
+double scale(const ScaleDraw& d, Draw& draw) {
+  // Drawn even when disabled, so turning one on does not change the other's draws.
+  const double x = d.distribution == Distribution::kUniform ? draw.uniform(-1.0, 1.0)
+                                                            : std::clamp(draw.normal(), -3.0, 3.0);
+  return d.enabled ? 1.0 + d.spread * x : 1.0;
+}
+
+const char* statusOf(trajectory::MoveFault fault) {
+  switch (fault) {
+    case trajectory::MoveFault::kNone:
+      return "ok";
+    case trajectory::MoveFault::kBadRequest:
+      return "bad-request";
+    case trajectory::MoveFault::kPose:
+      return "unreachable";
+    case trajectory::MoveFault::kDriveSpeed:
+      return "too-fast";
+    case trajectory::MoveFault::kDriveForce:
+      return "over-force";
+  }
+  return "refused";
+}
+
+/// A CSV field of free text: no separators, quotes or line ends.
+std::string field(std::string text) {
+  for (char& c : text)
+    if (c == ',' || c == '"' || c == '\n' || c == '\r') c = ';';
+  return text;
+}
+
+void add(std::string& row, const char* format, double value) {
+  char text[48];
+  std::snprintf(text, sizeof text, format, value);
+  row += ',';
+  row += text;
+}
+
+const std::vector<std::string>& columns() {
+  static const std::vector<std::string> names = {"cell",
+                                                 "group",
+                                                 "move",
+                                                 "goal_x",
+                                                 "goal_y",
+                                                 "goal_theta",
+                                                 "duration",
+                                                 "profile",
+                                                 "sample",
+                                                 "mass_scale",
+                                                 "friction_scale",
+                                                 "strategy",
+                                                 "preload",
+                                                 "status",
+                                                 "peak_f1",
+                                                 "peak_f2",
+                                                 "peak_f3",
+                                                 "peak_f4",
+                                                 "peak",
+                                                 "rms_f1",
+                                                 "rms_f2",
+                                                 "rms_f3",
+                                                 "rms_f4",
+                                                 "rms",
+                                                 "margin",
+                                                 "saturated_cycles",
+                                                 "max_error_xy_mm",
+                                                 "max_error_theta_deg",
+                                                 "max_true_error_xy_mm",
+                                                 "final_error_xy_mm",
+                                                 "peak_vs_min2",
+                                                 "detail"};
+  return names;
+}
+
+std::size_t column(const std::string& name) {
+  const auto& c = columns();
+  return static_cast<std::size_t>(std::find(c.begin(), c.end(), name) - c.begin());
+}
+
+std::vector<std::string> split(const std::string& row) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = row.find(',', start);
+    out.push_back(row.substr(start, comma - start));
+    if (comma == std::string::npos) return out;
+    start = comma + 1;
+  }
+}
+
+bool wholeNumber(const std::string& text, std::size_t& value) {
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  return error == std::errc() && end == text.data() + text.size() && !text.empty();
+}
+
+double numberOf(const std::string& text) {
+  double value = 0.0;
+  std::from_chars(text.data(), text.data() + text.size(), value);
+  return value;
+}
+
+}  // namespace
+}  // namespace study_engine
+
+using namespace study_engine;
+
+StudyEngine::StudyEngine(const StudySpec& spec, const config::ArchiConfig& config)
+    : spec_(spec), config_(config) {
+  if (spec.random) {
+    // Goals drawn in the box until one passes the workspace check with the soft stroke limits
+    // nacelle-rt uses: "reachable" as the machine means it. The draws are the study seed's
+    // alone, made once, so every shard sees the same moves.
+    const archi::ArchiWorkspace workspace(config.model);
+    const trajectory::MoveCheckOptions check;
+    Draw draw(mix(spec.seed ^ 0x6D6F766573ull));  // "moves"
+    const long attempts = 1000L * spec.random_count;
+    for (long a = 0; a < attempts && goals_.size() < static_cast<std::size_t>(spec.random_count);
+         ++a) {
+      const archi::Pose goal(draw.uniform(spec.box_x[0], spec.box_x[1]),
+                             draw.uniform(spec.box_y[0], spec.box_y[1]),
+                             draw.uniform(spec.box_theta[0], spec.box_theta[1]));
+      if (workspace.check(goal, check.stroke_margin).ok()) goals_.push_back(goal);
+    }
+    if (goals_.size() < static_cast<std::size_t>(spec.random_count))
+      throw UsageError("study: moves.random: found only " + std::to_string(goals_.size()) +
+                       " reachable goals in " + std::to_string(attempts) +
+                       " draws in the box: move the box into the workspace");
+  } else {
+    for (int ix = 0; ix < spec.grid_x.count; ++ix)
+      for (int iy = 0; iy < spec.grid_y.count; ++iy)
+        for (const double theta : spec.grid_theta)
+          goals_.emplace_back(spec.grid_x.at(ix), spec.grid_y.at(iy), theta);
+  }
+  // Preload changes two-arm alone: min-2 and min-inf run once per case, two-arm per preload.
+  for (const Strategy s : spec.strategies) {
+    if (s == Strategy::kTwoArmLike) {
+      for (const double p : spec.preloads) cells_.push_back({s, p});
+    } else {
+      cells_.push_back({s, 0.0});
+    }
+  }
+  groups_ = goals_.size() * spec.durations.size() * spec.profiles.size() *
+            static_cast<std::size_t>(spec.samples);
+}
+
+const std::string& StudyEngine::header() {
+  static const std::string text = [] {
+    std::string h;
+    for (const std::string& c : columns()) h += (h.empty() ? "" : ",") + c;
+    return h + "\n";
+  }();
+  return text;
+}
+
+std::string StudyEngine::runGroup(std::size_t group, experiment::MoveRun& run) const {
+  // Group index = ((move · durations + duration) · profiles + profile) · samples + sample.
+  const std::size_t samples = static_cast<std::size_t>(spec_.samples);
+  const std::size_t sample = group % samples;
+  const std::size_t profile_index = (group / samples) % spec_.profiles.size();
+  const std::size_t duration_index =
+      (group / samples / spec_.profiles.size()) % spec_.durations.size();
+  const std::size_t move = group / samples / spec_.profiles.size() / spec_.durations.size();
+  const archi::Pose& goal = goals_[move];
+  const double duration = spec_.durations[duration_index];
+  const trajectory::ProfileKind profile = spec_.profiles[profile_index];
+
+  // One plant draw for the whole group: every strategy of a case drives the same robot, so
+  // their peaks compare strategies, not draws.
+  Draw draw(mix(spec_.seed ^ mix(group)));
+  plant::ArchiPlantSettings plant = config_.plant;
+  plant.mass_scale = scale(spec_.mass, draw);
+  plant.friction_scale = scale(spec_.friction, draw);
+  plant.noise_seed = static_cast<unsigned>(draw.uniform() * 4294967295.0) | 1u;
+
+  const trajectory::CartesianMove path(spec_.start, goal,
+                                       trajectory::MotionProfile(profile, duration));
+  const archi::ArchiDynamics dynamics(config_.model);
+  const distribution::MinEuclideanNorm min2;
+  const distribution::MinInfinityNorm min_inf;
+
+  struct Cell {
+    std::string head, status, detail, figures;
+    double peak = 0.0;
+  };
+  std::vector<Cell> out(cells_.size());
+  double min2_peak = -1.0;
+  for (std::size_t k = 0; k < cells_.size(); ++k) {
+    const CellKind& kind = cells_[k];
+    Cell& cell = out[k];
+    const distribution::TwoArmLike two_arm(kind.preload);
+    const distribution::ForceDistribution* by_strategy[] = {&two_arm, &min2, &min_inf};
+    const trajectory::MoveVerdict verdict =
+        trajectory::checkMove(path, dynamics, *by_strategy[static_cast<int>(kind.strategy)]);
+    cell.status = statusOf(verdict.fault);
+    if (!verdict.ok()) {
+      cell.detail = field(trajectory::describe(verdict));
+      continue;
+    }
+    control::ArchiControlSettings control = config_.control;
+    control.preload = kind.preload;
+    experiment::MoveExperimentSettings settings;
+    settings.strategy = kind.strategy;
+    experiment::runArchiMove(config_.model, control, plant, path, settings, run);
+    const experiment::MoveSummary& m = run.summary;
+    if (!m.plant_healthy || run.samples.empty()) {
+      cell.status = "plant-fault";
+      cell.detail = "the simulated robot left its reachable set";
+      continue;
+    }
+    archi::DriveVector squares = archi::DriveVector::Zero();
+    long saturated = 0;
+    for (const experiment::MoveSample& s : run.samples) {
+      squares += s.applied.cwiseAbs2();
+      bool over = false;
+      for (int i = 0; i < 4; ++i)
+        over = over ||
+               std::abs(s.applied[i]) > config_.model.drives[static_cast<std::size_t>(i)].max_force;
+      saturated += over ? 1 : 0;
+    }
+    const archi::DriveVector rms = (squares / static_cast<double>(run.samples.size())).cwiseSqrt();
+    double margin = 1e300;
+    for (int i = 0; i < 4; ++i)
+      margin = std::min(margin, config_.model.drives[static_cast<std::size_t>(i)].max_force -
+                                    m.peak_force_per_drive[i]);
+    std::string& f = cell.figures;
+    for (int i = 0; i < 4; ++i) add(f, "%.3f", m.peak_force_per_drive[i]);
+    add(f, "%.3f", m.peak_force);
+    for (int i = 0; i < 4; ++i) add(f, "%.3f", rms[i]);
+    add(f, "%.3f", m.rms_force);
+    add(f, "%.3f", margin);
+    f += "," + std::to_string(saturated);
+    add(f, "%.4f", std::max(m.max_error_x_mm, m.max_error_y_mm));
+    add(f, "%.4f", m.max_error_theta_deg);
+    add(f, "%.4f", m.max_true_error_xy_mm);
+    add(f, "%.4f", m.final_error_xy_mm);
+    cell.peak = m.peak_force;
+    if (kind.strategy == Strategy::kMinEuclideanNorm) min2_peak = m.peak_force;
+  }
+
+  std::string rows;
+  const std::size_t first = group * cells_.size();
+  for (std::size_t k = 0; k < cells_.size(); ++k) {
+    const Cell& cell = out[k];
+    std::string row =
+        std::to_string(first + k) + "," + std::to_string(group) + "," + std::to_string(move);
+    add(row, "%.6f", goal.x());
+    add(row, "%.6f", goal.y());
+    add(row, "%.6f", goal.z());
+    add(row, "%.6f", duration);
+    row += "," + std::string(trajectory::profileName(profile)) + "," + std::to_string(sample);
+    add(row, "%.6f", plant.mass_scale);
+    add(row, "%.6f", plant.friction_scale);
+    row += "," + std::string(distribution::strategyName(cells_[k].strategy));
+    add(row, "%.3f", cells_[k].preload);
+    row += "," + cell.status;
+    if (cell.figures.empty()) {
+      row += std::string(17, ',');  // the figures' columns, empty
+    } else {
+      row += cell.figures;
+      if (min2_peak > 0.0) {
+        add(row, "%.4f", cell.peak / min2_peak);
+      } else {
+        row += ',';
+      }
+    }
+    row += "," + cell.detail + "\n";
+    rows += row;
+  }
+  return rows;
+}
+
+std::map<std::size_t, std::string> readCellRows(const std::string& file, std::size_t cells) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw UsageError(file + ": cannot read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string all = text.str();
+  std::map<std::size_t, std::string> rows;
+  if (all.empty()) return rows;
+  const std::string& header = StudyEngine::header();
+  if (all.compare(0, header.size(), header) != 0) {
+    // A header cut short by a kill while it was written is an empty result, not a foreign file.
+    if (all.find('\n') == std::string::npos && header.compare(0, all.size(), all) == 0) return rows;
+    throw UsageError(file + ": not a cells.csv this nacelle-sim writes (its first line differs)");
+  }
+  std::size_t start = header.size(), line = 2;
+  for (std::size_t end; (end = all.find('\n', start)) != std::string::npos;
+       start = end + 1, ++line) {
+    const std::string row = all.substr(start, end - start);
+    const std::vector<std::string> fields = split(row);
+    std::size_t index = 0;
+    if (fields.size() != columns().size() || !wholeNumber(fields[0], index) || index >= cells)
+      throw UsageError(file + ":" + std::to_string(line) + ": not a row of this study");
+    const auto [at, fresh] = rows.emplace(index, row + "\n");
+    if (!fresh && at->second != row + "\n")
+      throw UsageError(file + ":" + std::to_string(line) + ": cell " + std::to_string(index) +
+                       " given twice, differently");
+  }
+  // What follows the last newline is a row cut short: dropped, to be run again.
+  return rows;
+}
+
+std::string studySummary(const std::map<std::size_t, std::string>& rows, const std::string& hash,
+                         std::size_t expected) {
+  using nlohmann::json;
+  const std::size_t c_strategy = column("strategy"), c_preload = column("preload"),
+                    c_status = column("status"), c_peak = column("peak"),
+                    c_ratio = column("peak_vs_min2"), c_sat = column("saturated_cycles"),
+                    c_margin = column("margin"), c_group = column("group");
+  struct Stats {
+    std::map<std::string, long> status;
+    std::vector<double> peaks, ratios;
+    long saturated_cells = 0;
+    double least_margin = 1e300;
+  };
+  std::map<std::string, Stats> by;  // "two-arm", "two-arm@50.000", "min-2", "min-inf"
+  // Cases min-2 refuses that another strategy runs: where the choice decides feasibility.
+  std::map<std::size_t, bool> min2_ok;
+  std::map<std::string, std::map<std::size_t, bool>> ok_by_group;
+  for (const auto& [index, row] : rows) {
+    const std::vector<std::string> f = split(row.substr(0, row.size() - 1));
+    std::string name = f[c_strategy];
+    if (name == "two-arm" && numberOf(f[c_preload]) != 0.0) name += "@" + f[c_preload];
+    Stats& s = by[name];
+    ++s.status[f[c_status]];
+    std::size_t group = 0;
+    wholeNumber(f[c_group], group);
+    const bool ok = f[c_status] == "ok";
+    ok_by_group[name][group] = ok;
+    if (name == "min-2") min2_ok[group] = ok;
+    if (!ok) continue;
+    s.peaks.push_back(numberOf(f[c_peak]));
+    if (!f[c_ratio].empty()) s.ratios.push_back(numberOf(f[c_ratio]));
+    if (numberOf(f[c_sat]) > 0) ++s.saturated_cells;
+    s.least_margin = std::min(s.least_margin, numberOf(f[c_margin]));
+  }
+  const auto round = [](double v) { return std::round(v * 1e4) / 1e4; };
+  json strategies = json::object();
+  for (auto& [name, s] : by) {
+    json j;
+    j["status"] = s.status;
+    j["cells_ok"] = s.peaks.size();
+    if (!s.peaks.empty()) {
+      std::sort(s.peaks.begin(), s.peaks.end());
+      double sum = 0.0;
+      for (const double p : s.peaks) sum += p;
+      j["peak_force"] = {{"min", s.peaks.front()},
+                         {"median", s.peaks[s.peaks.size() / 2]},
+                         {"mean", round(sum / static_cast<double>(s.peaks.size()))},
+                         {"max", s.peaks.back()}};
+      j["least_margin"] = s.least_margin;
+      j["cells_commanding_beyond_the_limit"] = s.saturated_cells;
+    }
+    if (name != "min-2" && !s.ratios.empty()) {
+      std::sort(s.ratios.begin(), s.ratios.end());
+      double sum = 0.0;
+      long better = 0, worse = 0;
+      for (const double r : s.ratios) {
+        sum += r;
+        better += r < 0.95 ? 1 : 0;
+        worse += r > 1.05 ? 1 : 0;
+      }
+      j["peak_vs_min2"] = {{"cases", s.ratios.size()},
+                           {"min", s.ratios.front()},
+                           {"median", s.ratios[s.ratios.size() / 2]},
+                           {"mean", round(sum / static_cast<double>(s.ratios.size()))},
+                           {"max", s.ratios.back()},
+                           {"cases_5pct_lower", better},
+                           {"cases_5pct_higher", worse}};
+    }
+    if (name != "min-2" && !min2_ok.empty()) {
+      long rescued = 0;
+      for (const auto& [group, ok] : ok_by_group[name])
+        if (ok && min2_ok.count(group) && !min2_ok[group]) ++rescued;
+      j["cases_min2_refuses_this_runs"] = rescued;
+    }
+    strategies[name] = j;
+  }
+  const json summary{{"format", "nacelle-study-summary"},   {"study_hash", hash},
+                     {"cells_expected", expected},          {"cells_present", rows.size()},
+                     {"complete", rows.size() == expected}, {"strategies", strategies}};
+  return summary.dump(2) + "\n";
+}
+
+std::string studyHash(const std::string& study_text, const std::string& config_text) {
+  std::uint64_t h = 0xCBF29CE484222325ull;
+  const auto feed = [&h](const std::string& text) {
+    for (const char c : text) {
+      h ^= static_cast<unsigned char>(c);
+      h *= 0x100000001B3ull;
+    }
+    h ^= 0xFF;  // a separator no text byte run can imitate at the boundary
+    h *= 0x100000001B3ull;
+  };
+  feed("nacelle-study 1");
+  feed(study_text);
+  feed(config_text);
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+  return text;
+}
+
+}  // namespace nacelle::sim

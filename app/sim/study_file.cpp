@@ -1,0 +1,203 @@
+#include "sim/study_file.hpp"
+
+#include <cmath>
+#include <set>
+
+#include "config/yaml_reader.hpp"
+
+namespace nacelle::sim {
+// Named, so that the unity build's batches do not mix these helpers with other files'.
+namespace study_file {
+namespace {
+
+using config::YamlField;
+
+constexpr double kMaxSeconds = 600.0;      // nacelle-rt's longest move
+constexpr double kMinMoveSeconds = 0.001;  // nacelle-rt's shortest: two control periods
+// Far beyond ARCHI's reach (its rails are under 3 m): a study is refused there, not left to
+// fill a table with "unreachable".
+constexpr double kFar = 100.0;
+
+int wholeNumber(const YamlField& field, int low, int high) {
+  const double v = field.number();
+  if (v != std::floor(v) || v < low || v > high)
+    field.fail("must be a whole number in [" + std::to_string(low) + ", " + std::to_string(high) +
+               "], got " + config::shortened(field.text()));
+  return static_cast<int>(v);
+}
+
+/// A number or a non-empty list of numbers, each in [low, high].
+std::vector<double> numbers(const YamlField& field, double low, double high,
+                            const std::string& unit) {
+  if (!field.present()) field.fail("missing");
+  if (field.isScalar()) return {field.number(low, high, unit)};
+  if (!field.isList() || field.size() == 0) field.fail("must be a number or a non-empty list");
+  std::vector<double> out;
+  for (std::size_t i = 0; i < field.size(); ++i) out.push_back(field.at(i).number(low, high, unit));
+  return out;
+}
+
+archi::Pose pose(const YamlField& field) {
+  if (!field.present()) field.fail("missing");
+  if (!field.isList() || field.size() != 3) field.fail("must be [x, y, theta] (m, m, rad)");
+  return {field.at(0).number(-kFar, kFar, "m"), field.at(1).number(-kFar, kFar, "m"),
+          field.at(2).number(-kFar, kFar, "rad")};
+}
+
+StudyAxis axis(const YamlField& field) {
+  if (!field.isMap()) field.fail("must be a map {from: m, to: m, count: n}");
+  field.onlyKeys({"from", "to", "count"});
+  StudyAxis a;
+  a.from = field.at("from").number(-kFar, kFar, "m");
+  a.to = field.at("to").number(-kFar, kFar, "m");
+  a.count = wholeNumber(field.at("count"), 1, 10000);
+  return a;
+}
+
+void range(const YamlField& field, double out[2], const std::string& unit) {
+  if (!field.isList() || field.size() != 2) field.fail("must be [low, high] (" + unit + ")");
+  out[0] = field.at(0).number(-kFar, kFar, unit);
+  out[1] = field.at(1).number(-kFar, kFar, unit);
+  if (!(out[0] <= out[1])) field.fail("low must not exceed high");
+}
+
+ScaleDraw scaleDraw(const YamlField& field) {
+  ScaleDraw d;
+  if (!field.present()) return d;
+  if (!field.isMap()) field.fail("must be a map {distribution: uniform|normal, spread: fraction}");
+  field.onlyKeys({"distribution", "spread"});
+  const YamlField kind = field.at("distribution");
+  const std::string name = kind.text();
+  if (name == "uniform") {
+    d.distribution = Distribution::kUniform;
+  } else if (name == "normal") {
+    d.distribution = Distribution::kNormal;
+  } else {
+    kind.fail("unknown distribution " + config::inQuotes(name) + " (uniform, normal)");
+  }
+  // Half a model's mass either way is already another robot; a normal draw is clipped at
+  // 3 spreads so no draw reaches zero mass.
+  d.spread = field.at("spread").number(0.0, name == "normal" ? 0.3 : 0.9, "");
+  d.enabled = true;
+  return d;
+}
+
+}  // namespace
+}  // namespace study_file
+
+StudySpec parseStudy(const std::string& text, const std::string& name) {
+  using namespace study_file;
+  const config::YamlFile file(name, text);
+  const YamlField root = file.root();
+  if (!root.isMap()) root.fail("not a nacelle-study (expected a YAML map)");
+  root.onlyKeys({"format", "version", "robot", "seed", "moves", "durations", "profiles",
+                 "strategies", "preload", "uncertainty"});
+  const YamlField format = root.at("format");
+  if (!format.present() || format.text() != "nacelle-study")
+    format.fail("must be nacelle-study (is this a study file?)");
+  const YamlField version = root.at("version");
+  if (version.number() != kStudyVersion)
+    version.fail("version " + config::shortened(version.text()) +
+                 " is not supported (this Nacelle reads " + std::to_string(kStudyVersion) + ")");
+  const YamlField robot = root.at("robot");
+  if (robot.text() != "archi")
+    robot.fail("unknown robot " + config::inQuotes(robot.text()) +
+               " (studies know archi; DexTAR studies are not written yet)");
+
+  StudySpec spec;
+  const YamlField seed = root.at("seed");
+  // Whole numbers a double holds exactly, so the seed reads the same everywhere.
+  if (seed.present()) spec.seed = static_cast<std::uint64_t>(wholeNumber(seed, 0, 2147483647));
+
+  const YamlField moves = root.at("moves");
+  if (!moves.present()) moves.fail("missing");
+  if (!moves.isMap())
+    moves.fail("must be a map {start: [x, y, theta], grid: {...} or random: {...}}");
+  moves.onlyKeys({"start", "grid", "random"});
+  spec.start = pose(moves.at("start"));
+  const YamlField grid = moves.at("grid"), random = moves.at("random");
+  if (grid.present() == random.present())
+    moves.fail("needs exactly one of grid: {x, y, theta} or random: {count, x, y, theta}");
+  if (grid.present()) {
+    if (!grid.isMap()) grid.fail("must be a map {x: {...}, y: {...}, theta: rad or [rad, ...]}");
+    grid.onlyKeys({"x", "y", "theta"});
+    spec.grid_x = axis(grid.at("x"));
+    spec.grid_y = axis(grid.at("y"));
+    spec.grid_theta = numbers(grid.at("theta"), -kFar, kFar, "rad");
+  } else {
+    if (!random.isMap())
+      random.fail("must be a map {count: n, x: [m, m], y: [m, m], theta: [rad, rad]}");
+    random.onlyKeys({"count", "x", "y", "theta"});
+    spec.random = true;
+    spec.random_count = wholeNumber(random.at("count"), 1, 1000000);
+    range(random.at("x"), spec.box_x, "m");
+    range(random.at("y"), spec.box_y, "m");
+    range(random.at("theta"), spec.box_theta, "rad");
+  }
+
+  spec.durations = numbers(root.at("durations"), kMinMoveSeconds, kMaxSeconds, "s");
+
+  const YamlField profiles = root.at("profiles");
+  if (!profiles.present()) {
+    spec.profiles = {trajectory::ProfileKind::kSineRamp};
+  } else {
+    if (!profiles.isList() || profiles.size() == 0) profiles.fail("must be a non-empty list");
+    for (std::size_t i = 0; i < profiles.size(); ++i) {
+      const YamlField p = profiles.at(i);
+      const auto kind = trajectory::parseProfile(p.text());
+      if (!kind)
+        p.fail("unknown profile " + config::inQuotes(p.text()) +
+               " (sine-ramp, cycloidal, quintic)");
+      spec.profiles.push_back(*kind);
+    }
+  }
+
+  const YamlField strategies = root.at("strategies");
+  if (!strategies.present()) {
+    spec.strategies.assign(std::begin(distribution::kAllStrategies),
+                           std::end(distribution::kAllStrategies));
+  } else {
+    if (!strategies.isList() || strategies.size() == 0) strategies.fail("must be a non-empty list");
+    std::set<distribution::Strategy> seen;
+    for (std::size_t i = 0; i < strategies.size(); ++i) {
+      const YamlField s = strategies.at(i);
+      const auto strategy = distribution::parseStrategy(s.text());
+      if (!strategy)
+        s.fail("unknown strategy " + config::inQuotes(s.text()) + " (two-arm, min-2, min-inf)");
+      if (!seen.insert(*strategy).second) s.fail("given twice");
+      spec.strategies.push_back(*strategy);
+    }
+  }
+
+  const YamlField preload = root.at("preload");
+  if (preload.present()) spec.preloads = numbers(preload, -750.0, 750.0, "N");
+
+  const YamlField uncertainty = root.at("uncertainty");
+  if (uncertainty.present()) {
+    if (!uncertainty.isMap())
+      uncertainty.fail("must be a map {samples: n, mass: {...}, friction: {...}}");
+    uncertainty.onlyKeys({"samples", "mass", "friction"});
+    spec.samples = wholeNumber(uncertainty.at("samples"), 1, 100000);
+    spec.mass = scaleDraw(uncertainty.at("mass"));
+    spec.friction = scaleDraw(uncertainty.at("friction"));
+    if (!spec.mass.enabled && !spec.friction.enabled)
+      uncertainty.fail("draws nothing: give mass, friction or both");
+  }
+
+  const double moves_count = spec.random
+                                 ? spec.random_count
+                                 : static_cast<double>(spec.grid_x.count) * spec.grid_y.count *
+                                       static_cast<double>(spec.grid_theta.size());
+  double per_case = 0.0;
+  for (const auto s : spec.strategies)
+    per_case +=
+        s == distribution::Strategy::kTwoArmLike ? static_cast<double>(spec.preloads.size()) : 1.0;
+  const double cells = moves_count * static_cast<double>(spec.durations.size()) *
+                       static_cast<double>(spec.profiles.size()) * spec.samples * per_case;
+  if (cells > static_cast<double>(kMaxStudyCells))
+    root.fail("describes " + std::to_string(static_cast<long long>(cells)) + " cells, more than " +
+              std::to_string(kMaxStudyCells));
+  return spec;
+}
+
+}  // namespace nacelle::sim

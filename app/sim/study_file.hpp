@@ -1,0 +1,61 @@
+#pragma once
+// Study files: YAML, `format: nacelle-study`, `version: 1`, `robot: archi`. A study is a set of
+// ARCHI moves × durations × profiles × strategies (× two-arm preloads), optionally under model
+// uncertainty. Every key and value is checked on load through YamlFile/YamlField, and a bad one
+// is refused as "FILE:LINE: key.path: problem", like the robot configurations and programs.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "distribution/force_distribution.hpp"
+#include "robots/archi/archi_types.hpp"
+#include "trajectory/motion_profile.hpp"
+
+namespace nacelle::sim {
+
+inline constexpr int kStudyVersion = 1;
+/// A study larger than this is a typo (count: 1e9), not a plan: it is refused on load.
+inline constexpr std::size_t kMaxStudyCells = 10'000'000;
+
+struct StudyAxis {
+  double from = 0.0, to = 0.0;
+  int count = 1;
+  double at(int i) const {
+    return count == 1 ? from : from + (to - from) * static_cast<double>(i) / (count - 1);
+  }
+};
+
+enum class Distribution { kUniform, kNormal };
+
+/// A relative scale drawn per cell: 1 + U(−spread, spread) or 1 + N(0, spread).
+struct ScaleDraw {
+  bool enabled = false;
+  Distribution distribution = Distribution::kUniform;
+  double spread = 0.0;
+};
+
+struct StudySpec {
+  std::uint64_t seed = 1;
+  archi::Pose start = archi::Pose::Zero();
+  // Either a grid of goals...
+  bool random = false;
+  StudyAxis grid_x, grid_y;
+  std::vector<double> grid_theta;
+  // ...or `random_count` goals drawn in a box, each a reachable pose.
+  int random_count = 0;
+  double box_x[2] = {0, 0}, box_y[2] = {0, 0}, box_theta[2] = {0, 0};
+
+  std::vector<double> durations;
+  std::vector<trajectory::ProfileKind> profiles;
+  std::vector<distribution::Strategy> strategies;  ///< in the file's order, no repeats
+  std::vector<double> preloads{0.0};               ///< N, two-arm's compression c
+
+  int samples = 1;  ///< plant draws per move case (uncertainty), 1 without
+  ScaleDraw mass, friction;
+};
+
+/// Parses and checks a study; `name` stands for the file in messages. Throws ConfigError.
+StudySpec parseStudy(const std::string& text, const std::string& name);
+
+}  // namespace nacelle::sim

@@ -1,0 +1,366 @@
+// nacelle-sim study run as a user runs it: the same bytes whatever the threads, shards or
+// interruptions, and bad study files refused with the key and line.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SimRun {
+  int exit_code = -1;
+  std::string err;
+};
+
+/// A fresh folder of this test process.
+std::string scratch(const std::string& name) {
+  const fs::path dir =
+      fs::path(::testing::TempDir()) / ("nacelle-study-" + std::to_string(::getpid())) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir.parent_path());
+  return dir.string();
+}
+
+std::string readFile(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void writeFile(const std::string& file, const std::string& text) {
+  std::ofstream(file, std::ios::binary) << text;
+}
+
+/// Starts nacelle-sim with `args`, stderr to `err_file`, stdout discarded.
+pid_t spawnSim(const std::vector<std::string>& args, const std::string& err_file) {
+  std::vector<std::string> all{NACELLE_SIM_PATH};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_file.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = -1;
+  const int error = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  return error == 0 ? pid : -1;
+}
+
+int waitExit(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+SimRun runSim(const std::vector<std::string>& args) {
+  const std::string err_file = scratch("stderr.txt");
+  SimRun run;
+  const pid_t pid = spawnSim(args, err_file);
+  EXPECT_GT(pid, 0);
+  if (pid <= 0) return run;
+  run.exit_code = waitExit(pid);
+  run.err = readFile(err_file);
+  return run;
+}
+
+/// A small study of short moves near the paper's start, `groups` move cases of 3 cells.
+std::string studyText(int grid_x, int grid_y, const std::string& extra = "") {
+  return "format: nacelle-study\n"
+         "version: 1\n"
+         "robot: archi\n"
+         "seed: 11\n"
+         "moves:\n"
+         "  start: [1.1, -0.6, 0]\n"
+         "  grid:\n"
+         "    x: {from: 1.05, to: 1.15, count: " +
+         std::to_string(grid_x) +
+         "}\n"
+         "    y: {from: -0.62, to: -0.58, count: " +
+         std::to_string(grid_y) +
+         "}\n"
+         "    theta: [0, 0.2]\n"
+         "durations: [0.1]\n" +
+         extra;
+}
+
+const std::string kUncertainty =
+    "uncertainty:\n"
+    "  samples: 2\n"
+    "  mass: {distribution: uniform, spread: 0.1}\n"
+    "  friction: {distribution: normal, spread: 0.1}\n";
+
+std::string writeStudy(const std::string& name, const std::string& text) {
+  const std::string file = scratch(name + ".yaml");
+  writeFile(file, text);
+  return file;
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+std::vector<std::string> fields(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream in(line);
+  for (std::string f; std::getline(in, f, ',');) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+/// Runs `study` into a new folder `name` with `args`; the folder.
+std::string runInto(const std::string& study, const std::string& name,
+                    std::vector<std::string> args = {}) {
+  const std::string dir = scratch(name);
+  std::vector<std::string> all{"study", study, "--out", dir, "--quiet"};
+  all.insert(all.end(), args.begin(), args.end());
+  const SimRun r = runSim(all);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return dir;
+}
+
+TEST(StudyCli, JobsOneAndTwoWriteTheSameBytes) {
+  const std::string study = writeStudy("jobs", studyText(2, 2, kUncertainty));
+  const std::string one = runInto(study, "one", {"--jobs", "1"});
+  const std::string two = runInto(study, "two", {"--jobs", "2"});
+  const std::string csv = readFile(one + "/cells.csv");
+  EXPECT_EQ(csv, readFile(two + "/cells.csv"));
+  EXPECT_EQ(readFile(one + "/summary.json"), readFile(two + "/summary.json"));
+
+  // 2 × 2 × 2 goals × 2 plant draws = 16 cases of 3 strategies, in index order.
+  const std::vector<std::string> rows = lines(csv);
+  ASSERT_EQ(rows.size(), 1u + 48u);
+  const std::vector<std::string> header = fields(rows[0]);
+  const auto col = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const std::vector<std::string> f = fields(rows[i]);
+    ASSERT_EQ(f.size(), header.size()) << rows[i];
+    EXPECT_EQ(f[0], std::to_string(i - 1));
+    ASSERT_EQ(f[col("status")], "ok") << rows[i];
+    const double peak = std::stod(f[col("peak")]), ratio = std::stod(f[col("peak_vs_min2")]);
+    EXPECT_GT(peak, 1.0);
+    EXPECT_NEAR(std::stod(f[col("margin")]), 750.0 - peak, 1e-3);
+    if (f[col("strategy")] == "min-2") {
+      EXPECT_EQ(f[col("peak_vs_min2")], "1.0000");
+    }
+    // min-inf minimises the largest force: a case where it needs more than min-2 is a bug.
+    if (f[col("strategy")] == "min-inf") {
+      EXPECT_LE(ratio, 1.0 + 1e-3) << rows[i];
+    }
+    // One plant draw per case, the same for its three strategies, and a draw, not 1.
+    const std::string& first_of_case = rows[1 + 3 * ((i - 1) / 3)];
+    EXPECT_EQ(f[col("mass_scale")], fields(first_of_case)[col("mass_scale")]);
+    EXPECT_NE(f[col("mass_scale")], "1.000000");
+  }
+  const auto summary = nlohmann::json::parse(readFile(one + "/summary.json"));
+  EXPECT_EQ(summary["cells_present"], 48);
+  EXPECT_EQ(summary["complete"], true);
+  EXPECT_EQ(summary["strategies"]["min-inf"]["cells_ok"], 16);
+}
+
+TEST(StudyCli, ThreeShardsMergedAreOneRunByteForByte) {
+  const std::string study = writeStudy("shards", studyText(2, 2, kUncertainty));
+  const std::string whole = runInto(study, "whole");
+  std::vector<std::string> merge{"study", "merge", scratch("merged")};
+  for (int i = 0; i < 3; ++i) {
+    const std::string shard = "shard" + std::to_string(i);
+    merge.push_back(runInto(study, shard, {"--shard", std::to_string(i) + "/3", "--jobs", "1"}));
+    // A shard holds its share only.
+    EXPECT_LT(lines(readFile(merge.back() + "/cells.csv")).size(), 49u);
+  }
+  const SimRun r = runSim(merge);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(readFile(merge[2] + "/cells.csv"), readFile(whole + "/cells.csv"));
+  EXPECT_EQ(readFile(merge[2] + "/summary.json"), readFile(whole + "/summary.json"));
+}
+
+TEST(StudyCli, MergeRefusesAnotherStudyAndNamesMissingCells) {
+  const std::string study = writeStudy("a", studyText(1, 2));
+  const std::string shard0 = runInto(study, "a0", {"--shard", "0/2"});
+  const std::string shard1 = runInto(study, "a1", {"--shard", "1/2"});
+  // Only shard 0: groups 1 and 3 (cells 3-5, 9-11) are missing, and named.
+  SimRun r = runSim({"study", "merge", scratch("m1"), shard0});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("6 of 12 cells missing: 3, 4, 5, 9, 10, 11"), std::string::npos) << r.err;
+
+  const std::string other_study = writeStudy("c", [] {
+    std::string t = studyText(1, 2);
+    t.replace(t.find("seed: 11"), 8, "seed: 12");
+    return t;
+  }());
+  const std::string foreign = runInto(other_study, "c1", {"--shard", "1/2"});
+  r = runSim({"study", "merge", scratch("m2"), shard0, foreign});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("holds another study"), std::string::npos) << r.err;
+  // Nor does a run add another study's cells to a folder.
+  r = runSim({"study", other_study, "--out", shard0, "--quiet"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("holds the results of another study"), std::string::npos) << r.err;
+
+  r = runSim({"study", "merge", scratch("m3"), shard0, shard1});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+/// Waits until `csv` holds at least `rows` complete rows after its header (or 20 s).
+bool waitForRows(const std::string& csv, std::size_t rows) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (std::chrono::steady_clock::now() < until) {
+    const std::string text = readFile(csv);
+    if (static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) >= rows + 1)
+      return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return false;
+}
+
+TEST(StudyCli, InterruptedRunStopsAfterItsCellsInFlightAndResumesToTheSameResult) {
+  // 12 × 10 × 2 = 240 cases: long enough (about a second) to be interrupted.
+  const std::string study = writeStudy("long", studyText(12, 10));
+  const std::string reference = runInto(study, "reference", {"--jobs", "2"});
+  const std::string dir = scratch("interrupted");
+  const pid_t pid = spawnSim({"study", study, "--out", dir, "--jobs", "2", "--quiet"},
+                             scratch("interrupted-stderr.txt"));
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(waitForRows(dir + "/cells.csv", 6));
+  ::kill(pid, SIGINT);
+  EXPECT_EQ(waitExit(pid), 130);
+  // Whole cases only, sorted, and fewer than all of them.
+  const std::vector<std::string> rows = lines(readFile(dir + "/cells.csv"));
+  ASSERT_GT(rows.size(), 1u);
+  EXPECT_LT(rows.size(), 1u + 720u);
+  EXPECT_EQ((rows.size() - 1) % 3, 0u);
+  for (std::size_t i = 2; i < rows.size(); ++i)
+    EXPECT_LT(std::stoul(fields(rows[i - 1])[0]), std::stoul(fields(rows[i])[0]));
+  const auto partial = nlohmann::json::parse(readFile(dir + "/summary.json"));
+  EXPECT_EQ(partial["complete"], false);
+
+  const SimRun r = runSim({"study", study, "--out", dir, "--jobs", "1"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("resuming"), std::string::npos) << r.err;
+  EXPECT_EQ(readFile(dir + "/cells.csv"), readFile(reference + "/cells.csv"));
+  EXPECT_EQ(readFile(dir + "/summary.json"), readFile(reference + "/summary.json"));
+}
+
+TEST(StudyCli, KilledRunAndACutLastRowAreRedone) {
+  const std::string study = writeStudy("killed", studyText(12, 10));
+  const std::string reference = runInto(study, "reference");
+  const std::string dir = scratch("killed");
+  const pid_t pid =
+      spawnSim({"study", study, "--out", dir, "--quiet"}, scratch("killed-stderr.txt"));
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(waitForRows(dir + "/cells.csv", 3));
+  ::kill(pid, SIGKILL);
+  waitExit(pid);
+  // As a kill in the middle of a write leaves it: the last row cut short, its case incomplete.
+  std::string text = readFile(dir + "/cells.csv");
+  ASSERT_LT(lines(text).size(), 1u + 720u);
+  const std::size_t last = text.rfind('\n', text.size() - 2);
+  text.resize(last + 1 + (text.size() - last) / 2);
+  writeFile(dir + "/cells.csv", text);
+
+  const SimRun r = runSim({"study", study, "--out", dir, "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(readFile(dir + "/cells.csv"), readFile(reference + "/cells.csv"));
+  // And a finished study run again runs nothing and changes nothing.
+  const SimRun again = runSim({"study", study, "--out", dir});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.err.find("0 cells run"), std::string::npos) << again.err;
+  EXPECT_EQ(readFile(dir + "/cells.csv"), readFile(reference + "/cells.csv"));
+}
+
+TEST(StudyCli, UnreachableAndRefusedMovesAreCellsWithAStatus) {
+  // x = 1.7 m, y = -0.05 m puts the arms flat on the rails; a 1 ms move needs kilonewtons.
+  std::string text = studyText(1, 1);
+  text.replace(text.find("x: {from: 1.05, to: 1.15, count: 1}"), 35,
+               "x: {from: 1.1, to: 1.7, count: 2}");
+  text.replace(text.find("y: {from: -0.62, to: -0.58, count: 1}"), 37,
+               "y: {from: -0.62, to: -0.05, count: 2}");
+  text.replace(text.find("durations: [0.1]"), 16, "durations: [0.1, 0.001]");
+  const std::string dir = runInto(writeStudy("unreachable", text), "unreachable");
+  const std::string csv = readFile(dir + "/cells.csv");
+  EXPECT_NE(csv.find(",unreachable,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",over-force,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",ok,"), std::string::npos) << csv;
+  const auto summary = nlohmann::json::parse(readFile(dir + "/summary.json"));
+  EXPECT_EQ(summary["complete"], true);
+}
+
+TEST(StudyCli, BadStudyFilesAreRefusedWithTheKeyAndLine) {
+  struct Case {
+    std::string from, to, words;
+  };
+  const std::string good = studyText(1, 1);
+  const Case cases[] = {
+      {"format: nacelle-study", "format: nacelle-program", ":1: format: must be nacelle-study"},
+      {"version: 1", "version: 2", ":2: version: version 2 is not supported"},
+      {"robot: archi", "robot: dextar", ":3: robot: unknown robot 'dextar'"},
+      {"seed: 11", "seed: 1.5", ":4: seed: must be a whole number"},
+      {"  start: [1.1, -0.6, 0]", "  start: [1.1, -0.6]", ":6: moves.start: must be [x, y, theta]"},
+      {"count: 1}\n    y", "count: 0}\n    y", ":8: moves.grid.x.count: must be a whole number"},
+      {"to: -0.58", "to: abc", ":9: moves.grid.y.to: expected a number, got 'abc'"},
+      {"theta: [0, 0.2]", "theta: [0, .nan]", ":10: moves.grid.theta[1]: expected a finite number"},
+      {"durations: [0.1]", "durations: [0.1, 0]", ":11: durations[1]: expected 0.001 to 600 s"},
+      {"durations: [0.1]", "durations: [0.1]\nprofiles: [zigzag]",
+       ":12: profiles[0]: unknown profile 'zigzag'"},
+      {"durations: [0.1]", "durations: [0.1]\nstrategies: [min-2, min-2]",
+       ":12: strategies[1]: given twice"},
+      {"durations: [0.1]", "durations: [0.1]\npreload: [0, 900]",
+       ":12: preload[1]: expected -750 to 750 N"},
+      {"durations: [0.1]", "durations: [0.1]\ncolour: red", ":12: unknown key 'colour'"},
+      {"durations: [0.1]",
+       "durations: [0.1]\nuncertainty:\n  samples: 2\n  mass: {distribution: cauchy, spread: 0.1}",
+       ":14: uncertainty.mass.distribution: unknown distribution 'cauchy'"},
+      {"durations: [0.1]", "durations: [0.1]\nuncertainty:\n  samples: 2",
+       ":13: uncertainty: draws nothing"},
+      {"  grid:", "  random: {count: 2, x: [1, 1.2], y: [-0.7, -0.5], theta: [0, 0]}\n  grid:",
+       ":6: moves: needs exactly one of grid"},
+      {"durations: [0.1]", "durations: [0.1]\nseed: 3", ":12: seed: given twice (first at line 4)"},
+  };
+  for (const Case& c : cases) {
+    std::string text = good;
+    const std::size_t at = text.find(c.from);
+    ASSERT_NE(at, std::string::npos) << c.from;
+    text.replace(at, c.from.size(), c.to);
+    const std::string file = writeStudy("bad", text);
+    const std::string dir = scratch("bad-out");
+    const SimRun r = runSim({"study", file, "--out", dir});
+    EXPECT_EQ(r.exit_code, 2) << c.to;
+    EXPECT_NE(r.err.find(file + c.words), std::string::npos) << c.to << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(dir)) << "a refused study must leave no result folder";
+  }
+  const SimRun shard =
+      runSim({"study", writeStudy("ok", good), "--out", scratch("x"), "--shard", "3/3"});
+  EXPECT_EQ(shard.exit_code, 2);
+  EXPECT_NE(shard.err.find("--shard"), std::string::npos) << shard.err;
+}
+
+}  // namespace
