@@ -24,6 +24,11 @@ class Progress {
         start_(std::chrono::steady_clock::now()),
         shown_(start_) {}
 
+  /// Ends a terminal's line left open by a run stopped before its last cell.
+  void stop() {
+    if (terminal_ && done_ < total_) std::fputc('\n', stderr);
+  }
+
   /// `cells` more cells done.
   void step(std::size_t cells = 1) {
     done_ += cells;

@@ -222,6 +222,7 @@ void runStudy(const StudyOptions& o) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::fclose(sink);
   ::sigaction(SIGINT, &previous, nullptr);
+  progress.stop();
   if (failure) std::rethrow_exception(failure);
 
   // Rows were appended as groups finished; in index order the file is the same whatever the

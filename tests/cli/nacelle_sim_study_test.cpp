@@ -296,6 +296,30 @@ TEST(StudyCli, KilledRunAndACutLastRowAreRedone) {
   EXPECT_EQ(readFile(dir + "/cells.csv"), readFile(reference + "/cells.csv"));
 }
 
+TEST(StudyCli, RandomGoalsAreReachableAndTheSeedsOwn) {
+  const std::string random =
+      "format: nacelle-study\nversion: 1\nrobot: archi\nseed: SEED\nmoves:\n"
+      "  start: [1.1, -0.6, 0]\n"
+      "  random: {count: 6, x: [0.6, 1.8], y: [-0.9, -0.2], theta: [-0.3, 0.3]}\n"
+      "durations: [0.5]\nstrategies: [min-2]\n";
+  const auto withSeed = [&](const char* seed) {
+    std::string t = random;
+    t.replace(t.find("SEED"), 4, seed);
+    return t;
+  };
+  const std::string a = readFile(runInto(writeStudy("r1", withSeed("1")), "r1") + "/cells.csv");
+  const std::string again =
+      readFile(runInto(writeStudy("r1b", withSeed("1")), "r1b", {"--jobs", "1"}) + "/cells.csv");
+  const std::string b = readFile(runInto(writeStudy("r2", withSeed("2")), "r2") + "/cells.csv");
+  EXPECT_EQ(a, again);
+  EXPECT_NE(a, b);
+  const std::vector<std::string> rows = lines(a);
+  ASSERT_EQ(rows.size(), 7u);
+  // The box reaches far outside the workspace; the goals drawn in it do not.
+  for (std::size_t i = 1; i < rows.size(); ++i)
+    EXPECT_EQ(rows[i].find(",unreachable,"), std::string::npos) << rows[i];
+}
+
 TEST(StudyCli, UnreachableAndRefusedMovesAreCellsWithAStatus) {
   // x = 1.7 m, y = -0.05 m puts the arms flat on the rails; a 1 ms move needs kilonewtons.
   std::string text = studyText(1, 1);

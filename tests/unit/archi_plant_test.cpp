@@ -137,5 +137,27 @@ TEST(ArchiPlant, TrueModelIsHeavierByTheMismatch) {
   EXPECT_DOUBLE_EQ(m.arm_length, shipped().model.arm_length);
 }
 
+TEST(ArchiPlant, MassAndFrictionScalesActApart) {
+  // A study's uncertainty draws them apart: the masses must move the robot's inertia and
+  // leave its friction, and the other way round.
+  ArchiPlantSettings heavy = shipped().plant, sticky = shipped().plant;
+  heavy.mass_scale = 1.2;
+  sticky.friction_scale = 1.5;
+  const ArchiPlant nominal(shipped().model, shipped().plant, kPeriod);
+  const ArchiPlant heavier(shipped().model, heavy, kPeriod);
+  const ArchiPlant stickier(shipped().model, sticky, kPeriod);
+  EXPECT_DOUBLE_EQ(heavier.model().nacelle_mass, nominal.model().nacelle_mass * 1.2);
+  EXPECT_DOUBLE_EQ(heavier.model().nacelle_inertia, nominal.model().nacelle_inertia * 1.2);
+  EXPECT_DOUBLE_EQ(heavier.model().coulomb_friction, nominal.model().coulomb_friction);
+  EXPECT_DOUBLE_EQ(stickier.model().viscous_friction, nominal.model().viscous_friction * 1.5);
+  EXPECT_DOUBLE_EQ(stickier.model().carriage_mass, nominal.model().carriage_mass);
+  // And the physics follows: the same push moves the heavier robot less far.
+  ArchiPlant a(shipped().model, shipped().plant, kPeriod), b(shipped().model, heavy, kPeriod);
+  ASSERT_TRUE(a.reset(kHome) && b.reset(kHome));
+  for (int n = 0; n < 40; ++n)
+    ASSERT_TRUE(a.step(DriveVector(60, 60, 60, 60)) && b.step(DriveVector(60, 60, 60, 60)));
+  EXPECT_GT(a.kineticEnergy(), 1.05 * b.kineticEnergy());
+}
+
 }  // namespace
 }  // namespace nacelle::plant
