@@ -15,7 +15,6 @@
 #include "config/text_file.hpp"
 #include "sim/number_list.hpp"
 #include "sim/progress.hpp"
-#include "sim/robot_options.hpp"
 #include "sim/study_engine.hpp"
 
 namespace nacelle::sim {
@@ -33,7 +32,7 @@ extern "C" void onInterrupt(int) {
 }
 
 struct StudyOptions {
-  RobotOptions robot;
+  std::string config;
   std::string file, out, shard = "0/1";
   int jobs = 0;
   bool quiet = false;
@@ -58,8 +57,8 @@ void writeAtomically(const fs::path& file, const std::string& text) {
   if (error) throw UsageError(file.string() + ": cannot write (" + error.message() + ")");
 }
 
-std::string sortedCsv(const std::map<std::size_t, std::string>& rows) {
-  std::string text = StudyEngine::header();
+std::string sortedCsv(const std::string& robot, const std::map<std::size_t, std::string>& rows) {
+  std::string text = studyHeader(robot);
   for (const auto& [index, row] : rows) text += row;
   return text;
 }
@@ -88,7 +87,8 @@ json readIdentity(const fs::path& dir) {
   try {
     json j = json::parse(in);
     if (!j.is_object() || !j.contains("study_hash") || !j["study_hash"].is_string() ||
-        !j.contains("cells") || !j["cells"].is_number_unsigned())
+        !j.contains("cells") || !j["cells"].is_number_unsigned() || !j.contains("robot") ||
+        (j["robot"] != "archi" && j["robot"] != "dextar"))
       throw UsageError(file.string() + ": not a study identity");
     return j;
   } catch (const json::exception&) {
@@ -107,17 +107,18 @@ void runStudy(const StudyOptions& o) {
 
   std::string study_text, config_text;
   StudySpec spec;
-  const fs::path config_file =
-      o.robot.config.empty() ? config::defaultRobotConfig("archi") : fs::path(o.robot.config);
+  fs::path config_file;
   try {
     study_text = config::readTextFile(o.file, "study file");
     spec = parseStudy(study_text, o.file);
+    config_file = o.config.empty() ? config::defaultRobotConfig(spec.robot) : fs::path(o.config);
     config_text = config::readTextFile(config_file, "robot configuration");
   } catch (const config::ConfigError& e) {
     throw UsageError(e.what());
   }
-  const config::ArchiConfig robot = loadArchi(o.robot);
-  const StudyEngine engine(spec, robot);
+  const std::unique_ptr<StudyEngine> made = makeStudyEngine(spec, config_file.string());
+  const StudyEngine& engine = *made;
+  const std::string& robot = spec.robot;
   const std::string hash = studyHash(study_text, config_text);
 
   const fs::path dir = o.out;
@@ -137,6 +138,7 @@ void runStudy(const StudyOptions& o) {
     writeAtomically(dir / "study.yaml", study_text);
     writeAtomically(identity_file, json{{"format", "nacelle-study-result"},
                                         {"study_hash", hash},
+                                        {"robot", robot},
                                         {"study", fs::absolute(o.file).string()},
                                         {"robot_config", fs::absolute(config_file).string()},
                                         {"cells", engine.cells()},
@@ -151,7 +153,7 @@ void runStudy(const StudyOptions& o) {
   // rows follow it.
   const fs::path csv = dir / "cells.csv";
   std::map<std::size_t, std::string> rows;
-  if (fs::exists(csv)) rows = readCellRows(csv.string(), engine.cells());
+  if (fs::exists(csv)) rows = readCellRows(csv.string(), robot, engine.cells());
   const std::size_t per_group = engine.cellsPerGroup();
   std::vector<std::size_t> todo;
   std::size_t expected = 0, done = 0;
@@ -169,7 +171,7 @@ void runStudy(const StudyOptions& o) {
     }
   }
   // Rows of other shards' groups run into the same folder are kept: they are this study's.
-  writeAtomically(csv, sortedCsv(rows));
+  writeAtomically(csv, sortedCsv(robot, rows));
 
   std::FILE* sink = std::fopen(csv.string().c_str(), "ab");
   if (!sink) throw UsageError(csv.string() + ": cannot append");
@@ -191,13 +193,12 @@ void runStudy(const StudyOptions& o) {
   std::size_t ran = 0;
   const auto start = std::chrono::steady_clock::now();
   const auto worker = [&] {
-    experiment::MoveRun buffer;
     for (;;) {
       if (g_interrupted) return;
       const std::size_t i = next.fetch_add(1);
       if (i >= todo.size()) return;
       try {
-        const std::string group_rows = engine.runGroup(todo[i], buffer);
+        const std::string group_rows = engine.runGroup(todo[i]);
         const std::lock_guard<std::mutex> guard(lock);
         // One write and a flush per group: a kill loses the groups in flight, no more.
         if (std::fwrite(group_rows.data(), 1, group_rows.size(), sink) != group_rows.size() ||
@@ -227,12 +228,12 @@ void runStudy(const StudyOptions& o) {
 
   // Rows were appended as groups finished; in index order the file is the same whatever the
   // threads did.
-  rows = readCellRows(csv.string(), engine.cells());
-  writeAtomically(csv, sortedCsv(rows));
+  rows = readCellRows(csv.string(), robot, engine.cells());
+  writeAtomically(csv, sortedCsv(robot, rows));
   std::map<std::size_t, std::string> mine;
   for (const auto& [index, row] : rows)
     if ((index / per_group) % shards == shard) mine.emplace(index, row);
-  writeAtomically(dir / "summary.json", studySummary(mine, hash, expected));
+  writeAtomically(dir / "summary.json", studySummary(robot, mine, hash, expected));
   if (!o.quiet || g_interrupted)
     std::fprintf(stderr,
                  "study: %zu cells run in %.2f s (%.1f cells/s, %u jobs); %zu of %zu in %s\n", ran,
@@ -253,14 +254,15 @@ void runMerge(const MergeOptions& o) {
     if (first.is_null()) {
       first = identity;
     } else if (identity["study_hash"] != first["study_hash"] ||
-               identity["cells"] != first["cells"]) {
+               identity["cells"] != first["cells"] || identity["robot"] != first["robot"]) {
       throw UsageError("study merge: " + dir + " holds another study (hash " +
                        identity["study_hash"].get<std::string>() + ") than " + o.dirs.front() +
                        " (hash " + first["study_hash"].get<std::string>() + ")");
     }
     const fs::path csv = fs::path(dir) / "cells.csv";
     if (!fs::exists(csv)) throw UsageError("study merge: " + dir + ": no cells.csv");
-    for (auto& [index, row] : readCellRows(csv.string(), first["cells"].get<std::size_t>())) {
+    for (auto& [index, row] : readCellRows(csv.string(), first["robot"].get<std::string>(),
+                                           first["cells"].get<std::size_t>())) {
       const auto [at, fresh] = rows.emplace(index, row);
       if (!fresh && at->second != row)
         throw UsageError("study merge: cell " + std::to_string(index) + " differs between " +
@@ -286,9 +288,10 @@ void runMerge(const MergeOptions& o) {
   if (error || !fs::is_directory(out))
     throw UsageError("study merge: cannot create directory '" + o.out + "'");
   const std::string hash = first["study_hash"].get<std::string>();
+  const std::string robot = first["robot"].get<std::string>();
   writeAtomically(out / "study.json", first.dump(2) + "\n");
-  writeAtomically(out / "cells.csv", sortedCsv(rows));
-  writeAtomically(out / "summary.json", studySummary(rows, hash, cells));
+  writeAtomically(out / "cells.csv", sortedCsv(robot, rows));
+  writeAtomically(out / "summary.json", studySummary(robot, rows, hash, cells));
   std::fprintf(stderr, "study merge: %zu cells from %zu folders into %s\n", cells, o.dirs.size(),
                o.out.c_str());
 }
@@ -301,14 +304,14 @@ void addStudyCommands(CLI::App& app) {
   auto study = std::make_shared<StudyOptions>();
   auto merge = std::make_shared<MergeOptions>();
   CLI::App* s = app.add_subcommand(
-      "study", "Run a study file's cells (moves × durations × profiles × strategies) into --out");
+      "study", "Run a study file's cells (ARCHI moves or DexTAR crossings) into --out");
   s->add_option("FILE", study->file, "Study file (YAML, format: nacelle-study)");
   s->add_option("--out", study->out, "Result folder: cells.csv, summary.json (resumed if there)");
   s->add_option("--jobs", study->jobs, "Threads (0, the default: every core)")->default_val(0);
   s->add_option("--shard", study->shard, "Run only groups with index % N == I")->default_val("0/1");
   s->add_flag("--quiet", study->quiet, "Progress as one line per 10 %");
-  s->add_option("--config", study->robot.config,
-                "Robot configuration file (default: resources/robots/archi.yaml)");
+  s->add_option("--config", study->config,
+                "Robot configuration file (default: resources/robots/<the study's robot>.yaml)");
   CLI::App* m = s->add_subcommand("merge", "Join shards' result folders into OUT, checked");
   m->add_option("OUT", merge->out, "Merged result folder")->required();
   m->add_option("DIR", merge->dirs, "Shard result folders")->required();

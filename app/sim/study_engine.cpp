@@ -9,9 +9,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "config/archi_config.hpp"
+#include "config/config_error.hpp"
+#include "config/dextar_config.hpp"
 #include "distribution/min_euclidean_norm.hpp"
 #include "distribution/min_infinity_norm.hpp"
 #include "distribution/two_arm_like.hpp"
+#include "experiment/archi_move_experiment.hpp"
+#include "experiment/dextar_crossing_experiment.hpp"
 #include "robots/archi/archi_workspace.hpp"
 #include "sim/number_list.hpp"
 #include "trajectory/move_check.hpp"
@@ -89,7 +94,7 @@ void add(std::string& row, const char* format, double value) {
   row += text;
 }
 
-const std::vector<std::string>& columns() {
+const std::vector<std::string>& archiColumns() {
   static const std::vector<std::string> names = {"cell",
                                                  "group",
                                                  "move",
@@ -125,8 +130,38 @@ const std::vector<std::string>& columns() {
   return names;
 }
 
+const std::vector<std::string>& dextarColumns() {
+  static const std::vector<std::string> names = {"cell",
+                                                 "duration",
+                                                 "crossing_speed",
+                                                 "magnitude",
+                                                 "sign",
+                                                 "eta1",
+                                                 "eta2",
+                                                 "stiffness_scale",
+                                                 "loop_stiffness",
+                                                 "tracker",
+                                                 "crossed",
+                                                 "mode_changes",
+                                                 "max_joint_error_deg",
+                                                 "final_joint_error_deg",
+                                                 "max_position_error_mm",
+                                                 "saturated_ms",
+                                                 "max_abs_torque",
+                                                 "max_estimate_error_mm",
+                                                 "mode_estimate_errors",
+                                                 "longest_mode_mismatch_ms",
+                                                 "max_chain_compression",
+                                                 "plant_healthy"};
+  return names;
+}
+
+const std::vector<std::string>& columns(const std::string& robot) {
+  return robot == "dextar" ? dextarColumns() : archiColumns();
+}
+
 std::size_t column(const std::string& name) {
-  const auto& c = columns();
+  const auto& c = archiColumns();
   return static_cast<std::size_t>(std::find(c.begin(), c.end(), name) - c.begin());
 }
 
@@ -152,12 +187,44 @@ double numberOf(const std::string& text) {
   return value;
 }
 
+class ArchiStudy final : public StudyEngine {
+ public:
+  ArchiStudy(const StudySpec& spec, const config::ArchiConfig& config);
+  std::size_t groups() const override { return groups_; }
+  std::size_t cellsPerGroup() const override { return cells_.size(); }
+  std::string runGroup(std::size_t group) const override;
+
+ private:
+  struct CellKind {
+    distribution::Strategy strategy;
+    double preload;
+  };
+  StudySpec spec_;
+  config::ArchiConfig config_;
+  std::vector<archi::Pose> goals_;
+  std::vector<CellKind> cells_;
+  std::size_t groups_ = 0;
+};
+
+class DextarStudy final : public StudyEngine {
+ public:
+  DextarStudy(const StudySpec& spec, const config::DextarConfig& config);
+  std::size_t groups() const override { return groups_; }
+  std::size_t cellsPerGroup() const override { return 1; }
+  std::string runGroup(std::size_t group) const override;
+
+ private:
+  StudySpec spec_;
+  config::DextarConfig config_;
+  std::size_t groups_ = 0;
+};
+
 }  // namespace
 }  // namespace study_engine
 
 using namespace study_engine;
 
-StudyEngine::StudyEngine(const StudySpec& spec, const config::ArchiConfig& config)
+ArchiStudy::ArchiStudy(const StudySpec& spec, const config::ArchiConfig& config)
     : spec_(spec), config_(config) {
   if (spec.random) {
     // Goals drawn in the box until one passes the workspace check with the soft stroke limits
@@ -196,16 +263,20 @@ StudyEngine::StudyEngine(const StudySpec& spec, const config::ArchiConfig& confi
             static_cast<std::size_t>(spec.samples);
 }
 
-const std::string& StudyEngine::header() {
-  static const std::string text = [] {
+const std::string& studyHeader(const std::string& robot) {
+  const auto make = [](const std::vector<std::string>& names) {
     std::string h;
-    for (const std::string& c : columns()) h += (h.empty() ? "" : ",") + c;
+    for (const std::string& c : names) h += (h.empty() ? "" : ",") + c;
     return h + "\n";
-  }();
-  return text;
+  };
+  static const std::string archi = make(archiColumns()), dextar = make(dextarColumns());
+  return robot == "dextar" ? dextar : archi;
 }
 
-std::string StudyEngine::runGroup(std::size_t group, experiment::MoveRun& run) const {
+std::string ArchiStudy::runGroup(std::size_t group) const {
+  // Each thread's sample buffer, reused across its cells: fresh memory costs a page fault per
+  // 4 KiB, more than the simulation of those samples.
+  thread_local experiment::MoveRun run;
   // Group index = ((move · durations + duration) · profiles + profile) · samples + sample.
   const std::size_t samples = static_cast<std::size_t>(spec_.samples);
   const std::size_t sample = group % samples;
@@ -322,7 +393,93 @@ std::string StudyEngine::runGroup(std::size_t group, experiment::MoveRun& run) c
   return rows;
 }
 
-std::map<std::size_t, std::string> readCellRows(const std::string& file, std::size_t cells) {
+DextarStudy::DextarStudy(const StudySpec& spec, const config::DextarConfig& config)
+    : spec_(spec), config_(config) {
+  if (!spec.loop.empty()) config_.compliant_loop = spec.loop == "compliant";
+  for (const double s : spec.stiffness_scales)
+    if (s != 1.0 && !config_.compliant_loop)
+      throw UsageError(
+          "study: stiffness_scales: the robot configuration's loop is rigid (add "
+          "loop: compliant)");
+  for (const double m : spec.eta_magnitudes)
+    if (m > config_.control.torque_limit)
+      throw UsageError("study: eta.magnitudes: " + std::to_string(m) +
+                       " N·m is beyond the torque limit");
+  groups_ = spec.durations.size() * spec.eta_magnitudes.size() * spec.eta_signs.size() *
+            spec.stiffness_scales.size() * spec.trackers.size();
+}
+
+std::string DextarStudy::runGroup(std::size_t group) const {
+  // Index = (((duration · magnitudes + magnitude) · signs + sign) · scales + scale) · trackers
+  // + tracker: the crossing map's rows and columns, innermost the tracker.
+  std::size_t rest = group;
+  const auto next = [&rest](std::size_t count) {
+    const std::size_t i = rest % count;
+    rest /= count;
+    return i;
+  };
+  const std::string& tracker = spec_.trackers[next(spec_.trackers.size())];
+  const double scale = spec_.stiffness_scales[next(spec_.stiffness_scales.size())];
+  const int sign = spec_.eta_signs[next(spec_.eta_signs.size())];
+  const double magnitude = spec_.eta_magnitudes[next(spec_.eta_magnitudes.size())];
+  const double duration = spec_.durations[next(spec_.durations.size())];
+
+  // As run dextar-crossing-map and dextar-stiffness-map set a cell up.
+  control::FiveBarControlSettings control = config_.control;
+  if (tracker == "velocity") control.mode_zone_half_width = 0.0;
+  plant::FiveBarPlantParameters plant = config_.plant;
+  const double stiffness = config_.loop_stiffness * scale;
+  plant.loop_stiffness = config_.compliant_loop ? stiffness : 0.0;
+  experiment::CrossingSettings settings;
+  settings.duration = duration;
+  settings.crossing_time = 0.375 * duration;  // the paper's 0.3 s of 0.8 s
+  settings.eta = sign * magnitude * five_bar::Joints(-1.0, 1.0);
+  const experiment::CrossingRun run =
+      experiment::runCrossing(config_.model, control, plant, settings);
+  const experiment::CrossingSummary& m = run.summary;
+
+  std::string row = std::to_string(group);
+  add(row, "%.6f", duration);
+  add(row, "%.6f", m.crossing_speed);
+  add(row, "%.6f", magnitude);
+  row += "," + std::to_string(sign);
+  // + 0.0: η of magnitude 0 is (−0, 0) by the sign; a table says 0.
+  add(row, "%.6f", settings.eta[0] + 0.0);
+  add(row, "%.6f", settings.eta[1] + 0.0);
+  add(row, "%.6f", scale);
+  if (config_.compliant_loop) {
+    add(row, "%.1f", stiffness);
+  } else {
+    row += ",rigid";
+  }
+  row += "," + tracker + "," + (m.crossed ? "yes" : "no") + "," +
+         std::to_string(m.assembly_mode_changes);
+  add(row, "%.4f", m.max_joint_error_deg);
+  add(row, "%.4f", m.final_joint_error_deg);
+  add(row, "%.4f", m.max_position_error_mm);
+  add(row, "%.1f", m.saturated_ms);
+  add(row, "%.4f", m.max_abs_torque);
+  add(row, "%.4f", m.max_estimate_error_mm);
+  row += "," + std::to_string(m.mode_estimate_errors);
+  add(row, "%.1f", m.longest_mode_mismatch_ms);
+  add(row, "%.3f", m.max_chain_compression);
+  row += std::string(",") + (m.plant_healthy ? "yes" : "no") + "\n";
+  return row;
+}
+
+std::unique_ptr<StudyEngine> makeStudyEngine(const StudySpec& spec,
+                                             const std::string& config_file) {
+  try {
+    if (spec.robot == "dextar")
+      return std::make_unique<DextarStudy>(spec, config::loadDextarConfig(config_file));
+    return std::make_unique<ArchiStudy>(spec, config::loadArchiConfig(config_file));
+  } catch (const config::ConfigError& e) {
+    throw UsageError(std::string("robot configuration: ") + e.what());
+  }
+}
+
+std::map<std::size_t, std::string> readCellRows(const std::string& file, const std::string& robot,
+                                                std::size_t cells) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw UsageError(file + ": cannot read");
   std::ostringstream text;
@@ -330,7 +487,7 @@ std::map<std::size_t, std::string> readCellRows(const std::string& file, std::si
   const std::string all = text.str();
   std::map<std::size_t, std::string> rows;
   if (all.empty()) return rows;
-  const std::string& header = StudyEngine::header();
+  const std::string& header = studyHeader(robot);
   if (all.compare(0, header.size(), header) != 0) {
     // A header cut short by a kill while it was written is an empty result, not a foreign file.
     if (all.find('\n') == std::string::npos && header.compare(0, all.size(), all) == 0) return rows;
@@ -342,7 +499,7 @@ std::map<std::size_t, std::string> readCellRows(const std::string& file, std::si
     const std::string row = all.substr(start, end - start);
     const std::vector<std::string> fields = split(row);
     std::size_t index = 0;
-    if (fields.size() != columns().size() || !wholeNumber(fields[0], index) || index >= cells)
+    if (fields.size() != columns(robot).size() || !wholeNumber(fields[0], index) || index >= cells)
       throw UsageError(file + ":" + std::to_string(line) + ": not a row of this study");
     const auto [at, fresh] = rows.emplace(index, row + "\n");
     if (!fresh && at->second != row + "\n")
@@ -353,9 +510,49 @@ std::map<std::size_t, std::string> readCellRows(const std::string& file, std::si
   return rows;
 }
 
-std::string studySummary(const std::map<std::size_t, std::string>& rows, const std::string& hash,
-                         std::size_t expected) {
+static nlohmann::json dextarSummary(const std::map<std::size_t, std::string>& rows) {
   using nlohmann::json;
+  const auto& c = dextarColumns();
+  const auto at = [&c](const char* name) {
+    return static_cast<std::size_t>(std::find(c.begin(), c.end(), name) - c.begin());
+  };
+  struct Stats {
+    long cells = 0, crossed = 0;
+    double max_torque = 0.0, max_error = 0.0, max_estimate_error = 0.0;
+  };
+  std::map<std::string, Stats> by;  // "coasting, sign +1"
+  for (const auto& [index, row] : rows) {
+    const std::vector<std::string> f = split(row.substr(0, row.size() - 1));
+    Stats& s = by[f[at("tracker")] + ", sign " + (f[at("sign")] == "1" ? "+1" : "-1")];
+    ++s.cells;
+    s.crossed += f[at("crossed")] == "yes" ? 1 : 0;
+    s.max_torque = std::max(s.max_torque, numberOf(f[at("max_abs_torque")]));
+    s.max_error = std::max(s.max_error, numberOf(f[at("max_joint_error_deg")]));
+    s.max_estimate_error = std::max(s.max_estimate_error, numberOf(f[at("max_estimate_error_mm")]));
+  }
+  json out = json::object();
+  for (const auto& [name, s] : by)
+    out[name] = {{"cells", s.cells},
+                 {"crossed", s.crossed},
+                 {"max_abs_torque", s.max_torque},
+                 {"max_joint_error_deg", s.max_error},
+                 {"max_estimate_error_mm", s.max_estimate_error}};
+  return out;
+}
+
+std::string studySummary(const std::string& robot, const std::map<std::size_t, std::string>& rows,
+                         const std::string& hash, std::size_t expected) {
+  using nlohmann::json;
+  if (robot == "dextar") {
+    const json summary{{"format", "nacelle-study-summary"},
+                       {"robot", "dextar"},
+                       {"study_hash", hash},
+                       {"cells_expected", expected},
+                       {"cells_present", rows.size()},
+                       {"complete", rows.size() == expected},
+                       {"by_tracker_and_sign", dextarSummary(rows)}};
+    return summary.dump(2) + "\n";
+  }
   const std::size_t c_strategy = column("strategy"), c_preload = column("preload"),
                     c_status = column("status"), c_peak = column("peak"),
                     c_ratio = column("peak_vs_min2"), c_sat = column("saturated_cycles"),
@@ -429,9 +626,13 @@ std::string studySummary(const std::map<std::size_t, std::string>& rows, const s
     }
     strategies[name] = j;
   }
-  const json summary{{"format", "nacelle-study-summary"},   {"study_hash", hash},
-                     {"cells_expected", expected},          {"cells_present", rows.size()},
-                     {"complete", rows.size() == expected}, {"strategies", strategies}};
+  const json summary{{"format", "nacelle-study-summary"},
+                     {"robot", "archi"},
+                     {"study_hash", hash},
+                     {"cells_expected", expected},
+                     {"cells_present", rows.size()},
+                     {"complete", rows.size() == expected},
+                     {"strategies", strategies}};
   return summary.dump(2) + "\n";
 }
 

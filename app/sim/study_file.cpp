@@ -82,6 +82,60 @@ ScaleDraw scaleDraw(const YamlField& field) {
   return d;
 }
 
+std::size_t checkedSize(const YamlField& root, double cells) {
+  if (cells > static_cast<double>(kMaxStudyCells))
+    root.fail("describes " + std::to_string(static_cast<long long>(cells)) + " cells, more than " +
+              std::to_string(kMaxStudyCells));
+  return static_cast<std::size_t>(cells);
+}
+
+StudySpec parseDextar(const YamlField& root, StudySpec spec) {
+  // The crossing map's range: below 0.4 s the turn at Pf asks more than the motors have.
+  spec.durations = numbers(root.at("durations"), 0.4, 20.0, "s");
+  const YamlField eta = root.at("eta");
+  if (!eta.isMap()) eta.fail("must be a map {magnitudes: [N·m, ...], signs: [1, -1]}");
+  eta.onlyKeys({"magnitudes", "signs"});
+  // The torque limit of the shipped DexTAR; a configuration with a lower one is checked again
+  // when the study runs.
+  spec.eta_magnitudes = numbers(eta.at("magnitudes"), 0.0, 8.0, "N·m");
+  const YamlField signs = eta.at("signs");
+  if (signs.present()) {
+    spec.eta_signs.clear();
+    for (const double s : numbers(signs, -1.0, 1.0, "")) {
+      if (s != 1.0 && s != -1.0) signs.fail("each sign must be 1 or -1");
+      spec.eta_signs.push_back(static_cast<int>(s));
+    }
+  }
+  const YamlField scales = root.at("stiffness_scales");
+  if (scales.present()) spec.stiffness_scales = numbers(scales, 0.01, 100.0, "");
+  const YamlField loop = root.at("loop");
+  if (loop.present()) {
+    spec.loop = loop.text();
+    if (spec.loop != "rigid" && spec.loop != "compliant")
+      loop.fail("expected rigid or compliant, got " + config::inQuotes(spec.loop));
+    if (spec.loop == "rigid")
+      for (const double s : spec.stiffness_scales)
+        if (s != 1.0) scales.fail("the loop is rigid: stiffness scales need loop: compliant");
+  }
+  const YamlField trackers = root.at("trackers");
+  if (trackers.present()) {
+    if (!trackers.isList() || trackers.size() == 0) trackers.fail("must be a non-empty list");
+    spec.trackers.clear();
+    for (std::size_t i = 0; i < trackers.size(); ++i) {
+      const YamlField t = trackers.at(i);
+      if (t.text() != "coasting" && t.text() != "velocity")
+        t.fail("expected coasting or velocity, got " + config::inQuotes(t.text()));
+      spec.trackers.push_back(t.text());
+    }
+  }
+  checkedSize(root, static_cast<double>(spec.durations.size()) *
+                        static_cast<double>(spec.eta_magnitudes.size()) *
+                        static_cast<double>(spec.eta_signs.size()) *
+                        static_cast<double>(spec.stiffness_scales.size()) *
+                        static_cast<double>(spec.trackers.size()));
+  return spec;
+}
+
 }  // namespace
 }  // namespace study_file
 
@@ -90,8 +144,6 @@ StudySpec parseStudy(const std::string& text, const std::string& name) {
   const config::YamlFile file(name, text);
   const YamlField root = file.root();
   if (!root.isMap()) root.fail("not a nacelle-study (expected a YAML map)");
-  root.onlyKeys({"format", "version", "robot", "seed", "moves", "durations", "profiles",
-                 "strategies", "preload", "uncertainty"});
   const YamlField format = root.at("format");
   if (!format.present() || format.text() != "nacelle-study")
     format.fail("must be nacelle-study (is this a study file?)");
@@ -100,14 +152,21 @@ StudySpec parseStudy(const std::string& text, const std::string& name) {
     version.fail("version " + config::shortened(version.text()) +
                  " is not supported (this Nacelle reads " + std::to_string(kStudyVersion) + ")");
   const YamlField robot = root.at("robot");
-  if (robot.text() != "archi")
-    robot.fail("unknown robot " + config::inQuotes(robot.text()) +
-               " (studies know archi; DexTAR studies are not written yet)");
-
   StudySpec spec;
+  spec.robot = robot.text();
+  if (spec.robot != "archi" && spec.robot != "dextar")
+    robot.fail("unknown robot " + config::inQuotes(spec.robot) + " (archi, dextar)");
+  if (spec.robot == "dextar") {
+    root.onlyKeys({"format", "version", "robot", "seed", "durations", "eta", "stiffness_scales",
+                   "trackers", "loop"});
+  } else {
+    root.onlyKeys({"format", "version", "robot", "seed", "moves", "durations", "profiles",
+                   "strategies", "preload", "uncertainty"});
+  }
   const YamlField seed = root.at("seed");
   // Whole numbers a double holds exactly, so the seed reads the same everywhere.
   if (seed.present()) spec.seed = static_cast<std::uint64_t>(wholeNumber(seed, 0, 2147483647));
+  if (spec.robot == "dextar") return parseDextar(root, spec);
 
   const YamlField moves = root.at("moves");
   if (!moves.present()) moves.fail("missing");
@@ -194,9 +253,7 @@ StudySpec parseStudy(const std::string& text, const std::string& name) {
         s == distribution::Strategy::kTwoArmLike ? static_cast<double>(spec.preloads.size()) : 1.0;
   const double cells = moves_count * static_cast<double>(spec.durations.size()) *
                        static_cast<double>(spec.profiles.size()) * spec.samples * per_case;
-  if (cells > static_cast<double>(kMaxStudyCells))
-    root.fail("describes " + std::to_string(static_cast<long long>(cells)) + " cells, more than " +
-              std::to_string(kMaxStudyCells));
+  checkedSize(root, cells);
   return spec;
 }
 

@@ -1,8 +1,10 @@
 #pragma once
-// Study files: YAML, `format: nacelle-study`, `version: 1`, `robot: archi`. A study is a set of
-// ARCHI moves × durations × profiles × strategies (× two-arm preloads), optionally under model
-// uncertainty. Every key and value is checked on load through YamlFile/YamlField, and a bad one
-// is refused as "FILE:LINE: key.path: problem", like the robot configurations and programs.
+// Study files: YAML, `format: nacelle-study`, `version: 1`, `robot: archi` or `dextar`. An ARCHI
+// study is a set of moves × durations × profiles × strategies (× two-arm preloads), optionally
+// under model uncertainty; a DexTAR study is the singularity crossing over durations × η
+// magnitudes and signs × loop stiffness scales × mode trackers. Every key and value is checked on
+// load through YamlFile/YamlField, and a bad one is refused as "FILE:LINE: key.path: problem", like
+// the robot configurations and programs.
 
 #include <cstdint>
 #include <string>
@@ -36,6 +38,7 @@ struct ScaleDraw {
 };
 
 struct StudySpec {
+  std::string robot = "archi";
   std::uint64_t seed = 1;
   archi::Pose start = archi::Pose::Zero();
   // Either a grid of goals...
@@ -53,6 +56,13 @@ struct StudySpec {
 
   int samples = 1;  ///< plant draws per move case (uncertainty), 1 without
   ScaleDraw mass, friction;
+
+  // DexTAR (durations above are the crossing trajectory's P0 → Pf → P0 time).
+  std::vector<double> eta_magnitudes;         ///< N·m, η = sign · magnitude · (−1, 1)
+  std::vector<int> eta_signs{1, -1};          ///< +1 is the paper's η = [−2, 2] at magnitude 2
+  std::vector<double> stiffness_scales{1.0};  ///< of k_eff; other than 1 needs the compliant loop
+  std::vector<std::string> trackers{"coasting"};  ///< "coasting", "velocity"
+  std::string loop;  ///< "", "rigid", "compliant" ("": the robot configuration's)
 };
 
 /// Parses and checks a study; `name` stands for the file in messages. Throws ConfigError.

@@ -337,6 +337,56 @@ TEST(StudyCli, UnreachableAndRefusedMovesAreCellsWithAStatus) {
   EXPECT_EQ(summary["complete"], true);
 }
 
+const std::string kDextar =
+    "format: nacelle-study\n"
+    "version: 1\n"
+    "robot: dextar\n"
+    "durations: [0.6, 0.8]\n"
+    "eta: {magnitudes: [0, 2], signs: [1, -1]}\n"
+    "trackers: [coasting, velocity]\n";
+
+TEST(StudyCli, DextarCrossingsAreTheSameWhateverJobsAndShards) {
+  const std::string study = writeStudy("dextar", kDextar);
+  const std::string one = runInto(study, "d1", {"--jobs", "1"});
+  const std::string two = runInto(study, "d2", {"--jobs", "2"});
+  const std::string csv = readFile(one + "/cells.csv");
+  EXPECT_EQ(csv, readFile(two + "/cells.csv"));
+  const std::string s0 = runInto(study, "ds0", {"--shard", "0/2"});
+  const std::string s1 = runInto(study, "ds1", {"--shard", "1/2"});
+  const std::string merged = scratch("dm");
+  const SimRun r = runSim({"study", "merge", merged, s1, s0});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(readFile(merged + "/cells.csv"), csv);
+  EXPECT_EQ(readFile(merged + "/summary.json"), readFile(one + "/summary.json"));
+
+  const std::vector<std::string> rows = lines(csv);
+  ASSERT_EQ(rows.size(), 1u + 16u);
+  const std::vector<std::string> header = fields(rows[0]);
+  const auto col = [&](const char* name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  // The paper's crossing (0.8 s) with η cancelled and nacelle-rt's tracker crosses and returns;
+  // at 0.6 s the turn at Pf asks more than the motors have and it never does (README).
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const std::vector<std::string> f = fields(rows[i]);
+    ASSERT_EQ(f.size(), header.size()) << rows[i];
+    if (f[col("duration")] == "0.600000") {
+      EXPECT_EQ(f[col("crossed")], "no") << rows[i];
+    }
+    if (f[col("duration")] == "0.800000" && f[col("magnitude")] == "0.000000" &&
+        f[col("tracker")] == "coasting") {
+      EXPECT_EQ(f[col("crossed")], "yes") << rows[i];
+    }
+    EXPECT_EQ(f[col("eta1")].front() == '-',
+              f[col("sign")] == "1" && f[col("magnitude")] != "0.000000")
+        << rows[i];
+  }
+  // A DexTAR folder is not an ARCHI study's.
+  const SimRun archi =
+      runSim({"study", writeStudy("archi", studyText(1, 1)), "--out", one, "--quiet"});
+  EXPECT_EQ(archi.exit_code, 2);
+}
+
 TEST(StudyCli, BadStudyFilesAreRefusedWithTheKeyAndLine) {
   struct Case {
     std::string from, to, words;
@@ -345,7 +395,7 @@ TEST(StudyCli, BadStudyFilesAreRefusedWithTheKeyAndLine) {
   const Case cases[] = {
       {"format: nacelle-study", "format: nacelle-program", ":1: format: must be nacelle-study"},
       {"version: 1", "version: 2", ":2: version: version 2 is not supported"},
-      {"robot: archi", "robot: dextar", ":3: robot: unknown robot 'dextar'"},
+      {"robot: archi", "robot: scara", ":3: robot: unknown robot 'scara'"},
       {"seed: 11", "seed: 1.5", ":4: seed: must be a whole number"},
       {"  start: [1.1, -0.6, 0]", "  start: [1.1, -0.6]", ":6: moves.start: must be [x, y, theta]"},
       {"count: 1}\n    y", "count: 0}\n    y", ":8: moves.grid.x.count: must be a whole number"},
@@ -368,8 +418,21 @@ TEST(StudyCli, BadStudyFilesAreRefusedWithTheKeyAndLine) {
        ":6: moves: needs exactly one of grid"},
       {"durations: [0.1]", "durations: [0.1]\nseed: 3", ":12: seed: given twice (first at line 4)"},
   };
-  for (const Case& c : cases) {
-    std::string text = good;
+  const Case dextar_cases[] = {
+      {"durations: [0.6, 0.8]", "durations: [0.3]", ":4: durations[0]: expected 0.4 to 20 s"},
+      {"signs: [1, -1]", "signs: [1, 0]", ":5: eta.signs: each sign must be 1 or -1"},
+      {"magnitudes: [0, 2]", "magnitudes: [0, 9]", ":5: eta.magnitudes[1]: expected 0 to 8"},
+      {"trackers: [coasting, velocity]", "trackers: [psychic]",
+       ":6: trackers[0]: expected coasting or velocity"},
+      {"trackers: [coasting, velocity]", "moves: {}", ":6: unknown key 'moves'"},
+      {"trackers: [coasting, velocity]", "loop: rigid\nstiffness_scales: [1, 2]",
+       ":7: stiffness_scales: the loop is rigid"},
+  };
+  std::vector<std::pair<std::string, Case>> all;
+  for (const Case& c : cases) all.emplace_back(good, c);
+  for (const Case& c : dextar_cases) all.emplace_back(kDextar, c);
+  for (const auto& [base, c] : all) {
+    std::string text = base;
     const std::size_t at = text.find(c.from);
     ASSERT_NE(at, std::string::npos) << c.from;
     text.replace(at, c.from.size(), c.to);
