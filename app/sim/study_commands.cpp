@@ -134,6 +134,10 @@ void runStudy(const StudyOptions& o) {
                        identity["study_hash"].get<std::string>() + ", this one " + hash +
                        "): give another folder");
   } else {
+    // Rows without an identity may be any study's: not mixed with this one's.
+    if (fs::exists(dir / "cells.csv") && fs::file_size(dir / "cells.csv") > 0)
+      throw UsageError("--out: " + o.out +
+                       " holds a cells.csv but no study.json: not resumable, give another folder");
     // The study and robot file beside the results: what they are results of.
     writeAtomically(dir / "study.yaml", study_text);
     writeAtomically(identity_file, json{{"format", "nacelle-study-result"},

@@ -225,8 +225,14 @@ TEST(StudyCli, MergeRefusesAnotherStudyAndNamesMissingCells) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("holds the results of another study"), std::string::npos) << r.err;
 
+  // Nor into rows that lost their study.json.
+  fs::remove(fs::path(shard1) / "study.json");
+  r = runSim({"study", study, "--out", shard1, "--quiet"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no study.json"), std::string::npos) << r.err;
   r = runSim({"study", "merge", scratch("m3"), shard0, shard1});
-  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("not a study result"), std::string::npos) << r.err;
 }
 
 /// Waits until `csv` holds at least `rows` complete rows after its header (or 20 s).
