@@ -160,7 +160,7 @@ const std::vector<std::string>& columns(const std::string& robot) {
   return robot == "dextar" ? dextarColumns() : archiColumns();
 }
 
-std::size_t column(const std::string& name) {
+std::size_t archiColumn(const std::string& name) {
   const auto& c = archiColumns();
   return static_cast<std::size_t>(std::find(c.begin(), c.end(), name) - c.begin());
 }
@@ -553,10 +553,10 @@ std::string studySummary(const std::string& robot, const std::map<std::size_t, s
                        {"by_tracker_and_sign", dextarSummary(rows)}};
     return summary.dump(2) + "\n";
   }
-  const std::size_t c_strategy = column("strategy"), c_preload = column("preload"),
-                    c_status = column("status"), c_peak = column("peak"),
-                    c_ratio = column("peak_vs_min2"), c_sat = column("saturated_cycles"),
-                    c_margin = column("margin"), c_group = column("group");
+  const std::size_t c_strategy = archiColumn("strategy"), c_preload = archiColumn("preload"),
+                    c_status = archiColumn("status"), c_peak = archiColumn("peak"),
+                    c_ratio = archiColumn("peak_vs_min2"), c_sat = archiColumn("saturated_cycles"),
+                    c_margin = archiColumn("margin"), c_group = archiColumn("group");
   struct Stats {
     std::map<std::string, long> status;
     std::vector<double> peaks, ratios;
