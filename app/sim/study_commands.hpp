@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // nacelle-sim's studies: `study FILE --out DIR` runs a study file's cells on every core into
 // DIR (resumable, shardable), `study merge OUT DIR...` joins the shards.

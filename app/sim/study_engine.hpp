@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The study engine: a StudySpec expanded into cells, each one experiment on nacelle-sim's
 // experiment path, written as one fixed-precision CSV row. ARCHI: one cell one move under one

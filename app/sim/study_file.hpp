@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Study files: YAML, `format: nacelle-study`, `version: 1`, `robot: archi` or `dextar`. An ARCHI
 // study is a set of moves × durations × profiles × strategies (× two-arm preloads), optionally

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
 // nacelle-sim study run as a user runs it: the same bytes whatever the threads, shards or
 // interruptions, and bad study files refused with the key and line.
 #include <gtest/gtest.h>
