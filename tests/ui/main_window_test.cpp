@@ -592,11 +592,14 @@ TEST_F(MainWindowTest, JogPanelStepsBothWaysAndClearsARefusalOnceItIsNoLongerTru
       },
       3s))
       << jog->reason().toStdString();
-  // A drive jog says that it moves the nacelle.
-  bool says = false;
-  for (QLabel* l : jog->findChildren<QLabel*>())
-    says = says || (l->text().startsWith("drive 1") && l->text().contains("nacelle"));
+  // The drive jogs say that they move the nacelle, once above them, and each in its tooltip.
+  bool says = false, tip = false;
+  for (QLabel* l : jog->findChildren<QLabel*>()) {
+    says = says || (l->text().startsWith("drive jogs") && l->text().contains("nacelle"));
+    tip = tip || (l->text() == "drive 1" && l->toolTip().contains("nacelle"));
+  }
   EXPECT_TRUE(says);
+  EXPECT_TRUE(tip);
 }
 
 TEST(MachinePanelLayout, NothingTheOperatorClicksMovesWhenARefusalAppears) {

@@ -56,12 +56,30 @@ JogPanel::JogPanel(RtConnection& rt, link::RobotKind robot, QWidget* parent)
   layout->addWidget(new QLabel("speed", this), 0, 0);
   layout->addWidget(speed_, 0, 1, 1, 3);
   layout->addWidget(speed_value_, 0, 4);
+  // Column heads instead of words on every button: the panel fits the 270-px column of a
+  // 1366-pixel screen (with "step −" on its buttons the step column was off to the right).
+  auto* hold_head = new QLabel("hold to jog", this);
+  auto* step_head = new QLabel("step", this);
+  for (QLabel* head : {hold_head, step_head}) {
+    head->setAlignment(Qt::AlignCenter);
+    head->setEnabled(false);  // drawn dim: a heading, not a value
+  }
+  layout->addWidget(hold_head, 1, 1, 1, 2);
+  layout->addWidget(step_head, 1, 3, 1, 2);
+  // ARCHI's drive jogs move the nacelle (the other drives follow): said once, above them.
+  if (!dextar) {
+    auto* drives_head = new QLabel("drive jogs: the nacelle moves, the other drives follow", this);
+    drives_head->setWordWrap(true);
+    drives_head->setEnabled(false);
+    layout->addWidget(drives_head, 5, 0, 1, 5);
+  }
+  const auto row_of = [dextar](int axis) { return axis + 2 + (!dextar && axis >= 3 ? 1 : 0); };
   for (int axis = 0; axis < 7; ++axis) {
     if (names[axis][0] == '\0') continue;  // no such axis on this robot
     const bool drive = !dextar && axis >= 3;
-    auto* label = new QLabel(drive ? QString("%1 ⇒ nacelle").arg(names[axis]) : names[axis], this);
+    auto* label = new QLabel(names[axis], this);
     if (drive) label->setToolTip(QString(kArchiAxisTips[axis]).arg(axis - 2));
-    layout->addWidget(label, axis + 1, 0);
+    layout->addWidget(label, row_of(axis), 0);
     for (int d = 0; d < 2; ++d) {
       auto* b = new QPushButton(d == 0 ? "−" : "+", this);
       b->setAutoRepeat(false);
@@ -73,18 +91,21 @@ JogPanel::JogPanel(RtConnection& rt, link::RobotKind robot, QWidget* parent)
       connect(b, &QPushButton::pressed, this,
               [this, axis, direction] { startJog(axis, direction, Hold::kMouse); });
       connect(b, &QPushButton::released, this, &JogPanel::stopJog);
-      layout->addWidget(b, axis + 1, 1 + d);
+      // The style's 80-px minimum per text button would push the step column off the panel.
+      b->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+      layout->addWidget(b, row_of(axis), 1 + d);
       buttons_[axis][d] = b;
     }
     if (axis < (dextar ? 2 : 3)) {
       for (int d = 0; d < 2; ++d) {
         const int direction = d == 0 ? -1 : 1;
-        auto* s = new QPushButton(d == 0 ? "step −" : "step +", this);
+        auto* s = new QPushButton(d == 0 ? "−" : "+", this);
+        s->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
         s->setObjectName(QString("step%1%2").arg(d == 0 ? "Minus" : "Plus").arg(axis));
         s->setToolTip(
             QString("Move %1 by the step size, %2").arg(names[axis], d == 0 ? "down" : "up"));
         connect(s, &QPushButton::clicked, this, [this, axis, direction] { step(axis, direction); });
-        layout->addWidget(s, axis + 1, 3 + d);
+        layout->addWidget(s, row_of(axis), 3 + d);
       }
     }
   }
@@ -92,14 +113,14 @@ JogPanel::JogPanel(RtConnection& rt, link::RobotKind robot, QWidget* parent)
   step_size_->setSingleStep(0.001);
   step_size_->setValue(0.005);
   step_size_->setToolTip("Incremental step size");
-  layout->addWidget(new QLabel("step", this), 8, 0);
-  layout->addWidget(step_size_, 8, 1, 1, 4);
+  layout->addWidget(new QLabel("step size", this), 10, 0);
+  layout->addWidget(step_size_, 10, 1, 1, 4);
   // The reason sits under the steps, in two lines reserved for it: the buttons above never
   // move when it comes or goes (a scrolled panel's rows shifted under a held press once).
   reason_ = new MessageLine(2, this);
   reason_->setObjectName("jogReason");
   reason_->setColour(QColor("#ffa726"));
-  layout->addWidget(reason_, 9, 0, 1, 5);
+  layout->addWidget(reason_, 11, 0, 1, 5);
   layout->setRowStretch(10, 1);
 
   connect(&rt_, &RtConnection::statusUpdated, this, &JogPanel::onStatus);
