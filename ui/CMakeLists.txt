@@ -8,9 +8,10 @@ add_library(nacelle_figures STATIC
   plots/move_figures.cpp
   plots/crossing_figures.cpp
   plots/program_figures.cpp
+  plots/study_figures.cpp
 )
 add_library(nacelle::figures ALIAS nacelle_figures)
-# Each figure file keeps its own small helpers: three files, nothing to batch.
+# Each figure file keeps its own small helpers: a few files, nothing to batch.
 set_target_properties(nacelle_figures PROPERTIES UNITY_BUILD OFF)
 target_include_directories(nacelle_figures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle_figures PUBLIC nacelle::core Qt6::Widgets

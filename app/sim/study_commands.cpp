@@ -1,22 +1,31 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "sim/study_commands.hpp"
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <mutex>
+#include <sstream>
+#include <string>
 #include <thread>
+#include <tuple>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "config/config_error.hpp"
 #include "config/resource_paths.hpp"
 #include "config/text_file.hpp"
+#include "plots/study_figures.hpp"
 #include "sim/number_list.hpp"
+#include "sim/output_options.hpp"
 #include "sim/progress.hpp"
 #include "sim/study_engine.hpp"
+#include "sim/study_file.hpp"
 
 namespace nacelle::sim {
 // Named, so that the unity build's batches do not mix these helpers with other files'.
@@ -37,6 +46,10 @@ struct StudyOptions {
   std::string file, out, shard = "0/1";
   int jobs = 0;
   bool quiet = false;
+};
+
+struct PlotOptions {
+  std::string dir, out;
 };
 
 struct MergeOptions {
@@ -301,6 +314,113 @@ void runMerge(const MergeOptions& o) {
                o.out.c_str());
 }
 
+/// Splits one CSV line of cells.csv (no quoting: its texts hold no commas but `detail`, last).
+std::vector<std::string> csvFields(const std::string& line, std::size_t count) {
+  std::vector<std::string> fields;
+  std::size_t at = 0;
+  while (fields.size() + 1 < count) {
+    const std::size_t comma = line.find(',', at);
+    if (comma == std::string::npos) break;
+    fields.push_back(line.substr(at, comma - at));
+    at = comma + 1;
+  }
+  fields.push_back(line.substr(at));
+  return fields;
+}
+
+/// The workspace maps of an ARCHI study's result folder: one figure per duration and profile,
+/// each goal's peak against min-2's for min-inf and two-arm (the first plant draw).
+void runPlot(const PlotOptions& o) {
+  const fs::path dir = o.dir;
+  std::string text;
+  StudySpec spec;
+  try {  // a folder that is not a study's result is bad input, said as such (exit 2)
+    text = config::readTextFile(dir / "cells.csv", "study result");
+    spec = parseStudy(config::readTextFile(dir / "study.yaml", "study file"),
+                      (dir / "study.yaml").string());
+  } catch (const std::exception& e) {
+    throw UsageError(std::string("study plot: ") + e.what());
+  }
+  if (spec.robot != "archi")
+    throw UsageError("study plot: workspace maps are for ARCHI studies (this one is " + spec.robot +
+                     ")");
+  std::istringstream lines(text);
+  std::string line;
+  std::getline(lines, line);
+  const std::vector<std::string> header = csvFields(line, 1000);
+  std::map<std::string, std::size_t> column;
+  for (std::size_t i = 0; i < header.size(); ++i) column[header[i]] = i;
+  for (const char* need : {"goal_x", "goal_y", "goal_theta", "duration", "profile", "sample",
+                           "strategy", "status", "peak_vs_min2"})
+    if (!column.count(need))
+      throw UsageError("study plot: " + (dir / "cells.csv").string() + " has no column " + need);
+  // (duration, profile, goal θ) → goal (x, y) → strategy → (status, ratio)
+  struct Cell {
+    std::string status;
+    double ratio = 0.0;
+  };
+  std::map<std::tuple<std::string, std::string, std::string>,
+           std::map<std::pair<double, double>, std::map<std::string, Cell>>>
+      figures;
+  while (std::getline(lines, line)) {
+    if (line.empty()) continue;
+    const std::vector<std::string> f = csvFields(line, header.size());
+    if (f.size() < header.size()) continue;  // a row cut short: not a cell
+    if (f[column["sample"]] != "0") continue;
+    const double x = std::strtod(f[column["goal_x"]].c_str(), nullptr);
+    const double y = std::strtod(f[column["goal_y"]].c_str(), nullptr);
+    Cell c{f[column["status"]], std::strtod(f[column["peak_vs_min2"]].c_str(), nullptr)};
+    if (f[column["peak_vs_min2"]].empty()) c.ratio = std::nan("");
+    figures[{f[column["duration"]], f[column["profile"]], f[column["goal_theta"]]}][{x, y}]
+           [f[column["strategy"]]] = c;
+  }
+  if (figures.empty()) throw UsageError("study plot: " + dir.string() + ": no cells to plot");
+  const fs::path out = prepareDir(o.out.empty() ? o.dir : o.out, "--plots");
+  OffscreenGui gui;
+  for (const auto& [key, goals] : figures) {
+    ui::WorkspaceMap map;
+    map.strategies = {"min-inf", "two-arm"};
+    map.start_x = spec.start[0];
+    map.start_y = spec.start[1];
+    map.title = "Where does min-∞ pay off? Peak drive force against min-2's, goal by goal";
+    map.subtitle = "ARCHI, from (" + std::to_string(spec.start[0]).substr(0, 5) + ", " +
+                   std::to_string(spec.start[1]).substr(0, 6) +
+                   ") to goals at θ = " + std::get<2>(key).substr(0, 5) + " rad, " +
+                   std::get<0>(key).substr(0, 5) + " s " + std::get<1>(key) +
+                   "; u unreachable, s over a drive's speed, f over its force";
+    for (const auto& [xy, strategies] : goals) {
+      ui::WorkspaceGoal g;
+      g.x = xy.first;
+      g.y = xy.second;
+      g.ran = true;
+      for (const std::string& s : map.strategies) {
+        const auto it = strategies.find(s);
+        const auto min2 = strategies.find("min-2");
+        const bool ok = it != strategies.end() && it->second.status == "ok" &&
+                        min2 != strategies.end() && min2->second.status == "ok";
+        if (!ok) {
+          g.ran = false;
+          if (g.status.empty())
+            g.status = it != strategies.end() && it->second.status != "ok" ? it->second.status
+                       : min2 != strategies.end()                          ? min2->second.status
+                                                                           : "missing";
+        }
+        g.ratio_to_min2.push_back(ok ? it->second.ratio : std::nan(""));
+      }
+      map.goals.push_back(g);
+    }
+    const fs::path file =
+        out / ("workspace-" + std::get<0>(key).substr(0, 5) + "s-" + std::get<1>(key) + "-theta" +
+               std::get<2>(key).substr(0, 5) + ".png");
+    try {
+      ui::writeWorkspaceMap(file, map);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(std::string("study plot: ") + e.what());
+    }
+    std::printf("%s\n", file.c_str());
+  }
+}
+
 }  // namespace
 }  // namespace study_commands
 
@@ -321,8 +441,15 @@ void addStudyCommands(CLI::App& app) {
   m->add_option("OUT", merge->out, "Merged result folder")->required();
   m->add_option("DIR", merge->dirs, "Shard result folders")->required();
   m->callback([merge] { runMerge(*merge); });
-  s->callback([study, m] {
-    if (!m->parsed()) runStudy(*study);
+  auto plot = std::make_shared<PlotOptions>();
+  CLI::App* p = s->add_subcommand(
+      "plot",
+      "Workspace maps (PNG) of an ARCHI study's results: min-inf and two-arm against min-2");
+  p->add_option("DIR", plot->dir, "Result folder of a study (or of a merge)")->required();
+  p->add_option("--plots", plot->out, "Where to write the PNGs (default: DIR)");
+  p->callback([plot] { runPlot(*plot); });
+  s->callback([study, m, p] {
+    if (!m->parsed() && !p->parsed()) runStudy(*study);
   });
 }
 

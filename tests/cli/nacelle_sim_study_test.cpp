@@ -344,6 +344,25 @@ TEST(StudyCli, UnreachableAndRefusedMovesAreCellsWithAStatus) {
   EXPECT_EQ(summary["complete"], true);
 }
 
+// The workspace map: a PNG per duration and profile, from a result folder (a merge's too).
+TEST(StudyCli, PlotDrawsTheWorkspaceMapOfAResultFolder) {
+  const std::string dir = runInto(writeStudy("plot", studyText(3, 2)), "plot");
+  const std::string figures = scratch("plot-figures");
+  SimRun r = runSim({"study", "plot", dir, "--plots", figures});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<fs::path> pngs;
+  for (const auto& entry : fs::directory_iterator(figures))
+    if (entry.path().extension() == ".png") pngs.push_back(entry.path());
+  ASSERT_EQ(pngs.size(), 2u) << "one per goal θ (0 and 0.2)";
+  const std::string png = readFile(pngs[0].string());
+  ASSERT_GT(png.size(), 10000u) << "a drawn figure, not an empty one";
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  // Not a study result, or a DexTAR one: refused, saying why.
+  r = runSim({"study", "plot", scratch("nothing")});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("cells.csv"), std::string::npos) << r.err;
+}
+
 const std::string kDextar =
     "format: nacelle-study\n"
     "version: 1\n"
