@@ -207,3 +207,10 @@ endif()
 add_test(NAME Licence.StatedInEverySourceFileAndEveryProgram
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/licence_check.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(Licence.StatedInEverySourceFileAndEveryProgram PROPERTIES LABELS unit)
+
+# A study on a real single-node Slurm (started and stopped by the test; skipped without Slurm).
+add_test(NAME Slurm.AStudyAsAJobArrayMergesToTheSingleRun
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_study_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_BINARY_DIR})
+set_tests_properties(Slurm.AStudyAsAJobArrayMergesToTheSingleRun PROPERTIES
+                     SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS cli RESOURCE_LOCK slurm)
