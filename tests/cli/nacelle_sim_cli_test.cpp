@@ -260,6 +260,10 @@ TEST(NacelleSimCli, DextarCrossingMapGridAndPicture) {
   FILE* f = std::fopen((dir + "/dextar-crossing-map.png").c_str(), "rb");
   ASSERT_NE(f, nullptr);
   std::fclose(f);
+  // A sign of life on stderr while it runs (not a terminal here: a line per 10 %), ending at
+  // every cell done; stdout stays the JSON alone.
+  EXPECT_NE(r.err.find("dextar-crossing-map: 8/8 cells (100 %)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cells/s"), std::string::npos) << r.err;
 }
 
 TEST(NacelleSimCli, BadInputIsOneLineNonZero) {
