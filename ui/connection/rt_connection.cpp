@@ -3,6 +3,7 @@
 
 #include <QCoreApplication>
 #include <QDir>
+#include <QFile>
 #include <QFileInfo>
 
 namespace nacelle::ui {
@@ -105,7 +106,13 @@ bool RtConnection::tryAttach() {
       std::lock_guard<std::mutex> lock(client_mutex_);
       client_ = std::move(client);
     }
-    emit message(QString("attached to nacelle-rt '%1' (pid %2)").arg(options_.name).arg(rtPid()));
+    // The machine may run in nacelle-rt or, on real drives, in LinuxCNC's rtapi_app (HAL).
+    QFile comm(QString("/proc/%1/comm").arg(rtPid()));
+    const QString process =
+        comm.open(QIODevice::ReadOnly) ? QString::fromUtf8(comm.readAll()).trimmed() : QString();
+    rt_program_ = process == "rtapi_app" ? QString("HAL rtapi_app") : QString("nacelle-rt");
+    emit message(
+        QString("attached to %1 '%2' (pid %3)").arg(rt_program_, options_.name).arg(rtPid()));
     return true;
   } catch (const link::LinkError& e) {
     if (attach_attempts_ == 0 || attach_attempts_ % 50 == 0)

@@ -59,6 +59,8 @@ class RtConnection : public QObject {
   const Options& options() const { return options_; }
   /// pid of the nacelle-rt we talk to, 0 if none.
   qint64 rtPid() const;
+  /// What runs the machine: "nacelle-rt", or "HAL rtapi_app" (nacelle-hal, real drives).
+  const QString& rtProgram() const { return rt_program_; }
   double rate() const;
 
   /// E-stop through the segment's e-stop word: needs no slot, no reply, no wait, so it gets
@@ -93,6 +95,7 @@ class RtConnection : public QObject {
   link::Status status_{};
   bool alive_ = false;
   int attach_attempts_ = 0;
+  QString rt_program_ = "nacelle-rt";
   std::int64_t status_error_reported_ns_ = 0;  ///< when a failed status read was last said
   std::mutex client_mutex_;  // guards client_ between the GUI thread and the heartbeat thread
   std::atomic<bool> stop_beating_{false};

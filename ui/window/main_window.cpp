@@ -272,6 +272,7 @@ void MainWindow::buildShell() {
   connection_->setWordWrap(true);
   auto* restart = new QPushButton("Restart nacelle-rt", connection_box);
   restart->setToolTip("Stop the nacelle-rt this console started and start a new one");
+  restart_button_ = restart;
   connect(restart, &QPushButton::clicked, this, &MainWindow::askRestart);
   connection_layout->addWidget(connection_);
   connection_layout->addWidget(restart, 0, Qt::AlignLeft);
@@ -322,7 +323,7 @@ void MainWindow::buildShell() {
   file->addAction("&Quit", QKeySequence::Quit, this, &QWidget::close);
   auto* machine = menuBar()->addMenu("&Machine");
   machine->addAction("E-stop (Esc)", machine_, &MachinePanel::estop);  // Esc: the shortcut below
-  machine->addAction("Restart nacelle-rt", this, &MainWindow::askRestart);
+  restart_action_ = machine->addAction("Restart nacelle-rt", this, &MainWindow::askRestart);
   buildViewMenu();
   buildHelpMenu();
   // One time axis down the stack: the same margins in every plot.
@@ -763,9 +764,19 @@ void MainWindow::updateStatusBar() {
           ? QString("RT %1 (pid %2)").arg(link::stateName(s.state).data()).arg(rt_.rtPid())
           : QString("RT LOST"));
   restyle(status_state_, rt_.connected() ? "" : "color: #ef5350; font-weight: bold;");
+  // A machine in LinuxCNC's HAL (nacelle-hal, real drives) is not this console's to restart.
+  const bool restartable = !rt_.connected() || rt_.rtProgram() == "nacelle-rt";
+  if (restart_button_ != nullptr && restart_button_->isEnabled() != restartable) {
+    restart_button_->setEnabled(restartable);
+    restart_button_->setToolTip(restartable
+                                    ? "Stop the nacelle-rt this console started and start a new one"
+                                    : "The machine runs in LinuxCNC's HAL (nacelle-hal): stop it "
+                                      "there, this console only attaches to it");
+  }
+  if (restart_action_ != nullptr) restart_action_->setEnabled(restartable);
   connection_->setText(
-      rt_.connected() ? QString("<b>%1</b> · nacelle-rt pid %2 · %3 Hz · cycle %4")
-                            .arg(rt_.options().name)
+      rt_.connected() ? QString("<b>%1</b> · %2 pid %3 · %4 Hz · cycle %5")
+                            .arg(rt_.options().name, rt_.rtProgram())
                             .arg(rt_.rtPid())
                             .arg(rt_.rate(), 0, 'f', 0)
                             .arg(s.cycle)

@@ -17,6 +17,8 @@
 #include "robots/archi/archi_model.hpp"
 #include "robots/five_bar/five_bar_model.hpp"
 
+class QAction;
+class QPushButton;
 class QLabel;
 class QLineEdit;
 class QPlainTextEdit;
@@ -128,6 +130,8 @@ class MainWindow : public QMainWindow {
   QLineEdit* event_filter_;
   QStringList event_lines_;
   QLabel* connection_;
+  QPushButton* restart_button_ = nullptr;  ///< disabled for a machine in HAL
+  QAction* restart_action_ = nullptr;
   QWidget* connection_box_;
   int key_jog_ = 0;  // the key that runs the keyboard jog, 0 none
   EstopGuard* estop_guard_ = nullptr;
