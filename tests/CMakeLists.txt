@@ -99,27 +99,20 @@ target_compile_definitions(cli_fuzz_test PRIVATE NACELLE_SIM_PATH="$<TARGET_FILE
                                                  NACELLE_CTL_PATH="$<TARGET_FILE:nacelle-ctl>")
 add_dependencies(cli_fuzz_test nacelle-sim nacelle-rt nacelle-ctl)
 
-# nacelle-rt as a process, with real clients.
-nacelle_unit_test(rt_process_test integration/rt_process_test.cpp)
-target_link_libraries(rt_process_test PRIVATE nacelle::link nlohmann_json::nlohmann_json)
-target_compile_definitions(rt_process_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
-                                                   NACELLE_CTL_PATH="$<TARGET_FILE:nacelle-ctl>")
-add_dependencies(rt_process_test nacelle-rt nacelle-ctl)
-nacelle_unit_test(rt_safety_test integration/rt_safety_test.cpp)
-target_link_libraries(rt_safety_test PRIVATE nacelle::link)
-target_compile_definitions(rt_safety_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
-                                                  NACELLE_CTL_PATH="$<TARGET_FILE:nacelle-ctl>")
-add_dependencies(rt_safety_test nacelle-rt nacelle-ctl)
-nacelle_unit_test(rt_clients_test integration/rt_clients_test.cpp)
-target_link_libraries(rt_clients_test PRIVATE nacelle::link)
-target_compile_definitions(rt_clients_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
-                                                   NACELLE_CTL_PATH="$<TARGET_FILE:nacelle-ctl>")
-add_dependencies(rt_clients_test nacelle-rt nacelle-ctl)
-nacelle_unit_test(rt_hostile_test integration/rt_hostile_test.cpp)
-target_link_libraries(rt_hostile_test PRIVATE nacelle::link)
-target_compile_definitions(rt_hostile_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
-                                                   NACELLE_CTL_PATH="$<TARGET_FILE:nacelle-ctl>")
-add_dependencies(rt_hostile_test nacelle-rt nacelle-ctl)
+# nacelle-rt as a process, with real clients: nacelle-rt and nacelle-ctl built first, their
+# paths given to the test.
+function(nacelle_rt_test name)
+  nacelle_unit_test(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE nacelle::link)
+  target_compile_definitions(${name} PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
+                                             NACELLE_CTL_PATH="$<TARGET_FILE:nacelle-ctl>")
+  add_dependencies(${name} nacelle-rt nacelle-ctl)
+endfunction()
+nacelle_rt_test(rt_process_test integration/rt_process_test.cpp)
+target_link_libraries(rt_process_test PRIVATE nlohmann_json::nlohmann_json)
+nacelle_rt_test(rt_safety_test integration/rt_safety_test.cpp)
+nacelle_rt_test(rt_clients_test integration/rt_clients_test.cpp)
+nacelle_rt_test(rt_hostile_test integration/rt_hostile_test.cpp)
 nacelle_unit_test(program_ctl_test integration/program_ctl_test.cpp)
 target_link_libraries(program_ctl_test PRIVATE nacelle::link nlohmann_json::nlohmann_json)
 target_compile_definitions(program_ctl_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"

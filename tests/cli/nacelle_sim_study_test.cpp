@@ -89,6 +89,11 @@ SimRun runSim(const std::vector<std::string>& args) {
 }
 
 /// A small study of short moves near the paper's start, `groups` move cases of 3 cells.
+/// Where column `name` sits in a cells.csv header (its size if absent: a test then fails).
+std::size_t columnOf(const std::vector<std::string>& header, const char* name) {
+  return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+}
+
 std::string studyText(int grid_x, int grid_y, const std::string& extra = "") {
   return "format: nacelle-study\n"
          "version: 1\n"
@@ -158,9 +163,7 @@ TEST(StudyCli, JobsOneAndTwoWriteTheSameBytes) {
   const std::vector<std::string> rows = lines(csv);
   ASSERT_EQ(rows.size(), 1u + 48u);
   const std::vector<std::string> header = fields(rows[0]);
-  const auto col = [&](const char* name) {
-    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
-  };
+  const auto col = [&header](const char* name) { return columnOf(header, name); };
   for (std::size_t i = 1; i < rows.size(); ++i) {
     const std::vector<std::string> f = fields(rows[i]);
     ASSERT_EQ(f.size(), header.size()) << rows[i];
@@ -388,9 +391,7 @@ TEST(StudyCli, DextarCrossingsAreTheSameWhateverJobsAndShards) {
   const std::vector<std::string> rows = lines(csv);
   ASSERT_EQ(rows.size(), 1u + 16u);
   const std::vector<std::string> header = fields(rows[0]);
-  const auto col = [&](const char* name) {
-    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
-  };
+  const auto col = [&header](const char* name) { return columnOf(header, name); };
   // The paper's crossing (0.8 s) with η cancelled and nacelle-rt's tracker crosses and returns;
   // at 0.6 s the turn at Pf asks more than the motors have and it never does (README).
   for (std::size_t i = 1; i < rows.size(); ++i) {

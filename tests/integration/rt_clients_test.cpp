@@ -21,17 +21,6 @@ using link::CommandType;
 using link::MachineState;
 using namespace std::chrono_literals;
 
-bool waitState(const link::LinkMonitor& rt, MachineState state, std::chrono::milliseconds timeout,
-               link::LinkClient* beat = nullptr) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (beat) beat->heartbeat();
-    if (rt.status().state == state) return true;
-    std::this_thread::sleep_for(1ms);
-  }
-  return rt.status().state == state;
-}
-
 int countOf(const std::string& text, const std::string& what) {
   int n = 0;
   for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;

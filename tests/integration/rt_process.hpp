@@ -55,6 +55,19 @@ inline int waitExit(pid_t pid, std::chrono::milliseconds timeout) {
   return -1;
 }
 
+/// Waits until `rt` is in `state` (polling every millisecond), heartbeating `beat` meanwhile if
+/// given (the client that owns a motion must, or the watchdog stops it).
+inline bool waitState(const link::LinkMonitor& rt, link::MachineState state,
+                      std::chrono::milliseconds timeout, link::LinkClient* beat = nullptr) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (beat) beat->heartbeat();
+    if (rt.status().state == state) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return rt.status().state == state;
+}
+
 inline std::string readFile(const std::string& path) {
   std::ifstream in(path);
   std::stringstream text;

@@ -17,17 +17,6 @@ using link::CommandType;
 using link::MachineState;
 using namespace std::chrono_literals;
 
-/// Heartbeats and polls until the state is `state`; false after `timeout`.
-bool waitState(link::LinkClient& client, MachineState state, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    client.heartbeat();
-    if (client.status().state == state) return true;
-    std::this_thread::sleep_for(5ms);
-  }
-  return client.status().state == state;
-}
-
 /// Sleeps while heartbeating, as a client that owns a motion must.
 void sleepAlive(link::LinkClient& client, std::chrono::milliseconds time) {
   const auto end = std::chrono::steady_clock::now() + time;
@@ -136,13 +125,13 @@ TEST(RtProcess, KilledClientMidMoveEndsInAControlledStop) {
   const pid_t ctl =
       spawn(NACELLE_CTL_PATH,
             {"--name", rt.name(), "move", "--pose", "1.3,-0.6,0.2", "--duration", "4"}, log);
-  ASSERT_TRUE(waitState(observer, MachineState::kMoving, 3000ms)) << readFile(log);
+  ASSERT_TRUE(waitState(observer, MachineState::kMoving, 3000ms, &observer)) << readFile(log);
   std::this_thread::sleep_for(300ms);
   ::kill(ctl, SIGKILL);
   waitExit(ctl, 2s);
   const auto killed = std::chrono::steady_clock::now();
   // Watchdog (0.25 s) plus a stop of a few tens of ms: holding well within a second.
-  ASSERT_TRUE(waitState(observer, MachineState::kEnabled, 1500ms));
+  ASSERT_TRUE(waitState(observer, MachineState::kEnabled, 1500ms, &observer));
   EXPECT_LT(std::chrono::steady_clock::now() - killed, 1000ms);
   const link::Status s = observer.status();
   EXPECT_EQ(s.last_motion_result, 2u);  // stopped, not done
@@ -162,7 +151,7 @@ TEST(RtProcess, JogThatIsNotRefreshedStops) {
   ASSERT_EQ(client.request(jog).status, link::ReplyStatus::kAccepted);
   EXPECT_EQ(client.status().state, MachineState::kMoving);
   // No refresh: the dead-man (0.2 s) brings it back to hold.
-  EXPECT_TRUE(waitState(client, MachineState::kEnabled, 1000ms));
+  EXPECT_TRUE(waitState(client, MachineState::kEnabled, 1000ms, &client));
   const double x = client.status().pose[0];
   std::this_thread::sleep_for(200ms);
   EXPECT_NEAR(client.status().pose[0], x, 2e-4);

@@ -21,17 +21,6 @@ using link::CommandType;
 using link::MachineState;
 using namespace std::chrono_literals;
 
-bool waitState(const link::LinkMonitor& rt, MachineState state, std::chrono::milliseconds timeout,
-               link::LinkClient* beat = nullptr) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (beat) beat->heartbeat();
-    if (rt.status().state == state) return true;
-    std::this_thread::sleep_for(5ms);
-  }
-  return rt.status().state == state;
-}
-
 TEST(RtSafety, EstopGetsThroughWithEverySlotTakenAndReadersRunning) {
   RtProcess rt(uniqueName("slots"));
   ASSERT_TRUE(rt.ready()) << rt.log();
@@ -227,9 +216,9 @@ TEST(RtSafety, CtlRefusesWhatWouldMoveTheRobotUnasked) {
     EXPECT_NE(err.find("rejected (out-of-range): move duration"), std::string::npos)
         << d << ": " << err;
   }
-  EXPECT_EQ(ctl({"--name", rt.name(), "move", "--pose", "1.0,-0.52,1.4", "--duration", "0.002"},
-                &err),
-            1);
+  EXPECT_EQ(
+      ctl({"--name", rt.name(), "move", "--pose", "1.0,-0.52,1.4", "--duration", "0.002"}, &err),
+      1);
   EXPECT_NE(err.find("rejected (limit)"), std::string::npos) << err;
   EXPECT_EQ(ctl({"--name", rt.name(), "preload", ""}, &err), 2);
   EXPECT_EQ(ctl({"--name", rt.name(), "--json", "status"}, &err), 0) << err;
