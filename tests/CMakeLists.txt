@@ -16,9 +16,21 @@ target_include_directories(nacelle_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(nacelle_test_support PUBLIC nacelle::core nacelle::config ${GLPK_LIBRARY}
                                            PRIVATE nacelle_warnings)
 
+# GoogleTest, Eigen and the standard headers, precompiled once and reused by every test (a
+# third of a small test's compile was parsing them; CI builds ~50 test executables).
+option(NACELLE_TEST_PCH "Precompile the headers every test includes" ON)
+if(NACELLE_TEST_PCH)
+  add_executable(nacelle_test_pch support/pch_anchor.cpp)
+  target_link_libraries(nacelle_test_pch PRIVATE nacelle_test_support GTest::gtest nacelle_warnings)
+  target_precompile_headers(nacelle_test_pch PRIVATE support/test_pch.hpp)
+endif()
+
 function(nacelle_unit_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE nacelle_test_support GTest::gtest_main nacelle_warnings)
+  if(NACELLE_TEST_PCH)
+    target_precompile_headers(${name} REUSE_FROM nacelle_test_pch)
+  endif()
   # No test writes the operator's home (the console started by console_life_test saves its
   # layout there): a home in the build folder.
   # Labelled by its folder (unit, rt, integration, cli): `ctest -L unit`, or the fast preset.
@@ -144,11 +156,22 @@ find_package(Qt6 REQUIRED COMPONENTS Widgets Test)
 add_library(nacelle_offscreen_main STATIC support/offscreen_main.cpp)
 target_link_libraries(nacelle_offscreen_main PUBLIC Qt6::Widgets GTest::gtest PRIVATE nacelle_warnings)
 
+if(NACELLE_TEST_PCH)
+  add_executable(nacelle_console_test_pch support/pch_anchor.cpp)
+  target_link_libraries(nacelle_console_test_pch PRIVATE nacelle::ui nacelle::config Qt6::Test
+                                                         GTest::gtest nacelle_warnings)
+  target_include_directories(nacelle_console_test_pch PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_precompile_headers(nacelle_console_test_pch PRIVATE support/console_test_pch.hpp)
+endif()
+
 function(nacelle_console_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE nacelle::ui nacelle::config Qt6::Test GTest::gtest
                                         nacelle_offscreen_main nacelle_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  if(NACELLE_TEST_PCH)
+    target_precompile_headers(${name} REUSE_FROM nacelle_console_test_pch)
+  endif()
   target_compile_definitions(${name} PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
                                              NACELLE_SCREENSHOT_DIR="${CMAKE_BINARY_DIR}")
   add_dependencies(${name} nacelle-rt)
