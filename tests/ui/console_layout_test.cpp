@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <QAbstractButton>
+#include <QAbstractScrollArea>
 #include <QDockWidget>
 #include <QPushButton>
 #include <QTabBar>
@@ -16,6 +17,7 @@
 #include "panels/jog_panel.hpp"
 #include "panels/program_panel.hpp"
 #include "panels/trajectory_panel.hpp"
+#include "plots/live_plot.hpp"
 #include "support/console_fixture.hpp"
 
 namespace nacelle::ui {
@@ -117,6 +119,36 @@ TEST_F(ConsoleLayout, TheJogAndTrajectoryButtonsKeepTheirPlacesWhenARefusalAppea
     waitFor([] { return false; }, 150ms);
   }
   EXPECT_EQ(moved(jog_before, places(window_.get(), jog)), "") << jog->reason().toStdString();
+}
+
+/// The part of `w` its scroll area does not show, in pixels of width (0: nothing clipped).
+int clippedWidth(const QWidget* w) {
+  for (const QWidget* p = w->parentWidget(); p != nullptr; p = p->parentWidget())
+    if (const auto* area = qobject_cast<const QAbstractScrollArea*>(p))
+      return std::max(
+          0, w->mapTo(area->viewport(), QPoint(w->width(), 0)).x() - area->viewport()->width());
+  return 0;
+}
+
+TEST_F(ConsoleLayout, AWiderLeftColumnGivesThePlotsLessWidthInsteadOfCuttingThem) {
+  QDockWidget* machine = nullptr;
+  for (QDockWidget* d : window_->findChildren<QDockWidget*>())
+    if (d->windowTitle() == "Machine") machine = d;
+  ASSERT_NE(machine, nullptr);
+  // As far as the operator can drag it on a small screen, then on a large one.
+  for (const auto& [screen, width] :
+       {std::pair{QSize(1366, 768), 900}, {QSize(1920, 1080), 700}, {QSize(1920, 1080), 1400}}) {
+    window_->resize(screen);
+    window_->resizeDocks({machine}, {width}, Qt::Horizontal);
+    waitFor([] { return false; }, 200ms);
+    std::printf("%dx%d: left column %d px, plots %d px\n", screen.width(), screen.height(),
+                machine->width(), window_->plots().front()->width());
+    for (const LivePlot* plot : window_->plots()) {
+      EXPECT_EQ(clippedWidth(plot), 0) << plot->objectName().toStdString()
+                                       << " at a left column of " << machine->width() << " px";
+      EXPECT_GE(plot->width(), 150) << "a plot squeezed to nothing";
+    }
+  }
 }
 
 }  // namespace

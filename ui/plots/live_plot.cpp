@@ -49,6 +49,9 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const QString& rig
   layout->setContentsMargins(0, 0, 0, 0);
   layout->addWidget(plot_);
   setMinimumHeight(90);  // five of them fit a 768-pixel screen
+  // Not the width of the legend's row: a wider left column gives the plots less width (the
+  // legend then wraps) instead of the plots' scroll area cutting off their right side.
+  plot_->setMinimumWidth(kMinimumWidth);
   two_axes_ = !right_unit.isEmpty();
   units_[0] = unit;
   units_[1] = right_unit;
@@ -212,6 +215,31 @@ bool LivePlot::eventFilter(QObject* watched, QEvent* event) {
   return QWidget::eventFilter(watched, event);
 }
 
+void LivePlot::resizeEvent(QResizeEvent* event) {
+  fitLegend();
+  QWidget::resizeEvent(event);
+}
+
+void LivePlot::fitLegend() {
+  QCPLegend* legend = plot_->legend;
+  const int before = legend->wrap();
+  // The title row spans the plot's width; the note and the PAUSED badge share it.
+  const int room = width() - 16;
+  // As many entries a line as fit, the title first: one line on a wide plot.
+  int wrap = legend->elementCount();
+  for (;; --wrap) {
+    legend->setWrap(wrap == legend->elementCount() ? 0 : wrap);
+    legend->setFillOrder(QCPLayoutGrid::foColumnsFirst, true);
+    if (wrap == 1 || legend->minimumOuterSizeHint().width() <= room) break;
+  }
+  // Time ticks ~90 px apart: a narrow plot's labels do not run into each other.
+  const int ticks = std::clamp(width() / 90, 2, 5);
+  if (legend->wrap() == before && plot_->xAxis->ticker()->tickCount() == ticks) return;
+  plot_->xAxis->ticker()->setTickCount(ticks);
+  full_replot_ = true;
+  plot_->replot(QCustomPlot::rpQueuedReplot);
+}
+
 void LivePlot::afterLayout() {
   placeOverlays();
   // Value ticks a label apart (with a little air), never overlapping: at 1366 × 768 and at
@@ -243,6 +271,12 @@ void LivePlot::placeOverlays() {
   }
   if (note_text_.isEmpty()) return;
   const int room = std::max(0, right - plot_->legend->outerRect().right() - 6);
+  // A note with no room beside the legend (a narrow plot) is not drawn over the legend's
+  // entries: the plot's tooltip still holds it.
+  const bool fits = room >= note_->fontMetrics().averageCharWidth() * 14 + 10;  // ~a dozen letters
+  plot_->setToolTip(fits ? QString() : note_text_);
+  note_->setVisible(fits);
+  if (!fits) return;
   const QString shown =
       note_->fontMetrics().elidedText(note_text_, Qt::ElideRight, std::max(0, room - 10));
   if (note_->text() != shown) note_->setText(shown);

@@ -63,6 +63,8 @@ class LivePlot : public QWidget {
   void setResting(bool resting);
   bool resting() const { return resting_; }
   static constexpr int kRestFrames = 10;
+  /// The narrowest a plot is drawn: axes, a few ticks and a legend on two lines.
+  static constexpr int kMinimumWidth = 240;
 
   /// Columns per window: more than any plot is wide in pixels.
   static constexpr int kColumns = 2000;
@@ -122,9 +124,13 @@ class LivePlot : public QWidget {
 
  protected:
   bool eventFilter(QObject* watched, QEvent* event) override;
+  void resizeEvent(QResizeEvent* event) override;
 
  private:
   void afterLayout();
+  /// The legend row on one line when the plot is wide enough for it, on two when not, so that
+  /// a narrow plot is drawn narrower rather than cut.
+  void fitLegend();
   void placeOverlays();
   std::vector<std::int32_t> pictureSignature() const;
   /// Graphs from the columns, and the axes to fit them.

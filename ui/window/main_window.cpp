@@ -23,6 +23,7 @@
 #include <QPushButton>
 #include <QScreen>
 #include <QScrollArea>
+#include <QScrollBar>
 #include <QSettings>
 #include <QSplitter>
 #include <QStatusBar>
@@ -76,8 +77,13 @@ QDockWidget* dock(QMainWindow* window, const QString& title, QWidget* content,
     auto* scroll = new QScrollArea(d);
     scroll->setWidgetResizable(true);
     scroll->setFrameShape(QFrame::NoFrame);
-    if (scrolling == Scroll::kVertical)
+    if (scrolling == Scroll::kVertical) {
       scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+      // No narrower than what it holds: with no horizontal bar, a narrower dock would cut
+      // off the panel's right side (the plots' right axes, when the left column was widened).
+      scroll->setMinimumWidth(content->minimumSizeHint().width() +
+                              scroll->verticalScrollBar()->sizeHint().width());
+    }
     scroll->setWidget(content);
     d->setWidget(scroll);
   }
@@ -156,7 +162,7 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
     // One time title, under the stack: on a 768-pixel screen every line counts.
     p->setTimeAxisTitleVisible(p == plots_.back());
   }
-  QDockWidget* plots_dock = dock(this, "Plots", plots, Qt::RightDockWidgetArea);
+  QDockWidget* plots_dock = dock(this, "Plots", plots, Qt::RightDockWidgetArea, Scroll::kVertical);
   comparison_ = new ComparisonPanel(rt_, this);
   QDockWidget* comparison_dock = dock(this, "Comparison", comparison_, Qt::RightDockWidgetArea);
   tabifyDockWidget(plots_dock, comparison_dock);
@@ -211,7 +217,7 @@ MainWindow::MainWindow(RtConnection& rt, const five_bar::FiveBarModel& model, do
     // One time title, under the stack: on a 768-pixel screen every line counts.
     p->setTimeAxisTitleVisible(p == plots_.back());
   }
-  plots_dock_ = dock(this, "Plots", plots, Qt::RightDockWidgetArea);
+  plots_dock_ = dock(this, "Plots", plots, Qt::RightDockWidgetArea, Scroll::kVertical);
   if (control != nullptr) {
     program_ = new ProgramPanel(rt_, model, *control, this);
     tabifyDockWidget(plots_dock_, dock(this, "Program", program_, Qt::RightDockWidgetArea));
