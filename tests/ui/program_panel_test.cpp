@@ -164,6 +164,12 @@ TEST_F(ProgramPanelTest, PauseStopsOnThePathAndResumeFinishesAtTheSameGoal) {
       << panel_->runner().message().toStdString();
   EXPECT_NEAR(connection_->status().pose[0], 1.3, 1e-3);
   EXPECT_NEAR(connection_->status().pose[2], 0.1, 1e-3);
+  // Its measured peak says it holds the pause's stop (the prediction does not).
+  // (A step run through shows the bare number: ARunGoesToTheEndWithTheStepHighlighted.)
+  const QTableWidgetItem* measured = panel_->table()->item(0, 7);
+  ASSERT_NE(measured, nullptr);
+  EXPECT_EQ(measured->text(), QString::number(panel_->measuredPeak(0), 'f', 0) + " (paused)");
+  EXPECT_TRUE(measured->toolTip().contains("pause")) << measured->toolTip().toStdString();
 }
 
 TEST_F(ProgramPanelTest, AnEstopDuringAProgramEndsItAndSaysWhere) {

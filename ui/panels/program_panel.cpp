@@ -323,6 +323,7 @@ void ProgramPanel::refill() {
   // An edited program is another program: the last run's figures no longer apply.
   showing_run_ = false;
   measured_peak_.assign(program_.steps.size(), 0.0);
+  measured_paused_.assign(program_.steps.size(), false);
   filling_ = true;
   table_->setRowCount(static_cast<int>(program_.steps.size()));
   for (int row = 0; row < table_->rowCount(); ++row) {
@@ -365,13 +366,22 @@ void ProgramPanel::showPeaks(int row) {
   if (predicted == nullptr || measured == nullptr) return;
   const auto k = static_cast<std::size_t>(row);
   const QString p = k < predicted_text_.size() ? predicted_text_[k] : QString();
-  const QString m = k < measured_peak_.size() && measured_peak_[k] > 0.0
-                        ? QString::number(measured_peak_[k], 'f', dextar_ ? 2 : 0)
-                        : QString();
+  const bool paused = k < measured_paused_.size() && measured_paused_[k];
+  QString m = k < measured_peak_.size() && measured_peak_[k] > 0.0
+                  ? QString::number(measured_peak_[k], 'f', dextar_ ? 2 : 0)
+                  : QString();
+  if (!m.isEmpty() && paused) m += " (paused)";
+  const QString tip =
+      paused ? QString(
+                   "Paused in this run: the measured peak includes the pause's controlled stop "
+                   "and the move on from where it stopped; the prediction is for the step "
+                   "run through.")
+             : QString();
   const bool was = filling_;
   filling_ = true;
   if (predicted->text() != p) predicted->setText(p);
   if (measured->text() != m) measured->setText(m);
+  if (measured->toolTip() != tip) measured->setToolTip(tip);
   filling_ = was;
 }
 
@@ -387,6 +397,11 @@ void ProgramPanel::addSample(const link::TelemetrySample& s) {
   if (row < 0 || row >= static_cast<int>(measured_peak_.size())) return;
   const StepKind kind = program_.steps[static_cast<std::size_t>(row)].kind;
   if (kind != StepKind::kMove && kind != StepKind::kCrossing) return;
+  const auto k = static_cast<std::size_t>(row);
+  if (st == ProgramRunner::State::kPausing && k < measured_paused_.size() && !measured_paused_[k]) {
+    measured_paused_[k] = true;
+    showPeaks(row);
+  }
   // The applied commands: ARCHI's four drive forces, DexTAR's two motor torques.
   double peak = 0.0;
   for (int i = 0; i < (dextar_ ? 2 : 4); ++i) peak = std::max(peak, std::abs(s.applied[i]));
@@ -631,6 +646,7 @@ bool ProgramPanel::run() {
     return false;
   }
   measured_peak_.assign(program_.steps.size(), 0.0);  // this run's, step by step
+  measured_paused_.assign(program_.steps.size(), false);
   for (int row = 0; row < table_->rowCount(); ++row) showPeaks(row);
   const bool ok = runner_->start(program_);
   showing_run_ = ok;

@@ -101,6 +101,9 @@ class ProgramPanel : public QWidget {
   bool filling_ = false;
   std::vector<QString> predicted_text_;  ///< by row: the prediction's text
   std::vector<double> measured_peak_;    ///< by row: of the last run (N or N·m), 0 none
+  /// By row: the step was paused in the last run, so its measured peak includes the pause's
+  /// controlled stop and the resume from where it stopped, which its prediction does not.
+  std::vector<bool> measured_paused_;
   /// A run's measurements are shown beside the preview it ran with: not re-previewed from
   /// wherever the robot rests afterwards, until the program is edited or run again.
   bool showing_run_ = false;
