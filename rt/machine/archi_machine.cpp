@@ -662,11 +662,14 @@ void ArchiMachine::supervise(const drives::DriveReadout& readout,
 
 void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
                            const drives::DriveReadout& readout, const control::ControlOutput& out) {
-  // ẍ from the estimated velocity, through a 100 Hz first-order filter (differentiating the
-  // quantised measurement raw would show mostly noise).
-  const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * 100.0 * period_);
-  acceleration_estimate_ +=
-      alpha * ((out.velocity - previous_velocity_) / period_ - acceleration_estimate_);
+  // ẍ from the estimated velocity, through two first-order 50 Hz stages (−3 dB at ~32 Hz,
+  // 6 ms of delay). At rest the controller holds the pose between two 1 µm encoder counts, and
+  // the velocity flips by a count a cycle: one 100 Hz stage passed that as θ̈ of 5.7 rad/s²
+  // rms, a solid band in the plot. A move's acceleration lies below 10 Hz and passes.
+  const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * 50.0 * period_);
+  acceleration_stage_ +=
+      alpha * ((out.velocity - previous_velocity_) / period_ - acceleration_stage_);
+  acceleration_estimate_ += alpha * (acceleration_stage_ - acceleration_estimate_);
   previous_velocity_ = out.velocity;
   measureComparison(readout, out);
 

@@ -126,6 +126,7 @@ class ArchiMachine final : public MachineBase {
 
   // Telemetry state.
   archi::Pose previous_velocity_ = archi::Pose::Zero();
+  archi::Pose acceleration_stage_ = archi::Pose::Zero();  ///< the first of the two filters
   archi::Pose acceleration_estimate_ = archi::Pose::Zero();
   link::TelemetrySample sample_{};
   link::Status status_{};
