@@ -48,7 +48,7 @@ target_link_libraries(nacelle-ctl PRIVATE nacelle::link nacelle::core nacelle::c
 target_compile_definitions(nacelle-ctl PRIVATE NACELLE_VERSION="${PROJECT_VERSION}")
 
 # nacelle: the operator GUI.
-add_executable(nacelle gui/main.cpp)
+add_executable(nacelle gui/main.cpp gui/cpu_placement.cpp)
 target_link_libraries(nacelle PRIVATE nacelle::ui nacelle::config nacelle_warnings)
 target_compile_definitions(nacelle PRIVATE NACELLE_VERSION="${PROJECT_VERSION}")
 

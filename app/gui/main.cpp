@@ -20,6 +20,7 @@
 #include "config/program_file.hpp"
 #include "config/resource_paths.hpp"
 #include "connection/rt_connection.hpp"
+#include "cpu_placement.hpp"
 #include "licence.hpp"
 #include "panels/machine_panel.hpp"
 #include "panels/program_panel.hpp"
@@ -145,6 +146,10 @@ int main(int argc, char** argv) {
   }
   options.rt_cpu = parser.value(rt_cpu);
   options.rt_priority = parser.value(rt_priority);
+  // Before the connection's thread and nacelle-rt are started: both inherit the placement (the
+  // RT loop itself is pinned by nacelle-rt). An attached console avoids the default RT CPU.
+  const QString placement = nacelle::gui::keepOffCpu(
+      nacelle::gui::rtCpuToAvoid(options.attach_only ? QString() : options.rt_cpu));
   nacelle::ui::RtConnection rt(options);
   std::unique_ptr<nacelle::ui::MainWindow> window =
       robot_name == "dextar"
@@ -153,6 +158,10 @@ int main(int argc, char** argv) {
           : std::make_unique<nacelle::ui::MainWindow>(rt, model);
   if (parser.isSet(program_file)) window->programPanel()->open(parser.value(program_file));
   window->show();
+  if (!placement.isEmpty()) {
+    std::fprintf(stderr, "nacelle: %s\n", qPrintable(placement));
+    emit rt.message(placement);
+  }
   rt.start();
   // SIGTERM (logout, kill), SIGHUP (its terminal closed) and SIGINT (Ctrl-C) do what Quit
   // does: the window closes, and the nacelle-rt this console started makes a controlled stop

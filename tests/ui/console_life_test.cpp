@@ -5,7 +5,10 @@
 // only attached never ends the RT. Real processes: the nacelle program offscreen, its nacelle-rt.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <csignal>
+#include <filesystem>
+#include <fstream>
 #include <utility>
 
 #include "integration/rt_process.hpp"
@@ -136,6 +139,43 @@ TEST(ConsoleLife, TheConsoleStartsItsRtAsToldAndRealTimeByDefault) {
     EXPECT_EQ(s.rt_flags, link::kRtAll);
     EXPECT_EQ(s.rt_priority, 80);
   }
+}
+
+/// The CPUs thread `tid` of process `pid` may run on, as /proc lists them ("0", "0-1").
+std::string allowedCpus(pid_t pid, const std::string& tid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/task/" + tid + "/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("Cpus_allowed_list:", 0) == 0)
+      return line.substr(line.find_first_not_of(" \t", 18));
+  return {};
+}
+
+TEST(ConsoleLife, TheConsoleAndItsRtsOtherThreadsStayOffTheRtLoopsCpu) {
+  const long cpus = ::sysconf(_SC_NPROCESSORS_ONLN);
+  if (cpus < 2) GTEST_SKIP() << "one CPU: nothing to keep apart";
+  Console c = startConsole("cpus", {"--rt-priority", "0"});
+  const std::int32_t rt_pid = waitRt(c.name);
+  ASSERT_GT(rt_pid, 0) << readFile(c.log);
+  const link::Status s = link::LinkMonitor(c.name).status();
+  ASSERT_TRUE(s.rt_flags & link::kRtPinned);
+  const std::string rt_cpu = std::to_string(s.rt_cpu);
+  ASSERT_EQ(rt_cpu, std::to_string(cpus - 1)) << "nacelle-rt's default: the last CPU";
+  // The console's own thread, and every nacelle-rt thread but the loop, never on that CPU
+  // (2 CPUs here: "0"); the loop alone on it.
+  const std::string others = cpus == 2 ? "0" : "0-" + std::to_string(cpus - 2);
+  EXPECT_EQ(allowedCpus(c.pid, std::to_string(c.pid)), others);
+  int on_rt_cpu = 0;
+  for (const auto& task :
+       std::filesystem::directory_iterator("/proc/" + std::to_string(rt_pid) + "/task")) {
+    const std::string allowed = allowedCpus(rt_pid, task.path().filename());
+    if (allowed == rt_cpu)
+      ++on_rt_cpu;
+    else
+      EXPECT_EQ(allowed, others) << "nacelle-rt thread " << task.path().filename();
+  }
+  EXPECT_EQ(on_rt_cpu, 1) << "the loop";
+  EXPECT_NE(readFile(c.log).find("console kept off CPU " + rt_cpu), std::string::npos)
+      << readFile(c.log);
 }
 
 TEST(ConsoleLife, AnAttachedConsoleKilledLeavesItsRtRunningAndEnabled) {
