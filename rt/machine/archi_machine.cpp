@@ -63,30 +63,30 @@ void ArchiMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
   const bool finite = keepFinite(readout.position.data(), last_position_.data(), 4, "position") &
                       keepFinite(readout.velocity.data(), last_velocity_.data(), 4, "velocity");
   superviseAmplifiers(readout.ready, readout.faulted, now_ns);
-  if (!initialised_ && finite) {
-    initialised_ = controller_.reset(readout.position);
+  if (!initialised() && finite) {
+    setInitialised(controller_.reset(readout.position));
     hold_pose_ = controller_.estimate();
-    setpoint_ = {hold_pose_, archi::Pose::Zero(), archi::Pose::Zero()};
-    if (!initialised_) fault("no nacelle pose explains the drive positions at start");
+    setSetpoint({hold_pose_, archi::Pose::Zero(), archi::Pose::Zero()});
+    if (!initialised()) fault("no nacelle pose explains the drive positions at start");
   }
   beginCycle(now_ns);
   advanceCheck(now_ns);
-  if (recovery_ && state_ == MachineState::kEnabled &&
+  if (recovery_ && state() == MachineState::kEnabled &&
       workspace_.softLimitExcess(controller_.estimate(), settings_.stroke_margin) == 0.0) {
     recovery_ = false;
     event(link::EventLevel::kInfo, 0, "back inside every soft limit: limit recovery ended");
   }
 
   advanceComparison(now_ns);
-  setpoint_ = nextSetpoint(now_ns);
+  setSetpoint(nextSetpoint(now_ns));
   const control::ControlOutput& out =
-      controller_.step(readout.position, readout.velocity, setpoint_);
+      controller_.step(readout.position, readout.velocity, setpoint());
   if (!readout.ok) fault("the drives report a fault");
-  if (drives_enabled_) supervise(readout, out);
+  if (drivesEnabled()) supervise(readout, out);
 
-  drives_.write(out.applied, drives_enabled_ && out.valid);
+  drives_.write(out.applied, drivesEnabled() && out.valid);
   publish(now_ns, timing, readout, out);
-  ++cycle_;
+  countCycle();
 }
 
 // ---- commands ---------------------------------------------------------------------------
@@ -135,7 +135,7 @@ void ArchiMachine::advanceCheck(std::int64_t now_ns) {
   if (!checker_.advance(kCheckSamplesPerCycle)) return;
   Reply reply{};
   reply.command_id = pending_id_;
-  reply.cycle = cycle_;
+  reply.cycle = cycleCount();
   reply.status = link::ReplyStatus::kAccepted;
   const trajectory::MoveVerdict& verdict = checker_.verdict();
   if (!verdict.ok()) {
@@ -152,9 +152,9 @@ void ArchiMachine::advanceCheck(std::int64_t now_ns) {
     checker_.start(pending_moves_[static_cast<std::size_t>(pending_index_)],
                    *strategies[static_cast<int>(controller_.selected())]);
     return;
-  } else if (state_ != MachineState::kEnabled || hold_pose_ != pending_from_) {
+  } else if (state() != MachineState::kEnabled || hold_pose_ != pending_from_) {
     reject(reply, RejectReason::kBadState, "the machine changed while the move was checked (%s)",
-           link::stateName(state_).data());
+           link::stateName(state()).data());
   } else {
     move_count_ = 0;
     for (int i = 0; i < pending_count_; ++i)
@@ -204,203 +204,22 @@ void ArchiMachine::execute(int client, const Command& c, std::int64_t now_ns, Re
     case CommandType::kAbort:
     case CommandType::kEnableRecovery:
       return;  // MachineBase's
-
-    case CommandType::kJog: {
-      if (c.axis < 0 || c.axis >= 3 + archi::kDriveCount)
-        return reject(reply, RejectReason::kOutOfRange,
-                      "jog axis %d: expected 0-2 (x, y, θ) or 3-6 (drives 1-4)", c.axis);
-      const double limit = recovery_ ? (c.axis < 3 ? settings_.recovery_jog_speed[c.axis]
-                                                   : settings_.recovery_drive_jog_speed)
-                                     : (c.axis < 3 ? settings_.jog_max_speed[c.axis]
-                                                   : settings_.drive_jog_max_speed);
-      // In limit recovery a faster jog is clamped to the recovery speed, and the reply says
-      // so: a refusal for the console's default speed would leave the operator stuck.
-      link::Command jog = c;
-      const bool clamped =
-          recovery_ && std::isfinite(jog.velocity) && std::abs(jog.velocity) > limit;
-      if (clamped) jog.velocity = std::copysign(limit, jog.velocity);
-      bool starts = false;
-      if (!admitJog(client, jog, limit, reply, starts)) return;
-      if (starts) {
-        jog_.start(hold_pose_);
-        claimMotion(client, c.id, MotionKind::kJog);
-      }
-      takeJog(jog, now_ns);
-      if (clamped)
-        std::snprintf(reply.text, sizeof reply.text, "limit recovery: jog speed clamped to %.3f %s",
-                      limit, c.axis == 2 ? "rad/s" : "m/s");
-      return;
-    }
-
+    case CommandType::kJog:
+      return onJog(client, c, now_ns, reply);
     case CommandType::kJogStep:
+      return admitMove(reply) ? onJogStep(client, c, reply) : void();
     case CommandType::kMoveTo:
-    case CommandType::kRunPreset: {
-      if (state_ != MachineState::kEnabled)
-        return reject(reply, RejectReason::kBadState, "cannot start a move while %s",
-                      link::stateName(state_).data());
-      if (recovery_)
-        return reject(reply, RejectReason::kBadState,
-                      "limit recovery: only slow jogs until the robot is back inside its soft "
-                      "limits");
-      if (pending_client_ >= 0)
-        return reject(reply, RejectReason::kBadState, "another move (client %d) is being checked",
-                      pending_client_);
-      const double turn = 2.0 * std::numbers::pi;
-      if (c.type == CommandType::kJogStep) {
-        if (c.axis < 0 || c.axis >= 3)
-          return reject(reply, RejectReason::kOutOfRange,
-                        "jog step axis %d: expected 0-2 (x, y, θ)", c.axis);
-        if (!std::isfinite(c.step) || !std::isfinite(c.velocity))
-          return reject(reply, RejectReason::kNotFinite, "jog step or velocity is not finite");
-        const double speed = std::abs(c.velocity);
-        if (!(speed > 0.0) || speed > settings_.jog_max_speed[c.axis] ||
-            std::abs(c.step) > 0.2 * turn)
-          return reject(reply, RejectReason::kOutOfRange,
-                        "jog step %.4f at %.3f: speed must be in (0, %.3f], step within 1.26",
-                        c.step, c.velocity, settings_.jog_max_speed[c.axis]);
-        archi::Pose goal = hold_pose_;
-        goal[c.axis] += c.step;
-        // A quintic peaks at 1.875 times its mean speed.
-        const double duration = std::max(0.05, 1.875 * std::abs(c.step) / speed);
-        // A step at a vanishing speed would take longer than any move may (1e-300 m/s: 1e298 s).
-        if (!(duration <= settings_.max_move_duration))
-          return reject(reply, RejectReason::kOutOfRange,
-                        "jog step %.4f at %.3g: it would take %.3g s, more than %.0f s", c.step,
-                        c.velocity, duration, settings_.max_move_duration);
-        return beginCheck(
-            client, c.id,
-            {trajectory::CartesianMove(
-                 hold_pose_, goal,
-                 trajectory::MotionProfile(trajectory::ProfileKind::kQuintic, duration)),
-             trajectory::CartesianMove()},
-            1);
-      }
-      if (c.type == CommandType::kMoveTo) {
-        if (!finite(c.pose, 3) || !std::isfinite(c.duration))
-          return reject(reply, RejectReason::kNotFinite, "move pose or duration is not finite");
-        if (!(c.duration >= settings_.min_move_duration) ||
-            c.duration > settings_.max_move_duration)
-          return reject(reply, RejectReason::kOutOfRange,
-                        "move duration %.3g s: expected %.3f to %.0f s", c.duration,
-                        settings_.min_move_duration, settings_.max_move_duration);
-        if (c.profile < 0 || c.profile > 2)
-          return reject(reply, RejectReason::kOutOfRange,
-                        "profile %d: expected 0 (sine-ramp), 1 (cycloidal), 2 (quintic)",
-                        c.profile);
-        return beginCheck(client, c.id,
-                          {trajectory::CartesianMove(
-                               hold_pose_, archi::Pose(c.pose[0], c.pose[1], c.pose[2]),
-                               trajectory::MotionProfile(
-                                   static_cast<trajectory::ProfileKind>(c.profile), c.duration)),
-                           trajectory::CartesianMove()},
-                          1);
-      }
-      // Presets: the paper's 400 ms move and its return, each after a slow approach to its
-      // start if the nacelle is not there already.
-      if (c.preset != static_cast<int>(link::Preset::kArchiPaper) &&
-          c.preset != static_cast<int>(link::Preset::kArchiPaperReturn))
-        return reject(reply, RejectReason::kOutOfRange,
-                      "preset %d: expected 0 (archi-paper) or 1 (archi-paper-return)", c.preset);
-      const bool forward = c.preset == static_cast<int>(link::Preset::kArchiPaper);
-      const trajectory::CartesianMove main_move =
-          forward ? trajectory::archiPaperMove() : trajectory::archiPaperReturnMove();
-      std::array<trajectory::CartesianMove, 2> plan;
-      const int count = planTo(main_move, plan);
-      return beginCheck(client, c.id, plan, count);
-    }
-
-    case CommandType::kCompare: {
-      if (state_ != MachineState::kEnabled || pending_client_ >= 0 || comparison_.active)
-        return reject(reply, RejectReason::kBadState,
-                      "a comparison needs the machine enabled and idle (%s)",
-                      link::stateName(state_).data());
-      trajectory::CartesianMove move;
-      if (c.preset >= 0) {
-        if (c.preset == static_cast<int>(link::Preset::kArchiPaper))
-          move = trajectory::archiPaperMove();
-        else if (c.preset == static_cast<int>(link::Preset::kArchiPaperReturn))
-          move = trajectory::archiPaperReturnMove();
-        else
-          return reject(reply, RejectReason::kOutOfRange,
-                        "preset %d: expected 0 (archi-paper) or 1 (archi-paper-return)", c.preset);
-      } else {
-        if (!finite(c.pose, 3) || !std::isfinite(c.duration))
-          return reject(reply, RejectReason::kNotFinite,
-                        "comparison pose or duration is not finite");
-        if (!(c.duration >= settings_.min_move_duration) ||
-            c.duration > settings_.max_move_duration || c.profile < 0 || c.profile > 2)
-          return reject(reply, RejectReason::kOutOfRange,
-                        "comparison duration %.3f s or profile %d out of range", c.duration,
-                        c.profile);
-        move = trajectory::CartesianMove(
-            hold_pose_, archi::Pose(c.pose[0], c.pose[1], c.pose[2]),
-            trajectory::MotionProfile(static_cast<trajectory::ProfileKind>(c.profile), c.duration));
-      }
-      comparison_ = Comparison{};
-      comparison_.active = true;
-      comparison_.client = client;
-      comparison_.generation = generationOf(client);
-      comparison_.id = c.id;
-      comparison_.move = move;
-      comparison_.start = hold_pose_;
-      comparison_.original = controller_.selected();
-      comparison_state_ = link::ComparisonState::kRunning;
-      comparison_id_ = c.id;
-      comparison_results_ = {};
-      comparison_runs_done_ = 0;
-      comparison_text_[0] = '\0';
-      event(link::EventLevel::kInfo, 0, "comparison run: one move per strategy, client %d", client);
-      return;
-    }
-
+      return admitMove(reply) ? onMoveTo(client, c, reply) : void();
+    case CommandType::kRunPreset:
+      return admitMove(reply) ? onRunPreset(client, c, reply) : void();
+    case CommandType::kCompare:
+      return onCompare(client, c, reply);
     case CommandType::kSetStrategy:
-      if (c.strategy < 0 || c.strategy >= distribution::kStrategyCount)
-        return reject(reply, RejectReason::kOutOfRange,
-                      "strategy %d: expected 0 (two-arm), 1 (min-2), 2 (min-inf)", c.strategy);
-      if (!std::isfinite(c.blend_time))
-        return reject(reply, RejectReason::kNotFinite, "blend time is not finite");
-      if (c.blend_time < 0.0 || c.blend_time > settings_.max_blend_time)
-        return reject(reply, RejectReason::kOutOfRange, "blend time %.3f s: expected [0, %.1f]",
-                      c.blend_time, settings_.max_blend_time);
-      controller_.selectStrategy(static_cast<distribution::Strategy>(c.strategy), c.blend_time);
-      event(link::EventLevel::kInfo, 0, "strategy %s (blend %.0f ms)",
-            distribution::strategyName(static_cast<distribution::Strategy>(c.strategy)).data(),
-            1e3 * c.blend_time);
-      return;
-
+      return onSetStrategy(c, reply);
     case CommandType::kSetPreload:
-      if (!std::isfinite(c.preload))
-        return reject(reply, RejectReason::kNotFinite, "preload is not finite");
-      if (std::abs(c.preload) > settings_.max_preload)
-        return reject(reply, RejectReason::kOutOfRange, "preload %.1f N beyond ±%.0f N", c.preload,
-                      settings_.max_preload);
-      controller_.setPreload(c.preload);
-      check_two_arm_.setPreload(c.preload);
-      config_.control.preload = c.preload;
-      return;
-
-    case CommandType::kSetGains: {
-      if (!finite(c.gains, 2))
-        return reject(reply, RejectReason::kNotFinite, "gains are not finite");
-      const double f_max = std::min(settings_.max_natural_frequency, config_.control.rate / 10.0);
-      if (!(c.gains[0] >= settings_.min_natural_frequency && c.gains[0] <= f_max &&
-            c.gains[1] >= settings_.min_damping_ratio && c.gains[1] <= settings_.max_damping_ratio))
-        return reject(reply, RejectReason::kOutOfRange,
-                      "gains %.2f Hz, zeta %.2f: expected %.0f to %.0f Hz and zeta %.1f to %.1f",
-                      c.gains[0], c.gains[1], settings_.min_natural_frequency, f_max,
-                      settings_.min_damping_ratio, settings_.max_damping_ratio);
-      if (state_ == MachineState::kMoving || state_ == MachineState::kStopping ||
-          pending_client_ >= 0 || comparison_.active)
-        return reject(reply, RejectReason::kBadState,
-                      "gains change only at rest (now %s): wait for the motion to end",
-                      link::stateName(state_).data());
-      controller_.setGains(c.gains[0], c.gains[1]);
-      config_.control.natural_frequency = c.gains[0];
-      config_.control.damping_ratio = c.gains[1];
-      event(link::EventLevel::kInfo, 0, "gains %.1f Hz, zeta %.2f", c.gains[0], c.gains[1]);
-      return;
-    }
-
+      return onSetPreload(c, reply);
+    case CommandType::kSetGains:
+      return onSetGains(c, reply);
     case CommandType::kSetOverconstraint:
     case CommandType::kSetBlend:
       return reject(reply, RejectReason::kUnsupported,
@@ -410,10 +229,203 @@ void ArchiMachine::execute(int client, const Command& c, std::int64_t now_ns, Re
          static_cast<unsigned>(c.type));
 }
 
+void ArchiMachine::onJog(int client, const Command& c, std::int64_t now_ns, Reply& reply) {
+  if (c.axis < 0 || c.axis >= 3 + archi::kDriveCount)
+    return reject(reply, RejectReason::kOutOfRange,
+                  "jog axis %d: expected 0-2 (x, y, θ) or 3-6 (drives 1-4)", c.axis);
+  const double limit =
+      recovery_
+          ? (c.axis < 3 ? settings_.recovery_jog_speed[c.axis] : settings_.recovery_drive_jog_speed)
+          : (c.axis < 3 ? settings_.jog_max_speed[c.axis] : settings_.drive_jog_max_speed);
+  // In limit recovery a faster jog is clamped to the recovery speed, and the reply says
+  // so: a refusal for the console's default speed would leave the operator stuck.
+  link::Command jog = c;
+  const bool clamped = recovery_ && std::isfinite(jog.velocity) && std::abs(jog.velocity) > limit;
+  if (clamped) jog.velocity = std::copysign(limit, jog.velocity);
+  bool starts = false;
+  if (!admitJog(client, jog, limit, reply, starts)) return;
+  if (starts) {
+    jog_.start(hold_pose_);
+    claimMotion(client, c.id, MotionKind::kJog);
+  }
+  takeJog(jog, now_ns);
+  if (clamped)
+    std::snprintf(reply.text, sizeof reply.text, "limit recovery: jog speed clamped to %.3f %s",
+                  limit, c.axis == 2 ? "rad/s" : "m/s");
+}
+
+bool ArchiMachine::admitMove(Reply& reply) {
+  if (state() != MachineState::kEnabled) {
+    reject(reply, RejectReason::kBadState, "cannot start a move while %s",
+           link::stateName(state()).data());
+    return false;
+  }
+  if (recovery_) {
+    reject(reply, RejectReason::kBadState,
+           "limit recovery: only slow jogs until the robot is back inside its soft limits");
+    return false;
+  }
+  if (pending_client_ >= 0) {
+    reject(reply, RejectReason::kBadState, "another move (client %d) is being checked",
+           pending_client_);
+    return false;
+  }
+  return true;
+}
+
+void ArchiMachine::onJogStep(int client, const Command& c, Reply& reply) {
+  const double turn = 2.0 * std::numbers::pi;
+  if (c.axis < 0 || c.axis >= 3)
+    return reject(reply, RejectReason::kOutOfRange, "jog step axis %d: expected 0-2 (x, y, θ)",
+                  c.axis);
+  if (!std::isfinite(c.step) || !std::isfinite(c.velocity))
+    return reject(reply, RejectReason::kNotFinite, "jog step or velocity is not finite");
+  const double speed = std::abs(c.velocity);
+  if (!(speed > 0.0) || speed > settings_.jog_max_speed[c.axis] || std::abs(c.step) > 0.2 * turn)
+    return reject(reply, RejectReason::kOutOfRange,
+                  "jog step %.4f at %.3f: speed must be in (0, %.3f], step within 1.26", c.step,
+                  c.velocity, settings_.jog_max_speed[c.axis]);
+  archi::Pose goal = hold_pose_;
+  goal[c.axis] += c.step;
+  // A quintic peaks at 1.875 times its mean speed.
+  const double duration = std::max(0.05, 1.875 * std::abs(c.step) / speed);
+  // A step at a vanishing speed would take longer than any move may (1e-300 m/s: 1e298 s).
+  if (!(duration <= settings_.max_move_duration))
+    return reject(reply, RejectReason::kOutOfRange,
+                  "jog step %.4f at %.3g: it would take %.3g s, more than %.0f s", c.step,
+                  c.velocity, duration, settings_.max_move_duration);
+  return beginCheck(client, c.id,
+                    {trajectory::CartesianMove(
+                         hold_pose_, goal,
+                         trajectory::MotionProfile(trajectory::ProfileKind::kQuintic, duration)),
+                     trajectory::CartesianMove()},
+                    1);
+}
+
+void ArchiMachine::onMoveTo(int client, const Command& c, Reply& reply) {
+  if (!finite(c.pose, 3) || !std::isfinite(c.duration))
+    return reject(reply, RejectReason::kNotFinite, "move pose or duration is not finite");
+  if (!(c.duration >= settings_.min_move_duration) || c.duration > settings_.max_move_duration)
+    return reject(reply, RejectReason::kOutOfRange, "move duration %.3g s: expected %.3f to %.0f s",
+                  c.duration, settings_.min_move_duration, settings_.max_move_duration);
+  if (c.profile < 0 || c.profile > 2)
+    return reject(reply, RejectReason::kOutOfRange,
+                  "profile %d: expected 0 (sine-ramp), 1 (cycloidal), 2 (quintic)", c.profile);
+  return beginCheck(
+      client, c.id,
+      {trajectory::CartesianMove(
+           hold_pose_, archi::Pose(c.pose[0], c.pose[1], c.pose[2]),
+           trajectory::MotionProfile(static_cast<trajectory::ProfileKind>(c.profile), c.duration)),
+       trajectory::CartesianMove()},
+      1);
+}
+
+void ArchiMachine::onRunPreset(int client, const Command& c, Reply& reply) {
+  // Presets: the paper's 400 ms move and its return, each after a slow approach to its
+  // start if the nacelle is not there already.
+  if (c.preset != static_cast<int>(link::Preset::kArchiPaper) &&
+      c.preset != static_cast<int>(link::Preset::kArchiPaperReturn))
+    return reject(reply, RejectReason::kOutOfRange,
+                  "preset %d: expected 0 (archi-paper) or 1 (archi-paper-return)", c.preset);
+  const bool forward = c.preset == static_cast<int>(link::Preset::kArchiPaper);
+  const trajectory::CartesianMove main_move =
+      forward ? trajectory::archiPaperMove() : trajectory::archiPaperReturnMove();
+  std::array<trajectory::CartesianMove, 2> plan;
+  const int count = planTo(main_move, plan);
+  return beginCheck(client, c.id, plan, count);
+}
+
+void ArchiMachine::onCompare(int client, const Command& c, Reply& reply) {
+  if (state() != MachineState::kEnabled || pending_client_ >= 0 || comparison_.active)
+    return reject(reply, RejectReason::kBadState,
+                  "a comparison needs the machine enabled and idle (%s)",
+                  link::stateName(state()).data());
+  trajectory::CartesianMove move;
+  if (c.preset >= 0) {
+    if (c.preset == static_cast<int>(link::Preset::kArchiPaper))
+      move = trajectory::archiPaperMove();
+    else if (c.preset == static_cast<int>(link::Preset::kArchiPaperReturn))
+      move = trajectory::archiPaperReturnMove();
+    else
+      return reject(reply, RejectReason::kOutOfRange,
+                    "preset %d: expected 0 (archi-paper) or 1 (archi-paper-return)", c.preset);
+  } else {
+    if (!finite(c.pose, 3) || !std::isfinite(c.duration))
+      return reject(reply, RejectReason::kNotFinite, "comparison pose or duration is not finite");
+    if (!(c.duration >= settings_.min_move_duration) || c.duration > settings_.max_move_duration ||
+        c.profile < 0 || c.profile > 2)
+      return reject(reply, RejectReason::kOutOfRange,
+                    "comparison duration %.3f s or profile %d out of range", c.duration, c.profile);
+    move = trajectory::CartesianMove(
+        hold_pose_, archi::Pose(c.pose[0], c.pose[1], c.pose[2]),
+        trajectory::MotionProfile(static_cast<trajectory::ProfileKind>(c.profile), c.duration));
+  }
+  comparison_ = Comparison{};
+  comparison_.active = true;
+  comparison_.client = client;
+  comparison_.generation = generationOf(client);
+  comparison_.id = c.id;
+  comparison_.move = move;
+  comparison_.start = hold_pose_;
+  comparison_.original = controller_.selected();
+  comparison_state_ = link::ComparisonState::kRunning;
+  comparison_id_ = c.id;
+  comparison_results_ = {};
+  comparison_runs_done_ = 0;
+  comparison_text_[0] = '\0';
+  event(link::EventLevel::kInfo, 0, "comparison run: one move per strategy, client %d", client);
+}
+
+void ArchiMachine::onSetStrategy(const Command& c, Reply& reply) {
+  if (c.strategy < 0 || c.strategy >= distribution::kStrategyCount)
+    return reject(reply, RejectReason::kOutOfRange,
+                  "strategy %d: expected 0 (two-arm), 1 (min-2), 2 (min-inf)", c.strategy);
+  if (!std::isfinite(c.blend_time))
+    return reject(reply, RejectReason::kNotFinite, "blend time is not finite");
+  if (c.blend_time < 0.0 || c.blend_time > settings_.max_blend_time)
+    return reject(reply, RejectReason::kOutOfRange, "blend time %.3f s: expected [0, %.1f]",
+                  c.blend_time, settings_.max_blend_time);
+  controller_.selectStrategy(static_cast<distribution::Strategy>(c.strategy), c.blend_time);
+  event(link::EventLevel::kInfo, 0, "strategy %s (blend %.0f ms)",
+        distribution::strategyName(static_cast<distribution::Strategy>(c.strategy)).data(),
+        1e3 * c.blend_time);
+}
+
+void ArchiMachine::onSetPreload(const Command& c, Reply& reply) {
+  if (!std::isfinite(c.preload))
+    return reject(reply, RejectReason::kNotFinite, "preload is not finite");
+  if (std::abs(c.preload) > settings_.max_preload)
+    return reject(reply, RejectReason::kOutOfRange, "preload %.1f N beyond ±%.0f N", c.preload,
+                  settings_.max_preload);
+  controller_.setPreload(c.preload);
+  check_two_arm_.setPreload(c.preload);
+  config_.control.preload = c.preload;
+}
+
+void ArchiMachine::onSetGains(const Command& c, Reply& reply) {
+  if (!finite(c.gains, 2)) return reject(reply, RejectReason::kNotFinite, "gains are not finite");
+  const double f_max = std::min(settings_.max_natural_frequency, config_.control.rate / 10.0);
+  if (!(c.gains[0] >= settings_.min_natural_frequency && c.gains[0] <= f_max &&
+        c.gains[1] >= settings_.min_damping_ratio && c.gains[1] <= settings_.max_damping_ratio))
+    return reject(reply, RejectReason::kOutOfRange,
+                  "gains %.2f Hz, zeta %.2f: expected %.0f to %.0f Hz and zeta %.1f to %.1f",
+                  c.gains[0], c.gains[1], settings_.min_natural_frequency, f_max,
+                  settings_.min_damping_ratio, settings_.max_damping_ratio);
+  if (state() == MachineState::kMoving || state() == MachineState::kStopping ||
+      pending_client_ >= 0 || comparison_.active)
+    return reject(reply, RejectReason::kBadState,
+                  "gains change only at rest (now %s): wait for the motion to end",
+                  link::stateName(state()).data());
+  controller_.setGains(c.gains[0], c.gains[1]);
+  config_.control.natural_frequency = c.gains[0];
+  config_.control.damping_ratio = c.gains[1];
+  event(link::EventLevel::kInfo, 0, "gains %.1f Hz, zeta %.2f", c.gains[0], c.gains[1]);
+}
+
 // ---- comparison runs --------------------------------------------------------------------
 
 void ArchiMachine::advanceComparison(std::int64_t now_ns) {
-  if (!comparison_.active || state_ != MachineState::kEnabled || pending_client_ >= 0) return;
+  if (!comparison_.active || state() != MachineState::kEnabled || pending_client_ >= 0) return;
   Comparison& k = comparison_;
   // Its client owns every move of the comparison; gone between two runs, it gets no more.
   if (!clientAlive(k.client, k.generation, now_ns)) return failComparison("its client went silent");
@@ -463,7 +475,7 @@ void ArchiMachine::advanceComparison(std::int64_t now_ns) {
 void ArchiMachine::measureComparison(const drives::DriveReadout& readout,
                                      const control::ControlOutput& out) {
   comparison_.measuring = comparison_.active && comparison_.phase == 1 && pending_client_ < 0 &&
-                          motion_ == MotionKind::kTrajectory &&
+                          motion() == MotionKind::kTrajectory &&
                           move_index_ == comparison_.measure_index;
   if (!comparison_.measuring) return;
   constexpr double kDeg = 180.0 / std::numbers::pi, kGravity = 9.80665;
@@ -497,20 +509,19 @@ void ArchiMachine::failComparison(const char* why) {
 
 void ArchiMachine::hold(const archi::Pose& pose) {
   hold_pose_ = pose;
-  setpoint_ = {pose, archi::Pose::Zero(), archi::Pose::Zero()};
-  motion_ = MotionKind::kHold;
+  holdSetpoint(pose);
   move_count_ = 0;
 }
 
 trajectory::CartesianSetpoint ArchiMachine::nextSetpoint(std::int64_t now_ns) {
-  switch (motion_) {
+  switch (motion()) {
     case MotionKind::kNone:
       // Drives off: follow the robot so that enabling starts from where it is.
       return {controller_.estimate(), archi::Pose::Zero(), archi::Pose::Zero()};
     case MotionKind::kHold:
       return {hold_pose_, archi::Pose::Zero(), archi::Pose::Zero()};
     case MotionKind::kTrajectory: {
-      move_time_ += advance_;
+      move_time_ += advance();
       const trajectory::CartesianMove& move = moves_[static_cast<std::size_t>(move_index_)];
       if (move_time_ < move.duration()) return move.at(move_time_);
       if (move_index_ + 1 < move_count_) {
@@ -523,18 +534,18 @@ trajectory::CartesianSetpoint ArchiMachine::nextSetpoint(std::int64_t now_ns) {
     case MotionKind::kJog: {
       jogVelocityAt(now_ns);
       archi::Pose target = archi::Pose::Zero();
-      if (jog_axis_ < 3) {
-        target[jog_axis_] = jog_velocity_;
+      if (jogAxis() < 3) {
+        target[jogAxis()] = commandedJogVelocity();
       } else {
         // One drive alone cannot move an over-actuated robot: move the nacelle the least
         // that moves drive i at the asked speed; the others follow.
-        const archi::DriveJacobian jm = dynamics_.kinematics().jacobian(setpoint_.pose);
+        const archi::DriveJacobian jm = dynamics_.kinematics().jacobian(setpoint().pose);
         archi::DriveVector drive = archi::DriveVector::Zero();
-        drive[jog_axis_ - 3] = jog_velocity_;
+        drive[jogAxis() - 3] = commandedJogVelocity();
         target = archi::ArchiKinematics::nacelleVelocity(jm, drive);
       }
       jog_.setTargetVelocity(target);
-      const trajectory::CartesianSetpoint& next = jog_.step(advance_);
+      const trajectory::CartesianSetpoint& next = jog_.step(advance());
       // Refuse to go where the robot could not stop in time: look at the stopping point.
       archi::Pose stopping = next.pose;
       for (int axis = 0; axis < 3; ++axis)
@@ -544,7 +555,7 @@ trajectory::CartesianSetpoint ArchiMachine::nextSetpoint(std::int64_t now_ns) {
         // Back inside, or at least no further out than the setpoint already is.
         const double limit = settings_.stroke_margin;
         if (workspace_.softLimitExcess(stopping, limit) >
-            workspace_.softLimitExcess(setpoint_.pose, limit) + 1e-9)
+            workspace_.softLimitExcess(setpoint().pose, limit) + 1e-9)
           return stopJogAtLimit(next, "limit recovery: only jogs back inside the soft limits");
       } else {
         const archi::PoseVerdict v = workspace_.check(stopping, settings_.stroke_margin);
@@ -554,13 +565,13 @@ trajectory::CartesianSetpoint ArchiMachine::nextSetpoint(std::int64_t now_ns) {
           return stopJogAtLimit(next, why);
         }
       }
-      if (jog_velocity_ == 0.0 && jog_.atRest()) return completeMotion(next.pose);
+      if (commandedJogVelocity() == 0.0 && jog_.atRest()) return completeMotion(next.pose);
       return next;
     }
     case MotionKind::kStop:
       return stepStop();
   }
-  return setpoint_;
+  return setpoint();
 }
 
 void ArchiMachine::onStateChange(MachineState next) {
@@ -618,14 +629,14 @@ void ArchiMachine::supervise(const drives::DriveReadout& readout,
     // following error only. In limit recovery the jog's own rule keeps it from going further.
     const double low = d.stroke_min + settings_.stroke_margin - settings_.stroke_trip_tolerance,
                  high = d.stroke_max - settings_.stroke_margin + settings_.stroke_trip_tolerance;
-    const bool first = state_ != MachineState::kFault;  // the first reason names its drive
+    const bool first = state() != MachineState::kFault;  // the first reason names its drive
     if (!recovery_ && (readout.position[i] < low || readout.position[i] > high)) {
-      if (first) fault_drives_ = 1u << i;
+      if (first) setFaultDrives(1u << i);
       return fault("drive %d at %.4f m beyond its soft stroke [%.4f, %.4f] m", i + 1,
                    readout.position[i], low, high);
     }
     if (std::abs(readout.velocity[i]) > settings_.speed_trip_factor * d.max_speed) {
-      if (first) fault_drives_ = 1u << i;
+      if (first) setFaultDrives(1u << i);
       return fault("drive %d at %.3f m/s beyond its speed limit %.3f m/s", i + 1,
                    readout.velocity[i], d.max_speed);
     }
@@ -635,8 +646,8 @@ void ArchiMachine::supervise(const drives::DriveReadout& readout,
     }
   }
   saturated_cycles_ = saturated ? saturated_cycles_ + 1 : 0;
-  if (saturated_cycles_ * period_ > settings_.saturation_trip_time) {
-    if (state_ != MachineState::kFault) fault_drives_ = at_limit;
+  if (saturated_cycles_ * period() > settings_.saturation_trip_time) {
+    if (state() != MachineState::kFault) setFaultDrives(at_limit);
     return fault("drive forces saturated for over %.0f ms", 1e3 * settings_.saturation_trip_time);
   }
   const archi::PoseVerdict v = workspace_.check(out.estimate.pose);
@@ -666,9 +677,9 @@ void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   // 6 ms of delay). At rest the controller holds the pose between two 1 µm encoder counts, and
   // the velocity flips by a count a cycle: one 100 Hz stage passed that as θ̈ of 5.7 rad/s²
   // rms, a solid band in the plot. A move's acceleration lies below 10 Hz and passes.
-  const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * 50.0 * period_);
+  const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * 50.0 * period());
   acceleration_stage_ +=
-      alpha * ((out.velocity - previous_velocity_) / period_ - acceleration_stage_);
+      alpha * ((out.velocity - previous_velocity_) / period() - acceleration_stage_);
   acceleration_estimate_ += alpha * (acceleration_stage_ - acceleration_estimate_);
   previous_velocity_ = out.velocity;
   measureComparison(readout, out);
@@ -679,14 +690,14 @@ void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   s.blend = out.blend;
   copy(readout.position, s.q, 4);
   copy(readout.velocity, s.q_dot, 4);
-  copy(setpoint_.pose, s.x_desired, 3);
-  copy(setpoint_.velocity, s.x_dot_desired, 3);
+  copy(setpoint().pose, s.x_desired, 3);
+  copy(setpoint().velocity, s.x_dot_desired, 3);
   copy(out.estimate.pose, s.x, 3);
   copy(out.error, s.error, 3);
   copy(out.velocity, s.x_dot, 3);
   copy(acceleration_estimate_, s.x_ddot, 3);
   copy(out.wrench, s.wrench, 3);
-  copy(drives_enabled_ ? out.applied : archi::DriveVector::Zero(), s.applied, 4);
+  copy(drivesEnabled() ? out.applied : archi::DriveVector::Zero(), s.applied, 4);
   for (int k = 0; k < distribution::kStrategyCount; ++k) {
     const distribution::DistributionResult& r = out.strategies[static_cast<std::size_t>(k)];
     copy(r.forces, s.strategy_forces[k], 4);

@@ -41,6 +41,18 @@ class ArchiMachine final : public MachineBase {
   void onAbandon(const char* why) override;
   void onStateChange(MachineState next) override;
 
+  // One handler per robot command (execute dispatches); each replies through `reply`.
+  void onJog(int client, const link::Command& c, std::int64_t now_ns, link::Reply& reply);
+  /// What every move needs (Enabled, not in limit recovery, no move being checked).
+  bool admitMove(link::Reply& reply);
+  void onJogStep(int client, const link::Command& c, link::Reply& reply);
+  void onMoveTo(int client, const link::Command& c, link::Reply& reply);
+  void onRunPreset(int client, const link::Command& c, link::Reply& reply);
+  void onCompare(int client, const link::Command& c, link::Reply& reply);
+  void onSetStrategy(const link::Command& c, link::Reply& reply);
+  void onSetPreload(const link::Command& c, link::Reply& reply);
+  void onSetGains(const link::Command& c, link::Reply& reply);
+
   // Moves are checked a slice per cycle before they start; the reply waits for the verdict.
   void beginCheck(int client, std::uint64_t id,
                   const std::array<trajectory::CartesianMove, 2>& plan, int count,

@@ -74,26 +74,26 @@ void DextarMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
   superviseAmplifiers(readout.ready, readout.faulted, now_ns);
   // The simulation's platform at the same instant as the encoders (write() steps the plant).
   truth_known_ = motors_.truePlatform(truth_);
-  if (!initialised_ && finite) {
+  if (!initialised() && finite) {
     // The encoders cannot tell the assembly modes apart: at start the platform is taken in the
     // crossing's start mode (+1, which --home enforces); after a reset, in the mode tracked
     // until then, so that a fault between the two crossings does not flip the estimate to the
     // mirror point of the same motor angles.
-    initialised_ = controller_.reset(readout.position, restart_mode_);
+    setInitialised(controller_.reset(readout.position, restart_mode_));
     hold_point_ = controller_.output().estimate;
-    setpoint_ = {pose(hold_point_), archi::Pose::Zero(), archi::Pose::Zero()};
-    if (!initialised_) fault("the motor angles have no platform position (|BD| > 2l)");
+    setSetpoint({pose(hold_point_), archi::Pose::Zero(), archi::Pose::Zero()});
+    if (!initialised()) fault("the motor angles have no platform position (|BD| > 2l)");
   }
   beginCycle(now_ns);
-  setpoint_ = nextSetpoint(now_ns);
+  setSetpoint(nextSetpoint(now_ns));
   const control::FiveBarControlOutput& out = controller_.step(
-      readout.position, control::FiveBarDesired{point(setpoint_.pose), point(setpoint_.velocity),
-                                                point(setpoint_.acceleration)});
+      readout.position, control::FiveBarDesired{point(setpoint().pose), point(setpoint().velocity),
+                                                point(setpoint().acceleration)});
   if (!readout.ok) fault("the motors report a fault");
-  if (drives_enabled_) supervise(readout, out);
-  motors_.write(out.applied, drives_enabled_ && out.valid);
+  if (drivesEnabled()) supervise(readout, out);
+  motors_.write(out.applied, drivesEnabled() && out.valid);
   publish(now_ns, timing, readout, out);
-  ++cycle_;
+  countCycle();
 }
 
 // ---- commands ---------------------------------------------------------------------------
@@ -142,7 +142,6 @@ void DextarMachine::startMotion(int client, std::uint64_t id, MotionKind kind) {
 }
 
 void DextarMachine::execute(int client, const Command& c, std::int64_t now_ns, Reply& reply) {
-  const bool moving = state_ == MachineState::kMoving || state_ == MachineState::kStopping;
   switch (c.type) {
     case CommandType::kEnable:
     case CommandType::kDisable:
@@ -151,158 +150,20 @@ void DextarMachine::execute(int client, const Command& c, std::int64_t now_ns, R
     case CommandType::kAbort:
     case CommandType::kEnableRecovery:
       return;  // MachineBase's
-
-    case CommandType::kJog: {
-      if (c.axis != 0 && c.axis != 1 && c.axis != 3 && c.axis != 4)
-        return reject(reply, RejectReason::kOutOfRange,
-                      "jog axis %d: DexTAR jogs 0-1 (x, y) or 3-4 (motors 1-2)", c.axis);
-      const double limit = c.axis < 3 ? settings_.jog_max_speed : settings_.motor_jog_max_speed;
-      bool starts = false;
-      if (!admitJog(client, c, limit, reply, starts)) return;
-      if (starts) {
-        // Refuse at once a jog that could not stop before leaving the allowed region.
-        const Point v = jogVelocity(c.axis, c.velocity, hold_point_);
-        if (v.norm() > 0.0) {
-          char why[link::kTextSize];
-          const Point reach =
-              v * (v.norm() / (2.0 * settings_.jog_acceleration)) + 1e-3 * v / v.norm();
-          if (!poseAllowed(hold_point_ + reach, minDeltaFrom(hold_point_), why, sizeof why))
-            return reject(reply, RejectReason::kUnreachable, "jog refused: %s", why);
-        }
-        jog_min_delta_ = minDeltaFrom(hold_point_);
-        jog_.start(pose(hold_point_));
-        startMotion(client, c.id, MotionKind::kJog);
-      }
-      takeJog(c, now_ns);
-      return;
-    }
-
+    case CommandType::kJog:
+      return onJog(client, c, now_ns, reply);
     case CommandType::kJogStep:
+      return admitMove(reply) ? onJogStep(client, c, reply) : void();
     case CommandType::kMoveTo:
-    case CommandType::kRunPreset: {
-      if (state_ != MachineState::kEnabled)
-        return reject(reply, RejectReason::kBadState, "cannot start a move while %s",
-                      link::stateName(state_).data());
-      Point goal = hold_point_;
-      double duration = 0.0;
-      trajectory::ProfileKind profile = trajectory::ProfileKind::kQuintic;
-      if (c.type == CommandType::kJogStep) {
-        if (c.axis != 0 && c.axis != 1)
-          return reject(reply, RejectReason::kOutOfRange,
-                        "jog step axis %d: DexTAR steps 0-1 (x, y)", c.axis);
-        if (!std::isfinite(c.step) || !std::isfinite(c.velocity))
-          return reject(reply, RejectReason::kNotFinite, "jog step or velocity is not finite");
-        const double speed = std::abs(c.velocity);
-        if (!(speed > 0.0) || speed > settings_.jog_max_speed || std::abs(c.step) > 0.1)
-          return reject(reply, RejectReason::kOutOfRange,
-                        "jog step %.4f m at %.3f m/s: speed in (0, %.2f], step within 0.1 m",
-                        c.step, c.velocity, settings_.jog_max_speed);
-        goal[c.axis] += c.step;
-        duration = std::max(0.05, 1.875 * std::abs(c.step) / speed);
-        if (!(duration <= settings_.max_move_duration))
-          return reject(reply, RejectReason::kOutOfRange,
-                        "jog step %.4f m at %.3g m/s: it would take %.3g s, more than %.0f s",
-                        c.step, c.velocity, duration, settings_.max_move_duration);
-      } else if (c.type == CommandType::kMoveTo) {
-        if (!std::isfinite(c.pose[0]) || !std::isfinite(c.pose[1]) || !std::isfinite(c.pose[2]) ||
-            !std::isfinite(c.duration))
-          return reject(reply, RejectReason::kNotFinite, "move pose or duration is not finite");
-        if (c.pose[2] != 0.0)
-          return reject(reply, RejectReason::kOutOfRange,
-                        "DexTAR has no orientation: theta must be 0, got %.4f", c.pose[2]);
-        if (!(c.duration >= settings_.min_move_duration) ||
-            c.duration > settings_.max_move_duration)
-          return reject(reply, RejectReason::kOutOfRange,
-                        "move duration %.3g s: expected %.3f to %.0f s", c.duration,
-                        settings_.min_move_duration, settings_.max_move_duration);
-        if (c.profile < 0 || c.profile > 2)
-          return reject(reply, RejectReason::kOutOfRange,
-                        "profile %d: expected 0 (sine-ramp), 1 (cycloidal), 2 (quintic)",
-                        c.profile);
-        goal = Point(c.pose[0], c.pose[1]);
-        duration = c.duration;
-        profile = static_cast<trajectory::ProfileKind>(c.profile);
-      } else {
-        if (c.preset != static_cast<int>(link::Preset::kDextarCrossing))
-          return reject(reply, RejectReason::kOutOfRange,
-                        "preset %d: DexTAR has 2 (dextar-crossing)", c.preset);
-        if (!crossing_ok_)
-          return reject(reply, RejectReason::kUnreachable, "the crossing is not feasible: %s",
-                        crossing_problem_);
-        // From assembly mode +1 the paper's round trip P0 → Pf → P0 (two crossings); from −1
-        // (after a stop between them) its second half, Pf → P0 (one crossing back).
-        const bool round_trip = controller_.output().assembly_mode > 0;
-        const double from = round_trip ? 0.0 : 0.5 * crossing_.duration();
-        plan_count_ = 0;
-        const Point start = crossing_.at(from).position;
-        if ((start - hold_point_).norm() > 1e-4) {
-          const double approach =
-              std::max(0.2, 1.875 * (start - hold_point_).norm() / settings_.approach_speed);
-          const trajectory::CartesianMove move(
-              pose(hold_point_), pose(start),
-              trajectory::MotionProfile(trajectory::ProfileKind::kQuintic, approach));
-          if (!checkMove(move, reply)) return;
-          plan_[plan_count_++] = Piece{false, 0.0, move};
-        }
-        plan_[plan_count_++] = Piece{true, from, trajectory::CartesianMove()};
-        startMotion(client, c.id, MotionKind::kTrajectory);
-        return;
-      }
-      const trajectory::CartesianMove move(pose(hold_point_), pose(goal),
-                                           trajectory::MotionProfile(profile, duration));
-      if (!checkMove(move, reply)) return;
-      plan_[0] = Piece{false, 0.0, move};
-      plan_count_ = 1;
-      startMotion(client, c.id, MotionKind::kTrajectory);
-      return;
-    }
-
+      return admitMove(reply) ? onMoveTo(client, c, reply) : void();
+    case CommandType::kRunPreset:
+      return admitMove(reply) ? onRunPreset(client, c, reply) : void();
     case CommandType::kSetGains:
-      if (!std::isfinite(c.gains[0]) || !std::isfinite(c.gains[1]))
-        return reject(reply, RejectReason::kNotFinite, "gains are not finite");
-      {
-        const double f_max = std::min(settings_.max_natural_frequency, config_.control.rate / 10.0);
-        if (!(c.gains[0] >= settings_.min_natural_frequency && c.gains[0] <= f_max &&
-              c.gains[1] >= settings_.min_damping_ratio &&
-              c.gains[1] <= settings_.max_damping_ratio))
-          return reject(reply, RejectReason::kOutOfRange,
-                        "gains %.2f Hz, zeta %.2f: expected %.0f to %.0f Hz and zeta %.1f to %.1f",
-                        c.gains[0], c.gains[1], settings_.min_natural_frequency, f_max,
-                        settings_.min_damping_ratio, settings_.max_damping_ratio);
-        if (moving)
-          return reject(reply, RejectReason::kBadState,
-                        "gains change only at rest (now %s): wait for the motion to end",
-                        link::stateName(state_).data());
-        controller_.setGains(c.gains[0], c.gains[1]);
-        event(link::EventLevel::kInfo, 0, "gains %.1f Hz, zeta %.2f", c.gains[0], c.gains[1]);
-        return;
-      }
-
+      return onSetGains(c, reply);
     case CommandType::kSetOverconstraint:
-      if (!std::isfinite(c.eta[0]) || !std::isfinite(c.eta[1]))
-        return reject(reply, RejectReason::kNotFinite, "eta is not finite");
-      if (std::abs(c.eta[0]) > settings_.max_eta || std::abs(c.eta[1]) > settings_.max_eta)
-        return reject(reply, RejectReason::kOutOfRange, "eta (%.2f, %.2f) N*m beyond +-%.1f N*m",
-                      c.eta[0], c.eta[1], settings_.max_eta);
-      if (moving)
-        return reject(reply, RejectReason::kBadState, "eta changes only while not moving");
-      controller_.setOverconstraint(Joints(c.eta[0], c.eta[1]));
-      event(link::EventLevel::kInfo, 0, "overconstraint eta = (%.2f, %.2f) N*m", c.eta[0],
-            c.eta[1]);
-      return;
-
+      return onSetOverconstraint(c, reply);
     case CommandType::kSetBlend:
-      if (!std::isfinite(c.gains[0]) || !std::isfinite(c.gains[1]))
-        return reject(reply, RejectReason::kNotFinite, "epsilon or alpha is not finite");
-      if (moving)
-        return reject(reply, RejectReason::kBadState, "the blend changes only while not moving");
-      if (!(c.gains[0] * c.gains[1] < 1.0) || !controller_.setBlend(c.gains[0], c.gains[1]))
-        return reject(reply, RejectReason::kOutOfRange,
-                      "epsilon %.3f, alpha %.2f: expected 0 < epsilon < 1, alpha > 1, "
-                      "alpha * epsilon < 1",
-                      c.gains[0], c.gains[1]);
-      return;
-
+      return onSetBlend(c, reply);
     case CommandType::kSetStrategy:
     case CommandType::kSetPreload:
     case CommandType::kCompare:
@@ -311,6 +172,155 @@ void DextarMachine::execute(int client, const Command& c, std::int64_t now_ns, R
   }
   reject(reply, RejectReason::kUnknownCommand, "unknown command type %u",
          static_cast<unsigned>(c.type));
+}
+
+bool DextarMachine::moving() const {
+  return state() == MachineState::kMoving || state() == MachineState::kStopping;
+}
+
+void DextarMachine::onJog(int client, const Command& c, std::int64_t now_ns, Reply& reply) {
+  if (c.axis != 0 && c.axis != 1 && c.axis != 3 && c.axis != 4)
+    return reject(reply, RejectReason::kOutOfRange,
+                  "jog axis %d: DexTAR jogs 0-1 (x, y) or 3-4 (motors 1-2)", c.axis);
+  const double limit = c.axis < 3 ? settings_.jog_max_speed : settings_.motor_jog_max_speed;
+  bool starts = false;
+  if (!admitJog(client, c, limit, reply, starts)) return;
+  if (starts) {
+    // Refuse at once a jog that could not stop before leaving the allowed region.
+    const Point v = jogVelocity(c.axis, c.velocity, hold_point_);
+    if (v.norm() > 0.0) {
+      char why[link::kTextSize];
+      const Point reach = v * (v.norm() / (2.0 * settings_.jog_acceleration)) + 1e-3 * v / v.norm();
+      if (!poseAllowed(hold_point_ + reach, minDeltaFrom(hold_point_), why, sizeof why))
+        return reject(reply, RejectReason::kUnreachable, "jog refused: %s", why);
+    }
+    jog_min_delta_ = minDeltaFrom(hold_point_);
+    jog_.start(pose(hold_point_));
+    startMotion(client, c.id, MotionKind::kJog);
+  }
+  takeJog(c, now_ns);
+}
+
+bool DextarMachine::admitMove(Reply& reply) {
+  if (state() == MachineState::kEnabled) return true;
+  reject(reply, RejectReason::kBadState, "cannot start a move while %s",
+         link::stateName(state()).data());
+  return false;
+}
+
+void DextarMachine::startMove(int client, std::uint64_t id, const Point& goal,
+                              trajectory::ProfileKind profile, double duration, Reply& reply) {
+  const trajectory::CartesianMove move(pose(hold_point_), pose(goal),
+                                       trajectory::MotionProfile(profile, duration));
+  if (!checkMove(move, reply)) return;
+  plan_[0] = Piece{false, 0.0, move};
+  plan_count_ = 1;
+  startMotion(client, id, MotionKind::kTrajectory);
+}
+
+void DextarMachine::onJogStep(int client, const Command& c, Reply& reply) {
+  if (c.axis != 0 && c.axis != 1)
+    return reject(reply, RejectReason::kOutOfRange, "jog step axis %d: DexTAR steps 0-1 (x, y)",
+                  c.axis);
+  if (!std::isfinite(c.step) || !std::isfinite(c.velocity))
+    return reject(reply, RejectReason::kNotFinite, "jog step or velocity is not finite");
+  const double speed = std::abs(c.velocity);
+  if (!(speed > 0.0) || speed > settings_.jog_max_speed || std::abs(c.step) > 0.1)
+    return reject(reply, RejectReason::kOutOfRange,
+                  "jog step %.4f m at %.3f m/s: speed in (0, %.2f], step within 0.1 m", c.step,
+                  c.velocity, settings_.jog_max_speed);
+  Point goal = hold_point_;
+  goal[c.axis] += c.step;
+  const double duration = std::max(0.05, 1.875 * std::abs(c.step) / speed);
+  if (!(duration <= settings_.max_move_duration))
+    return reject(reply, RejectReason::kOutOfRange,
+                  "jog step %.4f m at %.3g m/s: it would take %.3g s, more than %.0f s", c.step,
+                  c.velocity, duration, settings_.max_move_duration);
+  startMove(client, c.id, goal, trajectory::ProfileKind::kQuintic, duration, reply);
+}
+
+void DextarMachine::onMoveTo(int client, const Command& c, Reply& reply) {
+  if (!std::isfinite(c.pose[0]) || !std::isfinite(c.pose[1]) || !std::isfinite(c.pose[2]) ||
+      !std::isfinite(c.duration))
+    return reject(reply, RejectReason::kNotFinite, "move pose or duration is not finite");
+  if (c.pose[2] != 0.0)
+    return reject(reply, RejectReason::kOutOfRange,
+                  "DexTAR has no orientation: theta must be 0, got %.4f", c.pose[2]);
+  if (!(c.duration >= settings_.min_move_duration) || c.duration > settings_.max_move_duration)
+    return reject(reply, RejectReason::kOutOfRange, "move duration %.3g s: expected %.3f to %.0f s",
+                  c.duration, settings_.min_move_duration, settings_.max_move_duration);
+  if (c.profile < 0 || c.profile > 2)
+    return reject(reply, RejectReason::kOutOfRange,
+                  "profile %d: expected 0 (sine-ramp), 1 (cycloidal), 2 (quintic)", c.profile);
+  startMove(client, c.id, Point(c.pose[0], c.pose[1]),
+            static_cast<trajectory::ProfileKind>(c.profile), c.duration, reply);
+}
+
+void DextarMachine::onRunPreset(int client, const Command& c, Reply& reply) {
+  if (c.preset != static_cast<int>(link::Preset::kDextarCrossing))
+    return reject(reply, RejectReason::kOutOfRange, "preset %d: DexTAR has 2 (dextar-crossing)",
+                  c.preset);
+  if (!crossing_ok_)
+    return reject(reply, RejectReason::kUnreachable, "the crossing is not feasible: %s",
+                  crossing_problem_);
+  // From assembly mode +1 the paper's round trip P0 → Pf → P0 (two crossings); from −1
+  // (after a stop between them) its second half, Pf → P0 (one crossing back).
+  const bool round_trip = controller_.output().assembly_mode > 0;
+  const double from = round_trip ? 0.0 : 0.5 * crossing_.duration();
+  plan_count_ = 0;
+  const Point start = crossing_.at(from).position;
+  if ((start - hold_point_).norm() > 1e-4) {
+    const double approach =
+        std::max(0.2, 1.875 * (start - hold_point_).norm() / settings_.approach_speed);
+    const trajectory::CartesianMove move(
+        pose(hold_point_), pose(start),
+        trajectory::MotionProfile(trajectory::ProfileKind::kQuintic, approach));
+    if (!checkMove(move, reply)) return;
+    plan_[plan_count_++] = Piece{false, 0.0, move};
+  }
+  plan_[plan_count_++] = Piece{true, from, trajectory::CartesianMove()};
+  startMotion(client, c.id, MotionKind::kTrajectory);
+}
+
+void DextarMachine::onSetGains(const Command& c, Reply& reply) {
+  if (!std::isfinite(c.gains[0]) || !std::isfinite(c.gains[1]))
+    return reject(reply, RejectReason::kNotFinite, "gains are not finite");
+  const double f_max = std::min(settings_.max_natural_frequency, config_.control.rate / 10.0);
+  if (!(c.gains[0] >= settings_.min_natural_frequency && c.gains[0] <= f_max &&
+        c.gains[1] >= settings_.min_damping_ratio && c.gains[1] <= settings_.max_damping_ratio))
+    return reject(reply, RejectReason::kOutOfRange,
+                  "gains %.2f Hz, zeta %.2f: expected %.0f to %.0f Hz and zeta %.1f to %.1f",
+                  c.gains[0], c.gains[1], settings_.min_natural_frequency, f_max,
+                  settings_.min_damping_ratio, settings_.max_damping_ratio);
+  if (moving())
+    return reject(reply, RejectReason::kBadState,
+                  "gains change only at rest (now %s): wait for the motion to end",
+                  link::stateName(state()).data());
+  controller_.setGains(c.gains[0], c.gains[1]);
+  event(link::EventLevel::kInfo, 0, "gains %.1f Hz, zeta %.2f", c.gains[0], c.gains[1]);
+}
+
+void DextarMachine::onSetOverconstraint(const Command& c, Reply& reply) {
+  if (!std::isfinite(c.eta[0]) || !std::isfinite(c.eta[1]))
+    return reject(reply, RejectReason::kNotFinite, "eta is not finite");
+  if (std::abs(c.eta[0]) > settings_.max_eta || std::abs(c.eta[1]) > settings_.max_eta)
+    return reject(reply, RejectReason::kOutOfRange, "eta (%.2f, %.2f) N*m beyond +-%.1f N*m",
+                  c.eta[0], c.eta[1], settings_.max_eta);
+  if (moving()) return reject(reply, RejectReason::kBadState, "eta changes only while not moving");
+  controller_.setOverconstraint(Joints(c.eta[0], c.eta[1]));
+  event(link::EventLevel::kInfo, 0, "overconstraint eta = (%.2f, %.2f) N*m", c.eta[0], c.eta[1]);
+}
+
+void DextarMachine::onSetBlend(const Command& c, Reply& reply) {
+  if (!std::isfinite(c.gains[0]) || !std::isfinite(c.gains[1]))
+    return reject(reply, RejectReason::kNotFinite, "epsilon or alpha is not finite");
+  if (moving())
+    return reject(reply, RejectReason::kBadState, "the blend changes only while not moving");
+  if (!(c.gains[0] * c.gains[1] < 1.0) || !controller_.setBlend(c.gains[0], c.gains[1]))
+    return reject(reply, RejectReason::kOutOfRange,
+                  "epsilon %.3f, alpha %.2f: expected 0 < epsilon < 1, alpha > 1, "
+                  "alpha * epsilon < 1",
+                  c.gains[0], c.gains[1]);
 }
 
 // ---- motion -----------------------------------------------------------------------------
@@ -332,8 +342,7 @@ Point DextarMachine::jogVelocity(int axis, double velocity, const Point& at) con
 
 void DextarMachine::hold(const archi::Pose& at) {
   hold_point_ = point(at);
-  setpoint_ = {pose(hold_point_), archi::Pose::Zero(), archi::Pose::Zero()};
-  motion_ = MotionKind::kHold;
+  holdSetpoint(pose(hold_point_));
   plan_count_ = 0;
 }
 
@@ -351,13 +360,13 @@ void DextarMachine::onAbandon(const char*) {
 }
 
 trajectory::CartesianSetpoint DextarMachine::nextSetpoint(std::int64_t now_ns) {
-  switch (motion_) {
+  switch (motion()) {
     case MotionKind::kNone:
       return {pose(controller_.output().estimate), archi::Pose::Zero(), archi::Pose::Zero()};
     case MotionKind::kHold:
       return {pose(hold_point_), archi::Pose::Zero(), archi::Pose::Zero()};
     case MotionKind::kTrajectory: {
-      plan_time_ += advance_;
+      plan_time_ += advance();
       const Piece& piece = plan_[plan_index_];
       const double duration =
           piece.crossing ? crossing_.duration() - piece.crossing_from : piece.move.duration();
@@ -377,22 +386,22 @@ trajectory::CartesianSetpoint DextarMachine::nextSetpoint(std::int64_t now_ns) {
     case MotionKind::kJog: {
       jogVelocityAt(now_ns);
       archi::Pose target = archi::Pose::Zero();
-      target.head<2>() = jogVelocity(jog_axis_, jog_velocity_, point(setpoint_.pose));
+      target.head<2>() = jogVelocity(jogAxis(), commandedJogVelocity(), point(setpoint().pose));
       jog_.setTargetVelocity(target);
-      const trajectory::CartesianSetpoint& next = jog_.step(advance_);
+      const trajectory::CartesianSetpoint& next = jog_.step(advance());
       // Refuse to go where the robot could not stop in time: check the stopping point.
       Point stopping = point(next.pose);
       const double speed = next.velocity.head<2>().norm();
       stopping += next.velocity.head<2>() * speed / (2.0 * settings_.jog_acceleration);
       char why[link::kTextSize];
       if (!poseAllowed(stopping, jog_min_delta_, why, sizeof why)) return stopJogAtLimit(next, why);
-      if (jog_velocity_ == 0.0 && jog_.atRest()) return completeMotion(next.pose);
+      if (commandedJogVelocity() == 0.0 && jog_.atRest()) return completeMotion(next.pose);
       return next;
     }
     case MotionKind::kStop:
       return stepStop();
   }
-  return setpoint_;
+  return setpoint();
 }
 
 // ---- safety -----------------------------------------------------------------------------
@@ -409,7 +418,7 @@ void DextarMachine::supervise(const drives::MotorReadout& readout,
       return fault("motor %d at %.1f rad/s beyond %.0f rad/s", i + 1, out.velocity[i],
                    settings_.motor_speed_trip);
   saturated_cycles_ = out.saturated ? saturated_cycles_ + 1 : 0;
-  if (saturated_cycles_ * period_ > settings_.saturation_trip_time)
+  if (saturated_cycles_ * period() > settings_.saturation_trip_time)
     return fault("motor torques saturated for over %.0f ms", 1e3 * settings_.saturation_trip_time);
   const double error = out.error.cwiseAbs().maxCoeff();
   if (error > settings_.following_error_trip)
@@ -422,9 +431,9 @@ void DextarMachine::supervise(const drives::MotorReadout& readout,
 void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
                             const drives::MotorReadout& readout,
                             const control::FiveBarControlOutput& out) {
-  const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * 100.0 * period_);
+  const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * 100.0 * period());
   acceleration_estimate_ +=
-      alpha * ((out.estimate_velocity - previous_velocity_) / period_ - acceleration_estimate_);
+      alpha * ((out.estimate_velocity - previous_velocity_) / period() - acceleration_estimate_);
   previous_velocity_ = out.estimate_velocity;
 
   link::TelemetrySample& s = sample_;
@@ -433,13 +442,13 @@ void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   for (int i = 0; i < 2; ++i) {
     s.q[i] = readout.position[i];
     s.q_dot[i] = out.velocity[i];
-    s.x_desired[i] = setpoint_.pose[i];
-    s.x_dot_desired[i] = setpoint_.velocity[i];
+    s.x_desired[i] = setpoint().pose[i];
+    s.x_dot_desired[i] = setpoint().velocity[i];
     s.x[i] = out.estimate[i];
-    s.error[i] = setpoint_.pose[i] - out.estimate[i];
+    s.error[i] = setpoint().pose[i] - out.estimate[i];
     s.x_dot[i] = out.estimate_velocity[i];
     s.x_ddot[i] = acceleration_estimate_[i];
-    s.applied[i] = drives_enabled_ ? out.applied[i] : 0.0;
+    s.applied[i] = drivesEnabled() ? out.applied[i] : 0.0;
     s.torque[i] = out.torque[i];
     s.eta[i] = controller_.overconstraint()[i];
     s.q_desired[i] = out.q_desired[i];

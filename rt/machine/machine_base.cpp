@@ -237,90 +237,19 @@ void MachineBase::drainCommands(std::int64_t now_ns) {
 }
 
 bool MachineBase::executeCommon(int client, const link::Command& c, link::Reply& reply) {
-  const bool moving = state_ == MachineState::kMoving || state_ == MachineState::kStopping;
   switch (c.type) {
     case link::CommandType::kEnable:
     case link::CommandType::kEnableRecovery:
-      if (state_ == MachineState::kEstop) {
-        reject(reply, link::RejectReason::kBadState,
-               "E-STOP latched (pressed by pid %d): reset first", estop_pid_);
-        return true;
-      }
-      if (state_ == MachineState::kFault) {
-        reject(reply, link::RejectReason::kBadState, "in fault (%s): reset first", fault_text_);
-        return true;
-      }
-      if (state_ != MachineState::kDisabled) return true;  // already enabled: nothing to do
-      if (!canEnable(c.type == link::CommandType::kEnableRecovery, reply)) return true;
-      if (enabling_) return true;  // already waiting for the amplifiers
-      if ((amplifiers_faulted_ & all_amplifiers_) != 0) {
-        reject(reply, link::RejectReason::kBadState,
-               "%s %d reports an amplifier fault: clear it at the amplifier first", amplifier_noun_,
-               firstOf(amplifiers_faulted_ & all_amplifiers_));
-        return true;
-      }
-      if (!canEnable(c.type == link::CommandType::kEnableRecovery, reply)) return true;
-      hold(estimatePose());
-      drives_enabled_ = true;  // the amplifiers' enables go out in this cycle's write
-      if ((amplifiers_ready_ & all_amplifiers_) == all_amplifiers_) {
-        enterState(MachineState::kEnabled);
-      } else {
-        enabling_ = true;
-        enable_deadline_ns_ = now_ns_ + ready_timeout_ns_;
-        event(link::EventLevel::kInfo, 0, "enabling: waiting for the amplifiers to be ready");
-      }
+      onEnableCommand(c, reply);
       return true;
     case link::CommandType::kDisable:
-      if (enabling_) {
-        enabling_ = false;
-        drives_enabled_ = false;
-      } else if (state_ == MachineState::kEnabled) {
-        drives_enabled_ = false;
-        motion_ = MotionKind::kNone;
-        enterState(MachineState::kDisabled);
-      } else if (moving) {
-        startStop(true, "disable requested while moving");
-      }
+      onDisableCommand();
       return true;
     case link::CommandType::kEstop:
       engageEstop(segment_.clients[client].pid.load(std::memory_order_acquire), client);
       return true;
     case link::CommandType::kReset:
-      if (state_ == MachineState::kEstop && drives_enabled_) {
-        reject(reply, link::RejectReason::kBadState,
-               "the e-stop's controlled stop is still running: reset once the drives are off");
-        return true;
-      }
-      if (estop_chain_open_) {
-        reject(reply, link::RejectReason::kBadState,
-               "the e-stop chain is open (estop-ok FALSE): close it first");
-        return true;
-      }
-      if ((state_ == MachineState::kFault || state_ == MachineState::kEstop) &&
-          (amplifiers_faulted_ & all_amplifiers_) != 0) {
-        if (amplifier_reset_pending_) {
-          reject(reply, link::RejectReason::kBadState,
-                 "the amplifiers' fault reset is under way (client %d)", amplifier_reset_client_);
-          return true;
-        }
-        // Amplifiers latch their faults: a reset pulse clears them if their cause is gone;
-        // the reply waits for them (deferred), at most kAmplifierResetWaitNs.
-        if (pulseAmplifierReset()) {
-          amplifier_reset_pending_ = true;
-          amplifier_reset_client_ = client;
-          amplifier_reset_generation_ = generationOf(client);
-          amplifier_reset_deadline_ns_ = now_ns_ + kAmplifierResetWaitNs;
-          amplifier_reset_reply_ = reply;
-          reply_deferred_ = true;
-          event(link::EventLevel::kInfo, 0, "reset: pulsing the amplifiers' fault reset");
-          return true;
-        }
-        reject(reply, link::RejectReason::kBadState,
-               "%s %d still reports an amplifier fault: clear it at the amplifier first",
-               amplifier_noun_, firstOf(amplifiers_faulted_ & all_amplifiers_));
-        return true;
-      }
-      completeReset(client);
+      onResetCommand(client, reply);
       return true;
     case link::CommandType::kAbort:
       if (state_ == MachineState::kMoving) startStop(false, "abort");
@@ -328,6 +257,87 @@ bool MachineBase::executeCommon(int client, const link::Command& c, link::Reply&
     default:
       return false;
   }
+}
+
+void MachineBase::onEnableCommand(const link::Command& c, link::Reply& reply) {
+  if (state_ == MachineState::kEstop) {
+    reject(reply, link::RejectReason::kBadState, "E-STOP latched (pressed by pid %d): reset first",
+           estop_pid_);
+    return;
+  }
+  if (state_ == MachineState::kFault) {
+    reject(reply, link::RejectReason::kBadState, "in fault (%s): reset first", fault_text_);
+    return;
+  }
+  if (state_ != MachineState::kDisabled) return;  // already enabled: nothing to do
+  if (!canEnable(c.type == link::CommandType::kEnableRecovery, reply)) return;
+  if (enabling_) return;  // already waiting for the amplifiers
+  if ((amplifiers_faulted_ & all_amplifiers_) != 0) {
+    reject(reply, link::RejectReason::kBadState,
+           "%s %d reports an amplifier fault: clear it at the amplifier first", amplifier_noun_,
+           firstOf(amplifiers_faulted_ & all_amplifiers_));
+    return;
+  }
+  hold(estimatePose());
+  drives_enabled_ = true;  // the amplifiers' enables go out in this cycle's write
+  if ((amplifiers_ready_ & all_amplifiers_) == all_amplifiers_) {
+    enterState(MachineState::kEnabled);
+  } else {
+    enabling_ = true;
+    enable_deadline_ns_ = now_ns_ + ready_timeout_ns_;
+    event(link::EventLevel::kInfo, 0, "enabling: waiting for the amplifiers to be ready");
+  }
+}
+
+void MachineBase::onDisableCommand() {
+  if (enabling_) {
+    enabling_ = false;
+    drives_enabled_ = false;
+  } else if (state_ == MachineState::kEnabled) {
+    drives_enabled_ = false;
+    motion_ = MotionKind::kNone;
+    enterState(MachineState::kDisabled);
+  } else if (state_ == MachineState::kMoving || state_ == MachineState::kStopping) {
+    startStop(true, "disable requested while moving");
+  }
+}
+
+void MachineBase::onResetCommand(int client, link::Reply& reply) {
+  if (state_ == MachineState::kEstop && drives_enabled_) {
+    reject(reply, link::RejectReason::kBadState,
+           "the e-stop's controlled stop is still running: reset once the drives are off");
+    return;
+  }
+  if (estop_chain_open_) {
+    reject(reply, link::RejectReason::kBadState,
+           "the e-stop chain is open (estop-ok FALSE): close it first");
+    return;
+  }
+  if ((state_ == MachineState::kFault || state_ == MachineState::kEstop) &&
+      (amplifiers_faulted_ & all_amplifiers_) != 0) {
+    if (amplifier_reset_pending_) {
+      reject(reply, link::RejectReason::kBadState,
+             "the amplifiers' fault reset is under way (client %d)", amplifier_reset_client_);
+      return;
+    }
+    // Amplifiers latch their faults: a reset pulse clears them if their cause is gone;
+    // the reply waits for them (deferred), at most kAmplifierResetWaitNs.
+    if (pulseAmplifierReset()) {
+      amplifier_reset_pending_ = true;
+      amplifier_reset_client_ = client;
+      amplifier_reset_generation_ = generationOf(client);
+      amplifier_reset_deadline_ns_ = now_ns_ + kAmplifierResetWaitNs;
+      amplifier_reset_reply_ = reply;
+      reply_deferred_ = true;
+      event(link::EventLevel::kInfo, 0, "reset: pulsing the amplifiers' fault reset");
+      return;
+    }
+    reject(reply, link::RejectReason::kBadState,
+           "%s %d still reports an amplifier fault: clear it at the amplifier first",
+           amplifier_noun_, firstOf(amplifiers_faulted_ & all_amplifiers_));
+    return;
+  }
+  completeReset(client);
 }
 
 void MachineBase::completeReset(int client) {

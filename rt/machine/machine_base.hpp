@@ -5,6 +5,9 @@
 // reset, abort), draining the clients' command rings, motion ownership and the watchdog,
 // controlled stops, latched faults, events, and the common telemetry and status fields. A
 // robot's machine adds its controller, motions, checks and supervisor through the hooks.
+// The state is the base's own: a robot reads it through the accessors and changes it only
+// through the calls below (setpoint, hold, motions, stops, faults), so that the same machine can
+// be hosted by nacelle-rt and by the HAL component without a robot bypassing its rules.
 //
 // RT thread: nothing here allocates, locks or makes a system call.
 
@@ -173,11 +176,37 @@ class MachineBase {
       __attribute__((format(printf, 3, 4)));
   std::uint32_t generationOf(int client) const;
 
-  link::Segment& segment_;
-  double period_;
+  // ---- what a robot's machine reads of the common state, and the few things it sets
+  double period() const { return period_; }
   /// s the motions advance in this cycle: the period, or the wall-clock time since the last
   /// cycle (at most kMaxAdvance: beyond, the watchdog and the following error have a say).
-  double advance_ = 0.0;
+  double advance() const { return advance_; }
+  std::uint64_t cycleCount() const { return cycle_; }
+  /// The cycle's last step: the next one is counted.
+  void countCycle() { ++cycle_; }
+  MotionKind motion() const { return motion_; }
+  bool drivesEnabled() const { return drives_enabled_; }
+  /// The jog's axis and velocity as commanded (jogVelocityAt applies the dead-man).
+  int jogAxis() const { return jog_axis_; }
+  double commandedJogVelocity() const { return jog_velocity_; }
+  /// The setpoint the controller tracks this cycle.
+  const trajectory::CartesianSetpoint& setpoint() const { return setpoint_; }
+  void setSetpoint(const trajectory::CartesianSetpoint& setpoint) { setpoint_ = setpoint; }
+  /// At rest at `pose`, motion Hold: what a robot's hold() does besides its own records.
+  void holdSetpoint(const archi::Pose& pose) {
+    setpoint_ = {pose, archi::Pose::Zero(), archi::Pose::Zero()};
+    motion_ = MotionKind::kHold;
+  }
+  /// The controller found where the robot is (false: not yet, or no pose explains it).
+  bool initialised() const { return initialised_; }
+  void setInitialised(bool initialised) { initialised_ = initialised; }
+  /// The drives a fault about to be raised concerns (bit i: drive i + 1), for fault_drives.
+  void setFaultDrives(std::uint32_t drives) { fault_drives_ = drives; }
+
+ private:
+  link::Segment& segment_;
+  double period_;
+  double advance_ = 0.0;  ///< see advance()
   static constexpr double kMaxAdvance = 0.1;
   double watchdog_timeout_;
   std::uint64_t cycle_ = 0;
@@ -196,7 +225,6 @@ class MachineBase {
   std::uint32_t motion_result_ = 0;
   std::uint64_t motions_completed_ = 0;
 
- private:
   void drainCommands(std::int64_t now_ns);
   void flushReplies();
   /// The header's e-stop word: any change since the last cycle is an e-stop.
@@ -221,6 +249,12 @@ class MachineBase {
   void beginStop(const char* why);
   /// Enable, disable, e-stop, reset, abort; false for any other command.
   bool executeCommon(int client, const link::Command& c, link::Reply& reply);
+  /// Enable (or enable in limit recovery): the amplifiers' handshake begins.
+  void onEnableCommand(const link::Command& c, link::Reply& reply);
+  /// Drives off at rest; a controlled stop first while moving.
+  void onDisableCommand();
+  /// Leaves fault or e-stop, pulsing the amplifiers' fault reset first if they report one.
+  void onResetCommand(int client, link::Reply& reply);
 
   double jog_timeout_;
   std::int64_t jog_deadline_ns_ = 0;
