@@ -32,7 +32,7 @@ target_link_libraries(nacelle-sim PRIVATE nacelle::core nacelle::config nacelle:
 find_package(spdlog REQUIRED)
 
 # nacelle-rt: the real-time control process.
-add_executable(nacelle-rt rt/main.cpp)
+add_executable(nacelle-rt rt/main.cpp rt/drive_backend.cpp)
 target_link_libraries(nacelle-rt PRIVATE nacelle::rt spdlog::spdlog CLI11::CLI11
                                          nlohmann_json::nlohmann_json nacelle_warnings)
 foreach(program nacelle-sim nacelle-rt)

@@ -5,6 +5,7 @@ find_package(yaml-cpp REQUIRED)
 
 add_library(nacelle_config
   config/config_value.cpp
+  config/drive_setup.cpp
   config/archi_config.cpp
   config/dextar_config.cpp
   config/resource_paths.cpp

@@ -158,8 +158,10 @@ int fail(const std::string& format, const std::string& what) {
   return hal::loadFailure(kComponent, format + what);
 }
 
+/// Drive `n`'s pins and calibration parameters; the parameters start at the robot
+/// configuration's hardware: values (1, 0, 1 without them), which a setp overrides.
 int newAmplifierPins(AmplifierHalPins& p, const char* kind, int n, const char* command,
-                     const char* position) {
+                     const char* position, const config::DriveSetup& setup) {
   hal::DrivePins pins(g_component, kComponent, kind, n);
   pins.add(HAL_OUT, &p.command, command);
   pins.add(HAL_IN, &p.position, position);
@@ -179,9 +181,10 @@ int newAmplifierPins(AmplifierHalPins& p, const char* kind, int n, const char* c
   r = r ? r
         : hal_param_float_newf(HAL_RW, &p.command_scale, g_component, "%s.%s.%d.command-scale",
                                kComponent, kind, n);
-  p.position_scale = 1.0;
-  p.position_offset = 0.0;
-  p.command_scale = 1.0;
+  const auto i = static_cast<std::size_t>(n - 1);
+  p.position_scale = setup.position_scale[i];
+  p.position_offset = setup.position_offset[i];
+  p.command_scale = setup.command_scale[i];
   return r;
 }
 
@@ -192,6 +195,20 @@ void requestCalibration(drives::PinAmplifiers<N>& amplifiers, MachineHalPins& pi
     const AmplifierHalPins& p = pins.amplifiers[i];
     amplifiers.requestCalibration(i, p.position_scale, p.position_offset, p.command_scale);
   }
+}
+
+/// The calibration the amplifiers start with: the configuration's (the parameters' defaults).
+template <std::size_t N>
+std::array<drives::AmplifierCalibration, N> startCalibration(const config::DriveSetup& setup,
+                                                             bool velocity_pins, double period) {
+  std::array<drives::AmplifierCalibration, N> out{};
+  for (std::size_t i = 0; i < N; ++i) {
+    out[i].position_scale = setup.position_scale[i];
+    out[i].position_offset = setup.position_offset[i];
+    out[i].command_scale = setup.command_scale[i];
+    out[i].velocity_filter = velocity_pins ? 0.0 : 2.0 * period;
+  }
+  return out;
 }
 
 template <std::size_t N>
@@ -340,14 +357,16 @@ int build() {
   r = r ? r : hal_pin_u32_newf(HAL_OUT, &p.overruns, g_component, "%s.overruns", kComponent);
   const int count = dextar ? 2 : 4;
   for (int i = 0; i < count && r == 0; ++i)
-    r = dextar ? newAmplifierPins(p.amplifiers[i], "motor", i + 1, "torque-cmd", "angle-fb")
-               : newAmplifierPins(p.amplifiers[i], "drive", i + 1, "force-cmd", "position-fb");
+    r = dextar ? newAmplifierPins(p.amplifiers[i], "motor", i + 1, "torque-cmd", "angle-fb",
+                                  in->dextar_config.hardware)
+               : newAmplifierPins(p.amplifiers[i], "drive", i + 1, "force-cmd", "position-fb",
+                                  in->archi_config.hardware);
   if (r != 0) return fail("", "cannot create its pins (" + std::to_string(r) + ")");
   *p.estop_ok = false;  // fail-safe: an unconnected chain is an open one
   const double period = 1.0 / rate;
   if (dextar) {
-    std::array<drives::AmplifierCalibration, 2> calibration{};
-    for (auto& c : calibration) c.velocity_filter = velocity_pins ? 0.0 : 2.0 * period;
+    const std::array<drives::AmplifierCalibration, 2> calibration =
+        startCalibration<2>(in->dextar_config.hardware, velocity_pins, period);
     in->dextar_motors = std::make_unique<drives::PinDextarMotors>(
         amplifierPins<2>(p, velocity_pins), calibration, period);
     in->dextar = std::make_unique<machine::DextarMachine>(
@@ -355,8 +374,8 @@ int build() {
         *in->dextar_motors);
     in->dextar->setClock(machine_clock);
   } else {
-    std::array<drives::AmplifierCalibration, 4> calibration{};
-    for (auto& c : calibration) c.velocity_filter = velocity_pins ? 0.0 : 2.0 * period;
+    const std::array<drives::AmplifierCalibration, 4> calibration =
+        startCalibration<4>(in->archi_config.hardware, velocity_pins, period);
     in->archi_drives = std::make_unique<drives::PinArchiDrives>(amplifierPins<4>(p, velocity_pins),
                                                                 calibration, period);
     in->archi = std::make_unique<machine::ArchiMachine>(

@@ -19,8 +19,7 @@
 #include "config/config_error.hpp"
 #include "config/dextar_config.hpp"
 #include "config/resource_paths.hpp"
-#include "drives/simulated_archi_drives.hpp"
-#include "drives/simulated_dextar_motors.hpp"
+#include "drive_backend.hpp"
 #include "licence.hpp"
 #include "link/link_client.hpp"
 #include "link/segment.hpp"
@@ -145,7 +144,7 @@ bool parseHome(const std::string& text, int count, double* out) {
 int main(int argc, char** argv) {
   CLI::App app{"nacelle-rt: Nacelle's real-time control process"};
   app.set_version_flag("--version", "nacelle-rt " NACELLE_VERSION "\n" NACELLE_LICENCE_NOTICE);
-  std::string robot = "archi", config_file, name = "nacelle", stats_json, home_text;
+  std::string robot = "archi", config_file, name = "nacelle", stats_json, home_text, drives_option;
   double rate = 0.0;
   int cpu = nacelle::loop::defaultCpu(), priority = nacelle::loop::kDefaultPriority;
   app.add_option("--robot", robot, "Robot: archi or dextar")->default_val("archi");
@@ -158,6 +157,10 @@ int main(int argc, char** argv) {
   app.add_option("--cpu", cpu, "Pin the RT thread to this CPU (default the last one; -1: none)");
   app.add_option("--priority", priority,
                  "SCHED_FIFO priority of the RT thread (1-99, default 80; 0: none)");
+  app.add_option("--drives", drives_option,
+                 "Drives: sim (simulated, the default) or hal (refused with how to run it: a real "
+                 "robot runs in LinuxCNC's HAL, nacelle-hal); default the config's "
+                 "hardware.backend");
   app.add_option("--stats-json", stats_json, "Write the timing statistics to FILE on exit");
   std::int32_t parent_pid = 0;
   app.add_option("--parent-pid", parent_pid,
@@ -210,6 +213,12 @@ int main(int argc, char** argv) {
   } catch (const nacelle::config::ConfigError& e) {
     return fail(std::string("robot configuration: ") + e.what());
   }
+  nacelle::config::DriveBackend backend{};
+  std::string backend_problem;
+  if (!nacelle::rt_app::chooseBackend(
+          drives_option, dextar ? dextar_config.hardware.backend : archi_config.hardware.backend,
+          backend, backend_problem))
+    return fail(backend_problem);
   double& control_rate = dextar ? dextar_config.control.rate : archi_config.control.rate;
   const double natural_frequency =
       dextar ? dextar_config.control.natural_frequency : archi_config.control.natural_frequency;
@@ -274,18 +283,16 @@ int main(int argc, char** argv) {
   std::thread logger(logEvents, std::cref(segment), std::cref(logging_done), parent_pid);
 
   // Everything the loop needs is built here, before the RT setup locks it into memory.
-  std::unique_ptr<nacelle::drives::SimulatedArchiDrives> archi_drives;
+  std::unique_ptr<nacelle::drives::DriveInterface> archi_drives;
   std::unique_ptr<nacelle::machine::ArchiMachine> archi_machine;
-  std::unique_ptr<nacelle::drives::SimulatedDextarMotors> dextar_motors;
+  std::unique_ptr<nacelle::drives::MotorInterface> dextar_motors;
   std::unique_ptr<nacelle::machine::DextarMachine> dextar_machine;
   if (dextar) {
-    dextar_motors = std::make_unique<nacelle::drives::SimulatedDextarMotors>(
-        dextar_config.model, dextar_config.plant, period, dextar_home);
+    dextar_motors = nacelle::rt_app::makeDextarMotors(backend, dextar_config, period, dextar_home);
     dextar_machine = std::make_unique<nacelle::machine::DextarMachine>(
         dextar_config, nacelle::machine::DextarMachineSettings{}, segment, *dextar_motors);
   } else {
-    archi_drives = std::make_unique<nacelle::drives::SimulatedArchiDrives>(
-        archi_config.model, archi_config.plant, period, archi_home);
+    archi_drives = nacelle::rt_app::makeArchiDrives(backend, archi_config, period, archi_home);
     archi_machine = std::make_unique<nacelle::machine::ArchiMachine>(
         archi_config, nacelle::machine::MachineSettings{}, segment, *archi_drives);
   }

@@ -68,3 +68,15 @@ simulation:
   drive_offsets:       {value: [20.0e-6, -10.0e-6, 15.0e-6, -5.0e-6], unit: m, source: assumed}
   end_stop_stiffness:  {value: 1.0e6,  unit: N/m, source: assumed}
   end_stop_damping:    {value: 2.0e3,  unit: N*s/m, source: assumed}
+
+hardware:
+  # How Nacelle reaches the drives. sim: nacelle-rt simulates them (the plant above). hal: a
+  # real robot through LinuxCNC's HAL, started with `nacelle-hal FILE.hal` (nacelle-rt refuses
+  # it, saying so). The calibration turns the board's units into Nacelle's; it is the default of
+  # the HAL parameters nacelle.drive.N.position-scale, position-offset and command-scale, which a
+  # setp in the .hal file overrides. Nacelle does no homing: absolute positions, or an offset
+  # set here after homing by hand.
+  backend: sim
+  position_scale:  {value: [1, 1, 1, 1], unit: m/unit, source: assumed}   # sign: direction
+  position_offset: {value: [0, 0, 0, 0], unit: m,      source: assumed}   # at a reading of 0
+  command_scale:   {value: [1, 1, 1, 1], unit: unit/N, source: assumed}   # e.g. V per N

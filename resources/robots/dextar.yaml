@@ -64,3 +64,13 @@ loop_stiffness:
   motor_shaft_torsion:   {value: 2.8e6,  unit: N/m, source: assumed}
   # Motor bearings and the frame that holds the motor.
   motor_support:         {value: 5.0e7,  unit: N/m, source: assumed}
+
+hardware:
+  # How Nacelle reaches the motors: sim (nacelle-rt simulates them) or hal (a real robot through
+  # LinuxCNC's HAL, `nacelle-hal FILE.hal`). The calibration is the default of the HAL
+  # parameters nacelle.motor.N.position-scale, position-offset and command-scale. No homing:
+  # absolute encoders, or an offset set here.
+  backend: sim
+  position_scale:  {value: [1, 1], unit: rad/unit,   source: assumed}
+  position_offset: {value: [0, 0], unit: rad,        source: assumed}
+  command_scale:   {value: [1, 1], unit: unit/N*m,   source: assumed}

@@ -99,6 +99,7 @@ ArchiConfig loadArchiConfig(const std::filesystem::path& file) {
     doc.fail("simulation.end_stop_damping",
              "too strong for the simulation step (with friction.viscous): raise "
              "simulation.substeps or lower it");
+  config.hardware = readDriveSetup(doc, archi::kDriveCount, "m", "N");
   return config;
 }
 

@@ -3,6 +3,8 @@
 
 #include <filesystem>
 
+#include "config/drive_setup.hpp"
+
 #include "control/archi_controller.hpp"
 #include "plant/archi_plant.hpp"
 #include "robots/archi/archi_model.hpp"
@@ -11,6 +13,7 @@ namespace nacelle::config {
 
 /// Everything resources/robots/archi.yaml describes.
 struct ArchiConfig {
+  DriveSetup hardware;      ///< how the drives are reached (hardware: section)
   archi::ArchiModel model;  ///< the controller's (nominal) model
   control::ArchiControlSettings control;
   plant::ArchiPlantSettings plant;  ///< how the simulated robot differs from the model

@@ -32,6 +32,28 @@ YamlField ConfigDocument::field(const std::string& key) const {
   return section.at(key.substr(dot + 1));
 }
 
+bool ConfigDocument::has(const std::string& key) const {
+  const std::size_t dot = key.find('.');
+  const YamlField section = file_.root().at(key.substr(0, dot));
+  if (!section.present()) return false;
+  if (!section.isMap()) section.fail("expected a mapping of values, got " + section.shape());
+  return section.at(key.substr(dot + 1)).present();
+}
+
+std::string ConfigDocument::word(const std::string& key, const std::vector<std::string>& allowed,
+                                 const std::string& otherwise) const {
+  if (!has(key)) return otherwise;
+  const YamlField node = field(key);
+  if (!node.isScalar()) node.fail("expected a word, got " + node.shape());
+  const std::string given = node.text();
+  std::string choices;
+  for (const std::string& a : allowed) {
+    if (a == given) return given;
+    choices += (choices.empty() ? "" : " or ") + a;
+  }
+  node.fail("expected " + choices + ", got " + inQuotes(given));
+}
+
 void ConfigDocument::fail(const std::string& key, const std::string& problem) const {
   field(key).fail(problem);
 }

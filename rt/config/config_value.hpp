@@ -29,6 +29,12 @@ class ConfigDocument {
   /// -1 or 1 (a side, an assembly mode), each of `count` numbers.
   std::vector<int> signs(const std::string& key, std::size_t count) const;
 
+  /// Whether `key` ("section.name") is there: for the optional sections and values.
+  bool has(const std::string& key) const;
+  /// A plain word at `key` ("backend: hal"), one of `allowed`; `otherwise` when absent.
+  std::string word(const std::string& key, const std::vector<std::string>& allowed,
+                   const std::string& otherwise) const;
+
   /// Fails naming `key` and its line.
   [[noreturn]] void fail(const std::string& key, const std::string& problem) const;
 

@@ -104,6 +104,7 @@ DextarConfig loadDextarConfig(const std::filesystem::path& file) {
                "inertias to simulate at control.rate: lower it, or set simulation.compliant_loop "
                "to 0");
   }
+  config.hardware = readDriveSetup(doc, 2, "rad", "N*m");
   return config;
 }
 

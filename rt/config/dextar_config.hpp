@@ -3,6 +3,8 @@
 
 #include <filesystem>
 
+#include "config/drive_setup.hpp"
+
 #include "control/five_bar_controller.hpp"
 #include "plant/five_bar_plant.hpp"
 #include "robots/five_bar/five_bar_model.hpp"
@@ -11,6 +13,7 @@ namespace nacelle::config {
 
 /// Everything resources/robots/dextar.yaml describes.
 struct DextarConfig {
+  DriveSetup hardware;  ///< how the drives are reached (hardware: section)
   five_bar::FiveBarModel model;
   control::FiveBarControlSettings control;  ///< carries the identified model
   plant::FiveBarPlantParameters plant;      ///< the identified model with the mismatch applied

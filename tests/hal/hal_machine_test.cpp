@@ -13,11 +13,14 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "integration/ctl_run.hpp"
 #include "link/link_client.hpp"
+#include "trajectory/archi_paper_move.hpp"
 
 namespace nacelle {
 namespace {
@@ -34,11 +37,14 @@ std::string halEnvironment(const std::string& name) {
 
 class HalMachine {
  public:
-  HalMachine(const std::string& hal_file, const std::string& name)
+  /// `options` go to nacelle-hal before the file (--config FILE).
+  HalMachine(const std::string& hal_file, const std::string& name,
+             std::vector<std::string> options = {})
       : name_(name), log_(::testing::TempDir() + name + "-hal.log") {
-    pid_ = testing::spawn(
-        NACELLE_HAL_PATH,
-        {"--name", name, std::string(NACELLE_SOURCE_DIR) + "/resources/hal/" + hal_file}, log_);
+    std::vector<std::string> args = {"--name", name};
+    args.insert(args.end(), options.begin(), options.end());
+    args.push_back(std::string(NACELLE_SOURCE_DIR) + "/resources/hal/" + hal_file);
+    pid_ = testing::spawn(NACELLE_HAL_PATH, args, log_);
   }
   ~HalMachine() { stop(); }
 
@@ -221,6 +227,25 @@ TEST(HalMachine, CalibrationParametersTakeEffectOnlyWithTheDrivesOff) {
   // Every carriage 2 mm further: the nacelle estimate moves 2 mm in x.
   EXPECT_NEAR(hal.status().pose[0], x0 + 0.002, 3e-4);
   EXPECT_NE(hal.status().state, link::MachineState::kFault) << hal.status().fault;
+}
+
+// The lab's calibration lives in its robot configuration: the parameters start there.
+TEST(HalMachine, TheConfigurationsCalibrationIsWhereTheParametersStart) {
+  REQUIRE_HAL();
+  std::string text = testing::readFile(NACELLE_SOURCE_DIR "/resources/robots/archi.yaml");
+  const std::string from = "position_offset: {value: [0, 0, 0, 0]";
+  text.replace(text.find(from), from.size(),
+               "position_offset: {value: [0.002, 0.002, 0.002, 0.002]");
+  const std::string config = ::testing::TempDir() + uniqueName("calibrated") + ".yaml";
+  std::ofstream(config) << text;
+  HalMachine hal("archi-sim.hal", uniqueName("calibrated"), {"--config", config});
+  ASSERT_TRUE(hal.ready()) << hal.log();
+  EXPECT_EQ(hal.getp("nacelle.drive.3.position-offset"), "0.002");
+  EXPECT_EQ(hal.getp("nacelle.drive.3.position-scale"), "1");
+  // Every carriage read 2 mm further from its first cycle on: the estimate is 2 mm along x
+  // from where the simulated robot stands (the paper's start).
+  std::this_thread::sleep_for(100ms);
+  EXPECT_NEAR(hal.status().pose[0], trajectory::kArchiPaperStart.x() + 0.002, 3e-4);
 }
 
 // Amplifiers latch their faults. Reset pulses their fault-reset inputs and waits for the

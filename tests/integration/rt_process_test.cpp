@@ -2,6 +2,8 @@
 // nacelle-rt as a user runs it: a real process, real shared memory, real clients.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <fcntl.h>
 #include <sys/mman.h>
 
@@ -326,6 +328,8 @@ TEST(RtProcess, BadStartOptionsAreOneLineErrors) {
       {{"--config", ""}, "--config: expected a file"},
       {{"--home", ""}, "--home: expected X,Y,THETA"},
       {{"--cpu", "-5"}, "--cpu: expected a CPU"},
+      {{"--drives", "mesa"}, "--drives: expected sim or hal, got 'mesa'"},
+      {{"--drives", "hal"}, "start it with nacelle-hal FILE.hal"},
   };
   for (const Case& c : cases) {
     const std::string log = ::testing::TempDir() + "nacelle-rt-bad.log";
@@ -335,6 +339,21 @@ TEST(RtProcess, BadStartOptionsAreOneLineErrors) {
     EXPECT_NE(err.find(c.words), std::string::npos) << err;
     EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
   }
+}
+
+TEST(RtProcess, ARobotConfiguredForHalIsRefusedUnlessSimulatedOnPurpose) {
+  // The lab's config says its drives are in HAL: nacelle-rt does not pretend to drive them.
+  std::string text = readFile(NACELLE_SOURCE_DIR "/resources/robots/archi.yaml");
+  const std::string sim = "  backend: sim";
+  text.replace(text.find(sim), sim.size(), "  backend: hal");
+  const std::string config = ::testing::TempDir() + "nacelle-rt-hal.yaml";
+  std::ofstream(config) << text;
+  const std::string log = ::testing::TempDir() + "nacelle-rt-hal.log";
+  EXPECT_EQ(waitExit(spawn(NACELLE_RT_PATH, {"--config", config}, log), 5s), 2);
+  EXPECT_NE(readFile(log).find("hardware.backend is hal"), std::string::npos) << readFile(log);
+  // --drives sim simulates that robot all the same.
+  RtProcess rt(uniqueName("halcfg"), {"--config", config, "--drives", "sim"});
+  EXPECT_TRUE(rt.ready()) << rt.log();
 }
 
 }  // namespace

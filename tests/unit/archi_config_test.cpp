@@ -85,6 +85,62 @@ TEST(ArchiConfig, ErrorsNameTheKeyAndTheProblem) {
   }
 }
 
+/// The shipped file with `from` replaced by `to`, loaded.
+ArchiConfig loadedWith(const std::string& from, const std::string& to) {
+  std::string text = shippedText();
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("nacelle-config-test-" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(path) << text;
+  ArchiConfig c = loadArchiConfig(path);
+  std::filesystem::remove(path);
+  return c;
+}
+
+TEST(ArchiConfig, TheHardwareSectionChoosesTheBackendAndCalibratesEachDrive) {
+  const ArchiConfig shipped = loadArchiConfig(defaultRobotConfig("archi"));
+  EXPECT_EQ(shipped.hardware.backend, DriveBackend::kSimulated);
+  EXPECT_EQ(shipped.hardware.position_scale, std::vector<double>(4, 1.0));
+  EXPECT_EQ(shipped.hardware.position_offset, std::vector<double>(4, 0.0));
+  EXPECT_EQ(shipped.hardware.command_scale, std::vector<double>(4, 1.0));
+  // A lab's robot: through HAL, drive 3 mounted the other way round, offsets from homing.
+  const ArchiConfig lab =
+      loadedWith("  backend: sim\n  position_scale:  {value: [1, 1, 1, 1]",
+                 "  backend: hal\n  position_scale:  {value: [1e-6, 1e-6, -1e-6, 1e-6]");
+  EXPECT_EQ(lab.hardware.backend, DriveBackend::kHal);
+  EXPECT_EQ(lab.hardware.position_scale, (std::vector<double>{1e-6, 1e-6, -1e-6, 1e-6}));
+  // Without the section: simulated, neutral calibration (the configs of earlier versions).
+  std::string text = shippedText();
+  text.erase(text.find("\nhardware:"));
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("nacelle-config-test-old-" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(path) << text;
+  const ArchiConfig old = loadArchiConfig(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(old.hardware.backend, DriveBackend::kSimulated);
+  EXPECT_EQ(old.hardware.command_scale, std::vector<double>(4, 1.0));
+  // Every bad value named with its line.
+  struct Case {
+    std::string from, to, expected;
+  };
+  const Case cases[] = {
+      {"  backend: sim", "  backend: mesa", "hardware.backend: expected sim or hal, got 'mesa'"},
+      {"  backend: sim", "  backend: [sim]", "hardware.backend: expected a word"},
+      {"command_scale:   {value: [1, 1, 1, 1]", "command_scale:   {value: [1, 0, 1, 1]",
+       "hardware.command_scale: drive 2's scale is 0"},
+      {"position_scale:  {value: [1, 1, 1, 1]", "position_scale:  {value: [1, 1, 1]",
+       "hardware.position_scale: expected a list of 4"},
+      {"unit: unit/N,", "unit: V/N,", "hardware.command_scale.unit: expected unit 'unit/N'"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = errorOf(c.from, c.to);
+    EXPECT_NE(message.find(c.expected), std::string::npos)
+        << "for '" << c.to << "' got: " << message;
+  }
+}
+
 TEST(ArchiConfig, ADirectoryOrAnEmptyNameIsAClearError) {
   for (const auto& [path, words] :
        {std::pair<std::string, std::string>{"/tmp", "not a regular file"}, {"", "empty name"}}) {
