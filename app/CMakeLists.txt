@@ -39,8 +39,20 @@ foreach(program nacelle-sim nacelle-rt)
   target_compile_definitions(${program} PRIVATE NACELLE_VERSION="${PROJECT_VERSION}")
 endforeach()
 
-# nacelle-ctl: command-line client of a running nacelle-rt.
-add_executable(nacelle-ctl ctl/main.cpp ctl/program_command.cpp)
+# nacelle-ctl: command-line client of a running nacelle-rt. One file per command group beside
+# its main, like nacelle-sim's.
+add_executable(nacelle-ctl
+  ctl/main.cpp
+  ctl/arguments.cpp
+  ctl/link_requests.cpp
+  ctl/output.cpp
+  ctl/status_commands.cpp
+  ctl/machine_commands.cpp
+  ctl/motion_commands.cpp
+  ctl/settings_commands.cpp
+  ctl/compare_command.cpp
+  ctl/program_command.cpp
+)
 target_include_directories(nacelle-ctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle-ctl PRIVATE nacelle::link nacelle::core nacelle::config
                                           nacelle_program_report CLI11::CLI11

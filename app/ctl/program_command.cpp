@@ -1,6 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "ctl/program_command.hpp"
-#include "ctl/json_text.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -8,6 +7,7 @@
 #include <cstdio>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -17,6 +17,7 @@
 #include "config/dextar_config.hpp"
 #include "config/program_file.hpp"
 #include "config/resource_paths.hpp"
+#include "ctl/output.hpp"
 #include "link/link_client.hpp"
 #include "link/link_names.hpp"
 
@@ -25,6 +26,12 @@ namespace {
 
 using nlohmann::json;
 using program::StepKind;
+
+struct ProgramOptions {
+  std::string file;
+  std::string config;  ///< the robot model for the preview; empty: the shipped one
+  double limit = 0.0;  ///< the force limit the preview reports against (N); 0: the drives'
+};
 
 struct BadProgram : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -134,24 +141,6 @@ std::uint32_t waitMotion(link::LinkClient& client, std::uint64_t id, link::Telem
   }
 }
 
-}  // namespace
-
-CLI::App* addProgramCommand(CLI::App& app, ProgramOptions& o, CLI::App*& check, CLI::App*& run) {
-  CLI::App* program = app.add_subcommand("program", "Trajectory programs (YAML): check or run");
-  program->require_subcommand(1);
-  check = program->add_subcommand(
-      "check", "Check and preview a program from the robot's pose (no slot, nothing moves)");
-  run = program->add_subcommand("run", "Check a program, then run its steps; returns when it ends");
-  for (CLI::App* c : {check, run}) {
-    c->add_option("file", o.file, "The program (YAML, format: nacelle-program)")->required();
-    c->add_option("--config", o.config,
-                  "Robot model for the preview (default the shipped one; nacelle-rt checks each "
-                  "move with its own)");
-  }
-  check->add_option("--limit", o.limit, "Force limit to report against (N; default the drives')");
-  return program;
-}
-
 int checkProgram(const std::string& name, const ProgramOptions& o, bool json_output) {
   const link::LinkMonitor monitor(name);
   const std::string robot = robotOf(monitor);
@@ -160,7 +149,7 @@ int checkProgram(const std::string& name, const ProgramOptions& o, bool json_out
     // Either robot's preview, printed the same way.
     const auto show = [&](const auto& v) {
       if (json_output)
-        std::cout << nacelle::ctl::jsonText(report::previewJson(p, v)) << '\n';
+        std::cout << jsonText(report::previewJson(p, v)) << '\n';
       else
         report::printPreview(v);
       if (!v.ok) std::fprintf(stderr, "nacelle-ctl: program refused: %s\n", v.problem.c_str());
@@ -212,16 +201,15 @@ int runProgram(const std::string& name, const ProgramOptions& o, bool json_outpu
   const auto finish = [&](const char* result, const std::string& why) {
     const link::Status s = client.status();
     if (json_output)
-      std::cout << nacelle::ctl::jsonText(json{
-                       {"result", result},
-                       {"steps_done", done},
-                       {"steps", total},
-                       {"measured", measured_steps},
-                       {"why", why},
-                       {"seconds",
-                        std::chrono::duration<double>(std::chrono::steady_clock::now() - started)
-                            .count()},
-                       {"pose", {s.pose[0], s.pose[1], s.pose[2]}}})
+      std::cout << jsonText(json{{"result", result},
+                                 {"steps_done", done},
+                                 {"steps", total},
+                                 {"measured", measured_steps},
+                                 {"why", why},
+                                 {"seconds", std::chrono::duration<double>(
+                                                 std::chrono::steady_clock::now() - started)
+                                                 .count()},
+                                 {"pose", {s.pose[0], s.pose[1], s.pose[2]}}})
                 << '\n';
     else if (why.empty())
       std::printf("program %s: %d of %d steps, at (%.4f, %.4f, %.4f)\n", result, done, total,
@@ -310,6 +298,29 @@ int runProgram(const std::string& name, const ProgramOptions& o, bool json_outpu
     }
   }
   return finish("done", "");
+}
+
+}  // namespace
+
+void addProgramCommand(CLI::App& app, const GlobalOptions& global, Commands& commands) {
+  const auto o = std::make_shared<ProgramOptions>();
+  CLI::App* program = app.add_subcommand("program", "Trajectory programs (YAML): check or run");
+  program->require_subcommand(1);
+  CLI::App* check = program->add_subcommand(
+      "check", "Check and preview a program from the robot's pose (no slot, nothing moves)");
+  CLI::App* run =
+      program->add_subcommand("run", "Check a program, then run its steps; returns when it ends");
+  for (CLI::App* c : {check, run}) {
+    c->add_option("file", o->file, "The program (YAML, format: nacelle-program)")->required();
+    c->add_option("--config", o->config,
+                  "Robot model for the preview (default the shipped one; nacelle-rt checks each "
+                  "move with its own)");
+  }
+  check->add_option("--limit", o->limit, "Force limit to report against (N; default the drives')");
+  commands.push_back(
+      {check, [&global, o] { return checkProgram(global.name, *o, global.json_output); }});
+  commands.push_back(
+      {run, [&global, o] { return runProgram(global.name, *o, global.json_output); }});
 }
 
 }  // namespace nacelle::ctl

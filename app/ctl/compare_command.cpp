@@ -1,0 +1,149 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "ctl/compare_command.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "ctl/arguments.hpp"
+#include "ctl/link_requests.hpp"
+#include "ctl/output.hpp"
+#include "distribution/force_distribution.hpp"
+#include "link/link_client.hpp"
+
+namespace nacelle::ctl {
+namespace {
+
+using nlohmann::json;
+
+struct CompareOptions {
+  std::string preset;  ///< empty: the move given by pose, duration and profile
+  std::string pose;
+  double duration = 0.0;
+  std::string profile = "sine-ramp";
+};
+
+/// The comparison's command: a preset, or a move to a pose.
+link::Command comparisonCommand(const CompareOptions& o) {
+  link::Command c{};
+  c.type = link::CommandType::kCompare;
+  if (!o.preset.empty()) {
+    if (o.preset == "archi-paper")
+      c.preset = 0;
+    else if (o.preset == "archi-paper-return")
+      c.preset = 1;
+    else
+      throw Usage("--preset: expected archi-paper or archi-paper-return, got '" + o.preset + "'");
+  } else {
+    if (o.pose.empty()) throw Usage("compare: give --preset, or --pose and --duration");
+    const std::array<double, 3> p = parsePose(o.pose);
+    const trajectory::ProfileKind kind = parseProfileArgument(o.profile);
+    c.preset = -1;
+    for (int i = 0; i < 3; ++i) c.pose[i] = p[static_cast<std::size_t>(i)];
+    c.duration = o.duration;
+    c.profile = static_cast<std::int32_t>(kind);
+  }
+  return c;
+}
+
+/// Heartbeats until comparison `id` has ended (every move of it is ours); its final status.
+link::Status followComparison(link::LinkClient& client, std::uint64_t id, bool json_output) {
+  link::Status s{};
+  std::uint32_t reported = 0;
+  while (true) {
+    client.heartbeat();
+    if (!client.rtAlive()) throw link::LinkError("lost nacelle-rt during the comparison");
+    s = client.status();
+    if (s.comparison_id == id && s.comparison_runs_done > reported && !json_output) {
+      reported = s.comparison_runs_done;
+      std::fprintf(stderr, "run %u of 3 done\n", reported);
+    }
+    if (s.comparison_id == id && (s.comparison_state == link::ComparisonState::kDone ||
+                                  s.comparison_state == link::ComparisonState::kFailed))
+      return s;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+json comparisonJson(const link::Status& s) {
+  json strategies = json::object();
+  for (const link::ComparisonRun& run : s.comparison) {
+    strategies[std::string(distribution::strategyName(static_cast<distribution::Strategy>(
+        run.strategy)))] = {{"peak_force", run.peak_force},
+                            {"peak_force_per_drive",
+                             {run.peak_force_per_drive[0], run.peak_force_per_drive[1],
+                              run.peak_force_per_drive[2], run.peak_force_per_drive[3]}},
+                            {"rms_force", run.rms_force},
+                            {"max_error_xy_mm", run.max_error_xy_mm},
+                            {"max_error_theta_deg", run.max_error_theta_deg},
+                            {"peak_speed", run.peak_speed},
+                            {"peak_accel_g", run.peak_accel_g},
+                            {"peak_drive_speed", run.peak_drive_speed},
+                            {"peak_null_projection", run.peak_null_projection},
+                            {"samples", run.samples}};
+  }
+  const double back = std::hypot(s.comparison_end[0] - s.comparison_start[0],
+                                 s.comparison_end[1] - s.comparison_start[1]);
+  return {{"strategies", strategies},
+          {"start", {s.comparison_start[0], s.comparison_start[1], s.comparison_start[2]}},
+          {"end", {s.comparison_end[0], s.comparison_end[1], s.comparison_end[2]}},
+          {"returned_to_start",
+           back < 1e-4 && std::abs(s.comparison_end[2] - s.comparison_start[2]) < 1e-3}};
+}
+
+void printComparisonTable(const link::Status& s) {
+  const double reference = s.comparison[1].peak_force;
+  std::printf("%-9s %10s %8s %9s %9s %9s %11s\n", "strategy", "peak |F|", "vs min-2", "rms F",
+              "err xy", "err θ", "margin 750");
+  for (const link::ComparisonRun& run : s.comparison)
+    std::printf(
+        "%-9s %8.1f N %+7.1f%% %7.1f N %6.3f mm %6.3f ° %9.1f N\n",
+        distribution::strategyName(static_cast<distribution::Strategy>(run.strategy)).data(),
+        run.peak_force, 100.0 * (run.peak_force / reference - 1.0), run.rms_force,
+        run.max_error_xy_mm, run.max_error_theta_deg, 750.0 - run.peak_force);
+  std::printf("paper:    two-arm 152 N (+8 %%), min-2 141 N (reference), min-inf 120 N (-15 %%)\n");
+}
+
+int runComparison(const GlobalOptions& g, const CompareOptions& o) {
+  link::LinkClient client(g.name);
+  const link::Command c = comparisonCommand(o);
+  const std::uint64_t id = client.send(c);
+  const auto r = client.waitReply(id, std::chrono::milliseconds(2000));
+  if (!r) throw link::LinkError("no reply from nacelle-rt");
+  if (r->status != link::ReplyStatus::kAccepted) {
+    reportRejection(*r);
+    return 1;
+  }
+  const link::Status s = followComparison(client, id, g.json_output);
+  if (s.comparison_state == link::ComparisonState::kFailed) {
+    std::fprintf(stderr, "nacelle-ctl: comparison failed: %s\n", s.comparison_text);
+    return 1;
+  }
+  if (g.json_output)
+    std::cout << jsonText(comparisonJson(s)) << '\n';
+  else
+    printComparisonTable(s);
+  return 0;
+}
+
+}  // namespace
+
+void addCompareCommand(CLI::App& app, const GlobalOptions& global, Commands& commands) {
+  const auto o = std::make_shared<CompareOptions>();
+  CLI::App* compare_command = app.add_subcommand(
+      "compare", "Run one move once per strategy, back to the start between runs; print the table");
+  compare_command->add_option("--preset", o->preset, "archi-paper or archi-paper-return");
+  compare_command->add_option("--pose", o->pose,
+                              "Goal X,Y,THETA of the compared move (instead of a preset)");
+  compare_command->add_option("--duration", o->duration, "Move time (s) with --pose");
+  compare_command->add_option("--profile", o->profile, "sine-ramp, cycloidal or quintic")
+      ->default_val("sine-ramp");
+  commands.push_back({compare_command, [&global, o] { return runComparison(global, *o); }});
+}
+
+}  // namespace nacelle::ctl

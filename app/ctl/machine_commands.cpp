@@ -1,0 +1,121 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "ctl/machine_commands.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "ctl/link_requests.hpp"
+#include "ctl/output.hpp"
+#include "link/link_client.hpp"
+
+namespace nacelle::ctl {
+namespace {
+
+using nlohmann::json;
+
+/// A command with no arguments, sent through a client slot.
+int sendPlain(const GlobalOptions& g, link::CommandType type) {
+  link::LinkClient client(g.name);
+  link::Command c{};
+  c.type = type;
+  return send(client, c) ? 0 : 1;
+}
+
+int pressEstop(const GlobalOptions& g) {
+  link::LinkMonitor monitor(g.name, link::Access::kReadWrite);
+  monitor.requestEstop();
+  // Written: nacelle-rt acts on it in the next cycle it runs. Report what it did.
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(1000);
+  while (std::chrono::steady_clock::now() < end) {
+    link::Status s{};
+    try {
+      s = monitor.status();
+    } catch (const link::LinkError&) {
+      continue;
+    }
+    if (s.state == link::MachineState::kEstop && s.estop_pid == ::getpid()) {
+      if (g.json_output)
+        std::cout << jsonText(json{{"estop", true}, {"cycle", s.cycle}, {"status", statusJson(s)}})
+                  << '\n';
+      else
+        std::printf("E-STOP latched in cycle %llu (%s); reset to leave it\n",
+                    static_cast<unsigned long long>(s.cycle),
+                    s.motion == link::MotionKind::kStop ? "stopping" : "drives off");
+      return 0;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  const link::RtLiveness l = monitor.liveness(std::chrono::milliseconds(1000));
+  std::fprintf(stderr,
+               "nacelle-ctl: e-stop requested, but nacelle-rt did not confirm it within 1 s "
+               "(last cycle %.0f ms ago): it acts on it in the first cycle it runs\n",
+               l.last_cycle_ms);
+  return 1;
+}
+
+/// Asks for the drives off, then waits until they are.
+int disableDrives(const GlobalOptions& g) {
+  link::LinkMonitor monitor(g.name, link::Access::kReadWrite);
+  requireResponsive(monitor, g.name);
+  monitor.requestDisable();
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(3000);
+  link::Status s{};
+  while (std::chrono::steady_clock::now() < end) {
+    s = monitor.status();
+    const bool on = s.state == link::MachineState::kEnabled ||
+                    s.state == link::MachineState::kMoving ||
+                    s.state == link::MachineState::kStopping;
+    if (!on && (s.state != link::MachineState::kEstop || s.motion != link::MotionKind::kStop)) {
+      if (g.json_output)
+        std::cout << jsonText(json{{"disabled", true}, {"status", statusJson(s)}}) << '\n';
+      else
+        std::printf("drives off: %s\n", stateLine(s).c_str());
+      return 0;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  std::fprintf(stderr,
+               "nacelle-ctl: disable requested, but the drives were still on after 3 s "
+               "(%s)\n",
+               stateLine(s).c_str());
+  return 1;
+}
+
+}  // namespace
+
+void addMachineCommands(CLI::App& app, const GlobalOptions& global, Commands& commands) {
+  const auto recovery = std::make_shared<bool>(false);
+  CLI::App* enable = app.add_subcommand("enable", "Enable the drives and hold position");
+  enable->add_flag("--recovery", *recovery,
+                   "Beyond a soft limit: enable for slow jogs back inside only (override limits)");
+  commands.push_back({enable, [&global, recovery] {
+                        return sendPlain(global, *recovery ? link::CommandType::kEnableRecovery
+                                                           : link::CommandType::kEnable);
+                      }});
+
+  CLI::App* disable =
+      app.add_subcommand("disable", "Disable the drives (a controlled stop first if moving)");
+  commands.push_back({disable, [&global] { return disableDrives(global); }});
+
+  CLI::App* estop = app.add_subcommand(
+      "estop",
+      "Emergency stop: controlled stop at maximum deceleration, then drives off; latched until "
+      "reset. Needs no client slot.");
+  commands.push_back({estop, [&global] { return pressEstop(global); }});
+
+  CLI::App* reset =
+      app.add_subcommand("reset", "Clear a latched fault or e-stop; the drives stay off");
+  commands.push_back({reset, [&global] { return sendPlain(global, link::CommandType::kReset); }});
+
+  CLI::App* abort = app.add_subcommand("abort", "Stop the motion under way and hold");
+  commands.push_back({abort, [&global] { return sendPlain(global, link::CommandType::kAbort); }});
+}
+
+}  // namespace nacelle::ctl

@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "ctl/output.hpp"
+
+#include "distribution/force_distribution.hpp"
+
+namespace nacelle::ctl {
+
+using nlohmann::json;
+
+json statusJson(const link::Status& s) {
+  return {
+      {"state", link::stateName(s.state)},
+      {"motion", link::motionName(s.motion)},
+      {"strategy", distribution::strategyName(static_cast<distribution::Strategy>(s.strategy))},
+      {"fault", s.fault},
+      {"cycle", s.cycle},
+      {"time", s.time},
+      {"pose", {s.pose[0], s.pose[1], s.pose[2]}},
+      {"preload", s.preload},
+      {"gains", {{"natural_frequency", s.natural_frequency}, {"damping_ratio", s.damping_ratio}}},
+      {"wake_latency_us",
+       {{"p50", s.wake_latency.p50}, {"p99", s.wake_latency.p99}, {"max", s.wake_latency.max}}},
+      {"compute_us", {{"p50", s.compute.p50}, {"p99", s.compute.p99}, {"max", s.compute.max}}},
+      {"overruns", s.overruns},
+      {"motion_owner", s.motion_owner},
+      {"epsilon", s.epsilon},
+      {"alpha", s.alpha},
+      {"eta", {s.eta[0], s.eta[1]}},
+      {"assembly_mode", s.assembly_mode},
+      {"estop_pid", s.estop_pid},
+      {"estop_ns", s.estop_ns},
+      {"rt_heartbeat_ns", s.rt_heartbeat_ns},
+      {"limit_recovery", s.recovery != 0},
+      {"realtime",
+       {{"sched_fifo", (s.rt_flags & link::kRtFifo) != 0},
+        {"priority", s.rt_priority},
+        {"pinned", (s.rt_flags & link::kRtPinned) != 0},
+        {"cpu", s.rt_cpu},
+        {"memory_locked", (s.rt_flags & link::kRtMemoryLocked) != 0},
+        {"lag_ms", s.lag_ms}}}};
+}
+
+std::string stateLine(const link::Status& s) {
+  std::string line(link::stateName(s.state));
+  if (s.state == link::MachineState::kEstop)
+    line += " (latched, pressed by pid " + std::to_string(s.estop_pid) + "; reset to leave it)";
+  if (s.recovery != 0) line += ", LIMIT RECOVERY: slow jogs back inside only";
+  return line;
+}
+
+}  // namespace nacelle::ctl

@@ -1,0 +1,16 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// nacelle-ctl strategy, preload, eta and blend: the controller's settings, each one command
+// through a client slot.
+
+#include "ctl/command.hpp"
+
+namespace nacelle::ctl {
+
+/// ARCHI's: strategy and preload, in that order.
+void addArchiSettingCommands(CLI::App& app, const GlobalOptions& global, Commands& commands);
+
+/// DexTAR's: eta and blend, in that order.
+void addDextarSettingCommands(CLI::App& app, const GlobalOptions& global, Commands& commands);
+
+}  // namespace nacelle::ctl
