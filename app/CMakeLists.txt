@@ -19,6 +19,10 @@ add_executable(nacelle-sim
   sim/move_csv.cpp
   sim/output_options.cpp
   sim/dextar_commands.cpp
+  sim/program_options.cpp
+  sim/program_output.cpp
+  sim/archi_program_commands.cpp
+  sim/dextar_program_commands.cpp
   sim/program_commands.cpp
   sim/study_file.cpp
   sim/study_engine.cpp
