@@ -10,6 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "config/archi_config.hpp"
+#include "config/config_error.hpp"
+#include "config/resource_paths.hpp"
 #include "ctl/arguments.hpp"
 #include "ctl/link_requests.hpp"
 #include "ctl/output.hpp"
@@ -96,22 +99,36 @@ json comparisonJson(const link::Status& s) {
            back < 1e-4 && std::abs(s.comparison_end[2] - s.comparison_start[2]) < 1e-3}};
 }
 
-void printComparisonTable(const link::Status& s) {
+/// The drives' force limit the table's margins are to (N): the shipped ARCHI model's, as the
+/// link does not carry nacelle-rt's own.
+double shippedForceLimit() {
+  try {
+    return archi::maxDriveForce(config::loadArchiModel(config::defaultRobotConfig("archi")));
+  } catch (const config::ConfigError& e) {
+    throw Usage(std::string("robot configuration: ") + e.what());
+  }
+}
+
+void printComparisonTable(const link::Status& s, double force_limit) {
   const double reference = s.comparison[1].peak_force;
+  char margin[32];
+  std::snprintf(margin, sizeof margin, "margin %.0f", force_limit);
   std::printf("%-9s %10s %8s %9s %9s %9s %11s\n", "strategy", "peak |F|", "vs min-2", "rms F",
-              "err xy", "err θ", "margin 750");
+              "err xy", "err θ", margin);
   for (const link::ComparisonRun& run : s.comparison)
     std::printf(
         "%-9s %8.1f N %+7.1f%% %7.1f N %6.3f mm %6.3f ° %9.1f N\n",
         distribution::strategyName(static_cast<distribution::Strategy>(run.strategy)).data(),
         run.peak_force, 100.0 * (run.peak_force / reference - 1.0), run.rms_force,
-        run.max_error_xy_mm, run.max_error_theta_deg, 750.0 - run.peak_force);
+        run.max_error_xy_mm, run.max_error_theta_deg, force_limit - run.peak_force);
   std::printf("paper:    two-arm 152 N (+8 %%), min-2 141 N (reference), min-inf 120 N (-15 %%)\n");
 }
 
 int runComparison(const GlobalOptions& g, const CompareOptions& o) {
   link::LinkClient client(g.name);
   const link::Command c = comparisonCommand(o);
+  // Before the robot moves: a table that cannot be printed is found out first.
+  const double force_limit = g.json_output ? 0.0 : shippedForceLimit();
   const std::uint64_t id = client.send(c);
   const auto r = client.waitReply(id, std::chrono::milliseconds(2000));
   if (!r) throw link::LinkError("no reply from nacelle-rt");
@@ -127,7 +144,7 @@ int runComparison(const GlobalOptions& g, const CompareOptions& o) {
   if (g.json_output)
     std::cout << jsonText(comparisonJson(s)) << '\n';
   else
-    printComparisonTable(s);
+    printComparisonTable(s, force_limit);
   return 0;
 }
 

@@ -19,6 +19,7 @@
 #include "config/config_error.hpp"
 #include "config/dextar_config.hpp"
 #include "config/resource_paths.hpp"
+#include "control/control_rate.hpp"
 #include "drives/simulated_archi_drives.hpp"
 #include "drives/simulated_dextar_motors.hpp"
 #include "licence.hpp"
@@ -214,9 +215,14 @@ int main(int argc, char** argv) {
   const double natural_frequency =
       dextar ? dextar_config.control.natural_frequency : archi_config.control.natural_frequency;
   if (rate != 0.0) {
-    if (!(rate >= 100.0 && rate <= 10000.0)) return fail("--rate: expected 100 to 10000 Hz");
-    if (natural_frequency * 10.0 > rate)
-      return fail("--rate: must be at least ten times the controller's natural frequency");
+    switch (nacelle::control::controlRateProblem(rate, natural_frequency)) {
+      case nacelle::control::ControlRateProblem::kOutOfRange:
+        return fail("--rate: expected 100 to 10000 Hz");
+      case nacelle::control::ControlRateProblem::kTooSlowForGains:
+        return fail("--rate: must be at least ten times the controller's natural frequency");
+      case nacelle::control::ControlRateProblem::kNone:
+        break;
+    }
     control_rate = rate;
   }
   nacelle::archi::Pose archi_home = nacelle::trajectory::kArchiPaperStart;

@@ -19,6 +19,7 @@
 #include "sim/number_list.hpp"
 #include "sim/output_options.hpp"
 #include "sim/progress.hpp"
+#include "units/angles.hpp"
 
 namespace nacelle::sim {
 namespace {
@@ -116,17 +117,17 @@ void writeCrossingCsv(const std::filesystem::path& file, const experiment::Cross
          "sigma,assembly_mode,assembly_mode_estimate,saturated,line_distance_mm,"
          "line_distance_estimate_mm,tension1,tension2,coasting\n";
   char line[512];
-  constexpr double kDeg = 180.0 / 3.14159265358979323846;
   for (const experiment::CrossingSample& s : run.samples) {
     std::snprintf(line, sizeof line,
                   "%.4f,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.5g,%.5g,%.5g,%.5g,"
                   "%.5g,%.5g,%.6g,%.6g,%.5g,%d,%d,%d,%.5g,%.5g,%.5g,%.5g,%d\n",
                   s.time, s.desired.x(), s.desired.y(), s.actual.x(), s.actual.y(), s.estimate.x(),
-                  s.estimate.y(), s.q_desired[0], s.q_desired[1], s.q[0], s.q[1], kDeg * s.error[0],
-                  kDeg * s.error[1], s.torque[0], s.torque[1], s.applied[0], s.applied[1], s.delta,
-                  s.delta_estimate, s.sigma, s.assembly_mode, s.assembly_mode_estimate,
-                  s.saturated ? 1 : 0, 1e3 * s.line_distance, 1e3 * s.line_distance_estimate,
-                  s.chain_tension[0], s.chain_tension[1], s.coasting ? 1 : 0);
+                  s.estimate.y(), s.q_desired[0], s.q_desired[1], s.q[0], s.q[1],
+                  units::degrees(s.error[0]), units::degrees(s.error[1]), s.torque[0], s.torque[1],
+                  s.applied[0], s.applied[1], s.delta, s.delta_estimate, s.sigma, s.assembly_mode,
+                  s.assembly_mode_estimate, s.saturated ? 1 : 0, 1e3 * s.line_distance,
+                  1e3 * s.line_distance_estimate, s.chain_tension[0], s.chain_tension[1],
+                  s.coasting ? 1 : 0);
     out << line;
   }
   if (!out.flush()) throw UsageError("--csv: cannot write '" + file.string() + "'");

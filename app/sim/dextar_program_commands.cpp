@@ -13,6 +13,7 @@
 #include "program/dextar_program_preview.hpp"
 #include "sim/number_list.hpp"
 #include "sim/program_output.hpp"
+#include "units/angles.hpp"
 
 namespace nacelle::sim {
 namespace {
@@ -62,13 +63,12 @@ void writeDextarRunCsv(const std::filesystem::path& file, const experiment::Dext
   out << "time,step,pass,x_desired,y_desired,x,y,x_estimate,y_estimate,torque1,torque2,applied1,"
          "applied2,error_q1_deg,error_q2_deg,delta\n";
   out.precision(9);
-  constexpr double kDeg = 180.0 / 3.14159265358979323846;
   for (const experiment::DextarProgramSample& s : run.samples)
     out << s.time << ',' << s.step << ',' << s.pass << ',' << s.desired.x() << ',' << s.desired.y()
         << ',' << s.actual.x() << ',' << s.actual.y() << ',' << s.estimate.x() << ','
         << s.estimate.y() << ',' << s.torque[0] << ',' << s.torque[1] << ',' << s.applied[0] << ','
-        << s.applied[1] << ',' << kDeg * s.error[0] << ',' << kDeg * s.error[1] << ',' << s.delta
-        << '\n';
+        << s.applied[1] << ',' << units::degrees(s.error[0]) << ',' << units::degrees(s.error[1])
+        << ',' << s.delta << '\n';
   if (!out.flush()) throw UsageError("--csv: cannot write " + file.string());
 }
 

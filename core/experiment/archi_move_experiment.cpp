@@ -2,7 +2,8 @@
 #include "experiment/archi_move_experiment.hpp"
 
 #include <cmath>
-#include <numbers>
+
+#include "units/angles.hpp"
 
 namespace nacelle::experiment {
 namespace {
@@ -67,7 +68,6 @@ void runArchiMove(const archi::ArchiModel& nominal, const control::ArchiControlS
 }
 
 MoveSummary summarise(const std::vector<MoveSample>& samples) {
-  constexpr double kDeg = 180.0 / std::numbers::pi;
   MoveSummary m;
   double sum_squares = 0.0;
   for (const MoveSample& s : samples) {
@@ -75,7 +75,7 @@ MoveSummary summarise(const std::vector<MoveSample>& samples) {
     sum_squares += s.applied.squaredNorm();
     m.max_error_x_mm = std::max(m.max_error_x_mm, 1e3 * std::abs(s.error.x()));
     m.max_error_y_mm = std::max(m.max_error_y_mm, 1e3 * std::abs(s.error.y()));
-    m.max_error_theta_deg = std::max(m.max_error_theta_deg, kDeg * std::abs(s.error.z()));
+    m.max_error_theta_deg = std::max(m.max_error_theta_deg, units::degrees(std::abs(s.error.z())));
     const Pose true_error = s.desired - s.actual;
     m.max_true_error_xy_mm =
         std::max(m.max_true_error_xy_mm, 1e3 * true_error.head<2>().cwiseAbs().maxCoeff());

@@ -97,7 +97,7 @@ CrossingSummary summarise(const std::vector<CrossingSample>& samples, double per
   double mismatch_ms = 0.0;
   for (const CrossingSample& s : samples) {
     m.max_joint_error_deg =
-        std::max(m.max_joint_error_deg, units::kDegreesPerRadian * s.error.cwiseAbs().maxCoeff());
+        std::max(m.max_joint_error_deg, units::degrees(s.error.cwiseAbs().maxCoeff()));
     m.max_position_error_mm =
         std::max(m.max_position_error_mm, 1e3 * (s.actual - s.desired).norm());
     m.max_abs_torque = std::max(m.max_abs_torque, s.torque.cwiseAbs().maxCoeff());
@@ -122,7 +122,7 @@ CrossingSummary summarise(const std::vector<CrossingSample>& samples, double per
       mismatch_ms = 0.0;
     }
   }
-  m.final_joint_error_deg = units::kDegreesPerRadian * samples.back().error.cwiseAbs().maxCoeff();
+  m.final_joint_error_deg = units::degrees(samples.back().error.cwiseAbs().maxCoeff());
   m.crossed = m.assembly_mode_changes >= 2 && mode == start_mode;
   m.mode_tracking_matched = m.mode_estimate_errors == 0;
   return m;

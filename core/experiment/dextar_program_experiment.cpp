@@ -100,8 +100,8 @@ DextarProgramRun runDextarProgram(const five_bar::FiveBarModel& model,
             m.peak_torque = std::abs(out.torque[i]);
             m.peak_motor = i;
           }
-        m.max_joint_error_deg = std::max(
-            m.max_joint_error_deg, units::kDegreesPerRadian * out.error.cwiseAbs().maxCoeff());
+        m.max_joint_error_deg =
+            std::max(m.max_joint_error_deg, units::degrees(out.error.cwiseAbs().maxCoeff()));
         m.max_position_error_mm =
             std::max(m.max_position_error_mm, 1e3 * (plant.state().x - desired.position).norm());
         if (out.saturated) m.saturated_ms += 1e3 * period;

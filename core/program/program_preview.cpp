@@ -124,9 +124,8 @@ ProgramPreview previewArchiProgram(const Program& program, const archi::ArchiDyn
                                    const archi::Pose& start, const PreviewOptions& options) {
   ProgramPreview preview;
   const archi::ArchiModel& model = dynamics.kinematics().model();
-  double max_force = 0.0;
-  for (const archi::DriveLimits& d : model.drives) max_force = std::max(max_force, d.max_force);
-  preview.force_limit = options.force_limit > 0.0 ? options.force_limit : max_force;
+  preview.force_limit =
+      options.force_limit > 0.0 ? options.force_limit : archi::maxDriveForce(model);
   const Previewer previewer(dynamics, options);
 
   archi::Pose at = start;

@@ -14,6 +14,10 @@ enum class ProfileKind {
   kQuintic,    ///< 10τ³ − 15τ⁴ + 6τ⁵: zero acceleration at both ends
 };
 
+/// A quintic's peak speed over its mean speed (15/8, at mid-move): a quintic that covers a
+/// distance d with a peak speed v takes kQuinticPeakToMeanSpeed · d / v.
+inline constexpr double kQuinticPeakToMeanSpeed = 1.875;
+
 std::string_view profileName(ProfileKind kind);  ///< "sine-ramp", "cycloidal", "quintic"
 std::optional<ProfileKind> parseProfile(std::string_view name);
 

@@ -7,6 +7,7 @@
 namespace nacelle::units {
 
 inline constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
+inline constexpr double kRadiansPerDegree = std::numbers::pi / 180.0;
 
 /// Degrees of an angle in radians.
 constexpr double degrees(double radians) {
@@ -14,7 +15,7 @@ constexpr double degrees(double radians) {
 }
 /// Radians of an angle in degrees.
 constexpr double radians(double degrees) {
-  return degrees / kDegreesPerRadian;
+  return degrees * kRadiansPerDegree;
 }
 
 }  // namespace nacelle::units

@@ -2,9 +2,10 @@
 #include "config/archi_config.hpp"
 
 #include <cmath>
-#include <numbers>
 
 #include "config/config_value.hpp"
+#include "control/control_rate.hpp"
+#include "units/angles.hpp"
 
 namespace nacelle::config {
 
@@ -40,15 +41,16 @@ ArchiConfig loadArchiConfig(const std::filesystem::path& file) {
   m.nacelle_inertia = doc.number("masses.nacelle_inertia", "kg*m^2", 1e-6, 100.0);
 
   // Pair singularity margins: an arm flat on its rail (0) or vertical (90 deg) is singular.
-  constexpr double deg = std::numbers::pi / 180.0;
-  m.min_arm_angle = doc.number("safety.min_arm_angle", "rad", 1.0 * deg, 89.0 * deg);
-  m.max_arm_angle = doc.number("safety.max_arm_angle", "rad", 1.0 * deg, 89.0 * deg);
+  m.min_arm_angle =
+      doc.number("safety.min_arm_angle", "rad", units::radians(1.0), units::radians(89.0));
+  m.max_arm_angle =
+      doc.number("safety.max_arm_angle", "rad", units::radians(1.0), units::radians(89.0));
   if (!(m.min_arm_angle < m.max_arm_angle))
     doc.fail("safety.min_arm_angle", "must be below safety.max_arm_angle");
   // θ's range: the kinematics repeat every turn, the nacelle's cables and tools do not.
-  m.min_theta = doc.number("safety.min_theta", "rad", -360.0 * deg, 0.0);
-  m.max_theta = doc.number("safety.max_theta", "rad", 0.0, 360.0 * deg);
-  if (!(m.max_theta - m.min_theta >= 10.0 * deg))
+  m.min_theta = doc.number("safety.min_theta", "rad", units::radians(-360.0), 0.0);
+  m.max_theta = doc.number("safety.max_theta", "rad", 0.0, units::radians(360.0));
+  if (!(m.max_theta - m.min_theta >= units::radians(10.0)))
     doc.fail("safety.min_theta", "the range of theta must span at least 10 deg");
 
   m.viscous_friction = doc.number("friction.viscous", "N*s/m", 0.0, 1e4);
@@ -58,13 +60,14 @@ ArchiConfig loadArchiConfig(const std::filesystem::path& file) {
     doc.fail("friction.coulomb", "must be below half of drives.max_force");
 
   control::ArchiControlSettings& c = config.control;
-  // As nacelle-rt's --rate: a faster loop would only busy the CPU, a slower one not control.
-  c.rate = doc.number("control.rate", "Hz", 100.0, 10000.0);
+  // As nacelle-rt's --rate (control/control_rate.hpp).
+  c.rate = doc.number("control.rate", "Hz", control::kMinControlRate, control::kMaxControlRate);
   // As the gain commands accept (rt/machine/machine_settings.hpp, ARCHI): the machine starts
   // with gains an operator can also set, and a slower or less damped controller cannot hold
   // the robot on its moves.
   c.natural_frequency = doc.number("control.natural_frequency", "Hz", 5.0, 60.0);
-  if (c.natural_frequency * 10.0 > c.rate)
+  if (control::controlRateProblem(c.rate, c.natural_frequency) !=
+      control::ControlRateProblem::kNone)
     doc.fail("control.natural_frequency", "must be below a tenth of control.rate");
   c.damping_ratio = doc.number("control.damping_ratio", "1", 0.5, 2.0);
   // As a program's strategy step accepts.

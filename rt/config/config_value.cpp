@@ -2,9 +2,9 @@
 #include "config/config_value.hpp"
 
 #include <cmath>
-#include <numbers>
 
 #include "config/text_file.hpp"
+#include "units/angles.hpp"
 
 namespace nacelle::config {
 
@@ -48,7 +48,7 @@ YamlField ConfigDocument::entry(const std::string& key, const std::string& unit,
   const std::string given_unit = unit_field.present() ? unit_field.text() : "";
   scale = 1.0;
   if (given_unit == "deg" && unit == "rad") {
-    scale = std::numbers::pi / 180.0;
+    scale = units::kRadiansPerDegree;
   } else if (given_unit != unit) {
     (unit_field.present() ? unit_field : node)
         .fail("expected unit '" + unit + "', got " + inQuotes(given_unit));

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "config/config_value.hpp"
+#include "control/control_rate.hpp"
 
 namespace nacelle::config {
 namespace {
@@ -46,12 +47,13 @@ DextarConfig loadDextarConfig(const std::filesystem::path& file) {
     c.coulomb[i] = coulomb[i];
   }
 
-  // As nacelle-rt's --rate: a faster loop would only busy the CPU, a slower one not control.
-  c.rate = doc.number("control.rate", "Hz", 100.0, 10000.0);
+  // As nacelle-rt's --rate (control/control_rate.hpp).
+  c.rate = doc.number("control.rate", "Hz", control::kMinControlRate, control::kMaxControlRate);
   // As the gain commands accept (rt/machine/machine_settings.hpp, DexTAR): the machine starts
   // with gains an operator can also set.
   c.natural_frequency = doc.number("control.natural_frequency", "Hz", 2.0, 30.0);
-  if (c.natural_frequency * 10.0 > c.rate)
+  if (control::controlRateProblem(c.rate, c.natural_frequency) !=
+      control::ControlRateProblem::kNone)
     doc.fail("control.natural_frequency", "must be below a tenth of control.rate");
   c.damping_ratio = doc.number("control.damping_ratio", "1", 0.5, 2.0);
   c.epsilon = doc.number("control.epsilon", "1", 0.001, 0.5);

@@ -261,7 +261,7 @@ class ComparisonExportTest : public ::testing::Test {
     options.name = QString::fromStdString(rt_->name());
     options.attach_only = true;
     connection_ = std::make_unique<RtConnection>(options);
-    panel_ = std::make_unique<ComparisonPanel>(*connection_);
+    panel_ = std::make_unique<ComparisonPanel>(*connection_, archiModel());
     panel_->resize(900, 900);
     panel_->show();
     connection_->start();

@@ -38,6 +38,14 @@ TEST(MotionProfile, SineRampPeaksAsDerived) {
   EXPECT_NEAR(p.at(T / 2).s, 0.5, 1e-12);
 }
 
+TEST(MotionProfile, QuinticPeaksAtItsNamedMultipleOfTheMeanSpeed) {
+  const double T = 0.4;
+  const MotionProfile p(ProfileKind::kQuintic, T);
+  EXPECT_NEAR(p.at(T / 2).s_dot, kQuinticPeakToMeanSpeed / T, 1e-12);
+  for (double t = 0.0; t <= T; t += T / 64)
+    EXPECT_LE(p.at(t).s_dot, kQuinticPeakToMeanSpeed / T + 1e-12) << "t=" << t;
+}
+
 TEST(MotionProfile, ParsesItsNames) {
   EXPECT_EQ(parseProfile("sine-ramp"), ProfileKind::kSineRamp);
   EXPECT_EQ(parseProfile("quintic"), ProfileKind::kQuintic);

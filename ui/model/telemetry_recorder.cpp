@@ -4,10 +4,10 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "distribution/force_distribution.hpp"
+
 namespace nacelle::ui {
 namespace {
-
-const char* kStrategies[3] = {"two-arm", "min-2", "min-inf"};
 
 void add(std::string& line, double value) {
   char text[32];
@@ -39,9 +39,12 @@ std::string TelemetryRecorder::header() {
   three("acceleration");
   h += ",wrench_fx,wrench_fy,wrench_mz";
   four("F");
-  for (const char* s : kStrategies) four(std::string("F_") + s + "_");
-  for (const char* s : kStrategies) four(std::string("null_") + s + "_");
-  for (const char* s : kStrategies) h += std::string(",lambda_") + s;
+  for (const distribution::Strategy s : distribution::kAllStrategies)
+    four("F_" + std::string(distribution::strategyName(s)) + "_");
+  for (const distribution::Strategy s : distribution::kAllStrategies)
+    four("null_" + std::string(distribution::strategyName(s)) + "_");
+  for (const distribution::Strategy s : distribution::kAllStrategies)
+    h += ",lambda_" + std::string(distribution::strategyName(s));
   h += ",fk_residual,wake_latency_us,compute_us";
   // DexTAR (zero for ARCHI): q, F… above hold its two motors (rad, N·m).
   h += ",delta,sigma,torque_asked1,torque_asked2,eta1,eta2,q_desired1,q_desired2,"

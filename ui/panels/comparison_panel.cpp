@@ -23,17 +23,14 @@
 #include "connection/rt_connection.hpp"
 #include "plots/live_plot.hpp"
 #include "plots/plot_style.hpp"
+#include "plots/strategy_style.hpp"
 #include "widgets/message_line.hpp"
 #include "window/save_dialog.hpp"
 
 namespace nacelle::ui {
 namespace {
 
-const char* kNames[3] = {"two-arm", "min-2", "min-inf"};
 const double kPaperPeak[3] = {152.0, 141.0, 120.0};
-const QColor kStrategyColour[3] = {QColor(255, 167, 38), QColor(79, 195, 247),
-                                   QColor(102, 187, 106)};
-constexpr double kForceLimit = 750.0;
 const char* kPresetNames[2] = {"the paper's 400 ms move", "its return"};
 const char* kPresetFiles[2] = {"archi-paper", "archi-paper-return"};
 const QString kNothingCompared = QStringLiteral("nothing compared yet: run Compare first");
@@ -71,18 +68,19 @@ void set(QTableWidget* t, int row, int column, const QString& text) {
 
 }  // namespace
 
-ComparisonPanel::ComparisonPanel(RtConnection& rt, QWidget* parent) : QWidget(parent), rt_(rt) {
+ComparisonPanel::ComparisonPanel(RtConnection& rt, const archi::ArchiModel& model, QWidget* parent)
+    : QWidget(parent), rt_(rt), force_limit_(archi::maxDriveForce(model)) {
   std::vector<LivePlot::Channel> channels;
   for (int k = 0; k < 3; ++k)
     for (int i = 0; i < 4; ++i)
-      channels.push_back(
-          {QString("%1 F%2").arg(kNames[k]).arg(i + 1), kStrategyColour[k].darker(100 + 25 * i)});
+      channels.push_back({QString("%1 F%2").arg(strategyText(k)).arg(i + 1),
+                          kStrategyColour[k].darker(100 + 25 * i)});
   overlay_ = new LivePlot("forces of every strategy", "N", channels, this);
   std::vector<LivePlot::Channel> null_channels;
   for (int k = 0; k < 3; ++k)
     for (int i = 0; i < 4; ++i)
-      null_channels.push_back(
-          {QString("%1 n%2").arg(kNames[k]).arg(i + 1), kStrategyColour[k].darker(100 + 25 * i)});
+      null_channels.push_back({QString("%1 n%2").arg(strategyText(k)).arg(i + 1),
+                               kStrategyColour[k].darker(100 + 25 * i)});
   null_overlay_ = new LivePlot("null-space projection of every strategy", "N", null_channels, this);
   null_overlay_->setToolTip(
       "What each strategy's forces do that moves nothing (min-2 has none); one colour per "
@@ -94,13 +92,13 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, QWidget* parent) : QWidget(pa
   for (LivePlot* plot : {overlay_, null_overlay_})
     for (int k = 0; k < 3; ++k) {
       for (int i = 1; i < 4; ++i) plot->plot()->graph(4 * k + i)->removeFromLegend();
-      plot->plot()->graph(4 * k)->setName(kNames[k]);
+      plot->plot()->graph(4 * k)->setName(strategyText(k));
     }
   overlay_->setTimeAxisTitleVisible(false);  // the null-space plot under it carries it
   // The columns endBatch() fills, in its order (the measured table's, less the errors).
   live_ = makeTable(this,
                     {"strategy", "peak |F| (N)", "vs min-2", "paper (N)", "RMS (N)", "F1", "F2",
-                     "F3", "F4", "margin to 750 N"},
+                     "F3", "F4", QString("margin to %1 N").arg(force_limit_, 0, 'f', 0)},
                     3);
   live_->setToolTip(
       "From the telemetry: every strategy on the same wrench, over the plot window "
@@ -112,9 +110,9 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, QWidget* parent) : QWidget(pa
   auto* apply_row = new QHBoxLayout;
   apply_row->addWidget(new QLabel("apply:", this));
   for (int k = 0; k < 3; ++k) {
-    auto* b = new QPushButton(kNames[k], this);
-    b->setToolTip(
-        QString("Switch to %1 with a 50 ms blend; the overlay shows the switch").arg(kNames[k]));
+    auto* b = new QPushButton(strategyText(k), this);
+    b->setToolTip(QString("Switch to %1 with a 50 ms blend; the overlay shows the switch")
+                      .arg(strategyText(k)));
     connect(b, &QPushButton::clicked, this, [this, k] { apply(k); });
     apply_row->addWidget(b);
   }
@@ -156,9 +154,9 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, QWidget* parent) : QWidget(pa
   layout->addWidget(measured_);
   layout->addWidget(message_);
   for (int k = 0; k < 3; ++k) {
-    set(live_, k, 0, kNames[k]);
+    set(live_, k, 0, strategyText(k));
     set(live_, k, 3, QString::number(kPaperPeak[k], 'f', 0));
-    set(measured_, k, 0, kNames[k]);
+    set(measured_, k, 0, strategyText(k));
     set(measured_, k, 3, QString::number(kPaperPeak[k], 'f', 0));
   }
   connect(compare_, &QPushButton::clicked, this, [this] { compare(preset_->currentIndex()); });
@@ -224,14 +222,14 @@ void ComparisonPanel::endBatch() {
     }
   for (int k = 0; k < 3; ++k) {
     rms[k] = std::sqrt(rms[k] / (4.0 * static_cast<double>(window_.size())));
-    set(live_, k, 0, QString(kNames[k]) + (static_cast<int>(applied_) == k ? "  (applied)" : ""));
+    set(live_, k, 0, strategyText(k) + (static_cast<int>(applied_) == k ? "  (applied)" : ""));
     set(live_, k, 1, QString::number(peak[k], 'f', 1));
     set(live_, k, 2,
         k == 1 || peak[1] <= 0 ? QString("ref")
                                : QString("%1 %").arg(100.0 * (peak[k] / peak[1] - 1.0), 0, 'f', 1));
     set(live_, k, 4, QString::number(rms[k], 'f', 1));
     for (int i = 0; i < 4; ++i) set(live_, k, 5 + i, QString::number(per_drive[k][i], 'f', 1));
-    set(live_, k, 9, QString::number(kForceLimit - peak[k], 'f', 1));
+    set(live_, k, 9, QString::number(force_limit_ - peak[k], 'f', 1));
   }
 }
 
@@ -242,7 +240,7 @@ bool ComparisonPanel::apply(int strategy) {
   c.blend_time = 0.05;
   const link::Reply r = rt_.request(c);
   message_->setText(r.status == link::ReplyStatus::kAccepted
-                        ? QString("applied %1 (50 ms blend)").arg(kNames[strategy])
+                        ? QString("applied %1 (50 ms blend)").arg(strategyText(strategy))
                         : QString("refused: %1").arg(r.text));
   return r.status == link::ReplyStatus::kAccepted;
 }
@@ -316,7 +314,7 @@ void ComparisonPanel::fillMeasured(const link::Status& s) {
       set(measured_, k, 5 + i, QString::number(r.peak_force_per_drive[i], 'f', 1));
     set(measured_, k, 9, QString::number(r.max_error_xy_mm, 'f', 3));
     set(measured_, k, 10, QString::number(r.max_error_theta_deg, 'f', 3));
-    set(measured_, k, 11, QString::number(kForceLimit - r.peak_force, 'f', 1));
+    set(measured_, k, 11, QString::number(force_limit_ - r.peak_force, 'f', 1));
   }
 }
 
@@ -378,7 +376,7 @@ void ComparisonPanel::takeFigure(const link::Status& s) {
                                 .arg(kPaperPeak[k], 0, 'f', 0)
                                 .arg(r.truncated ? QString(", cut: too long to keep") : QString());
     auto* title = new QCPTextElement(
-        &plot, QString("run %1: %2 applied · %3").arg(k + 1).arg(kNames[k], detail),
+        &plot, QString("run %1: %2 applied · %3").arg(k + 1).arg(strategyText(k), detail),
         QFont(font().family(), 10, QFont::Bold));
     title->setTextColor(kStrategyColour[k]);
     plot.plotLayout()->addElement(0, k, title);

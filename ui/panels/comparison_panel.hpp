@@ -2,10 +2,10 @@
 #pragma once
 // Live strategy comparison: every strategy's drive forces overlaid (the applied one drawn
 // thicker), a live table of peak and RMS force per strategy over the plot window against min-2
-// and the 750 N limit, beside the paper's row; and "Compare on this move", which has nacelle-rt
-// run the move once per strategy, fills the table with what it measured and keeps a figure of
-// the three measured moves (the overlays' channels, one column per run, on common scales).
-// Export saves that table and that figure, where the operator says. GUI thread.
+// and the drives' force limit, beside the paper's row; and "Compare on this move", which has
+// nacelle-rt run the move once per strategy, fills the table with what it measured and keeps a
+// figure of the three measured moves (the overlays' channels, one column per run, on common
+// scales). Export saves that table and that figure, where the operator says. GUI thread.
 
 #include <QImage>
 #include <QString>
@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "link/link_layout.hpp"
+#include "robots/archi/archi_model.hpp"
 
 class QComboBox;
 class QLabel;
@@ -30,7 +31,8 @@ class ComparisonPanel : public QWidget {
   Q_OBJECT
 
  public:
-  explicit ComparisonPanel(RtConnection& rt, QWidget* parent = nullptr);
+  /// The margins are to the model's drive force limit.
+  ComparisonPanel(RtConnection& rt, const archi::ArchiModel& model, QWidget* parent = nullptr);
 
   /// Called by the window with every telemetry sample, in order.
   void addSample(const link::TelemetrySample& sample);
@@ -73,6 +75,7 @@ class ComparisonPanel : public QWidget {
   bool writeCsv(const QString& file, QString& why) const;
 
   RtConnection& rt_;
+  double force_limit_;  ///< N: the model's drive limit, what the margins are to
   LivePlot* overlay_;
   LivePlot* null_overlay_;
   QTableWidget *live_, *measured_;

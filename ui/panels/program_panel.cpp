@@ -20,6 +20,7 @@
 #include "connection/rt_connection.hpp"
 #include "model/program_runner.hpp"
 #include "plots/plot_style.hpp"
+#include "plots/strategy_style.hpp"
 #include "program/dextar_program_preview.hpp"
 #include "widgets/message_line.hpp"
 #include "window/save_dialog.hpp"
@@ -30,8 +31,6 @@ namespace {
 using program::Step;
 using program::StepKind;
 
-const QColor kStrategyColour[3] = {QColor(255, 167, 38), QColor(79, 195, 247),
-                                   QColor(102, 187, 106)};
 enum Column { kKind, kX, kY, kTheta, kTime, kDetail, kPeaks, kMeasured, kColumns };
 
 QString number(double v, int decimals) {
@@ -130,10 +129,9 @@ void ProgramPanel::build() {
   plot_->legend->setFillOrder(QCPLayoutGrid::foColumnsFirst);
   plot_->legend->setWrap(0);
   plot_->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignLeft | Qt::AlignTop);
-  const char* names[3] = {"two-arm", "min-2", "min-inf"};
   for (int k = 0; k < 3; ++k) {
     QCPGraph* g = plot_->addGraph();
-    g->setName(QString("%1 max |F|").arg(names[k]));
+    g->setName(QString("%1 max |F|").arg(strategyText(k)));
     g->setPen(QPen(kStrategyColour[k], 1.5));
   }
   QCPGraph* limit = plot_->addGraph();

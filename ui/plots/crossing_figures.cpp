@@ -2,10 +2,11 @@
 #include "plots/crossing_figures.hpp"
 
 #include <algorithm>
-#include <numbers>
 #include <stdexcept>
 
 #include <qcustomplot.h>
+
+#include "units/angles.hpp"
 
 namespace nacelle::ui {
 namespace {
@@ -76,14 +77,13 @@ std::vector<std::filesystem::path> writeCrossingFigures(const std::filesystem::p
                                                         const std::string& prefix,
                                                         const experiment::CrossingRun& run,
                                                         double torque_limit) {
-  constexpr double kDeg = 180.0 / std::numbers::pi;
   QVector<double> time, limit_high, limit_low, delta, sigma, y_desired, y_actual;
   QVector<double> torque[2], error[2], tension[2], line_true, line_estimate;
   for (const experiment::CrossingSample& s : run.samples) {
     time.push_back(s.time);
     for (int i = 0; i < 2; ++i) {
       torque[i].push_back(s.applied[i]);
-      error[i].push_back(kDeg * s.error[i]);
+      error[i].push_back(units::degrees(s.error[i]));
     }
     limit_high.push_back(torque_limit);
     limit_low.push_back(-torque_limit);

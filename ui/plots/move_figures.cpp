@@ -2,10 +2,11 @@
 #include "plots/move_figures.hpp"
 
 #include <array>
-#include <numbers>
 #include <stdexcept>
 
 #include <qcustomplot.h>
+
+#include "units/angles.hpp"
 
 namespace nacelle::ui {
 namespace {
@@ -65,7 +66,6 @@ std::vector<std::filesystem::path> writeMoveFigures(const std::filesystem::path&
                                                     const std::string& title,
                                                     const experiment::MoveRun& run,
                                                     bool with_motion) {
-  constexpr double kDeg = 180.0 / std::numbers::pi;
   const QString heading = QString::fromStdString(title);
   QVector<double> time;
   std::array<QVector<double>, 3> error, velocity, acceleration;
@@ -74,7 +74,7 @@ std::vector<std::filesystem::path> writeMoveFigures(const std::filesystem::path&
     time.push_back(s.time);
     error[0].push_back(1e3 * s.error.x());
     error[1].push_back(1e3 * s.error.y());
-    error[2].push_back(kDeg * s.error.z());
+    error[2].push_back(units::degrees(s.error.z()));
     for (int a = 0; a < 3; ++a) {
       velocity[static_cast<std::size_t>(a)].push_back(s.velocity[a]);
       acceleration[static_cast<std::size_t>(a)].push_back(s.acceleration[a]);

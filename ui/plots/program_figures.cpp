@@ -7,6 +7,8 @@
 
 #include <qcustomplot.h>
 
+#include "plots/strategy_style.hpp"
+
 namespace nacelle::ui {
 namespace {
 
@@ -40,7 +42,6 @@ void writeProgramPreviewFigure(const std::filesystem::path& file, const std::str
   constexpr int kWidth = 1000, kHeight = 440;
   const std::array<QColor, 3> colours = {QColor(230, 120, 20), QColor(31, 119, 180),
                                          QColor(44, 160, 44)};
-  const char* names[3] = {"two-arm", "min-2", "min-inf"};
   QCustomPlot plot;
   addTitle(plot, title, kWidth, kHeight);
   QVector<double> time;
@@ -53,7 +54,7 @@ void writeProgramPreviewFigure(const std::filesystem::path& file, const std::str
     QCPGraph* g = plot.addGraph();
     const program::StrategyLoad& total = preview.total[k];
     g->setName(QString("%1: peak %2 N (drive %3), RMS %4 N")
-                   .arg(names[k])
+                   .arg(strategyText(static_cast<int>(k)))
                    .arg(total.peak_force, 0, 'f', 1)
                    .arg(total.peak_drive + 1)
                    .arg(total.rms_force, 0, 'f', 1));

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "units/angles.hpp"
+
 namespace nacelle::ui {
 namespace {
 
@@ -65,8 +67,8 @@ std::array<long, 16> MechanismView::drawnFigures(const link::TelemetrySample& s)
     f[k++] = std::lround(1e4 * s.x[i]);
     f[k++] = std::lround(1e4 * s.x_desired[i]);
   }
-  f[k++] = std::lround(1e2 * s.x[2] * 180.0 / M_PI);
-  f[k++] = std::lround(1e2 * s.x_desired[2] * 180.0 / M_PI);
+  f[k++] = std::lround(1e2 * units::degrees(s.x[2]));
+  f[k++] = std::lround(1e2 * units::degrees(s.x_desired[2]));
   for (int i = 0; i < 4; ++i) {
     f[k++] = std::lround(1e4 * s.q[i]);
     f[k++] = std::lround(s.applied[i]);
@@ -378,7 +380,7 @@ void MechanismView::paintEvent(QPaintEvent*) {
              QString("x %1 m   y %2 m   θ %3°")
                  .arg(s.x[0], 0, 'f', 4)
                  .arg(s.x[1], 0, 'f', 4)
-                 .arg(s.x[2] * 180.0 / M_PI, 0, 'f', 2));
+                 .arg(units::degrees(s.x[2]), 0, 'f', 2));
 }
 
 }  // namespace nacelle::ui

@@ -43,6 +43,7 @@
 #include "panels/trajectory_panel.hpp"
 #include "plots/live_plot.hpp"
 #include "plots/plot_keys.hpp"
+#include "units/angles.hpp"
 #include "view/five_bar_view.hpp"
 #include "view/mechanism_view.hpp"
 #include "widgets/message_line.hpp"
@@ -157,7 +158,7 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
     p->setTimeAxisTitleVisible(p == plots_.back());
   }
   QDockWidget* plots_dock = dock(this, "Plots", plots, Qt::RightDockWidgetArea);
-  comparison_ = new ComparisonPanel(rt_, this);
+  comparison_ = new ComparisonPanel(rt_, model, this);
   QDockWidget* comparison_dock = dock(this, "Comparison", comparison_, Qt::RightDockWidgetArea);
   tabifyDockWidget(plots_dock, comparison_dock);
   program_ = new ProgramPanel(rt_, model, this);
@@ -673,7 +674,7 @@ void MainWindow::drainTelemetry() {
       appendDextar(s);
       continue;
     }
-    const double error[3] = {1e3 * s.error[0], 1e3 * s.error[1], s.error[2] * 180.0 / M_PI};
+    const double error[3] = {1e3 * s.error[0], 1e3 * s.error[1], units::degrees(s.error[2])};
     double null[4];
     const int k = static_cast<int>(s.strategy);
     for (int i = 0; i < 4; ++i) null[i] = s.strategy_null[k][i];
@@ -710,9 +711,8 @@ void MainWindow::drainTelemetry() {
 }
 
 void MainWindow::appendDextar(const link::TelemetrySample& s) {
-  constexpr double kDeg = 180.0 / M_PI;
   const double torque[4] = {s.applied[0], s.applied[1], s.torque[0], s.torque[1]};
-  const double error[2] = {kDeg * s.joint_error[0], kDeg * s.joint_error[1]};
+  const double error[2] = {units::degrees(s.joint_error[0]), units::degrees(s.joint_error[1])};
   const double singularity[2] = {s.delta, s.sigma};
   forces_->append(s.time, torque);
   errors_->append(s.time, error);

@@ -4,6 +4,7 @@
 // Filled by the config loader (rt/config) from resources/robots/archi.yaml; never changed by
 // an algorithm.
 
+#include <algorithm>
 #include <array>
 #include <numbers>
 
@@ -45,5 +46,12 @@ struct ArchiModel {
   /// Side of the rails the nacelle works on: -1 below (y < 0, as in the paper), +1 above.
   int working_side = -1;
 };
+
+/// The force limit of the strongest drive (N): what a move's forces and margins are held to.
+inline double maxDriveForce(const ArchiModel& model) {
+  double limit = 0.0;
+  for (const DriveLimits& d : model.drives) limit = std::max(limit, d.max_force);
+  return limit;
+}
 
 }  // namespace nacelle::archi

@@ -5,7 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <numbers>
+
+#include "units/angles.hpp"
 
 namespace nacelle::archi {
 
@@ -80,7 +81,6 @@ std::string describe(const PoseVerdict& v) {
 }
 
 void describe(const PoseVerdict& v, char* line, std::size_t size) {
-  constexpr double kDeg = 180.0 / std::numbers::pi;
   const char* pair = v.index == 0 ? "B12 (drives 1, 2)" : "B34 (drives 3, 4)";
   switch (v.fault) {
     case PoseFault::kNone:
@@ -91,7 +91,7 @@ void describe(const PoseVerdict& v, char* line, std::size_t size) {
       break;
     case PoseFault::kThetaRange:
       std::snprintf(line, size, "theta %.4f rad (%.1f deg) is outside its range (limit %.4f rad)",
-                    v.value, v.value * kDeg, v.limit);
+                    v.value, units::degrees(v.value), v.limit);
       break;
     case PoseFault::kUnreachable:
       std::snprintf(line, size, "unreachable: joint %s at y = %.4f m, arms reach |y| < %.4f m",
@@ -106,13 +106,13 @@ void describe(const PoseVerdict& v, char* line, std::size_t size) {
       std::snprintf(line, size,
                     "too close to a pair singularity: arms of %s at %.2f deg from the rail, "
                     "minimum %.2f deg",
-                    pair, v.value * kDeg, v.limit * kDeg);
+                    pair, units::degrees(v.value), units::degrees(v.limit));
       break;
     case PoseFault::kNearVerticalArm:
       std::snprintf(line, size,
                     "too close to a pair singularity: arms of %s at %.2f deg from the rail, "
                     "maximum %.2f deg",
-                    pair, v.value * kDeg, v.limit * kDeg);
+                    pair, units::degrees(v.value), units::degrees(v.limit));
       break;
     case PoseFault::kOutOfStroke:
       std::snprintf(line, size, "drive %d at %.4f m leaves its stroke (limit %.4f m)", v.index + 1,
