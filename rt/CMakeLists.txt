@@ -1,8 +1,10 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-# IO around the core: robot configuration files and programs, each read through one checked
-# reader (config/text_file).
+# Around the core, three libraries: the configuration, the shared-memory link, and the RT
+# process's machine with its loop.
 find_package(yaml-cpp REQUIRED)
 
+# Robot configuration files and programs, each read through one checked reader
+# (config/text_file).
 add_library(nacelle_config
   config/config_value.cpp
   config/archi_config.cpp

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The GUI's link to nacelle-rt: attaches to (or starts) the RT process, heartbeats, reads the
-// status block and tells the widgets when the RT is lost or back. GUI thread only.
+// status block and tells the widgets when the RT is lost or back. Its interface is the GUI
+// thread's only; it runs one thread of its own, the heartbeat (beat()), which shares nothing
+// with the GUI thread but the client, under client_mutex_.
 
 #include <QObject>
 #include <QProcess>

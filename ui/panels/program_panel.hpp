@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// ARCHI trajectory programs in the console: a table of steps (open and save YAML, teach the
-// current pose as a move, add a dwell or a strategy change, edit, remove, reorder), the
-// preview of every strategy's predicted drive forces along it with the limit drawn and the
-// answer to "which strategy keeps every step under it", and Run / Pause / Resume / Step /
-// Abort with the step under way highlighted. The preview is recomputed on every edit (a
-// 20-step program takes a few ms); Run refuses a program the preview refuses. GUI thread.
+// Trajectory programs in the console, ARCHI's and DexTAR's: a table of steps (open and save
+// YAML, teach the current pose as a move, add a dwell, a strategy change (ARCHI) or a crossing
+// (DexTAR), edit, remove, reorder), the preview along it (ARCHI: every strategy's predicted
+// drive forces plotted with the limit drawn, and the answer to "which strategy keeps every
+// step under it"; DexTAR: each move's predicted motor torque in the table), and Run / Pause /
+// Resume / Step / Abort with the step under way highlighted. The preview is recomputed on every
+// edit (a 20-step program takes a few ms); Run refuses a program the preview refuses. GUI thread.
 
 #include <QPointF>
 #include <QWidget>
