@@ -7,6 +7,7 @@
 
 #include "link/link_names.hpp"
 #include "trajectory/archi_paper_move.hpp"
+#include "units/angles.hpp"
 
 namespace nacelle::machine {
 namespace {
@@ -111,9 +112,10 @@ void ArchiMachine::beginCheck(int client, std::uint64_t id,
 bool ArchiMachine::approach(const archi::Pose& target, trajectory::CartesianMove& move) const {
   const archi::Pose gap = target - hold_pose_;
   if (gap.head<2>().norm() <= 1e-4 && std::abs(gap.z()) <= 1e-3) return false;
-  // A slow quintic: it peaks at 1.875 times its mean speed.
-  const double duration = std::max({0.2, 1.875 * gap.head<2>().norm() / settings_.approach_speed,
-                                    1.875 * std::abs(gap.z()) / settings_.approach_rotation_speed});
+  // A slow quintic (it peaks at kQuinticPeakToMeanSpeed times its mean speed).
+  constexpr double k = trajectory::kQuinticPeakToMeanSpeed;
+  const double duration = std::max({0.2, k * gap.head<2>().norm() / settings_.approach_speed,
+                                    k * std::abs(gap.z()) / settings_.approach_rotation_speed});
   move = trajectory::CartesianMove(
       hold_pose_, target, trajectory::MotionProfile(trajectory::ProfileKind::kQuintic, duration));
   return true;
@@ -287,8 +289,8 @@ void ArchiMachine::onJogStep(int client, const Command& c, Reply& reply) {
                   c.velocity, settings_.jog_max_speed[c.axis]);
   archi::Pose goal = hold_pose_;
   goal[c.axis] += c.step;
-  // A quintic peaks at 1.875 times its mean speed.
-  const double duration = std::max(0.05, 1.875 * std::abs(c.step) / speed);
+  const double duration =
+      std::max(0.05, trajectory::kQuinticPeakToMeanSpeed * std::abs(c.step) / speed);
   // A step at a vanishing speed would take longer than any move may (1e-300 m/s: 1e298 s).
   if (!(duration <= settings_.max_move_duration))
     return reject(reply, RejectReason::kOutOfRange,
@@ -478,7 +480,7 @@ void ArchiMachine::measureComparison(const drives::DriveReadout& readout,
                           motion() == MotionKind::kTrajectory &&
                           move_index_ == comparison_.measure_index;
   if (!comparison_.measuring) return;
-  constexpr double kDeg = 180.0 / std::numbers::pi, kGravity = 9.80665;
+  constexpr double kGravity = 9.80665;
   link::ComparisonRun& r = comparison_results_[static_cast<std::size_t>(comparison_.run)];
   ++r.samples;
   for (int i = 0; i < 4; ++i) {
@@ -488,7 +490,7 @@ void ArchiMachine::measureComparison(const drives::DriveReadout& readout,
   }
   comparison_.sum_squares += out.applied.squaredNorm();
   r.max_error_xy_mm = std::max(r.max_error_xy_mm, 1e3 * out.error.head<2>().cwiseAbs().maxCoeff());
-  r.max_error_theta_deg = std::max(r.max_error_theta_deg, kDeg * std::abs(out.error.z()));
+  r.max_error_theta_deg = std::max(r.max_error_theta_deg, units::degrees(std::abs(out.error.z())));
   r.peak_speed = std::max(r.peak_speed, out.velocity.head<2>().norm());
   r.peak_accel_g = std::max(r.peak_accel_g, acceleration_estimate_.head<2>().norm() / kGravity);
   r.peak_null_projection = std::max(r.peak_null_projection, std::abs(out.applied_lambda));
@@ -664,9 +666,8 @@ void ArchiMachine::supervise(const drives::DriveReadout& readout,
     return fault("following error %.2f mm beyond %.2f mm", 1e3 * xy_error,
                  1e3 * settings_.following_error_trip);
   if (std::abs(out.error.z()) > settings_.following_error_trip_theta)
-    return fault("following error %.2f deg beyond %.2f deg",
-                 out.error.z() * 180.0 / std::numbers::pi,
-                 settings_.following_error_trip_theta * 180.0 / std::numbers::pi);
+    return fault("following error %.2f deg beyond %.2f deg", units::degrees(out.error.z()),
+                 units::degrees(settings_.following_error_trip_theta));
 }
 
 // ---- records ----------------------------------------------------------------------------

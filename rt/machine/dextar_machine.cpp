@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "machine/dextar_machine.hpp"
+
 #include "trajectory/five_bar_move_check.hpp"
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 #include <Eigen/LU>
 
 #include "link/link_names.hpp"
+#include "units/angles.hpp"
 
 namespace nacelle::machine {
 namespace {
@@ -23,7 +25,6 @@ using link::Reply;
 
 /// Samples of a move checked before it starts: ~0.4 µs each, inside one 1 ms cycle.
 constexpr int kCheckSamples = 200;
-constexpr double kDegrees = 180.0 / std::numbers::pi;
 
 archi::Pose pose(const Point& c) {
   return {c.x(), c.y(), 0.0};
@@ -231,7 +232,8 @@ void DextarMachine::onJogStep(int client, const Command& c, Reply& reply) {
                   c.velocity, settings_.jog_max_speed);
   Point goal = hold_point_;
   goal[c.axis] += c.step;
-  const double duration = std::max(0.05, 1.875 * std::abs(c.step) / speed);
+  const double duration =
+      std::max(0.05, trajectory::kQuinticPeakToMeanSpeed * std::abs(c.step) / speed);
   if (!(duration <= settings_.max_move_duration))
     return reject(reply, RejectReason::kOutOfRange,
                   "jog step %.4f m at %.3g m/s: it would take %.3g s, more than %.0f s", c.step,
@@ -271,7 +273,8 @@ void DextarMachine::onRunPreset(int client, const Command& c, Reply& reply) {
   const Point start = crossing_.at(from).position;
   if ((start - hold_point_).norm() > 1e-4) {
     const double approach =
-        std::max(0.2, 1.875 * (start - hold_point_).norm() / settings_.approach_speed);
+        std::max(0.2, trajectory::kQuinticPeakToMeanSpeed * (start - hold_point_).norm() /
+                          settings_.approach_speed);
     const trajectory::CartesianMove move(
         pose(hold_point_), pose(start),
         trajectory::MotionProfile(trajectory::ProfileKind::kQuintic, approach));
@@ -422,8 +425,8 @@ void DextarMachine::supervise(const drives::MotorReadout& readout,
     return fault("motor torques saturated for over %.0f ms", 1e3 * settings_.saturation_trip_time);
   const double error = out.error.cwiseAbs().maxCoeff();
   if (error > settings_.following_error_trip)
-    return fault("joint following error %.2f deg beyond %.2f deg", kDegrees * error,
-                 kDegrees * settings_.following_error_trip);
+    return fault("joint following error %.2f deg beyond %.2f deg", units::degrees(error),
+                 units::degrees(settings_.following_error_trip));
 }
 
 // ---- records ----------------------------------------------------------------------------
