@@ -37,6 +37,7 @@ find_package(spdlog REQUIRED)
 
 # nacelle-rt: the real-time control process.
 add_executable(nacelle-rt rt/main.cpp rt/drive_backend.cpp)
+target_include_directories(nacelle-rt PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle-rt PRIVATE nacelle::rt spdlog::spdlog CLI11::CLI11
                                          nlohmann_json::nlohmann_json nacelle_warnings)
 foreach(program nacelle-sim nacelle-rt)

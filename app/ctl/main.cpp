@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/command_line.hpp"
 #include "ctl/command.hpp"
 #include "ctl/compare_command.hpp"
 #include "ctl/machine_commands.hpp"
@@ -37,16 +38,8 @@ int main(int argc, char** argv) {
   addProgramCommand(app, global, commands);
   addWatchCommand(app, global, commands);
 
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);  // the version on stdout, exit 0
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "nacelle-ctl: %s\n", e.what());
-    return 2;
-  }
+  if (const auto status = nacelle::app::parseCommandLine(app, argc, argv, "nacelle-ctl"))
+    return *status;
 
   try {
     for (const Command& command : commands)

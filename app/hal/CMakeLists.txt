@@ -33,7 +33,8 @@ nacelle_hal_component(nacelle_hal_sim_robot nacelle_sim_robot sim_robot_componen
 # nacelle-hal: runs a .hal file with these components (from this build tree or an install).
 add_executable(nacelle-hal nacelle_hal.cpp)
 target_link_libraries(nacelle-hal PRIVATE nacelle::link CLI11::CLI11 nacelle_warnings)
-target_include_directories(nacelle-hal PRIVATE ${PROJECT_SOURCE_DIR}/core)  # licence.hpp
+target_include_directories(nacelle-hal PRIVATE ${PROJECT_SOURCE_DIR}/core  # licence.hpp
+                                               ${PROJECT_SOURCE_DIR}/app)  # common/
 target_compile_definitions(nacelle-hal PRIVATE NACELLE_VERSION="${PROJECT_VERSION}"
                            NACELLE_HAL_MODULE_DIR="${NACELLE_HAL_MODULE_DIR}"
                            NACELLE_HAL_BUILD_DIR="$<TARGET_FILE_DIR:nacelle_hal_component>")

@@ -25,6 +25,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/command_line.hpp"
 #include "licence.hpp"
 #include "link/link_client.hpp"
 #include "link/link_names.hpp"
@@ -145,15 +146,8 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", timeout, "Seconds to wait for the machine to come up")
       ->default_val(10.0);
   app.add_option("file", hal_file, "The .hal file (resources/hal/archi-sim.hal, ...)")->required();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    return fail(e.what());
-  }
+  if (const auto status = nacelle::app::parseCommandLine(app, argc, argv, "nacelle-hal"))
+    return *status;
   try {
     nacelle::link::segmentPath(name);
   } catch (const nacelle::link::LinkError& e) {

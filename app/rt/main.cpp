@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "common/command_line.hpp"
 #include "config/archi_config.hpp"
 #include "config/config_error.hpp"
 #include "config/dextar_config.hpp"
@@ -169,16 +170,8 @@ int main(int argc, char** argv) {
   app.add_option("--home", home_text,
                  "Start of the simulated robot: ARCHI X,Y,THETA (default the paper's start), "
                  "DexTAR X,Y (default the crossing's start 0,0.15)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);  // the version on stdout, exit 0
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "nacelle-rt: %s\n", e.what());
-    return 2;
-  }
+  if (const auto status = nacelle::app::parseCommandLine(app, argc, argv, "nacelle-rt"))
+    return *status;
   // Logs go to stderr: stdout stays free for what a script might read.
   spdlog::set_default_logger(spdlog::stderr_color_mt("nacelle-rt"));
   const auto fail = [](const std::string& message) {
