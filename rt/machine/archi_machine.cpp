@@ -197,40 +197,6 @@ void ArchiMachine::acceptMove(int client, const trajectory::CartesianMove& move,
   claimMotion(client, id, MotionKind::kTrajectory);
 }
 
-void ArchiMachine::execute(int client, const Command& c, std::int64_t now_ns, Reply& reply) {
-  switch (c.type) {
-    case CommandType::kEnable:
-    case CommandType::kDisable:
-    case CommandType::kEstop:
-    case CommandType::kReset:
-    case CommandType::kAbort:
-    case CommandType::kEnableRecovery:
-      return;  // MachineBase's
-    case CommandType::kJog:
-      return onJog(client, c, now_ns, reply);
-    case CommandType::kJogStep:
-      return admitMove(reply) ? onJogStep(client, c, reply) : void();
-    case CommandType::kMoveTo:
-      return admitMove(reply) ? onMoveTo(client, c, reply) : void();
-    case CommandType::kRunPreset:
-      return admitMove(reply) ? onRunPreset(client, c, reply) : void();
-    case CommandType::kCompare:
-      return onCompare(client, c, reply);
-    case CommandType::kSetStrategy:
-      return onSetStrategy(c, reply);
-    case CommandType::kSetPreload:
-      return onSetPreload(c, reply);
-    case CommandType::kSetGains:
-      return onSetGains(c, reply);
-    case CommandType::kSetOverconstraint:
-    case CommandType::kSetBlend:
-      return reject(reply, RejectReason::kUnsupported,
-                    "ARCHI has no overconstraint or model blend (DexTAR only)");
-  }
-  reject(reply, RejectReason::kUnknownCommand, "unknown command type %u",
-         static_cast<unsigned>(c.type));
-}
-
 void ArchiMachine::onJog(int client, const Command& c, std::int64_t now_ns, Reply& reply) {
   if (c.axis < 0 || c.axis >= 3 + archi::kDriveCount)
     return reject(reply, RejectReason::kOutOfRange,

@@ -32,8 +32,6 @@ class ArchiMachine final : public MachineBase {
 
  private:
   // MachineBase's hooks.
-  void execute(int client, const link::Command& command, std::int64_t now_ns,
-               link::Reply& reply) override;
   void hold(const archi::Pose& pose) override;
   archi::Pose estimatePose() const override { return controller_.estimate(); }
   bool canEnable(bool recovery, link::Reply& reply) override;
@@ -41,17 +39,17 @@ class ArchiMachine final : public MachineBase {
   void onAbandon(const char* why) override;
   void onStateChange(MachineState next) override;
 
-  // One handler per robot command (execute dispatches); each replies through `reply`.
-  void onJog(int client, const link::Command& c, std::int64_t now_ns, link::Reply& reply);
+  // One handler per robot command (MachineBase dispatches); each replies through `reply`.
+  void onJog(int client, const link::Command& c, std::int64_t now_ns, link::Reply& reply) override;
   /// What every move needs (Enabled, not in limit recovery, no move being checked).
-  bool admitMove(link::Reply& reply);
-  void onJogStep(int client, const link::Command& c, link::Reply& reply);
-  void onMoveTo(int client, const link::Command& c, link::Reply& reply);
-  void onRunPreset(int client, const link::Command& c, link::Reply& reply);
-  void onCompare(int client, const link::Command& c, link::Reply& reply);
-  void onSetStrategy(const link::Command& c, link::Reply& reply);
-  void onSetPreload(const link::Command& c, link::Reply& reply);
-  void onSetGains(const link::Command& c, link::Reply& reply);
+  bool admitMove(link::Reply& reply) override;
+  void onJogStep(int client, const link::Command& c, link::Reply& reply) override;
+  void onMoveTo(int client, const link::Command& c, link::Reply& reply) override;
+  void onRunPreset(int client, const link::Command& c, link::Reply& reply) override;
+  void onCompare(int client, const link::Command& c, link::Reply& reply) override;
+  void onSetStrategy(const link::Command& c, link::Reply& reply) override;
+  void onSetPreload(const link::Command& c, link::Reply& reply) override;
+  void onSetGains(const link::Command& c, link::Reply& reply) override;
 
   // Moves are checked a slice per cycle before they start; the reply waits for the verdict.
   void beginCheck(int client, std::uint64_t id,

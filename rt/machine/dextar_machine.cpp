@@ -142,39 +142,6 @@ void DextarMachine::startMotion(int client, std::uint64_t id, MotionKind kind) {
   claimMotion(client, id, kind);
 }
 
-void DextarMachine::execute(int client, const Command& c, std::int64_t now_ns, Reply& reply) {
-  switch (c.type) {
-    case CommandType::kEnable:
-    case CommandType::kDisable:
-    case CommandType::kEstop:
-    case CommandType::kReset:
-    case CommandType::kAbort:
-    case CommandType::kEnableRecovery:
-      return;  // MachineBase's
-    case CommandType::kJog:
-      return onJog(client, c, now_ns, reply);
-    case CommandType::kJogStep:
-      return admitMove(reply) ? onJogStep(client, c, reply) : void();
-    case CommandType::kMoveTo:
-      return admitMove(reply) ? onMoveTo(client, c, reply) : void();
-    case CommandType::kRunPreset:
-      return admitMove(reply) ? onRunPreset(client, c, reply) : void();
-    case CommandType::kSetGains:
-      return onSetGains(c, reply);
-    case CommandType::kSetOverconstraint:
-      return onSetOverconstraint(c, reply);
-    case CommandType::kSetBlend:
-      return onSetBlend(c, reply);
-    case CommandType::kSetStrategy:
-    case CommandType::kSetPreload:
-    case CommandType::kCompare:
-      return reject(reply, RejectReason::kUnsupported,
-                    "DexTAR has no force distribution (ARCHI only)");
-  }
-  reject(reply, RejectReason::kUnknownCommand, "unknown command type %u",
-         static_cast<unsigned>(c.type));
-}
-
 bool DextarMachine::moving() const {
   return state() == MachineState::kMoving || state() == MachineState::kStopping;
 }

@@ -38,19 +38,17 @@ class DextarMachine final : public MachineBase {
   };
 
   // MachineBase's hooks.
-  void execute(int client, const link::Command& command, std::int64_t now_ns,
-               link::Reply& reply) override;
 
-  // One handler per robot command (execute dispatches); each replies through `reply`.
-  void onJog(int client, const link::Command& c, std::int64_t now_ns, link::Reply& reply);
+  // One handler per robot command (MachineBase dispatches); each replies through `reply`.
+  void onJog(int client, const link::Command& c, std::int64_t now_ns, link::Reply& reply) override;
   /// What every move needs: Enabled.
-  bool admitMove(link::Reply& reply);
-  void onJogStep(int client, const link::Command& c, link::Reply& reply);
-  void onMoveTo(int client, const link::Command& c, link::Reply& reply);
-  void onRunPreset(int client, const link::Command& c, link::Reply& reply);
-  void onSetGains(const link::Command& c, link::Reply& reply);
-  void onSetOverconstraint(const link::Command& c, link::Reply& reply);
-  void onSetBlend(const link::Command& c, link::Reply& reply);
+  bool admitMove(link::Reply& reply) override;
+  void onJogStep(int client, const link::Command& c, link::Reply& reply) override;
+  void onMoveTo(int client, const link::Command& c, link::Reply& reply) override;
+  void onRunPreset(int client, const link::Command& c, link::Reply& reply) override;
+  void onSetGains(const link::Command& c, link::Reply& reply) override;
+  void onSetOverconstraint(const link::Command& c, link::Reply& reply) override;
+  void onSetBlend(const link::Command& c, link::Reply& reply) override;
   /// A checked move from the held point to `goal`, started for `client` if the check passes.
   void startMove(int client, std::uint64_t id, const five_bar::Point& goal,
                  trajectory::ProfileKind profile, double duration, link::Reply& reply);

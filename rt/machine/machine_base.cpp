@@ -221,7 +221,7 @@ void MachineBase::drainCommands(std::int64_t now_ns) {
       reply_.cycle = cycle_;
       reply_.status = link::ReplyStatus::kAccepted;
       reply_deferred_ = false;
-      if (!executeCommon(client, command, reply_)) execute(client, command, now_ns, reply_);
+      if (!executeCommon(client, command, reply_)) dispatch(client, command, now_ns, reply_);
       if (reply_deferred_) continue;  // answered when its check ends
       if (reply_.status == link::ReplyStatus::kRejected)
         event(link::EventLevel::kWarning, static_cast<std::uint32_t>(reply_.reason),
@@ -257,6 +257,60 @@ bool MachineBase::executeCommon(int client, const link::Command& c, link::Reply&
     default:
       return false;
   }
+}
+
+void MachineBase::dispatch(int client, const link::Command& c, std::int64_t now_ns,
+                           link::Reply& reply) {
+  using link::CommandType;
+  switch (c.type) {
+    case CommandType::kEnable:
+    case CommandType::kDisable:
+    case CommandType::kEstop:
+    case CommandType::kReset:
+    case CommandType::kAbort:
+    case CommandType::kEnableRecovery:
+      return;  // executeCommon's
+    case CommandType::kJog:
+      return onJog(client, c, now_ns, reply);
+    case CommandType::kJogStep:
+      return admitMove(reply) ? onJogStep(client, c, reply) : void();
+    case CommandType::kMoveTo:
+      return admitMove(reply) ? onMoveTo(client, c, reply) : void();
+    case CommandType::kRunPreset:
+      return admitMove(reply) ? onRunPreset(client, c, reply) : void();
+    case CommandType::kSetGains:
+      return onSetGains(c, reply);
+    case CommandType::kCompare:
+      return onCompare(client, c, reply);
+    case CommandType::kSetStrategy:
+      return onSetStrategy(c, reply);
+    case CommandType::kSetPreload:
+      return onSetPreload(c, reply);
+    case CommandType::kSetOverconstraint:
+      return onSetOverconstraint(c, reply);
+    case CommandType::kSetBlend:
+      return onSetBlend(c, reply);
+  }
+  reject(reply, link::RejectReason::kUnknownCommand, "unknown command type %u",
+         static_cast<unsigned>(c.type));
+}
+
+void MachineBase::onCompare(int, const link::Command&, link::Reply& reply) {
+  reject(reply, link::RejectReason::kUnsupported, "DexTAR has no force distribution (ARCHI only)");
+}
+void MachineBase::onSetStrategy(const link::Command&, link::Reply& reply) {
+  reject(reply, link::RejectReason::kUnsupported, "DexTAR has no force distribution (ARCHI only)");
+}
+void MachineBase::onSetPreload(const link::Command&, link::Reply& reply) {
+  reject(reply, link::RejectReason::kUnsupported, "DexTAR has no force distribution (ARCHI only)");
+}
+void MachineBase::onSetOverconstraint(const link::Command&, link::Reply& reply) {
+  reject(reply, link::RejectReason::kUnsupported,
+         "ARCHI has no overconstraint or model blend (DexTAR only)");
+}
+void MachineBase::onSetBlend(const link::Command&, link::Reply& reply) {
+  reject(reply, link::RejectReason::kUnsupported,
+         "ARCHI has no overconstraint or model blend (DexTAR only)");
 }
 
 void MachineBase::onEnableCommand(const link::Command& c, link::Reply& reply) {

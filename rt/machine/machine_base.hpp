@@ -65,10 +65,23 @@ class MachineBase {
   MachineBase(const MachineBase&) = delete;
   MachineBase& operator=(const MachineBase&) = delete;
 
-  // ---- hooks of a robot's machine
-  /// A command for this robot (after the common ones). `reply` is accepted on entry.
-  virtual void execute(int client, const link::Command& command, std::int64_t now_ns,
-                       link::Reply& reply) = 0;
+  // ---- hooks of a robot's machine: one handler per robot command (the base dispatches,
+  // after the commands every robot answers alike). `reply` is accepted on entry.
+  virtual void onJog(int client, const link::Command& c, std::int64_t now_ns,
+                     link::Reply& reply) = 0;
+  /// What every move needs before its own checks; false with the reason in `reply`.
+  virtual bool admitMove(link::Reply& reply) = 0;
+  virtual void onJogStep(int client, const link::Command& c, link::Reply& reply) = 0;
+  virtual void onMoveTo(int client, const link::Command& c, link::Reply& reply) = 0;
+  virtual void onRunPreset(int client, const link::Command& c, link::Reply& reply) = 0;
+  virtual void onSetGains(const link::Command& c, link::Reply& reply) = 0;
+  // A robot with a redundant force distribution (ARCHI): by default refused.
+  virtual void onCompare(int client, const link::Command& c, link::Reply& reply);
+  virtual void onSetStrategy(const link::Command& c, link::Reply& reply);
+  virtual void onSetPreload(const link::Command& c, link::Reply& reply);
+  // A robot with an overconstraint and a multi-model blend (DexTAR): by default refused.
+  virtual void onSetOverconstraint(const link::Command& c, link::Reply& reply);
+  virtual void onSetBlend(const link::Command& c, link::Reply& reply);
   /// Hold at `pose` (θ unused on DexTAR): setpoint at rest there, motion Hold.
   virtual void hold(const archi::Pose& pose) = 0;
   /// The pose the robot is at now, by the controller's estimate.
@@ -249,6 +262,8 @@ class MachineBase {
   void beginStop(const char* why);
   /// Enable, disable, e-stop, reset, abort; false for any other command.
   bool executeCommon(int client, const link::Command& c, link::Reply& reply);
+  /// A robot command to its handler.
+  void dispatch(int client, const link::Command& c, std::int64_t now_ns, link::Reply& reply);
   /// Enable (or enable in limit recovery): the amplifiers' handshake begins.
   void onEnableCommand(const link::Command& c, link::Reply& reply);
   /// Drives off at rest; a controlled stop first while moving.
