@@ -255,13 +255,9 @@ void ArchiMachine::onJogStep(int client, const Command& c, Reply& reply) {
                   c.velocity, settings_.jog_max_speed[c.axis]);
   archi::Pose goal = hold_pose_;
   goal[c.axis] += c.step;
-  const double duration =
-      std::max(0.05, trajectory::kQuinticPeakToMeanSpeed * std::abs(c.step) / speed);
-  // A step at a vanishing speed would take longer than any move may (1e-300 m/s: 1e298 s).
-  if (!(duration <= settings_.max_move_duration))
-    return reject(reply, RejectReason::kOutOfRange,
-                  "jog step %.4f at %.3g: it would take %.3g s, more than %.0f s", c.step,
-                  c.velocity, duration, settings_.max_move_duration);
+  double duration = 0.0;
+  if (!jogStepDuration(c, settings_.max_move_duration, c.axis == 2 ? "rad" : "m", duration, reply))
+    return;
   return beginCheck(client, c.id,
                     {trajectory::CartesianMove(
                          hold_pose_, goal,
@@ -271,14 +267,7 @@ void ArchiMachine::onJogStep(int client, const Command& c, Reply& reply) {
 }
 
 void ArchiMachine::onMoveTo(int client, const Command& c, Reply& reply) {
-  if (!finite(c.pose, 3) || !std::isfinite(c.duration))
-    return reject(reply, RejectReason::kNotFinite, "move pose or duration is not finite");
-  if (!(c.duration >= settings_.min_move_duration) || c.duration > settings_.max_move_duration)
-    return reject(reply, RejectReason::kOutOfRange, "move duration %.3g s: expected %.3f to %.0f s",
-                  c.duration, settings_.min_move_duration, settings_.max_move_duration);
-  if (c.profile < 0 || c.profile > 2)
-    return reject(reply, RejectReason::kOutOfRange,
-                  "profile %d: expected 0 (sine-ramp), 1 (cycloidal), 2 (quintic)", c.profile);
+  if (!moveTimingOk(c, settings_.min_move_duration, settings_.max_move_duration, reply)) return;
   return beginCheck(
       client, c.id,
       {trajectory::CartesianMove(
@@ -371,14 +360,10 @@ void ArchiMachine::onSetPreload(const Command& c, Reply& reply) {
 }
 
 void ArchiMachine::onSetGains(const Command& c, Reply& reply) {
-  if (!finite(c.gains, 2)) return reject(reply, RejectReason::kNotFinite, "gains are not finite");
-  const double f_max = std::min(settings_.max_natural_frequency, config_.control.rate / 10.0);
-  if (!(c.gains[0] >= settings_.min_natural_frequency && c.gains[0] <= f_max &&
-        c.gains[1] >= settings_.min_damping_ratio && c.gains[1] <= settings_.max_damping_ratio))
-    return reject(reply, RejectReason::kOutOfRange,
-                  "gains %.2f Hz, zeta %.2f: expected %.0f to %.0f Hz and zeta %.1f to %.1f",
-                  c.gains[0], c.gains[1], settings_.min_natural_frequency, f_max,
-                  settings_.min_damping_ratio, settings_.max_damping_ratio);
+  if (!gainsInRange(c, settings_.min_natural_frequency, settings_.max_natural_frequency,
+                    settings_.min_damping_ratio, settings_.max_damping_ratio, config_.control.rate,
+                    reply))
+    return;
   if (state() == MachineState::kMoving || state() == MachineState::kStopping ||
       pending_client_ >= 0 || comparison_.active)
     return reject(reply, RejectReason::kBadState,

@@ -199,28 +199,16 @@ void DextarMachine::onJogStep(int client, const Command& c, Reply& reply) {
                   c.velocity, settings_.jog_max_speed);
   Point goal = hold_point_;
   goal[c.axis] += c.step;
-  const double duration =
-      std::max(0.05, trajectory::kQuinticPeakToMeanSpeed * std::abs(c.step) / speed);
-  if (!(duration <= settings_.max_move_duration))
-    return reject(reply, RejectReason::kOutOfRange,
-                  "jog step %.4f m at %.3g m/s: it would take %.3g s, more than %.0f s", c.step,
-                  c.velocity, duration, settings_.max_move_duration);
+  double duration = 0.0;
+  if (!jogStepDuration(c, settings_.max_move_duration, "m", duration, reply)) return;
   startMove(client, c.id, goal, trajectory::ProfileKind::kQuintic, duration, reply);
 }
 
 void DextarMachine::onMoveTo(int client, const Command& c, Reply& reply) {
-  if (!std::isfinite(c.pose[0]) || !std::isfinite(c.pose[1]) || !std::isfinite(c.pose[2]) ||
-      !std::isfinite(c.duration))
-    return reject(reply, RejectReason::kNotFinite, "move pose or duration is not finite");
+  if (!moveTimingOk(c, settings_.min_move_duration, settings_.max_move_duration, reply)) return;
   if (c.pose[2] != 0.0)
     return reject(reply, RejectReason::kOutOfRange,
                   "DexTAR has no orientation: theta must be 0, got %.4f", c.pose[2]);
-  if (!(c.duration >= settings_.min_move_duration) || c.duration > settings_.max_move_duration)
-    return reject(reply, RejectReason::kOutOfRange, "move duration %.3g s: expected %.3f to %.0f s",
-                  c.duration, settings_.min_move_duration, settings_.max_move_duration);
-  if (c.profile < 0 || c.profile > 2)
-    return reject(reply, RejectReason::kOutOfRange,
-                  "profile %d: expected 0 (sine-ramp), 1 (cycloidal), 2 (quintic)", c.profile);
   startMove(client, c.id, Point(c.pose[0], c.pose[1]),
             static_cast<trajectory::ProfileKind>(c.profile), c.duration, reply);
 }
@@ -253,15 +241,10 @@ void DextarMachine::onRunPreset(int client, const Command& c, Reply& reply) {
 }
 
 void DextarMachine::onSetGains(const Command& c, Reply& reply) {
-  if (!std::isfinite(c.gains[0]) || !std::isfinite(c.gains[1]))
-    return reject(reply, RejectReason::kNotFinite, "gains are not finite");
-  const double f_max = std::min(settings_.max_natural_frequency, config_.control.rate / 10.0);
-  if (!(c.gains[0] >= settings_.min_natural_frequency && c.gains[0] <= f_max &&
-        c.gains[1] >= settings_.min_damping_ratio && c.gains[1] <= settings_.max_damping_ratio))
-    return reject(reply, RejectReason::kOutOfRange,
-                  "gains %.2f Hz, zeta %.2f: expected %.0f to %.0f Hz and zeta %.1f to %.1f",
-                  c.gains[0], c.gains[1], settings_.min_natural_frequency, f_max,
-                  settings_.min_damping_ratio, settings_.max_damping_ratio);
+  if (!gainsInRange(c, settings_.min_natural_frequency, settings_.max_natural_frequency,
+                    settings_.min_damping_ratio, settings_.max_damping_ratio, config_.control.rate,
+                    reply))
+    return;
   if (moving())
     return reject(reply, RejectReason::kBadState,
                   "gains change only at rest (now %s): wait for the motion to end",

@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "link/link_names.hpp"
+#include "trajectory/motion_profile.hpp"
 
 namespace nacelle::machine {
 namespace {
@@ -293,6 +294,54 @@ void MachineBase::dispatch(int client, const link::Command& c, std::int64_t now_
   }
   reject(reply, link::RejectReason::kUnknownCommand, "unknown command type %u",
          static_cast<unsigned>(c.type));
+}
+
+bool MachineBase::gainsInRange(const link::Command& c, double f_min, double f_max, double zeta_min,
+                               double zeta_max, double rate, link::Reply& reply) {
+  if (!std::isfinite(c.gains[0]) || !std::isfinite(c.gains[1])) {
+    reject(reply, link::RejectReason::kNotFinite, "gains are not finite");
+    return false;
+  }
+  const double f_top = std::min(f_max, rate / 10.0);
+  if (c.gains[0] >= f_min && c.gains[0] <= f_top && c.gains[1] >= zeta_min &&
+      c.gains[1] <= zeta_max)
+    return true;
+  reject(reply, link::RejectReason::kOutOfRange,
+         "gains %.2f Hz, zeta %.2f: expected %.0f to %.0f Hz and zeta %.1f to %.1f", c.gains[0],
+         c.gains[1], f_min, f_top, zeta_min, zeta_max);
+  return false;
+}
+
+bool MachineBase::moveTimingOk(const link::Command& c, double min_duration, double max_duration,
+                               link::Reply& reply) {
+  if (!std::isfinite(c.pose[0]) || !std::isfinite(c.pose[1]) || !std::isfinite(c.pose[2]) ||
+      !std::isfinite(c.duration)) {
+    reject(reply, link::RejectReason::kNotFinite, "move pose or duration is not finite");
+    return false;
+  }
+  if (!(c.duration >= min_duration) || c.duration > max_duration) {
+    reject(reply, link::RejectReason::kOutOfRange, "move duration %.3g s: expected %.3f to %.0f s",
+           c.duration, min_duration, max_duration);
+    return false;
+  }
+  if (c.profile < 0 || c.profile > 2) {
+    reject(reply, link::RejectReason::kOutOfRange,
+           "profile %d: expected 0 (sine-ramp), 1 (cycloidal), 2 (quintic)", c.profile);
+    return false;
+  }
+  return true;
+}
+
+bool MachineBase::jogStepDuration(const link::Command& c, double max_duration, const char* unit,
+                                  double& duration, link::Reply& reply) {
+  duration =
+      std::max(0.05, trajectory::kQuinticPeakToMeanSpeed * std::abs(c.step) / std::abs(c.velocity));
+  // A step at a vanishing speed would take longer than any move may (1e-300 m/s: 1e298 s).
+  if (duration <= max_duration) return true;
+  reject(reply, link::RejectReason::kOutOfRange,
+         "jog step %.4f %s at %.3g %s/s: it would take %.3g s, more than %.0f s", c.step, unit,
+         c.velocity, unit, duration, max_duration);
+  return false;
 }
 
 void MachineBase::onCompare(int, const link::Command&, link::Reply& reply) {

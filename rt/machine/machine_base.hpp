@@ -151,6 +151,21 @@ class MachineBase {
   /// The reply to the command being executed is sent later (a move being checked).
   void deferReply() { reply_deferred_ = true; }
 
+  // ---- checks every robot makes alike
+  /// A gains command: finite, natural frequency from `f_min` to min(`f_max`, rate / 10) Hz,
+  /// damping from `zeta_min` to `zeta_max`; false with the reason in `reply`.
+  static bool gainsInRange(const link::Command& c, double f_min, double f_max, double zeta_min,
+                           double zeta_max, double rate, link::Reply& reply);
+  /// A move command's pose and duration finite, its duration from `min_duration` to
+  /// `max_duration` and its profile one of the three; false with the reason in `reply`.
+  static bool moveTimingOk(const link::Command& c, double min_duration, double max_duration,
+                           link::Reply& reply);
+  /// How long a jog step of c.step at c.velocity takes as a quintic (at least 50 ms); false
+  /// with the reason in `reply` when more than `max_duration` (a vanishing speed). `unit`: the
+  /// step's ("m", "rad").
+  static bool jogStepDuration(const link::Command& c, double max_duration, const char* unit,
+                              double& duration, link::Reply& reply);
+
   // ---- the dead-man jog
   /// A jog command's common rules: velocity finite and within `limit`, refreshed only by the
   /// jog's owner and only while its dead-man has not expired (a refresh, kJogContinue, never
