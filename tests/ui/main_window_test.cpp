@@ -33,6 +33,7 @@
 #include "panels/trajectory_panel.hpp"
 #include "plots/live_plot.hpp"
 #include "support/commands.hpp"
+#include "support/console_fixture.hpp"
 #include "support/qt_wait.hpp"
 
 #include <qcustomplot.h>
@@ -48,29 +49,9 @@ void screenshot(QWidget& window, const char* name) {
   window.grab().save(QString(NACELLE_SCREENSHOT_DIR) + "/" + name + ".png");
 }
 
-class MainWindowTest : public ::testing::Test {
+class MainWindowTest : public testing::ConsoleFixture {
  protected:
-  void SetUp() override {
-    rt_ = std::make_unique<testing::RtProcess>(testing::uniqueName("gui"),
-                                               std::vector<std::string>{"--home", "1.1,-0.55,0.5"});
-    ASSERT_TRUE(rt_->ready()) << rt_->log();
-    RtConnection::Options options;
-    options.name = QString::fromStdString(rt_->name());
-    options.attach_only = true;
-    connection_ = std::make_unique<RtConnection>(options);
-    window_ = std::make_unique<MainWindow>(
-        *connection_, config::loadArchiModel(config::defaultRobotConfig("archi")));
-    window_->resize(1500, 900);
-    window_->show();
-    connection_->start();
-    ASSERT_TRUE(waitFor([&] { return connection_->connected(); }, 3s));
-  }
-
-  link::MachineState state() const { return connection_->status().state; }
-
-  std::unique_ptr<testing::RtProcess> rt_;
-  std::unique_ptr<RtConnection> connection_;
-  std::unique_ptr<MainWindow> window_;
+  void SetUp() override { startConsole({"--home", "1.1,-0.55,0.5"}, {1500, 900}); }
 };
 
 TEST_F(MainWindowTest, EnableJogHoldAndReleaseThenEstop) {
@@ -140,8 +121,8 @@ TEST_F(MainWindowTest, PresetRunsAndThePlotsFill) {
   const std::string base = ::testing::TempDir() + rt_->name() + "-forces";
   ASSERT_TRUE(window_->forcePlot()->exportImage(QString::fromStdString(base + ".png")));
   ASSERT_TRUE(window_->forcePlot()->exportImage(QString::fromStdString(base + ".svg")));
-  EXPECT_NE(testing::readFile(base + ".svg").find("<svg"), std::string::npos);
-  EXPECT_GT(testing::readFile(base + ".png").size(), 5000u);
+  EXPECT_NE(nacelle::testing::readFile(base + ".svg").find("<svg"), std::string::npos);
+  EXPECT_GT(nacelle::testing::readFile(base + ".png").size(), 5000u);
 }
 
 TEST_F(MainWindowTest, RecordingWritesAGapFreeCsvWhilePlotsRun) {
@@ -256,7 +237,7 @@ TEST_F(MainWindowTest, CompareOnThisMoveFillsTheTableWithWhatTheRtMeasured) {
   ASSERT_TRUE(waitFor([&] { return connection_->status().strategy == 0u; }, 1s));
   const std::string csv = ::testing::TempDir() + rt_->name() + "-comparison.csv";
   ASSERT_TRUE(panel->exportCsv(QString::fromStdString(csv)));
-  EXPECT_NE(testing::readFile(csv).find("min-inf,"), std::string::npos);
+  EXPECT_NE(nacelle::testing::readFile(csv).find("min-inf,"), std::string::npos);
   screenshot(*window_, "nacelle-comparison");
 }
 
@@ -296,7 +277,7 @@ TEST_F(MainWindowTest, EstopWorksWhileTheRecordDialogIsOpen) {
 TEST_F(MainWindowTest, AHungEventLoopStopsHeartbeatingAndTheWatchdogStopsTheMove) {
   QTest::mouseClick(window_->machinePanel()->enableButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
-  link::Command move = testing::moveTo(1.3, -0.6, 0.2, 4.0);
+  link::Command move = nacelle::testing::moveTo(1.3, -0.6, 0.2, 4.0);
   const link::Reply r = connection_->request(move, 2000);
   ASSERT_EQ(r.status, link::ReplyStatus::kAccepted) << r.text;
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kMoving; }, 1s));
@@ -605,7 +586,8 @@ TEST_F(MainWindowTest, JogPanelStepsBothWaysAndClearsARefusalOnceItIsNoLongerTru
 TEST(MachinePanelLayout, NothingTheOperatorClicksMovesWhenARefusalAppears) {
   // Drive 4 rests 1 mm beyond its soft limit: Enable is refused, its reason and the
   // recovery button appear — under the E-STOP, not above the buttons.
-  testing::RtProcess rt(testing::uniqueName("gui-layout"), {"--home", "1.4503,-0.6,0"});
+  nacelle::testing::RtProcess rt(nacelle::testing::uniqueName("gui-layout"),
+                                 {"--home", "1.4503,-0.6,0"});
   ASSERT_TRUE(rt.ready()) << rt.log();
   RtConnection::Options options;
   options.name = QString::fromStdString(rt.name());
@@ -642,8 +624,8 @@ TEST(MachinePanelLayout, NothingTheOperatorClicksMovesWhenARefusalAppears) {
 }
 
 TEST(RtRestart, ANewRtClearsThePlotsItsClockStartsAgain) {
-  const std::string name = testing::uniqueName("gui-restart");
-  auto rt = std::make_unique<testing::RtProcess>(name);
+  const std::string name = nacelle::testing::uniqueName("gui-restart");
+  auto rt = std::make_unique<nacelle::testing::RtProcess>(name);
   ASSERT_TRUE(rt->ready()) << rt->log();
   RtConnection::Options options;
   options.name = QString::fromStdString(name);
@@ -658,7 +640,7 @@ TEST(RtRestart, ANewRtClearsThePlotsItsClockStartsAgain) {
   ASSERT_EQ(rt->stop(), 0);
   rt.reset();
   ASSERT_TRUE(waitFor([&] { return !connection.connected(); }, 3s));
-  rt = std::make_unique<testing::RtProcess>(name);
+  rt = std::make_unique<nacelle::testing::RtProcess>(name);
   ASSERT_TRUE(rt->ready()) << rt->log();
   ASSERT_TRUE(
       waitFor([&] { return connection.connected() && connection.rtPid() != first_pid; }, 5s));
@@ -673,8 +655,8 @@ TEST(RtRestart, ANewRtClearsThePlotsItsClockStartsAgain) {
 class DextarWindow : public ::testing::Test {
  protected:
   void SetUp() override {
-    rt_ = std::make_unique<testing::RtProcess>(testing::uniqueName("gui-dextar"),
-                                               std::vector<std::string>{"--robot", "dextar"});
+    rt_ = std::make_unique<nacelle::testing::RtProcess>(
+        nacelle::testing::uniqueName("gui-dextar"), std::vector<std::string>{"--robot", "dextar"});
     ASSERT_TRUE(rt_->ready()) << rt_->log();
     RtConnection::Options options;
     options.name = QString::fromStdString(rt_->name());
@@ -689,7 +671,7 @@ class DextarWindow : public ::testing::Test {
     ASSERT_TRUE(waitFor([&] { return connection_->connected(); }, 3s));
   }
 
-  std::unique_ptr<testing::RtProcess> rt_;
+  std::unique_ptr<nacelle::testing::RtProcess> rt_;
   std::unique_ptr<RtConnection> connection_;
   std::unique_ptr<MainWindow> window_;
 };
@@ -741,7 +723,7 @@ TEST_F(DextarWindow, CrossingFromTheConsoleFillsTheDextarPlots) {
   // torques, joint errors, δ and σ.
   MainWindow& window = *window_;
   RtConnection& connection = *connection_;
-  testing::RtProcess& rt = *rt_;
+  nacelle::testing::RtProcess& rt = *rt_;
   ASSERT_NE(window.dextarPanel(), nullptr);
   EXPECT_EQ(window.trajectoryPanel(), nullptr);
   // Jog: x, y and the two motors; no θ, no drives 3-4.
@@ -765,7 +747,7 @@ TEST_F(DextarWindow, CrossingFromTheConsoleFillsTheDextarPlots) {
   const RecordingSummary recorded = window.stopRecording();
   EXPECT_EQ(recorded.missed, 0u);
   // The recording carries the DexTAR fields, σ = 1 in the singular zone included.
-  const std::string text = testing::readFile(csv);
+  const std::string text = nacelle::testing::readFile(csv);
   EXPECT_NE(text.find(",delta,sigma,torque_asked1,"), std::string::npos);
   std::size_t zone_rows = 0;
   for (std::size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at + 1)) {
@@ -787,7 +769,8 @@ TEST_F(DextarWindow, CrossingFromTheConsoleFillsTheDextarPlots) {
 }
 
 TEST(RtConnectionRobot, AConsoleForArchiRefusesADextarRt) {
-  testing::RtProcess rt(testing::uniqueName("gui-mismatch"), {"--robot", "dextar"});
+  nacelle::testing::RtProcess rt(nacelle::testing::uniqueName("gui-mismatch"),
+                                 {"--robot", "dextar"});
   ASSERT_TRUE(rt.ready()) << rt.log();
   RtConnection::Options options;
   options.name = QString::fromStdString(rt.name());

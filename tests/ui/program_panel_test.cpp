@@ -20,6 +20,7 @@
 #include "model/program_runner.hpp"
 #include "panels/machine_panel.hpp"
 #include "panels/program_panel.hpp"
+#include "support/console_fixture.hpp"
 #include "support/qt_wait.hpp"
 #include "window/main_window.hpp"
 
@@ -33,36 +34,17 @@ program::Program parse(const std::string& steps) {
                               "test.yaml");
 }
 
-class ProgramPanelTest : public ::testing::Test {
+class ProgramPanelTest : public testing::ConsoleFixture {
  protected:
   void SetUp() override {
-    rt_ = std::make_unique<testing::RtProcess>(testing::uniqueName("gui-program"));
-    ASSERT_TRUE(rt_->ready()) << rt_->log();
-    RtConnection::Options options;
-    options.name = QString::fromStdString(rt_->name());
-    options.attach_only = true;
-    connection_ = std::make_unique<RtConnection>(options);
-    window_ = std::make_unique<MainWindow>(
-        *connection_, config::loadArchiModel(config::defaultRobotConfig("archi")));
-    window_->resize(1500, 900);
-    window_->show();
-    connection_->start();
-    ASSERT_TRUE(waitFor([&] { return connection_->connected(); }, 3s));
+    startConsole({}, {1500, 900});
+    if (HasFatalFailure()) return;
     panel_ = window_->programPanel();
     ASSERT_NE(panel_, nullptr);
   }
 
-  void enable() {
-    QTest::mouseClick(window_->machinePanel()->enableButton(), Qt::LeftButton);
-    ASSERT_TRUE(
-        waitFor([&] { return connection_->status().state == link::MachineState::kEnabled; }, 2s));
-  }
-
   bool runnerIs(ProgramRunner::State state) { return panel_->runner().state() == state; }
 
-  std::unique_ptr<testing::RtProcess> rt_;
-  std::unique_ptr<RtConnection> connection_;
-  std::unique_ptr<MainWindow> window_;
   ProgramPanel* panel_ = nullptr;
 };
 
@@ -208,7 +190,8 @@ TEST_F(ProgramPanelTest, SavedItOpensTheSameAndAFailedSaveSaysWhy) {
 }
 
 TEST(DextarProgramPanel, TheExampleIsPreviewedAndRunsThroughTheCrossing) {
-  testing::RtProcess rt(testing::uniqueName("gui-dextar-program"), {"--robot", "dextar"});
+  nacelle::testing::RtProcess rt(nacelle::testing::uniqueName("gui-dextar-program"),
+                                 {"--robot", "dextar"});
   ASSERT_TRUE(rt.ready()) << rt.log();
   RtConnection::Options options;
   options.name = QString::fromStdString(rt.name());
