@@ -34,6 +34,8 @@ add_library(nacelle_ui STATIC
   window/console_statistics.cpp
   window/estop_guard.cpp
   window/main_window.cpp
+  window/event_log.cpp
+  window/key_jog.cpp
   window/question.cpp
   window/save_dialog.cpp
   widgets/message_line.cpp

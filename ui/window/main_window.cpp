@@ -49,6 +49,8 @@
 #include "view/mechanism_view.hpp"
 #include "widgets/message_line.hpp"
 #include "window/estop_guard.hpp"
+#include "window/event_log.hpp"
+#include "window/key_jog.hpp"
 #include "window/question.hpp"
 
 namespace nacelle::ui {
@@ -253,22 +255,8 @@ void MainWindow::stopJogWhenHidden(QDockWidget* jog_dock) {
 }
 
 void MainWindow::buildShell() {
-  events_ = new QPlainTextEdit(this);
-  // Long lines (paths, refusals) wrap, anywhere if they must: none is cut at the right edge.
-  events_->setLineWrapMode(QPlainTextEdit::WidgetWidth);
-  events_->setWordWrapMode(QTextOption::WrapAtWordBoundaryOrAnywhere);
-  events_->setReadOnly(true);
-  events_->setMaximumBlockCount(2000);
-  event_filter_ = new QLineEdit(this);
-  event_filter_->setPlaceholderText("filter events (e.g. fault, rejected, gui)");
-  event_filter_->setToolTip("Show only the events that contain this text");
-  connect(event_filter_, &QLineEdit::textChanged, this, &MainWindow::refilterEvents);
-  auto* events_box = new QWidget(this);
-  auto* events_layout = new QVBoxLayout(events_box);
-  events_layout->setContentsMargins(2, 2, 2, 2);
-  events_layout->addWidget(event_filter_);
-  events_layout->addWidget(events_);
-  QDockWidget* events_dock = dock(this, "Events", events_box, Qt::BottomDockWidgetArea);
+  event_log_ = new EventLog(this);
+  QDockWidget* events_dock = dock(this, "Events", event_log_, Qt::BottomDockWidgetArea);
 
   // Connection: which nacelle-rt, its pid and rate, and a restart.
   QWidget* connection_box = connection_box_;
@@ -372,7 +360,7 @@ void MainWindow::buildShell() {
   });
   frame_->start();
   fps_clock_.start();
-  qApp->installEventFilter(this);
+  new KeyJog(jog_, !dextar_, this);  // Ctrl + arrows, wherever the keyboard is
 
   default_layout_ = saveState();  // what View → Reset layout returns to
   QSettings settings("Nacelle", "nacelle");
@@ -563,66 +551,7 @@ void MainWindow::log(const QString& text) {
 }
 
 void MainWindow::appendEvent(const QString& line) {
-  event_lines_.append(line);
-  if (event_lines_.size() > 5000) event_lines_.removeFirst();
-  if (event_filter_->text().isEmpty() || line.contains(event_filter_->text(), Qt::CaseInsensitive))
-    events_->appendPlainText(line);
-}
-
-void MainWindow::refilterEvents() {
-  events_->clear();
-  const QString f = event_filter_->text();
-  for (const QString& line : event_lines_)
-    if (f.isEmpty() || line.contains(f, Qt::CaseInsensitive)) events_->appendPlainText(line);
-}
-
-bool MainWindow::eventFilter(QObject* watched, QEvent* event) {
-  if (event->type() != QEvent::KeyPress && event->type() != QEvent::KeyRelease)
-    return QMainWindow::eventFilter(watched, event);
-  auto* key = static_cast<QKeyEvent*>(event);
-  if (key->isAutoRepeat()) return key_jog_ != 0 && key->key() == key_jog_;
-  int axis = -1, direction = 0;
-  switch (key->key()) {
-    case Qt::Key_Left:
-      axis = 0;
-      direction = -1;
-      break;
-    case Qt::Key_Right:
-      axis = 0;
-      direction = 1;
-      break;
-    case Qt::Key_Down:
-      axis = 1;
-      direction = -1;
-      break;
-    case Qt::Key_Up:
-      axis = 1;
-      direction = 1;
-      break;
-    case Qt::Key_PageDown:
-      axis = dextar_ ? -1 : 2;  // DexTAR has no θ
-      direction = -1;
-      break;
-    case Qt::Key_PageUp:
-      axis = dextar_ ? -1 : 2;
-      direction = 1;
-      break;
-    default:
-      break;
-  }
-  if (axis < 0) return QMainWindow::eventFilter(watched, event);
-  if (event->type() == QEvent::KeyPress && (key->modifiers() & Qt::ControlModifier) &&
-      !jog_->jogging()) {
-    key_jog_ = key->key();
-    jog_->startJog(axis, direction, JogPanel::Hold::kKey);
-    return true;
-  }
-  if (event->type() == QEvent::KeyRelease && key->key() == key_jog_) {
-    key_jog_ = 0;
-    jog_->stopJog();
-    return true;
-  }
-  return QMainWindow::eventFilter(watched, event);
+  event_log_->append(line);
 }
 
 QString MainWindow::layoutKey() const {

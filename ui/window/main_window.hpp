@@ -24,6 +24,10 @@ class QLineEdit;
 class QPlainTextEdit;
 class QTimer;
 
+namespace nacelle::ui {
+class EventLog;
+}
+
 class QDockWidget;
 
 namespace nacelle::ui {
@@ -83,9 +87,6 @@ class MainWindow : public QMainWindow {
 
  protected:
   void closeEvent(QCloseEvent* event) override;
-  /// Keyboard jog, application-wide: Ctrl+←/→ x, Ctrl+↑/↓ y, Ctrl+PgUp/PgDn θ; runs while the
-  /// key is held and stops on its release (and on focus loss, in the jog panel).
-  bool eventFilter(QObject* watched, QEvent* event) override;
 
  private:
   void buildShell();  // what both robots' consoles share: events, status bar, menus, timer
@@ -108,7 +109,6 @@ class MainWindow : public QMainWindow {
   void log(const QString& text);
   void updateStatusBar();
   void appendEvent(const QString& line);
-  void refilterEvents();
 
   RtConnection& rt_;
   bool dextar_ = false;
@@ -126,14 +126,11 @@ class MainWindow : public QMainWindow {
   LivePlot *forces_ = nullptr, *errors_ = nullptr, *null_ = nullptr, *velocities_ = nullptr,
            *accelerations_ = nullptr, *singularity_ = nullptr;
   std::vector<LivePlot*> plots_;
-  QPlainTextEdit* events_;
-  QLineEdit* event_filter_;
-  QStringList event_lines_;
+  EventLog* event_log_ = nullptr;
   QLabel* connection_;
   QPushButton* restart_button_ = nullptr;  ///< disabled for a machine in HAL
   QAction* restart_action_ = nullptr;
   QWidget* connection_box_;
-  int key_jog_ = 0;  // the key that runs the keyboard jog, 0 none
   EstopGuard* estop_guard_ = nullptr;
   QLabel *status_state_, *status_loop_, *status_samples_, *status_fps_, *status_recording_;
   TelemetryRecorder recorder_;
