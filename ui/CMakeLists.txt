@@ -35,6 +35,7 @@ add_library(nacelle_ui STATIC
   window/estop_guard.cpp
   window/main_window.cpp
   window/event_log.cpp
+  window/console_status_bar.cpp
   window/key_jog.cpp
   window/question.cpp
   window/save_dialog.cpp

@@ -48,6 +48,7 @@
 #include "view/five_bar_view.hpp"
 #include "view/mechanism_view.hpp"
 #include "widgets/message_line.hpp"
+#include "window/console_status_bar.hpp"
 #include "window/estop_guard.hpp"
 #include "window/event_log.hpp"
 #include "window/key_jog.hpp"
@@ -286,19 +287,7 @@ void MainWindow::buildShell() {
   resizeDocks({plots_dock_}, {620}, Qt::Horizontal);
   resizeDocks({events_dock}, {130}, Qt::Vertical);
 
-  status_state_ = new QLabel(this);
-  status_loop_ = new QLabel(this);
-  status_samples_ = new QLabel(this);
-  status_fps_ = new QLabel(this);
-  status_recording_ = new QLabel(this);
-  status_recording_->setStyleSheet("color: #ef5350; font-weight: bold;");
-  status_loop_->setToolTip("nacelle-rt's loop: rate, wake-up latency p99, overruns");
-  status_samples_->setToolTip("Telemetry samples shown and missed by this window");
-  // Recording first, where the eye lands: it was a child of the window, a few pixels at its
-  // top left, never in the status bar.
-  statusBar()->addPermanentWidget(status_recording_);
-  for (QLabel* l : {status_state_, status_loop_, status_samples_, status_fps_})
-    statusBar()->addPermanentWidget(l);
+  status_bar_ = new ConsoleStatusBar(statusBar(), this);
 
   auto* file = menuBar()->addMenu("&File");
   file->addAction("Export force plot…", this, [this] {
@@ -359,7 +348,6 @@ void MainWindow::buildShell() {
     emit frameDrawn();
   });
   frame_->start();
-  fps_clock_.start();
   new KeyJog(jog_, !dextar_, this);  // Ctrl + arrows, wherever the keyboard is
 
   default_layout_ = saveState();  // what View → Reset layout returns to
@@ -497,7 +485,7 @@ MainWindow::~MainWindow() {
 }
 
 QString MainWindow::recordingText() const {
-  return status_recording_->text();
+  return status_bar_->recordingText();
 }
 
 std::uint64_t MainWindow::samplesMissed() const {
@@ -516,8 +504,7 @@ bool MainWindow::startRecording(const QString& file) {
     return false;
   }
   record_action_->setText("Stop &recording");
-  recording_clock_.start();
-  status_recording_->setToolTip(QString("recording every sample to %1").arg(file));
+  status_bar_->setRecording(file);
   log(QString("recording to %1").arg(file));
   return true;
 }
@@ -525,7 +512,7 @@ bool MainWindow::startRecording(const QString& file) {
 RecordingSummary MainWindow::stopRecording() {
   const RecordingSummary s = recorder_.stop();
   record_action_->setText("Start &recording…");
-  status_recording_->clear();
+  status_bar_->setRecording(QString());
   log(QString("recording stopped: %1 samples (cycles %2–%3), %4 missed%5")
           .arg(s.samples)
           .arg(s.first_cycle)
@@ -570,8 +557,7 @@ void MainWindow::onConnection(bool connected) {
     if (rt_.rtPid() != shown_rt_pid_ && shown_rt_pid_ != 0) {
       clearPlots();
       // Its counters start at 0: rates over the old one's would be differences of strangers.
-      overrun_history_.fill(0);
-      overrun_index_ = 0;
+      status_bar_->forgetRt();
       log(QString("new nacelle-rt (pid %1): plots and path cleared").arg(rt_.rtPid()));
     }
     shown_rt_pid_ = rt_.rtPid();
@@ -642,7 +628,7 @@ void MainWindow::drainTelemetry() {
     }
     if (comparison_) comparison_->endBatch();
   }
-  ++frames_;
+  status_bar_->countFrame();
 }
 
 void MainWindow::appendDextar(const link::TelemetrySample& s) {
@@ -668,37 +654,14 @@ void MainWindow::drainEvents() {
 }
 
 void MainWindow::updateStatusBar() {
-  const link::Status& s = rt_.status();
-  if (fps_clock_.elapsed() > 1000) {
-    const double wall_ms = static_cast<double>(fps_clock_.restart());
-    fps_ = 1000.0 * frames_ / wall_ms;
-    frames_ = 0;
-    // The GUI thread's own CPU time over the wall time: its busy fraction.
-    timespec cpu{};
-    ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu);
-    const double cpu_ms =
-        1e3 * static_cast<double>(cpu.tv_sec) + 1e-6 * static_cast<double>(cpu.tv_nsec);
-    if (gui_cpu_ms_ > 0.0) gui_busy_ = (cpu_ms - gui_cpu_ms_) / wall_ms;
-    gui_cpu_ms_ = cpu_ms;
-    // Overruns over the last 10 s, a second at a time.
-    overrun_history_[overrun_index_ % overrun_history_.size()] = s.overruns;
-    ++overrun_index_;
-  }
-  // The texts once a second (and at once when the RT comes or goes, or the machine's state
-  // changes: the bar never contradicts the Machine panel): figures that change every frame,
-  // laid out and repainted 30 times a second, cost the GUI thread more than the plots at rest,
-  // and nobody reads them that fast.
-  if (rt_.connected() == status_connected_ && s.state == status_state_shown_ &&
-      status_clock_.isValid() && status_clock_.elapsed() < 1000)
+  status_bar_->update(rt_, samples_, samplesMissed(), recorder_);
+  // The connection line and Restart, on the same once-a-second rhythm as the status bar.
+  if (rt_.connected() == connection_shown_ && connection_clock_.isValid() &&
+      connection_clock_.elapsed() < 1000)
     return;
-  status_connected_ = rt_.connected();
-  status_state_shown_ = s.state;
-  status_clock_.start();
-  status_state_->setText(
-      rt_.connected()
-          ? QString("RT %1 (pid %2)").arg(link::stateName(s.state).data()).arg(rt_.rtPid())
-          : QString("RT LOST"));
-  restyle(status_state_, rt_.connected() ? "" : "color: #ef5350; font-weight: bold;");
+  connection_shown_ = rt_.connected();
+  connection_clock_.start();
+  const link::Status& s = rt_.status();
   // A machine in LinuxCNC's HAL (nacelle-hal, real drives) is not this console's to restart.
   const bool restartable = !rt_.connected() || rt_.rtProgram() == "nacelle-rt";
   if (restart_button_ != nullptr && restart_button_->isEnabled() != restartable) {
@@ -717,42 +680,6 @@ void MainWindow::updateStatusBar() {
                             .arg(s.cycle)
                       : QString("<b>%1</b>: <span style='color:#ef5350'>nacelle-rt LOST</span>")
                             .arg(rt_.options().name));
-  const std::size_t n = overrun_history_.size();
-  // A count that went back belongs to another nacelle-rt (or a scribbled segment): the
-  // recent count is then what this one has, never an unsigned difference across them.
-  const std::uint64_t then = overrun_index_ >= n ? overrun_history_[overrun_index_ % n] : 0;
-  const std::uint64_t recent = s.overruns >= then ? s.overruns - then : s.overruns;
-  const bool realtime = (s.rt_flags & link::kRtAll) == link::kRtAll;
-  // Red past 0.5 % of the cycles of the last 10 s overrun; amber when not real time.
-  const bool overrunning = static_cast<double>(recent) > 0.005 * rt_.rate() * 10.0;
-  QString health = realtime ? QString("FIFO %1, CPU %2").arg(s.rt_priority).arg(s.rt_cpu)
-                            : QString("NOT REAL TIME");
-  status_loop_->setText(
-      QString("%1 Hz, latency p99 %2 µs, %3 overruns (%4 in 10 s), lag %5 ms · %6")
-          .arg(rt_.rate(), 0, 'f', 0)
-          .arg(s.wake_latency.p99, 0, 'f', 1)
-          .arg(s.overruns)
-          .arg(recent)
-          .arg(s.lag_ms, 0, 'f', 0)
-          .arg(health));
-  restyle(status_loop_, !rt_.connected() ? ""
-                        : overrunning    ? "color: #ef5350; font-weight: bold;"
-                        : !realtime      ? "color: #ffa726; font-weight: bold;"
-                                         : "");
-  status_loop_->setToolTip(
-      realtime ? "nacelle-rt's loop: rate, wake-up latency p99, overruns, lag behind wall clock"
-               : "nacelle-rt runs without SCHED_FIFO, CPU pinning or locked memory: expect late "
-                 "cycles under load (start it as root, or with CAP_SYS_NICE and CAP_IPC_LOCK)");
-  status_samples_->setText(QString("%1 samples, %2 missed").arg(samples_).arg(samplesMissed()));
-  status_fps_->setText(
-      QString("%1 fps, GUI %2 % busy").arg(fps_, 0, 'f', 0).arg(100.0 * gui_busy_, 0, 'f', 0));
-  if (recorder_.recording()) {
-    const qint64 seconds = recording_clock_.elapsed() / 1000;
-    status_recording_->setText(QString("● REC %1:%2  %3 samples")
-                                   .arg(seconds / 60, 2, 10, QChar('0'))
-                                   .arg(seconds % 60, 2, 10, QChar('0'))
-                                   .arg(recorder_.samples()));
-  }
 }
 
 }  // namespace nacelle::ui

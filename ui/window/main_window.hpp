@@ -25,8 +25,9 @@ class QPlainTextEdit;
 class QTimer;
 
 namespace nacelle::ui {
+class ConsoleStatusBar;
 class EventLog;
-}
+}  // namespace nacelle::ui
 
 class QDockWidget;
 
@@ -132,7 +133,7 @@ class MainWindow : public QMainWindow {
   QAction* restart_action_ = nullptr;
   QWidget* connection_box_;
   EstopGuard* estop_guard_ = nullptr;
-  QLabel *status_state_, *status_loop_, *status_samples_, *status_fps_, *status_recording_;
+  ConsoleStatusBar* status_bar_ = nullptr;
   TelemetryRecorder recorder_;
   QAction* record_action_ = nullptr;
   QAction* pause_action_ = nullptr;
@@ -145,14 +146,8 @@ class MainWindow : public QMainWindow {
   std::optional<link::EventReader> event_reader_;
   link::TelemetrySample last_{};
   std::uint64_t samples_ = 0, previous_cycle_ = 0, missed_before_ = 0;
-  QElapsedTimer fps_clock_, recording_clock_, status_clock_;
-  bool status_connected_ = false;  ///< as the status texts last said
-  link::MachineState status_state_shown_ = link::MachineState::kDisabled;
-  int frames_ = 0;
-  double fps_ = 0.0;
-  double gui_cpu_ms_ = 0.0, gui_busy_ = 0.0;         // the GUI thread's CPU time, its busy fraction
-  std::array<std::uint64_t, 10> overrun_history_{};  // the RT's overrun count, once a second
-  std::size_t overrun_index_ = 0;
+  QElapsedTimer connection_clock_;
+  bool connection_shown_ = false;  ///< as the connection line last said
 };
 
 }  // namespace nacelle::ui
