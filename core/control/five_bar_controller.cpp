@@ -88,6 +88,7 @@ const FiveBarControlOutput& FiveBarController::step(const Joints& measured,
   // overtaken by its entry velocity), and the other branch becomes the nearest
   // once the coasting point has passed the line. A platform that really bounced back inside
   // the zone is then taken as crossed: the encoders cannot say.
+  // The measured elbows, computed once for every use below (their trigonometry dominates).
   const five_bar::Elbows elbows = kinematics_.elbows(measured);
   const double half_span = 0.5 * (elbows.d - elbows.b).norm();
   const double l = kinematics_.model().link_length;
@@ -121,7 +122,8 @@ const FiveBarControlOutput& FiveBarController::step(const Joints& measured,
   Joints q_d;
   if (!measured.allFinite() || !desired.position.allFinite() || !desired.velocity.allFinite() ||
       !desired.acceleration.allFinite() ||
-      !kinematics_.forwardNearest(measured, predicted, c, mode, settings_.stretch_tolerance) ||
+      !kinematics_.forwardNearest(measured, elbows, predicted, c, mode,
+                                  settings_.stretch_tolerance) ||
       !kinematics_.inverse(desired.position, q_d)) {
     o.valid = false;
     o.applied.setZero();
@@ -133,17 +135,18 @@ const FiveBarControlOutput& FiveBarController::step(const Joints& measured,
   o.estimate_velocity += filter * ((c - o.estimate) / period_ - o.estimate_velocity);
   o.estimate = c;
   o.assembly_mode = mode;
-  o.delta = kinematics_.delta(c, measured);
+  o.delta = kinematics_.delta(c, elbows);
   o.sigma = sigmaOf(o.delta);
 
   // Desired joint motion: q̇_d = J_inv ẋ_d, q̈_d = −B⁻¹ (A ẍ_d + Ȧẋ_d + Ḃq̇_d).
-  const five_bar::Jacobians jd = kinematics_.jacobians(desired.position, q_d);
+  const five_bar::Elbows elbows_d = kinematics_.elbows(q_d);
+  const five_bar::Jacobians jd = kinematics_.jacobians(desired.position, q_d, elbows_d);
   o.q_desired = q_d;
   o.q_dot_desired = jd.j_inv * desired.velocity;
   o.q_ddot_desired =
       -jd.b.inverse() *
       (jd.a * desired.acceleration +
-       kinematics_.velocityProduct(desired.position, q_d, desired.velocity, o.q_dot_desired));
+       kinematics_.velocityProduct(desired.position, elbows_d, desired.velocity, o.q_dot_desired));
 
   o.error = measured - q_d;
   const Joints velocity_error = o.velocity - o.q_dot_desired;
@@ -155,7 +158,7 @@ const FiveBarControlOutput& FiveBarController::step(const Joints& measured,
   o.tau_simplified = m_q.cwiseProduct(u) + c_q;
 
   // G = Q diag(1, 1 − σ) Qᵀ from J_invᵀ = P Σ Qᵀ.
-  const five_bar::Jacobians j = kinematics_.jacobians(c, measured);
+  const five_bar::Jacobians j = kinematics_.jacobians(c, measured, elbows);
   const Eigen::JacobiSVD<Eigen::Matrix2d> svd(j.j_inv.transpose(), Eigen::ComputeFullV);
   o.smallest_singular_value = svd.singularValues()[1];
   const Eigen::Vector2d weakest = svd.matrixV().col(1);
@@ -167,7 +170,7 @@ const FiveBarControlOutput& FiveBarController::step(const Joints& measured,
     const Eigen::Matrix2d a_inv = j.a.inverse();
     const Point x_dot = -a_inv * j.b * o.velocity;
     const Point x_ddot_u =
-        -a_inv * (j.b * u + kinematics_.velocityProduct(c, measured, x_dot, o.velocity));
+        -a_inv * (j.b * u + kinematics_.velocityProduct(c, elbows, x_dot, o.velocity));
     o.tau_general = o.tau_simplified -
                     j.b.transpose() * a_inv.transpose() * (settings_.platform_mass * x_ddot_u);
   } else {

@@ -10,9 +10,7 @@ namespace nacelle::experiment {
 namespace {
 
 /// Signed distance of C from the line B→D (m), positive on its left.
-double lineDistance(const five_bar::FiveBarKinematics& k, const five_bar::Joints& q,
-                    const five_bar::Point& c) {
-  const five_bar::Elbows e = k.elbows(q);
+double lineDistance(const five_bar::Elbows& e, const five_bar::Point& c) {
   const five_bar::Point bd = e.d - e.b, bc = c - e.b;
   return (bd.x() * bc.y() - bd.y() * bc.x()) / bd.norm();
 }
@@ -65,12 +63,15 @@ CrossingRun runCrossing(const five_bar::FiveBarModel& model,
     s.applied = out.applied;
     s.tau_general = out.tau_general;
     s.tau_cancelling = out.tau_cancelling;
-    s.delta = kinematics.delta(s.actual, s.q);
+    // The true elbows once for δ, the line and the tensions: their trigonometry is a good
+    // part of a cycle's record.
+    const five_bar::Elbows elbows = kinematics.elbows(s.q);
+    s.delta = kinematics.delta(s.actual, elbows);
     s.delta_estimate = out.delta;
     s.sigma = out.sigma;
-    s.line_distance = lineDistance(kinematics, s.q, s.actual);
-    s.line_distance_estimate = lineDistance(kinematics, plant.measuredAngles(), s.estimate);
-    s.chain_tension = plant.chainTensions();
+    s.line_distance = lineDistance(elbows, s.actual);
+    s.line_distance_estimate = lineDistance(kinematics.elbows(plant.measuredAngles()), s.estimate);
+    s.chain_tension = plant.chainTensions(elbows);
     s.assembly_mode = s.delta >= 0.0 ? 1 : -1;
     s.assembly_mode_estimate = out.assembly_mode;
     s.saturated = out.saturated;

@@ -63,41 +63,47 @@ FiveBarPlant::Rates FiveBarPlant::accelerations(const FiveBarState& s, const Joi
 }
 
 Eigen::Vector2d FiveBarPlant::tensions(const FiveBarState& s) const {
-  const double l = kinematics_.model().link_length, k = parameters_.loop_stiffness;
-  if (!(k > 0.0)) return Eigen::Vector2d::Zero();
-  const five_bar::Elbows e = kinematics_.elbows(s.q);
+  if (!(parameters_.loop_stiffness > 0.0)) return Eigen::Vector2d::Zero();
+  return tensions(s, kinematics_.elbows(s.q));
+}
+
+Eigen::Vector2d FiveBarPlant::tensions(const FiveBarState& s, const five_bar::Elbows& e) const {
+  if (!(parameters_.loop_stiffness > 0.0)) return Eigen::Vector2d::Zero();
   const Point elbow[2] = {e.b, e.d};
   const Point motor[2] = {kinematics_.motorA(), kinematics_.motorE()};
   Eigen::Vector2d t;
   for (int i = 0; i < 2; ++i) {
-    const Point r = s.x - elbow[i];
-    const double length = r.norm();
+    const Point chain = s.x - elbow[i];
     const Point radial = elbow[i] - motor[i];
-    const Point elbow_velocity = s.q_dot[i] * Point(-radial.y(), radial.x());
-    const double stretch_rate = r.dot(s.x_dot - elbow_velocity) / length;
-    t[i] = k * (length - l) + loop_damping_ * stretch_rate;
+    t[i] = tension(chain, chain.norm(), Point(-radial.y(), radial.x()), s.q_dot[i], s.x_dot);
   }
   return t;
 }
 
 FiveBarPlant::Rates FiveBarPlant::compliantAccelerations(const FiveBarState& s,
                                                          const Joints& torque) const {
+  // One pass per chain: the elbows' trigonometry and each chain's length are paid once for
+  // the tension and the direction both (an evaluation is a chain of dependent latencies, 40
+  // of them a control cycle).
   const five_bar::Elbows e = kinematics_.elbows(s.q);
   const Point elbow[2] = {e.b, e.d};
   const Point motor[2] = {kinematics_.motorA(), kinematics_.motorE()};
-  const Eigen::Vector2d t = tensions(s);
   Rates r;
   Point platform_force = Point::Zero();
   for (int i = 0; i < 2; ++i) {
-    const Point u = (s.x - elbow[i]).normalized();
+    const Point chain = s.x - elbow[i];
+    const double squared = chain.squaredNorm();
+    const double length = std::sqrt(squared);
+    const Point u = squared > 0.0 ? Point(chain / length) : chain;  // chain.normalized()
     const Point radial = elbow[i] - motor[i];
     const Point d_elbow(-radial.y(), radial.x());  // ∂B_i/∂q_i
+    const double t = tension(chain, length, d_elbow, s.q_dot[i], s.x_dot);
     const double limit = parameters_.torque_limit;
     const double drive =
         std::clamp(torque[i], -limit, limit) -
         parameters_.coulomb[i] * plant::smoothSign(s.q_dot[i], parameters_.coulomb_smoothing);
-    r.q_ddot[i] = (drive + t[i] * u.dot(d_elbow)) / parameters_.motor_inertia[i];
-    platform_force -= t[i] * u;
+    r.q_ddot[i] = (drive + t * u.dot(d_elbow)) / parameters_.motor_inertia[i];
+    platform_force -= t * u;
   }
   r.x_ddot = platform_force / parameters_.platform_mass;
   return r;
@@ -194,6 +200,10 @@ Eigen::Vector2d FiveBarPlant::chainLengths() const {
 
 Eigen::Vector2d FiveBarPlant::chainTensions() const {
   return tensions(state_);
+}
+
+Eigen::Vector2d FiveBarPlant::chainTensions(const five_bar::Elbows& elbows) const {
+  return tensions(state_, elbows);
 }
 
 double FiveBarPlant::constraintError() const {

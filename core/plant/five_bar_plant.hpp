@@ -82,6 +82,8 @@ class FiveBarPlant {
   Eigen::Vector2d chainLengths() const;
   /// Tension along each chain (N, negative: compression); 0 for rigid links.
   Eigen::Vector2d chainTensions() const;
+  /// The same with the elbows of state().q already computed.
+  Eigen::Vector2d chainTensions(const five_bar::Elbows& elbows) const;
   bool compliant() const { return parameters_.loop_stiffness > 0.0; }
   /// RK4 sub-steps per period actually used.
   int substeps() const { return substeps_; }
@@ -96,6 +98,16 @@ class FiveBarPlant {
   Rates accelerations(const FiveBarState& s, const five_bar::Joints& torque) const;
   Rates compliantAccelerations(const FiveBarState& s, const five_bar::Joints& torque) const;
   Eigen::Vector2d tensions(const FiveBarState& s) const;
+  /// The same with the elbows of s.q already computed.
+  Eigen::Vector2d tensions(const FiveBarState& s, const five_bar::Elbows& elbows) const;
+  /// Tension of one chain C − B_i of `length`, its elbow moving at q̇_i ∂B_i/∂q_i.
+  double tension(const five_bar::Point& chain, double length, const five_bar::Point& d_elbow,
+                 double q_dot, const five_bar::Point& x_dot) const {
+    const double l = kinematics_.model().link_length, k = parameters_.loop_stiffness;
+    const five_bar::Point elbow_velocity = q_dot * d_elbow;
+    const double stretch_rate = chain.dot(x_dot - elbow_velocity) / length;
+    return k * (length - l) + loop_damping_ * stretch_rate;
+  }
   bool project(FiveBarState& s) const;
 
   five_bar::FiveBarKinematics kinematics_;

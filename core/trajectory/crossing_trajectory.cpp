@@ -2,6 +2,7 @@
 #include "trajectory/crossing_trajectory.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <Eigen/LU>
@@ -22,28 +23,28 @@ Eigen::Matrix<double, 1, 7> derivativeRow(double tau, int order) {
   return row;
 }
 
-/// The degree-6 piece in u = τ/length ∈ [0, 1] from (s0, v0, 0) to (s1, v1, 0), with zero
-/// jerk at the end (`crossing_at_end`) or at the start. Normalised time keeps the system well
-/// conditioned (τ⁶ would be 1e-6 for a 0.1 s piece).
-Eigen::Matrix<double, 7, 1> piece(double length, double s0, double v0, double s1, double v1,
-                                  bool crossing_at_end) {
+/// The conditions on a degree-6 piece in u = τ/length ∈ [0, 1] from (s0, v0, 0) to
+/// (s1, v1, 0), with zero jerk at the end (`crossing_at_end`) or at the start. Normalised time
+/// keeps the system well conditioned (τ⁶ would be 1e-6 for a 0.1 s piece). The matrix does
+/// not depend on the piece's values: one factorisation serves every crossing speed tried.
+Eigen::Matrix<double, 7, 7> pieceConditions(bool crossing_at_end) {
   Eigen::Matrix<double, 7, 7> m;
-  Eigen::Matrix<double, 7, 1> b;
   m.row(0) = derivativeRow(0.0, 0);
-  b[0] = s0;
   m.row(1) = derivativeRow(0.0, 1);
-  b[1] = v0 * length;  // ds/du = ds/dτ · length
   m.row(2) = derivativeRow(0.0, 2);
-  b[2] = 0.0;
   m.row(3) = derivativeRow(1.0, 0);
-  b[3] = s1;
   m.row(4) = derivativeRow(1.0, 1);
-  b[4] = v1 * length;
   m.row(5) = derivativeRow(1.0, 2);
-  b[5] = 0.0;
   m.row(6) = derivativeRow(crossing_at_end ? 1.0 : 0.0, 3);
-  b[6] = 0.0;
-  return m.partialPivLu().solve(b);
+  return m;
+}
+
+/// The piece's coefficients from the factorised conditions.
+Eigen::Matrix<double, 7, 1> piece(const Eigen::PartialPivLU<Eigen::Matrix<double, 7, 7>>& lu,
+                                  double length, double s0, double v0, double s1, double v1) {
+  Eigen::Matrix<double, 7, 1> b;
+  b << s0, v0 * length, 0.0, s1, v1 * length, 0.0, 0.0;  // ds/du = ds/dτ · length
+  return lu.solve(b);
 }
 
 /// d^order s/dτ^order of a normalised piece at τ.
@@ -63,18 +64,35 @@ CrossingTrajectory::CrossingTrajectory(const Eigen::Vector2d& p0, const Eigen::V
   // Try crossing speeds around the mean speeds of the two pieces; keep the monotonic profile
   // with the least peak acceleration.
   const double mean = 0.5 * (s_cross / before + (1.0 - s_cross) / after);
+  // Every speed is checked at the same 201 instants of each piece: the rows of the derivatives
+  // there, their time scales and the conditions' factorisations are the same for all 300
+  // speeds, so they are computed once (the very same numbers evaluate() would compute each
+  // time, so the chosen profile is bit for bit the one a plain loop chooses).
+  constexpr int kSamples = 200;
+  using Row = Eigen::Matrix<double, 1, 7>;
+  std::array<Row, kSamples + 1> rows_a1, rows_a2, rows_b1, rows_b2;
+  for (int k = 0; k <= kSamples; ++k) {
+    const double ta = before * k / 200.0, tb = after * k / 200.0;
+    rows_a1[static_cast<std::size_t>(k)] = derivativeRow(ta / before, 1);
+    rows_a2[static_cast<std::size_t>(k)] = derivativeRow(ta / before, 2);
+    rows_b1[static_cast<std::size_t>(k)] = derivativeRow(tb / after, 1);
+    rows_b2[static_cast<std::size_t>(k)] = derivativeRow(tb / after, 2);
+  }
+  const double scale_a1 = std::pow(before, 1), scale_a2 = std::pow(before, 2);
+  const double scale_b1 = std::pow(after, 1), scale_b2 = std::pow(after, 2);
+  const Eigen::PartialPivLU<Eigen::Matrix<double, 7, 7>> lu_a(pieceConditions(true));
+  const Eigen::PartialPivLU<Eigen::Matrix<double, 7, 7>> lu_b(pieceConditions(false));
   double best_peak = 0.0;
   for (int n = 1; n <= 300; ++n) {
     const double v = mean * 3.0 * n / 300.0;
-    const Eigen::Matrix<double, 7, 1> a = piece(before, 0.0, 0.0, s_cross, v, true);
-    const Eigen::Matrix<double, 7, 1> b = piece(after, s_cross, v, 1.0, 0.0, false);
+    const Eigen::Matrix<double, 7, 1> a = piece(lu_a, before, 0.0, 0.0, s_cross, v);
+    const Eigen::Matrix<double, 7, 1> b = piece(lu_b, after, s_cross, v, 1.0, 0.0);
     bool monotonic = true;
     double peak = 0.0;
-    for (int k = 0; k <= 200 && monotonic; ++k) {
-      const double ta = before * k / 200.0, tb = after * k / 200.0;
-      monotonic = evaluate(a, before, ta, 1) >= -1e-12 && evaluate(b, after, tb, 1) >= -1e-12;
+    for (std::size_t k = 0; k <= kSamples && monotonic; ++k) {
+      monotonic = rows_a1[k].dot(a) / scale_a1 >= -1e-12 && rows_b1[k].dot(b) / scale_b1 >= -1e-12;
       peak = std::max(
-          {peak, std::abs(evaluate(a, before, ta, 2)), std::abs(evaluate(b, after, tb, 2))});
+          {peak, std::abs(rows_a2[k].dot(a) / scale_a2), std::abs(rows_b2[k].dot(b) / scale_b2)});
     }
     if (monotonic && (!monotonic_ || peak < best_peak)) {
       monotonic_ = true;

@@ -14,12 +14,6 @@ double cross(const Point& u, const Point& v) {
 
 }  // namespace
 
-Elbows FiveBarKinematics::elbows(const Joints& q) const {
-  const double l = model_.link_length;
-  return {motorA() + l * Point(std::cos(q[0]), std::sin(q[0])),
-          motorE() + l * Point(std::cos(q[1]), std::sin(q[1]))};
-}
-
 bool FiveBarKinematics::inverse(const Point& c, Joints& q) const {
   const double l = model_.link_length;
   const Point motors[2] = {motorA(), motorE()};
@@ -42,8 +36,11 @@ bool FiveBarKinematics::inverse(const Point& c, Joints& q) const {
 }
 
 bool FiveBarKinematics::forward(const Joints& q, int mode, Point& c) const {
+  return forward(q, elbows(q), mode, c);
+}
+
+bool FiveBarKinematics::forward(const Joints& q, const Elbows& e, int mode, Point& c) const {
   const double l = model_.link_length;
-  const Elbows e = elbows(q);
   const Point bd = e.d - e.b;
   const double dist = bd.norm();
   if (!(dist > 0.0) || dist > 2.0 * l || !q.allFinite()) return false;
@@ -57,7 +54,11 @@ bool FiveBarKinematics::forward(const Joints& q, int mode, Point& c) const {
 
 bool FiveBarKinematics::forwardNearest(const Joints& q, const Point& reference, Point& c, int& mode,
                                        double stretch_tolerance) const {
-  const Elbows e = elbows(q);
+  return forwardNearest(q, elbows(q), reference, c, mode, stretch_tolerance);
+}
+
+bool FiveBarKinematics::forwardNearest(const Joints& q, const Elbows& e, const Point& reference,
+                                       Point& c, int& mode, double stretch_tolerance) const {
   const double dist = (e.d - e.b).norm(), l = model_.link_length;
   if (q.allFinite() && dist > 2.0 * l && dist <= 2.0 * l * (1.0 + stretch_tolerance)) {
     c = 0.5 * (e.b + e.d);
@@ -66,7 +67,7 @@ bool FiveBarKinematics::forwardNearest(const Joints& q, const Point& reference, 
     return true;
   }
   Point up, down;
-  if (!forward(q, 1, up) || !forward(q, -1, down)) return false;
+  if (!forward(q, e, 1, up) || !forward(q, e, -1, down)) return false;
   const bool take_up = (up - reference).squaredNorm() <= (down - reference).squaredNorm();
   c = take_up ? up : down;
   mode = take_up ? 1 : -1;
@@ -75,9 +76,13 @@ bool FiveBarKinematics::forwardNearest(const Joints& q, const Point& reference, 
 
 Eigen::Vector2d FiveBarKinematics::velocityProduct(const Point& c, const Joints& q,
                                                    const Point& c_dot, const Joints& q_dot) const {
+  return velocityProduct(c, elbows(q), c_dot, q_dot);
+}
+
+Eigen::Vector2d FiveBarKinematics::velocityProduct(const Point& c, const Elbows& e,
+                                                   const Point& c_dot, const Joints& q_dot) const {
   // h_i = |C − E_i|² − l² with E_i the elbow of motor M_i, so ḧ_i = A_i ẍ + B_ii q̈_i
   // + 2|Ċ − Ė_i|² + 2 (C − E_i)·(E_i − M_i) q̇_i², from Ë_i = ∂E_i/∂q_i q̈_i − (E_i − M_i) q̇_i².
-  const Elbows e = elbows(q);
   const Point motors[2] = {motorA(), motorE()};
   const Point elbow[2] = {e.b, e.d};
   Eigen::Vector2d product;
@@ -92,8 +97,11 @@ Eigen::Vector2d FiveBarKinematics::velocityProduct(const Point& c, const Joints&
 }
 
 Jacobians FiveBarKinematics::jacobians(const Point& c, const Joints& q) const {
+  return jacobians(c, q, elbows(q));
+}
+
+Jacobians FiveBarKinematics::jacobians(const Point& c, const Joints& q, const Elbows& e) const {
   const double l = model_.link_length;
-  const Elbows e = elbows(q);
   Jacobians j;
   j.a.row(0) = 2.0 * (c - e.b).transpose();
   j.a.row(1) = 2.0 * (c - e.d).transpose();
@@ -107,7 +115,10 @@ Jacobians FiveBarKinematics::jacobians(const Point& c, const Joints& q) const {
 }
 
 double FiveBarKinematics::delta(const Point& c, const Joints& q) const {
-  const Elbows e = elbows(q);
+  return delta(c, elbows(q));
+}
+
+double FiveBarKinematics::delta(const Point& c, const Elbows& e) const {
   const Point cb = e.b - c, cd = e.d - c;
   return cross(cb, cd) / (cb.norm() * cd.norm());
 }

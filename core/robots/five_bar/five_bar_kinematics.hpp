@@ -9,6 +9,8 @@
 // leg stretched or folded. δ = sin∠(CB, CD) measures the distance to Type 2; its sign is the
 // assembly mode, which the robot changes by crossing a Type 2 singularity.
 
+#include <cmath>
+
 #include <Eigen/Core>
 
 #include "robots/five_bar/five_bar_model.hpp"
@@ -36,7 +38,12 @@ class FiveBarKinematics {
   Point motorA() const { return {-0.5 * model_.base, 0.0}; }
   Point motorE() const { return {0.5 * model_.base, 0.0}; }
 
-  Elbows elbows(const Joints& q) const;
+  /// Inline: the compliant plant calls it 40 times a control cycle.
+  Elbows elbows(const Joints& q) const {
+    const double l = model_.link_length;
+    return {motorA() + l * Point(std::cos(q[0]), std::sin(q[0])),
+            motorE() + l * Point(std::cos(q[1]), std::sin(q[1]))};
+  }
 
   /// Motor angles reaching C in the model's working mode; false if C is out of reach.
   bool inverse(const Point& c, Joints& q) const;
@@ -44,6 +51,8 @@ class FiveBarKinematics {
   /// C for joint angles q in assembly mode `mode` (±1, the sign of δ); false if the distal
   /// links cannot meet (|BD| > 2l).
   bool forward(const Joints& q, int mode, Point& c) const;
+  /// The same with `e` = elbows(q) already computed (their trigonometry is most of the cost).
+  bool forward(const Joints& q, const Elbows& e, int mode, Point& c) const;
 
   /// Both assembly modes' C, the one nearest `reference` chosen: how a controller tracks the
   /// assembly mode through a crossing (near the Type 2 singularity the two solutions merge, so
@@ -53,15 +62,25 @@ class FiveBarKinematics {
   /// singular point between them, the nearest pose the nominal model has.
   bool forwardNearest(const Joints& q, const Point& reference, Point& c, int& mode,
                       double stretch_tolerance = 0.0) const;
+  /// The same with `e` = elbows(q) already computed.
+  bool forwardNearest(const Joints& q, const Elbows& e, const Point& reference, Point& c, int& mode,
+                      double stretch_tolerance = 0.0) const;
 
   Jacobians jacobians(const Point& c, const Joints& q) const;
+  /// The same with the elbows of q already computed.
+  Jacobians jacobians(const Point& c, const Joints& q, const Elbows& e) const;
 
   /// Ȧ ẋ + Ḃ q̇, the velocity-product part of ḧ: A ẍ + B q̈ + (Ȧ ẋ + Ḃ q̇) = 0.
   Eigen::Vector2d velocityProduct(const Point& c, const Joints& q, const Point& c_dot,
                                   const Joints& q_dot) const;
+  /// The same with the elbows of q already computed.
+  Eigen::Vector2d velocityProduct(const Point& c, const Elbows& e, const Point& c_dot,
+                                  const Joints& q_dot) const;
 
   /// sin of the angle from CB to CD: 0 on the Type 2 singularity, its sign the assembly mode.
   double delta(const Point& c, const Joints& q) const;
+  /// The same with the elbows of q already computed.
+  double delta(const Point& c, const Elbows& e) const;
 
   /// The Type 2 singular point on the symmetry axis x = 0 with the distal links horizontal
   /// and the elbows outward: y = √(l² − (l − a/2)²) (0.08449 m for DexTAR; the paper rounds it
