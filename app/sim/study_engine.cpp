@@ -325,6 +325,7 @@ std::string ArchiStudy::runGroup(std::size_t group) const {
     control.preload = kind.preload;
     experiment::MoveExperimentSettings settings;
     settings.strategy = kind.strategy;
+    settings.all_strategies = false;  // a cell's figures are its applied forces alone
     experiment::runArchiMove(config_.model, control, plant, path, settings, run);
     const experiment::MoveSummary& m = run.summary;
     if (!m.plant_healthy || run.samples.empty()) {

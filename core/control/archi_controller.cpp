@@ -85,14 +85,33 @@ const ControlOutput& ArchiController::step(const DriveVector& measured_position,
                                                                     estimate_, out_.velocity) +
                                         friction);
 
-  const distribution::DriveStatics statics = distribution::archiStatics(parts);
-  for (const auto* strategy : strategies_)
-    strategy->distribute(statics, out_.wrench, out_.strategies[index(strategy->strategy())]);
-
-  // Both blended solutions satisfy J_mᵀF = W, so any convex mix of them does too.
   blend_elapsed_ += period;
   const double u = blend_time_ > 0.0 ? std::min(1.0, blend_elapsed_ / blend_time_) : 1.0;
   out_.blend = 0.5 - 0.5 * std::cos(std::numbers::pi * u);
+
+  // Which strategies to solve: all of them for the comparison, or only those applied. At
+  // blend 1 the previous strategy's share is 0 × its forces, so its zero result applies the
+  // same forces as its solution would.
+  std::array<bool, distribution::kStrategyCount> wanted;
+  wanted.fill(!applied_only_);
+  wanted[static_cast<std::size_t>(index(selected_))] = true;
+  if (out_.blend < 1.0) wanted[static_cast<std::size_t>(index(previous_))] = true;
+  unsigned maps = 0;
+  for (const auto* strategy : strategies_)
+    if (wanted[static_cast<std::size_t>(index(strategy->strategy()))])
+      maps |= strategy->strategy() == Strategy::kTwoArmLike ? distribution::kTwoArmMap
+                                                            : distribution::kMinNormMap;
+  const distribution::DriveStatics statics = distribution::archiStatics(parts, maps);
+  for (const auto* strategy : strategies_) {
+    const int k = index(strategy->strategy());
+    if (wanted[static_cast<std::size_t>(k)]) {
+      strategy->distribute(statics, out_.wrench, out_.strategies[k]);
+    } else {
+      out_.strategies[k] = distribution::DistributionResult{};
+    }
+  }
+
+  // Both blended solutions satisfy J_mᵀF = W, so any convex mix of them does too.
   out_.applied = out_.blend * out_.strategies[index(selected_)].forces +
                  (1.0 - out_.blend) * out_.strategies[index(previous_)].forces;
   out_.null_direction = statics.null_direction;

@@ -37,7 +37,8 @@ struct ControlOutput {
   Pose error = Pose::Zero();        ///< x_d − x (m, m, rad)
   Pose velocity_error = Pose::Zero();
   archi::Wrench wrench = archi::Wrench::Zero();  ///< W the drives must produce (N, N, N·m)
-  /// Every strategy's solution for W, indexed by Strategy.
+  /// Every strategy's solution for W, indexed by Strategy (with applied strategies only, the
+  /// ones not applied this cycle are zero).
   std::array<distribution::DistributionResult, distribution::kStrategyCount> strategies{};
   DriveVector applied = DriveVector::Zero();         ///< the force commands sent (N)
   DriveVector null_direction = DriveVector::Zero();  ///< unit, + compresses the nacelle
@@ -63,6 +64,11 @@ class ArchiController {
   /// Switch strategy, blending the forces over `blend_time` s (0: at once). RT-safe.
   void selectStrategy(Strategy strategy, double blend_time);
   void setPreload(double preload) { two_arm_.setPreload(preload); }
+  /// Compute only the strategies whose forces are applied (the selected one, and the previous
+  /// one while blending) instead of all three for the live comparison: what an experiment of
+  /// one strategy needs, about half the cost of a step. The applied forces are the same
+  /// either way. RT-safe.
+  void setAppliedStrategiesOnly(bool only) { applied_only_ = only; }
   /// Gains as natural frequency (Hz) and damping ratio.
   void setGains(double natural_frequency, double damping_ratio);
 
@@ -86,6 +92,7 @@ class ArchiController {
   Strategy selected_ = Strategy::kMinEuclideanNorm;
   Strategy previous_ = Strategy::kMinEuclideanNorm;
   double blend_elapsed_ = 0.0, blend_time_ = 0.0;
+  bool applied_only_ = false;
 
   Pose estimate_ = Pose::Zero();
   ControlOutput out_;

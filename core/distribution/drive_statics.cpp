@@ -6,7 +6,7 @@
 
 namespace nacelle::distribution {
 
-DriveStatics archiStatics(const archi::JacobianParts& parts) {
+DriveStatics archiStatics(const archi::JacobianParts& parts, unsigned maps) {
   DriveStatics s;
   s.jm = parts.jm;
   s.jf = parts.jf;
@@ -20,17 +20,25 @@ DriveStatics archiStatics(const archi::JacobianParts& parts) {
   s.null_direction.tail<2>() = -(parts.pair34.transpose().inverse() * u);
   s.null_direction.normalize();
 
-  const Eigen::Matrix3d normal = parts.jm.transpose() * parts.jm;
-  s.min_norm_map = parts.jm * normal.ldlt().solve(Eigen::Matrix3d::Identity());
-  // Remove the rounding-level null component the normal equations leave near a pair
-  // singularity, where J_mᵀJ_m is poorly conditioned: min-2 must have λ = 0.
-  s.min_norm_map -= s.null_direction * (s.null_direction.transpose() * s.min_norm_map);
+  if (maps & kMinNormMap) {
+    const Eigen::Matrix3d normal = parts.jm.transpose() * parts.jm;
+    s.min_norm_map = parts.jm * normal.ldlt().solve(Eigen::Matrix3d::Identity());
+    // Remove the rounding-level null component the normal equations leave near a pair
+    // singularity, where J_mᵀJ_m is poorly conditioned: min-2 must have λ = 0.
+    s.min_norm_map -= s.null_direction * (s.null_direction.transpose() * s.min_norm_map);
+  } else {
+    s.min_norm_map.setZero();
+  }
 
-  // J_f is invertible for d > 0: its only candidate kernel, opposite joint forces along u, has
-  // a non-zero squeeze row.
-  const Eigen::Matrix4d jf_inverse = parts.jf.inverse();
-  s.two_arm_map.topRows<2>() = parts.pair12.transpose().inverse() * jf_inverse.topRows<2>();
-  s.two_arm_map.bottomRows<2>() = parts.pair34.transpose().inverse() * jf_inverse.bottomRows<2>();
+  if (maps & kTwoArmMap) {
+    // J_f is invertible for d > 0: its only candidate kernel, opposite joint forces along u,
+    // has a non-zero squeeze row.
+    const Eigen::Matrix4d jf_inverse = parts.jf.inverse();
+    s.two_arm_map.topRows<2>() = parts.pair12.transpose().inverse() * jf_inverse.topRows<2>();
+    s.two_arm_map.bottomRows<2>() = parts.pair34.transpose().inverse() * jf_inverse.bottomRows<2>();
+  } else {
+    s.two_arm_map.setZero();
+  }
   return s;
 }
 

@@ -32,7 +32,15 @@ struct DriveStatics {
   DriveVector null_direction;
 };
 
-/// Statics at a reachable pose away from pair singularities (y_B ≠ 0).
-DriveStatics archiStatics(const archi::JacobianParts& parts);
+/// Which strategy maps archiStatics builds: a controller applying one strategy needs one.
+enum StaticsMaps : unsigned {
+  kMinNormMap = 1,  ///< min_norm_map (min-2 and min-inf)
+  kTwoArmMap = 2,   ///< two_arm_map (two-arm)
+  kAllMaps = kMinNormMap | kTwoArmMap,
+};
+
+/// Statics at a reachable pose away from pair singularities (y_B ≠ 0). The maps not in `maps`
+/// are zero.
+DriveStatics archiStatics(const archi::JacobianParts& parts, unsigned maps = kAllMaps);
 
 }  // namespace nacelle::distribution

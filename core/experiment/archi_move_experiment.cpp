@@ -25,6 +25,7 @@ void runArchiMove(const archi::ArchiModel& nominal, const control::ArchiControlS
   plant::ArchiPlant plant(nominal, plant_settings, period);
   control::ArchiController controller(nominal, control);
   controller.selectStrategy(settings.strategy, 0.0);
+  controller.setAppliedStrategiesOnly(!settings.all_strategies);
   run.samples.clear();
   if (!plant.reset(move.from()) || !controller.reset(plant.feedback().position)) {
     run.summary = MoveSummary{};

@@ -23,7 +23,8 @@ struct MoveSample {
   Pose velocity, acceleration;     ///< the plant's true ẋ, ẍ
   DriveVector applied;             ///< force commands sent (N)
   DriveVector drive_speed;         ///< true q̇ (m/s)
-  std::array<DriveVector, distribution::kStrategyCount> strategy_forces;  ///< by Strategy
+  /// By Strategy; zero for the strategies not solved (MoveExperimentSettings::all_strategies).
+  std::array<DriveVector, distribution::kStrategyCount> strategy_forces;
   DriveVector null_projection;  ///< of the applied forces (N)
   double lambda = 0.0;          ///< null coordinate of the applied forces (N)
 };
@@ -52,6 +53,9 @@ struct MoveRun {
 struct MoveExperimentSettings {
   distribution::Strategy strategy = distribution::Strategy::kMinEuclideanNorm;
   double settle_time = 0.1;  ///< s recorded after the move ends
+  /// Solve every strategy each cycle and record their forces (the comparison); false: only
+  /// the applied one, the others recorded as zero (a study cell: the same run, cheaper).
+  bool all_strategies = true;
 };
 
 /// Runs `move` from rest at its start pose (the plant is placed there exactly) into `run`,

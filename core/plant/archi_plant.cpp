@@ -68,6 +68,8 @@ bool ArchiPlant::reset(const Pose& pose) {
     healthy_ = terms_.q[i] >= limits.stroke_min && terms_.q[i] <= limits.stroke_max;
   }
   if (!healthy_) return false;
+  mass_inverse_ = dynamics_.massInverse(terms_);
+  terms_fresh_ = true;
   noise_rng_.seed(settings_.noise_seed);
   measure();
   previous_reading_ = feedback_.position;
@@ -76,12 +78,22 @@ bool ArchiPlant::reset(const Pose& pose) {
 }
 
 ArchiPlant::State ArchiPlant::derivative(const State& s, const DriveVector& force,
-                                         Pose& acceleration, archi::MotionTerms& terms) const {
-  State ds{};
+                                         Pose& acceleration, archi::MotionTerms& terms,
+                                         Eigen::Matrix3d& mass_inverse) const {
   if (!dynamics_.motionTerms(s.pose, s.velocity, terms)) {
+    State ds{};
     ds.pose.setConstant(std::numeric_limits<double>::quiet_NaN());
+    ds.velocity.setConstant(std::numeric_limits<double>::quiet_NaN());
     return ds;
   }
+  mass_inverse = dynamics_.massInverse(terms);
+  return rates(s, terms, mass_inverse, force, acceleration);
+}
+
+ArchiPlant::State ArchiPlant::rates(const State& s, const archi::MotionTerms& terms,
+                                    const Eigen::Matrix3d& mass_inverse, const DriveVector& force,
+                                    Pose& acceleration) const {
+  State ds{};
   const DriveVector& q = terms.q;
   const DriveVector& q_dot = terms.drive_velocity;
 
@@ -105,7 +117,7 @@ ArchiPlant::State ArchiPlant::derivative(const State& s, const DriveVector& forc
            settings_.end_stop_damping * std::max(0.0, q_dot[i]);
     resisting[i] = r;
   }
-  acceleration = dynamics_.acceleration(terms, applied - resisting);
+  acceleration = dynamics_.acceleration(terms, mass_inverse, applied - resisting);
   ds.pose = s.velocity;
   ds.velocity = acceleration;
   ds.amplifier_work = applied.dot(q_dot);
@@ -131,14 +143,18 @@ bool ArchiPlant::step(const DriveVector& force_command) {
   State s{pose_, velocity_, amplifier_work_, dissipated_};
   Pose acceleration;
   archi::MotionTerms terms;
+  Eigen::Matrix3d mass_inverse;
   for (int n = 0; n < settings_.substeps; ++n) {
     const DriveVector f_start = forceAt(force_, target, 2 * n);
     const DriveVector f_mid = forceAt(force_, target, 2 * n + 1);
     const DriveVector f_end = forceAt(force_, target, 2 * n + 2);
-    const State k1 = derivative(s, f_start, acceleration, terms);
-    const State k2 = derivative(add(s, k1, h / 2), f_mid, acceleration, terms);
-    const State k3 = derivative(add(s, k2, h / 2), f_mid, acceleration, terms);
-    const State k4 = derivative(add(s, k3, h), f_end, acceleration, terms);
+    // The first stage is at the state the last step ended in, whose terms it kept.
+    const State k1 = n == 0 && terms_fresh_
+                         ? rates(s, terms_, mass_inverse_, f_start, acceleration)
+                         : derivative(s, f_start, acceleration, terms, mass_inverse);
+    const State k2 = derivative(add(s, k1, h / 2), f_mid, acceleration, terms, mass_inverse);
+    const State k3 = derivative(add(s, k2, h / 2), f_mid, acceleration, terms, mass_inverse);
+    const State k4 = derivative(add(s, k3, h), f_end, acceleration, terms, mass_inverse);
     State next = s;
     next.pose += h / 6 * (k1.pose + 2 * k2.pose + 2 * k3.pose + k4.pose);
     next.velocity += h / 6 * (k1.velocity + 2 * k2.velocity + 2 * k3.velocity + k4.velocity);
@@ -156,7 +172,8 @@ bool ArchiPlant::step(const DriveVector& force_command) {
   }
   force_ = forceAt(force_, target, 2 * settings_.substeps);
   // The acceleration and drive motion at the new state, for the sensors and the record.
-  derivative(s, force_, acceleration, terms);
+  // (An unreachable state leaves terms as they were: then not the state's.)
+  const bool fresh = derivative(s, force_, acceleration, terms, mass_inverse).pose.allFinite();
   if (!acceleration.allFinite()) {
     healthy_ = false;
     return false;
@@ -167,6 +184,8 @@ bool ArchiPlant::step(const DriveVector& force_command) {
   dissipated_ = s.dissipated;
   acceleration_ = acceleration;
   terms_ = terms;
+  mass_inverse_ = mass_inverse;
+  terms_fresh_ = fresh;
   time_ += period_;
   measure();
   return true;

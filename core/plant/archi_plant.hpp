@@ -78,9 +78,13 @@ class ArchiPlant {
     Pose pose, velocity;
     double amplifier_work, dissipated;
   };
-  /// The mechanical state's rate under amplifier output `force`.
+  /// The mechanical state's rate under amplifier output `force`; `terms` and `mass_inverse`
+  /// get the motion terms at s.
   State derivative(const State& s, const DriveVector& force, Pose& acceleration,
-                   archi::MotionTerms& terms) const;
+                   archi::MotionTerms& terms, Eigen::Matrix3d& mass_inverse) const;
+  /// The same from the motion terms at s already computed.
+  State rates(const State& s, const archi::MotionTerms& terms, const Eigen::Matrix3d& mass_inverse,
+              const DriveVector& force, Pose& acceleration) const;
   /// Amplifier output k half-substeps into the period: the first-order force loop under a held
   /// command has an exact solution, so it is not integrated numerically.
   DriveVector forceAt(const DriveVector& start, const DriveVector& target, int half_steps) const {
@@ -101,6 +105,10 @@ class ArchiPlant {
   bool healthy_ = true;
 
   archi::MotionTerms terms_{};  // at the current state
+  // The current state's inverse task mass: with terms_, the first RK4 stage of the next step
+  // (at this state) needs no kinematics.
+  Eigen::Matrix3d mass_inverse_ = Eigen::Matrix3d::Identity();
+  bool terms_fresh_ = false;  // terms_ and mass_inverse_ are the current state's
   DriveFeedback feedback_;
   DriveVector previous_reading_ = DriveVector::Zero();
   std::mt19937_64 noise_rng_;

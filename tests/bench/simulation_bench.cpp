@@ -96,18 +96,28 @@ void BM_ProgramPreview(benchmark::State& state) {
 }
 BENCHMARK(BM_ProgramPreview)->Name("program/preview-20-steps")->Unit(benchmark::kMillisecond);
 
+/// The paper's move under min-inf as a study cell runs it: only the applied strategy solved
+/// (range 1), and as the console's comparison runs it, all three solved each cycle (range 0).
 void BM_PaperExperiment(benchmark::State& state) {
   const auto& c = archiConfig();
   experiment::MoveExperimentSettings settings;
   settings.strategy = distribution::Strategy::kMinInfinityNorm;
-  for (auto _ : state)
-    benchmark::DoNotOptimize(
-        experiment::runArchiMove(c.model, c.control, c.plant, paperMove(), settings));
+  settings.all_strategies = state.range(0) == 0;
+  experiment::MoveRun run;
+  for (auto _ : state) {
+    experiment::runArchiMove(c.model, c.control, c.plant, paperMove(), settings, run);
+    benchmark::DoNotOptimize(run.summary.peak_force);
+  }
   state.counters["realtime_factor"] = benchmark::Counter(
       0.5 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_PaperExperiment)
+    ->Name("experiment/archi-paper-all-strategies")
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperExperiment)
     ->Name("experiment/archi-paper-one-strategy")
+    ->Arg(1)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -61,9 +61,18 @@ bool ArchiDynamics::motionTerms(const Pose& pose, const Pose& velocity, MotionTe
 }
 
 Pose ArchiDynamics::acceleration(const MotionTerms& t, const DriveVector& force) const {
+  return acceleration(t, massInverse(t), force);
+}
+
+Eigen::Matrix3d ArchiDynamics::massInverse(const MotionTerms& t) const {
   // M is symmetric positive definite and 3×3: the closed-form inverse is exact enough and
   // several times cheaper than a factorisation.
-  return taskMass(t.jm).inverse() * (t.jm.transpose() * (force - drive_mass_ * t.bias));
+  return taskMass(t.jm).inverse();
+}
+
+Pose ArchiDynamics::acceleration(const MotionTerms& t, const Eigen::Matrix3d& mass_inverse,
+                                 const DriveVector& force) const {
+  return mass_inverse * (t.jm.transpose() * (force - drive_mass_ * t.bias));
 }
 
 DriveVector ArchiDynamics::driveAccelerationBias(const Pose& pose, const Pose& velocity) const {

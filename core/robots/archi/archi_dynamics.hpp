@@ -51,6 +51,12 @@ class ArchiDynamics {
   /// ẍ (m/s², m/s², rad/s²) under net drive forces F (N, 4), from precomputed terms.
   Pose acceleration(const MotionTerms& terms, const DriveVector& force) const;
 
+  /// (M_x + J_mᵀ M_q J_m)⁻¹ at `terms`: computed once for several forces at one state.
+  Eigen::Matrix3d massInverse(const MotionTerms& terms) const;
+  /// acceleration(terms, force) with massInverse(terms) already computed: the same numbers.
+  Pose acceleration(const MotionTerms& terms, const Eigen::Matrix3d& mass_inverse,
+                    const DriveVector& force) const;
+
   /// ẍ (m/s², m/s², rad/s²) under net drive forces F (N, 4).
   Pose forwardDynamics(const Pose& pose, const Pose& velocity, const DriveVector& force) const;
 
