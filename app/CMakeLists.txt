@@ -8,11 +8,17 @@ target_include_directories(nacelle_program_report PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(nacelle_program_report PUBLIC nacelle::core nlohmann_json::nlohmann_json
                                              PRIVATE nacelle_warnings)
 
+# The study engine (a study file's cells, their rows and summary): a library of its own so the
+# benchmarks can measure a cell through it against the bare experiment.
+add_library(nacelle_study STATIC sim/number_list.cpp sim/study_file.cpp sim/study_engine.cpp)
+target_include_directories(nacelle_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nacelle_study PUBLIC nacelle::core nacelle::config
+                                    PRIVATE nlohmann_json::nlohmann_json nacelle_warnings)
+
 # nacelle-sim: the headless command line. Its commands live beside its main; the math they
 # print comes from nacelle::core.
 add_executable(nacelle-sim
   sim/main.cpp
-  sim/number_list.cpp
   sim/archi_commands.cpp
   sim/robot_options.cpp
   sim/run_commands.cpp
@@ -20,13 +26,11 @@ add_executable(nacelle-sim
   sim/output_options.cpp
   sim/dextar_commands.cpp
   sim/program_commands.cpp
-  sim/study_file.cpp
-  sim/study_engine.cpp
   sim/study_commands.cpp
 )
 target_include_directories(nacelle-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle-sim PRIVATE nacelle::core nacelle::config nacelle::figures CLI11::CLI11
-                                          nacelle_program_report
+                                          nacelle_program_report nacelle_study
                                           nlohmann_json::nlohmann_json nacelle_warnings)
 
 find_package(spdlog REQUIRED)

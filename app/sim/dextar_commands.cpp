@@ -1,12 +1,16 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "sim/dextar_commands.hpp"
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <mutex>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -219,6 +223,7 @@ struct MapOptions {
   std::string magnitudes = "0,0.5,1,1.5,2,2.5,3,4";
   std::string scales;  ///< the stiffness map: k_eff scales, one row each, at one duration
   double duration = 0.8;
+  int jobs = 0;  ///< threads, 0: every core
 };
 
 std::string plantDescription(const config::DextarConfig& config) {
@@ -270,31 +275,78 @@ void runMapCommand(const MapOptions& o) {
                            std::to_string(config.loop_stiffness / 1e6).substr(0, 4) + " N/µm"
                      : plantDescription(config);
   const std::string what = by_stiffness ? "dextar-stiffness-map" : "dextar-crossing-map";
-  Progress progress(what, 2 * scales.size() * durations.size() * magnitudes.size());
-  for (int sign : {1, -1}) {
+  if (o.jobs < 0 || o.jobs > 1024) throw UsageError("--jobs: expected 1 to 1024 (0: every core)");
+
+  // The cells in the map's order (sign, scale, duration, magnitude), run on every core: each
+  // is independent, so the map is the same whatever the threads.
+  struct MapCell {
+    int sign;
+    double scale, duration, magnitude;
+    double cost;  ///< simulated time × plant sub-steps, to start the longest first
+  };
+  std::vector<MapCell> cells;
+  for (int sign : {1, -1})
     for (double scale : scales) {
       plant::FiveBarPlantParameters plant = config.plant;
       plant.loop_stiffness *= scale;
-      for (double duration : durations) {
-        ui::CrossingMapRow row;
-        row.sign = sign;
-        row.duration = duration;
-        row.stiffness_scale = scale;
-        for (double magnitude : magnitudes) {
-          experiment::CrossingSettings settings;
-          settings.duration = duration;
-          settings.crossing_time = 0.375 * duration;  // the paper's 0.3 s of 0.8 s
-          // The paper's η = [−2, 2] is sign +1 at magnitude 2.
-          settings.eta = sign * magnitude * five_bar::Joints(-1.0, 1.0);
-          const experiment::CrossingRun run =
-              experiment::runCrossing(config.model, config.control, plant, settings);
-          row.crossing_speed = run.summary.crossing_speed;
-          row.cells.push_back(run.summary);
-          progress.step();
-        }
-        map.rows.push_back(row);
+      const int substeps =
+          plant::FiveBarPlant(config.model, plant, 1.0 / config.control.rate).substeps();
+      for (double duration : durations)
+        for (double magnitude : magnitudes)
+          cells.push_back({sign, scale, duration, magnitude, (duration + 0.2) * substeps});
+    }
+  std::vector<experiment::CrossingSummary> results(cells.size());
+  // Longest first: the short cells then fill the threads' tails, instead of one thread
+  // finishing the longest alone.
+  std::vector<std::size_t> order(cells.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&cells](std::size_t a, std::size_t b) {
+    return cells[a].cost > cells[b].cost;
+  });
+  Progress progress(what, cells.size());
+  std::mutex lock;  // the progress and the first failure
+  std::exception_ptr failure;
+  std::atomic<std::size_t> next{0};
+  const auto worker = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < order.size();) {
+      try {
+        const MapCell& cell = cells[order[i]];
+        plant::FiveBarPlantParameters plant = config.plant;
+        plant.loop_stiffness *= cell.scale;
+        experiment::CrossingSettings settings;
+        settings.duration = cell.duration;
+        settings.crossing_time = 0.375 * cell.duration;  // the paper's 0.3 s of 0.8 s
+        // The paper's η = [−2, 2] is sign +1 at magnitude 2.
+        settings.eta = cell.sign * cell.magnitude * five_bar::Joints(-1.0, 1.0);
+        results[order[i]] =
+            experiment::runCrossing(config.model, config.control, plant, settings).summary;
+        const std::lock_guard<std::mutex> guard(lock);
+        progress.step();
+      } catch (...) {
+        const std::lock_guard<std::mutex> guard(lock);
+        if (!failure) failure = std::current_exception();
+        next = order.size();
+        return;
       }
     }
+  };
+  const unsigned jobs = o.jobs == 0 ? std::max(1u, std::thread::hardware_concurrency())
+                                    : static_cast<unsigned>(o.jobs);
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < std::min<std::size_t>(jobs, cells.size()); ++t)
+    pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  for (std::size_t first = 0; first < cells.size(); first += magnitudes.size()) {
+    ui::CrossingMapRow row;
+    row.sign = cells[first].sign;
+    row.duration = cells[first].duration;
+    row.stiffness_scale = cells[first].scale;
+    for (std::size_t k = 0; k < magnitudes.size(); ++k) {
+      row.crossing_speed = results[first + k].crossing_speed;
+      row.cells.push_back(results[first + k]);
+    }
+    map.rows.push_back(row);
   }
   const std::string& name = what;
   if (!plots_dir.empty()) {
@@ -307,12 +359,12 @@ void runMapCommand(const MapOptions& o) {
   }
   json rows = json::array();
   for (const ui::CrossingMapRow& row : map.rows) {
-    json cells = json::array();
+    json row_cells = json::array();
     for (std::size_t k = 0; k < row.cells.size(); ++k) {
       json cell = summaryJson(row.cells[k]);
       cell["eta"] = toJson(row.sign * magnitudes[k] * five_bar::Joints(-1.0, 1.0));
       cell["magnitude"] = magnitudes[k];
-      cells.push_back(cell);
+      row_cells.push_back(cell);
     }
     rows.push_back({{"duration", row.duration},
                     {"crossing_speed", row.crossing_speed},
@@ -321,7 +373,7 @@ void runMapCommand(const MapOptions& o) {
                                            ? json(row.stiffness_scale * config.loop_stiffness)
                                            : json(nullptr)},
                     {"sign", row.sign},
-                    {"cells", cells}});
+                    {"cells", row_cells}});
   }
   const json result{{"rows", rows},
                     {"eta_direction", {-1.0, 1.0}},
@@ -365,6 +417,7 @@ void addMagnitudesOption(CLI::App& command, MapOptions& o) {
       .add_option("--magnitudes", o.magnitudes,
                   "Overconstraint magnitudes m (N*m), eta = +-m * [-1, 1]")
       ->default_val(o.magnitudes);
+  command.add_option("--jobs", o.jobs, "Threads (0, the default: every core)")->default_val(0);
 }
 
 }  // namespace

@@ -188,6 +188,17 @@ void runStudy(const StudyOptions& o) {
       todo.push_back(g);
     }
   }
+  // The costliest groups first (stable: equal costs keep the index order), so the cheap ones
+  // fill the threads' tails instead of one thread running the longest alone at the end. Rows
+  // are written in index order at the end whatever the order they ran in.
+  {
+    std::vector<std::pair<double, std::size_t>> costly;
+    costly.reserve(todo.size());
+    for (const std::size_t g : todo) costly.emplace_back(engine.groupCost(g), g);
+    std::stable_sort(costly.begin(), costly.end(),
+                     [](const auto& a, const auto& b) { return a.first > b.first; });
+    for (std::size_t i = 0; i < todo.size(); ++i) todo[i] = costly[i].second;
+  }
   // Rows of other shards' groups run into the same folder are kept: they are this study's.
   writeAtomically(csv, sortedCsv(robot, rows));
 

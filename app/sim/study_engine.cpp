@@ -194,6 +194,7 @@ class ArchiStudy final : public StudyEngine {
   std::size_t groups() const override { return groups_; }
   std::size_t cellsPerGroup() const override { return cells_.size(); }
   std::string runGroup(std::size_t group) const override;
+  double groupCost(std::size_t group) const override;
 
  private:
   struct CellKind {
@@ -213,11 +214,19 @@ class DextarStudy final : public StudyEngine {
   std::size_t groups() const override { return groups_; }
   std::size_t cellsPerGroup() const override { return 1; }
   std::string runGroup(std::size_t group) const override;
+  double groupCost(std::size_t group) const override;
 
  private:
+  struct Cell {
+    std::string tracker;
+    double scale, duration, magnitude;
+    int sign;
+  };
+  Cell cell(std::size_t group) const;
   StudySpec spec_;
   config::DextarConfig config_;
   std::size_t groups_ = 0;
+  std::vector<int> substeps_;  ///< the plant's sub-steps at each stiffness scale
 };
 
 }  // namespace
@@ -262,6 +271,12 @@ ArchiStudy::ArchiStudy(const StudySpec& spec, const config::ArchiConfig& config)
   }
   groups_ = goals_.size() * spec.durations.size() * spec.profiles.size() *
             static_cast<std::size_t>(spec.samples);
+}
+
+double ArchiStudy::groupCost(std::size_t group) const {
+  // The plant's sub-steps are the same for every case: the move's duration decides.
+  const std::size_t samples = static_cast<std::size_t>(spec_.samples);
+  return spec_.durations[(group / samples / spec_.profiles.size()) % spec_.durations.size()];
 }
 
 const std::string& studyHeader(const std::string& robot) {
@@ -409,9 +424,15 @@ DextarStudy::DextarStudy(const StudySpec& spec, const config::DextarConfig& conf
                        " N·m is beyond the torque limit");
   groups_ = spec.durations.size() * spec.eta_magnitudes.size() * spec.eta_signs.size() *
             spec.stiffness_scales.size() * spec.trackers.size();
+  for (const double s : spec.stiffness_scales) {
+    plant::FiveBarPlantParameters plant = config_.plant;
+    plant.loop_stiffness = config_.compliant_loop ? config_.loop_stiffness * s : 0.0;
+    substeps_.push_back(
+        plant::FiveBarPlant(config_.model, plant, 1.0 / config_.control.rate).substeps());
+  }
 }
 
-std::string DextarStudy::runGroup(std::size_t group) const {
+DextarStudy::Cell DextarStudy::cell(std::size_t group) const {
   // Index = (((duration · magnitudes + magnitude) · signs + sign) · scales + scale) · trackers
   // + tracker: the crossing map's rows and columns, innermost the tracker.
   std::size_t rest = group;
@@ -420,11 +441,28 @@ std::string DextarStudy::runGroup(std::size_t group) const {
     rest /= count;
     return i;
   };
-  const std::string& tracker = spec_.trackers[next(spec_.trackers.size())];
-  const double scale = spec_.stiffness_scales[next(spec_.stiffness_scales.size())];
-  const int sign = spec_.eta_signs[next(spec_.eta_signs.size())];
-  const double magnitude = spec_.eta_magnitudes[next(spec_.eta_magnitudes.size())];
-  const double duration = spec_.durations[next(spec_.durations.size())];
+  Cell c;
+  c.tracker = spec_.trackers[next(spec_.trackers.size())];
+  c.scale = spec_.stiffness_scales[next(spec_.stiffness_scales.size())];
+  c.sign = spec_.eta_signs[next(spec_.eta_signs.size())];
+  c.magnitude = spec_.eta_magnitudes[next(spec_.eta_magnitudes.size())];
+  c.duration = spec_.durations[next(spec_.durations.size())];
+  return c;
+}
+
+double DextarStudy::groupCost(std::size_t group) const {
+  const Cell c = cell(group);  // (the tracker costs nothing)
+  const std::size_t scale = static_cast<std::size_t>(
+      std::find(spec_.stiffness_scales.begin(), spec_.stiffness_scales.end(), c.scale) -
+      spec_.stiffness_scales.begin());
+  return (c.duration + 0.2) * substeps_[scale];  // 0.2 s: the crossing's settle time
+}
+
+std::string DextarStudy::runGroup(std::size_t group) const {
+  const Cell c = cell(group);
+  const std::string& tracker = c.tracker;
+  const double scale = c.scale, magnitude = c.magnitude, duration = c.duration;
+  const int sign = c.sign;
 
   // As run dextar-crossing-map and dextar-stiffness-map set a cell up.
   control::FiveBarControlSettings control = config_.control;

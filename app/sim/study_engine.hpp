@@ -28,6 +28,10 @@ class StudyEngine {
   /// the study, the robot configuration and `group`: never on threads, shards or what ran
   /// before. Safe to call from several threads at once.
   virtual std::string runGroup(std::size_t group) const = 0;
+
+  /// Relative cost of running `group` (its simulated time × sub-steps): the runner starts the
+  /// costliest first, so that the cheap ones fill the threads' tails.
+  virtual double groupCost(std::size_t group) const = 0;
 };
 
 /// The study's engine on the robot configuration `config_file`; throws UsageError when the

@@ -22,5 +22,14 @@ target_link_libraries(nacelle_dextar_bench PRIVATE nacelle_test_support nacelle:
                                                    benchmark::benchmark nacelle_warnings)
 add_test(NAME nacelle_dextar_bench_runs COMMAND nacelle_dextar_bench --benchmark_min_time=0.01)
 
+add_executable(nacelle_study_bench study_bench.cpp)
+target_link_libraries(nacelle_study_bench PRIVATE nacelle_study benchmark::benchmark
+                                                  nacelle_warnings)
+# --benchmark_min_time on the command line does not shorten the overhead benchmarks' own
+# MinTime: the quick run skips them.
+add_test(NAME nacelle_study_bench_runs
+         COMMAND nacelle_study_bench --benchmark_min_time=0.01
+                 --benchmark_filter=cell-)
+
 set_tests_properties(nacelle_core_bench_runs nacelle_sim_bench_runs nacelle_plot_bench_runs
-                     nacelle_dextar_bench_runs PROPERTIES LABELS bench)
+                     nacelle_dextar_bench_runs nacelle_study_bench_runs PROPERTIES LABELS bench)
