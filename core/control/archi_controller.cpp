@@ -38,6 +38,7 @@ bool ArchiController::reset(const DriveVector& measured_position) {
   const archi::ForwardSolution s = forward_.leastSquares(measured_position, std::nullopt);
   if (s.status == archi::ForwardStatus::kNoSolution) return false;
   estimate_ = s.pose;
+  warm_.valid = false;
   blend_elapsed_ = blend_time_ = 0.0;
   previous_ = selected_;
   return true;
@@ -58,7 +59,7 @@ const ControlOutput& ArchiController::step(const DriveVector& measured_position,
                                            const DriveVector& measured_velocity,
                                            const trajectory::CartesianSetpoint& setpoint) {
   const double period = 1.0 / settings_.rate;
-  out_.estimate = forward_.leastSquares(measured_position, estimate_);
+  out_.estimate = forward_.leastSquares(measured_position, estimate_, warm_);
   out_.selected = selected_;
   if (out_.estimate.status == archi::ForwardStatus::kNoSolution || !setpoint.pose.allFinite()) {
     out_.valid = false;
@@ -68,7 +69,9 @@ const ControlOutput& ArchiController::step(const DriveVector& measured_position,
   estimate_ = out_.estimate.pose;
   const archi::ArchiKinematics& kinematics = dynamics_.kinematics();
   const archi::JacobianParts parts = kinematics.jacobianParts(estimate_);
-  out_.velocity = archi::ArchiKinematics::nacelleVelocity(parts.jm, measured_velocity);
+  // J_mᵀJ_m factorised once for the velocity estimate and the min-norm map.
+  const Eigen::LDLT<Eigen::Matrix3d> normal(parts.jm.transpose() * parts.jm);
+  out_.velocity = archi::ArchiKinematics::nacelleVelocity(normal, parts.jm, measured_velocity);
   out_.error = setpoint.pose - estimate_;
   out_.velocity_error = setpoint.velocity - out_.velocity;
 
@@ -101,7 +104,7 @@ const ControlOutput& ArchiController::step(const DriveVector& measured_position,
     if (wanted[static_cast<std::size_t>(index(strategy->strategy()))])
       maps |= strategy->strategy() == Strategy::kTwoArmLike ? distribution::kTwoArmMap
                                                             : distribution::kMinNormMap;
-  const distribution::DriveStatics statics = distribution::archiStatics(parts, maps);
+  const distribution::DriveStatics statics = distribution::archiStatics(parts, maps, &normal);
   for (const auto* strategy : strategies_) {
     const int k = index(strategy->strategy());
     if (wanted[static_cast<std::size_t>(k)]) {

@@ -95,6 +95,7 @@ class ArchiController {
   bool applied_only_ = false;
 
   Pose estimate_ = Pose::Zero();
+  archi::ArchiForwardKinematics::WarmStart warm_;  // the last estimate's kinematics
   ControlOutput out_;
 };
 

@@ -6,7 +6,8 @@
 
 namespace nacelle::distribution {
 
-DriveStatics archiStatics(const archi::JacobianParts& parts, unsigned maps) {
+DriveStatics archiStatics(const archi::JacobianParts& parts, unsigned maps,
+                          const Eigen::LDLT<Eigen::Matrix3d>* normal) {
   DriveStatics s;
   s.jm = parts.jm;
   s.jf = parts.jf;
@@ -21,8 +22,15 @@ DriveStatics archiStatics(const archi::JacobianParts& parts, unsigned maps) {
   s.null_direction.normalize();
 
   if (maps & kMinNormMap) {
-    const Eigen::Matrix3d normal = parts.jm.transpose() * parts.jm;
-    s.min_norm_map = parts.jm * normal.ldlt().solve(Eigen::Matrix3d::Identity());
+    const Eigen::Matrix3d identity = Eigen::Matrix3d::Identity();
+    Eigen::Matrix3d normal_inverse;
+    if (normal) {
+      normal_inverse = normal->solve(identity);
+    } else {
+      normal_inverse =
+          Eigen::LDLT<Eigen::Matrix3d>(parts.jm.transpose() * parts.jm).solve(identity);
+    }
+    s.min_norm_map = parts.jm * normal_inverse;
     // Remove the rounding-level null component the normal equations leave near a pair
     // singularity, where J_mᵀJ_m is poorly conditioned: min-2 must have λ = 0.
     s.min_norm_map -= s.null_direction * (s.null_direction.transpose() * s.min_norm_map);

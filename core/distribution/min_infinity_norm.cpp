@@ -29,8 +29,13 @@ double MinInfinityNorm::optimalLambda(const DriveVector& f0, const DriveVector& 
     }
   }
 
+  // Each candidate's envelope once, for the optimum and then its interval.
+  std::array<double, 17> envelopes;
   double best = std::numeric_limits<double>::infinity();
-  for (int c = 0; c < count; ++c) best = std::min(best, envelope(f0, n, candidates[c]));
+  for (int c = 0; c < count; ++c) {
+    envelopes[static_cast<std::size_t>(c)] = envelope(f0, n, candidates[c]);
+    best = std::min(best, envelopes[static_cast<std::size_t>(c)]);
+  }
 
   // The minimisers form an interval [lo, hi] whose ends are candidates; take the point of it
   // nearest 0. Candidates within rounding of the optimum count as minimisers.
@@ -38,7 +43,7 @@ double MinInfinityNorm::optimalLambda(const DriveVector& f0, const DriveVector& 
   double lo = std::numeric_limits<double>::infinity();
   double hi = -lo;
   for (int c = 0; c < count; ++c) {
-    if (envelope(f0, n, candidates[c]) <= best + tolerance) {
+    if (envelopes[static_cast<std::size_t>(c)] <= best + tolerance) {
       lo = std::min(lo, candidates[c]);
       hi = std::max(hi, candidates[c]);
     }

@@ -104,9 +104,13 @@ bool MoveChecker::checkSample(double t) {
   }
   const archi::DriveJacobian jm = dynamics_->kinematics().jacobian(sp.pose);
   const archi::DriveVector speed = jm * sp.velocity;
-  const archi::Wrench wrench = dynamics_->inverseDynamics(sp.pose, sp.velocity, sp.acceleration);
-  const distribution::DriveStatics statics =
-      distribution::archiStatics(dynamics_->kinematics().jacobianParts(sp.pose));
+  const archi::Wrench wrench =
+      dynamics_->inverseDynamics(jm, sp.pose, sp.velocity, sp.acceleration);
+  // Only the map the checked strategy uses.
+  const distribution::DriveStatics statics = distribution::archiStatics(
+      dynamics_->kinematics().jacobianParts(sp.pose),
+      distribution_->strategy() == distribution::Strategy::kTwoArmLike ? distribution::kTwoArmMap
+                                                                       : distribution::kMinNormMap);
   distribution::DistributionResult forces;
   distribution_->distribute(statics, wrench, forces);
   for (int i = 0; i < 4; ++i) {

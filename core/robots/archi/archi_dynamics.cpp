@@ -95,7 +95,11 @@ Pose ArchiDynamics::forwardDynamics(const Pose& pose, const Pose& velocity,
 
 Wrench ArchiDynamics::inverseDynamics(const Pose& pose, const Pose& velocity,
                                       const Pose& acceleration) const {
-  const DriveJacobian jm = kinematics_.jacobian(pose);
+  return inverseDynamics(kinematics_.jacobian(pose), pose, velocity, acceleration);
+}
+
+Wrench ArchiDynamics::inverseDynamics(const DriveJacobian& jm, const Pose& pose,
+                                      const Pose& velocity, const Pose& acceleration) const {
   return taskMass(jm) * acceleration +
          jm.transpose() * (drive_mass_ * driveAccelerationBias(pose, velocity));
 }

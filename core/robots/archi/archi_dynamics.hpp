@@ -63,6 +63,9 @@ class ArchiDynamics {
   /// The wrench W = (M_x + J_mᵀM_qJ_m) ẍ + J_mᵀ M_q J̇_m ẋ (N, N, N·m) that the drive forces must
   /// produce, J_mᵀ F = W, for the motion (pose, velocity, acceleration).
   Wrench inverseDynamics(const Pose& pose, const Pose& velocity, const Pose& acceleration) const;
+  /// The same with jm = kinematics().jacobian(pose) already computed.
+  Wrench inverseDynamics(const DriveJacobian& jm, const Pose& pose, const Pose& velocity,
+                         const Pose& acceleration) const;
 
   /// ½ ẋᵀ (M_x + J_mᵀ M_q J_m) ẋ (J).
   double kineticEnergy(const Pose& pose, const Pose& velocity) const;

@@ -2,6 +2,7 @@
 #include "robots/archi/archi_forward_kinematics.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numbers>
 
@@ -114,9 +115,28 @@ ForwardSolution ArchiForwardKinematics::leastSquares(const DriveVector& q,
     }
   }
 
+  return iterate(q, x, nullptr);
+}
+
+ForwardSolution ArchiForwardKinematics::leastSquares(const DriveVector& q, const Pose& guess,
+                                                     WarmStart& warm) const {
+  if (!q.allFinite()) return ForwardSolution{};
+  return iterate(q, guess, &warm);
+}
+
+ForwardSolution ArchiForwardKinematics::iterate(const DriveVector& q, Pose x,
+                                                WarmStart* warm) const {
+  ForwardSolution out;
   DriveVector predicted;
   DriveJacobian jm;
-  if (!kinematics_.inverse(x, predicted, jm)) return out;
+  // Bit for bit the last iterate (memcmp: −0 is not +0 to sin): its kinematics are known.
+  if (warm && warm->valid && std::memcmp(warm->pose.data(), x.data(), sizeof(double) * 3) == 0) {
+    predicted = warm->predicted;
+    jm = warm->jm;
+  } else if (!kinematics_.inverse(x, predicted, jm)) {
+    if (warm) warm->valid = false;
+    return out;
+  }
   double residual = (q - predicted).norm();
   out.status = ForwardStatus::kNotConverged;
   for (int it = 1; it <= options_.max_iterations; ++it) {
@@ -148,6 +168,7 @@ ForwardSolution ArchiForwardKinematics::leastSquares(const DriveVector& q,
   }
   out.pose = x;
   out.residual = residual;
+  if (warm) *warm = WarmStart{x, predicted, jm, true};
   return out;
 }
 

@@ -45,6 +45,18 @@ class ArchiForwardKinematics {
   /// three-drive solution that best predicts the fourth drive.
   ForwardSolution leastSquares(const DriveVector& q, const std::optional<Pose>& guess) const;
 
+  /// The last iterate of a solve and its drive positions and J_m: a control loop's next guess
+  /// is that iterate, so its inverse kinematics need not be computed again.
+  struct WarmStart {
+    Pose pose = Pose::Zero();
+    DriveVector predicted = DriveVector::Zero();
+    DriveJacobian jm = DriveJacobian::Zero();
+    bool valid = false;
+  };
+  /// leastSquares(q, guess), reusing `warm` when it holds `guess` exactly and leaving the last
+  /// iterate in it: the same numbers, one inverse kinematics fewer. RT-safe.
+  ForwardSolution leastSquares(const DriveVector& q, const Pose& guess, WarmStart& warm) const;
+
   /// The exact pose from three drives, leaving out drive `omitted` (0–3). Two poses may fit;
   /// the one nearest `reference` is returned, θ unwrapped to within π of reference θ.
   ForwardSolution subset(const DriveVector& q, int omitted, const Pose& reference) const;
@@ -53,6 +65,9 @@ class ArchiForwardKinematics {
   int subsetCandidates(const DriveVector& q, int omitted, std::array<Pose, 2>& poses) const;
 
  private:
+  /// Gauss–Newton from x (q finite).
+  ForwardSolution iterate(const DriveVector& q, Pose x, WarmStart* warm) const;
+
   ArchiKinematics kinematics_;
   ForwardOptions options_;
 };

@@ -105,4 +105,9 @@ Pose ArchiKinematics::nacelleVelocity(const DriveJacobian& jm, const DriveVector
   return normal.ldlt().solve(jm.transpose() * drive_velocity);
 }
 
+Pose ArchiKinematics::nacelleVelocity(const Eigen::LDLT<Eigen::Matrix3d>& normal,
+                                      const DriveJacobian& jm, const DriveVector& drive_velocity) {
+  return normal.solve(jm.transpose() * drive_velocity);
+}
+
 }  // namespace nacelle::archi

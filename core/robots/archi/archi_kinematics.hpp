@@ -7,6 +7,7 @@
 // drives 1, 2) and B34 = C + d·u (arms of drives 3, 4). With s = sqrt(L² − y_B²):
 //   q1 = x12 − s1, q2 = x12 + s1, q3 = x34 − s2, q4 = x34 + s2.
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "robots/archi/archi_model.hpp"
@@ -56,6 +57,9 @@ class ArchiKinematics {
   /// Least-squares nacelle velocity from drive velocities, ẋ = J_m⁺ q̇ (paper eq. 2);
   /// (m/s, m/s, rad/s) from m/s.
   static Pose nacelleVelocity(const DriveJacobian& jm, const DriveVector& drive_velocity);
+  /// The same with J_mᵀJ_m already factorised.
+  static Pose nacelleVelocity(const Eigen::LDLT<Eigen::Matrix3d>& normal, const DriveJacobian& jm,
+                              const DriveVector& drive_velocity);
 
  private:
   ArchiModel model_;
