@@ -38,8 +38,10 @@ bool FiveBarPlant::reset(const Point& c) {
 }
 
 FiveBarPlant::Rates FiveBarPlant::accelerations(const FiveBarState& s, const Joints& torque) const {
-  const five_bar::Jacobians j = kinematics_.jacobians(s.x, s.q);
-  const Eigen::Vector2d bias = kinematics_.velocityProduct(s.x, s.q, s.x_dot, s.q_dot);
+  // The elbows once for the Jacobians and the velocity product.
+  const five_bar::Elbows e = kinematics_.elbows(s.q);
+  const five_bar::Jacobians j = kinematics_.jacobians(s.x, s.q, e);
+  const Eigen::Vector2d bias = kinematics_.velocityProduct(s.x, e, s.x_dot, s.q_dot);
   // The KKT system by its Schur complement: with M_q and M_x diagonal, q̈ = M_q⁻¹(f + Bᵀλ) and
   // ẍ = M_x⁻¹Aᵀλ, and the constraint B q̈ + A ẍ = −bias leaves a 2×2 system for λ,
   // S λ = −bias − B M_q⁻¹ f with S = B M_q⁻¹ Bᵀ + A M_x⁻¹ Aᵀ, positive definite whenever [B A]
@@ -116,7 +118,7 @@ bool FiveBarPlant::project(FiveBarState& s) const {
     const five_bar::Elbows e = kinematics_.elbows(s.q);
     const Eigen::Vector2d h((s.x - e.b).squaredNorm() - l * l, (s.x - e.d).squaredNorm() - l * l);
     if (h.cwiseAbs().maxCoeff() < 1e-14) break;
-    const five_bar::Jacobians j = kinematics_.jacobians(s.x, s.q);
+    const five_bar::Jacobians j = kinematics_.jacobians(s.x, s.q, e);
     Eigen::Matrix<double, 2, 4> g;
     g << j.b, j.a;
     const Eigen::Matrix<double, 4, 1> step = -g.transpose() * (g * g.transpose()).inverse() * h;

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The study engine's own cost per cell: one cell through StudyEngine::runGroup (the ARCHI move
-// check, the plant draw, the CSV row) against the bare experiment it wraps (runArchiMove,
-// runCrossing), the same cell both ways. The overhead benchmarks run the two alternately in
-// each iteration, so a noisy host (other builds on its cores) slows both alike, and report
-// overhead_pct = 100 (engine − bare) / bare.
+// The study engine's own cost per cell: one cell through StudyEngine::runGroup (the plant
+// draw, the CSV row; for ARCHI also the move check every cell starts with) against the bare
+// experiment it wraps (runArchiMove, runCrossing), the same cell both ways. The overhead
+// benchmarks run the two alternately in each iteration, in alternating order, so a noisy host
+// (other builds on its cores) slows both alike, and report overhead_pct = 100 (engine − bare)
+// / bare. ARCHI's is given twice: against the experiment alone (/0: the move check counts as
+// overhead) and against the move check and the experiment (/1: the engine's own machinery).
 //
 //   build/default/tests/bench/nacelle_study_bench
 #include <benchmark/benchmark.h>
@@ -18,6 +20,7 @@
 #include "experiment/dextar_crossing_experiment.hpp"
 #include "sim/study_engine.hpp"
 #include "sim/study_file.hpp"
+#include "trajectory/move_check.hpp"
 
 namespace nacelle {
 namespace {
@@ -40,12 +43,18 @@ std::unique_ptr<sim::StudyEngine> engine(const char* text, const char* robot) {
                               config::defaultRobotConfig(robot).string());
 }
 
-/// The ARCHI cell as the engine runs it, without the engine: the same move, plant and settings.
-void bareArchiCell(experiment::MoveRun& run) {
+/// The ARCHI cell as the engine runs it, without the engine: the same move, plant and settings,
+/// after the same move check if `check`.
+void bareArchiCell(experiment::MoveRun& run, bool check = false) {
   static const config::ArchiConfig c = config::loadArchiConfig(config::defaultRobotConfig("archi"));
   const trajectory::CartesianMove move(
       archi::Pose(0.95, -0.5, std::numbers::pi / 2), archi::Pose(1.35, -0.65, 0.0),
       trajectory::MotionProfile(trajectory::ProfileKind::kSineRamp, 0.4));
+  if (check) {
+    static const archi::ArchiDynamics dynamics(c.model);
+    static const distribution::MinInfinityNorm min_inf;
+    benchmark::DoNotOptimize(trajectory::checkMove(move, dynamics, min_inf).ok());
+  }
   experiment::MoveExperimentSettings settings;
   settings.strategy = distribution::Strategy::kMinInfinityNorm;
   settings.all_strategies = false;
@@ -93,14 +102,19 @@ template <typename Bare>
 void overhead(benchmark::State& state, const sim::StudyEngine& e, Bare bare) {
   using clock = std::chrono::steady_clock;
   double engine_s = 0.0, bare_s = 0.0;
+  bool engine_first = true;
   for (auto _ : state) {
-    const auto t0 = clock::now();
-    benchmark::DoNotOptimize(e.runGroup(0));
-    const auto t1 = clock::now();
-    bare();
-    const auto t2 = clock::now();
-    engine_s += std::chrono::duration<double>(t1 - t0).count();
-    bare_s += std::chrono::duration<double>(t2 - t1).count();
+    for (int k = 0; k < 2; ++k) {
+      const bool engine_now = (k == 0) == engine_first;
+      const auto t0 = clock::now();
+      if (engine_now) {
+        benchmark::DoNotOptimize(e.runGroup(0));
+      } else {
+        bare();
+      }
+      (engine_now ? engine_s : bare_s) += std::chrono::duration<double>(clock::now() - t0).count();
+    }
+    engine_first = !engine_first;
   }
   const double n = static_cast<double>(state.iterations());
   state.counters["engine_ms"] = 1e3 * engine_s / n;
@@ -111,12 +125,15 @@ void overhead(benchmark::State& state, const sim::StudyEngine& e, Bare bare) {
 void BM_ArchiEngineOverhead(benchmark::State& state) {
   const auto e = engine(kArchiStudy, "archi");
   experiment::MoveRun run;
-  overhead(state, *e, [&run] { bareArchiCell(run); });
+  const bool check = state.range(0) == 1;
+  overhead(state, *e, [&run, check] { bareArchiCell(run, check); });
 }
 BENCHMARK(BM_ArchiEngineOverhead)
     ->Name("study/archi-engine-overhead")
+    ->Arg(0)
+    ->Arg(1)
     ->Unit(benchmark::kMillisecond)
-    ->MinTime(2.0);
+    ->MinTime(3.0);
 
 void BM_DextarEngineOverhead(benchmark::State& state) {
   const auto e = engine(kDextarStudy, "dextar");
@@ -125,7 +142,7 @@ void BM_DextarEngineOverhead(benchmark::State& state) {
 BENCHMARK(BM_DextarEngineOverhead)
     ->Name("study/dextar-engine-overhead")
     ->Unit(benchmark::kMillisecond)
-    ->MinTime(2.0);
+    ->MinTime(3.0);
 
 }  // namespace
 }  // namespace nacelle
