@@ -10,7 +10,8 @@
 //   build/default/tests/bench/nacelle_study_bench
 #include <benchmark/benchmark.h>
 
-#include <chrono>
+#include <time.h>
+
 #include <numbers>
 
 #include "config/archi_config.hpp"
@@ -97,22 +98,30 @@ void BM_DextarCellBare(benchmark::State& state) {
 }
 BENCHMARK(BM_DextarCellBare)->Name("study/dextar-cell-bare")->Unit(benchmark::kMillisecond);
 
-/// Engine and bare cell alternately; the figures are the totals of each over the iterations.
+/// The thread's CPU time (s): unlike the wall clock, it does not count the time other
+/// processes on the host take the core away.
+double threadSeconds() {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+/// Engine and bare cell alternately; the figures are the totals of each over the iterations
+/// (thread CPU time).
 template <typename Bare>
 void overhead(benchmark::State& state, const sim::StudyEngine& e, Bare bare) {
-  using clock = std::chrono::steady_clock;
   double engine_s = 0.0, bare_s = 0.0;
   bool engine_first = true;
   for (auto _ : state) {
     for (int k = 0; k < 2; ++k) {
       const bool engine_now = (k == 0) == engine_first;
-      const auto t0 = clock::now();
+      const double t0 = threadSeconds();
       if (engine_now) {
         benchmark::DoNotOptimize(e.runGroup(0));
       } else {
         bare();
       }
-      (engine_now ? engine_s : bare_s) += std::chrono::duration<double>(clock::now() - t0).count();
+      (engine_now ? engine_s : bare_s) += threadSeconds() - t0;
     }
     engine_first = !engine_first;
   }
