@@ -6,6 +6,7 @@
 // is 3×4, so its null space is one line: forces along it squeeze or stretch the nacelle and
 // move nothing.
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "robots/archi/archi_kinematics.hpp"
@@ -32,7 +33,18 @@ struct DriveStatics {
   DriveVector null_direction;
 };
 
-/// Statics at a reachable pose away from pair singularities (y_B ≠ 0).
-DriveStatics archiStatics(const archi::JacobianParts& parts);
+/// Which strategy maps archiStatics builds: a controller applying one strategy needs one.
+enum StaticsMaps : unsigned {
+  kMinNormMap = 1,  ///< min_norm_map (min-2 and min-inf)
+  kTwoArmMap = 2,   ///< two_arm_map (two-arm)
+  kAllMaps = kMinNormMap | kTwoArmMap,
+};
+
+/// Statics at a reachable pose away from pair singularities (y_B ≠ 0). The maps not in `maps`
+/// are zero.
+/// `normal`, when given, is the LDLT of parts.jmᵀ parts.jm (the controller's velocity estimate
+/// factorised it already).
+DriveStatics archiStatics(const archi::JacobianParts& parts, unsigned maps = kAllMaps,
+                          const Eigen::LDLT<Eigen::Matrix3d>* normal = nullptr);
 
 }  // namespace nacelle::distribution

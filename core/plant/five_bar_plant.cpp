@@ -38,8 +38,10 @@ bool FiveBarPlant::reset(const Point& c) {
 }
 
 FiveBarPlant::Rates FiveBarPlant::accelerations(const FiveBarState& s, const Joints& torque) const {
-  const five_bar::Jacobians j = kinematics_.jacobians(s.x, s.q);
-  const Eigen::Vector2d bias = kinematics_.velocityProduct(s.x, s.q, s.x_dot, s.q_dot);
+  // The elbows once for the Jacobians and the velocity product.
+  const five_bar::Elbows e = kinematics_.elbows(s.q);
+  const five_bar::Jacobians j = kinematics_.jacobians(s.x, s.q, e);
+  const Eigen::Vector2d bias = kinematics_.velocityProduct(s.x, e, s.x_dot, s.q_dot);
   // The KKT system by its Schur complement: with M_q and M_x diagonal, q̈ = M_q⁻¹(f + Bᵀλ) and
   // ẍ = M_x⁻¹Aᵀλ, and the constraint B q̈ + A ẍ = −bias leaves a 2×2 system for λ,
   // S λ = −bias − B M_q⁻¹ f with S = B M_q⁻¹ Bᵀ + A M_x⁻¹ Aᵀ, positive definite whenever [B A]
@@ -63,41 +65,47 @@ FiveBarPlant::Rates FiveBarPlant::accelerations(const FiveBarState& s, const Joi
 }
 
 Eigen::Vector2d FiveBarPlant::tensions(const FiveBarState& s) const {
-  const double l = kinematics_.model().link_length, k = parameters_.loop_stiffness;
-  if (!(k > 0.0)) return Eigen::Vector2d::Zero();
-  const five_bar::Elbows e = kinematics_.elbows(s.q);
+  if (!(parameters_.loop_stiffness > 0.0)) return Eigen::Vector2d::Zero();
+  return tensions(s, kinematics_.elbows(s.q));
+}
+
+Eigen::Vector2d FiveBarPlant::tensions(const FiveBarState& s, const five_bar::Elbows& e) const {
+  if (!(parameters_.loop_stiffness > 0.0)) return Eigen::Vector2d::Zero();
   const Point elbow[2] = {e.b, e.d};
   const Point motor[2] = {kinematics_.motorA(), kinematics_.motorE()};
   Eigen::Vector2d t;
   for (int i = 0; i < 2; ++i) {
-    const Point r = s.x - elbow[i];
-    const double length = r.norm();
+    const Point chain = s.x - elbow[i];
     const Point radial = elbow[i] - motor[i];
-    const Point elbow_velocity = s.q_dot[i] * Point(-radial.y(), radial.x());
-    const double stretch_rate = r.dot(s.x_dot - elbow_velocity) / length;
-    t[i] = k * (length - l) + loop_damping_ * stretch_rate;
+    t[i] = tension(chain, chain.norm(), Point(-radial.y(), radial.x()), s.q_dot[i], s.x_dot);
   }
   return t;
 }
 
 FiveBarPlant::Rates FiveBarPlant::compliantAccelerations(const FiveBarState& s,
                                                          const Joints& torque) const {
+  // One pass per chain: the elbows' trigonometry and each chain's length are paid once for
+  // the tension and the direction both (an evaluation is a chain of dependent latencies, 40
+  // of them a control cycle).
   const five_bar::Elbows e = kinematics_.elbows(s.q);
   const Point elbow[2] = {e.b, e.d};
   const Point motor[2] = {kinematics_.motorA(), kinematics_.motorE()};
-  const Eigen::Vector2d t = tensions(s);
   Rates r;
   Point platform_force = Point::Zero();
   for (int i = 0; i < 2; ++i) {
-    const Point u = (s.x - elbow[i]).normalized();
+    const Point chain = s.x - elbow[i];
+    const double squared = chain.squaredNorm();
+    const double length = std::sqrt(squared);
+    const Point u = squared > 0.0 ? Point(chain / length) : chain;  // chain.normalized()
     const Point radial = elbow[i] - motor[i];
     const Point d_elbow(-radial.y(), radial.x());  // ∂B_i/∂q_i
+    const double t = tension(chain, length, d_elbow, s.q_dot[i], s.x_dot);
     const double limit = parameters_.torque_limit;
     const double drive =
         std::clamp(torque[i], -limit, limit) -
         parameters_.coulomb[i] * plant::smoothSign(s.q_dot[i], parameters_.coulomb_smoothing);
-    r.q_ddot[i] = (drive + t[i] * u.dot(d_elbow)) / parameters_.motor_inertia[i];
-    platform_force -= t[i] * u;
+    r.q_ddot[i] = (drive + t * u.dot(d_elbow)) / parameters_.motor_inertia[i];
+    platform_force -= t * u;
   }
   r.x_ddot = platform_force / parameters_.platform_mass;
   return r;
@@ -110,7 +118,7 @@ bool FiveBarPlant::project(FiveBarState& s) const {
     const five_bar::Elbows e = kinematics_.elbows(s.q);
     const Eigen::Vector2d h((s.x - e.b).squaredNorm() - l * l, (s.x - e.d).squaredNorm() - l * l);
     if (h.cwiseAbs().maxCoeff() < 1e-14) break;
-    const five_bar::Jacobians j = kinematics_.jacobians(s.x, s.q);
+    const five_bar::Jacobians j = kinematics_.jacobians(s.x, s.q, e);
     Eigen::Matrix<double, 2, 4> g;
     g << j.b, j.a;
     const Eigen::Matrix<double, 4, 1> step = -g.transpose() * (g * g.transpose()).inverse() * h;
@@ -194,6 +202,10 @@ Eigen::Vector2d FiveBarPlant::chainLengths() const {
 
 Eigen::Vector2d FiveBarPlant::chainTensions() const {
   return tensions(state_);
+}
+
+Eigen::Vector2d FiveBarPlant::chainTensions(const five_bar::Elbows& elbows) const {
+  return tensions(state_, elbows);
 }
 
 double FiveBarPlant::constraintError() const {
