@@ -41,6 +41,16 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # Where the programs find robot configs when not installed: the source tree.
 set(NACELLE_RESOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/resources")
 
+# The layers' arrows (core's model, plant, program, experiment; rt's link, config, drives,
+# loop, machine; ui; app), written down once: a wrong include fails the configure, and every
+# build checks again (an include added since).
+include(cmake/check_layers.cmake)
+nacelle_check_layers(${PROJECT_SOURCE_DIR})
+add_custom_target(layer_check ALL
+                  COMMAND ${CMAKE_COMMAND} -DNACELLE_SOURCE_DIR=${PROJECT_SOURCE_DIR} -P
+                          ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake
+                  COMMENT "Checking the layers' includes" VERBATIM)
+
 add_subdirectory(core)
 add_subdirectory(rt)
 add_subdirectory(ui)

@@ -5,7 +5,7 @@ find_package(nlohmann_json 3 REQUIRED)
 # How the command-line tools print a program's preview (nacelle-sim, nacelle-ctl).
 add_library(nacelle_program_report STATIC common/program_report.cpp)
 target_include_directories(nacelle_program_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(nacelle_program_report PUBLIC nacelle::core nlohmann_json::nlohmann_json
+target_link_libraries(nacelle_program_report PUBLIC nacelle::program nlohmann_json::nlohmann_json
                                              PRIVATE nacelle_warnings)
 
 # The study engine (a study file's cells, their rows and summary): a library of its own so the
@@ -63,7 +63,7 @@ add_executable(nacelle-ctl
   ctl/program_command.cpp
 )
 target_include_directories(nacelle-ctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(nacelle-ctl PRIVATE nacelle::link nacelle::core nacelle::config
+target_link_libraries(nacelle-ctl PRIVATE nacelle::link nacelle::model nacelle::config
                                           nacelle_program_report CLI11::CLI11
                                           nlohmann_json::nlohmann_json nacelle_warnings)
 target_compile_definitions(nacelle-ctl PRIVATE NACELLE_VERSION="${PROJECT_VERSION}")

@@ -1,39 +1,69 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
-# The math and models of Nacelle. Links Eigen only: no Qt, no IO, no logging.
-add_library(nacelle_core
+# The math and models of Nacelle, in the layers cmake/check_layers.cmake writes down: Eigen
+# only, no Qt, no IO, no logging. Each layer is a library that links only the layers it may use,
+# so that the RT process links the model, the plant it simulates and the programs, never the
+# experiments.
+
+# What every layer's code shares: the include root, Eigen, the allocation guard and -O3.
+add_library(nacelle_core_flags INTERFACE)
+target_include_directories(nacelle_core_flags INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nacelle_core_flags INTERFACE Eigen3::Eigen)
+# Lets a test switch Eigen's allocation guard on around a control step; costs one branch per
+# Eigen heap allocation, and a control step makes none.
+target_compile_definitions(nacelle_core_flags INTERFACE EIGEN_RUNTIME_NO_MALLOC)
+
+function(nacelle_core_layer name)
+  cmake_parse_arguments(LAYER "" "" "SOURCES;USES" ${ARGN})
+  add_library(nacelle_${name} STATIC ${LAYER_SOURCES})
+  add_library(nacelle::${name} ALIAS nacelle_${name})
+  target_link_libraries(nacelle_${name} PUBLIC nacelle_core_flags ${LAYER_USES}
+                                        PRIVATE nacelle_warnings)
+  # The plant and controller run thousands of times per simulated second; -O3 and no errno
+  # from sqrt (its argument is checked first everywhere) are measurably faster there.
+  target_compile_options(nacelle_${name} PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3 -fno-math-errno>)
+endfunction()
+
+# The model and the math: kinematics, dynamics, force distribution, controllers, trajectories.
+nacelle_core_layer(model SOURCES
   robots/archi/archi_kinematics.cpp
   robots/archi/archi_forward_kinematics.cpp
   robots/archi/archi_workspace.cpp
   robots/archi/archi_dynamics.cpp
   robots/five_bar/five_bar_kinematics.cpp
-  plant/archi_plant.cpp
-  plant/five_bar_plant.cpp
   control/archi_controller.cpp
   control/five_bar_controller.cpp
   trajectory/motion_profile.cpp
   trajectory/cartesian_move.cpp
   trajectory/move_check.cpp
   trajectory/five_bar_move_check.cpp
-  program/program.cpp
-  program/program_preview.cpp
-  program/dextar_program_preview.cpp
   trajectory/stop_generator.cpp
   trajectory/crossing_trajectory.cpp
-  experiment/archi_move_experiment.cpp
-  experiment/dextar_crossing_experiment.cpp
-  experiment/dextar_program_experiment.cpp
   distribution/drive_statics.cpp
   distribution/strategy.cpp
   distribution/two_arm_like.cpp
   distribution/min_euclidean_norm.cpp
   distribution/min_infinity_norm.cpp
 )
+# The simulated robots (the truth the controller never reads).
+nacelle_core_layer(plant USES nacelle::model SOURCES
+  plant/archi_plant.cpp
+  plant/five_bar_plant.cpp
+)
+# Trajectory programs and their previews.
+nacelle_core_layer(program USES nacelle::model SOURCES
+  program/program.cpp
+  program/program_preview.cpp
+  program/dextar_program_preview.cpp
+)
+# Whole simulated experiments: the controller against the plant, for nacelle-sim and studies.
+nacelle_core_layer(experiment USES nacelle::model nacelle::plant nacelle::program SOURCES
+  experiment/archi_move_experiment.cpp
+  experiment/dextar_crossing_experiment.cpp
+  experiment/dextar_program_experiment.cpp
+)
+
+# All of it, for the programs and tests that use every layer.
+add_library(nacelle_core INTERFACE)
 add_library(nacelle::core ALIAS nacelle_core)
-target_include_directories(nacelle_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(nacelle_core PUBLIC Eigen3::Eigen PRIVATE nacelle_warnings)
-# The plant and controller run thousands of times per simulated second; -O3 and no errno from
-# sqrt (its argument is checked first everywhere) are measurably faster there.
-target_compile_options(nacelle_core PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3 -fno-math-errno>)
-# Lets a test switch Eigen's allocation guard on around a control step; costs one branch per
-# Eigen heap allocation, and a control step makes none.
-target_compile_definitions(nacelle_core PUBLIC EIGEN_RUNTIME_NO_MALLOC)
+target_link_libraries(nacelle_core INTERFACE nacelle::model nacelle::plant nacelle::program
+                                             nacelle::experiment)

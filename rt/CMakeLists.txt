@@ -17,7 +17,8 @@ add_library(nacelle_config
 )
 add_library(nacelle::config ALIAS nacelle_config)
 target_include_directories(nacelle_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(nacelle_config PUBLIC nacelle::core PRIVATE yaml-cpp nacelle_warnings)
+target_link_libraries(nacelle_config PUBLIC nacelle::model nacelle::plant nacelle::program
+                                     PRIVATE yaml-cpp nacelle_warnings)
 target_compile_definitions(nacelle_config PRIVATE
   NACELLE_RESOURCE_DIR="${NACELLE_RESOURCE_DIR}")
 
@@ -40,5 +41,5 @@ add_library(nacelle_rt
 )
 add_library(nacelle::rt ALIAS nacelle_rt)
 target_include_directories(nacelle_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(nacelle_rt PUBLIC nacelle::core nacelle::config nacelle::link
+target_link_libraries(nacelle_rt PUBLIC nacelle::model nacelle::config nacelle::link
                                  PRIVATE nacelle_warnings)

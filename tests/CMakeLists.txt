@@ -221,6 +221,10 @@ if(NACELLE_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
+add_test(NAME Layers.TheCheckPassesHereAndNamesAWrongArrow
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/layers/layer_check_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(Layers.TheCheckPassesHereAndNamesAWrongArrow PROPERTIES LABELS unit)
+
 add_test(NAME Licence.StatedInEverySourceFileAndEveryProgram
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/licence_check.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(Licence.StatedInEverySourceFileAndEveryProgram PROPERTIES LABELS unit)

@@ -14,7 +14,7 @@ add_library(nacelle::figures ALIAS nacelle_figures)
 # Each figure file keeps its own small helpers: a few files, nothing to batch.
 set_target_properties(nacelle_figures PROPERTIES UNITY_BUILD OFF)
 target_include_directories(nacelle_figures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(nacelle_figures PUBLIC nacelle::core Qt6::Widgets
+target_link_libraries(nacelle_figures PUBLIC nacelle::model nacelle::experiment Qt6::Widgets
                                       PRIVATE QCustomPlotQt6::QCustomPlotQt6 nacelle_warnings)
 
 # The operator console's widgets.
@@ -49,6 +49,6 @@ add_library(nacelle::ui ALIAS nacelle_ui)
 set_target_properties(nacelle_ui PROPERTIES AUTOMOC ON)
 target_compile_definitions(nacelle_ui PRIVATE NACELLE_VERSION="${PROJECT_VERSION}")
 target_include_directories(nacelle_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(nacelle_ui PUBLIC nacelle::core nacelle::config nacelle::link Qt6::Widgets
+target_link_libraries(nacelle_ui PUBLIC nacelle::model nacelle::program nacelle::config nacelle::link Qt6::Widgets
                                  Qt6::Svg QCustomPlotQt6::QCustomPlotQt6
                                  PRIVATE nacelle_warnings)

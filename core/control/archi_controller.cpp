@@ -4,12 +4,12 @@
 #include <cmath>
 #include <numbers>
 
-#include "plant/friction.hpp"
+#include "robots/friction.hpp"
 
 namespace nacelle::control {
 namespace {
 
-using plant::smoothSign;
+using friction::smoothSign;
 
 int index(Strategy s) {
   return static_cast<int>(s);

@@ -8,7 +8,7 @@
 #include <Eigen/LU>
 
 #include <Eigen/SVD>
-#include "plant/friction.hpp"
+#include "robots/friction.hpp"
 
 namespace nacelle::control {
 FiveBarController::FiveBarController(const five_bar::FiveBarModel& model,
@@ -54,7 +54,7 @@ bool FiveBarController::inverseDynamics(const FiveBarDesired& d, Joints& torque)
   const Eigen::Matrix2d a_inv = j.a.inverse();
   for (int i = 0; i < 2; ++i)
     torque[i] = settings_.motor_inertia[i] * q_ddot[i] +
-                settings_.coulomb[i] * plant::smoothSign(q_dot[i], settings_.friction_smoothing);
+                settings_.coulomb[i] * friction::smoothSign(q_dot[i], settings_.friction_smoothing);
   torque -= j.b.transpose() * a_inv.transpose() * (settings_.platform_mass * d.acceleration);
   return torque.allFinite();
 }
@@ -154,7 +154,7 @@ const FiveBarControlOutput& FiveBarController::step(const Joints& measured,
   const Eigen::Vector2d m_q(settings_.motor_inertia[0], settings_.motor_inertia[1]);
   Joints c_q;
   for (int i = 0; i < 2; ++i)
-    c_q[i] = settings_.coulomb[i] * plant::smoothSign(o.velocity[i], settings_.friction_smoothing);
+    c_q[i] = settings_.coulomb[i] * friction::smoothSign(o.velocity[i], settings_.friction_smoothing);
   o.tau_simplified = m_q.cwiseProduct(u) + c_q;
 
   // G = Q diag(1, 1 − σ) Qᵀ from J_invᵀ = P Σ Qᵀ.

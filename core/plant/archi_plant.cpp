@@ -7,7 +7,7 @@
 #include <limits>
 #include <numbers>
 
-#include "plant/friction.hpp"
+#include "robots/friction.hpp"
 
 namespace nacelle::plant {
 namespace {
@@ -105,7 +105,7 @@ ArchiPlant::State ArchiPlant::rates(const State& s, const archi::MotionTerms& te
     if (excess > 0.0 && f * q_dot[i] > 0.0)
       f *= std::clamp(1.0 - excess / kSpeedLimiterBand, 0.0, 1.0);
     applied[i] = f;
-    double r = model_.viscous_friction * q_dot[i] + model_.coulomb_friction * smoothSign(q_dot[i]);
+    double r = model_.viscous_friction * q_dot[i] + model_.coulomb_friction * friction::smoothSign(q_dot[i]);
     // End stops: a stiff spring-damper, acting only while the carriage is past its stroke.
     const double below = limits.stroke_min - q[i];
     const double above = q[i] - limits.stroke_max;

@@ -6,7 +6,7 @@
 
 #include <Eigen/LU>
 
-#include "plant/friction.hpp"
+#include "robots/friction.hpp"
 
 namespace nacelle::plant {
 namespace {
@@ -52,7 +52,7 @@ FiveBarPlant::Rates FiveBarPlant::accelerations(const FiveBarState& s, const Joi
     const double limit = parameters_.torque_limit;
     force[i] =
         std::clamp(torque[i], -limit, limit) -
-        parameters_.coulomb[i] * plant::smoothSign(s.q_dot[i], parameters_.coulomb_smoothing);
+        parameters_.coulomb[i] * friction::smoothSign(s.q_dot[i], parameters_.coulomb_smoothing);
   }
   const Eigen::Vector2d inertia_inverse(1.0 / parameters_.motor_inertia[0],
                                         1.0 / parameters_.motor_inertia[1]);
@@ -103,7 +103,7 @@ FiveBarPlant::Rates FiveBarPlant::compliantAccelerations(const FiveBarState& s,
     const double limit = parameters_.torque_limit;
     const double drive =
         std::clamp(torque[i], -limit, limit) -
-        parameters_.coulomb[i] * plant::smoothSign(s.q_dot[i], parameters_.coulomb_smoothing);
+        parameters_.coulomb[i] * friction::smoothSign(s.q_dot[i], parameters_.coulomb_smoothing);
     r.q_ddot[i] = (drive + t * u.dot(d_elbow)) / parameters_.motor_inertia[i];
     platform_force -= t * u;
   }

@@ -10,7 +10,7 @@
 //
 // which is invertible whenever [B A] has full rank, i.e. away from Type 1 singularities.
 // Masses from the paper's identified model (eq. 28): motor-side inertias, a point mass at C;
-// smoothed Coulomb friction (plant/friction.hpp); horizontal plane. RK4 sub-steps, then (q, x) and
+// smoothed Coulomb friction (robots/friction.hpp); horizontal plane. RK4 sub-steps, then (q, x) and
 // (q̇, ẋ) are projected back onto the constraint along the least-norm direction of [B A].
 //
 // Loop compliance (loop_stiffness > 0): each distal chain — link, the two passive joints, the

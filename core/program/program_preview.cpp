@@ -8,7 +8,7 @@
 #include "distribution/min_euclidean_norm.hpp"
 #include "distribution/min_infinity_norm.hpp"
 #include "distribution/two_arm_like.hpp"
-#include "plant/friction.hpp"
+#include "robots/friction.hpp"
 #include "robots/archi/archi_workspace.hpp"
 
 namespace nacelle::program {
@@ -76,7 +76,7 @@ class Previewer {
     archi::DriveVector friction;
     for (int i = 0; i < 4; ++i)
       friction[i] =
-          model.viscous_friction * speed[i] + model.coulomb_friction * plant::smoothSign(speed[i]);
+          model.viscous_friction * speed[i] + model.coulomb_friction * friction::smoothSign(speed[i]);
     const archi::Wrench wrench = dynamics_.inverseDynamics(sp.pose, sp.velocity, sp.acceleration) +
                                  parts.jm.transpose() * friction;
     const distribution::DriveStatics statics = distribution::archiStatics(parts);

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-namespace nacelle::plant {
+namespace nacelle::friction {
 
 /// Speed (m/s) over which the Coulomb force changes sign.
 inline constexpr double kCoulombSmoothing = 1e-3;
@@ -29,4 +29,4 @@ inline double smoothSign(double velocity) {
   return 0.5 * u * (3.0 - u * u);
 }
 
-}  // namespace nacelle::plant
+}  // namespace nacelle::friction
