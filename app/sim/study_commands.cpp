@@ -77,6 +77,38 @@ std::string sortedCsv(const std::string& robot, const std::map<std::size_t, std:
   return text;
 }
 
+std::vector<std::string> csvFields(const std::string& line, std::size_t count);
+
+/// The rows as JSON lines (cells.jsonl beside cells.csv, for pandas, jq and the like): one
+/// object a cell, the header's names as keys, numbers as numbers, an empty field as null.
+std::string cellsJsonLines(const std::string& robot,
+                           const std::map<std::size_t, std::string>& rows) {
+  std::string header = studyHeader(robot);
+  header.pop_back();  // its newline
+  const std::vector<std::string> keys = csvFields(header, 1000);
+  std::string text;
+  for (const auto& [index, row] : rows) {
+    const std::vector<std::string> fields =
+        csvFields(row.substr(0, row.find_last_not_of("\r\n") + 1), keys.size());
+    nlohmann::ordered_json cell = nlohmann::ordered_json::object();
+    for (std::size_t i = 0; i < keys.size() && i < fields.size(); ++i) {
+      const std::string& f = fields[i];
+      char* end = nullptr;
+      if (f.empty()) {
+        cell[keys[i]] = nullptr;
+      } else if (const long long n = std::strtoll(f.c_str(), &end, 10); *end == '\0') {
+        cell[keys[i]] = n;
+      } else if (const double x = std::strtod(f.c_str(), &end); *end == '\0' && std::isfinite(x)) {
+        cell[keys[i]] = x;
+      } else {
+        cell[keys[i]] = f;
+      }
+    }
+    text += cell.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+  }
+  return text;
+}
+
 /// "I/N" with 0 ≤ I < N.
 void parseShard(const std::string& text, std::size_t& index, std::size_t& count) {
   const std::size_t slash = text.find('/');
@@ -262,6 +294,7 @@ void runStudy(const StudyOptions& o) {
   std::map<std::size_t, std::string> mine;
   for (const auto& [index, row] : rows)
     if ((index / per_group) % shards == shard) mine.emplace(index, row);
+  writeAtomically(dir / "cells.jsonl", cellsJsonLines(robot, rows));
   writeAtomically(dir / "summary.json", studySummary(robot, mine, hash, expected));
   if (!o.quiet || g_interrupted)
     std::fprintf(stderr,
@@ -320,6 +353,7 @@ void runMerge(const MergeOptions& o) {
   const std::string robot = first["robot"].get<std::string>();
   writeAtomically(out / "study.json", first.dump(2) + "\n");
   writeAtomically(out / "cells.csv", sortedCsv(robot, rows));
+  writeAtomically(out / "cells.jsonl", cellsJsonLines(robot, rows));
   writeAtomically(out / "summary.json", studySummary(robot, rows, hash, cells));
   std::fprintf(stderr, "study merge: %zu cells from %zu folders into %s\n", cells, o.dirs.size(),
                o.out.c_str());
@@ -442,7 +476,8 @@ void addStudyCommands(CLI::App& app) {
   CLI::App* s = app.add_subcommand(
       "study", "Run a study file's cells (ARCHI moves or DexTAR crossings) into --out");
   s->add_option("FILE", study->file, "Study file (YAML, format: nacelle-study)");
-  s->add_option("--out", study->out, "Result folder: cells.csv, summary.json (resumed if there)");
+  s->add_option("--out", study->out,
+                "Result folder: cells.csv, cells.jsonl, summary.json (resumed if there)");
   s->add_option("--jobs", study->jobs, "Threads (0, the default: every core)")->default_val(0);
   s->add_option("--shard", study->shard, "Run only groups with index % N == I")->default_val("0/1");
   s->add_flag("--quiet", study->quiet, "Progress as one line per 10 %");

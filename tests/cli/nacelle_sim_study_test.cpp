@@ -184,6 +184,19 @@ TEST(StudyCli, JobsOneAndTwoWriteTheSameBytes) {
     EXPECT_EQ(f[col("mass_scale")], fields(first_of_case)[col("mass_scale")]);
     EXPECT_NE(f[col("mass_scale")], "1.000000");
   }
+  // The same cells as JSON lines: one object a row, the header's keys, typed values.
+  const std::string jsonl = readFile(one + "/cells.jsonl");
+  EXPECT_EQ(jsonl, readFile(two + "/cells.jsonl"));
+  const std::vector<std::string> objects = lines(jsonl);
+  ASSERT_EQ(objects.size(), 48u);
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const auto cell = nlohmann::json::parse(objects[i]);
+    const std::vector<std::string> f = fields(rows[i + 1]);
+    ASSERT_EQ(cell.size(), header.size());
+    EXPECT_EQ(cell["cell"].get<int>(), static_cast<int>(i));
+    EXPECT_EQ(cell["strategy"].get<std::string>(), f[col("strategy")]);
+    EXPECT_NEAR(cell["peak"].get<double>(), std::stod(f[col("peak")]), 1e-9);
+  }
   const auto summary = nlohmann::json::parse(readFile(one + "/summary.json"));
   EXPECT_EQ(summary["cells_present"], 48);
   EXPECT_EQ(summary["complete"], true);
@@ -203,6 +216,7 @@ TEST(StudyCli, ThreeShardsMergedAreOneRunByteForByte) {
   const SimRun r = runSim(merge);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(readFile(merge[2] + "/cells.csv"), readFile(whole + "/cells.csv"));
+  EXPECT_EQ(readFile(merge[2] + "/cells.jsonl"), readFile(whole + "/cells.jsonl"));
   EXPECT_EQ(readFile(merge[2] + "/summary.json"), readFile(whole + "/summary.json"));
 }
 
