@@ -420,6 +420,10 @@ void runPlot(const PlotOptions& o) {
            [f[column["strategy"]]] = c;
   }
   if (figures.empty()) throw UsageError("study plot: " + dir.string() + ": no cells to plot");
+  if (!spec.pairs.empty())
+    throw UsageError("study plot: " + dir.string() +
+                     " holds pairs of poses: the workspace map is of goals from one start "
+                     "(moves.grid or moves.random); read cells.csv or cells.jsonl instead");
   const fs::path out = prepareDir(o.out.empty() ? o.dir : o.out, "--plots");
   OffscreenGui gui;
   for (const auto& [key, goals] : figures) {

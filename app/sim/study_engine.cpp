@@ -99,6 +99,9 @@ const std::vector<std::string>& archiColumns() {
   static const std::vector<std::string> names = {"cell",
                                                  "group",
                                                  "move",
+                                                 "start_x",
+                                                 "start_y",
+                                                 "start_theta",
                                                  "goal_x",
                                                  "goal_y",
                                                  "goal_theta",
@@ -106,7 +109,12 @@ const std::vector<std::string>& archiColumns() {
                                                  "profile",
                                                  "sample",
                                                  "mass_scale",
+                                                 "inertia_scale",
                                                  "friction_scale",
+                                                 "offset_mm_1",
+                                                 "offset_mm_2",
+                                                 "offset_mm_3",
+                                                 "offset_mm_4",
                                                  "strategy",
                                                  "preload",
                                                  "status",
@@ -203,7 +211,7 @@ class ArchiStudy final : public StudyEngine {
   };
   StudySpec spec_;
   config::ArchiConfig config_;
-  std::vector<archi::Pose> goals_;
+  std::vector<archi::Pose> starts_, goals_;  ///< by move
   std::vector<CellKind> cells_;
   std::size_t groups_ = 0;
 };
@@ -236,7 +244,12 @@ using namespace study_engine;
 
 ArchiStudy::ArchiStudy(const StudySpec& spec, const config::ArchiConfig& config)
     : spec_(spec), config_(config) {
-  if (spec.random) {
+  if (!spec.pairs.empty()) {
+    for (const auto& [from, to] : spec.pairs) {
+      starts_.push_back(from);
+      goals_.push_back(to);
+    }
+  } else if (spec.random) {
     // Goals drawn in the box until one passes the workspace check with the soft stroke limits
     // nacelle-rt uses: "reachable" as the machine means it. The draws are the study seed's
     // alone, made once, so every shard sees the same moves.
@@ -261,6 +274,7 @@ ArchiStudy::ArchiStudy(const StudySpec& spec, const config::ArchiConfig& config)
         for (const double theta : spec.grid_theta)
           goals_.emplace_back(spec.grid_x.at(ix), spec.grid_y.at(iy), theta);
   }
+  if (starts_.empty()) starts_.assign(goals_.size(), spec.start);
   // Preload changes two-arm alone: min-2 and min-inf run once per case, two-arm per preload.
   for (const Strategy s : spec.strategies) {
     if (s == Strategy::kTwoArmLike) {
@@ -311,9 +325,13 @@ std::string ArchiStudy::runGroup(std::size_t group) const {
   plant.mass_scale = scale(spec_.mass, draw);
   plant.friction_scale = scale(spec_.friction, draw);
   plant.noise_seed = static_cast<unsigned>(draw.uniform() * 4294967295.0) | 1u;
+  // Drawn after the first three, so that studies without them keep their draws.
+  plant.inertia_scale = scale(spec_.inertia, draw);
+  for (int i = 0; i < archi::kDriveCount; ++i)
+    plant.drive_offsets[i] += scale(spec_.offsets, draw) - 1.0;  // spread in m around 0
 
-  const trajectory::CartesianMove path(spec_.start, goal,
-                                       trajectory::MotionProfile(profile, duration));
+  const archi::Pose& start = starts_[move];
+  const trajectory::CartesianMove path(start, goal, trajectory::MotionProfile(profile, duration));
   const archi::ArchiDynamics dynamics(config_.model);
   const distribution::MinEuclideanNorm min2;
   const distribution::MinInfinityNorm min_inf;
@@ -384,13 +402,18 @@ std::string ArchiStudy::runGroup(std::size_t group) const {
     const Cell& cell = out[k];
     std::string row =
         std::to_string(first + k) + "," + std::to_string(group) + "," + std::to_string(move);
+    add(row, "%.6f", start.x());
+    add(row, "%.6f", start.y());
+    add(row, "%.6f", start.z());
     add(row, "%.6f", goal.x());
     add(row, "%.6f", goal.y());
     add(row, "%.6f", goal.z());
     add(row, "%.6f", duration);
     row += "," + std::string(trajectory::profileName(profile)) + "," + std::to_string(sample);
     add(row, "%.6f", plant.mass_scale);
+    add(row, "%.6f", plant.inertia_scale);
     add(row, "%.6f", plant.friction_scale);
+    for (int i = 0; i < archi::kDriveCount; ++i) add(row, "%.4f", 1e3 * plant.drive_offsets[i]);
     row += "," + std::string(distribution::strategyName(cells_[k].strategy));
     add(row, "%.3f", cells_[k].preload);
     row += "," + cell.status;

@@ -62,10 +62,14 @@ void range(const YamlField& field, double out[2], const std::string& unit) {
   if (!(out[0] <= out[1])) field.fail("low must not exceed high");
 }
 
-ScaleDraw scaleDraw(const YamlField& field) {
+/// A draw {distribution, spread}: a fraction of the model's value, or (`unit` given) an
+/// amount in that unit, at most `largest` (uniform) or a third of it (normal, clipped at 3).
+ScaleDraw scaleDraw(const YamlField& field, const char* unit = "", double largest = 0.9) {
   ScaleDraw d;
   if (!field.present()) return d;
-  if (!field.isMap()) field.fail("must be a map {distribution: uniform|normal, spread: fraction}");
+  if (!field.isMap())
+    field.fail(std::string("must be a map {distribution: uniform|normal, spread: ") +
+               (*unit != '\0' ? unit : "fraction") + "}");
   field.onlyKeys({"distribution", "spread"});
   const YamlField kind = field.at("distribution");
   const std::string name = kind.text();
@@ -78,7 +82,7 @@ ScaleDraw scaleDraw(const YamlField& field) {
   }
   // Half a model's mass either way is already another robot; a normal draw is clipped at
   // 3 spreads so no draw reaches zero mass.
-  d.spread = field.at("spread").number(0.0, name == "normal" ? 0.3 : 0.9, "");
+  d.spread = field.at("spread").number(0.0, name == "normal" ? largest / 3.0 : largest, unit);
   d.enabled = true;
   return d;
 }
@@ -172,13 +176,32 @@ StudySpec parseStudy(const std::string& text, const std::string& name) {
   const YamlField moves = root.at("moves");
   if (!moves.present()) moves.fail("missing");
   if (!moves.isMap())
-    moves.fail("must be a map {start: [x, y, theta], grid: {...} or random: {...}}");
-  moves.onlyKeys({"start", "grid", "random"});
-  spec.start = pose(moves.at("start"));
-  const YamlField grid = moves.at("grid"), random = moves.at("random");
-  if (grid.present() == random.present())
-    moves.fail("needs exactly one of grid: {x, y, theta} or random: {count, x, y, theta}");
-  if (grid.present()) {
+    moves.fail(
+        "must be a map {start: [x, y, theta], grid: {...} or random: {...}}, or "
+        "{pairs: [[start, goal], ...]}");
+  moves.onlyKeys({"start", "grid", "random", "pairs"});
+  const YamlField grid = moves.at("grid"), random = moves.at("random"), pairs = moves.at("pairs");
+  if (static_cast<int>(grid.present()) + random.present() + pairs.present() != 1)
+    moves.fail(
+        "needs exactly one of grid: {x, y, theta}, random: {count, x, y, theta} or "
+        "pairs: [[start, goal], ...]");
+  if (pairs.present()) {
+    if (moves.at("start").present())
+      moves.at("start").fail("not with pairs: each pair gives its own start");
+    if (!pairs.isList() || pairs.size() == 0)
+      pairs.fail("must be a list of [[x, y, theta], [x, y, theta]] (start, goal)");
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      const YamlField pair = pairs.at(i);
+      if (!pair.isList() || pair.size() != 2)
+        pair.fail("must be [[x, y, theta], [x, y, theta]] (start, goal)");
+      spec.pairs.emplace_back(pose(pair.at(0)), pose(pair.at(1)));
+    }
+  } else {
+    spec.start = pose(moves.at("start"));
+  }
+  if (pairs.present()) {
+    // each pair is a move of its own
+  } else if (grid.present()) {
     if (!grid.isMap()) grid.fail("must be a map {x: {...}, y: {...}, theta: rad or [rad, ...]}");
     grid.onlyKeys({"x", "y", "theta"});
     spec.grid_x = axis(grid.at("x"));
@@ -235,16 +258,24 @@ StudySpec parseStudy(const std::string& text, const std::string& name) {
   const YamlField uncertainty = root.at("uncertainty");
   if (uncertainty.present()) {
     if (!uncertainty.isMap())
-      uncertainty.fail("must be a map {samples: n, mass: {...}, friction: {...}}");
-    uncertainty.onlyKeys({"samples", "mass", "friction"});
+      uncertainty.fail(
+          "must be a map {samples: n, mass: {...}, inertia: {...}, friction: {...}, "
+          "offsets: {...}}");
+    uncertainty.onlyKeys({"samples", "mass", "inertia", "friction", "offsets"});
     spec.samples = wholeNumber(uncertainty.at("samples"), 1, 100000);
     spec.mass = scaleDraw(uncertainty.at("mass"));
+    spec.inertia = scaleDraw(uncertainty.at("inertia"));
     spec.friction = scaleDraw(uncertainty.at("friction"));
-    if (!spec.mass.enabled && !spec.friction.enabled)
-      uncertainty.fail("draws nothing: give mass, friction or both");
+    // Encoder offsets of up to 5 mm (3 spreads of a normal draw): beyond, the stroke margins
+    // and the start's pose are another robot's.
+    spec.offsets = scaleDraw(uncertainty.at("offsets"), "m", 0.005);
+    if (!spec.mass.enabled && !spec.inertia.enabled && !spec.friction.enabled &&
+        !spec.offsets.enabled)
+      uncertainty.fail("draws nothing: give mass, inertia, friction or offsets");
   }
 
-  const double moves_count = spec.random
+  const double moves_count = !spec.pairs.empty() ? static_cast<double>(spec.pairs.size())
+                             : spec.random
                                  ? spec.random_count
                                  : static_cast<double>(spec.grid_x.count) * spec.grid_y.count *
                                        static_cast<double>(spec.grid_theta.size());

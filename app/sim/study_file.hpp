@@ -46,9 +46,11 @@ struct StudySpec {
   bool random = false;
   StudyAxis grid_x, grid_y;
   std::vector<double> grid_theta;
-  // ...or `random_count` goals drawn in a box, each a reachable pose.
+  // ...or `random_count` goals drawn in a box, each a reachable pose...
   int random_count = 0;
   double box_x[2] = {0, 0}, box_y[2] = {0, 0}, box_theta[2] = {0, 0};
+  // ...or pairs of poses, each move from its own start (`start` unused).
+  std::vector<std::pair<archi::Pose, archi::Pose>> pairs;
 
   std::vector<double> durations;
   std::vector<trajectory::ProfileKind> profiles;
@@ -56,7 +58,8 @@ struct StudySpec {
   std::vector<double> preloads{0.0};               ///< N, two-arm's compression c
 
   int samples = 1;  ///< plant draws per move case (uncertainty), 1 without
-  ScaleDraw mass, friction;
+  ScaleDraw mass, inertia, friction;
+  ScaleDraw offsets;  ///< encoder offsets: spread in m, drawn per drive
 
   // DexTAR (durations above are the crossing trajectory's P0 → Pf → P0 time).
   std::vector<double> eta_magnitudes;         ///< N·m, η = sign · magnitude · (−1, 1)

@@ -34,7 +34,7 @@ namespace {
 archi::ArchiModel scaledModel(archi::ArchiModel m, const ArchiPlantSettings& settings) {
   m.carriage_mass *= settings.mass_scale;
   m.nacelle_mass *= settings.mass_scale;
-  m.nacelle_inertia *= settings.mass_scale;
+  m.nacelle_inertia *= settings.mass_scale * settings.inertia_scale;
   m.arm_mass *= settings.mass_scale;
   m.viscous_friction *= settings.friction_scale;
   m.coulomb_friction *= settings.friction_scale;
@@ -105,7 +105,8 @@ ArchiPlant::State ArchiPlant::rates(const State& s, const archi::MotionTerms& te
     if (excess > 0.0 && f * q_dot[i] > 0.0)
       f *= std::clamp(1.0 - excess / kSpeedLimiterBand, 0.0, 1.0);
     applied[i] = f;
-    double r = model_.viscous_friction * q_dot[i] + model_.coulomb_friction * friction::smoothSign(q_dot[i]);
+    double r = model_.viscous_friction * q_dot[i] +
+               model_.coulomb_friction * friction::smoothSign(q_dot[i]);
     // End stops: a stiff spring-damper, acting only while the carriage is past its stroke.
     const double below = limits.stroke_min - q[i];
     const double above = q[i] - limits.stroke_max;

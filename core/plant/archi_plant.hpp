@@ -26,6 +26,7 @@ struct ArchiPlantSettings {
   /// Further factors on the true masses and inertias, and on the friction, beyond the
   /// mismatch: a study's model uncertainty draws them per cell, apart from each other.
   double mass_scale = 1.0;
+  double inertia_scale = 1.0;  ///< on the nacelle's inertia alone, beyond mass_scale
   double friction_scale = 1.0;
   DriveVector drive_offsets = DriveVector::Zero();  ///< m, added to each sensor reading
   double end_stop_stiffness = 1e6;                  ///< N/m

@@ -428,6 +428,40 @@ TEST(StudyCli, DextarCrossingsAreTheSameWhateverJobsAndShards) {
   EXPECT_EQ(archi.exit_code, 2);
 }
 
+// Pairs of poses, each move from its own start, on robots whose nacelle inertia and encoder
+// offsets are drawn per case.
+TEST(StudyCli, PairsOfPosesRunFromTheirOwnStartsWithInertiaAndOffsetDraws) {
+  const std::string text =
+      "format: nacelle-study\nversion: 1\nrobot: archi\nseed: 5\nmoves:\n  pairs:\n"
+      "    - [[1.1, -0.6, 0], [1.15, -0.62, 0.2]]\n"
+      "    - [[1.15, -0.62, 0.2], [1.1, -0.6, 0]]\n"
+      "durations: [0.3]\n"
+      "uncertainty:\n  samples: 2\n  inertia: {distribution: uniform, spread: 0.2}\n"
+      "  offsets: {distribution: normal, spread: 0.0005}\n";
+  const std::string dir = runInto(writeStudy("pairs", text), "pairs");
+  const std::vector<std::string> rows = lines(readFile(dir + "/cells.csv"));
+  ASSERT_EQ(rows.size(), 1u + 2 * 2 * 3);  // 2 pairs × 2 draws × 3 strategies
+  const std::vector<std::string> header = fields(rows[0]);
+  const auto col = [&header](const char* name) { return columnOf(header, name); };
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const std::vector<std::string> f = fields(rows[i]);
+    ASSERT_EQ(f[col("status")], "ok") << rows[i];
+    const bool second = f[col("move")] == "1";
+    EXPECT_EQ(f[col("start_x")], second ? "1.150000" : "1.100000") << rows[i];
+    EXPECT_EQ(f[col("goal_x")], second ? "1.100000" : "1.150000") << rows[i];
+    EXPECT_EQ(f[col("mass_scale")], "1.000000") << "not drawn";
+    EXPECT_NE(f[col("inertia_scale")], "1.000000");
+    // The configuration's own sensor offset (20 um on drive 1) plus the draw.
+    EXPECT_NE(f[col("offset_mm_1")], "0.0200");
+    const std::vector<std::string> first = fields(rows[1 + 3 * ((i - 1) / 3)]);
+    EXPECT_EQ(f[col("offset_mm_3")], first[col("offset_mm_3")]) << "one draw a case";
+  }
+  // The workspace map is of goals from one start: refused, saying why.
+  const SimRun plot = runSim({"study", "plot", dir});
+  EXPECT_EQ(plot.exit_code, 2);
+  EXPECT_NE(plot.err.find("holds pairs of poses"), std::string::npos) << plot.err;
+}
+
 TEST(StudyCli, BadStudyFilesAreRefusedWithTheKeyAndLine) {
   struct Case {
     std::string from, to, words;
@@ -458,6 +492,11 @@ TEST(StudyCli, BadStudyFilesAreRefusedWithTheKeyAndLine) {
       {"  grid:", "  random: {count: 2, x: [1, 1.2], y: [-0.7, -0.5], theta: [0, 0]}\n  grid:",
        ":6: moves: needs exactly one of grid"},
       {"durations: [0.1]", "durations: [0.1]\nseed: 3", ":12: seed: given twice (first at line 4)"},
+      {"  grid:", "  pairs: [[[1, -0.6, 0], [1.1, -0.6, 0]]]\n  grid:",
+       ":6: moves: needs exactly one of grid"},
+      {"durations: [0.1]",
+       "durations: [0.1]\nuncertainty:\n  samples: 2\n  offsets: {distribution: uniform, spread: 0.01}",
+       ":14: uncertainty.offsets.spread: expected 0 to 0.005"},
   };
   const Case dextar_cases[] = {
       {"durations: [0.6, 0.8]", "durations: [0.3]", ":4: durations[0]: expected 0.4 to 20 s"},
