@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -396,7 +397,7 @@ void runPlot(const PlotOptions& o) {
   std::map<std::string, std::size_t> column;
   for (std::size_t i = 0; i < header.size(); ++i) column[header[i]] = i;
   for (const char* need : {"goal_x", "goal_y", "goal_theta", "duration", "profile", "sample",
-                           "strategy", "status", "peak_vs_min2"})
+                           "strategy", "status", "peak", "peak_vs_min2"})
     if (!column.count(need))
       throw UsageError("study plot: " + (dir / "cells.csv").string() + " has no column " + need);
   // (duration, profile, goal θ) → goal (x, y) → strategy → (status, ratio)
@@ -407,11 +408,21 @@ void runPlot(const PlotOptions& o) {
   std::map<std::tuple<std::string, std::string, std::string>,
            std::map<std::pair<double, double>, std::map<std::string, Cell>>>
       figures;
+  // (duration, profile) → strategy → every draw's (peak, ratio), for the uncertainty figure.
+  std::map<std::pair<std::string, std::string>,
+           std::map<std::string, std::vector<std::pair<double, double>>>>
+      spreads;
   while (std::getline(lines, line)) {
     if (line.empty()) continue;
     const std::vector<std::string> f = csvFields(line, header.size());
     if (f.size() < header.size()) continue;  // a row cut short: not a cell
-    if (f[column["sample"]] != "0") continue;
+    if (spec.samples > 1 && f[column["status"]] == "ok")
+      spreads[{f[column["duration"]], f[column["profile"]]}][f[column["strategy"]]].emplace_back(
+          std::strtod(f[column["peak"]].c_str(), nullptr),
+          f[column["peak_vs_min2"]].empty()
+              ? std::nan("")
+              : std::strtod(f[column["peak_vs_min2"]].c_str(), nullptr));
+    if (f[column["sample"]] != "0" || !spec.pairs.empty()) continue;
     const double x = std::strtod(f[column["goal_x"]].c_str(), nullptr);
     const double y = std::strtod(f[column["goal_y"]].c_str(), nullptr);
     Cell c{f[column["status"]], std::strtod(f[column["peak_vs_min2"]].c_str(), nullptr)};
@@ -419,13 +430,52 @@ void runPlot(const PlotOptions& o) {
     figures[{f[column["duration"]], f[column["profile"]], f[column["goal_theta"]]}][{x, y}]
            [f[column["strategy"]]] = c;
   }
-  if (figures.empty()) throw UsageError("study plot: " + dir.string() + ": no cells to plot");
-  if (!spec.pairs.empty())
-    throw UsageError("study plot: " + dir.string() +
-                     " holds pairs of poses: the workspace map is of goals from one start "
-                     "(moves.grid or moves.random); read cells.csv or cells.jsonl instead");
+  // A map needs goals from one start on a grid of at least 2 × 2 (the robustness study has
+  // one goal); the distribution needs plant draws.
+  for (auto it = figures.begin(); it != figures.end();) {
+    std::set<double> xs, ys;
+    for (const auto& [xy, strategies] : it->second) {
+      xs.insert(xy.first);
+      ys.insert(xy.second);
+    }
+    it = xs.size() < 2 || ys.size() < 2 ? figures.erase(it) : std::next(it);
+  }
+  if (figures.empty() && spreads.empty())
+    throw UsageError(
+        "study plot: " + dir.string() +
+        ": nothing to draw: the workspace map needs goals from one start on a grid of at least "
+        "2 x 2 (moves.grid or moves.random), the peaks' distribution an uncertainty with "
+        "samples > 1; read cells.csv or cells.jsonl instead");
   const fs::path out = prepareDir(o.out.empty() ? o.dir : o.out, "--plots");
   OffscreenGui gui;
+  for (const auto& [key, strategies] : spreads) {
+    ui::PeakDistribution d;
+    d.title = "How robust is each strategy? Peak drive force over the plant draws";
+    std::size_t cells = 0;
+    for (const distribution::Strategy s : spec.strategies) {
+      const std::string name(distribution::strategyName(s));
+      const auto it = strategies.find(name);
+      if (it == strategies.end()) continue;
+      d.strategies.push_back(name);
+      d.peaks.emplace_back();
+      d.ratios.emplace_back();
+      for (const auto& [peak, ratio] : it->second) {
+        d.peaks.back().push_back(peak);
+        d.ratios.back().push_back(ratio);
+      }
+      cells += it->second.size();
+    }
+    d.subtitle = "ARCHI, " + key.first.substr(0, 5) + " s " + key.second + ", " +
+                 std::to_string(spec.samples) + " draws per move; " + std::to_string(cells) +
+                 " cells that ran (a refused move is not drawn)";
+    const fs::path file = out / ("peaks-" + key.first.substr(0, 5) + "s-" + key.second + ".png");
+    try {
+      ui::writePeakDistribution(file, d);
+    } catch (const std::runtime_error& e) {
+      throw UsageError(std::string("study plot: ") + e.what());
+    }
+    std::printf("%s\n", file.c_str());
+  }
   for (const auto& [key, goals] : figures) {
     ui::WorkspaceMap map;
     map.strategies = {"min-inf", "two-arm"};

@@ -456,10 +456,21 @@ TEST(StudyCli, PairsOfPosesRunFromTheirOwnStartsWithInertiaAndOffsetDraws) {
     const std::vector<std::string> first = fields(rows[1 + 3 * ((i - 1) / 3)]);
     EXPECT_EQ(f[col("offset_mm_3")], first[col("offset_mm_3")]) << "one draw a case";
   }
-  // The workspace map is of goals from one start: refused, saying why.
+  // The plot: no workspace map (goals from one start only), the peaks over the draws.
   const SimRun plot = runSim({"study", "plot", dir});
-  EXPECT_EQ(plot.exit_code, 2);
-  EXPECT_NE(plot.err.find("holds pairs of poses"), std::string::npos) << plot.err;
+  ASSERT_EQ(plot.exit_code, 0) << plot.err;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    EXPECT_EQ(entry.path().filename().string().rfind("workspace-", 0), std::string::npos)
+        << entry.path();
+  const std::string png = readFile(dir + "/peaks-0.300s-sine-ramp.png");
+  ASSERT_GT(png.size(), 1000u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  // Without draws there is nothing to draw: said, exit 2.
+  const std::string plain = runInto(
+      writeStudy("pairs-plain", text.substr(0, text.find("uncertainty:"))), "pairs-plain");
+  const SimRun none = runSim({"study", "plot", plain});
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("nothing to draw"), std::string::npos) << none.err;
 }
 
 TEST(StudyCli, BadStudyFilesAreRefusedWithTheKeyAndLine) {

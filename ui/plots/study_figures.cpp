@@ -132,4 +132,77 @@ void writeWorkspaceMap(const std::filesystem::path& file, const WorkspaceMap& ma
     throw std::runtime_error(file.string() + ": cannot write the PNG");
 }
 
+namespace {
+
+/// The value at fraction `q` of the sorted `v` (linear between ranks).
+double quantile(const std::vector<double>& v, double q) {
+  const double at = q * static_cast<double>(v.size() - 1);
+  const auto below = static_cast<std::size_t>(std::floor(at));
+  const std::size_t above = std::min(below + 1, v.size() - 1);
+  return v[below] + (at - static_cast<double>(below)) * (v[above] - v[below]);
+}
+
+/// A box per strategy of `values` on `rect`, the draws as dots spread beside it.
+void boxes(QCPAxisRect* rect, const std::vector<std::string>& names,
+           const std::vector<std::vector<double>>& values, const QString& label) {
+  QCPAxis* x = rect->axis(QCPAxis::atBottom);
+  QCPAxis* y = rect->axis(QCPAxis::atLeft);
+  QSharedPointer<QCPAxisTickerText> ticks(new QCPAxisTickerText);
+  auto* box = new QCPStatisticalBox(x, y);
+  box->setWidth(0.35);
+  box->setBrush(QColor(66, 165, 245, 90));
+  auto* dots = new QCPGraph(x, y);
+  dots->setLineStyle(QCPGraph::lsNone);
+  dots->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, QColor(30, 30, 30, 120), 3));
+  double low = INFINITY, high = -INFINITY;
+  for (std::size_t k = 0; k < names.size() && k < values.size(); ++k) {
+    std::vector<double> v;
+    for (const double value : values[k])
+      if (std::isfinite(value)) v.push_back(value);
+    const double key = static_cast<double>(k + 1);
+    ticks->addTick(key, QString::fromStdString(names[k]) + QString("\n%1 draws").arg(v.size()));
+    if (v.empty()) continue;
+    std::sort(v.begin(), v.end());
+    box->addData(key, v.front(), quantile(v, 0.25), quantile(v, 0.5), quantile(v, 0.75), v.back());
+    for (std::size_t i = 0; i < v.size(); ++i)  // beside the box, spread by rank
+      dots->addData(key + 0.25 + 0.12 * static_cast<double>(i) / static_cast<double>(v.size()),
+                    v[i]);
+    low = std::min(low, v.front());
+    high = std::max(high, v.back());
+  }
+  x->setTicker(ticks);
+  x->setRange(0.4, static_cast<double>(names.size()) + 0.7);
+  y->setLabel(label);
+  if (std::isfinite(low)) {
+    const double pad = std::max(0.05 * (high - low), 1e-3 * std::max(1.0, std::abs(high)));
+    y->setRange(low - pad, high + pad);
+  }
+}
+
+}  // namespace
+
+void writePeakDistribution(const std::filesystem::path& file, const PeakDistribution& d) {
+  if (d.strategies.empty() || d.peaks.size() != d.strategies.size())
+    throw std::runtime_error("a peak distribution needs each strategy's peaks");
+  QCustomPlot plot;
+  const int width = 2 * kPanelWidth;
+  plot.resize(width, kHeight);
+  plot.plotLayout()->clear();
+  plot.plotLayout()->addElement(
+      0, 0,
+      new QCPTextElement(&plot, QString::fromStdString(d.title), QFont("sans", 12, QFont::Bold)));
+  plot.plotLayout()->addElement(
+      1, 0, new QCPTextElement(&plot, QString::fromStdString(d.subtitle), QFont("sans", 9)));
+  auto* panels = new QCPLayoutGrid;
+  plot.plotLayout()->addElement(2, 0, panels);
+  auto* left = new QCPAxisRect(&plot);
+  auto* right = new QCPAxisRect(&plot);
+  panels->addElement(0, 0, left);
+  panels->addElement(0, 1, right);
+  boxes(left, d.strategies, d.peaks, "peak drive force (N)");
+  boxes(right, d.strategies, d.ratios, "peak against min-2's on the same robot");
+  if (!plot.savePng(QString::fromStdString(file.string()), width, kHeight))
+    throw std::runtime_error(file.string() + ": cannot write the PNG");
+}
+
 }  // namespace nacelle::ui

@@ -30,4 +30,16 @@ struct WorkspaceMap {
 /// the reason's initial (u unreachable, s too fast, f over force).
 void writeWorkspaceMap(const std::filesystem::path& file, const WorkspaceMap& map);
 
+/// The peaks of each strategy over a study's plant draws (model uncertainty).
+struct PeakDistribution {
+  std::string title, subtitle;
+  std::vector<std::string> strategies;      ///< a box each, in this order
+  std::vector<std::vector<double>> peaks;   ///< N, by strategy: every draw's peak drive force
+  std::vector<std::vector<double>> ratios;  ///< by strategy: each draw's peak against min-2's
+};
+
+/// Two panels, a box per strategy (minimum, quartiles, median, maximum) and every draw as a
+/// dot beside it: the peak drive force, and the peak against min-2's on the same robot.
+void writePeakDistribution(const std::filesystem::path& file, const PeakDistribution& d);
+
 }  // namespace nacelle::ui
