@@ -149,24 +149,65 @@ QRectF MechanismView::place(QRectF r, double step) {
   return r;
 }
 
+/// What every part of one paint shares.
+struct MechanismView::Frame {
+  QPainter& p;
+  QFontMetricsF metrics;
+  double line, row, rail_gap;
+  QColor text_colour, fault_colour;
+};
+
+bool MechanismView::faulted(int drive) const {
+  return (fault_drives_ >> drive) & 1u;
+}
+
+double MechanismView::railY(const Frame& f, int drive) const {
+  return origin_.y() - (kUpperRail[drive] ? f.rail_gap : 0.0);
+}
+
+namespace {
+/// The nacelle's joint points (world, m) for a pose [x, y, θ], half width `d` apart from C.
+std::pair<QPointF, QPointF> jointPoints(const double* pose, double d) {
+  const double c = std::cos(pose[2]), sn = std::sin(pose[2]);
+  return {QPointF(pose[0] - d * c, pose[1] - d * sn), QPointF(pose[0] + d * c, pose[1] + d * sn)};
+}
+}  // namespace
+
 void MechanismView::paintEvent(QPaintEvent*) {
-  QPainter p(this);
-  p.setRenderHint(QPainter::Antialiasing);
-  p.fillRect(rect(), QColor(24, 26, 30));
+  QPainter painter(this);
+  painter.setRenderHint(QPainter::Antialiasing);
+  painter.fillRect(rect(), QColor(24, 26, 30));
   label_count_ = 0;
   goal_shown_ = false;
   const QFontMetricsF metrics(font());
   const double line = metrics.height();
-  const double row = line + 3;
-  const QColor text_colour(200, 204, 210), fault_colour = faultColour();
-  const auto faulted = [&](int i) { return (fault_drives_ >> i) & 1u; };
-  const double rail_gap = std::max(28.0, line + 14);
-  // Screen height of drive i's rail (once origin_ is set below).
-  const auto rail = [&](int i) { return origin_.y() - (kUpperRail[i] ? rail_gap : 0.0); };
+  Frame f{painter,      metrics, line, line + 3, std::max(28.0, line + 14), QColor(200, 204, 210),
+          faultColour()};
+  double x_min = 0.0, x_max = 0.0;
+  layOut(f, x_min, x_max);
+  drawWorkspaceBand(f, x_min, x_max);
+  drawRails(f);
+  drawStatusLine(f);
+  if (!have_sample_) {
+    f.p.setPen(QColor(200, 200, 200));
+    f.p.drawText(rect(), Qt::AlignCenter, connected_ ? "waiting for telemetry" : "no nacelle-rt");
+    return;
+  }
+  drawPaths(f);
+  drawTarget(f);
+  const QPointF goal_centre = drawGoal(f);
+  drawArmsAndNacelle(f);
+  drawForceGauges(f);
+  drawDriveNumbers(f);
+  if (goal_shown_) drawGoalLabel(f, goal_centre);
+  drawPoseLine(f);
+}
 
+void MechanismView::layOut(const Frame& f, double& x_min, double& x_max) {
   // World window: the strokes in x, from just above the rails to the arms' reach in y, below
   // the upper rail and the rows of force gauges, above two lines of text.
-  double x_min = 1e9, x_max = -1e9;
+  x_min = 1e9;
+  x_max = -1e9;
   for (const auto& d : model_.drives) {
     x_min = std::min(x_min, d.stroke_min);
     x_max = std::max(x_max, d.stroke_max);
@@ -174,31 +215,39 @@ void MechanismView::paintEvent(QPaintEvent*) {
   x_min -= 0.1;
   x_max += 0.1;
   const double y_top = 0.02, y_bottom = -model_.arm_length - 0.05;
-  const double band = kGaugeRows * row + kRingRadius + 6 + rail_gap, below = 2 * line + 10;
+  const double band = kGaugeRows * f.row + kRingRadius + 6 + f.rail_gap, below = 2 * f.line + 10;
   const double usable = std::max(50.0, height() - band - below);
   scale_ = std::min(width() / (x_max - x_min), usable / (y_top - y_bottom));
   origin_ = QPointF((width() - scale_ * (x_max - x_min)) / 2 - scale_ * x_min,
                     band + (usable - scale_ * (y_top - y_bottom)) / 2 + scale_ * y_top);
+}
 
+void MechanismView::drawWorkspaceBand(Frame& f, double x_min, double x_max) {
   // Reachable band: between the singularity margins of the arms.
   const double y_flat = -model_.arm_length * std::sin(model_.min_arm_angle);
   const double y_vertical = -model_.arm_length * std::sin(model_.max_arm_angle);
-  p.fillRect(QRectF(toScreen(x_min, y_flat), toScreen(x_max, y_vertical)), QColor(40, 48, 58));
-  p.setPen(QColor(120, 130, 140));
+  f.p.fillRect(QRectF(toScreen(x_min, y_flat), toScreen(x_max, y_vertical)), QColor(40, 48, 58));
+  f.p.setPen(QColor(120, 130, 140));
   const QString band_text = QStringLiteral("arm margins: workspace band");
-  const QRectF band_label = place(QRectF(toScreen(x_min + 0.02, y_vertical) + QPointF(4, 2),
-                                         QSizeF(metrics.horizontalAdvance(band_text) + 2, line)),
-                                  line);
-  p.drawText(band_label, Qt::AlignLeft | Qt::AlignVCenter, band_text);
+  const QRectF band_label =
+      place(QRectF(toScreen(x_min + 0.02, y_vertical) + QPointF(4, 2),
+                   QSizeF(f.metrics.horizontalAdvance(band_text) + 2, f.line)),
+            f.line);
+  f.p.drawText(band_label, Qt::AlignLeft | Qt::AlignVCenter, band_text);
+}
 
+void MechanismView::drawRails(Frame& f) {
   // Rails and strokes; a faulted drive's in red.
   for (int i = 0; i < 4; ++i) {
     const auto& d = model_.drives[static_cast<std::size_t>(i)];
-    p.setPen(QPen(faulted(i) ? fault_colour : QColor(90, 96, 104), 5, Qt::SolidLine, Qt::FlatCap));
-    p.drawLine(QPointF(toScreen(d.stroke_min, 0.0).x(), rail(i)),
-               QPointF(toScreen(d.stroke_max, 0.0).x(), rail(i)));
+    f.p.setPen(
+        QPen(faulted(i) ? f.fault_colour : QColor(90, 96, 104), 5, Qt::SolidLine, Qt::FlatCap));
+    f.p.drawLine(QPointF(toScreen(d.stroke_min, 0.0).x(), railY(f, i)),
+                 QPointF(toScreen(d.stroke_max, 0.0).x(), railY(f, i)));
   }
+}
 
+void MechanismView::drawStatusLine(Frame& f) {
   // Bottom lines: what is wrong (above), the pose (below).
   QString status;
   if (!connected_ && have_sample_) status = QStringLiteral("nacelle-rt LOST: last known pose");
@@ -212,56 +261,50 @@ void MechanismView::paintEvent(QPaintEvent*) {
   if (!status.isEmpty()) {
     QFont bold = font();
     bold.setBold(true);
-    p.setFont(bold);
-    p.setPen(fault_colour);
+    f.p.setFont(bold);
+    f.p.setPen(f.fault_colour);
     // Cut at the right edge with an ellipsis: the fault's text is in the machine panel too.
-    p.drawText(QRectF(10, height() - 2 * line - 8, width() - 20, line),
-               Qt::AlignLeft | Qt::AlignVCenter,
-               QFontMetricsF(bold).elidedText(status, Qt::ElideRight, width() - 20));
-    p.setFont(font());
+    f.p.drawText(QRectF(10, height() - 2 * f.line - 8, width() - 20, f.line),
+                 Qt::AlignLeft | Qt::AlignVCenter,
+                 QFontMetricsF(bold).elidedText(status, Qt::ElideRight, width() - 20));
+    f.p.setFont(font());
   }
+}
 
-  if (!have_sample_) {
-    p.setPen(QColor(200, 200, 200));
-    p.drawText(rect(), Qt::AlignCenter, connected_ ? "waiting for telemetry" : "no nacelle-rt");
-    return;
-  }
-  const link::TelemetrySample& s = sample_;
-  const double d = model_.nacelle_half_width;
-  const auto joints = [&](const double* pose) {
-    const double c = std::cos(pose[2]), sn = std::sin(pose[2]);
-    return std::pair{QPointF(pose[0] - d * c, pose[1] - d * sn),
-                     QPointF(pose[0] + d * c, pose[1] + d * sn)};
-  };
-
+void MechanismView::drawPaths(Frame& f) {
   // Path of C.
   if (trace_.size() > 1) {
     trace_screen_.clear();  // keeps its capacity
     for (const QPointF& c : trace_) trace_screen_.append(toScreen(c.x(), c.y()));
-    p.setPen(QPen(QColor(90, 160, 220, 160), 1.5));
-    p.drawPolyline(trace_screen_);
+    f.p.setPen(QPen(QColor(90, 160, 220, 160), 1.5));
+    f.p.drawPolyline(trace_screen_);
   }
 
   // A program's path: dashed from goal to goal, numbered, the goal under way brighter.
   if (program_path_.size() > 1) {
-    p.setPen(QPen(QColor(255, 213, 79, 170), 1.5, Qt::DashLine));
+    f.p.setPen(QPen(QColor(255, 213, 79, 170), 1.5, Qt::DashLine));
     for (std::size_t k = 1; k < program_path_.size(); ++k)
-      p.drawLine(toScreen(program_path_[k - 1].x(), program_path_[k - 1].y()),
-                 toScreen(program_path_[k].x(), program_path_[k].y()));
+      f.p.drawLine(toScreen(program_path_[k - 1].x(), program_path_[k - 1].y()),
+                   toScreen(program_path_[k].x(), program_path_[k].y()));
     for (std::size_t k = 1; k < program_path_.size(); ++k) {
       const QPointF at = toScreen(program_path_[k].x(), program_path_[k].y());
       const bool current = static_cast<int>(k) == program_current_;
-      p.setPen(Qt::NoPen);
-      p.setBrush(current ? QColor(255, 213, 79) : QColor(255, 213, 79, 120));
-      p.drawEllipse(at, current ? 4.5 : 3.0, current ? 4.5 : 3.0);
+      f.p.setPen(Qt::NoPen);
+      f.p.setBrush(current ? QColor(255, 213, 79) : QColor(255, 213, 79, 120));
+      f.p.drawEllipse(at, current ? 4.5 : 3.0, current ? 4.5 : 3.0);
     }
   }
+}
 
-  // Target (ghost).
-  const auto [g12, g34] = joints(s.x_desired);
-  p.setPen(QPen(QColor(220, 220, 120), 2, Qt::DashLine));
-  p.drawLine(toScreen(g12.x(), g12.y()), toScreen(g34.x(), g34.y()));
+/// The setpoint, as a dashed ghost of the nacelle.
+void MechanismView::drawTarget(Frame& f) {
+  const auto [g12, g34] = jointPoints(sample_.x_desired, model_.nacelle_half_width);
+  f.p.setPen(QPen(QColor(220, 220, 120), 2, Qt::DashLine));
+  f.p.drawLine(toScreen(g12.x(), g12.y()), toScreen(g34.x(), g34.y()));
+}
 
+QPointF MechanismView::drawGoal(Frame& f) {
+  const link::TelemetrySample& s = sample_;
   // Goal of the next move: a dotted outline of the nacelle where it would end, unless the
   // target is there already (the move ran, or nothing was changed).
   QPointF goal_centre;
@@ -269,7 +312,7 @@ void MechanismView::paintEvent(QPaintEvent*) {
                 (std::hypot(goal_[0] - s.x_desired[0], goal_[1] - s.x_desired[1]) > kGoalSameXy ||
                  std::abs(goal_[2] - s.x_desired[2]) > kGoalSameTheta);
   if (goal_shown_) {
-    const auto [j12, j34] = joints(goal_);
+    const auto [j12, j34] = jointPoints(goal_, model_.nacelle_half_width);
     const QPointF a = toScreen(j12.x(), j12.y()), b = toScreen(j34.x(), j34.y());
     const QPointF along = b - a;
     const double length = std::max(1.0, std::hypot(along.x(), along.y()));
@@ -279,46 +322,54 @@ void MechanismView::paintEvent(QPaintEvent*) {
         a - kOverhang * u + kHalfThick * n, b + kOverhang * u + kHalfThick * n,
         b + kOverhang * u - kHalfThick * n, a - kOverhang * u - kHalfThick * n,
         a - kOverhang * u + kHalfThick * n};
-    p.setPen(QPen(goalColour(), 2, Qt::DotLine));
-    p.setBrush(Qt::NoBrush);
-    p.drawPolyline(outline, 5);
+    f.p.setPen(QPen(goalColour(), 2, Qt::DotLine));
+    f.p.setBrush(Qt::NoBrush);
+    f.p.drawPolyline(outline, 5);
     goal_centre = toScreen(goal_[0], goal_[1]);
-    p.setPen(QPen(goalColour(), 1.5));
-    p.drawLine(goal_centre - QPointF(5, 5), goal_centre + QPointF(5, 5));
-    p.drawLine(goal_centre - QPointF(5, -5), goal_centre + QPointF(5, -5));
+    f.p.setPen(QPen(goalColour(), 1.5));
+    f.p.drawLine(goal_centre - QPointF(5, 5), goal_centre + QPointF(5, 5));
+    f.p.drawLine(goal_centre - QPointF(5, -5), goal_centre + QPointF(5, -5));
   }
 
+  return goal_centre;
+}
+
+void MechanismView::drawArmsAndNacelle(Frame& f) {
+  const link::TelemetrySample& s = sample_;
   // Arms and carriages; the faulted drive's in red, ringed.
-  const auto [b12, b34] = joints(s.x);
+  const auto [b12, b34] = jointPoints(s.x, model_.nacelle_half_width);
   const QPointF joint[4] = {b12, b12, b34, b34};
   for (int i = 0; i < 4; ++i) {
-    const QPointF carriage(toScreen(s.q[i], 0.0).x(), rail(i));
+    const QPointF carriage(toScreen(s.q[i], 0.0).x(), railY(f, i));
     carriages_[static_cast<std::size_t>(i)] = carriage;
     const bool bad = faulted(i);
-    p.setPen(QPen(bad ? fault_colour : QColor(170, 176, 186), bad ? 3 : 2));
-    p.drawLine(carriage, toScreen(joint[i].x(), joint[i].y()));
-    p.setPen(Qt::NoPen);
-    p.setBrush(bad ? fault_colour : QColor(200, 206, 214));
-    p.drawRect(QRectF(carriage - QPointF(10, 4), QSizeF(20, 8)));
+    f.p.setPen(QPen(bad ? f.fault_colour : QColor(170, 176, 186), bad ? 3 : 2));
+    f.p.drawLine(carriage, toScreen(joint[i].x(), joint[i].y()));
+    f.p.setPen(Qt::NoPen);
+    f.p.setBrush(bad ? f.fault_colour : QColor(200, 206, 214));
+    f.p.drawRect(QRectF(carriage - QPointF(10, 4), QSizeF(20, 8)));
     if (bad) {
-      p.setBrush(Qt::NoBrush);
-      p.setPen(QPen(fault_colour, 2.5));
-      p.drawEllipse(carriage, kRingRadius, kRingRadius);
+      f.p.setBrush(Qt::NoBrush);
+      f.p.setPen(QPen(f.fault_colour, 2.5));
+      f.p.drawEllipse(carriage, kRingRadius, kRingRadius);
     }
   }
 
   // Nacelle.
-  p.setPen(QPen(QColor(90, 200, 255), 5, Qt::SolidLine, Qt::RoundCap));
-  p.drawLine(toScreen(b12.x(), b12.y()), toScreen(b34.x(), b34.y()));
-  p.setBrush(QColor(255, 255, 255));
-  p.setPen(Qt::NoPen);
-  p.drawEllipse(toScreen(s.x[0], s.x[1]), 3.5, 3.5);
+  f.p.setPen(QPen(QColor(90, 200, 255), 5, Qt::SolidLine, Qt::RoundCap));
+  f.p.drawLine(toScreen(b12.x(), b12.y()), toScreen(b34.x(), b34.y()));
+  f.p.setBrush(QColor(255, 255, 255));
+  f.p.setPen(Qt::NoPen);
+  f.p.drawEllipse(toScreen(s.x[0], s.x[1]), 3.5, 3.5);
+}
 
+void MechanismView::drawForceGauges(Frame& f) {
+  const link::TelemetrySample& s = sample_;
   // Force gauges above the rails: the track's centre, above the carriage, is 0 N; its ends
-  // are ± the drive's limit; the figure stands left of it. Each takes the first free row.
-  const double figure_width = metrics.horizontalAdvance(QStringLiteral("F4 \u2212750 N")) + 6;
+  // are ± the drive's limit; the figure stands left of it. Each takes the first free f.row.
+  const double figure_width = f.metrics.horizontalAdvance(QStringLiteral("F4 \u2212750 N")) + 6;
   const double gauge_width = figure_width + 2 * kHalfTrack;
-  const double upper_rail = rail(2);
+  const double upper_rail = railY(f, 2);
   for (int i = 0; i < 4; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const double limit = model_.drives[k].max_force;
@@ -326,7 +377,7 @@ void MechanismView::paintEvent(QPaintEvent*) {
     const double left = std::clamp(carriages_[k].x() - kHalfTrack - figure_width, 2.0,
                                    std::max(2.0, width() - 2.0 - gauge_width));
     const QRectF box =
-        place(QRectF(left, upper_rail - kRingRadius - 3 - row, gauge_width, row), -row);
+        place(QRectF(left, upper_rail - kRingRadius - 3 - f.row, gauge_width, f.row), -f.row);
     const QRectF track(box.left() + figure_width, box.center().y() - 4, 2 * kHalfTrack, 8);
     const double length = std::min(share, 1.0) * kHalfTrack;
     const double zero = track.center().x();
@@ -334,21 +385,26 @@ void MechanismView::paintEvent(QPaintEvent*) {
                            ? QRectF(zero, track.top(), length, track.height())
                            : QRectF(zero - length, track.top(), length, track.height());
     gauges_[k] = {track, bar};
-    p.setPen(QPen(QColor(96, 102, 112), 1));
-    p.setBrush(QColor(44, 48, 54));
-    p.drawRect(track);
-    p.setPen(Qt::NoPen);
-    p.setBrush(forceColour(share));
-    p.drawRect(bar);
-    p.setPen(QPen(QColor(150, 156, 166), 1));
-    p.drawLine(QPointF(zero, track.top() - 3), QPointF(zero, track.bottom() + 3));
-    p.setPen(faulted(i) ? fault_colour : text_colour);
-    p.drawText(QRectF(box.left(), box.top(), figure_width - 4, box.height()),
-               Qt::AlignRight | Qt::AlignVCenter, forceText(i, s.applied[i]));
+    f.p.setPen(QPen(QColor(96, 102, 112), 1));
+    f.p.setBrush(QColor(44, 48, 54));
+    f.p.drawRect(track);
+    f.p.setPen(Qt::NoPen);
+    f.p.setBrush(forceColour(share));
+    f.p.drawRect(bar);
+    f.p.setPen(QPen(QColor(150, 156, 166), 1));
+    f.p.drawLine(QPointF(zero, track.top() - 3), QPointF(zero, track.bottom() + 3));
+    f.p.setPen(faulted(i) ? f.fault_colour : f.text_colour);
+    f.p.drawText(QRectF(box.left(), box.top(), figure_width - 4, box.height()),
+                 Qt::AlignRight | Qt::AlignVCenter, forceText(i, s.applied[i]));
   }
+}
 
+void MechanismView::drawDriveNumbers(Frame& f) {
+  const link::TelemetrySample& s = sample_;
+  const auto [b12, b34] = jointPoints(s.x, model_.nacelle_half_width);
+  const QPointF joint[4] = {b12, b12, b34, b34};
   // Drive numbers under their own rail, on the side of the carriage away from its arm; the
-  // next line down if another is there.
+  // next f.line down if another is there.
   QFont bold = font();
   bold.setBold(true);
   const QFontMetricsF bold_metrics(bold);
@@ -356,31 +412,35 @@ void MechanismView::paintEvent(QPaintEvent*) {
     const auto k = static_cast<std::size_t>(i);
     const bool bad = faulted(i);
     const QString text = bad ? QString("%1 FAULT").arg(i + 1) : QString::number(i + 1);
-    const double w = (bad ? bold_metrics : metrics).horizontalAdvance(text) + 4;
+    const double w = (bad ? bold_metrics : f.metrics).horizontalAdvance(text) + 4;
     const bool arm_to_right = joint[i].x() >= s.q[i];
     const double x = arm_to_right ? carriages_[k].x() - 4 - w : carriages_[k].x() + 4;
-    const QRectF r = place(QRectF(x, rail(i) + 5, w, line), line);
-    p.setFont(bad ? bold : font());
-    p.setPen(bad ? fault_colour : text_colour);
-    p.drawText(r, Qt::AlignCenter, text);
+    const QRectF r = place(QRectF(x, railY(f, i) + 5, w, f.line), f.line);
+    f.p.setFont(bad ? bold : font());
+    f.p.setPen(bad ? f.fault_colour : f.text_colour);
+    f.p.drawText(r, Qt::AlignCenter, text);
   }
-  p.setFont(font());
+  f.p.setFont(font());
+}
 
-  if (goal_shown_) {
-    const QString text = QStringLiteral("goal");
-    const QRectF r = place(
-        QRectF(goal_centre + QPointF(10, 4), QSizeF(metrics.horizontalAdvance(text) + 4, line)),
-        line);
-    p.setPen(goalColour());
-    p.drawText(r, Qt::AlignCenter, text);
-  }
+void MechanismView::drawGoalLabel(Frame& f, QPointF goal_centre) {
+  const QString text = QStringLiteral("goal");
+  const QRectF r = place(
+      QRectF(goal_centre + QPointF(10, 4), QSizeF(f.metrics.horizontalAdvance(text) + 4, f.line)),
+      f.line);
+  f.p.setPen(goalColour());
+  f.p.drawText(r, Qt::AlignCenter, text);
+}
 
-  p.setPen(text_colour);
-  p.drawText(QRectF(10, height() - line - 6, width() - 20, line), Qt::AlignLeft | Qt::AlignVCenter,
-             QString("x %1 m   y %2 m   θ %3°")
-                 .arg(s.x[0], 0, 'f', 4)
-                 .arg(s.x[1], 0, 'f', 4)
-                 .arg(units::degrees(s.x[2]), 0, 'f', 2));
+void MechanismView::drawPoseLine(Frame& f) {
+  const link::TelemetrySample& s = sample_;
+  f.p.setPen(f.text_colour);
+  f.p.drawText(QRectF(10, height() - f.line - 6, width() - 20, f.line),
+               Qt::AlignLeft | Qt::AlignVCenter,
+               QString("x %1 m   y %2 m   θ %3°")
+                   .arg(s.x[0], 0, 'f', 4)
+                   .arg(s.x[1], 0, 'f', 4)
+                   .arg(units::degrees(s.x[2]), 0, 'f', 2));
 }
 
 }  // namespace nacelle::ui

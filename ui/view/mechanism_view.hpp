@@ -65,6 +65,26 @@ class MechanismView : public QWidget {
   void paintEvent(QPaintEvent* event) override;
 
  private:
+  // One paint, part by part, in drawing order (later parts over earlier ones).
+  struct Frame;
+  /// The world window (the strokes in x, the arms' reach in y) into the widget: scale_, origin_.
+  void layOut(const Frame& f, double& x_min, double& x_max);
+  void drawWorkspaceBand(Frame& f, double x_min, double x_max);
+  void drawRails(Frame& f);
+  void drawStatusLine(Frame& f);
+  void drawPaths(Frame& f);
+  void drawTarget(Frame& f);
+  /// The goal of the next move, where it differs from the target; its centre on screen.
+  QPointF drawGoal(Frame& f);
+  void drawArmsAndNacelle(Frame& f);
+  void drawForceGauges(Frame& f);
+  void drawDriveNumbers(Frame& f);
+  void drawGoalLabel(Frame& f, QPointF goal_centre);
+  void drawPoseLine(Frame& f);
+  bool faulted(int drive) const;
+  /// Screen height of drive `drive`'s rail (once origin_ is set).
+  double railY(const Frame& f, int drive) const;
+
   QPointF toScreen(double x, double y) const;
   /// What a paint shows of a sample, rounded as drawn: equal figures paint the same picture.
   static std::array<long, 16> drawnFigures(const link::TelemetrySample& s);
