@@ -56,7 +56,16 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const QString& rig
   units_[0] = unit;
   units_[1] = right_unit;
 
-  const QColor foreground = kPlotForeground;
+  styleAxes(unit, right_unit);
+  buildTitleRow(title);
+  setUpLayersAndInteractions();
+  connectPausedNavigation();
+  buildOverlays();
+  addChannels(channels, right_unit);
+  plot_->installEventFilter(this);  // the pointer leaving hides the cursor
+}
+
+void LivePlot::styleAxes(const QString& unit, const QString& right_unit) {
   plot_->setBackground(kPlotBackground);
   for (QCPAxis* axis : {plot_->xAxis, plot_->yAxis, plot_->yAxis2}) styleAxis(axis);
   plot_->yAxis2->grid()->setVisible(false);  // one grid: the left axis's
@@ -74,6 +83,11 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const QString& rig
     plot_->yAxis2->setVisible(true);
     plot_->yAxis2->setLabel(right_unit);
   }
+}
+
+/// The legend in the title row, with the title first.
+void LivePlot::buildTitleRow(const QString& title) {
+  const QColor foreground = kPlotForeground;
   // The legend in a row of its own above the data, the title first: it covers neither the
   // curves nor the right axis. The rest of the row holds the note and the PAUSED badge.
   plot_->legend->setVisible(true);
@@ -101,6 +115,9 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const QString& rig
   heading->setMargins(QMargins(4, 0, 6, 0));
   plot_->legend->addElement(heading);
   heading->setLayer(plot_->legend->layer());
+}
+
+void LivePlot::setUpLayersAndInteractions() {
   plot_->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
   plot_->axisRect()->setRangeZoom(Qt::Vertical);
   plot_->axisRect()->setRangeDrag(Qt::Vertical);
@@ -129,6 +146,9 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const QString& rig
   graph_layer_ = plot_->layer("graphs");
   graph_layer_->setMode(QCPLayer::lmBuffered);
   plot_->xAxis->setRange(-window_, 0.0);
+}
+
+void LivePlot::connectPausedNavigation() {
   // Paused, every zoom or pan in time redraws the columns it shows, at its own resolution,
   // and the other plots follow (one time axis for all).
   connect(plot_->xAxis, qOverload<const QCPRange&>(&QCPAxis::rangeChanged), this,
@@ -164,6 +184,9 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const QString& rig
     emit cursorMoved(t);
   });
   plot_->setMouseTracking(true);  // the cursor follows a pointer with no button held
+}
+
+void LivePlot::buildOverlays() {
   cursor_line_ = new QCPItemStraightLine(plot_);
   cursor_line_->setPen(QPen(QColor(255, 235, 59, 200), 1, Qt::DashLine));
   cursor_line_->setVisible(false);
@@ -191,6 +214,9 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const QString& rig
       "QLabel { background: rgba(30, 32, 36, 210); color: #b0bec5; font-size: 8pt;"
       " padding: 1px 4px; }");
   note_->hide();
+}
+
+void LivePlot::addChannels(const std::vector<Channel>& channels, const QString& right_unit) {
   for (const Channel& c : channels) {
     QCPGraph* graph =
         plot_->addGraph(plot_->xAxis, c.right && two_axes_ ? plot_->yAxis2 : plot_->yAxis);
@@ -204,7 +230,6 @@ LivePlot::LivePlot(const QString& title, const QString& unit, const QString& rig
     graph->setAdaptiveSampling(true);
     envelopes_.emplace_back(window_ / kColumns);
   }
-  plot_->installEventFilter(this);  // the pointer leaving hides the cursor
 }
 
 bool LivePlot::eventFilter(QObject* watched, QEvent* event) {

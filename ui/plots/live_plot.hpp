@@ -127,6 +127,14 @@ class LivePlot : public QWidget {
   void resizeEvent(QResizeEvent* event) override;
 
  private:
+  // The constructor's parts: the look, the title row, the buffered graph layer and the live
+  // interactions, the paused navigation (zoom, pan, cursor), the overlays, the channels.
+  void styleAxes(const QString& unit, const QString& right_unit);
+  void buildTitleRow(const QString& title);
+  void setUpLayersAndInteractions();
+  void connectPausedNavigation();
+  void buildOverlays();
+  void addChannels(const std::vector<Channel>& channels, const QString& right_unit);
   void afterLayout();
   /// The legend row on one line when the plot is wide enough for it, on two when not, so that
   /// a narrow plot is drawn narrower rather than cut.
