@@ -152,10 +152,7 @@ void runCrossingCommand(const CrossingOptions& o) {
       throw UsageError("--eta: " + std::to_string(e) + " N*m is beyond the torque limit of " +
                        std::to_string(static_cast<int>(config.control.torque_limit)) + " N*m");
   const auto& out = o.dextar.output;
-  const std::filesystem::path csv_dir =
-      out.csv_dir.empty() ? std::filesystem::path() : prepareDir(out.csv_dir, "--csv");
-  const std::filesystem::path plots_dir =
-      out.plots_dir.empty() ? std::filesystem::path() : prepareDir(out.plots_dir, "--plots");
+  const auto [csv_dir, plots_dir] = prepareOutput(out);
 
   experiment::CrossingSettings settings;
   settings.eta = five_bar::Joints(eta[0], eta[1]);
@@ -262,10 +259,7 @@ void runMapCommand(const MapOptions& o) {
     if (!(m >= 0.0 && m <= config.control.torque_limit))
       throw UsageError("--magnitudes: each must be between 0 and the torque limit");
   const auto& out = o.dextar.output;
-  const std::filesystem::path plots_dir =
-      out.plots_dir.empty() ? std::filesystem::path() : prepareDir(out.plots_dir, "--plots");
-  const std::filesystem::path csv_dir =
-      out.csv_dir.empty() ? std::filesystem::path() : prepareDir(out.csv_dir, "--csv");
+  const auto [csv_dir, plots_dir] = prepareOutput(out);
 
   ui::CrossingMap map;
   map.magnitudes = magnitudes;

@@ -39,4 +39,11 @@ OffscreenGui::OffscreenGui() {
 
 OffscreenGui::~OffscreenGui() = default;
 
+OutputFolders prepareOutput(const OutputOptions& o) {
+  OutputFolders folders;
+  if (!o.csv_dir.empty()) folders.csv = prepareDir(o.csv_dir, "--csv");
+  if (!o.plots_dir.empty()) folders.plots = prepareDir(o.plots_dir, "--plots");
+  return folders;
+}
+
 }  // namespace nacelle::sim

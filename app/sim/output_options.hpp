@@ -24,6 +24,13 @@ void addOutputOptions(CLI::App& command, OutputOptions& o, const std::string& cs
 /// Creates `dir` if needed; a UsageError naming `option` when it cannot.
 std::filesystem::path prepareDir(const std::string& dir, const char* option);
 
+/// The --csv and --plots folders, created up front (before minutes of simulation, so that a
+/// folder that cannot be written is said at once); empty paths where not asked for.
+struct OutputFolders {
+  std::filesystem::path csv, plots;
+};
+OutputFolders prepareOutput(const OutputOptions& o);
+
 /// A QApplication on the offscreen platform, so figures render on a machine without a display.
 class OffscreenGui {
  public:

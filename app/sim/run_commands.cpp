@@ -88,10 +88,7 @@ std::vector<RunResult> runStrategies(const config::ArchiConfig& config,
                                      const OutputOptions& output, double& realtime_factor) {
   // Every move is checked before any runs, so a refusal leaves no partial output behind.
   for (const Strategy s : strategies) requireFeasible(config, move, s);
-  const std::filesystem::path csv_dir =
-      output.csv_dir.empty() ? std::filesystem::path() : prepareDir(output.csv_dir, "--csv");
-  const std::filesystem::path plots_dir =
-      output.plots_dir.empty() ? std::filesystem::path() : prepareDir(output.plots_dir, "--plots");
+  const auto [csv_dir, plots_dir] = prepareOutput(output);
   // QCustomPlot draws with Qt widgets: an offscreen application, only when figures are asked.
   std::unique_ptr<OffscreenGui> gui;
   if (!plots_dir.empty()) gui = std::make_unique<OffscreenGui>();
