@@ -42,6 +42,7 @@ add_library(nacelle_ui STATIC
   widgets/message_line.cpp
   model/column_envelope.cpp
   model/telemetry_recorder.cpp
+  model/comparison_recording.cpp
   model/program_runner.cpp
   panels/program_panel.cpp
 )

@@ -36,10 +36,7 @@ const char* kPresetFiles[2] = {"archi-paper", "archi-paper-return"};
 const QString kNothingCompared = QStringLiteral("nothing compared yet: run Compare first");
 // The exported figure: the same size whatever the panel's, so two exports compare.
 constexpr int kFigureWidth = 1500, kFigureHeight = 800, kCaptionHeight = 34;
-// Each run is drawn from a little before its measured move to a little after.
-constexpr double kLeadIn = 0.2, kTrail = 0.3;  // s
-// A run longer than this (a long custom move) is cut: ~4 MB, 10 s at 2 kHz.
-constexpr std::size_t kMaxRunSamples = 20000;
+constexpr double kLeadIn = ComparisonRecording::kLeadIn, kTrail = ComparisonRecording::kTrail;
 
 /// The figure's file beside the table's: the same name, .png for .csv.
 QString figureFile(const QString& csv_file) {
@@ -182,7 +179,7 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, const archi::ArchiModel& mode
 void ComparisonPanel::addSample(const link::TelemetrySample& s) {
   overlay_->append(s.time, &s.strategy_forces[0][0]);
   null_overlay_->append(s.time, &s.strategy_null[0][0]);
-  if (comparing_) record(s);
+  if (comparing_) recording_.add(s);
   // Over the current move: start afresh when a motion begins.
   const auto moving = static_cast<std::uint32_t>(link::MachineState::kMoving);
   if (over_move_ && s.state == moving && previous_state_ != moving) window_.clear();
@@ -275,9 +272,7 @@ bool ComparisonPanel::compare(int preset) {
   comparing_ = true;
   comparison_id_ = r.command_id;
   compared_preset_ = std::clamp(preset, 0, 1);
-  for (RunRecord& run : runs_) run = RunRecord{};
-  lead_in_.clear();
-  trailing_run_ = -1;
+  recording_.clear();
   progress_->setValue(0);
   message_->setText("comparing: each strategy drives the move in turn");
   return true;
@@ -318,57 +313,27 @@ void ComparisonPanel::fillMeasured(const link::Status& s) {
   }
 }
 
-void ComparisonPanel::record(const link::TelemetrySample& s) {
-  FigureSample f{};
-  f.time = s.time;
-  for (int k = 0; k < 3; ++k)
-    for (int i = 0; i < 4; ++i) {
-      f.force[k][i] = s.strategy_forces[k][i];
-      f.null[k][i] = s.strategy_null[k][i];
-    }
-  const int run =
-      s.comparison_run >= 1 && s.comparison_run <= 3 ? static_cast<int>(s.comparison_run) - 1 : -1;
-  if (run >= 0) {
-    RunRecord& r = runs_[run];
-    if (r.begin < 0.0) {
-      r.begin = s.time;
-      r.samples.assign(lead_in_.begin(), lead_in_.end());
-    }
-    r.end = s.time;
-    trailing_run_ = run;
-  }
-  if (trailing_run_ >= 0 && s.time > runs_[trailing_run_].end + kTrail) trailing_run_ = -1;
-  if (trailing_run_ >= 0) {
-    RunRecord& r = runs_[trailing_run_];
-    if (r.samples.size() < kMaxRunSamples)
-      r.samples.push_back(f);
-    else
-      r.truncated = true;
-  }
-  lead_in_.push_back(f);
-  while (lead_in_.front().time < s.time - kLeadIn) lead_in_.pop_front();
-}
-
 void ComparisonPanel::takeFigure(const link::Status& s) {
   // One column per run (its strategy applied, drawn thicker), forces above, null-space
   // projections below, every column on the same scales so the runs compare at a glance.
   const QColor background = kPlotBackground, foreground = kPlotForeground;
   double duration = 0.0;
   QCPRange range[2] = {QCPRange(-1.0, 1.0), QCPRange(-1.0, 1.0)};
-  for (const RunRecord& r : runs_) {
+  for (int k = 0; k < 3; ++k) {
+    const ComparisonRecording::Run& r = recording_.run(k);
     if (r.begin >= 0.0) duration = std::max(duration, r.end - r.begin);
-    for (const FigureSample& f : r.samples)
-      for (int k = 0; k < 3; ++k)
+    for (const ComparisonRecording::Sample& f : r.samples)
+      for (int j = 0; j < 3; ++j)
         for (int i = 0; i < 4; ++i) {
-          range[0].expand(f.force[k][i]);
-          range[1].expand(f.null[k][i]);
+          range[0].expand(f.force[j][i]);
+          range[1].expand(f.null[j][i]);
         }
   }
   QCustomPlot plot;  // offscreen, once per comparison
   plot.setBackground(background);
   plot.plotLayout()->clear();
   for (int k = 0; k < 3; ++k) {
-    const RunRecord& r = runs_[k];
+    const ComparisonRecording::Run& r = recording_.run(k);
     const QString detail =
         r.samples.empty() ? QString("no telemetry of this run")
                           : QString("peak |F| %1 N (paper %2 N)%3")
@@ -400,7 +365,7 @@ void ComparisonPanel::takeFigure(const link::Status& s) {
           QVector<double> keys, values;
           keys.reserve(static_cast<qsizetype>(r.samples.size()));
           values.reserve(static_cast<qsizetype>(r.samples.size()));
-          for (const FigureSample& f : r.samples) {
+          for (const ComparisonRecording::Sample& f : r.samples) {
             keys.append(f.time - r.begin);
             values.append(row == 0 ? f.force[j][i] : f.null[j][i]);
           }
@@ -437,7 +402,7 @@ void ComparisonPanel::takeFigure(const link::Status& s) {
 }
 
 std::size_t ComparisonPanel::recordedSamples(int run) const {
-  return runs_[run].samples.size();
+  return recording_.run(run).samples.size();
 }
 
 QString ComparisonPanel::lastMessage() const {

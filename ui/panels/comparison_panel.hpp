@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "link/link_layout.hpp"
+#include "model/comparison_recording.hpp"
 #include "robots/archi/archi_model.hpp"
 
 class QComboBox;
@@ -95,21 +96,7 @@ class ComparisonPanel : public QWidget {
   std::uint32_t applied_ = 1;
   bool over_move_ = false;
   std::uint32_t previous_state_ = 0;
-  // The figure's data, kept as the samples come: a comparison lasts longer than the overlays'
-  // window, so by its end they no longer hold the first run.
-  struct FigureSample {
-    double time;
-    double force[3][4], null[3][4];  // by strategy and drive
-  };
-  struct RunRecord {
-    double begin = -1.0, end = -1.0;    ///< telemetry time of the measured move; < 0 unseen
-    std::vector<FigureSample> samples;  ///< the move, a little before and after
-    bool truncated = false;
-  };
-  void record(const link::TelemetrySample& s);
-  RunRecord runs_[3];
-  std::deque<FigureSample> lead_in_;  // the last moments, for the start of the next run
-  int trailing_run_ = -1;             // the run whose end is still being recorded
+  ComparisonRecording recording_;  ///< the figure's data
   int compared_preset_ = 0;
   QImage figure_;
   QString export_folder_;  ///< where the last export went: the next one is offered there
