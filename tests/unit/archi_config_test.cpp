@@ -20,15 +20,22 @@ std::string shippedText() {
   return text.str();
 }
 
-/// The shipped file with `from` replaced by `to` (which must occur), loaded; returns the error.
-std::string errorOf(const std::string& from, const std::string& to) {
+/// The shipped file with `from` replaced by `to` (which must occur), written to a file of its
+/// own; the file's path.
+std::filesystem::path writeShippedWith(const std::string& from, const std::string& to) {
   std::string text = shippedText();
   const std::size_t at = text.find(from);
   EXPECT_NE(at, std::string::npos) << from;
-  text.replace(at, from.size(), to);
+  if (at != std::string::npos) text.replace(at, from.size(), to);
   const auto path = std::filesystem::temp_directory_path() /
                     ("nacelle-config-test-" + std::to_string(::getpid()) + ".yaml");
   std::ofstream(path) << text;
+  return path;
+}
+
+/// The shipped file with `from` replaced by `to`, loaded; returns the error.
+std::string errorOf(const std::string& from, const std::string& to) {
+  const auto path = writeShippedWith(from, to);
   std::string message;
   try {
     loadArchiConfig(path);
@@ -87,13 +94,7 @@ TEST(ArchiConfig, ErrorsNameTheKeyAndTheProblem) {
 
 /// The shipped file with `from` replaced by `to`, loaded.
 ArchiConfig loadedWith(const std::string& from, const std::string& to) {
-  std::string text = shippedText();
-  const std::size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  text.replace(at, from.size(), to);
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("nacelle-config-test-" + std::to_string(::getpid()) + ".yaml");
-  std::ofstream(path) << text;
+  const auto path = writeShippedWith(from, to);
   ArchiConfig c = loadArchiConfig(path);
   std::filesystem::remove(path);
   return c;

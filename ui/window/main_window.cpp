@@ -3,7 +3,6 @@
 #include "window/restyle.hpp"
 #include "window/save_dialog.hpp"
 
-#include <time.h>
 
 #include <QActionGroup>
 #include <QApplication>
@@ -480,9 +479,7 @@ void MainWindow::keepMachinePanelInView() {
   }
 }
 
-MainWindow::~MainWindow() {
-  qApp->removeEventFilter(this);
-}
+MainWindow::~MainWindow() = default;
 
 QString MainWindow::recordingText() const {
   return status_bar_->recordingText();
