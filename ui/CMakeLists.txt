@@ -31,17 +31,26 @@ add_library(nacelle_ui STATIC
   panels/trajectory_panel.cpp
   panels/strategy_panel.cpp
   panels/comparison_panel.cpp
+  plots/comparison_figure.cpp
+  plots/telemetry_plots.cpp
   window/console_statistics.cpp
   window/estop_guard.cpp
   window/main_window.cpp
+  window/dock.cpp
+  window/console_layout.cpp
+  window/archi_layout.cpp
+  window/dextar_layout.cpp
   window/event_log.cpp
   window/console_status_bar.cpp
   window/key_jog.cpp
   window/question.cpp
   window/save_dialog.cpp
   widgets/message_line.cpp
+  widgets/table_csv.cpp
   model/column_envelope.cpp
   model/telemetry_recorder.cpp
+  model/telemetry_model.cpp
+  model/strategy_window.cpp
   model/comparison_recording.cpp
   model/program_runner.cpp
   panels/program_panel.cpp

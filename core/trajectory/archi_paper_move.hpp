@@ -12,6 +12,9 @@ namespace nacelle::trajectory {
 inline const archi::Pose kArchiPaperStart(0.95, -0.5, std::numbers::pi / 2);
 inline const archi::Pose kArchiPaperEnd(1.35, -0.65, 0.0);
 inline constexpr double kArchiPaperDuration = 0.4;  ///< s
+/// The peak drive force the paper measured on this move, by strategy: two-arm, min-2, min-inf
+/// (N). What a reproduction is compared with, never an input to one.
+inline constexpr double kArchiPaperPeakForce[3] = {152.0, 141.0, 120.0};
 
 inline CartesianMove archiPaperMove() {
   return {kArchiPaperStart, kArchiPaperEnd,

@@ -24,6 +24,7 @@
 #include "config/resource_paths.hpp"
 #include "connection/rt_connection.hpp"
 #include "integration/rt_process.hpp"
+#include "model/telemetry_model.hpp"
 #include "panels/comparison_panel.hpp"
 #include "robots/archi/archi_kinematics.hpp"
 #include "support/commands.hpp"
@@ -261,26 +262,16 @@ class ComparisonExportTest : public ::testing::Test {
     options.name = QString::fromStdString(rt_->name());
     options.attach_only = true;
     connection_ = std::make_unique<RtConnection>(options);
-    panel_ = std::make_unique<ComparisonPanel>(*connection_, archiModel());
+    telemetry_ = std::make_unique<TelemetryModel>(*connection_);
+    panel_ = std::make_unique<ComparisonPanel>(*connection_, *telemetry_, archiModel());
     panel_->resize(900, 900);
     panel_->show();
     connection_->start();
     ASSERT_TRUE(wait([&] { return connection_->connected(); }, 3s));
   }
 
-  /// The window's part: telemetry to the panel, one batch per GUI tick.
-  void pump() {
-    if (!telemetry_ && connection_->client())
-      telemetry_.emplace(connection_->client()->telemetry());
-    if (!telemetry_) return;
-    link::TelemetrySample s;
-    bool any = false;
-    while (telemetry_->next(s)) {
-      panel_->addSample(s);
-      any = true;
-    }
-    if (any) panel_->endBatch();
-  }
+  /// The window's part: the model drained once per GUI tick, the panel drawing from it.
+  void pump() { telemetry_->drain(); }
 
   template <class Done>
   bool wait(Done done, std::chrono::milliseconds timeout) {
@@ -328,8 +319,8 @@ class ComparisonExportTest : public ::testing::Test {
   QTemporaryDir folder_;
   std::unique_ptr<testing::RtProcess> rt_;
   std::unique_ptr<RtConnection> connection_;
+  std::unique_ptr<TelemetryModel> telemetry_;
   std::unique_ptr<ComparisonPanel> panel_;
-  std::optional<link::TelemetryReader> telemetry_;
 };
 
 std::string read(const QString& path) {

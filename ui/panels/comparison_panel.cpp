@@ -3,40 +3,37 @@
 
 #include <QComboBox>
 #include <QDir>
-#include <QFile>
 #include <QFileInfo>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QImageWriter>
 #include <QLabel>
 #include <QMessageBox>
-#include <QPainter>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QTableWidget>
-#include <QTextStream>
 #include <QVBoxLayout>
 #include <cmath>
 #include <vector>
 
 #include <qcustomplot.h>
 #include "connection/rt_connection.hpp"
+#include "model/telemetry_model.hpp"
+#include "plots/comparison_figure.hpp"
 #include "plots/live_plot.hpp"
-#include "plots/plot_style.hpp"
 #include "plots/strategy_style.hpp"
+#include "trajectory/archi_paper_move.hpp"
 #include "widgets/message_line.hpp"
+#include "widgets/table_csv.hpp"
 #include "window/save_dialog.hpp"
 
 namespace nacelle::ui {
 namespace {
 
-const double kPaperPeak[3] = {152.0, 141.0, 120.0};
+const double* const kPaperPeak = trajectory::kArchiPaperPeakForce;
 const char* kPresetNames[2] = {"the paper's 400 ms move", "its return"};
 const char* kPresetFiles[2] = {"archi-paper", "archi-paper-return"};
 const QString kNothingCompared = QStringLiteral("nothing compared yet: run Compare first");
-// The exported figure: the same size whatever the panel's, so two exports compare.
-constexpr int kFigureWidth = 1500, kFigureHeight = 800, kCaptionHeight = 34;
-constexpr double kLeadIn = ComparisonRecording::kLeadIn, kTrail = ComparisonRecording::kTrail;
 
 /// The figure's file beside the table's: the same name, .png for .csv.
 QString figureFile(const QString& csv_file) {
@@ -65,8 +62,10 @@ void set(QTableWidget* t, int row, int column, const QString& text) {
 
 }  // namespace
 
-ComparisonPanel::ComparisonPanel(RtConnection& rt, const archi::ArchiModel& model, QWidget* parent)
-    : QWidget(parent), rt_(rt), force_limit_(archi::maxDriveForce(model)) {
+ComparisonPanel::ComparisonPanel(RtConnection& rt, TelemetryModel& telemetry,
+                                 const archi::ArchiModel& model, QWidget* parent)
+    : QWidget(parent), rt_(rt), telemetry_(telemetry), force_limit_(archi::maxDriveForce(model)) {
+  telemetry_.strategyWindow().setActive(true);
   std::vector<LivePlot::Channel> channels;
   for (int k = 0; k < 3; ++k)
     for (int i = 0; i < 4; ++i)
@@ -92,7 +91,7 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, const archi::ArchiModel& mode
       plot->plot()->graph(4 * k)->setName(strategyText(k));
     }
   overlay_->setTimeAxisTitleVisible(false);  // the null-space plot under it carries it
-  // The columns endBatch() fills, in its order (the measured table's, less the errors).
+  // The columns onFrame() fills, in its order (the measured table's, less the errors).
   live_ = makeTable(this,
                     {"strategy", "peak |F| (N)", "vs min-2", "paper (N)", "RMS (N)", "F1", "F2",
                      "F3", "F4", QString("margin to %1 N").arg(force_limit_, 0, 'f', 0)},
@@ -169,6 +168,8 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, const archi::ArchiModel& mode
                 "CSV table (*.csv)", [this](const QString& file) { exportChosen(file); });
   });
   connect(&rt_, &RtConnection::statusUpdated, this, &ComparisonPanel::onStatus);
+  connect(&telemetry_, &TelemetryModel::frameReady, this, &ComparisonPanel::onFrame);
+  connect(&telemetry_, &TelemetryModel::cleared, this, &ComparisonPanel::clearLive);
   connect(&rt_, &RtConnection::connectionChanged, this, [this](bool connected) {
     if (!connected) abandonComparison("comparison lost: nacelle-rt went away");
   });
@@ -176,57 +177,40 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, const archi::ArchiModel& mode
   null_overlay_->setMinimumSpan(20.0);
 }
 
-void ComparisonPanel::addSample(const link::TelemetrySample& s) {
-  overlay_->append(s.time, &s.strategy_forces[0][0]);
-  null_overlay_->append(s.time, &s.strategy_null[0][0]);
-  if (comparing_) recording_.add(s);
-  // Over the current move: start afresh when a motion begins.
-  const auto moving = static_cast<std::uint32_t>(link::MachineState::kMoving);
-  if (over_move_ && s.state == moving && previous_state_ != moving) window_.clear();
-  previous_state_ = s.state;
-  if (over_move_ && s.state != moving && !window_.empty()) return;  // keep the last move's figures
-  Peaks p{s.time, {}, {}};
-  for (int k = 0; k < 3; ++k) {
-    for (int i = 0; i < 4; ++i) p.abs[k][i] = std::abs(s.strategy_forces[k][i]);
-    p.sum_squares[k] = s.strategy_norm2[k] * s.strategy_norm2[k];
+void ComparisonPanel::onFrame() {
+  const std::vector<link::TelemetrySample>& batch = telemetry_.batch();
+  for (std::size_t n = 0; n < batch.size(); ++n) {
+    const link::TelemetrySample& s = batch[n];
+    if (telemetry_.gapBefore(n))
+      for (LivePlot* plot : {overlay_, null_overlay_}) plot->appendGap(s.time);
+    overlay_->append(s.time, &s.strategy_forces[0][0]);
+    null_overlay_->append(s.time, &s.strategy_null[0][0]);
+    if (comparing_) recording_.add(s);
   }
-  window_.push_back(p);
-  applied_ = s.strategy;
-}
-
-void ComparisonPanel::endBatch() {
-  while (!over_move_ && !window_.empty() &&
-         window_.front().time < window_.back().time - overlay_->window())
-    window_.pop_front();
+  StrategyWindow& window = telemetry_.strategyWindow();
+  window.setSpan(overlay_->window());
+  const auto applied = static_cast<int>(window.applied());
   for (int k = 0; k < 3; ++k)
     for (int i = 0; i < 4; ++i) {
-      const double width = static_cast<int>(applied_) == k ? 2.5 : 1.0;
+      const double width = applied == k ? 2.5 : 1.0;
       overlay_->setChannelWidth(4 * k + i, width);
       null_overlay_->setChannelWidth(4 * k + i, width);
     }
   overlay_->endBatch();
   null_overlay_->endBatch();
-  // The table is for eyes: none while its tab is hidden (the samples are kept for it).
-  if (window_.empty() || !isVisible() || live_->viewport()->visibleRegion().isEmpty()) return;
-  double peak[3] = {}, rms[3] = {}, per_drive[3][4] = {};
-  for (const Peaks& p : window_)
-    for (int k = 0; k < 3; ++k) {
-      for (int i = 0; i < 4; ++i) {
-        per_drive[k][i] = std::max(per_drive[k][i], p.abs[k][i]);
-        peak[k] = std::max(peak[k], p.abs[k][i]);
-      }
-      rms[k] += p.sum_squares[k];
-    }
+  // The table is for eyes: none while its tab is hidden (the model keeps the samples for it).
+  if (window.empty() || !isVisible() || live_->viewport()->visibleRegion().isEmpty()) return;
+  const StrategyWindow::Figures f = window.figures();
   for (int k = 0; k < 3; ++k) {
-    rms[k] = std::sqrt(rms[k] / (4.0 * static_cast<double>(window_.size())));
-    set(live_, k, 0, strategyText(k) + (static_cast<int>(applied_) == k ? "  (applied)" : ""));
-    set(live_, k, 1, QString::number(peak[k], 'f', 1));
+    set(live_, k, 0, strategyText(k) + (applied == k ? "  (applied)" : ""));
+    set(live_, k, 1, QString::number(f.peak[k], 'f', 1));
     set(live_, k, 2,
-        k == 1 || peak[1] <= 0 ? QString("ref")
-                               : QString("%1 %").arg(100.0 * (peak[k] / peak[1] - 1.0), 0, 'f', 1));
-    set(live_, k, 4, QString::number(rms[k], 'f', 1));
-    for (int i = 0; i < 4; ++i) set(live_, k, 5 + i, QString::number(per_drive[k][i], 'f', 1));
-    set(live_, k, 9, QString::number(force_limit_ - peak[k], 'f', 1));
+        k == 1 || f.peak[1] <= 0
+            ? QString("ref")
+            : QString("%1 %").arg(100.0 * (f.peak[k] / f.peak[1] - 1.0), 0, 'f', 1));
+    set(live_, k, 4, QString::number(f.rms[k], 'f', 1));
+    for (int i = 0; i < 4; ++i) set(live_, k, 5 + i, QString::number(f.per_drive[k][i], 'f', 1));
+    set(live_, k, 9, QString::number(force_limit_ - f.peak[k], 'f', 1));
   }
 }
 
@@ -243,14 +227,12 @@ bool ComparisonPanel::apply(int strategy) {
 }
 
 void ComparisonPanel::setOverCurrentMove(bool over_move) {
-  over_move_ = over_move;
-  window_.clear();
+  telemetry_.strategyWindow().setOverCurrentMove(over_move);
 }
 
 void ComparisonPanel::clearLive() {
   overlay_->clear();
   null_overlay_->clear();
-  window_.clear();
   abandonComparison("comparison lost: nacelle-rt restarted");
 }
 
@@ -314,87 +296,7 @@ void ComparisonPanel::fillMeasured(const link::Status& s) {
 }
 
 void ComparisonPanel::takeFigure(const link::Status& s) {
-  // One column per run (its strategy applied, drawn thicker), forces above, null-space
-  // projections below, every column on the same scales so the runs compare at a glance.
-  const QColor background = kPlotBackground, foreground = kPlotForeground;
-  double duration = 0.0;
-  QCPRange range[2] = {QCPRange(-1.0, 1.0), QCPRange(-1.0, 1.0)};
-  for (int k = 0; k < 3; ++k) {
-    const ComparisonRecording::Run& r = recording_.run(k);
-    if (r.begin >= 0.0) duration = std::max(duration, r.end - r.begin);
-    for (const ComparisonRecording::Sample& f : r.samples)
-      for (int j = 0; j < 3; ++j)
-        for (int i = 0; i < 4; ++i) {
-          range[0].expand(f.force[j][i]);
-          range[1].expand(f.null[j][i]);
-        }
-  }
-  QCustomPlot plot;  // offscreen, once per comparison
-  plot.setBackground(background);
-  plot.plotLayout()->clear();
-  for (int k = 0; k < 3; ++k) {
-    const ComparisonRecording::Run& r = recording_.run(k);
-    const QString detail =
-        r.samples.empty() ? QString("no telemetry of this run")
-                          : QString("peak |F| %1 N (paper %2 N)%3")
-                                .arg(s.comparison[k].peak_force, 0, 'f', 1)
-                                .arg(kPaperPeak[k], 0, 'f', 0)
-                                .arg(r.truncated ? QString(", cut: too long to keep") : QString());
-    auto* title = new QCPTextElement(
-        &plot, QString("run %1: %2 applied · %3").arg(k + 1).arg(strategyText(k), detail),
-        QFont(font().family(), 10, QFont::Bold));
-    title->setTextColor(kStrategyColour[k]);
-    plot.plotLayout()->addElement(0, k, title);
-    for (int row = 0; row < 2; ++row) {
-      auto* rect = new QCPAxisRect(&plot);
-      plot.plotLayout()->addElement(1 + row, k, rect);
-      QCPAxis* x = rect->axis(QCPAxis::atBottom);
-      QCPAxis* y = rect->axis(QCPAxis::atLeft);
-      for (QCPAxis* axis : {x, y}) styleAxis(axis);
-      x->setRange(-kLeadIn, duration + kTrail);
-      const double pad = 0.06 * range[row].size();
-      y->setRange(range[row].lower - pad, range[row].upper + pad);
-      if (k == 0) y->setLabel(row == 0 ? "drive forces (N)" : "null-space projection (N)");
-      if (row == 1) x->setLabel("s from the start of the measured move");
-      for (int j = 0; j < 3; ++j)
-        for (int i = 0; i < 4; ++i) {
-          QCPGraph* graph = plot.addGraph(x, y);
-          QPen pen(kStrategyColour[j].darker(100 + 25 * i));
-          pen.setWidthF(j == k ? 2.5 : 1.0);
-          graph->setPen(pen);
-          QVector<double> keys, values;
-          keys.reserve(static_cast<qsizetype>(r.samples.size()));
-          values.reserve(static_cast<qsizetype>(r.samples.size()));
-          for (const ComparisonRecording::Sample& f : r.samples) {
-            keys.append(f.time - r.begin);
-            values.append(row == 0 ? f.force[j][i] : f.null[j][i]);
-          }
-          graph->setData(keys, values, true);
-        }
-    }
-  }
-  plot.plotLayout()->setRowStretchFactors({0.01, 3.0, 2.0});
-  const QPixmap picture = plot.toPixmap(kFigureWidth, kFigureHeight - kCaptionHeight);
-
-  QImage figure(kFigureWidth, kFigureHeight, QImage::Format_RGB32);
-  figure.fill(background);
-  QPainter painter(&figure);
-  painter.setPen(foreground);
-  painter.setFont(QFont(font().family(), 10));
-  const QString caption =
-      QString(
-          "Compared on nacelle-rt, %1: all three strategies computed on the same state "
-          "every cycle, the applied one thick; F1 to F4 from light to dark. Measured "
-          "peaks: two-arm %2 N, min-2 %3 N, min-inf %4 N.")
-          .arg(kPresetNames[compared_preset_])
-          .arg(s.comparison[0].peak_force, 0, 'f', 1)
-          .arg(s.comparison[1].peak_force, 0, 'f', 1)
-          .arg(s.comparison[2].peak_force, 0, 'f', 1);
-  painter.drawText(QRect(10, 0, kFigureWidth - 20, kCaptionHeight),
-                   Qt::AlignLeft | Qt::AlignVCenter, caption);
-  painter.drawPixmap(0, kCaptionHeight, picture);
-  painter.end();
-  figure_ = figure;
+  figure_ = drawComparisonFigure(recording_, s, kPresetNames[compared_preset_], font());
   export_->setEnabled(true);
   export_->setToolTip(
       "Save the measured table as CSV and the figure of the three runs as PNG beside it (same "
@@ -432,7 +334,7 @@ bool ComparisonPanel::exportTo(const QString& csv_file) {
   }
   const QString png = figureFile(csv_file);
   QString why;
-  if (!writeCsv(csv_file, why)) {
+  if (!writeTableCsv(*measured_, csv_file, why)) {
     message_->setText("export failed: " + why);
     return false;
   }
@@ -451,30 +353,7 @@ bool ComparisonPanel::exportTo(const QString& csv_file) {
 
 bool ComparisonPanel::exportCsv(const QString& file) const {
   QString why;
-  return writeCsv(file, why);
-}
-
-bool ComparisonPanel::writeCsv(const QString& file, QString& why) const {
-  QFile out(file);
-  if (!out.open(QIODevice::WriteOnly | QIODevice::Text)) {
-    why = QString("%1: %2").arg(file, out.errorString());
-    return false;
-  }
-  QTextStream text(&out);
-  for (int c = 0; c < measured_->columnCount(); ++c)
-    text << (c ? "," : "") << measured_->horizontalHeaderItem(c)->text();
-  text << "\n";
-  for (int r = 0; r < measured_->rowCount(); ++r) {
-    for (int c = 0; c < measured_->columnCount(); ++c)
-      text << (c ? "," : "") << (measured_->item(r, c) ? measured_->item(r, c)->text() : QString());
-    text << "\n";
-  }
-  text.flush();
-  if (text.status() != QTextStream::Ok || out.error() != QFileDevice::NoError) {
-    why = QString("%1: %2").arg(file, out.errorString());
-    return false;
-  }
-  return true;
+  return writeTableCsv(*measured_, file, why);
 }
 
 }  // namespace nacelle::ui

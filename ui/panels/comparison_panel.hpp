@@ -5,12 +5,13 @@
 // and the drives' force limit, beside the paper's row; and "Compare on this move", which has
 // nacelle-rt run the move once per strategy, fills the table with what it measured and keeps a
 // figure of the three measured moves (the overlays' channels, one column per run, on common
-// scales). Export saves that table and that figure, where the operator says. GUI thread.
+// scales). Export saves that table and that figure, where the operator says. It draws from the
+// telemetry model, which keeps the live table's window; the figure is plots/comparison_figure's.
+// GUI thread.
 
 #include <QImage>
 #include <QString>
 #include <QWidget>
-#include <deque>
 #include <vector>
 
 #include "link/link_layout.hpp"
@@ -27,21 +28,17 @@ namespace nacelle::ui {
 
 class LivePlot;
 class RtConnection;
+class TelemetryModel;
 
 class ComparisonPanel : public QWidget {
   Q_OBJECT
 
  public:
-  /// The margins are to the model's drive force limit.
-  ComparisonPanel(RtConnection& rt, const archi::ArchiModel& model, QWidget* parent = nullptr);
+  /// Draws from `telemetry` (and has it keep the strategies' window for the live table); the
+  /// margins are to the model's drive force limit.
+  ComparisonPanel(RtConnection& rt, TelemetryModel& telemetry, const archi::ArchiModel& model,
+                  QWidget* parent = nullptr);
 
-  /// Called by the window with every telemetry sample, in order.
-  void addSample(const link::TelemetrySample& sample);
-  /// Ends a batch of samples: trims, refreshes the plot and the live table.
-  void endBatch();
-
-  /// Forgets the live samples (a new nacelle-rt); a comparison under way is lost with its RT.
-  void clearLive();
   /// Starts a comparison on nacelle-rt: preset 0 (archi-paper) or 1 (its return).
   bool compare(int preset);
   bool comparing() const { return comparing_; }
@@ -64,6 +61,11 @@ class ComparisonPanel : public QWidget {
   void setOverCurrentMove(bool over_move);
 
  private:
+  /// A frame of telemetry: the overlays, the comparison's recording and the live table.
+  void onFrame();
+  /// The telemetry was forgotten (a new nacelle-rt): so are the overlays, and a comparison
+  /// under way is lost with its RT.
+  void clearLive();
   void onStatus();
   /// A comparison under way that cannot end (its nacelle-rt is gone): Compare is free again.
   void abandonComparison(const QString& why);
@@ -73,9 +75,9 @@ class ComparisonPanel : public QWidget {
   /// The operator chose `csv_file` in the dialog: export, once the figure's file may be
   /// replaced too.
   void exportChosen(const QString& csv_file);
-  bool writeCsv(const QString& file, QString& why) const;
 
   RtConnection& rt_;
+  TelemetryModel& telemetry_;
   double force_limit_;  ///< N: the model's drive limit, what the margins are to
   LivePlot* overlay_;
   LivePlot* null_overlay_;
@@ -85,17 +87,8 @@ class ComparisonPanel : public QWidget {
   QPushButton *compare_, *export_;
   QProgressBar* progress_;
   class MessageLine* message_;
-  struct Peaks {
-    double time;
-    double abs[3][4];  // |F| per strategy and drive
-    double sum_squares[3];
-  };
-  std::deque<Peaks> window_;  // per-sample figures of the last plot window
   bool comparing_ = false;
   std::uint64_t comparison_id_ = 0;
-  std::uint32_t applied_ = 1;
-  bool over_move_ = false;
-  std::uint32_t previous_state_ = 0;
   ComparisonRecording recording_;  ///< the figure's data
   int compared_preset_ = 0;
   QImage figure_;

@@ -7,7 +7,7 @@
 
 #include "connection/rt_connection.hpp"
 #include "link/link_names.hpp"
-#include "model/telemetry_recorder.hpp"
+#include "model/telemetry_model.hpp"
 #include "window/restyle.hpp"
 
 namespace nacelle::ui {
@@ -48,8 +48,7 @@ QString ConsoleStatusBar::recordingText() const {
   return recording_->text();
 }
 
-void ConsoleStatusBar::update(const RtConnection& rt, std::uint64_t samples, std::uint64_t missed,
-                              const TelemetryRecorder& recorder) {
+void ConsoleStatusBar::update(const RtConnection& rt, const TelemetryModel& telemetry) {
   const link::Status& s = rt.status();
   if (fps_clock_.elapsed() > 1000) {
     const double wall_ms = static_cast<double>(fps_clock_.restart());
@@ -106,15 +105,16 @@ void ConsoleStatusBar::update(const RtConnection& rt, std::uint64_t samples, std
       realtime ? "nacelle-rt's loop: rate, wake-up latency p99, overruns, lag behind wall clock"
                : "nacelle-rt runs without SCHED_FIFO, CPU pinning or locked memory: expect late "
                  "cycles under load (start it as root, or with CAP_SYS_NICE and CAP_IPC_LOCK)");
-  samples_->setText(QString("%1 samples, %2 missed").arg(samples).arg(missed));
+  samples_->setText(
+      QString("%1 samples, %2 missed").arg(telemetry.shown()).arg(telemetry.missed()));
   fps_label_->setText(
       QString("%1 fps, GUI %2 % busy").arg(fps_, 0, 'f', 0).arg(100.0 * gui_busy_, 0, 'f', 0));
-  if (recorder.recording()) {
+  if (telemetry.recorder().recording()) {
     const qint64 seconds = recording_clock_.elapsed() / 1000;
     recording_->setText(QString("● REC %1:%2  %3 samples")
                             .arg(seconds / 60, 2, 10, QChar('0'))
                             .arg(seconds % 60, 2, 10, QChar('0'))
-                            .arg(recorder.samples()));
+                            .arg(telemetry.recorder().samples()));
   }
 }
 

@@ -19,7 +19,7 @@ class QStatusBar;
 namespace nacelle::ui {
 
 class RtConnection;
-class TelemetryRecorder;
+class TelemetryModel;
 
 class ConsoleStatusBar : public QObject {
  public:
@@ -34,8 +34,7 @@ class ConsoleStatusBar : public QObject {
   void setRecording(const QString& file);
   QString recordingText() const;
   /// Once a frame: the texts, when they are due.
-  void update(const RtConnection& rt, std::uint64_t samples, std::uint64_t missed,
-              const TelemetryRecorder& recorder);
+  void update(const RtConnection& rt, const TelemetryModel& telemetry);
 
  private:
   QLabel *state_, *loop_, *samples_, *fps_label_, *recording_;

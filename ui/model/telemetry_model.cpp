@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "model/telemetry_model.hpp"
+
+#include "connection/rt_connection.hpp"
+
+namespace nacelle::ui {
+
+TelemetryModel::TelemetryModel(RtConnection& rt, QObject* parent) : QObject(parent), rt_(rt) {
+  connect(&rt_, &RtConnection::connectionChanged, this, &TelemetryModel::onConnection);
+  onConnection(rt_.connected());
+}
+
+std::uint64_t TelemetryModel::missed() const {
+  return missed_before_ + (reader_ ? reader_->missed() : 0);
+}
+
+bool TelemetryModel::resting() const {
+  return last_.time - last_motion_time_ > 1.0;
+}
+
+void TelemetryModel::onConnection(bool connected) {
+  if (reader_) missed_before_ += reader_->missed();
+  reader_.reset();
+  if (!connected || rt_.client() == nullptr) return;
+  // Another nacelle-rt (a restart): its clock starts at 0, old samples mean nothing.
+  const bool new_rt = rt_pid_ != 0 && rt_.rtPid() != rt_pid_;
+  rt_pid_ = rt_.rtPid();
+  reader_.emplace(rt_.client()->telemetry(true));
+  previous_cycle_ = 0;
+  if (new_rt) {
+    clear();
+    emit cleared(true);
+  }
+}
+
+void TelemetryModel::clear() {
+  batch_.clear();
+  gaps_.clear();
+  strategy_window_.clear();
+  previous_cycle_ = 0;
+  last_time_ = -1.0;
+  last_motion_time_ = 0.0;
+}
+
+void TelemetryModel::drain() {
+  batch_.clear();
+  gaps_.clear();
+  if (!reader_) return;
+  link::TelemetrySample s;
+  while (reader_->next(s)) {
+    if (last_time_ >= 0.0 && s.time < last_time_) {
+      // A clock that went back: what came before this sample is of another time line.
+      clear();
+      emit cleared(false);
+    }
+    last_time_ = s.time;
+    // Missed samples: a hole that no line may be drawn across.
+    gaps_.push_back(shown_ > 0 && previous_cycle_ != 0 && s.cycle != previous_cycle_ + 1);
+    previous_cycle_ = s.cycle;
+    ++shown_;
+    if (s.state == static_cast<std::uint32_t>(link::MachineState::kMoving) ||
+        s.state == static_cast<std::uint32_t>(link::MachineState::kStopping))
+      last_motion_time_ = s.time;
+    strategy_window_.add(s);
+    batch_.push_back(s);
+  }
+  if (batch_.empty()) return;
+  last_ = batch_.back();
+  emit frameReady();
+}
+
+}  // namespace nacelle::ui

@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// The console's one view of the telemetry (PlotJuggler's lesson: data apart from widgets). It
+// drains the link once per frame into the frame's batch, which the plots, the comparison, the
+// program panel, the status bar and the mechanism view read; it counts what was shown and
+// missed, marks the holes, knows when the robot last moved, and says when what was shown must
+// be forgotten (another nacelle-rt, a clock that went back). Widgets keep no telemetry of
+// their own, only what they draw.
+//
+// The recorder is the model's too, but reads on its own thread with its own ring reader: a GUI
+// thread busy for a second would otherwise cost recorded samples. GUI thread.
+
+#include <QObject>
+#include <QtGlobal>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "link/link_client.hpp"
+#include "model/strategy_window.hpp"
+#include "model/telemetry_recorder.hpp"
+
+namespace nacelle::ui {
+
+class RtConnection;
+
+class TelemetryModel : public QObject {
+  Q_OBJECT
+
+ public:
+  /// Follows `rt`: reads from each nacelle-rt it connects to, from the moment it connects.
+  explicit TelemetryModel(RtConnection& rt, QObject* parent = nullptr);
+
+  /// Reads every sample that came since the last call (the frame's batch). Emits cleared()
+  /// first if the RT's clock went back, then frameReady() if anything came.
+  void drain();
+
+  /// This frame's new samples, oldest first; empty when nothing came.
+  const std::vector<link::TelemetrySample>& batch() const { return batch_; }
+  /// Whether samples were lost just before batch()[i]: a line must not be drawn across.
+  bool gapBefore(std::size_t i) const { return gaps_[i] != 0; }
+  /// The newest sample read (zeros before the first).
+  const link::TelemetrySample& last() const { return last_; }
+  /// Samples read since the console started, over every nacelle-rt.
+  std::uint64_t shown() const { return shown_; }
+  /// Samples the RT wrote that this model did not read in time, over every nacelle-rt.
+  std::uint64_t missed() const;
+  /// A second after the last motion: the plots may go to their rest rate.
+  bool resting() const;
+  /// pid of the nacelle-rt whose samples the model holds; 0 before the first.
+  qint64 rtPid() const { return rt_pid_; }
+
+  /// Every strategy's peak and RMS force over a span of the telemetry (ARCHI's comparison).
+  StrategyWindow& strategyWindow() { return strategy_window_; }
+  const StrategyWindow& strategyWindow() const { return strategy_window_; }
+  /// The full-rate recording to CSV (its own reader and thread, see above).
+  TelemetryRecorder& recorder() { return recorder_; }
+  const TelemetryRecorder& recorder() const { return recorder_; }
+
+  /// Forgets what was shown (the plots and traces follow through cleared()).
+  void clear();
+
+ signals:
+  /// What was shown belongs to another time line: forget it. `new_rt`: a restarted nacelle-rt
+  /// (its counters start at 0 too), else a clock that went back.
+  void cleared(bool new_rt);
+  /// drain() read at least one sample: batch() holds them.
+  void frameReady();
+
+ private:
+  void onConnection(bool connected);
+
+  RtConnection& rt_;
+  std::optional<link::TelemetryReader> reader_;
+  std::vector<link::TelemetrySample> batch_;
+  std::vector<char> gaps_;  ///< by batch index (not vector<bool>: a plain array to read)
+  link::TelemetrySample last_{};
+  std::uint64_t shown_ = 0, previous_cycle_ = 0, missed_before_ = 0;
+  double last_time_ = -1.0;        ///< RT time of the newest sample read
+  double last_motion_time_ = 0.0;  ///< RT time of the newest sample moving or stopping
+  qint64 rt_pid_ = 0;
+  StrategyWindow strategy_window_;
+  TelemetryRecorder recorder_;
+};
+
+}  // namespace nacelle::ui

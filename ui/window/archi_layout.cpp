@@ -1,0 +1,129 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// ARCHI's console: the mechanism, the trajectory, jog and strategy panels, five plots (drive
+// forces, tracking error, the applied strategy's null-space projection, velocity,
+// acceleration), the live comparison and the program editor.
+#include <QDockWidget>
+#include <QMainWindow>
+
+#include "connection/rt_connection.hpp"
+#include "model/telemetry_model.hpp"
+#include "panels/comparison_panel.hpp"
+#include "panels/jog_panel.hpp"
+#include "panels/machine_panel.hpp"
+#include "panels/program_panel.hpp"
+#include "panels/strategy_panel.hpp"
+#include "panels/trajectory_panel.hpp"
+#include "plots/live_plot.hpp"
+#include "plots/telemetry_plots.hpp"
+#include "units/angles.hpp"
+#include "view/mechanism_view.hpp"
+#include "window/console_layout.hpp"
+#include "window/dock.hpp"
+
+namespace nacelle::ui {
+namespace {
+
+void archiForces(const link::TelemetrySample& s, double* v) {
+  for (int i = 0; i < 4; ++i) v[i] = s.applied[i];
+}
+void archiErrors(const link::TelemetrySample& s, double* v) {
+  v[0] = 1e3 * s.error[0];
+  v[1] = 1e3 * s.error[1];
+  v[2] = units::degrees(s.error[2]);
+}
+void archiNull(const link::TelemetrySample& s, double* v) {
+  for (int i = 0; i < 4; ++i) v[i] = s.strategy_null[s.strategy % 3][i];
+}
+QString archiNullNote(const link::TelemetrySample& s) {
+  return s.strategy == 1 ? "min-2 applied: 0 by definition (no null-space part)" : QString();
+}
+void archiVelocities(const link::TelemetrySample& s, double* v) {
+  for (int i = 0; i < 3; ++i) v[i] = s.x_dot[i];
+}
+void archiAccelerations(const link::TelemetrySample& s, double* v) {
+  for (int i = 0; i < 3; ++i) v[i] = s.x_ddot[i];
+}
+
+void addArchiPlots(QMainWindow& window, ConsoleParts& p, TelemetryModel& telemetry) {
+  const QColor* drive = kDriveColour;
+  const QColor* axis = kAxisColour;
+  p.forces = new LivePlot("drive force", "N",
+                          {{"F1", drive[0]}, {"F2", drive[1]}, {"F3", drive[2]}, {"F4", drive[3]}},
+                          &window);
+  // One unit per axis: θ on its own, right-hand axis.
+  p.errors = new LivePlot("tracking error", "mm", "deg",
+                          {{"x", axis[0]}, {"y", axis[1]}, {"θ", axis[2], true}}, &window);
+  p.null = new LivePlot("null-space projection", "N",
+                        {{"n1", drive[0]}, {"n2", drive[1]}, {"n3", drive[2]}, {"n4", drive[3]}},
+                        &window);
+  p.velocities = new LivePlot("velocity", "m/s", "rad/s",
+                              {{"ẋ", axis[0]}, {"ẏ", axis[1]}, {"θ̇", axis[2], true}}, &window);
+  p.accelerations = new LivePlot("acceleration", "m/s²", "rad/s²",
+                                 {{"ẍ", axis[0]}, {"ÿ", axis[1]}, {"θ̈", axis[2], true}}, &window);
+  // At rest a signal is drawn flat within these spans, not magnified to its rounding noise
+  // (the null-space projection of min-2 is ±1e-9 N).
+  p.forces->setMinimumSpan(20.0);
+  p.errors->setMinimumSpan(0.05, 0.05);
+  p.null->setMinimumSpan(20.0);
+  p.velocities->setMinimumSpan(0.01, 0.05);
+  p.accelerations->setMinimumSpan(0.1, 0.5);
+  p.plots = new TelemetryPlots(telemetry, &window);
+  p.plots->add(p.forces, archiForces);
+  p.plots->add(p.errors, archiErrors);
+  p.plots->add(p.null, archiNull, archiNullNote);
+  p.plots->add(p.velocities, archiVelocities);
+  p.plots->add(p.accelerations, archiAccelerations);
+}
+
+}  // namespace
+
+ConsoleParts layOutArchiConsole(QMainWindow& window, RtConnection& rt, TelemetryModel& telemetry,
+                                const archi::ArchiModel& model) {
+  ConsoleParts p;
+  p.mechanism = new MechanismView(model, &window);
+  window.setCentralWidget(p.mechanism);
+  MechanismView* view = p.mechanism;
+  QObject::connect(&telemetry, &TelemetryModel::frameReady, view, [view, &rt, &telemetry] {
+    view->setFault(rt.status().fault_drives, QString::fromUtf8(rt.status().fault));
+    view->show(telemetry.last());
+  });
+  QObject::connect(&telemetry, &TelemetryModel::cleared, view, &MechanismView::clearTrace);
+
+  p.machine = new MachinePanel(rt, &window);
+  p.jog = new JogPanel(rt, link::RobotKind::kArchi, &window);
+  p.trajectory = new TrajectoryPanel(rt, model, &window);
+  p.strategy = new StrategyPanel(rt, &window);
+  // Where the goal typed in the trajectory panel would put the nacelle, before Run.
+  QObject::connect(p.trajectory, &TrajectoryPanel::goalChanged, view,
+                   &MechanismView::setGoalPreview);
+  const archi::Pose goal = p.trajectory->goal();
+  view->setGoalPreview(goal.x(), goal.y(), goal.z());
+  // Left column, top to bottom: which RT, the machine, then the motion panels as tabs.
+  p.connection_box = new QWidget(&window);
+  addDock(&window, "Connection", p.connection_box, Qt::LeftDockWidgetArea);
+  addDock(&window, "Machine", p.machine, Qt::LeftDockWidgetArea);
+  QDockWidget* trajectory_dock =
+      addDock(&window, "Trajectory", p.trajectory, Qt::LeftDockWidgetArea, Scroll::kVertical);
+  p.jog_dock = addDock(&window, "Jog", p.jog, Qt::LeftDockWidgetArea);
+  QDockWidget* strategy_dock = addDock(&window, "Strategy", p.strategy, Qt::LeftDockWidgetArea);
+  window.tabifyDockWidget(trajectory_dock, p.jog_dock);
+  window.tabifyDockWidget(p.jog_dock, strategy_dock);
+  trajectory_dock->raise();
+
+  // Right: the plots, the comparison and the program as tabs.
+  addArchiPlots(window, p, telemetry);
+  p.plots_dock = addPlotsDock(window, *p.plots);
+  p.comparison = new ComparisonPanel(rt, telemetry, model, &window);
+  QDockWidget* comparison_dock =
+      addDock(&window, "Comparison", p.comparison, Qt::RightDockWidgetArea);
+  window.tabifyDockWidget(p.plots_dock, comparison_dock);
+  p.program = new ProgramPanel(rt, model, &window);
+  feedProgramPanel(p.program, telemetry);
+  QDockWidget* program_dock = addDock(&window, "Program", p.program, Qt::RightDockWidgetArea);
+  window.tabifyDockWidget(comparison_dock, program_dock);
+  QObject::connect(p.program, &ProgramPanel::pathChanged, view, &MechanismView::setProgramPath);
+  p.plots_dock->raise();
+  return p;
+}
+
+}  // namespace nacelle::ui

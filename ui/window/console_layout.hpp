@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// A robot's console layout: its drawing in the middle, its panels in docks down the left, its
+// plots and tabs on the right, each fed from the telemetry model. One function per robot lays
+// it out in the main window; the window adds what both share (events, status bar, menus).
+
+#include <QColor>
+
+#include "control/five_bar_controller.hpp"
+#include "robots/archi/archi_model.hpp"
+#include "robots/five_bar/five_bar_model.hpp"
+
+class QDockWidget;
+class QMainWindow;
+class QWidget;
+
+namespace nacelle::ui {
+
+class ComparisonPanel;
+class DextarPanel;
+class FiveBarView;
+class JogPanel;
+class LivePlot;
+class MachinePanel;
+class MechanismView;
+class ProgramPanel;
+class RtConnection;
+class StrategyPanel;
+class TelemetryModel;
+class TelemetryPlots;
+class TrajectoryPanel;
+
+/// What a layout built. Null where the robot has no such part.
+struct ConsoleParts {
+  MechanismView* mechanism = nullptr;  ///< ARCHI
+  FiveBarView* five_bar = nullptr;     ///< DexTAR
+  QWidget* connection_box = nullptr;   ///< filled by the window
+  MachinePanel* machine = nullptr;
+  JogPanel* jog = nullptr;
+  QDockWidget* jog_dock = nullptr;
+  TrajectoryPanel* trajectory = nullptr;  ///< ARCHI
+  StrategyPanel* strategy = nullptr;      ///< ARCHI
+  ComparisonPanel* comparison = nullptr;  ///< ARCHI
+  DextarPanel* dextar = nullptr;          ///< DexTAR
+  ProgramPanel* program = nullptr;        ///< DexTAR only with its identified model
+  QDockWidget* plots_dock = nullptr;
+  TelemetryPlots* plots = nullptr;
+  /// DexTAR: forces holds the torques, errors the joint errors.
+  LivePlot *forces = nullptr, *errors = nullptr, *null = nullptr, *velocities = nullptr,
+           *accelerations = nullptr, *singularity = nullptr;
+};
+
+/// The drives' and the axes' colours, the same in every plot and drawing.
+inline const QColor kDriveColour[4] = {QColor(79, 195, 247), QColor(239, 83, 80),
+                                       QColor(102, 187, 106), QColor(206, 147, 216)};
+inline const QColor kAxisColour[3] = {QColor(79, 195, 247), QColor(239, 83, 80),
+                                      QColor(230, 230, 230)};
+
+ConsoleParts layOutArchiConsole(QMainWindow& window, RtConnection& rt, TelemetryModel& telemetry,
+                                const archi::ArchiModel& model);
+/// With `control` (the identified model), a Program tab that previews DexTAR programs.
+ConsoleParts layOutDextarConsole(QMainWindow& window, RtConnection& rt, TelemetryModel& telemetry,
+                                 const five_bar::FiveBarModel& model, double torque_limit,
+                                 const control::FiveBarControlSettings* control);
+
+/// The plots stacked in a vertical splitter, in a dock on the right; one time title under them.
+QDockWidget* addPlotsDock(QMainWindow& window, const TelemetryPlots& plots);
+/// The program panel fed by the telemetry: each sample to its running step's measured peak.
+void feedProgramPanel(ProgramPanel* program, const TelemetryModel& telemetry);
+
+}  // namespace nacelle::ui

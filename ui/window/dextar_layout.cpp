@@ -1,0 +1,108 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// DexTAR's console: the five-bar, the crossing and jog panels, four plots (motor torques
+// applied and asked, joint errors, the Type 2 distance δ with the weight σ, end-effector
+// velocity) and, with the identified model, the program editor.
+#include <QDockWidget>
+#include <QMainWindow>
+
+#include "connection/rt_connection.hpp"
+#include "model/telemetry_model.hpp"
+#include "panels/dextar_panel.hpp"
+#include "panels/jog_panel.hpp"
+#include "panels/machine_panel.hpp"
+#include "panels/program_panel.hpp"
+#include "plots/live_plot.hpp"
+#include "plots/telemetry_plots.hpp"
+#include "units/angles.hpp"
+#include "view/five_bar_view.hpp"
+#include "window/console_layout.hpp"
+#include "window/dock.hpp"
+
+namespace nacelle::ui {
+namespace {
+
+void dextarTorques(const link::TelemetrySample& s, double* v) {
+  v[0] = s.applied[0];
+  v[1] = s.applied[1];
+  v[2] = s.torque[0];
+  v[3] = s.torque[1];
+}
+void dextarErrors(const link::TelemetrySample& s, double* v) {
+  v[0] = units::degrees(s.joint_error[0]);
+  v[1] = units::degrees(s.joint_error[1]);
+}
+void dextarSingularity(const link::TelemetrySample& s, double* v) {
+  v[0] = s.delta;
+  v[1] = s.sigma;
+}
+void dextarVelocities(const link::TelemetrySample& s, double* v) {
+  v[0] = s.x_dot[0];
+  v[1] = s.x_dot[1];
+}
+
+void addDextarPlots(QMainWindow& window, ConsoleParts& p, TelemetryModel& telemetry) {
+  const QColor* drive = kDriveColour;
+  const QColor* axis = kAxisColour;
+  p.forces = new LivePlot("motor torque", "N·m",
+                          {{"τ1 applied", drive[0]},
+                           {"τ2 applied", drive[1]},
+                           {"τ1 asked", drive[0].darker(160)},
+                           {"τ2 asked", drive[1].darker(160)}},
+                          &window);
+  p.errors =
+      new LivePlot("joint error q − q_d", "deg", {{"q1", drive[0]}, {"q2", drive[1]}}, &window);
+  p.singularity = new LivePlot("δ (Type 2 distance) and σ", "",
+                               {{"δ", axis[2]}, {"σ (τ* weight)", drive[2]}}, &window);
+  p.singularity->setValueAxisTitle("δ, σ");  // both without a unit
+  p.velocities =
+      new LivePlot("end-effector velocity", "m/s", {{"ẋ", axis[0]}, {"ẏ", axis[1]}}, &window);
+  p.forces->setMinimumSpan(0.2);
+  p.errors->setMinimumSpan(0.05);
+  p.singularity->setMinimumSpan(0.2);
+  p.velocities->setMinimumSpan(0.01);
+  p.plots = new TelemetryPlots(telemetry, &window);
+  p.plots->add(p.forces, dextarTorques);
+  p.plots->add(p.errors, dextarErrors);
+  p.plots->add(p.singularity, dextarSingularity);
+  p.plots->add(p.velocities, dextarVelocities);
+}
+
+}  // namespace
+
+ConsoleParts layOutDextarConsole(QMainWindow& window, RtConnection& rt, TelemetryModel& telemetry,
+                                 const five_bar::FiveBarModel& model, double torque_limit,
+                                 const control::FiveBarControlSettings* control) {
+  ConsoleParts p;
+  p.five_bar = new FiveBarView(model, torque_limit, &window);
+  window.setCentralWidget(p.five_bar);
+  FiveBarView* view = p.five_bar;
+  QObject::connect(&telemetry, &TelemetryModel::frameReady, view, [view, &rt, &telemetry] {
+    view->setZone(rt.status().alpha * rt.status().epsilon);
+    view->show(telemetry.last());
+  });
+  QObject::connect(&telemetry, &TelemetryModel::cleared, view, &FiveBarView::clearTrace);
+
+  p.machine = new MachinePanel(rt, &window);
+  p.jog = new JogPanel(rt, link::RobotKind::kDextar, &window);
+  p.dextar = new DextarPanel(rt, &window);
+  p.connection_box = new QWidget(&window);
+  addDock(&window, "Connection", p.connection_box, Qt::LeftDockWidgetArea);
+  addDock(&window, "Machine", p.machine, Qt::LeftDockWidgetArea);
+  QDockWidget* crossing_dock = addDock(&window, "Crossing", p.dextar, Qt::LeftDockWidgetArea);
+  p.jog_dock = addDock(&window, "Jog", p.jog, Qt::LeftDockWidgetArea);
+  window.tabifyDockWidget(crossing_dock, p.jog_dock);
+  crossing_dock->raise();
+
+  addDextarPlots(window, p, telemetry);
+  p.plots_dock = addPlotsDock(window, *p.plots);
+  if (control != nullptr) {
+    p.program = new ProgramPanel(rt, model, *control, &window);
+    feedProgramPanel(p.program, telemetry);
+    window.tabifyDockWidget(p.plots_dock,
+                            addDock(&window, "Program", p.program, Qt::RightDockWidgetArea));
+    p.plots_dock->raise();
+  }
+  return p;
+}
+
+}  // namespace nacelle::ui
