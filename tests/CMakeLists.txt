@@ -199,6 +199,9 @@ target_compile_definitions(console_life_test PRIVATE NACELLE_RT_PATH="$<TARGET_F
                                                      NACELLE_GUI_PATH="$<TARGET_FILE:nacelle>")
 add_dependencies(console_life_test nacelle nacelle-rt)
 
+# The telemetry model every plot and panel draws from, against a real nacelle-rt.
+nacelle_console_test(telemetry_model_test ui/telemetry_model_test.cpp)
+
 # The mechanism view's drawing and the comparison export.
 nacelle_console_test(console_views_test ui/console_views_test.cpp)
 

@@ -1,0 +1,146 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The console's telemetry model: what every plot, panel and view draws from. Against a real
+// nacelle-rt: each sample read once and in order, a hole marked where a stalled GUI thread lost
+// samples. And the live comparison's window, which the model keeps for the comparison panel.
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QTemporaryDir>
+#include <chrono>
+#include <fstream>
+#include <thread>
+
+#include "config/resource_paths.hpp"
+#include "connection/rt_connection.hpp"
+#include "integration/rt_process.hpp"
+#include "model/strategy_window.hpp"
+#include "model/telemetry_model.hpp"
+#include "support/qt_wait.hpp"
+
+namespace nacelle::ui {
+namespace {
+
+using namespace std::chrono_literals;
+
+link::TelemetrySample sample(double time, double force, std::uint32_t state,
+                             std::uint32_t applied = 1) {
+  link::TelemetrySample s;
+  s.time = time;
+  s.state = state;
+  s.strategy = applied;
+  for (int k = 0; k < 3; ++k) {
+    for (int i = 0; i < 4; ++i) s.strategy_forces[k][i] = (k + 1) * force * (i == 2 ? -1.0 : 0.5);
+    s.strategy_norm2[k] = (k + 1) * force;  // ‖F‖₂ as the RT sends it
+  }
+  return s;
+}
+
+constexpr auto kEnabled = static_cast<std::uint32_t>(link::MachineState::kEnabled);
+constexpr auto kMoving = static_cast<std::uint32_t>(link::MachineState::kMoving);
+
+TEST(StrategyWindow, OverThePlotWindowItKeepsTheSpanAndGivesPeakAndRmsPerStrategy) {
+  StrategyWindow w;
+  w.add(sample(0.0, 100.0, kEnabled));
+  EXPECT_TRUE(w.empty()) << "an inactive window (the DexTAR console's) keeps nothing";
+  w.setActive(true);
+  w.setSpan(1.0);
+  w.add(sample(0.0, 100.0, kEnabled));  // leaves the window 1.5 s later
+  for (int n = 1; n <= 4; ++n) w.add(sample(0.5 * n, 10.0, kEnabled, 2));
+  const StrategyWindow::Figures f = w.figures();
+  // Kept: t = 1.0, 1.5, 2.0 (t = 0.5 is exactly 1.5 s before the newest: out).
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_DOUBLE_EQ(f.peak[k], (k + 1) * 10.0) << "the 100 N sample left with its time";
+    EXPECT_DOUBLE_EQ(f.per_drive[k][2], (k + 1) * 10.0);
+    EXPECT_DOUBLE_EQ(f.per_drive[k][0], (k + 1) * 5.0);
+    // RMS over drives and samples: sqrt(Σ‖F‖² / (4 n)).
+    EXPECT_DOUBLE_EQ(f.rms[k], (k + 1) * 10.0 / 2.0);
+  }
+  EXPECT_EQ(w.applied(), 2u);
+}
+
+TEST(StrategyWindow, OverTheCurrentMoveItStartsAfreshAndKeepsTheLastMoveOnceStopped) {
+  StrategyWindow w;
+  w.setActive(true);
+  w.setSpan(0.1);  // shorter than the move: not what bounds it
+  w.setOverCurrentMove(true);
+  w.add(sample(0.0, 500.0, kEnabled));  // before the move: forgotten when it starts
+  w.add(sample(1.0, 20.0, kMoving));
+  w.add(sample(1.5, 40.0, kMoving));
+  w.add(sample(2.0, 30.0, kMoving));
+  w.add(sample(2.5, 900.0, kEnabled));  // after it: not the move's
+  EXPECT_DOUBLE_EQ(w.figures().peak[0], 40.0);
+  w.add(sample(3.0, 5.0, kMoving));  // the next move
+  EXPECT_DOUBLE_EQ(w.figures().peak[0], 5.0);
+  w.setOverCurrentMove(false);
+  EXPECT_TRUE(w.empty()) << "a new span starts afresh";
+}
+
+/// A nacelle-rt at 10 kHz: its 8192-sample ring holds 0.8 s, so a stall outruns it quickly.
+class TelemetryModelTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(folder_.isValid());
+    const std::string config = folder_.filePath("archi-10khz.yaml").toStdString();
+    std::string text = nacelle::testing::readFile(config::defaultRobotConfig("archi").string());
+    const std::string rate = "rate:              {value: 2000,";
+    const std::size_t at = text.find(rate);
+    ASSERT_NE(at, std::string::npos) << "the shipped config's rate line moved";
+    text.replace(at, rate.size(), "rate:              {value: 10000,");
+    std::ofstream(config) << text;
+    rt_ = std::make_unique<nacelle::testing::RtProcess>(
+        nacelle::testing::uniqueName("telemetry-model"),
+        std::vector<std::string>{"--config", config});
+    ASSERT_TRUE(rt_->ready()) << rt_->log();
+    RtConnection::Options options;
+    options.name = QString::fromStdString(rt_->name());
+    options.attach_only = true;
+    connection_ = std::make_unique<RtConnection>(options);
+    model_ = std::make_unique<TelemetryModel>(*connection_);
+    QObject::connect(model_.get(), &TelemetryModel::frameReady, [this] { ++frames_; });
+    connection_->start();
+    ASSERT_TRUE(waitFor([&] { return connection_->connected(); }, 3s));
+  }
+
+  QTemporaryDir folder_;
+  std::unique_ptr<nacelle::testing::RtProcess> rt_;
+  std::unique_ptr<RtConnection> connection_;
+  std::unique_ptr<TelemetryModel> model_;
+  int frames_ = 0;
+};
+
+TEST_F(TelemetryModelTest, EachSampleOnceInOrderAndTheHoleAStalledGuiLeavesIsMarked) {
+  std::uint64_t previous = 0, read = 0;
+  int nonempty = 0;
+  for (int frame = 0; frame < 15; ++frame) {
+    waitFor([] { return false; }, 33ms);  // a frame's worth of samples, events served
+    model_->drain();
+    const auto& batch = model_->batch();
+    if (!batch.empty()) ++nonempty;
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      if (previous != 0) {
+        EXPECT_EQ(batch[i].cycle, previous + 1) << "frame " << frame;
+      }
+      EXPECT_FALSE(model_->gapBefore(i));
+      previous = batch[i].cycle;
+    }
+    read += batch.size();
+  }
+  ASSERT_GT(read, 3000u) << "15 frames at 10 kHz";
+  EXPECT_EQ(model_->shown(), read);
+  EXPECT_EQ(model_->missed(), 0u);
+  EXPECT_EQ(model_->last().cycle, previous);
+  EXPECT_EQ(frames_, nonempty) << "one frameReady per drain that read something";
+
+  std::this_thread::sleep_for(1200ms);  // the GUI thread busy past what the ring holds
+  model_->drain();
+  const auto& batch = model_->batch();
+  ASSERT_FALSE(batch.empty());
+  EXPECT_GT(model_->missed(), 0u);
+  EXPECT_TRUE(model_->gapBefore(0)) << "no line may be drawn across the lost samples";
+  EXPECT_EQ(batch[0].cycle, previous + 1 + model_->missed());
+  for (std::size_t i = 1; i < batch.size(); ++i) EXPECT_FALSE(model_->gapBefore(i)) << i;
+  EXPECT_EQ(model_->shown(), read + batch.size());
+}
+
+}  // namespace
+}  // namespace nacelle::ui
