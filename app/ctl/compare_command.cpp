@@ -18,6 +18,7 @@
 #include "ctl/output.hpp"
 #include "distribution/force_distribution.hpp"
 #include "link/link_client.hpp"
+#include "trajectory/archi_paper_move.hpp"
 
 namespace nacelle::ctl {
 namespace {
@@ -121,7 +122,7 @@ void printComparisonTable(const link::Status& s, double force_limit) {
         distribution::strategyName(static_cast<distribution::Strategy>(run.strategy)).data(),
         run.peak_force, 100.0 * (run.peak_force / reference - 1.0), run.rms_force,
         run.max_error_xy_mm, run.max_error_theta_deg, force_limit - run.peak_force);
-  std::printf("paper:    two-arm 152 N (+8 %%), min-2 141 N (reference), min-inf 120 N (-15 %%)\n");
+  trajectory::printArchiPaperPeaks(stdout);
 }
 
 int runComparison(const GlobalOptions& g, const CompareOptions& o) {

@@ -150,7 +150,7 @@ void printTable(const std::vector<RunResult>& results, double realtime_factor) {
                 m.rms_force, std::max(m.max_error_x_mm, m.max_error_y_mm), m.max_error_theta_deg,
                 m.peak_speed, m.peak_accel_g, m.peak_drive_speed);
   }
-  std::printf("paper:    two-arm 152 N (+8 %%), min-2 141 N (reference), min-inf 120 N (-15 %%)\n");
+  trajectory::printArchiPaperPeaks(stdout);
   std::printf("simulated %.0fx faster than real time\n", realtime_factor);
 }
 
