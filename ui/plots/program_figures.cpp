@@ -12,18 +12,45 @@
 namespace nacelle::ui {
 namespace {
 
-void addTitle(QCustomPlot& plot, const std::string& title, int width, int height) {
-  plot.resize(width, height);
+/// Both programs' figures: one size, so that an ARCHI and a DexTAR report sit side by side.
+constexpr int kWidth = 1000, kHeight = 440;
+
+void addTitle(QCustomPlot& plot, const std::string& title) {
+  plot.resize(kWidth, kHeight);
   plot.plotLayout()->insertRow(0);
   plot.plotLayout()->addElement(
       0, 0,
       new QCPTextElement(&plot, QString::fromStdString(title), QFont("sans", 11, QFont::Bold)));
 }
 
+void addCurve(QCustomPlot& plot, const QString& name, const QColor& colour, double width,
+              const QVector<double>& time, const QVector<double>& values) {
+  QCPGraph* g = plot.addGraph();
+  g->setName(name);
+  QPen pen(colour);
+  pen.setWidthF(width);
+  g->setPen(pen);
+  g->setData(time, values, true);
+}
+
+/// A dotted line down the plot where a step starts, and `text` at (`label_time`, `label_y`).
+QCPItemText* addStepMark(QCustomPlot& plot, double start, double label_time, double label_y,
+                         const QString& text) {
+  auto* line = new QCPItemStraightLine(&plot);
+  line->point1->setCoords(start, 0.0);
+  line->point2->setCoords(start, 1.0);
+  line->setPen(QPen(QColor(150, 150, 150), 1, Qt::DotLine));
+  auto* label = new QCPItemText(&plot);
+  label->position->setCoords(label_time, label_y);
+  label->setText(text);
+  label->setFont(QFont("sans", 8));
+  label->setColor(QColor(90, 90, 90));
+  return label;
+}
+
 /// The legend in a row of its own under the plot (inside, it hid the first step's curves),
 /// then the PNG.
-void legendBelowAndSave(QCustomPlot& plot, const std::filesystem::path& file, int width,
-                        int height) {
+void legendBelowAndSave(QCustomPlot& plot, const std::filesystem::path& file) {
   plot.legend->setVisible(true);
   plot.legend->setFont(QFont("sans", 9));
   plot.axisRect()->insetLayout()->take(plot.legend);
@@ -31,7 +58,7 @@ void legendBelowAndSave(QCustomPlot& plot, const std::filesystem::path& file, in
   plot.legend->setFillOrder(QCPLayoutGrid::foColumnsFirst);
   plot.legend->setBorderPen(Qt::NoPen);
   plot.plotLayout()->setRowStretchFactor(2, 0.001);
-  if (!plot.savePng(QString::fromStdString(file.string()), width, height))
+  if (!plot.savePng(QString::fromStdString(file.string()), kWidth, kHeight))
     throw std::runtime_error(file.string() + ": cannot write the PNG");
 }
 
@@ -39,11 +66,10 @@ void legendBelowAndSave(QCustomPlot& plot, const std::filesystem::path& file, in
 
 void writeProgramPreviewFigure(const std::filesystem::path& file, const std::string& title,
                                const program::ProgramPreview& preview) {
-  constexpr int kWidth = 1000, kHeight = 440;
   const std::array<QColor, 3> colours = {QColor(230, 120, 20), QColor(31, 119, 180),
                                          QColor(44, 160, 44)};
   QCustomPlot plot;
-  addTitle(plot, title, kWidth, kHeight);
+  addTitle(plot, title);
   QVector<double> time;
   std::array<QVector<double>, 3> peak;
   for (const program::PreviewSample& s : preview.samples) {
@@ -51,17 +77,14 @@ void writeProgramPreviewFigure(const std::filesystem::path& file, const std::str
     for (std::size_t k = 0; k < 3; ++k) peak[k].push_back(s.forces[k].cwiseAbs().maxCoeff());
   }
   for (std::size_t k = 0; k < 3; ++k) {
-    QCPGraph* g = plot.addGraph();
     const program::StrategyLoad& total = preview.total[k];
-    g->setName(QString("%1: peak %2 N (drive %3), RMS %4 N")
-                   .arg(strategyText(static_cast<int>(k)))
-                   .arg(total.peak_force, 0, 'f', 1)
-                   .arg(total.peak_drive + 1)
-                   .arg(total.rms_force, 0, 'f', 1));
-    QPen pen(colours[k]);
-    pen.setWidthF(1.6);
-    g->setPen(pen);
-    g->setData(time, peak[k], true);
+    addCurve(plot,
+             QString("%1: peak %2 N (drive %3), RMS %4 N")
+                 .arg(strategyText(static_cast<int>(k)))
+                 .arg(total.peak_force, 0, 'f', 1)
+                 .arg(total.peak_drive + 1)
+                 .arg(total.rms_force, 0, 'f', 1),
+             colours[k], 1.6, time, peak[k]);
   }
   const double end = std::max(preview.duration, 0.1);
   QCPGraph* limit = plot.addGraph();
@@ -82,15 +105,7 @@ void writeProgramPreviewFigure(const std::filesystem::path& file, const std::str
   }
   for (const program::StepPreview& s : preview.steps) {
     if (s.kind != program::StepKind::kMove) continue;
-    auto* line = new QCPItemStraightLine(&plot);
-    line->point1->setCoords(s.start, 0.0);
-    line->point2->setCoords(s.start, 1.0);
-    line->setPen(QPen(QColor(150, 150, 150), 1, Qt::DotLine));
-    auto* label = new QCPItemText(&plot);
-    label->position->setCoords(s.start + 0.5 * s.duration, 0.97 * y_top);
-    label->setText(QString("%1").arg(s.step));
-    label->setFont(QFont("sans", 8));
-    label->setColor(QColor(90, 90, 90));
+    addStepMark(plot, s.start, s.start + 0.5 * s.duration, 0.97 * y_top, QString::number(s.step));
   }
   plot.xAxis->setLabel("program time (s)");
   plot.yAxis->setLabel(near_limit ? "largest drive force (N)"
@@ -98,30 +113,23 @@ void writeProgramPreviewFigure(const std::filesystem::path& file, const std::str
                                         .arg(preview.force_limit, 0, 'f', 0));
   plot.xAxis->setRange(0.0, end);
   plot.yAxis->setRange(0.0, std::max(y_top, 1.0));
-  legendBelowAndSave(plot, file, kWidth, kHeight);
+  legendBelowAndSave(plot, file);
 }
 
 void writeDextarProgramFigure(const std::filesystem::path& file, const std::string& title,
                               const experiment::DextarProgramRun& run,
                               const program::DextarProgramPreview& preview) {
-  constexpr int kWidth = 1000, kHeight = 440;
   const std::array<QColor, 2> colours = {QColor(31, 119, 180), QColor(214, 39, 40)};
   QCustomPlot plot;
-  addTitle(plot, title, kWidth, kHeight);
+  addTitle(plot, title);
   QVector<double> time;
   std::array<QVector<double>, 2> torque;
   for (const experiment::DextarProgramSample& s : run.samples) {
     time.push_back(s.time);
     for (std::size_t i = 0; i < 2; ++i) torque[i].push_back(s.torque[static_cast<int>(i)]);
   }
-  for (std::size_t i = 0; i < 2; ++i) {
-    QCPGraph* g = plot.addGraph();
-    g->setName(QString("motor %1: torque asked").arg(i + 1));
-    QPen pen(colours[i]);
-    pen.setWidthF(1.4);
-    g->setPen(pen);
-    g->setData(time, torque[i], true);
-  }
+  for (std::size_t i = 0; i < 2; ++i)
+    addCurve(plot, QString("motor %1: torque asked").arg(i + 1), colours[i], 1.4, time, torque[i]);
   const double end = time.isEmpty() ? 0.1 : std::max(time.back(), 0.1);
   const double limit = preview.torque_limit;
   for (const double sign : {1.0, -1.0}) {
@@ -141,26 +149,18 @@ void writeDextarProgramFigure(const std::filesystem::path& file, const std::stri
     if (s.step == last_step && s.pass == last_pass) continue;
     last_step = s.step;
     last_pass = s.pass;
-    auto* line = new QCPItemStraightLine(&plot);
-    line->point1->setCoords(s.time, 0.0);
-    line->point2->setCoords(s.time, 1.0);
-    line->setPen(QPen(QColor(150, 150, 150), 1, Qt::DotLine));
     QString text = QString::number(s.step);
     for (const program::DextarStepPreview& sp : preview.steps)
       if (sp.step == s.step && sp.kind != program::StepKind::kDwell)
         text += QString(" (%1 predicted)").arg(sp.peak_torque, 0, 'f', 1);
-    auto* label = new QCPItemText(&plot);
-    label->setPositionAlignment(Qt::AlignLeft | Qt::AlignTop);
-    label->position->setCoords(s.time + 0.01, 0.97 * y_top);
-    label->setText(text);
-    label->setFont(QFont("sans", 8));
-    label->setColor(QColor(90, 90, 90));
+    addStepMark(plot, s.time, s.time + 0.01, 0.97 * y_top, text)
+        ->setPositionAlignment(Qt::AlignLeft | Qt::AlignTop);
   }
   plot.xAxis->setLabel("program time (s)");
   plot.yAxis->setLabel("motor torque (N·m)");
   plot.xAxis->setRange(0.0, end);
   plot.yAxis->setRange(-y_top, y_top);
-  legendBelowAndSave(plot, file, kWidth, kHeight);
+  legendBelowAndSave(plot, file);
 }
 
 }  // namespace nacelle::ui
