@@ -1,36 +1,21 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "window/main_window.hpp"
-#include "window/restyle.hpp"
-#include "window/save_dialog.hpp"
 
 #include <QActionGroup>
-#include <QApplication>
 #include <QCloseEvent>
-#include <QDir>
 #include <QDockWidget>
-#include <QFileDialog>
-#include <QFileInfo>
 #include <QGuiApplication>
-#include <QHBoxLayout>
-#include <QKeyEvent>
 #include <QLabel>
-#include <QLineEdit>
 #include <QMenuBar>
 #include <QMessageBox>
-#include <QPlainTextEdit>
 #include <QPushButton>
 #include <QScreen>
-#include <QScrollArea>
-#include <QScrollBar>
 #include <QSettings>
-#include <QSplitter>
 #include <QStatusBar>
 #include <QTimer>
 #include <QVBoxLayout>
 #include <algorithm>
-#include <cmath>
 
-#include "config/archi_config.hpp"
 #include "licence.hpp"
 #include "link/link_names.hpp"
 #include "model/telemetry_model.hpp"
@@ -44,7 +29,6 @@
 #include "plots/live_plot.hpp"
 #include "plots/plot_keys.hpp"
 #include "plots/telemetry_plots.hpp"
-#include "units/angles.hpp"
 #include "view/five_bar_view.hpp"
 #include "view/mechanism_view.hpp"
 #include "widgets/message_line.hpp"
@@ -54,6 +38,7 @@
 #include "window/event_log.hpp"
 #include "window/key_jog.hpp"
 #include "window/question.hpp"
+#include "window/save_dialog.hpp"
 
 namespace nacelle::ui {
 namespace {

@@ -8,8 +8,6 @@
 
 #include <QElapsedTimer>
 #include <QMainWindow>
-#include <array>
-#include <functional>
 #include <optional>
 #include <vector>
 
@@ -23,8 +21,6 @@
 class QAction;
 class QPushButton;
 class QLabel;
-class QLineEdit;
-class QPlainTextEdit;
 class QTimer;
 
 namespace nacelle::ui {
