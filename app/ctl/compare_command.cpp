@@ -10,9 +10,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "config/archi_config.hpp"
-#include "config/config_error.hpp"
-#include "config/resource_paths.hpp"
 #include "ctl/arguments.hpp"
 #include "ctl/link_requests.hpp"
 #include "ctl/output.hpp"
@@ -94,23 +91,16 @@ json comparisonJson(const link::Status& s) {
   const double back = std::hypot(s.comparison_end[0] - s.comparison_start[0],
                                  s.comparison_end[1] - s.comparison_start[1]);
   return {{"strategies", strategies},
+          {"force_limit", s.drive_limit},
           {"start", {s.comparison_start[0], s.comparison_start[1], s.comparison_start[2]}},
           {"end", {s.comparison_end[0], s.comparison_end[1], s.comparison_end[2]}},
           {"returned_to_start",
            back < 1e-4 && std::abs(s.comparison_end[2] - s.comparison_start[2]) < 1e-3}};
 }
 
-/// The drives' force limit the table's margins are to (N): the shipped ARCHI model's, as the
-/// link does not carry nacelle-rt's own.
-double shippedForceLimit() {
-  try {
-    return archi::maxDriveForce(config::loadArchiModel(config::defaultRobotConfig("archi")));
-  } catch (const config::ConfigError& e) {
-    throw Usage(std::string("robot configuration: ") + e.what());
-  }
-}
-
-void printComparisonTable(const link::Status& s, double force_limit) {
+/// The margins are to the drive force limit of the config nacelle-rt runs (Status::drive_limit).
+void printComparisonTable(const link::Status& s) {
+  const double force_limit = s.drive_limit;
   const double reference = s.comparison[1].peak_force;
   char margin[32];
   std::snprintf(margin, sizeof margin, "margin %.0f", force_limit);
@@ -128,8 +118,6 @@ void printComparisonTable(const link::Status& s, double force_limit) {
 int runComparison(const GlobalOptions& g, const CompareOptions& o) {
   link::LinkClient client(g.name);
   const link::Command c = comparisonCommand(o);
-  // Before the robot moves: a table that cannot be printed is found out first.
-  const double force_limit = g.json_output ? 0.0 : shippedForceLimit();
   const std::uint64_t id = client.send(c);
   const auto r = client.waitReply(id, std::chrono::milliseconds(2000));
   if (!r) throw link::LinkError("no reply from nacelle-rt");
@@ -145,7 +133,7 @@ int runComparison(const GlobalOptions& g, const CompareOptions& o) {
   if (g.json_output)
     std::cout << jsonText(comparisonJson(s)) << '\n';
   else
-    printComparisonTable(s, force_limit);
+    printComparisonTable(s);
   return 0;
 }
 

@@ -667,6 +667,7 @@ void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   st.strategy = static_cast<std::uint32_t>(controller_.selected());
   copy(out.estimate.pose, st.pose, 3);
   st.preload = config_.control.preload;
+  st.drive_limit = archi::maxDriveForce(config_.model);
   st.natural_frequency = config_.control.natural_frequency;
   st.damping_ratio = config_.control.damping_ratio;
   st.recovery = recovery_ ? 1u : 0u;

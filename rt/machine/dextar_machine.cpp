@@ -421,6 +421,7 @@ void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   st.pose[1] = out.estimate.y();
   st.pose[2] = 0.0;
   st.natural_frequency = controller_.settings().natural_frequency;
+  st.drive_limit = controller_.settings().torque_limit;
   st.damping_ratio = controller_.settings().damping_ratio;
   st.epsilon = controller_.settings().epsilon;
   st.alpha = controller_.settings().alpha;

@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "config/dextar_config.hpp"
+#include "config/resource_paths.hpp"
 #include "integration/rt_process.hpp"
 #include "support/commands.hpp"
 
@@ -256,8 +258,38 @@ TEST(RtProcess, CtlWatchReportsGapFreeTelemetryAtTheLoopRate) {
   EXPECT_EQ(j["last"]["strategies"]["min-inf"]["forces"].size(), 4u);
 }
 
+/// The shipped config of `robot` with `from` replaced by `to`, in a file of its own.
+std::string shippedConfigWith(const std::string& robot, const std::string& from,
+                              const std::string& to) {
+  std::string text = readFile(config::defaultRobotConfig(robot).string());
+  const std::size_t at = text.find(from);
+  if (at == std::string::npos)
+    ADD_FAILURE() << "the shipped config has no '" << from << "'";
+  else
+    text.replace(at, from.size(), to);
+  const std::string file = ::testing::TempDir() + uniqueName(robot) + ".yaml";
+  std::ofstream(file) << text;
+  return file;
+}
+
+TEST(RtProcess, TheStatusCarriesTheLimitOfTheConfigItRuns) {
+  RtProcess archi(
+      uniqueName("limit"),
+      {"--config", shippedConfigWith("archi", "max_force: {value: 750", "max_force: {value: 600")});
+  ASSERT_TRUE(archi.ready()) << archi.log();
+  EXPECT_EQ(link::LinkClient(archi.name()).status().drive_limit, 600.0);
+  RtProcess dextar(uniqueName("limit"), {"--robot", "dextar"});
+  ASSERT_TRUE(dextar.ready()) << dextar.log();
+  EXPECT_EQ(link::LinkClient(dextar.name()).status().drive_limit,
+            config::loadDextarConfig(config::defaultRobotConfig("dextar")).control.torque_limit);
+}
+
 TEST(RtProcess, CtlCompareTableMatchesTheTelemetryAndReturnsToTheStart) {
-  RtProcess rt(uniqueName("compare"));
+  // Drives weaker than the shipped ones: the table's margins are to nacelle-rt's limit, not to
+  // the one in the config nacelle-ctl has at hand.
+  RtProcess rt(
+      uniqueName("compare"),
+      {"--config", shippedConfigWith("archi", "max_force: {value: 750", "max_force: {value: 600")});
   ASSERT_TRUE(rt.ready()) << rt.log();
   link::LinkClient observer(rt.name());
   observer.request(command(CommandType::kEnable));
@@ -297,6 +329,7 @@ TEST(RtProcess, CtlCompareTableMatchesTheTelemetryAndReturnsToTheStart) {
   EXPECT_EQ(reader.missed(), 0u);
   const auto j = nlohmann::json::parse(readFile(out));
   EXPECT_EQ(j["returned_to_start"], true);
+  EXPECT_EQ(j["force_limit"].get<double>(), 600.0);
   const char* names[3] = {"two-arm", "min-2", "min-inf"};
   for (int k = 0; k < 3; ++k) {
     const auto& row = j["strategies"][names[k]];

@@ -5,12 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
-#include <QTemporaryDir>
 #include <chrono>
-#include <fstream>
 #include <thread>
 
-#include "config/resource_paths.hpp"
 #include "connection/rt_connection.hpp"
 #include "integration/rt_process.hpp"
 #include "model/strategy_window.hpp"
@@ -79,17 +76,9 @@ TEST(StrategyWindow, OverTheCurrentMoveItStartsAfreshAndKeepsTheLastMoveOnceStop
 class TelemetryModelTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    ASSERT_TRUE(folder_.isValid());
-    const std::string config = folder_.filePath("archi-10khz.yaml").toStdString();
-    std::string text = nacelle::testing::readFile(config::defaultRobotConfig("archi").string());
-    const std::string rate = "rate:              {value: 2000,";
-    const std::size_t at = text.find(rate);
-    ASSERT_NE(at, std::string::npos) << "the shipped config's rate line moved";
-    text.replace(at, rate.size(), "rate:              {value: 10000,");
-    std::ofstream(config) << text;
     rt_ = std::make_unique<nacelle::testing::RtProcess>(
         nacelle::testing::uniqueName("telemetry-model"),
-        std::vector<std::string>{"--config", config});
+        std::vector<std::string>{"--rate", "10000"});
     ASSERT_TRUE(rt_->ready()) << rt_->log();
     RtConnection::Options options;
     options.name = QString::fromStdString(rt_->name());
@@ -101,7 +90,6 @@ class TelemetryModelTest : public ::testing::Test {
     ASSERT_TRUE(waitFor([&] { return connection_->connected(); }, 3s));
   }
 
-  QTemporaryDir folder_;
   std::unique_ptr<nacelle::testing::RtProcess> rt_;
   std::unique_ptr<RtConnection> connection_;
   std::unique_ptr<TelemetryModel> model_;

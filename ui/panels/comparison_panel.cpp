@@ -262,6 +262,12 @@ bool ComparisonPanel::compare(int preset) {
 
 void ComparisonPanel::onStatus() {
   const link::Status& s = rt_.status();
+  // The margins are to the limit of the config nacelle-rt runs, which an attached console's
+  // model need not share.
+  if (rt_.connected() && s.drive_limit > 0.0 && s.drive_limit != force_limit_) {
+    force_limit_ = s.drive_limit;
+    live_->horizontalHeaderItem(9)->setText(QString("margin to %1 N").arg(force_limit_, 0, 'f', 0));
+  }
   compare_->setEnabled(!comparing_ && s.state == link::MachineState::kEnabled);
   if (!comparing_ || s.comparison_id != comparison_id_) return;
   progress_->setValue(static_cast<int>(s.comparison_runs_done));

@@ -78,7 +78,8 @@ class ComparisonPanel : public QWidget {
 
   RtConnection& rt_;
   TelemetryModel& telemetry_;
-  double force_limit_;  ///< N: the model's drive limit, what the margins are to
+  double force_limit_;  ///< N: what the margins are to: the running nacelle-rt's drive limit (the
+                        ///< model's until it says)
   LivePlot* overlay_;
   LivePlot* null_overlay_;
   QTableWidget *live_, *measured_;
