@@ -44,6 +44,12 @@ add_library(nacelle_ui STATIC
   model/telemetry_recorder.cpp
   model/comparison_recording.cpp
   model/program_runner.cpp
+  panels/program_step_table.cpp
+  panels/program_editor.cpp
+  panels/program_file_io.cpp
+  panels/archi_preview_pane.cpp
+  panels/dextar_preview_pane.cpp
+  panels/program_run_controls.cpp
   panels/program_panel.cpp
 )
 add_library(nacelle::ui ALIAS nacelle_ui)

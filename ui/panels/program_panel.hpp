@@ -7,10 +7,16 @@
 // step under it"; DexTAR: each move's predicted motor torque in the table), and Run / Pause /
 // Resume / Step / Abort with the step under way highlighted. The preview is recomputed on every
 // edit (a 20-step program takes a few ms); Run refuses a program the preview refuses. GUI thread.
+//
+// The panel composes them: the editor (panels/program_editor, its table
+// panels/program_step_table), the file (panels/program_file_io), the robot's preview
+// (panels/archi_preview_pane, dextar_preview_pane) and the run controls
+// (panels/program_run_controls); it keeps what joins them: the preview against the robot's
+// pose, the run's measurements, the path for the mechanism view.
 
 #include <QPointF>
 #include <QWidget>
-#include <optional>
+#include <memory>
 #include <vector>
 
 #include "control/five_bar_controller.hpp"
@@ -20,15 +26,16 @@
 #include "program/program_preview.hpp"
 #include "robots/archi/archi_dynamics.hpp"
 
-class QCustomPlot;
-class QLabel;
-class QPushButton;
-class QSpinBox;
 class QTableWidget;
 
 namespace nacelle::ui {
 
+class MessageLine;
+class ProgramEditor;
+class ProgramPreviewPane;
+class ProgramRunControls;
 class ProgramRunner;
+class ProgramStepTable;
 class RtConnection;
 
 class ProgramPanel : public QWidget {
@@ -40,13 +47,14 @@ class ProgramPanel : public QWidget {
   /// distribution, no plot).
   ProgramPanel(RtConnection& rt, const five_bar::FiveBarModel& model,
                const control::FiveBarControlSettings& control, QWidget* parent = nullptr);
+  ~ProgramPanel() override;
 
   /// Loads a program file; false and the reason shown if it cannot be used.
   bool open(const QString& file);
   /// Writes the program; false and the reason shown if it cannot.
   bool save(const QString& file);
   void setProgram(const program::Program& program);
-  const program::Program& program() const { return program_; }
+  const program::Program& program() const;
 
   /// Appends a move to the robot's current pose (1 s, sine-ramp).
   void teach();
@@ -62,7 +70,7 @@ class ProgramPanel : public QWidget {
   /// The measured peak of step `row` (0-based) in the last run, 0 before any.
   double measuredPeak(int row) const;
   const program::ProgramPreview& preview() const { return preview_; }
-  QTableWidget* table() const { return table_; }
+  QTableWidget* table() const;
   ProgramRunner& runner() { return *runner_; }
   QString message() const;
   /// "under 750 N throughout: min-2, min-inf"
@@ -73,38 +81,28 @@ class ProgramPanel : public QWidget {
   void pathChanged(const std::vector<QPointF>& points, int current);
 
  private:
-  void build();
-  void recheckDextar();
-  void askOpen();
-  void refill();
+  ProgramPanel(RtConnection& rt, bool dextar, QWidget* parent);
+  /// The panel around the robot's preview `pane`, for `robot`'s programs.
+  void build(std::unique_ptr<ProgramPreviewPane> pane, const std::string& robot);
+  void askSave();
+  /// The steps changed: the last run's figures no longer apply; preview again.
+  void stepsChanged();
   void recheck();
-  void onCellChanged(int row, int column);
   void updateButtons();
   void highlight(int step);
-  /// The peaks cell of `row`: the prediction, and what was measured when a run has been.
-  void showPeaks(int row);
   void showMessage(const QString& text, bool problem);
-  archi::Pose startPose() const;
+  /// Where C goes for the mechanism view: `start`, then each move's goal; none for no move.
+  std::vector<QPointF> goalPath(const QPointF& start) const;
 
   RtConnection& rt_;
-  std::optional<archi::ArchiDynamics> dynamics_;        // ARCHI
-  std::optional<control::FiveBarController> five_bar_;  // DexTAR
-  bool dextar_ = false;
-  program::Program program_;
+  bool dextar_;
+  std::unique_ptr<ProgramPreviewPane> pane_;
   program::ProgramPreview preview_;
   ProgramRunner* runner_;
-  QTableWidget* table_;
-  QSpinBox* repeat_;
-  QCustomPlot* plot_;
-  class MessageLine *verdict_, *message_, *progress_;
-  QPushButton *open_, *save_, *teach_, *dwell_, *strategy_, *crossing_, *remove_, *up_, *down_;
-  QPushButton *run_, *pause_, *resume_, *step_, *abort_;
-  bool filling_ = false;
-  std::vector<QString> predicted_text_;  ///< by row: the prediction's text
-  std::vector<double> measured_peak_;    ///< by row: of the last run (N or N·m), 0 none
-  /// By row: the step was paused in the last run, so its measured peak includes the pause's
-  /// controlled stop and the resume from where it stopped, which its prediction does not.
-  std::vector<bool> measured_paused_;
+  ProgramEditor* editor_;
+  ProgramStepTable* table_;
+  MessageLine *verdict_, *message_;
+  ProgramRunControls* run_controls_;
   /// A run's measurements are shown beside the preview it ran with: not re-previewed from
   /// wherever the robot rests afterwards, until the program is edited or run again.
   bool showing_run_ = false;

@@ -1,0 +1,111 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "panels/archi_preview_pane.hpp"
+
+#include <QStringList>
+#include <algorithm>
+
+#include <qcustomplot.h>
+
+#include "plots/plot_style.hpp"
+#include "plots/strategy_style.hpp"
+
+namespace nacelle::ui {
+
+using program::StepKind;
+
+ArchiPreviewPane::ArchiPreviewPane(const archi::ArchiModel& model, QWidget* parent)
+    : dynamics_(model), plot_(new QCustomPlot(parent)) {
+  plot_->setMinimumHeight(130);
+  plot_->setBackground(kPlotBackground);
+  const QColor foreground = kPlotForeground;
+  for (QCPAxis* axis : {plot_->xAxis, plot_->yAxis}) styleAxis(axis);
+  plot_->xAxis->setLabel("program time (s)");
+  plot_->yAxis->setLabel("N");
+  plot_->legend->setVisible(true);
+  plot_->legend->setBrush(QColor(30, 32, 36, 200));
+  plot_->legend->setTextColor(foreground);
+  plot_->legend->setFont(QFont(parent->font().family(), 8));
+  plot_->legend->setFillOrder(QCPLayoutGrid::foColumnsFirst);
+  plot_->legend->setWrap(0);
+  plot_->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignLeft | Qt::AlignTop);
+  for (int k = 0; k < 3; ++k) {
+    QCPGraph* g = plot_->addGraph();
+    g->setName(QString("%1 max |F|").arg(strategyText(k)));
+    g->setPen(QPen(kStrategyColour[k], 1.5));
+  }
+  QCPGraph* limit = plot_->addGraph();
+  limit->setName("limit");
+  limit->setPen(QPen(QColor(239, 83, 80), 1.5, Qt::DashLine));
+  plot_->setToolTip("Predicted largest drive force of each strategy along the program");
+}
+
+QWidget* ArchiPreviewPane::widget() {
+  return plot_;
+}
+
+ProgramCheck ArchiPreviewPane::check(const program::Program& program, const link::Status& s) {
+  program::PreviewOptions options;
+  options.keep_samples = true;
+  options.preload = s.preload;
+  options.initial_strategy =
+      static_cast<distribution::Strategy>(std::min<std::uint32_t>(s.strategy, 2));
+  ProgramCheck c;
+  c.from = archi::Pose(s.pose[0], s.pose[1], s.pose[2]);
+  c.preview = program.steps.empty()
+                  ? program::ProgramPreview{}
+                  : program::previewArchiProgram(program, dynamics_, c.from, options);
+  const program::ProgramPreview& preview = c.preview;
+  // Predicted peaks beside each move of the first pass.
+  c.predicted.assign(program.steps.size(), QString());
+  for (const program::StepPreview& sp : preview.steps) {
+    if (sp.pass != 1 || sp.kind != StepKind::kMove) continue;
+    c.predicted[static_cast<std::size_t>(sp.step - 1)] = QString("%1 / %2 / %3")
+                                                             .arg(sp.load[0].peak_force, 0, 'f', 0)
+                                                             .arg(sp.load[1].peak_force, 0, 'f', 0)
+                                                             .arg(sp.load[2].peak_force, 0, 'f', 0);
+  }
+  plot(preview);
+  // The answer the operator asks.
+  if (program.steps.empty()) {
+    c.verdict = "no steps: teach a move, or open a program";
+  } else if (!preview.ok) {
+    c.verdict = QString("refused: %1").arg(QString::fromStdString(preview.problem));
+    c.tone = MessageLine::Tone::kWarning;
+  } else {
+    QStringList within;
+    for (const distribution::Strategy st : preview.within_limit)
+      within << QString::fromLatin1(distribution::strategyName(st).data());
+    c.verdict = QString(
+                    "%1 s · under %2 N throughout: %3 · peaks two-arm %4, min-2 %5, "
+                    "min-inf %6 N")
+                    .arg(preview.duration, 0, 'f', 1)
+                    .arg(preview.force_limit, 0, 'f', 0)
+                    .arg(within.isEmpty() ? QString("none") : within.join(", "))
+                    .arg(preview.total[0].peak_force, 0, 'f', 0)
+                    .arg(preview.total[1].peak_force, 0, 'f', 0)
+                    .arg(preview.total[2].peak_force, 0, 'f', 0);
+    c.tone = MessageLine::Tone::kPlain;
+  }
+  return c;
+}
+
+void ArchiPreviewPane::plot(const program::ProgramPreview& preview) {
+  // Each strategy's largest drive force over program time.
+  QVector<double> t, f[3];
+  for (const program::PreviewSample& ps : preview.samples) {
+    t.append(ps.time);
+    for (int k = 0; k < 3; ++k)
+      f[k].append(ps.forces[static_cast<std::size_t>(k)].cwiseAbs().maxCoeff());
+  }
+  for (int k = 0; k < 3; ++k) plot_->graph(k)->setData(t, f[k], true);
+  const double end = std::max(preview.duration, 0.1);
+  plot_->graph(3)->setData({0.0, end}, {preview.force_limit, preview.force_limit});
+  plot_->xAxis->setRange(0.0, end);
+  double top = preview.force_limit;
+  for (int k = 0; k < 3; ++k)
+    top = std::max(top, preview.total[static_cast<std::size_t>(k)].peak_force);
+  plot_->yAxis->setRange(0.0, 1.08 * std::max(top, 1.0));
+  plot_->replot(QCustomPlot::rpQueuedReplot);
+}
+
+}  // namespace nacelle::ui
