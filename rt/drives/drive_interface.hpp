@@ -7,6 +7,7 @@
 
 #include <cstdint>
 
+#include "drives/actuator_interface.hpp"
 #include "robots/archi/archi_types.hpp"
 
 namespace nacelle::drives {
@@ -25,17 +26,7 @@ struct DriveReadout {
   std::uint32_t faulted = 0;  ///< amplifiers that report a fault
 };
 
-class DriveInterface {
- public:
-  virtual ~DriveInterface() = default;
-  /// Feedback for this cycle.
-  virtual DriveReadout read() = 0;
-  /// Force commands (N) for this cycle and the amplifiers' enable; with `enabled` false the
-  /// amplifiers produce no force.
-  virtual void write(const archi::DriveVector& force, bool enabled) = 0;
-  /// Starts a pulse on the amplifiers' fault-reset outputs (over the next writes); false if
-  /// these drives have none, so that a fault clears at the amplifier itself or not at all.
-  virtual bool pulseFaultReset() noexcept { return false; }
-};
+/// Writes force commands (N), reads positions (m) and velocities (m/s).
+class DriveInterface : public ActuatorInterface<DriveReadout, archi::DriveVector> {};
 
 }  // namespace nacelle::drives

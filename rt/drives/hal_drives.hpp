@@ -10,32 +10,39 @@
 
 namespace nacelle::drives {
 
-class PinArchiDrives final : public DriveInterface {
+/// What both pin backends share: N amplifiers behind the interface's write and fault reset;
+/// each robot's backend adds its read (ARCHI's drives report velocity, DexTAR's motors not).
+template <class Interface, int N>
+class PinActuators : public Interface {
  public:
-  PinArchiDrives(const std::array<AmplifierPins, 4>& pins,
-                 const std::array<AmplifierCalibration, 4>& calibration, double period)
+  PinActuators(const std::array<AmplifierPins, N>& pins,
+               const std::array<AmplifierCalibration, N>& calibration, double period)
       : amplifiers_(pins, calibration, period) {}
+
+  void write(const typename Interface::EffortType& effort, bool enabled) override {
+    amplifiers_.write(effort.data(), enabled);
+  }
+  bool pulseFaultReset() noexcept override { return amplifiers_.pulseFaultReset(); }
+  PinAmplifiers<N>& amplifiers() { return amplifiers_; }
+
+ protected:
+  PinAmplifiers<N> amplifiers_;
+};
+
+class PinArchiDrives final : public PinActuators<DriveInterface, 4> {
+ public:
+  using PinActuators::PinActuators;
 
   DriveReadout read() override {
     DriveReadout r;
     amplifiers_.read(r.position.data(), r.velocity.data(), r.ready, r.faulted);
     return r;
   }
-  void write(const archi::DriveVector& force, bool enabled) override {
-    amplifiers_.write(force.data(), enabled);
-  }
-  bool pulseFaultReset() noexcept override { return amplifiers_.pulseFaultReset(); }
-  PinAmplifiers<4>& amplifiers() { return amplifiers_; }
-
- private:
-  PinAmplifiers<4> amplifiers_;
 };
 
-class PinDextarMotors final : public MotorInterface {
+class PinDextarMotors final : public PinActuators<MotorInterface, 2> {
  public:
-  PinDextarMotors(const std::array<AmplifierPins, 2>& pins,
-                  const std::array<AmplifierCalibration, 2>& calibration, double period)
-      : amplifiers_(pins, calibration, period) {}
+  using PinActuators::PinActuators;
 
   MotorReadout read() override {
     MotorReadout r;
@@ -43,14 +50,6 @@ class PinDextarMotors final : public MotorInterface {
     amplifiers_.read(r.position.data(), velocity, r.ready, r.faulted);
     return r;
   }
-  void write(const five_bar::Joints& torque, bool enabled) override {
-    amplifiers_.write(torque.data(), enabled);
-  }
-  bool pulseFaultReset() noexcept override { return amplifiers_.pulseFaultReset(); }
-  PinAmplifiers<2>& amplifiers() { return amplifiers_; }
-
- private:
-  PinAmplifiers<2> amplifiers_;
 };
 
 }  // namespace nacelle::drives

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 
+#include "drives/actuator_interface.hpp"
 #include "robots/five_bar/five_bar_kinematics.hpp"
 
 namespace nacelle::drives {
@@ -21,14 +22,9 @@ struct MotorReadout {
   std::uint32_t faulted = 0;  ///< amplifiers that report a fault
 };
 
-class MotorInterface {
+/// Writes torque commands (N·m), reads the motors' angles (rad).
+class MotorInterface : public ActuatorInterface<MotorReadout, five_bar::Joints> {
  public:
-  virtual ~MotorInterface() = default;
-  virtual MotorReadout read() = 0;
-  /// Torques (N·m) for this cycle; with `enabled` false the motors produce none.
-  virtual void write(const five_bar::Joints& torque, bool enabled) = 0;
-  /// As DriveInterface::pulseFaultReset.
-  virtual bool pulseFaultReset() noexcept { return false; }
   /// Where the platform really is, if the implementation knows (a simulation does, a robot
   /// does not): for drawing beside the estimate, never for control.
   virtual bool truePlatform(five_bar::Point& /*platform*/) const { return false; }
