@@ -8,6 +8,7 @@ find_package(yaml-cpp REQUIRED)
 add_library(nacelle_config
   config/config_value.cpp
   config/drive_setup.cpp
+  config/control_loop_keys.cpp
   config/archi_config.cpp
   config/dextar_config.cpp
   config/resource_paths.cpp

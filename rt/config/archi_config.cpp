@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "config/config_value.hpp"
-#include "control/control_rate.hpp"
+#include "config/control_loop_keys.hpp"
 #include "units/angles.hpp"
 
 namespace nacelle::config {
@@ -60,16 +60,12 @@ ArchiConfig loadArchiConfig(const std::filesystem::path& file) {
     doc.fail("friction.coulomb", "must be below half of drives.max_force");
 
   control::ArchiControlSettings& c = config.control;
-  // As nacelle-rt's --rate (control/control_rate.hpp).
-  c.rate = doc.number("control.rate", "Hz", control::kMinControlRate, control::kMaxControlRate);
-  // As the gain commands accept (rt/machine/machine_settings.hpp, ARCHI): the machine starts
-  // with gains an operator can also set, and a slower or less damped controller cannot hold
-  // the robot on its moves.
-  c.natural_frequency = doc.number("control.natural_frequency", "Hz", 5.0, 60.0);
-  if (control::controlRateProblem(c.rate, c.natural_frequency) !=
-      control::ControlRateProblem::kNone)
-    doc.fail("control.natural_frequency", "must be below a tenth of control.rate");
-  c.damping_ratio = doc.number("control.damping_ratio", "1", 0.5, 2.0);
+  // As the gain commands accept (rt/machine/machine_settings.hpp, ARCHI): a slower or less
+  // damped controller cannot hold the robot on its moves.
+  const ControlLoopKeys loop = readControlLoopKeys(doc, 5.0, 60.0);
+  c.rate = loop.rate;
+  c.natural_frequency = loop.natural_frequency;
+  c.damping_ratio = loop.damping_ratio;
   // As a program's strategy step accepts.
   c.strategy_blend = doc.number("control.strategy_blend", "s", 0.0, 2.0);
 

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "config/config_value.hpp"
-#include "control/control_rate.hpp"
+#include "config/control_loop_keys.hpp"
 
 namespace nacelle::config {
 namespace {
@@ -47,15 +47,11 @@ DextarConfig loadDextarConfig(const std::filesystem::path& file) {
     c.coulomb[i] = coulomb[i];
   }
 
-  // As nacelle-rt's --rate (control/control_rate.hpp).
-  c.rate = doc.number("control.rate", "Hz", control::kMinControlRate, control::kMaxControlRate);
-  // As the gain commands accept (rt/machine/machine_settings.hpp, DexTAR): the machine starts
-  // with gains an operator can also set.
-  c.natural_frequency = doc.number("control.natural_frequency", "Hz", 2.0, 30.0);
-  if (control::controlRateProblem(c.rate, c.natural_frequency) !=
-      control::ControlRateProblem::kNone)
-    doc.fail("control.natural_frequency", "must be below a tenth of control.rate");
-  c.damping_ratio = doc.number("control.damping_ratio", "1", 0.5, 2.0);
+  // As the gain commands accept (rt/machine/machine_settings.hpp, DexTAR).
+  const ControlLoopKeys loop = readControlLoopKeys(doc, 2.0, 30.0);
+  c.rate = loop.rate;
+  c.natural_frequency = loop.natural_frequency;
+  c.damping_ratio = loop.damping_ratio;
   c.epsilon = doc.number("control.epsilon", "1", 0.001, 0.5);
   c.alpha = doc.number("control.alpha", "1", 1.0, 100.0);
   if (!(c.alpha > 1.0) || c.alpha * c.epsilon >= 1.0)
