@@ -1,38 +1,89 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// What Nacelle's two HAL components share: one pin named "<component>.<kind>.<n>.<suffix>"
-// at a time, keeping the first error, and rtapi_app_main's frame (no exception leaves a
+// What Nacelle's two HAL components share: their pins and parameters made from tables,
+// keeping the first error, and rtapi_app_main's frame (no exception leaves a
 // module; a failed load leaves no pins). Not RT code: rtapi_app_main's thread only.
 
 #include <hal.h>
 #include <rtapi.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <exception>
+#include <initializer_list>
 #include <string>
 
 namespace nacelle::hal {
 
-/// Creates pins for one drive (motor) of `component`; error() is the first HAL error, 0 if none.
-class DrivePins {
+/// One row of a component's pin table: direction, where HAL puts the pin, its name's last part.
+/// (HAL's float carries an alignment attribute that a std::variant would drop: a tag instead.)
+struct PinRow {
+  PinRow(hal_pin_dir_t d, hal_float_t** p, const char* s)
+      : dir(d), type(HAL_FLOAT), pin(p), suffix(s) {}
+  PinRow(hal_pin_dir_t d, hal_bit_t** p, const char* s)
+      : dir(d), type(HAL_BIT), pin(p), suffix(s) {}
+  PinRow(hal_pin_dir_t d, hal_s32_t** p, const char* s)
+      : dir(d), type(HAL_S32), pin(p), suffix(s) {}
+  PinRow(hal_pin_dir_t d, hal_u32_t** p, const char* s)
+      : dir(d), type(HAL_U32), pin(p), suffix(s) {}
+
+  hal_pin_dir_t dir;
+  hal_type_t type;
+  void* pin;  ///< a hal_<type>_t**
+  const char* suffix;
+};
+
+/// One row of a parameter table: a read-write float (setp), its name's last part.
+struct ParamRow {
+  hal_float_t* param;
+  const char* suffix;
+};
+
+/// Creates a component's pins and parameters from tables, each named "<prefix>.<suffix>":
+/// the component's own ("nacelle.estop-ok") or one drive's (motor's) of it
+/// ("nacelle.drive.3.force-cmd"). Stops at the first HAL error, which error() keeps (0: none).
+class PinTable {
  public:
-  DrivePins(int component_id, const char* component, const char* kind, int n)
-      : id_(component_id), component_(component), kind_(kind), n_(n) {}
-  void add(hal_pin_dir_t dir, hal_float_t** pin, const char* suffix) {
-    if (error_ == 0)
-      error_ = hal_pin_float_newf(dir, pin, id_, "%s.%s.%d.%s", component_, kind_, n_, suffix);
+  PinTable(int component_id, const char* component) : id_(component_id) {
+    std::snprintf(prefix_, sizeof prefix_, "%s", component);
   }
-  void add(hal_pin_dir_t dir, hal_bit_t** pin, const char* suffix) {
-    if (error_ == 0)
-      error_ = hal_pin_bit_newf(dir, pin, id_, "%s.%s.%d.%s", component_, kind_, n_, suffix);
+  PinTable(int component_id, const char* component, const char* kind, int n) : id_(component_id) {
+    std::snprintf(prefix_, sizeof prefix_, "%s.%s.%d", component, kind, n);
+  }
+
+  PinTable& pins(std::initializer_list<PinRow> rows) {
+    for (const PinRow& row : rows)
+      if (error_ == 0) error_ = newPin(row);
+    return *this;
+  }
+  PinTable& params(std::initializer_list<ParamRow> rows) {
+    for (const ParamRow& row : rows)
+      if (error_ == 0)
+        error_ = hal_param_float_newf(HAL_RW, row.param, id_, "%s.%s", prefix_, row.suffix);
+    return *this;
   }
   int error() const { return error_; }
 
  private:
+  int newPin(const PinRow& row) {
+    switch (row.type) {
+      case HAL_FLOAT:
+        return hal_pin_float_newf(row.dir, static_cast<hal_float_t**>(row.pin), id_, "%s.%s",
+                                  prefix_, row.suffix);
+      case HAL_BIT:
+        return hal_pin_bit_newf(row.dir, static_cast<hal_bit_t**>(row.pin), id_, "%s.%s", prefix_,
+                                row.suffix);
+      case HAL_S32:
+        return hal_pin_s32_newf(row.dir, static_cast<hal_s32_t**>(row.pin), id_, "%s.%s", prefix_,
+                                row.suffix);
+      default:
+        return hal_pin_u32_newf(row.dir, static_cast<hal_u32_t**>(row.pin), id_, "%s.%s", prefix_,
+                                row.suffix);
+    }
+  }
+
   int id_;
-  const char* component_;
-  const char* kind_;
-  int n_;
+  char prefix_[HAL_NAME_LEN + 1] = {};
   int error_ = 0;
 };
 

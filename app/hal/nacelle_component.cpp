@@ -162,30 +162,23 @@ int fail(const std::string& format, const std::string& what) {
 /// configuration's hardware: values (1, 0, 1 without them), which a setp overrides.
 int newAmplifierPins(AmplifierHalPins& p, const char* kind, int n, const char* command,
                      const char* position, const config::DriveSetup& setup) {
-  hal::DrivePins pins(g_component, kComponent, kind, n);
-  pins.add(HAL_OUT, &p.command, command);
-  pins.add(HAL_IN, &p.position, position);
-  pins.add(HAL_IN, &p.velocity, "velocity-fb");
-  pins.add(HAL_OUT, &p.enable, "amp-enable");
-  pins.add(HAL_IN, &p.ready, "amp-ready");
-  pins.add(HAL_IN, &p.fault, "amp-fault");
-  pins.add(HAL_OUT, &p.fault_reset, "amp-fault-reset");
-  if (pins.error() != 0) return pins.error();
-  int r = 0;
-  r = r ? r
-        : hal_param_float_newf(HAL_RW, &p.position_scale, g_component, "%s.%s.%d.position-scale",
-                               kComponent, kind, n);
-  r = r ? r
-        : hal_param_float_newf(HAL_RW, &p.position_offset, g_component, "%s.%s.%d.position-offset",
-                               kComponent, kind, n);
-  r = r ? r
-        : hal_param_float_newf(HAL_RW, &p.command_scale, g_component, "%s.%s.%d.command-scale",
-                               kComponent, kind, n);
+  hal::PinTable table(g_component, kComponent, kind, n);
+  table.pins({{HAL_OUT, &p.command, command},
+              {HAL_IN, &p.position, position},
+              {HAL_IN, &p.velocity, "velocity-fb"},
+              {HAL_OUT, &p.enable, "amp-enable"},
+              {HAL_IN, &p.ready, "amp-ready"},
+              {HAL_IN, &p.fault, "amp-fault"},
+              {HAL_OUT, &p.fault_reset, "amp-fault-reset"}});
+  if (table.error() != 0) return table.error();
+  table.params({{&p.position_scale, "position-scale"},
+                {&p.position_offset, "position-offset"},
+                {&p.command_scale, "command-scale"}});
   const auto i = static_cast<std::size_t>(n - 1);
   p.position_scale = setup.position_scale[i];
   p.position_offset = setup.position_offset[i];
   p.command_scale = setup.command_scale[i];
-  return r;
+  return table.error();
 }
 
 /// The calibration parameters as a lab set them, to the amplifiers (used once the drives are off).
@@ -348,13 +341,14 @@ int build() {
   in->pins = static_cast<MachineHalPins*>(hal_malloc(sizeof(MachineHalPins)));
   if (in->pins == nullptr) return fail("", "hal_malloc failed");
   MachineHalPins& p = *in->pins;
-  int r = 0;
-  r = r ? r : hal_pin_bit_newf(HAL_IN, &p.estop_ok, g_component, "%s.estop-ok", kComponent);
-  r = r ? r : hal_pin_bit_newf(HAL_OUT, &p.enabled, g_component, "%s.enabled", kComponent);
-  r = r ? r : hal_pin_bit_newf(HAL_OUT, &p.fault, g_component, "%s.fault", kComponent);
-  r = r ? r : hal_pin_bit_newf(HAL_OUT, &p.watchdog, g_component, "%s.watchdog", kComponent);
-  r = r ? r : hal_pin_s32_newf(HAL_OUT, &p.state, g_component, "%s.state", kComponent);
-  r = r ? r : hal_pin_u32_newf(HAL_OUT, &p.overruns, g_component, "%s.overruns", kComponent);
+  int r = hal::PinTable(g_component, kComponent)
+              .pins({{HAL_IN, &p.estop_ok, "estop-ok"},
+                     {HAL_OUT, &p.enabled, "enabled"},
+                     {HAL_OUT, &p.fault, "fault"},
+                     {HAL_OUT, &p.watchdog, "watchdog"},
+                     {HAL_OUT, &p.state, "state"},
+                     {HAL_OUT, &p.overruns, "overruns"}})
+              .error();
   const int count = dextar ? 2 : 4;
   for (int i = 0; i < count && r == 0; ++i)
     r = dextar ? newAmplifierPins(p.amplifiers[i], "motor", i + 1, "torque-cmd", "angle-fb",

@@ -144,17 +144,17 @@ bool parseHome(const char* text, int count, double* out) {
 
 int newPins(AmplifierHalPins& p, const char* kind, int n, const char* command,
             const char* position) {
-  hal::DrivePins pins(g_component, kComponent, kind, n);
-  pins.add(HAL_IN, &p.command, command);
-  pins.add(HAL_OUT, &p.position, position);
-  pins.add(HAL_OUT, &p.velocity, "velocity");
-  pins.add(HAL_IN, &p.enable, "amp-enable");
-  pins.add(HAL_OUT, &p.ready, "amp-ready");
-  pins.add(HAL_OUT, &p.fault, "amp-fault");
-  pins.add(HAL_IN, &p.inject_fault, "inject-fault");
-  pins.add(HAL_IN, &p.inject_not_ready, "inject-not-ready");
-  pins.add(HAL_IN, &p.fault_reset, "amp-fault-reset");
-  return pins.error();
+  return hal::PinTable(g_component, kComponent, kind, n)
+      .pins({{HAL_IN, &p.command, command},
+             {HAL_OUT, &p.position, position},
+             {HAL_OUT, &p.velocity, "velocity"},
+             {HAL_IN, &p.enable, "amp-enable"},
+             {HAL_OUT, &p.ready, "amp-ready"},
+             {HAL_OUT, &p.fault, "amp-fault"},
+             {HAL_IN, &p.inject_fault, "inject-fault"},
+             {HAL_IN, &p.inject_not_ready, "inject-not-ready"},
+             {HAL_IN, &p.fault_reset, "amp-fault-reset"}})
+      .error();
 }
 
 int build() {
@@ -197,8 +197,9 @@ int build() {
   if (g_component < 0) return fail("hal_init failed");
   r->pins = static_cast<RobotHalPins*>(hal_malloc(sizeof(RobotHalPins)));
   if (r->pins == nullptr) return fail("hal_malloc failed");
-  int e =
-      hal_pin_s32_newf(HAL_IN, &r->pins->ready_delay, g_component, "%s.ready-delay", kComponent);
+  int e = hal::PinTable(g_component, kComponent)
+              .pins({{HAL_IN, &r->pins->ready_delay, "ready-delay"}})
+              .error();
   for (int i = 0; i < r->count && e == 0; ++i)
     e = dextar ? newPins(r->pins->amplifiers[i], "motor", i + 1, "torque-cmd", "angle")
                : newPins(r->pins->amplifiers[i], "drive", i + 1, "force-cmd", "position");
