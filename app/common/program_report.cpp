@@ -23,6 +23,15 @@ json byStrategy(const std::array<program::StrategyLoad, 3>& loads) {
   return j;
 }
 
+/// Where a previewed step stands, as both robots' previews say it.
+json timingJson(const program::StepTiming& s) {
+  return {{"step", s.step},
+          {"pass", s.pass},
+          {"kind", program::stepName(s.kind)},
+          {"start", s.start},
+          {"duration", s.duration}};
+}
+
 /// What both robots' previews say of the whole program.
 json verdictJson(const program::Program& program, const program::ProgramVerdict& v) {
   return {{"robot", program.robot},       {"ok", v.ok},
@@ -36,12 +45,9 @@ json verdictJson(const program::Program& program, const program::ProgramVerdict&
 json previewJson(const program::Program& program, const program::ProgramPreview& p) {
   json steps = json::array();
   for (const program::StepPreview& s : p.steps) {
-    json step = {{"step", s.step},
-                 {"pass", s.pass},
-                 {"kind", program::stepName(s.kind)},
-                 {"start", s.start},
-                 {"duration", s.duration},
-                 {"runs_with", std::string(distribution::strategyName(s.runs_with))}};
+    // (nlohmann::json keeps an object's keys sorted: the output is as one literal wrote it.)
+    json step = timingJson(s);
+    step["runs_with"] = std::string(distribution::strategyName(s.runs_with));
     if (s.kind == StepKind::kMove) {
       const archi::Pose& to = program.steps[static_cast<std::size_t>(s.step - 1)].pose;
       step["from"] = {s.from.x(), s.from.y(), s.from.z()};
@@ -93,13 +99,9 @@ void printPreview(const program::ProgramPreview& p) {
 json previewJson(const program::Program& program, const program::DextarProgramPreview& p) {
   json steps = json::array();
   for (const program::DextarStepPreview& s : p.steps) {
-    json step = {{"step", s.step},
-                 {"pass", s.pass},
-                 {"kind", program::stepName(s.kind)},
-                 {"start", s.start},
-                 {"duration", s.duration},
-                 {"from", {s.from.x(), s.from.y()}},
-                 {"to", {s.to.x(), s.to.y()}}};
+    json step = timingJson(s);
+    step["from"] = {s.from.x(), s.from.y()};
+    step["to"] = {s.to.x(), s.to.y()};
     if (s.kind == StepKind::kMove || s.kind == StepKind::kCrossing)
       step["predicted"] = {{"peak_torque", s.peak_torque}, {"peak_motor", s.peak_motor + 1}};
     steps.push_back(step);

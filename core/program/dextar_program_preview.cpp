@@ -49,11 +49,7 @@ DextarProgramPreview previewDextarProgram(const Program& program,
   DextarProgramPreview preview;
   preview.torque_limit = controller.settings().torque_limit;
   five_bar::Point at = start;
-  double time = 0.0;
   char why[192];
-  const auto refuse = [&](int step, int pass, double t, const std::string& what) {
-    preview.refuse(program, step, pass, t, what);
-  };
   if (!trajectory::fiveBarPoseAllowed(
           controller.kinematics(), start,
           trajectory::fiveBarMinDelta(controller.kinematics(), start, limits.zone), mode,
@@ -62,77 +58,63 @@ DextarProgramPreview previewDextarProgram(const Program& program,
     preview.problem = std::string("the start pose: ") + why;
     return preview;
   }
-  for (int pass = 1; pass <= program.repeat && preview.ok; ++pass) {
-    // A pass that starts where the first did repeats it: counted, not checked again.
-    if (pass == 2 && (at - start).norm() < 1e-12) {
-      time *= program.repeat;
-      break;
-    }
-    for (std::size_t k = 0; k < program.steps.size() && preview.ok; ++k) {
-      const Step& step = program.steps[k];
-      DextarStepPreview sp;
-      sp.step = static_cast<int>(k) + 1;
-      sp.pass = pass;
-      sp.kind = step.kind;
-      sp.start = time;
-      sp.from = at;
-      sp.to = at;
-      switch (step.kind) {
-        case StepKind::kStrategy:
-          refuse(sp.step, pass, time, "an ARCHI step in a DexTAR program");
-          break;
-        case StepKind::kDwell:
-          sp.duration = step.duration;
-          break;
-        case StepKind::kCrossing:
-          // nacelle-rt would approach P0 by itself; the preview does not guess that path.
-          if ((at - kCrossingStart).norm() > 2e-3) {
-            std::snprintf(why, sizeof why,
-                          "the crossing starts at P0 (%.2f, %.2f) m and the robot is at "
-                          "(%.4f, %.4f) m: move there first",
-                          kCrossingStart.x(), kCrossingStart.y(), at.x(), at.y());
-            refuse(sp.step, pass, time, why);
-            break;
-          }
-          sp.duration = kCrossingDuration;  // there and back: the same mode at P0
-          sp.peak_torque = predictCrossingTorque(controller, mode, sp.peak_motor);
-          if (!std::isfinite(sp.peak_torque)) {
-            refuse(sp.step, pass, time, "the crossing has no kinematic solution from here");
-            break;
-          }
-          if (sp.peak_torque > preview.peak_torque) {
-            preview.peak_torque = sp.peak_torque;
-            preview.peak_motor = sp.peak_motor;
-          }
-          at = kCrossingStart;
-          break;
-        case StepKind::kMove: {
-          sp.to = five_bar::Point(step.pose.x(), step.pose.y());
-          sp.duration = step.duration;
-          const trajectory::CartesianMove move(
-              archi::Pose(at.x(), at.y(), 0.0), archi::Pose(sp.to.x(), sp.to.y(), 0.0),
-              trajectory::MotionProfile(step.profile, step.duration));
-          double t = 0.0;
-          if (trajectory::checkFiveBarMove(controller, move, mode, limits, why, sizeof why, &t,
-                                           &sp.peak_torque,
-                                           &sp.peak_motor) != trajectory::FiveBarMoveFault::kNone) {
-            refuse(sp.step, pass, time + t, why);
-            break;
-          }
-          if (sp.peak_torque > preview.peak_torque) {
-            preview.peak_torque = sp.peak_torque;
-            preview.peak_motor = sp.peak_motor;
-          }
-          at = sp.to;
-          break;
-        }
-      }
-      if (!preview.ok) break;
-      time += sp.duration;
-      preview.steps.push_back(sp);
-    }
-  }
-  preview.duration = time;
+  // A pass that starts where the first did repeats it: counted, not checked again.
+  const auto repeats_first = [&](int pass) { return pass == 2 && (at - start).norm() < 1e-12; };
+  walkProgram(program, preview, repeats_first,
+              [&](const Step& step, DextarStepPreview& sp, const auto& refuse) {
+                sp.from = at;
+                sp.to = at;
+                switch (step.kind) {
+                  case StepKind::kStrategy:
+                    refuse(sp.start, "an ARCHI step in a DexTAR program");
+                    break;
+                  case StepKind::kDwell:
+                    sp.duration = step.duration;
+                    break;
+                  case StepKind::kCrossing:
+                    // nacelle-rt would approach P0 by itself; the preview does not guess that path.
+                    if ((at - kCrossingStart).norm() > 2e-3) {
+                      std::snprintf(why, sizeof why,
+                                    "the crossing starts at P0 (%.2f, %.2f) m and the robot is at "
+                                    "(%.4f, %.4f) m: move there first",
+                                    kCrossingStart.x(), kCrossingStart.y(), at.x(), at.y());
+                      refuse(sp.start, why);
+                      break;
+                    }
+                    sp.duration = kCrossingDuration;  // there and back: the same mode at P0
+                    sp.peak_torque = predictCrossingTorque(controller, mode, sp.peak_motor);
+                    if (!std::isfinite(sp.peak_torque)) {
+                      refuse(sp.start, "the crossing has no kinematic solution from here");
+                      break;
+                    }
+                    if (sp.peak_torque > preview.peak_torque) {
+                      preview.peak_torque = sp.peak_torque;
+                      preview.peak_motor = sp.peak_motor;
+                    }
+                    at = kCrossingStart;
+                    break;
+                  case StepKind::kMove: {
+                    sp.to = five_bar::Point(step.pose.x(), step.pose.y());
+                    sp.duration = step.duration;
+                    const trajectory::CartesianMove move(
+                        archi::Pose(at.x(), at.y(), 0.0), archi::Pose(sp.to.x(), sp.to.y(), 0.0),
+                        trajectory::MotionProfile(step.profile, step.duration));
+                    double t = 0.0;
+                    if (trajectory::checkFiveBarMove(
+                            controller, move, mode, limits, why, sizeof why, &t, &sp.peak_torque,
+                            &sp.peak_motor) != trajectory::FiveBarMoveFault::kNone) {
+                      refuse(sp.start + t, why);
+                      break;
+                    }
+                    if (sp.peak_torque > preview.peak_torque) {
+                      preview.peak_torque = sp.peak_torque;
+                      preview.peak_motor = sp.peak_motor;
+                    }
+                    at = sp.to;
+                    break;
+                  }
+                }
+              });
   preview.margin = preview.torque_limit - preview.peak_torque;
   return preview;
 }

@@ -11,14 +11,12 @@
 
 #include "control/five_bar_controller.hpp"
 #include "program/program.hpp"
+#include "program/program_walk.hpp"
 #include "trajectory/five_bar_move_check.hpp"
 
 namespace nacelle::program {
 
-struct DextarStepPreview {
-  int step = 0, pass = 1;  ///< 1-based
-  StepKind kind = StepKind::kDwell;
-  double start = 0.0, duration = 0.0;  ///< program time (s)
+struct DextarStepPreview : StepTiming {
   five_bar::Point from = five_bar::Point::Zero(), to = five_bar::Point::Zero();
   /// N·m: a move's by the general model's inverse dynamics; the crossing's by the controller's
   /// multi-model law (τ* in the zone) along the crossing followed exactly.

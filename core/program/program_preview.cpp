@@ -8,8 +8,8 @@
 #include "distribution/min_euclidean_norm.hpp"
 #include "distribution/min_infinity_norm.hpp"
 #include "distribution/two_arm_like.hpp"
-#include "robots/friction.hpp"
 #include "robots/archi/archi_workspace.hpp"
+#include "robots/friction.hpp"
 
 namespace nacelle::program {
 namespace {
@@ -75,8 +75,8 @@ class Previewer {
     const archi::DriveVector speed = parts.jm * sp.velocity;
     archi::DriveVector friction;
     for (int i = 0; i < 4; ++i)
-      friction[i] =
-          model.viscous_friction * speed[i] + model.coulomb_friction * friction::smoothSign(speed[i]);
+      friction[i] = model.viscous_friction * speed[i] +
+                    model.coulomb_friction * friction::smoothSign(speed[i]);
     const archi::Wrench wrench = dynamics_.inverseDynamics(sp.pose, sp.velocity, sp.acceleration) +
                                  parts.jm.transpose() * friction;
     const distribution::DriveStatics statics = distribution::archiStatics(parts);
@@ -128,14 +128,7 @@ ProgramPreview previewArchiProgram(const Program& program, const archi::ArchiDyn
       options.force_limit > 0.0 ? options.force_limit : archi::maxDriveForce(model);
   const Previewer previewer(dynamics, options);
 
-  archi::Pose at = start;
-  Strategy strategy = options.initial_strategy;
-  double time = 0.0;
-  const auto refuse = [&](int step, int pass, double t, const std::string& what) {
-    preview.refuse(program, step, pass, t, what);
-  };
   {
-    std::string problem;
     const archi::PoseVerdict v =
         archi::ArchiWorkspace(model).check(start, options.check.stroke_margin);
     if (!v.ok()) {
@@ -146,92 +139,77 @@ ProgramPreview previewArchiProgram(const Program& program, const archi::ArchiDyn
       return preview;
     }
   }
+  archi::Pose at = start;
+  Strategy strategy = options.initial_strategy;
   std::array<archi::DriveVector, 3> forces;
-  const archi::Pose first_start = start;
-  const Strategy first_strategy = strategy;
-  bool listing = true;  // a pass that repeats the first is not listed again
-  double first_pass_time = 0.0;
-  for (int pass = 1; pass <= program.repeat && preview.ok; ++pass) {
-    if (pass > 1 && (at - first_start).norm() < 1e-12 && strategy == first_strategy) {
-      // The same pass again, from the same pose with the same strategy: same loads and the
-      // same verdict. Count its time and stop.
-      time += first_pass_time * (program.repeat - pass + 1);
-      listing = false;
-      break;
-    }
-    for (std::size_t k = 0; k < program.steps.size() && preview.ok; ++k) {
-      const Step& step = program.steps[k];
-      StepPreview sp;
-      sp.step = static_cast<int>(k) + 1;
-      sp.pass = pass;
-      sp.kind = step.kind;
-      sp.start = time;
-      sp.from = at;
-      sp.runs_with = strategy;
-      switch (step.kind) {
-        case StepKind::kStrategy:
-          strategy = step.strategy;
-          sp.runs_with = strategy;
-          break;
-        case StepKind::kCrossing:
-          refuse(sp.step, pass, time, "a DexTAR step in an ARCHI program");
-          break;
-        case StepKind::kDwell:
-          sp.duration = step.duration;
-          // At rest: what holding the pose needs (nothing but the preload's share).
-          {
+  // The same pass again, from the same pose with the same strategy: same loads and the same
+  // verdict.
+  const auto repeats_first = [&](int) {
+    return (at - start).norm() < 1e-12 && strategy == options.initial_strategy;
+  };
+  walkProgram(
+      program, preview, repeats_first, [&](const Step& step, StepPreview& sp, const auto& refuse) {
+        sp.from = at;
+        sp.runs_with = strategy;
+        switch (step.kind) {
+          case StepKind::kStrategy:
+            strategy = step.strategy;
+            sp.runs_with = strategy;
+            break;
+          case StepKind::kCrossing:
+            refuse(sp.start, "a DexTAR step in an ARCHI program");
+            break;
+          case StepKind::kDwell: {
+            sp.duration = step.duration;
+            // At rest: what holding the pose needs (nothing but the preload's share).
             trajectory::CartesianSetpoint rest;
             rest.pose = at;
             std::string problem;
             if (!previewer.sample(rest, strategy, forces, problem)) {
-              refuse(sp.step, pass, time, problem);
+              refuse(sp.start, problem);
               break;
             }
             for (int s = 0; s < 3; ++s)
-              add(sp.load[static_cast<std::size_t>(s)], time, forces[static_cast<std::size_t>(s)]);
-          }
-          break;
-        case StepKind::kMove: {
-          const trajectory::CartesianMove move(
-              at, step.pose, trajectory::MotionProfile(step.profile, step.duration));
-          sp.duration = step.duration;
-          const double wanted = std::ceil(step.duration / options.check.sample_period);
-          const int samples =
-              static_cast<int>(std::clamp(wanted, static_cast<double>(options.check.min_samples),
-                                          static_cast<double>(options.check.max_samples)));
-          // The goal first: a bad goal is reported as such, not as what the path meets on its
-          // way there.
-          std::string problem;
-          if (!previewer.sample(move.at(step.duration), strategy, forces, problem)) {
-            refuse(sp.step, pass, time + step.duration, "the goal: " + problem);
+              add(sp.load[static_cast<std::size_t>(s)], sp.start,
+                  forces[static_cast<std::size_t>(s)]);
             break;
           }
-          for (int n = 0; n <= samples; ++n) {
-            const double t = step.duration * n / samples;
-            if (!previewer.sample(move.at(t), strategy, forces, problem)) {
-              refuse(sp.step, pass, time + t, problem);
+          case StepKind::kMove: {
+            const trajectory::CartesianMove move(
+                at, step.pose, trajectory::MotionProfile(step.profile, step.duration));
+            sp.duration = step.duration;
+            const double wanted = std::ceil(step.duration / options.check.sample_period);
+            const int samples =
+                static_cast<int>(std::clamp(wanted, static_cast<double>(options.check.min_samples),
+                                            static_cast<double>(options.check.max_samples)));
+            // The goal first: a bad goal is reported as such, not as what the path meets on its
+            // way there.
+            std::string problem;
+            if (!previewer.sample(move.at(step.duration), strategy, forces, problem)) {
+              refuse(sp.start + step.duration, "the goal: " + problem);
               break;
             }
-            for (int s = 0; s < 3; ++s)
-              add(sp.load[static_cast<std::size_t>(s)], time + t,
-                  forces[static_cast<std::size_t>(s)]);
-            if (options.keep_samples) preview.samples.push_back({time + t, forces});
+            for (int n = 0; n <= samples; ++n) {
+              const double t = step.duration * n / samples;
+              if (!previewer.sample(move.at(t), strategy, forces, problem)) {
+                refuse(sp.start + t, problem);
+                break;
+              }
+              for (int s = 0; s < 3; ++s)
+                add(sp.load[static_cast<std::size_t>(s)], sp.start + t,
+                    forces[static_cast<std::size_t>(s)]);
+              if (options.keep_samples) preview.samples.push_back({sp.start + t, forces});
+            }
+            at = step.pose;
+            break;
           }
-          at = step.pose;
-          break;
         }
-      }
-      if (!preview.ok) break;
-      time += sp.duration;
-      for (int s = 0; s < 3; ++s) {
-        finish(sp.load[static_cast<std::size_t>(s)], preview.force_limit);
-        merge(preview.total[static_cast<std::size_t>(s)], sp.load[static_cast<std::size_t>(s)]);
-      }
-      if (listing) preview.steps.push_back(sp);
-    }
-    if (pass == 1) first_pass_time = time;
-  }
-  preview.duration = time;
+        if (!preview.ok) return;
+        for (int s = 0; s < 3; ++s) {
+          finish(sp.load[static_cast<std::size_t>(s)], preview.force_limit);
+          merge(preview.total[static_cast<std::size_t>(s)], sp.load[static_cast<std::size_t>(s)]);
+        }
+      });
   for (int s = 0; s < 3; ++s) {
     StrategyLoad& total = preview.total[static_cast<std::size_t>(s)];
     finish(total, preview.force_limit);

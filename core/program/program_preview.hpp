@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "program/program.hpp"
+#include "program/program_walk.hpp"
 #include "robots/archi/archi_dynamics.hpp"
 #include "trajectory/move_check.hpp"
 
@@ -45,11 +46,7 @@ struct StrategyLoad {
   std::size_t values = 0;
 };
 
-struct StepPreview {
-  int step = 0;  ///< 1-based, in the file
-  int pass = 1;  ///< 1-based pass of `repeat`
-  StepKind kind = StepKind::kDwell;
-  double start = 0.0, duration = 0.0;  ///< program time (s)
+struct StepPreview : StepTiming {
   distribution::Strategy runs_with = distribution::Strategy::kMinEuclideanNorm;
   archi::Pose from = archi::Pose::Zero(), to = archi::Pose::Zero();
   std::array<StrategyLoad, distribution::kStrategyCount> load;  ///< by Strategy
