@@ -407,12 +407,20 @@ void runMapCommand(const MapOptions& o) {
   std::printf("x: did not cross and come back\n");
 }
 
-void addMagnitudesOption(CLI::App& command, MapOptions& o) {
+/// A crossing map's command: the robot's options, then its rows' (`add_rows`), then the
+/// overconstraint magnitudes of its columns and the threads.
+template <class AddRows>
+void addMapCommand(CLI::App& run, const char* name, const char* description, const char* csv,
+                   std::shared_ptr<MapOptions> map, AddRows&& add_rows) {
+  CLI::App* command = run.add_subcommand(name, description);
+  addDextarOptions(*command, map->dextar, csv);
+  add_rows(*command, *map);
   command
-      .add_option("--magnitudes", o.magnitudes,
-                  "Overconstraint magnitudes m (N*m), eta = +-m * [-1, 1]")
-      ->default_val(o.magnitudes);
-  command.add_option("--jobs", o.jobs, "Threads (0, the default: every core)")->default_val(0);
+      ->add_option("--magnitudes", map->magnitudes,
+                   "Overconstraint magnitudes m (N*m), eta = +-m * [-1, 1]")
+      ->default_val(map->magnitudes);
+  command->add_option("--jobs", map->jobs, "Threads (0, the default: every core)")->default_val(0);
+  command->callback([map] { runMapCommand(*map); });
 }
 
 }  // namespace
@@ -428,29 +436,29 @@ void addDextarRunCommands(CLI::App& run) {
       ->default_val("0,0");
   c->callback([crossing] { runCrossingCommand(*crossing); });
 
-  auto map = std::make_shared<MapOptions>();
-  CLI::App* m = run.add_subcommand(
-      "dextar-crossing-map",
-      "Crossing margin: trajectory duration (crossing speed) x overconstraint magnitude and "
-      "sign, each cell crossed or not with its max joint error");
-  addDextarOptions(*m, map->dextar, "Write the grid to DIR/dextar-crossing-map.csv");
-  m->add_option("--durations", map->durations, "Trajectory durations (s), comma-separated")
-      ->default_val(map->durations);
-  addMagnitudesOption(*m, *map);
-  m->callback([map] { runMapCommand(*map); });
+  addMapCommand(run, "dextar-crossing-map",
+                "Crossing margin: trajectory duration (crossing speed) x overconstraint magnitude "
+                "and sign, each cell crossed or not with its max joint error",
+                "Write the grid to DIR/dextar-crossing-map.csv", std::make_shared<MapOptions>(),
+                [](CLI::App& m, MapOptions& map) {
+                  m.add_option("--durations", map.durations,
+                               "Trajectory durations (s), comma-separated")
+                      ->default_val(map.durations);
+                });
 
   auto stiffness = std::make_shared<MapOptions>();
   stiffness->scales = "0.1,0.3,0.5,1,2,3,10";
-  CLI::App* k = run.add_subcommand(
-      "dextar-stiffness-map",
-      "How much the crossing rides on the loop's one assumed number: k_eff scaled from the "
-      "stiffness budget x overconstraint magnitude and sign, at one trajectory duration");
-  addDextarOptions(*k, stiffness->dextar, "Write the grid to DIR/dextar-stiffness-map.csv");
-  k->add_option("--scales", stiffness->scales, "k_eff scales (0.01 to 100), comma-separated")
-      ->default_val(stiffness->scales);
-  k->add_option("--duration", stiffness->duration, "Trajectory duration (s)")->default_val(0.8);
-  addMagnitudesOption(*k, *stiffness);
-  k->callback([stiffness] { runMapCommand(*stiffness); });
+  addMapCommand(
+      run, "dextar-stiffness-map",
+      "How much the crossing rides on the loop's one assumed number: k_eff scaled from "
+      "the stiffness budget x overconstraint magnitude and sign, at one trajectory "
+      "duration",
+      "Write the grid to DIR/dextar-stiffness-map.csv", stiffness,
+      [](CLI::App& k, MapOptions& map) {
+        k.add_option("--scales", map.scales, "k_eff scales (0.01 to 100), comma-separated")
+            ->default_val(map.scales);
+        k.add_option("--duration", map.duration, "Trajectory duration (s)")->default_val(0.8);
+      });
 }
 
 }  // namespace nacelle::sim
