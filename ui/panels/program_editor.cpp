@@ -15,45 +15,27 @@ namespace nacelle::ui {
 using program::Step;
 using program::StepKind;
 
-ProgramEditor::ProgramEditor(bool dextar, const std::string& robot, QWidget* parent)
-    : QWidget(parent) {
+ProgramEditor::ProgramEditor(bool dextar, const std::string& robot, QWidget* panel)
+    : QObject(panel), dextar_(dextar) {
   program_.robot = robot;
-  // Laid out as rows of the panel's own column: no margins of its own.
-  auto* layout = new QVBoxLayout(this);
-  layout->setContentsMargins(0, 0, 0, 0);
-  auto* file_row = new QHBoxLayout;
-  open_ = new QPushButton("Open…", this);
-  save_ = new QPushButton("Save…", this);
-  teach_ = new QPushButton("Teach move", this);
+  open_ = new QPushButton("Open…", panel);
+  save_ = new QPushButton("Save…", panel);
+  teach_ = new QPushButton("Teach move", panel);
   teach_->setToolTip("Add a move to where the robot is now (1 s, sine-ramp); edit it in the table");
-  dwell_ = new QPushButton("+ dwell", this);
-  strategy_ = new QPushButton("+ strategy", this);
-  crossing_ = new QPushButton("+ crossing", this);
+  dwell_ = new QPushButton("+ dwell", panel);
+  strategy_ = new QPushButton("+ strategy", panel);
+  crossing_ = new QPushButton("+ crossing", panel);
   crossing_->setToolTip("Add the singularity crossing (from P0 and back, 0.8 s)");
-  remove_ = new QPushButton("Remove", this);
-  up_ = new QPushButton("↑", this);
-  down_ = new QPushButton("↓", this);
+  remove_ = new QPushButton("Remove", panel);
+  up_ = new QPushButton("↑", panel);
+  down_ = new QPushButton("↓", panel);
   up_->setToolTip("Move the selected step up");
   down_->setToolTip("Move the selected step down");
-  // Two short rows: the panel shares a 560-pixel column on a 1366-pixel screen.
-  for (QPushButton* b : {open_, save_, teach_, dwell_, dextar ? crossing_ : strategy_})
-    file_row->addWidget(b);
   (dextar ? strategy_ : crossing_)->hide();
-  file_row->addStretch(1);
-  layout->addLayout(file_row);
-
-  table_ = new ProgramStepTable(dextar, this);
-  layout->addWidget(table_, 1);
-
-  auto* repeat_row = new QHBoxLayout;
-  for (QPushButton* b : {remove_, up_, down_}) repeat_row->addWidget(b);
-  repeat_row->addSpacing(12);
-  repeat_row->addWidget(new QLabel("repeat", this));
-  repeat_ = new QSpinBox(this);
+  table_ = new ProgramStepTable(dextar, panel);
+  repeat_label_ = new QLabel("repeat", panel);
+  repeat_ = new QSpinBox(panel);
   repeat_->setRange(1, config::kMaxProgramRepeat);
-  repeat_row->addWidget(repeat_);
-  repeat_row->addStretch(1);
-  layout->addLayout(repeat_row);
 
   connect(open_, &QPushButton::clicked, this, &ProgramEditor::openRequested);
   connect(save_, &QPushButton::clicked, this, &ProgramEditor::saveRequested);
@@ -94,6 +76,23 @@ ProgramEditor::ProgramEditor(bool dextar, const std::string& robot, QWidget* par
     emit repeatChanged();
   });
   connect(table_, &ProgramStepTable::stepEdited, this, &ProgramEditor::onStepEdited);
+}
+
+void ProgramEditor::layOut(QVBoxLayout* column, int table_stretch) {
+  // Two short rows: the panel shares a 560-pixel column on a 1366-pixel screen.
+  auto* file_row = new QHBoxLayout;
+  for (QPushButton* b : {open_, save_, teach_, dwell_, dextar_ ? crossing_ : strategy_})
+    file_row->addWidget(b);
+  file_row->addStretch(1);
+  column->addLayout(file_row);
+  column->addWidget(table_, table_stretch);
+  auto* repeat_row = new QHBoxLayout;
+  for (QPushButton* b : {remove_, up_, down_}) repeat_row->addWidget(b);
+  repeat_row->addSpacing(12);
+  repeat_row->addWidget(repeat_label_);
+  repeat_row->addWidget(repeat_);
+  repeat_row->addStretch(1);
+  column->addLayout(repeat_row);
 }
 
 void ProgramEditor::setProgram(const program::Program& program) {

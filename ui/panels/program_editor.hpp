@@ -3,24 +3,33 @@
 // The program being edited, and the editing around its step table: add a dwell, a strategy
 // change (ARCHI) or a crossing (DexTAR), a taught move, remove and reorder steps, edit a cell,
 // set the repeat count. Open, Save and Teach are its buttons but not its work: it asks for
-// them (the file and the robot's pose are the panel's). GUI thread.
+// them (the file and the robot's pose are the panel's). Its widgets are the panel's children,
+// laid into the panel's own column (layOut), so the table shares the column's height with the
+// preview's plot as one of its rows. GUI thread.
 
-#include <QWidget>
+#include <QObject>
 
 #include "program/program.hpp"
 
+class QLabel;
 class QPushButton;
 class QSpinBox;
+class QVBoxLayout;
+class QWidget;
 
 namespace nacelle::ui {
 
 class ProgramStepTable;
 
-class ProgramEditor : public QWidget {
+class ProgramEditor : public QObject {
   Q_OBJECT
 
  public:
-  ProgramEditor(bool dextar, const std::string& robot, QWidget* parent = nullptr);
+  /// Its widgets are children of `panel`.
+  ProgramEditor(bool dextar, const std::string& robot, QWidget* panel);
+
+  /// Adds the buttons' row, the table (with `table_stretch`) and the row below it to `column`.
+  void layOut(QVBoxLayout* column, int table_stretch);
 
   const program::Program& program() const { return program_; }
   void setProgram(const program::Program& program);
@@ -46,9 +55,11 @@ class ProgramEditor : public QWidget {
   void onStepEdited(int row, int column);
   void moveSelected(int by);
 
+  bool dextar_;
   program::Program program_;
   ProgramStepTable* table_;
   QSpinBox* repeat_;
+  QLabel* repeat_label_;
   QPushButton *open_, *save_, *teach_, *dwell_, *strategy_, *crossing_, *remove_, *up_, *down_;
 };
 

@@ -41,7 +41,7 @@ void ProgramPanel::build(std::unique_ptr<ProgramPreviewPane> pane, const std::st
   auto* layout = new QVBoxLayout(this);
   editor_ = new ProgramEditor(dextar_, robot, this);
   table_ = editor_->table();
-  layout->addWidget(editor_, 3);
+  editor_->layOut(layout, 3);
   verdict_ = new MessageLine(2, this);
   verdict_->setObjectName("programVerdict");
   layout->addWidget(verdict_);
