@@ -33,6 +33,22 @@ void addCurve(QCustomPlot& plot, const QString& name, const QColor& colour, doub
   g->setData(time, values, true);
 }
 
+/// N curves over time, taken from a run's or a preview's samples by `value(sample, k)`.
+template <std::size_t N>
+struct Curves {
+  QVector<double> time;
+  std::array<QVector<double>, N> values;
+};
+template <std::size_t N, class Samples, class Value>
+Curves<N> curvesOf(const Samples& samples, Value value) {
+  Curves<N> c;
+  for (const auto& s : samples) {
+    c.time.push_back(s.time);
+    for (std::size_t k = 0; k < N; ++k) c.values[k].push_back(value(s, k));
+  }
+  return c;
+}
+
 /// A dotted line down the plot where a step starts, and `text` at (`label_time`, `label_y`).
 QCPItemText* addStepMark(QCustomPlot& plot, double start, double label_time, double label_y,
                          const QString& text) {
@@ -68,14 +84,14 @@ void writeProgramPreviewFigure(const std::filesystem::path& file, const std::str
                                const program::ProgramPreview& preview) {
   const std::array<QColor, 3> colours = {QColor(230, 120, 20), QColor(31, 119, 180),
                                          QColor(44, 160, 44)};
+  const Curves<3> c =
+      curvesOf<3>(preview.samples, [](const program::PreviewSample& s, std::size_t k) {
+        return s.forces[k].cwiseAbs().maxCoeff();  // the largest drive force, by strategy
+      });
+  const QVector<double>& time = c.time;
+  const std::array<QVector<double>, 3>& peak = c.values;
   QCustomPlot plot;
   addTitle(plot, title);
-  QVector<double> time;
-  std::array<QVector<double>, 3> peak;
-  for (const program::PreviewSample& s : preview.samples) {
-    time.push_back(s.time);
-    for (std::size_t k = 0; k < 3; ++k) peak[k].push_back(s.forces[k].cwiseAbs().maxCoeff());
-  }
   for (std::size_t k = 0; k < 3; ++k) {
     const program::StrategyLoad& total = preview.total[k];
     addCurve(plot,
@@ -120,14 +136,14 @@ void writeDextarProgramFigure(const std::filesystem::path& file, const std::stri
                               const experiment::DextarProgramRun& run,
                               const program::DextarProgramPreview& preview) {
   const std::array<QColor, 2> colours = {QColor(31, 119, 180), QColor(214, 39, 40)};
+  const Curves<2> c =
+      curvesOf<2>(run.samples, [](const experiment::DextarProgramSample& s, std::size_t i) {
+        return s.torque[static_cast<int>(i)];
+      });
+  const QVector<double>& time = c.time;
+  const std::array<QVector<double>, 2>& torque = c.values;
   QCustomPlot plot;
   addTitle(plot, title);
-  QVector<double> time;
-  std::array<QVector<double>, 2> torque;
-  for (const experiment::DextarProgramSample& s : run.samples) {
-    time.push_back(s.time);
-    for (std::size_t i = 0; i < 2; ++i) torque[i].push_back(s.torque[static_cast<int>(i)]);
-  }
   for (std::size_t i = 0; i < 2; ++i)
     addCurve(plot, QString("motor %1: torque asked").arg(i + 1), colours[i], 1.4, time, torque[i]);
   const double end = time.isEmpty() ? 0.1 : std::max(time.back(), 0.1);
