@@ -47,11 +47,6 @@ Eigen::Matrix<double, 7, 1> piece(const Eigen::PartialPivLU<Eigen::Matrix<double
   return lu.solve(b);
 }
 
-/// d^order s/dτ^order of a normalised piece at τ.
-double evaluate(const Eigen::Matrix<double, 7, 1>& c, double length, double tau, int order) {
-  return derivativeRow(tau / length, order).dot(c) / std::pow(length, order);
-}
-
 }  // namespace
 
 CrossingTrajectory::CrossingTrajectory(const Eigen::Vector2d& p0, const Eigen::Vector2d& pf,
@@ -59,6 +54,10 @@ CrossingTrajectory::CrossingTrajectory(const Eigen::Vector2d& p0, const Eigen::V
                                        double duration)
     : p0_(p0), direction_(pf - p0), crossing_time_(crossing_time), duration_(duration) {
   const double half = 0.5 * duration;
+  lengths_ = {crossing_time_, 0.5 * duration_ - crossing_time_};
+  for (std::size_t i = 0; i < 2; ++i)
+    for (std::size_t order = 0; order < 4; ++order)
+      length_powers_[i][order] = std::pow(lengths_[i], static_cast<int>(order));
   const double s_cross = (singular - p0).dot(direction_) / direction_.squaredNorm();
   const double before = crossing_time, after = half - crossing_time;
   // Try crossing speeds around the mean speeds of the two pieces; keep the monotonic profile
@@ -89,7 +88,9 @@ CrossingTrajectory::CrossingTrajectory(const Eigen::Vector2d& p0, const Eigen::V
     const Eigen::Matrix<double, 7, 1> b = piece(lu_b, after, s_cross, v, 1.0, 0.0);
     bool monotonic = true;
     double peak = 0.0;
-    for (std::size_t k = 0; k <= kSamples && monotonic; ++k) {
+    // Once a monotonic profile is kept, a speed whose peak has reached that profile's can no
+    // longer be chosen, whatever its remaining samples: they are skipped.
+    for (std::size_t k = 0; k <= kSamples && monotonic && !(monotonic_ && peak >= best_peak); ++k) {
       monotonic = rows_a1[k].dot(a) / scale_a1 >= -1e-12 && rows_b1[k].dot(b) / scale_b1 >= -1e-12;
       peak = std::max(
           {peak, std::abs(rows_a2[k].dot(a) / scale_a2), std::abs(rows_b2[k].dot(b) / scale_b2)});
@@ -103,9 +104,27 @@ CrossingTrajectory::CrossingTrajectory(const Eigen::Vector2d& p0, const Eigen::V
   }
 }
 
-double CrossingTrajectory::sAt(double tau_down, int order) const {
-  if (tau_down <= crossing_time_) return evaluate(pieces_[0], crossing_time_, tau_down, order);
-  return evaluate(pieces_[1], 0.5 * duration_ - crossing_time_, tau_down - crossing_time_, order);
+void CrossingTrajectory::sAt(double tau_down, std::array<double, 4>& s) const {
+  // The four orders share the piece, its normalised time and the powers of it: derivativeRow's
+  // rows built from one table of u^j (the same products in the same order, so the same numbers
+  // as four calls), divided by the piece's length^order computed once at construction.
+  const int index = tau_down <= crossing_time_ ? 0 : 1;
+  const double u =
+      index == 0 ? tau_down / crossing_time_ : (tau_down - crossing_time_) / lengths_[1];
+  std::array<double, 7> power;
+  power[0] = 1.0;
+  for (std::size_t j = 1; j < power.size(); ++j) power[j] = power[j - 1] * u;
+  for (int order = 0; order < 4; ++order) {
+    Eigen::Matrix<double, 1, 7> row = Eigen::Matrix<double, 1, 7>::Zero();
+    for (int k = order; k < 7; ++k) {
+      double factor = 1.0;
+      for (int j = 0; j < order; ++j) factor *= static_cast<double>(k - j);
+      row[k] = factor * power[static_cast<std::size_t>(k - order)];
+    }
+    s[static_cast<std::size_t>(order)] =
+        row.dot(pieces_[index]) /
+        length_powers_[static_cast<std::size_t>(index)][static_cast<std::size_t>(order)];
+  }
 }
 
 PathPoint CrossingTrajectory::at(double t) const {
@@ -119,10 +138,12 @@ PathPoint CrossingTrajectory::at(double t) const {
   const bool back = t > half;
   const double tau = back ? duration_ - t : t;
   const double sign = back ? -1.0 : 1.0;
-  p.position = p0_ + sAt(tau, 0) * direction_;
-  p.velocity = sign * sAt(tau, 1) * direction_;
-  p.acceleration = sAt(tau, 2) * direction_;
-  p.jerk = sign * sAt(tau, 3) * direction_;
+  std::array<double, 4> s;
+  sAt(tau, s);
+  p.position = p0_ + s[0] * direction_;
+  p.velocity = sign * s[1] * direction_;
+  p.acceleration = s[2] * direction_;
+  p.jerk = sign * s[3] * direction_;
   return p;
 }
 

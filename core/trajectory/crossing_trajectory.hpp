@@ -12,6 +12,8 @@
 // taken. The way back is the way down played backwards; at Pf, at rest, the acceleration is
 // continuous and the jerk changes sign.
 
+#include <array>
+
 #include <Eigen/Core>
 
 namespace nacelle::trajectory {
@@ -46,7 +48,10 @@ class CrossingTrajectory {
   /// polynomial Σ c_k u^k of its normalised time u ∈ [0, 1].
   Eigen::Matrix<double, 7, 1> pieces_[2];
   bool monotonic_ = false;
-  double sAt(double tau_down, int order) const;
+  std::array<double, 2> lengths_{};                       ///< of the pieces (s)
+  std::array<std::array<double, 4>, 2> length_powers_{};  ///< lengths_^order, order 0–3
+  /// s and its first three derivatives on the way down at τ.
+  void sAt(double tau_down, std::array<double, 4>& s) const;
 };
 
 }  // namespace nacelle::trajectory
