@@ -90,6 +90,7 @@ const FiveBarControlOutput& FiveBarController::step(const Joints& measured,
   // the zone is then taken as crossed: the encoders cannot say.
   // The measured elbows, computed once for every use below (their trigonometry dominates).
   const five_bar::Elbows elbows = kinematics_.elbows(measured);
+  o.measured_elbows = elbows;
   const double half_span = 0.5 * (elbows.d - elbows.b).norm();
   const double l = kinematics_.model().link_length;
   const double branch_half_gap = std::sqrt(std::max(0.0, l * l - half_span * half_span));
@@ -154,7 +155,8 @@ const FiveBarControlOutput& FiveBarController::step(const Joints& measured,
   const Eigen::Vector2d m_q(settings_.motor_inertia[0], settings_.motor_inertia[1]);
   Joints c_q;
   for (int i = 0; i < 2; ++i)
-    c_q[i] = settings_.coulomb[i] * friction::smoothSign(o.velocity[i], settings_.friction_smoothing);
+    c_q[i] =
+        settings_.coulomb[i] * friction::smoothSign(o.velocity[i], settings_.friction_smoothing);
   o.tau_simplified = m_q.cwiseProduct(u) + c_q;
 
   // G = Q diag(1, 1 − σ) Qᵀ from J_invᵀ = P Σ Qᵀ.

@@ -71,7 +71,10 @@ struct FiveBarControlOutput {
   double smallest_singular_value = 0.0;     ///< of J_invᵀ at (x̂, q) (rad/m)
   Joints q_desired = Joints::Zero(), q_dot_desired = Joints::Zero(),
          q_ddot_desired = Joints::Zero();
-  Joints velocity = Joints::Zero();        ///< q̇ estimate (rad/s)
+  Joints velocity = Joints::Zero();  ///< q̇ estimate (rad/s)
+  /// The elbows of the measured q this cycle (m): for a record that needs them too, whose
+  /// trigonometry would otherwise be paid twice.
+  five_bar::Elbows measured_elbows{Point::Zero(), Point::Zero()};
   Joints error = Joints::Zero();           ///< q − q_d (rad)
   Joints tau_general = Joints::Zero();     ///< τ, eq. 20 (zero where σ = 1)
   Joints tau_simplified = Joints::Zero();  ///< τ′, eq. 23

@@ -63,14 +63,15 @@ CrossingRun runCrossing(const five_bar::FiveBarModel& model,
     s.applied = out.applied;
     s.tau_general = out.tau_general;
     s.tau_cancelling = out.tau_cancelling;
-    // The true elbows once for δ, the line and the tensions: their trigonometry is a good
-    // part of a cycle's record.
-    const five_bar::Elbows elbows = kinematics.elbows(s.q);
+    // The true elbows, the plant's own, for δ, the line and the tensions: their trigonometry
+    // is a good part of a cycle's record.
+    const five_bar::Elbows& elbows = plant.stateElbows();
     s.delta = kinematics.delta(s.actual, elbows);
     s.delta_estimate = out.delta;
     s.sigma = out.sigma;
     s.line_distance = lineDistance(elbows, s.actual);
-    s.line_distance_estimate = lineDistance(kinematics.elbows(plant.measuredAngles()), s.estimate);
+    // The controller's elbows of the same measured angles.
+    s.line_distance_estimate = lineDistance(out.measured_elbows, s.estimate);
     s.chain_tension = plant.chainTensions(elbows);
     s.assembly_mode = s.delta >= 0.0 ? 1 : -1;
     s.assembly_mode_estimate = out.assembly_mode;

@@ -34,6 +34,7 @@ bool FiveBarPlant::reset(const Point& c) {
   Joints q;
   if (!kinematics_.inverse(c, q)) return false;
   state_ = FiveBarState{q, Joints::Zero(), c, Point::Zero()};
+  elbows_ = kinematics_.elbows(state_.q);
   return true;
 }
 
@@ -83,11 +84,11 @@ Eigen::Vector2d FiveBarPlant::tensions(const FiveBarState& s, const five_bar::El
 }
 
 FiveBarPlant::Rates FiveBarPlant::compliantAccelerations(const FiveBarState& s,
+                                                         const five_bar::Elbows& e,
                                                          const Joints& torque) const {
   // One pass per chain: the elbows' trigonometry and each chain's length are paid once for
   // the tension and the direction both (an evaluation is a chain of dependent latencies, 40
   // of them a control cycle).
-  const five_bar::Elbows e = kinematics_.elbows(s.q);
   const Point elbow[2] = {e.b, e.d};
   const Point motor[2] = {kinematics_.motorA(), kinematics_.motorE()};
   Rates r;
@@ -154,7 +155,10 @@ bool FiveBarPlant::step(const Joints& torque) {
       next.x_dot += dt * r.x_ddot;
       return next;
     };
-    const Rates k1 = accelerations(s, torque);
+    // The first stage of the period starts at the state the last step ended in, whose elbows
+    // that step kept (and a record may have read).
+    const Rates k1 =
+        springs && n == 0 ? compliantAccelerations(s, elbows_, torque) : accelerations(s, torque);
     const FiveBarState s2 = at(s, k1, h / 2, s);
     const Rates k2 = accelerations(s2, torque);
     const FiveBarState s3 = at(s, k2, h / 2, s2);
@@ -166,13 +170,17 @@ bool FiveBarPlant::step(const Joints& torque) {
     next.x += h / 6 * (s.x_dot + 2 * s2.x_dot + 2 * s3.x_dot + s4.x_dot);
     next.q_dot += h / 6 * (k1.q_ddot + 2 * k2.q_ddot + 2 * k3.q_ddot + k4.q_ddot);
     next.x_dot += h / 6 * (k1.x_ddot + 2 * k2.x_ddot + 2 * k3.x_ddot + k4.x_ddot);
-    if (springs ? !(next.q.allFinite() && next.x.allFinite() && next.q_dot.allFinite() &&
-                    next.x_dot.allFinite())
+    // All four finite in one test: v − v is 0 for a finite v and NaN otherwise.
+    if (springs ? !(((next.q - next.q) + (next.x - next.x) + (next.q_dot - next.q_dot) +
+                     (next.x_dot - next.x_dot))
+                        .array() == 0.0)
+                       .all()
                 : !project(next))
       return false;
     s = next;
   }
   state_ = s;
+  elbows_ = kinematics_.elbows(state_.q);
   return true;
 }
 

@@ -63,13 +63,19 @@ class FiveBarPlant {
   /// false if C is out of reach.
   bool reset(const five_bar::Point& c);
   /// Start from an arbitrary consistent state (tests).
-  void setState(const FiveBarState& state) { state_ = state; }
+  void setState(const FiveBarState& state) {
+    state_ = state;
+    elbows_ = kinematics_.elbows(state_.q);
+  }
 
   /// One period with the torque command held (N·m, saturated at ±limit). False if the state
   /// became non-finite or the constraint could not be restored (a Type 1 singularity).
   bool step(const five_bar::Joints& torque);
 
   const FiveBarState& state() const { return state_; }
+  /// The elbows of state().q (m), kept from the step that reached it: the next step's first
+  /// stage starts from them, and a record needs them too.
+  const five_bar::Elbows& stateElbows() const { return elbows_; }
   /// Measured motor angles (encoder quantisation applied).
   five_bar::Joints measuredAngles() const;
   double kineticEnergy() const;
@@ -96,7 +102,12 @@ class FiveBarPlant {
     five_bar::Point x_ddot;
   };
   Rates accelerations(const FiveBarState& s, const five_bar::Joints& torque) const;
-  Rates compliantAccelerations(const FiveBarState& s, const five_bar::Joints& torque) const;
+  Rates compliantAccelerations(const FiveBarState& s, const five_bar::Joints& torque) const {
+    return compliantAccelerations(s, kinematics_.elbows(s.q), torque);
+  }
+  /// The same with `e` = the elbows of s.q already computed.
+  Rates compliantAccelerations(const FiveBarState& s, const five_bar::Elbows& e,
+                               const five_bar::Joints& torque) const;
   Eigen::Vector2d tensions(const FiveBarState& s) const;
   /// The same with the elbows of s.q already computed.
   Eigen::Vector2d tensions(const FiveBarState& s, const five_bar::Elbows& elbows) const;
@@ -116,6 +127,7 @@ class FiveBarPlant {
   int substeps_;
   double loop_damping_ = 0.0;  ///< N·s/m
   FiveBarState state_;
+  five_bar::Elbows elbows_{five_bar::Point::Zero(), five_bar::Point::Zero()};  // of state_.q
 };
 
 }  // namespace nacelle::plant
