@@ -2,6 +2,7 @@
 #include "control/archi_controller.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
 #include "robots/friction.hpp"
@@ -67,8 +68,18 @@ const ControlOutput& ArchiController::step(const DriveVector& measured_position,
     return out_;
   }
   estimate_ = out_.estimate.pose;
+  // The solve's last iterate is the estimate: its trigonometry serves the Jacobians and the
+  // velocity-product terms below (two sincos fewer a cycle, the same numbers).
+  double c, s;
+  if (warm_.valid && std::memcmp(warm_.pose.data(), estimate_.data(), sizeof(double) * 3) == 0) {
+    c = warm_.cos_theta;
+    s = warm_.sin_theta;
+  } else {
+    c = std::cos(estimate_.z());
+    s = std::sin(estimate_.z());
+  }
   const archi::ArchiKinematics& kinematics = dynamics_.kinematics();
-  const archi::JacobianParts parts = kinematics.jacobianParts(estimate_);
+  const archi::JacobianParts parts = kinematics.jacobianParts(estimate_, c, s);
   // J_mᵀJ_m factorised once for the velocity estimate and the min-norm map.
   const Eigen::LDLT<Eigen::Matrix3d> normal(parts.jm.transpose() * parts.jm);
   out_.velocity = archi::ArchiKinematics::nacelleVelocity(normal, parts.jm, measured_velocity);
@@ -83,10 +94,11 @@ const ControlOutput& ArchiController::step(const DriveVector& measured_position,
   for (int i = 0; i < 4; ++i)
     friction[i] = model_.viscous_friction * measured_velocity[i] +
                   model_.coulomb_friction * smoothSign(planned_drive_speed[i]);
-  out_.wrench = dynamics_.taskMass(parts.jm) * commanded +
-                parts.jm.transpose() * (dynamics_.driveMass() * dynamics_.driveAccelerationBias(
-                                                                    estimate_, out_.velocity) +
-                                        friction);
+  out_.wrench =
+      dynamics_.taskMass(parts.jm) * commanded +
+      parts.jm.transpose() *
+          (dynamics_.driveMass() * dynamics_.driveAccelerationBias(estimate_, out_.velocity, c, s) +
+           friction);
 
   blend_elapsed_ += period;
   const double u = blend_time_ > 0.0 ? std::min(1.0, blend_elapsed_ / blend_time_) : 1.0;

@@ -24,11 +24,15 @@ DriveStatics archiStatics(const archi::JacobianParts& parts, unsigned maps,
   if (maps & kMinNormMap) {
     const Eigen::Matrix3d identity = Eigen::Matrix3d::Identity();
     Eigen::Matrix3d normal_inverse;
+    // Column by column: a 3×3 right-hand side takes Eigen's general blocked triangular solver,
+    // several times the cost of three vector solves of the same substitutions.
+    const auto invert = [&](const Eigen::LDLT<Eigen::Matrix3d>& ldlt) {
+      for (int j = 0; j < 3; ++j) normal_inverse.col(j) = ldlt.solve(identity.col(j));
+    };
     if (normal) {
-      normal_inverse = normal->solve(identity);
+      invert(*normal);
     } else {
-      normal_inverse =
-          Eigen::LDLT<Eigen::Matrix3d>(parts.jm.transpose() * parts.jm).solve(identity);
+      invert(Eigen::LDLT<Eigen::Matrix3d>(parts.jm.transpose() * parts.jm));
     }
     s.min_norm_map = parts.jm * normal_inverse;
     // Remove the rounding-level null component the normal equations leave near a pair

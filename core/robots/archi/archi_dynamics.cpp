@@ -26,6 +26,13 @@ DriveVector ArchiDynamics::driveAccelerationBias(const Pose& pose, const Pose& v
   return t.bias;
 }
 
+DriveVector ArchiDynamics::driveAccelerationBias(const Pose& pose, const Pose& velocity,
+                                                 double cos_theta, double sin_theta) const {
+  MotionTerms t;
+  motionTerms(pose, velocity, cos_theta, sin_theta, t);
+  return t.bias;
+}
+
 DriveVector ArchiDynamics::driveAcceleration(const Pose& pose, const Pose& velocity,
                                              const Pose& acceleration) const {
   return kinematics_.jacobian(pose) * acceleration + driveAccelerationBias(pose, velocity);

@@ -43,6 +43,9 @@ class ArchiDynamics {
 
   /// J̇_m ẋ (m/s², 4): the drive accelerations at zero nacelle acceleration, q̈ = J_m ẍ + J̇_m ẋ.
   DriveVector driveAccelerationBias(const Pose& pose, const Pose& velocity) const;
+  /// The same with cos θ and sin θ of the pose already computed.
+  DriveVector driveAccelerationBias(const Pose& pose, const Pose& velocity, double cos_theta,
+                                    double sin_theta) const;
 
   /// Drive accelerations q̈ (m/s², 4) of a nacelle motion.
   DriveVector driveAcceleration(const Pose& pose, const Pose& velocity,
@@ -50,6 +53,9 @@ class ArchiDynamics {
 
   /// Fills `terms` at a pose and velocity; false (terms untouched) if the pose is unreachable.
   bool motionTerms(const Pose& pose, const Pose& velocity, MotionTerms& terms) const;
+  /// The same with cos θ and sin θ of the pose already computed.
+  bool motionTerms(const Pose& pose, const Pose& velocity, double cos_theta, double sin_theta,
+                   MotionTerms& terms) const;
 
   /// ẍ (m/s², m/s², rad/s²) under net drive forces F (N, 4), from precomputed terms.
   Pose acceleration(const MotionTerms& terms, const DriveVector& force) const;
@@ -91,6 +97,11 @@ inline Eigen::Matrix3d ArchiDynamics::taskMass(const DriveJacobian& jm) const {
 
 inline bool ArchiDynamics::motionTerms(const Pose& pose, const Pose& velocity,
                                        MotionTerms& t) const {
+  return motionTerms(pose, velocity, std::cos(pose.z()), std::sin(pose.z()), t);
+}
+
+inline bool ArchiDynamics::motionTerms(const Pose& pose, const Pose& velocity, double c, double s,
+                                       MotionTerms& t) const {
   // Per pair (B12 = C − d u: sign +1; B34 = C + d u: sign −1), with s = sqrt(L² − y_B²),
   // t = y_B/s: q = x_B ∓ s, and J_m's rows are (1, ±t, ±d sin θ ∓ t d cos θ) (paper eq. 1).
   // Differentiating q twice, the terms without ẍ:
@@ -98,8 +109,6 @@ inline bool ArchiDynamics::motionTerms(const Pose& pose, const Pose& velocity,
   //   s'' ⊃ −ẏ_B² L²/s³ − y_B (y_B'' bias)/s.
   const double l = kinematics_.model().arm_length;
   const double d = kinematics_.model().nacelle_half_width;
-  const double c = std::cos(pose.z());
-  const double s = std::sin(pose.z());
   const double w = velocity.z();
   double yb[2], root[2];
   for (int pair = 0; pair < 2; ++pair) {

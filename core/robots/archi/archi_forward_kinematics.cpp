@@ -129,13 +129,20 @@ ForwardSolution ArchiForwardKinematics::iterate(const DriveVector& q, Pose x,
   ForwardSolution out;
   DriveVector predicted;
   DriveJacobian jm;
+  double c, s;  // of x
   // Bit for bit the last iterate (memcmp: −0 is not +0 to sin): its kinematics are known.
   if (warm && warm->valid && std::memcmp(warm->pose.data(), x.data(), sizeof(double) * 3) == 0) {
     predicted = warm->predicted;
     jm = warm->jm;
-  } else if (!kinematics_.inverse(x, predicted, jm)) {
-    if (warm) warm->valid = false;
-    return out;
+    c = warm->cos_theta;
+    s = warm->sin_theta;
+  } else {
+    c = std::cos(x.z());
+    s = std::sin(x.z());
+    if (!kinematics_.inverse(x, c, s, predicted, jm)) {
+      if (warm) warm->valid = false;
+      return out;
+    }
   }
   double residual = (q - predicted).norm();
   out.status = ForwardStatus::kNotConverged;
@@ -147,10 +154,13 @@ ForwardSolution ArchiForwardKinematics::iterate(const DriveVector& q, Pose x,
     Pose next;
     DriveVector next_predicted;
     DriveJacobian next_jm;
+    double next_c = 1.0, next_s = 0.0;
     double next_residual = std::numeric_limits<double>::infinity();
     for (int halving = 0; halving < 30; ++halving) {
       next = x + step;
-      if (kinematics_.inverse(next, next_predicted, next_jm)) {
+      next_c = std::cos(next.z());
+      next_s = std::sin(next.z());
+      if (kinematics_.inverse(next, next_c, next_s, next_predicted, next_jm)) {
         next_residual = (q - next_predicted).norm();
         if (next_residual <= residual * (1.0 + 1e-12) + 1e-15) break;
       }
@@ -160,6 +170,8 @@ ForwardSolution ArchiForwardKinematics::iterate(const DriveVector& q, Pose x,
     x = next;
     predicted = next_predicted;
     jm = next_jm;
+    c = next_c;
+    s = next_s;
     residual = next_residual;
     if (step.norm() < options_.step_tolerance) {
       out.status = ForwardStatus::kConverged;
@@ -168,7 +180,7 @@ ForwardSolution ArchiForwardKinematics::iterate(const DriveVector& q, Pose x,
   }
   out.pose = x;
   out.residual = residual;
-  if (warm) *warm = WarmStart{x, predicted, jm, true};
+  if (warm) *warm = WarmStart{x, predicted, jm, c, s, true};
   return out;
 }
 

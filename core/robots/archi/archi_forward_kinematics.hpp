@@ -51,6 +51,8 @@ class ArchiForwardKinematics {
     Pose pose = Pose::Zero();
     DriveVector predicted = DriveVector::Zero();
     DriveJacobian jm = DriveJacobian::Zero();
+    /// cos θ and sin θ of pose: the controller's Jacobians at the estimate need them again.
+    double cos_theta = 1.0, sin_theta = 0.0;
     bool valid = false;
   };
   /// leastSquares(q, guess), reusing `warm` when it holds `guess` exactly and leaving the last

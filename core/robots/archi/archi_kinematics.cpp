@@ -28,10 +28,13 @@ bool ArchiKinematics::inverse(const Pose& pose, DriveVector& q) const {
 }
 
 bool ArchiKinematics::inverse(const Pose& pose, DriveVector& q, DriveJacobian& jm) const {
+  return inverse(pose, std::cos(pose.z()), std::sin(pose.z()), q, jm);
+}
+
+bool ArchiKinematics::inverse(const Pose& pose, double c, double s, DriveVector& q,
+                              DriveJacobian& jm) const {
   const double l2 = model_.arm_length * model_.arm_length;
   const double d = model_.nacelle_half_width;
-  const double c = std::cos(pose.z());
-  const double s = std::sin(pose.z());
   const double y12 = pose.y() - d * s, y34 = pose.y() + d * s;
   const double r1 = l2 - y12 * y12, r2 = l2 - y34 * y34;
   if (!(r1 > 0.0) || !(r2 > 0.0)) return false;
@@ -47,16 +50,21 @@ bool ArchiKinematics::inverse(const Pose& pose, DriveVector& q, DriveJacobian& j
 }
 
 JacobianParts ArchiKinematics::jacobianParts(const Pose& pose) const {
-  const JointPoints b = jointPoints(pose);
+  return jacobianParts(pose, std::cos(pose.z()), std::sin(pose.z()));
+}
+
+JacobianParts ArchiKinematics::jacobianParts(const Pose& pose, double c, double s) const {
+  const double d = model_.nacelle_half_width;
+  // jointPoints(pose), from the given trigonometry.
+  const Eigen::Vector2d centre(pose.x(), pose.y());
+  const Eigen::Vector2d u(c, s);
+  const JointPoints b{centre - d * u, centre + d * u};
   const double l2 = model_.arm_length * model_.arm_length;
   const double y12 = b.b12.y();
   const double y34 = b.b34.y();
   assert(l2 > y12 * y12 && l2 > y34 * y34 && "jacobian of an unreachable pose");
   const double s1 = std::sqrt(l2 - y12 * y12);
   const double s2 = std::sqrt(l2 - y34 * y34);
-  const double d = model_.nacelle_half_width;
-  const double c = std::cos(pose.z());
-  const double s = std::sin(pose.z());
 
   JacobianParts p;
   // Constraint of drive i: (x_B − q_i)² + y_B² = L², with x_B − q_i = ±s. Its time derivative

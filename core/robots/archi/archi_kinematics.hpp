@@ -47,12 +47,18 @@ class ArchiKinematics {
   /// Drive positions and J_m together, sharing the trigonometry (the forward kinematics needs
   /// both at every iterate). Same contract as inverse().
   bool inverse(const Pose& pose, DriveVector& q, DriveJacobian& jm) const;
+  /// The same with cos θ and sin θ of the pose already computed.
+  bool inverse(const Pose& pose, double cos_theta, double sin_theta, DriveVector& q,
+               DriveJacobian& jm) const;
 
   /// J_m at a reachable pose (4×3: m/m, m/m, m/rad).
   DriveJacobian jacobian(const Pose& pose) const;
 
   /// J_m and all its factors at a reachable pose.
   JacobianParts jacobianParts(const Pose& pose) const;
+  /// The same with cos θ and sin θ of the pose already computed (the controller's forward
+  /// kinematics did, at the very same pose).
+  JacobianParts jacobianParts(const Pose& pose, double cos_theta, double sin_theta) const;
 
   /// Least-squares nacelle velocity from drive velocities, ẋ = J_m⁺ q̇ (paper eq. 2);
   /// (m/s, m/s, rad/s) from m/s.
