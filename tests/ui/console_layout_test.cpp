@@ -8,12 +8,15 @@
 #include <QAbstractScrollArea>
 #include <QDockWidget>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QTabBar>
 #include <map>
 
+#include "config/dextar_config.hpp"
 #include "config/program_file.hpp"
 #include "model/program_runner.hpp"
 #include "panels/comparison_panel.hpp"
+#include "panels/dextar_panel.hpp"
 #include "panels/jog_panel.hpp"
 #include "panels/program_panel.hpp"
 #include "panels/trajectory_panel.hpp"
@@ -149,6 +152,69 @@ TEST_F(ConsoleLayout, AWiderLeftColumnGivesThePlotsLessWidthInsteadOfCuttingThem
       EXPECT_GE(plot->width(), 150) << "a plot squeezed to nothing";
     }
   }
+}
+
+/// What of the buttons in the left column's `tab` lies beyond its dock's view, sideways (behind
+/// a horizontal scroll bar, where an operator does not look for Abort): "text: x..right of
+/// width; " per button.
+std::string cutOff(MainWindow& window, const QString& tab) {
+  showTab(window, tab);
+  std::string out;
+  for (QDockWidget* d : window.findChildren<QDockWidget*>()) {
+    if (d->windowTitle() != tab || window.dockWidgetArea(d) != Qt::LeftDockWidgetArea) continue;
+    QWidget* view = d->widget();  // the panel, or the scroll area it sits in
+    QWidget* panel = view;
+    if (auto* scroll = qobject_cast<QScrollArea*>(view)) {
+      view = scroll->viewport();
+      panel = scroll->widget();
+    }
+    for (const QAbstractButton* b : panel->findChildren<QAbstractButton*>()) {
+      if (!b->isVisible()) continue;
+      const QRect r(b->mapTo(view, QPoint(0, 0)), b->size());
+      if (r.left() < 0 || r.right() >= view->width())
+        out += b->text().toStdString() + ": " + std::to_string(r.left()) + ".." +
+               std::to_string(r.right()) + " of " + std::to_string(view->width()) + "; ";
+    }
+  }
+  return out;
+}
+
+TEST_F(ConsoleLayout, EveryButtonOfTheLeftColumnIsInViewOnASmallScreen) {
+  for (const char* tab : {"Connection", "Machine", "Trajectory", "Jog", "Strategy"})
+    EXPECT_EQ(cutOff(*window_, tab), "") << tab;
+}
+
+TEST(DextarConsoleLayout, EveryButtonOfTheLeftColumnIsInViewOnASmallScreen) {
+  nacelle::testing::RtProcess rt(nacelle::testing::uniqueName("layout-dextar"),
+                                 {"--robot", "dextar"});
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  RtConnection::Options options;
+  options.name = QString::fromStdString(rt.name());
+  options.robot = "dextar";
+  options.attach_only = true;
+  RtConnection connection(options);
+  const config::DextarConfig c = config::loadDextarConfig(config::defaultRobotConfig("dextar"));
+  MainWindow window(connection, c.model, c.control.torque_limit);
+  window.resize(1366, 768);
+  window.show();
+  connection.start();
+  ASSERT_TRUE(waitFor([&] { return connection.connected(); }, 3s));
+  waitFor([] { return false; }, 300ms);  // the status texts in, at their widths
+  for (const char* tab : {"Connection", "Machine", "Crossing", "Jog"})
+    EXPECT_EQ(cutOff(window, tab), "") << tab;
+
+  // The state line's numbers change (η of the paper's blocking experiment): the crossing
+  // panel's buttons stay where they were.
+  showTab(window, "Crossing");
+  const auto before = places(&window, window.dextarPanel());
+  link::Command eta{};
+  eta.type = link::CommandType::kSetOverconstraint;
+  eta.eta[0] = -2.5;
+  eta.eta[1] = 2.5;
+  ASSERT_EQ(connection.request(eta).status, link::ReplyStatus::kAccepted);
+  ASSERT_TRUE(waitFor([&] { return connection.status().eta[0] == -2.5; }, 2s));
+  waitFor([] { return false; }, 200ms);
+  EXPECT_EQ(moved(before, places(&window, window.dextarPanel())), "");
 }
 
 }  // namespace

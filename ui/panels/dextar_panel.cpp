@@ -18,10 +18,12 @@ namespace nacelle::ui {
 
 DextarPanel::DextarPanel(RtConnection& rt, QWidget* parent) : QWidget(parent), rt_(rt) {
   auto* form = new QFormLayout(this);
-  crossing_ = new QPushButton("Run crossing (P0 → Pf → P0, 0.8 s)", this);
+  // Short texts, rows that fit the left column of a 1366-pixel screen: a longer row put Abort
+  // behind a horizontal scroll bar.
+  crossing_ = new QPushButton("Run crossing (0.8 s)", this);
   crossing_->setToolTip(
-      "The paper's scenario: from (0, 0.15) down through the Type 2 singularity at 0.3 s to "
-      "(0, 0.02) and back through it at 0.5 s; an approach to P0 first if needed");
+      "The paper's scenario, P0 → Pf → P0: from (0, 0.15) down through the Type 2 singularity "
+      "at 0.3 s to (0, 0.02) and back through it at 0.5 s; an approach to P0 first if needed");
   auto* abort = new QPushButton("Abort", this);
   abort->setToolTip("Controlled stop, then hold");
   auto* buttons = new QHBoxLayout;
@@ -29,6 +31,10 @@ DextarPanel::DextarPanel(RtConnection& rt, QWidget* parent) : QWidget(parent), r
   buttons->addWidget(abort);
   form->addRow(buttons);
   state_ = new QLabel(this);
+  // Two lines, always: a text that wrapped onto more or fewer lines as its numbers changed
+  // would move every button under it.
+  state_->setWordWrap(true);
+  state_->setMinimumHeight(2 * state_->fontMetrics().lineSpacing());
   state_->setToolTip("The RT's tracked assembly mode and current blend settings");
   form->addRow(state_);
 
@@ -58,9 +64,11 @@ DextarPanel::DextarPanel(RtConnection& rt, QWidget* parent) : QWidget(parent), r
   eta->setToolTip(
       "0, 0 cancels the overconstraint (the paper's controller); the paper's "
       "blocking experiment used (−2, 2)");
-  eta_row->addWidget(eta);
   form->addRow("η", eta_row);
-  form->addRow(revert);
+  auto* eta_buttons = new QHBoxLayout;
+  eta_buttons->addWidget(eta);
+  eta_buttons->addWidget(revert);
+  form->addRow(eta_buttons);
   connect(revert, &QPushButton::clicked, this, [this] {
     for (QDoubleSpinBox* box : {epsilon_, alpha_, eta_[0], eta_[1]}) markEdited(box, false);
   });
@@ -82,7 +90,7 @@ DextarPanel::DextarPanel(RtConnection& rt, QWidget* parent) : QWidget(parent), r
   connect(eta, &QPushButton::clicked, this, [this] { applyOverconstraint(); });
   connect(&rt_, &RtConnection::statusUpdated, this, [this] {
     const link::Status& s = rt_.status();
-    state_->setText(QString("assembly mode %1   ε %2   α %3   η (%4, %5) N·m")
+    state_->setText(QString("assembly mode %1\nε %2   α %3   η (%4, %5) N·m")
                         .arg(s.assembly_mode >= 0 ? "+1" : "−1")
                         .arg(s.epsilon, 0, 'f', 3)
                         .arg(s.alpha, 0, 'f', 1)
