@@ -160,8 +160,10 @@ TEST_F(ConsoleLayout, AWiderLeftColumnGivesThePlotsLessWidthInsteadOfCuttingThem
 std::string cutOff(MainWindow& window, const QString& tab) {
   showTab(window, tab);
   std::string out;
+  int docks = 0, buttons = 0;
   for (QDockWidget* d : window.findChildren<QDockWidget*>()) {
     if (d->windowTitle() != tab || window.dockWidgetArea(d) != Qt::LeftDockWidgetArea) continue;
+    ++docks;
     QWidget* view = d->widget();  // the panel, or the scroll area it sits in
     QWidget* panel = view;
     if (auto* scroll = qobject_cast<QScrollArea*>(view)) {
@@ -170,12 +172,16 @@ std::string cutOff(MainWindow& window, const QString& tab) {
     }
     for (const QAbstractButton* b : panel->findChildren<QAbstractButton*>()) {
       if (!b->isVisible()) continue;
+      ++buttons;
       const QRect r(b->mapTo(view, QPoint(0, 0)), b->size());
       if (r.left() < 0 || r.right() >= view->width())
         out += b->text().toStdString() + ": " + std::to_string(r.left()) + ".." +
                std::to_string(r.right()) + " of " + std::to_string(view->width()) + "; ";
     }
   }
+  // Found nothing to look at is no pass (a layout restored from another test, a renamed dock).
+  if (docks != 1) out += "left-column docks titled so: " + std::to_string(docks) + "; ";
+  if (buttons == 0) out += "no visible button; ";
   return out;
 }
 
@@ -207,6 +213,7 @@ TEST(DextarConsoleLayout, EveryButtonOfTheLeftColumnIsInViewOnASmallScreen) {
   // panel's buttons stay where they were.
   showTab(window, "Crossing");
   const auto before = places(&window, window.dextarPanel());
+  ASSERT_FALSE(before.empty()) << "the crossing panel shows no button";
   link::Command eta{};
   eta.type = link::CommandType::kSetOverconstraint;
   eta.eta[0] = -2.5;

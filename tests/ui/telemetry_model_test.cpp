@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QTemporaryDir>
+#include <atomic>
 #include <chrono>
 #include <thread>
 
@@ -128,6 +130,72 @@ TEST_F(TelemetryModelTest, EachSampleOnceInOrderAndTheHoleAStalledGuiLeavesIsMar
   EXPECT_EQ(batch[0].cycle, previous + 1 + model_->missed());
   for (std::size_t i = 1; i < batch.size(); ++i) EXPECT_FALSE(model_->gapBefore(i)) << i;
   EXPECT_EQ(model_->shown(), read + batch.size());
+}
+
+TEST_F(TelemetryModelTest, AConsoleWhoseSlotWasTakenWhileItHungLetsGoOfTheSegmentAndComesBack) {
+  QTemporaryDir folder;
+  ASSERT_TRUE(folder.isValid());
+  model_->recorder().start(folder.filePath("recording.csv").toStdString(), *connection_->client());
+  std::optional<RecordingSummary> ended;
+  QObject::connect(model_.get(), &TelemetryModel::recordingEnded,
+                   [&](const RecordingSummary& s) { ended = s; });
+  waitFor(
+      [&] {
+        model_->drain();
+        return false;
+      },
+      100ms);
+  const std::uint64_t before = model_->last().cycle;
+  ASSERT_GT(before, 0u);
+
+  // Every other slot is taken by a client that keeps beating; the console's GUI thread hangs
+  // past the RT's reclaim time (its heartbeats stop with its event loop), and a newcomer takes
+  // its slot, whose segment mapping the console lets go of when it finds out.
+  std::vector<std::unique_ptr<link::LinkClient>> others;
+  for (std::uint32_t i = 1; i < link::kClientSlots; ++i)
+    others.push_back(std::make_unique<link::LinkClient>(rt_->name()));
+  std::atomic<bool> done{false};
+  std::thread beat([&] {
+    while (!done.load()) {
+      for (auto& c : others) c->heartbeat();
+      std::this_thread::sleep_for(20ms);
+    }
+  });
+  std::this_thread::sleep_for(5300ms);
+  auto newcomer = std::make_unique<link::LinkClient>(rt_->name());
+  // The GUI thread runs again: frames drain as they would, with the connection gone from
+  // under them (unmapped memory before the fix: a crash).
+  EXPECT_TRUE(waitFor(
+      [&] {
+        model_->drain();
+        return !connection_->connected();
+      },
+      2s));
+  for (int frame = 0; frame < 5; ++frame) {
+    waitFor([] { return false; }, 33ms);
+    model_->drain();
+  }
+  ASSERT_TRUE(ended.has_value()) << "the recording stopped while its segment was mapped";
+  EXPECT_GT(ended->samples, 1000u);
+  EXPECT_FALSE(model_->recorder().recording());
+
+  // A slot comes free: the console attaches again to the same nacelle-rt, and the samples it
+  // could not read are a hole, not a line drawn across.
+  newcomer.reset();
+  done = true;
+  beat.join();
+  others.clear();
+  ASSERT_TRUE(waitFor([&] { return connection_->connected(); }, 3s));
+  std::size_t read = 0;
+  ASSERT_TRUE(waitFor(
+      [&] {
+        model_->drain();
+        read = model_->batch().size();
+        return read > 0;
+      },
+      2s));
+  EXPECT_GT(model_->batch()[0].cycle, before + 10000) << "5 s at 10 kHz went by";
+  EXPECT_TRUE(model_->gapBefore(0));
 }
 
 }  // namespace

@@ -75,9 +75,11 @@ void RtConnection::start() {
 }
 
 void RtConnection::restart() {
-  resetClient();
+  // Told before the client goes: readers into its segment (the telemetry, the events, the
+  // recorder's thread) let go of it while it is still mapped.
   alive_ = false;
   emit connectionChanged(false);
+  resetClient();
   if (process_ && process_->state() != QProcess::NotRunning) {
     process_->terminate();
     process_->waitForFinished(3000);
@@ -133,6 +135,12 @@ void RtConnection::tick() {
     emit message(
         "this console's command slot was given to another client while the console "
         "was not running: attaching again");
+    // Lost, and said so before the segment is unmapped: every reader into it lets go first
+    // (they read unmapped memory otherwise), and attaching again is a new connection.
+    if (alive_) {
+      alive_ = false;
+      emit connectionChanged(false);
+    }
     resetClient();
     return;
   }

@@ -35,7 +35,8 @@ void StrategyWindow::add(const link::TelemetrySample& s) {
   }
   kept_.push_back(k);
   applied_ = s.strategy;
-  while (!over_move_ && kept_.front().time < kept_.back().time - span_) kept_.pop_front();
+  while (!over_move_ && !kept_.empty() && kept_.front().time < kept_.back().time - span_)
+    kept_.pop_front();
 }
 
 StrategyWindow::Figures StrategyWindow::figures() const {

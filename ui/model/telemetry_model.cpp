@@ -21,12 +21,17 @@ bool TelemetryModel::resting() const {
 void TelemetryModel::onConnection(bool connected) {
   if (reader_) missed_before_ += reader_->missed();
   reader_.reset();
-  if (!connected || rt_.client() == nullptr) return;
-  // Another nacelle-rt (a restart): its clock starts at 0, old samples mean nothing.
+  if (!connected) {
+    // The segment is going away: keep what the recording has.
+    if (recorder_.recording()) emit recordingEnded(recorder_.stop());
+    return;
+  }
+  if (rt_.client() == nullptr) return;
+  // Another nacelle-rt (a restart): its clock starts at 0, old samples mean nothing. The same
+  // one again keeps its count: the samples of the outage are a hole the next one marks.
   const bool new_rt = rt_pid_ != 0 && rt_.rtPid() != rt_pid_;
   rt_pid_ = rt_.rtPid();
   reader_.emplace(rt_.client()->telemetry(true));
-  previous_cycle_ = 0;
   if (new_rt) {
     clear();
     emit cleared(true);

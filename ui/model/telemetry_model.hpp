@@ -9,6 +9,9 @@
 //
 // The recorder is the model's too, but reads on its own thread with its own ring reader: a GUI
 // thread busy for a second would otherwise cost recorded samples. GUI thread.
+//
+// A reader holds a pointer into the link's segment: the model lets go of its readers (and stops
+// the recording) when RtConnection says the connection is gone, which it says before it unmaps.
 
 #include <QObject>
 #include <QtGlobal>
@@ -66,6 +69,9 @@ class TelemetryModel : public QObject {
   void cleared(bool new_rt);
   /// drain() read at least one sample: batch() holds them.
   void frameReady();
+  /// The recording ended because its nacelle-rt went away (the model stops it then, while the
+  /// segment its thread reads is still there): what it wrote.
+  void recordingEnded(const RecordingSummary& summary);
 
  private:
   void onConnection(bool connected);

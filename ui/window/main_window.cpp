@@ -179,6 +179,7 @@ void MainWindow::buildShell() {
 
   connect(&rt_, &RtConnection::connectionChanged, this, &MainWindow::onConnection);
   connect(telemetry_, &TelemetryModel::cleared, this, &MainWindow::onTelemetryCleared);
+  connect(telemetry_, &TelemetryModel::recordingEnded, this, &MainWindow::showRecordingEnded);
   connect(&rt_, &RtConnection::message, this, &MainWindow::log);
   frame_ = new QTimer(this);
   frame_->setInterval(33);  // 30 Hz: plots and view
@@ -357,6 +358,11 @@ bool MainWindow::startRecording(const QString& file) {
 
 RecordingSummary MainWindow::stopRecording() {
   const RecordingSummary s = recorder().stop();
+  showRecordingEnded(s);
+  return s;
+}
+
+void MainWindow::showRecordingEnded(const RecordingSummary& s) {
   record_action_->setText("Start &recording…");
   status_bar_->setRecording(QString());
   log(QString("recording stopped: %1 samples (cycles %2–%3), %4 missed%5")
@@ -365,7 +371,6 @@ RecordingSummary MainWindow::stopRecording() {
           .arg(s.last_cycle)
           .arg(s.missed)
           .arg(s.write_error ? ", WRITE ERROR" : ""));
-  return s;
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
@@ -402,9 +407,8 @@ void MainWindow::onConnection(bool connected) {
   if (connected && rt_.client()) {
     event_reader_.emplace(rt_.client()->events(true));
   } else {
-    event_reader_.reset();
+    event_reader_.reset();  // the segment is going away (a recording was stopped by the model)
     parts_.jog->stopJog();
-    if (recorder().recording()) stopRecording();  // the segment is going away: keep what we have
   }
 }
 

@@ -106,6 +106,8 @@ class MainWindow : public QMainWindow {
   void onConnection(bool connected);
   /// The telemetry model forgot what was shown (`new_rt`: a restarted nacelle-rt).
   void onTelemetryCleared(bool new_rt);
+  /// The menu, the status bar and the log once a recording ended (stopped here or by the model).
+  void showRecordingEnded(const RecordingSummary& summary);
   void log(const QString& text);
   void updateStatusBar();
   void appendEvent(const QString& line);
