@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// The ARCHI console offscreen against its own real nacelle-rt, at the size of a small screen
-// unless told otherwise; what the console tests share. GUI thread.
+// The ARCHI (or DexTAR) console offscreen against its own real nacelle-rt, at the size of a small
+// screen unless told otherwise; what the console tests share. GUI thread.
 
 #include <gtest/gtest.h>
 
@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "config/archi_config.hpp"
+#include "config/dextar_config.hpp"
 #include "config/resource_paths.hpp"
 #include "connection/rt_connection.hpp"
 #include "integration/rt_process.hpp"
@@ -28,19 +29,20 @@ class ConsoleFixture : public ::testing::Test {
  protected:
   /// Starts nacelle-rt with `rt_args` and the console at `size`, connected.
   void startConsole(const std::vector<std::string>& rt_args = {}, QSize size = {1366, 768}) {
-    rt_ = std::make_unique<nacelle::testing::RtProcess>(nacelle::testing::uniqueName("console"),
-                                                        rt_args);
-    ASSERT_TRUE(rt_->ready()) << rt_->log();
-    RtConnection::Options options;
-    options.name = QString::fromStdString(rt_->name());
-    options.attach_only = true;
-    connection_ = std::make_unique<RtConnection>(options);
-    window_ = std::make_unique<MainWindow>(
-        *connection_, config::loadArchiModel(config::defaultRobotConfig("archi")));
-    window_->resize(size);
-    window_->show();
-    connection_->start();
-    ASSERT_TRUE(waitFor([&] { return connection_->connected(); }, 3s));
+    start("archi", rt_args, size, [](RtConnection& connection) {
+      return std::make_unique<MainWindow>(
+          connection, config::loadArchiModel(config::defaultRobotConfig("archi")));
+    });
+  }
+
+  /// The DexTAR console against nacelle-rt --robot dextar, connected; with its Program tab when
+  /// `with_programs` (the window is given the identified model).
+  void startDextarConsole(QSize size = {1366, 768}, bool with_programs = false) {
+    dextar_ = config::loadDextarConfig(config::defaultRobotConfig("dextar"));
+    start("dextar", {"--robot", "dextar"}, size, [&](RtConnection& connection) {
+      return std::make_unique<MainWindow>(connection, dextar_.model, dextar_.control.torque_limit,
+                                          nullptr, with_programs ? &dextar_.control : nullptr);
+    });
   }
 
   link::MachineState state() const { return connection_->status().state; }
@@ -62,6 +64,26 @@ class ConsoleFixture : public ::testing::Test {
   std::unique_ptr<nacelle::testing::RtProcess> rt_;
   std::unique_ptr<RtConnection> connection_;
   std::unique_ptr<MainWindow> window_;
+  config::DextarConfig dextar_;  ///< the DexTAR console's config (it keeps a pointer into it)
+
+ private:
+  template <class MakeWindow>
+  void start(const char* robot, const std::vector<std::string>& rt_args, QSize size,
+             MakeWindow make_window) {
+    rt_ = std::make_unique<nacelle::testing::RtProcess>(nacelle::testing::uniqueName("console"),
+                                                        rt_args);
+    ASSERT_TRUE(rt_->ready()) << rt_->log();
+    RtConnection::Options options;
+    options.name = QString::fromStdString(rt_->name());
+    options.robot = robot;
+    options.attach_only = true;
+    connection_ = std::make_unique<RtConnection>(options);
+    window_ = make_window(*connection_);
+    window_->resize(size);
+    window_->show();
+    connection_->start();
+    ASSERT_TRUE(waitFor([&] { return connection_->connected(); }, 3s));
+  }
 };
 
 }  // namespace nacelle::ui::testing

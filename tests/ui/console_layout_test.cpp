@@ -12,7 +12,6 @@
 #include <QTabBar>
 #include <map>
 
-#include "config/dextar_config.hpp"
 #include "config/program_file.hpp"
 #include "model/program_runner.hpp"
 #include "panels/comparison_panel.hpp"
@@ -190,21 +189,13 @@ TEST_F(ConsoleLayout, EveryButtonOfTheLeftColumnIsInViewOnASmallScreen) {
     EXPECT_EQ(cutOff(*window_, tab), "") << tab;
 }
 
-TEST(DextarConsoleLayout, EveryButtonOfTheLeftColumnIsInViewOnASmallScreen) {
-  nacelle::testing::RtProcess rt(nacelle::testing::uniqueName("layout-dextar"),
-                                 {"--robot", "dextar"});
-  ASSERT_TRUE(rt.ready()) << rt.log();
-  RtConnection::Options options;
-  options.name = QString::fromStdString(rt.name());
-  options.robot = "dextar";
-  options.attach_only = true;
-  RtConnection connection(options);
-  const config::DextarConfig c = config::loadDextarConfig(config::defaultRobotConfig("dextar"));
-  MainWindow window(connection, c.model, c.control.torque_limit);
-  window.resize(1366, 768);
-  window.show();
-  connection.start();
-  ASSERT_TRUE(waitFor([&] { return connection.connected(); }, 3s));
+class DextarConsoleLayout : public ConsoleFixture {};
+
+TEST_F(DextarConsoleLayout, EveryButtonOfTheLeftColumnIsInViewOnASmallScreen) {
+  startDextarConsole();
+  if (HasFatalFailure()) return;
+  MainWindow& window = *window_;
+  RtConnection& connection = *connection_;
   waitFor([] { return false; }, 300ms);  // the status texts in, at their widths
   for (const char* tab : {"Connection", "Machine", "Crossing", "Jog"})
     EXPECT_EQ(cutOff(window, tab), "") << tab;

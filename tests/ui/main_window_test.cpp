@@ -652,28 +652,9 @@ TEST(RtRestart, ANewRtClearsThePlotsItsClockStartsAgain) {
 }
 
 /// The DexTAR console against its own nacelle-rt --robot dextar, connected.
-class DextarWindow : public ::testing::Test {
+class DextarWindow : public testing::ConsoleFixture {
  protected:
-  void SetUp() override {
-    rt_ = std::make_unique<nacelle::testing::RtProcess>(
-        nacelle::testing::uniqueName("gui-dextar"), std::vector<std::string>{"--robot", "dextar"});
-    ASSERT_TRUE(rt_->ready()) << rt_->log();
-    RtConnection::Options options;
-    options.name = QString::fromStdString(rt_->name());
-    options.robot = "dextar";
-    options.attach_only = true;
-    connection_ = std::make_unique<RtConnection>(options);
-    const config::DextarConfig c = config::loadDextarConfig(config::defaultRobotConfig("dextar"));
-    window_ = std::make_unique<MainWindow>(*connection_, c.model, c.control.torque_limit);
-    window_->resize(1500, 900);
-    window_->show();
-    connection_->start();
-    ASSERT_TRUE(waitFor([&] { return connection_->connected(); }, 3s));
-  }
-
-  std::unique_ptr<nacelle::testing::RtProcess> rt_;
-  std::unique_ptr<RtConnection> connection_;
-  std::unique_ptr<MainWindow> window_;
+  void SetUp() override { startDextarConsole({1500, 900}); }
 };
 
 TEST_F(DextarWindow, EditedFieldsAreNotOverwrittenUntilApplied) {

@@ -189,20 +189,13 @@ TEST_F(ProgramPanelTest, SavedItOpensTheSameAndAFailedSaveSaysWhy) {
   EXPECT_TRUE(panel_->message().contains("no such file")) << panel_->message().toStdString();
 }
 
-TEST(DextarProgramPanel, TheExampleIsPreviewedAndRunsThroughTheCrossing) {
-  nacelle::testing::RtProcess rt(nacelle::testing::uniqueName("gui-dextar-program"),
-                                 {"--robot", "dextar"});
-  ASSERT_TRUE(rt.ready()) << rt.log();
-  RtConnection::Options options;
-  options.name = QString::fromStdString(rt.name());
-  options.robot = "dextar";
-  options.attach_only = true;
-  RtConnection connection(options);
-  const config::DextarConfig c = config::loadDextarConfig(config::defaultRobotConfig("dextar"));
-  MainWindow window(connection, c.model, c.control.torque_limit, nullptr, &c.control);
-  window.show();
-  connection.start();
-  ASSERT_TRUE(waitFor([&] { return connection.connected(); }, 3s));
+class DextarProgramPanel : public testing::ConsoleFixture {};
+
+TEST_F(DextarProgramPanel, TheExampleIsPreviewedAndRunsThroughTheCrossing) {
+  startDextarConsole({1366, 768}, true);
+  if (HasFatalFailure()) return;
+  MainWindow& window = *window_;
+  RtConnection& connection = *connection_;
   waitFor([] { return false; }, 100ms);
   ProgramPanel* panel = window.programPanel();
   ASSERT_NE(panel, nullptr);
