@@ -175,6 +175,9 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, TelemetryModel& telemetry,
   });
   overlay_->setMinimumSpan(20.0);
   null_overlay_->setMinimumSpan(20.0);
+  // The live table's span is the overlay's window from the first sample on (each frame
+  // follows a change of it).
+  telemetry_.strategyWindow().setSpan(overlay_->window());
 }
 
 void ComparisonPanel::onFrame() {
