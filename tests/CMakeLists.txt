@@ -42,6 +42,7 @@ endfunction()
 
 nacelle_unit_test(archi_kinematics_test unit/archi_kinematics_test.cpp)
 nacelle_unit_test(archi_forward_kinematics_test unit/archi_forward_kinematics_test.cpp)
+nacelle_unit_test(nearby_angle_test unit/nearby_angle_test.cpp)
 nacelle_unit_test(archi_workspace_test unit/archi_workspace_test.cpp)
 nacelle_unit_test(two_arm_like_test unit/two_arm_like_test.cpp)
 nacelle_unit_test(min_euclidean_norm_test unit/min_euclidean_norm_test.cpp)

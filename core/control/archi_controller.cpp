@@ -81,7 +81,7 @@ const ControlOutput& ArchiController::step(const DriveVector& measured_position,
   const archi::ArchiKinematics& kinematics = dynamics_.kinematics();
   const archi::JacobianParts parts = kinematics.jacobianParts(estimate_, c, s);
   // J_mᵀJ_m factorised once for the velocity estimate and the min-norm map.
-  const Eigen::LDLT<Eigen::Matrix3d> normal(parts.jm.transpose() * parts.jm);
+  const archi::NormalMatrix normal(parts.jm);
   out_.velocity = archi::ArchiKinematics::nacelleVelocity(normal, parts.jm, measured_velocity);
   out_.error = setpoint.pose - estimate_;
   out_.velocity_error = setpoint.velocity - out_.velocity;

@@ -1,13 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "distribution/drive_statics.hpp"
 
-#include <Eigen/Cholesky>
 #include <Eigen/LU>
 
 namespace nacelle::distribution {
 
 DriveStatics archiStatics(const archi::JacobianParts& parts, unsigned maps,
-                          const Eigen::LDLT<Eigen::Matrix3d>* normal) {
+                          const archi::NormalMatrix* normal) {
   DriveStatics s;
   s.jm = parts.jm;
   s.jf = parts.jf;
@@ -22,18 +21,8 @@ DriveStatics archiStatics(const archi::JacobianParts& parts, unsigned maps,
   s.null_direction.normalize();
 
   if (maps & kMinNormMap) {
-    const Eigen::Matrix3d identity = Eigen::Matrix3d::Identity();
-    Eigen::Matrix3d normal_inverse;
-    // Column by column: a 3×3 right-hand side takes Eigen's general blocked triangular solver,
-    // several times the cost of three vector solves of the same substitutions.
-    const auto invert = [&](const Eigen::LDLT<Eigen::Matrix3d>& ldlt) {
-      for (int j = 0; j < 3; ++j) normal_inverse.col(j) = ldlt.solve(identity.col(j));
-    };
-    if (normal) {
-      invert(*normal);
-    } else {
-      invert(Eigen::LDLT<Eigen::Matrix3d>(parts.jm.transpose() * parts.jm));
-    }
+    const Eigen::Matrix3d normal_inverse =
+        normal ? normal->inverse() : archi::NormalMatrix(parts.jm).inverse();
     s.min_norm_map = parts.jm * normal_inverse;
     // Remove the rounding-level null component the normal equations leave near a pair
     // singularity, where J_mᵀJ_m is poorly conditioned: min-2 must have λ = 0.

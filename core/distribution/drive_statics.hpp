@@ -6,10 +6,10 @@
 // is 3×4, so its null space is one line: forces along it squeeze or stretch the nacelle and
 // move nothing.
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "robots/archi/archi_kinematics.hpp"
+#include "robots/archi/normal_matrix.hpp"
 
 namespace nacelle::distribution {
 
@@ -42,9 +42,9 @@ enum StaticsMaps : unsigned {
 
 /// Statics at a reachable pose away from pair singularities (y_B ≠ 0). The maps not in `maps`
 /// are zero.
-/// `normal`, when given, is the LDLT of parts.jmᵀ parts.jm (the controller's velocity estimate
+/// `normal`, when given, is parts.jmᵀ parts.jm factorised (the controller's velocity estimate
 /// factorised it already).
 DriveStatics archiStatics(const archi::JacobianParts& parts, unsigned maps = kAllMaps,
-                          const Eigen::LDLT<Eigen::Matrix3d>* normal = nullptr);
+                          const archi::NormalMatrix* normal = nullptr);
 
 }  // namespace nacelle::distribution

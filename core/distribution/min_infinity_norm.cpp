@@ -2,52 +2,42 @@
 #include "distribution/min_infinity_norm.hpp"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <limits>
 
 #include "distribution/min_euclidean_norm.hpp"
 
 namespace nacelle::distribution {
-namespace {
-
-double envelope(const DriveVector& f0, const DriveVector& n, double lambda) {
-  return (f0 + lambda * n).cwiseAbs().maxCoeff();
-}
-
-}  // namespace
 
 double MinInfinityNorm::optimalLambda(const DriveVector& f0, const DriveVector& n) {
-  std::array<double, 17> candidates;
-  int count = 0;
-  candidates[count++] = 0.0;
+  // The optimum's value: the highest crossing of a rising line with a falling one. Lines k+ and
+  // l− cross at |f0_k n_l − f0_l n_k| / (|n_k| + |n_l|) (k = l: 0), kept as a fraction so that
+  // the six pairs cost one division.
+  double top = 0.0, bottom = 1.0;
   for (int i = 0; i < 4; ++i) {
-    if (n[i] != 0.0) candidates[count++] = -f0[i] / n[i];
     for (int j = i + 1; j < 4; ++j) {
-      if (n[i] != n[j]) candidates[count++] = (f0[j] - f0[i]) / (n[i] - n[j]);
-      if (n[i] != -n[j]) candidates[count++] = -(f0[i] + f0[j]) / (n[i] + n[j]);
+      const double span = std::abs(n[i]) + std::abs(n[j]);
+      const double rise = std::abs(f0[i] * n[j] - f0[j] * n[i]);
+      if (span > 0.0 && rise * bottom > top * span) {
+        top = rise;
+        bottom = span;
+      }
     }
   }
+  const double best = top / bottom;
 
-  // Each candidate's envelope once, for the optimum and then its interval.
-  std::array<double, 17> envelopes;
-  double best = std::numeric_limits<double>::infinity();
-  for (int c = 0; c < count; ++c) {
-    envelopes[static_cast<std::size_t>(c)] = envelope(f0, n, candidates[c]);
-    best = std::min(best, envelopes[static_cast<std::size_t>(c)]);
+  // The minimisers: every λ that keeps each |f0_k + λ n_k| within the optimum, an interval;
+  // its point nearest 0. Rounding can leave a one-point interval's ends a few ulp crossed.
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 4; ++k) {
+    if (n[k] == 0.0) continue;
+    const double inv = 1.0 / n[k];
+    const double a = (-best - f0[k]) * inv, b = (best - f0[k]) * inv;
+    lo = std::max(lo, std::min(a, b));
+    hi = std::min(hi, std::max(a, b));
   }
-
-  // The minimisers form an interval [lo, hi] whose ends are candidates; take the point of it
-  // nearest 0. Candidates within rounding of the optimum count as minimisers.
-  const double tolerance = 1e-12 * std::max(best, f0.cwiseAbs().maxCoeff()) + 1e-300;
-  double lo = std::numeric_limits<double>::infinity();
-  double hi = -lo;
-  for (int c = 0; c < count; ++c) {
-    if (envelopes[static_cast<std::size_t>(c)] <= best + tolerance) {
-      lo = std::min(lo, candidates[c]);
-      hi = std::max(hi, candidates[c]);
-    }
-  }
+  if (!(lo <= hi)) return 0.5 * (lo + hi);
   return std::clamp(0.0, lo, hi);
 }
 

@@ -5,13 +5,13 @@
 //
 // Every solution is F(λ) = F0 + λ n, F0 the min-2 forces, n the unit null direction (F0 ⟂ n).
 // g(λ) = max_k |F0_k + λ n_k| is the upper envelope of the eight lines ±(F0_k + λ n_k): convex,
-// piecewise linear and unbounded, so its minimum sits where two lines cross. Crossings:
-//   +(F0_i + λ n_i) = +(F0_j + λ n_j)  →  λ = (F0_j − F0_i) / (n_i − n_j)
-//   +(F0_i + λ n_i) = −(F0_j + λ n_j)  →  λ = −(F0_i + F0_j) / (n_i + n_j)
-// (the other two sign pairs give the same λ), for i < j, plus λ = −F0_k/n_k where a drive's
-// force vanishes and λ = 0 (min-2 itself): 17 candidates, each evaluated exactly. (The paper's
-// printed λ_ij,2 has the opposite sign, and its λ_ij,1 has both signs slipped: its numerator
-// and the sign in its denominator; the tests show those miss the optimum.)
+// piecewise linear and unbounded, so its minimum sits where a rising line crosses a falling
+// one. By LP duality the minimum is the highest of those crossings: for drives i, j,
+//   +(F0_i + λ n_i) = −(F0_j + λ n_j)  at height |F0_i n_j − F0_j n_i| / (|n_i| + |n_j|)
+// (a drive with itself crosses at 0), six pairs. The minimisers are then the λ that keep every
+// |F0_k + λ n_k| within that height. (The paper's crossing points, printed λ_ij,2 with the
+// opposite sign and λ_ij,1 with its numerator's and denominator's signs slipped, miss the
+// optimum; the tests check against an exact LP instead.)
 //
 // When the minimum is reached on a whole interval of λ, the solver returns its point nearest
 // λ = 0, i.e. the least 2-norm minimiser (‖F(λ)‖² = ‖F0‖² + λ²): unique and continuous.

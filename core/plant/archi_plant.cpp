@@ -62,7 +62,9 @@ bool ArchiPlant::reset(const Pose& pose) {
   acceleration_.setZero();
   force_.setZero();
   amplifier_work_ = dissipated_ = time_ = 0.0;
-  healthy_ = pose.allFinite() && dynamics_.motionTerms(pose_, velocity_, terms_);
+  trig_ = {std::cos(pose_.z()), std::sin(pose_.z())};
+  healthy_ =
+      pose.allFinite() && dynamics_.motionTerms(pose_, velocity_, trig_.cos, trig_.sin, terms_);
   for (int i = 0; healthy_ && i < 4; ++i) {
     const archi::DriveLimits& limits = model_.drives[static_cast<std::size_t>(i)];
     healthy_ = terms_.q[i] >= limits.stroke_min && terms_.q[i] <= limits.stroke_max;
@@ -77,10 +79,11 @@ bool ArchiPlant::reset(const Pose& pose) {
   return true;
 }
 
-ArchiPlant::State ArchiPlant::derivative(const State& s, const DriveVector& force,
-                                         Pose& acceleration, archi::MotionTerms& terms,
+ArchiPlant::State ArchiPlant::derivative(const State& s, units::CosSin trig,
+                                         const DriveVector& force, Pose& acceleration,
+                                         archi::MotionTerms& terms,
                                          Eigen::Matrix3d& mass_inverse) const {
-  if (!dynamics_.motionTerms(s.pose, s.velocity, terms)) {
+  if (!dynamics_.motionTerms(s.pose, s.velocity, trig.cos, trig.sin, terms)) {
     State ds{};
     ds.pose.setConstant(std::numeric_limits<double>::quiet_NaN());
     ds.velocity.setConstant(std::numeric_limits<double>::quiet_NaN());
@@ -145,17 +148,26 @@ bool ArchiPlant::step(const DriveVector& force_command) {
   Pose acceleration;
   archi::MotionTerms terms;
   Eigen::Matrix3d mass_inverse;
+  units::CosSin trig = trig_;  // of s
   for (int n = 0; n < settings_.substeps; ++n) {
     const DriveVector f_start = forceAt(force_, target, 2 * n);
     const DriveVector f_mid = forceAt(force_, target, 2 * n + 1);
     const DriveVector f_end = forceAt(force_, target, 2 * n + 2);
+    if (n > 0) trig = {std::cos(s.pose.z()), std::sin(s.pose.z())};
+    // A stage's θ is a step of k·θ̇ from s's, whose trigonometry is known.
+    const auto stage = [&](const State& k, double dt) {
+      return units::cosSinAfterStep(s.pose.z(), trig.cos, trig.sin, dt * k.pose.z());
+    };
     // The first stage is at the state the last step ended in, whose terms it kept.
     const State k1 = n == 0 && terms_fresh_
                          ? rates(s, terms_, mass_inverse_, f_start, acceleration)
-                         : derivative(s, f_start, acceleration, terms, mass_inverse);
-    const State k2 = derivative(add(s, k1, h / 2), f_mid, acceleration, terms, mass_inverse);
-    const State k3 = derivative(add(s, k2, h / 2), f_mid, acceleration, terms, mass_inverse);
-    const State k4 = derivative(add(s, k3, h), f_end, acceleration, terms, mass_inverse);
+                         : derivative(s, trig, f_start, acceleration, terms, mass_inverse);
+    const State k2 =
+        derivative(add(s, k1, h / 2), stage(k1, h / 2), f_mid, acceleration, terms, mass_inverse);
+    const State k3 =
+        derivative(add(s, k2, h / 2), stage(k2, h / 2), f_mid, acceleration, terms, mass_inverse);
+    const State k4 =
+        derivative(add(s, k3, h), stage(k3, h), f_end, acceleration, terms, mass_inverse);
     State next = s;
     next.pose += h / 6 * (k1.pose + 2 * k2.pose + 2 * k3.pose + k4.pose);
     next.velocity += h / 6 * (k1.velocity + 2 * k2.velocity + 2 * k3.velocity + k4.velocity);
@@ -174,7 +186,10 @@ bool ArchiPlant::step(const DriveVector& force_command) {
   force_ = forceAt(force_, target, 2 * settings_.substeps);
   // The acceleration and drive motion at the new state, for the sensors and the record.
   // (An unreachable state leaves terms as they were: then not the state's.)
-  const bool fresh = derivative(s, force_, acceleration, terms, mass_inverse).pose.allFinite();
+  // Its trigonometry from libm, not stepped: errors of the series would add up from step to step.
+  trig = {std::cos(s.pose.z()), std::sin(s.pose.z())};
+  const bool fresh =
+      derivative(s, trig, force_, acceleration, terms, mass_inverse).pose.allFinite();
   if (!acceleration.allFinite()) {
     healthy_ = false;
     return false;
@@ -184,6 +199,7 @@ bool ArchiPlant::step(const DriveVector& force_command) {
   amplifier_work_ = s.amplifier_work;
   dissipated_ = s.dissipated;
   acceleration_ = acceleration;
+  trig_ = trig;
   terms_ = terms;
   mass_inverse_ = mass_inverse;
   terms_fresh_ = fresh;

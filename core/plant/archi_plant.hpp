@@ -11,6 +11,7 @@
 #include <random>
 
 #include "robots/archi/archi_dynamics.hpp"
+#include "units/nearby_angle.hpp"
 
 namespace nacelle::plant {
 
@@ -80,8 +81,8 @@ class ArchiPlant {
     double amplifier_work, dissipated;
   };
   /// The mechanical state's rate under amplifier output `force`; `terms` and `mass_inverse`
-  /// get the motion terms at s.
-  State derivative(const State& s, const DriveVector& force, Pose& acceleration,
+  /// get the motion terms at s, whose θ has the cosine and sine `trig`.
+  State derivative(const State& s, units::CosSin trig, const DriveVector& force, Pose& acceleration,
                    archi::MotionTerms& terms, Eigen::Matrix3d& mass_inverse) const;
   /// The same from the motion terms at s already computed.
   State rates(const State& s, const archi::MotionTerms& terms, const Eigen::Matrix3d& mass_inverse,
@@ -105,6 +106,7 @@ class ArchiPlant {
   double amplifier_work_ = 0.0, dissipated_ = 0.0, time_ = 0.0;
   bool healthy_ = true;
 
+  units::CosSin trig_{};        // cos θ and sin θ of pose_
   archi::MotionTerms terms_{};  // at the current state
   // The current state's inverse task mass: with terms_, the first RK4 stage of the next step
   // (at this state) needs no kinematics.

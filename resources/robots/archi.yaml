@@ -55,9 +55,9 @@ control:
 
 simulation:
   # The plant the controller drives; the controller never reads these.
-  # RK4 at 4 kHz. The amplifier lag is solved exactly, so RK4 only integrates the smooth
-  # mechanics: 8× finer changes peak forces by < 1 % (archi_controller_test), and costs 2×.
-  substeps:            {value: 2,      unit: "1", source: assumed}
+  # One RK4 step a cycle (the amplifier lag is solved exactly). Without the 1 µm count, 16× finer
+  # moves peak forces < 0.001 %, tracking errors < 0.03 %: 1/100 of the count's (controller test)
+  substeps:            {value: 1,      unit: "1", source: assumed}
   force_bandwidth:     {value: 800,    unit: Hz,  source: assumed}   # amplifier force loop
   position_resolution: {value: 1.0e-6, unit: m,   source: assumed}   # encoder count
   position_noise:      {value: 0.0,    unit: m,   source: assumed}   # rms, off by default

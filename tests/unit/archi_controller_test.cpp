@@ -125,8 +125,8 @@ TEST(ArchiController, StrategySwitchWhileMovingIsBlendedWithoutAStep) {
 }
 
 TEST(ArchiController, DefaultSubstepsGiveTheConvergedResult) {
-  // The shipped RK4 rate is justified by this: eight times finer changes the paper's figures
-  // by well under a percent.
+  // With the encoder's count, eight times finer changes the paper's figures by well under a
+  // percent: the count's own spread.
   plant::ArchiPlantSettings fine = shipped().plant;
   fine.substeps = 8 * shipped().plant.substeps;
   for (const Strategy s : distribution::kAllStrategies) {
@@ -134,6 +134,26 @@ TEST(ArchiController, DefaultSubstepsGiveTheConvergedResult) {
     EXPECT_NEAR(coarse.peak_force, converged.peak_force, 0.01 * converged.peak_force);
     EXPECT_NEAR(coarse.rms_force, converged.rms_force, 0.005 * converged.rms_force);
     EXPECT_NEAR(coarse.max_true_error_xy_mm, converged.max_true_error_xy_mm, 0.005);
+  }
+}
+
+TEST(ArchiController, TheShippedStepIsConvergedWellBelowTheEncoderCount) {
+  // Without the encoder's count, what is left between the shipped RK4 step and one sixteen
+  // times finer is the integration error alone: it must be far below what the 1 µm count
+  // moves the same figures (0.1–0.4 % of the peaks, 0.1–1.8 % of the tracking errors).
+  plant::ArchiPlantSettings exact = shipped().plant;
+  exact.position_resolution = 0.0;
+  plant::ArchiPlantSettings fine = exact;
+  fine.substeps = 16 * exact.substeps;
+  for (const Strategy s : distribution::kAllStrategies) {
+    const MoveSummary coarse = run(s, exact).summary, converged = run(s, fine).summary;
+    ASSERT_TRUE(coarse.plant_healthy && converged.plant_healthy);
+    EXPECT_NEAR(coarse.peak_force, converged.peak_force, 1e-4 * converged.peak_force);
+    EXPECT_NEAR(coarse.rms_force, converged.rms_force, 1e-5 * converged.rms_force);
+    EXPECT_NEAR(coarse.max_true_error_xy_mm, converged.max_true_error_xy_mm,
+                1e-3 * converged.max_true_error_xy_mm);
+    EXPECT_NEAR(coarse.max_error_theta_deg, converged.max_error_theta_deg,
+                1e-3 * converged.max_error_theta_deg);
   }
 }
 

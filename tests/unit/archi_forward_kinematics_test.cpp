@@ -4,10 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <numbers>
+#include <random>
 
+#include <Eigen/Cholesky>
 #include <Eigen/LU>
 
 #include "robots/archi/archi_forward_kinematics.hpp"
+#include "robots/archi/normal_matrix.hpp"
 #include "support/test_robot.hpp"
 
 namespace nacelle::archi {
@@ -122,6 +125,29 @@ TEST(ArchiForwardKinematics, RefusesImpossibleMeasurements) {
             ForwardStatus::kNoSolution);
   EXPECT_EQ(fk.subset(DriveVector(0.3, 1.6, 0.3, 1.7), 4, Pose::Zero()).status,
             ForwardStatus::kNoSolution);
+}
+
+TEST(NormalMatrix, SolvesAsEigensPivotingLdltDoesAndPivotsWhereRankIsLost) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int i = 0; i < 1000; ++i) {
+    DriveJacobian jm;
+    for (int r = 0; r < 4; ++r) jm.row(r) << 1.0, u(rng), 0.1 * u(rng);
+    const NormalMatrix normal(jm);
+    ASSERT_TRUE(normal.positiveDefinite());
+    const Eigen::Vector3d b(u(rng), u(rng), u(rng));
+    const Eigen::Vector3d reference = (jm.transpose() * jm).ldlt().solve(b);
+    EXPECT_LT((normal.solve(b) - reference).norm(), 1e-9 * (1.0 + reference.norm())) << i;
+    EXPECT_LT((normal.inverse() * (jm.transpose() * jm) - Eigen::Matrix3d::Identity()).norm(),
+              1e-9);
+  }
+  // Two equal columns: rank 2. The written-out LDLᵀ would divide by zero; Eigen's pivots.
+  DriveJacobian rank2;
+  rank2 << 1, 1, 2, 1, 1, 3, 1, 1, 4, 1, 1, 5;
+  const NormalMatrix singular(rank2);
+  EXPECT_FALSE(singular.positiveDefinite());
+  const Eigen::Vector3d b = rank2.transpose() * DriveVector(1, 2, 3, 4);
+  EXPECT_EQ(singular.solve(b), (rank2.transpose() * rank2).ldlt().solve(b));
 }
 
 }  // namespace

@@ -90,7 +90,7 @@ TEST(ConfigRanges, TheIssuesArchiValuesAreRefusedByKeyAndLine) {
        {"min_arm_angle: {value: 10", "min_arm_angle: {value: 0.0001",
         "safety.min_arm_angle: expected 1 to 89 deg, got 0.0001"},
        {"coulomb: {value: 6.0", "coulomb: {value: 600", "friction.coulomb: must be below half"},
-       {"substeps:            {value: 2,", "substeps:            {value: 2.5,",
+       {"substeps:            {value: 1,", "substeps:            {value: 1.5,",
         "simulation.substeps: expected a whole number"},
        {"end_stop_stiffness:  {value: 1.0e6", "end_stop_stiffness:  {value: 1.0e8",
         "simulation.end_stop_stiffness: too stiff for the simulation step"},

@@ -121,7 +121,10 @@ inline bool ArchiDynamics::motionTerms(const Pose& pose, const Pose& velocity, d
   for (int pair = 0; pair < 2; ++pair) {
     const double sign = pair == 0 ? 1.0 : -1.0;
     const double xb = pose.x() - sign * d * c;
-    const double slope = yb[pair] / root[pair];
+    // One division a pair: the plant's stages wait on each (a division is a dozen products).
+    const double r = root[pair];
+    const double inv_r = 1.0 / r;
+    const double slope = yb[pair] * inv_r;
     const int first = 2 * pair, second = 2 * pair + 1;
     t.q[first] = xb - root[pair];
     t.q[second] = xb + root[pair];
@@ -130,8 +133,7 @@ inline bool ArchiDynamics::motionTerms(const Pose& pose, const Pose& velocity, d
     const double yb_dot = velocity.y() - sign * d * c * w;
     const double xb_bias = sign * d * c * w * w;
     const double yb_bias = sign * d * s * w * w;
-    const double r = root[pair];
-    const double s_bias = -yb_dot * yb_dot * l * l / (r * r * r) - yb[pair] * yb_bias / r;
+    const double s_bias = -(yb_dot * yb_dot * l * l * inv_r * inv_r + yb[pair] * yb_bias) * inv_r;
     t.bias[first] = xb_bias - s_bias;
     t.bias[second] = xb_bias + s_bias;
   }

@@ -6,7 +6,8 @@
 #include <limits>
 #include <numbers>
 
-#include <Eigen/Cholesky>
+#include "robots/archi/normal_matrix.hpp"
+#include "units/nearby_angle.hpp"
 
 namespace nacelle::archi {
 namespace {
@@ -148,8 +149,13 @@ ForwardSolution ArchiForwardKinematics::iterate(const DriveVector& q, Pose x,
   out.status = ForwardStatus::kNotConverged;
   for (int it = 1; it <= options_.max_iterations; ++it) {
     out.iterations = it;
-    const Eigen::Matrix3d normal = jm.transpose() * jm;
-    Pose step = normal.ldlt().solve(jm.transpose() * (q - predicted));
+    Pose step = NormalMatrix(jm).solve(jm.transpose() * (q - predicted));
+    // A step this small says x is the solution to within it: stop at x, whose drive positions
+    // and J_m are known, rather than pay the inverse kinematics of a point 10 pm away.
+    if (step.norm() < options_.step_tolerance) {
+      out.status = ForwardStatus::kConverged;
+      break;
+    }
     // Halve a step that leaves the reachable set or does not reduce the residual.
     Pose next;
     DriveVector next_predicted;
@@ -158,8 +164,9 @@ ForwardSolution ArchiForwardKinematics::iterate(const DriveVector& q, Pose x,
     double next_residual = std::numeric_limits<double>::infinity();
     for (int halving = 0; halving < 30; ++halving) {
       next = x + step;
-      next_c = std::cos(next.z());
-      next_s = std::sin(next.z());
+      const units::CosSin trig = units::cosSinAfterStep(x.z(), c, s, step.z());
+      next_c = trig.cos;
+      next_s = trig.sin;
       if (kinematics_.inverse(next, next_c, next_s, next_predicted, next_jm)) {
         next_residual = (q - next_predicted).norm();
         if (next_residual <= residual * (1.0 + 1e-12) + 1e-15) break;
@@ -173,10 +180,6 @@ ForwardSolution ArchiForwardKinematics::iterate(const DriveVector& q, Pose x,
     c = next_c;
     s = next_s;
     residual = next_residual;
-    if (step.norm() < options_.step_tolerance) {
-      out.status = ForwardStatus::kConverged;
-      break;
-    }
   }
   out.pose = x;
   out.residual = residual;

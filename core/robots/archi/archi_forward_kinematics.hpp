@@ -31,7 +31,8 @@ struct ForwardSolution {
 
 struct ForwardOptions {
   int max_iterations = 20;
-  /// Stop when the Gauss–Newton step is below this (m, rad): 10 pm, far below any sensor.
+  /// Stop at the iterate whose Gauss–Newton step is below this (m, rad): 10 pm, far below any
+  /// sensor.
   double step_tolerance = 1e-11;
 };
 

@@ -109,12 +109,11 @@ DriveJacobian ArchiKinematics::jacobian(const Pose& pose) const {
 }
 
 Pose ArchiKinematics::nacelleVelocity(const DriveJacobian& jm, const DriveVector& drive_velocity) {
-  const Eigen::Matrix3d normal = jm.transpose() * jm;
-  return normal.ldlt().solve(jm.transpose() * drive_velocity);
+  return NormalMatrix(jm).solve(jm.transpose() * drive_velocity);
 }
 
-Pose ArchiKinematics::nacelleVelocity(const Eigen::LDLT<Eigen::Matrix3d>& normal,
-                                      const DriveJacobian& jm, const DriveVector& drive_velocity) {
+Pose ArchiKinematics::nacelleVelocity(const NormalMatrix& normal, const DriveJacobian& jm,
+                                      const DriveVector& drive_velocity) {
   return normal.solve(jm.transpose() * drive_velocity);
 }
 

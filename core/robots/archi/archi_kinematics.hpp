@@ -7,11 +7,11 @@
 // drives 1, 2) and B34 = C + d·u (arms of drives 3, 4). With s = sqrt(L² − y_B²):
 //   q1 = x12 − s1, q2 = x12 + s1, q3 = x34 − s2, q4 = x34 + s2.
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include "robots/archi/archi_model.hpp"
 #include "robots/archi/archi_types.hpp"
+#include "robots/archi/normal_matrix.hpp"
 
 namespace nacelle::archi {
 
@@ -64,7 +64,7 @@ class ArchiKinematics {
   /// (m/s, m/s, rad/s) from m/s.
   static Pose nacelleVelocity(const DriveJacobian& jm, const DriveVector& drive_velocity);
   /// The same with J_mᵀJ_m already factorised.
-  static Pose nacelleVelocity(const Eigen::LDLT<Eigen::Matrix3d>& normal, const DriveJacobian& jm,
+  static Pose nacelleVelocity(const NormalMatrix& normal, const DriveJacobian& jm,
                               const DriveVector& drive_velocity);
 
  private:

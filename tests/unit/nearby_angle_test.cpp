@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "units/nearby_angle.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace nacelle {
+namespace {
+
+TEST(NearbyAngle, MatchesLibmToAFewUlpOverEveryStepItTakes) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> angle(-7.0, 7.0);
+  std::uniform_real_distribution<double> step(-units::kNearbyAngleStep, units::kNearbyAngleStep);
+  double worst = 0.0;
+  for (int i = 0; i < 200000; ++i) {
+    const double theta = angle(rng);
+    // Steps from 1e-12 up to the limit, both signs.
+    const double delta = i % 4 == 0 ? step(rng) * 1e-9 : step(rng);
+    const units::CosSin r = units::cosSinAfterStep(theta, std::cos(theta), std::sin(theta), delta);
+    // libm's of the rounded sum θ + δ: that rounding alone is up to half an ulp of θ.
+    const double exact = theta + delta;
+    worst = std::max({worst, std::abs(r.cos - std::cos(exact)), std::abs(r.sin - std::sin(exact))});
+  }
+  EXPECT_LT(worst, 8e-16);  // about 2 ulp of θ up to 7 rad; a term short would be 1e-13 at 0.05
+}
+
+TEST(NearbyAngle, ALongerStepOrNonFiniteStepIsLibmsOwn) {
+  const double theta = 0.7;
+  for (const double delta : {0.0500001, -0.3, 2.0, 40.0}) {
+    const units::CosSin r = units::cosSinAfterStep(theta, std::cos(theta), std::sin(theta), delta);
+    EXPECT_EQ(r.cos, std::cos(theta + delta)) << delta;
+    EXPECT_EQ(r.sin, std::sin(theta + delta)) << delta;
+  }
+  const units::CosSin nan =
+      units::cosSinAfterStep(theta, std::cos(theta), std::sin(theta), std::nan(""));
+  EXPECT_TRUE(std::isnan(nan.cos) && std::isnan(nan.sin));
+}
+
+}  // namespace
+}  // namespace nacelle
