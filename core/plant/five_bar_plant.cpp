@@ -34,7 +34,7 @@ bool FiveBarPlant::reset(const Point& c) {
   Joints q;
   if (!kinematics_.inverse(c, q)) return false;
   state_ = FiveBarState{q, Joints::Zero(), c, Point::Zero()};
-  elbows_ = kinematics_.elbows(state_.q);
+  keepElbows();
   return true;
 }
 
@@ -141,11 +141,20 @@ bool FiveBarPlant::project(FiveBarState& s) const {
 bool FiveBarPlant::step(const Joints& torque) {
   const double h = period_ / substeps_;
   const bool springs = compliant();
-  const auto accelerations = [&](const FiveBarState& at, const Joints& tau) {
-    return springs ? compliantAccelerations(at, tau) : this->accelerations(at, tau);
-  };
   FiveBarState s = state_;
+  std::array<units::CosSin, 2> trig = trig_;  // of s.q
   for (int n = 0; n < substeps_; ++n) {
+    // A stage's motor angles are a small step from s's, whose trigonometry is known: the
+    // series of units/nearby_angle.hpp in place of two libm sincos (four fifths of them).
+    const auto stageElbows = [&](const FiveBarState& stage) {
+      return kinematics_.elbows(
+          units::cosSinAfterStep(s.q[0], trig[0].cos, trig[0].sin, stage.q[0] - s.q[0]),
+          units::cosSinAfterStep(s.q[1], trig[1].cos, trig[1].sin, stage.q[1] - s.q[1]));
+    };
+    const auto rates = [&](const FiveBarState& stage) {
+      return springs ? compliantAccelerations(stage, stageElbows(stage), torque)
+                     : this->accelerations(stage, torque);
+    };
     const auto at = [&](const FiveBarState& base, const Rates& r, double dt,
                         const FiveBarState& rate_of) {
       FiveBarState next = base;
@@ -157,14 +166,13 @@ bool FiveBarPlant::step(const Joints& torque) {
     };
     // The first stage of the period starts at the state the last step ended in, whose elbows
     // that step kept (and a record may have read).
-    const Rates k1 =
-        springs && n == 0 ? compliantAccelerations(s, elbows_, torque) : accelerations(s, torque);
+    const Rates k1 = springs && n == 0 ? compliantAccelerations(s, elbows_, torque) : rates(s);
     const FiveBarState s2 = at(s, k1, h / 2, s);
-    const Rates k2 = accelerations(s2, torque);
+    const Rates k2 = rates(s2);
     const FiveBarState s3 = at(s, k2, h / 2, s2);
-    const Rates k3 = accelerations(s3, torque);
+    const Rates k3 = rates(s3);
     const FiveBarState s4 = at(s, k3, h, s3);
-    const Rates k4 = accelerations(s4, torque);
+    const Rates k4 = rates(s4);
     FiveBarState next = s;
     next.q += h / 6 * (s.q_dot + 2 * s2.q_dot + 2 * s3.q_dot + s4.q_dot);
     next.x += h / 6 * (s.x_dot + 2 * s2.x_dot + 2 * s3.x_dot + s4.x_dot);
@@ -178,9 +186,13 @@ bool FiveBarPlant::step(const Joints& torque) {
                 : !project(next))
       return false;
     s = next;
+    // The next sub-step's from libm: the series' rounding must not add up over a crossing.
+    trig = {units::CosSin{std::cos(s.q[0]), std::sin(s.q[0])},
+            units::CosSin{std::cos(s.q[1]), std::sin(s.q[1])}};
   }
   state_ = s;
-  elbows_ = kinematics_.elbows(state_.q);
+  trig_ = trig;
+  elbows_ = kinematics_.elbows(trig_[0], trig_[1]);
   return true;
 }
 

@@ -30,6 +30,8 @@
 //
 // Nothing here knows about the controller, η or σ.
 
+#include <array>
+
 #include "robots/five_bar/five_bar_kinematics.hpp"
 
 namespace nacelle::plant {
@@ -65,7 +67,7 @@ class FiveBarPlant {
   /// Start from an arbitrary consistent state (tests).
   void setState(const FiveBarState& state) {
     state_ = state;
-    elbows_ = kinematics_.elbows(state_.q);
+    keepElbows();
   }
 
   /// One period with the torque command held (N·m, saturated at ±limit). False if the state
@@ -120,6 +122,12 @@ class FiveBarPlant {
     return k * (length - l) + loop_damping_ * stretch_rate;
   }
   bool project(FiveBarState& s) const;
+  /// The trigonometry and elbows of state_.q, from libm.
+  void keepElbows() {
+    trig_ = {units::CosSin{std::cos(state_.q[0]), std::sin(state_.q[0])},
+             units::CosSin{std::cos(state_.q[1]), std::sin(state_.q[1])}};
+    elbows_ = kinematics_.elbows(trig_[0], trig_[1]);
+  }
 
   five_bar::FiveBarKinematics kinematics_;
   FiveBarPlantParameters parameters_;
@@ -128,6 +136,7 @@ class FiveBarPlant {
   double loop_damping_ = 0.0;  ///< N·s/m
   FiveBarState state_;
   five_bar::Elbows elbows_{five_bar::Point::Zero(), five_bar::Point::Zero()};  // of state_.q
+  std::array<units::CosSin, 2> trig_{};                                        // of state_.q
 };
 
 }  // namespace nacelle::plant

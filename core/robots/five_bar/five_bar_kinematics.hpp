@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "robots/five_bar/five_bar_model.hpp"
+#include "units/nearby_angle.hpp"
 
 namespace nacelle::five_bar {
 
@@ -40,9 +41,12 @@ class FiveBarKinematics {
 
   /// Inline: the compliant plant calls it 40 times a control cycle.
   Elbows elbows(const Joints& q) const {
+    return elbows({std::cos(q[0]), std::sin(q[0])}, {std::cos(q[1]), std::sin(q[1])});
+  }
+  /// The same from the cosine and sine of each motor angle.
+  Elbows elbows(const units::CosSin& qa, const units::CosSin& qe) const {
     const double l = model_.link_length;
-    return {motorA() + l * Point(std::cos(q[0]), std::sin(q[0])),
-            motorE() + l * Point(std::cos(q[1]), std::sin(q[1]))};
+    return {motorA() + l * Point(qa.cos, qa.sin), motorE() + l * Point(qe.cos, qe.sin)};
   }
 
   /// Motor angles reaching C in the model's working mode; false if C is out of reach.
