@@ -70,18 +70,17 @@ const ControlOutput& ArchiController::step(const DriveVector& measured_position,
   estimate_ = out_.estimate.pose;
   // The solve's last iterate is the estimate: its trigonometry serves the Jacobians and the
   // velocity-product terms below (two sincos fewer a cycle, the same numbers).
-  double c, s;
-  if (warm_.valid && std::memcmp(warm_.pose.data(), estimate_.data(), sizeof(double) * 3) == 0) {
-    c = warm_.cos_theta;
-    s = warm_.sin_theta;
-  } else {
-    c = std::cos(estimate_.z());
-    s = std::sin(estimate_.z());
-  }
+  // So does its J_m and, converged, the normal matrix its last step was solved with.
+  const bool warm =
+      warm_.valid && std::memcmp(warm_.pose.data(), estimate_.data(), sizeof(double) * 3) == 0;
+  const double c = warm ? warm_.cos_theta : std::cos(estimate_.z());
+  const double s = warm ? warm_.sin_theta : std::sin(estimate_.z());
   const archi::ArchiKinematics& kinematics = dynamics_.kinematics();
-  const archi::JacobianParts parts = kinematics.jacobianParts(estimate_, c, s);
+  archi::JacobianParts parts = kinematics.jacobianParts(estimate_, c, s);
+  if (warm) parts.jm = warm_.jm;  // the same J_m to rounding, and the one `normal` is of
   // J_mᵀJ_m factorised once for the velocity estimate and the min-norm map.
-  const archi::NormalMatrix normal(parts.jm);
+  const archi::NormalMatrix normal =
+      warm && warm_.normal_valid ? warm_.normal : archi::NormalMatrix(parts.jm);
   out_.velocity = archi::ArchiKinematics::nacelleVelocity(normal, parts.jm, measured_velocity);
   out_.error = setpoint.pose - estimate_;
   out_.velocity_error = setpoint.velocity - out_.velocity;
@@ -102,7 +101,7 @@ const ControlOutput& ArchiController::step(const DriveVector& measured_position,
 
   blend_elapsed_ += period;
   const double u = blend_time_ > 0.0 ? std::min(1.0, blend_elapsed_ / blend_time_) : 1.0;
-  out_.blend = 0.5 - 0.5 * std::cos(std::numbers::pi * u);
+  out_.blend = u < 1.0 ? 0.5 - 0.5 * std::cos(std::numbers::pi * u) : 1.0;  // cos π = −1
 
   // Which strategies to solve: all of them for the comparison, or only those applied. At
   // blend 1 the previous strategy's share is 0 × its forces, so its zero result applies the

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 
@@ -15,6 +16,17 @@ namespace {
 /// Above its speed limit an amplifier fades the force that would speed the drive up further,
 /// to nothing 5 cm/s beyond it.
 constexpr double kSpeedLimiterBand = 0.05;
+
+/// std::round, which x86-64's baseline has no instruction for (a libm call each, four a
+/// cycle), by truncation: the same result for every x.
+double roundToCount(double x) {
+  if (!(std::abs(x) < 0x1p52)) return std::round(x);
+  const double t = static_cast<double>(static_cast<std::int64_t>(x));
+  const double frac = x - t;  // exact: t and x share their integer part
+  if (frac >= 0.5) return t + 1.0;
+  if (frac <= -0.5) return t - 1.0;
+  return std::copysign(t, x);  // std::round(−0.3) is −0
+}
 
 }  // namespace
 
@@ -214,7 +226,7 @@ void ArchiPlant::measure() {
     if (settings_.position_noise > 0.0) reading[i] += settings_.position_noise * noise_(noise_rng_);
     if (settings_.position_resolution > 0.0)
       reading[i] =
-          settings_.position_resolution * std::round(reading[i] / settings_.position_resolution);
+          settings_.position_resolution * roundToCount(reading[i] / settings_.position_resolution);
   }
   feedback_.velocity = (reading - previous_reading_) / period_;
   feedback_.position = reading;

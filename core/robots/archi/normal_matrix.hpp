@@ -20,6 +20,9 @@ namespace nacelle::archi {
 
 class NormalMatrix {
  public:
+  /// Of no Jacobian yet: not positive definite.
+  NormalMatrix()
+      : a_(Eigen::Matrix3d::Zero()), inverse_(Eigen::Matrix3d::Zero()), positive_(false) {}
   explicit NormalMatrix(const DriveJacobian& jm) : a_(jm.transpose() * jm) {
     // The adjugate over the determinant: one division, where a factorisation's pivots are a
     // chain of three that every solve waits on. Its leading minors say whether A is positive
