@@ -93,24 +93,25 @@ bool MoveChecker::advance(int samples) {
 
 bool MoveChecker::checkSample(double t) {
   const archi::ArchiModel& model = dynamics_->kinematics().model();
-  const archi::ArchiWorkspace workspace(model);
   MoveVerdict& v = verdict_;
   const CartesianSetpoint sp = move_.at(t);
   v.time = t;
-  v.pose_verdict = workspace.check(sp.pose, options_.stroke_margin);
+  // One sincos of θ for the pose check, the Jacobians and the velocity products.
+  const double c = std::cos(sp.pose.z()), s = std::sin(sp.pose.z());
+  v.pose_verdict = workspace_.check(sp.pose, options_.stroke_margin, c, s);
   if (!v.pose_verdict.ok()) {
     v.fault = MoveFault::kPose;
     return false;
   }
-  const archi::DriveJacobian jm = dynamics_->kinematics().jacobian(sp.pose);
-  const archi::DriveVector speed = jm * sp.velocity;
+  const archi::JacobianParts parts = dynamics_->kinematics().jacobianParts(sp.pose, c, s);
+  const archi::DriveVector speed = parts.jm * sp.velocity;
   const archi::Wrench wrench =
-      dynamics_->inverseDynamics(jm, sp.pose, sp.velocity, sp.acceleration);
+      dynamics_->inverseDynamics(parts.jm, sp.pose, sp.velocity, sp.acceleration, c, s);
   // Only the map the checked strategy uses.
   const distribution::DriveStatics statics = distribution::archiStatics(
-      dynamics_->kinematics().jacobianParts(sp.pose),
-      distribution_->strategy() == distribution::Strategy::kTwoArmLike ? distribution::kTwoArmMap
-                                                                       : distribution::kMinNormMap);
+      parts, distribution_->strategy() == distribution::Strategy::kTwoArmLike
+                 ? distribution::kTwoArmMap
+                 : distribution::kMinNormMap);
   distribution::DistributionResult forces;
   distribution_->distribute(statics, wrench, forces);
   for (int i = 0; i < 4; ++i) {

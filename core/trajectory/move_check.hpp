@@ -51,7 +51,7 @@ struct MoveCheckOptions {
 class MoveChecker {
  public:
   MoveChecker(const archi::ArchiDynamics& dynamics, MoveCheckOptions options = {})
-      : dynamics_(&dynamics), options_(options) {}
+      : dynamics_(&dynamics), workspace_(dynamics.kinematics().model()), options_(options) {}
 
   /// Forget any check in progress and start on `move`, to be run by `distribution`.
   void start(const CartesianMove& move, const distribution::ForceDistribution& distribution);
@@ -64,6 +64,7 @@ class MoveChecker {
   bool checkSample(double t);
 
   const archi::ArchiDynamics* dynamics_;
+  archi::ArchiWorkspace workspace_;
   MoveCheckOptions options_;
   CartesianMove move_;
   const distribution::ForceDistribution* distribution_ = nullptr;

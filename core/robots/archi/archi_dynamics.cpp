@@ -52,8 +52,14 @@ Wrench ArchiDynamics::inverseDynamics(const Pose& pose, const Pose& velocity,
 
 Wrench ArchiDynamics::inverseDynamics(const DriveJacobian& jm, const Pose& pose,
                                       const Pose& velocity, const Pose& acceleration) const {
+  return inverseDynamics(jm, pose, velocity, acceleration, std::cos(pose.z()), std::sin(pose.z()));
+}
+
+Wrench ArchiDynamics::inverseDynamics(const DriveJacobian& jm, const Pose& pose,
+                                      const Pose& velocity, const Pose& acceleration, double c,
+                                      double s) const {
   return taskMass(jm) * acceleration +
-         jm.transpose() * (drive_mass_ * driveAccelerationBias(pose, velocity));
+         jm.transpose() * (drive_mass_ * driveAccelerationBias(pose, velocity, c, s));
 }
 
 double ArchiDynamics::kineticEnergy(const Pose& pose, const Pose& velocity) const {

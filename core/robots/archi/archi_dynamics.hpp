@@ -75,6 +75,9 @@ class ArchiDynamics {
   /// The same with jm = kinematics().jacobian(pose) already computed.
   Wrench inverseDynamics(const DriveJacobian& jm, const Pose& pose, const Pose& velocity,
                          const Pose& acceleration) const;
+  /// The same with cos θ and sin θ of the pose computed too.
+  Wrench inverseDynamics(const DriveJacobian& jm, const Pose& pose, const Pose& velocity,
+                         const Pose& acceleration, double cos_theta, double sin_theta) const;
 
   /// ½ ẋᵀ (M_x + J_mᵀ M_q J_m) ẋ (J).
   double kineticEnergy(const Pose& pose, const Pose& velocity) const;

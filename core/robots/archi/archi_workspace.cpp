@@ -15,6 +15,11 @@ double ArchiWorkspace::armAngle(double joint_y, double arm_length) {
 }
 
 PoseVerdict ArchiWorkspace::check(const Pose& pose, double stroke_margin) const {
+  return check(pose, stroke_margin, std::cos(pose[2]), std::sin(pose[2]));
+}
+
+PoseVerdict ArchiWorkspace::check(const Pose& pose, double stroke_margin, double c,
+                                  double s) const {
   const ArchiModel& m = kinematics_.model();
   if (!pose.allFinite()) return {PoseFault::kNotFinite, -1, 0.0, 0.0};
   // The soft limits of θ lie as far inside its range as the joint points' arc of the strokes'
@@ -24,8 +29,9 @@ PoseVerdict ArchiWorkspace::check(const Pose& pose, double stroke_margin) const 
   if (pose[2] < theta_low) return {PoseFault::kThetaRange, -1, pose[2], theta_low};
   if (pose[2] > theta_high) return {PoseFault::kThetaRange, -1, pose[2], theta_high};
 
-  const JointPoints b = kinematics_.jointPoints(pose);
-  const double joint_y[2] = {b.b12.y(), b.b34.y()};
+  // jointPoints(pose), from the given trigonometry.
+  const double d = m.nacelle_half_width;
+  const double joint_y[2] = {pose.y() - d * s, pose.y() + d * s};
   for (int pair = 0; pair < 2; ++pair)
     if (std::abs(joint_y[pair]) >= m.arm_length)
       return {PoseFault::kUnreachable, pair, joint_y[pair], m.arm_length};
@@ -33,12 +39,17 @@ PoseVerdict ArchiWorkspace::check(const Pose& pose, double stroke_margin) const 
     if (joint_y[pair] * m.working_side <= 0.0)
       return {PoseFault::kWrongSide, pair, joint_y[pair], 0.0};
   for (int pair = 0; pair < 2; ++pair) {
-    const double angle = armAngle(joint_y[pair], m.arm_length);
-    if (angle < m.min_arm_angle) return {PoseFault::kNearFlatArm, pair, angle, m.min_arm_angle};
-    if (angle > m.max_arm_angle) return {PoseFault::kNearVerticalArm, pair, angle, m.max_arm_angle};
+    const double ratio = std::abs(joint_y[pair]) / m.arm_length;  // below 1: reachable
+    if (ratio < sin_min_arm_angle_)
+      return {PoseFault::kNearFlatArm, pair, armAngle(joint_y[pair], m.arm_length),
+              m.min_arm_angle};
+    if (ratio > sin_max_arm_angle_)
+      return {PoseFault::kNearVerticalArm, pair, armAngle(joint_y[pair], m.arm_length),
+              m.max_arm_angle};
   }
   DriveVector q;
-  kinematics_.inverse(pose, q);
+  DriveJacobian jm;
+  kinematics_.inverse(pose, c, s, q, jm);
   for (int i = 0; i < kDriveCount; ++i) {
     const DriveLimits& drive = m.drives[static_cast<std::size_t>(i)];
     const double low = drive.stroke_min + stroke_margin, high = drive.stroke_max - stroke_margin;

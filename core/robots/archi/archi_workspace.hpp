@@ -5,6 +5,8 @@
 // A verdict is a plain value (no strings) so the real-time supervisor can use it; describe()
 // turns it into words outside the RT path.
 
+#include <cmath>
+
 #include <string>
 
 #include "robots/archi/archi_kinematics.hpp"
@@ -33,11 +35,18 @@ struct PoseVerdict {
 
 class ArchiWorkspace {
  public:
-  explicit ArchiWorkspace(const ArchiModel& model) : kinematics_(model) {}
+  explicit ArchiWorkspace(const ArchiModel& model)
+      : kinematics_(model),
+        sin_min_arm_angle_(std::sin(model.min_arm_angle)),
+        sin_max_arm_angle_(std::sin(model.max_arm_angle)) {}
 
   /// First reason this pose cannot be used, in the order the checks above list them. The
   /// strokes are shrunk by `stroke_margin` (m) at each end: the soft limits.
   PoseVerdict check(const Pose& pose, double stroke_margin = 0.0) const;
+  /// The same with cos θ and sin θ of the pose already computed (a move check's sample needs
+  /// them for its Jacobians too).
+  PoseVerdict check(const Pose& pose, double stroke_margin, double cos_theta,
+                    double sin_theta) const;
 
   /// How far `pose` lies beyond the soft limits (m): the largest overshoot of a carriage past
   /// its soft stroke, or of an arm past its angle margin (times the arm length); 0 inside,
@@ -49,6 +58,9 @@ class ArchiWorkspace {
 
  private:
   ArchiKinematics kinematics_;
+  // The arm-angle margins as |y_B|/L: a comparison where asin of every joint point cost more
+  // than the rest of a move check's sample.
+  double sin_min_arm_angle_, sin_max_arm_angle_;
 };
 
 /// One line saying what is wrong with the pose, e.g. "drive 3 at 0.9500 m leaves its stroke
