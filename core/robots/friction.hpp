@@ -13,7 +13,8 @@ inline constexpr double kCoulombSmoothing = 1e-3;
 
 /// sign(v), smoothed over ±kCoulombSmoothing by the cubic u(3 − u²)/2, which meets ±1 with
 /// zero slope at |u| = 1 (C¹). A polynomial rather than tanh or u/√(1+u²) because the plant
-/// evaluates it 68 times a control cycle and a division or root costs more than the rest.
+/// evaluates it at every RK4 stage for every drive, and a division or root costs more than the
+/// rest.
 /// The same over ±`width` (DexTAR's rad/s).
 inline double smoothSign(double velocity, double width) {
   const double u = velocity / width;

@@ -21,7 +21,7 @@
 namespace nacelle::archi {
 
 /// Everything one evaluation of the equations of motion needs, computed together so the
-/// trigonometry and square roots are paid once (the plant evaluates them 17 times a cycle).
+/// trigonometry and square roots are paid once (the plant evaluates them at every RK4 stage).
 struct MotionTerms {
   DriveVector q;               ///< drive positions (m)
   DriveJacobian jm;            ///< J_m
@@ -90,7 +90,7 @@ class ArchiDynamics {
   double drive_mass_;
 };
 
-// The evaluations the plant makes eight times a control cycle, inline so that its RK4 stage
+// The evaluations the plant makes at every RK4 stage, inline so that its RK4 stage
 // compiles into one function (the plant is another library: out of line, each stage paid four
 // calls and the round trips of their results through memory).
 
