@@ -70,17 +70,14 @@ const ControlOutput& ArchiController::step(const DriveVector& measured_position,
   estimate_ = out_.estimate.pose;
   // The solve's last iterate is the estimate: its trigonometry serves the Jacobians and the
   // velocity-product terms below (two sincos fewer a cycle, the same numbers).
-  // So does its J_m and, converged, the normal matrix its last step was solved with.
   const bool warm =
       warm_.valid && std::memcmp(warm_.pose.data(), estimate_.data(), sizeof(double) * 3) == 0;
   const double c = warm ? warm_.cos_theta : std::cos(estimate_.z());
   const double s = warm ? warm_.sin_theta : std::sin(estimate_.z());
   const archi::ArchiKinematics& kinematics = dynamics_.kinematics();
-  archi::JacobianParts parts = kinematics.jacobianParts(estimate_, c, s);
-  if (warm) parts.jm = warm_.jm;  // the same J_m to rounding, and the one `normal` is of
+  const archi::JacobianParts parts = kinematics.jacobianParts(estimate_, c, s);
   // J_mᵀJ_m factorised once for the velocity estimate and the min-norm map.
-  const archi::NormalMatrix normal =
-      warm && warm_.normal_valid ? warm_.normal : archi::NormalMatrix(parts.jm);
+  const archi::NormalMatrix normal(parts.jm);
   out_.velocity = archi::ArchiKinematics::nacelleVelocity(normal, parts.jm, measured_velocity);
   out_.error = setpoint.pose - estimate_;
   out_.velocity_error = setpoint.velocity - out_.velocity;

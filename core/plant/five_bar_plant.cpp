@@ -187,12 +187,14 @@ bool FiveBarPlant::step(const Joints& torque) {
       return false;
     s = next;
     // The next sub-step's from libm: the series' rounding must not add up over a crossing.
-    trig = {units::CosSin{std::cos(s.q[0]), std::sin(s.q[0])},
-            units::CosSin{std::cos(s.q[1]), std::sin(s.q[1])}};
+    // (The rigid loop's stages compute their own elbows.)
+    if (springs && n + 1 < substeps_) {
+      trig = {units::CosSin{std::cos(s.q[0]), std::sin(s.q[0])},
+              units::CosSin{std::cos(s.q[1]), std::sin(s.q[1])}};
+    }
   }
   state_ = s;
-  trig_ = trig;
-  elbows_ = kinematics_.elbows(trig_[0], trig_[1]);
+  keepElbows();
   return true;
 }
 

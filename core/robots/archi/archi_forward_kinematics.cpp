@@ -146,12 +146,10 @@ ForwardSolution ArchiForwardKinematics::iterate(const DriveVector& q, Pose x,
     }
   }
   double residual = (q - predicted).norm();
-  NormalMatrix normal;
   out.status = ForwardStatus::kNotConverged;
   for (int it = 1; it <= options_.max_iterations; ++it) {
     out.iterations = it;
-    normal = NormalMatrix(jm);
-    Pose step = normal.solve(jm.transpose() * (q - predicted));
+    Pose step = NormalMatrix(jm).solve(jm.transpose() * (q - predicted));
     // A step this small says x is the solution to within it: stop at x, whose drive positions
     // and J_m are known, rather than pay the inverse kinematics of a point 10 pm away.
     if (step.norm() < options_.step_tolerance) {
@@ -185,10 +183,7 @@ ForwardSolution ArchiForwardKinematics::iterate(const DriveVector& q, Pose x,
   }
   out.pose = x;
   out.residual = residual;
-  if (warm) {
-    *warm =
-        WarmStart{x, predicted, jm, c, s, true, normal, out.status == ForwardStatus::kConverged};
-  }
+  if (warm) *warm = WarmStart{x, predicted, jm, c, s, true};
   return out;
 }
 

@@ -11,7 +11,6 @@
 #include <optional>
 
 #include "robots/archi/archi_kinematics.hpp"
-#include "robots/archi/normal_matrix.hpp"
 
 namespace nacelle::archi {
 
@@ -56,10 +55,6 @@ class ArchiForwardKinematics {
     /// cos θ and sin θ of pose: the controller's Jacobians at the estimate need them again.
     double cos_theta = 1.0, sin_theta = 0.0;
     bool valid = false;
-    /// J_mᵀJ_m of jm factorised, when the solve converged (it took its last step from it):
-    /// the controller's velocity estimate and min-norm map need it too.
-    NormalMatrix normal;
-    bool normal_valid = false;
   };
   /// leastSquares(q, guess), reusing `warm` when it holds `guess` exactly and leaving the last
   /// iterate in it: the same numbers, one inverse kinematics fewer. RT-safe.

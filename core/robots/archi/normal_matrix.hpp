@@ -20,9 +20,6 @@ namespace nacelle::archi {
 
 class NormalMatrix {
  public:
-  /// Of no Jacobian yet: not positive definite.
-  NormalMatrix()
-      : a_(Eigen::Matrix3d::Zero()), inverse_(Eigen::Matrix3d::Zero()), positive_(false) {}
   explicit NormalMatrix(const DriveJacobian& jm) : a_(jm.transpose() * jm) {
     // The adjugate over the determinant: one division, where a factorisation's pivots are a
     // chain of three that every solve waits on. Its leading minors say whether A is positive
@@ -52,14 +49,14 @@ class NormalMatrix {
   /// (J_mᵀJ_m)⁻¹.
   Eigen::Matrix3d inverse() const {
     if (!positive_) {
+      const Eigen::LDLT<Eigen::Matrix3d> ldlt(a_);
       Eigen::Matrix3d inv;
-      for (int j = 0; j < 3; ++j) inv.col(j) = a_.ldlt().solve(Eigen::Vector3d::Unit(j));
+      for (int j = 0; j < 3; ++j) inv.col(j) = ldlt.solve(Eigen::Vector3d::Unit(j));
       return inv;
     }
     return inverse_;
   }
 
-  const Eigen::Matrix3d& matrix() const { return a_; }
   /// False where J_m is rank deficient (or not finite): solve() then pivots.
   bool positiveDefinite() const { return positive_; }
 
