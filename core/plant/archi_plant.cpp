@@ -62,6 +62,12 @@ ArchiPlant::ArchiPlant(const archi::ArchiModel& nominal, const ArchiPlantSetting
       period_(period),
       force_time_constant_(1.0 / (2.0 * std::numbers::pi * settings.force_bandwidth)),
       noise_rng_(settings.noise_seed) {
+  for (int i = 0; i < 4; ++i) {
+    const archi::DriveLimits& limits = model_.drives[static_cast<std::size_t>(i)];
+    stroke_min_[i] = limits.stroke_min;
+    stroke_max_[i] = limits.stroke_max;
+    max_speed_[i] = limits.max_speed;
+  }
   assert(settings.substeps >= 1 && 2 * settings.substeps < static_cast<int>(decay_.size()));
   const double half_step = period / settings.substeps / 2.0;
   for (std::size_t k = 0; k < decay_.size(); ++k)
@@ -94,7 +100,7 @@ bool ArchiPlant::reset(const Pose& pose) {
 ArchiPlant::State ArchiPlant::derivative(const State& s, units::CosSin trig,
                                          const DriveVector& force, Pose& acceleration,
                                          archi::MotionTerms& terms,
-                                         Eigen::Matrix3d& mass_inverse) const {
+                                         archi::TaskMassInverse& mass_inverse) const {
   if (!dynamics_.motionTerms(s.pose, s.velocity, trig.cos, trig.sin, terms)) {
     State ds{};
     ds.pose.setConstant(std::numeric_limits<double>::quiet_NaN());
@@ -106,14 +112,24 @@ ArchiPlant::State ArchiPlant::derivative(const State& s, units::CosSin trig,
 }
 
 ArchiPlant::State ArchiPlant::rates(const State& s, const archi::MotionTerms& terms,
-                                    const Eigen::Matrix3d& mass_inverse, const DriveVector& force,
-                                    Pose& acceleration) const {
+                                    const archi::TaskMassInverse& mass_inverse,
+                                    const DriveVector& force, Pose& acceleration) const {
   State ds{};
   const DriveVector& q = terms.q;
   const DriveVector& q_dot = terms.drive_velocity;
 
   DriveVector applied, resisting;
-  for (int i = 0; i < 4; ++i) {
+  // Almost always every drive is inside its stroke and under its speed limit: then the
+  // amplifiers' forces pass unchanged and only friction resists, four drives at once.
+  const bool within_limits = (q_dot.cwiseAbs() - max_speed_).maxCoeff() <= 0.0 &&
+                             (stroke_min_ - q).maxCoeff() <= 0.0 &&
+                             (q - stroke_max_).maxCoeff() <= 0.0;
+  if (within_limits) {
+    applied = force;
+    resisting =
+        model_.viscous_friction * q_dot + model_.coulomb_friction * friction::smoothSign(q_dot);
+  }
+  for (int i = 0; !within_limits && i < 4; ++i) {
     const archi::DriveLimits& limits = model_.drives[static_cast<std::size_t>(i)];
     double f = force[i];
     const double excess = std::abs(q_dot[i]) - limits.max_speed;
@@ -159,7 +175,7 @@ bool ArchiPlant::step(const DriveVector& force_command) {
   State s{pose_, velocity_, amplifier_work_, dissipated_};
   Pose acceleration;
   archi::MotionTerms terms;
-  Eigen::Matrix3d mass_inverse;
+  archi::TaskMassInverse mass_inverse;
   units::CosSin trig = trig_;  // of s
   for (int n = 0; n < settings_.substeps; ++n) {
     const DriveVector f_start = forceAt(force_, target, 2 * n);

@@ -83,10 +83,11 @@ class ArchiPlant {
   /// The mechanical state's rate under amplifier output `force`; `terms` and `mass_inverse`
   /// get the motion terms at s, whose θ has the cosine and sine `trig`.
   State derivative(const State& s, units::CosSin trig, const DriveVector& force, Pose& acceleration,
-                   archi::MotionTerms& terms, Eigen::Matrix3d& mass_inverse) const;
+                   archi::MotionTerms& terms, archi::TaskMassInverse& mass_inverse) const;
   /// The same from the motion terms at s already computed.
-  State rates(const State& s, const archi::MotionTerms& terms, const Eigen::Matrix3d& mass_inverse,
-              const DriveVector& force, Pose& acceleration) const;
+  State rates(const State& s, const archi::MotionTerms& terms,
+              const archi::TaskMassInverse& mass_inverse, const DriveVector& force,
+              Pose& acceleration) const;
   /// Amplifier output k half-substeps into the period: the first-order force loop under a held
   /// command has an exact solution, so it is not integrated numerically.
   DriveVector forceAt(const DriveVector& start, const DriveVector& target, int half_steps) const {
@@ -100,6 +101,8 @@ class ArchiPlant {
   double period_;
   double force_time_constant_;
   std::array<double, 201> decay_{};  // e^{−k h/2τ}, k half-substeps into the period
+  // model_.drives' limits as vectors: four drives checked in one go at every RK4 stage.
+  DriveVector stroke_min_, stroke_max_, max_speed_;
 
   Pose pose_ = Pose::Zero(), velocity_ = Pose::Zero(), acceleration_ = Pose::Zero();
   DriveVector force_ = DriveVector::Zero();
@@ -110,7 +113,7 @@ class ArchiPlant {
   archi::MotionTerms terms_{};  // at the current state
   // The current state's inverse task mass: with terms_, the first RK4 stage of the next step
   // (at this state) needs no kinematics.
-  Eigen::Matrix3d mass_inverse_ = Eigen::Matrix3d::Identity();
+  archi::TaskMassInverse mass_inverse_{};
   bool terms_fresh_ = false;  // terms_ and mass_inverse_ are the current state's
   DriveFeedback feedback_;
   DriveVector previous_reading_ = DriveVector::Zero();

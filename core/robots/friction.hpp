@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include <Eigen/Core>
+
 namespace nacelle::friction {
 
 /// Speed (m/s) over which the Coulomb force changes sign.
@@ -21,6 +23,13 @@ inline double smoothSign(double velocity, double width) {
   if (u >= 1.0) return 1.0;
   if (u <= -1.0) return -1.0;
   return 0.5 * u * (3.0 - u * u);
+}
+
+/// smoothSign of each of four drive speeds: the cubic of the clamped u, which is exactly ±1 at
+/// |u| = 1, so the same numbers as the scalar form without its branches.
+inline Eigen::Vector4d smoothSign(const Eigen::Vector4d& velocity) {
+  const Eigen::Array4d u = (velocity.array() * (1.0 / kCoulombSmoothing)).max(-1.0).min(1.0);
+  return (0.5 * u * (3.0 - u * u)).matrix();
 }
 
 inline double smoothSign(double velocity) {

@@ -59,6 +59,25 @@ TEST(ArchiDynamics, KineticEnergyIsTheSumOfItsBodies) {
   EXPECT_NEAR(dyn.kineticEnergy(x, v), expected, 1e-12);
 }
 
+TEST(ArchiDynamics, TheBlockDiagonalTaskMassIsTheFullProductAndItsInverseInvertsIt) {
+  // taskMass and massInverse write out only x's entry and the (y, θ) block, on the strength of
+  // J_m's structure; the full product M_x + m_q J_mᵀJ_m, zeros included, must agree.
+  const ArchiDynamics dyn(archiModel());
+  testing::RandomArchiPoses poses(53);
+  for (int n = 0; n < 1000; ++n) {
+    const Pose x = poses.next();
+    MotionTerms t;
+    ASSERT_TRUE(dyn.motionTerms(x, Pose(0.2, -0.1, 1.0), t));
+    const Eigen::Matrix3d full = dyn.nacelleMass() + dyn.driveMass() * t.jm.transpose() * t.jm;
+    EXPECT_LT((dyn.taskMass(t.jm) - full).norm(), 1e-12 * full.norm()) << x.transpose();
+    EXPECT_LT((dyn.massInverse(t).matrix() * full - Eigen::Matrix3d::Identity()).norm(), 1e-12)
+        << x.transpose();
+    const Wrench w(30.0, -20.0, 5.0);
+    EXPECT_LT((dyn.massInverse(t) * w - full.inverse() * w).norm(),
+              1e-12 * (full.inverse() * w).norm());
+  }
+}
+
 TEST(ArchiDynamics, MotionTermsAgreeWithTheSeparateFunctions) {
   const ArchiDynamics dyn(archiModel());
   testing::RandomArchiPoses poses(52);

@@ -128,11 +128,12 @@ TEST(ArchiForwardKinematics, RefusesImpossibleMeasurements) {
 }
 
 TEST(NormalMatrix, SolvesAsEigensPivotingLdltDoesAndPivotsWhereRankIsLost) {
+  const ArchiKinematics k(archiModel());
+  RandomArchiPoses poses(3);
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-2.0, 2.0);
   for (int i = 0; i < 1000; ++i) {
-    DriveJacobian jm;
-    for (int r = 0; r < 4; ++r) jm.row(r) << 1.0, u(rng), 0.1 * u(rng);
+    const DriveJacobian jm = k.jacobian(poses.next());
     const NormalMatrix normal(jm);
     ASSERT_TRUE(normal.positiveDefinite());
     const Eigen::Vector3d b(u(rng), u(rng), u(rng));
@@ -141,9 +142,11 @@ TEST(NormalMatrix, SolvesAsEigensPivotingLdltDoesAndPivotsWhereRankIsLost) {
     EXPECT_LT((normal.inverse() * (jm.transpose() * jm) - Eigen::Matrix3d::Identity()).norm(),
               1e-9);
   }
-  // Two equal columns: rank 2. The written-out LDLᵀ would divide by zero; Eigen's pivots.
-  DriveJacobian rank2;
-  rank2 << 1, 1, 2, 1, 1, 3, 1, 1, 4, 1, 1, 5;
+  // Both joint points on the rails' line: the arms lie along it, a drive's motion no longer
+  // moves the nacelle in y, and J_m's y column is zero: rank 2. The adjugate would divide by
+  // zero; Eigen's LDLT pivots.
+  const DriveJacobian rank2 = k.jacobian(Pose(0.3, 0.0, 0.0));
+  ASSERT_TRUE(rank2.col(1).isZero());
   const NormalMatrix singular(rank2);
   EXPECT_FALSE(singular.positiveDefinite());
   const Eigen::Vector3d b = rank2.transpose() * DriveVector(1, 2, 3, 4);

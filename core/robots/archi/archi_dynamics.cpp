@@ -14,6 +14,7 @@ ArchiDynamics::ArchiDynamics(const ArchiModel& model) : kinematics_(model) {
                                   model.nacelle_inertia + 2.0 * model.arm_mass * d * d)
                       .asDiagonal();
   drive_mass_ = model.carriage_mass + 0.5 * model.arm_mass;
+  translation_mass_inverse_ = 1.0 / (translating + 4.0 * drive_mass_);
 }
 
 Pose ArchiDynamics::acceleration(const MotionTerms& t, const DriveVector& force) const {

@@ -29,6 +29,25 @@ struct MotionTerms {
   DriveVector bias;            ///< J̇_m ẋ (m/s²)
 };
 
+/// (M_x + J_mᵀ M_q J_m)⁻¹, which for ARCHI is block diagonal. Every row of J_m starts with 1,
+/// and its other two columns sum to zero over the drives: a pair's rows are (1, ±t, σd(s ∓ tc)),
+/// with σ = +1 for B12 and −1 for B34. So J_mᵀJ_m couples x with nothing: a nacelle translation
+/// along the rail moves the four carriages alike. The inverse is then 1/m_xx and a 2×2 block
+/// in (y, θ), a third of the flops of a general 3×3 and one division.
+struct TaskMassInverse {
+  double xx = 0.0;                      ///< 1/(m_n + 2m_a + 4m_q)
+  double yy = 0.0, yt = 0.0, tt = 0.0;  ///< the inverse of the (y, θ) block
+
+  Pose operator*(const Wrench& w) const {
+    return {xx * w.x(), yy * w.y() + yt * w.z(), yt * w.y() + tt * w.z()};
+  }
+  Eigen::Matrix3d matrix() const {
+    Eigen::Matrix3d m;
+    m << xx, 0.0, 0.0, 0.0, yy, yt, 0.0, yt, tt;
+    return m;
+  }
+};
+
 class ArchiDynamics {
  public:
   explicit ArchiDynamics(const ArchiModel& model);
@@ -38,7 +57,8 @@ class ArchiDynamics {
   /// Moving mass of each drive, carriage plus half an arm (kg).
   double driveMass() const { return drive_mass_; }
 
-  /// M_x + J_mᵀ M_q J_m (3×3), the inertia the drives see at the nacelle.
+  /// M_x + J_mᵀ M_q J_m (3×3), the inertia the drives see at the nacelle, for ARCHI's J_m
+  /// (block diagonal: see TaskMassInverse).
   Eigen::Matrix3d taskMass(const DriveJacobian& jm) const;
 
   /// J̇_m ẋ (m/s², 4): the drive accelerations at zero nacelle acceleration, q̈ = J_m ẍ + J̇_m ẋ.
@@ -61,9 +81,9 @@ class ArchiDynamics {
   Pose acceleration(const MotionTerms& terms, const DriveVector& force) const;
 
   /// (M_x + J_mᵀ M_q J_m)⁻¹ at `terms`: computed once for several forces at one state.
-  Eigen::Matrix3d massInverse(const MotionTerms& terms) const;
+  TaskMassInverse massInverse(const MotionTerms& terms) const;
   /// acceleration(terms, force) with massInverse(terms) already computed: the same numbers.
-  Pose acceleration(const MotionTerms& terms, const Eigen::Matrix3d& mass_inverse,
+  Pose acceleration(const MotionTerms& terms, const TaskMassInverse& mass_inverse,
                     const DriveVector& force) const;
 
   /// ẍ (m/s², m/s², rad/s²) under net drive forces F (N, 4).
@@ -88,6 +108,7 @@ class ArchiDynamics {
   ArchiKinematics kinematics_;
   Eigen::Matrix3d nacelle_mass_;
   double drive_mass_;
+  double translation_mass_inverse_;  // 1/(m_n + 2m_a + 4m_q), TaskMassInverse::xx everywhere
 };
 
 // The evaluations the plant makes at every RK4 stage, inline so that its RK4 stage
@@ -95,7 +116,13 @@ class ArchiDynamics {
 // calls and the round trips of their results through memory).
 
 inline Eigen::Matrix3d ArchiDynamics::taskMass(const DriveJacobian& jm) const {
-  return nacelle_mass_ + drive_mass_ * jm.transpose() * jm;
+  const auto jy = jm.col(1), jt = jm.col(2);
+  const double myt = drive_mass_ * jy.dot(jt);
+  Eigen::Matrix3d m;
+  m << nacelle_mass_(0, 0) + 4.0 * drive_mass_, 0.0, 0.0,              //
+      0.0, nacelle_mass_(1, 1) + drive_mass_ * jy.squaredNorm(), myt,  //
+      0.0, myt, nacelle_mass_(2, 2) + drive_mass_ * jt.squaredNorm();
+  return m;
 }
 
 inline bool ArchiDynamics::motionTerms(const Pose& pose, const Pose& velocity,
@@ -144,15 +171,20 @@ inline bool ArchiDynamics::motionTerms(const Pose& pose, const Pose& velocity, d
   return true;
 }
 
-inline Eigen::Matrix3d ArchiDynamics::massInverse(const MotionTerms& t) const {
-  // M is symmetric positive definite and 3×3: the closed-form inverse is exact enough and
-  // several times cheaper than a factorisation.
-  return taskMass(t.jm).inverse();
+inline TaskMassInverse ArchiDynamics::massInverse(const MotionTerms& t) const {
+  // The (y, θ) block is symmetric positive definite (M_x is): its closed-form inverse is exact
+  // enough and several times cheaper than a factorisation.
+  const auto jy = t.jm.col(1), jt = t.jm.col(2);
+  const double myy = nacelle_mass_(1, 1) + drive_mass_ * jy.squaredNorm();
+  const double myt = drive_mass_ * jy.dot(jt);
+  const double mtt = nacelle_mass_(2, 2) + drive_mass_ * jt.squaredNorm();
+  const double inv_det = 1.0 / (myy * mtt - myt * myt);
+  return {translation_mass_inverse_, mtt * inv_det, -myt * inv_det, myy * inv_det};
 }
 
-inline Pose ArchiDynamics::acceleration(const MotionTerms& t, const Eigen::Matrix3d& mass_inverse,
+inline Pose ArchiDynamics::acceleration(const MotionTerms& t, const TaskMassInverse& mass_inverse,
                                         const DriveVector& force) const {
-  return mass_inverse * (t.jm.transpose() * (force - drive_mass_ * t.bias));
+  return mass_inverse * Wrench(t.jm.transpose() * (force - drive_mass_ * t.bias));
 }
 
 }  // namespace nacelle::archi
