@@ -15,21 +15,17 @@ DriveStatics archiStatics(const archi::JacobianParts& parts, unsigned maps,
   // A pair carries the force f_i at its joint point with drive forces K_i⁻ᵀ f_i (virtual work:
   // Fᵀ K_i v_i = f_i · v_i). Equal and opposite forces +u at B12 and −u at B34 push both joint
   // points toward C and add up to no wrench: that is the null space, oriented as compression.
-  const Eigen::Vector2d u = parts.jf.row(3).head<2>().transpose();
-  s.null_direction.head<2>() = parts.pair12.transpose().inverse() * u;
-  s.null_direction.tail<2>() = -(parts.pair34.transpose().inverse() * u);
+  // K_i = [[1, t], [1, −t]], so K_i⁻ᵀ u = ((c + s/t)/2, (c − s/t)/2), u = (c, s).
+  const double c = parts.jf(3, 0), sn = parts.jf(3, 1);
+  const auto pairForce = [c, sn](double t) {
+    const double turn = sn / t;
+    return Eigen::Vector2d(0.5 * (c + turn), 0.5 * (c - turn));
+  };
+  s.null_direction.head<2>() = pairForce(parts.pair12(0, 1));
+  s.null_direction.tail<2>() = -pairForce(parts.pair34(0, 1));
   s.null_direction.normalize();
 
-  if (maps & kMinNormMap) {
-    const Eigen::Matrix3d normal_inverse =
-        normal ? normal->inverse() : archi::NormalMatrix(parts.jm).inverse();
-    s.min_norm_map = parts.jm * normal_inverse;
-    // Remove the rounding-level null component the normal equations leave near a pair
-    // singularity, where J_mᵀJ_m is poorly conditioned: min-2 must have λ = 0.
-    s.min_norm_map -= s.null_direction * (s.null_direction.transpose() * s.min_norm_map);
-  } else {
-    s.min_norm_map.setZero();
-  }
+  if (maps & kMinNormMap) s.normal = normal ? *normal : archi::NormalMatrix(parts.jm);
 
   if (maps & kTwoArmMap) {
     // J_f is invertible for d > 0: its only candidate kernel, opposite joint forces along u,

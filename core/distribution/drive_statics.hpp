@@ -24,8 +24,10 @@ struct DriveStatics {
   Eigen::Matrix4d jf;      ///< J_f (f1, f2) = (W, (f1 − f2)·u), paper eq. 9
   Eigen::Matrix2d pair12;  ///< K_1
   Eigen::Matrix2d pair34;  ///< K_2
-  /// J_m^{T+} = J_m (J_mᵀ J_m)⁻¹ (4×3): W ↦ the minimum Euclidean norm drive forces.
-  Eigen::Matrix<double, 4, 3> min_norm_map;
+  /// J_mᵀJ_m factorised: J_m^{T+} W = J_m (J_mᵀ J_m)⁻¹ W are the minimum Euclidean norm drive
+  /// forces (MinEuclideanNorm::forces). Solved per wrench rather than formed as the 4×3 map:
+  /// a strategy needs one product with it a cycle, a third of the map's flops.
+  archi::NormalMatrix normal;
   /// The paper's J_e = blockdiag(K_1⁻ᵀ, K_2⁻ᵀ) J_f⁻¹ (4×4): (W, c) ↦ two-arm drive forces.
   Eigen::Matrix4d two_arm_map;
   /// Unit vector spanning ker(J_mᵀ), oriented so that a positive coordinate along it
@@ -35,7 +37,7 @@ struct DriveStatics {
 
 /// Which strategy maps archiStatics builds: a controller applying one strategy needs one.
 enum StaticsMaps : unsigned {
-  kMinNormMap = 1,  ///< min_norm_map (min-2 and min-inf)
+  kMinNormMap = 1,  ///< normal (min-2 and min-inf)
   kTwoArmMap = 2,   ///< two_arm_map (two-arm)
   kAllMaps = kMinNormMap | kTwoArmMap,
 };

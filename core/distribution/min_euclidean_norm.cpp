@@ -4,7 +4,11 @@
 namespace nacelle::distribution {
 
 DriveVector MinEuclideanNorm::forces(const DriveStatics& statics, const Wrench& wrench) {
-  return statics.min_norm_map * wrench;
+  DriveVector f = statics.jm * statics.normal.solve(wrench);
+  // Remove the rounding-level null component the normal equations leave near a pair
+  // singularity, where J_mᵀJ_m is poorly conditioned: min-2 must have λ = 0.
+  f -= statics.null_direction * statics.null_direction.dot(f);
+  return f;
 }
 
 void MinEuclideanNorm::distribute(const DriveStatics& statics, const Wrench& wrench,

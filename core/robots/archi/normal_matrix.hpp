@@ -23,6 +23,10 @@ namespace nacelle::archi {
 
 class NormalMatrix {
  public:
+  /// That of J_m = 0: not positive definite, solve() gives zero.
+  NormalMatrix() : yy_(0.0), yt_(0.0), tt_(0.0), inv_det_(0.0), positive_(false) {
+    full_.setZero();
+  }
   /// `jm` is ARCHI's J_m (ArchiKinematics), whose structure the factorisation relies on.
   explicit NormalMatrix(const DriveJacobian& jm) {
     assert(jm.col(0).isOnes() &&
