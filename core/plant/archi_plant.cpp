@@ -81,6 +81,7 @@ bool ArchiPlant::reset(const Pose& pose) {
   force_.setZero();
   amplifier_work_ = dissipated_ = time_ = 0.0;
   trig_ = {std::cos(pose_.z()), std::sin(pose_.z())};
+  trig_steps_ = 0;
   healthy_ =
       pose.allFinite() && dynamics_.motionTerms(pose_, velocity_, trig_.cos, trig_.sin, terms_);
   for (int i = 0; healthy_ && i < 4; ++i) {
@@ -214,8 +215,15 @@ bool ArchiPlant::step(const DriveVector& force_command) {
   force_ = forceAt(force_, target, 2 * settings_.substeps);
   // The acceleration and drive motion at the new state, for the sensors and the record.
   // (An unreachable state leaves terms as they were: then not the state's.)
-  // Its trigonometry from libm, not stepped: errors of the series would add up from step to step.
-  trig = {std::cos(s.pose.z()), std::sin(s.pose.z())};
+  // Its trigonometry stepped from the last state's, and from libm every kTrigRefresh-th step:
+  // each series step is within a few ulp, so the error a chain of steps adds up stays below
+  // 1e-13, where libm every step was a sixtieth of the plant's instructions.
+  if (settings_.substeps == 1 && ++trig_steps_ < kTrigRefresh) {
+    trig = units::cosSinAfterStep(pose_.z(), trig_.cos, trig_.sin, s.pose.z() - pose_.z());
+  } else {
+    trig = {std::cos(s.pose.z()), std::sin(s.pose.z())};
+    trig_steps_ = 0;
+  }
   const bool fresh =
       derivative(s, trig, force_, acceleration, terms, mass_inverse).pose.allFinite();
   if (!acceleration.allFinite()) {

@@ -110,6 +110,8 @@ class ArchiPlant {
   bool healthy_ = true;
 
   units::CosSin trig_{};        // cos θ and sin θ of pose_
+  static constexpr int kTrigRefresh = 64;
+  int trig_steps_ = 0;  // steps since trig_ came from libm
   archi::MotionTerms terms_{};  // at the current state
   // The current state's inverse task mass: with terms_, the first RK4 stage of the next step
   // (at this state) needs no kinematics.

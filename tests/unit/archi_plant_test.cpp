@@ -3,6 +3,8 @@
 // sensors, determinism.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "config/archi_config.hpp"
@@ -120,6 +122,28 @@ TEST(ArchiPlant, IsBitForBitDeterministicWithNoise) {
   const auto a = run(), b = run();
   ASSERT_EQ(a.size(), b.size());
   EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0);
+}
+
+TEST(ArchiPlant, SteppedTrigonometryKeepsTheDrivesOnTheirKinematicsOverLongRuns) {
+  // The plant steps cos θ and sin θ from one state to the next and takes libm's every 64th
+  // step; the drive positions it reports come from that trigonometry. Over ten simulated
+  // seconds of turning they must stay on the inverse kinematics of the true pose (libm's
+  // trigonometry) to rounding: a wrong step, or a chain that drifted, would show here.
+  ArchiPlant plant(shipped().model, shipped().plant, kPeriod);
+  ASSERT_TRUE(plant.reset(kHome));
+  const archi::ArchiKinematics kinematics(plant.model());
+  double lowest = kHome.z(), highest = kHome.z(), worst = 0.0;
+  for (int n = 0; n < 20000; ++n) {
+    const double push = 40.0 * std::sin(2.0 * 3.14159 * 1.5 * n * kPeriod);
+    ASSERT_TRUE(plant.step(DriveVector(push, push, -push, -push)));
+    DriveVector q;
+    ASSERT_TRUE(kinematics.inverse(plant.truePose(), q));
+    worst = std::max(worst, (plant.trueDrivePositions() - q).cwiseAbs().maxCoeff());
+    lowest = std::min(lowest, plant.truePose().z());
+    highest = std::max(highest, plant.truePose().z());
+  }
+  EXPECT_GT(highest - lowest, 0.05) << "the nacelle hardly turned: a weak check";
+  EXPECT_LT(worst, 1e-14);
 }
 
 TEST(ArchiPlant, RefusesToStartOutsideItsStrokesOrReach) {
