@@ -127,6 +127,35 @@ TEST(ArchiForwardKinematics, RefusesImpossibleMeasurements) {
             ForwardStatus::kNoSolution);
 }
 
+TEST(ArchiForwardKinematics, StoppingAfterASmallStepIsAsAccurateAsConfirmingIt) {
+  // A control loop's solve: drive readings rounded to the 1 µm count, the guess a period's
+  // travel (up to 3 mm, 3 mrad) away. Stopping after a full step below final_step must land
+  // where the confirming step (final_step 0: stop only once a step is below 10 pm) lands.
+  const ArchiKinematics k(archiModel());
+  const ArchiForwardKinematics fast(archiModel());
+  ForwardOptions confirming;
+  confirming.final_step = 0.0;
+  const ArchiForwardKinematics slow(archiModel(), confirming);
+  RandomArchiPoses poses(21);
+  std::uniform_real_distribution<double> travel(-3e-3, 3e-3);
+  int fast_iterations = 0, slow_iterations = 0;
+  for (int n = 0; n < 2000; ++n) {
+    const Pose x = poses.next();
+    DriveVector q;
+    ASSERT_TRUE(k.inverse(x, q));
+    for (int i = 0; i < 4; ++i) q[i] = 1e-6 * std::round(q[i] / 1e-6);
+    const Pose guess = x + Pose(travel(poses.rng()), travel(poses.rng()), travel(poses.rng()));
+    const ForwardSolution a = fast.leastSquares(q, guess);
+    const ForwardSolution b = slow.leastSquares(q, guess);
+    ASSERT_EQ(a.status, ForwardStatus::kConverged);
+    ASSERT_EQ(b.status, ForwardStatus::kConverged);
+    EXPECT_LT((a.pose - b.pose).norm(), 1e-10) << x.transpose();
+    fast_iterations += a.iterations;
+    slow_iterations += b.iterations;
+  }
+  EXPECT_LT(fast_iterations, slow_iterations);
+}
+
 TEST(NormalMatrix, SolvesAsEigensPivotingLdltDoesAndPivotsWhereRankIsLost) {
   const ArchiKinematics k(archiModel());
   RandomArchiPoses poses(3);

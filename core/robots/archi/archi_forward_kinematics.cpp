@@ -152,7 +152,8 @@ ForwardSolution ArchiForwardKinematics::iterate(const DriveVector& q, Pose x,
     Pose step = NormalMatrix(jm).solve(jm.transpose() * (q - predicted));
     // A step this small says x is the solution to within it: stop at x, whose drive positions
     // and J_m are known, rather than pay the inverse kinematics of a point 10 pm away.
-    if (step.norm() < options_.step_tolerance) {
+    const double step_size = step.norm();
+    if (step_size < options_.step_tolerance) {
       out.status = ForwardStatus::kConverged;
       break;
     }
@@ -162,6 +163,7 @@ ForwardSolution ArchiForwardKinematics::iterate(const DriveVector& q, Pose x,
     DriveJacobian next_jm;
     double next_c = 1.0, next_s = 0.0;
     double next_residual = std::numeric_limits<double>::infinity();
+    bool full_step = true;
     for (int halving = 0; halving < 30; ++halving) {
       next = x + step;
       const units::CosSin trig = units::cosSinAfterStep(x.z(), c, s, step.z());
@@ -172,6 +174,7 @@ ForwardSolution ArchiForwardKinematics::iterate(const DriveVector& q, Pose x,
         if (next_residual <= residual * (1.0 + 1e-12) + 1e-15) break;
       }
       step *= 0.5;
+      full_step = false;
     }
     if (!std::isfinite(next_residual)) break;
     x = next;
@@ -180,6 +183,10 @@ ForwardSolution ArchiForwardKinematics::iterate(const DriveVector& q, Pose x,
     c = next_c;
     s = next_s;
     residual = next_residual;
+    if (full_step && step_size < options_.final_step) {
+      out.status = ForwardStatus::kConverged;
+      break;
+    }
   }
   out.pose = x;
   out.residual = residual;

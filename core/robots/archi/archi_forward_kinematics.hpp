@@ -34,6 +34,11 @@ struct ForwardOptions {
   /// Stop at the iterate whose Gauss–Newton step is below this (m, rad): 10 pm, far below any
   /// sensor.
   double step_tolerance = 1e-11;
+  /// Stop after a full Gauss–Newton step below this (m, rad), without computing the step
+  /// that would confirm it. Near the solution Gauss–Newton converges quadratically: along the
+  /// paper's move the step after one of δ measures 0.5 δ² to 15 δ², so after a step below
+  /// 1 µm the error left is below about 1e-11, the step tolerance's class.
+  double final_step = 1e-6;
 };
 
 class ArchiForwardKinematics {
