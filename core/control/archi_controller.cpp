@@ -75,7 +75,8 @@ const ControlOutput& ArchiController::step(const DriveVector& measured_position,
   const double c = warm ? warm_.cos_theta : std::cos(estimate_.z());
   const double s = warm ? warm_.sin_theta : std::sin(estimate_.z());
   const archi::ArchiKinematics& kinematics = dynamics_.kinematics();
-  const archi::JacobianParts parts = kinematics.jacobianParts(estimate_, c, s);
+  const archi::JacobianParts parts =
+      warm ? kinematics.jacobianParts(warm_.jm, c, s) : kinematics.jacobianParts(estimate_, c, s);
   // J_mᵀJ_m factorised once for the velocity estimate and the min-norm map.
   const archi::NormalMatrix normal(parts.jm);
   out_.velocity = archi::ArchiKinematics::nacelleVelocity(normal, parts.jm, measured_velocity);

@@ -63,11 +63,17 @@ TEST(ArchiKinematics, FactorsComposeToTheJacobian) {
   for (int n = 0; n < 500; ++n) {
     const Pose x = poses.next();
     const JacobianParts p = k.jacobianParts(x);
+    const VelocityEquation e = k.velocityEquation(x);
     const DriveJacobian jm = k.jacobian(x);
     // Paper: J_m = J_q⁻¹ J_v G; the pair blocks are the diagonal blocks of J_q⁻¹ J_v.
-    EXPECT_LT((p.jq.inverse() * p.jv * p.g - jm).norm(), 1e-12);
+    EXPECT_LT((e.jq.inverse() * e.jv * p.g - jm).norm(), 1e-12);
     EXPECT_LT((p.jm - jm).norm(), 1e-12);
-    const Eigen::Matrix4d blocks = p.jq.inverse() * p.jv;
+    // Built from the forward kinematics' J_m (same numbers) the parts are the same.
+    const JacobianParts from_jm = k.jacobianParts(jm, std::cos(x.z()), std::sin(x.z()));
+    EXPECT_EQ(from_jm.pair12, p.pair12);
+    EXPECT_EQ(from_jm.pair34, p.pair34);
+    EXPECT_EQ(from_jm.jf, p.jf);
+    const Eigen::Matrix4d blocks = e.jq.inverse() * e.jv;
     EXPECT_LT((blocks.topLeftCorner<2, 2>() - p.pair12).norm(), 1e-12);
     EXPECT_LT((blocks.bottomRightCorner<2, 2>() - p.pair34).norm(), 1e-12);
     // Rows 1–3 of J_f are Gᵀ: the wrench of the joint forces.

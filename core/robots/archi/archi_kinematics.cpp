@@ -54,41 +54,57 @@ JacobianParts ArchiKinematics::jacobianParts(const Pose& pose) const {
 }
 
 JacobianParts ArchiKinematics::jacobianParts(const Pose& pose, double c, double s) const {
-  const double d = model_.nacelle_half_width;
-  // jointPoints(pose), from the given trigonometry.
-  const Eigen::Vector2d centre(pose.x(), pose.y());
-  const Eigen::Vector2d u(c, s);
-  const JointPoints b{centre - d * u, centre + d * u};
   const double l2 = model_.arm_length * model_.arm_length;
-  const double y12 = b.b12.y();
-  const double y34 = b.b34.y();
+  const double d = model_.nacelle_half_width;
+  // The joint points' heights, B12 = C − d u and B34 = C + d u.
+  const double y12 = pose.y() - d * s;
+  const double y34 = pose.y() + d * s;
   assert(l2 > y12 * y12 && l2 > y34 * y34 && "jacobian of an unreachable pose");
-  const double s1 = std::sqrt(l2 - y12 * y12);
-  const double s2 = std::sqrt(l2 - y34 * y34);
+  const double t1 = y12 / std::sqrt(l2 - y12 * y12);
+  const double t2 = y34 / std::sqrt(l2 - y34 * y34);
+  DriveJacobian jm;
+  jm << 1, t1, d * (s - t1 * c),  //
+      1, -t1, d * (s + t1 * c),   //
+      1, t2, d * (-s + t2 * c),   //
+      1, -t2, d * (-s - t2 * c);
+  return jacobianParts(jm, c, s);
+}
 
+JacobianParts ArchiKinematics::jacobianParts(const DriveJacobian& jm, double c, double s) const {
+  const double d = model_.nacelle_half_width;
   JacobianParts p;
-  // Constraint of drive i: (x_B − q_i)² + y_B² = L², with x_B − q_i = ±s. Its time derivative
-  // (x_B − q_i) q̇_i = (x_B − q_i) ẋ_B + y_B ẏ_B gives J_q q̇ = J_v v.
-  p.jq.setZero();
-  p.jq.diagonal() << s1, -s1, s2, -s2;
-  p.jv << s1, y12, 0, 0,  //
-      -s1, y12, 0, 0,     //
-      0, 0, s2, y34,      //
-      0, 0, -s2, y34;
   // B12 = C − d u, B34 = C + d u, u̇ = θ̇ (−sin θ, cos θ).
   p.g << 1, 0, d * s,  //
       0, 1, -d * c,    //
       1, 0, -d * s,    //
       0, 1, d * c;
-  p.pair12 << 1, y12 / s1, 1, -y12 / s1;
-  p.pair34 << 1, y34 / s2, 1, -y34 / s2;
+  // A pair's drives move with its joint point as (1, ±t), t = y_B/s: J_m's y column.
+  p.pair12 << 1, jm(0, 1), 1, jm(1, 1);
+  p.pair34 << 1, jm(2, 1), 1, jm(3, 1);
   // Rows 1–3: W = Gᵀ (f1, f2); row 4: the compression (f1 − f2)·u.
   p.jf.topRows<3>() = p.g.transpose();
   p.jf.row(3) << c, s, -c, -s;
-
-  p.jm.topRows<2>() = p.pair12 * p.g.topRows<2>();
-  p.jm.bottomRows<2>() = p.pair34 * p.g.bottomRows<2>();
+  p.jm = jm;
   return p;
+}
+
+VelocityEquation ArchiKinematics::velocityEquation(const Pose& pose) const {
+  const JointPoints b = jointPoints(pose);
+  const double l2 = model_.arm_length * model_.arm_length;
+  const double y12 = b.b12.y();
+  const double y34 = b.b34.y();
+  const double s1 = std::sqrt(l2 - y12 * y12);
+  const double s2 = std::sqrt(l2 - y34 * y34);
+  VelocityEquation e;
+  // Constraint of drive i: (x_B − q_i)² + y_B² = L², with x_B − q_i = ±s. Its time derivative
+  // (x_B − q_i) q̇_i = (x_B − q_i) ẋ_B + y_B ẏ_B gives J_q q̇ = J_v v.
+  e.jq.setZero();
+  e.jq.diagonal() << s1, -s1, s2, -s2;
+  e.jv << s1, y12, 0, 0,  //
+      -s1, y12, 0, 0,     //
+      0, 0, s2, y34,      //
+      0, 0, -s2, y34;
+  return e;
 }
 
 DriveJacobian ArchiKinematics::jacobian(const Pose& pose) const {

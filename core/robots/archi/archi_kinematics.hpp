@@ -21,10 +21,14 @@ struct JointPoints {
   Eigen::Vector2d b34;
 };
 
-/// The paper's velocity equation J_v v = J_q q̇ with v = G ẋ, and its factors.
+/// The paper's velocity equation J_v v = J_q q̇, v = (ẋ12, ẏ12, ẋ34, ẏ34).
+struct VelocityEquation {
+  Eigen::Matrix4d jv;  ///< ∂(constraints)/∂v
+  Eigen::Matrix4d jq;  ///< ∂(constraints)/∂q̇, diagonal (±s1, ±s2)
+};
+
+/// J_m = J_q⁻¹ J_v G and the factors the statics use.
 struct JacobianParts {
-  Eigen::Matrix4d jv;             ///< ∂(constraints)/∂v, v = (ẋ12, ẏ12, ẋ34, ẏ34)
-  Eigen::Matrix4d jq;             ///< ∂(constraints)/∂q̇, diagonal (±s1, ±s2)
   Eigen::Matrix<double, 4, 3> g;  ///< v = G ẋ
   Eigen::Matrix2d pair12;         ///< K_1: (q̇1, q̇2) = K_1 (ẋ12, ẏ12)
   Eigen::Matrix2d pair34;         ///< K_2: (q̇3, q̇4) = K_2 (ẋ34, ẏ34)
@@ -59,6 +63,11 @@ class ArchiKinematics {
   /// The same with cos θ and sin θ of the pose already computed (the controller's forward
   /// kinematics did, at the very same pose).
   JacobianParts jacobianParts(const Pose& pose, double cos_theta, double sin_theta) const;
+  /// The same from J_m at the pose already computed too (the forward kinematics' last
+  /// iterate): each pair's slope is read from J_m, so no roots and no divisions.
+  JacobianParts jacobianParts(const DriveJacobian& jm, double cos_theta, double sin_theta) const;
+  /// J_v and J_q at a reachable pose.
+  VelocityEquation velocityEquation(const Pose& pose) const;
 
   /// Least-squares nacelle velocity from drive velocities, ẋ = J_m⁺ q̇ (paper eq. 2);
   /// (m/s, m/s, rad/s) from m/s.
