@@ -13,12 +13,14 @@ double MinInfinityNorm::optimalLambda(const DriveVector& f0, const DriveVector& 
   // The optimum's value: the highest crossing of a rising line with a falling one. Lines k+ and
   // l− cross at |f0_k n_l − f0_l n_k| / (|n_k| + |n_l|) (k = l: 0), kept as a fraction so that
   // the six pairs cost one division.
+  // (A pair with span 0 has rise 0 and never wins: 0 > top·0 is false.)
+  const DriveVector size = n.cwiseAbs();
   double top = 0.0, bottom = 1.0;
   for (int i = 0; i < 4; ++i) {
     for (int j = i + 1; j < 4; ++j) {
-      const double span = std::abs(n[i]) + std::abs(n[j]);
+      const double span = size[i] + size[j];
       const double rise = std::abs(f0[i] * n[j] - f0[j] * n[i]);
-      if (span > 0.0 && rise * bottom > top * span) {
+      if (rise * bottom > top * span) {
         top = rise;
         bottom = span;
       }
