@@ -137,36 +137,33 @@ inline bool ArchiDynamics::motionTerms(const Pose& pose, const Pose& velocity, d
   // Differentiating q twice, the terms without ẍ:
   //   x_B'' ⊃ sign·d cos θ θ̇²,  y_B'' ⊃ sign·d sin θ θ̇²,
   //   s'' ⊃ −ẏ_B² L²/s³ − y_B (y_B'' bias)/s.
+  // Both pairs at once, one in each lane of a packet (sqrt and division included): the
+  // plant's stages wait on this chain, and paired it is half the instructions.
+  using Pair = Eigen::Array2d;  // (B12, B34)
   const double l = kinematics_.model().arm_length;
   const double d = kinematics_.model().nacelle_half_width;
   const double w = velocity.z();
-  double yb[2], root[2];
-  for (int pair = 0; pair < 2; ++pair) {
-    const double sign = pair == 0 ? 1.0 : -1.0;
-    yb[pair] = pose.y() - sign * d * s;
-    const double r = l * l - yb[pair] * yb[pair];
-    if (!(r > 0.0)) return false;
-    root[pair] = std::sqrt(r);
-  }
-  for (int pair = 0; pair < 2; ++pair) {
-    const double sign = pair == 0 ? 1.0 : -1.0;
-    const double xb = pose.x() - sign * d * c;
-    // One division a pair: the plant's stages wait on each (a division is a dozen products).
-    const double r = root[pair];
-    const double inv_r = 1.0 / r;
-    const double slope = yb[pair] * inv_r;
-    const int first = 2 * pair, second = 2 * pair + 1;
-    t.q[first] = xb - root[pair];
-    t.q[second] = xb + root[pair];
-    t.jm.row(first) << 1.0, slope, sign * d * (s - slope * c);
-    t.jm.row(second) << 1.0, -slope, sign * d * (s + slope * c);
-    const double yb_dot = velocity.y() - sign * d * c * w;
-    const double xb_bias = sign * d * c * w * w;
-    const double yb_bias = sign * d * s * w * w;
-    const double s_bias = -(yb_dot * yb_dot * l * l * inv_r * inv_r + yb[pair] * yb_bias) * inv_r;
-    t.bias[first] = xb_bias - s_bias;
-    t.bias[second] = xb_bias + s_bias;
-  }
+  const Pair sd(d, -d);  // sign · d
+  const Pair yb = pose.y() - sd * s;
+  const Pair r = l * l - yb * yb;
+  if (!(r(0) > 0.0) || !(r(1) > 0.0)) return false;
+  const Pair root = r.sqrt();
+  // One division a pair: the plant's stages wait on each (a division is a dozen products).
+  const Pair inv_r = root.inverse();
+  const Pair slope = yb * inv_r;
+  const Pair xb = pose.x() - sd * c;
+  const Pair q_first = xb - root, q_second = xb + root;
+  const Pair turn_first = sd * (s - slope * c), turn_second = sd * (s + slope * c);
+  const Pair yb_dot = velocity.y() - sd * c * w;
+  const Pair xb_bias = sd * c * w * w;
+  const Pair yb_bias = sd * s * w * w;
+  const Pair s_bias = -(yb_dot * yb_dot * l * l * inv_r * inv_r + yb * yb_bias) * inv_r;
+  const Pair bias_first = xb_bias - s_bias, bias_second = xb_bias + s_bias;
+  t.q << q_first(0), q_second(0), q_first(1), q_second(1);
+  t.jm.col(0).setOnes();
+  t.jm.col(1) << slope(0), -slope(0), slope(1), -slope(1);
+  t.jm.col(2) << turn_first(0), turn_second(0), turn_first(1), turn_second(1);
+  t.bias << bias_first(0), bias_second(0), bias_first(1), bias_second(1);
   t.drive_velocity = t.jm * velocity;
   return true;
 }

@@ -33,19 +33,24 @@ bool ArchiKinematics::inverse(const Pose& pose, DriveVector& q, DriveJacobian& j
 
 bool ArchiKinematics::inverse(const Pose& pose, double c, double s, DriveVector& q,
                               DriveJacobian& jm) const {
+  // Both pairs at once, one in each lane of a packet: the forward kinematics call this at
+  // every Gauss–Newton step, and paired its roots and divisions are one instruction each.
+  using Pair = Eigen::Array2d;  // (B12, B34)
   const double l2 = model_.arm_length * model_.arm_length;
   const double d = model_.nacelle_half_width;
-  const double y12 = pose.y() - d * s, y34 = pose.y() + d * s;
-  const double r1 = l2 - y12 * y12, r2 = l2 - y34 * y34;
-  if (!(r1 > 0.0) || !(r2 > 0.0)) return false;
-  const double s1 = std::sqrt(r1), s2 = std::sqrt(r2);
-  const double x12 = pose.x() - d * c, x34 = pose.x() + d * c;
-  q << x12 - s1, x12 + s1, x34 - s2, x34 + s2;
-  const double t1 = y12 / s1, t2 = y34 / s2;
-  jm << 1, t1, d * (s - t1 * c),  //
-      1, -t1, d * (s + t1 * c),   //
-      1, t2, d * (-s + t2 * c),   //
-      1, -t2, d * (-s - t2 * c);
+  const Pair sd(d, -d);
+  const Pair yb = pose.y() - sd * s;
+  const Pair r = l2 - yb * yb;
+  if (!(r(0) > 0.0) || !(r(1) > 0.0)) return false;
+  const Pair root = r.sqrt();
+  const Pair xb = pose.x() - sd * c;
+  const Pair first = xb - root, second = xb + root;
+  q << first(0), second(0), first(1), second(1);
+  const Pair t = yb / root;
+  const Pair turn_first = sd * (s - t * c), turn_second = sd * (s + t * c);
+  jm.col(0).setOnes();
+  jm.col(1) << t(0), -t(0), t(1), -t(1);
+  jm.col(2) << turn_first(0), turn_second(0), turn_first(1), turn_second(1);
   return true;
 }
 
