@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "control/archi_controller.hpp"
 
+#include <cassert>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -26,6 +27,9 @@ ArchiController::ArchiController(const archi::ArchiModel& nominal,
       settings_(settings),
       two_arm_(settings.preload),
       strategies_{&two_arm_, &min2_, &min_inf_} {
+  // strategies_ is indexed by Strategy, so step() needs no virtual call to find one.
+  for (int k = 0; k < distribution::kStrategyCount; ++k)
+    assert(index(strategies_[static_cast<std::size_t>(k)]->strategy()) == k);
   setGains(settings.natural_frequency, settings.damping_ratio);
 }
 
@@ -109,15 +113,15 @@ const ControlOutput& ArchiController::step(const DriveVector& measured_position,
   wanted[static_cast<std::size_t>(index(selected_))] = true;
   if (out_.blend < 1.0) wanted[static_cast<std::size_t>(index(previous_))] = true;
   unsigned maps = 0;
-  for (const auto* strategy : strategies_)
-    if (wanted[static_cast<std::size_t>(index(strategy->strategy()))])
-      maps |= strategy->strategy() == Strategy::kTwoArmLike ? distribution::kTwoArmMap
-                                                            : distribution::kMinNormMap;
+  if (wanted[static_cast<std::size_t>(index(Strategy::kTwoArmLike))])
+    maps |= distribution::kTwoArmMap;
+  if (wanted[static_cast<std::size_t>(index(Strategy::kMinEuclideanNorm))] ||
+      wanted[static_cast<std::size_t>(index(Strategy::kMinInfinityNorm))])
+    maps |= distribution::kMinNormMap;
   const distribution::DriveStatics statics = distribution::archiStatics(parts, maps, &normal);
-  for (const auto* strategy : strategies_) {
-    const int k = index(strategy->strategy());
-    if (wanted[static_cast<std::size_t>(k)]) {
-      strategy->distribute(statics, out_.wrench, out_.strategies[k]);
+  for (std::size_t k = 0; k < strategies_.size(); ++k) {
+    if (wanted[k]) {
+      strategies_[k]->distribute(statics, out_.wrench, out_.strategies[k]);
     } else {
       out_.strategies[k] = distribution::DistributionResult{};
     }
