@@ -115,7 +115,6 @@ ArchiPlant::State ArchiPlant::derivative(const State& s, units::CosSin trig,
 ArchiPlant::State ArchiPlant::rates(const State& s, const archi::MotionTerms& terms,
                                     const archi::TaskMassInverse& mass_inverse,
                                     const DriveVector& force, Pose& acceleration) const {
-  State ds{};
   const DriveVector& q = terms.q;
   const DriveVector& q_dot = terms.drive_velocity;
 
@@ -151,11 +150,7 @@ ArchiPlant::State ArchiPlant::rates(const State& s, const archi::MotionTerms& te
     resisting[i] = r;
   }
   acceleration = dynamics_.acceleration(terms, mass_inverse, applied - resisting);
-  ds.pose = s.velocity;
-  ds.velocity = acceleration;
-  ds.amplifier_work = applied.dot(q_dot);
-  ds.dissipated = resisting.dot(q_dot);
-  return ds;
+  return State{s.velocity, acceleration, applied.dot(q_dot), resisting.dot(q_dot)};
 }
 
 bool ArchiPlant::step(const DriveVector& force_command) {

@@ -181,7 +181,9 @@ inline TaskMassInverse ArchiDynamics::massInverse(const MotionTerms& t) const {
 
 inline Pose ArchiDynamics::acceleration(const MotionTerms& t, const TaskMassInverse& mass_inverse,
                                         const DriveVector& force) const {
-  return mass_inverse * Wrench(t.jm.transpose() * (force - drive_mass_ * t.bias));
+  // J_mᵀ v, its first column all ones.
+  const DriveVector v = force - drive_mass_ * t.bias;
+  return mass_inverse * Wrench(v.sum(), t.jm.col(1).dot(v), t.jm.col(2).dot(v));
 }
 
 }  // namespace nacelle::archi
