@@ -14,6 +14,8 @@ namespace nacelle::units {
 
 /// The longest step (rad) taken by the series.
 inline constexpr double kNearbyAngleStep = 0.05;
+/// The longest step (rad) taken by the series a term shorter.
+inline constexpr double kShortAngleStep = 0.01;
 
 struct CosSin {
   double cos = 1.0;
@@ -27,6 +29,15 @@ inline CosSin cosSinAfterStep(double theta, double cos_theta, double sin_theta, 
     return {std::cos(angle), std::sin(angle)};
   }
   const double d2 = step * step;
+  if (std::abs(step) <= kShortAngleStep) {
+    // sin δ to δ⁵ and 1 − cos δ to δ⁶: at δ = 0.01 the first terms left out are 2e-18 and
+    // 2.5e-21. An integrator stage's step (θ̇ h ≤ 5 mrad at 2 kHz) waits on this chain, and a
+    // Horner level fewer is a fifth of its latency.
+    const double sin_step = step * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0)));
+    const double one_minus_cos = d2 * 0.5 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0)));
+    return {cos_theta - (cos_theta * one_minus_cos + sin_theta * sin_step),
+            sin_theta - (sin_theta * one_minus_cos - cos_theta * sin_step)};
+  }
   // sin δ to δ⁷ and 1 − cos δ to δ⁸, Horner with the reciprocals folded (a multiply each; a
   // division is as slow as the libm call): at δ = 0.05 the first terms left out are 5e-18 and
   // 3e-20, below the last bit of a result near 1 (1.1e-16). 1 − cos δ is kept apart so that

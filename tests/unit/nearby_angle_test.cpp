@@ -26,6 +26,23 @@ TEST(NearbyAngle, MatchesLibmToAFewUlpOverEveryStepItTakes) {
   EXPECT_LT(worst, 8e-16);  // about 2 ulp of θ up to 7 rad; a term short would be 1e-13 at 0.05
 }
 
+TEST(NearbyAngle, TheShortSeriesMatchesLibmUpToItsLimit) {
+  // Steps up to kShortAngleStep take the series a term shorter; near that limit a term fewer
+  // again would miss by 8e-13, and the same series at 0.02 by 2.5e-16.
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> angle(-7.0, 7.0);
+  std::uniform_real_distribution<double> step(-units::kShortAngleStep, units::kShortAngleStep);
+  double worst = 0.0;
+  for (int i = 0; i < 200000; ++i) {
+    const double theta = angle(rng);
+    const double delta = i % 2 == 0 ? step(rng) : std::copysign(units::kShortAngleStep, step(rng));
+    const units::CosSin r = units::cosSinAfterStep(theta, std::cos(theta), std::sin(theta), delta);
+    const double exact = theta + delta;
+    worst = std::max({worst, std::abs(r.cos - std::cos(exact)), std::abs(r.sin - std::sin(exact))});
+  }
+  EXPECT_LT(worst, 8e-16);
+}
+
 TEST(NearbyAngle, ALongerStepOrNonFiniteStepIsLibmsOwn) {
   const double theta = 0.7;
   for (const double delta : {0.0500001, -0.3, 2.0, 40.0}) {

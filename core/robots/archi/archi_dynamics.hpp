@@ -36,14 +36,17 @@ struct MotionTerms {
 /// in (y, θ), a third of the flops of a general 3×3 and one division.
 struct TaskMassInverse {
   double xx = 0.0;                      ///< 1/(m_n + 2m_a + 4m_q)
-  double yy = 0.0, yt = 0.0, tt = 0.0;  ///< the inverse of the (y, θ) block
+  double yy = 0.0, yt = 0.0, tt = 0.0;  ///< the (y, θ) block's adjugate
+  double inv_det = 0.0;                 ///< 1/det of the (y, θ) block
 
+  /// The adjugate's product and the determinant's division run side by side: in the plant's
+  /// stages the acceleration waits on neither in turn.
   Pose operator*(const Wrench& w) const {
-    return {xx * w.x(), yy * w.y() + yt * w.z(), yt * w.y() + tt * w.z()};
+    return {xx * w.x(), (yy * w.y() + yt * w.z()) * inv_det, (yt * w.y() + tt * w.z()) * inv_det};
   }
   Eigen::Matrix3d matrix() const {
     Eigen::Matrix3d m;
-    m << xx, 0.0, 0.0, 0.0, yy, yt, 0.0, yt, tt;
+    m << xx, 0.0, 0.0, 0.0, yy * inv_det, yt * inv_det, 0.0, yt * inv_det, tt * inv_det;
     return m;
   }
 };
@@ -175,8 +178,7 @@ inline TaskMassInverse ArchiDynamics::massInverse(const MotionTerms& t) const {
   const double myy = nacelle_mass_(1, 1) + drive_mass_ * jy.squaredNorm();
   const double myt = drive_mass_ * jy.dot(jt);
   const double mtt = nacelle_mass_(2, 2) + drive_mass_ * jt.squaredNorm();
-  const double inv_det = 1.0 / (myy * mtt - myt * myt);
-  return {translation_mass_inverse_, mtt * inv_det, -myt * inv_det, myy * inv_det};
+  return {translation_mass_inverse_, mtt, -myt, myy, 1.0 / (myy * mtt - myt * myt)};
 }
 
 inline Pose ArchiDynamics::acceleration(const MotionTerms& t, const TaskMassInverse& mass_inverse,
