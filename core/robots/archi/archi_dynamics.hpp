@@ -150,9 +150,10 @@ inline bool ArchiDynamics::motionTerms(const Pose& pose, const Pose& velocity, d
   const Pair yb = pose.y() - sd * s;
   const Pair r = l * l - yb * yb;
   if (!(r(0) > 0.0) || !(r(1) > 0.0)) return false;
+  // 1/√r as √r·(1/r): the root and the division run side by side, where 1/√r would wait on
+  // the root (the plant's stages wait on this chain).
   const Pair root = r.sqrt();
-  // One division a pair: the plant's stages wait on each (a division is a dozen products).
-  const Pair inv_r = root.inverse();
+  const Pair inv_r = root * r.inverse();
   const Pair slope = yb * inv_r;
   const Pair xb = pose.x() - sd * c;
   const Pair q_first = xb - root, q_second = xb + root;

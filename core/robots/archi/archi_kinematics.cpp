@@ -46,7 +46,8 @@ bool ArchiKinematics::inverse(const Pose& pose, double c, double s, DriveVector&
   const Pair xb = pose.x() - sd * c;
   const Pair first = xb - root, second = xb + root;
   q << first(0), second(0), first(1), second(1);
-  const Pair t = yb / root;
+  // yb/√r as yb·√r·(1/r): the division runs beside the root instead of after it.
+  const Pair t = yb * root * r.inverse();
   const Pair turn_first = sd * (s - t * c), turn_second = sd * (s + t * c);
   jm.col(0).setOnes();
   jm.col(1) << t(0), -t(0), t(1), -t(1);
