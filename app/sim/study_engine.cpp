@@ -88,11 +88,15 @@ std::string field(std::string text) {
   return text;
 }
 
-void add(std::string& row, const char* format, double value) {
-  char text[48];
-  std::snprintf(text, sizeof text, format, value);
+/// ",value" with `decimals` places: std::to_chars gives printf's "%.Nf" digits (both round the
+/// exact binary value) at a fraction of its cost, which was most of the engine's own time per
+/// ARCHI cell (three dozen fields).
+void add(std::string& row, int decimals, double value) {
+  char text[400];  // the longest fixed form of a double, 1e308 and its decimals
+  const std::to_chars_result r =
+      std::to_chars(text, text + sizeof text, value, std::chars_format::fixed, decimals);
   row += ',';
-  row += text;
+  row.append(text, r.ptr);
 }
 
 const std::vector<std::string>& archiColumns() {
@@ -382,16 +386,16 @@ std::string ArchiStudy::runGroup(std::size_t group) const {
       margin = std::min(margin, config_.model.drives[static_cast<std::size_t>(i)].max_force -
                                     m.peak_force_per_drive[i]);
     std::string& f = cell.figures;
-    for (int i = 0; i < 4; ++i) add(f, "%.3f", m.peak_force_per_drive[i]);
-    add(f, "%.3f", m.peak_force);
-    for (int i = 0; i < 4; ++i) add(f, "%.3f", rms[i]);
-    add(f, "%.3f", m.rms_force);
-    add(f, "%.3f", margin);
+    for (int i = 0; i < 4; ++i) add(f, 3, m.peak_force_per_drive[i]);
+    add(f, 3, m.peak_force);
+    for (int i = 0; i < 4; ++i) add(f, 3, rms[i]);
+    add(f, 3, m.rms_force);
+    add(f, 3, margin);
     f += "," + std::to_string(saturated);
-    add(f, "%.4f", std::max(m.max_error_x_mm, m.max_error_y_mm));
-    add(f, "%.4f", m.max_error_theta_deg);
-    add(f, "%.4f", m.max_true_error_xy_mm);
-    add(f, "%.4f", m.final_error_xy_mm);
+    add(f, 4, std::max(m.max_error_x_mm, m.max_error_y_mm));
+    add(f, 4, m.max_error_theta_deg);
+    add(f, 4, m.max_true_error_xy_mm);
+    add(f, 4, m.final_error_xy_mm);
     cell.peak = m.peak_force;
     if (kind.strategy == Strategy::kMinEuclideanNorm) min2_peak = m.peak_force;
   }
@@ -402,27 +406,27 @@ std::string ArchiStudy::runGroup(std::size_t group) const {
     const Cell& cell = out[k];
     std::string row =
         std::to_string(first + k) + "," + std::to_string(group) + "," + std::to_string(move);
-    add(row, "%.6f", start.x());
-    add(row, "%.6f", start.y());
-    add(row, "%.6f", start.z());
-    add(row, "%.6f", goal.x());
-    add(row, "%.6f", goal.y());
-    add(row, "%.6f", goal.z());
-    add(row, "%.6f", duration);
+    add(row, 6, start.x());
+    add(row, 6, start.y());
+    add(row, 6, start.z());
+    add(row, 6, goal.x());
+    add(row, 6, goal.y());
+    add(row, 6, goal.z());
+    add(row, 6, duration);
     row += "," + std::string(trajectory::profileName(profile)) + "," + std::to_string(sample);
-    add(row, "%.6f", plant.mass_scale);
-    add(row, "%.6f", plant.inertia_scale);
-    add(row, "%.6f", plant.friction_scale);
-    for (int i = 0; i < archi::kDriveCount; ++i) add(row, "%.4f", 1e3 * plant.drive_offsets[i]);
+    add(row, 6, plant.mass_scale);
+    add(row, 6, plant.inertia_scale);
+    add(row, 6, plant.friction_scale);
+    for (int i = 0; i < archi::kDriveCount; ++i) add(row, 4, 1e3 * plant.drive_offsets[i]);
     row += "," + std::string(distribution::strategyName(cells_[k].strategy));
-    add(row, "%.3f", cells_[k].preload);
+    add(row, 3, cells_[k].preload);
     row += "," + cell.status;
     if (cell.figures.empty()) {
       row += std::string(17, ',');  // the figures' columns, empty
     } else {
       row += cell.figures;
       if (min2_peak > 0.0) {
-        add(row, "%.4f", cell.peak / min2_peak);
+        add(row, 4, cell.peak / min2_peak);
       } else {
         row += ',';
       }
@@ -502,30 +506,30 @@ std::string DextarStudy::runGroup(std::size_t group) const {
   const experiment::CrossingSummary& m = run.summary;
 
   std::string row = std::to_string(group);
-  add(row, "%.6f", duration);
-  add(row, "%.6f", m.crossing_speed);
-  add(row, "%.6f", magnitude);
+  add(row, 6, duration);
+  add(row, 6, m.crossing_speed);
+  add(row, 6, magnitude);
   row += "," + std::to_string(sign);
   // + 0.0: η of magnitude 0 is (−0, 0) by the sign; a table says 0.
-  add(row, "%.6f", settings.eta[0] + 0.0);
-  add(row, "%.6f", settings.eta[1] + 0.0);
-  add(row, "%.6f", scale);
+  add(row, 6, settings.eta[0] + 0.0);
+  add(row, 6, settings.eta[1] + 0.0);
+  add(row, 6, scale);
   if (config_.compliant_loop) {
-    add(row, "%.1f", stiffness);
+    add(row, 1, stiffness);
   } else {
     row += ",rigid";
   }
   row += "," + tracker + "," + (m.crossed ? "yes" : "no") + "," +
          std::to_string(m.assembly_mode_changes);
-  add(row, "%.4f", m.max_joint_error_deg);
-  add(row, "%.4f", m.final_joint_error_deg);
-  add(row, "%.4f", m.max_position_error_mm);
-  add(row, "%.1f", m.saturated_ms);
-  add(row, "%.4f", m.max_abs_torque);
-  add(row, "%.4f", m.max_estimate_error_mm);
+  add(row, 4, m.max_joint_error_deg);
+  add(row, 4, m.final_joint_error_deg);
+  add(row, 4, m.max_position_error_mm);
+  add(row, 1, m.saturated_ms);
+  add(row, 4, m.max_abs_torque);
+  add(row, 4, m.max_estimate_error_mm);
   row += "," + std::to_string(m.mode_estimate_errors);
-  add(row, "%.1f", m.longest_mode_mismatch_ms);
-  add(row, "%.3f", m.max_chain_compression);
+  add(row, 1, m.longest_mode_mismatch_ms);
+  add(row, 3, m.max_chain_compression);
   row += std::string(",") + (m.plant_healthy ? "yes" : "no") + "\n";
   return row;
 }
