@@ -31,10 +31,12 @@ inline CosSin cosSinAfterStep(double theta, double cos_theta, double sin_theta, 
   const double d2 = step * step;
   if (std::abs(step) <= kShortAngleStep) {
     // sin δ to δ⁵ and 1 − cos δ to δ⁶: at δ = 0.01 the first terms left out are 2e-18 and
-    // 2.5e-21. An integrator stage's step (θ̇ h ≤ 5 mrad at 2 kHz) waits on this chain, and a
-    // Horner level fewer is a fifth of its latency.
-    const double sin_step = step * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0)));
-    const double one_minus_cos = d2 * 0.5 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0)));
+    // 2.5e-21. An integrator stage's step (θ̇ h ≤ 5 mrad at 2 kHz) waits on this chain, so the
+    // polynomials are summed as powers side by side (Estrin) rather than nested (Horner): about
+    // a third of the latency, the same few ulp.
+    const double d4 = d2 * d2;
+    const double sin_step = step * ((1.0 - d2 * (1.0 / 6.0)) + d4 * (1.0 / 120.0));
+    const double one_minus_cos = (d2 * 0.5 - d4 * (1.0 / 24.0)) + d4 * d2 * (1.0 / 720.0);
     return {cos_theta - (cos_theta * one_minus_cos + sin_theta * sin_step),
             sin_theta - (sin_theta * one_minus_cos - cos_theta * sin_step)};
   }
