@@ -60,6 +60,9 @@ ArchiPlant::ArchiPlant(const archi::ArchiModel& nominal, const ArchiPlantSetting
       dynamics_(model_),
       settings_(settings),
       period_(period),
+      rate_(1.0 / period),
+      counts_per_metre_(settings.position_resolution > 0.0 ? 1.0 / settings.position_resolution
+                                                           : 0.0),
       force_time_constant_(1.0 / (2.0 * std::numbers::pi * settings.force_bandwidth)),
       noise_rng_(settings.noise_seed) {
   for (int i = 0; i < 4; ++i) {
@@ -240,14 +243,15 @@ bool ArchiPlant::step(const DriveVector& force_command) {
 }
 
 void ArchiPlant::measure() {
+  // The controller waits on these readings: products by reciprocals computed once, not
+  // divisions (a count changes only where a reading lies within an ulp of half a count).
   DriveVector reading = trueDrivePositions() + settings_.drive_offsets;
   for (int i = 0; i < 4; ++i) {
     if (settings_.position_noise > 0.0) reading[i] += settings_.position_noise * noise_(noise_rng_);
     if (settings_.position_resolution > 0.0)
-      reading[i] =
-          settings_.position_resolution * roundToCount(reading[i] / settings_.position_resolution);
+      reading[i] = settings_.position_resolution * roundToCount(reading[i] * counts_per_metre_);
   }
-  feedback_.velocity = (reading - previous_reading_) / period_;
+  feedback_.velocity = (reading - previous_reading_) * rate_;
   feedback_.position = reading;
   previous_reading_ = reading;
 }

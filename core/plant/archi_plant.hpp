@@ -99,6 +99,8 @@ class ArchiPlant {
   archi::ArchiDynamics dynamics_;
   ArchiPlantSettings settings_;
   double period_;
+  double rate_;              // 1/period_
+  double counts_per_metre_;  // 1/position_resolution
   double force_time_constant_;
   std::array<double, 201> decay_{};  // e^{−k h/2τ}, k half-substeps into the period
   // model_.drives' limits as vectors: four drives checked in one go at every RK4 stage.
@@ -109,9 +111,9 @@ class ArchiPlant {
   double amplifier_work_ = 0.0, dissipated_ = 0.0, time_ = 0.0;
   bool healthy_ = true;
 
-  units::CosSin trig_{};        // cos θ and sin θ of pose_
+  units::CosSin trig_{};  // cos θ and sin θ of pose_
   static constexpr int kTrigRefresh = 64;
-  int trig_steps_ = 0;  // steps since trig_ came from libm
+  int trig_steps_ = 0;          // steps since trig_ came from libm
   archi::MotionTerms terms_{};  // at the current state
   // The current state's inverse task mass: with terms_, the first RK4 stage of the next step
   // (at this state) needs no kinematics.
