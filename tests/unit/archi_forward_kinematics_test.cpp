@@ -3,6 +3,8 @@
 // a measure of inconsistent drive measurements.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <numbers>
 #include <random>
 
@@ -154,6 +156,31 @@ TEST(ArchiForwardKinematics, StoppingAfterASmallStepIsAsAccurateAsConfirmingIt) 
     slow_iterations += b.iterations;
   }
   EXPECT_LT(fast_iterations, slow_iterations);
+}
+
+TEST(ArchiForwardKinematics, AWarmStartsTrigonometryStaysLibmsOverLongRuns) {
+  // A control loop's solves step cos θ and sin θ by series from one solve to the next; every
+  // kTrigRefresh steps the next solve takes libm's again. Over 20 000 solves of a nacelle
+  // turning back and forth they must stay libm's of the estimate to rounding.
+  const ArchiKinematics k(archiModel());
+  const ArchiForwardKinematics fk(archiModel());
+  ArchiForwardKinematics::WarmStart warm;
+  Pose estimate(1.1, -0.55, 0.4);
+  double worst = 0.0;
+  int most_steps = 0;
+  for (int n = 0; n < 20000; ++n) {
+    const Pose x(1.1 + 0.05 * std::sin(n * 1e-3), -0.55, 0.4 + 0.3 * std::sin(n * 2e-3));
+    DriveVector q;
+    ASSERT_TRUE(k.inverse(x, q));
+    const ForwardSolution solution = fk.leastSquares(q, estimate, warm);
+    ASSERT_EQ(solution.status, ForwardStatus::kConverged);
+    estimate = solution.pose;
+    worst = std::max({worst, std::abs(warm.cos_theta - std::cos(estimate.z())),
+                      std::abs(warm.sin_theta - std::sin(estimate.z()))});
+    most_steps = std::max(most_steps, warm.trig_steps);
+  }
+  EXPECT_LT(worst, 1e-15);
+  EXPECT_LE(most_steps, ArchiForwardKinematics::kTrigRefresh + ForwardOptions{}.max_iterations);
 }
 
 TEST(NormalMatrix, SolvesAsEigensPivotingLdltDoesAndPivotsWhereRankIsLost) {

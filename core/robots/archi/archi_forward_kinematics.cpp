@@ -132,11 +132,14 @@ ForwardSolution ArchiForwardKinematics::iterate(const DriveVector& q, Pose x,
   DriveJacobian jm;
   double c, s;  // of x
   // Bit for bit the last iterate (memcmp: −0 is not +0 to sin): its kinematics are known.
-  if (warm && warm->valid && std::memcmp(warm->pose.data(), x.data(), sizeof(double) * 3) == 0) {
+  int trig_steps = 0;  // series steps behind c and s
+  if (warm && warm->valid && warm->trig_steps < kTrigRefresh &&
+      std::memcmp(warm->pose.data(), x.data(), sizeof(double) * 3) == 0) {
     predicted = warm->predicted;
     jm = warm->jm;
     c = warm->cos_theta;
     s = warm->sin_theta;
+    trig_steps = warm->trig_steps;
   } else {
     c = std::cos(x.z());
     s = std::sin(x.z());
@@ -183,6 +186,7 @@ ForwardSolution ArchiForwardKinematics::iterate(const DriveVector& q, Pose x,
     c = next_c;
     s = next_s;
     residual = next_residual;
+    ++trig_steps;
     if (full_step && step_size < options_.final_step) {
       out.status = ForwardStatus::kConverged;
       break;
@@ -190,7 +194,7 @@ ForwardSolution ArchiForwardKinematics::iterate(const DriveVector& q, Pose x,
   }
   out.pose = x;
   out.residual = residual;
-  if (warm) *warm = WarmStart{x, predicted, jm, c, s, true};
+  if (warm) *warm = WarmStart{x, predicted, jm, c, s, trig_steps, true};
   return out;
 }
 

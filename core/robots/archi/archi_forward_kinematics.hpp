@@ -53,12 +53,16 @@ class ArchiForwardKinematics {
 
   /// The last iterate of a solve and its drive positions and J_m: a control loop's next guess
   /// is that iterate, so its inverse kinematics need not be computed again.
+  static constexpr int kTrigRefresh = 64;
   struct WarmStart {
     Pose pose = Pose::Zero();
     DriveVector predicted = DriveVector::Zero();
     DriveJacobian jm = DriveJacobian::Zero();
     /// cos θ and sin θ of pose: the controller's Jacobians at the estimate need them again.
     double cos_theta = 1.0, sin_theta = 0.0;
+    /// Series steps since cos_theta and sin_theta came from libm: past kTrigRefresh the next
+    /// solve takes libm's again, so the steps' few-ulp errors cannot add up cycle after cycle.
+    int trig_steps = 0;
     bool valid = false;
   };
   /// leastSquares(q, guess), reusing `warm` when it holds `guess` exactly and leaving the last
