@@ -3,7 +3,7 @@
 // J_mᵀJ_m, the 3×3 matrix of ARCHI's normal equations, factorised once for several solves.
 //
 // The forward kinematics solve it at every Gauss–Newton step, the velocity estimate and the
-// min-norm map once a cycle. ARCHI's J_m makes it block diagonal: every row starts with 1 and
+// min-norm forces once a cycle. ARCHI's J_m makes it block diagonal: every row starts with 1 and
 // the other two columns sum to zero over the drives (a pair's rows are (1, ±t, σd(s ∓ tc)), σ
 // opposite for the two pairs), so J_mᵀJ_m = diag(4, B) with B the 2×2 of (y, θ). Its inverse is
 // ¼ and B's adjugate over its determinant: one division, where Eigen's pivoting LDLT of the
@@ -24,9 +24,7 @@ namespace nacelle::archi {
 class NormalMatrix {
  public:
   /// That of J_m = 0: not positive definite, solve() gives zero.
-  NormalMatrix() : yy_(0.0), yt_(0.0), tt_(0.0), inv_det_(0.0), positive_(false) {
-    full_.setZero();
-  }
+  NormalMatrix() : yy_(0.0), yt_(0.0), tt_(0.0), inv_det_(0.0), positive_(false) {}
   /// `jm` is ARCHI's J_m (ArchiKinematics), whose structure the factorisation relies on.
   explicit NormalMatrix(const DriveJacobian& jm) {
     assert(jm.col(0).isOnes() &&
@@ -74,7 +72,9 @@ class NormalMatrix {
   double yy_, yt_, tt_;  // the (y, θ) block B
   double inv_det_;
   bool positive_;
-  Eigen::Matrix3d full_;  // J_mᵀJ_m, formed only for the pivoting fallback
+  // J_mᵀJ_m, formed only for the pivoting fallback (zero otherwise, so that a copy, as
+  // DriveStatics makes, never reads indeterminate values).
+  Eigen::Matrix3d full_ = Eigen::Matrix3d::Zero();
 };
 
 }  // namespace nacelle::archi
