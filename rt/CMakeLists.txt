@@ -28,6 +28,8 @@ add_library(nacelle_link
   link/segment.cpp
   link/link_client.cpp
   link/link_names.cpp
+  link/name_lock.cpp
+  link/segment_guard.cpp
 )
 add_library(nacelle::link ALIAS nacelle_link)
 target_include_directories(nacelle_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -127,6 +127,7 @@ target_compile_definitions(rt_process_test PRIVATE NACELLE_SOURCE_DIR="${PROJECT
 nacelle_rt_test(rt_safety_test integration/rt_safety_test.cpp)
 nacelle_rt_test(rt_clients_test integration/rt_clients_test.cpp)
 nacelle_rt_test(rt_hostile_test integration/rt_hostile_test.cpp)
+nacelle_rt_test(rt_hostile_file_test integration/rt_hostile_file_test.cpp)
 nacelle_unit_test(program_ctl_test integration/program_ctl_test.cpp)
 target_link_libraries(program_ctl_test PRIVATE nacelle::link nlohmann_json::nlohmann_json)
 target_compile_definitions(program_ctl_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"

@@ -28,7 +28,7 @@ void requireResponsive(const link::LinkMonitor& rt, const std::string& name) {
   else
     std::snprintf(text, sizeof text,
                   "nacelle-rt '%s' (pid %d) is not responding (last cycle %.0f ms ago)",
-                  name.c_str(), rt.header().rt_pid, l.last_cycle_ms);
+                  name.c_str(), rt.rtPid(), l.last_cycle_ms);
   throw link::LinkError(text);
 }
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include <unistd.h>
@@ -28,26 +29,42 @@ int sendPlain(const GlobalOptions& g, link::CommandType type) {
   return send(client, c) ? 0 : 1;
 }
 
+/// The segment looked wrong to the emergency attach: said, and the word is written anyway.
+void reportDoubts(const link::LinkMonitor& monitor, const char* what) {
+  if (!monitor.doubts().empty())
+    std::fprintf(stderr, "nacelle-ctl: warning: %s; the %s is written all the same\n",
+                 monitor.doubts().c_str(), what);
+}
+
+/// The status, or nothing while the block cannot be read (scribbled): the caller retries.
+std::optional<link::Status> tryStatus(const link::LinkMonitor& monitor) {
+  try {
+    return monitor.status();
+  } catch (const link::LinkError&) {
+    return std::nullopt;
+  }
+}
+
 int pressEstop(const GlobalOptions& g) {
-  link::LinkMonitor monitor(g.name, link::Access::kReadWrite);
-  monitor.requestEstop();
-  // Written: nacelle-rt acts on it in the next cycle it runs. Report what it did.
+  // Emergency access: a scribbled magic, a re-moded file, must not keep the e-stop out.
+  link::LinkMonitor monitor(g.name, link::Access::kEmergency);
+  reportDoubts(monitor, "e-stop");
+  const std::uint64_t request = monitor.requestEstop();
+  // Written: nacelle-rt acts on it in the next cycle it runs. Confirmed once its status says
+  // it acted on this request (or a later one, whoever made it): eight presses at once are
+  // eight confirmations.
   const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(1000);
   while (std::chrono::steady_clock::now() < end) {
-    link::Status s{};
-    try {
-      s = monitor.status();
-    } catch (const link::LinkError&) {
-      continue;
-    }
-    if (s.state == link::MachineState::kEstop && s.estop_pid == ::getpid()) {
+    const std::optional<link::Status> s = tryStatus(monitor);
+    if (s && s->estop_requests_seen >= request) {
       if (g.json_output)
-        std::cout << jsonText(json{{"estop", true}, {"cycle", s.cycle}, {"status", statusJson(s)}})
+        std::cout << jsonText(
+                         json{{"estop", true}, {"cycle", s->cycle}, {"status", statusJson(*s)}})
                   << '\n';
       else
         std::printf("E-STOP latched in cycle %llu (%s); reset to leave it\n",
-                    static_cast<unsigned long long>(s.cycle),
-                    s.motion == link::MotionKind::kStop ? "stopping" : "drives off");
+                    static_cast<unsigned long long>(s->cycle),
+                    s->motion == link::MotionKind::kStop ? "stopping" : "drives off");
       return 0;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -62,29 +79,42 @@ int pressEstop(const GlobalOptions& g) {
 
 /// Asks for the drives off, then waits until they are.
 int disableDrives(const GlobalOptions& g) {
-  link::LinkMonitor monitor(g.name, link::Access::kReadWrite);
-  requireResponsive(monitor, g.name);
+  link::LinkMonitor monitor(g.name, link::Access::kEmergency);
+  reportDoubts(monitor, "disable");
   monitor.requestDisable();
   const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(3000);
-  link::Status s{};
+  link::Status last{};
+  bool read_any = false;
   while (std::chrono::steady_clock::now() < end) {
-    s = monitor.status();
-    const bool on = s.state == link::MachineState::kEnabled ||
-                    s.state == link::MachineState::kMoving ||
-                    s.state == link::MachineState::kStopping;
-    if (!on && (s.state != link::MachineState::kEstop || s.motion != link::MotionKind::kStop)) {
-      if (g.json_output)
-        std::cout << jsonText(json{{"disabled", true}, {"status", statusJson(s)}}) << '\n';
-      else
-        std::printf("drives off: %s\n", stateLine(s).c_str());
-      return 0;
+    const std::optional<link::Status> s = tryStatus(monitor);
+    if (s) {
+      last = *s;
+      read_any = true;
+      const bool on = s->state == link::MachineState::kEnabled ||
+                      s->state == link::MachineState::kMoving ||
+                      s->state == link::MachineState::kStopping;
+      if (!on && (s->state != link::MachineState::kEstop || s->motion != link::MotionKind::kStop)) {
+        if (g.json_output)
+          std::cout << jsonText(json{{"disabled", true}, {"status", statusJson(*s)}}) << '\n';
+        else
+          std::printf("drives off: %s\n", stateLine(*s).c_str());
+        return 0;
+      }
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  if (!read_any) {
+    const link::RtLiveness l = monitor.liveness(std::chrono::milliseconds(1000));
+    std::fprintf(stderr,
+                 "nacelle-ctl: disable requested, but its status could not be read for 3 s "
+                 "(last cycle %.0f ms ago)\n",
+                 l.last_cycle_ms);
+    return 1;
   }
   std::fprintf(stderr,
                "nacelle-ctl: disable requested, but the drives were still on after 3 s "
                "(%s)\n",
-               stateLine(s).c_str());
+               stateLine(last).c_str());
   return 1;
 }
 

@@ -2,6 +2,7 @@
 #include "ctl/output.hpp"
 
 #include "distribution/force_distribution.hpp"
+#include "link/link_names.hpp"
 
 namespace nacelle::ctl {
 
@@ -28,6 +29,7 @@ json statusJson(const link::Status& s) {
       {"eta", {s.eta[0], s.eta[1]}},
       {"assembly_mode", s.assembly_mode},
       {"estop_pid", s.estop_pid},
+      {"estop_source", link::estopSourceText(s)},
       {"estop_ns", s.estop_ns},
       {"rt_heartbeat_ns", s.rt_heartbeat_ns},
       {"limit_recovery", s.recovery != 0},
@@ -43,7 +45,7 @@ json statusJson(const link::Status& s) {
 std::string stateLine(const link::Status& s) {
   std::string line(link::stateName(s.state));
   if (s.state == link::MachineState::kEstop)
-    line += " (latched, pressed by pid " + std::to_string(s.estop_pid) + "; reset to leave it)";
+    line += " (latched by " + link::estopSourceText(s) + "; reset to leave it)";
   if (s.recovery != 0) line += ", LIMIT RECOVERY: slow jogs back inside only";
   return line;
 }

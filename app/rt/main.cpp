@@ -43,17 +43,21 @@ nlohmann::json figuresJson(const nacelle::link::TimingFigures& f) {
   return {{"p50", f.p50}, {"p99", f.p99}, {"max", f.max}};
 }
 
-/// Non-RT thread: writes the RT's events to the log as they come, and watches the console
-/// that started this nacelle-rt (`parent_pid` > 0): once it is gone, however it ended, the
-/// robot makes a controlled stop and this process exits.
-void logEvents(const nacelle::link::Segment& segment, const std::atomic<bool>& done,
+/// Non-RT thread: writes the RT's events to the log as they come, keeps the segment's file
+/// whole, and watches what this nacelle-rt cannot run without: the console that started it
+/// (`parent_pid` > 0) and the segment's file, without which no client (nor the e-stop) can
+/// reach it. Once either is gone, the robot makes a controlled stop and this process exits.
+void keepHouse(nacelle::link::SegmentOwner& owner, const std::atomic<bool>& done,
                std::int32_t parent_pid) {
   using nacelle::link::Event;
+  const nacelle::link::Segment& segment = owner.segment();
   nacelle::link::RingReader<nacelle::link::BroadcastRing<Event, nacelle::link::kEventSlots>, Event>
       reader(segment.events, false);
   Event e;
   std::uint64_t reported_missed = 0, reported_corruptions = 0;
   auto next_corruption_report = std::chrono::steady_clock::now();
+  auto next_missed_report = next_corruption_report;
+  int round = 0;
   while (true) {
     const bool finishing = done.load();
     while (reader.next(e)) {
@@ -69,9 +73,12 @@ void logEvents(const nacelle::link::Segment& segment, const std::atomic<bool>& d
           break;
       }
     }
-    if (reader.missed() != reported_missed) {
+    // Summed over a second at most: a scribbled ring can make the reader skip every round.
+    if (reader.missed() != reported_missed &&
+        std::chrono::steady_clock::now() >= next_missed_report) {
       spdlog::warn("event log fell behind: {} events lost", reader.missed() - reported_missed);
       reported_missed = reader.missed();
+      next_missed_report = std::chrono::steady_clock::now() + std::chrono::seconds(1);
     }
     // A scribbler can do this every few µs: said when first seen, then at most every 10 s.
     if (reader.corruptions() != reported_corruptions &&
@@ -84,9 +91,20 @@ void logEvents(const nacelle::link::Segment& segment, const std::atomic<bool>& d
       next_corruption_report = std::chrono::steady_clock::now() + std::chrono::seconds(10);
     }
     if (finishing) return;
+    if (owner.keepWhole())
+      spdlog::error("{}'s file was truncated by another process: its size is restored",
+                    owner.path());
     if (parent_pid > 0 && !g_stop_requested.load() && !nacelle::link::processAlive(parent_pid)) {
       spdlog::warn("the console that started this nacelle-rt (pid {}) is gone: stopping",
                    parent_pid);
+      g_stop_requested.store(true);
+    }
+    // Twice a second: a path lookup, not worth doing every 20 ms.
+    if (++round % 25 == 0 && !g_stop_requested.load() && owner.fileGone()) {
+      spdlog::error(
+          "/dev/shm{} was removed (or replaced) by another process: no client can reach this "
+          "nacelle-rt any more, the e-stop included: stopping the robot and exiting",
+          owner.path());
       g_stop_requested.store(true);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -279,7 +297,7 @@ int main(int argc, char** argv) {
   sigaction(SIGHUP, &action, nullptr);  // its terminal closed: a controlled stop, not a crash
 
   std::atomic<bool> logging_done{false};
-  std::thread logger(logEvents, std::cref(segment), std::cref(logging_done), parent_pid);
+  std::thread logger(keepHouse, std::ref(*owner), std::cref(logging_done), parent_pid);
 
   // Everything the loop needs is built here, before the RT setup locks it into memory.
   std::unique_ptr<nacelle::drives::DriveInterface> archi_drives;
@@ -306,10 +324,13 @@ int main(int argc, char** argv) {
         "CAP_SYS_NICE and CAP_IPC_LOCK)",
         setup.fifo ? "" : "no SCHED_FIFO ", setup.pinned ? "" : "not pinned ",
         setup.memory_locked ? "" : "memory not locked ");
-  if (dextar)
+  if (dextar) {
     dextar_machine->setRealtime(rt_flags, setup.priority, setup.cpu);
-  else
+    dextar_machine->watchSegmentFile(owner->guard());
+  } else {
     archi_machine->setRealtime(rt_flags, setup.priority, setup.cpu);
+    archi_machine->watchSegmentFile(owner->guard());
+  }
   for (const auto& n : setup.notes) spdlog::info("{}", n);
   spdlog::info("nacelle-rt {} running {} at {:.0f} Hz as {} (pid {})", NACELLE_VERSION,
                dextar ? "DexTAR" : "ARCHI", control_rate, owner->path(), segment.header.rt_pid);

@@ -76,10 +76,16 @@ class BroadcastRing {
   /// slots (plausibleCount) before they act on it.
   std::uint64_t published() const { return count_.load(std::memory_order_acquire); }
 
+  /// More records than a writer could publish in 10^10 years at 1 MHz: a count past it is a
+  /// scribble, and every sequence (2 · index + 2) stays clear of overflow below it.
+  static constexpr std::uint64_t kMaxCount = std::uint64_t{1} << 62;
+
   /// `count` agrees with the slots: record count − 1 is being written or has just been. A
-  /// scribbled count does so only by a one-in-2^64 chance.
+  /// scribbled count does so only by a one-in-2^64 chance (2^63 once passed: 2 · count
+  /// overflowed to 0, which an unwritten slot holds).
   bool plausibleCount(std::uint64_t count) const {
     if (count == 0) return true;
+    if (count > kMaxCount) return false;
     const std::uint64_t s = slots_[(count - 1) % N].sequence.load(std::memory_order_acquire);
     return s == 2 * count - 1 || s == 2 * count;
   }
@@ -92,7 +98,7 @@ class BroadcastRing {
     bool any = false;
     for (std::uint32_t i = 0; i < N; ++i) {
       const std::uint64_t s = slots_[i].sequence.load(std::memory_order_acquire);
-      if (s < 2 || (s & 1) != 0) continue;
+      if (s < 2 || (s & 1) != 0 || s > 2 * kMaxCount) continue;
       const std::uint64_t index = s / 2 - 1;
       if (index % N != i) continue;
       if (!any || index > newest) newest = index;

@@ -19,6 +19,13 @@ constexpr std::chrono::milliseconds kUnresponsive(1000);
 /// nacelle-ctl while it waits).
 constexpr std::int64_t kReclaimAfterNs = 5'000'000'000;
 
+/// ns a status heartbeat may lead our clock (clock reads on two CPUs) and still be a time.
+constexpr std::int64_t kFutureHeartbeatNs = 10'000'000;
+
+/// Reads of liveness, a millisecond apart, before a live process with a stale-looking status
+/// is called silent: a scribbled word lasts until nacelle-rt's next cycle (0.5–1 ms).
+constexpr int kLivenessReads = 5;
+
 std::string notResponding(const std::string& name, std::int32_t pid, const RtLiveness& l) {
   if (l.last_cycle_ms < 0)
     return "nacelle-rt '" + name + "' (pid " + std::to_string(pid) +
@@ -39,7 +46,9 @@ std::int64_t monotonicNs() {
 
 LinkMonitor::LinkMonitor(const std::string& name, Access access, std::uint32_t expected_abi)
     : client_(name, expected_abi, access), name_(name) {
-  if (!client_.rtAlive())
+  // An e-stop is written whatever the segment looks like: a dead RT's stale segment costs it
+  // nothing, and a live RT behind a scribbled header must still get it.
+  if (access != Access::kEmergency && !processAlive(client_.rtPid()))
     throw LinkError("nacelle-rt '" + name + "' is not running (stale segment)");
 }
 
@@ -52,6 +61,9 @@ Status LinkMonitor::status() const {
     if (client_.segment().status.read(s)) {
       sanitize(s);
       implausible = statusImplausibility(s);
+      // A heartbeat from the future is a scribbled word, not a clock.
+      if (implausible == nullptr && s.rt_heartbeat_ns > monotonicNs() + kFutureHeartbeatNs)
+        implausible = "its last cycle is in the future";
       if (implausible == nullptr) return s;
       ++corruptions_;
     }
@@ -63,13 +75,14 @@ Status LinkMonitor::status() const {
   throw LinkError("status block busy for 20 ms: cannot read it");
 }
 
-RtLiveness LinkMonitor::liveness(std::chrono::milliseconds stale) const {
+RtLiveness LinkMonitor::livenessOnce(std::chrono::milliseconds stale) const {
   RtLiveness l;
-  const SegmentHeader& h = client_.segment().header;
-  const std::int32_t pid = h.rt_pid;
+  const std::int32_t pid = client_.rtPid();
+  // The pid we attached to, not the header's (a scribble away from any other process's), and
+  // no magic: a scribbled magic is no sign of death, and an RT that ended has no process.
   // The cheap test first (polled at 50 Hz by the console); /proc only when the loop is silent,
   // which is when a zombie would show.
-  l.process = h.magic.load(std::memory_order_acquire) == kMagic && processExists(pid);
+  l.process = processExists(pid);
   Status s;
   try {
     s = status();  // retried: a read torn by a preempted writer is not a dead RT
@@ -81,10 +94,24 @@ RtLiveness LinkMonitor::liveness(std::chrono::milliseconds stale) const {
     return l;
   }
   l.last_cycle_ms = 1e-6 * static_cast<double>(monotonicNs() - s.rt_heartbeat_ns);
-  // A heartbeat from the future is not a sign of life: a scribbled word, not a clock.
   l.fresh =
       l.process && l.last_cycle_ms >= -1.0 && l.last_cycle_ms < static_cast<double>(stale.count());
   if (!l.fresh && l.process) l.process = processAlive(pid);
+  return l;
+}
+
+RtLiveness LinkMonitor::liveness(std::chrono::milliseconds stale) const {
+  // The file truncated under us and left short: attach again once nacelle-rt has mended it.
+  if (client_.lost()) const_cast<SegmentClient&>(client_).reattach();
+  // Several reads: one scribbled word (the magic, a heartbeat) must not make a live RT look
+  // dead, and nacelle-rt restores the header every cycle, so within a few periods a read of a
+  // live RT comes out right. A dead one is dead in every read.
+  RtLiveness l = livenessOnce(stale);
+  for (int attempt = 1; attempt < kLivenessReads && !l.fresh; ++attempt) {
+    if (!l.process) break;  // its process is gone: no doubt
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    l = livenessOnce(stale);
+  }
   return l;
 }
 
@@ -93,7 +120,7 @@ bool LinkMonitor::rtAlive(std::chrono::milliseconds stale) const {
 }
 
 std::uint64_t LinkMonitor::requestDisable() {
-  if (client_.access() != Access::kReadWrite)
+  if (client_.access() == Access::kReadOnly)
     throw LinkError("a disable needs the segment open for writing");
   SegmentHeader& h = client_.segment().header;
   h.disable_pid.store(::getpid(), std::memory_order_release);
@@ -101,7 +128,7 @@ std::uint64_t LinkMonitor::requestDisable() {
 }
 
 std::uint64_t LinkMonitor::requestEstop() {
-  if (client_.access() != Access::kReadWrite)
+  if (client_.access() == Access::kReadOnly)
     throw LinkError("an e-stop needs the segment open for writing");
   SegmentHeader& h = client_.segment().header;
   h.estop_pid.store(::getpid(), std::memory_order_release);

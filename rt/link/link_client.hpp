@@ -34,7 +34,8 @@ struct RtLiveness {
 
 class LinkMonitor {
  public:
-  /// Attaches to /nacelle-NAME without a slot. kReadWrite only to press the e-stop.
+  /// Attaches to /nacelle-NAME without a slot. kEmergency only to press the e-stop or disable
+  /// (it attaches whatever the header says; doubts() tells what looked wrong).
   explicit LinkMonitor(const std::string& name, Access access = Access::kReadOnly,
                        std::uint32_t expected_abi = kAbiVersion);
 
@@ -61,10 +62,17 @@ class LinkMonitor {
   }
   const SegmentHeader& header() const { return client_.segment().header; }
 
+  /// What an emergency attach found wrong with the segment (empty: nothing).
+  const std::string& doubts() const { return client_.doubts(); }
+  /// The pid of the nacelle-rt whose segment we attached to.
+  std::int32_t rtPid() const { return client_.rtPid(); }
+
   /// Status reads that held what nacelle-rt cannot have written (and were read again).
   std::uint64_t statusCorruptions() const { return corruptions_; }
 
  protected:
+  RtLiveness livenessOnce(std::chrono::milliseconds stale) const;
+
   SegmentClient client_;
   std::string name_;
   mutable std::uint64_t corruptions_ = 0;

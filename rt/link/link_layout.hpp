@@ -15,7 +15,7 @@
 namespace nacelle::link {
 
 inline constexpr std::uint64_t kMagic = 0x314c4c4543414e;  // "NACELL1"
-inline constexpr std::uint32_t kAbiVersion = 11;
+inline constexpr std::uint32_t kAbiVersion = 12;
 
 inline constexpr std::uint32_t kClientSlots = 8;
 inline constexpr std::uint32_t kCommandSlots = 32;      ///< per client
@@ -35,6 +35,15 @@ enum class MachineState : std::uint32_t {
   /// Emergency stop: a controlled stop at the stop deceleration, then drives off; latched
   /// until an explicit reset, whoever pressed it and whatever the state was.
   kEstop = 5,
+};
+
+/// Where the latched e-stop came from (Status::estop_source).
+enum class EstopSource : std::uint32_t {
+  kNone = 0,
+  kClientSlot,        ///< a client's kEstop command: estop_pid through estop_slot − 1
+  kEstopWord,         ///< the header's slotless e-stop word, written by estop_pid
+  kEstopChain,        ///< the hardware chain (the HAL component's estop-ok went FALSE)
+  kSegmentTruncated,  ///< the segment's file lost its pages (truncated by another process)
 };
 
 enum class MotionKind : std::uint32_t { kNone = 0, kHold, kJog, kTrajectory, kStop };
@@ -210,11 +219,16 @@ struct Status {
   std::uint32_t fault_drives = 0;  ///< bit i: the latched fault concerns drive (motor) i + 1
   std::int32_t estop_pid = 0;      ///< process that pressed the latched e-stop (0: none)
   std::uint32_t estop_slot = 0;    ///< client slot + 1 it came through, 0 the header word
-  std::int64_t estop_ns = 0;       ///< CLOCK_MONOTONIC of the cycle that engaged it
-  std::uint32_t recovery = 0;      ///< 1 while enabled beyond a soft limit (slow jogs back in)
-  std::uint32_t rt_flags = 0;      ///< kRtFifo | kRtPinned | kRtMemoryLocked: what the setup got
-  std::int32_t rt_priority = 0;    ///< SCHED_FIFO priority obtained, 0 none
-  std::int32_t rt_cpu = -1;        ///< CPU the RT thread is pinned to, -1 none
+  EstopSource estop_source = EstopSource::kNone;
+  std::uint32_t reserved_estop = 0;
+  std::int64_t estop_ns = 0;  ///< CLOCK_MONOTONIC of the cycle that engaged it
+  /// The header's e-stop request count nacelle-rt has acted on: a client whose request
+  /// (requestEstop's return) is at most this knows its press was taken, whoever else pressed.
+  std::uint64_t estop_requests_seen = 0;
+  std::uint32_t recovery = 0;    ///< 1 while enabled beyond a soft limit (slow jogs back in)
+  std::uint32_t rt_flags = 0;    ///< kRtFifo | kRtPinned | kRtMemoryLocked: what the setup got
+  std::int32_t rt_priority = 0;  ///< SCHED_FIFO priority obtained, 0 none
+  std::int32_t rt_cpu = -1;      ///< CPU the RT thread is pinned to, -1 none
   /// ms the RT's own clock (one period per cycle) lags the wall clock since its first cycle:
   /// grows by a period per overrun (see the README's clock policy).
   double lag_ms = 0.0;
@@ -242,7 +256,9 @@ struct SegmentHeader {
   std::uint32_t abi_version = 0;
   std::uint32_t layout_size = 0;
   RobotKind robot{};
-  std::uint32_t reserved = 0;
+  /// nacelle-hal's pid when the machine runs in LinuxCNC's HAL (0: a standalone nacelle-rt):
+  /// the machine stops when its host dies, and the next nacelle-hal knows the HAL is left over.
+  std::int32_t host_pid = 0;
   std::int64_t period_ns = 0;
   std::int32_t rt_pid = 0;
   std::uint32_t telemetry_slots = 0;
@@ -260,11 +276,29 @@ struct SegmentHeader {
 };
 
 /// A fixed-size text read from the segment ends within its array, whatever a writer (a
-/// scribbling client included) left there: every reader applies these to what it copied out
-/// before any text in it is used.
+/// scribbling client included) left there, and holds only printable UTF-8: a control byte (an
+/// ANSI escape reaching a terminal) or a byte that starts no valid sequence reads as '?'.
+/// Every reader applies these to what it copied out before any text in it is used.
 template <std::size_t N>
 inline void terminateText(char (&text)[N]) {
   text[N - 1] = '\0';
+  for (std::size_t i = 0; i < N && text[i] != '\0';) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    std::size_t length = byte < 0x80                    ? 1
+                         : byte >= 0xc2 && byte <= 0xdf ? 2
+                         : byte >= 0xe0 && byte <= 0xef ? 3
+                         : byte >= 0xf0 && byte <= 0xf4 ? 4
+                                                        : 0;
+    for (std::size_t k = 1; k < length; ++k)
+      if (i + k >= N || (static_cast<unsigned char>(text[i + k]) & 0xc0) != 0x80) length = 0;
+    // C1 controls (U+0080–U+009F) too: some terminals take U+009B for an escape.
+    const bool c1 = length == 2 && byte == 0xc2 && static_cast<unsigned char>(text[i + 1]) < 0xa0;
+    if (length == 0 || c1 || (length == 1 && (byte < 0x20 || byte == 0x7f))) {
+      text[i++] = '?';
+      continue;
+    }
+    i += length;
+  }
 }
 inline void sanitize(Event& e) {
   terminateText(e.text);

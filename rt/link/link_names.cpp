@@ -61,4 +61,21 @@ std::string_view reasonName(RejectReason reason) {
   return "unknown";
 }
 
+std::string estopSourceText(const Status& s) {
+  switch (s.estop_source) {
+    case EstopSource::kClientSlot:
+      return "pid " + std::to_string(s.estop_pid) + " (client slot " +
+             std::to_string(static_cast<int>(s.estop_slot) - 1) + ")";
+    case EstopSource::kEstopWord:
+      return "pid " + std::to_string(s.estop_pid) + " (e-stop word)";
+    case EstopSource::kEstopChain:
+      return "the e-stop chain (estop-ok)";
+    case EstopSource::kSegmentTruncated:
+      return "the segment's file, truncated by another process";
+    case EstopSource::kNone:
+      break;
+  }
+  return "nobody";
+}
+
 }  // namespace nacelle::link

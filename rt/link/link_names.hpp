@@ -3,6 +3,7 @@
 // Names of the link's enumerations, for logs, JSON and messages. Literals: usable anywhere,
 // the RT thread included (each is a null-terminated string).
 
+#include <string>
 #include <string_view>
 
 #include "link/link_layout.hpp"
@@ -12,5 +13,8 @@ namespace nacelle::link {
 std::string_view stateName(MachineState state);
 std::string_view motionName(MotionKind motion);
 std::string_view reasonName(RejectReason reason);
+/// Who or what pressed the latched e-stop of `s`: "pid 4711 (client slot 2)", "the e-stop
+/// chain (estop-ok)". Not for the RT thread (it allocates).
+std::string estopSourceText(const Status& s);
 
 }  // namespace nacelle::link

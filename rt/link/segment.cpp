@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "link/segment.hpp"
 
+#include "link/name_lock.hpp"
+#include "link/segment_guard.hpp"
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -10,6 +13,7 @@
 #include <signal.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 namespace nacelle::link {
@@ -71,8 +75,31 @@ bool processStopped(std::int32_t pid) {
   return state == 'T' || state == 't';
 }
 
+namespace {
+
+int protectionOf(Access access) {
+  return access == Access::kReadOnly ? PROT_READ : PROT_READ | PROT_WRITE;
+}
+
+/// Whether `fd` is the file at `path` in /dev/shm (same device and inode).
+bool sameFile(int fd, const std::string& path) {
+  struct stat ours {
+  }, there{};
+  if (::fstat(fd, &ours) != 0) return false;
+  const int probe = ::shm_open(path.c_str(), O_RDONLY | O_NONBLOCK, 0);
+  if (probe < 0) return false;
+  const bool same =
+      ::fstat(probe, &there) == 0 && there.st_dev == ours.st_dev && there.st_ino == ours.st_ino;
+  ::close(probe);
+  return same;
+}
+
+}  // namespace
+
 SegmentOwner::SegmentOwner(const std::string& name, RobotKind robot, std::int64_t period_ns)
-    : path_(segmentPath(name)) {
+    : path_(segmentPath(name)), lock_(std::make_unique<NameLock>(name)) {
+  // The name is ours from here on: no other nacelle-rt (of this build or later) runs under it,
+  // so whatever sits at the path was left by one that has gone.
   int fd = ::shm_open(path_.c_str(), O_RDWR | O_CREAT | O_EXCL, 0600);
   if (fd < 0 && errno == EEXIST) {
     // Something sits at our path. Ours to replace only if it is a Nacelle segment of our own
@@ -105,11 +132,16 @@ SegmentOwner::SegmentOwner(const std::string& name, RobotKind robot, std::int64_
       throw LinkError("/dev/shm" + path_ + " belongs to uid " + std::to_string(info.st_uid) +
                       ", not to us (uid " + std::to_string(::geteuid()) +
                       "): not touching it; choose another --name, or have its owner remove it");
-    if (magic != kMagic)
+    // Empty: a segment truncated to nothing after (or while killing) its nacelle-rt. It holds
+    // nothing anyone could lose, and under our lock nobody else uses the name. A file with
+    // bytes but no magic may be somebody's data: refused below.
+    const bool truncated = info.st_size == 0;
+    if (!truncated && magic != kMagic)
       throw LinkError("/dev/shm" + path_ +
                       " is not a Nacelle segment (no magic): not touching it; remove it by hand "
                       "if it is yours, or choose another --name");
-    if (processAlive(owner_pid)) {
+    // An RT of an earlier build holds no lock: its pid still decides.
+    if (!truncated && owner_pid != ::getpid() && processAlive(owner_pid)) {
       if (processStopped(owner_pid))
         throw LinkError("nacelle-rt pid " + std::to_string(owner_pid) + " holds '" + name +
                         "' but is stopped (SIGSTOP?) and may resume: end it (kill -CONT, then "
@@ -134,7 +166,9 @@ SegmentOwner::SegmentOwner(const std::string& name, RobotKind robot, std::int64_
     ::shm_unlink(path_.c_str());
     throw;
   }
-  ::close(fd);
+  // Kept open: the guard gives the file its size back through it.
+  fd_ = fd;
+  guard_ = guardMapping(segment_, sizeof(Segment), fd_, PROT_READ | PROT_WRITE, GuardRole::kOwner);
   new (segment_) Segment();
   SegmentHeader& h = segment_->header;
   h.abi_version = kAbiVersion;
@@ -147,88 +181,154 @@ SegmentOwner::SegmentOwner(const std::string& name, RobotKind robot, std::int64_
 }
 
 SegmentOwner::~SegmentOwner() {
+  const bool ours = fd_ >= 0 && sameFile(fd_, path_);
   if (segment_ != nullptr) {
     segment_->header.magic.store(0, std::memory_order_release);
+    unguardMapping(guard_);
     ::munmap(segment_, sizeof(Segment));
   }
-  ::shm_unlink(path_.c_str());
+  if (ours) ::shm_unlink(path_.c_str());
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool SegmentOwner::keepWhole() {
+  lock_->dismissCallers();
+  return guardKeepWhole(guard_);
+}
+
+bool SegmentOwner::fileGone() const {
+  return !sameFile(fd_, path_);
 }
 
 SegmentClient::SegmentClient(const std::string& name, std::uint32_t expected_abi, Access access)
-    : path_(segmentPath(name)), access_(access) {
-  // Non-blocking: a FIFO at the path must not hang a client in open().
-  const int fd =
-      ::shm_open(path_.c_str(), (access == Access::kReadOnly ? O_RDONLY : O_RDWR) | O_NONBLOCK, 0);
-  if (fd < 0) {
-    if (errno == ENOENT) throw LinkError("no nacelle-rt runs as '" + name + "' (no " + path_ + ")");
-    throw LinkError(systemError("cannot open " + path_));
-  }
-  struct stat info {};
-  if (::fstat(fd, &info) != 0) {
-    ::close(fd);
-    throw LinkError(systemError("cannot inspect " + path_));
-  }
-  if (!S_ISREG(info.st_mode)) {
-    ::close(fd);
-    throw LinkError(path_ +
-                    " is not a shared-memory segment (not a regular file): refusing to "
-                    "attach");
-  }
-  if (info.st_uid != ::geteuid()) {
-    ::close(fd);
-    throw LinkError(path_ + " belongs to uid " + std::to_string(info.st_uid) + ", not to us (uid " +
-                    std::to_string(::geteuid()) + "): refusing to attach");
-  }
-  if ((info.st_mode & 077) != 0) {
-    ::close(fd);
-    char mode[8];
-    std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(info.st_mode & 07777));
-    throw LinkError(path_ + " is readable or writable by others (mode " + mode +
-                    "): refusing to attach");
-  }
-  if (static_cast<std::size_t>(info.st_size) < sizeof(SegmentHeader)) {
-    ::close(fd);
-    throw LinkError(path_ + " is too small to be a Nacelle segment");
-  }
-  // Read the header alone first: a segment of another ABI may have another size.
-  void* head = ::mmap(nullptr, sizeof(SegmentHeader), PROT_READ, MAP_SHARED, fd, 0);
-  if (head == MAP_FAILED) {
-    ::close(fd);
-    throw LinkError(systemError("cannot map " + path_));
-  }
-  const auto* h = static_cast<const SegmentHeader*>(head);
-  const std::uint64_t magic = h->magic.load(std::memory_order_acquire);
-  const std::uint32_t abi = h->abi_version, size = h->layout_size;
-  ::munmap(head, sizeof(SegmentHeader));
-  std::string problem;
-  if (magic != kMagic)
-    problem = path_ + " is not a ready Nacelle segment (bad magic; nacelle-rt starting or gone?)";
-  else if (abi != expected_abi)
-    problem = path_ + " speaks link ABI " + std::to_string(abi) + ", this program speaks " +
-              std::to_string(expected_abi) + ": use matching builds of nacelle-rt and its clients";
-  else if (size != sizeof(Segment) || static_cast<std::size_t>(info.st_size) < sizeof(Segment))
-    problem = path_ + " has layout size " + std::to_string(size) + ", this program expects " +
-              std::to_string(sizeof(Segment));
-  if (!problem.empty()) {
-    ::close(fd);
-    throw LinkError(problem);
-  }
+    : path_(segmentPath(name)), expected_abi_(expected_abi), access_(access) {
+  fd_ = openChecked(expected_abi);
   try {
-    segment_ = mapSegment(fd, path_, access);
+    segment_ = mapSegment(fd_, path_,
+                          access == Access::kReadOnly ? Access::kReadOnly : Access::kReadWrite);
   } catch (...) {
-    ::close(fd);
+    ::close(fd_);
     throw;
   }
-  ::close(fd);
+  guard_ = guardMapping(segment_, sizeof(Segment), fd_, protectionOf(access), GuardRole::kClient);
+}
+
+int SegmentClient::openChecked(std::uint32_t expected_abi) {
+  const std::string name = path_.substr(std::strlen("/nacelle-"));
+  const bool emergency = access_ == Access::kEmergency;
+  // Non-blocking: a FIFO at the path must not hang a client in open().
+  const int fd =
+      ::shm_open(path_.c_str(), (access_ == Access::kReadOnly ? O_RDONLY : O_RDWR) | O_NONBLOCK, 0);
+  if (fd < 0) {
+    if (errno == ENOENT) {
+      const std::int32_t holder = NameLock::holder(name);
+      if (holder > 0)
+        throw LinkError("nacelle-rt '" + name + "' (pid " + std::to_string(holder) +
+                        ") runs, but its segment " + path_ +
+                        " was removed by another process: no client can reach it; it stops "
+                        "the robot and exits on its own once it notices (within a second)");
+      throw LinkError("no nacelle-rt runs as '" + name + "' (no " + path_ + ")");
+    }
+    throw LinkError(systemError("cannot open " + path_));
+  }
+  const auto refuse = [fd](const std::string& problem) {
+    ::close(fd);
+    throw LinkError(problem);
+  };
+  struct stat info {};
+  if (::fstat(fd, &info) != 0) refuse(systemError("cannot inspect " + path_));
+  if (!S_ISREG(info.st_mode))
+    refuse(path_ + " is not a shared-memory segment (not a regular file): refusing to attach");
+  if (info.st_uid != ::geteuid()) {
+    const std::string problem = path_ + " belongs to uid " + std::to_string(info.st_uid) +
+                                ", not to us (uid " + std::to_string(::geteuid()) + ")";
+    if (!emergency) refuse(problem + ": refusing to attach");
+    doubts_ += (doubts_.empty() ? "" : "; ") + problem;
+  }
+  if ((info.st_mode & 077) != 0) {
+    char mode[8];
+    std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(info.st_mode & 07777));
+    const std::string problem = path_ + " is readable or writable by others (mode " + mode + ")";
+    if (!emergency) refuse(problem + ": refusing to attach");
+    doubts_ += (doubts_.empty() ? "" : "; ") + problem;
+  }
+  const auto file_size = static_cast<std::size_t>(info.st_size);
+  if (file_size < sizeof(Segment) && (emergency || file_size < sizeof(SegmentHeader)))
+    refuse(path_ + " is " + std::to_string(file_size) + " bytes, smaller than a Nacelle segment (" +
+           std::to_string(sizeof(Segment)) + "): truncated by another process, or not one");
+  // Read the header alone first: a segment of another ABI may have another size.
+  void* head = ::mmap(nullptr, sizeof(SegmentHeader), PROT_READ, MAP_SHARED, fd, 0);
+  if (head == MAP_FAILED) refuse(systemError("cannot map " + path_));
+  const auto* h = static_cast<const SegmentHeader*>(head);
+  // The header is read several times: nacelle-rt restores a scribbled header every cycle, so
+  // one read that looks wrong may be a scribbler's, and a few periods later it is right again.
+  std::string problem;
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    const std::uint64_t magic = h->magic.load(std::memory_order_acquire);
+    const std::uint32_t abi = h->abi_version, size = h->layout_size;
+    rt_pid_ = h->rt_pid;
+    if (magic != kMagic)
+      problem = path_ + " is not a ready Nacelle segment (bad magic; nacelle-rt starting or gone?)";
+    else if (abi != expected_abi)
+      problem = path_ + " speaks link ABI " + std::to_string(abi) + ", this program speaks " +
+                std::to_string(expected_abi) +
+                ": use matching builds of nacelle-rt and its clients";
+    else if (size != sizeof(Segment))
+      problem = path_ + " says its layout is " + std::to_string(size) +
+                " bytes, this program's is " + std::to_string(sizeof(Segment));
+    else if (file_size < sizeof(Segment))
+      problem = path_ + " is " + std::to_string(file_size) + " bytes, this program's layout is " +
+                std::to_string(sizeof(Segment)) + ": truncated by another process?";
+    else
+      problem.clear();
+    // No magic at all is a segment being made or an RT that has ended, not a scribble.
+    if (problem.empty() || (magic == 0 && !emergency)) break;
+    const timespec ms{0, 1'000'000};
+    ::nanosleep(&ms, nullptr);
+  }
+  ::munmap(head, sizeof(SegmentHeader));
+  if (!problem.empty()) {
+    if (!emergency) refuse(problem);
+    doubts_ += (doubts_.empty() ? "" : "; ") + problem;
+  }
+  return fd;
 }
 
 SegmentClient::~SegmentClient() {
-  if (segment_ != nullptr) ::munmap(segment_, sizeof(Segment));
+  if (segment_ != nullptr) {
+    unguardMapping(guard_);
+    ::munmap(segment_, sizeof(Segment));
+  }
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool SegmentClient::lost() const {
+  return guardLost(guard_);
+}
+
+bool SegmentClient::reattach() {
+  int fd = -1;
+  try {
+    doubts_.clear();
+    fd = openChecked(expected_abi_);
+  } catch (const LinkError&) {
+    return false;
+  }
+  void* memory =
+      ::mmap(segment_, sizeof(Segment), protectionOf(access_), MAP_SHARED | MAP_FIXED, fd, 0);
+  if (memory == MAP_FAILED) {
+    ::close(fd);
+    return false;
+  }
+  unguardMapping(guard_);
+  ::close(fd_);
+  fd_ = fd;
+  guard_ = guardMapping(segment_, sizeof(Segment), fd_, protectionOf(access_), GuardRole::kClient);
+  return true;
 }
 
 bool SegmentClient::rtAlive() const {
-  return segment_->header.magic.load(std::memory_order_acquire) == kMagic &&
-         processAlive(segment_->header.rt_pid);
+  return segment_->header.magic.load(std::memory_order_acquire) == kMagic && processAlive(rt_pid_);
 }
 
 }  // namespace nacelle::link

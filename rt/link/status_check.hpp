@@ -27,6 +27,10 @@ inline const char* statusImplausibility(const Status& s) {
     return "no such comparison state";
   if (s.comparison_runs_done > 3) return "more comparison runs than strategies";
   if (s.estop_slot > kClientSlots) return "e-stop slot is not a client slot";
+  if (static_cast<std::uint32_t>(s.estop_source) >
+      static_cast<std::uint32_t>(EstopSource::kSegmentTruncated))
+    return "no such e-stop source";
+  if (s.rt_heartbeat_ns < 0) return "its last cycle is before the clock's start";
   if (s.recovery > 1) return "limit recovery flag is not 0 or 1";
   if (!std::isfinite(s.time) || s.time < 0.0) return "time is not a time";
   if (!std::isfinite(s.lag_ms)) return "lag is not a number";

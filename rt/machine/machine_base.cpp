@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "link/link_names.hpp"
+#include "link/segment_guard.hpp"
 #include "trajectory/motion_profile.hpp"
 
 namespace nacelle::machine {
@@ -37,6 +38,7 @@ MachineBase::MachineBase(link::Segment& segment, double period, double watchdog_
               segment.header.abi_version,
               segment.header.layout_size,
               segment.header.robot,
+              segment.header.host_pid,
               segment.header.period_ns,
               segment.header.rt_pid,
               segment.header.telemetry_slots} {}
@@ -45,12 +47,14 @@ void MachineBase::checkHeader() {
   link::SegmentHeader& h = segment_.header;
   if (h.magic.load(std::memory_order_acquire) == header_.magic &&
       h.abi_version == header_.abi_version && h.layout_size == header_.layout_size &&
-      h.robot == header_.robot && h.period_ns == header_.period_ns && h.rt_pid == header_.rt_pid &&
+      h.robot == header_.robot && h.host_pid == header_.host_pid &&
+      h.period_ns == header_.period_ns && h.rt_pid == header_.rt_pid &&
       h.telemetry_slots == header_.telemetry_slots)
     return;
   h.abi_version = header_.abi_version;
   h.layout_size = header_.layout_size;
   h.robot = header_.robot;
+  h.host_pid = header_.host_pid;
   h.period_ns = header_.period_ns;
   h.rt_pid = header_.rt_pid;
   h.telemetry_slots = header_.telemetry_slots;
@@ -58,6 +62,25 @@ void MachineBase::checkHeader() {
   event(link::EventLevel::kError, 0,
         "segment header overwritten by another process: restored; robot stopped");
   if (state_ == MachineState::kMoving) startStop(false, "segment header overwritten");
+}
+
+void MachineBase::watchSegmentFile(int guard_handle) {
+  segment_guard_ = guard_handle;
+  segment_repairs_seen_ = link::guardRepairs(guard_handle);
+}
+
+void MachineBase::checkSegmentFile() {
+  if (segment_guard_ < 0) return;
+  const std::uint64_t repairs = link::guardRepairs(segment_guard_);
+  if (repairs == segment_repairs_seen_) return;
+  segment_repairs_seen_ = repairs;
+  safetyEvent(link::EventLevel::kError,
+              "E-STOP: the segment's file was truncated by another process: its size is "
+              "restored, what it held (client slots, e-stop word, rings) was lost");
+  // The word's zeroed count is part of the same loss, not another press.
+  estop_requests_seen_ = segment_.header.estop_requests.load(std::memory_order_acquire);
+  disable_requests_seen_ = segment_.header.disable_requests.load(std::memory_order_acquire);
+  engageEstop(0, kSegmentTruncated);
 }
 
 void MachineBase::beginCycle(std::int64_t now_ns) {
@@ -69,12 +92,22 @@ void MachineBase::beginCycle(std::int64_t now_ns) {
           : period_;
   previous_now_ns_ = now_ns;
   if (time() >= event_window_end_) rollEventWindow();
-  readEstopWord();  // first: nothing a client queued can delay it
+  checkSegmentFile();  // first: a lost file is an e-stop, and it zeroed the words below
+  readEstopWord();     // then: nothing a client queued can delay it
   readDisableWord();
   checkHeader();
   if (shutdown_) {
     shutdown_ = false;
-    if (drives_enabled_) startStop(true, "shutting down");
+    if (orphaned_)
+      safetyEvent(link::EventLevel::kError,
+                  "the process that hosts this machine is gone: controlled stop, drives off; "
+                  "no enable until it is started again");
+    if (enabling_) {  // nothing moved yet: the enables simply drop
+      enabling_ = false;
+      drives_enabled_ = false;
+      enterState(MachineState::kDisabled);
+    }
+    if (drives_enabled_) startStop(true, orphaned_ ? "its host is gone" : "shutting down");
   }
   drainCommands(now_ns);
   if (amplifier_reset_pending_) advanceAmplifierReset();
@@ -155,7 +188,7 @@ void MachineBase::readEstopWord() {
   const std::uint64_t requests = segment_.header.estop_requests.load(std::memory_order_acquire);
   if (requests == estop_requests_seen_) return;
   estop_requests_seen_ = requests;
-  engageEstop(segment_.header.estop_pid.load(std::memory_order_acquire), -1);
+  engageEstop(segment_.header.estop_pid.load(std::memory_order_acquire), kEstopWord);
 }
 
 void MachineBase::readDisableWord() {
@@ -187,13 +220,17 @@ void MachineBase::engageEstop(std::int32_t pid, int slot) {
   else if (slot >= 0)
     event(link::EventLevel::kWarning, 0, "E-STOP pressed again by pid %d (client slot %d)", pid,
           slot);
-  else if (slot == -1 && latching)
+  else if (slot == kEstopWord && latching)
     safetyEvent(link::EventLevel::kWarning, "E-STOP pressed by pid %d (e-stop word)", pid);
-  else if (slot == -1)
+  else if (slot == kEstopWord)
     event(link::EventLevel::kWarning, 0, "E-STOP pressed again by pid %d (e-stop word)", pid);
   if (state_ != MachineState::kEstop) estop_ns_ = now_ns_;
   estop_pid_ = pid;
   estop_slot_ = slot < 0 ? -1 : slot;
+  estop_source_ = slot >= 0             ? link::EstopSource::kClientSlot
+                  : slot == kEstopWord  ? link::EstopSource::kEstopWord
+                  : slot == kEstopChain ? link::EstopSource::kEstopChain
+                                        : link::EstopSource::kSegmentTruncated;
   if (enabling_) {  // nothing moved yet: the enables simply drop
     enabling_ = false;
     drives_enabled_ = false;
@@ -363,6 +400,11 @@ void MachineBase::onSetBlend(const link::Command&, link::Reply& reply) {
 }
 
 void MachineBase::onEnableCommand(const link::Command& c, link::Reply& reply) {
+  if (orphaned_) {
+    reject(reply, link::RejectReason::kBadState,
+           "the process that hosts this machine (nacelle-hal) is gone: start nacelle-hal again");
+    return;
+  }
   if (state_ == MachineState::kEstop) {
     reject(reply, link::RejectReason::kBadState, "E-STOP latched (pressed by pid %d): reset first",
            estop_pid_);
@@ -451,6 +493,7 @@ void MachineBase::completeReset(int client) {
   fault_drives_ = 0;
   estop_pid_ = 0;
   estop_slot_ = -1;
+  estop_source_ = link::EstopSource::kNone;
   initialised_ = false;  // re-estimate from scratch
   onReset();
   enterState(MachineState::kDisabled);
@@ -461,6 +504,9 @@ void MachineBase::advanceAmplifierReset() {
   const bool client_here = generationOf(amplifier_reset_client_) == amplifier_reset_generation_;
   link::Reply& reply = amplifier_reset_reply_;
   reply.cycle = cycle_;
+  // A pulse, not a level: the reply waits until the outputs are FALSE again (the faults may
+  // clear at the pulse's rising edge, 20 ms before its end).
+  if (still == 0 && amplifierResetPulsing() && now_ns_ <= amplifier_reset_deadline_ns_) return;
   if (still == 0) {
     amplifier_reset_pending_ = false;
     if (estop_chain_open_) {  // opened while we waited
@@ -696,11 +742,6 @@ void MachineBase::fault(const char* format, ...) {
 void MachineBase::event(link::EventLevel level, std::uint32_t code, const char* format, ...) {
   va_list args;
   va_start(args, format);
-  if (level == link::EventLevel::kError) {
-    publishEvent(level, code, format, args);
-    va_end(args);
-    return;
-  }
   EventKind* kind = nullptr;
   for (EventKind& k : event_kinds_) {
     if (k.format == format || k.format == nullptr) {
@@ -794,6 +835,8 @@ void MachineBase::fillStatus(link::Status& st, std::int64_t now_ns,
   st.estop_pid = state_ == MachineState::kEstop ? estop_pid_ : 0;
   st.estop_slot = state_ == MachineState::kEstop ? static_cast<std::uint32_t>(estop_slot_ + 1) : 0;
   st.estop_ns = state_ == MachineState::kEstop ? estop_ns_ : 0;
+  st.estop_source = state_ == MachineState::kEstop ? estop_source_ : link::EstopSource::kNone;
+  st.estop_requests_seen = estop_requests_seen_;
 }
 
 }  // namespace nacelle::machine

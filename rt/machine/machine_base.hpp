@@ -42,12 +42,22 @@ class MachineBase {
   void setClock(Clock clock) { clock_ = clock; }
   /// Controlled stop and disable, as on SIGTERM; call cycle() until drivesOff().
   void requestShutdown() { shutdown_ = true; }
+  /// Its host (nacelle-hal) is gone: a controlled stop, drives off, and no enable ever again in
+  /// this machine's life (nobody would be there to stop it). RT-safe.
+  void orphan() {
+    orphaned_ = true;
+    shutdown_ = true;
+  }
   /// The drives are switched off (Disabled, Fault, or an e-stop whose stop has ended).
   bool drivesOff() const { return !drives_enabled_; }
   /// The hardware e-stop chain (HAL's estop-ok pin), before each cycle(): its opening latches
   /// the e-stop in that cycle, and Reset is refused while it stays open. Fail-safe: a broken
   /// chain reads open.
   void setEstopChain(bool closed);
+  /// The segment guard's handle of the mapping this machine runs on (SegmentOwner::guard()):
+  /// each repair of its file is an e-stop, since the file's pages (client slots, the e-stop
+  /// word, the rings) were lost with it.
+  void watchSegmentFile(int guard_handle);
   /// What the real-time setup obtained, for the status block and telemetry (kRt* flags).
   void setRealtime(std::uint32_t flags, int priority, int cpu) {
     rt_flags_ = flags;
@@ -97,6 +107,8 @@ class MachineBase {
   virtual void onReset() {}
   /// Pulses the drives' fault-reset outputs; false if they have none.
   virtual bool pulseAmplifierReset() { return false; }
+  /// The pulse is still high (or about to be): the reset waits for its end.
+  virtual bool amplifierResetPulsing() const { return false; }
   /// A motion is abandoned (stop or fault): cancel what depends on it.
   virtual void onAbandon(const char* why) { (void)why; }
   /// Entering `next` (ARCHI cancels a move still being checked).
@@ -186,9 +198,10 @@ class MachineBase {
   bool clientAlive(int client, std::uint32_t generation, std::int64_t now_ns) const;
   void finishMotion(std::uint32_t result);
   void startStop(bool disable_after, const char* why);
-  static constexpr int kEstopChain = -2;  ///< engageEstop's slot for the hardware chain
-  /// E-stop from process `pid` through client slot `slot` (-1: the header's e-stop word,
-  /// kEstopChain: the hardware chain):
+  static constexpr int kEstopWord = -1;         ///< engageEstop's slot for the header's word
+  static constexpr int kEstopChain = -2;        ///< ... for the hardware chain
+  static constexpr int kSegmentTruncated = -3;  ///< ... for the segment's file losing its pages
+  /// E-stop from process `pid` through client slot `slot` (or one of the sources above):
   /// latched in E-STOP, a controlled stop if the drives are on, then drives off.
   void engageEstop(std::int32_t pid, int slot);
   void fault(const char* format, ...) __attribute__((format(printf, 2, 3)));
@@ -196,7 +209,8 @@ class MachineBase {
   /// An event for the log and the clients. Rate-limited per kind (its format): at most
   /// kEventsPerKind a second, the rest summed up once a second ("N more like it"), so that a
   /// flood (a client sending garbage) can neither fill the disk nor push older events out of
-  /// the ring. Errors are never limited.
+  /// the ring. Errors are limited the same way (a scribbler can make one every cycle); the
+  /// e-stops and what else must never be dropped go through safetyEvent.
   void event(link::EventLevel level, std::uint32_t code, const char* format, ...)
       __attribute__((format(printf, 4, 5)));
   /// An event never limited: the e-stop and what it does.
@@ -273,6 +287,8 @@ class MachineBase {
   /// The header as nacelle-rt wrote it; a scribbled one is restored and the robot stopped, so
   /// that clients can attach again and nothing moves on a segment in doubt.
   void checkHeader();
+  /// E-stops once for each repair the segment guard made of the file since the last cycle.
+  void checkSegmentFile();
   /// The controlled stop itself (abandon the motion, ramp down from the setpoint).
   void beginStop(const char* why);
   /// Enable, disable, e-stop, reset, abort; false for any other command.
@@ -329,6 +345,7 @@ class MachineBase {
     std::uint64_t magic;
     std::uint32_t abi_version, layout_size;
     link::RobotKind robot;
+    std::int32_t host_pid;
     std::int64_t period_ns;
     std::int32_t rt_pid;
     std::uint32_t telemetry_slots;
@@ -348,6 +365,12 @@ class MachineBase {
   std::int64_t enable_deadline_ns_ = 0;
   bool estop_chain_open_ = false;
   int estop_slot_ = -1;
+  bool orphaned_ = false;
+  link::EstopSource estop_source_ = link::EstopSource::kNone;
+  /// The segment guard's handle (-1: none) and the repairs of the file it had made when the
+  /// cycle last looked.
+  int segment_guard_ = -1;
+  std::uint64_t segment_repairs_seen_ = 0;
   link::Event event_{};
   link::Reply reply_{};
 };

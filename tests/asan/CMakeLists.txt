@@ -10,6 +10,8 @@ add_executable(link_asan_test
   ${PROJECT_SOURCE_DIR}/rt/link/segment.cpp
   ${PROJECT_SOURCE_DIR}/rt/link/link_client.cpp
   ${PROJECT_SOURCE_DIR}/rt/link/link_names.cpp
+  ${PROJECT_SOURCE_DIR}/rt/link/name_lock.cpp
+  ${PROJECT_SOURCE_DIR}/rt/link/segment_guard.cpp
 )
 set_target_properties(link_asan_test PROPERTIES UNITY_BUILD OFF)
 target_include_directories(link_asan_test PRIVATE ${PROJECT_SOURCE_DIR}/rt)

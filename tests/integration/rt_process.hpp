@@ -119,6 +119,14 @@ class RtProcess {
     return exit_code_;
   }
 
+  /// Waits for it to end on its own: its exit status, -1 if it still runs after `timeout`.
+  int wait(std::chrono::milliseconds timeout) {
+    if (exited_) return exit_code_;
+    exit_code_ = waitExit(pid_, timeout);
+    exited_ = exit_code_ >= 0;
+    return exit_code_;
+  }
+
   void kill9() {
     ::kill(pid_, SIGKILL);
     exit_code_ = waitExit(pid_, std::chrono::seconds(5));

@@ -61,7 +61,7 @@ TEST(RtSafety, EstopGetsThroughWithEverySlotTakenAndReadersRunning) {
   // Latched, and shown as such.
   EXPECT_EQ(mover.request(command(CommandType::kEnable)).reason, link::RejectReason::kBadState);
   EXPECT_EQ(ctl({"--name", rt.name(), "status"}, &err, &out), 0) << err;
-  EXPECT_NE(out.find("e-stop (latched, pressed by pid"), std::string::npos) << out;
+  EXPECT_NE(out.find("e-stop (latched by pid"), std::string::npos) << out;
   std::this_thread::sleep_for(100ms);
   EXPECT_NE(rt.log().find("E-STOP pressed by pid"), std::string::npos) << rt.log();
   for (const pid_t w : watchers) EXPECT_EQ(waitExit(w, 10s), 0) << "watchers saw every sample";

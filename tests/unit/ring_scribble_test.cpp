@@ -78,6 +78,28 @@ TEST(RingScribble, AScribbledCountNeitherBlindsNorCountsAsLoss) {
   EXPECT_EQ(reader.missed(), 0u);
 }
 
+TEST(RingScribble, ACountOfTwoToTheSixtyThirdIsNoCountAndSkipsNothing) {
+  // 2 · 2^63 overflows to 0, the sequence of a slot never written: it once looked plausible,
+  // and the reader ran a ring ahead of the writer, never to see its records again.
+  auto ring = std::make_unique<Ring>();
+  std::uint64_t index = 0;
+  for (; index < 10; ++index) ring->publishAt(index, record(index));
+  Reader reader(*ring, true);
+  for (const std::uint64_t count : {std::uint64_t{1} << 63, (std::uint64_t{1} << 63) + 1,
+                                    std::uint64_t{1} << 62 | 1, ~std::uint64_t{0} / 2 + 1}) {
+    EXPECT_FALSE(ring->plausibleCount(count)) << count;
+    Scribbler(*ring).count(count);
+    Record r;
+    EXPECT_FALSE(reader.next(r));
+    ring->publishAt(index, record(index));
+    Scribbler(*ring).count(count);
+    ASSERT_TRUE(reader.next(r)) << count;
+    EXPECT_EQ(r.value, index);
+    ++index;
+  }
+  EXPECT_EQ(reader.missed(), 0u);
+}
+
 TEST(RingScribble, AReaderThatStartsOnAScribbledCountStartsAtTheNewestRecord) {
   auto ring = std::make_unique<Ring>();
   for (std::uint64_t i = 0; i < 300; ++i) ring->publishAt(i, record(i));

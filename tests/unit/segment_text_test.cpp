@@ -4,6 +4,7 @@
 // fixed-size text (AddressSanitizer found both). Every read path copies, then terminates.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <cstring>
 
 #include "link/broadcast_ring.hpp"
@@ -30,6 +31,20 @@ TEST(SegmentText, AnEventReadFromTheRingEndsWithinItsText) {
   Event read;
   ASSERT_TRUE(reader.next(read));
   EXPECT_EQ(strnlen(read.text, sizeof read.text), sizeof read.text - 1);
+}
+
+TEST(SegmentText, ControlBytesAndBrokenUtf8ReadAsQuestionMarks) {
+  Event e;
+  // An ANSI escape that would clear a terminal, a bell, a lone continuation byte, a truncated
+  // sequence, a C1 CSI; and the RT's own UTF-8 (θ, …) kept as it is.
+  std::snprintf(e.text, sizeof e.text, "%s",
+                "a\x1b[2Jb\x07"
+                "c\x80"
+                "d\xe2\x80"
+                "e\xc2\x9b"
+                "f θ … ok");
+  sanitize(e);
+  EXPECT_STREQ(e.text, "a?[2Jb?c?d??e??f θ … ok");
 }
 
 TEST(SegmentText, AReplyIsTerminatedToo) {

@@ -128,7 +128,8 @@ void MachinePanel::refresh() {
     state_->setText(text);
     restyle(state_, QString("color: %1;").arg(kColours[index]));
     state_->setToolTip(state == link::MachineState::kEstop
-                           ? QString("pressed by pid %1; Reset to leave it").arg(s.estop_pid)
+                           ? QString("latched by %1; Reset to leave it")
+                                 .arg(QString::fromStdString(link::estopSourceText(s)))
                        : s.recovery != 0
                            ? QString("enabled beyond a soft limit: only slow jogs back inside")
                            : QString());
