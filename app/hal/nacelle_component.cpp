@@ -3,7 +3,7 @@
 // supervisor, every safety function) in a HAL thread, its drives on HAL pins, its clients on the
 // same shared-memory segment /nacelle-NAME as nacelle-rt's.
 //
-//   loadrt nacelle robot=archi|dextar [name=NAME] [config=FILE] [owner=UID]
+//   loadrt nacelle robot=archi|dextar [name=NAME] [config=FILE] [owner=UID] [host=PID]
 //                  [timebase=wall|cycles] [velocity=position|feedback]
 //   addf nacelle.update servo-thread
 //
@@ -15,7 +15,11 @@
 //
 // rtapi_app_main (not real time) loads the configuration, creates the segment and the machine
 // and exports the pins; any failure unloads with the reason in HAL's log and leaves nothing.
-// update() is the RT path: noexcept, no allocation, no lock, no system call but the clock's.
+// update() is the RT path: noexcept, no allocation, no lock, no system call but the clock's
+// (and, at its first call, the scheduler queries that say what the thread obtained).
+// A watcher thread (not real time) watches the host, nacelle-hal (host=, or $NACELLE_HOST_PID):
+// once it is gone, however it ended, the machine makes its controlled stop and switches the
+// drives off, and enables nothing again; it also keeps the segment's file whole.
 #include <hal.h>
 #include <rtapi.h>
 #include <rtapi_app.h>
@@ -27,11 +31,16 @@
 #include <unistd.h>
 
 #include <array>
+#include <atomic>
+#include <chrono>
+#include <cstdarg>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include "config/archi_config.hpp"
 #include "config/config_error.hpp"
@@ -54,6 +63,10 @@ char* config = nullptr;
 RTAPI_MP_STRING(config, "robot configuration file (default: Nacelle's for the robot)")
 int owner = -1;
 RTAPI_MP_INT(owner, "uid the segment is given to (default: the user rtapi_app runs as)")
+int host = 0;
+RTAPI_MP_INT(host,
+             "pid of the process hosting this HAL (nacelle-hal; default $NACELLE_HOST_PID): "
+             "its death is a controlled stop and drives off")
 char* timebase = nullptr;
 RTAPI_MP_STRING(timebase,
                 "how motions advance: wall (the wall clock, a real robot; the default) "
@@ -116,6 +129,17 @@ struct Instance {
   loop::LoopStatistics statistics;
   machine::CycleTiming timing;
   std::string segment_path;
+  /// The host watcher's verdict, read by update(): set once, acted on once.
+  std::int32_t host_pid = 0;
+  std::atomic<bool> host_gone{false};
+  bool orphaned = false;
+  std::atomic<bool> stop_watching{false};
+  std::thread watcher;
+
+  ~Instance() {
+    stop_watching.store(true);
+    if (watcher.joinable()) watcher.join();
+  }
 };
 
 int g_component = -1;
@@ -139,12 +163,13 @@ class AsOwner {
 };
 
 /// `rtapi_app exit` (halrun -U) ends the process without rtapi_app_exit(): the segment must
-/// not outlive it. Only unlinked here; the HAL thread may still be using the mapping.
+/// not outlive it. Only unlinked here, and only if the file at its path is still ours; the HAL
+/// thread may still be using the mapping.
 struct SegmentUnlinker {
   ~SegmentUnlinker() {
     if (g_instance == nullptr || g_instance->segment_path.empty()) return;
     AsOwner as_owner;
-    shm_unlink(g_instance->segment_path.c_str());
+    if (!g_instance->segment->fileGone()) shm_unlink(g_instance->segment_path.c_str());
   }
 } g_unlinker;
 
@@ -259,6 +284,11 @@ void update(void* arg, long period) noexcept {
     in.timing.compute = in.statistics.compute.figures();
   }
 
+  if (!in.orphaned && in.host_gone.load(std::memory_order_acquire)) {
+    in.orphaned = true;
+    if (in.archi) in.archi->orphan();
+    if (in.dextar) in.dextar->orphan();
+  }
   if (in.archi_drives) requestCalibration<4>(in.archi_drives->amplifiers(), pins);
   if (in.dextar_motors) requestCalibration<2>(in.dextar_motors->amplifiers(), pins);
   const bool estop_ok = *pins.estop_ok;
@@ -283,6 +313,50 @@ void update(void* arg, long period) noexcept {
   ++in.statistics.cycles;
   in.previous_compute_us = 1e-3 * static_cast<double>(monotonicNs() - now);
   in.statistics.compute.record(in.previous_compute_us);
+}
+
+/// The watcher thread: every 5 ms whether the host lives (a SIGKILLed nacelle-hal is a zombie
+/// until its parent reaps it, and a zombie has died), a few times a second the segment's file.
+/// Not RT: it runs beside the HAL thread and only sets a flag that update() reads.
+/// The watcher's words: rtapi_app's master sends rtapi_print_msg to syslog once it runs on its
+/// own, where nobody looks; its stderr is the HAL log nacelle-hal gave it.
+void say(const char* format, ...) __attribute__((format(printf, 1, 2)));
+void say(const char* format, ...) {
+  va_list args;
+  va_start(args, format);
+  std::fprintf(stderr, "%s: ", kComponent);
+  std::vfprintf(stderr, format, args);
+  std::fputc('\n', stderr);
+  std::fflush(stderr);
+  va_end(args);
+}
+
+void watchHost(Instance& in) {
+  using namespace std::chrono_literals;
+  int round = 0;
+  bool said_file = false;
+  while (!in.stop_watching.load()) {
+    if (in.host_pid > 0 && !in.host_gone.load() && !link::processAlive(in.host_pid)) {
+      in.host_gone.store(true, std::memory_order_release);
+      say("its host nacelle-hal (pid %d) is gone without unloading HAL: controlled stop, "
+          "drives off; nothing enables this machine again. Start nacelle-hal again: it cleans "
+          "this HAL up",
+          in.host_pid);
+    }
+    if (++round % 40 == 0) {
+      AsOwner as_owner;
+      if (in.segment->keepWhole())
+        say("%s was truncated by another process: its size is restored", in.segment_path.c_str());
+      if (!said_file && in.segment->fileGone()) {
+        said_file = true;
+        in.host_gone.store(true, std::memory_order_release);
+        say("/dev/shm%s was removed by another process: no client can reach this machine, the "
+            "e-stop included: controlled stop, drives off",
+            in.segment_path.c_str());
+      }
+    }
+    std::this_thread::sleep_for(5ms);
+  }
 }
 
 bool memoryLocked() {
@@ -335,6 +409,13 @@ int build() {
     return fail("name=" + instance + ": ", e.what());
   }
   in->segment_path = in->segment->path();
+  in->host_pid = host;
+  if (in->host_pid == 0)
+    if (const char* env = std::getenv("NACELLE_HOST_PID"); env != nullptr)
+      in->host_pid = static_cast<std::int32_t>(std::strtol(env, nullptr, 10));
+  if (in->host_pid < 0 || (in->host_pid > 0 && !link::processAlive(in->host_pid)))
+    return fail("host=", std::to_string(in->host_pid) + ": no such process");
+  in->segment->segment().header.host_pid = in->host_pid;
 
   g_component = hal_init(kComponent);
   if (g_component < 0) return fail("", "hal_init failed (a second nacelle in this HAL?)");
@@ -367,6 +448,7 @@ int build() {
         in->dextar_config, machine::DextarMachineSettings{}, in->segment->segment(),
         *in->dextar_motors);
     in->dextar->setClock(machine_clock);
+    in->dextar->watchSegmentFile(in->segment->guard());
   } else {
     const std::array<drives::AmplifierCalibration, 4> calibration =
         startCalibration<4>(in->archi_config.hardware, velocity_pins, period);
@@ -375,10 +457,12 @@ int build() {
     in->archi = std::make_unique<machine::ArchiMachine>(
         in->archi_config, machine::MachineSettings{}, in->segment->segment(), *in->archi_drives);
     in->archi->setClock(machine_clock);
+    in->archi->watchSegmentFile(in->segment->guard());
   }
   in->memory_locked = memoryLocked();
   r = hal_export_funct("nacelle.update", update, in.get(), 1, 0, g_component);
   if (r != 0) return fail("", "cannot export nacelle.update (" + std::to_string(r) + ")");
+  in->watcher = std::thread(watchHost, std::ref(*in));
   g_instance = in.release();
   rtapi_print_msg(RTAPI_MSG_INFO,
                   "%s: %s at %.0f Hz on /dev/shm%s; addf %s.update to a thread of that period\n",

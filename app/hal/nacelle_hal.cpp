@@ -4,7 +4,10 @@
 // what rtapi_app needs (the components in LinuxCNC's module folder, a fallback uid as root, the
 // $(NACELLE_*) variables the shipped .hal files use), waits until the segment /nacelle-NAME is
 // up, says whether the HAL thread got real time, and on a signal stops the robot, then unloads
-// HAL so that nothing is left: no rtapi_app, no segment, no HAL shared memory.
+// HAL so that nothing is left: no rtapi_app, no segment, no HAL shared memory. It exits only
+// once rtapi_app is gone. The machine watches it (NACELLE_HOST_PID): if nacelle-hal dies
+// without unloading, the machine stops and switches the drives off on its own, and the next
+// nacelle-hal (or `nacelle-hal --cleanup`) unloads the HAL it left.
 #include <fcntl.h>
 #include <pwd.h>
 #include <signal.h>
@@ -13,6 +16,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -130,6 +134,83 @@ void printNew(const std::string& log, std::streamoff& seen) {
   }
 }
 
+/// Waits until process `pid` is gone (or a zombie); false after `timeout`.
+bool waitGone(int pid, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (nacelle::link::processAlive(pid)) {
+    if (std::chrono::steady_clock::now() >= end) return false;
+    std::this_thread::sleep_for(10ms);
+  }
+  return true;
+}
+
+/// What HAL a nacelle-hal of `name` left: the rtapi_app pid whose machine's segment names a
+/// host that is gone, 0 if none. `why` says what runs instead when it is not ours to clean.
+int leftoverHal(const std::string& name, const std::vector<int>& running, std::string& why) {
+  try {
+    const nacelle::link::LinkMonitor monitor(name, nacelle::link::Access::kEmergency);
+    const nacelle::link::SegmentHeader& h = monitor.header();
+    const int rtapi = monitor.rtPid();
+    if (std::find(running.begin(), running.end(), rtapi) == running.end()) {
+      why = "HAL already runs (rtapi_app pid " + std::to_string(running.front()) +
+            "), not with Nacelle's machine '" + name + "': stop it first";
+      return 0;
+    }
+    if (h.host_pid > 0 && nacelle::link::processAlive(h.host_pid)) {
+      why = "HAL already runs Nacelle's machine '" + name + "' under nacelle-hal pid " +
+            std::to_string(h.host_pid) + ": stop that one first (kill " +
+            std::to_string(h.host_pid) + ")";
+      return 0;
+    }
+    return rtapi;
+  } catch (const nacelle::link::LinkError&) {
+    why = "HAL already runs (rtapi_app pid " + std::to_string(running.front()) +
+          "), not with Nacelle's machine '" + name +
+          "': LinuxCNC has one HAL per machine; stop it first";
+    return 0;
+  }
+}
+
+/// Unloads the HAL a dead nacelle-hal of `name` left (rtapi_app `pid`): the drives off first
+/// (its machine did so when the host died; the disable word makes sure), then HAL's own
+/// unload, then rtapi_app's end. False if rtapi_app would not go.
+bool cleanUp(const std::string& name, int pid, const std::string& log) {
+  std::fprintf(stderr,
+               "nacelle-hal: cleaning up the HAL a dead nacelle-hal left as '%s' (rtapi_app pid "
+               "%d; its log: %s)\n",
+               name.c_str(), pid, log.c_str());
+  try {
+    nacelle::link::LinkMonitor monitor(name, nacelle::link::Access::kEmergency);
+    monitor.requestDisable();
+    const auto end = std::chrono::steady_clock::now() + 3s;
+    while (std::chrono::steady_clock::now() < end) {
+      const nacelle::link::Status s = monitor.status();
+      if (s.state != nacelle::link::MachineState::kEnabled &&
+          s.state != nacelle::link::MachineState::kMoving &&
+          s.state != nacelle::link::MachineState::kStopping)
+        break;
+      std::this_thread::sleep_for(10ms);
+    }
+  } catch (const nacelle::link::LinkError& e) {
+    std::fprintf(stderr, "nacelle-hal: its machine did not answer (%s)\n", e.what());
+  }
+  run({"halcmd", "stop"}, log);
+  run({"halcmd", "unload", "all"}, log);
+  run({"/usr/lib/linuxcnc/realtime", "stop"}, log);
+  if (!waitGone(pid, 5s)) {
+    // HAL's unload did not end it (halcmd reached another rtapi_app socket?): the drives are
+    // off, so its end is no motion.
+    ::kill(pid, SIGTERM);
+    if (!waitGone(pid, 2s)) ::kill(pid, SIGKILL);
+    if (!waitGone(pid, 2s)) return false;
+    run({"/usr/lib/linuxcnc/realtime", "stop"}, log);
+  }
+  std::error_code error;
+  fs::remove("/dev/shm/nacelle-" + name, error);
+  fs::remove(std::getenv("RTAPI_FIFO_PATH"), error);
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -139,13 +220,17 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "nacelle-hal " NACELLE_VERSION "\n" NACELLE_LICENCE_NOTICE);
   std::string name = "nacelle", config_file, hal_file;
   double timeout = 10.0;
+  bool cleanup_only = false;
   app.add_option("--name", name, "Instance name: clients attach to /nacelle-NAME ($(NACELLE_NAME))")
       ->default_val("nacelle");
   app.add_option("--config", config_file,
                  "Robot configuration for the .hal file's $(NACELLE_CONFIG) (default: Nacelle's)");
   app.add_option("--timeout", timeout, "Seconds to wait for the machine to come up")
       ->default_val(10.0);
-  app.add_option("file", hal_file, "The .hal file (resources/hal/archi-sim.hal, ...)")->required();
+  app.add_flag("--cleanup", cleanup_only,
+               "Only unload a HAL that a dead nacelle-hal of --name left running (drives off "
+               "first), then exit");
+  app.add_option("file", hal_file, "The .hal file (resources/hal/archi-sim.hal, ...)");
   if (const auto status = nacelle::app::parseCommandLine(app, argc, argv, "nacelle-hal"))
     return *status;
   try {
@@ -154,14 +239,12 @@ int main(int argc, char** argv) {
     return fail(std::string("--name: ") + e.what());
   }
   std::error_code error;
-  if (!fs::is_regular_file(hal_file, error)) return fail(hal_file + ": not a readable .hal file");
+  if (!cleanup_only && hal_file.empty()) return fail("file: a .hal file is required");
+  if (!cleanup_only && !fs::is_regular_file(hal_file, error))
+    return fail(hal_file + ": not a readable .hal file");
   if (!(timeout > 0.0 && timeout <= 600.0)) return fail("--timeout: expected 0 to 600 s");
   if (!config_file.empty() && !fs::is_regular_file(config_file, error))
     return fail("--config: " + config_file + " is not a file");
-  if (const std::vector<int> running = rtapiApps(); !running.empty())
-    return fail("HAL already runs (rtapi_app pid " + std::to_string(running.front()) +
-                "): LinuxCNC has one HAL per machine; stop it first (halrun -U)");
-
   // rtapi_app as root needs a user to fall back to, and a control socket that user may bind.
   if (::geteuid() == 0 && std::getenv("RTAPI_UID") == nullptr) {
     const passwd* nobody = ::getpwnam("nobody");
@@ -177,12 +260,26 @@ int main(int argc, char** argv) {
   setenv("NACELLE_CONFIG", fs::absolute(config_file, error).c_str(), 1);
   if (config_file.empty()) setenv("NACELLE_CONFIG", "", 1);
   setenv("NACELLE_OWNER", std::to_string(::getuid()).c_str(), 1);
+  // The machine watches this process: if it dies without unloading HAL, the robot stops.
+  setenv("NACELLE_HOST_PID", std::to_string(::getpid()).c_str(), 1);
+  const std::string log = "/tmp/nacelle-hal-" + name + ".log";
+
+  // A HAL left by a dead nacelle-hal of this name is ours to clean up; any other is not.
+  if (const std::vector<int> running = rtapiApps(); !running.empty()) {
+    std::string why;
+    const int leftover = leftoverHal(name, running, why);
+    if (leftover == 0) return fail(why);
+    if (!cleanUp(name, leftover, log)) return fail("the leftover rtapi_app would not end");
+  } else if (cleanup_only) {
+    std::fprintf(stderr, "nacelle-hal: no HAL runs: nothing to clean up\n");
+  }
+  if (cleanup_only) return 0;
+
   const fs::path module_dir = NACELLE_HAL_MODULE_DIR;
   std::string why;
   if (!placeComponents(module_dir, NACELLE_HAL_BUILD_DIR, why)) return fail(why);
-
-  const std::string log = "/tmp/nacelle-hal-" + name + ".log";
-  fs::remove(log, error);
+  // The previous run's log is kept beside the new one: after a crash it says what happened.
+  if (fs::exists(log, error)) fs::rename(log, log + ".previous", error);
   struct sigaction action {};
   action.sa_handler = onSignal;
   sigemptyset(&action.sa_mask);
@@ -191,10 +288,17 @@ int main(int argc, char** argv) {
   sigaction(SIGHUP, &action, nullptr);
 
   std::streamoff seen = 0;
+  // Exits only once rtapi_app is gone: a script that starts the next nacelle-hal at once must
+  // not find this one's HAL still running.
   const auto unload = [&] {
+    const std::vector<int> ours = rtapiApps();
     run({"halcmd", "stop"}, log);
     run({"halcmd", "unload", "all"}, log);
     run({"/usr/lib/linuxcnc/realtime", "stop"}, log);  // HAL's own shared memory, the socket
+    for (const int pid : ours)
+      if (!waitGone(pid, 5s))
+        std::fprintf(stderr, "nacelle-hal: rtapi_app pid %d is still running after unloading\n",
+                     pid);
     fs::remove(std::getenv("RTAPI_FIFO_PATH"), error);
     printNew(log, seen);
   };

@@ -24,6 +24,8 @@ class ActuatorInterface {
   /// Starts a pulse on the amplifiers' fault-reset outputs (over the next writes); false if
   /// these actuators have none, so that a fault clears at the amplifier itself or not at all.
   virtual bool pulseFaultReset() noexcept { return false; }
+  /// A fault-reset pulse is under way: its outputs were last written TRUE, or will be.
+  virtual bool faultResetPulsing() const noexcept { return false; }
 };
 
 }  // namespace nacelle::drives

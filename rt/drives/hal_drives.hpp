@@ -23,6 +23,7 @@ class PinActuators : public Interface {
     amplifiers_.write(effort.data(), enabled);
   }
   bool pulseFaultReset() noexcept override { return amplifiers_.pulseFaultReset(); }
+  bool faultResetPulsing() const noexcept override { return amplifiers_.faultResetPulsing(); }
   PinAmplifiers<N>& amplifiers() { return amplifiers_; }
 
  protected:

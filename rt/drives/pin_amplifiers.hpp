@@ -104,12 +104,15 @@ class PinAmplifiers {
     return true;
   }
   static constexpr double kFaultResetSeconds = 0.02;
+  /// Until the write that takes the outputs back to FALSE: a reset is over only then.
+  bool faultResetPulsing() const noexcept { return reset_writes_left_ > 0 || reset_high_; }
 
   /// Commands in N (N·m) and the enables; with `enabled` false the commands are 0.
   void write(const double* command, bool enabled) noexcept {
     enabled_ = enabled;
     const bool resetting = reset_writes_left_ > 0;
     if (resetting) --reset_writes_left_;
+    reset_high_ = resetting;
     for (int i = 0; i < N; ++i) {
       const AmplifierPins& p = pins_[static_cast<std::size_t>(i)];
       if (p.fault_reset != nullptr) **p.fault_reset = resetting;
@@ -140,6 +143,7 @@ class PinAmplifiers {
   std::array<AmplifierCalibration, N> calibration_, requested_;
   bool enabled_ = false;
   int reset_writes_left_ = 0;
+  bool reset_high_ = false;
   double period_;
   std::array<double, N> previous_{}, filtered_{};
   bool started_ = false;

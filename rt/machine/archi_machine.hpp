@@ -84,6 +84,7 @@ class ArchiMachine final : public MachineBase {
   MachineSettings settings_;
   drives::DriveInterface& drives_;
   bool pulseAmplifierReset() override { return drives_.pulseFaultReset(); }
+  bool amplifierResetPulsing() const override { return drives_.faultResetPulsing(); }
   archi::ArchiWorkspace workspace_;
   archi::ArchiDynamics dynamics_;
   control::ArchiController controller_;

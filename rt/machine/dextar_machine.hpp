@@ -84,6 +84,7 @@ class DextarMachine final : public MachineBase {
   DextarMachineSettings settings_;
   drives::MotorInterface& motors_;
   bool pulseAmplifierReset() override { return motors_.pulseFaultReset(); }
+  bool amplifierResetPulsing() const override { return motors_.faultResetPulsing(); }
   five_bar::Point truth_ = five_bar::Point::Zero();  ///< the simulation's platform, if known
   five_bar::Joints last_position_ = five_bar::Joints::Zero();  ///< the last finite angles
   bool truth_known_ = false;

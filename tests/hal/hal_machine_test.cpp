@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -66,6 +67,15 @@ class HalMachine {
     if (exited_) return exit_;
     ::kill(pid_, SIGTERM);
     exit_ = testing::waitExit(pid_, 20s);
+    exited_ = true;
+    return exit_;
+  }
+
+  /// SIGKILL, as a crash or the OOM killer would end it: no unload, no controlled stop of its
+  /// own. Left unreaped (a zombie, as under a parent that has not looked yet) until reap().
+  void kill9() { ::kill(pid_, SIGKILL); }
+  int reap() {
+    exit_ = testing::waitExit(pid_, 5s);
     exited_ = true;
     return exit_;
   }
@@ -307,6 +317,74 @@ TEST(HalMachine, AStoppedHalThreadIsReportedAsAnRtThatDoesNotRespond) {
   ASSERT_EQ(hal.halcmd("start"), 0);
   std::this_thread::sleep_for(200ms);
   EXPECT_EQ(ctl({"--name", hal.name(), "status"}, &err), 0) << err;
+}
+
+/// Live rtapi_app processes (zombies are not).
+int rtapiAppsRunning() {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator("/proc")) {
+    const std::string pid = e.path().filename();
+    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    if (testing::readFile(e.path() / "comm") != "rtapi_app\n") continue;
+    const std::string stat = testing::readFile(e.path() / "stat");
+    const std::size_t close = stat.rfind(')');
+    n += close != std::string::npos && stat.size() > close + 2 && stat[close + 2] != 'Z';
+  }
+  return n;
+}
+
+TEST(HalMachine, ASigkilledNacelleHalStopsTheRobotAndTheNextOneCleansUp) {
+  REQUIRE_HAL();
+  const std::string name = uniqueName("sigkill");
+  auto hal = std::make_unique<HalMachine>("archi-sim.hal", name);
+  ASSERT_TRUE(hal->ready()) << hal->log();
+  std::string err;
+  ASSERT_EQ(ctl({"--name", name, "enable"}, &err), 0) << err;
+  const pid_t mover = testing::spawn(NACELLE_CTL_PATH, {"--name", name, "preset", "archi-paper"},
+                                     ::testing::TempDir() + name + "-move.log");
+  const link::LinkMonitor monitor(name);
+  const auto moving_by = std::chrono::steady_clock::now() + 2s;
+  while (monitor.status().state != link::MachineState::kMoving &&
+         std::chrono::steady_clock::now() < moving_by)
+    std::this_thread::sleep_for(1ms);
+  std::this_thread::sleep_for(100ms);  // mid-move, near its top speed
+  ASSERT_EQ(monitor.status().state, link::MachineState::kMoving);
+  hal->kill9();
+  const auto killed = std::chrono::steady_clock::now();
+  // The machine, left alone in rtapi_app, makes its controlled stop and switches the drives off.
+  link::Status s = monitor.status();
+  while (s.state != link::MachineState::kDisabled &&
+         std::chrono::steady_clock::now() - killed < 2s) {
+    std::this_thread::sleep_for(1ms);
+    s = monitor.status();
+  }
+  const double took_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - killed).count();
+  EXPECT_EQ(s.state, link::MachineState::kDisabled) << hal->log();
+  EXPECT_LT(took_ms, 100.0) << "drives off within 100 ms of nacelle-hal's death";
+  std::printf("drives off %.1f ms after nacelle-hal's SIGKILL\n", took_ms);
+  EXPECT_EQ(hal->getp("nacelle.enabled"), "FALSE");
+  EXPECT_EQ(hal->getp("nacelle.drive.1.amp-enable"), "FALSE");
+  const std::string hal_log = testing::readFile("/tmp/nacelle-hal-" + name + ".log");
+  EXPECT_NE(hal_log.find("its host nacelle-hal (pid"), std::string::npos) << hal_log;
+  // Nothing enables it again: nobody would be there to stop it.
+  EXPECT_EQ(ctl({"--name", name, "enable"}, &err), 1);
+  EXPECT_NE(err.find("nacelle-hal) is gone"), std::string::npos) << err;
+  hal->reap();
+  testing::waitExit(mover, 5s);
+  // The next nacelle-hal under the name cleans up what the dead one left, and starts.
+  hal = std::make_unique<HalMachine>("archi-sim.hal", name);
+  ASSERT_TRUE(hal->ready()) << hal->log();
+  EXPECT_NE(hal->log().find("cleaning up the HAL a dead nacelle-hal left"), std::string::npos)
+      << hal->log();
+  EXPECT_NE(testing::readFile("/tmp/nacelle-hal-" + name + ".log.previous").find("its host"),
+            std::string::npos)
+      << "the dead one's log is kept";
+  EXPECT_EQ(rtapiAppsRunning(), 1);
+  EXPECT_EQ(ctl({"--name", name, "enable"}, &err), 0) << err;
+  // And it exits only once rtapi_app is gone: the next one can start at once.
+  EXPECT_EQ(hal->stop(), 0) << hal->log();
+  EXPECT_EQ(rtapiAppsRunning(), 0) << hal->log();
 }
 
 TEST(HalMachine, DextarCrossesTheSingularityThroughHal) {

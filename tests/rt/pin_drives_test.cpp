@@ -93,8 +93,12 @@ TEST(PinDrives, AFaultResetIsAPulseOfTwentyMillisecondsAndNeedsItsPins) {
   ASSERT_TRUE(drives.pulseFaultReset());
   int high = 0;
   for (int cycle = 0; cycle < 100; ++cycle) {
+    // Pulsing exactly until a write has taken the outputs back to FALSE: a reset that
+    // answers once this is false answers with the pins low (it once answered while high).
+    EXPECT_EQ(drives.faultResetPulsing(), cycle <= 40) << "before write " << cycle;
     drives.write(archi::DriveVector::Zero(), false);
     high += reset[3] ? 1 : 0;
+    EXPECT_EQ(drives.faultResetPulsing(), static_cast<bool>(reset[3])) << "after " << cycle;
   }
   EXPECT_EQ(high, 40) << "20 ms at 2 kHz";
   EXPECT_FALSE(reset[0]);
