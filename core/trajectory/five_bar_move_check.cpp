@@ -53,7 +53,9 @@ FiveBarMoveFault checkFiveBarMove(const control::FiveBarController& controller,
   const double min_delta = fiveBarMinDelta(k, point(move.from()), limits.zone);
   const double limit = controller.settings().torque_limit;
   // Where it goes first, then what it asks of the motors: a target out of reach is reported as
-  // such, not as the torque of the stretched legs on the way there.
+  // such, not as the torque of the stretched legs on the way there. Poses on the even grid
+  // alone: a short phase changes what the move asks of the motors, not where it goes (two grid
+  // samples are at most ṡ_max·T/N ≤ 2/N of the segment apart, whatever the phases).
   for (int n = 0; n <= limits.samples; ++n) {
     const double t = move.duration() * n / limits.samples;
     if (!fiveBarPoseAllowed(k, point(move.at(t).pose), min_delta, mode, limits.type1_margin, why,
@@ -62,18 +64,28 @@ FiveBarMoveFault checkFiveBarMove(const control::FiveBarController& controller,
       return FiveBarMoveFault::kPose;
     }
   }
+  // A sine-ramp whose t_a underflows to nothing jumps to its cruise speed: no instant shows
+  // the acceleration, which no motor could give.
+  if (!(move.profile().peakAccelerationInstants()[0] > 0.0)) {
+    std::snprintf(why, size, "the acceleration phase is too short to have a single instant");
+    *fail_time = 0.0;
+    return FiveBarMoveFault::kTorque;
+  }
   double peak = 0.0;
   int motor = 0;
-  for (int n = 0; n <= limits.samples; ++n) {
-    const double t = move.duration() * n / limits.samples;
+  double t = 0.0;
+  for (CheckInstants instants(move.profile(), limits.samples); instants.next(t);) {
     const CartesianSetpoint s = move.at(t);
     Joints torque = Joints::Zero();
     const bool solved = controller.inverseDynamics(
         control::FiveBarDesired{point(s.pose), point(s.velocity), point(s.acceleration)}, torque);
     const double need = torque.cwiseAbs().maxCoeff();
-    if (!solved || need > limits.torque_share * limit) {
+    // Raised by what a peak can rise between two samples; not-within rather than beyond, and
+    // finite, since an acceleration that overflowed makes NaNs, which are beyond no limit.
+    const double bound = kBetweenSamplesAllowance * need;
+    if (!solved || !torque.allFinite() || !(bound <= limits.torque_share * limit)) {
       std::snprintf(why, size, "the move needs %.2f N*m, beyond %.0f %% of the %.0f N*m limit",
-                    need, 100.0 * limits.torque_share, limit);
+                    bound, 100.0 * limits.torque_share, limit);
       *fail_time = t;
       return FiveBarMoveFault::kTorque;
     }

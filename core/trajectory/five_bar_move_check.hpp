@@ -3,13 +3,15 @@
 // Where a DexTAR move may go and what it may ask of the motors: reach, a margin from the
 // Type 1 (leg) singularities, the singular zone |δ| < αε around the Type 2 one (only the
 // crossing enters it), the assembly mode the robot is in, and 90 % of the torque limit along
-// the path by the general model's inverse dynamics. nacelle-rt checks every move with it;
-// the program preview checks programs with it. RT-safe: no allocation.
+// the path by the general model's inverse dynamics, at an even grid and the profile's own
+// phases (CheckInstants). nacelle-rt checks every move with it; the program preview checks
+// programs with it. RT-safe: no allocation.
 
 #include <cstddef>
 
 #include "control/five_bar_controller.hpp"
 #include "trajectory/cartesian_move.hpp"
+#include "trajectory/check_instants.hpp"
 
 namespace nacelle::trajectory {
 
@@ -17,7 +19,9 @@ struct FiveBarCheckLimits {
   double type1_margin = 0.1;  ///< of FiveBarKinematics::type1Measure
   double zone = 0.2;          ///< |δ| the path must keep (αε)
   double torque_share = 0.9;  ///< of the torque limit a planned move may use
-  int samples = 200;          ///< checked along each move
+  /// Evenly spaced intervals along each move; the profile's phases are sampled on top of
+  /// them, however short (at most CheckInstants::kMaxPhaseSamples more).
+  int samples = 200;
 };
 
 /// The |δ| a move from `c` must keep: the zone, or less if `c` itself is already inside it
@@ -34,8 +38,9 @@ bool fiveBarPoseAllowed(const five_bar::FiveBarKinematics& kinematics, const fiv
 enum class FiveBarMoveFault { kNone, kPose, kTorque };
 
 /// The first violation of `move` for a robot in `mode` (kPose: where it goes; kTorque: what it
-/// asks): what in `why`, when (s into the move) in `fail_time`; kNone when allowed.
-/// `peak_torque` (N·m) and `peak_motor` (0, 1) get the largest torque the path asks.
+/// asks): what in `why`, when (s into the move) in `fail_time`; kNone when allowed. A sampled
+/// torque is raised by kBetweenSamplesAllowance before it is compared with the limit.
+/// `peak_torque` (N·m) and `peak_motor` (0, 1) get the largest torque the samples ask.
 FiveBarMoveFault checkFiveBarMove(const control::FiveBarController& controller,
                                   const CartesianMove& move, int mode,
                                   const FiveBarCheckLimits& limits, char* why, std::size_t size,

@@ -34,6 +34,46 @@ MotionProfile::MotionProfile(ProfileKind kind, double duration, double accelerat
   cruise_speed_ = 1.0 / (duration_ * (1.0 - acceleration_fraction_));
 }
 
+std::array<double, 2> MotionProfile::peakAccelerationInstants() const {
+  const double T = duration_;
+  switch (kind_) {
+    case ProfileKind::kCycloidal:  // s̈ ∝ sin(2πτ)
+      return {0.25 * T, 0.75 * T};
+    case ProfileKind::kQuintic: {  // s̈ ∝ τ − 3τ² + 2τ³, whose derivative 1 − 6τ + 6τ² is 0
+      const double tau = (3.0 - std::sqrt(3.0)) / 6.0;
+      return {tau * T, (1.0 - tau) * T};
+    }
+    case ProfileKind::kSineRamp:
+      break;
+  }
+  const double ta = acceleration_fraction_ * T;  // the same t_a as at() uses
+  return {0.5 * ta, T - 0.5 * ta};
+}
+
+ProfileBreakpoints MotionProfile::breakpoints() const {
+  const double T = duration_;
+  const std::array<double, 2> peak = peakAccelerationInstants();
+  ProfileBreakpoints b;
+  const auto add = [&b](double t) {
+    // Ascending and each once: a sine-ramp of halves has no cruise (t_a = T − t_a), and one
+    // whose t_a is below the resolution of T has instants that round together.
+    if (b.count == 0 || t > b.t[static_cast<std::size_t>(b.count - 1)])
+      b.t[static_cast<std::size_t>(b.count++)] = t;
+  };
+  add(0.0);
+  add(peak[0]);
+  if (kind_ == ProfileKind::kSineRamp) {
+    const double ta = acceleration_fraction_ * T;
+    add(ta);
+    add(T - ta);
+  } else {
+    add(0.5 * T);  // the top speed, where s̈ changes sign
+  }
+  add(peak[1]);
+  add(T);
+  return b;
+}
+
 ProfilePoint MotionProfile::at(double t) const {
   constexpr double kPi = std::numbers::pi;
   if (t <= 0.0) return {0.0, 0.0, 0.0};

@@ -44,7 +44,6 @@ void MoveChecker::start(const CartesianMove& move,
   distribution_ = &distribution;
   verdict_ = MoveVerdict{};
   done_ = false;
-  next_sample_ = 0;
   if (!move.from().allFinite() || !move.to().allFinite()) {
     verdict_.fault = MoveFault::kBadRequest;
     verdict_.request_problem = "a pose has a NaN or infinite coordinate";
@@ -59,10 +58,18 @@ void MoveChecker::start(const CartesianMove& move,
     done_ = true;
     return;
   }
+  // A sine-ramp whose t_a underflows to nothing (5e-324 of 0.4 s) jumps to its cruise speed:
+  // no instant sees its acceleration, which no sample can show and no drive can give.
+  if (!(move.profile().peakAccelerationInstants()[0] > 0.0)) {
+    verdict_.fault = MoveFault::kBadRequest;
+    verdict_.request_problem = "the acceleration phase is too short to have a single instant";
+    done_ = true;
+    return;
+  }
   const double wanted = std::ceil(move.duration() / options_.sample_period);
-  samples_ = static_cast<int>(std::clamp(wanted, static_cast<double>(options_.min_samples),
-                                         static_cast<double>(options_.max_samples)));
-  sample_period_ = move.duration() / samples_;
+  instants_ = CheckInstants(
+      move.profile(), static_cast<int>(std::clamp(wanted, static_cast<double>(options_.min_samples),
+                                                  static_cast<double>(options_.max_samples))));
   // The ends first: a bad goal is reported as such, not as whatever limit the path meets on
   // its way there.
   const archi::ArchiWorkspace workspace(dynamics_->kinematics().model());
@@ -79,13 +86,12 @@ void MoveChecker::start(const CartesianMove& move,
 
 bool MoveChecker::advance(int samples) {
   for (int n = 0; n < samples && !done_; ++n) {
-    if (next_sample_ > samples_) {
+    double t = 0.0;
+    if (!instants_.next(t)) {
       verdict_ = MoveVerdict{};
       done_ = true;
       break;
     }
-    const double t = std::min(move_.duration(), next_sample_ * sample_period_);
-    ++next_sample_;
     if (!checkSample(t)) done_ = true;
   }
   return done_;
@@ -117,16 +123,20 @@ bool MoveChecker::checkSample(double t) {
   for (int i = 0; i < 4; ++i) {
     const archi::DriveLimits& limits = model.drives[static_cast<std::size_t>(i)];
     // Friction comes on top of the inertial force, in the direction of motion.
-    const double need = std::abs(forces.forces[i]) + model.viscous_friction * std::abs(speed[i]) +
-                        model.coulomb_friction;
-    if (std::abs(speed[i]) > options_.speed_margin * limits.max_speed) {
+    // Raised by what a peak can rise between two samples (CheckInstants), so none passes.
+    const double need = kBetweenSamplesAllowance *
+                        (std::abs(forces.forces[i]) + model.viscous_friction * std::abs(speed[i]) +
+                         model.coulomb_friction);
+    // Not-within rather than beyond: an acceleration that overflowed makes NaNs, which are
+    // beyond no limit.
+    if (!(std::abs(speed[i]) <= options_.speed_margin * limits.max_speed)) {
       v.fault = MoveFault::kDriveSpeed;
       v.drive = i;
       v.value = std::abs(speed[i]);
       v.limit = options_.speed_margin * limits.max_speed;
       return false;
     }
-    if (need > options_.force_margin * limits.max_force) {
+    if (!(need <= options_.force_margin * limits.max_force)) {
       v.fault = MoveFault::kDriveForce;
       v.drive = i;
       v.value = need;

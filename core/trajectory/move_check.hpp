@@ -2,7 +2,8 @@
 #pragma once
 // Checks a whole move before it starts: every sample of its path against reach, strokes, pair
 // singularity margins, drive speeds, and the drive forces the model predicts for it under the
-// strategy that will run it.
+// strategy that will run it. The samples are an even grid and the profile's own phases
+// (CheckInstants), so no phase is too short to be seen.
 
 #include <string>
 
@@ -10,6 +11,7 @@
 #include "robots/archi/archi_dynamics.hpp"
 #include "robots/archi/archi_workspace.hpp"
 #include "trajectory/cartesian_move.hpp"
+#include "trajectory/check_instants.hpp"
 
 namespace nacelle::trajectory {
 
@@ -17,10 +19,12 @@ enum class MoveFault { kNone, kBadRequest, kPose, kDriveSpeed, kDriveForce };
 
 struct MoveVerdict {
   MoveFault fault = MoveFault::kNone;
-  double time = 0.0;                 ///< s into the move of the first violation
-  archi::PoseVerdict pose_verdict;   ///< for kPose
-  int drive = -1;                    ///< for kDriveSpeed, kDriveForce (0–3)
-  double value = 0.0, limit = 0.0;   ///< m/s or N
+  double time = 0.0;                ///< s into the move of the first violation
+  archi::PoseVerdict pose_verdict;  ///< for kPose
+  int drive = -1;                   ///< for kDriveSpeed, kDriveForce (0–3)
+  /// m/s or N. A force is the sample's raised by kBetweenSamplesAllowance: what the drive may
+  /// need near that instant.
+  double value = 0.0, limit = 0.0;
   const char* request_problem = "";  ///< for kBadRequest
 
   bool ok() const { return fault == MoveFault::kNone; }
@@ -32,16 +36,19 @@ std::string describe(const MoveVerdict& verdict);
 void describe(const MoveVerdict& verdict, char* text, std::size_t size);
 
 struct MoveCheckOptions {
-  double sample_period = 5e-4;  ///< s between checked samples (a 2 kHz cycle)
+  /// s between the evenly spaced samples (a 2 kHz cycle); the profile's phases are sampled on
+  /// top of them (CheckInstants), however short.
+  double sample_period = 5e-4;
   /// Share of each drive's force and speed limit a planned move may use; the rest is left
   /// to the feedback loop.
   double force_margin = 0.9;
   double speed_margin = 1.0;
   /// m inside each stroke end: the soft limits nacelle-rt's jogs and supervisor use too.
   double stroke_margin = 2e-3;
-  /// Every move is checked at no fewer samples than this, however short (a 0.1 ms move is
-  /// not two rests 54 mm apart), and no more, however long (a 600 s move is checked in a
-  /// fraction of a second; its profile is smooth on that scale).
+  /// Every move is checked at no fewer even samples than this, however short (a 0.1 ms move
+  /// is not two rests 54 mm apart), and no more, however long (a 600 s move is checked in a
+  /// fraction of a second; its profile is smooth on that scale). Its phases add at most
+  /// CheckInstants::kMaxPhaseSamples.
   int min_samples = 256;
   int max_samples = 8192;
 };
@@ -68,8 +75,7 @@ class MoveChecker {
   MoveCheckOptions options_;
   CartesianMove move_;
   const distribution::ForceDistribution* distribution_ = nullptr;
-  int next_sample_ = 0, samples_ = 0;
-  double sample_period_ = 0.0;
+  CheckInstants instants_;
   bool done_ = true;
   MoveVerdict verdict_;
 };

@@ -46,6 +46,64 @@ TEST(MotionProfile, QuinticPeaksAtItsNamedMultipleOfTheMeanSpeed) {
     EXPECT_LE(p.at(t).s_dot, kQuinticPeakToMeanSpeed / T + 1e-12) << "t=" << t;
 }
 
+TEST(MotionProfile, SineRampBreakpointsAreItsPhaseBoundariesAndAccelerationPeaks) {
+  const MotionProfile quarters(ProfileKind::kSineRamp, 0.4, 0.25);
+  const ProfileBreakpoints b = quarters.breakpoints();
+  ASSERT_EQ(b.count, 6);
+  const double expected[] = {0.0, 0.05, 0.1, 0.3, 0.35, 0.4};
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(b.t[static_cast<std::size_t>(i)], expected[i], 1e-15);
+  EXPECT_NEAR(quarters.peakAccelerationInstants()[0], 0.05, 1e-15);
+  EXPECT_NEAR(quarters.peakAccelerationInstants()[1], 0.35, 1e-15);
+  // Halves: no cruise, so t_a and T − t_a are one breakpoint.
+  EXPECT_EQ(MotionProfile(ProfileKind::kSineRamp, 0.4, 0.5).breakpoints().count, 5);
+  // A phase a millionth of the move long is still there.
+  const ProfileBreakpoints tiny = MotionProfile(ProfileKind::kSineRamp, 0.4, 1e-6).breakpoints();
+  ASSERT_EQ(tiny.count, 6);
+  EXPECT_DOUBLE_EQ(tiny.t[2], 0.4e-6);
+}
+
+TEST(MotionProfile, PeakAccelerationInstantsAreWhereEveryKindPeaks) {
+  for (const ProfileKind kind :
+       {ProfileKind::kSineRamp, ProfileKind::kCycloidal, ProfileKind::kQuintic}) {
+    const MotionProfile p(kind, 0.4, 0.1);
+    const std::array<double, 2> peak = p.peakAccelerationInstants();
+    const double accelerating = p.at(peak[0]).s_ddot, braking = p.at(peak[1]).s_ddot;
+    EXPECT_GT(accelerating, 0.0) << profileName(kind);
+    EXPECT_LT(braking, 0.0) << profileName(kind);
+    for (int n = 0; n <= 100000; ++n) {
+      const double a = p.at(0.4 * n / 100000).s_ddot;
+      EXPECT_LE(a, accelerating * (1 + 1e-12)) << profileName(kind) << " n=" << n;
+      EXPECT_GE(a, braking * (1 + 1e-12)) << profileName(kind) << " n=" << n;
+    }
+  }
+}
+
+TEST(MotionProfile, BetweenTwoBreakpointsSpeedAndAccelerationAreMonotone) {
+  // So a profile's extremes are at its breakpoints, and a check that samples each piece sees
+  // every phase.
+  for (const ProfileKind kind :
+       {ProfileKind::kSineRamp, ProfileKind::kCycloidal, ProfileKind::kQuintic}) {
+    const MotionProfile p(kind, 0.4, 0.2);
+    const ProfileBreakpoints b = p.breakpoints();
+    for (int piece = 0; piece + 1 < b.count; ++piece) {
+      const double begin = b.t[static_cast<std::size_t>(piece)];
+      const double end = b.t[static_cast<std::size_t>(piece + 1)];
+      bool speed_rises = false, speed_falls = false, accel_rises = false, accel_falls = false;
+      ProfilePoint previous = p.at(begin);
+      for (int n = 1; n <= 1000; ++n) {
+        const ProfilePoint now = p.at(begin + (end - begin) * n / 1000);
+        speed_rises |= now.s_dot > previous.s_dot + 1e-9;
+        speed_falls |= now.s_dot < previous.s_dot - 1e-9;
+        accel_rises |= now.s_ddot > previous.s_ddot + 1e-7;
+        accel_falls |= now.s_ddot < previous.s_ddot - 1e-7;
+        previous = now;
+      }
+      EXPECT_FALSE(speed_rises && speed_falls) << profileName(kind) << " piece " << piece;
+      EXPECT_FALSE(accel_rises && accel_falls) << profileName(kind) << " piece " << piece;
+    }
+  }
+}
+
 TEST(MotionProfile, ParsesItsNames) {
   EXPECT_EQ(parseProfile("sine-ramp"), ProfileKind::kSineRamp);
   EXPECT_EQ(parseProfile("quintic"), ProfileKind::kQuintic);
