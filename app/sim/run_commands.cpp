@@ -221,6 +221,19 @@ void runMove(const MoveOptions& o) {
                      "' (sine-ramp, cycloidal, quintic)");
   if (!(o.acceleration_fraction > 0.0 && o.acceleration_fraction <= 0.5))
     throw UsageError("--accel-fraction: must be in (0, 0.5]");
+  // A sine-ramp that accelerates in less than a control period is a step the controller cannot
+  // follow (issue 39: 0.001 of 0.4 s asked 1 173 N of 750 N drives); the move check refuses it
+  // too, but the fraction is what the user got wrong.
+  const double control_period = 1.0 / config.control.rate;
+  if (*profile == trajectory::ProfileKind::kSineRamp &&
+      o.acceleration_fraction * o.duration < control_period) {
+    char why[160];
+    std::snprintf(why, sizeof why,
+                  "--accel-fraction: the acceleration phase would last %.3g ms, shorter than a "
+                  "control period (%.3g ms)",
+                  1e3 * o.acceleration_fraction * o.duration, 1e3 * control_period);
+    throw UsageError(why);
+  }
   std::vector<Strategy> strategies;
   if (o.strategy == "all") {
     strategies = {Strategy::kTwoArmLike, Strategy::kMinEuclideanNorm, Strategy::kMinInfinityNorm};
@@ -261,7 +274,8 @@ void addRunCommands(CLI::App& app) {
   m->add_option("--profile", move->profile, "sine-ramp, cycloidal or quintic")
       ->default_val("sine-ramp");
   m->add_option("--accel-fraction", move->acceleration_fraction,
-                "sine-ramp: share of the time spent accelerating (and braking)")
+                "sine-ramp: share of the time spent accelerating (and braking), in (0, 0.5] "
+                "and at least a control period")
       ->default_val(1.0 / 3.0);
   m->add_option("--strategy", move->strategy, "two-arm, min-2, min-inf or all")->default_val("all");
   m->callback([move] { runMove(*move); });

@@ -167,6 +167,27 @@ TEST(NacelleSimCli, InfeasibleMoveRefusedWithTheLimitAndNoOutput) {
   EXPECT_FALSE(std::fopen((dir + "/min-2.csv").c_str(), "r"));
 }
 
+TEST(NacelleSimCli, AccelPhaseShorterThanAControlPeriodIsRefusedAtTheInput) {
+  // Issue 39 item 8: 1/1000 of 0.4 s is 0.4 ms, under a 2 kHz cycle; it ran with 1 173 N
+  // drive forces, and every fraction down to 5e-324 ran.
+  struct Case {
+    const char* fraction;
+    const char* phase;
+  };
+  for (const Case c : {Case{"0.001", "would last 0.4 ms"}, Case{"5e-324", "would last"}}) {
+    const SimRun r =
+        runSim(std::string("run move --from 0.95,-0.5,1.5708 --to 1.15,-0.6,0.1 --duration 0.4 "
+                           "--accel-fraction ") +
+               c.fraction);
+    EXPECT_EQ(r.exit_code, 2) << c.fraction;
+    EXPECT_TRUE(r.out.empty()) << c.fraction << ": " << r.out;
+    EXPECT_NE(r.err.find(std::string("--accel-fraction: the acceleration phase ") + c.phase),
+              std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("shorter than a control period (0.5 ms)"), std::string::npos) << r.err;
+  }
+}
+
 TEST(NacelleSimCli, DextarCrossingJsonHasTheIssuesKeys) {
   const SimRun r = runSim("run dextar-crossing --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
