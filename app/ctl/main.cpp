@@ -26,6 +26,9 @@ int main(int argc, char** argv) {
   GlobalOptions global;
   app.add_option("--name", global.name, "Instance name of nacelle-rt")->default_val("nacelle");
   app.add_flag("--json", global.json_output, "Print one JSON object");
+  // `nacelle-ctl status --json` as well as `nacelle-ctl --json status`: the subcommands,
+  // which inherit this, hand the options they do not know to the app.
+  app.fallthrough();
 
   // In the order --help lists them.
   Commands commands;

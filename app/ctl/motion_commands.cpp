@@ -34,6 +34,18 @@ struct JogOptions {
   double seconds = 1.0;
 };
 
+/// The status once the machine no longer moves (a controlled stop has ended), at most 2 s on.
+link::Status restingStatus(const link::LinkClient& client, link::Status s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  while ((s.state == link::MachineState::kMoving || s.state == link::MachineState::kStopping ||
+          s.motion == link::MotionKind::kStop) &&
+         std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    s = client.status();
+  }
+  return s;
+}
+
 /// Heartbeats until the motion `id` ends; returns the exit status.
 int followMotion(link::LinkClient& client, std::uint64_t id, bool json_output) {
   // Our slot's own record of the motion: another client's motion cannot overwrite it. Absent
@@ -50,7 +62,7 @@ int followMotion(link::LinkClient& client, std::uint64_t id, bool json_output) {
       std::fprintf(stderr, "nacelle-ctl: lost nacelle-rt during the motion\n");
       return 1;
     }
-    const link::Status s = client.status();
+    link::Status s = client.status();
     const std::optional<std::uint32_t> ended = client.motionResult(s, id);
     if (!ended) {
       if (std::chrono::steady_clock::now() - absent_since > std::chrono::seconds(2)) {
@@ -66,6 +78,9 @@ int followMotion(link::LinkClient& client, std::uint64_t id, bool json_output) {
     if (ended && *ended != 0) {
       static const char* kResult[] = {"running", "done", "stopped", "faulted"};
       const char* result = kResult[std::min<std::uint32_t>(*ended, 3)];
+      // A motion ends stopped when its stop begins: the pose to report is where the robot
+      // came to rest, a stop's length later (4.3 cm on from the paper's top speed).
+      if (*ended != 1) s = restingStatus(client, s);
       if (json_output)
         std::cout << jsonText(json{{"result", result}, {"status", statusJson(s)}}) << '\n';
       else

@@ -4,7 +4,7 @@
 // same shared-memory segment /nacelle-NAME as nacelle-rt's.
 //
 //   loadrt nacelle robot=archi|dextar [name=NAME] [config=FILE] [owner=UID] [host=PID]
-//                  [timebase=wall|cycles] [velocity=position|feedback]
+//                  [timebase=wall|cycles] [velocity=position|feedback] [stall_periods=N]
 //   addf nacelle.update servo-thread
 //
 // Pins (drives numbered as everywhere in Nacelle): ARCHI nacelle.drive.N.{force-cmd,
@@ -67,6 +67,10 @@ int host = 0;
 RTAPI_MP_INT(host,
              "pid of the process hosting this HAL (nacelle-hal; default $NACELLE_HOST_PID): "
              "its death is a controlled stop and drives off")
+int stall_periods = 0;
+RTAPI_MP_INT(stall_periods,
+             "periods the HAL thread may miss while the drives are on before the machine faults "
+             "(default 10 with timebase=wall, 200 with timebase=cycles)")
 char* timebase = nullptr;
 RTAPI_MP_STRING(timebase,
                 "how motions advance: wall (the wall clock, a real robot; the default) "
@@ -133,7 +137,9 @@ struct Instance {
   std::int32_t host_pid = 0;
   std::atomic<bool> host_gone{false};
   bool orphaned = false;
+  std::int64_t stall_periods = 10;
   std::atomic<bool> stop_watching{false};
+  std::atomic<std::uint32_t> refused_calibrations{0};
   std::thread watcher;
 
   ~Instance() {
@@ -206,12 +212,22 @@ int newAmplifierPins(AmplifierHalPins& p, const char* kind, int n, const char* c
   return table.error();
 }
 
-/// The calibration parameters as a lab set them, to the amplifiers (used once the drives are off).
+/// The calibration parameters as a lab set them, to the amplifiers (used once the drives are
+/// off). One the amplifiers refuse (a scale of 0, not a number) is set back to what they keep,
+/// so that getp reads what is in force; the watcher thread says which (`refused`: bit i, drive
+/// i + 1).
 template <int N>
-void requestCalibration(drives::PinAmplifiers<N>& amplifiers, MachineHalPins& pins) noexcept {
+void requestCalibration(drives::PinAmplifiers<N>& amplifiers, MachineHalPins& pins,
+                        std::atomic<std::uint32_t>& refused) noexcept {
   for (int i = 0; i < N; ++i) {
-    const AmplifierHalPins& p = pins.amplifiers[i];
-    amplifiers.requestCalibration(i, p.position_scale, p.position_offset, p.command_scale);
+    AmplifierHalPins& p = pins.amplifiers[i];
+    if (amplifiers.requestCalibration(i, p.position_scale, p.position_offset, p.command_scale))
+      continue;
+    const drives::AmplifierCalibration& kept = amplifiers.requestedCalibration(i);
+    p.position_scale = kept.position_scale;
+    p.position_offset = kept.position_offset;
+    p.command_scale = kept.command_scale;
+    refused.fetch_or(1u << i, std::memory_order_release);
   }
 }
 
@@ -267,11 +283,24 @@ void update(void* arg, long period) noexcept {
   // two periods or more is a stall, counted in the periods it swallowed.
   const std::int64_t offset = now - static_cast<std::int64_t>(in.statistics.cycles) * in.period_ns;
   if (in.previous_ns < 0 || offset < in.schedule_origin_ns) in.schedule_origin_ns = offset;
-  const double latency_us = 1e-3 * static_cast<double>(offset - in.schedule_origin_ns);
+  double latency_us = 1e-3 * static_cast<double>(offset - in.schedule_origin_ns);
   if (in.previous_ns >= 0) {
     const std::int64_t gap = now - in.previous_ns;
-    if (gap >= 2 * in.period_ns)
-      in.statistics.overruns += static_cast<std::uint64_t>(gap / in.period_ns - 1);
+    if (gap >= 2 * in.period_ns) {
+      const std::int64_t missed = gap / in.period_ns - 1;
+      in.statistics.overruns += static_cast<std::uint64_t>(missed);
+      // The stall counts once, as its own lateness, and the schedule starts again at this
+      // call: a stopped thread (halcmd stop) runs none of the calls it swallowed, and
+      // against the old schedule every later call would read as late as the stall (a 9 s
+      // stop read p50 = p99 = 9.4 s for good). A thread that catches up brings the origin
+      // back down through the min above.
+      latency_us = 1e-3 * static_cast<double>(gap - in.period_ns);
+      in.schedule_origin_ns = offset;
+      if (missed >= in.stall_periods) {
+        if (in.archi) in.archi->threadStalled(gap);
+        if (in.dextar) in.dextar->threadStalled(gap);
+      }
+    }
   }
   in.previous_ns = now;
   in.statistics.wake_latency.record(latency_us);
@@ -289,8 +318,10 @@ void update(void* arg, long period) noexcept {
     if (in.archi) in.archi->orphan();
     if (in.dextar) in.dextar->orphan();
   }
-  if (in.archi_drives) requestCalibration<4>(in.archi_drives->amplifiers(), pins);
-  if (in.dextar_motors) requestCalibration<2>(in.dextar_motors->amplifiers(), pins);
+  if (in.archi_drives)
+    requestCalibration<4>(in.archi_drives->amplifiers(), pins, in.refused_calibrations);
+  if (in.dextar_motors)
+    requestCalibration<2>(in.dextar_motors->amplifiers(), pins, in.refused_calibrations);
   const bool estop_ok = *pins.estop_ok;
   link::MachineState state;
   bool drives_off;
@@ -343,6 +374,12 @@ void watchHost(Instance& in) {
           "this HAL up",
           in.host_pid);
     }
+    if (const std::uint32_t refused = in.refused_calibrations.exchange(0); refused != 0)
+      for (int i = 0; i < 4; ++i)
+        if ((refused & (1u << i)) != 0)
+          say("%s.%d: a position-scale or command-scale of 0, or a calibration parameter that "
+              "is not a number, is refused: its parameters are back at what is in force",
+              in.archi ? "drive" : "motor", i + 1);
     if (++round % 40 == 0) {
       AsOwner as_owner;
       if (in.segment->keepWhole())
@@ -409,6 +446,9 @@ int build() {
     return fail("name=" + instance + ": ", e.what());
   }
   in->segment_path = in->segment->path();
+  in->stall_periods = stall_periods > 0                                          ? stall_periods
+                      : machine_clock == machine::MachineBase::Clock::kWallClock ? 10
+                                                                                 : 200;
   in->host_pid = host;
   if (in->host_pid == 0)
     if (const char* env = std::getenv("NACELLE_HOST_PID"); env != nullptr)

@@ -26,6 +26,9 @@ class ActuatorInterface {
   virtual bool pulseFaultReset() noexcept { return false; }
   /// A fault-reset pulse is under way: its outputs were last written TRUE, or will be.
   virtual bool faultResetPulsing() const noexcept { return false; }
+  /// Bit i: actuator i + 1's position calibration was changed since start (0 for actuators
+  /// without one).
+  virtual std::uint32_t recalibrated() const noexcept { return 0; }
 };
 
 }  // namespace nacelle::drives

@@ -24,6 +24,7 @@ class PinActuators : public Interface {
   }
   bool pulseFaultReset() noexcept override { return amplifiers_.pulseFaultReset(); }
   bool faultResetPulsing() const noexcept override { return amplifiers_.faultResetPulsing(); }
+  std::uint32_t recalibrated() const noexcept override { return amplifiers_.recalibrated(); }
   PinAmplifiers<N>& amplifiers() { return amplifiers_; }
 
  protected:

@@ -44,20 +44,43 @@ class PinAmplifiers {
  public:
   PinAmplifiers(const std::array<AmplifierPins, N>& pins,
                 const std::array<AmplifierCalibration, N>& calibration, double period)
-      : pins_(pins), calibration_(calibration), requested_(calibration), period_(period) {}
+      : pins_(pins),
+        calibration_(calibration),
+        requested_(calibration),
+        start_(calibration),
+        period_(period) {}
+
+  /// Bit i: amplifier i + 1's position calibration in use is no longer the one it started
+  /// with (a setp since): what to suspect when the positions stop agreeing.
+  std::uint32_t recalibrated() const noexcept {
+    std::uint32_t mask = 0;
+    for (std::size_t i = 0; i < N; ++i)
+      if (calibration_[i].position_scale != start_[i].position_scale ||
+          calibration_[i].position_offset != start_[i].position_offset)
+        mask |= 1u << i;
+    return mask;
+  }
 
   /// A new calibration for amplifier `i` (HAL parameters a lab sets with setp). It takes
   /// effect only while the drives are off, so no position or force jumps under a moving robot;
-  /// one that is not finite, or scales by 0, is ignored (the previous one stays).
-  void requestCalibration(int i, double position_scale, double position_offset,
+  /// one that is not finite, or scales by 0, is refused (false; the previous one stays): a
+  /// command scale of 0 would send 0 N while the machine believes it pushes.
+  bool requestCalibration(int i, double position_scale, double position_offset,
                           double command_scale) noexcept {
     if (!std::isfinite(position_scale) || position_scale == 0.0 ||
-        !std::isfinite(position_offset) || !std::isfinite(command_scale))
-      return;
+        !std::isfinite(position_offset) || !std::isfinite(command_scale) || command_scale == 0.0)
+      return false;
     AmplifierCalibration& r = requested_[static_cast<std::size_t>(i)];
     r.position_scale = position_scale;
     r.position_offset = position_offset;
     r.command_scale = command_scale;
+    return true;
+  }
+
+  /// The calibration amplifier `i` will use once the drives are off (the one in use if none
+  /// is waiting).
+  const AmplifierCalibration& requestedCalibration(int i) const {
+    return requested_[static_cast<std::size_t>(i)];
   }
 
   /// The calibration in use for amplifier `i`.
@@ -140,7 +163,7 @@ class PinAmplifiers {
     if (changed) started_ = false;  // the velocity filter starts again in the new units
   }
 
-  std::array<AmplifierCalibration, N> calibration_, requested_;
+  std::array<AmplifierCalibration, N> calibration_, requested_, start_;
   bool enabled_ = false;
   int reset_writes_left_ = 0;
   bool reset_high_ = false;

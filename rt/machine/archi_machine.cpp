@@ -82,6 +82,7 @@ void ArchiMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
   setSetpoint(nextSetpoint(now_ns));
   const control::ControlOutput& out =
       controller_.step(readout.position, readout.velocity, setpoint());
+  fk_residual_ = out.estimate.residual;
   if (!readout.ok) fault("the drives report a fault");
   if (drivesEnabled()) supervise(readout, out);
 
@@ -544,6 +545,25 @@ void ArchiMachine::onReset() {
 }
 
 bool ArchiMachine::canEnable(bool recovery, Reply& reply) {
+  if (fk_residual_ > settings_.max_enable_residual) {
+    const std::uint32_t changed = drives_.recalibrated();
+    char drives[48] = "";
+    for (int i = 0, n = 0; i < 4; ++i)
+      if ((changed & (1u << i)) != 0)
+        n += std::snprintf(drives + n, sizeof drives - static_cast<std::size_t>(n), "%s%d",
+                           n == 0 ? "" : ", ", i + 1);
+    if (changed != 0)
+      reject(reply, RejectReason::kBadState,
+             "the drive positions disagree by %.1f mm (no pose explains them): the calibration "
+             "of drive %s changed since start; check its position-offset and -scale",
+             1e3 * fk_residual_, drives);
+    else
+      reject(reply, RejectReason::kBadState,
+             "the drive positions disagree by %.1f mm (no pose explains them): check the "
+             "drives' position-offset and -scale",
+             1e3 * fk_residual_);
+    return false;
+  }
   const archi::Pose here = controller_.estimate();
   const archi::PoseVerdict v = workspace_.check(here, settings_.stroke_margin);
   recovery_ = false;

@@ -96,6 +96,13 @@ void MachineBase::beginCycle(std::int64_t now_ns) {
   readEstopWord();     // then: nothing a client queued can delay it
   readDisableWord();
   checkHeader();
+  if (stall_ns_ > 0) {
+    if (drives_enabled_)
+      fault("the control thread stalled for %.1f ms (%.0f periods) with the drives on",
+            1e-6 * static_cast<double>(stall_ns_),
+            static_cast<double>(stall_ns_) / (1e9 * period_));
+    stall_ns_ = 0;
+  }
   if (shutdown_) {
     shutdown_ = false;
     if (orphaned_)
@@ -111,6 +118,7 @@ void MachineBase::beginCycle(std::int64_t now_ns) {
   }
   drainCommands(now_ns);
   if (amplifier_reset_pending_) advanceAmplifierReset();
+  if (enable_reply_pending_ && !enabling_) advanceEnableReply();
   if (state_ == MachineState::kMoving && !ownerAlive(now_ns)) {
     event(link::EventLevel::kWarning, 0, "watchdog: client %d silent for over %.0f ms, stopping",
           owner_, 1e3 * watchdog_timeout_);
@@ -278,7 +286,7 @@ bool MachineBase::executeCommon(int client, const link::Command& c, link::Reply&
   switch (c.type) {
     case link::CommandType::kEnable:
     case link::CommandType::kEnableRecovery:
-      onEnableCommand(c, reply);
+      onEnableCommand(client, c, reply);
       return true;
     case link::CommandType::kDisable:
       onDisableCommand();
@@ -399,7 +407,7 @@ void MachineBase::onSetBlend(const link::Command&, link::Reply& reply) {
          "ARCHI has no overconstraint or model blend (DexTAR only)");
 }
 
-void MachineBase::onEnableCommand(const link::Command& c, link::Reply& reply) {
+void MachineBase::onEnableCommand(int client, const link::Command& c, link::Reply& reply) {
   if (orphaned_) {
     reject(reply, link::RejectReason::kBadState,
            "the process that hosts this machine (nacelle-hal) is gone: start nacelle-hal again");
@@ -431,6 +439,12 @@ void MachineBase::onEnableCommand(const link::Command& c, link::Reply& reply) {
     enabling_ = true;
     enable_deadline_ns_ = now_ns_ + ready_timeout_ns_;
     event(link::EventLevel::kInfo, 0, "enabling: waiting for the amplifiers to be ready");
+    // Answered when the amplifiers have answered: "enabled" only once it is.
+    enable_reply_pending_ = true;
+    enable_reply_client_ = client;
+    enable_reply_generation_ = generationOf(client);
+    enable_reply_ = reply;
+    reply_deferred_ = true;
   }
 }
 
@@ -497,6 +511,23 @@ void MachineBase::completeReset(int client) {
   initialised_ = false;  // re-estimate from scratch
   onReset();
   enterState(MachineState::kDisabled);
+}
+
+void MachineBase::advanceEnableReply() {
+  enable_reply_pending_ = false;
+  link::Reply& reply = enable_reply_;
+  reply.cycle = cycle_;
+  if (state_ == MachineState::kEnabled || state_ == MachineState::kMoving)
+    std::snprintf(reply.text, sizeof reply.text, "enabled: every amplifier ready");
+  else if (state_ == MachineState::kFault)
+    reject(reply, link::RejectReason::kBadState, "enable failed: %s", fault_text_);
+  else
+    reject(reply, link::RejectReason::kBadState,
+           "enable cancelled while waiting for the "
+           "amplifiers: the machine is %s",
+           link::stateName(state_).data());
+  if (generationOf(enable_reply_client_) == enable_reply_generation_)
+    queueReply(enable_reply_client_, reply);
 }
 
 void MachineBase::advanceAmplifierReset() {

@@ -42,6 +42,10 @@ class MachineBase {
   void setClock(Clock clock) { clock_ = clock; }
   /// Controlled stop and disable, as on SIGTERM; call cycle() until drivesOff().
   void requestShutdown() { shutdown_ = true; }
+  /// The thread that runs the cycles missed `gap_ns` of them (a HAL thread stopped or starved):
+  /// with the drives on, the robot ran unsupervised that long, a fault at the next cycle.
+  /// RT-safe.
+  void threadStalled(std::int64_t gap_ns) { stall_ns_ = gap_ns; }
   /// Its host (nacelle-hal) is gone: a controlled stop, drives off, and no enable ever again in
   /// this machine's life (nobody would be there to stop it). RT-safe.
   void orphan() {
@@ -282,6 +286,10 @@ class MachineBase {
   bool amplifier_reset_pending_ = false;
   int amplifier_reset_client_ = -1;
   std::uint32_t amplifier_reset_generation_ = 0;
+  bool enable_reply_pending_ = false;
+  int enable_reply_client_ = -1;
+  std::uint32_t enable_reply_generation_ = 0;
+  link::Reply enable_reply_{};
   std::int64_t amplifier_reset_deadline_ns_ = 0;
   link::Reply amplifier_reset_reply_{};
   /// The header as nacelle-rt wrote it; a scribbled one is restored and the robot stopped, so
@@ -296,7 +304,10 @@ class MachineBase {
   /// A robot command to its handler.
   void dispatch(int client, const link::Command& c, std::int64_t now_ns, link::Reply& reply);
   /// Enable (or enable in limit recovery): the amplifiers' handshake begins.
-  void onEnableCommand(const link::Command& c, link::Reply& reply);
+  void onEnableCommand(int client, const link::Command& c, link::Reply& reply);
+  /// An enable that waits for its amplifiers is answered once it has ended: accepted when
+  /// enabled, rejected with the reason (a ready that never came, an e-stop, a disable).
+  void advanceEnableReply();
   /// Drives off at rest; a controlled stop first while moving.
   void onDisableCommand();
   /// Leaves fault or e-stop, pulsing the amplifiers' fault reset first if they report one.
@@ -305,6 +316,7 @@ class MachineBase {
   double jog_timeout_;
   std::int64_t jog_deadline_ns_ = 0;
   bool shutdown_ = false;
+  std::int64_t stall_ns_ = 0;
   bool jog_expired_ = false;  ///< the dead-man stopped this jog: refreshes may not revive it
   char jog_end_[link::kTextSize] = "released";  ///< why the last jog ended, for its refreshes
   bool jog_limit_stop_ = false;                 ///< the stop under way is a jog's, ended at a limit

@@ -20,6 +20,10 @@ struct MachineSettings {
   /// m inside each stroke end: the soft limits. Jogs stop softly at them, moves and enabling
   /// are refused beyond them.
   double stroke_margin = 2e-3;
+  /// m of forward-kinematics residual (how far the four drive positions are from agreeing on
+  /// one pose) above which an enable is refused: a drive offset or scale that disagrees with
+  /// the others (set while disabled) would otherwise be held by forces fighting each other.
+  double max_enable_residual = 2e-3;
   /// m a measured carriage may pass its soft limit (following error) before the supervisor
   /// faults: the commanded motion never goes beyond the soft limit itself.
   double stroke_trip_tolerance = 1e-3;

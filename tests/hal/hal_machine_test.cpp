@@ -291,7 +291,11 @@ TEST(HalMachine, AnAmplifierThatNeverGetsReadyFailsTheEnableNamingIt) {
   HalMachine hal("archi-sim.hal", uniqueName("ready"));
   ASSERT_TRUE(hal.ready()) << hal.log();
   ASSERT_EQ(hal.halcmd("setp nacelle_sim_robot.drive.3.inject-not-ready TRUE"), 0);
-  ctl({"--name", hal.name(), "enable"});
+  // `enable` waits for every ready and says it failed (it exited 0 before, the fault came
+  // 200 ms later).
+  std::string err;
+  EXPECT_EQ(ctl({"--name", hal.name(), "enable"}, &err), 1);
+  EXPECT_NE(err.find("enable failed: drive 3 did not become ready"), std::string::npos) << err;
   ASSERT_TRUE(hal.waitState(link::MachineState::kFault, 1s));
   EXPECT_EQ(std::string(hal.status().fault), "drive 3 did not become ready within 200 ms");
 }
@@ -385,6 +389,65 @@ TEST(HalMachine, ASigkilledNacelleHalStopsTheRobotAndTheNextOneCleansUp) {
   // And it exits only once rtapi_app is gone: the next one can start at once.
   EXPECT_EQ(hal->stop(), 0) << hal->log();
   EXPECT_EQ(rtapiAppsRunning(), 0) << hal->log();
+}
+
+std::string halLog(const std::string& name) {
+  return testing::readFile("/tmp/nacelle-hal-" + name + ".log");
+}
+
+TEST(HalMachine, ACommandScaleOfZeroIsRefusedAndGetpReadsWhatIsInForce) {
+  REQUIRE_HAL();
+  HalMachine hal("archi-sim.hal", uniqueName("cmdscale"));
+  ASSERT_TRUE(hal.ready()) << hal.log();
+  // Accepted before: drive 3 then sent 0 N while the machine believed it pushed.
+  ASSERT_EQ(hal.halcmd("setp nacelle.drive.3.command-scale 0"), 0);
+  std::this_thread::sleep_for(100ms);
+  EXPECT_DOUBLE_EQ(std::stod(hal.getp("nacelle.drive.3.command-scale")), 1.0)
+      << "set back to the scale in force";
+  EXPECT_NE(halLog(hal.name()).find("drive.3: a position-scale or command-scale of 0"),
+            std::string::npos)
+      << halLog(hal.name());
+  ASSERT_EQ(hal.halcmd("setp nacelle.drive.3.command-scale 2"), 0);
+  std::this_thread::sleep_for(50ms);
+  EXPECT_DOUBLE_EQ(std::stod(hal.getp("nacelle.drive.3.command-scale")), 2.0) << "a good one stays";
+}
+
+TEST(HalMachine, AnOffsetThatDisagreesWithTheOtherDrivesIsRefusedAtEnableNamingIt) {
+  REQUIRE_HAL();
+  HalMachine hal("archi-sim.hal", uniqueName("offset"));
+  ASSERT_TRUE(hal.ready()) << hal.log();
+  ASSERT_EQ(hal.halcmd("setp nacelle.drive.1.position-offset 0.5"), 0);
+  std::this_thread::sleep_for(100ms);
+  std::string err;
+  // It enabled before, and held with the four drives 0.29 m from agreeing.
+  EXPECT_EQ(ctl({"--name", hal.name(), "enable"}, &err), 1);
+  EXPECT_NE(err.find("the calibration of drive 1 changed since start"), std::string::npos) << err;
+  EXPECT_EQ(hal.status().state, link::MachineState::kDisabled);
+  ASSERT_EQ(hal.halcmd("setp nacelle.drive.1.position-offset 0"), 0);
+  std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(ctl({"--name", hal.name(), "enable"}, &err), 0) << err;
+}
+
+TEST(HalMachine, AStallWhileEnabledFaultsWithItsLengthAndLeavesTheLatencyFiguresAlone) {
+  REQUIRE_HAL();
+  HalMachine hal("archi-sim.hal", uniqueName("stall"));
+  ASSERT_TRUE(hal.ready()) << hal.log();
+  std::string err;
+  ASSERT_EQ(ctl({"--name", hal.name(), "enable"}, &err), 0) << err;
+  ASSERT_EQ(hal.halcmd("stop"), 0);
+  std::this_thread::sleep_for(600ms);
+  ASSERT_EQ(hal.halcmd("start"), 0);
+  ASSERT_TRUE(hal.waitState(link::MachineState::kFault, 1s)) << "no fault after a 0.6 s stall";
+  const std::string fault = hal.status().fault;
+  EXPECT_NE(fault.find("the control thread stalled for"), std::string::npos) << fault;
+  const double stalled_ms = std::strtod(fault.c_str() + fault.find("for ") + 4, nullptr);
+  EXPECT_GT(stalled_ms, 500.0) << fault;
+  EXPECT_LT(stalled_ms, 5000.0) << fault;
+  // The figures after it are the thread's, not the stall's (p50 = p99 = 9.4 s for good before).
+  std::this_thread::sleep_for(500ms);
+  const link::Status s = hal.status();
+  EXPECT_LT(s.wake_latency.p50, 10'000.0) << "µs";
+  EXPECT_GT(s.wake_latency.max, 500'000.0) << "the stall is the worst one, counted once";
 }
 
 TEST(HalMachine, DextarCrossesTheSingularityThroughHal) {

@@ -87,7 +87,13 @@ TEST(RtProcess, EstopStopsWithinOneCycle) {
   client.request(command(CommandType::kEnable));
   ASSERT_EQ(client.request(moveTo(1.3, -0.6, 0.2, 2.0), 2000ms).status,
             link::ReplyStatus::kAccepted);
-  sleepAlive(client, 300ms);
+  // 300 ms into the move on the RT's own clock, where the robot has speed to stop from: on a
+  // loaded machine 300 ms of wall time can be a few cycles, and a stop from nearly nothing
+  // ends in the cycle it begins.
+  const double started = client.status().time;
+  const auto give_up = std::chrono::steady_clock::now() + 5s;
+  while (client.status().time < started + 0.3 && std::chrono::steady_clock::now() < give_up)
+    sleepAlive(client, 10ms);
   ASSERT_EQ(client.status().state, MachineState::kMoving);
   link::TelemetryReader reader = client.telemetry(true);
   const link::Reply r = client.request(command(CommandType::kEstop));

@@ -8,7 +8,9 @@
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <memory>
+#include <thread>
 
 #include "integration/ctl_run.hpp"
 #include "integration/rt_process.hpp"
@@ -272,6 +274,48 @@ TEST(RtSafety, AReplyComesOnlyOnceTheStatusShowsWhatTheCommandDid) {
     if (client.status().preload != i) ++stale;
   }
   EXPECT_EQ(stale, 0) << "of 300 replies";
+}
+
+TEST(RtSafety, AStoppedMoveReportsWhereTheRobotCameToRest) {
+  RtProcess rt(uniqueName("rest"), {"--home", "1.0,-0.52,1.4"});
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  std::string err, out;
+  ASSERT_EQ(ctl({"--name", rt.name(), "enable"}, &err), 0) << err;
+  int code = -1;
+  std::thread mover([&] {
+    code = ctl({"--name", rt.name(), "move", "--pose", "1.3,-0.6,0.2", "--duration", "1.0"}, &err,
+               &out);
+  });
+  const link::LinkMonitor monitor(rt.name());
+  ASSERT_TRUE(waitState(monitor, MachineState::kMoving, 2s));
+  std::this_thread::sleep_for(400ms);  // near its top speed: the stop has a way to go
+  link::LinkClient aborter(rt.name());
+  EXPECT_EQ(aborter.request(command(CommandType::kAbort)).status, link::ReplyStatus::kAccepted);
+  mover.join();
+  EXPECT_EQ(code, 1) << err;
+  const link::Status rest = monitor.status();
+  ASSERT_EQ(rest.state, MachineState::kEnabled);
+  double x = 0, y = 0, theta = 0;
+  ASSERT_EQ(std::sscanf(out.c_str(), "motion stopped at (%lf, %lf, %lf)", &x, &y, &theta), 3)
+      << out;
+  // Where it rests, not where the stop began (4.3 cm before it, at the paper's speed).
+  EXPECT_NEAR(x, rest.pose[0], 2e-4);
+  EXPECT_NEAR(y, rest.pose[1], 2e-4);
+  EXPECT_NEAR(theta, rest.pose[2], 1e-3);
+}
+
+TEST(RtSafety, GlobalOptionsWorkAfterTheSubcommandToo) {
+  RtProcess rt(uniqueName("options"));
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  std::string err, out;
+  // The README's own forms: `status --json`, `--name` last (exit 2 "argument was not expected").
+  EXPECT_EQ(ctl({"status", "--json", "--name", rt.name()}, &err, &out), 0) << err;
+  EXPECT_EQ(out.rfind("{", 0), 0u) << out;
+  EXPECT_NE(out.find("\"state\""), std::string::npos) << out;
+  EXPECT_EQ(ctl({"--name", rt.name(), "watch", "--duration", "0.1", "--json"}, &err, &out), 0)
+      << err;
+  EXPECT_NE(out.find("\"samples\""), std::string::npos) << out;
+  EXPECT_EQ(ctl({"status", "--nonsense"}, &err), 2) << "an unknown option is still refused";
 }
 
 TEST(RtRealtime, RealTimeByDefaultAndSaidEverywhere) {

@@ -61,26 +61,49 @@ class Rig : public testing::BasicMachineRig<config::ArchiConfig, ScriptedArchiDr
 TEST(AmplifierHandshake, AnEnableWaitsForEveryAmplifiersReady) {
   Rig rig;
   rig.run(5);
-  ASSERT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
+  const std::uint64_t id = rig.send(command(CommandType::kEnable));
+  rig.run(2);
   EXPECT_EQ(rig.machine_.state(), MachineState::kDisabled) << "the amplifiers are not ready yet";
   EXPECT_FALSE(rig.machine_.drivesOff()) << "their enables are out";
-  EXPECT_TRUE(rig.runUntil(MachineState::kEnabled, 10));
+  // The reply waits for them: a client told "enabled" finds the machine enabled.
+  const auto reply = rig.reply(id, 10);
+  ASSERT_TRUE(reply);
+  EXPECT_EQ(reply->status, ReplyStatus::kAccepted) << reply->text;
+  EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled);
 }
 
 TEST(AmplifierHandshake, AnAmplifierThatNeverReportsReadyFailsTheEnableNamingIt) {
   Rig rig;
   rig.drives_.never_ready = 1u << 2;  // drive 3
   rig.run(5);
-  ASSERT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
+  const std::uint64_t id = rig.send(command(CommandType::kEnable));
   rig.run(static_cast<int>(0.19 * rig.config_.control.rate));
   EXPECT_EQ(rig.machine_.state(), MachineState::kDisabled) << "still waiting within 200 ms";
-  ASSERT_TRUE(
-      rig.runUntil(MachineState::kFault, static_cast<int>(0.02 * rig.config_.control.rate)));
+  // The enable's own reply says it failed, and why (it was accepted at once before, and the
+  // fault came 200 ms after `nacelle-ctl enable` had exited 0).
+  const auto reply = rig.reply(id, static_cast<int>(0.03 * rig.config_.control.rate));
+  ASSERT_TRUE(reply);
+  EXPECT_EQ(reply->status, ReplyStatus::kRejected);
+  EXPECT_EQ(std::string(reply->text), "enable failed: drive 3 did not become ready within 200 ms");
   rig.run();
   const link::Status s = rig.status();
+  EXPECT_EQ(s.state, MachineState::kFault);
   EXPECT_EQ(std::string(s.fault), "drive 3 did not become ready within 200 ms");
   EXPECT_EQ(s.fault_drives, 1u << 2);
   EXPECT_TRUE(rig.machine_.drivesOff()) << "every enable dropped";
+}
+
+TEST(AmplifierHandshake, AnEstopWhileAnEnableWaitsAnswersItRefused) {
+  Rig rig;
+  rig.drives_.never_ready = 1u << 0;
+  rig.run(5);
+  const std::uint64_t id = rig.send(command(CommandType::kEnable));
+  rig.run(3);
+  rig.pressEstopWord();
+  const auto reply = rig.reply(id, 5);
+  ASSERT_TRUE(reply);
+  EXPECT_EQ(reply->status, ReplyStatus::kRejected);
+  EXPECT_NE(std::string(reply->text).find("e-stop"), std::string::npos) << reply->text;
 }
 
 TEST(AmplifierHandshake, AFaultOnDrive2WhileEnabledFaultsNamingItAndResetWaitsForTheAmplifier) {
