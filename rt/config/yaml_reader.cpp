@@ -29,6 +29,8 @@ class StructureCheck : public YAML::EventHandler {
   explicit StructureCheck(const YamlFile& file) : file_(file) {}
   /// Where the last document began.
   int documentLine() const { return document_line_; }
+  /// The key (path) the parser was in when it stopped: where to look for a syntax error.
+  std::string where() const { return childPath(); }
 
   void OnDocumentStart(const YAML::Mark& mark) override { document_line_ = lineOf(mark); }
   void OnDocumentEnd() override {}
@@ -71,6 +73,12 @@ class StructureCheck : public YAML::EventHandler {
 
   void push(const YAML::Mark& mark, bool map) {
     const std::string path = childPath();
+    // Nacelle's files nest a few levels; thousands would exhaust yaml-cpp's recursion, which
+    // says only "bad file".
+    if (stack_.size() >= kMaxDepth)
+      file_.fail(lineOf(mark), path,
+                 "nested more than " + std::to_string(kMaxDepth) +
+                     " levels deep: a Nacelle file needs a few");
     node(mark, Kind::kCollection, "");
     Frame frame;
     frame.map = map;
@@ -100,6 +108,8 @@ class StructureCheck : public YAML::EventHandler {
     f.key = shortened(value);
     f.want_key = false;
   }
+
+  static constexpr std::size_t kMaxDepth = 32;
 
   const YamlFile& file_;
   std::vector<Frame> stack_;
@@ -180,20 +190,22 @@ std::string describeRange(double low, double high, const std::string& unit) {
 
 YamlFile::YamlFile(std::string name, const std::string& text, std::string separator)
     : name_(std::move(name)), separator_(std::move(separator)) {
+  StructureCheck check(*this);
   try {
     std::istringstream stream(text);
     YAML::Parser parser(stream);
-    StructureCheck check(*this);
     if (parser.HandleNextDocument(check) && parser.HandleNextDocument(check))
       fail(check.documentLine(), "", "more than one YAML document (---): expected one");
     root_ = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     // yaml-cpp's what() repeats "yaml-cpp: error at line ..."; the line goes where editors
     // look for it.
-    fail(lineOf(e.mark), "",
+    // The key it was in says where to look (the line is where the parser noticed, often the
+    // next one).
+    fail(lineOf(e.mark), check.where(),
          "not valid YAML: " + e.msg + " (column " + std::to_string(e.mark.column + 1) + ")");
   } catch (const YAML::Exception& e) {
-    fail(lineOf(e.mark), "", "not valid YAML: " + e.msg);
+    fail(lineOf(e.mark), check.where(), "not valid YAML: " + e.msg);
   }
 }
 

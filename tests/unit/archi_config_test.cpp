@@ -82,6 +82,9 @@ TEST(ArchiConfig, ErrorsNameTheKeyAndTheProblem) {
       {"min_arm_angle: {value: 10", "min_arm_angle: {value: 85", "safety.min_arm_angle"},
       {"working_side:       {value: -1", "working_side:       {value: 0", "working_side: must be"},
       {"geometry:", "geometry: [", "not valid YAML"},
+      // A syntax error names the key it is in, not only the line where the parser noticed.
+      {"max_speed: {value: 2.5, unit: m/s, source: paper}",
+       "max_speed: {value: 2.5, unit: m/s, source: paper", "drives.max_speed: not valid YAML"},
       {"rate:              {value: 2000", "rate:              {value: 1e9",
        "control.rate: expected 100 to 10000 Hz"},
   };

@@ -160,7 +160,10 @@ TEST(ConfigRanges, WhatYamlCppWouldAcceptSilentlyIsRefusedWithItsLine) {
   expectAll("archi",
             {{"arm_length:         {value: 0.88",
               "arm_length:         {value: " + nacelle::testing::detail::nested(3000, false),
-              ":11: not valid YAML"},
+              ":11: geometry.arm_length.value"},
+             {"arm_length:         {value: 0.88",
+              "arm_length:         {value: " + nacelle::testing::detail::nested(3000, false),
+              "nested more than 32 levels deep"},
              {"arm_length:         {value: 0.88", "arm_length:         {value: [1, {a: 1}]",
               ":11: geometry.arm_length: expected a number, got a list"},
              {"geometry:\n", "geometry: [\n", "not valid YAML"}});
