@@ -230,6 +230,15 @@ add_test(NAME Layers.TheCheckPassesHereAndNamesAWrongArrow
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/layers/layer_check_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(Layers.TheCheckPassesHereAndNamesAWrongArrow PROPERTIES LABELS unit)
 
+# The shipped Mesa board files use only names hostmot2(9), sserial(9) and hm2_eth(9) document,
+# on the channels their config strings enable, and the nacelle component's pins: read from the
+# installed man pages at test time (skipped without them). No HAL is loaded.
+add_test(NAME BoardFiles.EveryHalNameIsDocumentedAndATypoIsCaught
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/hal/board_file_names_test.py
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(BoardFiles.EveryHalNameIsDocumentedAndATypoIsCaught PROPERTIES
+                     SKIP_RETURN_CODE 77 LABELS unit)
+
 add_test(NAME Licence.StatedInEverySourceFileAndEveryProgram
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/licence_check.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(Licence.StatedInEverySourceFileAndEveryProgram PROPERTIES LABELS unit)
