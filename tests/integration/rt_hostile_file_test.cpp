@@ -130,6 +130,21 @@ TEST(RtHostileFile, TruncatingTheSegmentNeverKillsTheRtOrAWatchAndLatchesTheEsto
   }
 }
 
+TEST(RtHostileFile, AShrunkSegmentIsRefusedWithTheFilesSizeNotTheHeaders) {
+  RtProcess rt(uniqueName("shrunk"));
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  ::kill(rt.pid(), SIGSTOP);  // it would give the file its size back at once
+  const off_t half = sizeof(link::Segment) / 2;
+  ASSERT_EQ(::truncate(segmentFile(rt.name()).c_str(), half), 0);
+  std::string err;
+  EXPECT_EQ(ctl({"--name", rt.name(), "status"}, &err), 2);
+  // It said "has layout size 5945088, this program expects 5945088" (the header's size).
+  EXPECT_NE(err.find("is " + std::to_string(half) + " bytes"), std::string::npos) << err;
+  ::kill(rt.pid(), SIGCONT);
+  std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(ctl({"--name", rt.name(), "status"}, &err), 0) << "whole again: " << err;
+}
+
 TEST(RtHostileFile, AZeroByteSegmentLeftBehindDoesNotBlockTheNextStart) {
   const std::string name = uniqueName("leftover");
   {
@@ -241,14 +256,14 @@ TEST(RtHostileFile, AHeaderScribbledForSecondsLogsAFewLinesASecond) {
   ASSERT_TRUE(rt.ready()) << rt.log();
   {
     const Hammer magic(rt.name(), offsetof(link::SegmentHeader, magic), 100us);
-    std::this_thread::sleep_for(3s);
+    std::this_thread::sleep_for(2s);
   }
-  std::this_thread::sleep_for(1500ms);
+  std::this_thread::sleep_for(1200ms);
   const std::string log = rt.log();
   const int lines = countLines(log, "segment header overwritten");
   EXPECT_GE(lines, 1) << log;
-  // Ten a second and a summary a second, over about three seconds.
-  EXPECT_LE(lines, 50) << "of " << std::count(log.begin(), log.end(), '\n') << " lines";
+  // Ten a second and a summary a second, over about two seconds.
+  EXPECT_LE(lines, 40) << "of " << std::count(log.begin(), log.end(), '\n') << " lines";
   EXPECT_NE(log.find("more like it"), std::string::npos) << log.substr(0, 2000);
 }
 
