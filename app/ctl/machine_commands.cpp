@@ -144,6 +144,22 @@ void addMachineCommands(CLI::App& app, const GlobalOptions& global, Commands& co
       app.add_subcommand("reset", "Clear a latched fault or e-stop; the drives stay off");
   commands.push_back({reset, [&global] { return sendPlain(global, link::CommandType::kReset); }});
 
+  const auto mode = std::make_shared<std::string>();
+  CLI::App* commissioning = app.add_subcommand(
+      "commissioning",
+      "on: the force (torque) limit and jog speeds scaled down (the config's "
+      "hardware.commissioning, else 10 %), jogs only; off: full limits. At rest only.");
+  commissioning->add_option("mode", *mode, "on or off")
+      ->required()
+      ->check(CLI::IsMember({"on", "off"}));
+  commands.push_back({commissioning, [&global, mode] {
+                        link::LinkClient client(global.name);
+                        link::Command c{};
+                        c.type = link::CommandType::kCommissioning;
+                        c.flags = *mode == "on" ? 1 : 0;
+                        return send(client, c) ? 0 : 1;
+                      }});
+
   CLI::App* abort = app.add_subcommand("abort", "Stop the motion under way and hold");
   commands.push_back({abort, [&global] { return sendPlain(global, link::CommandType::kAbort); }});
 }

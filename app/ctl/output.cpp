@@ -30,6 +30,7 @@ json statusJson(const link::Status& s) {
       {"assembly_mode", s.assembly_mode},
       {"estop_pid", s.estop_pid},
       {"estop_source", link::estopSourceText(s)},
+      {"commissioning", s.commissioning},
       {"estop_ns", s.estop_ns},
       {"rt_heartbeat_ns", s.rt_heartbeat_ns},
       {"limit_recovery", s.recovery != 0},
@@ -47,6 +48,9 @@ std::string stateLine(const link::Status& s) {
   if (s.state == link::MachineState::kEstop)
     line += " (latched by " + link::estopSourceText(s) + "; reset to leave it)";
   if (s.recovery != 0) line += ", LIMIT RECOVERY: slow jogs back inside only";
+  if (s.commissioning > 0.0)
+    line += ", COMMISSIONING: " + std::to_string(static_cast<int>(100.0 * s.commissioning + 0.5)) +
+            " % of the force and speed limits, jogs only";
   return line;
 }
 

@@ -489,6 +489,7 @@ int build() {
         *in->dextar_motors);
     in->dextar->setClock(machine_clock);
     in->dextar->watchSegmentFile(in->segment->guard());
+    in->dextar->setCommissioning(in->dextar_config.hardware.commissioning);
   } else {
     const std::array<drives::AmplifierCalibration, 4> calibration =
         startCalibration<4>(in->archi_config.hardware, velocity_pins, period);
@@ -498,6 +499,7 @@ int build() {
         in->archi_config, machine::MachineSettings{}, in->segment->segment(), *in->archi_drives);
     in->archi->setClock(machine_clock);
     in->archi->watchSegmentFile(in->segment->guard());
+    in->archi->setCommissioning(in->archi_config.hardware.commissioning);
   }
   in->memory_locked = memoryLocked();
   r = hal_export_funct("nacelle.update", update, in.get(), 1, 0, g_component);

@@ -327,9 +327,11 @@ int main(int argc, char** argv) {
   if (dextar) {
     dextar_machine->setRealtime(rt_flags, setup.priority, setup.cpu);
     dextar_machine->watchSegmentFile(owner->guard());
+    dextar_machine->setCommissioning(dextar_config.hardware.commissioning);
   } else {
     archi_machine->setRealtime(rt_flags, setup.priority, setup.cpu);
     archi_machine->watchSegmentFile(owner->guard());
+    archi_machine->setCommissioning(archi_config.hardware.commissioning);
   }
   for (const auto& n : setup.notes) spdlog::info("{}", n);
   spdlog::info("nacelle-rt {} running {} at {:.0f} Hz as {} (pid {})", NACELLE_VERSION,

@@ -77,6 +77,10 @@ hardware:
   # setp in the .hal file overrides. Nacelle does no homing: absolute positions, or an offset
   # set here after homing by hand.
   backend: sim
+  # A newly wired robot's first power-up: give `commissioning: {value: 0.1, unit: "1",
+  # source: assumed}` and it starts in commissioning mode, each drive's command capped at that
+  # share of its limit, jogs at that share of their speed, no moves, until the operator leaves
+  # it (`nacelle-ctl commissioning off`).
   position_scale:  {value: [1, 1, 1, 1], unit: m/unit, source: assumed}   # sign: direction
   position_offset: {value: [0, 0, 0, 0], unit: m,      source: assumed}   # at a reading of 0
   command_scale:   {value: [1, 1, 1, 1], unit: unit/N, source: assumed}   # e.g. V per N

@@ -71,6 +71,10 @@ hardware:
   # parameters nacelle.motor.N.position-scale, position-offset and command-scale. No homing:
   # absolute encoders, or an offset set here.
   backend: sim
+  # A newly wired robot's first power-up: give `commissioning: {value: 0.1, unit: "1",
+  # source: assumed}` and it starts in commissioning mode, each drive's command capped at that
+  # share of its limit, jogs at that share of their speed, no moves, until the operator leaves
+  # it (`nacelle-ctl commissioning off`).
   position_scale:  {value: [1, 1], unit: rad/unit,   source: assumed}
   position_offset: {value: [0, 0], unit: rad,        source: assumed}
   command_scale:   {value: [1, 1], unit: unit/N*m,   source: assumed}

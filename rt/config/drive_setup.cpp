@@ -26,6 +26,8 @@ DriveSetup readDriveSetup(const ConfigDocument& doc, std::size_t count,
   setup.position_scale = values("position_scale", position_unit + "/unit", -1e3, 1e3, 1.0);
   setup.position_offset = values("position_offset", position_unit, -1e3, 1e3, 0.0);
   setup.command_scale = values("command_scale", "unit/" + command_unit, -1e3, 1e3, 1.0);
+  setup.commissioning =
+      doc.has("hardware.commissioning") ? doc.number("hardware.commissioning", "1", 0.0, 1.0) : 0.0;
   for (std::size_t i = 0; i < count; ++i) {
     if (std::abs(setup.position_scale[i]) < 1e-12)
       doc.fail("hardware.position_scale", "drive " + std::to_string(i + 1) + "'s scale is 0");

@@ -23,6 +23,10 @@ struct DriveSetup {
   /// Per drive (motor), the defaults of the HAL parameters nacelle.drive.N.position-scale,
   /// position-offset and command-scale (a setp in the .hal file overrides them).
   std::vector<double> position_scale, position_offset, command_scale;
+  /// `hardware.commissioning`: the share of the force (torque) limit and of the jog speeds a
+  /// newly wired robot starts with, until the operator leaves commissioning mode; 0: it starts
+  /// out of it. The mode itself, when entered by hand, uses this share or 10 %.
+  double commissioning = 0.0;
 };
 
 /// The `hardware:` section for `count` drives whose positions are in `position_unit` (m, rad)

@@ -69,6 +69,9 @@ enum class CommandType : std::uint32_t {
   /// Enable a robot that rests beyond a soft limit: only slow jogs that lead back inside are
   /// allowed until it is inside again (LinuxCNC's "override limits").
   kEnableRecovery,
+  /// flags 1: enter commissioning mode (the force limit and jog speeds scaled down, no moves),
+  /// flags 0: leave it.
+  kCommissioning,
 };
 
 /// Command::flags.
@@ -226,6 +229,9 @@ struct Status {
   /// (requestEstop's return) is at most this knows its press was taken, whoever else pressed.
   std::uint64_t estop_requests_seen = 0;
   std::uint32_t recovery = 0;    ///< 1 while enabled beyond a soft limit (slow jogs back in)
+  /// In commissioning mode: the share (0, 1] of the force (torque) limit and jog speeds in
+  /// force; 0 out of it.
+  double commissioning = 0.0;
   std::uint32_t rt_flags = 0;    ///< kRtFifo | kRtPinned | kRtMemoryLocked: what the setup got
   std::int32_t rt_priority = 0;  ///< SCHED_FIFO priority obtained, 0 none
   std::int32_t rt_cpu = -1;      ///< CPU the RT thread is pinned to, -1 none

@@ -86,7 +86,9 @@ void ArchiMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
   if (!readout.ok) fault("the drives report a fault");
   if (drivesEnabled()) supervise(readout, out);
 
-  drives_.write(out.applied, drivesEnabled() && out.valid);
+  // Commissioning mode caps what reaches the amplifiers, whatever the controller asks.
+  applied_ = commissioned(out.applied, archi::maxDriveForce(config_.model));
+  drives_.write(applied_, drivesEnabled() && out.valid);
   publish(now_ns, timing, readout, out);
   countCycle();
 }
@@ -202,14 +204,15 @@ void ArchiMachine::onJog(int client, const Command& c, std::int64_t now_ns, Repl
   if (c.axis < 0 || c.axis >= 3 + archi::kDriveCount)
     return reject(reply, RejectReason::kOutOfRange,
                   "jog axis %d: expected 0-2 (x, y, θ) or 3-6 (drives 1-4)", c.axis);
-  const double limit =
+  const double limit = commissionedSpeed(
       recovery_
           ? (c.axis < 3 ? settings_.recovery_jog_speed[c.axis] : settings_.recovery_drive_jog_speed)
-          : (c.axis < 3 ? settings_.jog_max_speed[c.axis] : settings_.drive_jog_max_speed);
-  // In limit recovery a faster jog is clamped to the recovery speed, and the reply says
-  // so: a refusal for the console's default speed would leave the operator stuck.
+          : (c.axis < 3 ? settings_.jog_max_speed[c.axis] : settings_.drive_jog_max_speed));
+  // In limit recovery and commissioning a faster jog is clamped to the mode's speed, and the
+  // reply says so: a refusal for the console's default speed would leave the operator stuck.
   link::Command jog = c;
-  const bool clamped = recovery_ && std::isfinite(jog.velocity) && std::abs(jog.velocity) > limit;
+  const bool clamped = (recovery_ || commissioning() > 0.0) && std::isfinite(jog.velocity) &&
+                       std::abs(jog.velocity) > limit;
   if (clamped) jog.velocity = std::copysign(limit, jog.velocity);
   bool starts = false;
   if (!admitJog(client, jog, limit, reply, starts)) return;
@@ -219,8 +222,9 @@ void ArchiMachine::onJog(int client, const Command& c, std::int64_t now_ns, Repl
   }
   takeJog(jog, now_ns);
   if (clamped)
-    std::snprintf(reply.text, sizeof reply.text, "limit recovery: jog speed clamped to %.3f %s",
-                  limit, c.axis == 2 ? "rad/s" : "m/s");
+    std::snprintf(reply.text, sizeof reply.text, "%s: jog speed clamped to %.3f %s",
+                  recovery_ ? "limit recovery" : "commissioning", limit,
+                  c.axis == 2 ? "rad/s" : "m/s");
 }
 
 bool ArchiMachine::admitMove(Reply& reply) {
@@ -250,10 +254,11 @@ void ArchiMachine::onJogStep(int client, const Command& c, Reply& reply) {
   if (!std::isfinite(c.step) || !std::isfinite(c.velocity))
     return reject(reply, RejectReason::kNotFinite, "jog step or velocity is not finite");
   const double speed = std::abs(c.velocity);
-  if (!(speed > 0.0) || speed > settings_.jog_max_speed[c.axis] || std::abs(c.step) > 0.2 * turn)
+  const double top = commissionedSpeed(settings_.jog_max_speed[c.axis]);
+  if (!(speed > 0.0) || speed > top || std::abs(c.step) > 0.2 * turn)
     return reject(reply, RejectReason::kOutOfRange,
                   "jog step %.4f at %.3f: speed must be in (0, %.3f], step within 1.26", c.step,
-                  c.velocity, settings_.jog_max_speed[c.axis]);
+                  c.velocity, top);
   archi::Pose goal = hold_pose_;
   goal[c.axis] += c.step;
   double duration = 0.0;
@@ -669,7 +674,7 @@ void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   copy(out.velocity, s.x_dot, 3);
   copy(acceleration_estimate_, s.x_ddot, 3);
   copy(out.wrench, s.wrench, 3);
-  copy(drivesEnabled() ? out.applied : archi::DriveVector::Zero(), s.applied, 4);
+  copy(drivesEnabled() ? applied_ : archi::DriveVector::Zero(), s.applied, 4);
   for (int k = 0; k < distribution::kStrategyCount; ++k) {
     const distribution::DistributionResult& r = out.strategies[static_cast<std::size_t>(k)];
     copy(r.forces, s.strategy_forces[k], 4);

@@ -86,7 +86,8 @@ class ArchiMachine final : public MachineBase {
   bool pulseAmplifierReset() override { return drives_.pulseFaultReset(); }
   bool amplifierResetPulsing() const override { return drives_.faultResetPulsing(); }
   archi::ArchiWorkspace workspace_;
-  double fk_residual_ = 0.0;  ///< m, of this cycle's estimate
+  double fk_residual_ = 0.0;                                 ///< m, of this cycle's estimate
+  archi::DriveVector applied_ = archi::DriveVector::Zero();  ///< N sent this cycle
   archi::ArchiDynamics dynamics_;
   control::ArchiController controller_;
   distribution::TwoArmLike check_two_arm_;

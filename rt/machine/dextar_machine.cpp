@@ -92,7 +92,9 @@ void DextarMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
                                                 point(setpoint().acceleration)});
   if (!readout.ok) fault("the motors report a fault");
   if (drivesEnabled()) supervise(readout, out);
-  motors_.write(out.applied, drivesEnabled() && out.valid);
+  // Commissioning mode caps what reaches the amplifiers, whatever the controller asks.
+  applied_ = commissioned(out.applied, controller_.settings().torque_limit);
+  motors_.write(applied_, drivesEnabled() && out.valid);
   publish(now_ns, timing, readout, out);
   countCycle();
 }
@@ -150,12 +152,19 @@ void DextarMachine::onJog(int client, const Command& c, std::int64_t now_ns, Rep
   if (c.axis != 0 && c.axis != 1 && c.axis != 3 && c.axis != 4)
     return reject(reply, RejectReason::kOutOfRange,
                   "jog axis %d: DexTAR jogs 0-1 (x, y) or 3-4 (motors 1-2)", c.axis);
-  const double limit = c.axis < 3 ? settings_.jog_max_speed : settings_.motor_jog_max_speed;
+  const double limit =
+      commissionedSpeed(c.axis < 3 ? settings_.jog_max_speed : settings_.motor_jog_max_speed);
+  // Commissioning mode clamps a faster jog to its speed (the console's default would be
+  // refused otherwise), and the reply says so.
+  link::Command jog = c;
+  const bool clamped =
+      commissioning() > 0.0 && std::isfinite(jog.velocity) && std::abs(jog.velocity) > limit;
+  if (clamped) jog.velocity = std::copysign(limit, jog.velocity);
   bool starts = false;
-  if (!admitJog(client, c, limit, reply, starts)) return;
+  if (!admitJog(client, jog, limit, reply, starts)) return;
   if (starts) {
     // Refuse at once a jog that could not stop before leaving the allowed region.
-    const Point v = jogVelocity(c.axis, c.velocity, hold_point_);
+    const Point v = jogVelocity(jog.axis, jog.velocity, hold_point_);
     if (v.norm() > 0.0) {
       char why[link::kTextSize];
       const Point reach = v * (v.norm() / (2.0 * settings_.jog_acceleration)) + 1e-3 * v / v.norm();
@@ -166,7 +175,10 @@ void DextarMachine::onJog(int client, const Command& c, std::int64_t now_ns, Rep
     jog_.start(pose(hold_point_));
     startMotion(client, c.id, MotionKind::kJog);
   }
-  takeJog(c, now_ns);
+  takeJog(jog, now_ns);
+  if (clamped)
+    std::snprintf(reply.text, sizeof reply.text, "commissioning: jog speed clamped to %.3f %s",
+                  limit, c.axis < 3 ? "m/s" : "rad/s");
 }
 
 bool DextarMachine::admitMove(Reply& reply) {
@@ -193,10 +205,11 @@ void DextarMachine::onJogStep(int client, const Command& c, Reply& reply) {
   if (!std::isfinite(c.step) || !std::isfinite(c.velocity))
     return reject(reply, RejectReason::kNotFinite, "jog step or velocity is not finite");
   const double speed = std::abs(c.velocity);
-  if (!(speed > 0.0) || speed > settings_.jog_max_speed || std::abs(c.step) > 0.1)
+  const double top = commissionedSpeed(settings_.jog_max_speed);
+  if (!(speed > 0.0) || speed > top || std::abs(c.step) > 0.1)
     return reject(reply, RejectReason::kOutOfRange,
                   "jog step %.4f m at %.3f m/s: speed in (0, %.2f], step within 0.1 m", c.step,
-                  c.velocity, settings_.jog_max_speed);
+                  c.velocity, top);
   Point goal = hold_point_;
   goal[c.axis] += c.step;
   double duration = 0.0;
@@ -401,7 +414,7 @@ void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
     s.error[i] = setpoint().pose[i] - out.estimate[i];
     s.x_dot[i] = out.estimate_velocity[i];
     s.x_ddot[i] = acceleration_estimate_[i];
-    s.applied[i] = drivesEnabled() ? out.applied[i] : 0.0;
+    s.applied[i] = drivesEnabled() ? applied_[i] : 0.0;
     s.torque[i] = out.torque[i];
     s.eta[i] = controller_.overconstraint()[i];
     s.q_desired[i] = out.q_desired[i];

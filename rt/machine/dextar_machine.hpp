@@ -87,6 +87,7 @@ class DextarMachine final : public MachineBase {
   bool amplifierResetPulsing() const override { return motors_.faultResetPulsing(); }
   five_bar::Point truth_ = five_bar::Point::Zero();  ///< the simulation's platform, if known
   five_bar::Joints last_position_ = five_bar::Joints::Zero();  ///< the last finite angles
+  five_bar::Joints applied_ = five_bar::Joints::Zero();        ///< N·m sent this cycle
   bool truth_known_ = false;
   control::FiveBarController controller_;
   trajectory::CrossingTrajectory crossing_;

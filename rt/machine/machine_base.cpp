@@ -300,6 +300,9 @@ bool MachineBase::executeCommon(int client, const link::Command& c, link::Reply&
     case link::CommandType::kAbort:
       if (state_ == MachineState::kMoving) startStop(false, "abort");
       return true;
+    case link::CommandType::kCommissioning:
+      onCommissioningCommand(c, reply);
+      return true;
     default:
       return false;
   }
@@ -315,19 +318,22 @@ void MachineBase::dispatch(int client, const link::Command& c, std::int64_t now_
     case CommandType::kReset:
     case CommandType::kAbort:
     case CommandType::kEnableRecovery:
+    case CommandType::kCommissioning:
       return;  // executeCommon's
     case CommandType::kJog:
       return onJog(client, c, now_ns, reply);
     case CommandType::kJogStep:
       return admitMove(reply) ? onJogStep(client, c, reply) : void();
     case CommandType::kMoveTo:
-      return admitMove(reply) ? onMoveTo(client, c, reply) : void();
+      return admitOutsideCommissioning(reply) && admitMove(reply) ? onMoveTo(client, c, reply)
+                                                                  : void();
     case CommandType::kRunPreset:
-      return admitMove(reply) ? onRunPreset(client, c, reply) : void();
+      return admitOutsideCommissioning(reply) && admitMove(reply) ? onRunPreset(client, c, reply)
+                                                                  : void();
     case CommandType::kSetGains:
       return onSetGains(c, reply);
     case CommandType::kCompare:
-      return onCompare(client, c, reply);
+      return admitOutsideCommissioning(reply) ? onCompare(client, c, reply) : void();
     case CommandType::kSetStrategy:
       return onSetStrategy(c, reply);
     case CommandType::kSetPreload:
@@ -446,6 +452,39 @@ void MachineBase::onEnableCommand(int client, const link::Command& c, link::Repl
     enable_reply_ = reply;
     reply_deferred_ = true;
   }
+}
+
+void MachineBase::setCommissioning(double share) {
+  if (share > 0.0 && share <= 1.0) {
+    commissioning_share_ = share;
+    commissioning_ = share;
+  }
+}
+
+bool MachineBase::admitOutsideCommissioning(link::Reply& reply) {
+  if (commissioning_ <= 0.0) return true;
+  reject(reply, link::RejectReason::kBadState,
+         "commissioning mode (%.0f %% of the force and speed limits): jogs only; leave it for "
+         "moves",
+         100.0 * commissioning_);
+  return false;
+}
+
+void MachineBase::onCommissioningCommand(const link::Command& c, link::Reply& reply) {
+  const bool enter = c.flags != 0;
+  if (state_ == MachineState::kMoving || state_ == MachineState::kStopping) {
+    reject(reply, link::RejectReason::kBadState, "%s commissioning mode only at rest",
+           enter ? "enter" : "leave");
+    return;
+  }
+  if (enter == (commissioning_ > 0.0)) return;  // already so
+  commissioning_ = enter ? commissioning_share_ : 0.0;
+  if (enter)
+    event(link::EventLevel::kWarning, 0,
+          "commissioning mode: force limit and jog speeds at %.0f %%, no moves",
+          100.0 * commissioning_);
+  else
+    event(link::EventLevel::kWarning, 0, "commissioning mode left: full force and speed limits");
 }
 
 void MachineBase::onDisableCommand() {
@@ -868,6 +907,7 @@ void MachineBase::fillStatus(link::Status& st, std::int64_t now_ns,
   st.estop_ns = state_ == MachineState::kEstop ? estop_ns_ : 0;
   st.estop_source = state_ == MachineState::kEstop ? estop_source_ : link::EstopSource::kNone;
   st.estop_requests_seen = estop_requests_seen_;
+  st.commissioning = commissioning_;
 }
 
 }  // namespace nacelle::machine

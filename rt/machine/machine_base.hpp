@@ -42,6 +42,13 @@ class MachineBase {
   void setClock(Clock clock) { clock_ = clock; }
   /// Controlled stop and disable, as on SIGTERM; call cycle() until drivesOff().
   void requestShutdown() { shutdown_ = true; }
+  /// Commissioning mode, for a newly wired robot's first power-up (the config's
+  /// hardware.commissioning): each drive's force (torque) sent is at most `share` of its limit,
+  /// jogs at most `share` of their speed, and no moves, until the operator leaves the mode
+  /// (kCommissioning). Before the first cycle.
+  void setCommissioning(double share);
+  /// The share in force, 0 out of commissioning mode.
+  double commissioning() const { return commissioning_; }
   /// The thread that runs the cycles missed `gap_ns` of them (a HAL thread stopped or starved):
   /// with the drives on, the robot ran unsupervised that long, a fault at the next cycle.
   /// RT-safe.
@@ -70,6 +77,21 @@ class MachineBase {
   }
 
  protected:
+  /// `effort` as sent in commissioning mode: each component within ± its share of `limit`.
+  template <class Vector>
+  Vector commissioned(const Vector& effort, double limit) const {
+    if (commissioning_ <= 0.0) return effort;
+    Vector out = effort;
+    const double cap = commissioning_ * limit;
+    for (int i = 0; i < static_cast<int>(out.size()); ++i)
+      out[i] = out[i] > cap ? cap : out[i] < -cap ? -cap : out[i];
+    return out;
+  }
+  /// A jog speed limit as commissioning mode scales it.
+  double commissionedSpeed(double limit) const {
+    return commissioning_ > 0.0 ? commissioning_ * limit : limit;
+  }
+
   static constexpr std::uint32_t kMotionRunning = 0, kMotionDone = 1, kMotionStopped = 2,
                                  kMotionFaulted = 3;
 
@@ -305,6 +327,9 @@ class MachineBase {
   void dispatch(int client, const link::Command& c, std::int64_t now_ns, link::Reply& reply);
   /// Enable (or enable in limit recovery): the amplifiers' handshake begins.
   void onEnableCommand(int client, const link::Command& c, link::Reply& reply);
+  void onCommissioningCommand(const link::Command& c, link::Reply& reply);
+  /// Moves, presets and comparisons are refused in commissioning mode.
+  bool admitOutsideCommissioning(link::Reply& reply);
   /// An enable that waits for its amplifiers is answered once it has ended: accepted when
   /// enabled, rejected with the reason (a ready that never came, an e-stop, a disable).
   void advanceEnableReply();
@@ -316,6 +341,8 @@ class MachineBase {
   double jog_timeout_;
   std::int64_t jog_deadline_ns_ = 0;
   bool shutdown_ = false;
+  double commissioning_ = 0.0;        ///< share in force, 0: out of the mode
+  double commissioning_share_ = 0.1;  ///< the share the mode uses when entered
   std::int64_t stall_ns_ = 0;
   bool jog_expired_ = false;  ///< the dead-man stopped this jog: refreshes may not revive it
   char jog_end_[link::kTextSize] = "released";  ///< why the last jog ended, for its refreshes

@@ -9,6 +9,8 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <thread>
 
@@ -302,6 +304,33 @@ TEST(RtSafety, AStoppedMoveReportsWhereTheRobotCameToRest) {
   EXPECT_NEAR(x, rest.pose[0], 2e-4);
   EXPECT_NEAR(y, rest.pose[1], 2e-4);
   EXPECT_NEAR(theta, rest.pose[2], 1e-3);
+}
+
+TEST(RtSafety, CommissioningModeFromTheConfigIsSaidAndLeftOnlyByTheOperator) {
+  // A newly wired robot's config: it starts at 10 % of its limits.
+  std::string text = readFile(std::string(NACELLE_SOURCE_DIR) + "/resources/robots/archi.yaml");
+  const std::size_t at = text.find("  backend: sim\n");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + 15, "  commissioning: {value: 0.1, unit: \"1\", source: assumed}\n");
+  const std::string config =
+      ::testing::TempDir() + "commissioning-" + std::to_string(::getpid()) + ".yaml";
+  std::ofstream(config) << text;
+  RtProcess rt(uniqueName("commission"), {"--config", config});
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  std::string err, out;
+  ASSERT_EQ(ctl({"--name", rt.name(), "enable"}, &err), 0) << err;
+  EXPECT_EQ(ctl({"--name", rt.name(), "status"}, &err, &out), 0) << err;
+  EXPECT_NE(out.find("COMMISSIONING: 10 % of the force and speed limits"), std::string::npos)
+      << out;
+  EXPECT_EQ(ctl({"--name", rt.name(), "move", "--pose", "1.0,-0.52,1.4", "--duration", "1"}, &err),
+            1);
+  EXPECT_NE(err.find("commissioning mode"), std::string::npos) << err;
+  EXPECT_EQ(ctl({"--name", rt.name(), "commissioning", "off"}, &err), 0) << err;
+  EXPECT_EQ(ctl({"--name", rt.name(), "move", "--pose", "1.0,-0.52,1.4", "--duration", "1"}, &err),
+            0)
+      << err;
+  EXPECT_EQ(ctl({"--name", rt.name(), "commissioning", "maybe"}, &err), 2);
+  std::filesystem::remove(config);
 }
 
 TEST(RtSafety, GlobalOptionsWorkAfterTheSubcommandToo) {

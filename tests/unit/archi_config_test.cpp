@@ -115,6 +115,13 @@ TEST(ArchiConfig, TheHardwareSectionChoosesTheBackendAndCalibratesEachDrive) {
                  "  backend: hal\n  position_scale:  {value: [1e-6, 1e-6, -1e-6, 1e-6]");
   EXPECT_EQ(lab.hardware.backend, DriveBackend::kHal);
   EXPECT_EQ(lab.hardware.position_scale, (std::vector<double>{1e-6, 1e-6, -1e-6, 1e-6}));
+  EXPECT_EQ(shipped.hardware.commissioning, 0.0) << "the simulation starts out of the mode";
+  // A newly wired robot starts in commissioning mode at the share its config gives.
+  const ArchiConfig first_power_up =
+      loadedWith("  backend: sim\n",
+                 "  backend: hal\n  commissioning: {value: 0.1, unit: \"1\", "
+                 "source: assumed}\n");
+  EXPECT_DOUBLE_EQ(first_power_up.hardware.commissioning, 0.1);
   // Without the section: simulated, neutral calibration (the configs of earlier versions).
   std::string text = shippedText();
   text.erase(text.find("\nhardware:"));
@@ -132,6 +139,9 @@ TEST(ArchiConfig, TheHardwareSectionChoosesTheBackendAndCalibratesEachDrive) {
   const Case cases[] = {
       {"  backend: sim", "  backend: mesa", "hardware.backend: expected sim or hal, got 'mesa'"},
       {"  backend: sim", "  backend: [sim]", "hardware.backend: expected a word"},
+      {"  backend: sim\n",
+       "  backend: sim\n  commissioning: {value: 10, unit: \"1\", source: assumed}\n",
+       "hardware.commissioning: expected 0 to 1"},
       {"command_scale:   {value: [1, 1, 1, 1]", "command_scale:   {value: [1, 0, 1, 1]",
        "hardware.command_scale: drive 2's scale is 0"},
       {"position_scale:  {value: [1, 1, 1, 1]", "position_scale:  {value: [1, 1, 1]",

@@ -69,17 +69,28 @@ void ConsoleStatusBar::update(const RtConnection& rt, const TelemetryModel& tele
   // changes: the bar never contradicts the Machine panel): figures that change every frame,
   // laid out and repainted 30 times a second, cost the GUI thread more than the plots at rest,
   // and nobody reads them that fast.
-  if (rt.connected() == connected_shown_ && s.state == state_shown_ && text_clock_.isValid() &&
+  if (rt.connected() == connected_shown_ && s.state == state_shown_ &&
+      s.commissioning == commissioning_shown_ && text_clock_.isValid() &&
       text_clock_.elapsed() < 1000)
     return;
+  commissioning_shown_ = s.commissioning;
   connected_shown_ = rt.connected();
   state_shown_ = s.state;
   text_clock_.start();
+  // Commissioning mode is said in every frame the bar shows: a robot at 10 % of its force
+  // limit behaves unlike the one the operator knows.
+  const bool commissioning = rt.connected() && s.commissioning > 0.0;
   state_->setText(
-      rt.connected()
-          ? QString("RT %1 (pid %2)").arg(link::stateName(s.state).data()).arg(rt.rtPid())
-          : QString("RT LOST"));
-  restyle(state_, rt.connected() ? "" : "color: #ef5350; font-weight: bold;");
+      !rt.connected() ? QString("RT LOST")
+      : commissioning
+          ? QString("RT %1 (pid %2) · COMMISSIONING %3 %")
+                .arg(link::stateName(s.state).data())
+                .arg(rt.rtPid())
+                .arg(100.0 * s.commissioning, 0, 'f', 0)
+          : QString("RT %1 (pid %2)").arg(link::stateName(s.state).data()).arg(rt.rtPid()));
+  restyle(state_, !rt.connected() ? "color: #ef5350; font-weight: bold;"
+                  : commissioning ? "color: #ffa726; font-weight: bold;"
+                                  : "");
   const std::size_t n = overrun_history_.size();
   // A count that went back belongs to another nacelle-rt (or a scribbled segment): the
   // recent count is then what this one has, never an unsigned difference across them.

@@ -1,0 +1,128 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// Commissioning mode, on virtual time: a newly wired robot's first power-up runs with each
+// drive's force (torque) sent capped at a share of its limit and jogs at that share of their
+// speed, with no moves, until the operator leaves the mode.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "rt/machine_rig.hpp"
+
+namespace nacelle {
+namespace {
+
+using link::CommandType;
+using link::MachineState;
+using link::ReplyStatus;
+using testing::command;
+
+link::Command jog(int axis, double velocity, bool refresh) {
+  link::Command c = command(CommandType::kJog);
+  c.axis = axis;
+  c.velocity = velocity;
+  c.flags = refresh ? link::kJogContinue : 0;
+  return c;
+}
+
+link::Command commissioning(bool on) {
+  link::Command c = command(CommandType::kCommissioning);
+  c.flags = on ? 1 : 0;
+  return c;
+}
+
+/// Jogs `axis` at `velocity` for `seconds` (refreshed), then releases it; the largest |force|
+/// sent to any drive meanwhile, as the telemetry shows it, and the jog's first reply.
+template <class Rig>
+double jogPeakForce(Rig& rig, int axis, double velocity, double seconds, link::Reply& first) {
+  link::RingReader<link::BroadcastRing<link::TelemetrySample, link::kTelemetrySlots>,
+                   link::TelemetrySample>
+      reader(rig.segment_->telemetry, true);
+  first = rig.request(jog(axis, velocity, false));
+  double peak = 0.0;
+  const auto drain = [&] {
+    link::TelemetrySample s;
+    while (reader.next(s))
+      for (int i = 0; i < 4; ++i) peak = std::max(peak, std::abs(s.applied[i]));
+  };
+  for (int i = 0; i < static_cast<int>(seconds / 0.05); ++i) {
+    rig.run(100);
+    drain();
+    rig.request(jog(axis, velocity, true));
+  }
+  rig.request(jog(axis, 0.0, true));
+  for (int i = 0; i < 20; ++i) {
+    rig.run(100);
+    drain();
+  }
+  return peak;
+}
+
+TEST(Commissioning, TheForceSentNeverExceedsTheShareAndJogsAreClampedToIt) {
+  constexpr double kShare = 0.004;  // 3 N of ARCHI's 750 N: below what a jog asks for
+  const double cap = kShare * 750.0;
+  link::Reply first;
+  double unlimited = 0.0;
+  {
+    testing::MachineRig rig;
+    rig.run(5);
+    ASSERT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
+    unlimited = jogPeakForce(rig, 0, 0.05, 0.5, first);
+  }
+  ASSERT_GT(unlimited, 1.5 * cap) << "the same jog out of the mode asks for more than the cap";
+  testing::MachineRig rig;
+  rig.machine_.setCommissioning(kShare);
+  rig.run(5);
+  EXPECT_DOUBLE_EQ(rig.status().commissioning, kShare) << "said in the status";
+  ASSERT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
+  const double peak = jogPeakForce(rig, 0, 0.05, 0.5, first);
+  EXPECT_EQ(first.status, ReplyStatus::kAccepted) << first.text;
+  EXPECT_NE(std::string(first.text).find("commissioning: jog speed clamped to 0.002"),
+            std::string::npos)
+      << first.text;
+  EXPECT_LE(peak, cap + 1e-9) << "a command pin above the commissioning limit";
+  EXPECT_GT(peak, 0.5 * cap) << "the robot was driven";
+}
+
+TEST(Commissioning, MovesWaitUntilTheOperatorLeavesTheMode) {
+  testing::MachineRig rig;
+  rig.machine_.setCommissioning(0.1);
+  rig.run(5);
+  ASSERT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
+  link::Command move = testing::moveTo(1.0, -0.52, 1.4, 1.0);
+  const link::Reply refused = rig.request(move);
+  EXPECT_EQ(refused.status, ReplyStatus::kRejected);
+  EXPECT_NE(std::string(refused.text).find("commissioning mode (10 % of the force and speed"),
+            std::string::npos)
+      << refused.text;
+  link::Command preset = command(CommandType::kRunPreset);
+  EXPECT_EQ(rig.request(preset).status, ReplyStatus::kRejected);
+  EXPECT_EQ(rig.request(commissioning(false)).status, ReplyStatus::kAccepted);
+  rig.run();
+  EXPECT_EQ(rig.status().commissioning, 0.0);
+  EXPECT_EQ(rig.request(move).status, ReplyStatus::kAccepted);
+  rig.run(100);
+  // Not while moving: the limits would change under the move.
+  const link::Reply during = rig.request(commissioning(true));
+  EXPECT_EQ(during.status, ReplyStatus::kRejected);
+  EXPECT_NE(std::string(during.text).find("only at rest"), std::string::npos) << during.text;
+  EXPECT_TRUE(rig.runUntil(MachineState::kEnabled, 4000));
+  EXPECT_EQ(rig.request(commissioning(true)).status, ReplyStatus::kAccepted);
+  rig.run();
+  EXPECT_DOUBLE_EQ(rig.status().commissioning, 0.1) << "the share it started with";
+}
+
+TEST(Commissioning, DextarsTorqueIsCappedToo) {
+  testing::DextarRig rig;
+  rig.machine_.setCommissioning(0.02);  // 0.16 N·m of 8 N·m
+  rig.run(5);
+  ASSERT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
+  link::Reply first;
+  const double peak = jogPeakForce(rig, 1, -0.05, 0.3, first);
+  EXPECT_EQ(first.status, ReplyStatus::kAccepted) << first.text;
+  EXPECT_LE(peak, 0.02 * 8.0 + 1e-9);
+}
+
+}  // namespace
+}  // namespace nacelle
