@@ -98,6 +98,8 @@ struct AmplifierHalPins {
   hal_bit_t* ready;
   hal_bit_t* fault;
   hal_bit_t* fault_reset;
+  hal_bit_t* limit_min;  ///< in: the travel's min-end switch, normally closed (TRUE: not reached)
+  hal_bit_t* limit_max;
   // Parameters (setp): the board's units against Nacelle's, applied while the drives are off.
   hal_float_t position_scale;   ///< m (rad) per board unit of position-fb, its sign the direction
   hal_float_t position_offset;  ///< m (rad) at a position-fb of 0
@@ -200,8 +202,13 @@ int newAmplifierPins(AmplifierHalPins& p, const char* kind, int n, const char* c
               {HAL_OUT, &p.enable, "amp-enable"},
               {HAL_IN, &p.ready, "amp-ready"},
               {HAL_IN, &p.fault, "amp-fault"},
-              {HAL_OUT, &p.fault_reset, "amp-fault-reset"}});
+              {HAL_OUT, &p.fault_reset, "amp-fault-reset"},
+              {HAL_IN, &p.limit_min, "limit-min"},
+              {HAL_IN, &p.limit_max, "limit-max"}});
   if (table.error() != 0) return table.error();
+  // A drive without switches leaves them unconnected: closed, never reached.
+  *p.limit_min = true;
+  *p.limit_max = true;
   table.params({{&p.position_scale, "position-scale"},
                 {&p.position_offset, "position-offset"},
                 {&p.command_scale, "command-scale"}});
@@ -250,8 +257,9 @@ std::array<drives::AmplifierPins, N> amplifierPins(MachineHalPins& pins, bool ve
   std::array<drives::AmplifierPins, N> out{};
   for (std::size_t i = 0; i < N; ++i) {
     AmplifierHalPins& h = pins.amplifiers[i];
-    out[i] = {&h.command, &h.position,   velocity_pin ? &h.velocity : nullptr, &h.enable, &h.ready,
-              &h.fault,   &h.fault_reset};
+    out[i] = {&h.command,     &h.position,  velocity_pin ? &h.velocity : nullptr,
+              &h.enable,      &h.ready,     &h.fault,
+              &h.fault_reset, &h.limit_min, &h.limit_max};
   }
   return out;
 }

@@ -24,6 +24,9 @@ struct DriveReadout {
   /// signal reports all.
   std::uint32_t ready = kAllDrives;
   std::uint32_t faulted = 0;  ///< amplifiers that report a fault
+  /// Hardware limit switches that are open (bit i: drive i + 1) at the min end and the max
+  /// end of their travel; a backend without switches reports none.
+  std::uint32_t limit_min_open = 0, limit_max_open = 0;
 };
 
 /// Writes force commands (N), reads positions (m) and velocities (m/s).

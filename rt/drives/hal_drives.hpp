@@ -37,7 +37,8 @@ class PinArchiDrives final : public PinActuators<DriveInterface, 4> {
 
   DriveReadout read() override {
     DriveReadout r;
-    amplifiers_.read(r.position.data(), r.velocity.data(), r.ready, r.faulted);
+    amplifiers_.read(r.position.data(), r.velocity.data(), r.ready, r.faulted, r.limit_min_open,
+                     r.limit_max_open);
     return r;
   }
 };
@@ -49,7 +50,8 @@ class PinDextarMotors final : public PinActuators<MotorInterface, 2> {
   MotorReadout read() override {
     MotorReadout r;
     double velocity[2];
-    amplifiers_.read(r.position.data(), velocity, r.ready, r.faulted);
+    amplifiers_.read(r.position.data(), velocity, r.ready, r.faulted, r.limit_min_open,
+                     r.limit_max_open);
     return r;
   }
 };

@@ -20,6 +20,9 @@ struct MotorReadout {
   /// Amplifiers that report ready; a backend without the signal reports both.
   std::uint32_t ready = kAllMotors;
   std::uint32_t faulted = 0;  ///< amplifiers that report a fault
+  /// Hardware limit switches that are open (bit i: drive i + 1) at the min end and the max
+  /// end of their travel; a backend without switches reports none.
+  std::uint32_t limit_min_open = 0, limit_max_open = 0;
 };
 
 /// Writes torque commands (N·m), reads the motors' angles (rad).

@@ -27,6 +27,9 @@ struct AmplifierPins {
   Pin<volatile bool> ready = nullptr;        ///< in
   Pin<volatile bool> fault = nullptr;        ///< in
   Pin<volatile bool> fault_reset = nullptr;  ///< out, optional: pulsed by a Reset
+  /// in, optional: the travel's end switches, wired normally closed (TRUE: not reached).
+  Pin<volatile bool> limit_min = nullptr;
+  Pin<volatile bool> limit_max = nullptr;
 };
 
 /// How a board's units meet Nacelle's, per drive.
@@ -89,11 +92,13 @@ class PinAmplifiers {
   }
 
   /// Feedback in Nacelle's units; bit i of `ready` / `faulted`: amplifier i + 1.
-  void read(double* position, double* velocity, std::uint32_t& ready,
-            std::uint32_t& faulted) noexcept {
+  void read(double* position, double* velocity, std::uint32_t& ready, std::uint32_t& faulted,
+            std::uint32_t& limit_min_open, std::uint32_t& limit_max_open) noexcept {
     if (!enabled_) applyRequestedCalibration();
     ready = 0;
     faulted = 0;
+    limit_min_open = 0;
+    limit_max_open = 0;
     for (int i = 0; i < N; ++i) {
       const AmplifierPins& p = pins_[static_cast<std::size_t>(i)];
       const AmplifierCalibration& c = calibration_[static_cast<std::size_t>(i)];
@@ -114,6 +119,8 @@ class PinAmplifiers {
       previous_[static_cast<std::size_t>(i)] = position[i];
       if (**p.ready) ready |= 1u << i;
       if (**p.fault) faulted |= 1u << i;
+      if (p.limit_min != nullptr && !**p.limit_min) limit_min_open |= 1u << i;
+      if (p.limit_max != nullptr && !**p.limit_max) limit_max_open |= 1u << i;
     }
     started_ = true;
   }

@@ -64,6 +64,7 @@ void ArchiMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
   const bool finite = keepFinite(readout.position.data(), last_position_.data(), 4, "position") &
                       keepFinite(readout.velocity.data(), last_velocity_.data(), 4, "velocity");
   superviseAmplifiers(readout.ready, readout.faulted, now_ns);
+  superviseLimitSwitches(readout.limit_min_open, readout.limit_max_open);
   if (!initialised() && finite) {
     setInitialised(controller_.reset(readout.position));
     hold_pose_ = controller_.estimate();
@@ -72,10 +73,11 @@ void ArchiMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
   }
   beginCycle(now_ns);
   advanceCheck(now_ns);
-  if (recovery_ && state() == MachineState::kEnabled &&
+  if (recovery_ && state() == MachineState::kEnabled && limitSwitchesOpen() == 0 &&
       workspace_.softLimitExcess(controller_.estimate(), settings_.stroke_margin) == 0.0) {
     recovery_ = false;
-    event(link::EventLevel::kInfo, 0, "back inside every soft limit: limit recovery ended");
+    event(link::EventLevel::kInfo, 0,
+          "back inside every soft limit, every limit switch closed: limit recovery ended");
   }
 
   advanceComparison(now_ns);
@@ -510,6 +512,14 @@ trajectory::CartesianSetpoint ArchiMachine::nextSetpoint(std::int64_t now_ns) {
       for (int axis = 0; axis < 3; ++axis)
         stopping[axis] += next.velocity[axis] * std::abs(next.velocity[axis]) /
                           (2.0 * settings_.jog_acceleration[axis]);
+      if (recovery_ && limitSwitchesOpen() != 0) {
+        // Away from an open switch only: the drives' velocities this step asks for.
+        const archi::DriveVector drive_velocity =
+            dynamics_.kinematics().jacobian(next.pose) * next.velocity;
+        char why[link::kTextSize];
+        if (headsIntoOpenSwitch(drive_velocity.data(), 4, why, sizeof why))
+          return stopJogAtLimit(next, why);
+      }
       if (recovery_) {
         // Back inside, or at least no further out than the setpoint already is.
         const double limit = settings_.stroke_margin;
@@ -569,9 +579,16 @@ bool ArchiMachine::canEnable(bool recovery, Reply& reply) {
              1e3 * fk_residual_);
     return false;
   }
+  if (!switchesAllowEnable(recovery, reply)) return false;
   const archi::Pose here = controller_.estimate();
   const archi::PoseVerdict v = workspace_.check(here, settings_.stroke_margin);
   recovery_ = false;
+  if (v.ok() && limitSwitchesOpen() != 0) {
+    recovery_ = true;
+    event(link::EventLevel::kWarning, 0,
+          "enabled in LIMIT RECOVERY (a limit switch is open): slow jogs away from it only");
+    return true;
+  }
   if (v.ok()) return true;
   char why[160];
   archi::describe(v, why, sizeof why);

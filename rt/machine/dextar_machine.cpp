@@ -73,6 +73,12 @@ void DextarMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
   drives::MotorReadout readout = motors_.read();
   const bool finite = keepFinite(readout.position.data(), last_position_.data(), 2, "angle");
   superviseAmplifiers(readout.ready, readout.faulted, now_ns);
+  superviseLimitSwitches(readout.limit_min_open, readout.limit_max_open);
+  if (switch_recovery_ && (limitSwitchesOpen() == 0 || drivesOff())) {
+    if (!drivesOff())
+      event(link::EventLevel::kInfo, 0, "every limit switch closed: limit recovery ended");
+    switch_recovery_ = false;
+  }
   // The simulation's platform at the same instant as the encoders (write() steps the plant).
   truth_known_ = motors_.truePlatform(truth_);
   if (!initialised() && finite) {
@@ -152,13 +158,25 @@ void DextarMachine::onJog(int client, const Command& c, std::int64_t now_ns, Rep
   if (c.axis != 0 && c.axis != 1 && c.axis != 3 && c.axis != 4)
     return reject(reply, RejectReason::kOutOfRange,
                   "jog axis %d: DexTAR jogs 0-1 (x, y) or 3-4 (motors 1-2)", c.axis);
+  if (switch_recovery_) {
+    // Away from the open switch, in motor space, slowly: a Cartesian jog moves both motors.
+    if (c.axis < 3)
+      return reject(reply, RejectReason::kLimit,
+                    "a limit switch is open: only motor jogs (axes 3-4) away from it");
+    double velocity[2] = {0.0, 0.0};
+    velocity[c.axis - 3] = c.velocity;
+    char why[link::kTextSize];
+    if (headsIntoOpenSwitch(velocity, 2, why, sizeof why))
+      return reject(reply, RejectReason::kLimit, "%s", why);
+  }
   const double limit =
-      commissionedSpeed(c.axis < 3 ? settings_.jog_max_speed : settings_.motor_jog_max_speed);
+      commissionedSpeed(c.axis < 3 ? settings_.jog_max_speed : settings_.motor_jog_max_speed) *
+      (switch_recovery_ ? 0.1 : 1.0);
   // Commissioning mode clamps a faster jog to its speed (the console's default would be
   // refused otherwise), and the reply says so.
   link::Command jog = c;
-  const bool clamped =
-      commissioning() > 0.0 && std::isfinite(jog.velocity) && std::abs(jog.velocity) > limit;
+  const bool clamped = (commissioning() > 0.0 || switch_recovery_) && std::isfinite(jog.velocity) &&
+                       std::abs(jog.velocity) > limit;
   if (clamped) jog.velocity = std::copysign(limit, jog.velocity);
   bool starts = false;
   if (!admitJog(client, jog, limit, reply, starts)) return;
@@ -177,11 +195,26 @@ void DextarMachine::onJog(int client, const Command& c, std::int64_t now_ns, Rep
   }
   takeJog(jog, now_ns);
   if (clamped)
-    std::snprintf(reply.text, sizeof reply.text, "commissioning: jog speed clamped to %.3f %s",
-                  limit, c.axis < 3 ? "m/s" : "rad/s");
+    std::snprintf(reply.text, sizeof reply.text, "%s: jog speed clamped to %.3f %s",
+                  switch_recovery_ ? "limit recovery" : "commissioning", limit,
+                  c.axis < 3 ? "m/s" : "rad/s");
+}
+
+bool DextarMachine::canEnable(bool recovery, Reply& reply) {
+  if (!switchesAllowEnable(recovery, reply)) return false;
+  switch_recovery_ = limitSwitchesOpen() != 0;
+  if (switch_recovery_)
+    event(link::EventLevel::kWarning, 0,
+          "enabled in LIMIT RECOVERY (a limit switch is open): slow motor jogs away from it only");
+  return true;
 }
 
 bool DextarMachine::admitMove(Reply& reply) {
+  if (switch_recovery_) {
+    reject(reply, RejectReason::kBadState,
+           "limit recovery: only motor jogs away from the open limit switch");
+    return false;
+  }
   if (state() == MachineState::kEnabled) return true;
   reject(reply, RejectReason::kBadState, "cannot start a move while %s",
          link::stateName(state()).data());
@@ -435,6 +468,7 @@ void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   st.pose[2] = 0.0;
   st.natural_frequency = controller_.settings().natural_frequency;
   st.drive_limit = controller_.settings().torque_limit;
+  st.recovery = switch_recovery_ ? 1u : 0u;
   st.damping_ratio = controller_.settings().damping_ratio;
   st.epsilon = controller_.settings().epsilon;
   st.alpha = controller_.settings().alpha;

@@ -41,8 +41,10 @@ class DextarMachine final : public MachineBase {
 
   // One handler per robot command (MachineBase dispatches); each replies through `reply`.
   void onJog(int client, const link::Command& c, std::int64_t now_ns, link::Reply& reply) override;
-  /// What every move needs: Enabled.
+  /// What every move needs: Enabled, and no limit switch open.
   bool admitMove(link::Reply& reply) override;
+  /// While a limit switch is open, only in recovery: motor jogs away from it.
+  bool canEnable(bool recovery, link::Reply& reply) override;
   void onJogStep(int client, const link::Command& c, link::Reply& reply) override;
   void onMoveTo(int client, const link::Command& c, link::Reply& reply) override;
   void onRunPreset(int client, const link::Command& c, link::Reply& reply) override;
@@ -88,6 +90,7 @@ class DextarMachine final : public MachineBase {
   five_bar::Point truth_ = five_bar::Point::Zero();  ///< the simulation's platform, if known
   five_bar::Joints last_position_ = five_bar::Joints::Zero();  ///< the last finite angles
   five_bar::Joints applied_ = five_bar::Joints::Zero();        ///< N·m sent this cycle
+  bool switch_recovery_ = false;  ///< enabled with a limit switch open: motor jogs away only
   bool truth_known_ = false;
   control::FiveBarController controller_;
   trajectory::CrossingTrajectory crossing_;

@@ -174,6 +174,41 @@ void MachineBase::superviseAmplifiers(std::uint32_t ready, std::uint32_t faulted
   }
 }
 
+void MachineBase::superviseLimitSwitches(std::uint32_t min_open, std::uint32_t max_open) {
+  const std::uint32_t newly_min = min_open & ~switch_min_open_;
+  const std::uint32_t newly_max = max_open & ~switch_max_open_;
+  switch_min_open_ = min_open & all_amplifiers_;
+  switch_max_open_ = max_open & all_amplifiers_;
+  if (!drives_enabled_ || ((newly_min | newly_max) & all_amplifiers_) == 0) return;
+  fault_drives_ = (newly_min | newly_max) & all_amplifiers_;
+  const bool max_end = (newly_max & all_amplifiers_) != 0;
+  fault("%s %d: its %s-end limit switch opened", amplifier_noun_,
+        firstOf(max_end ? newly_max : newly_min), max_end ? "max" : "min");
+}
+
+bool MachineBase::switchesAllowEnable(bool recovery, link::Reply& reply) {
+  if (limitSwitchesOpen() == 0 || recovery) return true;
+  const bool max_end = switch_max_open_ != 0;
+  reject(reply, link::RejectReason::kLimit,
+         "%s %d's %s-end limit switch is open: enable in limit recovery to jog away from it",
+         amplifier_noun_, firstOf(max_end ? switch_max_open_ : switch_min_open_),
+         max_end ? "max" : "min");
+  return false;
+}
+
+bool MachineBase::headsIntoOpenSwitch(const double* velocity, int count, char* why,
+                                      std::size_t size) const {
+  for (int i = 0; i < count; ++i) {
+    const bool into_max = (switch_max_open_ & (1u << i)) != 0 && velocity[i] > 0.0;
+    const bool into_min = (switch_min_open_ & (1u << i)) != 0 && velocity[i] < 0.0;
+    if (!into_max && !into_min) continue;
+    std::snprintf(why, size, "%s %d's %s-end limit switch is open: only jogs away from it",
+                  amplifier_noun_, i + 1, into_max ? "max" : "min");
+    return true;
+  }
+  return false;
+}
+
 bool MachineBase::keepFinite(double* values, double* last_good, int count, const char* what) {
   std::uint32_t bad = 0;
   for (int i = 0; i < count; ++i) {

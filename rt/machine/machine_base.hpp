@@ -151,6 +151,16 @@ class MachineBase {
   /// report ready, or faults naming the first that did not within the timeout; a fault or a
   /// lost ready while on faults the machine naming the drive. Call after reading the drives.
   void superviseAmplifiers(std::uint32_t ready, std::uint32_t faulted, std::int64_t now_ns);
+  /// The hardware limit switches (bit i: drive i + 1 open at that end): one that opens while
+  /// the drives are on faults the machine naming the drive and the end.
+  void superviseLimitSwitches(std::uint32_t min_open, std::uint32_t max_open);
+  std::uint32_t limitSwitchesOpen() const { return switch_min_open_ | switch_max_open_; }
+  /// While a switch is open, an enable only in recovery (to jog away from it); false with the
+  /// reason in `reply`.
+  bool switchesAllowEnable(bool recovery, link::Reply& reply);
+  /// A drive moving at `velocity[i]` (count of them) heads for a switch that is open; `why`
+  /// says which.
+  bool headsIntoOpenSwitch(const double* velocity, int count, char* why, std::size_t size) const;
   /// Non-finite values of `count` drives (`what`: "position", ...) fault the machine naming the
   /// drive, and are replaced by `last_good`; the finite ones become `last_good`. False if any
   /// was not finite.
@@ -405,6 +415,7 @@ class MachineBase {
   bool estop_chain_open_ = false;
   int estop_slot_ = -1;
   bool orphaned_ = false;
+  std::uint32_t switch_min_open_ = 0, switch_max_open_ = 0;
   link::EstopSource estop_source_ = link::EstopSource::kNone;
   /// The segment guard's handle (-1: none) and the repairs of the file it had made when the
   /// cycle last looked.

@@ -450,6 +450,36 @@ TEST(HalMachine, AStallWhileEnabledFaultsWithItsLengthAndLeavesTheLatencyFigures
   EXPECT_GT(s.wake_latency.max, 500'000.0) << "the stall is the worst one, counted once";
 }
 
+TEST(HalMachine, ALimitSwitchOpenedDuringAMoveFaultsNamingItAndRecoveryJogsAway) {
+  REQUIRE_HAL();
+  HalMachine hal("archi-sim.hal", uniqueName("switch"));
+  ASSERT_TRUE(hal.ready()) << hal.log();
+  std::string err;
+  ASSERT_EQ(ctl({"--name", hal.name(), "enable"}, &err), 0) << err;
+  const pid_t mover =
+      testing::spawn(NACELLE_CTL_PATH, {"--name", hal.name(), "preset", "archi-paper"},
+                     ::testing::TempDir() + hal.name() + "-move.log");
+  ASSERT_TRUE(hal.waitState(link::MachineState::kMoving, 2s));
+  ASSERT_EQ(hal.halcmd("setp nacelle.drive.2.limit-max FALSE"), 0);
+  ASSERT_TRUE(hal.waitState(link::MachineState::kFault, 1s));
+  EXPECT_EQ(std::string(hal.status().fault), "drive 2: its max-end limit switch opened");
+  EXPECT_EQ(hal.getp("nacelle.drive.2.amp-enable"), "FALSE");
+  testing::waitExit(mover, 5s);
+  ASSERT_EQ(ctl({"--name", hal.name(), "reset"}, &err), 0) << err;
+  EXPECT_EQ(ctl({"--name", hal.name(), "enable"}, &err), 1);
+  EXPECT_NE(err.find("enable in limit recovery"), std::string::npos) << err;
+  EXPECT_EQ(ctl({"--name", hal.name(), "enable", "--recovery"}, &err), 0) << err;
+  // Drive 2 towards its max end: refused by the jog's stop; away from it: it goes.
+  EXPECT_EQ(
+      ctl({"--name", hal.name(), "jog", "--axis", "2", "--velocity", "-0.01", "--time", "0.3"},
+          &err),
+      0)
+      << err;
+  ASSERT_EQ(hal.halcmd("setp nacelle.drive.2.limit-max TRUE"), 0);
+  std::this_thread::sleep_for(50ms);
+  EXPECT_EQ(hal.status().recovery, 0u) << "switch closed: recovery over";
+}
+
 TEST(HalMachine, DextarCrossesTheSingularityThroughHal) {
   REQUIRE_HAL();
   HalMachine hal("dextar-sim.hal", uniqueName("dextar"));

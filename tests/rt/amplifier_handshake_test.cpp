@@ -32,6 +32,8 @@ class ScriptedArchiDrives final : public drives::DriveInterface {
     drives::DriveReadout r = plant_.read();
     r.ready = (enabled_cycles_ >= ready_delay ? drives::kAllDrives : 0u) & ~never_ready & ~fault;
     r.faulted = fault;
+    r.limit_min_open = limit_min_open;
+    r.limit_max_open = limit_max_open;
     if (nan_drive >= 0) r.position[nan_drive] = std::numeric_limits<double>::quiet_NaN();
     return r;
   }
@@ -42,6 +44,7 @@ class ScriptedArchiDrives final : public drives::DriveInterface {
 
   int ready_delay = 3;
   std::uint32_t never_ready = 0, fault = 0;
+  std::uint32_t limit_min_open = 0, limit_max_open = 0;
   int nan_drive = -1;
 
  private:
@@ -173,6 +176,72 @@ TEST(AmplifierHandshake, TheEstopChainLatchesTheEstopInTheCycleItOpensAndHoldsRe
   rig.run();
   EXPECT_EQ(rig.request(command(CommandType::kReset)).status, ReplyStatus::kAccepted);
   EXPECT_TRUE(rig.runUntil(MachineState::kDisabled, 5));
+}
+
+link::Command jogCommand(int axis, double velocity, bool refresh) {
+  link::Command c = command(CommandType::kJog);
+  c.axis = axis;
+  c.velocity = velocity;
+  c.flags = refresh ? link::kJogContinue : 0;
+  return c;
+}
+
+/// Holds a jog of `axis` for `seconds`; the last reply, and how far drive `drive` went (m).
+link::Reply holdJog(Rig& rig, int axis, double velocity, double seconds, int drive, double& moved) {
+  const double before = rig.status().cycle > 0 ? rig.drives_.read().position[drive] : 0.0;
+  link::Reply r = rig.request(jogCommand(axis, velocity, false));
+  for (int i = 0; i < static_cast<int>(seconds / 0.05) && r.status == ReplyStatus::kAccepted &&
+                  rig.machine_.state() == MachineState::kMoving;
+       ++i) {
+    rig.run(100);
+    r = rig.request(jogCommand(axis, velocity, true));
+  }
+  rig.request(jogCommand(axis, 0.0, true));
+  rig.runUntil(MachineState::kEnabled, 2000);
+  moved = rig.drives_.read().position[drive] - before;
+  return r;
+}
+
+TEST(LimitSwitches, OneThatOpensWhileEnabledFaultsNamingTheDriveAndTheEnd) {
+  Rig rig;
+  rig.run(5);
+  ASSERT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
+  rig.drives_.limit_max_open = 1u << 1;  // drive 2, at its max end
+  rig.run(2);
+  const link::Status s = rig.status();
+  EXPECT_EQ(s.state, MachineState::kFault);
+  EXPECT_EQ(std::string(s.fault), "drive 2: its max-end limit switch opened");
+  EXPECT_EQ(s.fault_drives, 1u << 1);
+  EXPECT_TRUE(rig.machine_.drivesOff());
+}
+
+TEST(LimitSwitches, WhileOneIsOpenOnlyRecoveryEnablesAndOnlyJogsAwayFromItRun) {
+  Rig rig;
+  rig.drives_.limit_max_open = 1u << 3;  // drive 4's max end: the robot rests against it
+  rig.run(5);
+  const link::Reply plain = rig.request(command(CommandType::kEnable));
+  EXPECT_EQ(plain.status, ReplyStatus::kRejected);
+  EXPECT_EQ(plain.reason, link::RejectReason::kLimit);
+  EXPECT_NE(std::string(plain.text).find("drive 4's max-end limit switch is open"),
+            std::string::npos)
+      << plain.text;
+  ASSERT_EQ(rig.request(command(CommandType::kEnableRecovery)).status, ReplyStatus::kAccepted);
+  rig.run(2);
+  EXPECT_EQ(rig.status().recovery, 1u);
+  EXPECT_EQ(rig.request(testing::moveTo(1.0, -0.52, 1.4, 1.0)).status, ReplyStatus::kRejected)
+      << "no moves";
+  // Towards it (drive 4 in +): stopped at once with the reason.
+  double moved = 0.0;
+  holdJog(rig, 6, 0.01, 0.3, 3, moved);
+  EXPECT_LT(moved, 0.5e-3) << "drive 4 barely moved towards its open switch";
+  // Away from it (drive 4 in −): runs, slowly.
+  holdJog(rig, 6, -0.01, 0.3, 3, moved);
+  EXPECT_LT(moved, -1e-3) << "drive 4 moved away";
+  EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled);
+  // Closed again: recovery ends, moves are back.
+  rig.drives_.limit_max_open = 0;
+  rig.run(2);
+  EXPECT_EQ(rig.status().recovery, 0u);
 }
 
 }  // namespace
