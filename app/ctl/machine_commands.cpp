@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "ctl/machine_commands.hpp"
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -12,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ctl/arguments.hpp"
 #include "ctl/link_requests.hpp"
 #include "ctl/output.hpp"
 #include "link/link_client.hpp"
@@ -158,6 +160,27 @@ void addMachineCommands(CLI::App& app, const GlobalOptions& global, Commands& co
                         c.type = link::CommandType::kCommissioning;
                         c.flags = *mode == "on" ? 1 : 0;
                         return send(client, c) ? 0 : 1;
+                      }});
+
+  const auto home_pose = std::make_shared<std::string>();
+  CLI::App* home = app.add_subcommand(
+      "home",
+      "Home by reference pose (hardware.homing: reference-pose), drives off: the robot rests at "
+      "the fixture pose given; its drive offsets follow from it");
+  home->add_option("--pose", *home_pose, "The fixture pose: X,Y,THETA (DexTAR X,Y)")->required();
+  commands.push_back({home, [&global, home_pose] {
+                        const std::array<double, 3> p = parsePose(*home_pose);
+                        link::LinkClient client(global.name);
+                        link::Command c{};
+                        c.type = link::CommandType::kHome;
+                        for (int i = 0; i < 3; ++i) c.pose[i] = p[static_cast<std::size_t>(i)];
+                        const link::Reply r = client.request(c, std::chrono::milliseconds(2000));
+                        if (r.status != link::ReplyStatus::kAccepted) {
+                          reportRejection(r);
+                          return 1;
+                        }
+                        std::printf("%s\n", r.text);
+                        return 0;
                       }});
 
   CLI::App* abort = app.add_subcommand("abort", "Stop the motion under way and hold");

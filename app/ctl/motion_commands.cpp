@@ -161,7 +161,13 @@ int jogAxis(const GlobalOptions& g, const JogOptions& o) {
   c.velocity = o.velocity;
   if (!std::isfinite(o.seconds) || o.seconds < 0 || o.seconds > 600)
     throw Usage("--time: expected 0 to 600 s");
-  if (!send(client, c)) return 1;
+  const link::Reply started = client.request(c, std::chrono::milliseconds(2000));
+  if (started.status != link::ReplyStatus::kAccepted) {
+    reportRejection(started);
+    return 1;
+  }
+  // What the machine made of it (a speed clamped by recovery, commissioning, not homed).
+  if (started.text[0] != '\0') std::fprintf(stderr, "nacelle-ctl: %s\n", started.text);
   // Refreshes never start a jog: one that the dead-man stopped stays stopped.
   c.flags = link::kJogContinue;
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.seconds);

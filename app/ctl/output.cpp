@@ -31,6 +31,7 @@ json statusJson(const link::Status& s) {
       {"estop_pid", s.estop_pid},
       {"estop_source", link::estopSourceText(s)},
       {"commissioning", s.commissioning},
+      {"homed", s.homed != 0},
       {"estop_ns", s.estop_ns},
       {"rt_heartbeat_ns", s.rt_heartbeat_ns},
       {"limit_recovery", s.recovery != 0},
@@ -48,6 +49,7 @@ std::string stateLine(const link::Status& s) {
   if (s.state == link::MachineState::kEstop)
     line += " (latched by " + link::estopSourceText(s) + "; reset to leave it)";
   if (s.recovery != 0) line += ", LIMIT RECOVERY: slow jogs back inside only";
+  if (s.homed == 0) line += ", NOT HOMED: slow drive jogs only, then home (nacelle-ctl home)";
   if (s.commissioning > 0.0)
     line += ", COMMISSIONING: " + std::to_string(static_cast<int>(100.0 * s.commissioning + 0.5)) +
             " % of the force and speed limits, jogs only";

@@ -498,6 +498,7 @@ int build() {
     in->dextar->setClock(machine_clock);
     in->dextar->watchSegmentFile(in->segment->guard());
     in->dextar->setCommissioning(in->dextar_config.hardware.commissioning);
+    if (in->dextar_config.hardware.reference_homing) in->dextar->requireHoming();
   } else {
     const std::array<drives::AmplifierCalibration, 4> calibration =
         startCalibration<4>(in->archi_config.hardware, velocity_pins, period);
@@ -508,6 +509,7 @@ int build() {
     in->archi->setClock(machine_clock);
     in->archi->watchSegmentFile(in->segment->guard());
     in->archi->setCommissioning(in->archi_config.hardware.commissioning);
+    if (in->archi_config.hardware.reference_homing) in->archi->requireHoming();
   }
   in->memory_locked = memoryLocked();
   r = hal_export_funct("nacelle.update", update, in.get(), 1, 0, g_component);

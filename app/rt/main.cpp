@@ -328,10 +328,12 @@ int main(int argc, char** argv) {
     dextar_machine->setRealtime(rt_flags, setup.priority, setup.cpu);
     dextar_machine->watchSegmentFile(owner->guard());
     dextar_machine->setCommissioning(dextar_config.hardware.commissioning);
+    if (dextar_config.hardware.reference_homing) dextar_machine->requireHoming();
   } else {
     archi_machine->setRealtime(rt_flags, setup.priority, setup.cpu);
     archi_machine->watchSegmentFile(owner->guard());
     archi_machine->setCommissioning(archi_config.hardware.commissioning);
+    if (archi_config.hardware.reference_homing) archi_machine->requireHoming();
   }
   for (const auto& n : setup.notes) spdlog::info("{}", n);
   spdlog::info("nacelle-rt {} running {} at {:.0f} Hz as {} (pid {})", NACELLE_VERSION,

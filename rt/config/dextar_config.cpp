@@ -103,6 +103,8 @@ DextarConfig loadDextarConfig(const std::filesystem::path& file) {
                "to 0");
   }
   config.hardware = readDriveSetup(doc, 2, "rad", "N*m");
+  // Where an unhomed robot is taken to rest: the crossing's start unless the config says.
+  config.hardware.reference_pose = readReferencePose(doc, "m", 2, {0.0, 0.15});
   return config;
 }
 

@@ -26,6 +26,13 @@ DriveSetup readDriveSetup(const ConfigDocument& doc, std::size_t count,
   setup.position_scale = values("position_scale", position_unit + "/unit", -1e3, 1e3, 1.0);
   setup.position_offset = values("position_offset", position_unit, -1e3, 1e3, 0.0);
   setup.command_scale = values("command_scale", "unit/" + command_unit, -1e3, 1e3, 1.0);
+  const std::string homing =
+      doc.word("hardware.homing", {"absolute", "reference-pose", "switches"}, "absolute");
+  if (homing == "switches")
+    doc.fail("hardware.homing",
+             "switch homing is not supported yet: use reference-pose (the robot at a fixture, "
+             "then 'home here') or absolute encoders");
+  setup.reference_homing = homing == "reference-pose";
   setup.commissioning =
       doc.has("hardware.commissioning") ? doc.number("hardware.commissioning", "1", 0.0, 1.0) : 0.0;
   for (std::size_t i = 0; i < count; ++i) {
@@ -35,6 +42,13 @@ DriveSetup readDriveSetup(const ConfigDocument& doc, std::size_t count,
       doc.fail("hardware.command_scale", "drive " + std::to_string(i + 1) + "'s scale is 0");
   }
   return setup;
+}
+
+std::vector<double> readReferencePose(const ConfigDocument& doc, const std::string& pose_unit,
+                                      std::size_t pose_count,
+                                      const std::vector<double>& otherwise) {
+  if (!doc.has("hardware.reference_pose")) return otherwise;
+  return doc.numbers("hardware.reference_pose", pose_unit, pose_count, -10.0, 10.0);
 }
 
 }  // namespace nacelle::config

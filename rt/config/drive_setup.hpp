@@ -27,11 +27,21 @@ struct DriveSetup {
   /// newly wired robot starts with, until the operator leaves commissioning mode; 0: it starts
   /// out of it. The mode itself, when entered by hand, uses this share or 10 %.
   double commissioning = 0.0;
+  /// `hardware.homing`: absolute encoders need none; `reference-pose`: incremental encoders,
+  /// homed by putting the robot at a known fixture pose and saying "home here". Until homed,
+  /// the machine takes the robot to rest at `reference_pose` (x, y, θ; DexTAR x, y) and allows
+  /// only slow drive-space jogs.
+  bool reference_homing = false;
+  std::vector<double> reference_pose;
 };
 
 /// The `hardware:` section for `count` drives whose positions are in `position_unit` (m, rad)
 /// and commands in `command_unit` (N, N*m); every value checked like the rest of the file.
 DriveSetup readDriveSetup(const ConfigDocument& doc, std::size_t count,
                           const std::string& position_unit, const std::string& command_unit);
+/// The reference pose of `hardware.reference_pose` (`pose_unit`, e.g. "m, m, rad", with
+/// `pose_count` numbers), or `otherwise` when absent.
+std::vector<double> readReferencePose(const ConfigDocument& doc, const std::string& pose_unit,
+                                      std::size_t pose_count, const std::vector<double>& otherwise);
 
 }  // namespace nacelle::config

@@ -72,6 +72,9 @@ enum class CommandType : std::uint32_t {
   /// flags 1: enter commissioning mode (the force limit and jog speeds scaled down, no moves),
   /// flags 0: leave it.
   kCommissioning,
+  /// Home by reference pose, with the drives off: the robot rests at `pose` (a fixture), and
+  /// the drive offsets follow from the inverse kinematics.
+  kHome,
 };
 
 /// Command::flags.
@@ -231,6 +234,10 @@ struct Status {
   std::uint32_t recovery = 0;    ///< 1 while enabled beyond a soft limit (slow jogs back in)
   /// In commissioning mode: the share (0, 1] of the force (torque) limit and jog speeds in
   /// force; 0 out of it.
+  /// 0 while a robot with incremental encoders has not been homed (reference-pose homing):
+  /// slow drive jogs only, no moves.
+  std::uint32_t homed = 1;
+  std::uint32_t reserved_homed = 0;
   double commissioning = 0.0;
   std::uint32_t rt_flags = 0;    ///< kRtFifo | kRtPinned | kRtMemoryLocked: what the setup got
   std::int32_t rt_priority = 0;  ///< SCHED_FIFO priority obtained, 0 none

@@ -32,6 +32,7 @@ inline const char* statusImplausibility(const Status& s) {
     return "no such e-stop source";
   if (s.rt_heartbeat_ns < 0) return "its last cycle is before the clock's start";
   if (s.recovery > 1) return "limit recovery flag is not 0 or 1";
+  if (s.homed > 1) return "homed flag is not 0 or 1";
   if (!(s.commissioning >= 0.0 && s.commissioning <= 1.0))
     return "commissioning share is not in [0, 1]";
   if (!std::isfinite(s.time) || s.time < 0.0) return "time is not a time";

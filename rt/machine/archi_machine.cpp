@@ -65,6 +65,17 @@ void ArchiMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
                       keepFinite(readout.velocity.data(), last_velocity_.data(), 4, "velocity");
   superviseAmplifiers(readout.ready, readout.faulted, now_ns);
   superviseLimitSwitches(readout.limit_min_open, readout.limit_max_open);
+  raw_position_ = readout.position;
+  // Incremental encoders read from wherever they powered up: until homed, the robot is taken
+  // to rest at its reference pose, so that jogs have a pose to work from.
+  if (!homed() && !provisional_home_ && finite) {
+    const std::vector<double>& r = config_.hardware.reference_pose;
+    archi::DriveVector at_reference;
+    if (dynamics_.kinematics().inverse(archi::Pose(r[0], r[1], r[2]), at_reference))
+      home_offset_ = at_reference - raw_position_;
+    provisional_home_ = true;
+  }
+  readout.position += home_offset_;
   if (!initialised() && finite) {
     setInitialised(controller_.reset(readout.position));
     hold_pose_ = controller_.estimate();
@@ -206,14 +217,19 @@ void ArchiMachine::onJog(int client, const Command& c, std::int64_t now_ns, Repl
   if (c.axis < 0 || c.axis >= 3 + archi::kDriveCount)
     return reject(reply, RejectReason::kOutOfRange,
                   "jog axis %d: expected 0-2 (x, y, θ) or 3-6 (drives 1-4)", c.axis);
+  // Unhomed, the pose is only assumed: drive jogs, slowly, the operator watching the robot.
+  if (!homed() && c.axis < 3)
+    return reject(reply, RejectReason::kBadState,
+                  "not homed: drive jogs only (axes 3-6), then home at the reference pose");
+  const bool slow = recovery_ || !homed();
   const double limit = commissionedSpeed(
-      recovery_
+      slow
           ? (c.axis < 3 ? settings_.recovery_jog_speed[c.axis] : settings_.recovery_drive_jog_speed)
           : (c.axis < 3 ? settings_.jog_max_speed[c.axis] : settings_.drive_jog_max_speed));
   // In limit recovery and commissioning a faster jog is clamped to the mode's speed, and the
   // reply says so: a refusal for the console's default speed would leave the operator stuck.
   link::Command jog = c;
-  const bool clamped = (recovery_ || commissioning() > 0.0) && std::isfinite(jog.velocity) &&
+  const bool clamped = (slow || commissioning() > 0.0) && std::isfinite(jog.velocity) &&
                        std::abs(jog.velocity) > limit;
   if (clamped) jog.velocity = std::copysign(limit, jog.velocity);
   bool starts = false;
@@ -225,8 +241,26 @@ void ArchiMachine::onJog(int client, const Command& c, std::int64_t now_ns, Repl
   takeJog(jog, now_ns);
   if (clamped)
     std::snprintf(reply.text, sizeof reply.text, "%s: jog speed clamped to %.3f %s",
-                  recovery_ ? "limit recovery" : "commissioning", limit,
-                  c.axis == 2 ? "rad/s" : "m/s");
+                  recovery_  ? "limit recovery"
+                  : !homed() ? "not homed"
+                             : "commissioning",
+                  limit, c.axis == 2 ? "rad/s" : "m/s");
+}
+
+bool ArchiMachine::homeAt(const double* pose, char* why, std::size_t size) {
+  const archi::Pose at(pose[0], pose[1], pose[2]);
+  const archi::PoseVerdict v = workspace_.check(at, 0.0);
+  archi::DriveVector q;
+  if (!v.ok() || !dynamics_.kinematics().inverse(at, q)) {
+    archi::describe(v, why, size);
+    return false;
+  }
+  const archi::DriveVector change = q - raw_position_ - home_offset_;
+  home_offset_ = q - raw_position_;
+  std::snprintf(why, size,
+                "at (%.4f, %.4f, %.4f), drive offsets moved by %.1f, %.1f, %.1f, %.1f mm", at.x(),
+                at.y(), at.z(), 1e3 * change[0], 1e3 * change[1], 1e3 * change[2], 1e3 * change[3]);
+  return true;
 }
 
 bool ArchiMachine::admitMove(Reply& reply) {

@@ -43,6 +43,7 @@ class ArchiMachine final : public MachineBase {
   void onJog(int client, const link::Command& c, std::int64_t now_ns, link::Reply& reply) override;
   /// What every move needs (Enabled, not in limit recovery, no move being checked).
   bool admitMove(link::Reply& reply) override;
+  bool homeAt(const double* pose, char* why, std::size_t size) override;
   void onJogStep(int client, const link::Command& c, link::Reply& reply) override;
   void onMoveTo(int client, const link::Command& c, link::Reply& reply) override;
   void onRunPreset(int client, const link::Command& c, link::Reply& reply) override;
@@ -88,6 +89,11 @@ class ArchiMachine final : public MachineBase {
   archi::ArchiWorkspace workspace_;
   double fk_residual_ = 0.0;                                 ///< m, of this cycle's estimate
   archi::DriveVector applied_ = archi::DriveVector::Zero();  ///< N sent this cycle
+  /// Reference-pose homing: what is added to the drives' readings (m), and their readings
+  /// without it this cycle.
+  archi::DriveVector home_offset_ = archi::DriveVector::Zero();
+  archi::DriveVector raw_position_ = archi::DriveVector::Zero();
+  bool provisional_home_ = false;  ///< the unhomed robot's offsets are the reference pose's
   archi::ArchiDynamics dynamics_;
   control::ArchiController controller_;
   distribution::TwoArmLike check_two_arm_;

@@ -79,6 +79,17 @@ void DextarMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
       event(link::EventLevel::kInfo, 0, "every limit switch closed: limit recovery ended");
     switch_recovery_ = false;
   }
+  raw_position_ = readout.position;
+  // Incremental encoders read from wherever they powered up: until homed, the robot is taken
+  // to rest at its reference point, so that jogs have a pose to work from.
+  if (!homed() && !provisional_home_ && finite) {
+    const std::vector<double>& r = config_.hardware.reference_pose;
+    five_bar::Joints at_reference;
+    if (controller_.kinematics().inverse(five_bar::Point(r[0], r[1]), at_reference))
+      home_offset_ = at_reference - raw_position_;
+    provisional_home_ = true;
+  }
+  readout.position += home_offset_;
   // The simulation's platform at the same instant as the encoders (write() steps the plant).
   truth_known_ = motors_.truePlatform(truth_);
   if (!initialised() && finite) {
@@ -158,6 +169,9 @@ void DextarMachine::onJog(int client, const Command& c, std::int64_t now_ns, Rep
   if (c.axis != 0 && c.axis != 1 && c.axis != 3 && c.axis != 4)
     return reject(reply, RejectReason::kOutOfRange,
                   "jog axis %d: DexTAR jogs 0-1 (x, y) or 3-4 (motors 1-2)", c.axis);
+  if (!homed() && c.axis < 3)
+    return reject(reply, RejectReason::kBadState,
+                  "not homed: motor jogs only (axes 3-4), then home at the reference point");
   if (switch_recovery_) {
     // Away from the open switch, in motor space, slowly: a Cartesian jog moves both motors.
     if (c.axis < 3)
@@ -171,12 +185,12 @@ void DextarMachine::onJog(int client, const Command& c, std::int64_t now_ns, Rep
   }
   const double limit =
       commissionedSpeed(c.axis < 3 ? settings_.jog_max_speed : settings_.motor_jog_max_speed) *
-      (switch_recovery_ ? 0.1 : 1.0);
+      (switch_recovery_ || !homed() ? 0.1 : 1.0);
   // Commissioning mode clamps a faster jog to its speed (the console's default would be
   // refused otherwise), and the reply says so.
   link::Command jog = c;
-  const bool clamped = (commissioning() > 0.0 || switch_recovery_) && std::isfinite(jog.velocity) &&
-                       std::abs(jog.velocity) > limit;
+  const bool clamped = (commissioning() > 0.0 || switch_recovery_ || !homed()) &&
+                       std::isfinite(jog.velocity) && std::abs(jog.velocity) > limit;
   if (clamped) jog.velocity = std::copysign(limit, jog.velocity);
   bool starts = false;
   if (!admitJog(client, jog, limit, reply, starts)) return;
@@ -196,8 +210,25 @@ void DextarMachine::onJog(int client, const Command& c, std::int64_t now_ns, Rep
   takeJog(jog, now_ns);
   if (clamped)
     std::snprintf(reply.text, sizeof reply.text, "%s: jog speed clamped to %.3f %s",
-                  switch_recovery_ ? "limit recovery" : "commissioning", limit,
-                  c.axis < 3 ? "m/s" : "rad/s");
+                  switch_recovery_ ? "limit recovery"
+                  : !homed()       ? "not homed"
+                                   : "commissioning",
+                  limit, c.axis < 3 ? "m/s" : "rad/s");
+}
+
+bool DextarMachine::homeAt(const double* pose, char* why, std::size_t size) {
+  const five_bar::Point at(pose[0], pose[1]);
+  five_bar::Joints q;
+  if (!poseAllowed(at, 0.0, why, size)) return false;
+  if (!controller_.kinematics().inverse(at, q)) {
+    std::snprintf(why, size, "(%.4f, %.4f) m is out of DexTAR's reach", at.x(), at.y());
+    return false;
+  }
+  const five_bar::Joints change = q - raw_position_ - home_offset_;
+  home_offset_ = q - raw_position_;
+  std::snprintf(why, size, "at (%.4f, %.4f), motor offsets moved by %.2f, %.2f deg", at.x(), at.y(),
+                change[0] * 180.0 / std::numbers::pi, change[1] * 180.0 / std::numbers::pi);
+  return true;
 }
 
 bool DextarMachine::canEnable(bool recovery, Reply& reply) {

@@ -45,6 +45,7 @@ class DextarMachine final : public MachineBase {
   bool admitMove(link::Reply& reply) override;
   /// While a limit switch is open, only in recovery: motor jogs away from it.
   bool canEnable(bool recovery, link::Reply& reply) override;
+  bool homeAt(const double* pose, char* why, std::size_t size) override;
   void onJogStep(int client, const link::Command& c, link::Reply& reply) override;
   void onMoveTo(int client, const link::Command& c, link::Reply& reply) override;
   void onRunPreset(int client, const link::Command& c, link::Reply& reply) override;
@@ -91,6 +92,11 @@ class DextarMachine final : public MachineBase {
   five_bar::Joints last_position_ = five_bar::Joints::Zero();  ///< the last finite angles
   five_bar::Joints applied_ = five_bar::Joints::Zero();        ///< N·m sent this cycle
   bool switch_recovery_ = false;  ///< enabled with a limit switch open: motor jogs away only
+  /// Reference-pose homing: what is added to the motors' readings (rad), and their readings
+  /// without it this cycle.
+  five_bar::Joints home_offset_ = five_bar::Joints::Zero();
+  five_bar::Joints raw_position_ = five_bar::Joints::Zero();
+  bool provisional_home_ = false;
   bool truth_known_ = false;
   control::FiveBarController controller_;
   trajectory::CrossingTrajectory crossing_;

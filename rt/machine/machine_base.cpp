@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <cstring>
 
 #include "link/link_names.hpp"
 #include "link/segment_guard.hpp"
@@ -338,6 +339,9 @@ bool MachineBase::executeCommon(int client, const link::Command& c, link::Reply&
     case link::CommandType::kCommissioning:
       onCommissioningCommand(c, reply);
       return true;
+    case link::CommandType::kHome:
+      onHomeCommand(c, reply);
+      return true;
     default:
       return false;
   }
@@ -354,21 +358,25 @@ void MachineBase::dispatch(int client, const link::Command& c, std::int64_t now_
     case CommandType::kAbort:
     case CommandType::kEnableRecovery:
     case CommandType::kCommissioning:
+    case CommandType::kHome:
       return;  // executeCommon's
     case CommandType::kJog:
       return onJog(client, c, now_ns, reply);
     case CommandType::kJogStep:
-      return admitMove(reply) ? onJogStep(client, c, reply) : void();
+      return admitHomed(reply) && admitMove(reply) ? onJogStep(client, c, reply) : void();
     case CommandType::kMoveTo:
-      return admitOutsideCommissioning(reply) && admitMove(reply) ? onMoveTo(client, c, reply)
-                                                                  : void();
+      return admitHomed(reply) && admitOutsideCommissioning(reply) && admitMove(reply)
+                 ? onMoveTo(client, c, reply)
+                 : void();
     case CommandType::kRunPreset:
-      return admitOutsideCommissioning(reply) && admitMove(reply) ? onRunPreset(client, c, reply)
-                                                                  : void();
+      return admitHomed(reply) && admitOutsideCommissioning(reply) && admitMove(reply)
+                 ? onRunPreset(client, c, reply)
+                 : void();
     case CommandType::kSetGains:
       return onSetGains(c, reply);
     case CommandType::kCompare:
-      return admitOutsideCommissioning(reply) ? onCompare(client, c, reply) : void();
+      return admitHomed(reply) && admitOutsideCommissioning(reply) ? onCompare(client, c, reply)
+                                                                   : void();
     case CommandType::kSetStrategy:
       return onSetStrategy(c, reply);
     case CommandType::kSetPreload:
@@ -494,6 +502,44 @@ void MachineBase::setCommissioning(double share) {
     commissioning_share_ = share;
     commissioning_ = share;
   }
+}
+
+bool MachineBase::admitHomed(link::Reply& reply) {
+  if (homed_) return true;
+  reject(reply, link::RejectReason::kBadState,
+         "not homed: put the robot at its reference pose and home it (nacelle-ctl home); "
+         "until then slow drive jogs only");
+  return false;
+}
+
+void MachineBase::onHomeCommand(const link::Command& c, link::Reply& reply) {
+  if (!needs_homing_) {
+    reject(reply, link::RejectReason::kUnsupported,
+           "this robot's positions are absolute (hardware.homing: absolute): no homing");
+    return;
+  }
+  if (state_ != MachineState::kDisabled || enabling_) {
+    reject(reply, link::RejectReason::kBadState,
+           "home with the drives off (the robot at rest at its fixture), not while %s",
+           link::stateName(state_).data());
+    return;
+  }
+  for (const double v : c.pose)
+    if (!std::isfinite(v)) {
+      reject(reply, link::RejectReason::kNotFinite, "home pose is not finite");
+      return;
+    }
+  char why[link::kTextSize];
+  if (!homeAt(c.pose, why, sizeof why)) {
+    reject(reply, link::RejectReason::kUnreachable, "cannot home there: %s", why);
+    return;
+  }
+  homed_ = true;
+  initialised_ = false;  // re-estimate from the homed positions
+  // The reply says what homing did; the text fits (homeAt writes under 110 characters).
+  std::memcpy(reply.text, why, sizeof reply.text);
+  reply.text[sizeof reply.text - 1] = '\0';
+  event(link::EventLevel::kInfo, 0, "homed by reference pose: %s", why);
 }
 
 bool MachineBase::admitOutsideCommissioning(link::Reply& reply) {
@@ -943,6 +989,7 @@ void MachineBase::fillStatus(link::Status& st, std::int64_t now_ns,
   st.estop_source = state_ == MachineState::kEstop ? estop_source_ : link::EstopSource::kNone;
   st.estop_requests_seen = estop_requests_seen_;
   st.commissioning = commissioning_;
+  st.homed = homed_ ? 1u : 0u;
 }
 
 }  // namespace nacelle::machine

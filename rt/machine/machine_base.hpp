@@ -49,6 +49,14 @@ class MachineBase {
   void setCommissioning(double share);
   /// The share in force, 0 out of commissioning mode.
   double commissioning() const { return commissioning_; }
+  /// Incremental encoders (hardware.homing: reference-pose): the machine starts not homed,
+  /// taking the robot to rest at its reference pose, with slow drive-space jogs only and no
+  /// moves until homed (kHome). Before the first cycle.
+  void requireHoming() {
+    needs_homing_ = true;
+    homed_ = false;
+  }
+  bool homed() const { return homed_; }
   /// The thread that runs the cycles missed `gap_ns` of them (a HAL thread stopped or starved):
   /// with the drives on, the robot ran unsupervised that long, a fault at the next cycle.
   /// RT-safe.
@@ -122,6 +130,13 @@ class MachineBase {
   virtual void hold(const archi::Pose& pose) = 0;
   /// The pose the robot is at now, by the controller's estimate.
   virtual archi::Pose estimatePose() const = 0;
+  /// Homing by reference pose: the robot rests at `pose` (x, y, θ; DexTAR x, y); the drive
+  /// offsets follow from the inverse kinematics of it. False with the reason in `why`.
+  virtual bool homeAt(const double* pose, char* why, std::size_t size) {
+    (void)pose;
+    std::snprintf(why, size, "this robot cannot be homed");
+    return false;
+  }
   /// Whether the drives may be enabled here (`recovery`: beyond a soft limit, for slow jogs
   /// back inside); false with the reason in `reply`.
   virtual bool canEnable(bool recovery, link::Reply& reply) {
@@ -338,6 +353,9 @@ class MachineBase {
   /// Enable (or enable in limit recovery): the amplifiers' handshake begins.
   void onEnableCommand(int client, const link::Command& c, link::Reply& reply);
   void onCommissioningCommand(const link::Command& c, link::Reply& reply);
+  void onHomeCommand(const link::Command& c, link::Reply& reply);
+  /// Moves, presets, comparisons and jog steps wait until the robot is homed.
+  bool admitHomed(link::Reply& reply);
   /// Moves, presets and comparisons are refused in commissioning mode.
   bool admitOutsideCommissioning(link::Reply& reply);
   /// An enable that waits for its amplifiers is answered once it has ended: accepted when
@@ -415,6 +433,7 @@ class MachineBase {
   bool estop_chain_open_ = false;
   int estop_slot_ = -1;
   bool orphaned_ = false;
+  bool needs_homing_ = false, homed_ = true;
   std::uint32_t switch_min_open_ = 0, switch_max_open_ = 0;
   link::EstopSource estop_source_ = link::EstopSource::kNone;
   /// The segment guard's handle (-1: none) and the repairs of the file it had made when the

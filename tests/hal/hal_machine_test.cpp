@@ -480,6 +480,73 @@ TEST(HalMachine, ALimitSwitchOpenedDuringAMoveFaultsNamingItAndRecoveryJogsAway)
   EXPECT_EQ(hal.status().recovery, 0u) << "switch closed: recovery over";
 }
 
+TEST(HalMachine, ALabBringsARobotUpNotHomedThenHomedThenCommissioningThenThePapersMove) {
+  REQUIRE_HAL();
+  const std::string name = uniqueName("bringup");
+  // Incremental encoders and a first power-up: the robot (simulated behind the pins, at the
+  // paper's start) is assumed at another reference pose until homed, at 10 % of its limits.
+  std::string text =
+      testing::readFile(std::string(NACELLE_SOURCE_DIR) + "/resources/robots/archi.yaml");
+  const std::size_t at = text.find("  backend: sim\n");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + 15,
+              "  homing: reference-pose\n"
+              "  reference_pose: {value: [1.0, -0.52, 1.4], unit: \"m, m, rad\", source: assumed}\n"
+              "  commissioning: {value: 0.1, unit: \"1\", source: assumed}\n");
+  const std::string config = ::testing::TempDir() + name + ".yaml";
+  { std::ofstream(config) << text; }
+  HalMachine hal("archi-sim.hal", name, {"--config", config});
+  ASSERT_TRUE(hal.ready()) << hal.log();
+  std::string err, out;
+  // Not homed: said, moves refused, Cartesian jogs refused, a slow drive jog runs.
+  ASSERT_EQ(ctl({"--name", name, "status"}, &err, &out), 0) << err;
+  EXPECT_NE(out.find("NOT HOMED"), std::string::npos) << out;
+  ASSERT_EQ(ctl({"--name", name, "enable"}, &err), 0) << err;
+  EXPECT_EQ(ctl({"--name", name, "preset", "archi-paper"}, &err), 1);
+  EXPECT_NE(err.find("not homed"), std::string::npos) << err;
+  EXPECT_EQ(
+      ctl({"--name", name, "jog", "--axis", "x", "--velocity", "0.01", "--time", "0.1"}, &err), 1);
+  EXPECT_EQ(
+      ctl({"--name", name, "jog", "--axis", "1", "--velocity", "0.01", "--time", "0.2"}, &err), 0)
+      << err;
+  // Home at the fixture, the drives off: the estimate is the robot's true pose.
+  ASSERT_EQ(ctl({"--name", name, "disable"}, &err), 0) << err;
+  ASSERT_EQ(ctl({"--name", name, "home", "--pose", "0.95,-0.5,1.5707963"}, &err, &out), 0) << err;
+  EXPECT_NE(out.find("drive offsets moved by"), std::string::npos) << out;
+  std::this_thread::sleep_for(50ms);
+  link::Status s = hal.status();
+  EXPECT_EQ(s.homed, 1u);
+  EXPECT_NEAR(s.pose[0], 0.95, 3e-3) << "the drive 1 jog moved it a little";
+  // Commissioning mode: the command pins never exceed 10 % of 750 N during a jog.
+  ASSERT_EQ(ctl({"--name", name, "enable"}, &err), 0) << err;
+  {
+    const link::LinkMonitor monitor(name);
+    link::TelemetryReader telemetry = monitor.telemetry(true);
+    EXPECT_EQ(ctl({"--name", name, "jog", "--axis", "y", "--velocity", "0.2", "--time", "0.3"},
+                  &err, &out),
+              0)
+        << err;
+    EXPECT_NE(err.find("commissioning: jog speed clamped"), std::string::npos) << out << err;
+    link::TelemetrySample sample;
+    double peak = 0.0;
+    int samples = 0;
+    while (telemetry.next(sample)) {
+      ++samples;
+      for (int i = 0; i < 4; ++i) peak = std::max(peak, std::abs(sample.applied[i]));
+    }
+    EXPECT_GT(samples, 100);
+    EXPECT_LE(peak, 75.0 + 1e-9) << "N on a command pin in commissioning mode";
+  }
+  EXPECT_EQ(ctl({"--name", name, "preset", "archi-paper"}, &err), 1) << "no moves yet";
+  // Out of the mode, the paper's move.
+  ASSERT_EQ(ctl({"--name", name, "commissioning", "off"}, &err), 0) << err;
+  EXPECT_EQ(ctl({"--name", name, "preset", "archi-paper"}, &err, &out), 0) << err << out;
+  s = hal.status();
+  EXPECT_EQ(s.last_motion_result, 1u) << "done";
+  EXPECT_NEAR(s.pose[0], 1.35, 3e-3);
+  std::filesystem::remove(config);
+}
+
 TEST(HalMachine, DextarCrossesTheSingularityThroughHal) {
   REQUIRE_HAL();
   HalMachine hal("dextar-sim.hal", uniqueName("dextar"));

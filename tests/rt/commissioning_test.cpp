@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Commissioning mode, on virtual time: a newly wired robot's first power-up runs with each
-// drive's force (torque) sent capped at a share of its limit and jogs at that share of their
-// speed, with no moves, until the operator leaves the mode.
+// A newly wired robot's first power-up, on virtual time. Commissioning mode: each drive's force
+// (torque) sent capped at a share of its limit, jogs at that share of their speed, no moves,
+// until the operator leaves the mode. Homing by reference pose: unhomed, slow drive jogs only;
+// homed at a fixture pose, the estimate is the robot's true pose.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -122,6 +123,78 @@ TEST(Commissioning, DextarsTorqueIsCappedToo) {
   const double peak = jogPeakForce(rig, 1, -0.05, 0.3, first);
   EXPECT_EQ(first.status, ReplyStatus::kAccepted) << first.text;
   EXPECT_LE(peak, 0.02 * 8.0 + 1e-9);
+}
+
+link::Command home(double x, double y, double theta) {
+  link::Command c = command(CommandType::kHome);
+  c.pose[0] = x;
+  c.pose[1] = y;
+  c.pose[2] = theta;
+  return c;
+}
+
+TEST(Homing, UnhomedOnlySlowDriveJogsRunAndHomingAtTheFixtureMakesThePoseTrue) {
+  // The robot really rests at (1.1, −0.55, 0.2); unhomed, the machine takes it to rest at its
+  // reference pose, the paper's start (0.95, −0.5, π/2), as incremental encoders would leave it.
+  testing::MachineRig rig(archi::Pose(1.1, -0.55, 0.2));
+  rig.machine_.requireHoming();
+  rig.run(5);
+  EXPECT_EQ(rig.status().homed, 0u);
+  EXPECT_NEAR(rig.status().pose[0], 0.95, 1e-4) << "the assumed pose, not the true one";
+  ASSERT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
+  const link::Reply move = rig.request(testing::moveTo(1.0, -0.52, 1.4, 1.0));
+  EXPECT_EQ(move.status, ReplyStatus::kRejected);
+  EXPECT_NE(std::string(move.text).find("not homed"), std::string::npos) << move.text;
+  const link::Reply cartesian = rig.request(jog(0, 0.05, false));
+  EXPECT_EQ(cartesian.status, ReplyStatus::kRejected) << "no Cartesian jog on an assumed pose";
+  const link::Reply drive = rig.request(jog(4, 0.05, false));  // drive 2
+  EXPECT_EQ(drive.status, ReplyStatus::kAccepted) << drive.text;
+  EXPECT_NE(std::string(drive.text).find("not homed: jog speed clamped to 0.020"),
+            std::string::npos)
+      << drive.text;
+  rig.request(jog(4, 0.0, true));
+  rig.runUntil(MachineState::kEnabled, 2000);
+  // Homing wants the drives off.
+  EXPECT_EQ(rig.request(home(1.1, -0.55, 0.2)).status, ReplyStatus::kRejected);
+  rig.request(command(CommandType::kDisable));
+  rig.run(2);
+  // Where it really is: the drive 2 jog moved it a little from (1.1, −0.55, 0.2), so the
+  // fixture is where the plant says.
+  const link::Reply bad = rig.request(home(5.0, -0.55, 0.2));
+  EXPECT_EQ(bad.status, ReplyStatus::kRejected) << "an unreachable fixture";
+  const link::Reply homed = rig.request(home(1.1, -0.55, 0.2));
+  ASSERT_EQ(homed.status, ReplyStatus::kAccepted) << homed.text;
+  EXPECT_NE(std::string(homed.text).find("drive offsets moved by"), std::string::npos)
+      << homed.text;
+  rig.run(5);
+  const link::Status s = rig.status();
+  EXPECT_EQ(s.homed, 1u);
+  EXPECT_NEAR(s.pose[0], 1.1, 2e-3);
+  EXPECT_NEAR(s.pose[1], -0.55, 2e-3);
+  EXPECT_NEAR(s.pose[2], 0.2, 5e-3);
+  ASSERT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
+  EXPECT_EQ(rig.request(testing::moveTo(1.0, -0.52, 1.4, 1.0)).status, ReplyStatus::kAccepted);
+}
+
+TEST(Homing, AnAbsoluteRobotNeedsNoneAndRefusesIt) {
+  testing::MachineRig rig;
+  rig.run(5);
+  EXPECT_EQ(rig.status().homed, 1u);
+  const link::Reply r = rig.request(home(0.95, -0.5, 1.5707963));
+  EXPECT_EQ(r.status, ReplyStatus::kRejected);
+  EXPECT_EQ(r.reason, link::RejectReason::kUnsupported);
+}
+
+TEST(Homing, DextarHomesAtItsFixturePointToo) {
+  testing::DextarRig rig(five_bar::Point(0.02, 0.13));
+  rig.machine_.requireHoming();
+  rig.run(5);
+  EXPECT_NEAR(rig.status().pose[1], 0.15, 1e-4) << "the assumed reference point";
+  const link::Reply homed = rig.request(home(0.02, 0.13, 0.0));
+  ASSERT_EQ(homed.status, ReplyStatus::kAccepted) << homed.text;
+  rig.run(5);
+  EXPECT_NEAR(rig.status().pose[0], 0.02, 1e-3);
+  EXPECT_NEAR(rig.status().pose[1], 0.13, 1e-3);
 }
 
 }  // namespace

@@ -70,23 +70,27 @@ void ConsoleStatusBar::update(const RtConnection& rt, const TelemetryModel& tele
   // laid out and repainted 30 times a second, cost the GUI thread more than the plots at rest,
   // and nobody reads them that fast.
   if (rt.connected() == connected_shown_ && s.state == state_shown_ &&
-      s.commissioning == commissioning_shown_ && text_clock_.isValid() &&
+      s.commissioning == commissioning_shown_ && s.homed == homed_shown_ && text_clock_.isValid() &&
       text_clock_.elapsed() < 1000)
     return;
   commissioning_shown_ = s.commissioning;
+  homed_shown_ = s.homed;
   connected_shown_ = rt.connected();
   state_shown_ = s.state;
   text_clock_.start();
   // Commissioning mode is said in every frame the bar shows: a robot at 10 % of its force
   // limit behaves unlike the one the operator knows.
-  const bool commissioning = rt.connected() && s.commissioning > 0.0;
+  const bool commissioning = rt.connected() && (s.commissioning > 0.0 || s.homed == 0);
   state_->setText(
       !rt.connected() ? QString("RT LOST")
       : commissioning
-          ? QString("RT %1 (pid %2) · COMMISSIONING %3 %")
+          ? QString("RT %1 (pid %2)%3%4")
                 .arg(link::stateName(s.state).data())
                 .arg(rt.rtPid())
-                .arg(100.0 * s.commissioning, 0, 'f', 0)
+                .arg(s.homed == 0 ? " · NOT HOMED" : "")
+                .arg(s.commissioning > 0.0
+                         ? QString(" · COMMISSIONING %1 %").arg(100.0 * s.commissioning, 0, 'f', 0)
+                         : QString())
           : QString("RT %1 (pid %2)").arg(link::stateName(s.state).data()).arg(rt.rtPid()));
   restyle(state_, !rt.connected() ? "color: #ef5350; font-weight: bold;"
                   : commissioning ? "color: #ffa726; font-weight: bold;"
