@@ -161,6 +161,11 @@ endif()
 find_package(Qt6 REQUIRED COMPONENTS Widgets Test)
 add_library(nacelle_offscreen_main STATIC support/offscreen_main.cpp)
 target_link_libraries(nacelle_offscreen_main PUBLIC Qt6::Widgets GTest::gtest PRIVATE nacelle_warnings)
+# The same on the two screens operators have: 1366 × 768 and 1920 × 1080 at 150 %.
+add_library(nacelle_operator_screens_main STATIC support/offscreen_main.cpp)
+target_link_libraries(nacelle_operator_screens_main PUBLIC Qt6::Widgets GTest::gtest
+                                                    PRIVATE nacelle_warnings)
+target_compile_definitions(nacelle_operator_screens_main PRIVATE NACELLE_OPERATOR_SCREENS)
 
 if(NACELLE_TEST_PCH)
   add_executable(nacelle_console_test_pch support/pch_anchor.cpp)
@@ -170,10 +175,17 @@ if(NACELLE_TEST_PCH)
   target_precompile_headers(nacelle_console_test_pch PRIVATE support/console_test_pch.hpp)
 endif()
 
+# nacelle_console_test(name [OPERATOR_SCREENS] sources...): OPERATOR_SCREENS for a test that
+# lays the console out on each of the operators' screens.
 function(nacelle_console_test name)
-  add_executable(${name} ${ARGN})
+  cmake_parse_arguments(PARSE_ARGV 1 arg "OPERATOR_SCREENS" "" "")
+  set(main nacelle_offscreen_main)
+  if(arg_OPERATOR_SCREENS)
+    set(main nacelle_operator_screens_main)
+  endif()
+  add_executable(${name} ${arg_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE nacelle::ui nacelle::config Qt6::Test GTest::gtest
-                                        nacelle_offscreen_main nacelle_warnings)
+                                        ${main} nacelle_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   if(NACELLE_TEST_PCH)
     target_precompile_headers(${name} REUSE_FROM nacelle_console_test_pch)
@@ -196,6 +208,8 @@ nacelle_console_test(live_plot_test ui/live_plot_test.cpp)
 nacelle_console_test(console_safety_test ui/console_safety_test.cpp)
 # Every button keeps its place across every panel's state changes.
 nacelle_console_test(console_layout_test ui/console_layout_test.cpp)
+# An E-STOP that no menu, context menu or combo box's pop-up covers, on the operators' screens.
+nacelle_console_test(console_estop_reach_test OPERATOR_SCREENS ui/console_estop_reach_test.cpp)
 
 # The console as a user ends it: signals to the nacelle program, its nacelle-rt's life.
 nacelle_unit_test(console_life_test ui/console_life_test.cpp)

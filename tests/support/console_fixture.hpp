@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // The ARCHI (or DexTAR) console offscreen against its own real nacelle-rt, at the size of a small
-// screen unless told otherwise; what the console tests share. GUI thread.
+// screen unless told otherwise (and on a given screen, for a test that has several); what the
+// console tests share. GUI thread.
 
 #include <gtest/gtest.h>
 
+#include <QScreen>
 #include <QTest>
 #include <QWidget>
 #include <QWindow>
@@ -27,9 +29,11 @@ using namespace std::chrono_literals;
 
 class ConsoleFixture : public ::testing::Test {
  protected:
-  /// Starts nacelle-rt with `rt_args` and the console at `size`, connected.
-  void startConsole(const std::vector<std::string>& rt_args = {}, QSize size = {1366, 768}) {
-    start("archi", rt_args, size, [](RtConnection& connection) {
+  /// Starts nacelle-rt with `rt_args` and the console at `size`, connected; on `screen` (its
+  /// top left corner) if one is given.
+  void startConsole(const std::vector<std::string>& rt_args = {}, QSize size = {1366, 768},
+                    QScreen* screen = nullptr) {
+    start("archi", rt_args, size, screen, [](RtConnection& connection) {
       return std::make_unique<MainWindow>(
           connection, config::loadArchiModel(config::defaultRobotConfig("archi")));
     });
@@ -39,7 +43,7 @@ class ConsoleFixture : public ::testing::Test {
   /// `with_programs` (the window is given the identified model).
   void startDextarConsole(QSize size = {1366, 768}, bool with_programs = false) {
     dextar_ = config::loadDextarConfig(config::defaultRobotConfig("dextar"));
-    start("dextar", {"--robot", "dextar"}, size, [&](RtConnection& connection) {
+    start("dextar", {"--robot", "dextar"}, size, nullptr, [&](RtConnection& connection) {
       return std::make_unique<MainWindow>(connection, dextar_.model, dextar_.control.torque_limit,
                                           nullptr, with_programs ? &dextar_.control : nullptr);
     });
@@ -69,7 +73,7 @@ class ConsoleFixture : public ::testing::Test {
  private:
   template <class MakeWindow>
   void start(const char* robot, const std::vector<std::string>& rt_args, QSize size,
-             MakeWindow make_window) {
+             QScreen* screen, MakeWindow make_window) {
     rt_ = std::make_unique<nacelle::testing::RtProcess>(nacelle::testing::uniqueName("console"),
                                                         rt_args);
     ASSERT_TRUE(rt_->ready()) << rt_->log();
@@ -79,6 +83,10 @@ class ConsoleFixture : public ::testing::Test {
     options.attach_only = true;
     connection_ = std::make_unique<RtConnection>(options);
     window_ = make_window(*connection_);
+    if (screen != nullptr) {
+      window_->setScreen(screen);
+      window_->move(screen->availableGeometry().topLeft());
+    }
     window_->resize(size);
     window_->show();
     connection_->start();

@@ -5,12 +5,14 @@
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QWidget>
+#include <algorithm>
 #include <utility>
 
 namespace nacelle::ui {
 
-EstopGuard::EstopGuard(QWidget* button, std::function<void()> engage, QObject* parent)
-    : QObject(parent), button_(button), engage_(std::move(engage)) {
+EstopGuard::EstopGuard(const std::vector<QWidget*>& buttons, std::function<void()> engage,
+                       QObject* parent)
+    : QObject(parent), buttons_(buttons.begin(), buttons.end()), engage_(std::move(engage)) {
   qApp->installEventFilter(this);
 }
 
@@ -18,24 +20,27 @@ EstopGuard::~EstopGuard() {
   qApp->removeEventFilter(this);
 }
 
-bool EstopGuard::overButton(QObject* watched, const QPointF& global) const {
-  if (!button_ || !button_->isVisible()) return false;
+bool EstopGuard::overButton(const QWidget* button, QObject* watched, const QPointF& global) const {
+  if (button == nullptr || !button->isVisible()) return false;
   const QPoint at = global.toPoint();
-  if (!button_->rect().contains(button_->mapFromGlobal(at))) return false;
+  if (!button->rect().contains(button->mapFromGlobal(at))) return false;
   // A press given to another window (a pop-up, a dialog) is ours only where that window does
   // not cover the E-STOP: a click outside an open menu is a click on what the operator sees.
   auto* receiver = qobject_cast<QWidget*>(watched);
   if (receiver == nullptr) return false;  // the QWindow copy of a press the widget gets too
   QWidget* top = receiver->window();
-  return top == button_->window() || !top->frameGeometry().contains(at);
+  return top == button->window() || !top->frameGeometry().contains(at);
 }
 
 bool EstopGuard::eventFilter(QObject* watched, QEvent* event) {
   switch (event->type()) {
     case QEvent::MouseButtonPress:
     case QEvent::MouseButtonDblClick: {
-      auto* mouse = static_cast<QMouseEvent*>(event);
-      if (overButton(watched, mouse->globalPosition())) engage_();
+      const QPointF at = static_cast<QMouseEvent*>(event)->globalPosition();
+      if (std::any_of(buttons_.begin(), buttons_.end(), [&](const QPointer<QWidget>& button) {
+            return overButton(button, watched, at);
+          }))
+        engage_();
       break;
     }
     case QEvent::ShortcutOverride:

@@ -5,6 +5,7 @@
 #include <QCloseEvent>
 #include <QDockWidget>
 #include <QGuiApplication>
+#include <QHBoxLayout>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -150,6 +151,7 @@ void MainWindow::buildShell() {
   restart_action_ = machine->addAction("Restart nacelle-rt", this, &MainWindow::askRestart);
   buildViewMenu();
   buildHelpMenu();
+  buildMenuBarEstop();
   // One time axis down the stack: the same margins in every plot.
   LivePlot::alignTimeAxes(plots());
   new PlotKeys(pause_action_, plots(), this);
@@ -164,10 +166,10 @@ void MainWindow::buildShell() {
         if (other != p) other->setCursorTime(t);
     });
   }
-  // E-stop on a press on its button's area and on Esc, whatever menu, pop-up or dialog is
+  // E-stop on a press on either E-STOP's area and on Esc, whatever menu, pop-up or dialog is
   // open and whatever has the keyboard.
   estop_guard_ = new EstopGuard(
-      parts_.machine->estopButton(), [this] { parts_.machine->estop(); }, this);
+      {parts_.machine->estopButton(), menu_bar_estop_}, [this] { parts_.machine->estop(); }, this);
   // Every panel's message, whole, in the event log: a panel shows what fits its space.
   for (MessageLine* m : findChildren<MessageLine*>()) {
     if (!m->logged()) continue;
@@ -263,6 +265,37 @@ void MainWindow::buildHelpMenu() {
                  "</table>");
   });
   help->addAction("&About Nacelle", this, [this] { showNote("About Nacelle", aboutText()); });
+}
+
+void MainWindow::buildMenuBarEstop() {
+  // The Machine panel's E-STOP sits under the menus: the View menu dropped over all of it but
+  // a 95 px strip at 1366 × 768, and a press on the menu is the menu's. Menus drop below the
+  // bar and context menus open below the pointer, so the bar's own row is out of their reach.
+  QMenuBar* bar = menuBar();
+  bar->setNativeMenuBar(false);  // a desktop's global menu bar would take the E-STOP away
+  // A right-click on the bar opened the docks' menu in this row, over the E-STOP.
+  bar->setContextMenuPolicy(Qt::PreventContextMenu);
+  const int row = bar->sizeHint().height();
+  // In a box of its own: the bar sizes a corner widget by its size hint, which a button's
+  // fixed height leaves as it is and a box's follows.
+  auto* corner = new QWidget(bar);
+  auto* box = new QHBoxLayout(corner);
+  box->setContentsMargins(0, 0, 0, 0);
+  auto* estop = new QPushButton("E-STOP", corner);
+  estop->setObjectName("menuBarEstop");
+  estop->setStyleSheet(
+      "QPushButton#menuBarEstop { background: #c62828; color: white; font-weight: bold;"
+      " border: 2px solid #ffeb3b; border-radius: 3px; padding: 0px 64px; }"
+      "QPushButton#menuBarEstop:pressed { background: #8e0000; }");
+  estop->setToolTip(parts_.machine->estopButton()->toolTip());
+  connect(estop, &QPushButton::clicked, parts_.machine, &MachinePanel::estop);
+  box->addWidget(estop);
+  bar->setCornerWidget(corner, Qt::TopRightCorner);
+  // As tall as the bar holds without growing, so that nothing under it moves: the bar's
+  // margins around a corner widget are its style's, measured with the E-STOP a row tall.
+  estop->setFixedHeight(row);
+  estop->setFixedHeight(row - (bar->sizeHint().height() - row));
+  menu_bar_estop_ = estop;
 }
 
 QString MainWindow::aboutText() const {

@@ -56,6 +56,9 @@ class MainWindow : public QMainWindow {
   ~MainWindow() override;
 
   MachinePanel* machinePanel() const { return parts_.machine; }
+  /// The second E-STOP, at the right of the menu bar: no menu or pop-up of the console reaches
+  /// there (they drop below the bar), so it stays in view and pressable whatever is open.
+  QPushButton* menuBarEstopButton() const { return menu_bar_estop_; }
   JogPanel* jogPanel() const { return parts_.jog; }
   TrajectoryPanel* trajectoryPanel() const { return parts_.trajectory; }
   StrategyPanel* strategyPanel() const { return parts_.strategy; }
@@ -94,6 +97,8 @@ class MainWindow : public QMainWindow {
   void buildShell();  // what both robots' consoles share: events, status bar, menus, timer
   void buildViewMenu();
   void buildHelpMenu();
+  /// After the menus: the menu bar's E-STOP, as tall as the bar already is.
+  void buildMenuBarEstop();
   /// A modeless note (help, about): the E-STOP stays in reach.
   void showNote(const QString& title, const QString& html);
   void keepMachinePanelInView();
@@ -120,6 +125,7 @@ class MainWindow : public QMainWindow {
   QLabel* connection_;
   QPushButton* restart_button_ = nullptr;  ///< disabled for a machine in HAL
   QAction* restart_action_ = nullptr;
+  QPushButton* menu_bar_estop_ = nullptr;
   EstopGuard* estop_guard_ = nullptr;
   ConsoleStatusBar* status_bar_ = nullptr;
   QAction* record_action_ = nullptr;
