@@ -11,6 +11,8 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <tuple>
 
@@ -51,6 +53,42 @@ void darkTheme(QApplication& app) {
 
 std::atomic<bool> g_quit_requested{false};
 
+/// Without a display the window system cannot start: Qt's own word for it is an abort (134)
+/// that advises reinstalling. Said instead as what is missing and what to run, exit 2.
+constexpr int kNoDisplay = 2;
+
+void sayNoDisplay(const QString& why) {
+  std::fprintf(stderr,
+               "nacelle: no display to open the console on: %s\n"
+               "nacelle: run it in a desktop session, or on a virtual display (xvfb-run -a "
+               "nacelle ...), or with no window at all (QT_QPA_PLATFORM=offscreen nacelle ...)\n",
+               qPrintable(why));
+}
+
+/// -platform NAME on the command line: QApplication's, which chooses the window system.
+bool platformGiven(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::strcmp(argv[i], "-platform") == 0 || std::strcmp(argv[i], "--platform") == 0)
+      return true;
+  return false;
+}
+
+QtMessageHandler g_qt_messages = nullptr;  ///< Qt's handler, while QApplication starts
+
+/// While QApplication starts: its one fatal message there is the platform plugin that could
+/// not start (no display answered, none was named). Other messages go on to Qt's handler.
+void onStartingMessage(QtMsgType type, const QMessageLogContext& context, const QString& text) {
+  if (type != QtFatalMsg) {
+    if (g_qt_messages != nullptr) g_qt_messages(type, context, text);
+    return;
+  }
+  const QString platform = qEnvironmentVariable("QT_QPA_PLATFORM");
+  sayNoDisplay(QString("the window system (%1) did not start, DISPLAY='%2' WAYLAND_DISPLAY='%3'")
+                   .arg(platform.isEmpty() ? QString("Qt's default") : platform,
+                        qEnvironmentVariable("DISPLAY"), qEnvironmentVariable("WAYLAND_DISPLAY")));
+  std::_Exit(kNoDisplay);  // nothing to clean up yet: no window, no nacelle-rt started
+}
+
 extern "C" void onQuitSignal(int) {
   g_quit_requested.store(true);
 }
@@ -67,7 +105,14 @@ int main(int argc, char** argv) {
   for (const QString& a : arguments)
     if (a == "--help" || a == "-h" || a == "--help-all" || a == "--version" || a == "-v")
       qputenv("QT_QPA_PLATFORM", "offscreen");
+  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM") && !platformGiven(argc, argv) &&
+      qEnvironmentVariableIsEmpty("DISPLAY") && qEnvironmentVariableIsEmpty("WAYLAND_DISPLAY")) {
+    sayNoDisplay("neither DISPLAY nor WAYLAND_DISPLAY is set");
+    return kNoDisplay;
+  }
+  g_qt_messages = qInstallMessageHandler(onStartingMessage);
   QApplication app(argc, argv);
+  qInstallMessageHandler(g_qt_messages);  // started: a fatal message now is Qt's own
   QApplication::setApplicationName("nacelle");
   // --version prints "nacelle <version>": the notice goes on the lines after it.
   QApplication::setApplicationVersion(NACELLE_VERSION "\n" NACELLE_LICENCE_NOTICE);

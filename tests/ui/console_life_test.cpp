@@ -2,13 +2,15 @@
 // A console-started nacelle-rt follows its console's life: the console ended by SIGTERM,
 // SIGHUP or SIGINT does what Quit does (the RT stops, disables, exits 0, its segment removed);
 // a console that dies without a word (SIGKILL) is noticed by its RT within 2 s. A console that
-// only attached never ends the RT. Real processes: the nacelle program offscreen, its nacelle-rt.
+// only attached never ends the RT; one with no display says so and exits 2. Real processes: the
+// nacelle program offscreen, its nacelle-rt.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <utility>
 
 #include "integration/rt_process.hpp"
@@ -176,6 +178,52 @@ TEST(ConsoleLife, TheConsoleAndItsRtsOtherThreadsStayOffTheRtLoopsCpu) {
   EXPECT_EQ(on_rt_cpu, 1) << "the loop";
   EXPECT_NE(readFile(c.log).find("console kept off CPU " + rt_cpu), std::string::npos)
       << readFile(c.log);
+}
+
+/// Runs the console with the display variables of `display` (name, value; an empty value
+/// unsets it) and the rest of this environment; its exit code and what it wrote on stderr.
+std::pair<int, std::string> runWithDisplay(
+    const std::vector<std::pair<const char*, const char*>>& display) {
+  std::vector<std::pair<std::string, std::optional<std::string>>> saved;
+  for (const auto& [name, value] : display) {
+    const char* was = ::getenv(name);
+    saved.emplace_back(name, was != nullptr ? std::optional<std::string>(was) : std::nullopt);
+    if (*value == '\0')
+      ::unsetenv(name);
+    else
+      ::setenv(name, value, 1);
+  }
+  const std::string name = uniqueName("nodisplay");
+  const std::string log = ::testing::TempDir() + name + "-console.log";
+  Console c;
+  c.pid = spawn(NACELLE_GUI_PATH, {"--name", name}, log);
+  for (const auto& [variable, value] : saved)
+    if (value)
+      ::setenv(variable.c_str(), value->c_str(), 1);
+    else
+      ::unsetenv(variable.c_str());
+  const int code = waitExit(c.pid, 10s);
+  if (code >= 0) c.pid = -1;
+  return {code, readFile(log)};
+}
+
+TEST(ConsoleLife, WithoutADisplayItSaysWhatIsMissingAndExits2) {
+  // No display at all: said before Qt is asked (which aborted, 134, "Reinstalling the
+  // application may fix this problem").
+  const auto [code, said] =
+      runWithDisplay({{"DISPLAY", ""}, {"WAYLAND_DISPLAY", ""}, {"QT_QPA_PLATFORM", ""}});
+  EXPECT_EQ(code, 2) << said;
+  EXPECT_NE(said.find("no display"), std::string::npos) << said;
+  EXPECT_NE(said.find("xvfb-run -a nacelle"), std::string::npos) << said;
+  EXPECT_NE(said.find("QT_QPA_PLATFORM=offscreen"), std::string::npos) << said;
+  EXPECT_EQ(said.find("Reinstalling"), std::string::npos) << said;
+  // A display named that is not there: Qt's platform plugin fails, and says so the same way.
+  const auto [gone_code, gone_said] =
+      runWithDisplay({{"DISPLAY", ":4097"}, {"WAYLAND_DISPLAY", ""}, {"QT_QPA_PLATFORM", ""}});
+  EXPECT_EQ(gone_code, 2) << gone_said;
+  EXPECT_NE(gone_said.find(":4097"), std::string::npos) << gone_said;
+  EXPECT_NE(gone_said.find("xvfb-run -a nacelle"), std::string::npos) << gone_said;
+  EXPECT_EQ(gone_said.find("Reinstalling"), std::string::npos) << gone_said;
 }
 
 TEST(ConsoleLife, AnAttachedConsoleKilledLeavesItsRtRunningAndEnabled) {
