@@ -209,8 +209,9 @@ int main(int argc, char** argv) {
   }
   rt.start();
   // SIGTERM (logout, kill), SIGHUP (its terminal closed) and SIGINT (Ctrl-C) do what Quit
-  // does: the window closes, and the nacelle-rt this console started makes a controlled stop
-  // and exits. The handler only sets a flag; the GUI thread acts on it.
+  // does once answered: the window closes (no question: no one may be there to answer it), and
+  // the nacelle-rt this console started makes a controlled stop and exits. The handler only
+  // sets a flag; the GUI thread acts on it.
   struct sigaction action {};
   action.sa_handler = onQuitSignal;
   sigemptyset(&action.sa_mask);
@@ -219,7 +220,7 @@ int main(int argc, char** argv) {
   QObject::connect(&quit_watch, &QTimer::timeout, [&] {
     if (!g_quit_requested.load()) return;
     quit_watch.stop();
-    window->close();
+    window->closeWithoutAsking();
     QApplication::quit();
   });
   quit_watch.start(50);

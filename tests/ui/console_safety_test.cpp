@@ -2,7 +2,8 @@
 // The console's safety functions as an operator meets them, offscreen against a real
 // nacelle-rt at 1366 × 768: a jog ends on its release wherever the panel has moved, and on
 // everything that means the press is over; the E-STOP engages through an open menu, a combo
-// box's pop-up and a context menu, and Esc on its first press.
+// box's pop-up and a context menu, and Esc on its first press; restarting nacelle-rt or quitting
+// with the drives on asks first.
 #include <gtest/gtest.h>
 
 #include <QApplication>
@@ -225,6 +226,65 @@ TEST_F(ConsoleSafety, RestartingAnEnabledRobotsRtAsksFirstAndNoKeepsIt) {
   waitFor([] { return false; }, 300ms);
   EXPECT_EQ(connection_->rtPid(), pid);
   EXPECT_EQ(state(), link::MachineState::kEnabled);
+}
+
+/// Ctrl+Q as the operator presses it, to what has the keyboard in the window.
+void pressQuit(MainWindow& window) {
+  window.activateWindow();
+  ASSERT_TRUE(waitFor([&] { return window.isActiveWindow(); }, 1s));
+  QWidget* keyboard = window.focusWidget() != nullptr ? window.focusWidget() : &window;
+  QTest::keyClick(keyboard, Qt::Key_Q, Qt::ControlModifier);
+}
+
+/// The quit question once it shows, else nullptr after `wait`.
+QMessageBox* quitQuestion(MainWindow& window, std::chrono::milliseconds wait = 1s) {
+  QMessageBox* question = nullptr;
+  waitFor(
+      [&] {
+        question = window.findChild<QMessageBox*>("quitQuestion");
+        return question != nullptr && question->isVisible();
+      },
+      wait);
+  return question != nullptr && question->isVisible() ? question : nullptr;
+}
+
+TEST_F(ConsoleSafety, QuittingWithTheDrivesOnAsksFirstAndNoKeepsTheConsole) {
+  pressQuit(*window_);
+  if (HasFatalFailure()) return;
+  QMessageBox* question = quitQuestion(*window_);
+  ASSERT_NE(question, nullptr) << "quit an enabled robot's console without a word";
+  EXPECT_TRUE(question->text().contains("enabled")) << question->text().toStdString();
+  EXPECT_TRUE(window_->isVisible()) << "it asks before it closes";
+  EXPECT_FALSE(question->isModal()) << "the E-STOP stays in reach";
+  QTest::mouseClick(question->button(QMessageBox::No), Qt::LeftButton);
+  waitFor([] { return false; }, 300ms);
+  EXPECT_TRUE(window_->isVisible());
+  EXPECT_EQ(state(), link::MachineState::kEnabled);
+  pressQuit(*window_);
+  if (HasFatalFailure()) return;
+  question = quitQuestion(*window_);
+  ASSERT_NE(question, nullptr) << "asked once only";
+  QTest::mouseClick(question->button(QMessageBox::Yes), Qt::LeftButton);
+  EXPECT_TRUE(waitFor([&] { return !window_->isVisible(); }, 1s)) << "Yes quits";
+}
+
+TEST_F(ConsoleSafety, EscWhileTheQuitQuestionIsOpenEngagesTheEstop) {
+  pressQuit(*window_);
+  if (HasFatalFailure()) return;
+  QMessageBox* question = quitQuestion(*window_);
+  ASSERT_NE(question, nullptr);
+  QTest::keyClick(question, Qt::Key_Escape);
+  EXPECT_TRUE(waitFor([&] { return state() == link::MachineState::kEstop; }, 1s));
+  EXPECT_TRUE(window_->isVisible()) << "Esc is No, never Quit";
+}
+
+TEST_F(ConsoleSafety, QuittingWithTheDrivesOffDoesNotAsk) {
+  QTest::mouseClick(window_->machinePanel()->disableButton(), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kDisabled; }, 2s));
+  pressQuit(*window_);
+  if (HasFatalFailure()) return;
+  EXPECT_TRUE(waitFor([&] { return !window_->isVisible(); }, 1s));
+  EXPECT_EQ(quitQuestion(*window_, 100ms), nullptr);
 }
 
 }  // namespace

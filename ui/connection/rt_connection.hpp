@@ -50,6 +50,8 @@ class RtConnection : public QObject {
   static constexpr int kRtLostMs = 1000;
 
   bool connected() const { return client_ != nullptr && alive_; }
+  /// Whether a nacelle-rt this console started runs (it stops the robot when the console ends).
+  bool startedRt() const { return process_ && process_->state() != QProcess::NotRunning; }
   const link::Status& status() const { return status_; }
   /// How this console's motion `id` ended, from its own slot's record (which another client's
   /// motion cannot overwrite): 0 while it runs or if unknown, 1 done, 2 stopped, 3 faulted.

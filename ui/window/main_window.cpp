@@ -69,10 +69,14 @@ MainWindow::MainWindow(RtConnection& rt, const five_bar::FiveBarModel& model, do
   buildShell();
 }
 
-void MainWindow::askRestart() {
+bool MainWindow::drivesOn() const {
   const link::MachineState state = rt_.status().state;
-  if (!rt_.connected() || state == link::MachineState::kDisabled ||
-      state == link::MachineState::kFault || state == link::MachineState::kEstop) {
+  return rt_.connected() && state != link::MachineState::kDisabled &&
+         state != link::MachineState::kFault && state != link::MachineState::kEstop;
+}
+
+void MainWindow::askRestart() {
+  if (!drivesOn()) {
     rt_.restart();
     return;
   }
@@ -80,10 +84,37 @@ void MainWindow::askRestart() {
   askQuestion(this, "restartQuestion", "Restart nacelle-rt?",
               QString("The robot is %1. Restarting nacelle-rt stops it and switches the drives "
                       "off. Restart?")
-                  .arg(link::stateName(state).data()),
+                  .arg(link::stateName(rt_.status().state).data()),
               [this](bool yes) {
                 if (yes) rt_.restart();
               });
+}
+
+void MainWindow::askQuit() {
+  // One question at a time: a second Ctrl+Q brings the open one forward.
+  if (auto* open = findChild<QMessageBox*>("quitQuestion"); open != nullptr && open->isVisible()) {
+    open->raise();
+    open->activateWindow();
+    return;
+  }
+  // Quitting stops the robot as a restart does (a started nacelle-rt follows its console), or
+  // at least the motion this console owns (an attached one's watchdog): asked like a restart.
+  const QString ends = rt_.startedRt()
+                           ? "Quitting stops the nacelle-rt this console started: the robot "
+                             "stops and the drives switch off."
+                           : "nacelle-rt goes on without this console; a motion this console "
+                             "started stops.";
+  askQuestion(
+      this, "quitQuestion", "Quit Nacelle?",
+      QString("The robot is %1. %2 Quit?").arg(link::stateName(rt_.status().state).data(), ends),
+      [this](bool yes) {
+        if (yes) closeWithoutAsking();
+      });
+}
+
+void MainWindow::closeWithoutAsking() {
+  close_confirmed_ = true;
+  close();
 }
 
 void MainWindow::stopJogWhenHidden(QDockWidget* jog_dock) {
@@ -144,7 +175,9 @@ void MainWindow::buildShell() {
                     [this](const QString& name) { startRecording(name); });
       });
   record_action_->setToolTip("Write every telemetry sample (2 kHz) to CSV; PlotJuggler opens it");
-  file->addAction("&Quit", QKeySequence::Quit, this, &QWidget::close);
+  // Ctrl+Q itself, not the platform's Quit (which is none without a desktop's theme): the key
+  // that Help names, everywhere.
+  file->addAction("&Quit", QKeySequence(Qt::CTRL | Qt::Key_Q), this, &QWidget::close);
   auto* machine = menuBar()->addMenu("&Machine");
   machine->addAction("E-stop (Esc)", parts_.machine,
                      &MachinePanel::estop);  // Esc: the shortcut below
@@ -260,8 +293,8 @@ void MainWindow::buildHelpMenu() {
                  "box, double-click shows the whole window fitted to its data, the cursor "
                  "shows every value</td></tr>"
                  "<tr><td><b>Ctrl + R</b></td><td>start / stop recording</td></tr>"
-                 "<tr><td><b>Ctrl + Q</b></td><td>quit (a console-started nacelle-rt "
-                 "stops the robot first)</td></tr>"
+                 "<tr><td><b>Ctrl + Q</b></td><td>quit, asking first while the drives are "
+                 "on (a console-started nacelle-rt stops the robot)</td></tr>"
                  "</table>");
   });
   help->addAction("&About Nacelle", this, [this] { showNote("About Nacelle", aboutText()); });
@@ -407,6 +440,12 @@ void MainWindow::showRecordingEnded(const RecordingSummary& s) {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+  // Quit (Ctrl+Q) and the window's close button alike.
+  if (!close_confirmed_ && drivesOn()) {
+    event->ignore();
+    askQuit();
+    return;
+  }
   parts_.jog->stopJog();
   if (recorder().recording()) stopRecording();
   QSettings settings("Nacelle", "nacelle");

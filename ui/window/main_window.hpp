@@ -81,6 +81,10 @@ class MainWindow : public QMainWindow {
   LivePlot* nullPlot() const { return parts_.null; }
   const std::vector<LivePlot*>& plots() const;
 
+  /// Closes without asking, whatever the robot does: for SIGTERM, SIGHUP and SIGINT, which do
+  /// what Quit does and which no one is there to answer.
+  void closeWithoutAsking();
+
   /// Starts recording the full-rate telemetry to `file`; false and a message if it cannot.
   bool startRecording(const QString& file);
   RecordingSummary stopRecording();
@@ -103,8 +107,12 @@ class MainWindow : public QMainWindow {
   void showNote(const QString& title, const QString& html);
   void keepMachinePanelInView();
   void stopJogWhenHidden(QDockWidget* jog_dock);
+  /// Connected, and the drives on (enabled, moving, stopping).
+  bool drivesOn() const;
   /// Restarts the console's nacelle-rt, asking first if its drives are on.
   void askRestart();
+  /// Asks whether to quit with the drives on; closes on Yes.
+  void askQuit();
   void resetLayout();
   QString layoutKey() const;
   void drainEvents();
@@ -135,6 +143,7 @@ class MainWindow : public QMainWindow {
   std::optional<link::EventReader> event_reader_;
   QElapsedTimer connection_clock_;
   bool connection_shown_ = false;  ///< as the connection line last said
+  bool close_confirmed_ = false;   ///< answered Yes, or told to close without asking
 };
 
 }  // namespace nacelle::ui
