@@ -74,13 +74,15 @@ hardware:
   # real robot through LinuxCNC's HAL, started with `nacelle-hal FILE.hal` (nacelle-rt refuses
   # it, saying so). The calibration turns the board's units into Nacelle's; it is the default of
   # the HAL parameters nacelle.drive.N.position-scale, position-offset and command-scale, which a
-  # setp in the .hal file overrides. Nacelle does no homing: absolute positions, or an offset
-  # set here after homing by hand.
-  backend: sim
+  # setp in the .hal file overrides. Positions are absolute by default (homing: absolute): an
+  # offset set here makes them so.
   # A newly wired robot's first power-up: give `commissioning: {value: 0.1, unit: "1",
   # source: assumed}` and it starts in commissioning mode, each drive's command capped at that
   # share of its limit, jogs at that share of their speed, no moves, until the operator leaves
   # it (`nacelle-ctl commissioning off`).
+  # Incremental encoders: `homing: reference-pose` (and `reference_pose: {value: [...],
+  # ...}`) starts the machine not homed, slow drive jogs only, until `nacelle-ctl home`.
+  backend: sim
   position_scale:  {value: [1, 1, 1, 1], unit: m/unit, source: assumed}   # sign: direction
   position_offset: {value: [0, 0, 0, 0], unit: m,      source: assumed}   # at a reading of 0
   command_scale:   {value: [1, 1, 1, 1], unit: unit/N, source: assumed}   # e.g. V per N

@@ -68,13 +68,15 @@ loop_stiffness:
 hardware:
   # How Nacelle reaches the motors: sim (nacelle-rt simulates them) or hal (a real robot through
   # LinuxCNC's HAL, `nacelle-hal FILE.hal`). The calibration is the default of the HAL
-  # parameters nacelle.motor.N.position-scale, position-offset and command-scale. No homing:
-  # absolute encoders, or an offset set here.
-  backend: sim
+  # parameters nacelle.motor.N.position-scale, position-offset and command-scale. Angles are
+  # absolute by default (homing: absolute): an offset set here makes them so.
   # A newly wired robot's first power-up: give `commissioning: {value: 0.1, unit: "1",
   # source: assumed}` and it starts in commissioning mode, each drive's command capped at that
   # share of its limit, jogs at that share of their speed, no moves, until the operator leaves
   # it (`nacelle-ctl commissioning off`).
+  # Incremental encoders: `homing: reference-pose` (and `reference_pose: {value: [...],
+  # ...}`) starts the machine not homed, slow drive jogs only, until `nacelle-ctl home`.
+  backend: sim
   position_scale:  {value: [1, 1], unit: rad/unit,   source: assumed}
   position_offset: {value: [0, 0], unit: rad,        source: assumed}
   command_scale:   {value: [1, 1], unit: unit/N*m,   source: assumed}

@@ -199,7 +199,15 @@ TEST(RtClients, AFloodOfBadCommandsNeitherFloodsTheLogNorHidesAnEstop) {
       estop.requestEstop();
       ++presses;
       std::this_thread::sleep_for(5ms);
-      client.send(command(CommandType::kReset));
+      // The ring may still be full of the flood on a loaded machine: the reset waits its turn.
+      for (int attempt = 0; attempt < 200; ++attempt) {
+        try {
+          client.send(command(CommandType::kReset));
+          break;
+        } catch (const link::LinkError&) {
+          std::this_thread::sleep_for(1ms);
+        }
+      }
     }
     std::this_thread::sleep_for(1ms);
   }

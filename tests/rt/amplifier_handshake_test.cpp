@@ -19,6 +19,7 @@ using link::CommandType;
 using link::MachineState;
 using link::ReplyStatus;
 using testing::command;
+using testing::jog;
 
 /// The simulated drives behind amplifiers whose ready and fault the test sets; ready follows
 /// the enable after `ready_delay` cycles unless held off.
@@ -178,25 +179,17 @@ TEST(AmplifierHandshake, TheEstopChainLatchesTheEstopInTheCycleItOpensAndHoldsRe
   EXPECT_TRUE(rig.runUntil(MachineState::kDisabled, 5));
 }
 
-link::Command jogCommand(int axis, double velocity, bool refresh) {
-  link::Command c = command(CommandType::kJog);
-  c.axis = axis;
-  c.velocity = velocity;
-  c.flags = refresh ? link::kJogContinue : 0;
-  return c;
-}
-
 /// Holds a jog of `axis` for `seconds`; the last reply, and how far drive `drive` went (m).
 link::Reply holdJog(Rig& rig, int axis, double velocity, double seconds, int drive, double& moved) {
   const double before = rig.status().cycle > 0 ? rig.drives_.read().position[drive] : 0.0;
-  link::Reply r = rig.request(jogCommand(axis, velocity, false));
+  link::Reply r = rig.request(jog(axis, velocity, false));
   for (int i = 0; i < static_cast<int>(seconds / 0.05) && r.status == ReplyStatus::kAccepted &&
                   rig.machine_.state() == MachineState::kMoving;
        ++i) {
     rig.run(100);
-    r = rig.request(jogCommand(axis, velocity, true));
+    r = rig.request(jog(axis, velocity, true));
   }
-  rig.request(jogCommand(axis, 0.0, true));
+  rig.request(jog(axis, 0.0, true));
   rig.runUntil(MachineState::kEnabled, 2000);
   moved = rig.drives_.read().position[drive] - before;
   return r;

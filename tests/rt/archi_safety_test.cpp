@@ -20,16 +20,9 @@ using link::MachineState;
 using link::RejectReason;
 using link::ReplyStatus;
 using testing::command;
+using testing::jog;
 using testing::MachineRig;
 using testing::moveTo;
-
-link::Command jog(int axis, double velocity, bool refresh) {
-  link::Command c = command(CommandType::kJog);
-  c.axis = axis;
-  c.velocity = velocity;
-  c.flags = refresh ? link::kJogContinue : 0;
-  return c;
-}
 
 /// Holds a jog like an operator: a press, then a refresh every 50 ms, until the machine stops
 /// moving by itself or `seconds` pass. Returns the last refresh's reply.

@@ -18,14 +18,7 @@ using link::CommandType;
 using link::MachineState;
 using link::ReplyStatus;
 using testing::command;
-
-link::Command jog(int axis, double velocity, bool refresh) {
-  link::Command c = command(CommandType::kJog);
-  c.axis = axis;
-  c.velocity = velocity;
-  c.flags = refresh ? link::kJogContinue : 0;
-  return c;
-}
+using testing::jog;
 
 link::Command commissioning(bool on) {
   link::Command c = command(CommandType::kCommissioning);

@@ -23,4 +23,14 @@ inline link::Command moveTo(double x, double y, double theta, double duration, i
   return c;
 }
 
+/// A continuous jog of `axis` at `velocity`; `refresh`: a refresh of a running jog (the
+/// dead-man's), never a start.
+inline link::Command jog(int axis, double velocity, bool refresh) {
+  link::Command c = command(link::CommandType::kJog);
+  c.axis = axis;
+  c.velocity = velocity;
+  c.flags = refresh ? link::kJogContinue : 0;
+  return c;
+}
+
 }  // namespace nacelle::testing

@@ -174,7 +174,8 @@ bool RtConnection::estop() {
     return true;
   }
   try {
-    link::LinkMonitor(options_.name.toStdString(), link::Access::kReadWrite).requestEstop();
+    // Emergency access: a segment whose header or mode looks wrong still gets the e-stop.
+    link::LinkMonitor(options_.name.toStdString(), link::Access::kEmergency).requestEstop();
     return true;
   } catch (const link::LinkError& e) {
     emit message(QString("E-STOP could not reach nacelle-rt: %1").arg(e.what()));
