@@ -47,8 +47,10 @@ NameLock::NameLock(const std::string& name) {
     }
     throw LinkError("cannot take the name '" + name + "': " + std::strerror(error));
   }
-  // Listening lets a process that finds the name taken ask who holds it (SO_PEERCRED).
-  ::listen(socket_, 4);
+  // Listening lets a process that finds the name taken ask who holds it (SO_PEERCRED). Each
+  // asker's connection waits in the queue until dismissCallers() takes it: a deep queue, so
+  // that a stopped RT (which dismisses nobody) is still named to the many that ask.
+  ::listen(socket_, 128);
   // Non-blocking: dismissCallers() must never wait for a caller.
   ::fcntl(socket_, F_SETFL, ::fcntl(socket_, F_GETFL) | O_NONBLOCK);
 }
@@ -59,7 +61,7 @@ NameLock::~NameLock() {
 
 void NameLock::dismissCallers() {
   if (socket_ < 0) return;
-  for (int n = 0; n < 16; ++n) {
+  for (int n = 0; n < 1024; ++n) {
     const int caller = ::accept4(socket_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
     if (caller < 0) return;
     ::close(caller);

@@ -463,8 +463,16 @@ void MachineBase::onEnableCommand(int client, const link::Command& c, link::Repl
     return;
   }
   if (state_ == MachineState::kEstop) {
-    reject(reply, link::RejectReason::kBadState, "E-STOP latched (pressed by pid %d): reset first",
-           estop_pid_);
+    // Its source, as the status names it (the chain has no pid: "pressed by pid 0" before).
+    if (estop_source_ == link::EstopSource::kEstopChain)
+      reject(reply, link::RejectReason::kBadState,
+             "E-STOP latched by the e-stop chain (estop-ok): reset first");
+    else if (estop_source_ == link::EstopSource::kSegmentTruncated)
+      reject(reply, link::RejectReason::kBadState,
+             "E-STOP latched: the segment's file was truncated: reset first");
+    else
+      reject(reply, link::RejectReason::kBadState,
+             "E-STOP latched (pressed by pid %d): reset first", estop_pid_);
     return;
   }
   if (state_ == MachineState::kFault) {

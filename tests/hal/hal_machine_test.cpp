@@ -191,6 +191,10 @@ TEST(HalMachine, OpeningTheEstopChainDuringAMoveLatchesTheEstopAndDropsEveryEnab
   ctl({"--name", hal.name(), "status"}, nullptr, &out);
   EXPECT_NE(out.find("e-stop"), std::string::npos) << out;
   EXPECT_NE(out.find("estop-ok"), std::string::npos) << out;
+  // Its source named: "pressed by pid 0" before.
+  EXPECT_NE(out.find("latched by the e-stop chain (estop-ok)"), std::string::npos) << out;
+  EXPECT_EQ(out.find("pid 0"), std::string::npos) << out;
+  EXPECT_EQ(hal.status().estop_source, link::EstopSource::kEstopChain);
   std::string err;
   EXPECT_NE(ctl({"--name", hal.name(), "reset"}, &err), 0) << "the chain is still open";
   EXPECT_NE(err.find("e-stop chain is open"), std::string::npos) << err;
