@@ -120,6 +120,39 @@ int disableDrives(const GlobalOptions& g) {
   return 1;
 }
 
+/// Switch homing: a motion the machine runs a motor at a time; followed to its end (this
+/// client heartbeats meanwhile, or the watchdog stops it), then until the status says homed.
+int homeOnSwitches(link::LinkClient& client) {
+  link::Command c{};
+  c.type = link::CommandType::kHome;
+  c.flags = 1;
+  const std::uint64_t id = client.send(c);
+  const std::optional<link::Reply> r = client.waitReply(id, std::chrono::milliseconds(2000));
+  if (!r) throw link::LinkError("no reply from nacelle-rt within 2000 ms");
+  if (r->status != link::ReplyStatus::kAccepted) {
+    reportRejection(*r);
+    return 1;
+  }
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < end) {
+    client.heartbeat();
+    const link::Status s = client.status();
+    const std::optional<std::uint32_t> ended = client.motionResult(s, id);
+    if (ended && *ended != 0 && (*ended != 1 || s.homed == 1)) {
+      if (*ended == 1) {
+        std::printf("homed on the switches at (%.4f, %.4f)\n", s.pose[0], s.pose[1]);
+        return 0;
+      }
+      std::fprintf(stderr, "nacelle-ctl: switch homing did not end: %s\n",
+                   s.fault[0] ? s.fault : "stopped");
+      return 1;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::fprintf(stderr, "nacelle-ctl: switch homing took over 120 s\n");
+  return 1;
+}
+
 }  // namespace
 
 void addMachineCommands(CLI::App& app, const GlobalOptions& global, Commands& commands) {
@@ -163,16 +196,23 @@ void addMachineCommands(CLI::App& app, const GlobalOptions& global, Commands& co
                       }});
 
   const auto home_pose = std::make_shared<std::string>();
+  const auto by_switches = std::make_shared<bool>(false);
   CLI::App* home = app.add_subcommand(
       "home",
       "Home by reference pose (hardware.homing: reference-pose), drives off: the robot rests at "
       "the fixture pose given; its drive offsets follow from it");
-  home->add_option("--pose", *home_pose, "The fixture pose: X,Y,THETA (DexTAR X,Y)")->required();
-  commands.push_back({home, [&global, home_pose] {
-                        const std::array<double, 3> p = parsePose(*home_pose);
+  home->add_option("--pose", *home_pose, "The fixture pose: X,Y,THETA (DexTAR X,Y)");
+  home->add_flag("--switches", *by_switches,
+                 "Home on the motors' switches (hardware.homing: switches; DexTAR), drives "
+                 "enabled: a motor at a time, returns once homed");
+  commands.push_back({home, [&global, home_pose, by_switches] {
+                        if (*by_switches == !home_pose->empty())
+                          throw Usage("home: give --pose X,Y[,THETA] or --switches");
                         link::LinkClient client(global.name);
                         link::Command c{};
                         c.type = link::CommandType::kHome;
+                        if (*by_switches) return homeOnSwitches(client);
+                        const std::array<double, 3> p = parsePose(*home_pose);
                         for (int i = 0; i < 3; ++i) c.pose[i] = p[static_cast<std::size_t>(i)];
                         const link::Reply r = client.request(c, std::chrono::milliseconds(2000));
                         if (r.status != link::ReplyStatus::kAccepted) {

@@ -100,6 +100,7 @@ struct AmplifierHalPins {
   hal_bit_t* fault_reset;
   hal_bit_t* limit_min;  ///< in: the travel's min-end switch, normally closed (TRUE: not reached)
   hal_bit_t* limit_max;
+  hal_bit_t* home;  ///< in (DexTAR): the motor's home switch, TRUE while on it
   // Parameters (setp): the board's units against Nacelle's, applied while the drives are off.
   hal_float_t position_scale;   ///< m (rad) per board unit of position-fb, its sign the direction
   hal_float_t position_offset;  ///< m (rad) at a position-fb of 0
@@ -209,6 +210,11 @@ int newAmplifierPins(AmplifierHalPins& p, const char* kind, int n, const char* c
   // A drive without switches leaves them unconnected: closed, never reached.
   *p.limit_min = true;
   *p.limit_max = true;
+  // A motor can home on a switch alone; a carriage of ARCHI's closed chain cannot.
+  if (std::strcmp(kind, "motor") == 0) {
+    table.pins({{HAL_IN, &p.home, "home-sw"}});
+    if (table.error() != 0) return table.error();
+  }
   table.params({{&p.position_scale, "position-scale"},
                 {&p.position_offset, "position-offset"},
                 {&p.command_scale, "command-scale"}});
@@ -257,9 +263,16 @@ std::array<drives::AmplifierPins, N> amplifierPins(MachineHalPins& pins, bool ve
   std::array<drives::AmplifierPins, N> out{};
   for (std::size_t i = 0; i < N; ++i) {
     AmplifierHalPins& h = pins.amplifiers[i];
-    out[i] = {&h.command,     &h.position,  velocity_pin ? &h.velocity : nullptr,
-              &h.enable,      &h.ready,     &h.fault,
-              &h.fault_reset, &h.limit_min, &h.limit_max};
+    out[i] = {&h.command,
+              &h.position,
+              velocity_pin ? &h.velocity : nullptr,
+              &h.enable,
+              &h.ready,
+              &h.fault,
+              &h.fault_reset,
+              &h.limit_min,
+              &h.limit_max,
+              h.home != nullptr ? &h.home : nullptr};
   }
   return out;
 }

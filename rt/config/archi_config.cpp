@@ -98,7 +98,7 @@ ArchiConfig loadArchiConfig(const std::filesystem::path& file) {
     doc.fail("simulation.end_stop_damping",
              "too strong for the simulation step (with friction.viscous): raise "
              "simulation.substeps or lower it");
-  config.hardware = readDriveSetup(doc, archi::kDriveCount, "m", "N");
+  config.hardware = readDriveSetup(doc, archi::kDriveCount, "m", "N", false);
   // Where an unhomed robot is taken to rest: the paper's start unless the config says.
   config.hardware.reference_pose =
       readReferencePose(doc, "m, m, rad", 3, {0.95, -0.5, 1.5707963267948966});

@@ -102,7 +102,7 @@ DextarConfig loadDextarConfig(const std::filesystem::path& file) {
                "inertias to simulate at control.rate: lower it, or set simulation.compliant_loop "
                "to 0");
   }
-  config.hardware = readDriveSetup(doc, 2, "rad", "N*m");
+  config.hardware = readDriveSetup(doc, 2, "rad", "N*m", true);
   // Where an unhomed robot is taken to rest: the crossing's start unless the config says.
   config.hardware.reference_pose = readReferencePose(doc, "m", 2, {0.0, 0.15});
   return config;

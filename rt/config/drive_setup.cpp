@@ -10,7 +10,8 @@ std::string_view backendName(DriveBackend backend) {
 }
 
 DriveSetup readDriveSetup(const ConfigDocument& doc, std::size_t count,
-                          const std::string& position_unit, const std::string& command_unit) {
+                          const std::string& position_unit, const std::string& command_unit,
+                          bool switch_homing_possible) {
   DriveSetup setup;
   setup.backend = doc.word("hardware.backend", {"sim", "hal"}, "sim") == "hal"
                       ? DriveBackend::kHal
@@ -28,11 +29,28 @@ DriveSetup readDriveSetup(const ConfigDocument& doc, std::size_t count,
   setup.command_scale = values("command_scale", "unit/" + command_unit, -1e3, 1e3, 1.0);
   const std::string homing =
       doc.word("hardware.homing", {"absolute", "reference-pose", "switches"}, "absolute");
-  if (homing == "switches")
+  // Each actuator must move alone to find its switch: DexTAR's motors can, ARCHI's carriages
+  // (four drives on a three-dof chain) cannot.
+  if (homing == "switches" && !switch_homing_possible)
     doc.fail("hardware.homing",
-             "switch homing is not supported yet: use reference-pose (the robot at a fixture, "
-             "then 'home here') or absolute encoders");
-  setup.reference_homing = homing == "reference-pose";
+             "switches: one carriage cannot move alone in this closed chain; use reference-pose "
+             "(the robot at a fixture, then 'home here') or absolute encoders");
+  setup.reference_homing = homing == "reference-pose" || homing == "switches";
+  setup.switch_homing = homing == "switches";
+  if (setup.switch_homing) {
+    if (!doc.has("hardware.home_switch_position") || !doc.has("hardware.home_search_velocity"))
+      doc.fail("hardware.homing",
+               "switches needs hardware.home_switch_position (where each switch releases) and "
+               "hardware.home_search_velocity (towards it)");
+    setup.home_switch_position =
+        doc.numbers("hardware.home_switch_position", position_unit, count, -10.0, 10.0);
+    setup.home_search_velocity =
+        doc.numbers("hardware.home_search_velocity", position_unit + "/s", count, -2.0, 2.0);
+    for (std::size_t i = 0; i < count; ++i)
+      if (setup.home_search_velocity[i] == 0.0)
+        doc.fail("hardware.home_search_velocity",
+                 std::to_string(i + 1) + ": 0 never reaches the switch");
+  }
   setup.commissioning =
       doc.has("hardware.commissioning") ? doc.number("hardware.commissioning", "1", 0.0, 1.0) : 0.0;
   for (std::size_t i = 0; i < count; ++i) {

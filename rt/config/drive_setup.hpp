@@ -31,14 +31,20 @@ struct DriveSetup {
   /// homed by putting the robot at a known fixture pose and saying "home here". Until homed,
   /// the machine takes the robot to rest at `reference_pose` (x, y, θ; DexTAR x, y) and allows
   /// only slow drive-space jogs.
-  bool reference_homing = false;
+  bool reference_homing = false;  ///< the machine starts not homed (reference pose or switches)
   std::vector<double> reference_pose;
+  /// `homing: switches` (DexTAR: each motor moves alone): each actuator searches for its home
+  /// switch at `home_search_velocity` (its sign towards the switch), backs off slowly until it
+  /// releases, and that reading is `home_switch_position`.
+  bool switch_homing = false;
+  std::vector<double> home_switch_position, home_search_velocity;
 };
 
 /// The `hardware:` section for `count` drives whose positions are in `position_unit` (m, rad)
 /// and commands in `command_unit` (N, N*m); every value checked like the rest of the file.
 DriveSetup readDriveSetup(const ConfigDocument& doc, std::size_t count,
-                          const std::string& position_unit, const std::string& command_unit);
+                          const std::string& position_unit, const std::string& command_unit,
+                          bool switch_homing_possible);
 /// The reference pose of `hardware.reference_pose` (`pose_unit`, e.g. "m, m, rad", with
 /// `pose_count` numbers), or `otherwise` when absent.
 std::vector<double> readReferencePose(const ConfigDocument& doc, const std::string& pose_unit,

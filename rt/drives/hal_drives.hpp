@@ -52,6 +52,7 @@ class PinDextarMotors final : public PinActuators<MotorInterface, 2> {
     double velocity[2];
     amplifiers_.read(r.position.data(), velocity, r.ready, r.faulted, r.limit_min_open,
                      r.limit_max_open);
+    r.home_switch = amplifiers_.homeSwitches();
     return r;
   }
 };

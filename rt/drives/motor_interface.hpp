@@ -23,6 +23,7 @@ struct MotorReadout {
   /// Hardware limit switches that are open (bit i: drive i + 1) at the min end and the max
   /// end of their travel; a backend without switches reports none.
   std::uint32_t limit_min_open = 0, limit_max_open = 0;
+  std::uint32_t home_switch = 0;  ///< home switches pressed (bit i: motor i + 1)
 };
 
 /// Writes torque commands (N·m), reads the motors' angles (rad).

@@ -30,6 +30,7 @@ struct AmplifierPins {
   /// in, optional: the travel's end switches, wired normally closed (TRUE: not reached).
   Pin<volatile bool> limit_min = nullptr;
   Pin<volatile bool> limit_max = nullptr;
+  Pin<volatile bool> home = nullptr;  ///< in, optional: the home switch (TRUE: on it)
 };
 
 /// How a board's units meet Nacelle's, per drive.
@@ -80,6 +81,9 @@ class PinAmplifiers {
     return true;
   }
 
+  /// Home switches pressed at the last read (bit i: amplifier i + 1).
+  std::uint32_t homeSwitches() const noexcept { return home_switch_; }
+
   /// The calibration amplifier `i` will use once the drives are off (the one in use if none
   /// is waiting).
   const AmplifierCalibration& requestedCalibration(int i) const {
@@ -99,6 +103,7 @@ class PinAmplifiers {
     faulted = 0;
     limit_min_open = 0;
     limit_max_open = 0;
+    home_switch_ = 0;
     for (int i = 0; i < N; ++i) {
       const AmplifierPins& p = pins_[static_cast<std::size_t>(i)];
       const AmplifierCalibration& c = calibration_[static_cast<std::size_t>(i)];
@@ -121,6 +126,7 @@ class PinAmplifiers {
       if (**p.fault) faulted |= 1u << i;
       if (p.limit_min != nullptr && !**p.limit_min) limit_min_open |= 1u << i;
       if (p.limit_max != nullptr && !**p.limit_max) limit_max_open |= 1u << i;
+      if (p.home != nullptr && **p.home) home_switch_ |= 1u << i;
     }
     started_ = true;
   }
@@ -174,6 +180,7 @@ class PinAmplifiers {
   bool enabled_ = false;
   int reset_writes_left_ = 0;
   bool reset_high_ = false;
+  std::uint32_t home_switch_ = 0;
   double period_;
   std::array<double, N> previous_{}, filtered_{};
   bool started_ = false;

@@ -89,6 +89,7 @@ void DextarMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
       home_offset_ = at_reference - raw_position_;
     provisional_home_ = true;
   }
+  if (switch_homing_.active) advanceSwitchHoming(readout.home_switch, now_ns);
   readout.position += home_offset_;
   // The simulation's platform at the same instant as the encoders (write() steps the plant).
   truth_known_ = motors_.truePlatform(truth_);
@@ -111,6 +112,11 @@ void DextarMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
   if (drivesEnabled()) supervise(readout, out);
   // Commissioning mode caps what reaches the amplifiers, whatever the controller asks.
   applied_ = commissioned(out.applied, controller_.settings().torque_limit);
+  // A switch search pushes gently: at most a fifth of the torque limit, whatever it meets.
+  if (switch_homing_.active) {
+    const double cap = 0.2 * controller_.settings().torque_limit;
+    for (int i = 0; i < 2; ++i) applied_[i] = std::clamp(applied_[i], -cap, cap);
+  }
   motors_.write(applied_, drivesEnabled() && out.valid);
   publish(now_ns, timing, readout, out);
   countCycle();
@@ -385,8 +391,81 @@ void DextarMachine::onReset() {
   restart_mode_ = controller_.output().assembly_mode;
 }
 
-void DextarMachine::onAbandon(const char*) {
+void DextarMachine::onAbandon(const char* why) {
   plan_count_ = 0;
+  if (switch_homing_.active)
+    event(link::EventLevel::kWarning, 0, "switch homing abandoned (%s): not homed", why);
+  switch_homing_.active = false;
+}
+
+bool DextarMachine::startSwitchHoming(int client, std::uint64_t id, Reply& reply) {
+  if (!config_.hardware.switch_homing) {
+    reject(reply, RejectReason::kUnsupported,
+           "hardware.homing is not switches: home by reference pose (home --pose X,Y)");
+    return false;
+  }
+  if (!admitMove(reply)) return false;
+  switch_homing_ = SwitchHoming{};
+  switch_homing_.active = true;
+  switch_homing_.start = raw_position_[0];
+  jog_.start(pose(hold_point_));
+  startMotion(client, id, MotionKind::kJog);
+  // The search's first jog in this cycle already: the dead-man waits for no one else.
+  link::Command search{};
+  search.axis = 3;
+  search.velocity = config_.hardware.home_search_velocity[0];
+  takeJog(search);
+  event(link::EventLevel::kInfo, 0, "switch homing: motor 1 searching for its switch");
+  return true;
+}
+
+void DextarMachine::advanceSwitchHoming(std::uint32_t switches, std::int64_t now_ns) {
+  SwitchHoming& h = switch_homing_;
+  if (h.finishing) {
+    // At rest again: the offsets apply, and the estimate starts afresh from them in this cycle
+    // (never under a running jog, whose setpoint would jump).
+    if (motion() == MotionKind::kJog) return;
+    for (int i = 0; i < 2; ++i)
+      home_offset_[i] =
+          config_.hardware.home_switch_position[static_cast<std::size_t>(i)] - h.latch[i];
+    h.active = false;
+    markHomed("by switches");
+    return;
+  }
+  const int m = h.motor;
+  const double search = config_.hardware.home_search_velocity[static_cast<std::size_t>(m)];
+  const bool on = (switches & (1u << m)) != 0;
+  // A search that turns further than a whole turn has missed its switch.
+  if (!h.latching && std::abs(raw_position_[m] - h.start) > 2.0 * std::numbers::pi) {
+    h.active = false;
+    fault("motor %d: its home switch not found within a turn", m + 1);
+    return;
+  }
+  if (!h.latching && on) h.latching = true;
+  if (h.latching && !on) {
+    h.latch[m] = raw_position_[m];
+    h.latching = false;
+    if (m == 0) {
+      h.motor = 1;
+      h.start = raw_position_[1];
+      event(link::EventLevel::kInfo, 0, "switch homing: motor 2 searching for its switch");
+    } else {
+      // Both latched: the readings at the releases are the switches' positions, applied once
+      // the jog has come to rest.
+      h.finishing = true;
+      link::Command stop{};
+      stop.axis = 3 + m;
+      takeJog(stop, now_ns);
+      return;
+    }
+  }
+  // Towards the switch at the search speed, back off it at a tenth of it (the latch).
+  link::Command jog{};
+  jog.axis = 3 + h.motor;
+  jog.velocity = h.latching
+                     ? -0.1 * search
+                     : config_.hardware.home_search_velocity[static_cast<std::size_t>(h.motor)];
+  takeJog(jog, now_ns);  // the machine's own refresh: the owner's heartbeat still rules
 }
 
 trajectory::CartesianSetpoint DextarMachine::nextSetpoint(std::int64_t now_ns) {

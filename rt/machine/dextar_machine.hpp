@@ -46,6 +46,9 @@ class DextarMachine final : public MachineBase {
   /// While a limit switch is open, only in recovery: motor jogs away from it.
   bool canEnable(bool recovery, link::Reply& reply) override;
   bool homeAt(const double* pose, char* why, std::size_t size) override;
+  bool startSwitchHoming(int client, std::uint64_t id, link::Reply& reply) override;
+  /// One cycle of a switch homing: the motor jog it asks for, from this cycle's switches.
+  void advanceSwitchHoming(std::uint32_t switches, std::int64_t now_ns);
   void onJogStep(int client, const link::Command& c, link::Reply& reply) override;
   void onMoveTo(int client, const link::Command& c, link::Reply& reply) override;
   void onRunPreset(int client, const link::Command& c, link::Reply& reply) override;
@@ -97,6 +100,16 @@ class DextarMachine final : public MachineBase {
   five_bar::Joints home_offset_ = five_bar::Joints::Zero();
   five_bar::Joints raw_position_ = five_bar::Joints::Zero();
   bool provisional_home_ = false;
+  /// LinuxCNC's sequence, a motor at a time: search towards the switch, back off slowly until it
+  /// releases (the latch: that reading is home_switch_position), then the next motor.
+  struct SwitchHoming {
+    bool active = false;
+    int motor = 0;
+    bool latching = false;
+    bool finishing = false;  ///< both latched: the jog ramps down, then the offsets apply
+    double start = 0.0;      ///< rad, the motor's raw reading when its search began
+    five_bar::Joints latch = five_bar::Joints::Zero();  ///< raw readings at each release
+  } switch_homing_;
   bool truth_known_ = false;
   control::FiveBarController controller_;
   trajectory::CrossingTrajectory crossing_;

@@ -340,7 +340,7 @@ bool MachineBase::executeCommon(int client, const link::Command& c, link::Reply&
       onCommissioningCommand(c, reply);
       return true;
     case link::CommandType::kHome:
-      onHomeCommand(c, reply);
+      onHomeCommand(client, c, reply);
       return true;
     default:
       return false;
@@ -520,10 +520,19 @@ bool MachineBase::admitHomed(link::Reply& reply) {
   return false;
 }
 
-void MachineBase::onHomeCommand(const link::Command& c, link::Reply& reply) {
+void MachineBase::onHomeCommand(int client, const link::Command& c, link::Reply& reply) {
   if (!needs_homing_) {
     reject(reply, link::RejectReason::kUnsupported,
            "this robot's positions are absolute (hardware.homing: absolute): no homing");
+    return;
+  }
+  if (c.flags == 1) {  // by switches: a motion, enabled and at rest
+    if (state_ != MachineState::kEnabled) {
+      reject(reply, link::RejectReason::kBadState,
+             "switch homing needs the drives enabled, at rest");
+      return;
+    }
+    startSwitchHoming(client, c.id, reply);
     return;
   }
   if (state_ != MachineState::kDisabled || enabling_) {

@@ -132,6 +132,21 @@ class MachineBase {
   virtual archi::Pose estimatePose() const = 0;
   /// Homing by reference pose: the robot rests at `pose` (x, y, θ; DexTAR x, y); the drive
   /// offsets follow from the inverse kinematics of it. False with the reason in `why`.
+  /// Homing by switches (Command::flags 1): starts the search for `client`'s command `id`,
+  /// enabled and at rest; false with the reason in `reply`.
+  virtual bool startSwitchHoming(int client, std::uint64_t id, link::Reply& reply) {
+    (void)client;
+    (void)id;
+    reject(reply, link::RejectReason::kUnsupported,
+           "no switch homing for this robot: home by reference pose");
+    return false;
+  }
+  /// The robot is homed now (a switch homing ended): re-estimate from the homed positions.
+  void markHomed(const char* how) {
+    homed_ = true;
+    initialised_ = false;
+    event(link::EventLevel::kInfo, 0, "homed: %s", how);
+  }
   virtual bool homeAt(const double* pose, char* why, std::size_t size) {
     (void)pose;
     std::snprintf(why, size, "this robot cannot be homed");
@@ -238,6 +253,8 @@ class MachineBase {
                 bool& starts) const;
   /// Takes the jog's axis and velocity, valid for the dead-man timeout from `now_ns`.
   void takeJog(const link::Command& c, std::int64_t now_ns);
+  /// The same at this cycle's time (a jog the machine drives itself, e.g. a switch search).
+  void takeJog(const link::Command& c) { takeJog(c, now_ns_); }
   /// The jog velocity at `now_ns`: zero once the dead-man has expired.
   double jogVelocityAt(std::int64_t now_ns);
 
@@ -353,7 +370,7 @@ class MachineBase {
   /// Enable (or enable in limit recovery): the amplifiers' handshake begins.
   void onEnableCommand(int client, const link::Command& c, link::Reply& reply);
   void onCommissioningCommand(const link::Command& c, link::Reply& reply);
-  void onHomeCommand(const link::Command& c, link::Reply& reply);
+  void onHomeCommand(int client, const link::Command& c, link::Reply& reply);
   /// Moves, presets, comparisons and jog steps wait until the robot is homed.
   bool admitHomed(link::Reply& reply);
   /// Moves, presets and comparisons are refused in commissioning mode.

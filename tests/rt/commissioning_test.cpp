@@ -9,6 +9,7 @@
 #include <cmath>
 #include <string>
 
+#include "robots/five_bar/five_bar_kinematics.hpp"
 #include "rt/machine_rig.hpp"
 
 namespace nacelle {
@@ -188,6 +189,96 @@ TEST(Homing, DextarHomesAtItsFixturePointToo) {
   rig.run(5);
   EXPECT_NEAR(rig.status().pose[0], 0.02, 1e-3);
   EXPECT_NEAR(rig.status().pose[1], 0.13, 1e-3);
+}
+
+template <class Rig>
+std::string eventsOf(const Rig& rig) {
+  link::RingReader<link::BroadcastRing<link::Event, link::kEventSlots>, link::Event> reader(
+      rig.segment_->events, false);
+  std::string out;
+  link::Event e;
+  while (reader.next(e)) out += std::string("\n") + e.text;
+  return out;
+}
+
+/// DexTAR's simulated motors behind incremental encoders (each reads its true angle plus an
+/// unknown offset) with a home switch per motor, pressed from `switch_at` on (a cam).
+class SwitchedMotors final : public drives::MotorInterface {
+ public:
+  SwitchedMotors(const five_bar::FiveBarModel& model, const plant::FiveBarPlantParameters& plant,
+                 double period, const five_bar::Point& start)
+      : motors_(model, plant, period, start) {}
+
+  drives::MotorReadout read() override {
+    drives::MotorReadout r = motors_.read();
+    for (int i = 0; i < 2; ++i) {
+      if (r.position[i] >= switch_at[i]) r.home_switch |= 1u << i;
+      r.position[i] += encoder_offset[i];
+    }
+    return r;
+  }
+  void write(const five_bar::Joints& torque, bool enabled) override {
+    motors_.write(torque, enabled);
+  }
+  bool truePlatform(five_bar::Point& p) const override { return motors_.truePlatform(p); }
+
+  double switch_at[2] = {10.0, 10.0};        ///< rad, true angles
+  double encoder_offset[2] = {0.37, -0.52};  ///< rad: where the encoders powered up
+ private:
+  drives::SimulatedDextarMotors motors_;
+};
+
+TEST(Homing, DextarHomesOnItsSwitchesAMotorAtATime) {
+  config::DextarConfig config = config::loadDextarConfig(config::defaultRobotConfig("dextar"));
+  // Away from the reference point (0, 0.15) the unhomed machine assumes.
+  const five_bar::Point start(0.02, 0.14);
+  five_bar::Joints q0;
+  ASSERT_TRUE(five_bar::FiveBarKinematics(config.model).inverse(start, q0));
+  // Each switch a few degrees on from where the motor rests, searched for upwards.
+  const double switch_at[2] = {q0[0] + 0.05, q0[1] + 0.04};
+  config.hardware.reference_homing = true;
+  config.hardware.switch_homing = true;
+  config.hardware.home_switch_position = {switch_at[0], switch_at[1]};
+  config.hardware.home_search_velocity = {0.2, 0.2};
+  testing::BasicMachineRig<config::DextarConfig, SwitchedMotors, machine::DextarMachine,
+                           machine::DextarMachineSettings, five_bar::Point>
+      rig(config, start);
+  rig.drives_.switch_at[0] = switch_at[0];
+  rig.drives_.switch_at[1] = switch_at[1];
+  rig.machine_.requireHoming();
+  rig.run(5);
+  ASSERT_EQ(rig.status().homed, 0u);
+  EXPECT_GT(std::hypot(rig.status().pose[0] - start.x(), rig.status().pose[1] - start.y()), 0.01)
+      << "unhomed, the estimate is the reference point, not where the robot is";
+  ASSERT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
+  link::Command home_on_switches = command(CommandType::kHome);
+  home_on_switches.flags = 1;
+  const link::Reply started = rig.request(home_on_switches);
+  ASSERT_EQ(started.status, ReplyStatus::kAccepted) << started.text;
+  // Search, latch, next motor, rest: a few seconds of the robot's time.
+  for (int i = 0; i < 8000 && rig.status().homed == 0; ++i) rig.run();
+  const link::Status s = rig.status();
+  ASSERT_EQ(s.homed, 1u) << s.fault << eventsOf(rig);
+  EXPECT_EQ(s.state, MachineState::kEnabled) << s.fault;
+  // The estimate is the platform's true position now, whatever the encoders powered up to.
+  five_bar::Point truth;
+  ASSERT_TRUE(rig.drives_.truePlatform(truth));
+  EXPECT_NEAR(s.pose[0], truth.x(), 1e-3);
+  EXPECT_NEAR(s.pose[1], truth.y(), 1e-3);
+  EXPECT_EQ(rig.request(testing::moveTo(0.0, 0.14, 0.0, 1.0)).status, ReplyStatus::kAccepted)
+      << "moves once homed";
+}
+
+TEST(Homing, ArchisCarriagesCannotHomeOnSwitchesAlone) {
+  testing::MachineRig rig;
+  rig.machine_.requireHoming();
+  rig.run(5);
+  ASSERT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
+  link::Command c = command(CommandType::kHome);
+  c.flags = 1;
+  const link::Reply r = rig.request(c);
+  EXPECT_EQ(r.status, ReplyStatus::kRejected);
+  EXPECT_NE(std::string(r.text).find("reference pose"), std::string::npos) << r.text;
 }
 
 }  // namespace
