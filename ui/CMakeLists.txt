@@ -26,6 +26,7 @@ add_library(nacelle_ui STATIC
   view/five_bar_view.cpp
   panels/dextar_panel.cpp
   panels/machine_panel.cpp
+  panels/home_dialog.cpp
   panels/value_field.cpp
   panels/jog_panel.cpp
   panels/trajectory_panel.cpp

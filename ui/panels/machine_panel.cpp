@@ -2,19 +2,30 @@
 #include "panels/machine_panel.hpp"
 
 #include <algorithm>
+#include <array>
 
+#include <QAction>
 #include <QGridLayout>
 #include <QLabel>
 #include <QPushButton>
 
 #include "connection/rt_connection.hpp"
 #include "link/link_names.hpp"
+#include "panels/home_dialog.hpp"
 #include "widgets/message_line.hpp"
 #include "window/restyle.hpp"
 
 namespace nacelle::ui {
 
-MachinePanel::MachinePanel(RtConnection& rt, QWidget* parent) : QWidget(parent), rt_(rt) {
+namespace {
+
+const QColor kProblemColour("#ff6b5e");
+const QColor kHomedColour("#66bb6a");
+
+}  // namespace
+
+MachinePanel::MachinePanel(RtConnection& rt, link::RobotKind robot, QWidget* parent)
+    : QWidget(parent), rt_(rt), robot_(robot) {
   state_ = new QLabel("no nacelle-rt", this);
   state_->setObjectName("machineState");
   QFont big = state_->font();
@@ -25,7 +36,7 @@ MachinePanel::MachinePanel(RtConnection& rt, QWidget* parent) : QWidget(parent),
   // Three lines reserved under the buttons, whatever the message: a refusal once widened the
   // dock and moved every button of this panel.
   fault_ = new MessageLine(3, this);
-  fault_->setColour(QColor("#ff6b5e"));
+  fault_->setColour(kProblemColour);
   enable_ = new QPushButton("Enable", this);
   disable_ = new QPushButton("Disable", this);
   reset_ = new QPushButton("Reset", this);
@@ -40,6 +51,20 @@ MachinePanel::MachinePanel(RtConnection& rt, QWidget* parent) : QWidget(parent),
   keep.setHorizontalPolicy(QSizePolicy::Ignored);
   recovery_->setSizePolicy(keep);
   recovery_->hide();
+  // Beside the recovery button, in the row kept for what comes and goes: it goes for good once
+  // the robot is homed, and nothing above or beside it moves then.
+  home_ = new QPushButton("Home…", this);
+  home_->setObjectName("home");
+  home_->setStyleSheet("color: #ffa726;");
+  home_->setToolTip(
+      "Not homed (incremental encoders): put the robot at its fixture with the drives off and "
+      "give the fixture pose; the drive offsets follow from it");
+  home_->setSizePolicy(keep);
+  home_->hide();
+  commissioning_ = new QAction("Enter commissioning mode", this);
+  commissioning_->setToolTip(
+      "Commissioning mode caps each drive's command and the jog speeds at a share of their "
+      "limits and refuses moves: for a newly wired robot's first power-up. At rest only.");
   estop_ = new QPushButton("E-STOP", this);
   estop_->setObjectName("estop");
   estop_->setMinimumHeight(64);
@@ -53,15 +78,16 @@ MachinePanel::MachinePanel(RtConnection& rt, QWidget* parent) : QWidget(parent),
   estop_->setToolTip(
       "Emergency stop (Esc): controlled stop at maximum deceleration, then drives off; latched "
       "until Reset. Works from any dialog of this console.");
-  // Nothing the operator clicks moves: what comes and goes (the recovery button, a fault's
-  // text) sits under the E-STOP, and the text has its two lines reserved.
+  // Nothing the operator clicks moves: what comes and goes (the recovery and Home buttons, a
+  // fault's text) sits under the E-STOP, and the text has its lines reserved.
   auto* layout = new QGridLayout(this);
   layout->addWidget(state_, 0, 0, 1, 3);
   layout->addWidget(enable_, 1, 0);
   layout->addWidget(disable_, 1, 1);
   layout->addWidget(reset_, 1, 2);
   layout->addWidget(estop_, 2, 0, 1, 3);
-  layout->addWidget(recovery_, 3, 0, 1, 3);
+  layout->addWidget(recovery_, 3, 0, 1, 2);
+  layout->addWidget(home_, 3, 2);
   layout->addWidget(fault_, 4, 0, 1, 3);
   fault_->setObjectName("machineMessage");
   connect(enable_, &QPushButton::clicked, this,
@@ -75,6 +101,13 @@ MachinePanel::MachinePanel(RtConnection& rt, QWidget* parent) : QWidget(parent),
     send(static_cast<int>(link::CommandType::kEnableRecovery));
   });
   connect(estop_, &QPushButton::clicked, this, &MachinePanel::estop);
+  connect(home_, &QPushButton::clicked, this, &MachinePanel::openHomeDialog);
+  connect(commissioning_, &QAction::triggered, this, [this] {
+    link::Command c{};
+    c.type = link::CommandType::kCommissioning;
+    c.flags = rt_.status().commissioning > 0.0 ? 0 : 1;
+    request(c);
+  });
   connect(&rt_, &RtConnection::statusUpdated, this, &MachinePanel::refresh);
   connect(&rt_, &RtConnection::connectionChanged, this, &MachinePanel::refresh);
   refresh();
@@ -90,22 +123,59 @@ QString MachinePanel::messageText() const {
 
 void MachinePanel::estop() {
   // From the input event itself, through the word that needs no slot and no reply.
-  if (!rt_.estop()) fault_->setText("E-STOP: no nacelle-rt to reach");
+  if (!rt_.estop()) showMessage("E-STOP: no nacelle-rt to reach", kProblemColour);
+}
+
+void MachinePanel::showMessage(const QString& text, const QColor& colour) {
+  fault_->setColour(colour);
+  fault_->setText(text);
+}
+
+link::Reply MachinePanel::request(const link::Command& c) {
+  const link::Reply r = rt_.request(c);
+  if (r.status != link::ReplyStatus::kAccepted) {
+    showMessage(QString("refused: %1").arg(r.text), kProblemColour);
+    refused_in_ = rt_.status().state;
+  } else if (fault_->text().startsWith("refused:")) {
+    fault_->clear();
+  }
+  return r;
 }
 
 void MachinePanel::send(int type) {
   link::Command c{};
   c.type = static_cast<link::CommandType>(type);
-  const link::Reply r = rt_.request(c);
-  if (r.status != link::ReplyStatus::kAccepted) {
-    fault_->setText(QString("refused: %1").arg(r.text));
-    refused_in_ = rt_.status().state;
-  } else if (fault_->text().startsWith("refused:")) {
-    fault_->clear();
-  }
+  const link::Reply r = request(c);
   if (c.type == link::CommandType::kEnable)
     recovery_->setVisible(r.status == link::ReplyStatus::kRejected &&
                           r.reason == link::RejectReason::kLimit);
+}
+
+void MachinePanel::openHomeDialog() {
+  if (home_dialog_ == nullptr) {
+    home_dialog_ = new HomeDialog(robot_, this);
+    connect(home_dialog_, &HomeDialog::homeRequested, this, &MachinePanel::home);
+  }
+  // Open already: what the operator typed stays.
+  if (!home_dialog_->isVisible()) home_dialog_->setPose(rt_.status().pose);
+  home_dialog_->show();
+  home_dialog_->raise();
+  home_dialog_->activateWindow();
+}
+
+void MachinePanel::home() {
+  link::Command c{};
+  c.type = link::CommandType::kHome;
+  const std::array<double, 3> pose = home_dialog_->pose();
+  for (int i = 0; i < 3; ++i) c.pose[i] = pose[static_cast<std::size_t>(i)];
+  const link::Reply r = request(c);
+  if (r.status != link::ReplyStatus::kAccepted) {
+    home_dialog_->showReply(QString("refused: %1").arg(r.text), false);
+    return;
+  }
+  // Its work done: the reply ("at (x, y, θ), drive offsets moved by …") stays in the panel.
+  showMessage(QString("homed %1").arg(r.text), kHomedColour);
+  home_dialog_->close();
 }
 
 void MachinePanel::refresh() {
@@ -125,16 +195,23 @@ void MachinePanel::refresh() {
       text = s.motion == link::MotionKind::kStop ? "E-STOP (stopping)" : "E-STOP LATCHED";
     else if (s.recovery != 0)
       text += " · LIMIT RECOVERY";
+    // One mark fits the label: limit recovery, the shorter-lived, wins; the status bar says
+    // NOT HOMED whatever else holds.
+    else if (s.homed == 0)
+      text += " · NOT HOMED";
     state_->setText(text);
     restyle(state_, QString("color: %1;").arg(kColours[index]));
-    state_->setToolTip(state == link::MachineState::kEstop
-                           ? QString("latched by %1; Reset to leave it")
-                                 .arg(QString::fromStdString(link::estopSourceText(s)))
-                       : s.recovery != 0
-                           ? QString("enabled beyond a soft limit: only slow jogs back inside")
-                           : QString());
+    state_->setToolTip(
+        state == link::MachineState::kEstop
+            ? QString("latched by %1; Reset to leave it")
+                  .arg(QString::fromStdString(link::estopSourceText(s)))
+        : s.recovery != 0 ? QString("enabled beyond a soft limit: only slow jogs back inside")
+        : s.homed == 0
+            ? QString("not homed: slow drive jogs only, no moves; with the drives off, put the "
+                      "robot at its fixture and Home…")
+            : QString());
     if (s.fault[0])
-      fault_->setText(QString("fault: %1").arg(s.fault));
+      showMessage(QString("fault: %1").arg(s.fault), kProblemColour);
     else if (fault_->text().startsWith("fault:"))
       fault_->clear();
     // A refusal says why the machine could not do something in the state it was in: once
@@ -149,6 +226,16 @@ void MachinePanel::refresh() {
       up && (state == link::MachineState::kFault ||
              (state == link::MachineState::kEstop && s.motion != link::MotionKind::kStop)));
   estop_->setEnabled(true);  // always: it reaches any nacelle-rt of this name, attached or not
+  const bool unhomed = up && s.homed == 0;
+  home_->setVisible(unhomed);
+  // Homed meanwhile (by nacelle-ctl, say): nothing is left to type.
+  if (up && s.homed != 0 && home_dialog_ != nullptr && home_dialog_->isVisible())
+    home_dialog_->close();
+  const bool commissioning = s.commissioning > 0.0;
+  commissioning_->setText(commissioning ? "Leave commissioning mode (full limits)"
+                                        : "Enter commissioning mode");
+  commissioning_->setEnabled(up && state != link::MachineState::kMoving &&
+                             state != link::MachineState::kStopping);
 }
 
 }  // namespace nacelle::ui

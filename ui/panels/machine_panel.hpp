@@ -1,39 +1,57 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 // Machine control: Enable, Disable, Reset and a large E-stop; the state and any fault reason
-// always in view. GUI thread.
+// always in view. A robot homed by reference pose has Home… while it is not homed, and the
+// panel enters and leaves commissioning mode (its action sits in the Machine menu). GUI thread.
 
 #include <QWidget>
 
 #include "link/link_layout.hpp"
 
+class QAction;
 class QLabel;
 class QPushButton;
 
 namespace nacelle::ui {
 
+class HomeDialog;
 class RtConnection;
 
 class MachinePanel : public QWidget {
   Q_OBJECT
 
  public:
-  explicit MachinePanel(RtConnection& rt, QWidget* parent = nullptr);
+  /// `robot`: what the Home dialog asks for (ARCHI x, y, θ; DexTAR x, y).
+  explicit MachinePanel(RtConnection& rt, link::RobotKind robot = link::RobotKind::kArchi,
+                        QWidget* parent = nullptr);
 
   QPushButton* enableButton() const { return enable_; }
   QPushButton* disableButton() const { return disable_; }
   QPushButton* resetButton() const { return reset_; }
   QPushButton* estopButton() const { return estop_; }
+  /// Opens the Home dialog; shown only while the machine is not homed.
+  QPushButton* homeButton() const { return home_; }
+  /// The Home dialog, null until Home… was first pressed.
+  HomeDialog* homeDialog() const { return home_dialog_; }
+  /// Enters or leaves commissioning mode, its text saying which; for the Machine menu.
+  QAction* commissioningAction() const { return commissioning_; }
   QString stateText() const;
   /// The fault or refusal shown under the E-STOP, empty when none.
   QString messageText() const;
 
  public slots:
   void estop();
+  /// Opens the Home dialog (or brings it forward), filled with the pose the machine estimates.
+  void openHomeDialog();
 
  private:
   void refresh();
   void send(int type);
+  /// Sends `c` and shows a refusal; returns the reply.
+  link::Reply request(const link::Command& c);
+  /// Sends the Home dialog's pose; the reply goes to the message line and the dialog.
+  void home();
+  void showMessage(const QString& text, const QColor& colour);
 
   RtConnection& rt_;
   QLabel* state_;
@@ -41,6 +59,10 @@ class MachinePanel : public QWidget {
   link::MachineState refused_in_ = link::MachineState::kDisabled;  ///< state of the last refusal
   QPushButton *enable_, *disable_, *reset_, *estop_;
   QPushButton* recovery_;  ///< shown once an enable is refused beyond a soft limit
+  QPushButton* home_;      ///< shown while not homed
+  QAction* commissioning_;
+  link::RobotKind robot_;
+  HomeDialog* home_dialog_ = nullptr;
 };
 
 }  // namespace nacelle::ui

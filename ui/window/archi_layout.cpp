@@ -89,7 +89,7 @@ ConsoleParts layOutArchiConsole(QMainWindow& window, RtConnection& rt, Telemetry
   });
   QObject::connect(&telemetry, &TelemetryModel::cleared, view, &MechanismView::clearTrace);
 
-  p.machine = new MachinePanel(rt, &window);
+  p.machine = new MachinePanel(rt, link::RobotKind::kArchi, &window);
   p.jog = new JogPanel(rt, link::RobotKind::kArchi, &window);
   p.trajectory = new TrajectoryPanel(rt, model, &window);
   p.strategy = new StrategyPanel(rt, &window);

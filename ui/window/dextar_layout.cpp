@@ -82,7 +82,7 @@ ConsoleParts layOutDextarConsole(QMainWindow& window, RtConnection& rt, Telemetr
   });
   QObject::connect(&telemetry, &TelemetryModel::cleared, view, &FiveBarView::clearTrace);
 
-  p.machine = new MachinePanel(rt, &window);
+  p.machine = new MachinePanel(rt, link::RobotKind::kDextar, &window);
   p.jog = new JogPanel(rt, link::RobotKind::kDextar, &window);
   p.dextar = new DextarPanel(rt, &window);
   p.connection_box = new QWidget(&window);

@@ -182,6 +182,10 @@ void MainWindow::buildShell() {
   machine->addAction("E-stop (Esc)", parts_.machine,
                      &MachinePanel::estop);  // Esc: the shortcut below
   restart_action_ = machine->addAction("Restart nacelle-rt", this, &MainWindow::askRestart);
+  machine->addSeparator();
+  QAction* commissioning = parts_.machine->commissioningAction();
+  commissioning->setObjectName("commissioningAction");
+  machine->addAction(commissioning);
   buildViewMenu();
   buildHelpMenu();
   buildMenuBarEstop();
