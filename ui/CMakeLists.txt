@@ -46,11 +46,13 @@ add_library(nacelle_ui STATIC
   window/key_jog.cpp
   window/question.cpp
   window/save_dialog.cpp
+  window/direction_check_window.cpp
   widgets/message_line.cpp
   widgets/table_csv.cpp
   model/column_envelope.cpp
   model/telemetry_recorder.cpp
   model/telemetry_model.cpp
+  model/direction_check.cpp
   model/strategy_window.cpp
   model/comparison_recording.cpp
   model/program_runner.cpp

@@ -34,6 +34,7 @@
 #include "view/mechanism_view.hpp"
 #include "widgets/message_line.hpp"
 #include "window/console_status_bar.hpp"
+#include "window/direction_check_window.hpp"
 #include "window/dock.hpp"
 #include "window/estop_guard.hpp"
 #include "window/event_log.hpp"
@@ -183,6 +184,9 @@ void MainWindow::buildShell() {
                      &MachinePanel::estop);  // Esc: the shortcut below
   restart_action_ = machine->addAction("Restart nacelle-rt", this, &MainWindow::askRestart);
   machine->addSeparator();
+  // A newly wired robot's bring-up (README, "Running a real robot"), in its order.
+  machine->addAction("Direction check…", this, &MainWindow::openDirectionCheck)
+      ->setObjectName("directionCheckAction");
   QAction* commissioning = parts_.machine->commissioningAction();
   commissioning->setObjectName("commissioningAction");
   machine->addAction(commissioning);
@@ -357,6 +361,15 @@ void MainWindow::showNote(const QString& title, const QString& html) {
   box->setWindowModality(Qt::NonModal);
   box->setAttribute(Qt::WA_DeleteOnClose);
   box->show();
+}
+
+void MainWindow::openDirectionCheck() {
+  if (direction_check_ == nullptr)
+    direction_check_ = new DirectionCheckWindow(
+        rt_, *telemetry_, dextar_ ? link::RobotKind::kDextar : link::RobotKind::kArchi, this);
+  direction_check_->show();
+  direction_check_->raise();
+  direction_check_->activateWindow();
 }
 
 void MainWindow::setPlotsPaused(bool paused) {

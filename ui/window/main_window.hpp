@@ -33,6 +33,7 @@ class QDockWidget;
 namespace nacelle::ui {
 
 class ComparisonPanel;
+class DirectionCheckWindow;
 class EstopGuard;
 class JogPanel;
 class LivePlot;
@@ -78,6 +79,10 @@ class MainWindow : public QMainWindow {
   /// Help → About: versions of Nacelle and Qt, the link ABI, the RT attached.
   QString aboutText() const;
   void setPlotsPaused(bool paused);
+  /// Machine → Direction check…: opens the window (or brings it forward).
+  void openDirectionCheck();
+  /// Null until first opened.
+  DirectionCheckWindow* directionCheckWindow() const { return direction_check_; }
   LivePlot* nullPlot() const { return parts_.null; }
   const std::vector<LivePlot*>& plots() const;
 
@@ -136,6 +141,7 @@ class MainWindow : public QMainWindow {
   QPushButton* menu_bar_estop_ = nullptr;
   EstopGuard* estop_guard_ = nullptr;
   ConsoleStatusBar* status_bar_ = nullptr;
+  DirectionCheckWindow* direction_check_ = nullptr;
   QAction* record_action_ = nullptr;
   QAction* pause_action_ = nullptr;
   QByteArray default_layout_;

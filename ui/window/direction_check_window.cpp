@@ -1,0 +1,207 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "window/direction_check_window.hpp"
+
+#include <QDialogButtonBox>
+#include <QHeaderView>
+#include <QLabel>
+#include <QPushButton>
+#include <QTableWidget>
+#include <QTimer>
+#include <QVBoxLayout>
+
+#include "connection/rt_connection.hpp"
+#include "link/link_names.hpp"
+#include "model/telemetry_model.hpp"
+#include "units/angles.hpp"
+#include "window/restyle.hpp"
+
+namespace nacelle::ui {
+namespace {
+
+const QColor kGrowsColour("#66bb6a");
+const QColor kShrinksColour("#ef5350");
+
+}  // namespace
+
+QString DirectionCheckWindow::markText(DirectionMark mark) {
+  switch (mark) {
+    case DirectionMark::kGrows:
+      return "grows ✓";
+    case DirectionMark::kShrinks:
+      return "shrinks ✗ — check position-scale's sign";
+    case DirectionMark::kNotYet:
+      break;
+  }
+  return "not moved yet";
+}
+
+DirectionCheckWindow::DirectionCheckWindow(const RtConnection& rt, const TelemetryModel& telemetry,
+                                           link::RobotKind robot, QWidget* parent)
+    : QDialog(parent), rt_(rt), telemetry_(telemetry), check_(robot) {
+  const bool dextar = robot == link::RobotKind::kDextar;
+  setObjectName("directionCheck");
+  setWindowTitle("Direction check");
+  setWindowModality(Qt::NonModal);
+  setModal(false);
+  auto* how = new QLabel(
+      QString(dextar ? "With the motors off, turn each motor by hand counter-clockwise by more "
+                       "than %1°: its angle must grow."
+                     : "With the drives off, push each carriage by hand towards +x by more than "
+                       "%1 mm: its position must grow.")
+          .arg(check_.threshold()),
+      this);
+  how->setWordWrap(true);
+  state_ = new QLabel(this);
+  state_->setObjectName("directionCheckState");
+  state_->setWordWrap(true);
+  table_ = new QTableWidget(static_cast<int>(check_.drives()), kColumns, this);
+  table_->setObjectName("directionCheckTable");
+  table_->setHorizontalHeaderLabels({dextar ? "motor" : "drive", "what to do",
+                                     QString("position (%1)").arg(check_.unit()),
+                                     QString("change (%1)").arg(check_.unit()), "direction"});
+  table_->verticalHeader()->hide();
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->setSelectionMode(QAbstractItemView::NoSelection);
+  table_->setFocusPolicy(Qt::NoFocus);
+  for (int row = 0; row < table_->rowCount(); ++row) {
+    const int n = row + 1;
+    const QString drive = QString(dextar ? "motor %1" : "carriage %1").arg(n);
+    const QString instruction =
+        dextar ? QString("turn motor %1 counter-clockwise: it must grow").arg(n)
+               : QString("push carriage %1 towards +x: it must grow").arg(n);
+    const QString texts[kColumns] = {drive, instruction, "—", "—", markText({})};
+    for (int column = 0; column < kColumns; ++column) {
+      auto* item = new QTableWidgetItem(texts[column]);
+      if (column == kPosition || column == kChange)
+        item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+      table_->setItem(row, column, item);
+    }
+  }
+  table_->resizeColumnsToContents();
+  // The mark's column takes what is left.
+  table_->horizontalHeader()->setStretchLastSection(true);
+  // Every row in view, no scroll bar: the table is as tall as its rows.
+  int height = table_->horizontalHeader()->sizeHint().height() + 2 * table_->frameWidth();
+  for (int row = 0; row < table_->rowCount(); ++row) height += table_->rowHeight(row);
+  table_->setFixedHeight(height);
+  pose_ = new QLabel(this);
+  pose_->setObjectName("directionCheckPose");
+  pose_->setWordWrap(true);
+  start_again_ = new QPushButton("Start again", this);
+  start_again_->setToolTip(
+      "Every change back to 0 from the positions now: for the next drive, "
+      "or after the robot was moved otherwise");
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close, this);
+  buttons->addButton(start_again_, QDialogButtonBox::ResetRole);
+  auto* layout = new QVBoxLayout(this);
+  layout->addWidget(how);
+  layout->addWidget(state_);
+  layout->addWidget(table_);
+  layout->addWidget(pose_);
+  layout->addWidget(buttons);
+  connect(start_again_, &QPushButton::clicked, this, [this] { startAgain(0); });
+  connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::close);
+  // Another nacelle-rt, or a clock that went back: its positions are no start for these.
+  connect(&telemetry_, &TelemetryModel::cleared, this, [this] { startAgain(0); });
+  timer_ = new QTimer(this);
+  timer_->setInterval(33);  // 30 Hz, the console's frame rate
+  connect(timer_, &QTimer::timeout, this, &DirectionCheckWindow::pull);
+  int width = 2 * table_->frameWidth() + 24;
+  for (int column = 0; column < kColumns; ++column) width += table_->columnWidth(column);
+  // Room for the longest mark, which arrives later than the first layout.
+  width += fontMetrics().horizontalAdvance(markText(DirectionMark::kShrinks)) -
+           table_->columnWidth(kMark);
+  resize(width, sizeHint().height());
+}
+
+QString DirectionCheckWindow::stateText() const {
+  return state_->text();
+}
+
+QString DirectionCheckWindow::poseText() const {
+  return pose_->text();
+}
+
+void DirectionCheckWindow::showEvent(QShowEvent* event) {
+  QDialog::showEvent(event);
+  startAgain(0);  // "since the window opened"
+  timer_->start();
+  pull();
+}
+
+void DirectionCheckWindow::hideEvent(QHideEvent* event) {
+  timer_->stop();  // a closed window draws nothing
+  QDialog::hideEvent(event);
+}
+
+void DirectionCheckWindow::startAgain(std::uint64_t after_cycle) {
+  check_.restart();
+  last_cycle_ = 0;
+  start_after_cycle_ = after_cycle;
+}
+
+void DirectionCheckWindow::pull() {
+  const bool dextar = check_.robot() == link::RobotKind::kDextar;
+  const link::Status& s = rt_.status();
+  const link::MachineState state = s.state;
+  const bool up = rt_.connected();
+  const bool drives_off = state == link::MachineState::kDisabled ||
+                          state == link::MachineState::kFault ||
+                          state == link::MachineState::kEstop;
+  state_->setText(!up ? QString("no nacelle-rt: no positions to show")
+                  : drives_off
+                      ? QString(dextar ? "motors off (%1): turn them by hand"
+                                       : "drives off (%1): push the carriages by hand")
+                            .arg(link::stateName(state).data())
+                      : QString(dextar ? "motors ON (%1): switch them off (Disable) before you "
+                                         "turn the robot by hand"
+                                       : "drives ON (%1): switch them off (Disable) before you "
+                                         "push the robot by hand")
+                            .arg(link::stateName(state).data()));
+  restyle(state_, up && !drives_off ? "color: #ffa726; font-weight: bold;" : "");
+  if (!up || telemetry_.shown() == 0) return;
+  // A homing moves every offset at once: a jump no hand made. The status that says so may come
+  // before the telemetry does: the start is a sample of a later cycle.
+  if (s.homed != homed_) {
+    homed_ = s.homed;
+    startAgain(s.cycle);
+  }
+  const link::TelemetrySample& sample = telemetry_.last();
+  // Nothing new since the last tick, or from before the homing.
+  if (sample.cycle == last_cycle_ || sample.cycle <= start_after_cycle_) return;
+  last_cycle_ = sample.cycle;
+  check_.update(sample);
+  constexpr int decimals = 2;  // 0.01 mm, 0.01°: well under what a hand feels
+  for (std::size_t i = 0; i < check_.drives(); ++i) {
+    const int row = static_cast<int>(i);
+    table_->item(row, kPosition)->setText(QString::number(check_.position(i), 'f', decimals));
+    table_->item(row, kChange)
+        ->setText(QString("%1%2")
+                      .arg(check_.change(i) > 0.0 ? "+" : "")
+                      .arg(check_.change(i), 0, 'f', decimals));
+    QTableWidgetItem* mark = table_->item(row, kMark);
+    const DirectionMark m = check_.mark(i);
+    mark->setText(markText(m));
+    mark->setForeground(m == DirectionMark::kGrows     ? QBrush(kGrowsColour)
+                        : m == DirectionMark::kShrinks ? QBrush(kShrinksColour)
+                                                       : table_->palette().text());
+  }
+  // The pose the controller makes of these positions, which the mechanism view draws: the
+  // robot the operator sees must be there.
+  const QString assumed =
+      s.homed == 0 ? QString(" (not homed: from the reference %1)").arg(dextar ? "point" : "pose")
+                   : QString();
+  pose_->setText(
+      dextar ? QString("estimated point: x %1 m, y %2 m%3 — must be where you see the robot")
+                   .arg(sample.x[0], 0, 'f', 4)
+                   .arg(sample.x[1], 0, 'f', 4)
+                   .arg(assumed)
+             : QString("estimated pose: x %1 m, y %2 m, θ %3°%4 — must be where you see the "
+                       "nacelle")
+                   .arg(sample.x[0], 0, 'f', 4)
+                   .arg(sample.x[1], 0, 'f', 4)
+                   .arg(units::degrees(sample.x[2]), 0, 'f', 1)
+                   .arg(assumed));
+}
+
+}  // namespace nacelle::ui
