@@ -224,6 +224,9 @@ nacelle_console_test(telemetry_model_test ui/telemetry_model_test.cpp)
 # The mechanism view's drawing and the comparison export.
 nacelle_console_test(console_views_test ui/console_views_test.cpp)
 
+# A newly wired robot's bring-up: Home by reference pose, the direction check, commissioning.
+nacelle_console_test(console_bringup_test ui/console_bringup_test.cpp)
+
 # The install and the Debian package, as an operator gets them (cmake --install, cpack).
 add_test(NAME Install.AStagedInstallFindsItsConfigsAndRuns
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR})

@@ -39,11 +39,14 @@ class ConsoleFixture : public ::testing::Test {
     });
   }
 
-  /// The DexTAR console against nacelle-rt --robot dextar, connected; with its Program tab when
-  /// `with_programs` (the window is given the identified model).
-  void startDextarConsole(QSize size = {1366, 768}, bool with_programs = false) {
+  /// The DexTAR console against nacelle-rt --robot dextar and `rt_args`, connected; with its
+  /// Program tab when `with_programs` (the window is given the identified model).
+  void startDextarConsole(QSize size = {1366, 768}, bool with_programs = false,
+                          const std::vector<std::string>& rt_args = {}) {
     dextar_ = config::loadDextarConfig(config::defaultRobotConfig("dextar"));
-    start("dextar", {"--robot", "dextar"}, size, nullptr, [&](RtConnection& connection) {
+    std::vector<std::string> args = {"--robot", "dextar"};
+    args.insert(args.end(), rt_args.begin(), rt_args.end());
+    start("dextar", args, size, nullptr, [&](RtConnection& connection) {
       return std::make_unique<MainWindow>(connection, dextar_.model, dextar_.control.torque_limit,
                                           nullptr, with_programs ? &dextar_.control : nullptr);
     });
