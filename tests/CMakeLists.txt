@@ -224,8 +224,9 @@ nacelle_console_test(telemetry_model_test ui/telemetry_model_test.cpp)
 # The mechanism view's drawing and the comparison export.
 nacelle_console_test(console_views_test ui/console_views_test.cpp)
 
-# A newly wired robot's bring-up: Home by reference pose, the direction check, commissioning.
-nacelle_console_test(console_bringup_test ui/console_bringup_test.cpp)
+# A newly wired robot's bring-up: Home by reference pose, the direction check, commissioning;
+# on the operators' screens, where a window's place beside the E-STOP is what they see.
+nacelle_console_test(console_bringup_test OPERATOR_SCREENS ui/console_bringup_test.cpp)
 
 # The install and the Debian package, as an operator gets them (cmake --install, cpack).
 add_test(NAME Install.AStagedInstallFindsItsConfigsAndRuns

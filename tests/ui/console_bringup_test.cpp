@@ -8,6 +8,8 @@
 
 #include <QAction>
 #include <QDockWidget>
+#include <QFontMetrics>
+#include <QLabel>
 #include <QPushButton>
 #include <QTableWidget>
 #include <QTest>
@@ -192,6 +194,10 @@ TEST_F(ConsoleBringUp, TheDirectionCheckFollowsADriveJogBothWays) {
   ASSERT_NE(check, nullptr);
   ASSERT_TRUE(check->isVisible());
   EXPECT_EQ(check->windowModality(), Qt::NonModal) << "the E-STOP stays in reach";
+  const QPushButton* estop = window_->machinePanel()->estopButton();
+  EXPECT_FALSE(
+      check->frameGeometry().intersects(QRect(estop->mapToGlobal(QPoint(0, 0)), estop->size())))
+      << "it opens beside the Machine panel's E-STOP, not over its edge, at 1366 × 768";
   QTableWidget* table = check->table();
   ASSERT_EQ(table->rowCount(), 4);
   for (int row = 0; row < 4; ++row) {
@@ -280,6 +286,12 @@ class DextarBringUp : public ConsoleFixture {
 TEST_F(DextarBringUp, HomeAsksForAPointAndTheDirectionCheckForTwoMotors) {
   MachinePanel* machine = window_->machinePanel();
   ASSERT_TRUE(waitFor([&] { return machine->homeButton()->isVisible(); }, 2s));
+  // DexTAR's column is narrower than ARCHI's: the long state is set smaller, not cut.
+  ASSERT_EQ(machine->stateText(), "DISABLED · NOT HOMED");
+  const auto* state = machine->findChild<QLabel*>("machineState");
+  ASSERT_NE(state, nullptr);
+  EXPECT_LE(QFontMetrics(state->font()).horizontalAdvance(state->text()),
+            state->contentsRect().width());
   QTest::mouseClick(machine->homeButton(), Qt::LeftButton);
   HomeDialog* dialog = machine->homeDialog();
   ASSERT_NE(dialog, nullptr);

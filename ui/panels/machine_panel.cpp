@@ -5,6 +5,7 @@
 #include <array>
 
 #include <QAction>
+#include <QFontMetricsF>
 #include <QGridLayout>
 #include <QLabel>
 #include <QPushButton>
@@ -32,6 +33,7 @@ MachinePanel::MachinePanel(RtConnection& rt, link::RobotKind robot, QWidget* par
   big.setPointSizeF(big.pointSizeF() * 1.6);
   big.setBold(true);
   state_->setFont(big);
+  state_point_size_ = big.pointSizeF();
   state_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);  // never widens the column
   // Three lines reserved under the buttons, whatever the message: a refusal once widened the
   // dock and moved every button of this panel.
@@ -111,6 +113,26 @@ MachinePanel::MachinePanel(RtConnection& rt, link::RobotKind robot, QWidget* par
   connect(&rt_, &RtConnection::statusUpdated, this, &MachinePanel::refresh);
   connect(&rt_, &RtConnection::connectionChanged, this, &MachinePanel::refresh);
   refresh();
+}
+
+void MachinePanel::resizeEvent(QResizeEvent* event) {
+  QWidget::resizeEvent(event);
+  fitStateText();
+}
+
+void MachinePanel::fitStateText() {
+  // Large, but whole: "DISABLED · NOT HOMED" was cut in DexTAR's narrower column. A long state
+  // is set smaller, never below 60 % of the large size.
+  const int room = state_->contentsRect().width();
+  if (room <= 0 || (state_->text() == fitted_text_ && room == fitted_width_)) return;
+  fitted_text_ = state_->text();
+  fitted_width_ = room;
+  QFont font = state_->font();
+  font.setPointSizeF(state_point_size_);
+  while (QFontMetricsF(font).horizontalAdvance(fitted_text_) > room &&
+         font.pointSizeF() > 0.6 * state_point_size_)
+    font.setPointSizeF(font.pointSizeF() - 0.5);
+  if (font != state_->font()) state_->setFont(font);
 }
 
 QString MachinePanel::stateText() const {
@@ -226,6 +248,7 @@ void MachinePanel::refresh() {
       up && (state == link::MachineState::kFault ||
              (state == link::MachineState::kEstop && s.motion != link::MotionKind::kStop)));
   estop_->setEnabled(true);  // always: it reaches any nacelle-rt of this name, attached or not
+  fitStateText();
   const bool unhomed = up && s.homed == 0;
   home_->setVisible(unhomed);
   // Homed meanwhile (by nacelle-ctl, say): nothing is left to type.

@@ -44,8 +44,13 @@ class MachinePanel : public QWidget {
   /// Opens the Home dialog (or brings it forward), filled with the pose the machine estimates.
   void openHomeDialog();
 
+ protected:
+  void resizeEvent(QResizeEvent* event) override;
+
  private:
   void refresh();
+  /// The state's text in its large font, or smaller where the column is too narrow for it.
+  void fitStateText();
   void send(int type);
   /// Sends `c` and shows a refusal; returns the reply.
   link::Reply request(const link::Command& c);
@@ -55,6 +60,9 @@ class MachinePanel : public QWidget {
 
   RtConnection& rt_;
   QLabel* state_;
+  double state_point_size_ = 0.0;  ///< the large size the state is shown in where it fits
+  QString fitted_text_;            ///< what fitStateText() last fitted, at this width
+  int fitted_width_ = 0;
   class MessageLine* fault_;
   link::MachineState refused_in_ = link::MachineState::kDisabled;  ///< state of the last refusal
   QPushButton *enable_, *disable_, *reset_, *estop_;

@@ -77,9 +77,20 @@ DirectionCheckWindow::DirectionCheckWindow(const RtConnection& rt, const Telemet
       table_->setItem(row, column, item);
     }
   }
+  // Each column as wide as the widest text it will hold, so that a mark arriving later
+  // ("shrinks ✗ — …") shows whole on its line: sized once with those texts, then emptied.
+  table_->setWordWrap(false);
+  const QString widest[kColumns] = {
+      {}, {}, "-9999.99", "+9999.99", markText(DirectionMark::kShrinks)};
+  for (int column = kPosition; column < kColumns; ++column)
+    table_->item(0, column)->setText(widest[column]);
   table_->resizeColumnsToContents();
-  // The mark's column takes what is left.
+  for (int column = kPosition; column < kColumns; ++column)
+    table_->item(0, column)->setText(column == kMark ? markText({}) : "—");
   table_->horizontalHeader()->setStretchLastSection(true);
+  table_->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  table_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  table_->setMinimumWidth(table_->horizontalHeader()->length() + 2 * table_->frameWidth());
   // Every row in view, no scroll bar: the table is as tall as its rows.
   int height = table_->horizontalHeader()->sizeHint().height() + 2 * table_->frameWidth();
   for (int row = 0; row < table_->rowCount(); ++row) height += table_->rowHeight(row);
@@ -106,12 +117,7 @@ DirectionCheckWindow::DirectionCheckWindow(const RtConnection& rt, const Telemet
   timer_ = new QTimer(this);
   timer_->setInterval(33);  // 30 Hz, the console's frame rate
   connect(timer_, &QTimer::timeout, this, &DirectionCheckWindow::pull);
-  int width = 2 * table_->frameWidth() + 24;
-  for (int column = 0; column < kColumns; ++column) width += table_->columnWidth(column);
-  // Room for the longest mark, which arrives later than the first layout.
-  width += fontMetrics().horizontalAdvance(markText(DirectionMark::kShrinks)) -
-           table_->columnWidth(kMark);
-  resize(width, sizeHint().height());
+  resize(sizeHint());
 }
 
 QString DirectionCheckWindow::stateText() const {

@@ -364,10 +364,21 @@ void MainWindow::showNote(const QString& title, const QString& html) {
 }
 
 void MainWindow::openDirectionCheck() {
-  if (direction_check_ == nullptr)
+  const bool first = direction_check_ == nullptr;
+  if (first)
     direction_check_ = new DirectionCheckWindow(
         rt_, *telemetry_, dextar_ ? link::RobotKind::kDextar : link::RobotKind::kArchi, this);
   direction_check_->show();
+  // Centred on the window it covered the edge of the Machine panel's E-STOP at 1366 × 768: it
+  // opens beside it, where the screen has room (later the operator places it).
+  const QPushButton* estop = parts_.machine->estopButton();
+  const QRect estop_area(estop->mapToGlobal(QPoint(0, 0)), estop->size());
+  const QScreen* screen = direction_check_->screen();
+  if (first && screen != nullptr && direction_check_->frameGeometry().intersects(estop_area)) {
+    const int left = estop_area.right() + 12;
+    if (left + direction_check_->frameGeometry().width() <= screen->availableGeometry().right())
+      direction_check_->move(left, direction_check_->frameGeometry().top());
+  }
   direction_check_->raise();
   direction_check_->activateWindow();
 }
