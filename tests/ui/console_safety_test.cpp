@@ -206,26 +206,60 @@ TEST_F(ConsoleEstop, APressOnAMenuThatCoversTheEstopIsTheMenusOwn) {
   menu.close();
 }
 
-TEST_F(ConsoleSafety, RestartingAnEnabledRobotsRtAsksFirstAndNoKeepsIt) {
-  const qint64 pid = connection_->rtPid();
-  QAction* restart = nullptr;
-  for (QAction* a : window_->findChildren<QAction*>())
-    if (a->text() == "Restart nacelle-rt") restart = a;
-  ASSERT_NE(restart, nullptr);
-  restart->trigger();
+/// The Restart (Reconnect) question once it shows, else nullptr after a second.
+QMessageBox* restartQuestion(MainWindow& window) {
   QMessageBox* question = nullptr;
-  ASSERT_TRUE(waitFor(
+  waitFor(
       [&] {
-        question = window_->findChild<QMessageBox*>("restartQuestion");
+        question = window.findChild<QMessageBox*>("restartQuestion");
         return question != nullptr && question->isVisible();
       },
-      1s))
-      << "restarted an enabled robot without a word";
+      1s);
+  return question != nullptr && question->isVisible() ? question : nullptr;
+}
+
+TEST_F(ConsoleSafety, ReconnectingToAnRtThisConsoleDidNotStartAsksSaysSoAndDoesIt) {
+  // This console attached to a running nacelle-rt: it cannot restart it, and does not say so.
+  auto* restart = window_->findChild<QAction*>("restartAction");
+  ASSERT_NE(restart, nullptr);
+  ASSERT_TRUE(waitFor([&] { return restart->text() == "Reconnect to nacelle-rt"; }, 2s))
+      << restart->text().toStdString();
+  auto* button = window_->findChild<QPushButton*>("restartButton");
+  ASSERT_NE(button, nullptr);
+  EXPECT_EQ(button->text(), "Reconnect to nacelle-rt");
+  const qint64 pid = connection_->rtPid();
+  restart->trigger();
+  QMessageBox* question = restartQuestion(*window_);
+  ASSERT_NE(question, nullptr) << "reconnected with the drives on without a word";
   EXPECT_TRUE(question->text().contains("enabled")) << question->text().toStdString();
+  EXPECT_TRUE(question->text().contains("leaves it running")) << question->text().toStdString();
   QTest::mouseClick(question->button(QMessageBox::No), Qt::LeftButton);
   waitFor([] { return false; }, 300ms);
   EXPECT_EQ(connection_->rtPid(), pid);
   EXPECT_EQ(state(), link::MachineState::kEnabled);
+  // Yes does what it said: the same nacelle-rt, the drives still on.
+  restart->trigger();
+  question = restartQuestion(*window_);
+  ASSERT_NE(question, nullptr);
+  QTest::mouseClick(question->button(QMessageBox::Yes), Qt::LeftButton);
+  ASSERT_TRUE(waitFor([&] { return connection_->connected(); }, 3s));
+  EXPECT_EQ(connection_->rtPid(), pid);
+  waitFor([] { return false; }, 200ms);
+  EXPECT_EQ(state(), link::MachineState::kEnabled);
+}
+
+TEST_F(ConsoleSafety, AnOpenRestartQuestionSaysTheStateAsItIsNow) {
+  auto* restart = window_->findChild<QAction*>("restartAction");
+  ASSERT_NE(restart, nullptr);
+  restart->trigger();
+  QMessageBox* question = restartQuestion(*window_);
+  ASSERT_NE(question, nullptr);
+  EXPECT_TRUE(question->text().contains("is enabled")) << question->text().toStdString();
+  // An e-stop latches while it is open (the E-STOP stays in reach): the question follows.
+  QTest::mouseClick(window_->machinePanel()->estopButton(), Qt::LeftButton);
+  EXPECT_TRUE(waitFor([&] { return question->text().contains("is e-stop"); }, 2s))
+      << question->text().toStdString();
+  QTest::mouseClick(question->button(QMessageBox::No), Qt::LeftButton);
 }
 
 /// Ctrl+Q as the operator presses it, to what has the keyboard in the window.

@@ -76,17 +76,38 @@ bool MainWindow::drivesOn() const {
          state != link::MachineState::kFault && state != link::MachineState::kEstop;
 }
 
+QString MainWindow::restartQuestionText() const {
+  const QString state = QString::fromLatin1(link::stateName(rt_.status().state).data());
+  if (rt_.startedRt())
+    return QString(
+               "The robot is %1. Restarting nacelle-rt stops it and switches the drives off. "
+               "Restart?")
+        .arg(state);
+  return QString(
+             "The robot is %1. This console did not start nacelle-rt '%2': reconnecting "
+             "leaves it running, drives as they are; a motion this console started stops. "
+             "Reconnect?")
+      .arg(state, rt_.options().name);
+}
+
 void MainWindow::askRestart() {
+  // One question at a time: a second Restart brings the open one forward.
+  if (auto* open = findChild<QMessageBox*>("restartQuestion");
+      open != nullptr && open->isVisible()) {
+    open->raise();
+    open->activateWindow();
+    return;
+  }
   if (!drivesOn()) {
     rt_.restart();
     return;
   }
-  // The drives are on (perhaps moving): a restart drops them. Not without a word.
-  askQuestion(this, "restartQuestion", "Restart nacelle-rt?",
-              QString("The robot is %1. Restarting nacelle-rt stops it and switches the drives "
-                      "off. Restart?")
-                  .arg(link::stateName(rt_.status().state).data()),
-              [this](bool yes) {
+  // The drives are on (perhaps moving): a restart drops them, a reconnect the motion this
+  // console owns. Not without a word, and the word kept true while the question is open
+  // (updateStatusBar).
+  askQuestion(this, "restartQuestion",
+              rt_.startedRt() ? "Restart nacelle-rt?" : "Reconnect to nacelle-rt?",
+              restartQuestionText(), [this](bool yes) {
                 if (yes) rt_.restart();
               });
 }
@@ -141,6 +162,7 @@ void MainWindow::buildShell() {
   auto* restart = new QPushButton("Restart nacelle-rt", connection_box);
   restart->setToolTip("Stop the nacelle-rt this console started and start a new one");
   restart_button_ = restart;
+  restart->setObjectName("restartButton");
   connect(restart, &QPushButton::clicked, this, &MainWindow::askRestart);
   connection_layout->addWidget(connection_);
   connection_layout->addWidget(restart, 0, Qt::AlignLeft);
@@ -183,6 +205,7 @@ void MainWindow::buildShell() {
   machine->addAction("E-stop (Esc)", parts_.machine,
                      &MachinePanel::estop);  // Esc: the shortcut below
   restart_action_ = machine->addAction("Restart nacelle-rt", this, &MainWindow::askRestart);
+  restart_action_->setObjectName("restartAction");
   machine->addSeparator();
   // A newly wired robot's bring-up (README, "Running a real robot"), in its order.
   machine->addAction("Direction check…", this, &MainWindow::openDirectionCheck)
@@ -532,6 +555,13 @@ void MainWindow::drainEvents() {
 
 void MainWindow::updateStatusBar() {
   status_bar_->update(rt_, *telemetry_);
+  // An open Restart question says the state as it is now, not as it was when it opened (an
+  // e-stop may have latched since).
+  if (auto* question = findChild<QMessageBox*>("restartQuestion");
+      question != nullptr && question->isVisible()) {
+    const QString text = restartQuestionText();
+    if (question->text() != text) question->setText(text);
+  }
   // The connection line and Restart, on the same once-a-second rhythm as the status bar.
   if (rt_.connected() == connection_shown_ && connection_clock_.isValid() &&
       connection_clock_.elapsed() < 1000)
@@ -541,14 +571,26 @@ void MainWindow::updateStatusBar() {
   const link::Status& s = rt_.status();
   // A machine in LinuxCNC's HAL (nacelle-hal, real drives) is not this console's to restart.
   const bool restartable = !rt_.connected() || rt_.rtProgram() == "nacelle-rt";
-  if (restart_button_ != nullptr && restart_button_->isEnabled() != restartable) {
+  // What the button does, said on it: a nacelle-rt this console started is restarted, one it
+  // attached to (--attach, or found running) is only reconnected to.
+  const bool started = !rt_.options().attach_only && (rt_.startedRt() || !rt_.connected());
+  const QString what = started ? "Restart nacelle-rt" : "Reconnect to nacelle-rt";
+  const QString tip =
+      !restartable ? "The machine runs in LinuxCNC's HAL (nacelle-hal): stop it there, this "
+                     "console only attaches to it"
+      : started    ? "Stop the nacelle-rt this console started and start a new one"
+                   : "This console did not start this nacelle-rt: attach to it again, leaving it "
+                     "running";
+  if (restart_button_ != nullptr) {
     restart_button_->setEnabled(restartable);
-    restart_button_->setToolTip(restartable
-                                    ? "Stop the nacelle-rt this console started and start a new one"
-                                    : "The machine runs in LinuxCNC's HAL (nacelle-hal): stop it "
-                                      "there, this console only attaches to it");
+    if (restart_button_->text() != what) restart_button_->setText(what);
+    restart_button_->setToolTip(tip);
   }
-  if (restart_action_ != nullptr) restart_action_->setEnabled(restartable);
+  if (restart_action_ != nullptr) {
+    restart_action_->setEnabled(restartable);
+    restart_action_->setText(what);
+    restart_action_->setToolTip(tip);
+  }
   connection_->setText(
       rt_.connected() ? QString("<b>%1</b> · %2 pid %3 · %4 Hz · cycle %5")
                             .arg(rt_.options().name, rt_.rtProgram())

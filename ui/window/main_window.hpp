@@ -116,6 +116,8 @@ class MainWindow : public QMainWindow {
   bool drivesOn() const;
   /// Restarts the console's nacelle-rt, asking first if its drives are on.
   void askRestart();
+  /// What the Restart (or Reconnect) question says, from the state now.
+  QString restartQuestionText() const;
   /// Asks whether to quit with the drives on; closes on Yes.
   void askQuit();
   void resetLayout();
