@@ -146,7 +146,7 @@ add_dependencies(dextar_rt_test nacelle-rt)
 # time), when the HAL components are built.
 if(TARGET nacelle-hal)
   add_executable(hal_machine_test hal/hal_machine_test.cpp)
-  target_link_libraries(hal_machine_test PRIVATE nacelle_test_support nacelle::link
+  target_link_libraries(hal_machine_test PRIVATE nacelle_test_support nacelle::link nacelle::rt
                                                  GTest::gtest_main nacelle_warnings)
   target_compile_definitions(hal_machine_test PRIVATE
     NACELLE_HAL_PATH="$<TARGET_FILE:nacelle-hal>" NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"

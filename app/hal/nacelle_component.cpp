@@ -10,7 +10,8 @@
 // Pins (drives numbered as everywhere in Nacelle): ARCHI nacelle.drive.N.{force-cmd,
 // position-fb, velocity-fb, amp-enable, amp-ready, amp-fault}, N = 1..4; DexTAR
 // nacelle.motor.N.{torque-cmd, angle-fb, velocity-fb, amp-enable, amp-ready, amp-fault},
-// N = 1..2; the machine's nacelle.{estop-ok (in: FALSE latches the e-stop), enabled, fault,
+// N = 1..2, and DexTAR's home-sw (in) and index-enable (io) for switch homing; the machine's
+// nacelle.{estop-ok (in: FALSE latches the e-stop), enabled, fault,
 // watchdog (toggles every cycle), state, overruns}.
 //
 // rtapi_app_main (not real time) loads the configuration, creates the segment and the machine
@@ -101,6 +102,9 @@ struct AmplifierHalPins {
   hal_bit_t* limit_min;  ///< in: the travel's min-end switch, normally closed (TRUE: not reached)
   hal_bit_t* limit_max;
   hal_bit_t* home;  ///< in (DexTAR): the motor's home switch, TRUE while on it
+  /// io (DexTAR): the encoder's index-enable, set TRUE by switch homing with
+  /// hardware.home_use_index, cleared by the encoder's driver at the index.
+  hal_bit_t* index_enable;
   // Parameters (setp): the board's units against Nacelle's, applied while the drives are off.
   hal_float_t position_scale;   ///< m (rad) per board unit of position-fb, its sign the direction
   hal_float_t position_offset;  ///< m (rad) at a position-fb of 0
@@ -212,7 +216,7 @@ int newAmplifierPins(AmplifierHalPins& p, const char* kind, int n, const char* c
   *p.limit_max = true;
   // A motor can home on a switch alone; a carriage of ARCHI's closed chain cannot.
   if (std::strcmp(kind, "motor") == 0) {
-    table.pins({{HAL_IN, &p.home, "home-sw"}});
+    table.pins({{HAL_IN, &p.home, "home-sw"}, {HAL_IO, &p.index_enable, "index-enable"}});
     if (table.error() != 0) return table.error();
   }
   table.params({{&p.position_scale, "position-scale"},
@@ -272,7 +276,8 @@ std::array<drives::AmplifierPins, N> amplifierPins(MachineHalPins& pins, bool ve
               &h.fault_reset,
               &h.limit_min,
               &h.limit_max,
-              h.home != nullptr ? &h.home : nullptr};
+              h.home != nullptr ? &h.home : nullptr,
+              h.index_enable != nullptr ? &h.index_enable : nullptr};
   }
   return out;
 }
@@ -482,6 +487,9 @@ int build() {
   if (g_component < 0) return fail("", "hal_init failed (a second nacelle in this HAL?)");
   in->pins = static_cast<MachineHalPins*>(hal_malloc(sizeof(MachineHalPins)));
   if (in->pins == nullptr) return fail("", "hal_malloc failed");
+  // The pins a robot has not (ARCHI's home-sw, index-enable) stay null: optional to the
+  // amplifiers.
+  std::memset(static_cast<void*>(in->pins), 0, sizeof(MachineHalPins));
   MachineHalPins& p = *in->pins;
   int r = hal::PinTable(g_component, kComponent)
               .pins({{HAL_IN, &p.estop_ok, "estop-ok"},
@@ -511,7 +519,10 @@ int build() {
     in->dextar->setClock(machine_clock);
     in->dextar->watchSegmentFile(in->segment->guard());
     in->dextar->setCommissioning(in->dextar_config.hardware.commissioning);
-    if (in->dextar_config.hardware.reference_homing) in->dextar->requireHoming();
+    if (in->dextar_config.hardware.reference_homing)
+      in->dextar->requireHoming(in->dextar_config.hardware.switch_homing
+                                    ? link::HomingMethod::kSwitches
+                                    : link::HomingMethod::kReferencePose);
   } else {
     const std::array<drives::AmplifierCalibration, 4> calibration =
         startCalibration<4>(in->archi_config.hardware, velocity_pins, period);

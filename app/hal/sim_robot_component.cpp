@@ -10,13 +10,20 @@
 // Pins: ARCHI nacelle_sim_robot.drive.N.{force-cmd in, position out, velocity out},
 // DexTAR nacelle_sim_robot.motor.N.{torque-cmd in, angle out, velocity out}; both
 // ....N.{amp-enable in, amp-ready out, amp-fault out, inject-fault in, inject-not-ready in},
-// nacelle_sim_robot.ready-delay (s32 in, cycles).
+// nacelle_sim_robot.ready-delay (s32 in, cycles). DexTAR's motors have what switch homing needs,
+// as a lab's board would: motor.N.home-sw (out, TRUE while the motor's true angle is at or above
+// motor.N.home-switch-at, float in, rad; NaN, the default: no switch), motor.N.index-enable (io:
+// like hostmot2's encoder, the count restarts at the next index, at the true angles
+// motor.N.index-at + 2πk, and the pin goes FALSE), and motor.N.encoder-shift (float in, rad:
+// where an incremental encoder powered up, added to the angle out).
 #include <hal.h>
 #include <rtapi.h>
 #include <rtapi_app.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -59,9 +66,19 @@ struct AmplifierHalPins {
   hal_bit_t* fault_reset;       // in: a rising edge clears a latched fault whose cause is gone
 };
 
+/// DexTAR's switch-homing pins, per motor.
+struct HomingHalPins {
+  hal_bit_t* home_switch;      // out
+  hal_bit_t* index_enable;     // io
+  hal_float_t* switch_at;      // in, rad (true angle)
+  hal_float_t* index_at;       // in, rad (true angle, every turn)
+  hal_float_t* encoder_shift;  // in, rad
+};
+
 struct RobotHalPins {
   hal_s32_t* ready_delay;
   AmplifierHalPins amplifiers[4];
+  HomingHalPins homing[2];
 };
 
 struct Robot {
@@ -73,6 +90,7 @@ struct Robot {
   bool fault_latched[4] = {}, reset_seen[4] = {};
   bool healthy = true;
   five_bar::Joints previous_angles = five_bar::Joints::Zero();
+  double index_shift[2] = {};  ///< rad: the encoder's restart at its last index, if armed
   double period = 0.0;
 };
 
@@ -106,6 +124,28 @@ void amplifiers(Robot& r, double* produced) noexcept {
   }
 }
 
+/// What motor `i`'s incremental encoder reads at the true angle `q`.
+double encoderAngle(const Robot& r, int i, double q) noexcept {
+  return q + *r.pins->homing[i].encoder_shift + r.index_shift[i];
+}
+
+/// Motor `i`'s home switch and index at its true angle `q` (the previous one in the robot).
+void homingPins(Robot& r, int i, double q) noexcept {
+  HomingHalPins& h = r.pins->homing[i];
+  const double at = *h.switch_at;
+  *h.home_switch = std::isfinite(at) && q >= at;
+  if (!*h.index_enable) return;
+  // An index mark between the last angle and this one, either way: the count restarts there.
+  const double turn = 2.0 * std::numbers::pi;
+  const double from = r.previous_angles[i], mark = *h.index_at;
+  const double k = std::floor((std::max(from, q) - mark) / turn);
+  const double crossing = mark + k * turn;
+  if (crossing > std::min(from, q) && crossing <= std::max(from, q)) {
+    r.index_shift[i] = -crossing - *h.encoder_shift;
+    *h.index_enable = false;
+  }
+}
+
 /// One period of the robot: the commands of the last cycle in, the encoders out. RT path.
 void update(void* arg, long) noexcept {
   Robot& r = *static_cast<Robot*>(arg);
@@ -122,7 +162,8 @@ void update(void* arg, long) noexcept {
     if (r.healthy) r.healthy = r.five_bar->step(five_bar::Joints(produced[0], produced[1]));
     const five_bar::Joints q = r.five_bar->measuredAngles();
     for (int i = 0; i < 2; ++i) {
-      *r.pins->amplifiers[i].position = q[i];
+      homingPins(r, i, q[i]);
+      *r.pins->amplifiers[i].position = encoderAngle(r, i, q[i]);
       *r.pins->amplifiers[i].velocity = (q[i] - r.previous_angles[i]) / r.period;
     }
     r.previous_angles = q;
@@ -203,6 +244,23 @@ int build() {
   for (int i = 0; i < r->count && e == 0; ++i)
     e = dextar ? newPins(r->pins->amplifiers[i], "motor", i + 1, "torque-cmd", "angle")
                : newPins(r->pins->amplifiers[i], "drive", i + 1, "force-cmd", "position");
+  for (int i = 0; i < (dextar ? 2 : 0) && e == 0; ++i) {
+    HomingHalPins& h = r->pins->homing[i];
+    e = hal::PinTable(g_component, kComponent, "motor", i + 1)
+            .pins({{HAL_OUT, &h.home_switch, "home-sw"},
+                   {HAL_IO, &h.index_enable, "index-enable"},
+                   {HAL_IN, &h.switch_at, "home-switch-at"},
+                   {HAL_IN, &h.index_at, "index-at"},
+                   {HAL_IN, &h.encoder_shift, "encoder-shift"}})
+            .error();
+    if (e == 0) {
+      *h.switch_at = std::numeric_limits<double>::quiet_NaN();
+      *h.index_at = 0.0;
+      *h.encoder_shift = 0.0;
+      *h.index_enable = false;
+      *h.home_switch = false;
+    }
+  }
   if (e != 0) return fail("cannot create its pins (" + std::to_string(e) + ")");
   *r->pins->ready_delay = 2;
   // The encoders read right from the start, before the first cycle.

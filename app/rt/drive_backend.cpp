@@ -41,7 +41,8 @@ std::unique_ptr<drives::MotorInterface> makeDextarMotors(config::DriveBackend ba
                                                          double period,
                                                          const five_bar::Point& home) {
   if (backend != config::DriveBackend::kSimulated) return nullptr;
-  return std::make_unique<drives::SimulatedDextarMotors>(config.model, config.plant, period, home);
+  return std::make_unique<drives::SimulatedDextarMotors>(config.model, config.plant, period, home,
+                                                         config.simulated_homing);
 }
 
 }  // namespace nacelle::rt_app

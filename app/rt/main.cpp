@@ -328,7 +328,10 @@ int main(int argc, char** argv) {
     dextar_machine->setRealtime(rt_flags, setup.priority, setup.cpu);
     dextar_machine->watchSegmentFile(owner->guard());
     dextar_machine->setCommissioning(dextar_config.hardware.commissioning);
-    if (dextar_config.hardware.reference_homing) dextar_machine->requireHoming();
+    if (dextar_config.hardware.reference_homing)
+      dextar_machine->requireHoming(dextar_config.hardware.switch_homing
+                                        ? nacelle::link::HomingMethod::kSwitches
+                                        : nacelle::link::HomingMethod::kReferencePose);
   } else {
     archi_machine->setRealtime(rt_flags, setup.priority, setup.cpu);
     archi_machine->watchSegmentFile(owner->guard());

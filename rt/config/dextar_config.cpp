@@ -102,6 +102,16 @@ DextarConfig loadDextarConfig(const std::filesystem::path& file) {
                "inertias to simulate at control.rate: lower it, or set simulation.compliant_loop "
                "to 0");
   }
+  plant::SimulatedHoming& h = config.simulated_homing;
+  const auto pair = [&](const char* key, std::array<double, 2>& out) {
+    if (!doc.has(key)) return false;
+    const std::vector<double> v = doc.numbers(key, "rad", 2, -10.0, 10.0);
+    out = {v[0], v[1]};
+    return true;
+  };
+  h.switches = pair("simulation.home_switch_at", h.switch_at);
+  h.index = pair("simulation.index_at", h.index_at);
+  pair("simulation.encoder_shift", h.encoder_shift);
   config.hardware = readDriveSetup(doc, 2, "rad", "N*m", true);
   // Where an unhomed robot is taken to rest: the crossing's start unless the config says.
   config.hardware.reference_pose = readReferencePose(doc, "m", 2, {0.0, 0.15});

@@ -7,6 +7,7 @@
 
 #include "control/five_bar_controller.hpp"
 #include "plant/five_bar_plant.hpp"
+#include "plant/simulated_homing.hpp"
 #include "robots/five_bar/five_bar_model.hpp"
 
 namespace nacelle::config {
@@ -22,6 +23,9 @@ struct DextarConfig {
   double loop_stiffness = 0.0;
   double budget_loop_stiffness = 0.0;  ///< as the file has it, before any scaling
   bool compliant_loop = false;
+  /// The simulated motors' home switches, index marks and encoder power-up readings
+  /// (simulation.home_switch_at, index_at, encoder_shift; each optional).
+  plant::SimulatedHoming simulated_homing;
 };
 
 /// The series terms of the stiffness budget, in the file's order.

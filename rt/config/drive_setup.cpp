@@ -50,6 +50,13 @@ DriveSetup readDriveSetup(const ConfigDocument& doc, std::size_t count,
       if (setup.home_search_velocity[i] == 0.0)
         doc.fail("hardware.home_search_velocity",
                  std::to_string(i + 1) + ": 0 never reaches the switch");
+    setup.home_use_index =
+        doc.word("hardware.home_use_index", {"false", "true"}, "false") == "true";
+    setup.home_final_move =
+        doc.word("hardware.home_final_move", {"false", "true"}, "true") == "true";
+  } else {
+    for (const char* key : {"hardware.home_use_index", "hardware.home_final_move"})
+      if (doc.has(key)) doc.fail(key, "applies to hardware.homing: switches only");
   }
   setup.commissioning =
       doc.has("hardware.commissioning") ? doc.number("hardware.commissioning", "1", 0.0, 1.0) : 0.0;

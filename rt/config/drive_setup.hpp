@@ -38,6 +38,13 @@ struct DriveSetup {
   /// releases, and that reading is `home_switch_position`.
   bool switch_homing = false;
   std::vector<double> home_switch_position, home_search_velocity;
+  /// `home_use_index`: after the switch releases, go on slowly to the encoder's index pulse
+  /// (index-enable), and `home_switch_position` is where the index is: repeatable to a count
+  /// where a switch is to a few hundredths of a degree.
+  bool home_use_index = false;
+  /// `home_final_move`: once homed, move to `reference_pose` (LinuxCNC's final move to HOME),
+  /// at the commissioned jog speed; false: stay where the last latch left the robot.
+  bool home_final_move = true;
 };
 
 /// The `hardware:` section for `count` drives whose positions are in `position_unit` (m, rad)

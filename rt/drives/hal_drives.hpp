@@ -53,8 +53,11 @@ class PinDextarMotors final : public PinActuators<MotorInterface, 2> {
     amplifiers_.read(r.position.data(), velocity, r.ready, r.faulted, r.limit_min_open,
                      r.limit_max_open);
     r.home_switch = amplifiers_.homeSwitches();
+    r.index_fired = amplifiers_.indexFired();
+    for (int i = 0; i < 2; ++i) r.index_position[i] = amplifiers_.indexPosition(i);
     return r;
   }
+  bool armIndex(int motor) override { return amplifiers_.armIndex(motor); }
 };
 
 }  // namespace nacelle::drives

@@ -24,6 +24,11 @@ struct MotorReadout {
   /// end of their travel; a backend without switches reports none.
   std::uint32_t limit_min_open = 0, limit_max_open = 0;
   std::uint32_t home_switch = 0;  ///< home switches pressed (bit i: motor i + 1)
+  /// Encoders whose armed index pulse came since the last read (bit i: motor i + 1): their
+  /// count restarted from zero there, so `position` jumped and reads from the index on, and
+  /// `index_position` is what the index itself reads (rad) in the new count.
+  std::uint32_t index_fired = 0;
+  five_bar::Joints index_position = five_bar::Joints::Zero();
 };
 
 /// Writes torque commands (N·m), reads the motors' angles (rad).
@@ -32,6 +37,9 @@ class MotorInterface : public ActuatorInterface<MotorReadout, five_bar::Joints> 
   /// Where the platform really is, if the implementation knows (a simulation does, a robot
   /// does not): for drawing beside the estimate, never for control.
   virtual bool truePlatform(five_bar::Point& /*platform*/) const { return false; }
+  /// Arms motor `motor`'s (0-based) encoder index: its count restarts at the next index pulse
+  /// (LinuxCNC's index-enable). False if the motor has no index.
+  virtual bool armIndex(int /*motor*/) { return false; }
 };
 
 }  // namespace nacelle::drives

@@ -31,6 +31,9 @@ struct AmplifierPins {
   Pin<volatile bool> limit_min = nullptr;
   Pin<volatile bool> limit_max = nullptr;
   Pin<volatile bool> home = nullptr;  ///< in, optional: the home switch (TRUE: on it)
+  /// io, optional: the encoder's index-enable (hostmot2's encoder.NN.index-enable). Set TRUE to
+  /// arm; the driver zeroes the count at the next index pulse and sets it back to FALSE.
+  Pin<volatile bool> index_enable = nullptr;
 };
 
 /// How a board's units meet Nacelle's, per drive.
@@ -84,6 +87,22 @@ class PinAmplifiers {
   /// Home switches pressed at the last read (bit i: amplifier i + 1).
   std::uint32_t homeSwitches() const noexcept { return home_switch_; }
 
+  /// Arms amplifier `i`'s encoder index; false if it has no index-enable pin.
+  bool armIndex(int i) noexcept {
+    const AmplifierPins& p = pins_[static_cast<std::size_t>(i)];
+    if (p.index_enable == nullptr) return false;
+    **p.index_enable = true;
+    index_armed_ |= 1u << i;
+    return true;
+  }
+  /// Encoders whose armed index came before the last read (bit i: amplifier i + 1).
+  std::uint32_t indexFired() const noexcept { return index_fired_; }
+  /// What amplifier `i`'s index reads in Nacelle's units: the driver's count is 0 there, so
+  /// the calibration's offset.
+  double indexPosition(int i) const noexcept {
+    return calibration_[static_cast<std::size_t>(i)].position_offset;
+  }
+
   /// The calibration amplifier `i` will use once the drives are off (the one in use if none
   /// is waiting).
   const AmplifierCalibration& requestedCalibration(int i) const {
@@ -104,14 +123,22 @@ class PinAmplifiers {
     limit_min_open = 0;
     limit_max_open = 0;
     home_switch_ = 0;
+    index_fired_ = 0;
     for (int i = 0; i < N; ++i) {
       const AmplifierPins& p = pins_[static_cast<std::size_t>(i)];
       const AmplifierCalibration& c = calibration_[static_cast<std::size_t>(i)];
       const double raw = **p.position;  // volatile: read once
       position[i] = c.position_scale * raw + c.position_offset;
+      // The driver clears an armed index-enable when the index comes: the count restarted, so
+      // this read's jump is no motion.
+      const bool index = (index_armed_ & (1u << i)) != 0 && !**p.index_enable;
+      if (index) {
+        index_armed_ &= ~(1u << i);
+        index_fired_ |= 1u << i;
+      }
       if (c.velocity_filter > 0.0 || p.velocity == nullptr) {
         double& v = filtered_[static_cast<std::size_t>(i)];
-        if (started_) {
+        if (started_ && !index) {
           const double derivative =
               (position[i] - previous_[static_cast<std::size_t>(i)]) / period_;
           const double a = period_ / (period_ + c.velocity_filter);
@@ -181,6 +208,7 @@ class PinAmplifiers {
   int reset_writes_left_ = 0;
   bool reset_high_ = false;
   std::uint32_t home_switch_ = 0;
+  std::uint32_t index_armed_ = 0, index_fired_ = 0;
   double period_;
   std::array<double, N> previous_{}, filtered_{};
   bool started_ = false;

@@ -37,6 +37,10 @@ enum class MachineState : std::uint32_t {
   kEstop = 5,
 };
 
+/// hardware.homing (Status::homing): absolute encoders need none; incremental ones are homed at a
+/// reference pose or, where each actuator can move alone (DexTAR), on home switches.
+enum class HomingMethod : std::uint32_t { kAbsolute = 0, kReferencePose = 1, kSwitches = 2 };
+
 /// Where the latched e-stop came from (Status::estop_source).
 enum class EstopSource : std::uint32_t {
   kNone = 0,
@@ -231,13 +235,14 @@ struct Status {
   /// The header's e-stop request count nacelle-rt has acted on: a client whose request
   /// (requestEstop's return) is at most this knows its press was taken, whoever else pressed.
   std::uint64_t estop_requests_seen = 0;
-  std::uint32_t recovery = 0;    ///< 1 while enabled beyond a soft limit (slow jogs back in)
+  std::uint32_t recovery = 0;  ///< 1 while enabled beyond a soft limit (slow jogs back in)
   /// In commissioning mode: the share (0, 1] of the force (torque) limit and jog speeds in
   /// force; 0 out of it.
   /// 0 while a robot with incremental encoders has not been homed (reference-pose homing):
   /// slow drive jogs only, no moves.
   std::uint32_t homed = 1;
-  std::uint32_t reserved_homed = 0;
+  /// How this robot is homed (hardware.homing): what the console offers for it.
+  HomingMethod homing = HomingMethod::kAbsolute;
   double commissioning = 0.0;
   std::uint32_t rt_flags = 0;    ///< kRtFifo | kRtPinned | kRtMemoryLocked: what the setup got
   std::int32_t rt_priority = 0;  ///< SCHED_FIFO priority obtained, 0 none

@@ -79,6 +79,7 @@ void DextarMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
       event(link::EventLevel::kInfo, 0, "every limit switch closed: limit recovery ended");
     switch_recovery_ = false;
   }
+  const five_bar::Joints previous_raw = raw_position_;
   raw_position_ = readout.position;
   // Incremental encoders read from wherever they powered up: until homed, the robot is taken
   // to rest at its reference point, so that jogs have a pose to work from.
@@ -89,7 +90,7 @@ void DextarMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
       home_offset_ = at_reference - raw_position_;
     provisional_home_ = true;
   }
-  if (switch_homing_.active) advanceSwitchHoming(readout.home_switch, now_ns);
+  if (switch_homing_.active) advanceSwitchHoming(readout, previous_raw, now_ns);
   readout.position += home_offset_;
   // The simulation's platform at the same instant as the encoders (write() steps the plant).
   truth_known_ = motors_.truePlatform(truth_);
@@ -103,6 +104,9 @@ void DextarMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
     setSetpoint({pose(hold_point_), archi::Pose::Zero(), archi::Pose::Zero()});
     if (!initialised()) fault("the motor angles have no platform position (|BD| > 2l)");
   }
+  // Homed on the switches in this cycle: the final move starts from the new estimate at once,
+  // so that whoever waits for the homing sees it homed only with the move under way.
+  if (final_move_pending_ && initialised()) startFinalMove();
   beginCycle(now_ns);
   setSetpoint(nextSetpoint(now_ns));
   const control::FiveBarControlOutput& out = controller_.step(
@@ -408,6 +412,9 @@ bool DextarMachine::startSwitchHoming(int client, std::uint64_t id, Reply& reply
   switch_homing_ = SwitchHoming{};
   switch_homing_.active = true;
   switch_homing_.start = raw_position_[0];
+  switch_homing_.client = client;
+  switch_homing_.id = id;
+  final_move_pending_ = false;
   jog_.start(pose(hold_point_));
   startMotion(client, id, MotionKind::kJog);
   // The search's first jog in this cycle already: the dead-man waits for no one else.
@@ -419,7 +426,23 @@ bool DextarMachine::startSwitchHoming(int client, std::uint64_t id, Reply& reply
   return true;
 }
 
-void DextarMachine::advanceSwitchHoming(std::uint32_t switches, std::int64_t now_ns) {
+void DextarMachine::latched(int m, std::int64_t now_ns) {
+  SwitchHoming& h = switch_homing_;
+  if (m == 0) {
+    h.motor = 1;
+    h.start = raw_position_[1];
+    event(link::EventLevel::kInfo, 0, "switch homing: motor 2 searching for its switch");
+    return;
+  }
+  // Both latched: the offsets apply once the jog has come to rest.
+  h.finishing = true;
+  link::Command stop{};
+  stop.axis = 3 + m;
+  takeJog(stop, now_ns);
+}
+
+void DextarMachine::advanceSwitchHoming(const drives::MotorReadout& readout,
+                                        const five_bar::Joints& previous_raw, std::int64_t now_ns) {
   SwitchHoming& h = switch_homing_;
   if (h.finishing) {
     // At rest again: the offsets apply, and the estimate starts afresh from them in this cycle
@@ -429,43 +452,82 @@ void DextarMachine::advanceSwitchHoming(std::uint32_t switches, std::int64_t now
       home_offset_[i] =
           config_.hardware.home_switch_position[static_cast<std::size_t>(i)] - h.latch[i];
     h.active = false;
-    markHomed("by switches");
+    markHomed(config_.hardware.home_use_index ? "on the switches and index pulses"
+                                              : "on the switches");
+    final_move_pending_ = config_.hardware.home_final_move;
     return;
   }
   const int m = h.motor;
   const double search = config_.hardware.home_search_velocity[static_cast<std::size_t>(m)];
-  const bool on = (switches & (1u << m)) != 0;
-  // A search that turns further than a whole turn has missed its switch.
-  if (!h.latching && std::abs(raw_position_[m] - h.start) > 2.0 * std::numbers::pi) {
-    h.active = false;
-    fault("motor %d: its home switch not found within a turn", m + 1);
-    return;
-  }
-  if (!h.latching && on) h.latching = true;
-  if (h.latching && !on) {
-    h.latch[m] = raw_position_[m];
-    h.latching = false;
-    if (m == 0) {
-      h.motor = 1;
-      h.start = raw_position_[1];
-      event(link::EventLevel::kInfo, 0, "switch homing: motor 2 searching for its switch");
-    } else {
-      // Both latched: the readings at the releases are the switches' positions, applied once
-      // the jog has come to rest.
-      h.finishing = true;
-      link::Command stop{};
-      stop.axis = 3 + m;
-      takeJog(stop, now_ns);
+  if (h.awaiting_index) {
+    if ((readout.index_fired & (1u << m)) != 0) {
+      // The count restarted at the index: the offset takes the jump, so the controller sees the
+      // motor where it was (less the motion of part of a period at the latch speed), and the
+      // index's own reading in the new count is the latch.
+      home_offset_[m] += previous_raw[m] - raw_position_[m];
+      h.latch[m] = readout.index_position[m];
+      h.awaiting_index = false;
+      latched(m, now_ns);
+      if (h.finishing) return;
+    } else if (std::abs(raw_position_[m] - h.index_start) > 2.0 * std::numbers::pi) {
+      h.active = false;
+      fault("motor %d: no index pulse within a turn after its home switch", m + 1);
       return;
     }
+  } else {
+    const bool on = (readout.home_switch & (1u << m)) != 0;
+    // A search that turns further than a whole turn has missed its switch.
+    if (!h.latching && std::abs(raw_position_[m] - h.start) > 2.0 * std::numbers::pi) {
+      h.active = false;
+      fault("motor %d: its home switch not found within a turn", m + 1);
+      return;
+    }
+    if (!h.latching && on) h.latching = true;
+    if (h.latching && !on) {
+      h.latching = false;
+      if (config_.hardware.home_use_index) {
+        if (!motors_.armIndex(m)) {
+          h.active = false;
+          fault("motor %d: hardware.home_use_index, but no index-enable wired to it", m + 1);
+          return;
+        }
+        h.awaiting_index = true;
+        h.index_start = raw_position_[m];
+      } else {
+        h.latch[m] = raw_position_[m];
+        latched(m, now_ns);
+        if (h.finishing) return;
+      }
+    }
   }
-  // Towards the switch at the search speed, back off it at a tenth of it (the latch).
+  // Towards the switch at the search speed, back off it (and on to the index) at a tenth of it.
+  const double velocity = config_.hardware.home_search_velocity[static_cast<std::size_t>(h.motor)];
   link::Command jog{};
   jog.axis = 3 + h.motor;
-  jog.velocity = h.latching
-                     ? -0.1 * search
-                     : config_.hardware.home_search_velocity[static_cast<std::size_t>(h.motor)];
+  jog.velocity = h.latching || h.awaiting_index ? -0.1 * search : velocity;
   takeJog(jog, now_ns);  // the machine's own refresh: the owner's heartbeat still rules
+}
+
+void DextarMachine::startFinalMove() {
+  final_move_pending_ = false;
+  const std::vector<double>& r = config_.hardware.reference_pose;
+  const Point goal(r[0], r[1]);
+  const double distance = (goal - hold_point_).norm();
+  if (distance < 1e-5) return;
+  // A quintic's peak speed is 1.875 times its mean: at half the (commissioned) jog speed.
+  const double speed = 0.5 * commissionedSpeed(settings_.jog_max_speed);
+  const double duration = std::clamp(1.875 * distance / speed, settings_.min_move_duration,
+                                     settings_.max_move_duration);
+  Reply reply{};
+  reply.status = link::ReplyStatus::kAccepted;
+  startMove(switch_homing_.client, switch_homing_.id, goal, trajectory::ProfileKind::kQuintic,
+            duration, reply);
+  if (reply.status != link::ReplyStatus::kAccepted)
+    event(link::EventLevel::kWarning, 0, "switch homing: no final move to (%.4f, %.4f) m: %s",
+          goal.x(), goal.y(), reply.text);
+  else
+    event(link::EventLevel::kInfo, 0, "switch homing: final move to (%.4f, %.4f) m in %.1f s",
+          goal.x(), goal.y(), duration);
 }
 
 trajectory::CartesianSetpoint DextarMachine::nextSetpoint(std::int64_t now_ns) {

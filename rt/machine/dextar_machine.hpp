@@ -48,7 +48,10 @@ class DextarMachine final : public MachineBase {
   bool homeAt(const double* pose, char* why, std::size_t size) override;
   bool startSwitchHoming(int client, std::uint64_t id, link::Reply& reply) override;
   /// One cycle of a switch homing: the motor jog it asks for, from this cycle's switches.
-  void advanceSwitchHoming(std::uint32_t switches, std::int64_t now_ns);
+  void advanceSwitchHoming(const drives::MotorReadout& readout,
+                           const five_bar::Joints& previous_raw, std::int64_t now_ns);
+  /// Motor `m` latched: the next motor's search, or (the last) the ramp down to rest.
+  void latched(int m, std::int64_t now_ns);
   void onJogStep(int client, const link::Command& c, link::Reply& reply) override;
   void onMoveTo(int client, const link::Command& c, link::Reply& reply) override;
   void onRunPreset(int client, const link::Command& c, link::Reply& reply) override;
@@ -101,15 +104,24 @@ class DextarMachine final : public MachineBase {
   five_bar::Joints raw_position_ = five_bar::Joints::Zero();
   bool provisional_home_ = false;
   /// LinuxCNC's sequence, a motor at a time: search towards the switch, back off slowly until it
-  /// releases (the latch: that reading is home_switch_position), then the next motor.
+  /// releases (the latch: that reading is home_switch_position), with home_use_index on slowly
+  /// to the encoder's index (then the index is home_switch_position), then the next motor; once
+  /// both are latched and at rest, the final move to the reference pose.
   struct SwitchHoming {
     bool active = false;
     int motor = 0;
     bool latching = false;
-    bool finishing = false;  ///< both latched: the jog ramps down, then the offsets apply
-    double start = 0.0;      ///< rad, the motor's raw reading when its search began
-    five_bar::Joints latch = five_bar::Joints::Zero();  ///< raw readings at each release
+    bool awaiting_index = false;  ///< released, the index armed: backing off until it comes
+    bool finishing = false;       ///< both latched: the jog ramps down, then the offsets apply
+    double start = 0.0;           ///< rad, the motor's raw reading when its search began
+    double index_start = 0.0;     ///< rad, the raw reading when the index was armed
+    five_bar::Joints latch = five_bar::Joints::Zero();  ///< raw readings at each latch
+    int client = -1;  ///< whose home command it is: the final move reports to it
+    std::uint64_t id = 0;
   } switch_homing_;
+  bool final_move_pending_ = false;  ///< homed by switches: the final move starts once estimated
+  /// LinuxCNC's final move: from the homed estimate to the reference pose.
+  void startFinalMove();
   bool truth_known_ = false;
   control::FiveBarController controller_;
   trajectory::CrossingTrajectory crossing_;

@@ -514,9 +514,14 @@ void MachineBase::setCommissioning(double share) {
 
 bool MachineBase::admitHomed(link::Reply& reply) {
   if (homed_) return true;
-  reject(reply, link::RejectReason::kBadState,
-         "not homed: put the robot at its reference pose and home it (nacelle-ctl home); "
-         "until then slow drive jogs only");
+  if (homing_method_ == link::HomingMethod::kSwitches)
+    reject(reply, link::RejectReason::kBadState,
+           "not homed: enable and home on the switches (nacelle-ctl home --switches); until "
+           "then slow drive jogs only");
+  else
+    reject(reply, link::RejectReason::kBadState,
+           "not homed: put the robot at its reference pose and home it (nacelle-ctl home); "
+           "until then slow drive jogs only");
   return false;
 }
 
@@ -1007,6 +1012,7 @@ void MachineBase::fillStatus(link::Status& st, std::int64_t now_ns,
   st.estop_requests_seen = estop_requests_seen_;
   st.commissioning = commissioning_;
   st.homed = homed_ ? 1u : 0u;
+  st.homing = homing_method_;
 }
 
 }  // namespace nacelle::machine

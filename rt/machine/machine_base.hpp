@@ -52,9 +52,10 @@ class MachineBase {
   /// Incremental encoders (hardware.homing: reference-pose): the machine starts not homed,
   /// taking the robot to rest at its reference pose, with slow drive-space jogs only and no
   /// moves until homed (kHome). Before the first cycle.
-  void requireHoming() {
+  void requireHoming(link::HomingMethod method = link::HomingMethod::kReferencePose) {
     needs_homing_ = true;
     homed_ = false;
+    homing_method_ = method;
   }
   bool homed() const { return homed_; }
   /// The thread that runs the cycles missed `gap_ns` of them (a HAL thread stopped or starved):
@@ -451,6 +452,7 @@ class MachineBase {
   int estop_slot_ = -1;
   bool orphaned_ = false;
   bool needs_homing_ = false, homed_ = true;
+  link::HomingMethod homing_method_ = link::HomingMethod::kAbsolute;
   std::uint32_t switch_min_open_ = 0, switch_max_open_ = 0;
   link::EstopSource estop_source_ = link::EstopSource::kNone;
   /// The segment guard's handle (-1: none) and the repairs of the file it had made when the

@@ -314,10 +314,12 @@ NACELLE_MACHINE_PINS = {"estop-ok": "bit", "enabled": "bit", "fault": "bit", "wa
                         "state": "s32", "overruns": "u32"}
 NACELLE_AMPLIFIER_PINS = {"velocity-fb": "float", "amp-enable": "bit", "amp-ready": "bit",
                           "amp-fault": "bit", "amp-fault-reset": "bit", "position-scale": "float",
-                          "position-offset": "float", "command-scale": "float"}
+                          "position-offset": "float", "command-scale": "float",
+                          "limit-min": "bit", "limit-max": "bit"}
 NACELLE_ROBOTS = {  # robot= : the amplifier kind, how many, its command and position pins
     "archi": ("drive", 4, {"force-cmd": "float", "position-fb": "float"}),
-    "dextar": ("motor", 2, {"torque-cmd": "float", "angle-fb": "float"}),
+    "dextar": ("motor", 2, {"torque-cmd": "float", "angle-fb": "float", "home-sw": "bit",
+                            "index-enable": "bit"}),
 }
 NACELLE_FUNCTION = "nacelle.update"
 

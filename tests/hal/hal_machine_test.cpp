@@ -19,8 +19,11 @@
 #include <thread>
 #include <vector>
 
+#include "config/dextar_config.hpp"
+#include "config/resource_paths.hpp"
 #include "integration/ctl_run.hpp"
 #include "link/link_client.hpp"
+#include "robots/five_bar/five_bar_kinematics.hpp"
 #include "trajectory/archi_paper_move.hpp"
 
 namespace nacelle {
@@ -44,7 +47,10 @@ class HalMachine {
       : name_(name), log_(::testing::TempDir() + name + "-hal.log") {
     std::vector<std::string> args = {"--name", name};
     args.insert(args.end(), options.begin(), options.end());
-    args.push_back(std::string(NACELLE_SOURCE_DIR) + "/resources/hal/" + hal_file);
+    // A shipped file by name, or a test's own by its path.
+    args.push_back(hal_file.front() == '/'
+                       ? hal_file
+                       : std::string(NACELLE_SOURCE_DIR) + "/resources/hal/" + hal_file);
     pid_ = testing::spawn(NACELLE_HAL_PATH, args, log_);
   }
   ~HalMachine() { stop(); }
@@ -561,6 +567,83 @@ TEST(HalMachine, DextarCrossesTheSingularityThroughHal) {
   const link::Status s = hal.status();
   EXPECT_EQ(s.last_motion_result, 1u) << "done: " << out << err;
   EXPECT_NEAR(s.pose[1], 0.15, 2e-3) << "back at P0 after crossing twice";
+}
+
+TEST(HalMachine, DextarHomesOnItsSwitchesAndIndexPulsesThroughHalThenMovesToItsReferencePoint) {
+  REQUIRE_HAL();
+  const std::string name = uniqueName("swhome");
+  // The robot rests away from its reference point (0, 0.15), its encoders powered up anywhere;
+  // each switch a few degrees above where its motor rests, its index 0.01 rad below the release.
+  const config::DextarConfig nominal =
+      config::loadDextarConfig(config::defaultRobotConfig("dextar"));
+  const five_bar::FiveBarKinematics kinematics(nominal.model);
+  five_bar::Joints q0, at_reference;
+  ASSERT_TRUE(kinematics.inverse(five_bar::Point(0.02, 0.14), q0));
+  ASSERT_TRUE(kinematics.inverse(five_bar::Point(0.0, 0.15), at_reference));
+  const double switch_at[2] = {q0[0] + 0.05, q0[1] + 0.04};
+  const double index_at[2] = {switch_at[0] - 0.01, switch_at[1] - 0.01};
+  const double shift[2] = {0.37, -0.52};
+  char text[512];
+  std::snprintf(text, sizeof text,
+                "  homing: switches\n"
+                "  home_switch_position: {value: [%.9f, %.9f], unit: rad, source: assumed}\n"
+                "  home_search_velocity: {value: [0.2, 0.2], unit: rad/s, source: assumed}\n"
+                "  home_use_index: true\n",
+                index_at[0], index_at[1]);
+  std::string yaml =
+      testing::readFile(std::string(NACELLE_SOURCE_DIR) + "/resources/robots/dextar.yaml");
+  const std::size_t backend = yaml.find("  backend: sim\n");
+  ASSERT_NE(backend, std::string::npos);
+  yaml.insert(backend + 15, text);
+  const std::string config = ::testing::TempDir() + name + ".yaml";
+  { std::ofstream(config) << yaml; }
+  std::string hal_text =
+      testing::readFile(std::string(NACELLE_SOURCE_DIR) + "/resources/hal/dextar-sim.hal");
+  const std::string load = "robot=dextar config=$(NACELLE_CONFIG)";
+  const std::size_t load_at = hal_text.find(load);
+  ASSERT_NE(load_at, std::string::npos);
+  hal_text.insert(load_at + load.size(), " home=0.02,0.14");
+  const std::size_t start_at = hal_text.rfind("\nstart");
+  ASSERT_NE(start_at, std::string::npos);
+  std::string setps;
+  for (int i = 0; i < 2; ++i) {
+    const std::string motor = "nacelle_sim_robot.motor." + std::to_string(i + 1);
+    setps += "setp " + motor + ".home-switch-at " + std::to_string(switch_at[i]) + "\n";
+    setps += "setp " + motor + ".index-at " + std::to_string(index_at[i]) + "\n";
+    setps += "setp " + motor + ".encoder-shift " + std::to_string(shift[i]) + "\n";
+  }
+  hal_text.insert(start_at + 1, setps);
+  const std::string hal_file = ::testing::TempDir() + name + ".hal";
+  { std::ofstream(hal_file) << hal_text; }
+
+  HalMachine hal(hal_file, name, {"--config", config});
+  ASSERT_TRUE(hal.ready()) << hal.log();
+  link::Status s = hal.status();
+  EXPECT_EQ(s.homed, 0u);
+  EXPECT_EQ(s.homing, link::HomingMethod::kSwitches);
+  std::string err, out;
+  EXPECT_EQ(ctl({"--name", name, "preset", "dextar-crossing"}, &err), 1);
+  ASSERT_EQ(ctl({"--name", name, "enable"}, &err), 0) << err;
+  EXPECT_EQ(ctl({"--name", name, "preset", "dextar-crossing"}, &err), 1);
+  EXPECT_NE(err.find("home --switches"), std::string::npos) << err;
+  ASSERT_EQ(ctl({"--name", name, "home", "--switches"}, &err, &out), 0) << err << out;
+  EXPECT_NE(out.find("homed on the switches"), std::string::npos) << out;
+  s = hal.status();
+  EXPECT_EQ(s.homed, 1u);
+  EXPECT_EQ(s.state, link::MachineState::kEnabled) << s.fault;
+  EXPECT_NEAR(s.pose[0], 0.0, 1e-3) << "the final move to the reference point";
+  EXPECT_NEAR(s.pose[1], 0.15, 1e-3);
+  // In truth too: past its index each simulated encoder reads the true angle less the index's.
+  for (int i = 0; i < 2; ++i) {
+    const std::string motor = "nacelle_sim_robot.motor." + std::to_string(i + 1);
+    EXPECT_EQ(hal.getp(motor + ".index-enable"), "FALSE") << "the index came and cleared it";
+    const double reads = std::strtod(hal.getp(motor + ".angle").c_str(), nullptr);
+    EXPECT_NEAR(reads + index_at[i], at_reference[i], 2e-3) << "motor " << i + 1;
+  }
+  // The crossing, now that it is homed.
+  EXPECT_EQ(ctl({"--name", name, "preset", "dextar-crossing"}, &err, &out), 0) << err << out;
+  std::filesystem::remove(config);
+  std::filesystem::remove(hal_file);
 }
 
 TEST(HalMachine, BadLoadsFailWithTheirReasonAndLeaveNothing) {

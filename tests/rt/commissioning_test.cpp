@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "robots/five_bar/five_bar_kinematics.hpp"
@@ -201,72 +202,116 @@ std::string eventsOf(const Rig& rig) {
   return out;
 }
 
-/// DexTAR's simulated motors behind incremental encoders (each reads its true angle plus an
-/// unknown offset) with a home switch per motor, pressed from `switch_at` on (a cam).
-class SwitchedMotors final : public drives::MotorInterface {
- public:
-  SwitchedMotors(const five_bar::FiveBarModel& model, const plant::FiveBarPlantParameters& plant,
-                 double period, const five_bar::Point& start)
-      : motors_(model, plant, period, start) {}
+using SwitchRig = testing::BasicMachineRig<config::DextarConfig, drives::SimulatedDextarMotors,
+                                           machine::DextarMachine, machine::DextarMachineSettings,
+                                           five_bar::Point>;
 
-  drives::MotorReadout read() override {
-    drives::MotorReadout r = motors_.read();
+/// A DexTAR config homed on switches a few degrees on from where the motors rest at `start`,
+/// searched for upwards; with `index`, an index mark 0.01 rad below each switch's release.
+struct SwitchSetup {
+  config::DextarConfig config = config::loadDextarConfig(config::defaultRobotConfig("dextar"));
+  five_bar::Point start{0.02, 0.14};  // away from the reference point (0, 0.15) assumed unhomed
+  double switch_at[2] = {}, index_at[2] = {};
+
+  explicit SwitchSetup(bool index, bool final_move) {
+    five_bar::Joints q0;
+    EXPECT_TRUE(five_bar::FiveBarKinematics(config.model).inverse(start, q0));
     for (int i = 0; i < 2; ++i) {
-      if (r.position[i] >= switch_at[i]) r.home_switch |= 1u << i;
-      r.position[i] += encoder_offset[i];
+      switch_at[i] = q0[i] + (i == 0 ? 0.05 : 0.04);
+      index_at[i] = switch_at[i] - 0.01;
     }
-    return r;
+    config.hardware.reference_homing = true;
+    config.hardware.switch_homing = true;
+    config.hardware.home_use_index = index;
+    config.hardware.home_final_move = final_move;
+    // With the index, what the config gives is where the index is.
+    const double* at = index ? index_at : switch_at;
+    config.hardware.home_switch_position = {at[0], at[1]};
+    config.hardware.home_search_velocity = {0.2, 0.2};
   }
-  void write(const five_bar::Joints& torque, bool enabled) override {
-    motors_.write(torque, enabled);
+  /// The switches and index marks on the simulated motors, whose incremental encoders powered
+  /// up reading anything.
+  void wire(SwitchRig& rig, bool index_wired = true) const {
+    plant::SimulatedHoming h;
+    h.switches = true;
+    h.index = index_wired;
+    h.switch_at = {switch_at[0], switch_at[1]};
+    h.index_at = {index_at[0], index_at[1]};
+    h.encoder_shift = {0.37, -0.52};
+    rig.drives_.setHoming(h);
+    rig.machine_.requireHoming(link::HomingMethod::kSwitches);
   }
-  bool truePlatform(five_bar::Point& p) const override { return motors_.truePlatform(p); }
-
-  double switch_at[2] = {10.0, 10.0};        ///< rad, true angles
-  double encoder_offset[2] = {0.37, -0.52};  ///< rad: where the encoders powered up
- private:
-  drives::SimulatedDextarMotors motors_;
 };
 
-TEST(Homing, DextarHomesOnItsSwitchesAMotorAtATime) {
-  config::DextarConfig config = config::loadDextarConfig(config::defaultRobotConfig("dextar"));
-  // Away from the reference point (0, 0.15) the unhomed machine assumes.
-  const five_bar::Point start(0.02, 0.14);
-  five_bar::Joints q0;
-  ASSERT_TRUE(five_bar::FiveBarKinematics(config.model).inverse(start, q0));
-  // Each switch a few degrees on from where the motor rests, searched for upwards.
-  const double switch_at[2] = {q0[0] + 0.05, q0[1] + 0.04};
-  config.hardware.reference_homing = true;
-  config.hardware.switch_homing = true;
-  config.hardware.home_switch_position = {switch_at[0], switch_at[1]};
-  config.hardware.home_search_velocity = {0.2, 0.2};
-  testing::BasicMachineRig<config::DextarConfig, SwitchedMotors, machine::DextarMachine,
-                           machine::DextarMachineSettings, five_bar::Point>
-      rig(config, start);
-  rig.drives_.switch_at[0] = switch_at[0];
-  rig.drives_.switch_at[1] = switch_at[1];
-  rig.machine_.requireHoming();
+/// Enables, homes on the switches and runs until the homing (and its final move) ended.
+link::Status homeOnSwitches(SwitchRig& rig) {
   rig.run(5);
-  ASSERT_EQ(rig.status().homed, 0u);
-  EXPECT_GT(std::hypot(rig.status().pose[0] - start.x(), rig.status().pose[1] - start.y()), 0.01)
-      << "unhomed, the estimate is the reference point, not where the robot is";
-  ASSERT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
+  EXPECT_EQ(rig.status().homed, 0u);
+  EXPECT_EQ(rig.status().homing, link::HomingMethod::kSwitches);
+  EXPECT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
   link::Command home_on_switches = command(CommandType::kHome);
   home_on_switches.flags = 1;
   const link::Reply started = rig.request(home_on_switches);
-  ASSERT_EQ(started.status, ReplyStatus::kAccepted) << started.text;
-  // Search, latch, next motor, rest: a few seconds of the robot's time.
-  for (int i = 0; i < 8000 && rig.status().homed == 0; ++i) rig.run();
-  const link::Status s = rig.status();
+  EXPECT_EQ(started.status, ReplyStatus::kAccepted) << started.text;
+  // Search, latch (and index), next motor, rest, the final move: seconds of the robot's time.
+  for (int i = 0; i < 12000; ++i) {
+    rig.run();
+    const link::Status s = rig.status();
+    if (s.state == MachineState::kFault) break;
+    if (s.homed == 1 && s.state == MachineState::kEnabled) break;
+  }
+  return rig.status();
+}
+
+TEST(Homing, DextarHomesOnItsSwitchesAMotorAtATimeThenMovesToItsReferencePoint) {
+  const SwitchSetup setup(false, true);
+  SwitchRig rig(setup.config, setup.start);
+  setup.wire(rig);
+  rig.run(5);
+  EXPECT_GT(
+      std::hypot(rig.status().pose[0] - setup.start.x(), rig.status().pose[1] - setup.start.y()),
+      0.01)
+      << "unhomed, the estimate is the reference point, not where the robot is";
+  const link::Status s = homeOnSwitches(rig);
   ASSERT_EQ(s.homed, 1u) << s.fault << eventsOf(rig);
   EXPECT_EQ(s.state, MachineState::kEnabled) << s.fault;
-  // The estimate is the platform's true position now, whatever the encoders powered up to.
+  EXPECT_EQ(s.last_motion_result, 1u) << "the final move done";
+  // LinuxCNC's final move: at the reference point, by the estimate and in truth.
   five_bar::Point truth;
   ASSERT_TRUE(rig.drives_.truePlatform(truth));
-  EXPECT_NEAR(s.pose[0], truth.x(), 1e-3);
-  EXPECT_NEAR(s.pose[1], truth.y(), 1e-3);
+  EXPECT_NEAR(s.pose[0], 0.0, 1e-4);
+  EXPECT_NEAR(s.pose[1], 0.15, 1e-4);
+  EXPECT_NEAR(truth.x(), 0.0, 1e-3) << "the estimate is the platform's true position";
+  EXPECT_NEAR(truth.y(), 0.15, 1e-3);
   EXPECT_EQ(rig.request(testing::moveTo(0.0, 0.14, 0.0, 1.0)).status, ReplyStatus::kAccepted)
       << "moves once homed";
+}
+
+TEST(Homing, WithTheIndexTheLatchIsTheIndexPulseAfterTheSwitch) {
+  const SwitchSetup setup(true, false);
+  SwitchRig rig(setup.config, setup.start);
+  setup.wire(rig);
+  const link::Status s = homeOnSwitches(rig);
+  ASSERT_EQ(s.homed, 1u) << s.fault << eventsOf(rig);
+  EXPECT_NE(eventsOf(rig).find("homed: on the switches and index pulses"), std::string::npos);
+  five_bar::Point truth;
+  ASSERT_TRUE(rig.drives_.truePlatform(truth));
+  // No final move: where the last latch left it. The estimate is the truth to a fraction of a
+  // millimetre: latched at the switches instead, the offsets would be 0.01 rad out.
+  EXPECT_NEAR(s.pose[0], truth.x(), 2e-4);
+  EXPECT_NEAR(s.pose[1], truth.y(), 2e-4);
+  EXPECT_GT(std::hypot(truth.x() - 0.0, truth.y() - 0.15), 0.005) << "no final move";
+}
+
+TEST(Homing, AnIndexThatIsNotWiredFaultsNamingTheMotor) {
+  const SwitchSetup setup(true, true);
+  SwitchRig rig(setup.config, setup.start);
+  setup.wire(rig, false);
+  const link::Status s = homeOnSwitches(rig);
+  EXPECT_EQ(s.state, MachineState::kFault);
+  EXPECT_EQ(s.homed, 0u);
+  EXPECT_NE(std::string(s.fault).find("motor 1: hardware.home_use_index"), std::string::npos)
+      << s.fault;
 }
 
 TEST(Homing, ArchisCarriagesCannotHomeOnSwitchesAlone) {

@@ -20,6 +20,7 @@
 #include "panels/home_dialog.hpp"
 #include "panels/jog_panel.hpp"
 #include "panels/value_field.hpp"
+#include "robots/five_bar/five_bar_kinematics.hpp"
 #include "support/console_fixture.hpp"
 #include "units/angles.hpp"
 #include "window/direction_check_window.hpp"
@@ -315,6 +316,80 @@ TEST_F(DextarBringUp, HomeAsksForAPointAndTheDirectionCheckForTwoMotors) {
       << machine->messageText().toStdString();
   EXPECT_TRUE(machine->messageText().contains("motor offsets moved by"))
       << machine->messageText().toStdString();
+}
+
+// ---- DexTAR homed on its switches, the simulated lab's switches and index marks ----------
+
+/// The shipped DexTAR config homed on switches with index pulses, and the simulation's switches
+/// a few degrees above where the motors rest at (0.02, 0.14), each index 0.01 rad below.
+std::string switchHomingConfig() {
+  const config::DextarConfig nominal =
+      config::loadDextarConfig(config::defaultRobotConfig("dextar"));
+  five_bar::Joints q0;
+  EXPECT_TRUE(five_bar::FiveBarKinematics(nominal.model).inverse({0.02, 0.14}, q0));
+  const double switch_at[2] = {q0[0] + 0.05, q0[1] + 0.04};
+  const double index_at[2] = {switch_at[0] - 0.01, switch_at[1] - 0.01};
+  std::string text = nacelle::testing::readFile(config::defaultRobotConfig("dextar").string());
+  char hardware[400], simulation[400];
+  std::snprintf(hardware, sizeof hardware,
+                "  homing: switches\n"
+                "  home_switch_position: {value: [%.9f, %.9f], unit: rad, source: assumed}\n"
+                "  home_search_velocity: {value: [0.2, 0.2], unit: rad/s, source: assumed}\n"
+                "  home_use_index: true\n",
+                index_at[0], index_at[1]);
+  std::snprintf(simulation, sizeof simulation,
+                "  home_switch_at: {value: [%.9f, %.9f], unit: rad, source: assumed}\n"
+                "  index_at: {value: [%.9f, %.9f], unit: rad, source: assumed}\n"
+                "  encoder_shift: {value: [0.37, -0.52], unit: rad, source: assumed}\n",
+                switch_at[0], switch_at[1], index_at[0], index_at[1]);
+  const std::string backend = "  backend: sim\n";
+  text.insert(text.find(backend) + backend.size(), hardware);
+  const std::string section = "simulation:\n";
+  text.insert(text.find(section) + section.size(), simulation);
+  const std::string file =
+      ::testing::TempDir() + nacelle::testing::uniqueName("switch-homing") + ".yaml";
+  std::ofstream(file) << text;
+  return file;
+}
+
+class DextarSwitchHoming : public ConsoleFixture {
+ protected:
+  void SetUp() override {
+    config_ = switchHomingConfig();
+    startDextarConsole({1366, 768}, false, {"--config", config_, "--home", "0.02,0.14"});
+  }
+  void TearDown() override { std::filesystem::remove(config_); }
+
+  std::string config_;
+};
+
+TEST_F(DextarSwitchHoming, HomeOnSwitchesRunsTheSequenceAndEndsAtTheReferencePoint) {
+  MachinePanel* machine = window_->machinePanel();
+  ASSERT_TRUE(waitFor([&] { return machine->homeButton()->isVisible(); }, 2s));
+  EXPECT_EQ(connection_->status().homing, link::HomingMethod::kSwitches);
+  QTest::mouseClick(machine->homeButton(), Qt::LeftButton);
+  HomeDialog* dialog = machine->homeDialog();
+  ASSERT_NE(dialog, nullptr);
+  EXPECT_EQ(dialog->windowTitle(), "Home on the switches");
+  EXPECT_EQ(dialog->field(0), nullptr) << "nothing to type";
+  EXPECT_EQ(dialog->homeButton()->objectName(), "homeSwitchesButton");
+  // With the motors off it is refused, saying why, in the dialog.
+  QTest::mouseClick(dialog->homeButton(), Qt::LeftButton);
+  EXPECT_TRUE(dialog->replyText().contains("needs the drives enabled"))
+      << dialog->replyText().toStdString();
+  enable();
+  QTest::mouseClick(dialog->homeButton(), Qt::LeftButton);
+  EXPECT_TRUE(dialog->replyText().startsWith("homing:")) << dialog->replyText().toStdString();
+  ASSERT_TRUE(waitFor([&] { return connection_->status().homed == 1u; }, 15s))
+      << machine->messageText().toStdString();
+  ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 10s))
+      << "the final move ends";
+  EXPECT_FALSE(dialog->isVisible()) << "homed: nothing left to do in it";
+  EXPECT_FALSE(machine->homeButton()->isVisible());
+  EXPECT_EQ(machine->messageText(), "homed on the switches");
+  const link::Status s = connection_->status();
+  EXPECT_NEAR(s.pose[0], 0.0, 1e-3) << "at the reference point";
+  EXPECT_NEAR(s.pose[1], 0.15, 1e-3);
 }
 
 }  // namespace

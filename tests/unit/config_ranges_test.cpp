@@ -122,6 +122,31 @@ TEST(ConfigRanges, DextarValuesAreRefusedByKeyAndLine) {
        // A 1 g platform on the shipped chains: a mode of 7 kHz, 140 sub-steps a cycle.
        {"platform_mass: {value: 0.51", "platform_mass: {value: 0.001",
         "loop_stiffness.distal_link_axial: the chains' stiffness"}});
+  // Switch homing's keys, and the simulated lab's switches.
+  const std::string switches =
+      "  backend: sim\n  homing: switches\n"
+      "  home_switch_position: {value: [1.9, 1.2], unit: rad, source: assumed}\n"
+      "  home_search_velocity: {value: [0.2, -0.2], unit: rad/s, source: assumed}\n";
+  expectAll("dextar",
+            {{"  backend: sim\n", "  backend: sim\n  homing: switches\n",
+              "hardware.homing: switches needs hardware.home_switch_position"},
+             {"  backend: sim\n", switches, "loaded"},
+             {"  backend: sim\n", switches + "  home_use_index: true\n", "loaded"},
+             {"  backend: sim\n", switches + "  home_use_index: maybe\n",
+              "hardware.home_use_index: expected false or true"},
+             {"  backend: sim\n", "  backend: sim\n  home_final_move: false\n",
+              "hardware.home_final_move: applies to hardware.homing: switches only"},
+             {"  backend: sim\n",
+              "  backend: sim\n  homing: switches\n"
+              "  home_switch_position: {value: [1.9, 1.2], unit: rad, source: assumed}\n"
+              "  home_search_velocity: {value: [0.2, 0], unit: rad/s, source: assumed}\n",
+              "hardware.home_search_velocity: 2: 0 never reaches the switch"},
+             {"simulation:\n",
+              "simulation:\n  home_switch_at: {value: [1.9], unit: rad, source: assumed}\n",
+              "simulation.home_switch_at: expected a list of 2"},
+             {"simulation:\n",
+              "simulation:\n  index_at: {value: [1.9, .nan], unit: rad, source: assumed}\n",
+              "simulation.index_at"}});
   // All six terms at the top of their range: the plant would need thousands of sub-steps a
   // cycle.
   std::string text = readWholeFile(defaultRobotConfig("dextar").string());

@@ -13,36 +13,47 @@
 
 namespace nacelle::ui {
 
-HomeDialog::HomeDialog(link::RobotKind robot, QWidget* parent) : QDialog(parent) {
+HomeDialog::HomeDialog(link::RobotKind robot, link::HomingMethod method, QWidget* parent)
+    : QDialog(parent), method_(method) {
   const bool dextar = robot == link::RobotKind::kDextar;
+  const bool switches = method == link::HomingMethod::kSwitches;
   setObjectName("homeDialog");
-  setWindowTitle("Home by reference pose");
+  setWindowTitle(switches ? "Home on the switches" : "Home by reference pose");
   // Not modal, not even to its window: the E-STOP and Esc must keep working while it is open.
   setWindowModality(Qt::NonModal);
   setModal(false);
   auto* how = new QLabel(
-      dextar ? "Put the robot at its fixture with the motors off, enter the fixture point, Home."
-             : "Put the robot at its fixture with the drives off, enter the fixture pose, Home.",
+      switches
+          ? "Enable the motors. Each motor in turn then searches for its home switch (at most a "
+            "fifth of its torque), backs off slowly until it releases (and on to its index "
+            "pulse where the config says so); then the robot moves to its reference point. "
+            "Abort or E-STOP stops it at any time."
+      : dextar ? "Put the robot at its fixture with the motors off, enter the fixture point, Home."
+               : "Put the robot at its fixture with the drives off, enter the fixture pose, Home.",
       this);
   how->setWordWrap(true);
-  // The pose's own units, as the robot config's reference_pose and nacelle-ctl home take it.
-  // The range is the config's; whether the fixture is reachable is nacelle-rt's to say.
-  fields_[0] = new ValueField("x", "m", -10.0, 10.0, 4, this);
-  fields_[1] = new ValueField("y", "m", -10.0, 10.0, 4, this);
-  if (!dextar)
-    fields_[2] = new ValueField("θ", "rad", -2 * std::numbers::pi, 2 * std::numbers::pi, 4, this);
   auto* form = new QFormLayout;
-  const char* names[3] = {"fixture x", "fixture y", "fixture θ"};
-  for (int i = 0; i < 3; ++i) {
-    if (fields_[i] == nullptr) continue;
-    fields_[i]->setObjectName(QString("homePose%1").arg(i));
-    fields_[i]->setSingleStep(0.001);
-    form->addRow(names[i], fields_[i]);
+  if (!switches) {
+    // The pose's own units, as the robot config's reference_pose and nacelle-ctl home take it.
+    // The range is the config's; whether the fixture is reachable is nacelle-rt's to say.
+    fields_[0] = new ValueField("x", "m", -10.0, 10.0, 4, this);
+    fields_[1] = new ValueField("y", "m", -10.0, 10.0, 4, this);
+    if (!dextar)
+      fields_[2] = new ValueField("θ", "rad", -2 * std::numbers::pi, 2 * std::numbers::pi, 4, this);
+    const char* names[3] = {"fixture x", "fixture y", "fixture θ"};
+    for (int i = 0; i < 3; ++i) {
+      if (fields_[i] == nullptr) continue;
+      fields_[i]->setObjectName(QString("homePose%1").arg(i));
+      fields_[i]->setSingleStep(0.001);
+      form->addRow(names[i], fields_[i]);
+    }
   }
-  home_ = new QPushButton("Home", this);
-  home_->setObjectName("homeButton");
-  home_->setToolTip(
-      "The drive offsets follow from this pose's inverse kinematics; drives off only");
+  home_ = new QPushButton(switches ? "Home on switches" : "Home", this);
+  home_->setObjectName(switches ? "homeSwitchesButton" : "homeButton");
+  home_->setToolTip(switches
+                        ? "Motors enabled and at rest: motor 1, then motor 2, then the final move"
+                        : "The drive offsets follow from this pose's inverse kinematics; drives "
+                          "off only");
   home_->setDefault(true);
   auto* buttons = new QDialogButtonBox(this);
   buttons->addButton(home_, QDialogButtonBox::AcceptRole);
@@ -58,7 +69,7 @@ HomeDialog::HomeDialog(link::RobotKind robot, QWidget* parent) : QDialog(parent)
   // The button box would accept() and close on Home; whether it closes is the reply's to say.
   connect(home_, &QPushButton::clicked, this, &HomeDialog::onHome);
   connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::close);
-  setMinimumWidth(340);
+  setMinimumWidth(switches ? 420 : 340);
 }
 
 void HomeDialog::setPose(const double (&pose)[3]) {
@@ -83,6 +94,10 @@ QString HomeDialog::replyText() const {
 }
 
 void HomeDialog::onHome() {
+  if (method_ == link::HomingMethod::kSwitches) {
+    emit homeOnSwitchesRequested();
+    return;
+  }
   for (const ValueField* f : fields_)
     if (f != nullptr && !f->acceptable()) return showReply(f->problem(), false);
   emit homeRequested();

@@ -174,9 +174,17 @@ void MachinePanel::send(int type) {
 }
 
 void MachinePanel::openHomeDialog() {
+  const link::HomingMethod method = rt_.status().homing;
+  // A nacelle-rt started again on another config homes another way: a dialog for that.
+  if (home_dialog_ != nullptr && home_dialog_->method() != method) {
+    home_dialog_->deleteLater();
+    home_dialog_ = nullptr;
+  }
   if (home_dialog_ == nullptr) {
-    home_dialog_ = new HomeDialog(robot_, this);
+    home_dialog_ = new HomeDialog(robot_, method, this);
     connect(home_dialog_, &HomeDialog::homeRequested, this, &MachinePanel::home);
+    connect(home_dialog_, &HomeDialog::homeOnSwitchesRequested, this,
+            &MachinePanel::homeOnSwitches);
   }
   // Open already: what the operator typed stays.
   if (!home_dialog_->isVisible()) home_dialog_->setPose(rt_.status().pose);
@@ -198,6 +206,21 @@ void MachinePanel::home() {
   // Its work done: the reply ("at (x, y, θ), drive offsets moved by …") stays in the panel.
   showMessage(QString("homed %1").arg(r.text), kHomedColour);
   home_dialog_->close();
+}
+
+void MachinePanel::homeOnSwitches() {
+  link::Command c{};
+  c.type = link::CommandType::kHome;
+  c.flags = 1;
+  const link::Reply r = request(c);
+  if (r.status != link::ReplyStatus::kAccepted) {
+    home_dialog_->showReply(QString("refused: %1").arg(r.text), false);
+    return;
+  }
+  // A motion of seconds: the dialog stays, saying so, until the status reads homed.
+  switch_homing_ = true;
+  home_dialog_->showReply("homing: motor 1, then motor 2, then the final move…", true);
+  showMessage("homing on the switches…", kHomedColour);
 }
 
 void MachinePanel::refresh() {
@@ -228,6 +251,9 @@ void MachinePanel::refresh() {
             ? QString("latched by %1; Reset to leave it")
                   .arg(QString::fromStdString(link::estopSourceText(s)))
         : s.recovery != 0 ? QString("enabled beyond a soft limit: only slow jogs back inside")
+        : s.homed == 0 && s.homing == link::HomingMethod::kSwitches
+            ? QString("not homed: slow drive jogs only, no moves; enable, then Home… on the "
+                      "switches")
         : s.homed == 0
             ? QString("not homed: slow drive jogs only, no moves; with the drives off, put the "
                       "robot at its fixture and Home…")
@@ -254,6 +280,17 @@ void MachinePanel::refresh() {
   // Homed meanwhile (by nacelle-ctl, say): nothing is left to type.
   if (up && s.homed != 0 && home_dialog_ != nullptr && home_dialog_->isVisible())
     home_dialog_->close();
+  if (switch_homing_ && up && s.homed != 0) {
+    switch_homing_ = false;
+    showMessage("homed on the switches", kHomedColour);
+  } else if (switch_homing_ &&
+             (!up || state == link::MachineState::kFault || state == link::MachineState::kEstop ||
+              state == link::MachineState::kDisabled)) {
+    // The fault's own text takes the line; the dialog says the homing did not end.
+    switch_homing_ = false;
+    if (home_dialog_ != nullptr)
+      home_dialog_->showReply("switch homing did not end: not homed", false);
+  }
   const bool commissioning = s.commissioning > 0.0;
   commissioning_->setText(commissioning ? "Leave commissioning mode (full limits)"
                                         : "Enter commissioning mode");

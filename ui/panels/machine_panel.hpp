@@ -56,6 +56,8 @@ class MachinePanel : public QWidget {
   link::Reply request(const link::Command& c);
   /// Sends the Home dialog's pose; the reply goes to the message line and the dialog.
   void home();
+  /// Starts the switch homing (kHome, flags 1); the dialog stays open until homed.
+  void homeOnSwitches();
   void showMessage(const QString& text, const QColor& colour);
 
   RtConnection& rt_;
@@ -71,6 +73,7 @@ class MachinePanel : public QWidget {
   QAction* commissioning_;
   link::RobotKind robot_;
   HomeDialog* home_dialog_ = nullptr;
+  bool switch_homing_ = false;  ///< a switch homing this panel started has not ended
 };
 
 }  // namespace nacelle::ui
