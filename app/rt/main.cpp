@@ -48,7 +48,10 @@ nlohmann::json figuresJson(const nacelle::link::TimingFigures& f) {
 /// (`parent_pid` > 0) and the segment's file, without which no client (nor the e-stop) can
 /// reach it. Once either is gone, the robot makes a controlled stop and this process exits.
 void keepHouse(nacelle::link::SegmentOwner& owner, const std::atomic<bool>& done,
-               std::int32_t parent_pid) {
+               std::int32_t parent_pid,
+               const std::atomic<const nacelle::machine::MachineBase*>& machine) {
+  std::uint64_t reported_header_repairs = 0;
+  auto next_header_report = std::chrono::steady_clock::now();
   using nacelle::link::Event;
   const nacelle::link::Segment& segment = owner.segment();
   nacelle::link::RingReader<nacelle::link::BroadcastRing<Event, nacelle::link::kEventSlots>, Event>
@@ -89,6 +92,20 @@ void keepHouse(nacelle::link::SegmentOwner& owner, const std::atomic<bool>& done
           reader.corruptions());
       reported_corruptions = reader.corruptions();
       next_corruption_report = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    }
+    // From the machine itself, not its event: a scribbler that overwrote the header has
+    // likely scribbled the event ring's indices too.
+    if (const nacelle::machine::MachineBase* m = machine.load(std::memory_order_acquire)) {
+      const std::uint64_t repairs = m->headerRepairs();
+      if (repairs != reported_header_repairs &&
+          std::chrono::steady_clock::now() >= next_header_report) {
+        next_header_report = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+        spdlog::error(
+            "segment header overwritten by another process ({} times so far): restored, robot "
+            "stopped",
+            repairs);
+        reported_header_repairs = repairs;
+      }
     }
     if (finishing) return;
     if (owner.keepWhole())
@@ -297,7 +314,9 @@ int main(int argc, char** argv) {
   sigaction(SIGHUP, &action, nullptr);  // its terminal closed: a controlled stop, not a crash
 
   std::atomic<bool> logging_done{false};
-  std::thread logger(keepHouse, std::ref(*owner), std::cref(logging_done), parent_pid);
+  std::atomic<const nacelle::machine::MachineBase*> house_machine{nullptr};
+  std::thread logger(keepHouse, std::ref(*owner), std::cref(logging_done), parent_pid,
+                     std::cref(house_machine));
 
   // Everything the loop needs is built here, before the RT setup locks it into memory.
   std::unique_ptr<nacelle::drives::DriveInterface> archi_drives;
@@ -313,6 +332,10 @@ int main(int argc, char** argv) {
     archi_machine = std::make_unique<nacelle::machine::ArchiMachine>(
         archi_config, nacelle::machine::MachineSettings{}, segment, *archi_drives);
   }
+  house_machine.store(dextar
+                          ? static_cast<const nacelle::machine::MachineBase*>(dextar_machine.get())
+                          : archi_machine.get(),
+                      std::memory_order_release);
   const nacelle::loop::RtSetupReport setup = nacelle::loop::setupRealtime(cpu, priority);
   for (const auto& w : setup.warnings) spdlog::warn("{}", w);
   const std::uint32_t rt_flags = (setup.fifo ? nacelle::link::kRtFifo : 0u) |

@@ -60,6 +60,7 @@ void MachineBase::checkHeader() {
   h.rt_pid = header_.rt_pid;
   h.telemetry_slots = header_.telemetry_slots;
   h.magic.store(header_.magic, std::memory_order_release);
+  header_repairs_.fetch_add(1, std::memory_order_relaxed);
   event(link::EventLevel::kError, 0,
         "segment header overwritten by another process: restored; robot stopped");
   if (state_ == MachineState::kMoving) startStop(false, "segment header overwritten");

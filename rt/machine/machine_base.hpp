@@ -11,6 +11,7 @@
 //
 // RT thread: nothing here allocates, locks or makes a system call.
 
+#include <atomic>
 #include <cstdarg>
 #include <cstdint>
 
@@ -58,6 +59,8 @@ class MachineBase {
     homing_method_ = method;
   }
   bool homed() const { return homed_; }
+  /// Times the segment header was found overwritten and restored. Any thread.
+  std::uint64_t headerRepairs() const { return header_repairs_.load(std::memory_order_relaxed); }
   /// The thread that runs the cycles missed `gap_ns` of them (a HAL thread stopped or starved):
   /// with the drives on, the robot ran unsupervised that long, a fault at the next cycle.
   /// RT-safe.
@@ -360,6 +363,9 @@ class MachineBase {
   /// The header as nacelle-rt wrote it; a scribbled one is restored and the robot stopped, so
   /// that clients can attach again and nothing moves on a segment in doubt.
   void checkHeader();
+  /// How often checkHeader() restored the header: read by the process's log thread, which says
+  /// so even when a scribbled event ring lost the event itself.
+  std::atomic<std::uint64_t> header_repairs_{0};
   /// E-stops once for each repair the segment guard made of the file since the last cycle.
   void checkSegmentFile();
   /// The controlled stop itself (abandon the motion, ramp down from the setpoint).
