@@ -61,6 +61,11 @@ nacelle_core_layer(experiment USES nacelle::model nacelle::plant nacelle::progra
   experiment/dextar_crossing_experiment.cpp
   experiment/dextar_program_experiment.cpp
 )
+# Self-calibration from the loop closure: offline least squares over recorded drive readings.
+nacelle_core_layer(calibration USES nacelle::model SOURCES
+  calibration/archi_self_calibration.cpp
+  calibration/archi_calibration_poses.cpp
+)
 
 # All of it, for the programs and tests that use every layer.
 add_library(nacelle_core INTERFACE)
