@@ -69,6 +69,26 @@ struct Closure {
   double cost() const { return residual.squaredNorm(); }
 };
 
+/// A start for a reading's pose from its two pairs alone: each pair fixes its joint point
+/// (midpoint of its carriages, arm's height from the half span), C between them, θ along them.
+/// Their distance is 2d only for consistent readings, so this is a start, not the pose. The
+/// three-drive poses the forward kinematics starts from can fail to exist with millimetres of
+/// offset (at θ ≈ 0 with flat arms the lone carriage sits near L − 2d from the other joint
+/// point); this never does while each pair is shorter than two arms.
+std::optional<Pose> pairsGuess(const ArchiModel& model, const DriveVector& q) {
+  const double l = model.arm_length;
+  Eigen::Vector2d joint[2];
+  for (int pair = 0; pair < 2; ++pair) {
+    const double half_span = 0.5 * (q[2 * pair + 1] - q[2 * pair]);
+    if (!(half_span > 0.0) || half_span >= l) return std::nullopt;
+    joint[pair] << 0.5 * (q[2 * pair] + q[2 * pair + 1]),
+        model.working_side * std::sqrt(l * l - half_span * half_span);
+  }
+  const Eigen::Vector2d c = 0.5 * (joint[0] + joint[1]);
+  const Eigen::Vector2d axis = joint[1] - joint[0];
+  return Pose(c.x(), c.y(), std::atan2(axis.y(), axis.x()));
+}
+
 class ClosureEvaluator {
  public:
   ClosureEvaluator(const ArchiModel& nominal, const std::vector<DriveVector>& readings,
@@ -86,7 +106,11 @@ class ClosureEvaluator {
     model.arm_length = p.arm_length;
     model.nacelle_half_width = p.half_width;
     const archi::ArchiKinematics kinematics(model);
-    const archi::ArchiForwardKinematics forward(model);
+    // Gauss–Newton converges only linearly on millimetres of closure residual (31 steps at a
+    // flat-armed pose with 6 mm, against the control loop's 20): offline, allow many.
+    archi::ForwardOptions fk_options;
+    fk_options.max_iterations = 500;
+    const archi::ArchiForwardKinematics forward(model, fk_options);
     const int n = static_cast<int>(readings_.size());
     closure.residual.resize(n);
     closure.jacobian.resize(n, parameter_count_);
@@ -95,8 +119,11 @@ class ClosureEvaluator {
     for (int i = 0; i < n; ++i) {
       const std::size_t k = static_cast<std::size_t>(i);
       const DriveVector corrected = readings_[k] - p.offsets;
-      const std::optional<Pose> guess =
-          guesses ? std::optional<Pose>((*guesses)[k]) : std::optional<Pose>();
+      const std::optional<Pose> guess = guesses ? (*guesses)[k] : pairsGuess(model, corrected);
+      if (!guess) {
+        closure.failed_reading = i;
+        return false;
+      }
       const archi::ForwardSolution fk = forward.leastSquares(corrected, guess);
       DriveVector predicted;
       DriveJacobian jm;
@@ -193,6 +220,17 @@ std::string formatted(const char* format, double a, double b = 0.0, double c = 0
 
 }  // namespace
 
+/// The unobservable combinations beyond the gauge, "; "-separated.
+static std::string unobservableText(const ArchiCalibrationResult& result) {
+  std::string what;
+  for (const UnobservableDirection& u : result.unobservable) {
+    if (u.gauge) continue;
+    if (!what.empty()) what += "; ";
+    what += describeDirection(u.weights, result.parameter_names);
+  }
+  return what;
+}
+
 Eigen::Matrix<double, 4, 3> zeroMeanOffsetBasis() {
   Eigen::Matrix<double, 4, 3> b;
   b.col(0) << 1, -1, 0, 0;
@@ -276,16 +314,10 @@ ArchiCalibrationResult calibrateArchi(const ArchiModel& model,
   const Eigen::MatrixXd gauge_map = evaluator.gaugeMap();
   if (!observe(closure.jacobian, gauge_map, options, result)) {
     result.status = CalibrationStatus::kUnobservable;
-    std::string what;
-    for (const UnobservableDirection& u : result.unobservable) {
-      if (u.gauge) continue;
-      if (!what.empty()) what += "; ";
-      what += describeDirection(u.weights, result.parameter_names);
-    }
     result.reason =
         "the readings cannot tell these combinations apart (spread the poses in y "
         "and θ; x along the rail tells nothing): " +
-        what;
+        unobservableText(result);
     return result;
   }
 
@@ -323,7 +355,8 @@ ArchiCalibrationResult calibrateArchi(const ArchiModel& model,
   }
   result.iterations = iteration;
   result.rms_after = rms(closure.residual);
-  observe(closure.jacobian, gauge_map, options, result);
+  // Seen at the start need not mean seen at the estimate (the rows move with the poses).
+  const bool observable_at_estimate = observe(closure.jacobian, gauge_map, options, result);
 
   // Covariance in the zero-mean gauge, σ² from the residual: σ² (J_gᵀ J_g)⁻¹ mapped back.
   const Eigen::MatrixXd jg = closure.jacobian * gauge_map;
@@ -355,6 +388,12 @@ ArchiCalibrationResult calibrateArchi(const ArchiModel& model,
   if (options.estimate_half_width) {
     result.half_width = params.half_width;
     result.half_width_sigma = std::sqrt(std::max(0.0, cov(column, column)));
+  }
+  if (!observable_at_estimate) {
+    result.status = CalibrationStatus::kUnobservable;
+    result.reason = "at the estimate the readings cannot tell these combinations apart: " +
+                    unobservableText(result);
+    return result;
   }
   if (!converged) {
     result.status = CalibrationStatus::kNotConverged;

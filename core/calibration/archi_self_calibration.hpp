@@ -55,9 +55,10 @@ struct ArchiCalibrationOptions {
   /// Converged when the largest parameter step is below this (m): far below any encoder.
   double step_tolerance = 1e-10;
   /// A direction whose singular value is below this fraction of the largest counts as
-  /// unobservable: noise would move its estimate 10⁴ times as much as the best-seen one's.
-  /// (Every column is m of residual per m of parameter, so no column scaling is needed.)
-  double min_singular_ratio = 1e-4;
+  /// unobservable: its σ would be more than 1000 times the best-seen direction's (for 30
+  /// readings and 3 µm of noise, about 0.25 mm). Every column is m of residual per m of
+  /// parameter, so no column scaling is needed.
+  double min_singular_ratio = 1e-3;
 };
 
 enum class CalibrationStatus {
