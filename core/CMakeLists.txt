@@ -60,6 +60,7 @@ nacelle_core_layer(experiment USES nacelle::model nacelle::plant nacelle::progra
   experiment/archi_move_experiment.cpp
   experiment/dextar_crossing_experiment.cpp
   experiment/dextar_program_experiment.cpp
+  experiment/archi_calibration_run.cpp
 )
 # Self-calibration from the loop closure: offline least squares over recorded drive readings.
 nacelle_core_layer(calibration USES nacelle::model SOURCES
