@@ -31,9 +31,11 @@ add_executable(nacelle-sim
   sim/dextar_program_commands.cpp
   sim/program_commands.cpp
   sim/study_commands.cpp
+  sim/calibrate_commands.cpp
 )
 target_include_directories(nacelle-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(nacelle-sim PRIVATE nacelle::core nacelle::config nacelle::figures CLI11::CLI11
+target_link_libraries(nacelle-sim PRIVATE nacelle::core nacelle::calibration nacelle::config
+                                          nacelle::figures CLI11::CLI11
                                           nacelle_program_report nacelle_study
                                           nlohmann_json::nlohmann_json nacelle_warnings)
 

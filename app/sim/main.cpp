@@ -7,6 +7,7 @@
 
 #include "licence.hpp"
 #include "sim/archi_commands.hpp"
+#include "sim/calibrate_commands.hpp"
 #include "sim/number_list.hpp"
 #include "sim/program_commands.hpp"
 #include "sim/run_commands.hpp"
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   nacelle::sim::addRunCommands(app);
   nacelle::sim::addProgramCommands(app);
   nacelle::sim::addStudyCommands(app);
+  nacelle::sim::addCalibrateCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
