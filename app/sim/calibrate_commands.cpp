@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "sim/calibrate_commands.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -56,7 +57,14 @@ void runCalibrate(const CalibrateOptions& o) {
   config::ArchiConfig config = loadArchi(o.robot);
   if (!o.offsets.empty()) {
     const std::vector<double> v = parseNumberList(o.offsets, 4, "--offsets");
-    for (int i = 0; i < 4; ++i) config.plant.drive_offsets[i] = v[static_cast<std::size_t>(i)];
+    for (int i = 0; i < 4; ++i) {
+      // The range simulation.drive_offsets has in the config, for the same reason.
+      if (std::abs(v[static_cast<std::size_t>(i)]) > 5e-3)
+        throw UsageError("--offsets: drive " + std::to_string(i + 1) + "'s " +
+                         std::to_string(v[static_cast<std::size_t>(i)]) +
+                         " m is beyond ±0.005 m (the config's simulation.drive_offsets range)");
+      config.plant.drive_offsets[i] = v[static_cast<std::size_t>(i)];
+    }
   }
   if (o.noise >= 0.0) config.plant.position_noise = o.noise;
   if (o.poses < 2) throw UsageError("--poses: expected at least 2");

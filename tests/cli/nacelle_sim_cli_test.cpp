@@ -188,6 +188,38 @@ TEST(NacelleSimCli, AccelPhaseShorterThanAControlPeriodIsRefusedAtTheInput) {
   }
 }
 
+TEST(NacelleSimCli, CalibrateRecoversInjectedOffsetsInTheStatedGauge) {
+  // Offsets of up to 5 mm in the plant, 3 µm of encoder noise: the issue's bound is 0.5 mm.
+  const SimRun r = runSim(
+      "calibrate --offsets 0.005,-0.005,0.002,0.004 --noise 3e-6 --reference-drive 2 "
+      "--json");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "solved");
+  EXPECT_EQ(j["gauge"], "relative_to_drive");
+  ASSERT_EQ(j["offsets"].size(), 4u);
+  // Relative to drive 2 (its offset 0 by the gauge): the truth is o - o2.
+  const double truth[4] = {0.010, 0.0, 0.007, 0.009};
+  for (int i = 0; i < 4; ++i)
+    EXPECT_NEAR(j["offsets"][i].get<double>(), truth[i], 0.5e-3) << "drive " << i + 1;
+  EXPECT_LT(j["rms_after"].get<double>(), 1e-5);
+  EXPECT_GT(j["rms_before"].get<double>(), 1e-3) << "the offsets were there to find";
+  EXPECT_EQ(j["observable_rank"], 3) << "the common offset is never observable";
+  ASSERT_EQ(j["unobservable"].size(), 1u);
+}
+
+TEST(NacelleSimCli, CalibrateRefusesBadInputAndTooFewPoses) {
+  const SimRun beyond = runSim("calibrate --offsets 0.2,0,0,0");
+  EXPECT_EQ(beyond.exit_code, 2);
+  EXPECT_NE(beyond.err.find("beyond ±0.005 m"), std::string::npos) << beyond.err;
+  const SimRun nan = runSim("calibrate --offsets 0.001,nan,0,0");
+  EXPECT_EQ(nan.exit_code, 2);
+  EXPECT_NE(nan.err.find("not a finite number"), std::string::npos) << nan.err;
+  const SimRun few = runSim("calibrate --poses 3 --json");
+  EXPECT_EQ(few.exit_code, 3) << "cannot calibrate: " << few.out;
+  EXPECT_EQ(nlohmann::json::parse(few.out)["status"], "too_few_readings");
+}
+
 TEST(NacelleSimCli, DextarCrossingJsonHasTheIssuesKeys) {
   const SimRun r = runSim("run dextar-crossing --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
