@@ -15,14 +15,14 @@
 namespace nacelle::link {
 
 inline constexpr std::uint64_t kMagic = 0x314c4c4543414e;  // "NACELL1"
-inline constexpr std::uint32_t kAbiVersion = 12;
+inline constexpr std::uint32_t kAbiVersion = 13;
 
 inline constexpr std::uint32_t kClientSlots = 8;
 inline constexpr std::uint32_t kCommandSlots = 32;      ///< per client
 inline constexpr std::uint32_t kReplySlots = 32;        ///< per client
 inline constexpr std::uint32_t kTelemetrySlots = 8192;  ///< 4 s at 2 kHz
 inline constexpr std::uint32_t kEventSlots = 256;
-inline constexpr std::uint32_t kTextSize = 120;
+inline constexpr std::uint32_t kTextSize = 240;
 
 enum class RobotKind : std::uint32_t { kArchi = 1, kDextar = 2 };
 

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "link/link_names.hpp"
+#include "link/link_text.hpp"
 #include "trajectory/archi_paper_move.hpp"
 #include "units/angles.hpp"
 
@@ -240,11 +241,11 @@ void ArchiMachine::onJog(int client, const Command& c, std::int64_t now_ns, Repl
   }
   takeJog(jog, now_ns);
   if (clamped)
-    std::snprintf(reply.text, sizeof reply.text, "%s: jog speed clamped to %.3f %s",
-                  recovery_  ? "limit recovery"
-                  : !homed() ? "not homed"
-                             : "commissioning",
-                  limit, c.axis == 2 ? "rad/s" : "m/s");
+    link::formatText(reply.text, sizeof reply.text, "%s: jog speed clamped to %.3f %s",
+                     recovery_  ? "limit recovery"
+                     : !homed() ? "not homed"
+                                : "commissioning",
+                     limit, c.axis == 2 ? "rad/s" : "m/s");
 }
 
 bool ArchiMachine::homeAt(const double* pose, char* why, std::size_t size) {

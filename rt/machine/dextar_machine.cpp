@@ -11,6 +11,7 @@
 #include <Eigen/LU>
 
 #include "link/link_names.hpp"
+#include "link/link_text.hpp"
 #include "units/angles.hpp"
 
 namespace nacelle::machine {
@@ -219,11 +220,11 @@ void DextarMachine::onJog(int client, const Command& c, std::int64_t now_ns, Rep
   }
   takeJog(jog, now_ns);
   if (clamped)
-    std::snprintf(reply.text, sizeof reply.text, "%s: jog speed clamped to %.3f %s",
-                  switch_recovery_ ? "limit recovery"
-                  : !homed()       ? "not homed"
-                                   : "commissioning",
-                  limit, c.axis < 3 ? "m/s" : "rad/s");
+    link::formatText(reply.text, sizeof reply.text, "%s: jog speed clamped to %.3f %s",
+                     switch_recovery_ ? "limit recovery"
+                     : !homed()       ? "not homed"
+                                      : "commissioning",
+                     limit, c.axis < 3 ? "m/s" : "rad/s");
 }
 
 bool DextarMachine::homeAt(const double* pose, char* why, std::size_t size) {

@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "link/link_names.hpp"
+#include "link/link_text.hpp"
 #include "link/segment_guard.hpp"
 #include "trajectory/motion_profile.hpp"
 
@@ -707,7 +708,7 @@ void MachineBase::reject(link::Reply& reply, link::RejectReason reason, const ch
   reply.reason = reason;
   va_list args;
   va_start(args, format);
-  std::vsnprintf(reply.text, sizeof reply.text, format, args);
+  link::formatTextV(reply.text, sizeof reply.text, format, args);
   va_end(args);
 }
 
@@ -894,7 +895,7 @@ void MachineBase::fault(const char* format, ...) {
   if (state_ == MachineState::kFault || (state_ == MachineState::kEstop && fault_text_[0])) return;
   va_list args;
   va_start(args, format);
-  std::vsnprintf(fault_text_, sizeof fault_text_, format, args);
+  link::formatTextV(fault_text_, sizeof fault_text_, format, args);
   va_end(args);
   drives_enabled_ = false;
   enabling_ = false;
@@ -936,7 +937,7 @@ void MachineBase::event(link::EventLevel level, std::uint32_t code, const char* 
       kind->last.time = time();
       kind->last.level = level;
       kind->last.code = code;
-      std::vsnprintf(kind->last.text, sizeof kind->last.text, format, args);
+      link::formatTextV(kind->last.text, sizeof kind->last.text, format, args);
     }
   }
   va_end(args);
@@ -955,7 +956,7 @@ void MachineBase::publishEvent(link::EventLevel level, std::uint32_t code, const
   event_.time = time();
   event_.level = level;
   event_.code = code;
-  std::vsnprintf(event_.text, sizeof event_.text, format, args);
+  link::formatTextV(event_.text, sizeof event_.text, format, args);
   segment_.events.publishAt(event_count_++, event_);
 }
 
@@ -964,8 +965,8 @@ void MachineBase::rollEventWindow() {
     if (k.format == nullptr) break;
     if (k.suppressed > 0) {
       event_ = k.last;
-      std::snprintf(event_.text, sizeof event_.text, "%d more like it in the last second: %s",
-                    k.suppressed, k.last.text);
+      link::formatText(event_.text, sizeof event_.text, "%d more like it in the last second: %s",
+                       k.suppressed, k.last.text);
       segment_.events.publishAt(event_count_++, event_);
     }
     k = EventKind{};

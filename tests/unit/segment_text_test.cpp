@@ -6,9 +6,11 @@
 
 #include <cstdio>
 #include <cstring>
+#include <string>
 
 #include "link/broadcast_ring.hpp"
 #include "link/link_layout.hpp"
+#include "link/link_text.hpp"
 
 namespace nacelle::link {
 namespace {
@@ -52,6 +54,45 @@ TEST(SegmentText, AReplyIsTerminatedToo) {
   std::memset(r.text, 'z', sizeof r.text);
   sanitize(r);
   EXPECT_EQ(r.text[sizeof r.text - 1], '\0');
+}
+
+TEST(LinkText, WhatFitsIsWrittenWhole) {
+  char text[kTextSize];
+  formatText(text, sizeof text, "jog ended: stopped at a limit: drive %d at %.4f m", 4, 1.2345);
+  EXPECT_STREQ(text, "jog ended: stopped at a limit: drive 4 at 1.2345 m");
+  // The RT's longest kinds of message fit the field whole: a refusal naming a pose, a limit
+  // and what to do about it (issue 38 found them cut at 120 bytes).
+  formatText(text, sizeof text,
+             "limit recovery: only slow jogs back inside: (%.4f, %.4f, %.4f) is beyond drive %d's "
+             "soft limit (limit %.4f m, reads %.4f m); enable in limit recovery and jog back "
+             "inside",
+             1.2345, -0.6543, 0.1234, 3, 2.1480, 2.1512);
+  EXPECT_EQ(std::string(text).find("…"), std::string::npos) << text;
+  EXPECT_NE(std::string(text).find("jog back inside"), std::string::npos) << text;
+}
+
+TEST(LinkText, ATextTooLongEndsInAnEllipsisAfterAWholeWord) {
+  char text[40];
+  formatText(text, sizeof text, "%s",
+             "the quick brown fox jumps over the lazy dog again and again");
+  const std::string t(text);
+  ASSERT_GE(t.size(), 4u);
+  EXPECT_EQ(t.substr(t.size() - 3), "…") << t;
+  EXPECT_LE(t.size(), sizeof text - 1);
+  // Cut at a space: what precedes "…" is a whole word of the original.
+  EXPECT_EQ(t, "the quick brown fox jumps over the…") << t;
+}
+
+TEST(LinkText, ALongWordIsCutAtACharacterNeverInsideOne) {
+  char text[16];
+  // θ is two bytes: a cut must not split it.
+  formatText(text, sizeof text, "%s", "θθθθθθθθθθθθθθθθθθθθ");
+  const std::string t(text);
+  EXPECT_EQ(t.substr(t.size() - 3), "…");
+  Event e;
+  std::snprintf(e.text, sizeof e.text, "%s", text);
+  sanitize(e);
+  EXPECT_EQ(std::string(e.text).find('?'), std::string::npos) << "valid UTF-8: " << e.text;
 }
 
 }  // namespace
