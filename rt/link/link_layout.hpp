@@ -61,7 +61,7 @@ enum class CommandType : std::uint32_t {
   kJogStep,            ///< incremental: axis, step, velocity
   kMoveTo,             ///< pose, duration, profile
   kRunPreset,          ///< preset
-  kAbort,              ///< controlled stop, then hold
+  kAbort,              ///< controlled stop, then hold; flags 1: a program's Pause (its word)
   kSetStrategy,        ///< strategy, blend_time
   kSetPreload,         ///< preload
   kSetGains,           ///< gains = natural frequency (Hz), damping ratio

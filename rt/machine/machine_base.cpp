@@ -261,14 +261,18 @@ void MachineBase::engageEstop(std::int32_t pid, int slot) {
   // The press that latches it is never limited; presses while latched are (a flood of them
   // must not push the first out of the log).
   const bool latching = state_ != MachineState::kEstop;
+  // One press of an operator's button reaches here twice (the console's guard sends it on the
+  // press, the button on its release): the same process again within half a second is the same
+  // press, acted on and not logged as another.
+  const bool same_press = !latching && pid == estop_pid_ && now_ns_ - estop_ns_ < 500'000'000;
   if (slot >= 0 && latching)
     safetyEvent(link::EventLevel::kWarning, "E-STOP pressed by pid %d (client slot %d)", pid, slot);
-  else if (slot >= 0)
+  else if (slot >= 0 && !same_press)
     event(link::EventLevel::kWarning, 0, "E-STOP pressed again by pid %d (client slot %d)", pid,
           slot);
   else if (slot == kEstopWord && latching)
     safetyEvent(link::EventLevel::kWarning, "E-STOP pressed by pid %d (e-stop word)", pid);
-  else if (slot == kEstopWord)
+  else if (slot == kEstopWord && !same_press)
     event(link::EventLevel::kWarning, 0, "E-STOP pressed again by pid %d (e-stop word)", pid);
   if (state_ != MachineState::kEstop) estop_ns_ = now_ns_;
   estop_pid_ = pid;
@@ -336,7 +340,8 @@ bool MachineBase::executeCommon(int client, const link::Command& c, link::Reply&
       onResetCommand(client, reply);
       return true;
     case link::CommandType::kAbort:
-      if (state_ == MachineState::kMoving) startStop(false, "abort");
+      // A program's Pause is a stop on the path too, and says so in the log.
+      if (state_ == MachineState::kMoving) startStop(false, c.flags == 1 ? "pause" : "abort");
       return true;
     case link::CommandType::kCommissioning:
       onCommissioningCommand(c, reply);

@@ -283,5 +283,65 @@ TEST(ArchiSafety, GainsStayInARangeAndDoNotChangeWhileMoving) {
   EXPECT_EQ(rig.status().natural_frequency, 20.0);
 }
 
+TEST(ArchiSafety, OnePressReachingTwiceIsLoggedOnceAndALaterOneAgain) {
+  MachineRig rig;
+  rig.run(5);
+  ASSERT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
+  link::RingReader<link::BroadcastRing<link::Event, link::kEventSlots>, link::Event> events(
+      rig.segment_->events, false);
+  const auto logged = [&] {
+    std::string out;
+    link::Event e;
+    while (events.next(e)) out += std::string(e.text) + "\n";
+    return out;
+  };
+  const auto count = [](const std::string& text, const std::string& what) {
+    int n = 0;
+    for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1))
+      ++n;
+    return n;
+  };
+  // The console's guard on the press, its button on the release, 80 ms apart.
+  rig.pressEstopWord(777);
+  rig.run(160);
+  rig.pressEstopWord(777);
+  rig.run(10);
+  ASSERT_EQ(rig.status().state, MachineState::kEstop);
+  std::string log = logged();
+  EXPECT_EQ(count(log, "E-STOP pressed by pid 777"), 1) << log;
+  EXPECT_EQ(count(log, "pressed again"), 0) << log;
+  // A second press a second later is another press; another process's at once, too.
+  rig.run(2000);
+  rig.pressEstopWord(777);
+  rig.run(10);
+  rig.pressEstopWord(778);
+  rig.run(10);
+  log = logged();
+  EXPECT_EQ(count(log, "E-STOP pressed again by pid 777"), 1) << log;
+  EXPECT_EQ(count(log, "E-STOP pressed again by pid 778"), 1) << log;
+}
+
+TEST(ArchiSafety, APausesStopIsLoggedAsAPauseAndAnAbortsAsAnAbort) {
+  MachineRig rig;
+  rig.run(5);
+  ASSERT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
+  link::RingReader<link::BroadcastRing<link::Event, link::kEventSlots>, link::Event> events(
+      rig.segment_->events, false);
+  std::string log;
+  for (const int flags : {1, 0}) {
+    ASSERT_EQ(rig.request(moveTo(1.0, -0.52, 1.4, 2.0)).status, ReplyStatus::kAccepted);
+    rig.run(200);
+    link::Command stop = command(CommandType::kAbort);
+    stop.flags = static_cast<std::uint32_t>(flags);
+    rig.request(stop);
+    ASSERT_TRUE(rig.runUntil(MachineState::kEnabled, 4000));
+    link::Event e;
+    while (events.next(e)) log += std::string(e.text) + "\n";
+    EXPECT_NE(log.find(flags == 1 ? "controlled stop (pause)" : "controlled stop (abort)"),
+              std::string::npos)
+        << log;
+  }
+}
+
 }  // namespace
 }  // namespace nacelle::machine

@@ -168,6 +168,7 @@ void ProgramRunner::pause() {
   setState(State::kPausing);
   link::Command c{};
   c.type = link::CommandType::kAbort;
+  c.flags = 1;  // logged as a pause, not an abort
   rt_.request(c);
   message_ = QString("pausing at %1: stopping on the path").arg(where());
   emit stateChanged();
