@@ -64,7 +64,14 @@ simulation:
   # The true plant differs from the controller's model by this fraction (masses and inertia
   # heavier, friction higher) ...
   mismatch:            {value: 0.03,   unit: "1", source: assumed}
-  # ... and its position sensors read with these offsets.
+  # The plant's own value of any parameter, each optional (else the model's times the
+  # mismatch), the drives' as lists of four, e.g.
+  #   plant:
+  #     masses:   {carriage_mass: {value: [3.1, 3.3, 3.2, 3.4], unit: kg, source: assumed},
+  #                nacelle_mass, arm_mass, nacelle_inertia: one value each}
+  #     friction: {viscous: [4 values] N*s/m, coulomb: [4 values] N}
+  #     drives:   {force_gain: {value: [1, 0.97, 1.02, 1], unit: "1", source: assumed}}
+  # ... and its position sensors read with these offsets (up to 5 mm each).
   drive_offsets:       {value: [20.0e-6, -10.0e-6, 15.0e-6, -5.0e-6], unit: m, source: assumed}
   end_stop_stiffness:  {value: 1.0e6,  unit: N/m, source: assumed}
   end_stop_damping:    {value: 2.0e3,  unit: N*s/m, source: assumed}

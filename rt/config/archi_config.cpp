@@ -2,12 +2,52 @@
 #include "config/archi_config.hpp"
 
 #include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "config/config_value.hpp"
 #include "config/control_loop_keys.hpp"
 #include "units/angles.hpp"
 
 namespace nacelle::config {
+
+namespace {
+
+/// simulation.plant: the simulated robot's own value of each parameter identification measures,
+/// under the model's keys, each optional; the drives' as lists of four (a real robot's drives
+/// differ from each other).
+void readPlantValues(const ConfigDocument& doc, double max_force, plant::ArchiPlantValues& v) {
+  const std::string plant = "simulation.plant";
+  doc.onlyKeys(plant, {"masses", "friction", "drives"});
+  doc.onlyKeys(plant + ".masses", {"carriage_mass", "nacelle_mass", "arm_mass", "nacelle_inertia"});
+  doc.onlyKeys(plant + ".friction", {"viscous", "coulomb"});
+  doc.onlyKeys(plant + ".drives", {"force_gain"});
+  const auto one = [&](const std::string& key, const std::string& unit, double low,
+                       double high) -> std::optional<double> {
+    if (!doc.has(plant + "." + key)) return std::nullopt;
+    return doc.number(plant + "." + key, unit, low, high);
+  };
+  const auto each = [&](const std::string& key, const std::string& unit, double low,
+                        double high) -> std::optional<archi::DriveVector> {
+    if (!doc.has(plant + "." + key)) return std::nullopt;
+    const std::vector<double> values =
+        doc.numbers(plant + "." + key, unit, archi::kDriveCount, low, high);
+    return archi::DriveVector(values.data());
+  };
+  // The model's ranges (and its rule that a drive must be able to overcome its friction).
+  v.carriage_mass = each("masses.carriage_mass", "kg", 0.01, 500.0);
+  v.nacelle_mass = one("masses.nacelle_mass", "kg", 0.01, 500.0);
+  v.arm_mass = one("masses.arm_mass", "kg", 0.0, 500.0);
+  v.nacelle_inertia = one("masses.nacelle_inertia", "kg*m^2", 1e-6, 100.0);
+  v.viscous_friction = each("friction.viscous", "N*s/m", 0.0, 1e4);
+  v.coulomb_friction = each("friction.coulomb", "N", 0.0, 0.5 * max_force);
+  // An amplifier or motor constant off by more than half is a wiring or setup fault, not a
+  // parameter to identify.
+  v.force_gain = each("drives.force_gain", "1", 0.5, 1.5);
+}
+
+}  // namespace
 
 archi::ArchiModel loadArchiModel(const std::filesystem::path& file) {
   return loadArchiConfig(file).model;
@@ -88,13 +128,17 @@ ArchiConfig loadArchiConfig(const std::filesystem::path& file) {
   for (int i = 0; i < 4; ++i) p.drive_offsets[i] = offsets[static_cast<std::size_t>(i)];
   p.end_stop_stiffness = doc.number("simulation.end_stop_stiffness", "N/m", 1e3, 1e8);
   p.end_stop_damping = doc.number("simulation.end_stop_damping", "N*s/m", 0.0, 1e6);
+  readPlantValues(doc, max_force, p.values);
   // The end stop on the lightest carriage must be resolved by the simulation's step (RK4 is
   // stable to omega * dt = 2.8; 1 keeps it accurate), or a carriage that touches it flies off.
+  // The plant's own carriages: those the end stops act on.
+  const plant::ArchiPlantTruth truth = plant::plantTruth(m, p);
+  const double lightest = truth.carriage_mass.minCoeff();
   const double dt = 1.0 / (c.rate * p.substeps);
-  if (std::sqrt(p.end_stop_stiffness / m.carriage_mass) * dt > 1.0)
+  if (std::sqrt(p.end_stop_stiffness / lightest) * dt > 1.0)
     doc.fail("simulation.end_stop_stiffness",
              "too stiff for the simulation step: raise simulation.substeps or lower it");
-  if ((p.end_stop_damping + m.viscous_friction) / m.carriage_mass * dt > 1.0)
+  if ((p.end_stop_damping + truth.viscous_friction.maxCoeff()) / lightest * dt > 1.0)
     doc.fail("simulation.end_stop_damping",
              "too strong for the simulation step (with friction.viscous): raise "
              "simulation.substeps or lower it");

@@ -2,6 +2,7 @@
 #include "config/config_value.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include "config/text_file.hpp"
 #include "units/angles.hpp"
@@ -24,20 +25,33 @@ ConfigDocument::ConfigDocument(const std::filesystem::path& file, const std::str
     root.at("robot").fail("expected '" + robot + "', got " + inQuotes(given_robot));
 }
 
-YamlField ConfigDocument::field(const std::string& key) const {
+namespace {
+
+/// The entry at `key` ("name" or "section.name...") under `node`, each level before the last a
+/// mapping; nullopt where a level is missing. Recursive, not a loop of assignments: assigning
+/// a yaml-cpp node overwrites the node it refers to (the document), not the reference.
+std::optional<YamlField> walk(const YamlField& node, const std::string& key,
+                              const std::string& whole, bool missing_fails) {
   const std::size_t dot = key.find('.');
-  const YamlField section = file_.root().at(key.substr(0, dot));
-  if (!section.present()) section.fail("missing (needed for " + key + ")");
+  if (dot == std::string::npos) return node.at(key);
+  const YamlField section = node.at(key.substr(0, dot));
+  if (!section.present()) {
+    if (missing_fails) section.fail("missing (needed for " + whole + ")");
+    return std::nullopt;
+  }
   if (!section.isMap()) section.fail("expected a mapping of values, got " + section.shape());
-  return section.at(key.substr(dot + 1));
+  return walk(section, key.substr(dot + 1), whole, missing_fails);
+}
+
+}  // namespace
+
+YamlField ConfigDocument::field(const std::string& key) const {
+  return *walk(file_.root(), key, key, true);
 }
 
 bool ConfigDocument::has(const std::string& key) const {
-  const std::size_t dot = key.find('.');
-  const YamlField section = file_.root().at(key.substr(0, dot));
-  if (!section.present()) return false;
-  if (!section.isMap()) section.fail("expected a mapping of values, got " + section.shape());
-  return section.at(key.substr(dot + 1)).present();
+  const std::optional<YamlField> node = walk(file_.root(), key, key, false);
+  return node && node->present();
 }
 
 std::string ConfigDocument::word(const std::string& key, const std::vector<std::string>& allowed,
@@ -52,6 +66,13 @@ std::string ConfigDocument::word(const std::string& key, const std::vector<std::
     choices += (choices.empty() ? "" : " or ") + a;
   }
   node.fail("expected " + choices + ", got " + inQuotes(given));
+}
+
+void ConfigDocument::onlyKeys(const std::string& key, const std::set<std::string>& allowed) const {
+  if (!has(key)) return;
+  const YamlField node = field(key);
+  if (!node.isMap()) node.fail("expected a mapping, got " + node.shape());
+  node.onlyKeys(allowed);
 }
 
 void ConfigDocument::fail(const std::string& key, const std::string& problem) const {

@@ -5,6 +5,7 @@
 // key (through the one checked access, config/yaml_reader).
 
 #include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,10 @@ class ConfigDocument {
   /// A plain word at `key` ("backend: hal"), one of `allowed`; `otherwise` when absent.
   std::string word(const std::string& key, const std::vector<std::string>& allowed,
                    const std::string& otherwise) const;
+
+  /// Fails naming the first key of the mapping at `key` (when there) not in `allowed`: for the
+  /// optional sections, where a misspelt key would silently leave its default.
+  void onlyKeys(const std::string& key, const std::set<std::string>& allowed) const;
 
   /// Fails naming `key` and its line.
   [[noreturn]] void fail(const std::string& key, const std::string& problem) const;

@@ -40,6 +40,24 @@ void BM_PlantStep(benchmark::State& state) {
 }
 BENCHMARK(BM_PlantStep)->Name("plant/step");
 
+/// The same with the drives' masses, frictions and gains set apart (simulation.plant:), where
+/// the task mass is a full 3×3.
+void BM_PlantStepUnequalDrives(benchmark::State& state) {
+  const auto& c = archiConfig();
+  plant::ArchiPlantSettings settings = c.plant;
+  settings.values.carriage_mass = archi::DriveVector(2.9, 3.4, 3.15, 3.6);
+  settings.values.viscous_friction = archi::DriveVector(6.0, 11.0, 8.0, 9.5);
+  settings.values.force_gain = archi::DriveVector(1.0, 0.95, 1.04, 0.98);
+  plant::ArchiPlant plant(c.model, settings, 1.0 / c.control.rate);
+  plant.reset(archi::Pose(1.1, -0.55, 0.5));
+  const archi::DriveVector force(20, -15, 10, -5);
+  for (auto _ : state) {
+    plant.step(force);
+    if (std::abs(plant.trueVelocity().x()) > 1.0) plant.reset(archi::Pose(1.1, -0.55, 0.5));
+  }
+}
+BENCHMARK(BM_PlantStepUnequalDrives)->Name("plant/step-unequal-drives");
+
 void BM_ControllerStep(benchmark::State& state) {
   const auto& c = archiConfig();
   control::ArchiController controller(c.model, c.control);

@@ -103,6 +103,82 @@ ArchiConfig loadedWith(const std::string& from, const std::string& to) {
   return c;
 }
 
+/// simulation.plant: with `entries` (lines under it, indented by four), inserted after the
+/// simulation's mismatch.
+std::string plantSection(const std::string& entries) {
+  return "  mismatch:            {value: 0.03,   unit: \"1\", source: assumed}\n  plant:\n" +
+         entries;
+}
+const std::string kMismatchLine =
+    "  mismatch:            {value: 0.03,   unit: \"1\", source: assumed}\n";
+
+TEST(ArchiConfig, ThePlantsTruthIsSetPerParameterAndPerDrive) {
+  const ArchiConfig c = loadedWith(
+      kMismatchLine,
+      plantSection("    masses:\n"
+                   "      carriage_mass: {value: [3.0, 3.3, 3.1, 3.5], unit: kg, source: assumed}\n"
+                   "      nacelle_inertia: {value: 0.02, unit: kg*m^2, source: assumed}\n"
+                   "    friction:\n"
+                   "      coulomb: {value: [5, 7, 6, 8], unit: N, source: assumed}\n"
+                   "    drives:\n"
+                   "      force_gain: {value: [1.0, 0.97, 1.02, 1.0], unit: \"1\", source: "
+                   "assumed}\n"));
+  const plant::ArchiPlantTruth t = plant::plantTruth(c.model, c.plant);
+  EXPECT_EQ(t.carriage_mass, archi::DriveVector(3.0, 3.3, 3.1, 3.5));
+  EXPECT_DOUBLE_EQ(t.nacelle_inertia, 0.02);
+  EXPECT_EQ(t.coulomb_friction, archi::DriveVector(5, 7, 6, 8));
+  EXPECT_EQ(t.force_gain, archi::DriveVector(1.0, 0.97, 1.02, 1.0));
+  // What the section leaves out is the model's times the mismatch, as without it.
+  EXPECT_DOUBLE_EQ(t.nacelle_mass, c.model.nacelle_mass * 1.03);
+  EXPECT_EQ(t.viscous_friction, archi::DriveVector::Constant(c.model.viscous_friction * 1.03));
+  // And the shipped file (no section): every drive alike, gains 1.
+  const ArchiConfig shipped = loadArchiConfig(defaultRobotConfig("archi"));
+  const plant::ArchiPlantTruth s = plant::plantTruth(shipped.model, shipped.plant);
+  EXPECT_EQ(s.carriage_mass, archi::DriveVector::Constant(shipped.model.carriage_mass * 1.03));
+  EXPECT_EQ(s.force_gain, archi::DriveVector::Ones());
+}
+
+TEST(ArchiConfig, BadPlantValuesAreRefusedNamingTheKey) {
+  struct Case {
+    std::string entries, expected;
+  };
+  const Case cases[] = {
+      {"    masses:\n      carriage_mass: {value: [3, 3, 3], unit: kg, source: assumed}\n",
+       "simulation.plant.masses.carriage_mass: expected a list of 4"},
+      {"    masses:\n      carriage_mass: {value: [3, -3, 3, 3], unit: kg, source: assumed}\n",
+       "simulation.plant.masses.carriage_mass"},
+      {"    masses:\n      nacelle_mass: {value: .nan, unit: kg, source: assumed}\n",
+       "simulation.plant.masses.nacelle_mass: expected a finite number"},
+      {"    masses:\n      arm_mass: {value: -0.1, unit: kg, source: assumed}\n",
+       "simulation.plant.masses.arm_mass: expected 0 to 500 kg"},
+      {"    friction:\n      coulomb: {value: [6, 6, 6, 400], unit: N, source: assumed}\n",
+       "simulation.plant.friction.coulomb"},
+      {"    friction:\n      viscous: {value: 8, unit: N*s/m, source: assumed}\n",
+       "simulation.plant.friction.viscous: expected a list of 4"},
+      {"    drives:\n      force_gain: {value: [1, 1, 1, 3], unit: \"1\", source: assumed}\n",
+       "simulation.plant.drives.force_gain"},
+      {"    masses:\n      carriage_mas: {value: [3, 3, 3, 3], unit: kg, source: assumed}\n",
+       "simulation.plant.masses: unknown key 'carriage_mas'"},
+      {"    mass:\n      carriage_mass: {value: [3, 3, 3, 3], unit: kg, source: assumed}\n",
+       "simulation.plant: unknown key 'mass'"},
+      // The end stop must still be resolved on the plant's lightest carriage.
+      {"    masses:\n      carriage_mass: {value: [3, 3, 3, 0.05], unit: kg, source: assumed}\n",
+       "simulation.end_stop_stiffness: too stiff"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = errorOf(kMismatchLine, plantSection(c.entries));
+    EXPECT_NE(message.find(c.expected), std::string::npos)
+        << "for '" << c.entries << "' got: " << message;
+  }
+  // Offsets up to 5 mm, not beyond.
+  EXPECT_EQ(loadedWith("[20.0e-6, -10.0e-6, 15.0e-6, -5.0e-6]", "[5.0e-3, -5.0e-3, 2.0e-3, 0]")
+                .plant.drive_offsets,
+            archi::DriveVector(5e-3, -5e-3, 2e-3, 0));
+  EXPECT_NE(errorOf("[20.0e-6, -10.0e-6, 15.0e-6, -5.0e-6]", "[5.1e-3, 0, 0, 0]")
+                .find("simulation.drive_offsets"),
+            std::string::npos);
+}
+
 TEST(ArchiConfig, TheHardwareSectionChoosesTheBackendAndCalibratesEachDrive) {
   const ArchiConfig shipped = loadArchiConfig(defaultRobotConfig("archi"));
   EXPECT_EQ(shipped.hardware.backend, DriveBackend::kSimulated);

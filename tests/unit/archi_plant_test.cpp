@@ -10,6 +10,7 @@
 #include "config/archi_config.hpp"
 #include "config/resource_paths.hpp"
 #include "plant/archi_plant.hpp"
+#include "robots/friction.hpp"
 
 namespace nacelle::plant {
 namespace {
@@ -182,6 +183,68 @@ TEST(ArchiPlant, MassAndFrictionScalesActApart) {
   for (int n = 0; n < 40; ++n)
     ASSERT_TRUE(a.step(DriveVector(60, 60, 60, 60)) && b.step(DriveVector(60, 60, 60, 60)));
   EXPECT_GT(a.kineticEnergy(), 1.05 * b.kineticEnergy());
+}
+
+/// A plant whose drives differ from each other, as a real robot's do.
+ArchiPlantSettings unequalDrives() {
+  ArchiPlantSettings s = shipped().plant;
+  s.values.carriage_mass = DriveVector(2.9, 3.4, 3.15, 3.6);
+  s.values.nacelle_mass = 1.5;
+  s.values.viscous_friction = DriveVector(6.0, 11.0, 8.0, 9.5);
+  s.values.coulomb_friction = DriveVector(4.0, 7.5, 6.0, 5.0);
+  s.values.force_gain = DriveVector(1.0, 0.95, 1.04, 0.98);
+  return s;
+}
+
+TEST(ArchiPlant, UnequalDrivesObeyTheirOwnEquationsOfMotion) {
+  // Each drive's mass and friction, and the amplifiers' gains, in the equation identification
+  // fits: M_x ẍ + J_mᵀ (M_q q̈ + F_v q̇ + F_c sgn q̇) = J_mᵀ F, F the force reaching the carriages.
+  const ArchiPlantSettings settings = unequalDrives();
+  ArchiPlant plant(shipped().model, settings, kPeriod);
+  ASSERT_TRUE(plant.reset(kHome));
+  const ArchiPlantTruth& t = plant.truth();
+  EXPECT_EQ(t.carriage_mass, *settings.values.carriage_mass);
+  const double d = plant.model().nacelle_half_width;
+  const double m_t = t.nacelle_mass + 2 * t.arm_mass;
+  const Eigen::Vector3d m_x(m_t, m_t, t.nacelle_inertia + 2 * t.arm_mass * d * d);
+  const DriveVector m_q = t.carriage_mass + DriveVector::Constant(t.arm_mass / 2);
+  const archi::ArchiKinematics kinematics(plant.model());
+  DriveVector command;
+  for (int n = 0; n < 300; ++n) {
+    const double time = n * kPeriod;
+    command << 90 * std::sin(25 * time), -60 + 30 * time, 70 * std::cos(18 * time), 40.0;
+    ASSERT_TRUE(plant.step(command));
+    if (n % 50 != 49) continue;
+    const Pose x = plant.truePose(), v = plant.trueVelocity(), a = plant.trueAcceleration();
+    const archi::DriveJacobian jm = kinematics.jacobian(x);
+    const DriveVector q_dot = jm * v;
+    const archi::ArchiDynamics nominal(plant.model());
+    const DriveVector q_ddot = nominal.driveAcceleration(x, v, a);
+    DriveVector sign;
+    for (int i = 0; i < 4; ++i) sign[i] = friction::smoothSign(q_dot[i]);
+    const DriveVector drive_side = m_q.cwiseProduct(q_ddot) +
+                                   t.viscous_friction.cwiseProduct(q_dot) +
+                                   t.coulomb_friction.cwiseProduct(sign);
+    const Eigen::Vector3d lhs = m_x.cwiseProduct(a) + jm.transpose() * drive_side;
+    const Eigen::Vector3d rhs = jm.transpose() * plant.actualForce();
+    EXPECT_LT((lhs - rhs).norm(), 1e-9 * rhs.norm()) << "at step " << n;
+  }
+  // The amplifiers settle to the command times their gain.
+  for (int n = 0; n < 40; ++n) ASSERT_TRUE(plant.step(DriveVector(50, -50, 50, -50)));
+  const DriveVector expected = t.force_gain.cwiseProduct(DriveVector(50, -50, 50, -50));
+  EXPECT_LT((plant.actualForce() - expected).norm(), 1e-6);
+}
+
+TEST(ArchiPlant, UnequalDrivesKeepTheEnergyBalance) {
+  ArchiPlant plant(shipped().model, unequalDrives(), kPeriod);
+  plant.reset(kHome);
+  for (int n = 0; n < 200; ++n) {
+    const double t = n * kPeriod;
+    ASSERT_TRUE(plant.step(DriveVector(80 * std::sin(20 * t), -50.0, 40 * std::cos(15 * t), 30.0)));
+  }
+  ASSERT_GT(plant.kineticEnergy(), 0.1);
+  EXPECT_NEAR(plant.amplifierWork() - plant.dissipated(), plant.kineticEnergy(),
+              1e-6 * plant.kineticEnergy());
 }
 
 }  // namespace

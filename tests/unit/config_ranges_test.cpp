@@ -84,7 +84,7 @@ TEST(ConfigRanges, TheIssuesArchiValuesAreRefusedByKeyAndLine) {
        {"[0.05, 1.25, 0.05, 1.25]", "[0.05, 9.2e18, 0.05, 1.25]",
         ":21: drives.stroke_min[1]: expected -10 to 10 m, got 9.2e18"},
        {"[20.0e-6, -10.0e-6, 15.0e-6, -5.0e-6]", "[20.0e-6, -10.0e-6, 9.2e18, -5.0e-6]",
-        ":68: simulation.drive_offsets[2]: expected -0.005 to 0.005 m, got 9.2e18"},
+        ":75: simulation.drive_offsets[2]: expected -0.005 to 0.005 m, got 9.2e18"},
        {"natural_frequency: {value: 25.0", "natural_frequency: {value: 0.01",
         "control.natural_frequency: expected 5 to 60 Hz"},
        {"min_arm_angle: {value: 10", "min_arm_angle: {value: 0.0001",
@@ -198,7 +198,7 @@ TEST(ConfigRanges, WhatIsEchoedIsShortAndPrintable) {
   const std::string huge(100000, 'x');
   const std::string why =
       refusal("archi", "source: assumed}   # amplifier", "source: " + huge + "}   #");
-  EXPECT_NE(why.find("source must be 'paper' or 'assumed', got 'xxxx"), std::string::npos) << why;
+  EXPECT_NE(why.find("source must be 'paper', 'assumed' or 'identified', got 'xxxx"), std::string::npos) << why;
   EXPECT_NE(why.find("(100000 characters)"), std::string::npos) << why.substr(0, 300);
   EXPECT_LT(why.size(), 400u);
   const std::string bad = refusal("archi", "unit: m/s", "unit: m\xB6\xFF/s");
