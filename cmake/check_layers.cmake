@@ -10,7 +10,8 @@
 # prefixes (first folder of an #include "...") its files may use, beyond their own layer's.
 # core/ is included as core/'s folders ("robots/...", "plant/..."), rt/ as rt's, ui/ as ui's.
 cmake_policy(VERSION 3.25)
-set(NACELLE_LAYERS model plant program experiment calibration link config drives loop machine ui app)
+set(NACELLE_LAYERS model plant program experiment calibration identification link config drives loop
+    machine ui app)
 set(layer_model_dirs core/units core/robots core/distribution core/control core/trajectory)
 set(layer_model_uses)
 set(layer_plant_dirs core/plant)
@@ -21,6 +22,8 @@ set(layer_experiment_dirs core/experiment)
 set(layer_experiment_uses model plant program)
 set(layer_calibration_dirs core/calibration)
 set(layer_calibration_uses model)
+set(layer_identification_dirs core/identification)
+set(layer_identification_uses model)
 set(layer_link_dirs rt/link)
 set(layer_link_uses)
 set(layer_config_dirs rt/config)
@@ -34,7 +37,8 @@ set(layer_machine_uses model config drives link)
 set(layer_ui_dirs ui/connection ui/model ui/panels ui/plots ui/view ui/widgets ui/window)
 set(layer_ui_uses model program experiment config link)
 set(layer_app_dirs app)
-set(layer_app_uses model plant program experiment calibration link config drives loop machine ui)
+set(layer_app_uses model plant program experiment calibration identification link config drives
+    loop machine ui)
 
 function(nacelle_check_layers source_dir)
   # Which layer an include prefix ("plant" of "plant/archi_plant.hpp") belongs to.

@@ -67,9 +67,18 @@ nacelle_core_layer(calibration USES nacelle::model SOURCES
   calibration/archi_self_calibration.cpp
   calibration/archi_calibration_poses.cpp
 )
+# Identification: a robot's dynamic parameters from a recorded run, and the run's excitation
+# (offline: it allocates). The model only: it fits the model, and knows nothing of the plant.
+nacelle_core_layer(identification USES nacelle::model SOURCES
+  identification/archi_parameters.cpp
+  identification/archi_regressor.cpp
+  identification/zero_phase_derivatives.cpp
+  identification/base_least_squares.cpp
+  identification/archi_identification.cpp
+)
 
 # All of it, for the programs and tests that use every layer.
 add_library(nacelle_core INTERFACE)
 add_library(nacelle::core ALIAS nacelle_core)
 target_link_libraries(nacelle_core INTERFACE nacelle::model nacelle::plant nacelle::program
-                                             nacelle::experiment)
+                                             nacelle::experiment nacelle::identification)

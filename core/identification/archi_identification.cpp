@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "identification/archi_identification.hpp"
+
+#include <cmath>
+#include <optional>
+
+#include "identification/archi_regressor.hpp"
+#include "identification/zero_phase_derivatives.hpp"
+#include "robots/archi/archi_forward_kinematics.hpp"
+
+namespace nacelle::identification {
+namespace {
+
+std::string checkRecording(const ArchiRecording& r, const ArchiIdentificationOptions& o) {
+  if (!(r.period > 0.0) || !std::isfinite(r.period)) return "the period is not a positive number";
+  const std::size_t n = r.time.size();
+  if (r.position.size() != n || r.force.size() != n)
+    return "times, positions and forces have different lengths";
+  if (static_cast<double>(n) * r.period < 2.0 + 2.0 * o.edge)
+    return "the recording is shorter than 2 s";
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!std::isfinite(r.time[k]) || !r.position[k].allFinite() || !r.force[k].allFinite())
+      return "sample " + std::to_string(k) + " holds a value that is not finite (a fault)";
+    // A missed sample, or two runs joined: the differences across it would be wrong.
+    if (k > 0 && std::abs(r.time[k] - r.time[k - 1] - r.period) > 1e-3 * r.period)
+      return "a gap between samples " + std::to_string(k - 1) + " and " + std::to_string(k) + " (" +
+             std::to_string(r.time[k] - r.time[k - 1]) + " s, period " + std::to_string(r.period) +
+             " s)";
+  }
+  return {};
+}
+
+}  // namespace
+
+ArchiRegression archiRegression(const archi::ArchiModel& nominal, const ArchiRecording& recording,
+                                const ArchiIdentificationOptions& options) {
+  ArchiRegression out;
+  out.problem = checkRecording(recording, options);
+  if (!out.problem.empty()) return out;
+  const auto n = static_cast<Eigen::Index>(recording.time.size());
+  const archi::ArchiForwardKinematics forward(nominal);
+  Eigen::MatrixXd pose(n, 3), force(n, 4);
+  std::optional<archi::Pose> guess;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    const archi::ForwardSolution s =
+        forward.leastSquares(recording.position[static_cast<std::size_t>(k)], guess);
+    if (s.status == archi::ForwardStatus::kNoSolution) {
+      out.problem = "no pose fits the encoders at sample " + std::to_string(k);
+      return out;
+    }
+    guess = s.pose;
+    pose.row(k) = s.pose.transpose();
+    force.row(k) = recording.force[static_cast<std::size_t>(k)].transpose();
+  }
+  const double rate = 1.0 / recording.period;
+  // The forces are fitted as recorded, not low-passed: a Coulomb force changes sign within
+  // ±1 mm/s, which a low-passed force smears over tens of ms while the regressor's sign, of the
+  // zero-phase velocity, stays sharp (that biased Coulomb and viscous friction by 5–10 % in the
+  // synthetic runs of identification_test). The forces' noise is white and averages out.
+  const Eigen::MatrixXd smooth_pose = zeroPhaseLowPass(pose, options.cutoff, rate);
+  Eigen::MatrixXd velocity, acceleration;
+  centralDifferences(smooth_pose, recording.period, velocity, acceleration);
+
+  const auto edge = static_cast<Eigen::Index>(std::ceil(options.edge * rate));
+  const int step = std::max(1, options.decimation);
+  std::vector<Eigen::Index> kept;
+  for (Eigen::Index k = edge; k < n - edge; k += step) kept.push_back(k);
+  const auto rows = static_cast<Eigen::Index>(3 * kept.size());
+  out.regressor.resize(rows, kArchiParameterCount);
+  out.measured.resize(rows);
+  out.row_group.resize(rows);
+  const ArchiRegressor regressor(nominal);
+  ArchiRegressorRows y;
+  Eigen::Vector3d wrench;
+  for (std::size_t s = 0; s < kept.size(); ++s) {
+    const Eigen::Index k = kept[s];
+    if (!regressor.rows(smooth_pose.row(k).transpose(), velocity.row(k).transpose(),
+                        acceleration.row(k).transpose(), force.row(k).transpose(), y, wrench)) {
+      out.problem = "the filtered pose is unreachable at sample " + std::to_string(k);
+      out.regressor.resize(0, kArchiParameterCount);
+      return out;
+    }
+    const auto r = static_cast<Eigen::Index>(3 * s);
+    out.regressor.middleRows<3>(r) = y;
+    out.measured.segment<3>(r) = wrench;
+    out.row_group.segment<3>(r) << 0, 1, 2;
+  }
+  return out;
+}
+
+ArchiIdentification identifyArchi(const archi::ArchiModel& nominal, const ArchiRecording& recording,
+                                  const ArchiIdentificationOptions& options) {
+  ArchiIdentification out;
+  out.nominal = lumpedParameters(nominal);
+  out.identified = out.nominal;
+  const ArchiRegression regression = archiRegression(nominal, recording, options);
+  if (!regression.problem.empty()) {
+    out.problem = regression.problem;
+    return out;
+  }
+  out.samples = static_cast<int>(regression.regressor.rows() / 3);
+  BaseLeastSquaresProblem problem;
+  problem.regressor = regression.regressor;
+  problem.measured = regression.measured;
+  problem.row_group = regression.row_group;
+  problem.group_count = 3;
+  const ArchiParameterVector nominal_vector = out.nominal.vector();
+  // A nominal of zero (no friction assumed) still needs a size: 1 in the parameter's unit.
+  problem.physical_scale =
+      nominal_vector.cwiseAbs().unaryExpr([](double v) { return v > 0.0 ? v : 1.0; });
+  problem.fallback = nominal_vector;
+  problem.rank_tolerance = options.rank_tolerance;
+  out.solution = solveBaseParameters(problem);
+  out.identified = ArchiDynamicParameters::fromVector(out.solution.value);
+  out.outcome = out.solution.rank == kArchiParameterCount ? ArchiIdentificationOutcome::kIdentified
+                                                          : ArchiIdentificationOutcome::kPartial;
+  return out;
+}
+
+double predictionErrorPercent(const ArchiRegression& regression,
+                              const ArchiParameterVector& theta) {
+  const Eigen::VectorXd error = regression.regressor * theta - regression.measured;
+  return 100.0 * error.norm() / std::max(regression.measured.norm(), 1e-300);
+}
+
+}  // namespace nacelle::identification
