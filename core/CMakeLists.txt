@@ -75,7 +75,11 @@ nacelle_core_layer(identification USES nacelle::model SOURCES
   identification/zero_phase_derivatives.cpp
   identification/base_least_squares.cpp
   identification/archi_identification.cpp
+  identification/archi_excitation.cpp
 )
+# The excitation's optimiser.
+find_package(NLopt 2.7 REQUIRED)
+target_link_libraries(nacelle_identification PRIVATE NLopt::nlopt)
 
 # All of it, for the programs and tests that use every layer.
 add_library(nacelle_core INTERFACE)

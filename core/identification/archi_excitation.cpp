@@ -1,0 +1,186 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "identification/archi_excitation.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include <nlopt.hpp>
+
+#include "identification/archi_regressor.hpp"
+#include "identification/base_least_squares.hpp"
+#include "robots/archi/archi_dynamics.hpp"
+#include "robots/archi/archi_workspace.hpp"
+#include "robots/archi/normal_matrix.hpp"
+#include "robots/friction.hpp"
+
+namespace nacelle::identification {
+
+trajectory::CartesianSetpoint ArchiExcitation::at(double t) const {
+  trajectory::CartesianSetpoint s;
+  s.pose = start;
+  if (!(t > 0.0 && t < duration())) return s;
+  const double omega = 2.0 * std::numbers::pi / period;
+  for (int h = 1; h <= harmonics(); ++h) {
+    const double w = h * omega, c = std::cos(w * t), sn = std::sin(w * t);
+    for (int k = 0; k < 3; ++k) {
+      const double ak = a(k, h - 1), bk = b(k, h - 1);
+      s.pose[k] += (ak * sn + bk * (1.0 - c)) / w;
+      s.velocity[k] += ak * c + bk * sn;
+      s.acceleration[k] += w * (bk * c - ak * sn);
+    }
+  }
+  return s;
+}
+
+namespace {
+
+/// The free coefficients (per coordinate a_1..a_{H−1}, b_1..b_{H−1}) into an excitation whose
+/// last harmonic keeps it at rest at t = 0.
+ArchiExcitation fromFree(const std::vector<double>& free, const ArchiExcitationOptions& o) {
+  ArchiExcitation e;
+  e.start = o.start;
+  e.period = o.period;
+  e.periods = o.periods;
+  const int h = o.harmonics;
+  e.a.setZero(3, h);
+  e.b.setZero(3, h);
+  std::size_t i = 0;
+  for (int k = 0; k < 3; ++k) {
+    double sum_a = 0.0, sum_hb = 0.0;
+    for (int j = 0; j + 1 < h; ++j) {
+      e.a(k, j) = free[i++];
+      e.b(k, j) = free[i++];
+      sum_a += e.a(k, j);
+      sum_hb += (j + 1) * e.b(k, j);
+    }
+    e.a(k, h - 1) = -sum_a;
+    e.b(k, h - 1) = -sum_hb / h;
+  }
+  return e;
+}
+
+struct Problem {
+  const archi::ArchiModel* model;
+  const ArchiExcitationOptions* options;
+};
+
+double objective(const std::vector<double>& x, std::vector<double>& /*gradient*/, void* data) {
+  const auto* p = static_cast<const Problem*>(data);
+  const double c = excitationCondition(*p->model, fromFree(x, *p->options), p->options->samples);
+  // The logarithm keeps the optimiser's steps sensible from 1e6 down to 50.
+  return std::isfinite(c) ? std::log(c) : 50.0;
+}
+
+double constraint(const std::vector<double>& x, std::vector<double>& /*gradient*/, void* data) {
+  const auto* p = static_cast<const Problem*>(data);
+  return excitationViolation(*p->model, fromFree(x, *p->options), *p->options,
+                             p->options->samples);
+}
+
+}  // namespace
+
+double excitationCondition(const archi::ArchiModel& model, const ArchiExcitation& excitation,
+                           int samples) {
+  const ArchiRegressor regressor(model);
+  Eigen::MatrixXd y(3 * samples, kArchiParameterCount);
+  ArchiRegressorRows rows;
+  for (int n = 0; n < samples; ++n) {
+    const trajectory::CartesianSetpoint s = excitation.at(excitation.period * (n + 0.5) / samples);
+    if (!regressor.rows(s.pose, s.velocity, s.acceleration, rows))
+      return std::numeric_limits<double>::infinity();
+    y.middleRows<3>(3 * n) = rows;
+  }
+  return scaledConditionNumber(y);
+}
+
+double excitationViolation(const archi::ArchiModel& model, const ArchiExcitation& excitation,
+                           const ArchiExcitationOptions& o, int samples, std::string* problem) {
+  const archi::ArchiDynamics dynamics(model);
+  const archi::ArchiWorkspace workspace(model);
+  double worst = -1.0;
+  // The message is written only for a violation that is asked for: the optimiser calls this
+  // thousands of times.
+  const auto note = [&](double usage, const auto& what) {
+    if (usage - 1.0 > worst) {
+      worst = usage - 1.0;
+      if (problem && worst > 0.0) *problem = what();
+    }
+  };
+  for (int n = 0; n <= samples; ++n) {
+    const double t = excitation.period * n / samples;
+    const trajectory::CartesianSetpoint s = excitation.at(t);
+    const auto when = [t] { return "at t = " + std::to_string(t) + " s: "; };
+    const archi::PoseVerdict verdict = workspace.check(s.pose, o.stroke_margin);
+    if (!verdict.ok()) {
+      // How far outside, for the optimiser: a pose fault costs at least its full limit.
+      note(2.0 + workspace.softLimitExcess(s.pose, o.stroke_margin),
+           [&] { return when() + describe(verdict); });
+      if (!std::isfinite(worst)) return 1e3;
+      continue;
+    }
+    archi::MotionTerms terms;
+    if (!dynamics.motionTerms(s.pose, s.velocity, terms)) return 1e3;
+    // The forces the controller's model asks for, spread by the minimum norm, with friction.
+    const archi::Wrench wrench =
+        dynamics.inverseDynamics(terms.jm, s.pose, s.velocity, s.acceleration);
+    const archi::NormalMatrix normal(terms.jm);
+    archi::DriveVector force = terms.jm * normal.solve(wrench);
+    for (int i = 0; i < 4; ++i) {
+      const double v = terms.drive_velocity[i];
+      force[i] += model.viscous_friction * v + model.coulomb_friction * friction::smoothSign(v);
+      const archi::DriveLimits& limits = model.drives[static_cast<std::size_t>(i)];
+      note(std::abs(v) / (o.speed_margin * limits.max_speed), [&] {
+        return when() + "drive " + std::to_string(i + 1) + " at " + std::to_string(v) + " m/s";
+      });
+      note(std::abs(force[i]) / (o.force_margin * limits.max_force), [&] {
+        return when() + "drive " + std::to_string(i + 1) + " needs " + std::to_string(force[i]) +
+               " N";
+      });
+    }
+  }
+  return worst;
+}
+
+ArchiExcitationDesign designArchiExcitation(const archi::ArchiModel& model,
+                                            const ArchiExcitationOptions& options, unsigned seed) {
+  const int free_count = 3 * 2 * (options.harmonics - 1);
+  Problem problem{&model, &options};
+  std::mt19937_64 rng(seed);
+  // Starting points small enough to be inside the limits: the optimiser grows them.
+  std::uniform_real_distribution<double> draw(-0.08, 0.08);
+  ArchiExcitationDesign best;
+  double best_value = std::numeric_limits<double>::infinity();
+  for (int start = 0; start < options.starts; ++start) {
+    std::vector<double> x(static_cast<std::size_t>(free_count));
+    for (double& v : x) v = draw(rng);
+    nlopt::opt opt(nlopt::LN_COBYLA, static_cast<unsigned>(free_count));
+    opt.set_lower_bounds(-options.max_coefficient);
+    opt.set_upper_bounds(options.max_coefficient);
+    opt.set_min_objective(objective, &problem);
+    opt.add_inequality_constraint(constraint, &problem, 1e-6);
+    opt.set_maxeval(options.evaluations);
+    opt.set_xtol_rel(1e-4);
+    double value = 0.0;
+    try {
+      opt.optimize(x, value);
+    } catch (const std::exception&) {
+      // A roundoff-limited or failed start keeps its last point, judged like any other below.
+    }
+    const ArchiExcitation e = fromFree(x, options);
+    std::string why;
+    const bool feasible = excitationViolation(model, e, options, 2500, &why) <= 0.0;
+    const double c = excitationCondition(model, e, options.samples);
+    // Feasible designs first, then the better conditioned.
+    const double rank = (feasible ? 0.0 : 1e6) + (std::isfinite(c) ? c : 1e5);
+    if (rank < best_value) {
+      best_value = rank;
+      best = {e, c, feasible, feasible ? std::string() : why};
+    }
+  }
+  return best;
+}
+
+}  // namespace nacelle::identification
