@@ -76,8 +76,7 @@ double objective(const std::vector<double>& x, std::vector<double>& /*gradient*/
 
 double constraint(const std::vector<double>& x, std::vector<double>& /*gradient*/, void* data) {
   const auto* p = static_cast<const Problem*>(data);
-  return excitationViolation(*p->model, fromFree(x, *p->options), *p->options,
-                             p->options->samples);
+  return excitationViolation(*p->model, fromFree(x, *p->options), *p->options, p->options->samples);
 }
 
 }  // namespace

@@ -53,13 +53,32 @@ ArchiRegression archiRegression(const archi::ArchiModel& nominal, const ArchiRec
     force.row(k) = recording.force[static_cast<std::size_t>(k)].transpose();
   }
   const double rate = 1.0 / recording.period;
-  // The forces are fitted as recorded, not low-passed: a Coulomb force changes sign within
-  // ±1 mm/s, which a low-passed force smears over tens of ms while the regressor's sign, of the
-  // zero-phase velocity, stays sharp (that biased Coulomb and viscous friction by 5–10 % in the
-  // synthetic runs of identification_test). The forces' noise is white and averages out.
   const Eigen::MatrixXd smooth_pose = zeroPhaseLowPass(pose, options.cutoff, rate);
   Eigen::MatrixXd velocity, acceleration;
   centralDifferences(smooth_pose, recording.period, velocity, acceleration);
+
+  // The regressor and J_mᵀF at every sample, one row a sample: column 3p + g holds parameter
+  // p's column of equation g (x, y, θ), the last three J_mᵀF.
+  constexpr int kChannels = 3 * kArchiParameterCount + 3;
+  Eigen::MatrixXd channels(n, kChannels);
+  const ArchiRegressor regressor(nominal);
+  ArchiRegressorRows y;
+  Eigen::Vector3d wrench;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    if (!regressor.rows(smooth_pose.row(k).transpose(), velocity.row(k).transpose(),
+                        acceleration.row(k).transpose(), force.row(k).transpose(), y, wrench)) {
+      out.problem = "the filtered pose is unreachable at sample " + std::to_string(k);
+      return out;
+    }
+    channels.row(k).head<3 * kArchiParameterCount>() = y.reshaped().transpose();
+    channels.row(k).tail<3>() = wrench.transpose();
+  }
+  // Parallel filtering (Gautier): both sides of the model through the same low-pass before
+  // decimation. The forces then lose what the motion's filter took from the accelerations
+  // (the feedback's answer to encoder counts), and a Coulomb force's sign change, sharp
+  // within ±1 mm/s, is smoothed alike on both sides (a low-passed force against an unfiltered
+  // sign biased Coulomb and viscous friction by 5–10 % in identification_test's runs).
+  const Eigen::MatrixXd smooth = zeroPhaseLowPass(channels, options.decimation_cutoff, rate);
 
   const auto edge = static_cast<Eigen::Index>(std::ceil(options.edge * rate));
   const int step = std::max(1, options.decimation);
@@ -69,20 +88,11 @@ ArchiRegression archiRegression(const archi::ArchiModel& nominal, const ArchiRec
   out.regressor.resize(rows, kArchiParameterCount);
   out.measured.resize(rows);
   out.row_group.resize(rows);
-  const ArchiRegressor regressor(nominal);
-  ArchiRegressorRows y;
-  Eigen::Vector3d wrench;
   for (std::size_t s = 0; s < kept.size(); ++s) {
-    const Eigen::Index k = kept[s];
-    if (!regressor.rows(smooth_pose.row(k).transpose(), velocity.row(k).transpose(),
-                        acceleration.row(k).transpose(), force.row(k).transpose(), y, wrench)) {
-      out.problem = "the filtered pose is unreachable at sample " + std::to_string(k);
-      out.regressor.resize(0, kArchiParameterCount);
-      return out;
-    }
     const auto r = static_cast<Eigen::Index>(3 * s);
-    out.regressor.middleRows<3>(r) = y;
-    out.measured.segment<3>(r) = wrench;
+    out.regressor.middleRows<3>(r) =
+        smooth.row(kept[s]).head<3 * kArchiParameterCount>().reshaped(3, kArchiParameterCount);
+    out.measured.segment<3>(r) = smooth.row(kept[s]).tail<3>().transpose();
     out.row_group.segment<3>(r) << 0, 1, 2;
   }
   return out;

@@ -7,11 +7,11 @@
 // The pipeline: the nacelle's pose from the four encoders (least squares, as the controller
 // estimates it), so that the drives' motions in the regressor are those of one rigid nacelle;
 // the pose low-passed forward and backward (zero phase); velocities and accelerations by
-// central differences; the forces as recorded (why: archi_identification.cpp); every
+// central differences; the J_mᵀ-projected regressor (archi_regressor.hpp) and J_mᵀF at every
+// sample, both through the same zero-phase low-pass (parallel filtering); every
 // `decimation`-th sample kept (the filter leaves nothing above the new Nyquist, and fewer, less
-// correlated rows keep %σ honest and the solve fast); the J_mᵀ-projected regressor
-// (archi_regressor.hpp); base parameters and weighted least squares (base_least_squares.hpp). What
-// is and is not identifiable: archi_parameters.hpp.
+// correlated rows keep %σ honest and the solve fast); base parameters and weighted least
+// squares (base_least_squares.hpp). What is and is not identifiable: archi_parameters.hpp.
 
 #include <string>
 #include <vector>
@@ -31,9 +31,13 @@ struct ArchiRecording {
 };
 
 struct ArchiIdentificationOptions {
-  double cutoff = 30.0;  ///< Hz, the zero-phase low-pass (several times the excitation's band)
-  int decimation = 10;   ///< keep every n-th filtered sample (2 kHz → 200 Hz)
-  double edge = 0.1;     ///< s left out at each end (the filter's start-up)
+  /// Hz, the pose's zero-phase low-pass before differentiation (several times the
+  /// excitation's band).
+  double cutoff = 30.0;
+  /// Hz, the low-pass both sides of the model pass before decimation (parallel filtering).
+  double decimation_cutoff = 10.0;
+  int decimation = 10;           ///< keep every n-th filtered sample (2 kHz → 200 Hz)
+  double edge = 0.1;             ///< s left out at each end (the filter's start-up)
   double rank_tolerance = 1e-3;  ///< see BaseLeastSquaresProblem
 };
 
