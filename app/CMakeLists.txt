@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 # How the command-line tools print a program's preview (nacelle-sim, nacelle-ctl).
 add_library(nacelle_program_report STATIC common/program_report.cpp)
@@ -32,12 +33,14 @@ add_executable(nacelle-sim
   sim/program_commands.cpp
   sim/study_commands.cpp
   sim/calibrate_commands.cpp
+  sim/identify_commands.cpp
+  sim/identification_output.cpp
 )
 target_include_directories(nacelle-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle-sim PRIVATE nacelle::core nacelle::calibration nacelle::config
                                           nacelle::figures CLI11::CLI11
                                           nacelle_program_report nacelle_study
-                                          nlohmann_json::nlohmann_json nacelle_warnings)
+                                          nlohmann_json::nlohmann_json yaml-cpp nacelle_warnings)
 
 find_package(spdlog REQUIRED)
 

@@ -10,8 +10,8 @@
 # prefixes (first folder of an #include "...") its files may use, beyond their own layer's.
 # core/ is included as core/'s folders ("robots/...", "plant/..."), rt/ as rt's, ui/ as ui's.
 cmake_policy(VERSION 3.25)
-set(NACELLE_LAYERS model plant program experiment calibration identification link config drives loop
-    machine ui app)
+set(NACELLE_LAYERS model plant program calibration identification experiment link config drives
+    loop machine ui app)
 set(layer_model_dirs core/units core/robots core/distribution core/control core/trajectory)
 set(layer_model_uses)
 set(layer_plant_dirs core/plant)
@@ -19,7 +19,7 @@ set(layer_plant_uses model)
 set(layer_program_dirs core/program)
 set(layer_program_uses model)
 set(layer_experiment_dirs core/experiment)
-set(layer_experiment_uses model plant program)
+set(layer_experiment_uses model plant program identification)
 set(layer_calibration_dirs core/calibration)
 set(layer_calibration_uses model)
 set(layer_identification_dirs core/identification)

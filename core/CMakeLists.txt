@@ -55,13 +55,6 @@ nacelle_core_layer(program USES nacelle::model SOURCES
   program/program_preview.cpp
   program/dextar_program_preview.cpp
 )
-# Whole simulated experiments: the controller against the plant, for nacelle-sim and studies.
-nacelle_core_layer(experiment USES nacelle::model nacelle::plant nacelle::program SOURCES
-  experiment/archi_move_experiment.cpp
-  experiment/dextar_crossing_experiment.cpp
-  experiment/dextar_program_experiment.cpp
-  experiment/archi_calibration_run.cpp
-)
 # Self-calibration from the loop closure: offline least squares over recorded drive readings.
 nacelle_core_layer(calibration USES nacelle::model SOURCES
   calibration/archi_self_calibration.cpp
@@ -80,6 +73,16 @@ nacelle_core_layer(identification USES nacelle::model SOURCES
 # The excitation's optimiser.
 find_package(NLopt 2.7 REQUIRED)
 target_link_libraries(nacelle_identification PRIVATE NLopt::nlopt)
+
+# Whole simulated experiments: the controller against the plant, for nacelle-sim and studies.
+nacelle_core_layer(experiment USES nacelle::model nacelle::plant nacelle::program
+                              nacelle::identification SOURCES
+  experiment/archi_move_experiment.cpp
+  experiment/dextar_crossing_experiment.cpp
+  experiment/dextar_program_experiment.cpp
+  experiment/archi_calibration_run.cpp
+  experiment/archi_identification_run.cpp
+)
 
 # All of it, for the programs and tests that use every layer.
 add_library(nacelle_core INTERFACE)

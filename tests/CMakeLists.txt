@@ -105,6 +105,13 @@ target_compile_definitions(nacelle_sim_cli_test PRIVATE
   NACELLE_SIM_PATH="$<TARGET_FILE:nacelle-sim>" NACELLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(nacelle_sim_cli_test nacelle-sim)
 
+# nacelle-sim identify (issue 35): the report's contract and the exit codes.
+nacelle_unit_test(nacelle_sim_identify_test cli/nacelle_sim_identify_test.cpp)
+target_link_libraries(nacelle_sim_identify_test PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(nacelle_sim_identify_test PRIVATE
+  NACELLE_SIM_PATH="$<TARGET_FILE:nacelle-sim>" NACELLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(nacelle_sim_identify_test nacelle-sim)
+
 # Studies (issue 25): threads, shards, interruptions and resumes give the same bytes.
 nacelle_unit_test(nacelle_sim_study_test cli/nacelle_sim_study_test.cpp)
 target_link_libraries(nacelle_sim_study_test PRIVATE nlohmann_json::nlohmann_json)

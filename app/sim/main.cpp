@@ -8,6 +8,7 @@
 #include "licence.hpp"
 #include "sim/archi_commands.hpp"
 #include "sim/calibrate_commands.hpp"
+#include "sim/identify_commands.hpp"
 #include "sim/number_list.hpp"
 #include "sim/program_commands.hpp"
 #include "sim/run_commands.hpp"
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   nacelle::sim::addProgramCommands(app);
   nacelle::sim::addStudyCommands(app);
   nacelle::sim::addCalibrateCommands(app);
+  nacelle::sim::addIdentifyCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -84,9 +84,16 @@ YamlField ConfigDocument::entry(const std::string& key, const std::string& unit,
   const YamlField node = field(key);
   if (!node.present()) node.fail("missing");
   if (!node.isMap() || !node.at("value").present())
-    node.fail("expected {value: ..., unit: " + unit + ", source: paper|assumed}, got " +
+    node.fail("expected {value: ..., unit: " + unit + ", source: paper|assumed|identified}, got " +
               node.shape());
-  node.onlyKeys({"value", "unit", "source"});
+  const YamlField source_field = node.at("source");
+  const std::string source = source_field.present() ? source_field.text() : "";
+  // An identified value (nacelle-sim identify) says when and from which run, with its %σ and
+  // the nominal value it replaced; the loader uses only the value.
+  if (source == "identified")
+    node.onlyKeys({"value", "unit", "source", "nominal", "sigma_percent", "date", "run"});
+  else
+    node.onlyKeys({"value", "unit", "source"});
   const YamlField unit_field = node.at("unit");
   const std::string given_unit = unit_field.present() ? unit_field.text() : "";
   scale = 1.0;
@@ -96,11 +103,9 @@ YamlField ConfigDocument::entry(const std::string& key, const std::string& unit,
     (unit_field.present() ? unit_field : node)
         .fail("expected unit '" + unit + "', got " + inQuotes(given_unit));
   }
-  const YamlField source_field = node.at("source");
-  const std::string source = source_field.present() ? source_field.text() : "";
-  if (source != "paper" && source != "assumed")
+  if (source != "paper" && source != "assumed" && source != "identified")
     (source_field.present() ? source_field : node)
-        .fail("source must be 'paper' or 'assumed', got " + inQuotes(source));
+        .fail("source must be 'paper', 'assumed' or 'identified', got " + inQuotes(source));
   // Messages name the entry ("geometry.arm_length"), not its "value" member.
   return node.at("value").named(key);
 }

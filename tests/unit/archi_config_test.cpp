@@ -78,7 +78,7 @@ TEST(ArchiConfig, ErrorsNameTheKeyAndTheProblem) {
       {"version: 1", "version: 2", "version: this Nacelle reads version 1"},
       {"robot: archi", "robot: dextar", "robot: expected 'archi', got 'dextar'"},
       {"[0.05, 1.25, 0.05, 1.25]", "[0.05, 1.25, 0.05]", "drives.stroke_min: expected a list of 4"},
-      {"source: paper}", "source: guess}", "source must be 'paper' or 'assumed'"},
+      {"source: paper}", "source: guess}", "source must be 'paper', 'assumed' or 'identified'"},
       {"min_arm_angle: {value: 10", "min_arm_angle: {value: 85", "safety.min_arm_angle"},
       {"working_side:       {value: -1", "working_side:       {value: 0", "working_side: must be"},
       {"geometry:", "geometry: [", "not valid YAML"},

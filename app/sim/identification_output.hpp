@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// What nacelle-sim identify writes: DIR/identified.yaml, the robot config with the identified
+// values (source: identified, with the date, the run, %σ and the nominal they replace), and
+// DIR/report.json, the contract for scripts (issue 35).
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "identification/archi_identification.hpp"
+#include "robots/archi/archi_model.hpp"
+
+namespace nacelle::sim {
+
+/// One robot config key's figures: one value, or one per drive.
+struct IdentifiedKey {
+  std::string key;   ///< "masses.carriage_mass"
+  std::string unit;  ///< as the config writes it
+  bool per_drive = false;
+  std::vector<double> nominal, identified, sigma_percent;  ///< identified empty: not identified
+  std::vector<bool> base;
+};
+
+/// ARCHI's identification in the config's keys: a carriage's mass is the drive's moving mass
+/// less half an arm, the nacelle's mass and inertia the lumps less the arms' share, the arm
+/// mass (in every lump, alone in none) is not identified and keeps its nominal value.
+std::vector<IdentifiedKey> archiConfigKeys(const archi::ArchiModel& nominal,
+                                           const identification::ArchiIdentification& id);
+
+/// The keys whose identified value makes no physical sense (a mass, inertia or friction not
+/// above zero), as "masses.carriage_mass[2] = -0.1 kg": never written into a config.
+std::vector<std::string> unphysical(const std::vector<IdentifiedKey>& keys);
+
+/// `source_config` with each identified key's value replaced; each a drive's list written as the
+/// drives' mean, which the controller's model holds (the list is in the report).
+void writeIdentifiedConfig(const std::filesystem::path& source_config,
+                           const std::filesystem::path& out, const std::vector<IdentifiedKey>& keys,
+                           const std::string& date, const std::string& run);
+
+void writeReport(const std::filesystem::path& out, double condition_number,
+                 const std::vector<IdentifiedKey>& keys, double validation_rms_error_percent);
+
+}  // namespace nacelle::sim

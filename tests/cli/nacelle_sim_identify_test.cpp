@@ -1,0 +1,145 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// nacelle-sim identify as a script runs it: a plant whose drives differ, the report's contract,
+// the identified config loadable, and the exit codes.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "config/archi_config.hpp"
+
+namespace {
+
+struct SimRun {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+SimRun runSim(const std::string& args) {
+  const std::string err_file =
+      ::testing::TempDir() + "nacelle-sim-identify-stderr-" + std::to_string(::getpid()) + ".txt";
+  const std::string command = std::string(NACELLE_SIM_PATH) + " " + args + " 2>" + err_file;
+  SimRun run;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  std::array<char, 4096> buffer;
+  std::size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    run.out.append(buffer.data(), n);
+  const int status = ::pclose(pipe);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream err(err_file);
+  run.err.assign(std::istreambuf_iterator<char>(err), {});
+  return run;
+}
+
+std::filesystem::path scratch(const std::string& name) {
+  const auto dir = std::filesystem::path(::testing::TempDir()) /
+                   ("nacelle-identify-" + std::to_string(::getpid())) / name;
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+/// The shipped ARCHI config with `from` replaced by `to`, written into `dir`.
+std::filesystem::path configWith(const std::filesystem::path& dir, const std::string& from,
+                                 const std::string& to) {
+  std::ifstream in(std::string(NACELLE_SOURCE_DIR) + "/resources/robots/archi.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  const std::size_t at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  const auto path = dir / "robot.yaml";
+  std::ofstream(path) << s;
+  return path;
+}
+
+const std::string kMismatch =
+    "  mismatch:            {value: 0.03,   unit: \"1\", source: assumed}\n";
+
+TEST(NacelleSimIdentify, RecoversAPlantWhoseDrivesDiffer) {
+  // Each drive its own mass and friction; the nacelle heavier than the model by more than the
+  // mismatch. The arm mass is the model's, so each carriage's identified mass (the drive's
+  // moving mass less the nominal half arm) is the plant's own.
+  const auto dir = scratch("differ");
+  const auto config = configWith(
+      dir, kMismatch,
+      kMismatch +
+          "  plant:\n"
+          "    masses:\n"
+          "      carriage_mass: {value: [3.0, 3.5, 3.2, 2.8], unit: kg, source: assumed}\n"
+          "      nacelle_mass: {value: 1.45, unit: kg, source: assumed}\n"
+          "      arm_mass: {value: 0.3, unit: kg, source: assumed}\n"
+          "      nacelle_inertia: {value: 0.013, unit: kg*m^2, source: assumed}\n"
+          "    friction:\n"
+          "      viscous: {value: [6, 11, 8.5, 9], unit: N*s/m, source: assumed}\n"
+          "      coulomb: {value: [4.5, 7.5, 6, 8], unit: N, source: assumed}\n");
+  const SimRun r =
+      runSim("identify --config " + config.string() + " --out " + dir.string() + " --seed 3");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream report_file(dir / "report.json");
+  const nlohmann::json report = nlohmann::json::parse(report_file);
+  EXPECT_LE(report["condition_number"].get<double>(), 100.0);
+  EXPECT_LE(report["validation"]["rms_error_percent"].get<double>(), 10.0);
+  ASSERT_TRUE(report["offsets"].is_array());
+  const auto& p = report["parameters"];
+  const auto expect = [&](const std::string& key, int i, double truth) {
+    const auto& entry = p[key];
+    const bool drive = i >= 0;
+    const auto pick = [&](const nlohmann::json& v) {
+      return drive ? v[static_cast<std::size_t>(i)] : v;
+    };
+    ASSERT_TRUE(pick(entry["base"]).get<bool>()) << key << " " << i;
+    EXPECT_NEAR(pick(entry["identified"]).get<double>(), truth, 0.02 * truth) << key << " " << i;
+    EXPECT_LT(pick(entry["sigma_percent"]).get<double>(), 10.0) << key << " " << i;
+  };
+  const double carriage[] = {3.0, 3.5, 3.2, 2.8}, viscous[] = {6, 11, 8.5, 9},
+               coulomb[] = {4.5, 7.5, 6, 8};
+  for (int i = 0; i < 4; ++i) {
+    expect("masses.carriage_mass", i, carriage[i]);
+    expect("friction.viscous", i, viscous[i]);
+    expect("friction.coulomb", i, coulomb[i]);
+  }
+  expect("masses.nacelle_mass", -1, 1.45);
+  expect("masses.nacelle_inertia", -1, 0.013);
+  EXPECT_FALSE(p["masses.arm_mass"]["base"].get<bool>());
+  EXPECT_TRUE(p["masses.arm_mass"]["identified"].is_null());
+
+  // A robot config nacelle-rt can start on, its identified values saying so.
+  const nacelle::config::ArchiConfig identified =
+      nacelle::config::loadArchiConfig(dir / "identified.yaml");
+  EXPECT_NEAR(identified.model.carriage_mass, (3.0 + 3.5 + 3.2 + 2.8) / 4, 0.02 * 3.1);
+  EXPECT_NEAR(identified.model.nacelle_mass, 1.45, 0.02 * 1.45);
+  std::ifstream yaml(dir / "identified.yaml");
+  const std::string text((std::istreambuf_iterator<char>(yaml)), {});
+  EXPECT_NE(text.find("source: identified"), std::string::npos);
+  EXPECT_NE(text.find("nominal: 3.15"), std::string::npos);
+  // The plant's truth goes along: the identified config drives the same simulated robot.
+  EXPECT_EQ(identified.plant.values.carriage_mass, nacelle::archi::DriveVector(3.0, 3.5, 3.2, 2.8));
+  std::filesystem::remove_all(dir);
+}
+
+TEST(NacelleSimIdentify, BadInputExits2AndARobotThatCannotBeExcitedExits3) {
+  const auto dir = scratch("bad");
+  EXPECT_EQ(runSim("identify --config /nonexistent.yaml --out " + dir.string()).exit_code, 2);
+  EXPECT_EQ(runSim("identify --seed 1").exit_code, 2) << "--out is required";
+  EXPECT_EQ(runSim("identify --out " + dir.string() + " --seed -3").exit_code, 2);
+  // Drives too weak to move the robot measurably beyond their friction: no excitation fits.
+  const auto weak = configWith(dir, "max_force: {value: 750", "max_force: {value: 13");
+  const SimRun r = runSim("identify --config " + weak.string() + " --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("cannot identify: no excitation within the limits"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "identified.yaml"));
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
