@@ -66,6 +66,21 @@ std::vector<std::string> unphysical(const std::vector<IdentifiedKey>& keys) {
 
 namespace {
 
+/// 3.15, not yaml-cpp's 3.1499999999999999 (a node converts a double when it is assigned, with
+/// 17 digits): 12 are far more than any identified value carries.
+std::string plain(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.12g", v);
+  return text;
+}
+
+/// Every digit, so that the plant reads back bit for bit.
+std::string exact(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", v);
+  return text;
+}
+
 double mean(const std::vector<double>& v) {
   return std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
@@ -78,20 +93,36 @@ double largest(const std::vector<double>& v) {
   return m;
 }
 
-/// 3.15, not yaml-cpp's 3.1499999999999999 (a node converts a double when it is assigned, with
-/// 17 digits): 12 are far more than any identified value carries.
-std::string plain(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.12g", v);
-  return text;
-}
-
 }  // namespace
 
 void writeIdentifiedConfig(const std::filesystem::path& source_config,
                            const std::filesystem::path& out, const std::vector<IdentifiedKey>& keys,
-                           const std::string& date, const std::string& run) {
+                           const plant::ArchiPlantTruth& plant, const std::string& date,
+                           const std::string& run) {
   YAML::Node root = YAML::LoadFile(source_config.string());
+  const auto assumed = [](const YAML::Node& value, const std::string& unit) {
+    YAML::Node entry(YAML::NodeType::Map);
+    entry["value"] = value;
+    entry["unit"] = unit;
+    entry["source"] = "assumed";
+    entry.SetStyle(YAML::EmitterStyle::Flow);
+    return entry;
+  };
+  const auto drives = [](const archi::DriveVector& v) {
+    YAML::Node list(YAML::NodeType::Sequence);
+    for (int i = 0; i < 4; ++i) list.push_back(exact(v[i]));
+    list.SetStyle(YAML::EmitterStyle::Flow);
+    return list;
+  };
+  YAML::Node truth(YAML::NodeType::Map);
+  truth["masses"]["carriage_mass"] = assumed(drives(plant.carriage_mass), "kg");
+  truth["masses"]["nacelle_mass"] = assumed(YAML::Node(exact(plant.nacelle_mass)), "kg");
+  truth["masses"]["arm_mass"] = assumed(YAML::Node(exact(plant.arm_mass)), "kg");
+  truth["masses"]["nacelle_inertia"] = assumed(YAML::Node(exact(plant.nacelle_inertia)), "kg*m^2");
+  truth["friction"]["viscous"] = assumed(drives(plant.viscous_friction), "N*s/m");
+  truth["friction"]["coulomb"] = assumed(drives(plant.coulomb_friction), "N");
+  truth["drives"]["force_gain"] = assumed(drives(plant.force_gain), "1");
+  root["simulation"]["plant"] = truth;
   for (const IdentifiedKey& k : keys) {
     if (k.identified.empty()) continue;
     const std::size_t dot = k.key.find('.');

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "identification/archi_identification.hpp"
+#include "plant/archi_plant.hpp"
 #include "robots/archi/archi_model.hpp"
 
 namespace nacelle::sim {
@@ -34,10 +35,14 @@ std::vector<IdentifiedKey> archiConfigKeys(const archi::ArchiModel& nominal,
 std::vector<std::string> unphysical(const std::vector<IdentifiedKey>& keys);
 
 /// `source_config` with each identified key's value replaced; each a drive's list written as the
-/// drives' mean, which the controller's model holds (the list is in the report).
+/// drives' mean, which the controller's model holds (the list is in the report). Its
+/// simulation.plant: is set to `plant`, the simulated robot the run identified: otherwise its
+/// unset values would follow the new model times the mismatch, and the identified config would
+/// drive another plant than the one it was measured on.
 void writeIdentifiedConfig(const std::filesystem::path& source_config,
                            const std::filesystem::path& out, const std::vector<IdentifiedKey>& keys,
-                           const std::string& date, const std::string& run);
+                           const plant::ArchiPlantTruth& plant, const std::string& date,
+                           const std::string& run);
 
 void writeReport(const std::filesystem::path& out, double condition_number,
                  const std::vector<IdentifiedKey>& keys, double validation_rms_error_percent);

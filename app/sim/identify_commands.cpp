@@ -112,7 +112,8 @@ void runIdentify(const IdentifyOptions& o) {
   char run[96];
   std::snprintf(run, sizeof run, "nacelle-sim identify --seed %u, %d periods of %g s", o.seed,
                 design.excitation.periods, design.excitation.period);
-  writeIdentifiedConfig(config_file, dir / "identified.yaml", keys, today(), run);
+  writeIdentifiedConfig(config_file, dir / "identified.yaml", keys,
+                        plant::plantTruth(c.model, c.plant), today(), run);
   writeReport(dir / "report.json", result.solution.condition_number, keys, error);
   std::printf("excitation: condition number %.1f (designed %.1f), %d samples fitted\n",
               result.solution.condition_number, design.condition_number, result.samples);

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +16,8 @@
 #include <nlohmann/json.hpp>
 
 #include "config/archi_config.hpp"
+#include "experiment/archi_move_experiment.hpp"
+#include "trajectory/archi_paper_move.hpp"
 
 namespace {
 
@@ -65,12 +68,12 @@ std::filesystem::path configWith(const std::filesystem::path& dir, const std::st
 const std::string kMismatch =
     "  mismatch:            {value: 0.03,   unit: \"1\", source: assumed}\n";
 
-TEST(NacelleSimIdentify, RecoversAPlantWhoseDrivesDiffer) {
-  // Each drive its own mass and friction; the nacelle heavier than the model by more than the
-  // mismatch. The arm mass is the model's, so each carriage's identified mass (the drive's
-  // moving mass less the nominal half arm) is the plant's own.
-  const auto dir = scratch("differ");
-  const auto config = configWith(
+/// A robot whose drives differ from each other, each its own mass and friction, and whose
+/// nacelle is heavier than the model by more than the mismatch. The arm mass is the model's, so
+/// each carriage's identified mass (the drive's moving mass less the nominal half arm) is the
+/// plant's own.
+std::filesystem::path robotWhoseDrivesDiffer(const std::filesystem::path& dir) {
+  return configWith(
       dir, kMismatch,
       kMismatch +
           "  plant:\n"
@@ -82,6 +85,14 @@ TEST(NacelleSimIdentify, RecoversAPlantWhoseDrivesDiffer) {
           "    friction:\n"
           "      viscous: {value: [6, 11, 8.5, 9], unit: N*s/m, source: assumed}\n"
           "      coulomb: {value: [4.5, 7.5, 6, 8], unit: N, source: assumed}\n");
+}
+
+TEST(NacelleSimIdentify, RecoversAPlantWhoseDrivesDiffer) {
+  // Each drive its own mass and friction; the nacelle heavier than the model by more than the
+  // mismatch. The arm mass is the model's, so each carriage's identified mass (the drive's
+  // moving mass less the nominal half arm) is the plant's own.
+  const auto dir = scratch("differ");
+  const auto config = robotWhoseDrivesDiffer(dir);
   const SimRun r =
       runSim("identify --config " + config.string() + " --out " + dir.string() + " --seed 3");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -124,6 +135,57 @@ TEST(NacelleSimIdentify, RecoversAPlantWhoseDrivesDiffer) {
   EXPECT_NE(text.find("nominal: 3.15"), std::string::npos);
   // The plant's truth goes along: the identified config drives the same simulated robot.
   EXPECT_EQ(identified.plant.values.carriage_mass, nacelle::archi::DriveVector(3.0, 3.5, 3.2, 2.8));
+  std::filesystem::remove_all(dir);
+}
+
+/// RMS over the paper's move (and its settling) of the true tracking error in x and y (m):
+/// desired against the plant's pose, so the controller's own estimate cannot flatter it.
+double paperMoveRmsError(const nacelle::config::ArchiConfig& c) {
+  const nacelle::experiment::MoveRun run = nacelle::experiment::runArchiMove(
+      c.model, c.control, c.plant, nacelle::trajectory::archiPaperMove(), {});
+  EXPECT_TRUE(run.summary.plant_healthy);
+  double squares = 0.0;
+  for (const auto& s : run.samples) squares += (s.desired - s.actual).head<2>().squaredNorm();
+  return std::sqrt(squares / static_cast<double>(run.samples.size()));
+}
+
+TEST(NacelleSimIdentify, TheIdentifiedModelTracksThePapersMoveAsTheTrueModelDoes) {
+  // The shipped robot, its plant heavier and stickier than the model by the mismatch. The
+  // identified config keeps that plant (simulation.plant: pinned) and the gains; only the
+  // controller's model changes. Compared with the controller given the plant's own values: the
+  // best any identification can do. (Not with the nominal model alone: its 3 % too light
+  // inertia happens to offset most of the controller's own one-period lag, and it tracks this
+  // move better than the true model: 25.5 against 33.8 µm RMS.)
+  const auto dir = scratch("tracking");
+  const SimRun r = runSim("identify --out " + dir.string() + " --seed 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nacelle::config::ArchiConfig nominal = nacelle::config::loadArchiConfig(
+      std::string(NACELLE_SOURCE_DIR) + "/resources/robots/archi.yaml");
+  const nacelle::config::ArchiConfig identified =
+      nacelle::config::loadArchiConfig(dir / "identified.yaml");
+  EXPECT_EQ(identified.control.natural_frequency, nominal.control.natural_frequency);
+  const nacelle::plant::ArchiPlantTruth truth =
+      nacelle::plant::plantTruth(nominal.model, nominal.plant);
+  const nacelle::plant::ArchiPlantTruth kept =
+      nacelle::plant::plantTruth(identified.model, identified.plant);
+  EXPECT_EQ(kept.carriage_mass, truth.carriage_mass) << "the same plant";
+  EXPECT_EQ(kept.nacelle_mass, truth.nacelle_mass);
+  EXPECT_EQ(kept.coulomb_friction, truth.coulomb_friction);
+  nacelle::config::ArchiConfig exact = identified;  // the same plant, the true model
+  exact.model.carriage_mass = truth.carriage_mass[0];
+  exact.model.nacelle_mass = truth.nacelle_mass;
+  exact.model.arm_mass = truth.arm_mass;
+  exact.model.nacelle_inertia = truth.nacelle_inertia;
+  exact.model.viscous_friction = truth.viscous_friction[0];
+  exact.model.coulomb_friction = truth.coulomb_friction[0];
+  const double with_nominal = paperMoveRmsError(nominal),
+               with_identified = paperMoveRmsError(identified),
+               with_truth = paperMoveRmsError(exact);
+  std::printf(
+      "paper move, RMS tracking error: nominal model %.4f mm, identified %.4f mm, "
+      "true %.4f mm\n",
+      1e3 * with_nominal, 1e3 * with_identified, 1e3 * with_truth);
+  EXPECT_LE(with_identified, 1.05 * with_truth);
   std::filesystem::remove_all(dir);
 }
 
