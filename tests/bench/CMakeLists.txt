@@ -31,5 +31,14 @@ add_test(NAME nacelle_study_bench_runs
          COMMAND nacelle_study_bench --benchmark_min_time=0.01
                  --benchmark_filter=cell-)
 
+add_executable(nacelle_identification_bench identification_bench.cpp)
+target_link_libraries(nacelle_identification_bench PRIVATE nacelle_test_support
+                                                           benchmark::benchmark nacelle_warnings)
+# The solve only: the design alone takes longer than a quick run should.
+add_test(NAME nacelle_identification_bench_runs
+         COMMAND nacelle_identification_bench --benchmark_min_time=0.01
+                 --benchmark_filter=solve)
+
 set_tests_properties(nacelle_core_bench_runs nacelle_sim_bench_runs nacelle_plot_bench_runs
-                     nacelle_dextar_bench_runs nacelle_study_bench_runs PROPERTIES LABELS bench)
+                     nacelle_dextar_bench_runs nacelle_study_bench_runs
+                     nacelle_identification_bench_runs PROPERTIES LABELS bench)
