@@ -198,7 +198,9 @@ TEST(ConfigRanges, WhatIsEchoedIsShortAndPrintable) {
   const std::string huge(100000, 'x');
   const std::string why =
       refusal("archi", "source: assumed}   # amplifier", "source: " + huge + "}   #");
-  EXPECT_NE(why.find("source must be 'paper', 'assumed' or 'identified', got 'xxxx"), std::string::npos) << why;
+  EXPECT_NE(why.find("source must be 'paper', 'assumed' or 'identified', got 'xxxx"),
+            std::string::npos)
+      << why;
   EXPECT_NE(why.find("(100000 characters)"), std::string::npos) << why.substr(0, 300);
   EXPECT_LT(why.size(), 400u);
   const std::string bad = refusal("archi", "unit: m/s", "unit: m\xB6\xFF/s");
