@@ -189,6 +189,27 @@ TEST(NacelleSimIdentify, TheIdentifiedModelTracksThePapersMoveAsTheTrueModelDoes
   std::filesystem::remove_all(dir);
 }
 
+TEST(NacelleSimIdentify, OnAPlantFarFromTheModelTheIdentifiedOneTracksAThirdBetter) {
+  // The target, on a robot whose model is 20 % off (masses, inertia and friction of
+  // the plant 1.2 times the config's): the paper's move with the identified config against the
+  // nominal one, the same plant and gains.
+  const auto dir = scratch("far");
+  const auto config = configWith(
+      dir, kMismatch, "  mismatch:            {value: 0.20,   unit: \"1\", source: assumed}\n");
+  const SimRun r =
+      runSim("identify --config " + config.string() + " --out " + dir.string() + " --seed 2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nacelle::config::ArchiConfig nominal = nacelle::config::loadArchiConfig(config);
+  const nacelle::config::ArchiConfig identified =
+      nacelle::config::loadArchiConfig(dir / "identified.yaml");
+  const double with_nominal = paperMoveRmsError(nominal),
+               with_identified = paperMoveRmsError(identified);
+  std::printf("20 %% off: paper move RMS tracking error, nominal %.4f mm, identified %.4f mm\n",
+              1e3 * with_nominal, 1e3 * with_identified);
+  EXPECT_LE(with_identified, 0.7 * with_nominal);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(NacelleSimIdentify, BadInputExits2AndARobotThatCannotBeExcitedExits3) {
   const auto dir = scratch("bad");
   EXPECT_EQ(runSim("identify --config /nonexistent.yaml --out " + dir.string()).exit_code, 2);
