@@ -65,10 +65,12 @@ add_executable(nacelle-ctl
   ctl/motion_commands.cpp
   ctl/settings_commands.cpp
   ctl/compare_command.cpp
+  ctl/calibrate_command.cpp
   ctl/program_command.cpp
 )
 target_include_directories(nacelle-ctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle-ctl PRIVATE nacelle::link nacelle::model nacelle::config
+                                          nacelle::calibration
                                           nacelle_program_report CLI11::CLI11
                                           nlohmann_json::nlohmann_json nacelle_warnings)
 target_compile_definitions(nacelle-ctl PRIVATE NACELLE_VERSION="${PROJECT_VERSION}")

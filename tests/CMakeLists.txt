@@ -142,6 +142,9 @@ target_compile_definitions(rt_safety_test PRIVATE NACELLE_SOURCE_DIR="${PROJECT_
 nacelle_rt_test(rt_clients_test integration/rt_clients_test.cpp)
 nacelle_rt_test(rt_hostile_test integration/rt_hostile_test.cpp)
 nacelle_rt_test(rt_hostile_file_test integration/rt_hostile_file_test.cpp)
+nacelle_rt_test(calibrate_ctl_test integration/calibrate_ctl_test.cpp)
+target_link_libraries(calibrate_ctl_test PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(calibrate_ctl_test PRIVATE NACELLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 nacelle_unit_test(program_ctl_test integration/program_ctl_test.cpp)
 target_link_libraries(program_ctl_test PRIVATE nacelle::link nlohmann_json::nlohmann_json)
 target_compile_definitions(program_ctl_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/command_line.hpp"
+#include "ctl/calibrate_command.hpp"
 #include "ctl/command.hpp"
 #include "ctl/compare_command.hpp"
 #include "ctl/machine_commands.hpp"
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   addMotionCommands(app, global, commands);
   addArchiSettingCommands(app, global, commands);
   addCompareCommand(app, global, commands);
+  addCalibrateCommand(app, global, commands);
   addDextarSettingCommands(app, global, commands);
   addProgramCommand(app, global, commands);
   addWatchCommand(app, global, commands);
