@@ -32,6 +32,7 @@ add_executable(nacelle-sim
   sim/dextar_program_commands.cpp
   sim/program_commands.cpp
   sim/study_commands.cpp
+  sim/folder_lock.cpp
   sim/calibrate_commands.cpp
   sim/identify_commands.cpp
   sim/identification_output.cpp

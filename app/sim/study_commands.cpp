@@ -22,6 +22,7 @@
 #include "config/resource_paths.hpp"
 #include "config/text_file.hpp"
 #include "plots/study_figures.hpp"
+#include "sim/folder_lock.hpp"
 #include "sim/number_list.hpp"
 #include "sim/output_options.hpp"
 #include "sim/progress.hpp"
@@ -173,9 +174,14 @@ void runStudy(const StudyOptions& o) {
   fs::create_directories(dir, error);
   if (error || !fs::is_directory(dir))
     throw UsageError("--out: cannot create directory '" + o.out + "'");
+  // Held until this run has written its last row: a second run into the folder is refused.
+  const FolderLock folder_lock(dir, "--out");
   const fs::path identity_file = dir / "study.json";
   if (fs::exists(identity_file)) {
     const json identity = readIdentity(dir);
+    if (identity.value("merged", false))
+      throw UsageError("--out: " + o.out +
+                       " holds a merge of shards: not a run to resume, give another folder");
     if (identity["study_hash"].get<std::string>() != hash)
       throw UsageError("--out: " + o.out + " holds the results of another study (hash " +
                        identity["study_hash"].get<std::string>() + ", this one " + hash +
@@ -350,9 +356,34 @@ void runMerge(const MergeOptions& o) {
   fs::create_directories(out, error);
   if (error || !fs::is_directory(out))
     throw UsageError("study merge: cannot create directory '" + o.out + "'");
+  const FolderLock folder_lock(out, "study merge");
   const std::string hash = first["study_hash"].get<std::string>();
   const std::string robot = first["robot"].get<std::string>();
-  writeAtomically(out / "study.json", first.dump(2) + "\n");
+  // OUT is new, or an earlier merge of this same study: never a run's folder or another
+  // study's, whose results a merge would replace.
+  for (const std::string& dir : o.dirs)
+    if (fs::equivalent(out, dir, error))
+      throw UsageError("study merge: OUT " + o.out + " is one of the folders merged");
+  if (fs::exists(out / "study.json")) {
+    const json there = readIdentity(out.string());
+    if (there["study_hash"] != first["study_hash"])
+      throw UsageError("study merge: " + o.out + " holds another study's results (hash " +
+                       there["study_hash"].get<std::string>() + "): give another folder");
+    if (!there.value("merged", false))
+      throw UsageError("study merge: " + o.out +
+                       " holds a run of this study, not a merge: give another folder");
+  } else if (fs::exists(out / "cells.csv")) {
+    throw UsageError("study merge: " + o.out +
+                     " holds a cells.csv but no study.json: give another folder");
+  }
+  json identity = first;
+  identity["merged"] = true;
+  identity["merged_from"] = o.dirs;
+  writeAtomically(out / "study.json", identity.dump(2) + "\n");
+  // The study file too, so the merged folder plots as a run's does.
+  const fs::path study_yaml = fs::path(o.dirs.front()) / "study.yaml";
+  if (fs::exists(study_yaml))
+    writeAtomically(out / "study.yaml", config::readTextFile(study_yaml, "study file"));
   writeAtomically(out / "cells.csv", sortedCsv(robot, rows));
   writeAtomically(out / "cells.jsonl", cellsJsonLines(robot, rows));
   writeAtomically(out / "summary.json", studySummary(robot, rows, hash, cells));

@@ -265,6 +265,72 @@ bool waitForRows(const std::string& csv, std::size_t rows) {
   return false;
 }
 
+TEST(StudyCli, ASecondRunIntoAFolderInUseIsRefusedAndNoRowIsLost) {
+  // 480 cases: most of a second on one thread, time for a second run to start beside it.
+  const std::string study = writeStudy("busy", studyText(12, 20));
+  const std::string reference = runInto(study, "busy-reference", {"--jobs", "2"});
+  const std::string dir = scratch("busy");
+  const pid_t first =
+      spawnSim({"study", study, "--out", dir, "--jobs", "1", "--quiet"}, scratch("busy-1.txt"));
+  ASSERT_GT(first, 0);
+  ASSERT_TRUE(waitForRows(dir + "/cells.csv", 3));
+  const SimRun second = runSim({"study", study, "--out", dir, "--quiet"});
+  EXPECT_EQ(second.exit_code, 2);
+  EXPECT_NE(second.err.find("another nacelle-sim (pid " + std::to_string(first) + ")"),
+            std::string::npos)
+      << second.err;
+  // The merge into it is refused as well.
+  EXPECT_EQ(runSim({"study", "merge", dir, reference}).exit_code, 2);
+  EXPECT_EQ(waitExit(first), 0);
+  EXPECT_EQ(readFile(dir + "/cells.csv"), readFile(reference + "/cells.csv")) << "every row";
+  EXPECT_EQ(nlohmann::json::parse(readFile(dir + "/summary.json"))["complete"], true);
+}
+
+TEST(StudyCli, AKilledRunLeavesNoLockBehind) {
+  const std::string study = writeStudy("killed-lock", studyText(12, 10));
+  const std::string dir = scratch("killed-lock");
+  const pid_t pid = spawnSim({"study", study, "--out", dir, "--jobs", "1", "--quiet"},
+                             scratch("killed-lock.txt"));
+  ASSERT_GT(pid, 0);
+  ASSERT_TRUE(waitForRows(dir + "/cells.csv", 3));
+  ::kill(pid, SIGKILL);
+  waitExit(pid);
+  const SimRun again = runSim({"study", study, "--out", dir, "--quiet"});
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+}
+
+TEST(StudyCli, MergeNeverReplacesARunsOrAnotherStudysFolderAndItsResultPlots) {
+  const std::string study = writeStudy("mg", studyText(3, 2));
+  const std::string shard0 = runInto(study, "mg0", {"--shard", "0/2"});
+  const std::string shard1 = runInto(study, "mg1", {"--shard", "1/2"});
+  const std::string whole = runInto(study, "mg-whole");
+  const std::string before = readFile(whole + "/cells.csv");
+  // Into a run's folder of the same study: refused, the run's rows as they were.
+  SimRun r = runSim({"study", "merge", whole, shard0, shard1});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("holds a run of this study, not a merge"), std::string::npos) << r.err;
+  EXPECT_EQ(readFile(whole + "/cells.csv"), before);
+  // Into another study's folder: refused.
+  std::string other_text = studyText(3, 2);
+  other_text.replace(other_text.find("seed: 11"), 8, "seed: 13");
+  const std::string other = runInto(writeStudy("mg-other", other_text), "mg-other");
+  r = runSim({"study", "merge", other, shard0, shard1});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("holds another study's results"), std::string::npos) << r.err;
+  // Into a new folder, and again into that merge: fine; and the merge plots.
+  const std::string merged = scratch("mg-merged");
+  ASSERT_EQ(runSim({"study", "merge", merged, shard0, shard1}).exit_code, 0);
+  r = runSim({"study", "merge", merged, shard0, shard1});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(readFile(merged + "/cells.csv"), before);
+  r = runSim({"study", "plot", merged, "--plots", scratch("mg-figures")});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  // A run into a merge's folder is not a resume.
+  r = runSim({"study", study, "--out", merged, "--quiet"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("holds a merge of shards"), std::string::npos) << r.err;
+}
+
 TEST(StudyCli, InterruptedRunStopsAfterItsCellsInFlightAndResumesToTheSameResult) {
   // 12 × 10 × 2 = 240 cases: long enough (about a second) to be interrupted.
   const std::string study = writeStudy("long", studyText(12, 10));
@@ -466,8 +532,8 @@ TEST(StudyCli, PairsOfPosesRunFromTheirOwnStartsWithInertiaAndOffsetDraws) {
   ASSERT_GT(png.size(), 1000u);
   EXPECT_EQ(png.substr(1, 3), "PNG");
   // Without draws there is nothing to draw: said, exit 2.
-  const std::string plain = runInto(
-      writeStudy("pairs-plain", text.substr(0, text.find("uncertainty:"))), "pairs-plain");
+  const std::string plain =
+      runInto(writeStudy("pairs-plain", text.substr(0, text.find("uncertainty:"))), "pairs-plain");
   const SimRun none = runSim({"study", "plot", plain});
   EXPECT_EQ(none.exit_code, 2);
   EXPECT_NE(none.err.find("nothing to draw"), std::string::npos) << none.err;
@@ -506,7 +572,8 @@ TEST(StudyCli, BadStudyFilesAreRefusedWithTheKeyAndLine) {
       {"  grid:", "  pairs: [[[1, -0.6, 0], [1.1, -0.6, 0]]]\n  grid:",
        ":6: moves: needs exactly one of grid"},
       {"durations: [0.1]",
-       "durations: [0.1]\nuncertainty:\n  samples: 2\n  offsets: {distribution: uniform, spread: 0.01}",
+       "durations: [0.1]\nuncertainty:\n  samples: 2\n  offsets: {distribution: uniform, spread: "
+       "0.01}",
        ":14: uncertainty.offsets.spread: expected 0 to 0.005"},
   };
   const Case dextar_cases[] = {
