@@ -56,6 +56,7 @@ nacelle_unit_test(text_file_test unit/text_file_test.cpp)
 # Seeded mutation corpora of the robot configs and programs against the loaders (issue 24).
 nacelle_unit_test(config_fuzz_test unit/config_fuzz_test.cpp)
 nacelle_unit_test(config_ranges_test unit/config_ranges_test.cpp)
+nacelle_unit_test(dextar_config_test unit/dextar_config_test.cpp)
 nacelle_unit_test(segment_text_test unit/segment_text_test.cpp)
 nacelle_unit_test(ring_scribble_test unit/ring_scribble_test.cpp)
 target_link_libraries(ring_scribble_test PRIVATE nacelle::link)

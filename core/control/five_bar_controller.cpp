@@ -53,7 +53,7 @@ bool FiveBarController::inverseDynamics(const FiveBarDesired& d, Joints& torque)
   // τ = M_q q̈ + c_q + J_inv⁻ᵀ M_x ẍ, J_inv⁻ᵀ = −Bᵀ A⁻ᵀ.
   const Eigen::Matrix2d a_inv = j.a.inverse();
   for (int i = 0; i < 2; ++i)
-    torque[i] = settings_.motor_inertia[i] * q_ddot[i] +
+    torque[i] = settings_.motor_inertia[i] * q_ddot[i] + settings_.viscous[i] * q_dot[i] +
                 settings_.coulomb[i] * friction::smoothSign(q_dot[i], settings_.friction_smoothing);
   torque -= j.b.transpose() * a_inv.transpose() * (settings_.platform_mass * d.acceleration);
   return torque.allFinite();
@@ -156,6 +156,7 @@ const FiveBarControlOutput& FiveBarController::step(const Joints& measured,
   Joints c_q;
   for (int i = 0; i < 2; ++i)
     c_q[i] =
+        settings_.viscous[i] * o.velocity[i] +
         settings_.coulomb[i] * friction::smoothSign(o.velocity[i], settings_.friction_smoothing);
   o.tau_simplified = m_q.cwiseProduct(u) + c_q;
 

@@ -38,9 +38,11 @@ struct FiveBarControlSettings {
   /// The identified model (paper eq. 28).
   double motor_inertia[2] = {0.0137, 0.0145};  ///< zz_1R, zz_2R (kg·m²)
   double coulomb[2] = {0.30, 0.37};            ///< fs_1, fs_2 (N·m)
-  double platform_mass = 0.51;                 ///< m_R (kg)
-  double friction_smoothing = 0.05;            ///< rad/s over which the friction model changes sign
-  double natural_frequency = 10.0;             ///< Hz, of the joint error dynamics
+  /// N·m·s/rad; the paper's model has none (not essential on its DexTAR), an identified one may.
+  double viscous[2] = {0.0, 0.0};
+  double platform_mass = 0.51;       ///< m_R (kg)
+  double friction_smoothing = 0.05;  ///< rad/s over which the friction model changes sign
+  double natural_frequency = 10.0;   ///< Hz, of the joint error dynamics
   double damping_ratio = 1.0;
   double epsilon = 0.05;                ///< |δ| below which only τ* is used
   double alpha = 4.0;                   ///< τ alone from |δ| ≥ αε

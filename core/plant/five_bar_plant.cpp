@@ -52,7 +52,7 @@ FiveBarPlant::Rates FiveBarPlant::accelerations(const FiveBarState& s, const Joi
   for (int i = 0; i < 2; ++i) {
     const double limit = parameters_.torque_limit;
     force[i] =
-        std::clamp(torque[i], -limit, limit) -
+        std::clamp(torque[i], -limit, limit) - parameters_.viscous[i] * s.q_dot[i] -
         parameters_.coulomb[i] * friction::smoothSign(s.q_dot[i], parameters_.coulomb_smoothing);
   }
   const Eigen::Vector2d inertia_inverse(1.0 / parameters_.motor_inertia[0],
@@ -103,7 +103,7 @@ FiveBarPlant::Rates FiveBarPlant::compliantAccelerations(const FiveBarState& s,
     const double t = tension(chain, length, d_elbow, s.q_dot[i], s.x_dot);
     const double limit = parameters_.torque_limit;
     const double drive =
-        std::clamp(torque[i], -limit, limit) -
+        std::clamp(torque[i], -limit, limit) - parameters_.viscous[i] * s.q_dot[i] -
         parameters_.coulomb[i] * friction::smoothSign(s.q_dot[i], parameters_.coulomb_smoothing);
     r.q_ddot[i] = (drive + t * u.dot(d_elbow)) / parameters_.motor_inertia[i];
     platform_force -= t * u;

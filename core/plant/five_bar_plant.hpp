@@ -10,8 +10,9 @@
 //
 // which is invertible whenever [B A] has full rank, i.e. away from Type 1 singularities.
 // Masses from the paper's identified model (eq. 28): motor-side inertias, a point mass at C;
-// smoothed Coulomb friction (robots/friction.hpp); horizontal plane. RK4 sub-steps, then (q, x) and
-// (q̇, ẋ) are projected back onto the constraint along the least-norm direction of [B A].
+// smoothed Coulomb friction (robots/friction.hpp) and a viscous one (0 in the paper's model,
+// which found it non-essential; a lab's motor may have one); horizontal plane. RK4 sub-steps, then
+// (q, x) and (q̇, ẋ) are projected back onto the constraint along the least-norm direction of [B A].
 //
 // Loop compliance (loop_stiffness > 0): each distal chain — link, the two passive joints, the
 // proximal link's bending and the motor's shaft, lumped in series (resources/robots/dextar.yaml)
@@ -39,6 +40,7 @@ namespace nacelle::plant {
 struct FiveBarPlantParameters {
   double motor_inertia[2] = {0.0137, 0.0145};  ///< kg·m² (paper eq. 28)
   double coulomb[2] = {0.30, 0.37};            ///< N·m (paper eq. 28)
+  double viscous[2] = {0.0, 0.0};              ///< N·m·s/rad
   double platform_mass = 0.51;                 ///< kg at C (paper eq. 28)
   double torque_limit = 8.0;                   ///< N·m
   double coulomb_smoothing = 0.01;             ///< rad/s over which friction changes sign

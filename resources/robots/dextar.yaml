@@ -16,6 +16,7 @@ model:
   motor_inertia: {value: [0.0137, 0.0145], unit: kg*m^2, source: paper}   # zz_1R, zz_2R
   coulomb:       {value: [0.30, 0.37],     unit: N*m,    source: paper}   # fs_1, fs_2
   platform_mass: {value: 0.51,             unit: kg,     source: paper}   # m_R
+  # Optional: viscous: {value: [fv_1, fv_2], unit: N*m*s/rad, ...}; the paper's model has none.
   torque_limit:  {value: 8.0,              unit: N*m,    source: paper}
 
 control:
@@ -35,6 +36,13 @@ simulation:
   # The plant's inertias, mass and friction exceed the identified model by this fraction (the
   # paper's model predicts torques within 10 %).
   mismatch:           {value: 0.05, unit: "1", source: assumed}
+  # The plant's own value of any parameter, each optional (else the model's times 1 + the
+  # mismatch), per motor as lists of two, e.g.
+  #   plant:
+  #     motor_inertia: {value: [0.0150, 0.0141], unit: kg*m^2, source: assumed}
+  #     coulomb:       {value: [0.33, 0.41], unit: N*m, source: assumed}
+  #     viscous:       {value: [0.004, 0.006], unit: N*m*s/rad, source: assumed}
+  #     platform_mass: {value: 0.55, unit: kg, source: assumed}
   coulomb_smoothing:  {value: 0.01, unit: rad/s, source: assumed}
   # 1: each distal chain is a spring of the stiffness below (the loop is compliant, the
   # controller keeps the nominal lengths); 0: rigid links, the constrained dynamics.

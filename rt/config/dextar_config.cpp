@@ -21,6 +21,28 @@ five_bar::FiveBarModel readModel(const ConfigDocument& doc) {
   return m;
 }
 
+/// simulation.plant: the simulated robot's own value of each parameter identification measures,
+/// under the model's keys, each optional (else the model's times 1 + mismatch), with the
+/// model's ranges; per motor as lists of two.
+void readPlantValues(const ConfigDocument& doc, double torque_limit,
+                     plant::FiveBarPlantParameters& p) {
+  const std::string plant = "simulation.plant";
+  doc.onlyKeys(plant, {"motor_inertia", "coulomb", "viscous", "platform_mass"});
+  const auto pair = [&](const char* key, const char* unit, double low, double high,
+                        double(&out)[2]) {
+    if (!doc.has(plant + "." + key)) return;
+    const std::vector<double> v = doc.numbers(plant + "." + key, unit, 2, low, high);
+    out[0] = v[0];
+    out[1] = v[1];
+  };
+  pair("motor_inertia", "kg*m^2", 1e-5, 10.0, p.motor_inertia);
+  // A motor that cannot overcome its own friction never moves: as model.coulomb.
+  pair("coulomb", "N*m", 0.0, 0.5 * torque_limit, p.coulomb);
+  pair("viscous", "N*m*s/rad", 0.0, 10.0, p.viscous);
+  if (doc.has(plant + ".platform_mass"))
+    p.platform_mass = doc.number(plant + ".platform_mass", "kg", 0.001, 100.0);
+}
+
 }  // namespace
 
 five_bar::FiveBarModel loadFiveBarModel(const std::filesystem::path& file) {
@@ -39,6 +61,12 @@ DextarConfig loadDextarConfig(const std::filesystem::path& file) {
   const std::vector<double> coulomb = doc.numbers("model.coulomb", "N*m", 2, 0.0, 100.0);
   c.platform_mass = doc.number("model.platform_mass", "kg", 0.001, 100.0);
   c.torque_limit = doc.number("model.torque_limit", "N*m", 0.01, 1000.0);
+  // Optional: the paper's model has no viscous friction (eq. 28), an identified one may.
+  if (doc.has("model.viscous")) {
+    const std::vector<double> viscous = doc.numbers("model.viscous", "N*m*s/rad", 2, 0.0, 10.0);
+    c.viscous[0] = viscous[0];
+    c.viscous[1] = viscous[1];
+  }
   for (std::size_t i = 0; i < 2; ++i) {
     // A motor that cannot overcome its own friction can never be moved out of where it is.
     if (coulomb[i] >= 0.5 * c.torque_limit)
@@ -73,9 +101,11 @@ DextarConfig loadDextarConfig(const std::filesystem::path& file) {
   for (int i = 0; i < 2; ++i) {
     p.motor_inertia[i] = scale * c.motor_inertia[i];
     p.coulomb[i] = scale * c.coulomb[i];
+    p.viscous[i] = scale * c.viscous[i];
   }
   p.platform_mass = scale * c.platform_mass;
   p.torque_limit = c.torque_limit;
+  readPlantValues(doc, c.torque_limit, p);
 
   double compliance = 0.0;
   for (const char* term : kLoopStiffnessTerms) {

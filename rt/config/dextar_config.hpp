@@ -17,7 +17,7 @@ struct DextarConfig {
   DriveSetup hardware;  ///< how the drives are reached (hardware: section)
   five_bar::FiveBarModel model;
   control::FiveBarControlSettings control;  ///< carries the identified model
-  plant::FiveBarPlantParameters plant;      ///< the identified model with the mismatch applied
+  plant::FiveBarPlantParameters plant;  ///< the model × (1 + mismatch), or simulation.plant:
   double mismatch = 0.0;
   /// k_eff of the stiffness budget (loop_stiffness.*), N/m; the plant's when compliant_loop.
   double loop_stiffness = 0.0;
