@@ -69,6 +69,11 @@ nacelle_core_layer(identification USES nacelle::model SOURCES
   identification/base_least_squares.cpp
   identification/archi_identification.cpp
   identification/archi_excitation.cpp
+  identification/fourier_series.cpp
+  identification/five_bar_parameters.cpp
+  identification/five_bar_regressor.cpp
+  identification/five_bar_identification.cpp
+  identification/five_bar_excitation.cpp
 )
 # The excitation's optimiser.
 find_package(NLopt 2.7 REQUIRED)
@@ -82,6 +87,7 @@ nacelle_core_layer(experiment USES nacelle::model nacelle::plant nacelle::progra
   experiment/dextar_program_experiment.cpp
   experiment/archi_calibration_run.cpp
   experiment/archi_identification_run.cpp
+  experiment/dextar_identification_run.cpp
 )
 
 # All of it, for the programs and tests that use every layer.

@@ -67,6 +67,7 @@ nacelle_unit_test(archi_self_calibration_test unit/archi_self_calibration_test.c
 target_link_libraries(archi_self_calibration_test PRIVATE nacelle::calibration)
 nacelle_unit_test(identification_test unit/archi_identification_test.cpp)
 nacelle_unit_test(archi_excitation_test unit/archi_excitation_test.cpp)
+nacelle_unit_test(five_bar_identification_test unit/five_bar_identification_test.cpp)
 nacelle_unit_test(motion_profile_test unit/motion_profile_test.cpp)
 nacelle_unit_test(move_check_test unit/move_check_test.cpp)
 nacelle_unit_test(program_file_test unit/program_file_test.cpp)
