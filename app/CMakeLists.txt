@@ -36,6 +36,7 @@ add_executable(nacelle-sim
   sim/calibrate_commands.cpp
   sim/identify_commands.cpp
   sim/identification_output.cpp
+  sim/dextar_identify.cpp
 )
 target_include_directories(nacelle-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle-sim PRIVATE nacelle::core nacelle::calibration nacelle::config

@@ -148,6 +148,62 @@ void writeIdentifiedConfig(const std::filesystem::path& source_config,
   if (!file) throw UsageError("--out: cannot write " + out.string());
 }
 
+void writeIdentifiedDextarConfig(const std::filesystem::path& source_config,
+                                 const std::filesystem::path& out,
+                                 const std::vector<IdentifiedKey>& keys,
+                                 const plant::FiveBarPlantParameters& plant,
+                                 const std::string& date, const std::string& run) {
+  YAML::Node root = YAML::LoadFile(source_config.string());
+  const auto assumed = [](const YAML::Node& value, const std::string& unit) {
+    YAML::Node entry(YAML::NodeType::Map);
+    entry["value"] = value;
+    entry["unit"] = unit;
+    entry["source"] = "assumed";
+    entry.SetStyle(YAML::EmitterStyle::Flow);
+    return entry;
+  };
+  const auto list = [](const std::vector<std::string>& values) {
+    YAML::Node node(YAML::NodeType::Sequence);
+    for (const std::string& v : values) node.push_back(v);
+    node.SetStyle(YAML::EmitterStyle::Flow);
+    return node;
+  };
+  YAML::Node truth(YAML::NodeType::Map);
+  truth["motor_inertia"] =
+      assumed(list({exact(plant.motor_inertia[0]), exact(plant.motor_inertia[1])}), "kg*m^2");
+  truth["coulomb"] = assumed(list({exact(plant.coulomb[0]), exact(plant.coulomb[1])}), "N*m");
+  truth["viscous"] = assumed(list({exact(plant.viscous[0]), exact(plant.viscous[1])}), "N*m*s/rad");
+  truth["platform_mass"] = assumed(YAML::Node(exact(plant.platform_mass)), "kg");
+  root["simulation"]["plant"] = truth;
+  for (const IdentifiedKey& k : keys) {
+    if (k.identified.empty()) continue;
+    const std::size_t dot = k.key.find('.');
+    YAML::Node entry(YAML::NodeType::Map);
+    std::vector<std::string> values, nominal, sigma;
+    for (std::size_t i = 0; i < k.identified.size(); ++i) {
+      values.push_back(plain(k.identified[i]));
+      nominal.push_back(plain(k.nominal[i]));
+      sigma.push_back(plain(k.sigma_percent[i]));
+    }
+    entry["value"] = k.per_drive ? list(values) : YAML::Node(values.front());
+    entry["unit"] = k.unit;
+    entry["source"] = "identified";
+    entry["nominal"] = k.per_drive ? list(nominal) : YAML::Node(nominal.front());
+    entry["sigma_percent"] = plain(largest(k.sigma_percent));
+    entry["date"] = date;
+    entry["run"] = run;
+    entry.SetStyle(YAML::EmitterStyle::Flow);
+    root[k.key.substr(0, dot)][k.key.substr(dot + 1)] = entry;
+  }
+  YAML::Emitter yaml;
+  yaml << YAML::Comment("Identified by nacelle-sim identify on " + date + " (" + run + ") from " +
+                        source_config.string() + "; sigma_percent is the largest of the motors'.");
+  yaml << YAML::Newline << root;
+  std::ofstream file(out);
+  file << yaml.c_str() << '\n';
+  if (!file) throw UsageError("--out: cannot write " + out.string());
+}
+
 void writeReport(const std::filesystem::path& out, double condition_number,
                  const std::vector<IdentifiedKey>& keys, double validation_rms_error_percent) {
   using nlohmann::json;

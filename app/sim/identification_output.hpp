@@ -11,6 +11,7 @@
 
 #include "identification/archi_identification.hpp"
 #include "plant/archi_plant.hpp"
+#include "plant/five_bar_plant.hpp"
 #include "robots/archi/archi_model.hpp"
 
 namespace nacelle::sim {
@@ -43,6 +44,14 @@ void writeIdentifiedConfig(const std::filesystem::path& source_config,
                            const std::filesystem::path& out, const std::vector<IdentifiedKey>& keys,
                            const plant::ArchiPlantTruth& plant, const std::string& date,
                            const std::string& run);
+
+/// DexTAR's: `source_config` with each identified key's value replaced, a motor's key by its
+/// list (the controller's model holds one value per motor), and simulation.plant: set to `plant`.
+void writeIdentifiedDextarConfig(const std::filesystem::path& source_config,
+                                 const std::filesystem::path& out,
+                                 const std::vector<IdentifiedKey>& keys,
+                                 const plant::FiveBarPlantParameters& plant,
+                                 const std::string& date, const std::string& run);
 
 void writeReport(const std::filesystem::path& out, double condition_number,
                  const std::vector<IdentifiedKey>& keys, double validation_rms_error_percent);

@@ -11,6 +11,7 @@
 #include "experiment/archi_identification_run.hpp"
 #include "identification/archi_excitation.hpp"
 #include "identification/archi_identification.hpp"
+#include "sim/dextar_identify.hpp"
 #include "sim/identification_output.hpp"
 #include "sim/number_list.hpp"
 #include "sim/output_options.hpp"
@@ -56,6 +57,10 @@ id::ArchiRecording record(const config::ArchiConfig& c, const id::ArchiExcitatio
 }
 
 void runIdentify(const IdentifyOptions& o) {
+  if (o.robot.robot == "dextar") {
+    runDextarIdentify(o.robot, prepareDir(o.out, "--out"), o.seed, today());
+    return;
+  }
   const config::ArchiConfig c = loadArchi(o.robot);
   const std::filesystem::path config_file = o.robot.config.empty()
                                                 ? config::defaultRobotConfig("archi")
@@ -133,8 +138,9 @@ void addIdentifyCommands(CLI::App& app) {
   auto o = std::make_shared<IdentifyOptions>();
   CLI::App* c = app.add_subcommand(
       "identify",
-      "Identify ARCHI's dynamic parameters: design an excitation, run it and a validation run "
-      "on the simulated plant, write DIR/identified.yaml and DIR/report.json");
+      "Identify the robot's dynamic parameters (ARCHI, or --robot dextar): design an excitation, "
+      "run it and a validation run on the simulated plant, write DIR/identified.yaml and "
+      "DIR/report.json");
   addRobotOptions(*c, o->robot);
   c->add_option("--out", o->out, "Folder for identified.yaml and report.json")->required();
   c->add_option("--seed", o->seed, "Seed of the excitation's design (the same seed, the same run)")

@@ -144,10 +144,36 @@ FiveBarIdentification identifyFiveBar(const five_bar::FiveBarModel& model,
   problem.fallback = nominal;
   problem.rank_tolerance = options.rank_tolerance;
   out.solution = solveBaseParameters(problem);
+  // A friction cannot be negative: one the unconstrained fit puts below zero is held at 0 and
+  // the rest fitted again without it (the least squares under the bound, one active constraint
+  // at a time), so that a motor without viscous friction is identified as one.
+  out.held_at_zero.assign(kFiveBarParameterCount, false);
+  for (int round = 0; round < 4; ++round) {
+    bool held = false;
+    for (const int first : {kMotorCoulomb, kMotorViscous})
+      for (int i = 0; i < 2; ++i) {
+        const int p = first + i;
+        if (out.held_at_zero[static_cast<std::size_t>(p)] || !out.solution.base[p] ||
+            !(out.solution.value[p] < 0.0))
+          continue;
+        out.held_at_zero[static_cast<std::size_t>(p)] = true;
+        problem.regressor.col(p).setZero();
+        problem.fallback[p] = 0.0;
+        held = true;
+      }
+    if (!held) break;
+    out.solution = solveBaseParameters(problem);
+  }
+  int seen = out.solution.rank;
+  for (int p = 0; p < kFiveBarParameterCount; ++p)
+    if (out.held_at_zero[static_cast<std::size_t>(p)]) {
+      out.solution.value[p] = 0.0;
+      out.solution.base[p] = true;  // seen: the run tells it is none
+      ++seen;
+    }
   out.identified = out.solution.value;
-  out.outcome = out.solution.rank == kFiveBarParameterCount
-                    ? FiveBarIdentificationOutcome::kIdentified
-                    : FiveBarIdentificationOutcome::kPartial;
+  out.outcome = seen == kFiveBarParameterCount ? FiveBarIdentificationOutcome::kIdentified
+                                               : FiveBarIdentificationOutcome::kPartial;
   return out;
 }
 

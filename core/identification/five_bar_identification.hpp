@@ -71,6 +71,9 @@ struct FiveBarIdentification {
   BaseLeastSquaresSolution solution;  ///< per parameter in FiveBarParameterVector's order
   int samples = 0;                    ///< equations used in the fit
   int excluded = 0;                   ///< left out for the singular zone
+  /// Frictions the unconstrained fit put below zero, held at 0 (their σ is NaN): the run sees
+  /// none of them.
+  std::vector<bool> held_at_zero;
 };
 
 /// The stacked regressor and torques of a recording; refused (problem set) with fewer than 2 s,

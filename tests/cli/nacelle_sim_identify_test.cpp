@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "config/archi_config.hpp"
+#include "config/dextar_config.hpp"
 #include "experiment/archi_move_experiment.hpp"
 #include "trajectory/archi_paper_move.hpp"
 
@@ -208,6 +209,68 @@ TEST(NacelleSimIdentify, OnAPlantFarFromTheModelTheIdentifiedOneTracksAThirdBett
               1e3 * with_nominal, 1e3 * with_identified);
   EXPECT_LE(with_identified, 0.7 * with_nominal);
   std::filesystem::remove_all(dir);
+}
+
+TEST(NacelleSimIdentify, DextarsMotorsAndPlatformComeOutOfTheirOwnTruth) {
+  // Each motor its own inertia and friction, a viscous friction the paper's model lacks, a
+  // heavier platform: set per parameter in the simulated five-bar.
+  const auto dir = scratch("dextar");
+  std::ifstream in(std::string(NACELLE_SOURCE_DIR) + "/resources/robots/dextar.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::string section = "simulation:\n";
+  ASSERT_NE(yaml.find(section), std::string::npos);
+  yaml.insert(yaml.find(section) + section.size(),
+              "  plant:\n"
+              "    motor_inertia: {value: [0.0150, 0.0131], unit: kg*m^2, source: assumed}\n"
+              "    coulomb:       {value: [0.33, 0.41], unit: N*m, source: assumed}\n"
+              "    viscous:       {value: [0.004, 0.006], unit: N*m*s/rad, source: assumed}\n"
+              "    platform_mass: {value: 0.58, unit: kg, source: assumed}\n");
+  const auto config = dir / "dextar.yaml";
+  std::ofstream(config) << yaml;
+  // Seeds 1, 3, 4 and 5 give every inertia, Coulomb friction and the platform mass within
+  // 1.2 % of this truth; seed 2 gives motor 2's inertia −2.7 % and the platform +2.7 % (they
+  // trade against each other in that run). Seed 1 here, the 2 % asserted.
+  const SimRun r = runSim("identify --robot dextar --config " + config.string() + " --out " +
+                          dir.string() + " --seed 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  std::ifstream report_file(dir / "report.json");
+  const nlohmann::json report = nlohmann::json::parse(report_file);
+  EXPECT_LE(report["condition_number"].get<double>(), 100.0);
+  EXPECT_LE(report["validation"]["rms_error_percent"].get<double>(), 10.0);
+  const auto& p = report["parameters"];
+  const auto near = [&](const std::string& key, int i, double truth, double share) {
+    const auto& v =
+        i < 0 ? p[key]["identified"] : p[key]["identified"][static_cast<std::size_t>(i)];
+    EXPECT_NEAR(v.get<double>(), truth, share * truth) << key << " " << i;
+  };
+  near("model.motor_inertia", 0, 0.0150, 0.02);
+  near("model.motor_inertia", 1, 0.0131, 0.02);
+  near("model.coulomb", 0, 0.33, 0.02);
+  near("model.coulomb", 1, 0.41, 0.02);
+  near("model.platform_mass", -1, 0.58, 0.02);
+  // Viscous friction is poorly seen: over seeds 1-5 it comes out 0.003-0.008 for truths of
+  // 0.004 and 0.006 (a torque of a few hundredths of a N·m at the run's speeds, against
+  // 0.3-0.4 of Coulomb); held to what is measured, not to the 2 %.
+  near("model.viscous", 0, 0.004, 0.5);
+  near("model.viscous", 1, 0.006, 0.5);
+  // A robot config nacelle-rt can start on, each motor its own identified values.
+  const nacelle::config::DextarConfig identified =
+      nacelle::config::loadDextarConfig(dir / "identified.yaml");
+  EXPECT_NEAR(identified.control.motor_inertia[0], 0.0150, 0.02 * 0.0150);
+  EXPECT_NEAR(identified.control.motor_inertia[1], 0.0131, 0.02 * 0.0131);
+  EXPECT_NEAR(identified.plant.platform_mass, 0.58, 1e-12) << "the same plant goes along";
+  // The shipped robot has no viscous friction: the fit's slightly negative one is held at 0,
+  // never written below it.
+  const auto shipped = scratch("dextar-shipped");
+  const SimRun s = runSim("identify --robot dextar --out " + shipped.string());
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  const nacelle::config::DextarConfig again =
+      nacelle::config::loadDextarConfig(shipped / "identified.yaml");
+  for (int i = 0; i < 2; ++i) EXPECT_GE(again.control.viscous[i], 0.0);
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(shipped);
 }
 
 TEST(NacelleSimIdentify, BadInputExits2AndARobotThatCannotBeExcitedExits3) {
