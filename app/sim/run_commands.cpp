@@ -273,10 +273,13 @@ void addRunCommands(CLI::App& app) {
   m->add_option("--duration", move->duration, "Move time (s)")->required();
   m->add_option("--profile", move->profile, "sine-ramp, cycloidal or quintic")
       ->default_val("sine-ramp");
+  // The default is the variable's own 1/3, shown as such: default_val(1.0 / 3.0) would print
+  // 0.333333 and parse that back, and `run move` then disagreed with the study and run
+  // archi-paper on the same move (119.746 N against 119.985 N).
   m->add_option("--accel-fraction", move->acceleration_fraction,
                 "sine-ramp: share of the time spent accelerating (and braking), in (0, 0.5] "
                 "and at least a control period")
-      ->default_val(1.0 / 3.0);
+      ->default_str("1/3");
   m->add_option("--strategy", move->strategy, "two-arm, min-2, min-inf or all")->default_val("all");
   m->callback([move] { runMove(*move); });
 

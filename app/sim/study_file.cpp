@@ -13,8 +13,12 @@ namespace {
 
 using config::YamlField;
 
-constexpr double kMaxSeconds = 600.0;      // nacelle-rt's longest move
 constexpr double kMinMoveSeconds = 0.001;  // nacelle-rt's shortest: two control periods
+// A study's moves cross a workspace of a metre or so: 400 meant milliseconds, and a minute is
+// already a crawl (its cells would run at a few a second).
+constexpr double kMaxStudyMoveSeconds = 60.0;
+// An orientation beyond a turn either way is degrees typed for radians (90 for a quarter turn).
+constexpr double kMaxTheta = 2.0 * 3.14159265358979323846;
 // Far beyond ARCHI's reach (its rails are under 3 m): a study is refused there, not left to
 // fill a table with "unreachable".
 constexpr double kFar = 100.0;
@@ -42,7 +46,7 @@ archi::Pose pose(const YamlField& field) {
   if (!field.present()) field.fail("missing");
   if (!field.isList() || field.size() != 3) field.fail("must be [x, y, theta] (m, m, rad)");
   return {field.at(0).number(-kFar, kFar, "m"), field.at(1).number(-kFar, kFar, "m"),
-          field.at(2).number(-kFar, kFar, "rad")};
+          field.at(2).number(-kMaxTheta, kMaxTheta, "rad")};
 }
 
 StudyAxis axis(const YamlField& field) {
@@ -55,10 +59,10 @@ StudyAxis axis(const YamlField& field) {
   return a;
 }
 
-void range(const YamlField& field, double out[2], const std::string& unit) {
+void range(const YamlField& field, double out[2], const std::string& unit, double limit = kFar) {
   if (!field.isList() || field.size() != 2) field.fail("must be [low, high] (" + unit + ")");
-  out[0] = field.at(0).number(-kFar, kFar, unit);
-  out[1] = field.at(1).number(-kFar, kFar, unit);
+  out[0] = field.at(0).number(-limit, limit, unit);
+  out[1] = field.at(1).number(-limit, limit, unit);
   if (!(out[0] <= out[1])) field.fail("low must not exceed high");
 }
 
@@ -206,7 +210,7 @@ StudySpec parseStudy(const std::string& text, const std::string& name) {
     grid.onlyKeys({"x", "y", "theta"});
     spec.grid_x = axis(grid.at("x"));
     spec.grid_y = axis(grid.at("y"));
-    spec.grid_theta = numbers(grid.at("theta"), -kFar, kFar, "rad");
+    spec.grid_theta = numbers(grid.at("theta"), -kMaxTheta, kMaxTheta, "rad");
   } else {
     if (!random.isMap())
       random.fail("must be a map {count: n, x: [m, m], y: [m, m], theta: [rad, rad]}");
@@ -215,10 +219,10 @@ StudySpec parseStudy(const std::string& text, const std::string& name) {
     spec.random_count = wholeNumber(random.at("count"), 1, 1000000);
     range(random.at("x"), spec.box_x, "m");
     range(random.at("y"), spec.box_y, "m");
-    range(random.at("theta"), spec.box_theta, "rad");
+    range(random.at("theta"), spec.box_theta, "rad", kMaxTheta);
   }
 
-  spec.durations = numbers(root.at("durations"), kMinMoveSeconds, kMaxSeconds, "s");
+  spec.durations = numbers(root.at("durations"), kMinMoveSeconds, kMaxStudyMoveSeconds, "s");
 
   const YamlField profiles = root.at("profiles");
   if (!profiles.present()) {

@@ -167,6 +167,23 @@ TEST(NacelleSimCli, InfeasibleMoveRefusedWithTheLimitAndNoOutput) {
   EXPECT_FALSE(std::fopen((dir + "/min-2.csv").c_str(), "r"));
 }
 
+TEST(NacelleSimCli, RunMoveWithItsDefaultsIsThePapersMoveToTheNewton) {
+  // --accel-fraction's default is exactly the paper's third, as the study and run archi-paper
+  // use it, not the 0.333333 CLI11 would print and parse back.
+  const SimRun paper = runSim("run archi-paper --json");
+  const SimRun move = runSim(
+      "run move --from 0.95,-0.5,1.5707963267948966 --to 1.35,-0.65,0 --duration 0.4 --json");
+  ASSERT_EQ(paper.exit_code, 0) << paper.err;
+  ASSERT_EQ(move.exit_code, 0) << move.err;
+  const auto a = nlohmann::json::parse(paper.out), b = nlohmann::json::parse(move.out);
+  ASSERT_TRUE(a.contains("strategies")) << paper.out.substr(0, 300);
+  for (const char* strategy : {"two-arm", "min-2", "min-inf"}) {
+    const double pa = a["strategies"][strategy]["peak_force"].get<double>();
+    const double pb = b["strategies"][strategy]["peak_force"].get<double>();
+    EXPECT_NEAR(pb, pa, 1e-9 * pa) << strategy;
+  }
+}
+
 TEST(NacelleSimCli, AccelPhaseShorterThanAControlPeriodIsRefusedAtTheInput) {
   // Issue 39 item 8: 1/1000 of 0.4 s is 0.4 ms, under a 2 kHz cycle; it ran with 1 173 N
   // drive forces, and every fraction down to 5e-324 ran.

@@ -553,7 +553,11 @@ TEST(StudyCli, BadStudyFilesAreRefusedWithTheKeyAndLine) {
       {"count: 1}\n    y", "count: 0}\n    y", ":8: moves.grid.x.count: must be a whole number"},
       {"to: -0.58", "to: abc", ":9: moves.grid.y.to: expected a number, got 'abc'"},
       {"theta: [0, 0.2]", "theta: [0, .nan]", ":10: moves.grid.theta[1]: expected a finite number"},
-      {"durations: [0.1]", "durations: [0.1, 0]", ":11: durations[1]: expected 0.001 to 600 s"},
+      {"durations: [0.1]", "durations: [0.1, 0]", ":11: durations[1]: expected 0.001 to 60 s"},
+      // Units nobody would mean: milliseconds for seconds, degrees for radians.
+      {"durations: [0.1]", "durations: [400]", ":11: durations[0]: expected 0.001 to 60 s"},
+      {"theta: [0, 0.2]", "theta: [0, 90]", ":10: moves.grid.theta[1]: expected -6.28"},
+      {"  start: [1.1, -0.6, 0]", "  start: [1.1, -0.6, 90]", ":6: moves.start[2]: expected -6.28"},
       {"durations: [0.1]", "durations: [0.1]\nprofiles: [zigzag]",
        ":12: profiles[0]: unknown profile 'zigzag'"},
       {"durations: [0.1]", "durations: [0.1]\nstrategies: [min-2, min-2]",
