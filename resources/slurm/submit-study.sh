@@ -24,13 +24,20 @@ sim=${NACELLE_SIM:-$(command -v nacelle-sim || true)}
 mkdir -p "$out"
 out=$(realpath "$out")
 here=$(dirname "$(realpath "$0")")
-array=$(sbatch --parsable --array=0-$((shards - 1)) --output="$out/shard-%a.log" \
-  --export=ALL,STUDY="$study",OUT="$out",NACELLE_SIM="$sim" "$@" "$here/nacelle-study.sbatch")
+# Each attempt's log is kept: %A is the job id, so a resubmitted shard writes a log of its own.
+array=$(sbatch --parsable --array=0-$((shards - 1)) --output="$out/shard-%a.%A.log" \
+  --export=ALL,STUDY="$study",OUT="$out",SHARDS="$shards",NACELLE_SIM="$sim" "$@" \
+  "$here/nacelle-study.sbatch")
 array=${array%%;*}
-shard_dirs=""
+# The merge's command line, every path quoted for the shell that --wrap runs (a space in OUT
+# would split it): ' becomes '\''.
+quote() { printf "'%s'" "$(printf '%s' "$1" | sed "s/'/'\\\\''/g")"; }
+wrap="$(quote "$sim") study merge $(quote "$out/merged")"
 i=0
-while [ $i -lt "$shards" ]; do shard_dirs="$shard_dirs $out/shard-$i"; i=$((i + 1)); done
-merge=$(sbatch --parsable --dependency=afterok:"$array" --job-name=nacelle-study-merge \
-  --output="$out/merge.log" "$@" --wrap "'$sim' study merge '$out/merged' $shard_dirs")
+while [ $i -lt "$shards" ]; do wrap="$wrap $(quote "$out/shard-$i")"; i=$((i + 1)); done
+# A shard that fails or is cancelled makes the dependency impossible: the merge is then
+# cancelled rather than left pending for ever; resubmit the shard and merge again (README).
+merge=$(sbatch --parsable --dependency=afterok:"$array" --kill-on-invalid-dep=yes \
+  --job-name=nacelle-study-merge --output="$out/merge.%j.log" "$@" --wrap "$wrap")
 merge=${merge%%;*}
 echo "array $array ($shards shards), merge $merge: results in $out/merged"

@@ -92,17 +92,35 @@ moves:
 durations: [0.2]
 STUDY
 "$sim" study "$work/study.yaml" --out "$work/single" --quiet 2>/dev/null || fail "the single run failed"
-NACELLE_SIM="$sim" "$source_dir/resources/slurm/submit-study.sh" "$work/study.yaml" "$work/run" 3 \
+# OUT with a space in it: every path of the merge's command line is quoted.
+run="$work/the run"
+NACELLE_SIM="$sim" "$source_dir/resources/slurm/submit-study.sh" "$work/study.yaml" "$run" 3 \
   || fail "submit-study.sh failed"
-i=0
-until [ -f "$work/run/merged/summary.json" ] && [ -z "$(squeue -h 2>/dev/null)" ]; do
-  i=$((i + 1))
-  [ $i -lt 600 ] || fail "the array and its merge did not finish in 60 s: $(squeue 2>&1)"
-  sleep 0.1
-done
-cmp "$work/single/cells.csv" "$work/run/merged/cells.csv" || fail "merged cells.csv differs from one run"
-cmp "$work/single/summary.json" "$work/run/merged/summary.json" || fail "merged summary.json differs"
+wait_idle() {
+  i=0
+  until [ -z "$(squeue -h 2>/dev/null)" ]; do
+    i=$((i + 1))
+    [ $i -lt 600 ] || fail "the jobs did not finish in 60 s: $(squeue 2>&1)"
+    sleep 0.1
+  done
+}
+wait_idle
+[ -f "$run/merged/summary.json" ] || fail "no merge: $(cat "$run"/merge.*.log 2>&1)"
+cmp "$work/single/cells.csv" "$run/merged/cells.csv" || fail "merged cells.csv differs from one run"
+cmp "$work/single/summary.json" "$run/merged/summary.json" || fail "merged summary.json differs"
 for shard in 0 1 2; do
-  [ -s "$work/run/shard-$shard/cells.csv" ] || fail "shard $shard wrote nothing"
+  [ -s "$run/shard-$shard/cells.csv" ] || fail "shard $shard wrote nothing"
 done
-echo "3 Slurm shards merged = one run, byte for byte ($(($(wc -l <"$work/single/cells.csv") - 1)) cells)"
+# A lost shard run again by hand, as the README says (an array of one task: its shard count
+# comes from SHARDS, not the array's size), into its own log beside the first attempt's.
+rm -rf "$run/shard-1"
+sbatch --array=1 --output="$run/shard-%a.%A.log" \
+  --export=ALL,STUDY="$work/study.yaml",OUT="$run",SHARDS=3,NACELLE_SIM="$sim" \
+  "$source_dir/resources/slurm/nacelle-study.sbatch" >/dev/null || fail "the resubmit failed"
+wait_idle
+cmp "$work/single/cells.csv" "$run/shard-1/cells.csv" >/dev/null 2>&1 && fail "shard 1 ran the whole study"
+"$sim" study merge "$work/merged-again" "$run/shard-0" "$run/shard-1" "$run/shard-2" 2>/dev/null \
+  || fail "the merge after the resubmit failed"
+cmp "$work/single/cells.csv" "$work/merged-again/cells.csv" || fail "the resubmitted shard differs"
+[ "$(ls "$run"/shard-1.*.log | wc -l)" -eq 2 ] || fail "shard 1's first log was overwritten: $(ls "$run")"
+echo "3 Slurm shards merged = one run, byte for byte ($(($(wc -l <"$work/single/cells.csv") - 1)) cells), a shard resubmitted alone too"
