@@ -205,7 +205,8 @@ void writeIdentifiedDextarConfig(const std::filesystem::path& source_config,
 }
 
 void writeReport(const std::filesystem::path& out, double condition_number,
-                 const std::vector<IdentifiedKey>& keys, double validation_rms_error_percent) {
+                 const std::vector<IdentifiedKey>& keys, double validation_rms_error_percent,
+                 const std::vector<double>& offsets) {
   using nlohmann::json;
   json parameters = json::object();
   for (const IdentifiedKey& k : keys) {
@@ -222,11 +223,10 @@ void writeReport(const std::filesystem::path& out, double condition_number,
                          {"sigma_percent", numbers(k.sigma_percent)},
                          {"base", k.per_drive ? base : base[0]}};
   }
-  // Self-calibration of the drive offsets is not done yet: no offsets are reported.
   const json report = {{"condition_number", condition_number},
                        {"parameters", parameters},
                        {"validation", {{"rms_error_percent", validation_rms_error_percent}}},
-                       {"offsets", json::array()}};
+                       {"offsets", offsets}};
   std::ofstream file(out);
   file << report.dump(2) << '\n';
   if (!file) throw UsageError("--out: cannot write " + out.string());

@@ -53,7 +53,9 @@ void writeIdentifiedDextarConfig(const std::filesystem::path& source_config,
                                  const plant::FiveBarPlantParameters& plant,
                                  const std::string& date, const std::string& run);
 
+/// `offsets`: the drive offsets found by self-calibration (m, zero mean), empty when none.
 void writeReport(const std::filesystem::path& out, double condition_number,
-                 const std::vector<IdentifiedKey>& keys, double validation_rms_error_percent);
+                 const std::vector<IdentifiedKey>& keys, double validation_rms_error_percent,
+                 const std::vector<double>& offsets = {});
 
 }  // namespace nacelle::sim

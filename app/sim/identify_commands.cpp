@@ -7,7 +7,10 @@
 #include <memory>
 #include <string>
 
+#include "calibration/archi_calibration_poses.hpp"
+#include "calibration/archi_self_calibration.hpp"
 #include "config/resource_paths.hpp"
+#include "experiment/archi_calibration_run.hpp"
 #include "experiment/archi_identification_run.hpp"
 #include "identification/archi_excitation.hpp"
 #include "identification/archi_identification.hpp"
@@ -56,6 +59,36 @@ id::ArchiRecording record(const config::ArchiConfig& c, const id::ArchiExcitatio
   return run.recording;
 }
 
+struct CalibratedOffsets {
+  bool solved = false;
+  archi::DriveVector value = archi::DriveVector::Zero();  ///< m, zero mean
+  std::string reason;
+};
+
+/// The simulated robot's drive offsets by self-calibration on virtual time. Zero mean: the
+/// common offset is a translation along the rail, which the dynamics do not see either.
+CalibratedOffsets calibrateOffsets(const config::ArchiConfig& c) {
+  const calibration::CalibrationPoseSet set = calibration::designCalibrationPoses(c.model);
+  const experiment::CalibrationRecording run =
+      experiment::recordArchiCalibration(c.model, c.control, c.plant, set.poses);
+  CalibratedOffsets out;
+  if (!run.plant_healthy) {
+    out.reason = "the plant failed during the calibration run";
+    return out;
+  }
+  const calibration::ArchiCalibrationResult r = calibration::calibrateArchi(c.model, run.readings);
+  out.solved = r.ok();
+  out.reason = r.reason;
+  if (out.solved) out.value = r.offsets;
+  return out;
+}
+
+id::ArchiRecording corrected(id::ArchiRecording recording, const CalibratedOffsets& offsets) {
+  if (offsets.solved)
+    for (archi::DriveVector& q : recording.position) q -= offsets.value;
+  return recording;
+}
+
 void runIdentify(const IdentifyOptions& o) {
   if (o.robot.robot == "dextar") {
     runDextarIdentify(o.robot, prepareDir(o.out, "--out"), o.seed, today());
@@ -77,8 +110,11 @@ void runIdentify(const IdentifyOptions& o) {
                    std::to_string(design.condition_number) + ", above " +
                    std::to_string(kMaxConditionNumber));
 
+  // The drive offsets first, from the fourth encoder (self-calibration, slow moves through
+  // designed poses): the identification's kinematics then read the drives as they are.
+  const CalibratedOffsets offsets = calibrateOffsets(c);
   const id::ArchiIdentification result =
-      id::identifyArchi(c.model, record(c, design.excitation, "excitation"));
+      id::identifyArchi(c.model, corrected(record(c, design.excitation, "excitation"), offsets));
   if (result.outcome == id::ArchiIdentificationOutcome::kBadRecording)
     cannotIdentify("the recording was refused: " + result.problem);
   if (result.outcome != id::ArchiIdentificationOutcome::kIdentified) {
@@ -108,8 +144,8 @@ void runIdentify(const IdentifyOptions& o) {
       id::designArchiExcitation(c.model, validation_options, o.seed + 7919u);
   if (!validation.feasible)
     cannotIdentify("no validation run within the limits: " + validation.problem);
-  const id::ArchiRegression check =
-      id::archiRegression(c.model, record(c, validation.excitation, "validation run"));
+  const id::ArchiRegression check = id::archiRegression(
+      c.model, corrected(record(c, validation.excitation, "validation run"), offsets));
   if (!check.problem.empty()) cannotIdentify("the validation run was refused: " + check.problem);
   const double error = id::predictionErrorPercent(check, result.identified.vector());
   const double nominal_error = id::predictionErrorPercent(check, result.nominal.vector());
@@ -119,7 +155,18 @@ void runIdentify(const IdentifyOptions& o) {
                 design.excitation.periods, design.excitation.period);
   writeIdentifiedConfig(config_file, dir / "identified.yaml", keys,
                         plant::plantTruth(c.model, c.plant), today(), run);
-  writeReport(dir / "report.json", result.solution.condition_number, keys, error);
+  writeReport(dir / "report.json", result.solution.condition_number, keys, error,
+              offsets.solved ? std::vector<double>(offsets.value.data(), offsets.value.data() + 4)
+                             : std::vector<double>{});
+  if (offsets.solved)
+    std::printf(
+        "drive offsets (self-calibration, zero mean, mm): %+.4f %+.4f %+.4f %+.4f, "
+        "taken off the readings\n",
+        1e3 * offsets.value[0], 1e3 * offsets.value[1], 1e3 * offsets.value[2],
+        1e3 * offsets.value[3]);
+  else
+    std::printf("drive offsets: not found (%s); the readings are used as they are\n",
+                offsets.reason.c_str());
   std::printf("excitation: condition number %.1f (designed %.1f), %d samples fitted\n",
               result.solution.condition_number, design.condition_number, result.samples);
   for (int p = 0; p < id::kArchiParameterCount; ++p)

@@ -273,6 +273,27 @@ TEST(NacelleSimIdentify, DextarsMotorsAndPlatformComeOutOfTheirOwnTruth) {
   std::filesystem::remove_all(shipped);
 }
 
+TEST(NacelleSimIdentify, DriveOffsetsOfMillimetresAreCalibratedFirstAndReported) {
+  // Offsets of up to 5 mm in the plant's sensors: read as they are, the identification's
+  // kinematics are millimetres off and its validation error was 14 %.
+  const auto dir = scratch("offsets");
+  const auto config =
+      configWith(dir, "[20.0e-6, -10.0e-6, 15.0e-6, -5.0e-6]", "[5.0e-3, -5.0e-3, 2.0e-3, 4.0e-3]");
+  const SimRun r = runSim("identify --config " + config.string() + " --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream report_file(dir / "report.json");
+  const nlohmann::json report = nlohmann::json::parse(report_file);
+  ASSERT_EQ(report["offsets"].size(), 4u);
+  const double truth[4] = {3.5e-3, -6.5e-3, 0.5e-3, 2.5e-3};  // less their mean, 1.5 mm
+  for (int i = 0; i < 4; ++i)
+    EXPECT_NEAR(report["offsets"][i].get<double>(), truth[i], 0.5e-3) << "drive " << i + 1;
+  EXPECT_LE(report["validation"]["rms_error_percent"].get<double>(), 10.0);
+  const auto& carriage = report["parameters"]["masses.carriage_mass"]["identified"];
+  for (int i = 0; i < 4; ++i)  // the plant: the model's 3.15 kg times the 3 % mismatch
+    EXPECT_NEAR(carriage[i].get<double>(), 3.15 * 1.03, 0.02 * 3.15 * 1.03) << "drive " << i + 1;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(NacelleSimIdentify, BadInputExits2AndARobotThatCannotBeExcitedExits3) {
   const auto dir = scratch("bad");
   EXPECT_EQ(runSim("identify --config /nonexistent.yaml --out " + dir.string()).exit_code, 2);
