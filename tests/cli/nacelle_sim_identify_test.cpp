@@ -18,6 +18,7 @@
 #include "config/archi_config.hpp"
 #include "config/dextar_config.hpp"
 #include "experiment/archi_move_experiment.hpp"
+#include "experiment/dextar_crossing_experiment.hpp"
 #include "trajectory/archi_paper_move.hpp"
 
 namespace {
@@ -291,6 +292,42 @@ TEST(NacelleSimIdentify, DriveOffsetsOfMillimetresAreCalibratedFirstAndReported)
   const auto& carriage = report["parameters"]["masses.carriage_mass"]["identified"];
   for (int i = 0; i < 4; ++i)  // the plant: the model's 3.15 kg times the 3 % mismatch
     EXPECT_NEAR(carriage[i].get<double>(), 3.15 * 1.03, 0.02 * 3.15 * 1.03) << "drive " << i + 1;
+  std::filesystem::remove_all(dir);
+}
+
+/// RMS of the true joint error over the DexTAR crossing (rad), with η = 0: it crosses.
+double crossingRmsError(const nacelle::config::DextarConfig& c) {
+  const nacelle::experiment::CrossingRun run =
+      nacelle::experiment::runCrossing(c.model, c.control, c.plant, {});
+  EXPECT_TRUE(run.summary.crossed);
+  double squares = 0.0;
+  for (const auto& s : run.samples) squares += s.error.squaredNorm();
+  return std::sqrt(squares / static_cast<double>(run.samples.size()));
+}
+
+TEST(NacelleSimIdentify, OnADextarFarFromItsModelTheIdentifiedOneCrossesWithLessError) {
+  // The five-bar's plant 1.2 times its model (inertias, friction, platform): the crossing and
+  // return with the identified config against the nominal one, same plant and gains.
+  const auto dir = scratch("dextar-far");
+  std::ifstream in(std::string(NACELLE_SOURCE_DIR) + "/resources/robots/dextar.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::string from = "mismatch:           {value: 0.05";
+  ASSERT_NE(yaml.find(from), std::string::npos);
+  yaml.replace(yaml.find(from), from.size(), "mismatch:           {value: 0.20");
+  const auto config = dir / "dextar.yaml";
+  std::ofstream(config) << yaml;
+  const SimRun r =
+      runSim("identify --robot dextar --config " + config.string() + " --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const double with_nominal = crossingRmsError(nacelle::config::loadDextarConfig(config));
+  const double with_identified =
+      crossingRmsError(nacelle::config::loadDextarConfig(dir / "identified.yaml"));
+  std::printf("DexTAR 20 %% off: crossing RMS joint error, nominal %.4f deg, identified %.4f deg\n",
+              with_nominal * 180.0 / 3.141592653589793,
+              with_identified * 180.0 / 3.141592653589793);
+  EXPECT_LE(with_identified, 0.7 * with_nominal);
   std::filesystem::remove_all(dir);
 }
 
