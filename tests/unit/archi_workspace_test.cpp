@@ -61,6 +61,11 @@ TEST(ArchiWorkspace, StrokeFaultNamesTheDrive) {
   EXPECT_EQ(v.index, 1);
   EXPECT_DOUBLE_EQ(v.limit, archiModel().drives[1].stroke_max);
   EXPECT_NE(describe(v).find("drive " + std::to_string(v.index + 1)), std::string::npos);
+  // And which end of it.
+  EXPECT_NE(describe(v).find("leaves its stroke (end "), std::string::npos) << describe(v);
+  const PoseVerdict low = w.check(Pose(0.3, -0.5, 0.0));
+  ASSERT_EQ(low.fault, PoseFault::kOutOfStroke) << describe(low);
+  EXPECT_NE(describe(low).find("leaves its stroke (start "), std::string::npos) << describe(low);
 }
 
 }  // namespace

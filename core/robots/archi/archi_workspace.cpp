@@ -126,8 +126,9 @@ void describe(const PoseVerdict& v, char* line, std::size_t size) {
                     pair, units::degrees(v.value), units::degrees(v.limit));
       break;
     case PoseFault::kOutOfStroke:
-      std::snprintf(line, size, "drive %d at %.4f m leaves its stroke (limit %.4f m)", v.index + 1,
-                    v.value, v.limit);
+      // Which end: below the limit is the stroke's start, above it its end.
+      std::snprintf(line, size, "drive %d at %.4f m leaves its stroke (%s %.4f m)", v.index + 1,
+                    v.value, v.value < v.limit ? "start" : "end", v.limit);
       break;
   }
 }
