@@ -226,6 +226,8 @@ nacelle_console_test(console_safety_test ui/console_safety_test.cpp)
 nacelle_console_test(console_layout_test ui/console_layout_test.cpp)
 # An E-STOP that no menu, context menu or combo box's pop-up covers, on the operators' screens.
 nacelle_console_test(console_estop_reach_test OPERATOR_SCREENS ui/console_estop_reach_test.cpp)
+# The console read at a glance: value axes with numbers, nothing over anything, texts whole.
+nacelle_console_test(console_readability_test OPERATOR_SCREENS ui/console_readability_test.cpp)
 
 # The console as a user ends it: signals to the nacelle program, its nacelle-rt's life.
 nacelle_unit_test(console_life_test ui/console_life_test.cpp)

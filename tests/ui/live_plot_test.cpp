@@ -10,7 +10,9 @@
 #include <QSplitter>
 #include <QTest>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <string>
 
 #include "plots/live_plot.hpp"
 #include "support/qt_wait.hpp"
@@ -141,6 +143,65 @@ TEST(LivePlotTicks, ValueTicksFitTheHeightOfASmallPlot) {
     for (int i = 1; i < ticks.size(); ++i)
       EXPECT_GE(std::abs(axis->coordToPixel(ticks[i]) - axis->coordToPixel(ticks[i - 1])), line)
           << "labels " << ticks[i - 1] << " and " << ticks[i] << " overlap";
+  }
+}
+
+/// The ticks of `axis` inside its range, and whether any two labels overlap or an end label
+/// leaves the axis rect.
+struct TickCheck {
+  int inside = 0;
+  bool overlap = false, outside_rect = false;
+};
+TickCheck checkTicks(QCPAxis* axis) {
+  TickCheck c;
+  const int line = QFontMetrics(axis->tickLabelFont()).height();
+  const QRect rect = axis->axisRect()->rect();
+  double previous = std::numeric_limits<double>::quiet_NaN();
+  for (const double tick : axis->tickVector()) {
+    if (!axis->range().contains(tick)) continue;
+    ++c.inside;
+    const double y = axis->coordToPixel(tick);
+    if (std::abs(y - previous) < line) c.overlap = true;
+    if (y - 0.5 * line < rect.top() - 1 || y + 0.5 * line > rect.bottom() + 2)
+      c.outside_rect = true;
+    previous = y;
+  }
+  return c;
+}
+
+TEST(LivePlotTicks, EveryValueAxisShowsThreeLabelledTicksAtEveryHeightAndScale) {
+  // The heights the console gives its plots at 1366 × 768 and at 1920 × 1080 at 150 % (the
+  // smallest is LivePlot's minimum, five of them in a column), and signals from rest (the
+  // minimum span alone) to moves of every size: 0.0123 mm of tracking error, 0.7 m/s, 180 N.
+  for (const int height : {90, 100, 115, 140, 180, 260}) {
+    for (const double amplitude : {0.0, 0.0123, 0.07, 0.7, 3.3, 47.0, 180.0, 2600.0}) {
+      LivePlot plot("tracking error", "mm", "deg", {{"x", Qt::red}, {"θ", Qt::blue, true}});
+      plot.setMinimumSpan(0.05, 0.05);
+      plot.resize(620, height);
+      plot.show();
+      feed({&plot}, 0.0, 1.0, [&](double t, int c) {
+        return (c == 0 ? amplitude : 0.3 * amplitude) * std::sin(5 * t) + 0.1 * amplitude;
+      });
+      for (int i = 0; i < 3; ++i) {
+        plot.plot()->replot(QCustomPlot::rpImmediateRefresh);
+        QApplication::processEvents();
+      }
+      for (QCPAxis* axis : {plot.plot()->yAxis, plot.plot()->yAxis2}) {
+        const TickCheck c = checkTicks(axis);
+        const std::string where = "plot " + std::to_string(height) + " px high (axis rect " +
+                                  std::to_string(axis->axisRect()->height()) + " px), ±" +
+                                  std::to_string(amplitude) + ", range " +
+                                  std::to_string(axis->range().lower) + " to " +
+                                  std::to_string(axis->range().upper);
+        EXPECT_GE(c.inside, 3) << where;
+        EXPECT_FALSE(c.overlap) << where;
+        // From 45 px up (most of the console's plots) the end labels stay inside the rect;
+        // below, they may reach half a line past it rather than overlap.
+        if (axis->axisRect()->height() >= 45) {
+          EXPECT_FALSE(c.outside_rect) << where << ": an end label leaves the axis rect";
+        }
+      }
+    }
   }
 }
 

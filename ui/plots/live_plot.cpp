@@ -16,24 +16,43 @@
 namespace nacelle::ui {
 namespace {
 
-/// Value ticks a label apart at least, whatever the plot's height: the step is the smallest of
-/// 1, 2, 2.5 and 5 × 10ⁿ that leaves `fraction` of the axis between two ticks.
+/// The step of value ticks `fraction` of the axis apart at least: the smallest of 1, 2, 2.5 and
+/// 5 × 10ⁿ that is not less.
+double niceStepAtLeast(double least) {
+  least = std::max(least, 1e-300);
+  const double decade = std::pow(10.0, std::floor(std::log10(least)));
+  for (const double mantissa : {1.0, 2.0, 2.5, 5.0})
+    if (mantissa * decade >= least * (1.0 - 1e-9)) return mantissa * decade;
+  return 10.0 * decade;
+}
+
+/// The next nice step above `step` (1, 2, 2.5, 5 × 10ⁿ).
+double niceStepAbove(double step) {
+  return niceStepAtLeast(step * (1.0 + 1e-6));
+}
+
+/// Value ticks a label apart at least, whatever the plot's height. On a range the plot fitted
+/// (fit()), the step it fitted the range's ends to; on any other (a paused zoom or pan), the
+/// smallest nice step that leaves `fraction` of the axis between two ticks.
 class SpacedTicker : public QCPAxisTicker {
  public:
   double fraction() const { return fraction_; }
   void setFraction(double fraction) { fraction_ = fraction; }
+  void fit(const QCPRange& range, double step) {
+    fitted_ = range;
+    fitted_step_ = step;
+  }
 
  protected:
   double getTickStep(const QCPRange& range) override {
-    const double least = std::max(range.size() * fraction_, 1e-300);
-    const double decade = std::pow(10.0, std::floor(std::log10(least)));
-    for (const double mantissa : {1.0, 2.0, 2.5, 5.0})
-      if (mantissa * decade >= least * (1.0 - 1e-9)) return mantissa * decade;
-    return 10.0 * decade;
+    if (fitted_step_ > 0.0 && range == fitted_) return fitted_step_;
+    return niceStepAtLeast(range.size() * fraction_);
   }
 
  private:
   double fraction_ = 0.3;
+  QCPRange fitted_;
+  double fitted_step_ = 0.0;
 };
 
 }  // namespace
@@ -278,6 +297,23 @@ void LivePlot::afterLayout() {
     full_replot_ = true;
     plot_->replot(QCustomPlot::rpQueuedReplot);
   }
+  // The fitted ranges end on ticks spaced for a height: a new height fits them again. The
+  // smallest plots (a 22-30 px axis rect at 1366 × 768 and at 150 %) take smaller tick labels:
+  // three 8-pt labels a line apart need 28 px.
+  if (plot_->axisRect()->height() != fitted_height_) {
+    fitted_height_ = plot_->axisRect()->height();
+    int points = 8;
+    while (points > 6 &&
+           2.1 * QFontMetrics(QFont(font().family(), points)).height() > fitted_height_)
+      --points;
+    if (plot_->yAxis->tickLabelFont().pointSize() != points)
+      for (QCPAxis* axis : {plot_->yAxis, plot_->yAxis2})
+        axis->setTickLabelFont(QFont(font().family(), points));
+    for (int axis = 0; axis < (two_axes_ ? 2 : 1); ++axis)
+      if (asked_upper_[axis] > asked_lower_[axis])
+        setTickedRange(axis, QCPRange(asked_lower_[axis], asked_upper_[axis]));
+    plot_->replot(QCustomPlot::rpQueuedReplot);
+  }
   const QMargins margins = plot_->axisRect()->margins();
   if (margins != laid_out_margins_) {
     laid_out_margins_ = margins;
@@ -507,23 +543,58 @@ void LivePlot::fitValueAxis(int axis, QCPRange values, bool found, bool force) {
   }
   if (values.size() <= 0.0) values = QCPRange(values.lower - 1.0, values.upper + 1.0);
   // The y range follows the values at once when they leave it, and shrinks only when they use
-  // less than half of it: a steady range lets a frame repaint the graphs alone.
+  // less than half of what was asked for (not of the range shown, which ends on ticks and may
+  // be wider): a steady range lets a frame repaint the graphs alone.
   const QCPRange shown = value_axis->range();
+  const QCPRange asked(asked_lower_[axis], asked_upper_[axis]);
   const double pad = std::max(1e-12, 0.08 * values.size());
   const bool outside = values.lower < shown.lower || values.upper > shown.upper;
-  const bool loose = values.size() + 2 * pad < 0.5 * shown.size();
+  const bool loose = values.size() + 2 * pad < 0.5 * asked.size();
   if (outside && !force) {
     // Growing, with a quarter of headroom on the side that grew: a signal that rises through a
     // move re-lays out the axes (ticks, labels, margins: a full replot) a few times, not at
     // every frame.
-    const double headroom = 0.25 * std::max(values.size(), shown.size());
-    value_axis->setRange(values.lower < shown.lower ? values.lower - headroom : shown.lower,
-                         values.upper > shown.upper ? values.upper + headroom : shown.upper);
-    full_replot_ = true;
+    const double headroom = 0.25 * std::max(values.size(), asked.size());
+    setTickedRange(axis,
+                   QCPRange(values.lower < shown.lower ? values.lower - headroom : asked.lower,
+                            values.upper > shown.upper ? values.upper + headroom : asked.upper));
   } else if (loose || force) {
-    value_axis->setRange(values.lower - pad, values.upper + pad);
-    full_replot_ = true;
+    // No pad: the ends on ticks and half a label beyond them are the room around the data.
+    setTickedRange(axis, values);
   }
+}
+
+void LivePlot::setTickedRange(int axis, const QCPRange& asked) {
+  asked_lower_[axis] = asked.lower;
+  asked_upper_[axis] = asked.upper;
+  QCPAxis* value_axis = axis == 0 ? plot_->yAxis : plot_->yAxis2;
+  // Three labelled ticks at least, however small the plot: a step chosen from the range alone
+  // (≥ a fraction of it) leaves one or two ticks inside whenever it rounds up to near the
+  // range's size. So the range is widened to end on ticks instead: the smallest nice step
+  // whose ticks around `asked` are no more than fit the height a label apart, and half a label
+  // beyond the end ticks, so that their labels stay inside the axis rect (not over the legend
+  // row above nor the time axis's labels below). The widened range changes only when `asked`
+  // does, so a steady range still costs no full replot.
+  const double line = QFontMetrics(value_axis->tickLabelFont()).height();
+  const double height = std::max(1, plot_->axisRect()->height());
+  // px beyond each end tick: half a label and a pixel, less in the smallest plots (their end
+  // labels then reach a little past the rect rather than the ticks overlapping).
+  const double end = std::clamp(0.5 * (height - 2.0 * 1.05 * line), 0.0, 0.5 * line + 1.0);
+  const int most = std::max(2, static_cast<int>((height - 2.0 * end) / (1.05 * line)));
+  double step = niceStepAtLeast(asked.size() / most);
+  auto intervals = [&](double s) {
+    return static_cast<int>(std::ceil(asked.upper / s - 1e-9) - std::floor(asked.lower / s + 1e-9));
+  };
+  while (intervals(step) > most) step = niceStepAbove(step);
+  const double first = std::floor(asked.lower / step + 1e-9) * step;
+  const int k = std::max(2, intervals(step));
+  const double last = first + k * step;
+  const double beyond = end * (last - first) / std::max(1.0, height - 2.0 * end);
+  const QCPRange range(first - beyond, last + beyond);
+  static_cast<SpacedTicker*>(value_axis->ticker().data())->fit(range, step);
+  if (value_axis->range() == range) return;
+  value_axis->setRange(range);
+  full_replot_ = true;
 }
 
 void LivePlot::redraw() {

@@ -147,6 +147,8 @@ class LivePlot : public QWidget {
   /// range of the visible channels on each axis (0 left, 1 right), `found` if any.
   void buildGraphs(double origin, double from, double to, QCPRange range[2], bool found[2]);
   void fitValueAxis(int axis, QCPRange values, bool found, bool force);
+  /// The axis's range: `asked` widened to end on ticks, at least three of them, a label apart.
+  void setTickedRange(int axis, const QCPRange& asked);
   void drawPaused();
 
   QCustomPlot* plot_;
@@ -174,6 +176,9 @@ class LivePlot : public QWidget {
   QLabel* cursor_label_ = nullptr;
   QCPItemStraightLine* cursor_line_ = nullptr;
   double minimum_span_[2] = {0.0, 0.0};
+  /// What fitValueAxis asked of each value axis, before its ends were put on ticks.
+  double asked_lower_[2] = {0.0, 0.0}, asked_upper_[2] = {0.0, 0.0};
+  int fitted_height_ = -1;  ///< the axis rect's height the ranges' ticks were spaced for
   bool two_axes_ = false;
   QString units_[2];
   double cursor_t_ = 0.0;

@@ -1,0 +1,116 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The console read at a glance (issue 38), on a 1366 × 768 screen and on a 1920 × 1080 one at
+// 150 %, offscreen against a real nacelle-rt: every value axis of the live plots with at least
+// three labelled ticks that do not overlap, at the heights the console gives its plots.
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QDockWidget>
+#include <QScreen>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "panels/comparison_panel.hpp"
+#include "panels/jog_panel.hpp"
+#include "plots/live_plot.hpp"
+#include "support/console_fixture.hpp"
+
+#include <qcustomplot.h>
+
+namespace nacelle::ui {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::ConsoleFixture;
+
+QScreen* screenNamed(const QString& name) {
+  for (QScreen* s : QGuiApplication::screens())
+    if (s->name() == name) return s;
+  return nullptr;
+}
+
+struct OperatorScreen {
+  const char* name;
+  double pixel_ratio;
+};
+
+void PrintTo(const OperatorScreen& screen, std::ostream* out) {
+  *out << screen.name;
+}
+
+class ReadAtAGlance : public ConsoleFixture, public ::testing::WithParamInterface<OperatorScreen> {
+ protected:
+  void SetUp() override {
+    QScreen* screen = screenNamed(GetParam().name);
+    ASSERT_NE(screen, nullptr) << GetParam().name << ": a test built without OPERATOR_SCREENS";
+    startConsole({"--home", "1.1,-0.55,0.5"}, screen->availableGeometry().size(), screen);
+    if (HasFatalFailure()) return;
+    ASSERT_DOUBLE_EQ(window_->devicePixelRatioF(), GetParam().pixel_ratio);
+  }
+
+  /// Every value axis of `plot` (the right one if shown): three ticks inside its range at
+  /// least, a label's height apart.
+  void expectReadableValueAxes(LivePlot* plot, const std::string& when) {
+    QCustomPlot* qcp = plot->plot();
+    for (QCPAxis* axis : {qcp->yAxis, qcp->yAxis2}) {
+      if (!axis->visible()) continue;
+      const int line = QFontMetrics(axis->tickLabelFont()).height();
+      int inside = 0;
+      double previous = std::numeric_limits<double>::quiet_NaN();
+      double closest = std::numeric_limits<double>::infinity();
+      for (const double tick : axis->tickVector()) {
+        if (!axis->range().contains(tick)) continue;
+        ++inside;
+        const double y = axis->coordToPixel(tick);
+        if (std::isfinite(previous)) closest = std::min(closest, std::abs(y - previous));
+        previous = y;
+      }
+      const std::string what =
+          when + ": " + qcp->legend->elementAt(0)->property("text").toString().toStdString() +
+          " (axis rect " + std::to_string(qcp->axisRect()->height()) + " px high, range " +
+          std::to_string(axis->range().lower) + " to " + std::to_string(axis->range().upper) + ")";
+      EXPECT_GE(inside, 3) << what;
+      EXPECT_GE(closest, line) << what << ": labels overlap";
+    }
+  }
+
+  /// The plots as the console's event loop draws them, for `time`.
+  void run(std::chrono::milliseconds time) {
+    waitFor([] { return false; }, time);
+    for (LivePlot* p : window_->plots()) p->plot()->replot(QCustomPlot::rpImmediateRefresh);
+    QApplication::processEvents();
+  }
+};
+
+TEST_P(ReadAtAGlance, EveryValueAxisShowsThreeLabelledTicksAtRestAndInAJog) {
+  enable();
+  run(600ms);
+  for (LivePlot* p : window_->plots()) expectReadableValueAxes(p, "at rest");
+  // A jog: the tracking error and velocity plots during a move (the ones reported with "0"
+  // alone).
+  window_->jogPanel()->startJog(0, 1);
+  run(500ms);
+  for (LivePlot* p : window_->plots()) expectReadableValueAxes(p, "in a jog");
+  window_->jogPanel()->stopJog();
+  // The comparison's overlays, on their tab.
+  for (QDockWidget* d : window_->findChildren<QDockWidget*>())
+    if (d->windowTitle() == "Comparison") d->raise();
+  run(500ms);
+  for (LivePlot* p : window_->comparisonPanel()->findChildren<LivePlot*>()) {
+    p->plot()->replot(QCustomPlot::rpImmediateRefresh);
+    expectReadableValueAxes(p, "comparison tab");
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(OperatorScreens, ReadAtAGlance,
+                         ::testing::Values(OperatorScreen{"1366x768", 1.0},
+                                           OperatorScreen{"1920x1080 at 150%", 1.5}),
+                         [](const ::testing::TestParamInfo<OperatorScreen>& screen) {
+                           return std::string(screen.param.pixel_ratio == 1.0 ? "At1366x768"
+                                                                              : "At1920x1080x150");
+                         });
+
+}  // namespace
+}  // namespace nacelle::ui
