@@ -256,7 +256,7 @@ class ComparisonExportTest : public ::testing::Test {
   void SetUp() override {
     ASSERT_TRUE(folder_.isValid());
     rt_ = std::make_unique<testing::RtProcess>(testing::uniqueName("views"),
-                                               std::vector<std::string>{"--home", "1.1,-0.55,0.5"});
+                                               std::vector<std::string>{"--home", home()});
     ASSERT_TRUE(rt_->ready()) << rt_->log();
     RtConnection::Options options;
     options.name = QString::fromStdString(rt_->name());
@@ -268,6 +268,33 @@ class ComparisonExportTest : public ::testing::Test {
     panel_->show();
     connection_->start();
     ASSERT_TRUE(wait([&] { return connection_->connected(); }, 3s));
+  }
+
+  /// Where the robot is when the test begins.
+  virtual std::string home() const { return "1.1,-0.55,0.5"; }
+
+  /// The figure of the comparison just done: each run as long as its move, from the lead-in
+  /// before it to the trail after it, and every title whole.
+  void expectEveryRunWhole(const QImage& figure) {
+    const ComparisonRecording& recording = panel_->recording();
+    const double move = recording.run(0).end - recording.run(0).begin;
+    for (int k = 0; k < 3; ++k) {
+      const ComparisonRecording::Run& r = recording.run(k);
+      ASSERT_FALSE(r.samples.empty()) << "run " << k + 1;
+      EXPECT_NEAR(r.end - r.begin, move, 0.01) << "run " << k + 1 << "'s move";
+      EXPECT_LE(r.samples.front().time, r.begin - ComparisonRecording::kLeadIn + 0.005)
+          << "run " << k + 1 << " from its lead-in";
+      EXPECT_GE(r.samples.back().time, r.end + ComparisonRecording::kTrail - 0.005)
+          << "run " << k + 1 << " to the end of its trail";
+    }
+    // Nothing drawn in the figure's last 16 pixel columns over the caption and the runs'
+    // titles: the caption, cut at the right edge, reached them.
+    int at_the_edge = 0;
+    const QRgb background = figure.pixel(figure.width() - 1, figure.height() - 1);
+    for (int y = 0; y < figure.height() / 8; ++y)
+      for (int x = figure.width() - 16; x < figure.width(); ++x)
+        at_the_edge += figure.pixel(x, y) != background;
+    EXPECT_EQ(at_the_edge, 0) << "a title runs past the figure's right edge";
   }
 
   /// The window's part: the model drained once per GUI tick, the panel drawing from it.
@@ -379,6 +406,7 @@ TEST_F(ComparisonExportTest, ExportsTheMeasuredTableAndTheFigureOfTheThreeRuns) 
     }
     EXPECT_GT(rows, 60) << "run " << k + 1 << "'s column";
   }
+  expectEveryRunWhole(figure);
 
   const QString csv = file("comparison.csv");
   ASSERT_TRUE(panel_->exportTo(csv));
@@ -430,6 +458,30 @@ TEST_F(ComparisonExportTest, ExportsTheMeasuredTableAndTheFigureOfTheThreeRuns) 
   EXPECT_FALSE(panel_->exportTo(file("missing/x.csv")));
   EXPECT_TRUE(panel_->lastMessage().startsWith("export failed: "))
       << panel_->lastMessage().toStdString();
+}
+
+// The case: Compare on the paper's move with the robot away from its start, at
+// (1.35, −0.65, 0); the exported figure cut run 3 (min-inf) at ~0.39 s of its 0.7 s and its
+// title at the right edge.
+class ComparisonFromAsideTest : public ComparisonExportTest {
+ protected:
+  std::string home() const override { return "1.35,-0.65,0"; }
+};
+
+TEST_F(ComparisonFromAsideTest, TheExportedFigureHoldsEveryRunWhole) {
+  ASSERT_EQ(connection_->request(testing::command(link::CommandType::kEnable)).status,
+            link::ReplyStatus::kAccepted);
+  ASSERT_TRUE(
+      wait([&] { return connection_->status().state == link::MachineState::kEnabled; }, 2s));
+  ASSERT_TRUE(panel_->compare(0));
+  ASSERT_TRUE(wait([&] { return !panel_->comparing(); }, 60s));
+  ASSERT_EQ(connection_->status().comparison_state, link::ComparisonState::kDone)
+      << connection_->status().comparison_text;
+  ASSERT_TRUE(panel_->exportTo(file("aside.csv")));
+  const QImage png(file("aside.png"));
+  ASSERT_FALSE(png.isNull());
+  png.save(QString::fromStdString(::testing::TempDir()) + "comparison_aside.png");
+  expectEveryRunWhole(png);
 }
 
 }  // namespace

@@ -35,6 +35,9 @@ class ComparisonRecording {
   /// One telemetry sample of the comparison.
   void add(const link::TelemetrySample& s);
   const Run& run(int k) const { return runs_[k]; }
+  /// Every run seen and the last one's trail recorded: its telemetry comes after nacelle-rt
+  /// says the comparison is done, so a figure drawn at that word cuts the last run short.
+  bool complete() const { return runs_[2].begin >= 0.0 && trailing_run_ < 0; }
 
  private:
   Run runs_[3];

@@ -189,7 +189,11 @@ void ComparisonPanel::onFrame() {
     overlay_->append(s.time, &s.strategy_forces[0][0]);
     null_overlay_->append(s.time, &s.strategy_null[0][0]);
     if (comparing_) recording_.add(s);
+    newest_ = s.time;
   }
+  if (finishing_ &&
+      (recording_.complete() || newest_ > done_at_ + ComparisonRecording::kTrail + kTrailWait))
+    finishComparison();
   StrategyWindow& window = telemetry_.strategyWindow();
   window.setSpan(overlay_->window());
   const auto applied = static_cast<int>(window.applied());
@@ -241,6 +245,8 @@ void ComparisonPanel::clearLive() {
 
 void ComparisonPanel::abandonComparison(const QString& why) {
   if (!comparing_) return;
+  // Measured already: the figure of what was recorded.
+  if (finishing_) return finishComparison();
   comparing_ = false;
   message_->setText(why);
 }
@@ -255,6 +261,7 @@ bool ComparisonPanel::compare(int preset) {
     return false;
   }
   comparing_ = true;
+  finishing_ = false;
   comparison_id_ = r.command_id;
   compared_preset_ = std::clamp(preset, 0, 1);
   recording_.clear();
@@ -275,12 +282,14 @@ void ComparisonPanel::onStatus() {
   if (!comparing_ || s.comparison_id != comparison_id_) return;
   progress_->setValue(static_cast<int>(s.comparison_runs_done));
   if (s.comparison_state == link::ComparisonState::kDone) {
-    comparing_ = false;
+    if (finishing_) return;
+    // The table now; the figure once the last run's trail has come in the telemetry, which
+    // trails the status (onFrame).
+    finishing_ = true;
+    done_status_ = s;
+    done_at_ = newest_;
     fillMeasured(s);
-    takeFigure(s);
-    message_->setText(
-        "done: measured on nacelle-rt; the robot is back at its start. Export saves the table "
-        "and the figure of the three runs");
+    message_->setText("done: measured on nacelle-rt; drawing the figure of the three runs");
   } else if (s.comparison_state == link::ComparisonState::kFailed) {
     comparing_ = false;
     message_->setText(QString("comparison stopped: %1").arg(s.comparison_text));
@@ -302,6 +311,15 @@ void ComparisonPanel::fillMeasured(const link::Status& s) {
     set(measured_, k, 10, QString::number(r.max_error_theta_deg, 'f', 3));
     set(measured_, k, 11, QString::number(force_limit_ - r.peak_force, 'f', 1));
   }
+}
+
+void ComparisonPanel::finishComparison() {
+  comparing_ = false;
+  finishing_ = false;
+  takeFigure(done_status_);
+  message_->setText(
+      "done: measured on nacelle-rt; the robot is back at its start. Export saves the table "
+      "and the figure of the three runs");
 }
 
 void ComparisonPanel::takeFigure(const link::Status& s) {

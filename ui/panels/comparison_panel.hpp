@@ -54,6 +54,8 @@ class ComparisonPanel : public QWidget {
   QPushButton* exportButton() const { return export_; }
   /// Samples the figure holds of run k (0 two-arm, 1 min-2, 2 min-inf).
   std::size_t recordedSamples(int run) const;
+  /// What the figure is drawn from.
+  const ComparisonRecording& recording() const { return recording_; }
   QString lastMessage() const;
   /// Applies strategy k with the blend (the switch shows in the overlay).
   bool apply(int strategy);
@@ -72,6 +74,9 @@ class ComparisonPanel : public QWidget {
   void fillMeasured(const link::Status& status);
   /// figure_ from the runs recorded.
   void takeFigure(const link::Status& status);
+  /// The comparison measured and its last run's trail recorded (or no longer coming): the
+  /// figure, and Compare free again.
+  void finishComparison();
   /// The operator chose `csv_file` in the dialog: export, once the figure's file may be
   /// replaced too.
   void exportChosen(const QString& csv_file);
@@ -91,6 +96,13 @@ class ComparisonPanel : public QWidget {
   bool comparing_ = false;
   std::uint64_t comparison_id_ = 0;
   ComparisonRecording recording_;  ///< the figure's data
+  /// nacelle-rt said done: the table is filled, the figure waits for the last run's trail.
+  bool finishing_ = false;
+  link::Status done_status_{};  ///< the status that said done: the figure's caption and peaks
+  double done_at_ = 0.0;        ///< telemetry time of the newest sample then (s)
+  double newest_ = 0.0;         ///< telemetry time of the newest sample (s)
+  /// How long after done the trail may still come (s of telemetry), beyond its own length.
+  static constexpr double kTrailWait = 1.0;
   int compared_preset_ = 0;
   QImage figure_;
   QString export_folder_;  ///< where the last export went: the next one is offered there

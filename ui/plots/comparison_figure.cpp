@@ -13,7 +13,9 @@
 namespace nacelle::ui {
 namespace {
 
-constexpr int kCaptionHeight = 34;
+// Two lines of the caption: on one, it ran past the figure's right edge ("min-inf 101.3").
+constexpr int kCaptionHeight = 44;
+constexpr int kCaptionMargin = 10, kCaptionRightMargin = 20;
 constexpr double kLeadIn = ComparisonRecording::kLeadIn, kTrail = ComparisonRecording::kTrail;
 
 /// Forces (row 0) and null-space projections (row 1) of every strategy in run k's column.
@@ -76,8 +78,9 @@ QImage drawComparisonFigure(const ComparisonRecording& recording, const link::St
                                 .arg(s.comparison[k].peak_force, 0, 'f', 1)
                                 .arg(paper[k], 0, 'f', 0)
                                 .arg(r.truncated ? QString(", cut: too long to keep") : QString());
+    // On two lines: on one, run 3's ran past the figure's right edge.
     auto* title = new QCPTextElement(
-        &plot, QString("run %1: %2 applied · %3").arg(k + 1).arg(strategyText(k), detail),
+        &plot, QString("run %1: %2 applied\n%3").arg(k + 1).arg(strategyText(k), detail),
         QFont(font.family(), 10, QFont::Bold));
     title->setTextColor(kStrategyColour[k]);
     plot.plotLayout()->addElement(0, k, title);
@@ -101,8 +104,10 @@ QImage drawComparisonFigure(const ComparisonRecording& recording, const link::St
           .arg(s.comparison[0].peak_force, 0, 'f', 1)
           .arg(s.comparison[1].peak_force, 0, 'f', 1)
           .arg(s.comparison[2].peak_force, 0, 'f', 1);
-  painter.drawText(QRect(10, 0, kComparisonFigureWidth - 20, kCaptionHeight),
-                   Qt::AlignLeft | Qt::AlignVCenter, caption);
+  painter.drawText(
+      QRect(kCaptionMargin, 0, kComparisonFigureWidth - kCaptionMargin - kCaptionRightMargin,
+            kCaptionHeight),
+      Qt::AlignLeft | Qt::AlignVCenter | Qt::TextWordWrap, caption);
   painter.drawPixmap(0, kCaptionHeight, picture);
   painter.end();
   return figure;
