@@ -15,6 +15,8 @@
 #include <QMessageBox>
 #include <QPlainTextEdit>
 #include <QPushButton>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QTabBar>
 #include <QTest>
 
@@ -89,6 +91,27 @@ TEST_F(ConsoleSafety, AJogWhoseButtonIsNoLongerDownStopsAtTheNextRefresh) {
   EXPECT_TRUE(waitFor([&] { return !window_->jogPanel()->jogging(); }, 200ms));
   expectJogEnds("its button is up");
   QTest::mouseRelease(windowHandle(), Qt::LeftButton);  // the mouse's own state, for the next
+}
+
+TEST_F(ConsoleSafety, APointerThatLeavesTheHeldButtonStopsTheJogAndTheReasonIsInView) {
+  const QPoint at = holdJog();
+  // Still pressed, dragged off the button: Qt lets it up, the jog stops, and says why.
+  QTest::mouseMove(windowHandle(), at + QPoint(0, 120));
+  EXPECT_TRUE(waitFor([&] { return !window_->jogPanel()->jogging(); }, 200ms));
+  expectJogEnds("the pointer left its button");
+  EXPECT_TRUE(window_->jogPanel()->reason().contains("the pointer left the button"))
+      << "no reason: '" << window_->jogPanel()->reason().toStdString() << "'";
+  QTest::mouseRelease(windowHandle(), Qt::LeftButton, {}, at + QPoint(0, 120));
+  // The reason in view at 1366 × 768 without scrolling the panel (below its fold it was read
+  // only after scrolling), and still in view with the panel scrolled to its end.
+  auto* reason = window_->findChild<QWidget*>("jogReason");
+  ASSERT_NE(reason, nullptr);
+  EXPECT_EQ(reason->visibleRegion().boundingRect(), reason->rect())
+      << "the reason is cut or hidden";
+  for (QScrollArea* scroll : window_->findChildren<QScrollArea*>())
+    if (scroll->widget() == window_->jogPanel()) scroll->verticalScrollBar()->setValue(1 << 20);
+  QApplication::processEvents();
+  EXPECT_EQ(reason->visibleRegion().boundingRect(), reason->rect()) << "scrolled out of view";
 }
 
 TEST_F(ConsoleSafety, AJogEndsWhenItsPanelIsHiddenOrAnotherKeyIsReleased) {

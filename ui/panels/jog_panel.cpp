@@ -90,7 +90,14 @@ JogPanel::JogPanel(RtConnection& rt, link::RobotKind robot, QWidget* parent)
       const int direction = d == 0 ? -1 : 1;
       connect(b, &QPushButton::pressed, this,
               [this, axis, direction] { startJog(axis, direction, Hold::kMouse); });
-      connect(b, &QPushButton::released, this, &JogPanel::stopJog);
+      // Qt lets the button up, with released(), also when the pointer leaves it still
+      // pressed: the jog stops then too, and says why.
+      connect(b, &QPushButton::released, this, [this] {
+        const bool left_the_button = jogging() && hold_ == Hold::kMouse &&
+                                     (QGuiApplication::mouseButtons() & Qt::LeftButton) != 0;
+        stopJog();
+        if (left_the_button) showPointerLeft();
+      });
       // The style's 80-px minimum per text button would push the step column off the panel.
       b->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
       layout->addWidget(b, row_of(axis), 1 + d);
@@ -195,7 +202,12 @@ void JogPanel::hideEvent(QHideEvent* event) {
 void JogPanel::refresh() {
   if (axis_ < 0) return;
   if (jog_started_ && !stillHeld()) {
+    // Still pressed, but no longer on the button: Qt lets the button up when the pointer
+    // leaves it. The jog stops, as on a release; the operator is told why.
+    const bool left_the_button =
+        hold_ == Hold::kMouse && (QGuiApplication::mouseButtons() & Qt::LeftButton) != 0;
     stopJog();
+    if (left_the_button) showPointerLeft();
     return;
   }
   link::Command c{};
@@ -224,6 +236,11 @@ void JogPanel::refresh() {
   }
 }
 
+void JogPanel::showPointerLeft() {
+  showReason("jog stopped: the pointer left the button (press and hold it again)",
+             link::RejectReason::kNone);
+}
+
 void JogPanel::showReason(const QString& text, link::RejectReason reason) {
   reason_->setText(text);
   // Refused for the state the machine was in: true only while it stays in it. Limits and
@@ -241,6 +258,13 @@ void JogPanel::onStatus() {
 
 QString JogPanel::reason() const {
   return reason_->text();
+}
+
+QWidget* JogPanel::takeReasonLine() {
+  layout()->removeWidget(reason_);
+  reason_->setContentsMargins(layout()->contentsMargins().left(), 0,
+                              layout()->contentsMargins().right(), 2);
+  return reason_;
 }
 
 void JogPanel::stopJog() {

@@ -43,6 +43,9 @@ class JogPanel : public QWidget {
   QSlider* speedSlider() const { return speed_; }
   /// Why the last jog or step was refused or ended, empty when nothing to say.
   QString reason() const;
+  /// The line that says it, taken out of the panel: for a dock that keeps it in view under
+  /// the scrolled panel (addDock's footer).
+  QWidget* takeReasonLine();
 
  protected:
   void hideEvent(QHideEvent* event) override;
@@ -53,6 +56,8 @@ class JogPanel : public QWidget {
   bool stillHeld() const;
   void refresh();
   void showReason(const QString& text, link::RejectReason reason);
+  /// A held jog stopped because the pointer left its button, still pressed.
+  void showPointerLeft();
   void onStatus();
   double speed(int axis) const;
   void step(int axis, int direction);

@@ -104,7 +104,8 @@ ConsoleParts layOutArchiConsole(QMainWindow& window, RtConnection& rt, Telemetry
   addDock(&window, "Machine", p.machine, Qt::LeftDockWidgetArea);
   QDockWidget* trajectory_dock =
       addDock(&window, "Trajectory", p.trajectory, Qt::LeftDockWidgetArea, Scroll::kVertical);
-  p.jog_dock = addDock(&window, "Jog", p.jog, Qt::LeftDockWidgetArea);
+  p.jog_dock = addDock(&window, "Jog", p.jog, Qt::LeftDockWidgetArea, Scroll::kBoth,
+                       p.jog->takeReasonLine());
   QDockWidget* strategy_dock = addDock(&window, "Strategy", p.strategy, Qt::LeftDockWidgetArea);
   window.tabifyDockWidget(trajectory_dock, p.jog_dock);
   window.tabifyDockWidget(p.jog_dock, strategy_dock);

@@ -89,7 +89,8 @@ ConsoleParts layOutDextarConsole(QMainWindow& window, RtConnection& rt, Telemetr
   addDock(&window, "Connection", p.connection_box, Qt::LeftDockWidgetArea);
   addDock(&window, "Machine", p.machine, Qt::LeftDockWidgetArea);
   QDockWidget* crossing_dock = addDock(&window, "Crossing", p.dextar, Qt::LeftDockWidgetArea);
-  p.jog_dock = addDock(&window, "Jog", p.jog, Qt::LeftDockWidgetArea);
+  p.jog_dock = addDock(&window, "Jog", p.jog, Qt::LeftDockWidgetArea, Scroll::kBoth,
+                       p.jog->takeReasonLine());
   window.tabifyDockWidget(crossing_dock, p.jog_dock);
   crossing_dock->raise();
 

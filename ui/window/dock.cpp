@@ -5,11 +5,12 @@
 #include <QMainWindow>
 #include <QScrollArea>
 #include <QScrollBar>
+#include <QVBoxLayout>
 
 namespace nacelle::ui {
 
 QDockWidget* addDock(QMainWindow* window, const QString& title, QWidget* content,
-                     Qt::DockWidgetArea area, Scroll scrolling) {
+                     Qt::DockWidgetArea area, Scroll scrolling, QWidget* footer) {
   auto* d = new QDockWidget(title, window);
   d->setObjectName(title);
   if (title == "Machine") {
@@ -27,7 +28,17 @@ QDockWidget* addDock(QMainWindow* window, const QString& title, QWidget* content
                               scroll->verticalScrollBar()->sizeHint().width());
     }
     scroll->setWidget(content);
-    d->setWidget(scroll);
+    if (footer == nullptr) {
+      d->setWidget(scroll);
+    } else {
+      auto* holder = new QWidget(d);
+      auto* column = new QVBoxLayout(holder);
+      column->setContentsMargins(0, 0, 0, 0);
+      column->setSpacing(0);
+      column->addWidget(scroll, 1);
+      column->addWidget(footer);
+      d->setWidget(holder);
+    }
   }
   window->addDockWidget(area, d);
   return d;

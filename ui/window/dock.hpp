@@ -21,8 +21,11 @@ enum class Scroll {
   kVertical,
 };
 
+/// `footer`, if any, sits under the scrolled panel, in view whatever its scroll (the jog's
+/// reason: below the fold of a 1366 × 768 screen it was read only after scrolling).
 QDockWidget* addDock(QMainWindow* window, const QString& title, QWidget* content,
-                     Qt::DockWidgetArea area, Scroll scrolling = Scroll::kBoth);
+                     Qt::DockWidgetArea area, Scroll scrolling = Scroll::kBoth,
+                     QWidget* footer = nullptr);
 
 /// The title of the dock that holds `w` ("Jog", "Machine"), or its object name.
 QString panelTitle(const QWidget* w);
