@@ -6,11 +6,14 @@
 
 #include <QApplication>
 #include <QDockWidget>
+#include <QLabel>
 #include <QScreen>
+#include <QTableWidget>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "panels/comparison_panel.hpp"
 #include "panels/jog_panel.hpp"
@@ -101,6 +104,55 @@ TEST_P(ReadAtAGlance, EveryValueAxisShowsThreeLabelledTicksAtRestAndInAJog) {
   for (LivePlot* p : window_->comparisonPanel()->findChildren<LivePlot*>()) {
     p->plot()->replot(QCustomPlot::rpImmediateRefresh);
     expectReadableValueAxes(p, "comparison tab");
+  }
+}
+
+TEST_P(ReadAtAGlance, TheComparisonTablesShowEveryRowWhole) {
+  for (QDockWidget* d : window_->findChildren<QDockWidget*>())
+    if (d->windowTitle() == "Comparison") d->raise();
+  ComparisonPanel* panel = window_->comparisonPanel();
+  ASSERT_TRUE(waitFor([&] { return panel->isVisible(); }, 1s));
+  waitFor([] { return false; }, 200ms);
+  for (QTableWidget* table : {panel->liveTable(), panel->measuredTable()}) {
+    const QRect view = table->viewport()->rect();
+    for (int row = 0; row < table->rowCount(); ++row) {
+      const QRect cell = table->visualRect(table->model()->index(row, 0));
+      EXPECT_TRUE(view.contains(cell))
+          << table->toolTip().toStdString() << ": row " << row + 1 << " of " << table->rowCount()
+          << " at y " << cell.top() << "-" << cell.bottom() << " in a viewport " << view.height()
+          << " px high";
+    }
+  }
+}
+
+TEST_P(ReadAtAGlance, ThePausedBadgeAndTheCursorCoverNoLegendNorAxisLabels) {
+  window_->setPlotsPaused(true);
+  std::vector<LivePlot*> plots = window_->plots();
+  for (QDockWidget* d : window_->findChildren<QDockWidget*>())
+    if (d->windowTitle() == "Comparison") d->raise();
+  waitFor([] { return false; }, 200ms);
+  for (LivePlot* p : window_->comparisonPanel()->findChildren<LivePlot*>()) {
+    p->setPaused(true);
+    plots.push_back(p);
+  }
+  for (LivePlot* p : plots) {
+    if (!p->isVisible()) continue;
+    QCustomPlot* qcp = p->plot();
+    qcp->replot(QCustomPlot::rpImmediateRefresh);
+    const std::string name = qcp->legend->elementAt(0)->property("text").toString().toStdString();
+    const auto* badge = qcp->findChild<QLabel*>("pausedBadge");
+    ASSERT_NE(badge, nullptr);
+    for (int i = 0; i < qcp->legend->elementCount(); ++i)
+      if (QCPLayoutElement* entry = qcp->legend->elementAt(i)) {
+        EXPECT_FALSE(badge->geometry().intersects(entry->outerRect()))
+            << name << ": the PAUSED badge covers legend entry " << i;
+      }
+    // The cursor at the plot's middle, the text inside the data's rect.
+    p->setCursorTime(0.5 * (qcp->xAxis->range().lower + qcp->xAxis->range().upper));
+    const auto* cursor = qcp->findChild<QLabel*>("plotCursor");
+    ASSERT_NE(cursor, nullptr);
+    EXPECT_TRUE(qcp->axisRect()->rect().contains(cursor->geometry()))
+        << name << ": the cursor box leaves the data's rect (over the axes' labels)";
   }
 }
 

@@ -11,6 +11,7 @@
 #include <QMessageBox>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QScrollBar>
 #include <QTableWidget>
 #include <QVBoxLayout>
 #include <cmath>
@@ -46,7 +47,15 @@ QTableWidget* makeTable(QWidget* parent, const QStringList& columns, int rows) {
   t->verticalHeader()->setVisible(false);
   t->setEditTriggers(QAbstractItemView::NoEditTriggers);
   t->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-  t->setMinimumHeight(30 + 26 * rows);
+  // Every row in view: the header, the rows and the horizontal bar the twelve columns bring
+  // at 1366 × 768 (a guessed 26 px a row showed 2 of 3 measured rows, and cut the live table's
+  // third in half).
+  t->verticalHeader()->setSectionResizeMode(QHeaderView::Fixed);
+  const int height = t->horizontalHeader()->sizeHint().height() + 2 * t->frameWidth() +
+                     t->horizontalScrollBar()->sizeHint().height() +
+                     rows * t->verticalHeader()->defaultSectionSize();
+  t->setMinimumHeight(height);
+  t->setMaximumHeight(height);
   return t;
 }
 
@@ -91,6 +100,11 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, TelemetryModel& telemetry,
       plot->plot()->graph(4 * k)->setName(strategyText(k));
     }
   overlay_->setTimeAxisTitleVisible(false);  // the null-space plot under it carries it
+  // Their legends take two lines (a title and three strategies beside the PAUSED badge's
+  // room): at LivePlot's 90 px the null-space plot's data were 12 px high, no room for three
+  // value ticks. The panel scrolls at 1366 × 768 rather than squeeze them.
+  overlay_->setMinimumHeight(120);
+  null_overlay_->setMinimumHeight(130);
   // The columns onFrame() fills, in its order (the measured table's, less the errors).
   live_ = makeTable(this,
                     {"strategy", "peak |F| (N)", "vs min-2", "paper (N)", "RMS (N)", "F1", "F2",

@@ -267,8 +267,10 @@ void LivePlot::resizeEvent(QResizeEvent* event) {
 void LivePlot::fitLegend() {
   QCPLegend* legend = plot_->legend;
   const int before = legend->wrap();
-  // The title row spans the plot's width; the note and the PAUSED badge share it.
-  const int room = width() - 16;
+  // The title row spans the plot's width; the note and the PAUSED badge share it. The badge's
+  // room is kept whether paused or not: it covered the legend's last entries ("n4"), and a
+  // legend that wrapped at the pause would move the data.
+  const int room = width() - 16 - badge_->width() - 6;
   // As many entries a line as fit, the title first: one line on a wide plot.
   int wrap = legend->elementCount();
   for (;; --wrap) {
@@ -705,21 +707,35 @@ void LivePlot::setCursorTime(double t) {
     const double shown = std::abs(c->last) < 0.5 * std::pow(10.0, -decimals) ? 0.0 : c->last;
     lines << QString("%1 %2 %3").arg(name).arg(shown, 0, 'f', decimals).arg(unit).trimmed();
   }
-  cursor_label_->setText(lines.join("\n"));
+  cursor_text_ = lines.join("\n");
+  // Inside the data's rect, never over the axes' labels: a plot 30-50 px high has room for two
+  // or three lines, so the channels share lines, and a line too long for the rect is elided.
+  const QRect r = plot_->axisRect()->rect();
+  const QFontMetrics metrics = cursor_label_->fontMetrics();
+  const int frame = 8;  // the label's padding and border, both sides
+  const int rows = std::max<int>(1, (r.height() - 4 - frame) / metrics.height());
+  const int per_row = static_cast<int>((lines.size() + rows - 1) / rows);
+  QStringList shown;
+  for (qsizetype i = 0; i < lines.size(); i += per_row)
+    shown << metrics.elidedText(lines.mid(i, per_row).join("   "), Qt::ElideRight,
+                                std::max(0, r.width() - 4 - 2 * frame));
+  cursor_label_->setText(shown.join("\n"));
   cursor_label_->adjustSize();
+  cursor_label_->resize(std::min(cursor_label_->width(), r.width() - 4),
+                        std::min(cursor_label_->height(), r.height() - 4));
   // Beside the line, on the side with room.
   const int x = static_cast<int>(plot_->xAxis->coordToPixel(t));
-  const QRect r = plot_->axisRect()->rect();
   const int left =
       x + 8 + cursor_label_->width() < r.right() ? x + 8 : x - 8 - cursor_label_->width();
-  cursor_label_->move(std::max(r.left(), left), r.top() + 2);
+  cursor_label_->move(std::clamp(left, r.left() + 2, r.right() - 1 - cursor_label_->width()),
+                      r.top() + 2);
   cursor_label_->show();
   cursor_label_->raise();
   plot_->replot(QCustomPlot::rpQueuedReplot);
 }
 
 QString LivePlot::cursorText() const {
-  return cursor_label_->isHidden() ? QString() : cursor_label_->text();
+  return cursor_label_->isHidden() ? QString() : cursor_text_;
 }
 
 void LivePlot::setChannelVisible(int channel, bool visible) {

@@ -174,6 +174,7 @@ class LivePlot : public QWidget {
   QLabel* badge_ = nullptr;
   QLabel* note_ = nullptr;
   QLabel* cursor_label_ = nullptr;
+  QString cursor_text_;  ///< every channel's value on a line of its own (the label may share)
   QCPItemStraightLine* cursor_line_ = nullptr;
   double minimum_span_[2] = {0.0, 0.0};
   /// What fitValueAxis asked of each value axis, before its ends were put on ticks.
