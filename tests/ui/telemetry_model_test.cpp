@@ -198,5 +198,35 @@ TEST_F(TelemetryModelTest, AConsoleWhoseSlotWasTakenWhileItHungLetsGoOfTheSegmen
   EXPECT_TRUE(model_->gapBefore(0));
 }
 
+TEST_F(TelemetryModelTest, ANewNacelleRtStartsTheSampleAndMissedTotalsAgain) {
+  waitFor(
+      [&] {
+        model_->drain();
+        return false;
+      },
+      200ms);
+  std::this_thread::sleep_for(1200ms);  // past what the ring holds: samples missed
+  model_->drain();
+  ASSERT_GT(model_->shown(), 1000u);
+  ASSERT_GT(model_->missed(), 0u);
+  // A Restart: this nacelle-rt ends, a new one comes under the same name.
+  const std::string name = rt_->name();
+  rt_.reset();
+  ASSERT_TRUE(waitFor([&] { return !connection_->connected(); }, 3s));
+  rt_ = std::make_unique<nacelle::testing::RtProcess>(name,
+                                                      std::vector<std::string>{"--rate", "10000"});
+  ASSERT_TRUE(rt_->ready()) << rt_->log();
+  ASSERT_TRUE(waitFor([&] { return connection_->connected(); }, 5s));
+  std::uint64_t read = 0;
+  for (int frame = 0; frame < 5; ++frame) {
+    waitFor([] { return false; }, 33ms);
+    model_->drain();
+    read += model_->batch().size();
+  }
+  ASSERT_GT(read, 0u);
+  EXPECT_EQ(model_->shown(), read) << "the status bar's total carried over the Restart";
+  EXPECT_EQ(model_->missed(), 0u) << "the old nacelle-rt's missed samples carried over";
+}
+
 }  // namespace
 }  // namespace nacelle::ui

@@ -34,6 +34,9 @@ void TelemetryModel::onConnection(bool connected) {
   reader_.emplace(rt_.client()->telemetry(true));
   if (new_rt) {
     clear();
+    // The status bar's totals are this nacelle-rt's: they carried over a Restart.
+    shown_ = 0;
+    missed_before_ = 0;
     emit cleared(true);
   }
 }

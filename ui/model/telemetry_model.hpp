@@ -44,9 +44,9 @@ class TelemetryModel : public QObject {
   bool gapBefore(std::size_t i) const { return gaps_[i] != 0; }
   /// The newest sample read (zeros before the first).
   const link::TelemetrySample& last() const { return last_; }
-  /// Samples read since the console started, over every nacelle-rt.
+  /// Samples read from this nacelle-rt (over its reconnections; a new one starts at 0).
   std::uint64_t shown() const { return shown_; }
-  /// Samples the RT wrote that this model did not read in time, over every nacelle-rt.
+  /// Samples this nacelle-rt wrote that the model did not read in time (a new one: 0).
   std::uint64_t missed() const;
   /// A second after the last motion: the plots may go to their rest rate.
   bool resting() const;
