@@ -7,6 +7,9 @@
 #include <QApplication>
 #include <QDockWidget>
 #include <QLabel>
+#include <QMenu>
+#include <QMenuBar>
+#include <QPushButton>
 #include <QScreen>
 #include <QTableWidget>
 #include <algorithm>
@@ -17,6 +20,7 @@
 
 #include "panels/comparison_panel.hpp"
 #include "panels/jog_panel.hpp"
+#include "panels/machine_panel.hpp"
 #include "plots/live_plot.hpp"
 #include "support/console_fixture.hpp"
 
@@ -154,6 +158,22 @@ TEST_P(ReadAtAGlance, ThePausedBadgeAndTheCursorCoverNoLegendNorAxisLabels) {
     EXPECT_TRUE(qcp->axisRect()->rect().contains(cursor->geometry()))
         << name << ": the cursor box leaves the data's rect (over the axes' labels)";
   }
+}
+
+TEST_P(ReadAtAGlance, AfterResetLayoutTheEstopSitsWhereItWasAtFirstStart) {
+  QApplication::processEvents();
+  QPushButton* estop = window_->machinePanel()->estopButton();
+  const QRect first(estop->mapTo(window_.get(), QPoint(0, 0)), estop->size());
+  QAction* reset = nullptr;
+  for (QAction* menu : window_->menuBar()->actions())
+    if (menu->menu() != nullptr)
+      for (QAction* a : menu->menu()->actions())
+        if (a->text().remove('&') == "Reset layout") reset = a;
+  ASSERT_NE(reset, nullptr);
+  reset->trigger();
+  waitFor([] { return false; }, 100ms);
+  const QRect after(estop->mapTo(window_.get(), QPoint(0, 0)), estop->size());
+  EXPECT_EQ(after, first) << "the E-STOP moved from y " << first.top() << " to y " << after.top();
 }
 
 INSTANTIATE_TEST_SUITE_P(OperatorScreens, ReadAtAGlance,

@@ -259,7 +259,6 @@ void MainWindow::buildShell() {
   frame_->start();
   new KeyJog(parts_.jog, !dextar_, this);  // Ctrl + arrows, wherever the keyboard is
 
-  default_layout_ = saveState();  // what View → Reset layout returns to
   QSettings settings("Nacelle", "nacelle");
   // A layout saved on a larger screen is not forced onto a smaller one (it squeezed the plots
   // to 120 px at 1366 × 768): it is restored only if the screen is at least as large.
@@ -271,7 +270,8 @@ void MainWindow::buildShell() {
                     saved_on.width() <= available.width() &&
                     saved_on.height() <= available.height();
   if (!fits || !restoreGeometry(settings.value("geometry").toByteArray())) resize(fittedSize(this));
-  if (fits) restoreState(settings.value(layoutKey()).toByteArray());
+  // Restored at the first show, once the default layout is taken (showEvent).
+  if (fits) saved_layout_ = settings.value(layoutKey()).toByteArray();
   keepMachinePanelInView();
   onConnection(rt_.connected());
 }
@@ -409,6 +409,20 @@ void MainWindow::openDirectionCheck() {
 void MainWindow::setPlotsPaused(bool paused) {
   for (LivePlot* p : plots()) p->setPaused(paused);
   if (pause_action_->isChecked() != paused) pause_action_->setChecked(paused);
+}
+
+void MainWindow::showEvent(QShowEvent* event) {
+  // What View → Reset layout returns to: the docks as laid out for the window's first size,
+  // not as they stood before it had one (its E-STOP came back 15 px higher than at start).
+  // The layout is already laid out here, not yet drawn.
+  if (!default_taken_) {
+    default_taken_ = true;
+    default_layout_ = saveState();
+    if (!saved_layout_.isEmpty()) restoreState(saved_layout_);
+    saved_layout_.clear();
+    keepMachinePanelInView();
+  }
+  QMainWindow::showEvent(event);
 }
 
 void MainWindow::resetLayout() {

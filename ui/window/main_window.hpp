@@ -101,6 +101,7 @@ class MainWindow : public QMainWindow {
 
  protected:
   void closeEvent(QCloseEvent* event) override;
+  void showEvent(QShowEvent* event) override;
 
  private:
   void buildShell();  // what both robots' consoles share: events, status bar, menus, timer
@@ -147,6 +148,8 @@ class MainWindow : public QMainWindow {
   QAction* record_action_ = nullptr;
   QAction* pause_action_ = nullptr;
   QByteArray default_layout_;
+  QByteArray saved_layout_;     ///< the operator's layout, restored at the first show
+  bool default_taken_ = false;  ///< default_layout_ taken, at the first show
   QTimer* frame_;
   std::optional<link::EventReader> event_reader_;
   QElapsedTimer connection_clock_;
