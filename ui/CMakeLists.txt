@@ -47,6 +47,7 @@ add_library(nacelle_ui STATIC
   window/question.cpp
   window/save_dialog.cpp
   window/direction_check_window.cpp
+  widgets/eliding_combo_box.cpp
   widgets/message_line.cpp
   widgets/table_csv.cpp
   model/column_envelope.cpp

@@ -5,12 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QComboBox>
 #include <QDockWidget>
 #include <QLabel>
 #include <QMenu>
 #include <QMenuBar>
 #include <QPushButton>
 #include <QScreen>
+#include <QStyleOptionComboBox>
 #include <QTableWidget>
 #include <algorithm>
 #include <cmath>
@@ -23,6 +25,8 @@
 #include "panels/machine_panel.hpp"
 #include "plots/live_plot.hpp"
 #include "support/console_fixture.hpp"
+#include "widgets/eliding_combo_box.hpp"
+#include "window/dock.hpp"
 
 #include <qcustomplot.h>
 
@@ -174,6 +178,30 @@ TEST_P(ReadAtAGlance, AfterResetLayoutTheEstopSitsWhereItWasAtFirstStart) {
   waitFor([] { return false; }, 100ms);
   const QRect after(estop->mapTo(window_.get(), QPoint(0, 0)), estop->size());
   EXPECT_EQ(after, first) << "the E-STOP moved from y " << first.top() << " to y " << after.top();
+}
+
+TEST_P(ReadAtAGlance, EveryComboBoxShowsItsTextWholeOrEndingInAnEllipsisWithItWholeInItsTooltip) {
+  QApplication::processEvents();
+  int checked = 0;
+  for (QComboBox* box : window_->findChildren<QComboBox*>()) {
+    if (!box->isVisible() || box->visibleRegion().isEmpty() || box->currentText().isEmpty())
+      continue;
+    ++checked;
+    QStyleOptionComboBox option;
+    option.initFrom(box);
+    option.editable = box->isEditable();
+    const QRect field = box->style()->subControlRect(QStyle::CC_ComboBox, &option,
+                                                     QStyle::SC_ComboBoxEditField, box);
+    const std::string what =
+        panelTitle(box).toStdString() + "'s box \"" + box->currentText().toStdString() + "\"";
+    if (box->fontMetrics().horizontalAdvance(box->currentText()) <= field.width() - 2) continue;
+    // Too wide for its box: drawn ending in "…", the whole text in the tooltip.
+    const auto* eliding = qobject_cast<ElidingComboBox*>(box);
+    ASSERT_NE(eliding, nullptr) << what << " is cut mid-word in a " << field.width() << "-px field";
+    EXPECT_TRUE(eliding->shownText().endsWith(QChar(0x2026))) << what;
+    EXPECT_TRUE(box->toolTip().contains(box->currentText())) << what << ": not in the tooltip";
+  }
+  EXPECT_GT(checked, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(OperatorScreens, ReadAtAGlance,

@@ -16,6 +16,7 @@
 #include "panels/value_field.hpp"
 #include "trajectory/archi_paper_move.hpp"
 #include "trajectory/move_check.hpp"
+#include "widgets/eliding_combo_box.hpp"
 #include "widgets/message_line.hpp"
 
 namespace nacelle::ui {
@@ -23,10 +24,12 @@ namespace nacelle::ui {
 TrajectoryPanel::TrajectoryPanel(RtConnection& rt, const archi::ArchiModel& model, QWidget* parent)
     : QWidget(parent), rt_(rt), dynamics_(model) {
   auto* form = new QFormLayout(this);
-  preset_ = new QComboBox(this);
+  // Too long for the 270-px column: the box ends it in "…", the tooltip holds it whole.
+  auto* preset_box = new ElidingComboBox(this);
+  preset_ = preset_box;
   preset_->addItem("archi-paper: (0.95, −0.5, 90°) → (1.35, −0.65, 0°) in 400 ms");
   preset_->addItem("archi-paper-return: back in 400 ms");
-  preset_->setToolTip("The paper's experiment and its return; a slow approach first if needed");
+  preset_box->setPurpose("The paper's experiment and its return; a slow approach first if needed");
   // The left column is 270 px on a 1366-pixel screen: the list opens wide, the box does not.
   preset_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
   preset_->setMinimumContentsLength(12);
