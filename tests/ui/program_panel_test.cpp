@@ -22,6 +22,7 @@
 #include "panels/program_panel.hpp"
 #include "support/console_fixture.hpp"
 #include "support/qt_wait.hpp"
+#include "widgets/message_line.hpp"
 #include "window/main_window.hpp"
 
 namespace nacelle::ui {
@@ -135,6 +136,12 @@ TEST_F(ProgramPanelTest, PauseStopsOnThePathAndResumeFinishesAtTheSameGoal) {
   panel_->pause();
   ASSERT_TRUE(waitFor([&] { return runnerIs(ProgramRunner::State::kPaused); }, 2s))
       << panel_->runner().message().toStdString();
+  // Said whole, on a row of its own under the buttons.
+  const auto* progress = panel_->findChild<MessageLine*>("programProgress");
+  ASSERT_NE(progress, nullptr);
+  EXPECT_TRUE(progress->text().startsWith("paused at step 1 of 2"))
+      << progress->text().toStdString();
+  EXPECT_TRUE(progress->fits()) << progress->text().toStdString();
   const link::Status paused = connection_->status();
   EXPECT_EQ(paused.state, link::MachineState::kEnabled) << "held where it stopped";
   EXPECT_GT(paused.pose[0], x0 + 0.01) << "it had moved";
@@ -152,6 +159,23 @@ TEST_F(ProgramPanelTest, PauseStopsOnThePathAndResumeFinishesAtTheSameGoal) {
   ASSERT_NE(measured, nullptr);
   EXPECT_EQ(measured->text(), QString::number(panel_->measuredPeak(0), 'f', 0) + " (paused)");
   EXPECT_TRUE(measured->toolTip().contains("pause")) << measured->toolTip().toStdString();
+}
+
+TEST_F(ProgramPanelTest, WithRepeatAMovesPredictedPeakIsItsLargestOverThePasses) {
+  // Step 1 goes where the robot already is: nothing in pass 1, but pass 2 starts from step 2's
+  // goal, and the measured peak beside it is over both passes.
+  const link::Status s = connection_->status();
+  char text[512];
+  std::snprintf(text, sizeof text,
+                "format: nacelle-program\nversion: 1\nrobot: archi\nrepeat: 2\nsteps:\n"
+                "  - move: {pose: [%.6f, %.6f, %.6f], duration: 1.0}\n"
+                "  - move: {pose: [1.2, -0.6, 0.3], duration: 1.0}\n",
+                s.pose[0], s.pose[1], s.pose[2]);
+  panel_->setProgram(config::parseProgram(text, "repeat.yaml"));
+  ASSERT_TRUE(waitFor([&] { return !panel_->table()->item(0, 6)->text().isEmpty(); }, 2s));
+  const QString first = panel_->table()->item(0, 6)->text();
+  EXPECT_NE(first, "0 / 0 / 0") << "pass 2's move to step 1 is predicted too";
+  EXPECT_GT(first.split(" / ").front().toDouble(), 10.0) << first.toStdString();
 }
 
 TEST_F(ProgramPanelTest, AnEstopDuringAProgramEndsItAndSaysWhere) {

@@ -3,6 +3,8 @@
 
 #include <QStringList>
 #include <algorithm>
+#include <array>
+#include <vector>
 
 #include <qcustomplot.h>
 
@@ -55,15 +57,22 @@ ProgramCheck ArchiPreviewPane::check(const program::Program& program, const link
                   ? program::ProgramPreview{}
                   : program::previewArchiProgram(program, dynamics_, c.from, options);
   const program::ProgramPreview& preview = c.preview;
-  // Predicted peaks beside each move of the first pass.
+  // Predicted peaks beside each move, the largest over the passes: with repeat, pass 2's
+  // first move starts from where the last one ended and may ask more than pass 1's (which
+  // could be no motion at all), and the measured peak beside it is over every pass too.
   c.predicted.assign(program.steps.size(), QString());
+  std::vector<std::array<double, 3>> peaks(program.steps.size(), {-1.0, -1.0, -1.0});
   for (const program::StepPreview& sp : preview.steps) {
-    if (sp.pass != 1 || sp.kind != StepKind::kMove) continue;
-    c.predicted[static_cast<std::size_t>(sp.step - 1)] = QString("%1 / %2 / %3")
-                                                             .arg(sp.load[0].peak_force, 0, 'f', 0)
-                                                             .arg(sp.load[1].peak_force, 0, 'f', 0)
-                                                             .arg(sp.load[2].peak_force, 0, 'f', 0);
+    if (sp.kind != StepKind::kMove) continue;
+    auto& peak = peaks[static_cast<std::size_t>(sp.step - 1)];
+    for (std::size_t k = 0; k < 3; ++k) peak[k] = std::max(peak[k], sp.load[k].peak_force);
   }
+  for (std::size_t row = 0; row < peaks.size(); ++row)
+    if (peaks[row][0] >= 0.0)
+      c.predicted[row] = QString("%1 / %2 / %3")
+                             .arg(peaks[row][0], 0, 'f', 0)
+                             .arg(peaks[row][1], 0, 'f', 0)
+                             .arg(peaks[row][2], 0, 'f', 0);
   plot(preview);
   // The answer the operator asks.
   if (program.steps.empty()) {

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "panels/dextar_preview_pane.hpp"
 
+#include <vector>
+
 #include "program/dextar_program_preview.hpp"
 
 namespace nacelle::ui {
@@ -25,14 +27,19 @@ ProgramCheck DextarPreviewPane::check(const program::Program& program, const lin
                             : program::previewDextarProgram(program, five_bar_, start,
                                                             s.assembly_mode >= 0 ? 1 : -1, limits);
   static_cast<program::ProgramVerdict&>(c.preview) = v;
+  // The largest over the passes, as the measured peak beside it (see the ARCHI pane).
   c.predicted.assign(program.steps.size(), QString());
+  std::vector<const program::DextarStepPreview*> largest(program.steps.size(), nullptr);
   for (const program::DextarStepPreview& sp : v.steps) {
-    if (sp.pass != 1) continue;
-    c.predicted[static_cast<std::size_t>(sp.step - 1)] =
-        sp.kind == StepKind::kMove || sp.kind == StepKind::kCrossing
-            ? QString("%1 (motor %2)").arg(sp.peak_torque, 0, 'f', 2).arg(sp.peak_motor + 1)
-            : QString();
+    if (sp.kind != StepKind::kMove && sp.kind != StepKind::kCrossing) continue;
+    const program::DextarStepPreview*& best = largest[static_cast<std::size_t>(sp.step - 1)];
+    if (best == nullptr || sp.peak_torque > best->peak_torque) best = &sp;
   }
+  for (std::size_t row = 0; row < largest.size(); ++row)
+    if (largest[row] != nullptr)
+      c.predicted[row] = QString("%1 (motor %2)")
+                             .arg(largest[row]->peak_torque, 0, 'f', 2)
+                             .arg(largest[row]->peak_motor + 1);
   if (program.steps.empty()) {
     c.verdict = "no steps: teach a move, or open a program";
     c.tone = MessageLine::Tone::kPlain;

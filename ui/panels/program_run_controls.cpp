@@ -3,6 +3,7 @@
 
 #include <QHBoxLayout>
 #include <QPushButton>
+#include <QVBoxLayout>
 
 #include "connection/rt_connection.hpp"
 #include "model/program_runner.hpp"
@@ -12,9 +13,13 @@ namespace nacelle::ui {
 
 ProgramRunControls::ProgramRunControls(RtConnection& rt, ProgramRunner& runner, QWidget* parent)
     : QWidget(parent), rt_(rt), runner_(runner) {
-  // A row of the panel's own column: no margins of its own.
-  auto* row = new QHBoxLayout(this);
-  row->setContentsMargins(0, 0, 0, 0);
+  // Rows of the panel's own column: no margins of their own. The progress has a row of its
+  // own under the buttons: beside them it had the room of a dozen characters ("step 2 of 6,
+  // pas…") and read as cut.
+  auto* column = new QVBoxLayout(this);
+  column->setContentsMargins(0, 0, 0, 0);
+  auto* row = new QHBoxLayout;
+  column->addLayout(row);
   run_ = new QPushButton("Run", this);
   pause_ = new QPushButton("Pause", this);
   pause_->setToolTip("A controlled stop on the path; Resume goes on to the same goal");
@@ -23,9 +28,10 @@ ProgramRunControls::ProgramRunControls(RtConnection& rt, ProgramRunner& runner, 
   step_->setToolTip("Run the next step alone, then pause");
   abort_ = new QPushButton("Abort", this);
   for (QPushButton* b : {run_, pause_, resume_, step_, abort_}) row->addWidget(b);
+  row->addStretch(1);
   progress_ = new MessageLine(1, this, false);
   progress_->setObjectName("programProgress");
-  row->addWidget(progress_, 1);
+  column->addWidget(progress_);
 
   connect(run_, &QPushButton::clicked, this, &ProgramRunControls::runClicked);
   connect(pause_, &QPushButton::clicked, this, [this] { runner_.pause(); });
