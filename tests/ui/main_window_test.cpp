@@ -685,9 +685,10 @@ TEST_F(DextarWindow, AnOutOfRangeEtaIsRefusedAndKeptAsTyped) {
   panel->etaBox(0)->setValue(5.0);
   EXPECT_EQ(panel->etaBox(0)->value(), 5.0) << "not clamped to 4";
   EXPECT_FALSE(panel->applyOverconstraint());
-  EXPECT_TRUE(panel->message().contains("η1 5 N·m is outside -4 … 4 N·m") ||
-              panel->message().contains("outside"))
+  // "to", not "…": a range that wraps after "…" read as a cut text (issue 38).
+  EXPECT_TRUE(panel->message().contains("η1 5 N·m is outside -4 to 4 N·m"))
       << panel->message().toStdString();
+  EXPECT_FALSE(panel->message().contains("…")) << panel->message().toStdString();
   waitFor([] { return false; }, 100ms);
   EXPECT_EQ(connection_->status().eta[0], 0.0) << "nothing sent";
   EXPECT_EQ(panel->etaBox(0)->value(), 5.0) << "still the operator's to fix";

@@ -32,7 +32,7 @@ bool ValueField::acceptable() const {
 QString ValueField::problem() const {
   if (acceptable()) return {};
   const QString unit = unit_.isEmpty() ? QString() : " " + unit_;
-  return QString("%1 %2%3 is outside %4 … %5%3: not sent")
+  return QString("%1 %2%3 is outside %4 to %5%3: not sent")
       .arg(name_, locale().toString(value(), 'g', 6), unit, locale().toString(min_, 'g', 6),
            locale().toString(max_, 'g', 6));
 }
@@ -42,7 +42,7 @@ void ValueField::showAcceptable() {
   if (property("outOfRange").toBool() == !ok) return;
   setFlag("outOfRange", !ok);
   const QString tip = toolTip().section("\n(allowed", 0, 0);
-  setToolTip(ok ? tip : tip + QString("\n(allowed %1 … %2 %3)").arg(min_).arg(max_).arg(unit_));
+  setToolTip(ok ? tip : tip + QString("\n(allowed %1 to %2 %3)").arg(min_).arg(max_).arg(unit_));
 }
 
 void ValueField::setEdited(bool edited) {
