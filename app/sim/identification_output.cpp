@@ -93,6 +93,50 @@ double largest(const std::vector<double>& v) {
   return m;
 }
 
+/// {value, unit, source: assumed} in flow style: the plant's truth, as a config holds it.
+YAML::Node assumedEntry(const YAML::Node& value, const std::string& unit) {
+  YAML::Node entry(YAML::NodeType::Map);
+  entry["value"] = value;
+  entry["unit"] = unit;
+  entry["source"] = "assumed";
+  entry.SetStyle(YAML::EmitterStyle::Flow);
+  return entry;
+}
+
+/// A flow-style list of numbers already formatted.
+YAML::Node flowList(const std::vector<std::string>& values) {
+  YAML::Node node(YAML::NodeType::Sequence);
+  for (const std::string& v : values) node.push_back(v);
+  node.SetStyle(YAML::EmitterStyle::Flow);
+  return node;
+}
+
+/// An identified key's entry: its value and nominal, %σ, date and run.
+YAML::Node identifiedEntry(const YAML::Node& value, const YAML::Node& nominal,
+                           const IdentifiedKey& k, const std::string& date,
+                           const std::string& run) {
+  YAML::Node entry(YAML::NodeType::Map);
+  entry["value"] = value;
+  entry["unit"] = k.unit;
+  entry["source"] = "identified";
+  entry["nominal"] = nominal;
+  entry["sigma_percent"] = plain(largest(k.sigma_percent));
+  entry["date"] = date;
+  entry["run"] = run;
+  entry.SetStyle(YAML::EmitterStyle::Flow);
+  return entry;
+}
+
+/// `root` into `out` under a comment; a UsageError if it cannot be written.
+void writeYaml(const std::filesystem::path& out, const YAML::Node& root,
+               const std::string& comment) {
+  YAML::Emitter yaml;
+  yaml << YAML::Comment(comment) << YAML::Newline << root;
+  std::ofstream file(out);
+  file << yaml.c_str() << '\n';
+  if (!file) throw UsageError("--out: cannot write " + out.string());
+}
+
 }  // namespace
 
 void writeIdentifiedConfig(const std::filesystem::path& source_config,
@@ -100,52 +144,30 @@ void writeIdentifiedConfig(const std::filesystem::path& source_config,
                            const plant::ArchiPlantTruth& plant, const std::string& date,
                            const std::string& run) {
   YAML::Node root = YAML::LoadFile(source_config.string());
-  const auto assumed = [](const YAML::Node& value, const std::string& unit) {
-    YAML::Node entry(YAML::NodeType::Map);
-    entry["value"] = value;
-    entry["unit"] = unit;
-    entry["source"] = "assumed";
-    entry.SetStyle(YAML::EmitterStyle::Flow);
-    return entry;
-  };
   const auto drives = [](const archi::DriveVector& v) {
-    YAML::Node list(YAML::NodeType::Sequence);
-    for (int i = 0; i < 4; ++i) list.push_back(exact(v[i]));
-    list.SetStyle(YAML::EmitterStyle::Flow);
-    return list;
+    return flowList({exact(v[0]), exact(v[1]), exact(v[2]), exact(v[3])});
   };
   YAML::Node truth(YAML::NodeType::Map);
-  truth["masses"]["carriage_mass"] = assumed(drives(plant.carriage_mass), "kg");
-  truth["masses"]["nacelle_mass"] = assumed(YAML::Node(exact(plant.nacelle_mass)), "kg");
-  truth["masses"]["arm_mass"] = assumed(YAML::Node(exact(plant.arm_mass)), "kg");
-  truth["masses"]["nacelle_inertia"] = assumed(YAML::Node(exact(plant.nacelle_inertia)), "kg*m^2");
-  truth["friction"]["viscous"] = assumed(drives(plant.viscous_friction), "N*s/m");
-  truth["friction"]["coulomb"] = assumed(drives(plant.coulomb_friction), "N");
-  truth["drives"]["force_gain"] = assumed(drives(plant.force_gain), "1");
+  truth["masses"]["carriage_mass"] = assumedEntry(drives(plant.carriage_mass), "kg");
+  truth["masses"]["nacelle_mass"] = assumedEntry(YAML::Node(exact(plant.nacelle_mass)), "kg");
+  truth["masses"]["arm_mass"] = assumedEntry(YAML::Node(exact(plant.arm_mass)), "kg");
+  truth["masses"]["nacelle_inertia"] =
+      assumedEntry(YAML::Node(exact(plant.nacelle_inertia)), "kg*m^2");
+  truth["friction"]["viscous"] = assumedEntry(drives(plant.viscous_friction), "N*s/m");
+  truth["friction"]["coulomb"] = assumedEntry(drives(plant.coulomb_friction), "N");
+  truth["drives"]["force_gain"] = assumedEntry(drives(plant.force_gain), "1");
   root["simulation"]["plant"] = truth;
   for (const IdentifiedKey& k : keys) {
     if (k.identified.empty()) continue;
     const std::size_t dot = k.key.find('.');
-    YAML::Node entry(YAML::NodeType::Map);
-    entry["value"] = plain(mean(k.identified));
-    entry["unit"] = k.unit;
-    entry["source"] = "identified";
-    entry["nominal"] = plain(k.nominal.front());
-    entry["sigma_percent"] = plain(largest(k.sigma_percent));
-    entry["date"] = date;
-    entry["run"] = run;
-    entry.SetStyle(YAML::EmitterStyle::Flow);
-    root[k.key.substr(0, dot)][k.key.substr(dot + 1)] = entry;
+    root[k.key.substr(0, dot)][k.key.substr(dot + 1)] = identifiedEntry(
+        YAML::Node(plain(mean(k.identified))), YAML::Node(plain(k.nominal.front())), k, date, run);
   }
-  YAML::Emitter yaml;
-  yaml << YAML::Comment("Identified by nacelle-sim identify on " + date + " (" + run + ") from " +
-                        source_config.string() +
-                        ". A drive's list of values is written as the drives' mean, as the "
-                        "controller's model holds one; report.json has each drive's.");
-  yaml << YAML::Newline << root;
-  std::ofstream file(out);
-  file << yaml.c_str() << '\n';
-  if (!file) throw UsageError("--out: cannot write " + out.string());
+  writeYaml(out, root,
+            "Identified by nacelle-sim identify on " + date + " (" + run + ") from " +
+                source_config.string() +
+                ". A drive's list of values is written as the drives' mean, as the "
+                "controller's model holds one; report.json has each drive's.");
 }
 
 void writeIdentifiedDextarConfig(const std::filesystem::path& source_config,
@@ -154,54 +176,28 @@ void writeIdentifiedDextarConfig(const std::filesystem::path& source_config,
                                  const plant::FiveBarPlantParameters& plant,
                                  const std::string& date, const std::string& run) {
   YAML::Node root = YAML::LoadFile(source_config.string());
-  const auto assumed = [](const YAML::Node& value, const std::string& unit) {
-    YAML::Node entry(YAML::NodeType::Map);
-    entry["value"] = value;
-    entry["unit"] = unit;
-    entry["source"] = "assumed";
-    entry.SetStyle(YAML::EmitterStyle::Flow);
-    return entry;
-  };
-  const auto list = [](const std::vector<std::string>& values) {
-    YAML::Node node(YAML::NodeType::Sequence);
-    for (const std::string& v : values) node.push_back(v);
-    node.SetStyle(YAML::EmitterStyle::Flow);
-    return node;
-  };
+  const auto motors = [](const double(&v)[2]) { return flowList({exact(v[0]), exact(v[1])}); };
   YAML::Node truth(YAML::NodeType::Map);
-  truth["motor_inertia"] =
-      assumed(list({exact(plant.motor_inertia[0]), exact(plant.motor_inertia[1])}), "kg*m^2");
-  truth["coulomb"] = assumed(list({exact(plant.coulomb[0]), exact(plant.coulomb[1])}), "N*m");
-  truth["viscous"] = assumed(list({exact(plant.viscous[0]), exact(plant.viscous[1])}), "N*m*s/rad");
-  truth["platform_mass"] = assumed(YAML::Node(exact(plant.platform_mass)), "kg");
+  truth["motor_inertia"] = assumedEntry(motors(plant.motor_inertia), "kg*m^2");
+  truth["coulomb"] = assumedEntry(motors(plant.coulomb), "N*m");
+  truth["viscous"] = assumedEntry(motors(plant.viscous), "N*m*s/rad");
+  truth["platform_mass"] = assumedEntry(YAML::Node(exact(plant.platform_mass)), "kg");
   root["simulation"]["plant"] = truth;
   for (const IdentifiedKey& k : keys) {
     if (k.identified.empty()) continue;
-    const std::size_t dot = k.key.find('.');
-    YAML::Node entry(YAML::NodeType::Map);
-    std::vector<std::string> values, nominal, sigma;
+    std::vector<std::string> values, nominal;
     for (std::size_t i = 0; i < k.identified.size(); ++i) {
       values.push_back(plain(k.identified[i]));
       nominal.push_back(plain(k.nominal[i]));
-      sigma.push_back(plain(k.sigma_percent[i]));
     }
-    entry["value"] = k.per_drive ? list(values) : YAML::Node(values.front());
-    entry["unit"] = k.unit;
-    entry["source"] = "identified";
-    entry["nominal"] = k.per_drive ? list(nominal) : YAML::Node(nominal.front());
-    entry["sigma_percent"] = plain(largest(k.sigma_percent));
-    entry["date"] = date;
-    entry["run"] = run;
-    entry.SetStyle(YAML::EmitterStyle::Flow);
-    root[k.key.substr(0, dot)][k.key.substr(dot + 1)] = entry;
+    const std::size_t dot = k.key.find('.');
+    root[k.key.substr(0, dot)][k.key.substr(dot + 1)] = identifiedEntry(
+        k.per_drive ? flowList(values) : YAML::Node(values.front()),
+        k.per_drive ? flowList(nominal) : YAML::Node(nominal.front()), k, date, run);
   }
-  YAML::Emitter yaml;
-  yaml << YAML::Comment("Identified by nacelle-sim identify on " + date + " (" + run + ") from " +
-                        source_config.string() + "; sigma_percent is the largest of the motors'.");
-  yaml << YAML::Newline << root;
-  std::ofstream file(out);
-  file << yaml.c_str() << '\n';
-  if (!file) throw UsageError("--out: cannot write " + out.string());
+  writeYaml(out, root,
+            "Identified by nacelle-sim identify on " + date + " (" + run + ") from " +
+                source_config.string() + "; sigma_percent is the largest of the motors'.");
 }
 
 void writeReport(const std::filesystem::path& out, double condition_number,

@@ -5,12 +5,12 @@
 #include <limits>
 #include <numbers>
 #include <random>
+#include <utility>
 #include <vector>
-
-#include <nlopt.hpp>
 
 #include "identification/archi_regressor.hpp"
 #include "identification/base_least_squares.hpp"
+#include "identification/excitation_search.hpp"
 #include "robots/archi/archi_dynamics.hpp"
 #include "robots/archi/archi_workspace.hpp"
 #include "robots/archi/normal_matrix.hpp"
@@ -155,25 +155,13 @@ ArchiExcitationDesign designArchiExcitation(const archi::ArchiModel& model,
   for (int start = 0; start < options.starts; ++start) {
     std::vector<double> x(static_cast<std::size_t>(free_count));
     for (double& v : x) v = draw(rng);
-    nlopt::opt opt(nlopt::LN_COBYLA, static_cast<unsigned>(free_count));
-    opt.set_lower_bounds(-options.max_coefficient);
-    opt.set_upper_bounds(options.max_coefficient);
-    opt.set_min_objective(objective, &problem);
-    opt.add_inequality_constraint(constraint, &problem, 1e-6);
-    opt.set_maxeval(options.evaluations);
-    opt.set_xtol_rel(1e-4);
-    double value = 0.0;
-    try {
-      opt.optimize(x, value);
-    } catch (const std::exception&) {
-      // A roundoff-limited or failed start keeps its last point, judged like any other below.
-    }
+    x = searchFrom(std::move(x),
+                   {options.max_coefficient, options.evaluations, objective, constraint, &problem});
     const ArchiExcitation e = fromFree(x, options);
     std::string why;
     const bool feasible = excitationViolation(model, e, options, 2500, &why) <= 0.0;
     const double c = excitationCondition(model, e, options.samples);
-    // Feasible designs first, then the better conditioned.
-    const double rank = (feasible ? 0.0 : 1e6) + (std::isfinite(c) ? c : 1e5);
+    const double rank = excitationRank(feasible, c);
     if (rank < best_value) {
       best_value = rank;
       best = {e, c, feasible, feasible ? std::string() : why};

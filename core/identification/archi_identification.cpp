@@ -5,37 +5,16 @@
 #include <optional>
 
 #include "identification/archi_regressor.hpp"
+#include "identification/recording_check.hpp"
 #include "identification/zero_phase_derivatives.hpp"
 #include "robots/archi/archi_forward_kinematics.hpp"
 
 namespace nacelle::identification {
-namespace {
-
-std::string checkRecording(const ArchiRecording& r, const ArchiIdentificationOptions& o) {
-  if (!(r.period > 0.0) || !std::isfinite(r.period)) return "the period is not a positive number";
-  const std::size_t n = r.time.size();
-  if (r.position.size() != n || r.force.size() != n)
-    return "times, positions and forces have different lengths";
-  if (static_cast<double>(n) * r.period < 2.0 + 2.0 * o.edge)
-    return "the recording is shorter than 2 s";
-  for (std::size_t k = 0; k < n; ++k) {
-    if (!std::isfinite(r.time[k]) || !r.position[k].allFinite() || !r.force[k].allFinite())
-      return "sample " + std::to_string(k) + " holds a value that is not finite (a fault)";
-    // A missed sample, or two runs joined: the differences across it would be wrong.
-    if (k > 0 && std::abs(r.time[k] - r.time[k - 1] - r.period) > 1e-3 * r.period)
-      return "a gap between samples " + std::to_string(k - 1) + " and " + std::to_string(k) + " (" +
-             std::to_string(r.time[k] - r.time[k - 1]) + " s, period " + std::to_string(r.period) +
-             " s)";
-  }
-  return {};
-}
-
-}  // namespace
-
 ArchiRegression archiRegression(const archi::ArchiModel& nominal, const ArchiRecording& recording,
                                 const ArchiIdentificationOptions& options) {
   ArchiRegression out;
-  out.problem = checkRecording(recording, options);
+  out.problem = checkRecording(recording.period, recording.time, recording.position,
+                               recording.force, options.edge, "forces");
   if (!out.problem.empty()) return out;
   const auto n = static_cast<Eigen::Index>(recording.time.size());
   const archi::ArchiForwardKinematics forward(nominal);

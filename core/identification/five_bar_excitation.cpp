@@ -4,11 +4,11 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
-#include <nlopt.hpp>
-
 #include "identification/base_least_squares.hpp"
+#include "identification/excitation_search.hpp"
 #include "identification/five_bar_regressor.hpp"
 #include "identification/fourier_series.hpp"
 
@@ -149,28 +149,16 @@ FiveBarExcitationDesign designFiveBarExcitation(const five_bar::FiveBarModel& mo
   for (int start = 0; start < options.starts; ++start) {
     std::vector<double> x(static_cast<std::size_t>(free_count));
     for (double& v : x) v = draw(rng);
-    nlopt::opt opt(nlopt::LN_COBYLA, static_cast<unsigned>(free_count));
-    opt.set_lower_bounds(-options.max_coefficient);
-    opt.set_upper_bounds(options.max_coefficient);
-    opt.set_min_objective(objective, &problem);
-    opt.add_inequality_constraint(constraint, &problem, 1e-6);
-    opt.set_maxeval(options.evaluations);
-    opt.set_xtol_rel(1e-4);
     // COBYLA's default first step is half the bounds' span: centimetres of motion at once.
-    opt.set_initial_step(0.1 * options.max_coefficient);
-    double value = 0.0;
-    try {
-      opt.optimize(x, value);
-    } catch (const std::exception&) {
-      // A roundoff-limited or failed start keeps its last point, judged like any other below.
-    }
+    x = searchFrom(std::move(x), {options.max_coefficient, options.evaluations, objective,
+                                  constraint, &problem, 0.1 * options.max_coefficient});
     const FiveBarExcitation e = fromFree(x, options);
     std::string why;
     // Finer than the optimiser's samples: every control period.
     const int check_samples = static_cast<int>(std::ceil(options.period * control.rate));
     const bool feasible = excitationViolation(controller, e, options, check_samples, &why) <= 0.0;
     const double c = excitationCondition(controller.kinematics(), e, options.samples);
-    const double rank = (feasible ? 0.0 : 1e6) + (std::isfinite(c) ? c : 1e5);
+    const double rank = excitationRank(feasible, c);
     if (rank < best_value) {
       best_value = rank;
       best = {e, c, feasible, feasible ? std::string() : why};
