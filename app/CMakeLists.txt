@@ -9,6 +9,15 @@ target_include_directories(nacelle_program_report PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(nacelle_program_report PUBLIC nacelle::program nlohmann_json::nlohmann_json
                                              PRIVATE nacelle_warnings)
 
+# An identification from design to files (nacelle-sim identify on the simulated plant,
+# nacelle-ctl identify through a running machine).
+add_library(nacelle_identify STATIC common/identification_output.cpp
+                                    common/identification_pipeline.cpp)
+target_include_directories(nacelle_identify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nacelle_identify PUBLIC nacelle::identification nacelle::plant nacelle::config
+                                       PRIVATE yaml-cpp nlohmann_json::nlohmann_json
+                                               nacelle_warnings)
+
 # The study engine (a study file's cells, their rows and summary): a library of its own so the
 # benchmarks can measure a cell through it against the bare experiment.
 add_library(nacelle_study STATIC sim/number_list.cpp sim/study_file.cpp sim/study_engine.cpp)
@@ -35,13 +44,12 @@ add_executable(nacelle-sim
   sim/folder_lock.cpp
   sim/calibrate_commands.cpp
   sim/identify_commands.cpp
-  sim/identification_output.cpp
   sim/dextar_identify.cpp
 )
 target_include_directories(nacelle-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle-sim PRIVATE nacelle::core nacelle::calibration nacelle::config
                                           nacelle::figures CLI11::CLI11
-                                          nacelle_program_report nacelle_study
+                                          nacelle_program_report nacelle_study nacelle_identify
                                           nlohmann_json::nlohmann_json yaml-cpp nacelle_warnings)
 
 find_package(spdlog REQUIRED)
@@ -68,11 +76,12 @@ add_executable(nacelle-ctl
   ctl/settings_commands.cpp
   ctl/compare_command.cpp
   ctl/calibrate_command.cpp
+  ctl/identify_command.cpp
   ctl/program_command.cpp
 )
 target_include_directories(nacelle-ctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle-ctl PRIVATE nacelle::link nacelle::model nacelle::config
-                                          nacelle::calibration
+                                          nacelle::calibration nacelle_identify
                                           nacelle_program_report CLI11::CLI11
                                           nlohmann_json::nlohmann_json nacelle_warnings)
 target_compile_definitions(nacelle-ctl PRIVATE NACELLE_VERSION="${PROJECT_VERSION}")

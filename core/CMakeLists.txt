@@ -34,6 +34,7 @@ nacelle_core_layer(model SOURCES
   control/five_bar_controller.cpp
   trajectory/motion_profile.cpp
   trajectory/cartesian_move.cpp
+  trajectory/excitation.cpp
   trajectory/move_check.cpp
   trajectory/five_bar_move_check.cpp
   trajectory/stop_generator.cpp

@@ -83,6 +83,8 @@ nacelle_unit_test(dextar_crossing_test unit/dextar_crossing_test.cpp)
 # nacelle-rt's machine on virtual time.
 nacelle_unit_test(archi_machine_test rt/archi_machine_test.cpp)
 target_link_libraries(archi_machine_test PRIVATE nacelle::rt)
+nacelle_unit_test(excitation_machine_test rt/excitation_machine_test.cpp)
+target_link_libraries(excitation_machine_test PRIVATE nacelle::rt nacelle::link)
 nacelle_unit_test(archi_safety_test rt/archi_safety_test.cpp)
 target_link_libraries(archi_safety_test PRIVATE nacelle::rt)
 nacelle_unit_test(amplifier_handshake_test rt/amplifier_handshake_test.cpp)
@@ -144,6 +146,9 @@ target_compile_definitions(rt_safety_test PRIVATE NACELLE_SOURCE_DIR="${PROJECT_
 nacelle_rt_test(rt_clients_test integration/rt_clients_test.cpp)
 nacelle_rt_test(rt_hostile_test integration/rt_hostile_test.cpp)
 nacelle_rt_test(rt_hostile_file_test integration/rt_hostile_file_test.cpp)
+nacelle_rt_test(identify_ctl_test integration/identify_ctl_test.cpp)
+target_link_libraries(identify_ctl_test PRIVATE nacelle::config nlohmann_json::nlohmann_json)
+target_compile_definitions(identify_ctl_test PRIVATE NACELLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 nacelle_rt_test(calibrate_ctl_test integration/calibrate_ctl_test.cpp)
 target_link_libraries(calibrate_ctl_test PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(calibrate_ctl_test PRIVATE NACELLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -163,7 +168,8 @@ add_dependencies(dextar_rt_test nacelle-rt)
 if(TARGET nacelle-hal)
   add_executable(hal_machine_test hal/hal_machine_test.cpp)
   target_link_libraries(hal_machine_test PRIVATE nacelle_test_support nacelle::link nacelle::rt
-                                                 GTest::gtest_main nacelle_warnings)
+                                                 nlohmann_json::nlohmann_json GTest::gtest_main
+                                                 nacelle_warnings)
   target_compile_definitions(hal_machine_test PRIVATE
     NACELLE_HAL_PATH="$<TARGET_FILE:nacelle-hal>" NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
     NACELLE_CTL_PATH="$<TARGET_FILE:nacelle-ctl>" NACELLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

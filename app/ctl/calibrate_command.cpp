@@ -37,50 +37,6 @@ struct CalibrateOptions {
   double speed = 0.05;  ///< m/s of the nacelle centre between poses
 };
 
-/// Heartbeats for `duration`; false if the RT went away or took our slot meanwhile.
-bool keepAlive(link::LinkClient& client, std::chrono::milliseconds duration) {
-  const auto end = std::chrono::steady_clock::now() + duration;
-  while (std::chrono::steady_clock::now() < end) {
-    if (!client.heartbeat() || !client.rtAlive()) return false;
-    std::this_thread::sleep_for(10ms);
-  }
-  return true;
-}
-
-/// Moves to `pose` and waits until the move ended; the reason in `why` when it did not end
-/// done.
-bool moveTo(link::LinkClient& client, const archi::Pose& pose, double duration, std::string& why) {
-  link::Command c{};
-  c.type = link::CommandType::kMoveTo;
-  for (int i = 0; i < 3; ++i) c.pose[i] = pose[i];
-  c.duration = duration;
-  c.profile = static_cast<std::int32_t>(trajectory::ProfileKind::kQuintic);
-  const std::uint64_t id = client.send(c);
-  const std::optional<link::Reply> r = client.waitReply(id, 10s);
-  if (!r) {
-    why = "no reply from nacelle-rt within 10 s";
-    return false;
-  }
-  if (r->status != link::ReplyStatus::kAccepted) {
-    why = std::string("refused: ") + r->text;
-    return false;
-  }
-  while (true) {
-    if (!client.heartbeat() || !client.rtAlive()) {
-      why = "lost nacelle-rt (or this client's slot) during the move";
-      return false;
-    }
-    const link::Status s = client.status();
-    const std::optional<std::uint32_t> ended = client.motionResult(s, id);
-    if (ended && *ended == 1) return true;
-    if (ended && *ended != 0) {
-      why = std::string("the move ended ") + (*ended == 3 ? "faulted: " : "stopped: ") + s.fault;
-      return false;
-    }
-    std::this_thread::sleep_for(10ms);
-  }
-}
-
 /// The four drives' mean reading over `duration`, and whether they kept still meanwhile
 /// (each drive's first and second halves agree within `still`).
 struct Reading {
@@ -155,7 +111,7 @@ int runCalibrate(const GlobalOptions& g, const CalibrateOptions& o) {
     const double duration = std::max({0.5, 1.875 * (pose.head<2>() - at.head<2>()).norm() / o.speed,
                                       1.875 * std::abs(pose.z() - at.z()) / (10.0 * o.speed)});
     std::string why;
-    if (!moveTo(client, pose, duration, why)) {
+    if (!moveAndWait(client, pose.data(), duration, why)) {
       std::fprintf(stderr, "nacelle-ctl: calibrate: pose %zu of %zu (%.4f, %.4f, %.4f): %s\n",
                    k + 1, set.poses.size(), pose.x(), pose.y(), pose.z(), why.c_str());
       if (why.rfind("refused", 0) == 0) {  // out of reach for this robot: the others serve

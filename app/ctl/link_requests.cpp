@@ -3,6 +3,10 @@
 
 #include <chrono>
 #include <cstdio>
+#include <optional>
+#include <thread>
+
+#include "trajectory/motion_profile.hpp"
 
 namespace nacelle::ctl {
 
@@ -30,6 +34,47 @@ void requireResponsive(const link::LinkMonitor& rt, const std::string& name) {
                   "nacelle-rt '%s' (pid %d) is not responding (last cycle %.0f ms ago)",
                   name.c_str(), rt.rtPid(), l.last_cycle_ms);
   throw link::LinkError(text);
+}
+
+bool keepAlive(link::LinkClient& client, std::chrono::milliseconds duration) {
+  const auto end = std::chrono::steady_clock::now() + duration;
+  while (std::chrono::steady_clock::now() < end) {
+    if (!client.heartbeat() || !client.rtAlive()) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+bool moveAndWait(link::LinkClient& client, const double* pose, double duration, std::string& why) {
+  link::Command c{};
+  c.type = link::CommandType::kMoveTo;
+  for (int i = 0; i < 3; ++i) c.pose[i] = pose[i];
+  c.duration = duration;
+  c.profile = static_cast<std::int32_t>(trajectory::ProfileKind::kQuintic);
+  const std::uint64_t id = client.send(c);
+  const std::optional<link::Reply> r = client.waitReply(id, std::chrono::seconds(10));
+  if (!r) {
+    why = "no reply from nacelle-rt within 10 s";
+    return false;
+  }
+  if (r->status != link::ReplyStatus::kAccepted) {
+    why = std::string("refused: ") + r->text;
+    return false;
+  }
+  while (true) {
+    if (!client.heartbeat() || !client.rtAlive()) {
+      why = "lost nacelle-rt (or this client's slot) during the move";
+      return false;
+    }
+    const link::Status s = client.status();
+    const std::optional<std::uint32_t> ended = client.motionResult(s, id);
+    if (ended && *ended == 1) return true;
+    if (ended && *ended != 0) {
+      why = std::string("the move ended ") + (*ended == 3 ? "faulted: " : "stopped: ") + s.fault;
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
 }
 
 }  // namespace nacelle::ctl

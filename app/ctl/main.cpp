@@ -11,6 +11,7 @@
 #include "ctl/calibrate_command.hpp"
 #include "ctl/command.hpp"
 #include "ctl/compare_command.hpp"
+#include "ctl/identify_command.hpp"
 #include "ctl/machine_commands.hpp"
 #include "ctl/motion_commands.hpp"
 #include "ctl/program_command.hpp"
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
   addArchiSettingCommands(app, global, commands);
   addCompareCommand(app, global, commands);
   addCalibrateCommand(app, global, commands);
+  addIdentifyCommand(app, global, commands);
   addDextarSettingCommands(app, global, commands);
   addProgramCommand(app, global, commands);
   addWatchCommand(app, global, commands);

@@ -6,11 +6,13 @@
 
 #include <filesystem>
 
+#include "common/identification_pipeline.hpp"
 #include "sim/robot_options.hpp"
 
 namespace nacelle::sim {
 
-void runDextarIdentify(const RobotOptions& robot, const std::filesystem::path& dir, unsigned seed,
-                       const std::string& date);
+/// Throws identify::CannotIdentify when the run cannot identify.
+void runDextarIdentify(const RobotOptions& robot, const std::filesystem::path& dir,
+                       identify::IdentifyRun run);
 
 }  // namespace nacelle::sim

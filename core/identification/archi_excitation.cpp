@@ -11,29 +11,13 @@
 #include "identification/archi_regressor.hpp"
 #include "identification/base_least_squares.hpp"
 #include "identification/excitation_search.hpp"
+#include "identification/fourier_series.hpp"
 #include "robots/archi/archi_dynamics.hpp"
 #include "robots/archi/archi_workspace.hpp"
 #include "robots/archi/normal_matrix.hpp"
 #include "robots/friction.hpp"
 
 namespace nacelle::identification {
-
-trajectory::CartesianSetpoint ArchiExcitation::at(double t) const {
-  trajectory::CartesianSetpoint s;
-  s.pose = start;
-  if (!(t > 0.0 && t < duration())) return s;
-  const double omega = 2.0 * std::numbers::pi / period;
-  for (int h = 1; h <= harmonics(); ++h) {
-    const double w = h * omega, c = std::cos(w * t), sn = std::sin(w * t);
-    for (int k = 0; k < 3; ++k) {
-      const double ak = a(k, h - 1), bk = b(k, h - 1);
-      s.pose[k] += (ak * sn + bk * (1.0 - c)) / w;
-      s.velocity[k] += ak * c + bk * sn;
-      s.acceleration[k] += w * (bk * c - ak * sn);
-    }
-  }
-  return s;
-}
 
 namespace {
 
@@ -44,21 +28,7 @@ ArchiExcitation fromFree(const std::vector<double>& free, const ArchiExcitationO
   e.start = o.start;
   e.period = o.period;
   e.periods = o.periods;
-  const int h = o.harmonics;
-  e.a.setZero(3, h);
-  e.b.setZero(3, h);
-  std::size_t i = 0;
-  for (int k = 0; k < 3; ++k) {
-    double sum_a = 0.0, sum_hb = 0.0;
-    for (int j = 0; j + 1 < h; ++j) {
-      e.a(k, j) = free[i++];
-      e.b(k, j) = free[i++];
-      sum_a += e.a(k, j);
-      sum_hb += (j + 1) * e.b(k, j);
-    }
-    e.a(k, h - 1) = -sum_a;
-    e.b(k, h - 1) = -sum_hb / h;
-  }
+  restingCoefficients(free, o.harmonics, e.a, e.b);
   return e;
 }
 

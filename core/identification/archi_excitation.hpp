@@ -16,21 +16,12 @@
 #include <Eigen/Core>
 
 #include "robots/archi/archi_model.hpp"
-#include "trajectory/setpoint.hpp"
+#include "trajectory/excitation.hpp"
 
 namespace nacelle::identification {
 
-struct ArchiExcitation {
-  archi::Pose start = archi::Pose::Zero();  ///< at rest here at t = 0 and after each period
-  double period = 0.0;                      ///< s
-  int periods = 1;
-  Eigen::Matrix3Xd a, b;  ///< coefficients (m/s, rad/s): row c, column h − 1
-
-  double duration() const { return period * periods; }
-  int harmonics() const { return static_cast<int>(a.cols()); }
-  /// Pose, velocity and acceleration at t (s); at rest at the start pose beyond [0, duration].
-  trajectory::CartesianSetpoint at(double t) const;
-};
+/// As nacelle-rt runs it (trajectory/excitation.hpp).
+using ArchiExcitation = trajectory::CartesianExcitation;
 
 struct ArchiExcitationOptions {
   archi::Pose start{1.15, -0.55, 0.0};

@@ -14,17 +14,6 @@
 
 namespace nacelle::identification {
 
-control::FiveBarDesired FiveBarExcitation::at(double t) const {
-  control::FiveBarDesired d;
-  d.position = start;
-  if (t > 0.0 && t < duration()) {
-    Eigen::Vector2d p = start, v, a_;
-    addFourierSeries(a, b, period, t, p, v, a_);
-    d = {p, v, a_};
-  }
-  return d;
-}
-
 namespace {
 
 FiveBarExcitation fromFree(const std::vector<double>& free, const FiveBarExcitationOptions& o) {

@@ -14,19 +14,12 @@
 
 #include "control/five_bar_controller.hpp"
 #include "robots/five_bar/five_bar_kinematics.hpp"
+#include "trajectory/excitation.hpp"
 
 namespace nacelle::identification {
 
-struct FiveBarExcitation {
-  five_bar::Point start = five_bar::Point::Zero();  ///< at rest here at t = 0 and each period
-  double period = 0.0;                              ///< s
-  int periods = 1;
-  Eigen::MatrixXd a, b;  ///< coefficients (m/s): row x, y; column h − 1
-
-  double duration() const { return period * periods; }
-  /// The platform's setpoint at t (s); at rest at the start beyond [0, duration].
-  control::FiveBarDesired at(double t) const;
-};
+/// As nacelle-rt runs it (trajectory/excitation.hpp).
+using FiveBarExcitation = trajectory::FiveBarExcitation;
 
 struct FiveBarExcitationOptions {
   /// Between the Type 2 singularity (y ≈ 0.084 m on the axis) and the reach (≈ 0.17 m).

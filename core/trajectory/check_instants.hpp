@@ -52,6 +52,9 @@ class CheckInstants {
     }
     add(duration_);
   }
+  /// An even grid alone, for a path without phases (an excitation's smooth Fourier series).
+  CheckInstants(double duration, int uniform)
+      : duration_(duration), uniform_(std::max(1, uniform)) {}
 
   /// The next instant (s) into `t`; false once every one was given.
   bool next(double& t) {

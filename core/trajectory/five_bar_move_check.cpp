@@ -99,4 +99,53 @@ FiveBarMoveFault checkFiveBarMove(const control::FiveBarController& controller,
   return FiveBarMoveFault::kNone;
 }
 
+FiveBarMoveFault checkFiveBarExcitation(const control::FiveBarController& controller,
+                                        const FiveBarExcitation& excitation, int mode,
+                                        const FiveBarCheckLimits& limits, double max_motor_speed,
+                                        char* why, std::size_t size, double* fail_time) {
+  const five_bar::FiveBarKinematics& k = controller.kinematics();
+  *fail_time = 0.0;
+  if (!excitation.start.allFinite()) {
+    std::snprintf(why, size, "the start has a NaN or infinite coordinate");
+    return FiveBarMoveFault::kPose;
+  }
+  if (const char* problem =
+          seriesProblem(excitation.a, excitation.b, excitation.period, excitation.periods)) {
+    std::snprintf(why, size, "%s", problem);
+    return FiveBarMoveFault::kPose;
+  }
+  const double min_delta = fiveBarMinDelta(k, excitation.start, limits.zone);
+  const double limit = controller.settings().torque_limit;
+  const int samples = std::max(limits.samples, 64 * excitation.harmonics());
+  for (int n = 0; n <= samples; ++n) {
+    const double t = excitation.period * n / samples;
+    *fail_time = t;
+    const control::FiveBarDesired d = excitation.at(t);
+    if (!fiveBarPoseAllowed(k, d.position, min_delta, mode, limits.type1_margin, why, size))
+      return FiveBarMoveFault::kPose;
+    Joints q;
+    if (!k.inverse(d.position, q)) {
+      std::snprintf(why, size, "(%.4f, %.4f) m is out of reach", d.position.x(), d.position.y());
+      return FiveBarMoveFault::kPose;
+    }
+    const Joints speed = k.jacobians(d.position, q).j_inv * d.velocity;
+    if (!(speed.cwiseAbs().maxCoeff() <= max_motor_speed)) {
+      std::snprintf(why, size, "motor %d needs %.1f rad/s, beyond %.1f rad/s",
+                    std::abs(speed[0]) >= std::abs(speed[1]) ? 1 : 2, speed.cwiseAbs().maxCoeff(),
+                    max_motor_speed);
+      return FiveBarMoveFault::kSpeed;
+    }
+    Joints torque = Joints::Zero();
+    const bool solved = controller.inverseDynamics(d, torque);
+    const double bound = kBetweenSamplesAllowance * torque.cwiseAbs().maxCoeff();
+    if (!solved || !torque.allFinite() || !(bound <= limits.torque_share * limit)) {
+      std::snprintf(why, size,
+                    "the excitation needs %.2f N*m, beyond %.0f %% of the %.0f N*m limit", bound,
+                    100.0 * limits.torque_share, limit);
+      return FiveBarMoveFault::kTorque;
+    }
+  }
+  return FiveBarMoveFault::kNone;
+}
+
 }  // namespace nacelle::trajectory

@@ -12,6 +12,7 @@
 #include "control/five_bar_controller.hpp"
 #include "trajectory/cartesian_move.hpp"
 #include "trajectory/check_instants.hpp"
+#include "trajectory/excitation.hpp"
 
 namespace nacelle::trajectory {
 
@@ -35,7 +36,7 @@ bool fiveBarPoseAllowed(const five_bar::FiveBarKinematics& kinematics, const fiv
                         double min_delta, int mode, double type1_margin, char* why,
                         std::size_t size);
 
-enum class FiveBarMoveFault { kNone, kPose, kTorque };
+enum class FiveBarMoveFault { kNone, kPose, kTorque, kSpeed };
 
 /// The first violation of `move` for a robot in `mode` (kPose: where it goes; kTorque: what it
 /// asks): what in `why`, when (s into the move) in `fail_time`; kNone when allowed. A sampled
@@ -46,5 +47,15 @@ FiveBarMoveFault checkFiveBarMove(const control::FiveBarController& controller,
                                   const FiveBarCheckLimits& limits, char* why, std::size_t size,
                                   double* fail_time, double* peak_torque = nullptr,
                                   int* peak_motor = nullptr);
+
+/// The same for an identification excitation, over its first period (every period repeats it)
+/// at max(limits.samples, 64 H) even instants (its series is smooth: no phase to miss, and 64
+/// samples a cycle of its highest harmonic leave a peak at most 0.12 % above the nearest
+/// sample), and (kSpeed) each motor's speed within `max_motor_speed` (rad/s), which the
+/// supervisor would trip on.
+FiveBarMoveFault checkFiveBarExcitation(const control::FiveBarController& controller,
+                                        const FiveBarExcitation& excitation, int mode,
+                                        const FiveBarCheckLimits& limits, double max_motor_speed,
+                                        char* why, std::size_t size, double* fail_time);
 
 }  // namespace nacelle::trajectory

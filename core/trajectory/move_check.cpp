@@ -41,6 +41,7 @@ void describe(const MoveVerdict& v, char* line, std::size_t size) {
 void MoveChecker::start(const CartesianMove& move,
                         const distribution::ForceDistribution& distribution) {
   move_ = move;
+  excitation_mode_ = false;
   distribution_ = &distribution;
   verdict_ = MoveVerdict{};
   done_ = false;
@@ -84,6 +85,37 @@ void MoveChecker::start(const CartesianMove& move,
   }
 }
 
+void MoveChecker::start(const CartesianExcitation& excitation,
+                        const distribution::ForceDistribution& distribution) {
+  excitation_ = excitation;
+  excitation_mode_ = true;
+  distribution_ = &distribution;
+  verdict_ = MoveVerdict{};
+  done_ = true;
+  if (!excitation.start.allFinite()) {
+    verdict_.fault = MoveFault::kBadRequest;
+    verdict_.request_problem = "the start pose has a NaN or infinite coordinate";
+    return;
+  }
+  if (const char* problem =
+          seriesProblem(excitation.a, excitation.b, excitation.period, excitation.periods)) {
+    verdict_.fault = MoveFault::kBadRequest;
+    verdict_.request_problem = problem;
+    return;
+  }
+  verdict_.pose_verdict = workspace_.check(excitation.start, options_.stroke_margin);
+  if (!verdict_.pose_verdict.ok()) {
+    verdict_.fault = MoveFault::kPose;
+    return;
+  }
+  const double wanted = std::ceil(excitation.period / options_.sample_period);
+  instants_ =
+      CheckInstants(excitation.period,
+                    static_cast<int>(std::clamp(wanted, static_cast<double>(options_.min_samples),
+                                                static_cast<double>(options_.max_samples))));
+  done_ = false;
+}
+
 bool MoveChecker::advance(int samples) {
   for (int n = 0; n < samples && !done_; ++n) {
     double t = 0.0;
@@ -100,7 +132,7 @@ bool MoveChecker::advance(int samples) {
 bool MoveChecker::checkSample(double t) {
   const archi::ArchiModel& model = dynamics_->kinematics().model();
   MoveVerdict& v = verdict_;
-  const CartesianSetpoint sp = move_.at(t);
+  const CartesianSetpoint sp = pathAt(t);
   v.time = t;
   // One sincos of θ for the pose check, the Jacobians and the velocity products.
   const double c = std::cos(sp.pose.z()), s = std::sin(sp.pose.z());
@@ -145,6 +177,17 @@ bool MoveChecker::checkSample(double t) {
     }
   }
   return true;
+}
+
+MoveVerdict checkExcitation(const CartesianExcitation& excitation,
+                            const archi::ArchiDynamics& dynamics,
+                            const distribution::ForceDistribution& distribution,
+                            const MoveCheckOptions& options) {
+  MoveChecker checker(dynamics, options);
+  checker.start(excitation, distribution);
+  while (!checker.advance(1 << 20)) {
+  }
+  return checker.verdict();
 }
 
 MoveVerdict checkMove(const CartesianMove& move, const archi::ArchiDynamics& dynamics,

@@ -12,6 +12,7 @@
 #include "robots/archi/archi_workspace.hpp"
 #include "trajectory/cartesian_move.hpp"
 #include "trajectory/check_instants.hpp"
+#include "trajectory/excitation.hpp"
 
 namespace nacelle::trajectory {
 
@@ -62,6 +63,10 @@ class MoveChecker {
 
   /// Forget any check in progress and start on `move`, to be run by `distribution`.
   void start(const CartesianMove& move, const distribution::ForceDistribution& distribution);
+  /// The same for an identification excitation: its first period only, since every period
+  /// repeats it exactly, at the even grid (the series is smooth: no phase to miss).
+  void start(const CartesianExcitation& excitation,
+             const distribution::ForceDistribution& distribution);
   /// Check up to `samples` more samples; true when the verdict is final.
   bool advance(int samples);
   bool done() const { return done_; }
@@ -69,16 +74,27 @@ class MoveChecker {
 
  private:
   bool checkSample(double t);
+  CartesianSetpoint pathAt(double t) const {
+    return excitation_mode_ ? excitation_.at(t) : move_.at(t);
+  }
 
   const archi::ArchiDynamics* dynamics_;
   archi::ArchiWorkspace workspace_;
   MoveCheckOptions options_;
   CartesianMove move_;
+  CartesianExcitation excitation_;
+  bool excitation_mode_ = false;
   const distribution::ForceDistribution* distribution_ = nullptr;
   CheckInstants instants_;
   bool done_ = true;
   MoveVerdict verdict_;
 };
+
+/// The first violation along the excitation, or ok (what MoveChecker finds).
+MoveVerdict checkExcitation(const CartesianExcitation& excitation,
+                            const archi::ArchiDynamics& dynamics,
+                            const distribution::ForceDistribution& distribution,
+                            const MoveCheckOptions& options = {});
 
 /// The first violation along the move, or ok. `distribution` is the strategy that will run it.
 MoveVerdict checkMove(const CartesianMove& move, const archi::ArchiDynamics& dynamics,

@@ -15,7 +15,7 @@
 namespace nacelle::link {
 
 inline constexpr std::uint64_t kMagic = 0x314c4c4543414e;  // "NACELL1"
-inline constexpr std::uint32_t kAbiVersion = 13;
+inline constexpr std::uint32_t kAbiVersion = 14;
 
 inline constexpr std::uint32_t kClientSlots = 8;
 inline constexpr std::uint32_t kCommandSlots = 32;      ///< per client
@@ -23,6 +23,8 @@ inline constexpr std::uint32_t kReplySlots = 32;        ///< per client
 inline constexpr std::uint32_t kTelemetrySlots = 8192;  ///< 4 s at 2 kHz
 inline constexpr std::uint32_t kEventSlots = 256;
 inline constexpr std::uint32_t kTextSize = 240;
+/// Harmonics of an identification excitation per coordinate (Command::series).
+inline constexpr std::int32_t kMaxExcitationHarmonics = 8;
 
 enum class RobotKind : std::uint32_t { kArchi = 1, kDextar = 2 };
 
@@ -79,6 +81,14 @@ enum class CommandType : std::uint32_t {
   /// Home by reference pose, with the drives off: the robot rests at `pose` (a fixture), and
   /// the drive offsets follow from the inverse kinematics.
   kHome,
+  /// One coordinate of the next identification excitation (trajectory/excitation.hpp): axis =
+  /// the coordinate (x, y, θ; DexTAR x, y), preset = its harmonics H, series[0][h] = a_h+1 and
+  /// series[1][h] = b_h+1 (velocity, m/s or rad/s). Held for this client until kExcite.
+  kExcitationSeries,
+  /// Runs the excitation whose every coordinate this client sent: pose = its start (where the
+  /// robot must be held), duration = the period (s), preset = the periods, profile = H. Checked
+  /// before it starts, like a move; TelemetrySample::excitation_period counts its periods.
+  kExcite,
 };
 
 /// Command::flags.
@@ -105,6 +115,7 @@ struct Command {
   double preload = 0.0;
   double gains[2] = {};
   double eta[2] = {};
+  double series[2][kMaxExcitationHarmonics] = {};  ///< kExcitationSeries: a, b
 };
 
 enum class ReplyStatus : std::uint32_t { kAccepted = 1, kRejected = 2 };
@@ -156,6 +167,10 @@ struct TelemetrySample {
   std::uint32_t comparison_run = 0;  ///< k + 1 while run k of a comparison is measured, else 0
   std::uint32_t rt_flags = 0;        ///< kRtFifo | kRtPinned | kRtMemoryLocked
   std::uint32_t x_true_known = 0;    ///< 1: x_true holds the simulation's truth
+  /// k + 1 while period k of an identification excitation (kExcite) runs, else 0: a recording
+  /// takes the cycles where it is not 0.
+  std::uint32_t excitation_period = 0;
+  std::uint32_t reserved = 0;
 };
 
 /// What one strategy did on the measured move of a comparison run (the paper's table).

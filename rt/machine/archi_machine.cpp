@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "machine/archi_machine.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -113,6 +114,7 @@ void ArchiMachine::beginCheck(int client, std::uint64_t id,
                               const std::array<trajectory::CartesianMove, 2>& plan, int count,
                               bool reply) {
   pending_reply_ = reply;
+  pending_excitation_ = false;
   pending_moves_ = plan;
   pending_count_ = count;
   pending_index_ = 0;
@@ -165,7 +167,7 @@ void ArchiMachine::advanceCheck(std::int64_t now_ns) {
            : verdict.fault == trajectory::MoveFault::kBadRequest ? RejectReason::kOutOfRange
                                                                  : RejectReason::kLimit,
            "%s", text);
-  } else if (++pending_index_ < pending_count_) {
+  } else if (!pending_excitation_ && ++pending_index_ < pending_count_) {
     const distribution::ForceDistribution* strategies[] = {&check_two_arm_, &check_min2_,
                                                            &check_min_inf_};
     checker_.start(pending_moves_[static_cast<std::size_t>(pending_index_)],
@@ -174,6 +176,15 @@ void ArchiMachine::advanceCheck(std::int64_t now_ns) {
   } else if (state() != MachineState::kEnabled || hold_pose_ != pending_from_) {
     reject(reply, RejectReason::kBadState, "the machine changed while the move was checked (%s)",
            link::stateName(state()).data());
+  } else if (pending_excitation_) {
+    move_count_ = 0;
+    excitation_ = pending_excitation;
+    excitation_running_ = true;
+    move_time_ = 0.0;
+    claimMotion(pending_client_, pending_id_, MotionKind::kTrajectory);
+    event(link::EventLevel::kInfo, 0,
+          "identification excitation started: %d periods of %.3g s, %d harmonics",
+          excitation_.periods, excitation_.period, excitation_.harmonics());
   } else {
     move_count_ = 0;
     for (int i = 0; i < pending_count_; ++i)
@@ -204,7 +215,30 @@ void ArchiMachine::cancelPending(const char* why) {
   answerPending(reply);
 }
 
+void ArchiMachine::onExcite(int client, const Command& c, const trajectory::FourierCoefficients& a,
+                            const trajectory::FourierCoefficients& b, Reply& reply) {
+  const archi::Pose start(c.pose[0], c.pose[1], c.pose[2]);
+  // Only from rest at its start: an approach is the client's move, checked and seen as such.
+  const archi::Pose gap = start - hold_pose_;
+  if (gap.head<2>().norm() > 1e-4 || std::abs(gap.z()) > 1e-3)
+    return reject(reply, RejectReason::kBadState,
+                  "the robot is at (%.4f, %.4f, %.4f), not at the excitation's start (%.4f, "
+                  "%.4f, %.4f): move there first",
+                  hold_pose_.x(), hold_pose_.y(), hold_pose_.z(), start.x(), start.y(), start.z());
+  pending_excitation.start = hold_pose_;
+  pending_excitation.period = c.duration;
+  pending_excitation.periods = c.preset;
+  pending_excitation.a = a;
+  pending_excitation.b = b;
+  beginCheck(client, c.id, {}, 1);
+  pending_excitation_ = true;
+  const distribution::ForceDistribution* strategies[] = {&check_two_arm_, &check_min2_,
+                                                         &check_min_inf_};
+  checker_.start(pending_excitation, *strategies[static_cast<int>(controller_.selected())]);
+}
+
 void ArchiMachine::acceptMove(int client, const trajectory::CartesianMove& move, std::uint64_t id) {
+  excitation_running_ = false;
   moves_[static_cast<std::size_t>(move_count_)] = move;
   ++move_count_;
   if (move_count_ == 1) {
@@ -507,6 +541,7 @@ void ArchiMachine::hold(const archi::Pose& pose) {
   hold_pose_ = pose;
   holdSetpoint(pose);
   move_count_ = 0;
+  excitation_running_ = false;
 }
 
 trajectory::CartesianSetpoint ArchiMachine::nextSetpoint(std::int64_t now_ns) {
@@ -518,6 +553,10 @@ trajectory::CartesianSetpoint ArchiMachine::nextSetpoint(std::int64_t now_ns) {
       return {hold_pose_, archi::Pose::Zero(), archi::Pose::Zero()};
     case MotionKind::kTrajectory: {
       move_time_ += advance();
+      if (excitation_running_) {
+        if (move_time_ < excitation_.duration()) return excitation_.at(move_time_);
+        return completeMotion(excitation_.start);
+      }
       const trajectory::CartesianMove& move = moves_[static_cast<std::size_t>(move_index_)];
       if (move_time_ < move.duration()) return move.at(move_time_);
       if (move_index_ + 1 < move_count_) {
@@ -587,6 +626,7 @@ void ArchiMachine::onStateChange(MachineState next) {
 
 void ArchiMachine::onAbandon(const char* why) {
   move_count_ = 0;
+  excitation_running_ = false;
   failComparison(why);
 }
 
@@ -737,6 +777,11 @@ void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   }
   s.fk_residual = out.estimate.residual;
   s.comparison_run = comparison_.measuring ? static_cast<std::uint32_t>(comparison_.run + 1) : 0u;
+  s.excitation_period = excitation_running_ && motion() == MotionKind::kTrajectory
+                            ? static_cast<std::uint32_t>(std::clamp(
+                                  static_cast<int>(std::floor(move_time_ / excitation_.period)) + 1,
+                                  1, excitation_.periods))
+                            : 0u;
   publishTelemetry(s);
 
   link::Status& st = status_;

@@ -51,6 +51,9 @@ class ArchiMachine final : public MachineBase {
   void onSetStrategy(const link::Command& c, link::Reply& reply) override;
   void onSetPreload(const link::Command& c, link::Reply& reply) override;
   void onSetGains(const link::Command& c, link::Reply& reply) override;
+  int excitationCoordinates() const override { return 3; }
+  void onExcite(int client, const link::Command& c, const trajectory::FourierCoefficients& a,
+                const trajectory::FourierCoefficients& b, link::Reply& reply) override;
 
   // Moves are checked a slice per cycle before they start; the reply waits for the verdict.
   void beginCheck(int client, std::uint64_t id,
@@ -105,6 +108,9 @@ class ArchiMachine final : public MachineBase {
   archi::Pose hold_pose_ = archi::Pose::Zero();
   std::array<trajectory::CartesianMove, 2> moves_;  // a preset's approach and move
   int move_count_ = 0, move_index_ = 0;
+  /// An identification excitation runs instead of moves_ (kTrajectory, move_time_ its clock).
+  trajectory::CartesianExcitation excitation_;
+  bool excitation_running_ = false;
   double move_time_ = 0.0;
   trajectory::JogGenerator jog_;
 
@@ -115,6 +121,8 @@ class ArchiMachine final : public MachineBase {
   std::uint64_t pending_id_ = 0;
   archi::Pose pending_from_ = archi::Pose::Zero();
   bool pending_reply_ = true;
+  bool pending_excitation_ = false;  ///< the check is of pending_excitation, not moves
+  trajectory::CartesianExcitation pending_excitation;
 
   struct Comparison {
     bool active = false;

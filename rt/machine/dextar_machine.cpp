@@ -166,7 +166,47 @@ bool DextarMachine::checkMove(const trajectory::CartesianMove& move, Reply& repl
   return false;
 }
 
+void DextarMachine::onExcite(int client, const Command& c, const trajectory::FourierCoefficients& a,
+                             const trajectory::FourierCoefficients& b, Reply& reply) {
+  if (c.pose[2] != 0.0)
+    return reject(reply, RejectReason::kOutOfRange,
+                  "DexTAR has no orientation: theta must be 0, got %.4f", c.pose[2]);
+  const Point start(c.pose[0], c.pose[1]);
+  if ((start - hold_point_).norm() > 1e-4)
+    return reject(reply, RejectReason::kBadState,
+                  "the robot is at (%.4f, %.4f), not at the excitation's start (%.4f, %.4f): move "
+                  "there first",
+                  hold_point_.x(), hold_point_.y(), start.x(), start.y());
+  trajectory::FiveBarExcitation e;
+  e.start = hold_point_;
+  e.period = c.duration;
+  e.periods = c.preset;
+  e.a = a;
+  e.b = b;
+  char why[link::kTextSize];
+  double t = 0.0;
+  // 90 % of the supervisor's speed trip, as a move may use 90 % of the torque limit: the rest
+  // for the feedback loop. Checked in this cycle: 64 H samples (256 for the design's 4
+  // harmonics), what a move's check costs.
+  const trajectory::FiveBarMoveFault fault = trajectory::checkFiveBarExcitation(
+      controller_, e, controller_.output().assembly_mode, checkLimits(),
+      0.9 * settings_.motor_speed_trip, why, sizeof why, &t);
+  if (fault != trajectory::FiveBarMoveFault::kNone)
+    return reject(reply,
+                  fault == trajectory::FiveBarMoveFault::kPose ? RejectReason::kUnreachable
+                                                               : RejectReason::kLimit,
+                  "excitation at t = %.3f s: %s", t, why);
+  excitation_ = e;
+  plan_count_ = 0;
+  startMotion(client, c.id, MotionKind::kTrajectory);
+  excitation_running_ = true;
+  event(link::EventLevel::kInfo, 0,
+        "identification excitation started: %d periods of %.3g s, %d harmonics", e.periods,
+        e.period, e.harmonics());
+}
+
 void DextarMachine::startMotion(int client, std::uint64_t id, MotionKind kind) {
+  excitation_running_ = false;
   plan_index_ = 0;
   plan_time_ = 0.0;
   claimMotion(client, id, kind);
@@ -385,6 +425,7 @@ void DextarMachine::hold(const archi::Pose& at) {
   hold_point_ = point(at);
   holdSetpoint(pose(hold_point_));
   plan_count_ = 0;
+  excitation_running_ = false;
 }
 
 archi::Pose DextarMachine::estimatePose() const {
@@ -398,6 +439,7 @@ void DextarMachine::onReset() {
 
 void DextarMachine::onAbandon(const char* why) {
   plan_count_ = 0;
+  excitation_running_ = false;
   if (switch_homing_.active)
     event(link::EventLevel::kWarning, 0, "switch homing abandoned (%s): not homed", why);
   switch_homing_.active = false;
@@ -539,6 +581,13 @@ trajectory::CartesianSetpoint DextarMachine::nextSetpoint(std::int64_t now_ns) {
       return {pose(hold_point_), archi::Pose::Zero(), archi::Pose::Zero()};
     case MotionKind::kTrajectory: {
       plan_time_ += advance();
+      if (excitation_running_) {
+        if (plan_time_ < excitation_.duration()) {
+          const control::FiveBarDesired d = excitation_.at(plan_time_);
+          return {pose(d.position), pose(d.velocity), pose(d.acceleration)};
+        }
+        return completeMotion(pose(excitation_.start));
+      }
       const Piece& piece = plan_[plan_index_];
       const double duration =
           piece.crossing ? crossing_.duration() - piece.crossing_from : piece.move.duration();
@@ -630,6 +679,11 @@ void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   s.sigma = out.sigma;
   s.assembly_mode = out.assembly_mode;
   s.x_true_known = truth_known_ ? 1U : 0U;
+  s.excitation_period = excitation_running_ && motion() == MotionKind::kTrajectory
+                            ? static_cast<std::uint32_t>(std::clamp(
+                                  static_cast<int>(std::floor(plan_time_ / excitation_.period)) + 1,
+                                  1, excitation_.periods))
+                            : 0u;
   s.x_true[0] = truth_known_ ? truth_.x() : 0.0;
   s.x_true[1] = truth_known_ ? truth_.y() : 0.0;
   publishTelemetry(s);

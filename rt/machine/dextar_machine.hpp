@@ -58,6 +58,9 @@ class DextarMachine final : public MachineBase {
   void onSetGains(const link::Command& c, link::Reply& reply) override;
   void onSetOverconstraint(const link::Command& c, link::Reply& reply) override;
   void onSetBlend(const link::Command& c, link::Reply& reply) override;
+  int excitationCoordinates() const override { return 2; }
+  void onExcite(int client, const link::Command& c, const trajectory::FourierCoefficients& a,
+                const trajectory::FourierCoefficients& b, link::Reply& reply) override;
   /// A checked move from the held point to `goal`, started for `client` if the check passes.
   void startMove(int client, std::uint64_t id, const five_bar::Point& goal,
                  trajectory::ProfileKind profile, double duration, link::Reply& reply);
@@ -133,6 +136,9 @@ class DextarMachine final : public MachineBase {
   five_bar::Point hold_point_ = five_bar::Point::Zero();
   Piece plan_[2];
   int plan_count_ = 0, plan_index_ = 0;
+  /// An identification excitation runs instead of plan_ (kTrajectory, plan_time_ its clock).
+  trajectory::FiveBarExcitation excitation_;
+  bool excitation_running_ = false;
   double plan_time_ = 0.0;
   trajectory::JogGenerator jog_;
   double jog_min_delta_ = 0.0;

@@ -392,6 +392,12 @@ void MachineBase::dispatch(int client, const link::Command& c, std::int64_t now_
       return onSetOverconstraint(c, reply);
     case CommandType::kSetBlend:
       return onSetBlend(c, reply);
+    case CommandType::kExcitationSeries:
+      return onExcitationSeries(client, c, reply);
+    case CommandType::kExcite:
+      return admitHomed(reply) && admitOutsideCommissioning(reply) && admitMove(reply)
+                 ? onExciteCommand(client, c, reply)
+                 : void();
   }
   reject(reply, link::RejectReason::kUnknownCommand, "unknown command type %u",
          static_cast<unsigned>(c.type));
@@ -461,6 +467,61 @@ void MachineBase::onSetOverconstraint(const link::Command&, link::Reply& reply) 
 void MachineBase::onSetBlend(const link::Command&, link::Reply& reply) {
   reject(reply, link::RejectReason::kUnsupported,
          "ARCHI has no overconstraint or model blend (DexTAR only)");
+}
+
+void MachineBase::onExcitationSeries(int client, const link::Command& c, link::Reply& reply) {
+  const int coordinates = excitationCoordinates();
+  if (coordinates == 0)
+    return reject(reply, link::RejectReason::kUnsupported, "this robot runs no excitation");
+  if (c.axis < 0 || c.axis >= coordinates)
+    return reject(reply, link::RejectReason::kOutOfRange,
+                  "excitation coordinate %d: expected 0 to %d", c.axis, coordinates - 1);
+  if (c.preset < 1 || c.preset > link::kMaxExcitationHarmonics)
+    return reject(reply, link::RejectReason::kOutOfRange,
+                  "excitation harmonics %d: expected 1 to %d", c.preset,
+                  link::kMaxExcitationHarmonics);
+  for (int h = 0; h < c.preset; ++h)
+    if (!std::isfinite(c.series[0][h]) || !std::isfinite(c.series[1][h]))
+      return reject(reply, link::RejectReason::kNotFinite,
+                    "excitation coordinate %d: harmonic %d is not finite", c.axis, h + 1);
+  // A series from another client, or of another length, starts the excitation afresh: no
+  // excitation is ever made of two clients' rows.
+  if (upload_.client != client || upload_.generation != generationOf(client) ||
+      upload_.harmonics != c.preset) {
+    upload_.client = client;
+    upload_.generation = generationOf(client);
+    upload_.harmonics = c.preset;
+    upload_.coordinates_sent = 0;
+    upload_.a.setZero(coordinates, c.preset);
+    upload_.b.setZero(coordinates, c.preset);
+  }
+  for (int h = 0; h < c.preset; ++h) {
+    upload_.a(c.axis, h) = c.series[0][h];
+    upload_.b(c.axis, h) = c.series[1][h];
+  }
+  upload_.coordinates_sent |= 1u << c.axis;
+}
+
+void MachineBase::onExciteCommand(int client, const link::Command& c, link::Reply& reply) {
+  const int coordinates = excitationCoordinates();
+  if (coordinates == 0)
+    return reject(reply, link::RejectReason::kUnsupported, "this robot runs no excitation");
+  const std::uint32_t all = (1u << coordinates) - 1u;
+  if (upload_.client != client || upload_.generation != generationOf(client) ||
+      upload_.coordinates_sent != all)
+    return reject(reply, link::RejectReason::kBadState,
+                  "send every coordinate's series (kExcitationSeries) before the excitation");
+  if (c.profile != upload_.harmonics)
+    return reject(reply, link::RejectReason::kOutOfRange,
+                  "excitation of %d harmonics, but the series sent have %d", c.profile,
+                  upload_.harmonics);
+  if (!std::isfinite(c.pose[0]) || !std::isfinite(c.pose[1]) || !std::isfinite(c.pose[2]) ||
+      !std::isfinite(c.duration))
+    return reject(reply, link::RejectReason::kNotFinite,
+                  "excitation start or period is not finite");
+  if (const char* problem = trajectory::seriesProblem(upload_.a, upload_.b, c.duration, c.preset))
+    return reject(reply, link::RejectReason::kOutOfRange, "excitation: %s", problem);
+  onExcite(client, c, upload_.a, upload_.b, reply);
 }
 
 void MachineBase::onEnableCommand(int client, const link::Command& c, link::Reply& reply) {

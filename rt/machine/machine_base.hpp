@@ -18,6 +18,7 @@
 #include "link/link_layout.hpp"
 #include "machine/cycle_timing.hpp"
 #include "trajectory/cartesian_move.hpp"
+#include "trajectory/excitation.hpp"
 #include "trajectory/stop_generator.hpp"
 
 namespace nacelle::machine {
@@ -130,6 +131,20 @@ class MachineBase {
   // A robot with an overconstraint and a multi-model blend (DexTAR): by default refused.
   virtual void onSetOverconstraint(const link::Command& c, link::Reply& reply);
   virtual void onSetBlend(const link::Command& c, link::Reply& reply);
+  /// The coordinates of this robot's identification excitation (kExcitationSeries axes): 0
+  /// refuses excitations.
+  virtual int excitationCoordinates() const { return 0; }
+  /// kExcite: the series this client sent (rows: coordinates, columns: harmonics), checked
+  /// for shape only; the robot's machine checks and runs the rest.
+  virtual void onExcite(int client, const link::Command& c,
+                        const trajectory::FourierCoefficients& a,
+                        const trajectory::FourierCoefficients& b, link::Reply& reply) {
+    (void)client;
+    (void)c;
+    (void)a;
+    (void)b;
+    reject(reply, link::RejectReason::kUnsupported, "this robot runs no excitation");
+  }
   /// Hold at `pose` (θ unused on DexTAR): setpoint at rest there, motion Hold.
   virtual void hold(const archi::Pose& pose) = 0;
   /// The pose the robot is at now, by the controller's estimate.
@@ -318,6 +333,19 @@ class MachineBase {
   void setFaultDrives(std::uint32_t drives) { fault_drives_ = drives; }
 
  private:
+  void onExcitationSeries(int client, const link::Command& c, link::Reply& reply);
+  void onExciteCommand(int client, const link::Command& c, link::Reply& reply);
+
+  /// The excitation series a client is sending, coordinate by coordinate (kExcitationSeries),
+  /// for its kExcite: another client's series start it afresh.
+  struct ExcitationUpload {
+    int client = -1;
+    std::uint32_t generation = 0;
+    int harmonics = 0;
+    std::uint32_t coordinates_sent = 0;  ///< bit c: coordinate c sent
+    trajectory::FourierCoefficients a, b;
+  } upload_;
+
   link::Segment& segment_;
   double period_;
   double advance_ = 0.0;  ///< see advance()

@@ -19,6 +19,8 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "config/dextar_config.hpp"
 #include "config/resource_paths.hpp"
 #include "integration/ctl_run.hpp"
@@ -670,6 +672,56 @@ TEST(HalMachine, BadLoadsFailWithTheirReasonAndLeaveNothing) {
     EXPECT_NE(testing::readFile(log).find(reason), std::string::npos) << testing::readFile(log);
     EXPECT_FALSE(std::filesystem::exists("/dev/shm/nacelle-" + name)) << "no segment left";
   }
+}
+
+// A lab's identification through its HAL: nacelle-ctl identify against nacelle-hal running
+// archi-sim.hal, whose simulated robot (nacelle_sim_robot, the same config) has a truth of its
+// own. One period each: what a test can wait for.
+TEST(HalMachine, IdentifiesArchiThroughArchiSimHal) {
+  REQUIRE_HAL();
+  std::string text = testing::readFile(NACELLE_SOURCE_DIR "/resources/robots/archi.yaml");
+  const std::string section = "\nsimulation:\n";
+  ASSERT_NE(text.find(section), std::string::npos);
+  text.insert(text.find(section) + section.size(),
+              "  plant:\n"
+              "    masses:\n"
+              "      carriage_mass: {value: [3.2, 3.3, 2.95, 3.45], unit: kg, source: assumed}\n"
+              "      nacelle_mass: {value: 1.7, unit: kg, source: assumed}\n"
+              "      arm_mass: {value: 0.3, unit: kg, source: assumed}\n"
+              "    friction:\n"
+              "      viscous: {value: [7.5, 8.5, 9.5, 8], unit: N*s/m, source: assumed}\n"
+              "      coulomb: {value: [6.5, 5.5, 6, 7], unit: N, source: assumed}\n");
+  const std::string name = uniqueName("identify");
+  const std::string config = ::testing::TempDir() + name + ".yaml";
+  std::ofstream(config) << text;
+  HalMachine hal("archi-sim.hal", name, {"--config", config});
+  ASSERT_TRUE(hal.ready()) << hal.log();
+  std::string err, out;
+  ASSERT_EQ(ctl({"--name", name, "enable"}, &err), 0) << err;
+  const std::string dir = ::testing::TempDir() + name + "-out";
+  ASSERT_EQ(ctl({"--name", name, "identify", "--config", config, "--out", dir, "--periods", "1",
+                 "--validation-periods", "1", "--approach-speed", "0.1"},
+                &err, &out),
+            0)
+      << err << out;
+  std::ifstream file(dir + "/report.json");
+  const nlohmann::json report = nlohmann::json::parse(file);
+  EXPECT_LE(report["validation"]["rms_error_percent"].get<double>(), 10.0);
+  const auto& p = report["parameters"];
+  const double carriage[] = {3.2, 3.3, 2.95, 3.45}, viscous[] = {7.5, 8.5, 9.5, 8},
+               coulomb[] = {6.5, 5.5, 6, 7};
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_NEAR(p["masses.carriage_mass"]["identified"][i].get<double>(), carriage[i],
+                0.02 * carriage[i])
+        << i;
+    EXPECT_NEAR(p["friction.viscous"]["identified"][i].get<double>(), viscous[i], 0.02 * viscous[i])
+        << i;
+    EXPECT_NEAR(p["friction.coulomb"]["identified"][i].get<double>(), coulomb[i], 0.02 * coulomb[i])
+        << i;
+  }
+  EXPECT_NEAR(p["masses.nacelle_mass"]["identified"].get<double>(), 1.7, 0.02 * 1.7);
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove(config);
 }
 
 }  // namespace

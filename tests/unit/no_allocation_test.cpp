@@ -294,6 +294,60 @@ TEST(NoAllocation, DextarMachineCyclesWithCommands) {
   EXPECT_GT(rig.segment_->events.published(), 5u);
 }
 
+/// An identification excitation of `coordinates` (ARCHI 3, DexTAR 2) sent and started: two
+/// harmonics a coordinate, at rest at t = 0, a few mm/s.
+template <class Rig>
+void sendExcitation(Rig& rig, int coordinates, double period, int periods) {
+  for (int c = 0; c < coordinates; ++c) {
+    link::Command series = testing::command(link::CommandType::kExcitationSeries);
+    series.axis = c;
+    series.preset = 2;
+    series.series[0][0] = 0.02;
+    series.series[0][1] = -0.02;
+    series.series[1][0] = 0.01;
+    series.series[1][1] = -0.005;
+    rig.request(series);
+  }
+  link::Command excite = testing::command(link::CommandType::kExcite);
+  const link::Status at = rig.status();
+  excite.pose[0] = at.pose[0];
+  excite.pose[1] = at.pose[1];
+  excite.pose[2] = coordinates == 3 ? at.pose[2] : 0.0;
+  excite.duration = period;
+  excite.preset = periods;
+  excite.profile = 2;
+  rig.request(excite);
+}
+
+TEST(NoAllocation, RtMachinesRunAnIdentificationExcitation) {
+  // The series sent, the excitation checked over its period, run, aborted, run to its end:
+  // ARCHI's (checked a slice a cycle) and DexTAR's (checked in the cycle that receives it).
+  testing::MachineRig archi_rig(archi::Pose(1.15, -0.55, 0.0));
+  testing::DextarRig dextar_rig;
+  archi_rig.run(5);
+  dextar_rig.run(5);
+  long allocations = 0;
+  {
+    AllocationGuard guard;
+    archi_rig.request(testing::command(link::CommandType::kEnable));
+    archi_rig.run(100);
+    sendExcitation(archi_rig, 3, 1.0, 2);
+    archi_rig.run(1000);
+    archi_rig.request(testing::command(link::CommandType::kAbort));
+    archi_rig.run(1000);
+    sendExcitation(archi_rig, 3, 1.0, 1);
+    archi_rig.run(2500);
+    dextar_rig.request(testing::command(link::CommandType::kEnable));
+    dextar_rig.run(100);
+    sendExcitation(dextar_rig, 2, 0.8, 1);
+    dextar_rig.run(1000);
+    allocations = guard.allocations();
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_EQ(archi_rig.status().motions_completed, 1u) << "the second excitation ran to its end";
+  EXPECT_EQ(dextar_rig.status().motions_completed, 1u);
+}
+
 TEST(NoSystemCall, RtMachineCyclesUnderStrictSeccomp) {
   // In a child process under seccomp strict mode any system call but read, write and exit
   // kills the process: the cycles below must finish without one (allocations, locks that
@@ -312,6 +366,9 @@ TEST(NoSystemCall, RtMachineCyclesUnderStrictSeccomp) {
     rig.run(400);
     rig.request(testing::command(link::CommandType::kReset));
     rig.request(testing::command(link::CommandType::kEnable));
+    rig.run(100);
+    sendExcitation(rig, 3, 1.0, 1);  // an identification excitation, checked and run
+    rig.run(2500);
     rig.pressEstopWord();
     rig.run(400);
     ::syscall(

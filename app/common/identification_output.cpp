@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "sim/identification_output.hpp"
+#include "common/identification_output.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -9,9 +9,7 @@
 #include <yaml-cpp/yaml.h>
 #include <nlohmann/json.hpp>
 
-#include "sim/number_list.hpp"
-
-namespace nacelle::sim {
+namespace nacelle::identify {
 
 using identification::ArchiIdentification;
 namespace id = identification;
@@ -61,6 +59,45 @@ std::vector<std::string> unphysical(const std::vector<IdentifiedKey>& keys) {
       if (!(k.identified[i] > 0.0))
         out.push_back(k.key + (k.per_drive ? "[" + std::to_string(i) + "]" : "") + " = " +
                       std::to_string(k.identified[i]) + " " + k.unit);
+  return out;
+}
+
+std::vector<IdentifiedKey> dextarConfigKeys(const id::FiveBarIdentification& r) {
+  const auto& s = r.solution;
+  const auto motors = [&](const std::string& key, const std::string& unit, int first) {
+    IdentifiedKey k{key, unit, true, {}, {}, {}, {}};
+    for (int i = 0; i < 2; ++i) {
+      const int p = first + i;
+      k.nominal.push_back(r.nominal[p]);
+      k.identified.push_back(s.value[p]);
+      k.sigma_percent.push_back(s.sigma_percent[p]);
+      k.base.push_back(s.base[static_cast<std::size_t>(p)]);
+    }
+    return k;
+  };
+  std::vector<IdentifiedKey> keys;
+  keys.push_back(motors("model.motor_inertia", "kg*m^2", id::kMotorInertia));
+  keys.push_back(motors("model.coulomb", "N*m", id::kMotorCoulomb));
+  keys.push_back(motors("model.viscous", "N*m*s/rad", id::kMotorViscous));
+  keys.push_back({"model.platform_mass",
+                  "kg",
+                  false,
+                  {r.nominal[id::kPlatformMass]},
+                  {s.value[id::kPlatformMass]},
+                  {s.sigma_percent[id::kPlatformMass]},
+                  {s.base[static_cast<std::size_t>(id::kPlatformMass)]}});
+  return keys;
+}
+
+std::vector<std::string> unphysicalDextar(const std::vector<IdentifiedKey>& keys) {
+  std::vector<std::string> out;
+  for (const IdentifiedKey& k : keys) {
+    const bool friction = k.key == "model.coulomb" || k.key == "model.viscous";
+    for (std::size_t i = 0; i < k.identified.size(); ++i)
+      if (friction ? !(k.identified[i] >= 0.0) : !(k.identified[i] > 0.0))
+        out.push_back(k.key + (k.per_drive ? "[" + std::to_string(i) + "]" : "") + " = " +
+                      std::to_string(k.identified[i]) + " " + k.unit);
+  }
   return out;
 }
 
@@ -134,7 +171,7 @@ void writeYaml(const std::filesystem::path& out, const YAML::Node& root,
   yaml << YAML::Comment(comment) << YAML::Newline << root;
   std::ofstream file(out);
   file << yaml.c_str() << '\n';
-  if (!file) throw UsageError("--out: cannot write " + out.string());
+  if (!file) throw CannotWrite("cannot write " + out.string());
 }
 
 }  // namespace
@@ -142,7 +179,7 @@ void writeYaml(const std::filesystem::path& out, const YAML::Node& root,
 void writeIdentifiedConfig(const std::filesystem::path& source_config,
                            const std::filesystem::path& out, const std::vector<IdentifiedKey>& keys,
                            const plant::ArchiPlantTruth& plant, const std::string& date,
-                           const std::string& run) {
+                           const std::string& run, const std::string& program) {
   YAML::Node root = YAML::LoadFile(source_config.string());
   const auto drives = [](const archi::DriveVector& v) {
     return flowList({exact(v[0]), exact(v[1]), exact(v[2]), exact(v[3])});
@@ -164,7 +201,7 @@ void writeIdentifiedConfig(const std::filesystem::path& source_config,
         YAML::Node(plain(mean(k.identified))), YAML::Node(plain(k.nominal.front())), k, date, run);
   }
   writeYaml(out, root,
-            "Identified by nacelle-sim identify on " + date + " (" + run + ") from " +
+            "Identified by " + program + " on " + date + " (" + run + ") from " +
                 source_config.string() +
                 ". A drive's list of values is written as the drives' mean, as the "
                 "controller's model holds one; report.json has each drive's.");
@@ -174,7 +211,8 @@ void writeIdentifiedDextarConfig(const std::filesystem::path& source_config,
                                  const std::filesystem::path& out,
                                  const std::vector<IdentifiedKey>& keys,
                                  const plant::FiveBarPlantParameters& plant,
-                                 const std::string& date, const std::string& run) {
+                                 const std::string& date, const std::string& run,
+                                 const std::string& program) {
   YAML::Node root = YAML::LoadFile(source_config.string());
   const auto motors = [](const double(&v)[2]) { return flowList({exact(v[0]), exact(v[1])}); };
   YAML::Node truth(YAML::NodeType::Map);
@@ -196,7 +234,7 @@ void writeIdentifiedDextarConfig(const std::filesystem::path& source_config,
         k.per_drive ? flowList(nominal) : YAML::Node(nominal.front()), k, date, run);
   }
   writeYaml(out, root,
-            "Identified by nacelle-sim identify on " + date + " (" + run + ") from " +
+            "Identified by " + program + " on " + date + " (" + run + ") from " +
                 source_config.string() + "; sigma_percent is the largest of the motors'.");
 }
 
@@ -225,7 +263,7 @@ void writeReport(const std::filesystem::path& out, double condition_number,
                        {"offsets", offsets}};
   std::ofstream file(out);
   file << report.dump(2) << '\n';
-  if (!file) throw UsageError("--out: cannot write " + out.string());
+  if (!file) throw CannotWrite("cannot write " + out.string());
 }
 
-}  // namespace nacelle::sim
+}  // namespace nacelle::identify

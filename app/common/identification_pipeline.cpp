@@ -1,0 +1,210 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "common/identification_pipeline.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+
+#include "common/identification_output.hpp"
+#include "plant/archi_plant.hpp"
+
+namespace nacelle::identify {
+namespace {
+
+namespace id = identification;
+
+std::string list(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& item : items) out += (out.empty() ? "" : ", ") + item;
+  return out;
+}
+
+/// The design must be within every limit and excite well enough.
+template <class Design>
+void admit(const Design& design, const char* what) {
+  if (!design.feasible)
+    throw CannotIdentify(std::string("no ") + what + " within the limits: " + design.problem);
+  if (!(design.condition_number <= kMaxConditionNumber))
+    throw CannotIdentify(std::string("the best ") + what + "'s condition number is " +
+                         std::to_string(design.condition_number) + ", above " +
+                         std::to_string(kMaxConditionNumber));
+}
+
+/// The excitation's design (`validation`: the validation run's, another seed), the periods
+/// the run asks for, checked as the pipeline needs it.
+template <class Options, class Designer>
+auto design(const IdentifyRun& run, bool validation, Options options, const Designer& designer) {
+  const int periods = validation ? run.validation_periods : run.periods;
+  if (periods > 0) options.periods = periods;
+  const auto result = designer(options, validation ? run.seed + 7919u : run.seed);
+  if (!validation)
+    admit(result, "excitation");
+  else if (!result.feasible)
+    throw CannotIdentify("no validation run within the limits: " + result.problem);
+  return result;
+}
+
+template <class Solution, class Name>
+void refuseUnseen(const Solution& solution, int count, const Name& name) {
+  std::vector<std::string> unseen;
+  for (int p = 0; p < count; ++p)
+    if (!solution.base[static_cast<std::size_t>(p)]) unseen.push_back(name(p));
+  throw CannotIdentify("the run's condition number is " +
+                       std::to_string(solution.condition_number) +
+                       " and it cannot tell apart: " + list(unseen));
+}
+
+void writeOrThrow(const std::function<void()>& write) {
+  try {
+    write();
+  } catch (const CannotWrite& e) {
+    throw CannotIdentify(std::string("--out: ") + e.what());
+  }
+}
+
+std::string runText(const IdentifyRun& run, int periods, double period) {
+  char text[64];
+  std::snprintf(text, sizeof text, ", %d periods of %g s", periods, period);
+  return run.command + text;
+}
+
+}  // namespace
+
+std::string todayUtc() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[16];
+  std::strftime(text, sizeof text, "%Y-%m-%d", &utc);
+  return text;
+}
+
+id::ArchiExcitationOptions archiValidationOptions() {
+  id::ArchiExcitationOptions o;
+  o.period = 3.7;
+  o.periods = 2;
+  o.starts = 2;
+  o.evaluations = 150;
+  return o;
+}
+
+id::FiveBarExcitationOptions fiveBarValidationOptions() {
+  id::FiveBarExcitationOptions o;
+  o.period = 0.8;
+  o.periods = 5;
+  o.starts = 2;
+  o.evaluations = 150;
+  return o;
+}
+
+id::ArchiExcitationDesign designArchi(const archi::ArchiModel& model, const IdentifyRun& run,
+                                      bool validation) {
+  id::ArchiExcitationOptions o =
+      validation ? archiValidationOptions() : id::ArchiExcitationOptions{};
+  return design(run, validation, o, [&](const id::ArchiExcitationOptions& options, unsigned seed) {
+    return id::designArchiExcitation(model, options, seed);
+  });
+}
+
+id::FiveBarExcitationDesign designFiveBar(const config::DextarConfig& c, const IdentifyRun& run,
+                                          bool validation) {
+  id::FiveBarExcitationOptions o =
+      validation ? fiveBarValidationOptions() : id::FiveBarExcitationOptions{};
+  return design(run, validation, o,
+                [&](const id::FiveBarExcitationOptions& options, unsigned seed) {
+                  return id::designFiveBarExcitation(c.model, c.control, options, seed);
+                });
+}
+
+void identifyArchiRobot(const config::ArchiConfig& c, const std::filesystem::path& config_file,
+                        const std::filesystem::path& dir, const IdentifyRun& run,
+                        const ArchiRecorder& record, const std::vector<double>& offsets) {
+  // Both designed and checked before anything moves.
+  const id::ArchiExcitationDesign design = designArchi(c.model, run, false);
+  const id::ArchiExcitationDesign validation = designArchi(c.model, run, true);
+
+  const id::ArchiIdentification result =
+      id::identifyArchi(c.model, record(design.excitation, "excitation"));
+  if (result.outcome == id::ArchiIdentificationOutcome::kBadRecording)
+    throw CannotIdentify("the recording was refused: " + result.problem);
+  if (result.outcome != id::ArchiIdentificationOutcome::kIdentified)
+    refuseUnseen(result.solution, id::kArchiParameterCount, id::parameterName);
+  const std::vector<IdentifiedKey> keys = archiConfigKeys(c.model, result);
+  if (const std::vector<std::string> wrong = unphysical(keys); !wrong.empty())
+    throw CannotIdentify("identified values without physical sense (not written): " + list(wrong));
+
+  // Validation on a run the fit never saw: another seed, another period.
+  const id::ArchiRegression check =
+      id::archiRegression(c.model, record(validation.excitation, "validation run"));
+  if (!check.problem.empty())
+    throw CannotIdentify("the validation run was refused: " + check.problem);
+  const double error = id::predictionErrorPercent(check, result.identified.vector());
+  const double nominal_error = id::predictionErrorPercent(check, result.nominal.vector());
+
+  const std::string text = runText(run, design.excitation.periods, design.excitation.period);
+  writeOrThrow([&] {
+    writeIdentifiedConfig(config_file, dir / "identified.yaml", keys,
+                          plant::plantTruth(c.model, c.plant), run.date, text, run.program);
+    writeReport(dir / "report.json", result.solution.condition_number, keys, error, offsets);
+  });
+  std::printf("excitation: condition number %.1f (designed %.1f), %d samples fitted\n",
+              result.solution.condition_number, design.condition_number, result.samples);
+  for (int p = 0; p < id::kArchiParameterCount; ++p)
+    std::printf("  %-20s nominal %10.4f  identified %10.4f  %%sigma %6.2f\n",
+                id::parameterName(p).c_str(), result.nominal.vector()[p],
+                result.identified.vector()[p], result.solution.sigma_percent[p]);
+  std::printf("validation: RMS error of the predicted forces %.2f %% (nominal model %.2f %%)\n",
+              error, nominal_error);
+  std::printf("wrote %s and %s\n", (dir / "identified.yaml").c_str(),
+              (dir / "report.json").c_str());
+}
+
+void identifyDextarRobot(const config::DextarConfig& c, const std::filesystem::path& config_file,
+                         const std::filesystem::path& dir, const IdentifyRun& run,
+                         const FiveBarRecorder& record) {
+  const id::FiveBarExcitationDesign design = designFiveBar(c, run, false);
+  const id::FiveBarExcitationDesign validation = designFiveBar(c, run, true);
+
+  const id::FiveBarParameterVector nominal = id::fiveBarParameters(c.control);
+  const id::FiveBarIdentification result =
+      id::identifyFiveBar(c.model, nominal, record(design.excitation, "excitation"));
+  if (result.outcome == id::FiveBarIdentificationOutcome::kBadRecording)
+    throw CannotIdentify("the recording was refused: " + result.problem);
+  if (result.outcome != id::FiveBarIdentificationOutcome::kIdentified)
+    refuseUnseen(result.solution, id::kFiveBarParameterCount, id::fiveBarParameterName);
+  const std::vector<IdentifiedKey> keys = dextarConfigKeys(result);
+  if (const std::vector<std::string> wrong = unphysicalDextar(keys); !wrong.empty())
+    throw CannotIdentify("identified values without physical sense (not written): " + list(wrong));
+
+  const id::FiveBarRegression check =
+      id::fiveBarRegression(c.model, record(validation.excitation, "validation run"));
+  if (!check.problem.empty())
+    throw CannotIdentify("the validation run was refused: " + check.problem);
+  const double error = id::predictionErrorPercent(check, result.identified);
+  const double nominal_error = id::predictionErrorPercent(check, result.nominal);
+
+  const std::string text = runText(run, design.excitation.periods, design.excitation.period);
+  writeOrThrow([&] {
+    writeIdentifiedDextarConfig(config_file, dir / "identified.yaml", keys, c.plant, run.date, text,
+                                run.program);
+    writeReport(dir / "report.json", result.solution.condition_number, keys, error);
+  });
+  std::printf(
+      "excitation: condition number %.1f (designed %.1f), %d equations fitted, %d samples "
+      "in the singular zone left out\n",
+      result.solution.condition_number, design.condition_number, result.samples, result.excluded);
+  for (int p = 0; p < id::kFiveBarParameterCount; ++p)
+    if (result.held_at_zero[static_cast<std::size_t>(p)])
+      std::printf("  %-18s nominal %9.5f  identified %9.5f  (held at 0: the fit put it below)\n",
+                  id::fiveBarParameterName(p).c_str(), result.nominal[p], result.identified[p]);
+    else
+      std::printf("  %-18s nominal %9.5f  identified %9.5f  %%sigma %6.2f\n",
+                  id::fiveBarParameterName(p).c_str(), result.nominal[p], result.identified[p],
+                  result.solution.sigma_percent[p]);
+  std::printf("validation: RMS error of the predicted torques %.2f %% (nominal model %.2f %%)\n",
+              error, nominal_error);
+  std::printf("wrote %s and %s\n", (dir / "identified.yaml").c_str(),
+              (dir / "report.json").c_str());
+}
+
+}  // namespace nacelle::identify

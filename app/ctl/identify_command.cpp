@@ -1,0 +1,298 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "ctl/identify_command.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <thread>
+
+#include "common/identification_pipeline.hpp"
+#include "config/config_error.hpp"
+#include "config/resource_paths.hpp"
+#include "ctl/link_requests.hpp"
+#include "link/link_client.hpp"
+#include "link/link_names.hpp"
+
+namespace nacelle::ctl {
+namespace {
+
+using namespace std::chrono_literals;
+namespace id = identification;
+
+struct IdentifyOptions {
+  std::string config;  ///< the robot config nacelle-rt runs; empty: the shipped one
+  std::string out;
+  unsigned seed = 1;
+  int periods = 0, validation_periods = 0;  ///< 0: the design's
+  double approach_speed = 0.05;             ///< m/s to each run's start
+};
+
+/// The machine refused or stopped a run (exit 1): nothing is identified from it.
+struct RunFailed : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// One run as the telemetry showed it: every cycle of the excitation, in order.
+struct Recorded {
+  std::vector<link::TelemetrySample> samples;
+  double period = 0.0;  ///< s, the machine's control period
+};
+
+/// The recording as it came, before anything refuses it: never lost (time, q, applied).
+void saveCsv(const std::filesystem::path& file, const Recorded& r, int drives) {
+  std::ofstream csv(file);
+  csv << "time_s";
+  for (int i = 1; i <= drives; ++i) csv << ",q" << i;
+  for (int i = 1; i <= drives; ++i) csv << ",applied" << i;
+  csv << ",cycle,excitation_period\n";
+  char number[32];
+  for (const link::TelemetrySample& s : r.samples) {
+    std::snprintf(number, sizeof number, "%.6f", s.time);
+    csv << number;
+    for (int i = 0; i < drives; ++i) {
+      std::snprintf(number, sizeof number, ",%.12g", s.q[i]);
+      csv << number;
+    }
+    for (int i = 0; i < drives; ++i) {
+      std::snprintf(number, sizeof number, ",%.12g", s.applied[i]);
+      csv << number;
+    }
+    csv << ',' << s.cycle << ',' << s.excitation_period << '\n';
+  }
+  if (!csv) throw identify::CannotIdentify("--out: cannot write " + file.string());
+}
+
+/// Moves slowly to `start`, sends the series, runs the excitation and records it; RunFailed
+/// when the machine refuses or stops it, CannotIdentify when the recording has a gap.
+Recorded runOnMachine(link::LinkClient& client, const double (&start)[3],
+                      const trajectory::FourierCoefficients& a,
+                      const trajectory::FourierCoefficients& b, double period, int periods,
+                      double approach_speed, const char* what, bool quiet) {
+  const link::Status now = client.status();
+  const double distance = std::hypot(start[0] - now.pose[0], start[1] - now.pose[1]);
+  // Slow: a quintic peaks at 1.875 times its mean speed; θ at 10 rad per m of the speed.
+  const double duration =
+      std::max({1.0, 1.875 * distance / approach_speed,
+                1.875 * std::abs(start[2] - now.pose[2]) / (10.0 * approach_speed)});
+  std::string why;
+  if (!moveAndWait(client, start, duration, why))
+    throw RunFailed(std::string("the move to the ") + what + "'s start: " + why);
+  if (!keepAlive(client, 300ms)) throw RunFailed("lost nacelle-rt at the start");
+
+  // The reader first: no cycle of the run is published before it looks.
+  link::TelemetryReader telemetry = client.telemetry(true);
+  for (int c = 0; c < a.rows(); ++c) {
+    link::Command series{};
+    series.type = link::CommandType::kExcitationSeries;
+    series.axis = c;
+    series.preset = static_cast<std::int32_t>(a.cols());
+    for (int h = 0; h < a.cols(); ++h) {
+      series.series[0][h] = a(c, h);
+      series.series[1][h] = b(c, h);
+    }
+    const link::Reply r = client.request(series, 2000ms);
+    if (r.status != link::ReplyStatus::kAccepted)
+      throw RunFailed(std::string("the ") + what + "'s series refused: " + r.text);
+  }
+  link::Command excite{};
+  excite.type = link::CommandType::kExcite;
+  for (int i = 0; i < 3; ++i) excite.pose[i] = start[i];
+  excite.duration = period;
+  excite.preset = periods;
+  excite.profile = static_cast<std::int32_t>(a.cols());
+  const std::uint64_t excite_id = client.send(excite);
+  // The move check takes a few hundred cycles.
+  const std::optional<link::Reply> reply = client.waitReply(excite_id, 10s);
+  if (!reply) throw RunFailed(std::string("no answer to the ") + what + " within 10 s");
+  if (reply->status != link::ReplyStatus::kAccepted)
+    throw RunFailed(std::string("the ") + what + " was refused before it moved: " + reply->text);
+  if (!quiet) std::fprintf(stderr, "%s: %d periods of %.3g s running\n", what, periods, period);
+
+  Recorded r;
+  r.period = static_cast<double>(client.header().period_ns) * 1e-9;
+  const std::uint64_t missed_before = telemetry.missed();
+  const auto drain = [&] {
+    link::TelemetrySample s;
+    while (telemetry.next(s))
+      if (s.excitation_period != 0) r.samples.push_back(s);
+  };
+  std::uint32_t last_period = 0;
+  while (true) {
+    if (!client.heartbeat() || !client.rtAlive())
+      throw RunFailed(std::string("lost nacelle-rt (or this client's slot) during the ") + what);
+    drain();
+    const link::Status s = client.status();
+    const std::optional<std::uint32_t> ended = client.motionResult(s, excite_id);
+    if (ended && *ended == 1) break;
+    if (ended && *ended != 0)
+      throw RunFailed(std::string("the ") + what + " ended " +
+                      (*ended == 3 ? "faulted: " : "stopped: ") + s.fault);
+    if (!quiet && !r.samples.empty() && r.samples.back().excitation_period != last_period) {
+      last_period = r.samples.back().excitation_period;
+      std::fprintf(stderr, "  period %u of %d\n", last_period, periods);
+    }
+    std::this_thread::sleep_for(5ms);
+  }
+  // The run's last cycles were published before the status that ended it.
+  std::this_thread::sleep_for(20ms);
+  drain();
+  if (telemetry.missed() != missed_before)
+    throw identify::CannotIdentify(std::string("the ") + what + "'s recording lost " +
+                                   std::to_string(telemetry.missed() - missed_before) +
+                                   " telemetry samples (this client fell behind)");
+  for (std::size_t k = 1; k < r.samples.size(); ++k)
+    if (r.samples[k].cycle != r.samples[k - 1].cycle + 1)
+      throw identify::CannotIdentify(std::string("the ") + what +
+                                     "'s recording has a gap after cycle " +
+                                     std::to_string(r.samples[k - 1].cycle));
+  return r;
+}
+
+/// The recording in the identification's terms: time from the cycles, the readings and the
+/// commands sent.
+id::ArchiRecording archiRecording(const Recorded& run) {
+  id::ArchiRecording r;
+  r.period = run.period;
+  for (const link::TelemetrySample& s : run.samples) {
+    r.time.push_back(static_cast<double>(s.cycle - run.samples.front().cycle) * run.period);
+    r.position.emplace_back(s.q[0], s.q[1], s.q[2], s.q[3]);
+    r.force.emplace_back(s.applied[0], s.applied[1], s.applied[2], s.applied[3]);
+  }
+  return r;
+}
+
+id::FiveBarRecording fiveBarRecording(const Recorded& run) {
+  id::FiveBarRecording r;
+  r.period = run.period;
+  r.assembly_mode = run.samples.empty() ? 1 : run.samples.front().assembly_mode;
+  for (const link::TelemetrySample& s : run.samples) {
+    r.time.push_back(static_cast<double>(s.cycle - run.samples.front().cycle) * run.period);
+    r.position.emplace_back(s.q[0], s.q[1]);
+    r.torque.emplace_back(s.applied[0], s.applied[1]);
+  }
+  return r;
+}
+
+std::filesystem::path prepareOut(const std::string& dir) {
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error || !std::filesystem::is_directory(dir))
+    throw Usage("--out: cannot create directory '" + dir + "'");
+  return dir;
+}
+
+/// The config nacelle-rt runs must be the one given: its limit says so cheaply.
+void requireSameLimit(const link::Status& s, double limit, const std::string& config) {
+  if (std::abs(s.drive_limit - limit) <= 1e-9 * std::max(1.0, limit)) return;
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "%s is not the config this nacelle-rt runs (its drive limit is %g, the "
+                "config's %g): give the one it was started with (--config)",
+                config.c_str(), s.drive_limit, limit);
+  throw Usage(text);
+}
+
+int runIdentify(const GlobalOptions& g, const IdentifyOptions& o) {
+  if (o.periods < 0 || o.periods > 100) throw Usage("--periods: expected 1 to 100");
+  if (o.validation_periods < 0 || o.validation_periods > 100)
+    throw Usage("--validation-periods: expected 1 to 100");
+  if (!(o.approach_speed > 0.0 && o.approach_speed <= 0.5))
+    throw Usage("--approach-speed: expected (0, 0.5] m/s");
+  link::LinkClient client(g.name);
+  const bool dextar = client.header().robot == link::RobotKind::kDextar;
+  const std::filesystem::path config_file =
+      o.config.empty() ? config::defaultRobotConfig(dextar ? "dextar" : "archi")
+                       : std::filesystem::path(o.config);
+  const link::Status start = client.status();
+  if (start.state != link::MachineState::kEnabled) {
+    std::fprintf(stderr,
+                 "nacelle-ctl: identify runs the robot through its excitation: enable it first "
+                 "(it is %s)\n",
+                 link::stateName(start.state).data());
+    return 1;
+  }
+  const std::filesystem::path dir = prepareOut(o.out);
+  identify::IdentifyRun run;
+  run.program = "nacelle-ctl identify";
+  run.command = "nacelle-ctl identify --seed " + std::to_string(o.seed);
+  run.seed = o.seed;
+  run.date = identify::todayUtc();
+  run.periods = o.periods;
+  run.validation_periods = o.validation_periods;
+  const bool quiet = g.json_output;
+  int run_index = 0;
+  try {
+    if (dextar) {
+      config::DextarConfig c;
+      try {
+        c = config::loadDextarConfig(config_file);
+      } catch (const config::ConfigError& e) {
+        throw Usage(e.what());
+      }
+      requireSameLimit(start, c.control.torque_limit, config_file.string());
+      identify::identifyDextarRobot(
+          c, config_file, dir, run, [&](const id::FiveBarExcitation& e, const char* what) {
+            const double at[3] = {e.start.x(), e.start.y(), 0.0};
+            const Recorded r = runOnMachine(client, at, e.a, e.b, e.period, e.periods,
+                                            o.approach_speed, what, quiet);
+            saveCsv(dir / (run_index++ == 0 ? "excitation.csv" : "validation.csv"), r, 2);
+            return fiveBarRecording(r);
+          });
+    } else {
+      config::ArchiConfig c;
+      try {
+        c = config::loadArchiConfig(config_file);
+      } catch (const config::ConfigError& e) {
+        throw Usage(e.what());
+      }
+      requireSameLimit(start, archi::maxDriveForce(c.model), config_file.string());
+      identify::identifyArchiRobot(
+          c, config_file, dir, run, [&](const id::ArchiExcitation& e, const char* what) {
+            const double at[3] = {e.start.x(), e.start.y(), e.start.z()};
+            const Recorded r = runOnMachine(client, at, e.a, e.b, e.period, e.periods,
+                                            o.approach_speed, what, quiet);
+            saveCsv(dir / (run_index++ == 0 ? "excitation.csv" : "validation.csv"), r, 4);
+            return archiRecording(r);
+          });
+    }
+  } catch (const RunFailed& e) {
+    std::fprintf(stderr, "nacelle-ctl: identify: %s\n", e.what());
+    return 1;
+  } catch (const identify::CannotIdentify& e) {
+    std::fprintf(stderr, "nacelle-ctl: identify: cannot identify: %s\n", e.what());
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void addIdentifyCommand(CLI::App& app, const GlobalOptions& global, Commands& commands) {
+  auto o = std::make_shared<IdentifyOptions>();
+  CLI::App* c = app.add_subcommand(
+      "identify",
+      "Identify the robot's dynamic parameters: design an excitation and a validation run, run "
+      "both on the machine (enabled, homed; the robot moves), write DIR/identified.yaml, "
+      "DIR/report.json and the recordings (excitation.csv, validation.csv). ARCHI: correct the "
+      "drive offsets first (nacelle-ctl calibrate)");
+  c->add_option("--config", o->config,
+                "The robot config nacelle-rt runs (its model); default the shipped one");
+  c->add_option("--out", o->out, "Folder for identified.yaml, report.json and the recordings")
+      ->required();
+  c->add_option("--seed", o->seed, "Seed of the excitation's design (the same seed, the same run)")
+      ->default_val(1u);
+  c->add_option("--periods", o->periods,
+                "Periods of the excitation (default: the design's, ARCHI 4 of 5 s, DexTAR 10 of "
+                "1 s)");
+  c->add_option("--validation-periods", o->validation_periods,
+                "Periods of the validation run (default ARCHI 2 of 3.7 s, DexTAR 5 of 0.8 s)");
+  c->add_option("--approach-speed", o->approach_speed, "m/s to each run's start")
+      ->default_val(0.05);
+  commands.push_back({c, [&global, o] { return runIdentify(global, *o); }});
+}
+
+}  // namespace nacelle::ctl

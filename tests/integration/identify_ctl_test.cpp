@@ -1,0 +1,164 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// nacelle-ctl identify against a real nacelle-rt whose simulated robot has a truth of its own,
+// per drive (ARCHI) and per motor (DexTAR): the excitation and the validation run designed,
+// checked and run by the machine, recorded from its telemetry, and the parameters of that
+// truth recovered; the refusals (disabled, another config than the machine's, bad options)
+// said, and nothing written then.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "config/archi_config.hpp"
+#include "config/dextar_config.hpp"
+#include "integration/ctl_run.hpp"
+#include "integration/rt_process.hpp"
+
+namespace nacelle::testing {
+namespace {
+
+/// The shipped `robot` config with `text` inserted after its `simulation:` line, in TempDir.
+std::string configWithPlant(const std::string& robot, const std::string& name,
+                            const std::string& text) {
+  std::string yaml =
+      readFile(std::string(NACELLE_SOURCE_DIR) + "/resources/robots/" + robot + ".yaml");
+  const std::string section = "\nsimulation:\n";
+  const std::size_t at = yaml.find(section);
+  EXPECT_NE(at, std::string::npos) << "no simulation: section in the shipped config";
+  yaml.insert(at + section.size(), text);
+  const std::string file = ::testing::TempDir() + name + ".yaml";
+  std::ofstream(file) << yaml;
+  return file;
+}
+
+nlohmann::json report(const std::filesystem::path& dir) {
+  std::ifstream file(dir / "report.json");
+  return nlohmann::json::parse(file);
+}
+
+/// Rows of a recording (its header aside).
+int rows(const std::filesystem::path& csv) {
+  std::ifstream file(csv);
+  int n = -1;
+  for (std::string line; std::getline(file, line);) ++n;
+  return n;
+}
+
+TEST(IdentifyCtl, ArchisDrivesComeOutOfTheirOwnTruthThroughARunningMachine) {
+  const std::string name = uniqueName("identify");
+  // Not the sim test's truth: lighter and heavier drives elsewhere, a lighter nacelle.
+  const std::string config = configWithPlant(
+      "archi", name,
+      "  plant:\n"
+      "    masses:\n"
+      "      carriage_mass: {value: [3.4, 2.9, 3.1, 3.6], unit: kg, source: assumed}\n"
+      "      nacelle_mass: {value: 1.35, unit: kg, source: assumed}\n"
+      "      arm_mass: {value: 0.3, unit: kg, source: assumed}\n"
+      "      nacelle_inertia: {value: 0.0125, unit: kg*m^2, source: assumed}\n"
+      "    friction:\n"
+      "      viscous: {value: [9, 7, 10, 6.5], unit: N*s/m, source: assumed}\n"
+      "      coulomb: {value: [5, 6.5, 7, 5.5], unit: N, source: assumed}\n");
+  RtProcess rt(name, {"--config", config});
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  const std::filesystem::path dir = ::testing::TempDir() + name + "-out";
+  std::string err, out;
+  // Disabled: refused before anything is designed or written.
+  EXPECT_EQ(ctl({"--name", name, "identify", "--config", config, "--out", dir.string()}, &err), 1);
+  EXPECT_NE(err.find("enable it first"), std::string::npos) << err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "report.json"));
+  EXPECT_EQ(ctl({"--name", name, "identify", "--out", dir.string(), "--periods", "0.5"}, &err), 2);
+  ASSERT_EQ(ctl({"--name", name, "enable"}, &err), 0) << err;
+  // Another config than the machine's: its force limit tells.
+  std::string other = readFile(config);
+  const std::string limit = "max_force: {value: 750";
+  ASSERT_NE(other.find(limit), std::string::npos);
+  other.replace(other.find(limit), limit.size(), "max_force: {value: 700");
+  const std::string other_file = ::testing::TempDir() + name + "-other.yaml";
+  std::ofstream(other_file) << other;
+  EXPECT_EQ(ctl({"--name", name, "identify", "--config", other_file, "--out", dir.string()}, &err),
+            2);
+  EXPECT_NE(err.find("not the config this nacelle-rt runs"), std::string::npos) << err;
+
+  // One period of each: what a test can wait for (a lab runs the default four).
+  ASSERT_EQ(ctl({"--name", name, "identify", "--config", config, "--out", dir.string(), "--periods",
+                 "1", "--validation-periods", "1"},
+                &err, &out),
+            0)
+      << err << out;
+  const nlohmann::json r = report(dir);
+  EXPECT_LE(r["condition_number"].get<double>(), 100.0);
+  EXPECT_LE(r["validation"]["rms_error_percent"].get<double>(), 10.0);
+  const auto& p = r["parameters"];
+  const auto expect = [&](const std::string& key, int i, double truth) {
+    const auto pick = [&](const nlohmann::json& v) {
+      return i >= 0 ? v[static_cast<std::size_t>(i)] : v;
+    };
+    EXPECT_TRUE(pick(p[key]["base"]).get<bool>()) << key << " " << i;
+    EXPECT_NEAR(pick(p[key]["identified"]).get<double>(), truth, 0.02 * truth) << key << " " << i;
+    EXPECT_LT(pick(p[key]["sigma_percent"]).get<double>(), 10.0) << key << " " << i;
+  };
+  const double carriage[] = {3.4, 2.9, 3.1, 3.6}, viscous[] = {9, 7, 10, 6.5},
+               coulomb[] = {5, 6.5, 7, 5.5};
+  for (int i = 0; i < 4; ++i) {
+    expect("masses.carriage_mass", i, carriage[i]);
+    expect("friction.viscous", i, viscous[i]);
+    expect("friction.coulomb", i, coulomb[i]);
+  }
+  expect("masses.nacelle_mass", -1, 1.35);
+  expect("masses.nacelle_inertia", -1, 0.0125);
+  // The recordings are kept, every cycle of the runs: 5 s and 3.7 s at 2 kHz.
+  EXPECT_NEAR(rows(dir / "excitation.csv"), 10000, 2);
+  EXPECT_NEAR(rows(dir / "validation.csv"), 7400, 2);
+  // A config nacelle-rt starts on, saying who identified it.
+  const config::ArchiConfig identified = config::loadArchiConfig(dir / "identified.yaml");
+  EXPECT_NEAR(identified.model.nacelle_mass, 1.35, 0.02 * 1.35);
+  EXPECT_NE(readFile((dir / "identified.yaml").string()).find("nacelle-ctl identify"),
+            std::string::npos);
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove(config);
+  std::filesystem::remove(other_file);
+}
+
+TEST(IdentifyCtl, DextarsMotorsComeOutOfTheirOwnTruthThroughARunningMachine) {
+  const std::string name = uniqueName("identify-dextar");
+  const std::string config = configWithPlant(
+      "dextar", name,
+      "  plant:\n"
+      "    motor_inertia: {value: [0.0128, 0.0157], unit: kg*m^2, source: assumed}\n"
+      "    coulomb:       {value: [0.36, 0.31], unit: N*m, source: assumed}\n"
+      "    platform_mass: {value: 0.47, unit: kg, source: assumed}\n");
+  RtProcess rt(name, {"--robot", "dextar", "--config", config});
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  std::string err, out;
+  ASSERT_EQ(ctl({"--name", name, "enable"}, &err), 0) << err;
+  const std::filesystem::path dir = ::testing::TempDir() + name + "-out";
+  ASSERT_EQ(ctl({"--name", name, "identify", "--config", config, "--out", dir.string(), "--periods",
+                 "5", "--validation-periods", "3"},
+                &err, &out),
+            0)
+      << err << out;
+  const nlohmann::json r = report(dir);
+  EXPECT_LE(r["validation"]["rms_error_percent"].get<double>(), 10.0);
+  const auto& p = r["parameters"];
+  const auto near = [&](const std::string& key, int i, double truth) {
+    const auto& v =
+        i < 0 ? p[key]["identified"] : p[key]["identified"][static_cast<std::size_t>(i)];
+    EXPECT_NEAR(v.get<double>(), truth, 0.02 * truth) << key << " " << i;
+  };
+  near("model.motor_inertia", 0, 0.0128);
+  near("model.motor_inertia", 1, 0.0157);
+  near("model.coulomb", 0, 0.36);
+  near("model.coulomb", 1, 0.31);
+  near("model.platform_mass", -1, 0.47);
+  EXPECT_NEAR(rows(dir / "excitation.csv"), 5000, 2) << "five periods of 1 s at 1 kHz";
+  const config::DextarConfig identified = config::loadDextarConfig(dir / "identified.yaml");
+  EXPECT_NEAR(identified.control.motor_inertia[1], 0.0157, 0.02 * 0.0157);
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove(config);
+}
+
+}  // namespace
+}  // namespace nacelle::testing
