@@ -720,6 +720,20 @@ TEST(HalMachine, IdentifiesArchiThroughArchiSimHal) {
         << i;
   }
   EXPECT_NEAR(p["masses.nacelle_mass"]["identified"].get<double>(), 1.7, 0.02 * 1.7);
+  EXPECT_LE(p["masses.nacelle_mass"]["sigma_percent"].get<double>(), 10.0);
+  // The recordings are kept, every cycle of the runs: 5 s and 3.7 s at 2 kHz.
+  const auto rows = [](const std::string& csv) {
+    std::ifstream in(csv);
+    int n = -1;
+    for (std::string line; std::getline(in, line);) ++n;
+    return n;
+  };
+  EXPECT_NEAR(rows(dir + "/excitation.csv"), 10000, 2);
+  EXPECT_NEAR(rows(dir + "/validation.csv"), 7400, 2);
+  // A config nacelle-rt starts on, saying who identified it.
+  const std::string identified = testing::readFile(dir + "/identified.yaml");
+  EXPECT_NE(identified.find("source: identified"), std::string::npos);
+  EXPECT_NE(identified.find("nacelle-ctl identify"), std::string::npos);
   std::filesystem::remove_all(dir);
   std::filesystem::remove(config);
 }

@@ -47,32 +47,25 @@ int rows(const std::filesystem::path& csv) {
   return n;
 }
 
-TEST(IdentifyCtl, ArchisDrivesComeOutOfTheirOwnTruthThroughARunningMachine) {
+// ARCHI's whole run through a machine is HalMachine.IdentifiesArchiThroughArchiSimHal's (the
+// same client against nacelle-hal); here what is refused before anything moves.
+TEST(IdentifyCtl, WhatCannotRunIsRefusedBeforeAnythingMovesOrIsWritten) {
   const std::string name = uniqueName("identify");
-  // Not the sim test's truth: lighter and heavier drives elsewhere, a lighter nacelle.
-  const std::string config = configWithPlant(
-      "archi", name,
-      "  plant:\n"
-      "    masses:\n"
-      "      carriage_mass: {value: [3.4, 2.9, 3.1, 3.6], unit: kg, source: assumed}\n"
-      "      nacelle_mass: {value: 1.35, unit: kg, source: assumed}\n"
-      "      arm_mass: {value: 0.3, unit: kg, source: assumed}\n"
-      "      nacelle_inertia: {value: 0.0125, unit: kg*m^2, source: assumed}\n"
-      "    friction:\n"
-      "      viscous: {value: [9, 7, 10, 6.5], unit: N*s/m, source: assumed}\n"
-      "      coulomb: {value: [5, 6.5, 7, 5.5], unit: N, source: assumed}\n");
-  RtProcess rt(name, {"--config", config});
+  RtProcess rt(name);
   ASSERT_TRUE(rt.ready()) << rt.log();
   const std::filesystem::path dir = ::testing::TempDir() + name + "-out";
-  std::string err, out;
+  std::string err;
   // Disabled: refused before anything is designed or written.
-  EXPECT_EQ(ctl({"--name", name, "identify", "--config", config, "--out", dir.string()}, &err), 1);
+  EXPECT_EQ(ctl({"--name", name, "identify", "--out", dir.string()}, &err), 1);
   EXPECT_NE(err.find("enable it first"), std::string::npos) << err;
   EXPECT_FALSE(std::filesystem::exists(dir / "report.json"));
   EXPECT_EQ(ctl({"--name", name, "identify", "--out", dir.string(), "--periods", "0.5"}, &err), 2);
+  EXPECT_EQ(ctl({"--name", name, "identify", "--out", dir.string(), "--periods", "101"}, &err), 2);
+  EXPECT_EQ(ctl({"--name", name, "identify", "--out", dir.string(), "--approach-speed", "0"}, &err),
+            2);
   ASSERT_EQ(ctl({"--name", name, "enable"}, &err), 0) << err;
   // Another config than the machine's: its force limit tells.
-  std::string other = readFile(config);
+  std::string other = readFile(std::string(NACELLE_SOURCE_DIR) + "/resources/robots/archi.yaml");
   const std::string limit = "max_force: {value: 750";
   ASSERT_NE(other.find(limit), std::string::npos);
   other.replace(other.find(limit), limit.size(), "max_force: {value: 700");
@@ -81,44 +74,9 @@ TEST(IdentifyCtl, ArchisDrivesComeOutOfTheirOwnTruthThroughARunningMachine) {
   EXPECT_EQ(ctl({"--name", name, "identify", "--config", other_file, "--out", dir.string()}, &err),
             2);
   EXPECT_NE(err.find("not the config this nacelle-rt runs"), std::string::npos) << err;
-
-  // One period of each: what a test can wait for (a lab runs the default four).
-  ASSERT_EQ(ctl({"--name", name, "identify", "--config", config, "--out", dir.string(), "--periods",
-                 "1", "--validation-periods", "1"},
-                &err, &out),
-            0)
-      << err << out;
-  const nlohmann::json r = report(dir);
-  EXPECT_LE(r["condition_number"].get<double>(), 100.0);
-  EXPECT_LE(r["validation"]["rms_error_percent"].get<double>(), 10.0);
-  const auto& p = r["parameters"];
-  const auto expect = [&](const std::string& key, int i, double truth) {
-    const auto pick = [&](const nlohmann::json& v) {
-      return i >= 0 ? v[static_cast<std::size_t>(i)] : v;
-    };
-    EXPECT_TRUE(pick(p[key]["base"]).get<bool>()) << key << " " << i;
-    EXPECT_NEAR(pick(p[key]["identified"]).get<double>(), truth, 0.02 * truth) << key << " " << i;
-    EXPECT_LT(pick(p[key]["sigma_percent"]).get<double>(), 10.0) << key << " " << i;
-  };
-  const double carriage[] = {3.4, 2.9, 3.1, 3.6}, viscous[] = {9, 7, 10, 6.5},
-               coulomb[] = {5, 6.5, 7, 5.5};
-  for (int i = 0; i < 4; ++i) {
-    expect("masses.carriage_mass", i, carriage[i]);
-    expect("friction.viscous", i, viscous[i]);
-    expect("friction.coulomb", i, coulomb[i]);
-  }
-  expect("masses.nacelle_mass", -1, 1.35);
-  expect("masses.nacelle_inertia", -1, 0.0125);
-  // The recordings are kept, every cycle of the runs: 5 s and 3.7 s at 2 kHz.
-  EXPECT_NEAR(rows(dir / "excitation.csv"), 10000, 2);
-  EXPECT_NEAR(rows(dir / "validation.csv"), 7400, 2);
-  // A config nacelle-rt starts on, saying who identified it.
-  const config::ArchiConfig identified = config::loadArchiConfig(dir / "identified.yaml");
-  EXPECT_NEAR(identified.model.nacelle_mass, 1.35, 0.02 * 1.35);
-  EXPECT_NE(readFile((dir / "identified.yaml").string()).find("nacelle-ctl identify"),
-            std::string::npos);
-  std::filesystem::remove_all(dir);
-  std::filesystem::remove(config);
+  EXPECT_FALSE(std::filesystem::exists(dir / "report.json"));
+  EXPECT_EQ(link::LinkMonitor(name).status().state, link::MachineState::kEnabled)
+      << "nothing moved";
   std::filesystem::remove(other_file);
 }
 
