@@ -12,9 +12,11 @@ target_link_libraries(nacelle_program_report PUBLIC nacelle::program nlohmann_js
 # An identification from design to files (nacelle-sim identify on the simulated plant,
 # nacelle-ctl identify through a running machine).
 add_library(nacelle_identify STATIC common/identification_output.cpp
-                                    common/identification_pipeline.cpp)
+                                    common/identification_pipeline.cpp
+                                    common/machine_excitation.cpp)
 target_include_directories(nacelle_identify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle_identify PUBLIC nacelle::identification nacelle::plant nacelle::config
+                                              nacelle::link
                                        PRIVATE yaml-cpp nlohmann_json::nlohmann_json
                                                nacelle_warnings)
 

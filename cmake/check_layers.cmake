@@ -11,7 +11,7 @@
 # core/ is included as core/'s folders ("robots/...", "plant/..."), rt/ as rt's, ui/ as ui's.
 cmake_policy(VERSION 3.25)
 set(NACELLE_LAYERS model plant program calibration identification experiment link config drives
-    loop machine ui app)
+    loop machine common ui app)
 set(layer_model_dirs core/units core/robots core/distribution core/control core/trajectory)
 set(layer_model_uses)
 set(layer_plant_dirs core/plant)
@@ -34,11 +34,15 @@ set(layer_loop_dirs rt/loop)
 set(layer_loop_uses link)
 set(layer_machine_dirs rt/machine)
 set(layer_machine_uses model config drives link)
+# What the command-line tools and the console share: a program's report, an identification from
+# its recordings to its files.
+set(layer_common_dirs app/common)
+set(layer_common_uses model plant program identification config link)
 set(layer_ui_dirs ui/connection ui/model ui/panels ui/plots ui/view ui/widgets ui/window)
-set(layer_ui_uses model program experiment config link)
+set(layer_ui_uses model program experiment identification config link common)
 set(layer_app_dirs app)
 set(layer_app_uses model plant program experiment calibration identification link config drives
-    loop machine ui)
+    loop machine common ui)
 
 function(nacelle_check_layers source_dir)
   # Which layer an include prefix ("plant" of "plant/archi_plant.hpp") belongs to.

@@ -7,6 +7,11 @@ find_library(GLPK_LIBRARY glpk REQUIRED)
 
 include(GoogleTest)
 
+# The tests carry no debug info: a tenth of their compile time (CI builds some 60 test
+# executables on 2 cores, near its 10 minutes), and a failure is read from its message. A test
+# to step through is built with -DCMAKE_BUILD_TYPE=Debug.
+add_compile_options(-g0)
+
 add_library(nacelle_test_support STATIC
   support/test_robot.cpp
   support/lp_min_infinity_norm.cpp
@@ -222,6 +227,9 @@ endfunction()
 nacelle_console_test(main_window_test ui/main_window_test.cpp)
 # Trajectory programs in the console.
 nacelle_console_test(program_panel_test ui/program_panel_test.cpp)
+# Identification from the console.
+nacelle_console_test(identify_panel_test ui/identify_panel_test.cpp)
+target_compile_definitions(identify_panel_test PRIVATE NACELLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The live plots' data model and decimation.
 nacelle_console_test(column_envelope_test ui/column_envelope_test.cpp)
 # The live plots' layout, gestures and cost (no nacelle-rt).

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # The Qt 6 side of Nacelle: widgets and plots (QCustomPlot). Links the core, never the reverse.
-find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets PrintSupport Svg)
+find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets PrintSupport Svg Concurrent)
 find_package(QCustomPlotQt6 REQUIRED)
 
 # Figures of a simulated move, for nacelle-sim (no link to nacelle-rt needed).
@@ -64,11 +64,13 @@ add_library(nacelle_ui STATIC
   panels/dextar_preview_pane.cpp
   panels/program_run_controls.cpp
   panels/program_panel.cpp
+  model/identification_runner.cpp
+  panels/identify_panel.cpp
 )
 add_library(nacelle::ui ALIAS nacelle_ui)
 set_target_properties(nacelle_ui PROPERTIES AUTOMOC ON)
 target_compile_definitions(nacelle_ui PRIVATE NACELLE_VERSION="${PROJECT_VERSION}")
 target_include_directories(nacelle_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle_ui PUBLIC nacelle::model nacelle::program nacelle::config nacelle::link Qt6::Widgets
-                                 Qt6::Svg QCustomPlotQt6::QCustomPlotQt6
-                                 PRIVATE nacelle_warnings)
+                                 Qt6::Svg QCustomPlotQt6::QCustomPlotQt6 nacelle_identify
+                                 PRIVATE Qt6::Concurrent nacelle_warnings)

@@ -62,12 +62,6 @@ void writeOrThrow(const std::function<void()>& write) {
   }
 }
 
-std::string runText(const IdentifyRun& run, int periods, double period) {
-  char text[64];
-  std::snprintf(text, sizeof text, ", %d periods of %g s", periods, period);
-  return run.command + text;
-}
-
 }  // namespace
 
 std::string todayUtc() {
@@ -116,45 +110,138 @@ id::FiveBarExcitationDesign designFiveBar(const config::DextarConfig& c, const I
                 });
 }
 
+std::string runText(const IdentifyRun& run, int periods, double period) {
+  char text[64];
+  std::snprintf(text, sizeof text, ", %d periods of %g s", periods, period);
+  return run.command + text;
+}
+
+namespace {
+
+/// The validation figure's channels: each row of the regression by its group.
+void splitChannels(const Eigen::MatrixXd& regressor, const Eigen::VectorXd& measured,
+                   const Eigen::VectorXi& group, const Eigen::VectorXd& theta, Solved& out) {
+  const Eigen::VectorXd predicted = regressor * theta;
+  out.measured.assign(out.channels.size(), {});
+  out.predicted.assign(out.channels.size(), {});
+  for (Eigen::Index r = 0; r < measured.size(); ++r) {
+    const auto g = static_cast<std::size_t>(group[r]);
+    if (g >= out.channels.size()) continue;
+    out.measured[g].push_back(measured[r]);
+    out.predicted[g].push_back(predicted[r]);
+  }
+}
+
+}  // namespace
+
+Solved solveArchi(const config::ArchiConfig& c, const id::ArchiRecording& excitation,
+                  const id::ArchiRecording& validation) {
+  const id::ArchiIdentification result = id::identifyArchi(c.model, excitation);
+  if (result.outcome == id::ArchiIdentificationOutcome::kBadRecording)
+    throw CannotIdentify("the recording was refused: " + result.problem);
+  if (result.outcome != id::ArchiIdentificationOutcome::kIdentified)
+    refuseUnseen(result.solution, id::kArchiParameterCount, id::parameterName);
+  Solved out;
+  out.keys = archiConfigKeys(c.model, result);
+  if (const std::vector<std::string> wrong = unphysical(out.keys); !wrong.empty())
+    throw CannotIdentify("identified values without physical sense (not written): " + list(wrong));
+  // Validation on a run the fit never saw: another seed, another period.
+  const id::ArchiRegression check = id::archiRegression(c.model, validation);
+  if (!check.problem.empty())
+    throw CannotIdentify("the validation run was refused: " + check.problem);
+  out.condition_number = result.solution.condition_number;
+  out.equations = result.samples;
+  out.validation_error = id::predictionErrorPercent(check, result.identified.vector());
+  out.nominal_error = id::predictionErrorPercent(check, result.nominal.vector());
+  out.channels = {"x (N)", "y (N)", "θ (N·m)"};
+  splitChannels(check.regressor, check.measured, check.row_group, result.identified.vector(), out);
+  char line[160];
+  for (int p = 0; p < id::kArchiParameterCount; ++p) {
+    std::snprintf(line, sizeof line, "  %-20s nominal %10.4f  identified %10.4f  %%sigma %6.2f\n",
+                  id::parameterName(p).c_str(), result.nominal.vector()[p],
+                  result.identified.vector()[p], result.solution.sigma_percent[p]);
+    out.table += line;
+  }
+  return out;
+}
+
+Solved solveFiveBar(const config::DextarConfig& c, const id::FiveBarRecording& excitation,
+                    const id::FiveBarRecording& validation) {
+  const id::FiveBarParameterVector nominal = id::fiveBarParameters(c.control);
+  const id::FiveBarIdentification result = id::identifyFiveBar(c.model, nominal, excitation);
+  if (result.outcome == id::FiveBarIdentificationOutcome::kBadRecording)
+    throw CannotIdentify("the recording was refused: " + result.problem);
+  if (result.outcome != id::FiveBarIdentificationOutcome::kIdentified)
+    refuseUnseen(result.solution, id::kFiveBarParameterCount, id::fiveBarParameterName);
+  Solved out;
+  out.keys = dextarConfigKeys(result);
+  if (const std::vector<std::string> wrong = unphysicalDextar(out.keys); !wrong.empty())
+    throw CannotIdentify("identified values without physical sense (not written): " + list(wrong));
+  const id::FiveBarRegression check = id::fiveBarRegression(c.model, validation);
+  if (!check.problem.empty())
+    throw CannotIdentify("the validation run was refused: " + check.problem);
+  out.condition_number = result.solution.condition_number;
+  out.equations = result.samples;
+  out.excluded = result.excluded;
+  out.validation_error = id::predictionErrorPercent(check, result.identified);
+  out.nominal_error = id::predictionErrorPercent(check, result.nominal);
+  out.channels = {"motor 1 (N·m)", "motor 2 (N·m)"};
+  splitChannels(check.regressor, check.measured, check.row_group, result.identified, out);
+  char line[160];
+  for (int p = 0; p < id::kFiveBarParameterCount; ++p) {
+    if (result.held_at_zero[static_cast<std::size_t>(p)])
+      std::snprintf(line, sizeof line,
+                    "  %-18s nominal %9.5f  identified %9.5f  (held at 0: the fit put it below)\n",
+                    id::fiveBarParameterName(p).c_str(), result.nominal[p], result.identified[p]);
+    else
+      std::snprintf(line, sizeof line, "  %-18s nominal %9.5f  identified %9.5f  %%sigma %6.2f\n",
+                    id::fiveBarParameterName(p).c_str(), result.nominal[p], result.identified[p],
+                    result.solution.sigma_percent[p]);
+    out.table += line;
+  }
+  return out;
+}
+
+void writeArchiFiles(const Solved& solved, const config::ArchiConfig& c,
+                     const std::filesystem::path& config_file,
+                     const std::filesystem::path& config_out,
+                     const std::filesystem::path& report_out, const IdentifyRun& run,
+                     const std::string& run_text, const std::vector<double>& offsets) {
+  writeOrThrow([&] {
+    writeIdentifiedConfig(config_file, config_out, solved.keys, plant::plantTruth(c.model, c.plant),
+                          run.date, run_text, run.program);
+    writeReport(report_out, solved.condition_number, solved.keys, solved.validation_error, offsets);
+  });
+}
+
+void writeFiveBarFiles(const Solved& solved, const config::DextarConfig& c,
+                       const std::filesystem::path& config_file,
+                       const std::filesystem::path& config_out,
+                       const std::filesystem::path& report_out, const IdentifyRun& run,
+                       const std::string& run_text) {
+  writeOrThrow([&] {
+    writeIdentifiedDextarConfig(config_file, config_out, solved.keys, c.plant, run.date, run_text,
+                                run.program);
+    writeReport(report_out, solved.condition_number, solved.keys, solved.validation_error);
+  });
+}
+
 void identifyArchiRobot(const config::ArchiConfig& c, const std::filesystem::path& config_file,
                         const std::filesystem::path& dir, const IdentifyRun& run,
                         const ArchiRecorder& record, const std::vector<double>& offsets) {
   // Both designed and checked before anything moves.
   const id::ArchiExcitationDesign design = designArchi(c.model, run, false);
   const id::ArchiExcitationDesign validation = designArchi(c.model, run, true);
-
-  const id::ArchiIdentification result =
-      id::identifyArchi(c.model, record(design.excitation, "excitation"));
-  if (result.outcome == id::ArchiIdentificationOutcome::kBadRecording)
-    throw CannotIdentify("the recording was refused: " + result.problem);
-  if (result.outcome != id::ArchiIdentificationOutcome::kIdentified)
-    refuseUnseen(result.solution, id::kArchiParameterCount, id::parameterName);
-  const std::vector<IdentifiedKey> keys = archiConfigKeys(c.model, result);
-  if (const std::vector<std::string> wrong = unphysical(keys); !wrong.empty())
-    throw CannotIdentify("identified values without physical sense (not written): " + list(wrong));
-
-  // Validation on a run the fit never saw: another seed, another period.
-  const id::ArchiRegression check =
-      id::archiRegression(c.model, record(validation.excitation, "validation run"));
-  if (!check.problem.empty())
-    throw CannotIdentify("the validation run was refused: " + check.problem);
-  const double error = id::predictionErrorPercent(check, result.identified.vector());
-  const double nominal_error = id::predictionErrorPercent(check, result.nominal.vector());
-
-  const std::string text = runText(run, design.excitation.periods, design.excitation.period);
-  writeOrThrow([&] {
-    writeIdentifiedConfig(config_file, dir / "identified.yaml", keys,
-                          plant::plantTruth(c.model, c.plant), run.date, text, run.program);
-    writeReport(dir / "report.json", result.solution.condition_number, keys, error, offsets);
-  });
-  std::printf("excitation: condition number %.1f (designed %.1f), %d samples fitted\n",
-              result.solution.condition_number, design.condition_number, result.samples);
-  for (int p = 0; p < id::kArchiParameterCount; ++p)
-    std::printf("  %-20s nominal %10.4f  identified %10.4f  %%sigma %6.2f\n",
-                id::parameterName(p).c_str(), result.nominal.vector()[p],
-                result.identified.vector()[p], result.solution.sigma_percent[p]);
+  const id::ArchiRecording excitation_run = record(design.excitation, "excitation");
+  const Solved solved =
+      solveArchi(c, excitation_run, record(validation.excitation, "validation run"));
+  writeArchiFiles(solved, c, config_file, dir / "identified.yaml", dir / "report.json", run,
+                  runText(run, design.excitation.periods, design.excitation.period), offsets);
+  std::printf("excitation: condition number %.1f (designed %.1f), %d samples fitted\n%s",
+              solved.condition_number, design.condition_number, solved.equations,
+              solved.table.c_str());
   std::printf("validation: RMS error of the predicted forces %.2f %% (nominal model %.2f %%)\n",
-              error, nominal_error);
+              solved.validation_error, solved.nominal_error);
   std::printf("wrote %s and %s\n", (dir / "identified.yaml").c_str(),
               (dir / "report.json").c_str());
 }
@@ -164,45 +251,18 @@ void identifyDextarRobot(const config::DextarConfig& c, const std::filesystem::p
                          const FiveBarRecorder& record) {
   const id::FiveBarExcitationDesign design = designFiveBar(c, run, false);
   const id::FiveBarExcitationDesign validation = designFiveBar(c, run, true);
-
-  const id::FiveBarParameterVector nominal = id::fiveBarParameters(c.control);
-  const id::FiveBarIdentification result =
-      id::identifyFiveBar(c.model, nominal, record(design.excitation, "excitation"));
-  if (result.outcome == id::FiveBarIdentificationOutcome::kBadRecording)
-    throw CannotIdentify("the recording was refused: " + result.problem);
-  if (result.outcome != id::FiveBarIdentificationOutcome::kIdentified)
-    refuseUnseen(result.solution, id::kFiveBarParameterCount, id::fiveBarParameterName);
-  const std::vector<IdentifiedKey> keys = dextarConfigKeys(result);
-  if (const std::vector<std::string> wrong = unphysicalDextar(keys); !wrong.empty())
-    throw CannotIdentify("identified values without physical sense (not written): " + list(wrong));
-
-  const id::FiveBarRegression check =
-      id::fiveBarRegression(c.model, record(validation.excitation, "validation run"));
-  if (!check.problem.empty())
-    throw CannotIdentify("the validation run was refused: " + check.problem);
-  const double error = id::predictionErrorPercent(check, result.identified);
-  const double nominal_error = id::predictionErrorPercent(check, result.nominal);
-
-  const std::string text = runText(run, design.excitation.periods, design.excitation.period);
-  writeOrThrow([&] {
-    writeIdentifiedDextarConfig(config_file, dir / "identified.yaml", keys, c.plant, run.date, text,
-                                run.program);
-    writeReport(dir / "report.json", result.solution.condition_number, keys, error);
-  });
+  const id::FiveBarRecording excitation_run = record(design.excitation, "excitation");
+  const id::FiveBarRecording validation_run = record(validation.excitation, "validation run");
+  const Solved solved = solveFiveBar(c, excitation_run, validation_run);
+  writeFiveBarFiles(solved, c, config_file, dir / "identified.yaml", dir / "report.json", run,
+                    runText(run, design.excitation.periods, design.excitation.period));
   std::printf(
       "excitation: condition number %.1f (designed %.1f), %d equations fitted, %d samples "
-      "in the singular zone left out\n",
-      result.solution.condition_number, design.condition_number, result.samples, result.excluded);
-  for (int p = 0; p < id::kFiveBarParameterCount; ++p)
-    if (result.held_at_zero[static_cast<std::size_t>(p)])
-      std::printf("  %-18s nominal %9.5f  identified %9.5f  (held at 0: the fit put it below)\n",
-                  id::fiveBarParameterName(p).c_str(), result.nominal[p], result.identified[p]);
-    else
-      std::printf("  %-18s nominal %9.5f  identified %9.5f  %%sigma %6.2f\n",
-                  id::fiveBarParameterName(p).c_str(), result.nominal[p], result.identified[p],
-                  result.solution.sigma_percent[p]);
+      "in the singular zone left out\n%s",
+      solved.condition_number, design.condition_number, solved.equations, solved.excluded,
+      solved.table.c_str());
   std::printf("validation: RMS error of the predicted torques %.2f %% (nominal model %.2f %%)\n",
-              error, nominal_error);
+              solved.validation_error, solved.nominal_error);
   std::printf("wrote %s and %s\n", (dir / "identified.yaml").c_str(),
               (dir / "report.json").c_str());
 }

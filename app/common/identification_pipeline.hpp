@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "common/identification_output.hpp"
 #include "config/archi_config.hpp"
 #include "config/dextar_config.hpp"
 #include "identification/archi_excitation.hpp"
@@ -57,6 +58,47 @@ identification::ArchiExcitationDesign designArchi(const archi::ArchiModel& model
                                                   const IdentifyRun& run, bool validation);
 identification::FiveBarExcitationDesign designFiveBar(const config::DextarConfig& c,
                                                       const IdentifyRun& run, bool validation);
+
+/// A solved identification: what the console shows and either program writes.
+struct Solved {
+  std::vector<IdentifiedKey> keys;
+  double condition_number = 0.0;  ///< of the run's base regressor (column-scaled)
+  int equations = 0;              ///< fitted
+  int excluded = 0;               ///< DexTAR: samples left out in the singular zone
+  /// RMS error of the validation run's predicted forces (torques), % of their RMS: with the
+  /// identified and with the nominal parameters.
+  double validation_error = 0.0, nominal_error = 0.0;
+  /// The validation run's measured and predicted (identified) model-side forces, by channel
+  /// (ARCHI J_mᵀF along x, y, θ; DexTAR motor 1, 2), equation by equation: the figure's.
+  std::vector<std::vector<double>> measured, predicted;
+  std::vector<std::string> channels;  ///< "x (N)", "motor 1 (N·m)"
+  std::string table;                  ///< the parameters, a line each, as the programs print
+};
+
+/// The identification of `excitation`, validated on `validation`; CannotIdentify with the
+/// reason when a recording is refused, the run cannot tell a parameter apart or a value makes
+/// no physical sense.
+Solved solveArchi(const config::ArchiConfig& c, const identification::ArchiRecording& excitation,
+                  const identification::ArchiRecording& validation);
+Solved solveFiveBar(const config::DextarConfig& c,
+                    const identification::FiveBarRecording& excitation,
+                    const identification::FiveBarRecording& validation);
+
+/// The identified config into `config_out` (from `config_file`, the plant's truth kept) and the
+/// report into `report_out`; `run` says what ran, for each key's `run:`. CannotIdentify when a
+/// file cannot be written.
+void writeArchiFiles(const Solved& solved, const config::ArchiConfig& c,
+                     const std::filesystem::path& config_file,
+                     const std::filesystem::path& config_out,
+                     const std::filesystem::path& report_out, const IdentifyRun& run,
+                     const std::string& run_text, const std::vector<double>& offsets = {});
+void writeFiveBarFiles(const Solved& solved, const config::DextarConfig& c,
+                       const std::filesystem::path& config_file,
+                       const std::filesystem::path& config_out,
+                       const std::filesystem::path& report_out, const IdentifyRun& run,
+                       const std::string& run_text);
+/// ", 4 periods of 5 s" after the run's command.
+std::string runText(const IdentifyRun& run, int periods, double period);
 
 /// ARCHI. `offsets` (m, zero mean), the self-calibration's that `record` took off the
 /// readings, go into the report; empty when none.

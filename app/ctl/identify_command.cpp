@@ -5,12 +5,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <optional>
 #include <thread>
 
 #include "common/identification_pipeline.hpp"
+#include "common/machine_excitation.hpp"
 #include "config/config_error.hpp"
 #include "config/resource_paths.hpp"
 #include "ctl/link_requests.hpp"
@@ -42,28 +42,10 @@ struct Recorded {
   double period = 0.0;  ///< s, the machine's control period
 };
 
-/// The recording as it came, before anything refuses it: never lost (time, q, applied).
-void saveCsv(const std::filesystem::path& file, const Recorded& r, int drives) {
-  std::ofstream csv(file);
-  csv << "time_s";
-  for (int i = 1; i <= drives; ++i) csv << ",q" << i;
-  for (int i = 1; i <= drives; ++i) csv << ",applied" << i;
-  csv << ",cycle,excitation_period\n";
-  char number[32];
-  for (const link::TelemetrySample& s : r.samples) {
-    std::snprintf(number, sizeof number, "%.6f", s.time);
-    csv << number;
-    for (int i = 0; i < drives; ++i) {
-      std::snprintf(number, sizeof number, ",%.12g", s.q[i]);
-      csv << number;
-    }
-    for (int i = 0; i < drives; ++i) {
-      std::snprintf(number, sizeof number, ",%.12g", s.applied[i]);
-      csv << number;
-    }
-    csv << ',' << s.cycle << ',' << s.excitation_period << '\n';
-  }
-  if (!csv) throw identify::CannotIdentify("--out: cannot write " + file.string());
+/// The recording as it came, before anything refuses it: never lost.
+void save(const std::filesystem::path& file, const Recorded& r, int drives) {
+  if (!identify::saveRecordingCsv(file, r.samples, drives))
+    throw identify::CannotIdentify("--out: cannot write " + file.string());
 }
 
 /// Moves slowly to `start`, sends the series, runs the excitation and records it; RunFailed
@@ -73,11 +55,7 @@ Recorded runOnMachine(link::LinkClient& client, const double (&start)[3],
                       const trajectory::FourierCoefficients& b, double period, int periods,
                       double approach_speed, const char* what, bool quiet) {
   const link::Status now = client.status();
-  const double distance = std::hypot(start[0] - now.pose[0], start[1] - now.pose[1]);
-  // Slow: a quintic peaks at 1.875 times its mean speed; θ at 10 rad per m of the speed.
-  const double duration =
-      std::max({1.0, 1.875 * distance / approach_speed,
-                1.875 * std::abs(start[2] - now.pose[2]) / (10.0 * approach_speed)});
+  const double duration = identify::approachDuration(now.pose, start, approach_speed);
   std::string why;
   if (!moveAndWait(client, start, duration, why))
     throw RunFailed(std::string("the move to the ") + what + "'s start: " + why);
@@ -85,26 +63,14 @@ Recorded runOnMachine(link::LinkClient& client, const double (&start)[3],
 
   // The reader first: no cycle of the run is published before it looks.
   link::TelemetryReader telemetry = client.telemetry(true);
-  for (int c = 0; c < a.rows(); ++c) {
-    link::Command series{};
-    series.type = link::CommandType::kExcitationSeries;
-    series.axis = c;
-    series.preset = static_cast<std::int32_t>(a.cols());
-    for (int h = 0; h < a.cols(); ++h) {
-      series.series[0][h] = a(c, h);
-      series.series[1][h] = b(c, h);
-    }
-    const link::Reply r = client.request(series, 2000ms);
+  const std::vector<link::Command> commands =
+      identify::excitationCommands(a, b, start, period, periods);
+  for (std::size_t k = 0; k + 1 < commands.size(); ++k) {
+    const link::Reply r = client.request(commands[k], 2000ms);
     if (r.status != link::ReplyStatus::kAccepted)
       throw RunFailed(std::string("the ") + what + "'s series refused: " + r.text);
   }
-  link::Command excite{};
-  excite.type = link::CommandType::kExcite;
-  for (int i = 0; i < 3; ++i) excite.pose[i] = start[i];
-  excite.duration = period;
-  excite.preset = periods;
-  excite.profile = static_cast<std::int32_t>(a.cols());
-  const std::uint64_t excite_id = client.send(excite);
+  const std::uint64_t excite_id = client.send(commands.back());
   // The move check takes a few hundred cycles.
   const std::optional<link::Reply> reply = client.waitReply(excite_id, 10s);
   if (!reply) throw RunFailed(std::string("no answer to the ") + what + " within 10 s");
@@ -144,36 +110,9 @@ Recorded runOnMachine(link::LinkClient& client, const double (&start)[3],
     throw identify::CannotIdentify(std::string("the ") + what + "'s recording lost " +
                                    std::to_string(telemetry.missed() - missed_before) +
                                    " telemetry samples (this client fell behind)");
-  for (std::size_t k = 1; k < r.samples.size(); ++k)
-    if (r.samples[k].cycle != r.samples[k - 1].cycle + 1)
-      throw identify::CannotIdentify(std::string("the ") + what +
-                                     "'s recording has a gap after cycle " +
-                                     std::to_string(r.samples[k - 1].cycle));
-  return r;
-}
-
-/// The recording in the identification's terms: time from the cycles, the readings and the
-/// commands sent.
-id::ArchiRecording archiRecording(const Recorded& run) {
-  id::ArchiRecording r;
-  r.period = run.period;
-  for (const link::TelemetrySample& s : run.samples) {
-    r.time.push_back(static_cast<double>(s.cycle - run.samples.front().cycle) * run.period);
-    r.position.emplace_back(s.q[0], s.q[1], s.q[2], s.q[3]);
-    r.force.emplace_back(s.applied[0], s.applied[1], s.applied[2], s.applied[3]);
-  }
-  return r;
-}
-
-id::FiveBarRecording fiveBarRecording(const Recorded& run) {
-  id::FiveBarRecording r;
-  r.period = run.period;
-  r.assembly_mode = run.samples.empty() ? 1 : run.samples.front().assembly_mode;
-  for (const link::TelemetrySample& s : run.samples) {
-    r.time.push_back(static_cast<double>(s.cycle - run.samples.front().cycle) * run.period);
-    r.position.emplace_back(s.q[0], s.q[1]);
-    r.torque.emplace_back(s.applied[0], s.applied[1]);
-  }
+  if (const std::string gap = identify::recordingGap(r.samples, std::string("the ") + what);
+      !gap.empty())
+    throw identify::CannotIdentify(gap);
   return r;
 }
 
@@ -239,8 +178,8 @@ int runIdentify(const GlobalOptions& g, const IdentifyOptions& o) {
             const double at[3] = {e.start.x(), e.start.y(), 0.0};
             const Recorded r = runOnMachine(client, at, e.a, e.b, e.period, e.periods,
                                             o.approach_speed, what, quiet);
-            saveCsv(dir / (run_index++ == 0 ? "excitation.csv" : "validation.csv"), r, 2);
-            return fiveBarRecording(r);
+            save(dir / (run_index++ == 0 ? "excitation.csv" : "validation.csv"), r, 2);
+            return identify::fiveBarRecording(r.samples, r.period);
           });
     } else {
       config::ArchiConfig c;
@@ -255,8 +194,8 @@ int runIdentify(const GlobalOptions& g, const IdentifyOptions& o) {
             const double at[3] = {e.start.x(), e.start.y(), e.start.z()};
             const Recorded r = runOnMachine(client, at, e.a, e.b, e.period, e.periods,
                                             o.approach_speed, what, quiet);
-            saveCsv(dir / (run_index++ == 0 ? "excitation.csv" : "validation.csv"), r, 4);
-            return archiRecording(r);
+            save(dir / (run_index++ == 0 ? "excitation.csv" : "validation.csv"), r, 4);
+            return identify::archiRecording(r.samples, r.period);
           });
     }
   } catch (const RunFailed& e) {

@@ -22,6 +22,9 @@ using link::Reply;
 /// Move samples checked per cycle: ~6 µs, so a 400 ms move is checked in 25 ms without the
 /// cycle overrunning.
 constexpr int kCheckSamplesPerCycle = 16;
+/// An excitation's period is checked at up to 8192 samples: 64 a cycle (~25 µs of the 500 µs
+/// period) answer in about 65 ms, which a console waiting for the reply does not feel.
+constexpr int kExcitationSamplesPerCycle = 64;
 
 bool finite(const double* values, int count) {
   for (int i = 0; i < count; ++i)
@@ -153,7 +156,8 @@ void ArchiMachine::advanceCheck(std::int64_t now_ns) {
   // nor for whoever claims the slot next.
   if (!clientAlive(pending_client_, pending_generation_, now_ns))
     return cancelPending("its client went away while it was checked");
-  if (!checker_.advance(kCheckSamplesPerCycle)) return;
+  if (!checker_.advance(pending_excitation_ ? kExcitationSamplesPerCycle : kCheckSamplesPerCycle))
+    return;
   Reply reply{};
   reply.command_id = pending_id_;
   reply.cycle = cycleCount();

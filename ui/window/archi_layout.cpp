@@ -8,6 +8,7 @@
 #include "connection/rt_connection.hpp"
 #include "model/telemetry_model.hpp"
 #include "panels/comparison_panel.hpp"
+#include "panels/identify_panel.hpp"
 #include "panels/jog_panel.hpp"
 #include "panels/machine_panel.hpp"
 #include "panels/program_panel.hpp"
@@ -123,6 +124,9 @@ ConsoleParts layOutArchiConsole(QMainWindow& window, RtConnection& rt, Telemetry
   QDockWidget* program_dock = addDock(&window, "Program", p.program, Qt::RightDockWidgetArea);
   window.tabifyDockWidget(comparison_dock, program_dock);
   QObject::connect(p.program, &ProgramPanel::pathChanged, view, &MechanismView::setProgramPath);
+  p.identify = new IdentifyPanel(rt, telemetry, link::RobotKind::kArchi, &window);
+  window.tabifyDockWidget(program_dock, addDock(&window, "Identify", p.identify,
+                                                Qt::RightDockWidgetArea, Scroll::kVertical));
   p.plots_dock->raise();
   return p;
 }

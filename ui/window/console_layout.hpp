@@ -19,6 +19,7 @@ namespace nacelle::ui {
 class ComparisonPanel;
 class DextarPanel;
 class FiveBarView;
+class IdentifyPanel;
 class JogPanel;
 class LivePlot;
 class MachinePanel;
@@ -43,6 +44,7 @@ struct ConsoleParts {
   ComparisonPanel* comparison = nullptr;  ///< ARCHI
   DextarPanel* dextar = nullptr;          ///< DexTAR
   ProgramPanel* program = nullptr;        ///< DexTAR only with its identified model
+  IdentifyPanel* identify = nullptr;
   QDockWidget* plots_dock = nullptr;
   TelemetryPlots* plots = nullptr;
   /// DexTAR: forces holds the torques, errors the joint errors.

@@ -8,6 +8,7 @@
 #include "connection/rt_connection.hpp"
 #include "model/telemetry_model.hpp"
 #include "panels/dextar_panel.hpp"
+#include "panels/identify_panel.hpp"
 #include "panels/jog_panel.hpp"
 #include "panels/machine_panel.hpp"
 #include "panels/program_panel.hpp"
@@ -101,8 +102,11 @@ ConsoleParts layOutDextarConsole(QMainWindow& window, RtConnection& rt, Telemetr
     feedProgramPanel(p.program, telemetry);
     window.tabifyDockWidget(p.plots_dock,
                             addDock(&window, "Program", p.program, Qt::RightDockWidgetArea));
-    p.plots_dock->raise();
   }
+  p.identify = new IdentifyPanel(rt, telemetry, link::RobotKind::kDextar, &window);
+  window.tabifyDockWidget(p.plots_dock, addDock(&window, "Identify", p.identify,
+                                                Qt::RightDockWidgetArea, Scroll::kVertical));
+  p.plots_dock->raise();
   return p;
 }
 

@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// An excitation through a machine's link, for whichever client runs it (nacelle-ctl, the
+// console): the commands that send and start it, and its run as the telemetry shows it (every
+// cycle with excitation_period set) in the identification's terms (time from the cycles, the
+// encoders' readings, the commands sent) and as CSV, kept as it came before anything refuses it.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "identification/archi_identification.hpp"
+#include "identification/five_bar_identification.hpp"
+#include "link/link_layout.hpp"
+#include "trajectory/excitation.hpp"
+
+namespace nacelle::identify {
+
+/// The duration (s) of a slow quintic from `from` to `to` (x, y, θ) at a mean `speed` (m/s of
+/// the centre, and 10 rad/s of turn per m/s): a quintic peaks at 1.875 times its mean speed.
+double approachDuration(const double* from, const double* to, double speed);
+
+/// A kExcitationSeries command per coordinate (a row of `a`, `b`), then the kExcite that runs
+/// them from `start` (x, y, θ; DexTAR θ 0).
+std::vector<link::Command> excitationCommands(const trajectory::FourierCoefficients& a,
+                                              const trajectory::FourierCoefficients& b,
+                                              const double (&start)[3], double period, int periods);
+
+/// Empty if the cycles follow each other without a gap; else what is wrong ("a gap after
+/// cycle 1234"). `what`: "the excitation".
+std::string recordingGap(const std::vector<link::TelemetrySample>& samples,
+                         const std::string& what);
+
+/// `period`: the machine's control period (s).
+identification::ArchiRecording archiRecording(const std::vector<link::TelemetrySample>& samples,
+                                              double period);
+identification::FiveBarRecording fiveBarRecording(const std::vector<link::TelemetrySample>& samples,
+                                                  double period);
+
+/// time_s, q1..qN, applied1..appliedN, cycle, excitation_period; `drives` 4 (ARCHI) or 2.
+/// False if the file cannot be written.
+bool saveRecordingCsv(const std::filesystem::path& file,
+                      const std::vector<link::TelemetrySample>& samples, int drives);
+
+}  // namespace nacelle::identify

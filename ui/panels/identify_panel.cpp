@@ -1,0 +1,269 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "panels/identify_panel.hpp"
+
+#include <qcustomplot.h>
+#include <QComboBox>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QVBoxLayout>
+#include <cmath>
+
+#include "connection/rt_connection.hpp"
+#include "model/identification_runner.hpp"
+#include "plots/plot_style.hpp"
+#include "widgets/message_line.hpp"
+#include "window/question.hpp"
+#include "window/save_dialog.hpp"
+
+namespace nacelle::ui {
+namespace {
+
+QString number(double v) {
+  return QString::number(v, 'g', 5);
+}
+
+}  // namespace
+
+IdentifyPanel::IdentifyPanel(RtConnection& rt, TelemetryModel& telemetry, link::RobotKind robot,
+                             QWidget* parent)
+    : QWidget(parent),
+      rt_(rt),
+      runner_(new IdentificationRunner(rt, telemetry, robot, this)),
+      robot_(robot) {
+  const bool dextar = robot == link::RobotKind::kDextar;
+  auto* layout = new QVBoxLayout(this);
+  auto* intro = new QLabel(
+      "The robot's masses and friction from its own motion: an excitation, then a validation "
+      "run the fit never sees. The robot moves: Abort or E-STOP stop it.",
+      this);
+  intro->setWordWrap(true);
+  layout->addWidget(intro);
+
+  auto* form = new QFormLayout;
+  seed_ = new QSpinBox(this);
+  seed_->setRange(1, 9999);
+  seed_->setValue(1);
+  seed_->setToolTip("The same seed designs the same excitation");
+  periods_ = new QSpinBox(this);
+  periods_->setRange(1, 100);
+  periods_->setValue(dextar ? 10 : 4);
+  periods_->setToolTip(dextar ? "Periods of 1 s: more average the noise"
+                              : "Periods of 5 s: more average the noise");
+  validation_periods_ = new QSpinBox(this);
+  validation_periods_->setRange(1, 100);
+  validation_periods_->setValue(dextar ? 5 : 2);
+  form->addRow("Seed", seed_);
+  form->addRow(dextar ? "Excitation periods (1 s)" : "Excitation periods (5 s)", periods_);
+  form->addRow(dextar ? "Validation periods (0.8 s)" : "Validation periods (3.7 s)",
+               validation_periods_);
+  layout->addLayout(form);
+
+  auto* buttons = new QHBoxLayout;
+  design_ = new QPushButton("Design", this);
+  design_->setToolTip("Design the excitation and the validation run within the robot's limits");
+  run_ = new QPushButton("Run", this);
+  run_->setToolTip("Move to the excitation's start, run it, then the validation run (enabled)");
+  abort_ = new QPushButton("Abort", this);
+  abort_->setToolTip("Stop the run on its path: nothing is identified from it");
+  save_ = new QPushButton("Save as robot config…", this);
+  save_->setToolTip(
+      "Write a robot config with the identified values (source: identified, the nominal kept "
+      "beside), and its report");
+  for (QPushButton* b : {design_, run_, abort_, save_}) buttons->addWidget(b);
+  buttons->addStretch();
+  layout->addLayout(buttons);
+  message_ = new MessageLine(2, this);
+  layout->addWidget(message_);
+
+  table_ = new QTableWidget(0, 5, this);
+  table_->setObjectName("identify-table");
+  table_->setHorizontalHeaderLabels({"parameter", "nominal", "identified", "%σ", "base"});
+  table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  table_->horizontalHeader()->setStretchLastSection(true);
+  table_->verticalHeader()->setVisible(false);
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->setMinimumHeight(140);
+  layout->addWidget(table_, 1);
+
+  channel_ = new QComboBox(this);
+  channel_->setToolTip("Which of the validation run's model-side forces to show");
+  layout->addWidget(channel_);
+  figure_ = new QCustomPlot(this);
+  figure_->setMinimumHeight(150);
+  figure_->setBackground(kPlotBackground);
+  for (QCPAxis* axis : {figure_->xAxis, figure_->yAxis}) styleAxis(axis);
+  figure_->legend->setVisible(true);
+  figure_->legend->setBrush(QColor(30, 32, 36, 200));
+  figure_->legend->setTextColor(kPlotForeground);
+  figure_->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignLeft | Qt::AlignTop);
+  layout->addWidget(figure_, 1);
+
+  connect(design_, &QPushButton::clicked, this, [this] {
+    runner_->design(static_cast<unsigned>(seed_->value()), periods_->value(),
+                    validation_periods_->value());
+  });
+  connect(run_, &QPushButton::clicked, this, [this] { runner_->run(); });
+  connect(abort_, &QPushButton::clicked, runner_, &IdentificationRunner::abort);
+  connect(save_, &QPushButton::clicked, this, &IdentifyPanel::askSave);
+  connect(channel_, &QComboBox::currentIndexChanged, this, &IdentifyPanel::showChannel);
+  connect(runner_, &IdentificationRunner::stateChanged, this, [this] {
+    const IdentificationRunner::State s = runner_->state();
+    if (s == IdentificationRunner::State::kDesigned) showDesign();
+    if (s == IdentificationRunner::State::kDone) showResult();
+    refresh();
+  });
+  connect(runner_, &IdentificationRunner::progress, this, &IdentifyPanel::refresh);
+  connect(&rt_, &RtConnection::statusUpdated, this, &IdentifyPanel::refresh);
+  refresh();
+}
+
+QString IdentifyPanel::message() const {
+  return runner_->message();
+}
+
+void IdentifyPanel::refresh() {
+  using State = IdentificationRunner::State;
+  const State s = runner_->state();
+  const bool busy = s == State::kDesigning || s == State::kRunning || s == State::kSolving;
+  const bool enabled = rt_.connected() && rt_.status().state == link::MachineState::kEnabled;
+  design_->setEnabled(!busy);
+  run_->setEnabled(!busy && runner_->runSeconds() > 0.0 && enabled);
+  run_->setToolTip(enabled ? "Move to the excitation's start, run it, then the validation run"
+                           : "Enable the robot first");
+  abort_->setEnabled(s == State::kRunning);
+  save_->setEnabled(s == State::kDone);
+  seed_->setEnabled(!busy);
+  periods_->setEnabled(!busy);
+  validation_periods_->setEnabled(!busy);
+  if (message_->property("shown").toString() != runner_->message()) {
+    message_->setProperty("shown", runner_->message());
+    message_->setText(runner_->message());
+    message_->setTone(s == State::kFailed ? MessageLine::Tone::kError
+                      : s == State::kDone ? MessageLine::Tone::kGood
+                                          : MessageLine::Tone::kPlain);
+  }
+}
+
+void IdentifyPanel::showDesign() {
+  // The preview: where the excitation takes the robot over one period, from its start.
+  channel_->clear();
+  channel_->setEnabled(false);
+  figure_->clearGraphs();
+  const auto& path = runner_->previewPath();
+  QVector<double> t, x, y;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    t.push_back(static_cast<double>(i) / static_cast<double>(path.size() - 1));
+    x.push_back(1e3 * (path[i].first - path.front().first));
+    y.push_back(1e3 * (path[i].second - path.front().second));
+  }
+  const QColor colours[2] = {QColor(79, 195, 247), QColor(239, 83, 80)};
+  const QVector<double>* values[2] = {&x, &y};
+  const char* names[2] = {"x from the start", "y from the start"};
+  for (int k = 0; k < 2; ++k) {
+    QCPGraph* g = figure_->addGraph();
+    g->setName(names[k]);
+    g->setPen(QPen(colours[k], 1.5));
+    g->setData(t, *values[k]);
+  }
+  figure_->xAxis->setLabel("one period of the designed excitation (share of the period)");
+  figure_->yAxis->setLabel("mm");
+  figure_->rescaleAxes();
+  figure_->replot();
+  table_->setRowCount(0);
+}
+
+void IdentifyPanel::showResult() {
+  const identify::Solved* solved = runner_->solved();
+  if (!solved) return;
+  table_->setRowCount(0);
+  for (const identify::IdentifiedKey& k : solved->keys) {
+    const std::size_t n = std::max<std::size_t>(1, k.nominal.size());
+    for (std::size_t i = 0; i < n; ++i) {
+      const int row = table_->rowCount();
+      table_->insertRow(row);
+      const QString name = QString::fromStdString(k.key) +
+                           (k.per_drive ? QString("[%1]").arg(i + 1) : QString()) + " (" +
+                           QString::fromStdString(k.unit) + ")";
+      const bool identified = i < k.identified.size();
+      const bool base = i < k.base.size() && k.base[i];
+      const QString cells[5] = {
+          name, i < k.nominal.size() ? number(k.nominal[i]) : QString(),
+          identified ? number(k.identified[i]) : QString("not identified: kept"),
+          identified && i < k.sigma_percent.size() && std::isfinite(k.sigma_percent[i])
+              ? QString::number(k.sigma_percent[i], 'f', 2)
+              : QString("—"),
+          base ? QString("base") : QString("not base")};
+      for (int c = 0; c < 5; ++c) table_->setItem(row, c, new QTableWidgetItem(cells[c]));
+    }
+  }
+  channel_->blockSignals(true);
+  channel_->clear();
+  for (const std::string& c : solved->channels) channel_->addItem(QString::fromStdString(c));
+  channel_->blockSignals(false);
+  channel_->setEnabled(true);
+  showChannel(0);
+}
+
+void IdentifyPanel::showChannel(int channel) {
+  const identify::Solved* solved = runner_->solved();
+  if (!solved || channel < 0 || channel >= static_cast<int>(solved->measured.size())) return;
+  figure_->clearGraphs();
+  const auto& measured = solved->measured[static_cast<std::size_t>(channel)];
+  const auto& predicted = solved->predicted[static_cast<std::size_t>(channel)];
+  QVector<double> n, m, p;
+  for (std::size_t i = 0; i < measured.size(); ++i) {
+    n.push_back(static_cast<double>(i));
+    m.push_back(measured[i]);
+    p.push_back(predicted[i]);
+  }
+  QCPGraph* g = figure_->addGraph();
+  g->setName("measured");
+  g->setPen(QPen(kPlotForeground, 1.5));
+  g->setData(n, m);
+  g = figure_->addGraph();
+  g->setName(QString("predicted by the identified model (%1 % RMS error)")
+                 .arg(solved->validation_error, 0, 'f', 2));
+  g->setPen(QPen(QColor(255, 167, 38), 1.5, Qt::DashLine));
+  g->setData(n, p);
+  figure_->xAxis->setLabel("validation run, equation (filtered, decimated)");
+  figure_->yAxis->setLabel(
+      QString::fromStdString(solved->channels[static_cast<std::size_t>(channel)]));
+  figure_->rescaleAxes();
+  figure_->replot();
+}
+
+bool IdentifyPanel::saveTo(const QString& file) {
+  QString why;
+  if (!runner_->save(file, &why)) {
+    message_->setText("not saved: " + why);
+    message_->setTone(MessageLine::Tone::kError);
+    return false;
+  }
+  message_->setText("saved " + file + " (and its .report.json)");
+  message_->setTone(MessageLine::Tone::kGood);
+  return true;
+}
+
+void IdentifyPanel::askSave() {
+  askSaveFile(
+      this, "Save the identified robot config",
+      robot_ == link::RobotKind::kDextar ? "dextar-identified.yaml" : "archi-identified.yaml",
+      "Robot config (*.yaml)", [this](const QString& file) {
+        if (!saveTo(file) || !rt_.startedRt()) return;
+        askQuestion(
+            this, "identify-restart", "Restart nacelle-rt",
+            "Restart nacelle-rt on " + file + "? The robot's drives go off while it restarts.",
+            [this, file](bool yes) {
+              if (!yes) return;
+              rt_.setConfig(file);
+              rt_.restart();
+            });
+      });
+}
+
+}  // namespace nacelle::ui
