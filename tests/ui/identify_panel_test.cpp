@@ -96,10 +96,10 @@ TEST_F(IdentifyPanelTest, DesignsRunsAndShowsTheTruthRecoveredThenSavesALoadable
   ASSERT_EQ(panel_->runner().state(), State::kDone) << panel_->message().toStdString();
   EXPECT_EQ(panel_->table()->rowCount(), 15)
       << "4 carriages, nacelle, inertia, arm, 4 + 4 frictions";
-  EXPECT_NEAR(identified("masses.nacelle_mass"), 1.6, 0.02 * 1.6);
+  EXPECT_NEAR(identified("nacelle_mass"), 1.6, 0.02 * 1.6);
   const double coulomb[4] = {5.5, 6.8, 6.2, 5.0};
   for (int i = 0; i < 4; ++i)
-    EXPECT_NEAR(identified(QString("friction.coulomb[%1]").arg(i + 1)), coulomb[i],
+    EXPECT_NEAR(identified(QString("coulomb[%1]").arg(i + 1)), coulomb[i],
                 0.02 * coulomb[i])
         << i;
   EXPECT_NE(panel_->table()->item(0, 4)->text(), "");

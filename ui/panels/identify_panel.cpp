@@ -3,12 +3,12 @@
 
 #include <qcustomplot.h>
 #include <QComboBox>
-#include <QFormLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
 #include <QPushButton>
 #include <QSpinBox>
+#include <QSplitter>
 #include <QTableWidget>
 #include <QVBoxLayout>
 #include <cmath>
@@ -38,13 +38,14 @@ IdentifyPanel::IdentifyPanel(RtConnection& rt, TelemetryModel& telemetry, link::
   const bool dextar = robot == link::RobotKind::kDextar;
   auto* layout = new QVBoxLayout(this);
   auto* intro = new QLabel(
-      "The robot's masses and friction from its own motion: an excitation, then a validation "
-      "run the fit never sees. The robot moves: Abort or E-STOP stop it.",
+      "Masses and friction from the robot's own motion, checked on a run the fit never sees. "
+      "The robot moves: Abort or E-STOP stop it.",
       this);
   intro->setWordWrap(true);
   layout->addWidget(intro);
 
-  auto* form = new QFormLayout;
+  // One line of settings: the panel shares its column with the plots' tabs.
+  auto* settings = new QHBoxLayout;
   seed_ = new QSpinBox(this);
   seed_->setRange(1, 9999);
   seed_->setValue(1);
@@ -52,16 +53,21 @@ IdentifyPanel::IdentifyPanel(RtConnection& rt, TelemetryModel& telemetry, link::
   periods_ = new QSpinBox(this);
   periods_->setRange(1, 100);
   periods_->setValue(dextar ? 10 : 4);
-  periods_->setToolTip(dextar ? "Periods of 1 s: more average the noise"
-                              : "Periods of 5 s: more average the noise");
+  periods_->setSuffix(dextar ? " × 1 s" : " × 5 s");
+  periods_->setToolTip("Periods of the excitation: more average the noise");
   validation_periods_ = new QSpinBox(this);
   validation_periods_->setRange(1, 100);
   validation_periods_->setValue(dextar ? 5 : 2);
-  form->addRow("Seed", seed_);
-  form->addRow(dextar ? "Excitation periods (1 s)" : "Excitation periods (5 s)", periods_);
-  form->addRow(dextar ? "Validation periods (0.8 s)" : "Validation periods (3.7 s)",
-               validation_periods_);
-  layout->addLayout(form);
+  validation_periods_->setSuffix(dextar ? " × 0.8 s" : " × 3.7 s");
+  validation_periods_->setToolTip("Periods of the validation run, which the fit never sees");
+  settings->addWidget(new QLabel("Seed", this));
+  settings->addWidget(seed_);
+  settings->addWidget(new QLabel("Excitation", this));
+  settings->addWidget(periods_);
+  settings->addWidget(new QLabel("Validation", this));
+  settings->addWidget(validation_periods_);
+  settings->addStretch();
+  layout->addLayout(settings);
 
   auto* buttons = new QHBoxLayout;
   design_ = new QPushButton("Design", this);
@@ -87,21 +93,34 @@ IdentifyPanel::IdentifyPanel(RtConnection& rt, TelemetryModel& telemetry, link::
   table_->horizontalHeader()->setStretchLastSection(true);
   table_->verticalHeader()->setVisible(false);
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  table_->setMinimumHeight(140);
-  layout->addWidget(table_, 1);
+  table_->setMinimumHeight(90);
+  table_->verticalHeader()->setDefaultSectionSize(table_->fontMetrics().height() + 6);
+  table_->hide();  // until there is something to show: the preview has the room
 
   channel_ = new QComboBox(this);
   channel_->setToolTip("Which of the validation run's model-side forces to show");
-  layout->addWidget(channel_);
+  channel_->hide();
   figure_ = new QCustomPlot(this);
-  figure_->setMinimumHeight(150);
+  figure_->setMinimumHeight(120);
   figure_->setBackground(kPlotBackground);
   for (QCPAxis* axis : {figure_->xAxis, figure_->yAxis}) styleAxis(axis);
   figure_->legend->setVisible(true);
-  figure_->legend->setBrush(QColor(30, 32, 36, 200));
+  figure_->legend->setBrush(QColor(30, 32, 36, 150));
   figure_->legend->setTextColor(kPlotForeground);
-  figure_->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignLeft | Qt::AlignTop);
-  layout->addWidget(figure_, 1);
+  figure_->legend->setFont(QFont(font().family(), 8));
+  figure_->legend->setVisible(false);  // until Design gives it something to name
+  figure_->xAxis->setLabel("Design shows the excitation's path here");
+  figure_->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignRight | Qt::AlignTop);
+  auto* lower = new QWidget(this);
+  auto* lower_layout = new QVBoxLayout(lower);
+  lower_layout->setContentsMargins(0, 0, 0, 0);
+  lower_layout->addWidget(channel_);
+  lower_layout->addWidget(figure_, 1);
+  auto* split = new QSplitter(Qt::Vertical, this);
+  split->addWidget(table_);
+  split->addWidget(lower);
+  split->setChildrenCollapsible(false);
+  layout->addWidget(split, 1);
 
   connect(design_, &QPushButton::clicked, this, [this] {
     runner_->design(static_cast<unsigned>(seed_->value()), periods_->value(),
@@ -170,11 +189,17 @@ void IdentifyPanel::showDesign() {
     g->setPen(QPen(colours[k], 1.5));
     g->setData(t, *values[k]);
   }
+  figure_->legend->setVisible(true);
   figure_->xAxis->setLabel("one period of the designed excitation (share of the period)");
   figure_->yAxis->setLabel("mm");
   figure_->rescaleAxes();
   figure_->replot();
   table_->setRowCount(0);
+  table_->hide();
+  channel_->hide();
+  std::vector<QPointF> points;
+  for (const auto& p : path) points.emplace_back(p.first, p.second);
+  emit pathChanged(points, -1);
 }
 
 void IdentifyPanel::showResult() {
@@ -186,7 +211,10 @@ void IdentifyPanel::showResult() {
     for (std::size_t i = 0; i < n; ++i) {
       const int row = table_->rowCount();
       table_->insertRow(row);
-      const QString name = QString::fromStdString(k.key) +
+      // The key without its section ("masses.", "friction.", "model."): the column fits the
+      // panel; the tooltip has the config's whole key.
+      const QString key = QString::fromStdString(k.key);
+      const QString name = key.section('.', 1) +
                            (k.per_drive ? QString("[%1]").arg(i + 1) : QString()) + " (" +
                            QString::fromStdString(k.unit) + ")";
       const bool identified = i < k.identified.size();
@@ -199,6 +227,7 @@ void IdentifyPanel::showResult() {
               : QString("—"),
           base ? QString("base") : QString("not base")};
       for (int c = 0; c < 5; ++c) table_->setItem(row, c, new QTableWidgetItem(cells[c]));
+      table_->item(row, 0)->setToolTip(key + " in the robot config");
     }
   }
   channel_->blockSignals(true);
@@ -206,6 +235,8 @@ void IdentifyPanel::showResult() {
   for (const std::string& c : solved->channels) channel_->addItem(QString::fromStdString(c));
   channel_->blockSignals(false);
   channel_->setEnabled(true);
+  table_->show();
+  channel_->show();
   showChannel(0);
 }
 
@@ -222,12 +253,12 @@ void IdentifyPanel::showChannel(int channel) {
     p.push_back(predicted[i]);
   }
   QCPGraph* g = figure_->addGraph();
+  // Measured wide and under, predicted thin and dashed on top: where they agree both show.
   g->setName("measured");
-  g->setPen(QPen(kPlotForeground, 1.5));
+  g->setPen(QPen(QColor(120, 144, 156), 4.0));
   g->setData(n, m);
   g = figure_->addGraph();
-  g->setName(QString("predicted by the identified model (%1 % RMS error)")
-                 .arg(solved->validation_error, 0, 'f', 2));
+  g->setName("predicted (identified model)");
   g->setPen(QPen(QColor(255, 167, 38), 1.5, Qt::DashLine));
   g->setData(n, p);
   figure_->xAxis->setLabel("validation run, equation (filtered, decimated)");

@@ -7,7 +7,9 @@
 // and predicted forces, and Save as a robot config, which offers to restart nacelle-rt on it.
 // GUI thread.
 
+#include <QPointF>
 #include <QWidget>
+#include <vector>
 
 #include "link/link_layout.hpp"
 
@@ -37,6 +39,10 @@ class IdentifyPanel : public QWidget {
   QString message() const;
   /// Writes the identified config (and FILE.report.json); false with the reason shown.
   bool saveTo(const QString& file);
+
+ signals:
+  /// The designed excitation's path over a period (x, y in m), for the robot's drawing.
+  void pathChanged(const std::vector<QPointF>& points, int current);
 
  private:
   void refresh();

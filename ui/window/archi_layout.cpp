@@ -125,6 +125,7 @@ ConsoleParts layOutArchiConsole(QMainWindow& window, RtConnection& rt, Telemetry
   window.tabifyDockWidget(comparison_dock, program_dock);
   QObject::connect(p.program, &ProgramPanel::pathChanged, view, &MechanismView::setProgramPath);
   p.identify = new IdentifyPanel(rt, telemetry, link::RobotKind::kArchi, &window);
+  QObject::connect(p.identify, &IdentifyPanel::pathChanged, view, &MechanismView::setProgramPath);
   window.tabifyDockWidget(program_dock, addDock(&window, "Identify", p.identify,
                                                 Qt::RightDockWidgetArea, Scroll::kVertical));
   p.plots_dock->raise();
