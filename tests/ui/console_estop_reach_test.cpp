@@ -159,6 +159,9 @@ TEST_P(EstopInReach, EveryComboBoxsPopUpLeavesItInReach) {
   const QList<QComboBox*> combos = window_->findChildren<QComboBox*>();
   ASSERT_GE(combos.size(), 4) << "the trajectory's and the comparison's";
   for (QComboBox* combo : combos) {
+    // Hidden by its own panel until it has something to offer (Identify's channel, before a
+    // result): no operator can open it.
+    if (combo->isHidden()) continue;
     const std::string what = "the pop-up of " + panelTitle(combo).toStdString() + "'s " +
                              combo->currentText().toStdString();
     for (QWidget* p = combo; p != nullptr; p = p->parentWidget())
