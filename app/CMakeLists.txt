@@ -13,7 +13,8 @@ target_link_libraries(nacelle_program_report PUBLIC nacelle::program nlohmann_js
 # nacelle-ctl identify through a running machine).
 add_library(nacelle_identify STATIC common/identification_output.cpp
                                     common/identification_pipeline.cpp
-                                    common/machine_excitation.cpp)
+                                    common/machine_excitation.cpp
+                                    common/excitation_file.cpp)
 target_include_directories(nacelle_identify PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle_identify PUBLIC nacelle::identification nacelle::plant nacelle::config
                                               nacelle::link
@@ -47,6 +48,7 @@ add_executable(nacelle-sim
   sim/calibrate_commands.cpp
   sim/identify_commands.cpp
   sim/dextar_identify.cpp
+  sim/identify_steps.cpp
 )
 target_include_directories(nacelle-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle-sim PRIVATE nacelle::core nacelle::calibration nacelle::config

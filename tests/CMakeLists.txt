@@ -86,10 +86,8 @@ nacelle_unit_test(five_bar_controller_test unit/five_bar_controller_test.cpp)
 nacelle_unit_test(dextar_crossing_test unit/dextar_crossing_test.cpp)
 
 # nacelle-rt's machine on virtual time.
-nacelle_unit_test(archi_machine_test rt/archi_machine_test.cpp)
-target_link_libraries(archi_machine_test PRIVATE nacelle::rt)
-nacelle_unit_test(excitation_machine_test rt/excitation_machine_test.cpp)
-target_link_libraries(excitation_machine_test PRIVATE nacelle::rt nacelle::link)
+nacelle_unit_test(archi_machine_test rt/archi_machine_test.cpp rt/excitation_machine_test.cpp)
+target_link_libraries(archi_machine_test PRIVATE nacelle::rt nacelle::link)
 nacelle_unit_test(archi_safety_test rt/archi_safety_test.cpp)
 target_link_libraries(archi_safety_test PRIVATE nacelle::rt)
 nacelle_unit_test(amplifier_handshake_test rt/amplifier_handshake_test.cpp)
@@ -151,12 +149,13 @@ target_compile_definitions(rt_safety_test PRIVATE NACELLE_SOURCE_DIR="${PROJECT_
 nacelle_rt_test(rt_clients_test integration/rt_clients_test.cpp)
 nacelle_rt_test(rt_hostile_test integration/rt_hostile_test.cpp)
 nacelle_rt_test(rt_hostile_file_test integration/rt_hostile_file_test.cpp)
-nacelle_rt_test(identify_ctl_test integration/identify_ctl_test.cpp)
-target_link_libraries(identify_ctl_test PRIVATE nacelle::config nlohmann_json::nlohmann_json)
-target_compile_definitions(identify_ctl_test PRIVATE NACELLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-nacelle_rt_test(calibrate_ctl_test integration/calibrate_ctl_test.cpp)
-target_link_libraries(calibrate_ctl_test PRIVATE nlohmann_json::nlohmann_json)
-target_compile_definitions(calibrate_ctl_test PRIVATE NACELLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# nacelle-ctl calibrate and identify through a running machine: one executable.
+nacelle_rt_test(calibrate_ctl_test integration/calibrate_ctl_test.cpp
+                                   integration/identify_ctl_test.cpp)
+target_link_libraries(calibrate_ctl_test PRIVATE nacelle::config nlohmann_json::nlohmann_json)
+target_compile_definitions(calibrate_ctl_test PRIVATE NACELLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                      NACELLE_SIM_PATH="$<TARGET_FILE:nacelle-sim>")
+add_dependencies(calibrate_ctl_test nacelle-sim)
 nacelle_unit_test(program_ctl_test integration/program_ctl_test.cpp)
 target_link_libraries(program_ctl_test PRIVATE nacelle::link nlohmann_json::nlohmann_json)
 target_compile_definitions(program_ctl_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
@@ -226,10 +225,10 @@ endfunction()
 
 nacelle_console_test(main_window_test ui/main_window_test.cpp)
 # Trajectory programs in the console.
-nacelle_console_test(program_panel_test ui/program_panel_test.cpp)
-# Identification from the console.
-nacelle_console_test(identify_panel_test ui/identify_panel_test.cpp)
-target_compile_definitions(identify_panel_test PRIVATE NACELLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Trajectory programs and identification in the console (the right column's tabs): one
+# executable.
+nacelle_console_test(program_panel_test ui/program_panel_test.cpp ui/identify_panel_test.cpp)
+target_compile_definitions(program_panel_test PRIVATE NACELLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The live plots' data model and decimation.
 nacelle_console_test(column_envelope_test ui/column_envelope_test.cpp)
 # The live plots' layout, gestures and cost (no nacelle-rt).

@@ -36,6 +36,17 @@ template <class Options, class Designer>
 auto design(const IdentifyRun& run, bool validation, Options options, const Designer& designer) {
   const int periods = validation ? run.validation_periods : run.periods;
   if (periods > 0) options.periods = periods;
+  // A recording shorter than this is refused after the run: say so before anything moves.
+  constexpr double kShortest = 2.0;
+  if (options.period * options.periods < kShortest) {
+    char text[160];
+    std::snprintf(text, sizeof text,
+                  "the %s would last %.1f s (%d periods of %g s): a recording needs %g s at "
+                  "least; ask for more periods",
+                  validation ? "validation run" : "excitation", options.period * options.periods,
+                  options.periods, options.period, kShortest);
+    throw CannotIdentify(text);
+  }
   const auto result = designer(options, validation ? run.seed + 7919u : run.seed);
   if (!validation)
     admit(result, "excitation");

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 
 namespace nacelle::identify {
@@ -81,22 +82,76 @@ bool saveRecordingCsv(const std::filesystem::path& file,
   csv << "time_s";
   for (int i = 1; i <= drives; ++i) csv << ",q" << i;
   for (int i = 1; i <= drives; ++i) csv << ",applied" << i;
-  csv << ",cycle,excitation_period\n";
+  csv << ",cycle,excitation_period,assembly_mode\n";
   char number[32];
   for (const link::TelemetrySample& s : samples) {
     std::snprintf(number, sizeof number, "%.6f", s.time);
     csv << number;
     for (int i = 0; i < drives; ++i) {
-      std::snprintf(number, sizeof number, ",%.12g", s.q[i]);
+      std::snprintf(number, sizeof number, ",%.17g", s.q[i]);
       csv << number;
     }
     for (int i = 0; i < drives; ++i) {
-      std::snprintf(number, sizeof number, ",%.12g", s.applied[i]);
+      std::snprintf(number, sizeof number, ",%.17g", s.applied[i]);
       csv << number;
     }
-    csv << ',' << s.cycle << ',' << s.excitation_period << '\n';
+    csv << ',' << s.cycle << ',' << s.excitation_period << ',' << s.assembly_mode << '\n';
   }
   return static_cast<bool>(csv);
+}
+
+std::vector<link::TelemetrySample> readRecordingCsv(const std::filesystem::path& file, int drives,
+                                                    std::string& why) {
+  std::ifstream csv(file);
+  if (!csv) {
+    why = file.string() + ": cannot be read";
+    return {};
+  }
+  std::string expected = "time_s";
+  for (int i = 1; i <= drives; ++i) expected += ",q" + std::to_string(i);
+  for (int i = 1; i <= drives; ++i) expected += ",applied" + std::to_string(i);
+  expected += ",cycle,excitation_period,assembly_mode";
+  std::string line;
+  if (!std::getline(csv, line) || line != expected) {
+    why =
+        file.string() + ": not a recording of this robot (its first line must be " + expected + ")";
+    return {};
+  }
+  std::vector<link::TelemetrySample> samples;
+  const std::size_t columns = 1 + 2 * static_cast<std::size_t>(drives) + 3;
+  for (int number = 2; std::getline(csv, line); ++number) {
+    if (line.empty()) continue;
+    std::vector<double> v;
+    const char* p = line.c_str();
+    char* end = nullptr;
+    while (true) {
+      const double x = std::strtod(p, &end);
+      if (end == p) break;
+      v.push_back(x);
+      p = end;
+      if (*p != ',') break;
+      ++p;
+    }
+    bool finite = *p == '\0' && v.size() == columns;
+    for (double x : v) finite = finite && std::isfinite(x);
+    if (!finite) {
+      why = file.string() + ": line " + std::to_string(number) + " is not " +
+            std::to_string(columns) + " finite numbers";
+      return {};
+    }
+    link::TelemetrySample s{};
+    s.time = v[0];
+    for (int i = 0; i < drives; ++i) {
+      s.q[i] = v[static_cast<std::size_t>(1 + i)];
+      s.applied[i] = v[static_cast<std::size_t>(1 + drives + i)];
+    }
+    s.cycle = static_cast<std::uint64_t>(v[columns - 3]);
+    s.excitation_period = static_cast<std::uint32_t>(v[columns - 2]);
+    s.assembly_mode = static_cast<std::int32_t>(v[columns - 1]);
+    samples.push_back(s);
+  }
+  if (samples.empty()) why = file.string() + ": no samples";
+  return samples;
 }
 
 }  // namespace nacelle::identify

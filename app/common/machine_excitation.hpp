@@ -37,9 +37,15 @@ identification::ArchiRecording archiRecording(const std::vector<link::TelemetryS
 identification::FiveBarRecording fiveBarRecording(const std::vector<link::TelemetrySample>& samples,
                                                   double period);
 
-/// time_s, q1..qN, applied1..appliedN, cycle, excitation_period; `drives` 4 (ARCHI) or 2.
-/// False if the file cannot be written.
+/// time_s, q1..qN, applied1..appliedN, cycle, excitation_period, assembly_mode; `drives` 4
+/// (ARCHI) or 2. False if the file cannot be written.
 bool saveRecordingCsv(const std::filesystem::path& file,
                       const std::vector<link::TelemetrySample>& samples, int drives);
+
+/// A recording saveRecordingCsv wrote, back as samples (time, q, applied, cycle,
+/// excitation_period, assembly_mode); empty with the reason in `why` (file and line) when it
+/// cannot be read, has another robot's columns, or a value that is not a finite number.
+std::vector<link::TelemetrySample> readRecordingCsv(const std::filesystem::path& file, int drives,
+                                                    std::string& why);
 
 }  // namespace nacelle::identify

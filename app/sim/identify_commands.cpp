@@ -12,6 +12,7 @@
 #include "experiment/archi_calibration_run.hpp"
 #include "experiment/archi_identification_run.hpp"
 #include "sim/dextar_identify.hpp"
+#include "sim/identify_steps.hpp"
 #include "sim/number_list.hpp"
 #include "sim/output_options.hpp"
 #include "sim/robot_options.hpp"
@@ -124,10 +125,18 @@ void addIdentifyCommands(CLI::App& app) {
       "run it and a validation run on the simulated plant, write DIR/identified.yaml and "
       "DIR/report.json");
   addRobotOptions(*c, o->robot);
-  c->add_option("--out", o->out, "Folder for identified.yaml and report.json")->required();
+  c->add_option("--out", o->out,
+                "Folder for identified.yaml and report.json (required without a step)");
   c->add_option("--seed", o->seed, "Seed of the excitation's design (the same seed, the same run)")
       ->default_val(1u);
-  c->callback([o] { runIdentify(*o); });
+  // The whole identification, or one of its steps (identify_steps.hpp).
+  addIdentifySteps(*c);
+  c->require_subcommand(0, 1);
+  c->callback([o, c] {
+    if (!c->get_subcommands().empty()) return;
+    if (o->out.empty()) throw UsageError("identify: --out DIR is required");
+    runIdentify(*o);
+  });
 }
 
 }  // namespace nacelle::sim

@@ -346,4 +346,87 @@ TEST(NacelleSimIdentify, BadInputExits2AndARobotThatCannotBeExcitedExits3) {
   std::filesystem::remove_all(dir);
 }
 
+/// excite → run (each file) → solve in `dir` for the robot `config` (empty: shipped).
+void runSteps(const std::filesystem::path& dir, const std::string& config) {
+  const std::string robot = config.empty() ? "" : " --config " + config;
+  SimRun r = runSim("identify excite" + robot + " --out " + dir.string() +
+                    " --periods 2 --validation-periods 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("condition number"), std::string::npos) << r.out;
+  for (const char* run : {"excitation", "validation"}) {
+    r = runSim("identify run" + robot + " --excitation " +
+               (dir / (std::string(run) + ".json")).string() + " --out " +
+               (dir / (std::string(run) + ".csv")).string());
+    ASSERT_EQ(r.exit_code, 0) << run << ": " << r.err;
+  }
+  r = runSim("identify solve" + robot + " --excitation-run " + (dir / "excitation.csv").string() +
+             " --validation-run " + (dir / "validation.csv").string() + " --out " +
+             (dir / "solved").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST(NacelleSimIdentify, ItsStepsRunApartRecoverTheTruthAndRefuseWhatIsNotTheirs) {
+  // excite → run → solve → validate, as a lab runs them with a machine's recordings in the
+  // middle; on the plant whose drives differ.
+  const auto dir = scratch("steps");
+  const auto config = robotWhoseDrivesDiffer(dir);
+  const std::string robot = " --config " + config.string();
+  runSteps(dir, config.string());
+  std::ifstream report_file(dir / "solved" / "report.json");
+  const nlohmann::json report = nlohmann::json::parse(report_file);
+  const auto& p = report["parameters"];
+  const double carriage[] = {3.0, 3.5, 3.2, 2.8}, coulomb[] = {4.5, 7.5, 6, 8};
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_NEAR(p["masses.carriage_mass"]["identified"][i].get<double>(), carriage[i],
+                0.02 * carriage[i]);
+    EXPECT_NEAR(p["friction.coulomb"]["identified"][i].get<double>(), coulomb[i],
+                0.02 * coulomb[i]);
+  }
+  EXPECT_NEAR(p["masses.nacelle_mass"]["identified"].get<double>(), 1.45, 0.02 * 1.45);
+  EXPECT_LE(report["validation"]["rms_error_percent"].get<double>(), 1.0);
+
+  // validate predicts with a config as the controller holds it: one mass and friction for all
+  // four drives (their mean). On this plant that mean is 17 % off the forces, as the nominal
+  // is: what the drives' own values (report.json) are for. On the shipped robot, whose drives
+  // are alike, the identified config predicts a run it never saw within a fraction of the
+  // nominal's error.
+  const auto alike = scratch("steps-alike");
+  runSteps(alike, "");
+  SimRun r =
+      runSim("identify validate --identified " + (alike / "solved" / "identified.yaml").string() +
+             " --recording " + (alike / "validation.csv").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  double identified = 0.0, nominal = 0.0;
+  const std::size_t colon = r.out.find(": ");
+  ASSERT_NE(colon, std::string::npos) << r.out;
+  ASSERT_EQ(std::sscanf(r.out.c_str() + colon + 2, "%lf %% with %*s %lf", &identified, &nominal), 2)
+      << r.out;
+  EXPECT_LT(identified, 1.0) << r.out;
+  EXPECT_GT(nominal, 3.0 * identified) << r.out;
+  std::filesystem::remove_all(alike);
+
+  // What is not theirs: another robot's recording, an excitation that does not start at rest,
+  // a file that is not an excitation.
+  r = runSim("identify solve --robot dextar --excitation-run " + (dir / "excitation.csv").string() +
+             " --validation-run " + (dir / "validation.csv").string() + " --out " +
+             (dir / "wrong").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("not a recording of this robot"), std::string::npos) << r.err;
+  std::ifstream in(dir / "excitation.json");
+  nlohmann::json e = nlohmann::json::parse(in);
+  e["a"][0][0] = e["a"][0][0].get<double>() + 0.01;
+  std::ofstream(dir / "jump.json") << e.dump();
+  r = runSim("identify run" + robot + " --excitation " + (dir / "jump.json").string() + " --out " +
+             (dir / "jump.csv").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("rest"), std::string::npos) << r.err;
+  std::ofstream(dir / "nothing.json") << "{\"format\": \"nacelle-program\"}";
+  r = runSim("identify run" + robot + " --excitation " + (dir / "nothing.json").string() +
+             " --out " + (dir / "x.csv").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("not an excitation"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.csv"));
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace

@@ -700,7 +700,7 @@ TEST(HalMachine, IdentifiesArchiThroughArchiSimHal) {
   ASSERT_EQ(ctl({"--name", name, "enable"}, &err), 0) << err;
   const std::string dir = ::testing::TempDir() + name + "-out";
   ASSERT_EQ(ctl({"--name", name, "identify", "--config", config, "--out", dir, "--periods", "1",
-                 "--validation-periods", "1", "--approach-speed", "0.1"},
+                 "--validation-periods", "1", "--approach-speed", "0.25"},
                 &err, &out),
             0)
       << err << out;

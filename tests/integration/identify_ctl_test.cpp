@@ -6,6 +6,7 @@
 // said, and nothing written then.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -93,8 +94,14 @@ TEST(IdentifyCtl, DextarsMotorsComeOutOfTheirOwnTruthThroughARunningMachine) {
   std::string err, out;
   ASSERT_EQ(ctl({"--name", name, "enable"}, &err), 0) << err;
   const std::filesystem::path dir = ::testing::TempDir() + name + "-out";
+  // Two periods of 0.8 s are too short a recording: said before anything moves.
+  EXPECT_EQ(ctl({"--name", name, "identify", "--config", config, "--out", dir.string(),
+                 "--validation-periods", "2"},
+                &err),
+            3);
+  EXPECT_NE(err.find("would last 1.6 s"), std::string::npos) << err;
   ASSERT_EQ(ctl({"--name", name, "identify", "--config", config, "--out", dir.string(), "--periods",
-                 "5", "--validation-periods", "3"},
+                 "4", "--validation-periods", "3", "--approach-speed", "0.1"},
                 &err, &out),
             0)
       << err << out;
@@ -111,7 +118,18 @@ TEST(IdentifyCtl, DextarsMotorsComeOutOfTheirOwnTruthThroughARunningMachine) {
   near("model.coulomb", 0, 0.36);
   near("model.coulomb", 1, 0.31);
   near("model.platform_mass", -1, 0.47);
-  EXPECT_NEAR(rows(dir / "excitation.csv"), 5000, 2) << "five periods of 1 s at 1 kHz";
+  EXPECT_NEAR(rows(dir / "excitation.csv"), 4000, 2) << "four periods of 1 s at 1 kHz";
+  // The machine's recordings solve offline to the same parameters (nacelle-sim identify solve).
+  const std::string solve = std::string(NACELLE_SIM_PATH) + " identify solve --robot dextar" +
+                            " --config '" + config + "' --excitation-run '" +
+                            (dir / "excitation.csv").string() + "' --validation-run '" +
+                            (dir / "validation.csv").string() + "' --out '" +
+                            (dir / "offline").string() + "' > /dev/null 2>&1";
+  ASSERT_EQ(std::system(solve.c_str()), 0) << solve;
+  const nlohmann::json offline = report(dir / "offline");
+  // Every digit is in the CSV; the period comes from the config there, from the machine here.
+  EXPECT_NEAR(offline["parameters"]["model.platform_mass"]["identified"].get<double>(),
+              p["model.platform_mass"]["identified"].get<double>(), 1e-9);
   const config::DextarConfig identified = config::loadDextarConfig(dir / "identified.yaml");
   EXPECT_NEAR(identified.control.motor_inertia[1], 0.0157, 0.02 * 0.0157);
   std::filesystem::remove_all(dir);

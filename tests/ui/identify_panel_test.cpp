@@ -2,8 +2,8 @@
 // The console's Identify panel, offscreen against a real nacelle-rt whose simulated robot has a
 // truth of its own: Design previews the excitation, Run waits for an enabled robot, runs the
 // excitation and the validation run, the table shows that truth recovered and the figure the
-// validation run, Save writes a config nacelle-rt loads; an E-STOP during the run ends it and
-// leaves nothing to save.
+// validation run, Save writes a config nacelle-rt loads; an E-STOP during a second run ends it
+// and leaves nothing to save. One test: the design, the consoles and the runs cost seconds.
 #include <gtest/gtest.h>
 
 #include <QPushButton>
@@ -99,9 +99,7 @@ TEST_F(IdentifyPanelTest, DesignsRunsAndShowsTheTruthRecoveredThenSavesALoadable
   EXPECT_NEAR(identified("nacelle_mass"), 1.6, 0.02 * 1.6);
   const double coulomb[4] = {5.5, 6.8, 6.2, 5.0};
   for (int i = 0; i < 4; ++i)
-    EXPECT_NEAR(identified(QString("coulomb[%1]").arg(i + 1)), coulomb[i],
-                0.02 * coulomb[i])
-        << i;
+    EXPECT_NEAR(identified(QString("coulomb[%1]").arg(i + 1)), coulomb[i], 0.02 * coulomb[i]) << i;
   EXPECT_NE(panel_->table()->item(0, 4)->text(), "");
   // The validation run: measured and predicted.
   ASSERT_EQ(panel_->figure()->graphCount(), 2);
@@ -120,14 +118,13 @@ TEST_F(IdentifyPanelTest, DesignsRunsAndShowsTheTruthRecoveredThenSavesALoadable
   EXPECT_TRUE(std::filesystem::exists(report));
   std::filesystem::remove(out);
   std::filesystem::remove(report);
-}
 
-TEST_F(IdentifyPanelTest, AnEstopDuringTheRunEndsItAndLeavesNothingToSave) {
-  startWithTruth();
-  design();
-  enable();
-  ASSERT_TRUE(waitFor([&] { return button("Run")->isEnabled(); }, 2s));
+  // Run again, and an E-STOP during it: the run ends saying so, the last result is gone (it is
+  // not this run's) and nothing can be saved.
   QTest::mouseClick(button("Run"), Qt::LeftButton);
+  ASSERT_EQ(panel_->runner().state(), State::kRunning) << panel_->message().toStdString();
+  EXPECT_EQ(panel_->table()->rowCount(), 0) << "the previous result is not shown as this run's";
+  EXPECT_FALSE(button("Save as robot config…")->isEnabled());
   ASSERT_TRUE(waitFor([&] { return panel_->message().contains("period 1"); }, 20s))
       << panel_->message().toStdString();
   ASSERT_TRUE(connection_->estop());

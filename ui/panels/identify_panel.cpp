@@ -134,6 +134,7 @@ IdentifyPanel::IdentifyPanel(RtConnection& rt, TelemetryModel& telemetry, link::
     const IdentificationRunner::State s = runner_->state();
     if (s == IdentificationRunner::State::kDesigned) showDesign();
     if (s == IdentificationRunner::State::kDone) showResult();
+    if (s == IdentificationRunner::State::kRunning) clearResult();
     refresh();
   });
   connect(runner_, &IdentificationRunner::progress, this, &IdentifyPanel::refresh);
@@ -238,6 +239,15 @@ void IdentifyPanel::showResult() {
   table_->show();
   channel_->show();
   showChannel(0);
+}
+
+void IdentifyPanel::clearResult() {
+  // A run under way is not the last one's result.
+  if (table_->rowCount() == 0) return;
+  table_->setRowCount(0);
+  table_->hide();
+  channel_->hide();
+  showDesign();
 }
 
 void IdentifyPanel::showChannel(int channel) {

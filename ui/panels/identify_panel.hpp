@@ -48,6 +48,7 @@ class IdentifyPanel : public QWidget {
   void refresh();
   void showDesign();
   void showResult();
+  void clearResult();
   void showChannel(int channel);
   void askSave();
 
