@@ -9,7 +9,10 @@
 #include <QDockWidget>
 #include <QPushButton>
 #include <QScrollArea>
+#include <QLabel>
+#include <QSlider>
 #include <QTabBar>
+#include <algorithm>
 #include <map>
 
 #include "config/program_file.hpp"
@@ -213,6 +216,33 @@ TEST_F(DextarConsoleLayout, EveryButtonOfTheLeftColumnIsInViewOnASmallScreen) {
   ASSERT_TRUE(waitFor([&] { return connection.status().eta[0] == -2.5; }, 2s));
   waitFor([] { return false; }, 200ms);
   EXPECT_EQ(moved(before, places(&window, window.dextarPanel())), "");
+}
+
+// The jog panel's rows sit one under the other at one spacing, whatever room the dock gives
+// it: at 1366 × 768 DexTAR's had 50-px holes between the speed, the column heads and x (the
+// spare height went to the rows of labels).
+TEST_F(DextarConsoleLayout, TheJogRowsKeepOneSpacingWhateverTheDocksHeight) {
+  startDextarConsole();
+  if (HasFatalFailure()) return;
+  showTab(*window_, "Jog");
+  JogPanel* jog = window_->jogPanel();
+  ASSERT_TRUE(waitFor([&] { return jog->isVisible(); }, 1s));
+  // Each row's centre: the speed slider, the column heads, then each row of buttons.
+  std::vector<int> rows;
+  const auto centre = [&](const QWidget* w) { return w->mapTo(jog, w->rect().center()).y(); };
+  for (const QSlider* s : jog->findChildren<QSlider*>()) rows.push_back(centre(s));
+  for (const QLabel* l : jog->findChildren<QLabel*>())
+    if (l->text() == "hold to jog") rows.push_back(centre(l));
+  for (const QPushButton* b : jog->findChildren<QPushButton*>())
+    if (b->isVisible() && b->text() == "+") rows.push_back(centre(b));
+  std::sort(rows.begin(), rows.end());
+  rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+  ASSERT_GE(rows.size(), 5u) << "speed, heads, x, y, motor 1, motor 2";
+  std::vector<int> gaps;
+  for (std::size_t i = 1; i < rows.size(); ++i) gaps.push_back(rows[i] - rows[i - 1]);
+  const int smallest = *std::min_element(gaps.begin(), gaps.end());
+  for (std::size_t i = 0; i < gaps.size(); ++i)
+    EXPECT_LE(gaps[i], smallest + 12) << "the gap above row " << i + 1 << " of " << gaps.size();
 }
 
 }  // namespace

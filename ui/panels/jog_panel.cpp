@@ -4,6 +4,7 @@
 #include <QApplication>
 #include <QDoubleSpinBox>
 #include <QGridLayout>
+#include <QSpacerItem>
 #include <QKeyEvent>
 #include <QLabel>
 #include <QPushButton>
@@ -128,7 +129,11 @@ JogPanel::JogPanel(RtConnection& rt, link::RobotKind robot, QWidget* parent)
   reason_->setObjectName("jogReason");
   reason_->setColour(QColor("#ffa726"));
   layout->addWidget(reason_, 11, 0, 1, 5);
-  layout->setRowStretch(10, 1);
+  // The spare height below everything: given to a row (the step size's can't grow), it went
+  // to the rows of labels instead and opened holes between the speed, the heads and x.
+  layout->addItem(new QSpacerItem(0, 0, QSizePolicy::Minimum, QSizePolicy::Expanding), 12, 0, 1,
+                  5);
+  layout->setRowStretch(12, 1);
 
   connect(&rt_, &RtConnection::statusUpdated, this, &JogPanel::onStatus);
   refresh_ = new QTimer(this);
