@@ -204,6 +204,44 @@ TEST_P(ReadAtAGlance, EveryComboBoxShowsItsTextWholeOrEndingInAnEllipsisWithItWh
   EXPECT_GT(checked, 0);
 }
 
+TEST_P(ReadAtAGlance, EveryLabelOfEveryPanelIsWholeOrEndsInAnEllipsisWithItWholeInItsTooltip) {
+  // Each dock raised in turn (a tab shows one panel at a time), every label it shows: plain
+  // text within its width (wrapped: within its height), or ending in "…" with a tooltip.
+  int checked = 0;
+  std::vector<std::string> cut;
+  for (QDockWidget* dock : window_->findChildren<QDockWidget*>()) {
+    dock->raise();
+    waitFor([] { return false; }, 60ms);
+    for (const QLabel* label : dock->findChildren<QLabel*>()) {
+      const QString text = label->text();
+      if (!label->isVisible() || label->visibleRegion().isEmpty() || text.isEmpty() ||
+          Qt::mightBeRichText(text) || !label->pixmap().isNull())
+        continue;
+      ++checked;
+      const QRect room = label->contentsRect();
+      const QFontMetrics metrics = label->fontMetrics();
+      bool whole = true;
+      if (label->wordWrap()) {
+        whole = label->heightForWidth(room.width()) <= room.height() + 2;
+      } else {
+        for (const QString& line : text.split('\n'))
+          whole = whole && metrics.horizontalAdvance(line) <= room.width() + 1;
+        whole = whole && static_cast<int>(text.count('\n') + 1) * metrics.lineSpacing() <=
+                             room.height() + metrics.leading() + 2;
+      }
+      if (whole) continue;
+      if (text.endsWith(QChar(0x2026)) && !label->toolTip().isEmpty()) continue;
+      cut.push_back(panelTitle(label).toStdString() + ": \"" + text.toStdString() + "\" (" +
+                    std::to_string(metrics.horizontalAdvance(text)) + " px in " +
+                    std::to_string(room.width()) + " × " + std::to_string(room.height()) + ")");
+    }
+  }
+  EXPECT_GT(checked, 20);
+  std::string list;
+  for (const std::string& c : cut) list += "\n  " + c;
+  EXPECT_TRUE(cut.empty()) << "cut labels:" << list;
+}
+
 INSTANTIATE_TEST_SUITE_P(OperatorScreens, ReadAtAGlance,
                          ::testing::Values(OperatorScreen{"1366x768", 1.0},
                                            OperatorScreen{"1920x1080 at 150%", 1.5}),

@@ -63,6 +63,11 @@ void ProgramPanel::build(std::unique_ptr<ProgramPreviewPane> pane, const std::st
           [this](const QString& why) { showMessage(why, true); });
   connect(run_controls_, &ProgramRunControls::runClicked, this, &ProgramPanel::run);
   connect(runner_, &ProgramRunner::stateChanged, this, [this] {
+    // The step being paused is marked when the pause starts, not by a sample that happens to
+    // arrive while it stops: a busy console could see the whole stop in the frame that already
+    // says paused (CI under four tests at a time did).
+    if (runner_->state() == ProgramRunner::State::kPausing)
+      table_->markPaused(runner_->currentStep());
     run_controls_->showProgress();
     updateButtons();
   });

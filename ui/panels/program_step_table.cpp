@@ -118,13 +118,18 @@ void ProgramStepTable::clearMeasured() {
   for (int row = 0; row < rowCount(); ++row) showPeaks(row);
 }
 
+void ProgramStepTable::markPaused(int row) {
+  if (row < 0 || row >= static_cast<int>(measured_paused_.size())) return;
+  const auto k = static_cast<std::size_t>(row);
+  if (measured_paused_[k]) return;
+  measured_paused_[k] = true;
+  showPeaks(row);
+}
+
 void ProgramStepTable::measure(int row, double peak, bool pausing) {
   if (row < 0 || row >= static_cast<int>(measured_peak_.size())) return;
   const auto k = static_cast<std::size_t>(row);
-  if (pausing && k < measured_paused_.size() && !measured_paused_[k]) {
-    measured_paused_[k] = true;
-    showPeaks(row);
-  }
+  if (pausing) markPaused(row);
   double& kept = measured_peak_[k];
   if (peak <= kept) return;
   kept = peak;

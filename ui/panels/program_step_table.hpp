@@ -37,6 +37,8 @@ class ProgramStepTable : public QTableWidget {
   /// A sample of step `row` under way: its peak (N or N·m) kept if the largest so far;
   /// `pausing` says the step is being paused, which its measurement then includes.
   void measure(int row, double peak, bool pausing);
+  /// Step `row` is being paused in this run: its measurement includes the pause's stop.
+  void markPaused(int row);
   /// The measured peak of step `row` (0-based) in the last run, 0 before any.
   double measuredPeak(int row) const;
 
