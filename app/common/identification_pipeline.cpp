@@ -41,10 +41,10 @@ auto design(const IdentifyRun& run, bool validation, Options options, const Desi
   if (options.period * options.periods < kShortest) {
     char text[160];
     std::snprintf(text, sizeof text,
-                  "the %s would last %.1f s (%d periods of %g s): a recording needs %g s at "
+                  "the %s would last %.1f s (%d period%s of %g s): a recording needs %g s at "
                   "least; ask for more periods",
                   validation ? "validation run" : "excitation", options.period * options.periods,
-                  options.periods, options.period, kShortest);
+                  options.periods, options.periods == 1 ? "" : "s", options.period, kShortest);
     throw CannotIdentify(text);
   }
   const auto result = designer(options, validation ? run.seed + 7919u : run.seed);
@@ -123,7 +123,8 @@ id::FiveBarExcitationDesign designFiveBar(const config::DextarConfig& c, const I
 
 std::string runText(const IdentifyRun& run, int periods, double period) {
   char text[64];
-  std::snprintf(text, sizeof text, ", %d periods of %g s", periods, period);
+  std::snprintf(text, sizeof text, ", %d period%s of %g s", periods, periods == 1 ? "" : "s",
+                period);
   return run.command + text;
 }
 

@@ -76,7 +76,9 @@ Recorded runOnMachine(link::LinkClient& client, const double (&start)[3],
   if (!reply) throw RunFailed(std::string("no answer to the ") + what + " within 10 s");
   if (reply->status != link::ReplyStatus::kAccepted)
     throw RunFailed(std::string("the ") + what + " was refused before it moved: " + reply->text);
-  if (!quiet) std::fprintf(stderr, "%s: %d periods of %.3g s running\n", what, periods, period);
+  if (!quiet)
+    std::fprintf(stderr, "%s: %d period%s of %.3g s running\n", what, periods,
+                 periods == 1 ? "" : "s", period);
 
   Recorded r;
   r.period = static_cast<double>(client.header().period_ns) * 1e-9;

@@ -75,8 +75,9 @@ void excite(const StepOptions& o) {
     const char* names[2] = {"excitation.json", "validation.json"};
     for (int k = 0; k < 2; ++k) {
       identify::writeExcitationFile(dir / names[k], files[static_cast<std::size_t>(k)]);
-      std::printf("%s: %d periods of %g s, %ld harmonics, condition number %.1f\n",
+      std::printf("%s: %d period%s of %g s, %ld harmonics, condition number %.1f\n",
                   (dir / names[k]).c_str(), files[static_cast<std::size_t>(k)].periods,
+                  files[static_cast<std::size_t>(k)].periods == 1 ? "" : "s",
                   files[static_cast<std::size_t>(k)].period,
                   static_cast<long>(files[static_cast<std::size_t>(k)].a.cols()),
                   files[static_cast<std::size_t>(k)].condition_number);

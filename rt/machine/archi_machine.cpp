@@ -187,8 +187,9 @@ void ArchiMachine::advanceCheck(std::int64_t now_ns) {
     move_time_ = 0.0;
     claimMotion(pending_client_, pending_id_, MotionKind::kTrajectory);
     event(link::EventLevel::kInfo, 0,
-          "identification excitation started: %d periods of %.3g s, %d harmonics",
-          excitation_.periods, excitation_.period, excitation_.harmonics());
+          "identification excitation started: %d period%s of %.3g s, %d harmonics",
+          excitation_.periods, excitation_.periods == 1 ? "" : "s", excitation_.period,
+          excitation_.harmonics());
   } else {
     move_count_ = 0;
     for (int i = 0; i < pending_count_; ++i)

@@ -201,8 +201,8 @@ void DextarMachine::onExcite(int client, const Command& c, const trajectory::Fou
   startMotion(client, c.id, MotionKind::kTrajectory);
   excitation_running_ = true;
   event(link::EventLevel::kInfo, 0,
-        "identification excitation started: %d periods of %.3g s, %d harmonics", e.periods,
-        e.period, e.harmonics());
+        "identification excitation started: %d period%s of %.3g s, %d harmonics", e.periods,
+        e.periods == 1 ? "" : "s", e.period, e.harmonics());
 }
 
 void DextarMachine::startMotion(int client, std::uint64_t id, MotionKind kind) {

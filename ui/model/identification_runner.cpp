@@ -271,7 +271,11 @@ void IdentificationRunner::sendExcitation() {
     if (k + 1 == commands.size()) phase_->motion_id = r.command_id;
   }
   phase_->stage = Phase::Stage::kExciting;
-  message_ = QString("%1: %2 periods of %3 s running").arg(what).arg(periods).arg(period);
+  message_ = QString("%1: %2 period%3 of %4 s running")
+                 .arg(what)
+                 .arg(periods)
+                 .arg(periods == 1 ? "" : "s")
+                 .arg(period);
   emit progress();
 }
 
