@@ -101,6 +101,48 @@ BENCHMARK(BM_RtCycleCheckingAMove)
     ->Name("dextar/rt-cycle-checking-a-move")
     ->Unit(benchmark::kMicrosecond);
 
+void BM_RtCycleCheckingAnExcitation(benchmark::State& state) {
+  // The cycle that receives an identification excitation (kExcite): its whole period is
+  // checked in it (reach, zone, Type 1, motor speed and torque at 64 H = 256 instants for the
+  // design's 4 harmonics), then the run starts; each timed cycle is such a cycle.
+  testing::DextarRig rig;
+  rig.run(2);
+  rig.request(testing::command(link::CommandType::kEnable));
+  rig.run(50);
+  link::Command series = testing::command(link::CommandType::kExcitationSeries);
+  series.preset = 4;
+  const double a[4] = {0.02, -0.01, 0.005, -0.015},
+               b[4] = {0.01, 0.004, -0.002, -0.003};  // at rest: Σa = 0, Σ h b = 0
+  for (int c = 0; c < 2; ++c) {
+    series.axis = c;
+    for (int h = 0; h < 4; ++h) {
+      series.series[0][h] = a[h];
+      series.series[1][h] = b[h];
+    }
+    rig.request(series);
+  }
+  link::Command excite = testing::command(link::CommandType::kExcite);
+  excite.pose[0] = 0.0;
+  excite.pose[1] = 0.15;
+  excite.duration = 1.0;
+  excite.preset = 1;
+  excite.profile = 4;
+  for (auto _ : state) {
+    state.PauseTiming();
+    rig.runUntil(link::MachineState::kEnabled, 3000);
+    rig.send(excite);
+    state.ResumeTiming();
+    rig.run(1);
+    if (rig.machine_.state() != link::MachineState::kMoving) {
+      state.SkipWithError("the excitation was refused");
+      break;
+    }
+  }
+}
+BENCHMARK(BM_RtCycleCheckingAnExcitation)
+    ->Name("dextar/rt-cycle-checking-an-excitation")
+    ->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 }  // namespace nacelle
 

@@ -19,6 +19,7 @@
 #include "config/dextar_config.hpp"
 #include "experiment/archi_move_experiment.hpp"
 #include "experiment/dextar_crossing_experiment.hpp"
+#include "support/plant_truth_config.hpp"
 #include "trajectory/archi_paper_move.hpp"
 
 namespace {
@@ -216,20 +217,15 @@ TEST(NacelleSimIdentify, DextarsMotorsAndPlatformComeOutOfTheirOwnTruth) {
   // Each motor its own inertia and friction, a viscous friction the paper's model lacks, a
   // heavier platform: set per parameter in the simulated five-bar.
   const auto dir = scratch("dextar");
-  std::ifstream in(std::string(NACELLE_SOURCE_DIR) + "/resources/robots/dextar.yaml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string yaml = text.str();
-  const std::string section = "simulation:\n";
-  ASSERT_NE(yaml.find(section), std::string::npos);
-  yaml.insert(yaml.find(section) + section.size(),
-              "  plant:\n"
-              "    motor_inertia: {value: [0.0150, 0.0131], unit: kg*m^2, source: assumed}\n"
-              "    coulomb:       {value: [0.33, 0.41], unit: N*m, source: assumed}\n"
-              "    viscous:       {value: [0.004, 0.006], unit: N*m*s/rad, source: assumed}\n"
-              "    platform_mass: {value: 0.58, unit: kg, source: assumed}\n");
   const auto config = dir / "dextar.yaml";
-  std::ofstream(config) << yaml;
+  ASSERT_TRUE(nacelle::testing::writeConfigWithPlant(
+      NACELLE_SOURCE_DIR, "dextar",
+      "  plant:\n"
+      "    motor_inertia: {value: [0.0150, 0.0131], unit: kg*m^2, source: assumed}\n"
+      "    coulomb:       {value: [0.33, 0.41], unit: N*m, source: assumed}\n"
+      "    viscous:       {value: [0.004, 0.006], unit: N*m*s/rad, source: assumed}\n"
+      "    platform_mass: {value: 0.58, unit: kg, source: assumed}\n",
+      config));
   // Seeds 1, 3, 4 and 5 give every inertia, Coulomb friction and the platform mass within
   // 1.2 % of this truth; seed 2 gives motor 2's inertia −2.7 % and the platform +2.7 % (they
   // trade against each other in that run). Seed 1 here, the 2 % asserted.

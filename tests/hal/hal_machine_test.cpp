@@ -26,6 +26,7 @@
 #include "integration/ctl_run.hpp"
 #include "link/link_client.hpp"
 #include "robots/five_bar/five_bar_kinematics.hpp"
+#include "support/plant_truth_config.hpp"
 #include "trajectory/archi_paper_move.hpp"
 
 namespace nacelle {
@@ -679,21 +680,19 @@ TEST(HalMachine, BadLoadsFailWithTheirReasonAndLeaveNothing) {
 // own. One period each: what a test can wait for.
 TEST(HalMachine, IdentifiesArchiThroughArchiSimHal) {
   REQUIRE_HAL();
-  std::string text = testing::readFile(NACELLE_SOURCE_DIR "/resources/robots/archi.yaml");
-  const std::string section = "\nsimulation:\n";
-  ASSERT_NE(text.find(section), std::string::npos);
-  text.insert(text.find(section) + section.size(),
-              "  plant:\n"
-              "    masses:\n"
-              "      carriage_mass: {value: [3.2, 3.3, 2.95, 3.45], unit: kg, source: assumed}\n"
-              "      nacelle_mass: {value: 1.7, unit: kg, source: assumed}\n"
-              "      arm_mass: {value: 0.3, unit: kg, source: assumed}\n"
-              "    friction:\n"
-              "      viscous: {value: [7.5, 8.5, 9.5, 8], unit: N*s/m, source: assumed}\n"
-              "      coulomb: {value: [6.5, 5.5, 6, 7], unit: N, source: assumed}\n");
   const std::string name = uniqueName("identify");
   const std::string config = ::testing::TempDir() + name + ".yaml";
-  std::ofstream(config) << text;
+  ASSERT_TRUE(testing::writeConfigWithPlant(
+      NACELLE_SOURCE_DIR, "archi",
+      "  plant:\n"
+      "    masses:\n"
+      "      carriage_mass: {value: [3.2, 3.3, 2.95, 3.45], unit: kg, source: assumed}\n"
+      "      nacelle_mass: {value: 1.7, unit: kg, source: assumed}\n"
+      "      arm_mass: {value: 0.3, unit: kg, source: assumed}\n"
+      "    friction:\n"
+      "      viscous: {value: [7.5, 8.5, 9.5, 8], unit: N*s/m, source: assumed}\n"
+      "      coulomb: {value: [6.5, 5.5, 6, 7], unit: N, source: assumed}\n",
+      config));
   HalMachine hal("archi-sim.hal", name, {"--config", config});
   ASSERT_TRUE(hal.ready()) << hal.log();
   std::string err, out;

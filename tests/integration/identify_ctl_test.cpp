@@ -17,6 +17,7 @@
 #include "config/dextar_config.hpp"
 #include "integration/ctl_run.hpp"
 #include "integration/rt_process.hpp"
+#include "support/plant_truth_config.hpp"
 
 namespace nacelle::testing {
 namespace {
@@ -24,14 +25,9 @@ namespace {
 /// The shipped `robot` config with `text` inserted after its `simulation:` line, in TempDir.
 std::string configWithPlant(const std::string& robot, const std::string& name,
                             const std::string& text) {
-  std::string yaml =
-      readFile(std::string(NACELLE_SOURCE_DIR) + "/resources/robots/" + robot + ".yaml");
-  const std::string section = "\nsimulation:\n";
-  const std::size_t at = yaml.find(section);
-  EXPECT_NE(at, std::string::npos) << "no simulation: section in the shipped config";
-  yaml.insert(at + section.size(), text);
   const std::string file = ::testing::TempDir() + name + ".yaml";
-  std::ofstream(file) << yaml;
+  EXPECT_TRUE(writeConfigWithPlant(NACELLE_SOURCE_DIR, robot, text, file))
+      << "no simulation: section in the shipped config";
   return file;
 }
 

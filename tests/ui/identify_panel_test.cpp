@@ -18,6 +18,7 @@
 #include "model/identification_runner.hpp"
 #include "panels/identify_panel.hpp"
 #include "support/console_fixture.hpp"
+#include "support/plant_truth_config.hpp"
 #include "support/qt_wait.hpp"
 
 namespace nacelle::ui {
@@ -31,18 +32,15 @@ class IdentifyPanelTest : public testing::ConsoleFixture {
   /// The console against a robot whose nacelle is 1.6 kg and whose drives each have their own
   /// friction; the panel set to one period of each run.
   void startWithTruth() {
-    std::string yaml =
-        nacelle::testing::readFile(NACELLE_SOURCE_DIR "/resources/robots/archi.yaml");
-    const std::string section = "\nsimulation:\n";
-    ASSERT_NE(yaml.find(section), std::string::npos);
-    yaml.insert(yaml.find(section) + section.size(),
-                "  plant:\n"
-                "    masses:\n"
-                "      nacelle_mass: {value: 1.6, unit: kg, source: assumed}\n"
-                "    friction:\n"
-                "      coulomb: {value: [5.5, 6.8, 6.2, 5.0], unit: N, source: assumed}\n");
     config_ = ::testing::TempDir() + nacelle::testing::uniqueName("identify-truth") + ".yaml";
-    std::ofstream(config_) << yaml;
+    ASSERT_TRUE(nacelle::testing::writeConfigWithPlant(
+        NACELLE_SOURCE_DIR, "archi",
+        "  plant:\n"
+        "    masses:\n"
+        "      nacelle_mass: {value: 1.6, unit: kg, source: assumed}\n"
+        "    friction:\n"
+        "      coulomb: {value: [5.5, 6.8, 6.2, 5.0], unit: N, source: assumed}\n",
+        config_));
     startConsole({"--config", config_});
     panel_ = window_->findChild<IdentifyPanel*>();
     ASSERT_NE(panel_, nullptr);

@@ -6,6 +6,7 @@
 #include <QtConcurrent/QtConcurrentRun>
 #include <exception>
 
+#include "common/excitation_file.hpp"
 #include "common/machine_excitation.hpp"
 #include "config/config_error.hpp"
 #include "config/resource_paths.hpp"
@@ -24,34 +25,10 @@ struct IdentificationRunner::Designed {
   std::filesystem::path config_file;
   std::optional<config::ArchiConfig> archi;
   std::optional<config::DextarConfig> dextar;
-  id::ArchiExcitationDesign archi_runs[2];
-  id::FiveBarExcitationDesign dextar_runs[2];
+  /// The excitation (0) and the validation run (1), whichever robot: start, series, timing.
+  identify::ExcitationFile runs[2];
   identify::IdentifyRun run;
   std::string problem;  ///< why nothing can run; empty when both designs are fit to run
-
-  /// Run k's start, series and timing, whichever robot.
-  void runOf(int k, double (&start)[3], const trajectory::FourierCoefficients** a,
-             const trajectory::FourierCoefficients** b, double& period, int& periods) const {
-    if (archi) {
-      const id::ArchiExcitation& e = archi_runs[k].excitation;
-      start[0] = e.start.x();
-      start[1] = e.start.y();
-      start[2] = e.start.z();
-      *a = &e.a;
-      *b = &e.b;
-      period = e.period;
-      periods = e.periods;
-    } else {
-      const id::FiveBarExcitation& e = dextar_runs[k].excitation;
-      start[0] = e.start.x();
-      start[1] = e.start.y();
-      start[2] = 0.0;
-      *a = &e.a;
-      *b = &e.b;
-      period = e.period;
-      periods = e.periods;
-    }
-  }
 };
 
 /// One run on the machine: to its start, a moment at rest, then the excitation recorded.
@@ -72,50 +49,43 @@ IdentificationRunner::IdentificationRunner(RtConnection& rt, TelemetryModel& tel
   connect(&rt_, &RtConnection::connectionChanged, this, [this](bool connected) {
     if (!connected && state_ == State::kRunning) fail("nacelle-rt lost");
   });
-  connect(&design_watcher_, &QFutureWatcher<std::shared_ptr<const Designed>>::finished, this,
-          [this] {
-            designed_ = design_watcher_.result();
-            if (!designed_->problem.empty()) {
-              const QString why = QString::fromStdString(designed_->problem);
-              designed_.reset();
-              preview_path_.clear();
-              message_ = "cannot identify: " + why;
-              setState(State::kFailed);
-              return;
-            }
-            preview_path_.clear();
-            double start[3];
-            const trajectory::FourierCoefficients *a = nullptr, *b = nullptr;
-            double period = 0.0;
-            int periods = 0;
-            designed_->runOf(0, start, &a, &b, period, periods);
-            for (int n = 0; n <= 200; ++n) {
-              const double t = period * n / 200.0;
-              if (designed_->archi) {
-                const trajectory::CartesianSetpoint s = designed_->archi_runs[0].excitation.at(t);
-                preview_path_.emplace_back(s.pose.x(), s.pose.y());
-              } else {
-                const control::FiveBarDesired d = designed_->dextar_runs[0].excitation.at(t);
-                preview_path_.emplace_back(d.position.x(), d.position.y());
-              }
-            }
-            const double condition = designed_->archi ? designed_->archi_runs[0].condition_number
-                                                      : designed_->dextar_runs[0].condition_number;
-            double seconds[2];
-            for (int k = 0; k < 2; ++k) {
-              designed_->runOf(k, start, &a, &b, period, periods);
-              seconds[k] = period * periods;
-            }
-            design_summary_ = QString(
-                                  "condition number %1 (≤ %2); %3 s of excitation, then %4 s "
-                                  "of validation")
-                                  .arg(condition, 0, 'f', 1)
-                                  .arg(identify::kMaxConditionNumber, 0, 'f', 0)
-                                  .arg(seconds[0], 0, 'f', 1)
-                                  .arg(seconds[1], 0, 'f', 1);
-            message_ = "designed: " + design_summary_;
-            setState(State::kDesigned);
-          });
+  connect(
+      &design_watcher_, &QFutureWatcher<std::shared_ptr<const Designed>>::finished, this, [this] {
+        designed_ = design_watcher_.result();
+        if (!designed_->problem.empty()) {
+          const QString why = QString::fromStdString(designed_->problem);
+          designed_.reset();
+          preview_path_.clear();
+          message_ = "cannot identify: " + why;
+          setState(State::kFailed);
+          return;
+        }
+        preview_path_.clear();
+        const identify::ExcitationFile& excitation = designed_->runs[0];
+        for (int n = 0; n <= 200; ++n) {
+          const double t = excitation.period * n / 200.0;
+          if (designed_->archi) {
+            const trajectory::CartesianSetpoint sp = identify::archiExcitation(excitation).at(t);
+            preview_path_.emplace_back(sp.pose.x(), sp.pose.y());
+          } else {
+            const control::FiveBarDesired d = identify::fiveBarExcitation(excitation).at(t);
+            preview_path_.emplace_back(d.position.x(), d.position.y());
+          }
+        }
+        const double condition = excitation.condition_number;
+        double seconds[2];
+        for (int k = 0; k < 2; ++k)
+          seconds[k] = designed_->runs[k].period * designed_->runs[k].periods;
+        design_summary_ = QString(
+                              "condition number %1 (≤ %2); %3 s of excitation, then %4 s "
+                              "of validation")
+                              .arg(condition, 0, 'f', 1)
+                              .arg(identify::kMaxConditionNumber, 0, 'f', 0)
+                              .arg(seconds[0], 0, 'f', 1)
+                              .arg(seconds[1], 0, 'f', 1);
+        message_ = "designed: " + design_summary_;
+        setState(State::kDesigned);
+      });
   connect(&solve_watcher_, &QFutureWatcher<std::optional<identify::Solved>>::finished, this,
           [this] {
             solved_ = solve_watcher_.result();
@@ -144,13 +114,8 @@ void IdentificationRunner::setState(State state) {
 double IdentificationRunner::runSeconds() const {
   if (!designed_) return 0.0;
   double total = 0.0;
-  for (int k = 0; k < 2; ++k) {
-    double start[3], period = 0.0;
-    int periods = 0;
-    const trajectory::FourierCoefficients *a = nullptr, *b = nullptr;
-    designed_->runOf(k, start, &a, &b, period, periods);
-    total += period * periods;
-  }
+  for (const identify::ExcitationFile& planned : designed_->runs)
+    total += planned.period * planned.periods;
   return total;
 }
 
@@ -166,32 +131,37 @@ void IdentificationRunner::design(unsigned seed, int periods, int validation_per
   const std::filesystem::path file = given.isEmpty()
                                          ? config::defaultRobotConfig(dextar ? "dextar" : "archi")
                                          : std::filesystem::path(given.toStdString());
-  design_watcher_.setFuture(
-      QtConcurrent::run([robot, file, seed, periods, validation_periods, dextar] {
-        auto d = std::make_shared<Designed>();
-        d->robot = robot;
-        d->config_file = file;
-        d->run.program = "the console's Identify panel";
-        d->run.command = "nacelle console, Identify, seed " + std::to_string(seed);
-        d->run.seed = seed;
-        d->run.date = identify::todayUtc();
-        d->run.periods = periods;
-        d->run.validation_periods = validation_periods;
-        try {
-          if (dextar) {
-            d->dextar = config::loadDextarConfig(file);
-            for (int k = 0; k < 2; ++k)
-              d->dextar_runs[k] = identify::designFiveBar(*d->dextar, d->run, k == 1);
-          } else {
-            d->archi = config::loadArchiConfig(file);
-            for (int k = 0; k < 2; ++k)
-              d->archi_runs[k] = identify::designArchi(d->archi->model, d->run, k == 1);
-          }
-        } catch (const std::exception& e) {
-          d->problem = e.what();
+  design_watcher_.setFuture(QtConcurrent::run([robot, file, seed, periods, validation_periods,
+                                               dextar] {
+    auto d = std::make_shared<Designed>();
+    d->robot = robot;
+    d->config_file = file;
+    d->run.program = "the console's Identify panel";
+    d->run.command = "nacelle console, Identify, seed " + std::to_string(seed);
+    d->run.seed = seed;
+    d->run.date = identify::todayUtc();
+    d->run.periods = periods;
+    d->run.validation_periods = validation_periods;
+    try {
+      if (dextar) {
+        d->dextar = config::loadDextarConfig(file);
+        for (int k = 0; k < 2; ++k) {
+          const id::FiveBarExcitationDesign e = identify::designFiveBar(*d->dextar, d->run, k == 1);
+          d->runs[k] = identify::excitationFile(e.excitation, e.condition_number);
         }
-        return std::shared_ptr<const Designed>(d);
-      }));
+      } else {
+        d->archi = config::loadArchiConfig(file);
+        for (int k = 0; k < 2; ++k) {
+          const id::ArchiExcitationDesign e =
+              identify::designArchi(d->archi->model, d->run, k == 1);
+          d->runs[k] = identify::excitationFile(e.excitation, e.condition_number);
+        }
+      }
+    } catch (const std::exception& e) {
+      d->problem = e.what();
+    }
+    return std::shared_ptr<const Designed>(d);
+  }));
 }
 
 bool IdentificationRunner::run() {
@@ -230,14 +200,11 @@ bool IdentificationRunner::run() {
 
 bool IdentificationRunner::startPhase() {
   phase_ = std::make_unique<Phase>();
-  double start[3], period = 0.0;
-  int periods = 0;
-  const trajectory::FourierCoefficients *a = nullptr, *b = nullptr;
-  designed_->runOf(phase_index_, start, &a, &b, period, periods);
+  const identify::ExcitationFile& planned = designed_->runs[phase_index_];
   link::Command move{};
   move.type = link::CommandType::kMoveTo;
-  for (int i = 0; i < 3; ++i) move.pose[i] = start[i];
-  move.duration = identify::approachDuration(rt_.status().pose, start, 0.05);
+  for (int i = 0; i < 3; ++i) move.pose[i] = planned.start[i];
+  move.duration = identify::approachDuration(rt_.status().pose, planned.start, 0.05);
   move.profile = static_cast<std::int32_t>(trajectory::ProfileKind::kQuintic);
   const link::Reply r = rt_.request(move, 3000);
   if (r.status != link::ReplyStatus::kAccepted) {
@@ -253,12 +220,9 @@ bool IdentificationRunner::startPhase() {
 }
 
 void IdentificationRunner::sendExcitation() {
-  double start[3], period = 0.0;
-  int periods = 0;
-  const trajectory::FourierCoefficients *a = nullptr, *b = nullptr;
-  designed_->runOf(phase_index_, start, &a, &b, period, periods);
-  const std::vector<link::Command> commands =
-      identify::excitationCommands(*a, *b, start, period, periods);
+  const identify::ExcitationFile& planned = designed_->runs[phase_index_];
+  const std::vector<link::Command> commands = identify::excitationCommands(
+      planned.a, planned.b, planned.start, planned.period, planned.periods);
   const char* what = phase_index_ == 0 ? "excitation" : "validation run";
   for (std::size_t k = 0; k < commands.size(); ++k) {
     // The last, kExcite, is answered once the machine's check of its period is done (ARCHI
@@ -273,9 +237,9 @@ void IdentificationRunner::sendExcitation() {
   phase_->stage = Phase::Stage::kExciting;
   message_ = QString("%1: %2 period%3 of %4 s running")
                  .arg(what)
-                 .arg(periods)
-                 .arg(periods == 1 ? "" : "s")
-                 .arg(period);
+                 .arg(planned.periods)
+                 .arg(planned.periods == 1 ? "" : "s")
+                 .arg(planned.period);
   emit progress();
 }
 
@@ -328,14 +292,11 @@ void IdentificationRunner::onFrame() {
   }
   if (!samples.empty() && samples.back().excitation_period != phase_->period) {
     phase_->period = samples.back().excitation_period;
-    double start[3], period = 0.0;
-    int periods = 0;
-    const trajectory::FourierCoefficients *a = nullptr, *b = nullptr;
-    designed_->runOf(phase_index_, start, &a, &b, period, periods);
+    const identify::ExcitationFile& planned = designed_->runs[phase_index_];
     message_ = QString("%1: period %2 of %3")
                    .arg(phase_index_ == 0 ? "excitation" : "validation run")
                    .arg(phase_->period)
-                   .arg(periods);
+                   .arg(planned.periods);
     emit progress();
   }
   if (phase_->stage == Phase::Stage::kEnding && --phase_->ending_frames <= 0) finishPhase();
@@ -402,11 +363,8 @@ bool IdentificationRunner::save(const QString& file, QString* why) const {
   const std::filesystem::path out = file.toStdString();
   std::filesystem::path report = out;
   report.replace_extension(".report.json");
-  double start[3], period = 0.0;
-  int periods = 0;
-  const trajectory::FourierCoefficients *a = nullptr, *b = nullptr;
-  designed_->runOf(0, start, &a, &b, period, periods);
-  const std::string text = identify::runText(designed_->run, periods, period);
+  const identify::ExcitationFile& planned = designed_->runs[0];
+  const std::string text = identify::runText(designed_->run, planned.periods, planned.period);
   try {
     if (designed_->archi)
       identify::writeArchiFiles(*solved_, *designed_->archi, designed_->config_file, out, report,
