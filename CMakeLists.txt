@@ -17,6 +17,10 @@ option(NACELLE_WERROR "Treat warnings in our code as errors" OFF)
 option(NACELLE_UNITY_BUILD "Compile multi-file targets in batches (faster full builds)" ON)
 set(CMAKE_UNITY_BUILD ${NACELLE_UNITY_BUILD})
 set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+# And the console's headers (all of Qt Widgets, through qcustomplot.h), precompiled once per
+# target: ten seconds a batch without. (The command-line programs' CLI11 and json are not: a
+# precompiled header of theirs cost more than it saved, measured over a whole build.)
+option(NACELLE_PCH "Precompile the headers the console's files all parse" ON)
 
 # AddressSanitizer + UndefinedBehaviorSanitizer for every target (the "asan" preset): memory
 # errors and undefined behaviour stop the test that meets them.

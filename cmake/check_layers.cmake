@@ -12,7 +12,8 @@
 cmake_policy(VERSION 3.25)
 set(NACELLE_LAYERS model plant program calibration identification experiment link config drives
     loop machine common ui app)
-set(layer_model_dirs core/units core/robots core/distribution core/control core/trajectory)
+set(layer_model_dirs core/units core/robots core/distribution core/control core/trajectory
+    core/linear_algebra)
 set(layer_model_uses)
 set(layer_plant_dirs core/plant)
 set(layer_plant_uses model)

@@ -30,6 +30,7 @@ nacelle_core_layer(model SOURCES
   robots/archi/archi_workspace.cpp
   robots/archi/archi_dynamics.cpp
   robots/five_bar/five_bar_kinematics.cpp
+  linear_algebra/dense_decompositions.cpp
   control/archi_controller.cpp
   control/five_bar_controller.cpp
   trajectory/motion_profile.cpp
@@ -45,6 +46,9 @@ nacelle_core_layer(model SOURCES
   distribution/min_euclidean_norm.cpp
   distribution/min_infinity_norm.cpp
 )
+# An object of its own, so that only the programs running a fit link the decompositions.
+set_source_files_properties(linear_algebra/dense_decompositions.cpp PROPERTIES
+                            SKIP_UNITY_BUILD_INCLUSION ON)
 # The simulated robots (the truth the controller never reads).
 nacelle_core_layer(plant USES nacelle::model SOURCES
   plant/archi_plant.cpp

@@ -74,3 +74,8 @@ target_include_directories(nacelle_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle_ui PUBLIC nacelle::model nacelle::program nacelle::config nacelle::link Qt6::Widgets
                                  Qt6::Svg QCustomPlotQt6::QCustomPlotQt6 nacelle_identify
                                  PRIVATE Qt6::Concurrent nacelle_warnings)
+if(NACELLE_PCH)
+  target_precompile_headers(nacelle_ui PRIVATE ui_pch.hpp)
+  # Its own: a precompiled header is refused by a target whose definitions differ (Svg, the version).
+  target_precompile_headers(nacelle_figures PRIVATE ui_pch.hpp)
+endif()

@@ -5,8 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include <Eigen/Cholesky>
-#include <Eigen/SVD>
+#include "linear_algebra/dense_decompositions.hpp"
 
 #include "calibration/archi_self_calibration.hpp"
 #include "robots/archi/archi_workspace.hpp"

@@ -7,9 +7,7 @@
 #include <optional>
 #include <utility>
 
-#include <Eigen/Cholesky>
-#include <Eigen/QR>
-#include <Eigen/SVD>
+#include "linear_algebra/dense_decompositions.hpp"
 
 #include "robots/archi/archi_forward_kinematics.hpp"
 #include "robots/archi/archi_kinematics.hpp"

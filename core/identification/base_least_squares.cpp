@@ -6,8 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/QR>
-#include <Eigen/SVD>
+#include "linear_algebra/dense_decompositions.hpp"
 
 namespace nacelle::identification {
 
