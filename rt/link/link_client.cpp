@@ -228,6 +228,15 @@ std::optional<Reply> LinkClient::waitReply(std::uint64_t id, std::chrono::millis
   }
 }
 
+std::optional<Reply> LinkClient::takeReply() {
+  requireSlot();
+  Reply reply;
+  bool scribbled = false;  // a scribbled ring is emptied: its replies time out at the caller
+  if (!client_.segment().clients[slot_].replies.pop(reply, scribbled)) return std::nullopt;
+  sanitize(reply);
+  return reply;
+}
+
 Reply LinkClient::request(const Command& command, std::chrono::milliseconds timeout) {
   const std::uint64_t id = send(command);
   const auto reply = waitReply(id, timeout);

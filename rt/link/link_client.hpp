@@ -94,6 +94,11 @@ class LinkClient : public LinkMonitor {
   /// The reply to command `id`, waiting up to `timeout`; heartbeats while it waits.
   std::optional<Reply> waitReply(std::uint64_t id, std::chrono::milliseconds timeout);
 
+  /// The next reply in this client's ring, whichever command it answers, without waiting
+  /// (a console that must keep painting matches them to its requests itself); nullopt when
+  /// none is there. Throws LinkError once the slot is no longer ours.
+  std::optional<Reply> takeReply();
+
   /// Sends and waits; throws LinkError if no reply comes in time.
   Reply request(const Command& command,
                 std::chrono::milliseconds timeout = std::chrono::milliseconds(1000));

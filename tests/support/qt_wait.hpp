@@ -6,6 +6,9 @@
 #include <QApplication>
 #include <QTest>
 #include <chrono>
+#include <optional>
+
+#include "connection/rt_connection.hpp"
 
 namespace nacelle::ui {
 
@@ -19,6 +22,29 @@ bool waitFor(Done done, std::chrono::milliseconds timeout) {
     QTest::qWait(5);
   }
   return done();
+}
+
+/// Processes events until every request `rt` sent has had its reply (and a panel has shown it),
+/// or `timeout`: the console never waits for nacelle-rt, a test waits as the operator does.
+inline bool replied(const RtConnection& rt,
+                    std::chrono::milliseconds timeout = std::chrono::milliseconds(3000)) {
+  return waitFor([&] { return rt.pendingReplies() == 0; }, timeout);
+}
+
+/// Sends `command` and processes events until its reply: a test's request, answered as a
+/// panel's is (a rejected reply if none came within `timeout`).
+inline link::Reply ask(RtConnection& rt, const link::Command& command,
+                       std::chrono::milliseconds timeout = std::chrono::milliseconds(1000)) {
+  std::optional<link::Reply> reply;
+  rt.send(
+      command, nullptr, [&](const link::Reply& r) { reply = r; },
+      static_cast<int>(timeout.count()));
+  waitFor([&] { return reply.has_value(); }, timeout + std::chrono::milliseconds(500));
+  if (!reply) {
+    reply.emplace();
+    reply->status = link::ReplyStatus::kRejected;
+  }
+  return *reply;
 }
 
 }  // namespace nacelle::ui

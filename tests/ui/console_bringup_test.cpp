@@ -168,6 +168,7 @@ TEST_F(ConsoleBringUp, AHomeWithTheDrivesOnIsRefusedInViewAndLeavesItNotHomed) {
   HomeDialog* dialog = openHomeDialog();
   ASSERT_NE(dialog, nullptr);
   QTest::mouseClick(dialog->homeButton(), Qt::LeftButton);
+  ASSERT_TRUE(replied(*connection_));
   EXPECT_TRUE(machine->messageText().startsWith("refused: home with the drives off"))
       << machine->messageText().toStdString();
   EXPECT_EQ(dialog->replyText(), machine->messageText()) << "said where the operator looks too";
@@ -375,10 +376,12 @@ TEST_F(DextarSwitchHoming, HomeOnSwitchesRunsTheSequenceAndEndsAtTheReferencePoi
   EXPECT_EQ(dialog->homeButton()->objectName(), "homeSwitchesButton");
   // With the motors off it is refused, saying why, in the dialog.
   QTest::mouseClick(dialog->homeButton(), Qt::LeftButton);
+  ASSERT_TRUE(replied(*connection_));
   EXPECT_TRUE(dialog->replyText().contains("needs the drives enabled"))
       << dialog->replyText().toStdString();
   enable();
   QTest::mouseClick(dialog->homeButton(), Qt::LeftButton);
+  ASSERT_TRUE(replied(*connection_));
   EXPECT_TRUE(dialog->replyText().startsWith("homing:")) << dialog->replyText().toStdString();
   ASSERT_TRUE(waitFor([&] { return connection_->status().homed == 1u; }, 15s))
       << machine->messageText().toStdString();

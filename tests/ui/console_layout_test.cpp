@@ -7,9 +7,9 @@
 #include <QAbstractButton>
 #include <QAbstractScrollArea>
 #include <QDockWidget>
+#include <QLabel>
 #include <QPushButton>
 #include <QScrollArea>
-#include <QLabel>
 #include <QSlider>
 #include <QTabBar>
 #include <algorithm>
@@ -99,8 +99,9 @@ TEST_F(ConsoleLayout, TheComparisonsButtonsKeepTheirPlacesWhenCompareStarts) {
   ComparisonPanel* panel = window_->comparisonPanel();
   waitFor([] { return false; }, 300ms);
   const auto before = places(window_.get(), panel);
-  ASSERT_TRUE(panel->compare(1));
-  ASSERT_TRUE(waitFor([&] { return panel->comparing(); }, 1s));
+  panel->compare(1);
+  ASSERT_TRUE(replied(*connection_));
+  ASSERT_TRUE(panel->comparing()) << panel->lastMessage().toStdString();
   waitFor([] { return false; }, 500ms);
   EXPECT_EQ(moved(before, places(window_.get(), panel)), "") << "comparing";
 }
@@ -110,7 +111,9 @@ TEST_F(ConsoleLayout, TheJogAndTrajectoryButtonsKeepTheirPlacesWhenARefusalAppea
   TrajectoryPanel* trajectory = window_->trajectoryPanel();
   const auto before = places(window_.get(), trajectory);
   // A refusal with a long reason, then one cleared by a good move.
-  EXPECT_FALSE(trajectory->runPreset(7)) << "no such preset";
+  trajectory->runPreset(7);
+  ASSERT_TRUE(replied(*connection_));
+  EXPECT_TRUE(trajectory->lastMessage().startsWith("refused")) << "no such preset";
   waitFor([] { return false; }, 200ms);
   EXPECT_EQ(moved(before, places(window_.get(), trajectory)), "") << "refused";
   showTab(*window_, "Jog");
@@ -212,7 +215,7 @@ TEST_F(DextarConsoleLayout, EveryButtonOfTheLeftColumnIsInViewOnASmallScreen) {
   eta.type = link::CommandType::kSetOverconstraint;
   eta.eta[0] = -2.5;
   eta.eta[1] = 2.5;
-  ASSERT_EQ(connection.request(eta).status, link::ReplyStatus::kAccepted);
+  ASSERT_EQ(ask(connection, eta).status, link::ReplyStatus::kAccepted);
   ASSERT_TRUE(waitFor([&] { return connection.status().eta[0] == -2.5; }, 2s));
   waitFor([] { return false; }, 200ms);
   EXPECT_EQ(moved(before, places(&window, window.dextarPanel())), "");

@@ -6,9 +6,13 @@
 // with the drives on asks first.
 #include <gtest/gtest.h>
 
+#include <csignal>
+
 #include <QApplication>
 #include <QComboBox>
 #include <QDockWidget>
+#include <QElapsedTimer>
+#include <QLabel>
 #include <QLayout>
 #include <QMenu>
 #include <QMenuBar>
@@ -17,8 +21,10 @@
 #include <QPushButton>
 #include <QScrollArea>
 #include <QScrollBar>
+#include <QStatusBar>
 #include <QTabBar>
 #include <QTest>
+#include <QTimer>
 
 #include "panels/jog_panel.hpp"
 #include "panels/trajectory_panel.hpp"
@@ -143,8 +149,9 @@ class ConsoleEstop : public ConsoleFixture {
     enable();
     if (HasFatalFailure()) return;
     // The robot moving: the paper's move from its start (a move to it first).
-    ASSERT_TRUE(window_->trajectoryPanel()->runPreset(0))
-        << window_->trajectoryPanel()->lastMessage().toStdString();
+    window_->trajectoryPanel()->runPreset(0);
+    ASSERT_TRUE(replied(*connection_));
+    ASSERT_EQ(window_->trajectoryPanel()->lastMessage(), "running archi-paper");
     ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kMoving; }, 2s));
   }
 
@@ -239,6 +246,46 @@ QMessageBox* restartQuestion(MainWindow& window) {
       },
       1s);
   return question != nullptr && question->isVisible() ? question : nullptr;
+}
+
+// A nacelle-rt that stops answering (here SIGSTOPped for 0.7 s: a host stalled, a debugger):
+// the console once waited up to 3 s in each request, painting nothing and taking no click, the
+// E-STOP's included. Now the window goes on, says it is waiting, and the E-STOP gets through.
+TEST_F(ConsoleSafety, AStalledRtLeavesTheWindowPaintingAndTheEstopWorking) {
+  QStatusBar* bar = window_->statusBar();
+  const auto barSays = [bar](const QString& what) {
+    for (const QLabel* label : bar->findChildren<QLabel*>())
+      if (label->text().contains(what)) return true;
+    return false;
+  };
+  ASSERT_EQ(::kill(rt_->pid(), SIGSTOP), 0);
+  // A request nacelle-rt cannot answer while it is stopped: the preset, from the panel.
+  window_->trajectoryPanel()->runPreset(0);
+  ASSERT_EQ(connection_->pendingReplies(), 1u);
+  // The event loop keeps turning: the longest gap between two 10 ms ticks, over 450 ms.
+  QElapsedTimer clock, since_tick;
+  clock.start();
+  since_tick.start();
+  qint64 longest_gap = 0;
+  QTimer ticker;
+  QObject::connect(&ticker, &QTimer::timeout,
+                   [&] { longest_gap = std::max(longest_gap, since_tick.restart()); });
+  ticker.start(10);
+  ASSERT_TRUE(waitFor([&] { return barSays("waiting for nacelle-rt"); }, 600ms))
+      << "the status bar says why nothing answers";
+  waitFor([&] { return clock.elapsed() >= 450; }, 1s);
+  EXPECT_LT(longest_gap, 100) << "the GUI thread waited for nacelle-rt";
+  EXPECT_EQ(connection_->pendingReplies(), 1u) << "still no reply";
+  // The operator presses the E-STOP: taken at once, written to the segment for the RT.
+  QElapsedTimer press;
+  press.start();
+  QTest::mouseClick(window_->machinePanel()->estopButton(), Qt::LeftButton);
+  EXPECT_LT(press.elapsed(), 100);
+  ASSERT_EQ(::kill(rt_->pid(), SIGCONT), 0);
+  EXPECT_TRUE(waitFor([&] { return state() == link::MachineState::kEstop; }, 2s))
+      << "the E-STOP pressed while nacelle-rt was stopped latches when it runs";
+  EXPECT_TRUE(replied(*connection_, 2s));
+  EXPECT_TRUE(waitFor([&] { return !barSays("waiting for nacelle-rt"); }, 2s));
 }
 
 TEST_F(ConsoleSafety, ReconnectingToAnRtThisConsoleDidNotStartAsksSaysSoAndDoesIt) {

@@ -371,12 +371,12 @@ TEST_F(ComparisonExportTest, NothingToExportBeforeAComparison) {
 }
 
 TEST_F(ComparisonExportTest, ExportsTheMeasuredTableAndTheFigureOfTheThreeRuns) {
-  ASSERT_EQ(connection_->request(testing::command(link::CommandType::kEnable)).status,
+  ASSERT_EQ(ask(*connection_, testing::command(link::CommandType::kEnable)).status,
             link::ReplyStatus::kAccepted);
   ASSERT_TRUE(
       wait([&] { return connection_->status().state == link::MachineState::kEnabled; }, 2s));
   const auto started = std::chrono::steady_clock::now();
-  ASSERT_TRUE(panel_->compare(1));
+  panel_->compare(1);
   ASSERT_TRUE(wait([&] { return !panel_->comparing(); }, 60s));
   const link::Status s = connection_->status();
   ASSERT_EQ(s.comparison_state, link::ComparisonState::kDone) << s.comparison_text;
@@ -469,11 +469,11 @@ class ComparisonFromAsideTest : public ComparisonExportTest {
 };
 
 TEST_F(ComparisonFromAsideTest, TheExportedFigureHoldsEveryRunWhole) {
-  ASSERT_EQ(connection_->request(testing::command(link::CommandType::kEnable)).status,
+  ASSERT_EQ(ask(*connection_, testing::command(link::CommandType::kEnable)).status,
             link::ReplyStatus::kAccepted);
   ASSERT_TRUE(
       wait([&] { return connection_->status().state == link::MachineState::kEnabled; }, 2s));
-  ASSERT_TRUE(panel_->compare(0));
+  panel_->compare(0);
   ASSERT_TRUE(wait([&] { return !panel_->comparing(); }, 60s));
   ASSERT_EQ(connection_->status().comparison_state, link::ComparisonState::kDone)
       << connection_->status().comparison_text;

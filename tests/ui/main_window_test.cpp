@@ -104,10 +104,11 @@ TEST_F(MainWindowTest, KeyboardJogRunsWhileTheKeyIsHeld) {
 TEST_F(MainWindowTest, PresetRunsAndThePlotsFill) {
   QTest::mouseClick(window_->machinePanel()->enableButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
-  ASSERT_TRUE(window_->strategyPanel()->select(2));  // min-inf
+  window_->strategyPanel()->select(2);  // min-inf
   ASSERT_TRUE(waitFor([&] { return connection_->status().strategy == 2u; }, 1s));
-  ASSERT_TRUE(window_->trajectoryPanel()->runPreset(0))
-      << window_->trajectoryPanel()->lastMessage().toStdString();
+  window_->trajectoryPanel()->runPreset(0);
+  ASSERT_TRUE(replied(*connection_));
+  ASSERT_EQ(window_->trajectoryPanel()->lastMessage(), "running archi-paper");
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kMoving; }, 1s));
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 10s));
   waitFor([] { return false; }, 200ms);
@@ -130,7 +131,9 @@ TEST_F(MainWindowTest, RecordingWritesAGapFreeCsvWhilePlotsRun) {
   ASSERT_TRUE(window_->startRecording(QString::fromStdString(file)));
   QTest::mouseClick(window_->machinePanel()->enableButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
-  ASSERT_TRUE(window_->trajectoryPanel()->runPreset(1));
+  window_->trajectoryPanel()->runPreset(1);
+  ASSERT_TRUE(replied(*connection_));
+  ASSERT_EQ(window_->trajectoryPanel()->lastMessage(), "running archi-paper-return");
   ASSERT_TRUE(waitFor(
       [&] {
         return state() == link::MachineState::kEnabled && window_->recorder().samples() > 4000;
@@ -188,7 +191,9 @@ TEST_F(MainWindowTest, ValidateShowsWhyAMoveWouldBeRefused) {
   EXPECT_TRUE(window_->trajectoryPanel()->lastMessage().contains("limit"))
       << window_->trajectoryPanel()->lastMessage().toStdString();
   // nacelle-rt agrees: the move is refused for the same reason.
-  EXPECT_FALSE(window_->trajectoryPanel()->runMove());
+  window_->trajectoryPanel()->runMove();
+  ASSERT_TRUE(replied(*connection_));
+  EXPECT_TRUE(window_->trajectoryPanel()->lastMessage().startsWith("refused"));
   EXPECT_TRUE(window_->trajectoryPanel()->lastMessage().contains("limit"));
 }
 
@@ -196,7 +201,7 @@ TEST_F(MainWindowTest, CompareOnThisMoveFillsTheTableWithWhatTheRtMeasured) {
   QTest::mouseClick(window_->machinePanel()->enableButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
   ComparisonPanel* panel = window_->comparisonPanel();
-  ASSERT_TRUE(panel->compare(1));  // the paper's return move, once per strategy
+  panel->compare(1);  // the paper's return move, once per strategy
   ASSERT_TRUE(waitFor([&] { return !panel->comparing(); }, 60s));
   const link::Status s = connection_->status();
   ASSERT_EQ(s.comparison_state, link::ComparisonState::kDone) << s.comparison_text;
@@ -233,7 +238,7 @@ TEST_F(MainWindowTest, CompareOnThisMoveFillsTheTableWithWhatTheRtMeasured) {
     EXPECT_NEAR(cell(k, 9), 750.0 - cell(k, 1), 0.11) << "margin, row " << k;
   }
   // Switching from the panel reaches the RT, blended.
-  ASSERT_TRUE(panel->apply(0));
+  panel->apply(0);
   ASSERT_TRUE(waitFor([&] { return connection_->status().strategy == 0u; }, 1s));
   const std::string csv = ::testing::TempDir() + rt_->name() + "-comparison.csv";
   ASSERT_TRUE(panel->exportCsv(QString::fromStdString(csv)));
@@ -278,7 +283,7 @@ TEST_F(MainWindowTest, AHungEventLoopStopsHeartbeatingAndTheWatchdogStopsTheMove
   QTest::mouseClick(window_->machinePanel()->enableButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
   link::Command move = nacelle::testing::moveTo(1.3, -0.6, 0.2, 4.0);
-  const link::Reply r = connection_->request(move, 2000);
+  const link::Reply r = ask(*connection_, move, 2000ms);
   ASSERT_EQ(r.status, link::ReplyStatus::kAccepted) << r.text;
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kMoving; }, 1s));
   // The GUI thread hangs (a dialog's nested loop gone wrong, a slow export): no event for 0.8 s.
@@ -410,7 +415,8 @@ TEST_F(MainWindowTest, PausedPlotsShareOneTimeAxisAndOneCursorWithEveryValue) {
   MainWindow& window = *window_;
   QTest::mouseClick(window.machinePanel()->enableButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
-  ASSERT_TRUE(window.trajectoryPanel()->runPreset(0));
+  window.trajectoryPanel()->runPreset(0);
+  ASSERT_TRUE(replied(*connection_));
   EXPECT_EQ(window.trajectoryPanel()->lastMessage(), "running archi-paper");
   ASSERT_TRUE(waitFor([&] { return window.samplesShown() > 3000; }, 5s));
   // Once it has ended, the panel says so instead of "running".
@@ -529,7 +535,7 @@ TEST_F(MainWindowTest, OneUnitPerAxisAndARestingSignalIsNotMagnified) {
   EXPECT_GE(window.nullPlot()->plot()->yAxis->range().size(), 20.0);
   EXPECT_TRUE(window.nullPlot()->note().contains("min-2"))
       << window.nullPlot()->note().toStdString();
-  ASSERT_TRUE(window.strategyPanel()->select(2));
+  window.strategyPanel()->select(2);
   ASSERT_TRUE(waitFor([&] { return window.nullPlot()->note().isEmpty(); }, 2s))
       << "min-inf has a null-space part: no note";
 }
@@ -557,6 +563,7 @@ TEST_F(MainWindowTest, JogPanelStepsBothWaysAndClearsARefusalOnceItIsNoLongerTru
   JogPanel* jog = window.jogPanel();
   // Disabled: a press is refused for the state.
   jog->startJog(0, 1);
+  ASSERT_TRUE(replied(*connection_));
   EXPECT_TRUE(jog->reason().contains("cannot jog while disabled")) << jog->reason().toStdString();
   QTest::mouseClick(window.machinePanel()->enableButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
@@ -669,7 +676,9 @@ TEST_F(DextarWindow, EditedFieldsAreNotOverwrittenUntilApplied) {
   EXPECT_TRUE(panel->edited(panel->etaBox(0)));
   panel->etaBox(1)->setValue(2.0);
   waitFor([] { return false; }, 200ms);
-  ASSERT_TRUE(panel->applyOverconstraint()) << panel->message().toStdString();
+  panel->applyOverconstraint();
+  ASSERT_TRUE(replied(connection));
+  ASSERT_EQ(panel->message(), "η: accepted");
   ASSERT_TRUE(waitFor([&] { return connection.status().eta[0] == -2.0; }, 1s));
   EXPECT_EQ(connection.status().eta[1], 2.0);
   EXPECT_FALSE(panel->edited(panel->etaBox(0))) << "applied: it follows the RT again";
@@ -684,7 +693,8 @@ TEST_F(DextarWindow, AnOutOfRangeEtaIsRefusedAndKeptAsTyped) {
   DextarPanel* panel = window_->dextarPanel();
   panel->etaBox(0)->setValue(5.0);
   EXPECT_EQ(panel->etaBox(0)->value(), 5.0) << "not clamped to 4";
-  EXPECT_FALSE(panel->applyOverconstraint());
+  panel->applyOverconstraint();
+  EXPECT_EQ(connection_->pendingReplies(), 0u) << "refused before anything is sent";
   // "to", not "…": a range that wraps after "…" read as a cut text (issue 38).
   EXPECT_TRUE(panel->message().contains("η1 5 N·m is outside -4 to 4 N·m"))
       << panel->message().toStdString();
@@ -717,7 +727,9 @@ TEST_F(DextarWindow, CrossingFromTheConsoleFillsTheDextarPlots) {
       waitFor([&] { return connection.status().state == link::MachineState::kEnabled; }, 2s));
   const std::string csv = ::testing::TempDir() + rt.name() + "-dextar.csv";
   ASSERT_TRUE(window.startRecording(QString::fromStdString(csv)));
-  ASSERT_TRUE(window.dextarPanel()->runCrossing()) << window.dextarPanel()->message().toStdString();
+  window.dextarPanel()->runCrossing();
+  ASSERT_TRUE(replied(connection));
+  ASSERT_EQ(window.dextarPanel()->message(), "crossing: accepted");
   ASSERT_TRUE(
       waitFor([&] { return connection.status().state == link::MachineState::kMoving; }, 1s));
   // The view is seen in the other assembly mode, between the two crossings.
@@ -746,7 +758,9 @@ TEST_F(DextarWindow, CrossingFromTheConsoleFillsTheDextarPlots) {
   EXPECT_GT(window.singularityPlot()->sampleCount(1), 800u) << "σ over the whole crossing";
   EXPECT_GT(window.errorPlot()->sampleCount(0), 800u);
   EXPECT_EQ(window.samplesMissed(), 0u);
-  EXPECT_TRUE(window.dextarPanel()->applyOverconstraint());  // η = 0 at rest: accepted
+  window.dextarPanel()->applyOverconstraint();  // η = 0 at rest: accepted
+  ASSERT_TRUE(replied(connection));
+  EXPECT_EQ(window.dextarPanel()->message(), "η: accepted");
   EXPECT_EQ(rt.stop(), 0) << rt.log();
 }
 

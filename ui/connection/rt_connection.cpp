@@ -5,6 +5,8 @@
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
+#include <algorithm>
+#include <cstdio>
 
 namespace nacelle::ui {
 
@@ -13,10 +15,16 @@ RtConnection::RtConnection(Options options, QObject* parent)
   // 50 Hz: heartbeats well inside the 250 ms watchdog, status fresh for the operator.
   timer_.setInterval(20);
   connect(&timer_, &QTimer::timeout, this, &RtConnection::tick);
+  // A reply comes a cycle or two after its command: polled every millisecond while awaited,
+  // so a panel shows it as soon as a blocking wait did.
+  reply_timer_.setInterval(1);
+  reply_timer_.setTimerType(Qt::PreciseTimer);
+  connect(&reply_timer_, &QTimer::timeout, this, &RtConnection::takeReplies);
   heartbeat_ = std::thread(&RtConnection::beat, this);
 }
 
 RtConnection::~RtConnection() {
+  pending_.clear();  // nobody is left to be told
   stop_beating_ = true;
   heartbeat_.join();
   resetClient();
@@ -49,8 +57,11 @@ void RtConnection::beat() {
 }
 
 void RtConnection::resetClient() {
-  std::lock_guard<std::mutex> lock(client_mutex_);
-  client_.reset();
+  {
+    std::lock_guard<std::mutex> lock(client_mutex_);
+    client_.reset();
+  }
+  failPending("the link to nacelle-rt was lost before it replied");
 }
 
 void RtConnection::start() {
@@ -183,19 +194,101 @@ bool RtConnection::estop() {
   }
 }
 
-link::Reply RtConnection::request(const link::Command& command, int timeout_ms) {
+namespace {
+
+link::Reply refusal(std::uint64_t id, const char* why) {
   link::Reply reply{};
+  reply.command_id = id;
   reply.status = link::ReplyStatus::kRejected;
+  std::snprintf(reply.text, sizeof reply.text, "%s", why);
+  return reply;
+}
+
+}  // namespace
+
+void RtConnection::send(const link::Command& command, QObject* context, ReplyHandler done,
+                        int timeout_ms) {
   if (!connected()) {
-    std::snprintf(reply.text, sizeof reply.text, "not connected to nacelle-rt");
-    return reply;
+    if (done) done(refusal(0, "not connected to nacelle-rt"));
+    return;
   }
+  std::uint64_t id = 0;
   try {
-    return client_->request(command, std::chrono::milliseconds(timeout_ms));
+    id = client_->send(command);
   } catch (const link::LinkError& e) {
-    std::snprintf(reply.text, sizeof reply.text, "%s", e.what());
-    return reply;
+    if (done) done(refusal(0, e.what()));
+    return;
   }
+  const std::int64_t now = link::monotonicNs();
+  pending_.push_back({id, now, now + std::int64_t{timeout_ms} * 1'000'000, context != nullptr,
+                      QPointer<QObject>(context), std::move(done)});
+  if (!reply_timer_.isActive()) reply_timer_.start();
+}
+
+void RtConnection::send(const link::Command& command) {
+  send(command, nullptr, nullptr, 1000);
+}
+
+void RtConnection::deliver(PendingReply& p, const link::Reply& reply) {
+  // A handler bound to a widget gone since is not called.
+  if (p.done && (!p.bound || !p.context.isNull())) p.done(reply);
+}
+
+void RtConnection::takeReplies() {
+  // A handler may send again (a program's next step): each entry leaves `pending_` before its
+  // handler runs.
+  const auto take = [this](std::size_t k) {
+    PendingReply p = std::move(pending_[k]);
+    pending_.erase(pending_.begin() + static_cast<std::ptrdiff_t>(k));
+    return p;
+  };
+  for (int n = 0; client_ && n < 64; ++n) {
+    std::optional<link::Reply> reply;
+    try {
+      reply = client_->takeReply();
+    } catch (const link::LinkError&) {
+      break;  // the slot was taken: tick() says so and attaches again
+    }
+    if (!reply) break;
+    const auto match = std::find_if(pending_.begin(), pending_.end(), [&](const PendingReply& p) {
+      return p.id == reply->command_id;
+    });
+    if (match == pending_.end()) continue;  // answered late, after its timeout
+    PendingReply p = take(static_cast<std::size_t>(match - pending_.begin()));
+    deliver(p, *reply);
+  }
+  const std::int64_t now = link::monotonicNs();
+  for (std::size_t k = 0; k < pending_.size();) {
+    if (now < pending_[k].deadline_ns) {
+      ++k;
+      continue;
+    }
+    PendingReply p = take(k);
+    char why[96];
+    std::snprintf(why, sizeof why, "no reply from nacelle-rt within %lld ms",
+                  static_cast<long long>((now - p.sent_ns) / 1'000'000));
+    deliver(p, refusal(p.id, why));
+    k = 0;  // its handler may have changed the list
+  }
+  const bool waiting = std::any_of(pending_.begin(), pending_.end(), [now](const PendingReply& p) {
+    return now - p.sent_ns >= std::int64_t{kWaitingShownMs} * 1'000'000;
+  });
+  setWaiting(waiting);
+  if (pending_.empty()) reply_timer_.stop();
+}
+
+void RtConnection::failPending(const char* why) {
+  std::vector<PendingReply> failed;
+  failed.swap(pending_);
+  reply_timer_.stop();
+  setWaiting(false);
+  for (PendingReply& p : failed) deliver(p, refusal(p.id, why));
+}
+
+void RtConnection::setWaiting(bool waiting) {
+  if (waiting == waiting_) return;
+  waiting_ = waiting;
+  emit waitingChanged(waiting);
 }
 
 }  // namespace nacelle::ui

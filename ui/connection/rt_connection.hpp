@@ -6,14 +6,17 @@
 // with the GUI thread but the client, under client_mutex_.
 
 #include <QObject>
+#include <QPointer>
 #include <QProcess>
 #include <QString>
 #include <QTimer>
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #include "link/link_client.hpp"
 
@@ -72,11 +75,27 @@ class RtConnection : public QObject {
   /// False only when no nacelle-rt segment can be opened at all.
   bool estop();
 
-  /// Sends and waits for the reply (a cycle or two; a move's check up to ~100 ms).
-  link::Reply request(const link::Command& command, int timeout_ms = 1000);
+  using ReplyHandler = std::function<void(const link::Reply&)>;
+  /// Sends `command` and returns at once: the console never waits for nacelle-rt (while it
+  /// waited, the window painted nothing and took no click, the E-STOP's included). `done` gets
+  /// the reply on the GUI thread, a cycle or two later (a move's check up to ~100 ms); or, if
+  /// none came within `timeout_ms` or the link was lost, a rejected reply that says so; or at
+  /// once, rejected, if it could not be sent. Never once `context` is destroyed.
+  void send(const link::Command& command, QObject* context, ReplyHandler done,
+            int timeout_ms = 1000);
+  /// Sends `command`, its reply unread (an abort, a jog's ramp down).
+  void send(const link::Command& command);
+  /// Requests sent and not answered yet.
+  std::size_t pendingReplies() const { return pending_.size(); }
+  /// How long a reply may keep the console waiting before it says "waiting for nacelle-rt…".
+  static constexpr int kWaitingShownMs = 250;
+  /// A request has waited kWaitingShownMs for its reply (nacelle-rt slow or stalled).
+  bool waiting() const { return waiting_; }
 
  signals:
   void connectionChanged(bool connected);
+  /// waiting() changed.
+  void waitingChanged(bool waiting);
   void statusUpdated();
   void message(const QString& text);  ///< for the GUI's own log
 
@@ -86,6 +105,13 @@ class RtConnection : public QObject {
  private:
   bool tryAttach();
   void resetClient();
+  /// Hands every reply that has come to its request, and a refusal to those out of time.
+  void takeReplies();
+  /// Answers every request still waiting with a refusal saying `why` (the link is gone).
+  void failPending(const char* why);
+  void setWaiting(bool waiting);
+  struct PendingReply;
+  static void deliver(PendingReply& p, const link::Reply& reply);
   /// Heartbeat thread: a GUI thread busy drawing must not look dead to the watchdog. A killed
   /// GUI still stops the robot (the thread dies with it), and jogs stay dead-man from the GUI
   /// thread itself. It beats only while the GUI's event loop has ticked within
@@ -105,6 +131,18 @@ class RtConnection : public QObject {
   std::atomic<bool> stop_beating_{false};
   std::atomic<std::int64_t> last_tick_ns_{0};  ///< CLOCK_MONOTONIC of the last tick()
   std::thread heartbeat_;
+
+  struct PendingReply {
+    std::uint64_t id = 0;
+    std::int64_t sent_ns = 0;
+    std::int64_t deadline_ns = 0;
+    bool bound = false;  ///< to a context, whose end cancels the handler
+    QPointer<QObject> context;
+    ReplyHandler done;
+  };
+  std::vector<PendingReply> pending_;
+  QTimer reply_timer_;  ///< polls for replies, only while some are awaited
+  bool waiting_ = false;
 };
 
 }  // namespace nacelle::ui

@@ -33,7 +33,7 @@ struct IdentificationRunner::Designed {
 
 /// One run on the machine: to its start, a moment at rest, then the excitation recorded.
 struct IdentificationRunner::Phase {
-  enum class Stage { kMoving, kSettling, kExciting, kEnding } stage = Stage::kMoving;
+  enum class Stage { kMoving, kSettling, kSending, kExciting, kEnding } stage = Stage::kMoving;
   std::uint64_t motion_id = 0;
   QElapsedTimer clock;
   int ending_frames = 0;
@@ -200,47 +200,62 @@ bool IdentificationRunner::run() {
 
 bool IdentificationRunner::startPhase() {
   phase_ = std::make_unique<Phase>();
+  const std::uint64_t serial = ++phase_serial_;
   const identify::ExcitationFile& planned = designed_->runs[phase_index_];
   link::Command move{};
   move.type = link::CommandType::kMoveTo;
   for (int i = 0; i < 3; ++i) move.pose[i] = planned.start[i];
   move.duration = identify::approachDuration(rt_.status().pose, planned.start, 0.05);
   move.profile = static_cast<std::int32_t>(trajectory::ProfileKind::kQuintic);
-  const link::Reply r = rt_.request(move, 3000);
-  if (r.status != link::ReplyStatus::kAccepted) {
-    fail(QString("the move to the %1's start was refused: %2")
-             .arg(phase_index_ == 0 ? "excitation" : "validation run", r.text));
-    return false;
-  }
-  phase_->motion_id = r.command_id;
   message_ =
       QString("moving to the %1's start").arg(phase_index_ == 0 ? "excitation" : "validation run");
   emit progress();
-  return true;
+  // The reply comes while the window goes on; one to a phase failed or aborted since is
+  // nobody's.
+  rt_.send(
+      move, this,
+      [this, serial](const link::Reply& r) {
+        if (serial != phase_serial_ || !phase_) return;
+        if (r.status != link::ReplyStatus::kAccepted)
+          return fail(QString("the move to the %1's start was refused: %2")
+                          .arg(phase_index_ == 0 ? "excitation" : "validation run", r.text));
+        phase_->motion_id = r.command_id;
+      },
+      3000);
+  return state_ == State::kRunning;
 }
 
 void IdentificationRunner::sendExcitation() {
   const identify::ExcitationFile& planned = designed_->runs[phase_index_];
   const std::vector<link::Command> commands = identify::excitationCommands(
       planned.a, planned.b, planned.start, planned.period, planned.periods);
-  const char* what = phase_index_ == 0 ? "excitation" : "validation run";
+  phase_->stage = Phase::Stage::kSending;
+  const std::uint64_t serial = phase_serial_;
   for (std::size_t k = 0; k < commands.size(); ++k) {
-    // The last, kExcite, is answered once the machine's check of its period is done (ARCHI
-    // about 65 ms, DexTAR in the cycle).
-    const link::Reply r = rt_.request(commands[k], 2000);
-    if (r.status != link::ReplyStatus::kAccepted) {
-      fail(QString("the %1 was refused before it moved: %2").arg(what, r.text));
-      return;
-    }
-    if (k + 1 == commands.size()) phase_->motion_id = r.command_id;
+    // Sent at once, answered in order; the last, kExcite, once the machine's check of its
+    // period is done (ARCHI about 65 ms, DexTAR in the cycle).
+    const bool last = k + 1 == commands.size();
+    rt_.send(
+        commands[k], this,
+        [this, serial, last](const link::Reply& r) {
+          if (serial != phase_serial_ || !phase_) return;
+          const identify::ExcitationFile& run = designed_->runs[phase_index_];
+          const char* what = phase_index_ == 0 ? "excitation" : "validation run";
+          if (r.status != link::ReplyStatus::kAccepted)
+            return fail(QString("the %1 was refused before it moved: %2").arg(what, r.text));
+          if (!last) return;
+          phase_->motion_id = r.command_id;
+          phase_->stage = Phase::Stage::kExciting;
+          message_ = QString("%1: %2 period%3 of %4 s running")
+                         .arg(what)
+                         .arg(run.periods)
+                         .arg(run.periods == 1 ? "" : "s")
+                         .arg(run.period);
+          emit progress();
+        },
+        2000);
+    if (serial != phase_serial_) return;  // refused at once: failed already
   }
-  phase_->stage = Phase::Stage::kExciting;
-  message_ = QString("%1: %2 period%3 of %4 s running")
-                 .arg(what)
-                 .arg(planned.periods)
-                 .arg(planned.periods == 1 ? "" : "s")
-                 .arg(planned.period);
-  emit progress();
 }
 
 void IdentificationRunner::onStatus() {
@@ -275,6 +290,7 @@ void IdentificationRunner::onStatus() {
       phase_->ending_frames = 3;
       return;
     }
+    case Phase::Stage::kSending:  // its series and start on their way
     case Phase::Stage::kEnding:
       return;
   }
@@ -282,7 +298,10 @@ void IdentificationRunner::onStatus() {
 
 void IdentificationRunner::onFrame() {
   if (state_ != State::kRunning || !phase_) return;
-  if (phase_->stage != Phase::Stage::kExciting && phase_->stage != Phase::Stage::kEnding) return;
+  // From kSending: the excitation's first samples may be read before its reply is.
+  if (phase_->stage != Phase::Stage::kSending && phase_->stage != Phase::Stage::kExciting &&
+      phase_->stage != Phase::Stage::kEnding)
+    return;
   std::vector<link::TelemetrySample>& samples = recorded_[static_cast<std::size_t>(phase_index_)];
   const std::vector<link::TelemetrySample>& batch = telemetry_.batch();
   for (std::size_t i = 0; i < batch.size(); ++i) {
@@ -345,11 +364,12 @@ void IdentificationRunner::abort() {
   if (state_ != State::kRunning) return;
   link::Command c{};
   c.type = link::CommandType::kAbort;
-  rt_.request(c);
+  rt_.send(c);
   fail("aborted by the operator: nothing identified");
 }
 
 void IdentificationRunner::fail(const QString& why) {
+  ++phase_serial_;
   phase_.reset();
   message_ = why;
   setState(State::kFailed);

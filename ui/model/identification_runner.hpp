@@ -80,7 +80,8 @@ class IdentificationRunner : public QObject {
   QString message_, design_summary_;
   std::shared_ptr<const Designed> designed_;
   std::unique_ptr<Phase> phase_;
-  int phase_index_ = 0;  ///< 0 the excitation, 1 the validation run
+  std::uint64_t phase_serial_ = 0;  ///< the phase the replies on their way belong to
+  int phase_index_ = 0;             ///< 0 the excitation, 1 the validation run
   std::vector<std::vector<link::TelemetrySample>> recorded_;
   std::optional<identify::Solved> solved_;
   std::vector<std::pair<double, double>> preview_path_;

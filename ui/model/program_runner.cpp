@@ -71,18 +71,22 @@ bool ProgramRunner::sendStep() {
       emit stateChanged();
       return true;
   }
-  const link::Reply r = rt_.request(c, 3000);
-  if (r.status != link::ReplyStatus::kAccepted) {
-    fail(QString("refused: %1").arg(r.text));
-    return false;
-  }
-  if (s.kind == StepKind::kStrategy) {
-    next();  // accepted is done
-    return true;
-  }
-  motion_id_ = r.command_id;
-  emit stateChanged();
-  return true;
+  // Answered while the window goes on; a reply to a step the operator has paused, aborted or
+  // left since is not this step's any more.
+  const std::uint64_t request = ++step_request_;
+  const bool strategy = s.kind == StepKind::kStrategy;
+  rt_.send(
+      c, this,
+      [this, request, strategy](const link::Reply& r) {
+        if (request != step_request_ || state_ != State::kRunning) return;
+        if (r.status != link::ReplyStatus::kAccepted)
+          return fail(QString("refused: %1").arg(r.text));
+        if (strategy) return next();  // accepted is done
+        motion_id_ = r.command_id;
+        emit stateChanged();
+      },
+      3000);
+  return state_ == State::kRunning;  // not failed at once (not connected, ring full)
 }
 
 void ProgramRunner::next() {
@@ -113,6 +117,7 @@ void ProgramRunner::next() {
 }
 
 void ProgramRunner::fail(const QString& why) {
+  ++step_request_;
   running_ = false;
   motion_id_ = 0;
   message_ = QString("stopped at %1: %2").arg(where(), why);
@@ -164,12 +169,13 @@ void ProgramRunner::pause() {
     return;
   }
   // Our own stop: the motion's "stopped" result is expected, not a failure.
+  ++step_request_;
   motion_id_ = 0;
   setState(State::kPausing);
   link::Command c{};
   c.type = link::CommandType::kAbort;
   c.flags = 1;  // logged as a pause, not an abort
-  rt_.request(c);
+  rt_.send(c);
   message_ = QString("pausing at %1: stopping on the path").arg(where());
   emit stateChanged();
 }
@@ -195,7 +201,8 @@ void ProgramRunner::abort() {
   if (!running_) return;
   link::Command c{};
   c.type = link::CommandType::kAbort;
-  rt_.request(c);
+  rt_.send(c);
+  ++step_request_;
   running_ = false;
   motion_id_ = 0;
   message_ = QString("aborted at %1").arg(where());

@@ -26,7 +26,8 @@ class ProgramRunner : public QObject {
 
   explicit ProgramRunner(RtConnection& rt, QObject* parent = nullptr);
 
-  /// From the first step; false (and message()) if nacelle-rt refuses the first step.
+  /// From the first step; false (and message()) if there is none. A step nacelle-rt refuses
+  /// fails the program when its reply comes (state kFailed, message() says why).
   bool start(const program::Program& program);
   /// A controlled stop on the path; the program waits at the current step.
   void pause();
@@ -50,7 +51,8 @@ class ProgramRunner : public QObject {
 
  private:
   void onStatus();
-  /// Sends the current step; false when nacelle-rt refuses it (the program fails).
+  /// Sends the current step (a refusal, when it comes, fails the program); false if it could
+  /// not be sent.
   bool sendStep();
   void next();
   void fail(const QString& why);
@@ -63,7 +65,8 @@ class ProgramRunner : public QObject {
   bool running_ = false;    ///< a program is loaded into the run (paused included)
   bool step_once_ = false;  ///< pause after the current step
   int index_ = 0, pass_ = 1;
-  std::uint64_t motion_id_ = 0;  ///< the motion of the current step, 0 none
+  std::uint64_t motion_id_ = 0;     ///< the motion of the current step, 0 none
+  std::uint64_t step_request_ = 0;  ///< the step sent last: an older step's reply is ignored
   QElapsedTimer dwell_, program_clock_;
   qint64 dwell_done_ms_ = 0;  ///< of the current dwell, before a pause
   QString message_;

@@ -235,16 +235,16 @@ void ComparisonPanel::onFrame() {
   }
 }
 
-bool ComparisonPanel::apply(int strategy) {
+void ComparisonPanel::apply(int strategy) {
   link::Command c{};
   c.type = link::CommandType::kSetStrategy;
   c.strategy = strategy;
   c.blend_time = 0.05;
-  const link::Reply r = rt_.request(c);
-  message_->setText(r.status == link::ReplyStatus::kAccepted
-                        ? QString("applied %1 (50 ms blend)").arg(strategyText(strategy))
-                        : QString("refused: %1").arg(r.text));
-  return r.status == link::ReplyStatus::kAccepted;
+  rt_.send(c, this, [this, strategy](const link::Reply& r) {
+    message_->setText(r.status == link::ReplyStatus::kAccepted
+                          ? QString("applied %1 (50 ms blend)").arg(strategyText(strategy))
+                          : QString("refused: %1").arg(r.text));
+  });
 }
 
 void ComparisonPanel::setOverCurrentMove(bool over_move) {
@@ -265,23 +265,29 @@ void ComparisonPanel::abandonComparison(const QString& why) {
   message_->setText(why);
 }
 
-bool ComparisonPanel::compare(int preset) {
+void ComparisonPanel::compare(int preset) {
   link::Command c{};
   c.type = link::CommandType::kCompare;
   c.preset = preset;
-  const link::Reply r = rt_.request(c, 2000);
-  if (r.status != link::ReplyStatus::kAccepted) {
-    message_->setText(QString("refused: %1").arg(r.text));
-    return false;
-  }
+  // Recording from the request on: the first samples may be read before the reply is.
   comparing_ = true;
   finishing_ = false;
-  comparison_id_ = r.command_id;
+  comparison_id_ = 0;
   compared_preset_ = std::clamp(preset, 0, 1);
   recording_.clear();
   progress_->setValue(0);
   message_->setText("comparing: each strategy drives the move in turn");
-  return true;
+  rt_.send(
+      c, this,
+      [this](const link::Reply& r) {
+        if (r.status == link::ReplyStatus::kAccepted) {
+          comparison_id_ = r.command_id;
+          return;
+        }
+        comparing_ = false;
+        message_->setText(QString("refused: %1").arg(r.text));
+      },
+      2000);
 }
 
 void ComparisonPanel::onStatus() {

@@ -39,8 +39,9 @@ class ComparisonPanel : public QWidget {
   ComparisonPanel(RtConnection& rt, TelemetryModel& telemetry, const archi::ArchiModel& model,
                   QWidget* parent = nullptr);
 
-  /// Starts a comparison on nacelle-rt: preset 0 (archi-paper) or 1 (its return).
-  bool compare(int preset);
+  /// Starts a comparison on nacelle-rt: preset 0 (archi-paper) or 1 (its return). Nothing
+  /// waits: a refusal shows in lastMessage() when its reply comes.
+  void compare(int preset);
   bool comparing() const { return comparing_; }
   QTableWidget* liveTable() const { return live_; }
   QTableWidget* measuredTable() const { return measured_; }
@@ -57,8 +58,9 @@ class ComparisonPanel : public QWidget {
   /// What the figure is drawn from.
   const ComparisonRecording& recording() const { return recording_; }
   QString lastMessage() const;
-  /// Applies strategy k with the blend (the switch shows in the overlay).
-  bool apply(int strategy);
+  /// Applies strategy k with the blend (the switch shows in the overlay); a refusal shows in
+  /// lastMessage() when its reply comes.
+  void apply(int strategy);
   /// The live table over the current move (true) or over the plot window (false).
   void setOverCurrentMove(bool over_move);
 

@@ -84,7 +84,7 @@ DextarPanel::DextarPanel(RtConnection& rt, QWidget* parent) : QWidget(parent), r
   connect(abort, &QPushButton::clicked, this, [this] {
     link::Command c{};
     c.type = link::CommandType::kAbort;
-    rt_.request(c);
+    rt_.send(c);
   });
   connect(blend, &QPushButton::clicked, this, [this] { applyBlend(); });
   connect(eta, &QPushButton::clicked, this, [this] { applyOverconstraint(); });
@@ -135,13 +135,17 @@ bool DextarPanel::report(const char* what, bool accepted, const char* text) {
   return accepted;
 }
 
-bool DextarPanel::runCrossing() {
+void DextarPanel::runCrossing() {
   link::Command c{};
   c.type = link::CommandType::kRunPreset;
   c.preset = static_cast<int>(link::Preset::kDextarCrossing);
-  const link::Reply r = rt_.request(c, 2000);
-  crossing_id_ = r.status == link::ReplyStatus::kAccepted ? r.command_id : 0;
-  return report("crossing", r.status == link::ReplyStatus::kAccepted, r.text);
+  rt_.send(
+      c, this,
+      [this](const link::Reply& r) {
+        crossing_id_ = r.status == link::ReplyStatus::kAccepted ? r.command_id : 0;
+        report("crossing", r.status == link::ReplyStatus::kAccepted, r.text);
+      },
+      2000);
 }
 
 bool DextarPanel::refuseOutOfRange(const char* what, std::initializer_list<ValueField*> fields) {
@@ -154,28 +158,30 @@ bool DextarPanel::refuseOutOfRange(const char* what, std::initializer_list<Value
   return false;
 }
 
-bool DextarPanel::applyBlend() {
-  if (refuseOutOfRange("blend", {epsilon_, alpha_})) return false;
+void DextarPanel::applyBlend() {
+  if (refuseOutOfRange("blend", {epsilon_, alpha_})) return;
   link::Command c{};
   c.type = link::CommandType::kSetBlend;
   c.gains[0] = epsilon_->value();
   c.gains[1] = alpha_->value();
-  const link::Reply r = rt_.request(c);
-  if (r.status == link::ReplyStatus::kAccepted)
-    for (QDoubleSpinBox* box : {epsilon_, alpha_}) markEdited(box, false);
-  return report("blend", r.status == link::ReplyStatus::kAccepted, r.text);
+  rt_.send(c, this, [this](const link::Reply& r) {
+    if (r.status == link::ReplyStatus::kAccepted)
+      for (QDoubleSpinBox* box : {epsilon_, alpha_}) markEdited(box, false);
+    report("blend", r.status == link::ReplyStatus::kAccepted, r.text);
+  });
 }
 
-bool DextarPanel::applyOverconstraint() {
-  if (refuseOutOfRange("η", {eta_[0], eta_[1]})) return false;
+void DextarPanel::applyOverconstraint() {
+  if (refuseOutOfRange("η", {eta_[0], eta_[1]})) return;
   link::Command c{};
   c.type = link::CommandType::kSetOverconstraint;
   c.eta[0] = eta_[0]->value();
   c.eta[1] = eta_[1]->value();
-  const link::Reply r = rt_.request(c);
-  if (r.status == link::ReplyStatus::kAccepted)
-    for (QDoubleSpinBox* box : eta_) markEdited(box, false);
-  return report("η", r.status == link::ReplyStatus::kAccepted, r.text);
+  rt_.send(c, this, [this](const link::Reply& r) {
+    if (r.status == link::ReplyStatus::kAccepted)
+      for (QDoubleSpinBox* box : eta_) markEdited(box, false);
+    report("η", r.status == link::ReplyStatus::kAccepted, r.text);
+  });
 }
 
 QString DextarPanel::message() const {

@@ -24,10 +24,11 @@ class DextarPanel : public QWidget {
  public:
   explicit DextarPanel(RtConnection& rt, QWidget* parent = nullptr);
 
-  /// Sends the crossing preset; false (and the reason shown) if refused.
-  bool runCrossing();
-  bool applyBlend();
-  bool applyOverconstraint();
+  /// Send the crossing preset, the blend (ε, α), the overconstraint η: nothing waits, the
+  /// reply (accepted, or refused and why) shows in message() when it comes.
+  void runCrossing();
+  void applyBlend();
+  void applyOverconstraint();
   QString message() const;
   QDoubleSpinBox* epsilonBox() const { return epsilon_; }
   QDoubleSpinBox* alphaBox() const { return alpha_; }

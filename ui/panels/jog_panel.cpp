@@ -4,11 +4,11 @@
 #include <QApplication>
 #include <QDoubleSpinBox>
 #include <QGridLayout>
-#include <QSpacerItem>
 #include <QKeyEvent>
 #include <QLabel>
 #include <QPushButton>
 #include <QSlider>
+#include <QSpacerItem>
 #include <QTimer>
 
 #include "connection/rt_connection.hpp"
@@ -131,8 +131,7 @@ JogPanel::JogPanel(RtConnection& rt, link::RobotKind robot, QWidget* parent)
   layout->addWidget(reason_, 11, 0, 1, 5);
   // The spare height below everything: given to a row (the step size's can't grow), it went
   // to the rows of labels instead and opened holes between the speed, the heads and x.
-  layout->addItem(new QSpacerItem(0, 0, QSizePolicy::Minimum, QSizePolicy::Expanding), 12, 0, 1,
-                  5);
+  layout->addItem(new QSpacerItem(0, 0, QSizePolicy::Minimum, QSizePolicy::Expanding), 12, 0, 1, 5);
   layout->setRowStretch(12, 1);
 
   connect(&rt_, &RtConnection::statusUpdated, this, &JogPanel::onStatus);
@@ -223,22 +222,30 @@ void JogPanel::refresh() {
   c.flags = jog_started_ ? link::kJogContinue : 0;
   jog_started_ = true;
   const bool press = (c.flags & link::kJogContinue) == 0;
-  const link::Reply r = rt_.request(c, 200);
-  if (r.status != link::ReplyStatus::kAccepted) {
-    // A refresh refused: the RT ended the jog, and its reply says why in brackets.
-    QString text = QString::fromUtf8(r.text);
-    if (!press && text.startsWith("the jog has ended (")) {
-      text = text.mid(19).section("): release", 0, 0);
-      showReason(QString("jog ended: %1").arg(text), r.reason);
-    } else {
-      showReason(QString("jog refused: %1").arg(text), r.reason);
-    }
-    refresh_->stop();
-    axis_ = -1;
-    qApp->removeEventFilter(this);
-  } else if (press && r.text[0] != '\0') {
-    showReason(QString::fromUtf8(r.text), link::RejectReason::kNone);  // e.g. speed clamped
-  }
+  // The reply comes while the refreshes go on; one for a jog ended here since is not this jog's.
+  const std::uint64_t jog = jog_serial_;
+  rt_.send(
+      c, this,
+      [this, press, jog](const link::Reply& r) {
+        if (jog != jog_serial_ || axis_ < 0) return;
+        if (r.status != link::ReplyStatus::kAccepted) {
+          // A refresh refused: the RT ended the jog, and its reply says why in brackets.
+          QString text = QString::fromUtf8(r.text);
+          if (!press && text.startsWith("the jog has ended (")) {
+            text = text.mid(19).section("): release", 0, 0);
+            showReason(QString("jog ended: %1").arg(text), r.reason);
+          } else {
+            showReason(QString("jog refused: %1").arg(text), r.reason);
+          }
+          refresh_->stop();
+          axis_ = -1;
+          ++jog_serial_;
+          qApp->removeEventFilter(this);
+        } else if (press && r.text[0] != '\0') {
+          showReason(QString::fromUtf8(r.text), link::RejectReason::kNone);  // e.g. speed clamped
+        }
+      },
+      200);
 }
 
 void JogPanel::showPointerLeft() {
@@ -282,7 +289,8 @@ void JogPanel::stopJog() {
   c.velocity = 0.0;
   c.flags = link::kJogContinue;
   axis_ = -1;
-  rt_.request(c, 200);  // ramps down; the dead-man would stop it anyway
+  ++jog_serial_;
+  rt_.send(c);  // ramps down; the dead-man would stop it anyway
 }
 
 void JogPanel::step(int axis, int direction) {
@@ -295,11 +303,12 @@ void JogPanel::step(int axis, int direction) {
   c.axis = axis;
   c.step = direction * step_size_->value();
   c.velocity = speed(axis);
-  const link::Reply r = rt_.request(c, 1000);
-  if (r.status == link::ReplyStatus::kAccepted)
-    reason_->clear();
-  else
-    showReason(QString("step refused: %1").arg(r.text), r.reason);
+  rt_.send(c, this, [this](const link::Reply& r) {
+    if (r.status == link::ReplyStatus::kAccepted)
+      reason_->clear();
+    else
+      showReason(QString("step refused: %1").arg(r.text), r.reason);
+  });
 }
 
 }  // namespace nacelle::ui

@@ -8,6 +8,7 @@
 // Incremental steps move by a fixed amount. GUI thread.
 
 #include <QWidget>
+#include <cstdint>
 
 #include "link/link_layout.hpp"
 
@@ -71,9 +72,10 @@ class JogPanel : public QWidget {
   QPushButton* buttons_[7][2] = {};
   int axis_ = -1, direction_ = 0;
   Hold hold_ = Hold::kKey;
-  int reason_state_ = -1;     ///< the state a shown refusal was for (cleared on leaving it), -1
-  bool jog_started_ = false;  // the press went out: what follows are refreshes
-  const double* max_speed_;   // full-slider speed per axis
+  int reason_state_ = -1;         ///< the state a shown refusal was for (cleared on leaving it), -1
+  bool jog_started_ = false;      // the press went out: what follows are refreshes
+  std::uint64_t jog_serial_ = 0;  ///< the jog running: a reply to an earlier one is ignored
+  const double* max_speed_;       // full-slider speed per axis
 };
 
 }  // namespace nacelle::ui

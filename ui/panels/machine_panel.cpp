@@ -153,24 +153,26 @@ void MachinePanel::showMessage(const QString& text, const QColor& colour) {
   fault_->setText(text);
 }
 
-link::Reply MachinePanel::request(const link::Command& c) {
-  const link::Reply r = rt_.request(c);
-  if (r.status != link::ReplyStatus::kAccepted) {
-    showMessage(QString("refused: %1").arg(r.text), kProblemColour);
-    refused_in_ = rt_.status().state;
-  } else if (fault_->text().startsWith("refused:")) {
-    fault_->clear();
-  }
-  return r;
+void MachinePanel::request(const link::Command& c, std::function<void(const link::Reply&)> then) {
+  rt_.send(c, this, [this, then = std::move(then)](const link::Reply& r) {
+    if (r.status != link::ReplyStatus::kAccepted) {
+      showMessage(QString("refused: %1").arg(r.text), kProblemColour);
+      refused_in_ = rt_.status().state;
+    } else if (fault_->text().startsWith("refused:")) {
+      fault_->clear();
+    }
+    if (then) then(r);
+  });
 }
 
 void MachinePanel::send(int type) {
   link::Command c{};
   c.type = static_cast<link::CommandType>(type);
-  const link::Reply r = request(c);
-  if (c.type == link::CommandType::kEnable)
+  if (c.type != link::CommandType::kEnable) return request(c);
+  request(c, [this](const link::Reply& r) {
     recovery_->setVisible(r.status == link::ReplyStatus::kRejected &&
                           r.reason == link::RejectReason::kLimit);
+  });
 }
 
 void MachinePanel::openHomeDialog() {
@@ -198,29 +200,29 @@ void MachinePanel::home() {
   c.type = link::CommandType::kHome;
   const std::array<double, 3> pose = home_dialog_->pose();
   for (int i = 0; i < 3; ++i) c.pose[i] = pose[static_cast<std::size_t>(i)];
-  const link::Reply r = request(c);
-  if (r.status != link::ReplyStatus::kAccepted) {
-    home_dialog_->showReply(QString("refused: %1").arg(r.text), false);
-    return;
-  }
-  // Its work done: the reply ("at (x, y, θ), drive offsets moved by …") stays in the panel.
-  showMessage(QString("homed %1").arg(r.text), kHomedColour);
-  home_dialog_->close();
+  request(c, [this](const link::Reply& r) {
+    if (home_dialog_ == nullptr) return;
+    if (r.status != link::ReplyStatus::kAccepted)
+      return home_dialog_->showReply(QString("refused: %1").arg(r.text), false);
+    // Its work done: the reply ("at (x, y, θ), drive offsets moved by …") stays in the panel.
+    showMessage(QString("homed %1").arg(r.text), kHomedColour);
+    home_dialog_->close();
+  });
 }
 
 void MachinePanel::homeOnSwitches() {
   link::Command c{};
   c.type = link::CommandType::kHome;
   c.flags = 1;
-  const link::Reply r = request(c);
-  if (r.status != link::ReplyStatus::kAccepted) {
-    home_dialog_->showReply(QString("refused: %1").arg(r.text), false);
-    return;
-  }
-  // A motion of seconds: the dialog stays, saying so, until the status reads homed.
-  switch_homing_ = true;
-  home_dialog_->showReply("homing: motor 1, then motor 2, then the final move…", true);
-  showMessage("homing on the switches…", kHomedColour);
+  request(c, [this](const link::Reply& r) {
+    if (home_dialog_ == nullptr) return;
+    if (r.status != link::ReplyStatus::kAccepted)
+      return home_dialog_->showReply(QString("refused: %1").arg(r.text), false);
+    // A motion of seconds: the dialog stays, saying so, until the status reads homed.
+    switch_homing_ = true;
+    home_dialog_->showReply("homing: motor 1, then motor 2, then the final move…", true);
+    showMessage("homing on the switches…", kHomedColour);
+  });
 }
 
 void MachinePanel::refresh() {

@@ -5,6 +5,7 @@
 // panel enters and leaves commissioning mode (its action sits in the Machine menu). GUI thread.
 
 #include <QWidget>
+#include <functional>
 
 #include "link/link_layout.hpp"
 
@@ -53,7 +54,8 @@ class MachinePanel : public QWidget {
   void fitStateText();
   void send(int type);
   /// Sends `c` and shows a refusal; returns the reply.
-  link::Reply request(const link::Command& c);
+  /// Sends `c`; its refusal shows in the panel, and `then` gets the reply when it comes.
+  void request(const link::Command& c, std::function<void(const link::Reply&)> then = {});
   /// Sends the Home dialog's pose; the reply goes to the message line and the dialog.
   void home();
   /// Starts the switch homing (kHome, flags 1); the dialog stays open until homed.

@@ -51,9 +51,11 @@ StrategyPanel::StrategyPanel(RtConnection& rt, QWidget* parent) : QWidget(parent
     link::Command c{};
     c.type = link::CommandType::kSetPreload;
     c.preload = preload_->value();
-    const link::Reply r = rt_.request(c);
-    message_->setText(
-        r.status == link::ReplyStatus::kAccepted ? QString() : QString("refused: %1").arg(r.text));
+    rt_.send(c, this, [this](const link::Reply& r) {
+      message_->setText(r.status == link::ReplyStatus::kAccepted
+                            ? QString()
+                            : QString("refused: %1").arg(r.text));
+    });
   });
   connect(&rt_, &RtConnection::statusUpdated, this, [this] {
     static const char* kNames[3] = {"two-arm like", "minimum 2-norm", "minimum ∞-norm"};
@@ -80,19 +82,19 @@ QString StrategyPanel::inUse() const {
   return in_use_->text();
 }
 
-bool StrategyPanel::select(int strategy) {
+void StrategyPanel::select(int strategy) {
   if (!blend_->acceptable()) {
     message_->setText(QString("refused: %1").arg(blend_->problem()));
-    return false;
+    return;
   }
   link::Command c{};
   c.type = link::CommandType::kSetStrategy;
   c.strategy = strategy;
   c.blend_time = blend_->value();
-  const link::Reply r = rt_.request(c);
-  const bool ok = r.status == link::ReplyStatus::kAccepted;
-  message_->setText(ok ? QString() : QString("refused: %1").arg(r.text));
-  return ok;
+  rt_.send(c, this, [this](const link::Reply& r) {
+    message_->setText(
+        r.status == link::ReplyStatus::kAccepted ? QString() : QString("refused: %1").arg(r.text));
+  });
 }
 
 }  // namespace nacelle::ui

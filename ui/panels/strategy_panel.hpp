@@ -19,8 +19,9 @@ class StrategyPanel : public QWidget {
 
  public:
   explicit StrategyPanel(RtConnection& rt, QWidget* parent = nullptr);
-  /// Selects strategy 0 two-arm, 1 min-2, 2 min-inf; false and the reason if refused.
-  bool select(int strategy);
+  /// Selects strategy 0 two-arm, 1 min-2, 2 min-inf; a refusal shows in message() when its
+  /// reply comes.
+  void select(int strategy);
   QDoubleSpinBox* preloadBox() const;
   QString message() const;
   /// "minimum 2-norm, preload 0.0 N": what nacelle-rt runs.

@@ -72,7 +72,7 @@ TrajectoryPanel::TrajectoryPanel(RtConnection& rt, const archi::ArchiModel& mode
     c.type = link::CommandType::kAbort;
     next_loop_preset_ = -1;
     loop_->setChecked(false);
-    rt_.request(c);
+    rt_.send(c);
   });
   connect(&rt_, &RtConnection::statusUpdated, this, &TrajectoryPanel::onStatus);
   for (QDoubleSpinBox* box : goal_)
@@ -104,38 +104,47 @@ archi::Pose TrajectoryPanel::goal() const {
   return {goal_[0]->value(), goal_[1]->value(), goal_[2]->value()};
 }
 
-bool TrajectoryPanel::runPreset(int preset) {
+void TrajectoryPanel::runPreset(int preset) {
   link::Command c{};
   c.type = link::CommandType::kRunPreset;
   c.preset = preset;
-  const link::Reply r = rt_.request(c, 3000);
-  const bool ok = r.status == link::ReplyStatus::kAccepted;
-  message_->setTone(ok ? MessageLine::Tone::kPlain : MessageLine::Tone::kWarning);
-  message_->setText(
-      ok ? QString("running %1").arg(preset == 0 ? "archi-paper" : "archi-paper-return")
-         : QString("refused: %1").arg(r.text));
-  if (ok) running_id_ = r.command_id;
-  next_loop_preset_ = ok && loop_->isChecked() ? 1 - preset : -1;
-  last_motions_ = rt_.status().motions_completed;
-  return ok;
+  // The loop's next run is known only once this one is accepted; Abort meanwhile ends it.
+  next_loop_preset_ = -1;
+  rt_.send(
+      c, this,
+      [this, preset](const link::Reply& r) {
+        const bool ok = r.status == link::ReplyStatus::kAccepted;
+        showReply(ok,
+                  ok ? QString("running %1").arg(preset == 0 ? "archi-paper" : "archi-paper-return")
+                     : QString("refused: %1").arg(r.text));
+        if (ok) running_id_ = r.command_id;
+        next_loop_preset_ = ok && loop_->isChecked() ? 1 - preset : -1;
+        last_motions_ = rt_.status().motions_completed;
+      },
+      3000);
 }
 
-bool TrajectoryPanel::runMove() {
-  if (!duration_->acceptable()) {
-    showMessage(QString("refused: %1").arg(duration_->problem()));
-    return false;
-  }
+void TrajectoryPanel::runMove() {
+  if (!duration_->acceptable())
+    return showMessage(QString("refused: %1").arg(duration_->problem()));
   link::Command c{};
   c.type = link::CommandType::kMoveTo;
   for (int i = 0; i < 3; ++i) c.pose[i] = goal_[i]->value();
   c.duration = duration_->value();
   c.profile = profile_->currentIndex();
-  const link::Reply r = rt_.request(c, 3000);
-  const bool ok = r.status == link::ReplyStatus::kAccepted;
-  message_->setTone(ok ? MessageLine::Tone::kPlain : MessageLine::Tone::kWarning);
-  message_->setText(ok ? "moving" : QString("refused: %1").arg(r.text));
-  if (ok) running_id_ = r.command_id;
-  return ok;
+  rt_.send(
+      c, this,
+      [this](const link::Reply& r) {
+        const bool ok = r.status == link::ReplyStatus::kAccepted;
+        showReply(ok, ok ? QString("moving") : QString("refused: %1").arg(r.text));
+        if (ok) running_id_ = r.command_id;
+      },
+      3000);
+}
+
+void TrajectoryPanel::showReply(bool accepted, const QString& text) {
+  message_->setTone(accepted ? MessageLine::Tone::kPlain : MessageLine::Tone::kWarning);
+  message_->setText(text);
 }
 
 bool TrajectoryPanel::validate() {

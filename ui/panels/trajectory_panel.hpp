@@ -24,9 +24,10 @@ class TrajectoryPanel : public QWidget {
  public:
   TrajectoryPanel(RtConnection& rt, const archi::ArchiModel& model, QWidget* parent = nullptr);
 
-  /// Runs preset 0 (archi-paper) or 1 (archi-paper-return); false and the reason if refused.
-  bool runPreset(int preset);
-  bool runMove();
+  /// Sends preset 0 (archi-paper) or 1 (archi-paper-return), or the move to the goal: nothing
+  /// waits, lastMessage() says "running …" or "refused: why" when the reply comes.
+  void runPreset(int preset);
+  void runMove();
   /// Checks the goal move from the current pose here, as nacelle-rt will before it runs it,
   /// and shows the verdict; true if it is within every limit.
   bool validate();
@@ -40,6 +41,7 @@ class TrajectoryPanel : public QWidget {
 
  private:
   void showMessage(const QString& text);  ///< a warning
+  void showReply(bool accepted, const QString& text);
   void onStatus();
 
   RtConnection& rt_;

@@ -70,9 +70,10 @@ void ConsoleStatusBar::update(const RtConnection& rt, const TelemetryModel& tele
   // laid out and repainted 30 times a second, cost the GUI thread more than the plots at rest,
   // and nobody reads them that fast.
   if (rt.connected() == connected_shown_ && s.state == state_shown_ &&
-      s.commissioning == commissioning_shown_ && s.homed == homed_shown_ && text_clock_.isValid() &&
-      text_clock_.elapsed() < 1000)
+      s.commissioning == commissioning_shown_ && s.homed == homed_shown_ &&
+      rt.waiting() == waiting_shown_ && text_clock_.isValid() && text_clock_.elapsed() < 1000)
     return;
+  waiting_shown_ = rt.waiting();
   commissioning_shown_ = s.commissioning;
   homed_shown_ = s.homed;
   connected_shown_ = rt.connected();
@@ -92,9 +93,12 @@ void ConsoleStatusBar::update(const RtConnection& rt, const TelemetryModel& tele
                          ? QString(" · COMMISSIONING %1 %").arg(100.0 * s.commissioning, 0, 'f', 0)
                          : QString())
           : QString("RT %1 (pid %2)").arg(link::stateName(s.state).data()).arg(rt.rtPid()));
-  restyle(state_, !rt.connected() ? "color: #ef5350; font-weight: bold;"
-                  : commissioning ? "color: #ffa726; font-weight: bold;"
-                                  : "");
+  // A reply late by a quarter of a second: the console is not frozen, nacelle-rt is slow.
+  if (rt.connected() && waiting_shown_)
+    state_->setText(state_->text() + " · waiting for nacelle-rt…");
+  restyle(state_, !rt.connected()                   ? "color: #ef5350; font-weight: bold;"
+                  : commissioning || waiting_shown_ ? "color: #ffa726; font-weight: bold;"
+                                                    : "");
   const std::size_t n = overrun_history_.size();
   // A count that went back belongs to another nacelle-rt (or a scribbled segment): the
   // recent count is then what this one has, never an unsigned difference across them.

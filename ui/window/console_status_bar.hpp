@@ -43,6 +43,7 @@ class ConsoleStatusBar : public QObject {
   link::MachineState state_shown_ = link::MachineState::kDisabled;
   double commissioning_shown_ = 0.0;
   std::uint32_t homed_shown_ = 1;
+  bool waiting_shown_ = false;
   int frames_ = 0;
   double fps_ = 0.0;
   double gui_cpu_ms_ = 0.0, gui_busy_ = 0.0;         ///< the GUI thread's CPU time, busy fraction
