@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 namespace nacelle::trajectory {
 
@@ -48,104 +49,191 @@ FiveBarMoveFault checkFiveBarMove(const control::FiveBarController& controller,
                                   const CartesianMove& move, int mode,
                                   const FiveBarCheckLimits& limits, char* why, std::size_t size,
                                   double* fail_time, double* peak_torque, int* peak_motor) {
-  const five_bar::FiveBarKinematics& k = controller.kinematics();
-  const auto point = [](const archi::Pose& p) { return Point(p.x(), p.y()); };
-  const double min_delta = fiveBarMinDelta(k, point(move.from()), limits.zone);
-  const double limit = controller.settings().torque_limit;
-  // Where it goes first, then what it asks of the motors: a target out of reach is reported as
-  // such, not as the torque of the stretched legs on the way there. Poses on the even grid
-  // alone: a short phase changes what the move asks of the motors, not where it goes (two grid
-  // samples are at most ṡ_max·T/N ≤ 2/N of the segment apart, whatever the phases).
-  for (int n = 0; n <= limits.samples; ++n) {
-    const double t = move.duration() * n / limits.samples;
-    if (!fiveBarPoseAllowed(k, point(move.at(t).pose), min_delta, mode, limits.type1_margin, why,
-                            size)) {
-      *fail_time = t;
-      return FiveBarMoveFault::kPose;
-    }
-  }
-  // A sine-ramp whose t_a underflows to nothing jumps to its cruise speed: no instant shows
-  // the acceleration, which no motor could give.
-  if (!(move.profile().peakAccelerationInstants()[0] > 0.0)) {
-    std::snprintf(why, size, "the acceleration phase is too short to have a single instant");
-    *fail_time = 0.0;
-    return FiveBarMoveFault::kTorque;
-  }
-  double peak = 0.0;
-  int motor = 0;
-  double t = 0.0;
-  for (CheckInstants instants(move.profile(), limits.samples); instants.next(t);) {
-    const CartesianSetpoint s = move.at(t);
-    Joints torque = Joints::Zero();
-    const bool solved = controller.inverseDynamics(
-        control::FiveBarDesired{point(s.pose), point(s.velocity), point(s.acceleration)}, torque);
-    const double need = torque.cwiseAbs().maxCoeff();
-    // Raised by what a peak can rise between two samples; not-within rather than beyond, and
-    // finite, since an acceleration that overflowed makes NaNs, which are beyond no limit.
-    const double bound = kBetweenSamplesAllowance * need;
-    if (!solved || !torque.allFinite() || !(bound <= limits.torque_share * limit)) {
-      std::snprintf(why, size, "the move needs %.2f N*m, beyond %.0f %% of the %.0f N*m limit",
-                    bound, 100.0 * limits.torque_share, limit);
-      *fail_time = t;
-      return FiveBarMoveFault::kTorque;
-    }
-    if (need > peak) {
-      peak = need;
-      motor = std::abs(torque[0]) >= std::abs(torque[1]) ? 0 : 1;
-    }
-  }
-  if (peak_torque) *peak_torque = peak;
-  if (peak_motor) *peak_motor = motor;
-  return FiveBarMoveFault::kNone;
+  FiveBarMoveChecker checker;
+  checker.start(controller, move, mode, limits);
+  checker.advance(std::numeric_limits<int>::max());
+  const FiveBarMoveChecker::Verdict& v = checker.verdict();
+  std::snprintf(why, size, "%s", v.why);
+  *fail_time = v.fail_time;
+  if (v.ok() && peak_torque) *peak_torque = v.peak_torque;
+  if (v.ok() && peak_motor) *peak_motor = v.peak_motor;
+  return v.fault;
 }
 
 FiveBarMoveFault checkFiveBarExcitation(const control::FiveBarController& controller,
                                         const FiveBarExcitation& excitation, int mode,
                                         const FiveBarCheckLimits& limits, double max_motor_speed,
                                         char* why, std::size_t size, double* fail_time) {
-  const five_bar::FiveBarKinematics& k = controller.kinematics();
-  *fail_time = 0.0;
+  FiveBarMoveChecker checker;
+  checker.start(controller, excitation, mode, limits, max_motor_speed);
+  checker.advance(std::numeric_limits<int>::max());
+  std::snprintf(why, size, "%s", checker.verdict().why);
+  *fail_time = checker.verdict().fail_time;
+  return checker.verdict().fault;
+}
+
+namespace {
+
+Point point(const archi::Pose& p) {
+  return {p.x(), p.y()};
+}
+
+}  // namespace
+
+void FiveBarMoveChecker::start(const control::FiveBarController& controller,
+                               const CartesianMove& move, int mode,
+                               const FiveBarCheckLimits& limits) {
+  controller_ = &controller;
+  move_ = move;
+  limits_ = limits;
+  mode_ = mode;
+  verdict_ = Verdict{};
+  next_ = 0;
+  samples_ = std::max(1, limits.samples);
+  min_delta_ = fiveBarMinDelta(controller.kinematics(), point(move.from()), limits.zone);
+  stage_ = Stage::kPoses;
+}
+
+void FiveBarMoveChecker::start(const control::FiveBarController& controller,
+                               const FiveBarExcitation& excitation, int mode,
+                               const FiveBarCheckLimits& limits, double max_motor_speed) {
+  controller_ = &controller;
+  excitation_ = excitation;
+  limits_ = limits;
+  mode_ = mode;
+  max_motor_speed_ = max_motor_speed;
+  verdict_ = Verdict{};
+  next_ = 0;
+  stage_ = Stage::kExcitation;
   if (!excitation.start.allFinite()) {
-    std::snprintf(why, size, "the start has a NaN or infinite coordinate");
-    return FiveBarMoveFault::kPose;
+    std::snprintf(verdict_.why, sizeof verdict_.why, "the start has a NaN or infinite coordinate");
+    return finish(FiveBarMoveFault::kPose, 0.0);
   }
   if (const char* problem =
           seriesProblem(excitation.a, excitation.b, excitation.period, excitation.periods)) {
-    std::snprintf(why, size, "%s", problem);
-    return FiveBarMoveFault::kPose;
+    std::snprintf(verdict_.why, sizeof verdict_.why, "%s", problem);
+    return finish(FiveBarMoveFault::kPose, 0.0);
   }
-  const double min_delta = fiveBarMinDelta(k, excitation.start, limits.zone);
-  const double limit = controller.settings().torque_limit;
-  const int samples = std::max(limits.samples, 64 * excitation.harmonics());
-  for (int n = 0; n <= samples; ++n) {
-    const double t = excitation.period * n / samples;
-    *fail_time = t;
-    const control::FiveBarDesired d = excitation.at(t);
-    if (!fiveBarPoseAllowed(k, d.position, min_delta, mode, limits.type1_margin, why, size))
-      return FiveBarMoveFault::kPose;
-    Joints q;
-    if (!k.inverse(d.position, q)) {
-      std::snprintf(why, size, "(%.4f, %.4f) m is out of reach", d.position.x(), d.position.y());
-      return FiveBarMoveFault::kPose;
-    }
-    const Joints speed = k.jacobians(d.position, q).j_inv * d.velocity;
-    if (!(speed.cwiseAbs().maxCoeff() <= max_motor_speed)) {
-      std::snprintf(why, size, "motor %d needs %.1f rad/s, beyond %.1f rad/s",
-                    std::abs(speed[0]) >= std::abs(speed[1]) ? 1 : 2, speed.cwiseAbs().maxCoeff(),
-                    max_motor_speed);
-      return FiveBarMoveFault::kSpeed;
-    }
-    Joints torque = Joints::Zero();
-    const bool solved = controller.inverseDynamics(d, torque);
-    const double bound = kBetweenSamplesAllowance * torque.cwiseAbs().maxCoeff();
-    if (!solved || !torque.allFinite() || !(bound <= limits.torque_share * limit)) {
-      std::snprintf(why, size,
-                    "the excitation needs %.2f N*m, beyond %.0f %% of the %.0f N*m limit", bound,
-                    100.0 * limits.torque_share, limit);
-      return FiveBarMoveFault::kTorque;
+  min_delta_ = fiveBarMinDelta(controller.kinematics(), excitation.start, limits.zone);
+  samples_ = std::max(limits.samples, 64 * excitation.harmonics());
+}
+
+void FiveBarMoveChecker::finish(FiveBarMoveFault fault, double t) {
+  verdict_.fault = fault;
+  verdict_.fail_time = t;
+  stage_ = Stage::kDone;
+}
+
+bool FiveBarMoveChecker::advance(int samples) {
+  for (int n = 0; n < samples && stage_ != Stage::kDone; ++n) {
+    switch (stage_) {
+      case Stage::kPoses:
+        // Where it goes first, then what it asks of the motors: a target out of reach is
+        // reported as such, not as the torque of the stretched legs on the way there.
+        if (!checkPose(next_++)) break;
+        if (next_ > samples_) {
+          // A sine-ramp whose t_a underflows to nothing jumps to its cruise speed: no instant
+          // shows the acceleration, which no motor could give.
+          if (!(move_.profile().peakAccelerationInstants()[0] > 0.0)) {
+            std::snprintf(verdict_.why, sizeof verdict_.why,
+                          "the acceleration phase is too short to have a single instant");
+            finish(FiveBarMoveFault::kTorque, 0.0);
+            break;
+          }
+          instants_ = CheckInstants(move_.profile(), limits_.samples);
+          stage_ = Stage::kTorques;
+        }
+        break;
+      case Stage::kTorques: {
+        double t = 0.0;
+        if (!instants_.next(t)) {
+          finish(FiveBarMoveFault::kNone, 0.0);
+          break;
+        }
+        checkTorque(t);
+        break;
+      }
+      case Stage::kExcitation:
+        if (checkExcitation(next_++) && next_ > samples_) finish(FiveBarMoveFault::kNone, 0.0);
+        break;
+      case Stage::kDone:
+        break;
     }
   }
-  return FiveBarMoveFault::kNone;
+  return done();
+}
+
+bool FiveBarMoveChecker::checkPose(int n) {
+  // Poses on the even grid alone: a short phase changes what the move asks of the motors, not
+  // where it goes (two grid samples are at most ṡ_max·T/N ≤ 2/N of the segment apart, whatever
+  // the phases).
+  const double t = move_.duration() * n / samples_;
+  if (fiveBarPoseAllowed(controller_->kinematics(), point(move_.at(t).pose), min_delta_, mode_,
+                         limits_.type1_margin, verdict_.why, sizeof verdict_.why))
+    return true;
+  finish(FiveBarMoveFault::kPose, t);
+  return false;
+}
+
+bool FiveBarMoveChecker::checkTorque(double t) {
+  const CartesianSetpoint s = move_.at(t);
+  Joints torque = Joints::Zero();
+  const bool solved = controller_->inverseDynamics(
+      control::FiveBarDesired{point(s.pose), point(s.velocity), point(s.acceleration)}, torque);
+  const double need = torque.cwiseAbs().maxCoeff();
+  const double limit = controller_->settings().torque_limit;
+  // Raised by what a peak can rise between two samples; not-within rather than beyond, and
+  // finite, since an acceleration that overflowed makes NaNs, which are beyond no limit.
+  const double bound = kBetweenSamplesAllowance * need;
+  if (!solved || !torque.allFinite() || !(bound <= limits_.torque_share * limit)) {
+    std::snprintf(verdict_.why, sizeof verdict_.why,
+                  "the move needs %.2f N*m, beyond %.0f %% of the %.0f N*m limit", bound,
+                  100.0 * limits_.torque_share, limit);
+    finish(FiveBarMoveFault::kTorque, t);
+    return false;
+  }
+  if (need > verdict_.peak_torque) {
+    verdict_.peak_torque = need;
+    verdict_.peak_motor = std::abs(torque[0]) >= std::abs(torque[1]) ? 0 : 1;
+  }
+  return true;
+}
+
+bool FiveBarMoveChecker::checkExcitation(int n) {
+  const five_bar::FiveBarKinematics& k = controller_->kinematics();
+  const double t = excitation_.period * n / samples_;
+  const control::FiveBarDesired d = excitation_.at(t);
+  char* why = verdict_.why;
+  const std::size_t size = sizeof verdict_.why;
+  if (!fiveBarPoseAllowed(k, d.position, min_delta_, mode_, limits_.type1_margin, why, size)) {
+    finish(FiveBarMoveFault::kPose, t);
+    return false;
+  }
+  Joints q;
+  if (!k.inverse(d.position, q)) {
+    std::snprintf(why, size, "(%.4f, %.4f) m is out of reach", d.position.x(), d.position.y());
+    finish(FiveBarMoveFault::kPose, t);
+    return false;
+  }
+  const Joints speed = k.jacobians(d.position, q).j_inv * d.velocity;
+  if (!(speed.cwiseAbs().maxCoeff() <= max_motor_speed_)) {
+    std::snprintf(why, size, "motor %d needs %.1f rad/s, beyond %.1f rad/s",
+                  std::abs(speed[0]) >= std::abs(speed[1]) ? 1 : 2, speed.cwiseAbs().maxCoeff(),
+                  max_motor_speed_);
+    finish(FiveBarMoveFault::kSpeed, t);
+    return false;
+  }
+  Joints torque = Joints::Zero();
+  const bool solved = controller_->inverseDynamics(d, torque);
+  const double bound = kBetweenSamplesAllowance * torque.cwiseAbs().maxCoeff();
+  const double limit = controller_->settings().torque_limit;
+  if (!solved || !torque.allFinite() || !(bound <= limits_.torque_share * limit)) {
+    std::snprintf(why, size, "the excitation needs %.2f N*m, beyond %.0f %% of the %.0f N*m limit",
+                  bound, 100.0 * limits_.torque_share, limit);
+    finish(FiveBarMoveFault::kTorque, t);
+    return false;
+  }
+  return true;
 }
 
 }  // namespace nacelle::trajectory

@@ -58,4 +58,50 @@ FiveBarMoveFault checkFiveBarExcitation(const control::FiveBarController& contro
                                         const FiveBarCheckLimits& limits, double max_motor_speed,
                                         char* why, std::size_t size, double* fail_time);
 
+/// The same checks a slice at a time, so that nacelle-rt spreads one over several cycles (a
+/// whole check in one cycle took 107 µs of DexTAR's 1 ms period, an excitation's up to 237 µs:
+/// several times that on a slow host). start() one, then advance(n) checks n instants a call
+/// until done(); verdict() is what checkFiveBarMove or checkFiveBarExcitation would return.
+/// Holds a reference to the controller it was started with. RT-safe: no allocation.
+class FiveBarMoveChecker {
+ public:
+  struct Verdict {
+    FiveBarMoveFault fault = FiveBarMoveFault::kNone;
+    double fail_time = 0.0;    ///< s into the move (the excitation's period) of the violation
+    double peak_torque = 0.0;  ///< N·m, the largest a move's samples ask (kNone only)
+    int peak_motor = 0;
+    char why[240] = {};
+    bool ok() const { return fault == FiveBarMoveFault::kNone; }
+  };
+
+  void start(const control::FiveBarController& controller, const CartesianMove& move, int mode,
+             const FiveBarCheckLimits& limits);
+  void start(const control::FiveBarController& controller, const FiveBarExcitation& excitation,
+             int mode, const FiveBarCheckLimits& limits, double max_motor_speed);
+  /// Checks up to `samples` more instants; true once the verdict is known.
+  bool advance(int samples);
+  bool done() const { return stage_ == Stage::kDone; }
+  const Verdict& verdict() const { return verdict_; }
+
+ private:
+  enum class Stage { kPoses, kTorques, kExcitation, kDone };
+  bool checkPose(int n);
+  bool checkTorque(double t);
+  bool checkExcitation(int n);
+  void finish(FiveBarMoveFault fault, double t);
+
+  const control::FiveBarController* controller_ = nullptr;
+  CartesianMove move_;
+  FiveBarExcitation excitation_;
+  FiveBarCheckLimits limits_;
+  CheckInstants instants_;
+  Stage stage_ = Stage::kDone;
+  int mode_ = 1;
+  int next_ = 0;     ///< the next grid sample (poses, excitation)
+  int samples_ = 0;  ///< the grid's intervals
+  double min_delta_ = 0.0;
+  double max_motor_speed_ = 0.0;
+  Verdict verdict_;
+};
+
 }  // namespace nacelle::trajectory

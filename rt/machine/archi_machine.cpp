@@ -116,19 +116,14 @@ void ArchiMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
 void ArchiMachine::beginCheck(int client, std::uint64_t id,
                               const std::array<trajectory::CartesianMove, 2>& plan, int count,
                               bool reply) {
-  pending_reply_ = reply;
   pending_excitation_ = false;
   pending_moves_ = plan;
   pending_count_ = count;
   pending_index_ = 0;
-  pending_client_ = client;
-  pending_generation_ = generationOf(client);
-  pending_id_ = id;
-  pending_from_ = hold_pose_;
+  beginPendingCheck(client, id, hold_pose_, reply);
   const distribution::ForceDistribution* strategies[] = {&check_two_arm_, &check_min2_,
                                                          &check_min_inf_};
   checker_.start(pending_moves_[0], *strategies[static_cast<int>(controller_.selected())]);
-  if (reply) deferReply();
 }
 
 bool ArchiMachine::approach(const archi::Pose& target, trajectory::CartesianMove& move) const {
@@ -151,18 +146,18 @@ int ArchiMachine::planTo(const trajectory::CartesianMove& main,
 }
 
 void ArchiMachine::advanceCheck(std::int64_t now_ns) {
-  if (pending_client_ < 0) return;
-  // A check that outlives its client is cancelled: its motion must never start for nobody,
-  // nor for whoever claims the slot next.
-  if (!clientAlive(pending_client_, pending_generation_, now_ns))
-    return cancelPending("its client went away while it was checked");
+  if (!pendingCheckGoesOn(now_ns)) return;
   if (!checker_.advance(pending_excitation_ ? kExcitationSamplesPerCycle : kCheckSamplesPerCycle))
     return;
-  Reply reply{};
-  reply.command_id = pending_id_;
-  reply.cycle = cycleCount();
-  reply.status = link::ReplyStatus::kAccepted;
   const trajectory::MoveVerdict& verdict = checker_.verdict();
+  if (verdict.ok() && !pending_excitation_ && ++pending_index_ < pending_count_) {
+    const distribution::ForceDistribution* strategies[] = {&check_two_arm_, &check_min2_,
+                                                           &check_min_inf_};
+    checker_.start(pending_moves_[static_cast<std::size_t>(pending_index_)],
+                   *strategies[static_cast<int>(controller_.selected())]);
+    return;
+  }
+  Reply reply = checkedReply(hold_pose_);
   if (!verdict.ok()) {
     char text[link::kTextSize];
     trajectory::describe(verdict, text, sizeof text);
@@ -171,21 +166,14 @@ void ArchiMachine::advanceCheck(std::int64_t now_ns) {
            : verdict.fault == trajectory::MoveFault::kBadRequest ? RejectReason::kOutOfRange
                                                                  : RejectReason::kLimit,
            "%s", text);
-  } else if (!pending_excitation_ && ++pending_index_ < pending_count_) {
-    const distribution::ForceDistribution* strategies[] = {&check_two_arm_, &check_min2_,
-                                                           &check_min_inf_};
-    checker_.start(pending_moves_[static_cast<std::size_t>(pending_index_)],
-                   *strategies[static_cast<int>(controller_.selected())]);
-    return;
-  } else if (state() != MachineState::kEnabled || hold_pose_ != pending_from_) {
-    reject(reply, RejectReason::kBadState, "the machine changed while the move was checked (%s)",
-           link::stateName(state()).data());
+  } else if (reply.status != link::ReplyStatus::kAccepted) {
+    // the machine changed while it was checked: said in the reply
   } else if (pending_excitation_) {
     move_count_ = 0;
     excitation_ = pending_excitation;
     excitation_running_ = true;
     move_time_ = 0.0;
-    claimMotion(pending_client_, pending_id_, MotionKind::kTrajectory);
+    claimMotion(pendingCheck().client, pendingCheck().id, MotionKind::kTrajectory);
     event(link::EventLevel::kInfo, 0,
           "identification excitation started: %d period%s of %.3g s, %d harmonics",
           excitation_.periods, excitation_.periods == 1 ? "" : "s", excitation_.period,
@@ -193,31 +181,10 @@ void ArchiMachine::advanceCheck(std::int64_t now_ns) {
   } else {
     move_count_ = 0;
     for (int i = 0; i < pending_count_; ++i)
-      acceptMove(pending_client_, pending_moves_[static_cast<std::size_t>(i)], pending_id_);
+      acceptMove(pendingCheck().client, pending_moves_[static_cast<std::size_t>(i)],
+                 pendingCheck().id);
   }
-  answerPending(reply);
-}
-
-void ArchiMachine::answerPending(Reply& reply) {
-  const int client = pending_client_;
-  pending_client_ = -1;
-  if (!pending_reply_) {  // a comparison's own move: nobody waits for this reply
-    if (reply.status == link::ReplyStatus::kRejected) failComparison(reply.text);
-    return;
-  }
-  if (reply.status == link::ReplyStatus::kRejected)
-    event(link::EventLevel::kWarning, static_cast<std::uint32_t>(reply.reason),
-          "client %d: move rejected: %s", client, reply.text);
-  // The client may have gone while its move was checked; its successor must not get the reply.
-  if (generationOf(client) == pending_generation_) queueReply(client, reply);
-}
-
-void ArchiMachine::cancelPending(const char* why) {
-  if (pending_client_ < 0) return;
-  Reply reply{};
-  reply.command_id = pending_id_;
-  reject(reply, RejectReason::kBadState, "move cancelled before it started: %s", why);
-  answerPending(reply);
+  answerPendingCheck(reply);
 }
 
 void ArchiMachine::onExcite(int client, const Command& c, const trajectory::FourierCoefficients& a,
@@ -314,9 +281,9 @@ bool ArchiMachine::admitMove(Reply& reply) {
            "limit recovery: only slow jogs until the robot is back inside its soft limits");
     return false;
   }
-  if (pending_client_ >= 0) {
+  if (checkPending()) {
     reject(reply, RejectReason::kBadState, "another move (client %d) is being checked",
-           pending_client_);
+           pendingCheck().client);
     return false;
   }
   return true;
@@ -375,7 +342,7 @@ void ArchiMachine::onRunPreset(int client, const Command& c, Reply& reply) {
 }
 
 void ArchiMachine::onCompare(int client, const Command& c, Reply& reply) {
-  if (state() != MachineState::kEnabled || pending_client_ >= 0 || comparison_.active)
+  if (state() != MachineState::kEnabled || checkPending() || comparison_.active)
     return reject(reply, RejectReason::kBadState,
                   "a comparison needs the machine enabled and idle (%s)",
                   link::stateName(state()).data());
@@ -446,8 +413,8 @@ void ArchiMachine::onSetGains(const Command& c, Reply& reply) {
                     settings_.min_damping_ratio, settings_.max_damping_ratio, config_.control.rate,
                     reply))
     return;
-  if (state() == MachineState::kMoving || state() == MachineState::kStopping ||
-      pending_client_ >= 0 || comparison_.active)
+  if (state() == MachineState::kMoving || state() == MachineState::kStopping || checkPending() ||
+      comparison_.active)
     return reject(reply, RejectReason::kBadState,
                   "gains change only at rest (now %s): wait for the motion to end",
                   link::stateName(state()).data());
@@ -460,7 +427,7 @@ void ArchiMachine::onSetGains(const Command& c, Reply& reply) {
 // ---- comparison runs --------------------------------------------------------------------
 
 void ArchiMachine::advanceComparison(std::int64_t now_ns) {
-  if (!comparison_.active || state() != MachineState::kEnabled || pending_client_ >= 0) return;
+  if (!comparison_.active || state() != MachineState::kEnabled || checkPending()) return;
   Comparison& k = comparison_;
   // Its client owns every move of the comparison; gone between two runs, it gets no more.
   if (!clientAlive(k.client, k.generation, now_ns)) return failComparison("its client went silent");
@@ -509,7 +476,7 @@ void ArchiMachine::advanceComparison(std::int64_t now_ns) {
 
 void ArchiMachine::measureComparison(const drives::DriveReadout& readout,
                                      const control::ControlOutput& out) {
-  comparison_.measuring = comparison_.active && comparison_.phase == 1 && pending_client_ < 0 &&
+  comparison_.measuring = comparison_.active && comparison_.phase == 1 && !checkPending() &&
                           motion() == MotionKind::kTrajectory &&
                           move_index_ == comparison_.measure_index;
   if (!comparison_.measuring) return;
@@ -623,7 +590,7 @@ trajectory::CartesianSetpoint ArchiMachine::nextSetpoint(std::int64_t now_ns) {
 }
 
 void ArchiMachine::onStateChange(MachineState next) {
-  if (next != MachineState::kMoving) cancelPending(link::stateName(next).data());
+  if (next != MachineState::kMoving) cancelPendingCheck(link::stateName(next).data());
   if (next == MachineState::kDisabled || next == MachineState::kFault ||
       next == MachineState::kEstop)
     recovery_ = false;

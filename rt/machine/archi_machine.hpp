@@ -70,8 +70,7 @@ class ArchiMachine final : public MachineBase {
   void measureComparison(const drives::DriveReadout& readout, const control::ControlOutput& out);
   void failComparison(const char* why);
   void advanceCheck(std::int64_t now_ns);
-  void answerPending(link::Reply& reply);
-  void cancelPending(const char* why);
+  void onUnansweredRefusal(const char* text) override { failComparison(text); }
   void acceptMove(int client, const trajectory::CartesianMove& move, std::uint64_t id);
 
   // Motion.
@@ -116,11 +115,7 @@ class ArchiMachine final : public MachineBase {
 
   // The move being checked.
   std::array<trajectory::CartesianMove, 2> pending_moves_;
-  int pending_count_ = 0, pending_index_ = 0, pending_client_ = -1;
-  std::uint32_t pending_generation_ = 0;
-  std::uint64_t pending_id_ = 0;
-  archi::Pose pending_from_ = archi::Pose::Zero();
-  bool pending_reply_ = true;
+  int pending_count_ = 0, pending_index_ = 0;
   bool pending_excitation_ = false;  ///< the check is of pending_excitation, not moves
   trajectory::CartesianExcitation pending_excitation;
 

@@ -26,6 +26,10 @@ using link::Reply;
 
 /// Samples of a move checked before it starts: ~0.4 µs each, inside one 1 ms cycle.
 constexpr int kCheckSamples = 200;
+/// Instants of a check evaluated per cycle: about 20 µs of the 1 ms period on this machine
+/// (a move's ~420, over some 14 cycles; an excitation's 257, over 9), where the whole check in
+/// one cycle took 107 µs (237 µs an excitation's).
+constexpr int kCheckSlice = 32;
 
 archi::Pose pose(const Point& c) {
   return {c.x(), c.y(), 0.0};
@@ -109,6 +113,7 @@ void DextarMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
   // so that whoever waits for the homing sees it homed only with the move under way.
   if (final_move_pending_ && initialised()) startFinalMove();
   beginCycle(now_ns);
+  advanceCheck(now_ns);
   setSetpoint(nextSetpoint(now_ns));
   const control::FiveBarControlOutput& out = controller_.step(
       readout.position, control::FiveBarDesired{point(setpoint().pose), point(setpoint().velocity),
@@ -153,17 +158,71 @@ trajectory::FiveBarCheckLimits DextarMachine::checkLimits() const {
   return limits;
 }
 
-bool DextarMachine::checkMove(const trajectory::CartesianMove& move, Reply& reply) const {
-  char why[link::kTextSize];
-  double t = 0.0;
-  const trajectory::FiveBarMoveFault fault = trajectory::checkFiveBarMove(
-      controller_, move, controller_.output().assembly_mode, checkLimits(), why, sizeof why, &t);
-  if (fault == trajectory::FiveBarMoveFault::kNone) return true;
-  reject(reply,
-         fault == trajectory::FiveBarMoveFault::kTorque ? RejectReason::kLimit
-                                                        : RejectReason::kUnreachable,
-         "at t = %.3f s: %s", t, why);
+void DextarMachine::beginCheck(int client, std::uint64_t id, const Piece* plan, int count) {
+  for (int i = 0; i < count; ++i) pending_plan_[i] = plan[i];
+  pending_count_ = count;
+  pending_is_excitation_ = false;
+  beginPendingCheck(client, id, pose(hold_point_), true);
+  if (!checkNextPiece(0)) checker_ = trajectory::FiveBarMoveChecker();  // nothing to check
+}
+
+bool DextarMachine::checkNextPiece(int from) {
+  for (pending_piece_ = from; pending_piece_ < pending_count_; ++pending_piece_)
+    if (!pending_plan_[pending_piece_].crossing) {
+      checker_.start(controller_, pending_plan_[pending_piece_].move,
+                     controller_.output().assembly_mode, checkLimits());
+      return true;
+    }
   return false;
+}
+
+void DextarMachine::beginExcitationCheck(int client, std::uint64_t id,
+                                         const trajectory::FiveBarExcitation& excitation) {
+  pending_excitation_ = excitation;
+  pending_is_excitation_ = true;
+  pending_count_ = 0;
+  beginPendingCheck(client, id, pose(hold_point_), true);
+  // 90 % of the supervisor's speed trip, as a move may use 90 % of the torque limit: the rest
+  // for the feedback loop.
+  checker_.start(controller_, pending_excitation_, controller_.output().assembly_mode,
+                 checkLimits(), 0.9 * settings_.motor_speed_trip);
+}
+
+void DextarMachine::advanceCheck(std::int64_t now_ns) {
+  if (!pendingCheckGoesOn(now_ns)) return;
+  if (!checker_.advance(kCheckSlice)) return;
+  const trajectory::FiveBarMoveChecker::Verdict& verdict = checker_.verdict();
+  if (verdict.ok() && !pending_is_excitation_ && checkNextPiece(pending_piece_ + 1)) return;
+  Reply reply = checkedReply(pose(hold_point_));
+  const int client = pendingCheck().client;
+  const std::uint64_t id = pendingCheck().id;
+  if (!verdict.ok()) {
+    reject(reply,
+           verdict.fault == trajectory::FiveBarMoveFault::kPose ? RejectReason::kUnreachable
+                                                                : RejectReason::kLimit,
+           "%sat t = %.3f s: %s", pending_is_excitation_ ? "excitation " : "", verdict.fail_time,
+           verdict.why);
+  } else if (reply.status != link::ReplyStatus::kAccepted) {
+    // the machine changed while it was checked: said in the reply
+  } else if (pending_is_excitation_) {
+    excitation_ = pending_excitation_;
+    plan_count_ = 0;
+    startMotion(client, id, MotionKind::kTrajectory);
+    excitation_running_ = true;
+    event(link::EventLevel::kInfo, 0,
+          "identification excitation started: %d period%s of %.3g s, %d harmonics",
+          excitation_.periods, excitation_.periods == 1 ? "" : "s", excitation_.period,
+          excitation_.harmonics());
+  } else {
+    for (int i = 0; i < pending_count_; ++i) plan_[i] = pending_plan_[i];
+    plan_count_ = pending_count_;
+    startMotion(client, id, MotionKind::kTrajectory);
+  }
+  answerPendingCheck(reply);
+}
+
+void DextarMachine::onStateChange(MachineState next) {
+  if (next != MachineState::kMoving) cancelPendingCheck(link::stateName(next).data());
 }
 
 void DextarMachine::onExcite(int client, const Command& c, const trajectory::FourierCoefficients& a,
@@ -183,26 +242,7 @@ void DextarMachine::onExcite(int client, const Command& c, const trajectory::Fou
   e.periods = c.preset;
   e.a = a;
   e.b = b;
-  char why[link::kTextSize];
-  double t = 0.0;
-  // 90 % of the supervisor's speed trip, as a move may use 90 % of the torque limit: the rest
-  // for the feedback loop. Checked in this cycle: 64 H samples (256 for the design's 4
-  // harmonics), what a move's check costs.
-  const trajectory::FiveBarMoveFault fault = trajectory::checkFiveBarExcitation(
-      controller_, e, controller_.output().assembly_mode, checkLimits(),
-      0.9 * settings_.motor_speed_trip, why, sizeof why, &t);
-  if (fault != trajectory::FiveBarMoveFault::kNone)
-    return reject(reply,
-                  fault == trajectory::FiveBarMoveFault::kPose ? RejectReason::kUnreachable
-                                                               : RejectReason::kLimit,
-                  "excitation at t = %.3f s: %s", t, why);
-  excitation_ = e;
-  plan_count_ = 0;
-  startMotion(client, c.id, MotionKind::kTrajectory);
-  excitation_running_ = true;
-  event(link::EventLevel::kInfo, 0,
-        "identification excitation started: %d period%s of %.3g s, %d harmonics", e.periods,
-        e.periods == 1 ? "" : "s", e.period, e.harmonics());
+  beginExcitationCheck(client, c.id, e);
 }
 
 void DextarMachine::startMotion(int client, std::uint64_t id, MotionKind kind) {
@@ -297,6 +337,11 @@ bool DextarMachine::admitMove(Reply& reply) {
            "limit recovery: only motor jogs away from the open limit switch");
     return false;
   }
+  if (checkPending()) {
+    reject(reply, RejectReason::kBadState, "another move (client %d) is being checked",
+           pendingCheck().client);
+    return false;
+  }
   if (state() == MachineState::kEnabled) return true;
   reject(reply, RejectReason::kBadState, "cannot start a move while %s",
          link::stateName(state()).data());
@@ -304,13 +349,11 @@ bool DextarMachine::admitMove(Reply& reply) {
 }
 
 void DextarMachine::startMove(int client, std::uint64_t id, const Point& goal,
-                              trajectory::ProfileKind profile, double duration, Reply& reply) {
+                              trajectory::ProfileKind profile, double duration) {
   const trajectory::CartesianMove move(pose(hold_point_), pose(goal),
                                        trajectory::MotionProfile(profile, duration));
-  if (!checkMove(move, reply)) return;
-  plan_[0] = Piece{false, 0.0, move};
-  plan_count_ = 1;
-  startMotion(client, id, MotionKind::kTrajectory);
+  const Piece plan[1] = {Piece{false, 0.0, move}};
+  beginCheck(client, id, plan, 1);
 }
 
 void DextarMachine::onJogStep(int client, const Command& c, Reply& reply) {
@@ -329,7 +372,7 @@ void DextarMachine::onJogStep(int client, const Command& c, Reply& reply) {
   goal[c.axis] += c.step;
   double duration = 0.0;
   if (!jogStepDuration(c, settings_.max_move_duration, "m", duration, reply)) return;
-  startMove(client, c.id, goal, trajectory::ProfileKind::kQuintic, duration, reply);
+  startMove(client, c.id, goal, trajectory::ProfileKind::kQuintic, duration);
 }
 
 void DextarMachine::onMoveTo(int client, const Command& c, Reply& reply) {
@@ -338,7 +381,7 @@ void DextarMachine::onMoveTo(int client, const Command& c, Reply& reply) {
     return reject(reply, RejectReason::kOutOfRange,
                   "DexTAR has no orientation: theta must be 0, got %.4f", c.pose[2]);
   startMove(client, c.id, Point(c.pose[0], c.pose[1]),
-            static_cast<trajectory::ProfileKind>(c.profile), c.duration, reply);
+            static_cast<trajectory::ProfileKind>(c.profile), c.duration);
 }
 
 void DextarMachine::onRunPreset(int client, const Command& c, Reply& reply) {
@@ -352,7 +395,8 @@ void DextarMachine::onRunPreset(int client, const Command& c, Reply& reply) {
   // (after a stop between them) its second half, Pf → P0 (one crossing back).
   const bool round_trip = controller_.output().assembly_mode > 0;
   const double from = round_trip ? 0.0 : 0.5 * crossing_.duration();
-  plan_count_ = 0;
+  Piece plan[2];
+  int count = 0;
   const Point start = crossing_.at(from).position;
   if ((start - hold_point_).norm() > 1e-4) {
     const double approach =
@@ -361,11 +405,11 @@ void DextarMachine::onRunPreset(int client, const Command& c, Reply& reply) {
     const trajectory::CartesianMove move(
         pose(hold_point_), pose(start),
         trajectory::MotionProfile(trajectory::ProfileKind::kQuintic, approach));
-    if (!checkMove(move, reply)) return;
-    plan_[plan_count_++] = Piece{false, 0.0, move};
+    plan[count++] = Piece{false, 0.0, move};
   }
-  plan_[plan_count_++] = Piece{true, from, trajectory::CartesianMove()};
-  startMotion(client, c.id, MotionKind::kTrajectory);
+  plan[count++] = Piece{true, from, trajectory::CartesianMove()};
+  (void)reply;  // answered once the approach is checked
+  beginCheck(client, c.id, plan, count);
 }
 
 void DextarMachine::onSetGains(const Command& c, Reply& reply) {
@@ -561,16 +605,26 @@ void DextarMachine::startFinalMove() {
   const double speed = 0.5 * commissionedSpeed(settings_.jog_max_speed);
   const double duration = std::clamp(1.875 * distance / speed, settings_.min_move_duration,
                                      settings_.max_move_duration);
-  Reply reply{};
-  reply.status = link::ReplyStatus::kAccepted;
-  startMove(switch_homing_.client, switch_homing_.id, goal, trajectory::ProfileKind::kQuintic,
-            duration, reply);
-  if (reply.status != link::ReplyStatus::kAccepted)
-    event(link::EventLevel::kWarning, 0, "switch homing: no final move to (%.4f, %.4f) m: %s",
-          goal.x(), goal.y(), reply.text);
-  else
-    event(link::EventLevel::kInfo, 0, "switch homing: final move to (%.4f, %.4f) m in %.1f s",
-          goal.x(), goal.y(), duration);
+  // Checked whole in this cycle, not a slice per cycle as a client's moves are: whoever waits
+  // for the homing must see it homed only with the move under way. Once a homing, at rest.
+  const trajectory::CartesianMove move(
+      pose(hold_point_), pose(goal),
+      trajectory::MotionProfile(trajectory::ProfileKind::kQuintic, duration));
+  char why[link::kTextSize];
+  double t = 0.0;
+  if (trajectory::checkFiveBarMove(controller_, move, controller_.output().assembly_mode,
+                                   checkLimits(), why, sizeof why,
+                                   &t) != trajectory::FiveBarMoveFault::kNone) {
+    event(link::EventLevel::kWarning, 0,
+          "switch homing: no final move to (%.4f, %.4f) m: at t = %.3f s: %s", goal.x(), goal.y(),
+          t, why);
+    return;
+  }
+  plan_[0] = Piece{false, 0.0, move};
+  plan_count_ = 1;
+  startMotion(switch_homing_.client, switch_homing_.id, MotionKind::kTrajectory);
+  event(link::EventLevel::kInfo, 0, "switch homing: final move to (%.4f, %.4f) m in %.1f s",
+        goal.x(), goal.y(), duration);
 }
 
 trajectory::CartesianSetpoint DextarMachine::nextSetpoint(std::int64_t now_ns) {

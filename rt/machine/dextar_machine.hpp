@@ -61,9 +61,10 @@ class DextarMachine final : public MachineBase {
   int excitationCoordinates() const override { return 2; }
   void onExcite(int client, const link::Command& c, const trajectory::FourierCoefficients& a,
                 const trajectory::FourierCoefficients& b, link::Reply& reply) override;
-  /// A checked move from the held point to `goal`, started for `client` if the check passes.
+  /// A move from the held point to `goal`, checked, then started for `client` if it passes;
+  /// the reply waits for the check.
   void startMove(int client, std::uint64_t id, const five_bar::Point& goal,
-                 trajectory::ProfileKind profile, double duration, link::Reply& reply);
+                 trajectory::ProfileKind profile, double duration);
   /// Moving or stopping: gains, η and the blend change only otherwise.
   bool moving() const;
   void hold(const archi::Pose& at) override;
@@ -71,9 +72,19 @@ class DextarMachine final : public MachineBase {
   void onReset() override;
   void onAbandon(const char* why) override;
 
-  /// Checks a straight move against reach, the singular zone, Type 1 and the torque limit;
-  /// false with the reason in `reply`.
-  bool checkMove(const trajectory::CartesianMove& move, link::Reply& reply) const;
+  /// Checks `plan`'s moves (reach, the singular zone, Type 1, the torque limit) a slice per
+  /// cycle, for `client`'s command `id`, then starts it; the reply waits for the verdict. A
+  /// crossing piece was checked once at start-up.
+  void beginCheck(int client, std::uint64_t id, const Piece* plan, int count);
+  /// The same for an identification excitation, from the held point.
+  void beginExcitationCheck(int client, std::uint64_t id,
+                            const trajectory::FiveBarExcitation& excitation);
+  /// One cycle's slice of the check under way; the motion starts, or the refusal goes, once
+  /// it is done.
+  void advanceCheck(std::int64_t now_ns);
+  /// The next move of the pending plan to check, from `from`; false when none is left.
+  bool checkNextPiece(int from);
+  void onStateChange(MachineState next) override;
   /// Whether a motion may pass `c`: reachable, away from Type 1, in the current assembly mode,
   /// and |δ| ≥ `min_delta` (the zone's edge, or less for a motion that starts inside the zone
   /// and leaves it); the reason in `why` when not.
@@ -132,6 +143,13 @@ class DextarMachine final : public MachineBase {
   char crossing_problem_[link::kTextSize] = {};
 
   int restart_mode_ = 1;  ///< assembly mode the estimate starts from (see cycle())
+
+  // The motion being checked, a slice per cycle (kCheckSlice instants), as plan_ will hold it.
+  trajectory::FiveBarMoveChecker checker_;
+  Piece pending_plan_[2];
+  int pending_count_ = 0, pending_piece_ = 0;
+  bool pending_is_excitation_ = false;
+  trajectory::FiveBarExcitation pending_excitation_;
 
   five_bar::Point hold_point_ = five_bar::Point::Zero();
   Piece plan_[2];

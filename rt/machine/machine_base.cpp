@@ -134,6 +134,53 @@ void MachineBase::queueReply(int client, const link::Reply& reply) {
   queued_[queued_count_++] = QueuedReply{client, reply};
 }
 
+void MachineBase::beginPendingCheck(int client, std::uint64_t id, const archi::Pose& from,
+                                    bool reply) {
+  pending_check_ = PendingCheck{client, generationOf(client), id, reply, from};
+  if (reply) deferReply();
+}
+
+bool MachineBase::pendingCheckGoesOn(std::int64_t now_ns) {
+  if (!checkPending()) return false;
+  if (clientAlive(pending_check_.client, pending_check_.generation, now_ns)) return true;
+  cancelPendingCheck("its client went away while it was checked");
+  return false;
+}
+
+link::Reply MachineBase::checkedReply(const archi::Pose& hold) {
+  link::Reply reply{};
+  reply.command_id = pending_check_.id;
+  reply.cycle = cycle_;
+  reply.status = link::ReplyStatus::kAccepted;
+  if (state_ != MachineState::kEnabled || hold != pending_check_.from)
+    reject(reply, link::RejectReason::kBadState,
+           "the machine changed while the move was checked (%s)", link::stateName(state_).data());
+  return reply;
+}
+
+void MachineBase::answerPendingCheck(link::Reply& reply) {
+  const PendingCheck check = pending_check_;
+  pending_check_.client = -1;
+  if (check.client < 0) return;
+  if (!check.reply) {  // a comparison's own move: nobody waits for this reply
+    if (reply.status == link::ReplyStatus::kRejected) onUnansweredRefusal(reply.text);
+    return;
+  }
+  if (reply.status == link::ReplyStatus::kRejected)
+    event(link::EventLevel::kWarning, static_cast<std::uint32_t>(reply.reason),
+          "client %d: move rejected: %s", check.client, reply.text);
+  // The client may have gone while its move was checked; its successor must not get the reply.
+  if (generationOf(check.client) == check.generation) queueReply(check.client, reply);
+}
+
+void MachineBase::cancelPendingCheck(const char* why) {
+  if (!checkPending()) return;
+  link::Reply reply{};
+  reply.command_id = pending_check_.id;
+  reject(reply, link::RejectReason::kBadState, "move cancelled before it started: %s", why);
+  answerPendingCheck(reply);
+}
+
 void MachineBase::flushReplies() {
   for (int i = 0; i < queued_count_; ++i)  // a client that does not read its replies loses them
     segment_.clients[queued_[i].client].replies.push(queued_[i].reply);

@@ -248,6 +248,35 @@ class MachineBase {
   /// The reply to the command being executed is sent later (a move being checked).
   void deferReply() { reply_deferred_ = true; }
 
+  // ---- a motion checked a slice per cycle before it starts (heavy work stays out of any one
+  // cycle: a whole check in one took up to a quarter of DexTAR's period)
+  /// Who waits for the check under way: the command's client, its slot's generation, the
+  /// command, whether a reply is owed (a comparison's own moves owe none), and the pose the
+  /// motion was planned from (it starts only from there).
+  struct PendingCheck {
+    int client = -1;
+    std::uint32_t generation = 0;
+    std::uint64_t id = 0;
+    bool reply = true;
+    archi::Pose from = archi::Pose::Zero();
+  };
+  /// A check begins for `client`'s command `id`, planned from `from`: its reply is deferred.
+  void beginPendingCheck(int client, std::uint64_t id, const archi::Pose& from, bool reply);
+  bool checkPending() const { return pending_check_.client >= 0; }
+  const PendingCheck& pendingCheck() const { return pending_check_; }
+  /// Whether the check may go on this cycle: false (and the check cancelled) once its client
+  /// has gone, whose motion must never start for nobody nor for the slot's next owner.
+  bool pendingCheckGoesOn(std::int64_t now_ns);
+  /// The check's verdict for whoever waits (the motion itself the robot has started); ends it.
+  void answerPendingCheck(link::Reply& reply);
+  /// Refuses the check under way, if any, saying `why`; ends it.
+  void cancelPendingCheck(const char* why);
+  /// The pending-check refusal nobody waited for (a comparison's own move): the robot's to act on.
+  virtual void onUnansweredRefusal(const char* text) { (void)text; }
+  /// Accepted, or refused because the machine left Enabled or moved from where the motion was
+  /// planned while it was checked: the reply once a check has found nothing against it.
+  link::Reply checkedReply(const archi::Pose& hold);
+
   // ---- checks every robot makes alike
   /// A gains command: finite, natural frequency from `f_min` to min(`f_max`, rate / 10) Hz,
   /// damping from `zeta_min` to `zeta_max`; false with the reason in `reply`.
@@ -346,6 +375,7 @@ class MachineBase {
     trajectory::FourierCoefficients a, b;
   } upload_;
 
+  PendingCheck pending_check_;
   link::Segment& segment_;
   double period_;
   double advance_ = 0.0;  ///< see advance()

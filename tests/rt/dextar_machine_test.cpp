@@ -3,6 +3,8 @@
 // stops during a crossing, moves that start inside the singular zone, the watchdog, e-stop.
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -234,6 +236,60 @@ TEST(DextarMachine, AResetAfterAFaultKeepsTheTrackedAssemblyMode) {
   ASSERT_TRUE(rig.runUntil(MachineState::kEnabled, 3000));
   EXPECT_EQ(rig.status().assembly_mode, 1);
   EXPECT_GT(p.kinematics().delta(p.state().x, p.state().q), 0.9);
+}
+
+// A move's check (reach, zone, Type 1, torque at ~420 instants) took a quarter of the 1 ms cycle
+// that received it, several times that on a slow host: it runs a slice per cycle now, and the
+// reply waits for its verdict.
+TEST(DextarMachine, AMoveIsCheckedOverSeveralCyclesAndItsReplyWaitsForTheVerdict) {
+  DextarRig rig;
+  rig.run(2);
+  ASSERT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
+  const std::uint64_t id = rig.send(moveTo(0.02, 0.13, 0.0, 0.5));
+  rig.run(1);
+  link::Reply r;
+  int cycles = 1;
+  bool replied = false;
+  for (; cycles < 100 && !replied; ++cycles) {
+    while (rig.segment_->clients[DextarRig::kClient].replies.pop(r))
+      if (r.command_id == id) replied = true;
+    if (!replied) {
+      EXPECT_EQ(rig.status().state, MachineState::kEnabled) << "nothing moves before its verdict";
+      rig.run(1);
+    }
+  }
+  ASSERT_TRUE(replied);
+  EXPECT_EQ(r.status, ReplyStatus::kAccepted) << r.text;
+  EXPECT_GE(cycles, 5) << "checked in slices, not in the cycle that received it";
+  EXPECT_TRUE(rig.runUntil(MachineState::kMoving, 2));
+  // Another move while one is checked is refused; a refusal still says why and when.
+  ASSERT_TRUE(rig.runUntil(MachineState::kEnabled, 2000));
+  rig.send(moveTo(0.0, 0.15, 0.0, 0.5));
+  const link::Reply second = rig.request(moveTo(0.0, 0.15, 0.0, 0.5));
+  EXPECT_EQ(second.status, ReplyStatus::kRejected);
+  EXPECT_NE(std::string(second.text).find("is being checked"), std::string::npos) << second.text;
+  ASSERT_TRUE(rig.runUntil(MachineState::kMoving, 100));
+  ASSERT_TRUE(rig.runUntil(MachineState::kEnabled, 2000));
+  const link::Reply far = rig.request(moveTo(0.5, 0.5, 0.0, 1.0));
+  EXPECT_EQ(far.status, ReplyStatus::kRejected);
+  EXPECT_EQ(far.reason, RejectReason::kUnreachable);
+  EXPECT_NE(std::string(far.text).find("out of reach"), std::string::npos) << far.text;
+}
+
+TEST(DextarMachine, AMoveBeingCheckedIsCancelledByAnEstopAndNeverStarts) {
+  DextarRig rig;
+  rig.run(2);
+  ASSERT_EQ(rig.request(command(CommandType::kEnable)).status, ReplyStatus::kAccepted);
+  const std::uint64_t id = rig.send(moveTo(0.02, 0.13, 0.0, 0.5));
+  rig.run(2);
+  rig.pressEstopWord();
+  const std::optional<link::Reply> r = rig.reply(id, 50);
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->status, ReplyStatus::kRejected);
+  EXPECT_NE(std::string(r->text).find("cancelled before it started"), std::string::npos) << r->text;
+  rig.run(200);
+  EXPECT_EQ(rig.status().state, MachineState::kEstop);
+  EXPECT_NE(rig.status().motion, link::MotionKind::kTrajectory) << "it never started";
 }
 
 TEST(DextarMachine, ArchiOnlyCommandsAreRefusedAsUnsupported) {

@@ -287,5 +287,35 @@ TEST(FiveBarMoveCheck, VerdictAgreesWithTheDensePeakAtEveryAccelFraction) {
   EXPECT_GT(allowed, 0);
 }
 
+TEST(FiveBarMoveCheck, ASlicedCheckGivesTheWholeChecksVerdictAtTheSameInstant) {
+  // nacelle-rt checks a slice per cycle: the verdict must not depend on the slices.
+  const Dextar d;
+  const CartesianMove moves[] = {
+      Dextar::move(1.0 / 3.0),  // allowed
+      Dextar::move(0.001),      // torque, in its short phase
+      {Pose(0.0, 0.15, 0.0), Pose(0.5, 0.5, 0.0), MotionProfile(ProfileKind::kQuintic, 1.0)}};
+  int faults = 0;
+  for (const CartesianMove& move : moves)
+    for (const int slice : {1, 7, 32}) {
+      FiveBarMoveChecker whole, sliced;
+      whole.start(d.controller, move, 1, d.limits());
+      ASSERT_TRUE(whole.advance(std::numeric_limits<int>::max()));
+      sliced.start(d.controller, move, 1, d.limits());
+      int calls = 1;
+      while (!sliced.advance(slice)) ++calls;
+      const FiveBarMoveChecker::Verdict &a = whole.verdict(), &b = sliced.verdict();
+      EXPECT_EQ(a.fault, b.fault) << "slice " << slice;
+      EXPECT_EQ(a.fail_time, b.fail_time) << "slice " << slice;
+      EXPECT_STREQ(a.why, b.why) << "slice " << slice;
+      EXPECT_EQ(a.peak_torque, b.peak_torque) << "slice " << slice;
+      if (a.ok()) {
+        EXPECT_GE(calls, 400 / slice) << "every instant, " << slice << " a call";
+      }
+      faults += a.ok() ? 0 : 1;
+    }
+  EXPECT_EQ(faults, 6) << "two of the three moves are refused, for torque and for reach";
+  EXPECT_EQ(d.check(moves[2]), FiveBarMoveFault::kPose);
+}
+
 }  // namespace
 }  // namespace nacelle::trajectory
