@@ -95,10 +95,10 @@ Recorded runOnMachine(link::LinkClient& client, const double (&start)[3],
     drain();
     const link::Status s = client.status();
     const std::optional<std::uint32_t> ended = client.motionResult(s, excite_id);
-    if (ended && *ended == 1) break;
-    if (ended && *ended != 0)
+    if (ended && *ended == link::MotionResult::kDone) break;
+    if (ended && *ended != link::MotionResult::kRunning)
       throw RunFailed(std::string("the ") + what + " ended " +
-                      (*ended == 3 ? "faulted: " : "stopped: ") + s.fault);
+                      std::string(link::motionResultName(*ended)) + ": " + s.fault);
     if (!quiet && !r.samples.empty() && r.samples.back().excitation_period != last_period) {
       last_period = r.samples.back().excitation_period;
       std::fprintf(stderr, "  period %u of %d\n", last_period, periods);

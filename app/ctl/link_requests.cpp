@@ -6,6 +6,7 @@
 #include <optional>
 #include <thread>
 
+#include "link/link_names.hpp"
 #include "trajectory/motion_profile.hpp"
 
 namespace nacelle::ctl {
@@ -68,9 +69,10 @@ bool moveAndWait(link::LinkClient& client, const double* pose, double duration, 
     }
     const link::Status s = client.status();
     const std::optional<std::uint32_t> ended = client.motionResult(s, id);
-    if (ended && *ended == 1) return true;
-    if (ended && *ended != 0) {
-      why = std::string("the move ended ") + (*ended == 3 ? "faulted: " : "stopped: ") + s.fault;
+    if (ended && *ended == link::MotionResult::kDone) return true;
+    if (ended && *ended != link::MotionResult::kRunning) {
+      why = std::string("the move ended ") + std::string(link::motionResultName(*ended)) + ": " +
+            s.fault;
       return false;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));

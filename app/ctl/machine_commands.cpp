@@ -138,8 +138,9 @@ int homeOnSwitches(link::LinkClient& client) {
     client.heartbeat();
     const link::Status s = client.status();
     const std::optional<std::uint32_t> ended = client.motionResult(s, id);
-    if (ended && *ended != 0 && (*ended != 1 || s.homed == 1)) {
-      if (*ended == 1) {
+    if (ended && *ended != link::MotionResult::kRunning &&
+        (*ended != link::MotionResult::kDone || s.homed == 1)) {
+      if (*ended == link::MotionResult::kDone) {
         std::printf("homed on the switches at (%.4f, %.4f)\n", s.pose[0], s.pose[1]);
         return 0;
       }

@@ -16,6 +16,7 @@
 #include "ctl/link_requests.hpp"
 #include "ctl/output.hpp"
 #include "link/link_client.hpp"
+#include "link/link_names.hpp"
 
 namespace nacelle::ctl {
 namespace {
@@ -75,18 +76,17 @@ int followMotion(link::LinkClient& client, std::uint64_t id, bool json_output) {
     } else {
       absent_since = std::chrono::steady_clock::now();
     }
-    if (ended && *ended != 0) {
-      static const char* kResult[] = {"running", "done", "stopped", "faulted"};
-      const char* result = kResult[std::min<std::uint32_t>(*ended, 3)];
+    if (ended && *ended != link::MotionResult::kRunning) {
+      const char* result = link::motionResultName(*ended).data();
       // A motion ends stopped when its stop begins: the pose to report is where the robot
       // came to rest, a stop's length later (4.3 cm on from the paper's top speed).
-      if (*ended != 1) s = restingStatus(client, s);
+      if (*ended != link::MotionResult::kDone) s = restingStatus(client, s);
       if (json_output)
         std::cout << jsonText(json{{"result", result}, {"status", statusJson(s)}}) << '\n';
       else
         std::printf("motion %s at (%.4f, %.4f, %.4f)%s%s\n", result, s.pose[0], s.pose[1],
                     s.pose[2], s.fault[0] ? ": " : "", s.fault);
-      return *ended == 1 ? 0 : 1;
+      return *ended == link::MotionResult::kDone ? 0 : 1;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }

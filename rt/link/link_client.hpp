@@ -112,8 +112,8 @@ class LinkClient : public LinkMonitor {
   /// throw LinkError once it is not.
   bool ownsSlot() const;
 
-  /// This client's motion `id` as `s` shows it: its result (0 running, 1 done, 2 stopped,
-  /// 3 faulted), or nullopt if our slot's latest motion is another one.
+  /// This client's motion `id` as `s` shows it: its result (a MotionResult), or nullopt if our
+  /// slot's latest motion is another one.
   std::optional<std::uint32_t> motionResult(const Status& s, std::uint64_t id) const;
 
   int slot() const { return slot_; }

@@ -15,7 +15,7 @@
 namespace nacelle::link {
 
 inline constexpr std::uint64_t kMagic = 0x314c4c4543414e;  // "NACELL1"
-inline constexpr std::uint32_t kAbiVersion = 14;
+inline constexpr std::uint32_t kAbiVersion = 15;
 
 inline constexpr std::uint32_t kClientSlots = 8;
 inline constexpr std::uint32_t kCommandSlots = 32;      ///< per client
@@ -130,6 +130,9 @@ enum class RejectReason : std::uint32_t {
   kLimit,        ///< the motion would exceed a drive speed or force limit
   kNotOwner,     ///< another client owns the current motion
   kUnsupported,  ///< not for this robot
+  /// A jog's refresh (kJogContinue) after the jog ended: released, its dead-man expired, a
+  /// stop or a limit; the text says which. A client shows it and waits for a new press.
+  kJogEnded,
 };
 
 struct Reply {
@@ -211,12 +214,19 @@ struct TimingFigures {
   double p50 = 0.0, p99 = 0.0, max = 0.0;
 };
 
+/// How a motion ended, as SlotMotion::result and Status::last_motion_result carry it (a
+/// number on the wire; its text is link::motionResultName). An enum in a struct, not an enum
+/// class: the fields stay plain 32-bit numbers, the layout is unchanged.
+struct MotionResult {
+  enum : std::uint32_t { kRunning = 0, kDone = 1, kStopped = 2, kFaulted = 3 };
+};
+
 /// One client's latest motion: a client waits for its own motion here, where no other
 /// client's motion can overwrite it (Status::last_motion_id is the machine's latest, whoever
 /// started it).
 struct SlotMotion {
-  std::uint64_t id = 0;      ///< command id of the latest motion this slot started
-  std::uint32_t result = 0;  ///< 0 running, 1 done, 2 stopped, 3 faulted
+  std::uint64_t id = 0;  ///< command id of the latest motion this slot started
+  std::uint32_t result = MotionResult::kRunning;  ///< a MotionResult
   std::uint32_t reserved = 0;
 };
 
@@ -237,9 +247,9 @@ struct Status {
   std::int32_t assembly_mode = 0;  ///< DexTAR, tracked
   TimingFigures wake_latency, compute;
   std::uint64_t overruns = 0;
-  std::uint64_t motions_completed = 0;   ///< moves that reached their end
-  std::uint64_t last_motion_id = 0;      ///< command id of the latest accepted motion
-  std::uint32_t last_motion_result = 0;  ///< 0 running, 1 done, 2 stopped, 3 faulted
+  std::uint64_t motions_completed = 0;  ///< moves that reached their end
+  std::uint64_t last_motion_id = 0;     ///< command id of the latest accepted motion
+  std::uint32_t last_motion_result = MotionResult::kRunning;  ///< a MotionResult
   char fault[kTextSize] = {};
   std::uint32_t fault_drives = 0;  ///< bit i: the latched fault concerns drive (motor) i + 1
   std::int32_t estop_pid = 0;      ///< process that pressed the latched e-stop (0: none)

@@ -37,6 +37,21 @@ std::string_view motionName(MotionKind motion) {
   return "unknown";
 }
 
+std::string_view motionResultName(std::uint32_t result) {
+  switch (result) {
+    case MotionResult::kRunning:
+      return "running";
+    case MotionResult::kDone:
+      return "done";
+    case MotionResult::kStopped:
+      return "stopped";
+    case MotionResult::kFaulted:
+      return "faulted";
+    default:
+      return "unknown";
+  }
+}
+
 std::string_view reasonName(RejectReason reason) {
   switch (reason) {
     case RejectReason::kNone:
@@ -57,6 +72,8 @@ std::string_view reasonName(RejectReason reason) {
       return "not-owner";
     case RejectReason::kUnsupported:
       return "unsupported";
+    case RejectReason::kJogEnded:
+      return "jog-ended";
   }
   return "unknown";
 }

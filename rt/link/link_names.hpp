@@ -13,6 +13,8 @@ namespace nacelle::link {
 std::string_view stateName(MachineState state);
 std::string_view motionName(MotionKind motion);
 std::string_view reasonName(RejectReason reason);
+/// "running", "done", "stopped", "faulted" (a MotionResult), "unknown" for anything else.
+std::string_view motionResultName(std::uint32_t result);
 /// Who or what pressed the latched e-stop of `s`: "pid 4711 (client slot 2)", "the e-stop
 /// chain (estop-ok)". Not for the RT thread (it allocates).
 std::string estopSourceText(const Status& s);

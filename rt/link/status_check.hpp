@@ -19,7 +19,7 @@ inline const char* statusImplausibility(const Status& s) {
   if (s.strategy > 2) return "no such strategy";
   if (s.motion_owner < -1 || s.motion_owner >= static_cast<std::int32_t>(kClientSlots))
     return "motion owner is not a client slot";
-  if (s.last_motion_result > 3) return "no such motion result";
+  if (s.last_motion_result > MotionResult::kFaulted) return "no such motion result";
   // (Overruns count missed periods, and may exceed the cycles run: an RT stopped for 2 s.)
   if (s.motions_completed > s.cycle) return "more motions completed than cycles";
   if (static_cast<std::uint32_t>(s.comparison_state) >

@@ -843,8 +843,9 @@ bool MachineBase::admitJog(int client, const link::Command& c, double limit, lin
   }
   if ((c.flags & link::kJogContinue) != 0) {
     if (!jogging || jog_expired_) {
-      reject(reply, link::RejectReason::kBadState,
-             "the jog has ended (%s): release and press again to start a new one",
+      // Said whole, for whoever reads it: a client tells this case by its reason, not its text.
+      reject(reply, link::RejectReason::kJogEnded,
+             "jog ended: %s (release and press again to start a new one)",
              jog_expired_ ? "its dead-man expired" : jog_end_);
       return false;
     }
@@ -900,14 +901,14 @@ std::uint32_t MachineBase::generationOf(int client) const {
 void MachineBase::claimMotion(int client, std::uint64_t id, MotionKind kind) {
   if (kind == MotionKind::kJog) jog_expired_ = false;
   // A motion that takes the place of one still running stopped it, for whoever waits on it.
-  if (motion_result_ == kMotionRunning && motion_slot_ >= 0)
-    slot_motions_[motion_slot_].result = kMotionStopped;
+  if (motion_result_ == link::MotionResult::kRunning && motion_slot_ >= 0)
+    slot_motions_[motion_slot_].result = link::MotionResult::kStopped;
   owner_ = client;
   owner_generation_ = generationOf(client);
   motion_id_ = id;
-  motion_result_ = kMotionRunning;
+  motion_result_ = link::MotionResult::kRunning;
   motion_slot_ = client;
-  slot_motions_[client] = link::SlotMotion{id, kMotionRunning, 0};
+  slot_motions_[client] = link::SlotMotion{id, link::MotionResult::kRunning, 0};
   motion_ = kind;
   enterState(MachineState::kMoving);
 }
@@ -926,12 +927,12 @@ bool MachineBase::clientAlive(int client, std::uint32_t generation, std::int64_t
 }
 
 void MachineBase::finishMotion(std::uint32_t result) {
-  if (motion_result_ == kMotionRunning) {
+  if (motion_result_ == link::MotionResult::kRunning) {
     motion_result_ = result;
     if (motion_slot_ >= 0) slot_motions_[motion_slot_].result = result;
     motion_end_cycle_ = cycle_;
   }
-  if (result == kMotionDone) ++motions_completed_;
+  if (result == link::MotionResult::kDone) ++motions_completed_;
   owner_ = -1;
 }
 
@@ -952,7 +953,8 @@ void MachineBase::beginStop(const char* why) {
   onAbandon(why);
   stop_.start(setpoint_);
   motion_ = MotionKind::kStop;
-  if (motion_result_ == kMotionRunning && owner_ >= 0) finishMotion(kMotionStopped);
+  if (motion_result_ == link::MotionResult::kRunning && owner_ >= 0)
+    finishMotion(link::MotionResult::kStopped);
   owner_ = -1;
   event(link::EventLevel::kInfo, 0, "controlled stop (%s) over %.0f ms", why,
         1e3 * stop_.duration());
@@ -989,7 +991,7 @@ trajectory::CartesianSetpoint MachineBase::stopJogAtLimit(const trajectory::Cart
 trajectory::CartesianSetpoint MachineBase::completeMotion(const archi::Pose& at) {
   if (motion_ == MotionKind::kJog && !jog_expired_)
     std::snprintf(jog_end_, sizeof jog_end_, "released");
-  finishMotion(kMotionDone);
+  finishMotion(link::MotionResult::kDone);
   hold(at);
   enterState(MachineState::kEnabled);
   return setpoint_;
@@ -1012,12 +1014,13 @@ void MachineBase::fault(const char* format, ...) {
   va_end(args);
   drives_enabled_ = false;
   enabling_ = false;
-  if (owner_ >= 0 || motion_result_ == kMotionRunning) finishMotion(kMotionFaulted);
+  if (owner_ >= 0 || motion_result_ == link::MotionResult::kRunning)
+    finishMotion(link::MotionResult::kFaulted);
   // A motion that reached its end in this very cycle did not end well: the supervisor faulted
   // on what it did (a setpoint that jumped, say). Its waiter must hear "faulted", not "done".
-  if (motion_result_ == kMotionDone && motion_end_cycle_ == cycle_) {
-    motion_result_ = kMotionFaulted;
-    if (motion_slot_ >= 0) slot_motions_[motion_slot_].result = kMotionFaulted;
+  if (motion_result_ == link::MotionResult::kDone && motion_end_cycle_ == cycle_) {
+    motion_result_ = link::MotionResult::kFaulted;
+    if (motion_slot_ >= 0) slot_motions_[motion_slot_].result = link::MotionResult::kFaulted;
     if (motions_completed_ > 0) --motions_completed_;
   }
   motion_ = MotionKind::kNone;

@@ -105,9 +105,6 @@ class MachineBase {
     return commissioning_ > 0.0 ? commissioning_ * limit : limit;
   }
 
-  static constexpr std::uint32_t kMotionRunning = 0, kMotionDone = 1, kMotionStopped = 2,
-                                 kMotionFaulted = 3;
-
   MachineBase(link::Segment& segment, double period, double watchdog_timeout, double jog_timeout,
               const archi::Pose& stop_deceleration);
   virtual ~MachineBase() = default;

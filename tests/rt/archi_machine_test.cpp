@@ -45,6 +45,31 @@ TEST(ArchiMachine, MoveIsCheckedThenRunsToItsGoal) {
   EXPECT_NEAR(s.pose[2], 1.0, 1e-3);
 }
 
+// A client told a jog's end apart from a refusal by parsing the reply's prose; the reason
+// on the wire says it now, the text says why for people.
+TEST(ArchiMachine, ARefreshAfterTheJogEndedSaysSoByItsReasonAndWhyInItsText) {
+  MachineRig rig;
+  rig.request(command(CommandType::kEnable));
+  link::Command jog = command(CommandType::kJog);
+  jog.velocity = 0.05;
+  ASSERT_EQ(rig.request(jog).status, ReplyStatus::kAccepted);
+  link::Command refresh = jog;
+  refresh.flags = link::kJogContinue;
+  rig.run(1200);  // 0.6 s unrefreshed: the dead-man expires and the jog stops
+  const link::Reply late = rig.request(refresh);
+  EXPECT_EQ(late.status, ReplyStatus::kRejected);
+  EXPECT_EQ(late.reason, RejectReason::kJogEnded) << late.text;
+  EXPECT_STREQ(late.text,
+               "jog ended: its dead-man expired (release and press again to start a new one)");
+  EXPECT_EQ(link::reasonName(late.reason), "jog-ended");
+  ASSERT_TRUE(rig.runUntil(MachineState::kEnabled, 2000));
+  const link::Reply after_stop = rig.request(refresh);
+  EXPECT_EQ(after_stop.reason, RejectReason::kJogEnded) << after_stop.text;
+  // A press is no refresh: refused for what it asks, never as an ended jog.
+  jog.velocity = 1e3;
+  EXPECT_EQ(rig.request(jog).reason, RejectReason::kOutOfRange);
+}
+
 TEST(ArchiMachine, BadCommandsAreRejectedWithTheRightReason) {
   MachineRig rig;
   // Before enabling: motion makes no sense.

@@ -129,7 +129,8 @@ TEST(ArchiSafety, ARefreshAfterTheDeadManExpiredDoesNotRestartTheJog) {
   // Thawed, its next refresh arrives: refused, and the robot stays where it stopped.
   const link::Reply after = rig.request(jog(0, 0.1, true));
   EXPECT_EQ(after.status, ReplyStatus::kRejected);
-  EXPECT_EQ(after.reason, RejectReason::kBadState);
+  EXPECT_EQ(after.reason, RejectReason::kJogEnded)
+      << "a refresh of an ended jog, told by its reason";
   rig.run(400);
   EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled);
   EXPECT_NEAR(rig.status().pose[0], x, 2e-4);

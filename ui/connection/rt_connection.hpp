@@ -57,7 +57,7 @@ class RtConnection : public QObject {
   bool startedRt() const { return process_ && process_->state() != QProcess::NotRunning; }
   const link::Status& status() const { return status_; }
   /// How this console's motion `id` ended, from its own slot's record (which another client's
-  /// motion cannot overwrite): 0 while it runs or if unknown, 1 done, 2 stopped, 3 faulted.
+  /// motion cannot overwrite): a link::MotionResult, kRunning also while unknown.
   std::uint32_t motionEnded(std::uint64_t id) const {
     if (!client_ || id == 0) return 0;
     return client_->motionResult(status_, id).value_or(0);

@@ -264,11 +264,12 @@ void IdentificationRunner::onStatus() {
   switch (phase_->stage) {
     case Phase::Stage::kMoving: {
       const std::uint32_t ended = rt_.motionEnded(phase_->motion_id);
-      if (ended == 0) return;
-      if (ended != 1)
-        return fail(ended == 3 ? QString("fault: %1").arg(s.fault)
-                               : QString("the move to the start was stopped (%1)")
-                                     .arg(link::stateName(s.state).data()));
+      if (ended == link::MotionResult::kRunning) return;
+      if (ended != link::MotionResult::kDone)
+        return fail(ended == link::MotionResult::kFaulted
+                        ? QString("fault: %1").arg(s.fault)
+                        : QString("the move to the start was stopped (%1)")
+                              .arg(link::stateName(s.state).data()));
       phase_->stage = Phase::Stage::kSettling;
       phase_->clock.start();
       return;
@@ -280,11 +281,12 @@ void IdentificationRunner::onStatus() {
       return;
     case Phase::Stage::kExciting: {
       const std::uint32_t ended = rt_.motionEnded(phase_->motion_id);
-      if (ended == 0) return;
-      if (ended != 1)
-        return fail(ended == 3 ? QString("fault: %1").arg(s.fault)
-                               : QString("the run was stopped (%1): nothing identified")
-                                     .arg(link::stateName(s.state).data()));
+      if (ended == link::MotionResult::kRunning) return;
+      if (ended != link::MotionResult::kDone)
+        return fail(ended == link::MotionResult::kFaulted
+                        ? QString("fault: %1").arg(s.fault)
+                        : QString("the run was stopped (%1): nothing identified")
+                              .arg(link::stateName(s.state).data()));
       // Its last cycles come in the next frames.
       phase_->stage = Phase::Stage::kEnding;
       phase_->ending_frames = 3;

@@ -101,11 +101,13 @@ DextarPanel::DextarPanel(RtConnection& rt, QWidget* parent) : QWidget(parent), r
     if (s.alpha != 0.0) follow(alpha_, s.alpha);
     for (int i = 0; i < 2; ++i) follow(eta_[i], s.eta[i]);
     // "crossing: accepted" is true only while it runs: then say how it ended.
-    if (const std::uint32_t ended = rt_.motionEnded(crossing_id_); ended != 0) {
+    if (const std::uint32_t ended = rt_.motionEnded(crossing_id_);
+        ended != link::MotionResult::kRunning) {
       static const char* kEnded[] = {"", "done: crossed and back at P0", "stopped",
                                      "ended by a fault"};
       message_->setText(QString("crossing %1").arg(kEnded[std::min<std::uint32_t>(ended, 3)]));
-      message_->setTone(ended == 1 ? MessageLine::Tone::kGood : MessageLine::Tone::kError);
+      message_->setTone(ended == link::MotionResult::kDone ? MessageLine::Tone::kGood
+                                                           : MessageLine::Tone::kError);
       crossing_id_ = 0;
     }
   });

@@ -229,14 +229,13 @@ void JogPanel::refresh() {
       [this, press, jog](const link::Reply& r) {
         if (jog != jog_serial_ || axis_ < 0) return;
         if (r.status != link::ReplyStatus::kAccepted) {
-          // A refresh refused: the RT ended the jog, and its reply says why in brackets.
-          QString text = QString::fromUtf8(r.text);
-          if (!press && text.startsWith("the jog has ended (")) {
-            text = text.mid(19).section("): release", 0, 0);
-            showReason(QString("jog ended: %1").arg(text), r.reason);
-          } else {
-            showReason(QString("jog refused: %1").arg(text), r.reason);
-          }
+          // A refresh the RT refused because the jog had ended says so itself ("jog ended:
+          // …"); anything else is a refusal.
+          const QString text = QString::fromUtf8(r.text);
+          showReason(r.reason == link::RejectReason::kJogEnded
+                         ? text
+                         : QString("jog refused: %1").arg(text),
+                     r.reason);
           refresh_->stop();
           axis_ = -1;
           ++jog_serial_;

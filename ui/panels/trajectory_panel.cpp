@@ -184,10 +184,12 @@ void TrajectoryPanel::onStatus() {
   validate_->setEnabled(idle);
   abort_->setEnabled(s.state == link::MachineState::kMoving);
   // "running archi-paper" is true only while it runs: then say how it ended.
-  if (const std::uint32_t ended = rt_.motionEnded(running_id_); ended != 0) {
+  if (const std::uint32_t ended = rt_.motionEnded(running_id_);
+      ended != link::MotionResult::kRunning) {
     static const char* kEnded[] = {"", "done", "stopped", "ended by a fault"};
     const QString what = message_->text().section("running ", 1);
-    message_->setTone(ended == 1 ? MessageLine::Tone::kPlain : MessageLine::Tone::kWarning);
+    message_->setTone(ended == link::MotionResult::kDone ? MessageLine::Tone::kPlain
+                                                         : MessageLine::Tone::kWarning);
     message_->setText(QString("%1: %2").arg(what.isEmpty() ? QString("move") : what,
                                             kEnded[std::min<std::uint32_t>(ended, 3)]));
     running_id_ = 0;
