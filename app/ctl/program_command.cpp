@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/program_report.hpp"
+#include "common/program_step_command.hpp"
 #include "config/archi_config.hpp"
 #include "config/dextar_config.hpp"
 #include "config/program_file.hpp"
@@ -117,8 +118,8 @@ struct StepPeak {
   }
 };
 
-/// Heartbeats until motion `id` ends; its result (1 done, 2 stopped, 3 faulted), 0 if the RT
-/// was lost. Drains `reader` into `peak` meanwhile.
+/// Heartbeats until motion `id` ends; its link::MotionResult, kRunning if the RT was lost. Drains
+/// `reader` into `peak` meanwhile.
 std::uint32_t waitMotion(link::LinkClient& client, std::uint64_t id, link::TelemetryReader& reader,
                          bool dextar, StepPeak& peak) {
   // Our slot's own record of the motion, which another client's motion cannot overwrite;
@@ -133,7 +134,7 @@ std::uint32_t waitMotion(link::LinkClient& client, std::uint64_t id, link::Telem
     if (!ended && std::chrono::steady_clock::now() - absent_since > std::chrono::seconds(2))
       return 0;
     if (ended) absent_since = std::chrono::steady_clock::now();
-    if (ended && *ended != 0) {
+    if (ended && *ended != link::MotionResult::kRunning) {
       peak.drain(reader, dextar);
       return *ended;
     }
@@ -225,21 +226,12 @@ int runProgram(const std::string& name, const ProgramOptions& o, bool json_outpu
       const std::string where = "step " + std::to_string(k + 1) + " (" +
                                 program::stepName(step.kind) + ")" +
                                 (p.repeat > 1 ? " of pass " + std::to_string(pass) : "");
-      link::Command c{};
+      const std::optional<link::Command> c = common::stepCommand(step);
       switch (step.kind) {
         case StepKind::kMove:
         case StepKind::kCrossing: {
-          if (step.kind == StepKind::kMove) {
-            c.type = link::CommandType::kMoveTo;
-            for (int i = 0; i < 3; ++i) c.pose[i] = step.pose[i];
-            c.duration = step.duration;
-            c.profile = static_cast<std::int32_t>(step.profile);
-          } else {
-            c.type = link::CommandType::kRunPreset;
-            c.preset = static_cast<int>(link::Preset::kDextarCrossing);
-          }
           link::TelemetryReader reader = client.telemetry(true);
-          const link::Reply r = sendAndWait(client, c);
+          const link::Reply r = sendAndWait(client, *c);
           if (r.status != link::ReplyStatus::kAccepted)
             return finish("refused", where + ": " + r.text);
           StepPeak peak;
@@ -258,13 +250,15 @@ int runProgram(const std::string& name, const ProgramOptions& o, bool json_outpu
                              ? (", predicted " + std::to_string(it->second).substr(0, 6)).c_str()
                              : "",
                          peak.complete ? "" : " (telemetry overran: a lower bound)");
-          if (result != 1) {
+          if (result != link::MotionResult::kDone) {
             const link::Status s = client.status();
-            return finish(result == 0 ? "lost" : "stopped",
-                          where + (result == 0   ? ": lost nacelle-rt, its record of the "
-                                                   "motion or this client's slot"
-                                   : result == 2 ? ": the motion was stopped"
-                                                 : std::string(": fault: ") + s.fault));
+            const bool lost = result == link::MotionResult::kRunning;
+            return finish(lost ? "lost" : "stopped",
+                          where + (lost ? ": lost nacelle-rt, its record of the motion or this "
+                                          "client's slot"
+                                   : result == link::MotionResult::kStopped
+                                       ? ": the motion was stopped"
+                                       : std::string(": fault: ") + s.fault));
           }
           break;
         }
@@ -283,10 +277,7 @@ int runProgram(const std::string& name, const ProgramOptions& o, bool json_outpu
           break;
         }
         case StepKind::kStrategy: {
-          c.type = link::CommandType::kSetStrategy;
-          c.strategy = static_cast<std::int32_t>(step.strategy);
-          c.blend_time = step.blend;
-          const link::Reply r = sendAndWait(client, c);
+          const link::Reply r = sendAndWait(client, *c);
           if (r.status != link::ReplyStatus::kAccepted)
             return finish("refused", where + ": " + r.text);
           break;

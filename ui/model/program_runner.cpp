@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "model/program_runner.hpp"
 
+#include "common/program_step_command.hpp"
 #include "connection/rt_connection.hpp"
 #include "link/link_names.hpp"
 
@@ -49,34 +50,18 @@ bool ProgramRunner::sendStep() {
   const program::Step& s = program_.steps[static_cast<std::size_t>(index_)];
   motion_id_ = 0;
   message_ = QString("%1 (%2)").arg(where(), program::stepName(s.kind));
-  link::Command c{};
-  switch (s.kind) {
-    case StepKind::kMove:
-      c.type = link::CommandType::kMoveTo;
-      for (int i = 0; i < 3; ++i) c.pose[i] = s.pose[i];
-      c.duration = s.duration;
-      c.profile = static_cast<std::int32_t>(s.profile);
-      break;
-    case StepKind::kCrossing:
-      c.type = link::CommandType::kRunPreset;
-      c.preset = static_cast<int>(link::Preset::kDextarCrossing);
-      break;
-    case StepKind::kStrategy:
-      c.type = link::CommandType::kSetStrategy;
-      c.strategy = static_cast<std::int32_t>(s.strategy);
-      c.blend_time = s.blend;
-      break;
-    case StepKind::kDwell:
-      dwell_.start();
-      emit stateChanged();
-      return true;
+  const std::optional<link::Command> c = common::stepCommand(s);
+  if (!c) {  // a dwell: timed here while the robot holds
+    dwell_.start();
+    emit stateChanged();
+    return true;
   }
   // Answered while the window goes on; a reply to a step the operator has paused, aborted or
   // left since is not this step's any more.
   const std::uint64_t request = ++step_request_;
   const bool strategy = s.kind == StepKind::kStrategy;
   rt_.send(
-      c, this,
+      *c, this,
       [this, request, strategy](const link::Reply& r) {
         if (request != step_request_ || state_ != State::kRunning) return;
         if (r.status != link::ReplyStatus::kAccepted)
@@ -150,12 +135,13 @@ void ProgramRunner::onStatus() {
     return;
   }
   const std::uint32_t ended = rt_.motionEnded(motion_id_);
-  if (ended == 0) return;
-  if (ended == 1) {
+  if (ended == link::MotionResult::kRunning) return;
+  if (ended == link::MotionResult::kDone) {
     next();
   } else {
-    fail(ended == 3 ? QString("fault: %1").arg(s.fault)
-                    : QString("the motion was stopped (%1)").arg(link::stateName(s.state).data()));
+    fail(ended == link::MotionResult::kFaulted
+             ? QString("fault: %1").arg(s.fault)
+             : QString("the motion was stopped (%1)").arg(link::stateName(s.state).data()));
   }
 }
 
