@@ -13,10 +13,11 @@ add_executable(link_asan_test
   ${PROJECT_SOURCE_DIR}/rt/link/name_lock.cpp
   ${PROJECT_SOURCE_DIR}/rt/link/segment_guard.cpp
 )
-set_target_properties(link_asan_test PROPERTIES UNITY_BUILD OFF)
+# One batch: each of its files parsed GoogleTest or the link's headers again, instrumented.
+set_target_properties(link_asan_test PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 target_include_directories(link_asan_test PRIVATE ${PROJECT_SOURCE_DIR}/rt)
 target_compile_options(link_asan_test PRIVATE -fsanitize=address,undefined
-                       -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 -g)
+                       -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 -g1)
 target_link_options(link_asan_test PRIVATE -fsanitize=address,undefined)
 target_link_libraries(link_asan_test PRIVATE GTest::gtest_main nacelle_warnings)
 gtest_discover_tests(link_asan_test TEST_PREFIX "asan." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sanitizer

@@ -10,7 +10,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -31,11 +30,16 @@ struct End {
 /// `key`'s value in the shipped `robot` config replaced by `value`, written to a file.
 std::string withValue(const std::string& robot, const End& end) {
   const std::string text = readWholeFile(config::defaultRobotConfig(robot).string());
-  const std::regex entry("(\\n  " + end.key + ":\\s*\\{value: )(\\[[^\\]]*\\]|[^,]+)");
-  std::smatch match;
-  EXPECT_TRUE(std::regex_search(text, match, entry)) << end.key;
-  const std::string changed =
-      match.prefix().str() + match[1].str() + end.value + match.suffix().str();
+  // "\n  key:   {value: V," where V is a number up to its comma or a list up to its "]".
+  const std::size_t key = text.find("\n  " + end.key + ":");
+  const std::size_t value = text.find("{value: ", key);
+  EXPECT_TRUE(key != std::string::npos && value != std::string::npos &&
+              text.find_first_not_of(' ', key + 4 + end.key.size()) == value)
+      << end.key;
+  if (key == std::string::npos || value == std::string::npos) return {};
+  const std::size_t begin = value + 8;
+  const std::size_t stop = text[begin] == '[' ? text.find(']', begin) + 1 : text.find(',', begin);
+  const std::string changed = text.substr(0, begin) + end.value + text.substr(stop);
   const std::string file = ::testing::TempDir() + "nacelle-extremes-" + std::to_string(::getpid()) +
                            "-" + robot + ".yaml";
   std::filesystem::remove(file);

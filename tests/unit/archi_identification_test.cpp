@@ -7,7 +7,7 @@
 #include <cmath>
 #include <random>
 
-#include <Eigen/SVD>
+#include <Eigen/Cholesky>
 
 #include "config/archi_config.hpp"
 #include "config/resource_paths.hpp"
@@ -79,10 +79,19 @@ ArchiRecording synthetic(const ArchiDynamicParameters& truth, const Motion& moti
         Eigen::Vector3d(truth.translating_mass * a.x(), truth.translating_mass * a.y(),
                         truth.rotating_inertia * a.z()) +
         jm.transpose() * drive_side;
-    const Eigen::JacobiSVD<Eigen::Matrix<double, 3, 4>> svd(jm.transpose(), Eigen::ComputeFullV);
-    const archi::DriveVector internal = svd.matrixV().col(3);
-    archi::DriveVector force = jm.transpose().completeOrthogonalDecomposition().solve(wrench) +
-                               (40.0 + 30.0 * std::sin(3.0 * t)) * internal;
+    // The least forces that give it, plus an internal force along Jᵀ's null vector (by
+    // cofactors: the i-th is ± the determinant of Jᵀ without column i).
+    const Eigen::Matrix<double, 3, 4> jt = jm.transpose();
+    archi::DriveVector internal;
+    for (int i = 0; i < 4; ++i) {
+      Eigen::Matrix3d minor;
+      for (int c = 0, m = 0; c < 4; ++c)
+        if (c != i) minor.col(m++) = jt.col(c);
+      internal[i] = (i % 2 == 0 ? 1.0 : -1.0) * minor.determinant();
+    }
+    internal.normalize();
+    archi::DriveVector force =
+        jm * (jt * jm).ldlt().solve(wrench) + (40.0 + 30.0 * std::sin(3.0 * t)) * internal;
     for (int i = 0; i < 4; ++i) {
       force[i] += 0.5 * noise(rng);
       q[i] = 1e-6 * std::round(q[i] / 1e-6);
