@@ -9,8 +9,8 @@ add_test(NAME nacelle_core_bench_runs
          COMMAND nacelle_core_bench --benchmark_min_time=0.01)
 
 add_executable(nacelle_sim_bench simulation_bench.cpp)
-target_link_libraries(nacelle_sim_bench PRIVATE nacelle_test_support benchmark::benchmark
-                                                nacelle_warnings)
+target_link_libraries(nacelle_sim_bench PRIVATE nacelle_test_support nacelle::rt
+                                                benchmark::benchmark nacelle_warnings)
 add_test(NAME nacelle_sim_bench_runs COMMAND nacelle_sim_bench --benchmark_min_time=0.01)
 
 add_executable(nacelle_plot_bench plot_bench.cpp)

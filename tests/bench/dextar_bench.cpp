@@ -12,6 +12,7 @@
 #include <chrono>
 #include <vector>
 
+#include "bench/checking_cycles.hpp"
 #include "config/dextar_config.hpp"
 #include "config/resource_paths.hpp"
 #include "control/five_bar_controller.hpp"
@@ -83,44 +84,6 @@ void BM_RtCycleDuringCrossing(benchmark::State& state) {
 }
 BENCHMARK(BM_RtCycleDuringCrossing)->Name("dextar/rt-cycle-during-crossing");
 
-/// Times every cycle while `rig` checks the commands `next()` gives, one at a time from rest:
-/// the benchmark's time is a cycle's, `p99_us` the 99th percentile of the cycles (the longest
-/// one is this shared machine's scheduling, not the check), `cycles_a_check` how many cycles a
-/// check's slices took (the motion starts in the last).
-template <class Next>
-void timeCyclesWhileChecking(benchmark::State& state, testing::DextarRig& rig, Next next) {
-  std::uint64_t id = 0;
-  std::vector<double> cycle_us;
-  long checks = 0;
-  for (auto _ : state) {
-    state.PauseTiming();
-    if (id == 0) {
-      rig.runUntil(link::MachineState::kEnabled, 3000);
-      id = rig.send(next());
-      ++checks;
-    }
-    state.ResumeTiming();
-    const auto begin = std::chrono::steady_clock::now();
-    rig.run(1);
-    const double us =
-        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - begin).count();
-    state.PauseTiming();
-    cycle_us.push_back(us);
-    link::Reply r;
-    while (rig.segment_->clients[testing::DextarRig::kClient].replies.pop(r))
-      if (r.command_id == id) {
-        if (r.status != link::ReplyStatus::kAccepted) state.SkipWithError(r.text);
-        id = 0;
-      }
-    state.ResumeTiming();
-  }
-  if (cycle_us.empty()) return;
-  std::sort(cycle_us.begin(), cycle_us.end());
-  state.counters["p99_us"] = cycle_us[cycle_us.size() * 99 / 100];
-  state.counters["cycles_a_check"] =
-      static_cast<double>(cycle_us.size()) / static_cast<double>(std::max(1L, checks));
-}
-
 void BM_RtCycleCheckingAMove(benchmark::State& state) {
   // The cycles from the one that receives a move command to the one that starts it: its check
   // (reach, zone, Type 1, torque at ~420 instants) runs a slice a cycle.
@@ -130,7 +93,7 @@ void BM_RtCycleCheckingAMove(benchmark::State& state) {
   const link::Command away = testing::moveTo(0.02, 0.13, 0.0, 0.5, 2);
   const link::Command back = testing::moveTo(0.0, 0.15, 0.0, 0.5, 2);
   bool out = true;
-  timeCyclesWhileChecking(state, rig, [&] {
+  testing::timeCyclesWhileChecking(state, rig, [&] {
     out = !out;
     return out ? back : away;
   });
@@ -165,7 +128,7 @@ void BM_RtCycleCheckingAnExcitation(benchmark::State& state) {
   excite.duration = 1.0;
   excite.preset = 1;
   excite.profile = 4;
-  timeCyclesWhileChecking(state, rig, [&] { return excite; });
+  testing::timeCyclesWhileChecking(state, rig, [&] { return excite; });
 }
 BENCHMARK(BM_RtCycleCheckingAnExcitation)
     ->Name("dextar/rt-cycle-checking-an-excitation")

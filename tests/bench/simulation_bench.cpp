@@ -7,11 +7,13 @@
 
 #include <numbers>
 
+#include "bench/checking_cycles.hpp"
 #include "config/archi_config.hpp"
 #include "config/program_file.hpp"
 #include "config/resource_paths.hpp"
 #include "experiment/archi_move_experiment.hpp"
 #include "program/program_preview.hpp"
+#include "rt/machine_rig.hpp"
 #include "trajectory/archi_paper_move.hpp"
 #include "trajectory/move_check.hpp"
 
@@ -88,6 +90,31 @@ void BM_MoveCheck(benchmark::State& state) {
     benchmark::DoNotOptimize(trajectory::checkMove(paperMove(), dynamics, min_inf));
 }
 BENCHMARK(BM_MoveCheck)->Name("trajectory/check-paper-move")->Unit(benchmark::kMicrosecond);
+
+void BM_RtCycleCheckingThePapersMove(benchmark::State& state) {
+  // ARCHI's cycles from the one that receives the paper's move (from its start: no approach)
+  // to the one that starts it: its check (~880 instants) runs 16 instants a cycle.
+  testing::MachineRig rig;
+  rig.run(2);
+  rig.request(testing::command(link::CommandType::kEnable));
+  link::Command to_start =
+      testing::moveTo(trajectory::kArchiPaperStart.x(), trajectory::kArchiPaperStart.y(),
+                      trajectory::kArchiPaperStart.z(), 1.0);
+  rig.request(to_start);
+  rig.runUntil(link::MachineState::kEnabled, 4000);
+  link::Command paper = testing::command(link::CommandType::kRunPreset);
+  paper.preset = 0;
+  link::Command back = testing::command(link::CommandType::kRunPreset);
+  back.preset = 1;
+  bool out = true;
+  testing::timeCyclesWhileChecking(state, rig, [&] {
+    out = !out;
+    return out ? back : paper;
+  });
+}
+BENCHMARK(BM_RtCycleCheckingThePapersMove)
+    ->Name("archi/rt-cycle-checking-the-papers-move")
+    ->Unit(benchmark::kMicrosecond);
 
 /// A 20-step program: the paper's move and its return, with dwells and strategy changes,
 /// checked and previewed for every strategy (the budget: 50 ms).
