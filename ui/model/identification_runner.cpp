@@ -261,15 +261,19 @@ void IdentificationRunner::sendExcitation() {
 void IdentificationRunner::onStatus() {
   if (state_ != State::kRunning || !phase_) return;
   const link::Status& s = rt_.status();
+  // The phase's motion: false while it runs, or once it failed the run (stopped or faulted).
+  const auto ended = [&](const char* what, const char* then) {
+    const std::uint32_t result = rt_.motionEnded(phase_->motion_id);
+    if (result == link::MotionResult::kRunning) return false;
+    if (result == link::MotionResult::kDone) return true;
+    fail(result == link::MotionResult::kFaulted
+             ? QString("fault: %1").arg(s.fault)
+             : QString("%1 was stopped (%2)%3").arg(what, link::stateName(s.state).data(), then));
+    return false;
+  };
   switch (phase_->stage) {
     case Phase::Stage::kMoving: {
-      const std::uint32_t ended = rt_.motionEnded(phase_->motion_id);
-      if (ended == link::MotionResult::kRunning) return;
-      if (ended != link::MotionResult::kDone)
-        return fail(ended == link::MotionResult::kFaulted
-                        ? QString("fault: %1").arg(s.fault)
-                        : QString("the move to the start was stopped (%1)")
-                              .arg(link::stateName(s.state).data()));
+      if (!ended("the move to the start", "")) return;
       phase_->stage = Phase::Stage::kSettling;
       phase_->clock.start();
       return;
@@ -280,13 +284,7 @@ void IdentificationRunner::onStatus() {
       if (phase_->clock.elapsed() >= 300) sendExcitation();
       return;
     case Phase::Stage::kExciting: {
-      const std::uint32_t ended = rt_.motionEnded(phase_->motion_id);
-      if (ended == link::MotionResult::kRunning) return;
-      if (ended != link::MotionResult::kDone)
-        return fail(ended == link::MotionResult::kFaulted
-                        ? QString("fault: %1").arg(s.fault)
-                        : QString("the run was stopped (%1): nothing identified")
-                              .arg(link::stateName(s.state).data()));
+      if (!ended("the run", ": nothing identified")) return;
       // Its last cycles come in the next frames.
       phase_->stage = Phase::Stage::kEnding;
       phase_->ending_frames = 3;
