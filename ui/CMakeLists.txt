@@ -76,6 +76,9 @@ target_link_libraries(nacelle_ui PUBLIC nacelle::model nacelle::program nacelle:
                                  PRIVATE Qt6::Concurrent nacelle_warnings)
 if(NACELLE_PCH)
   target_precompile_headers(nacelle_ui PRIVATE ui_pch.hpp)
-  # Its own: a precompiled header is refused by a target whose definitions differ (Svg, the version).
-  target_precompile_headers(nacelle_figures PRIVATE ui_pch.hpp)
+  # The console's, which GCC takes only with the same definitions: the figures are given the
+  # console's (they use none of them), not a second precompiled header of 17 s.
+  target_compile_definitions(nacelle_figures PRIVATE QT_SVG_LIB QT_CONCURRENT_LIB
+                                                     NACELLE_VERSION="${PROJECT_VERSION}")
+  target_precompile_headers(nacelle_figures REUSE_FROM nacelle_ui)
 endif()
