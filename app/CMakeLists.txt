@@ -51,6 +51,9 @@ add_executable(nacelle-sim
   sim/identify_steps.cpp
 )
 target_include_directories(nacelle-sim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# One batch for each command-line program: every batch of eight instantiated the same CLI11,
+# json and Eigen templates again (nacelle-sim's three took 62 s, one takes 37 s).
+set_target_properties(nacelle-sim PROPERTIES UNITY_BUILD_BATCH_SIZE 0)
 target_link_libraries(nacelle-sim PRIVATE nacelle::core nacelle::calibration nacelle::config
                                           nacelle::figures CLI11::CLI11
                                           nacelle_program_report nacelle_study nacelle_identify
@@ -84,6 +87,7 @@ add_executable(nacelle-ctl
   ctl/program_command.cpp
 )
 target_include_directories(nacelle-ctl PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(nacelle-ctl PROPERTIES UNITY_BUILD_BATCH_SIZE 0)  # as nacelle-sim
 target_link_libraries(nacelle-ctl PRIVATE nacelle::link nacelle::model nacelle::config
                                           nacelle::calibration nacelle_identify
                                           nacelle_program_report CLI11::CLI11
