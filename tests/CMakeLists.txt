@@ -49,9 +49,10 @@ nacelle_unit_test(archi_kinematics_test unit/archi_kinematics_test.cpp)
 nacelle_unit_test(archi_forward_kinematics_test unit/archi_forward_kinematics_test.cpp)
 nacelle_unit_test(nearby_angle_test unit/nearby_angle_test.cpp)
 nacelle_unit_test(archi_workspace_test unit/archi_workspace_test.cpp)
-nacelle_unit_test(two_arm_like_test unit/two_arm_like_test.cpp)
-nacelle_unit_test(min_euclidean_norm_test unit/min_euclidean_norm_test.cpp)
-nacelle_unit_test(min_infinity_norm_test unit/min_infinity_norm_test.cpp)
+# The drive forces' distribution by strategy and the figures they are compared by: one
+# executable (one link instead of four).
+nacelle_unit_test(distribution_test unit/two_arm_like_test.cpp unit/min_euclidean_norm_test.cpp
+                  unit/min_infinity_norm_test.cpp unit/force_figures_test.cpp)
 nacelle_unit_test(timing_histogram_test unit/timing_histogram_test.cpp)
 target_link_libraries(timing_histogram_test PRIVATE nacelle::rt)
 nacelle_unit_test(no_allocation_test unit/no_allocation_test.cpp)

@@ -370,17 +370,14 @@ std::string ArchiStudy::runGroup(std::size_t group) const {
       cell.detail = "the simulated robot left its reachable set";
       continue;
     }
-    archi::DriveVector squares = archi::DriveVector::Zero();
     long saturated = 0;
     for (const experiment::MoveSample& s : run.samples) {
-      squares += s.applied.cwiseAbs2();
       bool over = false;
       for (int i = 0; i < 4; ++i)
         over = over ||
                std::abs(s.applied[i]) > config_.model.drives[static_cast<std::size_t>(i)].max_force;
       saturated += over ? 1 : 0;
     }
-    const archi::DriveVector rms = (squares / static_cast<double>(run.samples.size())).cwiseSqrt();
     double margin = 1e300;
     for (int i = 0; i < 4; ++i)
       margin = std::min(margin, config_.model.drives[static_cast<std::size_t>(i)].max_force -
@@ -388,7 +385,7 @@ std::string ArchiStudy::runGroup(std::size_t group) const {
     std::string& f = cell.figures;
     for (int i = 0; i < 4; ++i) add(f, 3, m.peak_force_per_drive[i]);
     add(f, 3, m.peak_force);
-    for (int i = 0; i < 4; ++i) add(f, 3, rms[i]);
+    for (int i = 0; i < 4; ++i) add(f, 3, m.rms_force_per_drive[i]);
     add(f, 3, m.rms_force);
     add(f, 3, margin);
     f += "," + std::to_string(saturated);

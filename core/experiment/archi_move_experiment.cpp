@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "distribution/force_figures.hpp"
 #include "units/angles.hpp"
 
 namespace nacelle::experiment {
@@ -70,10 +71,9 @@ void runArchiMove(const archi::ArchiModel& nominal, const control::ArchiControlS
 
 MoveSummary summarise(const std::vector<MoveSample>& samples) {
   MoveSummary m;
-  double sum_squares = 0.0;
+  distribution::ForceFigures<4> forces;
   for (const MoveSample& s : samples) {
-    m.peak_force_per_drive = m.peak_force_per_drive.cwiseMax(s.applied.cwiseAbs());
-    sum_squares += s.applied.squaredNorm();
+    forces.add(s.applied, s.time);
     m.max_error_x_mm = std::max(m.max_error_x_mm, 1e3 * std::abs(s.error.x()));
     m.max_error_y_mm = std::max(m.max_error_y_mm, 1e3 * std::abs(s.error.y()));
     m.max_error_theta_deg = std::max(m.max_error_theta_deg, units::degrees(std::abs(s.error.z())));
@@ -86,9 +86,11 @@ MoveSummary summarise(const std::vector<MoveSample>& samples) {
     m.peak_drive_speed = std::max(m.peak_drive_speed, s.drive_speed.cwiseAbs().maxCoeff());
     m.peak_null_projection = std::max(m.peak_null_projection, std::abs(s.lambda));
   }
-  m.peak_force = m.peak_force_per_drive.maxCoeff();
+  m.peak_force = forces.peak();
+  m.peak_force_per_drive = forces.peakPerDrive();
+  m.rms_force = forces.rms();
+  m.rms_force_per_drive = forces.rmsPerDrive();
   if (!samples.empty()) {
-    m.rms_force = std::sqrt(sum_squares / (4.0 * static_cast<double>(samples.size())));
     m.final_error_xy_mm = 1e3 * samples.back().error.head<2>().cwiseAbs().maxCoeff();
   }
   return m;

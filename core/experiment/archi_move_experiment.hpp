@@ -33,7 +33,8 @@ struct MoveSample {
 struct MoveSummary {
   double peak_force = 0.0;  ///< max |F| over drives and time (N)
   DriveVector peak_force_per_drive = DriveVector::Zero();
-  double rms_force = 0.0;  ///< over drives and time (N)
+  double rms_force = 0.0;                                 ///< over drives and time (N)
+  DriveVector rms_force_per_drive = DriveVector::Zero();  ///< each over time (N)
   double max_error_x_mm = 0.0, max_error_y_mm = 0.0, max_error_theta_deg = 0.0;
   double max_true_error_xy_mm = 0.0;  ///< against the plant's truth, not the estimate
   double peak_speed = 0.0;            ///< max ‖(ẋ, ẏ)‖ (m/s)

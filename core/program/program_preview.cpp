@@ -21,33 +21,20 @@ int index(Strategy s) {
 }
 
 void add(StrategyLoad& load, double time, const archi::DriveVector& forces) {
-  for (int i = 0; i < 4; ++i) {
-    const double f = std::abs(forces[i]);
-    if (f > load.peak_force || load.peak_drive < 0) {
-      load.peak_force = f;
-      load.peak_time = time;
-      load.peak_drive = i;
-    }
-    load.sum_squares += f * f;
-  }
-  load.values += 4;
+  load.figures.add(forces, time);
 }
 
 void finish(StrategyLoad& load, double limit) {
-  load.rms_force =
-      load.values > 0 ? std::sqrt(load.sum_squares / static_cast<double>(load.values)) : 0.0;
+  load.peak_force = load.figures.peak();
+  load.peak_time = load.figures.peakTime();
+  load.peak_drive = load.figures.peakDrive();
+  load.rms_force = load.figures.rms();
   load.margin = limit - load.peak_force;
   load.within = load.peak_force <= limit;
 }
 
 void merge(StrategyLoad& into, const StrategyLoad& step) {
-  if (step.peak_drive >= 0 && (into.peak_drive < 0 || step.peak_force > into.peak_force)) {
-    into.peak_force = step.peak_force;
-    into.peak_time = step.peak_time;
-    into.peak_drive = step.peak_drive;
-  }
-  into.sum_squares += step.sum_squares;
-  into.values += step.values;
+  into.figures.merge(step.figures);
 }
 
 class Previewer {

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "distribution/force_figures.hpp"
 #include "program/program.hpp"
 #include "program/program_walk.hpp"
 #include "robots/archi/archi_dynamics.hpp"
@@ -42,8 +43,7 @@ struct StrategyLoad {
   double margin = 0.0;      ///< limit − peak (N)
   bool within = true;       ///< peak ≤ limit
 
-  double sum_squares = 0.0;  ///< accumulator behind rms_force
-  std::size_t values = 0;
+  distribution::ForceFigures<4> figures;  ///< behind the figures above
 };
 
 struct StepPreview : StepTiming {

@@ -439,7 +439,7 @@ void ArchiMachine::advanceComparison(std::int64_t now_ns) {
       link::ComparisonRun& r = comparison_results_[static_cast<std::size_t>(k.run)];
       r = link::ComparisonRun{};
       r.strategy = static_cast<std::uint32_t>(k.run);
-      k.sum_squares = 0.0;
+      k.forces = distribution::ForceFigures<4>{};
       const int count = planTo(k.move, plan);
       k.measure_index = count - 1;
       k.phase = 1;
@@ -451,8 +451,7 @@ void ArchiMachine::advanceComparison(std::int64_t now_ns) {
     case 1: {  // the measured move ended: keep its figures, go back to the start
       link::ComparisonRun& r = comparison_results_[static_cast<std::size_t>(k.run)];
       r.measured = 1;
-      if (r.samples > 0)
-        r.rms_force = std::sqrt(k.sum_squares / (4.0 * static_cast<double>(r.samples)));
+      r.rms_force = k.forces.rms();
       comparison_runs_done_ = k.run + 1;
       k.phase = 2;
       if (approach(k.start, plan[0])) beginCheck(k.client, k.id, plan, 1, false);
@@ -482,13 +481,13 @@ void ArchiMachine::measureComparison(const drives::DriveReadout& readout,
   if (!comparison_.measuring) return;
   constexpr double kGravity = 9.80665;
   link::ComparisonRun& r = comparison_results_[static_cast<std::size_t>(comparison_.run)];
-  ++r.samples;
+  comparison_.forces.add(out.applied);
+  r.samples = static_cast<std::uint64_t>(comparison_.forces.samples());
+  r.peak_force = comparison_.forces.peak();
   for (int i = 0; i < 4; ++i) {
-    r.peak_force_per_drive[i] = std::max(r.peak_force_per_drive[i], std::abs(out.applied[i]));
-    r.peak_force = std::max(r.peak_force, r.peak_force_per_drive[i]);
+    r.peak_force_per_drive[i] = comparison_.forces.peakPerDrive()[i];
     r.peak_drive_speed = std::max(r.peak_drive_speed, std::abs(readout.velocity[i]));
   }
-  comparison_.sum_squares += out.applied.squaredNorm();
   r.max_error_xy_mm = std::max(r.max_error_xy_mm, 1e3 * out.error.head<2>().cwiseAbs().maxCoeff());
   r.max_error_theta_deg = std::max(r.max_error_theta_deg, units::degrees(std::abs(out.error.z())));
   r.peak_speed = std::max(r.peak_speed, out.velocity.head<2>().norm());

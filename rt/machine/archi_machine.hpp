@@ -11,6 +11,7 @@
 
 #include "config/archi_config.hpp"
 #include "control/archi_controller.hpp"
+#include "distribution/force_figures.hpp"
 #include "drives/drive_interface.hpp"
 #include "link/link_layout.hpp"
 #include "machine/machine_base.hpp"
@@ -127,7 +128,7 @@ class ArchiMachine final : public MachineBase {
     trajectory::CartesianMove move;
     archi::Pose start = archi::Pose::Zero();
     distribution::Strategy original = distribution::Strategy::kMinEuclideanNorm;
-    double sum_squares = 0.0;
+    distribution::ForceFigures<4> forces;  ///< of the measured run
     bool measuring = false;
   } comparison_;
   link::ComparisonState comparison_state_ = link::ComparisonState::kNone;

@@ -8,6 +8,7 @@
 #include <QTemporaryDir>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <thread>
 
 #include "connection/rt_connection.hpp"
@@ -29,7 +30,7 @@ link::TelemetrySample sample(double time, double force, std::uint32_t state,
   s.strategy = applied;
   for (int k = 0; k < 3; ++k) {
     for (int i = 0; i < 4; ++i) s.strategy_forces[k][i] = (k + 1) * force * (i == 2 ? -1.0 : 0.5);
-    s.strategy_norm2[k] = (k + 1) * force;  // ‖F‖₂ as the RT sends it
+    s.strategy_norm2[k] = (k + 1) * force * std::sqrt(1.75);  // ‖F‖₂ as the RT sends it
   }
   return s;
 }
@@ -51,8 +52,8 @@ TEST(StrategyWindow, OverThePlotWindowItKeepsTheSpanAndGivesPeakAndRmsPerStrateg
     EXPECT_DOUBLE_EQ(f.peak[k], (k + 1) * 10.0) << "the 100 N sample left with its time";
     EXPECT_DOUBLE_EQ(f.per_drive[k][2], (k + 1) * 10.0);
     EXPECT_DOUBLE_EQ(f.per_drive[k][0], (k + 1) * 5.0);
-    // RMS over drives and samples: sqrt(Σ‖F‖² / (4 n)).
-    EXPECT_DOUBLE_EQ(f.rms[k], (k + 1) * 10.0 / 2.0);
+    // RMS over drives and samples: sqrt(Σ‖F‖² / (4 n)), ‖F‖² = 1.75 ((k + 1) 10 N)².
+    EXPECT_DOUBLE_EQ(f.rms[k], (k + 1) * 10.0 * std::sqrt(1.75) / 2.0);
   }
   EXPECT_EQ(w.applied(), 2u);
 }

@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "model/strategy_window.hpp"
 
-#include <algorithm>
-#include <cmath>
+#include <array>
+
+#include "distribution/force_figures.hpp"
 
 namespace nacelle::ui {
 
@@ -28,11 +29,9 @@ void StrategyWindow::add(const link::TelemetrySample& s) {
   if (over_move_ && s.state == moving && previous_state_ != moving) kept_.clear();
   previous_state_ = s.state;
   if (over_move_ && s.state != moving && !kept_.empty()) return;  // keep the last move's figures
-  Kept k{s.time, {}, {}};
-  for (int j = 0; j < 3; ++j) {
-    for (int i = 0; i < 4; ++i) k.abs[j][i] = std::abs(s.strategy_forces[j][i]);
-    k.sum_squares[j] = s.strategy_norm2[j] * s.strategy_norm2[j];
-  }
+  Kept k{s.time, {}};
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 4; ++i) k.forces[j][i] = s.strategy_forces[j][i];
   kept_.push_back(k);
   applied_ = s.strategy;
   while (!over_move_ && !kept_.empty() && kept_.front().time < kept_.back().time - span_)
@@ -42,15 +41,14 @@ void StrategyWindow::add(const link::TelemetrySample& s) {
 StrategyWindow::Figures StrategyWindow::figures() const {
   Figures f;
   if (kept_.empty()) return f;
+  std::array<distribution::ForceFigures<4>, 3> by_strategy;
   for (const Kept& k : kept_)
-    for (int j = 0; j < 3; ++j) {
-      for (int i = 0; i < 4; ++i) {
-        f.per_drive[j][i] = std::max(f.per_drive[j][i], k.abs[j][i]);
-        f.peak[j] = std::max(f.peak[j], k.abs[j][i]);
-      }
-      f.rms[j] += k.sum_squares[j];
-    }
-  for (double& rms : f.rms) rms = std::sqrt(rms / (4.0 * static_cast<double>(kept_.size())));
+    for (int j = 0; j < 3; ++j) by_strategy[j].add(k.forces[j]);
+  for (int j = 0; j < 3; ++j) {
+    f.peak[j] = by_strategy[j].peak();
+    f.rms[j] = by_strategy[j].rms();
+    for (int i = 0; i < 4; ++i) f.per_drive[j][i] = by_strategy[j].peakPerDrive()[i];
+  }
   return f;
 }
 

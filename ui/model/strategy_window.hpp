@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <deque>
 
+#include <Eigen/Core>
+
 #include "link/link_layout.hpp"
 
 namespace nacelle::ui {
@@ -40,8 +42,7 @@ class StrategyWindow {
  private:
   struct Kept {
     double time;
-    double abs[3][4];  ///< |F| per strategy and drive
-    double sum_squares[3];
+    Eigen::Vector4d forces[3];  ///< per strategy (N)
   };
   std::deque<Kept> kept_;
   double span_ = 5.0;
