@@ -11,7 +11,7 @@
 # core/ is included as core/'s folders ("robots/...", "plant/..."), rt/ as rt's, ui/ as ui's.
 cmake_policy(VERSION 3.25)
 set(NACELLE_LAYERS model plant program calibration identification experiment link config drives
-    loop machine common ui app)
+    loop machine host common ui app)
 set(layer_model_dirs core/units core/robots core/distribution core/control core/trajectory
     core/linear_algebra)
 set(layer_model_uses)
@@ -35,6 +35,10 @@ set(layer_loop_dirs rt/loop)
 set(layer_loop_uses link)
 set(layer_machine_dirs rt/machine)
 set(layer_machine_uses model config drives link)
+# The robot modules and their registry: a robot's configuration, drives and machine, for the
+# hosts (nacelle-rt, the HAL component), which name no robot.
+set(layer_host_dirs rt/host)
+set(layer_host_uses model plant config drives link machine)
 # What the command-line tools and the console share: a program's report, an identification from
 # its recordings to its files.
 set(layer_common_dirs app/common)
@@ -43,7 +47,7 @@ set(layer_ui_dirs ui/connection ui/model ui/panels ui/plots ui/view ui/widgets u
 set(layer_ui_uses model program experiment identification config link common)
 set(layer_app_dirs app)
 set(layer_app_uses model plant program experiment calibration identification link config drives
-    loop machine common ui)
+    loop machine host common ui)
 
 function(nacelle_check_layers source_dir)
   # Which layer an include prefix ("plant" of "plant/archi_plant.hpp") belongs to.

@@ -35,12 +35,16 @@ add_library(nacelle::link ALIAS nacelle_link)
 target_include_directories(nacelle_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle_link PRIVATE nacelle_warnings)
 
-# The RT process's machine: state machine, supervisor, drives, the loop.
+# The RT process's machine: state machine, supervisor, drives, the loop, and the robot modules
+# its hosts (nacelle-rt, the HAL component) look robots up in.
 add_library(nacelle_rt
   machine/machine_base.cpp
   machine/archi_machine.cpp
   machine/dextar_machine.cpp
   loop/rt_setup.cpp
+  host/archi_module.cpp
+  host/dextar_module.cpp
+  host/robot_registry.cpp
 )
 add_library(nacelle::rt ALIAS nacelle_rt)
 target_include_directories(nacelle_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -3,7 +3,7 @@
 // supervisor, every safety function) in a HAL thread, its drives on HAL pins, its clients on the
 // same shared-memory segment /nacelle-NAME as nacelle-rt's.
 //
-//   loadrt nacelle robot=archi|dextar [name=NAME] [config=FILE] [owner=UID] [host=PID]
+//   loadrt nacelle robot=ROBOT [name=NAME] [config=FILE] [owner=UID] [host=PID]
 //                  [timebase=wall|cycles] [velocity=position|feedback] [stall_periods=N]
 //   addf nacelle.update servo-thread
 //
@@ -42,22 +42,19 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
-#include "config/archi_config.hpp"
 #include "config/config_error.hpp"
-#include "config/dextar_config.hpp"
 #include "config/resource_paths.hpp"
-#include "drives/hal_drives.hpp"
 #include "hal/hal_pins.hpp"
+#include "host/robot_module.hpp"
 #include "link/segment.hpp"
 #include "loop/periodic_loop.hpp"
-#include "machine/archi_machine.hpp"
-#include "machine/dextar_machine.hpp"
 
 // Module parameters: set by rtapi_app after dlopen(), before rtapi_app_main().
 extern "C" {
 char* robot = nullptr;
-RTAPI_MP_STRING(robot, "robot: archi or dextar")
+RTAPI_MP_STRING(robot, "robot: its name, as nacelle-rt --robot takes it")
 char* name = nullptr;
 RTAPI_MP_STRING(name, "instance name: clients attach to /nacelle-NAME (default nacelle)")
 char* config = nullptr;
@@ -118,18 +115,17 @@ struct MachineHalPins {
   hal_bit_t* watchdog;
   hal_s32_t* state;
   hal_u32_t* overruns;
-  AmplifierHalPins amplifiers[4];
+  AmplifierHalPins amplifiers[nacelle::host::kMaxAmplifiers];
 };
 
 /// Everything one loaded `nacelle` owns. Built in rtapi_app_main, used by the HAL thread.
 struct Instance {
   std::unique_ptr<link::SegmentOwner> segment;
-  config::ArchiConfig archi_config;
-  config::DextarConfig dextar_config;
-  std::unique_ptr<drives::PinArchiDrives> archi_drives;
-  std::unique_ptr<machine::ArchiMachine> archi;
-  std::unique_ptr<drives::PinDextarMotors> dextar_motors;
-  std::unique_ptr<machine::DextarMachine> dextar;
+  const nacelle::host::RobotModule* robot = nullptr;
+  std::unique_ptr<nacelle::host::RobotSetup> setup;
+  std::unique_ptr<nacelle::host::HostedMachine>
+      hosted;  ///< ends before the segment its machine uses
+  machine::MachineBase* machine = nullptr;
   MachineHalPins* pins = nullptr;
   std::int64_t period_ns = 0;
   std::int64_t previous_ns = -1;
@@ -198,11 +194,11 @@ int fail(const std::string& format, const std::string& what) {
 
 /// Drive `n`'s pins and calibration parameters; the parameters start at the robot
 /// configuration's hardware: values (1, 0, 1 without them), which a setp overrides.
-int newAmplifierPins(AmplifierHalPins& p, const char* kind, int n, const char* command,
-                     const char* position, const config::DriveSetup& setup) {
-  hal::PinTable table(g_component, kComponent, kind, n);
-  table.pins({{HAL_OUT, &p.command, command},
-              {HAL_IN, &p.position, position},
+int newAmplifierPins(AmplifierHalPins& p, const nacelle::host::RobotModule& robot, int n,
+                     const config::DriveSetup& setup) {
+  hal::PinTable table(g_component, kComponent, robot.amplifier, n);
+  table.pins({{HAL_OUT, &p.command, robot.command_pin},
+              {HAL_IN, &p.position, robot.position_pin},
               {HAL_IN, &p.velocity, "velocity-fb"},
               {HAL_OUT, &p.enable, "amp-enable"},
               {HAL_IN, &p.ready, "amp-ready"},
@@ -215,7 +211,7 @@ int newAmplifierPins(AmplifierHalPins& p, const char* kind, int n, const char* c
   *p.limit_min = true;
   *p.limit_max = true;
   // A motor can home on a switch alone; a carriage of ARCHI's closed chain cannot.
-  if (std::strcmp(kind, "motor") == 0) {
+  if (robot.home_switch_pins) {
     table.pins({{HAL_IN, &p.home, "home-sw"}, {HAL_IO, &p.index_enable, "index-enable"}});
     if (table.error() != 0) return table.error();
   }
@@ -233,27 +229,25 @@ int newAmplifierPins(AmplifierHalPins& p, const char* kind, int n, const char* c
 /// off). One the amplifiers refuse (a scale of 0, not a number) is set back to what they keep,
 /// so that getp reads what is in force; the watcher thread says which (`refused`: bit i, drive
 /// i + 1).
-template <int N>
-void requestCalibration(drives::PinAmplifiers<N>& amplifiers, MachineHalPins& pins,
-                        std::atomic<std::uint32_t>& refused) noexcept {
-  for (int i = 0; i < N; ++i) {
-    AmplifierHalPins& p = pins.amplifiers[i];
-    if (amplifiers.requestCalibration(i, p.position_scale, p.position_offset, p.command_scale))
+void requestCalibration(Instance& in) noexcept {
+  for (int i = 0; i < in.robot->amplifiers; ++i) {
+    AmplifierHalPins& p = in.pins->amplifiers[i];
+    if (in.hosted->requestCalibration(i, {p.position_scale, p.position_offset, p.command_scale}))
       continue;
-    const drives::AmplifierCalibration& kept = amplifiers.requestedCalibration(i);
+    const drives::AmplifierCalibration kept = in.hosted->requestedCalibration(i);
     p.position_scale = kept.position_scale;
     p.position_offset = kept.position_offset;
     p.command_scale = kept.command_scale;
-    refused.fetch_or(1u << i, std::memory_order_release);
+    in.refused_calibrations.fetch_or(1u << i, std::memory_order_release);
   }
 }
 
 /// The calibration the amplifiers start with: the configuration's (the parameters' defaults).
-template <std::size_t N>
-std::array<drives::AmplifierCalibration, N> startCalibration(const config::DriveSetup& setup,
-                                                             bool velocity_pins, double period) {
-  std::array<drives::AmplifierCalibration, N> out{};
-  for (std::size_t i = 0; i < N; ++i) {
+std::vector<drives::AmplifierCalibration> startCalibration(int count,
+                                                           const config::DriveSetup& setup,
+                                                           bool velocity_pins, double period) {
+  std::vector<drives::AmplifierCalibration> out(static_cast<std::size_t>(count));
+  for (std::size_t i = 0; i < out.size(); ++i) {
     out[i].position_scale = setup.position_scale[i];
     out[i].position_offset = setup.position_offset[i];
     out[i].command_scale = setup.command_scale[i];
@@ -262,10 +256,10 @@ std::array<drives::AmplifierCalibration, N> startCalibration(const config::Drive
   return out;
 }
 
-template <std::size_t N>
-std::array<drives::AmplifierPins, N> amplifierPins(MachineHalPins& pins, bool velocity_pin) {
-  std::array<drives::AmplifierPins, N> out{};
-  for (std::size_t i = 0; i < N; ++i) {
+std::vector<drives::AmplifierPins> amplifierPins(int count, MachineHalPins& pins,
+                                                 bool velocity_pin) {
+  std::vector<drives::AmplifierPins> out(static_cast<std::size_t>(count));
+  for (std::size_t i = 0; i < out.size(); ++i) {
     AmplifierHalPins& h = pins.amplifiers[i];
     out[i] = {&h.command,
               &h.position,
@@ -299,8 +293,7 @@ void update(void* arg, long period) noexcept {
     const std::uint32_t flags = (fifo ? link::kRtFifo : 0u) | (pinned ? link::kRtPinned : 0u) |
                                 (in.memory_locked ? link::kRtMemoryLocked : 0u);
     const int cpu = pinned ? sched_getcpu() : -1;
-    if (in.archi) in.archi->setRealtime(flags, fifo ? param.sched_priority : 0, cpu);
-    if (in.dextar) in.dextar->setRealtime(flags, fifo ? param.sched_priority : 0, cpu);
+    in.machine->setRealtime(flags, fifo ? param.sched_priority : 0, cpu);
     in.period_ns = period;
   }
   // HAL's thread sleeps to absolute deadlines, one period apart, and runs the calls a stall
@@ -322,10 +315,7 @@ void update(void* arg, long period) noexcept {
       // back down through the min above.
       latency_us = 1e-3 * static_cast<double>(gap - in.period_ns);
       in.schedule_origin_ns = offset;
-      if (missed >= in.stall_periods) {
-        if (in.archi) in.archi->threadStalled(gap);
-        if (in.dextar) in.dextar->threadStalled(gap);
-      }
+      if (missed >= in.stall_periods) in.machine->threadStalled(gap);
     }
   }
   in.previous_ns = now;
@@ -341,28 +331,13 @@ void update(void* arg, long period) noexcept {
 
   if (!in.orphaned && in.host_gone.load(std::memory_order_acquire)) {
     in.orphaned = true;
-    if (in.archi) in.archi->orphan();
-    if (in.dextar) in.dextar->orphan();
+    in.machine->orphan();
   }
-  if (in.archi_drives)
-    requestCalibration<4>(in.archi_drives->amplifiers(), pins, in.refused_calibrations);
-  if (in.dextar_motors)
-    requestCalibration<2>(in.dextar_motors->amplifiers(), pins, in.refused_calibrations);
-  const bool estop_ok = *pins.estop_ok;
-  link::MachineState state;
-  bool drives_off;
-  if (in.archi) {
-    in.archi->setEstopChain(estop_ok);
-    in.archi->cycle(now, in.timing);
-    state = in.archi->state();
-    drives_off = in.archi->drivesOff();
-  } else {
-    in.dextar->setEstopChain(estop_ok);
-    in.dextar->cycle(now, in.timing);
-    state = in.dextar->state();
-    drives_off = in.dextar->drivesOff();
-  }
-  *pins.enabled = !drives_off;
+  requestCalibration(in);
+  in.machine->setEstopChain(*pins.estop_ok);
+  in.machine->cycle(now, in.timing);
+  const link::MachineState state = in.machine->state();
+  *pins.enabled = !in.machine->drivesOff();
   *pins.fault = state == link::MachineState::kFault;
   *pins.state = static_cast<rtapi_s32>(state);
   *pins.watchdog = !*pins.watchdog;
@@ -401,11 +376,11 @@ void watchHost(Instance& in) {
           in.host_pid);
     }
     if (const std::uint32_t refused = in.refused_calibrations.exchange(0); refused != 0)
-      for (int i = 0; i < 4; ++i)
+      for (int i = 0; i < nacelle::host::kMaxAmplifiers; ++i)
         if ((refused & (1u << i)) != 0)
           say("%s.%d: a position-scale or command-scale of 0, or a calibration parameter that "
               "is not a number, is refused: its parameters are back at what is in force",
-              in.archi ? "drive" : "motor", i + 1);
+              in.robot->amplifier, i + 1);
     if (++round % 40 == 0) {
       AsOwner as_owner;
       if (in.segment->keepWhole())
@@ -432,9 +407,10 @@ bool memoryLocked() {
 
 int build() {
   const std::string robot_name = robot != nullptr ? robot : "";
-  if (robot_name != "archi" && robot_name != "dextar")
-    return fail("robot=", "'" + robot_name + "' is not a robot of Nacelle's (archi or dextar)");
-  const bool dextar = robot_name == "dextar";
+  const nacelle::host::RobotModule* module = nacelle::host::findRobotModule(robot_name);
+  if (module == nullptr)
+    return fail("robot=", "'" + robot_name + "' is not a robot of Nacelle's (" +
+                              nacelle::host::robotModuleNames(" or ") + ")");
   const std::string instance = name != nullptr && *name != '\0' ? name : "nacelle";
   const std::string velocity_source =
       velocity != nullptr && *velocity != '\0' ? velocity : "position";
@@ -451,23 +427,17 @@ int build() {
                                                 ? std::filesystem::path(::config)
                                                 : config::defaultRobotConfig(robot_name);
   auto in = std::make_unique<Instance>();
-  double rate = 0.0;
+  in->robot = module;
   try {
-    if (dextar) {
-      in->dextar_config = config::loadDextarConfig(config_path);
-      rate = in->dextar_config.control.rate;
-    } else {
-      in->archi_config = config::loadArchiConfig(config_path);
-      rate = in->archi_config.control.rate;
-    }
+    in->setup = module->load(config_path);
   } catch (const std::exception& e) {
     return fail("robot configuration: ", e.what());
   }
+  const double rate = in->setup->rate();
   in->period_ns = static_cast<std::int64_t>(1e9 / rate);
   try {
     AsOwner as_owner;
-    in->segment = std::make_unique<link::SegmentOwner>(
-        instance, dextar ? link::RobotKind::kDextar : link::RobotKind::kArchi, in->period_ns);
+    in->segment = std::make_unique<link::SegmentOwner>(instance, module->kind, in->period_ns);
   } catch (const std::exception& e) {
     return fail("name=" + instance + ": ", e.what());
   }
@@ -475,7 +445,7 @@ int build() {
   in->stall_periods = stall_periods > 0                                          ? stall_periods
                       : machine_clock == machine::MachineBase::Clock::kWallClock ? 10
                                                                                  : 200;
-  in->host_pid = host;
+  in->host_pid = ::host;
   if (in->host_pid == 0)
     if (const char* env = std::getenv("NACELLE_HOST_PID"); env != nullptr)
       in->host_pid = static_cast<std::int32_t>(std::strtol(env, nullptr, 10));
@@ -499,42 +469,18 @@ int build() {
                      {HAL_OUT, &p.state, "state"},
                      {HAL_OUT, &p.overruns, "overruns"}})
               .error();
-  const int count = dextar ? 2 : 4;
-  for (int i = 0; i < count && r == 0; ++i)
-    r = dextar ? newAmplifierPins(p.amplifiers[i], "motor", i + 1, "torque-cmd", "angle-fb",
-                                  in->dextar_config.hardware)
-               : newAmplifierPins(p.amplifiers[i], "drive", i + 1, "force-cmd", "position-fb",
-                                  in->archi_config.hardware);
+  const config::DriveSetup& hardware = in->setup->hardware();
+  for (int i = 0; i < module->amplifiers && r == 0; ++i)
+    r = newAmplifierPins(p.amplifiers[i], *module, i + 1, hardware);
   if (r != 0) return fail("", "cannot create its pins (" + std::to_string(r) + ")");
   *p.estop_ok = false;  // fail-safe: an unconnected chain is an open one
   const double period = 1.0 / rate;
-  if (dextar) {
-    const std::array<drives::AmplifierCalibration, 2> calibration =
-        startCalibration<2>(in->dextar_config.hardware, velocity_pins, period);
-    in->dextar_motors = std::make_unique<drives::PinDextarMotors>(
-        amplifierPins<2>(p, velocity_pins), calibration, period);
-    in->dextar = std::make_unique<machine::DextarMachine>(
-        in->dextar_config, machine::DextarMachineSettings{}, in->segment->segment(),
-        *in->dextar_motors);
-    in->dextar->setClock(machine_clock);
-    in->dextar->watchSegmentFile(in->segment->guard());
-    in->dextar->setCommissioning(in->dextar_config.hardware.commissioning);
-    if (in->dextar_config.hardware.reference_homing)
-      in->dextar->requireHoming(in->dextar_config.hardware.switch_homing
-                                    ? link::HomingMethod::kSwitches
-                                    : link::HomingMethod::kReferencePose);
-  } else {
-    const std::array<drives::AmplifierCalibration, 4> calibration =
-        startCalibration<4>(in->archi_config.hardware, velocity_pins, period);
-    in->archi_drives = std::make_unique<drives::PinArchiDrives>(amplifierPins<4>(p, velocity_pins),
-                                                                calibration, period);
-    in->archi = std::make_unique<machine::ArchiMachine>(
-        in->archi_config, machine::MachineSettings{}, in->segment->segment(), *in->archi_drives);
-    in->archi->setClock(machine_clock);
-    in->archi->watchSegmentFile(in->segment->guard());
-    in->archi->setCommissioning(in->archi_config.hardware.commissioning);
-    if (in->archi_config.hardware.reference_homing) in->archi->requireHoming();
-  }
+  in->hosted = in->setup->onPins(
+      in->segment->segment(), amplifierPins(module->amplifiers, p, velocity_pins),
+      startCalibration(module->amplifiers, hardware, velocity_pins, period), period);
+  in->machine = &in->hosted->machine();
+  in->machine->setClock(machine_clock);
+  in->machine->watchSegmentFile(in->segment->guard());
   in->memory_locked = memoryLocked();
   r = hal_export_funct("nacelle.update", update, in.get(), 1, 0, g_component);
   if (r != 0) return fail("", "cannot export nacelle.update (" + std::to_string(r) + ")");
@@ -542,8 +488,8 @@ int build() {
   g_instance = in.release();
   rtapi_print_msg(RTAPI_MSG_INFO,
                   "%s: %s at %.0f Hz on /dev/shm%s; addf %s.update to a thread of that period\n",
-                  kComponent, dextar ? "DexTAR" : "ARCHI", rate, g_instance->segment_path.c_str(),
-                  kComponent);
+                  kComponent, std::string(module->title).c_str(), rate,
+                  g_instance->segment_path.c_str(), kComponent);
   hal_ready(g_component);
   return 0;
 }

@@ -1,9 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "drive_backend.hpp"
 
-#include "drives/simulated_archi_drives.hpp"
-#include "drives/simulated_dextar_motors.hpp"
-
 namespace nacelle::rt_app {
 
 bool chooseBackend(const std::string& option, config::DriveBackend configured,
@@ -27,22 +24,6 @@ bool chooseBackend(const std::string& option, config::DriveBackend configured,
     return false;
   }
   return true;
-}
-
-std::unique_ptr<drives::DriveInterface> makeArchiDrives(config::DriveBackend backend,
-                                                        const config::ArchiConfig& config,
-                                                        double period, const archi::Pose& home) {
-  if (backend != config::DriveBackend::kSimulated) return nullptr;
-  return std::make_unique<drives::SimulatedArchiDrives>(config.model, config.plant, period, home);
-}
-
-std::unique_ptr<drives::MotorInterface> makeDextarMotors(config::DriveBackend backend,
-                                                         const config::DextarConfig& config,
-                                                         double period,
-                                                         const five_bar::Point& home) {
-  if (backend != config::DriveBackend::kSimulated) return nullptr;
-  return std::make_unique<drives::SimulatedDextarMotors>(config.model, config.plant, period, home,
-                                                         config.simulated_homing);
 }
 
 }  // namespace nacelle::rt_app

@@ -2,13 +2,15 @@
 // nacelle-rt: the real-time control process. Owns the drives (a simulated ARCHI or DexTAR), runs
 // the control loop on absolute deadlines, keeps the robot safe on its own, and talks to clients
 // only through the shared-memory segment /nacelle-NAME.
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
-#include <numbers>
+#include <string_view>
 #include <thread>
+#include <vector>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
@@ -16,20 +18,16 @@
 #include <nlohmann/json.hpp>
 
 #include "common/command_line.hpp"
-#include "config/archi_config.hpp"
 #include "config/config_error.hpp"
-#include "config/dextar_config.hpp"
 #include "config/resource_paths.hpp"
 #include "control/control_rate.hpp"
 #include "drive_backend.hpp"
+#include "host/robot_module.hpp"
 #include "licence.hpp"
 #include "link/link_client.hpp"
 #include "link/segment.hpp"
 #include "loop/periodic_loop.hpp"
 #include "loop/rt_setup.hpp"
-#include "machine/archi_machine.hpp"
-#include "machine/dextar_machine.hpp"
-#include "trajectory/archi_paper_move.hpp"
 
 namespace {
 
@@ -128,9 +126,8 @@ void keepHouse(nacelle::link::SegmentOwner& owner, const std::atomic<bool>& done
   }
 }
 
-/// The RT loop around either robot's machine until a signal's controlled stop has ended.
-template <class Machine>
-void runLoop(Machine& machine, std::int64_t period_ns, double period,
+/// The RT loop around the robot's machine until a signal's controlled stop has ended.
+void runLoop(nacelle::machine::MachineBase& machine, std::int64_t period_ns, double period,
              nacelle::loop::LoopStatistics& stats) {
   nacelle::machine::CycleTiming timing;
   bool stopping = false;
@@ -164,16 +161,148 @@ void runLoop(Machine& machine, std::int64_t period_ns, double period,
       });
 }
 
-/// X,Y[,THETA] numbers of --home.
-bool parseHome(const std::string& text, int count, double* out) {
-  char tail = 0;
-  const int n = count == 3
-                    ? std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &out[0], &out[1], &out[2], &tail)
-                    : std::sscanf(text.c_str(), "%lf,%lf%c", &out[0], &out[1], &tail);
-  if (n != count) return false;
-  for (int i = 0; i < count; ++i)
-    if (!std::isfinite(out[i])) return false;
-  return true;
+/// The numbers of --home, as many as `format` has ("X,Y,THETA": 3); false unless exactly those,
+/// each finite.
+bool parseHome(const std::string& text, std::string_view format, std::vector<double>& out) {
+  const auto count = static_cast<std::size_t>(std::count(format.begin(), format.end(), ',') + 1);
+  out.clear();
+  const char* p = text.c_str();
+  while (out.size() < count) {
+    char* end = nullptr;
+    const double v = std::strtod(p, &end);
+    if (end == p || !std::isfinite(v)) return false;
+    out.push_back(v);
+    p = end;
+    if (out.size() < count && *p++ != ',') return false;
+  }
+  return *p == '\0';
+}
+
+/// What nacelle-rt's command line says.
+struct Options {
+  std::string robot = "archi", config_file, name = "nacelle", stats_json, home_text, drives;
+  double rate = 0.0;
+  int cpu = nacelle::loop::defaultCpu(), priority = nacelle::loop::kDefaultPriority;
+  std::int32_t parent_pid = 0;
+  bool home_given = false, config_given = false;
+};
+
+void addOptions(CLI::App& app, Options& o) {
+  using nacelle::host::robotModules;
+  std::string home_help = "Start of the simulated robot:";
+  for (const nacelle::host::RobotModule* m : robotModules())
+    home_help += std::string(home_help.back() == ':' ? " " : ", ") + std::string(m->title) + " " +
+                 std::string(m->start_format) + " (default " + std::string(m->start_default) + ")";
+  app.add_option("--robot", o.robot, "Robot: " + nacelle::host::robotModuleNames(" or "))
+      ->default_val("archi");
+  app.add_option("--config", o.config_file,
+                 "Robot configuration (default resources/robots/<robot>.yaml)");
+  app.add_option("--name", o.name, "Instance name: the segment is /nacelle-NAME")
+      ->default_val("nacelle");
+  app.add_option("--rate", o.rate,
+                 "Control rate in Hz (default: the robot configuration's control.rate)");
+  app.add_option("--cpu", o.cpu, "Pin the RT thread to this CPU (default the last one; -1: none)");
+  app.add_option("--priority", o.priority,
+                 "SCHED_FIFO priority of the RT thread (1-99, default 80; 0: none)");
+  app.add_option("--drives", o.drives,
+                 "Drives: sim (simulated, the default) or hal (refused with how to run it: a real "
+                 "robot runs in LinuxCNC's HAL, nacelle-hal); default the config's "
+                 "hardware.backend");
+  app.add_option("--stats-json", o.stats_json, "Write the timing statistics to FILE on exit");
+  app.add_option("--parent-pid", o.parent_pid,
+                 "Stop and exit when process PID ends (the console that started this one)");
+  app.add_option("--home", o.home_text, home_help);
+}
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "nacelle-rt: %s\n", message.c_str());
+  return 2;
+}
+
+/// The robot's configuration, checked against the command line: null after saying why not.
+std::unique_ptr<nacelle::host::RobotSetup> loadRobot(const nacelle::host::RobotModule& robot,
+                                                     const Options& o) {
+  if (o.config_given && o.config_file.empty()) {
+    fail("--config: expected a file, got ''");
+    return nullptr;
+  }
+  const std::filesystem::path config_path = o.config_file.empty()
+                                                ? nacelle::config::defaultRobotConfig(o.robot)
+                                                : std::filesystem::path(o.config_file);
+  std::unique_ptr<nacelle::host::RobotSetup> setup;
+  try {
+    setup = robot.load(config_path);
+  } catch (const nacelle::config::ConfigError& e) {
+    fail(std::string("robot configuration: ") + e.what());
+    return nullptr;
+  }
+  nacelle::config::DriveBackend backend{};
+  std::string backend_problem;
+  if (!nacelle::rt_app::chooseBackend(o.drives, setup->hardware().backend, backend,
+                                      backend_problem)) {
+    fail(backend_problem);
+    return nullptr;
+  }
+  if (o.rate != 0.0) {
+    switch (nacelle::control::controlRateProblem(o.rate, setup->naturalFrequency())) {
+      case nacelle::control::ControlRateProblem::kOutOfRange:
+        fail("--rate: expected 100 to 10000 Hz");
+        return nullptr;
+      case nacelle::control::ControlRateProblem::kTooSlowForGains:
+        fail("--rate: must be at least ten times the controller's natural frequency");
+        return nullptr;
+      case nacelle::control::ControlRateProblem::kNone:
+        break;
+    }
+    setup->setRate(o.rate);
+  }
+  std::vector<double> home;
+  const std::string expected = "--home: expected " + std::string(robot.start_format);
+  if (o.home_given && !parseHome(o.home_text, robot.start_format, home)) {
+    fail(expected + ", got '" + o.home_text + "'");
+    return nullptr;
+  }
+  // The default start too: it may not suit another geometry in --config.
+  if (const std::string problem = setup->setStart(home); !problem.empty()) {
+    fail((o.home_given ? "--home: " : "the simulated robot's start (the default; give --home): ") +
+         problem);
+    return nullptr;
+  }
+  return setup;
+}
+
+/// What the RT setup obtained, as the status block's flags; warned about when not all.
+std::uint32_t realtimeFlags(const nacelle::loop::RtSetupReport& setup) {
+  for (const auto& w : setup.warnings) spdlog::warn("{}", w);
+  const std::uint32_t rt_flags = (setup.fifo ? nacelle::link::kRtFifo : 0u) |
+                                 (setup.pinned ? nacelle::link::kRtPinned : 0u) |
+                                 (setup.memory_locked ? nacelle::link::kRtMemoryLocked : 0u);
+  if ((rt_flags & nacelle::link::kRtAll) != nacelle::link::kRtAll)
+    spdlog::warn(
+        "NOT REAL TIME: {}{}{}— expect late cycles under load (run as root, or with "
+        "CAP_SYS_NICE and CAP_IPC_LOCK)",
+        setup.fifo ? "" : "no SCHED_FIFO ", setup.pinned ? "" : "not pinned ",
+        setup.memory_locked ? "" : "memory not locked ");
+  for (const auto& n : setup.notes) spdlog::info("{}", n);
+  return rt_flags;
+}
+
+/// --stats-json's file; false if it cannot be written.
+bool writeStatistics(const Options& o, double rate, const nacelle::loop::LoopStatistics& stats,
+                     const nacelle::loop::RtSetupReport& setup) {
+  const nlohmann::json j{{"cycles", stats.cycles},
+                         {"overruns", stats.overruns},
+                         {"robot", o.robot},
+                         {"rate_hz", rate},
+                         {"wake_latency_us", figuresJson(stats.wake_latency.figures())},
+                         {"compute_us", figuresJson(stats.compute.figures())},
+                         {"memory_locked", setup.memory_locked},
+                         {"pinned", setup.pinned},
+                         {"sched_fifo", setup.fifo}};
+  std::ofstream out(o.stats_json);
+  out << j.dump(2) << '\n';
+  if (!out) spdlog::error("cannot write {}", o.stats_json);
+  return static_cast<bool>(out);
 }
 
 }  // namespace
@@ -181,124 +310,36 @@ bool parseHome(const std::string& text, int count, double* out) {
 int main(int argc, char** argv) {
   CLI::App app{"nacelle-rt: Nacelle's real-time control process"};
   app.set_version_flag("--version", "nacelle-rt " NACELLE_VERSION "\n" NACELLE_LICENCE_NOTICE);
-  std::string robot = "archi", config_file, name = "nacelle", stats_json, home_text, drives_option;
-  double rate = 0.0;
-  int cpu = nacelle::loop::defaultCpu(), priority = nacelle::loop::kDefaultPriority;
-  app.add_option("--robot", robot, "Robot: archi or dextar")->default_val("archi");
-  app.add_option("--config", config_file,
-                 "Robot configuration (default resources/robots/<robot>.yaml)");
-  app.add_option("--name", name, "Instance name: the segment is /nacelle-NAME")
-      ->default_val("nacelle");
-  app.add_option("--rate", rate,
-                 "Control rate in Hz (default: the config's, 2000 for ARCHI, 1000 for DexTAR)");
-  app.add_option("--cpu", cpu, "Pin the RT thread to this CPU (default the last one; -1: none)");
-  app.add_option("--priority", priority,
-                 "SCHED_FIFO priority of the RT thread (1-99, default 80; 0: none)");
-  app.add_option("--drives", drives_option,
-                 "Drives: sim (simulated, the default) or hal (refused with how to run it: a real "
-                 "robot runs in LinuxCNC's HAL, nacelle-hal); default the config's "
-                 "hardware.backend");
-  app.add_option("--stats-json", stats_json, "Write the timing statistics to FILE on exit");
-  std::int32_t parent_pid = 0;
-  app.add_option("--parent-pid", parent_pid,
-                 "Stop and exit when process PID ends (the console that started this one)");
-  app.add_option("--home", home_text,
-                 "Start of the simulated robot: ARCHI X,Y,THETA (default the paper's start), "
-                 "DexTAR X,Y (default the crossing's start 0,0.15)");
+  Options o;
+  addOptions(app, o);
   if (const auto status = nacelle::app::parseCommandLine(app, argc, argv, "nacelle-rt"))
     return *status;
+  o.home_given = app.count("--home") > 0;
+  o.config_given = app.count("--config") > 0;
   // Logs go to stderr: stdout stays free for what a script might read.
   spdlog::set_default_logger(spdlog::stderr_color_mt("nacelle-rt"));
-  const auto fail = [](const std::string& message) {
-    std::fprintf(stderr, "nacelle-rt: %s\n", message.c_str());
-    return 2;
-  };
-  if (robot != "archi" && robot != "dextar")
-    return fail("--robot: unknown robot '" + robot + "' (known: archi, dextar)");
-  const bool dextar = robot == "dextar";
-  if (priority < 0 || priority > 99)
-    return fail("--priority: expected 0-99, got " + std::to_string(priority));
-  if (cpu < -1 || cpu > nacelle::loop::defaultCpu())
+  const nacelle::host::RobotModule* robot = nacelle::host::findRobotModule(o.robot);
+  if (robot == nullptr)
+    return fail("--robot: unknown robot '" + o.robot +
+                "' (known: " + nacelle::host::robotModuleNames(", ") + ")");
+  if (o.priority < 0 || o.priority > 99)
+    return fail("--priority: expected 0-99, got " + std::to_string(o.priority));
+  if (o.cpu < -1 || o.cpu > nacelle::loop::defaultCpu())
     return fail("--cpu: expected a CPU of this machine, 0-" +
                 std::to_string(nacelle::loop::defaultCpu()) + " (or -1 for none), got " +
-                std::to_string(cpu));
-  if (app.count("--parent-pid") > 0 && !nacelle::link::processAlive(parent_pid))
-    return fail("--parent-pid: no process " + std::to_string(parent_pid));
-  if (app.count("--home") > 0 && home_text.empty())
-    return fail(std::string("--home: expected ") + (dextar ? "X,Y" : "X,Y,THETA") + ", got ''");
-  if (app.count("--config") > 0 && config_file.empty())
-    return fail("--config: expected a file, got ''");
-  const std::filesystem::path config_path = config_file.empty()
-                                                ? nacelle::config::defaultRobotConfig(robot)
-                                                : std::filesystem::path(config_file);
-
-  nacelle::config::ArchiConfig archi_config;
-  nacelle::config::DextarConfig dextar_config;
-  try {
-    if (dextar)
-      dextar_config = nacelle::config::loadDextarConfig(config_path);
-    else
-      archi_config = nacelle::config::loadArchiConfig(config_path);
-  } catch (const nacelle::config::ConfigError& e) {
-    return fail(std::string("robot configuration: ") + e.what());
-  }
-  nacelle::config::DriveBackend backend{};
-  std::string backend_problem;
-  if (!nacelle::rt_app::chooseBackend(
-          drives_option, dextar ? dextar_config.hardware.backend : archi_config.hardware.backend,
-          backend, backend_problem))
-    return fail(backend_problem);
-  double& control_rate = dextar ? dextar_config.control.rate : archi_config.control.rate;
-  const double natural_frequency =
-      dextar ? dextar_config.control.natural_frequency : archi_config.control.natural_frequency;
-  if (rate != 0.0) {
-    switch (nacelle::control::controlRateProblem(rate, natural_frequency)) {
-      case nacelle::control::ControlRateProblem::kOutOfRange:
-        return fail("--rate: expected 100 to 10000 Hz");
-      case nacelle::control::ControlRateProblem::kTooSlowForGains:
-        return fail("--rate: must be at least ten times the controller's natural frequency");
-      case nacelle::control::ControlRateProblem::kNone:
-        break;
-    }
-    control_rate = rate;
-  }
-  nacelle::archi::Pose archi_home = nacelle::trajectory::kArchiPaperStart;
-  nacelle::five_bar::Point dextar_home(0.0, 0.15);
-  if (!home_text.empty()) {
-    double v[3] = {};
-    if (!parseHome(home_text, dextar ? 2 : 3, v))
-      return fail(std::string("--home: expected ") + (dextar ? "X,Y" : "X,Y,THETA") + ", got '" +
-                  home_text + "'");
-    if (dextar)
-      dextar_home = nacelle::five_bar::Point(v[0], v[1]);
-    else
-      archi_home = nacelle::archi::Pose(v[0], v[1], v[2]);
-  }
-  // The default start too: with another geometry in --config the simulated robot would start
-  // where no pose explains its drives, a fault that neither reset nor enable ever clears.
-  const std::string home_is =
-      home_text.empty() ? "the simulated robot's start (the default; give --home): " : "--home: ";
-  if (dextar) {
-    nacelle::five_bar::Joints q;
-    const nacelle::five_bar::FiveBarKinematics k(dextar_config.model);
-    if (!k.inverse(dextar_home, q))
-      return fail(home_is + "(" + std::to_string(dextar_home.x()) + ", " +
-                  std::to_string(dextar_home.y()) + ") m is out of DexTAR's reach");
-    if (k.delta(dextar_home, q) <= 0.0)
-      return fail(home_is + "the robot starts in assembly mode +1, above the singular curve");
-  } else {
-    const nacelle::archi::PoseVerdict verdict =
-        nacelle::archi::ArchiWorkspace(archi_config.model).check(archi_home);
-    if (!verdict.ok()) return fail(home_is + nacelle::archi::describe(verdict));
-  }
-  const double period = 1.0 / control_rate;
+                std::to_string(o.cpu));
+  if (app.count("--parent-pid") > 0 && !nacelle::link::processAlive(o.parent_pid))
+    return fail("--parent-pid: no process " + std::to_string(o.parent_pid));
+  if (o.home_given && o.home_text.empty())
+    return fail("--home: expected " + std::string(robot->start_format) + ", got ''");
+  const std::unique_ptr<nacelle::host::RobotSetup> setup = loadRobot(*robot, o);
+  if (!setup) return 2;
+  const double period = 1.0 / setup->rate();
   const std::int64_t period_ns = static_cast<std::int64_t>(std::llround(period * 1e9));
 
   std::unique_ptr<nacelle::link::SegmentOwner> owner;
   try {
-    owner = std::make_unique<nacelle::link::SegmentOwner>(
-        name, dextar ? nacelle::link::RobotKind::kDextar : nacelle::link::RobotKind::kArchi,
-        period_ns);
+    owner = std::make_unique<nacelle::link::SegmentOwner>(o.name, robot->kind, period_ns);
   } catch (const nacelle::link::LinkError& e) {
     return fail(e.what());
   }
@@ -315,61 +356,21 @@ int main(int argc, char** argv) {
 
   std::atomic<bool> logging_done{false};
   std::atomic<const nacelle::machine::MachineBase*> house_machine{nullptr};
-  std::thread logger(keepHouse, std::ref(*owner), std::cref(logging_done), parent_pid,
+  std::thread logger(keepHouse, std::ref(*owner), std::cref(logging_done), o.parent_pid,
                      std::cref(house_machine));
 
   // Everything the loop needs is built here, before the RT setup locks it into memory.
-  std::unique_ptr<nacelle::drives::DriveInterface> archi_drives;
-  std::unique_ptr<nacelle::machine::ArchiMachine> archi_machine;
-  std::unique_ptr<nacelle::drives::MotorInterface> dextar_motors;
-  std::unique_ptr<nacelle::machine::DextarMachine> dextar_machine;
-  if (dextar) {
-    dextar_motors = nacelle::rt_app::makeDextarMotors(backend, dextar_config, period, dextar_home);
-    dextar_machine = std::make_unique<nacelle::machine::DextarMachine>(
-        dextar_config, nacelle::machine::DextarMachineSettings{}, segment, *dextar_motors);
-  } else {
-    archi_drives = nacelle::rt_app::makeArchiDrives(backend, archi_config, period, archi_home);
-    archi_machine = std::make_unique<nacelle::machine::ArchiMachine>(
-        archi_config, nacelle::machine::MachineSettings{}, segment, *archi_drives);
-  }
-  house_machine.store(dextar
-                          ? static_cast<const nacelle::machine::MachineBase*>(dextar_machine.get())
-                          : archi_machine.get(),
-                      std::memory_order_release);
-  const nacelle::loop::RtSetupReport setup = nacelle::loop::setupRealtime(cpu, priority);
-  for (const auto& w : setup.warnings) spdlog::warn("{}", w);
-  const std::uint32_t rt_flags = (setup.fifo ? nacelle::link::kRtFifo : 0u) |
-                                 (setup.pinned ? nacelle::link::kRtPinned : 0u) |
-                                 (setup.memory_locked ? nacelle::link::kRtMemoryLocked : 0u);
-  if ((rt_flags & nacelle::link::kRtAll) != nacelle::link::kRtAll)
-    spdlog::warn(
-        "NOT REAL TIME: {}{}{}— expect late cycles under load (run as root, or with "
-        "CAP_SYS_NICE and CAP_IPC_LOCK)",
-        setup.fifo ? "" : "no SCHED_FIFO ", setup.pinned ? "" : "not pinned ",
-        setup.memory_locked ? "" : "memory not locked ");
-  if (dextar) {
-    dextar_machine->setRealtime(rt_flags, setup.priority, setup.cpu);
-    dextar_machine->watchSegmentFile(owner->guard());
-    dextar_machine->setCommissioning(dextar_config.hardware.commissioning);
-    if (dextar_config.hardware.reference_homing)
-      dextar_machine->requireHoming(dextar_config.hardware.switch_homing
-                                        ? nacelle::link::HomingMethod::kSwitches
-                                        : nacelle::link::HomingMethod::kReferencePose);
-  } else {
-    archi_machine->setRealtime(rt_flags, setup.priority, setup.cpu);
-    archi_machine->watchSegmentFile(owner->guard());
-    archi_machine->setCommissioning(archi_config.hardware.commissioning);
-    if (archi_config.hardware.reference_homing) archi_machine->requireHoming();
-  }
-  for (const auto& n : setup.notes) spdlog::info("{}", n);
+  const std::unique_ptr<nacelle::host::HostedMachine> hosted = setup->simulate(segment, period);
+  nacelle::machine::MachineBase& machine = hosted->machine();
+  house_machine.store(&machine, std::memory_order_release);
+  const nacelle::loop::RtSetupReport rt_setup = nacelle::loop::setupRealtime(o.cpu, o.priority);
+  machine.setRealtime(realtimeFlags(rt_setup), rt_setup.priority, rt_setup.cpu);
+  machine.watchSegmentFile(owner->guard());
   spdlog::info("nacelle-rt {} running {} at {:.0f} Hz as {} (pid {})", NACELLE_VERSION,
-               dextar ? "DexTAR" : "ARCHI", control_rate, owner->path(), segment.header.rt_pid);
+               robot->title, setup->rate(), owner->path(), segment.header.rt_pid);
 
   nacelle::loop::LoopStatistics stats;
-  if (dextar)
-    runLoop(*dextar_machine, period_ns, period, stats);
-  else
-    runLoop(*archi_machine, period_ns, period, stats);
+  runLoop(machine, period_ns, period, stats);
 
   logging_done.store(true);
   logger.join();
@@ -379,22 +380,6 @@ int main(int argc, char** argv) {
       "stopped after {} cycles: wake-up latency p50 {:.1f} µs, p99 {:.1f} µs, max {:.1f} µs; "
       "compute p99 {:.1f} µs; {} overruns",
       stats.cycles, wake.p50, wake.p99, wake.max, compute.p99, stats.overruns);
-  if (!stats_json.empty()) {
-    const nlohmann::json j{{"cycles", stats.cycles},
-                           {"overruns", stats.overruns},
-                           {"robot", robot},
-                           {"rate_hz", control_rate},
-                           {"wake_latency_us", figuresJson(wake)},
-                           {"compute_us", figuresJson(compute)},
-                           {"memory_locked", setup.memory_locked},
-                           {"pinned", setup.pinned},
-                           {"sched_fifo", setup.fifo}};
-    std::ofstream out(stats_json);
-    out << j.dump(2) << '\n';
-    if (!out) {
-      spdlog::error("cannot write {}", stats_json);
-      return 1;
-    }
-  }
+  if (!o.stats_json.empty() && !writeStatistics(o, setup->rate(), stats, rt_setup)) return 1;
   return 0;
 }

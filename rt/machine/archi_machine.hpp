@@ -29,7 +29,7 @@ class ArchiMachine final : public MachineBase {
                link::Segment& segment, drives::DriveInterface& drives);
 
   /// One control cycle at CLOCK_MONOTONIC `now_ns`. RT thread.
-  void cycle(std::int64_t now_ns, const CycleTiming& timing);
+  void cycle(std::int64_t now_ns, const CycleTiming& timing) override;
 
  private:
   // MachineBase's hooks.

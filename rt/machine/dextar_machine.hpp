@@ -26,7 +26,7 @@ class DextarMachine final : public MachineBase {
   DextarMachine(const config::DextarConfig& config, const DextarMachineSettings& settings,
                 link::Segment& segment, drives::MotorInterface& motors);
 
-  void cycle(std::int64_t now_ns, const CycleTiming& timing);
+  void cycle(std::int64_t now_ns, const CycleTiming& timing) override;
   const trajectory::CrossingTrajectory& crossing() const { return crossing_; }
   const control::FiveBarController& controller() const { return controller_; }
 

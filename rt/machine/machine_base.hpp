@@ -28,6 +28,9 @@ using link::MotionKind;
 
 class MachineBase {
  public:
+  /// One control cycle at CLOCK_MONOTONIC `now_ns`: what a host (nacelle-rt's loop, HAL's
+  /// thread) calls every period. RT thread.
+  virtual void cycle(std::int64_t now_ns, const CycleTiming& timing) = 0;
   MachineState state() const { return state_; }
   /// s since the first cycle: cycles × period on the cycles' clock, else the wall clock's.
   double time() const {

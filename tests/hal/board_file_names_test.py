@@ -306,9 +306,10 @@ def component_page(roff):
 
 # ---------------------------------------------------------------------------------------------
 # Nacelle's component. Its names are made at run time from pin tables in
-# app/hal/nacelle_component.cpp ("<kind>.<N>.<suffix>"), so they are written out here as the
-# README's pin table gives them; each suffix must still be a string literal of that file, so a
-# rename there fails this test instead of passing unseen.
+# app/hal/nacelle_component.cpp ("<kind>.<N>.<suffix>"), the robot's own (its amplifier kind,
+# command and position pins) from its module, rt/host/<robot>_module.cpp, so they are written
+# out here as the README's pin table gives them; each must still be a string literal of those
+# files, so a rename there fails this test instead of passing unseen.
 
 NACELLE_MACHINE_PINS = {"estop-ok": "bit", "enabled": "bit", "fault": "bit", "watchdog": "bit",
                         "state": "s32", "overruns": "u32"}
@@ -326,9 +327,12 @@ NACELLE_FUNCTION = "nacelle.update"
 
 def nacelle_names(source_dir, robot, errors):
     path = os.path.join(source_dir, "app", "hal", "nacelle_component.cpp")
-    with open(path, encoding="utf-8") as f:
-        code = f.read()
-    literals = set(re.findall(r'"([^"\\]*)"', code))
+    module = os.path.join(source_dir, "rt", "host", f"{robot}_module.cpp")
+    literals = set()
+    for source in (path, module):
+        with open(source, encoding="utf-8") as f:
+            literals |= set(re.findall(r'"([^"\\]*)"', f.read()))
+    path = f"{path} or {module}"
     kind, count, own = NACELLE_ROBOTS[robot]
     for word in [*NACELLE_MACHINE_PINS, *NACELLE_AMPLIFIER_PINS, *own, kind, NACELLE_FUNCTION]:
         if word not in literals:

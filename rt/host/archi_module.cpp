@@ -1,0 +1,79 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// ARCHI as the RT floor's hosts run it: four linear drives, its machine, the paper's start.
+#include "host/archi_module.hpp"
+
+#include "config/archi_config.hpp"
+#include "drives/hal_drives.hpp"
+#include "drives/simulated_archi_drives.hpp"
+#include "host/hosted_robot_machine.hpp"
+#include "machine/archi_machine.hpp"
+#include "robots/archi/archi_workspace.hpp"
+#include "trajectory/archi_paper_move.hpp"
+
+namespace nacelle::host {
+namespace {
+
+class ArchiSetup final : public RobotSetup {
+ public:
+  explicit ArchiSetup(config::ArchiConfig config) : config_(std::move(config)) {}
+
+  double rate() const noexcept override { return config_.control.rate; }
+  void setRate(double hz) noexcept override { config_.control.rate = hz; }
+  double naturalFrequency() const noexcept override { return config_.control.natural_frequency; }
+  const config::DriveSetup& hardware() const noexcept override { return config_.hardware; }
+
+  std::string setStart(std::span<const double> numbers) override {
+    start_ = numbers.size() == 3 ? archi::Pose(numbers[0], numbers[1], numbers[2])
+                                 : trajectory::kArchiPaperStart;
+    // The default start too: with another geometry the simulated robot would start where no
+    // pose explains its drives, a fault that neither reset nor enable ever clears.
+    const archi::PoseVerdict verdict = archi::ArchiWorkspace(config_.model).check(start_);
+    return verdict.ok() ? std::string() : archi::describe(verdict);
+  }
+
+  std::unique_ptr<HostedMachine> simulate(link::Segment& segment, double period) const override {
+    return std::make_unique<HostedRobotMachine<machine::ArchiMachine, drives::DriveInterface>>(
+        config_, machine::MachineSettings{}, segment,
+        std::make_unique<drives::SimulatedArchiDrives>(config_.model, config_.plant, period,
+                                                       start_));
+  }
+
+  std::unique_ptr<HostedMachine> onPins(link::Segment& segment,
+                                        std::span<const drives::AmplifierPins> pins,
+                                        std::span<const drives::AmplifierCalibration> calibration,
+                                        double period) const override {
+    std::array<drives::AmplifierPins, 4> p{};
+    std::array<drives::AmplifierCalibration, 4> c{};
+    std::copy_n(pins.begin(), 4, p.begin());
+    std::copy_n(calibration.begin(), 4, c.begin());
+    return std::make_unique<HostedRobotMachine<machine::ArchiMachine, drives::PinArchiDrives>>(
+        config_, machine::MachineSettings{}, segment,
+        std::make_unique<drives::PinArchiDrives>(p, c, period));
+  }
+
+ private:
+  config::ArchiConfig config_;
+  archi::Pose start_ = trajectory::kArchiPaperStart;
+};
+
+std::unique_ptr<RobotSetup> loadArchi(const std::filesystem::path& file) {
+  return std::make_unique<ArchiSetup>(config::loadArchiConfig(file));
+}
+
+}  // namespace
+
+const RobotModule kArchiModule{
+    .name = "archi",
+    .title = "ARCHI",
+    .kind = link::RobotKind::kArchi,
+    .amplifiers = 4,
+    .amplifier = "drive",
+    .command_pin = "force-cmd",
+    .position_pin = "position-fb",
+    .home_switch_pins = false,
+    .start_format = "X,Y,THETA",
+    .start_default = "the paper's start",
+    .load = loadArchi,
+};
+
+}  // namespace nacelle::host

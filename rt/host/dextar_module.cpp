@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// DexTAR as the RT floor's hosts run it: two motors, its machine, the crossing's start.
+#include "host/dextar_module.hpp"
+
+#include "config/dextar_config.hpp"
+#include "drives/hal_drives.hpp"
+#include "drives/simulated_dextar_motors.hpp"
+#include "host/hosted_robot_machine.hpp"
+#include "machine/dextar_machine.hpp"
+#include "robots/five_bar/five_bar_kinematics.hpp"
+
+namespace nacelle::host {
+namespace {
+
+const five_bar::Point kCrossingStart(0.0, 0.15);
+
+class DextarSetup final : public RobotSetup {
+ public:
+  explicit DextarSetup(config::DextarConfig config) : config_(std::move(config)) {}
+
+  double rate() const noexcept override { return config_.control.rate; }
+  void setRate(double hz) noexcept override { config_.control.rate = hz; }
+  double naturalFrequency() const noexcept override { return config_.control.natural_frequency; }
+  const config::DriveSetup& hardware() const noexcept override { return config_.hardware; }
+
+  std::string setStart(std::span<const double> numbers) override {
+    start_ = numbers.size() == 2 ? five_bar::Point(numbers[0], numbers[1]) : kCrossingStart;
+    five_bar::Joints q;
+    const five_bar::FiveBarKinematics k(config_.model);
+    if (!k.inverse(start_, q))
+      return "(" + std::to_string(start_.x()) + ", " + std::to_string(start_.y()) +
+             ") m is out of DexTAR's reach";
+    if (k.delta(start_, q) <= 0.0)
+      return "the robot starts in assembly mode +1, above the singular curve";
+    return {};
+  }
+
+  std::unique_ptr<HostedMachine> simulate(link::Segment& segment, double period) const override {
+    return std::make_unique<HostedRobotMachine<machine::DextarMachine, drives::MotorInterface>>(
+        config_, machine::DextarMachineSettings{}, segment,
+        std::make_unique<drives::SimulatedDextarMotors>(config_.model, config_.plant, period,
+                                                        start_, config_.simulated_homing));
+  }
+
+  std::unique_ptr<HostedMachine> onPins(link::Segment& segment,
+                                        std::span<const drives::AmplifierPins> pins,
+                                        std::span<const drives::AmplifierCalibration> calibration,
+                                        double period) const override {
+    std::array<drives::AmplifierPins, 2> p{};
+    std::array<drives::AmplifierCalibration, 2> c{};
+    std::copy_n(pins.begin(), 2, p.begin());
+    std::copy_n(calibration.begin(), 2, c.begin());
+    return std::make_unique<HostedRobotMachine<machine::DextarMachine, drives::PinDextarMotors>>(
+        config_, machine::DextarMachineSettings{}, segment,
+        std::make_unique<drives::PinDextarMotors>(p, c, period));
+  }
+
+ private:
+  config::DextarConfig config_;
+  five_bar::Point start_ = kCrossingStart;
+};
+
+std::unique_ptr<RobotSetup> loadDextar(const std::filesystem::path& file) {
+  return std::make_unique<DextarSetup>(config::loadDextarConfig(file));
+}
+
+}  // namespace
+
+const RobotModule kDextarModule{
+    .name = "dextar",
+    .title = "DexTAR",
+    .kind = link::RobotKind::kDextar,
+    .amplifiers = 2,
+    .amplifier = "motor",
+    .command_pin = "torque-cmd",
+    .position_pin = "angle-fb",
+    .home_switch_pins = true,
+    .start_format = "X,Y",
+    .start_default = "the crossing's start 0,0.15",
+    .load = loadDextar,
+};
+
+}  // namespace nacelle::host
