@@ -30,6 +30,7 @@ add_library(nacelle_link
   link/link_names.cpp
   link/name_lock.cpp
   link/segment_guard.cpp
+  link/channel_list.cpp
 )
 add_library(nacelle::link ALIAS nacelle_link)
 target_include_directories(nacelle_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -12,7 +12,9 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "link/channel_list.hpp"
 #include "link/link_names.hpp"
 #include "link/segment.hpp"
 
@@ -61,6 +63,9 @@ class LinkMonitor {
     return EventReader(client_.segment().events, from_now);
   }
   const SegmentHeader& header() const { return client_.segment().header; }
+  /// The channels the machine declared (empty until it has): what TelemetrySample::channels
+  /// hold, by index.
+  std::vector<ChannelInfo> channels() const { return readChannels(client_.segment().channels); }
 
   /// What an emergency attach found wrong with the segment (empty: nothing).
   const std::string& doubts() const { return client_.doubts(); }

@@ -10,12 +10,13 @@
 #include <cstdint>
 
 #include "link/broadcast_ring.hpp"
+#include "link/channel_table.hpp"
 #include "link/spsc_ring.hpp"
 
 namespace nacelle::link {
 
 inline constexpr std::uint64_t kMagic = 0x314c4c4543414e;  // "NACELL1"
-inline constexpr std::uint32_t kAbiVersion = 15;
+inline constexpr std::uint32_t kAbiVersion = 16;
 
 inline constexpr std::uint32_t kClientSlots = 8;
 inline constexpr std::uint32_t kCommandSlots = 32;      ///< per client
@@ -174,6 +175,8 @@ struct TelemetrySample {
   /// takes the cycles where it is not 0.
   std::uint32_t excitation_period = 0;
   std::uint32_t reserved = 0;
+  /// The values of the segment's channel table (Segment::channels), in its order.
+  double channels[kMaxChannels] = {};
 };
 
 /// What one strategy did on the measured move of a comparison run (the paper's table).
@@ -357,6 +360,7 @@ inline void sanitize(TelemetrySample&) {}
 
 struct Segment {
   SegmentHeader header;
+  ChannelTable channels;  ///< what TelemetrySample::channels hold, declared by the machine
   SeqlockCell<Status> status;
   ClientSlot clients[kClientSlots];
   BroadcastRing<TelemetrySample, kTelemetrySlots> telemetry;

@@ -8,6 +8,8 @@
 
 #include "link/link_names.hpp"
 #include "link/link_text.hpp"
+#include "machine/archi_channels.hpp"
+#include "machine/telemetry_channels.hpp"
 #include "trajectory/archi_paper_move.hpp"
 #include "units/angles.hpp"
 
@@ -58,6 +60,9 @@ ArchiMachine::ArchiMachine(const config::ArchiConfig& config, const MachineSetti
                }()),
       jog_(settings.jog_acceleration) {
   setAmplifiers(drives::kAllDrives, "drive", settings.amplifier_ready_timeout);
+  ChannelDeclaration declaration(segment.channels);
+  archiChannels(declaration, sample_);
+  declaration.publish();
 }
 
 // ---- the cycle --------------------------------------------------------------------------
@@ -753,6 +758,8 @@ void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
                                   static_cast<int>(std::floor(move_time_ / excitation_.period)) + 1,
                                   1, excitation_.periods))
                             : 0u;
+  ChannelValues values(s.channels);
+  archiChannels(values, s);
   publishTelemetry(s);
 
   link::Status& st = status_;

@@ -12,6 +12,8 @@
 
 #include "link/link_names.hpp"
 #include "link/link_text.hpp"
+#include "machine/dextar_channels.hpp"
+#include "machine/telemetry_channels.hpp"
 #include "units/angles.hpp"
 
 namespace nacelle::machine {
@@ -55,6 +57,9 @@ DextarMachine::DextarMachine(const config::DextarConfig& config,
           five_bar::FiveBarKinematics(config.model).axisSingularPoint())),
       jog_(archi::Pose(settings.jog_acceleration, settings.jog_acceleration, 1.0)) {
   setAmplifiers(drives::kAllMotors, "motor", settings.amplifier_ready_timeout);
+  ChannelDeclaration declaration(segment.channels);
+  dextarChannels(declaration, sample_);
+  declaration.publish();
   // The crossing is checked once here, outside the RT loop: reach and Type 1 everywhere, the
   // torque the general model asks outside the singular zone.
   crossing_ok_ = crossing_.monotonic();
@@ -740,6 +745,8 @@ void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
                             : 0u;
   s.x_true[0] = truth_known_ ? truth_.x() : 0.0;
   s.x_true[1] = truth_known_ ? truth_.y() : 0.0;
+  ChannelValues values(s.channels);
+  dextarChannels(values, s);
   publishTelemetry(s);
 
   link::Status& st = status_;

@@ -18,7 +18,9 @@
 #include <QStatusBar>
 #include <QTableWidget>
 #include <QTest>
+#include <algorithm>
 #include <csignal>
+#include <cstring>
 
 #include "config/archi_config.hpp"
 #include "config/dextar_config.hpp"
@@ -156,7 +158,17 @@ TEST_F(MainWindowTest, RecordingWritesAGapFreeCsvWhilePlotsRun) {
   ASSERT_NE(in, nullptr);
   std::vector<char> line(16384);
   ASSERT_TRUE(std::fgets(line.data(), static_cast<int>(line.size()), in));
-  EXPECT_EQ(std::string(line.data()).rfind("cycle,time,state,", 0), 0u);
+  const std::string header(line.data());
+  EXPECT_EQ(header.rfind("cycle,time,state,", 0), 0u);
+  // The machine's channels by name, with their units: ARCHI's forces, its pose error.
+  EXPECT_NE(header.find(",F1[N],F2[N],F3[N],F4[N],"), std::string::npos) << header;
+  EXPECT_NE(header.find(",error_theta[rad],"), std::string::npos) << header;
+  const auto columns = [](const char* text) {
+    return std::count(text, text + std::strlen(text), ',') + 1;
+  };
+  const auto header_columns = columns(header.c_str());
+  EXPECT_EQ(header_columns,
+            6 + static_cast<long>(link::LinkMonitor(rt_->name()).channels().size()));
   std::uint64_t rows = 0, previous = 0, gaps = 0;
   bool moved = false;
   while (std::fgets(line.data(), static_cast<int>(line.size()), in)) {
@@ -165,6 +177,7 @@ TEST_F(MainWindowTest, RecordingWritesAGapFreeCsvWhilePlotsRun) {
     unsigned machine_state = 0, motion = 0;
     ASSERT_EQ(std::sscanf(line.data(), "%llu,%lf,%u,%u", &cycle, &time, &machine_state, &motion),
               4);
+    EXPECT_EQ(columns(line.data()), header_columns) << "every row has every column";
     if (rows > 0 && cycle != previous + 1) ++gaps;
     previous = cycle;
     moved = moved || (machine_state == static_cast<unsigned>(link::MachineState::kMoving) &&
@@ -740,18 +753,27 @@ TEST_F(DextarWindow, CrossingFromTheConsoleFillsTheDextarPlots) {
   screenshot(window, "nacelle-dextar");
   const RecordingSummary recorded = window.stopRecording();
   EXPECT_EQ(recorded.missed, 0u);
-  // The recording carries the DexTAR fields, σ = 1 in the singular zone included.
+  // The recording carries DexTAR's channels (two motors, not ARCHI's four drives), σ = 1 in
+  // the singular zone included.
   const std::string text = nacelle::testing::readFile(csv);
-  EXPECT_NE(text.find(",delta,sigma,torque_asked1,"), std::string::npos);
+  const std::string header = text.substr(0, text.find('\n'));
+  EXPECT_NE(header.find(",torque1[N·m],torque2[N·m],torque_asked1[N·m],"), std::string::npos)
+      << header;
+  EXPECT_EQ(header.find(",q3"), std::string::npos) << header;
+  const auto field = [](const std::string& row, std::size_t index) {
+    std::size_t from = 0;
+    for (std::size_t k = 0; k < index && from != std::string::npos; ++k)
+      from = row.find(',', from) + 1;
+    return row.substr(from, row.find(',', from) - from);
+  };
+  std::size_t sigma = 0;
+  while (field(header, sigma) != "sigma" && sigma < 200) ++sigma;
+  ASSERT_LT(sigma, 200u) << header;
   std::size_t zone_rows = 0;
   for (std::size_t at = text.find('\n'); at != std::string::npos; at = text.find('\n', at + 1)) {
     const std::size_t end = text.find('\n', at + 1);
     if (end == std::string::npos) break;
-    const std::string row = text.substr(at + 1, end - at - 1);
-    // sigma is the 10th field from the end.
-    std::size_t field = row.size(), commas = 0;
-    while (field > 0 && commas < 10) commas += row[--field] == ',' ? 1 : 0;
-    if (row.compare(field + 1, 2, "1,") == 0) ++zone_rows;
+    if (field(text.substr(at + 1, end - at - 1), sigma) == "1") ++zone_rows;
   }
   EXPECT_GT(zone_rows, 10u);
   EXPECT_EQ(connection.status().last_motion_result, 1u) << connection.status().fault;

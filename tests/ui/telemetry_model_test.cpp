@@ -15,6 +15,8 @@
 #include "integration/rt_process.hpp"
 #include "model/strategy_window.hpp"
 #include "model/telemetry_model.hpp"
+#include "plots/live_plot.hpp"
+#include "plots/telemetry_plots.hpp"
 #include "support/qt_wait.hpp"
 
 namespace nacelle::ui {
@@ -131,6 +133,26 @@ TEST_F(TelemetryModelTest, EachSampleOnceInOrderAndTheHoleAStalledGuiLeavesIsMar
   EXPECT_EQ(batch[0].cycle, previous + 1 + model_->missed());
   for (std::size_t i = 1; i < batch.size(); ++i) EXPECT_FALSE(model_->gapBefore(i)) << i;
   EXPECT_EQ(model_->shown(), read + batch.size());
+}
+
+TEST_F(TelemetryModelTest, PlotsBindChannelsByNameAndSayWhichTheRobotHasNot) {
+  LivePlot plot("drive position", "mm", {{"q1", Qt::red}, {"τ1", Qt::green}});
+  TelemetryPlots plots(*model_, nullptr);
+  plots.add(&plot, {{"q1", 1e3}, {"torque1"}});  // ARCHI has no torque1: DexTAR's
+  for (int frame = 0; frame < 5; ++frame) {
+    waitFor([] { return false; }, 33ms);
+    model_->drain();
+  }
+  ASSERT_GT(model_->shown(), 0u);
+  const int q1 = model_->channelIndex("q1");
+  ASSERT_GE(q1, 0);
+  EXPECT_EQ(model_->channels()[static_cast<std::size_t>(q1)].unit, "m");
+  EXPECT_EQ(model_->last().channels[q1], model_->last().q[0]);
+  ASSERT_FALSE(plot.envelope(0).columns().empty());
+  EXPECT_DOUBLE_EQ(plot.envelope(0).columns().back().last, 1e3 * model_->last().q[0])
+      << "the channel named, in the plot's unit";
+  EXPECT_EQ(plot.sampleCount(1), 0u) << "a line the robot has not is not drawn";
+  EXPECT_EQ(plot.note().toStdString(), "nacelle-rt publishes no channel torque1");
 }
 
 TEST_F(TelemetryModelTest, AConsoleWhoseSlotWasTakenWhileItHungLetsGoOfTheSegmentAndComesBack) {

@@ -3,6 +3,8 @@
 
 #include "connection/rt_connection.hpp"
 
+#include <algorithm>
+
 namespace nacelle::ui {
 
 TelemetryModel::TelemetryModel(RtConnection& rt, QObject* parent) : QObject(parent), rt_(rt) {
@@ -32,6 +34,7 @@ void TelemetryModel::onConnection(bool connected) {
   const bool new_rt = rt_pid_ != 0 && rt_.rtPid() != rt_pid_;
   rt_pid_ = rt_.rtPid();
   reader_.emplace(rt_.client()->telemetry(true));
+  readChannels();
   if (new_rt) {
     clear();
     // The status bar's totals are this nacelle-rt's: they carried over a Restart.
@@ -39,6 +42,19 @@ void TelemetryModel::onConnection(bool connected) {
     missed_before_ = 0;
     emit cleared(true);
   }
+}
+
+void TelemetryModel::readChannels() {
+  // Another nacelle-rt may be another robot, or the same one with other channels.
+  std::vector<link::ChannelInfo> channels = rt_.client()->channels();
+  const bool changed = channels.size() != channels_.size() ||
+                       !std::equal(channels.begin(), channels.end(), channels_.begin(),
+                                   [](const link::ChannelInfo& a, const link::ChannelInfo& b) {
+                                     return a.name == b.name && a.unit == b.unit;
+                                   });
+  if (!changed) return;
+  channels_ = std::move(channels);
+  ++channels_generation_;
 }
 
 void TelemetryModel::clear() {
@@ -54,6 +70,9 @@ void TelemetryModel::drain() {
   batch_.clear();
   gaps_.clear();
   if (!reader_) return;
+  // A machine declares its channels just after its segment is made: one attached in between
+  // reads none at first.
+  if (channels_.empty() && rt_.client() != nullptr) readChannels();
   link::TelemetrySample s;
   while (reader_->next(s)) {
     if (last_time_ >= 0.0 && s.time < last_time_) {

@@ -17,6 +17,7 @@
 #include <QtGlobal>
 #include <cstdint>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "link/link_client.hpp"
@@ -52,6 +53,12 @@ class TelemetryModel : public QObject {
   bool resting() const;
   /// pid of the nacelle-rt whose samples the model holds; 0 before the first.
   qint64 rtPid() const { return rt_pid_; }
+  /// The channels its samples hold (TelemetrySample::channels, by index); empty until read.
+  const std::vector<link::ChannelInfo>& channels() const { return channels_; }
+  /// Changes whenever channels() does: a binding by name resolves again.
+  std::uint64_t channelsGeneration() const { return channels_generation_; }
+  /// The index of channel `name` in channels(); -1 if none.
+  int channelIndex(std::string_view name) const { return link::channelIndex(channels_, name); }
 
   /// Every strategy's peak and RMS force over a span of the telemetry (ARCHI's comparison).
   StrategyWindow& strategyWindow() { return strategy_window_; }
@@ -75,6 +82,7 @@ class TelemetryModel : public QObject {
 
  private:
   void onConnection(bool connected);
+  void readChannels();
 
   RtConnection& rt_;
   std::optional<link::TelemetryReader> reader_;
@@ -85,6 +93,8 @@ class TelemetryModel : public QObject {
   double last_time_ = -1.0;        ///< RT time of the newest sample read
   double last_motion_time_ = 0.0;  ///< RT time of the newest sample moving or stopping
   qint64 rt_pid_ = 0;
+  std::vector<link::ChannelInfo> channels_;
+  std::uint64_t channels_generation_ = 0;
   StrategyWindow strategy_window_;
   TelemetryRecorder recorder_;
 };

@@ -4,8 +4,6 @@
 #include <chrono>
 #include <stdexcept>
 
-#include "distribution/force_distribution.hpp"
-
 namespace nacelle::ui {
 namespace {
 
@@ -21,69 +19,22 @@ TelemetryRecorder::~TelemetryRecorder() {
   if (recording()) stop();
 }
 
-std::string TelemetryRecorder::header() {
-  std::string h = "cycle,time,state,motion,strategy,blend";
-  const auto four = [&](const std::string& name) {
-    for (int i = 1; i <= 4; ++i) h += "," + name + std::to_string(i);
-  };
-  const auto three = [&](const std::string& name) {
-    for (const char* axis : {"x", "y", "theta"}) h += "," + name + "_" + axis;
-  };
-  four("q");
-  four("qdot");
-  three("desired");
-  three("pose");
-  three("error");
-  three("desired_velocity");
-  three("velocity");
-  three("acceleration");
-  h += ",wrench_fx,wrench_fy,wrench_mz";
-  four("F");
-  for (const distribution::Strategy s : distribution::kAllStrategies)
-    four("F_" + std::string(distribution::strategyName(s)) + "_");
-  for (const distribution::Strategy s : distribution::kAllStrategies)
-    four("null_" + std::string(distribution::strategyName(s)) + "_");
-  for (const distribution::Strategy s : distribution::kAllStrategies)
-    h += ",lambda_" + std::string(distribution::strategyName(s));
-  h += ",fk_residual,wake_latency_us,compute_us";
-  // DexTAR (zero for ARCHI): q, F… above hold its two motors (rad, N·m).
-  h += ",delta,sigma,torque_asked1,torque_asked2,eta1,eta2,q_desired1,q_desired2,"
-       "joint_error1,joint_error2,assembly_mode";
+std::string TelemetryRecorder::header(const std::vector<link::ChannelInfo>& channels) {
+  std::string h = "cycle,time,state,motion,wake_latency_us,compute_us";
+  for (const link::ChannelInfo& c : channels) {
+    h += "," + c.name;
+    if (!c.unit.empty()) h += "[" + c.unit + "]";
+  }
   return h;
 }
 
-std::string TelemetryRecorder::row(const link::TelemetrySample& s) {
+std::string TelemetryRecorder::row(const link::TelemetrySample& s, std::size_t channels) {
   std::string line = std::to_string(s.cycle);
   add(line, s.time);
-  line += "," + std::to_string(s.state) + "," + std::to_string(s.motion) + "," +
-          std::to_string(s.strategy);
-  add(line, s.blend);
-  const auto put = [&](const double* v, int n) {
-    for (int i = 0; i < n; ++i) add(line, v[i]);
-  };
-  put(s.q, 4);
-  put(s.q_dot, 4);
-  put(s.x_desired, 3);
-  put(s.x, 3);
-  put(s.error, 3);
-  put(s.x_dot_desired, 3);
-  put(s.x_dot, 3);
-  put(s.x_ddot, 3);
-  put(s.wrench, 3);
-  put(s.applied, 4);
-  for (const auto& f : s.strategy_forces) put(f, 4);
-  for (const auto& n : s.strategy_null) put(n, 4);
-  put(s.strategy_lambda, 3);
-  add(line, s.fk_residual);
+  line += "," + std::to_string(s.state) + "," + std::to_string(s.motion);
   add(line, s.wake_latency_us);
   add(line, s.compute_us);
-  add(line, s.delta);
-  add(line, s.sigma);
-  put(s.torque, 2);
-  put(s.eta, 2);
-  put(s.q_desired, 2);
-  put(s.joint_error, 2);
-  line += "," + std::to_string(s.assembly_mode);
+  for (std::size_t i = 0; i < channels && i < link::kMaxChannels; ++i) add(line, s.channels[i]);
   return line;
 }
 
@@ -95,7 +46,9 @@ void TelemetryRecorder::start(const std::filesystem::path& file, const link::Lin
   summary_ = RecordingSummary{};
   samples_ = 0;
   stop_ = false;
-  std::fprintf(out_, "%s\n", header().c_str());
+  const std::vector<link::ChannelInfo> channels = client.channels();
+  channel_count_ = channels.size();
+  std::fprintf(out_, "%s\n", header(channels).c_str());
   thread_ = std::thread(&TelemetryRecorder::run, this, client.telemetry(true));
 }
 
@@ -107,7 +60,7 @@ void TelemetryRecorder::run(link::TelemetryReader reader) {
       if (summary_.samples == 0) summary_.first_cycle = s.cycle;
       summary_.last_cycle = s.cycle;
       ++summary_.samples;
-      const std::string line = row(s);
+      const std::string line = row(s, channel_count_);
       if (std::fputs(line.c_str(), out_) < 0 || std::fputc('\n', out_) == EOF)
         summary_.write_error = true;
       samples_.store(summary_.samples, std::memory_order_relaxed);

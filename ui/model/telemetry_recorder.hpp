@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "link/link_client.hpp"
 
@@ -39,10 +40,11 @@ class TelemetryRecorder {
   std::uint64_t samples() const { return samples_.load(std::memory_order_relaxed); }
   const std::filesystem::path& file() const { return file_; }
 
-  /// The CSV header row (one column per telemetry field).
-  static std::string header();
-  /// One sample as a CSV row (no newline).
-  static std::string row(const link::TelemetrySample& sample);
+  /// The CSV header row: the sample's cycle, time, state, motion and timing, then each of the
+  /// machine's channels as name[unit] (a pure number without brackets).
+  static std::string header(const std::vector<link::ChannelInfo>& channels);
+  /// One sample as a CSV row (no newline): its first `channels` channels.
+  static std::string row(const link::TelemetrySample& sample, std::size_t channels);
 
  private:
   void run(link::TelemetryReader reader);
@@ -52,6 +54,7 @@ class TelemetryRecorder {
   std::thread thread_;
   std::atomic<bool> stop_{false};
   std::atomic<std::uint64_t> samples_{0};
+  std::size_t channel_count_ = 0;  ///< of the recording's header
   RecordingSummary summary_;
 };
 

@@ -24,25 +24,8 @@
 namespace nacelle::ui {
 namespace {
 
-void archiForces(const link::TelemetrySample& s, double* v) {
-  for (int i = 0; i < 4; ++i) v[i] = s.applied[i];
-}
-void archiErrors(const link::TelemetrySample& s, double* v) {
-  v[0] = 1e3 * s.error[0];
-  v[1] = 1e3 * s.error[1];
-  v[2] = units::degrees(s.error[2]);
-}
-void archiNull(const link::TelemetrySample& s, double* v) {
-  for (int i = 0; i < 4; ++i) v[i] = s.strategy_null[s.strategy % 3][i];
-}
 QString archiNullNote(const link::TelemetrySample& s) {
   return s.strategy == 1 ? "min-2 applied: 0 by definition (no null-space part)" : QString();
-}
-void archiVelocities(const link::TelemetrySample& s, double* v) {
-  for (int i = 0; i < 3; ++i) v[i] = s.x_dot[i];
-}
-void archiAccelerations(const link::TelemetrySample& s, double* v) {
-  for (int i = 0; i < 3; ++i) v[i] = s.x_ddot[i];
 }
 
 void addArchiPlots(QMainWindow& window, ConsoleParts& p, TelemetryModel& telemetry) {
@@ -68,12 +51,13 @@ void addArchiPlots(QMainWindow& window, ConsoleParts& p, TelemetryModel& telemet
   p.null->setMinimumSpan(20.0);
   p.velocities->setMinimumSpan(0.01, 0.05);
   p.accelerations->setMinimumSpan(0.1, 0.5);
+  const double mm = 1e3, deg = units::degrees(1.0);
   p.plots = new TelemetryPlots(telemetry, &window);
-  p.plots->add(p.forces, archiForces);
-  p.plots->add(p.errors, archiErrors);
-  p.plots->add(p.null, archiNull, archiNullNote);
-  p.plots->add(p.velocities, archiVelocities);
-  p.plots->add(p.accelerations, archiAccelerations);
+  p.plots->add(p.forces, {{"F1"}, {"F2"}, {"F3"}, {"F4"}});
+  p.plots->add(p.errors, {{"error_x", mm}, {"error_y", mm}, {"error_theta", deg}});
+  p.plots->add(p.null, {{"null1"}, {"null2"}, {"null3"}, {"null4"}}, archiNullNote);
+  p.plots->add(p.velocities, {{"velocity_x"}, {"velocity_y"}, {"velocity_theta"}});
+  p.plots->add(p.accelerations, {{"acceleration_x"}, {"acceleration_y"}, {"acceleration_theta"}});
 }
 
 }  // namespace

@@ -22,25 +22,6 @@
 namespace nacelle::ui {
 namespace {
 
-void dextarTorques(const link::TelemetrySample& s, double* v) {
-  v[0] = s.applied[0];
-  v[1] = s.applied[1];
-  v[2] = s.torque[0];
-  v[3] = s.torque[1];
-}
-void dextarErrors(const link::TelemetrySample& s, double* v) {
-  v[0] = units::degrees(s.joint_error[0]);
-  v[1] = units::degrees(s.joint_error[1]);
-}
-void dextarSingularity(const link::TelemetrySample& s, double* v) {
-  v[0] = s.delta;
-  v[1] = s.sigma;
-}
-void dextarVelocities(const link::TelemetrySample& s, double* v) {
-  v[0] = s.x_dot[0];
-  v[1] = s.x_dot[1];
-}
-
 void addDextarPlots(QMainWindow& window, ConsoleParts& p, TelemetryModel& telemetry) {
   const QColor* drive = kDriveColour;
   const QColor* axis = kAxisColour;
@@ -61,11 +42,12 @@ void addDextarPlots(QMainWindow& window, ConsoleParts& p, TelemetryModel& teleme
   p.errors->setMinimumSpan(0.05);
   p.singularity->setMinimumSpan(0.2);
   p.velocities->setMinimumSpan(0.01);
+  const double deg = units::degrees(1.0);
   p.plots = new TelemetryPlots(telemetry, &window);
-  p.plots->add(p.forces, dextarTorques);
-  p.plots->add(p.errors, dextarErrors);
-  p.plots->add(p.singularity, dextarSingularity);
-  p.plots->add(p.velocities, dextarVelocities);
+  p.plots->add(p.forces, {{"torque1"}, {"torque2"}, {"torque_asked1"}, {"torque_asked2"}});
+  p.plots->add(p.errors, {{"joint_error1", deg}, {"joint_error2", deg}});
+  p.plots->add(p.singularity, {{"delta"}, {"sigma"}});
+  p.plots->add(p.velocities, {{"velocity_x"}, {"velocity_y"}});
 }
 
 }  // namespace

@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// ARCHI's telemetry channels (see telemetry_channels.hpp): a new channel is a line here. Names
+// are those of the console's recordings; "null1..4" are the applied strategy's null-space
+// projection, "F_<strategy>_i" every strategy's forces, solved each cycle for the comparison.
+
+#include <cstdint>
+
+#include "link/link_layout.hpp"
+
+namespace nacelle::machine {
+
+template <class Sink>
+void archiChannels(Sink& c, const link::TelemetrySample& s) {
+  using K = link::ChannelKind;
+  const std::uint32_t applied = s.strategy % 3;
+  c("q1", "m", K::kMeasured, s.q[0]);
+  c("q2", "m", K::kMeasured, s.q[1]);
+  c("q3", "m", K::kMeasured, s.q[2]);
+  c("q4", "m", K::kMeasured, s.q[3]);
+  c("qdot1", "m/s", K::kMeasured, s.q_dot[0]);
+  c("qdot2", "m/s", K::kMeasured, s.q_dot[1]);
+  c("qdot3", "m/s", K::kMeasured, s.q_dot[2]);
+  c("qdot4", "m/s", K::kMeasured, s.q_dot[3]);
+  c("desired_x", "m", K::kDesired, s.x_desired[0]);
+  c("desired_y", "m", K::kDesired, s.x_desired[1]);
+  c("desired_theta", "rad", K::kDesired, s.x_desired[2]);
+  c("pose_x", "m", K::kEstimated, s.x[0]);
+  c("pose_y", "m", K::kEstimated, s.x[1]);
+  c("pose_theta", "rad", K::kEstimated, s.x[2]);
+  c("error_x", "m", K::kEstimated, s.error[0]);
+  c("error_y", "m", K::kEstimated, s.error[1]);
+  c("error_theta", "rad", K::kEstimated, s.error[2]);
+  c("desired_velocity_x", "m/s", K::kDesired, s.x_dot_desired[0]);
+  c("desired_velocity_y", "m/s", K::kDesired, s.x_dot_desired[1]);
+  c("desired_velocity_theta", "rad/s", K::kDesired, s.x_dot_desired[2]);
+  c("velocity_x", "m/s", K::kEstimated, s.x_dot[0]);
+  c("velocity_y", "m/s", K::kEstimated, s.x_dot[1]);
+  c("velocity_theta", "rad/s", K::kEstimated, s.x_dot[2]);
+  c("acceleration_x", "m/s²", K::kEstimated, s.x_ddot[0]);
+  c("acceleration_y", "m/s²", K::kEstimated, s.x_ddot[1]);
+  c("acceleration_theta", "rad/s²", K::kEstimated, s.x_ddot[2]);
+  c("wrench_fx", "N", K::kCommanded, s.wrench[0]);
+  c("wrench_fy", "N", K::kCommanded, s.wrench[1]);
+  c("wrench_mz", "N·m", K::kCommanded, s.wrench[2]);
+  c("F1", "N", K::kCommanded, s.applied[0]);
+  c("F2", "N", K::kCommanded, s.applied[1]);
+  c("F3", "N", K::kCommanded, s.applied[2]);
+  c("F4", "N", K::kCommanded, s.applied[3]);
+  c("null1", "N", K::kCommanded, s.strategy_null[applied][0]);
+  c("null2", "N", K::kCommanded, s.strategy_null[applied][1]);
+  c("null3", "N", K::kCommanded, s.strategy_null[applied][2]);
+  c("null4", "N", K::kCommanded, s.strategy_null[applied][3]);
+  c("F_two-arm_1", "N", K::kCommanded, s.strategy_forces[0][0]);
+  c("F_two-arm_2", "N", K::kCommanded, s.strategy_forces[0][1]);
+  c("F_two-arm_3", "N", K::kCommanded, s.strategy_forces[0][2]);
+  c("F_two-arm_4", "N", K::kCommanded, s.strategy_forces[0][3]);
+  c("F_min-2_1", "N", K::kCommanded, s.strategy_forces[1][0]);
+  c("F_min-2_2", "N", K::kCommanded, s.strategy_forces[1][1]);
+  c("F_min-2_3", "N", K::kCommanded, s.strategy_forces[1][2]);
+  c("F_min-2_4", "N", K::kCommanded, s.strategy_forces[1][3]);
+  c("F_min-inf_1", "N", K::kCommanded, s.strategy_forces[2][0]);
+  c("F_min-inf_2", "N", K::kCommanded, s.strategy_forces[2][1]);
+  c("F_min-inf_3", "N", K::kCommanded, s.strategy_forces[2][2]);
+  c("F_min-inf_4", "N", K::kCommanded, s.strategy_forces[2][3]);
+  c("null_two-arm_1", "N", K::kCommanded, s.strategy_null[0][0]);
+  c("null_two-arm_2", "N", K::kCommanded, s.strategy_null[0][1]);
+  c("null_two-arm_3", "N", K::kCommanded, s.strategy_null[0][2]);
+  c("null_two-arm_4", "N", K::kCommanded, s.strategy_null[0][3]);
+  c("null_min-2_1", "N", K::kCommanded, s.strategy_null[1][0]);
+  c("null_min-2_2", "N", K::kCommanded, s.strategy_null[1][1]);
+  c("null_min-2_3", "N", K::kCommanded, s.strategy_null[1][2]);
+  c("null_min-2_4", "N", K::kCommanded, s.strategy_null[1][3]);
+  c("null_min-inf_1", "N", K::kCommanded, s.strategy_null[2][0]);
+  c("null_min-inf_2", "N", K::kCommanded, s.strategy_null[2][1]);
+  c("null_min-inf_3", "N", K::kCommanded, s.strategy_null[2][2]);
+  c("null_min-inf_4", "N", K::kCommanded, s.strategy_null[2][3]);
+  c("lambda_two-arm", "N", K::kCommanded, s.strategy_lambda[0]);
+  c("lambda_min-2", "N", K::kCommanded, s.strategy_lambda[1]);
+  c("lambda_min-inf", "N", K::kCommanded, s.strategy_lambda[2]);
+  c("strategy", "", K::kDiagnostic, static_cast<double>(s.strategy));
+  c("blend", "", K::kDiagnostic, s.blend);
+  c("fk_residual", "m", K::kDiagnostic, s.fk_residual);
+}
+
+}  // namespace nacelle::machine
