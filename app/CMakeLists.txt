@@ -61,12 +61,16 @@ target_link_libraries(nacelle-sim PRIVATE nacelle::core nacelle::calibration nac
 
 find_package(spdlog REQUIRED)
 
-# nacelle-rt: the real-time control process.
-add_executable(nacelle-rt rt/main.cpp rt/drive_backend.cpp)
-target_include_directories(nacelle-rt PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(nacelle-rt PRIVATE nacelle::rt spdlog::spdlog CLI11::CLI11
-                                         nlohmann_json::nlohmann_json nacelle_warnings)
-foreach(program nacelle-sim nacelle-rt)
+# nacelle-rt: the real-time control process. Its program is a library, so that a program
+# hosting another robot module (the tests' third robot) is that module and one main().
+add_library(nacelle_rt_host STATIC rt/rt_host.cpp rt/drive_backend.cpp)
+target_include_directories(nacelle_rt_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(nacelle_rt_host PUBLIC nacelle::rt
+                                      PRIVATE spdlog::spdlog CLI11::CLI11
+                                              nlohmann_json::nlohmann_json nacelle_warnings)
+add_executable(nacelle-rt rt/main.cpp)
+target_link_libraries(nacelle-rt PRIVATE nacelle_rt_host nacelle_warnings)
+foreach(program nacelle-sim nacelle_rt_host)
   target_compile_definitions(${program} PRIVATE NACELLE_VERSION="${PROJECT_VERSION}")
 endforeach()
 

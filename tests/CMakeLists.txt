@@ -257,6 +257,17 @@ nacelle_console_test(telemetry_model_test ui/telemetry_model_test.cpp)
 # The mechanism view's drawing and the comparison export.
 nacelle_console_test(console_views_test ui/console_views_test.cpp)
 
+# The third robot: a module of its own, in its own folder; its test run by the RT host, moved
+# by nacelle-ctl, plotted by the console, through the real programs (defined here: the console
+# tests' precompiled header is this folder's).
+add_subdirectory(robots/linear_axis)
+nacelle_console_test(linear_axis_test robots/linear_axis/linear_axis_test.cpp)
+target_compile_definitions(linear_axis_test PRIVATE
+  NACELLE_CTL_PATH="$<TARGET_FILE:nacelle-ctl>"
+  NACELLE_LINEAR_AXIS_RT_PATH="$<TARGET_FILE:nacelle-rt-linear-axis>"
+  NACELLE_LINEAR_AXIS_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/robots/linear_axis/linear_axis.yaml")
+add_dependencies(linear_axis_test nacelle-rt-linear-axis nacelle-ctl)
+
 # A newly wired robot's bring-up: Home by reference pose, the direction check, commissioning;
 # on the operators' screens, where a window's place beside the E-STOP is what they see.
 nacelle_console_test(console_bringup_test OPERATOR_SCREENS ui/console_bringup_test.cpp)

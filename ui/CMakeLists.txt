@@ -41,6 +41,7 @@ add_library(nacelle_ui STATIC
   window/console_layout.cpp
   window/archi_layout.cpp
   window/dextar_layout.cpp
+  window/module_layout.cpp
   window/event_log.cpp
   window/console_status_bar.cpp
   window/key_jog.cpp

@@ -39,7 +39,7 @@ struct BadProgram : std::runtime_error {
 };
 
 std::string robotOf(const link::LinkMonitor& rt) {
-  return rt.header().robot == link::RobotKind::kDextar ? "dextar" : "archi";
+  return rt.robotName();
 }
 
 program::Program load(const ProgramOptions& o, const std::string& robot) {

@@ -39,7 +39,7 @@ int printStatus(const GlobalOptions& g) {
   const link::Status s = monitor.status();
   if (g.json_output) {
     json j = statusJson(s);
-    j["robot"] = monitor.header().robot == link::RobotKind::kDextar ? "dextar" : "archi";
+    j["robot"] = monitor.robotName();
     std::cout << jsonText(j) << '\n';
     return 0;
   }
@@ -50,6 +50,10 @@ int printStatus(const GlobalOptions& g) {
         stateLine(s).c_str(), link::motionName(s.motion).data(), s.pose[0], s.pose[1],
         s.assembly_mode, s.epsilon, s.alpha, s.eta[0], s.eta[1], s.fault[0] ? "; fault: " : "",
         s.fault);
+  else if (monitor.header().robot == link::RobotKind::kOther)
+    std::printf("%s (%s), %s at (%.4f, %.4f, %.4f)%s%s\n", stateLine(s).c_str(),
+                link::motionName(s.motion).data(), monitor.robotName().c_str(), s.pose[0],
+                s.pose[1], s.pose[2], s.fault[0] ? "; fault: " : "", s.fault);
   else
     std::printf("%s (%s), strategy %s, pose (%.4f, %.4f, %.4f)%s%s\n", stateLine(s).c_str(),
                 link::motionName(s.motion).data(),
@@ -64,7 +68,15 @@ int printStatus(const GlobalOptions& g) {
   return 0;
 }
 
-json sampleJson(const link::TelemetrySample& s) {
+/// The sample's channels by name (JSON has no NaN: an unknown value is null).
+json channelsJson(const link::TelemetrySample& s, const std::vector<link::ChannelInfo>& table) {
+  json out = json::object();
+  for (std::size_t i = 0; i < table.size(); ++i)
+    out[table[i].name] = std::isfinite(s.channels[i]) ? json(s.channels[i]) : json();
+  return out;
+}
+
+json sampleJson(const link::TelemetrySample& s, const std::vector<link::ChannelInfo>& table) {
   const auto a3 = [](const double* v) { return json{v[0], v[1], v[2]}; };
   const auto a4 = [](const double* v) { return json{v[0], v[1], v[2], v[3]}; };
   json strategies = json::object();
@@ -99,7 +111,8 @@ json sampleJson(const link::TelemetrySample& s) {
           {"eta", {s.eta[0], s.eta[1]}},
           {"q_desired", {s.q_desired[0], s.q_desired[1]}},
           {"joint_error", {s.joint_error[0], s.joint_error[1]}},
-          {"assembly_mode", s.assembly_mode}};
+          {"assembly_mode", s.assembly_mode},
+          {"channels", channelsJson(s, table)}};
 }
 
 /// Reads telemetry like the GUI (60 Hz) for `seconds`; exit 0 only if every sample came and
@@ -152,7 +165,7 @@ int watchTelemetry(const link::LinkMonitor& monitor, const std::string& name, do
       {"wall_rate_hz", count > 1 && wall > 0 ? static_cast<double>(count - 1) / wall : 0.0},
       {"rt_lost", lost},
       {"rt_lag_ms", lost.empty() ? monitor.status().lag_ms : 0.0},
-      {"last", count ? sampleJson(sample) : json()}};
+      {"last", count ? sampleJson(sample, monitor.channels()) : json()}};
   if (json_output)
     std::cout << jsonText(out) << '\n';
   else

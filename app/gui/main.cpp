@@ -2,6 +2,7 @@
 // nacelle: the operator GUI. Starts (or attaches to) a nacelle-rt and shows the machine.
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QElapsedTimer>
 #include <QFile>
 #include <QMessageBox>
 #include <QPalette>
@@ -120,7 +121,8 @@ int main(int argc, char** argv) {
   parser.setApplicationDescription("Nacelle operator console");
   parser.addHelpOption();
   parser.addVersionOption();
-  const QCommandLineOption robot("robot", "Robot: archi or dextar.", "robot", "archi");
+  const QCommandLineOption robot(
+      "robot", "Robot: archi, dextar, or another module's name (with --attach).", "robot", "archi");
   const QCommandLineOption name("name", "nacelle-rt instance name.", "name", "nacelle");
   const QCommandLineOption attach("attach", "Attach to a running nacelle-rt; never start one.");
   const QCommandLineOption config("config", "Robot configuration file.", "file");
@@ -141,8 +143,14 @@ int main(int argc, char** argv) {
   parser.addOptions({robot, name, attach, config, stats, rt_cpu, rt_priority, program_file});
   parser.process(arguments);
   const QString robot_name = parser.value(robot);
-  if (robot_name != "archi" && robot_name != "dextar") {
-    std::fprintf(stderr, "nacelle: --robot: unknown robot '%s' (known: archi, dextar)\n",
+  // Any other robot module runs in a program built on the RT host: its console attaches to it
+  // and lays its plots out from the channels it declares.
+  const bool module = robot_name != "archi" && robot_name != "dextar";
+  if (module && (!parser.isSet(attach) || parser.isSet(config) || parser.isSet(program_file))) {
+    std::fprintf(stderr,
+                 "nacelle: --robot %s: the console starts nacelle-rt for archi and dextar only; "
+                 "another robot module's console attaches to the program that runs it: give "
+                 "--attach (and --name), without --config or --program\n",
                  qPrintable(robot_name));
     return 2;
   }
@@ -162,9 +170,10 @@ int main(int argc, char** argv) {
   nacelle::archi::ArchiModel model;
   nacelle::config::DextarConfig dextar;
   try {
+    // The console reads nothing of a module's configuration.
     if (robot_name == "dextar")
       dextar = nacelle::config::loadDextarConfig(config_path);
-    else
+    else if (!module)
       model = nacelle::config::loadArchiModel(config_path);
   } catch (const nacelle::config::ConfigError& e) {
     std::fprintf(stderr, "nacelle: robot configuration: %s\n", e.what());
@@ -196,8 +205,21 @@ int main(int argc, char** argv) {
   const QString placement = nacelle::gui::keepOffCpu(
       nacelle::gui::rtCpuToAvoid(options.attach_only ? QString() : options.rt_cpu));
   nacelle::ui::RtConnection rt(options);
+  if (module) {
+    rt.start();
+    QElapsedTimer waited;
+    waited.start();
+    while (!rt.connected() && waited.elapsed() < 5000)
+      QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+    if (!rt.connected()) {
+      std::fprintf(stderr, "nacelle: no program runs robot %s as '%s' (waited 5 s)\n",
+                   qPrintable(robot_name), qPrintable(options.name));
+      return 2;
+    }
+  }
   std::unique_ptr<nacelle::ui::MainWindow> window =
-      robot_name == "dextar"
+      module ? std::make_unique<nacelle::ui::MainWindow>(rt, robot_name)
+      : robot_name == "dextar"
           ? std::make_unique<nacelle::ui::MainWindow>(rt, dextar.model, dextar.control.torque_limit,
                                                       nullptr, &dextar.control)
           : std::make_unique<nacelle::ui::MainWindow>(rt, model);
@@ -207,7 +229,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "nacelle: %s\n", qPrintable(placement));
     emit rt.message(placement);
   }
-  rt.start();
+  if (!module) rt.start();
   // SIGTERM (logout, kill), SIGHUP (its terminal closed) and SIGINT (Ctrl-C) do what Quit
   // does once answered: the window closes (no question: no one may be there to answer it), and
   // the nacelle-rt this console started makes a controlled stop and exits. The handler only

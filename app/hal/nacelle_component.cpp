@@ -437,7 +437,8 @@ int build() {
   in->period_ns = static_cast<std::int64_t>(1e9 / rate);
   try {
     AsOwner as_owner;
-    in->segment = std::make_unique<link::SegmentOwner>(instance, module->kind, in->period_ns);
+    in->segment =
+        std::make_unique<link::SegmentOwner>(instance, module->kind, module->name, in->period_ns);
   } catch (const std::exception& e) {
     return fail("name=" + instance + ": ", e.what());
   }
@@ -478,6 +479,8 @@ int build() {
   in->hosted = in->setup->onPins(
       in->segment->segment(), amplifierPins(module->amplifiers, p, velocity_pins),
       startCalibration(module->amplifiers, hardware, velocity_pins, period), period);
+  if (!in->hosted)
+    return fail("robot=", robot_name + " runs on simulated drives only (nacelle-rt), not on pins");
   in->machine = &in->hosted->machine();
   in->machine->setClock(machine_clock);
   in->machine->watchSegmentFile(in->segment->guard());

@@ -331,8 +331,7 @@ int main(int argc, char** argv) {
   const nacelle::link::Status s = monitor->status();
   const bool fifo_sched = (s.rt_flags & nacelle::link::kRtFifo) != 0;
   std::fprintf(stderr, "nacelle-hal: %s runs as /nacelle-%s in HAL (rtapi_app pid %d): %s\n",
-               monitor->header().robot == nacelle::link::RobotKind::kDextar ? "DexTAR" : "ARCHI",
-               name.c_str(), monitor->header().rt_pid,
+               monitor->robotName().c_str(), name.c_str(), monitor->header().rt_pid,
                fifo_sched ? ("real time: SCHED_FIFO " + std::to_string(s.rt_priority) +
                              (s.rt_cpu >= 0 ? ", CPU " + std::to_string(s.rt_cpu) : ""))
                                 .c_str()

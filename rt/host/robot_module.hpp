@@ -47,7 +47,8 @@ class RobotSetup {
   virtual std::string setStart(std::span<const double> numbers) = 0;
   /// The machine on the simulated robot (started where setStart put it).
   virtual std::unique_ptr<HostedMachine> simulate(link::Segment& segment, double period) const = 0;
-  /// The machine on a board's pins (`pins` and `calibration`: one per amplifier).
+  /// The machine on a board's pins (`pins` and `calibration`: one per amplifier); null for a
+  /// robot that runs on simulated drives only.
   virtual std::unique_ptr<HostedMachine> onPins(
       link::Segment& segment, std::span<const drives::AmplifierPins> pins,
       std::span<const drives::AmplifierCalibration> calibration, double period) const = 0;
@@ -71,6 +72,9 @@ struct RobotModule {
   std::unique_ptr<RobotSetup> (*load)(const std::filesystem::path& file);
 };
 
+/// Adds `robot` (a module of a program built on the RT host) to the registry, before the host
+/// looks robots up; a name already registered keeps its module. Not thread-safe: from main().
+void registerRobotModule(const RobotModule& robot);
 /// Every registered robot, in registration order.
 std::span<const RobotModule* const> robotModules() noexcept;
 /// The robot registered as `name`; null if none.

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// The robots nacelle-rt and the `nacelle` HAL component can host: one line each.
-#include <array>
+// The robots nacelle-rt and the `nacelle` HAL component can host: Nacelle's own, one line each,
+// and any a program built on the RT host registers before it runs (a lab's robot, the tests').
+#include <vector>
 
 #include "host/archi_module.hpp"
 #include "host/dextar_module.hpp"
@@ -9,26 +10,33 @@
 namespace nacelle::host {
 namespace {
 
-const std::array<const RobotModule*, 2> kRobots{
-    &kArchiModule,
-    &kDextarModule,
-};
+std::vector<const RobotModule*>& registry() {
+  static std::vector<const RobotModule*> robots{
+      &kArchiModule,
+      &kDextarModule,
+  };
+  return robots;
+}
 
 }  // namespace
 
+void registerRobotModule(const RobotModule& robot) {
+  if (findRobotModule(robot.name) == nullptr) registry().push_back(&robot);
+}
+
 std::span<const RobotModule* const> robotModules() noexcept {
-  return kRobots;
+  return registry();
 }
 
 const RobotModule* findRobotModule(std::string_view name) noexcept {
-  for (const RobotModule* m : kRobots)
+  for (const RobotModule* m : registry())
     if (m->name == name) return m;
   return nullptr;
 }
 
 std::string robotModuleNames(std::string_view separator) {
   std::string out;
-  for (const RobotModule* m : kRobots) {
+  for (const RobotModule* m : registry()) {
     if (!out.empty()) out += separator;
     out += m->name;
   }

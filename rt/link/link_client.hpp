@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <cstring>
 #include <optional>
 #include <string>
 #include <vector>
@@ -63,6 +64,13 @@ class LinkMonitor {
     return EventReader(client_.segment().events, from_now);
   }
   const SegmentHeader& header() const { return client_.segment().header; }
+  /// The robot's name as --robot takes it ("archi"), printable whatever the header holds.
+  std::string robotName() const {
+    char name[kRobotNameSize];
+    std::memcpy(name, header().robot_name, sizeof name);
+    terminateText(name);
+    return name;
+  }
   /// The channels the machine declared (empty until it has): what TelemetrySample::channels
   /// hold, by index.
   std::vector<ChannelInfo> channels() const { return readChannels(client_.segment().channels); }

@@ -16,7 +16,7 @@
 namespace nacelle::link {
 
 inline constexpr std::uint64_t kMagic = 0x314c4c4543414e;  // "NACELL1"
-inline constexpr std::uint32_t kAbiVersion = 16;
+inline constexpr std::uint32_t kAbiVersion = 17;
 
 inline constexpr std::uint32_t kClientSlots = 8;
 inline constexpr std::uint32_t kCommandSlots = 32;      ///< per client
@@ -27,7 +27,10 @@ inline constexpr std::uint32_t kTextSize = 240;
 /// Harmonics of an identification excitation per coordinate (Command::series).
 inline constexpr std::int32_t kMaxExcitationHarmonics = 8;
 
-enum class RobotKind : std::uint32_t { kArchi = 1, kDextar = 2 };
+/// The robots clients know by kind; any other robot module is kOther, known by its name alone
+/// (SegmentHeader::robot_name), with its telemetry's channels.
+enum class RobotKind : std::uint32_t { kArchi = 1, kDextar = 2, kOther = 3 };
+inline constexpr std::size_t kRobotNameSize = 16;
 
 enum class MachineState : std::uint32_t {
   kDisabled = 0,  ///< drives off
@@ -302,6 +305,7 @@ struct SegmentHeader {
   std::uint32_t abi_version = 0;
   std::uint32_t layout_size = 0;
   RobotKind robot{};
+  char robot_name[kRobotNameSize] = {};  ///< as --robot takes it ("archi")
   /// nacelle-hal's pid when the machine runs in LinuxCNC's HAL (0: a standalone nacelle-rt):
   /// the machine stops when its host dies, and the next nacelle-hal knows the HAL is left over.
   std::int32_t host_pid = 0;

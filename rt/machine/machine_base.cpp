@@ -40,10 +40,13 @@ MachineBase::MachineBase(link::Segment& segment, double period, double watchdog_
               segment.header.abi_version,
               segment.header.layout_size,
               segment.header.robot,
+              {},
               segment.header.host_pid,
               segment.header.period_ns,
               segment.header.rt_pid,
-              segment.header.telemetry_slots} {}
+              segment.header.telemetry_slots} {
+  std::memcpy(header_.robot_name, segment.header.robot_name, sizeof header_.robot_name);
+}
 
 void MachineBase::checkHeader() {
   link::SegmentHeader& h = segment_.header;
@@ -51,8 +54,10 @@ void MachineBase::checkHeader() {
       h.abi_version == header_.abi_version && h.layout_size == header_.layout_size &&
       h.robot == header_.robot && h.host_pid == header_.host_pid &&
       h.period_ns == header_.period_ns && h.rt_pid == header_.rt_pid &&
-      h.telemetry_slots == header_.telemetry_slots)
+      h.telemetry_slots == header_.telemetry_slots &&
+      std::memcmp(h.robot_name, header_.robot_name, sizeof h.robot_name) == 0)
     return;
+  std::memcpy(h.robot_name, header_.robot_name, sizeof h.robot_name);
   h.abi_version = header_.abi_version;
   h.layout_size = header_.layout_size;
   h.robot = header_.robot;

@@ -494,6 +494,7 @@ class MachineBase {
     std::uint64_t magic;
     std::uint32_t abi_version, layout_size;
     link::RobotKind robot;
+    char robot_name[link::kRobotNameSize];
     std::int32_t host_pid;
     std::int64_t period_ns;
     std::int32_t rt_pid;

@@ -77,12 +77,14 @@ inline std::string readFile(const std::string& path) {
 
 class RtProcess {
  public:
-  explicit RtProcess(std::string name, std::vector<std::string> extra = {})
+  /// `program`: nacelle-rt, or a program built on its host with another robot registered.
+  explicit RtProcess(std::string name, std::vector<std::string> extra = {},
+                     const std::string& program = NACELLE_RT_PATH)
       : name_(std::move(name)), log_(::testing::TempDir() + name_ + ".log") {
     // It follows the test's life: a test process that crashes leaves no nacelle-rt behind.
     std::vector<std::string> args = {"--name", name_, "--parent-pid", std::to_string(::getpid())};
     args.insert(args.end(), extra.begin(), extra.end());
-    pid_ = spawn(NACELLE_RT_PATH, args, log_);
+    pid_ = spawn(program, args, log_);
   }
 
   /// Waits until a client can attach; false if the process died or took over 5 s.

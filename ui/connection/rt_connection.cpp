@@ -102,16 +102,19 @@ void RtConnection::restart() {
 bool RtConnection::tryAttach() {
   try {
     auto client = std::make_unique<link::LinkClient>(options_.name.toStdString());
-    // A console for one robot cannot run the other: its drawing, plots and commands would all
+    // A console for one robot cannot run another: its drawing, plots and commands would all
     // misread the telemetry.
-    const bool dextar = client->header().robot == link::RobotKind::kDextar;
-    if (dextar != (options_.robot == "dextar")) {
+    const QString runs = QString::fromStdString(client->robotName());
+    const QString wanted = options_.robot.isEmpty() ? QString("archi") : options_.robot;
+    if (runs != wanted) {
+      // As people write them; a module's name is its title.
+      const auto title = [](const QString& robot) {
+        return robot == "archi" ? QString("ARCHI") : robot == "dextar" ? QString("DexTAR") : robot;
+      };
       if (attach_attempts_ == 0 || attach_attempts_ % 50 == 0)
         emit message(QString("nacelle-rt '%1' runs %2, this console is for %3: start it with "
                              "--robot %4 (or use another --name)")
-                         .arg(options_.name, dextar ? "DexTAR" : "ARCHI",
-                              options_.robot == "dextar" ? "DexTAR" : "ARCHI",
-                              dextar ? "dextar" : "archi"));
+                         .arg(options_.name, title(runs), title(wanted), runs));
       resetClient();
       return false;
     }

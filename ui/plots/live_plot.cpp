@@ -773,6 +773,10 @@ void LivePlot::clear() {
   for (int i = 0; i < plot_->graphCount(); ++i) plot_->graph(i)->data()->clear();
 }
 
+QString LivePlot::channelName(int channel) const {
+  return plot_->graph(channel)->name();
+}
+
 int LivePlot::pointCount(int channel) const {
   return plot_->graph(channel)->dataCount();
 }

@@ -94,6 +94,9 @@ class LivePlot : public QWidget {
   /// Forgets every sample (a new nacelle-rt: its clock starts again at 0).
   void clear();
 
+  int channelCount() const { return static_cast<int>(envelopes_.size()); }
+  /// The channel's name as its legend shows it.
+  QString channelName(int channel) const;
   /// Points held in the channel's graph: what is drawn (at most 2 per pixel column).
   int pointCount(int channel) const;
   /// Samples the channel's columns hold over the window.

@@ -5,6 +5,7 @@
 // it out in the main window; the window adds what both share (events, status bar, menus).
 
 #include <QColor>
+#include <QString>
 
 #include "control/five_bar_controller.hpp"
 #include "robots/archi/archi_model.hpp"
@@ -64,6 +65,11 @@ ConsoleParts layOutArchiConsole(QMainWindow& window, RtConnection& rt, Telemetry
 ConsoleParts layOutDextarConsole(QMainWindow& window, RtConnection& rt, TelemetryModel& telemetry,
                                  const five_bar::FiveBarModel& model, double torque_limit,
                                  const control::FiveBarControlSettings* control);
+
+/// Any other robot module's: the machine panel and its channels plotted by name, laid out from
+/// the channel table `telemetry` has read (its nacelle-rt must be connected first).
+ConsoleParts layOutModuleConsole(QMainWindow& window, RtConnection& rt, TelemetryModel& telemetry,
+                                 const QString& title);
 
 /// The plots stacked in a vertical splitter, in a dock on the right; one time title under them.
 QDockWidget* addPlotsDock(QMainWindow& window, const TelemetryPlots& plots);

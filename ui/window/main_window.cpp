@@ -70,6 +70,13 @@ MainWindow::MainWindow(RtConnection& rt, const five_bar::FiveBarModel& model, do
   buildShell();
 }
 
+MainWindow::MainWindow(RtConnection& rt, const QString& robot, QWidget* parent)
+    : QMainWindow(parent), rt_(rt), telemetry_(new TelemetryModel(rt, this)), module_(robot) {
+  setWindowTitle(QString("Nacelle — %1 (%2)").arg(robot, rt.options().name));
+  parts_ = layOutModuleConsole(*this, rt_, *telemetry_, robot);
+  buildShell();
+}
+
 bool MainWindow::drivesOn() const {
   const link::MachineState state = rt_.status().state;
   return rt_.connected() && state != link::MachineState::kDisabled &&
@@ -142,6 +149,7 @@ void MainWindow::closeWithoutAsking() {
 void MainWindow::stopJogWhenHidden(QDockWidget* jog_dock) {
   // A tab over the Jog panel leaves it "visible" to Qt: the dock says when it goes out of
   // sight, and a jog never runs from a panel the operator cannot see.
+  if (jog_dock == nullptr) return;  // a robot module's console has no jog panel
   connect(jog_dock, &QDockWidget::visibilityChanged, parts_.jog, [this](bool visible) {
     if (!visible) parts_.jog->stopJog();
   });
@@ -208,8 +216,9 @@ void MainWindow::buildShell() {
   restart_action_->setObjectName("restartAction");
   machine->addSeparator();
   // A newly wired robot's bring-up (README, "Running a real robot"), in its order.
-  machine->addAction("Direction check…", this, &MainWindow::openDirectionCheck)
-      ->setObjectName("directionCheckAction");
+  if (module_.isEmpty())  // the check knows ARCHI's drives and DexTAR's motors
+    machine->addAction("Direction check…", this, &MainWindow::openDirectionCheck)
+        ->setObjectName("directionCheckAction");
   QAction* commissioning = parts_.machine->commissioningAction();
   commissioning->setObjectName("commissioningAction");
   machine->addAction(commissioning);
@@ -257,7 +266,7 @@ void MainWindow::buildShell() {
     emit frameDrawn();
   });
   frame_->start();
-  new KeyJog(parts_.jog, !dextar_, this);  // Ctrl + arrows, wherever the keyboard is
+  if (parts_.jog) new KeyJog(parts_.jog, !dextar_, this);  // Ctrl + arrows, from anywhere
 
   QSettings settings("Nacelle", "nacelle");
   // A layout saved on a larger screen is not forced onto a smaller one (it squeezed the plots
@@ -370,7 +379,11 @@ QString MainWindow::aboutText() const {
              "<br>Licence GPL-3.0-or-later: you may change and "
              "redistribute it under its terms (see LICENSE). There is NO WARRANTY, to the "
              "extent permitted by law. Plots: QCustomPlot (GPL-3.0-or-later).")
-      .arg(NACELLE_VERSION, dextar_ ? "DexTAR" : "ARCHI", qVersion(), QT_VERSION_STR)
+      .arg(NACELLE_VERSION,
+           !module_.isEmpty() ? module_
+           : dextar_          ? "DexTAR"
+                              : "ARCHI",
+           qVersion(), QT_VERSION_STR)
       .arg(link::kAbiVersion)
       .arg(rt_.connected() ? QString("pid %1, %2 Hz, same ABI").arg(rt_.rtPid()).arg(rt_.rate())
                            : QString("not connected"));
@@ -511,7 +524,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
     askQuit();
     return;
   }
-  parts_.jog->stopJog();
+  if (parts_.jog) parts_.jog->stopJog();
   if (recorder().recording()) stopRecording();
   QSettings settings("Nacelle", "nacelle");
   settings.setValue("geometry", saveGeometry());
@@ -530,7 +543,8 @@ void MainWindow::appendEvent(const QString& line) {
 }
 
 QString MainWindow::layoutKey() const {
-  return dextar_ ? "layout-dextar" : "layout";  // the two robots have different docks
+  if (!module_.isEmpty()) return "layout-" + module_;
+  return dextar_ ? "layout-dextar" : "layout";  // the robots have different docks
 }
 
 void MainWindow::onConnection(bool connected) {
@@ -545,7 +559,7 @@ void MainWindow::onConnection(bool connected) {
     event_reader_.emplace(rt_.client()->events(true));
   } else {
     event_reader_.reset();  // the segment is going away (a recording was stopped by the model)
-    parts_.jog->stopJog();
+    if (parts_.jog) parts_.jog->stopJog();
   }
 }
 

@@ -54,6 +54,9 @@ class MainWindow : public QMainWindow {
   /// With `control` (the identified model), a Program tab that previews DexTAR programs.
   MainWindow(RtConnection& rt, const five_bar::FiveBarModel& model, double torque_limit,
              QWidget* parent = nullptr, const control::FiveBarControlSettings* control = nullptr);
+  /// Any other robot module's console (its name, as --robot takes it): laid out from the
+  /// channels its nacelle-rt declares, so `rt` must be connected first.
+  MainWindow(RtConnection& rt, const QString& robot, QWidget* parent = nullptr);
   ~MainWindow() override;
 
   MachinePanel* machinePanel() const { return parts_.machine; }
@@ -136,6 +139,7 @@ class MainWindow : public QMainWindow {
   RtConnection& rt_;
   TelemetryModel* telemetry_;  ///< made before the layout, which feeds from it
   bool dextar_ = false;
+  QString module_;  ///< a robot module's name; empty for ARCHI's and DexTAR's consoles
   ConsoleParts parts_;
   EventLog* event_log_ = nullptr;
   QLabel* connection_;

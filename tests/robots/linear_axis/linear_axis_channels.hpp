@@ -1,0 +1,23 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// The linear axis's telemetry channels (rt/machine/telemetry_channels.hpp): a new one is a line.
+
+#include "link/link_layout.hpp"
+
+namespace nacelle::linear_axis {
+
+struct AxisSample {
+  double position = 0.0, velocity = 0.0, desired = 0.0, error = 0.0, force = 0.0;
+};
+
+template <class Sink>
+void linearAxisChannels(Sink& c, const AxisSample& s) {
+  using K = link::ChannelKind;
+  c("position", "m", K::kMeasured, s.position);
+  c("velocity", "m/s", K::kMeasured, s.velocity);
+  c("desired_position", "m", K::kDesired, s.desired);
+  c("error", "m", K::kEstimated, s.error);
+  c("force", "N", K::kCommanded, s.force);
+}
+
+}  // namespace nacelle::linear_axis

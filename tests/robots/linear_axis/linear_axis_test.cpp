@@ -1,0 +1,89 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// The third robot proves that a robot is a module: the linear axis, written in this folder
+// alone and registered by one line, runs in the RT host, nacelle-ctl moves it and the console
+// plots its channels by name, none of them knowing it.
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <algorithm>
+#include <chrono>
+
+#include "connection/rt_connection.hpp"
+#include "integration/ctl_run.hpp"
+#include "integration/rt_process.hpp"
+#include "plots/live_plot.hpp"
+#include "support/qt_wait.hpp"
+#include "window/main_window.hpp"
+
+namespace nacelle::ui {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::ctl;
+
+/// The console's plot holding a line of that name; null if none.
+LivePlot* plotWith(const MainWindow& window, const QString& line, int& index) {
+  for (LivePlot* p : window.plots())
+    for (int i = 0; i < p->channelCount(); ++i)
+      if (p->channelName(i) == line) {
+        index = i;
+        return p;
+      }
+  return nullptr;
+}
+
+TEST(ThirdRobot, ALinearAxisModuleRunsInTheRtHostMovesByNacelleCtlAndIsPlottedByName) {
+  testing::RtProcess rt(testing::uniqueName("linear-axis"),
+                        {"--robot", "linear-axis", "--config", NACELLE_LINEAR_AXIS_CONFIG},
+                        NACELLE_LINEAR_AXIS_RT_PATH);
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  const link::LinkMonitor monitor(rt.name());
+  EXPECT_EQ(monitor.robotName(), "linear-axis");
+  EXPECT_EQ(monitor.header().robot, link::RobotKind::kOther);
+
+  RtConnection::Options options;
+  options.name = QString::fromStdString(rt.name());
+  options.robot = "linear-axis";
+  options.attach_only = true;
+  RtConnection connection(options);
+  connection.start();
+  ASSERT_TRUE(waitFor([&] { return connection.connected(); }, 3s));
+  MainWindow window(connection, "linear-axis");
+  window.show();
+
+  std::string err, out;
+  ASSERT_EQ(ctl({"--name", rt.name(), "enable"}, &err), 0) << err;
+  ASSERT_EQ(ctl({"--name", rt.name(), "move", "--pose", "0.1,0", "--duration", "1"}, &err), 0)
+      << err << rt.log();
+  EXPECT_NEAR(monitor.status().pose[0], 0.1, 1e-3) << "where nacelle-ctl sent it";
+  EXPECT_EQ(ctl({"--name", rt.name(), "move", "--pose", "0.5,0", "--duration", "1"}, &err), 1)
+      << "beyond its stroke: refused by its own machine";
+  EXPECT_NE(err.find("outside the stroke"), std::string::npos) << err;
+  ASSERT_EQ(ctl({"--name", rt.name(), "--json", "status"}, &err, &out), 0) << err;
+  EXPECT_NE(out.find("\"robot\":\"linear-axis\""), std::string::npos) << out;
+
+  // The samples of the move are still in the ring (8 s at 1 kHz): the console draws them.
+  waitFor([] { return false; }, 400ms);
+  int position = -1, force = -1;
+  const LivePlot* metres = plotWith(window, "position", position);
+  const LivePlot* newtons = plotWith(window, "force", force);
+  ASSERT_NE(metres, nullptr) << "a plot of the channels in m, one line named position";
+  ASSERT_NE(newtons, nullptr);
+  EXPECT_NE(metres, newtons) << "one plot per unit";
+  int desired = -1;
+  EXPECT_EQ(plotWith(window, "desired_position", desired), metres);
+  EXPECT_GT(metres->sampleCount(position), 1000u);
+  double top = -1.0;
+  for (const ColumnEnvelope::Column& c : metres->envelope(position).columns())
+    top = std::max(top, c.max);
+  EXPECT_NEAR(top, 0.1, 2e-3) << "the carriage's position, as the channel says it";
+  double push = 0.0;
+  for (const ColumnEnvelope::Column& c : newtons->envelope(force).columns())
+    push = std::max(push, c.max);
+  EXPECT_GT(push, 0.5) << "it took force to move the carriage";
+  EXPECT_TRUE(metres->note().isEmpty()) << metres->note().toStdString();
+  window.closeWithoutAsking();
+}
+
+}  // namespace
+}  // namespace nacelle::ui
