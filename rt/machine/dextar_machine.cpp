@@ -716,8 +716,9 @@ void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
       alpha * ((out.estimate_velocity - previous_velocity_) / period() - acceleration_estimate_);
   previous_velocity_ = out.estimate_velocity;
 
+  // Every field DexTAR has is written below each cycle, and the rest (ARCHI's) stay at the zero
+  // they were made with: the 1.5 kB sample is not cleared again every cycle.
   link::TelemetrySample& s = sample_;
-  s = link::TelemetrySample{};
   fillTelemetry(s, timing);
   for (int i = 0; i < 2; ++i) {
     s.q[i] = readout.position[i];
