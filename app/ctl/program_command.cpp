@@ -12,8 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/program_execution.hpp"
 #include "common/program_report.hpp"
-#include "common/program_step_command.hpp"
 #include "config/archi_config.hpp"
 #include "config/dextar_config.hpp"
 #include "config/program_file.hpp"
@@ -164,51 +164,125 @@ int checkProgram(const std::string& name, const ProgramOptions& o, bool json_out
   }
 }
 
-int runProgram(const std::string& name, const ProgramOptions& o, bool json_output) {
-  link::LinkClient client(name);
-  const std::string robot = robotOf(client);
-  program::Program p;
-  // Each move's predicted peak for the strategy it runs with (DexTAR: its torque), by step and
-  // pass, for the measured one beside it.
+/// Each move's predicted peak for the strategy it runs with (DexTAR: its torque), by step and
+/// pass, for the measured one beside it; throws BadProgram, or says why the preview refuses it
+/// in `problem`.
+std::map<std::pair<int, int>, double> predictedPeaks(const program::Program& p,
+                                                     const std::string& robot,
+                                                     const link::Status& status,
+                                                     const ProgramOptions& o,
+                                                     std::string& problem) {
   std::map<std::pair<int, int>, double> predicted;
-  try {
-    p = load(o, robot);
-    std::string problem;
-    if (robot == "archi") {
-      const program::ProgramPreview v = preview(p, client.status(), o);
-      problem = v.problem;
-      for (const program::StepPreview& s : v.steps)
-        predicted[{s.step, s.pass}] = s.load[static_cast<std::size_t>(s.runs_with)].peak_force;
-    } else {
-      const program::DextarProgramPreview v = dextarPreview(p, client.status(), o);
-      problem = v.problem;
-      for (const program::DextarStepPreview& s : v.steps)
-        predicted[{s.step, s.pass}] = s.peak_torque;
-    }
-    if (!problem.empty()) {
-      std::fprintf(stderr, "nacelle-ctl: program refused before it ran: %s\n", problem.c_str());
-      return 1;
-    }
-  } catch (const BadProgram& e) {
-    std::fprintf(stderr, "nacelle-ctl: %s\n", e.what());
-    return 2;
+  if (robot == "archi") {
+    const program::ProgramPreview v = preview(p, status, o);
+    problem = v.problem;
+    for (const program::StepPreview& s : v.steps)
+      predicted[{s.step, s.pass}] = s.load[static_cast<std::size_t>(s.runs_with)].peak_force;
+  } else {
+    const program::DextarProgramPreview v = dextarPreview(p, status, o);
+    problem = v.problem;
+    for (const program::DextarStepPreview& s : v.steps) predicted[{s.step, s.pass}] = s.peak_torque;
   }
-  const auto started = std::chrono::steady_clock::now();
-  int done = 0;
-  const int total = static_cast<int>(p.steps.size()) * p.repeat;
-  const bool dextar = robot == "dextar";
-  const char* unit = robot == "archi" ? "N" : "N*m";
-  json measured_steps = json::array();
-  const auto finish = [&](const char* result, const std::string& why) {
-    const link::Status s = client.status();
-    if (json_output)
+  return predicted;
+}
+
+/// One run of a program through nacelle-ctl: the cursor over its steps, the figures measured,
+/// and the report at its end.
+class ProgramRun {
+ public:
+  ProgramRun(link::LinkClient& client, const program::Program& program, const std::string& robot,
+             std::map<std::pair<int, int>, double> predicted, bool json_output)
+      : client_(client),
+        program_(program),
+        cursor_(program),
+        dextar_(robot == "dextar"),
+        unit_(robot == "archi" ? "N" : "N*m"),
+        predicted_(std::move(predicted)),
+        json_output_(json_output),
+        started_(std::chrono::steady_clock::now()) {}
+
+  /// Every step of every pass; the exit status (0 done, 1 refused, stopped or lost).
+  int run() {
+    while (!cursor_.finished()) {
+      const std::string step = where();
+      const std::string why = runStep();
+      if (!why.empty()) return finish(result_, step + ": " + why);
+      cursor_.advance();
+      if (!json_output_)
+        std::fprintf(stderr, "nacelle-ctl: %s done (%d of %d)\n", step.c_str(), cursor_.done(),
+                     cursor_.total());
+    }
+    return finish("done", "");
+  }
+
+ private:
+  /// "step 2 (dwell)", "step 1 (move) of pass 2".
+  std::string where() const {
+    return "step " + std::to_string(cursor_.index() + 1) + " (" +
+           program::stepName(cursor_.step().kind) + ")" +
+           (program_.repeat > 1 ? " of pass " + std::to_string(cursor_.pass()) : "");
+  }
+
+  /// The current step, run to its end: why it did not end well (result_ says how), or "".
+  std::string runStep() {
+    const program::Step& step = cursor_.step();
+    const std::optional<link::Command> c = common::stepCommand(step);
+    if (!c) return dwell(step.duration);
+    link::TelemetryReader reader = client_.telemetry(true);
+    const link::Reply r = sendAndWait(client_, *c);
+    result_ = "refused";
+    if (r.status != link::ReplyStatus::kAccepted) return r.text;
+    if (step.kind == program::StepKind::kStrategy) return {};  // accepted is done
+    StepPeak peak;
+    const std::uint32_t result = waitMotion(client_, r.command_id, reader, dextar_, peak);
+    report(peak);
+    result_ = result == link::MotionResult::kRunning ? "lost" : "stopped";
+    return common::motionEndProblem(result, client_.status());
+  }
+
+  /// Holding: the program goes on only while the robot holds, enabled.
+  std::string dwell(double duration) {
+    result_ = "stopped";
+    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(duration);
+    while (std::chrono::steady_clock::now() < end) {
+      client_.heartbeat();
+      if (std::string problem = common::dwellProblem(client_.status()); !problem.empty())
+        return problem;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return {};
+  }
+
+  /// A move's measured peak beside the preview's (a repeated pass the preview lists once when
+  /// it is the same as the first).
+  void report(const StepPeak& peak) {
+    const int step = cursor_.index() + 1, pass = cursor_.pass();
+    auto it = predicted_.find({step, pass});
+    if (it == predicted_.end()) it = predicted_.find({step, 1});
+    json m = {
+        {"step", step},      {"pass", pass},  {"kind", program::stepName(cursor_.step().kind)},
+        {"peak", peak.peak}, {"unit", unit_}, {"complete", peak.complete}};
+    if (it != predicted_.end()) m["predicted_peak"] = it->second;
+    measured_.push_back(m);
+    if (!json_output_)
+      std::fprintf(stderr, "nacelle-ctl: %s: peak %.2f %s%s%s\n", where().c_str(), peak.peak, unit_,
+                   it != predicted_.end()
+                       ? (", predicted " + std::to_string(it->second).substr(0, 6)).c_str()
+                       : "",
+                   peak.complete ? "" : " (telemetry overran: a lower bound)");
+  }
+
+  int finish(const char* result, const std::string& why) {
+    const link::Status s = client_.status();
+    const int done = cursor_.done(), total = cursor_.total();
+    if (json_output_)
       std::cout << jsonText(json{{"result", result},
                                  {"steps_done", done},
                                  {"steps", total},
-                                 {"measured", measured_steps},
+                                 {"measured", measured_},
                                  {"why", why},
                                  {"seconds", std::chrono::duration<double>(
-                                                 std::chrono::steady_clock::now() - started)
+                                                 std::chrono::steady_clock::now() - started_)
                                                  .count()},
                                  {"pose", {s.pose[0], s.pose[1], s.pose[2]}}})
                 << '\n';
@@ -219,76 +293,38 @@ int runProgram(const std::string& name, const ProgramOptions& o, bool json_outpu
       std::fprintf(stderr, "nacelle-ctl: program %s after %d of %d steps: %s\n", result, done,
                    total, why.c_str());
     return why.empty() ? 0 : 1;
-  };
-  for (int pass = 1; pass <= p.repeat; ++pass) {
-    for (std::size_t k = 0; k < p.steps.size(); ++k) {
-      const program::Step& step = p.steps[k];
-      const std::string where = "step " + std::to_string(k + 1) + " (" +
-                                program::stepName(step.kind) + ")" +
-                                (p.repeat > 1 ? " of pass " + std::to_string(pass) : "");
-      const std::optional<link::Command> c = common::stepCommand(step);
-      switch (step.kind) {
-        case StepKind::kMove:
-        case StepKind::kCrossing: {
-          link::TelemetryReader reader = client.telemetry(true);
-          const link::Reply r = sendAndWait(client, *c);
-          if (r.status != link::ReplyStatus::kAccepted)
-            return finish("refused", where + ": " + r.text);
-          StepPeak peak;
-          const std::uint32_t result = waitMotion(client, r.command_id, reader, dextar, peak);
-          // The preview lists a repeated pass once when it is the same as the first.
-          auto it = predicted.find({static_cast<int>(k) + 1, pass});
-          if (it == predicted.end()) it = predicted.find({static_cast<int>(k) + 1, 1});
-          json m = {{"step", k + 1},     {"pass", pass}, {"kind", program::stepName(step.kind)},
-                    {"peak", peak.peak}, {"unit", unit}, {"complete", peak.complete}};
-          if (it != predicted.end()) m["predicted_peak"] = it->second;
-          measured_steps.push_back(m);
-          if (!json_output)
-            std::fprintf(stderr, "nacelle-ctl: %s: peak %.2f %s%s%s\n", where.c_str(), peak.peak,
-                         unit,
-                         it != predicted.end()
-                             ? (", predicted " + std::to_string(it->second).substr(0, 6)).c_str()
-                             : "",
-                         peak.complete ? "" : " (telemetry overran: a lower bound)");
-          if (result != link::MotionResult::kDone) {
-            const link::Status s = client.status();
-            const bool lost = result == link::MotionResult::kRunning;
-            return finish(lost ? "lost" : "stopped",
-                          where + (lost ? ": lost nacelle-rt, its record of the motion or this "
-                                          "client's slot"
-                                   : result == link::MotionResult::kStopped
-                                       ? ": the motion was stopped"
-                                       : std::string(": fault: ") + s.fault));
-          }
-          break;
-        }
-        case StepKind::kDwell: {
-          // Holding: the program goes on only while the robot holds, enabled.
-          const auto end =
-              std::chrono::steady_clock::now() + std::chrono::duration<double>(step.duration);
-          while (std::chrono::steady_clock::now() < end) {
-            client.heartbeat();
-            const link::Status s = client.status();
-            if (s.state != link::MachineState::kEnabled)
-              return finish("stopped", where + ": the robot left hold (" +
-                                           std::string(link::stateName(s.state)) + ")");
-            std::this_thread::sleep_for(std::chrono::milliseconds(20));
-          }
-          break;
-        }
-        case StepKind::kStrategy: {
-          const link::Reply r = sendAndWait(client, *c);
-          if (r.status != link::ReplyStatus::kAccepted)
-            return finish("refused", where + ": " + r.text);
-          break;
-        }
-      }
-      ++done;
-      if (!json_output)
-        std::fprintf(stderr, "nacelle-ctl: %s done (%d of %d)\n", where.c_str(), done, total);
-    }
   }
-  return finish("done", "");
+
+  link::LinkClient& client_;
+  const program::Program& program_;
+  common::ProgramCursor cursor_;
+  bool dextar_;
+  const char* unit_;
+  std::map<std::pair<int, int>, double> predicted_;
+  bool json_output_;
+  std::chrono::steady_clock::time_point started_;
+  json measured_ = json::array();
+  const char* result_ = "stopped";  ///< how the step that ended the run ended
+};
+
+int runProgram(const std::string& name, const ProgramOptions& o, bool json_output) {
+  link::LinkClient client(name);
+  const std::string robot = robotOf(client);
+  program::Program p;
+  std::map<std::pair<int, int>, double> predicted;
+  try {
+    p = load(o, robot);
+    std::string problem;
+    predicted = predictedPeaks(p, robot, client.status(), o, problem);
+    if (!problem.empty()) {
+      std::fprintf(stderr, "nacelle-ctl: program refused before it ran: %s\n", problem.c_str());
+      return 1;
+    }
+  } catch (const BadProgram& e) {
+    std::fprintf(stderr, "nacelle-ctl: %s\n", e.what());
+    return 2;
+  }
+  return ProgramRun(client, p, robot, std::move(predicted), json_output).run();
 }
 
 }  // namespace

@@ -1,9 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "model/program_runner.hpp"
 
-#include "common/program_step_command.hpp"
 #include "connection/rt_connection.hpp"
-#include "link/link_names.hpp"
 
 namespace nacelle::ui {
 
@@ -18,8 +16,9 @@ ProgramRunner::ProgramRunner(RtConnection& rt, QObject* parent) : QObject(parent
 
 QString ProgramRunner::where() const {
   const int total = static_cast<int>(program_.steps.size());
-  QString text = QString("step %1 of %2").arg(index_ + 1).arg(total);
-  if (program_.repeat > 1) text += QString(", pass %1 of %2").arg(pass_).arg(program_.repeat);
+  QString text = QString("step %1 of %2").arg(cursor_->index() + 1).arg(total);
+  if (program_.repeat > 1)
+    text += QString(", pass %1 of %2").arg(cursor_->pass()).arg(program_.repeat);
   return text;
 }
 
@@ -36,18 +35,17 @@ bool ProgramRunner::start(const program::Program& program) {
     message_ = "nothing to run: the program has no steps";
     return false;
   }
-  index_ = 0;
-  pass_ = 1;
+  cursor_.emplace(program_);
   running_ = true;
   step_once_ = false;
   program_clock_.start();
   setState(State::kRunning);
-  emit stepChanged(index_);
+  emit stepChanged(cursor_->index());
   return sendStep();
 }
 
 bool ProgramRunner::sendStep() {
-  const program::Step& s = program_.steps[static_cast<std::size_t>(index_)];
+  const program::Step& s = programStep();
   motion_id_ = 0;
   message_ = QString("%1 (%2)").arg(where(), program::stepName(s.kind));
   const std::optional<link::Command> c = common::stepCommand(s);
@@ -77,21 +75,16 @@ bool ProgramRunner::sendStep() {
 void ProgramRunner::next() {
   motion_id_ = 0;
   dwell_done_ms_ = 0;
-  ++index_;
-  if (index_ >= static_cast<int>(program_.steps.size())) {
-    index_ = 0;
-    ++pass_;
-    if (pass_ > program_.repeat) {
-      running_ = false;
-      message_ = QString("done: %1 steps in %2 s")
-                     .arg(program_.steps.size() * static_cast<std::size_t>(program_.repeat))
-                     .arg(static_cast<double>(program_clock_.elapsed()) / 1000.0, 0, 'f', 1);
-      setState(State::kDone);
-      emit stepChanged(-1);
-      return;
-    }
+  if (!cursor_->advance()) {
+    running_ = false;
+    message_ = QString("done: %1 steps in %2 s")
+                   .arg(cursor_->total())
+                   .arg(static_cast<double>(program_clock_.elapsed()) / 1000.0, 0, 'f', 1);
+    setState(State::kDone);
+    emit stepChanged(-1);
+    return;
   }
-  emit stepChanged(index_);
+  emit stepChanged(cursor_->index());
   if (step_once_) {
     step_once_ = false;
     message_ = QString("paused before %1").arg(where());
@@ -113,7 +106,7 @@ void ProgramRunner::fail(const QString& why) {
 void ProgramRunner::onStatus() {
   if (!running_) return;
   const link::Status& s = rt_.status();
-  const program::Step& step = program_.steps[static_cast<std::size_t>(index_)];
+  const program::Step& step = programStep();
   if (state_ == State::kPausing) {
     // The stop on the path ends in hold: paused at this step.
     if (s.state == link::MachineState::kEnabled) {
@@ -126,9 +119,8 @@ void ProgramRunner::onStatus() {
   }
   if (state_ != State::kRunning) return;
   if (step.kind == StepKind::kDwell) {
-    if (s.state != link::MachineState::kEnabled) {
-      fail(QString("the robot left hold during the dwell (%1)")
-               .arg(link::stateName(s.state).data()));
+    if (const std::string problem = common::dwellProblem(s); !problem.empty()) {
+      fail(QString::fromStdString(problem));
       return;
     }
     if (dwell_done_ms_ + dwell_.elapsed() >= static_cast<qint64>(1000.0 * step.duration)) next();
@@ -136,19 +128,15 @@ void ProgramRunner::onStatus() {
   }
   const std::uint32_t ended = rt_.motionEnded(motion_id_);
   if (ended == link::MotionResult::kRunning) return;
-  if (ended == link::MotionResult::kDone) {
+  if (const std::string problem = common::motionEndProblem(ended, s); !problem.empty())
+    fail(QString::fromStdString(problem));
+  else
     next();
-  } else {
-    fail(ended == link::MotionResult::kFaulted
-             ? QString("fault: %1").arg(s.fault)
-             : QString("the motion was stopped (%1)").arg(link::stateName(s.state).data()));
-  }
 }
 
 void ProgramRunner::pause() {
   if (state_ != State::kRunning) return;
-  const program::Step& step = program_.steps[static_cast<std::size_t>(index_)];
-  if (step.kind == StepKind::kDwell) {
+  if (programStep().kind == StepKind::kDwell) {
     dwell_done_ms_ += dwell_.elapsed();
     message_ = QString("paused at %1").arg(where());
     setState(State::kPaused);
@@ -169,8 +157,7 @@ void ProgramRunner::pause() {
 bool ProgramRunner::resume() {
   if (state_ != State::kPaused) return false;
   setState(State::kRunning);
-  const program::Step& step = program_.steps[static_cast<std::size_t>(index_)];
-  if (step.kind == StepKind::kDwell) {
+  if (programStep().kind == StepKind::kDwell) {
     dwell_.start();
     return true;
   }

@@ -12,6 +12,9 @@
 #include <QObject>
 #include <QString>
 
+#include <optional>
+
+#include "common/program_execution.hpp"
 #include "program/program.hpp"
 
 namespace nacelle::ui {
@@ -40,8 +43,8 @@ class ProgramRunner : public QObject {
 
   State state() const { return state_; }
   /// 0-based index of the step running (or paused at) in its pass; -1 when idle.
-  int currentStep() const { return running_ ? index_ : -1; }
-  int pass() const { return pass_; }
+  int currentStep() const { return running_ && cursor_ ? cursor_->index() : -1; }
+  int pass() const { return cursor_ ? cursor_->pass() : 1; }
   /// "step 3 of 6, pass 1 of 2", "done: 12 steps in 6.3 s", "stopped at step 2: e-stop".
   QString message() const { return message_; }
 
@@ -58,14 +61,15 @@ class ProgramRunner : public QObject {
   void fail(const QString& why);
   void setState(State state);
   QString where() const;
+  const program::Step& programStep() const { return cursor_->step(); }
 
   RtConnection& rt_;
   program::Program program_;
   State state_ = State::kIdle;
   bool running_ = false;    ///< a program is loaded into the run (paused included)
   bool step_once_ = false;  ///< pause after the current step
-  int index_ = 0, pass_ = 1;
-  std::uint64_t motion_id_ = 0;     ///< the motion of the current step, 0 none
+  std::optional<common::ProgramCursor> cursor_;  ///< over program_
+  std::uint64_t motion_id_ = 0;                  ///< the motion of the current step, 0 none
   std::uint64_t step_request_ = 0;  ///< the step sent last: an older step's reply is ignored
   QElapsedTimer dwell_, program_clock_;
   qint64 dwell_done_ms_ = 0;  ///< of the current dwell, before a pause
