@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <tuple>
 
 #include "config/archi_config.hpp"
@@ -94,6 +95,161 @@ extern "C" void onQuitSignal(int) {
   g_quit_requested.store(true);
 }
 
+/// The console's options, each once: QCommandLineParser keeps pointers to them.
+struct ConsoleOptions {
+  QCommandLineOption robot{
+      "robot", "Robot: archi, dextar, or another module's name (with --attach).", "robot", "archi"};
+  QCommandLineOption name{"name", "nacelle-rt instance name.", "name", "nacelle"};
+  QCommandLineOption attach{"attach", "Attach to a running nacelle-rt; never start one."};
+  QCommandLineOption config{"config", "Robot configuration file.", "file"};
+  QCommandLineOption stats{
+      "stats-json",
+      "Benchmark mode: on exit write the session's frame rate, GUI thread load and event-loop "
+      "latency to FILE (and the E-STOP button's screen position to FILE.estop at start).",
+      "file"};
+  QCommandLineOption rt_cpu{
+      "rt-cpu", "CPU of the nacelle-rt this console starts (default its own: the last; -1 none).",
+      "cpu"};
+  QCommandLineOption rt_priority{
+      "rt-priority",
+      "SCHED_FIFO priority of the nacelle-rt this console starts (default 80; 0 none).",
+      "priority"};
+  QCommandLineOption program_file{
+      "program", "Open this trajectory program (YAML) in the Program panel.", "file"};
+};
+
+/// What the window is built from: the robot's models as the console draws and previews them.
+struct ConsoleRobot {
+  QString name;
+  bool module = false;  ///< another robot module: laid out from its channels, attached to
+  nacelle::archi::ArchiModel archi;
+  nacelle::config::DextarConfig dextar;
+};
+
+/// The robot of --robot and its configuration, checked before any window or nacelle-rt: a bad
+/// value is an error at once. Null after saying why.
+std::optional<ConsoleRobot> loadRobot(const QCommandLineParser& parser, const ConsoleOptions& o) {
+  ConsoleRobot robot;
+  robot.name = parser.value(o.robot);
+  // Any other robot module runs in a program built on the RT host: its console attaches to it
+  // and lays its plots out from the channels it declares.
+  robot.module = robot.name != "archi" && robot.name != "dextar";
+  if (robot.module &&
+      (!parser.isSet(o.attach) || parser.isSet(o.config) || parser.isSet(o.program_file))) {
+    std::fprintf(stderr,
+                 "nacelle: --robot: unknown robot '%s' (archi and dextar start their "
+                 "nacelle-rt; another robot module's console attaches to the program that runs "
+                 "it: give --attach and --name, without --config or --program)\n",
+                 qPrintable(robot.name));
+    return std::nullopt;
+  }
+  const std::filesystem::path config_path =
+      parser.isSet(o.config) ? std::filesystem::path(parser.value(o.config).toStdString())
+                             : nacelle::config::defaultRobotConfig(robot.name.toStdString());
+  if (parser.isSet(o.program_file)) {
+    try {
+      nacelle::config::loadProgram(parser.value(o.program_file).toStdString(),
+                                   robot.name.toStdString());
+    } catch (const nacelle::config::ConfigError& e) {
+      std::fprintf(stderr, "nacelle: --program: %s\n", e.what());
+      return std::nullopt;
+    }
+  }
+  try {
+    // The console reads nothing of a module's configuration.
+    if (robot.name == "dextar")
+      robot.dextar = nacelle::config::loadDextarConfig(config_path);
+    else if (!robot.module)
+      robot.archi = nacelle::config::loadArchiModel(config_path);
+  } catch (const nacelle::config::ConfigError& e) {
+    std::fprintf(stderr, "nacelle: robot configuration: %s\n", e.what());
+    return std::nullopt;
+  }
+  return robot;
+}
+
+/// The connection's options; the RT's CPU and priority checked here, so that a typo is an error
+/// at once, not a nacelle-rt that never comes. Null after saying why.
+std::optional<nacelle::ui::RtConnection::Options> connectionOptions(
+    const QCommandLineParser& parser, const ConsoleOptions& o) {
+  nacelle::ui::RtConnection::Options options;
+  options.name = parser.value(o.name);
+  options.robot = parser.value(o.robot);
+  options.config = parser.value(o.config);
+  options.attach_only = parser.isSet(o.attach);
+  for (const auto& [option, low, high] :
+       {std::tuple{&o.rt_cpu, -1, 1023}, std::tuple{&o.rt_priority, 0, 99}}) {
+    if (!parser.isSet(*option)) continue;
+    bool ok = false;
+    const int value = parser.value(*option).toInt(&ok);
+    if (!ok || value < low || value > high) {
+      std::fprintf(stderr, "nacelle: --%s: expected %d to %d, got '%s'\n",
+                   qPrintable(option->names().first()), low, high,
+                   qPrintable(parser.value(*option)));
+      return std::nullopt;
+    }
+  }
+  options.rt_cpu = parser.value(o.rt_cpu);
+  options.rt_priority = parser.value(o.rt_priority);
+  return options;
+}
+
+/// A module's console is laid out from its channels: its RT must be there first (5 s at most).
+bool waitForModule(nacelle::ui::RtConnection& rt, const ConsoleRobot& robot) {
+  rt.start();
+  QElapsedTimer waited;
+  waited.start();
+  while (!rt.connected() && waited.elapsed() < 5000)
+    QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
+  if (!rt.connected())
+    std::fprintf(stderr, "nacelle: no program runs robot %s as '%s' (waited 5 s)\n",
+                 qPrintable(robot.name), qPrintable(rt.options().name));
+  return rt.connected();
+}
+
+std::unique_ptr<nacelle::ui::MainWindow> makeWindow(nacelle::ui::RtConnection& rt,
+                                                    const ConsoleRobot& robot) {
+  if (robot.module) return std::make_unique<nacelle::ui::MainWindow>(rt, robot.name);
+  if (robot.name == "dextar")
+    return std::make_unique<nacelle::ui::MainWindow>(
+        rt, robot.dextar.model, robot.dextar.control.torque_limit, nullptr, &robot.dextar.control);
+  return std::make_unique<nacelle::ui::MainWindow>(rt, robot.archi);
+}
+
+/// SIGTERM (logout, kill), SIGHUP (its terminal closed) and SIGINT (Ctrl-C) do what Quit does
+/// once answered: the window closes (no question: no one may be there to answer it), and the
+/// nacelle-rt this console started makes a controlled stop and exits. The handler only sets a
+/// flag; the GUI thread acts on it.
+void quitOnSignals(QTimer& quit_watch, nacelle::ui::MainWindow& window) {
+  struct sigaction action {};
+  action.sa_handler = onQuitSignal;
+  sigemptyset(&action.sa_mask);
+  for (const int signal : {SIGTERM, SIGHUP, SIGINT}) sigaction(signal, &action, nullptr);
+  QObject::connect(&quit_watch, &QTimer::timeout, [&quit_watch, &window] {
+    if (!g_quit_requested.load()) return;
+    quit_watch.stop();
+    window.closeWithoutAsking();
+    QApplication::quit();
+  });
+  quit_watch.start(50);
+}
+
+/// --stats-json: the session's figures on exit, the E-STOP's place on the screen at start.
+std::unique_ptr<nacelle::ui::ConsoleStatistics> benchmarkMode(nacelle::ui::MainWindow& window,
+                                                              const QString& file) {
+  auto statistics = std::make_unique<nacelle::ui::ConsoleStatistics>(file);
+  QObject::connect(&window, &nacelle::ui::MainWindow::frameDrawn, statistics.get(),
+                   &nacelle::ui::ConsoleStatistics::frame);
+  QTimer::singleShot(1000, &window, [&window, file] {
+    const QPushButton* estop = window.machinePanel()->estopButton();
+    const QPoint centre = estop->mapToGlobal(estop->rect().center());
+    QFile out(file + ".estop");
+    if (out.open(QIODevice::WriteOnly | QIODevice::Truncate))
+      out.write(QString("%1 %2\n").arg(centre.x()).arg(centre.y()).toUtf8());
+  });
+  return statistics;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -121,148 +277,36 @@ int main(int argc, char** argv) {
   parser.setApplicationDescription("Nacelle operator console");
   parser.addHelpOption();
   parser.addVersionOption();
-  const QCommandLineOption robot(
-      "robot", "Robot: archi, dextar, or another module's name (with --attach).", "robot", "archi");
-  const QCommandLineOption name("name", "nacelle-rt instance name.", "name", "nacelle");
-  const QCommandLineOption attach("attach", "Attach to a running nacelle-rt; never start one.");
-  const QCommandLineOption config("config", "Robot configuration file.", "file");
-  const QCommandLineOption stats(
-      "stats-json",
-      "Benchmark mode: on exit write the session's frame rate, GUI thread load and event-loop "
-      "latency to FILE (and the E-STOP button's screen position to FILE.estop at start).",
-      "file");
-  const QCommandLineOption rt_cpu(
-      "rt-cpu", "CPU of the nacelle-rt this console starts (default its own: the last; -1 none).",
-      "cpu");
-  const QCommandLineOption rt_priority(
-      "rt-priority",
-      "SCHED_FIFO priority of the nacelle-rt this console starts (default 80; 0 none).",
-      "priority");
-  const QCommandLineOption program_file(
-      "program", "Open this trajectory program (YAML) in the Program panel.", "file");
-  parser.addOptions({robot, name, attach, config, stats, rt_cpu, rt_priority, program_file});
+  const ConsoleOptions o;
+  parser.addOptions(
+      {o.robot, o.name, o.attach, o.config, o.stats, o.rt_cpu, o.rt_priority, o.program_file});
   parser.process(arguments);
-  const QString robot_name = parser.value(robot);
-  // Any other robot module runs in a program built on the RT host: its console attaches to it
-  // and lays its plots out from the channels it declares.
-  const bool module = robot_name != "archi" && robot_name != "dextar";
-  if (module && (!parser.isSet(attach) || parser.isSet(config) || parser.isSet(program_file))) {
-    std::fprintf(stderr,
-                 "nacelle: --robot %s: the console starts nacelle-rt for archi and dextar only; "
-                 "another robot module's console attaches to the program that runs it: give "
-                 "--attach (and --name), without --config or --program\n",
-                 qPrintable(robot_name));
-    return 2;
-  }
-  const std::filesystem::path config_path =
-      parser.isSet(config) ? std::filesystem::path(parser.value(config).toStdString())
-                           : nacelle::config::defaultRobotConfig(robot_name.toStdString());
-  if (parser.isSet(program_file)) {
-    // Checked before any window or nacelle-rt: a bad file is an error at once.
-    try {
-      nacelle::config::loadProgram(parser.value(program_file).toStdString(),
-                                   robot_name.toStdString());
-    } catch (const nacelle::config::ConfigError& e) {
-      std::fprintf(stderr, "nacelle: --program: %s\n", e.what());
-      return 2;
-    }
-  }
-  nacelle::archi::ArchiModel model;
-  nacelle::config::DextarConfig dextar;
-  try {
-    // The console reads nothing of a module's configuration.
-    if (robot_name == "dextar")
-      dextar = nacelle::config::loadDextarConfig(config_path);
-    else if (!module)
-      model = nacelle::config::loadArchiModel(config_path);
-  } catch (const nacelle::config::ConfigError& e) {
-    std::fprintf(stderr, "nacelle: robot configuration: %s\n", e.what());
-    return 2;
-  }
+  const std::optional<ConsoleRobot> robot = loadRobot(parser, o);
+  if (!robot) return 2;
   darkTheme(app);
-  nacelle::ui::RtConnection::Options options;
-  options.name = parser.value(name);
-  options.robot = parser.value(robot);
-  options.config = parser.value(config);
-  options.attach_only = parser.isSet(attach);
-  // Checked here, so that a typo is an error at once, not a nacelle-rt that never comes.
-  for (const auto& [option, low, high] :
-       {std::tuple{&rt_cpu, -1, 1023}, std::tuple{&rt_priority, 0, 99}}) {
-    if (!parser.isSet(*option)) continue;
-    bool ok = false;
-    const int value = parser.value(*option).toInt(&ok);
-    if (!ok || value < low || value > high) {
-      std::fprintf(stderr, "nacelle: --%s: expected %d to %d, got '%s'\n",
-                   qPrintable(option->names().first()), low, high,
-                   qPrintable(parser.value(*option)));
-      return 2;
-    }
-  }
-  options.rt_cpu = parser.value(rt_cpu);
-  options.rt_priority = parser.value(rt_priority);
+  const std::optional<nacelle::ui::RtConnection::Options> options = connectionOptions(parser, o);
+  if (!options) return 2;
   // Before the connection's thread and nacelle-rt are started: both inherit the placement (the
   // RT loop itself is pinned by nacelle-rt). An attached console avoids the default RT CPU.
   const QString placement = nacelle::gui::keepOffCpu(
-      nacelle::gui::rtCpuToAvoid(options.attach_only ? QString() : options.rt_cpu));
-  nacelle::ui::RtConnection rt(options);
-  if (module) {
-    rt.start();
-    QElapsedTimer waited;
-    waited.start();
-    while (!rt.connected() && waited.elapsed() < 5000)
-      QCoreApplication::processEvents(QEventLoop::AllEvents, 20);
-    if (!rt.connected()) {
-      std::fprintf(stderr, "nacelle: no program runs robot %s as '%s' (waited 5 s)\n",
-                   qPrintable(robot_name), qPrintable(options.name));
-      return 2;
-    }
-  }
-  std::unique_ptr<nacelle::ui::MainWindow> window =
-      module ? std::make_unique<nacelle::ui::MainWindow>(rt, robot_name)
-      : robot_name == "dextar"
-          ? std::make_unique<nacelle::ui::MainWindow>(rt, dextar.model, dextar.control.torque_limit,
-                                                      nullptr, &dextar.control)
-          : std::make_unique<nacelle::ui::MainWindow>(rt, model);
-  if (parser.isSet(program_file)) window->programPanel()->open(parser.value(program_file));
+      nacelle::gui::rtCpuToAvoid(options->attach_only ? QString() : options->rt_cpu));
+  nacelle::ui::RtConnection rt(*options);
+  if (robot->module && !waitForModule(rt, *robot)) return 2;
+  const std::unique_ptr<nacelle::ui::MainWindow> window = makeWindow(rt, *robot);
+  if (parser.isSet(o.program_file)) window->programPanel()->open(parser.value(o.program_file));
   window->show();
   if (!placement.isEmpty()) {
     std::fprintf(stderr, "nacelle: %s\n", qPrintable(placement));
     emit rt.message(placement);
   }
-  if (!module) rt.start();
-  // SIGTERM (logout, kill), SIGHUP (its terminal closed) and SIGINT (Ctrl-C) do what Quit
-  // does once answered: the window closes (no question: no one may be there to answer it), and
-  // the nacelle-rt this console started makes a controlled stop and exits. The handler only
-  // sets a flag; the GUI thread acts on it.
-  struct sigaction action {};
-  action.sa_handler = onQuitSignal;
-  sigemptyset(&action.sa_mask);
-  for (const int signal : {SIGTERM, SIGHUP, SIGINT}) sigaction(signal, &action, nullptr);
+  if (!robot->module) rt.start();
   QTimer quit_watch;
-  QObject::connect(&quit_watch, &QTimer::timeout, [&] {
-    if (!g_quit_requested.load()) return;
-    quit_watch.stop();
-    window->closeWithoutAsking();
-    QApplication::quit();
-  });
-  quit_watch.start(50);
+  quitOnSignals(quit_watch, *window);
   std::unique_ptr<nacelle::ui::ConsoleStatistics> statistics;
-  if (parser.isSet(stats)) {
-    statistics = std::make_unique<nacelle::ui::ConsoleStatistics>(parser.value(stats));
-    QObject::connect(window.get(), &nacelle::ui::MainWindow::frameDrawn, statistics.get(),
-                     &nacelle::ui::ConsoleStatistics::frame);
-    const QString file = parser.value(stats);
-    QTimer::singleShot(1000, [&window, file] {
-      const QPushButton* estop = window->machinePanel()->estopButton();
-      const QPoint centre = estop->mapToGlobal(estop->rect().center());
-      QFile out(file + ".estop");
-      if (out.open(QIODevice::WriteOnly | QIODevice::Truncate))
-        out.write(QString("%1 %2\n").arg(centre.x()).arg(centre.y()).toUtf8());
-    });
-  }
+  if (parser.isSet(o.stats)) statistics = benchmarkMode(*window, parser.value(o.stats));
   const int code = app.exec();
-  if (statistics && !statistics->write(parser.value(stats))) {
-    std::fprintf(stderr, "nacelle: cannot write %s\n", qPrintable(parser.value(stats)));
+  if (statistics && !statistics->write(parser.value(o.stats))) {
+    std::fprintf(stderr, "nacelle: cannot write %s\n", qPrintable(parser.value(o.stats)));
     return 1;
   }
   return code;

@@ -211,6 +211,96 @@ bool cleanUp(const std::string& name, int pid, const std::string& log) {
   return true;
 }
 
+/// What rtapi_app and the .hal file read from the environment; "" or why it cannot be set.
+std::string setEnvironment(const std::string& name, const std::string& config_file) {
+  // rtapi_app as root needs a user to fall back to, and a control socket that user may bind.
+  if (::geteuid() == 0 && std::getenv("RTAPI_UID") == nullptr) {
+    const passwd* nobody = ::getpwnam("nobody");
+    if (nobody == nullptr) return "running as root needs RTAPI_UID (no user 'nobody')";
+    setenv("RTAPI_UID", std::to_string(nobody->pw_uid).c_str(), 1);
+  }
+  const std::string fifo = "/tmp/nacelle-hal-" + name + ".rtapi_fifo";
+  if (std::getenv("RTAPI_FIFO_PATH") == nullptr) setenv("RTAPI_FIFO_PATH", fifo.c_str(), 1);
+  // Real time by default: rtapi_app then asks for SCHED_FIFO even on a kernel that is not
+  // PREEMPT_RT, and falls back (with a note, reported below) where it cannot have it.
+  if (std::getenv("LINUXCNC_FORCE_REALTIME") == nullptr) setenv("LINUXCNC_FORCE_REALTIME", "1", 1);
+  setenv("NACELLE_NAME", name.c_str(), 1);
+  std::error_code error;
+  setenv("NACELLE_CONFIG", config_file.empty() ? "" : fs::absolute(config_file, error).c_str(), 1);
+  setenv("NACELLE_OWNER", std::to_string(::getuid()).c_str(), 1);
+  // The machine watches this process: if it dies without unloading HAL, the robot stops.
+  setenv("NACELLE_HOST_PID", std::to_string(::getpid()).c_str(), 1);
+  return {};
+}
+
+/// Unloads HAL, and returns only once rtapi_app is gone: a script that starts the next
+/// nacelle-hal at once must not find this one's HAL still running.
+void unloadHal(const std::string& log, std::streamoff& seen) {
+  const std::vector<int> ours = rtapiApps();
+  run({"halcmd", "stop"}, log);
+  run({"halcmd", "unload", "all"}, log);
+  run({"/usr/lib/linuxcnc/realtime", "stop"}, log);  // HAL's own shared memory, the socket
+  for (const int pid : ours)
+    if (!waitGone(pid, 5s))
+      std::fprintf(stderr, "nacelle-hal: rtapi_app pid %d is still running after unloading\n", pid);
+  std::error_code error;
+  fs::remove(std::getenv("RTAPI_FIFO_PATH"), error);
+  printNew(log, seen);
+}
+
+/// The segment's machine, once it is cycling; null after `timeout` s or a signal.
+std::unique_ptr<nacelle::link::LinkMonitor> waitForMachine(const std::string& name,
+                                                           double timeout) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
+  while (!g_stop.load() && std::chrono::steady_clock::now() < until) {
+    try {
+      auto monitor = std::make_unique<nacelle::link::LinkMonitor>(name);
+      if (monitor->rtAlive()) return monitor;
+    } catch (const nacelle::link::LinkError&) {
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  return nullptr;
+}
+
+/// Which robot runs, where, and whether its thread got real time.
+void reportMachine(const nacelle::link::LinkMonitor& monitor, const std::string& name) {
+  std::this_thread::sleep_for(100ms);  // the first cycles report what the thread obtained
+  const nacelle::link::Status s = monitor.status();
+  const bool fifo_sched = (s.rt_flags & nacelle::link::kRtFifo) != 0;
+  std::fprintf(stderr, "nacelle-hal: %s runs as /nacelle-%s in HAL (rtapi_app pid %d): %s\n",
+               monitor.robotName().c_str(), name.c_str(), monitor.header().rt_pid,
+               fifo_sched ? ("real time: SCHED_FIFO " + std::to_string(s.rt_priority) +
+                             (s.rt_cpu >= 0 ? ", CPU " + std::to_string(s.rt_cpu) : ""))
+                                .c_str()
+                          : "NOT REAL TIME: the HAL thread runs SCHED_OTHER (rtapi_app fell back "
+                            "to POSIX non-realtime; see its note above)");
+  std::fprintf(stderr,
+               "nacelle-hal: halcmd from another shell needs RTAPI_FIFO_PATH=%s%s%s; Ctrl-C (or "
+               "SIGTERM) stops the robot and unloads HAL\n",
+               std::getenv("RTAPI_FIFO_PATH"), ::geteuid() == 0 ? " RTAPI_UID=" : "",
+               ::geteuid() == 0 ? std::getenv("RTAPI_UID") : "");
+}
+
+/// A controlled stop before HAL goes: drives off through the machine, not by unloading it.
+void disableDrives(const nacelle::link::LinkMonitor& monitor, const std::string& name) {
+  try {
+    if (monitor.status().state == nacelle::link::MachineState::kDisabled) return;
+    nacelle::link::LinkClient client(name);
+    nacelle::link::Command c{};
+    c.type = nacelle::link::CommandType::kDisable;
+    client.request(c, 500ms);
+    const auto end = std::chrono::steady_clock::now() + 3s;
+    while (std::chrono::steady_clock::now() < end &&
+           monitor.status().state != nacelle::link::MachineState::kDisabled &&
+           monitor.status().state != nacelle::link::MachineState::kFault &&
+           monitor.status().state != nacelle::link::MachineState::kEstop)
+      std::this_thread::sleep_for(10ms);
+  } catch (const nacelle::link::LinkError& e) {
+    std::fprintf(stderr, "nacelle-hal: no controlled stop (%s)\n", e.what());
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -245,23 +335,7 @@ int main(int argc, char** argv) {
   if (!(timeout > 0.0 && timeout <= 600.0)) return fail("--timeout: expected 0 to 600 s");
   if (!config_file.empty() && !fs::is_regular_file(config_file, error))
     return fail("--config: " + config_file + " is not a file");
-  // rtapi_app as root needs a user to fall back to, and a control socket that user may bind.
-  if (::geteuid() == 0 && std::getenv("RTAPI_UID") == nullptr) {
-    const passwd* nobody = ::getpwnam("nobody");
-    if (nobody == nullptr) return fail("running as root needs RTAPI_UID (no user 'nobody')");
-    setenv("RTAPI_UID", std::to_string(nobody->pw_uid).c_str(), 1);
-  }
-  const std::string fifo = "/tmp/nacelle-hal-" + name + ".rtapi_fifo";
-  if (std::getenv("RTAPI_FIFO_PATH") == nullptr) setenv("RTAPI_FIFO_PATH", fifo.c_str(), 1);
-  // Real time by default: rtapi_app then asks for SCHED_FIFO even on a kernel that is not
-  // PREEMPT_RT, and falls back (with a note, reported below) where it cannot have it.
-  if (std::getenv("LINUXCNC_FORCE_REALTIME") == nullptr) setenv("LINUXCNC_FORCE_REALTIME", "1", 1);
-  setenv("NACELLE_NAME", name.c_str(), 1);
-  setenv("NACELLE_CONFIG", fs::absolute(config_file, error).c_str(), 1);
-  if (config_file.empty()) setenv("NACELLE_CONFIG", "", 1);
-  setenv("NACELLE_OWNER", std::to_string(::getuid()).c_str(), 1);
-  // The machine watches this process: if it dies without unloading HAL, the robot stops.
-  setenv("NACELLE_HOST_PID", std::to_string(::getpid()).c_str(), 1);
+  if (const std::string why = setEnvironment(name, config_file); !why.empty()) return fail(why);
   const std::string log = "/tmp/nacelle-hal-" + name + ".log";
 
   // A HAL left by a dead nacelle-hal of this name is ours to clean up; any other is not.
@@ -288,20 +362,7 @@ int main(int argc, char** argv) {
   sigaction(SIGHUP, &action, nullptr);
 
   std::streamoff seen = 0;
-  // Exits only once rtapi_app is gone: a script that starts the next nacelle-hal at once must
-  // not find this one's HAL still running.
-  const auto unload = [&] {
-    const std::vector<int> ours = rtapiApps();
-    run({"halcmd", "stop"}, log);
-    run({"halcmd", "unload", "all"}, log);
-    run({"/usr/lib/linuxcnc/realtime", "stop"}, log);  // HAL's own shared memory, the socket
-    for (const int pid : ours)
-      if (!waitGone(pid, 5s))
-        std::fprintf(stderr, "nacelle-hal: rtapi_app pid %d is still running after unloading\n",
-                     pid);
-    fs::remove(std::getenv("RTAPI_FIFO_PATH"), error);
-    printNew(log, seen);
-  };
+  const auto unload = [&] { unloadHal(log, seen); };
   std::fprintf(stderr, "nacelle-hal: starting %s (log %s)\n", hal_file.c_str(), log.c_str());
   if (const int status = run({"halcmd", "-f", hal_file}, log); status != 0) {
     printNew(log, seen);
@@ -309,39 +370,14 @@ int main(int argc, char** argv) {
     return fail(hal_file + " failed (halcmd exit " + std::to_string(status) +
                 "): see the lines above");
   }
-  // Up when the segment's machine is cycling.
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
-  std::unique_ptr<nacelle::link::LinkMonitor> monitor;
-  while (!g_stop.load() && std::chrono::steady_clock::now() < until) {
-    try {
-      monitor = std::make_unique<nacelle::link::LinkMonitor>(name);
-      if (monitor->rtAlive()) break;
-    } catch (const nacelle::link::LinkError&) {
-    }
-    monitor.reset();
-    std::this_thread::sleep_for(20ms);
-  }
+  std::unique_ptr<nacelle::link::LinkMonitor> monitor = waitForMachine(name, timeout);
   printNew(log, seen);
   if (!monitor) {
     unload();
     return fail("no Nacelle machine came up as '" + name + "' within " + std::to_string(timeout) +
                 " s: does " + hal_file + " loadrt nacelle name=$(NACELLE_NAME) and start?");
   }
-  std::this_thread::sleep_for(100ms);  // the first cycles report what the thread obtained
-  const nacelle::link::Status s = monitor->status();
-  const bool fifo_sched = (s.rt_flags & nacelle::link::kRtFifo) != 0;
-  std::fprintf(stderr, "nacelle-hal: %s runs as /nacelle-%s in HAL (rtapi_app pid %d): %s\n",
-               monitor->robotName().c_str(), name.c_str(), monitor->header().rt_pid,
-               fifo_sched ? ("real time: SCHED_FIFO " + std::to_string(s.rt_priority) +
-                             (s.rt_cpu >= 0 ? ", CPU " + std::to_string(s.rt_cpu) : ""))
-                                .c_str()
-                          : "NOT REAL TIME: the HAL thread runs SCHED_OTHER (rtapi_app fell back "
-                            "to POSIX non-realtime; see its note above)");
-  std::fprintf(stderr,
-               "nacelle-hal: halcmd from another shell needs RTAPI_FIFO_PATH=%s%s%s; Ctrl-C (or "
-               "SIGTERM) stops the robot and unloads HAL\n",
-               std::getenv("RTAPI_FIFO_PATH"), ::geteuid() == 0 ? " RTAPI_UID=" : "",
-               ::geteuid() == 0 ? std::getenv("RTAPI_UID") : "");
+  reportMachine(*monitor, name);
   while (!g_stop.load()) {
     std::this_thread::sleep_for(100ms);
     printNew(log, seen);
@@ -350,23 +386,7 @@ int main(int argc, char** argv) {
       break;
     }
   }
-  // A controlled stop before HAL goes: drives off through the machine, not by unloading it.
-  try {
-    if (monitor->status().state != nacelle::link::MachineState::kDisabled) {
-      nacelle::link::LinkClient client(name);
-      nacelle::link::Command c{};
-      c.type = nacelle::link::CommandType::kDisable;
-      client.request(c, 500ms);
-      const auto end = std::chrono::steady_clock::now() + 3s;
-      while (std::chrono::steady_clock::now() < end &&
-             monitor->status().state != nacelle::link::MachineState::kDisabled &&
-             monitor->status().state != nacelle::link::MachineState::kFault &&
-             monitor->status().state != nacelle::link::MachineState::kEstop)
-        std::this_thread::sleep_for(10ms);
-    }
-  } catch (const nacelle::link::LinkError& e) {
-    std::fprintf(stderr, "nacelle-hal: no controlled stop (%s)\n", e.what());
-  }
+  disableDrives(*monitor, name);
   monitor.reset();
   unload();
   const bool left = fs::exists("/dev/shm/nacelle-" + name, error) || !rtapiApps().empty();

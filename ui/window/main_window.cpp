@@ -191,54 +191,11 @@ void MainWindow::buildShell() {
 
   status_bar_ = new ConsoleStatusBar(statusBar(), this);
 
-  auto* file = menuBar()->addMenu("&File");
-  file->addAction("Export force plot…", this, [this] {
-    askSaveFile(this, "Export plot", "forces.png", "PNG (*.png);;PDF (*.pdf)",
-                [this](const QString& name) { parts_.forces->exportImage(name); });
-  });
-  record_action_ =
-      file->addAction("Start &recording…", QKeySequence(Qt::CTRL | Qt::Key_R), this, [this] {
-        if (recorder().recording()) {
-          stopRecording();
-          return;
-        }
-        askSaveFile(this, "Record telemetry", "nacelle-telemetry.csv", "CSV (*.csv)",
-                    [this](const QString& name) { startRecording(name); });
-      });
-  record_action_->setToolTip("Write every telemetry sample (2 kHz) to CSV; PlotJuggler opens it");
-  // Ctrl+Q itself, not the platform's Quit (which is none without a desktop's theme): the key
-  // that Help names, everywhere.
-  file->addAction("&Quit", QKeySequence(Qt::CTRL | Qt::Key_Q), this, &QWidget::close);
-  auto* machine = menuBar()->addMenu("&Machine");
-  machine->addAction("E-stop (Esc)", parts_.machine,
-                     &MachinePanel::estop);  // Esc: the shortcut below
-  restart_action_ = machine->addAction("Restart nacelle-rt", this, &MainWindow::askRestart);
-  restart_action_->setObjectName("restartAction");
-  machine->addSeparator();
-  // A newly wired robot's bring-up (README, "Running a real robot"), in its order.
-  if (module_.isEmpty())  // the check knows ARCHI's drives and DexTAR's motors
-    machine->addAction("Direction check…", this, &MainWindow::openDirectionCheck)
-        ->setObjectName("directionCheckAction");
-  QAction* commissioning = parts_.machine->commissioningAction();
-  commissioning->setObjectName("commissioningAction");
-  machine->addAction(commissioning);
+  buildFileAndMachineMenus();
   buildViewMenu();
   buildHelpMenu();
   buildMenuBarEstop();
-  // One time axis down the stack: the same margins in every plot.
-  LivePlot::alignTimeAxes(plots());
-  new PlotKeys(pause_action_, plots(), this);
-  // Paused plots share one time axis and one cursor: what one shows, all show.
-  for (LivePlot* p : plots()) {
-    connect(p, &LivePlot::timeRangeChanged, this, [this, p](double from, double to) {
-      for (LivePlot* other : plots())
-        if (other != p) other->setTimeRange(from, to);
-    });
-    connect(p, &LivePlot::cursorMoved, this, [this, p](double t) {
-      for (LivePlot* other : plots())
-        if (other != p) other->setCursorTime(t);
-    });
-  }
+  linkPlots();
   // E-stop on a press on either E-STOP's area and on Esc, whatever menu, pop-up or dialog is
   // open and whatever has the keyboard.
   estop_guard_ = new EstopGuard(
@@ -283,6 +240,57 @@ void MainWindow::buildShell() {
   if (fits) saved_layout_ = settings.value(layoutKey()).toByteArray();
   keepMachinePanelInView();
   onConnection(rt_.connected());
+}
+
+void MainWindow::buildFileAndMachineMenus() {
+  auto* file = menuBar()->addMenu("&File");
+  file->addAction("Export force plot…", this, [this] {
+    askSaveFile(this, "Export plot", "forces.png", "PNG (*.png);;PDF (*.pdf)",
+                [this](const QString& name) { parts_.forces->exportImage(name); });
+  });
+  record_action_ =
+      file->addAction("Start &recording…", QKeySequence(Qt::CTRL | Qt::Key_R), this, [this] {
+        if (recorder().recording()) {
+          stopRecording();
+          return;
+        }
+        askSaveFile(this, "Record telemetry", "nacelle-telemetry.csv", "CSV (*.csv)",
+                    [this](const QString& name) { startRecording(name); });
+      });
+  record_action_->setToolTip("Write every telemetry sample (2 kHz) to CSV; PlotJuggler opens it");
+  // Ctrl+Q itself, not the platform's Quit (which is none without a desktop's theme): the key
+  // that Help names, everywhere.
+  file->addAction("&Quit", QKeySequence(Qt::CTRL | Qt::Key_Q), this, &QWidget::close);
+  auto* machine = menuBar()->addMenu("&Machine");
+  machine->addAction("E-stop (Esc)", parts_.machine,
+                     &MachinePanel::estop);  // Esc: the shortcut below
+  restart_action_ = machine->addAction("Restart nacelle-rt", this, &MainWindow::askRestart);
+  restart_action_->setObjectName("restartAction");
+  machine->addSeparator();
+  // A newly wired robot's bring-up (README, "Running a real robot"), in its order.
+  if (module_.isEmpty())  // the check knows ARCHI's drives and DexTAR's motors
+    machine->addAction("Direction check…", this, &MainWindow::openDirectionCheck)
+        ->setObjectName("directionCheckAction");
+  QAction* commissioning = parts_.machine->commissioningAction();
+  commissioning->setObjectName("commissioningAction");
+  machine->addAction(commissioning);
+}
+
+void MainWindow::linkPlots() {
+  // One time axis down the stack: the same margins in every plot.
+  LivePlot::alignTimeAxes(plots());
+  new PlotKeys(pause_action_, plots(), this);
+  // Paused plots share one time axis and one cursor: what one shows, all show.
+  for (LivePlot* p : plots()) {
+    connect(p, &LivePlot::timeRangeChanged, this, [this, p](double from, double to) {
+      for (LivePlot* other : plots())
+        if (other != p) other->setTimeRange(from, to);
+    });
+    connect(p, &LivePlot::cursorMoved, this, [this, p](double t) {
+      for (LivePlot* other : plots())
+        if (other != p) other->setCursorTime(t);
+    });
+  }
 }
 
 void MainWindow::buildViewMenu() {

@@ -107,7 +107,10 @@ class MainWindow : public QMainWindow {
   void showEvent(QShowEvent* event) override;
 
  private:
-  void buildShell();  // what both robots' consoles share: events, status bar, menus, timer
+  void buildShell();  // what every robot's console shares: events, status bar, menus, timer
+  void buildFileAndMachineMenus();
+  /// One time axis, one pause and one cursor down the stack of plots.
+  void linkPlots();
   void buildViewMenu();
   void buildHelpMenu();
   /// After the menus: the menu bar's E-STOP, as tall as the bar already is.
