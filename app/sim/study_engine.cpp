@@ -213,6 +213,29 @@ class ArchiStudy final : public StudyEngine {
     distribution::Strategy strategy;
     double preload;
   };
+  /// What every cell of a group shares: the move, its timing, the plant drawn for it.
+  struct GroupCase {
+    std::size_t move = 0, sample = 0;
+    double duration = 0.0;
+    trajectory::ProfileKind profile{};
+    plant::ArchiPlantSettings plant;
+  };
+  /// A cell's outcome: its status, why (when it did not run), its figures' columns.
+  struct CellResult {
+    std::string status, detail, figures;
+    double peak = 0.0;
+  };
+  GroupCase groupCase(std::size_t group) const;
+  /// `min2`, `min_inf`: the group's (two-arm is the cell's own, by its preload).
+  CellResult runCell(const CellKind& kind, const GroupCase& c,
+                     const trajectory::CartesianMove& path, const archi::ArchiDynamics& dynamics,
+                     const distribution::ForceDistribution& min2,
+                     const distribution::ForceDistribution& min_inf,
+                     experiment::MoveRun& run) const;
+  /// The figures' columns of a move that ran (peaks, RMS, margin, errors).
+  std::string figures(const experiment::MoveRun& run) const;
+  std::string row(std::size_t cell, std::size_t group, const GroupCase& c, const CellKind& kind,
+                  const CellResult& result, double min2_peak) const;
   StudySpec spec_;
   config::ArchiConfig config_;
   std::vector<archi::Pose> starts_, goals_;  ///< by move
@@ -307,130 +330,154 @@ const std::string& studyHeader(const std::string& robot) {
   return robot == "dextar" ? dextar : archi;
 }
 
+ArchiStudy::GroupCase ArchiStudy::groupCase(std::size_t group) const {
+  // Group index = ((move · durations + duration) · profiles + profile) · samples + sample.
+  GroupCase c;
+  const std::size_t samples = static_cast<std::size_t>(spec_.samples);
+  c.sample = group % samples;
+  const std::size_t profile_index = (group / samples) % spec_.profiles.size();
+  const std::size_t duration_index =
+      (group / samples / spec_.profiles.size()) % spec_.durations.size();
+  c.move = group / samples / spec_.profiles.size() / spec_.durations.size();
+  c.duration = spec_.durations[duration_index];
+  c.profile = spec_.profiles[profile_index];
+  // One plant draw for the whole group: every strategy of a case drives the same robot, so
+  // their peaks compare strategies, not draws.
+  Draw draw(mix(spec_.seed ^ mix(group)));
+  c.plant = config_.plant;
+  c.plant.mass_scale = scale(spec_.mass, draw);
+  c.plant.friction_scale = scale(spec_.friction, draw);
+  c.plant.noise_seed = static_cast<unsigned>(draw.uniform() * 4294967295.0) | 1u;
+  // Drawn after the first three, so that studies without them keep their draws.
+  c.plant.inertia_scale = scale(spec_.inertia, draw);
+  for (int i = 0; i < archi::kDriveCount; ++i)
+    c.plant.drive_offsets[i] += scale(spec_.offsets, draw) - 1.0;  // spread in m around 0
+  return c;
+}
+
+ArchiStudy::CellResult ArchiStudy::runCell(const CellKind& kind, const GroupCase& c,
+                                           const trajectory::CartesianMove& path,
+                                           const archi::ArchiDynamics& dynamics,
+                                           const distribution::ForceDistribution& min2,
+                                           const distribution::ForceDistribution& min_inf,
+                                           experiment::MoveRun& run) const {
+  CellResult cell;
+  const distribution::TwoArmLike two_arm(kind.preload);
+  const distribution::ForceDistribution* by_strategy[] = {&two_arm, &min2, &min_inf};
+  const trajectory::MoveVerdict verdict =
+      trajectory::checkMove(path, dynamics, *by_strategy[static_cast<int>(kind.strategy)]);
+  cell.status = statusOf(verdict.fault);
+  if (!verdict.ok()) {
+    cell.detail = field(trajectory::describe(verdict));
+    return cell;
+  }
+  control::ArchiControlSettings control = config_.control;
+  control.preload = kind.preload;
+  experiment::MoveExperimentSettings settings;
+  settings.strategy = kind.strategy;
+  settings.all_strategies = false;  // a cell's figures are its applied forces alone
+  experiment::runArchiMove(config_.model, control, c.plant, path, settings, run);
+  if (!run.summary.plant_healthy || run.samples.empty()) {
+    cell.status = "plant-fault";
+    cell.detail = "the simulated robot left its reachable set";
+    return cell;
+  }
+  cell.figures = figures(run);
+  cell.peak = run.summary.peak_force;
+  return cell;
+}
+
+std::string ArchiStudy::figures(const experiment::MoveRun& run) const {
+  const experiment::MoveSummary& m = run.summary;
+  const auto limit = [&](int i) {
+    return config_.model.drives[static_cast<std::size_t>(i)].max_force;
+  };
+  long saturated = 0;
+  for (const experiment::MoveSample& s : run.samples) {
+    bool over = false;
+    for (int i = 0; i < 4; ++i) over = over || std::abs(s.applied[i]) > limit(i);
+    saturated += over ? 1 : 0;
+  }
+  double margin = 1e300;
+  for (int i = 0; i < 4; ++i) margin = std::min(margin, limit(i) - m.peak_force_per_drive[i]);
+  std::string f;
+  for (int i = 0; i < 4; ++i) add(f, 3, m.peak_force_per_drive[i]);
+  add(f, 3, m.peak_force);
+  for (int i = 0; i < 4; ++i) add(f, 3, m.rms_force_per_drive[i]);
+  add(f, 3, m.rms_force);
+  add(f, 3, margin);
+  f += "," + std::to_string(saturated);
+  add(f, 4, std::max(m.max_error_x_mm, m.max_error_y_mm));
+  add(f, 4, m.max_error_theta_deg);
+  add(f, 4, m.max_true_error_xy_mm);
+  add(f, 4, m.final_error_xy_mm);
+  return f;
+}
+
+/// The columns between a cell's status and its detail: its figures and peak_vs_min2, empty
+/// for a cell that did not run.
+std::size_t archiFigureColumns() {
+  const std::vector<std::string>& names = archiColumns();
+  const auto status = std::find(names.begin(), names.end(), "status");
+  const auto detail = std::find(names.begin(), names.end(), "detail");
+  return static_cast<std::size_t>(detail - status - 1);
+}
+
+std::string ArchiStudy::row(std::size_t cell, std::size_t group, const GroupCase& c,
+                            const CellKind& kind, const CellResult& result,
+                            double min2_peak) const {
+  const archi::Pose& start = starts_[c.move];
+  const archi::Pose& goal = goals_[c.move];
+  std::string row =
+      std::to_string(cell) + "," + std::to_string(group) + "," + std::to_string(c.move);
+  add(row, 6, start.x());
+  add(row, 6, start.y());
+  add(row, 6, start.z());
+  add(row, 6, goal.x());
+  add(row, 6, goal.y());
+  add(row, 6, goal.z());
+  add(row, 6, c.duration);
+  row += "," + std::string(trajectory::profileName(c.profile)) + "," + std::to_string(c.sample);
+  add(row, 6, c.plant.mass_scale);
+  add(row, 6, c.plant.inertia_scale);
+  add(row, 6, c.plant.friction_scale);
+  for (int i = 0; i < archi::kDriveCount; ++i) add(row, 4, 1e3 * c.plant.drive_offsets[i]);
+  row += "," + std::string(distribution::strategyName(kind.strategy));
+  add(row, 3, kind.preload);
+  row += "," + result.status;
+  if (result.figures.empty()) {
+    static const std::size_t empty_columns = archiFigureColumns();
+    row += std::string(empty_columns, ',');
+  } else {
+    row += result.figures;
+    if (min2_peak > 0.0)
+      add(row, 4, result.peak / min2_peak);
+    else
+      row += ',';
+  }
+  return row + "," + result.detail + "\n";
+}
+
 std::string ArchiStudy::runGroup(std::size_t group) const {
   // Each thread's sample buffer, reused across its cells: fresh memory costs a page fault per
   // 4 KiB, more than the simulation of those samples.
   thread_local experiment::MoveRun run;
-  // Group index = ((move · durations + duration) · profiles + profile) · samples + sample.
-  const std::size_t samples = static_cast<std::size_t>(spec_.samples);
-  const std::size_t sample = group % samples;
-  const std::size_t profile_index = (group / samples) % spec_.profiles.size();
-  const std::size_t duration_index =
-      (group / samples / spec_.profiles.size()) % spec_.durations.size();
-  const std::size_t move = group / samples / spec_.profiles.size() / spec_.durations.size();
-  const archi::Pose& goal = goals_[move];
-  const double duration = spec_.durations[duration_index];
-  const trajectory::ProfileKind profile = spec_.profiles[profile_index];
-
-  // One plant draw for the whole group: every strategy of a case drives the same robot, so
-  // their peaks compare strategies, not draws.
-  Draw draw(mix(spec_.seed ^ mix(group)));
-  plant::ArchiPlantSettings plant = config_.plant;
-  plant.mass_scale = scale(spec_.mass, draw);
-  plant.friction_scale = scale(spec_.friction, draw);
-  plant.noise_seed = static_cast<unsigned>(draw.uniform() * 4294967295.0) | 1u;
-  // Drawn after the first three, so that studies without them keep their draws.
-  plant.inertia_scale = scale(spec_.inertia, draw);
-  for (int i = 0; i < archi::kDriveCount; ++i)
-    plant.drive_offsets[i] += scale(spec_.offsets, draw) - 1.0;  // spread in m around 0
-
-  const archi::Pose& start = starts_[move];
-  const trajectory::CartesianMove path(start, goal, trajectory::MotionProfile(profile, duration));
+  const GroupCase c = groupCase(group);
+  const trajectory::CartesianMove path(starts_[c.move], goals_[c.move],
+                                       trajectory::MotionProfile(c.profile, c.duration));
   const archi::ArchiDynamics dynamics(config_.model);
   const distribution::MinEuclideanNorm min2;
   const distribution::MinInfinityNorm min_inf;
-
-  struct Cell {
-    std::string head, status, detail, figures;
-    double peak = 0.0;
-  };
-  std::vector<Cell> out(cells_.size());
+  std::vector<CellResult> out(cells_.size());
   double min2_peak = -1.0;
   for (std::size_t k = 0; k < cells_.size(); ++k) {
-    const CellKind& kind = cells_[k];
-    Cell& cell = out[k];
-    const distribution::TwoArmLike two_arm(kind.preload);
-    const distribution::ForceDistribution* by_strategy[] = {&two_arm, &min2, &min_inf};
-    const trajectory::MoveVerdict verdict =
-        trajectory::checkMove(path, dynamics, *by_strategy[static_cast<int>(kind.strategy)]);
-    cell.status = statusOf(verdict.fault);
-    if (!verdict.ok()) {
-      cell.detail = field(trajectory::describe(verdict));
-      continue;
-    }
-    control::ArchiControlSettings control = config_.control;
-    control.preload = kind.preload;
-    experiment::MoveExperimentSettings settings;
-    settings.strategy = kind.strategy;
-    settings.all_strategies = false;  // a cell's figures are its applied forces alone
-    experiment::runArchiMove(config_.model, control, plant, path, settings, run);
-    const experiment::MoveSummary& m = run.summary;
-    if (!m.plant_healthy || run.samples.empty()) {
-      cell.status = "plant-fault";
-      cell.detail = "the simulated robot left its reachable set";
-      continue;
-    }
-    long saturated = 0;
-    for (const experiment::MoveSample& s : run.samples) {
-      bool over = false;
-      for (int i = 0; i < 4; ++i)
-        over = over ||
-               std::abs(s.applied[i]) > config_.model.drives[static_cast<std::size_t>(i)].max_force;
-      saturated += over ? 1 : 0;
-    }
-    double margin = 1e300;
-    for (int i = 0; i < 4; ++i)
-      margin = std::min(margin, config_.model.drives[static_cast<std::size_t>(i)].max_force -
-                                    m.peak_force_per_drive[i]);
-    std::string& f = cell.figures;
-    for (int i = 0; i < 4; ++i) add(f, 3, m.peak_force_per_drive[i]);
-    add(f, 3, m.peak_force);
-    for (int i = 0; i < 4; ++i) add(f, 3, m.rms_force_per_drive[i]);
-    add(f, 3, m.rms_force);
-    add(f, 3, margin);
-    f += "," + std::to_string(saturated);
-    add(f, 4, std::max(m.max_error_x_mm, m.max_error_y_mm));
-    add(f, 4, m.max_error_theta_deg);
-    add(f, 4, m.max_true_error_xy_mm);
-    add(f, 4, m.final_error_xy_mm);
-    cell.peak = m.peak_force;
-    if (kind.strategy == Strategy::kMinEuclideanNorm) min2_peak = m.peak_force;
+    out[k] = runCell(cells_[k], c, path, dynamics, min2, min_inf, run);
+    if (!out[k].figures.empty() && cells_[k].strategy == Strategy::kMinEuclideanNorm)
+      min2_peak = out[k].peak;
   }
-
   std::string rows;
-  const std::size_t first = group * cells_.size();
-  for (std::size_t k = 0; k < cells_.size(); ++k) {
-    const Cell& cell = out[k];
-    std::string row =
-        std::to_string(first + k) + "," + std::to_string(group) + "," + std::to_string(move);
-    add(row, 6, start.x());
-    add(row, 6, start.y());
-    add(row, 6, start.z());
-    add(row, 6, goal.x());
-    add(row, 6, goal.y());
-    add(row, 6, goal.z());
-    add(row, 6, duration);
-    row += "," + std::string(trajectory::profileName(profile)) + "," + std::to_string(sample);
-    add(row, 6, plant.mass_scale);
-    add(row, 6, plant.inertia_scale);
-    add(row, 6, plant.friction_scale);
-    for (int i = 0; i < archi::kDriveCount; ++i) add(row, 4, 1e3 * plant.drive_offsets[i]);
-    row += "," + std::string(distribution::strategyName(cells_[k].strategy));
-    add(row, 3, cells_[k].preload);
-    row += "," + cell.status;
-    if (cell.figures.empty()) {
-      row += std::string(17, ',');  // the figures' columns, empty
-    } else {
-      row += cell.figures;
-      if (min2_peak > 0.0) {
-        add(row, 4, cell.peak / min2_peak);
-      } else {
-        row += ',';
-      }
-    }
-    row += "," + cell.detail + "\n";
-    rows += row;
-  }
+  for (std::size_t k = 0; k < cells_.size(); ++k)
+    rows += row(group * cells_.size() + k, group, c, cells_[k], out[k], min2_peak);
   return rows;
 }
 
