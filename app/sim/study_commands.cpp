@@ -144,6 +144,120 @@ json readIdentity(const fs::path& dir) {
   }
 }
 
+/// The folder's identity: a new folder gets this study's (and its study file); a folder that
+/// holds another study's results, a merge, or rows without an identity is refused.
+void claimFolder(const fs::path& dir, const StudyOptions& o, const std::string& study_text,
+                 const std::string& hash, const std::string& robot, const StudyEngine& engine,
+                 const fs::path& config_file) {
+  const fs::path identity_file = dir / "study.json";
+  if (fs::exists(identity_file)) {
+    const json identity = readIdentity(dir);
+    if (identity.value("merged", false))
+      throw UsageError("--out: " + o.out +
+                       " holds a merge of shards: not a run to resume, give another folder");
+    if (identity["study_hash"].get<std::string>() != hash)
+      throw UsageError("--out: " + o.out + " holds the results of another study (hash " +
+                       identity["study_hash"].get<std::string>() + ", this one " + hash +
+                       "): give another folder");
+  } else {
+    // Rows without an identity may be any study's: not mixed with this one's.
+    if (fs::exists(dir / "cells.csv") && fs::file_size(dir / "cells.csv") > 0)
+      throw UsageError("--out: " + o.out +
+                       " holds a cells.csv but no study.json: not resumable, give another folder");
+    // The study and robot file beside the results: what they are results of.
+    writeAtomically(dir / "study.yaml", study_text);
+    writeAtomically(identity_file, json{{"format", "nacelle-study-result"},
+                                        {"study_hash", hash},
+                                        {"robot", robot},
+                                        {"study", fs::absolute(o.file).string()},
+                                        {"robot_config", fs::absolute(config_file).string()},
+                                        {"cells", engine.cells()},
+                                        {"groups", engine.groups()},
+                                        {"cells_per_group", engine.cellsPerGroup()}}
+                                           .dump(2) +
+                                       "\n");
+  }
+}
+
+/// The groups of this shard still to run, costliest first, and what the folder's rows already
+/// hold (`done` of `expected` cells). Incomplete groups' rows are dropped from `rows`.
+std::vector<std::size_t> groupsToRun(const StudyEngine& engine, std::size_t shard,
+                                     std::size_t shards, std::map<std::size_t, std::string>& rows,
+                                     std::size_t& expected, std::size_t& done) {
+  const std::size_t per_group = engine.cellsPerGroup();
+  std::vector<std::size_t> todo;
+  expected = 0;
+  done = 0;
+  for (std::size_t g = 0; g < engine.groups(); ++g) {
+    if (g % shards != shard) continue;
+    expected += per_group;
+    bool complete = true;
+    for (std::size_t k = 0; k < per_group; ++k)
+      complete = complete && rows.count(g * per_group + k) > 0;
+    if (complete) {
+      done += per_group;
+    } else {
+      for (std::size_t k = 0; k < per_group; ++k) rows.erase(g * per_group + k);
+      todo.push_back(g);
+    }
+  }
+  // The costliest groups first (stable: equal costs keep the index order), so the cheap ones
+  // fill the threads' tails instead of one thread running the longest alone at the end. Rows
+  // are written in index order at the end whatever the order they ran in.
+  {
+    std::vector<std::pair<double, std::size_t>> costly;
+    costly.reserve(todo.size());
+    for (const std::size_t g : todo) costly.emplace_back(engine.groupCost(g), g);
+    std::stable_sort(costly.begin(), costly.end(),
+                     [](const auto& a, const auto& b) { return a.first > b.first; });
+    for (std::size_t i = 0; i < todo.size(); ++i) todo[i] = costly[i].second;
+  }
+  return todo;
+}
+
+/// Runs `todo` on `jobs` threads, each group's rows appended to `sink` as one write and a
+/// flush (a kill loses the groups in flight, no more); the first failure stops every thread
+/// and is thrown. The cells run and the threads used.
+std::pair<std::size_t, unsigned> runGroups(const StudyEngine& engine,
+                                           const std::vector<std::size_t>& todo, unsigned jobs,
+                                           std::FILE* sink, const fs::path& csv,
+                                           Progress& progress) {
+  const std::size_t per_group = engine.cellsPerGroup();
+  std::mutex lock;  // the sink, the progress and the first failure
+  std::exception_ptr failure;
+  std::atomic<std::size_t> next{0};
+  std::size_t ran = 0;
+  const auto worker = [&] {
+    for (;;) {
+      if (g_interrupted) return;
+      const std::size_t i = next.fetch_add(1);
+      if (i >= todo.size()) return;
+      try {
+        const std::string group_rows = engine.runGroup(todo[i]);
+        const std::lock_guard<std::mutex> guard(lock);
+        // One write and a flush per group: a kill loses the groups in flight, no more.
+        if (std::fwrite(group_rows.data(), 1, group_rows.size(), sink) != group_rows.size() ||
+            std::fflush(sink) != 0)
+          throw UsageError(csv.string() + ": cannot write");
+        ran += per_group;
+        progress.step(per_group);
+      } catch (...) {
+        const std::lock_guard<std::mutex> guard(lock);
+        if (!failure) failure = std::current_exception();
+        g_interrupted = 1;
+        return;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  const unsigned threads =
+      std::max(1u, std::min<unsigned>(jobs, static_cast<unsigned>(todo.size())));
+  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  return {ran, threads};
+}
+
 void runStudy(const StudyOptions& o) {
   if (o.file.empty()) throw UsageError("study: FILE is required (or: study merge OUT DIR...)");
   if (o.out.empty()) throw UsageError("study: --out DIR is required");
@@ -176,68 +290,16 @@ void runStudy(const StudyOptions& o) {
     throw UsageError("--out: cannot create directory '" + o.out + "'");
   // Held until this run has written its last row: a second run into the folder is refused.
   const FolderLock folder_lock(dir, "--out");
-  const fs::path identity_file = dir / "study.json";
-  if (fs::exists(identity_file)) {
-    const json identity = readIdentity(dir);
-    if (identity.value("merged", false))
-      throw UsageError("--out: " + o.out +
-                       " holds a merge of shards: not a run to resume, give another folder");
-    if (identity["study_hash"].get<std::string>() != hash)
-      throw UsageError("--out: " + o.out + " holds the results of another study (hash " +
-                       identity["study_hash"].get<std::string>() + ", this one " + hash +
-                       "): give another folder");
-  } else {
-    // Rows without an identity may be any study's: not mixed with this one's.
-    if (fs::exists(dir / "cells.csv") && fs::file_size(dir / "cells.csv") > 0)
-      throw UsageError("--out: " + o.out +
-                       " holds a cells.csv but no study.json: not resumable, give another folder");
-    // The study and robot file beside the results: what they are results of.
-    writeAtomically(dir / "study.yaml", study_text);
-    writeAtomically(identity_file, json{{"format", "nacelle-study-result"},
-                                        {"study_hash", hash},
-                                        {"robot", robot},
-                                        {"study", fs::absolute(o.file).string()},
-                                        {"robot_config", fs::absolute(config_file).string()},
-                                        {"cells", engine.cells()},
-                                        {"groups", engine.groups()},
-                                        {"cells_per_group", engine.cellsPerGroup()}}
-                                           .dump(2) +
-                                       "\n");
-  }
-
+  claimFolder(dir, o, study_text, hash, robot, engine, config_file);
   // Resume: the complete groups already in cells.csv stay, anything else is run (again). The
   // file is rewritten first, so a half-written row or group from a kill is gone before new
   // rows follow it.
   const fs::path csv = dir / "cells.csv";
   std::map<std::size_t, std::string> rows;
   if (fs::exists(csv)) rows = readCellRows(csv.string(), robot, engine.cells());
-  const std::size_t per_group = engine.cellsPerGroup();
-  std::vector<std::size_t> todo;
   std::size_t expected = 0, done = 0;
-  for (std::size_t g = 0; g < engine.groups(); ++g) {
-    if (g % shards != shard) continue;
-    expected += per_group;
-    bool complete = true;
-    for (std::size_t k = 0; k < per_group; ++k)
-      complete = complete && rows.count(g * per_group + k) > 0;
-    if (complete) {
-      done += per_group;
-    } else {
-      for (std::size_t k = 0; k < per_group; ++k) rows.erase(g * per_group + k);
-      todo.push_back(g);
-    }
-  }
-  // The costliest groups first (stable: equal costs keep the index order), so the cheap ones
-  // fill the threads' tails instead of one thread running the longest alone at the end. Rows
-  // are written in index order at the end whatever the order they ran in.
-  {
-    std::vector<std::pair<double, std::size_t>> costly;
-    costly.reserve(todo.size());
-    for (const std::size_t g : todo) costly.emplace_back(engine.groupCost(g), g);
-    std::stable_sort(costly.begin(), costly.end(),
-                     [](const auto& a, const auto& b) { return a.first > b.first; });
-    for (std::size_t i = 0; i < todo.size(); ++i) todo[i] = costly[i].second;
-  }
+  const std::vector<std::size_t> todo = groupsToRun(engine, shard, shards, rows, expected, done);
+  const std::size_t per_group = engine.cellsPerGroup();
   // Rows of other shards' groups run into the same folder are kept: they are this study's.
   writeAtomically(csv, sortedCsv(robot, rows));
 
@@ -255,38 +317,15 @@ void runStudy(const StudyOptions& o) {
   ::sigaction(SIGINT, &action, &previous);
 
   Progress progress("study", expected, done, o.quiet);
-  std::mutex lock;  // the sink, the progress and the first failure
-  std::exception_ptr failure;
-  std::atomic<std::size_t> next{0};
-  std::size_t ran = 0;
   const auto start = std::chrono::steady_clock::now();
-  const auto worker = [&] {
-    for (;;) {
-      if (g_interrupted) return;
-      const std::size_t i = next.fetch_add(1);
-      if (i >= todo.size()) return;
-      try {
-        const std::string group_rows = engine.runGroup(todo[i]);
-        const std::lock_guard<std::mutex> guard(lock);
-        // One write and a flush per group: a kill loses the groups in flight, no more.
-        if (std::fwrite(group_rows.data(), 1, group_rows.size(), sink) != group_rows.size() ||
-            std::fflush(sink) != 0)
-          throw UsageError(csv.string() + ": cannot write");
-        ran += per_group;
-        progress.step(per_group);
-      } catch (...) {
-        const std::lock_guard<std::mutex> guard(lock);
-        if (!failure) failure = std::current_exception();
-        g_interrupted = 1;
-        return;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  const unsigned threads =
-      std::max(1u, std::min<unsigned>(jobs, static_cast<unsigned>(todo.size())));
-  for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
-  for (std::thread& t : pool) t.join();
+  std::pair<std::size_t, unsigned> ran_threads{0, 0};
+  std::exception_ptr failure;
+  try {
+    ran_threads = runGroups(engine, todo, jobs, sink, csv, progress);
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  const auto [ran, threads] = ran_threads;
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::fclose(sink);
@@ -407,20 +446,23 @@ std::vector<std::string> csvFields(const std::string& line, std::size_t count) {
 
 /// The workspace maps of an ARCHI study's result folder: one figure per duration and profile,
 /// each goal's peak against min-2's for min-inf and two-arm (the first plant draw).
-void runPlot(const PlotOptions& o) {
-  const fs::path dir = o.dir;
-  std::string text;
-  StudySpec spec;
-  try {  // a folder that is not a study's result is bad input, said as such (exit 2)
-    text = config::readTextFile(dir / "cells.csv", "study result");
-    spec = parseStudy(config::readTextFile(dir / "study.yaml", "study file"),
-                      (dir / "study.yaml").string());
-  } catch (const std::exception& e) {
-    throw UsageError(std::string("study plot: ") + e.what());
-  }
-  if (spec.robot != "archi")
-    throw UsageError("study plot: workspace maps are for ARCHI studies (this one is " + spec.robot +
-                     ")");
+/// A cell of a workspace map: its status and its peak against min-2's.
+struct PlotCell {
+  std::string status;
+  double ratio = 0.0;
+};
+/// (duration, profile, goal θ) → goal (x, y) → strategy → its cell.
+using WorkspaceCells =
+    std::map<std::tuple<std::string, std::string, std::string>,
+             std::map<std::pair<double, double>, std::map<std::string, PlotCell>>>;
+/// (duration, profile) → strategy → every draw's (peak, ratio), for the uncertainty figure.
+using PeakSpreads = std::map<std::pair<std::string, std::string>,
+                             std::map<std::string, std::vector<std::pair<double, double>>>>;
+
+/// The cells of a result's cells.csv (`text`), into the maps' and the distributions' shapes; a
+/// map only of goals from one start on a grid of at least 2 × 2.
+void readPlotCells(const std::string& text, const fs::path& dir, const StudySpec& spec,
+                   WorkspaceCells& figures, PeakSpreads& spreads) {
   std::istringstream lines(text);
   std::string line;
   std::getline(lines, line);
@@ -431,18 +473,6 @@ void runPlot(const PlotOptions& o) {
                            "strategy", "status", "peak", "peak_vs_min2"})
     if (!column.count(need))
       throw UsageError("study plot: " + (dir / "cells.csv").string() + " has no column " + need);
-  // (duration, profile, goal θ) → goal (x, y) → strategy → (status, ratio)
-  struct Cell {
-    std::string status;
-    double ratio = 0.0;
-  };
-  std::map<std::tuple<std::string, std::string, std::string>,
-           std::map<std::pair<double, double>, std::map<std::string, Cell>>>
-      figures;
-  // (duration, profile) → strategy → every draw's (peak, ratio), for the uncertainty figure.
-  std::map<std::pair<std::string, std::string>,
-           std::map<std::string, std::vector<std::pair<double, double>>>>
-      spreads;
   while (std::getline(lines, line)) {
     if (line.empty()) continue;
     const std::vector<std::string> f = csvFields(line, header.size());
@@ -456,13 +486,12 @@ void runPlot(const PlotOptions& o) {
     if (f[column["sample"]] != "0" || !spec.pairs.empty()) continue;
     const double x = std::strtod(f[column["goal_x"]].c_str(), nullptr);
     const double y = std::strtod(f[column["goal_y"]].c_str(), nullptr);
-    Cell c{f[column["status"]], std::strtod(f[column["peak_vs_min2"]].c_str(), nullptr)};
+    PlotCell c{f[column["status"]], std::strtod(f[column["peak_vs_min2"]].c_str(), nullptr)};
     if (f[column["peak_vs_min2"]].empty()) c.ratio = std::nan("");
     figures[{f[column["duration"]], f[column["profile"]], f[column["goal_theta"]]}][{x, y}]
            [f[column["strategy"]]] = c;
   }
-  // A map needs goals from one start on a grid of at least 2 × 2 (the robustness study has
-  // one goal); the distribution needs plant draws.
+  // The robustness study has one goal; the distribution needs plant draws.
   for (auto it = figures.begin(); it != figures.end();) {
     std::set<double> xs, ys;
     for (const auto& [xy, strategies] : it->second) {
@@ -471,14 +500,10 @@ void runPlot(const PlotOptions& o) {
     }
     it = xs.size() < 2 || ys.size() < 2 ? figures.erase(it) : std::next(it);
   }
-  if (figures.empty() && spreads.empty())
-    throw UsageError(
-        "study plot: " + dir.string() +
-        ": nothing to draw: the workspace map needs goals from one start on a grid of at least "
-        "2 x 2 (moves.grid or moves.random), the peaks' distribution an uncertainty with "
-        "samples > 1; read cells.csv or cells.jsonl instead");
-  const fs::path out = prepareDir(o.out.empty() ? o.dir : o.out, "--plots");
-  OffscreenGui gui;
+}
+
+/// One figure per (duration, profile): each strategy's peaks over the plant draws.
+void drawPeakDistributions(const fs::path& out, const StudySpec& spec, const PeakSpreads& spreads) {
   for (const auto& [key, strategies] : spreads) {
     ui::PeakDistribution d;
     d.title = "How robust is each strategy? Peak drive force over the plant draws";
@@ -507,6 +532,11 @@ void runPlot(const PlotOptions& o) {
     }
     std::printf("%s\n", file.c_str());
   }
+}
+
+/// One workspace map per (duration, profile, goal θ): min-inf's and two-arm's peak against
+/// min-2's, goal by goal.
+void drawWorkspaceMaps(const fs::path& out, const StudySpec& spec, const WorkspaceCells& figures) {
   for (const auto& [key, goals] : figures) {
     ui::WorkspaceMap map;
     map.strategies = {"min-inf", "two-arm"};
@@ -549,6 +579,35 @@ void runPlot(const PlotOptions& o) {
     }
     std::printf("%s\n", file.c_str());
   }
+}
+
+void runPlot(const PlotOptions& o) {
+  const fs::path dir = o.dir;
+  std::string text;
+  StudySpec spec;
+  try {  // a folder that is not a study's result is bad input, said as such (exit 2)
+    text = config::readTextFile(dir / "cells.csv", "study result");
+    spec = parseStudy(config::readTextFile(dir / "study.yaml", "study file"),
+                      (dir / "study.yaml").string());
+  } catch (const std::exception& e) {
+    throw UsageError(std::string("study plot: ") + e.what());
+  }
+  if (spec.robot != "archi")
+    throw UsageError("study plot: workspace maps are for ARCHI studies (this one is " + spec.robot +
+                     ")");
+  WorkspaceCells figures;
+  PeakSpreads spreads;
+  readPlotCells(text, dir, spec, figures, spreads);
+  if (figures.empty() && spreads.empty())
+    throw UsageError(
+        "study plot: " + dir.string() +
+        ": nothing to draw: the workspace map needs goals from one start on a grid of at least "
+        "2 x 2 (moves.grid or moves.random), the peaks' distribution an uncertainty with "
+        "samples > 1; read cells.csv or cells.jsonl instead");
+  const fs::path out = prepareDir(o.out.empty() ? o.dir : o.out, "--plots");
+  OffscreenGui gui;
+  drawPeakDistributions(out, spec, spreads);
+  drawWorkspaceMaps(out, spec, figures);
 }
 
 }  // namespace
