@@ -238,6 +238,142 @@ std::vector<double> parseAnyList(const std::string& text, const char* what) {
   return parseNumberList(text, count, what);
 }
 
+/// One cell of a crossing map: η's sign and magnitude, the loop's stiffness scale, the
+/// crossing's duration.
+struct MapCell {
+  int sign;
+  double scale, duration, magnitude;
+  double cost;  ///< simulated time × plant sub-steps, to start the longest first
+};
+
+/// The cells in the map's order (sign, scale, duration, magnitude).
+std::vector<MapCell> mapCells(const config::DextarConfig& config, const std::vector<double>& scales,
+                              const std::vector<double>& durations,
+                              const std::vector<double>& magnitudes) {
+  std::vector<MapCell> cells;
+  for (int sign : {1, -1})
+    for (double scale : scales) {
+      plant::FiveBarPlantParameters plant = config.plant;
+      plant.loop_stiffness *= scale;
+      const int substeps =
+          plant::FiveBarPlant(config.model, plant, 1.0 / config.control.rate).substeps();
+      for (double duration : durations)
+        for (double magnitude : magnitudes)
+          cells.push_back({sign, scale, duration, magnitude, (duration + 0.2) * substeps});
+    }
+  return cells;
+}
+
+/// Every cell's crossing, on `jobs` threads (0: every core): each is independent, so the map is
+/// the same whatever the threads. The first failure stops them all and is thrown.
+std::vector<experiment::CrossingSummary> runMapCells(const config::DextarConfig& config,
+                                                     const std::vector<MapCell>& cells,
+                                                     int jobs_option, const std::string& what) {
+  std::vector<experiment::CrossingSummary> results(cells.size());
+  // Longest first: the short cells then fill the threads' tails, instead of one thread
+  // finishing the longest alone.
+  std::vector<std::size_t> order(cells.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&cells](std::size_t a, std::size_t b) {
+    return cells[a].cost > cells[b].cost;
+  });
+  Progress progress(what, cells.size());
+  std::mutex lock;  // the progress and the first failure
+  std::exception_ptr failure;
+  std::atomic<std::size_t> next{0};
+  const auto worker = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < order.size();) {
+      try {
+        const MapCell& cell = cells[order[i]];
+        plant::FiveBarPlantParameters plant = config.plant;
+        plant.loop_stiffness *= cell.scale;
+        experiment::CrossingSettings settings;
+        settings.duration = cell.duration;
+        settings.crossing_time = 0.375 * cell.duration;  // the paper's 0.3 s of 0.8 s
+        // The paper's η = [−2, 2] is sign +1 at magnitude 2.
+        settings.eta = cell.sign * cell.magnitude * five_bar::Joints(-1.0, 1.0);
+        results[order[i]] =
+            experiment::runCrossing(config.model, config.control, plant, settings).summary;
+        const std::lock_guard<std::mutex> guard(lock);
+        progress.step();
+      } catch (...) {
+        const std::lock_guard<std::mutex> guard(lock);
+        if (!failure) failure = std::current_exception();
+        next = order.size();
+        return;
+      }
+    }
+  };
+  const unsigned jobs = jobs_option == 0 ? std::max(1u, std::thread::hardware_concurrency())
+                                         : static_cast<unsigned>(jobs_option);
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < std::min<std::size_t>(jobs, cells.size()); ++t)
+    pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  return results;
+}
+
+json mapJson(const config::DextarConfig& config, const ui::CrossingMap& map,
+             const std::vector<double>& magnitudes) {
+  json rows = json::array();
+  for (const ui::CrossingMapRow& row : map.rows) {
+    json row_cells = json::array();
+    for (std::size_t k = 0; k < row.cells.size(); ++k) {
+      json cell = summaryJson(row.cells[k]);
+      cell["eta"] = toJson(row.sign * magnitudes[k] * five_bar::Joints(-1.0, 1.0));
+      cell["magnitude"] = magnitudes[k];
+      row_cells.push_back(cell);
+    }
+    rows.push_back({{"duration", row.duration},
+                    {"crossing_speed", row.crossing_speed},
+                    {"stiffness_scale", row.stiffness_scale},
+                    {"loop_stiffness", config.compliant_loop
+                                           ? json(row.stiffness_scale * config.loop_stiffness)
+                                           : json(nullptr)},
+                    {"sign", row.sign},
+                    {"cells", row_cells}});
+  }
+  const json result{{"rows", rows},
+                    {"eta_direction", {-1.0, 1.0}},
+                    {"mismatch", config.mismatch},
+                    {"loop", loopJson(config)}};
+  return result;
+}
+
+void writeMapCsv(const std::filesystem::path& file_name, const ui::CrossingMap& map,
+                 const std::vector<double>& magnitudes) {
+  std::ofstream file(file_name);
+  file << "sign,duration,crossing_speed,stiffness_scale,magnitude,crossed,max_joint_error_deg,"
+          "saturated_ms\n";
+  for (const ui::CrossingMapRow& row : map.rows)
+    for (std::size_t k = 0; k < row.cells.size(); ++k)
+      file << row.sign << ',' << row.duration << ',' << row.crossing_speed << ','
+           << row.stiffness_scale << ',' << magnitudes[k] << ',' << (row.cells[k].crossed ? 1 : 0)
+           << ',' << row.cells[k].max_joint_error_deg << ',' << row.cells[k].saturated_ms << '\n';
+  if (!file.flush()) throw UsageError("--csv: cannot write the map CSV");
+}
+
+void printMap(const ui::CrossingMap& map, const std::vector<double>& magnitudes,
+              bool by_stiffness) {
+  std::printf("%s\n", map.subtitle.c_str());
+  for (int sign : {1, -1}) {
+    std::printf("eta = %s m * [-1, 1] N*m: crossed (max joint error, deg)\n", sign > 0 ? "+" : "-");
+    std::printf("%8s %8s |", by_stiffness ? "k x" : "T (s)", "v (m/s)");
+    for (double m : magnitudes) std::printf(" %7.2g", m);
+    std::printf("\n");
+    for (const ui::CrossingMapRow& row : map.rows) {
+      if (row.sign != sign) continue;
+      std::printf("%8.2f %8.3f |", by_stiffness ? row.stiffness_scale : row.duration,
+                  row.crossing_speed);
+      for (const experiment::CrossingSummary& c : row.cells)
+        std::printf(" %c%6.1f", c.crossed ? ' ' : 'x', c.max_joint_error_deg);
+      std::printf("\n");
+    }
+  }
+  std::printf("x: did not cross and come back\n");
+}
+
 void runMapCommand(const MapOptions& o) {
   const config::DextarConfig config = loadDextar(o.dextar);
   const bool by_stiffness = !o.scales.empty();
@@ -274,64 +410,8 @@ void runMapCommand(const MapOptions& o) {
 
   // The cells in the map's order (sign, scale, duration, magnitude), run on every core: each
   // is independent, so the map is the same whatever the threads.
-  struct MapCell {
-    int sign;
-    double scale, duration, magnitude;
-    double cost;  ///< simulated time × plant sub-steps, to start the longest first
-  };
-  std::vector<MapCell> cells;
-  for (int sign : {1, -1})
-    for (double scale : scales) {
-      plant::FiveBarPlantParameters plant = config.plant;
-      plant.loop_stiffness *= scale;
-      const int substeps =
-          plant::FiveBarPlant(config.model, plant, 1.0 / config.control.rate).substeps();
-      for (double duration : durations)
-        for (double magnitude : magnitudes)
-          cells.push_back({sign, scale, duration, magnitude, (duration + 0.2) * substeps});
-    }
-  std::vector<experiment::CrossingSummary> results(cells.size());
-  // Longest first: the short cells then fill the threads' tails, instead of one thread
-  // finishing the longest alone.
-  std::vector<std::size_t> order(cells.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&cells](std::size_t a, std::size_t b) {
-    return cells[a].cost > cells[b].cost;
-  });
-  Progress progress(what, cells.size());
-  std::mutex lock;  // the progress and the first failure
-  std::exception_ptr failure;
-  std::atomic<std::size_t> next{0};
-  const auto worker = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < order.size();) {
-      try {
-        const MapCell& cell = cells[order[i]];
-        plant::FiveBarPlantParameters plant = config.plant;
-        plant.loop_stiffness *= cell.scale;
-        experiment::CrossingSettings settings;
-        settings.duration = cell.duration;
-        settings.crossing_time = 0.375 * cell.duration;  // the paper's 0.3 s of 0.8 s
-        // The paper's η = [−2, 2] is sign +1 at magnitude 2.
-        settings.eta = cell.sign * cell.magnitude * five_bar::Joints(-1.0, 1.0);
-        results[order[i]] =
-            experiment::runCrossing(config.model, config.control, plant, settings).summary;
-        const std::lock_guard<std::mutex> guard(lock);
-        progress.step();
-      } catch (...) {
-        const std::lock_guard<std::mutex> guard(lock);
-        if (!failure) failure = std::current_exception();
-        next = order.size();
-        return;
-      }
-    }
-  };
-  const unsigned jobs = o.jobs == 0 ? std::max(1u, std::thread::hardware_concurrency())
-                                    : static_cast<unsigned>(o.jobs);
-  std::vector<std::thread> pool;
-  for (unsigned t = 0; t < std::min<std::size_t>(jobs, cells.size()); ++t)
-    pool.emplace_back(worker);
-  for (std::thread& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  const std::vector<MapCell> cells = mapCells(config, scales, durations, magnitudes);
+  const std::vector<experiment::CrossingSummary> results = runMapCells(config, cells, o.jobs, what);
   for (std::size_t first = 0; first < cells.size(); first += magnitudes.size()) {
     ui::CrossingMapRow row;
     row.sign = cells[first].sign;
@@ -352,59 +432,13 @@ void runMapCommand(const MapOptions& o) {
       throw UsageError(std::string("--plots: ") + e.what());
     }
   }
-  json rows = json::array();
-  for (const ui::CrossingMapRow& row : map.rows) {
-    json row_cells = json::array();
-    for (std::size_t k = 0; k < row.cells.size(); ++k) {
-      json cell = summaryJson(row.cells[k]);
-      cell["eta"] = toJson(row.sign * magnitudes[k] * five_bar::Joints(-1.0, 1.0));
-      cell["magnitude"] = magnitudes[k];
-      row_cells.push_back(cell);
-    }
-    rows.push_back({{"duration", row.duration},
-                    {"crossing_speed", row.crossing_speed},
-                    {"stiffness_scale", row.stiffness_scale},
-                    {"loop_stiffness", config.compliant_loop
-                                           ? json(row.stiffness_scale * config.loop_stiffness)
-                                           : json(nullptr)},
-                    {"sign", row.sign},
-                    {"cells", row_cells}});
-  }
-  const json result{{"rows", rows},
-                    {"eta_direction", {-1.0, 1.0}},
-                    {"mismatch", config.mismatch},
-                    {"loop", loopJson(config)}};
-  if (!csv_dir.empty()) {
-    std::ofstream file(csv_dir / (name + ".csv"));
-    file << "sign,duration,crossing_speed,stiffness_scale,magnitude,crossed,max_joint_error_deg,"
-            "saturated_ms\n";
-    for (const ui::CrossingMapRow& row : map.rows)
-      for (std::size_t k = 0; k < row.cells.size(); ++k)
-        file << row.sign << ',' << row.duration << ',' << row.crossing_speed << ','
-             << row.stiffness_scale << ',' << magnitudes[k] << ',' << (row.cells[k].crossed ? 1 : 0)
-             << ',' << row.cells[k].max_joint_error_deg << ',' << row.cells[k].saturated_ms << '\n';
-    if (!file.flush()) throw UsageError("--csv: cannot write the map CSV");
-  }
+  const json result = mapJson(config, map, magnitudes);
+  if (!csv_dir.empty()) writeMapCsv(csv_dir / (name + ".csv"), map, magnitudes);
   if (out.json) {
     std::cout << result.dump() << '\n';
     return;
   }
-  std::printf("%s\n", map.subtitle.c_str());
-  for (int sign : {1, -1}) {
-    std::printf("eta = %s m * [-1, 1] N*m: crossed (max joint error, deg)\n", sign > 0 ? "+" : "-");
-    std::printf("%8s %8s |", by_stiffness ? "k x" : "T (s)", "v (m/s)");
-    for (double m : magnitudes) std::printf(" %7.2g", m);
-    std::printf("\n");
-    for (const ui::CrossingMapRow& row : map.rows) {
-      if (row.sign != sign) continue;
-      std::printf("%8.2f %8.3f |", by_stiffness ? row.stiffness_scale : row.duration,
-                  row.crossing_speed);
-      for (const experiment::CrossingSummary& c : row.cells)
-        std::printf(" %c%6.1f", c.crossed ? ' ' : 'x', c.max_joint_error_deg);
-      std::printf("\n");
-    }
-  }
-  std::printf("x: did not cross and come back\n");
+  printMap(map, magnitudes, by_stiffness);
 }
 
 /// A crossing map's command: the robot's options, then its rows' (`add_rows`), then the

@@ -148,35 +148,13 @@ StudySpec parseDextar(const YamlField& root, StudySpec spec) {
 }  // namespace
 }  // namespace study_file
 
-StudySpec parseStudy(const std::string& text, const std::string& name) {
-  using namespace study_file;
-  const config::YamlFile file(name, text);
-  const YamlField root = file.root();
-  if (!root.isMap()) root.fail("not a nacelle-study (expected a YAML map)");
-  const YamlField format = root.at("format");
-  if (!format.present() || format.text() != "nacelle-study")
-    format.fail("must be nacelle-study (is this a study file?)");
-  const YamlField version = root.at("version");
-  if (version.number() != kStudyVersion)
-    version.fail("version " + config::shortened(version.text()) +
-                 " is not supported (this Nacelle reads " + std::to_string(kStudyVersion) + ")");
-  const YamlField robot = root.at("robot");
-  StudySpec spec;
-  spec.robot = robot.text();
-  if (spec.robot != "archi" && spec.robot != "dextar")
-    robot.fail("unknown robot " + config::inQuotes(spec.robot) + " (archi, dextar)");
-  if (spec.robot == "dextar") {
-    root.onlyKeys({"format", "version", "robot", "seed", "durations", "eta", "stiffness_scales",
-                   "trackers", "loop"});
-  } else {
-    root.onlyKeys({"format", "version", "robot", "seed", "moves", "durations", "profiles",
-                   "strategies", "preload", "uncertainty"});
-  }
-  const YamlField seed = root.at("seed");
-  // Whole numbers a double holds exactly, so the seed reads the same everywhere.
-  if (seed.present()) spec.seed = static_cast<std::uint64_t>(wholeNumber(seed, 0, 2147483647));
-  if (spec.robot == "dextar") return parseDextar(root, spec);
+namespace {
 
+using config::YamlField;
+
+/// ARCHI's moves: from one start to a grid's or a random box's goals, or start-goal pairs.
+void parseMoves(const YamlField& root, StudySpec& spec) {
+  using namespace study_file;
   const YamlField moves = root.at("moves");
   if (!moves.present()) moves.fail("missing");
   if (!moves.isMap())
@@ -221,9 +199,9 @@ StudySpec parseStudy(const std::string& text, const std::string& name) {
     range(random.at("y"), spec.box_y, "m");
     range(random.at("theta"), spec.box_theta, "rad", kMaxTheta);
   }
+}
 
-  spec.durations = numbers(root.at("durations"), kMinMoveSeconds, kMaxStudyMoveSeconds, "s");
-
+void parseProfiles(const YamlField& root, StudySpec& spec) {
   const YamlField profiles = root.at("profiles");
   if (!profiles.present()) {
     spec.profiles = {trajectory::ProfileKind::kSineRamp};
@@ -238,7 +216,9 @@ StudySpec parseStudy(const std::string& text, const std::string& name) {
       spec.profiles.push_back(*kind);
     }
   }
+}
 
+void parseStrategies(const YamlField& root, StudySpec& spec) {
   const YamlField strategies = root.at("strategies");
   if (!strategies.present()) {
     spec.strategies.assign(std::begin(distribution::kAllStrategies),
@@ -255,10 +235,11 @@ StudySpec parseStudy(const std::string& text, const std::string& name) {
       spec.strategies.push_back(*strategy);
     }
   }
+}
 
-  const YamlField preload = root.at("preload");
-  if (preload.present()) spec.preloads = numbers(preload, -750.0, 750.0, "N");
-
+/// The plant's draws: how many per move, and the spread of each parameter drawn.
+void parseUncertainty(const YamlField& root, StudySpec& spec) {
+  using namespace study_file;
   const YamlField uncertainty = root.at("uncertainty");
   if (uncertainty.present()) {
     if (!uncertainty.isMap())
@@ -277,7 +258,11 @@ StudySpec parseStudy(const std::string& text, const std::string& name) {
         !spec.offsets.enabled)
       uncertainty.fail("draws nothing: give mass, inertia, friction or offsets");
   }
+}
 
+/// Refuses a study of more cells than a run can hold (said with its count).
+void checkCellCount(const YamlField& root, const StudySpec& spec) {
+  using namespace study_file;
   const double moves_count = !spec.pairs.empty() ? static_cast<double>(spec.pairs.size())
                              : spec.random
                                  ? spec.random_count
@@ -290,6 +275,49 @@ StudySpec parseStudy(const std::string& text, const std::string& name) {
   const double cells = moves_count * static_cast<double>(spec.durations.size()) *
                        static_cast<double>(spec.profiles.size()) * spec.samples * per_case;
   checkedSize(root, cells);
+}
+
+}  // namespace
+
+StudySpec parseStudy(const std::string& text, const std::string& name) {
+  using namespace study_file;
+  const config::YamlFile file(name, text);
+  const YamlField root = file.root();
+  if (!root.isMap()) root.fail("not a nacelle-study (expected a YAML map)");
+  const YamlField format = root.at("format");
+  if (!format.present() || format.text() != "nacelle-study")
+    format.fail("must be nacelle-study (is this a study file?)");
+  const YamlField version = root.at("version");
+  if (version.number() != kStudyVersion)
+    version.fail("version " + config::shortened(version.text()) +
+                 " is not supported (this Nacelle reads " + std::to_string(kStudyVersion) + ")");
+  const YamlField robot = root.at("robot");
+  StudySpec spec;
+  spec.robot = robot.text();
+  if (spec.robot != "archi" && spec.robot != "dextar")
+    robot.fail("unknown robot " + config::inQuotes(spec.robot) + " (archi, dextar)");
+  if (spec.robot == "dextar") {
+    root.onlyKeys({"format", "version", "robot", "seed", "durations", "eta", "stiffness_scales",
+                   "trackers", "loop"});
+  } else {
+    root.onlyKeys({"format", "version", "robot", "seed", "moves", "durations", "profiles",
+                   "strategies", "preload", "uncertainty"});
+  }
+  const YamlField seed = root.at("seed");
+  // Whole numbers a double holds exactly, so the seed reads the same everywhere.
+  if (seed.present()) spec.seed = static_cast<std::uint64_t>(wholeNumber(seed, 0, 2147483647));
+  if (spec.robot == "dextar") return parseDextar(root, spec);
+
+  parseMoves(root, spec);
+  spec.durations = numbers(root.at("durations"), kMinMoveSeconds, kMaxStudyMoveSeconds, "s");
+
+  parseProfiles(root, spec);
+  parseStrategies(root, spec);
+  const YamlField preload = root.at("preload");
+  if (preload.present()) spec.preloads = numbers(preload, -750.0, 750.0, "N");
+
+  parseUncertainty(root, spec);
+  checkCellCount(root, spec);
   return spec;
 }
 
