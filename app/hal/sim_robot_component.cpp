@@ -4,7 +4,7 @@
 // driver would be. Each amplifier follows its enable after `ready-delay` cycles and has an
 // `inject-fault` and an `inject-not-ready` input for tests (`halcmd setp`).
 //
-//   loadrt nacelle_sim_robot robot=archi|dextar [config=FILE] [home=X,Y[,THETA]]
+//   loadrt nacelle_sim_robot robot=ROBOT [config=FILE] [home=X,Y[,THETA]]
 //   addf nacelle_sim_robot.update servo-thread     (before nacelle.update: it is the read)
 //
 // Pins: ARCHI nacelle_sim_robot.drive.N.{force-cmd in, position out, velocity out},
@@ -27,22 +27,20 @@
 #include <memory>
 #include <numbers>
 #include <string>
+#include <string_view>
+#include <vector>
 
-#include "config/archi_config.hpp"
-#include "config/dextar_config.hpp"
 #include "config/resource_paths.hpp"
 #include "hal/hal_pins.hpp"
-#include "plant/archi_plant.hpp"
-#include "plant/five_bar_plant.hpp"
-#include "trajectory/archi_paper_move.hpp"
+#include "host/robot_module.hpp"
 
 extern "C" {
 char* robot = nullptr;
-RTAPI_MP_STRING(robot, "robot: archi or dextar")
+RTAPI_MP_STRING(robot, "robot: its name, as nacelle-rt --robot takes it")
 char* config = nullptr;
 RTAPI_MP_STRING(config, "robot configuration file (default: Nacelle's for the robot)")
 char* home = nullptr;
-RTAPI_MP_STRING(home, "start: ARCHI X,Y,THETA (default the paper's start), DexTAR X,Y (0,0.15)")
+RTAPI_MP_STRING(home, "start, as nacelle-rt --home takes it (ARCHI X,Y,THETA, DexTAR X,Y)")
 MODULE_LICENSE("GPL");
 MODULE_AUTHOR("Nacelle");
 MODULE_DESCRIPTION("Nacelle's simulated ARCHI or DexTAR behind HAL pins");
@@ -77,21 +75,23 @@ struct HomingHalPins {
 
 struct RobotHalPins {
   hal_s32_t* ready_delay;
-  AmplifierHalPins amplifiers[4];
-  HomingHalPins homing[2];
+  AmplifierHalPins amplifiers[nacelle::host::kMaxAmplifiers];
+  HomingHalPins homing[nacelle::host::kMaxAmplifiers];
 };
 
 struct Robot {
-  std::unique_ptr<plant::ArchiPlant> archi;
-  std::unique_ptr<plant::FiveBarPlant> five_bar;
+  const nacelle::host::RobotModule* module = nullptr;
+  std::unique_ptr<nacelle::host::SimulatedActuators> actuators;
   RobotHalPins* pins = nullptr;
   int count = 0;
-  int enabled_cycles[4] = {};
-  bool fault_latched[4] = {}, reset_seen[4] = {};
+  bool homing = false;  ///< its motors have home switches and encoder indexes
+  int enabled_cycles[nacelle::host::kMaxAmplifiers] = {};
+  bool fault_latched[nacelle::host::kMaxAmplifiers] = {},
+       reset_seen[nacelle::host::kMaxAmplifiers] = {};
   bool healthy = true;
-  five_bar::Joints previous_angles = five_bar::Joints::Zero();
-  double index_shift[2] = {};  ///< rad: the encoder's restart at its last index, if armed
-  double period = 0.0;
+  double previous[nacelle::host::kMaxAmplifiers] = {};  ///< true positions at the last period
+  /// rad: the encoder's restart at its last index, if armed
+  double index_shift[nacelle::host::kMaxAmplifiers] = {};
 };
 
 int g_component = -1;
@@ -137,7 +137,7 @@ void homingPins(Robot& r, int i, double q) noexcept {
   if (!*h.index_enable) return;
   // An index mark between the last angle and this one, either way: the count restarts there.
   const double turn = 2.0 * std::numbers::pi;
-  const double from = r.previous_angles[i], mark = *h.index_at;
+  const double from = r.previous[i], mark = *h.index_at;
   const double k = std::floor((std::max(from, q) - mark) / turn);
   const double crossing = mark + k * turn;
   if (crossing > std::min(from, q) && crossing <= std::max(from, q)) {
@@ -149,45 +149,47 @@ void homingPins(Robot& r, int i, double q) noexcept {
 /// One period of the robot: the commands of the last cycle in, the encoders out. RT path.
 void update(void* arg, long) noexcept {
   Robot& r = *static_cast<Robot*>(arg);
-  double produced[4] = {};
+  double produced[nacelle::host::kMaxAmplifiers] = {};
   amplifiers(r, produced);
-  if (r.archi) {
-    if (r.healthy) r.healthy = r.archi->step(archi::DriveVector(produced));
-    const plant::DriveFeedback f = r.archi->feedback();
-    for (int i = 0; i < 4; ++i) {
-      *r.pins->amplifiers[i].position = f.position[i];
-      *r.pins->amplifiers[i].velocity = f.velocity[i];
-    }
-  } else {
-    if (r.healthy) r.healthy = r.five_bar->step(five_bar::Joints(produced[0], produced[1]));
-    const five_bar::Joints q = r.five_bar->measuredAngles();
-    for (int i = 0; i < 2; ++i) {
-      homingPins(r, i, q[i]);
-      *r.pins->amplifiers[i].position = encoderAngle(r, i, q[i]);
-      *r.pins->amplifiers[i].velocity = (q[i] - r.previous_angles[i]) / r.period;
-    }
-    r.previous_angles = q;
+  if (r.healthy) r.healthy = r.actuators->step(produced);
+  double q[nacelle::host::kMaxAmplifiers] = {}, v[nacelle::host::kMaxAmplifiers] = {};
+  r.actuators->read(q, v);
+  for (int i = 0; i < r.count; ++i) {
+    if (r.homing) homingPins(r, i, q[i]);
+    *r.pins->amplifiers[i].position = r.homing ? encoderAngle(r, i, q[i]) : q[i];
+    *r.pins->amplifiers[i].velocity = v[i];
+    r.previous[i] = q[i];
   }
   // A simulation that went wrong is an amplifier fault the machine sees, never silence.
   if (!r.healthy)
     for (int i = 0; i < r.count; ++i) *r.pins->amplifiers[i].fault = true;
 }
 
-bool parseHome(const char* text, int count, double* out) {
-  char tail = 0;
-  const int n = count == 3 ? std::sscanf(text, "%lf,%lf,%lf%c", &out[0], &out[1], &out[2], &tail)
-                           : std::sscanf(text, "%lf,%lf%c", &out[0], &out[1], &tail);
-  if (n != count) return false;
-  for (int i = 0; i < count; ++i)
-    if (!std::isfinite(out[i])) return false;
-  return true;
+/// The numbers of home=, as many as `format` has ("X,Y,THETA": 3), each finite.
+bool parseHome(const char* text, std::string_view format, std::vector<double>& out) {
+  const auto count = static_cast<std::size_t>(std::count(format.begin(), format.end(), ',') + 1);
+  out.clear();
+  const char* p = text;
+  while (out.size() < count) {
+    char* end = nullptr;
+    const double v = std::strtod(p, &end);
+    if (end == p || !std::isfinite(v)) return false;
+    out.push_back(v);
+    p = end;
+    if (out.size() < count && *p++ != ',') return false;
+  }
+  return *p == '\0';
 }
 
-int newPins(AmplifierHalPins& p, const char* kind, int n, const char* command,
-            const char* position) {
-  return hal::PinTable(g_component, kComponent, kind, n)
-      .pins({{HAL_IN, &p.command, command},
-             {HAL_OUT, &p.position, position},
+/// Amplifier `n`'s pins, named as the machine's are (its command and position pin without
+/// "-fb": this is the far side).
+int newPins(AmplifierHalPins& p, const nacelle::host::RobotModule& module, int n) {
+  std::string position = module.position_pin;
+  if (position.size() > 3 && position.compare(position.size() - 3, 3, "-fb") == 0)
+    position.resize(position.size() - 3);
+  return hal::PinTable(g_component, kComponent, module.amplifier, n)
+      .pins({{HAL_IN, &p.command, module.command_pin},
+             {HAL_OUT, &p.position, position.c_str()},
              {HAL_OUT, &p.velocity, "velocity"},
              {HAL_IN, &p.enable, "amp-enable"},
              {HAL_OUT, &p.ready, "amp-ready"},
@@ -200,37 +202,28 @@ int newPins(AmplifierHalPins& p, const char* kind, int n, const char* command,
 
 int build() {
   const std::string robot_name = robot != nullptr ? robot : "";
-  if (robot_name != "archi" && robot_name != "dextar")
-    return fail("robot='" + robot_name + "' is not a robot of Nacelle's (archi or dextar)");
-  const bool dextar = robot_name == "dextar";
+  auto r = std::make_unique<Robot>();
+  r->module = nacelle::host::findRobotModule(robot_name);
+  if (r->module == nullptr)
+    return fail("robot='" + robot_name + "' is not a robot of Nacelle's (" +
+                nacelle::host::robotModuleNames(" or ") + ")");
+  const nacelle::host::RobotModule& module = *r->module;
   const std::filesystem::path config_path = ::config != nullptr && *::config != '\0'
                                                 ? std::filesystem::path(::config)
                                                 : config::defaultRobotConfig(robot_name);
-  auto r = std::make_unique<Robot>();
-  r->count = dextar ? 2 : 4;
-  double v[3] = {};
+  r->count = module.amplifiers;
+  r->homing = module.home_switch_pins;
+  std::vector<double> start;
   const bool home_given = home != nullptr && *home != '\0';
-  if (home_given && !parseHome(home, dextar ? 2 : 3, v))
-    return fail(std::string("home='") + home + "': expected " + (dextar ? "X,Y" : "X,Y,THETA"));
+  if (home_given && !parseHome(home, module.start_format, start))
+    return fail(std::string("home='") + home + "': expected " + std::string(module.start_format));
   try {
-    if (dextar) {
-      const config::DextarConfig c = config::loadDextarConfig(config_path);
-      r->period = 1.0 / c.control.rate;
-      r->five_bar = std::make_unique<plant::FiveBarPlant>(c.model, c.plant, r->period);
-      const five_bar::Point start =
-          home_given ? five_bar::Point(v[0], v[1]) : five_bar::Point(0.0, 0.15);
-      if (!r->five_bar->reset(start))
-        return fail("home: the five-bar cannot start at (" + std::to_string(start.x()) + ", " +
-                    std::to_string(start.y()) + ") m");
-      r->previous_angles = r->five_bar->measuredAngles();
-    } else {
-      const config::ArchiConfig c = config::loadArchiConfig(config_path);
-      r->period = 1.0 / c.control.rate;
-      r->archi = std::make_unique<plant::ArchiPlant>(c.model, c.plant, r->period);
-      const archi::Pose start =
-          home_given ? archi::Pose(v[0], v[1], v[2]) : trajectory::kArchiPaperStart;
-      if (!r->archi->reset(start)) return fail("home: ARCHI cannot start at that pose");
-    }
+    const std::unique_ptr<nacelle::host::RobotSetup> setup = module.load(config_path);
+    if (const std::string problem = setup->setStart(start); !problem.empty())
+      return fail("home: " + problem);
+    r->actuators = setup->simulatedActuators(1.0 / setup->rate());
+    if (!r->actuators)
+      return fail("home: the simulated " + std::string(module.title) + " cannot start there");
   } catch (const std::exception& e) {
     return fail(std::string("robot configuration: ") + e.what());
   }
@@ -241,12 +234,10 @@ int build() {
   int e = hal::PinTable(g_component, kComponent)
               .pins({{HAL_IN, &r->pins->ready_delay, "ready-delay"}})
               .error();
-  for (int i = 0; i < r->count && e == 0; ++i)
-    e = dextar ? newPins(r->pins->amplifiers[i], "motor", i + 1, "torque-cmd", "angle")
-               : newPins(r->pins->amplifiers[i], "drive", i + 1, "force-cmd", "position");
-  for (int i = 0; i < (dextar ? 2 : 0) && e == 0; ++i) {
+  for (int i = 0; i < r->count && e == 0; ++i) e = newPins(r->pins->amplifiers[i], module, i + 1);
+  for (int i = 0; i < (r->homing ? r->count : 0) && e == 0; ++i) {
     HomingHalPins& h = r->pins->homing[i];
-    e = hal::PinTable(g_component, kComponent, "motor", i + 1)
+    e = hal::PinTable(g_component, kComponent, module.amplifier, i + 1)
             .pins({{HAL_OUT, &h.home_switch, "home-sw"},
                    {HAL_IO, &h.index_enable, "index-enable"},
                    {HAL_IN, &h.switch_at, "home-switch-at"},
@@ -264,12 +255,9 @@ int build() {
   if (e != 0) return fail("cannot create its pins (" + std::to_string(e) + ")");
   *r->pins->ready_delay = 2;
   // The encoders read right from the start, before the first cycle.
-  if (r->archi) {
-    const plant::DriveFeedback f = r->archi->feedback();
-    for (int i = 0; i < 4; ++i) *r->pins->amplifiers[i].position = f.position[i];
-  } else {
-    for (int i = 0; i < 2; ++i) *r->pins->amplifiers[i].position = r->previous_angles[i];
-  }
+  double v[nacelle::host::kMaxAmplifiers] = {};
+  r->actuators->read(r->previous, v);
+  for (int i = 0; i < r->count; ++i) *r->pins->amplifiers[i].position = r->previous[i];
   e = hal_export_funct("nacelle_sim_robot.update", update, r.get(), 1, 0, g_component);
   if (e != 0) return fail("cannot export its function (" + std::to_string(e) + ")");
   g_robot = r.release();

@@ -7,11 +7,32 @@
 #include "drives/simulated_archi_drives.hpp"
 #include "host/hosted_robot_machine.hpp"
 #include "machine/archi_machine.hpp"
+#include "plant/archi_plant.hpp"
 #include "robots/archi/archi_workspace.hpp"
 #include "trajectory/archi_paper_move.hpp"
 
 namespace nacelle::host {
 namespace {
+
+class ArchiActuators final : public SimulatedActuators {
+ public:
+  ArchiActuators(const config::ArchiConfig& config, double period)
+      : plant_(config.model, config.plant, period) {}
+  bool start(const archi::Pose& pose) { return plant_.reset(pose); }
+  bool step(const double* efforts) noexcept override {
+    return plant_.step(archi::DriveVector(efforts[0], efforts[1], efforts[2], efforts[3]));
+  }
+  void read(double* position, double* velocity) const noexcept override {
+    const plant::DriveFeedback f = plant_.feedback();
+    for (int i = 0; i < 4; ++i) {
+      position[i] = f.position[i];
+      velocity[i] = f.velocity[i];
+    }
+  }
+
+ private:
+  plant::ArchiPlant plant_;
+};
 
 class ArchiSetup final : public RobotSetup {
  public:
@@ -36,6 +57,12 @@ class ArchiSetup final : public RobotSetup {
         config_, machine::MachineSettings{}, segment,
         std::make_unique<drives::SimulatedArchiDrives>(config_.model, config_.plant, period,
                                                        start_));
+  }
+
+  std::unique_ptr<SimulatedActuators> simulatedActuators(double period) const override {
+    auto actuators = std::make_unique<ArchiActuators>(config_, period);
+    if (!actuators->start(start_)) return nullptr;
+    return actuators;
   }
 
   std::unique_ptr<HostedMachine> onPins(link::Segment& segment,

@@ -7,12 +7,44 @@
 #include "drives/simulated_dextar_motors.hpp"
 #include "host/hosted_robot_machine.hpp"
 #include "machine/dextar_machine.hpp"
+#include "plant/five_bar_plant.hpp"
 #include "robots/five_bar/five_bar_kinematics.hpp"
 
 namespace nacelle::host {
 namespace {
 
 const five_bar::Point kCrossingStart(0.0, 0.15);
+
+/// The five-bar's motors; their velocities from the angles, one period apart, as an encoder's.
+class DextarActuators final : public SimulatedActuators {
+ public:
+  DextarActuators(const config::DextarConfig& config, double period)
+      : plant_(config.model, config.plant, period), period_(period) {}
+  bool start(const five_bar::Point& point) {
+    if (!plant_.reset(point)) return false;
+    previous_ = plant_.measuredAngles();
+    velocity_.setZero();
+    return true;
+  }
+  bool step(const double* efforts) noexcept override {
+    const bool healthy = plant_.step(five_bar::Joints(efforts[0], efforts[1]));
+    const five_bar::Joints q = plant_.measuredAngles();
+    velocity_ = (q - previous_) / period_;
+    previous_ = q;
+    return healthy;
+  }
+  void read(double* position, double* velocity) const noexcept override {
+    for (int i = 0; i < 2; ++i) {
+      position[i] = previous_[i];
+      velocity[i] = velocity_[i];
+    }
+  }
+
+ private:
+  plant::FiveBarPlant plant_;
+  double period_;
+  five_bar::Joints previous_ = five_bar::Joints::Zero(), velocity_ = five_bar::Joints::Zero();
+};
 
 class DextarSetup final : public RobotSetup {
  public:
@@ -40,6 +72,12 @@ class DextarSetup final : public RobotSetup {
         config_, machine::DextarMachineSettings{}, segment,
         std::make_unique<drives::SimulatedDextarMotors>(config_.model, config_.plant, period,
                                                         start_, config_.simulated_homing));
+  }
+
+  std::unique_ptr<SimulatedActuators> simulatedActuators(double period) const override {
+    auto actuators = std::make_unique<DextarActuators>(config_, period);
+    if (!actuators->start(start_)) return nullptr;
+    return actuators;
   }
 
   std::unique_ptr<HostedMachine> onPins(link::Segment& segment,

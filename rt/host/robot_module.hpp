@@ -33,6 +33,19 @@ class HostedMachine {
   virtual drives::AmplifierCalibration requestedCalibration(int i) const noexcept = 0;
 };
 
+/// The simulated robot as a board's far side sees it (the nacelle_sim_robot HAL component):
+/// efforts in, the actuators' true positions and velocities out. RT path: noexcept, no
+/// allocation.
+class SimulatedActuators {
+ public:
+  virtual ~SimulatedActuators() = default;
+  /// One period with these efforts (N or N·m, one per amplifier); false once the simulation
+  /// went wrong (it stays so).
+  virtual bool step(const double* efforts) noexcept = 0;
+  /// Each actuator's position (m, rad) and velocity now.
+  virtual void read(double* position, double* velocity) const noexcept = 0;
+};
+
 /// A robot's configuration file, loaded and checked, and the simulated robot's start.
 class RobotSetup {
  public:
@@ -47,6 +60,9 @@ class RobotSetup {
   virtual std::string setStart(std::span<const double> numbers) = 0;
   /// The machine on the simulated robot (started where setStart put it).
   virtual std::unique_ptr<HostedMachine> simulate(link::Segment& segment, double period) const = 0;
+  /// The simulated robot alone, started where setStart put it, for a HAL that wires it to the
+  /// machine's pins; null if this robot has none, or if it cannot start there.
+  virtual std::unique_ptr<SimulatedActuators> simulatedActuators(double period) const = 0;
   /// The machine on a board's pins (`pins` and `calibration`: one per amplifier); null for a
   /// robot that runs on simulated drives only.
   virtual std::unique_ptr<HostedMachine> onPins(

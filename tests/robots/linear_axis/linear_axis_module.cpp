@@ -30,6 +30,10 @@ class LinearAxisSetup final : public host::RobotSetup {
         std::make_unique<SimulatedAxis>(config_.plant_mass, config_.plant_friction, period));
   }
 
+  std::unique_ptr<host::SimulatedActuators> simulatedActuators(double) const override {
+    return nullptr;  // its simulation lives in its drive, beside its machine
+  }
+
   std::unique_ptr<host::HostedMachine> onPins(link::Segment&,
                                               std::span<const drives::AmplifierPins>,
                                               std::span<const drives::AmplifierCalibration>,
