@@ -66,7 +66,7 @@ DextarProgramRun runDextarProgram(const five_bar::FiveBarModel& model,
       m.kind = sp.kind;
       const program::Step& step = program.steps.at(static_cast<std::size_t>(sp.step - 1));
       const trajectory::CartesianMove move(
-          archi::Pose(sp.from.x(), sp.from.y(), 0.0), archi::Pose(sp.to.x(), sp.to.y(), 0.0),
+          planar::Pose(sp.from.x(), sp.from.y(), 0.0), planar::Pose(sp.to.x(), sp.to.y(), 0.0),
           trajectory::MotionProfile(step.profile, std::max(sp.duration, 1e-3)));
       const int cycles = static_cast<int>(std::lround(sp.duration / period));
       for (int n = 0; n < cycles; ++n) {

@@ -97,7 +97,7 @@ DextarProgramPreview previewDextarProgram(const Program& program,
                     sp.to = five_bar::Point(step.pose.x(), step.pose.y());
                     sp.duration = step.duration;
                     const trajectory::CartesianMove move(
-                        archi::Pose(at.x(), at.y(), 0.0), archi::Pose(sp.to.x(), sp.to.y(), 0.0),
+                        planar::Pose(at.x(), at.y(), 0.0), planar::Pose(sp.to.x(), sp.to.y(), 0.0),
                         trajectory::MotionProfile(step.profile, step.duration));
                     double t = 0.0;
                     if (trajectory::checkFiveBarMove(

@@ -21,7 +21,7 @@ const char* stepName(StepKind kind);
 struct Step {
   StepKind kind = StepKind::kDwell;
   /// kMove: the goal (ARCHI x, y, θ in m, m, rad; DexTAR x, y and θ = 0).
-  archi::Pose pose = archi::Pose::Zero();
+  planar::Pose pose = planar::Pose::Zero();
   double duration = 0.0;  ///< kMove: s; kDwell: s
   trajectory::ProfileKind profile = trajectory::ProfileKind::kSineRamp;
   distribution::Strategy strategy = distribution::Strategy::kMinEuclideanNorm;  ///< kStrategy

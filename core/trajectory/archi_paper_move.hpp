@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "robots/archi/archi_types.hpp"
 #include "trajectory/cartesian_move.hpp"
 
 namespace nacelle::trajectory {

@@ -7,7 +7,7 @@ namespace nacelle::trajectory {
 
 CartesianSetpoint CartesianMove::at(double t) const {
   const ProfilePoint p = profile_.at(t);
-  const archi::Pose delta = to_ - from_;
+  const planar::Pose delta = to_ - from_;
   return {from_ + p.s * delta, p.s_dot * delta, p.s_ddot * delta};
 }
 

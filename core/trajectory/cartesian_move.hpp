@@ -12,20 +12,20 @@ class CartesianMove {
  public:
   /// A move that stays at the origin: a placeholder to assign over.
   CartesianMove()
-      : CartesianMove(archi::Pose::Zero(), archi::Pose::Zero(),
+      : CartesianMove(planar::Pose::Zero(), planar::Pose::Zero(),
                       MotionProfile(ProfileKind::kQuintic, 1.0)) {}
-  CartesianMove(const archi::Pose& from, const archi::Pose& to, const MotionProfile& profile)
+  CartesianMove(const planar::Pose& from, const planar::Pose& to, const MotionProfile& profile)
       : from_(from), to_(to), profile_(profile) {}
 
   CartesianSetpoint at(double t) const;
 
-  const archi::Pose& from() const { return from_; }
-  const archi::Pose& to() const { return to_; }
+  const planar::Pose& from() const { return from_; }
+  const planar::Pose& to() const { return to_; }
   double duration() const { return profile_.duration(); }
   const MotionProfile& profile() const { return profile_; }
 
  private:
-  archi::Pose from_, to_;
+  planar::Pose from_, to_;
   MotionProfile profile_;
 };
 
@@ -34,20 +34,20 @@ class CartesianMove {
 class JogGenerator {
  public:
   /// `acceleration_limit` (m/s², m/s², rad/s²) per axis.
-  explicit JogGenerator(const archi::Pose& acceleration_limit) : limit_(acceleration_limit) {}
+  explicit JogGenerator(const planar::Pose& acceleration_limit) : limit_(acceleration_limit) {}
 
-  void start(const archi::Pose& pose) {
-    setpoint_ = CartesianSetpoint{pose, archi::Pose::Zero(), archi::Pose::Zero()};
+  void start(const planar::Pose& pose) {
+    setpoint_ = CartesianSetpoint{pose, planar::Pose::Zero(), planar::Pose::Zero()};
     target_.setZero();
   }
-  void setTargetVelocity(const archi::Pose& velocity) { target_ = velocity; }
+  void setTargetVelocity(const planar::Pose& velocity) { target_ = velocity; }
   /// Advance by dt (s) and return the new setpoint.
   const CartesianSetpoint& step(double dt);
   bool atRest() const { return setpoint_.velocity.isZero(0.0) && target_.isZero(0.0); }
 
  private:
-  archi::Pose limit_;
-  archi::Pose target_ = archi::Pose::Zero();
+  planar::Pose limit_;
+  planar::Pose target_ = planar::Pose::Zero();
   CartesianSetpoint setpoint_;
 };
 

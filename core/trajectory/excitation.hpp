@@ -38,8 +38,8 @@ const char* seriesProblem(const FourierCoefficients& a, const FourierCoefficient
 
 /// ARCHI's excitation of the nacelle's (x, y, θ).
 struct CartesianExcitation {
-  archi::Pose start = archi::Pose::Zero();  ///< at rest here at t = 0 and after each period
-  double period = 0.0;                      ///< s
+  planar::Pose start = planar::Pose::Zero();  ///< at rest here at t = 0 and after each period
+  double period = 0.0;                        ///< s
   int periods = 1;
   FourierCoefficients a, b;  ///< (m/s, rad/s): row c, column h − 1
 

@@ -74,7 +74,7 @@ FiveBarMoveFault checkFiveBarExcitation(const control::FiveBarController& contro
 
 namespace {
 
-Point point(const archi::Pose& p) {
+Point point(const planar::Pose& p) {
   return {p.x(), p.y()};
 }
 

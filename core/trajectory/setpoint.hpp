@@ -1,15 +1,15 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
 
-#include "robots/archi/archi_types.hpp"
+#include "robots/planar_pose.hpp"
 
 namespace nacelle::trajectory {
 
-/// Where the nacelle should be now: pose (m, m, rad), velocity and acceleration.
+/// Where the robot should be now: pose (m, m, rad), velocity and acceleration.
 struct CartesianSetpoint {
-  archi::Pose pose = archi::Pose::Zero();
-  archi::Pose velocity = archi::Pose::Zero();
-  archi::Pose acceleration = archi::Pose::Zero();
+  planar::Pose pose = planar::Pose::Zero();
+  planar::Pose velocity = planar::Pose::Zero();
+  planar::Pose acceleration = planar::Pose::Zero();
 };
 
 }  // namespace nacelle::trajectory

@@ -11,7 +11,7 @@ void StopGenerator::start(const CartesianSetpoint& from) {
   duration_ = 0.0;
   for (int axis = 0; axis < 3; ++axis)
     duration_ = std::max(duration_, std::abs(from.velocity[axis]) / limit_[axis]);
-  deceleration_ = duration_ > 0.0 ? archi::Pose(-from.velocity / duration_) : archi::Pose::Zero();
+  deceleration_ = duration_ > 0.0 ? planar::Pose(-from.velocity / duration_) : planar::Pose::Zero();
   remaining_ = duration_;
   setpoint_.acceleration = deceleration_;
 }
@@ -23,7 +23,7 @@ const CartesianSetpoint& StopGenerator::step(double dt) {
     return setpoint_;
   }
   const double h = std::min(dt, remaining_);
-  const archi::Pose next_velocity = setpoint_.velocity + deceleration_ * h;
+  const planar::Pose next_velocity = setpoint_.velocity + deceleration_ * h;
   setpoint_.pose += 0.5 * (setpoint_.velocity + next_velocity) * h;
   setpoint_.velocity = next_velocity;
   remaining_ -= dt;

@@ -11,7 +11,7 @@ namespace nacelle::trajectory {
 class StopGenerator {
  public:
   /// `deceleration_limit` (m/s², m/s², rad/s²) per axis, all positive.
-  explicit StopGenerator(const archi::Pose& deceleration_limit) : limit_(deceleration_limit) {}
+  explicit StopGenerator(const planar::Pose& deceleration_limit) : limit_(deceleration_limit) {}
 
   /// Start stopping from `from`; its acceleration is ignored (the stop sets its own).
   void start(const CartesianSetpoint& from);
@@ -24,9 +24,9 @@ class StopGenerator {
   double duration() const { return duration_; }
 
  private:
-  archi::Pose limit_;
+  planar::Pose limit_;
   CartesianSetpoint setpoint_;
-  archi::Pose deceleration_ = archi::Pose::Zero();
+  planar::Pose deceleration_ = planar::Pose::Zero();
   double duration_ = 0.0, remaining_ = 0.0;
 };
 

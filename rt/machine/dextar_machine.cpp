@@ -33,11 +33,11 @@ constexpr int kCheckSamples = 200;
 /// one cycle took 107 µs (237 µs an excitation's).
 constexpr int kCheckSlice = 32;
 
-archi::Pose pose(const Point& c) {
+planar::Pose pose(const Point& c) {
   return {c.x(), c.y(), 0.0};
 }
 
-Point point(const archi::Pose& p) {
+Point point(const planar::Pose& p) {
   return p.head<2>();
 }
 
@@ -48,14 +48,14 @@ DextarMachine::DextarMachine(const config::DextarConfig& config,
                              drives::MotorInterface& motors)
     : MachineBase(segment, 1.0 / config.control.rate, settings.watchdog_timeout,
                   settings.jog_timeout,
-                  archi::Pose(settings.stop_deceleration, settings.stop_deceleration, 1.0)),
+                  planar::Pose(settings.stop_deceleration, settings.stop_deceleration, 1.0)),
       config_(config),
       settings_(settings),
       motors_(motors),
       controller_(config.model, config.control),
       crossing_(trajectory::CrossingTrajectory::paper(
           five_bar::FiveBarKinematics(config.model).axisSingularPoint())),
-      jog_(archi::Pose(settings.jog_acceleration, settings.jog_acceleration, 1.0)) {
+      jog_(planar::Pose(settings.jog_acceleration, settings.jog_acceleration, 1.0)) {
   setAmplifiers(drives::kAllMotors, "motor", settings.amplifier_ready_timeout);
   ChannelDeclaration declaration(segment.channels);
   dextarChannels(declaration, sample_);
@@ -111,7 +111,7 @@ void DextarMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
     // mirror point of the same motor angles.
     setInitialised(controller_.reset(readout.position, restart_mode_));
     hold_point_ = controller_.output().estimate;
-    setSetpoint({pose(hold_point_), archi::Pose::Zero(), archi::Pose::Zero()});
+    setSetpoint({pose(hold_point_), planar::Pose::Zero(), planar::Pose::Zero()});
     if (!initialised()) fault("the motor angles have no platform position (|BD| > 2l)");
   }
   // Homed on the switches in this cycle: the final move starts from the new estimate at once,
@@ -470,14 +470,14 @@ Point DextarMachine::jogVelocity(int axis, double velocity, const Point& at) con
   return n > settings_.jog_max_speed ? Point(v * (settings_.jog_max_speed / n)) : v;
 }
 
-void DextarMachine::hold(const archi::Pose& at) {
+void DextarMachine::hold(const planar::Pose& at) {
   hold_point_ = point(at);
   holdSetpoint(pose(hold_point_));
   plan_count_ = 0;
   excitation_running_ = false;
 }
 
-archi::Pose DextarMachine::estimatePose() const {
+planar::Pose DextarMachine::estimatePose() const {
   return pose(controller_.output().estimate);
 }
 
@@ -635,9 +635,9 @@ void DextarMachine::startFinalMove() {
 trajectory::CartesianSetpoint DextarMachine::nextSetpoint(std::int64_t now_ns) {
   switch (motion()) {
     case MotionKind::kNone:
-      return {pose(controller_.output().estimate), archi::Pose::Zero(), archi::Pose::Zero()};
+      return {pose(controller_.output().estimate), planar::Pose::Zero(), planar::Pose::Zero()};
     case MotionKind::kHold:
-      return {pose(hold_point_), archi::Pose::Zero(), archi::Pose::Zero()};
+      return {pose(hold_point_), planar::Pose::Zero(), planar::Pose::Zero()};
     case MotionKind::kTrajectory: {
       plan_time_ += advance();
       if (excitation_running_) {
@@ -665,7 +665,7 @@ trajectory::CartesianSetpoint DextarMachine::nextSetpoint(std::int64_t now_ns) {
     }
     case MotionKind::kJog: {
       jogVelocityAt(now_ns);
-      archi::Pose target = archi::Pose::Zero();
+      planar::Pose target = planar::Pose::Zero();
       target.head<2>() = jogVelocity(jogAxis(), commandedJogVelocity(), point(setpoint().pose));
       jog_.setTargetVelocity(target);
       const trajectory::CartesianSetpoint& next = jog_.step(advance());

@@ -67,8 +67,8 @@ class DextarMachine final : public MachineBase {
                  trajectory::ProfileKind profile, double duration);
   /// Moving or stopping: gains, η and the blend change only otherwise.
   bool moving() const;
-  void hold(const archi::Pose& at) override;
-  archi::Pose estimatePose() const override;
+  void hold(const planar::Pose& at) override;
+  planar::Pose estimatePose() const override;
   void onReset() override;
   void onAbandon(const char* why) override;
 

@@ -29,7 +29,7 @@ int firstOf(std::uint32_t mask) {
 }  // namespace
 
 MachineBase::MachineBase(link::Segment& segment, double period, double watchdog_timeout,
-                         double jog_timeout, const archi::Pose& stop_deceleration)
+                         double jog_timeout, const planar::Pose& stop_deceleration)
     : segment_(segment),
       period_(period),
       watchdog_timeout_(watchdog_timeout),
@@ -139,7 +139,7 @@ void MachineBase::queueReply(int client, const link::Reply& reply) {
   queued_[queued_count_++] = QueuedReply{client, reply};
 }
 
-void MachineBase::beginPendingCheck(int client, std::uint64_t id, const archi::Pose& from,
+void MachineBase::beginPendingCheck(int client, std::uint64_t id, const planar::Pose& from,
                                     bool reply) {
   pending_check_ = PendingCheck{client, generationOf(client), id, reply, from};
   if (reply) deferReply();
@@ -152,7 +152,7 @@ bool MachineBase::pendingCheckGoesOn(std::int64_t now_ns) {
   return false;
 }
 
-link::Reply MachineBase::checkedReply(const archi::Pose& hold) {
+link::Reply MachineBase::checkedReply(const planar::Pose& hold) {
   link::Reply reply{};
   reply.command_id = pending_check_.id;
   reply.cycle = cycle_;
@@ -993,7 +993,7 @@ trajectory::CartesianSetpoint MachineBase::stopJogAtLimit(const trajectory::Cart
   return stop_.step(advance_);
 }
 
-trajectory::CartesianSetpoint MachineBase::completeMotion(const archi::Pose& at) {
+trajectory::CartesianSetpoint MachineBase::completeMotion(const planar::Pose& at) {
   if (motion_ == MotionKind::kJog && !jog_expired_)
     std::snprintf(jog_end_, sizeof jog_end_, "released");
   finishMotion(link::MotionResult::kDone);

@@ -109,7 +109,7 @@ class MachineBase {
   }
 
   MachineBase(link::Segment& segment, double period, double watchdog_timeout, double jog_timeout,
-              const archi::Pose& stop_deceleration);
+              const planar::Pose& stop_deceleration);
   virtual ~MachineBase() = default;
   MachineBase(const MachineBase&) = delete;
   MachineBase& operator=(const MachineBase&) = delete;
@@ -146,9 +146,9 @@ class MachineBase {
     reject(reply, link::RejectReason::kUnsupported, "this robot runs no excitation");
   }
   /// Hold at `pose` (θ unused on DexTAR): setpoint at rest there, motion Hold.
-  virtual void hold(const archi::Pose& pose) = 0;
+  virtual void hold(const planar::Pose& pose) = 0;
   /// The pose the robot is at now, by the controller's estimate.
-  virtual archi::Pose estimatePose() const = 0;
+  virtual planar::Pose estimatePose() const = 0;
   /// Homing by reference pose: the robot rests at `pose` (x, y, θ; DexTAR x, y); the drive
   /// offsets follow from the inverse kinematics of it. False with the reason in `why`.
   /// Homing by switches (Command::flags 1): starts the search for `client`'s command `id`,
@@ -224,7 +224,7 @@ class MachineBase {
   trajectory::CartesianSetpoint stopJogAtLimit(const trajectory::CartesianSetpoint& next,
                                                const char* why);
   /// The motion reached its end at `at`: done, hold there, Enabled.
-  trajectory::CartesianSetpoint completeMotion(const archi::Pose& at);
+  trajectory::CartesianSetpoint completeMotion(const planar::Pose& at);
   /// Cycle, time, state, motion, timing into a telemetry sample.
   void fillTelemetry(link::TelemetrySample& s, const CycleTiming& timing) const;
   /// Everything but the robot's own fields into the status block.
@@ -258,10 +258,10 @@ class MachineBase {
     std::uint32_t generation = 0;
     std::uint64_t id = 0;
     bool reply = true;
-    archi::Pose from = archi::Pose::Zero();
+    planar::Pose from = planar::Pose::Zero();
   };
   /// A check begins for `client`'s command `id`, planned from `from`: its reply is deferred.
-  void beginPendingCheck(int client, std::uint64_t id, const archi::Pose& from, bool reply);
+  void beginPendingCheck(int client, std::uint64_t id, const planar::Pose& from, bool reply);
   bool checkPending() const { return pending_check_.client >= 0; }
   const PendingCheck& pendingCheck() const { return pending_check_; }
   /// Whether the check may go on this cycle: false (and the check cancelled) once its client
@@ -275,7 +275,7 @@ class MachineBase {
   virtual void onUnansweredRefusal(const char* text) { (void)text; }
   /// Accepted, or refused because the machine left Enabled or moved from where the motion was
   /// planned while it was checked: the reply once a check has found nothing against it.
-  link::Reply checkedReply(const archi::Pose& hold);
+  link::Reply checkedReply(const planar::Pose& hold);
 
   // ---- checks every robot makes alike
   /// A gains command: finite, natural frequency from `f_min` to min(`f_max`, rate / 10) Hz,
@@ -351,8 +351,8 @@ class MachineBase {
   const trajectory::CartesianSetpoint& setpoint() const { return setpoint_; }
   void setSetpoint(const trajectory::CartesianSetpoint& setpoint) { setpoint_ = setpoint; }
   /// At rest at `pose`, motion Hold: what a robot's hold() does besides its own records.
-  void holdSetpoint(const archi::Pose& pose) {
-    setpoint_ = {pose, archi::Pose::Zero(), archi::Pose::Zero()};
+  void holdSetpoint(const planar::Pose& pose) {
+    setpoint_ = {pose, planar::Pose::Zero(), planar::Pose::Zero()};
     motion_ = MotionKind::kHold;
   }
   /// The controller found where the robot is (false: not yet, or no pose explains it).

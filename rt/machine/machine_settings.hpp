@@ -2,7 +2,7 @@
 #pragma once
 // Limits and timeouts of nacelle-rt's state machine and safety supervisor.
 
-#include "robots/archi/archi_types.hpp"
+#include "robots/planar_pose.hpp"
 
 namespace nacelle::machine {
 
@@ -10,11 +10,11 @@ struct MachineSettings {
   double watchdog_timeout = 0.25;        ///< s of silence from the motion's owner before a stop
   double amplifier_ready_timeout = 0.2;  ///< s from the enables out to every amplifier ready
   double jog_timeout = 0.2;              ///< s a jog command stays valid (dead-man)
-  archi::Pose jog_acceleration{2.0, 2.0, 10.0};  ///< m/s², m/s², rad/s²
-  archi::Pose jog_max_speed{0.5, 0.5, 3.0};      ///< m/s, m/s, rad/s
-  double drive_jog_max_speed = 0.5;              ///< m/s
+  planar::Pose jog_acceleration{2.0, 2.0, 10.0};  ///< m/s², m/s², rad/s²
+  planar::Pose jog_max_speed{0.5, 0.5, 3.0};      ///< m/s, m/s, rad/s
+  double drive_jog_max_speed = 0.5;               ///< m/s
   /// Controlled stops (abort, watchdog, e-stop) decelerate at this, per axis.
-  archi::Pose stop_deceleration{20.0, 20.0, 80.0};
+  planar::Pose stop_deceleration{20.0, 20.0, 80.0};
   double following_error_trip = 5e-3;         ///< m
   double following_error_trip_theta = 0.035;  ///< rad (2°)
   /// m inside each stroke end: the soft limits. Jogs stop softly at them, moves and enabling
@@ -28,8 +28,8 @@ struct MachineSettings {
   /// faults: the commanded motion never goes beyond the soft limit itself.
   double stroke_trip_tolerance = 1e-3;
   /// Jog speed limits in limit recovery (enabled beyond a soft limit).
-  archi::Pose recovery_jog_speed{0.02, 0.02, 0.1};  ///< m/s, m/s, rad/s
-  double recovery_drive_jog_speed = 0.02;           ///< m/s
+  planar::Pose recovery_jog_speed{0.02, 0.02, 0.1};  ///< m/s, m/s, rad/s
+  double recovery_drive_jog_speed = 0.02;            ///< m/s
   /// What SetGains accepts: a controller slower or less damped than this cannot hold the
   /// robot on its moves (at 0.01 Hz or zeta 0.1 the drives fault at 1.6 m/s).
   double min_natural_frequency = 5.0, max_natural_frequency = 60.0;  ///< Hz

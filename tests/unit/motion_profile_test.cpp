@@ -112,8 +112,8 @@ TEST(MotionProfile, ParsesItsNames) {
 
 TEST(CartesianMove, PaperMoveReachesTheReportedSpeedAndAcceleration) {
   // DESIGN: the paper's move with thirds peaks near 1.6 m/s and 1.9 g.
-  const CartesianMove move(archi::Pose(0.95, -0.5, std::numbers::pi / 2),
-                           archi::Pose(1.35, -0.65, 0.0),
+  const CartesianMove move(planar::Pose(0.95, -0.5, std::numbers::pi / 2),
+                           planar::Pose(1.35, -0.65, 0.0),
                            MotionProfile(ProfileKind::kSineRamp, 0.4));
   double speed = 0.0, accel = 0.0;
   for (double t = 0.0; t <= 0.4; t += 1e-4) {
@@ -126,14 +126,14 @@ TEST(CartesianMove, PaperMoveReachesTheReportedSpeedAndAcceleration) {
 }
 
 TEST(JogGenerator, RampsToTheTargetAndBackToRest) {
-  JogGenerator jog(archi::Pose(2.0, 2.0, 10.0));
-  jog.start(archi::Pose(1.0, -0.5, 0.0));
-  jog.setTargetVelocity(archi::Pose(0.1, 0.0, 0.0));
+  JogGenerator jog(planar::Pose(2.0, 2.0, 10.0));
+  jog.start(planar::Pose(1.0, -0.5, 0.0));
+  jog.setTargetVelocity(planar::Pose(0.1, 0.0, 0.0));
   CartesianSetpoint sp;
   for (int n = 0; n < 200; ++n) sp = jog.step(5e-4);  // 0.1 s: ramped in 0.05 s
   EXPECT_DOUBLE_EQ(sp.velocity.x(), 0.1);
   EXPECT_GT(sp.pose.x(), 1.0);
-  jog.setTargetVelocity(archi::Pose::Zero());
+  jog.setTargetVelocity(planar::Pose::Zero());
   for (int n = 0; n < 200; ++n) sp = jog.step(5e-4);
   EXPECT_EQ(sp.velocity.x(), 0.0);
   EXPECT_TRUE(jog.atRest());

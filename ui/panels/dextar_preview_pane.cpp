@@ -16,7 +16,7 @@ DextarPreviewPane::DextarPreviewPane(const five_bar::FiveBarModel& model,
 ProgramCheck DextarPreviewPane::check(const program::Program& program, const link::Status& s) {
   const five_bar::Point start(s.pose[0], s.pose[1]);
   ProgramCheck c;
-  c.from = archi::Pose(s.pose[0], s.pose[1], 0.0);
+  c.from = planar::Pose(s.pose[0], s.pose[1], 0.0);
   // The singular zone nacelle-rt reports, or the configuration's before it has.
   trajectory::FiveBarCheckLimits limits;
   limits.zone = s.alpha * s.epsilon > 0.0

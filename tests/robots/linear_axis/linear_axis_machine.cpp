@@ -14,10 +14,10 @@ using link::RejectReason;
 
 LinearAxisMachine::LinearAxisMachine(const LinearAxisConfig& config, const Settings&,
                                      link::Segment& segment, AxisInterface& axis)
-    : MachineBase(segment, 1.0 / config.rate, 0.25, 0.2, archi::Pose(2.0, 2.0, 1.0)),
+    : MachineBase(segment, 1.0 / config.rate, 0.25, 0.2, planar::Pose(2.0, 2.0, 1.0)),
       config_(config),
       axis_(axis),
-      jog_(archi::Pose(kJogAcceleration, kJogAcceleration, 1.0)) {
+      jog_(planar::Pose(kJogAcceleration, kJogAcceleration, 1.0)) {
   setAmplifiers(1u, "drive", 0.5);
   setGains(config.natural_frequency, config.damping_ratio);
   machine::ChannelDeclaration declaration(segment.channels);
@@ -51,7 +51,7 @@ void LinearAxisMachine::cycle(std::int64_t now_ns, const machine::CycleTiming& t
       config_.mass * (sp.acceleration.x() + kp_ * error + kd_ * (sp.velocity.x() - velocity_)) +
       config_.friction * sp.velocity.x();
   force_ = std::clamp(asked, -config_.max_force, config_.max_force);
-  force_ = commissioned(archi::Pose(force_, 0.0, 0.0), config_.max_force).x();
+  force_ = commissioned(planar::Pose(force_, 0.0, 0.0), config_.max_force).x();
   if (drivesEnabled()) {
     if (position_ < config_.stroke_min - kStrokeTolerance ||
         position_ > config_.stroke_max + kStrokeTolerance)
@@ -66,19 +66,19 @@ void LinearAxisMachine::cycle(std::int64_t now_ns, const machine::CycleTiming& t
 }
 
 trajectory::CartesianSetpoint LinearAxisMachine::nextSetpoint(std::int64_t now_ns) {
-  const archi::Pose at_hold(hold_, 0.0, 0.0);
+  const planar::Pose at_hold(hold_, 0.0, 0.0);
   switch (motion()) {
     case link::MotionKind::kNone:
-      return {estimatePose(), archi::Pose::Zero(), archi::Pose::Zero()};
+      return {estimatePose(), planar::Pose::Zero(), planar::Pose::Zero()};
     case link::MotionKind::kHold:
-      return {at_hold, archi::Pose::Zero(), archi::Pose::Zero()};
+      return {at_hold, planar::Pose::Zero(), planar::Pose::Zero()};
     case link::MotionKind::kTrajectory:
       move_time_ += advance();
       if (move_time_ < move_.duration()) return move_.at(move_time_);
       return completeMotion(move_.to());
     case link::MotionKind::kJog: {
       jogVelocityAt(now_ns);
-      jog_.setTargetVelocity(archi::Pose(commandedJogVelocity(), 0.0, 0.0));
+      jog_.setTargetVelocity(planar::Pose(commandedJogVelocity(), 0.0, 0.0));
       const trajectory::CartesianSetpoint& next = jog_.step(advance());
       // Where it would stop from here: a jog never takes the carriage past its stroke.
       const double v = next.velocity.x();
@@ -93,9 +93,9 @@ trajectory::CartesianSetpoint LinearAxisMachine::nextSetpoint(std::int64_t now_n
   return setpoint();
 }
 
-void LinearAxisMachine::hold(const archi::Pose& pose) {
+void LinearAxisMachine::hold(const planar::Pose& pose) {
   hold_ = pose.x();
-  holdSetpoint(archi::Pose(hold_, 0.0, 0.0));
+  holdSetpoint(planar::Pose(hold_, 0.0, 0.0));
 }
 
 void LinearAxisMachine::onJog(int client, const link::Command& c, std::int64_t now_ns,
@@ -110,7 +110,7 @@ void LinearAxisMachine::onJog(int client, const link::Command& c, std::int64_t n
     const double v = c.velocity;
     if (!inStroke(hold_ + v * std::abs(v) / (2.0 * kJogAcceleration) + std::copysign(1e-3, v)))
       return reject(reply, RejectReason::kUnreachable, "jog refused: at the end of the stroke");
-    jog_.start(archi::Pose(hold_, 0.0, 0.0));
+    jog_.start(planar::Pose(hold_, 0.0, 0.0));
     claimMotion(client, c.id, link::MotionKind::kJog);
   }
   takeJog(c, now_ns);
@@ -140,7 +140,7 @@ void LinearAxisMachine::onMoveTo(int client, const link::Command& c, link::Reply
     return reject(reply, RejectReason::kUnreachable, "%.4f m is outside the stroke [%.3f, %.3f] m",
                   c.pose[0], config_.stroke_min, config_.stroke_max);
   const trajectory::CartesianMove move(
-      archi::Pose(hold_, 0.0, 0.0), archi::Pose(c.pose[0], 0.0, 0.0),
+      planar::Pose(hold_, 0.0, 0.0), planar::Pose(c.pose[0], 0.0, 0.0),
       trajectory::MotionProfile(static_cast<trajectory::ProfileKind>(c.profile), c.duration));
   // The whole move at once: one axis, a few hundred instants, far below a period's work.
   constexpr int kInstants = 400;

@@ -29,8 +29,8 @@ class LinearAxisMachine final : public machine::MachineBase {
   void onMoveTo(int client, const link::Command& c, link::Reply& reply) override;
   void onRunPreset(int client, const link::Command& c, link::Reply& reply) override;
   void onSetGains(const link::Command& c, link::Reply& reply) override;
-  void hold(const archi::Pose& pose) override;
-  archi::Pose estimatePose() const override { return archi::Pose(position_, 0.0, 0.0); }
+  void hold(const planar::Pose& pose) override;
+  planar::Pose estimatePose() const override { return planar::Pose(position_, 0.0, 0.0); }
 
   trajectory::CartesianSetpoint nextSetpoint(std::int64_t now_ns);
   bool inStroke(double x) const { return x >= config_.stroke_min && x <= config_.stroke_max; }
