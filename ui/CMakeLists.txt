@@ -22,7 +22,7 @@ add_library(nacelle_ui STATIC
   connection/rt_connection.cpp
   plots/live_plot.cpp
   plots/plot_keys.cpp
-  view/mechanism_view.cpp
+  view/archi_view.cpp
   view/five_bar_view.cpp
   panels/dextar_panel.cpp
   panels/machine_panel.cpp

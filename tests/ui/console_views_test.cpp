@@ -29,8 +29,8 @@
 #include "robots/archi/archi_kinematics.hpp"
 #include "support/commands.hpp"
 #include "support/qt_wait.hpp"
+#include "view/archi_view.hpp"
 #include "view/five_bar_view.hpp"
-#include "view/mechanism_view.hpp"
 
 namespace nacelle::ui {
 namespace {
@@ -56,7 +56,7 @@ link::TelemetrySample sampleAt(const archi::ArchiModel& model, archi::Pose pose,
   return s;
 }
 
-QImage render(MechanismView& view, QSize size = {900, 560}) {
+QImage render(ArchiView& view, QSize size = {900, 560}) {
   view.resize(size);
   QImage image(size, QImage::Format_RGB32);
   view.render(&image);
@@ -70,7 +70,7 @@ bool coloured(QRgb c) {
 }
 
 /// Pixels of the bar along the middle row of drive i's track: left and right of the centre.
-std::pair<int, int> barPixels(const QImage& image, const MechanismView& view, int drive) {
+std::pair<int, int> barPixels(const QImage& image, const ArchiView& view, int drive) {
   const QRectF track = view.forceTrack(drive);
   const int y = static_cast<int>(track.center().y());
   const double zero = track.center().x();
@@ -104,9 +104,9 @@ bool red(QRgb c) {
 const archi::Pose kHome(1.1, -0.55, 0.5);
 const std::array<double, 4> kForces = {120.0, -300.0, 600.0, 40.0};
 
-TEST(MechanismView, ForceBarsAreReadableAtAHundredNewtonsAndProportional) {
+TEST(ArchiView, ForceBarsAreReadableAtAHundredNewtonsAndProportional) {
   const archi::ArchiModel model = archiModel();
-  MechanismView view(model);
+  ArchiView view(model);
   view.show(sampleAt(model, kHome, kForces));
   const QImage image = render(view);
   for (int i = 0; i < 4; ++i) {
@@ -163,9 +163,9 @@ TEST(FiveBarView, TheSimulatedPlatformIsDrawnWhenItIsNotWhereTheEstimateIs) {
   EXPECT_EQ(ringPixels(c + five_bar::Point(0.0, -1e-4), true), 0) << "0.1 mm: the same place";
 }
 
-TEST(MechanismView, TheFaultedDriveIsRedAndMarked) {
+TEST(ArchiView, TheFaultedDriveIsRedAndMarked) {
   const archi::ArchiModel model = archiModel();
-  MechanismView view(model);
+  ArchiView view(model);
   view.show(sampleAt(model, kHome, kForces));
   const QImage before = render(view);
   for (int i = 0; i < 4; ++i)
@@ -174,12 +174,11 @@ TEST(MechanismView, TheFaultedDriveIsRedAndMarked) {
   view.setFault(1u << 2, "drive 3 following error 12 mm");
   view.setGoalPreview(1.35, -0.65, 0.0);
   const QImage image = render(view);
-  image.save(QString::fromStdString(::testing::TempDir()) + "mechanism_view.png");
+  image.save(QString::fromStdString(::testing::TempDir()) + "archi_view.png");
   EXPECT_TRUE(red(image.pixel(view.carriageAt(2).toPoint()))) << "drive 3's carriage";
   // The ring around it, 13 px out.
-  EXPECT_GT(
-      countNear(image, view.carriageAt(2) + QPointF(0, 13), 2, MechanismView::faultColour(), 40),
-      0);
+  EXPECT_GT(countNear(image, view.carriageAt(2) + QPointF(0, 13), 2, ArchiView::faultColour(), 40),
+            0);
   for (int i : {0, 1, 3})
     EXPECT_FALSE(red(image.pixel(view.carriageAt(i).toPoint()))) << "drive " << i + 1;
   view.setFault(0, QString());
@@ -187,15 +186,15 @@ TEST(MechanismView, TheFaultedDriveIsRedAndMarked) {
   EXPECT_FALSE(red(cleared.pixel(view.carriageAt(2).toPoint()))) << "cleared";
 }
 
-TEST(MechanismView, TheGoalIsPreviewedUntilTheTargetIsThere) {
+TEST(ArchiView, TheGoalIsPreviewedUntilTheTargetIsThere) {
   const archi::ArchiModel model = archiModel();
-  MechanismView view(model);
+  ArchiView view(model);
   view.show(sampleAt(model, kHome, {0, 0, 0, 0}));
   const archi::Pose goal(1.35, -0.65, 0.0);
   render(view);  // lays the view out: screenPoint() is then valid
   const QPointF at = view.screenPoint(goal.x(), goal.y());
   const auto violet = [&](const QImage& image) {
-    return countNear(image, at, 30, MechanismView::goalColour(), 50);
+    return countNear(image, at, 30, ArchiView::goalColour(), 50);
   };
   EXPECT_EQ(violet(render(view)), 0) << "no goal yet";
   view.setGoalPreview(goal.x(), goal.y(), goal.z());
@@ -212,9 +211,9 @@ TEST(MechanismView, TheGoalIsPreviewedUntilTheTargetIsThere) {
   EXPECT_EQ(violet(render(view)), 0) << "cleared";
 }
 
-TEST(MechanismView, LabelsAndFiguresNeverOverlap) {
+TEST(ArchiView, LabelsAndFiguresNeverOverlap) {
   const archi::ArchiModel model = archiModel();
-  MechanismView view(model);
+  ArchiView view(model);
   // Carriages crowded: each side's pair within a few centimetres, the two sides' inner ends
   // close, the smallest view, a fault label and the goal's.
   link::TelemetrySample s = sampleAt(model, kHome, kForces);
@@ -236,9 +235,9 @@ TEST(MechanismView, LabelsAndFiguresNeverOverlap) {
   }
 }
 
-TEST(MechanismView, ClearTraceForgetsThePathAndANewClockStartsOne) {
+TEST(ArchiView, ClearTraceForgetsThePathAndANewClockStartsOne) {
   const archi::ArchiModel model = archiModel();
-  MechanismView view(model);
+  ArchiView view(model);
   for (int k = 0; k < 20; ++k)
     view.show(sampleAt(model, archi::Pose(1.0 + 0.01 * k, -0.55, 0.5), {}, 1.0 + 0.01 * k));
   EXPECT_EQ(view.traceLength(), 20u);

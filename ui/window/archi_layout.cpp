@@ -17,7 +17,7 @@
 #include "plots/live_plot.hpp"
 #include "plots/telemetry_plots.hpp"
 #include "units/angles.hpp"
-#include "view/mechanism_view.hpp"
+#include "view/archi_view.hpp"
 #include "window/console_layout.hpp"
 #include "window/dock.hpp"
 
@@ -65,22 +65,21 @@ void addArchiPlots(QMainWindow& window, ConsoleParts& p, TelemetryModel& telemet
 ConsoleParts layOutArchiConsole(QMainWindow& window, RtConnection& rt, TelemetryModel& telemetry,
                                 const archi::ArchiModel& model) {
   ConsoleParts p;
-  p.mechanism = new MechanismView(model, &window);
-  window.setCentralWidget(p.mechanism);
-  MechanismView* view = p.mechanism;
+  p.archi_view = new ArchiView(model, &window);
+  window.setCentralWidget(p.archi_view);
+  ArchiView* view = p.archi_view;
   QObject::connect(&telemetry, &TelemetryModel::frameReady, view, [view, &rt, &telemetry] {
     view->setFault(rt.status().fault_drives, QString::fromUtf8(rt.status().fault));
     view->show(telemetry.last());
   });
-  QObject::connect(&telemetry, &TelemetryModel::cleared, view, &MechanismView::clearTrace);
+  QObject::connect(&telemetry, &TelemetryModel::cleared, view, &ArchiView::clearTrace);
 
   p.machine = new MachinePanel(rt, link::RobotKind::kArchi, &window);
   p.jog = new JogPanel(rt, link::RobotKind::kArchi, &window);
   p.trajectory = new TrajectoryPanel(rt, model, &window);
   p.strategy = new StrategyPanel(rt, &window);
   // Where the goal typed in the trajectory panel would put the nacelle, before Run.
-  QObject::connect(p.trajectory, &TrajectoryPanel::goalChanged, view,
-                   &MechanismView::setGoalPreview);
+  QObject::connect(p.trajectory, &TrajectoryPanel::goalChanged, view, &ArchiView::setGoalPreview);
   const archi::Pose goal = p.trajectory->goal();
   view->setGoalPreview(goal.x(), goal.y(), goal.z());
   // Left column, top to bottom: which RT, the machine, then the motion panels as tabs.
@@ -107,9 +106,9 @@ ConsoleParts layOutArchiConsole(QMainWindow& window, RtConnection& rt, Telemetry
   feedProgramPanel(p.program, telemetry);
   QDockWidget* program_dock = addDock(&window, "Program", p.program, Qt::RightDockWidgetArea);
   window.tabifyDockWidget(comparison_dock, program_dock);
-  QObject::connect(p.program, &ProgramPanel::pathChanged, view, &MechanismView::setProgramPath);
+  QObject::connect(p.program, &ProgramPanel::pathChanged, view, &ArchiView::setProgramPath);
   p.identify = new IdentifyPanel(rt, telemetry, link::RobotKind::kArchi, &window);
-  QObject::connect(p.identify, &IdentifyPanel::pathChanged, view, &MechanismView::setProgramPath);
+  QObject::connect(p.identify, &IdentifyPanel::pathChanged, view, &ArchiView::setProgramPath);
   window.tabifyDockWidget(program_dock, addDock(&window, "Identify", p.identify,
                                                 Qt::RightDockWidgetArea, Scroll::kVertical));
   p.plots_dock->raise();

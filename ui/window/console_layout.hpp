@@ -24,7 +24,7 @@ class IdentifyPanel;
 class JogPanel;
 class LivePlot;
 class MachinePanel;
-class MechanismView;
+class ArchiView;
 class ProgramPanel;
 class RtConnection;
 class StrategyPanel;
@@ -34,9 +34,9 @@ class TrajectoryPanel;
 
 /// What a layout built. Null where the robot has no such part.
 struct ConsoleParts {
-  MechanismView* mechanism = nullptr;  ///< ARCHI
-  FiveBarView* five_bar = nullptr;     ///< DexTAR
-  QWidget* connection_box = nullptr;   ///< filled by the window
+  ArchiView* archi_view = nullptr;    ///< ARCHI
+  FiveBarView* five_bar = nullptr;    ///< DexTAR
+  QWidget* connection_box = nullptr;  ///< filled by the window
   MachinePanel* machine = nullptr;
   JogPanel* jog = nullptr;
   QDockWidget* jog_dock = nullptr;

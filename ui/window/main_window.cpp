@@ -31,7 +31,7 @@
 #include "plots/plot_keys.hpp"
 #include "plots/telemetry_plots.hpp"
 #include "view/five_bar_view.hpp"
-#include "view/mechanism_view.hpp"
+#include "view/archi_view.hpp"
 #include "widgets/message_line.hpp"
 #include "window/console_status_bar.hpp"
 #include "window/direction_check_window.hpp"
@@ -556,7 +556,7 @@ QString MainWindow::layoutKey() const {
 }
 
 void MainWindow::onConnection(bool connected) {
-  if (parts_.mechanism) parts_.mechanism->setConnected(connected);
+  if (parts_.archi_view) parts_.archi_view->setConnected(connected);
   if (parts_.five_bar) parts_.five_bar->setConnected(connected);
   for (QWidget* w :
        {static_cast<QWidget*>(parts_.jog), static_cast<QWidget*>(parts_.trajectory),

@@ -39,7 +39,7 @@ class JogPanel;
 class LivePlot;
 class MachinePanel;
 class ProgramPanel;
-class MechanismView;
+class ArchiView;
 class FiveBarView;
 class DextarPanel;
 class StrategyPanel;

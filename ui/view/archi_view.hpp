@@ -21,11 +21,11 @@
 
 namespace nacelle::ui {
 
-class MechanismView : public QWidget {
+class ArchiView : public QWidget {
   Q_OBJECT
 
  public:
-  explicit MechanismView(const archi::ArchiModel& model, QWidget* parent = nullptr);
+  explicit ArchiView(const archi::ArchiModel& model, QWidget* parent = nullptr);
 
   /// The latest sample; the view repaints on the next frame if what it draws changed.
   void show(const link::TelemetrySample& sample);

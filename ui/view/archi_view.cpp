@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "view/mechanism_view.hpp"
+#include "view/archi_view.hpp"
 
 #include <QFontMetricsF>
 #include <QPainter>
@@ -44,7 +44,7 @@ QString forceText(int drive, double force) {
 
 }  // namespace
 
-MechanismView::MechanismView(const archi::ArchiModel& model, QWidget* parent)
+ArchiView::ArchiView(const archi::ArchiModel& model, QWidget* parent)
     : QWidget(parent), model_(model) {
   setAutoFillBackground(false);
   // A click on the view takes the keyboard from a text field: the console's keys work again.
@@ -58,7 +58,7 @@ MechanismView::MechanismView(const archi::ArchiModel& model, QWidget* parent)
       "limit.\nA drive in red is the one the latched fault concerns.");
 }
 
-std::array<long, 16> MechanismView::drawnFigures(const link::TelemetrySample& s) {
+std::array<long, 16> ArchiView::drawnFigures(const link::TelemetrySample& s) {
   // At the resolution of the pose line under the view (0.1 mm, 0.01°) and the gauges' whole
   // newtons: finer than a pixel of any window, coarser than the encoders' noise at rest.
   std::array<long, 16> f{};
@@ -76,7 +76,7 @@ std::array<long, 16> MechanismView::drawnFigures(const link::TelemetrySample& s)
   return f;
 }
 
-void MechanismView::show(const link::TelemetrySample& sample) {
+void ArchiView::show(const link::TelemetrySample& sample) {
   // A clock that went back is a new nacelle-rt: the old path is not this one's.
   const bool new_rt = have_sample_ && sample.time < sample_.time;
   if (new_rt) trace_.clear();
@@ -92,19 +92,19 @@ void MechanismView::show(const link::TelemetrySample& sample) {
   update();
 }
 
-void MechanismView::setConnected(bool connected) {
+void ArchiView::setConnected(bool connected) {
   connected_ = connected;
   update();
 }
 
-void MechanismView::setFault(std::uint32_t fault_drives, const QString& text) {
+void ArchiView::setFault(std::uint32_t fault_drives, const QString& text) {
   if (fault_drives == fault_drives_ && text == fault_text_) return;
   fault_drives_ = fault_drives;
   fault_text_ = text;
   update();
 }
 
-void MechanismView::setGoalPreview(double x, double y, double theta) {
+void ArchiView::setGoalPreview(double x, double y, double theta) {
   has_goal_ = true;
   goal_[0] = x;
   goal_[1] = y;
@@ -112,31 +112,31 @@ void MechanismView::setGoalPreview(double x, double y, double theta) {
   update();
 }
 
-void MechanismView::clearGoalPreview() {
+void ArchiView::clearGoalPreview() {
   has_goal_ = false;
   update();
 }
 
-void MechanismView::setProgramPath(const std::vector<QPointF>& points, int current) {
+void ArchiView::setProgramPath(const std::vector<QPointF>& points, int current) {
   program_path_ = points;
   program_current_ = current;
   update();
 }
 
-void MechanismView::clearTrace() {
+void ArchiView::clearTrace() {
   trace_.clear();
   update();
 }
 
-std::vector<QRectF> MechanismView::labelRects() const {
+std::vector<QRectF> ArchiView::labelRects() const {
   return {labels_.begin(), labels_.begin() + static_cast<std::ptrdiff_t>(label_count_)};
 }
 
-QPointF MechanismView::toScreen(double x, double y) const {
+QPointF ArchiView::toScreen(double x, double y) const {
   return {origin_.x() + scale_ * x, origin_.y() - scale_ * y};
 }
 
-QRectF MechanismView::place(QRectF r, double step) {
+QRectF ArchiView::place(QRectF r, double step) {
   // A handful of tries is enough for four drives; past them, overlap beats an endless loop.
   for (int attempt = 0; attempt < 8; ++attempt) {
     const auto taken = [&](const QRectF& other) { return other.intersects(r); };
@@ -150,18 +150,18 @@ QRectF MechanismView::place(QRectF r, double step) {
 }
 
 /// What every part of one paint shares.
-struct MechanismView::Frame {
+struct ArchiView::Frame {
   QPainter& p;
   QFontMetricsF metrics;
   double line, row, rail_gap;
   QColor text_colour, fault_colour;
 };
 
-bool MechanismView::faulted(int drive) const {
+bool ArchiView::faulted(int drive) const {
   return (fault_drives_ >> drive) & 1u;
 }
 
-double MechanismView::railY(const Frame& f, int drive) const {
+double ArchiView::railY(const Frame& f, int drive) const {
   return origin_.y() - (kUpperRail[drive] ? f.rail_gap : 0.0);
 }
 
@@ -173,7 +173,7 @@ std::pair<QPointF, QPointF> jointPoints(const double* pose, double d) {
 }
 }  // namespace
 
-void MechanismView::paintEvent(QPaintEvent*) {
+void ArchiView::paintEvent(QPaintEvent*) {
   QPainter painter(this);
   painter.setRenderHint(QPainter::Antialiasing);
   painter.fillRect(rect(), QColor(24, 26, 30));
@@ -203,7 +203,7 @@ void MechanismView::paintEvent(QPaintEvent*) {
   drawPoseLine(f);
 }
 
-void MechanismView::layOut(const Frame& f, double& x_min, double& x_max) {
+void ArchiView::layOut(const Frame& f, double& x_min, double& x_max) {
   // World window: the strokes in x, from just above the rails to the arms' reach in y, below
   // the upper rail and the rows of force gauges, above two lines of text.
   x_min = 1e9;
@@ -222,7 +222,7 @@ void MechanismView::layOut(const Frame& f, double& x_min, double& x_max) {
                     band + (usable - scale_ * (y_top - y_bottom)) / 2 + scale_ * y_top);
 }
 
-void MechanismView::drawWorkspaceBand(Frame& f, double x_min, double x_max) {
+void ArchiView::drawWorkspaceBand(Frame& f, double x_min, double x_max) {
   // Reachable band: between the singularity margins of the arms.
   const double y_flat = -model_.arm_length * std::sin(model_.min_arm_angle);
   const double y_vertical = -model_.arm_length * std::sin(model_.max_arm_angle);
@@ -236,7 +236,7 @@ void MechanismView::drawWorkspaceBand(Frame& f, double x_min, double x_max) {
   f.p.drawText(band_label, Qt::AlignLeft | Qt::AlignVCenter, band_text);
 }
 
-void MechanismView::drawRails(Frame& f) {
+void ArchiView::drawRails(Frame& f) {
   // Rails and strokes; a faulted drive's in red.
   for (int i = 0; i < 4; ++i) {
     const auto& d = model_.drives[static_cast<std::size_t>(i)];
@@ -247,7 +247,7 @@ void MechanismView::drawRails(Frame& f) {
   }
 }
 
-void MechanismView::drawStatusLine(Frame& f) {
+void ArchiView::drawStatusLine(Frame& f) {
   // Bottom lines: what is wrong (above), the pose (below).
   QString status;
   if (!connected_ && have_sample_) status = QStringLiteral("nacelle-rt LOST: last known pose");
@@ -271,7 +271,7 @@ void MechanismView::drawStatusLine(Frame& f) {
   }
 }
 
-void MechanismView::drawPaths(Frame& f) {
+void ArchiView::drawPaths(Frame& f) {
   // Path of C.
   if (trace_.size() > 1) {
     trace_screen_.clear();  // keeps its capacity
@@ -297,13 +297,13 @@ void MechanismView::drawPaths(Frame& f) {
 }
 
 /// The setpoint, as a dashed ghost of the nacelle.
-void MechanismView::drawTarget(Frame& f) {
+void ArchiView::drawTarget(Frame& f) {
   const auto [g12, g34] = jointPoints(sample_.x_desired, model_.nacelle_half_width);
   f.p.setPen(QPen(QColor(220, 220, 120), 2, Qt::DashLine));
   f.p.drawLine(toScreen(g12.x(), g12.y()), toScreen(g34.x(), g34.y()));
 }
 
-QPointF MechanismView::drawGoal(Frame& f) {
+QPointF ArchiView::drawGoal(Frame& f) {
   const link::TelemetrySample& s = sample_;
   // Goal of the next move: a dotted outline of the nacelle where it would end, unless the
   // target is there already (the move ran, or nothing was changed).
@@ -334,7 +334,7 @@ QPointF MechanismView::drawGoal(Frame& f) {
   return goal_centre;
 }
 
-void MechanismView::drawArmsAndNacelle(Frame& f) {
+void ArchiView::drawArmsAndNacelle(Frame& f) {
   const link::TelemetrySample& s = sample_;
   // Arms and carriages; the faulted drive's in red, ringed.
   const auto [b12, b34] = jointPoints(s.x, model_.nacelle_half_width);
@@ -363,7 +363,7 @@ void MechanismView::drawArmsAndNacelle(Frame& f) {
   f.p.drawEllipse(toScreen(s.x[0], s.x[1]), 3.5, 3.5);
 }
 
-void MechanismView::drawForceGauges(Frame& f) {
+void ArchiView::drawForceGauges(Frame& f) {
   const link::TelemetrySample& s = sample_;
   // Force gauges above the rails: the track's centre, above the carriage, is 0 N; its ends
   // are ± the drive's limit; the figure stands left of it. Each takes the first free f.row.
@@ -399,7 +399,7 @@ void MechanismView::drawForceGauges(Frame& f) {
   }
 }
 
-void MechanismView::drawDriveNumbers(Frame& f) {
+void ArchiView::drawDriveNumbers(Frame& f) {
   const link::TelemetrySample& s = sample_;
   const auto [b12, b34] = jointPoints(s.x, model_.nacelle_half_width);
   const QPointF joint[4] = {b12, b12, b34, b34};
@@ -423,7 +423,7 @@ void MechanismView::drawDriveNumbers(Frame& f) {
   f.p.setFont(font());
 }
 
-void MechanismView::drawGoalLabel(Frame& f, QPointF goal_centre) {
+void ArchiView::drawGoalLabel(Frame& f, QPointF goal_centre) {
   const QString text = QStringLiteral("goal");
   const QRectF r = place(
       QRectF(goal_centre + QPointF(10, 4), QSizeF(f.metrics.horizontalAdvance(text) + 4, f.line)),
@@ -432,7 +432,7 @@ void MechanismView::drawGoalLabel(Frame& f, QPointF goal_centre) {
   f.p.drawText(r, Qt::AlignCenter, text);
 }
 
-void MechanismView::drawPoseLine(Frame& f) {
+void ArchiView::drawPoseLine(Frame& f) {
   const link::TelemetrySample& s = sample_;
   f.p.setPen(f.text_colour);
   f.p.drawText(QRectF(10, height() - f.line - 6, width() - 20, f.line),
