@@ -148,18 +148,25 @@ void MachinePanel::estop() {
   if (!rt_.estop()) showMessage("E-STOP: no nacelle-rt to reach", kProblemColour);
 }
 
-void MachinePanel::showMessage(const QString& text, const QColor& colour) {
+void MachinePanel::showMessage(const QString& text, const QColor& colour, Said said) {
   fault_->setColour(colour);
   fault_->setText(text);
+  said_ = said;
+}
+
+void MachinePanel::clearMessage(Said said) {
+  if (said_ != said) return;
+  fault_->clear();
+  said_ = Said::kNothing;
 }
 
 void MachinePanel::request(const link::Command& c, std::function<void(const link::Reply&)> then) {
   rt_.send(c, this, [this, then = std::move(then)](const link::Reply& r) {
     if (r.status != link::ReplyStatus::kAccepted) {
-      showMessage(QString("refused: %1").arg(r.text), kProblemColour);
+      showMessage(QString("refused: %1").arg(r.text), kProblemColour, Said::kRefusal);
       refused_in_ = rt_.status().state;
-    } else if (fault_->text().startsWith("refused:")) {
-      fault_->clear();
+    } else {
+      clearMessage(Said::kRefusal);
     }
     if (then) then(r);
   });
@@ -261,12 +268,12 @@ void MachinePanel::refresh() {
                       "robot at its fixture and Home…")
             : QString());
     if (s.fault[0])
-      showMessage(QString("fault: %1").arg(s.fault), kProblemColour);
-    else if (fault_->text().startsWith("fault:"))
-      fault_->clear();
+      showMessage(QString("fault: %1").arg(s.fault), kProblemColour, Said::kFault);
+    else
+      clearMessage(Said::kFault);
     // A refusal says why the machine could not do something in the state it was in: once
     // the state has changed it is no longer true.
-    if (fault_->text().startsWith("refused:") && state != refused_in_) fault_->clear();
+    if (state != refused_in_) clearMessage(Said::kRefusal);
   }
   enable_->setEnabled(up && state == link::MachineState::kDisabled);
   if (state != link::MachineState::kDisabled) recovery_->hide();

@@ -60,7 +60,11 @@ class MachinePanel : public QWidget {
   void home();
   /// Starts the switch homing (kHome, flags 1); the dialog stays open until homed.
   void homeOnSwitches();
-  void showMessage(const QString& text, const QColor& colour);
+  /// What the message line says, kept here (not read back from its text): a refusal is true
+  /// only in the state it was said in, a fault's line only while the fault is latched.
+  enum class Said { kNothing, kNote, kRefusal, kFault };
+  void showMessage(const QString& text, const QColor& colour, Said said = Said::kNote);
+  void clearMessage(Said said);
 
   RtConnection& rt_;
   QLabel* state_;
@@ -69,6 +73,7 @@ class MachinePanel : public QWidget {
   int fitted_width_ = 0;
   class MessageLine* fault_;
   link::MachineState refused_in_ = link::MachineState::kDisabled;  ///< state of the last refusal
+  Said said_ = Said::kNothing;
   QPushButton *enable_, *disable_, *reset_, *estop_;
   QPushButton* recovery_;  ///< shown once an enable is refused beyond a soft limit
   QPushButton* home_;      ///< shown while not homed

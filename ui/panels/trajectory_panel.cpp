@@ -79,7 +79,10 @@ TrajectoryPanel::TrajectoryPanel(RtConnection& rt, const archi::ArchiModel& mode
     connect(box, &QDoubleSpinBox::valueChanged, this, [this] {
       const archi::Pose g = goal();
       emit goalChanged(g.x(), g.y(), g.z());
-      if (message_->text().startsWith("refused")) message_->clear();  // the value was changed
+      if (refusal_shown_) {  // the value it was said of was changed
+        message_->clear();
+        refusal_shown_ = false;
+      }
     });
   // A preset picked is where the robot would go: its goal is the one drawn.
   const auto show_preset = [this](int preset) {
@@ -91,9 +94,10 @@ TrajectoryPanel::TrajectoryPanel(RtConnection& rt, const archi::ArchiModel& mode
           [this, show_preset] { show_preset(preset_->currentIndex()); });
 }
 
-void TrajectoryPanel::showMessage(const QString& text) {
+void TrajectoryPanel::showRefusal(const QString& text) {
   message_->setTone(MessageLine::Tone::kWarning);
   message_->setText(text);
+  refusal_shown_ = true;
 }
 
 QString TrajectoryPanel::lastMessage() const {
@@ -117,7 +121,10 @@ void TrajectoryPanel::runPreset(int preset) {
         showReply(ok,
                   ok ? QString("running %1").arg(preset == 0 ? "archi-paper" : "archi-paper-return")
                      : QString("refused: %1").arg(r.text));
-        if (ok) running_id_ = r.command_id;
+        if (ok) {
+          running_id_ = r.command_id;
+          running_what_ = preset == 0 ? "archi-paper" : "archi-paper-return";
+        }
         next_loop_preset_ = ok && loop_->isChecked() ? 1 - preset : -1;
         last_motions_ = rt_.status().motions_completed;
       },
@@ -126,7 +133,7 @@ void TrajectoryPanel::runPreset(int preset) {
 
 void TrajectoryPanel::runMove() {
   if (!duration_->acceptable())
-    return showMessage(QString("refused: %1").arg(duration_->problem()));
+    return showRefusal(QString("refused: %1").arg(duration_->problem()));
   link::Command c{};
   c.type = link::CommandType::kMoveTo;
   for (int i = 0; i < 3; ++i) c.pose[i] = goal_[i]->value();
@@ -137,7 +144,10 @@ void TrajectoryPanel::runMove() {
       [this](const link::Reply& r) {
         const bool ok = r.status == link::ReplyStatus::kAccepted;
         showReply(ok, ok ? QString("moving") : QString("refused: %1").arg(r.text));
-        if (ok) running_id_ = r.command_id;
+        if (ok) {
+          running_id_ = r.command_id;
+          running_what_ = "move";
+        }
       },
       3000);
 }
@@ -145,11 +155,12 @@ void TrajectoryPanel::runMove() {
 void TrajectoryPanel::showReply(bool accepted, const QString& text) {
   message_->setTone(accepted ? MessageLine::Tone::kPlain : MessageLine::Tone::kWarning);
   message_->setText(text);
+  refusal_shown_ = !accepted;
 }
 
 bool TrajectoryPanel::validate() {
   if (!duration_->acceptable()) {
-    showMessage(QString("refused: %1").arg(duration_->problem()));
+    showRefusal(QString("refused: %1").arg(duration_->problem()));
     return false;
   }
   const link::Status& s = rt_.status();
@@ -168,6 +179,7 @@ bool TrajectoryPanel::validate() {
   message_->setText(verdict.ok()
                         ? "valid: within every limit"
                         : QString::fromStdString("refused " + trajectory::describe(verdict)));
+  refusal_shown_ = !verdict.ok();
   return verdict.ok();
 }
 
@@ -176,9 +188,11 @@ void TrajectoryPanel::onStatus() {
   const bool idle = s.state == link::MachineState::kEnabled;
   // A refusal says why the machine could not do something in the state it was in: once that
   // state has changed it is no longer true (a move refused while another was being checked).
-  if (message_->text().startsWith("refused") && static_cast<int>(s.state) != refused_in_)
+  if (refusal_shown_ && static_cast<int>(s.state) != refused_in_) {
     message_->clear();
-  if (!message_->text().startsWith("refused")) refused_in_ = static_cast<int>(s.state);
+    refusal_shown_ = false;
+  }
+  if (!refusal_shown_) refused_in_ = static_cast<int>(s.state);
   run_preset_->setEnabled(idle);
   run_move_->setEnabled(idle);
   validate_->setEnabled(idle);
@@ -187,11 +201,12 @@ void TrajectoryPanel::onStatus() {
   if (const std::uint32_t ended = rt_.motionEnded(running_id_);
       ended != link::MotionResult::kRunning) {
     static const char* kEnded[] = {"", "done", "stopped", "ended by a fault"};
-    const QString what = message_->text().section("running ", 1);
     message_->setTone(ended == link::MotionResult::kDone ? MessageLine::Tone::kPlain
                                                          : MessageLine::Tone::kWarning);
-    message_->setText(QString("%1: %2").arg(what.isEmpty() ? QString("move") : what,
-                                            kEnded[std::min<std::uint32_t>(ended, 3)]));
+    message_->setText(
+        QString("%1: %2").arg(running_what_.isEmpty() ? QString("move") : running_what_,
+                              kEnded[std::min<std::uint32_t>(ended, 3)]));
+    refusal_shown_ = false;
     running_id_ = 0;
   }
   // Looping: when a preset finishes, start the other one.

@@ -40,7 +40,8 @@ class TrajectoryPanel : public QWidget {
   void goalChanged(double x, double y, double theta);
 
  private:
-  void showMessage(const QString& text);  ///< a warning
+  /// A refusal (a warning): true only in the state it was said in, and until the goal changes.
+  void showRefusal(const QString& text);
   void showReply(bool accepted, const QString& text);
   void onStatus();
 
@@ -52,6 +53,8 @@ class TrajectoryPanel : public QWidget {
   QCheckBox* loop_;
   class MessageLine* message_;
   int refused_in_ = -1;           ///< the machine state in which the message's refusal was true
+  bool refusal_shown_ = false;    ///< the message is a refusal (cleared when no longer true)
+  QString running_what_;          ///< what the motion running_id_ runs ("archi-paper", "move")
   std::uint64_t running_id_ = 0;  ///< the motion "running …" speaks of, 0 none
   QPushButton *run_preset_, *run_move_, *abort_, *validate_;
   archi::ArchiDynamics dynamics_;
