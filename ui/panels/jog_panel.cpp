@@ -17,37 +17,15 @@
 #include "widgets/message_line.hpp"
 
 namespace nacelle::ui {
-namespace {
-const char* kArchiAxisNames[7] = {"x", "y", "θ", "drive 1", "drive 2", "drive 3", "drive 4"};
-// An over-actuated robot cannot move one drive alone: a drive jog moves the nacelle the least
-// that moves that drive, and the other drives follow. The panel says so.
-const char* kArchiAxisTips[7] = {
-    "",
-    "",
-    "",
-    "moves the nacelle so that drive %1 runs at the jog speed; the other drives follow",
-    "moves the nacelle so that drive %1 runs at the jog speed; the other drives follow",
-    "moves the nacelle so that drive %1 runs at the jog speed; the other drives follow",
-    "moves the nacelle so that drive %1 runs at the jog speed; the other drives follow"};
-const char* kDextarAxisNames[7] = {"x", "y", "", "motor 1", "motor 2", "", ""};
-// Full-slider speeds (within nacelle-rt's jog limits): ARCHI m/s for x, y and drives, rad/s
-// for θ; DexTAR m/s for x, y, rad/s for the motors.
-const double kArchiMaxSpeed[7] = {0.2, 0.2, 1.0, 0.2, 0.2, 0.2, 0.2};
-const double kDextarMaxSpeed[7] = {0.2, 0.2, 0.0, 1.0, 1.0, 0.0, 0.0};
-}  // namespace
 
-JogPanel::JogPanel(RtConnection& rt, link::RobotKind robot, QWidget* parent)
-    : QWidget(parent),
-      rt_(rt),
-      max_speed_(robot == link::RobotKind::kDextar ? kDextarMaxSpeed : kArchiMaxSpeed) {
-  const bool dextar = robot == link::RobotKind::kDextar;
-  const char* const* names = dextar ? kDextarAxisNames : kArchiAxisNames;
+JogPanel::JogPanel(RtConnection& rt, const JogAxes& axes, QWidget* parent)
+    : QWidget(parent), rt_(rt), axes_(axes) {
+  const char* const* names = axes_.names;
   auto* layout = new QGridLayout(this);
   speed_ = new QSlider(Qt::Horizontal, this);
   speed_->setRange(1, 100);
   speed_->setValue(25);
-  speed_->setToolTip(dextar ? "Jog speed, % of 0.2 m/s (x, y) or 1 rad/s (motors)"
-                            : "Jog speed, % of 0.2 m/s (x, y, drives) or 1 rad/s (θ)");
+  speed_->setToolTip(axes_.speed_tip);
   speed_value_ = new QLabel(this);
   speed_value_->setObjectName("jogSpeedValue");
   speed_value_->setMinimumWidth(speed_value_->fontMetrics().horizontalAdvance("100 %") + 4);
@@ -67,27 +45,30 @@ JogPanel::JogPanel(RtConnection& rt, link::RobotKind robot, QWidget* parent)
   }
   layout->addWidget(hold_head, 1, 1, 1, 2);
   layout->addWidget(step_head, 1, 3, 1, 2);
-  // ARCHI's drive jogs move the nacelle (the other drives follow): said once, above them.
-  if (!dextar) {
-    auto* drives_head = new QLabel("drive jogs: the nacelle moves, the other drives follow", this);
+  // A note on the drive jogs (ARCHI's move the nacelle): said once, above them.
+  const bool drives_note = axes_.drives_note[0] != '\0';
+  if (drives_note) {
+    auto* drives_head = new QLabel(axes_.drives_note, this);
     drives_head->setWordWrap(true);
     drives_head->setEnabled(false);
     layout->addWidget(drives_head, 5, 0, 1, 5);
   }
-  const auto row_of = [dextar](int axis) { return axis + 2 + (!dextar && axis >= 3 ? 1 : 0); };
+  const auto row_of = [drives_note](int axis) {
+    return axis + 2 + (drives_note && axis >= 3 ? 1 : 0);
+  };
   for (int axis = 0; axis < 7; ++axis) {
     if (names[axis][0] == '\0') continue;  // no such axis on this robot
-    const bool drive = !dextar && axis >= 3;
+    const bool tip = axes_.tips[axis][0] != '\0';
     auto* label = new QLabel(names[axis], this);
-    if (drive) label->setToolTip(QString(kArchiAxisTips[axis]).arg(axis - 2));
+    if (tip) label->setToolTip(QString(axes_.tips[axis]).arg(axis - 2));
     layout->addWidget(label, row_of(axis), 0);
     for (int d = 0; d < 2; ++d) {
       auto* b = new QPushButton(d == 0 ? "−" : "+", this);
       b->setAutoRepeat(false);
-      b->setToolTip(drive ? QString("Hold to jog: %1; release to stop")
-                                .arg(QString(kArchiAxisTips[axis]).arg(axis - 2))
-                          : QString("Hold to jog %1 %2; release to stop")
-                                .arg(names[axis], d == 0 ? "down" : "up"));
+      b->setToolTip(tip ? QString("Hold to jog: %1; release to stop")
+                              .arg(QString(axes_.tips[axis]).arg(axis - 2))
+                        : QString("Hold to jog %1 %2; release to stop")
+                              .arg(names[axis], d == 0 ? "down" : "up"));
       const int direction = d == 0 ? -1 : 1;
       connect(b, &QPushButton::pressed, this,
               [this, axis, direction] { startJog(axis, direction, Hold::kMouse); });
@@ -104,7 +85,7 @@ JogPanel::JogPanel(RtConnection& rt, link::RobotKind robot, QWidget* parent)
       layout->addWidget(b, row_of(axis), 1 + d);
       buttons_[axis][d] = b;
     }
-    if (axis < (dextar ? 2 : 3)) {
+    if (axis < axes_.stepped_axes) {
       for (int d = 0; d < 2; ++d) {
         const int direction = d == 0 ? -1 : 1;
         auto* s = new QPushButton(d == 0 ? "−" : "+", this);
@@ -117,7 +98,7 @@ JogPanel::JogPanel(RtConnection& rt, link::RobotKind robot, QWidget* parent)
       }
     }
   }
-  step_size_ = new ValueField("step", dextar ? "m" : "m / rad", 0.0001, 0.1, 4, this);
+  step_size_ = new ValueField("step", axes_.step_unit, 0.0001, 0.1, 4, this);
   step_size_->setSingleStep(0.001);
   step_size_->setValue(0.005);
   step_size_->setToolTip("Incremental step size");
@@ -152,7 +133,7 @@ QPushButton* JogPanel::button(int axis, int direction) const {
 }
 
 double JogPanel::speed(int axis) const {
-  return max_speed_[axis] * speed_->value() / 100.0;
+  return axes_.max_speed[axis] * speed_->value() / 100.0;
 }
 
 void JogPanel::startJog(int axis, int direction, Hold hold) {

@@ -11,6 +11,7 @@
 #include <cstdint>
 
 #include "link/link_layout.hpp"
+#include "panels/jog_axes.hpp"
 
 class QComboBox;
 class QDoubleSpinBox;
@@ -27,9 +28,8 @@ class JogPanel : public QWidget {
   Q_OBJECT
 
  public:
-  /// The axes of `robot`: ARCHI x, y, θ and drives 1–4; DexTAR x, y and motors 1–2.
-  explicit JogPanel(RtConnection& rt, link::RobotKind robot = link::RobotKind::kArchi,
-                    QWidget* parent = nullptr);
+  /// The robot's jog axes (its layout's JogAxes).
+  JogPanel(RtConnection& rt, const JogAxes& axes, QWidget* parent = nullptr);
 
   /// What holds a jog: the left mouse button on a jog button, or a key (the key jog of the
   /// window, which stops it on the key's release).
@@ -75,7 +75,7 @@ class JogPanel : public QWidget {
   int reason_state_ = -1;         ///< the state a shown refusal was for (cleared on leaving it), -1
   bool jog_started_ = false;      // the press went out: what follows are refreshes
   std::uint64_t jog_serial_ = 0;  ///< the jog running: a reply to an earlier one is ignored
-  const double* max_speed_;       // full-slider speed per axis
+  JogAxes axes_;
 };
 
 }  // namespace nacelle::ui

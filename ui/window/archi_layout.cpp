@@ -24,6 +24,20 @@
 namespace nacelle::ui {
 namespace {
 
+// An over-actuated robot cannot move one drive alone: a drive jog moves the nacelle the least
+// that moves that drive, and the other drives follow. The panel says so.
+constexpr const char* kDriveJogTip =
+    "moves the nacelle so that drive %1 runs at the jog speed; the other drives follow";
+const JogAxes kArchiJogAxes{
+    .names = {"x", "y", "θ", "drive 1", "drive 2", "drive 3", "drive 4"},
+    .tips = {"", "", "", kDriveJogTip, kDriveJogTip, kDriveJogTip, kDriveJogTip},
+    .max_speed = {0.2, 0.2, 1.0, 0.2, 0.2, 0.2, 0.2},
+    .speed_tip = "Jog speed, % of 0.2 m/s (x, y, drives) or 1 rad/s (θ)",
+    .stepped_axes = 3,
+    .step_unit = "m / rad",
+    .drives_note = "drive jogs: the nacelle moves, the other drives follow",
+};
+
 QString archiNullNote(const link::TelemetrySample& s) {
   return s.strategy == 1 ? "min-2 applied: 0 by definition (no null-space part)" : QString();
 }
@@ -75,7 +89,7 @@ ConsoleParts layOutArchiConsole(QMainWindow& window, RtConnection& rt, Telemetry
   QObject::connect(&telemetry, &TelemetryModel::cleared, view, &ArchiView::clearTrace);
 
   p.machine = new MachinePanel(rt, link::RobotKind::kArchi, &window);
-  p.jog = new JogPanel(rt, link::RobotKind::kArchi, &window);
+  p.jog = new JogPanel(rt, kArchiJogAxes, &window);
   p.trajectory = new TrajectoryPanel(rt, model, &window);
   p.strategy = new StrategyPanel(rt, &window);
   // Where the goal typed in the trajectory panel would put the nacelle, before Run.

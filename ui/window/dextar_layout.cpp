@@ -22,6 +22,16 @@
 namespace nacelle::ui {
 namespace {
 
+const JogAxes kDextarJogAxes{
+    .names = {"x", "y", "", "motor 1", "motor 2", "", ""},
+    .tips = {"", "", "", "", "", "", ""},
+    .max_speed = {0.2, 0.2, 0.0, 1.0, 1.0, 0.0, 0.0},
+    .speed_tip = "Jog speed, % of 0.2 m/s (x, y) or 1 rad/s (motors)",
+    .stepped_axes = 2,
+    .step_unit = "m",
+    .drives_note = "",
+};
+
 void addDextarPlots(QMainWindow& window, ConsoleParts& p, TelemetryModel& telemetry) {
   const QColor* drive = kDriveColour;
   const QColor* axis = kAxisColour;
@@ -66,7 +76,7 @@ ConsoleParts layOutDextarConsole(QMainWindow& window, RtConnection& rt, Telemetr
   QObject::connect(&telemetry, &TelemetryModel::cleared, view, &FiveBarView::clearTrace);
 
   p.machine = new MachinePanel(rt, link::RobotKind::kDextar, &window);
-  p.jog = new JogPanel(rt, link::RobotKind::kDextar, &window);
+  p.jog = new JogPanel(rt, kDextarJogAxes, &window);
   p.dextar = new DextarPanel(rt, &window);
   p.connection_box = new QWidget(&window);
   addDock(&window, "Connection", p.connection_box, Qt::LeftDockWidgetArea);
