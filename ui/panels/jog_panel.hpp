@@ -39,6 +39,8 @@ class JogPanel : public QWidget {
   void startJog(int axis, int direction, Hold hold = Hold::kKey);
   void stopJog();
   bool jogging() const { return axis_ >= 0; }
+  /// The robot has jog axis `axis` (θ: 2).
+  bool hasAxis(int axis) const { return axes_.names[axis][0] != '\0'; }
   QPushButton* button(int axis, int direction) const;
   /// The jog speed slider, 1–100 % of the axis' full jog speed.
   QSlider* speedSlider() const { return speed_; }

@@ -79,6 +79,9 @@ void addArchiPlots(QMainWindow& window, ConsoleParts& p, TelemetryModel& telemet
 ConsoleParts layOutArchiConsole(QMainWindow& window, RtConnection& rt, TelemetryModel& telemetry,
                                 const archi::ArchiModel& model) {
   ConsoleParts p;
+  p.robot = "archi";
+  p.title = "ARCHI";
+  p.kind = link::RobotKind::kArchi;
   p.archi_view = new ArchiView(model, &window);
   window.setCentralWidget(p.archi_view);
   ArchiView* view = p.archi_view;

@@ -8,6 +8,7 @@
 #include <QString>
 
 #include "control/five_bar_controller.hpp"
+#include "link/link_layout.hpp"
 #include "robots/archi/archi_model.hpp"
 #include "robots/five_bar/five_bar_model.hpp"
 
@@ -34,6 +35,9 @@ class TrajectoryPanel;
 
 /// What a layout built. Null where the robot has no such part.
 struct ConsoleParts {
+  QString robot;  ///< as --robot takes it ("archi")
+  QString title;  ///< as people write it ("ARCHI")
+  link::RobotKind kind = link::RobotKind::kOther;
   ArchiView* archi_view = nullptr;    ///< ARCHI
   FiveBarView* five_bar = nullptr;    ///< DexTAR
   QWidget* connection_box = nullptr;  ///< filled by the window

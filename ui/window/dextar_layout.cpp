@@ -66,6 +66,9 @@ ConsoleParts layOutDextarConsole(QMainWindow& window, RtConnection& rt, Telemetr
                                  const five_bar::FiveBarModel& model, double torque_limit,
                                  const control::FiveBarControlSettings* control) {
   ConsoleParts p;
+  p.robot = "dextar";
+  p.title = "DexTAR";
+  p.kind = link::RobotKind::kDextar;
   p.five_bar = new FiveBarView(model, torque_limit, &window);
   window.setCentralWidget(p.five_bar);
   FiveBarView* view = p.five_bar;

@@ -30,8 +30,8 @@
 #include "plots/live_plot.hpp"
 #include "plots/plot_keys.hpp"
 #include "plots/telemetry_plots.hpp"
-#include "view/five_bar_view.hpp"
 #include "view/archi_view.hpp"
+#include "view/five_bar_view.hpp"
 #include "widgets/message_line.hpp"
 #include "window/console_status_bar.hpp"
 #include "window/direction_check_window.hpp"
@@ -64,14 +64,14 @@ MainWindow::MainWindow(RtConnection& rt, const archi::ArchiModel& model, QWidget
 
 MainWindow::MainWindow(RtConnection& rt, const five_bar::FiveBarModel& model, double torque_limit,
                        QWidget* parent, const control::FiveBarControlSettings* control)
-    : QMainWindow(parent), rt_(rt), telemetry_(new TelemetryModel(rt, this)), dextar_(true) {
+    : QMainWindow(parent), rt_(rt), telemetry_(new TelemetryModel(rt, this)) {
   setWindowTitle(QString("Nacelle — DexTAR (%1)").arg(rt.options().name));
   parts_ = layOutDextarConsole(*this, rt_, *telemetry_, model, torque_limit, control);
   buildShell();
 }
 
 MainWindow::MainWindow(RtConnection& rt, const QString& robot, QWidget* parent)
-    : QMainWindow(parent), rt_(rt), telemetry_(new TelemetryModel(rt, this)), module_(robot) {
+    : QMainWindow(parent), rt_(rt), telemetry_(new TelemetryModel(rt, this)) {
   setWindowTitle(QString("Nacelle — %1 (%2)").arg(robot, rt.options().name));
   parts_ = layOutModuleConsole(*this, rt_, *telemetry_, robot);
   buildShell();
@@ -223,7 +223,8 @@ void MainWindow::buildShell() {
     emit frameDrawn();
   });
   frame_->start();
-  if (parts_.jog) new KeyJog(parts_.jog, !dextar_, this);  // Ctrl + arrows, from anywhere
+  // Ctrl + arrows, from anywhere.
+  if (parts_.jog) new KeyJog(parts_.jog, parts_.jog->hasAxis(2), this);
 
   QSettings settings("Nacelle", "nacelle");
   // A layout saved on a larger screen is not forced onto a smaller one (it squeezed the plots
@@ -268,7 +269,8 @@ void MainWindow::buildFileAndMachineMenus() {
   restart_action_->setObjectName("restartAction");
   machine->addSeparator();
   // A newly wired robot's bring-up (README, "Running a real robot"), in its order.
-  if (module_.isEmpty())  // the check knows ARCHI's drives and DexTAR's motors
+  // The check knows ARCHI's drives and DexTAR's motors.
+  if (parts_.kind != link::RobotKind::kOther)
     machine->addAction("Direction check…", this, &MainWindow::openDirectionCheck)
         ->setObjectName("directionCheckAction");
   QAction* commissioning = parts_.machine->commissioningAction();
@@ -329,9 +331,10 @@ void MainWindow::buildHelpMenu() {
              "<tr><td><b>Esc</b></td><td>E-STOP, from anywhere in the console</td></tr>"
              "<tr><td><b>Ctrl + ← / →</b></td><td>jog x while held</td></tr>"
              "<tr><td><b>Ctrl + ↑ / ↓</b></td><td>jog y while held</td></tr>" +
-                 QString(dextar_ ? ""
-                                 : "<tr><td><b>Ctrl + PgUp / PgDn</b></td><td>jog θ while "
-                                   "held</td></tr>") +
+                 QString(parts_.jog == nullptr || !parts_.jog->hasAxis(2)
+                             ? ""
+                             : "<tr><td><b>Ctrl + PgUp / PgDn</b></td><td>jog θ while "
+                               "held</td></tr>") +
                  "<tr><td><b>P</b></td><td>pause / resume the plots (with the pointer over "
                  "the plots, even while typing in a field; a click on a plot takes the "
                  "keyboard)</td></tr>"
@@ -387,11 +390,7 @@ QString MainWindow::aboutText() const {
              "<br>Licence GPL-3.0-or-later: you may change and "
              "redistribute it under its terms (see LICENSE). There is NO WARRANTY, to the "
              "extent permitted by law. Plots: QCustomPlot (GPL-3.0-or-later).")
-      .arg(NACELLE_VERSION,
-           !module_.isEmpty() ? module_
-           : dextar_          ? "DexTAR"
-                              : "ARCHI",
-           qVersion(), QT_VERSION_STR)
+      .arg(NACELLE_VERSION, parts_.title, qVersion(), QT_VERSION_STR)
       .arg(link::kAbiVersion)
       .arg(rt_.connected() ? QString("pid %1, %2 Hz, same ABI").arg(rt_.rtPid()).arg(rt_.rate())
                            : QString("not connected"));
@@ -409,9 +408,7 @@ void MainWindow::showNote(const QString& title, const QString& html) {
 
 void MainWindow::openDirectionCheck() {
   const bool first = direction_check_ == nullptr;
-  if (first)
-    direction_check_ = new DirectionCheckWindow(
-        rt_, *telemetry_, dextar_ ? link::RobotKind::kDextar : link::RobotKind::kArchi, this);
+  if (first) direction_check_ = new DirectionCheckWindow(rt_, *telemetry_, parts_.kind, this);
   direction_check_->show();
   // Centred on the window it covered the edge of the Machine panel's E-STOP at 1366 × 768: it
   // opens beside it, where the screen has room (later the operator places it).
@@ -551,8 +548,8 @@ void MainWindow::appendEvent(const QString& line) {
 }
 
 QString MainWindow::layoutKey() const {
-  if (!module_.isEmpty()) return "layout-" + module_;
-  return dextar_ ? "layout-dextar" : "layout";  // the robots have different docks
+  // The robots have different docks; ARCHI's key is the first console's.
+  return parts_.robot == "archi" ? QString("layout") : "layout-" + parts_.robot;
 }
 
 void MainWindow::onConnection(bool connected) {

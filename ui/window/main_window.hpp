@@ -141,8 +141,7 @@ class MainWindow : public QMainWindow {
 
   RtConnection& rt_;
   TelemetryModel* telemetry_;  ///< made before the layout, which feeds from it
-  bool dextar_ = false;
-  QString module_;  ///< a robot module's name; empty for ARCHI's and DexTAR's consoles
+
   ConsoleParts parts_;
   EventLog* event_log_ = nullptr;
   QLabel* connection_;

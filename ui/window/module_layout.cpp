@@ -55,6 +55,8 @@ void addChannelPlots(QMainWindow& window, ConsoleParts& p, TelemetryModel& telem
 ConsoleParts layOutModuleConsole(QMainWindow& window, RtConnection& rt, TelemetryModel& telemetry,
                                  const QString& title) {
   ConsoleParts p;
+  p.robot = title;
+  p.title = title;
   auto* centre = new QLabel(QString("%1: its telemetry is plotted on the right, by channel; "
                                     "move it with nacelle-ctl")
                                 .arg(title),
