@@ -46,6 +46,7 @@ add_library(nacelle_rt
   host/archi_module.cpp
   host/dextar_module.cpp
   host/robot_registry.cpp
+  host/start_numbers.cpp
 )
 add_library(nacelle::rt ALIAS nacelle_rt)
 target_include_directories(nacelle_rt PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -165,22 +165,6 @@ void update(void* arg, long) noexcept {
     for (int i = 0; i < r.count; ++i) *r.pins->amplifiers[i].fault = true;
 }
 
-/// The numbers of home=, as many as `format` has ("X,Y,THETA": 3), each finite.
-bool parseHome(const char* text, std::string_view format, std::vector<double>& out) {
-  const auto count = static_cast<std::size_t>(std::count(format.begin(), format.end(), ',') + 1);
-  out.clear();
-  const char* p = text;
-  while (out.size() < count) {
-    char* end = nullptr;
-    const double v = std::strtod(p, &end);
-    if (end == p || !std::isfinite(v)) return false;
-    out.push_back(v);
-    p = end;
-    if (out.size() < count && *p++ != ',') return false;
-  }
-  return *p == '\0';
-}
-
 /// Amplifier `n`'s pins, named as the machine's are (its command and position pin without
 /// "-fb": this is the far side).
 int newPins(AmplifierHalPins& p, const nacelle::host::RobotModule& module, int n) {
@@ -215,7 +199,7 @@ int build() {
   r->homing = module.home_switch_pins;
   std::vector<double> start;
   const bool home_given = home != nullptr && *home != '\0';
-  if (home_given && !parseHome(home, module.start_format, start))
+  if (home_given && !nacelle::host::parseStart(home, module.start_format, start))
     return fail(std::string("home='") + home + "': expected " + std::string(module.start_format));
   try {
     const std::unique_ptr<nacelle::host::RobotSetup> setup = module.load(config_path);

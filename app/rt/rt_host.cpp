@@ -163,23 +163,6 @@ void runLoop(nacelle::machine::MachineBase& machine, std::int64_t period_ns, dou
       });
 }
 
-/// The numbers of --home, as many as `format` has ("X,Y,THETA": 3); false unless exactly those,
-/// each finite.
-bool parseHome(const std::string& text, std::string_view format, std::vector<double>& out) {
-  const auto count = static_cast<std::size_t>(std::count(format.begin(), format.end(), ',') + 1);
-  out.clear();
-  const char* p = text.c_str();
-  while (out.size() < count) {
-    char* end = nullptr;
-    const double v = std::strtod(p, &end);
-    if (end == p || !std::isfinite(v)) return false;
-    out.push_back(v);
-    p = end;
-    if (out.size() < count && *p++ != ',') return false;
-  }
-  return *p == '\0';
-}
-
 /// What nacelle-rt's command line says.
 struct Options {
   std::string robot = "archi", config_file, name = "nacelle", stats_json, home_text, drives;
@@ -260,7 +243,7 @@ std::unique_ptr<nacelle::host::RobotSetup> loadRobot(const nacelle::host::RobotM
   }
   std::vector<double> home;
   const std::string expected = "--home: expected " + std::string(robot.start_format);
-  if (o.home_given && !parseHome(o.home_text, robot.start_format, home)) {
+  if (o.home_given && !nacelle::host::parseStart(o.home_text, robot.start_format, home)) {
     fail(expected + ", got '" + o.home_text + "'");
     return nullptr;
   }

@@ -5,7 +5,7 @@
 #include "config/archi_config.hpp"
 #include "drives/hal_drives.hpp"
 #include "drives/simulated_archi_drives.hpp"
-#include "host/hosted_robot_machine.hpp"
+#include "host/configured_robot.hpp"
 #include "machine/archi_machine.hpp"
 #include "plant/archi_plant.hpp"
 #include "robots/archi/archi_workspace.hpp"
@@ -34,14 +34,10 @@ class ArchiActuators final : public SimulatedActuators {
   plant::ArchiPlant plant_;
 };
 
-class ArchiSetup final : public RobotSetup {
+class ArchiSetup final : public ConfiguredRobot<config::ArchiConfig, archi::Pose> {
  public:
-  explicit ArchiSetup(config::ArchiConfig config) : config_(std::move(config)) {}
-
-  double rate() const noexcept override { return config_.control.rate; }
-  void setRate(double hz) noexcept override { config_.control.rate = hz; }
-  double naturalFrequency() const noexcept override { return config_.control.natural_frequency; }
-  const config::DriveSetup& hardware() const noexcept override { return config_.hardware; }
+  explicit ArchiSetup(config::ArchiConfig config)
+      : ConfiguredRobot(std::move(config), trajectory::kArchiPaperStart) {}
 
   std::string setStart(std::span<const double> numbers) override {
     start_ = numbers.size() == 3 ? archi::Pose(numbers[0], numbers[1], numbers[2])
@@ -60,27 +56,16 @@ class ArchiSetup final : public RobotSetup {
   }
 
   std::unique_ptr<SimulatedActuators> simulatedActuators(double period) const override {
-    auto actuators = std::make_unique<ArchiActuators>(config_, period);
-    if (!actuators->start(start_)) return nullptr;
-    return actuators;
+    return actuatorsAtStart<ArchiActuators>(period);
   }
 
   std::unique_ptr<HostedMachine> onPins(link::Segment& segment,
                                         std::span<const drives::AmplifierPins> pins,
                                         std::span<const drives::AmplifierCalibration> calibration,
                                         double period) const override {
-    std::array<drives::AmplifierPins, 4> p{};
-    std::array<drives::AmplifierCalibration, 4> c{};
-    std::copy_n(pins.begin(), 4, p.begin());
-    std::copy_n(calibration.begin(), 4, c.begin());
-    return std::make_unique<HostedRobotMachine<machine::ArchiMachine, drives::PinArchiDrives>>(
-        config_, machine::MachineSettings{}, segment,
-        std::make_unique<drives::PinArchiDrives>(p, c, period));
+    return machineOnPins<machine::ArchiMachine, drives::PinArchiDrives, 4>(
+        segment, pins, calibration, period, machine::MachineSettings{});
   }
-
- private:
-  config::ArchiConfig config_;
-  archi::Pose start_ = trajectory::kArchiPaperStart;
 };
 
 std::unique_ptr<RobotSetup> loadArchi(const std::filesystem::path& file) {

@@ -5,7 +5,7 @@
 #include "config/dextar_config.hpp"
 #include "drives/hal_drives.hpp"
 #include "drives/simulated_dextar_motors.hpp"
-#include "host/hosted_robot_machine.hpp"
+#include "host/configured_robot.hpp"
 #include "machine/dextar_machine.hpp"
 #include "plant/five_bar_plant.hpp"
 #include "robots/five_bar/five_bar_kinematics.hpp"
@@ -46,14 +46,10 @@ class DextarActuators final : public SimulatedActuators {
   five_bar::Joints previous_ = five_bar::Joints::Zero(), velocity_ = five_bar::Joints::Zero();
 };
 
-class DextarSetup final : public RobotSetup {
+class DextarSetup final : public ConfiguredRobot<config::DextarConfig, five_bar::Point> {
  public:
-  explicit DextarSetup(config::DextarConfig config) : config_(std::move(config)) {}
-
-  double rate() const noexcept override { return config_.control.rate; }
-  void setRate(double hz) noexcept override { config_.control.rate = hz; }
-  double naturalFrequency() const noexcept override { return config_.control.natural_frequency; }
-  const config::DriveSetup& hardware() const noexcept override { return config_.hardware; }
+  explicit DextarSetup(config::DextarConfig config)
+      : ConfiguredRobot(std::move(config), kCrossingStart) {}
 
   std::string setStart(std::span<const double> numbers) override {
     start_ = numbers.size() == 2 ? five_bar::Point(numbers[0], numbers[1]) : kCrossingStart;
@@ -75,27 +71,16 @@ class DextarSetup final : public RobotSetup {
   }
 
   std::unique_ptr<SimulatedActuators> simulatedActuators(double period) const override {
-    auto actuators = std::make_unique<DextarActuators>(config_, period);
-    if (!actuators->start(start_)) return nullptr;
-    return actuators;
+    return actuatorsAtStart<DextarActuators>(period);
   }
 
   std::unique_ptr<HostedMachine> onPins(link::Segment& segment,
                                         std::span<const drives::AmplifierPins> pins,
                                         std::span<const drives::AmplifierCalibration> calibration,
                                         double period) const override {
-    std::array<drives::AmplifierPins, 2> p{};
-    std::array<drives::AmplifierCalibration, 2> c{};
-    std::copy_n(pins.begin(), 2, p.begin());
-    std::copy_n(calibration.begin(), 2, c.begin());
-    return std::make_unique<HostedRobotMachine<machine::DextarMachine, drives::PinDextarMotors>>(
-        config_, machine::DextarMachineSettings{}, segment,
-        std::make_unique<drives::PinDextarMotors>(p, c, period));
+    return machineOnPins<machine::DextarMachine, drives::PinDextarMotors, 2>(
+        segment, pins, calibration, period, machine::DextarMachineSettings{});
   }
-
- private:
-  config::DextarConfig config_;
-  five_bar::Point start_ = kCrossingStart;
 };
 
 std::unique_ptr<RobotSetup> loadDextar(const std::filesystem::path& file) {

@@ -10,6 +10,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "config/drive_setup.hpp"
 #include "drives/pin_amplifiers.hpp"
@@ -87,6 +88,10 @@ struct RobotModule {
   /// Loads and checks a configuration file; throws config::ConfigError saying what is wrong.
   std::unique_ptr<RobotSetup> (*load)(const std::filesystem::path& file);
 };
+
+/// The numbers of a simulated start, as many as `format` has ("X,Y,THETA": 3), each finite and
+/// nothing after them; false otherwise.
+bool parseStart(const std::string& text, std::string_view format, std::vector<double>& out);
 
 /// Adds `robot` (a module of a program built on the RT host) to the registry, before the host
 /// looks robots up; a name already registered keeps its module. Not thread-safe: from main().
