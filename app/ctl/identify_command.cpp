@@ -144,6 +144,14 @@ int runIdentify(const GlobalOptions& g, const IdentifyOptions& o) {
   if (!(o.approach_speed > 0.0 && o.approach_speed <= 0.5))
     throw Usage("--approach-speed: expected (0, 0.5] m/s");
   link::LinkClient client(g.name);
+  // The identification knows ARCHI's and DexTAR's dynamic models; another robot module has none.
+  if (client.header().robot == link::RobotKind::kOther) {
+    std::fprintf(stderr,
+                 "nacelle-ctl: identify: nacelle-rt '%s' runs %s, which has no dynamic "
+                 "model to identify (ARCHI and DexTAR have)\n",
+                 g.name.c_str(), client.robotName().c_str());
+    return 1;
+  }
   const bool dextar = client.header().robot == link::RobotKind::kDextar;
   const std::filesystem::path config_file =
       o.config.empty() ? config::defaultRobotConfig(dextar ? "dextar" : "archi")

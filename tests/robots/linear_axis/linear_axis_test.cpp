@@ -59,6 +59,9 @@ TEST(ThirdRobot, ALinearAxisModuleRunsInTheRtHostMovesByNacelleCtlAndIsPlottedBy
   EXPECT_EQ(ctl({"--name", rt.name(), "move", "--pose", "0.5,0", "--duration", "1"}, &err), 1)
       << "beyond its stroke: refused by its own machine";
   EXPECT_NE(err.find("outside the stroke"), std::string::npos) << err;
+  EXPECT_EQ(ctl({"--name", rt.name(), "identify", "--out", ::testing::TempDir() + rt.name()}, &err),
+            1);
+  EXPECT_NE(err.find("runs linear-axis, which has no dynamic model"), std::string::npos) << err;
   ASSERT_EQ(ctl({"--name", rt.name(), "--json", "status"}, &err, &out), 0) << err;
   EXPECT_NE(out.find("\"robot\":\"linear-axis\""), std::string::npos) << out;
 
