@@ -165,15 +165,12 @@ void update(void* arg, long) noexcept {
     for (int i = 0; i < r.count; ++i) *r.pins->amplifiers[i].fault = true;
 }
 
-/// Amplifier `n`'s pins, named as the machine's are (its command and position pin without
-/// "-fb": this is the far side).
+/// Amplifier `n`'s pins, named as the module says: the machine's command pin, the simulator's
+/// position pin.
 int newPins(AmplifierHalPins& p, const nacelle::host::RobotModule& module, int n) {
-  std::string position = module.position_pin;
-  if (position.size() > 3 && position.compare(position.size() - 3, 3, "-fb") == 0)
-    position.resize(position.size() - 3);
   return hal::PinTable(g_component, kComponent, module.amplifier, n)
       .pins({{HAL_IN, &p.command, module.command_pin},
-             {HAL_OUT, &p.position, position.c_str()},
+             {HAL_OUT, &p.position, module.simulator_position_pin},
              {HAL_OUT, &p.velocity, "velocity"},
              {HAL_IN, &p.enable, "amp-enable"},
              {HAL_OUT, &p.ready, "amp-ready"},

@@ -82,6 +82,7 @@ const RobotModule kArchiModule{
     .amplifier = "drive",
     .command_pin = "force-cmd",
     .position_pin = "position-fb",
+    .simulator_position_pin = "position",
     .home_switch_pins = false,
     .start_format = "X,Y,THETA",
     .start_default = "the paper's start",

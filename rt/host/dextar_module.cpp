@@ -97,6 +97,7 @@ const RobotModule kDextarModule{
     .amplifier = "motor",
     .command_pin = "torque-cmd",
     .position_pin = "angle-fb",
+    .simulator_position_pin = "angle",
     .home_switch_pins = true,
     .start_format = "X,Y",
     .start_default = "the crossing's start 0,0.15",

@@ -81,7 +81,9 @@ struct RobotModule {
   const char* amplifier;     ///< "drive"
   const char* command_pin;   ///< "force-cmd"
   const char* position_pin;  ///< "position-fb"
-  bool home_switch_pins;     ///< each amplifier has home-sw and index-enable (switch homing)
+  /// The simulated robot's (nacelle_sim_robot.AMPLIFIER.N.POSITION, out): "position".
+  const char* simulator_position_pin;
+  bool home_switch_pins;  ///< each amplifier has home-sw and index-enable (switch homing)
   /// The simulated start's numbers (nacelle-rt's --home), and the default start, for help texts.
   std::string_view start_format;   ///< "X,Y,THETA"
   std::string_view start_default;  ///< "the paper's start"

@@ -15,6 +15,9 @@ std::vector<ChannelInfo> readChannels(const ChannelTable& table) {
     Channel c = table.channels[i];  // a copy: terminated and cleaned here, not in the segment
     terminateText(c.name);
     terminateText(c.unit);
+    // A kind no machine declares (a scribbled word) reads as a diagnostic: a plain number.
+    if (static_cast<std::uint32_t>(c.kind) > static_cast<std::uint32_t>(ChannelKind::kDiagnostic))
+      c.kind = ChannelKind::kDiagnostic;
     out.push_back({c.name, c.unit, c.kind});
   }
   return out;

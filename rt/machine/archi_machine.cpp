@@ -63,6 +63,7 @@ ArchiMachine::ArchiMachine(const config::ArchiConfig& config, const MachineSetti
   ChannelDeclaration declaration(segment.channels);
   archiChannels(declaration, sample_);
   declaration.publish();
+  keepChannelTable();
 }
 
 // ---- the cycle --------------------------------------------------------------------------

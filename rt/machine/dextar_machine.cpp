@@ -60,6 +60,7 @@ DextarMachine::DextarMachine(const config::DextarConfig& config,
   ChannelDeclaration declaration(segment.channels);
   dextarChannels(declaration, sample_);
   declaration.publish();
+  keepChannelTable();
   // The crossing is checked once here, outside the RT loop: reach and Type 1 everywhere, the
   // torque the general model asks outside the singular zone.
   crossing_ok_ = crossing_.monotonic();

@@ -72,6 +72,24 @@ void MachineBase::checkHeader() {
   if (state_ == MachineState::kMoving) startStop(false, "segment header overwritten");
 }
 
+void MachineBase::keepChannelTable() {
+  channel_count_ = segment_.channels.count.load(std::memory_order_acquire);
+  std::memcpy(channels_, segment_.channels.channels, sizeof channels_);
+  channels_kept_ = true;
+}
+
+void MachineBase::checkChannelTable() {
+  link::ChannelTable& t = segment_.channels;
+  if (t.count.load(std::memory_order_acquire) == channel_count_ &&
+      std::memcmp(t.channels, channels_, sizeof channels_) == 0)
+    return;
+  t.count.store(0, std::memory_order_release);  // a reader meanwhile reads none, not half
+  std::memcpy(t.channels, channels_, sizeof channels_);
+  t.count.store(channel_count_, std::memory_order_release);
+  event(link::EventLevel::kError, 0,
+        "telemetry channel table overwritten by another process: restored");
+}
+
 void MachineBase::watchSegmentFile(int guard_handle) {
   segment_guard_ = guard_handle;
   segment_repairs_seen_ = link::guardRepairs(guard_handle);
@@ -104,6 +122,10 @@ void MachineBase::beginCycle(std::int64_t now_ns) {
   readEstopWord();     // then: nothing a client queued can delay it
   readDisableWord();
   checkHeader();
+  if (channels_kept_ && time() >= channel_check_time_) {
+    channel_check_time_ = time() + 1.0;
+    checkChannelTable();
+  }
   if (stall_ns_ > 0) {
     if (drives_enabled_)
       fault("the control thread stalled for %.1f ms (%.0f periods) with the drives on",

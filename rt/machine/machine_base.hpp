@@ -215,6 +215,10 @@ class MachineBase {
   /// was not finite.
   bool keepFinite(double* values, double* last_good, int count, const char* what);
 
+  /// The channel table just declared (ChannelDeclaration::publish()) is kept as the machine's:
+  /// another process that overwrites it gets it back within a second. Before the first cycle.
+  void keepChannelTable();
+
   // ---- the cycle's common steps
   /// Shutdown request, commands, watchdog; call first in a cycle.
   void beginCycle(std::int64_t now_ns);
@@ -421,6 +425,9 @@ class MachineBase {
   /// The header as nacelle-rt wrote it; a scribbled one is restored and the robot stopped, so
   /// that clients can attach again and nothing moves on a segment in doubt.
   void checkHeader();
+  /// Once a second: the channel table back as keepChannelTable() kept it, if a client wrote over
+  /// it (the console's plots and recordings bind through it).
+  void checkChannelTable();
   /// How often checkHeader() restored the header: read by the process's log thread, which says
   /// so even when a scribbled event ring lost the event itself.
   std::atomic<std::uint64_t> header_repairs_{0};
@@ -500,6 +507,10 @@ class MachineBase {
     std::int32_t rt_pid;
     std::uint32_t telemetry_slots;
   } header_;
+  link::Channel channels_[link::kMaxChannels] = {};  ///< the table as declared
+  std::uint32_t channel_count_ = 0;
+  bool channels_kept_ = false;
+  double channel_check_time_ = 1.0;  ///< time() of the next check
   std::uint64_t telemetry_count_ = 0, event_count_ = 0, status_sequence_ = 0;
   std::int32_t estop_pid_ = 0;
   std::int64_t estop_ns_ = 0;

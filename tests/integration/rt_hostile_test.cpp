@@ -186,7 +186,8 @@ TEST(RtHostile, ScribblingEveryRegionLeavesTheRtSafeAndTheClientsUncrashed) {
       {"client slots", offsetof(Segment, clients), offsetof(Segment, telemetry)},
       {"telemetry", offsetof(Segment, telemetry), offsetof(Segment, events)},
       {"events", offsetof(Segment, events), sizeof(Segment)},
-      {"header", 0, offsetof(Segment, status)},
+      {"channel table", offsetof(Segment, channels), offsetof(Segment, status)},
+      {"header", 0, offsetof(Segment, channels)},
   };
   std::mt19937_64 random(20261216);
   int ctl_runs = 0, ctl_signals = 0;
@@ -229,6 +230,13 @@ TEST(RtHostile, ScribblingEveryRegionLeavesTheRtSafeAndTheClientsUncrashed) {
   EXPECT_GE(watched, 0) << "the watch returned";
   EXPECT_LE(watched, 3) << "and was not killed by a signal: " << readFile(watch_log);
   EXPECT_EQ(ctl_signals, 0) << "of " << ctl_runs;
+  // The channel table is the machine's again within a second of the last scribble (its event
+  // may be lost with a scribbled event ring: what counts is the table).
+  std::this_thread::sleep_for(1200ms);
+  const std::vector<link::ChannelInfo> channels = monitor.channels();
+  ASSERT_FALSE(channels.empty());
+  EXPECT_EQ(channels.front().name, "q1");
+  EXPECT_GE(link::channelIndex(channels, "F4"), 0);
   // What it saw is named: the header restored, the rings' scribbles counted.
   const std::string log = rt.log();
   EXPECT_NE(log.find("segment header overwritten"), std::string::npos) << log.substr(0, 3000);

@@ -23,6 +23,7 @@ LinearAxisMachine::LinearAxisMachine(const LinearAxisConfig& config, const Setti
   machine::ChannelDeclaration declaration(segment.channels);
   linearAxisChannels(declaration, AxisSample{});
   declaration.publish();
+  keepChannelTable();
 }
 
 void LinearAxisMachine::setGains(double natural_frequency, double damping_ratio) {

@@ -59,6 +59,7 @@ const host::RobotModule kLinearAxisModule{
     .amplifier = "drive",
     .command_pin = "force-cmd",
     .position_pin = "position-fb",
+    .simulator_position_pin = "position",
     .home_switch_pins = false,
     .start_format = "X",
     .start_default = "0",
