@@ -10,8 +10,8 @@
 # prefixes (first folder of an #include "...") its files may use, beyond their own layer's.
 # core/ is included as core/'s folders ("robots/...", "plant/..."), rt/ as rt's, ui/ as ui's.
 cmake_policy(VERSION 3.25)
-set(NACELLE_LAYERS model plant program calibration identification experiment link config drives
-    loop machine host common ui app)
+set(NACELLE_LAYERS model plant program calibration identification experiment link telemetry config
+    drives loop machine host common ui app)
 set(layer_model_dirs core/units core/robots core/distribution core/control core/trajectory
     core/linear_algebra)
 set(layer_model_uses)
@@ -27,6 +27,10 @@ set(layer_identification_dirs core/identification)
 set(layer_identification_uses model)
 set(layer_link_dirs rt/link)
 set(layer_link_uses)
+# Each robot's telemetry record and the channels it is published as, for its machine (which
+# writes them) and its clients (which read them back by name): robot code the wire never knows.
+set(layer_telemetry_dirs rt/telemetry)
+set(layer_telemetry_uses link)
 set(layer_config_dirs rt/config)
 set(layer_config_uses model plant program)
 set(layer_drives_dirs rt/drives)
@@ -34,20 +38,20 @@ set(layer_drives_uses model plant link)
 set(layer_loop_dirs rt/loop)
 set(layer_loop_uses link)
 set(layer_machine_dirs rt/machine)
-set(layer_machine_uses model config drives link)
+set(layer_machine_uses model config drives link telemetry)
 # The robot modules and their registry: a robot's configuration, drives and machine, for the
 # hosts (nacelle-rt, the HAL component), which name no robot.
 set(layer_host_dirs rt/host)
-set(layer_host_uses model plant config drives link machine)
+set(layer_host_uses model plant config drives link telemetry machine)
 # What the command-line tools and the console share: a program's report, an identification from
 # its recordings to its files.
 set(layer_common_dirs app/common)
-set(layer_common_uses model plant program identification config link)
+set(layer_common_uses model plant program identification config link telemetry)
 set(layer_ui_dirs ui/connection ui/model ui/panels ui/plots ui/view ui/widgets ui/window)
-set(layer_ui_uses model program experiment identification config link common)
+set(layer_ui_uses model program experiment identification config link telemetry common)
 set(layer_app_dirs app)
-set(layer_app_uses model plant program experiment calibration identification link config drives
-    loop machine host common ui)
+set(layer_app_uses model plant program experiment calibration identification link telemetry
+    config drives loop machine host common ui)
 
 function(nacelle_check_layers source_dir)
   # Which layer an include prefix ("plant" of "plant/archi_plant.hpp") belongs to.

@@ -43,19 +43,55 @@ std::vector<link::Command> excitationCommands(const trajectory::FourierCoefficie
   return commands;
 }
 
-std::string recordingGap(const std::vector<link::TelemetrySample>& samples,
-                         const std::string& what) {
+ExcitationChannels::ExcitationChannels(const std::vector<link::ChannelInfo>& table, int drives,
+                                       const char* applied, const char* mode)
+    : drives_(drives) {
+  const auto bind = [&](const std::string& name) {
+    const int i = link::channelIndex(table, name);
+    if (i < 0) missing_ += (missing_.empty() ? "" : ", ") + name;
+    return i;
+  };
+  for (int i = 0; i < drives; ++i) {
+    q_[i] = bind("q" + std::to_string(i + 1));
+    applied_[i] = bind(applied + std::to_string(i + 1));
+  }
+  if (mode != nullptr) mode_ = bind(mode);
+}
+
+ExcitationChannels ExcitationChannels::archi(const std::vector<link::ChannelInfo>& table) {
+  return ExcitationChannels(table, 4, "F", nullptr);
+}
+
+ExcitationChannels ExcitationChannels::fiveBar(const std::vector<link::ChannelInfo>& table) {
+  return ExcitationChannels(table, 2, "torque", "assembly_mode");
+}
+
+ExcitationSample ExcitationChannels::read(const link::TelemetrySample& s) const noexcept {
+  ExcitationSample e;
+  e.cycle = s.cycle;
+  e.time = s.time;
+  e.excitation_period = s.excitation_period;
+  const auto value = [&](int i) { return i >= 0 ? s.channels[i] : std::nan(""); };
+  for (int i = 0; i < drives_; ++i) {
+    e.q[i] = value(q_[i]);
+    e.applied[i] = value(applied_[i]);
+  }
+  const double mode = value(mode_);
+  e.assembly_mode = std::abs(mode) <= 1e6 ? static_cast<std::int32_t>(mode) : 0;  // NaN: 0
+  return e;
+}
+
+std::string recordingGap(const std::vector<ExcitationSample>& samples, const std::string& what) {
   for (std::size_t k = 1; k < samples.size(); ++k)
     if (samples[k].cycle != samples[k - 1].cycle + 1)
       return what + "'s recording has a gap after cycle " + std::to_string(samples[k - 1].cycle);
   return {};
 }
 
-id::ArchiRecording archiRecording(const std::vector<link::TelemetrySample>& samples,
-                                  double period) {
+id::ArchiRecording archiRecording(const std::vector<ExcitationSample>& samples, double period) {
   id::ArchiRecording r;
   r.period = period;
-  for (const link::TelemetrySample& s : samples) {
+  for (const ExcitationSample& s : samples) {
     r.time.push_back(static_cast<double>(s.cycle - samples.front().cycle) * period);
     r.position.emplace_back(s.q[0], s.q[1], s.q[2], s.q[3]);
     r.force.emplace_back(s.applied[0], s.applied[1], s.applied[2], s.applied[3]);
@@ -63,12 +99,11 @@ id::ArchiRecording archiRecording(const std::vector<link::TelemetrySample>& samp
   return r;
 }
 
-id::FiveBarRecording fiveBarRecording(const std::vector<link::TelemetrySample>& samples,
-                                      double period) {
+id::FiveBarRecording fiveBarRecording(const std::vector<ExcitationSample>& samples, double period) {
   id::FiveBarRecording r;
   r.period = period;
   r.assembly_mode = samples.empty() ? 1 : samples.front().assembly_mode;
-  for (const link::TelemetrySample& s : samples) {
+  for (const ExcitationSample& s : samples) {
     r.time.push_back(static_cast<double>(s.cycle - samples.front().cycle) * period);
     r.position.emplace_back(s.q[0], s.q[1]);
     r.torque.emplace_back(s.applied[0], s.applied[1]);
@@ -77,14 +112,14 @@ id::FiveBarRecording fiveBarRecording(const std::vector<link::TelemetrySample>& 
 }
 
 bool saveRecordingCsv(const std::filesystem::path& file,
-                      const std::vector<link::TelemetrySample>& samples, int drives) {
+                      const std::vector<ExcitationSample>& samples, int drives) {
   std::ofstream csv(file);
   csv << "time_s";
   for (int i = 1; i <= drives; ++i) csv << ",q" << i;
   for (int i = 1; i <= drives; ++i) csv << ",applied" << i;
   csv << ",cycle,excitation_period,assembly_mode\n";
   char number[32];
-  for (const link::TelemetrySample& s : samples) {
+  for (const ExcitationSample& s : samples) {
     std::snprintf(number, sizeof number, "%.6f", s.time);
     csv << number;
     for (int i = 0; i < drives; ++i) {
@@ -100,8 +135,8 @@ bool saveRecordingCsv(const std::filesystem::path& file,
   return static_cast<bool>(csv);
 }
 
-std::vector<link::TelemetrySample> readRecordingCsv(const std::filesystem::path& file, int drives,
-                                                    std::string& why) {
+std::vector<ExcitationSample> readRecordingCsv(const std::filesystem::path& file, int drives,
+                                               std::string& why) {
   std::ifstream csv(file);
   if (!csv) {
     why = file.string() + ": cannot be read";
@@ -117,7 +152,7 @@ std::vector<link::TelemetrySample> readRecordingCsv(const std::filesystem::path&
         file.string() + ": not a recording of this robot (its first line must be " + expected + ")";
     return {};
   }
-  std::vector<link::TelemetrySample> samples;
+  std::vector<ExcitationSample> samples;
   const std::size_t columns = 1 + 2 * static_cast<std::size_t>(drives) + 3;
   for (int number = 2; std::getline(csv, line); ++number) {
     if (line.empty()) continue;
@@ -139,7 +174,7 @@ std::vector<link::TelemetrySample> readRecordingCsv(const std::filesystem::path&
             std::to_string(columns) + " finite numbers";
       return {};
     }
-    link::TelemetrySample s{};
+    ExcitationSample s{};
     s.time = v[0];
     for (int i = 0; i < drives; ++i) {
       s.q[i] = v[static_cast<std::size_t>(1 + i)];

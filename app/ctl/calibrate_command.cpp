@@ -20,6 +20,8 @@
 #include "ctl/link_requests.hpp"
 #include "ctl/output.hpp"
 #include "link/link_client.hpp"
+#include "telemetry/archi_channels.hpp"
+#include "telemetry/telemetry_channels.hpp"
 #include "trajectory/motion_profile.hpp"
 
 namespace nacelle::ctl {
@@ -47,12 +49,16 @@ struct Reading {
 
 Reading readAtRest(link::LinkClient& client, std::chrono::milliseconds duration) {
   link::TelemetryReader telemetry = client.telemetry(true);
+  const telemetry::ChannelReader<telemetry::ArchiRecord> record(client.channels());
   std::vector<archi::DriveVector> q;
   const auto end = std::chrono::steady_clock::now() + duration;
   while (std::chrono::steady_clock::now() < end) {
     client.heartbeat();
     link::TelemetrySample s;
-    while (telemetry.next(s)) q.emplace_back(s.q[0], s.q[1], s.q[2], s.q[3]);
+    while (telemetry.next(s)) {
+      const telemetry::ArchiRecord r = record.read(s);
+      q.emplace_back(r.q[0], r.q[1], r.q[2], r.q[3]);
+    }
     std::this_thread::sleep_for(5ms);
   }
   Reading r;

@@ -38,7 +38,7 @@ struct RunFailed : std::runtime_error {
 
 /// One run as the telemetry showed it: every cycle of the excitation, in order.
 struct Recorded {
-  std::vector<link::TelemetrySample> samples;
+  std::vector<identify::ExcitationSample> samples;
   double period = 0.0;  ///< s, the machine's control period
 };
 
@@ -82,11 +82,17 @@ Recorded runOnMachine(link::LinkClient& client, const double (&start)[3],
 
   Recorded r;
   r.period = static_cast<double>(client.header().period_ns) * 1e-9;
+  const identify::ExcitationChannels channels =
+      client.header().robot == link::RobotKind::kDextar
+          ? identify::ExcitationChannels::fiveBar(client.channels())
+          : identify::ExcitationChannels::archi(client.channels());
+  if (!channels.missing().empty())
+    throw RunFailed("nacelle-rt publishes no channel " + channels.missing() + " to record");
   const std::uint64_t missed_before = telemetry.missed();
   const auto drain = [&] {
     link::TelemetrySample s;
     while (telemetry.next(s))
-      if (s.excitation_period != 0) r.samples.push_back(s);
+      if (s.excitation_period != 0) r.samples.push_back(channels.read(s));
   };
   std::uint32_t last_period = 0;
   while (true) {

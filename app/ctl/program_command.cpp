@@ -107,27 +107,39 @@ struct StepPeak {
   double peak = 0.0;
   bool complete = true;  ///< false: the telemetry ring overran (a sample was missed)
 
-  void drain(link::TelemetryReader& reader, bool dextar) {
+  /// `commands`: the channels of the drives' commands (indices in the sample).
+  void drain(link::TelemetryReader& reader, const std::vector<int>& commands) {
     link::TelemetrySample s;
     while (reader.next(s)) {
       if (s.motion != static_cast<std::uint32_t>(link::MotionKind::kTrajectory)) continue;
-      for (int i = 0; i < (dextar ? 2 : 4); ++i)
-        peak = std::max(peak, std::abs(dextar ? s.torque[i] : s.applied[i]));
+      for (int i : commands) peak = std::max(peak, std::abs(s.channels[i]));
     }
     if (reader.missed() > 0) complete = false;
   }
 };
 
+/// The channels StepPeak takes its peak over, that the previews predict: ARCHI's forces sent
+/// "F1".."F4", DexTAR's torques asked "torque_asked1", "torque_asked2".
+std::vector<int> commandChannels(const std::vector<link::ChannelInfo>& table, bool dextar) {
+  std::vector<int> indices;
+  for (int i = 1; i <= (dextar ? 2 : 4); ++i)
+    if (const int k =
+            link::channelIndex(table, (dextar ? "torque_asked" : "F") + std::to_string(i));
+        k >= 0)
+      indices.push_back(k);
+  return indices;
+}
+
 /// Heartbeats until motion `id` ends; its link::MotionResult, kRunning if the RT was lost. Drains
 /// `reader` into `peak` meanwhile.
 std::uint32_t waitMotion(link::LinkClient& client, std::uint64_t id, link::TelemetryReader& reader,
-                         bool dextar, StepPeak& peak) {
+                         const std::vector<int>& commands, StepPeak& peak) {
   // Our slot's own record of the motion, which another client's motion cannot overwrite;
   // absent for 2 s only if nacelle-rt was restarted under us.
   auto absent_since = std::chrono::steady_clock::now();
   while (true) {
     if (!client.heartbeat()) return 0;  // our slot was given away: the watchdog stopped it
-    peak.drain(reader, dextar);
+    peak.drain(reader, commands);
     if (!client.rtAlive()) return 0;
     const link::Status s = client.status();
     const std::optional<std::uint32_t> ended = client.motionResult(s, id);
@@ -135,7 +147,7 @@ std::uint32_t waitMotion(link::LinkClient& client, std::uint64_t id, link::Telem
       return 0;
     if (ended) absent_since = std::chrono::steady_clock::now();
     if (ended && *ended != link::MotionResult::kRunning) {
-      peak.drain(reader, dextar);
+      peak.drain(reader, commands);
       return *ended;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -195,7 +207,7 @@ class ProgramRun {
       : client_(client),
         program_(program),
         cursor_(program),
-        dextar_(robot == "dextar"),
+        commands_(commandChannels(client.channels(), robot == "dextar")),
         unit_(robot == "archi" ? "N" : "N*m"),
         predicted_(std::move(predicted)),
         json_output_(json_output),
@@ -234,7 +246,7 @@ class ProgramRun {
     if (r.status != link::ReplyStatus::kAccepted) return r.text;
     if (step.kind == program::StepKind::kStrategy) return {};  // accepted is done
     StepPeak peak;
-    const std::uint32_t result = waitMotion(client_, r.command_id, reader, dextar_, peak);
+    const std::uint32_t result = waitMotion(client_, r.command_id, reader, commands_, peak);
     report(peak);
     result_ = result == link::MotionResult::kRunning ? "lost" : "stopped";
     return common::motionEndProblem(result, client_.status());
@@ -298,7 +310,7 @@ class ProgramRun {
   link::LinkClient& client_;
   const program::Program& program_;
   common::ProgramCursor cursor_;
-  bool dextar_;
+  std::vector<int> commands_;  ///< StepPeak's channels
   const char* unit_;
   std::map<std::pair<int, int>, double> predicted_;
   bool json_output_;

@@ -76,42 +76,15 @@ json channelsJson(const link::TelemetrySample& s, const std::vector<link::Channe
   return out;
 }
 
+/// What every robot's sample has, then its channels by name (the robot's own quantities).
 json sampleJson(const link::TelemetrySample& s, const std::vector<link::ChannelInfo>& table) {
-  const auto a3 = [](const double* v) { return json{v[0], v[1], v[2]}; };
-  const auto a4 = [](const double* v) { return json{v[0], v[1], v[2], v[3]}; };
-  json strategies = json::object();
-  for (int k = 0; k < 3; ++k)
-    strategies[std::string(distribution::strategyName(static_cast<distribution::Strategy>(k)))] = {
-        {"forces", a4(s.strategy_forces[k])},
-        {"null_projection", a4(s.strategy_null[k])},
-        {"max_abs", s.strategy_max_abs[k]},
-        {"norm2", s.strategy_norm2[k]},
-        {"lambda", s.strategy_lambda[k]}};
   return {{"cycle", s.cycle},
           {"time", s.time},
           {"state", link::stateName(static_cast<link::MachineState>(s.state))},
           {"motion", link::motionName(static_cast<link::MotionKind>(s.motion))},
-          {"strategy", distribution::strategyName(static_cast<distribution::Strategy>(s.strategy))},
-          {"q", a4(s.q)},
-          {"q_dot", a4(s.q_dot)},
-          {"x_desired", a3(s.x_desired)},
-          {"x", a3(s.x)},
-          {"error", a3(s.error)},
-          {"x_dot", a3(s.x_dot)},
-          {"x_ddot", a3(s.x_ddot)},
-          {"wrench", a3(s.wrench)},
-          {"applied", a4(s.applied)},
-          {"strategies", strategies},
-          {"fk_residual", s.fk_residual},
           {"wake_latency_us", s.wake_latency_us},
           {"compute_us", s.compute_us},
-          {"delta", s.delta},
-          {"sigma", s.sigma},
-          {"torque", {s.torque[0], s.torque[1]}},
-          {"eta", {s.eta[0], s.eta[1]}},
-          {"q_desired", {s.q_desired[0], s.q_desired[1]}},
-          {"joint_error", {s.joint_error[0], s.joint_error[1]}},
-          {"assembly_mode", s.assembly_mode},
+          {"excitation_period", s.excitation_period},
           {"channels", channelsJson(s, table)}};
 }
 

@@ -90,12 +90,12 @@ void excite(const StepOptions& o) {
 }
 
 /// The recording as a machine's telemetry would show it: a cycle a control period.
-std::vector<link::TelemetrySample> samplesOf(const std::vector<double>& time, double period,
-                                             int periods, int drives, int mode,
-                                             const auto& position, const auto& command) {
-  std::vector<link::TelemetrySample> out(time.size());
+std::vector<identify::ExcitationSample> samplesOf(const std::vector<double>& time, double period,
+                                                  int periods, int drives, int mode,
+                                                  const auto& position, const auto& command) {
+  std::vector<identify::ExcitationSample> out(time.size());
   for (std::size_t n = 0; n < time.size(); ++n) {
-    link::TelemetrySample& s = out[n];
+    identify::ExcitationSample& s = out[n];
     s.cycle = n;
     s.time = time[n];
     for (int i = 0; i < drives; ++i) {
@@ -116,7 +116,7 @@ void runOnPlant(const StepOptions& o) {
   } catch (const identify::BadExcitationFile& e) {
     throw UsageError(std::string("--excitation: ") + e.what());
   }
-  std::vector<link::TelemetrySample> samples;
+  std::vector<identify::ExcitationSample> samples;
   if (dextar(o)) {
     const config::DextarConfig c = loadDextarRobot(o.robot);
     const experiment::DextarIdentificationRun run = experiment::runDextarExcitation(
@@ -141,19 +141,19 @@ void runOnPlant(const StepOptions& o) {
               file.period * file.periods);
 }
 
-std::vector<link::TelemetrySample> readRecording(const std::string& file, const StepOptions& o,
-                                                 const char* option) {
+std::vector<identify::ExcitationSample> readRecording(const std::string& file, const StepOptions& o,
+                                                      const char* option) {
   std::string why;
-  std::vector<link::TelemetrySample> samples =
+  std::vector<identify::ExcitationSample> samples =
       identify::readRecordingCsv(file, dextar(o) ? 2 : 4, why);
   if (samples.empty()) throw UsageError(std::string(option) + ": " + why);
   return samples;
 }
 
 void solve(const StepOptions& o) {
-  const std::vector<link::TelemetrySample> excitation =
+  const std::vector<identify::ExcitationSample> excitation =
       readRecording(o.excitation_run, o, "--excitation-run");
-  const std::vector<link::TelemetrySample> validation =
+  const std::vector<identify::ExcitationSample> validation =
       readRecording(o.validation_run, o, "--validation-run");
   const std::filesystem::path dir = prepareDir(o.out, "--out");
   const identify::IdentifyRun run =
@@ -189,7 +189,8 @@ void solve(const StepOptions& o) {
 }
 
 void validate(const StepOptions& o) {
-  const std::vector<link::TelemetrySample> recording = readRecording(o.recording, o, "--recording");
+  const std::vector<identify::ExcitationSample> recording =
+      readRecording(o.recording, o, "--recording");
   if (const std::string gap = identify::recordingGap(recording, "the run"); !gap.empty())
     cannot(gap);
   RobotOptions identified = o.robot;

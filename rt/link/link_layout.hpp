@@ -16,7 +16,7 @@
 namespace nacelle::link {
 
 inline constexpr std::uint64_t kMagic = 0x314c4c4543414e;  // "NACELL1"
-inline constexpr std::uint32_t kAbiVersion = 17;
+inline constexpr std::uint32_t kAbiVersion = 18;
 
 inline constexpr std::uint32_t kClientSlots = 8;
 inline constexpr std::uint32_t kCommandSlots = 32;      ///< per client
@@ -147,38 +147,18 @@ struct Reply {
   char text[kTextSize] = {};
 };
 
-/// One control cycle, published every cycle.
+/// One control cycle, published every cycle: what every robot has, then the values of the
+/// segment's channel table (Segment::channels), which the robot's machine declares. A robot's
+/// own quantities are channels, never fields here (telemetry::ChannelReader reads them by name).
 struct TelemetrySample {
   std::uint64_t cycle = 0;  ///< the RT loop's cycle count, = sequence number
   double time = 0.0;        ///< s since nacelle-rt started
-  std::uint32_t state = 0, motion = 0, strategy = 0, previous_strategy = 0;
-  double blend = 1.0;
-  double q[4] = {}, q_dot[4] = {};  ///< measured drive positions (m) and velocities (m/s)
-  double x_desired[3] = {}, x[3] = {}, error[3] = {};
-  double x_dot_desired[3] = {}, x_dot[3] = {}, x_ddot[3] = {};
-  double wrench[3] = {};
-  double applied[4] = {};             ///< force commands sent (N)
-  double strategy_forces[3][4] = {};  ///< by Strategy
-  double strategy_null[3][4] = {};    ///< null-space projection of each
-  double strategy_max_abs[3] = {}, strategy_norm2[3] = {}, strategy_lambda[3] = {};
-  double fk_residual = 0.0;  ///< m
+  std::uint32_t state = 0, motion = 0;
   double wake_latency_us = 0.0, compute_us = 0.0;
-  // DexTAR (zero for ARCHI). q, q_dot, x…, applied hold its two motors and (x, y); applied is
-  // the torque sent (N·m), torque the multi-model law's request before the limit.
-  double delta = 0.0, sigma = 0.0, torque[2] = {}, eta[2] = {};
-  double q_desired[2] = {}, joint_error[2] = {};  ///< rad, joint_error = q − q_d
-  /// Where the simulated plant has the platform (m), beside the controller's estimate x: with a
-  /// compliant loop they differ. Only when x_true_known (a simulated robot).
-  double x_true[2] = {};
-  std::int32_t assembly_mode = 0;
-  std::uint32_t comparison_run = 0;  ///< k + 1 while run k of a comparison is measured, else 0
-  std::uint32_t rt_flags = 0;        ///< kRtFifo | kRtPinned | kRtMemoryLocked
-  std::uint32_t x_true_known = 0;    ///< 1: x_true holds the simulation's truth
+  std::uint32_t rt_flags = 0;  ///< kRtFifo | kRtPinned | kRtMemoryLocked
   /// k + 1 while period k of an identification excitation (kExcite) runs, else 0: a recording
   /// takes the cycles where it is not 0.
   std::uint32_t excitation_period = 0;
-  std::uint32_t reserved = 0;
-  /// The values of the segment's channel table (Segment::channels), in its order.
   double channels[kMaxChannels] = {};
 };
 

@@ -4,12 +4,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
+#include <utility>
 
 #include "link/link_names.hpp"
 #include "link/link_text.hpp"
-#include "machine/archi_channels.hpp"
-#include "machine/telemetry_channels.hpp"
+#include "telemetry/archi_channels.hpp"
+#include "telemetry/telemetry_channels.hpp"
 #include "trajectory/archi_paper_move.hpp"
 #include "units/angles.hpp"
 
@@ -60,8 +62,8 @@ ArchiMachine::ArchiMachine(const config::ArchiConfig& config, const MachineSetti
                }()),
       jog_(settings.jog_acceleration) {
   setAmplifiers(drives::kAllDrives, "drive", settings.amplifier_ready_timeout);
-  ChannelDeclaration declaration(segment.channels);
-  archiChannels(declaration, sample_);
+  telemetry::ChannelDeclaration declaration(segment.channels);
+  channelsOf(declaration, std::as_const(record_));
   declaration.publish();
   keepChannelTable();
 }
@@ -730,37 +732,39 @@ void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   previous_velocity_ = out.velocity;
   measureComparison(readout, out);
 
+  telemetry::ArchiRecord& r = record_;
+  r.strategy = static_cast<std::uint32_t>(controller_.selected());
+  r.blend = out.blend;
+  copy(readout.position, r.q, 4);
+  copy(readout.velocity, r.q_dot, 4);
+  copy(setpoint().pose, r.x_desired, 3);
+  copy(setpoint().velocity, r.x_dot_desired, 3);
+  copy(out.estimate.pose, r.x, 3);
+  copy(out.error, r.error, 3);
+  copy(out.velocity, r.x_dot, 3);
+  copy(acceleration_estimate_, r.x_ddot, 3);
+  copy(out.wrench, r.wrench, 3);
+  copy(drivesEnabled() ? applied_ : archi::DriveVector::Zero(), r.applied, 4);
+  for (int k = 0; k < distribution::kStrategyCount; ++k) {
+    const distribution::DistributionResult& d = out.strategies[static_cast<std::size_t>(k)];
+    copy(d.forces, r.strategy_forces[k], 4);
+    copy(d.null_projection, r.strategy_null[k], 4);
+    r.strategy_max_abs[k] = d.max_abs;
+    r.strategy_norm2[k] = d.norm2;
+    r.strategy_lambda[k] = d.lambda;
+  }
+  r.fk_residual = out.estimate.residual;
+  r.comparison_run = comparison_.measuring ? static_cast<std::uint32_t>(comparison_.run + 1) : 0u;
+
   link::TelemetrySample& s = sample_;
   fillTelemetry(s, timing);
-  s.strategy = static_cast<std::uint32_t>(controller_.selected());
-  s.blend = out.blend;
-  copy(readout.position, s.q, 4);
-  copy(readout.velocity, s.q_dot, 4);
-  copy(setpoint().pose, s.x_desired, 3);
-  copy(setpoint().velocity, s.x_dot_desired, 3);
-  copy(out.estimate.pose, s.x, 3);
-  copy(out.error, s.error, 3);
-  copy(out.velocity, s.x_dot, 3);
-  copy(acceleration_estimate_, s.x_ddot, 3);
-  copy(out.wrench, s.wrench, 3);
-  copy(drivesEnabled() ? applied_ : archi::DriveVector::Zero(), s.applied, 4);
-  for (int k = 0; k < distribution::kStrategyCount; ++k) {
-    const distribution::DistributionResult& r = out.strategies[static_cast<std::size_t>(k)];
-    copy(r.forces, s.strategy_forces[k], 4);
-    copy(r.null_projection, s.strategy_null[k], 4);
-    s.strategy_max_abs[k] = r.max_abs;
-    s.strategy_norm2[k] = r.norm2;
-    s.strategy_lambda[k] = r.lambda;
-  }
-  s.fk_residual = out.estimate.residual;
-  s.comparison_run = comparison_.measuring ? static_cast<std::uint32_t>(comparison_.run + 1) : 0u;
   s.excitation_period = excitation_running_ && motion() == MotionKind::kTrajectory
                             ? static_cast<std::uint32_t>(std::clamp(
                                   static_cast<int>(std::floor(move_time_ / excitation_.period)) + 1,
                                   1, excitation_.periods))
                             : 0u;
-  ChannelValues values(s.channels);
-  archiChannels(values, s);
+  telemetry::ChannelValues values(s.channels);
+  channelsOf(values, std::as_const(r));
   publishTelemetry(s);
 
   link::Status& st = status_;

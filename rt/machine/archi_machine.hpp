@@ -17,6 +17,7 @@
 #include "machine/machine_base.hpp"
 #include "machine/machine_settings.hpp"
 #include "robots/archi/archi_workspace.hpp"
+#include "telemetry/archi_channels.hpp"
 #include "trajectory/cartesian_move.hpp"
 #include "trajectory/move_check.hpp"
 #include "trajectory/stop_generator.hpp"
@@ -25,11 +26,16 @@ namespace nacelle::machine {
 
 class ArchiMachine final : public MachineBase {
  public:
+  using Record = telemetry::ArchiRecord;  ///< what its telemetry channels carry
+
   ArchiMachine(const config::ArchiConfig& config, const MachineSettings& settings,
                link::Segment& segment, drives::DriveInterface& drives);
 
   /// One control cycle at CLOCK_MONOTONIC `now_ns`. RT thread.
   void cycle(std::int64_t now_ns, const CycleTiming& timing) override;
+
+  /// The record of the last cycle, as its channels published it.
+  const Record& record() const noexcept { return record_; }
 
  private:
   // MachineBase's hooks.
@@ -151,6 +157,7 @@ class ArchiMachine final : public MachineBase {
   archi::Pose previous_velocity_ = archi::Pose::Zero();
   archi::Pose acceleration_stage_ = archi::Pose::Zero();  ///< the first of the two filters
   archi::Pose acceleration_estimate_ = archi::Pose::Zero();
+  telemetry::ArchiRecord record_{};  ///< this cycle's, published as channels
   link::TelemetrySample sample_{};
   link::Status status_{};
 };

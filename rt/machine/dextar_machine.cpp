@@ -6,14 +6,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
+#include <utility>
 
 #include <Eigen/LU>
 
 #include "link/link_names.hpp"
 #include "link/link_text.hpp"
-#include "machine/dextar_channels.hpp"
-#include "machine/telemetry_channels.hpp"
+#include "telemetry/dextar_channels.hpp"
+#include "telemetry/telemetry_channels.hpp"
 #include "units/angles.hpp"
 
 namespace nacelle::machine {
@@ -57,8 +59,8 @@ DextarMachine::DextarMachine(const config::DextarConfig& config,
           five_bar::FiveBarKinematics(config.model).axisSingularPoint())),
       jog_(planar::Pose(settings.jog_acceleration, settings.jog_acceleration, 1.0)) {
   setAmplifiers(drives::kAllMotors, "motor", settings.amplifier_ready_timeout);
-  ChannelDeclaration declaration(segment.channels);
-  dextarChannels(declaration, sample_);
+  telemetry::ChannelDeclaration declaration(segment.channels);
+  channelsOf(declaration, std::as_const(record_));
   declaration.publish();
   keepChannelTable();
   // The crossing is checked once here, outside the RT loop: reach and Type 1 everywhere, the
@@ -717,38 +719,38 @@ void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
       alpha * ((out.estimate_velocity - previous_velocity_) / period() - acceleration_estimate_);
   previous_velocity_ = out.estimate_velocity;
 
-  // Every field DexTAR has is written below each cycle, and the rest (ARCHI's) stay at the zero
-  // they were made with: the 1.5 kB sample is not cleared again every cycle.
+  telemetry::DextarRecord& r = record_;
+  for (int i = 0; i < 2; ++i) {
+    r.q[i] = readout.position[i];
+    r.q_dot[i] = out.velocity[i];
+    r.x_desired[i] = setpoint().pose[i];
+    r.x_dot_desired[i] = setpoint().velocity[i];
+    r.x[i] = out.estimate[i];
+    r.error[i] = setpoint().pose[i] - out.estimate[i];
+    r.x_dot[i] = out.estimate_velocity[i];
+    r.x_ddot[i] = acceleration_estimate_[i];
+    r.applied[i] = drivesEnabled() ? applied_[i] : 0.0;
+    r.torque[i] = out.torque[i];
+    r.eta[i] = controller_.overconstraint()[i];
+    r.q_desired[i] = out.q_desired[i];
+    r.joint_error[i] = out.error[i];
+  }
+  r.delta = out.delta;
+  r.sigma = out.sigma;
+  r.assembly_mode = out.assembly_mode;
+  constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
+  r.x_true[0] = truth_known_ ? truth_.x() : kUnknown;
+  r.x_true[1] = truth_known_ ? truth_.y() : kUnknown;
+
   link::TelemetrySample& s = sample_;
   fillTelemetry(s, timing);
-  for (int i = 0; i < 2; ++i) {
-    s.q[i] = readout.position[i];
-    s.q_dot[i] = out.velocity[i];
-    s.x_desired[i] = setpoint().pose[i];
-    s.x_dot_desired[i] = setpoint().velocity[i];
-    s.x[i] = out.estimate[i];
-    s.error[i] = setpoint().pose[i] - out.estimate[i];
-    s.x_dot[i] = out.estimate_velocity[i];
-    s.x_ddot[i] = acceleration_estimate_[i];
-    s.applied[i] = drivesEnabled() ? applied_[i] : 0.0;
-    s.torque[i] = out.torque[i];
-    s.eta[i] = controller_.overconstraint()[i];
-    s.q_desired[i] = out.q_desired[i];
-    s.joint_error[i] = out.error[i];
-  }
-  s.delta = out.delta;
-  s.sigma = out.sigma;
-  s.assembly_mode = out.assembly_mode;
-  s.x_true_known = truth_known_ ? 1U : 0U;
   s.excitation_period = excitation_running_ && motion() == MotionKind::kTrajectory
                             ? static_cast<std::uint32_t>(std::clamp(
                                   static_cast<int>(std::floor(plan_time_ / excitation_.period)) + 1,
                                   1, excitation_.periods))
                             : 0u;
-  s.x_true[0] = truth_known_ ? truth_.x() : 0.0;
-  s.x_true[1] = truth_known_ ? truth_.y() : 0.0;
-  ChannelValues values(s.channels);
-  dextarChannels(values, s);
+  telemetry::ChannelValues values(s.channels);
+  channelsOf(values, std::as_const(r));
   publishTelemetry(s);
 
   link::Status& st = status_;

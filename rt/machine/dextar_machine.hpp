@@ -14,6 +14,7 @@
 #include "link/link_layout.hpp"
 #include "machine/machine_base.hpp"
 #include "machine/machine_settings.hpp"
+#include "telemetry/dextar_channels.hpp"
 #include "trajectory/cartesian_move.hpp"
 #include "trajectory/crossing_trajectory.hpp"
 #include "trajectory/five_bar_move_check.hpp"
@@ -23,12 +24,17 @@ namespace nacelle::machine {
 
 class DextarMachine final : public MachineBase {
  public:
+  using Record = telemetry::DextarRecord;  ///< what its telemetry channels carry
+
   DextarMachine(const config::DextarConfig& config, const DextarMachineSettings& settings,
                 link::Segment& segment, drives::MotorInterface& motors);
 
   void cycle(std::int64_t now_ns, const CycleTiming& timing) override;
   const trajectory::CrossingTrajectory& crossing() const { return crossing_; }
   const control::FiveBarController& controller() const { return controller_; }
+
+  /// The record of the last cycle, as its channels published it.
+  const Record& record() const noexcept { return record_; }
 
  private:
   struct Piece {  // one piece of a planned motion
@@ -165,6 +171,7 @@ class DextarMachine final : public MachineBase {
 
   five_bar::Point previous_velocity_ = five_bar::Point::Zero();
   five_bar::Point acceleration_estimate_ = five_bar::Point::Zero();
+  telemetry::DextarRecord record_{};  ///< this cycle's, published as channels
   link::TelemetrySample sample_{};
   link::Status status_{};
 };

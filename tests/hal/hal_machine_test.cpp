@@ -27,6 +27,8 @@
 #include "link/link_client.hpp"
 #include "robots/five_bar/five_bar_kinematics.hpp"
 #include "support/plant_truth_config.hpp"
+#include "telemetry/archi_channels.hpp"
+#include "telemetry/telemetry_channels.hpp"
 #include "trajectory/archi_paper_move.hpp"
 
 namespace nacelle {
@@ -540,12 +542,13 @@ TEST(HalMachine, ALabBringsARobotUpNotHomedThenHomedThenCommissioningThenThePape
               0)
         << err;
     EXPECT_NE(err.find("commissioning: jog speed clamped"), std::string::npos) << out << err;
+    const telemetry::ChannelReader<telemetry::ArchiRecord> record(monitor.channels());
     link::TelemetrySample sample;
     double peak = 0.0;
     int samples = 0;
     while (telemetry.next(sample)) {
       ++samples;
-      for (int i = 0; i < 4; ++i) peak = std::max(peak, std::abs(sample.applied[i]));
+      for (const double f : record.read(sample).applied) peak = std::max(peak, std::abs(f));
     }
     EXPECT_GT(samples, 100);
     EXPECT_LE(peak, 75.0 + 1e-9) << "N on a command pin in commissioning mode";

@@ -6,6 +6,8 @@
 
 #include "integration/rt_process.hpp"
 #include "support/commands.hpp"
+#include "telemetry/dextar_channels.hpp"
+#include "telemetry/telemetry_channels.hpp"
 
 namespace nacelle::testing {
 namespace {
@@ -28,15 +30,17 @@ struct CrossingSeen {
 /// Reads telemetry at 60 Hz while heartbeating, until the machine is back in `Enabled`.
 CrossingSeen watch(link::LinkClient& client, link::TelemetryReader& reader) {
   CrossingSeen seen;
-  link::TelemetrySample s;
+  const telemetry::ChannelReader<telemetry::DextarRecord> record(client.channels());
+  link::TelemetrySample sample;
   std::uint64_t previous = 0;
   int mode = 0;
   bool saw_moving = false;
   const auto end = std::chrono::steady_clock::now() + 8s;
   while (std::chrono::steady_clock::now() < end) {
-    while (reader.next(s)) {
-      if (seen.samples > 0 && s.cycle != previous + 1) ++seen.gaps;
-      previous = s.cycle;
+    while (reader.next(sample)) {
+      if (seen.samples > 0 && sample.cycle != previous + 1) ++seen.gaps;
+      previous = sample.cycle;
+      const telemetry::DextarRecord s = record.read(sample);
       ++seen.samples;
       if (mode != 0 && s.assembly_mode != mode) ++seen.mode_changes;
       mode = s.assembly_mode;
@@ -45,7 +49,7 @@ CrossingSeen watch(link::LinkClient& client, link::TelemetryReader& reader) {
       seen.min_abs_delta = std::min(seen.min_abs_delta, std::abs(s.delta));
       seen.max_sigma = std::max(seen.max_sigma, s.sigma);
       seen.min_y = std::min(seen.min_y, s.x[1]);
-      saw_moving = saw_moving || s.state == static_cast<std::uint32_t>(MachineState::kMoving);
+      saw_moving = saw_moving || sample.state == static_cast<std::uint32_t>(MachineState::kMoving);
     }
     client.heartbeat();
     if (saw_moving && client.status().state == MachineState::kEnabled) break;

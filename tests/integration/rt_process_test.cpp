@@ -13,6 +13,8 @@
 #include "config/resource_paths.hpp"
 #include "integration/rt_process.hpp"
 #include "support/commands.hpp"
+#include "telemetry/archi_channels.hpp"
+#include "telemetry/telemetry_channels.hpp"
 
 namespace nacelle::testing {
 namespace {
@@ -54,6 +56,8 @@ TEST(RtProcess, MoveShowsInTelemetryWithoutGaps) {
   std::uint64_t count = 0, gaps = 0, previous = 0;
   double x_min = 1e9, x_max = -1e9;
   bool saw_moving = false;
+  const int pose_x = link::channelIndex(client.channels(), "pose_x");
+  ASSERT_GE(pose_x, 0);
   link::TelemetrySample s;
   const auto end = std::chrono::steady_clock::now() + 6s;
   while (std::chrono::steady_clock::now() < end) {
@@ -61,8 +65,8 @@ TEST(RtProcess, MoveShowsInTelemetryWithoutGaps) {
       if (count > 0 && s.cycle != previous + 1) ++gaps;
       previous = s.cycle;
       ++count;
-      x_min = std::min(x_min, s.x[0]);
-      x_max = std::max(x_max, s.x[0]);
+      x_min = std::min(x_min, s.channels[pose_x]);
+      x_max = std::max(x_max, s.channels[pose_x]);
       saw_moving = saw_moving || s.state == static_cast<std::uint32_t>(MachineState::kMoving);
     }
     client.heartbeat();
@@ -260,8 +264,10 @@ TEST(RtProcess, CtlWatchReportsGapFreeTelemetryAtTheLoopRate) {
   EXPECT_EQ(j["gaps"], 0);
   EXPECT_GT(j["samples"].get<int>(), 2500);
   EXPECT_NEAR(j["rate_hz"].get<double>(), 2000.0, 20.0);
-  EXPECT_EQ(j["last"]["q"].size(), 4u);
-  EXPECT_EQ(j["last"]["strategies"]["min-inf"]["forces"].size(), 4u);
+  // The robot's quantities are its channels, by name.
+  EXPECT_TRUE(j["last"]["channels"]["q4"].is_number());
+  EXPECT_TRUE(j["last"]["channels"]["F_min-inf_4"].is_number());
+  EXPECT_FALSE(j["last"].contains("q")) << "no robot's field outside its channels";
 }
 
 /// The shipped config of `robot` with `from` replaced by `to`, in a file of its own.
@@ -312,11 +318,13 @@ TEST(RtProcess, CtlCompareTableMatchesTheTelemetryAndReturnsToTheStart) {
     double peak = 0.0, sum_squares = 0.0;
     std::uint64_t samples = 0;
   } figures[3];
-  link::TelemetrySample s;
+  const telemetry::ChannelReader<telemetry::ArchiRecord> record(observer.channels());
+  link::TelemetrySample sample;
   const auto end = std::chrono::steady_clock::now() + 30s;
   bool done = false;
   while (!done && std::chrono::steady_clock::now() < end) {
-    while (reader.next(s)) {
+    while (reader.next(sample)) {
+      const telemetry::ArchiRecord s = record.read(sample);
       if (s.comparison_run == 0) continue;
       Figures& f = figures[s.comparison_run - 1];
       for (const double force : s.applied) f.peak = std::max(f.peak, std::abs(force));
@@ -330,7 +338,7 @@ TEST(RtProcess, CtlCompareTableMatchesTheTelemetryAndReturnsToTheStart) {
     std::this_thread::sleep_for(16ms);
   }
   ctl.join();
-  while (reader.next(s)) {
+  while (reader.next(sample)) {
   }
   EXPECT_EQ(reader.missed(), 0u);
   const auto j = nlohmann::json::parse(readFile(out));

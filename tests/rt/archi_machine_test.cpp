@@ -238,8 +238,7 @@ TEST(ArchiMachine, DriveJogMovesTheNacelleSoThatDriveFollows) {
   MachineRig rig(archi::Pose(1.1, -0.55, 0.5));
   rig.request(command(CommandType::kEnable));
   rig.run(100);
-  link::TelemetrySample before{}, after{};
-  rig.segment_->telemetry.read(rig.segment_->telemetry.published() - 1, before);
+  const telemetry::ArchiRecord before = rig.lastRecord();
   link::Command jog = command(CommandType::kJog);
   jog.axis = 3 + 1;  // drive 2
   jog.velocity = 0.1;
@@ -247,8 +246,8 @@ TEST(ArchiMachine, DriveJogMovesTheNacelleSoThatDriveFollows) {
     ASSERT_EQ(rig.request(jog).status, ReplyStatus::kAccepted);
     rig.run(100);
   }
-  rig.segment_->telemetry.read(rig.segment_->telemetry.published() - 1, after);
-  EXPECT_GT(after.q[1] - before.q[1], 0.02);  // drive 2 moved forward by about 0.1 m/s × 0.4 s
+  EXPECT_GT(rig.lastRecord().q[1] - before.q[1],
+            0.02);  // drive 2 moved forward by about 0.1 m/s × 0.4 s
 }
 
 TEST(ArchiMachine, SilentOwnerTriggersTheWatchdogStop) {

@@ -41,12 +41,6 @@ link::Reply holdJog(Rig& rig, int axis, double velocity, double seconds) {
   return r;
 }
 
-link::TelemetrySample lastSample(const MachineRig& rig) {
-  link::TelemetrySample s{};
-  rig.segment_->telemetry.read(rig.segment_->telemetry.published() - 1, s);
-  return s;
-}
-
 constexpr double kDrive4SoftMax = 2.15 - 2e-3;  // stroke_min 1.25 + 0.9, less the 2 mm margin
 
 TEST(ArchiSafety, JogToTheEndOfAStrokeStopsSoftlyAndStaysEnabled) {
@@ -55,14 +49,14 @@ TEST(ArchiSafety, JogToTheEndOfAStrokeStopsSoftlyAndStaysEnabled) {
   holdJog(rig, 0, 0.05, 8.0);  // 0.25 m to the end of drive 4's stroke at 0.05 m/s
   EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled) << rig.status().fault;
   EXPECT_STREQ(rig.status().fault, "");
-  const double q4 = lastSample(rig).q[3];
+  const double q4 = rig.lastRecord().q[3];
   EXPECT_LE(q4, kDrive4SoftMax + 1e-4) << "stopped at the soft limit, not past it";
   EXPECT_GT(q4, kDrive4SoftMax - 0.01) << "and close to it: it jogged all the way";
 
   // Pressing again towards the limit moves it no further and does not fault.
   holdJog(rig, 0, 0.05, 1.0);
   EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled);
-  EXPECT_LE(lastSample(rig).q[3], kDrive4SoftMax + 1e-4);
+  EXPECT_LE(rig.lastRecord().q[3], kDrive4SoftMax + 1e-4);
   // Disable and enable work where it stopped: nothing traps it there.
   rig.request(command(CommandType::kDisable));
   rig.run(10);
@@ -93,7 +87,7 @@ TEST(ArchiSafety, BeyondASoftLimitEnablesOnlyInRecoveryWithSlowJogsBackInside) {
   EXPECT_EQ(rig.request(moveTo(1.3, -0.6, 0.0, 2.0)).reason, RejectReason::kBadState)
       << "no moves in recovery";
   // Outwards: stopped at once, no further out, no fault.
-  const double q4 = lastSample(rig).q[3];
+  const double q4 = rig.lastRecord().q[3];
   // Only slow jogs: a faster one (the console's default speed) is clamped, and says so.
   const link::Reply fast = rig.request(jog(0, 0.1, false));
   EXPECT_EQ(fast.status, ReplyStatus::kAccepted) << fast.text;
@@ -103,12 +97,12 @@ TEST(ArchiSafety, BeyondASoftLimitEnablesOnlyInRecoveryWithSlowJogsBackInside) {
   EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled) << rig.status().fault;
   holdJog(rig, 0, 0.02, 0.5);
   EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled) << rig.status().fault;
-  EXPECT_LT(lastSample(rig).q[3], q4 + 2e-4);
+  EXPECT_LT(rig.lastRecord().q[3], q4 + 2e-4);
   // Inwards: back inside, and recovery ends by itself.
   holdJog(rig, 0, -0.02, 0.5);
   rig.run(10);
   EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled) << rig.status().fault;
-  EXPECT_LT(lastSample(rig).q[3], kDrive4SoftMax - 1e-3);
+  EXPECT_LT(rig.lastRecord().q[3], kDrive4SoftMax - 1e-3);
   EXPECT_EQ(rig.status().recovery, 0u);
   EXPECT_EQ(rig.request(moveTo(1.3, -0.6, 0.0, 2.0)).status, ReplyStatus::kAccepted);
 }

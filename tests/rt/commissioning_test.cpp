@@ -40,7 +40,7 @@ double jogPeakForce(Rig& rig, int axis, double velocity, double seconds, link::R
   const auto drain = [&] {
     link::TelemetrySample s;
     while (reader.next(s))
-      for (int i = 0; i < 4; ++i) peak = std::max(peak, std::abs(s.applied[i]));
+      for (double f : rig.record(s).applied) peak = std::max(peak, std::abs(f));
   };
   for (int i = 0; i < static_cast<int>(seconds / 0.05); ++i) {
     rig.run(100);

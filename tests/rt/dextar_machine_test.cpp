@@ -145,8 +145,8 @@ TEST(DextarMachine, EstopInTheSingularZoneStopsAndDisables) {
       reader(rig.segment_->telemetry, false);
   rig.run(3);
   ASSERT_TRUE(reader.next(s));
-  EXPECT_EQ(s.applied[0], 0.0);
-  EXPECT_EQ(s.applied[1], 0.0);
+  EXPECT_EQ(rig.record(s).applied[0], 0.0);
+  EXPECT_EQ(rig.record(s).applied[1], 0.0);
 }
 
 TEST(DextarMachine, TheTelemetryCarriesTheSimulatedPlatformBesideTheEstimate) {
@@ -161,11 +161,13 @@ TEST(DextarMachine, TheTelemetryCarriesTheSimulatedPlatformBesideTheEstimate) {
   startCrossing(rig, 0);
   double widest_mm = 0.0;
   int samples = 0;
-  link::TelemetrySample s;
+  link::TelemetrySample sample;
+  telemetry::DextarRecord s;
   for (int n = 0; n < 1200; ++n) {
     rig.run();
-    while (reader.next(s)) {
-      ASSERT_EQ(s.x_true_known, 1u);
+    while (reader.next(sample)) {
+      s = rig.record(sample);
+      ASSERT_TRUE(s.knowsTruth());
       widest_mm = std::max(widest_mm, 1e3 * std::hypot(s.x_true[0] - s.x[0], s.x_true[1] - s.x[1]));
       ++samples;
     }

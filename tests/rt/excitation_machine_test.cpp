@@ -99,9 +99,11 @@ TEST(ArchiExcitation, RunsItsSeriesForEveryPeriodAndEndsAtRestAtItsStart) {
   int counted = 0;
   for (int n = 0; n < 7000 && rig.machine_.state() == MachineState::kMoving; ++n) {
     rig.run();
-    link::TelemetrySample t;
-    while (telemetry.next(t)) {
-      if (t.excitation_period == 0) continue;
+    link::TelemetrySample sample;
+    while (telemetry.next(sample)) {
+      if (sample.excitation_period == 0) continue;
+      const link::TelemetrySample& t = sample;
+      const telemetry::ArchiRecord record = rig.record(sample);
       if (first_period == 0) first_period = t.excitation_period;
       highest_period = std::max(highest_period, t.excitation_period);
       ++counted;
@@ -109,13 +111,14 @@ TEST(ArchiExcitation, RunsItsSeriesForEveryPeriodAndEndsAtRestAtItsStart) {
       double best = 1e9;
       for (int k = -2; k <= 2; ++k) {
         const double time = counted * 5e-4 + k * 5e-4;
-        best = std::min(
-            best, (e.at(time).pose - archi::Pose(t.x_desired[0], t.x_desired[1], t.x_desired[2]))
-                      .lpNorm<Eigen::Infinity>());
+        best =
+            std::min(best, (e.at(time).pose - archi::Pose(record.x_desired[0], record.x_desired[1],
+                                                          record.x_desired[2]))
+                               .lpNorm<Eigen::Infinity>());
       }
       largest_gap = std::max(largest_gap, best);
-      furthest = std::max(
-          furthest, std::hypot(t.x_desired[0] - start.pose[0], t.x_desired[1] - start.pose[1]));
+      furthest = std::max(furthest, std::hypot(record.x_desired[0] - start.pose[0],
+                                               record.x_desired[1] - start.pose[1]));
     }
   }
   EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled);

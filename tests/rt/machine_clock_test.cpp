@@ -62,9 +62,11 @@ TEST(MachineClock, CatchUpCallsWithNoTimeBetweenThemDoNotAdvanceTheMove) {
     rig.segment_->clients[0].heartbeat_ns = rig.now_ns_;
     rig.machine_.cycle(rig.now_ns_, machine::CycleTiming{});
   }
-  link::TelemetrySample s, first{};
+  link::TelemetrySample sample;
+  telemetry::ArchiRecord s, first{};
   int count = 0;
-  while (samples.next(s)) {
+  while (samples.next(sample)) {
+    s = rig.record(sample);
     if (count++ == 0) first = s;
     EXPECT_EQ(s.x_desired[0], first.x_desired[0]) << "the setpoint stood still";
     for (double v : s.x_dot_desired) EXPECT_TRUE(std::isfinite(v));

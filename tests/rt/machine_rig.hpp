@@ -14,13 +14,16 @@
 #include "config/resource_paths.hpp"
 #include "drives/simulated_archi_drives.hpp"
 #include "drives/simulated_dextar_motors.hpp"
+#include "link/channel_list.hpp"
 #include "machine/archi_machine.hpp"
 #include "machine/dextar_machine.hpp"
 #include "support/commands.hpp"
+#include "telemetry/telemetry_channels.hpp"
 
 namespace nacelle::testing {
 
-template <class Config, class Drives, class Machine, class Settings, class Home>
+template <class Config, class Drives, class Machine, class Settings, class Home,
+          class Record = typename Machine::Record>
 class BasicMachineRig {
  public:
   static constexpr int kClient = 0;
@@ -85,6 +88,19 @@ class BasicMachineRig {
     return machine_.state() == state;
   }
 
+  /// The robot's record in sample `s`, read back by channel name as a client reads it.
+  Record record(const link::TelemetrySample& s) const {
+    if (!reader_) reader_.emplace(link::readChannels(segment_->channels));
+    return reader_->read(s);
+  }
+  /// The newest sample the machine published, and its record.
+  link::TelemetrySample lastSample() const {
+    link::TelemetrySample s{};
+    segment_->telemetry.read(segment_->telemetry.published() - 1, s);
+    return s;
+  }
+  Record lastRecord() const { return record(lastSample()); }
+
   std::int64_t period_ns() const { return static_cast<std::int64_t>(1e9 / config_.control.rate); }
 
   bool silent = false;
@@ -94,6 +110,9 @@ class BasicMachineRig {
   Machine machine_;
   std::int64_t now_ns_ = 1'000'000'000;
   std::uint64_t next_id_ = 1;
+
+ private:
+  mutable std::optional<telemetry::ChannelReader<Record>> reader_;
 };
 
 class MachineRig

@@ -10,12 +10,12 @@
 #include <set>
 
 #include "link/channel_list.hpp"
-#include "machine/archi_channels.hpp"
-#include "machine/dextar_channels.hpp"
-#include "machine/telemetry_channels.hpp"
 #include "rt/machine_rig.hpp"
+#include "telemetry/archi_channels.hpp"
+#include "telemetry/dextar_channels.hpp"
+#include "telemetry/telemetry_channels.hpp"
 
-namespace nacelle::machine {
+namespace nacelle::telemetry {
 namespace {
 
 using link::CommandType;
@@ -60,16 +60,36 @@ TEST(TelemetryChannels, EachRobotDeclaresEveryChannelOnceWithItsUnit) {
     const testing::MachineRig rig;
     link::ChannelTable dry_run;
     ChannelDeclaration count(dry_run);
-    archiChannels(count, link::TelemetrySample{});
+    const ArchiRecord none{};
+    channelsOf(count, none);
     expectAWellFormedTable(link::readChannels(rig.segment_->channels), count.declared());
   }
   {
     const testing::DextarRig rig;
     link::ChannelTable dry_run;
     ChannelDeclaration count(dry_run);
-    dextarChannels(count, link::TelemetrySample{});
+    const DextarRecord none{};
+    channelsOf(count, none);
     expectAWellFormedTable(link::readChannels(rig.segment_->channels), count.declared());
   }
+}
+
+/// Every channel value of `record`, in its table's order (as ChannelValues writes them).
+template <class Record>
+std::vector<double> valuesOf(const Record& record) {
+  double values[link::kMaxChannels] = {};
+  ChannelValues sink(values);
+  channelsOf(sink, record);
+  return {values, values + link::kMaxChannels};
+}
+
+/// Equal value by value, NaN equal to NaN (an unknown truth).
+void expectSameValues(const std::vector<double>& a, const std::vector<double>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (!(std::isnan(a[i]) && std::isnan(b[i]))) {
+      EXPECT_EQ(a[i], b[i]) << "channel " << i;
+    }
 }
 
 TEST(TelemetryChannels, ArchisSampleHoldsUnderEachNameTheQuantityItSays) {
@@ -80,19 +100,24 @@ TEST(TelemetryChannels, ArchisSampleHoldsUnderEachNameTheQuantityItSays) {
             link::ReplyStatus::kAccepted);
   rig.run(300);  // mid-move: every quantity away from 0
   const link::TelemetrySample s = newest(rig);
+  const ArchiRecord& r = rig.machine_.record();  // what the machine recorded this cycle
   const std::vector<link::ChannelInfo> table = link::readChannels(rig.segment_->channels);
   ASSERT_EQ(s.state, static_cast<std::uint32_t>(link::MachineState::kMoving));
-  ASSERT_NE(s.applied[2], 0.0);
-  EXPECT_EQ(value(table, s, "F3"), s.applied[2]);
-  EXPECT_EQ(value(table, s, "q4"), s.q[3]);
-  EXPECT_EQ(value(table, s, "qdot1"), s.q_dot[0]);
-  EXPECT_EQ(value(table, s, "error_theta"), s.error[2]);
-  EXPECT_EQ(value(table, s, "velocity_y"), s.x_dot[1]);
-  EXPECT_EQ(value(table, s, "wrench_mz"), s.wrench[2]);
-  EXPECT_EQ(value(table, s, "null2"), s.strategy_null[s.strategy % 3][1]);
-  EXPECT_EQ(value(table, s, "F_min-inf_4"), s.strategy_forces[2][3]);
-  EXPECT_EQ(value(table, s, "lambda_two-arm"), s.strategy_lambda[0]);
-  EXPECT_EQ(value(table, s, "strategy"), static_cast<double>(s.strategy));
+  ASSERT_NE(r.applied[2], 0.0);
+  EXPECT_EQ(value(table, s, "F3"), r.applied[2]);
+  EXPECT_EQ(value(table, s, "q4"), r.q[3]);
+  EXPECT_EQ(value(table, s, "qdot1"), r.q_dot[0]);
+  EXPECT_EQ(value(table, s, "error_theta"), r.error[2]);
+  EXPECT_EQ(value(table, s, "velocity_y"), r.x_dot[1]);
+  EXPECT_EQ(value(table, s, "wrench_mz"), r.wrench[2]);
+  EXPECT_EQ(value(table, s, "null2"), r.strategy_null[r.strategy % 3][1]);
+  EXPECT_EQ(value(table, s, "F_min-inf_4"), r.strategy_forces[2][3]);
+  EXPECT_EQ(value(table, s, "lambda_two-arm"), r.strategy_lambda[0]);
+  EXPECT_EQ(value(table, s, "max_min-2"), r.strategy_max_abs[1]);
+  EXPECT_EQ(value(table, s, "strategy"), static_cast<double>(r.strategy));
+  // And what the status says of the same cycle: the pose is the estimate the channels carry.
+  EXPECT_EQ(value(table, s, "pose_x"), rig.status().pose[0]);
+  EXPECT_EQ(value(table, s, "pose_theta"), rig.status().pose[2]);
   EXPECT_EQ(link::channelIndex(table, "torque1"), -1) << "DexTAR's channel is not ARCHI's";
 }
 
@@ -104,19 +129,58 @@ TEST(TelemetryChannels, DextarsSampleHoldsUnderEachNameTheQuantityItSays) {
   ASSERT_EQ(move.status, link::ReplyStatus::kAccepted) << move.text;
   rig.run(200);
   const link::TelemetrySample s = newest(rig);
+  const DextarRecord& r = rig.machine_.record();
   const std::vector<link::ChannelInfo> table = link::readChannels(rig.segment_->channels);
   ASSERT_EQ(s.state, static_cast<std::uint32_t>(link::MachineState::kMoving));
-  ASSERT_NE(s.applied[1], 0.0);
-  EXPECT_EQ(value(table, s, "torque2"), s.applied[1]);
-  EXPECT_EQ(value(table, s, "torque_asked1"), s.torque[0]);
-  EXPECT_EQ(value(table, s, "q2"), s.q[1]);
-  EXPECT_EQ(value(table, s, "joint_error1"), s.joint_error[0]);
-  EXPECT_EQ(value(table, s, "delta"), s.delta);
-  EXPECT_EQ(value(table, s, "sigma"), s.sigma);
-  ASSERT_EQ(s.x_true_known, 1u) << "a simulated robot knows its truth";
-  EXPECT_EQ(value(table, s, "true_y"), s.x_true[1]);
+  ASSERT_NE(r.applied[1], 0.0);
+  EXPECT_EQ(value(table, s, "torque2"), r.applied[1]);
+  EXPECT_EQ(value(table, s, "torque_asked1"), r.torque[0]);
+  EXPECT_EQ(value(table, s, "q2"), r.q[1]);
+  EXPECT_EQ(value(table, s, "joint_error1"), r.joint_error[0]);
+  EXPECT_EQ(value(table, s, "delta"), r.delta);
+  EXPECT_EQ(value(table, s, "sigma"), r.sigma);
+  ASSERT_TRUE(r.knowsTruth()) << "a simulated robot knows its truth";
+  EXPECT_EQ(value(table, s, "true_y"), r.x_true[1]);
+  // The plant's own platform, which has moved on by a cycle since.
+  EXPECT_NEAR(value(table, s, "true_x"), rig.drives_.plant().state().x.x(), 1e-3);
+  EXPECT_EQ(value(table, s, "pose_y"), rig.status().pose[1]);
   EXPECT_EQ(link::channelIndex(table, "q3"), -1) << "two motors, two angles";
   EXPECT_EQ(table[static_cast<std::size_t>(link::channelIndex(table, "torque1"))].unit, "N·m");
+}
+
+TEST(TelemetryChannels, AClientReadsTheRobotsRecordBackByNameAsTheMachineRecordedIt) {
+  testing::MachineRig archi;
+  ASSERT_EQ(archi.request(command(CommandType::kEnable)).status, link::ReplyStatus::kAccepted);
+  ASSERT_TRUE(archi.runUntil(link::MachineState::kEnabled, 2000));
+  ASSERT_EQ(archi.request(testing::moveTo(0.9, -0.45, 1.5, 0.5)).status,
+            link::ReplyStatus::kAccepted);
+  archi.run(300);
+  const ChannelReader<ArchiRecord> archi_reader(link::readChannels(archi.segment_->channels));
+  const ArchiRecord archi_read = archi_reader.read(newest(archi));
+  expectSameValues(valuesOf(archi_read), valuesOf(archi.machine_.record()));
+  EXPECT_EQ(archi_read.strategy, archi.machine_.record().strategy);
+  EXPECT_NE(archi_read.strategy_forces[0][0], 0.0);
+
+  testing::DextarRig dextar;
+  ASSERT_EQ(dextar.request(command(CommandType::kEnable)).status, link::ReplyStatus::kAccepted);
+  ASSERT_TRUE(dextar.runUntil(link::MachineState::kEnabled, 2000));
+  dextar.run(50);
+  const std::vector<link::ChannelInfo> dextar_table = link::readChannels(dextar.segment_->channels);
+  const DextarRecord dextar_read = ChannelReader<DextarRecord>(dextar_table).read(newest(dextar));
+  expectSameValues(valuesOf(dextar_read), valuesOf(dextar.machine_.record()));
+  EXPECT_EQ(dextar_read.assembly_mode, dextar.machine_.record().assembly_mode);
+  EXPECT_NE(dextar_read.assembly_mode, 0);
+
+  // Bound to another robot's table, a reader finds only the names they share; the rest read
+  // NaN, never another quantity.
+  const ChannelReader<ArchiRecord> wrong(dextar_table);
+  EXPECT_GT(wrong.bound(), 0);
+  EXPECT_LT(wrong.bound(), archi_reader.bound());
+  const ArchiRecord mixed = wrong.read(newest(dextar));
+  EXPECT_EQ(mixed.q[1], dextar_read.q[1]) << "q2 is a channel of both";
+  EXPECT_TRUE(std::isnan(mixed.q[3]));
+  EXPECT_TRUE(std::isnan(mixed.strategy_forces[2][3]));
+  EXPECT_EQ(mixed.strategy, 0u) << "a count the table lacks reads 0";
 }
 
 TEST(TelemetryChannels, AScribbledTableReadsAsPrintableTextEndedWithinItsArrays) {
@@ -132,4 +196,4 @@ TEST(TelemetryChannels, AScribbledTableReadsAsPrintableTextEndedWithinItsArrays)
 }
 
 }  // namespace
-}  // namespace nacelle::machine
+}  // namespace nacelle::telemetry

@@ -69,23 +69,23 @@ TEST(DirectionCheck, ArchisCarriagesInMillimetresFromTheFirstSample) {
   DirectionCheck check(link::RobotKind::kArchi);
   EXPECT_EQ(check.drives(), 4u);
   EXPECT_STREQ(check.unit(), "mm");
-  link::TelemetrySample s;
-  for (int i = 0; i < 4; ++i) s.q[i] = 0.1 * (i + 1);
-  check.update(s);
+  std::array<double, 4> q{};
+  for (int i = 0; i < 4; ++i) q[i] = 0.1 * (i + 1);
+  check.update(q);
   ASSERT_TRUE(check.started());
   EXPECT_DOUBLE_EQ(check.position(0), 100.0);
   EXPECT_DOUBLE_EQ(check.change(0), 0.0);
-  s.q[0] += 0.006;  // pushed +6 mm: right
-  s.q[1] -= 0.006;  // −6 mm: the wrong sign
-  s.q[2] += 0.004;  // not far enough yet
-  check.update(s);
+  q[0] += 0.006;  // pushed +6 mm: right
+  q[1] -= 0.006;  // −6 mm: the wrong sign
+  q[2] += 0.004;  // not far enough yet
+  check.update(q);
   EXPECT_NEAR(check.change(0), 6.0, 1e-9);
   EXPECT_EQ(check.mark(0), DirectionMark::kGrows);
   EXPECT_EQ(check.mark(1), DirectionMark::kShrinks);
   EXPECT_EQ(check.mark(2), DirectionMark::kNotYet);
   EXPECT_EQ(check.mark(3), DirectionMark::kNotYet);
   check.restart();
-  check.update(s);
+  check.update(q);
   EXPECT_DOUBLE_EQ(check.change(0), 0.0) << "started again from here";
   EXPECT_EQ(check.mark(0), DirectionMark::kNotYet);
 }
@@ -94,11 +94,11 @@ TEST(DirectionCheck, DextarsMotorsInDegreesPastThree) {
   DirectionCheck check(link::RobotKind::kDextar);
   EXPECT_EQ(check.drives(), 2u);
   EXPECT_STREQ(check.unit(), "deg");
-  link::TelemetrySample s;
-  check.update(s);
-  s.q[0] = units::radians(3.5);
-  s.q[1] = units::radians(-2.0);
-  check.update(s);
+  std::array<double, 4> q{};
+  check.update(q);
+  q[0] = units::radians(3.5);
+  q[1] = units::radians(-2.0);
+  check.update(q);
   EXPECT_NEAR(check.change(0), 3.5, 1e-9);
   EXPECT_EQ(check.mark(0), DirectionMark::kGrows);
   EXPECT_EQ(check.mark(1), DirectionMark::kNotYet) << "2° is within a hand's slack";

@@ -41,11 +41,10 @@ archi::ArchiModel archiModel() {
   return config::loadArchiModel(config::defaultRobotConfig("archi"));
 }
 
-/// A sample at `pose`, on target, drives where the pose puts them, applying `forces`.
-link::TelemetrySample sampleAt(const archi::ArchiModel& model, archi::Pose pose,
-                               const std::array<double, 4>& forces, double time = 1.0) {
-  link::TelemetrySample s{};
-  s.time = time;
+/// A record at `pose`, on target, drives where the pose puts them, applying `forces`.
+telemetry::ArchiRecord sampleAt(const archi::ArchiModel& model, archi::Pose pose,
+                                const std::array<double, 4>& forces) {
+  telemetry::ArchiRecord s{};
   archi::DriveVector q;
   EXPECT_TRUE(archi::ArchiKinematics(model).inverse(pose, q));
   for (int i = 0; i < 4; ++i) {
@@ -107,7 +106,7 @@ const std::array<double, 4> kForces = {120.0, -300.0, 600.0, 40.0};
 TEST(ArchiView, ForceBarsAreReadableAtAHundredNewtonsAndProportional) {
   const archi::ArchiModel model = archiModel();
   ArchiView view(model);
-  view.show(sampleAt(model, kHome, kForces));
+  view.show(sampleAt(model, kHome, kForces), 1.0);
   const QImage image = render(view);
   for (int i = 0; i < 4; ++i) {
     const QRectF track = view.forceTrack(i);
@@ -140,17 +139,15 @@ TEST(FiveBarView, TheSimulatedPlatformIsDrawnWhenItIsNotWhereTheEstimateIs) {
   const five_bar::Point c(0.0, 0.12);
   five_bar::Joints q;
   ASSERT_TRUE(five_bar::FiveBarKinematics(dextar.model).inverse(c, q));
-  link::TelemetrySample s{};
-  s.time = 1.0;
+  telemetry::DextarRecord s{};
   s.q[0] = q[0];
   s.q[1] = q[1];
   s.x[0] = s.x_desired[0] = c.x();
   s.x[1] = s.x_desired[1] = c.y();
   s.assembly_mode = 1;
   const auto ringPixels = [&](const five_bar::Point& truth, bool known) {
-    s.x_true[0] = truth.x();
-    s.x_true[1] = truth.y();
-    s.x_true_known = known ? 1U : 0U;
+    s.x_true[0] = known ? truth.x() : std::nan("");
+    s.x_true[1] = known ? truth.y() : std::nan("");
     view.show(s);
     view.resize(700, 500);
     QImage image(view.size(), QImage::Format_RGB32);
@@ -166,7 +163,7 @@ TEST(FiveBarView, TheSimulatedPlatformIsDrawnWhenItIsNotWhereTheEstimateIs) {
 TEST(ArchiView, TheFaultedDriveIsRedAndMarked) {
   const archi::ArchiModel model = archiModel();
   ArchiView view(model);
-  view.show(sampleAt(model, kHome, kForces));
+  view.show(sampleAt(model, kHome, kForces), 1.0);
   const QImage before = render(view);
   for (int i = 0; i < 4; ++i)
     EXPECT_FALSE(red(before.pixel(view.carriageAt(i).toPoint()))) << "no fault, drive " << i;
@@ -189,7 +186,7 @@ TEST(ArchiView, TheFaultedDriveIsRedAndMarked) {
 TEST(ArchiView, TheGoalIsPreviewedUntilTheTargetIsThere) {
   const archi::ArchiModel model = archiModel();
   ArchiView view(model);
-  view.show(sampleAt(model, kHome, {0, 0, 0, 0}));
+  view.show(sampleAt(model, kHome, {0, 0, 0, 0}), 1.0);
   const archi::Pose goal(1.35, -0.65, 0.0);
   render(view);  // lays the view out: screenPoint() is then valid
   const QPointF at = view.screenPoint(goal.x(), goal.y());
@@ -202,10 +199,10 @@ TEST(ArchiView, TheGoalIsPreviewedUntilTheTargetIsThere) {
   EXPECT_TRUE(view.goalPreviewShown());
   EXPECT_GT(violet(shown), 40) << "a dotted outline and a cross at the goal";
   // The target reaches the goal (the move ran): nothing more to preview.
-  view.show(sampleAt(model, goal, {0, 0, 0, 0}));
+  view.show(sampleAt(model, goal, {0, 0, 0, 0}), 1.0);
   EXPECT_EQ(violet(render(view)), 0);
   EXPECT_FALSE(view.goalPreviewShown());
-  view.show(sampleAt(model, kHome, {0, 0, 0, 0}, 2.0));
+  view.show(sampleAt(model, kHome, {0, 0, 0, 0}), 2.0);
   EXPECT_GT(violet(render(view)), 40) << "away again: previewed again";
   view.clearGoalPreview();
   EXPECT_EQ(violet(render(view)), 0) << "cleared";
@@ -216,10 +213,10 @@ TEST(ArchiView, LabelsAndFiguresNeverOverlap) {
   ArchiView view(model);
   // Carriages crowded: each side's pair within a few centimetres, the two sides' inner ends
   // close, the smallest view, a fault label and the goal's.
-  link::TelemetrySample s = sampleAt(model, kHome, kForces);
+  telemetry::ArchiRecord s = sampleAt(model, kHome, kForces);
   const double q[4] = {0.93, 1.27, 0.95, 1.29};
   for (int i = 0; i < 4; ++i) s.q[i] = q[i];
-  view.show(s);
+  view.show(s, 1.0);
   view.setFault(1u << 0, "drive 1 over current");
   view.setGoalPreview(1.12, -0.2, 0.0);
   for (QSize size : {QSize(480, 300), QSize(900, 560)}) {
@@ -239,12 +236,12 @@ TEST(ArchiView, ClearTraceForgetsThePathAndANewClockStartsOne) {
   const archi::ArchiModel model = archiModel();
   ArchiView view(model);
   for (int k = 0; k < 20; ++k)
-    view.show(sampleAt(model, archi::Pose(1.0 + 0.01 * k, -0.55, 0.5), {}, 1.0 + 0.01 * k));
+    view.show(sampleAt(model, archi::Pose(1.0 + 0.01 * k, -0.55, 0.5), {}), 1.0 + 0.01 * k);
   EXPECT_EQ(view.traceLength(), 20u);
   view.clearTrace();
   EXPECT_EQ(view.traceLength(), 0u);
-  for (int k = 0; k < 5; ++k) view.show(sampleAt(model, kHome, {}, 2.0 + 0.01 * k));
-  view.show(sampleAt(model, kHome, {}, 0.001));  // a restarted nacelle-rt
+  for (int k = 0; k < 5; ++k) view.show(sampleAt(model, kHome, {}), 2.0 + 0.01 * k);
+  view.show(sampleAt(model, kHome, {}), 0.001);  // a restarted nacelle-rt
   EXPECT_EQ(view.traceLength(), 1u);
 }
 

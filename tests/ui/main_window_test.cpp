@@ -63,7 +63,7 @@ TEST_F(MainWindowTest, EnableJogHoldAndReleaseThenEstop) {
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
   EXPECT_EQ(machine->stateText(), "ENABLED");
   ASSERT_TRUE(waitFor([&] { return window_->samplesShown() > 100; }, 2s));
-  const double x0 = window_->lastSample().x[0];
+  const double x0 = window_->lastValue("pose_x");
 
   QPushButton* plus_x = window_->jogPanel()->button(0, +1);
   QTest::mousePress(plus_x, Qt::LeftButton);
@@ -73,10 +73,10 @@ TEST_F(MainWindowTest, EnableJogHoldAndReleaseThenEstop) {
   QTest::mouseRelease(plus_x, Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 1s));
   waitFor([] { return false; }, 200ms);
-  const double x1 = window_->lastSample().x[0];
+  const double x1 = window_->lastValue("pose_x");
   EXPECT_GT(x1 - x0, 0.01) << "0.05 m/s for 0.6 s";
   waitFor([] { return false; }, 300ms);
-  EXPECT_NEAR(window_->lastSample().x[0], x1, 2e-4) << "released: it stays";
+  EXPECT_NEAR(window_->lastValue("pose_x"), x1, 2e-4) << "released: it stays";
   screenshot(*window_, "nacelle-jog");
 
   QApplication::setActiveWindow(window_.get());
@@ -746,7 +746,7 @@ TEST_F(DextarWindow, CrossingFromTheConsoleFillsTheDextarPlots) {
   ASSERT_TRUE(
       waitFor([&] { return connection.status().state == link::MachineState::kMoving; }, 1s));
   // The view is seen in the other assembly mode, between the two crossings.
-  EXPECT_TRUE(waitFor([&] { return window.lastSample().assembly_mode < 0; }, 3s));
+  EXPECT_TRUE(waitFor([&] { return window.lastValue("assembly_mode") < 0; }, 3s));
   ASSERT_TRUE(
       waitFor([&] { return connection.status().state == link::MachineState::kEnabled; }, 5s));
   waitFor([] { return false; }, 300ms);

@@ -24,17 +24,14 @@ namespace {
 
 using namespace std::chrono_literals;
 
-link::TelemetrySample sample(double time, double force, std::uint32_t state,
-                             std::uint32_t applied = 1) {
-  link::TelemetrySample s;
-  s.time = time;
-  s.state = state;
-  s.strategy = applied;
-  for (int k = 0; k < 3; ++k) {
-    for (int i = 0; i < 4; ++i) s.strategy_forces[k][i] = (k + 1) * force * (i == 2 ? -1.0 : 0.5);
-    s.strategy_norm2[k] = (k + 1) * force * std::sqrt(1.75);  // ‖F‖₂ as the RT sends it
-  }
-  return s;
+/// A sample of `force` per strategy (k + 1 times it for strategy k) at `time` in `state`.
+void add(StrategyWindow& w, double time, double force, std::uint32_t state,
+         std::uint32_t applied = 1) {
+  telemetry::ArchiRecord r;
+  r.strategy = applied;
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i < 4; ++i) r.strategy_forces[k][i] = (k + 1) * force * (i == 2 ? -1.0 : 0.5);
+  w.add(state, time, r);
 }
 
 constexpr auto kEnabled = static_cast<std::uint32_t>(link::MachineState::kEnabled);
@@ -42,12 +39,12 @@ constexpr auto kMoving = static_cast<std::uint32_t>(link::MachineState::kMoving)
 
 TEST(StrategyWindow, OverThePlotWindowItKeepsTheSpanAndGivesPeakAndRmsPerStrategy) {
   StrategyWindow w;
-  w.add(sample(0.0, 100.0, kEnabled));
+  add(w, 0.0, 100.0, kEnabled);
   EXPECT_TRUE(w.empty()) << "an inactive window (the DexTAR console's) keeps nothing";
   w.setActive(true);
   w.setSpan(1.0);
-  w.add(sample(0.0, 100.0, kEnabled));  // leaves the window 1.5 s later
-  for (int n = 1; n <= 4; ++n) w.add(sample(0.5 * n, 10.0, kEnabled, 2));
+  add(w, 0.0, 100.0, kEnabled);  // leaves the window 1.5 s later
+  for (int n = 1; n <= 4; ++n) add(w, 0.5 * n, 10.0, kEnabled, 2);
   const StrategyWindow::Figures f = w.figures();
   // Kept: t = 1.0, 1.5, 2.0 (t = 0.5 is exactly 1.5 s before the newest: out).
   for (int k = 0; k < 3; ++k) {
@@ -65,13 +62,13 @@ TEST(StrategyWindow, OverTheCurrentMoveItStartsAfreshAndKeepsTheLastMoveOnceStop
   w.setActive(true);
   w.setSpan(0.1);  // shorter than the move: not what bounds it
   w.setOverCurrentMove(true);
-  w.add(sample(0.0, 500.0, kEnabled));  // before the move: forgotten when it starts
-  w.add(sample(1.0, 20.0, kMoving));
-  w.add(sample(1.5, 40.0, kMoving));
-  w.add(sample(2.0, 30.0, kMoving));
-  w.add(sample(2.5, 900.0, kEnabled));  // after it: not the move's
+  add(w, 0.0, 500.0, kEnabled);  // before the move: forgotten when it starts
+  add(w, 1.0, 20.0, kMoving);
+  add(w, 1.5, 40.0, kMoving);
+  add(w, 2.0, 30.0, kMoving);
+  add(w, 2.5, 900.0, kEnabled);  // after it: not the move's
   EXPECT_DOUBLE_EQ(w.figures().peak[0], 40.0);
-  w.add(sample(3.0, 5.0, kMoving));  // the next move
+  add(w, 3.0, 5.0, kMoving);  // the next move
   EXPECT_DOUBLE_EQ(w.figures().peak[0], 5.0);
   w.setOverCurrentMove(false);
   EXPECT_TRUE(w.empty()) << "a new span starts afresh";
@@ -147,9 +144,8 @@ TEST_F(TelemetryModelTest, PlotsBindChannelsByNameAndSayWhichTheRobotHasNot) {
   const int q1 = model_->channelIndex("q1");
   ASSERT_GE(q1, 0);
   EXPECT_EQ(model_->channels()[static_cast<std::size_t>(q1)].unit, "m");
-  EXPECT_EQ(model_->last().channels[q1], model_->last().q[0]);
   ASSERT_FALSE(plot.envelope(0).columns().empty());
-  EXPECT_DOUBLE_EQ(plot.envelope(0).columns().back().last, 1e3 * model_->last().q[0])
+  EXPECT_DOUBLE_EQ(plot.envelope(0).columns().back().last, 1e3 * model_->last().channels[q1])
       << "the channel named, in the plot's unit";
   EXPECT_EQ(plot.sampleCount(1), 0u) << "a line the robot has not is not drawn";
   EXPECT_EQ(plot.note().toStdString(), "nacelle-rt publishes no channel torque1");

@@ -9,9 +9,9 @@ void ComparisonRecording::clear() {
   trailing_run_ = -1;
 }
 
-void ComparisonRecording::add(const link::TelemetrySample& s) {
+void ComparisonRecording::add(const telemetry::ArchiRecord& s, double time) {
   Sample f{};
-  f.time = s.time;
+  f.time = time;
   for (int k = 0; k < 3; ++k)
     for (int i = 0; i < 4; ++i) {
       f.force[k][i] = s.strategy_forces[k][i];
@@ -22,13 +22,13 @@ void ComparisonRecording::add(const link::TelemetrySample& s) {
   if (run >= 0) {
     Run& r = runs_[run];
     if (r.begin < 0.0) {
-      r.begin = s.time;
+      r.begin = time;
       r.samples.assign(lead_in_.begin(), lead_in_.end());
     }
-    r.end = s.time;
+    r.end = time;
     trailing_run_ = run;
   }
-  if (trailing_run_ >= 0 && s.time > runs_[trailing_run_].end + kTrail) trailing_run_ = -1;
+  if (trailing_run_ >= 0 && time > runs_[trailing_run_].end + kTrail) trailing_run_ = -1;
   if (trailing_run_ >= 0) {
     Run& r = runs_[trailing_run_];
     if (r.samples.size() < kMaxRunSamples)
@@ -37,7 +37,7 @@ void ComparisonRecording::add(const link::TelemetrySample& s) {
       r.truncated = true;
   }
   lead_in_.push_back(f);
-  while (lead_in_.front().time < s.time - kLeadIn) lead_in_.pop_front();
+  while (lead_in_.front().time < time - kLeadIn) lead_in_.pop_front();
 }
 
 }  // namespace nacelle::ui

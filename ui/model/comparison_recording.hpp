@@ -9,7 +9,7 @@
 #include <deque>
 #include <vector>
 
-#include "link/link_layout.hpp"
+#include "telemetry/archi_channels.hpp"
 
 namespace nacelle::ui {
 
@@ -32,8 +32,8 @@ class ComparisonRecording {
 
   /// Forgets every run: a new comparison.
   void clear();
-  /// One telemetry sample of the comparison.
-  void add(const link::TelemetrySample& s);
+  /// One telemetry sample of the comparison: its record, at `time` (s).
+  void add(const telemetry::ArchiRecord& s, double time);
   const Run& run(int k) const { return runs_[k]; }
   /// Every run seen and the last one's trail recorded: its telemetry comes after nacelle-rt
   /// says the comparison is done, so a figure drawn at that word cuts the last run short.

@@ -15,11 +15,11 @@ DirectionMark nextDirectionMark(DirectionMark previous, double change, double th
 
 DirectionCheck::DirectionCheck(link::RobotKind robot) : robot_(robot) {}
 
-void DirectionCheck::update(const link::TelemetrySample& sample) {
+void DirectionCheck::update(const std::array<double, 4>& sample) {
   const bool dextar = robot_ == link::RobotKind::kDextar;
   for (std::size_t i = 0; i < drives(); ++i) {
     // Telemetry carries metres (ARCHI's carriages) and radians (DexTAR's motors).
-    const double q = sample.q[i];
+    const double q = sample[i];
     if (!std::isfinite(q)) continue;  // a bad reading is the machine's fault to report
     position_[i] = dextar ? units::degrees(q) : 1e3 * q;
   }

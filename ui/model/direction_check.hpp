@@ -39,8 +39,9 @@ class DirectionCheck {
 
   /// Starts again from the next sample: every change back to 0, every mark cleared.
   void restart() { started_ = false; }
-  /// The latest sample; the first after a restart is the start.
-  void update(const link::TelemetrySample& sample);
+  /// The latest measured positions of drives()' drives (m, DexTAR rad); the first after a
+  /// restart is the start.
+  void update(const std::array<double, 4>& q);
   bool started() const { return started_; }
 
   /// Drive `i`'s measured position (unit()), its change since the start and its mark.

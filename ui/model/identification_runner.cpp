@@ -191,6 +191,14 @@ bool IdentificationRunner::run() {
     emit stateChanged();
     return false;
   }
+  channels_ = designed_->archi ? identify::ExcitationChannels::archi(telemetry_.channels())
+                               : identify::ExcitationChannels::fiveBar(telemetry_.channels());
+  if (!channels_->missing().empty()) {
+    message_ = QString("nacelle-rt publishes no channel %1 to record")
+                   .arg(QString::fromStdString(channels_->missing()));
+    emit stateChanged();
+    return false;
+  }
   solved_.reset();
   recorded_.assign(2, {});
   phase_index_ = 0;
@@ -302,12 +310,13 @@ void IdentificationRunner::onFrame() {
   if (phase_->stage != Phase::Stage::kSending && phase_->stage != Phase::Stage::kExciting &&
       phase_->stage != Phase::Stage::kEnding)
     return;
-  std::vector<link::TelemetrySample>& samples = recorded_[static_cast<std::size_t>(phase_index_)];
+  std::vector<identify::ExcitationSample>& samples =
+      recorded_[static_cast<std::size_t>(phase_index_)];
   const std::vector<link::TelemetrySample>& batch = telemetry_.batch();
   for (std::size_t i = 0; i < batch.size(); ++i) {
     if (batch[i].excitation_period == 0) continue;
     if (!samples.empty() && telemetry_.gapBefore(i)) phase_->gap = true;
-    samples.push_back(batch[i]);
+    samples.push_back(channels_->read(batch[i]));
   }
   if (!samples.empty() && samples.back().excitation_period != phase_->period) {
     phase_->period = samples.back().excitation_period;
@@ -342,7 +351,7 @@ void IdentificationRunner::solve() {
   message_ = "solving…";
   setState(State::kSolving);
   const std::shared_ptr<const Designed> d = designed_;
-  const std::vector<std::vector<link::TelemetrySample>> recorded = recorded_;
+  const std::vector<std::vector<identify::ExcitationSample>> recorded = recorded_;
   const double period = 1.0 / rt_.rate();
   QString* problem = &solve_problem_;
   solve_watcher_.setFuture(

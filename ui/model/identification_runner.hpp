@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "common/identification_pipeline.hpp"
+#include "common/machine_excitation.hpp"
 #include "link/link_layout.hpp"
 
 namespace nacelle::ui {
@@ -82,7 +83,8 @@ class IdentificationRunner : public QObject {
   std::unique_ptr<Phase> phase_;
   std::uint64_t phase_serial_ = 0;  ///< the phase the replies on their way belong to
   int phase_index_ = 0;             ///< 0 the excitation, 1 the validation run
-  std::vector<std::vector<link::TelemetrySample>> recorded_;
+  std::optional<identify::ExcitationChannels> channels_;  ///< bound when a run starts
+  std::vector<std::vector<identify::ExcitationSample>> recorded_;
   std::optional<identify::Solved> solved_;
   std::vector<std::pair<double, double>> preview_path_;
   QFutureWatcher<std::shared_ptr<const Designed>> design_watcher_;

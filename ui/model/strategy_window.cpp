@@ -22,18 +22,18 @@ void StrategyWindow::clear() {
   previous_state_ = 0;
 }
 
-void StrategyWindow::add(const link::TelemetrySample& s) {
+void StrategyWindow::add(std::uint32_t state, double time, const telemetry::ArchiRecord& r) {
   if (!active_) return;
   // Over the current move: start afresh when a motion begins.
   const auto moving = static_cast<std::uint32_t>(link::MachineState::kMoving);
-  if (over_move_ && s.state == moving && previous_state_ != moving) kept_.clear();
-  previous_state_ = s.state;
-  if (over_move_ && s.state != moving && !kept_.empty()) return;  // keep the last move's figures
-  Kept k{s.time, {}};
+  if (over_move_ && state == moving && previous_state_ != moving) kept_.clear();
+  previous_state_ = state;
+  if (over_move_ && state != moving && !kept_.empty()) return;  // keep the last move's figures
+  Kept k{time, {}};
   for (int j = 0; j < 3; ++j)
-    for (int i = 0; i < 4; ++i) k.forces[j][i] = s.strategy_forces[j][i];
+    for (int i = 0; i < 4; ++i) k.forces[j][i] = r.strategy_forces[j][i];
   kept_.push_back(k);
-  applied_ = s.strategy;
+  applied_ = r.strategy;
   while (!over_move_ && !kept_.empty() && kept_.front().time < kept_.back().time - span_)
     kept_.pop_front();
 }

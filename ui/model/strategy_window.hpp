@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "link/link_layout.hpp"
+#include "telemetry/archi_channels.hpp"
 
 namespace nacelle::ui {
 
@@ -31,8 +32,8 @@ class StrategyWindow {
   void setOverCurrentMove(bool over_move);
   bool overCurrentMove() const { return over_move_; }
 
-  /// One telemetry sample, in order.
-  void add(const link::TelemetrySample& s);
+  /// One telemetry sample, in order: the machine's state, its time (s) and ARCHI's record.
+  void add(std::uint32_t state, double time, const telemetry::ArchiRecord& r);
   void clear();
 
   bool empty() const { return kept_.empty(); }

@@ -60,7 +60,6 @@ void TelemetryModel::readChannels() {
 void TelemetryModel::clear() {
   batch_.clear();
   gaps_.clear();
-  strategy_window_.clear();
   previous_cycle_ = 0;
   last_time_ = -1.0;
   last_motion_time_ = 0.0;
@@ -88,7 +87,6 @@ void TelemetryModel::drain() {
     if (s.state == static_cast<std::uint32_t>(link::MachineState::kMoving) ||
         s.state == static_cast<std::uint32_t>(link::MachineState::kStopping))
       last_motion_time_ = s.time;
-    strategy_window_.add(s);
     batch_.push_back(s);
   }
   if (batch_.empty()) return;

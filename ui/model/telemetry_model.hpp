@@ -16,12 +16,12 @@
 #include <QObject>
 #include <QtGlobal>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string_view>
 #include <vector>
 
 #include "link/link_client.hpp"
-#include "model/strategy_window.hpp"
 #include "model/telemetry_recorder.hpp"
 
 namespace nacelle::ui {
@@ -59,10 +59,13 @@ class TelemetryModel : public QObject {
   std::uint64_t channelsGeneration() const { return channels_generation_; }
   /// The index of channel `name` in channels(); -1 if none.
   int channelIndex(std::string_view name) const { return link::channelIndex(channels_, name); }
+  /// Channel `name`'s value in `s`; NaN if there is none of that name (a lookup by name: for a
+  /// figure a frame shows, not for every sample).
+  double value(const link::TelemetrySample& s, std::string_view name) const {
+    const int i = channelIndex(name);
+    return i >= 0 ? s.channels[i] : std::numeric_limits<double>::quiet_NaN();
+  }
 
-  /// Every strategy's peak and RMS force over a span of the telemetry (ARCHI's comparison).
-  StrategyWindow& strategyWindow() { return strategy_window_; }
-  const StrategyWindow& strategyWindow() const { return strategy_window_; }
   /// The full-rate recording to CSV (its own reader and thread, see above).
   TelemetryRecorder& recorder() { return recorder_; }
   const TelemetryRecorder& recorder() const { return recorder_; }
@@ -95,7 +98,6 @@ class TelemetryModel : public QObject {
   qint64 rt_pid_ = 0;
   std::vector<link::ChannelInfo> channels_;
   std::uint64_t channels_generation_ = 0;
-  StrategyWindow strategy_window_;
   TelemetryRecorder recorder_;
 };
 

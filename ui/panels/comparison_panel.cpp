@@ -73,8 +73,12 @@ void set(QTableWidget* t, int row, int column, const QString& text) {
 
 ComparisonPanel::ComparisonPanel(RtConnection& rt, TelemetryModel& telemetry,
                                  const archi::ArchiModel& model, QWidget* parent)
-    : QWidget(parent), rt_(rt), telemetry_(telemetry), force_limit_(archi::maxDriveForce(model)) {
-  telemetry_.strategyWindow().setActive(true);
+    : QWidget(parent),
+      rt_(rt),
+      telemetry_(telemetry),
+      force_limit_(archi::maxDriveForce(model)),
+      record_(telemetry) {
+  strategy_window_.setActive(true);
   std::vector<LivePlot::Channel> channels;
   for (int k = 0; k < 3; ++k)
     for (int i = 0; i < 4; ++i)
@@ -191,7 +195,7 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, TelemetryModel& telemetry,
   null_overlay_->setMinimumSpan(20.0);
   // The live table's span is the overlay's window from the first sample on (each frame
   // follows a change of it).
-  telemetry_.strategyWindow().setSpan(overlay_->window());
+  strategy_window_.setSpan(overlay_->window());
 }
 
 void ComparisonPanel::onFrame() {
@@ -200,15 +204,17 @@ void ComparisonPanel::onFrame() {
     const link::TelemetrySample& s = batch[n];
     if (telemetry_.gapBefore(n))
       for (LivePlot* plot : {overlay_, null_overlay_}) plot->appendGap(s.time);
-    overlay_->append(s.time, &s.strategy_forces[0][0]);
-    null_overlay_->append(s.time, &s.strategy_null[0][0]);
-    if (comparing_) recording_.add(s);
+    const telemetry::ArchiRecord r = record_.read(s);
+    overlay_->append(s.time, &r.strategy_forces[0][0]);
+    null_overlay_->append(s.time, &r.strategy_null[0][0]);
+    strategy_window_.add(s.state, s.time, r);
+    if (comparing_) recording_.add(r, s.time);
     newest_ = s.time;
   }
   if (finishing_ &&
       (recording_.complete() || newest_ > done_at_ + ComparisonRecording::kTrail + kTrailWait))
     finishComparison();
-  StrategyWindow& window = telemetry_.strategyWindow();
+  StrategyWindow& window = strategy_window_;
   window.setSpan(overlay_->window());
   const auto applied = static_cast<int>(window.applied());
   for (int k = 0; k < 3; ++k)
@@ -219,7 +225,7 @@ void ComparisonPanel::onFrame() {
     }
   overlay_->endBatch();
   null_overlay_->endBatch();
-  // The table is for eyes: none while its tab is hidden (the model keeps the samples for it).
+  // The table is for eyes: none while its tab is hidden (its window keeps the samples).
   if (window.empty() || !isVisible() || live_->viewport()->visibleRegion().isEmpty()) return;
   const StrategyWindow::Figures f = window.figures();
   for (int k = 0; k < 3; ++k) {
@@ -248,10 +254,11 @@ void ComparisonPanel::apply(int strategy) {
 }
 
 void ComparisonPanel::setOverCurrentMove(bool over_move) {
-  telemetry_.strategyWindow().setOverCurrentMove(over_move);
+  strategy_window_.setOverCurrentMove(over_move);
 }
 
 void ComparisonPanel::clearLive() {
+  strategy_window_.clear();
   overlay_->clear();
   null_overlay_->clear();
   abandonComparison("comparison lost: nacelle-rt restarted");

@@ -16,6 +16,8 @@
 
 #include "link/link_layout.hpp"
 #include "model/comparison_recording.hpp"
+#include "model/record_binding.hpp"
+#include "model/strategy_window.hpp"
 #include "robots/archi/archi_model.hpp"
 
 class QComboBox;
@@ -97,7 +99,9 @@ class ComparisonPanel : public QWidget {
   class MessageLine* message_;
   bool comparing_ = false;
   std::uint64_t comparison_id_ = 0;
-  ComparisonRecording recording_;  ///< the figure's data
+  ComparisonRecording recording_;   ///< the figure's data
+  StrategyWindow strategy_window_;  ///< the live table's samples
+  RecordBinding<telemetry::ArchiRecord> record_;
   /// nacelle-rt said done: the table is filled, the figure waits for the last run's trail.
   bool finishing_ = false;
   link::Status done_status_{};  ///< the status that said done: the figure's caption and peaks

@@ -7,6 +7,7 @@
 
 #include "connection/rt_connection.hpp"
 #include "model/program_runner.hpp"
+#include "model/telemetry_model.hpp"
 #include "panels/archi_preview_pane.hpp"
 #include "panels/dextar_preview_pane.hpp"
 #include "panels/program_editor.hpp"
@@ -149,17 +150,27 @@ double ProgramPanel::measuredPeak(int row) const {
   return table_->measuredPeak(row);
 }
 
-void ProgramPanel::addSample(const link::TelemetrySample& s) {
-  const ProgramRunner::State st = runner_->state();
-  if (st != ProgramRunner::State::kRunning && st != ProgramRunner::State::kPausing) return;
-  const int row = runner_->currentStep();
-  if (row < 0 || row >= static_cast<int>(program().steps.size())) return;
-  const StepKind kind = program().steps[static_cast<std::size_t>(row)].kind;
-  if (kind != StepKind::kMove && kind != StepKind::kCrossing) return;
-  // The applied commands: ARCHI's four drive forces, DexTAR's two motor torques.
-  double peak = 0.0;
-  for (int i = 0; i < (dextar_ ? 2 : 4); ++i) peak = std::max(peak, std::abs(s.applied[i]));
-  table_->measure(row, peak, st == ProgramRunner::State::kPausing);
+void ProgramPanel::addFrame(const TelemetryModel& telemetry) {
+  if (command_channels_generation_ != telemetry.channelsGeneration()) {
+    // The applied commands: ARCHI's four drive forces, DexTAR's two motor torques.
+    command_channels_generation_ = telemetry.channelsGeneration();
+    command_channels_.clear();
+    for (int i = 1; i <= (dextar_ ? 2 : 4); ++i)
+      if (const int k = telemetry.channelIndex((dextar_ ? "torque" : "F") + std::to_string(i));
+          k >= 0)
+        command_channels_.push_back(k);
+  }
+  for (const link::TelemetrySample& s : telemetry.batch()) {
+    const ProgramRunner::State st = runner_->state();
+    if (st != ProgramRunner::State::kRunning && st != ProgramRunner::State::kPausing) return;
+    const int row = runner_->currentStep();
+    if (row < 0 || row >= static_cast<int>(program().steps.size())) return;
+    const StepKind kind = program().steps[static_cast<std::size_t>(row)].kind;
+    if (kind != StepKind::kMove && kind != StepKind::kCrossing) continue;
+    double peak = 0.0;
+    for (int k : command_channels_) peak = std::max(peak, std::abs(s.channels[k]));
+    table_->measure(row, peak, st == ProgramRunner::State::kPausing);
+  }
 }
 
 void ProgramPanel::recheck() {

@@ -16,6 +16,7 @@
 
 #include <QPointF>
 #include <QWidget>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -37,6 +38,7 @@ class ProgramRunControls;
 class ProgramRunner;
 class ProgramStepTable;
 class RtConnection;
+class TelemetryModel;
 
 class ProgramPanel : public QWidget {
   Q_OBJECT
@@ -64,9 +66,9 @@ class ProgramPanel : public QWidget {
   bool step();
   void abort();
 
-  /// Every telemetry sample, in order: while a program runs, each step's measured peak drive
+  /// Every frame's telemetry, in order: while a program runs, each step's measured peak drive
   /// force (DexTAR: motor torque) is kept and shown beside its prediction.
-  void addSample(const link::TelemetrySample& sample);
+  void addFrame(const TelemetryModel& telemetry);
   /// The measured peak of step `row` (0-based) in the last run, 0 before any.
   double measuredPeak(int row) const;
   const program::ProgramPreview& preview() const { return preview_; }
@@ -96,6 +98,8 @@ class ProgramPanel : public QWidget {
 
   RtConnection& rt_;
   bool dextar_;
+  std::vector<int> command_channels_;  ///< the drives' commands in the sample (addFrame)
+  std::uint64_t command_channels_generation_ = ~std::uint64_t{0};
   std::unique_ptr<ProgramPreviewPane> pane_;
   program::ProgramPreview preview_;
   ProgramRunner* runner_;

@@ -65,7 +65,7 @@ void TelemetryPlots::onFrame() {
     if (!f.missing.isEmpty())
       f.plot->setNote(f.missing);
     else if (f.note != nullptr)
-      f.plot->setNote(f.note(model_.last()));
+      f.plot->setNote(f.note(model_, model_.last()));
     f.plot->setResting(resting);
     f.plot->endBatch();
   }

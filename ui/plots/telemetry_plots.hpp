@@ -25,8 +25,8 @@ class TelemetryPlots : public QObject {
     const char* channel;
     double scale = 1.0;
   };
-  /// The plot's note for the newest sample (empty: none).
-  using Note = QString (*)(const link::TelemetrySample& sample);
+  /// The plot's note for the newest sample (empty: none); `model` finds its channels.
+  using Note = QString (*)(const TelemetryModel& model, const link::TelemetrySample& sample);
 
   TelemetryPlots(const TelemetryModel& model, QObject* parent);
 

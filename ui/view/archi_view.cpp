@@ -58,7 +58,7 @@ ArchiView::ArchiView(const archi::ArchiModel& model, QWidget* parent)
       "limit.\nA drive in red is the one the latched fault concerns.");
 }
 
-std::array<long, 16> ArchiView::drawnFigures(const link::TelemetrySample& s) {
+std::array<long, 16> ArchiView::drawnFigures(const telemetry::ArchiRecord& s) {
   // At the resolution of the pose line under the view (0.1 mm, 0.01°) and the gauges' whole
   // newtons: finer than a pixel of any window, coarser than the encoders' noise at rest.
   std::array<long, 16> f{};
@@ -76,12 +76,13 @@ std::array<long, 16> ArchiView::drawnFigures(const link::TelemetrySample& s) {
   return f;
 }
 
-void ArchiView::show(const link::TelemetrySample& sample) {
+void ArchiView::show(const telemetry::ArchiRecord& sample, double time) {
   // A clock that went back is a new nacelle-rt: the old path is not this one's.
-  const bool new_rt = have_sample_ && sample.time < sample_.time;
+  const bool new_rt = have_sample_ && time < time_;
   if (new_rt) trace_.clear();
   const std::array<long, 16> figures = drawnFigures(sample);
   sample_ = sample;
+  time_ = time;
   // A robot at rest draws the same picture frame after frame: no repaint, and no point added
   // to the path where the last one is.
   if (have_sample_ && !new_rt && figures == drawn_figures_) return;
@@ -304,7 +305,7 @@ void ArchiView::drawTarget(Frame& f) {
 }
 
 QPointF ArchiView::drawGoal(Frame& f) {
-  const link::TelemetrySample& s = sample_;
+  const telemetry::ArchiRecord& s = sample_;
   // Goal of the next move: a dotted outline of the nacelle where it would end, unless the
   // target is there already (the move ran, or nothing was changed).
   QPointF goal_centre;
@@ -335,7 +336,7 @@ QPointF ArchiView::drawGoal(Frame& f) {
 }
 
 void ArchiView::drawArmsAndNacelle(Frame& f) {
-  const link::TelemetrySample& s = sample_;
+  const telemetry::ArchiRecord& s = sample_;
   // Arms and carriages; the faulted drive's in red, ringed.
   const auto [b12, b34] = jointPoints(s.x, model_.nacelle_half_width);
   const QPointF joint[4] = {b12, b12, b34, b34};
@@ -364,7 +365,7 @@ void ArchiView::drawArmsAndNacelle(Frame& f) {
 }
 
 void ArchiView::drawForceGauges(Frame& f) {
-  const link::TelemetrySample& s = sample_;
+  const telemetry::ArchiRecord& s = sample_;
   // Force gauges above the rails: the track's centre, above the carriage, is 0 N; its ends
   // are ± the drive's limit; the figure stands left of it. Each takes the first free f.row.
   const double figure_width = f.metrics.horizontalAdvance(QStringLiteral("F4 \u2212750 N")) + 6;
@@ -400,7 +401,7 @@ void ArchiView::drawForceGauges(Frame& f) {
 }
 
 void ArchiView::drawDriveNumbers(Frame& f) {
-  const link::TelemetrySample& s = sample_;
+  const telemetry::ArchiRecord& s = sample_;
   const auto [b12, b34] = jointPoints(s.x, model_.nacelle_half_width);
   const QPointF joint[4] = {b12, b12, b34, b34};
   // Drive numbers under their own rail, on the side of the carriage away from its arm; the
@@ -433,7 +434,7 @@ void ArchiView::drawGoalLabel(Frame& f, QPointF goal_centre) {
 }
 
 void ArchiView::drawPoseLine(Frame& f) {
-  const link::TelemetrySample& s = sample_;
+  const telemetry::ArchiRecord& s = sample_;
   f.p.setPen(f.text_colour);
   f.p.drawText(QRectF(10, height() - f.line - 6, width() - 20, f.line),
                Qt::AlignLeft | Qt::AlignVCenter,

@@ -16,8 +16,8 @@
 #include <deque>
 #include <vector>
 
-#include "link/link_layout.hpp"
 #include "robots/archi/archi_model.hpp"
+#include "telemetry/archi_channels.hpp"
 
 namespace nacelle::ui {
 
@@ -27,8 +27,9 @@ class ArchiView : public QWidget {
  public:
   explicit ArchiView(const archi::ArchiModel& model, QWidget* parent = nullptr);
 
-  /// The latest sample; the view repaints on the next frame if what it draws changed.
-  void show(const link::TelemetrySample& sample);
+  /// The latest sample's record and time (s since nacelle-rt started); the view repaints on
+  /// the next frame if what it draws changed.
+  void show(const telemetry::ArchiRecord& record, double time);
   void setConnected(bool connected);
   /// The latched fault (Status::fault_drives, Status::fault): bit i marks drive i + 1 in red.
   /// 0 and an empty text: no fault. Cheap to call every frame with the same values.
@@ -87,13 +88,14 @@ class ArchiView : public QWidget {
 
   QPointF toScreen(double x, double y) const;
   /// What a paint shows of a sample, rounded as drawn: equal figures paint the same picture.
-  static std::array<long, 16> drawnFigures(const link::TelemetrySample& s);
+  static std::array<long, 16> drawnFigures(const telemetry::ArchiRecord& s);
   /// `r` moved by `step` until it overlaps no text placed yet this frame; the result is
   /// recorded as placed.
   QRectF place(QRectF r, double step);
 
   archi::ArchiModel model_;
-  link::TelemetrySample sample_{};
+  telemetry::ArchiRecord sample_{};
+  double time_ = 0.0;  ///< of sample_
   bool have_sample_ = false, connected_ = false;
   std::array<long, 16> drawn_figures_{};
   std::deque<QPointF> trace_;  // recent C positions (m)

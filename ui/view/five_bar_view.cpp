@@ -67,7 +67,7 @@ void FiveBarView::setZone(double delta) {
   update();
 }
 
-void FiveBarView::show(const link::TelemetrySample& sample) {
+void FiveBarView::show(const telemetry::DextarRecord& sample) {
   sample_ = sample;
   have_sample_ = true;
   trace_.emplace_back(sample.x[0], sample.x[1]);
@@ -113,7 +113,7 @@ void FiveBarView::paintEvent(QPaintEvent*) {
     p.drawText(rect(), Qt::AlignCenter, connected_ ? "waiting for telemetry" : "no nacelle-rt");
     return;
   }
-  const link::TelemetrySample& s = sample_;
+  const telemetry::DextarRecord& s = sample_;
   if (trace_.size() > 1) {
     QPainterPath path(toScreen(trace_.front()));
     for (const five_bar::Point& c : trace_) path.lineTo(toScreen(c));
@@ -145,7 +145,7 @@ void FiveBarView::paintEvent(QPaintEvent*) {
   // compliant loop, or the wrong assembly mode): its distal links dashed, a red ring at C.
   const five_bar::Point truth(s.x_true[0], s.x_true[1]);
   const double apart_mm = 1e3 * (truth - c).norm();
-  const bool show_truth = s.x_true_known != 0 && apart_mm > kTruthShownFromMm;
+  const bool show_truth = s.knowsTruth() && apart_mm > kTruthShownFromMm;
   if (show_truth) {
     p.setPen(QPen(truthColour(), 1.5, Qt::DashLine));
     p.setBrush(Qt::NoBrush);

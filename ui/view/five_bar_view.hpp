@@ -10,8 +10,8 @@
 #include <deque>
 #include <vector>
 
-#include "link/link_layout.hpp"
 #include "robots/five_bar/five_bar_kinematics.hpp"
+#include "telemetry/dextar_channels.hpp"
 
 namespace nacelle::ui {
 
@@ -25,7 +25,8 @@ class FiveBarView : public QWidget {
 
   FiveBarView(const five_bar::FiveBarModel& model, double torque_limit, QWidget* parent = nullptr);
 
-  void show(const link::TelemetrySample& sample);
+  /// The latest sample's record: drawn at the next paint.
+  void show(const telemetry::DextarRecord& record);
   void setConnected(bool connected);
   /// Forgets the path (a new nacelle-rt: its clock starts again at 0).
   void clearTrace() {
@@ -51,7 +52,7 @@ class FiveBarView : public QWidget {
   double zone_ = 0.0;
   std::vector<five_bar::Point> locus_;        // δ = 0 in this working mode
   std::vector<five_bar::Point> zone_points_;  // grid points with |δ| < zone
-  link::TelemetrySample sample_{};
+  telemetry::DextarRecord sample_{};
   bool have_sample_ = false, connected_ = false;
   std::deque<five_bar::Point> trace_;
   double scale_ = 1.0;

@@ -6,6 +6,7 @@
 #include <QMainWindow>
 
 #include "connection/rt_connection.hpp"
+#include "model/record_binding.hpp"
 #include "model/telemetry_model.hpp"
 #include "panels/comparison_panel.hpp"
 #include "panels/identify_panel.hpp"
@@ -38,8 +39,11 @@ const JogAxes kArchiJogAxes{
     .drives_note = "drive jogs: the nacelle moves, the other drives follow",
 };
 
-QString archiNullNote(const link::TelemetrySample& s) {
-  return s.strategy == 1 ? "min-2 applied: 0 by definition (no null-space part)" : QString();
+QString archiNullNote(const TelemetryModel& model, const link::TelemetrySample& s) {
+  const int strategy = model.channelIndex("strategy");
+  return strategy >= 0 && s.channels[strategy] == 1.0
+             ? "min-2 applied: 0 by definition (no null-space part)"
+             : QString();
 }
 
 void addArchiPlots(QMainWindow& window, ConsoleParts& p, TelemetryModel& telemetry) {
@@ -85,9 +89,10 @@ ConsoleParts layOutArchiConsole(QMainWindow& window, RtConnection& rt, Telemetry
   p.archi_view = new ArchiView(model, &window);
   window.setCentralWidget(p.archi_view);
   ArchiView* view = p.archi_view;
-  QObject::connect(&telemetry, &TelemetryModel::frameReady, view, [view, &rt, &telemetry] {
+  auto record = std::make_shared<RecordBinding<telemetry::ArchiRecord>>(telemetry);
+  QObject::connect(&telemetry, &TelemetryModel::frameReady, view, [view, &rt, &telemetry, record] {
     view->setFault(rt.status().fault_drives, QString::fromUtf8(rt.status().fault));
-    view->show(telemetry.last());
+    view->show(record->read(telemetry.last()), telemetry.last().time);
   });
   QObject::connect(&telemetry, &TelemetryModel::cleared, view, &ArchiView::clearTrace);
 

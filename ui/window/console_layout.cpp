@@ -24,9 +24,8 @@ QDockWidget* addPlotsDock(QMainWindow& window, const TelemetryPlots& plots) {
 }
 
 void feedProgramPanel(ProgramPanel* program, const TelemetryModel& telemetry) {
-  QObject::connect(&telemetry, &TelemetryModel::frameReady, program, [program, &telemetry] {
-    for (const link::TelemetrySample& s : telemetry.batch()) program->addSample(s);
-  });
+  QObject::connect(&telemetry, &TelemetryModel::frameReady, program,
+                   [program, &telemetry] { program->addFrame(telemetry); });
 }
 
 }  // namespace nacelle::ui

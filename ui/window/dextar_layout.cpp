@@ -6,6 +6,7 @@
 #include <QMainWindow>
 
 #include "connection/rt_connection.hpp"
+#include "model/record_binding.hpp"
 #include "model/telemetry_model.hpp"
 #include "panels/dextar_panel.hpp"
 #include "panels/identify_panel.hpp"
@@ -72,9 +73,10 @@ ConsoleParts layOutDextarConsole(QMainWindow& window, RtConnection& rt, Telemetr
   p.five_bar = new FiveBarView(model, torque_limit, &window);
   window.setCentralWidget(p.five_bar);
   FiveBarView* view = p.five_bar;
-  QObject::connect(&telemetry, &TelemetryModel::frameReady, view, [view, &rt, &telemetry] {
+  auto record = std::make_shared<RecordBinding<telemetry::DextarRecord>>(telemetry);
+  QObject::connect(&telemetry, &TelemetryModel::frameReady, view, [view, &rt, &telemetry, record] {
     view->setZone(rt.status().alpha * rt.status().epsilon);
-    view->show(telemetry.last());
+    view->show(record->read(telemetry.last()));
   });
   QObject::connect(&telemetry, &TelemetryModel::cleared, view, &FiveBarView::clearTrace);
 

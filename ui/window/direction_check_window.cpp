@@ -176,7 +176,10 @@ void DirectionCheckWindow::pull() {
   // Nothing new since the last tick, or from before the homing.
   if (sample.cycle == last_cycle_ || sample.cycle <= start_after_cycle_) return;
   last_cycle_ = sample.cycle;
-  check_.update(sample);
+  std::array<double, 4> q{};
+  for (std::size_t i = 0; i < check_.drives(); ++i)
+    q[i] = telemetry_.value(sample, "q" + std::to_string(i + 1));
+  check_.update(q);
   constexpr int decimals = 2;  // 0.01 mm, 0.01°: well under what a hand feels
   for (std::size_t i = 0; i < check_.drives(); ++i) {
     const int row = static_cast<int>(i);
@@ -199,14 +202,14 @@ void DirectionCheckWindow::pull() {
                    : QString();
   pose_->setText(
       dextar ? QString("estimated point: x %1 m, y %2 m%3 — must be where you see the robot")
-                   .arg(sample.x[0], 0, 'f', 4)
-                   .arg(sample.x[1], 0, 'f', 4)
+                   .arg(telemetry_.value(sample, "pose_x"), 0, 'f', 4)
+                   .arg(telemetry_.value(sample, "pose_y"), 0, 'f', 4)
                    .arg(assumed)
              : QString("estimated pose: x %1 m, y %2 m, θ %3°%4 — must be where you see the "
                        "nacelle")
-                   .arg(sample.x[0], 0, 'f', 4)
-                   .arg(sample.x[1], 0, 'f', 4)
-                   .arg(units::degrees(sample.x[2]), 0, 'f', 1)
+                   .arg(telemetry_.value(sample, "pose_x"), 0, 'f', 4)
+                   .arg(telemetry_.value(sample, "pose_y"), 0, 'f', 4)
+                   .arg(units::degrees(telemetry_.value(sample, "pose_theta")), 0, 'f', 1)
                    .arg(assumed));
 }
 

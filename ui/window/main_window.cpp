@@ -480,6 +480,10 @@ const link::TelemetrySample& MainWindow::lastSample() const {
   return telemetry_->last();
 }
 
+double MainWindow::lastValue(std::string_view name) const {
+  return telemetry_->value(telemetry_->last(), name);
+}
+
 const std::vector<LivePlot*>& MainWindow::plots() const {
   return parts_.plots->plots();
 }

@@ -77,6 +77,8 @@ class MainWindow : public QMainWindow {
   std::uint64_t samplesShown() const;
   std::uint64_t samplesMissed() const;
   const link::TelemetrySample& lastSample() const;
+  /// Channel `name` of the newest sample shown; NaN if nacelle-rt publishes none of that name.
+  double lastValue(std::string_view name) const;
   /// The status bar's recording badge ("● REC 00:12  24000 samples"), empty when not recording.
   QString recordingText() const;
   /// Help → About: versions of Nacelle and Qt, the link ABI, the RT attached.

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// The linear axis's telemetry channels (rt/machine/telemetry_channels.hpp): a new one is a line.
+// The linear axis's telemetry channels (rt/telemetry/telemetry_channels.hpp): a new one is a line.
 
 #include "link/link_layout.hpp"
 

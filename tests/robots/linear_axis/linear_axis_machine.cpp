@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "link/link_names.hpp"
-#include "machine/telemetry_channels.hpp"
+#include "telemetry/telemetry_channels.hpp"
 
 namespace nacelle::linear_axis {
 
@@ -20,7 +20,7 @@ LinearAxisMachine::LinearAxisMachine(const LinearAxisConfig& config, const Setti
       jog_(planar::Pose(kJogAcceleration, kJogAcceleration, 1.0)) {
   setAmplifiers(1u, "drive", 0.5);
   setGains(config.natural_frequency, config.damping_ratio);
-  machine::ChannelDeclaration declaration(segment.channels);
+  telemetry::ChannelDeclaration declaration(segment.channels);
   linearAxisChannels(declaration, AxisSample{});
   declaration.publish();
   keepChannelTable();
@@ -177,7 +177,7 @@ void LinearAxisMachine::publish(std::int64_t now_ns, const machine::CycleTiming&
   fillTelemetry(s, timing);
   const AxisSample a{position_, velocity_, setpoint().pose.x(), setpoint().pose.x() - position_,
                      drivesEnabled() ? force_ : 0.0};
-  machine::ChannelValues values(s.channels);
+  telemetry::ChannelValues values(s.channels);
   linearAxisChannels(values, a);
   publishTelemetry(s);
   link::Status& st = status_;
