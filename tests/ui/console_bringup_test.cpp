@@ -6,6 +6,8 @@
 // direction, and commissioning mode is entered and left from the Machine menu.
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 #include <QAction>
 #include <QDockWidget>
 #include <QFontMetrics>
@@ -66,7 +68,7 @@ TEST(DirectionMark, PastEitherThresholdItIsThatSidesAndInBetweenTheLastOneStands
 }
 
 TEST(DirectionCheck, ArchisCarriagesInMillimetresFromTheFirstSample) {
-  DirectionCheck check(link::RobotKind::kArchi);
+  DirectionCheck check(4, 1e3, "mm", 5.0);  // ARCHI's carriages
   EXPECT_EQ(check.drives(), 4u);
   EXPECT_STREQ(check.unit(), "mm");
   std::array<double, 4> q{};
@@ -91,7 +93,7 @@ TEST(DirectionCheck, ArchisCarriagesInMillimetresFromTheFirstSample) {
 }
 
 TEST(DirectionCheck, DextarsMotorsInDegreesPastThree) {
-  DirectionCheck check(link::RobotKind::kDextar);
+  DirectionCheck check(2, 180.0 / std::numbers::pi, "deg", 3.0);  // DexTAR's motors
   EXPECT_EQ(check.drives(), 2u);
   EXPECT_STREQ(check.unit(), "deg");
   std::array<double, 4> q{};

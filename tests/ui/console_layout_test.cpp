@@ -96,7 +96,7 @@ TEST_F(ConsoleLayout, ProgramRunAndPauseKeepTheirPlacesWhenItRuns) {
 
 TEST_F(ConsoleLayout, TheComparisonsButtonsKeepTheirPlacesWhenCompareStarts) {
   showTab(*window_, "Comparison");
-  ComparisonPanel* panel = window_->comparisonPanel();
+  ComparisonPanel* panel = window_->robotPanel<ComparisonPanel>();
   waitFor([] { return false; }, 300ms);
   const auto before = places(window_.get(), panel);
   panel->compare(1);
@@ -108,7 +108,7 @@ TEST_F(ConsoleLayout, TheComparisonsButtonsKeepTheirPlacesWhenCompareStarts) {
 
 TEST_F(ConsoleLayout, TheJogAndTrajectoryButtonsKeepTheirPlacesWhenARefusalAppears) {
   showTab(*window_, "Trajectory");
-  TrajectoryPanel* trajectory = window_->trajectoryPanel();
+  TrajectoryPanel* trajectory = window_->robotPanel<TrajectoryPanel>();
   const auto before = places(window_.get(), trajectory);
   // A refusal with a long reason, then one cleared by a good move.
   trajectory->runPreset(7);
@@ -209,7 +209,7 @@ TEST_F(DextarConsoleLayout, EveryButtonOfTheLeftColumnIsInViewOnASmallScreen) {
   // The state line's numbers change (η of the paper's blocking experiment): the crossing
   // panel's buttons stay where they were.
   showTab(window, "Crossing");
-  const auto before = places(&window, window.dextarPanel());
+  const auto before = places(&window, window.robotPanel<DextarPanel>());
   ASSERT_FALSE(before.empty()) << "the crossing panel shows no button";
   link::Command eta{};
   eta.type = link::CommandType::kSetOverconstraint;
@@ -218,7 +218,7 @@ TEST_F(DextarConsoleLayout, EveryButtonOfTheLeftColumnIsInViewOnASmallScreen) {
   ASSERT_EQ(ask(connection, eta).status, link::ReplyStatus::kAccepted);
   ASSERT_TRUE(waitFor([&] { return connection.status().eta[0] == -2.5; }, 2s));
   waitFor([] { return false; }, 200ms);
-  EXPECT_EQ(moved(before, places(&window, window.dextarPanel())), "");
+  EXPECT_EQ(moved(before, places(&window, window.robotPanel<DextarPanel>())), "");
 }
 
 // The jog panel's rows sit one under the other at one spacing, whatever room the dock gives

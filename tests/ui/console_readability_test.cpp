@@ -109,7 +109,7 @@ TEST_P(ReadAtAGlance, EveryValueAxisShowsThreeLabelledTicksAtRestAndInAJog) {
   for (QDockWidget* d : window_->findChildren<QDockWidget*>())
     if (d->windowTitle() == "Comparison") d->raise();
   run(500ms);
-  for (LivePlot* p : window_->comparisonPanel()->findChildren<LivePlot*>()) {
+  for (LivePlot* p : window_->robotPanel<ComparisonPanel>()->findChildren<LivePlot*>()) {
     p->plot()->replot(QCustomPlot::rpImmediateRefresh);
     expectReadableValueAxes(p, "comparison tab");
   }
@@ -118,7 +118,7 @@ TEST_P(ReadAtAGlance, EveryValueAxisShowsThreeLabelledTicksAtRestAndInAJog) {
 TEST_P(ReadAtAGlance, TheComparisonTablesShowEveryRowWhole) {
   for (QDockWidget* d : window_->findChildren<QDockWidget*>())
     if (d->windowTitle() == "Comparison") d->raise();
-  ComparisonPanel* panel = window_->comparisonPanel();
+  ComparisonPanel* panel = window_->robotPanel<ComparisonPanel>();
   ASSERT_TRUE(waitFor([&] { return panel->isVisible(); }, 1s));
   waitFor([] { return false; }, 200ms);
   for (QTableWidget* table : {panel->liveTable(), panel->measuredTable()}) {
@@ -139,7 +139,7 @@ TEST_P(ReadAtAGlance, ThePausedBadgeAndTheCursorCoverNoLegendNorAxisLabels) {
   for (QDockWidget* d : window_->findChildren<QDockWidget*>())
     if (d->windowTitle() == "Comparison") d->raise();
   waitFor([] { return false; }, 200ms);
-  for (LivePlot* p : window_->comparisonPanel()->findChildren<LivePlot*>()) {
+  for (LivePlot* p : window_->robotPanel<ComparisonPanel>()->findChildren<LivePlot*>()) {
     p->setPaused(true);
     plots.push_back(p);
   }

@@ -149,9 +149,9 @@ class ConsoleEstop : public ConsoleFixture {
     enable();
     if (HasFatalFailure()) return;
     // The robot moving: the paper's move from its start (a move to it first).
-    window_->trajectoryPanel()->runPreset(0);
+    window_->robotPanel<TrajectoryPanel>()->runPreset(0);
     ASSERT_TRUE(replied(*connection_));
-    ASSERT_EQ(window_->trajectoryPanel()->lastMessage(), "running archi-paper");
+    ASSERT_EQ(window_->robotPanel<TrajectoryPanel>()->lastMessage(), "running archi-paper");
     ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kMoving; }, 2s));
   }
 
@@ -260,7 +260,7 @@ TEST_F(ConsoleSafety, AStalledRtLeavesTheWindowPaintingAndTheEstopWorking) {
   };
   ASSERT_EQ(::kill(rt_->pid(), SIGSTOP), 0);
   // A request nacelle-rt cannot answer while it is stopped: the preset, from the panel.
-  window_->trajectoryPanel()->runPreset(0);
+  window_->robotPanel<TrajectoryPanel>()->runPreset(0);
   ASSERT_EQ(connection_->pendingReplies(), 1u);
   // The event loop keeps turning: the longest gap between two 10 ms ticks, over 450 ms.
   QElapsedTimer clock, since_tick;

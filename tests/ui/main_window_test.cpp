@@ -106,11 +106,11 @@ TEST_F(MainWindowTest, KeyboardJogRunsWhileTheKeyIsHeld) {
 TEST_F(MainWindowTest, PresetRunsAndThePlotsFill) {
   QTest::mouseClick(window_->machinePanel()->enableButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
-  window_->strategyPanel()->select(2);  // min-inf
+  window_->robotPanel<StrategyPanel>()->select(2);  // min-inf
   ASSERT_TRUE(waitFor([&] { return connection_->status().strategy == 2u; }, 1s));
-  window_->trajectoryPanel()->runPreset(0);
+  window_->robotPanel<TrajectoryPanel>()->runPreset(0);
   ASSERT_TRUE(replied(*connection_));
-  ASSERT_EQ(window_->trajectoryPanel()->lastMessage(), "running archi-paper");
+  ASSERT_EQ(window_->robotPanel<TrajectoryPanel>()->lastMessage(), "running archi-paper");
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kMoving; }, 1s));
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 10s));
   waitFor([] { return false; }, 200ms);
@@ -133,9 +133,9 @@ TEST_F(MainWindowTest, RecordingWritesAGapFreeCsvWhilePlotsRun) {
   ASSERT_TRUE(window_->startRecording(QString::fromStdString(file)));
   QTest::mouseClick(window_->machinePanel()->enableButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
-  window_->trajectoryPanel()->runPreset(1);
+  window_->robotPanel<TrajectoryPanel>()->runPreset(1);
   ASSERT_TRUE(replied(*connection_));
-  ASSERT_EQ(window_->trajectoryPanel()->lastMessage(), "running archi-paper-return");
+  ASSERT_EQ(window_->robotPanel<TrajectoryPanel>()->lastMessage(), "running archi-paper-return");
   ASSERT_TRUE(waitFor(
       [&] {
         return state() == link::MachineState::kEnabled && window_->recorder().samples() > 4000;
@@ -194,26 +194,26 @@ TEST_F(MainWindowTest, ValidateShowsWhyAMoveWouldBeRefused) {
   QTest::mouseClick(window_->machinePanel()->enableButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
   // The default goal (1.2, -0.6, 0.5) in 1 s is fine; the same in 0.05 s is not.
-  EXPECT_TRUE(window_->trajectoryPanel()->validate())
-      << window_->trajectoryPanel()->lastMessage().toStdString();
-  auto* duration = window_->trajectoryPanel()->findChild<QDoubleSpinBox*>();
+  EXPECT_TRUE(window_->robotPanel<TrajectoryPanel>()->validate())
+      << window_->robotPanel<TrajectoryPanel>()->lastMessage().toStdString();
+  auto* duration = window_->robotPanel<TrajectoryPanel>()->findChild<QDoubleSpinBox*>();
   ASSERT_NE(duration, nullptr);
-  for (auto* box : window_->trajectoryPanel()->findChildren<QDoubleSpinBox*>())
+  for (auto* box : window_->robotPanel<TrajectoryPanel>()->findChildren<QDoubleSpinBox*>())
     if (box->suffix() == " s") box->setValue(0.05);
-  EXPECT_FALSE(window_->trajectoryPanel()->validate());
-  EXPECT_TRUE(window_->trajectoryPanel()->lastMessage().contains("limit"))
-      << window_->trajectoryPanel()->lastMessage().toStdString();
+  EXPECT_FALSE(window_->robotPanel<TrajectoryPanel>()->validate());
+  EXPECT_TRUE(window_->robotPanel<TrajectoryPanel>()->lastMessage().contains("limit"))
+      << window_->robotPanel<TrajectoryPanel>()->lastMessage().toStdString();
   // nacelle-rt agrees: the move is refused for the same reason.
-  window_->trajectoryPanel()->runMove();
+  window_->robotPanel<TrajectoryPanel>()->runMove();
   ASSERT_TRUE(replied(*connection_));
-  EXPECT_TRUE(window_->trajectoryPanel()->lastMessage().startsWith("refused"));
-  EXPECT_TRUE(window_->trajectoryPanel()->lastMessage().contains("limit"));
+  EXPECT_TRUE(window_->robotPanel<TrajectoryPanel>()->lastMessage().startsWith("refused"));
+  EXPECT_TRUE(window_->robotPanel<TrajectoryPanel>()->lastMessage().contains("limit"));
 }
 
 TEST_F(MainWindowTest, CompareOnThisMoveFillsTheTableWithWhatTheRtMeasured) {
   QTest::mouseClick(window_->machinePanel()->enableButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
-  ComparisonPanel* panel = window_->comparisonPanel();
+  ComparisonPanel* panel = window_->robotPanel<ComparisonPanel>();
   panel->compare(1);  // the paper's return move, once per strategy
   ASSERT_TRUE(waitFor([&] { return !panel->comparing(); }, 60s));
   const link::Status s = connection_->status();
@@ -345,7 +345,7 @@ TEST_F(MainWindowTest, KilledRtShowsLostAndDisablesTheControls) {
   EXPECT_FALSE(window_->machinePanel()->disableButton()->isEnabled());
   EXPECT_TRUE(window_->machinePanel()->estopButton()->isEnabled()) << "never greyed out";
   EXPECT_FALSE(window_->jogPanel()->isEnabled());
-  EXPECT_FALSE(window_->trajectoryPanel()->isEnabled());
+  EXPECT_FALSE(window_->robotPanel<TrajectoryPanel>()->isEnabled());
   screenshot(*window_, "nacelle-lost");
 }
 
@@ -428,14 +428,15 @@ TEST_F(MainWindowTest, PausedPlotsShareOneTimeAxisAndOneCursorWithEveryValue) {
   MainWindow& window = *window_;
   QTest::mouseClick(window.machinePanel()->enableButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
-  window.trajectoryPanel()->runPreset(0);
+  window.robotPanel<TrajectoryPanel>()->runPreset(0);
   ASSERT_TRUE(replied(*connection_));
-  EXPECT_EQ(window.trajectoryPanel()->lastMessage(), "running archi-paper");
+  EXPECT_EQ(window.robotPanel<TrajectoryPanel>()->lastMessage(), "running archi-paper");
   ASSERT_TRUE(waitFor([&] { return window.samplesShown() > 3000; }, 5s));
   // Once it has ended, the panel says so instead of "running".
-  EXPECT_TRUE(
-      waitFor([&] { return window.trajectoryPanel()->lastMessage() == "archi-paper: done"; }, 5s))
-      << window.trajectoryPanel()->lastMessage().toStdString();
+  EXPECT_TRUE(waitFor(
+      [&] { return window.robotPanel<TrajectoryPanel>()->lastMessage() == "archi-paper: done"; },
+      5s))
+      << window.robotPanel<TrajectoryPanel>()->lastMessage().toStdString();
   waitFor([] { return false; }, 300ms);
   window.setPlotsPaused(true);
   LivePlot* forces = window.forcePlot();
@@ -548,27 +549,27 @@ TEST_F(MainWindowTest, OneUnitPerAxisAndARestingSignalIsNotMagnified) {
   EXPECT_GE(window.nullPlot()->plot()->yAxis->range().size(), 20.0);
   EXPECT_TRUE(window.nullPlot()->note().contains("min-2"))
       << window.nullPlot()->note().toStdString();
-  window.strategyPanel()->select(2);
+  window.robotPanel<StrategyPanel>()->select(2);
   ASSERT_TRUE(waitFor([&] { return window.nullPlot()->note().isEmpty(); }, 2s))
       << "min-inf has a null-space part: no note";
 }
 
 TEST_F(MainWindowTest, AnOutOfRangeEntryIsRefusedWithItsRangeNeverClamped) {
   MainWindow& window = *window_;
-  QDoubleSpinBox* preload = window.strategyPanel()->preloadBox();
+  QDoubleSpinBox* preload = window.robotPanel<StrategyPanel>()->preloadBox();
   preload->setValue(400.0);
   EXPECT_EQ(preload->value(), 400.0) << "kept as typed";
   emit preload->editingFinished();
-  EXPECT_TRUE(window.strategyPanel()->message().contains("outside"))
-      << window.strategyPanel()->message().toStdString();
-  EXPECT_TRUE(window.strategyPanel()->message().contains("300"));
+  EXPECT_TRUE(window.robotPanel<StrategyPanel>()->message().contains("outside"))
+      << window.robotPanel<StrategyPanel>()->message().toStdString();
+  EXPECT_TRUE(window.robotPanel<StrategyPanel>()->message().contains("300"));
   waitFor([] { return false; }, 100ms);
   EXPECT_EQ(connection_->status().preload, 0.0) << "nothing sent";
   preload->setValue(120.0);
   emit preload->editingFinished();
   EXPECT_TRUE(waitFor([&] { return connection_->status().preload == 120.0; }, 1s));
-  EXPECT_TRUE(window.strategyPanel()->inUse().contains("120.0 N"))
-      << window.strategyPanel()->inUse().toStdString();
+  EXPECT_TRUE(window.robotPanel<StrategyPanel>()->inUse().contains("120.0 N"))
+      << window.robotPanel<StrategyPanel>()->inUse().toStdString();
 }
 
 TEST_F(MainWindowTest, JogPanelStepsBothWaysAndClearsARefusalOnceItIsNoLongerTrue) {
@@ -680,7 +681,7 @@ class DextarWindow : public testing::ConsoleFixture {
 TEST_F(DextarWindow, EditedFieldsAreNotOverwrittenUntilApplied) {
   MainWindow& window = *window_;
   RtConnection& connection = *connection_;
-  DextarPanel* panel = window.dextarPanel();
+  DextarPanel* panel = window.robotPanel<DextarPanel>();
   // The operator types η1 = −2, moves on (the field loses focus), types η2 = 2: the 50 Hz
   // status, still (0, 0), must not undo the first while the second is typed.
   panel->etaBox(0)->setValue(-2.0);
@@ -703,7 +704,7 @@ TEST_F(DextarWindow, EditedFieldsAreNotOverwrittenUntilApplied) {
 }
 
 TEST_F(DextarWindow, AnOutOfRangeEtaIsRefusedAndKeptAsTyped) {
-  DextarPanel* panel = window_->dextarPanel();
+  DextarPanel* panel = window_->robotPanel<DextarPanel>();
   panel->etaBox(0)->setValue(5.0);
   EXPECT_EQ(panel->etaBox(0)->value(), 5.0) << "not clamped to 4";
   panel->applyOverconstraint();
@@ -729,8 +730,8 @@ TEST_F(DextarWindow, CrossingFromTheConsoleFillsTheDextarPlots) {
   MainWindow& window = *window_;
   RtConnection& connection = *connection_;
   nacelle::testing::RtProcess& rt = *rt_;
-  ASSERT_NE(window.dextarPanel(), nullptr);
-  EXPECT_EQ(window.trajectoryPanel(), nullptr);
+  ASSERT_NE(window.robotPanel<DextarPanel>(), nullptr);
+  EXPECT_EQ(window.robotPanel<TrajectoryPanel>(), nullptr);
   // Jog: x, y and the two motors; no θ, no drives 3-4.
   EXPECT_EQ(window.jogPanel()->button(2, 1), nullptr);
   EXPECT_EQ(window.jogPanel()->button(5, 1), nullptr);
@@ -740,9 +741,9 @@ TEST_F(DextarWindow, CrossingFromTheConsoleFillsTheDextarPlots) {
       waitFor([&] { return connection.status().state == link::MachineState::kEnabled; }, 2s));
   const std::string csv = ::testing::TempDir() + rt.name() + "-dextar.csv";
   ASSERT_TRUE(window.startRecording(QString::fromStdString(csv)));
-  window.dextarPanel()->runCrossing();
+  window.robotPanel<DextarPanel>()->runCrossing();
   ASSERT_TRUE(replied(connection));
-  ASSERT_EQ(window.dextarPanel()->message(), "crossing: accepted");
+  ASSERT_EQ(window.robotPanel<DextarPanel>()->message(), "crossing: accepted");
   ASSERT_TRUE(
       waitFor([&] { return connection.status().state == link::MachineState::kMoving; }, 1s));
   // The view is seen in the other assembly mode, between the two crossings.
@@ -780,9 +781,9 @@ TEST_F(DextarWindow, CrossingFromTheConsoleFillsTheDextarPlots) {
   EXPECT_GT(window.singularityPlot()->sampleCount(1), 800u) << "σ over the whole crossing";
   EXPECT_GT(window.errorPlot()->sampleCount(0), 800u);
   EXPECT_EQ(window.samplesMissed(), 0u);
-  window.dextarPanel()->applyOverconstraint();  // η = 0 at rest: accepted
+  window.robotPanel<DextarPanel>()->applyOverconstraint();  // η = 0 at rest: accepted
   ASSERT_TRUE(replied(connection));
-  EXPECT_EQ(window.dextarPanel()->message(), "η: accepted");
+  EXPECT_EQ(window.robotPanel<DextarPanel>()->message(), "η: accepted");
   EXPECT_EQ(rt.stop(), 0) << rt.log();
 }
 

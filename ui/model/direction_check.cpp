@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "model/direction_check.hpp"
 
+#include <algorithm>
 #include <cmath>
-
-#include "units/angles.hpp"
 
 namespace nacelle::ui {
 
@@ -13,15 +12,18 @@ DirectionMark nextDirectionMark(DirectionMark previous, double change, double th
   return previous;
 }
 
-DirectionCheck::DirectionCheck(link::RobotKind robot) : robot_(robot) {}
+DirectionCheck::DirectionCheck(std::size_t drives, double scale, const char* unit, double threshold)
+    : drives_(std::min<std::size_t>(drives, 4)),
+      scale_(scale),
+      unit_(unit),
+      threshold_(threshold) {}
 
 void DirectionCheck::update(const std::array<double, 4>& sample) {
-  const bool dextar = robot_ == link::RobotKind::kDextar;
   for (std::size_t i = 0; i < drives(); ++i) {
-    // Telemetry carries metres (ARCHI's carriages) and radians (DexTAR's motors).
+    // Telemetry carries SI: metres (ARCHI's carriages), radians (DexTAR's motors).
     const double q = sample[i];
     if (!std::isfinite(q)) continue;  // a bad reading is the machine's fault to report
-    position_[i] = dextar ? units::degrees(q) : 1e3 * q;
+    position_[i] = scale_ * q;
   }
   if (!started_) {
     start_ = position_;

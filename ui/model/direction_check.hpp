@@ -9,8 +9,6 @@
 #include <array>
 #include <cstddef>
 
-#include "link/link_layout.hpp"
-
 namespace nacelle::ui {
 
 /// What a drive's change since the start says of its direction.
@@ -27,15 +25,15 @@ DirectionMark nextDirectionMark(DirectionMark previous, double change, double th
 
 class DirectionCheck {
  public:
-  /// ARCHI's four carriages (mm, 5 mm), DexTAR's two motors (deg, 3°).
-  explicit DirectionCheck(link::RobotKind robot);
+  /// `drives` actuators (at most 4), their telemetry positions times `scale` shown in `unit`
+  /// (ARCHI's carriages 1e3, "mm", marked past 5; DexTAR's motors 180/π, "deg", past 3).
+  DirectionCheck(std::size_t drives, double scale, const char* unit, double threshold);
 
-  link::RobotKind robot() const { return robot_; }
-  std::size_t drives() const { return robot_ == link::RobotKind::kDextar ? 2 : 4; }
+  std::size_t drives() const { return drives_; }
   /// "mm" or "deg": the unit of position(), change() and threshold().
-  const char* unit() const { return robot_ == link::RobotKind::kDextar ? "deg" : "mm"; }
+  const char* unit() const { return unit_; }
   /// How far a drive must move to be marked, in unit().
-  double threshold() const { return robot_ == link::RobotKind::kDextar ? 3.0 : 5.0; }
+  double threshold() const { return threshold_; }
 
   /// Starts again from the next sample: every change back to 0, every mark cleared.
   void restart() { started_ = false; }
@@ -50,7 +48,10 @@ class DirectionCheck {
   DirectionMark mark(std::size_t i) const { return marks_[i]; }
 
  private:
-  link::RobotKind robot_;
+  std::size_t drives_;
+  double scale_;
+  const char* unit_;
+  double threshold_;
   bool started_ = false;
   std::array<double, 4> start_{}, position_{};
   std::array<DirectionMark, 4> marks_{};

@@ -41,6 +41,13 @@ ArchiPreviewPane::ArchiPreviewPane(const archi::ArchiModel& model, QWidget* pare
   plot_->setToolTip("Predicted largest drive force of each strategy along the program");
 }
 
+ProgramTerms ArchiPreviewPane::terms() const {
+  ProgramTerms t;
+  t.robot = "archi";
+  t.command_channels = {"F1", "F2", "F3", "F4"};
+  return t;
+}
+
 QWidget* ArchiPreviewPane::widget() {
   return plot_;
 }

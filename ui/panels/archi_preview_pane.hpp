@@ -18,6 +18,7 @@ class ArchiPreviewPane final : public ProgramPreviewPane {
 
   ProgramCheck check(const program::Program& program, const link::Status& status) override;
   QWidget* widget() override;
+  ProgramTerms terms() const override;
 
  private:
   void plot(const program::ProgramPreview& preview);

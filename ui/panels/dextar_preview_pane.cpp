@@ -57,4 +57,18 @@ ProgramCheck DextarPreviewPane::check(const program::Program& program, const lin
   return c;
 }
 
+ProgramTerms DextarPreviewPane::terms() const {
+  ProgramTerms t;
+  t.robot = "dextar";
+  t.rotates = false;  // the platform is a point
+  t.strategies = false;
+  t.crossings = true;
+  t.peak_of = "motor torque";
+  t.peak_unit = "N·m";
+  t.peak_decimals = 2;
+  t.command_channels = {"torque1", "torque2"};
+  t.draws_path = false;
+  return t;
+}
+
 }  // namespace nacelle::ui

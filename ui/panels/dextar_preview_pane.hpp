@@ -15,6 +15,7 @@ class DextarPreviewPane final : public ProgramPreviewPane {
                     const control::FiveBarControlSettings& control);
 
   ProgramCheck check(const program::Program& program, const link::Status& status) override;
+  ProgramTerms terms() const override;
 
  private:
   control::FiveBarController five_bar_;

@@ -13,9 +13,8 @@
 
 namespace nacelle::ui {
 
-HomeDialog::HomeDialog(link::RobotKind robot, link::HomingMethod method, QWidget* parent)
+HomeDialog::HomeDialog(const RobotTerms& robot, link::HomingMethod method, QWidget* parent)
     : QDialog(parent), method_(method) {
-  const bool dextar = robot == link::RobotKind::kDextar;
   const bool switches = method == link::HomingMethod::kSwitches;
   setObjectName("homeDialog");
   setWindowTitle(switches ? "Home on the switches" : "Home by reference pose");
@@ -28,8 +27,8 @@ HomeDialog::HomeDialog(link::RobotKind robot, link::HomingMethod method, QWidget
             "fifth of its torque), backs off slowly until it releases (and on to its index "
             "pulse where the config says so); then the robot moves to its reference point. "
             "Abort or E-STOP stops it at any time."
-      : dextar ? "Put the robot at its fixture with the motors off, enter the fixture point, Home."
-               : "Put the robot at its fixture with the drives off, enter the fixture pose, Home.",
+          : QString("Put the robot at its fixture with the %1 off, enter the fixture %2, Home.")
+                .arg(robot.drives, robot.pose),
       this);
   how->setWordWrap(true);
   auto* form = new QFormLayout;
@@ -38,7 +37,7 @@ HomeDialog::HomeDialog(link::RobotKind robot, link::HomingMethod method, QWidget
     // The range is the config's; whether the fixture is reachable is nacelle-rt's to say.
     fields_[0] = new ValueField("x", "m", -10.0, 10.0, 4, this);
     fields_[1] = new ValueField("y", "m", -10.0, 10.0, 4, this);
-    if (!dextar)
+    if (robot.rotates)
       fields_[2] = new ValueField("θ", "rad", -2 * std::numbers::pi, 2 * std::numbers::pi, 4, this);
     const char* names[3] = {"fixture x", "fixture y", "fixture θ"};
     for (int i = 0; i < 3; ++i) {

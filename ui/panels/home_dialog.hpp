@@ -10,6 +10,7 @@
 #include <array>
 
 #include "link/link_layout.hpp"
+#include "panels/robot_terms.hpp"
 
 class QPushButton;
 
@@ -23,7 +24,7 @@ class HomeDialog : public QDialog {
 
  public:
   /// By reference pose ARCHI asks x, y, θ and DexTAR x, y; on switches it asks nothing.
-  HomeDialog(link::RobotKind robot, link::HomingMethod method, QWidget* parent = nullptr);
+  HomeDialog(const RobotTerms& robot, link::HomingMethod method, QWidget* parent = nullptr);
 
   link::HomingMethod method() const { return method_; }
 

@@ -29,13 +29,12 @@ QString number(double v) {
 
 }  // namespace
 
-IdentifyPanel::IdentifyPanel(RtConnection& rt, TelemetryModel& telemetry, link::RobotKind robot,
+IdentifyPanel::IdentifyPanel(RtConnection& rt, TelemetryModel& telemetry, const RobotTerms& robot,
                              QWidget* parent)
     : QWidget(parent),
       rt_(rt),
-      runner_(new IdentificationRunner(rt, telemetry, robot, this)),
+      runner_(new IdentificationRunner(rt, telemetry, robot.kind, this)),
       robot_(robot) {
-  const bool dextar = robot == link::RobotKind::kDextar;
   auto* layout = new QVBoxLayout(this);
   auto* intro = new QLabel(
       "Masses and friction from the robot's own motion, checked on a run the fit never sees. "
@@ -52,13 +51,13 @@ IdentifyPanel::IdentifyPanel(RtConnection& rt, TelemetryModel& telemetry, link::
   seed_->setToolTip("The same seed designs the same excitation");
   periods_ = new QSpinBox(this);
   periods_->setRange(1, 100);
-  periods_->setValue(dextar ? 10 : 4);
-  periods_->setSuffix(dextar ? " × 1 s" : " × 5 s");
+  periods_->setValue(robot.excitation_periods);
+  periods_->setSuffix(robot.excitation_period);
   periods_->setToolTip("Periods of the excitation: more average the noise");
   validation_periods_ = new QSpinBox(this);
   validation_periods_->setRange(1, 100);
-  validation_periods_->setValue(dextar ? 5 : 2);
-  validation_periods_->setSuffix(dextar ? " × 0.8 s" : " × 3.7 s");
+  validation_periods_->setValue(robot.validation_periods);
+  validation_periods_->setSuffix(robot.validation_period);
   validation_periods_->setToolTip("Periods of the validation run, which the fit never sees");
   settings->addWidget(new QLabel("Seed", this));
   settings->addWidget(seed_);
@@ -291,20 +290,18 @@ bool IdentifyPanel::saveTo(const QString& file) {
 }
 
 void IdentifyPanel::askSave() {
-  askSaveFile(
-      this, "Save the identified robot config",
-      robot_ == link::RobotKind::kDextar ? "dextar-identified.yaml" : "archi-identified.yaml",
-      "Robot config (*.yaml)", [this](const QString& file) {
-        if (!saveTo(file) || !rt_.startedRt()) return;
-        askQuestion(
-            this, "identify-restart", "Restart nacelle-rt",
-            "Restart nacelle-rt on " + file + "? The robot's drives go off while it restarts.",
-            [this, file](bool yes) {
-              if (!yes) return;
-              rt_.setConfig(file);
-              rt_.restart();
-            });
-      });
+  askSaveFile(this, "Save the identified robot config", robot_.identified_file,
+              "Robot config (*.yaml)", [this](const QString& file) {
+                if (!saveTo(file) || !rt_.startedRt()) return;
+                askQuestion(this, "identify-restart", "Restart nacelle-rt",
+                            "Restart nacelle-rt on " + file +
+                                "? The robot's drives go off while it restarts.",
+                            [this, file](bool yes) {
+                              if (!yes) return;
+                              rt_.setConfig(file);
+                              rt_.restart();
+                            });
+              });
 }
 
 }  // namespace nacelle::ui

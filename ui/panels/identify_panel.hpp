@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "link/link_layout.hpp"
+#include "panels/robot_terms.hpp"
 
 class QComboBox;
 class QCustomPlot;
@@ -30,7 +31,7 @@ class IdentifyPanel : public QWidget {
   Q_OBJECT
 
  public:
-  IdentifyPanel(RtConnection& rt, TelemetryModel& telemetry, link::RobotKind robot,
+  IdentifyPanel(RtConnection& rt, TelemetryModel& telemetry, const RobotTerms& robot,
                 QWidget* parent = nullptr);
 
   IdentificationRunner& runner() { return *runner_; }
@@ -54,7 +55,7 @@ class IdentifyPanel : public QWidget {
 
   RtConnection& rt_;
   IdentificationRunner* runner_;
-  link::RobotKind robot_;
+  RobotTerms robot_;
   QSpinBox *seed_, *periods_, *validation_periods_;
   QPushButton *design_, *run_, *abort_, *save_;
   MessageLine* message_;

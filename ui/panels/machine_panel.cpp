@@ -25,7 +25,7 @@ const QColor kHomedColour("#66bb6a");
 
 }  // namespace
 
-MachinePanel::MachinePanel(RtConnection& rt, link::RobotKind robot, QWidget* parent)
+MachinePanel::MachinePanel(RtConnection& rt, const RobotTerms& robot, QWidget* parent)
     : QWidget(parent), rt_(rt), robot_(robot) {
   state_ = new QLabel("no nacelle-rt", this);
   state_->setObjectName("machineState");

@@ -8,6 +8,7 @@
 #include <functional>
 
 #include "link/link_layout.hpp"
+#include "panels/robot_terms.hpp"
 
 class QAction;
 class QLabel;
@@ -23,8 +24,7 @@ class MachinePanel : public QWidget {
 
  public:
   /// `robot`: what the Home dialog asks for (ARCHI x, y, θ; DexTAR x, y).
-  explicit MachinePanel(RtConnection& rt, link::RobotKind robot = link::RobotKind::kArchi,
-                        QWidget* parent = nullptr);
+  explicit MachinePanel(RtConnection& rt, const RobotTerms& robot, QWidget* parent = nullptr);
 
   QPushButton* enableButton() const { return enable_; }
   QPushButton* disableButton() const { return disable_; }
@@ -78,7 +78,7 @@ class MachinePanel : public QWidget {
   QPushButton* recovery_;  ///< shown once an enable is refused beyond a soft limit
   QPushButton* home_;      ///< shown while not homed
   QAction* commissioning_;
-  link::RobotKind robot_;
+  RobotTerms robot_;
   HomeDialog* home_dialog_ = nullptr;
   bool switch_homing_ = false;  ///< a switch homing this panel started has not ended
 };

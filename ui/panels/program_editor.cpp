@@ -15,9 +15,9 @@ namespace nacelle::ui {
 using program::Step;
 using program::StepKind;
 
-ProgramEditor::ProgramEditor(bool dextar, const std::string& robot, QWidget* panel)
-    : QObject(panel), dextar_(dextar) {
-  program_.robot = robot;
+ProgramEditor::ProgramEditor(const ProgramTerms& terms, QWidget* panel)
+    : QObject(panel), terms_(terms) {
+  program_.robot = terms.robot;
   open_ = new QPushButton("Open…", panel);
   save_ = new QPushButton("Save…", panel);
   teach_ = new QPushButton("Teach move", panel);
@@ -31,8 +31,9 @@ ProgramEditor::ProgramEditor(bool dextar, const std::string& robot, QWidget* pan
   down_ = new QPushButton("↓", panel);
   up_->setToolTip("Move the selected step up");
   down_->setToolTip("Move the selected step down");
-  (dextar ? strategy_ : crossing_)->hide();
-  table_ = new ProgramStepTable(dextar, panel);
+  strategy_->setVisible(terms.strategies);
+  crossing_->setVisible(terms.crossings);
+  table_ = new ProgramStepTable(terms, panel);
   repeat_label_ = new QLabel("repeat", panel);
   repeat_ = new QSpinBox(panel);
   repeat_->setRange(1, config::kMaxProgramRepeat);
@@ -81,8 +82,9 @@ ProgramEditor::ProgramEditor(bool dextar, const std::string& robot, QWidget* pan
 void ProgramEditor::layOut(QVBoxLayout* column, int table_stretch) {
   // Two short rows: the panel shares a 560-pixel column on a 1366-pixel screen.
   auto* file_row = new QHBoxLayout;
-  for (QPushButton* b : {open_, save_, teach_, dwell_, dextar_ ? crossing_ : strategy_})
-    file_row->addWidget(b);
+  for (QPushButton* b : {open_, save_, teach_, dwell_}) file_row->addWidget(b);
+  if (terms_.strategies) file_row->addWidget(strategy_);
+  if (terms_.crossings) file_row->addWidget(crossing_);
   file_row->addStretch(1);
   column->addLayout(file_row);
   column->addWidget(table_, table_stretch);

@@ -9,6 +9,7 @@
 
 #include <QObject>
 
+#include "panels/program_terms.hpp"
 #include "program/program.hpp"
 
 class QLabel;
@@ -26,7 +27,7 @@ class ProgramEditor : public QObject {
 
  public:
   /// Its widgets are children of `panel`.
-  ProgramEditor(bool dextar, const std::string& robot, QWidget* panel);
+  ProgramEditor(const ProgramTerms& terms, QWidget* panel);
 
   /// Adds the buttons' row, the table (with `table_stretch`) and the row below it to `column`.
   void layOut(QVBoxLayout* column, int table_stretch);
@@ -55,7 +56,7 @@ class ProgramEditor : public QObject {
   void onStepEdited(int row, int column);
   void moveSelected(int by);
 
-  bool dextar_;
+  ProgramTerms terms_;
   program::Program program_;
   ProgramStepTable* table_;
   QSpinBox* repeat_;

@@ -25,7 +25,7 @@ void askOpenProgram(QWidget* parent, std::function<void(const QString&)> chosen)
 /// to replace if it exists).
 void askSaveProgram(QWidget* parent, std::function<void(const QString&)> chosen);
 
-/// Reads `file` into `program`, a program for `robot` ("archi", "dextar"); `program` is left
+/// Reads `file` into `program`, a program for `robot` (as --robot names it); `program` is left
 /// as it was if the file cannot be used.
 ProgramFileOutcome readProgramFile(const QString& file, const std::string& robot,
                                    program::Program& program);

@@ -8,10 +8,9 @@
 #include "connection/rt_connection.hpp"
 #include "model/program_runner.hpp"
 #include "model/telemetry_model.hpp"
-#include "panels/archi_preview_pane.hpp"
-#include "panels/dextar_preview_pane.hpp"
 #include "panels/program_editor.hpp"
 #include "panels/program_file_io.hpp"
+#include "panels/program_preview_pane.hpp"
 #include "panels/program_run_controls.hpp"
 #include "panels/program_step_table.hpp"
 #include "widgets/message_line.hpp"
@@ -21,26 +20,15 @@ namespace nacelle::ui {
 using program::Step;
 using program::StepKind;
 
-ProgramPanel::ProgramPanel(RtConnection& rt, bool dextar, QWidget* parent)
-    : QWidget(parent), rt_(rt), dextar_(dextar), runner_(new ProgramRunner(rt, this)) {}
-
-ProgramPanel::ProgramPanel(RtConnection& rt, const archi::ArchiModel& model, QWidget* parent)
-    : ProgramPanel(rt, false, parent) {
-  build(std::make_unique<ArchiPreviewPane>(model, this), "archi");
-}
-
-ProgramPanel::ProgramPanel(RtConnection& rt, const five_bar::FiveBarModel& model,
-                           const control::FiveBarControlSettings& control, QWidget* parent)
-    : ProgramPanel(rt, true, parent) {
-  build(std::make_unique<DextarPreviewPane>(model, control), "dextar");
-}
-
-ProgramPanel::~ProgramPanel() = default;
-
-void ProgramPanel::build(std::unique_ptr<ProgramPreviewPane> pane, const std::string& robot) {
-  pane_ = std::move(pane);
+ProgramPanel::ProgramPanel(RtConnection& rt, std::unique_ptr<ProgramPreviewPane> pane,
+                           QWidget* parent)
+    : QWidget(parent),
+      rt_(rt),
+      terms_(pane->terms()),
+      pane_(std::move(pane)),
+      runner_(new ProgramRunner(rt, this)) {
   auto* layout = new QVBoxLayout(this);
-  editor_ = new ProgramEditor(dextar_, robot, this);
+  editor_ = new ProgramEditor(terms_, this);
   table_ = editor_->table();
   editor_->layOut(layout, 3);
   verdict_ = new MessageLine(2, this);
@@ -88,6 +76,8 @@ void ProgramPanel::build(std::unique_ptr<ProgramPreviewPane> pane, const std::st
   stepsChanged();
 }
 
+ProgramPanel::~ProgramPanel() = default;
+
 const program::Program& ProgramPanel::program() const {
   return editor_->program();
 }
@@ -131,7 +121,7 @@ void ProgramPanel::teach() {
   const link::Status& s = rt_.status();
   Step step;
   step.kind = StepKind::kMove;
-  step.pose = archi::Pose(s.pose[0], s.pose[1], dextar_ ? 0.0 : s.pose[2]);
+  step.pose = archi::Pose(s.pose[0], s.pose[1], terms_.rotates ? s.pose[2] : 0.0);
   step.duration = 1.0;
   editor_->append(step);
   showMessage(QString("taught (%1, %2, %3)")
@@ -152,13 +142,10 @@ double ProgramPanel::measuredPeak(int row) const {
 
 void ProgramPanel::addFrame(const TelemetryModel& telemetry) {
   if (command_channels_generation_ != telemetry.channelsGeneration()) {
-    // The applied commands: ARCHI's four drive forces, DexTAR's two motor torques.
     command_channels_generation_ = telemetry.channelsGeneration();
     command_channels_.clear();
-    for (int i = 1; i <= (dextar_ ? 2 : 4); ++i)
-      if (const int k = telemetry.channelIndex((dextar_ ? "torque" : "F") + std::to_string(i));
-          k >= 0)
-        command_channels_.push_back(k);
+    for (const std::string& name : terms_.command_channels)
+      if (const int k = telemetry.channelIndex(name); k >= 0) command_channels_.push_back(k);
   }
   for (const link::TelemetrySample& s : telemetry.batch()) {
     const ProgramRunner::State st = runner_->state();
@@ -182,7 +169,7 @@ void ProgramPanel::recheck() {
   verdict_->setText(check.verdict);
   if (check.tone) verdict_->setTone(*check.tone);
   // The path for the mechanism view (ARCHI's): start, then every move's goal.
-  if (!dextar_) emit pathChanged(goalPath(QPointF(check.from.x(), check.from.y())), -1);
+  if (terms_.draws_path) emit pathChanged(goalPath(QPointF(check.from.x(), check.from.y())), -1);
   updateButtons();
 }
 

@@ -10,7 +10,7 @@
 //
 // The panel composes them: the editor (panels/program_editor, its table
 // panels/program_step_table), the file (panels/program_file_io), the robot's preview
-// (panels/archi_preview_pane, dextar_preview_pane) and the run controls
+// (each robot's panels/*_preview_pane) and the run controls
 // (panels/program_run_controls); it keeps what joins them: the preview against the robot's
 // pose, the run's measurements, the path for the mechanism view.
 
@@ -23,6 +23,7 @@
 #include "control/five_bar_controller.hpp"
 #include "link/link_layout.hpp"
 
+#include "panels/program_terms.hpp"
 #include "program/program.hpp"
 #include "program/program_preview.hpp"
 #include "robots/archi/archi_dynamics.hpp"
@@ -44,11 +45,10 @@ class ProgramPanel : public QWidget {
   Q_OBJECT
 
  public:
-  ProgramPanel(RtConnection& rt, const archi::ArchiModel& model, QWidget* parent = nullptr);
-  /// DexTAR's: poses [x, y], crossing steps, each move's predicted motor torque (no force
-  /// distribution, no plot).
-  ProgramPanel(RtConnection& rt, const five_bar::FiveBarModel& model,
-               const control::FiveBarControlSettings& control, QWidget* parent = nullptr);
+  /// The panel around a robot's preview `pane` (its panels/*_preview_pane), which also says
+  /// what its programs are (ProgramTerms).
+  ProgramPanel(RtConnection& rt, std::unique_ptr<ProgramPreviewPane> pane,
+               QWidget* parent = nullptr);
   ~ProgramPanel() override;
 
   /// Loads a program file; false and the reason shown if it cannot be used.
@@ -83,9 +83,6 @@ class ProgramPanel : public QWidget {
   void pathChanged(const std::vector<QPointF>& points, int current);
 
  private:
-  ProgramPanel(RtConnection& rt, bool dextar, QWidget* parent);
-  /// The panel around the robot's preview `pane`, for `robot`'s programs.
-  void build(std::unique_ptr<ProgramPreviewPane> pane, const std::string& robot);
   void askSave();
   /// The steps changed: the last run's figures no longer apply; preview again.
   void stepsChanged();
@@ -97,7 +94,7 @@ class ProgramPanel : public QWidget {
   std::vector<QPointF> goalPath(const QPointF& start) const;
 
   RtConnection& rt_;
-  bool dextar_;
+  ProgramTerms terms_;
   std::vector<int> command_channels_;  ///< the drives' commands in the sample (addFrame)
   std::uint64_t command_channels_generation_ = ~std::uint64_t{0};
   std::unique_ptr<ProgramPreviewPane> pane_;

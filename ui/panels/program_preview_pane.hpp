@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "link/link_layout.hpp"
+#include "panels/program_terms.hpp"
 #include "program/program.hpp"
 #include "program/program_preview.hpp"
 #include "widgets/message_line.hpp"
@@ -34,6 +35,8 @@ class ProgramPreviewPane {
   virtual ProgramCheck check(const program::Program& program, const link::Status& status) = 0;
   /// The preview's widget for the panel to lay out (ARCHI's plot), null if none.
   virtual QWidget* widget() { return nullptr; }
+  /// What the panel, its editor and its table say of this robot's programs.
+  virtual ProgramTerms terms() const = 0;
 };
 
 }  // namespace nacelle::ui

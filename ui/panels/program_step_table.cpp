@@ -16,8 +16,8 @@ QString stepNumber(double v, int decimals) {
 using program::Step;
 using program::StepKind;
 
-ProgramStepTable::ProgramStepTable(bool dextar, QWidget* parent)
-    : QTableWidget(0, kColumns, parent), dextar_(dextar) {
+ProgramStepTable::ProgramStepTable(const ProgramTerms& terms, QWidget* parent)
+    : QTableWidget(0, kColumns, parent), terms_(terms) {
   setObjectName("programTable");
   setHorizontalHeaderLabels({"step", "x (m)", "y (m)", "θ (rad)", "time (s)", "profile / strategy",
                              "predicted peak (N)", "measured"});
@@ -35,10 +35,13 @@ ProgramStepTable::ProgramStepTable(bool dextar, QWidget* parent)
   setToolTip(
       "Double-click a cell to edit it: poses in m and rad, times in s, a profile (sine-ramp, "
       "cycloidal, quintic) or a strategy (two-arm, min-2, min-inf)");
-  if (dextar_) {
-    setColumnHidden(kTheta, true);
-    setHorizontalHeaderItem(kPeaks, new QTableWidgetItem("predicted peak torque (N·m)"));
-    horizontalHeaderItem(kMeasured)->setToolTip("Peak motor torque measured in the last run");
+  setColumnHidden(kTheta, !terms_.rotates);
+  if (!terms_.strategies) {  // one prediction per step, and a profile alone
+    setHorizontalHeaderItem(
+        kPeaks, new QTableWidgetItem(
+                    QString("predicted peak %1 (%2)").arg(terms_.peak_of).arg(terms_.peak_unit)));
+    horizontalHeaderItem(kMeasured)->setToolTip(
+        QString("Peak %1 measured in the last run").arg(terms_.peak_of));
     setHorizontalHeaderItem(kDetail, new QTableWidgetItem("profile"));
   }
   connect(this, &QTableWidget::cellChanged, this, [this](int row, int column) {
@@ -149,7 +152,7 @@ void ProgramStepTable::showPeaks(int row) {
   const QString p = k < predicted_text_.size() ? predicted_text_[k] : QString();
   const bool paused = k < measured_paused_.size() && measured_paused_[k];
   QString m = k < measured_peak_.size() && measured_peak_[k] > 0.0
-                  ? QString::number(measured_peak_[k], 'f', dextar_ ? 2 : 0)
+                  ? QString::number(measured_peak_[k], 'f', terms_.peak_decimals)
                   : QString();
   if (!m.isEmpty() && paused) m += " (paused)";
   const QString tip =

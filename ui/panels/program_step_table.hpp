@@ -8,6 +8,7 @@
 #include <QTableWidget>
 #include <vector>
 
+#include "panels/program_terms.hpp"
 #include "program/program.hpp"
 
 namespace nacelle::ui {
@@ -18,8 +19,9 @@ class ProgramStepTable : public QTableWidget {
  public:
   enum Column { kKind, kX, kY, kTheta, kTime, kDetail, kPeaks, kMeasured, kColumns };
 
-  /// DexTAR's (`dextar`): no θ, no strategies, the peaks in motor torque (N·m).
-  explicit ProgramStepTable(bool dextar, QWidget* parent = nullptr);
+  /// The columns of `terms`' robot: θ only where the pose has one, strategies only where a
+  /// step may choose one, the peaks in its commands' unit.
+  explicit ProgramStepTable(const ProgramTerms& terms, QWidget* parent = nullptr);
 
   /// One row a step of `program`, nothing predicted or measured yet.
   void fill(const program::Program& program);
@@ -50,7 +52,7 @@ class ProgramStepTable : public QTableWidget {
   /// The peaks cells of `row`: the prediction, and what was measured when a run has been.
   void showPeaks(int row);
 
-  bool dextar_;
+  ProgramTerms terms_;
   bool filling_ = false;
   std::vector<QString> predicted_text_;  ///< by row: the prediction's text
   std::vector<double> measured_peak_;    ///< by row: of the last run (N or N·m), 0 none

@@ -8,6 +8,7 @@
 #include "connection/rt_connection.hpp"
 #include "model/record_binding.hpp"
 #include "model/telemetry_model.hpp"
+#include "panels/archi_preview_pane.hpp"
 #include "panels/comparison_panel.hpp"
 #include "panels/identify_panel.hpp"
 #include "panels/jog_panel.hpp"
@@ -38,6 +39,15 @@ const JogAxes kArchiJogAxes{
     .step_unit = "m / rad",
     .drives_note = "drive jogs: the nacelle moves, the other drives follow",
 };
+
+RobotTerms archiTerms() {
+  RobotTerms t;
+  t.kind = link::RobotKind::kArchi;
+  t.robot = "archi";
+  t.end = "nacelle";
+  t.identified_file = "archi-identified.yaml";
+  return t;  // the rest is the default: four drives, carriages pushed along +x in mm
+}
 
 QString archiNullNote(const TelemetryModel& model, const link::TelemetrySample& s) {
   const int strategy = model.channelIndex("strategy");
@@ -86,9 +96,10 @@ ConsoleParts layOutArchiConsole(QMainWindow& window, RtConnection& rt, Telemetry
   p.robot = "archi";
   p.title = "ARCHI";
   p.kind = link::RobotKind::kArchi;
-  p.archi_view = new ArchiView(model, &window);
-  window.setCentralWidget(p.archi_view);
-  ArchiView* view = p.archi_view;
+  auto* view = new ArchiView(model, &window);
+  window.setCentralWidget(view);
+  p.view = view;
+  p.view_connected = [view](bool connected) { view->setConnected(connected); };
   auto record = std::make_shared<RecordBinding<telemetry::ArchiRecord>>(telemetry);
   QObject::connect(&telemetry, &TelemetryModel::frameReady, view, [view, &rt, &telemetry, record] {
     view->setFault(rt.status().fault_drives, QString::fromUtf8(rt.status().fault));
@@ -96,23 +107,24 @@ ConsoleParts layOutArchiConsole(QMainWindow& window, RtConnection& rt, Telemetry
   });
   QObject::connect(&telemetry, &TelemetryModel::cleared, view, &ArchiView::clearTrace);
 
-  p.machine = new MachinePanel(rt, link::RobotKind::kArchi, &window);
+  p.terms = archiTerms();
+  p.machine = new MachinePanel(rt, p.terms, &window);
   p.jog = new JogPanel(rt, kArchiJogAxes, &window);
-  p.trajectory = new TrajectoryPanel(rt, model, &window);
-  p.strategy = new StrategyPanel(rt, &window);
+  auto* trajectory = new TrajectoryPanel(rt, model, &window);
+  auto* strategy = new StrategyPanel(rt, &window);
   // Where the goal typed in the trajectory panel would put the nacelle, before Run.
-  QObject::connect(p.trajectory, &TrajectoryPanel::goalChanged, view, &ArchiView::setGoalPreview);
-  const archi::Pose goal = p.trajectory->goal();
+  QObject::connect(trajectory, &TrajectoryPanel::goalChanged, view, &ArchiView::setGoalPreview);
+  const archi::Pose goal = trajectory->goal();
   view->setGoalPreview(goal.x(), goal.y(), goal.z());
   // Left column, top to bottom: which RT, the machine, then the motion panels as tabs.
   p.connection_box = new QWidget(&window);
   addDock(&window, "Connection", p.connection_box, Qt::LeftDockWidgetArea);
   addDock(&window, "Machine", p.machine, Qt::LeftDockWidgetArea);
   QDockWidget* trajectory_dock =
-      addDock(&window, "Trajectory", p.trajectory, Qt::LeftDockWidgetArea, Scroll::kVertical);
+      addDock(&window, "Trajectory", trajectory, Qt::LeftDockWidgetArea, Scroll::kVertical);
   p.jog_dock = addDock(&window, "Jog", p.jog, Qt::LeftDockWidgetArea, Scroll::kBoth,
                        p.jog->takeReasonLine());
-  QDockWidget* strategy_dock = addDock(&window, "Strategy", p.strategy, Qt::LeftDockWidgetArea);
+  QDockWidget* strategy_dock = addDock(&window, "Strategy", strategy, Qt::LeftDockWidgetArea);
   window.tabifyDockWidget(trajectory_dock, p.jog_dock);
   window.tabifyDockWidget(p.jog_dock, strategy_dock);
   trajectory_dock->raise();
@@ -120,16 +132,17 @@ ConsoleParts layOutArchiConsole(QMainWindow& window, RtConnection& rt, Telemetry
   // Right: the plots, the comparison and the program as tabs.
   addArchiPlots(window, p, telemetry);
   p.plots_dock = addPlotsDock(window, *p.plots);
-  p.comparison = new ComparisonPanel(rt, telemetry, model, &window);
+  auto* comparison = new ComparisonPanel(rt, telemetry, model, &window);
+  p.robot_panels = {trajectory, strategy, comparison};
   QDockWidget* comparison_dock =
-      addDock(&window, "Comparison", p.comparison, Qt::RightDockWidgetArea);
+      addDock(&window, "Comparison", comparison, Qt::RightDockWidgetArea);
   window.tabifyDockWidget(p.plots_dock, comparison_dock);
-  p.program = new ProgramPanel(rt, model, &window);
+  p.program = new ProgramPanel(rt, std::make_unique<ArchiPreviewPane>(model, &window), &window);
   feedProgramPanel(p.program, telemetry);
   QDockWidget* program_dock = addDock(&window, "Program", p.program, Qt::RightDockWidgetArea);
   window.tabifyDockWidget(comparison_dock, program_dock);
   QObject::connect(p.program, &ProgramPanel::pathChanged, view, &ArchiView::setProgramPath);
-  p.identify = new IdentifyPanel(rt, telemetry, link::RobotKind::kArchi, &window);
+  p.identify = new IdentifyPanel(rt, telemetry, p.terms, &window);
   QObject::connect(p.identify, &IdentifyPanel::pathChanged, view, &ArchiView::setProgramPath);
   window.tabifyDockWidget(program_dock, addDock(&window, "Identify", p.identify,
                                                 Qt::RightDockWidgetArea, Scroll::kVertical));

@@ -6,9 +6,12 @@
 
 #include <QColor>
 #include <QString>
+#include <functional>
+#include <vector>
 
 #include "control/five_bar_controller.hpp"
 #include "link/link_layout.hpp"
+#include "panels/robot_terms.hpp"
 #include "robots/archi/archi_model.hpp"
 #include "robots/five_bar/five_bar_model.hpp"
 
@@ -18,37 +21,32 @@ class QWidget;
 
 namespace nacelle::ui {
 
-class ComparisonPanel;
-class DextarPanel;
-class FiveBarView;
 class IdentifyPanel;
 class JogPanel;
 class LivePlot;
 class MachinePanel;
-class ArchiView;
 class ProgramPanel;
 class RtConnection;
-class StrategyPanel;
 class TelemetryModel;
 class TelemetryPlots;
-class TrajectoryPanel;
 
 /// What a layout built. Null where the robot has no such part.
 struct ConsoleParts {
   QString robot;  ///< as --robot takes it ("archi")
   QString title;  ///< as people write it ("ARCHI")
   link::RobotKind kind = link::RobotKind::kOther;
-  ArchiView* archi_view = nullptr;    ///< ARCHI
-  FiveBarView* five_bar = nullptr;    ///< DexTAR
+  RobotTerms terms;  ///< how the shared panels speak of it
+  /// The robot's drawing (the central widget), told whether nacelle-rt is connected.
+  QWidget* view = nullptr;
+  std::function<void(bool connected)> view_connected;
   QWidget* connection_box = nullptr;  ///< filled by the window
   MachinePanel* machine = nullptr;
   JogPanel* jog = nullptr;
   QDockWidget* jog_dock = nullptr;
-  TrajectoryPanel* trajectory = nullptr;  ///< ARCHI
-  StrategyPanel* strategy = nullptr;      ///< ARCHI
-  ComparisonPanel* comparison = nullptr;  ///< ARCHI
-  DextarPanel* dextar = nullptr;          ///< DexTAR
-  ProgramPanel* program = nullptr;        ///< DexTAR only with its identified model
+  /// The robot's own panels (ARCHI's trajectory, strategy and comparison; DexTAR's crossing),
+  /// usable only while nacelle-rt is connected.
+  std::vector<QWidget*> robot_panels;
+  ProgramPanel* program = nullptr;  ///< DexTAR only with its identified model
   IdentifyPanel* identify = nullptr;
   QDockWidget* plots_dock = nullptr;
   TelemetryPlots* plots = nullptr;

@@ -4,11 +4,13 @@
 // velocity) and, with the identified model, the program editor.
 #include <QDockWidget>
 #include <QMainWindow>
+#include <numbers>
 
 #include "connection/rt_connection.hpp"
 #include "model/record_binding.hpp"
 #include "model/telemetry_model.hpp"
 #include "panels/dextar_panel.hpp"
+#include "panels/dextar_preview_pane.hpp"
 #include "panels/identify_panel.hpp"
 #include "panels/jog_panel.hpp"
 #include "panels/machine_panel.hpp"
@@ -22,6 +24,29 @@
 
 namespace nacelle::ui {
 namespace {
+
+RobotTerms dextarTerms() {
+  RobotTerms t;
+  t.kind = link::RobotKind::kDextar;
+  t.robot = "dextar";
+  t.drives = "motors";
+  t.pose = "point";
+  t.rotates = false;
+  t.actuators = 2;
+  t.hand_verb = "turn";
+  t.hand_part = "motor";
+  t.hand_way = "counter-clockwise";
+  t.hand_measure = "angle";
+  t.hand_unit = "deg";
+  t.hand_scale = 180.0 / std::numbers::pi;
+  t.hand_threshold = 3.0;
+  t.excitation_periods = 10;
+  t.validation_periods = 5;
+  t.excitation_period = " × 1 s";
+  t.validation_period = " × 0.8 s";
+  t.identified_file = "dextar-identified.yaml";
+  return t;
+}
 
 const JogAxes kDextarJogAxes{
     .names = {"x", "y", "", "motor 1", "motor 2", "", ""},
@@ -70,9 +95,10 @@ ConsoleParts layOutDextarConsole(QMainWindow& window, RtConnection& rt, Telemetr
   p.robot = "dextar";
   p.title = "DexTAR";
   p.kind = link::RobotKind::kDextar;
-  p.five_bar = new FiveBarView(model, torque_limit, &window);
-  window.setCentralWidget(p.five_bar);
-  FiveBarView* view = p.five_bar;
+  auto* view = new FiveBarView(model, torque_limit, &window);
+  window.setCentralWidget(view);
+  p.view = view;
+  p.view_connected = [view](bool connected) { view->setConnected(connected); };
   auto record = std::make_shared<RecordBinding<telemetry::DextarRecord>>(telemetry);
   QObject::connect(&telemetry, &TelemetryModel::frameReady, view, [view, &rt, &telemetry, record] {
     view->setZone(rt.status().alpha * rt.status().epsilon);
@@ -80,13 +106,15 @@ ConsoleParts layOutDextarConsole(QMainWindow& window, RtConnection& rt, Telemetr
   });
   QObject::connect(&telemetry, &TelemetryModel::cleared, view, &FiveBarView::clearTrace);
 
-  p.machine = new MachinePanel(rt, link::RobotKind::kDextar, &window);
+  p.terms = dextarTerms();
+  p.machine = new MachinePanel(rt, p.terms, &window);
   p.jog = new JogPanel(rt, kDextarJogAxes, &window);
-  p.dextar = new DextarPanel(rt, &window);
+  auto* crossing = new DextarPanel(rt, &window);
+  p.robot_panels = {crossing};
   p.connection_box = new QWidget(&window);
   addDock(&window, "Connection", p.connection_box, Qt::LeftDockWidgetArea);
   addDock(&window, "Machine", p.machine, Qt::LeftDockWidgetArea);
-  QDockWidget* crossing_dock = addDock(&window, "Crossing", p.dextar, Qt::LeftDockWidgetArea);
+  QDockWidget* crossing_dock = addDock(&window, "Crossing", crossing, Qt::LeftDockWidgetArea);
   p.jog_dock = addDock(&window, "Jog", p.jog, Qt::LeftDockWidgetArea, Scroll::kBoth,
                        p.jog->takeReasonLine());
   window.tabifyDockWidget(crossing_dock, p.jog_dock);
@@ -95,12 +123,12 @@ ConsoleParts layOutDextarConsole(QMainWindow& window, RtConnection& rt, Telemetr
   addDextarPlots(window, p, telemetry);
   p.plots_dock = addPlotsDock(window, *p.plots);
   if (control != nullptr) {
-    p.program = new ProgramPanel(rt, model, *control, &window);
+    p.program = new ProgramPanel(rt, std::make_unique<DextarPreviewPane>(model, *control), &window);
     feedProgramPanel(p.program, telemetry);
     window.tabifyDockWidget(p.plots_dock,
                             addDock(&window, "Program", p.program, Qt::RightDockWidgetArea));
   }
-  p.identify = new IdentifyPanel(rt, telemetry, link::RobotKind::kDextar, &window);
+  p.identify = new IdentifyPanel(rt, telemetry, p.terms, &window);
   window.tabifyDockWidget(p.plots_dock, addDock(&window, "Identify", p.identify,
                                                 Qt::RightDockWidgetArea, Scroll::kVertical));
   p.plots_dock->raise();

@@ -36,27 +36,29 @@ QString DirectionCheckWindow::markText(DirectionMark mark) {
 }
 
 DirectionCheckWindow::DirectionCheckWindow(const RtConnection& rt, const TelemetryModel& telemetry,
-                                           link::RobotKind robot, QWidget* parent)
-    : QDialog(parent), rt_(rt), telemetry_(telemetry), check_(robot) {
-  const bool dextar = robot == link::RobotKind::kDextar;
+                                           const RobotTerms& robot, QWidget* parent)
+    : QDialog(parent),
+      rt_(rt),
+      telemetry_(telemetry),
+      robot_(robot),
+      check_(robot.actuators, robot.hand_scale, robot.hand_unit == "deg" ? "deg" : "mm",
+             robot.hand_threshold) {
   setObjectName("directionCheck");
   setWindowTitle("Direction check");
   setWindowModality(Qt::NonModal);
   setModal(false);
-  auto* how = new QLabel(
-      QString(dextar ? "With the motors off, turn each motor by hand counter-clockwise by more "
-                       "than %1°: its angle must grow."
-                     : "With the drives off, push each carriage by hand towards +x by more than "
-                       "%1 mm: its position must grow.")
-          .arg(check_.threshold()),
-      this);
+  auto* how = new QLabel(QString("With the %1 off, %2 each %3 by hand %4 by more than %5: its %6 "
+                                 "must grow.")
+                             .arg(robot.drives, robot.hand_verb, robot.hand_part, robot.hand_way,
+                                  robot.handThresholdText(), robot.hand_measure),
+                         this);
   how->setWordWrap(true);
   state_ = new QLabel(this);
   state_->setObjectName("directionCheckState");
   state_->setWordWrap(true);
   table_ = new QTableWidget(static_cast<int>(check_.drives()), kColumns, this);
   table_->setObjectName("directionCheckTable");
-  table_->setHorizontalHeaderLabels({dextar ? "motor" : "drive", "what to do",
+  table_->setHorizontalHeaderLabels({robot.drives.chopped(1), "what to do",
                                      QString("position (%1)").arg(check_.unit()),
                                      QString("change (%1)").arg(check_.unit()), "direction"});
   table_->verticalHeader()->hide();
@@ -65,10 +67,11 @@ DirectionCheckWindow::DirectionCheckWindow(const RtConnection& rt, const Telemet
   table_->setFocusPolicy(Qt::NoFocus);
   for (int row = 0; row < table_->rowCount(); ++row) {
     const int n = row + 1;
-    const QString drive = QString(dextar ? "motor %1" : "carriage %1").arg(n);
-    const QString instruction =
-        dextar ? QString("turn motor %1 counter-clockwise: it must grow").arg(n)
-               : QString("push carriage %1 towards +x: it must grow").arg(n);
+    const QString drive = QString("%1 %2").arg(robot.hand_part).arg(n);
+    const QString instruction = QString("%1 %2 %3 %4: it must grow")
+                                    .arg(robot.hand_verb, robot.hand_part)
+                                    .arg(n)
+                                    .arg(robot.hand_way);
     const QString texts[kColumns] = {drive, instruction, "—", "—", markText({})};
     for (int column = 0; column < kColumns; ++column) {
       auto* item = new QTableWidgetItem(texts[column]);
@@ -147,7 +150,6 @@ void DirectionCheckWindow::startAgain(std::uint64_t after_cycle) {
 }
 
 void DirectionCheckWindow::pull() {
-  const bool dextar = check_.robot() == link::RobotKind::kDextar;
   const link::Status& s = rt_.status();
   const link::MachineState state = s.state;
   const bool up = rt_.connected();
@@ -156,14 +158,12 @@ void DirectionCheckWindow::pull() {
                           state == link::MachineState::kEstop;
   state_->setText(!up ? QString("no nacelle-rt: no positions to show")
                   : drives_off
-                      ? QString(dextar ? "motors off (%1): turn them by hand"
-                                       : "drives off (%1): push the carriages by hand")
-                            .arg(link::stateName(state).data())
-                      : QString(dextar ? "motors ON (%1): switch them off (Disable) before you "
-                                         "turn the robot by hand"
-                                       : "drives ON (%1): switch them off (Disable) before you "
-                                         "push the robot by hand")
-                            .arg(link::stateName(state).data()));
+                      ? QString("%1 off (%2): %3 %4 by hand")
+                            .arg(robot_.drives, link::stateName(state).data(), robot_.hand_verb,
+                                 robot_.actuators > 1 ? "them" : "it")
+                      : QString("%1 ON (%2): switch them off (Disable) before you %3 the robot "
+                                "by hand")
+                            .arg(robot_.drives, link::stateName(state).data(), robot_.hand_verb));
   restyle(state_, up && !drives_off ? "color: #ffa726; font-weight: bold;" : "");
   if (!up || telemetry_.shown() == 0) return;
   // A homing moves every offset at once: a jump no hand made. The status that says so may come
@@ -198,19 +198,16 @@ void DirectionCheckWindow::pull() {
   // The pose the controller makes of these positions, which the mechanism view draws: the
   // robot the operator sees must be there.
   const QString assumed =
-      s.homed == 0 ? QString(" (not homed: from the reference %1)").arg(dextar ? "point" : "pose")
-                   : QString();
-  pose_->setText(
-      dextar ? QString("estimated point: x %1 m, y %2 m%3 — must be where you see the robot")
-                   .arg(telemetry_.value(sample, "pose_x"), 0, 'f', 4)
-                   .arg(telemetry_.value(sample, "pose_y"), 0, 'f', 4)
-                   .arg(assumed)
-             : QString("estimated pose: x %1 m, y %2 m, θ %3°%4 — must be where you see the "
-                       "nacelle")
-                   .arg(telemetry_.value(sample, "pose_x"), 0, 'f', 4)
-                   .arg(telemetry_.value(sample, "pose_y"), 0, 'f', 4)
-                   .arg(units::degrees(telemetry_.value(sample, "pose_theta")), 0, 'f', 1)
-                   .arg(assumed));
+      s.homed == 0 ? QString(" (not homed: from the reference %1)").arg(robot_.pose) : QString();
+  const QString theta = robot_.rotates
+                            ? QString(", θ %1°").arg(
+                                  units::degrees(telemetry_.value(sample, "pose_theta")), 0, 'f', 1)
+                            : QString();
+  pose_->setText(QString("estimated %1: x %2 m, y %3 m%4%5 — must be where you see the %6")
+                     .arg(robot_.pose)
+                     .arg(telemetry_.value(sample, "pose_x"), 0, 'f', 4)
+                     .arg(telemetry_.value(sample, "pose_y"), 0, 'f', 4)
+                     .arg(theta, assumed, robot_.end));
 }
 
 }  // namespace nacelle::ui

@@ -10,6 +10,7 @@
 #include <cstdint>
 
 #include "model/direction_check.hpp"
+#include "panels/robot_terms.hpp"
 
 class QLabel;
 class QPushButton;
@@ -26,7 +27,7 @@ class DirectionCheckWindow : public QDialog {
 
  public:
   DirectionCheckWindow(const RtConnection& rt, const TelemetryModel& telemetry,
-                       link::RobotKind robot, QWidget* parent = nullptr);
+                       const RobotTerms& robot, QWidget* parent = nullptr);
 
   /// Columns of table().
   enum Column { kDrive, kInstruction, kPosition, kChange, kMark, kColumns };
@@ -53,6 +54,7 @@ class DirectionCheckWindow : public QDialog {
 
   const RtConnection& rt_;
   const TelemetryModel& telemetry_;
+  RobotTerms robot_;
   DirectionCheck check_;
   QTableWidget* table_;
   QLabel* state_;

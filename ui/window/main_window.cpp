@@ -20,18 +20,12 @@
 #include "licence.hpp"
 #include "link/link_names.hpp"
 #include "model/telemetry_model.hpp"
-#include "panels/comparison_panel.hpp"
-#include "panels/dextar_panel.hpp"
 #include "panels/jog_panel.hpp"
 #include "panels/machine_panel.hpp"
 #include "panels/program_panel.hpp"
-#include "panels/strategy_panel.hpp"
-#include "panels/trajectory_panel.hpp"
 #include "plots/live_plot.hpp"
 #include "plots/plot_keys.hpp"
 #include "plots/telemetry_plots.hpp"
-#include "view/archi_view.hpp"
-#include "view/five_bar_view.hpp"
 #include "widgets/message_line.hpp"
 #include "window/console_status_bar.hpp"
 #include "window/direction_check_window.hpp"
@@ -408,7 +402,7 @@ void MainWindow::showNote(const QString& title, const QString& html) {
 
 void MainWindow::openDirectionCheck() {
   const bool first = direction_check_ == nullptr;
-  if (first) direction_check_ = new DirectionCheckWindow(rt_, *telemetry_, parts_.kind, this);
+  if (first) direction_check_ = new DirectionCheckWindow(rt_, *telemetry_, parts_.terms, this);
   direction_check_->show();
   // Centred on the window it covered the edge of the Machine panel's E-STOP at 1366 × 768: it
   // opens beside it, where the screen has room (later the operator places it).
@@ -557,12 +551,9 @@ QString MainWindow::layoutKey() const {
 }
 
 void MainWindow::onConnection(bool connected) {
-  if (parts_.archi_view) parts_.archi_view->setConnected(connected);
-  if (parts_.five_bar) parts_.five_bar->setConnected(connected);
-  for (QWidget* w :
-       {static_cast<QWidget*>(parts_.jog), static_cast<QWidget*>(parts_.trajectory),
-        static_cast<QWidget*>(parts_.strategy), static_cast<QWidget*>(parts_.comparison),
-        static_cast<QWidget*>(parts_.dextar), static_cast<QWidget*>(parts_.program)})
+  if (parts_.view_connected) parts_.view_connected(connected);
+  for (QWidget* w : parts_.robot_panels) w->setEnabled(connected);
+  for (QWidget* w : {static_cast<QWidget*>(parts_.jog), static_cast<QWidget*>(parts_.program)})
     if (w) w->setEnabled(connected);
   if (connected && rt_.client()) {
     event_reader_.emplace(rt_.client()->events(true));

@@ -9,6 +9,7 @@
 #include <QElapsedTimer>
 #include <QMainWindow>
 #include <optional>
+#include <string_view>
 #include <vector>
 
 #include "connection/rt_connection.hpp"
@@ -32,18 +33,12 @@ class QDockWidget;
 
 namespace nacelle::ui {
 
-class ComparisonPanel;
 class DirectionCheckWindow;
 class EstopGuard;
 class JogPanel;
 class LivePlot;
 class MachinePanel;
 class ProgramPanel;
-class ArchiView;
-class FiveBarView;
-class DextarPanel;
-class StrategyPanel;
-class TrajectoryPanel;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -64,13 +59,17 @@ class MainWindow : public QMainWindow {
   /// there (they drop below the bar), so it stays in view and pressable whatever is open.
   QPushButton* menuBarEstopButton() const { return menu_bar_estop_; }
   JogPanel* jogPanel() const { return parts_.jog; }
-  TrajectoryPanel* trajectoryPanel() const { return parts_.trajectory; }
-  StrategyPanel* strategyPanel() const { return parts_.strategy; }
-  ComparisonPanel* comparisonPanel() const { return parts_.comparison; }
+  /// The robot's own panel of type `Panel` (ARCHI's TrajectoryPanel, DexTAR's DextarPanel…);
+  /// null if its layout has none.
+  template <class Panel>
+  Panel* robotPanel() const {
+    for (QWidget* w : parts_.robot_panels)
+      if (auto* panel = qobject_cast<Panel*>(w)) return panel;
+    return nullptr;
+  }
   LivePlot* forcePlot() const { return parts_.forces; }
   LivePlot* errorPlot() const { return parts_.errors; }
   LivePlot* singularityPlot() const { return parts_.singularity; }
-  DextarPanel* dextarPanel() const { return parts_.dextar; }
   ProgramPanel* programPanel() const { return parts_.program; }
   /// What every plot, panel and view of this window draws from.
   const TelemetryModel& telemetry() const { return *telemetry_; }

@@ -64,7 +64,8 @@ ConsoleParts layOutModuleConsole(QMainWindow& window, RtConnection& rt, Telemetr
   centre->setAlignment(Qt::AlignCenter);
   centre->setWordWrap(true);
   window.setCentralWidget(centre);
-  p.machine = new MachinePanel(rt, link::RobotKind::kOther, &window);
+  p.terms.robot = p.robot;
+  p.machine = new MachinePanel(rt, p.terms, &window);
   p.connection_box = new QWidget(&window);
   addDock(&window, "Connection", p.connection_box, Qt::LeftDockWidgetArea);
   addDock(&window, "Machine", p.machine, Qt::LeftDockWidgetArea);
