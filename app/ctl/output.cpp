@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "ctl/output.hpp"
 
-#include "distribution/force_distribution.hpp"
+#include <cmath>
+
 #include "link/link_names.hpp"
 
 namespace nacelle::ctl {
@@ -12,22 +13,16 @@ json statusJson(const link::Status& s) {
   return {
       {"state", link::stateName(s.state)},
       {"motion", link::motionName(s.motion)},
-      {"strategy", distribution::strategyName(static_cast<distribution::Strategy>(s.strategy))},
       {"fault", s.fault},
       {"cycle", s.cycle},
       {"time", s.time},
       {"pose", {s.pose[0], s.pose[1], s.pose[2]}},
-      {"preload", s.preload},
       {"gains", {{"natural_frequency", s.natural_frequency}, {"damping_ratio", s.damping_ratio}}},
       {"wake_latency_us",
        {{"p50", s.wake_latency.p50}, {"p99", s.wake_latency.p99}, {"max", s.wake_latency.max}}},
       {"compute_us", {{"p50", s.compute.p50}, {"p99", s.compute.p99}, {"max", s.compute.max}}},
       {"overruns", s.overruns},
       {"motion_owner", s.motion_owner},
-      {"epsilon", s.epsilon},
-      {"alpha", s.alpha},
-      {"eta", {s.eta[0], s.eta[1]}},
-      {"assembly_mode", s.assembly_mode},
       {"estop_pid", s.estop_pid},
       {"estop_source", link::estopSourceText(s)},
       {"commissioning", s.commissioning},
@@ -42,6 +37,15 @@ json statusJson(const link::Status& s) {
         {"cpu", s.rt_cpu},
         {"memory_locked", (s.rt_flags & link::kRtMemoryLocked) != 0},
         {"lag_ms", s.lag_ms}}}};
+}
+
+json channelsJson(const link::TelemetrySample& s, const std::vector<link::ChannelInfo>& table,
+                  bool settings_only) {
+  json out = json::object();
+  for (std::size_t i = 0; i < table.size(); ++i)
+    if (!settings_only || table[i].kind == link::ChannelKind::kSetting)
+      out[table[i].name] = std::isfinite(s.channels[i]) ? json(s.channels[i]) : json();
+  return out;
 }
 
 std::string stateLine(const link::Status& s) {

@@ -20,6 +20,12 @@ inline std::string jsonText(const nlohmann::json& j) {
 /// The whole status block, as `status --json` and every command's final state print it.
 nlohmann::json statusJson(const link::Status& s);
 
+/// A sample's channels by name (JSON has no NaN: an unknown value is null); `settings_only`:
+/// those of kind kSetting alone (the robot's settings: ARCHI's strategy, DexTAR's ε, α, η).
+nlohmann::json channelsJson(const link::TelemetrySample& s,
+                            const std::vector<link::ChannelInfo>& table,
+                            bool settings_only = false);
+
 /// The state as an operator reads it: "e-stop (pressed by pid 12)", "enabled, limit recovery".
 std::string stateLine(const link::Status& s);
 

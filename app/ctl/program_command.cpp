@@ -63,14 +63,19 @@ auto loadRobot(const ProgramOptions& o, const char* robot, Load load) {
 }
 
 /// The preview from where the robot is now, with what it runs now.
-program::ProgramPreview preview(const program::Program& p, const link::Status& s,
+program::ProgramPreview preview(const program::Program& p, const link::LinkMonitor& monitor,
                                 const ProgramOptions& o) {
+  const link::Status s = monitor.status();
   const config::ArchiConfig config = loadRobot(
       o, "archi", [](const std::filesystem::path& f) { return config::loadArchiConfig(f); });
   program::PreviewOptions options;
-  options.preload = s.preload;
-  options.initial_strategy =
-      static_cast<distribution::Strategy>(std::min<std::uint32_t>(s.strategy, 2));
+  // The robot's settings are its channels: what it runs now.
+  const double preload = monitor.latestValue("preload");
+  const double strategy = monitor.latestValue("strategy");
+  options.preload = std::isfinite(preload) ? preload : config.control.preload;
+  options.initial_strategy = strategy >= 0.0 && strategy <= 2.0
+                                 ? static_cast<distribution::Strategy>(strategy)
+                                 : distribution::Strategy::kMinEuclideanNorm;
   options.force_limit = o.limit;
   const archi::ArchiDynamics dynamics(config.model);
   return program::previewArchiProgram(p, dynamics, archi::Pose(s.pose[0], s.pose[1], s.pose[2]),
@@ -78,16 +83,18 @@ program::ProgramPreview preview(const program::Program& p, const link::Status& s
 }
 
 /// DexTAR: the preview from the robot's point and tracked assembly mode, with its blend's zone.
-program::DextarProgramPreview dextarPreview(const program::Program& p, const link::Status& s,
+program::DextarProgramPreview dextarPreview(const program::Program& p,
+                                            const link::LinkMonitor& monitor,
                                             const ProgramOptions& o) {
+  const link::Status s = monitor.status();
   const config::DextarConfig config = loadRobot(
       o, "dextar", [](const std::filesystem::path& f) { return config::loadDextarConfig(f); });
   const control::FiveBarController controller(config.model, config.control);
   trajectory::FiveBarCheckLimits limits;
-  limits.zone = s.alpha * s.epsilon > 0.0 ? s.alpha * s.epsilon
-                                          : config.control.alpha * config.control.epsilon;
+  const double zone = monitor.latestValue("alpha") * monitor.latestValue("epsilon");
+  limits.zone = zone > 0.0 ? zone : config.control.alpha * config.control.epsilon;  // NaN too
   return program::previewDextarProgram(p, controller, five_bar::Point(s.pose[0], s.pose[1]),
-                                       s.assembly_mode >= 0 ? 1 : -1, limits);
+                                       monitor.latestValue("assembly_mode") < 0.0 ? -1 : 1, limits);
 }
 
 /// Sends `c` and waits for its reply, nacelle-rt's check of a move included (up to 10 s).
@@ -168,8 +175,7 @@ int checkProgram(const std::string& name, const ProgramOptions& o, bool json_out
       if (!v.ok) std::fprintf(stderr, "nacelle-ctl: program refused: %s\n", v.problem.c_str());
       return v.ok ? 0 : 1;
     };
-    return robot == "archi" ? show(preview(p, monitor.status(), o))
-                            : show(dextarPreview(p, monitor.status(), o));
+    return robot == "archi" ? show(preview(p, monitor, o)) : show(dextarPreview(p, monitor, o));
   } catch (const BadProgram& e) {
     std::fprintf(stderr, "nacelle-ctl: %s\n", e.what());
     return 2;
@@ -181,17 +187,17 @@ int checkProgram(const std::string& name, const ProgramOptions& o, bool json_out
 /// in `problem`.
 std::map<std::pair<int, int>, double> predictedPeaks(const program::Program& p,
                                                      const std::string& robot,
-                                                     const link::Status& status,
+                                                     const link::LinkMonitor& monitor,
                                                      const ProgramOptions& o,
                                                      std::string& problem) {
   std::map<std::pair<int, int>, double> predicted;
   if (robot == "archi") {
-    const program::ProgramPreview v = preview(p, status, o);
+    const program::ProgramPreview v = preview(p, monitor, o);
     problem = v.problem;
     for (const program::StepPreview& s : v.steps)
       predicted[{s.step, s.pass}] = s.load[static_cast<std::size_t>(s.runs_with)].peak_force;
   } else {
-    const program::DextarProgramPreview v = dextarPreview(p, status, o);
+    const program::DextarProgramPreview v = dextarPreview(p, monitor, o);
     problem = v.problem;
     for (const program::DextarStepPreview& s : v.steps) predicted[{s.step, s.pass}] = s.peak_torque;
   }
@@ -327,7 +333,7 @@ int runProgram(const std::string& name, const ProgramOptions& o, bool json_outpu
   try {
     p = load(o, robot);
     std::string problem;
-    predicted = predictedPeaks(p, robot, client.status(), o, problem);
+    predicted = predictedPeaks(p, robot, client, o, problem);
     if (!problem.empty()) {
       std::fprintf(stderr, "nacelle-ctl: program refused before it ran: %s\n", problem.c_str());
       return 1;

@@ -33,31 +33,47 @@ std::string realtimeLine(const link::Status& s) {
   return line;
 }
 
+/// A strategy channel's value as its name ("min-inf"), "?" if it is none.
+std::string strategyText(double value) {
+  if (!(value >= 0.0 && value <= 2.0)) return "?";
+  return std::string(distribution::strategyName(static_cast<distribution::Strategy>(value)));
+}
+
 int printStatus(const GlobalOptions& g) {
   const link::LinkMonitor monitor(g.name);
   requireResponsive(monitor, g.name);
   const link::Status s = monitor.status();
+  link::TelemetrySample latest{};
+  const bool have_latest = monitor.latestSample(latest);
+  const std::vector<link::ChannelInfo> table = monitor.channels();
+  const auto value = [&](std::string_view name) {
+    const int i = link::channelIndex(table, name);
+    return have_latest && i >= 0 ? latest.channels[i] : std::nan("");
+  };
   if (g.json_output) {
     json j = statusJson(s);
     j["robot"] = monitor.robotName();
+    // The robot's own: its settings, and the newest sample's every channel.
+    j["settings"] = have_latest ? channelsJson(latest, table, true) : json::object();
+    j["channels"] = have_latest ? channelsJson(latest, table) : json::object();
     std::cout << jsonText(j) << '\n';
     return 0;
   }
+  const double mode = value("assembly_mode");
   if (monitor.header().robot == link::RobotKind::kDextar)
     std::printf(
         "%s (%s), DexTAR at (%.4f, %.4f), assembly mode %+d, eps %.3f, alpha %.1f, "
         "eta (%.2f, %.2f)%s%s\n",
         stateLine(s).c_str(), link::motionName(s.motion).data(), s.pose[0], s.pose[1],
-        s.assembly_mode, s.epsilon, s.alpha, s.eta[0], s.eta[1], s.fault[0] ? "; fault: " : "",
-        s.fault);
+        std::abs(mode) <= 1.0 ? static_cast<int>(mode) : 0, value("epsilon"), value("alpha"),
+        value("eta1"), value("eta2"), s.fault[0] ? "; fault: " : "", s.fault);
   else if (monitor.header().robot == link::RobotKind::kOther)
     std::printf("%s (%s), %s at (%.4f, %.4f, %.4f)%s%s\n", stateLine(s).c_str(),
                 link::motionName(s.motion).data(), monitor.robotName().c_str(), s.pose[0],
                 s.pose[1], s.pose[2], s.fault[0] ? "; fault: " : "", s.fault);
   else
     std::printf("%s (%s), strategy %s, pose (%.4f, %.4f, %.4f)%s%s\n", stateLine(s).c_str(),
-                link::motionName(s.motion).data(),
-                distribution::strategyName(static_cast<distribution::Strategy>(s.strategy)).data(),
+                link::motionName(s.motion).data(), strategyText(value("strategy")).c_str(),
                 s.pose[0], s.pose[1], s.pose[2], s.fault[0] ? "; fault: " : "", s.fault);
   std::printf(
       "wake-up latency p50 %.1f µs, p99 %.1f µs, max %.1f µs; compute p99 %.1f µs; %llu "
@@ -66,14 +82,6 @@ int printStatus(const GlobalOptions& g) {
       static_cast<unsigned long long>(s.overruns), s.lag_ms);
   std::printf("%s\n", realtimeLine(s).c_str());
   return 0;
-}
-
-/// The sample's channels by name (JSON has no NaN: an unknown value is null).
-json channelsJson(const link::TelemetrySample& s, const std::vector<link::ChannelInfo>& table) {
-  json out = json::object();
-  for (std::size_t i = 0; i < table.size(); ++i)
-    out[table[i].name] = std::isfinite(s.channels[i]) ? json(s.channels[i]) : json();
-  return out;
 }
 
 /// What every robot's sample has, then its channels by name (the robot's own quantities).

@@ -16,7 +16,7 @@ std::vector<ChannelInfo> readChannels(const ChannelTable& table) {
     terminateText(c.name);
     terminateText(c.unit);
     // A kind no machine declares (a scribbled word) reads as a diagnostic: a plain number.
-    if (static_cast<std::uint32_t>(c.kind) > static_cast<std::uint32_t>(ChannelKind::kDiagnostic))
+    if (static_cast<std::uint32_t>(c.kind) > static_cast<std::uint32_t>(ChannelKind::kSetting))
       c.kind = ChannelKind::kDiagnostic;
     out.push_back({c.name, c.unit, c.kind});
   }

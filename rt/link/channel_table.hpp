@@ -22,6 +22,7 @@ enum class ChannelKind : std::uint32_t {
   kCommanded = 3,   ///< sent to the drives, or asked by the control law
   kTruth = 4,       ///< the simulated plant's own (a simulated robot only)
   kDiagnostic = 5,  ///< a figure of the controller (a singularity measure, a residual)
+  kSetting = 6,     ///< a setting of the controller, constant until a command changes it
 };
 
 struct Channel {

@@ -5,6 +5,7 @@
 
 #include <time.h>
 #include <unistd.h>
+#include <limits>
 #include <thread>
 
 namespace nacelle::link {
@@ -50,6 +51,21 @@ LinkMonitor::LinkMonitor(const std::string& name, Access access, std::uint32_t e
   // nothing, and a live RT behind a scribbled header must still get it.
   if (access != Access::kEmergency && !processAlive(client_.rtPid()))
     throw LinkError("nacelle-rt '" + name + "' is not running (stale segment)");
+}
+
+bool LinkMonitor::latestSample(TelemetrySample& out) const {
+  const auto& ring = client_.segment().telemetry;
+  const std::uint64_t published = ring.published();
+  if (published == 0 || !ring.plausibleCount(published)) return false;
+  // The newest may be overwritten while it is read only after the ring has gone round.
+  return ring.read(published - 1, out) ==
+         BroadcastRing<TelemetrySample, kTelemetrySlots>::ReadResult::kOk;
+}
+
+double LinkMonitor::latestValue(std::string_view name) const {
+  TelemetrySample s;
+  const int i = channelIndex(channels(), name);
+  return i >= 0 && latestSample(s) ? s.channels[i] : std::numeric_limits<double>::quiet_NaN();
 }
 
 Status LinkMonitor::status() const {

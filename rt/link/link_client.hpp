@@ -13,6 +13,7 @@
 #include <cstring>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "link/channel_list.hpp"
@@ -74,6 +75,11 @@ class LinkMonitor {
   /// The channels the machine declared (empty until it has): what TelemetrySample::channels
   /// hold, by index.
   std::vector<ChannelInfo> channels() const { return readChannels(client_.segment().channels); }
+  /// The newest telemetry sample; false before the first (or while the ring is scribbled). A
+  /// robot's settings (kind kSetting: ARCHI's strategy, DexTAR's ε) are read here.
+  bool latestSample(TelemetrySample& out) const;
+  /// Channel `name` of the newest sample; NaN if there is none, or no channel of that name.
+  double latestValue(std::string_view name) const;
 
   /// What an emergency attach found wrong with the segment (empty: nothing).
   const std::string& doubts() const { return client_.doubts(); }

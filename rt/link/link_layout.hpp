@@ -16,7 +16,7 @@
 namespace nacelle::link {
 
 inline constexpr std::uint64_t kMagic = 0x314c4c4543414e;  // "NACELL1"
-inline constexpr std::uint32_t kAbiVersion = 18;
+inline constexpr std::uint32_t kAbiVersion = 19;
 
 inline constexpr std::uint32_t kClientSlots = 8;
 inline constexpr std::uint32_t kCommandSlots = 32;      ///< per client
@@ -222,15 +222,14 @@ struct Status {
   std::int64_t rt_heartbeat_ns = 0;  ///< CLOCK_MONOTONIC of the last cycle
   MachineState state = MachineState::kDisabled;
   MotionKind motion = MotionKind::kNone;
-  std::uint32_t strategy = 0;
   std::int32_t motion_owner = -1;  ///< client slot that owns the motion, -1 none
   double pose[3] = {};             ///< estimate
-  double preload = 0.0, natural_frequency = 0.0, damping_ratio = 0.0;
-  double epsilon = 0.0, alpha = 0.0, eta[2] = {};  ///< DexTAR blend and overconstraint
+  /// The gains of MachineBase's setGains (kSetGains). A robot's other settings (ARCHI's
+  /// strategy and preload, DexTAR's ε, α, η) are its telemetry channels of kind kSetting.
+  double natural_frequency = 0.0, damping_ratio = 0.0;
   /// The limit of the configuration nacelle-rt runs: ARCHI's drive force (N), DexTAR's motor
   /// torque (N·m). What a client's margins are to, whatever config the client has at hand.
   double drive_limit = 0.0;
-  std::int32_t assembly_mode = 0;  ///< DexTAR, tracked
   TimingFigures wake_latency, compute;
   std::uint64_t overruns = 0;
   std::uint64_t motions_completed = 0;  ///< moves that reached their end

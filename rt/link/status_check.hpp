@@ -16,7 +16,6 @@ inline const char* statusImplausibility(const Status& s) {
     return "no such machine state";
   if (static_cast<std::uint32_t>(s.motion) > static_cast<std::uint32_t>(MotionKind::kStop))
     return "no such motion kind";
-  if (s.strategy > 2) return "no such strategy";
   if (s.motion_owner < -1 || s.motion_owner >= static_cast<std::int32_t>(kClientSlots))
     return "motion owner is not a client slot";
   if (s.last_motion_result > MotionResult::kFaulted) return "no such motion result";

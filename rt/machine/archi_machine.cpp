@@ -754,6 +754,7 @@ void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
     r.strategy_lambda[k] = d.lambda;
   }
   r.fk_residual = out.estimate.residual;
+  r.preload = config_.control.preload;
   r.comparison_run = comparison_.measuring ? static_cast<std::uint32_t>(comparison_.run + 1) : 0u;
 
   link::TelemetrySample& s = sample_;
@@ -769,9 +770,7 @@ void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
 
   link::Status& st = status_;
   fillStatus(st, now_ns, timing);
-  st.strategy = static_cast<std::uint32_t>(controller_.selected());
   copy(out.estimate.pose, st.pose, 3);
-  st.preload = config_.control.preload;
   st.drive_limit = archi::maxDriveForce(config_.model);
   st.natural_frequency = config_.control.natural_frequency;
   st.damping_ratio = config_.control.damping_ratio;

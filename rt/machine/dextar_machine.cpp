@@ -738,6 +738,8 @@ void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   r.delta = out.delta;
   r.sigma = out.sigma;
   r.assembly_mode = out.assembly_mode;
+  r.epsilon = controller_.settings().epsilon;
+  r.alpha = controller_.settings().alpha;
   constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
   r.x_true[0] = truth_known_ ? truth_.x() : kUnknown;
   r.x_true[1] = truth_known_ ? truth_.y() : kUnknown;
@@ -762,11 +764,6 @@ void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
   st.drive_limit = controller_.settings().torque_limit;
   st.recovery = switch_recovery_ ? 1u : 0u;
   st.damping_ratio = controller_.settings().damping_ratio;
-  st.epsilon = controller_.settings().epsilon;
-  st.alpha = controller_.settings().alpha;
-  st.eta[0] = controller_.overconstraint()[0];
-  st.eta[1] = controller_.overconstraint()[1];
-  st.assembly_mode = out.assembly_mode;
   writeStatus(st);
 }
 

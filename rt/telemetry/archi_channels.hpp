@@ -26,6 +26,7 @@ struct ArchiRecord {
   double strategy_null[3][4] = {};    ///< null-space projection of each
   double strategy_max_abs[3] = {}, strategy_norm2[3] = {}, strategy_lambda[3] = {};
   double fk_residual = 0.0;          ///< m
+  double preload = 0.0;              ///< N, two-arm-like's internal force
   std::uint32_t comparison_run = 0;  ///< k + 1 while run k of a comparison is measured, else 0
 };
 
@@ -106,7 +107,8 @@ void channelsOf(Sink& c, Record& s) {
   c("norm2_two-arm", "N", K::kCommanded, s.strategy_norm2[0]);
   c("norm2_min-2", "N", K::kCommanded, s.strategy_norm2[1]);
   c("norm2_min-inf", "N", K::kCommanded, s.strategy_norm2[2]);
-  c("strategy", "", K::kDiagnostic, s.strategy);
+  c("strategy", "", K::kSetting, s.strategy);
+  c("preload", "N", K::kSetting, s.preload);
   c("blend", "", K::kDiagnostic, s.blend);
   c("fk_residual", "m", K::kDiagnostic, s.fk_residual);
   c("comparison_run", "", K::kDiagnostic, s.comparison_run);

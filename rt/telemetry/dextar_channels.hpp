@@ -24,6 +24,7 @@ struct DextarRecord {
   double eta[2] = {};
   double q_desired[2] = {}, joint_error[2] = {};  ///< rad, joint_error = q − q_d
   double delta = 0.0, sigma = 0.0;
+  double epsilon = 0.0, alpha = 0.0;  ///< the multi-model blend's settings
   std::int32_t assembly_mode = 0;
   /// Where the simulated plant has the platform (m), beside the estimate x: with a compliant
   /// loop they differ. NaN where nobody knows it (a real robot).
@@ -64,8 +65,10 @@ void channelsOf(Sink& c, Record& s) {
   c("joint_error2", "rad", K::kEstimated, s.joint_error[1]);
   c("delta", "", K::kDiagnostic, s.delta);
   c("sigma", "", K::kDiagnostic, s.sigma);
-  c("eta1", "", K::kCommanded, s.eta[0]);
-  c("eta2", "", K::kCommanded, s.eta[1]);
+  c("eta1", "N·m", K::kSetting, s.eta[0]);
+  c("eta2", "N·m", K::kSetting, s.eta[1]);
+  c("epsilon", "", K::kSetting, s.epsilon);
+  c("alpha", "", K::kSetting, s.alpha);
   c("assembly_mode", "", K::kDiagnostic, s.assembly_mode);
   c("true_x", "m", K::kTruth, s.x_true[0]);
   c("true_y", "m", K::kTruth, s.x_true[1]);

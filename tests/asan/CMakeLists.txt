@@ -12,6 +12,7 @@ add_executable(link_asan_test
   ${PROJECT_SOURCE_DIR}/rt/link/link_names.cpp
   ${PROJECT_SOURCE_DIR}/rt/link/name_lock.cpp
   ${PROJECT_SOURCE_DIR}/rt/link/segment_guard.cpp
+  ${PROJECT_SOURCE_DIR}/rt/link/channel_list.cpp
 )
 # One batch: each of its files parsed GoogleTest or the link's headers again, instrumented.
 set_target_properties(link_asan_test PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)

@@ -81,7 +81,7 @@ TEST(DextarRt, CrossingPresetCrossesTwiceAndReturnsWithoutGaps) {
   const link::Status st = client.status();
   EXPECT_EQ(st.state, MachineState::kEnabled) << st.fault;
   EXPECT_EQ(st.last_motion_result, 1u);
-  EXPECT_EQ(st.assembly_mode, 1);
+  EXPECT_EQ(client.latestValue("assembly_mode"), 1.0);
   EXPECT_NEAR(st.pose[1], 0.15, 1e-3);
   EXPECT_EQ(rt.stop(), 0) << rt.log();
 }
@@ -115,7 +115,7 @@ TEST(DextarRt, MovesAndJogsStayOutOfTheSingularZoneAndBadCommandsAreRejected) {
   eta.eta[0] = -2.0;
   eta.eta[1] = 2.0;
   EXPECT_EQ(client.request(eta).status, link::ReplyStatus::kAccepted);
-  EXPECT_EQ(client.status().eta[0], -2.0);
+  EXPECT_EQ(client.latestValue("eta1"), -2.0);
 
   // A jog down towards the singular curve stops by itself before the zone.
   link::Command jog = command(CommandType::kJog);

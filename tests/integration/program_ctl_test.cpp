@@ -68,10 +68,11 @@ TEST(ProgramCtl, RunGoesToTheEndAndLeavesTheRobotAtTheLastGoal) {
     EXPECT_GT(predicted, 5.0);
     EXPECT_NEAR(m["peak"].get<double>(), predicted, 0.15 * predicted + 5.0) << m.dump();
   }
-  const link::Status s = link::LinkMonitor(rt.name()).status();
+  const link::LinkMonitor monitor(rt.name());
+  const link::Status s = monitor.status();
   EXPECT_NEAR(s.pose[0], 1.1, 1e-3);
   EXPECT_NEAR(s.pose[2], 0.5, 1e-3);
-  EXPECT_EQ(s.strategy, 2u) << "the strategy step reached nacelle-rt";
+  EXPECT_EQ(monitor.latestValue("strategy"), 2.0) << "the strategy step reached nacelle-rt";
   EXPECT_EQ(s.state, link::MachineState::kEnabled);
 }
 
@@ -139,8 +140,9 @@ TEST(ProgramCtl, ADextarProgramCrossesTheSingularityAndComesBack) {
   EXPECT_EQ(j["measured"][1]["unit"], "N*m");
   EXPECT_GT(j["measured"][1]["peak"].get<double>(), 5.0);
   EXPECT_GT(j["measured"][1]["predicted_peak"].get<double>(), 5.0);
-  const link::Status s = link::LinkMonitor(rt.name()).status();
-  EXPECT_EQ(s.assembly_mode, 1) << "crossed twice: back in mode +1";
+  const link::LinkMonitor monitor(rt.name());
+  const link::Status s = monitor.status();
+  EXPECT_EQ(monitor.latestValue("assembly_mode"), 1.0) << "crossed twice: back in mode +1";
   EXPECT_NEAR(s.pose[1], 0.15, 1e-3);
   EXPECT_EQ(s.last_motion_result, 1u) << s.fault;
 }

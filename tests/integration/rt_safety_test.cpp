@@ -264,7 +264,7 @@ TEST(RtSafety, AClientScribblingTheSegmentCannotDisableTheSafety) {
 
 TEST(RtSafety, AReplyComesOnlyOnceTheStatusShowsWhatTheCommandDid) {
   // A client that acts on a reply (nacelle-ctl, a test, the console) must never read a status
-  // from before its command.
+  // from before its command: nor a setting, which is a channel of the newest telemetry sample.
   RtProcess rt(uniqueName("order"));
   ASSERT_TRUE(rt.ready()) << rt.log();
   link::LinkClient client(rt.name());
@@ -273,7 +273,7 @@ TEST(RtSafety, AReplyComesOnlyOnceTheStatusShowsWhatTheCommandDid) {
   for (int i = 1; i <= 300; ++i) {
     preload.preload = i;
     ASSERT_EQ(client.request(preload).status, link::ReplyStatus::kAccepted);
-    if (client.status().preload != i) ++stale;
+    if (client.latestValue("preload") != i) ++stale;
   }
   EXPECT_EQ(stale, 0) << "of 300 replies";
 }

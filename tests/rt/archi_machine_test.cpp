@@ -335,7 +335,7 @@ TEST(ArchiMachine, ComparisonRunsEachStrategyAndReturnsToTheStart) {
   EXPECT_LT(s.comparison[1].peak_null_projection, 1e-6) << "min-2 has no null-space component";
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(s.comparison_end[i], s.comparison_start[i], 1e-9);
   EXPECT_NEAR(s.pose[0], s.comparison_start[0], 1e-4) << "the robot is back where it started";
-  EXPECT_EQ(s.strategy, 0u) << "the operator's strategy is restored";
+  EXPECT_EQ(rig.lastRecord().strategy, 0u) << "the operator's strategy is restored";
   EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled);
 }
 
@@ -362,7 +362,7 @@ TEST(ArchiMachine, StrategySwitchReachesTheController) {
   s.blend_time = 0.05;
   ASSERT_EQ(rig.request(s).status, ReplyStatus::kAccepted);
   rig.run(2);
-  EXPECT_EQ(rig.status().strategy, 2u);
+  EXPECT_EQ(rig.lastRecord().strategy, 2u);
 }
 
 }  // namespace

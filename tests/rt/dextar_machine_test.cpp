@@ -48,7 +48,7 @@ TEST(DextarMachine, CrossingReturnsToItsStartInTheStartingMode) {
   ASSERT_TRUE(rig.runUntil(MachineState::kEnabled, 1500));
   const link::Status s = rig.status();
   EXPECT_EQ(s.last_motion_result, 1u) << s.fault;
-  EXPECT_EQ(s.assembly_mode, 1);
+  EXPECT_EQ(rig.lastRecord().assembly_mode, 1);
   EXPECT_GT(trueDelta(rig), 0.9);
   EXPECT_NEAR(s.pose[1], 0.15, 1e-3);
 }
@@ -58,7 +58,7 @@ TEST(DextarMachine, AfterAStopBetweenTheCrossingsThePresetCrossesBackOnce) {
   startCrossing(rig, 400);  // at Pf, in assembly mode −1
   rig.request(command(CommandType::kAbort));
   ASSERT_TRUE(rig.runUntil(MachineState::kEnabled, 500));
-  ASSERT_EQ(rig.status().assembly_mode, -1);
+  ASSERT_EQ(rig.lastRecord().assembly_mode, -1);
   ASSERT_LT(trueDelta(rig), -0.5);
   // Ordinary moves stay in this mode's region; the preset takes the robot back.
   EXPECT_EQ(rig.request(moveTo(0.0, 0.14, 0.0, 1.0, 2)).reason, RejectReason::kUnreachable);
@@ -66,7 +66,7 @@ TEST(DextarMachine, AfterAStopBetweenTheCrossingsThePresetCrossesBackOnce) {
   ASSERT_TRUE(rig.runUntil(MachineState::kMoving, 5));
   ASSERT_TRUE(rig.runUntil(MachineState::kEnabled, 3000));
   EXPECT_EQ(rig.status().last_motion_result, 1u) << rig.status().fault;
-  EXPECT_EQ(rig.status().assembly_mode, 1);
+  EXPECT_EQ(rig.lastRecord().assembly_mode, 1);
   EXPECT_GT(trueDelta(rig), 0.9);
   EXPECT_NEAR(rig.status().pose[1], 0.15, 1e-3);
 }
@@ -216,7 +216,7 @@ TEST(DextarMachine, AResetAfterAFaultKeepsTheTrackedAssemblyMode) {
   rig.run(400);  // at Pf, mode −1
   rig.request(command(CommandType::kAbort));
   ASSERT_TRUE(rig.runUntil(MachineState::kEnabled, 500));
-  ASSERT_EQ(rig.status().assembly_mode, -1);
+  ASSERT_EQ(rig.lastRecord().assembly_mode, -1);
   rig.drives_.fault = true;
   rig.run(2);
   ASSERT_EQ(rig.machine_.state(), MachineState::kFault);
@@ -227,7 +227,7 @@ TEST(DextarMachine, AResetAfterAFaultKeepsTheTrackedAssemblyMode) {
   rig.request(command(CommandType::kReset));
   rig.run(5);
   EXPECT_EQ(rig.machine_.state(), MachineState::kDisabled);
-  EXPECT_EQ(rig.status().assembly_mode, -1);
+  EXPECT_EQ(rig.lastRecord().assembly_mode, -1);
   const plant::FiveBarPlant& p = rig.drives_.plant();
   EXPECT_LT(p.kinematics().delta(p.state().x, p.state().q), 0.0);
   EXPECT_LT(std::abs(rig.status().pose[1] - p.state().x.y()), 1e-3);
@@ -236,7 +236,7 @@ TEST(DextarMachine, AResetAfterAFaultKeepsTheTrackedAssemblyMode) {
   ASSERT_EQ(rig.request(crossingPreset()).status, ReplyStatus::kAccepted);
   ASSERT_TRUE(rig.runUntil(MachineState::kMoving, 5));
   ASSERT_TRUE(rig.runUntil(MachineState::kEnabled, 3000));
-  EXPECT_EQ(rig.status().assembly_mode, 1);
+  EXPECT_EQ(rig.lastRecord().assembly_mode, 1);
   EXPECT_GT(p.kinematics().delta(p.state().x, p.state().q), 0.9);
 }
 

@@ -216,7 +216,7 @@ TEST_F(DextarConsoleLayout, EveryButtonOfTheLeftColumnIsInViewOnASmallScreen) {
   eta.eta[0] = -2.5;
   eta.eta[1] = 2.5;
   ASSERT_EQ(ask(connection, eta).status, link::ReplyStatus::kAccepted);
-  ASSERT_TRUE(waitFor([&] { return connection.status().eta[0] == -2.5; }, 2s));
+  ASSERT_TRUE(waitFor([&] { return connection.setting("eta1") == -2.5; }, 2s));
   waitFor([] { return false; }, 200ms);
   EXPECT_EQ(moved(before, places(&window, window.robotPanel<DextarPanel>())), "");
 }

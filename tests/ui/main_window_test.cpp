@@ -107,7 +107,7 @@ TEST_F(MainWindowTest, PresetRunsAndThePlotsFill) {
   QTest::mouseClick(window_->machinePanel()->enableButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
   window_->robotPanel<StrategyPanel>()->select(2);  // min-inf
-  ASSERT_TRUE(waitFor([&] { return connection_->status().strategy == 2u; }, 1s));
+  ASSERT_TRUE(waitFor([&] { return connection_->setting("strategy") == 2.0; }, 1s));
   window_->robotPanel<TrajectoryPanel>()->runPreset(0);
   ASSERT_TRUE(replied(*connection_));
   ASSERT_EQ(window_->robotPanel<TrajectoryPanel>()->lastMessage(), "running archi-paper");
@@ -252,7 +252,7 @@ TEST_F(MainWindowTest, CompareOnThisMoveFillsTheTableWithWhatTheRtMeasured) {
   }
   // Switching from the panel reaches the RT, blended.
   panel->apply(0);
-  ASSERT_TRUE(waitFor([&] { return connection_->status().strategy == 0u; }, 1s));
+  ASSERT_TRUE(waitFor([&] { return connection_->setting("strategy") == 0.0; }, 1s));
   const std::string csv = ::testing::TempDir() + rt_->name() + "-comparison.csv";
   ASSERT_TRUE(panel->exportCsv(QString::fromStdString(csv)));
   EXPECT_NE(nacelle::testing::readFile(csv).find("min-inf,"), std::string::npos);
@@ -541,7 +541,7 @@ TEST_F(MainWindowTest, OneUnitPerAxisAndARestingSignalIsNotMagnified) {
   for (LivePlot* p : window.plots())
     EXPECT_LE(p->plot()->yAxis->label().size(), 5) << p->plot()->yAxis->label().toStdString();
   // At rest under min-2 the null-space projection is ~1e-9 N: drawn flat, with a note.
-  ASSERT_EQ(connection_->status().strategy, 1u);
+  ASSERT_EQ(connection_->setting("strategy"), 1.0);
   QTest::mouseClick(window.machinePanel()->enableButton(), Qt::LeftButton);
   ASSERT_TRUE(waitFor([&] { return state() == link::MachineState::kEnabled; }, 2s));
   ASSERT_TRUE(waitFor([&] { return window.samplesShown() > 2000; }, 5s));
@@ -564,10 +564,10 @@ TEST_F(MainWindowTest, AnOutOfRangeEntryIsRefusedWithItsRangeNeverClamped) {
       << window.robotPanel<StrategyPanel>()->message().toStdString();
   EXPECT_TRUE(window.robotPanel<StrategyPanel>()->message().contains("300"));
   waitFor([] { return false; }, 100ms);
-  EXPECT_EQ(connection_->status().preload, 0.0) << "nothing sent";
+  EXPECT_EQ(connection_->setting("preload"), 0.0) << "nothing sent";
   preload->setValue(120.0);
   emit preload->editingFinished();
-  EXPECT_TRUE(waitFor([&] { return connection_->status().preload == 120.0; }, 1s));
+  EXPECT_TRUE(waitFor([&] { return connection_->setting("preload") == 120.0; }, 1s));
   EXPECT_TRUE(window.robotPanel<StrategyPanel>()->inUse().contains("120.0 N"))
       << window.robotPanel<StrategyPanel>()->inUse().toStdString();
 }
@@ -693,14 +693,14 @@ TEST_F(DextarWindow, EditedFieldsAreNotOverwrittenUntilApplied) {
   panel->applyOverconstraint();
   ASSERT_TRUE(replied(connection));
   ASSERT_EQ(panel->message(), "η: accepted");
-  ASSERT_TRUE(waitFor([&] { return connection.status().eta[0] == -2.0; }, 1s));
-  EXPECT_EQ(connection.status().eta[1], 2.0);
+  ASSERT_TRUE(waitFor([&] { return connection.setting("eta1") == -2.0; }, 1s));
+  EXPECT_EQ(connection.setting("eta2"), 2.0);
   EXPECT_FALSE(panel->edited(panel->etaBox(0))) << "applied: it follows the RT again";
   // An edit of ε stays until applied too, and the RT's value stays visible beside it.
   panel->epsilonBox()->setValue(0.08);
   waitFor([] { return false; }, 200ms);
   EXPECT_EQ(panel->epsilonBox()->value(), 0.08);
-  EXPECT_EQ(connection.status().epsilon, 0.05) << "not sent until applied";
+  EXPECT_EQ(connection.setting("epsilon"), 0.05) << "not sent until applied";
 }
 
 TEST_F(DextarWindow, AnOutOfRangeEtaIsRefusedAndKeptAsTyped) {
@@ -714,7 +714,7 @@ TEST_F(DextarWindow, AnOutOfRangeEtaIsRefusedAndKeptAsTyped) {
       << panel->message().toStdString();
   EXPECT_FALSE(panel->message().contains("…")) << panel->message().toStdString();
   waitFor([] { return false; }, 100ms);
-  EXPECT_EQ(connection_->status().eta[0], 0.0) << "nothing sent";
+  EXPECT_EQ(connection_->setting("eta1"), 0.0) << "nothing sent";
   EXPECT_EQ(panel->etaBox(0)->value(), 5.0) << "still the operator's to fix";
 }
 

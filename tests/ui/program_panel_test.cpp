@@ -111,7 +111,7 @@ TEST_F(ProgramPanelTest, ARunGoesToTheEndWithTheStepHighlighted) {
   const link::Status& s = connection_->status();
   EXPECT_NEAR(s.pose[0], 1.1, 1e-3);
   EXPECT_NEAR(s.pose[2], 0.5, 1e-3);
-  EXPECT_EQ(s.strategy, 2u);
+  EXPECT_EQ(connection_->setting("strategy"), 2.0);
   EXPECT_TRUE(panel_->runner().message().startsWith("done: 4 steps"));
   // Measured beside predicted: the first move's peak drive force, from the telemetry.
   waitFor([] { return false; }, 100ms);
@@ -247,7 +247,7 @@ TEST_F(DextarProgramPanel, TheExampleIsPreviewedAndRunsThroughTheCrossing) {
   ASSERT_TRUE(panel->run()) << panel->message().toStdString();
   ASSERT_TRUE(waitFor([&] { return panel->runner().state() == ProgramRunner::State::kDone; }, 8s))
       << panel->runner().message().toStdString();
-  EXPECT_EQ(connection.status().assembly_mode, 1) << "crossed twice, back in mode +1";
+  EXPECT_EQ(connection.setting("assembly_mode"), 1.0) << "crossed twice, back in mode +1";
   EXPECT_NEAR(connection.status().pose[1], 0.15, 1e-3);
 }
 

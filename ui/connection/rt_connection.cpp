@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "connection/rt_connection.hpp"
 
+#include <limits>
+
 #include <QCoreApplication>
 #include <QDir>
 #include <QFile>
@@ -61,6 +63,8 @@ void RtConnection::resetClient() {
     std::lock_guard<std::mutex> lock(client_mutex_);
     client_.reset();
   }
+  channels_.clear();  // the next nacelle-rt may be another robot's
+  have_latest_ = false;
   failPending("the link to nacelle-rt was lost before it replied");
 }
 
@@ -162,6 +166,9 @@ void RtConnection::tick() {
   if (alive) {
     try {
       status_ = client_->status();
+      // A machine declares its channels just after its segment is made.
+      if (channels_.empty()) channels_ = client_->channels();
+      have_latest_ = client_->latestSample(latest_);
     } catch (const link::LinkError& e) {
       // The last good status stays; the reason (a scribbled segment) is said, at most every
       // 10 s: a scribbler can make every read fail.
@@ -180,6 +187,11 @@ void RtConnection::tick() {
     if (!alive) resetClient();  // attach again when a nacelle-rt comes back
   }
   if (alive) emit statusUpdated();
+}
+
+double RtConnection::setting(std::string_view name) const {
+  const int i = link::channelIndex(channels_, name);
+  return have_latest_ && i >= 0 ? latest_.channels[i] : std::numeric_limits<double>::quiet_NaN();
 }
 
 bool RtConnection::estop() {

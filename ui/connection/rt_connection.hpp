@@ -15,6 +15,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -56,6 +57,10 @@ class RtConnection : public QObject {
   /// Whether a nacelle-rt this console started runs (it stops the robot when the console ends).
   bool startedRt() const { return process_ && process_->state() != QProcess::NotRunning; }
   const link::Status& status() const { return status_; }
+  /// A robot's setting (a channel of kind kSetting: ARCHI's "strategy", "preload", DexTAR's
+  /// "epsilon", "eta1") or any channel, as the newest sample at the last status read had it;
+  /// NaN while unknown (no nacelle-rt, no such channel).
+  double setting(std::string_view name) const;
   /// How this console's motion `id` ended, from its own slot's record (which another client's
   /// motion cannot overwrite): a link::MotionResult, kRunning also while unknown.
   std::uint32_t motionEnded(std::uint64_t id) const {
@@ -123,6 +128,9 @@ class RtConnection : public QObject {
   std::unique_ptr<QProcess> process_;
   QTimer timer_;
   link::Status status_{};
+  link::TelemetrySample latest_{};  ///< read with status_ (setting())
+  bool have_latest_ = false;
+  std::vector<link::ChannelInfo> channels_;  ///< of latest_, read again after a new attach
   bool alive_ = false;
   int attach_attempts_ = 0;
   QString rt_program_ = "nacelle-rt";

@@ -4,10 +4,12 @@
 #include <QStringList>
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <vector>
 
 #include <qcustomplot.h>
 
+#include "connection/rt_connection.hpp"
 #include "plots/plot_style.hpp"
 #include "plots/strategy_style.hpp"
 
@@ -52,12 +54,16 @@ QWidget* ArchiPreviewPane::widget() {
   return plot_;
 }
 
-ProgramCheck ArchiPreviewPane::check(const program::Program& program, const link::Status& s) {
+ProgramCheck ArchiPreviewPane::check(const program::Program& program, const RtConnection& rt) {
+  const link::Status& s = rt.status();
   program::PreviewOptions options;
   options.keep_samples = true;
-  options.preload = s.preload;
-  options.initial_strategy =
-      static_cast<distribution::Strategy>(std::min<std::uint32_t>(s.strategy, 2));
+  // What nacelle-rt runs; before it says, no preload and min-2 (the shipped configuration's).
+  const double preload = rt.setting("preload"), strategy = rt.setting("strategy");
+  options.preload = std::isfinite(preload) ? preload : 0.0;
+  options.initial_strategy = strategy >= 0.0 && strategy <= 2.0
+                                 ? static_cast<distribution::Strategy>(strategy)
+                                 : distribution::Strategy::kMinEuclideanNorm;
   ProgramCheck c;
   c.from = archi::Pose(s.pose[0], s.pose[1], s.pose[2]);
   c.preview = program.steps.empty()

@@ -16,7 +16,7 @@ class ArchiPreviewPane final : public ProgramPreviewPane {
   /// The plot is a child of `parent`.
   ArchiPreviewPane(const archi::ArchiModel& model, QWidget* parent);
 
-  ProgramCheck check(const program::Program& program, const link::Status& status) override;
+  ProgramCheck check(const program::Program& program, const RtConnection& rt) override;
   QWidget* widget() override;
   ProgramTerms terms() const override;
 

@@ -2,6 +2,7 @@
 #include "panels/dextar_panel.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <QDoubleSpinBox>
 #include <QFormLayout>
@@ -89,17 +90,20 @@ DextarPanel::DextarPanel(RtConnection& rt, QWidget* parent) : QWidget(parent), r
   connect(blend, &QPushButton::clicked, this, [this] { applyBlend(); });
   connect(eta, &QPushButton::clicked, this, [this] { applyOverconstraint(); });
   connect(&rt_, &RtConnection::statusUpdated, this, [this] {
-    const link::Status& s = rt_.status();
+    // nacelle-rt's settings are channels of its telemetry; NaN until it has published one.
+    const double epsilon = rt_.setting("epsilon"), alpha = rt_.setting("alpha");
+    const double running_eta[2] = {rt_.setting("eta1"), rt_.setting("eta2")};
     state_->setText(QString("assembly mode %1\nε %2   α %3   η (%4, %5) N·m")
-                        .arg(s.assembly_mode >= 0 ? "+1" : "−1")
-                        .arg(s.epsilon, 0, 'f', 3)
-                        .arg(s.alpha, 0, 'f', 1)
-                        .arg(s.eta[0], 0, 'f', 1)
-                        .arg(s.eta[1], 0, 'f', 1));
+                        .arg(rt_.setting("assembly_mode") < 0.0 ? "−1" : "+1")
+                        .arg(epsilon, 0, 'f', 3)
+                        .arg(alpha, 0, 'f', 1)
+                        .arg(running_eta[0], 0, 'f', 1)
+                        .arg(running_eta[1], 0, 'f', 1));
     // Follow what the RT runs (another client may have changed it) unless edited here.
-    if (s.epsilon != 0.0) follow(epsilon_, s.epsilon);
-    if (s.alpha != 0.0) follow(alpha_, s.alpha);
-    for (int i = 0; i < 2; ++i) follow(eta_[i], s.eta[i]);
+    if (std::isfinite(epsilon) && epsilon != 0.0) follow(epsilon_, epsilon);
+    if (std::isfinite(alpha) && alpha != 0.0) follow(alpha_, alpha);
+    for (int i = 0; i < 2; ++i)
+      if (std::isfinite(running_eta[i])) follow(eta_[i], running_eta[i]);
     // "crossing: accepted" is true only while it runs: then say how it ended.
     if (const std::uint32_t ended = rt_.motionEnded(crossing_id_);
         ended != link::MotionResult::kRunning) {

@@ -3,6 +3,7 @@
 
 #include <vector>
 
+#include "connection/rt_connection.hpp"
 #include "program/dextar_program_preview.hpp"
 
 namespace nacelle::ui {
@@ -13,19 +14,20 @@ DextarPreviewPane::DextarPreviewPane(const five_bar::FiveBarModel& model,
                                      const control::FiveBarControlSettings& control)
     : five_bar_(model, control) {}
 
-ProgramCheck DextarPreviewPane::check(const program::Program& program, const link::Status& s) {
+ProgramCheck DextarPreviewPane::check(const program::Program& program, const RtConnection& rt) {
+  const link::Status& s = rt.status();
   const five_bar::Point start(s.pose[0], s.pose[1]);
   ProgramCheck c;
   c.from = planar::Pose(s.pose[0], s.pose[1], 0.0);
   // The singular zone nacelle-rt reports, or the configuration's before it has.
   trajectory::FiveBarCheckLimits limits;
-  limits.zone = s.alpha * s.epsilon > 0.0
-                    ? s.alpha * s.epsilon
-                    : five_bar_.settings().alpha * five_bar_.settings().epsilon;
+  const double zone = rt.setting("alpha") * rt.setting("epsilon");
+  limits.zone = zone > 0.0 ? zone : five_bar_.settings().alpha * five_bar_.settings().epsilon;
   const program::DextarProgramPreview v =
-      program.steps.empty() ? program::DextarProgramPreview{}
-                            : program::previewDextarProgram(program, five_bar_, start,
-                                                            s.assembly_mode >= 0 ? 1 : -1, limits);
+      program.steps.empty()
+          ? program::DextarProgramPreview{}
+          : program::previewDextarProgram(program, five_bar_, start,
+                                          rt.setting("assembly_mode") < 0.0 ? -1 : 1, limits);
   static_cast<program::ProgramVerdict&>(c.preview) = v;
   // The largest over the passes, as the measured peak beside it (see the ARCHI pane).
   c.predicted.assign(program.steps.size(), QString());

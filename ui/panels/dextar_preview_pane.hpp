@@ -14,7 +14,7 @@ class DextarPreviewPane final : public ProgramPreviewPane {
   DextarPreviewPane(const five_bar::FiveBarModel& model,
                     const control::FiveBarControlSettings& control);
 
-  ProgramCheck check(const program::Program& program, const link::Status& status) override;
+  ProgramCheck check(const program::Program& program, const RtConnection& rt) override;
   ProgramTerms terms() const override;
 
  private:

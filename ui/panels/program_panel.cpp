@@ -161,7 +161,7 @@ void ProgramPanel::addFrame(const TelemetryModel& telemetry) {
 }
 
 void ProgramPanel::recheck() {
-  ProgramCheck check = pane_->check(program(), rt_.status());
+  ProgramCheck check = pane_->check(program(), rt_);
   preview_ = std::move(check.preview);
   previewed_from_ = check.from;
   table_->setPredicted(std::move(check.predicted));

@@ -19,6 +19,8 @@ class QWidget;
 
 namespace nacelle::ui {
 
+class RtConnection;
+
 struct ProgramCheck {
   /// What Run and the highlight need, in the ARCHI preview's terms (DexTAR's: its verdict).
   program::ProgramPreview preview;
@@ -31,8 +33,9 @@ struct ProgramCheck {
 class ProgramPreviewPane {
  public:
   virtual ~ProgramPreviewPane() = default;
-  /// Checks `program` from the robot's `status` (its pose, and the settings a preview uses).
-  virtual ProgramCheck check(const program::Program& program, const link::Status& status) = 0;
+  /// Checks `program` from where `rt`'s robot is, with the settings it runs (its status and
+  /// its setting channels).
+  virtual ProgramCheck check(const program::Program& program, const RtConnection& rt) = 0;
   /// The preview's widget for the panel to lay out (ARCHI's plot), null if none.
   virtual QWidget* widget() { return nullptr; }
   /// What the panel, its editor and its table say of this robot's programs.

@@ -47,7 +47,7 @@ StrategyPanel::StrategyPanel(RtConnection& rt, QWidget* parent) : QWidget(parent
       message_->setText(QString("refused: %1").arg(preload_->problem()));
       return;
     }
-    if (preload_->value() == rt_.status().preload) return;  // nothing new to send
+    if (preload_->value() == rt_.setting("preload")) return;  // nothing new to send
     link::Command c{};
     c.type = link::CommandType::kSetPreload;
     c.preload = preload_->value();
@@ -59,14 +59,13 @@ StrategyPanel::StrategyPanel(RtConnection& rt, QWidget* parent) : QWidget(parent
   });
   connect(&rt_, &RtConnection::statusUpdated, this, [this] {
     static const char* kNames[3] = {"two-arm like", "minimum 2-norm", "minimum ∞-norm"};
-    const link::Status& s = rt_.status();
+    const double strategy = rt_.setting("strategy");
+    const int current = strategy >= 0.0 && strategy <= 2.0 ? static_cast<int>(strategy) : -1;
     const QString in_use = QString("%1, preload %2 N")
-                               .arg(s.strategy < 3 ? kNames[s.strategy] : "?")
-                               .arg(s.preload, 0, 'f', 1);
+                               .arg(current >= 0 ? kNames[current] : "?")
+                               .arg(rt_.setting("preload"), 0, 'f', 1);
     if (in_use_->text() != in_use) in_use_->setText(in_use);
-    const int current = static_cast<int>(rt_.status().strategy);
-    if (group_->checkedId() != current && current >= 0 && current < 3)
-      group_->button(current)->setChecked(true);
+    if (group_->checkedId() != current && current >= 0) group_->button(current)->setChecked(true);
   });
 }
 

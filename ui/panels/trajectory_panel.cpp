@@ -169,12 +169,15 @@ bool TrajectoryPanel::validate() {
       archi::Pose(goal_[0]->value(), goal_[1]->value(), goal_[2]->value()),
       trajectory::MotionProfile(static_cast<trajectory::ProfileKind>(profile_->currentIndex()),
                                 duration_->value()));
-  const distribution::TwoArmLike two_arm(s.preload);
+  // The strategy and preload nacelle-rt runs (min-2 and none before it says).
+  const double preload = rt_.setting("preload"), running = rt_.setting("strategy");
+  const distribution::TwoArmLike two_arm(std::isfinite(preload) ? preload : 0.0);
   const distribution::MinEuclideanNorm min2;
   const distribution::MinInfinityNorm min_inf;
   const distribution::ForceDistribution* strategies[] = {&two_arm, &min2, &min_inf};
-  const trajectory::MoveVerdict verdict =
-      trajectory::checkMove(move, dynamics_, *strategies[std::min<std::uint32_t>(s.strategy, 2)]);
+  const trajectory::MoveVerdict verdict = trajectory::checkMove(
+      move, dynamics_,
+      *strategies[running >= 0.0 && running <= 2.0 ? static_cast<int>(running) : 1]);
   message_->setTone(verdict.ok() ? MessageLine::Tone::kGood : MessageLine::Tone::kWarning);
   message_->setText(verdict.ok()
                         ? "valid: within every limit"

@@ -4,6 +4,7 @@
 // velocity) and, with the identified model, the program editor.
 #include <QDockWidget>
 #include <QMainWindow>
+#include <cmath>
 #include <numbers>
 
 #include "connection/rt_connection.hpp"
@@ -101,7 +102,9 @@ ConsoleParts layOutDextarConsole(QMainWindow& window, RtConnection& rt, Telemetr
   p.view_connected = [view](bool connected) { view->setConnected(connected); };
   auto record = std::make_shared<RecordBinding<telemetry::DextarRecord>>(telemetry);
   QObject::connect(&telemetry, &TelemetryModel::frameReady, view, [view, &rt, &telemetry, record] {
-    view->setZone(rt.status().alpha * rt.status().epsilon);
+    // NaN until nacelle-rt has said (each new zone is a 10 000-point scan: not every frame).
+    if (const double zone = rt.setting("alpha") * rt.setting("epsilon"); std::isfinite(zone))
+      view->setZone(zone);
     view->show(record->read(telemetry.last()));
   });
   QObject::connect(&telemetry, &TelemetryModel::cleared, view, &FiveBarView::clearTrace);
