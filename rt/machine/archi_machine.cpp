@@ -70,8 +70,9 @@ ArchiMachine::ArchiMachine(const config::ArchiConfig& config, const MachineSetti
 
 // ---- the cycle --------------------------------------------------------------------------
 
-void ArchiMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
-  drives::DriveReadout readout = drives_.read();
+void ArchiMachine::readDrives(std::int64_t now_ns) {
+  drives::DriveReadout& readout = readout_;
+  readout = drives_.read();
   // Feedback that is not a number faults the machine naming the drive, and the controller
   // runs on the last good values while the drives go off.
   const bool finite = keepFinite(readout.position.data(), last_position_.data(), 4, "position") &
@@ -95,7 +96,9 @@ void ArchiMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
     setSetpoint({hold_pose_, archi::Pose::Zero(), archi::Pose::Zero()});
     if (!initialised()) fault("no nacelle pose explains the drive positions at start");
   }
-  beginCycle(now_ns);
+}
+
+void ArchiMachine::prepareSetpoint(std::int64_t now_ns) {
   advanceCheck(now_ns);
   if (recovery_ && state() == MachineState::kEnabled && limitSwitchesOpen() == 0 &&
       workspace_.softLimitExcess(controller_.estimate(), settings_.stroke_margin) == 0.0) {
@@ -103,20 +106,22 @@ void ArchiMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
     event(link::EventLevel::kInfo, 0,
           "back inside every soft limit, every limit switch closed: limit recovery ended");
   }
-
   advanceComparison(now_ns);
-  setSetpoint(nextSetpoint(now_ns));
-  const control::ControlOutput& out =
-      controller_.step(readout.position, readout.velocity, setpoint());
-  fk_residual_ = out.estimate.residual;
-  if (!readout.ok) fault("the drives report a fault");
-  if (drivesEnabled()) supervise(readout, out);
+}
 
+void ArchiMachine::control() {
+  const control::ControlOutput& out =
+      controller_.step(readout_.position, readout_.velocity, setpoint());
+  fk_residual_ = out.estimate.residual;
+  if (!readout_.ok) fault("the drives report a fault");
+  if (drivesEnabled()) supervise(readout_, out);
   // Commissioning mode caps what reaches the amplifiers, whatever the controller asks.
   applied_ = commissioned(out.applied, archi::maxDriveForce(config_.model));
-  drives_.write(applied_, drivesEnabled() && out.valid);
-  publish(now_ns, timing, readout, out);
-  countCycle();
+  valid_ = out.valid;
+}
+
+void ArchiMachine::writeDrives() {
+  drives_.write(applied_, drivesEnabled() && valid_);
 }
 
 // ---- commands ---------------------------------------------------------------------------
@@ -719,8 +724,9 @@ void ArchiMachine::supervise(const drives::DriveReadout& readout,
 
 // ---- records ----------------------------------------------------------------------------
 
-void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
-                           const drives::DriveReadout& readout, const control::ControlOutput& out) {
+void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing) {
+  const drives::DriveReadout& readout = readout_;
+  const control::ControlOutput& out = controller_.output();
   // ẍ from the estimated velocity, through two first-order 50 Hz stages (−3 dB at ~32 Hz,
   // 6 ms of delay). At rest the controller holds the pose between two 1 µm encoder counts, and
   // the velocity flips by a count a cycle: one 100 Hz stage passed that as θ̈ of 5.7 rad/s²

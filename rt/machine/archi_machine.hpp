@@ -31,9 +31,6 @@ class ArchiMachine final : public MachineBase {
   ArchiMachine(const config::ArchiConfig& config, const MachineSettings& settings,
                link::Segment& segment, drives::DriveInterface& drives);
 
-  /// One control cycle at CLOCK_MONOTONIC `now_ns`. RT thread.
-  void cycle(std::int64_t now_ns, const CycleTiming& timing) override;
-
   /// The record of the last cycle, as its channels published it.
   const Record& record() const noexcept { return record_; }
 
@@ -81,14 +78,17 @@ class ArchiMachine final : public MachineBase {
   void acceptMove(int client, const trajectory::CartesianMove& move, std::uint64_t id);
 
   // Motion.
-  trajectory::CartesianSetpoint nextSetpoint(std::int64_t now_ns);
+  trajectory::CartesianSetpoint nextSetpoint(std::int64_t now_ns) override;
 
   // Safety.
   void supervise(const drives::DriveReadout& readout, const control::ControlOutput& out);
 
-  // Records.
-  void publish(std::int64_t now_ns, const CycleTiming& timing, const drives::DriveReadout& readout,
-               const control::ControlOutput& out);
+  // The cycle's steps (MachineBase::cycle's order); publish() writes the records.
+  void readDrives(std::int64_t now_ns) override;
+  void prepareSetpoint(std::int64_t now_ns) override;
+  void control() override;
+  void writeDrives() override;
+  void publish(std::int64_t now_ns, const CycleTiming& timing) override;
 
   config::ArchiConfig config_;
   MachineSettings settings_;
@@ -98,6 +98,8 @@ class ArchiMachine final : public MachineBase {
   archi::ArchiWorkspace workspace_;
   double fk_residual_ = 0.0;                                 ///< m, of this cycle's estimate
   archi::DriveVector applied_ = archi::DriveVector::Zero();  ///< N sent this cycle
+  drives::DriveReadout readout_{};  ///< this cycle's, homing offsets applied
+  bool valid_ = false;              ///< the controller's output this cycle may be sent
   /// Reference-pose homing: what is added to the drives' readings (m), and their readings
   /// without it this cycle.
   archi::DriveVector home_offset_ = archi::DriveVector::Zero();

@@ -82,8 +82,9 @@ DextarMachine::DextarMachine(const config::DextarConfig& config,
 
 // ---- the cycle --------------------------------------------------------------------------
 
-void DextarMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
-  drives::MotorReadout readout = motors_.read();
+void DextarMachine::readDrives(std::int64_t now_ns) {
+  drives::MotorReadout& readout = readout_;
+  readout = motors_.read();
   const bool finite = keepFinite(readout.position.data(), last_position_.data(), 2, "angle");
   superviseAmplifiers(readout.ready, readout.faulted, now_ns);
   superviseLimitSwitches(readout.limit_min_open, readout.limit_max_open);
@@ -120,14 +121,18 @@ void DextarMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
   // Homed on the switches in this cycle: the final move starts from the new estimate at once,
   // so that whoever waits for the homing sees it homed only with the move under way.
   if (final_move_pending_ && initialised()) startFinalMove();
-  beginCycle(now_ns);
+}
+
+void DextarMachine::prepareSetpoint(std::int64_t now_ns) {
   advanceCheck(now_ns);
-  setSetpoint(nextSetpoint(now_ns));
+}
+
+void DextarMachine::control() {
   const control::FiveBarControlOutput& out = controller_.step(
-      readout.position, control::FiveBarDesired{point(setpoint().pose), point(setpoint().velocity),
-                                                point(setpoint().acceleration)});
-  if (!readout.ok) fault("the motors report a fault");
-  if (drivesEnabled()) supervise(readout, out);
+      readout_.position, control::FiveBarDesired{point(setpoint().pose), point(setpoint().velocity),
+                                                 point(setpoint().acceleration)});
+  if (!readout_.ok) fault("the motors report a fault");
+  if (drivesEnabled()) supervise(readout_, out);
   // Commissioning mode caps what reaches the amplifiers, whatever the controller asks.
   applied_ = commissioned(out.applied, controller_.settings().torque_limit);
   // A switch search pushes gently: at most a fifth of the torque limit, whatever it meets.
@@ -135,9 +140,11 @@ void DextarMachine::cycle(std::int64_t now_ns, const CycleTiming& timing) {
     const double cap = 0.2 * controller_.settings().torque_limit;
     for (int i = 0; i < 2; ++i) applied_[i] = std::clamp(applied_[i], -cap, cap);
   }
-  motors_.write(applied_, drivesEnabled() && out.valid);
-  publish(now_ns, timing, readout, out);
-  countCycle();
+  valid_ = out.valid;
+}
+
+void DextarMachine::writeDrives() {
+  motors_.write(applied_, drivesEnabled() && valid_);
 }
 
 // ---- commands ---------------------------------------------------------------------------
@@ -711,9 +718,9 @@ void DextarMachine::supervise(const drives::MotorReadout& readout,
 
 // ---- records ----------------------------------------------------------------------------
 
-void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing,
-                            const drives::MotorReadout& readout,
-                            const control::FiveBarControlOutput& out) {
+void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing) {
+  const drives::MotorReadout& readout = readout_;
+  const control::FiveBarControlOutput& out = controller_.output();
   const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * 100.0 * period());
   acceleration_estimate_ +=
       alpha * ((out.estimate_velocity - previous_velocity_) / period() - acceleration_estimate_);

@@ -29,7 +29,6 @@ class DextarMachine final : public MachineBase {
   DextarMachine(const config::DextarConfig& config, const DextarMachineSettings& settings,
                 link::Segment& segment, drives::MotorInterface& motors);
 
-  void cycle(std::int64_t now_ns, const CycleTiming& timing) override;
   const trajectory::CrossingTrajectory& crossing() const { return crossing_; }
   const control::FiveBarController& controller() const { return controller_; }
 
@@ -101,10 +100,14 @@ class DextarMachine final : public MachineBase {
   /// End-effector jog velocity for a jog of `axis` (0-1 x, y; 3-4 motors) at `at`.
   five_bar::Point jogVelocity(int axis, double velocity, const five_bar::Point& at) const;
   void startMotion(int client, std::uint64_t id, MotionKind kind);
-  trajectory::CartesianSetpoint nextSetpoint(std::int64_t now_ns);
+  trajectory::CartesianSetpoint nextSetpoint(std::int64_t now_ns) override;
   void supervise(const drives::MotorReadout& readout, const control::FiveBarControlOutput& out);
-  void publish(std::int64_t now_ns, const CycleTiming& timing, const drives::MotorReadout& readout,
-               const control::FiveBarControlOutput& out);
+  // The cycle's steps (MachineBase::cycle's order); publish() writes the records.
+  void readDrives(std::int64_t now_ns) override;
+  void prepareSetpoint(std::int64_t now_ns) override;
+  void control() override;
+  void writeDrives() override;
+  void publish(std::int64_t now_ns, const CycleTiming& timing) override;
   double zone() const;  ///< |δ| that moves and jogs must keep
   /// The move check's limits from the settings and the current blend.
   trajectory::FiveBarCheckLimits checkLimits() const;
@@ -117,7 +120,9 @@ class DextarMachine final : public MachineBase {
   five_bar::Point truth_ = five_bar::Point::Zero();  ///< the simulation's platform, if known
   five_bar::Joints last_position_ = five_bar::Joints::Zero();  ///< the last finite angles
   five_bar::Joints applied_ = five_bar::Joints::Zero();        ///< N·m sent this cycle
-  bool switch_recovery_ = false;  ///< enabled with a limit switch open: motor jogs away only
+  drives::MotorReadout readout_{};  ///< this cycle's, homing offsets applied
+  bool valid_ = false;              ///< the controller's output this cycle may be sent
+  bool switch_recovery_ = false;    ///< enabled with a limit switch open: motor jogs away only
   /// Reference-pose homing: what is added to the motors' readings (rad), and their readings
   /// without it this cycle.
   five_bar::Joints home_offset_ = five_bar::Joints::Zero();

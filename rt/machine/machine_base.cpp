@@ -1117,6 +1117,17 @@ void MachineBase::rollEventWindow() {
   event_window_end_ = time() + 1.0;
 }
 
+void MachineBase::cycle(std::int64_t now_ns, const CycleTiming& timing) {
+  readDrives(now_ns);
+  beginCycle(now_ns);
+  prepareSetpoint(now_ns);
+  setSetpoint(nextSetpoint(now_ns));
+  control();
+  writeDrives();
+  publish(now_ns, timing);
+  countCycle();
+}
+
 void MachineBase::fillTelemetry(link::TelemetrySample& s, const CycleTiming& timing) const {
   s.cycle = cycle_;
   s.time = time();

@@ -29,8 +29,13 @@ using link::MotionKind;
 class MachineBase {
  public:
   /// One control cycle at CLOCK_MONOTONIC `now_ns`: what a host (nacelle-rt's loop, HAL's
-  /// thread) calls every period. RT thread.
-  virtual void cycle(std::int64_t now_ns, const CycleTiming& timing) = 0;
+  /// thread) calls every period. One order for every robot (ros2_control's read → update →
+  /// write): the robot reads its drives (readDrives); the base takes the shutdown request, the
+  /// commands and the watchdog; the robot readies what its setpoint depends on (a slice of a
+  /// pending move check, an experiment's next run: prepareSetpoint) and gives the setpoint
+  /// (nextSetpoint), runs its controller and supervises (control), writes its drives
+  /// (writeDrives) and publishes its record (publish); the cycle is counted. RT thread.
+  void cycle(std::int64_t now_ns, const CycleTiming& timing);
   MachineState state() const { return state_; }
   /// s since the first cycle: cycles × period on the cycles' clock, else the wall clock's.
   double time() const {
@@ -218,6 +223,22 @@ class MachineBase {
   /// The channel table just declared (ChannelDeclaration::publish()) is kept as the machine's:
   /// another process that overwrites it gets it back within a second. Before the first cycle.
   void keepChannelTable();
+
+  // ---- the cycle's robot steps, in cycle()'s order
+  /// Reads the drives into what the controller takes (finite values kept, amplifiers and limit
+  /// switches supervised, homing offsets), and initialises the estimate at the first cycle.
+  virtual void readDrives(std::int64_t now_ns) = 0;
+  /// What the next setpoint depends on besides the motion: a slice of a move check under way
+  /// (the motion starts once it passes), an experiment's next run.
+  virtual void prepareSetpoint(std::int64_t now_ns) { (void)now_ns; }
+  /// The setpoint of this cycle's motion (MotionKind): holding, jogging, a trajectory, a stop.
+  virtual trajectory::CartesianSetpoint nextSetpoint(std::int64_t now_ns) = 0;
+  /// The controller's step to setpoint(), and the supervision of what it made.
+  virtual void control() = 0;
+  /// The commands to the drives (commissioning's cap applied), enabled or not.
+  virtual void writeDrives() = 0;
+  /// The cycle's record: its channels into a sample (publishTelemetry), the status block.
+  virtual void publish(std::int64_t now_ns, const CycleTiming& timing) = 0;
 
   // ---- the cycle's common steps
   /// Shutdown request, commands, watchdog; call first in a cycle.

@@ -32,7 +32,7 @@ void LinearAxisMachine::setGains(double natural_frequency, double damping_ratio)
   kd_ = 2.0 * damping_ratio * w;
 }
 
-void LinearAxisMachine::cycle(std::int64_t now_ns, const machine::CycleTiming& timing) {
+void LinearAxisMachine::readDrives(std::int64_t now_ns) {
   const AxisReadout r = axis_.read();
   double x = r.position;
   keepFinite(&x, &last_position_, 1, "position");
@@ -43,8 +43,9 @@ void LinearAxisMachine::cycle(std::int64_t now_ns, const machine::CycleTiming& t
     setInitialised(true);
     hold(estimatePose());
   }
-  beginCycle(now_ns);
-  setSetpoint(nextSetpoint(now_ns));
+}
+
+void LinearAxisMachine::control() {
   const trajectory::CartesianSetpoint& sp = setpoint();
   const double error = sp.pose.x() - position_;
   // The model's feed-forward and a PD on the error: m (ẍ_d + kp e + kd ė) + c ẋ_d.
@@ -61,9 +62,10 @@ void LinearAxisMachine::cycle(std::int64_t now_ns, const machine::CycleTiming& t
     else if (std::abs(error) > kMaxFollowingError)
       fault("following error %.1f mm beyond %.0f mm", 1e3 * error, 1e3 * kMaxFollowingError);
   }
+}
+
+void LinearAxisMachine::writeDrives() {
   axis_.write(force_, drivesEnabled());
-  publish(now_ns, timing);
-  countCycle();
 }
 
 trajectory::CartesianSetpoint LinearAxisMachine::nextSetpoint(std::int64_t now_ns) {

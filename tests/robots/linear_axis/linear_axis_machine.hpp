@@ -20,8 +20,6 @@ class LinearAxisMachine final : public machine::MachineBase {
   LinearAxisMachine(const LinearAxisConfig& config, const Settings& settings,
                     link::Segment& segment, AxisInterface& axis);
 
-  void cycle(std::int64_t now_ns, const machine::CycleTiming& timing) override;
-
  private:
   void onJog(int client, const link::Command& c, std::int64_t now_ns, link::Reply& reply) override;
   bool admitMove(link::Reply& reply) override;
@@ -32,10 +30,14 @@ class LinearAxisMachine final : public machine::MachineBase {
   void hold(const planar::Pose& pose) override;
   planar::Pose estimatePose() const override { return planar::Pose(position_, 0.0, 0.0); }
 
-  trajectory::CartesianSetpoint nextSetpoint(std::int64_t now_ns);
+  // The cycle's steps (MachineBase::cycle's order).
+  void readDrives(std::int64_t now_ns) override;
+  trajectory::CartesianSetpoint nextSetpoint(std::int64_t now_ns) override;
+  void control() override;
+  void writeDrives() override;
+  void publish(std::int64_t now_ns, const machine::CycleTiming& timing) override;
   bool inStroke(double x) const { return x >= config_.stroke_min && x <= config_.stroke_max; }
   void setGains(double natural_frequency, double damping_ratio);
-  void publish(std::int64_t now_ns, const machine::CycleTiming& timing);
 
   static constexpr double kJogAcceleration = 1.0;     ///< m/s²
   static constexpr double kMaxFollowingError = 0.02;  ///< m: beyond, a fault
