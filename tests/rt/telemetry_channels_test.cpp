@@ -92,13 +92,18 @@ void expectSameValues(const std::vector<double>& a, const std::vector<double>& b
     }
 }
 
-TEST(TelemetryChannels, ArchisSampleHoldsUnderEachNameTheQuantityItSays) {
-  testing::MachineRig rig;
+/// ARCHI enabled and 0.15 s into a 0.5 s move: every quantity away from 0.
+void moveArchi(testing::MachineRig& rig) {
   ASSERT_EQ(rig.request(command(CommandType::kEnable)).status, link::ReplyStatus::kAccepted);
   ASSERT_TRUE(rig.runUntil(link::MachineState::kEnabled, 2000));
   ASSERT_EQ(rig.request(testing::moveTo(0.9, -0.45, 1.5, 0.5)).status,
             link::ReplyStatus::kAccepted);
-  rig.run(300);  // mid-move: every quantity away from 0
+  rig.run(300);
+}
+
+TEST(TelemetryChannels, ArchisSampleHoldsUnderEachNameTheQuantityItSays) {
+  testing::MachineRig rig;
+  moveArchi(rig);
   const link::TelemetrySample s = newest(rig);
   const ArchiRecord& r = rig.machine_.record();  // what the machine recorded this cycle
   const std::vector<link::ChannelInfo> table = link::readChannels(rig.segment_->channels);
@@ -150,11 +155,7 @@ TEST(TelemetryChannels, DextarsSampleHoldsUnderEachNameTheQuantityItSays) {
 
 TEST(TelemetryChannels, AClientReadsTheRobotsRecordBackByNameAsTheMachineRecordedIt) {
   testing::MachineRig archi;
-  ASSERT_EQ(archi.request(command(CommandType::kEnable)).status, link::ReplyStatus::kAccepted);
-  ASSERT_TRUE(archi.runUntil(link::MachineState::kEnabled, 2000));
-  ASSERT_EQ(archi.request(testing::moveTo(0.9, -0.45, 1.5, 0.5)).status,
-            link::ReplyStatus::kAccepted);
-  archi.run(300);
+  moveArchi(archi);
   const ChannelReader<ArchiRecord> archi_reader(link::readChannels(archi.segment_->channels));
   const ArchiRecord archi_read = archi_reader.read(newest(archi));
   expectSameValues(valuesOf(archi_read), valuesOf(archi.machine_.record()));
