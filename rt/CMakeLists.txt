@@ -41,6 +41,7 @@ target_link_libraries(nacelle_link PRIVATE nacelle_warnings)
 add_library(nacelle_rt
   machine/machine_base.cpp
   machine/archi_machine.cpp
+  machine/strategy_comparison.cpp
   machine/dextar_machine.cpp
   loop/rt_setup.cpp
   host/archi_module.cpp

@@ -88,7 +88,7 @@ nacelle_unit_test(dextar_crossing_test unit/dextar_crossing_test.cpp)
 
 # nacelle-rt's machine on virtual time.
 nacelle_unit_test(archi_machine_test rt/archi_machine_test.cpp rt/excitation_machine_test.cpp
-                  rt/telemetry_channels_test.cpp)
+                  rt/telemetry_channels_test.cpp rt/strategy_comparison_test.cpp)
 target_link_libraries(archi_machine_test PRIVATE nacelle::rt nacelle::link)
 nacelle_unit_test(archi_safety_test rt/archi_safety_test.cpp)
 target_link_libraries(archi_safety_test PRIVATE nacelle::rt)

@@ -355,7 +355,7 @@ void ArchiMachine::onRunPreset(int client, const Command& c, Reply& reply) {
 }
 
 void ArchiMachine::onCompare(int client, const Command& c, Reply& reply) {
-  if (state() != MachineState::kEnabled || checkPending() || comparison_.active)
+  if (state() != MachineState::kEnabled || checkPending() || comparison_.active())
     return reject(reply, RejectReason::kBadState,
                   "a comparison needs the machine enabled and idle (%s)",
                   link::stateName(state()).data());
@@ -379,19 +379,7 @@ void ArchiMachine::onCompare(int client, const Command& c, Reply& reply) {
         hold_pose_, archi::Pose(c.pose[0], c.pose[1], c.pose[2]),
         trajectory::MotionProfile(static_cast<trajectory::ProfileKind>(c.profile), c.duration));
   }
-  comparison_ = Comparison{};
-  comparison_.active = true;
-  comparison_.client = client;
-  comparison_.generation = generationOf(client);
-  comparison_.id = c.id;
-  comparison_.move = move;
-  comparison_.start = hold_pose_;
-  comparison_.original = controller_.selected();
-  comparison_state_ = link::ComparisonState::kRunning;
-  comparison_id_ = c.id;
-  comparison_results_ = {};
-  comparison_runs_done_ = 0;
-  comparison_text_[0] = '\0';
+  comparison_.start(client, generationOf(client), c.id, move, hold_pose_, controller_.selected());
   event(link::EventLevel::kInfo, 0, "comparison run: one move per strategy, client %d", client);
 }
 
@@ -427,7 +415,7 @@ void ArchiMachine::onSetGains(const Command& c, Reply& reply) {
                     reply))
     return;
   if (state() == MachineState::kMoving || state() == MachineState::kStopping || checkPending() ||
-      comparison_.active)
+      comparison_.active())
     return reject(reply, RejectReason::kBadState,
                   "gains change only at rest (now %s): wait for the motion to end",
                   link::stateName(state()).data());
@@ -440,83 +428,36 @@ void ArchiMachine::onSetGains(const Command& c, Reply& reply) {
 // ---- comparison runs --------------------------------------------------------------------
 
 void ArchiMachine::advanceComparison(std::int64_t now_ns) {
-  if (!comparison_.active || state() != MachineState::kEnabled || checkPending()) return;
-  Comparison& k = comparison_;
+  if (!comparison_.active() || state() != MachineState::kEnabled || checkPending()) return;
   // Its client owns every move of the comparison; gone between two runs, it gets no more.
-  if (!clientAlive(k.client, k.generation, now_ns)) return failComparison("its client went silent");
-  std::array<trajectory::CartesianMove, 2> plan;
-  switch (k.phase) {
-    case 0: {  // start run k.run with its strategy
-      const auto strategy = static_cast<distribution::Strategy>(k.run);
-      controller_.selectStrategy(strategy, 0.0);  // at rest: no blend needed
-      link::ComparisonRun& r = comparison_results_[static_cast<std::size_t>(k.run)];
-      r = link::ComparisonRun{};
-      r.strategy = static_cast<std::uint32_t>(k.run);
-      k.forces = distribution::ForceFigures<4>{};
-      const int count = planTo(k.move, plan);
-      k.measure_index = count - 1;
-      k.phase = 1;
-      event(link::EventLevel::kInfo, 0, "comparison: run %d of 3 (%s)", k.run + 1,
-            distribution::strategyName(strategy).data());
-      beginCheck(k.client, k.id, plan, count, false);
-      return;
-    }
-    case 1: {  // the measured move ended: keep its figures, go back to the start
-      link::ComparisonRun& r = comparison_results_[static_cast<std::size_t>(k.run)];
-      r.measured = 1;
-      r.rms_force = k.forces.rms();
-      comparison_runs_done_ = k.run + 1;
-      k.phase = 2;
-      if (approach(k.start, plan[0])) beginCheck(k.client, k.id, plan, 1, false);
-      return;
-    }
-    default:  // back at the start
-      if (++k.run < distribution::kStrategyCount) {
-        k.phase = 0;
-        return;
-      }
-      controller_.selectStrategy(k.original, 0.0);
-      comparison_end_ = hold_pose_;
-      comparison_state_ = link::ComparisonState::kDone;
-      k.active = false;
-      event(link::EventLevel::kInfo, 0,
-            "comparison done: peak |F| two-arm %.1f N, min-2 %.1f N, min-inf %.1f N",
-            comparison_results_[0].peak_force, comparison_results_[1].peak_force,
-            comparison_results_[2].peak_force);
-  }
-}
-
-void ArchiMachine::measureComparison(const drives::DriveReadout& readout,
-                                     const control::ControlOutput& out) {
-  comparison_.measuring = comparison_.active && comparison_.phase == 1 && !checkPending() &&
-                          motion() == MotionKind::kTrajectory &&
-                          move_index_ == comparison_.measure_index;
-  if (!comparison_.measuring) return;
-  constexpr double kGravity = 9.80665;
-  link::ComparisonRun& r = comparison_results_[static_cast<std::size_t>(comparison_.run)];
-  comparison_.forces.add(out.applied);
-  r.samples = static_cast<std::uint64_t>(comparison_.forces.samples());
-  r.peak_force = comparison_.forces.peak();
-  for (int i = 0; i < 4; ++i) {
-    r.peak_force_per_drive[i] = comparison_.forces.peakPerDrive()[i];
-    r.peak_drive_speed = std::max(r.peak_drive_speed, std::abs(readout.velocity[i]));
-  }
-  r.max_error_xy_mm = std::max(r.max_error_xy_mm, 1e3 * out.error.head<2>().cwiseAbs().maxCoeff());
-  r.max_error_theta_deg = std::max(r.max_error_theta_deg, units::degrees(std::abs(out.error.z())));
-  r.peak_speed = std::max(r.peak_speed, out.velocity.head<2>().norm());
-  r.peak_accel_g = std::max(r.peak_accel_g, acceleration_estimate_.head<2>().norm() / kGravity);
-  r.peak_null_projection = std::max(r.peak_null_projection, std::abs(out.applied_lambda));
+  if (!clientAlive(comparison_.client(), comparison_.generation(), now_ns))
+    return failComparison("its client went silent");
+  comparison_.advance(*this, hold_pose_);
 }
 
 void ArchiMachine::failComparison(const char* why) {
-  if (!comparison_.active) return;
-  comparison_.active = false;
-  comparison_.measuring = false;
-  comparison_state_ = link::ComparisonState::kFailed;
-  comparison_end_ = hold_pose_;
-  std::snprintf(comparison_text_, sizeof comparison_text_, "%s", why);
-  controller_.selectStrategy(comparison_.original, settings_.max_blend_time > 0.05 ? 0.05 : 0.0);
-  event(link::EventLevel::kWarning, 0, "comparison stopped: %s", why);
+  comparison_.fail(*this, why, hold_pose_, settings_.max_blend_time > 0.05 ? 0.05 : 0.0);
+}
+
+void ArchiMachine::selectComparisonStrategy(distribution::Strategy strategy, double blend_time) {
+  controller_.selectStrategy(strategy, blend_time);
+}
+
+int ArchiMachine::startComparisonMove(int client, std::uint64_t id,
+                                      const trajectory::CartesianMove& move) {
+  std::array<trajectory::CartesianMove, 2> plan;
+  const int count = planTo(move, plan);
+  beginCheck(client, id, plan, count, false);
+  return count - 1;
+}
+
+void ArchiMachine::returnForComparison(int client, std::uint64_t id, const archi::Pose& start) {
+  std::array<trajectory::CartesianMove, 2> plan;
+  if (approach(start, plan[0])) beginCheck(client, id, plan, 1, false);
+}
+
+void ArchiMachine::comparisonEvent(link::EventLevel level, const char* text) {
+  event(level, 0, "%s", text);
 }
 
 // ---- motion -----------------------------------------------------------------------------
@@ -736,7 +677,8 @@ void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing) {
       alpha * ((out.velocity - previous_velocity_) / period() - acceleration_stage_);
   acceleration_estimate_ += alpha * (acceleration_stage_ - acceleration_estimate_);
   previous_velocity_ = out.velocity;
-  measureComparison(readout, out);
+  comparison_.measure(!checkPending() && motion() == MotionKind::kTrajectory, move_index_, readout,
+                      out, acceleration_estimate_);
 
   telemetry::ArchiRecord& r = record_;
   r.strategy = static_cast<std::uint32_t>(controller_.selected());
@@ -761,7 +703,7 @@ void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing) {
   }
   r.fk_residual = out.estimate.residual;
   r.preload = config_.control.preload;
-  r.comparison_run = comparison_.measuring ? static_cast<std::uint32_t>(comparison_.run + 1) : 0u;
+  r.comparison_run = comparison_.measuringRun();
 
   link::TelemetrySample& s = sample_;
   fillTelemetry(s, timing);
@@ -781,13 +723,7 @@ void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing) {
   st.natural_frequency = config_.control.natural_frequency;
   st.damping_ratio = config_.control.damping_ratio;
   st.recovery = recovery_ ? 1u : 0u;
-  st.comparison_id = comparison_id_;
-  st.comparison_state = comparison_state_;
-  st.comparison_runs_done = static_cast<std::uint32_t>(comparison_runs_done_);
-  copy(comparison_.start, st.comparison_start, 3);
-  copy(comparison_end_, st.comparison_end, 3);
-  for (int k = 0; k < 3; ++k) st.comparison[k] = comparison_results_[static_cast<std::size_t>(k)];
-  std::snprintf(st.comparison_text, sizeof st.comparison_text, "%s", comparison_text_);
+  comparison_.fillStatus(st);
   writeStatus(st);
 }
 

@@ -16,6 +16,7 @@
 #include "link/link_layout.hpp"
 #include "machine/machine_base.hpp"
 #include "machine/machine_settings.hpp"
+#include "machine/strategy_comparison.hpp"
 #include "robots/archi/archi_workspace.hpp"
 #include "telemetry/archi_channels.hpp"
 #include "trajectory/cartesian_move.hpp"
@@ -24,7 +25,7 @@
 
 namespace nacelle::machine {
 
-class ArchiMachine final : public MachineBase {
+class ArchiMachine final : public MachineBase, private StrategyComparison::Host {
  public:
   using Record = telemetry::ArchiRecord;  ///< what its telemetry channels carry
 
@@ -69,10 +70,14 @@ class ArchiMachine final : public MachineBase {
   int planTo(const trajectory::CartesianMove& main,
              std::array<trajectory::CartesianMove, 2>& plan) const;
 
-  // Comparison runs: one move once per strategy, back to the start between runs.
+  // The comparison experiment it hosts (StrategyComparison): one move once per strategy.
   void advanceComparison(std::int64_t now_ns);
-  void measureComparison(const drives::DriveReadout& readout, const control::ControlOutput& out);
   void failComparison(const char* why);
+  void selectComparisonStrategy(distribution::Strategy strategy, double blend_time) override;
+  int startComparisonMove(int client, std::uint64_t id,
+                          const trajectory::CartesianMove& move) override;
+  void returnForComparison(int client, std::uint64_t id, const archi::Pose& start) override;
+  void comparisonEvent(link::EventLevel level, const char* text) override;
   void advanceCheck(std::int64_t now_ns);
   void onUnansweredRefusal(const char* text) override { failComparison(text); }
   void acceptMove(int client, const trajectory::CartesianMove& move, std::uint64_t id);
@@ -128,23 +133,7 @@ class ArchiMachine final : public MachineBase {
   bool pending_excitation_ = false;  ///< the check is of pending_excitation, not moves
   trajectory::CartesianExcitation pending_excitation;
 
-  struct Comparison {
-    bool active = false;
-    int run = 0, phase = 0, measure_index = 0, client = -1;
-    std::uint32_t generation = 0;
-    std::uint64_t id = 0;
-    trajectory::CartesianMove move;
-    archi::Pose start = archi::Pose::Zero();
-    distribution::Strategy original = distribution::Strategy::kMinEuclideanNorm;
-    distribution::ForceFigures<4> forces;  ///< of the measured run
-    bool measuring = false;
-  } comparison_;
-  link::ComparisonState comparison_state_ = link::ComparisonState::kNone;
-  std::uint64_t comparison_id_ = 0;
-  std::array<link::ComparisonRun, 3> comparison_results_{};
-  int comparison_runs_done_ = 0;
-  archi::Pose comparison_end_ = archi::Pose::Zero();
-  char comparison_text_[link::kTextSize] = {};
+  StrategyComparison comparison_;
 
   // Supervisor state.
   int saturated_cycles_ = 0;
