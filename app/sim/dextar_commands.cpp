@@ -270,14 +270,24 @@ std::vector<experiment::CrossingSummary> runMapCells(const config::DextarConfig&
                                                      const std::vector<MapCell>& cells,
                                                      int jobs_option, const std::string& what) {
   std::vector<experiment::CrossingSummary> results(cells.size());
+  // η = 0 is one crossing whatever its sign: a sign −1 cell at magnitude 0 takes the result of
+  // its sign +1 twin (same stiffness and duration), which comes first in the map's order.
+  std::vector<std::size_t> twin(cells.size(), cells.size());
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    if (cells[i].sign < 0 && cells[i].magnitude == 0.0)
+      for (std::size_t j = 0; j < i; ++j)
+        if (cells[j].sign > 0 && cells[j].magnitude == 0.0 && cells[j].scale == cells[i].scale &&
+            cells[j].duration == cells[i].duration)
+          twin[i] = j;
   // Longest first: the short cells then fill the threads' tails, instead of one thread
   // finishing the longest alone.
-  std::vector<std::size_t> order(cells.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    if (twin[i] == cells.size()) order.push_back(i);
   std::stable_sort(order.begin(), order.end(), [&cells](std::size_t a, std::size_t b) {
     return cells[a].cost > cells[b].cost;
   });
-  Progress progress(what, cells.size());
+  Progress progress(what, order.size());
   std::mutex lock;  // the progress and the first failure
   std::exception_ptr failure;
   std::atomic<std::size_t> next{0};
@@ -311,6 +321,8 @@ std::vector<experiment::CrossingSummary> runMapCells(const config::DextarConfig&
     pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
+  for (std::size_t i = 0; i < cells.size(); ++i)
+    if (twin[i] < cells.size()) results[i] = results[twin[i]];
   return results;
 }
 

@@ -327,12 +327,22 @@ TEST(NacelleSimCli, DextarCrossingMapGridAndPicture) {
     failed += row["cells"][1]["crossed"].get<bool>() ? 0 : 1;
   }
   EXPECT_EQ(failed, 1);  // only the slow crossing with the paper's (compressing) η
+  // η = 0 under either sign is one crossing, run once: both rows show the same figures.
+  for (std::size_t row = 0; row < 2; ++row) {
+    const auto& plus = j["rows"][row];
+    const auto& minus = j["rows"][row + 2];
+    ASSERT_EQ(plus["sign"], 1);
+    ASSERT_EQ(minus["sign"], -1);
+    EXPECT_EQ(plus["duration"], minus["duration"]);
+    EXPECT_EQ(plus["cells"][0]["max_joint_error_deg"], minus["cells"][0]["max_joint_error_deg"]);
+  }
   FILE* f = std::fopen((dir + "/dextar-crossing-map.png").c_str(), "rb");
   ASSERT_NE(f, nullptr);
   std::fclose(f);
   // A sign of life on stderr while it runs (not a terminal here: a line per 10 %), ending at
   // every cell done; stdout stays the JSON alone.
-  EXPECT_NE(r.err.find("dextar-crossing-map: 8/8 cells (100 %)"), std::string::npos) << r.err;
+  // 8 cells, of which the 2 at η = 0 and sign −1 are their sign +1 twins': 6 crossings run.
+  EXPECT_NE(r.err.find("dextar-crossing-map: 6/6 cells (100 %)"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("cells/s"), std::string::npos) << r.err;
 }
 
