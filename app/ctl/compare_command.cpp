@@ -15,6 +15,8 @@
 #include "ctl/output.hpp"
 #include "distribution/force_distribution.hpp"
 #include "link/link_client.hpp"
+#include "telemetry/comparison_report.hpp"
+#include "telemetry/telemetry_channels.hpp"
 #include "trajectory/archi_paper_move.hpp"
 
 namespace nacelle::ctl {
@@ -60,20 +62,20 @@ link::Status followComparison(link::LinkClient& client, std::uint64_t id, bool j
     client.heartbeat();
     if (!client.rtAlive()) throw link::LinkError("lost nacelle-rt during the comparison");
     s = client.status();
-    if (s.comparison_id == id && s.comparison_runs_done > reported && !json_output) {
-      reported = s.comparison_runs_done;
+    if (s.experiment.id == id && s.experiment.steps_done > reported && !json_output) {
+      reported = s.experiment.steps_done;
       std::fprintf(stderr, "run %u of 3 done\n", reported);
     }
-    if (s.comparison_id == id && (s.comparison_state == link::ComparisonState::kDone ||
-                                  s.comparison_state == link::ComparisonState::kFailed))
+    if (s.experiment.id == id && (s.experiment.state == link::ExperimentState::kDone ||
+                                  s.experiment.state == link::ExperimentState::kFailed))
       return s;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 }
 
-json comparisonJson(const link::Status& s) {
+json comparisonJson(const link::Status& status, const telemetry::ComparisonReport& s) {
   json strategies = json::object();
-  for (const link::ComparisonRun& run : s.comparison) {
+  for (const telemetry::ComparisonRun& run : s.runs) {
     strategies[std::string(distribution::strategyName(static_cast<distribution::Strategy>(
         run.strategy)))] = {{"peak_force", run.peak_force},
                             {"peak_force_per_drive",
@@ -88,25 +90,23 @@ json comparisonJson(const link::Status& s) {
                             {"peak_null_projection", run.peak_null_projection},
                             {"samples", run.samples}};
   }
-  const double back = std::hypot(s.comparison_end[0] - s.comparison_start[0],
-                                 s.comparison_end[1] - s.comparison_start[1]);
+  const double back = std::hypot(s.end[0] - s.start[0], s.end[1] - s.start[1]);
   return {{"strategies", strategies},
-          {"force_limit", s.drive_limit},
-          {"start", {s.comparison_start[0], s.comparison_start[1], s.comparison_start[2]}},
-          {"end", {s.comparison_end[0], s.comparison_end[1], s.comparison_end[2]}},
-          {"returned_to_start",
-           back < 1e-4 && std::abs(s.comparison_end[2] - s.comparison_start[2]) < 1e-3}};
+          {"force_limit", status.drive_limit},
+          {"start", {s.start[0], s.start[1], s.start[2]}},
+          {"end", {s.end[0], s.end[1], s.end[2]}},
+          {"returned_to_start", back < 1e-4 && std::abs(s.end[2] - s.start[2]) < 1e-3}};
 }
 
 /// The margins are to the drive force limit of the config nacelle-rt runs (Status::drive_limit).
-void printComparisonTable(const link::Status& s) {
-  const double force_limit = s.drive_limit;
-  const double reference = s.comparison[1].peak_force;
+void printComparisonTable(const link::Status& status, const telemetry::ComparisonReport& s) {
+  const double force_limit = status.drive_limit;
+  const double reference = s.runs[1].peak_force;
   char margin[32];
   std::snprintf(margin, sizeof margin, "margin %.0f", force_limit);
   std::printf("%-9s %10s %8s %9s %9s %9s %11s\n", "strategy", "peak |F|", "vs min-2", "rms F",
               "err xy", "err θ", margin);
-  for (const link::ComparisonRun& run : s.comparison)
+  for (const telemetry::ComparisonRun& run : s.runs)
     std::printf(
         "%-9s %8.1f N %+7.1f%% %7.1f N %6.3f mm %6.3f ° %9.1f N\n",
         distribution::strategyName(static_cast<distribution::Strategy>(run.strategy)).data(),
@@ -126,14 +126,18 @@ int runComparison(const GlobalOptions& g, const CompareOptions& o) {
     return 1;
   }
   const link::Status s = followComparison(client, id, g.json_output);
-  if (s.comparison_state == link::ComparisonState::kFailed) {
-    std::fprintf(stderr, "nacelle-ctl: comparison failed: %s\n", s.comparison_text);
+  if (s.experiment.state == link::ExperimentState::kFailed) {
+    std::fprintf(stderr, "nacelle-ctl: comparison failed: %s\n", s.experiment.text);
     return 1;
   }
+  // What it measured: the experiment's values, by the names of the segment's report table.
+  const telemetry::ComparisonReport report =
+      telemetry::ChannelReader<telemetry::ComparisonReport>(client.reportChannels())
+          .read(s.experiment.values);
   if (g.json_output)
-    std::cout << jsonText(comparisonJson(s)) << '\n';
+    std::cout << jsonText(comparisonJson(s, report)) << '\n';
   else
-    printComparisonTable(s);
+    printComparisonTable(s, report);
   return 0;
 }
 

@@ -75,6 +75,11 @@ class LinkMonitor {
   /// The channels the machine declared (empty until it has): what TelemetrySample::channels
   /// hold, by index.
   std::vector<ChannelInfo> channels() const { return readChannels(client_.segment().channels); }
+  /// The names of Status::experiment's values, declared the same way (empty for a robot
+  /// without an experiment).
+  std::vector<ChannelInfo> reportChannels() const {
+    return readChannels(client_.segment().report_channels);
+  }
   /// The newest telemetry sample; false before the first (or while the ring is scribbled). A
   /// robot's settings (kind kSetting: ARCHI's strategy, DexTAR's ε) are read here.
   bool latestSample(TelemetrySample& out) const;

@@ -16,7 +16,7 @@
 namespace nacelle::link {
 
 inline constexpr std::uint64_t kMagic = 0x314c4c4543414e;  // "NACELL1"
-inline constexpr std::uint32_t kAbiVersion = 19;
+inline constexpr std::uint32_t kAbiVersion = 20;
 
 inline constexpr std::uint32_t kClientSlots = 8;
 inline constexpr std::uint32_t kCommandSlots = 32;      ///< per client
@@ -162,22 +162,20 @@ struct TelemetrySample {
   double channels[kMaxChannels] = {};
 };
 
-/// What one strategy did on the measured move of a comparison run (the paper's table).
-struct ComparisonRun {
-  std::uint32_t strategy = 0;
-  std::uint32_t measured = 0;  ///< 1 once the run's move has ended
-  std::uint64_t samples = 0;
-  double peak_force = 0.0;              ///< max |F| over drives and the move (N)
-  double peak_force_per_drive[4] = {};  ///< N
-  double rms_force = 0.0;               ///< over drives and the move (N)
-  double max_error_xy_mm = 0.0, max_error_theta_deg = 0.0;
-  double peak_speed = 0.0;            ///< max ‖(ẋ, ẏ)‖ of the estimate (m/s)
-  double peak_accel_g = 0.0;          ///< max ‖(ẍ, ÿ)‖ of the filtered estimate / g
-  double peak_drive_speed = 0.0;      ///< max |q̇| measured (m/s)
-  double peak_null_projection = 0.0;  ///< max |λ| of the applied forces (N)
-};
+enum class ExperimentState : std::uint32_t { kNone = 0, kRunning, kDone, kFailed };
 
-enum class ComparisonState : std::uint32_t { kNone = 0, kRunning, kDone, kFailed };
+/// The latest experiment a robot's machine ran for a client (ARCHI's strategy comparison,
+/// kCompare): its progress, and what it measured as the values of the segment's report table
+/// (Segment::report_channels), which the machine declares as it does its telemetry's.
+struct ExperimentReport {
+  std::uint64_t id = 0;  ///< the command that started it
+  ExperimentState state = ExperimentState::kNone;
+  std::uint32_t steps_done = 0;  ///< its runs measured so far
+  std::uint32_t steps = 0;       ///< its runs in all
+  std::uint32_t reserved = 0;
+  char text[kTextSize] = {};  ///< why it failed
+  double values[kMaxChannels] = {};
+};
 
 enum class EventLevel : std::uint32_t { kInfo = 0, kWarning = 1, kError = 2 };
 
@@ -260,14 +258,8 @@ struct Status {
   /// ms the RT's own clock (one period per cycle) lags the wall clock since its first cycle:
   /// grows by a period per overrun (see the README's clock policy).
   double lag_ms = 0.0;
-  // The latest comparison run (kCompare).
-  std::uint64_t comparison_id = 0;  ///< command id
-  ComparisonState comparison_state = ComparisonState::kNone;
-  std::uint32_t comparison_runs_done = 0;
-  double comparison_start[3] = {}, comparison_end[3] = {};  ///< poses before and after
-  ComparisonRun comparison[3];                              ///< by Strategy
-  char comparison_text[kTextSize] = {};                     ///< why it failed
-  SlotMotion slot_motions[kClientSlots];                    ///< by client slot
+  ExperimentReport experiment;            ///< the latest experiment (kCompare)
+  SlotMotion slot_motions[kClientSlots];  ///< by client slot
 };
 
 /// A client's place in the segment: its own command and reply rings and its heartbeat.
@@ -337,13 +329,14 @@ inline void sanitize(Reply& r) {
 }
 inline void sanitize(Status& s) {
   terminateText(s.fault);
-  terminateText(s.comparison_text);
+  terminateText(s.experiment.text);
 }
 inline void sanitize(TelemetrySample&) {}
 
 struct Segment {
   SegmentHeader header;
-  ChannelTable channels;  ///< what TelemetrySample::channels hold, declared by the machine
+  ChannelTable channels;         ///< what TelemetrySample::channels hold, declared by the machine
+  ChannelTable report_channels;  ///< what Status::experiment's values hold, the same way
   SeqlockCell<Status> status;
   ClientSlot clients[kClientSlots];
   BroadcastRing<TelemetrySample, kTelemetrySlots> telemetry;

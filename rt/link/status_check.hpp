@@ -21,10 +21,10 @@ inline const char* statusImplausibility(const Status& s) {
   if (s.last_motion_result > MotionResult::kFaulted) return "no such motion result";
   // (Overruns count missed periods, and may exceed the cycles run: an RT stopped for 2 s.)
   if (s.motions_completed > s.cycle) return "more motions completed than cycles";
-  if (static_cast<std::uint32_t>(s.comparison_state) >
-      static_cast<std::uint32_t>(ComparisonState::kFailed))
-    return "no such comparison state";
-  if (s.comparison_runs_done > 3) return "more comparison runs than strategies";
+  if (static_cast<std::uint32_t>(s.experiment.state) >
+      static_cast<std::uint32_t>(ExperimentState::kFailed))
+    return "no such experiment state";
+  if (s.experiment.steps_done > s.experiment.steps) return "more experiment runs done than it has";
   if (s.estop_slot > kClientSlots) return "e-stop slot is not a client slot";
   if (static_cast<std::uint32_t>(s.estop_source) >
       static_cast<std::uint32_t>(EstopSource::kSegmentTruncated))

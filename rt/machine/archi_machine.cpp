@@ -65,6 +65,9 @@ ArchiMachine::ArchiMachine(const config::ArchiConfig& config, const MachineSetti
   telemetry::ChannelDeclaration declaration(segment.channels);
   channelsOf(declaration, std::as_const(record_));
   declaration.publish();
+  telemetry::ChannelDeclaration report(segment.report_channels);
+  channelsOf(report, comparison_.report());
+  report.publish();
   keepChannelTable();
 }
 

@@ -73,21 +73,28 @@ void MachineBase::checkHeader() {
 }
 
 void MachineBase::keepChannelTable() {
-  channel_count_ = segment_.channels.count.load(std::memory_order_acquire);
-  std::memcpy(channels_, segment_.channels.channels, sizeof channels_);
+  const link::ChannelTable* tables[2] = {&segment_.channels, &segment_.report_channels};
+  for (int i = 0; i < 2; ++i) {
+    kept_tables_[i].count = tables[i]->count.load(std::memory_order_acquire);
+    std::memcpy(kept_tables_[i].channels, tables[i]->channels, sizeof kept_tables_[i].channels);
+  }
   channels_kept_ = true;
 }
 
 void MachineBase::checkChannelTable() {
-  link::ChannelTable& t = segment_.channels;
-  if (t.count.load(std::memory_order_acquire) == channel_count_ &&
-      std::memcmp(t.channels, channels_, sizeof channels_) == 0)
-    return;
-  t.count.store(0, std::memory_order_release);  // a reader meanwhile reads none, not half
-  std::memcpy(t.channels, channels_, sizeof channels_);
-  t.count.store(channel_count_, std::memory_order_release);
-  event(link::EventLevel::kError, 0,
-        "telemetry channel table overwritten by another process: restored");
+  link::ChannelTable* tables[2] = {&segment_.channels, &segment_.report_channels};
+  const char* names[2] = {"telemetry channel table", "experiment report table"};
+  for (int i = 0; i < 2; ++i) {
+    link::ChannelTable& t = *tables[i];
+    const KeptTable& kept = kept_tables_[i];
+    if (t.count.load(std::memory_order_acquire) == kept.count &&
+        std::memcmp(t.channels, kept.channels, sizeof kept.channels) == 0)
+      continue;
+    t.count.store(0, std::memory_order_release);  // a reader meanwhile reads none, not half
+    std::memcpy(t.channels, kept.channels, sizeof kept.channels);
+    t.count.store(kept.count, std::memory_order_release);
+    event(link::EventLevel::kError, 0, "%s overwritten by another process: restored", names[i]);
+  }
 }
 
 void MachineBase::watchSegmentFile(int guard_handle) {

@@ -220,8 +220,9 @@ class MachineBase {
   /// was not finite.
   bool keepFinite(double* values, double* last_good, int count, const char* what);
 
-  /// The channel table just declared (ChannelDeclaration::publish()) is kept as the machine's:
-  /// another process that overwrites it gets it back within a second. Before the first cycle.
+  /// The channel tables just declared (ChannelDeclaration::publish(): the telemetry's, and the
+  /// experiment report's if the robot has one) are kept as the machine's: another process that
+  /// overwrites one gets it back within a second. Before the first cycle.
   void keepChannelTable();
 
   // ---- the cycle's robot steps, in cycle()'s order
@@ -446,8 +447,8 @@ class MachineBase {
   /// The header as nacelle-rt wrote it; a scribbled one is restored and the robot stopped, so
   /// that clients can attach again and nothing moves on a segment in doubt.
   void checkHeader();
-  /// Once a second: the channel table back as keepChannelTable() kept it, if a client wrote over
-  /// it (the console's plots and recordings bind through it).
+  /// Once a second: each channel table back as keepChannelTable() kept it, if a client wrote
+  /// over it (the console's plots, recordings and comparison table bind through them).
   void checkChannelTable();
   /// How often checkHeader() restored the header: read by the process's log thread, which says
   /// so even when a scribbled event ring lost the event itself.
@@ -528,8 +529,13 @@ class MachineBase {
     std::int32_t rt_pid;
     std::uint32_t telemetry_slots;
   } header_;
-  link::Channel channels_[link::kMaxChannels] = {};  ///< the table as declared
-  std::uint32_t channel_count_ = 0;
+  /// The telemetry's and the report's channel tables as declared (Segment::channels,
+  /// Segment::report_channels).
+  struct KeptTable {
+    link::Channel channels[link::kMaxChannels] = {};
+    std::uint32_t count = 0;
+  };
+  KeptTable kept_tables_[2];
   bool channels_kept_ = false;
   double channel_check_time_ = 1.0;  ///< time() of the next check
   std::uint64_t telemetry_count_ = 0, event_count_ = 0, status_sequence_ = 0;

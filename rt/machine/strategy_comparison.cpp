@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "telemetry/telemetry_channels.hpp"
 #include "units/angles.hpp"
 
 namespace nacelle::machine {
@@ -19,8 +20,9 @@ void StrategyComparison::start(int client, std::uint32_t generation, std::uint64
   id_ = id;
   move_ = move;
   start_ = start;
+  for (int i = 0; i < 3; ++i) report_.start[i] = start[i];
   original_ = original;
-  state_ = link::ComparisonState::kRunning;
+  state_ = link::ExperimentState::kRunning;
 }
 
 void StrategyComparison::advance(Host& host, const archi::Pose& hold) {
@@ -30,8 +32,8 @@ void StrategyComparison::advance(Host& host, const archi::Pose& hold) {
     case 0: {  // start run run_ with its strategy
       const auto strategy = static_cast<distribution::Strategy>(run_);
       host.selectComparisonStrategy(strategy, 0.0);  // at rest: no blend needed
-      link::ComparisonRun& r = results_[static_cast<std::size_t>(run_)];
-      r = link::ComparisonRun{};
+      telemetry::ComparisonRun& r = report_.runs[run_];
+      r = telemetry::ComparisonRun{};
       r.strategy = static_cast<std::uint32_t>(run_);
       forces_ = distribution::ForceFigures<4>{};
       phase_ = 1;
@@ -42,7 +44,7 @@ void StrategyComparison::advance(Host& host, const archi::Pose& hold) {
       return;
     }
     case 1: {  // the measured move ended: keep its figures, go back to the start
-      link::ComparisonRun& r = results_[static_cast<std::size_t>(run_)];
+      telemetry::ComparisonRun& r = report_.runs[run_];
       r.measured = 1;
       r.rms_force = forces_.rms();
       runs_done_ = run_ + 1;
@@ -56,12 +58,13 @@ void StrategyComparison::advance(Host& host, const archi::Pose& hold) {
         return;
       }
       host.selectComparisonStrategy(original_, 0.0);
-      end_ = hold;
-      state_ = link::ComparisonState::kDone;
+      for (int i = 0; i < 3; ++i) report_.end[i] = hold[i];
+      state_ = link::ExperimentState::kDone;
       active_ = false;
       std::snprintf(text, sizeof text,
                     "comparison done: peak |F| two-arm %.1f N, min-2 %.1f N, min-inf %.1f N",
-                    results_[0].peak_force, results_[1].peak_force, results_[2].peak_force);
+                    report_.runs[0].peak_force, report_.runs[1].peak_force,
+                    report_.runs[2].peak_force);
       host.comparisonEvent(link::EventLevel::kInfo, text);
   }
 }
@@ -72,7 +75,7 @@ void StrategyComparison::measure(bool trajectory, int piece, const drives::Drive
   measuring_ = active_ && phase_ == 1 && trajectory && piece == measure_index_;
   if (!measuring_) return;
   constexpr double kGravity = 9.80665;
-  link::ComparisonRun& r = results_[static_cast<std::size_t>(run_)];
+  telemetry::ComparisonRun& r = report_.runs[run_];
   forces_.add(out.applied);
   r.samples = static_cast<std::uint64_t>(forces_.samples());
   r.peak_force = forces_.peak();
@@ -92,8 +95,8 @@ void StrategyComparison::fail(Host& host, const char* why, const archi::Pose& ho
   if (!active_) return;
   active_ = false;
   measuring_ = false;
-  state_ = link::ComparisonState::kFailed;
-  end_ = hold;
+  state_ = link::ExperimentState::kFailed;
+  for (int i = 0; i < 3; ++i) report_.end[i] = hold[i];
   std::snprintf(text_, sizeof text_, "%s", why);
   host.selectComparisonStrategy(original_, blend_time);
   char text[link::kTextSize + 32];
@@ -102,15 +105,14 @@ void StrategyComparison::fail(Host& host, const char* why, const archi::Pose& ho
 }
 
 void StrategyComparison::fillStatus(link::Status& st) const {
-  st.comparison_id = id_;
-  st.comparison_state = state_;
-  st.comparison_runs_done = static_cast<std::uint32_t>(runs_done_);
-  for (int i = 0; i < 3; ++i) {
-    st.comparison_start[i] = start_[i];
-    st.comparison_end[i] = end_[i];
-  }
-  for (std::size_t k = 0; k < 3; ++k) st.comparison[k] = results_[k];
-  std::snprintf(st.comparison_text, sizeof st.comparison_text, "%s", text_);
+  link::ExperimentReport& e = st.experiment;
+  e.id = id_;
+  e.state = state_;
+  e.steps_done = static_cast<std::uint32_t>(runs_done_);
+  e.steps = distribution::kStrategyCount;
+  std::snprintf(e.text, sizeof e.text, "%s", text_);
+  telemetry::ChannelValues values(e.values);
+  channelsOf(values, report_);
 }
 
 }  // namespace nacelle::machine

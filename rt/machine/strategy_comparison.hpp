@@ -12,6 +12,7 @@
 #include "distribution/force_figures.hpp"
 #include "drives/drive_interface.hpp"
 #include "link/link_layout.hpp"
+#include "telemetry/comparison_report.hpp"
 #include "trajectory/cartesian_move.hpp"
 
 namespace nacelle::machine {
@@ -59,7 +60,9 @@ class StrategyComparison {
   std::uint32_t measuringRun() const {
     return measuring_ ? static_cast<std::uint32_t>(run_ + 1) : 0u;
   }
-  /// The status block's comparison fields.
+  /// What it has measured so far (the report's values: Status::experiment).
+  const telemetry::ComparisonReport& report() const { return report_; }
+  /// The status block's experiment: its progress and its report's values.
   void fillStatus(link::Status& st) const;
 
  private:
@@ -68,12 +71,12 @@ class StrategyComparison {
   std::uint32_t generation_ = 0;
   std::uint64_t id_ = 0;
   trajectory::CartesianMove move_;
-  archi::Pose start_ = archi::Pose::Zero(), end_ = archi::Pose::Zero();
+  archi::Pose start_ = archi::Pose::Zero();
   distribution::Strategy original_ = distribution::Strategy::kMinEuclideanNorm;
   distribution::ForceFigures<4> forces_;  ///< of the measured run
   bool measuring_ = false;
-  link::ComparisonState state_ = link::ComparisonState::kNone;
-  std::array<link::ComparisonRun, 3> results_{};
+  link::ExperimentState state_ = link::ExperimentState::kNone;
+  telemetry::ComparisonReport report_{};
   int runs_done_ = 0;
   char text_[link::kTextSize] = {};
 };

@@ -8,6 +8,7 @@
 // cannot fall out of step: they are the same lines. RT thread (ChannelValues): no allocation,
 // no system call.
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstdio>
@@ -79,9 +80,11 @@ class ChannelReader {
   /// Channels of the record the table has: 0 before bind() or for another robot's table.
   int bound() const noexcept { return bound_; }
 
-  Record read(const link::TelemetrySample& s) const noexcept {
+  Record read(const link::TelemetrySample& s) const noexcept { return read(s.channels); }
+  /// From any values in a table's order (Status::experiment's, a report's).
+  Record read(const double (&values)[link::kMaxChannels]) const noexcept {
     Record r{};
-    Filler filler{s.channels, index_};
+    Filler filler{values, index_};
     channelsOf(filler, r);
     return r;
   }
@@ -116,9 +119,11 @@ class ChannelReader {
       if constexpr (std::is_floating_point_v<Field>) {
         field = v;
       } else {
-        // A count on the wire as a double: anything but a small whole number reads 0.
-        const double low = std::is_unsigned_v<Field> ? 0.0 : -1e6;
-        field = v >= low && v <= 1e6 ? static_cast<Field>(v) : Field{};
+        // A count on the wire as a double: anything beyond what the field holds reads 0.
+        const double low =
+            std::max(-1e15, static_cast<double>(std::numeric_limits<Field>::lowest()));
+        const double high = std::min(1e15, static_cast<double>(std::numeric_limits<Field>::max()));
+        field = v >= low && v <= high ? static_cast<Field>(v) : Field{};
       }
     }
     template <class Value>

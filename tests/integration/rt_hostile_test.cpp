@@ -186,7 +186,8 @@ TEST(RtHostile, ScribblingEveryRegionLeavesTheRtSafeAndTheClientsUncrashed) {
       {"client slots", offsetof(Segment, clients), offsetof(Segment, telemetry)},
       {"telemetry", offsetof(Segment, telemetry), offsetof(Segment, events)},
       {"events", offsetof(Segment, events), sizeof(Segment)},
-      {"channel table", offsetof(Segment, channels), offsetof(Segment, status)},
+      {"channel table", offsetof(Segment, channels), offsetof(Segment, report_channels)},
+      {"report table", offsetof(Segment, report_channels), offsetof(Segment, status)},
       {"header", 0, offsetof(Segment, channels)},
   };
   std::mt19937_64 random(20261216);
@@ -237,6 +238,10 @@ TEST(RtHostile, ScribblingEveryRegionLeavesTheRtSafeAndTheClientsUncrashed) {
   ASSERT_FALSE(channels.empty());
   EXPECT_EQ(channels.front().name, "q1");
   EXPECT_GE(link::channelIndex(channels, "F4"), 0);
+  const std::vector<link::ChannelInfo> report = monitor.reportChannels();
+  ASSERT_FALSE(report.empty());
+  EXPECT_EQ(report.front().name, "two-arm_strategy");
+  EXPECT_GE(link::channelIndex(report, "min-inf_peak"), 0);
   // What it saw is named: the header restored, the rings' scribbles counted.
   const std::string log = rt.log();
   EXPECT_NE(log.find("segment header overwritten"), std::string::npos) << log.substr(0, 3000);

@@ -333,8 +333,8 @@ TEST(RtProcess, CtlCompareTableMatchesTheTelemetryAndReturnsToTheStart) {
     }
     observer.heartbeat();
     const link::Status st = observer.status();
-    done = st.comparison_state == link::ComparisonState::kDone ||
-           st.comparison_state == link::ComparisonState::kFailed;
+    done = st.experiment.state == link::ExperimentState::kDone ||
+           st.experiment.state == link::ExperimentState::kFailed;
     std::this_thread::sleep_for(16ms);
   }
   ctl.join();

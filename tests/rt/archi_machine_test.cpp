@@ -4,6 +4,7 @@
 
 #include "link/link_names.hpp"
 #include "rt/machine_rig.hpp"
+#include "telemetry/comparison_report.hpp"
 
 namespace nacelle::machine {
 namespace {
@@ -320,21 +321,22 @@ TEST(ArchiMachine, ComparisonRunsEachStrategyAndReturnsToTheStart) {
   for (int i = 0; i < 80000; ++i) {  // 40 s of robot time at most
     rig.run();
     s = rig.status();
-    if (s.comparison_state != link::ComparisonState::kRunning) break;
+    if (s.experiment.state != link::ExperimentState::kRunning) break;
   }
-  ASSERT_EQ(s.comparison_state, link::ComparisonState::kDone) << s.comparison_text;
-  EXPECT_EQ(s.comparison_runs_done, 3u);
+  ASSERT_EQ(s.experiment.state, link::ExperimentState::kDone) << s.experiment.text;
+  EXPECT_EQ(s.experiment.steps_done, 3u);
+  const telemetry::ComparisonReport report = rig.experimentReport<telemetry::ComparisonReport>();
   for (int k = 0; k < 3; ++k) {
-    EXPECT_EQ(s.comparison[k].strategy, static_cast<std::uint32_t>(k));
-    EXPECT_EQ(s.comparison[k].measured, 1u);
-    EXPECT_EQ(s.comparison[k].samples, 799u) << "the cycles strictly inside the 400 ms move";
-    EXPECT_LT(s.comparison[k].max_error_xy_mm, 2.5);
+    EXPECT_EQ(report.runs[k].strategy, static_cast<std::uint32_t>(k));
+    EXPECT_EQ(report.runs[k].measured, 1u);
+    EXPECT_EQ(report.runs[k].samples, 799u) << "the cycles strictly inside the 400 ms move";
+    EXPECT_LT(report.runs[k].max_error_xy_mm, 2.5);
   }
-  EXPECT_LT(s.comparison[2].peak_force, s.comparison[1].peak_force);
-  EXPECT_LT(s.comparison[1].peak_force, s.comparison[0].peak_force);
-  EXPECT_LT(s.comparison[1].peak_null_projection, 1e-6) << "min-2 has no null-space component";
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(s.comparison_end[i], s.comparison_start[i], 1e-9);
-  EXPECT_NEAR(s.pose[0], s.comparison_start[0], 1e-4) << "the robot is back where it started";
+  EXPECT_LT(report.runs[2].peak_force, report.runs[1].peak_force);
+  EXPECT_LT(report.runs[1].peak_force, report.runs[0].peak_force);
+  EXPECT_LT(report.runs[1].peak_null_projection, 1e-6) << "min-2 has no null-space component";
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(report.end[i], report.start[i], 1e-9);
+  EXPECT_NEAR(s.pose[0], report.start[0], 1e-4) << "the robot is back where it started";
   EXPECT_EQ(rig.lastRecord().strategy, 0u) << "the operator's strategy is restored";
   EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled);
 }
@@ -348,8 +350,8 @@ TEST(ArchiMachine, ComparisonStopsCleanlyOnAbort) {
   rig.run(2000);  // into the first run's return
   rig.request(command(CommandType::kAbort));
   rig.run(400);
-  EXPECT_EQ(rig.status().comparison_state, link::ComparisonState::kFailed);
-  EXPECT_NE(std::string(rig.status().comparison_text).find("abort"), std::string::npos);
+  EXPECT_EQ(rig.status().experiment.state, link::ExperimentState::kFailed);
+  EXPECT_NE(std::string(rig.status().experiment.text).find("abort"), std::string::npos);
   EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled);
   rig.run(4000);
   EXPECT_EQ(rig.machine_.state(), MachineState::kEnabled) << "nothing more runs after the abort";

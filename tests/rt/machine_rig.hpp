@@ -100,6 +100,12 @@ class BasicMachineRig {
     return s;
   }
   Record lastRecord() const { return record(lastSample()); }
+  /// What the status's experiment report holds, read back by the names the machine declared.
+  template <class Report>
+  Report experimentReport() const {
+    return telemetry::ChannelReader<Report>(link::readChannels(segment_->report_channels))
+        .read(status().experiment.values);
+  }
 
   std::int64_t period_ns() const { return static_cast<std::int64_t>(1e9 / config_.control.rate); }
 

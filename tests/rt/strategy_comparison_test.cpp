@@ -6,7 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "link/channel_list.hpp"
 #include "machine/strategy_comparison.hpp"
+#include "telemetry/telemetry_channels.hpp"
 #include "trajectory/archi_paper_move.hpp"
 
 namespace nacelle::machine {
@@ -30,6 +32,18 @@ class RecordingHost final : public StrategyComparison::Host {
 
   std::vector<std::string> calls, events;
 };
+
+/// What a client reads of the comparison's status: its report's values, by the names the
+/// machine declares (Segment::report_channels).
+telemetry::ComparisonReport readBack(const link::Status& st) {
+  link::ChannelTable table;
+  telemetry::ChannelDeclaration declaration(table);
+  const telemetry::ComparisonReport none{};
+  channelsOf(declaration, none);
+  declaration.publish();
+  return telemetry::ChannelReader<telemetry::ComparisonReport>(link::readChannels(table))
+      .read(st.experiment.values);
+}
 
 /// The measured move's cycles of one run: forces `force` on every drive.
 void measureRun(StrategyComparison& c, double force, int cycles) {
@@ -60,17 +74,21 @@ TEST(StrategyComparison, RunsEachStrategyInTurnBackToTheStartBetweenAndRestoresT
   EXPECT_EQ(host.calls, expected);
   link::Status st{};
   c.fillStatus(st);
-  EXPECT_EQ(st.comparison_state, link::ComparisonState::kDone);
-  EXPECT_EQ(st.comparison_id, 42u);
-  EXPECT_EQ(st.comparison_runs_done, 3u);
+  EXPECT_EQ(st.experiment.state, link::ExperimentState::kDone);
+  EXPECT_EQ(st.experiment.id, 42u);
+  EXPECT_EQ(st.experiment.steps_done, 3u);
+  EXPECT_EQ(st.experiment.steps, 3u);
+  const telemetry::ComparisonReport report = readBack(st);  // through the wire's names
   for (int k = 0; k < 3; ++k) {
-    EXPECT_EQ(st.comparison[k].strategy, static_cast<std::uint32_t>(k));
-    EXPECT_EQ(st.comparison[k].measured, 1u);
-    EXPECT_EQ(st.comparison[k].samples, static_cast<std::uint64_t>(10 + k)) << "its own cycles";
-    EXPECT_DOUBLE_EQ(st.comparison[k].peak_force, 100.0 * (k + 1));
-    EXPECT_DOUBLE_EQ(st.comparison[k].rms_force, 100.0 * (k + 1));
+    EXPECT_EQ(report.runs[k].strategy, static_cast<std::uint32_t>(k));
+    EXPECT_EQ(report.runs[k].measured, 1u);
+    EXPECT_EQ(report.runs[k].samples, static_cast<std::uint64_t>(10 + k)) << "its own cycles";
+    EXPECT_DOUBLE_EQ(report.runs[k].peak_force, 100.0 * (k + 1));
+    EXPECT_DOUBLE_EQ(report.runs[k].rms_force, 100.0 * (k + 1));
+    EXPECT_DOUBLE_EQ(report.runs[k].peak_force_per_drive[3], 100.0 * (k + 1));
   }
-  EXPECT_EQ(st.comparison_start[0], 1.1);
+  EXPECT_EQ(report.start[0], 1.1);
+  EXPECT_EQ(report.end[2], 0.5);
   ASSERT_FALSE(host.events.empty());
   EXPECT_NE(host.events.back().find("min-inf 300.0 N"), std::string::npos) << host.events.back();
 }
@@ -88,10 +106,10 @@ TEST(StrategyComparison, AFailureRestoresTheOperatorsStrategyBlendedAndSaysWhy) 
   EXPECT_EQ(host.calls.back(), "strategy two-arm blended");
   link::Status st{};
   c.fillStatus(st);
-  EXPECT_EQ(st.comparison_state, link::ComparisonState::kFailed);
-  EXPECT_STREQ(st.comparison_text, "aborted by the operator");
-  EXPECT_EQ(st.comparison_end[0], 1.0);
-  EXPECT_EQ(st.comparison[0].measured, 0u) << "a run cut short is not a measured run";
+  EXPECT_EQ(st.experiment.state, link::ExperimentState::kFailed);
+  EXPECT_STREQ(st.experiment.text, "aborted by the operator");
+  EXPECT_EQ(readBack(st).end[0], 1.0);
+  EXPECT_EQ(readBack(st).runs[0].measured, 0u) << "a run cut short is not a measured run";
   c.fail(host, "again", archi::Pose::Zero(), 0.0);
   EXPECT_EQ(host.calls.size(), 3u) << "failing an ended comparison does nothing";
 }

@@ -29,6 +29,8 @@
 #include "robots/archi/archi_kinematics.hpp"
 #include "support/commands.hpp"
 #include "support/qt_wait.hpp"
+#include "telemetry/comparison_report.hpp"
+#include "telemetry/telemetry_channels.hpp"
 #include "view/archi_view.hpp"
 #include "view/five_bar_view.hpp"
 
@@ -375,7 +377,11 @@ TEST_F(ComparisonExportTest, ExportsTheMeasuredTableAndTheFigureOfTheThreeRuns) 
   panel_->compare(1);
   ASSERT_TRUE(wait([&] { return !panel_->comparing(); }, 60s));
   const link::Status s = connection_->status();
-  ASSERT_EQ(s.comparison_state, link::ComparisonState::kDone) << s.comparison_text;
+  ASSERT_EQ(s.experiment.state, link::ExperimentState::kDone) << s.experiment.text;
+  // What it measured, read back by the names of the segment's report table.
+  const telemetry::ComparisonReport report =
+      telemetry::ChannelReader<telemetry::ComparisonReport>(connection_->reportChannels())
+          .read(s.experiment.values);
   std::printf("comparison took %.1f s\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
   EXPECT_TRUE(panel_->exportButton()->isEnabled());
@@ -416,11 +422,11 @@ TEST_F(ComparisonExportTest, ExportsTheMeasuredTableAndTheFigureOfTheThreeRuns) 
     const QStringList cells = rows[k + 1].split(',');
     ASSERT_EQ(cells.size(), 12) << rows[k + 1].toStdString();
     EXPECT_EQ(cells[0], names[k]);
-    EXPECT_NEAR(cells[1].toDouble(), s.comparison[k].peak_force, 0.05) << names[k];
+    EXPECT_NEAR(cells[1].toDouble(), report.runs[k].peak_force, 0.05) << names[k];
     EXPECT_GT(cells[1].toDouble(), 50.0) << "a real move's forces, " << names[k];
-    EXPECT_NEAR(cells[4].toDouble(), s.comparison[k].rms_force, 0.05) << names[k];
+    EXPECT_NEAR(cells[4].toDouble(), report.runs[k].rms_force, 0.05) << names[k];
     for (int i = 0; i < 4; ++i)
-      EXPECT_NEAR(cells[5 + i].toDouble(), s.comparison[k].peak_force_per_drive[i], 0.05)
+      EXPECT_NEAR(cells[5 + i].toDouble(), report.runs[k].peak_force_per_drive[i], 0.05)
           << names[k] << " F" << i + 1;
   }
   const QImage png(file("comparison.png"));
@@ -471,8 +477,8 @@ TEST_F(ComparisonFromAsideTest, TheExportedFigureHoldsEveryRunWhole) {
       wait([&] { return connection_->status().state == link::MachineState::kEnabled; }, 2s));
   panel_->compare(0);
   ASSERT_TRUE(wait([&] { return !panel_->comparing(); }, 60s));
-  ASSERT_EQ(connection_->status().comparison_state, link::ComparisonState::kDone)
-      << connection_->status().comparison_text;
+  ASSERT_EQ(connection_->status().experiment.state, link::ExperimentState::kDone)
+      << connection_->status().experiment.text;
   ASSERT_TRUE(panel_->exportTo(file("aside.csv")));
   const QImage png(file("aside.png"));
   ASSERT_FALSE(png.isNull());

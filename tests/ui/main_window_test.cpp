@@ -37,6 +37,8 @@
 #include "support/commands.hpp"
 #include "support/console_fixture.hpp"
 #include "support/qt_wait.hpp"
+#include "telemetry/comparison_report.hpp"
+#include "telemetry/telemetry_channels.hpp"
 
 #include <qcustomplot.h>
 #include <thread>
@@ -217,12 +219,16 @@ TEST_F(MainWindowTest, CompareOnThisMoveFillsTheTableWithWhatTheRtMeasured) {
   panel->compare(1);  // the paper's return move, once per strategy
   ASSERT_TRUE(waitFor([&] { return !panel->comparing(); }, 60s));
   const link::Status s = connection_->status();
-  ASSERT_EQ(s.comparison_state, link::ComparisonState::kDone) << s.comparison_text;
+  ASSERT_EQ(s.experiment.state, link::ExperimentState::kDone) << s.experiment.text;
+  // What it measured, read back by the names of the segment's report table.
+  const telemetry::ComparisonReport report =
+      telemetry::ChannelReader<telemetry::ComparisonReport>(connection_->reportChannels())
+          .read(s.experiment.values);
   for (int k = 0; k < 3; ++k) {
     const double shown = panel->measuredTable()->item(k, 1)->text().toDouble();
-    EXPECT_NEAR(shown, s.comparison[k].peak_force, 0.05) << "row " << k;
+    EXPECT_NEAR(shown, report.runs[k].peak_force, 0.05) << "row " << k;
   }
-  EXPECT_LT(s.comparison[2].peak_force, s.comparison[1].peak_force);
+  EXPECT_LT(report.runs[2].peak_force, report.runs[1].peak_force);
   // The live table shows every strategy computed on the same state, once its tab is shown
   // (hidden, it is not computed).
   for (QDockWidget* d : window_->findChildren<QDockWidget*>())

@@ -248,8 +248,8 @@ TEST(NoAllocation, RtMachineCyclesWithCommands) {
   EXPECT_EQ(allocations, 0);
   EXPECT_EQ(rig.machine_.state(), link::MachineState::kEstop);
   EXPECT_TRUE(rig.machine_.drivesOff());
-  EXPECT_EQ(rig.status().comparison_state, link::ComparisonState::kDone)
-      << rig.status().comparison_text;
+  EXPECT_EQ(rig.status().experiment.state, link::ExperimentState::kDone)
+      << rig.status().experiment.text;
   EXPECT_GT(rig.segment_->events.published(), 5u);
 }
 

@@ -18,10 +18,10 @@ namespace {
 TEST(SegmentText, AStatusWithoutATerminatorIsReadWithItsBound) {
   Status s;
   std::memset(s.fault, 'x', sizeof s.fault);
-  std::memset(s.comparison_text, 0xB6, sizeof s.comparison_text);
+  std::memset(s.experiment.text, 0xB6, sizeof s.experiment.text);
   sanitize(s);
   EXPECT_EQ(strnlen(s.fault, sizeof s.fault), sizeof s.fault - 1);
-  EXPECT_EQ(strnlen(s.comparison_text, sizeof s.comparison_text), sizeof s.comparison_text - 1);
+  EXPECT_EQ(strnlen(s.experiment.text, sizeof s.experiment.text), sizeof s.experiment.text - 1);
 }
 
 TEST(SegmentText, AnEventReadFromTheRingEndsWithinItsText) {

@@ -64,6 +64,7 @@ void RtConnection::resetClient() {
     client_.reset();
   }
   channels_.clear();  // the next nacelle-rt may be another robot's
+  report_channels_.clear();
   have_latest_ = false;
   failPending("the link to nacelle-rt was lost before it replied");
 }
@@ -168,6 +169,7 @@ void RtConnection::tick() {
       status_ = client_->status();
       // A machine declares its channels just after its segment is made.
       if (channels_.empty()) channels_ = client_->channels();
+      if (report_channels_.empty()) report_channels_ = client_->reportChannels();
       have_latest_ = client_->latestSample(latest_);
     } catch (const link::LinkError& e) {
       // The last good status stays; the reason (a scribbled segment) is said, at most every

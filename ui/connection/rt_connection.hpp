@@ -61,6 +61,8 @@ class RtConnection : public QObject {
   /// "epsilon", "eta1") or any channel, as the newest sample at the last status read had it;
   /// NaN while unknown (no nacelle-rt, no such channel).
   double setting(std::string_view name) const;
+  /// The names of status().experiment's values (read again after a new attach).
+  const std::vector<link::ChannelInfo>& reportChannels() const { return report_channels_; }
   /// How this console's motion `id` ended, from its own slot's record (which another client's
   /// motion cannot overwrite): a link::MotionResult, kRunning also while unknown.
   std::uint32_t motionEnded(std::uint64_t id) const {
@@ -131,6 +133,7 @@ class RtConnection : public QObject {
   link::TelemetrySample latest_{};  ///< read with status_ (setting())
   bool have_latest_ = false;
   std::vector<link::ChannelInfo> channels_;  ///< of latest_, read again after a new attach
+  std::vector<link::ChannelInfo> report_channels_;
   bool alive_ = false;
   int attach_attempts_ = 0;
   QString rt_program_ = "nacelle-rt";

@@ -23,6 +23,7 @@
 #include "plots/comparison_figure.hpp"
 #include "plots/live_plot.hpp"
 #include "plots/strategy_style.hpp"
+#include "telemetry/telemetry_channels.hpp"
 #include "trajectory/archi_paper_move.hpp"
 #include "widgets/message_line.hpp"
 #include "widgets/table_csv.hpp"
@@ -306,27 +307,28 @@ void ComparisonPanel::onStatus() {
     live_->horizontalHeaderItem(9)->setText(QString("margin to %1 N").arg(force_limit_, 0, 'f', 0));
   }
   compare_->setEnabled(!comparing_ && s.state == link::MachineState::kEnabled);
-  if (!comparing_ || s.comparison_id != comparison_id_) return;
-  progress_->setValue(static_cast<int>(s.comparison_runs_done));
-  if (s.comparison_state == link::ComparisonState::kDone) {
+  if (!comparing_ || s.experiment.id != comparison_id_) return;
+  progress_->setValue(static_cast<int>(s.experiment.steps_done));
+  if (s.experiment.state == link::ExperimentState::kDone) {
     if (finishing_) return;
     // The table now; the figure once the last run's trail has come in the telemetry, which
     // trails the status (onFrame).
     finishing_ = true;
-    done_status_ = s;
+    done_report_ = telemetry::ChannelReader<telemetry::ComparisonReport>(rt_.reportChannels())
+                       .read(s.experiment.values);
     done_at_ = newest_;
-    fillMeasured(s);
+    fillMeasured(done_report_);
     message_->setText("done: measured on nacelle-rt; drawing the figure of the three runs");
-  } else if (s.comparison_state == link::ComparisonState::kFailed) {
+  } else if (s.experiment.state == link::ExperimentState::kFailed) {
     comparing_ = false;
-    message_->setText(QString("comparison stopped: %1").arg(s.comparison_text));
+    message_->setText(QString("comparison stopped: %1").arg(s.experiment.text));
   }
 }
 
-void ComparisonPanel::fillMeasured(const link::Status& s) {
-  const double reference = s.comparison[1].peak_force;
+void ComparisonPanel::fillMeasured(const telemetry::ComparisonReport& report) {
+  const double reference = report.runs[1].peak_force;
   for (int k = 0; k < 3; ++k) {
-    const link::ComparisonRun& r = s.comparison[k];
+    const telemetry::ComparisonRun& r = report.runs[k];
     set(measured_, k, 1, QString::number(r.peak_force, 'f', 1));
     set(measured_, k, 2,
         k == 1 ? QString("ref")
@@ -343,14 +345,14 @@ void ComparisonPanel::fillMeasured(const link::Status& s) {
 void ComparisonPanel::finishComparison() {
   comparing_ = false;
   finishing_ = false;
-  takeFigure(done_status_);
+  takeFigure(done_report_);
   message_->setText(
       "done: measured on nacelle-rt; the robot is back at its start. Export saves the table "
       "and the figure of the three runs");
 }
 
-void ComparisonPanel::takeFigure(const link::Status& s) {
-  figure_ = drawComparisonFigure(recording_, s, kPresetNames[compared_preset_], font());
+void ComparisonPanel::takeFigure(const telemetry::ComparisonReport& report) {
+  figure_ = drawComparisonFigure(recording_, report, kPresetNames[compared_preset_], font());
   export_->setEnabled(true);
   export_->setToolTip(
       "Save the measured table as CSV and the figure of the three runs as PNG beside it (same "

@@ -19,6 +19,7 @@
 #include "model/record_binding.hpp"
 #include "model/strategy_window.hpp"
 #include "robots/archi/archi_model.hpp"
+#include "telemetry/comparison_report.hpp"
 
 class QComboBox;
 class QLabel;
@@ -75,9 +76,9 @@ class ComparisonPanel : public QWidget {
   void onStatus();
   /// A comparison under way that cannot end (its nacelle-rt is gone): Compare is free again.
   void abandonComparison(const QString& why);
-  void fillMeasured(const link::Status& status);
+  void fillMeasured(const telemetry::ComparisonReport& report);
   /// figure_ from the runs recorded.
-  void takeFigure(const link::Status& status);
+  void takeFigure(const telemetry::ComparisonReport& report);
   /// The comparison measured and its last run's trail recorded (or no longer coming): the
   /// figure, and Compare free again.
   void finishComparison();
@@ -104,9 +105,10 @@ class ComparisonPanel : public QWidget {
   RecordBinding<telemetry::ArchiRecord> record_;
   /// nacelle-rt said done: the table is filled, the figure waits for the last run's trail.
   bool finishing_ = false;
-  link::Status done_status_{};  ///< the status that said done: the figure's caption and peaks
-  double done_at_ = 0.0;        ///< telemetry time of the newest sample then (s)
-  double newest_ = 0.0;         ///< telemetry time of the newest sample (s)
+  /// What nacelle-rt measured, as the status that said done had it: the figure's peaks.
+  telemetry::ComparisonReport done_report_{};
+  double done_at_ = 0.0;  ///< telemetry time of the newest sample then (s)
+  double newest_ = 0.0;   ///< telemetry time of the newest sample (s)
   /// How long after done the trail may still come (s of telemetry), beyond its own length.
   static constexpr double kTrailWait = 1.0;
   int compared_preset_ = 0;

@@ -52,8 +52,9 @@ void addRunColumn(QCustomPlot& plot, const ComparisonRecording::Run& r, int k, d
 
 }  // namespace
 
-QImage drawComparisonFigure(const ComparisonRecording& recording, const link::Status& s,
-                            const QString& move, const QFont& font) {
+QImage drawComparisonFigure(const ComparisonRecording& recording,
+                            const telemetry::ComparisonReport& s, const QString& move,
+                            const QFont& font) {
   const double* paper = trajectory::kArchiPaperPeakForce;
   double duration = 0.0;
   QCPRange range[2] = {QCPRange(-1.0, 1.0), QCPRange(-1.0, 1.0)};
@@ -75,7 +76,7 @@ QImage drawComparisonFigure(const ComparisonRecording& recording, const link::St
     const QString detail =
         r.samples.empty() ? QString("no telemetry of this run")
                           : QString("peak |F| %1 N (paper %2 N)%3")
-                                .arg(s.comparison[k].peak_force, 0, 'f', 1)
+                                .arg(s.runs[k].peak_force, 0, 'f', 1)
                                 .arg(paper[k], 0, 'f', 0)
                                 .arg(r.truncated ? QString(", cut: too long to keep") : QString());
     // On two lines: on one, run 3's ran past the figure's right edge.
@@ -101,9 +102,9 @@ QImage drawComparisonFigure(const ComparisonRecording& recording, const link::St
           "every cycle, the applied one thick; F1 to F4 from light to dark. Measured "
           "peaks: two-arm %2 N, min-2 %3 N, min-inf %4 N.")
           .arg(move)
-          .arg(s.comparison[0].peak_force, 0, 'f', 1)
-          .arg(s.comparison[1].peak_force, 0, 'f', 1)
-          .arg(s.comparison[2].peak_force, 0, 'f', 1);
+          .arg(s.runs[0].peak_force, 0, 'f', 1)
+          .arg(s.runs[1].peak_force, 0, 'f', 1)
+          .arg(s.runs[2].peak_force, 0, 'f', 1);
   painter.drawText(
       QRect(kCaptionMargin, 0, kComparisonFigureWidth - kCaptionMargin - kCaptionRightMargin,
             kCaptionHeight),

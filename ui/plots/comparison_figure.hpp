@@ -11,14 +11,16 @@
 
 #include "link/link_layout.hpp"
 #include "model/comparison_recording.hpp"
+#include "telemetry/comparison_report.hpp"
 
 namespace nacelle::ui {
 
 inline constexpr int kComparisonFigureWidth = 1500, kComparisonFigureHeight = 800;
 
-/// `status`: the RT's status at the comparison's end (its measured runs); `move`: what was
+/// `report`: what nacelle-rt measured of the comparison (its runs); `move`: what was
 /// compared, for the caption ("the paper's 400 ms move").
-QImage drawComparisonFigure(const ComparisonRecording& recording, const link::Status& status,
-                            const QString& move, const QFont& font);
+QImage drawComparisonFigure(const ComparisonRecording& recording,
+                            const telemetry::ComparisonReport& report, const QString& move,
+                            const QFont& font);
 
 }  // namespace nacelle::ui
