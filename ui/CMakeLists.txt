@@ -9,13 +9,15 @@ add_library(nacelle_figures STATIC
   plots/crossing_figures.cpp
   plots/program_figures.cpp
   plots/study_figures.cpp
+  plots/figure_file.cpp
 )
 add_library(nacelle::figures ALIAS nacelle_figures)
 # Each figure file keeps its own small helpers: a few files, nothing to batch.
 set_target_properties(nacelle_figures PROPERTIES UNITY_BUILD OFF)
 target_include_directories(nacelle_figures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle_figures PUBLIC nacelle::model nacelle::experiment Qt6::Widgets
-                                      PRIVATE QCustomPlotQt6::QCustomPlotQt6 nacelle_warnings)
+                                      PRIVATE Qt6::Svg QCustomPlotQt6::QCustomPlotQt6
+                                              nacelle_warnings)
 
 # The operator console's widgets.
 add_library(nacelle_ui STATIC

@@ -530,7 +530,7 @@ void drawPeakDistributions(const fs::path& out, const StudySpec& spec, const Pea
     } catch (const std::runtime_error& e) {
       throw UsageError(std::string("study plot: ") + e.what());
     }
-    std::printf("%s\n", file.c_str());
+    std::printf("%s\n%s\n", file.c_str(), fs::path(file).replace_extension(".svg").c_str());
   }
 }
 
@@ -577,7 +577,7 @@ void drawWorkspaceMaps(const fs::path& out, const StudySpec& spec, const Workspa
     } catch (const std::runtime_error& e) {
       throw UsageError(std::string("study plot: ") + e.what());
     }
-    std::printf("%s\n", file.c_str());
+    std::printf("%s\n%s\n", file.c_str(), fs::path(file).replace_extension(".svg").c_str());
   }
 }
 

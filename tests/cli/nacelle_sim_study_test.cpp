@@ -440,6 +440,14 @@ TEST(StudyCli, PlotDrawsTheWorkspaceMapOfAResultFolder) {
   const std::string png = readFile(pngs[0].string());
   ASSERT_GT(png.size(), 10000u) << "a drawn figure, not an empty one";
   EXPECT_EQ(png.substr(1, 3), "PNG");
+  // And the same figure as SVG beside it, for a paper: vector text, the figure's own words.
+  fs::path svg = pngs[0];
+  svg.replace_extension(".svg");
+  const std::string vector = readFile(svg.string());
+  ASSERT_GT(vector.size(), 10000u) << svg;
+  EXPECT_EQ(vector.rfind("<?xml", 0), 0u);
+  EXPECT_NE(vector.find("<svg"), std::string::npos);
+  EXPECT_NE(vector.find("min-2"), std::string::npos) << "its labels are text, not pixels";
   // Not a study result, or a DexTAR one: refused, saying why.
   r = runSim({"study", "plot", scratch("nothing")});
   EXPECT_EQ(r.exit_code, 2);
@@ -531,6 +539,7 @@ TEST(StudyCli, PairsOfPosesRunFromTheirOwnStartsWithInertiaAndOffsetDraws) {
   const std::string png = readFile(dir + "/peaks-0.300s-sine-ramp.png");
   ASSERT_GT(png.size(), 1000u);
   EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_EQ(readFile(dir + "/peaks-0.300s-sine-ramp.svg").rfind("<?xml", 0), 0u);
   // Without draws there is nothing to draw: said, exit 2.
   const std::string plain =
       runInto(writeStudy("pairs-plain", text.substr(0, text.find("uncertainty:"))), "pairs-plain");

@@ -6,6 +6,8 @@
 
 #include <qcustomplot.h>
 
+#include "plots/figure_file.hpp"
+
 #include "units/angles.hpp"
 
 namespace nacelle::ui {
@@ -30,8 +32,7 @@ QCPTextElement* addTitle(QCustomPlot& plot, const QString& title) {
 }
 
 void save(QCustomPlot& plot, const std::filesystem::path& file, int width, int height) {
-  if (!plot.savePng(QString::fromStdString(file.string()), width, height))
-    throw std::runtime_error(file.string() + ": cannot write the PNG");
+  writeFigure(plot, file, width, height);  // and its SVG beside it
 }
 
 std::filesystem::path plotSeries(const std::filesystem::path& file, const QString& title,

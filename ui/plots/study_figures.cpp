@@ -8,6 +8,8 @@
 
 #include <qcustomplot.h>
 
+#include "plots/figure_file.hpp"
+
 namespace nacelle::ui {
 namespace {
 
@@ -128,8 +130,7 @@ void writeWorkspaceMap(const std::filesystem::path& file, const WorkspaceMap& ma
   ticks->addTick(no_data - 0.15, "did not run");
   scale->axis()->setTicker(ticks);
   scale->axis()->setLabel("peak drive force against min-2's, same move");
-  if (!plot.savePng(QString::fromStdString(file.string()), width, kHeight))
-    throw std::runtime_error(file.string() + ": cannot write the PNG");
+  writeFigure(plot, file, width, kHeight);
 }
 
 namespace {
@@ -201,8 +202,7 @@ void writePeakDistribution(const std::filesystem::path& file, const PeakDistribu
   panels->addElement(0, 1, right);
   boxes(left, d.strategies, d.peaks, "peak drive force (N)");
   boxes(right, d.strategies, d.ratios, "peak against min-2's on the same robot");
-  if (!plot.savePng(QString::fromStdString(file.string()), width, kHeight))
-    throw std::runtime_error(file.string() + ": cannot write the PNG");
+  writeFigure(plot, file, width, kHeight);
 }
 
 }  // namespace nacelle::ui
