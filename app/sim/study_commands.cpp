@@ -82,7 +82,8 @@ std::string sortedCsv(const std::string& robot, const std::map<std::size_t, std:
 std::vector<std::string> csvFields(const std::string& line, std::size_t count);
 
 /// The rows as JSON lines (cells.jsonl beside cells.csv, for pandas, jq and the like): one
-/// object a cell, the header's names as keys, numbers as numbers, an empty field as null.
+/// object a cell, the header's names as keys, numbers as numbers, true and false as booleans,
+/// an empty field as null.
 std::string cellsJsonLines(const std::string& robot,
                            const std::map<std::size_t, std::string>& rows) {
   std::string header = studyHeader(robot);
@@ -98,6 +99,8 @@ std::string cellsJsonLines(const std::string& robot,
       char* end = nullptr;
       if (f.empty()) {
         cell[keys[i]] = nullptr;
+      } else if (f == "true" || f == "false") {
+        cell[keys[i]] = f == "true";
       } else if (const long long n = std::strtoll(f.c_str(), &end, 10); *end == '\0') {
         cell[keys[i]] = n;
       } else if (const double x = std::strtod(f.c_str(), &end); *end == '\0' && std::isfinite(x)) {
@@ -341,6 +344,7 @@ void runStudy(const StudyOptions& o) {
   for (const auto& [index, row] : rows)
     if ((index / per_group) % shards == shard) mine.emplace(index, row);
   writeAtomically(dir / "cells.jsonl", cellsJsonLines(robot, rows));
+  writeAtomically(dir / "columns.json", studyColumnsJson(robot));
   writeAtomically(dir / "summary.json", studySummary(robot, mine, hash, expected));
   if (!o.quiet || g_interrupted)
     std::fprintf(stderr,
@@ -425,6 +429,7 @@ void runMerge(const MergeOptions& o) {
     writeAtomically(out / "study.yaml", config::readTextFile(study_yaml, "study file"));
   writeAtomically(out / "cells.csv", sortedCsv(robot, rows));
   writeAtomically(out / "cells.jsonl", cellsJsonLines(robot, rows));
+  writeAtomically(out / "columns.json", studyColumnsJson(robot));
   writeAtomically(out / "summary.json", studySummary(robot, rows, hash, cells));
   std::fprintf(stderr, "study merge: %zu cells from %zu folders into %s\n", cells, o.dirs.size(),
                o.out.c_str());
@@ -621,7 +626,8 @@ void addStudyCommands(CLI::App& app) {
       "study", "Run a study file's cells (ARCHI moves or DexTAR crossings) into --out");
   s->add_option("FILE", study->file, "Study file (YAML, format: nacelle-study)");
   s->add_option("--out", study->out,
-                "Result folder: cells.csv, cells.jsonl, summary.json (resumed if there)");
+                "Result folder: cells.csv, cells.jsonl, columns.json (each column's unit and "
+                "type), summary.json (resumed if there)");
   s->add_option("--jobs", study->jobs, "Threads (0, the default: every core)")->default_val(0);
   s->add_option("--shard", study->shard, "Run only groups with index % N == I")->default_val("0/1");
   s->add_flag("--quiet", study->quiet, "Progress as one line per 10 %");

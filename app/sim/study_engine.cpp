@@ -99,73 +99,96 @@ void add(std::string& row, int decimals, double value) {
   row.append(text, r.ptr);
 }
 
+namespace {
+
+/// `names` of a column table, in its order.
+std::vector<std::string> namesOf(const std::vector<StudyColumn>& columns) {
+  std::vector<std::string> names;
+  for (const StudyColumn& c : columns) names.push_back(c.name);
+  return names;
+}
+
+}  // namespace
+
+const std::vector<StudyColumn>& archiColumnTable() {
+  // Units as the rows write them: SI but for the errors (mm, deg) and the offsets (mm).
+  static const std::vector<StudyColumn> columns = {{"cell", "", "integer"},
+                                                   {"group", "", "integer"},
+                                                   {"move", "", "integer"},
+                                                   {"start_x", "m", "number"},
+                                                   {"start_y", "m", "number"},
+                                                   {"start_theta", "rad", "number"},
+                                                   {"goal_x", "m", "number"},
+                                                   {"goal_y", "m", "number"},
+                                                   {"goal_theta", "rad", "number"},
+                                                   {"duration", "s", "number"},
+                                                   {"profile", "", "text"},
+                                                   {"sample", "", "integer"},
+                                                   {"mass_scale", "", "number"},
+                                                   {"inertia_scale", "", "number"},
+                                                   {"friction_scale", "", "number"},
+                                                   {"offset_mm_1", "mm", "number"},
+                                                   {"offset_mm_2", "mm", "number"},
+                                                   {"offset_mm_3", "mm", "number"},
+                                                   {"offset_mm_4", "mm", "number"},
+                                                   {"strategy", "", "text"},
+                                                   {"preload", "N", "number"},
+                                                   {"status", "", "text"},
+                                                   {"peak_f1", "N", "number"},
+                                                   {"peak_f2", "N", "number"},
+                                                   {"peak_f3", "N", "number"},
+                                                   {"peak_f4", "N", "number"},
+                                                   {"peak", "N", "number"},
+                                                   {"rms_f1", "N", "number"},
+                                                   {"rms_f2", "N", "number"},
+                                                   {"rms_f3", "N", "number"},
+                                                   {"rms_f4", "N", "number"},
+                                                   {"rms", "N", "number"},
+                                                   {"margin", "N", "number"},
+                                                   {"saturated_cycles", "", "integer"},
+                                                   {"max_error_xy_mm", "mm", "number"},
+                                                   {"max_error_theta_deg", "deg", "number"},
+                                                   {"max_true_error_xy_mm", "mm", "number"},
+                                                   {"final_error_xy_mm", "mm", "number"},
+                                                   {"peak_vs_min2", "", "number"},
+                                                   {"detail", "", "text"}};
+  return columns;
+}
+
+const std::vector<StudyColumn>& dextarColumnTable() {
+  static const std::vector<StudyColumn> columns = {
+      {"cell", "", "integer"},
+      {"duration", "s", "number"},
+      {"crossing_speed", "m/s", "number"},
+      {"magnitude", "N·m", "number"},
+      {"sign", "", "integer"},
+      {"eta1", "N·m", "number"},
+      {"eta2", "N·m", "number"},
+      {"stiffness_scale", "", "number"},
+      {"loop_stiffness", "N/m", "number"},  // "rigid" where the loop is rigid
+      {"tracker", "", "text"},
+      {"crossed", "", "boolean"},
+      {"mode_changes", "", "integer"},
+      {"max_joint_error_deg", "deg", "number"},
+      {"final_joint_error_deg", "deg", "number"},
+      {"max_position_error_mm", "mm", "number"},
+      {"saturated_ms", "ms", "number"},
+      {"max_abs_torque", "N·m", "number"},
+      {"max_estimate_error_mm", "mm", "number"},
+      {"mode_estimate_errors", "", "integer"},
+      {"longest_mode_mismatch_ms", "ms", "number"},
+      {"max_chain_compression", "N", "number"},
+      {"plant_healthy", "", "boolean"}};
+  return columns;
+}
+
 const std::vector<std::string>& archiColumns() {
-  static const std::vector<std::string> names = {"cell",
-                                                 "group",
-                                                 "move",
-                                                 "start_x",
-                                                 "start_y",
-                                                 "start_theta",
-                                                 "goal_x",
-                                                 "goal_y",
-                                                 "goal_theta",
-                                                 "duration",
-                                                 "profile",
-                                                 "sample",
-                                                 "mass_scale",
-                                                 "inertia_scale",
-                                                 "friction_scale",
-                                                 "offset_mm_1",
-                                                 "offset_mm_2",
-                                                 "offset_mm_3",
-                                                 "offset_mm_4",
-                                                 "strategy",
-                                                 "preload",
-                                                 "status",
-                                                 "peak_f1",
-                                                 "peak_f2",
-                                                 "peak_f3",
-                                                 "peak_f4",
-                                                 "peak",
-                                                 "rms_f1",
-                                                 "rms_f2",
-                                                 "rms_f3",
-                                                 "rms_f4",
-                                                 "rms",
-                                                 "margin",
-                                                 "saturated_cycles",
-                                                 "max_error_xy_mm",
-                                                 "max_error_theta_deg",
-                                                 "max_true_error_xy_mm",
-                                                 "final_error_xy_mm",
-                                                 "peak_vs_min2",
-                                                 "detail"};
+  static const std::vector<std::string> names = namesOf(archiColumnTable());
   return names;
 }
 
 const std::vector<std::string>& dextarColumns() {
-  static const std::vector<std::string> names = {"cell",
-                                                 "duration",
-                                                 "crossing_speed",
-                                                 "magnitude",
-                                                 "sign",
-                                                 "eta1",
-                                                 "eta2",
-                                                 "stiffness_scale",
-                                                 "loop_stiffness",
-                                                 "tracker",
-                                                 "crossed",
-                                                 "mode_changes",
-                                                 "max_joint_error_deg",
-                                                 "final_joint_error_deg",
-                                                 "max_position_error_mm",
-                                                 "saturated_ms",
-                                                 "max_abs_torque",
-                                                 "max_estimate_error_mm",
-                                                 "mode_estimate_errors",
-                                                 "longest_mode_mismatch_ms",
-                                                 "max_chain_compression",
-                                                 "plant_healthy"};
+  static const std::vector<std::string> names = namesOf(dextarColumnTable());
   return names;
 }
 
@@ -266,6 +289,16 @@ class DextarStudy final : public StudyEngine {
 
 }  // namespace
 }  // namespace study_engine
+
+std::string studyColumnsJson(const std::string& robot) {
+  nlohmann::ordered_json columns = nlohmann::ordered_json::array();
+  for (const StudyColumn& c :
+       robot == "dextar" ? study_engine::dextarColumnTable() : study_engine::archiColumnTable())
+    columns.push_back({{"name", c.name}, {"unit", c.unit}, {"type", c.type}});
+  const nlohmann::ordered_json j = {
+      {"format", "nacelle-study-columns"}, {"robot", robot}, {"columns", columns}};
+  return j.dump(2) + "\n";
+}
 
 using namespace study_engine;
 
@@ -563,7 +596,7 @@ std::string DextarStudy::runGroup(std::size_t group) const {
   } else {
     row += ",rigid";
   }
-  row += "," + tracker + "," + (m.crossed ? "yes" : "no") + "," +
+  row += "," + tracker + "," + (m.crossed ? "true" : "false") + "," +
          std::to_string(m.assembly_mode_changes);
   add(row, 4, m.max_joint_error_deg);
   add(row, 4, m.final_joint_error_deg);
@@ -574,7 +607,7 @@ std::string DextarStudy::runGroup(std::size_t group) const {
   row += "," + std::to_string(m.mode_estimate_errors);
   add(row, 1, m.longest_mode_mismatch_ms);
   add(row, 3, m.max_chain_compression);
-  row += std::string(",") + (m.plant_healthy ? "yes" : "no") + "\n";
+  row += std::string(",") + (m.plant_healthy ? "true" : "false") + "\n";
   return row;
 }
 
@@ -636,7 +669,8 @@ static nlohmann::json dextarSummary(const std::map<std::size_t, std::string>& ro
     const std::vector<std::string> f = split(row.substr(0, row.size() - 1));
     Stats& s = by[f[at("tracker")] + ", sign " + (f[at("sign")] == "1" ? "+1" : "-1")];
     ++s.cells;
-    s.crossed += f[at("crossed")] == "yes" ? 1 : 0;
+    // "yes" in a folder an older nacelle-sim wrote.
+    s.crossed += f[at("crossed")] == "true" || f[at("crossed")] == "yes" ? 1 : 0;
     s.max_torque = std::max(s.max_torque, numberOf(f[at("max_abs_torque")]));
     s.max_error = std::max(s.max_error, numberOf(f[at("max_joint_error_deg")]));
     s.max_estimate_error = std::max(s.max_estimate_error, numberOf(f[at("max_estimate_error_mm")]));

@@ -42,6 +42,18 @@ std::unique_ptr<StudyEngine> makeStudyEngine(const StudySpec& spec, const std::s
 /// The header line of a `robot` study's cells.csv (with its newline).
 const std::string& studyHeader(const std::string& robot);
 
+/// A column of cells.csv: its name, the unit its numbers are in ("" a pure number or none),
+/// and its type ("integer", "number", "boolean": true or false, "text").
+struct StudyColumn {
+  const char* name;
+  const char* unit;
+  const char* type;
+};
+
+/// columns.json, beside cells.csv: every column of a `robot` study's rows with its unit and
+/// type, in the header's order (JSON text with its newline).
+std::string studyColumnsJson(const std::string& robot);
+
 /// Complete rows of a cells.csv by cell index: the header must be the robot's, a last line
 /// without its newline (a run killed while writing) is dropped. Throws UsageError naming
 /// `file` when the header or a row is not one this version writes.

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -430,6 +431,13 @@ TEST(StudyCli, UnreachableAndRefusedMovesAreCellsWithAStatus) {
 // The workspace map: a PNG per duration and profile, from a result folder (a merge's too).
 TEST(StudyCli, PlotDrawsTheWorkspaceMapOfAResultFolder) {
   const std::string dir = runInto(writeStudy("plot", studyText(3, 2)), "plot");
+  // Its columns' units beside its rows: an ARCHI study's forces in N, its errors in mm.
+  const auto schema = nlohmann::json::parse(readFile(dir + "/columns.json"));
+  std::map<std::string, std::string> units;
+  for (const auto& c : schema["columns"]) units[c["name"]] = c["unit"];
+  EXPECT_EQ(units["peak"], "N");
+  EXPECT_EQ(units["duration"], "s");
+  EXPECT_EQ(units["max_error_xy_mm"], "mm");
   const std::string figures = scratch("plot-figures");
   SimRun r = runSim({"study", "plot", dir, "--plots", figures});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -486,16 +494,29 @@ TEST(StudyCli, DextarCrossingsAreTheSameWhateverJobsAndShards) {
     const std::vector<std::string> f = fields(rows[i]);
     ASSERT_EQ(f.size(), header.size()) << rows[i];
     if (f[col("duration")] == "0.600000") {
-      EXPECT_EQ(f[col("crossed")], "no") << rows[i];
+      EXPECT_EQ(f[col("crossed")], "false") << rows[i];
     }
     if (f[col("duration")] == "0.800000" && f[col("magnitude")] == "0.000000" &&
         f[col("tracker")] == "coasting") {
-      EXPECT_EQ(f[col("crossed")], "yes") << rows[i];
+      EXPECT_EQ(f[col("crossed")], "true") << rows[i];
     }
     EXPECT_EQ(f[col("eta1")].front() == '-',
               f[col("sign")] == "1" && f[col("magnitude")] != "0.000000")
         << rows[i];
+    EXPECT_TRUE(f[col("plant_healthy")] == "true" || f[col("plant_healthy")] == "false");
   }
+  // JSON lines: the booleans as booleans; columns.json: every column's unit and type, in the
+  // header's order, the same in the merge.
+  const auto first = nlohmann::json::parse(lines(readFile(one + "/cells.jsonl")).front());
+  EXPECT_TRUE(first["crossed"].is_boolean());
+  const auto schema = nlohmann::json::parse(readFile(one + "/columns.json"));
+  ASSERT_EQ(schema["columns"].size(), header.size());
+  for (std::size_t i = 0; i < header.size(); ++i)
+    EXPECT_EQ(schema["columns"][i]["name"], header[i]);
+  EXPECT_EQ(schema["columns"][col("crossing_speed")]["unit"], "m/s");
+  EXPECT_EQ(schema["columns"][col("crossed")]["type"], "boolean");
+  EXPECT_EQ(schema["columns"][col("max_joint_error_deg")]["unit"], "deg");
+  EXPECT_EQ(readFile(merged + "/columns.json"), readFile(one + "/columns.json"));
   // A DexTAR folder is not an ARCHI study's.
   const SimRun archi =
       runSim({"study", writeStudy("archi", studyText(1, 1)), "--out", one, "--quiet"});
