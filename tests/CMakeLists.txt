@@ -124,7 +124,8 @@ add_dependencies(nacelle_sim_identify_test nacelle-sim)
 # Studies (issue 25): threads, shards, interruptions and resumes give the same bytes.
 nacelle_unit_test(nacelle_sim_study_test cli/nacelle_sim_study_test.cpp)
 target_link_libraries(nacelle_sim_study_test PRIVATE nlohmann_json::nlohmann_json)
-target_compile_definitions(nacelle_sim_study_test PRIVATE NACELLE_SIM_PATH="$<TARGET_FILE:nacelle-sim>")
+target_compile_definitions(nacelle_sim_study_test PRIVATE NACELLE_SIM_PATH="$<TARGET_FILE:nacelle-sim>"
+                                                   NACELLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(nacelle_sim_study_test nacelle-sim)
 
 # Mutated configs, programs and random command lines through the real programs (issue 24).

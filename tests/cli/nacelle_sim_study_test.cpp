@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -460,6 +461,54 @@ TEST(StudyCli, PlotDrawsTheWorkspaceMapOfAResultFolder) {
   r = runSim({"study", "plot", scratch("nothing")});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("cells.csv"), std::string::npos) << r.err;
+}
+
+// The README's Python example: the standard library alone reads cells.jsonl, prints each
+// group's quantiles and draws the figure; its medians are the rows' own.
+TEST(StudyCli, ThePythonExampleReadsTheCellsAndDrawsTheirFigure) {
+  const std::string dir = runInto(
+      writeStudy("python", studyText(2, 2, kUncertainty + "strategies: [min-2, min-inf]\n")),
+      "python");
+  const std::string svg = scratch("python-figure.svg"), out = scratch("python-out.txt");
+  const std::string command = std::string("python3 ") + NACELLE_SOURCE_DIR +
+                              "/resources/studies/peaks_by_strategy.py '" + dir + "' '" + svg +
+                              "' > '" + out + "'";
+  ASSERT_EQ(std::system(command.c_str()), 0) << readFile(out);
+  // The medians of cells.csv's peaks, by strategy (one duration, one profile here).
+  const std::vector<std::string> rows = lines(readFile(dir + "/cells.csv"));
+  const std::vector<std::string> header = fields(rows[0]);
+  const auto col = [&header](const char* name) { return columnOf(header, name); };
+  std::map<std::string, std::vector<double>> peaks;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const std::vector<std::string> f = fields(rows[i]);
+    if (f[col("status")] == "ok") peaks[f[col("strategy")]].push_back(std::stod(f[col("peak")]));
+  }
+  ASSERT_EQ(peaks.size(), 2u);
+  const std::vector<std::string> printed = lines(readFile(out));
+  ASSERT_EQ(printed.size(), 3u) << readFile(out);
+  EXPECT_EQ(printed[0], "duration_s,profile,strategy,cells,min_N,p25_N,median_N,p75_N,max_N");
+  for (std::size_t k = 1; k < printed.size(); ++k) {
+    const std::vector<std::string> f = fields(printed[k]);
+    ASSERT_EQ(f.size(), 9u) << printed[k];
+    std::vector<double>& v = peaks[f[2]];
+    ASSERT_EQ(std::stoul(f[3]), v.size()) << printed[k];
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    const double median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    EXPECT_NEAR(std::stod(f[6]), median, 1e-3) << printed[k];
+    EXPECT_NEAR(std::stod(f[4]), v.front(), 1e-3);
+    EXPECT_NEAR(std::stod(f[8]), v.back(), 1e-3);
+  }
+  EXPECT_EQ(fields(printed[1])[2], "min-2") << "the paper's order";
+  const std::string figure = readFile(svg);
+  EXPECT_EQ(figure.rfind("<svg", 0), 0u);
+  EXPECT_NE(figure.find("min-inf, 0.1 s sine-ramp"), std::string::npos) << figure;
+  // Not a result folder: said, exit 2.
+  EXPECT_NE(
+      std::system((std::string("python3 ") + NACELLE_SOURCE_DIR +
+                   "/resources/studies/peaks_by_strategy.py /nonexistent " + svg + " 2>/dev/null")
+                      .c_str()),
+      0);
 }
 
 const std::string kDextar =
