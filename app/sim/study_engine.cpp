@@ -685,6 +685,79 @@ static nlohmann::json dextarSummary(const std::map<std::size_t, std::string>& ro
   return out;
 }
 
+namespace {
+
+/// The q-quantile of sorted `v` by linear interpolation between order statistics (numpy's
+/// default, R's type 7).
+double quantile(const std::vector<double>& v, double q) {
+  const double h = (static_cast<double>(v.size()) - 1.0) * q;
+  const std::size_t low = static_cast<std::size_t>(std::floor(h));
+  const std::size_t high = std::min(low + 1, v.size() - 1);
+  return v[low] + (h - static_cast<double>(low)) * (v[high] - v[low]);
+}
+
+/// Per move (its goal), duration and profile, each strategy's (two-arm's per preload) peak
+/// force over the plant draws: min, p10, quartiles, p90, max. Not pooled across goals,
+/// durations or preloads, whose peaks differ by more than a draw's.
+nlohmann::ordered_json archiGroupSummaries(const std::map<std::size_t, std::string>& rows) {
+  const std::size_t c_move = archiColumn("move"), c_gx = archiColumn("goal_x"),
+                    c_gy = archiColumn("goal_y"), c_gt = archiColumn("goal_theta"),
+                    c_duration = archiColumn("duration"), c_profile = archiColumn("profile"),
+                    c_strategy = archiColumn("strategy"), c_preload = archiColumn("preload"),
+                    c_status = archiColumn("status"), c_peak = archiColumn("peak");
+  struct Group {
+    std::vector<std::string> key;  ///< move, goal x, y, θ, duration, profile, as written
+    std::map<std::string, std::vector<double>> peaks;  ///< by strategy, of the cells that ran
+    std::map<std::string, long> refused;
+  };
+  std::map<std::vector<std::string>, Group> groups;
+  std::vector<std::vector<std::string>> order;  // first seen, the rows' cell order
+  for (const auto& [index, row] : rows) {
+    const std::vector<std::string> f = split(row.substr(0, row.size() - 1));
+    std::vector<std::string> key = {f[c_move], f[c_gx],       f[c_gy],
+                                    f[c_gt],   f[c_duration], f[c_profile]};
+    auto [it, added] = groups.try_emplace(key);
+    if (added) {
+      it->second.key = key;
+      order.push_back(key);
+    }
+    std::string name = f[c_strategy];
+    if (name == "two-arm" && numberOf(f[c_preload]) != 0.0) name += "@" + f[c_preload];
+    if (f[c_status] == "ok")
+      it->second.peaks[name].push_back(numberOf(f[c_peak]));
+    else
+      ++it->second.refused[name];
+  }
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  for (const std::vector<std::string>& key : order) {
+    Group& g = groups[key];
+    nlohmann::ordered_json strategies = nlohmann::ordered_json::object();
+    for (auto& [name, peaks] : g.peaks) {
+      std::sort(peaks.begin(), peaks.end());
+      nlohmann::ordered_json q;
+      for (const auto& [label, at] :
+           std::initializer_list<std::pair<const char*, double>>{{"min", 0.0},
+                                                                 {"p10", 0.1},
+                                                                 {"p25", 0.25},
+                                                                 {"median", 0.5},
+                                                                 {"p75", 0.75},
+                                                                 {"p90", 0.9},
+                                                                 {"max", 1.0}})
+        q[label] = std::round(quantile(peaks, at) * 1e4) / 1e4;
+      strategies[name] = {{"cells_ok", peaks.size()}, {"peak_force", q}};
+    }
+    for (const auto& [name, count] : g.refused) strategies[name]["cells_refused"] = count;
+    out.push_back({{"move", std::stol(key[0])},
+                   {"goal", {numberOf(key[1]), numberOf(key[2]), numberOf(key[3])}},
+                   {"duration", numberOf(key[4])},
+                   {"profile", key[5]},
+                   {"strategies", strategies}});
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string studySummary(const std::string& robot, const std::map<std::size_t, std::string>& rows,
                          const std::string& hash, std::size_t expected) {
   using nlohmann::json;
@@ -777,7 +850,8 @@ std::string studySummary(const std::string& robot, const std::map<std::size_t, s
                      {"cells_expected", expected},
                      {"cells_present", rows.size()},
                      {"complete", rows.size() == expected},
-                     {"strategies", strategies}};
+                     {"strategies", strategies},
+                     {"by_group", archiGroupSummaries(rows)}};
   return summary.dump(2) + "\n";
 }
 

@@ -463,6 +463,41 @@ TEST(StudyCli, PlotDrawsTheWorkspaceMapOfAResultFolder) {
   EXPECT_NE(r.err.find("cells.csv"), std::string::npos) << r.err;
 }
 
+// The summary per group: each move's (its goal's), duration's and profile's peaks over the
+// draws, by strategy, not pooled with another goal's.
+TEST(StudyCli, TheSummaryGivesEachGroupsQuantilesNotThePooledOnes) {
+  const std::string dir = runInto(
+      writeStudy("groups", studyText(2, 1, kUncertainty + "strategies: [min-2, min-inf]\n")),
+      "groups");
+  const std::vector<std::string> rows = lines(readFile(dir + "/cells.csv"));
+  const std::vector<std::string> header = fields(rows[0]);
+  const auto col = [&header](const char* name) { return columnOf(header, name); };
+  std::map<std::pair<int, std::string>, std::vector<double>> peaks;  // (move, strategy)
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const std::vector<std::string> f = fields(rows[i]);
+    if (f[col("status")] == "ok")
+      peaks[{std::stoi(f[col("move")]), f[col("strategy")]}].push_back(std::stod(f[col("peak")]));
+  }
+  const auto summary = nlohmann::json::parse(readFile(dir + "/summary.json"));
+  const auto& groups = summary["by_group"];
+  ASSERT_EQ(groups.size(), 4u) << "2 goals × 2 orientations, one duration and profile";
+  for (const auto& g : groups) {
+    const int move = g["move"].get<int>();
+    EXPECT_EQ(g["goal"].size(), 3u);
+    EXPECT_DOUBLE_EQ(g["duration"].get<double>(), 0.1);
+    for (const std::string strategy : {"min-2", "min-inf"}) {
+      std::vector<double> v = peaks[{move, strategy}];
+      ASSERT_EQ(v.size(), 2u) << "two draws a case";
+      std::sort(v.begin(), v.end());
+      const auto& q = g["strategies"][strategy]["peak_force"];
+      EXPECT_NEAR(q["min"].get<double>(), v.front(), 1e-4);
+      EXPECT_NEAR(q["max"].get<double>(), v.back(), 1e-4);
+      EXPECT_NEAR(q["median"].get<double>(), 0.5 * (v[0] + v[1]), 1e-4) << "interpolated";
+      EXPECT_NEAR(q["p25"].get<double>(), v[0] + 0.25 * (v[1] - v[0]), 1e-4);
+    }
+  }
+}
+
 // The README's Python example: the standard library alone reads cells.jsonl, prints each
 // group's quantiles and draws the figure; its medians are the rows' own.
 TEST(StudyCli, ThePythonExampleReadsTheCellsAndDrawsTheirFigure) {
