@@ -461,8 +461,14 @@ using WorkspaceCells =
     std::map<std::tuple<std::string, std::string, std::string>,
              std::map<std::pair<double, double>, std::map<std::string, PlotCell>>>;
 /// (duration, profile) → strategy → every draw's (peak, ratio), for the uncertainty figure.
-using PeakSpreads = std::map<std::pair<std::string, std::string>,
+/// By (duration, profile, move — "" when pooled over the moves): by strategy (two-arm's per
+/// preload, "two-arm @ 50 N"), each draw's peak and its ratio to min-2's.
+using PeakSpreads = std::map<std::tuple<std::string, std::string, std::string>,
                              std::map<std::string, std::vector<std::pair<double, double>>>>;
+
+/// A study with more moves than this draws one figure of its peaks per duration and profile,
+/// pooled over the moves (said in its subtitle), instead of one a move.
+constexpr std::size_t kPeakFiguresPerMove = 8;
 
 /// The cells of a result's cells.csv (`text`), into the maps' and the distributions' shapes; a
 /// map only of goals from one start on a grid of at least 2 × 2.
@@ -474,20 +480,25 @@ void readPlotCells(const std::string& text, const fs::path& dir, const StudySpec
   const std::vector<std::string> header = csvFields(line, 1000);
   std::map<std::string, std::size_t> column;
   for (std::size_t i = 0; i < header.size(); ++i) column[header[i]] = i;
-  for (const char* need : {"goal_x", "goal_y", "goal_theta", "duration", "profile", "sample",
-                           "strategy", "status", "peak", "peak_vs_min2"})
+  for (const char* need : {"move", "goal_x", "goal_y", "goal_theta", "duration", "profile",
+                           "sample", "strategy", "preload", "status", "peak", "peak_vs_min2"})
     if (!column.count(need))
       throw UsageError("study plot: " + (dir / "cells.csv").string() + " has no column " + need);
   while (std::getline(lines, line)) {
     if (line.empty()) continue;
     const std::vector<std::string> f = csvFields(line, header.size());
     if (f.size() < header.size()) continue;  // a row cut short: not a cell
+    std::string strategy = f[column["strategy"]];
+    if (strategy == "two-arm" && std::strtod(f[column["preload"]].c_str(), nullptr) != 0.0)
+      strategy += " @ " +
+                  std::to_string(std::lround(std::strtod(f[column["preload"]].c_str(), nullptr))) +
+                  " N";
     if (spec.samples > 1 && f[column["status"]] == "ok")
-      spreads[{f[column["duration"]], f[column["profile"]]}][f[column["strategy"]]].emplace_back(
-          std::strtod(f[column["peak"]].c_str(), nullptr),
-          f[column["peak_vs_min2"]].empty()
-              ? std::nan("")
-              : std::strtod(f[column["peak_vs_min2"]].c_str(), nullptr));
+      spreads[{f[column["duration"]], f[column["profile"]], f[column["move"]]}][strategy]
+          .emplace_back(std::strtod(f[column["peak"]].c_str(), nullptr),
+                        f[column["peak_vs_min2"]].empty()
+                            ? std::nan("")
+                            : std::strtod(f[column["peak_vs_min2"]].c_str(), nullptr));
     if (f[column["sample"]] != "0" || !spec.pairs.empty()) continue;
     const double x = std::strtod(f[column["goal_x"]].c_str(), nullptr);
     const double y = std::strtod(f[column["goal_y"]].c_str(), nullptr);
@@ -495,6 +506,21 @@ void readPlotCells(const std::string& text, const fs::path& dir, const StudySpec
     if (f[column["peak_vs_min2"]].empty()) c.ratio = std::nan("");
     figures[{f[column["duration"]], f[column["profile"]], f[column["goal_theta"]]}][{x, y}]
            [f[column["strategy"]]] = c;
+  }
+  // One figure a move when there are few (a goal's peaks are not another's); pooled over the
+  // moves when there is one, or too many to draw each.
+  std::set<std::string> moves;
+  for (const auto& [key, strategies] : spreads) moves.insert(std::get<2>(key));
+  if (moves.size() == 1 || moves.size() > kPeakFiguresPerMove) {
+    // The key says how many it pools ("" for the one move's): its subtitle says so.
+    const std::string all = moves.size() > 1 ? "all " + std::to_string(moves.size()) : "";
+    PeakSpreads pooled;
+    for (auto& [key, strategies] : spreads)
+      for (auto& [name, draws] : strategies) {
+        auto& into = pooled[{std::get<0>(key), std::get<1>(key), all}][name];
+        into.insert(into.end(), draws.begin(), draws.end());
+      }
+    spreads = std::move(pooled);
   }
   // The robustness study has one goal; the distribution needs plant draws.
   for (auto it = figures.begin(); it != figures.end();) {
@@ -510,26 +536,34 @@ void readPlotCells(const std::string& text, const fs::path& dir, const StudySpec
 /// One figure per (duration, profile): each strategy's peaks over the plant draws.
 void drawPeakDistributions(const fs::path& out, const StudySpec& spec, const PeakSpreads& spreads) {
   for (const auto& [key, strategies] : spreads) {
+    const auto& [duration, profile, move] = key;
     ui::PeakDistribution d;
     d.title = "How robust is each strategy? Peak drive force over the plant draws";
     std::size_t cells = 0;
+    // The study's order, two-arm's preloads after two-arm.
     for (const distribution::Strategy s : spec.strategies) {
       const std::string name(distribution::strategyName(s));
-      const auto it = strategies.find(name);
-      if (it == strategies.end()) continue;
-      d.strategies.push_back(name);
-      d.peaks.emplace_back();
-      d.ratios.emplace_back();
-      for (const auto& [peak, ratio] : it->second) {
-        d.peaks.back().push_back(peak);
-        d.ratios.back().push_back(ratio);
+      for (const auto& [label, draws] : strategies) {
+        if (label != name && label.rfind(name + " @", 0) != 0) continue;
+        d.strategies.push_back(label);
+        d.peaks.emplace_back();
+        d.ratios.emplace_back();
+        for (const auto& [peak, ratio] : draws) {
+          d.peaks.back().push_back(peak);
+          d.ratios.back().push_back(ratio);
+        }
+        cells += draws.size();
       }
-      cells += it->second.size();
     }
-    d.subtitle = "ARCHI, " + key.first.substr(0, 5) + " s " + key.second + ", " +
+    const bool pooled = move.rfind("all ", 0) == 0;
+    const std::string which = move.empty() ? std::string()
+                              : pooled     ? ", pooled over " + move.substr(4) + " moves"
+                                           : ", move " + move;
+    d.subtitle = "ARCHI, " + duration.substr(0, 5) + " s " + profile + which + ", " +
                  std::to_string(spec.samples) + " draws per move; " + std::to_string(cells) +
                  " cells that ran (a refused move is not drawn)";
-    const fs::path file = out / ("peaks-" + key.first.substr(0, 5) + "s-" + key.second + ".png");
+    const fs::path file = out / ("peaks-" + duration.substr(0, 5) + "s-" + profile +
+                                 (move.empty() || pooled ? "" : "-move" + move) + ".png");
     try {
       ui::writePeakDistribution(file, d);
     } catch (const std::runtime_error& e) {

@@ -498,6 +498,22 @@ TEST(StudyCli, TheSummaryGivesEachGroupsQuantilesNotThePooledOnes) {
   }
 }
 
+// The peaks' figure draws two-arm once per preload: a preload's peaks are not another's.
+TEST(StudyCli, ThePeaksFigureDrawsEachPreloadApart) {
+  const std::string dir = runInto(
+      writeStudy(
+          "preloads",
+          studyText(1, 1, kUncertainty + "strategies: [two-arm, min-2]\npreload: [0, 50]\n")),
+      "preloads");
+  const SimRun plot = runSim({"study", "plot", dir});
+  ASSERT_EQ(plot.exit_code, 0) << plot.err;
+  // One goal at each of two orientations: more than one move, so one figure each.
+  const std::string svg = readFile(dir + "/peaks-0.100s-sine-ramp-move0.svg");
+  ASSERT_FALSE(svg.empty());
+  EXPECT_NE(svg.find("two-arm @ 50 N"), std::string::npos) << "the preloaded two-arm, apart";
+  EXPECT_NE(svg.find("min-2"), std::string::npos);
+}
+
 // The README's Python example: the standard library alone reads cells.jsonl, prints each
 // group's quantiles and draws the figure; its medians are the rows' own.
 TEST(StudyCli, ThePythonExampleReadsTheCellsAndDrawsTheirFigure) {
@@ -641,10 +657,17 @@ TEST(StudyCli, PairsOfPosesRunFromTheirOwnStartsWithInertiaAndOffsetDraws) {
   for (const auto& entry : std::filesystem::directory_iterator(dir))
     EXPECT_EQ(entry.path().filename().string().rfind("workspace-", 0), std::string::npos)
         << entry.path();
-  const std::string png = readFile(dir + "/peaks-0.300s-sine-ramp.png");
-  ASSERT_GT(png.size(), 1000u);
-  EXPECT_EQ(png.substr(1, 3), "PNG");
-  EXPECT_EQ(readFile(dir + "/peaks-0.300s-sine-ramp.svg").rfind("<?xml", 0), 0u);
+  // One figure a move (two moves here): one move's peaks are not pooled with the other's.
+  for (const char* move : {"0", "1"}) {
+    const std::string name = dir + "/peaks-0.300s-sine-ramp-move" + move;
+    const std::string png = readFile(name + ".png");
+    ASSERT_GT(png.size(), 1000u) << name;
+    EXPECT_EQ(png.substr(1, 3), "PNG");
+    EXPECT_EQ(readFile(name + ".svg").rfind("<?xml", 0), 0u);
+    EXPECT_NE(readFile(name + ".svg").find("move " + std::string(move)), std::string::npos)
+        << "its subtitle names its move";
+  }
+  EXPECT_FALSE(fs::exists(dir + "/peaks-0.300s-sine-ramp.png")) << "no pooled figure";
   // Without draws there is nothing to draw: said, exit 2.
   const std::string plain =
       runInto(writeStudy("pairs-plain", text.substr(0, text.find("uncertainty:"))), "pairs-plain");
