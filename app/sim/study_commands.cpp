@@ -21,6 +21,7 @@
 #include "config/config_error.hpp"
 #include "config/resource_paths.hpp"
 #include "config/text_file.hpp"
+#include "plots/crossing_figures.hpp"
 #include "plots/study_figures.hpp"
 #include "sim/folder_lock.hpp"
 #include "sim/number_list.hpp"
@@ -620,6 +621,81 @@ void drawWorkspaceMaps(const fs::path& out, const StudySpec& spec, const Workspa
   }
 }
 
+/// A DexTAR study's figures: per tracker (and stiffness scale, when the study sweeps
+/// durations too), the crossing map of `run dextar-crossing-map` — crossed or not and the
+/// platform's worst error, crossing speed (or k_eff) against |η|, both signs of η side by side.
+void drawDextarMaps(const std::string& text, const fs::path& dir, const fs::path& out_dir,
+                    const StudySpec& spec) {
+  std::istringstream lines(text);
+  std::string line;
+  std::getline(lines, line);
+  const std::vector<std::string> header = csvFields(line, 1000);
+  std::map<std::string, std::size_t> column;
+  for (std::size_t i = 0; i < header.size(); ++i) column[header[i]] = i;
+  for (const char* need : {"duration", "crossing_speed", "magnitude", "sign", "stiffness_scale",
+                           "tracker", "crossed", "max_position_error_mm", "max_joint_error_deg"})
+    if (!column.count(need))
+      throw UsageError("study plot: " + (dir / "cells.csv").string() + " has no column " + need);
+  const bool by_stiffness = spec.durations.size() == 1 && spec.stiffness_scales.size() > 1;
+  // Figure (tracker, scale or "") → row (sign, scale, duration) → magnitude → the cell.
+  using Row = std::tuple<int, double, double>;
+  std::map<std::pair<std::string, std::string>,
+           std::map<Row, std::map<double, experiment::CrossingSummary>>>
+      figures;
+  std::map<Row, double> speeds;
+  while (std::getline(lines, line)) {
+    if (line.empty()) continue;
+    const std::vector<std::string> f = csvFields(line, header.size());
+    if (f.size() < header.size()) continue;  // a row cut short: not a cell
+    const auto number = [&](const char* name) {
+      return std::strtod(f[column[name]].c_str(), nullptr);
+    };
+    experiment::CrossingSummary cell;
+    cell.crossed = f[column["crossed"]] == "true" || f[column["crossed"]] == "yes";
+    cell.max_position_error_mm = number("max_position_error_mm");
+    cell.max_joint_error_deg = number("max_joint_error_deg");
+    cell.crossing_speed = number("crossing_speed");
+    const std::string scale = by_stiffness || spec.stiffness_scales.size() == 1
+                                  ? std::string()
+                                  : f[column["stiffness_scale"]];
+    const Row row{static_cast<int>(number("sign")), number("stiffness_scale"), number("duration")};
+    figures[{f[column["tracker"]], scale}][row][number("magnitude")] = cell;
+    speeds[row] = cell.crossing_speed;
+  }
+  if (figures.empty()) throw UsageError("study plot: " + dir.string() + ": no cell to draw");
+  const fs::path out = prepareDir(out_dir, "--plots");
+  OffscreenGui gui;
+  for (const auto& [key, rows] : figures) {
+    ui::CrossingMap map;
+    map.magnitudes = spec.eta_magnitudes;
+    map.rows_by_stiffness = by_stiffness;
+    map.subtitle = "the study's crossings, " + key.first + " tracker" +
+                   (key.second.empty() ? std::string() : ", k_eff × " + key.second.substr(0, 5));
+    // The map's order: sign +1 first, then −1; by speed (or stiffness) within.
+    for (const int sign : {1, -1})
+      for (const auto& [row, cells] : rows) {
+        if (std::get<0>(row) != sign || cells.size() != map.magnitudes.size()) continue;
+        ui::CrossingMapRow r;
+        r.sign = sign;
+        r.stiffness_scale = std::get<1>(row);
+        r.duration = std::get<2>(row);
+        r.crossing_speed = speeds[row];
+        for (const double m : map.magnitudes)
+          if (const auto it = cells.find(m); it != cells.end()) r.cells.push_back(it->second);
+        if (r.cells.size() == map.magnitudes.size()) map.rows.push_back(r);  // a complete row
+      }
+    const fs::path file =
+        out / ("crossing-" + key.first +
+               (key.second.empty() ? "" : "-k" + key.second.substr(0, 5)) + ".png");
+    try {
+      ui::writeCrossingMap(file, map);
+    } catch (const std::exception& e) {
+      throw UsageError(std::string("study plot: ") + e.what());
+    }
+    std::printf("%s\n%s\n", file.c_str(), fs::path(file).replace_extension(".svg").c_str());
+  }
+}
+
 void runPlot(const PlotOptions& o) {
   const fs::path dir = o.dir;
   std::string text;
@@ -631,9 +707,7 @@ void runPlot(const PlotOptions& o) {
   } catch (const std::exception& e) {
     throw UsageError(std::string("study plot: ") + e.what());
   }
-  if (spec.robot != "archi")
-    throw UsageError("study plot: workspace maps are for ARCHI studies (this one is " + spec.robot +
-                     ")");
+  if (spec.robot == "dextar") return drawDextarMaps(text, dir, o.out.empty() ? o.dir : o.out, spec);
   WorkspaceCells figures;
   PeakSpreads spreads;
   readPlotCells(text, dir, spec, figures, spreads);

@@ -617,6 +617,28 @@ TEST(StudyCli, DextarCrossingsAreTheSameWhateverJobsAndShards) {
   EXPECT_EQ(schema["columns"][col("crossed")]["type"], "boolean");
   EXPECT_EQ(schema["columns"][col("max_joint_error_deg")]["unit"], "deg");
   EXPECT_EQ(readFile(merged + "/columns.json"), readFile(one + "/columns.json"));
+  // Its figure: the crossing map per tracker, crossed or not over speed and |η|, PNG and SVG;
+  // the merged folder's the same.
+  const std::string figures = scratch("d-figures");
+  const SimRun plot = runSim({"study", "plot", merged, "--plots", figures});
+  ASSERT_EQ(plot.exit_code, 0) << plot.err;
+  for (const char* tracker : {"coasting", "velocity"}) {
+    const std::string png = readFile(figures + "/crossing-" + tracker + ".png");
+    ASSERT_GT(png.size(), 10000u) << tracker;
+    EXPECT_EQ(png.substr(1, 3), "PNG");
+    const std::string svg = readFile(figures + "/crossing-" + tracker + ".svg");
+    EXPECT_NE(svg.find(std::string(tracker) + " tracker"), std::string::npos) << "its subtitle";
+    // A ✗ for each of its cells that did not cross, as cells.csv says.
+    long failed = 0, marks = 0;
+    for (std::size_t i = 1; i < rows.size(); ++i) {
+      const std::vector<std::string> f = fields(rows[i]);
+      failed += f[col("tracker")] == tracker && f[col("crossed")] == "false" ? 1 : 0;
+    }
+    for (std::size_t at = svg.find("✗"); at != std::string::npos; at = svg.find("✗", at + 1))
+      ++marks;
+    EXPECT_GT(failed, 0) << "the 0.6 s crossings fail";
+    EXPECT_EQ(marks, failed + 1) << tracker << ": and the heading's (\"red ✗: did not cross\")";
+  }
   // A DexTAR folder is not an ARCHI study's.
   const SimRun archi =
       runSim({"study", writeStudy("archi", studyText(1, 1)), "--out", one, "--quiet"});
