@@ -471,20 +471,34 @@ using PeakSpreads = std::map<std::tuple<std::string, std::string, std::string>,
 /// pooled over the moves (said in its subtitle), instead of one a move.
 constexpr std::size_t kPeakFiguresPerMove = 8;
 
+/// cells.csv's header from `lines` into `header`, and each column's place; UsageError if one
+/// of `needed` is missing (a folder of another version).
+std::map<std::string, std::size_t> plotColumns(std::istringstream& lines, const fs::path& dir,
+                                               std::initializer_list<const char*> needed,
+                                               std::vector<std::string>& header) {
+  std::string line;
+  std::getline(lines, line);
+  header = csvFields(line, 1000);
+  std::map<std::string, std::size_t> column;
+  for (std::size_t i = 0; i < header.size(); ++i) column[header[i]] = i;
+  for (const char* need : needed)
+    if (!column.count(need))
+      throw UsageError("study plot: " + (dir / "cells.csv").string() + " has no column " + need);
+  return column;
+}
+
 /// The cells of a result's cells.csv (`text`), into the maps' and the distributions' shapes; a
 /// map only of goals from one start on a grid of at least 2 × 2.
 void readPlotCells(const std::string& text, const fs::path& dir, const StudySpec& spec,
                    WorkspaceCells& figures, PeakSpreads& spreads) {
   std::istringstream lines(text);
   std::string line;
-  std::getline(lines, line);
-  const std::vector<std::string> header = csvFields(line, 1000);
-  std::map<std::string, std::size_t> column;
-  for (std::size_t i = 0; i < header.size(); ++i) column[header[i]] = i;
-  for (const char* need : {"move", "goal_x", "goal_y", "goal_theta", "duration", "profile",
-                           "sample", "strategy", "preload", "status", "peak", "peak_vs_min2"})
-    if (!column.count(need))
-      throw UsageError("study plot: " + (dir / "cells.csv").string() + " has no column " + need);
+  std::vector<std::string> header;
+  std::map<std::string, std::size_t> column =
+      plotColumns(lines, dir,
+                  {"move", "goal_x", "goal_y", "goal_theta", "duration", "profile", "sample",
+                   "strategy", "preload", "status", "peak", "peak_vs_min2"},
+                  header);
   while (std::getline(lines, line)) {
     if (line.empty()) continue;
     const std::vector<std::string> f = csvFields(line, header.size());
@@ -628,14 +642,12 @@ void drawDextarMaps(const std::string& text, const fs::path& dir, const fs::path
                     const StudySpec& spec) {
   std::istringstream lines(text);
   std::string line;
-  std::getline(lines, line);
-  const std::vector<std::string> header = csvFields(line, 1000);
-  std::map<std::string, std::size_t> column;
-  for (std::size_t i = 0; i < header.size(); ++i) column[header[i]] = i;
-  for (const char* need : {"duration", "crossing_speed", "magnitude", "sign", "stiffness_scale",
-                           "tracker", "crossed", "max_position_error_mm", "max_joint_error_deg"})
-    if (!column.count(need))
-      throw UsageError("study plot: " + (dir / "cells.csv").string() + " has no column " + need);
+  std::vector<std::string> header;
+  std::map<std::string, std::size_t> column =
+      plotColumns(lines, dir,
+                  {"duration", "crossing_speed", "magnitude", "sign", "stiffness_scale", "tracker",
+                   "crossed", "max_position_error_mm", "max_joint_error_deg"},
+                  header);
   const bool by_stiffness = spec.durations.size() == 1 && spec.stiffness_scales.size() > 1;
   // Figure (tracker, scale or "") → row (sign, scale, duration) → magnitude → the cell.
   using Row = std::tuple<int, double, double>;
