@@ -110,9 +110,14 @@ void StrategyComparison::fillStatus(link::Status& st) const {
   e.state = state_;
   e.steps_done = static_cast<std::uint32_t>(runs_done_);
   e.steps = distribution::kStrategyCount;
-  std::snprintf(e.text, sizeof e.text, "%s", text_);
-  telemetry::ChannelValues values(e.values);
-  channelsOf(values, report_);
+  // The report changes only while it runs: once written after its end, the status block keeps
+  // it (the machine writes the same block every cycle), and the idle cycle copies nothing.
+  if (active_ || !published_) {
+    std::snprintf(e.text, sizeof e.text, "%s", text_);
+    telemetry::ChannelValues values(e.values);
+    channelsOf(values, report_);
+    published_ = !active_;
+  }
 }
 
 }  // namespace nacelle::machine

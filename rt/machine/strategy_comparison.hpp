@@ -62,7 +62,8 @@ class StrategyComparison {
   }
   /// What it has measured so far (the report's values: Status::experiment).
   const telemetry::ComparisonReport& report() const { return report_; }
-  /// The status block's experiment: its progress and its report's values.
+  /// The status block's experiment: its progress and its report's values. The block must be
+  /// the same one each call (the machine's): an ended report is written once.
   void fillStatus(link::Status& st) const;
 
  private:
@@ -79,6 +80,8 @@ class StrategyComparison {
   telemetry::ComparisonReport report_{};
   int runs_done_ = 0;
   char text_[link::kTextSize] = {};
+  /// The ended comparison's report is in the status block already (fillStatus()).
+  mutable bool published_ = false;
 };
 
 }  // namespace nacelle::machine
