@@ -39,9 +39,7 @@ constexpr auto kMoving = static_cast<std::uint32_t>(link::MachineState::kMoving)
 
 TEST(StrategyWindow, OverThePlotWindowItKeepsTheSpanAndGivesPeakAndRmsPerStrategy) {
   StrategyWindow w;
-  add(w, 0.0, 100.0, kEnabled);
-  EXPECT_TRUE(w.empty()) << "an inactive window (the DexTAR console's) keeps nothing";
-  w.setActive(true);
+  EXPECT_TRUE(w.empty());
   w.setSpan(1.0);
   add(w, 0.0, 100.0, kEnabled);  // leaves the window 1.5 s later
   for (int n = 1; n <= 4; ++n) add(w, 0.5 * n, 10.0, kEnabled, 2);
@@ -59,7 +57,6 @@ TEST(StrategyWindow, OverThePlotWindowItKeepsTheSpanAndGivesPeakAndRmsPerStrateg
 
 TEST(StrategyWindow, OverTheCurrentMoveItStartsAfreshAndKeepsTheLastMoveOnceStopped) {
   StrategyWindow w;
-  w.setActive(true);
   w.setSpan(0.1);  // shorter than the move: not what bounds it
   w.setOverCurrentMove(true);
   add(w, 0.0, 500.0, kEnabled);  // before the move: forgotten when it starts

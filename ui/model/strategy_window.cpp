@@ -7,11 +7,6 @@
 
 namespace nacelle::ui {
 
-void StrategyWindow::setActive(bool active) {
-  active_ = active;
-  if (!active) clear();
-}
-
 void StrategyWindow::setOverCurrentMove(bool over_move) {
   over_move_ = over_move;
   kept_.clear();
@@ -23,7 +18,6 @@ void StrategyWindow::clear() {
 }
 
 void StrategyWindow::add(std::uint32_t state, double time, const telemetry::ArchiRecord& r) {
-  if (!active_) return;
   // Over the current move: start afresh when a motion begins.
   const auto moving = static_cast<std::uint32_t>(link::MachineState::kMoving);
   if (over_move_ && state == moving && previous_state_ != moving) kept_.clear();

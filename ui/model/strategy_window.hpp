@@ -23,9 +23,6 @@ class StrategyWindow {
     double per_drive[3][4] = {};  ///< max |F| by strategy and drive (N)
   };
 
-  /// Only an active window keeps samples (the DexTAR console has no strategies).
-  void setActive(bool active);
-  bool active() const { return active_; }
   /// How far back the plot window reaches (s).
   void setSpan(double seconds) { span_ = seconds; }
   /// Over the current move (true) or over the plot window (false); starts afresh.
@@ -47,7 +44,6 @@ class StrategyWindow {
   };
   std::deque<Kept> kept_;
   double span_ = 5.0;
-  bool active_ = false;
   bool over_move_ = false;
   std::uint32_t applied_ = 1;
   std::uint32_t previous_state_ = 0;

@@ -79,7 +79,6 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, TelemetryModel& telemetry,
       telemetry_(telemetry),
       force_limit_(archi::maxDriveForce(model)),
       record_(telemetry) {
-  strategy_window_.setActive(true);
   std::vector<LivePlot::Channel> channels;
   for (int k = 0; k < 3; ++k)
     for (int i = 0; i < 4; ++i)
