@@ -57,7 +57,10 @@ archi::ArchiModel loadArchiModel(const std::filesystem::path& file) {
 // 9.2e18 m stroke, 7.5e11 N force limit or 1e-9 damping ratio, which start a machine that no
 // command can bring back (a fault that reset never clears) or that has no limit at all.
 ArchiConfig loadArchiConfig(const std::filesystem::path& file) {
-  const ConfigDocument doc(file, "archi");
+  return readArchiConfig(ConfigDocument(file, "archi"));
+}
+
+ArchiConfig readArchiConfig(const ConfigDocument& doc) {
   ArchiConfig config;
   archi::ArchiModel& m = config.model;
 
@@ -146,6 +149,7 @@ ArchiConfig loadArchiConfig(const std::filesystem::path& file) {
   // Where an unhomed robot is taken to rest: the paper's start unless the config says.
   config.hardware.reference_pose =
       readReferencePose(doc, "m, m, rad", 3, {0.95, -0.5, 1.5707963267948966});
+  doc.checkOverridesUsed();
   return config;
 }
 

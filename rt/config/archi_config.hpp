@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "config/config_value.hpp"
 #include "config/drive_setup.hpp"
 
 #include "control/archi_controller.hpp"
@@ -21,6 +22,8 @@ struct ArchiConfig {
 
 /// Throws ConfigError naming the key at fault.
 ArchiConfig loadArchiConfig(const std::filesystem::path& file);
+/// The same of a document already parsed, under its overrides (a study's sweep point).
+ArchiConfig readArchiConfig(const ConfigDocument& doc);
 
 /// The model part of loadArchiConfig().
 archi::ArchiModel loadArchiModel(const std::filesystem::path& file);

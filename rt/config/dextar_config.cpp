@@ -52,7 +52,10 @@ five_bar::FiveBarModel loadFiveBarModel(const std::filesystem::path& file) {
 // Every value has a physical range (issue 24): generous for any DexTAR-like lab five-bar, but
 // nothing that starts a machine no command can bring back.
 DextarConfig loadDextarConfig(const std::filesystem::path& file) {
-  const ConfigDocument doc(file, "dextar");
+  return readDextarConfig(ConfigDocument(file, "dextar"));
+}
+
+DextarConfig readDextarConfig(const ConfigDocument& doc) {
   DextarConfig config;
   config.model = readModel(doc);
 
@@ -145,6 +148,7 @@ DextarConfig loadDextarConfig(const std::filesystem::path& file) {
   config.hardware = readDriveSetup(doc, 2, "rad", "N*m", true);
   // Where an unhomed robot is taken to rest: the crossing's start unless the config says.
   config.hardware.reference_pose = readReferencePose(doc, "m", 2, {0.0, 0.15});
+  doc.checkOverridesUsed();
   return config;
 }
 

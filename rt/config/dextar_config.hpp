@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "config/config_value.hpp"
 #include "config/drive_setup.hpp"
 
 #include "control/five_bar_controller.hpp"
@@ -17,7 +18,7 @@ struct DextarConfig {
   DriveSetup hardware;  ///< how the drives are reached (hardware: section)
   five_bar::FiveBarModel model;
   control::FiveBarControlSettings control;  ///< carries the identified model
-  plant::FiveBarPlantParameters plant;  ///< the model × (1 + mismatch), or simulation.plant:
+  plant::FiveBarPlantParameters plant;      ///< the model × (1 + mismatch), or simulation.plant:
   double mismatch = 0.0;
   /// k_eff of the stiffness budget (loop_stiffness.*), N/m; the plant's when compliant_loop.
   double loop_stiffness = 0.0;
@@ -35,6 +36,8 @@ inline constexpr const char* kLoopStiffnessTerms[] = {
 
 /// Throws ConfigError naming the key at fault.
 DextarConfig loadDextarConfig(const std::filesystem::path& file);
+/// The same of a document already parsed, under its overrides (a study's sweep point).
+DextarConfig readDextarConfig(const ConfigDocument& doc);
 
 /// The geometry part of loadDextarConfig().
 five_bar::FiveBarModel loadFiveBarModel(const std::filesystem::path& file);

@@ -8,6 +8,7 @@
 
 #include "config/archi_config.hpp"
 #include "config/config_error.hpp"
+#include "config/config_value.hpp"
 #include "config/resource_paths.hpp"
 
 namespace nacelle::config {
@@ -253,6 +254,62 @@ TEST(ArchiConfig, MissingFileIsAClearError) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/archi.yaml: no such file"),
               std::string::npos);
+  }
+}
+
+/// The error of loading the shipped file under `overrides`, "" if it loads.
+std::string overrideError(std::vector<ConfigOverride> overrides) {
+  ConfigDocument doc(defaultRobotConfig("archi"), "archi");
+  doc.setOverrides(std::move(overrides));
+  try {
+    readArchiConfig(doc);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return {};
+}
+
+TEST(ArchiConfig, AStudysValuesStandInForTheFilesCheckedAsTheFilesAre) {
+  ConfigDocument doc(defaultRobotConfig("archi"), "archi");
+  doc.setOverrides({{"control.natural_frequency", 0, 30.0, "Hz", "s.yaml:3: f"},
+                    {"safety.min_arm_angle", 0, 12.0, "deg", "s.yaml:4: a"},
+                    {"simulation.drive_offsets", 2, -0.001, "m", "s.yaml:5: o"},
+                    // A key the file lacks (the plant's own carriages): one value for all four.
+                    {"simulation.plant.masses.carriage_mass", 0, 3.5, "kg", "s.yaml:6: m"}});
+  const ArchiConfig c = readArchiConfig(doc);
+  EXPECT_DOUBLE_EQ(c.control.natural_frequency, 30.0);
+  EXPECT_NEAR(c.model.min_arm_angle, 12.0 * std::numbers::pi / 180.0, 1e-15);
+  EXPECT_DOUBLE_EQ(c.plant.drive_offsets[1], -0.001);
+  EXPECT_DOUBLE_EQ(c.plant.drive_offsets[0], 20.0e-6);  // the file's, left alone
+  ASSERT_TRUE(c.plant.values.carriage_mass.has_value());
+  EXPECT_EQ(*c.plant.values.carriage_mass, archi::DriveVector::Constant(3.5));
+  // The same document without them reads the file again.
+  doc.setOverrides({});
+  EXPECT_DOUBLE_EQ(readArchiConfig(doc).control.natural_frequency, 25.0);
+  EXPECT_FALSE(readArchiConfig(doc).plant.values.carriage_mass.has_value());
+
+  struct Case {
+    ConfigOverride value;
+    const char* words;
+  };
+  const Case refused[] = {
+      {{"control.natural_frequency", 0, 200.0, "Hz", "s.yaml:3: f"},
+       "s.yaml:3: f: expected 5 to 60 Hz, got 200"},
+      {{"control.natural_frequency", 0, 30.0, "rad/s", "s.yaml:3: f"},
+       "s.yaml:3: f: expected unit 'Hz'"},
+      {{"control.natural_frequncy", 0, 30.0, "Hz", "s.yaml:3: f"}, "s.yaml:3: f: is not a number"},
+      {{"simulation.drive_offsets", 5, 0.0, "m", "s.yaml:3: o"}, "has 4 elements"},
+      {{"control.natural_frequency", 1, 30.0, "Hz", "s.yaml:3: f"}, "is one number, not a list"},
+      {{"geometry.working_side", 0, 1.0, "1", "s.yaml:3: w"}, "is a sign"},
+      {{"hardware.backend", 0, 1.0, "1", "s.yaml:3: b"}, "is a word, not a number"},
+      {{"simulation.substeps", 0, 2.5, "1", "s.yaml:3: n"}, "expected a whole number, got 2.5"},
+      // A rule across keys says which of the study's values broke it.
+      {{"drives.max_force", 0, 10.0, "N", "s.yaml:3: F"},
+       "must be below half of drives.max_force (with the study's drives.max_force = 10 N)"},
+  };
+  for (const Case& r : refused) {
+    const std::string error = overrideError({r.value});
+    EXPECT_NE(error.find(r.words), std::string::npos) << r.value.key << ": " << error;
   }
 }
 
