@@ -23,10 +23,23 @@ target_link_libraries(nacelle_identify PUBLIC nacelle::identification nacelle::p
 
 # The study engine (a study file's cells, their rows and summary): a library of its own so the
 # benchmarks can measure a cell through it against the bare experiment.
-add_library(nacelle_study STATIC sim/number_list.cpp sim/study_file.cpp sim/study_engine.cpp)
+add_library(nacelle_study STATIC sim/number_list.cpp sim/study_file.cpp sim/study_engine.cpp
+                                 sim/sweep_design.cpp)
 target_include_directories(nacelle_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle_study PUBLIC nacelle::core nacelle::config
                                     PRIVATE nlohmann_json::nlohmann_json nacelle_warnings)
+
+# The build's identity (version + git commit), rewritten at every build when it changes: a
+# study's results record it, and are reused only by the build that wrote them.
+add_custom_target(nacelle_build_id_file
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/build_id.cpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/write_build_id.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/build_id.cpp
+  COMMENT "Build identity for study results")
+add_library(nacelle_build_id STATIC ${CMAKE_CURRENT_BINARY_DIR}/build_id.cpp)
+target_include_directories(nacelle_build_id PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(nacelle_build_id nacelle_build_id_file)
 
 # nacelle-sim: the headless command line. Its commands live beside its main; the math they
 # print comes from nacelle::core.
@@ -44,6 +57,7 @@ add_executable(nacelle-sim
   sim/dextar_program_commands.cpp
   sim/program_commands.cpp
   sim/study_commands.cpp
+  sim/study_reuse.cpp
   sim/folder_lock.cpp
   sim/calibrate_commands.cpp
   sim/identify_commands.cpp
@@ -57,7 +71,8 @@ set_target_properties(nacelle-sim PROPERTIES UNITY_BUILD_BATCH_SIZE 0)
 target_link_libraries(nacelle-sim PRIVATE nacelle::core nacelle::calibration nacelle::config
                                           nacelle::figures CLI11::CLI11
                                           nacelle_program_report nacelle_study nacelle_identify
-                                          nlohmann_json::nlohmann_json yaml-cpp nacelle_warnings)
+                                          nacelle_build_id nlohmann_json::nlohmann_json yaml-cpp
+                                          nacelle_warnings)
 
 find_package(spdlog REQUIRED)
 

@@ -315,3 +315,7 @@ add_test(NAME Slurm.AStudyAsAJobArrayMergesToTheSingleRun
                  ${CMAKE_BINARY_DIR})
 set_tests_properties(Slurm.AStudyAsAJobArrayMergesToTheSingleRun PROPERTIES
                      SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS cli RESOURCE_LOCK slurm)
+
+# A study's sweep designs (grid, Latin hypercube, Sobol).
+nacelle_unit_test(sweep_design_test unit/sweep_design_test.cpp)
+target_link_libraries(sweep_design_test PRIVATE nacelle_study)

@@ -9,6 +9,7 @@ add_library(nacelle_figures STATIC
   plots/crossing_figures.cpp
   plots/program_figures.cpp
   plots/study_figures.cpp
+  plots/sweep_figure.cpp
   plots/figure_file.cpp
 )
 add_library(nacelle::figures ALIAS nacelle_figures)

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "sim/study_commands.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -23,12 +25,14 @@
 #include "config/text_file.hpp"
 #include "plots/crossing_figures.hpp"
 #include "plots/study_figures.hpp"
+#include "plots/sweep_figure.hpp"
 #include "sim/folder_lock.hpp"
 #include "sim/number_list.hpp"
 #include "sim/output_options.hpp"
 #include "sim/progress.hpp"
 #include "sim/study_engine.hpp"
 #include "sim/study_file.hpp"
+#include "sim/study_reuse.hpp"
 
 namespace nacelle::sim {
 // Named, so that the unity build's batches do not mix these helpers with other files'.
@@ -46,9 +50,9 @@ extern "C" void onInterrupt(int) {
 
 struct StudyOptions {
   std::string config;
-  std::string file, out, shard = "0/1";
+  std::string file, out, shard = "0/1", reuse;
   int jobs = 0;
-  bool quiet = false;
+  bool quiet = false, dry_run = false;
 };
 
 struct PlotOptions {
@@ -74,8 +78,8 @@ void writeAtomically(const fs::path& file, const std::string& text) {
   if (error) throw UsageError(file.string() + ": cannot write (" + error.message() + ")");
 }
 
-std::string sortedCsv(const std::string& robot, const std::map<std::size_t, std::string>& rows) {
-  std::string text = studyHeader(robot);
+std::string sortedCsv(const StudySpec& spec, const std::map<std::size_t, std::string>& rows) {
+  std::string text = studyHeader(spec);
   for (const auto& [index, row] : rows) text += row;
   return text;
 }
@@ -85,9 +89,8 @@ std::vector<std::string> csvFields(const std::string& line, std::size_t count);
 /// The rows as JSON lines (cells.jsonl beside cells.csv, for pandas, jq and the like): one
 /// object a cell, the header's names as keys, numbers as numbers, true and false as booleans,
 /// an empty field as null.
-std::string cellsJsonLines(const std::string& robot,
-                           const std::map<std::size_t, std::string>& rows) {
-  std::string header = studyHeader(robot);
+std::string cellsJsonLines(const StudySpec& spec, const std::map<std::size_t, std::string>& rows) {
+  std::string header = studyHeader(spec);
   header.pop_back();  // its newline
   const std::vector<std::string> keys = csvFields(header, 1000);
   std::string text;
@@ -133,54 +136,161 @@ void parseShard(const std::string& text, std::size_t& index, std::size_t& count)
 }
 
 json readIdentity(const fs::path& dir) {
-  const fs::path file = dir / "study.json";
-  std::ifstream in(file);
-  if (!in) throw UsageError(dir.string() + ": not a study result (no study.json)");
-  try {
-    json j = json::parse(in);
-    if (!j.is_object() || !j.contains("study_hash") || !j["study_hash"].is_string() ||
-        !j.contains("cells") || !j["cells"].is_number_unsigned() || !j.contains("robot") ||
-        (j["robot"] != "archi" && j["robot"] != "dextar"))
-      throw UsageError(file.string() + ": not a study identity");
-    return j;
-  } catch (const json::exception&) {
-    throw UsageError(file.string() + ": not valid JSON");
-  }
+  return readResultIdentity(dir);
+}
+
+/// How many of `earlier`'s cells are none of this study's.
+std::size_t cellsLeftOut(const StudyEngine& engine, const StudySpec& spec,
+                         const ReusableCells& earlier) {
+  const std::vector<StudyColumn> columns = studyColumns(spec);
+  std::set<std::string> found;
+  for (std::size_t g = 0; g < engine.groups() && found.size() < earlier.size(); ++g)
+    for (const std::string& row : engine.templateRows(g)) {
+      const std::string key = cellKeyOfRow(columns, row);
+      if (earlier.has(key)) found.insert(key);
+    }
+  return earlier.size() - found.size();
 }
 
 /// The folder's identity: a new folder gets this study's (and its study file); a folder that
-/// holds another study's results, a merge, or rows without an identity is refused.
-void claimFolder(const fs::path& dir, const StudyOptions& o, const std::string& study_text,
-                 const std::string& hash, const std::string& robot, const StudyEngine& engine,
-                 const fs::path& config_file) {
+/// holds a merge, or rows without an identity, is refused. A folder holding an earlier version
+/// of the study (another hash) on the same robot configuration and build is set aside into
+/// DIR/earlier/<hash>/, whose cells the run then reuses: that folder is returned ("" if none).
+fs::path claimFolder(const fs::path& dir, const StudyOptions& o, const std::string& study_text,
+                     const std::string& hash, const StudySpec& spec, const StudyEngine& engine,
+                     const fs::path& config_file, const CellModel& model) {
   const fs::path identity_file = dir / "study.json";
+  fs::path earlier;
   if (fs::exists(identity_file)) {
     const json identity = readIdentity(dir);
     if (identity.value("merged", false))
       throw UsageError("--out: " + o.out +
                        " holds a merge of shards: not a run to resume, give another folder");
-    if (identity["study_hash"].get<std::string>() != hash)
-      throw UsageError("--out: " + o.out + " holds the results of another study (hash " +
-                       identity["study_hash"].get<std::string>() + ", this one " + hash +
-                       "): give another folder");
-  } else {
+    if (identity["study_hash"].get<std::string>() == hash) return {};
+    const std::string other = "--out: " + o.out + " holds the results of another study (hash " +
+                              identity["study_hash"].get<std::string>() + ", this one " + hash +
+                              ")";
+    const std::string why = whyNotReusable(cellModelOf(identity), model);
+    if (!why.empty())
+      throw UsageError(other + ", whose cells cannot be reused: " + why + "; give another folder");
+    // An extension (every cell there is one of this study's) continues in the folder; a study
+    // that leaves some of them out is another, which only a new folder takes (--reuse).
+    const std::size_t left_out = cellsLeftOut(engine, spec, loadReusableCells(dir, model));
+    if (left_out > 0)
+      throw UsageError(other + ": " + std::to_string(left_out) +
+                       " of its cells are not cells of this one; give another folder (with "
+                       "--reuse " +
+                       o.out + " to take the cells they share)");
+    earlier = setAsideEarlierStudy(dir, identity["study_hash"].get<std::string>());
+    if (!o.quiet)
+      std::fprintf(stderr, "study: %s held an earlier version of this study: moved to %s\n",
+                   o.out.c_str(), earlier.string().c_str());
+  } else if (fs::exists(dir / "cells.csv") && fs::file_size(dir / "cells.csv") > 0) {
     // Rows without an identity may be any study's: not mixed with this one's.
-    if (fs::exists(dir / "cells.csv") && fs::file_size(dir / "cells.csv") > 0)
-      throw UsageError("--out: " + o.out +
-                       " holds a cells.csv but no study.json: not resumable, give another folder");
-    // The study and robot file beside the results: what they are results of.
-    writeAtomically(dir / "study.yaml", study_text);
-    writeAtomically(identity_file, json{{"format", "nacelle-study-result"},
-                                        {"study_hash", hash},
-                                        {"robot", robot},
-                                        {"study", fs::absolute(o.file).string()},
-                                        {"robot_config", fs::absolute(config_file).string()},
-                                        {"cells", engine.cells()},
-                                        {"groups", engine.groups()},
-                                        {"cells_per_group", engine.cellsPerGroup()}}
-                                           .dump(2) +
-                                       "\n");
+    throw UsageError("--out: " + o.out +
+                     " holds a cells.csv but no study.json: not resumable, give another folder");
   }
+  // The study and robot file beside the results: what they are results of.
+  writeAtomically(dir / "study.yaml", study_text);
+  writeAtomically(identity_file, json{{"format", "nacelle-study-result"},
+                                      {"study_hash", hash},
+                                      {"robot", spec.robot},
+                                      {"study", fs::absolute(o.file).string()},
+                                      {"robot_config", fs::absolute(config_file).string()},
+                                      {"robot_config_hash", model.config_hash},
+                                      {"build", model.build},
+                                      {"cells", engine.cells()},
+                                      {"groups", engine.groups()},
+                                      {"cells_per_group", engine.cellsPerGroup()},
+                                      {"sweep_points", spec.sweep.pointCount()}}
+                                         .dump(2) +
+                                     "\n");
+  return earlier;
+}
+
+/// Takes out of `todo` the groups whose every cell `earlier` holds, their rows into `rows`;
+/// the number of cells reused.
+std::size_t reuseGroups(const StudyEngine& engine, const StudySpec& spec,
+                        const ReusableCells& earlier, std::vector<std::size_t>& todo,
+                        std::map<std::size_t, std::string>& rows) {
+  if (earlier.size() == 0) return 0;
+  const std::vector<StudyColumn> columns = studyColumns(spec);
+  std::vector<std::size_t> still;
+  std::size_t reused = 0;
+  for (const std::size_t g : todo) {
+    const std::string group_rows = engine.reusedRows(g, columns, earlier);
+    if (group_rows.empty()) {
+      still.push_back(g);
+      continue;
+    }
+    std::size_t k = g * engine.cellsPerGroup();
+    for (std::size_t start = 0, end; (end = group_rows.find('\n', start)) != std::string::npos;
+         start = end + 1)
+      rows[k++] = group_rows.substr(start, end - start + 1);
+    reused += engine.cellsPerGroup();
+  }
+  todo = std::move(still);
+  return reused;
+}
+
+/// "3 min 20 s" of `seconds`.
+std::string duration(double seconds) {
+  char text[64];
+  if (seconds < 60.0)
+    std::snprintf(text, sizeof text, "%.1f s", seconds);
+  else if (seconds < 3600.0)
+    std::snprintf(text, sizeof text, "%d min %02d s", static_cast<int>(seconds / 60.0),
+                  static_cast<int>(seconds) % 60);
+  else
+    std::snprintf(text, sizeof text, "%d h %02d min", static_cast<int>(seconds / 3600.0),
+                  static_cast<int>(seconds / 60.0) % 60);
+  return text;
+}
+
+/// --dry-run: the study's size and an estimate of its time on this machine, from some of its
+/// groups run here (evenly spread over the study, more until they took a tenth of a second),
+/// scaled by every group's cost and the threads. Writes nothing.
+void printPlan(const StudyEngine& engine, const StudySpec& spec, std::size_t shard,
+               std::size_t shards, unsigned jobs) {
+  std::vector<std::size_t> mine;
+  double total = 0.0;
+  for (std::size_t g = shard; g < engine.groups(); g += shards) {
+    mine.push_back(g);
+    total += engine.groupCost(g);
+  }
+  std::printf("study: %zu cells in %zu groups of %zu", engine.cells(), engine.groups(),
+              engine.cellsPerGroup());
+  if (!spec.sweep.empty()) {
+    const char* design = spec.sweep.design == SweepDesign::kGrid    ? "grid"
+                         : spec.sweep.design == SweepDesign::kSobol ? "Sobol design"
+                                                                    : "Latin hypercube";
+    std::printf(" (%zu sweep points, %s over", spec.sweep.pointCount(), design);
+    for (const SweepParameter& p : spec.sweep.parameters) std::printf(" %s", p.key.c_str());
+    std::printf(")");
+  }
+  std::printf("\n");
+  if (shards > 1)
+    std::printf("study: this shard (%zu/%zu): %zu groups\n", shard, shards, mine.size());
+  if (mine.empty()) return;
+  std::set<std::size_t> timed;
+  double timed_cost = 0.0, seconds = 0.0;
+  for (std::size_t k = std::min<std::size_t>(8, mine.size());; k *= 2) {
+    for (std::size_t i = 0; i < k; ++i) {
+      const std::size_t g = mine[i * mine.size() / k];
+      if (!timed.insert(g).second) continue;
+      const auto start = std::chrono::steady_clock::now();
+      (void)engine.runGroup(g);
+      seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      timed_cost += engine.groupCost(g);
+    }
+    if (seconds >= 0.1 || k >= mine.size() || k >= 512) break;
+  }
+  const double threads = std::min<double>(jobs, static_cast<double>(mine.size()));
+  const double estimate = seconds / timed_cost * total / threads;
+  std::printf(
+      "study: about %s on %u threads of this machine (%zu groups timed: %.2f s); "
+      "nothing written\n",
+      duration(estimate).c_str(), static_cast<unsigned>(threads), timed.size(), seconds);
 }
 
 /// The groups of this shard still to run, costliest first, and what the folder's rows already
@@ -264,7 +374,7 @@ std::pair<std::size_t, unsigned> runGroups(const StudyEngine& engine,
 
 void runStudy(const StudyOptions& o) {
   if (o.file.empty()) throw UsageError("study: FILE is required (or: study merge OUT DIR...)");
-  if (o.out.empty()) throw UsageError("study: --out DIR is required");
+  if (o.out.empty() && !o.dry_run) throw UsageError("study: --out DIR is required");
   std::size_t shard = 0, shards = 1;
   parseShard(o.shard, shard, shards);
   const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
@@ -286,6 +396,12 @@ void runStudy(const StudyOptions& o) {
   const StudyEngine& engine = *made;
   const std::string& robot = spec.robot;
   const std::string hash = studyHash(study_text, config_text);
+  const CellModel model = currentCellModel(robot, config_text);
+  if (o.dry_run) return printPlan(engine, spec, shard, shards, jobs);
+  // Checked before the folder is touched: a --reuse that cannot be is refused with nothing
+  // written.
+  ReusableCells earlier;
+  if (!o.reuse.empty()) earlier = loadReusableCells(o.reuse, model);
 
   const fs::path dir = o.out;
   std::error_code error;
@@ -294,24 +410,34 @@ void runStudy(const StudyOptions& o) {
     throw UsageError("--out: cannot create directory '" + o.out + "'");
   // Held until this run has written its last row: a second run into the folder is refused.
   const FolderLock folder_lock(dir, "--out");
-  claimFolder(dir, o, study_text, hash, robot, engine, config_file);
+  const fs::path set_aside =
+      claimFolder(dir, o, study_text, hash, spec, engine, config_file, model);
+  if (!set_aside.empty() && o.reuse.empty()) earlier = loadReusableCells(set_aside, model);
   // Resume: the complete groups already in cells.csv stay, anything else is run (again). The
   // file is rewritten first, so a half-written row or group from a kill is gone before new
   // rows follow it.
   const fs::path csv = dir / "cells.csv";
   std::map<std::size_t, std::string> rows;
-  if (fs::exists(csv)) rows = readCellRows(csv.string(), robot, engine.cells());
+  if (fs::exists(csv)) rows = readCellRows(csv.string(), spec, engine.cells());
   std::size_t expected = 0, done = 0;
-  const std::vector<std::size_t> todo = groupsToRun(engine, shard, shards, rows, expected, done);
+  std::vector<std::size_t> todo = groupsToRun(engine, shard, shards, rows, expected, done);
   const std::size_t per_group = engine.cellsPerGroup();
+  // An extended study's cells that an earlier run computed: taken, not run again.
+  const std::size_t reused = reuseGroups(engine, spec, earlier, todo, rows);
+  done += reused;
+  if (reused > 0 && !o.quiet)
+    std::fprintf(stderr,
+                 "study: %zu of %zu cells reused from %s (same robot configuration "
+                 "and build)\n",
+                 reused, expected, (o.reuse.empty() ? set_aside.string() : o.reuse).c_str());
   // Rows of other shards' groups run into the same folder are kept: they are this study's.
-  writeAtomically(csv, sortedCsv(robot, rows));
+  writeAtomically(csv, sortedCsv(spec, rows));
 
   std::FILE* sink = std::fopen(csv.string().c_str(), "ab");
   if (!sink) throw UsageError(csv.string() + ": cannot append");
-  if (!o.quiet && done > 0)
-    std::fprintf(stderr, "study: resuming, %zu of %zu cells already in %s\n", done, expected,
-                 csv.string().c_str());
+  if (!o.quiet && done > reused)
+    std::fprintf(stderr, "study: resuming, %zu of %zu cells already in %s\n", done - reused,
+                 expected, csv.string().c_str());
 
   g_interrupted = 0;
   struct sigaction action {
@@ -339,14 +465,14 @@ void runStudy(const StudyOptions& o) {
 
   // Rows were appended as groups finished; in index order the file is the same whatever the
   // threads did.
-  rows = readCellRows(csv.string(), robot, engine.cells());
-  writeAtomically(csv, sortedCsv(robot, rows));
+  rows = readCellRows(csv.string(), spec, engine.cells());
+  writeAtomically(csv, sortedCsv(spec, rows));
   std::map<std::size_t, std::string> mine;
   for (const auto& [index, row] : rows)
     if ((index / per_group) % shards == shard) mine.emplace(index, row);
-  writeAtomically(dir / "cells.jsonl", cellsJsonLines(robot, rows));
-  writeAtomically(dir / "columns.json", studyColumnsJson(robot));
-  writeAtomically(dir / "summary.json", studySummary(robot, mine, hash, expected));
+  writeAtomically(dir / "cells.jsonl", cellsJsonLines(spec, rows));
+  writeAtomically(dir / "columns.json", studyColumnsJson(spec));
+  writeAtomically(dir / "summary.json", studySummary(spec, mine, hash, expected));
   if (!o.quiet || g_interrupted)
     std::fprintf(stderr,
                  "study: %zu cells run in %.2f s (%.1f cells/s, %u jobs); %zu of %zu in %s\n", ran,
@@ -361,11 +487,13 @@ void runStudy(const StudyOptions& o) {
 void runMerge(const MergeOptions& o) {
   if (o.dirs.empty()) throw UsageError("study merge: give OUT and at least one DIR");
   json first;
+  StudySpec spec;
   std::map<std::size_t, std::string> rows;
   for (const std::string& dir : o.dirs) {
     const json identity = readIdentity(dir);
     if (first.is_null()) {
       first = identity;
+      spec = resultStudy(dir);
     } else if (identity["study_hash"] != first["study_hash"] ||
                identity["cells"] != first["cells"] || identity["robot"] != first["robot"]) {
       throw UsageError("study merge: " + dir + " holds another study (hash " +
@@ -374,8 +502,7 @@ void runMerge(const MergeOptions& o) {
     }
     const fs::path csv = fs::path(dir) / "cells.csv";
     if (!fs::exists(csv)) throw UsageError("study merge: " + dir + ": no cells.csv");
-    for (auto& [index, row] : readCellRows(csv.string(), first["robot"].get<std::string>(),
-                                           first["cells"].get<std::size_t>())) {
+    for (auto& [index, row] : readCellRows(csv.string(), spec, first["cells"].get<std::size_t>())) {
       const auto [at, fresh] = rows.emplace(index, row);
       if (!fresh && at->second != row)
         throw UsageError("study merge: cell " + std::to_string(index) + " differs between " +
@@ -428,10 +555,10 @@ void runMerge(const MergeOptions& o) {
   const fs::path study_yaml = fs::path(o.dirs.front()) / "study.yaml";
   if (fs::exists(study_yaml))
     writeAtomically(out / "study.yaml", config::readTextFile(study_yaml, "study file"));
-  writeAtomically(out / "cells.csv", sortedCsv(robot, rows));
-  writeAtomically(out / "cells.jsonl", cellsJsonLines(robot, rows));
-  writeAtomically(out / "columns.json", studyColumnsJson(robot));
-  writeAtomically(out / "summary.json", studySummary(robot, rows, hash, cells));
+  writeAtomically(out / "cells.csv", sortedCsv(spec, rows));
+  writeAtomically(out / "cells.jsonl", cellsJsonLines(spec, rows));
+  writeAtomically(out / "columns.json", studyColumnsJson(spec));
+  writeAtomically(out / "summary.json", studySummary(spec, rows, hash, cells));
   std::fprintf(stderr, "study merge: %zu cells from %zu folders into %s\n", cells, o.dirs.size(),
                o.out.c_str());
 }
@@ -708,6 +835,73 @@ void drawDextarMaps(const std::string& text, const fs::path& dir, const fs::path
   }
 }
 
+/// A swept study's figure: each cell's measure against each swept parameter (ARCHI: the peak
+/// drive force of the cells that ran, by strategy; DexTAR: the largest joint error, by
+/// tracker, hollow where the crossing was blocked).
+void drawSweepFigure(const std::string& text, const fs::path& dir, const fs::path& out_dir,
+                     const StudySpec& spec) {
+  const bool dextar = spec.robot == "dextar";
+  std::istringstream lines(text);
+  std::vector<std::string> header;
+  std::map<std::string, std::size_t> column =
+      dextar ? plotColumns(lines, dir, {"tracker", "crossed", "max_joint_error_deg"}, header)
+             : plotColumns(lines, dir, {"strategy", "preload", "status", "peak"}, header);
+  for (const SweepParameter& p : spec.sweep.parameters)
+    if (!column.count(p.key))
+      throw UsageError("study plot: " + (dir / "cells.csv").string() + " has no column " + p.key);
+  ui::SweepFigure figure;
+  figure.title = dextar ? "Singularity crossing over the swept parameters: largest joint error"
+                        : "Peak drive force over the swept parameters";
+  figure.y_label = dextar ? "largest joint error (deg)" : "peak drive force (N)";
+  figure.hollow_means = dextar ? "blocked" : "";
+  for (const SweepParameter& p : spec.sweep.parameters) {
+    figure.parameters.push_back(p.key + (p.unit == "1" ? "" : " (" + p.unit + ")"));
+    figure.log.push_back(
+        p.log && std::all_of(p.values.begin(), p.values.end(), [](double v) { return v > 0.0; }));
+  }
+  std::map<std::string, std::size_t> series;
+  std::map<std::string, long> not_run;
+  std::size_t cells = 0;
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.empty()) continue;
+    const std::vector<std::string> f = csvFields(line, header.size());
+    if (f.size() < header.size()) continue;  // a row cut short: not a cell
+    ++cells;
+    std::string name = dextar ? f[column["tracker"]] : f[column["strategy"]];
+    if (!dextar && name == "two-arm" && std::strtod(f[column["preload"]].c_str(), nullptr) != 0.0)
+      name += " @ " + f[column["preload"]] + " N";
+    if (!dextar && f[column["status"]] != "ok") {
+      ++not_run[f[column["status"]]];
+      continue;
+    }
+    const auto [at, added] = series.emplace(name, figure.series.size());
+    if (added) figure.series.push_back(name);
+    ui::SweepFigure::Cell c;
+    for (const SweepParameter& p : spec.sweep.parameters)
+      c.x.push_back(std::strtod(f[column[p.key]].c_str(), nullptr));
+    c.y = std::strtod(f[column[dextar ? "max_joint_error_deg" : "peak"]].c_str(), nullptr);
+    c.series = at->second;
+    c.filled = !dextar || f[column["crossed"]] == "true";
+    figure.cells.push_back(c);
+  }
+  figure.subtitle = std::to_string(cells) + " cells at " + std::to_string(spec.sweep.pointCount()) +
+                    " sweep points";
+  for (const auto& [status, count] : not_run)
+    figure.subtitle += ", " + std::to_string(count) + " " + status + " (not drawn)";
+  if (figure.cells.empty())
+    throw UsageError("study plot: " + dir.string() + ": no cell of the sweep ran: nothing to draw");
+  const fs::path out = prepareDir(out_dir, "--plots");
+  OffscreenGui gui;
+  const std::string file = (out / "sweep.png").string();
+  try {
+    ui::writeSweepFigure(file, figure);
+  } catch (const std::exception& e) {
+    throw UsageError(std::string("study plot: ") + e.what());
+  }
+  std::printf("%s\n%s\n", file.c_str(), (out / "sweep.svg").c_str());
+}
+
 void runPlot(const PlotOptions& o) {
   const fs::path dir = o.dir;
   std::string text;
@@ -719,6 +913,9 @@ void runPlot(const PlotOptions& o) {
   } catch (const std::exception& e) {
     throw UsageError(std::string("study plot: ") + e.what());
   }
+  // A sweep's cells differ by their point: maps of one goal grid or one crossing map would
+  // draw several points' cells on one place.
+  if (!spec.sweep.empty()) return drawSweepFigure(text, dir, o.out.empty() ? o.dir : o.out, spec);
   if (spec.robot == "dextar") return drawDextarMaps(text, dir, o.out.empty() ? o.dir : o.out, spec);
   WorkspaceCells figures;
   PeakSpreads spreads;
@@ -753,6 +950,13 @@ void addStudyCommands(CLI::App& app) {
   s->add_flag("--quiet", study->quiet, "Progress as one line per 10 %");
   s->add_option("--config", study->config,
                 "Robot configuration file (default: resources/robots/<the study's robot>.yaml)");
+  s->add_flag("--dry-run", study->dry_run,
+              "Print the cell count and an estimate of the time on this machine (a few groups "
+              "run to time them); write nothing");
+  s->add_option("--reuse", study->reuse,
+                "Result folder of an earlier version of this study (same robot configuration "
+                "and build): its cells are taken, not run again (an --out holding one is "
+                "reused without it)");
   CLI::App* m = s->add_subcommand("merge", "Join shards' result folders into OUT, checked");
   m->add_option("OUT", merge->out, "Merged result folder")->required();
   m->add_option("DIR", merge->dirs, "Shard result folders")->required();

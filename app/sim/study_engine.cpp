@@ -20,6 +20,7 @@
 #include "experiment/dextar_crossing_experiment.hpp"
 #include "robots/archi/archi_workspace.hpp"
 #include "sim/number_list.hpp"
+#include "sim/seeded_draw.hpp"
 #include "trajectory/move_check.hpp"
 
 namespace nacelle::sim {
@@ -29,34 +30,7 @@ namespace {
 
 using distribution::Strategy;
 
-/// SplitMix64: a seed per group from the study seed and the group's index, so a group's draws
-/// never depend on which groups ran before it, on which thread or shard.
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
-
-/// A small generator with its own uniform and normal draws: std's distributions are
-/// implementation-defined, and shards may run on machines with another standard library.
-class Draw {
- public:
-  explicit Draw(std::uint64_t seed) : state_(seed) {}
-  double uniform() {  // [0, 1)
-    state_ = mix(state_);
-    return static_cast<double>(state_ >> 11) * 0x1.0p-53;
-  }
-  double uniform(double low, double high) { return low + (high - low) * uniform(); }
-  double normal() {  // Box–Muller, one of the pair
-    const double u = 1.0 - uniform();
-    const double v = uniform();
-    return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * 3.14159265358979323846 * v);
-  }
-
- private:
-  std::uint64_t state_;
-};
+using Draw = SeededDraw;
 
 double scale(const ScaleDraw& d, Draw& draw) {
   // Drawn even when disabled, so turning one on does not change the other's draws.
@@ -111,74 +85,79 @@ std::vector<std::string> namesOf(const std::vector<StudyColumn>& columns) {
 }  // namespace
 
 const std::vector<StudyColumn>& archiColumnTable() {
-  // Units as the rows write them: SI but for the errors (mm, deg) and the offsets (mm).
-  static const std::vector<StudyColumn> columns = {{"cell", "", "integer"},
-                                                   {"group", "", "integer"},
-                                                   {"move", "", "integer"},
-                                                   {"start_x", "m", "number"},
-                                                   {"start_y", "m", "number"},
-                                                   {"start_theta", "rad", "number"},
-                                                   {"goal_x", "m", "number"},
-                                                   {"goal_y", "m", "number"},
-                                                   {"goal_theta", "rad", "number"},
-                                                   {"duration", "s", "number"},
-                                                   {"profile", "", "text"},
-                                                   {"sample", "", "integer"},
-                                                   {"mass_scale", "", "number"},
-                                                   {"inertia_scale", "", "number"},
-                                                   {"friction_scale", "", "number"},
-                                                   {"offset_mm_1", "mm", "number"},
-                                                   {"offset_mm_2", "mm", "number"},
-                                                   {"offset_mm_3", "mm", "number"},
-                                                   {"offset_mm_4", "mm", "number"},
-                                                   {"strategy", "", "text"},
-                                                   {"preload", "N", "number"},
-                                                   {"status", "", "text"},
-                                                   {"peak_f1", "N", "number"},
-                                                   {"peak_f2", "N", "number"},
-                                                   {"peak_f3", "N", "number"},
-                                                   {"peak_f4", "N", "number"},
-                                                   {"peak", "N", "number"},
-                                                   {"rms_f1", "N", "number"},
-                                                   {"rms_f2", "N", "number"},
-                                                   {"rms_f3", "N", "number"},
-                                                   {"rms_f4", "N", "number"},
-                                                   {"rms", "N", "number"},
-                                                   {"margin", "N", "number"},
-                                                   {"saturated_cycles", "", "integer"},
-                                                   {"max_error_xy_mm", "mm", "number"},
-                                                   {"max_error_theta_deg", "deg", "number"},
-                                                   {"max_true_error_xy_mm", "mm", "number"},
-                                                   {"final_error_xy_mm", "mm", "number"},
-                                                   {"peak_vs_min2", "", "number"},
-                                                   {"detail", "", "text"}};
+  // Units as the rows write them: SI but for the errors (mm, deg) and the offsets (mm). The
+  // sample is an index (which draw), the draw itself is the scales, offsets and noise seed.
+  static const std::vector<StudyColumn> columns = {
+      {"cell", "", "integer", "index"},
+      {"group", "", "integer", "index"},
+      {"move", "", "integer", "index"},
+      {"start_x", "m", "number", "input"},
+      {"start_y", "m", "number", "input"},
+      {"start_theta", "rad", "number", "input"},
+      {"goal_x", "m", "number", "input"},
+      {"goal_y", "m", "number", "input"},
+      {"goal_theta", "rad", "number", "input"},
+      {"duration", "s", "number", "input"},
+      {"profile", "", "text", "input"},
+      {"sample", "", "integer", "index"},
+      {"mass_scale", "", "number", "input"},
+      {"inertia_scale", "", "number", "input"},
+      {"friction_scale", "", "number", "input"},
+      {"offset_mm_1", "mm", "number", "input"},
+      {"offset_mm_2", "mm", "number", "input"},
+      {"offset_mm_3", "mm", "number", "input"},
+      {"offset_mm_4", "mm", "number", "input"},
+      {"noise_seed", "", "integer", "input"},
+      {"strategy", "", "text", "input"},
+      {"preload", "N", "number", "input"},
+      {"status", "", "text", "result"},
+      {"peak_f1", "N", "number", "result"},
+      {"peak_f2", "N", "number", "result"},
+      {"peak_f3", "N", "number", "result"},
+      {"peak_f4", "N", "number", "result"},
+      {"peak", "N", "number", "result"},
+      {"rms_f1", "N", "number", "result"},
+      {"rms_f2", "N", "number", "result"},
+      {"rms_f3", "N", "number", "result"},
+      {"rms_f4", "N", "number", "result"},
+      {"rms", "N", "number", "result"},
+      {"margin", "N", "number", "result"},
+      {"saturated_cycles", "", "integer", "result"},
+      {"max_error_xy_mm", "mm", "number", "result"},
+      {"max_error_theta_deg", "deg", "number", "result"},
+      {"max_true_error_xy_mm", "mm", "number", "result"},
+      {"final_error_xy_mm", "mm", "number", "result"},
+      {"peak_vs_min2", "", "number", "result"},
+      {"detail", "", "text", "result"},
+  };
   return columns;
 }
 
 const std::vector<StudyColumn>& dextarColumnTable() {
   static const std::vector<StudyColumn> columns = {
-      {"cell", "", "integer"},
-      {"duration", "s", "number"},
-      {"crossing_speed", "m/s", "number"},
-      {"magnitude", "N·m", "number"},
-      {"sign", "", "integer"},
-      {"eta1", "N·m", "number"},
-      {"eta2", "N·m", "number"},
-      {"stiffness_scale", "", "number"},
-      {"loop_stiffness", "N/m", "number"},  // "rigid" where the loop is rigid
-      {"tracker", "", "text"},
-      {"crossed", "", "boolean"},
-      {"mode_changes", "", "integer"},
-      {"max_joint_error_deg", "deg", "number"},
-      {"final_joint_error_deg", "deg", "number"},
-      {"max_position_error_mm", "mm", "number"},
-      {"saturated_ms", "ms", "number"},
-      {"max_abs_torque", "N·m", "number"},
-      {"max_estimate_error_mm", "mm", "number"},
-      {"mode_estimate_errors", "", "integer"},
-      {"longest_mode_mismatch_ms", "ms", "number"},
-      {"max_chain_compression", "N", "number"},
-      {"plant_healthy", "", "boolean"}};
+      {"cell", "", "integer", "index"},
+      {"duration", "s", "number", "input"},
+      {"crossing_speed", "m/s", "number", "result"},
+      {"magnitude", "N·m", "number", "input"},
+      {"sign", "", "integer", "input"},
+      {"eta1", "N·m", "number", "input"},
+      {"eta2", "N·m", "number", "input"},
+      {"stiffness_scale", "", "number", "input"},
+      {"loop_stiffness", "N/m", "number", "input"},  // "rigid" where the loop is rigid
+      {"tracker", "", "text", "input"},
+      {"crossed", "", "boolean", "result"},
+      {"mode_changes", "", "integer", "result"},
+      {"max_joint_error_deg", "deg", "number", "result"},
+      {"final_joint_error_deg", "deg", "number", "result"},
+      {"max_position_error_mm", "mm", "number", "result"},
+      {"saturated_ms", "ms", "number", "result"},
+      {"max_abs_torque", "N·m", "number", "result"},
+      {"max_estimate_error_mm", "mm", "number", "result"},
+      {"mode_estimate_errors", "", "integer", "result"},
+      {"longest_mode_mismatch_ms", "ms", "number", "result"},
+      {"max_chain_compression", "N", "number", "result"},
+      {"plant_healthy", "", "boolean", "result"},
+  };
   return columns;
 }
 
@@ -190,10 +169,6 @@ const std::vector<std::string>& archiColumns() {
 const std::vector<std::string>& dextarColumns() {
   static const std::vector<std::string> names = namesOf(dextarColumnTable());
   return names;
-}
-
-const std::vector<std::string>& columns(const std::string& robot) {
-  return robot == "dextar" ? dextarColumns() : archiColumns();
 }
 
 std::size_t archiColumn(const std::string& name) {
@@ -223,12 +198,72 @@ double numberOf(const std::string& text) {
   return value;
 }
 
+/// ",value" in the shortest text that reads back as the same double: a swept value as the
+/// design made it, so that a reused cell's key matches exactly.
+void addExact(std::string& row, double value) {
+  char text[32];
+  const std::to_chars_result r = std::to_chars(text, text + sizeof text, value);
+  row += ',';
+  row.append(text, r.ptr);
+}
+
+/// `value` in its shortest exact text, for messages.
+std::string exact(double value) {
+  std::string text;
+  addExact(text, value);
+  return text.substr(1);
+}
+
+/// The swept values of `point` as the row's last columns.
+void addSweep(std::string& row, const std::vector<double>& point) {
+  for (const double v : point) addExact(row, v);
+}
+
+/// The robot configuration at every sweep point, each read as the loader reads a file (unit,
+/// range and every rule across keys checked): a point outside them is refused before anything
+/// runs, named by its study key and line.
+template <class Config, class Read>
+std::vector<Config> configsAtPoints(const std::string& config_file, const std::string& robot,
+                                    const StudySweep& sweep,
+                                    const std::vector<std::vector<double>>& points, Read read) {
+  config::ConfigDocument doc(config_file, robot);
+  std::vector<Config> configs;
+  configs.reserve(points.size());
+  for (std::size_t n = 0; n < points.size(); ++n) {
+    const std::vector<double>& point = points[n];
+    std::vector<config::ConfigOverride> overrides;
+    for (std::size_t d = 0; d < sweep.parameters.size(); ++d) {
+      const SweepParameter& p = sweep.parameters[d];
+      if (p.config_key.empty()) continue;  // a study setting
+      overrides.push_back({p.config_key, p.index, point[d], p.unit, p.origin});
+    }
+    doc.setOverrides(std::move(overrides));
+    try {
+      configs.push_back(read(doc));
+    } catch (const config::ConfigError& e) {
+      if (sweep.empty()) throw;
+      throw UsageError(std::string(e.what()) + " (sweep point " + std::to_string(n + 1) + " of " +
+                       std::to_string(points.size()) + ")");
+    }
+  }
+  return configs;
+}
+
+/// The study setting `key`'s value at `point`, or `otherwise` when it is not swept.
+double settingAt(const StudySweep& sweep, const std::vector<double>& point, const char* key,
+                 double otherwise) {
+  for (std::size_t d = 0; d < sweep.parameters.size(); ++d)
+    if (sweep.parameters[d].key == key) return point[d];
+  return otherwise;
+}
+
 class ArchiStudy final : public StudyEngine {
  public:
-  ArchiStudy(const StudySpec& spec, const config::ArchiConfig& config);
+  ArchiStudy(const StudySpec& spec, const std::string& config_file);
   std::size_t groups() const override { return groups_; }
   std::size_t cellsPerGroup() const override { return cells_.size(); }
   std::string runGroup(std::size_t group) const override;
+  std::vector<std::string> templateRows(std::size_t group) const override;
   double groupCost(std::size_t group) const override;
 
  private:
@@ -236,10 +271,11 @@ class ArchiStudy final : public StudyEngine {
     distribution::Strategy strategy;
     double preload;
   };
-  /// What every cell of a group shares: the move, its timing, the plant drawn for it.
+  /// What every cell of a group shares: the sweep point, the move, its timing, the plant
+  /// drawn for it.
   struct GroupCase {
-    std::size_t move = 0, sample = 0;
-    double duration = 0.0;
+    std::size_t point = 0, move = 0, sample = 0;
+    double duration = 0.0, accel_fraction = 1.0 / 3.0;
     trajectory::ProfileKind profile{};
     plant::ArchiPlantSettings plant;
   };
@@ -256,54 +292,135 @@ class ArchiStudy final : public StudyEngine {
                      const distribution::ForceDistribution& min_inf,
                      experiment::MoveRun& run) const;
   /// The figures' columns of a move that ran (peaks, RMS, margin, errors).
-  std::string figures(const experiment::MoveRun& run) const;
+  std::string figures(const experiment::MoveRun& run, const config::ArchiConfig& config) const;
   std::string row(std::size_t cell, std::size_t group, const GroupCase& c, const CellKind& kind,
                   const CellResult& result, double min2_peak) const;
   StudySpec spec_;
-  config::ArchiConfig config_;
-  std::vector<archi::Pose> starts_, goals_;  ///< by move
+  std::vector<std::vector<double>> points_;   ///< the sweep's values, by point
+  std::vector<config::ArchiConfig> configs_;  ///< the configuration at each point
+  std::vector<archi::Pose> starts_, goals_;   ///< by move
   std::vector<CellKind> cells_;
+  std::size_t base_groups_ = 0;  ///< groups at one sweep point
   std::size_t groups_ = 0;
 };
 
 class DextarStudy final : public StudyEngine {
  public:
-  DextarStudy(const StudySpec& spec, const config::DextarConfig& config);
+  DextarStudy(const StudySpec& spec, const std::string& config_file);
   std::size_t groups() const override { return groups_; }
   std::size_t cellsPerGroup() const override { return 1; }
   std::string runGroup(std::size_t group) const override;
+  std::vector<std::string> templateRows(std::size_t group) const override;
   double groupCost(std::size_t group) const override;
 
  private:
   struct Cell {
+    std::size_t point = 0, scale_index = 0;
     std::string tracker;
     double scale, duration, magnitude;
     int sign;
   };
   Cell cell(std::size_t group) const;
+  /// The row of `group`; its results empty without `summary` (a template).
+  std::string row(std::size_t group, const Cell& c,
+                  const experiment::CrossingSummary* summary) const;
   StudySpec spec_;
-  config::DextarConfig config_;
-  std::size_t groups_ = 0;
-  std::vector<int> substeps_;  ///< the plant's sub-steps at each stiffness scale
+  std::vector<std::vector<double>> points_;
+  std::vector<config::DextarConfig> configs_;  ///< at each point, its loop as the study says
+  std::size_t base_groups_ = 0, groups_ = 0;
+  std::vector<std::vector<int>> substeps_;  ///< the plant's sub-steps by point and scale
 };
 
 }  // namespace
 }  // namespace study_engine
 
-std::string studyColumnsJson(const std::string& robot) {
+std::vector<StudyColumn> studyColumns(const StudySpec& spec) {
+  std::vector<StudyColumn> columns =
+      spec.robot == "dextar" ? study_engine::dextarColumnTable() : study_engine::archiColumnTable();
+  for (const SweepParameter& p : spec.sweep.parameters)
+    columns.push_back({p.key, p.unit == "1" ? "" : p.unit, "number", "input"});
+  return columns;
+}
+
+std::string studyHeader(const StudySpec& spec) {
+  std::string h;
+  for (const StudyColumn& c : studyColumns(spec)) h += (h.empty() ? "" : ",") + c.name;
+  return h + "\n";
+}
+
+std::string studyColumnsJson(const StudySpec& spec) {
   nlohmann::ordered_json columns = nlohmann::ordered_json::array();
-  for (const StudyColumn& c :
-       robot == "dextar" ? study_engine::dextarColumnTable() : study_engine::archiColumnTable())
-    columns.push_back({{"name", c.name}, {"unit", c.unit}, {"type", c.type}});
+  for (const StudyColumn& c : studyColumns(spec))
+    columns.push_back({{"name", c.name}, {"unit", c.unit}, {"type", c.type}, {"role", c.role}});
   const nlohmann::ordered_json j = {
-      {"format", "nacelle-study-columns"}, {"robot", robot}, {"columns", columns}};
+      {"format", "nacelle-study-columns"}, {"robot", spec.robot}, {"columns", columns}};
   return j.dump(2) + "\n";
+}
+
+std::string cellKey(const std::vector<StudyColumn>& columns,
+                    const std::vector<std::string>& fields) {
+  std::vector<std::pair<std::string, std::string>> inputs;
+  for (std::size_t i = 0; i < columns.size() && i < fields.size(); ++i)
+    if (columns[i].role == "input") inputs.emplace_back(columns[i].name, fields[i]);
+  std::sort(inputs.begin(), inputs.end());
+  std::string key;
+  for (const auto& [name, value] : inputs) key += name + "=" + value + "\x1f";
+  return key;
+}
+
+std::string cellKeyOfRow(const std::vector<StudyColumn>& columns, const std::string& row) {
+  return cellKey(columns, study_engine::split(!row.empty() && row.back() == '\n'
+                                                  ? row.substr(0, row.size() - 1)
+                                                  : row));
+}
+
+ReusableCells::ReusableCells(std::vector<StudyColumn> columns,
+                             const std::map<std::size_t, std::string>& rows)
+    : columns_(std::move(columns)) {
+  for (const auto& [index, row] : rows) {
+    std::string line = row.substr(0, row.size() - 1);  // its newline
+    rows_.emplace(cellKey(columns_, study_engine::split(line)), std::move(line));
+  }
+}
+
+std::string ReusableCells::reuse(const std::vector<StudyColumn>& columns,
+                                 const std::vector<std::string>& fields) const {
+  const auto found = rows_.find(cellKey(columns, fields));
+  if (found == rows_.end()) return {};
+  const std::vector<std::string> earlier = study_engine::split(found->second);
+  std::string row;
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    std::string value = i < fields.size() ? fields[i] : std::string();
+    if (columns[i].role == "result") {
+      value.clear();
+      for (std::size_t j = 0; j < columns_.size() && j < earlier.size(); ++j)
+        if (columns_[j].name == columns[i].name) value = earlier[j];
+    }
+    row += (i == 0 ? "" : ",") + value;
+  }
+  return row + "\n";
+}
+
+std::string StudyEngine::reusedRows(std::size_t group, const std::vector<StudyColumn>& columns,
+                                    const ReusableCells& earlier) const {
+  std::string rows;
+  for (const std::string& templ : templateRows(group)) {
+    const std::string row =
+        earlier.reuse(columns, study_engine::split(templ.substr(0, templ.size() - 1)));
+    if (row.empty()) return {};
+    rows += row;
+  }
+  return rows;
 }
 
 using namespace study_engine;
 
-ArchiStudy::ArchiStudy(const StudySpec& spec, const config::ArchiConfig& config)
-    : spec_(spec), config_(config) {
+ArchiStudy::ArchiStudy(const StudySpec& spec, const std::string& config_file)
+    : spec_(spec), points_(sweepPoints(spec.sweep)) {
+  configs_ = configsAtPoints<config::ArchiConfig>(
+      config_file, "archi", spec.sweep, points_,
+      [](const config::ConfigDocument& doc) { return config::readArchiConfig(doc); });
+  const config::ArchiConfig& config = configs_.front();
   if (!spec.pairs.empty()) {
     for (const auto& [from, to] : spec.pairs) {
       starts_.push_back(from);
@@ -311,8 +428,8 @@ ArchiStudy::ArchiStudy(const StudySpec& spec, const config::ArchiConfig& config)
     }
   } else if (spec.random) {
     // Goals drawn in the box until one passes the workspace check with the soft stroke limits
-    // nacelle-rt uses: "reachable" as the machine means it. The draws are the study seed's
-    // alone, made once, so every shard sees the same moves.
+    // nacelle-rt uses: "reachable" as the machine means it (the first sweep point's robot).
+    // The draws are the study seed's alone, made once, so every shard sees the same moves.
     const archi::ArchiWorkspace workspace(config.model);
     const trajectory::MoveCheckOptions check;
     Draw draw(mix(spec.seed ^ 0x6D6F766573ull));  // "moves"
@@ -343,41 +460,50 @@ ArchiStudy::ArchiStudy(const StudySpec& spec, const config::ArchiConfig& config)
       cells_.push_back({s, 0.0});
     }
   }
-  groups_ = goals_.size() * spec.durations.size() * spec.profiles.size() *
-            static_cast<std::size_t>(spec.samples);
+  base_groups_ = goals_.size() * spec.durations.size() * spec.profiles.size() *
+                 static_cast<std::size_t>(spec.samples);
+  groups_ = base_groups_ * points_.size();
+  // A swept sine-ramp that accelerates in less than a control period is a step the controller
+  // cannot follow (as run move refuses it).
+  for (std::size_t n = 0;
+       n < points_.size() && settingAt(spec.sweep, points_[n], "accel_fraction", -1.0) > 0.0; ++n) {
+    const double fraction = settingAt(spec.sweep, points_[n], "accel_fraction", 1.0 / 3.0);
+    for (const double d : spec.durations)
+      if (fraction * d < 1.0 / configs_[n].control.rate)
+        throw UsageError("study: sweep: accel_fraction " + exact(fraction) + " of a " + exact(d) +
+                         " s move accelerates in less than a control period (" +
+                         exact(1e3 / configs_[n].control.rate) + " ms)");
+  }
 }
 
 double ArchiStudy::groupCost(std::size_t group) const {
   // The plant's sub-steps are the same for every case: the move's duration decides.
   const std::size_t samples = static_cast<std::size_t>(spec_.samples);
-  return spec_.durations[(group / samples / spec_.profiles.size()) % spec_.durations.size()];
-}
-
-const std::string& studyHeader(const std::string& robot) {
-  const auto make = [](const std::vector<std::string>& names) {
-    std::string h;
-    for (const std::string& c : names) h += (h.empty() ? "" : ",") + c;
-    return h + "\n";
-  };
-  static const std::string archi = make(archiColumns()), dextar = make(dextarColumns());
-  return robot == "dextar" ? dextar : archi;
+  const std::size_t base = group % base_groups_;
+  return spec_.durations[(base / samples / spec_.profiles.size()) % spec_.durations.size()] *
+         configs_[group / base_groups_].plant.substeps;
 }
 
 ArchiStudy::GroupCase ArchiStudy::groupCase(std::size_t group) const {
-  // Group index = ((move · durations + duration) · profiles + profile) · samples + sample.
+  // Group index = point · (groups at a point) + base, base = ((move · durations + duration) ·
+  // profiles + profile) · samples + sample.
   GroupCase c;
+  c.point = group / base_groups_;
+  const std::size_t base = group % base_groups_;
   const std::size_t samples = static_cast<std::size_t>(spec_.samples);
-  c.sample = group % samples;
-  const std::size_t profile_index = (group / samples) % spec_.profiles.size();
+  c.sample = base % samples;
+  const std::size_t profile_index = (base / samples) % spec_.profiles.size();
   const std::size_t duration_index =
-      (group / samples / spec_.profiles.size()) % spec_.durations.size();
-  c.move = group / samples / spec_.profiles.size() / spec_.durations.size();
+      (base / samples / spec_.profiles.size()) % spec_.durations.size();
+  c.move = base / samples / spec_.profiles.size() / spec_.durations.size();
   c.duration = spec_.durations[duration_index];
   c.profile = spec_.profiles[profile_index];
+  c.accel_fraction = settingAt(spec_.sweep, points_[c.point], "accel_fraction", 1.0 / 3.0);
   // One plant draw for the whole group: every strategy of a case drives the same robot, so
-  // their peaks compare strategies, not draws.
-  Draw draw(mix(spec_.seed ^ mix(group)));
-  c.plant = config_.plant;
+  // their peaks compare strategies, not draws. The same draws at every sweep point (by the
+  // base index), so that points differ by their values, not by their draws.
+  Draw draw(mix(spec_.seed ^ mix(base)));
+  c.plant = configs_[c.point].plant;
   c.plant.mass_scale = scale(spec_.mass, draw);
   c.plant.friction_scale = scale(spec_.friction, draw);
   c.plant.noise_seed = static_cast<unsigned>(draw.uniform() * 4294967295.0) | 1u;
@@ -395,6 +521,7 @@ ArchiStudy::CellResult ArchiStudy::runCell(const CellKind& kind, const GroupCase
                                            const distribution::ForceDistribution& min_inf,
                                            experiment::MoveRun& run) const {
   CellResult cell;
+  const config::ArchiConfig& config = configs_[c.point];
   const distribution::TwoArmLike two_arm(kind.preload);
   const distribution::ForceDistribution* by_strategy[] = {&two_arm, &min2, &min_inf};
   const trajectory::MoveVerdict verdict =
@@ -404,26 +531,27 @@ ArchiStudy::CellResult ArchiStudy::runCell(const CellKind& kind, const GroupCase
     cell.detail = field(trajectory::describe(verdict));
     return cell;
   }
-  control::ArchiControlSettings control = config_.control;
+  control::ArchiControlSettings control = config.control;
   control.preload = kind.preload;
   experiment::MoveExperimentSettings settings;
   settings.strategy = kind.strategy;
   settings.all_strategies = false;  // a cell's figures are its applied forces alone
-  experiment::runArchiMove(config_.model, control, c.plant, path, settings, run);
+  experiment::runArchiMove(config.model, control, c.plant, path, settings, run);
   if (!run.summary.plant_healthy || run.samples.empty()) {
     cell.status = "plant-fault";
     cell.detail = "the simulated robot left its reachable set";
     return cell;
   }
-  cell.figures = figures(run);
+  cell.figures = figures(run, config);
   cell.peak = run.summary.peak_force;
   return cell;
 }
 
-std::string ArchiStudy::figures(const experiment::MoveRun& run) const {
+std::string ArchiStudy::figures(const experiment::MoveRun& run,
+                                const config::ArchiConfig& config) const {
   const experiment::MoveSummary& m = run.summary;
   const auto limit = [&](int i) {
-    return config_.model.drives[static_cast<std::size_t>(i)].max_force;
+    return config.model.drives[static_cast<std::size_t>(i)].max_force;
   };
   long saturated = 0;
   for (const experiment::MoveSample& s : run.samples) {
@@ -475,6 +603,7 @@ std::string ArchiStudy::row(std::size_t cell, std::size_t group, const GroupCase
   add(row, 6, c.plant.inertia_scale);
   add(row, 6, c.plant.friction_scale);
   for (int i = 0; i < archi::kDriveCount; ++i) add(row, 4, 1e3 * c.plant.drive_offsets[i]);
+  row += "," + std::to_string(c.plant.noise_seed);
   row += "," + std::string(distribution::strategyName(kind.strategy));
   add(row, 3, kind.preload);
   row += "," + result.status;
@@ -488,7 +617,9 @@ std::string ArchiStudy::row(std::size_t cell, std::size_t group, const GroupCase
     else
       row += ',';
   }
-  return row + "," + result.detail + "\n";
+  row += "," + result.detail;
+  addSweep(row, points_[c.point]);
+  return row + "\n";
 }
 
 std::string ArchiStudy::runGroup(std::size_t group) const {
@@ -496,9 +627,10 @@ std::string ArchiStudy::runGroup(std::size_t group) const {
   // 4 KiB, more than the simulation of those samples.
   thread_local experiment::MoveRun run;
   const GroupCase c = groupCase(group);
-  const trajectory::CartesianMove path(starts_[c.move], goals_[c.move],
-                                       trajectory::MotionProfile(c.profile, c.duration));
-  const archi::ArchiDynamics dynamics(config_.model);
+  const trajectory::CartesianMove path(
+      starts_[c.move], goals_[c.move],
+      trajectory::MotionProfile(c.profile, c.duration, c.accel_fraction));
+  const archi::ArchiDynamics dynamics(configs_[c.point].model);
   const distribution::MinEuclideanNorm min2;
   const distribution::MinInfinityNorm min_inf;
   std::vector<CellResult> out(cells_.size());
@@ -514,40 +646,59 @@ std::string ArchiStudy::runGroup(std::size_t group) const {
   return rows;
 }
 
-DextarStudy::DextarStudy(const StudySpec& spec, const config::DextarConfig& config)
-    : spec_(spec), config_(config) {
-  if (!spec.loop.empty()) config_.compliant_loop = spec.loop == "compliant";
-  for (const double s : spec.stiffness_scales)
-    if (s != 1.0 && !config_.compliant_loop)
-      throw UsageError(
-          "study: stiffness_scales: the robot configuration's loop is rigid (add "
-          "loop: compliant)");
-  for (const double m : spec.eta_magnitudes)
-    if (m > config_.control.torque_limit)
-      throw UsageError("study: eta.magnitudes: " + std::to_string(m) +
-                       " N·m is beyond the torque limit");
-  groups_ = spec.durations.size() * spec.eta_magnitudes.size() * spec.eta_signs.size() *
-            spec.stiffness_scales.size() * spec.trackers.size();
-  for (const double s : spec.stiffness_scales) {
-    plant::FiveBarPlantParameters plant = config_.plant;
-    plant.loop_stiffness = config_.compliant_loop ? config_.loop_stiffness * s : 0.0;
-    substeps_.push_back(
-        plant::FiveBarPlant(config_.model, plant, 1.0 / config_.control.rate).substeps());
+std::vector<std::string> ArchiStudy::templateRows(std::size_t group) const {
+  const GroupCase c = groupCase(group);
+  std::vector<std::string> rows;
+  for (std::size_t k = 0; k < cells_.size(); ++k)
+    rows.push_back(row(group * cells_.size() + k, group, c, cells_[k], CellResult{}, -1.0));
+  return rows;
+}
+
+DextarStudy::DextarStudy(const StudySpec& spec, const std::string& config_file)
+    : spec_(spec), points_(sweepPoints(spec.sweep)) {
+  configs_ = configsAtPoints<config::DextarConfig>(
+      config_file, "dextar", spec.sweep, points_,
+      [](const config::ConfigDocument& doc) { return config::readDextarConfig(doc); });
+  for (config::DextarConfig& config : configs_) {
+    if (!spec.loop.empty()) config.compliant_loop = spec.loop == "compliant";
+    for (const double s : spec.stiffness_scales)
+      if (s != 1.0 && !config.compliant_loop)
+        throw UsageError(
+            "study: stiffness_scales: the robot configuration's loop is rigid (add "
+            "loop: compliant)");
+    for (const double m : spec.eta_magnitudes)
+      if (m > config.control.torque_limit)
+        throw UsageError("study: eta.magnitudes: " + std::to_string(m) +
+                         " N·m is beyond the torque limit");
+    std::vector<int> substeps;
+    for (const double s : spec.stiffness_scales) {
+      plant::FiveBarPlantParameters plant = config.plant;
+      plant.loop_stiffness = config.compliant_loop ? config.loop_stiffness * s : 0.0;
+      substeps.push_back(
+          plant::FiveBarPlant(config.model, plant, 1.0 / config.control.rate).substeps());
+    }
+    substeps_.push_back(std::move(substeps));
   }
+  base_groups_ = spec.durations.size() * spec.eta_magnitudes.size() * spec.eta_signs.size() *
+                 spec.stiffness_scales.size() * spec.trackers.size();
+  groups_ = base_groups_ * points_.size();
 }
 
 DextarStudy::Cell DextarStudy::cell(std::size_t group) const {
-  // Index = (((duration · magnitudes + magnitude) · signs + sign) · scales + scale) · trackers
-  // + tracker: the crossing map's rows and columns, innermost the tracker.
-  std::size_t rest = group;
+  // Index = point · (cells at a point) + (((duration · magnitudes + magnitude) · signs + sign)
+  // · scales + scale) · trackers + tracker: the crossing map's rows and columns, innermost the
+  // tracker.
+  Cell c;
+  c.point = group / base_groups_;
+  std::size_t rest = group % base_groups_;
   const auto next = [&rest](std::size_t count) {
     const std::size_t i = rest % count;
     rest /= count;
     return i;
   };
-  Cell c;
   c.tracker = spec_.trackers[next(spec_.trackers.size())];
-  c.scale = spec_.stiffness_scales[next(spec_.stiffness_scales.size())];
+  c.scale_index = next(spec_.stiffness_scales.size());
+  c.scale = spec_.stiffness_scales[c.scale_index];
   c.sign = spec_.eta_signs[next(spec_.eta_signs.size())];
   c.magnitude = spec_.eta_magnitudes[next(spec_.eta_magnitudes.size())];
   c.duration = spec_.durations[next(spec_.durations.size())];
@@ -555,74 +706,85 @@ DextarStudy::Cell DextarStudy::cell(std::size_t group) const {
 }
 
 double DextarStudy::groupCost(std::size_t group) const {
-  const Cell c = cell(group);  // (the tracker costs nothing)
-  const std::size_t scale = static_cast<std::size_t>(
-      std::find(spec_.stiffness_scales.begin(), spec_.stiffness_scales.end(), c.scale) -
-      spec_.stiffness_scales.begin());
-  return (c.duration + 0.2) * substeps_[scale];  // 0.2 s: the crossing's settle time
+  const Cell c = cell(group);                                     // (the tracker costs nothing)
+  return (c.duration + 0.2) * substeps_[c.point][c.scale_index];  // 0.2 s: the settle time
+}
+
+std::string DextarStudy::row(std::size_t group, const Cell& c,
+                             const experiment::CrossingSummary* summary) const {
+  const config::DextarConfig& config = configs_[c.point];
+  const five_bar::Joints eta = c.sign * c.magnitude * five_bar::Joints(-1.0, 1.0);
+  std::string row = std::to_string(group);
+  add(row, 6, c.duration);
+  if (summary)
+    add(row, 6, summary->crossing_speed);
+  else
+    row += ',';
+  add(row, 6, c.magnitude);
+  row += "," + std::to_string(c.sign);
+  // + 0.0: η of magnitude 0 is (−0, 0) by the sign; a table says 0.
+  add(row, 6, eta[0] + 0.0);
+  add(row, 6, eta[1] + 0.0);
+  add(row, 6, c.scale);
+  if (config.compliant_loop) {
+    add(row, 1, config.loop_stiffness * c.scale);
+  } else {
+    row += ",rigid";
+  }
+  row += "," + c.tracker;
+  if (summary) {
+    const experiment::CrossingSummary& m = *summary;
+    row += std::string(",") + (m.crossed ? "true" : "false") + "," +
+           std::to_string(m.assembly_mode_changes);
+    add(row, 4, m.max_joint_error_deg);
+    add(row, 4, m.final_joint_error_deg);
+    add(row, 4, m.max_position_error_mm);
+    add(row, 1, m.saturated_ms);
+    add(row, 4, m.max_abs_torque);
+    add(row, 4, m.max_estimate_error_mm);
+    row += "," + std::to_string(m.mode_estimate_errors);
+    add(row, 1, m.longest_mode_mismatch_ms);
+    add(row, 3, m.max_chain_compression);
+    row += std::string(",") + (m.plant_healthy ? "true" : "false");
+  } else {
+    row += std::string(12, ',');  // crossed … plant_healthy
+  }
+  addSweep(row, points_[c.point]);
+  return row + "\n";
 }
 
 std::string DextarStudy::runGroup(std::size_t group) const {
   const Cell c = cell(group);
-  const std::string& tracker = c.tracker;
-  const double scale = c.scale, magnitude = c.magnitude, duration = c.duration;
-  const int sign = c.sign;
-
+  const config::DextarConfig& config = configs_[c.point];
   // As run dextar-crossing-map and dextar-stiffness-map set a cell up.
-  control::FiveBarControlSettings control = config_.control;
-  if (tracker == "velocity") control.mode_zone_half_width = 0.0;
-  plant::FiveBarPlantParameters plant = config_.plant;
-  const double stiffness = config_.loop_stiffness * scale;
-  plant.loop_stiffness = config_.compliant_loop ? stiffness : 0.0;
+  control::FiveBarControlSettings control = config.control;
+  if (c.tracker == "velocity") control.mode_zone_half_width = 0.0;
+  plant::FiveBarPlantParameters plant = config.plant;
+  plant.loop_stiffness = config.compliant_loop ? config.loop_stiffness * c.scale : 0.0;
   experiment::CrossingSettings settings;
-  settings.duration = duration;
-  settings.crossing_time = 0.375 * duration;  // the paper's 0.3 s of 0.8 s
-  settings.eta = sign * magnitude * five_bar::Joints(-1.0, 1.0);
+  settings.duration = c.duration;
+  settings.crossing_time = 0.375 * c.duration;  // the paper's 0.3 s of 0.8 s
+  settings.eta = c.sign * c.magnitude * five_bar::Joints(-1.0, 1.0);
   const experiment::CrossingRun run =
-      experiment::runCrossing(config_.model, control, plant, settings);
-  const experiment::CrossingSummary& m = run.summary;
+      experiment::runCrossing(config.model, control, plant, settings);
+  return row(group, c, &run.summary);
+}
 
-  std::string row = std::to_string(group);
-  add(row, 6, duration);
-  add(row, 6, m.crossing_speed);
-  add(row, 6, magnitude);
-  row += "," + std::to_string(sign);
-  // + 0.0: η of magnitude 0 is (−0, 0) by the sign; a table says 0.
-  add(row, 6, settings.eta[0] + 0.0);
-  add(row, 6, settings.eta[1] + 0.0);
-  add(row, 6, scale);
-  if (config_.compliant_loop) {
-    add(row, 1, stiffness);
-  } else {
-    row += ",rigid";
-  }
-  row += "," + tracker + "," + (m.crossed ? "true" : "false") + "," +
-         std::to_string(m.assembly_mode_changes);
-  add(row, 4, m.max_joint_error_deg);
-  add(row, 4, m.final_joint_error_deg);
-  add(row, 4, m.max_position_error_mm);
-  add(row, 1, m.saturated_ms);
-  add(row, 4, m.max_abs_torque);
-  add(row, 4, m.max_estimate_error_mm);
-  row += "," + std::to_string(m.mode_estimate_errors);
-  add(row, 1, m.longest_mode_mismatch_ms);
-  add(row, 3, m.max_chain_compression);
-  row += std::string(",") + (m.plant_healthy ? "true" : "false") + "\n";
-  return row;
+std::vector<std::string> DextarStudy::templateRows(std::size_t group) const {
+  return {row(group, cell(group), nullptr)};
 }
 
 std::unique_ptr<StudyEngine> makeStudyEngine(const StudySpec& spec,
                                              const std::string& config_file) {
   try {
-    if (spec.robot == "dextar")
-      return std::make_unique<DextarStudy>(spec, config::loadDextarConfig(config_file));
-    return std::make_unique<ArchiStudy>(spec, config::loadArchiConfig(config_file));
+    if (spec.robot == "dextar") return std::make_unique<DextarStudy>(spec, config_file);
+    return std::make_unique<ArchiStudy>(spec, config_file);
   } catch (const config::ConfigError& e) {
     throw UsageError(std::string("robot configuration: ") + e.what());
   }
 }
 
-std::map<std::size_t, std::string> readCellRows(const std::string& file, const std::string& robot,
+std::map<std::size_t, std::string> readCellRows(const std::string& file, const StudySpec& spec,
                                                 std::size_t cells) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw UsageError(file + ": cannot read");
@@ -631,11 +793,14 @@ std::map<std::size_t, std::string> readCellRows(const std::string& file, const s
   const std::string all = text.str();
   std::map<std::size_t, std::string> rows;
   if (all.empty()) return rows;
-  const std::string& header = studyHeader(robot);
+  const std::string header = studyHeader(spec);
+  const std::size_t column_count = studyColumns(spec).size();
   if (all.compare(0, header.size(), header) != 0) {
     // A header cut short by a kill while it was written is an empty result, not a foreign file.
     if (all.find('\n') == std::string::npos && header.compare(0, all.size(), all) == 0) return rows;
-    throw UsageError(file + ": not a cells.csv this nacelle-sim writes (its first line differs)");
+    throw UsageError(file +
+                     ": not a cells.csv of this study as this nacelle-sim writes it (its first "
+                     "line differs: another version's, or another sweep's)");
   }
   std::size_t start = header.size(), line = 2;
   for (std::size_t end; (end = all.find('\n', start)) != std::string::npos;
@@ -643,7 +808,7 @@ std::map<std::size_t, std::string> readCellRows(const std::string& file, const s
     const std::string row = all.substr(start, end - start);
     const std::vector<std::string> fields = split(row);
     std::size_t index = 0;
-    if (fields.size() != columns(robot).size() || !wholeNumber(fields[0], index) || index >= cells)
+    if (fields.size() != column_count || !wholeNumber(fields[0], index) || index >= cells)
       throw UsageError(file + ":" + std::to_string(line) + ": not a row of this study");
     const auto [at, fresh] = rows.emplace(index, row + "\n");
     if (!fresh && at->second != row + "\n")
@@ -654,7 +819,17 @@ std::map<std::size_t, std::string> readCellRows(const std::string& file, const s
   return rows;
 }
 
-static nlohmann::json dextarSummary(const std::map<std::size_t, std::string>& rows) {
+/// The sweep point of a row (its last `swept` fields) as "key=value, ...", "" without a sweep.
+static std::string pointLabel(const StudySpec& spec, const std::vector<std::string>& f) {
+  std::string label;
+  const std::size_t swept = spec.sweep.parameters.size(), first = f.size() - swept;
+  for (std::size_t d = 0; d < swept; ++d)
+    label += (d == 0 ? "" : ", ") + spec.sweep.parameters[d].key + "=" + f[first + d];
+  return label;
+}
+
+static nlohmann::json dextarSummary(const StudySpec& spec,
+                                    const std::map<std::size_t, std::string>& rows) {
   using nlohmann::json;
   const auto& c = dextarColumns();
   const auto at = [&c](const char* name) {
@@ -667,7 +842,9 @@ static nlohmann::json dextarSummary(const std::map<std::size_t, std::string>& ro
   std::map<std::string, Stats> by;  // "coasting, sign +1"
   for (const auto& [index, row] : rows) {
     const std::vector<std::string> f = split(row.substr(0, row.size() - 1));
-    Stats& s = by[f[at("tracker")] + ", sign " + (f[at("sign")] == "1" ? "+1" : "-1")];
+    const std::string point = pointLabel(spec, f);
+    Stats& s = by[f[at("tracker")] + ", sign " + (f[at("sign")] == "1" ? "+1" : "-1") +
+                  (point.empty() ? "" : ", " + point)];
     ++s.cells;
     // "yes" in a folder an older nacelle-sim wrote.
     s.crossed += f[at("crossed")] == "true" || f[at("crossed")] == "yes" ? 1 : 0;
@@ -699,7 +876,8 @@ double quantile(const std::vector<double>& v, double q) {
 /// Per move (its goal), duration and profile, each strategy's (two-arm's per preload) peak
 /// force over the plant draws: min, p10, quartiles, p90, max. Not pooled across goals,
 /// durations or preloads, whose peaks differ by more than a draw's.
-nlohmann::ordered_json archiGroupSummaries(const std::map<std::size_t, std::string>& rows) {
+nlohmann::ordered_json archiGroupSummaries(const StudySpec& spec,
+                                           const std::map<std::size_t, std::string>& rows) {
   const std::size_t c_move = archiColumn("move"), c_gx = archiColumn("goal_x"),
                     c_gy = archiColumn("goal_y"), c_gt = archiColumn("goal_theta"),
                     c_duration = archiColumn("duration"), c_profile = archiColumn("profile"),
@@ -716,6 +894,8 @@ nlohmann::ordered_json archiGroupSummaries(const std::map<std::size_t, std::stri
     const std::vector<std::string> f = split(row.substr(0, row.size() - 1));
     std::vector<std::string> key = {f[c_move], f[c_gx],       f[c_gy],
                                     f[c_gt],   f[c_duration], f[c_profile]};
+    for (std::size_t d = 0; d < spec.sweep.parameters.size(); ++d)
+      key.push_back(f[f.size() - spec.sweep.parameters.size() + d]);
     auto [it, added] = groups.try_emplace(key);
     if (added) {
       it->second.key = key;
@@ -747,28 +927,36 @@ nlohmann::ordered_json archiGroupSummaries(const std::map<std::size_t, std::stri
       strategies[name] = {{"cells_ok", peaks.size()}, {"peak_force", q}};
     }
     for (const auto& [name, count] : g.refused) strategies[name]["cells_refused"] = count;
-    out.push_back({{"move", std::stol(key[0])},
-                   {"goal", {numberOf(key[1]), numberOf(key[2]), numberOf(key[3])}},
-                   {"duration", numberOf(key[4])},
-                   {"profile", key[5]},
-                   {"strategies", strategies}});
+    nlohmann::ordered_json group = {
+        {"move", std::stol(key[0])},
+        {"goal", {numberOf(key[1]), numberOf(key[2]), numberOf(key[3])}},
+        {"duration", numberOf(key[4])},
+        {"profile", key[5]}};
+    if (!spec.sweep.empty()) {
+      nlohmann::ordered_json point = nlohmann::ordered_json::object();
+      for (std::size_t d = 0; d < spec.sweep.parameters.size(); ++d)
+        point[spec.sweep.parameters[d].key] = numberOf(key[6 + d]);
+      group["sweep"] = point;
+    }
+    group["strategies"] = strategies;
+    out.push_back(group);
   }
   return out;
 }
 
 }  // namespace
 
-std::string studySummary(const std::string& robot, const std::map<std::size_t, std::string>& rows,
+std::string studySummary(const StudySpec& spec, const std::map<std::size_t, std::string>& rows,
                          const std::string& hash, std::size_t expected) {
   using nlohmann::json;
-  if (robot == "dextar") {
+  if (spec.robot == "dextar") {
     const json summary{{"format", "nacelle-study-summary"},
                        {"robot", "dextar"},
                        {"study_hash", hash},
                        {"cells_expected", expected},
                        {"cells_present", rows.size()},
                        {"complete", rows.size() == expected},
-                       {"by_tracker_and_sign", dextarSummary(rows)}};
+                       {"by_tracker_and_sign", dextarSummary(spec, rows)}};
     return summary.dump(2) + "\n";
   }
   const std::size_t c_strategy = archiColumn("strategy"), c_preload = archiColumn("preload"),
@@ -851,7 +1039,7 @@ std::string studySummary(const std::string& robot, const std::map<std::size_t, s
                      {"cells_present", rows.size()},
                      {"complete", rows.size() == expected},
                      {"strategies", strategies},
-                     {"by_group", archiGroupSummaries(rows)}};
+                     {"by_group", archiGroupSummaries(spec, rows)}};
   return summary.dump(2) + "\n";
 }
 

@@ -2,6 +2,7 @@
 #include "sim/study_file.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "config/yaml_reader.hpp"
@@ -141,7 +142,8 @@ StudySpec parseDextar(const YamlField& root, StudySpec spec) {
                         static_cast<double>(spec.eta_magnitudes.size()) *
                         static_cast<double>(spec.eta_signs.size()) *
                         static_cast<double>(spec.stiffness_scales.size()) *
-                        static_cast<double>(spec.trackers.size()));
+                        static_cast<double>(spec.trackers.size()) *
+                        static_cast<double>(spec.sweep.pointCount()));
   return spec;
 }
 
@@ -260,6 +262,158 @@ void parseUncertainty(const YamlField& root, StudySpec& spec) {
   }
 }
 
+/// "control.natural_frequency" or "simulation.drive_offsets[2]": words and dots, an optional
+/// 1-based index. Sets `config_key` and `index`; false if the key is not of that form.
+bool splitKey(const std::string& key, std::string& config_key, std::size_t& index) {
+  const std::size_t bracket = key.find('[');
+  config_key = key.substr(0, bracket);
+  index = 0;
+  if (bracket != std::string::npos) {
+    if (key.back() != ']' || bracket + 2 >= key.size()) return false;
+    const std::string digits = key.substr(bracket + 1, key.size() - bracket - 2);
+    if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 3)
+      return false;
+    index = static_cast<std::size_t>(std::stoul(digits));
+    if (index == 0) return false;
+  }
+  if (config_key.empty() || config_key.front() == '.' || config_key.back() == '.' ||
+      config_key.find("..") != std::string::npos)
+    return false;
+  return config_key.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_.") ==
+         std::string::npos;
+}
+
+/// One sweep parameter: a grid's {values: [...], unit} or {from, to, count, spacing, unit}, a
+/// design's {from, to, spacing, unit}.
+SweepParameter sweepParameter(const std::string& robot, const std::string& key,
+                              const YamlField& field, SweepDesign design,
+                              const std::string& file_name) {
+  using namespace study_file;
+  SweepParameter p;
+  p.key = key;
+  p.origin = file_name + ":" + std::to_string(field.line()) + ": " + field.path();
+  if (!splitKey(key, p.config_key, p.index))
+    field.fail(
+        "is not a key of the robot configuration (words and dots, e.g. "
+        "control.natural_frequency, with [N] for one element of a list)");
+  const bool setting = isStudySetting(robot, key);
+  if (setting) p.config_key.clear();
+  const bool grid = design == SweepDesign::kGrid;
+  if (!field.isMap())
+    field.fail(grid ? "must be a map {values: [...], unit: U} or {from, to, count, spacing: "
+                      "linear|log, unit: U}"
+                    : "must be a map {from, to, spacing: linear|log, unit: U}");
+  if (grid)
+    field.onlyKeys({"values", "from", "to", "count", "spacing", "unit"});
+  else
+    field.onlyKeys({"from", "to", "spacing", "unit"});
+  const YamlField unit = field.at("unit");
+  if (unit.present()) {
+    p.unit = unit.text();
+  } else if (setting) {
+    p.unit = "1";
+  } else {
+    field.fail("needs its unit (unit: as the robot configuration's entry, e.g. Hz or kg)");
+  }
+  const YamlField spacing = field.at("spacing");
+  if (spacing.present()) {
+    if (spacing.text() != "linear" && spacing.text() != "log")
+      spacing.fail("expected linear or log, got " + config::inQuotes(spacing.text()));
+    p.log = spacing.text() == "log";
+  }
+  // The values' physical range is the robot configuration's, checked when the study runs
+  // (with this key's line): here only that they are numbers.
+  constexpr double kAny = 1e300;
+  if (grid && field.at("values").present()) {
+    if (field.at("from").present() || field.at("count").present() || spacing.present())
+      field.fail("give values: [...] or from, to, count: not both");
+    p.values = numbers(field.at("values"), -kAny, kAny, p.unit);
+  } else {
+    p.from = field.at("from").number(-kAny, kAny, p.unit);
+    p.to = field.at("to").number(-kAny, kAny, p.unit);
+    if (p.log && !(p.from > 0.0 && p.to > 0.0))
+      field.fail("spacing: log needs from and to above 0");
+    if (grid) {
+      const int count = wholeNumber(field.at("count"), 1, 10000);
+      for (int i = 0; i < count; ++i) {
+        const double t = count == 1 ? 0.0 : static_cast<double>(i) / (count - 1);
+        p.values.push_back(p.log ? p.from * std::pow(p.to / p.from, t)
+                                 : p.from + (p.to - p.from) * t);
+      }
+      // The ends exactly as written, not as pow and a sum round them.
+      p.values.back() = count == 1 ? p.from : p.to;
+      p.values.front() = p.from;
+    }
+  }
+  if (setting && key == "accel_fraction") {
+    const auto check = [&](double v) {
+      if (!(v > 0.0 && v <= 0.5)) {
+        char text[32];
+        std::snprintf(text, sizeof text, "%g", v);
+        field.fail(std::string("accel_fraction must be in (0, 0.5], got ") + text);
+      }
+    };
+    for (const double v : p.values) check(v);
+    if (!grid) {
+      check(p.from);
+      check(p.to);
+    }
+  }
+  return p;
+}
+
+/// sweep: {design: grid | latin-hypercube | sobol, points: n, seed: s, parameters: {...}}.
+void parseSweep(const YamlField& root, StudySpec& spec, const std::string& file_name) {
+  using namespace study_file;
+  const YamlField sweep = root.at("sweep");
+  if (!sweep.present()) return;
+  if (!sweep.isMap())
+    sweep.fail(
+        "must be a map {design: grid|latin-hypercube|sobol, points: n, seed: s, "
+        "parameters: {KEY: {...}, ...}}");
+  sweep.onlyKeys({"design", "points", "seed", "parameters"});
+  StudySweep& s = spec.sweep;
+  const YamlField design = sweep.at("design");
+  const std::string kind = design.present() ? design.text() : "grid";
+  if (kind == "grid") {
+    s.design = SweepDesign::kGrid;
+  } else if (kind == "latin-hypercube") {
+    s.design = SweepDesign::kLatinHypercube;
+  } else if (kind == "sobol") {
+    s.design = SweepDesign::kSobol;
+  } else {
+    design.fail("expected grid, latin-hypercube or sobol, got " + config::inQuotes(kind));
+  }
+  const bool grid = s.design == SweepDesign::kGrid;
+  if (grid) {
+    if (sweep.at("points").present()) sweep.at("points").fail("a grid's points are its values");
+    if (sweep.at("seed").present()) sweep.at("seed").fail("a grid draws nothing");
+  } else {
+    s.points = static_cast<std::size_t>(
+        wholeNumber(sweep.at("points"), 2, static_cast<int>(kMaxSweepPoints)));
+    const YamlField seed = sweep.at("seed");
+    s.seed =
+        seed.present() ? static_cast<std::uint64_t>(wholeNumber(seed, 0, 2147483647)) : spec.seed;
+  }
+  const YamlField parameters = sweep.at("parameters");
+  if (!parameters.isMap() || parameters.size() == 0)
+    parameters.fail("must be a map of at least one KEY: {...}");
+  for (const auto& [key, field] : parameters.entries())
+    s.parameters.push_back(sweepParameter(spec.robot, key, field, s.design, file_name));
+  if (s.design == SweepDesign::kSobol && s.parameters.size() > kMaxSobolParameters)
+    parameters.fail("a Sobol design takes at most " + std::to_string(kMaxSobolParameters) +
+                    " parameters (latin-hypercube takes any number)");
+  const double points = grid ? [&] {
+    double n = 1.0;
+    for (const SweepParameter& p : s.parameters) n *= static_cast<double>(p.values.size());
+    return n;
+  }()
+                             : static_cast<double>(s.points);
+  if (points > static_cast<double>(kMaxSweepPoints))
+    sweep.fail("has " + std::to_string(static_cast<long long>(points)) + " points, more than " +
+               std::to_string(kMaxSweepPoints));
+}
+
 /// Refuses a study of more cells than a run can hold (said with its count).
 void checkCellCount(const YamlField& root, const StudySpec& spec) {
   using namespace study_file;
@@ -273,11 +427,16 @@ void checkCellCount(const YamlField& root, const StudySpec& spec) {
     per_case +=
         s == distribution::Strategy::kTwoArmLike ? static_cast<double>(spec.preloads.size()) : 1.0;
   const double cells = moves_count * static_cast<double>(spec.durations.size()) *
-                       static_cast<double>(spec.profiles.size()) * spec.samples * per_case;
+                       static_cast<double>(spec.profiles.size()) * spec.samples * per_case *
+                       static_cast<double>(spec.sweep.pointCount());
   checkedSize(root, cells);
 }
 
 }  // namespace
+
+bool isStudySetting(const std::string& robot, const std::string& key) {
+  return robot == "archi" && key == "accel_fraction";
+}
 
 StudySpec parseStudy(const std::string& text, const std::string& name) {
   using namespace study_file;
@@ -298,14 +457,15 @@ StudySpec parseStudy(const std::string& text, const std::string& name) {
     robot.fail("unknown robot " + config::inQuotes(spec.robot) + " (archi, dextar)");
   if (spec.robot == "dextar") {
     root.onlyKeys({"format", "version", "robot", "seed", "durations", "eta", "stiffness_scales",
-                   "trackers", "loop"});
+                   "trackers", "loop", "sweep"});
   } else {
     root.onlyKeys({"format", "version", "robot", "seed", "moves", "durations", "profiles",
-                   "strategies", "preload", "uncertainty"});
+                   "strategies", "preload", "uncertainty", "sweep"});
   }
   const YamlField seed = root.at("seed");
   // Whole numbers a double holds exactly, so the seed reads the same everywhere.
   if (seed.present()) spec.seed = static_cast<std::uint64_t>(wholeNumber(seed, 0, 2147483647));
+  parseSweep(root, spec, name);
   if (spec.robot == "dextar") return parseDextar(root, spec);
 
   parseMoves(root, spec);

@@ -13,6 +13,7 @@
 
 #include "distribution/force_distribution.hpp"
 #include "robots/archi/archi_types.hpp"
+#include "sim/sweep_design.hpp"
 #include "trajectory/motion_profile.hpp"
 
 namespace nacelle::sim {
@@ -67,7 +68,14 @@ struct StudySpec {
   std::vector<double> stiffness_scales{1.0};  ///< of k_eff; other than 1 needs the compliant loop
   std::vector<std::string> trackers{"coasting"};  ///< "coasting", "velocity"
   std::string loop;  ///< "", "rigid", "compliant" ("": the robot configuration's)
+
+  /// Parameters set per sweep point (sweep:), every cell above run at every point.
+  StudySweep sweep;
 };
+
+/// The study settings a sweep may set beside the robot configuration's keys, by robot.
+/// ARCHI: accel_fraction, the sine-ramp's share of the move spent accelerating (and braking).
+bool isStudySetting(const std::string& robot, const std::string& key);
 
 /// Parses and checks a study; `name` stands for the file in messages. Throws ConfigError.
 StudySpec parseStudy(const std::string& text, const std::string& name);

@@ -771,4 +771,297 @@ TEST(StudyCli, BadStudyFilesAreRefusedWithTheKeyAndLine) {
   EXPECT_NE(shard.err.find("--shard"), std::string::npos) << shard.err;
 }
 
+/// The paper's move, min-2 and min-inf, swept over `sweep` (the sweep: section's lines).
+std::string sweptStudy(const std::string& sweep) {
+  return "format: nacelle-study\n"
+         "version: 1\n"
+         "robot: archi\n"
+         "moves:\n"
+         "  pairs: [[[0.95, -0.5, 1.5707963267948966], [1.35, -0.65, 0]]]\n"
+         "durations: [0.4]\n"
+         "strategies: [min-2, min-inf]\n"
+         "sweep:\n" +
+         sweep;
+}
+
+/// A cells.csv as rows of fields by column name.
+std::vector<std::map<std::string, std::string>> cellsOf(const std::string& dir) {
+  const std::vector<std::string> all = lines(readFile(dir + "/cells.csv"));
+  std::vector<std::map<std::string, std::string>> out;
+  if (all.empty()) return out;
+  const std::vector<std::string> header = fields(all[0]);
+  for (std::size_t i = 1; i < all.size(); ++i) {
+    const std::vector<std::string> f = fields(all[i]);
+    EXPECT_EQ(f.size(), header.size()) << all[i];
+    std::map<std::string, std::string> row;
+    for (std::size_t k = 0; k < header.size() && k < f.size(); ++k) row[header[k]] = f[k];
+    out.push_back(row);
+  }
+  return out;
+}
+
+TEST(StudyCli, ASweepRunsEveryCellAtEveryPointOfAnyConfigurationKey) {
+  // The controller's gain in a list, the plant's own carriages (a key the shipped file lacks)
+  // on a log-spaced grid, the sine-ramp's acceleration share: 2 × 3 × 2 points of 2 cells.
+  const std::string study =
+      writeStudy("sweep", sweptStudy("  parameters:\n"
+                                     "    control.natural_frequency: {values: [15, 30], unit: Hz}\n"
+                                     "    simulation.plant.masses.carriage_mass:\n"
+                                     "      {from: 3, to: 6, count: 3, spacing: log, unit: kg}\n"
+                                     "    accel_fraction: {values: [0.2, 0.3]}\n"));
+  const std::string dir = runInto(study, "sweep");
+  const auto cells = cellsOf(dir);
+  ASSERT_EQ(cells.size(), 24u);
+  const std::vector<std::string> header = fields(lines(readFile(dir + "/cells.csv"))[0]);
+  const std::vector<std::string> last(header.end() - 3, header.end());
+  EXPECT_EQ(last,
+            (std::vector<std::string>{"control.natural_frequency",
+                                      "simulation.plant.masses.carriage_mass", "accel_fraction"}));
+  // The values as the design made them (the log grid's middle is √18 kg), the first parameter
+  // outermost; every point's cells ran (this move is within reach at every point).
+  std::set<std::string> masses;
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const auto& c = cells[i];
+    EXPECT_EQ(c.at("control.natural_frequency"), i < 12 ? "15" : "30");
+    masses.insert(c.at("simulation.plant.masses.carriage_mass"));
+    EXPECT_EQ(c.at("accel_fraction"), (i / 2) % 2 == 0 ? "0.2" : "0.3");
+    ASSERT_EQ(c.at("status"), "ok") << i;
+  }
+  ASSERT_EQ(masses.size(), 3u);
+  EXPECT_EQ(*masses.begin(), "3");
+  EXPECT_NEAR(std::stod(*std::next(masses.begin())), std::sqrt(18.0), 1e-12);
+  EXPECT_EQ(*masses.rbegin(), "6");
+  // The physics, not the label: heavier true carriages need more force for the same move
+  // under the same gains, strategy and profile; a faster ramp more than a slower one.
+  const auto peak = [&](std::size_t i) { return std::stod(cells[i].at("peak")); };
+  // Cell 4m (+ 12 at 30 Hz) is min-2 at the m-th mass and an acceleration share of 0.2.
+  for (const std::size_t gains : {0u, 12u})
+    for (const std::size_t mass : {0u, 1u})
+      EXPECT_GT(peak(gains + 4 * mass + 4), peak(gains + 4 * mass) + 10.0)
+          << "cell " << gains + 4 * mass;
+  EXPECT_GT(peak(0), peak(2)) << "accelerating in a fifth of the move needs more than in 0.3";
+  // columns.json gives the swept columns their units and roles.
+  const auto columns = nlohmann::json::parse(readFile(dir + "/columns.json"))["columns"];
+  EXPECT_EQ(columns[columns.size() - 3]["unit"], "Hz");
+  EXPECT_EQ(columns[columns.size() - 2]["unit"], "kg");
+  EXPECT_EQ(columns[columns.size() - 2]["role"], "input");
+  // The summary keeps the points apart.
+  const auto summary = nlohmann::json::parse(readFile(dir + "/summary.json"));
+  ASSERT_EQ(summary["by_group"].size(), 12u);
+  EXPECT_EQ(summary["by_group"][11]["sweep"]["control.natural_frequency"], 30.0);
+  EXPECT_EQ(summary["by_group"][11]["sweep"]["accel_fraction"], 0.3);
+}
+
+TEST(StudyCli, DesignsDrawTheirPointsFromTheirSeedAndADryRunWritesNothing) {
+  const auto design = [](const char* kind, int seed) {
+    return sweptStudy(std::string("  design: ") + kind +
+                      "\n  points: 16\n  seed: " + std::to_string(seed) +
+                      "\n  parameters:\n"
+                      "    control.natural_frequency: {from: 10, to: 40, unit: Hz}\n"
+                      "    simulation.plant.masses.nacelle_mass:\n"
+                      "      {from: 1, to: 4, spacing: log, unit: kg}\n");
+  };
+  for (const char* kind : {"latin-hypercube", "sobol"}) {
+    const std::string a = runInto(writeStudy("d-a", design(kind, 5)), "design-a");
+    const std::string b = runInto(writeStudy("d-b", design(kind, 5)), "design-b");
+    const std::string c = runInto(writeStudy("d-c", design(kind, 6)), "design-c");
+    EXPECT_EQ(readFile(a + "/cells.csv"), readFile(b + "/cells.csv")) << kind;
+    EXPECT_NE(readFile(a + "/cells.csv"), readFile(c + "/cells.csv")) << kind;
+    const auto cells = cellsOf(a);
+    ASSERT_EQ(cells.size(), 32u) << kind;
+    // 16 points: one in each sixteenth of each range (the Latin hypercube's promise, and
+    // Sobol's for 2^4 points).
+    std::set<long> frequency_strata, mass_strata;
+    for (std::size_t i = 0; i < cells.size(); i += 2) {
+      const double f = std::stod(cells[i].at("control.natural_frequency"));
+      const double m = std::stod(cells[i].at("simulation.plant.masses.nacelle_mass"));
+      frequency_strata.insert(static_cast<long>(std::floor((f - 10.0) / 30.0 * 16)));
+      mass_strata.insert(static_cast<long>(std::floor(std::log(m) / std::log(4.0) * 16)));
+    }
+    EXPECT_EQ(frequency_strata.size(), 16u) << kind;
+    EXPECT_EQ(mass_strata.size(), 16u) << kind;
+  }
+  // --dry-run: the cell count and an estimate, before anything runs; no folder.
+  const std::string out = scratch("dry");
+  const SimRun r =
+      runSim({"study", writeStudy("dry", design("sobol", 5)), "--out", out, "--dry-run"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(StudyCli, ADryRunPrintsTheCellCountAndATimeEstimate) {
+  const std::string study = writeStudy("dry2", studyText(2, 2, kUncertainty));
+  const std::string out = scratch("dry2-out");
+  const std::string printed = scratch("dry2.txt");
+  ASSERT_EQ(std::system((std::string(NACELLE_SIM_PATH) + " study " + study + " --out " + out +
+                         " --dry-run > " + printed + " 2>&1")
+                            .c_str()),
+            0)
+      << readFile(printed);
+  const std::string text = readFile(printed);
+  EXPECT_NE(text.find("study: 48 cells in 16 groups of 3"), std::string::npos) << text;
+  EXPECT_NE(text.find("study: about "), std::string::npos) << text;
+  EXPECT_NE(text.find("nothing written"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(StudyCli, ASweepOutsideWhatTheConfigurationAllowsIsRefusedNamingItsKeyAndLine) {
+  struct Case {
+    std::string parameter, words;
+  };
+  const Case cases[] = {
+      {"control.natural_frequncy: {values: [15], unit: Hz}",
+       ":10: sweep.parameters.control.natural_frequncy: is not a number the"},
+      {"control.natural_frequency: {values: [15, 200], unit: Hz}",
+       ":10: sweep.parameters.control.natural_frequency: expected 5 to 60 Hz, got 200 (sweep "
+       "point 2 of 2)"},
+      {"control.natural_frequency: {values: [15], unit: rad/s}", "expected unit 'Hz'"},
+      {"control.natural_frequency: {values: [15]}",
+       ":10: sweep.parameters.control.natural_"
+       "frequency: needs its unit"},
+      {"masses.carriage_mass: {from: 0, to: 3, count: 3, spacing: log, unit: kg}",
+       "spacing: log needs from and to above 0"},
+      {"masses.carriage_mass: {from: 1, to: 3, unit: kg}", "count: missing"},
+      {"geometry.working_side: {values: [1], unit: \"1\"}", "is a sign"},
+      {"accel_fraction: {values: [0.7]}", "accel_fraction must be in (0, 0.5], got 0.7"},
+      {"accel_fraction: {values: [0.001]}", "accelerates in less than a control period"},
+      {"Control: {values: [1], unit: Hz}", "is not a key of the robot configuration"},
+  };
+  for (const Case& c : cases) {
+    const std::string file =
+        writeStudy("bad-sweep", sweptStudy("  parameters:\n    " + c.parameter + "\n"));
+    const std::string dir = scratch("bad-sweep-out");
+    const SimRun r = runSim({"study", file, "--out", dir});
+    EXPECT_EQ(r.exit_code, 2) << c.parameter;
+    EXPECT_NE(r.err.find(c.words), std::string::npos) << c.parameter << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(dir)) << "a refused study must leave no result folder";
+  }
+  // An element beyond the list, in block style (a flow map cannot hold "[").
+  const std::string file =
+      writeStudy("bad-index", sweptStudy("  parameters:\n    simulation.drive_offsets[5]:\n"
+                                         "      values: [0.001]\n      unit: m\n"));
+  const SimRun r = runSim({"study", file, "--dry-run"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("has 4 elements (index 1 to 4)"), std::string::npos) << r.err;
+}
+
+TEST(StudyCli, AnExtendedStudyReusesItsCellsAndEqualsAFreshRunByteForByte) {
+  const auto frequencies = [](const std::string& values) {
+    return sweptStudy("  parameters:\n    control.natural_frequency: {values: [" + values +
+                      "], unit: Hz}\n");
+  };
+  const std::string study = writeStudy("ext", frequencies("15, 25"));
+  const std::string dir = runInto(study, "ext");
+  const std::string first_csv = readFile(dir + "/cells.csv");
+  const std::string first_hash = nlohmann::json::parse(readFile(dir + "/study.json"))["study_hash"];
+
+  // A value added: the folder's four cells are reused, two run, and the result is a fresh
+  // run's to the byte; the earlier study is kept whole beside it.
+  writeFile(study, frequencies("15, 25, 35"));
+  SimRun r = runSim({"study", study, "--out", dir});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("4 of 6 cells reused"), std::string::npos) << r.err;
+  const std::string fresh = runInto(study, "ext-fresh");
+  EXPECT_EQ(readFile(dir + "/cells.csv"), readFile(fresh + "/cells.csv"));
+  EXPECT_EQ(readFile(dir + "/summary.json"), readFile(fresh + "/summary.json"));
+  EXPECT_EQ(readFile(dir + "/earlier/" + first_hash + "/cells.csv"), first_csv);
+
+  // A study that leaves cells out is another study: refused in place (nothing moved), taken
+  // from with --reuse into a new folder.
+  writeFile(study, frequencies("25, 35"));
+  r = runSim({"study", study, "--out", dir});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("2 of its cells are not cells of this one"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--reuse"), std::string::npos) << r.err;
+  EXPECT_EQ(readFile(dir + "/cells.csv"), readFile(fresh + "/cells.csv"));
+  const std::string other = scratch("ext-other");
+  r = runSim({"study", study, "--out", other, "--reuse", dir});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("4 of 4 cells reused"), std::string::npos) << r.err;
+  EXPECT_EQ(readFile(other + "/cells.csv"), readFile(runInto(study, "ext-fresh2") + "/cells.csv"));
+
+  // Cells of another robot configuration (one comment more is another text) or of another
+  // build are never reused: refused, saying which, with nothing written.
+  std::string config = readFile(std::string(NACELLE_SOURCE_DIR) + "/resources/robots/archi.yaml");
+  const std::string edited = scratch("archi-edited.yaml");
+  writeFile(edited, config + "# retuned\n");
+  const std::string refused = scratch("ext-refused");
+  r = runSim({"study", study, "--out", refused, "--reuse", dir, "--config", edited});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("its robot configuration differs"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(refused));
+  auto identity = nlohmann::json::parse(readFile(dir + "/study.json"));
+  identity["build"] = "0.0.9+0123456789ab";
+  writeFile(dir + "/study.json", identity.dump(2));
+  r = runSim({"study", study, "--out", refused, "--reuse", dir});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("another build of nacelle-sim wrote it (0.0.9+0123456789ab"),
+            std::string::npos)
+      << r.err;
+  writeFile(study, frequencies("15, 25, 35, 45"));
+  r = runSim({"study", study, "--out", dir});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("cannot be reused: another build"), std::string::npos) << r.err;
+}
+
+TEST(StudyCli, AnExtendedDextarStudyReusesItsCrossings) {
+  const std::string study = writeStudy("dext", kDextar);
+  const std::string dir = runInto(study, "dext");
+  std::string longer = kDextar;
+  longer.replace(longer.find("[0.6, 0.8]"), 10, "[0.6, 0.8, 1.2]");
+  writeFile(study, longer);
+  const SimRun r = runSim({"study", study, "--out", dir});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("16 of 24 cells reused"), std::string::npos) << r.err;
+  EXPECT_EQ(readFile(dir + "/cells.csv"), readFile(runInto(study, "dext-fresh") + "/cells.csv"));
+}
+
+/// Pearson's correlation of `a` and `b`.
+double correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  double ma = 0, mb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ma += a[i] / static_cast<double>(a.size());
+    mb += b[i] / static_cast<double>(b.size());
+  }
+  double ab = 0, aa = 0, bb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ab += (a[i] - ma) * (b[i] - mb);
+    aa += (a[i] - ma) * (a[i] - ma);
+    bb += (b[i] - mb) * (b[i] - mb);
+  }
+  return ab / std::sqrt(aa * bb);
+}
+
+TEST(StudyCli, TheShippedLatinHypercubeOverGainsAndMassesShowsTheMassesDecideThePeaks) {
+  const std::string dir =
+      runInto(std::string(NACELLE_SOURCE_DIR) + "/resources/studies/archi-gains-and-masses.yaml",
+              "gains-and-masses");
+  const auto cells = cellsOf(dir);
+  ASSERT_EQ(cells.size(), 384u);
+  const char* parameters[] = {"control.natural_frequency", "control.damping_ratio",
+                              "simulation.plant.masses.carriage_mass",
+                              "simulation.plant.masses.nacelle_mass"};
+  std::map<std::string, std::vector<double>> min2;  // by column, min-2's cells
+  for (const auto& c : cells) {
+    ASSERT_EQ(c.at("status"), "ok");
+    if (c.at("strategy") != "min-2") continue;
+    for (const char* p : parameters) min2[p].push_back(std::stod(c.at(p)));
+    min2["peak"].push_back(std::stod(c.at("peak")));
+    min2["error"].push_back(std::stod(c.at("max_true_error_xy_mm")));
+  }
+  ASSERT_EQ(min2["peak"].size(), 128u);
+  // The robot's masses move the force the move takes; the gains move how well it is
+  // followed, hardly the force (the feed-forward carries it). Measured: 0.93 and 0.52 against
+  // 0.09 and 0.18; the tracking error falls with the frequency (−0.62).
+  EXPECT_GT(correlation(min2["simulation.plant.masses.carriage_mass"], min2["peak"]), 0.8);
+  EXPECT_GT(correlation(min2["simulation.plant.masses.nacelle_mass"], min2["peak"]), 0.3);
+  EXPECT_LT(std::abs(correlation(min2["control.natural_frequency"], min2["peak"])), 0.3);
+  EXPECT_LT(correlation(min2["control.natural_frequency"], min2["error"]), -0.4);
+  const SimRun plot = runSim({"study", "plot", dir});
+  EXPECT_EQ(plot.exit_code, 0) << plot.err;
+  EXPECT_GT(fs::file_size(dir + "/sweep.png"), 10000u);
+  EXPECT_TRUE(fs::exists(dir + "/sweep.svg"));
+}
+
 }  // namespace
