@@ -26,7 +26,7 @@ std::vector<link::Command> excitationCommands(const trajectory::FourierCoefficie
     link::Command series{};
     series.type = link::CommandType::kExcitationSeries;
     series.axis = static_cast<std::int32_t>(c);
-    series.preset = static_cast<std::int32_t>(a.cols());
+    series.count = static_cast<std::int32_t>(a.cols());
     for (Eigen::Index h = 0; h < a.cols(); ++h) {
       series.series[0][h] = a(c, h);
       series.series[1][h] = b(c, h);
@@ -37,7 +37,7 @@ std::vector<link::Command> excitationCommands(const trajectory::FourierCoefficie
   excite.type = link::CommandType::kExcite;
   for (int i = 0; i < 3; ++i) excite.pose[i] = start[i];
   excite.duration = period;
-  excite.preset = periods;
+  excite.count = periods;
   excite.profile = static_cast<std::int32_t>(a.cols());
   commands.push_back(excite);
   return commands;

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "link/command_names.hpp"
 #include "link/link_layout.hpp"
 #include "link/link_names.hpp"
 #include "program/program.hpp"
@@ -26,14 +27,9 @@ inline std::optional<link::Command> stepCommand(const program::Step& step) {
       c.profile = static_cast<std::int32_t>(step.profile);
       return c;
     case program::StepKind::kCrossing:
-      c.type = link::CommandType::kRunPreset;
-      c.preset = static_cast<int>(link::Preset::kDextarCrossing);
-      return c;
+      return link::presetCommand("dextar-crossing");
     case program::StepKind::kStrategy:
-      c.type = link::CommandType::kSetStrategy;
-      c.strategy = static_cast<std::int32_t>(step.strategy);
-      c.blend_time = step.blend;
-      return c;
+      return link::settingsCommand({{"strategy", static_cast<double>(step.strategy)}}, step.blend);
     case program::StepKind::kDwell:
       return std::nullopt;
   }

@@ -14,6 +14,7 @@
 #include "ctl/link_requests.hpp"
 #include "ctl/output.hpp"
 #include "distribution/force_distribution.hpp"
+#include "link/command_names.hpp"
 #include "link/link_client.hpp"
 #include "telemetry/comparison_report.hpp"
 #include "telemetry/telemetry_channels.hpp"
@@ -33,20 +34,14 @@ struct CompareOptions {
 
 /// The comparison's command: a preset, or a move to a pose.
 link::Command comparisonCommand(const CompareOptions& o) {
-  link::Command c{};
-  c.type = link::CommandType::kCompare;
-  if (!o.preset.empty()) {
-    if (o.preset == "archi-paper")
-      c.preset = 0;
-    else if (o.preset == "archi-paper-return")
-      c.preset = 1;
-    else
-      throw Usage("--preset: expected archi-paper or archi-paper-return, got '" + o.preset + "'");
-  } else {
+  // The robot knows its presets and says which it has; a name no field can hold is ours.
+  if (o.preset.size() >= link::kChannelNameSize)
+    throw Usage("--preset: '" + o.preset + "' is longer than any preset's name");
+  link::Command c = link::experimentCommand("strategy-comparison", o.preset);
+  if (o.preset.empty()) {
     if (o.pose.empty()) throw Usage("compare: give --preset, or --pose and --duration");
     const std::array<double, 3> p = parsePose(o.pose);
     const trajectory::ProfileKind kind = parseProfileArgument(o.profile);
-    c.preset = -1;
     for (int i = 0; i < 3; ++i) c.pose[i] = p[static_cast<std::size_t>(i)];
     c.duration = o.duration;
     c.profile = static_cast<std::int32_t>(kind);

@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   addCalibrateCommand(app, global, commands);
   addIdentifyCommand(app, global, commands);
   addDextarSettingCommands(app, global, commands);
+  addSetCommand(app, global, commands);
   addProgramCommand(app, global, commands);
   addWatchCommand(app, global, commands);
 

@@ -15,6 +15,7 @@
 #include "ctl/arguments.hpp"
 #include "ctl/link_requests.hpp"
 #include "ctl/output.hpp"
+#include "link/command_names.hpp"
 #include "link/link_client.hpp"
 #include "link/link_names.hpp"
 
@@ -131,17 +132,12 @@ int moveTo(const GlobalOptions& g, const MoveOptions& o) {
 
 int runPreset(const GlobalOptions& g, const std::string& name) {
   link::LinkClient client(g.name);
-  link::Command c{};
-  c.type = link::CommandType::kRunPreset;
-  if (name == "archi-paper")
-    c.preset = 0;
-  else if (name == "archi-paper-return")
-    c.preset = 1;
-  else if (name == "dextar-crossing")
-    c.preset = 2;
-  else
-    throw Usage("preset: expected archi-paper, archi-paper-return or dextar-crossing, got '" +
-                name + "'");
+  // The robot knows its presets (and its refusal names them); a name no field holds is ours.
+  if (name.empty() || name.size() >= link::kChannelNameSize)
+    throw Usage("preset: '" + name +
+                "' is no preset's name (archi-paper, archi-paper-return, "
+                "dextar-crossing)");
+  link::Command c = link::presetCommand(name);
   return runMotion(client, c, g);
 }
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// nacelle-ctl strategy, preload, eta and blend: the controller's settings, each one command
-// through a client slot.
+// nacelle-ctl strategy, preload, eta, blend and set: the controller's settings by name, each
+// change one command through a client slot.
 
 #include "ctl/command.hpp"
 
@@ -12,5 +12,8 @@ void addArchiSettingCommands(CLI::App& app, const GlobalOptions& global, Command
 
 /// DexTAR's: eta and blend, in that order.
 void addDextarSettingCommands(CLI::App& app, const GlobalOptions& global, Commands& commands);
+
+/// Any robot's: set NAME=VALUE..., by its setting channels' names.
+void addSetCommand(CLI::App& app, const GlobalOptions& global, Commands& commands);
 
 }  // namespace nacelle::ctl

@@ -16,7 +16,7 @@
 namespace nacelle::link {
 
 inline constexpr std::uint64_t kMagic = 0x314c4c4543414e;  // "NACELL1"
-inline constexpr std::uint32_t kAbiVersion = 20;
+inline constexpr std::uint32_t kAbiVersion = 21;
 
 inline constexpr std::uint32_t kClientSlots = 8;
 inline constexpr std::uint32_t kCommandSlots = 32;      ///< per client
@@ -63,19 +63,22 @@ enum class CommandType : std::uint32_t {
   kDisable,
   kEstop,
   kReset,
-  kJog,                ///< continuous: axis, velocity; dead-man, refresh before jog_timeout
-  kJogStep,            ///< incremental: axis, step, velocity
-  kMoveTo,             ///< pose, duration, profile
-  kRunPreset,          ///< preset
-  kAbort,              ///< controlled stop, then hold; flags 1: a program's Pause (its word)
-  kSetStrategy,        ///< strategy, blend_time
-  kSetPreload,         ///< preload
-  kSetGains,           ///< gains = natural frequency (Hz), damping ratio
-  kSetOverconstraint,  ///< eta (DexTAR)
-  /// Runs one move once per strategy, back to its start between runs: preset >= 0, or
-  /// preset < 0 and pose, duration, profile (from the pose held when the command arrives).
-  kCompare,
-  kSetBlend,  ///< gains = ε, α of the DexTAR multi-model blend
+  kJog,        ///< continuous: axis, velocity; dead-man, refresh before jog_timeout
+  kJogStep,    ///< incremental: axis, step, velocity
+  kMoveTo,     ///< pose, duration, profile
+  kRunPreset,  ///< name = the robot's preset ("archi-paper", "dextar-crossing")
+  kAbort,      ///< controlled stop, then hold; flags 1: a program's Pause (its word)
+  /// Settings of the robot's controller by name (its channels of kind kSetting: ARCHI's
+  /// strategy and preload, DexTAR's eta1, eta2, epsilon, alpha): settings[0 .. setting_count),
+  /// checked together and applied together or not at all; duration = the time to blend them in
+  /// where the robot blends (ARCHI's strategy), else 0.
+  kSetSettings,
+  kSetGains,  ///< gains = natural frequency (Hz), damping ratio: every robot's loop
+  /// An experiment the robot's machine hosts, by name (ARCHI's "strategy-comparison": one move
+  /// once per strategy, back to its start between runs): its move is the preset named by
+  /// `preset`, or (preset empty) pose, duration, profile from the pose held when it arrives.
+  /// Its progress and results are Status::experiment.
+  kRunExperiment,
   /// Enable a robot that rests beyond a soft limit: only slow jogs that lead back inside are
   /// allowed until it is inside again (LinuxCNC's "override limits").
   kEnableRecovery,
@@ -86,11 +89,11 @@ enum class CommandType : std::uint32_t {
   /// the drive offsets follow from the inverse kinematics.
   kHome,
   /// One coordinate of the next identification excitation (trajectory/excitation.hpp): axis =
-  /// the coordinate (x, y, θ; DexTAR x, y), preset = its harmonics H, series[0][h] = a_h+1 and
+  /// the coordinate (x, y, θ; DexTAR x, y), count = its harmonics H, series[0][h] = a_h+1 and
   /// series[1][h] = b_h+1 (velocity, m/s or rad/s). Held for this client until kExcite.
   kExcitationSeries,
   /// Runs the excitation whose every coordinate this client sent: pose = its start (where the
-  /// robot must be held), duration = the period (s), preset = the periods, profile = H. Checked
+  /// robot must be held), duration = the period (s), count = the periods, profile = H. Checked
   /// before it starts, like a move; TelemetrySample::excitation_period counts its periods.
   kExcite,
 };
@@ -101,24 +104,34 @@ inline constexpr std::int32_t kJogContinue = 1;  ///< a refresh of a running jog
 /// Jog axes: Cartesian x, y, θ, then drives 1–4 (ARCHI) or motors 1–2 (DexTAR).
 inline constexpr std::int32_t kJogAxisCount = 7;
 
-enum class Preset : std::int32_t { kArchiPaper = 0, kArchiPaperReturn = 1, kDextarCrossing = 2 };
+/// Settings one kSetSettings carries at most (DexTAR's overconstraint and blend are two each).
+inline constexpr std::uint32_t kMaxCommandSettings = 4;
 
+/// A setting's new value, by its channel's name.
+struct SettingValue {
+  char name[kChannelNameSize] = {};
+  double value = 0.0;
+};
+
+/// What a client asks. Nothing here is any robot's own: a robot's settings, presets and
+/// experiments are named (its channel table names its settings), and its machine says no to a
+/// name it does not have.
 struct Command {
   std::uint64_t id = 0;  ///< unique per client, echoed in the reply
   CommandType type{};
   std::int32_t axis = 0;
-  std::int32_t profile = 0;   ///< trajectory::ProfileKind
-  std::int32_t strategy = 0;  ///< distribution::Strategy
-  std::int32_t preset = 0;
-  std::int32_t flags = 0;  ///< kJogContinue
+  std::int32_t profile = 0;  ///< trajectory::ProfileKind
+  std::int32_t count = 0;    ///< kExcitationSeries: harmonics; kExcite: periods
+  std::int32_t flags = 0;    ///< kJogContinue
+  std::uint32_t setting_count = 0;
+  char name[kChannelNameSize] = {};    ///< kRunPreset: the preset; kRunExperiment: the experiment
+  char preset[kChannelNameSize] = {};  ///< kRunExperiment: its move's preset, "" for pose
+  SettingValue settings[kMaxCommandSettings] = {};  ///< kSetSettings
   double pose[3] = {};
   double velocity = 0.0;  ///< jog: m/s or rad/s
   double step = 0.0;      ///< jog step: m or rad
   double duration = 0.0;  ///< s
-  double blend_time = 0.0;
-  double preload = 0.0;
   double gains[2] = {};
-  double eta[2] = {};
   double series[2][kMaxExcitationHarmonics] = {};  ///< kExcitationSeries: a, b
 };
 
@@ -165,8 +178,9 @@ struct TelemetrySample {
 enum class ExperimentState : std::uint32_t { kNone = 0, kRunning, kDone, kFailed };
 
 /// The latest experiment a robot's machine ran for a client (ARCHI's strategy comparison,
-/// kCompare): its progress, and what it measured as the values of the segment's report table
-/// (Segment::report_channels), which the machine declares as it does its telemetry's.
+/// kRunExperiment "strategy-comparison"): its progress, and what it measured as the values of the
+/// segment's report table (Segment::report_channels), which the machine declares as it does its
+/// telemetry's.
 struct ExperimentReport {
   std::uint64_t id = 0;  ///< the command that started it
   ExperimentState state = ExperimentState::kNone;
@@ -258,7 +272,7 @@ struct Status {
   /// ms the RT's own clock (one period per cycle) lags the wall clock since its first cycle:
   /// grows by a period per overrun (see the README's clock policy).
   double lag_ms = 0.0;
-  ExperimentReport experiment;            ///< the latest experiment (kCompare)
+  ExperimentReport experiment;            ///< the latest experiment (kRunExperiment)
   SlotMotion slot_motions[kClientSlots];  ///< by client slot
 };
 

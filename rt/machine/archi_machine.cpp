@@ -215,7 +215,7 @@ void ArchiMachine::onExcite(int client, const Command& c, const trajectory::Four
                   hold_pose_.x(), hold_pose_.y(), hold_pose_.z(), start.x(), start.y(), start.z());
   pending_excitation.start = hold_pose_;
   pending_excitation.period = c.duration;
-  pending_excitation.periods = c.preset;
+  pending_excitation.periods = c.count;
   pending_excitation.a = a;
   pending_excitation.b = b;
   beginCheck(client, c.id, {}, 1);
@@ -342,35 +342,47 @@ void ArchiMachine::onMoveTo(int client, const Command& c, Reply& reply) {
       1);
 }
 
-void ArchiMachine::onRunPreset(int client, const Command& c, Reply& reply) {
+bool ArchiMachine::presetMove(std::string_view name, trajectory::CartesianMove& move) {
+  if (name == "archi-paper") {
+    move = trajectory::archiPaperMove();
+  } else if (name == "archi-paper-return") {
+    move = trajectory::archiPaperReturnMove();
+  } else {
+    return false;
+  }
+  return true;
+}
+
+void ArchiMachine::onRunPreset(int client, const Command& c, std::string_view name, Reply& reply) {
   // Presets: the paper's 400 ms move and its return, each after a slow approach to its
   // start if the nacelle is not there already.
-  if (c.preset != static_cast<int>(link::Preset::kArchiPaper) &&
-      c.preset != static_cast<int>(link::Preset::kArchiPaperReturn))
+  trajectory::CartesianMove main_move;
+  if (!presetMove(name, main_move))
     return reject(reply, RejectReason::kOutOfRange,
-                  "preset %d: expected 0 (archi-paper) or 1 (archi-paper-return)", c.preset);
-  const bool forward = c.preset == static_cast<int>(link::Preset::kArchiPaper);
-  const trajectory::CartesianMove main_move =
-      forward ? trajectory::archiPaperMove() : trajectory::archiPaperReturnMove();
+                  "preset '%.*s': ARCHI has archi-paper and archi-paper-return",
+                  static_cast<int>(name.size()), name.data());
   std::array<trajectory::CartesianMove, 2> plan;
   const int count = planTo(main_move, plan);
   return beginCheck(client, c.id, plan, count);
 }
 
-void ArchiMachine::onCompare(int client, const Command& c, Reply& reply) {
+void ArchiMachine::onRunExperiment(int client, const Command& c, std::string_view name,
+                                   Reply& reply) {
+  if (name != "strategy-comparison")
+    return reject(reply, RejectReason::kUnsupported,
+                  "experiment '%.*s': ARCHI runs strategy-comparison",
+                  static_cast<int>(name.size()), name.data());
   if (state() != MachineState::kEnabled || checkPending() || comparison_.active())
     return reject(reply, RejectReason::kBadState,
                   "a comparison needs the machine enabled and idle (%s)",
                   link::stateName(state()).data());
   trajectory::CartesianMove move;
-  if (c.preset >= 0) {
-    if (c.preset == static_cast<int>(link::Preset::kArchiPaper))
-      move = trajectory::archiPaperMove();
-    else if (c.preset == static_cast<int>(link::Preset::kArchiPaperReturn))
-      move = trajectory::archiPaperReturnMove();
-    else
+  const std::string_view preset = link::nameOf(c.preset);
+  if (!preset.empty()) {
+    if (!presetMove(preset, move))
       return reject(reply, RejectReason::kOutOfRange,
-                    "preset %d: expected 0 (archi-paper) or 1 (archi-paper-return)", c.preset);
+                    "preset '%.*s': ARCHI has archi-paper and archi-paper-return",
+                    static_cast<int>(preset.size()), preset.data());
   } else {
     if (!finite(c.pose, 3) || !std::isfinite(c.duration))
       return reject(reply, RejectReason::kNotFinite, "comparison pose or duration is not finite");
@@ -386,30 +398,30 @@ void ArchiMachine::onCompare(int client, const Command& c, Reply& reply) {
   event(link::EventLevel::kInfo, 0, "comparison run: one move per strategy, client %d", client);
 }
 
-void ArchiMachine::onSetStrategy(const Command& c, Reply& reply) {
-  if (c.strategy < 0 || c.strategy >= distribution::kStrategyCount)
+void ArchiMachine::onSetSettings(const Command& c, Reply& reply) {
+  // Checked together first: a command that changes both applies both or neither.
+  const double* strategy = link::settingIn(c, "strategy");
+  const double* preload = link::settingIn(c, "preload");
+  if (strategy && !(*strategy == 0.0 || *strategy == 1.0 || *strategy == 2.0))
     return reject(reply, RejectReason::kOutOfRange,
-                  "strategy %d: expected 0 (two-arm), 1 (min-2), 2 (min-inf)", c.strategy);
-  if (!std::isfinite(c.blend_time))
-    return reject(reply, RejectReason::kNotFinite, "blend time is not finite");
-  if (c.blend_time < 0.0 || c.blend_time > settings_.max_blend_time)
+                  "strategy %g: expected 0 (two-arm), 1 (min-2), 2 (min-inf)", *strategy);
+  if (c.duration < 0.0 || c.duration > settings_.max_blend_time)
     return reject(reply, RejectReason::kOutOfRange, "blend time %.3f s: expected [0, %.1f]",
-                  c.blend_time, settings_.max_blend_time);
-  controller_.selectStrategy(static_cast<distribution::Strategy>(c.strategy), c.blend_time);
-  event(link::EventLevel::kInfo, 0, "strategy %s (blend %.0f ms)",
-        distribution::strategyName(static_cast<distribution::Strategy>(c.strategy)).data(),
-        1e3 * c.blend_time);
-}
-
-void ArchiMachine::onSetPreload(const Command& c, Reply& reply) {
-  if (!std::isfinite(c.preload))
-    return reject(reply, RejectReason::kNotFinite, "preload is not finite");
-  if (std::abs(c.preload) > settings_.max_preload)
-    return reject(reply, RejectReason::kOutOfRange, "preload %.1f N beyond ±%.0f N", c.preload,
+                  c.duration, settings_.max_blend_time);
+  if (preload && std::abs(*preload) > settings_.max_preload)
+    return reject(reply, RejectReason::kOutOfRange, "preload %.1f N beyond ±%.0f N", *preload,
                   settings_.max_preload);
-  controller_.setPreload(c.preload);
-  check_two_arm_.setPreload(c.preload);
-  config_.control.preload = c.preload;
+  if (strategy) {
+    const auto s = static_cast<distribution::Strategy>(static_cast<int>(*strategy));
+    controller_.selectStrategy(s, c.duration);
+    event(link::EventLevel::kInfo, 0, "strategy %s (blend %.0f ms)",
+          distribution::strategyName(s).data(), 1e3 * c.duration);
+  }
+  if (preload) {
+    controller_.setPreload(*preload);
+    check_two_arm_.setPreload(*preload);
+    config_.control.preload = *preload;
+  }
 }
 
 void ArchiMachine::onSetGains(const Command& c, Reply& reply) {

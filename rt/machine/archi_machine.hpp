@@ -51,10 +51,17 @@ class ArchiMachine final : public MachineBase, private StrategyComparison::Host 
   bool homeAt(const double* pose, char* why, std::size_t size) override;
   void onJogStep(int client, const link::Command& c, link::Reply& reply) override;
   void onMoveTo(int client, const link::Command& c, link::Reply& reply) override;
-  void onRunPreset(int client, const link::Command& c, link::Reply& reply) override;
-  void onCompare(int client, const link::Command& c, link::Reply& reply) override;
-  void onSetStrategy(const link::Command& c, link::Reply& reply) override;
-  void onSetPreload(const link::Command& c, link::Reply& reply) override;
+  /// "archi-paper" and "archi-paper-return": the paper's move and its way back.
+  void onRunPreset(int client, const link::Command& c, std::string_view name,
+                   link::Reply& reply) override;
+  /// "strategy-comparison" (StrategyComparison): one move once per strategy.
+  void onRunExperiment(int client, const link::Command& c, std::string_view name,
+                       link::Reply& reply) override;
+  /// "strategy" (0 two-arm, 1 min-2, 2 min-inf; blended in over the command's duration) and
+  /// "preload" (N, two-arm's compression).
+  void onSetSettings(const link::Command& c, link::Reply& reply) override;
+  /// The preset move `name`; false if ARCHI has none of that name.
+  static bool presetMove(std::string_view name, trajectory::CartesianMove& move);
   void onSetGains(const link::Command& c, link::Reply& reply) override;
   int excitationCoordinates() const override { return 3; }
   void onExcite(int client, const link::Command& c, const trajectory::FourierCoefficients& a,

@@ -254,7 +254,7 @@ void DextarMachine::onExcite(int client, const Command& c, const trajectory::Fou
   trajectory::FiveBarExcitation e;
   e.start = hold_point_;
   e.period = c.duration;
-  e.periods = c.preset;
+  e.periods = c.count;
   e.a = a;
   e.b = b;
   beginExcitationCheck(client, c.id, e);
@@ -399,10 +399,10 @@ void DextarMachine::onMoveTo(int client, const Command& c, Reply& reply) {
             static_cast<trajectory::ProfileKind>(c.profile), c.duration);
 }
 
-void DextarMachine::onRunPreset(int client, const Command& c, Reply& reply) {
-  if (c.preset != static_cast<int>(link::Preset::kDextarCrossing))
-    return reject(reply, RejectReason::kOutOfRange, "preset %d: DexTAR has 2 (dextar-crossing)",
-                  c.preset);
+void DextarMachine::onRunPreset(int client, const Command& c, std::string_view name, Reply& reply) {
+  if (name != "dextar-crossing")
+    return reject(reply, RejectReason::kOutOfRange, "preset '%.*s': DexTAR has dextar-crossing",
+                  static_cast<int>(name.size()), name.data());
   if (!crossing_ok_)
     return reject(reply, RejectReason::kUnreachable, "the crossing is not feasible: %s",
                   crossing_problem_);
@@ -440,27 +440,38 @@ void DextarMachine::onSetGains(const Command& c, Reply& reply) {
   event(link::EventLevel::kInfo, 0, "gains %.1f Hz, zeta %.2f", c.gains[0], c.gains[1]);
 }
 
-void DextarMachine::onSetOverconstraint(const Command& c, Reply& reply) {
-  if (!std::isfinite(c.eta[0]) || !std::isfinite(c.eta[1]))
-    return reject(reply, RejectReason::kNotFinite, "eta is not finite");
-  if (std::abs(c.eta[0]) > settings_.max_eta || std::abs(c.eta[1]) > settings_.max_eta)
-    return reject(reply, RejectReason::kOutOfRange, "eta (%.2f, %.2f) N*m beyond +-%.1f N*m",
-                  c.eta[0], c.eta[1], settings_.max_eta);
-  if (moving()) return reject(reply, RejectReason::kBadState, "eta changes only while not moving");
-  controller_.setOverconstraint(Joints(c.eta[0], c.eta[1]));
-  event(link::EventLevel::kInfo, 0, "overconstraint eta = (%.2f, %.2f) N*m", c.eta[0], c.eta[1]);
-}
-
-void DextarMachine::onSetBlend(const Command& c, Reply& reply) {
-  if (!std::isfinite(c.gains[0]) || !std::isfinite(c.gains[1]))
-    return reject(reply, RejectReason::kNotFinite, "epsilon or alpha is not finite");
+void DextarMachine::onSetSettings(const Command& c, Reply& reply) {
+  const double* eta1 = link::settingIn(c, "eta1");
+  const double* eta2 = link::settingIn(c, "eta2");
+  const double* epsilon = link::settingIn(c, "epsilon");
+  const double* alpha = link::settingIn(c, "alpha");
   if (moving())
-    return reject(reply, RejectReason::kBadState, "the blend changes only while not moving");
-  if (!(c.gains[0] * c.gains[1] < 1.0) || !controller_.setBlend(c.gains[0], c.gains[1]))
+    return reject(reply, RejectReason::kBadState,
+                  "the overconstraint and the blend change only while not moving");
+  // Checked together first: a command that changes both pairs applies both or neither.
+  const Joints eta = controller_.overconstraint();
+  const Joints new_eta(eta1 ? *eta1 : eta[0], eta2 ? *eta2 : eta[1]);
+  if (std::abs(new_eta[0]) > settings_.max_eta || std::abs(new_eta[1]) > settings_.max_eta)
+    return reject(reply, RejectReason::kOutOfRange, "eta (%.2f, %.2f) N*m beyond +-%.1f N*m",
+                  new_eta[0], new_eta[1], settings_.max_eta);
+  const double new_epsilon = epsilon ? *epsilon : controller_.settings().epsilon;
+  const double new_alpha = alpha ? *alpha : controller_.settings().alpha;
+  if ((epsilon || alpha) &&
+      !(new_epsilon > 0.0 && new_epsilon < 1.0 && new_alpha > 1.0 && new_epsilon * new_alpha < 1.0))
     return reject(reply, RejectReason::kOutOfRange,
                   "epsilon %.3f, alpha %.2f: expected 0 < epsilon < 1, alpha > 1, "
                   "alpha * epsilon < 1",
-                  c.gains[0], c.gains[1]);
+                  new_epsilon, new_alpha);
+  if (epsilon || alpha) {
+    if (!controller_.setBlend(new_epsilon, new_alpha))
+      return reject(reply, RejectReason::kOutOfRange,
+                    "epsilon %.3f, alpha %.2f: refused by the controller", new_epsilon, new_alpha);
+  }
+  if (eta1 || eta2) {
+    controller_.setOverconstraint(new_eta);
+    event(link::EventLevel::kInfo, 0, "overconstraint eta = (%.2f, %.2f) N*m", new_eta[0],
+          new_eta[1]);
+  }
 }
 
 // ---- motion -----------------------------------------------------------------------------

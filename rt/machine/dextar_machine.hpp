@@ -59,10 +59,13 @@ class DextarMachine final : public MachineBase {
   void latched(int m, std::int64_t now_ns);
   void onJogStep(int client, const link::Command& c, link::Reply& reply) override;
   void onMoveTo(int client, const link::Command& c, link::Reply& reply) override;
-  void onRunPreset(int client, const link::Command& c, link::Reply& reply) override;
+  /// "dextar-crossing": the paper's round trip through the Type 2 singularity.
+  void onRunPreset(int client, const link::Command& c, std::string_view name,
+                   link::Reply& reply) override;
   void onSetGains(const link::Command& c, link::Reply& reply) override;
-  void onSetOverconstraint(const link::Command& c, link::Reply& reply) override;
-  void onSetBlend(const link::Command& c, link::Reply& reply) override;
+  /// "eta1", "eta2" (N·m, the overconstraint) and "epsilon", "alpha" (the multi-model blend),
+  /// only while not moving; a pair's other half keeps its value.
+  void onSetSettings(const link::Command& c, link::Reply& reply) override;
   int excitationCoordinates() const override { return 2; }
   void onExcite(int client, const link::Command& c, const trajectory::FourierCoefficients& a,
                 const trajectory::FourierCoefficients& b, link::Reply& reply) override;

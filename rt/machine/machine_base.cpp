@@ -46,6 +46,10 @@ MachineBase::MachineBase(link::Segment& segment, double period, double watchdog_
               segment.header.rt_pid,
               segment.header.telemetry_slots} {
   std::memcpy(header_.robot_name, segment.header.robot_name, sizeof header_.robot_name);
+  const std::string_view robot = link::nameOf(header_.robot_name);
+  if (!robot.empty())
+    std::snprintf(robot_tag_, sizeof robot_tag_, " (%.*s)", static_cast<int>(robot.size()),
+                  robot.data());
 }
 
 void MachineBase::checkHeader() {
@@ -458,21 +462,16 @@ void MachineBase::dispatch(int client, const link::Command& c, std::int64_t now_
                  : void();
     case CommandType::kRunPreset:
       return admitHomed(reply) && admitOutsideCommissioning(reply) && admitMove(reply)
-                 ? onRunPreset(client, c, reply)
+                 ? onRunPreset(client, c, link::nameOf(c.name), reply)
                  : void();
     case CommandType::kSetGains:
       return onSetGains(c, reply);
-    case CommandType::kCompare:
-      return admitHomed(reply) && admitOutsideCommissioning(reply) ? onCompare(client, c, reply)
-                                                                   : void();
-    case CommandType::kSetStrategy:
-      return onSetStrategy(c, reply);
-    case CommandType::kSetPreload:
-      return onSetPreload(c, reply);
-    case CommandType::kSetOverconstraint:
-      return onSetOverconstraint(c, reply);
-    case CommandType::kSetBlend:
-      return onSetBlend(c, reply);
+    case CommandType::kRunExperiment:
+      return admitHomed(reply) && admitOutsideCommissioning(reply)
+                 ? onRunExperiment(client, c, link::nameOf(c.name), reply)
+                 : void();
+    case CommandType::kSetSettings:
+      return admitSettings(c, reply) ? onSetSettings(c, reply) : void();
     case CommandType::kExcitationSeries:
       return onExcitationSeries(client, c, reply);
     case CommandType::kExcite:
@@ -532,22 +531,46 @@ bool MachineBase::jogStepDuration(const link::Command& c, double max_duration, c
   return false;
 }
 
-void MachineBase::onCompare(int, const link::Command&, link::Reply& reply) {
-  reject(reply, link::RejectReason::kUnsupported, "DexTAR has no force distribution (ARCHI only)");
+bool MachineBase::declaresSetting(std::string_view name) const {
+  const KeptTable& table = kept_tables_[0];
+  const std::uint32_t count = std::min(table.count, link::kMaxChannels);
+  for (std::uint32_t i = 0; i < count; ++i)
+    if (table.channels[i].kind == link::ChannelKind::kSetting &&
+        link::nameOf(table.channels[i].name) == name)
+      return true;
+  return false;
 }
-void MachineBase::onSetStrategy(const link::Command&, link::Reply& reply) {
-  reject(reply, link::RejectReason::kUnsupported, "DexTAR has no force distribution (ARCHI only)");
-}
-void MachineBase::onSetPreload(const link::Command&, link::Reply& reply) {
-  reject(reply, link::RejectReason::kUnsupported, "DexTAR has no force distribution (ARCHI only)");
-}
-void MachineBase::onSetOverconstraint(const link::Command&, link::Reply& reply) {
-  reject(reply, link::RejectReason::kUnsupported,
-         "ARCHI has no overconstraint or model blend (DexTAR only)");
-}
-void MachineBase::onSetBlend(const link::Command&, link::Reply& reply) {
-  reject(reply, link::RejectReason::kUnsupported,
-         "ARCHI has no overconstraint or model blend (DexTAR only)");
+
+bool MachineBase::admitSettings(const link::Command& c, link::Reply& reply) {
+  if (c.setting_count < 1 || c.setting_count > link::kMaxCommandSettings) {
+    reject(reply, link::RejectReason::kOutOfRange, "%u settings: expected 1 to %u", c.setting_count,
+           link::kMaxCommandSettings);
+    return false;
+  }
+  for (std::uint32_t i = 0; i < c.setting_count; ++i) {
+    const std::string_view name = link::nameOf(c.settings[i].name);
+    if (!channels_kept_ || !declaresSetting(name)) {
+      reject(reply, link::RejectReason::kUnsupported, "this robot%s has no setting '%.*s'",
+             robot_tag_, static_cast<int>(name.size()), name.data());
+      return false;
+    }
+    for (std::uint32_t j = 0; j < i; ++j)
+      if (link::nameOf(c.settings[j].name) == name) {
+        reject(reply, link::RejectReason::kOutOfRange, "setting '%.*s' given twice",
+               static_cast<int>(name.size()), name.data());
+        return false;
+      }
+    if (!std::isfinite(c.settings[i].value)) {
+      reject(reply, link::RejectReason::kNotFinite, "setting '%.*s' is not finite",
+             static_cast<int>(name.size()), name.data());
+      return false;
+    }
+  }
+  if (!std::isfinite(c.duration)) {
+    reject(reply, link::RejectReason::kNotFinite, "the settings' blend time is not finite");
+    return false;
+  }
+  return true;
 }
 
 void MachineBase::onExcitationSeries(int client, const link::Command& c, link::Reply& reply) {
@@ -557,26 +580,26 @@ void MachineBase::onExcitationSeries(int client, const link::Command& c, link::R
   if (c.axis < 0 || c.axis >= coordinates)
     return reject(reply, link::RejectReason::kOutOfRange,
                   "excitation coordinate %d: expected 0 to %d", c.axis, coordinates - 1);
-  if (c.preset < 1 || c.preset > link::kMaxExcitationHarmonics)
+  if (c.count < 1 || c.count > link::kMaxExcitationHarmonics)
     return reject(reply, link::RejectReason::kOutOfRange,
-                  "excitation harmonics %d: expected 1 to %d", c.preset,
+                  "excitation harmonics %d: expected 1 to %d", c.count,
                   link::kMaxExcitationHarmonics);
-  for (int h = 0; h < c.preset; ++h)
+  for (int h = 0; h < c.count; ++h)
     if (!std::isfinite(c.series[0][h]) || !std::isfinite(c.series[1][h]))
       return reject(reply, link::RejectReason::kNotFinite,
                     "excitation coordinate %d: harmonic %d is not finite", c.axis, h + 1);
   // A series from another client, or of another length, starts the excitation afresh: no
   // excitation is ever made of two clients' rows.
   if (upload_.client != client || upload_.generation != generationOf(client) ||
-      upload_.harmonics != c.preset) {
+      upload_.harmonics != c.count) {
     upload_.client = client;
     upload_.generation = generationOf(client);
-    upload_.harmonics = c.preset;
+    upload_.harmonics = c.count;
     upload_.coordinates_sent = 0;
-    upload_.a.setZero(coordinates, c.preset);
-    upload_.b.setZero(coordinates, c.preset);
+    upload_.a.setZero(coordinates, c.count);
+    upload_.b.setZero(coordinates, c.count);
   }
-  for (int h = 0; h < c.preset; ++h) {
+  for (int h = 0; h < c.count; ++h) {
     upload_.a(c.axis, h) = c.series[0][h];
     upload_.b(c.axis, h) = c.series[1][h];
   }
@@ -600,7 +623,7 @@ void MachineBase::onExciteCommand(int client, const link::Command& c, link::Repl
       !std::isfinite(c.duration))
     return reject(reply, link::RejectReason::kNotFinite,
                   "excitation start or period is not finite");
-  if (const char* problem = trajectory::seriesProblem(upload_.a, upload_.b, c.duration, c.preset))
+  if (const char* problem = trajectory::seriesProblem(upload_.a, upload_.b, c.duration, c.count))
     return reject(reply, link::RejectReason::kOutOfRange, "excitation: %s", problem);
   onExcite(client, c, upload_.a, upload_.b, reply);
 }

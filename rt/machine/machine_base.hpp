@@ -14,7 +14,9 @@
 #include <atomic>
 #include <cstdarg>
 #include <cstdint>
+#include <string_view>
 
+#include "link/command_names.hpp"
 #include "link/link_layout.hpp"
 #include "machine/cycle_timing.hpp"
 #include "trajectory/cartesian_move.hpp"
@@ -127,15 +129,24 @@ class MachineBase {
   virtual bool admitMove(link::Reply& reply) = 0;
   virtual void onJogStep(int client, const link::Command& c, link::Reply& reply) = 0;
   virtual void onMoveTo(int client, const link::Command& c, link::Reply& reply) = 0;
-  virtual void onRunPreset(int client, const link::Command& c, link::Reply& reply) = 0;
+  /// kRunPreset: the preset `name`, if this robot has one of that name (else refuse it).
+  virtual void onRunPreset(int client, const link::Command& c, std::string_view name,
+                           link::Reply& reply) = 0;
   virtual void onSetGains(const link::Command& c, link::Reply& reply) = 0;
-  // A robot with a redundant force distribution (ARCHI): by default refused.
-  virtual void onCompare(int client, const link::Command& c, link::Reply& reply);
-  virtual void onSetStrategy(const link::Command& c, link::Reply& reply);
-  virtual void onSetPreload(const link::Command& c, link::Reply& reply);
-  // A robot with an overconstraint and a multi-model blend (DexTAR): by default refused.
-  virtual void onSetOverconstraint(const link::Command& c, link::Reply& reply);
-  virtual void onSetBlend(const link::Command& c, link::Reply& reply);
+  /// kSetSettings whose every name is one of this robot's kSetting channels, given once, and
+  /// every value finite (the base checked that): check them together, apply all or none.
+  virtual void onSetSettings(const link::Command& c, link::Reply& reply) {
+    (void)c;
+    reject(reply, link::RejectReason::kUnsupported, "this robot has no setting to change");
+  }
+  /// kRunExperiment `name`, if this robot hosts one of that name (else refuse it).
+  virtual void onRunExperiment(int client, const link::Command& c, std::string_view name,
+                               link::Reply& reply) {
+    (void)client;
+    (void)c;
+    reject(reply, link::RejectReason::kUnsupported, "this robot%s runs no experiment '%.*s'",
+           robot_tag_, static_cast<int>(name.size()), name.data());
+  }
   /// The coordinates of this robot's identification excitation (kExcitationSeries axes): 0
   /// refuses excitations.
   virtual int excitationCoordinates() const { return 0; }
@@ -224,6 +235,8 @@ class MachineBase {
   /// experiment report's if the robot has one) are kept as the machine's: another process that
   /// overwrites one gets it back within a second. Before the first cycle.
   void keepChannelTable();
+  /// Whether `name` is one of the settings (kSetting channels) the machine declared.
+  bool declaresSetting(std::string_view name) const;
 
   // ---- the cycle's robot steps, in cycle()'s order
   /// Reads the drives into what the controller takes (finite values kept, amplifiers and limit
@@ -306,6 +319,8 @@ class MachineBase {
   // ---- checks every robot makes alike
   /// A gains command: finite, natural frequency from `f_min` to min(`f_max`, rate / 10) Hz,
   /// damping from `zeta_min` to `zeta_max`; false with the reason in `reply`.
+  /// kSetSettings' checks every robot shares (names declared, each once, values finite).
+  bool admitSettings(const link::Command& c, link::Reply& reply);
   static bool gainsInRange(const link::Command& c, double f_min, double f_max, double zeta_min,
                            double zeta_max, double rate, link::Reply& reply);
   /// A move command's pose and duration finite, its duration from `min_duration` to
@@ -536,6 +551,8 @@ class MachineBase {
     std::uint32_t count = 0;
   };
   KeptTable kept_tables_[2];
+  /// " (archi)": the robot's name for refusals, "" where the host named none (a test rig).
+  char robot_tag_[link::kRobotNameSize + 4] = {};
   bool channels_kept_ = false;
   double channel_check_time_ = 1.0;  ///< time() of the next check
   std::uint64_t telemetry_count_ = 0, event_count_ = 0, status_sequence_ = 0;

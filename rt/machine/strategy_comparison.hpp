@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #pragma once
-// ARCHI's comparison experiment (kCompare): one move run once per strategy, back to its start
-// between runs, each measured run's figures kept (the paper's table). An experiment the
-// machine hosts, not machine code: it decides what runs next and measures what ran; its Host
-// (ArchiMachine) checks and runs the moves on its controller. RT thread: no allocation.
+// ARCHI's comparison experiment (kRunExperiment "strategy-comparison"): one move run once per
+// strategy, back to its start between runs, each measured run's figures kept (the paper's table).
+// An experiment the machine hosts, not machine code: it decides what runs next and measures what
+// ran; its Host (ArchiMachine) checks and runs the moves on its controller. RT thread: no
+// allocation.
 
 #include <array>
 #include <cstdint>

@@ -17,6 +17,7 @@
 #include "config/resource_paths.hpp"
 #include "control/five_bar_controller.hpp"
 #include "experiment/dextar_crossing_experiment.hpp"
+#include "link/command_names.hpp"
 #include "plant/five_bar_plant.hpp"
 #include "rt/machine_rig.hpp"
 
@@ -73,8 +74,7 @@ void BM_RtCycleDuringCrossing(benchmark::State& state) {
   testing::DextarRig rig;
   rig.run(2);
   rig.request(testing::command(link::CommandType::kEnable));
-  link::Command preset = testing::command(link::CommandType::kRunPreset);
-  preset.preset = static_cast<int>(link::Preset::kDextarCrossing);
+  const link::Command preset = link::presetCommand("dextar-crossing");
   for (auto _ : state) {
     state.PauseTiming();
     if (rig.machine_.state() != link::MachineState::kMoving) rig.request(preset);
@@ -111,7 +111,7 @@ void BM_RtCycleCheckingAnExcitation(benchmark::State& state) {
   rig.request(testing::command(link::CommandType::kEnable));
   rig.run(50);
   link::Command series = testing::command(link::CommandType::kExcitationSeries);
-  series.preset = 4;
+  series.count = 4;
   const double a[4] = {0.02, -0.01, 0.005, -0.015},
                b[4] = {0.01, 0.004, -0.002, -0.003};  // at rest: Σa = 0, Σ h b = 0
   for (int c = 0; c < 2; ++c) {
@@ -126,7 +126,7 @@ void BM_RtCycleCheckingAnExcitation(benchmark::State& state) {
   excite.pose[0] = 0.0;
   excite.pose[1] = 0.15;
   excite.duration = 1.0;
-  excite.preset = 1;
+  excite.count = 1;
   excite.profile = 4;
   testing::timeCyclesWhileChecking(state, rig, [&] { return excite; });
 }

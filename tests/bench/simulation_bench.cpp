@@ -12,6 +12,7 @@
 #include "config/program_file.hpp"
 #include "config/resource_paths.hpp"
 #include "experiment/archi_move_experiment.hpp"
+#include "link/command_names.hpp"
 #include "program/program_preview.hpp"
 #include "rt/machine_rig.hpp"
 #include "trajectory/archi_paper_move.hpp"
@@ -102,10 +103,8 @@ void BM_RtCycleCheckingThePapersMove(benchmark::State& state) {
                       trajectory::kArchiPaperStart.z(), 1.0);
   rig.request(to_start);
   rig.runUntil(link::MachineState::kEnabled, 4000);
-  link::Command paper = testing::command(link::CommandType::kRunPreset);
-  paper.preset = 0;
-  link::Command back = testing::command(link::CommandType::kRunPreset);
-  back.preset = 1;
+  const link::Command paper = link::presetCommand("archi-paper");
+  const link::Command back = link::presetCommand("archi-paper-return");
   bool out = true;
   testing::timeCyclesWhileChecking(state, rig, [&] {
     out = !out;

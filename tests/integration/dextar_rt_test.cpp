@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "integration/rt_process.hpp"
+#include "link/command_names.hpp"
 #include "support/commands.hpp"
 #include "telemetry/dextar_channels.hpp"
 #include "telemetry/telemetry_channels.hpp"
@@ -66,9 +67,7 @@ TEST(DextarRt, CrossingPresetCrossesTwiceAndReturnsWithoutGaps) {
   EXPECT_EQ(client.header().period_ns, 1000000);
   ASSERT_EQ(client.request(command(CommandType::kEnable)).status, link::ReplyStatus::kAccepted);
   link::TelemetryReader reader = client.telemetry(true);
-  link::Command preset = command(CommandType::kRunPreset);
-  preset.preset = static_cast<int>(link::Preset::kDextarCrossing);
-  const link::Reply reply = client.request(preset, 2000ms);
+  const link::Reply reply = client.request(link::presetCommand("dextar-crossing"), 2000ms);
   ASSERT_EQ(reply.status, link::ReplyStatus::kAccepted) << reply.text;
   const CrossingSeen seen = watch(client, reader);
   EXPECT_EQ(seen.gaps, 0u);
@@ -103,18 +102,15 @@ TEST(DextarRt, MovesAndJogsStayOutOfTheSingularZoneAndBadCommandsAreRejected) {
   link::Command theta = moveTo(0.0, 0.14, 1.0);
   theta.pose[2] = 0.5;
   EXPECT_EQ(client.request(theta).reason, link::RejectReason::kOutOfRange);
-  link::Command eta = command(CommandType::kSetOverconstraint);
-  eta.eta[0] = 9.0;
-  EXPECT_EQ(client.request(eta).reason, link::RejectReason::kOutOfRange);
-  link::Command blend = command(CommandType::kSetBlend);
-  blend.gains[0] = 0.3;
-  blend.gains[1] = 4.0;  // αε = 1.2: no room left outside the zone
-  EXPECT_EQ(client.request(blend).reason, link::RejectReason::kOutOfRange);
-  EXPECT_EQ(client.request(command(CommandType::kSetStrategy)).reason,
+  EXPECT_EQ(client.request(link::settingsCommand({{"eta1", 9.0}, {"eta2", 0.0}})).reason,
+            link::RejectReason::kOutOfRange);
+  // αε = 1.2: no room left outside the zone.
+  EXPECT_EQ(client.request(link::settingsCommand({{"epsilon", 0.3}, {"alpha", 4.0}})).reason,
+            link::RejectReason::kOutOfRange);
+  EXPECT_EQ(client.request(link::settingsCommand({{"strategy", 1}})).reason,
             link::RejectReason::kUnsupported);
-  eta.eta[0] = -2.0;
-  eta.eta[1] = 2.0;
-  EXPECT_EQ(client.request(eta).status, link::ReplyStatus::kAccepted);
+  EXPECT_EQ(client.request(link::settingsCommand({{"eta1", -2.0}, {"eta2", 2.0}})).status,
+            link::ReplyStatus::kAccepted);
   EXPECT_EQ(client.latestValue("eta1"), -2.0);
 
   // A jog down towards the singular curve stops by itself before the zone.

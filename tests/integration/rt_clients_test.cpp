@@ -12,6 +12,7 @@
 
 #include "integration/ctl_run.hpp"
 #include "integration/rt_process.hpp"
+#include "link/command_names.hpp"
 #include "support/commands.hpp"
 
 namespace nacelle::testing {
@@ -122,6 +123,35 @@ TEST(RtClients, EightFrozenClientsLockNobodyOut) {
   EXPECT_EQ(monitor.status().state, MachineState::kDisabled);
 }
 
+TEST(RtClients, SettingsChangeByNameTogetherOrNotAtAll) {
+  // nacelle-ctl set names any robot's settings; nacelle-rt checks them against the channels
+  // its robot declared, and applies a command's settings all or none.
+  RtProcess rt(uniqueName("settings"));
+  ASSERT_TRUE(rt.ready()) << rt.log();
+  const link::LinkMonitor monitor(rt.name());
+  std::string err, out;
+  EXPECT_EQ(ctl({"--name", rt.name(), "set", "strategy=2", "preload=40"}, &err), 0) << err;
+  EXPECT_EQ(monitor.latestValue("strategy"), 2.0);
+  EXPECT_EQ(monitor.latestValue("preload"), 40.0);
+  // A preload beyond the limit refuses the strategy beside it too.
+  EXPECT_NE(ctl({"--name", rt.name(), "set", "strategy=0", "preload=9999"}, &err), 0);
+  EXPECT_NE(err.find("preload 9999.0 N beyond"), std::string::npos) << err;
+  EXPECT_EQ(monitor.latestValue("strategy"), 2.0) << "a refused command changes nothing";
+  EXPECT_EQ(monitor.latestValue("preload"), 40.0);
+  // Another robot's setting, a preset ARCHI lacks: refused by the robot, which says what it has.
+  EXPECT_NE(ctl({"--name", rt.name(), "set", "eta1=1"}, &err), 0);
+  EXPECT_NE(err.find("this robot (archi) has no setting 'eta1'"), std::string::npos) << err;
+  ASSERT_EQ(ctl({"--name", rt.name(), "enable"}, &err), 0) << err;
+  EXPECT_NE(ctl({"--name", rt.name(), "preset", "dextar-crossing"}, &err), 0);
+  EXPECT_NE(err.find("ARCHI has archi-paper and archi-paper-return"), std::string::npos) << err;
+  // What nacelle-ctl can tell without asking: bad input, exit 2.
+  EXPECT_EQ(ctl({"--name", rt.name(), "set", "preload"}, &err), 2);
+  EXPECT_NE(err.find("expected NAME=VALUE"), std::string::npos) << err;
+  EXPECT_EQ(ctl({"--name", rt.name(), "set", "preload=abc"}, &err), 2) << err;
+  EXPECT_EQ(ctl({"--name", rt.name(), "set", "a=1", "b=2", "c=3", "d=4", "e=5"}, &err), 2) << err;
+  EXPECT_EQ(monitor.latestValue("preload"), 40.0);
+}
+
 TEST(RtClients, AClientWhoseSlotWasTakenOverIsToldAndNeverSpeaksForTheNewOwner) {
   RtProcess rt(uniqueName("reclaim"));
   ASSERT_TRUE(rt.ready()) << rt.log();
@@ -180,8 +210,7 @@ TEST(RtClients, AFloodOfBadCommandsNeitherFloodsTheLogNorHidesAnEstop) {
   link::LinkClient client(rt.name());
   link::LinkMonitor estop(rt.name(), link::Access::kReadWrite);
   link::EventReader events = client.events(true);
-  link::Command bad = command(CommandType::kSetPreload);
-  bad.preload = -1e9;  // rejected, every time
+  const link::Command bad = link::settingsCommand({{"preload", -1e9}});  // rejected, every time
   int sent = 0, presses = 0;
   const auto end = std::chrono::steady_clock::now() + 2s;
   for (int round = 1; std::chrono::steady_clock::now() < end; ++round) {

@@ -18,6 +18,7 @@
 
 #include "integration/ctl_run.hpp"
 #include "integration/rt_process.hpp"
+#include "link/command_names.hpp"
 #include "support/commands.hpp"
 
 namespace nacelle::testing {
@@ -51,12 +52,10 @@ struct RandomClient {
         c.type = CommandType::kAbort;
         break;
       case 3:
-        c.type = CommandType::kSetStrategy;
-        c.strategy = static_cast<std::int32_t>(random() % 3);
+        c = link::settingsCommand({{"strategy", static_cast<double>(random() % 3)}});
         break;
       case 4:
-        c.type = CommandType::kSetPreload;
-        c.preload = 50.0 * unit(random);
+        c = link::settingsCommand({{"preload", 50.0 * unit(random)}});
         break;
       case 5:
       case 6:

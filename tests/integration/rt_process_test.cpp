@@ -12,6 +12,7 @@
 #include "config/dextar_config.hpp"
 #include "config/resource_paths.hpp"
 #include "integration/rt_process.hpp"
+#include "link/command_names.hpp"
 #include "support/commands.hpp"
 #include "telemetry/archi_channels.hpp"
 #include "telemetry/telemetry_channels.hpp"
@@ -47,9 +48,7 @@ TEST(RtProcess, MoveShowsInTelemetryWithoutGaps) {
   link::LinkClient client(rt.name());
   ASSERT_EQ(client.request(command(CommandType::kEnable)).status, link::ReplyStatus::kAccepted);
   link::TelemetryReader reader = client.telemetry(true);
-  link::Command preset = command(CommandType::kRunPreset);
-  preset.preset = static_cast<int>(link::Preset::kArchiPaperReturn);
-  const auto reply = client.request(preset, 2000ms);
+  const auto reply = client.request(link::presetCommand("archi-paper-return"), 2000ms);
   ASSERT_EQ(reply.status, link::ReplyStatus::kAccepted) << reply.text;
 
   // Read like the GUI does, at 60 Hz, for the whole preset (approach + 400 ms move).

@@ -16,6 +16,7 @@
 
 #include "integration/ctl_run.hpp"
 #include "integration/rt_process.hpp"
+#include "link/command_names.hpp"
 #include "support/commands.hpp"
 
 namespace nacelle::testing {
@@ -268,10 +269,10 @@ TEST(RtSafety, AReplyComesOnlyOnceTheStatusShowsWhatTheCommandDid) {
   RtProcess rt(uniqueName("order"));
   ASSERT_TRUE(rt.ready()) << rt.log();
   link::LinkClient client(rt.name());
-  link::Command preload = command(CommandType::kSetPreload);
+  link::Command preload = link::settingsCommand({{"preload", 0.0}});
   int stale = 0;
   for (int i = 1; i <= 300; ++i) {
-    preload.preload = i;
+    preload.settings[0].value = i;
     ASSERT_EQ(client.request(preload).status, link::ReplyStatus::kAccepted);
     if (client.latestValue("preload") != i) ++stale;
   }

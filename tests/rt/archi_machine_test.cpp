@@ -2,6 +2,9 @@
 // nacelle-rt's state machine, commands, watchdog, dead-man and supervisor, on virtual time.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
+#include "link/command_names.hpp"
 #include "link/link_names.hpp"
 #include "rt/machine_rig.hpp"
 #include "telemetry/comparison_report.hpp"
@@ -91,10 +94,17 @@ TEST(ArchiMachine, BadCommandsAreRejectedWithTheRightReason) {
   fast_jog.velocity = 5.0;
   link::Command bad_axis = command(CommandType::kJog);
   bad_axis.axis = 9;
-  link::Command bad_strategy = command(CommandType::kSetStrategy);
-  bad_strategy.strategy = 7;
-  link::Command nan_preload = command(CommandType::kSetPreload);
-  nan_preload.preload = std::numeric_limits<double>::infinity();
+  const link::Command bad_strategy = link::settingsCommand({{"strategy", 7}});
+  const link::Command nan_preload =
+      link::settingsCommand({{"preload", std::numeric_limits<double>::infinity()}});
+  const link::Command twice = link::settingsCommand({{"preload", 1}, {"preload", 2}});
+  const link::Command garbage_name = [] {
+    link::Command c = link::settingsCommand({{"preload", 1}});
+    std::memset(c.settings[0].name, 'x', sizeof c.settings[0].name);  // no NUL in the field
+    return c;
+  }();
+  link::Command too_many = link::settingsCommand({{"preload", 1}});
+  too_many.setting_count = 99;
   link::Command bad_gains = command(CommandType::kSetGains);
   bad_gains.gains[0] = 900.0;
   bad_gains.gains[1] = 1.0;
@@ -112,7 +122,14 @@ TEST(ArchiMachine, BadCommandsAreRejectedWithTheRightReason) {
       {bad_strategy, RejectReason::kOutOfRange, "strategy"},
       {nan_preload, RejectReason::kNotFinite, "preload"},
       {bad_gains, RejectReason::kOutOfRange, "gains"},
-      {command(CommandType::kSetOverconstraint), RejectReason::kUnsupported, "DexTAR"},
+      {twice, RejectReason::kOutOfRange, "given twice"},
+      {garbage_name, RejectReason::kUnsupported, "has no setting 'xxxxxxxxxxxxxxxxxxxxxxxx'"},
+      {too_many, RejectReason::kOutOfRange, "99 settings"},
+      {link::settingsCommand({{"eta1", 1}}), RejectReason::kUnsupported, "has no setting 'eta1'"},
+      {link::presetCommand("dextar-crossing"), RejectReason::kOutOfRange,
+       "ARCHI has archi-paper and archi-paper-return"},
+      {link::experimentCommand("crossing-map", ""), RejectReason::kUnsupported,
+       "ARCHI runs strategy-comparison"},
       {unknown, RejectReason::kUnknownCommand, "unknown"},
   };
   for (const Case& c : cases) {
@@ -310,12 +327,8 @@ TEST(ArchiMachine, JogIntoALimitStopsBeforeIt) {
 TEST(ArchiMachine, ComparisonRunsEachStrategyAndReturnsToTheStart) {
   MachineRig rig;
   rig.request(command(CommandType::kEnable));
-  link::Command strategy = command(CommandType::kSetStrategy);
-  strategy.strategy = 0;
-  rig.request(strategy);
-  link::Command compare = command(CommandType::kCompare);
-  compare.preset = 0;
-  const link::Reply r = rig.request(compare);
+  rig.request(link::settingsCommand({{"strategy", 0}}));
+  const link::Reply r = rig.request(link::experimentCommand("strategy-comparison", "archi-paper"));
   ASSERT_EQ(r.status, ReplyStatus::kAccepted) << r.text;
   link::Status s;
   for (int i = 0; i < 80000; ++i) {  // 40 s of robot time at most
@@ -344,9 +357,8 @@ TEST(ArchiMachine, ComparisonRunsEachStrategyAndReturnsToTheStart) {
 TEST(ArchiMachine, ComparisonStopsCleanlyOnAbort) {
   MachineRig rig;
   rig.request(command(CommandType::kEnable));
-  link::Command compare = command(CommandType::kCompare);
-  compare.preset = 0;
-  ASSERT_EQ(rig.request(compare).status, ReplyStatus::kAccepted);
+  ASSERT_EQ(rig.request(link::experimentCommand("strategy-comparison", "archi-paper")).status,
+            ReplyStatus::kAccepted);
   rig.run(2000);  // into the first run's return
   rig.request(command(CommandType::kAbort));
   rig.run(400);
@@ -359,12 +371,21 @@ TEST(ArchiMachine, ComparisonStopsCleanlyOnAbort) {
 
 TEST(ArchiMachine, StrategySwitchReachesTheController) {
   MachineRig rig;
-  link::Command s = command(CommandType::kSetStrategy);
-  s.strategy = 2;
-  s.blend_time = 0.05;
-  ASSERT_EQ(rig.request(s).status, ReplyStatus::kAccepted);
+  ASSERT_EQ(rig.request(link::settingsCommand({{"strategy", 2}}, 0.05)).status,
+            ReplyStatus::kAccepted);
   rig.run(2);
   EXPECT_EQ(rig.lastRecord().strategy, 2u);
+  // Two settings in one command: both or neither. A preload beyond the limit refuses the
+  // strategy beside it too.
+  const link::Reply both = rig.request(link::settingsCommand({{"strategy", 0}, {"preload", 5e3}}));
+  EXPECT_EQ(both.reason, RejectReason::kOutOfRange) << both.text;
+  rig.run(2);
+  EXPECT_EQ(rig.lastRecord().strategy, 2u) << "a refused command changes nothing";
+  ASSERT_EQ(rig.request(link::settingsCommand({{"strategy", 1}, {"preload", 30}})).status,
+            ReplyStatus::kAccepted);
+  rig.run(2);
+  EXPECT_EQ(rig.lastRecord().strategy, 1u);
+  EXPECT_EQ(rig.lastRecord().preload, 30.0);
 }
 
 }  // namespace

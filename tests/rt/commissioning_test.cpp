@@ -10,6 +10,7 @@
 #include <numbers>
 #include <string>
 
+#include "link/command_names.hpp"
 #include "robots/five_bar/five_bar_kinematics.hpp"
 #include "rt/machine_rig.hpp"
 
@@ -92,8 +93,7 @@ TEST(Commissioning, MovesWaitUntilTheOperatorLeavesTheMode) {
   EXPECT_NE(std::string(refused.text).find("commissioning mode (10 % of the force and speed"),
             std::string::npos)
       << refused.text;
-  link::Command preset = command(CommandType::kRunPreset);
-  EXPECT_EQ(rig.request(preset).status, ReplyStatus::kRejected);
+  EXPECT_EQ(rig.request(link::presetCommand("archi-paper")).status, ReplyStatus::kRejected);
   EXPECT_EQ(rig.request(commissioning(false)).status, ReplyStatus::kAccepted);
   rig.run();
   EXPECT_EQ(rig.status().commissioning, 0.0);

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "link/command_names.hpp"
 #include "rt/machine_rig.hpp"
 
 namespace nacelle::machine {
@@ -22,9 +23,7 @@ using testing::DextarRig;
 using testing::moveTo;
 
 link::Command crossingPreset() {
-  link::Command c = command(CommandType::kRunPreset);
-  c.preset = static_cast<int>(link::Preset::kDextarCrossing);
-  return c;
+  return link::presetCommand("dextar-crossing");
 }
 
 /// True δ of the simulated robot (its sign the true assembly mode).
@@ -297,12 +296,15 @@ TEST(DextarMachine, AMoveBeingCheckedIsCancelledByAnEstopAndNeverStarts) {
 TEST(DextarMachine, ArchiOnlyCommandsAreRefusedAsUnsupported) {
   DextarRig rig;
   rig.run(2);
-  EXPECT_EQ(rig.request(command(CommandType::kSetStrategy)).reason, RejectReason::kUnsupported);
-  EXPECT_EQ(rig.request(command(CommandType::kCompare)).reason, RejectReason::kUnsupported);
-  link::Command archi_preset = command(CommandType::kRunPreset);
-  archi_preset.preset = static_cast<int>(link::Preset::kArchiPaper);
+  EXPECT_EQ(rig.request(link::settingsCommand({{"strategy", 1}})).reason,
+            RejectReason::kUnsupported);
+  EXPECT_EQ(rig.request(link::experimentCommand("strategy-comparison", "archi-paper")).reason,
+            RejectReason::kUnsupported);
   rig.request(command(CommandType::kEnable));
-  EXPECT_EQ(rig.request(archi_preset).reason, RejectReason::kOutOfRange);
+  const link::Reply archi_preset = rig.request(link::presetCommand("archi-paper"));
+  EXPECT_EQ(archi_preset.reason, RejectReason::kOutOfRange);
+  EXPECT_NE(std::string(archi_preset.text).find("DexTAR has dextar-crossing"), std::string::npos)
+      << archi_preset.text;
 }
 
 }  // namespace

@@ -41,7 +41,7 @@ Series gentle(double scale = 1.0) {
 link::Command seriesCommand(const Series& s, int c, int harmonics = 2) {
   link::Command cmd = command(CommandType::kExcitationSeries);
   cmd.axis = c;
-  cmd.preset = harmonics;
+  cmd.count = harmonics;
   for (int h = 0; h < 2; ++h) {
     cmd.series[0][h] = s.a[c][h];
     cmd.series[1][h] = s.b[c][h];
@@ -53,7 +53,7 @@ link::Command excite(const link::Status& at, double period, int periods, int har
   link::Command cmd = command(CommandType::kExcite);
   for (int i = 0; i < 3; ++i) cmd.pose[i] = at.pose[i];
   cmd.duration = period;
-  cmd.preset = periods;
+  cmd.count = periods;
   cmd.profile = harmonics;
   return cmd;
 }
@@ -150,7 +150,7 @@ TEST(ArchiExcitation, EveryBadRequestIsRefusedWithItsReasonAndNothingMoves) {
   bad.axis = 3;
   EXPECT_EQ(rig.request(bad).reason, RejectReason::kOutOfRange);
   bad = seriesCommand(s, 0);
-  bad.preset = 9;
+  bad.count = 9;
   EXPECT_EQ(rig.request(bad).reason, RejectReason::kOutOfRange);
   bad = seriesCommand(s, 1);
   bad.series[1][1] = std::nan("");
@@ -246,7 +246,7 @@ TEST(DextarExcitation, RunsAndIsRefusedLikeArchis) {
   const link::Status at = rig.status();
   // x and y, two harmonics each, a few mm/s.
   link::Command series = command(CommandType::kExcitationSeries);
-  series.preset = 2;
+  series.count = 2;
   for (int c = 0; c < 2; ++c) {
     series.axis = c;
     series.series[0][0] = 0.02;

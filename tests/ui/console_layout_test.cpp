@@ -16,6 +16,7 @@
 #include <map>
 
 #include "config/program_file.hpp"
+#include "link/command_names.hpp"
 #include "model/program_runner.hpp"
 #include "panels/comparison_panel.hpp"
 #include "panels/dextar_panel.hpp"
@@ -211,10 +212,7 @@ TEST_F(DextarConsoleLayout, EveryButtonOfTheLeftColumnIsInViewOnASmallScreen) {
   showTab(window, "Crossing");
   const auto before = places(&window, window.robotPanel<DextarPanel>());
   ASSERT_FALSE(before.empty()) << "the crossing panel shows no button";
-  link::Command eta{};
-  eta.type = link::CommandType::kSetOverconstraint;
-  eta.eta[0] = -2.5;
-  eta.eta[1] = 2.5;
+  const link::Command eta = link::settingsCommand({{"eta1", -2.5}, {"eta2", 2.5}});
   ASSERT_EQ(ask(connection, eta).status, link::ReplyStatus::kAccepted);
   ASSERT_TRUE(waitFor([&] { return connection.setting("eta1") == -2.5; }, 2s));
   waitFor([] { return false; }, 200ms);

@@ -26,6 +26,7 @@
 #include "distribution/min_euclidean_norm.hpp"
 #include "distribution/min_infinity_norm.hpp"
 #include "distribution/two_arm_like.hpp"
+#include "link/command_names.hpp"
 #include "plant/archi_plant.hpp"
 #include "plant/five_bar_plant.hpp"
 #include "robots/archi/archi_forward_kinematics.hpp"
@@ -221,16 +222,14 @@ TEST(NoAllocation, RtMachineCyclesWithCommands) {
     rig.request(testing::moveTo(1.1, -0.95, 1.0, 0.5));  // rejected: busy
     rig.run(1200);
     rig.request(testing::moveTo(1.1, -0.95, 1.0, 0.5));  // rejected: unreachable
-    link::Command strategy = testing::command(link::CommandType::kSetStrategy);
-    strategy.strategy = 2;
-    rig.request(strategy);
+    rig.request(link::settingsCommand({{"strategy", 2}}));
     link::Command jog = testing::command(link::CommandType::kJog);
     jog.velocity = 0.1;
     rig.request(jog);
     rig.run(100);
     rig.run(600);  // the jog ramps down to hold
-    link::Command compare = testing::command(link::CommandType::kCompare);
-    compare.preset = -1;  // the current pose to a nearby one, once per strategy
+    // The current pose to a nearby one, once per strategy.
+    link::Command compare = link::experimentCommand("strategy-comparison", "");
     compare.pose[0] = 1.15;
     compare.pose[1] = -0.55;
     compare.pose[2] = 1.2;
@@ -262,19 +261,11 @@ TEST(NoAllocation, DextarMachineCyclesWithCommands) {
   {
     AllocationGuard guard;
     rig.request(testing::command(link::CommandType::kEnable));
-    link::Command preset = testing::command(link::CommandType::kRunPreset);
-    preset.preset = static_cast<int>(link::Preset::kDextarCrossing);
-    rig.request(preset);
+    rig.request(link::presetCommand("dextar-crossing"));
     rig.run(900);
     rig.request(testing::moveTo(0.0, 0.05, 0.0, 1.0));  // rejected: through the singularity
-    link::Command eta = testing::command(link::CommandType::kSetOverconstraint);
-    eta.eta[0] = -1.0;
-    eta.eta[1] = 1.0;
-    rig.request(eta);
-    link::Command blend = testing::command(link::CommandType::kSetBlend);
-    blend.gains[0] = 0.04;
-    blend.gains[1] = 4.0;
-    rig.request(blend);
+    rig.request(link::settingsCommand({{"eta1", -1.0}, {"eta2", 1.0}}));
+    rig.request(link::settingsCommand({{"epsilon", 0.04}, {"alpha", 4.0}}));
     link::Command jog = testing::command(link::CommandType::kJog);
     jog.axis = 1;
     jog.velocity = -0.1;
@@ -301,7 +292,7 @@ void sendExcitation(Rig& rig, int coordinates, double period, int periods) {
   for (int c = 0; c < coordinates; ++c) {
     link::Command series = testing::command(link::CommandType::kExcitationSeries);
     series.axis = c;
-    series.preset = 2;
+    series.count = 2;
     series.series[0][0] = 0.02;
     series.series[0][1] = -0.02;
     series.series[1][0] = 0.01;
@@ -314,7 +305,7 @@ void sendExcitation(Rig& rig, int coordinates, double period, int periods) {
   excite.pose[1] = at.pose[1];
   excite.pose[2] = coordinates == 3 ? at.pose[2] : 0.0;
   excite.duration = period;
-  excite.preset = periods;
+  excite.count = periods;
   excite.profile = 2;
   rig.request(excite);
 }
@@ -391,9 +382,7 @@ TEST(NoSystemCall, DextarMachineCyclesUnderStrictSeccomp) {
   if (child == 0) {
     if (::prctl(PR_SET_SECCOMP, SECCOMP_MODE_STRICT) != 0) ::syscall(SYS_exit, 3);
     rig.request(testing::command(link::CommandType::kEnable));
-    link::Command preset = testing::command(link::CommandType::kRunPreset);
-    preset.preset = static_cast<int>(link::Preset::kDextarCrossing);
-    rig.request(preset);
+    rig.request(link::presetCommand("dextar-crossing"));
     rig.run(900);
     rig.request(testing::moveTo(0.0, 0.05, 0.0, 1.0));  // refused: through the singularity
     rig.request(testing::command(link::CommandType::kEstop));

@@ -19,6 +19,7 @@
 
 #include <qcustomplot.h>
 #include "connection/rt_connection.hpp"
+#include "link/command_names.hpp"
 #include "model/telemetry_model.hpp"
 #include "plots/comparison_figure.hpp"
 #include "plots/live_plot.hpp"
@@ -242,10 +243,8 @@ void ComparisonPanel::onFrame() {
 }
 
 void ComparisonPanel::apply(int strategy) {
-  link::Command c{};
-  c.type = link::CommandType::kSetStrategy;
-  c.strategy = strategy;
-  c.blend_time = 0.05;
+  const link::Command c =
+      link::settingsCommand({{"strategy", static_cast<double>(strategy)}}, 0.05);
   rt_.send(c, this, [this, strategy](const link::Reply& r) {
     message_->setText(r.status == link::ReplyStatus::kAccepted
                           ? QString("applied %1 (50 ms blend)").arg(strategyText(strategy))
@@ -273,9 +272,8 @@ void ComparisonPanel::abandonComparison(const QString& why) {
 }
 
 void ComparisonPanel::compare(int preset) {
-  link::Command c{};
-  c.type = link::CommandType::kCompare;
-  c.preset = preset;
+  const link::Command c = link::experimentCommand(
+      "strategy-comparison", preset == 1 ? "archi-paper-return" : "archi-paper");
   // Recording from the request on: the first samples may be read before the reply is.
   comparing_ = true;
   finishing_ = false;

@@ -12,6 +12,7 @@
 #include <QVariant>
 
 #include "connection/rt_connection.hpp"
+#include "link/command_names.hpp"
 #include "panels/value_field.hpp"
 #include "widgets/message_line.hpp"
 
@@ -142,9 +143,7 @@ bool DextarPanel::report(const char* what, bool accepted, const char* text) {
 }
 
 void DextarPanel::runCrossing() {
-  link::Command c{};
-  c.type = link::CommandType::kRunPreset;
-  c.preset = static_cast<int>(link::Preset::kDextarCrossing);
+  const link::Command c = link::presetCommand("dextar-crossing");
   rt_.send(
       c, this,
       [this](const link::Reply& r) {
@@ -166,10 +165,8 @@ bool DextarPanel::refuseOutOfRange(const char* what, std::initializer_list<Value
 
 void DextarPanel::applyBlend() {
   if (refuseOutOfRange("blend", {epsilon_, alpha_})) return;
-  link::Command c{};
-  c.type = link::CommandType::kSetBlend;
-  c.gains[0] = epsilon_->value();
-  c.gains[1] = alpha_->value();
+  const link::Command c =
+      link::settingsCommand({{"epsilon", epsilon_->value()}, {"alpha", alpha_->value()}});
   rt_.send(c, this, [this](const link::Reply& r) {
     if (r.status == link::ReplyStatus::kAccepted)
       for (QDoubleSpinBox* box : {epsilon_, alpha_}) markEdited(box, false);
@@ -179,10 +176,8 @@ void DextarPanel::applyBlend() {
 
 void DextarPanel::applyOverconstraint() {
   if (refuseOutOfRange("η", {eta_[0], eta_[1]})) return;
-  link::Command c{};
-  c.type = link::CommandType::kSetOverconstraint;
-  c.eta[0] = eta_[0]->value();
-  c.eta[1] = eta_[1]->value();
+  const link::Command c =
+      link::settingsCommand({{"eta1", eta_[0]->value()}, {"eta2", eta_[1]->value()}});
   rt_.send(c, this, [this](const link::Reply& r) {
     if (r.status == link::ReplyStatus::kAccepted)
       for (QDoubleSpinBox* box : eta_) markEdited(box, false);

@@ -8,6 +8,7 @@
 #include <QRadioButton>
 
 #include "connection/rt_connection.hpp"
+#include "link/command_names.hpp"
 #include "panels/value_field.hpp"
 #include "widgets/message_line.hpp"
 
@@ -48,9 +49,7 @@ StrategyPanel::StrategyPanel(RtConnection& rt, QWidget* parent) : QWidget(parent
       return;
     }
     if (preload_->value() == rt_.setting("preload")) return;  // nothing new to send
-    link::Command c{};
-    c.type = link::CommandType::kSetPreload;
-    c.preload = preload_->value();
+    const link::Command c = link::settingsCommand({{"preload", preload_->value()}});
     rt_.send(c, this, [this](const link::Reply& r) {
       message_->setText(r.status == link::ReplyStatus::kAccepted
                             ? QString()
@@ -86,10 +85,8 @@ void StrategyPanel::select(int strategy) {
     message_->setText(QString("refused: %1").arg(blend_->problem()));
     return;
   }
-  link::Command c{};
-  c.type = link::CommandType::kSetStrategy;
-  c.strategy = strategy;
-  c.blend_time = blend_->value();
+  const link::Command c =
+      link::settingsCommand({{"strategy", static_cast<double>(strategy)}}, blend_->value());
   rt_.send(c, this, [this](const link::Reply& r) {
     message_->setText(
         r.status == link::ReplyStatus::kAccepted ? QString() : QString("refused: %1").arg(r.text));

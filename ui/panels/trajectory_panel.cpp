@@ -8,11 +8,13 @@
 #include <QLabel>
 #include <QPushButton>
 #include <cmath>
+#include <string>
 
 #include "connection/rt_connection.hpp"
 #include "distribution/min_euclidean_norm.hpp"
 #include "distribution/min_infinity_norm.hpp"
 #include "distribution/two_arm_like.hpp"
+#include "link/command_names.hpp"
 #include "panels/value_field.hpp"
 #include "trajectory/archi_paper_move.hpp"
 #include "trajectory/move_check.hpp"
@@ -109,21 +111,23 @@ archi::Pose TrajectoryPanel::goal() const {
 }
 
 void TrajectoryPanel::runPreset(int preset) {
-  link::Command c{};
-  c.type = link::CommandType::kRunPreset;
-  c.preset = preset;
+  // The preset list's names; any other index is sent as a name the robot refuses, saying which
+  // presets it has.
+  static const char* const kNames[] = {"archi-paper", "archi-paper-return"};
+  const std::string name =
+      preset == 0 || preset == 1 ? kNames[preset] : "preset " + std::to_string(preset);
+  const link::Command c = link::presetCommand(name);
   // The loop's next run is known only once this one is accepted; Abort meanwhile ends it.
   next_loop_preset_ = -1;
   rt_.send(
       c, this,
-      [this, preset](const link::Reply& r) {
+      [this, preset, name](const link::Reply& r) {
         const bool ok = r.status == link::ReplyStatus::kAccepted;
-        showReply(ok,
-                  ok ? QString("running %1").arg(preset == 0 ? "archi-paper" : "archi-paper-return")
-                     : QString("refused: %1").arg(r.text));
+        showReply(ok, ok ? QString("running %1").arg(QString::fromStdString(name))
+                         : QString("refused: %1").arg(r.text));
         if (ok) {
           running_id_ = r.command_id;
-          running_what_ = preset == 0 ? "archi-paper" : "archi-paper-return";
+          running_what_ = QString::fromStdString(name);
         }
         next_loop_preset_ = ok && loop_->isChecked() ? 1 - preset : -1;
         last_motions_ = rt_.status().motions_completed;

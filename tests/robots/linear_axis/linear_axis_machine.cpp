@@ -130,8 +130,10 @@ void LinearAxisMachine::onJogStep(int, const link::Command&, link::Reply& reply)
   reject(reply, RejectReason::kUnsupported, "the linear axis takes jogs and moves, no jog steps");
 }
 
-void LinearAxisMachine::onRunPreset(int, const link::Command& c, link::Reply& reply) {
-  reject(reply, RejectReason::kUnsupported, "the linear axis has no preset %d", c.preset);
+void LinearAxisMachine::onRunPreset(int, const link::Command&, std::string_view name,
+                                    link::Reply& reply) {
+  reject(reply, RejectReason::kUnsupported, "the linear axis has no preset '%.*s'",
+         static_cast<int>(name.size()), name.data());
 }
 
 void LinearAxisMachine::onMoveTo(int client, const link::Command& c, link::Reply& reply) {

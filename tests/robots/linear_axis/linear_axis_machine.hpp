@@ -25,7 +25,8 @@ class LinearAxisMachine final : public machine::MachineBase {
   bool admitMove(link::Reply& reply) override;
   void onJogStep(int client, const link::Command& c, link::Reply& reply) override;
   void onMoveTo(int client, const link::Command& c, link::Reply& reply) override;
-  void onRunPreset(int client, const link::Command& c, link::Reply& reply) override;
+  void onRunPreset(int client, const link::Command& c, std::string_view name,
+                   link::Reply& reply) override;
   void onSetGains(const link::Command& c, link::Reply& reply) override;
   void hold(const planar::Pose& pose) override;
   planar::Pose estimatePose() const override { return planar::Pose(position_, 0.0, 0.0); }
