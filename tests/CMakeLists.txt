@@ -45,66 +45,48 @@ function(nacelle_unit_test name)
                        "HOME=${CMAKE_BINARY_DIR}/test-home;XDG_CONFIG_HOME=${CMAKE_BINARY_DIR}/test-home/.config")
 endfunction()
 
-nacelle_unit_test(archi_kinematics_test unit/archi_kinematics_test.cpp)
-nacelle_unit_test(archi_forward_kinematics_test unit/archi_forward_kinematics_test.cpp)
-nacelle_unit_test(nearby_angle_test unit/nearby_angle_test.cpp)
-nacelle_unit_test(archi_workspace_test unit/archi_workspace_test.cpp)
-# The drive forces' distribution by strategy and the figures they are compared by: one
-# executable (one link instead of four).
+# Test files of one subject share an executable: each executable costs CI a link and a test
+# discovery run (about a second each on its 2 cores), and its files share one unity batch.
+nacelle_unit_test(geometry_test unit/archi_kinematics_test.cpp unit/archi_forward_kinematics_test.cpp
+                  unit/nearby_angle_test.cpp unit/archi_workspace_test.cpp
+                  unit/five_bar_kinematics_test.cpp)
+# The drive forces' distribution by strategy and the figures they are compared by.
 nacelle_unit_test(distribution_test unit/two_arm_like_test.cpp unit/min_euclidean_norm_test.cpp
                   unit/min_infinity_norm_test.cpp unit/force_figures_test.cpp)
 nacelle_unit_test(timing_histogram_test unit/timing_histogram_test.cpp)
 target_link_libraries(timing_histogram_test PRIVATE nacelle::rt)
+# Alone: it replaces operator new for its whole executable.
 nacelle_unit_test(no_allocation_test unit/no_allocation_test.cpp)
 target_link_libraries(no_allocation_test PRIVATE nacelle::rt)
-nacelle_unit_test(archi_config_test unit/archi_config_test.cpp)
-nacelle_unit_test(text_file_test unit/text_file_test.cpp)
-# Seeded mutation corpora of the robot configs and programs against the loaders (issue 24).
-nacelle_unit_test(config_fuzz_test unit/config_fuzz_test.cpp)
-nacelle_unit_test(config_ranges_test unit/config_ranges_test.cpp)
-nacelle_unit_test(dextar_config_test unit/dextar_config_test.cpp)
-nacelle_unit_test(segment_text_test unit/segment_text_test.cpp)
-nacelle_unit_test(ring_scribble_test unit/ring_scribble_test.cpp)
-target_link_libraries(ring_scribble_test PRIVATE nacelle::link)
-target_link_libraries(segment_text_test PRIVATE nacelle::link)
-nacelle_unit_test(archi_dynamics_test unit/archi_dynamics_test.cpp)
-nacelle_unit_test(archi_plant_test unit/archi_plant_test.cpp)
-nacelle_unit_test(archi_self_calibration_test unit/archi_self_calibration_test.cpp)
-target_link_libraries(archi_self_calibration_test PRIVATE nacelle::calibration)
-nacelle_unit_test(identification_test unit/archi_identification_test.cpp)
-nacelle_unit_test(archi_excitation_test unit/archi_excitation_test.cpp)
-nacelle_unit_test(five_bar_identification_test unit/five_bar_identification_test.cpp)
-nacelle_unit_test(motion_profile_test unit/motion_profile_test.cpp)
-nacelle_unit_test(move_check_test unit/move_check_test.cpp)
-nacelle_unit_test(program_file_test unit/program_file_test.cpp)
-nacelle_unit_test(program_preview_test unit/program_preview_test.cpp)
-nacelle_unit_test(archi_controller_test unit/archi_controller_test.cpp)
-nacelle_unit_test(five_bar_kinematics_test unit/five_bar_kinematics_test.cpp)
-nacelle_unit_test(five_bar_plant_test unit/five_bar_plant_test.cpp)
-nacelle_unit_test(five_bar_compliance_test unit/five_bar_compliance_test.cpp)
-nacelle_unit_test(crossing_trajectory_test unit/crossing_trajectory_test.cpp)
-nacelle_unit_test(five_bar_controller_test unit/five_bar_controller_test.cpp)
-nacelle_unit_test(dextar_crossing_test unit/dextar_crossing_test.cpp)
+# Robot configurations and programs as files: loaders, ranges, seeded mutation corpora (issue 24).
+nacelle_unit_test(config_test unit/archi_config_test.cpp unit/text_file_test.cpp
+                  unit/config_fuzz_test.cpp unit/config_ranges_test.cpp unit/dextar_config_test.cpp
+                  unit/program_file_test.cpp)
+# Their files define helpers of the same names: each compiled alone (still one link).
+set_target_properties(config_test PROPERTIES UNITY_BUILD OFF)
+nacelle_unit_test(link_test unit/segment_text_test.cpp unit/ring_scribble_test.cpp)
+target_link_libraries(link_test PRIVATE nacelle::link)
+nacelle_unit_test(dynamics_test unit/archi_dynamics_test.cpp unit/archi_plant_test.cpp
+                  unit/five_bar_plant_test.cpp unit/five_bar_compliance_test.cpp)
+set_target_properties(dynamics_test PROPERTIES UNITY_BUILD OFF)
+nacelle_unit_test(identification_test unit/archi_identification_test.cpp
+                  unit/archi_excitation_test.cpp unit/five_bar_identification_test.cpp
+                  unit/archi_self_calibration_test.cpp)
+target_link_libraries(identification_test PRIVATE nacelle::calibration)
+set_target_properties(identification_test PROPERTIES UNITY_BUILD OFF)
+nacelle_unit_test(trajectory_test unit/motion_profile_test.cpp unit/move_check_test.cpp
+                  unit/crossing_trajectory_test.cpp unit/program_preview_test.cpp)
+nacelle_unit_test(controller_test unit/archi_controller_test.cpp unit/five_bar_controller_test.cpp
+                  unit/dextar_crossing_test.cpp)
 
-# nacelle-rt's machine on virtual time.
-nacelle_unit_test(archi_machine_test rt/archi_machine_test.cpp rt/excitation_machine_test.cpp
-                  rt/telemetry_channels_test.cpp rt/strategy_comparison_test.cpp)
-target_link_libraries(archi_machine_test PRIVATE nacelle::rt nacelle::link)
-nacelle_unit_test(archi_safety_test rt/archi_safety_test.cpp)
-target_link_libraries(archi_safety_test PRIVATE nacelle::rt)
-nacelle_unit_test(amplifier_handshake_test rt/amplifier_handshake_test.cpp)
-target_link_libraries(amplifier_handshake_test PRIVATE nacelle::rt)
-nacelle_unit_test(commissioning_test rt/commissioning_test.cpp)
-target_link_libraries(commissioning_test PRIVATE nacelle::rt)
-nacelle_unit_test(machine_clock_test rt/machine_clock_test.cpp)
-target_link_libraries(machine_clock_test PRIVATE nacelle::rt)
-nacelle_unit_test(pin_drives_test rt/pin_drives_test.cpp)
-target_link_libraries(pin_drives_test PRIVATE nacelle::rt)
-# Every config value at its range ends starts a machine that commands can leave (issue 24).
-nacelle_unit_test(config_extremes_test rt/config_extremes_test.cpp)
-target_link_libraries(config_extremes_test PRIVATE nacelle::rt)
-nacelle_unit_test(dextar_machine_test rt/dextar_machine_test.cpp)
-target_link_libraries(dextar_machine_test PRIVATE nacelle::rt)
+# nacelle-rt's machine on virtual time: both robots', its parts, every config value at its
+# range ends starting a machine that commands can leave (issue 24).
+nacelle_unit_test(machine_test rt/archi_machine_test.cpp rt/excitation_machine_test.cpp
+                  rt/telemetry_channels_test.cpp rt/strategy_comparison_test.cpp
+                  rt/archi_safety_test.cpp rt/amplifier_handshake_test.cpp
+                  rt/commissioning_test.cpp rt/machine_clock_test.cpp rt/pin_drives_test.cpp
+                  rt/config_extremes_test.cpp rt/dextar_machine_test.cpp)
+target_link_libraries(machine_test PRIVATE nacelle::rt nacelle::link)
 
 # The command line, run as a user runs it.
 nacelle_unit_test(nacelle_sim_cli_test cli/nacelle_sim_cli_test.cpp)
