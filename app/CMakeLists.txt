@@ -24,7 +24,7 @@ target_link_libraries(nacelle_identify PUBLIC nacelle::identification nacelle::p
 # The study engine (a study file's cells, their rows and summary): a library of its own so the
 # benchmarks can measure a cell through it against the bare experiment.
 add_library(nacelle_study STATIC sim/number_list.cpp sim/study_file.cpp sim/study_engine.cpp
-                                 sim/sweep_design.cpp)
+                                 sim/study_results.cpp)
 target_include_directories(nacelle_study PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(nacelle_study PUBLIC nacelle::core nacelle::config
                                     PRIVATE nlohmann_json::nlohmann_json nacelle_warnings)

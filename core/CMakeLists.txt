@@ -93,6 +93,8 @@ nacelle_core_layer(experiment USES nacelle::model nacelle::plant nacelle::progra
   experiment/archi_calibration_run.cpp
   experiment/archi_identification_run.cpp
   experiment/dextar_identification_run.cpp
+  experiment/sweep_design.cpp
+  experiment/study_engine.cpp
 )
 
 # All of it, for the programs and tests that use every layer.

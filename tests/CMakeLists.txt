@@ -300,4 +300,3 @@ set_tests_properties(Slurm.AStudyAsAJobArrayMergesToTheSingleRun PROPERTIES
 
 # A study's sweep designs (grid, Latin hypercube, Sobol).
 nacelle_unit_test(sweep_design_test unit/sweep_design_test.cpp)
-target_link_libraries(sweep_design_test PRIVATE nacelle_study)

@@ -32,6 +32,7 @@
 #include "sim/progress.hpp"
 #include "sim/study_engine.hpp"
 #include "sim/study_file.hpp"
+#include "sim/study_results.hpp"
 #include "sim/study_reuse.hpp"
 
 namespace nacelle::sim {

@@ -434,10 +434,6 @@ void checkCellCount(const YamlField& root, const StudySpec& spec) {
 
 }  // namespace
 
-bool isStudySetting(const std::string& robot, const std::string& key) {
-  return robot == "archi" && key == "accel_fraction";
-}
-
 StudySpec parseStudy(const std::string& text, const std::string& name) {
   using namespace study_file;
   const config::YamlFile file(name, text);

@@ -8,6 +8,7 @@
 #include "sim/build_id.hpp"
 #include "sim/number_list.hpp"
 #include "sim/study_file.hpp"
+#include "sim/study_results.hpp"
 
 namespace nacelle::sim {
 

@@ -9,9 +9,9 @@
 #include <cstdint>
 #include <set>
 
-#include "sim/sweep_design.hpp"
+#include "experiment/sweep_design.hpp"
 
-namespace nacelle::sim {
+namespace nacelle::experiment {
 namespace {
 
 std::uint32_t bitsOf(double x) {
@@ -117,4 +117,4 @@ TEST(SweepDesign, AGridRunsTheLastParameterInnermostAndADesignMapsItsRanges) {
 }
 
 }  // namespace
-}  // namespace nacelle::sim
+}  // namespace nacelle::experiment

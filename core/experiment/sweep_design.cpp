@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "sim/sweep_design.hpp"
+#include "experiment/sweep_design.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <numeric>
 
-#include "sim/seeded_draw.hpp"
+#include "experiment/seeded_draw.hpp"
 
-namespace nacelle::sim {
+namespace nacelle::experiment {
 
 std::size_t StudySweep::pointCount() const {
   if (parameters.empty()) return 1;
@@ -124,4 +124,4 @@ std::vector<std::vector<double>> sweepPoints(const StudySweep& sweep) {
   return unit;
 }
 
-}  // namespace nacelle::sim
+}  // namespace nacelle::experiment

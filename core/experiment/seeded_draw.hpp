@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdint>
 
-namespace nacelle::sim {
+namespace nacelle::experiment {
 
 /// SplitMix64's mixing step: a seed per group (or per design) from the study seed and an
 /// index, so that a group's draws never depend on which groups ran before it, where or when.
@@ -46,4 +46,4 @@ class SeededDraw {
   std::uint64_t state_;
 };
 
-}  // namespace nacelle::sim
+}  // namespace nacelle::experiment

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace nacelle::sim {
+namespace nacelle::experiment {
 
 enum class SweepDesign { kGrid, kLatinHypercube, kSobol };
 
@@ -56,4 +56,4 @@ std::vector<std::vector<double>> sobolPoints(std::size_t count, std::size_t dime
 std::vector<std::vector<double>> latinHypercube(std::size_t count, std::size_t dimensions,
                                                 std::uint64_t seed);
 
-}  // namespace nacelle::sim
+}  // namespace nacelle::experiment
