@@ -123,4 +123,28 @@ cmp "$work/single/cells.csv" "$run/shard-1/cells.csv" >/dev/null 2>&1 && fail "s
   || fail "the merge after the resubmit failed"
 cmp "$work/single/cells.csv" "$work/merged-again/cells.csv" || fail "the resubmitted shard differs"
 [ "$(ls "$run"/shard-1.*.log | wc -l)" -eq 2 ] || fail "shard 1's first log was overwritten: $(ls "$run")"
-echo "3 Slurm shards merged = one run, byte for byte ($(($(wc -l <"$work/single/cells.csv") - 1)) cells), a shard resubmitted alone too"
+# A task cancelled before it ran: the merge's dependency can then never be met, and Slurm
+# cancels the merge (--kill-on-invalid-dep) instead of leaving it pending for ever; the shard
+# resubmitted alone and merged by hand equals the single run. Submitted held, so that the task
+# is cancelled before it starts whatever the node's speed.
+run2="$work/a cancelled run"
+ids=$(NACELLE_SIM="$sim" "$source_dir/resources/slurm/submit-study.sh" "$work/study.yaml" "$run2" 3 \
+  --hold) || fail "the held submit failed"
+array=$(printf '%s\n' "$ids" | sed -n 's/^array \([0-9]*\) .*/\1/p')
+merge=$(printf '%s\n' "$ids" | sed -n 's/.* merge \([0-9]*\):.*/\1/p')
+[ -n "$array" ] && [ -n "$merge" ] || fail "no job ids in: $ids"
+scancel "${array}_1" || fail "scancel of task 1 failed"
+scontrol release "$array" >/dev/null 2>&1 || fail "the array's release failed"
+scontrol release "$merge" >/dev/null 2>&1 || true  # cancelled already, or released here
+wait_idle  # fails if the merge stays pending (DependencyNeverSatisfied)
+[ -e "$run2/merged/summary.json" ] && fail "the merge ran although shard 1 was cancelled"
+[ -s "$run2/shard-0/cells.csv" ] && [ -s "$run2/shard-2/cells.csv" ] || fail "shards 0 and 2 did not run"
+[ -e "$run2/shard-1/cells.csv" ] && fail "the cancelled shard 1 ran"
+sbatch --array=1 --output="$run2/shard-%a.%A.log" \
+  --export=ALL,STUDY="$work/study.yaml",OUT="$run2",SHARDS=3,NACELLE_SIM="$sim" \
+  "$source_dir/resources/slurm/nacelle-study.sbatch" >/dev/null || fail "the cancelled shard's resubmit failed"
+wait_idle
+"$sim" study merge "$run2/merged" "$run2/shard-0" "$run2/shard-1" "$run2/shard-2" 2>/dev/null \
+  || fail "the merge after the cancelled shard's resubmit failed"
+cmp "$work/single/cells.csv" "$run2/merged/cells.csv" || fail "the merge after a cancel differs"
+echo "3 Slurm shards merged = one run, byte for byte ($(($(wc -l <"$work/single/cells.csv") - 1)) cells); a shard resubmitted alone, and a cancelled one, too"
