@@ -34,6 +34,7 @@ add_library(nacelle_ui STATIC
   panels/jog_panel.cpp
   panels/trajectory_panel.cpp
   panels/strategy_panel.cpp
+  panels/settings_panel.cpp
   panels/comparison_panel.cpp
   plots/comparison_figure.cpp
   plots/telemetry_plots.cpp

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The console of a robot module the console has no layout of its own for: the machine panel
-// (enable, e-stop, reset, commissioning) and its telemetry plotted by channel name, one plot per
-// unit, from the channel table its nacelle-rt declares.
+// (enable, e-stop, reset, commissioning), its settings by name and its telemetry plotted by
+// channel name, one plot per unit, from the channel table its nacelle-rt declares.
 #include <QDockWidget>
 #include <QLabel>
 #include <QMainWindow>
@@ -10,6 +10,7 @@
 #include "connection/rt_connection.hpp"
 #include "model/telemetry_model.hpp"
 #include "panels/machine_panel.hpp"
+#include "panels/settings_panel.hpp"
 #include "plots/live_plot.hpp"
 #include "plots/telemetry_plots.hpp"
 #include "window/console_layout.hpp"
@@ -69,6 +70,10 @@ ConsoleParts layOutModuleConsole(QMainWindow& window, RtConnection& rt, Telemetr
   p.connection_box = new QWidget(&window);
   addDock(&window, "Connection", p.connection_box, Qt::LeftDockWidgetArea);
   addDock(&window, "Machine", p.machine, Qt::LeftDockWidgetArea);
+  // Its settings by name, from the channel table, as nacelle-ctl set takes them.
+  auto* settings = new SettingsPanel(rt, telemetry.channels(), &window);
+  addDock(&window, "Settings", settings, Qt::LeftDockWidgetArea);
+  p.robot_panels = {settings};
   addChannelPlots(window, p, telemetry);
   p.plots_dock = addPlotsDock(window, *p.plots);
   return p;

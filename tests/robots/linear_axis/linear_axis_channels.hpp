@@ -8,6 +8,7 @@ namespace nacelle::linear_axis {
 
 struct AxisSample {
   double position = 0.0, velocity = 0.0, desired = 0.0, error = 0.0, force = 0.0;
+  double force_limit = 0.0;  ///< N, a setting: the force the controller may command
 };
 
 template <class Sink>
@@ -18,6 +19,7 @@ void linearAxisChannels(Sink& c, const AxisSample& s) {
   c("desired_position", "m", K::kDesired, s.desired);
   c("error", "m", K::kEstimated, s.error);
   c("force", "N", K::kCommanded, s.force);
+  c("force_limit", "N", K::kSetting, s.force_limit);
 }
 
 }  // namespace nacelle::linear_axis

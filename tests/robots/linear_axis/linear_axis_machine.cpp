@@ -17,7 +17,8 @@ LinearAxisMachine::LinearAxisMachine(const LinearAxisConfig& config, const Setti
     : MachineBase(segment, 1.0 / config.rate, 0.25, 0.2, planar::Pose(2.0, 2.0, 1.0)),
       config_(config),
       axis_(axis),
-      jog_(planar::Pose(kJogAcceleration, kJogAcceleration, 1.0)) {
+      jog_(planar::Pose(kJogAcceleration, kJogAcceleration, 1.0)),
+      force_limit_(config.max_force) {
   setAmplifiers(1u, "drive", 0.5);
   setGains(config.natural_frequency, config.damping_ratio);
   telemetry::ChannelDeclaration declaration(segment.channels);
@@ -52,8 +53,8 @@ void LinearAxisMachine::control() {
   const double asked =
       config_.mass * (sp.acceleration.x() + kp_ * error + kd_ * (sp.velocity.x() - velocity_)) +
       config_.friction * sp.velocity.x();
-  force_ = std::clamp(asked, -config_.max_force, config_.max_force);
-  force_ = commissioned(planar::Pose(force_, 0.0, 0.0), config_.max_force).x();
+  force_ = std::clamp(asked, -force_limit_, force_limit_);
+  force_ = commissioned(planar::Pose(force_, 0.0, 0.0), force_limit_).x();
   if (drivesEnabled()) {
     if (position_ < config_.stroke_min - kStrokeTolerance ||
         position_ > config_.stroke_max + kStrokeTolerance)
@@ -160,10 +161,10 @@ void LinearAxisMachine::onMoveTo(int client, const link::Command& c, link::Reply
     return reject(reply, RejectReason::kLimit, "peak speed %.3f m/s beyond %.3f m/s: move slower",
                   peak_speed, config_.max_speed);
   // 80 % of the limit: the rest for the feedback.
-  if (peak_force > 0.8 * config_.max_force)
+  if (peak_force > 0.8 * force_limit_)
     return reject(reply, RejectReason::kLimit,
                   "peak force %.1f N beyond 80 %% of %.0f N: move slower", peak_force,
-                  config_.max_force);
+                  force_limit_);
   move_ = move;
   move_time_ = 0.0;
   claimMotion(client, c.id, link::MotionKind::kTrajectory);
@@ -176,18 +177,30 @@ void LinearAxisMachine::onSetGains(const link::Command& c, link::Reply& reply) {
   setGains(c.gains[0], c.gains[1]);
 }
 
+void LinearAxisMachine::onSetSettings(const link::Command& c, link::Reply& reply) {
+  const double* limit = link::settingIn(c, "force_limit");
+  if (limit && !(*limit > 0.0 && *limit <= config_.max_force))
+    return reject(reply, RejectReason::kOutOfRange, "force_limit %.1f N: expected (0, %.0f] N",
+                  *limit, config_.max_force);
+  if (limit) force_limit_ = *limit;
+}
+
 void LinearAxisMachine::publish(std::int64_t now_ns, const machine::CycleTiming& timing) {
   link::TelemetrySample& s = sample_;
   fillTelemetry(s, timing);
-  const AxisSample a{position_, velocity_, setpoint().pose.x(), setpoint().pose.x() - position_,
-                     drivesEnabled() ? force_ : 0.0};
+  const AxisSample a{position_,
+                     velocity_,
+                     setpoint().pose.x(),
+                     setpoint().pose.x() - position_,
+                     drivesEnabled() ? force_ : 0.0,
+                     force_limit_};
   telemetry::ChannelValues values(s.channels);
   linearAxisChannels(values, a);
   publishTelemetry(s);
   link::Status& st = status_;
   fillStatus(st, now_ns, timing);
   st.pose[0] = position_;
-  st.drive_limit = config_.max_force;
+  st.drive_limit = force_limit_;
   st.natural_frequency = std::sqrt(kp_) / (2.0 * std::numbers::pi);
   st.damping_ratio = kd_ / (2.0 * std::sqrt(kp_));
   writeStatus(st);

@@ -28,6 +28,8 @@ class LinearAxisMachine final : public machine::MachineBase {
   void onRunPreset(int client, const link::Command& c, std::string_view name,
                    link::Reply& reply) override;
   void onSetGains(const link::Command& c, link::Reply& reply) override;
+  /// "force_limit" (N): above 0, at most the configuration's max_force.
+  void onSetSettings(const link::Command& c, link::Reply& reply) override;
   void hold(const planar::Pose& pose) override;
   planar::Pose estimatePose() const override { return planar::Pose(position_, 0.0, 0.0); }
 
@@ -53,6 +55,7 @@ class LinearAxisMachine final : public machine::MachineBase {
   double hold_ = 0.0;
   double kp_ = 0.0, kd_ = 0.0;
   double force_ = 0.0;
+  double force_limit_ = 0.0;  ///< N: the force_limit setting
   link::TelemetrySample sample_{};
   link::Status status_{};
 };

@@ -5,12 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <QApplication>
+#include <QDoubleSpinBox>
 #include <algorithm>
 #include <chrono>
 
 #include "connection/rt_connection.hpp"
 #include "integration/ctl_run.hpp"
 #include "integration/rt_process.hpp"
+#include "panels/settings_panel.hpp"
 #include "plots/live_plot.hpp"
 #include "support/qt_wait.hpp"
 #include "window/main_window.hpp"
@@ -85,6 +87,27 @@ TEST(ThirdRobot, ALinearAxisModuleRunsInTheRtHostMovesByNacelleCtlAndIsPlottedBy
     push = std::max(push, c.max);
   EXPECT_GT(push, 0.5) << "it took force to move the carriage";
   EXPECT_TRUE(metres->note().isEmpty()) << metres->note().toStdString();
+
+  // Its setting, declared in its channel table only: set by name through nacelle-ctl, which
+  // knows nothing of it, and through the console's settings panel, built from that table.
+  ASSERT_EQ(ctl({"--name", rt.name(), "set", "force_limit=2"}, &err), 0) << err;
+  EXPECT_EQ(monitor.latestValue("force_limit"), 2.0);
+  EXPECT_EQ(ctl({"--name", rt.name(), "move", "--pose", "0,0", "--duration", "1"}, &err), 1)
+      << "the move back needs more than 80 % of 2 N";
+  EXPECT_NE(err.find("beyond 80 % of 2 N"), std::string::npos) << err;
+  EXPECT_EQ(ctl({"--name", rt.name(), "set", "force_limit=500"}, &err), 1);
+  EXPECT_NE(err.find("force_limit 500.0 N: expected (0, 60] N"), std::string::npos) << err;
+  SettingsPanel* settings = window.robotPanel<SettingsPanel>();
+  ASSERT_NE(settings, nullptr);
+  QDoubleSpinBox* limit = settings->field("force_limit");
+  ASSERT_NE(limit, nullptr) << "a field for the channel of kind setting";
+  EXPECT_TRUE(waitFor([&] { return limit->value() == 2.0; }, 2s)) << "what the robot says";
+  EXPECT_EQ(limit->suffix(), " N");
+  limit->setValue(40.0);
+  settings->apply();
+  EXPECT_TRUE(waitFor([&] { return monitor.latestValue("force_limit") == 40.0; }, 2s))
+      << settings->message().toStdString();
+  EXPECT_EQ(ctl({"--name", rt.name(), "move", "--pose", "0,0", "--duration", "1"}, &err), 0) << err;
   window.closeWithoutAsking();
 }
 
