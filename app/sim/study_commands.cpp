@@ -676,6 +676,18 @@ void readPlotCells(const std::string& text, const fs::path& dir, const StudySpec
   }
 }
 
+/// Writes one figure by `draw` (its PNG `file` and the SVG beside it), a failure to write as
+/// study plot's bad input, and prints both paths: what every figure of study plot does.
+template <class Draw>
+void writeStudyFigure(const fs::path& file, Draw draw) {
+  try {
+    draw(file);
+  } catch (const std::exception& e) {
+    throw UsageError(std::string("study plot: ") + e.what());
+  }
+  std::printf("%s\n%s\n", file.c_str(), fs::path(file).replace_extension(".svg").c_str());
+}
+
 /// One figure per (duration, profile): each strategy's peaks over the plant draws.
 void drawPeakDistributions(const fs::path& out, const StudySpec& spec, const PeakSpreads& spreads) {
   for (const auto& [key, strategies] : spreads) {
@@ -707,12 +719,7 @@ void drawPeakDistributions(const fs::path& out, const StudySpec& spec, const Pea
                  " cells that ran (a refused move is not drawn)";
     const fs::path file = out / ("peaks-" + duration.substr(0, 5) + "s-" + profile +
                                  (move.empty() || pooled ? "" : "-move" + move) + ".png");
-    try {
-      ui::writePeakDistribution(file, d);
-    } catch (const std::runtime_error& e) {
-      throw UsageError(std::string("study plot: ") + e.what());
-    }
-    std::printf("%s\n%s\n", file.c_str(), fs::path(file).replace_extension(".svg").c_str());
+    writeStudyFigure(file, [&](const fs::path& f) { ui::writePeakDistribution(f, d); });
   }
 }
 
@@ -754,12 +761,7 @@ void drawWorkspaceMaps(const fs::path& out, const StudySpec& spec, const Workspa
     const fs::path file =
         out / ("workspace-" + std::get<0>(key).substr(0, 5) + "s-" + std::get<1>(key) + "-theta" +
                std::get<2>(key).substr(0, 5) + ".png");
-    try {
-      ui::writeWorkspaceMap(file, map);
-    } catch (const std::runtime_error& e) {
-      throw UsageError(std::string("study plot: ") + e.what());
-    }
-    std::printf("%s\n%s\n", file.c_str(), fs::path(file).replace_extension(".svg").c_str());
+    writeStudyFigure(file, [&](const fs::path& f) { ui::writeWorkspaceMap(f, map); });
   }
 }
 
@@ -827,12 +829,7 @@ void drawDextarMaps(const std::string& text, const fs::path& dir, const fs::path
     const fs::path file =
         out / ("crossing-" + key.first +
                (key.second.empty() ? "" : "-k" + key.second.substr(0, 5)) + ".png");
-    try {
-      ui::writeCrossingMap(file, map);
-    } catch (const std::exception& e) {
-      throw UsageError(std::string("study plot: ") + e.what());
-    }
-    std::printf("%s\n%s\n", file.c_str(), fs::path(file).replace_extension(".svg").c_str());
+    writeStudyFigure(file, [&](const fs::path& f) { ui::writeCrossingMap(f, map); });
   }
 }
 
@@ -894,13 +891,7 @@ void drawSweepFigure(const std::string& text, const fs::path& dir, const fs::pat
     throw UsageError("study plot: " + dir.string() + ": no cell of the sweep ran: nothing to draw");
   const fs::path out = prepareDir(out_dir, "--plots");
   OffscreenGui gui;
-  const std::string file = (out / "sweep.png").string();
-  try {
-    ui::writeSweepFigure(file, figure);
-  } catch (const std::exception& e) {
-    throw UsageError(std::string("study plot: ") + e.what());
-  }
-  std::printf("%s\n%s\n", file.c_str(), (out / "sweep.svg").c_str());
+  writeStudyFigure(out / "sweep.png", [&](const fs::path& f) { ui::writeSweepFigure(f, figure); });
 }
 
 void runPlot(const PlotOptions& o) {

@@ -310,6 +310,7 @@ std::string cellKeyOfRow(const std::vector<StudyColumn>& columns, const std::str
 ReusableCells::ReusableCells(std::vector<StudyColumn> columns,
                              const std::map<std::size_t, std::string>& rows)
     : columns_(std::move(columns)) {
+  for (std::size_t i = 0; i < columns_.size(); ++i) column_index_.emplace(columns_[i].name, i);
   for (const auto& [index, row] : rows) {
     std::string line = row.substr(0, row.size() - 1);  // its newline
     rows_.emplace(cellKey(columns_, study_engine::split(line)), std::move(line));
@@ -325,9 +326,10 @@ std::string ReusableCells::reuse(const std::vector<StudyColumn>& columns,
   for (std::size_t i = 0; i < columns.size(); ++i) {
     std::string value = i < fields.size() ? fields[i] : std::string();
     if (columns[i].role == "result") {
-      value.clear();
-      for (std::size_t j = 0; j < columns_.size() && j < earlier.size(); ++j)
-        if (columns_[j].name == columns[i].name) value = earlier[j];
+      // By name, not place: the earlier study's columns may sit elsewhere (another sweep).
+      const auto at = column_index_.find(columns[i].name);
+      value = at != column_index_.end() && at->second < earlier.size() ? earlier[at->second]
+                                                                       : std::string();
     }
     row += (i == 0 ? "" : ",") + value;
   }

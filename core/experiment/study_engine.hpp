@@ -73,7 +73,8 @@ class ReusableCells {
 
  private:
   std::vector<StudyColumn> columns_;
-  std::unordered_map<std::string, std::string> rows_;  ///< by key, without their newline
+  std::unordered_map<std::string, std::size_t> column_index_;  ///< columns_ by name
+  std::unordered_map<std::string, std::string> rows_;          ///< by key, without their newline
 };
 
 /// A cell's key: its input columns' "name=value" in name order, so that a column's position
