@@ -208,24 +208,23 @@ function(nacelle_console_test name)
                        PROPERTIES LABELS ui ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endfunction()
 
-nacelle_console_test(main_window_test ui/main_window_test.cpp)
-# Trajectory programs in the console.
-# Trajectory programs and identification in the console (the right column's tabs): one
-# executable.
-nacelle_console_test(program_panel_test ui/program_panel_test.cpp ui/identify_panel_test.cpp)
-target_compile_definitions(program_panel_test PRIVATE NACELLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# The live plots' data model and decimation.
-nacelle_console_test(column_envelope_test ui/column_envelope_test.cpp)
-# The live plots' layout, gestures and cost (no nacelle-rt).
-nacelle_console_test(live_plot_test ui/live_plot_test.cpp)
-# Jog release and E-STOP through menus and pop-ups, at 1366 × 768.
-nacelle_console_test(console_safety_test ui/console_safety_test.cpp)
-# Every button keeps its place across every panel's state changes.
-nacelle_console_test(console_layout_test ui/console_layout_test.cpp)
-# An E-STOP that no menu, context menu or combo box's pop-up covers, on the operators' screens.
-nacelle_console_test(console_estop_reach_test OPERATOR_SCREENS ui/console_estop_reach_test.cpp)
-# The console read at a glance: value axes with numbers, nothing over anything, texts whole.
-nacelle_console_test(console_readability_test OPERATOR_SCREENS ui/console_readability_test.cpp)
+# The console's tests share two executables (one per main: offscreen, and laid out on the
+# operators' screens): each executable of them cost CI a Qt link and a discovery run.
+#  main window, programs and identification (the right column's tabs), the live plots' data
+#  model, decimation, layout, gestures and cost, jog release and E-STOP through menus and
+#  pop-ups at 1366 × 768, every button keeping its place, the telemetry model against a real
+#  nacelle-rt, the mechanism view's drawing and the comparison export.
+nacelle_console_test(console_test ui/main_window_test.cpp ui/program_panel_test.cpp
+                     ui/identify_panel_test.cpp ui/column_envelope_test.cpp ui/live_plot_test.cpp
+                     ui/console_safety_test.cpp ui/console_layout_test.cpp
+                     ui/telemetry_model_test.cpp ui/console_views_test.cpp)
+target_compile_definitions(console_test PRIVATE NACELLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+#  On the operators' screens: an E-STOP that no menu, context menu or combo box's pop-up
+#  covers; the console read at a glance (value axes with numbers, nothing over anything, texts
+#  whole); a newly wired robot's bring-up (Home by reference pose, the direction check,
+#  commissioning), where a window's place beside the E-STOP is what they see.
+nacelle_console_test(console_screens_test OPERATOR_SCREENS ui/console_estop_reach_test.cpp
+                     ui/console_readability_test.cpp ui/console_bringup_test.cpp)
 
 # The console as a user ends it: signals to the nacelle program, its nacelle-rt's life.
 nacelle_unit_test(console_life_test ui/console_life_test.cpp)
@@ -233,12 +232,6 @@ target_link_libraries(console_life_test PRIVATE nacelle::link)
 target_compile_definitions(console_life_test PRIVATE NACELLE_RT_PATH="$<TARGET_FILE:nacelle-rt>"
                                                      NACELLE_GUI_PATH="$<TARGET_FILE:nacelle>")
 add_dependencies(console_life_test nacelle nacelle-rt)
-
-# The telemetry model every plot and panel draws from, against a real nacelle-rt.
-nacelle_console_test(telemetry_model_test ui/telemetry_model_test.cpp)
-
-# The mechanism view's drawing and the comparison export.
-nacelle_console_test(console_views_test ui/console_views_test.cpp)
 
 # The third robot: a module of its own, in its own folder; its test run by the RT host, moved
 # by nacelle-ctl, plotted by the console, through the real programs (defined here: the console
@@ -250,10 +243,6 @@ target_compile_definitions(linear_axis_test PRIVATE
   NACELLE_LINEAR_AXIS_RT_PATH="$<TARGET_FILE:nacelle-rt-linear-axis>"
   NACELLE_LINEAR_AXIS_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/robots/linear_axis/linear_axis.yaml")
 add_dependencies(linear_axis_test nacelle-rt-linear-axis nacelle-ctl)
-
-# A newly wired robot's bring-up: Home by reference pose, the direction check, commissioning;
-# on the operators' screens, where a window's place beside the E-STOP is what they see.
-nacelle_console_test(console_bringup_test OPERATOR_SCREENS ui/console_bringup_test.cpp)
 
 # The install and the Debian package, as an operator gets them (cmake --install, cpack).
 add_test(NAME Install.AStagedInstallFindsItsConfigsAndRuns

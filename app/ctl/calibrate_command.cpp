@@ -89,10 +89,11 @@ int runCalibrate(const GlobalOptions& g, const CalibrateOptions& o) {
     throw Usage(e.what());
   }
   link::LinkClient client(g.name);
-  if (client.header().robot != link::RobotKind::kArchi)
+  if (client.robotName() != "archi")
     throw Usage(
         "calibrate: the drive offsets from the fourth encoder are ARCHI's (four drives, "
-        "three degrees of freedom); this nacelle-rt runs DexTAR");
+        "three degrees of freedom); this nacelle-rt runs " +
+        client.robotName());
   const link::Status start = client.status();
   if (start.state != link::MachineState::kEnabled) {
     std::fprintf(stderr,

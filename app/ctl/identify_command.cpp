@@ -83,9 +83,8 @@ Recorded runOnMachine(link::LinkClient& client, const double (&start)[3],
   Recorded r;
   r.period = static_cast<double>(client.header().period_ns) * 1e-9;
   const identify::ExcitationChannels channels =
-      client.header().robot == link::RobotKind::kDextar
-          ? identify::ExcitationChannels::fiveBar(client.channels())
-          : identify::ExcitationChannels::archi(client.channels());
+      client.robotName() == "dextar" ? identify::ExcitationChannels::fiveBar(client.channels())
+                                     : identify::ExcitationChannels::archi(client.channels());
   if (!channels.missing().empty())
     throw RunFailed("nacelle-rt publishes no channel " + channels.missing() + " to record");
   const std::uint64_t missed_before = telemetry.missed();
@@ -151,14 +150,15 @@ int runIdentify(const GlobalOptions& g, const IdentifyOptions& o) {
     throw Usage("--approach-speed: expected (0, 0.5] m/s");
   link::LinkClient client(g.name);
   // The identification knows ARCHI's and DexTAR's dynamic models; another robot module has none.
-  if (client.header().robot == link::RobotKind::kOther) {
+  const std::string robot = client.robotName();
+  if (robot != "archi" && robot != "dextar") {
     std::fprintf(stderr,
                  "nacelle-ctl: identify: nacelle-rt '%s' runs %s, which has no dynamic "
                  "model to identify (ARCHI and DexTAR have)\n",
-                 g.name.c_str(), client.robotName().c_str());
+                 g.name.c_str(), robot.c_str());
     return 1;
   }
-  const bool dextar = client.header().robot == link::RobotKind::kDextar;
+  const bool dextar = robot == "dextar";
   const std::filesystem::path config_file =
       o.config.empty() ? config::defaultRobotConfig(dextar ? "dextar" : "archi")
                        : std::filesystem::path(o.config);

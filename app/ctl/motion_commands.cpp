@@ -116,7 +116,7 @@ int runMotion(link::LinkClient& client, const link::Command& c, const GlobalOpti
 
 int moveTo(const GlobalOptions& g, const MoveOptions& o) {
   link::LinkClient client(g.name);
-  const bool archi = client.header().robot == link::RobotKind::kArchi;
+  const bool archi = client.robotName() == "archi";
   if (isPlanarPose(o.pose) && archi)
     throw Usage("--pose: ARCHI needs X,Y,THETA (m, m, rad), got '" + o.pose + "'");
   const std::array<double, 3> p = parsePose(o.pose);

@@ -60,17 +60,18 @@ int printStatus(const GlobalOptions& g) {
     return 0;
   }
   const double mode = value("assembly_mode");
-  if (monitor.header().robot == link::RobotKind::kDextar)
+  const std::string robot = monitor.robotName();
+  if (robot == "dextar")
     std::printf(
         "%s (%s), DexTAR at (%.4f, %.4f), assembly mode %+d, eps %.3f, alpha %.1f, "
         "eta (%.2f, %.2f)%s%s\n",
         stateLine(s).c_str(), link::motionName(s.motion).data(), s.pose[0], s.pose[1],
         std::abs(mode) <= 1.0 ? static_cast<int>(mode) : 0, value("epsilon"), value("alpha"),
         value("eta1"), value("eta2"), s.fault[0] ? "; fault: " : "", s.fault);
-  else if (monitor.header().robot == link::RobotKind::kOther)
+  else if (robot != "archi")
     std::printf("%s (%s), %s at (%.4f, %.4f, %.4f)%s%s\n", stateLine(s).c_str(),
-                link::motionName(s.motion).data(), monitor.robotName().c_str(), s.pose[0],
-                s.pose[1], s.pose[2], s.fault[0] ? "; fault: " : "", s.fault);
+                link::motionName(s.motion).data(), robot.c_str(), s.pose[0], s.pose[1], s.pose[2],
+                s.fault[0] ? "; fault: " : "", s.fault);
   else
     std::printf("%s (%s), strategy %s, pose (%.4f, %.4f, %.4f)%s%s\n", stateLine(s).c_str(),
                 link::motionName(s.motion).data(), strategyText(value("strategy")).c_str(),

@@ -438,7 +438,7 @@ int build() {
   try {
     AsOwner as_owner;
     in->segment =
-        std::make_unique<link::SegmentOwner>(instance, module->kind, module->name, in->period_ns);
+        std::make_unique<link::SegmentOwner>(instance, module->name, in->period_ns);
   } catch (const std::exception& e) {
     return fail("name=" + instance + ": ", e.what());
   }

@@ -326,8 +326,7 @@ int runRtHost(int argc, char** argv) {
 
   std::unique_ptr<nacelle::link::SegmentOwner> owner;
   try {
-    owner =
-        std::make_unique<nacelle::link::SegmentOwner>(o.name, robot->kind, robot->name, period_ns);
+    owner = std::make_unique<nacelle::link::SegmentOwner>(o.name, robot->name, period_ns);
   } catch (const nacelle::link::LinkError& e) {
     return fail(e.what());
   }

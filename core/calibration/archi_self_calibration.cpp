@@ -253,35 +253,24 @@ Eigen::Matrix<double, 1, 6> loopClosureRow(const ArchiModel& model, const Pose& 
   return row;
 }
 
-ArchiCalibrationResult calibrateArchi(const ArchiModel& model,
-                                      const std::vector<DriveVector>& readings,
-                                      const ArchiCalibrationOptions& options) {
-  ArchiCalibrationResult result;
-  result.arm_length = model.arm_length;
-  result.half_width = model.nacelle_half_width;
-  result.gauge = options.gauge;
-  result.reference_drive =
-      options.gauge == OffsetGauge::kRelativeToDrive ? options.reference_drive : -1;
-  result.parameter_names = {"o1", "o2", "o3", "o4"};
-  if (options.estimate_arm_length) result.parameter_names.emplace_back("L");
-  if (options.estimate_half_width) result.parameter_names.emplace_back("d");
-  const int n = static_cast<int>(readings.size());
-  const ClosureEvaluator evaluator(model, readings, options);
-  const int p = evaluator.parameterCount();
-  const int observable = p - 1;  // at best: the common offset never is
+namespace {
 
+/// Refuses options and readings nothing can be calibrated from: status and reason in `result`.
+bool refuseInput(const std::vector<DriveVector>& readings, const ArchiCalibrationOptions& options,
+                 int observable, ArchiCalibrationResult& result) {
+  const int n = static_cast<int>(readings.size());
   if (options.gauge == OffsetGauge::kRelativeToDrive &&
       (options.reference_drive < 0 || options.reference_drive >= kDriveCount)) {
     result.status = CalibrationStatus::kInvalidOptions;
     result.reason = formatted("reference drive %.0f: expected 1 to 4", options.reference_drive + 1);
-    return result;
+    return true;
   }
   for (int i = 0; i < n; ++i) {
     if (!readings[static_cast<std::size_t>(i)].allFinite()) {
       result.status = CalibrationStatus::kNotFinite;
       result.reading = i;
       result.reason = formatted("reading %.0f holds a value that is not a finite number", i + 1);
-      return result;
+      return true;
     }
   }
   if (n < observable + 1) {
@@ -290,42 +279,22 @@ ArchiCalibrationResult calibrateArchi(const ArchiModel& model,
         "%.0f readings for %.0f observable parameters: at least one more reading than "
         "parameters is needed (and a noise estimate wants many more)",
         n, observable);
-    return result;
+    return true;
   }
+  return false;
+}
 
-  Parameters params;
-  params.offsets = options.initial_offsets;
-  params.arm_length = model.arm_length;
-  params.half_width = model.nacelle_half_width;
-  Closure closure;
-  if (!evaluator.evaluate(params, nullptr, closure)) {
-    result.status = CalibrationStatus::kUnreachable;
-    result.reading = closure.failed_reading;
-    result.reason = formatted(
-        "reading %.0f: no pose of the nominal geometry reaches these drive positions "
-        "(a pair too far apart or crossed, or the wrong side of the rails)",
-        closure.failed_reading + 1);
-    return result;
-  }
-  result.rms_before = rms(closure.residual);
-
-  const Eigen::MatrixXd gauge_map = evaluator.gaugeMap();
-  if (!observe(closure.jacobian, gauge_map, options, result)) {
-    result.status = CalibrationStatus::kUnobservable;
-    result.reason =
-        "the readings cannot tell these combinations apart (spread the poses in y "
-        "and θ; x along the rail tells nothing): " +
-        unobservableText(result);
-    return result;
-  }
-
-  // Levenberg–Marquardt in the gauge (Marquardt's diagonal scaling). The gradient Jᵀe is exact
-  // for the eliminated problem: each pose is optimal for its reading, so its derivative drops
-  // out (the envelope theorem).
+/// Levenberg–Marquardt in the gauge (Marquardt's diagonal scaling) from `params`, whose closure
+/// is `closure`; both left at the estimate. The gradient Jᵀe is exact for the eliminated
+/// problem: each pose is optimal for its reading, so its derivative drops out (the envelope
+/// theorem). Returns whether it converged; `iterations` counts the steps.
+bool descend(const ClosureEvaluator& evaluator, const Eigen::MatrixXd& gauge_map,
+             const ArchiCalibrationOptions& options, Parameters& params, Closure& closure,
+             int& iterations) {
   double lambda = 1e-3;
   bool converged = false;
-  int iteration = 0;
-  for (; iteration < options.max_iterations && !converged; ++iteration) {
+  iterations = 0;
+  for (; iterations < options.max_iterations && !converged; ++iterations) {
     const Eigen::MatrixXd jg = closure.jacobian * gauge_map;
     const Eigen::MatrixXd normal = jg.transpose() * jg;
     const Eigen::VectorXd gradient = jg.transpose() * closure.residual;
@@ -351,14 +320,19 @@ ArchiCalibrationResult calibrateArchi(const ArchiModel& model,
       }
     }
   }
-  result.iterations = iteration;
-  result.rms_after = rms(closure.residual);
-  // Seen at the start need not mean seen at the estimate (the rows move with the poses).
-  const bool observable_at_estimate = observe(closure.jacobian, gauge_map, options, result);
+  return converged;
+}
 
-  // Covariance in the zero-mean gauge, σ² from the residual: σ² (J_gᵀ J_g)⁻¹ mapped back.
+/// The estimate in the options' gauge and its standard deviations, into `result`: the
+/// covariance in the zero-mean gauge, σ² from the residual (σ² (J_gᵀ J_g)⁻¹), mapped back.
+void estimateWithUncertainty(const Parameters& params, const Closure& closure,
+                             const Eigen::MatrixXd& gauge_map, int observable,
+                             const ArchiCalibrationOptions& options,
+                             ArchiCalibrationResult& result) {
+  const int p = static_cast<int>(gauge_map.rows());
   const Eigen::MatrixXd jg = closure.jacobian * gauge_map;
-  const double dof = n - observable;
+  // One closure residual per reading.
+  const double dof = static_cast<double>(closure.residual.size() - observable);
   const double variance = closure.residual.squaredNorm() / dof;
   const Eigen::MatrixXd gauged_cov =
       variance * (jg.transpose() * jg).ldlt().solve(Eigen::MatrixXd::Identity(p - 1, p - 1));
@@ -387,6 +361,56 @@ ArchiCalibrationResult calibrateArchi(const ArchiModel& model,
     result.half_width = params.half_width;
     result.half_width_sigma = std::sqrt(std::max(0.0, cov(column, column)));
   }
+}
+
+}  // namespace
+
+ArchiCalibrationResult calibrateArchi(const ArchiModel& model,
+                                      const std::vector<DriveVector>& readings,
+                                      const ArchiCalibrationOptions& options) {
+  ArchiCalibrationResult result;
+  result.arm_length = model.arm_length;
+  result.half_width = model.nacelle_half_width;
+  result.gauge = options.gauge;
+  result.reference_drive =
+      options.gauge == OffsetGauge::kRelativeToDrive ? options.reference_drive : -1;
+  result.parameter_names = {"o1", "o2", "o3", "o4"};
+  if (options.estimate_arm_length) result.parameter_names.emplace_back("L");
+  if (options.estimate_half_width) result.parameter_names.emplace_back("d");
+  const ClosureEvaluator evaluator(model, readings, options);
+  const int observable = evaluator.parameterCount() - 1;  // at best: the common offset never is
+  if (refuseInput(readings, options, observable, result)) return result;
+
+  Parameters params;
+  params.offsets = options.initial_offsets;
+  params.arm_length = model.arm_length;
+  params.half_width = model.nacelle_half_width;
+  Closure closure;
+  if (!evaluator.evaluate(params, nullptr, closure)) {
+    result.status = CalibrationStatus::kUnreachable;
+    result.reading = closure.failed_reading;
+    result.reason = formatted(
+        "reading %.0f: no pose of the nominal geometry reaches these drive positions "
+        "(a pair too far apart or crossed, or the wrong side of the rails)",
+        closure.failed_reading + 1);
+    return result;
+  }
+  result.rms_before = rms(closure.residual);
+
+  const Eigen::MatrixXd gauge_map = evaluator.gaugeMap();
+  if (!observe(closure.jacobian, gauge_map, options, result)) {
+    result.status = CalibrationStatus::kUnobservable;
+    result.reason =
+        "the readings cannot tell these combinations apart (spread the poses in y "
+        "and θ; x along the rail tells nothing): " +
+        unobservableText(result);
+    return result;
+  }
+  const bool converged = descend(evaluator, gauge_map, options, params, closure, result.iterations);
+  result.rms_after = rms(closure.residual);
+  // Seen at the start need not mean seen at the estimate (the rows move with the poses).
+  const bool observable_at_estimate = observe(closure.jacobian, gauge_map, options, result);
+  estimateWithUncertainty(params, closure, gauge_map, observable, options, result);
   if (!observable_at_estimate) {
     result.status = CalibrationStatus::kUnobservable;
     result.reason = "at the estimate the readings cannot tell these combinations apart: " +

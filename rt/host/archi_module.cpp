@@ -77,7 +77,6 @@ std::unique_ptr<RobotSetup> loadArchi(const std::filesystem::path& file) {
 const RobotModule kArchiModule{
     .name = "archi",
     .title = "ARCHI",
-    .kind = link::RobotKind::kArchi,
     .amplifiers = 4,
     .amplifier = "drive",
     .command_pin = "force-cmd",

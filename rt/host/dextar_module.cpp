@@ -92,7 +92,6 @@ std::unique_ptr<RobotSetup> loadDextar(const std::filesystem::path& file) {
 const RobotModule kDextarModule{
     .name = "dextar",
     .title = "DexTAR",
-    .kind = link::RobotKind::kDextar,
     .amplifiers = 2,
     .amplifier = "motor",
     .command_pin = "torque-cmd",

@@ -75,7 +75,6 @@ class RobotSetup {
 struct RobotModule {
   std::string_view name;   ///< as --robot and robot= take it ("archi")
   std::string_view title;  ///< as people read it ("ARCHI")
-  link::RobotKind kind;    ///< in the segment's header, for clients
   int amplifiers;          ///< drives or motors, at most kMaxAmplifiers
   /// Its HAL pins: nacelle.AMPLIFIER.N.{COMMAND, POSITION, ...}.
   const char* amplifier;     ///< "drive"

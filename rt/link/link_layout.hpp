@@ -16,7 +16,7 @@
 namespace nacelle::link {
 
 inline constexpr std::uint64_t kMagic = 0x314c4c4543414e;  // "NACELL1"
-inline constexpr std::uint32_t kAbiVersion = 21;
+inline constexpr std::uint32_t kAbiVersion = 22;
 
 inline constexpr std::uint32_t kClientSlots = 8;
 inline constexpr std::uint32_t kCommandSlots = 32;      ///< per client
@@ -27,9 +27,8 @@ inline constexpr std::uint32_t kTextSize = 240;
 /// Harmonics of an identification excitation per coordinate (Command::series).
 inline constexpr std::int32_t kMaxExcitationHarmonics = 8;
 
-/// The robots clients know by kind; any other robot module is kOther, known by its name alone
-/// (SegmentHeader::robot_name), with its telemetry's channels.
-enum class RobotKind : std::uint32_t { kArchi = 1, kDextar = 2, kOther = 3 };
+/// A robot is known to clients by its name alone (SegmentHeader::robot_name, as --robot takes
+/// it) and by its channels; the link has no list of robots.
 inline constexpr std::size_t kRobotNameSize = 16;
 
 enum class MachineState : std::uint32_t {
@@ -289,7 +288,7 @@ struct SegmentHeader {
   std::atomic<std::uint64_t> magic{0};  ///< written last: a half-made segment has none
   std::uint32_t abi_version = 0;
   std::uint32_t layout_size = 0;
-  RobotKind robot{};
+  std::uint32_t reserved1 = 0;
   char robot_name[kRobotNameSize] = {};  ///< as --robot takes it ("archi")
   /// nacelle-hal's pid when the machine runs in LinuxCNC's HAL (0: a standalone nacelle-rt):
   /// the machine stops when its host dies, and the next nacelle-hal knows the HAL is left over.

@@ -96,7 +96,7 @@ bool sameFile(int fd, const std::string& path) {
 
 }  // namespace
 
-SegmentOwner::SegmentOwner(const std::string& name, RobotKind robot, std::string_view robot_name,
+SegmentOwner::SegmentOwner(const std::string& name, std::string_view robot_name,
                            std::int64_t period_ns)
     : path_(segmentPath(name)), lock_(std::make_unique<NameLock>(name)) {
   // The name is ours from here on: no other nacelle-rt (of this build or later) runs under it,
@@ -174,7 +174,6 @@ SegmentOwner::SegmentOwner(const std::string& name, RobotKind robot, std::string
   SegmentHeader& h = segment_->header;
   h.abi_version = kAbiVersion;
   h.layout_size = sizeof(Segment);
-  h.robot = robot;
   robot_name.copy(h.robot_name, sizeof h.robot_name - 1);
   h.period_ns = period_ns;
   h.rt_pid = ::getpid();

@@ -35,8 +35,7 @@ class NameLock;
 /// nacelle-rt is gone is replaced; one whose nacelle-rt lives is never taken over.
 class SegmentOwner {
  public:
-  SegmentOwner(const std::string& name, RobotKind robot, std::string_view robot_name,
-               std::int64_t period_ns);
+  SegmentOwner(const std::string& name, std::string_view robot_name, std::int64_t period_ns);
   /// Removes the segment's file only if it is still this owner's (not one at the same path
   /// made by somebody else after ours was removed).
   ~SegmentOwner();

@@ -39,7 +39,6 @@ MachineBase::MachineBase(link::Segment& segment, double period, double watchdog_
       header_{segment.header.magic.load(std::memory_order_acquire),
               segment.header.abi_version,
               segment.header.layout_size,
-              segment.header.robot,
               {},
               segment.header.host_pid,
               segment.header.period_ns,
@@ -56,15 +55,13 @@ void MachineBase::checkHeader() {
   link::SegmentHeader& h = segment_.header;
   if (h.magic.load(std::memory_order_acquire) == header_.magic &&
       h.abi_version == header_.abi_version && h.layout_size == header_.layout_size &&
-      h.robot == header_.robot && h.host_pid == header_.host_pid &&
-      h.period_ns == header_.period_ns && h.rt_pid == header_.rt_pid &&
-      h.telemetry_slots == header_.telemetry_slots &&
+      h.host_pid == header_.host_pid && h.period_ns == header_.period_ns &&
+      h.rt_pid == header_.rt_pid && h.telemetry_slots == header_.telemetry_slots &&
       std::memcmp(h.robot_name, header_.robot_name, sizeof h.robot_name) == 0)
     return;
   std::memcpy(h.robot_name, header_.robot_name, sizeof h.robot_name);
   h.abi_version = header_.abi_version;
   h.layout_size = header_.layout_size;
-  h.robot = header_.robot;
   h.host_pid = header_.host_pid;
   h.period_ns = header_.period_ns;
   h.rt_pid = header_.rt_pid;

@@ -537,7 +537,6 @@ class MachineBase {
   struct HeaderCopy {
     std::uint64_t magic;
     std::uint32_t abi_version, layout_size;
-    link::RobotKind robot;
     char robot_name[link::kRobotNameSize];
     std::int32_t host_pid;
     std::int64_t period_ns;

@@ -63,7 +63,7 @@ TEST(DextarRt, CrossingPresetCrossesTwiceAndReturnsWithoutGaps) {
   RtProcess rt(uniqueName("dextar"), {"--robot", "dextar"});
   ASSERT_TRUE(rt.ready()) << rt.log();
   link::LinkClient client(rt.name());
-  EXPECT_EQ(client.header().robot, link::RobotKind::kDextar);
+  EXPECT_EQ(client.robotName(), "dextar");
   EXPECT_EQ(client.header().period_ns, 1000000);
   ASSERT_EQ(client.request(command(CommandType::kEnable)).status, link::ReplyStatus::kAccepted);
   link::TelemetryReader reader = client.telemetry(true);

@@ -22,6 +22,7 @@
 #include <string>
 
 #include "support/console_fixture.hpp"
+#include "support/operator_screens.hpp"
 #include "window/dock.hpp"
 
 namespace nacelle::ui {
@@ -35,21 +36,8 @@ std::string text(const QRect& r) {
          std::to_string(r.x()) + ", " + std::to_string(r.y()) + ")";
 }
 
-QScreen* screenNamed(const QString& name) {
-  for (QScreen* s : QGuiApplication::screens())
-    if (s->name() == name) return s;
-  return nullptr;
-}
-
-/// The screens (tests/support/offscreen_main.cpp) and the device pixel ratio each gives.
-struct OperatorScreen {
-  const char* name;
-  double pixel_ratio;
-};
-
-void PrintTo(const OperatorScreen& screen, std::ostream* out) {
-  *out << screen.name;
-}
+using testing::OperatorScreen;
+using testing::screenNamed;
 
 /// Where `w` is, for a message: its panel, or the window's own part ("QMenuBar").
 std::string where(const QWidget* w) {
@@ -235,13 +223,8 @@ TEST_P(EstopInReach, ReadsAsAnEstopAndMovesNothing) {
         << bar->actions()[i]->text().toStdString();
 }
 
-INSTANTIATE_TEST_SUITE_P(OperatorScreens, EstopInReach,
-                         ::testing::Values(OperatorScreen{"1366x768", 1.0},
-                                           OperatorScreen{"1920x1080 at 150%", 1.5}),
-                         [](const ::testing::TestParamInfo<OperatorScreen>& screen) {
-                           return std::string(screen.param.pixel_ratio == 1.0 ? "At1366x768"
-                                                                              : "At1920x1080x150");
-                         });
+INSTANTIATE_TEST_SUITE_P(OperatorScreens, EstopInReach, testing::operatorScreens(),
+                         testing::operatorScreenName);
 
 }  // namespace
 }  // namespace nacelle::ui

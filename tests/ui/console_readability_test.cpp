@@ -25,6 +25,7 @@
 #include "panels/machine_panel.hpp"
 #include "plots/live_plot.hpp"
 #include "support/console_fixture.hpp"
+#include "support/operator_screens.hpp"
 #include "widgets/eliding_combo_box.hpp"
 #include "window/dock.hpp"
 
@@ -36,20 +37,8 @@ namespace {
 using namespace std::chrono_literals;
 using testing::ConsoleFixture;
 
-QScreen* screenNamed(const QString& name) {
-  for (QScreen* s : QGuiApplication::screens())
-    if (s->name() == name) return s;
-  return nullptr;
-}
-
-struct OperatorScreen {
-  const char* name;
-  double pixel_ratio;
-};
-
-void PrintTo(const OperatorScreen& screen, std::ostream* out) {
-  *out << screen.name;
-}
+using testing::OperatorScreen;
+using testing::screenNamed;
 
 class ReadAtAGlance : public ConsoleFixture, public ::testing::WithParamInterface<OperatorScreen> {
  protected:
@@ -242,13 +231,8 @@ TEST_P(ReadAtAGlance, EveryLabelOfEveryPanelIsWholeOrEndsInAnEllipsisWithItWhole
   EXPECT_TRUE(cut.empty()) << "cut labels:" << list;
 }
 
-INSTANTIATE_TEST_SUITE_P(OperatorScreens, ReadAtAGlance,
-                         ::testing::Values(OperatorScreen{"1366x768", 1.0},
-                                           OperatorScreen{"1920x1080 at 150%", 1.5}),
-                         [](const ::testing::TestParamInfo<OperatorScreen>& screen) {
-                           return std::string(screen.param.pixel_ratio == 1.0 ? "At1366x768"
-                                                                              : "At1920x1080x150");
-                         });
+INSTANTIATE_TEST_SUITE_P(OperatorScreens, ReadAtAGlance, testing::operatorScreens(),
+                         testing::operatorScreenName);
 
 }  // namespace
 }  // namespace nacelle::ui

@@ -21,7 +21,6 @@ namespace id = identification;
 
 /// Both runs as designed, with the config they were designed from.
 struct IdentificationRunner::Designed {
-  link::RobotKind robot = link::RobotKind::kArchi;
   std::filesystem::path config_file;
   std::optional<config::ArchiConfig> archi;
   std::optional<config::DextarConfig> dextar;
@@ -42,8 +41,8 @@ struct IdentificationRunner::Phase {
 };
 
 IdentificationRunner::IdentificationRunner(RtConnection& rt, TelemetryModel& telemetry,
-                                           link::RobotKind robot, QObject* parent)
-    : QObject(parent), rt_(rt), telemetry_(telemetry), robot_(robot) {
+                                           const QString& robot, QObject* parent)
+    : QObject(parent), rt_(rt), telemetry_(telemetry), dextar_(robot == "dextar") {
   connect(&rt_, &RtConnection::statusUpdated, this, &IdentificationRunner::onStatus);
   connect(&telemetry_, &TelemetryModel::frameReady, this, &IdentificationRunner::onFrame);
   connect(&rt_, &RtConnection::connectionChanged, this, [this](bool connected) {
@@ -125,16 +124,13 @@ void IdentificationRunner::design(unsigned seed, int periods, int validation_per
   solved_.reset();
   message_ = "designing the excitation and the validation run…";
   setState(State::kDesigning);
-  const link::RobotKind robot = robot_;
-  const bool dextar = robot == link::RobotKind::kDextar;
+  const bool dextar = dextar_;
   const QString given = rt_.options().config;
   const std::filesystem::path file = given.isEmpty()
                                          ? config::defaultRobotConfig(dextar ? "dextar" : "archi")
                                          : std::filesystem::path(given.toStdString());
-  design_watcher_.setFuture(QtConcurrent::run([robot, file, seed, periods, validation_periods,
-                                               dextar] {
+  design_watcher_.setFuture(QtConcurrent::run([file, seed, periods, validation_periods, dextar] {
     auto d = std::make_shared<Designed>();
-    d->robot = robot;
     d->config_file = file;
     d->run.program = "the console's Identify panel";
     d->run.command = "nacelle console, Identify, seed " + std::to_string(seed);

@@ -31,8 +31,9 @@ class IdentificationRunner : public QObject {
   enum class State { kIdle, kDesigning, kDesigned, kRunning, kSolving, kDone, kFailed };
 
   /// Designs from the config `rt` starts nacelle-rt with (empty: the shipped one for the
-  /// robot); a run checks that nacelle-rt runs it.
-  IdentificationRunner(RtConnection& rt, TelemetryModel& telemetry, link::RobotKind robot,
+  /// robot); a run checks that nacelle-rt runs it. `robot` as --robot takes it: "archi" or
+  /// "dextar", the robots whose dynamic models Nacelle identifies.
+  IdentificationRunner(RtConnection& rt, TelemetryModel& telemetry, const QString& robot,
                        QObject* parent = nullptr);
   ~IdentificationRunner() override;
 
@@ -76,7 +77,7 @@ class IdentificationRunner : public QObject {
 
   RtConnection& rt_;
   TelemetryModel& telemetry_;
-  link::RobotKind robot_;
+  bool dextar_;
   State state_ = State::kIdle;
   QString message_, design_summary_;
   std::shared_ptr<const Designed> designed_;

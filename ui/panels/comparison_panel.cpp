@@ -80,36 +80,7 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, TelemetryModel& telemetry,
       telemetry_(telemetry),
       force_limit_(archi::maxDriveForce(model)),
       record_(telemetry) {
-  std::vector<LivePlot::Channel> channels;
-  for (int k = 0; k < 3; ++k)
-    for (int i = 0; i < 4; ++i)
-      channels.push_back({QString("%1 F%2").arg(strategyText(k)).arg(i + 1),
-                          kStrategyColour[k].darker(100 + 25 * i)});
-  overlay_ = new LivePlot("forces of every strategy", "N", channels, this);
-  std::vector<LivePlot::Channel> null_channels;
-  for (int k = 0; k < 3; ++k)
-    for (int i = 0; i < 4; ++i)
-      null_channels.push_back({QString("%1 n%2").arg(strategyText(k)).arg(i + 1),
-                               kStrategyColour[k].darker(100 + 25 * i)});
-  null_overlay_ = new LivePlot("null-space projection of every strategy", "N", null_channels, this);
-  null_overlay_->setToolTip(
-      "What each strategy's forces do that moves nothing (min-2 has none); one colour per "
-      "strategy, drives 1 to 4 from light to dark");
-  overlay_->setToolTip(
-      "Drive forces of all three strategies computed on the same state every cycle; "
-      "the applied strategy is drawn thicker; drives 1 to 4 from light to dark");
-  // Twelve legend entries did not fit the plot's width: one per strategy, its colour.
-  for (LivePlot* plot : {overlay_, null_overlay_})
-    for (int k = 0; k < 3; ++k) {
-      for (int i = 1; i < 4; ++i) plot->plot()->graph(4 * k + i)->removeFromLegend();
-      plot->plot()->graph(4 * k)->setName(strategyText(k));
-    }
-  overlay_->setTimeAxisTitleVisible(false);  // the null-space plot under it carries it
-  // Their legends take two lines (a title and three strategies beside the PAUSED badge's
-  // room): at LivePlot's 90 px the null-space plot's data were 12 px high, no room for three
-  // value ticks. The panel scrolls at 1366 × 768 rather than squeeze them.
-  overlay_->setMinimumHeight(120);
-  null_overlay_->setMinimumHeight(130);
+  makeOverlays();
   // The columns onFrame() fills, in its order (the measured table's, less the errors).
   live_ = makeTable(this,
                     {"strategy", "peak |F| (N)", "vs min-2", "paper (N)", "RMS (N)", "F1", "F2",
@@ -175,17 +146,7 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, TelemetryModel& telemetry,
     set(measured_, k, 3, QString::number(kPaperPeak[k], 'f', 0));
   }
   connect(compare_, &QPushButton::clicked, this, [this] { compare(preset_->currentIndex()); });
-  connect(export_, &QPushButton::clicked, this, [this] {
-    if (figure_.isNull()) {
-      message_->setText(kNothingCompared);
-      return;
-    }
-    const QString folder = export_folder_.isEmpty() ? QDir::currentPath() : export_folder_;
-    const QString suggested = QDir(folder).filePath(
-        QString("nacelle-comparison-%1.csv").arg(kPresetFiles[compared_preset_]));
-    askSaveFile(this, "Export the comparison (table as CSV, figure as PNG beside it)", suggested,
-                "CSV table (*.csv)", [this](const QString& file) { exportChosen(file); });
-  });
+  connect(export_, &QPushButton::clicked, this, &ComparisonPanel::askExport);
   connect(&rt_, &RtConnection::statusUpdated, this, &ComparisonPanel::onStatus);
   connect(&telemetry_, &TelemetryModel::frameReady, this, &ComparisonPanel::onFrame);
   connect(&telemetry_, &TelemetryModel::cleared, this, &ComparisonPanel::clearLive);
@@ -197,6 +158,51 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, TelemetryModel& telemetry,
   // The live table's span is the overlay's window from the first sample on (each frame
   // follows a change of it).
   strategy_window_.setSpan(overlay_->window());
+}
+
+void ComparisonPanel::makeOverlays() {
+  std::vector<LivePlot::Channel> channels;
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i < 4; ++i)
+      channels.push_back({QString("%1 F%2").arg(strategyText(k)).arg(i + 1),
+                          kStrategyColour[k].darker(100 + 25 * i)});
+  overlay_ = new LivePlot("forces of every strategy", "N", channels, this);
+  std::vector<LivePlot::Channel> null_channels;
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i < 4; ++i)
+      null_channels.push_back({QString("%1 n%2").arg(strategyText(k)).arg(i + 1),
+                               kStrategyColour[k].darker(100 + 25 * i)});
+  null_overlay_ = new LivePlot("null-space projection of every strategy", "N", null_channels, this);
+  null_overlay_->setToolTip(
+      "What each strategy's forces do that moves nothing (min-2 has none); one colour per "
+      "strategy, drives 1 to 4 from light to dark");
+  overlay_->setToolTip(
+      "Drive forces of all three strategies computed on the same state every cycle; "
+      "the applied strategy is drawn thicker; drives 1 to 4 from light to dark");
+  // Twelve legend entries did not fit the plot's width: one per strategy, its colour.
+  for (LivePlot* plot : {overlay_, null_overlay_})
+    for (int k = 0; k < 3; ++k) {
+      for (int i = 1; i < 4; ++i) plot->plot()->graph(4 * k + i)->removeFromLegend();
+      plot->plot()->graph(4 * k)->setName(strategyText(k));
+    }
+  overlay_->setTimeAxisTitleVisible(false);  // the null-space plot under it carries it
+  // Their legends take two lines (a title and three strategies beside the PAUSED badge's
+  // room): at LivePlot's 90 px the null-space plot's data were 12 px high, no room for three
+  // value ticks. The panel scrolls at 1366 × 768 rather than squeeze them.
+  overlay_->setMinimumHeight(120);
+  null_overlay_->setMinimumHeight(130);
+}
+
+void ComparisonPanel::askExport() {
+  if (figure_.isNull()) {
+    message_->setText(kNothingCompared);
+    return;
+  }
+  const QString folder = export_folder_.isEmpty() ? QDir::currentPath() : export_folder_;
+  const QString suggested = QDir(folder).filePath(
+      QString("nacelle-comparison-%1.csv").arg(kPresetFiles[compared_preset_]));
+  askSaveFile(this, "Export the comparison (table as CSV, figure as PNG beside it)", suggested,
+              "CSV table (*.csv)", [this](const QString& file) { exportChosen(file); });
 }
 
 void ComparisonPanel::onFrame() {

@@ -68,6 +68,10 @@ class ComparisonPanel : public QWidget {
   void setOverCurrentMove(bool over_move);
 
  private:
+  /// The overlays of every strategy's forces and null-space projections.
+  void makeOverlays();
+  /// Offers a file for the measured table and its figure (nothing to export until compared).
+  void askExport();
   /// A frame of telemetry: the overlays, the comparison's recording and the live table.
   void onFrame();
   /// The telemetry was forgotten (a new nacelle-rt): so are the overlays, and a comparison

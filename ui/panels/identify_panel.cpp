@@ -33,7 +33,7 @@ IdentifyPanel::IdentifyPanel(RtConnection& rt, TelemetryModel& telemetry, const 
                              QWidget* parent)
     : QWidget(parent),
       rt_(rt),
-      runner_(new IdentificationRunner(rt, telemetry, robot.kind, this)),
+      runner_(new IdentificationRunner(rt, telemetry, robot.robot, this)),
       robot_(robot) {
   auto* layout = new QVBoxLayout(this);
   auto* intro = new QLabel(

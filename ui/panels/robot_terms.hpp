@@ -7,12 +7,9 @@
 #include <QString>
 #include <cstddef>
 
-#include "link/link_layout.hpp"
-
 namespace nacelle::ui {
 
 struct RobotTerms {
-  link::RobotKind kind = link::RobotKind::kOther;
   QString robot;              ///< as --robot takes it ("archi")
   QString drives = "drives";  ///< its actuators ("drives", "motors")
   QString pose = "pose";      ///< where its end is: "pose", or "point" for one without a θ

@@ -42,7 +42,6 @@ const JogAxes kArchiJogAxes{
 
 RobotTerms archiTerms() {
   RobotTerms t;
-  t.kind = link::RobotKind::kArchi;
   t.robot = "archi";
   t.end = "nacelle";
   t.identified_file = "archi-identified.yaml";
@@ -95,7 +94,7 @@ ConsoleParts layOutArchiConsole(QMainWindow& window, RtConnection& rt, Telemetry
   ConsoleParts p;
   p.robot = "archi";
   p.title = "ARCHI";
-  p.kind = link::RobotKind::kArchi;
+  p.direction_check = true;
   auto* view = new ArchiView(model, &window);
   window.setCentralWidget(view);
   p.view = view;

@@ -32,10 +32,10 @@ class TelemetryPlots;
 
 /// What a layout built. Null where the robot has no such part.
 struct ConsoleParts {
-  QString robot;  ///< as --robot takes it ("archi")
-  QString title;  ///< as people write it ("ARCHI")
-  link::RobotKind kind = link::RobotKind::kOther;
-  RobotTerms terms;  ///< how the shared panels speak of it
+  QString robot;                 ///< as --robot takes it ("archi")
+  QString title;                 ///< as people write it ("ARCHI")
+  bool direction_check = false;  ///< the Machine menu offers the direction check
+  RobotTerms terms;              ///< how the shared panels speak of it
   /// The robot's drawing (the central widget), told whether nacelle-rt is connected.
   QWidget* view = nullptr;
   std::function<void(bool connected)> view_connected;

@@ -28,7 +28,6 @@ namespace {
 
 RobotTerms dextarTerms() {
   RobotTerms t;
-  t.kind = link::RobotKind::kDextar;
   t.robot = "dextar";
   t.drives = "motors";
   t.pose = "point";
@@ -95,7 +94,7 @@ ConsoleParts layOutDextarConsole(QMainWindow& window, RtConnection& rt, Telemetr
   ConsoleParts p;
   p.robot = "dextar";
   p.title = "DexTAR";
-  p.kind = link::RobotKind::kDextar;
+  p.direction_check = true;
   auto* view = new FiveBarView(model, torque_limit, &window);
   window.setCentralWidget(view);
   p.view = view;

@@ -263,8 +263,7 @@ void MainWindow::buildFileAndMachineMenus() {
   restart_action_->setObjectName("restartAction");
   machine->addSeparator();
   // A newly wired robot's bring-up (README, "Running a real robot"), in its order.
-  // The check knows ARCHI's drives and DexTAR's motors.
-  if (parts_.kind != link::RobotKind::kOther)
+  if (parts_.direction_check)
     machine->addAction("Direction check…", this, &MainWindow::openDirectionCheck)
         ->setObjectName("directionCheckAction");
   QAction* commissioning = parts_.machine->commissioningAction();

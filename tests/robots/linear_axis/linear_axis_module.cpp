@@ -54,7 +54,6 @@ std::unique_ptr<host::RobotSetup> load(const std::filesystem::path& file) {
 const host::RobotModule kLinearAxisModule{
     .name = "linear-axis",
     .title = "linear axis",
-    .kind = link::RobotKind::kOther,
     .amplifiers = 1,
     .amplifier = "drive",
     .command_pin = "force-cmd",

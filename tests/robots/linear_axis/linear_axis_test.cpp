@@ -41,7 +41,6 @@ TEST(ThirdRobot, ALinearAxisModuleRunsInTheRtHostMovesByNacelleCtlAndIsPlottedBy
   ASSERT_TRUE(rt.ready()) << rt.log();
   const link::LinkMonitor monitor(rt.name());
   EXPECT_EQ(monitor.robotName(), "linear-axis");
-  EXPECT_EQ(monitor.header().robot, link::RobotKind::kOther);
 
   RtConnection::Options options;
   options.name = QString::fromStdString(rt.name());
