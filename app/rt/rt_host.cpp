@@ -275,12 +275,20 @@ std::uint32_t realtimeFlags(const nacelle::loop::RtSetupReport& setup) {
 /// --stats-json's file; false if it cannot be written.
 bool writeStatistics(const Options& o, double rate, const nacelle::loop::LoopStatistics& stats,
                      const nacelle::loop::RtSetupReport& setup) {
+  // The slowest cycles and when they ran (at_s counts cycles run: overruns' skipped periods
+  // not included): the first cycle's cold caches, a move's start, or anywhere (the host).
+  nlohmann::json slowest = nlohmann::json::array();
+  for (const nacelle::loop::SlowCycle& c : stats.slowest)
+    slowest.push_back({{"cycle", c.cycle},
+                       {"at_s", static_cast<double>(c.cycle) / rate},
+                       {"compute_us", c.compute_us}});
   const nlohmann::json j{{"cycles", stats.cycles},
                          {"overruns", stats.overruns},
                          {"robot", o.robot},
                          {"rate_hz", rate},
                          {"wake_latency_us", figuresJson(stats.wake_latency.figures())},
                          {"compute_us", figuresJson(stats.compute.figures())},
+                         {"slowest_cycles", slowest},
                          {"memory_locked", setup.memory_locked},
                          {"pinned", setup.pinned},
                          {"sched_fifo", setup.fifo}};

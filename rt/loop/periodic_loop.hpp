@@ -9,12 +9,14 @@
 #include <time.h>
 
 #include "loop/timing_statistics.hpp"
+#include "loop/worst_cycles.hpp"
 
 namespace nacelle::loop {
 
 struct LoopStatistics {
   TimingHistogram wake_latency;  ///< µs from the deadline to the wake-up
   TimingHistogram compute;       ///< µs from the wake-up to the end of the cycle
+  WorstCycles slowest;           ///< the cycles of the longest compute
   std::uint64_t cycles = 0;
   std::uint64_t overruns = 0;  ///< deadlines missed (whole periods skipped)
 };
@@ -53,6 +55,7 @@ void runPeriodic(std::int64_t period_ns, LoopStatistics& stats, Cycle&& cycle,
     const std::int64_t done = toNs(now);
     previous_compute_us = static_cast<double>(done - woke) * 1e-3;
     stats.compute.record(previous_compute_us);
+    stats.slowest.record(stats.cycles, previous_compute_us);
     ++stats.cycles;
     deadline += period_ns;
     if (done >= deadline) {

@@ -5,7 +5,11 @@
 //   build/default/tests/bench/nacelle_sim_bench
 #include <benchmark/benchmark.h>
 
+#include <time.h>
+
+#include <algorithm>
 #include <numbers>
+#include <vector>
 
 #include "bench/checking_cycles.hpp"
 #include "config/archi_config.hpp"
@@ -114,6 +118,56 @@ void BM_RtCycleCheckingThePapersMove(benchmark::State& state) {
 BENCHMARK(BM_RtCycleCheckingThePapersMove)
     ->Name("archi/rt-cycle-checking-the-papers-move")
     ->Unit(benchmark::kMicrosecond);
+
+/// Every cycle of the comparison the console's Compare runs on the paper's move (three runs,
+/// each with its approach and return: 16 s of robot time, 32 000 cycles), timed one by one on
+/// the thread's CPU clock. An iteration is one whole comparison on a fresh machine; the
+/// simulation is deterministic, so each iteration runs the same cycles, and a cycle's own cost
+/// is its least time over the iterations: what the host adds (an interrupt, the hypervisor, a
+/// cold cache after another process) is never negative and seldom hits one cycle every time.
+/// `worst_us` is the costliest cycle by that measure, what the issue's "worst compute under
+/// 10 % of the period" (50 µs at 2 kHz) is about; `max_us` the slowest single timing, host
+/// included; `p99_us` the 99th percentile of the cycles' own costs.
+void BM_RtCycleThroughTheComparison(benchmark::State& state) {
+  const link::Command compare = link::experimentCommand("strategy-comparison", "archi-paper");
+  std::vector<double> own;  // by cycle, the least over the iterations
+  double max_us = 0.0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    testing::MachineRig rig;
+    rig.run(2);
+    rig.request(testing::command(link::CommandType::kEnable));
+    if (rig.request(compare).status != link::ReplyStatus::kAccepted)
+      state.SkipWithError("comparison refused");
+    state.ResumeTiming();
+    for (std::size_t cycle = 0; rig.status().experiment.state == link::ExperimentState::kRunning;
+         ++cycle) {
+      timespec a{}, b{};
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &a);
+      rig.run(1);
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
+      const double us = static_cast<double>(b.tv_sec - a.tv_sec) * 1e6 +
+                        static_cast<double>(b.tv_nsec - a.tv_nsec) * 1e-3;
+      max_us = std::max(max_us, us);
+      if (cycle >= own.size())
+        own.push_back(us);
+      else
+        own[cycle] = std::min(own[cycle], us);
+    }
+  }
+  if (own.empty()) return;
+  const auto worst = std::max_element(own.begin(), own.end());
+  state.counters["worst_us"] = *worst;
+  state.counters["worst_cycle"] = static_cast<double>(worst - own.begin());
+  state.counters["max_us"] = max_us;
+  std::sort(own.begin(), own.end());
+  state.counters["p99_us"] = own[own.size() * 99 / 100];
+  state.counters["cycles"] = static_cast<double>(own.size());
+}
+BENCHMARK(BM_RtCycleThroughTheComparison)
+    ->Name("archi/rt-cycle-through-the-papers-comparison")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
 
 /// A 20-step program: the paper's move and its return, with dwells and strategy changes,
 /// checked and previewed for every strategy (the issue's budget: 50 ms).

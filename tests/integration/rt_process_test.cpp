@@ -249,6 +249,16 @@ TEST(RtProcess, SigtermStopsCleanlyRemovesTheSegmentAndWritesStatistics) {
   const auto j = nlohmann::json::parse(readFile(stats));
   EXPECT_GT(j["cycles"].get<double>(), 500);
   EXPECT_TRUE(j["wake_latency_us"]["p99"].is_number());
+  // The slowest cycles, slowest first, the first of them the maximum, each with its number.
+  const auto& slowest = j["slowest_cycles"];
+  ASSERT_EQ(slowest.size(), 8u) << j.dump();
+  EXPECT_EQ(slowest[0]["compute_us"].get<double>(), j["compute_us"]["max"].get<double>());
+  for (std::size_t k = 1; k < slowest.size(); ++k) {
+    EXPECT_LE(slowest[k]["compute_us"].get<double>(), slowest[k - 1]["compute_us"].get<double>());
+    EXPECT_LT(slowest[k]["cycle"].get<double>(), j["cycles"].get<double>());
+    EXPECT_NEAR(slowest[k]["at_s"].get<double>(), slowest[k]["cycle"].get<double>() / 2000.0,
+                1e-9);
+  }
   EXPECT_NE(rt.log().find("state stopping -> disabled"), std::string::npos) << rt.log();
 }
 

@@ -4,10 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <functional>
+#include <iterator>
 #include <random>
 #include <vector>
 
 #include "loop/timing_statistics.hpp"
+#include "loop/worst_cycles.hpp"
 
 namespace nacelle::loop {
 namespace {
@@ -55,6 +58,36 @@ TEST(TimingHistogram, BinsCoverEveryValueInOrder) {
     EXPECT_LE(us, TimingHistogram::upperEdge(bin) * (1 + 1e-12)) << us;
     EXPECT_GT(us, TimingHistogram::upperEdge(bin - 1) * (1 - 1e-12)) << us;
   }
+}
+
+TEST(WorstCycles, KeepsTheSlowestCyclesSlowestFirstWithTheirNumbers) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> compute(1.0, 50.0);
+  std::vector<std::pair<double, std::uint64_t>> all;
+  WorstCycles worst;
+  EXPECT_EQ(worst.size(), 0u);
+  for (std::uint64_t cycle = 0; cycle < 5000; ++cycle) {
+    const double us = compute(rng);
+    worst.record(cycle, us);
+    all.emplace_back(us, cycle);
+    if (cycle == 3) {
+      EXPECT_EQ(worst.size(), 4u) << "fewer cycles than it keeps: every one";
+    }
+  }
+  std::sort(all.begin(), all.end(), std::greater<>());
+  ASSERT_EQ(worst.size(), WorstCycles::kKept);
+  std::size_t k = 0;
+  for (const SlowCycle& c : worst) {
+    EXPECT_EQ(c.compute_us, all[k].first) << k;
+    EXPECT_EQ(c.cycle, all[k].second) << k;
+    ++k;
+  }
+  // A cycle no slower than the last kept changes nothing; a slower one enters in its place.
+  worst.record(9000, all[WorstCycles::kKept - 1].first);
+  EXPECT_NE(std::prev(worst.end())->cycle, 9000u);
+  worst.record(9001, 1e6);
+  EXPECT_EQ(worst.begin()->cycle, 9001u);
+  EXPECT_EQ(std::prev(worst.end())->compute_us, all[WorstCycles::kKept - 2].first);
 }
 
 }  // namespace
