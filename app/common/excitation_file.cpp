@@ -136,10 +136,13 @@ trajectory::FiveBarExcitation fiveBarExcitation(const ExcitationFile& f) {
   return e;
 }
 
-ExcitationFile excitationFile(const trajectory::CartesianExcitation& e, double condition_number) {
+namespace {
+
+/// Either robot's series and timing into a file of `robot`'s; its start is the caller's.
+template <class Excitation>
+ExcitationFile seriesFile(const char* robot, const Excitation& e, double condition_number) {
   ExcitationFile f;
-  f.robot = "archi";
-  for (int i = 0; i < 3; ++i) f.start[i] = e.start[i];
+  f.robot = robot;
   f.period = e.period;
   f.periods = e.periods;
   f.a = e.a;
@@ -148,16 +151,18 @@ ExcitationFile excitationFile(const trajectory::CartesianExcitation& e, double c
   return f;
 }
 
+}  // namespace
+
+ExcitationFile excitationFile(const trajectory::CartesianExcitation& e, double condition_number) {
+  ExcitationFile f = seriesFile("archi", e, condition_number);
+  for (int i = 0; i < 3; ++i) f.start[i] = e.start[i];
+  return f;
+}
+
 ExcitationFile excitationFile(const trajectory::FiveBarExcitation& e, double condition_number) {
-  ExcitationFile f;
-  f.robot = "dextar";
+  ExcitationFile f = seriesFile("dextar", e, condition_number);
   f.start[0] = e.start.x();
   f.start[1] = e.start.y();
-  f.period = e.period;
-  f.periods = e.periods;
-  f.a = e.a;
-  f.b = e.b;
-  f.condition_number = condition_number;
   return f;
 }
 

@@ -143,13 +143,7 @@ int runCalibrate(const GlobalOptions& g, const CalibrateOptions& o) {
     if (!quiet) std::fprintf(stderr, "pose %zu of %zu read\n", k + 1, set.poses.size());
   }
 
-  calibration::ArchiCalibrationOptions options;
-  options.estimate_arm_length = o.geometry;
-  options.estimate_half_width = o.geometry;
-  if (o.reference_drive > 0) {
-    options.gauge = calibration::OffsetGauge::kRelativeToDrive;
-    options.reference_drive = o.reference_drive - 1;
-  }
+  const auto options = calibration::ArchiCalibrationOptions::asAsked(o.geometry, o.reference_drive);
   const calibration::ArchiCalibrationResult r =
       calibration::calibrateArchi(model, readings, options);
   if (g.json_output) {

@@ -83,13 +83,7 @@ void runCalibrate(const CalibrateOptions& o) {
     throw ExitCode{1};
   }
 
-  calibration::ArchiCalibrationOptions options;
-  options.estimate_arm_length = o.geometry;
-  options.estimate_half_width = o.geometry;
-  if (o.reference_drive > 0) {
-    options.gauge = calibration::OffsetGauge::kRelativeToDrive;
-    options.reference_drive = o.reference_drive - 1;
-  }
+  const auto options = calibration::ArchiCalibrationOptions::asAsked(o.geometry, o.reference_drive);
   const ArchiCalibrationResult r =
       calibration::calibrateArchi(config.model, recording.readings, options);
 

@@ -59,6 +59,19 @@ struct ArchiCalibrationOptions {
   /// readings and 3 µm of noise, about 0.25 mm). Every column is m of residual per m of
   /// parameter, so no column scaling is needed.
   double min_singular_ratio = 1e-3;
+
+  /// As both programs' calibrate commands take it: `geometry` estimates L and d too;
+  /// `reference_drive` 1–4 holds that drive's offset at zero, 0 the offsets' mean.
+  static ArchiCalibrationOptions asAsked(bool geometry, int reference_drive) {
+    ArchiCalibrationOptions o;
+    o.estimate_arm_length = geometry;
+    o.estimate_half_width = geometry;
+    if (reference_drive > 0) {
+      o.gauge = OffsetGauge::kRelativeToDrive;
+      o.reference_drive = reference_drive - 1;
+    }
+    return o;
+  }
 };
 
 enum class CalibrationStatus {

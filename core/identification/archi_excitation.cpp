@@ -21,15 +21,8 @@ namespace nacelle::identification {
 
 namespace {
 
-/// The free coefficients (per coordinate a_1..a_{H−1}, b_1..b_{H−1}) into an excitation whose
-/// last harmonic keeps it at rest at t = 0.
 ArchiExcitation fromFree(const std::vector<double>& free, const ArchiExcitationOptions& o) {
-  ArchiExcitation e;
-  e.start = o.start;
-  e.period = o.period;
-  e.periods = o.periods;
-  restingCoefficients(free, o.harmonics, e.a, e.b);
-  return e;
+  return restingExcitation<ArchiExcitation>(free, o);
 }
 
 struct Problem {
@@ -69,15 +62,8 @@ double excitationViolation(const archi::ArchiModel& model, const ArchiExcitation
                            const ArchiExcitationOptions& o, int samples, std::string* problem) {
   const archi::ArchiDynamics dynamics(model);
   const archi::ArchiWorkspace workspace(model);
-  double worst = -1.0;
-  // The message is written only for a violation that is asked for: the optimiser calls this
-  // thousands of times.
-  const auto note = [&](double usage, const auto& what) {
-    if (usage - 1.0 > worst) {
-      worst = usage - 1.0;
-      if (problem && worst > 0.0) *problem = what();
-    }
-  };
+  LimitTally tally(problem);
+  const auto note = [&](double usage, const auto& what) { tally.note(usage, what); };
   for (int n = 0; n <= samples; ++n) {
     const double t = excitation.period * n / samples;
     const trajectory::CartesianSetpoint s = excitation.at(t);
@@ -87,7 +73,7 @@ double excitationViolation(const archi::ArchiModel& model, const ArchiExcitation
       // How far outside, for the optimiser: a pose fault costs at least its full limit.
       note(2.0 + workspace.softLimitExcess(s.pose, o.stroke_margin),
            [&] { return when() + describe(verdict); });
-      if (!std::isfinite(worst)) return 1e3;
+      if (!std::isfinite(tally.worst())) return 1e3;
       continue;
     }
     archi::MotionTerms terms;
@@ -110,34 +96,23 @@ double excitationViolation(const archi::ArchiModel& model, const ArchiExcitation
       });
     }
   }
-  return worst;
+  return tally.worst();
 }
 
 ArchiExcitationDesign designArchiExcitation(const archi::ArchiModel& model,
                                             const ArchiExcitationOptions& options, unsigned seed) {
-  const int free_count = 3 * 2 * (options.harmonics - 1);
   Problem problem{&model, &options};
-  std::mt19937_64 rng(seed);
   // Starting points small enough to be inside the limits: the optimiser grows them.
-  std::uniform_real_distribution<double> draw(-0.08, 0.08);
-  ArchiExcitationDesign best;
-  double best_value = std::numeric_limits<double>::infinity();
-  for (int start = 0; start < options.starts; ++start) {
-    std::vector<double> x(static_cast<std::size_t>(free_count));
-    for (double& v : x) v = draw(rng);
-    x = searchFrom(std::move(x),
-                   {options.max_coefficient, options.evaluations, objective, constraint, &problem});
-    const ArchiExcitation e = fromFree(x, options);
-    std::string why;
-    const bool feasible = excitationViolation(model, e, options, 2500, &why) <= 0.0;
-    const double c = excitationCondition(model, e, options.samples);
-    const double rank = excitationRank(feasible, c);
-    if (rank < best_value) {
-      best_value = rank;
-      best = {e, c, feasible, feasible ? std::string() : why};
-    }
-  }
-  return best;
+  return bestOfStarts<ArchiExcitationDesign>(
+      3 * 2 * (options.harmonics - 1), options.starts, 0.08, seed,
+      {options.max_coefficient, options.evaluations, objective, constraint, &problem},
+      [&](const std::vector<double>& x) {
+        const ArchiExcitation e = fromFree(x, options);
+        std::string why;
+        const bool feasible = excitationViolation(model, e, options, 2500, &why) <= 0.0;
+        return ArchiExcitationDesign{e, excitationCondition(model, e, options.samples), feasible,
+                                     feasible ? std::string() : why};
+      });
 }
 
 }  // namespace nacelle::identification

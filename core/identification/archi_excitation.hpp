@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 
+#include "identification/excitation_design.hpp"
 #include "robots/archi/archi_model.hpp"
 #include "trajectory/excitation.hpp"
 
@@ -38,12 +39,7 @@ struct ArchiExcitationOptions {
   double max_coefficient = 1.5;  ///< bound on each |a_ch|, |b_ch| (m/s, rad/s)
 };
 
-struct ArchiExcitationDesign {
-  ArchiExcitation excitation;
-  double condition_number = 0.0;  ///< of the column-scaled regressor over one period
-  bool feasible = false;          ///< within every limit at every check sample
-  std::string problem;            ///< what the best design still breaks when not feasible
-};
+using ArchiExcitationDesign = ExcitationDesign<ArchiExcitation>;
 
 /// The best excitation found from `seed` (the same seed gives the same excitation).
 ArchiExcitationDesign designArchiExcitation(const archi::ArchiModel& model,

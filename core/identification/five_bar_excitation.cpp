@@ -17,12 +17,7 @@ namespace nacelle::identification {
 namespace {
 
 FiveBarExcitation fromFree(const std::vector<double>& free, const FiveBarExcitationOptions& o) {
-  FiveBarExcitation e;
-  e.start = o.start;
-  e.period = o.period;
-  e.periods = o.periods;
-  restingCoefficients(free, o.harmonics, e.a, e.b);
-  return e;
+  return restingExcitation<FiveBarExcitation>(free, o);
 }
 
 struct Problem {
@@ -74,15 +69,8 @@ double excitationViolation(const control::FiveBarController& controller,
   }
   const int mode = kinematics.delta(excitation.start, q0) >= 0.0 ? 1 : -1;
   const double limit = controller.settings().torque_limit;
-  double worst = -1.0;
-  // The message is written only for a violation that is asked for: the optimiser calls this
-  // thousands of times.
-  const auto note = [&](double usage, const auto& what) {
-    if (usage - 1.0 > worst) {
-      worst = usage - 1.0;
-      if (problem && worst > 0.0) *problem = what();
-    }
-  };
+  LimitTally tally(problem);
+  const auto note = [&](double usage, const auto& what) { tally.note(usage, what); };
   for (int n = 0; n <= samples; ++n) {
     const double t = excitation.period * n / samples;
     const control::FiveBarDesired d = excitation.at(t);
@@ -120,7 +108,7 @@ double excitationViolation(const control::FiveBarController& controller,
       });
     }
   }
-  return worst;
+  return tally.worst();
 }
 
 FiveBarExcitationDesign designFiveBarExcitation(const five_bar::FiveBarModel& model,
@@ -128,32 +116,24 @@ FiveBarExcitationDesign designFiveBarExcitation(const five_bar::FiveBarModel& mo
                                                 const FiveBarExcitationOptions& options,
                                                 unsigned seed) {
   const control::FiveBarController controller(model, control);
-  const int free_count = 2 * 2 * (options.harmonics - 1);
   Problem problem{&controller, &options};
-  std::mt19937_64 rng(seed);
-  // Starting points small enough to be inside the limits: the optimiser grows them.
-  std::uniform_real_distribution<double> draw(-0.02, 0.02);
-  FiveBarExcitationDesign best;
-  double best_value = std::numeric_limits<double>::infinity();
-  for (int start = 0; start < options.starts; ++start) {
-    std::vector<double> x(static_cast<std::size_t>(free_count));
-    for (double& v : x) v = draw(rng);
-    // COBYLA's default first step is half the bounds' span: centimetres of motion at once.
-    x = searchFrom(std::move(x), {options.max_coefficient, options.evaluations, objective,
-                                  constraint, &problem, 0.1 * options.max_coefficient});
-    const FiveBarExcitation e = fromFree(x, options);
-    std::string why;
-    // Finer than the optimiser's samples: every control period.
-    const int check_samples = static_cast<int>(std::ceil(options.period * control.rate));
-    const bool feasible = excitationViolation(controller, e, options, check_samples, &why) <= 0.0;
-    const double c = excitationCondition(controller.kinematics(), e, options.samples);
-    const double rank = excitationRank(feasible, c);
-    if (rank < best_value) {
-      best_value = rank;
-      best = {e, c, feasible, feasible ? std::string() : why};
-    }
-  }
-  return best;
+  // Finer than the optimiser's samples: every control period.
+  const int check_samples = static_cast<int>(std::ceil(options.period * control.rate));
+  // Starting points small enough to be inside the limits: the optimiser grows them. COBYLA's
+  // default first step is half the bounds' span: centimetres of motion at once.
+  return bestOfStarts<FiveBarExcitationDesign>(
+      2 * 2 * (options.harmonics - 1), options.starts, 0.02, seed,
+      {options.max_coefficient, options.evaluations, objective, constraint, &problem,
+       0.1 * options.max_coefficient},
+      [&](const std::vector<double>& x) {
+        const FiveBarExcitation e = fromFree(x, options);
+        std::string why;
+        const bool feasible =
+            excitationViolation(controller, e, options, check_samples, &why) <= 0.0;
+        return FiveBarExcitationDesign{
+            e, excitationCondition(controller.kinematics(), e, options.samples), feasible,
+            feasible ? std::string() : why};
+      });
 }
 
 }  // namespace nacelle::identification

@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "control/five_bar_controller.hpp"
+#include "identification/excitation_design.hpp"
 #include "robots/five_bar/five_bar_kinematics.hpp"
 #include "trajectory/excitation.hpp"
 
@@ -38,12 +39,7 @@ struct FiveBarExcitationOptions {
   double max_coefficient = 0.5;   ///< bound on each |a_ch|, |b_ch| (m/s)
 };
 
-struct FiveBarExcitationDesign {
-  FiveBarExcitation excitation;
-  double condition_number = 0.0;  ///< of the column-scaled regressor over one period
-  bool feasible = false;          ///< within every limit at every check sample
-  std::string problem;            ///< what the best design still breaks when not feasible
-};
+using FiveBarExcitationDesign = ExcitationDesign<FiveBarExcitation>;
 
 /// The best excitation found from `seed` (the same seed gives the same excitation). `model`'s
 /// controller settings give the torque check's model and limit.

@@ -190,10 +190,7 @@ void ArchiMachine::advanceCheck(std::int64_t now_ns) {
     excitation_running_ = true;
     move_time_ = 0.0;
     claimMotion(pendingCheck().client, pendingCheck().id, MotionKind::kTrajectory);
-    event(link::EventLevel::kInfo, 0,
-          "identification excitation started: %d period%s of %.3g s, %d harmonics",
-          excitation_.periods, excitation_.periods == 1 ? "" : "s", excitation_.period,
-          excitation_.harmonics());
+    excitationStarted(excitation_);
   } else {
     move_count_ = 0;
     for (int i = 0; i < pending_count_; ++i)
@@ -297,12 +294,7 @@ bool ArchiMachine::admitMove(Reply& reply) {
            "limit recovery: only slow jogs until the robot is back inside its soft limits");
     return false;
   }
-  if (checkPending()) {
-    reject(reply, RejectReason::kBadState, "another move (client %d) is being checked",
-           pendingCheck().client);
-    return false;
-  }
-  return true;
+  return noCheckPending(reply);
 }
 
 void ArchiMachine::onJogStep(int client, const Command& c, Reply& reply) {
@@ -425,19 +417,15 @@ void ArchiMachine::onSetSettings(const Command& c, Reply& reply) {
 }
 
 void ArchiMachine::onSetGains(const Command& c, Reply& reply) {
-  if (!gainsInRange(c, settings_.min_natural_frequency, settings_.max_natural_frequency,
-                    settings_.min_damping_ratio, settings_.max_damping_ratio, config_.control.rate,
-                    reply))
+  const bool busy = state() == MachineState::kMoving || state() == MachineState::kStopping ||
+                    checkPending() || comparison_.active();
+  if (!admitGains(c, settings_.min_natural_frequency, settings_.max_natural_frequency,
+                  settings_.min_damping_ratio, settings_.max_damping_ratio, config_.control.rate,
+                  busy, reply))
     return;
-  if (state() == MachineState::kMoving || state() == MachineState::kStopping || checkPending() ||
-      comparison_.active())
-    return reject(reply, RejectReason::kBadState,
-                  "gains change only at rest (now %s): wait for the motion to end",
-                  link::stateName(state()).data());
   controller_.setGains(c.gains[0], c.gains[1]);
   config_.control.natural_frequency = c.gains[0];
   config_.control.damping_ratio = c.gains[1];
-  event(link::EventLevel::kInfo, 0, "gains %.1f Hz, zeta %.2f", c.gains[0], c.gains[1]);
 }
 
 // ---- comparison runs --------------------------------------------------------------------
@@ -722,11 +710,8 @@ void ArchiMachine::publish(std::int64_t now_ns, const CycleTiming& timing) {
 
   link::TelemetrySample& s = sample_;
   fillTelemetry(s, timing);
-  s.excitation_period = excitation_running_ && motion() == MotionKind::kTrajectory
-                            ? static_cast<std::uint32_t>(std::clamp(
-                                  static_cast<int>(std::floor(move_time_ / excitation_.period)) + 1,
-                                  1, excitation_.periods))
-                            : 0u;
+  s.excitation_period =
+      excitationPeriod(excitation_running_, move_time_, excitation_.period, excitation_.periods);
   telemetry::ChannelValues values(s.channels);
   channelsOf(values, std::as_const(r));
   publishTelemetry(s);

@@ -224,10 +224,7 @@ void DextarMachine::advanceCheck(std::int64_t now_ns) {
     plan_count_ = 0;
     startMotion(client, id, MotionKind::kTrajectory);
     excitation_running_ = true;
-    event(link::EventLevel::kInfo, 0,
-          "identification excitation started: %d period%s of %.3g s, %d harmonics",
-          excitation_.periods, excitation_.periods == 1 ? "" : "s", excitation_.period,
-          excitation_.harmonics());
+    excitationStarted(excitation_);
   } else {
     for (int i = 0; i < pending_count_; ++i) plan_[i] = pending_plan_[i];
     plan_count_ = pending_count_;
@@ -352,11 +349,7 @@ bool DextarMachine::admitMove(Reply& reply) {
            "limit recovery: only motor jogs away from the open limit switch");
     return false;
   }
-  if (checkPending()) {
-    reject(reply, RejectReason::kBadState, "another move (client %d) is being checked",
-           pendingCheck().client);
-    return false;
-  }
+  if (!noCheckPending(reply)) return false;
   if (state() == MachineState::kEnabled) return true;
   reject(reply, RejectReason::kBadState, "cannot start a move while %s",
          link::stateName(state()).data());
@@ -428,16 +421,11 @@ void DextarMachine::onRunPreset(int client, const Command& c, std::string_view n
 }
 
 void DextarMachine::onSetGains(const Command& c, Reply& reply) {
-  if (!gainsInRange(c, settings_.min_natural_frequency, settings_.max_natural_frequency,
-                    settings_.min_damping_ratio, settings_.max_damping_ratio, config_.control.rate,
-                    reply))
+  if (!admitGains(c, settings_.min_natural_frequency, settings_.max_natural_frequency,
+                  settings_.min_damping_ratio, settings_.max_damping_ratio, config_.control.rate,
+                  moving(), reply))
     return;
-  if (moving())
-    return reject(reply, RejectReason::kBadState,
-                  "gains change only at rest (now %s): wait for the motion to end",
-                  link::stateName(state()).data());
   controller_.setGains(c.gains[0], c.gains[1]);
-  event(link::EventLevel::kInfo, 0, "gains %.1f Hz, zeta %.2f", c.gains[0], c.gains[1]);
 }
 
 void DextarMachine::onSetSettings(const Command& c, Reply& reply) {
@@ -764,11 +752,8 @@ void DextarMachine::publish(std::int64_t now_ns, const CycleTiming& timing) {
 
   link::TelemetrySample& s = sample_;
   fillTelemetry(s, timing);
-  s.excitation_period = excitation_running_ && motion() == MotionKind::kTrajectory
-                            ? static_cast<std::uint32_t>(std::clamp(
-                                  static_cast<int>(std::floor(plan_time_ / excitation_.period)) + 1,
-                                  1, excitation_.periods))
-                            : 0u;
+  s.excitation_period =
+      excitationPeriod(excitation_running_, plan_time_, excitation_.period, excitation_.periods);
   telemetry::ChannelValues values(s.channels);
   channelsOf(values, std::as_const(r));
   publishTelemetry(s);

@@ -496,6 +496,33 @@ bool MachineBase::gainsInRange(const link::Command& c, double f_min, double f_ma
   return false;
 }
 
+bool MachineBase::admitGains(const link::Command& c, double f_min, double f_max, double zeta_min,
+                             double zeta_max, double rate, bool busy, link::Reply& reply) {
+  if (!gainsInRange(c, f_min, f_max, zeta_min, zeta_max, rate, reply)) return false;
+  if (busy) {
+    reject(reply, link::RejectReason::kBadState,
+           "gains change only at rest (now %s): wait for the motion to end",
+           link::stateName(state()).data());
+    return false;
+  }
+  event(link::EventLevel::kInfo, 0, "gains %.1f Hz, zeta %.2f", c.gains[0], c.gains[1]);
+  return true;
+}
+
+bool MachineBase::noCheckPending(link::Reply& reply) {
+  if (!checkPending()) return true;
+  reject(reply, link::RejectReason::kBadState, "another move (client %d) is being checked",
+         pendingCheck().client);
+  return false;
+}
+
+std::uint32_t MachineBase::excitationPeriod(bool running, double time, double period,
+                                            int periods) const {
+  if (!running || motion() != link::MotionKind::kTrajectory) return 0u;
+  return static_cast<std::uint32_t>(
+      std::clamp(static_cast<int>(std::floor(time / period)) + 1, 1, periods));
+}
+
 bool MachineBase::moveTimingOk(const link::Command& c, double min_duration, double max_duration,
                                link::Reply& reply) {
   if (!std::isfinite(c.pose[0]) || !std::isfinite(c.pose[1]) || !std::isfinite(c.pose[2]) ||

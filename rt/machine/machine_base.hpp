@@ -317,12 +317,28 @@ class MachineBase {
   link::Reply checkedReply(const planar::Pose& hold);
 
   // ---- checks every robot makes alike
-  /// A gains command: finite, natural frequency from `f_min` to min(`f_max`, rate / 10) Hz,
-  /// damping from `zeta_min` to `zeta_max`; false with the reason in `reply`.
   /// kSetSettings' checks every robot shares (names declared, each once, values finite).
   bool admitSettings(const link::Command& c, link::Reply& reply);
+  /// A gains command: finite, natural frequency from `f_min` to min(`f_max`, rate / 10) Hz,
+  /// damping from `zeta_min` to `zeta_max`; false with the reason in `reply`.
   static bool gainsInRange(const link::Command& c, double f_min, double f_max, double zeta_min,
                            double zeta_max, double rate, link::Reply& reply);
+  /// A gains command in range (gainsInRange) and the robot at rest (not `busy`): true, and the
+  /// change in the event log, for the robot to apply them; false with the reason in `reply`.
+  bool admitGains(const link::Command& c, double f_min, double f_max, double zeta_min,
+                  double zeta_max, double rate, bool busy, link::Reply& reply);
+  /// False, refusing in `reply`, while another motion is being checked.
+  bool noCheckPending(link::Reply& reply);
+  /// The excitation that starts now, in the event log.
+  template <class Excitation>
+  void excitationStarted(const Excitation& e) {
+    event(link::EventLevel::kInfo, 0,
+          "identification excitation started: %d period%s of %.3g s, %d harmonics", e.periods,
+          e.periods == 1 ? "" : "s", e.period, e.harmonics());
+  }
+  /// The telemetry's excitation period: 1 to `periods` for `time` into a running excitation of
+  /// `period` s, 0 when none runs.
+  std::uint32_t excitationPeriod(bool running, double time, double period, int periods) const;
   /// A move command's pose and duration finite, its duration from `min_duration` to
   /// `max_duration` and its profile one of the three; false with the reason in `reply`.
   static bool moveTimingOk(const link::Command& c, double min_duration, double max_duration,
