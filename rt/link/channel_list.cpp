@@ -16,11 +16,24 @@ std::vector<ChannelInfo> readChannels(const ChannelTable& table) {
     terminateText(c.name);
     terminateText(c.unit);
     // A kind no machine declares (a scribbled word) reads as a diagnostic: a plain number.
-    if (static_cast<std::uint32_t>(c.kind) > static_cast<std::uint32_t>(ChannelKind::kSetting))
+    if (static_cast<std::uint32_t>(c.kind) > static_cast<std::uint32_t>(ChannelKind::kJogSpeed))
       c.kind = ChannelKind::kDiagnostic;
     out.push_back({c.name, c.unit, c.kind});
   }
   return out;
+}
+
+int jogAxisOf(const ChannelInfo& channel) {
+  if (channel.kind != ChannelKind::kJogSpeed) return -1;
+  for (int axis = 0; axis < static_cast<int>(kJogAxisCount); ++axis)
+    if (channel.name == jogSpeedChannel(axis)) return axis;
+  return -1;
+}
+
+std::string jogSpeedChannel(int axis) {
+  if (axis < 0 || axis >= static_cast<int>(kJogAxisCount)) return {};
+  if (axis < 3) return std::string("jog_") + (axis == 0 ? "x" : axis == 1 ? "y" : "theta");
+  return "jog_drive" + std::to_string(axis - 2);
 }
 
 int channelIndex(const std::vector<ChannelInfo>& channels, std::string_view name) {

@@ -22,6 +22,12 @@ struct ChannelInfo {
 /// Empty while the machine has declared none.
 std::vector<ChannelInfo> readChannels(const ChannelTable& table);
 
+/// The link's jog axis (0 x, 1 y, 2 θ, 3 on the drives) a channel of kind kJogSpeed declares
+/// by its name; -1 for any other channel (another kind, or a name of no jog axis).
+int jogAxisOf(const ChannelInfo& channel);
+/// The name of the kJogSpeed channel of jog axis `axis` ("jog_x", "jog_drive2"); empty if none.
+std::string jogSpeedChannel(int axis);
+
 /// The index of channel `name` in `channels`; -1 if it has none of that name.
 int channelIndex(const std::vector<ChannelInfo>& channels, std::string_view name);
 

@@ -23,6 +23,10 @@ enum class ChannelKind : std::uint32_t {
   kTruth = 4,       ///< the simulated plant's own (a simulated robot only)
   kDiagnostic = 5,  ///< a figure of the controller (a singularity measure, a residual)
   kSetting = 6,     ///< a setting of the controller, constant until a command changes it
+  /// A jog axis the robot takes, its value the axis's top jog speed now (commissioning lowers
+  /// it), named jog_ and the link's jog axis: jog_x, jog_y, jog_theta, jog_drive1 … jog_drive4
+  /// (jogAxisOf, channel_list.hpp). A console builds its jog panel from these.
+  kJogSpeed = 7,
 };
 
 struct Channel {

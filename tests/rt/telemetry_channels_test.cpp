@@ -196,5 +196,28 @@ TEST(TelemetryChannels, AScribbledTableReadsAsPrintableTextEndedWithinItsArrays)
   EXPECT_EQ(table[0].unit.find('\x9b'), std::string::npos);
 }
 
+TEST(TelemetryChannels, AJogSpeedChannelNamesItsJogAxisAndAScribbledKindIsAPlainNumber) {
+  using link::ChannelKind;
+  const char* names[] = {"jog_x",      "jog_y",      "jog_theta", "jog_drive1",
+                         "jog_drive2", "jog_drive3", "jog_drive4"};
+  for (int axis = 0; axis < link::kJogAxisCount; ++axis) {
+    EXPECT_EQ(link::jogSpeedChannel(axis), names[axis]);
+    EXPECT_EQ(link::jogAxisOf({names[axis], "m/s", ChannelKind::kJogSpeed}), axis);
+    EXPECT_EQ(link::jogAxisOf({names[axis], "m/s", ChannelKind::kSetting}), -1)
+        << "a jog axis by its kind, not by its name alone";
+  }
+  EXPECT_EQ(link::jogSpeedChannel(7), "");
+  EXPECT_EQ(link::jogSpeedChannel(-1), "");
+  for (const char* other : {"jog_z", "jog_drive5", "jog_drive0", "x", "jog_x "})
+    EXPECT_EQ(link::jogAxisOf({other, "m/s", ChannelKind::kJogSpeed}), -1) << other;
+
+  testing::MachineRig rig;
+  rig.segment_->channels.channels[0].kind = ChannelKind::kJogSpeed;
+  rig.segment_->channels.channels[1].kind = static_cast<ChannelKind>(8);
+  const std::vector<link::ChannelInfo> table = link::readChannels(rig.segment_->channels);
+  EXPECT_EQ(table[0].kind, ChannelKind::kJogSpeed);
+  EXPECT_EQ(table[1].kind, ChannelKind::kDiagnostic) << "a kind no machine declares";
+}
+
 }  // namespace
 }  // namespace nacelle::telemetry

@@ -10,6 +10,7 @@
 #include <QSlider>
 #include <QSpacerItem>
 #include <QTimer>
+#include <cmath>
 
 #include "connection/rt_connection.hpp"
 #include "link/link_names.hpp"
@@ -102,8 +103,13 @@ JogPanel::JogPanel(RtConnection& rt, const JogAxes& axes, QWidget* parent)
   step_size_->setSingleStep(0.001);
   step_size_->setValue(0.005);
   step_size_->setToolTip("Incremental step size");
-  layout->addWidget(new QLabel("step size", this), 10, 0);
+  auto* step_size_label = new QLabel("step size", this);
+  layout->addWidget(step_size_label, 10, 0);
   layout->addWidget(step_size_, 10, 1, 1, 4);
+  // A robot that takes no jog steps shows none of their parts.
+  for (QWidget* w : {static_cast<QWidget*>(step_head), static_cast<QWidget*>(step_size_label),
+                     static_cast<QWidget*>(step_size_)})
+    w->setVisible(axes_.stepped_axes > 0);
   // The reason sits under the steps, in two lines reserved for it: the buttons above never
   // move when it comes or goes (a scrolled panel's rows shifted under a held press once).
   reason_ = new MessageLine(2, this);
@@ -126,6 +132,11 @@ JogPanel::JogPanel(RtConnection& rt, const JogAxes& axes, QWidget* parent)
   connect(qApp, &QApplication::applicationStateChanged, this, [this](Qt::ApplicationState state) {
     if (state != Qt::ApplicationActive) stopJog();
   });
+}
+
+void JogPanel::setTopSpeed(int axis, double speed) {
+  if (axis >= 0 && axis < link::kJogAxisCount && std::isfinite(speed) && speed > 0.0)
+    axes_.max_speed[axis] = speed;
 }
 
 QPushButton* JogPanel::button(int axis, int direction) const {

@@ -42,6 +42,10 @@ class JogPanel : public QWidget {
   /// The robot has jog axis `axis` (θ: 2).
   bool hasAxis(int axis) const { return axes_.names[axis][0] != '\0'; }
   QPushButton* button(int axis, int direction) const;
+  /// Axis `axis`'s speed at a full slider from now on (a robot module's, as its nacelle-rt
+  /// declares it); a speed not finite and positive is ignored.
+  void setTopSpeed(int axis, double speed);
+  double topSpeed(int axis) const { return axes_.max_speed[axis]; }
   /// The jog speed slider, 1–100 % of the axis' full jog speed.
   QSlider* speedSlider() const { return speed_; }
   /// Why the last jog or step was refused or ended, empty when nothing to say.

@@ -8,8 +8,7 @@
 
 namespace nacelle::ui {
 
-KeyJog::KeyJog(JogPanel* jog, bool has_theta, QObject* parent)
-    : QObject(parent), jog_(jog), has_theta_(has_theta) {
+KeyJog::KeyJog(JogPanel* jog, QObject* parent) : QObject(parent), jog_(jog) {
   qApp->installEventFilter(this);
 }
 
@@ -38,17 +37,17 @@ bool KeyJog::eventFilter(QObject* watched, QEvent* event) {
       direction = 1;
       break;
     case Qt::Key_PageDown:
-      axis = has_theta_ ? 2 : -1;
+      axis = 2;
       direction = -1;
       break;
     case Qt::Key_PageUp:
-      axis = has_theta_ ? 2 : -1;
+      axis = 2;
       direction = 1;
       break;
     default:
       break;
   }
-  if (axis < 0) return QObject::eventFilter(watched, event);
+  if (axis < 0 || !jog_->hasAxis(axis)) return QObject::eventFilter(watched, event);
   if (event->type() == QEvent::KeyPress && (key->modifiers() & Qt::ControlModifier) &&
       !jog_->jogging()) {
     key_ = key->key();

@@ -218,7 +218,7 @@ void MainWindow::buildShell() {
   });
   frame_->start();
   // Ctrl + arrows, from anywhere.
-  if (parts_.jog) new KeyJog(parts_.jog, parts_.jog->hasAxis(2), this);
+  if (parts_.jog) new KeyJog(parts_.jog, this);
 
   QSettings settings("Nacelle", "nacelle");
   // A layout saved on a larger screen is not forced onto a smaller one (it squeezed the plots
@@ -316,18 +316,25 @@ void MainWindow::buildViewMenu() {
       ->setToolTip("Every panel back where it was at the first start");
 }
 
+QString MainWindow::keyJogRows() const {
+  // The keys of the robot's jog axes (KeyJog's), those it has.
+  const char* keys[] = {"Ctrl + ← / →", "Ctrl + ↑ / ↓", "Ctrl + PgUp / PgDn"};
+  const char* axes[] = {"x", "y", "θ"};
+  QString rows;
+  for (int axis = 0; axis < 3; ++axis)
+    if (parts_.jog != nullptr && parts_.jog->hasAxis(axis))
+      rows += QString("<tr><td><b>%1</b></td><td>jog %2 while held</td></tr>")
+                  .arg(keys[axis], axes[axis]);
+  return rows;
+}
+
 void MainWindow::buildHelpMenu() {
   auto* help = menuBar()->addMenu("&Help");
   help->addAction("&Keyboard shortcuts", QKeySequence::HelpContents, this, [this] {
     showNote("Keyboard shortcuts",
              "<table cellspacing=4>"
              "<tr><td><b>Esc</b></td><td>E-STOP, from anywhere in the console</td></tr>"
-             "<tr><td><b>Ctrl + ← / →</b></td><td>jog x while held</td></tr>"
-             "<tr><td><b>Ctrl + ↑ / ↓</b></td><td>jog y while held</td></tr>" +
-                 QString(parts_.jog == nullptr || !parts_.jog->hasAxis(2)
-                             ? ""
-                             : "<tr><td><b>Ctrl + PgUp / PgDn</b></td><td>jog θ while "
-                               "held</td></tr>") +
+             "" + keyJogRows() +
                  "<tr><td><b>P</b></td><td>pause / resume the plots (with the pointer over "
                  "the plots, even while typing in a field; a click on a plot takes the "
                  "keyboard)</td></tr>"

@@ -113,6 +113,8 @@ class MainWindow : public QMainWindow {
   /// One time axis, one pause and one cursor down the stack of plots.
   void linkPlots();
   void buildViewMenu();
+  /// The Help's rows for the jog keys of the axes the robot has.
+  QString keyJogRows() const;
   void buildHelpMenu();
   /// After the menus: the menu bar's E-STOP, as tall as the bar already is.
   void buildMenuBarEstop();

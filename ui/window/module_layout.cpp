@@ -1,14 +1,19 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The console of a robot module the console has no layout of its own for: the machine panel
-// (enable, e-stop, reset, commissioning), its settings by name and its telemetry plotted by
-// channel name, one plot per unit, from the channel table its nacelle-rt declares.
+// (enable, e-stop, reset, commissioning), its jog axes, its settings by name and its telemetry
+// plotted by channel name, one plot per unit, from the channel table its nacelle-rt declares.
 #include <QDockWidget>
 #include <QLabel>
 #include <QMainWindow>
 #include <algorithm>
+#include <cmath>
+#include <set>
+#include <string>
 
 #include "connection/rt_connection.hpp"
+#include "link/channel_list.hpp"
 #include "model/telemetry_model.hpp"
+#include "panels/jog_panel.hpp"
 #include "panels/machine_panel.hpp"
 #include "panels/settings_panel.hpp"
 #include "plots/live_plot.hpp"
@@ -51,6 +56,48 @@ void addChannelPlots(QMainWindow& window, ConsoleParts& p, TelemetryModel& telem
   if (!p.forces) p.forces = p.plots->plots().front();
 }
 
+/// A text the jog panel's axes point at for as long as the program runs (JogAxes holds C
+/// strings): each distinct one kept once.
+const char* kept(const std::string& text) {
+  static std::set<std::string> texts;
+  return texts.insert(text).first->c_str();
+}
+
+/// The jog panel of the axes the machine declares (channels of kind kJogSpeed), each named as
+/// its channel less "jog_", its full slider the speed the channel says, kept up to date (a
+/// commissioning mode lowers it). Null when the machine declares none.
+JogPanel* addJogPanel(QMainWindow& window, ConsoleParts& p, RtConnection& rt,
+                      TelemetryModel& telemetry) {
+  JogAxes axes{};
+  for (int axis = 0; axis < link::kJogAxisCount; ++axis) {
+    axes.names[axis] = "";
+    axes.tips[axis] = "";
+  }
+  std::vector<std::pair<int, std::string>> declared;  // jog axis, its channel
+  for (const link::ChannelInfo& c : telemetry.channels()) {
+    const int axis = link::jogAxisOf(c);
+    if (axis < 0) continue;
+    axes.names[axis] = kept(c.name.substr(4));
+    declared.emplace_back(axis, c.name);
+  }
+  if (declared.empty()) return nullptr;
+  axes.speed_tip = "Jog speed, % of each axis's top speed (as nacelle-rt declares it now)";
+  axes.stepped_axes = 0;  // a module declares no jog steps
+  axes.step_unit = "";
+  axes.drives_note = "";
+  auto* jog = new JogPanel(rt, axes, &window);
+  const auto follow = [jog, declared, &telemetry] {
+    for (const auto& [axis, channel] : declared)
+      jog->setTopSpeed(axis, telemetry.value(telemetry.last(), channel));
+  };
+  follow();
+  QObject::connect(&telemetry, &TelemetryModel::frameReady, jog, follow);
+  p.jog = jog;
+  p.jog_dock =
+      addDock(&window, "Jog", jog, Qt::LeftDockWidgetArea, Scroll::kBoth, jog->takeReasonLine());
+  return jog;
+}
+
 }  // namespace
 
 ConsoleParts layOutModuleConsole(QMainWindow& window, RtConnection& rt, TelemetryModel& telemetry,
@@ -58,10 +105,7 @@ ConsoleParts layOutModuleConsole(QMainWindow& window, RtConnection& rt, Telemetr
   ConsoleParts p;
   p.robot = title;
   p.title = title;
-  auto* centre = new QLabel(QString("%1: its telemetry is plotted on the right, by channel; "
-                                    "move it with nacelle-ctl")
-                                .arg(title),
-                            &window);
+  auto* centre = new QLabel(&window);
   centre->setAlignment(Qt::AlignCenter);
   centre->setWordWrap(true);
   window.setCentralWidget(centre);
@@ -70,6 +114,10 @@ ConsoleParts layOutModuleConsole(QMainWindow& window, RtConnection& rt, Telemetr
   p.connection_box = new QWidget(&window);
   addDock(&window, "Connection", p.connection_box, Qt::LeftDockWidgetArea);
   addDock(&window, "Machine", p.machine, Qt::LeftDockWidgetArea);
+  const bool jogs = addJogPanel(window, p, rt, telemetry) != nullptr;
+  centre->setText(QString("%1: its telemetry is plotted on the right, by channel; %2move it "
+                          "with nacelle-ctl")
+                      .arg(title, jogs ? "jog it on the left, " : ""));
   // Its settings by name, from the channel table, as nacelle-ctl set takes them.
   auto* settings = new SettingsPanel(rt, telemetry.channels(), &window);
   addDock(&window, "Settings", settings, Qt::LeftDockWidgetArea);

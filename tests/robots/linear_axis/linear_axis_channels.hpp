@@ -9,6 +9,7 @@ namespace nacelle::linear_axis {
 struct AxisSample {
   double position = 0.0, velocity = 0.0, desired = 0.0, error = 0.0, force = 0.0;
   double force_limit = 0.0;  ///< N, a setting: the force the controller may command
+  double jog_speed = 0.0;    ///< m/s: the top jog speed, x its one jog axis
 };
 
 template <class Sink>
@@ -20,6 +21,7 @@ void linearAxisChannels(Sink& c, const AxisSample& s) {
   c("error", "m", K::kEstimated, s.error);
   c("force", "N", K::kCommanded, s.force);
   c("force_limit", "N", K::kSetting, s.force_limit);
+  c("jog_x", "m/s", K::kJogSpeed, s.jog_speed);
 }
 
 }  // namespace nacelle::linear_axis

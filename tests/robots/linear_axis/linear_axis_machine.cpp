@@ -193,7 +193,8 @@ void LinearAxisMachine::publish(std::int64_t now_ns, const machine::CycleTiming&
                      setpoint().pose.x(),
                      setpoint().pose.x() - position_,
                      drivesEnabled() ? force_ : 0.0,
-                     force_limit_};
+                     force_limit_,
+                     commissionedSpeed(config_.max_speed)};
   telemetry::ChannelValues values(s.channels);
   linearAxisChannels(values, a);
   publishTelemetry(s);

@@ -6,12 +6,14 @@
 
 #include <QApplication>
 #include <QDoubleSpinBox>
+#include <QSlider>
 #include <algorithm>
 #include <chrono>
 
 #include "connection/rt_connection.hpp"
 #include "integration/ctl_run.hpp"
 #include "integration/rt_process.hpp"
+#include "panels/jog_panel.hpp"
 #include "panels/settings_panel.hpp"
 #include "plots/live_plot.hpp"
 #include "support/qt_wait.hpp"
@@ -107,6 +109,34 @@ TEST(ThirdRobot, ALinearAxisModuleRunsInTheRtHostMovesByNacelleCtlAndIsPlottedBy
   EXPECT_TRUE(waitFor([&] { return monitor.latestValue("force_limit") == 40.0; }, 2s))
       << settings->message().toStdString();
   EXPECT_EQ(ctl({"--name", rt.name(), "move", "--pose", "0,0", "--duration", "1"}, &err), 0) << err;
+
+  // Its jog axis, declared in its channel table only (kind jog speed, "jog_x"): the console's
+  // jog panel has x and no other axis, its full slider the speed nacelle-rt declares now; a
+  // held jog moves the carriage towards +x and its release stops it.
+  auto* jog = window.findChild<JogPanel*>();
+  ASSERT_NE(jog, nullptr) << "a jog panel built from the channel table";
+  ASSERT_NE(jog->button(0, +1), nullptr);
+  for (int axis = 1; axis < link::kJogAxisCount; ++axis) {
+    EXPECT_FALSE(jog->hasAxis(axis)) << axis;
+    EXPECT_EQ(jog->button(axis, +1), nullptr) << axis;
+  }
+  EXPECT_EQ(monitor.latestValue("jog_x"), 0.5) << "the config's max_speed";
+  EXPECT_TRUE(waitFor([&] { return jog->topSpeed(0) == 0.5; }, 2s)) << jog->topSpeed(0);
+  const double before = monitor.status().pose[0];
+  jog->speedSlider()->setValue(25);
+  jog->startJog(0, +1);
+  waitFor([] { return false; }, 500ms);
+  EXPECT_EQ(monitor.status().motion, link::MotionKind::kJog);
+  jog->stopJog();
+  EXPECT_TRUE(waitFor(
+      [&] {
+        const link::Status st = monitor.status();
+        return st.state == link::MachineState::kEnabled && st.motion == link::MotionKind::kHold;
+      },
+      2s))
+      << jog->reason().toStdString() << rt.log();
+  EXPECT_GT(monitor.status().pose[0], before + 0.02) << "0.125 m/s for about half a second";
+  EXPECT_TRUE(jog->reason().isEmpty()) << jog->reason().toStdString();
   window.closeWithoutAsking();
 }
 
