@@ -161,18 +161,18 @@ ComparisonPanel::ComparisonPanel(RtConnection& rt, TelemetryModel& telemetry,
 }
 
 void ComparisonPanel::makeOverlays() {
-  std::vector<LivePlot::Channel> channels;
-  for (int k = 0; k < 3; ++k)
-    for (int i = 0; i < 4; ++i)
-      channels.push_back({QString("%1 F%2").arg(strategyText(k)).arg(i + 1),
-                          kStrategyColour[k].darker(100 + 25 * i)});
-  overlay_ = new LivePlot("forces of every strategy", "N", channels, this);
-  std::vector<LivePlot::Channel> null_channels;
-  for (int k = 0; k < 3; ++k)
-    for (int i = 0; i < 4; ++i)
-      null_channels.push_back({QString("%1 n%2").arg(strategyText(k)).arg(i + 1),
-                               kStrategyColour[k].darker(100 + 25 * i)});
-  null_overlay_ = new LivePlot("null-space projection of every strategy", "N", null_channels, this);
+  // A line per strategy and drive, "min-2 F3": one colour per strategy, drives light to dark.
+  const auto lines = [](const char* symbol) {
+    std::vector<LivePlot::Channel> channels;
+    for (int k = 0; k < 3; ++k)
+      for (int i = 0; i < 4; ++i)
+        channels.push_back(
+            {QString("%1 %2%3").arg(strategyText(k), QString::fromLatin1(symbol)).arg(i + 1),
+             kStrategyColour[k].darker(100 + 25 * i)});
+    return channels;
+  };
+  overlay_ = new LivePlot("forces of every strategy", "N", lines("F"), this);
+  null_overlay_ = new LivePlot("null-space projection of every strategy", "N", lines("n"), this);
   null_overlay_->setToolTip(
       "What each strategy's forces do that moves nothing (min-2 has none); one colour per "
       "strategy, drives 1 to 4 from light to dark");
