@@ -32,6 +32,7 @@ add_library(nacelle_ui STATIC
   panels/home_dialog.cpp
   panels/value_field.cpp
   panels/jog_panel.cpp
+  panels/move_panel.cpp
   panels/trajectory_panel.cpp
   panels/strategy_panel.cpp
   panels/settings_panel.cpp

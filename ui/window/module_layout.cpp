@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // The console of a robot module the console has no layout of its own for: the machine panel
-// (enable, e-stop, reset, commissioning), its jog axes, its settings by name and its telemetry
-// plotted by channel name, one plot per unit, from the channel table its nacelle-rt declares.
+// (enable, e-stop, reset, commissioning), its jog axes and a move to a goal in the coordinates
+// it jogs, its settings by name and its telemetry plotted by channel name, one plot per unit,
+// from the channel table its nacelle-rt declares.
 #include <QDockWidget>
 #include <QLabel>
 #include <QMainWindow>
@@ -15,6 +16,7 @@
 #include "model/telemetry_model.hpp"
 #include "panels/jog_panel.hpp"
 #include "panels/machine_panel.hpp"
+#include "panels/move_panel.hpp"
 #include "panels/settings_panel.hpp"
 #include "plots/live_plot.hpp"
 #include "plots/telemetry_plots.hpp"
@@ -95,6 +97,18 @@ JogPanel* addJogPanel(QMainWindow& window, ConsoleParts& p, RtConnection& rt,
   p.jog = jog;
   p.jog_dock =
       addDock(&window, "Jog", jog, Qt::LeftDockWidgetArea, Scroll::kBoth, jog->takeReasonLine());
+  // A move to a goal in the pose coordinates the robot jogs (x, y, θ), beside the jog.
+  std::vector<int> coordinates;
+  for (const auto& declared_axis : declared)
+    if (declared_axis.first < 3) coordinates.push_back(declared_axis.first);
+  if (!coordinates.empty()) {
+    auto* move = new MovePanel(rt, coordinates, &window);
+    QDockWidget* move_dock =
+        addDock(&window, "Move", move, Qt::LeftDockWidgetArea, Scroll::kVertical);
+    window.tabifyDockWidget(p.jog_dock, move_dock);
+    p.jog_dock->raise();
+    p.robot_panels.push_back(move);
+  }
   return jog;
 }
 
@@ -115,13 +129,13 @@ ConsoleParts layOutModuleConsole(QMainWindow& window, RtConnection& rt, Telemetr
   addDock(&window, "Connection", p.connection_box, Qt::LeftDockWidgetArea);
   addDock(&window, "Machine", p.machine, Qt::LeftDockWidgetArea);
   const bool jogs = addJogPanel(window, p, rt, telemetry) != nullptr;
-  centre->setText(QString("%1: its telemetry is plotted on the right, by channel; %2move it "
-                          "with nacelle-ctl")
-                      .arg(title, jogs ? "jog it on the left, " : ""));
+  centre->setText(QString("%1: its telemetry is plotted on the right, by channel; %2")
+                      .arg(title, jogs ? "jog and move it on the left or with nacelle-ctl"
+                                       : "move it with nacelle-ctl"));
   // Its settings by name, from the channel table, as nacelle-ctl set takes them.
   auto* settings = new SettingsPanel(rt, telemetry.channels(), &window);
   addDock(&window, "Settings", settings, Qt::LeftDockWidgetArea);
-  p.robot_panels = {settings};
+  p.robot_panels.push_back(settings);
   addChannelPlots(window, p, telemetry);
   p.plots_dock = addPlotsDock(window, *p.plots);
   return p;

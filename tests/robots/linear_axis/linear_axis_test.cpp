@@ -14,7 +14,9 @@
 #include "integration/ctl_run.hpp"
 #include "integration/rt_process.hpp"
 #include "panels/jog_panel.hpp"
+#include "panels/move_panel.hpp"
 #include "panels/settings_panel.hpp"
+#include "panels/value_field.hpp"
 #include "plots/live_plot.hpp"
 #include "support/qt_wait.hpp"
 #include "window/main_window.hpp"
@@ -137,6 +139,25 @@ TEST(ThirdRobot, ALinearAxisModuleRunsInTheRtHostMovesByNacelleCtlAndIsPlottedBy
       << jog->reason().toStdString() << rt.log();
   EXPECT_GT(monitor.status().pose[0], before + 0.02) << "0.125 m/s for about half a second";
   EXPECT_TRUE(jog->reason().isEmpty()) << jog->reason().toStdString();
+
+  // A move to a goal in the coordinates it jogs (x alone), from the console's Move panel; one
+  // beyond its stroke refused by its own machine, saying so.
+  MovePanel* move = window.robotPanel<MovePanel>();
+  ASSERT_NE(move, nullptr);
+  ASSERT_NE(move->goal(0), nullptr);
+  EXPECT_EQ(move->goal(1), nullptr);
+  EXPECT_EQ(move->goal(2), nullptr);
+  move->goal(0)->setValue(-0.05);
+  move->duration()->setValue(0.8);
+  move->run();
+  EXPECT_TRUE(waitFor([&] { return move->message() == "move: done"; }, 4s))
+      << move->message().toStdString();
+  EXPECT_NEAR(monitor.status().pose[0], -0.05, 1e-3);
+  move->goal(0)->setValue(0.5);
+  move->run();
+  EXPECT_TRUE(waitFor([&] { return move->message().startsWith("refused: "); }, 2s));
+  EXPECT_TRUE(move->message().contains("outside the stroke")) << move->message().toStdString();
+  EXPECT_NEAR(monitor.status().pose[0], -0.05, 1e-3) << "a refused move moves nothing";
   window.closeWithoutAsking();
 }
 
