@@ -212,17 +212,27 @@ nlohmann::ordered_json archiGroupSummaries(const StudySpec& spec,
 
 }  // namespace
 
+namespace {
+
+/// What both robots' summaries begin with: the study and how many of its cells are present.
+nlohmann::json summaryHead(const char* robot, const std::string& hash, std::size_t expected,
+                           std::size_t present) {
+  return {{"format", "nacelle-study-summary"},
+          {"robot", robot},
+          {"study_hash", hash},
+          {"cells_expected", expected},
+          {"cells_present", present},
+          {"complete", present == expected}};
+}
+
+}  // namespace
+
 std::string studySummary(const StudySpec& spec, const std::map<std::size_t, std::string>& rows,
                          const std::string& hash, std::size_t expected) {
   using nlohmann::json;
   if (spec.robot == "dextar") {
-    const json summary{{"format", "nacelle-study-summary"},
-                       {"robot", "dextar"},
-                       {"study_hash", hash},
-                       {"cells_expected", expected},
-                       {"cells_present", rows.size()},
-                       {"complete", rows.size() == expected},
-                       {"by_tracker_and_sign", dextarSummary(spec, rows)}};
+    json summary = summaryHead("dextar", hash, expected, rows.size());
+    summary["by_tracker_and_sign"] = dextarSummary(spec, rows);
     return summary.dump(2) + "\n";
   }
   const std::size_t c_strategy = columnOf(spec, "strategy"), c_preload = columnOf(spec, "preload"),
@@ -299,14 +309,9 @@ std::string studySummary(const StudySpec& spec, const std::map<std::size_t, std:
     }
     strategies[name] = j;
   }
-  const json summary{{"format", "nacelle-study-summary"},
-                     {"robot", "archi"},
-                     {"study_hash", hash},
-                     {"cells_expected", expected},
-                     {"cells_present", rows.size()},
-                     {"complete", rows.size() == expected},
-                     {"strategies", strategies},
-                     {"by_group", archiGroupSummaries(spec, rows)}};
+  json summary = summaryHead("archi", hash, expected, rows.size());
+  summary["strategies"] = strategies;
+  summary["by_group"] = archiGroupSummaries(spec, rows);
   return summary.dump(2) + "\n";
 }
 
